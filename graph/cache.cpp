@@ -1,0 +1,322 @@
+#include "graph/cache.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <utime.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+
+#include "graph/binary_io.h"
+#include "graph/registry.h"
+#include "graph/types/sequence.h"
+
+namespace fs = std::filesystem;
+
+namespace furrow {
+
+namespace {
+constexpr char kMagic[8] = {'F', 'U', 'R', 'R', 'O', 'W', 'C', '\0'};
+constexpr uint32_t kFormat = 1;
+constexpr const char* kFramesType = "furrow.frames";
+
+std::string read_all(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return {};
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+}  // namespace
+
+DiskCache::DiskCache(fs::path root, WarnFn warn) : root_(std::move(root)), warn_(std::move(warn)) {
+  fs::create_directories(root_ / "objects");
+  fs::create_directories(root_ / "tmp");
+  fs::create_directories(root_ / "recipes");
+  fs::create_directories(root_ / "work");
+}
+
+fs::path DiskCache::entry_path(const Key& k) const {
+  auto hex = k.hex();
+  return root_ / "objects" / hex.substr(0, 2) / (hex + ".frc");
+}
+
+fs::path DiskCache::work_dir(const Key& node_key) const { return root_ / "work" / node_key.hex(); }
+
+fs::path DiskCache::recipe_path(const std::string& recipe_id) const { return root_ / "recipes" / (recipe_id + ".json"); }
+
+void DiskCache::write_entry(const Key& k, const std::string& type, uint32_t type_version, const std::string& payload,
+                            const std::string& node_type, const std::string& node_id) const {
+  BinaryWriter header;
+  header.u64(k.hi);
+  header.u64(k.lo);
+  header.str(type);
+  header.u32(type_version);
+  header.str(node_type);
+  header.str(node_id);
+  header.i64(std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+  BinaryWriter file;
+  file.bytes(kMagic, 8);
+  file.u32(kFormat);
+  file.u32(uint32_t(header.data().size()));
+  file.bytes(header.data().data(), header.data().size());
+  file.u64(payload.size());
+  std::string body = file.take();
+  body += payload;
+  uint64_t sum = checksum64(body.data() + 16, body.size() - 16);
+  body.append(reinterpret_cast<const char*>(&sum), 8);
+
+  fs::path dest = entry_path(k);
+  fs::create_directories(dest.parent_path());
+  static std::atomic<uint64_t> counter{0};
+  fs::path tmp = root_ / "tmp" / fmt::format("{}.{}.{}", k.hex(), ::getpid(), counter++);
+  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throw std::runtime_error(fmt::format("cache: cannot write {}", tmp.string()));
+  size_t off = 0;
+  while (off < body.size()) {
+    ssize_t n = ::write(fd, body.data() + off, body.size() - off);
+    if (n < 0) {
+      ::close(fd);
+      fs::remove(tmp);
+      throw std::runtime_error(fmt::format("cache: write failed for {} (disk full?)", tmp.string()));
+    }
+    off += size_t(n);
+  }
+  ::close(fd);
+  fs::rename(tmp, dest);  // atomic: readers see the old entry, none, or the whole new one
+}
+
+void DiskCache::store(const Key& k, const Value& v, const std::string& node_type, const std::string& node_id) const {
+  BinaryWriter w;
+  v.serialize(w);
+  write_entry(k, v.type_name(), Registry::global().value_type_version(v.type_name()), w.data(), node_type, node_id);
+}
+
+void DiskCache::store_frames(const Key& k, const std::string& elem_type, const std::vector<Key>& frames,
+                             const std::string& node_type, const std::string& node_id) const {
+  BinaryWriter w;
+  w.str(elem_type);
+  w.u64(frames.size());
+  for (auto& f : frames) { w.u64(f.hi); w.u64(f.lo); }
+  write_entry(k, kFramesType, 1, w.data(), node_type, node_id);
+}
+
+std::optional<CacheEntryInfo> DiskCache::read_header(const fs::path& p, std::string* why) const {
+  std::error_code ec;
+  auto size = fs::file_size(p, ec);
+  if (ec) { if (why) *why = "missing"; return std::nullopt; }
+  std::ifstream in(p, std::ios::binary);
+  char head[16];
+  if (!in.read(head, 16) || std::memcmp(head, kMagic, 8) != 0) { if (why) *why = "bad magic"; return std::nullopt; }
+  uint32_t format, hlen;
+  std::memcpy(&format, head + 8, 4);
+  std::memcpy(&hlen, head + 12, 4);
+  if (format != kFormat || hlen > (1u << 20) || 16 + uint64_t(hlen) + 16 > size) { if (why) *why = "bad header"; return std::nullopt; }
+  std::string h(hlen + 8, '\0');
+  if (!in.read(h.data(), std::streamsize(h.size()))) { if (why) *why = "truncated header"; return std::nullopt; }
+  try {
+    BinaryReader r(h);
+    CacheEntryInfo info;
+    info.key.hi = r.u64();
+    info.key.lo = r.u64();
+    info.type = r.str();
+    r.u32();
+    info.node_type = r.str();
+    info.node_id = r.str();
+    r.i64();
+    uint64_t plen = r.u64();
+    if (16 + uint64_t(hlen) + 8 + plen + 8 != size) { if (why) *why = "truncated"; return std::nullopt; }
+    info.bytes = size;
+    info.path = p;
+    info.last_used = fs::last_write_time(p, ec);
+    return info;
+  } catch (const CorruptData&) {
+    if (why) *why = "bad header";
+    return std::nullopt;
+  }
+}
+
+bool DiskCache::contains(const Key& k) const {
+  std::string why;
+  auto info = read_header(entry_path(k), &why);
+  if (!info && why != "missing") {
+    warn(fmt::format("cache entry {} is corrupt ({}); it will be recomputed", k.short_hex(), why));
+    remove(k);
+  }
+  return info && info->key == k;
+}
+
+void DiskCache::remove(const Key& k) const {
+  std::error_code ec;
+  fs::remove(entry_path(k), ec);
+}
+
+ValuePtr DiskCache::load(const Key& k) const {
+  fs::path p = entry_path(k);
+  std::string all = read_all(p);
+  if (all.empty()) return nullptr;
+  auto corrupt = [&](const std::string& why) -> ValuePtr {
+    warn(fmt::format("cache entry {} is corrupt ({}); it will be recomputed", k.short_hex(), why));
+    remove(k);
+    return nullptr;
+  };
+  if (all.size() < 40 || std::memcmp(all.data(), kMagic, 8) != 0) return corrupt("bad magic");
+  uint64_t sum;
+  std::memcpy(&sum, all.data() + all.size() - 8, 8);
+  if (checksum64(all.data() + 16, all.size() - 24) != sum) return corrupt("checksum mismatch");
+  try {
+    BinaryReader r(std::string_view(all).substr(8, all.size() - 16));
+    if (r.u32() != kFormat) return corrupt("unknown format");
+    uint32_t hlen = r.u32();
+    std::string header(hlen, '\0');
+    r.bytes(header.data(), hlen);
+    BinaryReader h(header);
+    Key stored{h.u64(), h.u64()};
+    if (stored != k) return corrupt("key mismatch");
+    std::string type = h.str();
+    uint32_t version = h.u32();
+    uint64_t plen = r.u64();
+    if (plen != r.remaining()) return corrupt("payload length");
+    std::string payload(plen, '\0');
+    r.bytes(payload.data(), plen);
+    BinaryReader pr(payload);
+    ValuePtr v;
+    if (type == kFramesType) {
+      std::string elem = pr.str();
+      uint64_t n = pr.u64();
+      std::vector<ValuePtr> items;
+      for (uint64_t i = 0; i < n; ++i) {
+        Key fk{pr.u64(), pr.u64()};
+        auto item = load(fk);
+        if (!item) {  // a frame went missing: the whole sequence must be redone
+          remove(k);
+          return nullptr;
+        }
+        items.push_back(std::move(item));
+      }
+      v = std::make_shared<Sequence>(elem, std::move(items));
+    } else {
+      v = Registry::global().deserialize(type, version, pr);
+      if (!pr.at_end()) return corrupt("trailing bytes");
+    }
+    ::utime(p.c_str(), nullptr);  // last use, for gc
+    return v;
+  } catch (const CorruptData& e) {
+    return corrupt(e.what());
+  }
+}
+
+std::vector<CacheEntryInfo> DiskCache::list() const {
+  std::vector<CacheEntryInfo> out;
+  std::error_code ec;
+  for (auto& e : fs::recursive_directory_iterator(root_ / "objects", ec)) {
+    if (!e.is_regular_file() || e.path().extension() != ".frc") continue;
+    std::string why;
+    if (auto info = read_header(e.path(), &why)) out.push_back(*info);
+    else {
+      CacheEntryInfo bad;
+      bad.type = "(corrupt: " + why + ")";
+      bad.path = e.path();
+      bad.bytes = fs::file_size(e.path(), ec);
+      bad.last_used = fs::last_write_time(e.path(), ec);
+      out.push_back(bad);
+    }
+  }
+  return out;
+}
+
+uint64_t DiskCache::total_bytes() const {
+  uint64_t n = 0;
+  for (auto& e : list()) n += e.bytes;
+  return n;
+}
+
+size_t DiskCache::gc(uint64_t max_bytes) const {
+  auto entries = list();
+  std::sort(entries.begin(), entries.end(), [](auto& a, auto& b) { return a.last_used < b.last_used; });
+  uint64_t total = 0;
+  for (auto& e : entries) total += e.bytes;
+  size_t removed = 0;
+  std::error_code ec;
+  for (auto& e : entries) {
+    if (total <= max_bytes) break;
+    if (fs::remove(e.path, ec)) {
+      total -= e.bytes;
+      ++removed;
+    }
+  }
+  return removed;
+}
+
+void DiskCache::clear() const {
+  for (auto sub : {"objects", "tmp", "recipes", "work"}) {
+    std::error_code ec;
+    fs::remove_all(root_ / sub, ec);
+    fs::create_directories(root_ / sub);
+  }
+}
+
+ValuePtr MemoryCache::get(const Key& k) {
+  std::lock_guard<std::mutex> lk(mu_);
+  auto it = map_.find(k);
+  if (it == map_.end()) return nullptr;
+  lru_.splice(lru_.begin(), lru_, it->second.pos);
+  ++hits_;
+  return it->second.value;
+}
+
+void MemoryCache::put(const Key& k, const ValuePtr& v) {
+  uint64_t b = v->byte_size();
+  std::lock_guard<std::mutex> lk(mu_);
+  if (b > max_) return;
+  if (auto it = map_.find(k); it != map_.end()) {
+    lru_.splice(lru_.begin(), lru_, it->second.pos);
+    return;
+  }
+  lru_.push_front(k);
+  map_[k] = Slot{v, b, lru_.begin()};
+  used_ += b;
+  while (used_ > max_ && !lru_.empty()) {
+    auto last = lru_.back();
+    used_ -= map_[last].bytes;
+    map_.erase(last);
+    lru_.pop_back();
+  }
+}
+
+uint64_t MemoryCache::bytes() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return used_;
+}
+
+uint64_t parse_size(const std::string& s) {
+  if (s.empty()) throw std::invalid_argument("empty size");
+  size_t pos = 0;
+  double v = std::stod(s, &pos);
+  std::string unit = s.substr(pos);
+  std::transform(unit.begin(), unit.end(), unit.begin(), ::tolower);
+  if (!unit.empty() && unit.back() == 'b') unit.pop_back();
+  if (!unit.empty() && unit.back() == 'i') unit.pop_back();
+  double mult = unit.empty() ? 1 : unit == "k" ? 1024.0 : unit == "m" ? 1024.0 * 1024 : unit == "g" ? 1024.0 * 1024 * 1024
+              : unit == "t" ? 1024.0 * 1024 * 1024 * 1024 : -1;
+  if (mult < 0 || v < 0) throw std::invalid_argument("bad size '" + s + "' (use e.g. 500M, 2G)");
+  return uint64_t(v * mult);
+}
+
+std::string format_size(uint64_t b) {
+  const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB"};
+  double v = double(b);
+  int u = 0;
+  while (v >= 1024 && u < 4) { v /= 1024; ++u; }
+  return u == 0 ? fmt::format("{} B", b) : fmt::format("{:.1f} {}", v, units[u]);
+}
+
+fs::path default_cache_root(const std::string& flag) {
+  if (!flag.empty()) return flag;
+  if (const char* e = std::getenv("FURROW_CACHE"); e && *e) return e;
+  return ".furrow/cache";
+}
+
+}  // namespace furrow

@@ -1,0 +1,106 @@
+#pragma once
+// Content-addressed value store on disk plus a bounded in-memory layer.
+//
+// Layout under the cache root:
+//   objects/ab/<key>.frc   one value per entry: header, payload, checksum
+//   tmp/                   entries being written (renamed into objects/)
+//   recipes/<id>.json      what each graph node was last computed from (for explain)
+//   work/<node key>/       node working areas (checkpoints) that survive crashes
+//
+// Writes go to tmp/ then rename(2) into place, so a reader never sees half an
+// entry and two processes writing the same key both succeed. A truncated or
+// corrupt entry is reported, removed and treated as missing.
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <list>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "graph/hash.h"
+#include "graph/value.h"
+
+namespace furrow {
+
+struct CacheEntryInfo {
+  Key key;
+  std::string type;
+  std::string node_type, node_id;
+  uint64_t bytes = 0;
+  std::filesystem::file_time_type last_used;
+  std::filesystem::path path;
+};
+
+class DiskCache {
+ public:
+  // Reports corrupt entries (warnings); may be empty.
+  using WarnFn = std::function<void(const std::string&)>;
+
+  explicit DiskCache(std::filesystem::path root, WarnFn warn = {});
+  const std::filesystem::path& root() const { return root_; }
+
+  // Cheap presence check: the entry exists and its header and size are intact.
+  bool contains(const Key& k) const;
+  // Loads and verifies an entry; nullptr if missing or corrupt.
+  ValuePtr load(const Key& k) const;
+  void store(const Key& k, const Value& v, const std::string& node_type, const std::string& node_id) const;
+  // A foreach output: an entry listing its per-frame entries, so finished
+  // frames are reused after an interruption and stored only once.
+  void store_frames(const Key& k, const std::string& elem_type, const std::vector<Key>& frames,
+                    const std::string& node_type, const std::string& node_id) const;
+  void remove(const Key& k) const;
+
+  std::vector<CacheEntryInfo> list() const;
+  uint64_t total_bytes() const;
+  // Removes least-recently-used entries until the objects total at most
+  // max_bytes; returns the number removed.
+  size_t gc(uint64_t max_bytes) const;
+  void clear() const;
+
+  std::filesystem::path work_dir(const Key& node_key) const;
+  std::filesystem::path recipe_path(const std::string& recipe_id) const;
+  std::filesystem::path entry_path(const Key& k) const;
+
+ private:
+  void write_entry(const Key& k, const std::string& type, uint32_t type_version, const std::string& payload,
+                   const std::string& node_type, const std::string& node_id) const;
+  std::optional<CacheEntryInfo> read_header(const std::filesystem::path& p, std::string* why) const;
+  void warn(const std::string& m) const {
+    if (warn_) warn_(m);
+  }
+  std::filesystem::path root_;
+  WarnFn warn_;
+};
+
+// Keeps recently used values in memory up to a byte budget (LRU).
+class MemoryCache {
+ public:
+  explicit MemoryCache(uint64_t max_bytes) : max_(max_bytes) {}
+  ValuePtr get(const Key& k);
+  void put(const Key& k, const ValuePtr& v);
+  uint64_t bytes() const;
+  uint64_t hits() const { return hits_; }
+
+ private:
+  struct Slot {
+    ValuePtr value;
+    uint64_t bytes;
+    std::list<Key>::iterator pos;
+  };
+  mutable std::mutex mu_;
+  uint64_t max_, used_ = 0, hits_ = 0;
+  std::list<Key> lru_;  // front = most recent
+  std::unordered_map<Key, Slot, KeyHash> map_;
+};
+
+// "2G", "512M", "100k" or plain bytes.
+uint64_t parse_size(const std::string& s);
+std::string format_size(uint64_t bytes);
+
+// The cache root: --cache, else $FURROW_CACHE, else .furrow/cache.
+std::filesystem::path default_cache_root(const std::string& flag);
+
+}  // namespace furrow

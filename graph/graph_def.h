@@ -1,0 +1,73 @@
+#pragma once
+// A graph as loaded from YAML and resolved for one sweep variant: vars
+// substituted, includes flattened under their prefixes, params typed and
+// defaulted against each node type's spec.
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "graph/diagnostics.h"
+#include "graph/params.h"
+
+namespace furrow {
+
+struct NodeType;
+
+struct PortRef {
+  std::string node, port;
+  SourceLoc loc;
+  std::string str() const { return node + "." + port; }
+};
+
+struct NodeDef {
+  std::string id;
+  const NodeType* type = nullptr;
+  std::string type_name;
+  SourceLoc loc;                             // the node's id in the file
+  Params params;                             // complete: defaults filled in
+  std::map<std::string, SourceLoc> param_locs;
+  std::map<std::string, PortRef> inputs;     // connected input ports
+  std::vector<std::string> foreach_ports;    // empty: runs once
+};
+
+struct OutputDef {
+  std::string name;      // export name (file stem unless `file` is given)
+  PortRef from;
+  std::string file;      // file name inside the run folder
+  std::string metrics_prefix;
+  SourceLoc loc;
+};
+
+struct Variant {
+  std::string label;                                  // "" without a sweep
+  std::vector<std::pair<std::string, std::string>> assignments;  // swept name -> value text
+  std::map<std::string, NodeDef> nodes;
+  std::vector<std::string> order;                     // node ids in file order
+  std::vector<OutputDef> outputs;
+  std::map<std::string, std::string> vars;            // resolved top-level vars (text)
+};
+
+struct GraphDef {
+  std::string file;          // as given
+  std::string abs_file;      // absolute path
+  std::string file_hash;     // content hash of the graph file and its includes
+  std::vector<Variant> variants;
+};
+
+struct LoadOptions {
+  // "name=value" (a var) or "node.param=value" (a node param), from --set.
+  std::vector<std::string> sets;
+};
+
+// Loads, resolves and validates a graph file. Throws GraphError with every
+// problem found (exit status 2 in the CLI).
+GraphDef load_graph(const std::string& file, const LoadOptions& opts = {});
+
+// Checks one resolved variant: edges, types, required inputs, cycles.
+void validate_variant(Variant& v, Diagnostics& diags);
+
+// Output type of a node's port, taking `foreach` into account ("" if unknown).
+std::string output_type(const NodeDef& n, const std::string& port);
+
+}  // namespace furrow

@@ -1,0 +1,166 @@
+#pragma once
+// The node API. A node type declares its typed inputs, outputs and params and
+// a version (NodeSpec), says what its result depends on beyond those
+// (Node::hash, Gaffer-style, separate from computing it), and computes
+// (Node::compute) from a ComputeContext.
+//
+// Worked example (a complete node; registering it is the last line):
+//
+//   class ScaleNode final : public furrow::Node {
+//    public:
+//     static furrow::NodeSpec describe() {
+//       return furrow::NodeSpec("map.scale", "1", "Multiplies every texel by a factor.")
+//           .input("map", "float_map", "map to scale")
+//           .output("map", "float_map", "scaled map")
+//           .param_float("factor", 1.0, "multiplier", -1e6, 1e6);
+//     }
+//     void compute(furrow::ComputeContext& ctx) const override {
+//       auto in = ctx.in<furrow::FloatMap>("map");
+//       auto out = std::make_shared<furrow::FloatMap>(*in);
+//       for (float& x : out->data) x *= float(ctx.params().get_float("factor"));
+//       ctx.out("map", std::move(out));
+//     }
+//   };
+//   FURROW_NODE(ScaleNode);
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "graph/hash.h"
+#include "graph/params.h"
+#include "graph/value.h"
+
+namespace furrow {
+
+struct PortSpec {
+  std::string name;
+  std::string type;  // a registered value type name, "seq<T>", or "any"
+  std::string doc;
+  bool optional = false;
+};
+
+class NodeSpec {
+ public:
+  NodeSpec() = default;
+  NodeSpec(std::string type, std::string version, std::string doc)
+      : type_(std::move(type)), version_(std::move(version)), doc_(std::move(doc)) {}
+
+  NodeSpec& input(std::string name, std::string type, std::string doc, bool optional = false);
+  NodeSpec& output(std::string name, std::string type, std::string doc);
+  NodeSpec& param(ParamSpec p);
+  NodeSpec& param_bool(std::string name, bool def, std::string doc);
+  NodeSpec& param_int(std::string name, int64_t def, std::string doc, std::optional<double> min = {}, std::optional<double> max = {});
+  NodeSpec& param_float(std::string name, double def, std::string doc, std::optional<double> min = {}, std::optional<double> max = {});
+  NodeSpec& param_string(std::string name, std::string def, std::string doc);
+  NodeSpec& param_choice(std::string name, std::string def, std::vector<std::string> choices, std::string doc);
+  // A path param; `input_file` puts the file's content into the cache key.
+  NodeSpec& param_path(std::string name, std::optional<std::string> def, std::string doc, bool input_file = true);
+  NodeSpec& param_floats(std::string name, std::vector<double> def, std::string doc);
+  NodeSpec& param_strings(std::string name, std::vector<std::string> def, std::string doc);
+  // Params that never change the result (e.g. a progress interval).
+  NodeSpec& param_untracked(ParamSpec p);
+
+  const std::string& type() const { return type_; }
+  const std::string& version() const { return version_; }
+  const std::string& doc() const { return doc_; }
+  const std::vector<PortSpec>& inputs() const { return inputs_; }
+  const std::vector<PortSpec>& outputs() const { return outputs_; }
+  const std::vector<ParamSpec>& params() const { return params_; }
+  const PortSpec* find_input(const std::string& n) const;
+  const PortSpec* find_output(const std::string& n) const;
+  const ParamSpec* find_param(const std::string& n) const;
+
+ private:
+  std::string type_, version_, doc_;
+  std::vector<PortSpec> inputs_, outputs_;
+  std::vector<ParamSpec> params_;
+};
+
+// Thrown by ComputeContext::check_cancelled; the scheduler reports the node
+// as skipped (cancelled), not failed.
+struct Cancelled : std::runtime_error {
+  Cancelled() : std::runtime_error("cancelled") {}
+};
+
+// Progress of one node: `done` of `total` units (epochs, frames, iterations)
+// and a short status message such as "loss 0.031".
+class Progress {
+ public:
+  virtual ~Progress() = default;
+  virtual void update(double done, double total, const std::string& message = {}) = 0;
+};
+
+class Logger {
+ public:
+  virtual ~Logger() = default;
+  virtual void info(const std::string& msg) = 0;
+  virtual void warn(const std::string& msg) = 0;
+};
+
+class ComputeContext {
+ public:
+  virtual ~ComputeContext() = default;
+
+  virtual ValuePtr input(const std::string& port) const = 0;  // null if optional and unconnected
+  bool has_input(const std::string& port) const { return input(port) != nullptr; }
+  template <class T>
+  std::shared_ptr<const T> in(const std::string& port) const;
+
+  virtual void set_output(const std::string& port, ValuePtr v) = 0;
+  template <class T>
+  void out(const std::string& port, std::shared_ptr<T> v) { set_output(port, std::shared_ptr<const T>(std::move(v))); }
+
+  virtual const Params& params() const = 0;
+  virtual Progress& progress() = 0;
+  virtual Logger& log() = 0;
+  virtual bool cancelled() const = 0;
+  void check_cancelled() const {
+    if (cancelled()) throw Cancelled();
+  }
+  // Deterministic seed derived from the node's cache key (and frame).
+  virtual uint64_t seed() const = 0;
+  // The frame index when the node runs per frame (`foreach`).
+  virtual std::optional<size_t> frame() const = 0;
+  // A private folder that survives crashes, for checkpoints; keyed by the node's key.
+  virtual std::filesystem::path work_dir() const = 0;
+  // The thread budget of this run (--jobs); nodes that parallelise internally honour it.
+  virtual int jobs() const = 0;
+  // The node's id in the graph and its type, for messages.
+  virtual std::string node_id() const = 0;
+};
+
+class Node {
+ public:
+  virtual ~Node() = default;
+  // What the result depends on beyond type, version, params and input keys
+  // (e.g. a model file named by a string param). Default: nothing more.
+  virtual void hash(const Params& params, Hasher& h) const {}
+  virtual void compute(ComputeContext& ctx) const = 0;
+};
+
+struct NodeType {
+  NodeSpec spec;
+  std::function<std::unique_ptr<Node>()> make;
+  std::string origin;  // "builtin" or the plugin file
+};
+
+// --- implementation of the typed accessor ---
+std::string describe_type_mismatch(const std::string& node, const std::string& port, const std::string& want,
+                                   const std::string& got);
+
+template <class T>
+std::shared_ptr<const T> ComputeContext::in(const std::string& port) const {
+  ValuePtr v = input(port);
+  if (!v) return nullptr;
+  auto t = std::dynamic_pointer_cast<const T>(v);
+  if (!t) throw std::runtime_error(describe_type_mismatch(node_id(), port, typeid(T).name(), v->type_name()));
+  return t;
+}
+
+}  // namespace furrow

@@ -1,0 +1,46 @@
+#pragma once
+// Plugins: shared libraries of node (and value) types loaded at run time.
+//
+// A plugin is a MODULE library (CMake: furrow_add_plugin) whose sources use
+// FURROW_NODE / FURROW_VALUE_TYPE as built-in nodes do, plus once:
+//
+//   FURROW_PLUGIN("mapops", "Float-map operations: blur, resize, statistics")
+//
+// The engine first asks the plugin for the ABI version it was built against
+// and refuses a mismatch before any of the plugin's registrations run.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "graph/registry.h"
+
+// Bump whenever a change to the engine's headers breaks plugins built before it.
+#define FURROW_ENGINE_ABI 1
+
+namespace furrow {
+
+struct PluginInfo {
+  std::string name, doc;
+  std::filesystem::path file;
+};
+
+// Loads one plugin file; throws std::runtime_error with a clear reason
+// (not a plugin, another ABI, missing dependency, duplicate node types).
+PluginInfo load_plugin(const std::filesystem::path& file);
+
+// Loads every plugin in: the default folder next to the furrow binary
+// (../lib/furrow/plugins), each entry of FURROW_PLUGIN_PATH (files or
+// folders, ':'-separated), then each explicit path. Already loaded files are skipped.
+std::vector<PluginInfo> load_plugins(const std::vector<std::string>& explicit_paths, bool include_default = true);
+
+const std::vector<PluginInfo>& loaded_plugins();
+
+}  // namespace furrow
+
+#define FURROW_PLUGIN(name, doc)                                                                   \
+  extern "C" __attribute__((visibility("default"))) int furrow_plugin_abi() { return FURROW_ENGINE_ABI; } \
+  extern "C" __attribute__((visibility("default"))) const char* furrow_plugin_name() { return name; }     \
+  extern "C" __attribute__((visibility("default"))) const char* furrow_plugin_doc() { return doc; }       \
+  extern "C" __attribute__((visibility("default"))) void furrow_plugin_register(::furrow::Registry* r) {  \
+    ::furrow::register_this_module(*r);                                                            \
+  }

@@ -1,0 +1,95 @@
+#pragma once
+// The registry of node types and value types, built-in and from plugins.
+// Registering is one line per type (FURROW_NODE / FURROW_VALUE_TYPE); each
+// shared object keeps its own list of registrations and hands it over from a
+// single entry point, so a plugin registers nothing until the engine has
+// checked its ABI version.
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "graph/node.h"
+#include "graph/value.h"
+
+namespace furrow {
+
+class Registry {
+ public:
+  static Registry& global();
+
+  void add_node(NodeType t);             // throws on a duplicate type name
+  void add_value_type(ValueTypeInfo t);  // throws on a duplicate type name
+  void add_library_version(const std::string& name, const std::string& version);
+
+  const NodeType* find_node(const std::string& type) const;
+  // Knows "seq<T>" for every registered T.
+  bool has_value_type(const std::string& name) const;
+  std::vector<const NodeType*> nodes() const;  // sorted by type name
+  std::vector<std::string> node_type_names() const;
+  std::vector<std::string> value_type_names() const;
+  std::map<std::string, std::string> library_versions() const;
+
+  ValuePtr deserialize(const std::string& type, uint32_t version, BinaryReader& r) const;
+  uint32_t value_type_version(const std::string& type) const;
+
+ private:
+  Registry() = default;
+  mutable std::mutex mu_;
+  std::map<std::string, std::unique_ptr<NodeType>> nodes_;
+  std::map<std::string, ValueTypeInfo> values_;
+  std::map<std::string, std::string> libs_;
+};
+
+// "seq<T>" helpers.
+std::string seq_type(const std::string& elem);
+bool is_seq_type(const std::string& t);
+std::string seq_elem_type(const std::string& t);  // "" if not a sequence
+// Whether an output of type `got` may feed an input declared `want`.
+bool type_accepts(const std::string& want, const std::string& got);
+
+// ---- per-shared-object registration lists ----
+struct ModuleRegistrations {
+  std::vector<std::function<void(Registry&)>> fns;
+};
+// Hidden visibility: every shared object (engine, built-in nodes, each plugin)
+// gets its own list.
+__attribute__((visibility("hidden"))) inline ModuleRegistrations& module_registrations() {
+  static ModuleRegistrations m;
+  return m;
+}
+inline void register_this_module(Registry& r) {
+  for (auto& f : module_registrations().fns) f(r);
+}
+
+template <class T>
+NodeType make_node_type(std::string origin = "builtin") {
+  return NodeType{T::describe(), [] { return std::unique_ptr<Node>(new T()); }, std::move(origin)};
+}
+
+}  // namespace furrow
+
+#define FURROW_CONCAT_INNER(a, b) a##b
+#define FURROW_CONCAT(a, b) FURROW_CONCAT_INNER(a, b)
+
+// Registers a node class (with static describe() and compute()).
+#define FURROW_NODE(T)                                                                              \
+  static const bool FURROW_CONCAT(furrow_registered_node_, __LINE__) =                              \
+      (::furrow::module_registrations().fns.push_back(                                              \
+           [](::furrow::Registry& r) { r.add_node(::furrow::make_node_type<T>()); }),               \
+       true)
+
+// Registers a value type from a function returning its ValueTypeInfo.
+#define FURROW_VALUE_TYPE(info_fn)                                                                  \
+  static const bool FURROW_CONCAT(furrow_registered_type_, __LINE__) =                              \
+      (::furrow::module_registrations().fns.push_back([](::furrow::Registry& r) { r.add_value_type(info_fn()); }), \
+       true)
+
+// Records a library version shown in run.json.
+#define FURROW_LIBRARY_VERSION(name, version)                                                       \
+  static const bool FURROW_CONCAT(furrow_registered_lib_, __LINE__) =                               \
+      (::furrow::module_registrations().fns.push_back(                                              \
+           [](::furrow::Registry& r) { r.add_library_version(name, version); }),                    \
+       true)

@@ -1,0 +1,125 @@
+#include "graph/run_record.h"
+
+#include <fmt/format.h>
+
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "graph/build_info.h"
+#include "graph/registry.h"
+#include "graph/types/metrics.h"
+
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+
+namespace furrow {
+
+std::string furrow_version() { return FURROW_VERSION; }
+std::string furrow_git_revision() { return FURROW_GIT_REVISION; }
+
+bool export_and_record(const Plan& plan, Executor& ex, const RunInfo& info, Reporter& reporter) {
+  fs::create_directories(info.out_dir);
+  bool ok = true;
+  json outputs = json::array();
+  struct MetricHit { std::string variant; double value; };
+  std::map<std::string, std::vector<MetricHit>> metrics;  // name -> per variant
+
+  for (auto& o : plan.outputs) {
+    const PlanNode& pn = plan.nodes[o.node];
+    auto status = ex.results()[o.node].status;
+    json rec;
+    rec["name"] = o.def->name;
+    if (!o.variant.empty()) rec["variant"] = o.variant;
+    rec["node"] = pn.id;
+    rec["port"] = o.port;
+    rec["key"] = pn.out_keys.at(o.port).hex();
+    if (status != NodeStatus::Computed && status != NodeStatus::Cached) {
+      rec["status"] = "not exported: node " + std::string(status_name(status));
+      outputs.push_back(rec);
+      continue;
+    }
+    fs::path base = info.out_dir;
+    if (!o.variant.empty()) base /= o.variant;  // one folder per sweep variant
+    base /= o.def->file;
+    try {
+      ValuePtr v = ex.get(o.node, o.port);
+      auto files = v->export_to(base);
+      json fl = json::array();
+      for (auto& f : files) fl.push_back(fs::relative(f, info.out_dir).string());
+      rec["files"] = fl;
+      json prov;
+      prov["output"] = o.def->name;
+      prov["node"] = pn.id;
+      prov["type"] = pn.def->type_name;
+      prov["port"] = o.port;
+      prov["key"] = rec["key"];
+      prov["run"] = info.run_id;
+      prov["graph"] = plan.graph->abs_file;
+      if (!o.variant.empty()) prov["variant"] = o.variant;
+      prov["files"] = fl;
+      write_file_atomic(fs::path(base.string() + ".provenance.json"), prov.dump(2) + "\n");
+      if (auto m = value_cast<Metrics>(v))
+        for (auto& [name, value] : m->values) metrics[o.def->metrics_prefix + name].push_back({o.variant, value});
+    } catch (const std::exception& e) {
+      ok = false;
+      rec["status"] = std::string("export failed: ") + e.what();
+      reporter.message(true, fmt::format("export of output '{}' failed: {}", o.def->name, e.what()));
+    }
+    outputs.push_back(rec);
+  }
+
+  // metrics.json: one flat object. A name that several variants produce gets
+  // the variant label appended, so nothing is silently overwritten.
+  json mj = json::object();
+  for (auto& [name, hits] : metrics) {
+    if (hits.size() == 1) mj[name] = hits[0].value;
+    else
+      for (auto& h : hits) mj[h.variant.empty() ? name : name + "@" + h.variant] = h.value;
+  }
+  if (!metrics.empty()) write_file_atomic(info.out_dir / "metrics.json", mj.dump(2) + "\n");
+
+  json run;
+  run["furrow"] = {{"version", furrow_version()}, {"git", furrow_git_revision()}};
+  run["graph"] = {{"file", plan.graph->abs_file}, {"hash", plan.graph->file_hash}};
+  std::string status = ex.interrupted() ? "interrupted" : ex.failed() ? "failed" : "ok";
+  run["run"] = {{"id", info.run_id}, {"started", info.started}, {"seconds", info.seconds},
+                {"jobs", info.jobs}, {"status", status}, {"sets", info.sets}};
+  run["libraries"] = Registry::global().library_versions();
+  json variants = json::array();
+  for (auto& v : plan.graph->variants) {
+    json vj;
+    vj["label"] = v.label;
+    json assigned = json::object();
+    for (auto& [k, val] : v.assignments) assigned[k] = val;
+    vj["assignments"] = assigned;
+    vj["vars"] = v.vars;
+    variants.push_back(vj);
+  }
+  run["variants"] = variants;
+  json nodes = json::array();
+  for (size_t i = 0; i < plan.nodes.size(); ++i) {
+    const PlanNode& pn = plan.nodes[i];
+    const NodeResult& r = ex.results()[i];
+    json n;
+    n["id"] = pn.id;
+    n["type"] = pn.def->type_name;
+    n["key"] = pn.key.hex();
+    n["status"] = status_name(r.status);
+    n["seconds"] = r.seconds;
+    if (pn.foreach()) {
+      n["frames"] = r.frames;
+      n["frames_reused"] = r.frames_cached;
+    }
+    json params = json::object();
+    for (auto& [name, v] : pn.def->params.all()) params[name] = param_value_text(v);
+    n["params"] = params;
+    if (!r.error.empty()) n["error"] = r.error;
+    nodes.push_back(n);
+  }
+  run["nodes"] = nodes;
+  run["outputs"] = outputs;
+  write_file_atomic(info.out_dir / "run.json", run.dump(2) + "\n");
+  return ok;
+}
+
+}  // namespace furrow

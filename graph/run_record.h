@@ -1,0 +1,30 @@
+#pragma once
+// Exports a run's outputs into the run folder and writes its record:
+// run.json (graph, vars, params, versions, per-node status), metrics.json
+// (every exported metrics output, merged) and a provenance file beside each
+// exported file.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "graph/scheduler.h"
+
+namespace furrow {
+
+struct RunInfo {
+  std::string run_id;
+  std::filesystem::path out_dir;
+  std::vector<std::string> sets;
+  int jobs = 1;
+  double seconds = 0;
+  std::string started;  // ISO-8601
+};
+
+// Exports every output whose node succeeded; returns false if any export failed.
+bool export_and_record(const Plan& plan, Executor& ex, const RunInfo& info, Reporter& reporter);
+
+// Furrow's version and git revision, for records and --version.
+std::string furrow_version();
+std::string furrow_git_revision();
+
+}  // namespace furrow

@@ -1,0 +1,312 @@
+#include "graph/scheduler.h"
+
+#include <fmt/format.h>
+#include <tbb/flow_graph.h>
+#include <tbb/parallel_pipeline.h>
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+
+#include "graph/registry.h"
+#include "graph/types/sequence.h"
+
+namespace furrow {
+
+const char* status_name(NodeStatus s) {
+  switch (s) {
+    case NodeStatus::Pending: return "pending";
+    case NodeStatus::Running: return "running";
+    case NodeStatus::Computed: return "computed";
+    case NodeStatus::Cached: return "cached";
+    case NodeStatus::Failed: return "failed";
+    case NodeStatus::Skipped: return "skipped";
+  }
+  return "?";
+}
+
+namespace {
+struct NodeFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+// The ComputeContext a node sees for one call (the whole node, or one frame).
+class Executor::Context final : public ComputeContext, public Progress, public Logger {
+ public:
+  Context(Executor& ex, size_t node, std::map<std::string, ValuePtr> inputs, std::optional<size_t> frame, Key key)
+      : ex_(ex), node_(node), inputs_(std::move(inputs)), frame_(frame), key_(key) {}
+
+  ValuePtr input(const std::string& port) const override {
+    auto it = inputs_.find(port);
+    return it == inputs_.end() ? nullptr : it->second;
+  }
+  void set_output(const std::string& port, ValuePtr v) override {
+    const auto& spec = ex_.plan_.nodes[node_].def->type->spec;
+    const PortSpec* p = spec.find_output(port);
+    if (!p) throw std::runtime_error(fmt::format("node sets an undeclared output '{}'", port));
+    if (!v) throw std::runtime_error(fmt::format("node sets output '{}' to null", port));
+    if (!type_accepts(p->type, v->type_name()))
+      throw std::runtime_error(fmt::format("output '{}' is declared {} but the node produced {}", port, p->type, v->type_name()));
+    outputs_[port] = std::move(v);
+  }
+  const Params& params() const override { return ex_.plan_.nodes[node_].def->params; }
+  Progress& progress() override { return *this; }
+  Logger& log() override { return *this; }
+  bool cancelled() const override { return ex_.stopped(); }
+  uint64_t seed() const override { return key_.lo ^ (key_.hi << 1); }
+  std::optional<size_t> frame() const override { return frame_; }
+  std::filesystem::path work_dir() const override {
+    auto d = ex_.cache_.work_dir(ex_.plan_.nodes[node_].key);
+    std::filesystem::create_directories(d);
+    return d;
+  }
+  int jobs() const override { return ex_.opts_.jobs; }
+  std::string node_id() const override {
+    return frame_ ? fmt::format("{} frame {}", ex_.plan_.nodes[node_].id, *frame_) : ex_.plan_.nodes[node_].id;
+  }
+
+  // Per-frame calls report progress at the frame level instead.
+  void update(double done, double total, const std::string& message) override {
+    if (!frame_) ex_.reporter_.progress(node_, done, total, message);
+  }
+  void info(const std::string& msg) override { ex_.reporter_.log(node_, false, frame_ ? fmt::format("frame {}: {}", *frame_, msg) : msg); }
+  void warn(const std::string& msg) override { ex_.reporter_.log(node_, true, frame_ ? fmt::format("frame {}: {}", *frame_, msg) : msg); }
+
+  std::map<std::string, ValuePtr>& outputs() { return outputs_; }
+
+ private:
+  Executor& ex_;
+  size_t node_;
+  std::map<std::string, ValuePtr> inputs_;
+  std::optional<size_t> frame_;
+  Key key_;
+  std::map<std::string, ValuePtr> outputs_;
+};
+
+Executor::Executor(const Plan& plan, const DiskCache& cache, RunOptions opts, Reporter& reporter)
+    : plan_(plan), cache_(cache), opts_(opts), reporter_(reporter), mem_(opts.mem_limit), results_(plan.nodes.size()) {
+  if (opts_.jobs < 1) opts_.jobs = 1;
+  if (opts_.frames_in_flight == 0) opts_.frames_in_flight = size_t(2 * opts_.jobs);
+  for (size_t i = 0; i < plan.nodes.size(); ++i) locks_.push_back(std::make_unique<std::mutex>());
+}
+
+Executor::~Executor() = default;
+
+bool Executor::failed() const {
+  for (auto& r : results_)
+    if (r.status == NodeStatus::Failed) return true;
+  return false;
+}
+
+bool Executor::outputs_cached(size_t i) const {
+  for (auto& [_, k] : plan_.nodes[i].out_keys)
+    if (!cache_.contains(k)) return false;
+  return true;
+}
+
+void Executor::run() {
+  tbb::task_arena arena(opts_.jobs);
+  arena.execute([&] {
+    tbb::flow::graph g;
+    tbb::flow::broadcast_node<tbb::flow::continue_msg> start(g);
+    std::vector<std::unique_ptr<tbb::flow::continue_node<tbb::flow::continue_msg>>> nodes;
+    for (size_t i = 0; i < plan_.nodes.size(); ++i)
+      nodes.push_back(std::make_unique<tbb::flow::continue_node<tbb::flow::continue_msg>>(
+          g, [this, i](const tbb::flow::continue_msg&) { run_node(i); }));
+    for (size_t i = 0; i < plan_.nodes.size(); ++i) {
+      if (plan_.nodes[i].deps.empty()) tbb::flow::make_edge(start, *nodes[i]);
+      for (size_t d : plan_.nodes[i].deps) tbb::flow::make_edge(*nodes[d], *nodes[i]);
+    }
+    start.try_put(tbb::flow::continue_msg());
+    g.wait_for_all();
+  });
+}
+
+void Executor::run_node(size_t i) {
+  // Runs on a flow-graph task once all upstream nodes are done. It always
+  // returns normally, so dependents are always signalled: no hang on failure.
+  NodeResult& r = results_[i];
+  std::lock_guard<std::mutex> lk(*locks_[i]);
+  if (r.status != NodeStatus::Pending) return;  // computed on demand already
+  for (size_t d : plan_.nodes[i].deps) {
+    auto s = results_[d].status;
+    if (s == NodeStatus::Failed || s == NodeStatus::Skipped) {
+      r.status = NodeStatus::Skipped;
+      r.error = fmt::format("upstream '{}' {}", plan_.nodes[d].id, status_name(s));
+      reporter_.finished(i, r);
+      return;
+    }
+  }
+  if (stopped()) {
+    r.status = NodeStatus::Skipped;
+    r.error = interrupted() ? "interrupted" : "run stopped after a failure";
+    reporter_.finished(i, r);
+    return;
+  }
+  if (outputs_cached(i)) {
+    r.status = NodeStatus::Cached;
+    reporter_.finished(i, r);
+    return;
+  }
+  compute_node(i);
+}
+
+ValuePtr Executor::get(size_t node, const std::string& port) {
+  const Key& k = plan_.nodes[node].out_keys.at(port);
+  if (auto v = mem_.get(k)) return v;
+  if (auto v = cache_.load(k)) {
+    mem_.put(k, v);
+    return v;
+  }
+  // Not in memory, and the disk entry is missing or was corrupt: recompute.
+  std::lock_guard<std::mutex> lk(*locks_[node]);
+  if (auto v = mem_.get(k)) return v;
+  if (results_[node].status == NodeStatus::Failed) throw NodeFailure(fmt::format("upstream '{}' failed", plan_.nodes[node].id));
+  results_[node] = NodeResult{};
+  compute_node(node);
+  if (results_[node].status != NodeStatus::Computed)
+    throw NodeFailure(fmt::format("upstream '{}' {}: {}", plan_.nodes[node].id, status_name(results_[node].status), results_[node].error));
+  if (auto v = mem_.get(k)) return v;
+  if (auto v = cache_.load(k)) return v;
+  throw NodeFailure(fmt::format("output {}.{} could not be read back from the cache", plan_.nodes[node].id, port));
+}
+
+void Executor::store_output(size_t i, const Key& key, const ValuePtr& v) {
+  cache_.store(key, *v, plan_.nodes[i].def->type_name, plan_.nodes[i].id);
+  mem_.put(key, v);
+}
+
+void Executor::compute_node(size_t i) {
+  const PlanNode& pn = plan_.nodes[i];
+  NodeResult& r = results_[i];
+  r.status = NodeStatus::Running;
+  reporter_.started(i);
+  auto t0 = std::chrono::steady_clock::now();
+  try {
+    std::map<std::string, ValuePtr> inputs;
+    for (auto& [port, in] : pn.inputs) inputs[port] = get(in.node, in.port);
+    // Isolation keeps nested parallel work inside this node from stealing
+    // other nodes' tasks while this thread holds the node's lock.
+    tbb::this_task_arena::isolate([&] {
+      if (pn.foreach()) compute_frames(i, inputs);
+      else compute_once(i, inputs);
+    });
+    r.status = NodeStatus::Computed;
+    save_recipe(i);
+  } catch (const Cancelled&) {
+    r.status = NodeStatus::Skipped;
+    r.error = interrupted() ? "interrupted" : "cancelled";
+  } catch (const NodeFailure& e) {
+    r.status = NodeStatus::Skipped;
+    r.error = e.what();
+  } catch (const std::exception& e) {
+    r.status = NodeStatus::Failed;
+    r.error = e.what();
+    if (!opts_.keep_going) stop_ = true;
+  }
+  r.seconds = seconds_since(t0);
+  reporter_.finished(i, r);
+}
+
+void Executor::compute_once(size_t i, const std::map<std::string, ValuePtr>& inputs) {
+  const PlanNode& pn = plan_.nodes[i];
+  Context ctx(*this, i, inputs, std::nullopt, pn.key);
+  pn.def->type->make()->compute(ctx);
+  for (auto& o : pn.def->type->spec.outputs()) {
+    auto it = ctx.outputs().find(o.name);
+    if (it == ctx.outputs().end()) throw std::runtime_error(fmt::format("the node did not set its output '{}'", o.name));
+    store_output(i, pn.out_keys.at(o.name), it->second);
+  }
+}
+
+void Executor::compute_frames(size_t i, const std::map<std::string, ValuePtr>& inputs) {
+  const PlanNode& pn = plan_.nodes[i];
+  const NodeSpec& spec = pn.def->type->spec;
+  size_t n = 0;
+  std::map<std::string, std::shared_ptr<const Sequence>> seqs;
+  for (auto& port : pn.def->foreach_ports) {
+    auto s = value_cast<Sequence>(inputs.at(port));
+    if (!s) throw std::runtime_error(fmt::format("foreach input '{}' is not a sequence", port));
+    if (!seqs.empty() && s->size() != n)
+      throw std::runtime_error(fmt::format("foreach inputs disagree in length: '{}' has {} frames, others {}", port, s->size(), n));
+    n = s->size();
+    seqs[port] = s;
+  }
+  results_[i].frames = n;
+  std::vector<Key> fkeys(n);
+  for (size_t f = 0; f < n; ++f) fkeys[f] = frame_key(pn.key, f);
+  auto frame_out = [&](size_t f, const std::string& port) { return output_key(fkeys[f], port); };
+
+  std::unique_ptr<Node> node = pn.def->type->make();
+  std::atomic<size_t> cached{0};
+  size_t next = 0, done = 0;
+  std::string first_error;
+  std::mutex err_mu;
+  reporter_.progress(i, 0, double(n), "frames");
+  tbb::parallel_pipeline(
+      opts_.frames_in_flight,
+      tbb::make_filter<void, size_t>(tbb::filter_mode::serial_in_order,
+                                     [&](tbb::flow_control& fc) -> size_t {
+                                       if (next >= n || stopped()) { fc.stop(); return 0; }
+                                       return next++;
+                                     }) &
+          tbb::make_filter<size_t, size_t>(tbb::filter_mode::parallel,
+                                           [&](size_t f) -> size_t {
+                                             if (stopped()) return f;
+                                             bool all = true;
+                                             for (auto& o : spec.outputs()) all = all && cache_.contains(frame_out(f, o.name));
+                                             if (all) { ++cached; return f; }  // finished before an interruption
+                                             std::map<std::string, ValuePtr> in = inputs;
+                                             for (auto& [port, s] : seqs) in[port] = s->at(f);
+                                             Context ctx(*this, i, std::move(in), f, fkeys[f]);
+                                             try {
+                                               node->compute(ctx);
+                                               for (auto& o : spec.outputs()) {
+                                                 auto it = ctx.outputs().find(o.name);
+                                                 if (it == ctx.outputs().end())
+                                                   throw std::runtime_error(fmt::format("the node did not set its output '{}'", o.name));
+                                                 cache_.store(frame_out(f, o.name), *it->second, pn.def->type_name, pn.id);
+                                               }
+                                             } catch (const Cancelled&) {
+                                               throw;
+                                             } catch (const std::exception& e) {
+                                               throw std::runtime_error(fmt::format("frame {}: {}", f, e.what()));
+                                             }
+                                             return f;
+                                           }) &
+          tbb::make_filter<size_t, void>(tbb::filter_mode::serial_in_order, [&](size_t) {
+            ++done;
+            reporter_.progress(i, double(done), double(n), "frames");
+          }));
+  if (stopped() && done < n) throw Cancelled();
+  results_[i].frames_cached = cached;
+  for (auto& o : spec.outputs()) {
+    std::vector<Key> keys(n);
+    for (size_t f = 0; f < n; ++f) keys[f] = frame_out(f, o.name);
+    cache_.store_frames(pn.out_keys.at(o.name), o.type, keys, pn.def->type_name, pn.id);
+  }
+}
+
+void Executor::save_recipe(size_t i) const {
+  const PlanNode& pn = plan_.nodes[i];
+  nlohmann::ordered_json j;
+  j["id"] = pn.id;
+  j["type"] = pn.def->type_name;
+  j["version"] = pn.def->type->spec.version();
+  j["key"] = pn.key.hex();
+  j["foreach"] = pn.def->foreach_ports;
+  nlohmann::ordered_json params = nlohmann::ordered_json::object();
+  for (auto& [name, v] : pn.def->params.all()) params[name] = param_value_text(v);
+  j["params"] = params;
+  nlohmann::ordered_json ins = nlohmann::ordered_json::object();
+  for (auto& [port, in] : pn.inputs)
+    ins[port] = {{"from", in.from}, {"key", plan_.nodes[in.node].out_keys.at(in.port).hex()}};
+  j["inputs"] = ins;
+  write_file_atomic(cache_.recipe_path(pn.recipe_id), j.dump(2));
+}
+
+}  // namespace furrow

@@ -1,0 +1,84 @@
+#pragma once
+// Runs a Plan on oneTBB's flow graph: a continue_node per plan node, so
+// independent nodes run concurrently; foreach nodes run their frames through
+// a bounded parallel pipeline, results gathered in frame order. Every output
+// goes to the cache; a node whose outputs are all cached is not run at all.
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "graph/cache.h"
+#include "graph/plan.h"
+
+namespace furrow {
+
+enum class NodeStatus { Pending, Running, Computed, Cached, Failed, Skipped };
+const char* status_name(NodeStatus s);
+
+struct NodeResult {
+  NodeStatus status = NodeStatus::Pending;
+  double seconds = 0;
+  size_t frames = 0, frames_cached = 0;  // foreach nodes
+  std::string error;                     // failure or skip reason
+};
+
+// Receives the run's events; the console implementation draws progress.
+class Reporter {
+ public:
+  virtual ~Reporter() = default;
+  virtual void started(size_t node) {}
+  virtual void progress(size_t node, double done, double total, const std::string& msg) {}
+  virtual void finished(size_t node, const NodeResult& r) {}
+  virtual void log(size_t node, bool warning, const std::string& msg) {}
+  virtual void message(bool warning, const std::string& msg) {}  // not tied to a node
+};
+
+struct RunOptions {
+  int jobs = 2;
+  bool keep_going = false;
+  uint64_t mem_limit = 2ull << 30;
+  size_t frames_in_flight = 0;              // 0: 2 x jobs
+  const std::atomic<bool>* interrupt = nullptr;  // set by SIGINT
+};
+
+class Executor {
+ public:
+  Executor(const Plan& plan, const DiskCache& cache, RunOptions opts, Reporter& reporter);
+  ~Executor();
+
+  // Computes every node whose outputs are not cached. Returns when all nodes
+  // are done, failed or skipped; never hangs on a failure.
+  void run();
+  // A node output's value (memory, disk, or recomputed if its entry went bad).
+  ValuePtr get(size_t node, const std::string& port);
+
+  const std::vector<NodeResult>& results() const { return results_; }
+  bool failed() const;
+  bool interrupted() const { return opts_.interrupt && opts_.interrupt->load(); }
+  bool stopped() const { return stop_.load() || interrupted(); }
+  const MemoryCache& memory() const { return mem_; }
+
+ private:
+  struct NodeState;
+  class Context;
+  void run_node(size_t i);
+  void compute_node(size_t i);  // caller holds the node's mutex
+  void compute_once(size_t i, const std::map<std::string, ValuePtr>& inputs);
+  void compute_frames(size_t i, const std::map<std::string, ValuePtr>& inputs);
+  bool outputs_cached(size_t i) const;
+  void save_recipe(size_t i) const;
+  void store_output(size_t i, const Key& key, const ValuePtr& v);
+
+  const Plan& plan_;
+  const DiskCache& cache_;
+  RunOptions opts_;
+  Reporter& reporter_;
+  MemoryCache mem_;
+  std::vector<NodeResult> results_;
+  std::vector<std::unique_ptr<std::mutex>> locks_;
+  std::atomic<bool> stop_{false};
+};
+
+}  // namespace furrow

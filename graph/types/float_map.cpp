@@ -1,0 +1,102 @@
+#include "graph/types/float_map.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgcodecs.hpp>
+
+#include "graph/npy.h"
+#include "graph/registry.h"
+
+namespace furrow {
+
+void FloatMap::hash(Hasher& h) const {
+  h.add(int64_t(height)).add(int64_t(width)).add(int64_t(channels));
+  // Float bit patterns are hashed directly: maps are large and bit-exact
+  // equality is what the cache needs.
+  h.add(uint64_t(data.size())).add_bytes(data.data(), data.size() * sizeof(float));
+  h.add(uint64_t(mask.size())).add_bytes(mask.data(), mask.size());
+}
+
+void FloatMap::serialize(BinaryWriter& w) const {
+  w.i64(height);
+  w.i64(width);
+  w.i64(channels);
+  w.pod_vector(data);
+  w.pod_vector(mask);
+}
+
+std::string FloatMap::summary() const { return fmt::format("float_map {}x{}x{}", height, width, channels); }
+
+void write_map_png(const FloatMap& m, const std::filesystem::path& file) {
+  float lo = INFINITY, hi = -INFINITY;
+  for (int y = 0; y < m.height; ++y)
+    for (int x = 0; x < m.width; ++x)
+      if (m.valid(y, x) && std::isfinite(m.at(y, x))) {
+        lo = std::min(lo, m.at(y, x));
+        hi = std::max(hi, m.at(y, x));
+      }
+  if (!(lo <= hi)) lo = hi = 0;
+  const bool diverging = lo < 0 && hi > 0;
+  const float amp = std::max(std::abs(lo), std::abs(hi));
+  cv::Mat img(m.height, m.width, CV_8UC3);
+  for (int y = 0; y < m.height; ++y)
+    for (int x = 0; x < m.width; ++x) {
+      cv::Vec3b& px = img.at<cv::Vec3b>(y, x);  // BGR
+      float v = m.at(y, x);
+      if (!m.valid(y, x) || !std::isfinite(v)) { px = {40, 40, 40}; continue; }
+      if (diverging) {
+        float t = amp > 0 ? v / amp : 0.f;  // -1..1
+        auto c = [](float f) { return static_cast<uint8_t>(std::clamp(f, 0.f, 1.f) * 255.f + 0.5f); };
+        if (t >= 0) px = {c(1 - t), c(1 - t), 255};
+        else px = {255, c(1 + t), c(1 + t)};
+      } else {
+        float t = hi > lo ? (v - lo) / (hi - lo) : 0.5f;
+        auto g = static_cast<uint8_t>(std::clamp(t, 0.f, 1.f) * 255.f + 0.5f);
+        px = {g, g, g};
+      }
+    }
+  std::vector<uchar> buf;
+  if (!cv::imencode(".png", img, buf)) throw std::runtime_error("PNG encoding failed for " + file.string());
+  write_file_atomic(file, std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
+}
+
+std::vector<std::filesystem::path> FloatMap::export_to(const std::filesystem::path& p) const {
+  std::vector<std::filesystem::path> files;
+  auto ext = p.extension().string();
+  std::vector<size_t> shape{size_t(height), size_t(width)};
+  if (channels > 1) shape.push_back(size_t(channels));
+  if (ext.empty() || ext == ".npy") {
+    auto f = with_default_extension(p, ".npy");
+    write_npy(f, shape, data.data());
+    files.push_back(f);
+  }
+  if (ext.empty() || ext == ".png") {
+    auto f = ext.empty() ? std::filesystem::path(p.string() + ".png") : p;
+    write_map_png(*this, f);
+    files.push_back(f);
+  }
+  if (files.empty()) throw std::runtime_error(fmt::format("a float_map exports as .npy or .png, not '{}'", ext));
+  return files;
+}
+
+static ValueTypeInfo float_map_info() {
+  return {"float_map", 1, "an H×W×C float map with an optional validity mask",
+          [](BinaryReader& r, uint32_t) -> ValuePtr {
+            auto m = std::make_shared<FloatMap>();
+            m->height = int(r.i64());
+            m->width = int(r.i64());
+            m->channels = int(r.i64());
+            m->data = r.pod_vector<float>();
+            m->mask = r.pod_vector<uint8_t>();
+            size_t n = size_t(m->height) * size_t(m->width);
+            if (m->height < 0 || m->width < 0 || m->channels < 1 || m->data.size() != n * size_t(m->channels) ||
+                (!m->mask.empty() && m->mask.size() != n))
+              throw CorruptData("float_map sizes disagree");
+            return m;
+          }};
+}
+FURROW_VALUE_TYPE(float_map_info);
+
+}  // namespace furrow

@@ -1,0 +1,45 @@
+#pragma once
+// Triangle meshes on OpenMesh, double precision, with per-corner UVs (halfedge
+// texture coordinates, so UV seams survive) and named per-vertex properties
+// held as OpenMesh property handles.
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <map>
+#include <string>
+
+#include "graph/value.h"
+
+namespace furrow {
+
+struct MeshTraits : OpenMesh::DefaultTraits {
+  typedef OpenMesh::Vec3d Point;
+  typedef OpenMesh::Vec3d Normal;
+  typedef OpenMesh::Vec2d TexCoord2D;
+  VertexAttributes(OpenMesh::Attributes::Normal);
+  FaceAttributes(OpenMesh::Attributes::Normal);
+};
+using TriMesh = OpenMesh::TriMesh_ArrayKernelT<MeshTraits>;
+
+struct Mesh final : Value {
+  TriMesh mesh;
+  // Names of the per-vertex properties this value carries, with their handles.
+  std::map<std::string, OpenMesh::VPropHandleT<double>> scalar_props;
+  std::map<std::string, OpenMesh::VPropHandleT<OpenMesh::Vec3d>> vector_props;
+
+  Mesh() = default;
+  Mesh(const Mesh& o);
+  Mesh& operator=(const Mesh&) = delete;
+
+  bool has_uvs() const { return mesh.has_halfedge_texcoords2D(); }
+  OpenMesh::VPropHandleT<double> add_scalar_property(const std::string& name);
+  OpenMesh::VPropHandleT<OpenMesh::Vec3d> add_vector_property(const std::string& name);
+
+  std::string type_name() const override { return "mesh"; }
+  void hash(Hasher& h) const override;
+  void serialize(BinaryWriter& w) const override;
+  size_t byte_size() const override;
+  // .obj (default, with per-corner vt) or .ply
+  std::vector<std::filesystem::path> export_to(const std::filesystem::path& p) const override;
+  std::string summary() const override;
+};
+
+}  // namespace furrow

@@ -1,0 +1,104 @@
+// Static checks of a resolved graph, before any compute: every edge names a
+// real node and port, types match, required inputs are connected, foreach
+// ports are sequence inputs, and there is no cycle.
+#include <fmt/format.h>
+
+#include <functional>
+
+#include "graph/graph_def.h"
+#include "graph/registry.h"
+
+namespace furrow {
+
+namespace {
+std::vector<std::string> port_names(const std::vector<PortSpec>& ports) {
+  std::vector<std::string> out;
+  for (auto& p : ports) out.push_back(p.name);
+  return out;
+}
+
+// Resolves "node" (no port) to the node's only output; checks node and port exist.
+bool check_ref(Variant& v, PortRef& ref, const std::string& who, Diagnostics& d) {
+  auto it = v.nodes.find(ref.node);
+  if (it == v.nodes.end()) {
+    d.error(ref.loc, fmt::format("{}: no node '{}'{}", who, ref.node, did_you_mean(ref.node, v.order)));
+    return false;
+  }
+  const NodeDef& src = it->second;
+  if (!src.type) return false;  // already reported as unknown type
+  const auto& outs = src.type->spec.outputs();
+  if (ref.port.empty()) {
+    if (outs.size() == 1) ref.port = outs[0].name;
+    else {
+      d.error(ref.loc, fmt::format("{}: node '{}' has {} outputs; name one as {}.<port> ({})", who, ref.node, outs.size(),
+                                   ref.node, fmt::join(port_names(outs), ", ")));
+      return false;
+    }
+  }
+  if (!src.type->spec.find_output(ref.port)) {
+    d.error(ref.loc, fmt::format("{}: node '{}' ({}) has no output '{}'{}", who, ref.node, src.type_name, ref.port,
+                                 did_you_mean(ref.port, port_names(outs))));
+    return false;
+  }
+  return true;
+}
+}  // namespace
+
+void validate_variant(Variant& v, Diagnostics& d) {
+  for (auto& id : v.order) {
+    NodeDef& n = v.nodes.at(id);
+    if (!n.type) continue;
+    const NodeSpec& spec = n.type->spec;
+    for (auto& fp : n.foreach_ports) {
+      auto loc = n.param_locs.count("foreach:" + fp) ? n.param_locs.at("foreach:" + fp) : n.loc;
+      if (!spec.find_input(fp))
+        d.error(loc, fmt::format("node '{}': foreach names no input '{}'{}", id, fp, did_you_mean(fp, port_names(spec.inputs()))));
+      else if (!n.inputs.count(fp))
+        d.error(loc, fmt::format("node '{}': foreach input '{}' is not connected", id, fp));
+    }
+    for (auto& [port, ref] : n.inputs) {
+      const PortSpec* in = spec.find_input(port);
+      if (!in) {
+        d.error(ref.loc, fmt::format("node '{}' ({}): no input port '{}'{}", id, spec.type(), port,
+                                     did_you_mean(port, port_names(spec.inputs()))));
+        continue;
+      }
+      if (!check_ref(v, ref, fmt::format("node '{}' input '{}'", id, port), d)) continue;
+      std::string got = output_type(v.nodes.at(ref.node), ref.port);
+      bool per_frame = std::find(n.foreach_ports.begin(), n.foreach_ports.end(), port) != n.foreach_ports.end();
+      std::string want = per_frame ? seq_type(in->type) : in->type;
+      if (!type_accepts(want, got))
+        d.error(ref.loc, fmt::format("node '{}' input '{}' expects {}, but {} gives {}{}", id, port, want, ref.str(), got,
+                                     per_frame ? " (foreach inputs take a sequence)" : ""));
+    }
+    for (auto& in : spec.inputs())
+      if (!in.optional && !n.inputs.count(in.name))
+        d.error(n.loc, fmt::format("node '{}' ({}): required input '{}' ({}) is not connected", id, spec.type(), in.name, in.type));
+  }
+  for (auto& o : v.outputs) check_ref(v, o.from, fmt::format("output '{}'", o.name), d);
+
+  // Cycle detection by depth-first search; prints the cycle.
+  std::map<std::string, int> state;  // 0 new, 1 on stack, 2 done
+  std::vector<std::string> stack;
+  std::function<void(const std::string&)> visit = [&](const std::string& id) {
+    state[id] = 1;
+    stack.push_back(id);
+    for (auto& [port, ref] : v.nodes.at(id).inputs) {
+      if (!v.nodes.count(ref.node)) continue;
+      if (state[ref.node] == 1) {
+        auto from = std::find(stack.begin(), stack.end(), ref.node);
+        std::vector<std::string> cyc(from, stack.end());
+        std::reverse(cyc.begin(), cyc.end());  // data flows upstream -> downstream
+        d.error(v.nodes.at(ref.node).loc, fmt::format("cycle: {} -> {}", fmt::join(cyc, " -> "), cyc.front()));
+      } else if (state[ref.node] == 0) {
+        visit(ref.node);
+      }
+    }
+    stack.pop_back();
+    state[id] = 2;
+  };
+  for (auto& id : v.order)
+    if (state[id] == 0) visit(id);
+}
+
+}  // namespace furrow

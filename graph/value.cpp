@@ -1,0 +1,44 @@
+#include "graph/value.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <fstream>
+#include <random>
+#include <stdexcept>
+
+namespace furrow {
+
+std::filesystem::path with_default_extension(const std::filesystem::path& path, const std::string& ext) {
+  if (path.has_extension()) return path;
+  auto p = path;
+  p += ext;
+  return p;
+}
+
+void write_file_atomic(const std::filesystem::path& path, std::string_view bytes) {
+  namespace fs = std::filesystem;
+  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  static std::atomic<uint64_t> counter{0};
+  auto tmp = path;
+  tmp += ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+  {
+    int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0) throw std::runtime_error("cannot write " + tmp.string());
+    size_t off = 0;
+    while (off < bytes.size()) {
+      ssize_t n = ::write(fd, bytes.data() + off, bytes.size() - off);
+      if (n < 0) {
+        ::close(fd);
+        fs::remove(tmp);
+        throw std::runtime_error("write failed for " + path.string());
+      }
+      off += static_cast<size_t>(n);
+    }
+    ::close(fd);
+  }
+  fs::rename(tmp, path);
+}
+
+}  // namespace furrow

@@ -1,0 +1,622 @@
+// Loads a graph file: vars with ${name} substitution, include under a prefix,
+// nodes, outputs and sweep; applies --set overrides; types params against the
+// registry. Collects every problem before throwing.
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <set>
+
+#include "graph/graph_def.h"
+#include "graph/registry.h"
+
+namespace fs = std::filesystem;
+
+namespace furrow {
+
+namespace {
+
+// m[k], or an undefined (but valid) node: yaml-cpp throws when a missing
+// child is assigned to another node.
+YAML::Node child(const YAML::Node& m, const char* k) {
+  if (m.IsMap())
+    if (auto c = m[k]) return c;
+  return YAML::Node(YAML::NodeType::Undefined);
+}
+
+SourceLoc loc_of(const std::string& file, const YAML::Node& n) {
+  auto m = n.Mark();
+  if (m.line < 0) return {file, 0, 0};
+  return {file, m.line + 1, m.column + 1};
+}
+
+const std::vector<std::string> kTopKeys{"vars", "include", "nodes", "outputs", "sweep", "doc"};
+const std::vector<std::string> kNodeKeys{"type", "params", "in", "foreach", "doc"};
+const std::vector<std::string> kIncludeKeys{"file", "vars", "in"};
+const std::vector<std::string> kOutputKeys{"from", "file", "metrics_prefix"};
+
+struct ParsedFile {
+  std::string path;  // as opened
+  fs::path dir;
+  YAML::Node root;
+};
+
+using Scope = std::map<std::string, YAML::Node>;
+using ParamOverrides = std::map<std::string, std::map<std::string, YAML::Node>>;  // node id -> param -> value
+
+std::string scalar_text(const YAML::Node& n) {
+  if (n.IsScalar()) return n.Scalar();
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  return e.c_str();
+}
+
+class Loader {
+ public:
+  Loader(Diagnostics& d) : d_(d) {}
+
+  const ParsedFile* parse(const std::string& path, const SourceLoc& from) {
+    auto it = files_.find(path);
+    if (it != files_.end()) return &it->second;
+    if (!fs::exists(path)) {
+      d_.error(from.line ? from : SourceLoc{path, 0, 0},
+               from.line ? fmt::format("include '{}' not found", path) : fmt::format("graph file '{}' not found", path));
+      return nullptr;
+    }
+    ParsedFile f;
+    f.path = path;
+    f.dir = fs::absolute(path).parent_path();
+    try {
+      f.root = YAML::LoadFile(path);
+      file_hash_.add(path).add_file_content(path);
+    } catch (const YAML::Exception& e) {
+      d_.error({path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
+      return nullptr;
+    }
+    if (f.root.IsNull()) f.root = YAML::Node(YAML::NodeType::Map);
+    if (!f.root.IsMap()) {
+      d_.error(loc_of(path, f.root), "a graph file is a mapping with vars:, include:, nodes:, outputs:, sweep:");
+      return nullptr;
+    }
+    for (auto kv : f.root) {
+      auto k = kv.first.as<std::string>("");
+      if (std::find(kTopKeys.begin(), kTopKeys.end(), k) == kTopKeys.end())
+        d_.error(loc_of(path, kv.first), fmt::format("unknown top-level key '{}'{}", k, did_you_mean(k, kTopKeys)));
+    }
+    return &files_.emplace(path, std::move(f)).first->second;
+  }
+
+  // Resolves a file's vars: defaults from its vars: block, `overrides` win.
+  Scope resolve_vars(const ParsedFile& f, const Scope& overrides) {
+    Scope out = overrides;
+    std::map<std::string, YAML::Node> raw;
+    if (auto v = f.root["vars"]) {
+      if (!v.IsMap()) d_.error(loc_of(f.path, v), "vars: must be a mapping of name: value");
+      else
+        for (auto kv : v) raw[kv.first.as<std::string>("")] = kv.second;
+    }
+    std::set<std::string> busy;
+    std::function<std::optional<YAML::Node>(const std::string&, const SourceLoc&)> lookup;
+    lookup = [&](const std::string& name, const SourceLoc& at) -> std::optional<YAML::Node> {
+      if (auto it = out.find(name); it != out.end()) return it->second;
+      auto r = raw.find(name);
+      if (r == raw.end()) return std::nullopt;
+      if (busy.count(name)) {
+        d_.error(at, fmt::format("var '{}' refers to itself", name));
+        return YAML::Node();
+      }
+      busy.insert(name);
+      YAML::Node value = subst(r->second, f.path, lookup);
+      busy.erase(name);
+      out[name] = value;
+      return value;
+    };
+    for (auto& [name, node] : raw) lookup(name, loc_of(f.path, node));
+    return out;
+  }
+
+  using Lookup = std::function<std::optional<YAML::Node>(const std::string&, const SourceLoc&)>;
+
+  // Substitutes ${name} and ${env:NAME} in every scalar of `n`.
+  YAML::Node subst(const YAML::Node& n, const std::string& file, const Lookup& lookup) {
+    if (n.IsSequence()) {
+      YAML::Node out(YAML::NodeType::Sequence);
+      for (auto e : n) out.push_back(subst(e, file, lookup));
+      return out;
+    }
+    if (n.IsMap()) {
+      YAML::Node out(YAML::NodeType::Map);
+      for (auto kv : n) out[kv.first.Scalar()] = subst(kv.second, file, lookup);
+      return out;
+    }
+    if (!n.IsScalar() || n.Scalar().find("${") == std::string::npos) return n;
+    const std::string& s = n.Scalar();
+    SourceLoc at = loc_of(file, n);
+    auto value_of = [&](const std::string& name) -> std::optional<YAML::Node> {
+      if (name.rfind("env:", 0) == 0) {
+        const char* e = std::getenv(name.substr(4).c_str());
+        if (!e) {
+          d_.error(at, fmt::format("environment variable '{}' is not set", name.substr(4)));
+          return YAML::Node("");
+        }
+        return YAML::Node(std::string(e));
+      }
+      auto v = lookup(name, at);
+      if (!v) {
+        d_.error(at, fmt::format("unresolved variable '${{{}}}'", name));
+        return YAML::Node("");
+      }
+      return v;
+    };
+    if (s.size() > 3 && s.rfind("${", 0) == 0 && s.find('}') == s.size() - 1) {
+      auto v = value_of(s.substr(2, s.size() - 3));
+      YAML::Node out = YAML::Clone(*v);
+      return out;
+    }
+    std::string result;
+    size_t pos = 0;
+    while (pos < s.size()) {
+      size_t a = s.find("${", pos);
+      if (a == std::string::npos) { result += s.substr(pos); break; }
+      size_t b = s.find('}', a);
+      if (b == std::string::npos) {
+        d_.error(at, fmt::format("unterminated '${{' in '{}'", s));
+        return n;
+      }
+      result += s.substr(pos, a - pos);
+      auto v = value_of(s.substr(a + 2, b - a - 2));
+      result += scalar_text(*v);
+      pos = b + 1;
+    }
+    return YAML::Node(result);
+  }
+
+  // Adds the nodes of `f` under `prefix` to `out`.
+  void expand(const ParsedFile& f, const std::string& prefix, const Scope& var_overrides, Variant& out,
+              std::vector<std::string> stack, const ParamOverrides& overrides, std::set<std::string>& used_overrides) {
+    stack.push_back(fs::weakly_canonical(f.path).string());
+    Scope scope = resolve_vars(f, var_overrides);
+    Lookup lookup = [&](const std::string& name, const SourceLoc&) -> std::optional<YAML::Node> {
+      auto it = scope.find(name);
+      if (it == scope.end()) return std::nullopt;
+      return it->second;
+    };
+    if (prefix.empty())
+      for (auto& [k, v] : scope) out.vars[k] = scalar_text(v);
+
+    // Includes first, so that this file's nodes can connect to them.
+    if (auto inc = f.root["include"]) {
+      if (!inc.IsMap()) d_.error(loc_of(f.path, inc), "include: must map a prefix to a file or {file, vars, in}");
+      else
+        for (auto kv : inc) expand_include(f, prefix, kv.first, kv.second, lookup, out, stack, overrides, used_overrides);
+    }
+
+    auto nodes = f.root["nodes"];
+    if (!nodes) return;
+    if (!nodes.IsMap()) { d_.error(loc_of(f.path, nodes), "nodes: must be a mapping of id: {type, params, in}"); return; }
+    for (auto kv : nodes) {
+      std::string local = kv.first.as<std::string>("");
+      SourceLoc at = loc_of(f.path, kv.first);
+      if (local.empty() || local.find_first_of(". @") != std::string::npos) {
+        d_.error(at, fmt::format("node id '{}' must be non-empty without '.', '@' or spaces", local));
+        continue;
+      }
+      std::string id = prefix + local;
+      if (out.nodes.count(id)) { d_.error(at, fmt::format("node '{}' is defined twice", id)); continue; }
+      NodeDef nd;
+      nd.id = id;
+      nd.loc = at;
+      YAML::Node body = kv.second;
+      if (!body.IsMap()) { d_.error(at, fmt::format("node '{}': expected a mapping with type:", id)); continue; }
+      for (auto k : body) {
+        auto key = k.first.as<std::string>("");
+        if (std::find(kNodeKeys.begin(), kNodeKeys.end(), key) == kNodeKeys.end())
+          d_.error(loc_of(f.path, k.first), fmt::format("node '{}': unknown key '{}'{}", id, key, did_you_mean(key, kNodeKeys)));
+      }
+      auto type = body["type"];
+      if (!type || !type.IsScalar()) { d_.error(at, fmt::format("node '{}': missing type:", id)); continue; }
+      nd.type_name = type.Scalar();
+      nd.type = Registry::global().find_node(nd.type_name);
+      if (!nd.type)
+        d_.error(at, fmt::format("node '{}': unknown node type '{}'{}", id, nd.type_name,
+                                 did_you_mean(nd.type_name, Registry::global().node_type_names())));
+
+      // Params: file values, then --set / sweep overrides.
+      std::map<std::string, std::pair<YAML::Node, SourceLoc>> given;
+      if (auto ps = body["params"]) {
+        if (!ps.IsMap()) d_.error(loc_of(f.path, ps), fmt::format("node '{}': params: must be a mapping", id));
+        else
+          for (auto p : ps) given[p.first.as<std::string>("")] = {subst(p.second, f.path, lookup), loc_of(f.path, p.first)};
+      }
+      if (auto ov = overrides.find(id); ov != overrides.end()) {
+        used_overrides.insert(id);
+        for (auto& [pname, pv] : ov->second) given[pname] = {pv, SourceLoc{"--set " + id + "." + pname, 0, 0}};
+      }
+      if (nd.type) type_params(nd, given);
+
+      if (auto ins = body["in"]) {
+        if (!ins.IsMap()) d_.error(loc_of(f.path, ins), fmt::format("node '{}': in: must map port: node.port", id));
+        else
+          for (auto p : ins) {
+            auto port = p.first.as<std::string>("");
+            auto ref = subst(p.second, f.path, lookup);
+            if (!ref.IsScalar()) { d_.error(loc_of(f.path, p.second), fmt::format("node '{}': input '{}' must be node.port", id, port)); continue; }
+            nd.inputs[port] = parse_ref(ref.Scalar(), prefix, loc_of(f.path, p.second));
+          }
+      }
+      if (auto fe = body["foreach"]) {
+        auto v = subst(fe, f.path, lookup);
+        if (v.IsScalar()) nd.foreach_ports.push_back(v.Scalar());
+        else if (v.IsSequence()) for (auto e : v) nd.foreach_ports.push_back(e.as<std::string>(""));
+        else d_.error(loc_of(f.path, fe), fmt::format("node '{}': foreach: names an input port (or a list to zip)", id));
+        for (auto& p : nd.foreach_ports) nd.param_locs["foreach:" + p] = loc_of(f.path, fe);
+      }
+      out.order.push_back(id);
+      out.nodes.emplace(id, std::move(nd));
+    }
+  }
+
+  void expand_include(const ParsedFile& f, const std::string& prefix, const YAML::Node& key, const YAML::Node& spec,
+                      const Lookup& lookup, Variant& out, const std::vector<std::string>& stack,
+                      const ParamOverrides& overrides, std::set<std::string>& used_overrides) {
+    std::string name = key.as<std::string>("");
+    SourceLoc at = loc_of(f.path, key);
+    YAML::Node file_node, vars_node, in_node;
+    if (spec.IsScalar()) file_node.reset(spec);
+    else if (spec.IsMap()) {
+      for (auto k : spec) {
+        auto kk = k.first.as<std::string>("");
+        if (std::find(kIncludeKeys.begin(), kIncludeKeys.end(), kk) == kIncludeKeys.end())
+          d_.error(loc_of(f.path, k.first), fmt::format("include '{}': unknown key '{}'{}", name, kk, did_you_mean(kk, kIncludeKeys)));
+      }
+      file_node.reset(child(spec, "file"));
+      vars_node.reset(child(spec, "vars"));
+      in_node.reset(child(spec, "in"));
+    }
+    if (!file_node || !file_node.IsScalar()) { d_.error(at, fmt::format("include '{}': missing file:", name)); return; }
+    std::string rel = subst(file_node, f.path, lookup).Scalar();
+    fs::path path = fs::path(rel).is_absolute() ? fs::path(rel) : f.dir / rel;
+    std::string canon = fs::weakly_canonical(path).string();
+    if (std::find(stack.begin(), stack.end(), canon) != stack.end()) {
+      d_.error(loc_of(f.path, file_node), fmt::format("include '{}' includes itself ({})", name, rel));
+      return;
+    }
+    const ParsedFile* inc = parse(path.string(), loc_of(f.path, file_node));
+    if (!inc) return;
+    Scope vars;
+    if (vars_node && vars_node.IsMap()) {
+      std::set<std::string> declared;
+      if (auto dv = inc->root["vars"]; dv && dv.IsMap())
+        for (auto kv : dv) declared.insert(kv.first.as<std::string>(""));
+      for (auto kv : vars_node) {
+        auto vn = kv.first.as<std::string>("");
+        if (!declared.count(vn))
+          d_.error(loc_of(f.path, kv.first), fmt::format("include '{}': {} declares no var '{}'{}", name, rel, vn,
+                                                          did_you_mean(vn, {declared.begin(), declared.end()})));
+        vars[vn] = subst(kv.second, f.path, lookup);
+      }
+    }
+    std::string inner_prefix = prefix + name + "/";
+    size_t before = out.order.size();
+    expand(*inc, inner_prefix, vars, out, stack, overrides, used_overrides);
+    // Wire the includer's connections into the included nodes' open inputs.
+    if (in_node && in_node.IsMap())
+      for (auto kv : in_node) {
+        std::string target = kv.first.as<std::string>("");
+        auto dot = target.rfind('.');
+        SourceLoc tl = loc_of(f.path, kv.first);
+        std::string inner_id = inner_prefix + target.substr(0, dot == std::string::npos ? 0 : dot);
+        auto it = out.nodes.find(inner_id);
+        if (dot == std::string::npos || it == out.nodes.end()) {
+          std::vector<std::string> cands;
+          for (size_t i = before; i < out.order.size(); ++i) cands.push_back(out.order[i].substr(inner_prefix.size()));
+          d_.error(tl, fmt::format("include '{}': in: '{}' must name an included node's input as node.port{}", name,
+                                   target, did_you_mean(target.substr(0, dot), cands)));
+          continue;
+        }
+        auto ref = subst(kv.second, f.path, lookup);
+        it->second.inputs[target.substr(dot + 1)] = parse_ref(ref.Scalar(), prefix, loc_of(f.path, kv.second));
+      }
+  }
+
+  PortRef parse_ref(const std::string& s, const std::string& prefix, const SourceLoc& at) {
+    PortRef r;
+    r.loc = at;
+    auto dot = s.rfind('.');
+    if (dot == std::string::npos) { r.node = prefix + s; r.port = ""; }
+    else { r.node = prefix + s.substr(0, dot); r.port = s.substr(dot + 1); }
+    return r;
+  }
+
+  void type_params(NodeDef& nd, const std::map<std::string, std::pair<YAML::Node, SourceLoc>>& given) {
+    const NodeSpec& spec = nd.type->spec;
+    std::vector<std::string> names;
+    for (auto& p : spec.params()) names.push_back(p.name);
+    for (auto& [name, v] : given) {
+      if (!spec.find_param(name))
+        d_.error(v.second, fmt::format("node '{}' ({}): unknown param '{}'{}", nd.id, spec.type(), name, did_you_mean(name, names)));
+    }
+    for (auto& p : spec.params()) {
+      auto it = given.find(p.name);
+      if (it == given.end()) {
+        if (p.default_value) nd.params.set(p.name, *p.default_value);
+        else d_.error(nd.loc, fmt::format("node '{}' ({}): required param '{}' is not set", nd.id, spec.type(), p.name));
+        continue;
+      }
+      nd.param_locs[p.name] = it->second.second;
+      auto value = convert(p, it->second.first, it->second.second, nd);
+      if (value) nd.params.set(p.name, *value);
+    }
+  }
+
+  std::optional<ParamValue> convert(const ParamSpec& p, const YAML::Node& n, const SourceLoc& at, const NodeDef& nd) {
+    auto fail = [&](const std::string& what) -> std::optional<ParamValue> {
+      d_.error(at, fmt::format("node '{}': param '{}' {}", nd.id, p.name, what));
+      return std::nullopt;
+    };
+    auto want = [&](const char* kind) {
+      return fmt::format("expects {}, got '{}'", kind, scalar_text(n));
+    };
+    std::optional<ParamValue> v;
+    try {
+      switch (p.kind) {
+        case ParamKind::Bool: {
+          if (!n.IsScalar()) return fail(want("true or false"));
+          bool b;
+          if (!YAML::convert<bool>::decode(n, b)) return fail(want("true or false"));
+          v = b;
+          break;
+        }
+        case ParamKind::Int: {
+          if (!n.IsScalar()) return fail(want("an integer"));
+          int64_t i;
+          if (!YAML::convert<int64_t>::decode(n, i)) {
+            double d;  // accept 3.0 but not 3.5
+            if (YAML::convert<double>::decode(n, d) && d == double(int64_t(d))) i = int64_t(d);
+            else return fail(want("an integer"));
+          }
+          v = i;
+          break;
+        }
+        case ParamKind::Float: {
+          double d;
+          if (!n.IsScalar() || !YAML::convert<double>::decode(n, d)) return fail(want("a number"));
+          v = d;
+          break;
+        }
+        case ParamKind::String:
+        case ParamKind::Choice:
+          if (!n.IsScalar()) return fail(want("a string"));
+          v = n.Scalar();
+          break;
+        case ParamKind::Path: {
+          if (!n.IsScalar()) return fail(want("a path"));
+          fs::path path = n.Scalar();
+          // Relative paths are relative to the file that wrote them.
+          if (!path.empty() && path.is_relative() && at.line > 0)
+            path = fs::absolute(at.file).parent_path() / path;
+          v = path.empty() ? std::string() : path.lexically_normal().string();
+          break;
+        }
+        case ParamKind::FloatList: {
+          std::vector<double> l;
+          auto one = [&](const YAML::Node& e) {
+            double d;
+            if (!e.IsScalar() || !YAML::convert<double>::decode(e, d)) return false;
+            l.push_back(d);
+            return true;
+          };
+          if (n.IsSequence()) { for (auto e : n) if (!one(e)) return fail(want("a list of numbers")); }
+          else if (!one(n)) return fail(want("a list of numbers"));
+          v = l;
+          break;
+        }
+        case ParamKind::StringList: {
+          std::vector<std::string> l;
+          if (n.IsSequence()) { for (auto e : n) l.push_back(scalar_text(e)); }
+          else if (n.IsScalar()) l.push_back(n.Scalar());
+          else return fail(want("a list of strings"));
+          v = l;
+          break;
+        }
+      }
+    } catch (const YAML::Exception& e) {
+      return fail(want(param_kind_name(p.kind)));
+    }
+    if (auto err = p.check(*v); !err.empty()) return fail(err);
+    return v;
+  }
+
+  Key file_hash() const { return file_hash_.digest(); }
+
+ private:
+  Diagnostics& d_;
+  std::map<std::string, ParsedFile> files_;
+  Hasher file_hash_;
+};
+
+struct Assignment {
+  std::string name;  // var, or node.param
+  YAML::Node value;
+};
+
+// Expands sweep: into the list of variants (each a list of assignments).
+std::vector<std::vector<Assignment>> expand_sweep(const ParsedFile& f, Diagnostics& d) {
+  auto sweep = f.root["sweep"];
+  std::vector<std::vector<std::vector<Assignment>>> axes;  // axis -> choice -> assignments
+  if (!sweep) return {{}};
+  if (!sweep.IsMap()) { d.error(loc_of(f.path, sweep), "sweep: must have grid: and/or zip:"); return {{}}; }
+  for (auto kv : sweep) {
+    auto k = kv.first.as<std::string>("");
+    if (k != "grid" && k != "zip")
+      d.error(loc_of(f.path, kv.first), fmt::format("sweep: unknown key '{}'{}", k, did_you_mean(k, {"grid", "zip"})));
+  }
+  if (auto grid = sweep["grid"]) {
+    if (!grid.IsMap()) d.error(loc_of(f.path, grid), "sweep.grid: must map a name to a list of values");
+    else
+      for (auto kv : grid) {
+        if (!kv.second.IsSequence() || kv.second.size() == 0) {
+          d.error(loc_of(f.path, kv.second), fmt::format("sweep.grid.{}: needs a non-empty list", kv.first.Scalar()));
+          continue;
+        }
+        std::vector<std::vector<Assignment>> axis;
+        for (auto v : kv.second) axis.push_back({{kv.first.Scalar(), v}});
+        axes.push_back(axis);
+      }
+  }
+  if (auto zip = sweep["zip"]) {
+    std::vector<YAML::Node> groups;
+    if (zip.IsMap()) groups.push_back(zip);
+    else if (zip.IsSequence()) for (auto g : zip) groups.push_back(g);
+    for (auto& g : groups) {
+      if (!g.IsMap()) { d.error(loc_of(f.path, g), "sweep.zip: each group maps names to equal-length lists"); continue; }
+      size_t n = 0;
+      bool ok = true;
+      for (auto kv : g) {
+        if (!kv.second.IsSequence()) { ok = false; d.error(loc_of(f.path, kv.second), "sweep.zip: values must be lists"); continue; }
+        if (n && kv.second.size() != n) {
+          ok = false;
+          d.error(loc_of(f.path, kv.second), fmt::format("sweep.zip: '{}' has {} values, the group has {}", kv.first.Scalar(), kv.second.size(), n));
+        }
+        n = std::max(n, size_t(kv.second.size()));
+      }
+      if (!ok || n == 0) continue;
+      std::vector<std::vector<Assignment>> axis(n);
+      for (auto kv : g)
+        for (size_t i = 0; i < n; ++i) axis[i].push_back({kv.first.Scalar(), kv.second[i]});
+      axes.push_back(axis);
+    }
+  }
+  std::vector<std::vector<Assignment>> variants{{}};
+  for (auto& axis : axes) {
+    std::vector<std::vector<Assignment>> next;
+    for (auto& v : variants)
+      for (auto& choice : axis) {
+        auto w = v;
+        w.insert(w.end(), choice.begin(), choice.end());
+        next.push_back(w);
+      }
+    variants = std::move(next);
+  }
+  return variants;
+}
+
+void read_outputs(const ParsedFile& f, Loader& loader, Variant& out, Diagnostics& d) {
+  auto outs = f.root["outputs"];
+  if (!outs) return;
+  if (!outs.IsMap()) { d.error(loc_of(f.path, outs), "outputs: must map a name to node.port or {from, file, metrics_prefix}"); return; }
+  Loader::Lookup lookup = [&](const std::string& name, const SourceLoc&) -> std::optional<YAML::Node> {
+    auto it = out.vars.find(name);
+    if (it == out.vars.end()) return std::nullopt;
+    return YAML::Node(it->second);
+  };
+  for (auto kv : outs) {
+    OutputDef o;
+    o.name = kv.first.as<std::string>("");
+    o.loc = loc_of(f.path, kv.first);
+    YAML::Node from;
+    if (kv.second.IsScalar()) from.reset(kv.second);
+    else if (kv.second.IsMap()) {
+      for (auto k : kv.second) {
+        auto kk = k.first.as<std::string>("");
+        if (std::find(kOutputKeys.begin(), kOutputKeys.end(), kk) == kOutputKeys.end())
+          d.error(loc_of(f.path, k.first), fmt::format("output '{}': unknown key '{}'{}", o.name, kk, did_you_mean(kk, kOutputKeys)));
+      }
+      from.reset(child(kv.second, "from"));
+      if (auto fl = kv.second["file"]) o.file = loader.subst(fl, f.path, lookup).Scalar();
+      if (auto mp = kv.second["metrics_prefix"]) o.metrics_prefix = loader.subst(mp, f.path, lookup).Scalar();
+    }
+    if (!from || !from.IsScalar()) { d.error(o.loc, fmt::format("output '{}': needs from: node.port", o.name)); continue; }
+    o.from = loader.parse_ref(loader.subst(from, f.path, lookup).Scalar(), "", loc_of(f.path, from));
+    if (o.file.empty()) o.file = o.name;
+    if (o.file.find("..") != std::string::npos || fs::path(o.file).is_absolute())
+      d.error(o.loc, fmt::format("output '{}': file '{}' must stay inside the run folder", o.name, o.file));
+    out.outputs.push_back(o);
+  }
+}
+
+}  // namespace
+
+std::string output_type(const NodeDef& n, const std::string& port) {
+  if (!n.type) return "";
+  auto* p = n.type->spec.find_output(port);
+  if (!p) return "";
+  return n.foreach_ports.empty() ? p->type : seq_type(p->type);
+}
+
+GraphDef load_graph(const std::string& file, const LoadOptions& opts) {
+  Diagnostics d;
+  Loader loader(d);
+  GraphDef g;
+  g.file = file;
+  g.abs_file = fs::absolute(file).lexically_normal().string();
+  const ParsedFile* top = loader.parse(file, {});
+  if (!top) throw GraphError(d);
+
+  // --set name=value: a var if there is no dot, else node.param.
+  std::vector<Assignment> sets;
+  for (auto& s : opts.sets) {
+    auto eq = s.find('=');
+    if (eq == std::string::npos || eq == 0) { d.error({"--set " + s, 0, 0}, "--set expects name=value or node.param=value"); continue; }
+    YAML::Node v;
+    try { v = YAML::Load(s.substr(eq + 1)); } catch (const YAML::Exception& e) {
+      d.error({"--set " + s, 0, 0}, "value is not valid YAML: " + e.msg);
+      continue;
+    }
+    if (v.IsNull()) v = YAML::Node(std::string());
+    sets.push_back({s.substr(0, eq), v});
+  }
+
+  std::set<std::string> declared_vars;
+  if (auto dv = top->root["vars"]; dv && dv.IsMap())
+    for (auto kv : dv) declared_vars.insert(kv.first.as<std::string>(""));
+
+  auto sweep_variants = expand_sweep(*top, d);
+  for (auto& sweep : sweep_variants) {
+    Variant v;
+    Scope var_over;
+    ParamOverrides param_over;
+    std::vector<std::string> labels;
+    auto apply = [&](const Assignment& a, const std::string& origin) {
+      auto dot = a.name.rfind('.');
+      if (dot == std::string::npos) {
+        if (!declared_vars.count(a.name))
+          d.error({origin, 0, 0}, fmt::format("no var '{}' in {}{}", a.name, file,
+                                              did_you_mean(a.name, {declared_vars.begin(), declared_vars.end()})));
+        var_over[a.name] = a.value;
+      } else {
+        param_over[a.name.substr(0, dot)][a.name.substr(dot + 1)] = a.value;
+      }
+    };
+    for (auto& a : sweep) {
+      apply(a, "sweep " + a.name);
+      v.assignments.emplace_back(a.name, scalar_text(a.value));
+      labels.push_back(a.name + "=" + scalar_text(a.value));
+    }
+    for (auto& a : sets) apply(a, "--set " + a.name);
+    for (size_t i = 0; i < labels.size(); ++i) v.label += (i ? "," : "") + labels[i];
+    std::set<std::string> used;
+    loader.expand(*top, "", var_over, v, {}, param_over, used);
+    for (auto& [node, _] : param_over)
+      if (!used.count(node)) {
+        std::vector<std::string> ids(v.order.begin(), v.order.end());
+        d.error({"--set/sweep " + node, 0, 0}, fmt::format("no node '{}' to set a param on{}", node, did_you_mean(node, ids)));
+      }
+    read_outputs(*top, loader, v, d);
+    validate_variant(v, d);
+    g.variants.push_back(std::move(v));
+  }
+  g.file_hash = loader.file_hash().hex();
+
+  // The same mistake shows once, not once per sweep variant.
+  Diagnostics unique;
+  std::set<std::string> seen;
+  for (auto& item : d.items())
+    if (seen.insert(item.loc.str() + item.message).second) unique.error(item.loc, item.message);
+  if (!unique.ok()) throw GraphError(unique);
+  return g;
+}
+
+}  // namespace furrow

@@ -1,0 +1,15 @@
+# A reusable sub-graph: an animated fractal-noise field, one map per frame.
+# Include it with a prefix and pass size/frames/seed as vars.
+vars:
+  size: 64
+  frames: 24
+  seed: 1
+nodes:
+  times:
+    type: seq.range
+    params: {count: "${frames}", start: 0, step: 0.04, fps: 30}
+  noise:
+    type: map.noise
+    foreach: z
+    in: {z: times.values}
+    params: {size: "${size}", feature_size: 20, octaves: 5, seed: "${seed}"}

@@ -1,0 +1,88 @@
+// Metrics utilities: summarise per-frame metrics over a sequence, and merge
+// several metrics values into one under prefixes.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "graph/registry.h"
+#include "graph/types/metrics.h"
+#include "graph/types/sequence.h"
+
+namespace furrow {
+
+class GatherMetricsNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("metrics.gather", "1",
+                    "Summarises a sequence of per-frame metrics: for every name, its mean, sd, min, max "
+                    "and median over the frames (as NAME_mean, NAME_sd, ...), plus `frames`.")
+        .input("frames", "seq<metrics>", "per-frame metrics")
+        .output("metrics", "metrics", "the summary")
+        .param_strings("stats", {"mean", "sd", "min", "max", "median"}, "which statistics to report");
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto seq = ctx.in<Sequence>("frames");
+    std::vector<std::string> order;
+    std::map<std::string, std::vector<double>> by_name;
+    for (size_t i = 0; i < seq->size(); ++i) {
+      auto m = seq->item<Metrics>(i);
+      for (auto& [name, v] : m->values) {
+        if (!by_name.count(name)) order.push_back(name);
+        by_name[name].push_back(v);
+      }
+    }
+    auto out = std::make_shared<Metrics>();
+    out->set("frames", double(seq->size()));
+    for (auto& name : order) {
+      auto& xs = by_name[name];
+      double mean = 0;
+      for (double x : xs) mean += x;
+      mean /= double(xs.size());
+      double var = 0;
+      for (double x : xs) var += (x - mean) * (x - mean);
+      double sd = xs.size() > 1 ? std::sqrt(var / double(xs.size() - 1)) : 0;
+      std::vector<double> sorted = xs;
+      std::sort(sorted.begin(), sorted.end());
+      size_t n = sorted.size();
+      double median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+      for (auto& s : ctx.params().get_strings("stats")) {
+        double v = s == "mean" ? mean : s == "sd" ? sd : s == "min" ? sorted.front() : s == "max" ? sorted.back()
+                 : s == "median" ? median : NAN;
+        if (std::isnan(v)) throw std::runtime_error(fmt::format("unknown statistic '{}' (mean, sd, min, max, median)", s));
+        out->set(name + "_" + s, v);
+      }
+    }
+    ctx.out("metrics", std::move(out));
+  }
+};
+FURROW_NODE(GatherMetricsNode);
+
+class MergeMetricsNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("metrics.merge", "1", "Merges up to four metrics values into one, each under its own prefix.")
+        .input("a", "metrics", "first metrics")
+        .input("b", "metrics", "second metrics", true)
+        .input("c", "metrics", "third metrics", true)
+        .input("d", "metrics", "fourth metrics", true)
+        .output("metrics", "metrics", "all names, prefixed")
+        .param_strings("prefixes", {"", "", "", ""}, "prefix for a, b, c, d");
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto out = std::make_shared<Metrics>();
+    const auto& prefixes = ctx.params().get_strings("prefixes");
+    const char* ports[] = {"a", "b", "c", "d"};
+    for (int i = 0; i < 4; ++i) {
+      auto m = ctx.in<Metrics>(ports[i]);
+      if (!m) continue;
+      std::string prefix = size_t(i) < prefixes.size() ? prefixes[size_t(i)] : "";
+      for (auto& [name, v] : m->values) out->set(prefix + name, v);
+    }
+    ctx.out("metrics", std::move(out));
+  }
+};
+FURROW_NODE(MergeMetricsNode);
+
+}  // namespace furrow

@@ -1,0 +1,76 @@
+// Frame-sequence utilities: make a sequence of numbers, take a slice of a
+// sequence (e.g. a train/test split by frames), count frames.
+#include <fmt/format.h>
+
+#include "graph/registry.h"
+#include "graph/types/basic.h"
+#include "graph/types/sequence.h"
+
+namespace furrow {
+
+class RangeNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("seq.range", "1", "A sequence of `count` numbers start, start+step, ...; frame times are index/fps.")
+        .output("values", "seq<scalar>", "the numbers, one per frame")
+        .param_int("count", 10, "number of frames", 0, 1e9)
+        .param_float("start", 0, "first value")
+        .param_float("step", 1, "increment between frames")
+        .param_float("fps", 30, "frame rate used for the frame times", 1e-6, 1e6);
+  }
+  void compute(ComputeContext& ctx) const override {
+    const Params& p = ctx.params();
+    auto n = size_t(p.get_int("count"));
+    std::vector<ValuePtr> items;
+    std::vector<double> times;
+    for (size_t i = 0; i < n; ++i) {
+      items.push_back(std::make_shared<Scalar>(p.get_float("start") + double(i) * p.get_float("step")));
+      times.push_back(double(i) / p.get_float("fps"));
+    }
+    ctx.out("values", std::make_shared<Sequence>("scalar", std::move(items), std::move(times)));
+  }
+};
+FURROW_NODE(RangeNode);
+
+class SliceNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("seq.slice", "1",
+                    "Frames start, start+step, ... before stop (Python slice rules; stop -1 = to the end). "
+                    "Two slices make a train/test split by frames.")
+        .input("frames", "seq<any>", "the sequence to slice")
+        .output("frames", "seq<any>", "the selected frames, in order, with their times")
+        .param_int("start", 0, "first frame", 0, 1e12)
+        .param_int("stop", -1, "one past the last frame; -1 for the end", -1, 1e12)
+        .param_int("step", 1, "take every step-th frame", 1, 1e12);
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto in = ctx.in<Sequence>("frames");
+    const Params& p = ctx.params();
+    size_t start = size_t(p.get_int("start")), step = size_t(p.get_int("step"));
+    size_t stop = p.get_int("stop") < 0 ? in->size() : std::min(in->size(), size_t(p.get_int("stop")));
+    auto out = std::make_shared<Sequence>();
+    out->elem_type = in->elem_type;
+    for (size_t i = start; i < stop; i += step) {
+      out->items.push_back(in->items[i]);
+      if (!in->times.empty()) out->times.push_back(in->times[i]);
+    }
+    ctx.out("frames", std::move(out));
+  }
+};
+FURROW_NODE(SliceNode);
+
+class LengthNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("seq.length", "1", "The number of frames in a sequence.")
+        .input("frames", "seq<any>", "any sequence")
+        .output("count", "int", "its length");
+  }
+  void compute(ComputeContext& ctx) const override {
+    ctx.out("count", std::make_shared<Int>(int64_t(ctx.in<Sequence>("frames")->size())));
+  }
+};
+FURROW_NODE(LengthNode);
+
+}  // namespace furrow

@@ -1,0 +1,2 @@
+# Node libraries loaded at run time (see graph/plugin.h).
+add_subdirectory(mapops)

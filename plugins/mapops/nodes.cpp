@@ -1,0 +1,98 @@
+// The mapops plugin: masked float-map operations as nodes.
+#include "graph/plugin.h"
+#include "graph/registry.h"
+#include "graph/types/float_map.h"
+#include "graph/types/metrics.h"
+#include "plugins/mapops/map_ops.h"
+
+namespace furrow {
+
+namespace {
+mapops::Map to_map(const FloatMap& m, const std::string& what) {
+  if (m.channels != 1) throw std::runtime_error(what + ": mapops works on single-channel maps, got " + std::to_string(m.channels));
+  return mapops::Map{m.height, m.width, m.data, m.mask};
+}
+std::shared_ptr<FloatMap> from_map(mapops::Map m) {
+  auto out = std::make_shared<FloatMap>();
+  out->height = m.rows;
+  out->width = m.cols;
+  out->channels = 1;
+  out->data = std::move(m.data);
+  out->mask = std::move(m.mask);
+  return out;
+}
+}  // namespace
+
+class BlurNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("map.blur", "1", "Masked Gaussian blur: invalid texels neither contribute nor change.")
+        .input("map", "float_map", "single-channel map")
+        .output("map", "float_map", "blurred map, same mask")
+        .param_float("sigma", 1.0, "standard deviation in texels", 0, 1000);
+  }
+  void compute(ComputeContext& ctx) const override {
+    ctx.out("map", from_map(mapops::gaussian_blur(to_map(*ctx.in<FloatMap>("map"), "map.blur"), ctx.params().get_float("sigma"))));
+  }
+};
+FURROW_NODE(BlurNode);
+
+class ResizeNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("map.resize", "1", "Resamples a map to size×size (area averaging down, bilinear up).")
+        .input("map", "float_map", "single-channel map")
+        .output("map", "float_map", "resampled map")
+        .param_int("size", 256, "output height and width", 1, 16384);
+  }
+  void compute(ComputeContext& ctx) const override {
+    int s = int(ctx.params().get_int("size"));
+    ctx.out("map", from_map(mapops::resize(to_map(*ctx.in<FloatMap>("map"), "map.resize"), s, s)));
+  }
+};
+FURROW_NODE(ResizeNode);
+
+class DiffNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("map.diff", "1", "Texel-wise a - b (or |a - b|), valid where both are: error heat maps.")
+        .input("a", "float_map", "first map")
+        .input("b", "float_map", "second map, same size")
+        .output("map", "float_map", "difference")
+        .param_bool("absolute", false, "take the absolute difference");
+  }
+  void compute(ComputeContext& ctx) const override {
+    ctx.out("map", from_map(mapops::difference(to_map(*ctx.in<FloatMap>("a"), "map.diff a"),
+                                               to_map(*ctx.in<FloatMap>("b"), "map.diff b"),
+                                               ctx.params().get_bool("absolute"))));
+  }
+};
+FURROW_NODE(DiffNode);
+
+class StatsNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("map.stats", "1",
+                    "Statistics of the valid texels: count, mean, sd, min, max, median, rms (of |x| with absolute).")
+        .input("map", "float_map", "single-channel map")
+        .output("metrics", "metrics", "the statistics")
+        .param_bool("absolute", false, "use |x|, e.g. for per-element errors");
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto s = mapops::statistics(to_map(*ctx.in<FloatMap>("map"), "map.stats"), ctx.params().get_bool("absolute"));
+    auto m = std::make_shared<Metrics>();
+    m->set("count", s.count);
+    m->set("mean", s.mean);
+    m->set("sd", s.sd);
+    m->set("min", s.min);
+    m->set("max", s.max);
+    m->set("median", s.median);
+    m->set("rms", s.rms);
+    ctx.out("metrics", std::move(m));
+  }
+};
+FURROW_NODE(StatsNode);
+
+}  // namespace furrow
+
+FURROW_PLUGIN("mapops", "Masked float-map operations: blur, resize, difference, statistics")

@@ -1,0 +1,56 @@
+// furrow cache ls | du | gc --max-size S | clear
+#include <fmt/chrono.h>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <map>
+
+#include "graph/cache.h"
+#include "runner/cli.h"
+
+namespace furrow::cli {
+
+int cmd_cache(const Common& c, const std::string& action, const std::string& max_size) {
+  if (!load_nodes(c)) return kUsage;  // plugin types may be needed to describe entries
+  DiskCache cache(default_cache_root(c.cache));
+  if (action == "ls") {
+    auto entries = cache.list();
+    std::sort(entries.begin(), entries.end(), [](auto& a, auto& b) { return a.last_used > b.last_used; });
+    for (auto& e : entries)
+      std::printf("%s  %10s  %-18s  %-16s  %s\n", e.key.empty() ? "?" : e.key.short_hex().c_str(),
+                  format_size(e.bytes).c_str(), e.type.c_str(), e.node_type.c_str(), e.node_id.c_str());
+    std::printf("%zu entries in %s\n", entries.size(), cache.root().c_str());
+  } else if (action == "du") {
+    std::map<std::string, std::pair<size_t, uint64_t>> by_type;
+    uint64_t total = 0;
+    auto entries = cache.list();
+    for (auto& e : entries) {
+      auto& t = by_type[e.node_type.empty() ? "(frames manifest)" : e.node_type];
+      t.first++;
+      t.second += e.bytes;
+      total += e.bytes;
+    }
+    for (auto& [t, v] : by_type) std::printf("%-24s %6zu entries  %10s\n", t.c_str(), v.first, format_size(v.second).c_str());
+    std::printf("total: %zu entries, %s in %s\n", entries.size(), format_size(total).c_str(), cache.root().c_str());
+  } else if (action == "gc") {
+    if (max_size.empty()) {
+      std::fprintf(stderr, "furrow: cache gc needs --max-size (e.g. --max-size 10G)\n");
+      return kUsage;
+    }
+    uint64_t max;
+    try {
+      max = parse_size(max_size);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "furrow: --max-size: %s\n", e.what());
+      return kUsage;
+    }
+    size_t removed = cache.gc(max);
+    std::printf("removed %zu least recently used entries; %s left\n", removed, format_size(cache.total_bytes()).c_str());
+  } else if (action == "clear") {
+    cache.clear();
+    std::printf("cleared %s\n", cache.root().c_str());
+  }
+  return kOk;
+}
+
+}  // namespace furrow::cli

@@ -1,0 +1,105 @@
+// furrow: run, validate and inspect Furrow graphs.
+#include <CLI/CLI.hpp>
+
+#include <csignal>
+#include <cstdio>
+#include <unistd.h>
+
+#include "graph/plugin.h"
+#include "graph/run_record.h"
+#include "nodes/builtin_module.h"
+#include "runner/cli.h"
+
+namespace furrow::cli {
+
+std::atomic<bool> g_interrupted{false};
+
+static void on_sigint(int) {
+  if (g_interrupted.exchange(true)) _exit(kInterrupted);  // a second Ctrl-C leaves at once
+  const char msg[] = "\nfurrow: interrupted, stopping (cache entries stay whole; Ctrl-C again to quit now)\n";
+  ssize_t ignored = write(STDERR_FILENO, msg, sizeof(msg) - 1);
+  (void)ignored;
+}
+
+void install_interrupt_handler() {
+  struct sigaction sa {};
+  sa.sa_handler = on_sigint;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+bool load_nodes(const Common& c) {
+  try {
+    builtin_registry();
+    load_plugins(c.plugins);
+    return true;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "furrow: %s\n", e.what());
+    return false;
+  }
+}
+
+}  // namespace furrow::cli
+
+int main(int argc, char** argv) {
+  using namespace furrow::cli;
+  CLI::App app{"furrow: dataflow graphs that synthesize and transfer face wrinkles.\n"
+               "Exit status: 0 success, 1 a node failed, 2 invalid graph or usage, 130 interrupted."};
+  app.set_version_flag("--version", furrow::furrow_version() + " (" + furrow::furrow_git_revision() + ")");
+  app.require_subcommand(1);
+  Common common;
+  RunArgs run;
+  auto add_common = [&](CLI::App* sub, bool with_sets) {
+    sub->add_option("--plugin", common.plugins, "load a plugin library (repeatable; also $FURROW_PLUGIN_PATH)");
+    sub->add_option("--cache", common.cache, "cache folder (default $FURROW_CACHE or .furrow/cache)");
+    if (with_sets) sub->add_option("--set", common.sets, "override a var (name=value) or a node param (node.param=value)");
+  };
+
+  auto* r = app.add_subcommand("run", "run a graph, export its outputs and write run.json");
+  r->add_option("graph", run.graph, "graph file (YAML)")->required();
+  r->add_option("--out,-o", run.out, "run folder (default out/<graph name>)");
+  r->add_option("--jobs,-j", run.jobs, "parallel jobs (threads)")->check(CLI::Range(1, 1024));
+  r->add_flag("--keep-going,-k", run.keep_going, "after a failure, finish the independent branches");
+  r->add_option("--mem-limit", run.mem_limit, "in-memory value cache budget (e.g. 512M, 4G)");
+  r->add_option("--frames-in-flight", run.frames_in_flight, "max foreach frames in flight (default 2 x jobs)");
+  r->add_flag("--quiet,-q", run.quiet, "only warnings, errors and the summary");
+  add_common(r, true);
+
+  std::string graph;
+  auto* v = app.add_subcommand("validate", "check a graph without computing anything");
+  v->add_option("graph", graph, "graph file")->required();
+  add_common(v, true);
+  auto* e = app.add_subcommand("explain", "say per node whether a run would use the cache or recompute, and why");
+  e->add_option("graph", graph, "graph file")->required();
+  add_common(e, true);
+  auto* d = app.add_subcommand("dot", "print the graph as Graphviz text, nodes coloured by cache state");
+  d->add_option("graph", graph, "graph file")->required();
+  add_common(d, true);
+  auto* n = app.add_subcommand("nodes", "list every node type, plugins included");
+  add_common(n, false);
+  std::string type;
+  auto* ds = app.add_subcommand("describe", "show a node type's ports, params and docs");
+  ds->add_option("type", type, "node type")->required();
+  add_common(ds, false);
+  auto* c = app.add_subcommand("cache", "inspect or trim the cache: ls | du | gc --max-size S | clear");
+  std::string action, max_size;
+  c->add_option("action", action, "ls, du, gc or clear")->required()->check(CLI::IsMember({"ls", "du", "gc", "clear"}));
+  c->add_option("--max-size", max_size, "gc: keep at most this much (e.g. 10G)");
+  add_common(c, false);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& err) {
+    int code = app.exit(err);
+    return code == 0 ? 0 : kUsage;
+  }
+  if (r->parsed()) return cmd_run(common, run);
+  if (v->parsed()) return cmd_validate(common, graph);
+  if (e->parsed()) return cmd_explain(common, graph);
+  if (d->parsed()) return cmd_dot(common, graph);
+  if (n->parsed()) return cmd_nodes(common);
+  if (ds->parsed()) return cmd_describe(common, type);
+  if (c->parsed()) return cmd_cache(common, action, max_size);
+  return kUsage;
+}
