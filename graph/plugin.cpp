@@ -55,8 +55,11 @@ PluginInfo load_plugin(const fs::path& file) {
                                          file.string(), got, FURROW_ENGINE_ABI));
   }
   try {
+    Registry::global().set_loading_origin(canon.string());
     reg(&Registry::global());
+    Registry::global().set_loading_origin("");
   } catch (const std::exception& e) {
+    Registry::global().set_loading_origin("");
     throw std::runtime_error(fmt::format("plugin '{}': {}", file.string(), e.what()));
   }
   // The handle stays open for the life of the process: node code lives in it.

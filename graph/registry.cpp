@@ -20,10 +20,16 @@ Registry& Registry::global() {
 void Registry::add_node(NodeType t) {
   std::lock_guard<std::mutex> lk(mu_);
   const std::string name = t.spec.type();
+  if (!loading_origin_.empty()) t.origin = loading_origin_;
   if (nodes_.count(name))
     throw std::runtime_error(fmt::format("node type '{}' is registered twice ({} and {})", name,
                                          nodes_.at(name)->origin, t.origin));
   nodes_[name] = std::make_unique<NodeType>(std::move(t));
+}
+
+void Registry::set_loading_origin(const std::string& origin) {
+  std::lock_guard<std::mutex> lk(mu_);
+  loading_origin_ = origin;
 }
 
 void Registry::add_value_type(ValueTypeInfo t) {

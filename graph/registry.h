@@ -33,6 +33,8 @@ class Registry {
   std::map<std::string, std::string> library_versions() const;
 
   ValuePtr deserialize(const std::string& type, uint32_t version, BinaryReader& r) const;
+  // While a plugin registers, the node types it adds are attributed to it.
+  void set_loading_origin(const std::string& origin);
   uint32_t value_type_version(const std::string& type) const;
 
  private:
@@ -41,6 +43,7 @@ class Registry {
   std::map<std::string, std::unique_ptr<NodeType>> nodes_;
   std::map<std::string, ValueTypeInfo> values_;
   std::map<std::string, std::string> libs_;
+  std::string loading_origin_;
 };
 
 // "seq<T>" helpers.

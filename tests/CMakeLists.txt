@@ -1,1 +1,29 @@
+include(GoogleTest)
 
+# Test-only node types (slow, failing, counting) as a plugin, so the CLI
+# tests can load them too; plus a plugin built for another ABI and a shared
+# library that is not a plugin, for the loader's error paths.
+furrow_add_plugin(furrow_test_nodes plugins/test_nodes.cpp)
+set_target_properties(furrow_test_nodes PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test-plugins)
+furrow_add_plugin(furrow_wrong_abi plugins/wrong_abi.cpp)
+set_target_properties(furrow_wrong_abi PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test-plugins)
+add_library(furrow_not_a_plugin MODULE plugins/not_a_plugin.cpp)
+set_target_properties(furrow_not_a_plugin PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test-plugins)
+
+function(furrow_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE furrow_nodes furrow_graph GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    FURROW_BIN="${CMAKE_BINARY_DIR}/bin/furrow"
+    FURROW_TEST_PLUGINS="${CMAKE_BINARY_DIR}/test-plugins"
+    FURROW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(${name} furrow furrow_test_nodes furrow_wrong_abi furrow_not_a_plugin mapops)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+furrow_test(test_values test_values.cpp)
+furrow_test(test_loader test_loader.cpp)
+furrow_test(test_scheduler test_scheduler.cpp)
+furrow_test(test_cli test_cli.cpp)
+furrow_test(test_algorithms test_algorithms.cpp)
+target_link_libraries(test_algorithms PRIVATE furrow_noise furrow_map_ops)

@@ -1,0 +1,89 @@
+// Node types that exist to exercise the engine: a slow node that honours
+// cancellation, a node that throws, and a per-frame square that records how
+// often it ran (in a file named by a param, so separate processes can count).
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include "graph/plugin.h"
+#include "graph/registry.h"
+#include "graph/types/basic.h"
+
+namespace furrow {
+
+namespace {
+void record_call(const std::string& file, const std::string& what) {
+  if (file.empty()) return;
+  int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  if (fd < 0) return;
+  std::string line = what + "\n";
+  ssize_t n = ::write(fd, line.data(), line.size());  // one write: atomic with O_APPEND
+  (void)n;
+  ::close(fd);
+}
+}  // namespace
+
+class SleepNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("test.sleep", "1", "Waits `seconds` (checking cancellation every 10 ms), then passes x + 1.")
+        .input("x", "scalar", "a number", true)
+        .output("y", "scalar", "x + 1")
+        .param_float("seconds", 0.1, "how long to take", 0, 3600)
+        .param_string("log", "", "file to append a line to on each call");
+  }
+  void compute(ComputeContext& ctx) const override {
+    record_call(ctx.params().get_string("log"), ctx.node_id());
+    auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(ctx.params().get_float("seconds"));
+    while (std::chrono::steady_clock::now() < until) {
+      ctx.check_cancelled();
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    auto x = ctx.in<Scalar>("x");
+    ctx.out("y", std::make_shared<Scalar>((x ? x->value : 0) + 1));
+  }
+};
+FURROW_NODE(SleepNode);
+
+class FailNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("test.fail", "1", "Throws (optionally only on one frame).")
+        .input("x", "scalar", "a number", true)
+        .output("y", "scalar", "never produced when it throws")
+        .param_int("frame", -1, "throw only on this frame; -1 always", -1, 1e9);
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto f = ctx.params().get_int("frame");
+    if (f < 0 || (ctx.frame() && int64_t(*ctx.frame()) == f)) throw std::runtime_error("deliberate failure");
+    auto x = ctx.in<Scalar>("x");
+    ctx.out("y", std::make_shared<Scalar>(x ? x->value : 0));
+  }
+};
+FURROW_NODE(FailNode);
+
+class SquareNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("test.square", "1", "y = x * x + offset, burning `work` iterations of CPU; logs each call.")
+        .input("x", "scalar", "a number")
+        .output("y", "scalar", "x squared plus offset")
+        .param_float("offset", 0, "added to the square")
+        .param_int("work", 0, "busy-loop iterations (CPU-bound benchmarks)", 0, 1e12)
+        .param_string("log", "", "file to append a line to on each call");
+  }
+  void compute(ComputeContext& ctx) const override {
+    record_call(ctx.params().get_string("log"), ctx.node_id());
+    double x = ctx.in<Scalar>("x")->value;
+    volatile double acc = 0;
+    for (int64_t i = 0, n = ctx.params().get_int("work"); i < n; ++i) acc = acc + 1e-9 * double(i % 7);
+    ctx.out("y", std::make_shared<Scalar>(x * x + ctx.params().get_float("offset") + acc * 0));
+  }
+};
+FURROW_NODE(SquareNode);
+
+}  // namespace furrow
+
+FURROW_PLUGIN("test_nodes", "Engine test nodes: sleep, fail, square")

@@ -1,0 +1,202 @@
+// The furrow command as a user runs it: exit codes, run folders, plugins,
+// two processes on one cache, and Ctrl-C followed by a resumed run.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "test_support.h"
+
+using furrow::test::TempDir;
+namespace fs = std::filesystem;
+
+namespace {
+struct Result {
+  int code;
+  std::string out;
+};
+
+Result sh(const std::string& args, const fs::path& dir) {
+  fs::path log = dir / "cmd.log";
+  std::string cmd = "cd '" + dir.string() + "' && " + std::string(FURROW_BIN) + " " + args + " > '" + log.string() + "' 2>&1";
+  int rc = std::system(cmd.c_str());
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, furrow::test::read_text(log)};
+}
+
+nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(furrow::test::read_text(p)); }
+
+std::string test_plugin() { return std::string(FURROW_TEST_PLUGINS) + "/furrow_test_nodes.so"; }
+
+void copy_tour(const fs::path& to) {
+  fs::path src = fs::path(FURROW_SOURCE_DIR) / "graphs" / "examples";
+  fs::create_directories(to / "lib");
+  fs::copy_file(src / "tour.yaml", to / "tour.yaml");
+  fs::copy_file(src / "lib" / "animated_noise.yaml", to / "lib" / "animated_noise.yaml");
+}
+}  // namespace
+
+TEST(Cli, TourRunsThenRerunsFullyCached) {
+  TempDir d;
+  copy_tour(d.path);
+  auto a = sh("run tour.yaml --out A --cache c -j 2", d.path);
+  ASSERT_EQ(a.code, 0) << a.out;
+  auto b = sh("run tour.yaml --out B --cache c -j 2", d.path);
+  ASSERT_EQ(b.code, 0) << b.out;
+  auto ra = read_json(d.path / "A" / "run.json"), rb = read_json(d.path / "B" / "run.json");
+  ASSERT_GT(rb["nodes"].size(), 5u);
+  for (auto& n : rb["nodes"]) EXPECT_EQ(n["status"], "cached") << n["id"];
+  for (auto& n : ra["nodes"]) EXPECT_EQ(n["status"], "computed") << n["id"];
+  EXPECT_EQ(read_json(d.path / "A" / "metrics.json"), read_json(d.path / "B" / "metrics.json"));
+  EXPECT_TRUE(fs::exists(d.path / "A" / "smooth.sigma=1.0" / "summary.provenance.json"));
+  EXPECT_TRUE(fs::exists(d.path / "A" / "smooth.sigma=4.0" / "detail" / "000003.png"));
+  EXPECT_EQ(ra["graph"]["hash"], rb["graph"]["hash"]);
+  EXPECT_TRUE(ra["libraries"].contains("oneTBB"));
+  EXPECT_NE(b.out.find("cached"), std::string::npos);  // the summary table
+}
+
+TEST(Cli, UnknownNodeTypeInTourFailsValidationWithFileAndLine) {
+  TempDir d;
+  copy_tour(d.path);
+  auto text = furrow::test::read_text(d.path / "tour.yaml");
+  auto pos = text.find("\nnodes:\n") + 8;
+  text.insert(pos, "  mystery:\n    type: map.blurr\n");
+  std::ofstream(d.path / "tour.yaml") << text;
+  int line = 1 + int(std::count(text.begin(), text.begin() + long(pos), '\n'));
+  auto r = sh("validate tour.yaml", d.path);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("tour.yaml:" + std::to_string(line) + ":"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("did you mean 'map.blur'"), std::string::npos) << r.out;
+}
+
+TEST(Cli, ExitCodesForFailureAndUsage) {
+  TempDir d;
+  d.write("fail.yaml", "nodes:\n  bad: {type: test.fail}\n");
+  auto r = sh("run fail.yaml --out o --cache c --plugin " + test_plugin(), d.path);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("node 'bad' failed: deliberate failure"), std::string::npos) << r.out;
+  EXPECT_EQ(read_json(d.path / "o" / "run.json")["nodes"][0]["status"], "failed");
+  EXPECT_EQ(sh("run missing.yaml", d.path).code, 2);
+  EXPECT_EQ(sh("frobnicate", d.path).code, 2);
+  EXPECT_EQ(sh("--help", d.path).code, 0);
+}
+
+TEST(Cli, PluginsGoodAndBad) {
+  TempDir d;
+  auto good = sh("nodes --plugin " + test_plugin(), d.path);
+  EXPECT_EQ(good.code, 0);
+  EXPECT_NE(good.out.find("test.sleep"), std::string::npos);
+  EXPECT_NE(good.out.find("map.blur"), std::string::npos);  // the default plugin folder
+  auto desc = sh("describe map.blur", d.path);
+  EXPECT_EQ(desc.code, 0);
+  EXPECT_NE(desc.out.find("mapops.so"), std::string::npos) << desc.out;
+  EXPECT_NE(desc.out.find("sigma"), std::string::npos);
+  auto abi = sh(std::string("nodes --plugin ") + FURROW_TEST_PLUGINS + "/furrow_wrong_abi.so", d.path);
+  EXPECT_EQ(abi.code, 2);
+  EXPECT_NE(abi.out.find("built for engine ABI 999"), std::string::npos) << abi.out;
+  auto notp = sh(std::string("nodes --plugin ") + FURROW_TEST_PLUGINS + "/furrow_not_a_plugin.so", d.path);
+  EXPECT_EQ(notp.code, 2);
+  EXPECT_NE(notp.out.find("is not a Furrow plugin"), std::string::npos) << notp.out;
+  d.write("junk.so", "not an ELF file");
+  auto junk = sh("nodes --plugin junk.so", d.path);
+  EXPECT_EQ(junk.code, 2);
+  EXPECT_NE(junk.out.find("could not be loaded"), std::string::npos) << junk.out;
+  EXPECT_EQ(sh("describe test.square", d.path).code, 2);  // not loaded without the plugin...
+  std::string cmd = "FURROW_PLUGIN_PATH=" + std::string(FURROW_TEST_PLUGINS) + "/furrow_test_nodes.so";
+  int rc = std::system(("cd '" + d.path.string() + "' && " + cmd + " " + FURROW_BIN + " describe test.square > /dev/null 2>&1").c_str());
+  EXPECT_EQ(WEXITSTATUS(rc), 0);  // ...and loaded through FURROW_PLUGIN_PATH
+}
+
+TEST(Cli, TwoProcessesShareOneCache) {
+  TempDir d;
+  d.write("g.yaml", R"(nodes:
+  t: {type: seq.range, params: {count: 40, step: 0.05}}
+  n: {type: map.noise, foreach: z, in: {z: t.values}, params: {size: 64}}
+  s: {type: map.stats, foreach: map, in: {map: n.map}}
+  g: {type: metrics.gather, in: {frames: s.metrics}}
+outputs:
+  summary: g.metrics
+)");
+  std::string base = "cd '" + d.path.string() + "' && " + FURROW_BIN + " run g.yaml --cache shared -q -j 1 --out ";
+  std::string cmd = "(" + base + "A > a.log 2>&1; echo $? > a.rc) & (" + base + "B > b.log 2>&1; echo $? > b.rc) & wait";
+  ASSERT_EQ(std::system(("bash -c \"" + cmd + "\"").c_str()), 0);
+  EXPECT_EQ(furrow::test::read_text(d.path / "a.rc"), "0\n") << furrow::test::read_text(d.path / "a.log");
+  EXPECT_EQ(furrow::test::read_text(d.path / "b.rc"), "0\n") << furrow::test::read_text(d.path / "b.log");
+  EXPECT_EQ(read_json(d.path / "A" / "metrics.json"), read_json(d.path / "B" / "metrics.json"));
+  auto again = sh("run g.yaml --cache shared --out C", d.path);
+  EXPECT_EQ(again.code, 0);
+  for (auto& n : read_json(d.path / "C" / "run.json")["nodes"]) EXPECT_EQ(n["status"], "cached");
+}
+
+TEST(Cli, SigintStopsThenResumedRunReusesFinishedWork) {
+  TempDir d;
+  d.write("g.yaml", R"(nodes:
+  r: {type: seq.range, params: {count: 60}}
+  s: {type: test.sleep, foreach: x, in: {x: r.values}, params: {seconds: 0.05}}
+  len: {type: seq.length, in: {frames: s.y}}
+outputs:
+  count: len.count
+)");
+  pid_t pid = fork();
+  if (pid == 0) {
+    if (chdir(d.path.c_str()) != 0) _exit(99);
+    int fd = open("first.log", O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    std::string plugin = test_plugin();
+    execl(FURROW_BIN, FURROW_BIN, "run", "g.yaml", "--cache", "c", "--out", "A", "-j", "1", "--plugin", plugin.c_str(),
+          (char*)nullptr);
+    _exit(98);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+  auto t0 = std::chrono::steady_clock::now();
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  double stop_secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(WIFEXITED(status)) << furrow::test::read_text(d.path / "first.log");
+  EXPECT_EQ(WEXITSTATUS(status), 130) << furrow::test::read_text(d.path / "first.log");
+  EXPECT_LT(stop_secs, 10.0);
+  auto first = read_json(d.path / "A" / "run.json");
+  EXPECT_EQ(first["run"]["status"], "interrupted");
+  auto r = sh("run g.yaml --cache c --out B -j 1 --plugin " + test_plugin(), d.path);
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto second = read_json(d.path / "B" / "run.json");
+  for (auto& n : second["nodes"]) {
+    if (n["id"] == "r") EXPECT_EQ(n["status"], "cached");
+    if (n["id"] == "s") {
+      EXPECT_EQ(n["status"], "computed");
+      EXPECT_GT(n["frames_reused"].get<int>(), 5);
+      EXPECT_LT(n["frames_reused"].get<int>(), 60);
+    }
+  }
+  EXPECT_EQ(furrow::test::read_text(d.path / "B" / "count.txt"), "60\n");
+}
+
+TEST(Cli, ExplainDotAndCacheCommands) {
+  TempDir d;
+  d.write("g.yaml", "nodes:\n  n: {type: map.noise, params: {size: 32}}\n  b: {type: map.blur, in: {map: n.map}}\n");
+  EXPECT_EQ(sh("run g.yaml --cache c --out A", d.path).code, 0);
+  auto ex = sh("explain g.yaml --cache c --set b.sigma=3", d.path);
+  EXPECT_EQ(ex.code, 0);
+  EXPECT_NE(ex.out.find("param sigma changed: 1 -> 3"), std::string::npos) << ex.out;
+  EXPECT_NE(ex.out.find("1 of 2 nodes would compute"), std::string::npos) << ex.out;
+  auto dot = sh("dot g.yaml --cache c", d.path);
+  EXPECT_NE(dot.out.find("digraph furrow"), std::string::npos);
+  EXPECT_NE(dot.out.find("\"n\" -> \"b\""), std::string::npos) << dot.out;
+  auto ls = sh("cache ls --cache c", d.path);
+  EXPECT_NE(ls.out.find("2 entries"), std::string::npos) << ls.out;
+  auto du = sh("cache du --cache c", d.path);
+  EXPECT_NE(du.out.find("map.noise"), std::string::npos) << du.out;
+  auto gc = sh("cache gc --max-size 0 --cache c", d.path);
+  EXPECT_NE(gc.out.find("removed 2"), std::string::npos) << gc.out;
+  EXPECT_EQ(sh("cache gc --cache c", d.path).code, 2);
+  EXPECT_EQ(sh("cache clear --cache c", d.path).code, 0);
+  auto again = sh("explain g.yaml --cache c", d.path);
+  EXPECT_NE(again.out.find("never computed"), std::string::npos) << again.out;
+}

@@ -1,0 +1,216 @@
+// Graph files: vars, include, sweep, --set, and every validation error class
+// reported with its file:line:column, all at once.
+#include <gtest/gtest.h>
+
+#include "test_support.h"
+
+using namespace furrow;
+using furrow::test::TempDir;
+
+namespace {
+class Loader : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { test::load_all_nodes(); }
+  TempDir dir;
+
+  // Loads `text`; returns the diagnostics (empty when the graph is valid).
+  std::vector<Diagnostic> errors(const std::string& text, std::vector<std::string> sets = {}) {
+    auto f = dir.write("g.yaml", text);
+    try {
+      LoadOptions o;
+      o.sets = std::move(sets);
+      load_graph(f.string(), o);
+      return {};
+    } catch (const GraphError& e) {
+      return e.diags.items();
+    }
+  }
+  static bool has(const std::vector<Diagnostic>& ds, int line, const std::string& fragment) {
+    for (auto& d : ds)
+      if (d.loc.line == line && d.message.find(fragment) != std::string::npos) return true;
+    std::string all;
+    for (auto& d : ds) all += d.loc.str() + ": " + d.message + "\n";
+    ADD_FAILURE() << "no error at line " << line << " containing '" << fragment << "' in:\n" << all;
+    return false;
+  }
+};
+}  // namespace
+
+TEST_F(Loader, ValidGraphResolvesVarsTypesAndDefaults) {
+  auto f = dir.write("g.yaml", R"(vars:
+  n: 5
+  name: "frames_${n}"
+nodes:
+  r: {type: seq.range, params: {count: "${n}", step: 0.5}}
+  cut: {type: seq.slice, in: {frames: r.values}, params: {stop: 3}}
+outputs:
+  "${name}": cut.frames
+)");
+  GraphDef g = load_graph(f.string());
+  ASSERT_EQ(g.variants.size(), 1u);
+  const auto& v = g.variants[0];
+  EXPECT_EQ(v.nodes.at("r").params.get_int("count"), 5);               // "${n}" keeps its number type
+  EXPECT_EQ(v.nodes.at("r").params.get_float("start"), 0.0);           // default filled in
+  EXPECT_EQ(v.nodes.at("cut").inputs.at("frames").node, "r");
+  ASSERT_EQ(v.outputs.size(), 1u);
+  EXPECT_EQ(v.outputs[0].name, "${name}");
+  EXPECT_EQ(v.vars.at("name"), "frames_5");
+}
+
+TEST_F(Loader, UnknownNodeTypeNamesLineAndSuggests) {
+  auto ds = errors("nodes:\n  a: {type: seq.range}\n  b: {type: seq.rnage}\n");
+  ASSERT_EQ(ds.size(), 1u);
+  EXPECT_TRUE(has(ds, 3, "unknown node type 'seq.rnage' (did you mean 'seq.range'?)"));
+  EXPECT_NE(ds[0].loc.file.find("g.yaml"), std::string::npos);
+}
+
+TEST_F(Loader, UnknownPortAndUnknownNode) {
+  auto ds = errors(R"(nodes:
+  r: {type: seq.range}
+  s: {type: seq.slice, in: {frame: r.values}}
+  t: {type: seq.slice, in: {frames: q.values}}
+  u: {type: seq.slice, in: {frames: r.vals}}
+)");
+  EXPECT_TRUE(has(ds, 3, "no input port 'frame' (did you mean 'frames'?)"));
+  EXPECT_TRUE(has(ds, 3, "required input 'frames'"));
+  EXPECT_TRUE(has(ds, 4, "no node 'q'"));
+  EXPECT_TRUE(has(ds, 5, "has no output 'vals' (did you mean 'values'?)"));
+}
+
+TEST_F(Loader, ParamErrors) {
+  auto ds = errors(R"(nodes:
+  a: {type: seq.range, params: {count: many}}
+  b: {type: seq.range, params: {count: -4}}
+  c: {type: seq.range, params: {cuont: 3}}
+  d: {type: map.noise, params: {size: 2.5}}
+)");
+  EXPECT_TRUE(has(ds, 2, "param 'count' expects an integer, got 'many'"));
+  EXPECT_TRUE(has(ds, 3, "-4 is below the minimum 0"));
+  EXPECT_TRUE(has(ds, 4, "unknown param 'cuont' (did you mean 'count'?)"));
+  EXPECT_TRUE(has(ds, 5, "param 'size' expects an integer"));
+}
+
+TEST_F(Loader, TypeMismatchOnEdge) {
+  auto ds = errors(R"(nodes:
+  noise: {type: map.noise}
+  cut: {type: seq.slice, in: {frames: noise.map}}
+  g: {type: metrics.gather, in: {frames: cut.frames}}
+)");
+  EXPECT_TRUE(has(ds, 3, "expects seq<any>, but noise.map gives float_map"));
+}
+
+TEST_F(Loader, ForeachWrapsTypes) {
+  EXPECT_TRUE(errors(R"(nodes:
+  t: {type: seq.range}
+  n: {type: map.noise, foreach: z, in: {z: t.values}}
+  s: {type: map.stats, foreach: map, in: {map: n.map}}
+  g: {type: metrics.gather, in: {frames: s.metrics}}
+)").empty());
+  auto ds = errors(R"(nodes:
+  t: {type: seq.range}
+  n: {type: map.noise, in: {z: t.values}}
+  m: {type: map.noise, foreach: zz, in: {z: t.values}}
+)");
+  EXPECT_TRUE(has(ds, 3, "expects scalar, but t.values gives seq<scalar>"));
+  EXPECT_TRUE(has(ds, 4, "foreach names no input 'zz'"));
+}
+
+TEST_F(Loader, CycleIsPrinted) {
+  auto ds = errors(R"(nodes:
+  a: {type: test.sleep, in: {x: c.y}}
+  b: {type: test.sleep, in: {x: a.y}}
+  c: {type: test.sleep, in: {x: b.y}}
+)");
+  ASSERT_FALSE(ds.empty());
+  bool found = false;
+  for (auto& d : ds)
+    if (d.message.find("cycle:") != std::string::npos) {
+      found = true;
+      bool rotation = d.message.find("a -> b -> c -> a") != std::string::npos ||
+                      d.message.find("b -> c -> a -> b") != std::string::npos ||
+                      d.message.find("c -> a -> b -> c") != std::string::npos;
+      EXPECT_TRUE(rotation) << d.message;
+    }
+  EXPECT_TRUE(found);
+}
+
+TEST_F(Loader, UnresolvedVarAndMissingInclude) {
+  auto ds = errors(R"(vars: {n: 3}
+include:
+  sub: {file: nowhere.yaml}
+nodes:
+  r: {type: seq.range, params: {count: "${m}"}}
+)");
+  EXPECT_TRUE(has(ds, 3, "nowhere.yaml' not found"));
+  EXPECT_TRUE(has(ds, 5, "unresolved variable '${m}'"));
+}
+
+TEST_F(Loader, AllErrorsReportedAtOnce) {
+  auto ds = errors(R"(nodes:
+  a: {type: nosuch}
+  b: {type: seq.range, params: {count: x}}
+  c: {type: seq.slice}
+  d: {type: seq.range, bogus: 1}
+)");
+  EXPECT_EQ(ds.size(), 4u);
+}
+
+TEST_F(Loader, YamlSyntaxErrorHasLine) {
+  auto ds = errors("nodes:\n  a: {type: seq.range\n  b: [\n");
+  ASSERT_EQ(ds.size(), 1u);
+  EXPECT_GT(ds[0].loc.line, 0);
+  EXPECT_NE(ds[0].message.find("YAML syntax"), std::string::npos);
+}
+
+TEST_F(Loader, IncludePrefixesNodesAndTakesVarsAndConnections) {
+  dir.write("lib/sub.yaml", R"(vars: {count: 2}
+nodes:
+  r: {type: seq.range, params: {count: "${count}"}}
+  cut: {type: seq.slice, params: {stop: 1}}
+)");
+  auto f = dir.write("g.yaml", R"(vars: {k: 7}
+include:
+  sub:
+    file: lib/sub.yaml
+    vars: {count: "${k}"}
+    in: {cut.frames: sub/r.values}
+nodes:
+  len: {type: seq.length, in: {frames: sub/cut.frames}}
+)");
+  GraphDef g = load_graph(f.string());
+  const auto& v = g.variants[0];
+  EXPECT_EQ(v.nodes.at("sub/r").params.get_int("count"), 7);
+  EXPECT_EQ(v.nodes.at("sub/cut").inputs.at("frames").node, "sub/r");
+  EXPECT_EQ(v.nodes.at("len").inputs.at("frames").node, "sub/cut");
+}
+
+TEST_F(Loader, SweepGridAndZipMakeVariants) {
+  auto f = dir.write("g.yaml", R"(vars: {n: 4, seed: 1}
+nodes:
+  r: {type: seq.range, params: {count: "${n}"}}
+  s: {type: seq.slice, in: {frames: r.values}}
+sweep:
+  grid: {s.stop: [1, 2, 3]}
+  zip: {n: [4, 5], seed: [1, 2]}
+)");
+  GraphDef g = load_graph(f.string());
+  ASSERT_EQ(g.variants.size(), 6u);
+  EXPECT_EQ(g.variants[0].label, "s.stop=1,n=4,seed=1");
+  Plan p = make_plan(g);
+  // r depends only on n: two distinct r nodes; s differs in all six variants.
+  int r = 0, s = 0;
+  for (auto& n : p.nodes) (n.graph_id == "r" ? r : s)++;
+  EXPECT_EQ(r, 2);
+  EXPECT_EQ(s, 6);
+}
+
+TEST_F(Loader, SetOverridesVarsAndParamsAndReportsUnknownNames) {
+  auto f = dir.write("g.yaml", "vars: {n: 4}\nnodes:\n  r: {type: seq.range, params: {count: \"${n}\"}}\n");
+  LoadOptions o;
+  o.sets = {"n=9", "r.step=0.25"};
+  GraphDef g = load_graph(f.string(), o);
+  EXPECT_EQ(g.variants[0].nodes.at("r").params.get_int("count"), 9);
+  EXPECT_EQ(g.variants[0].nodes.at("r").params.get_float("step"), 0.25);
+  auto ds = errors("vars: {n: 4}\nnodes:\n  r: {type: seq.range}\n", {"m=1", "q.step=2", "r.count=abc"});
+  EXPECT_EQ(ds.size(), 3u);
+}

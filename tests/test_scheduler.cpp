@@ -1,0 +1,244 @@
+// The scheduler and cache, in-process: reuse, selective recompute, corrupt
+// entries, failures, cancellation, sweeps, foreach order and determinism.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "graph/types/basic.h"
+#include "graph/types/float_map.h"
+#include "graph/types/sequence.h"
+#include "test_support.h"
+
+using namespace furrow;
+using furrow::test::GraphRun;
+using furrow::test::TempDir;
+namespace fs = std::filesystem;
+
+namespace {
+class Scheduler : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { test::load_all_nodes(); }
+  TempDir dir;
+  fs::path cache() const { return dir.path / "cache"; }
+  size_t lines(const std::string& file) const {
+    std::string t = test::read_text(dir.path / file);
+    return size_t(std::count(t.begin(), t.end(), '\n'));
+  }
+};
+
+const char* kChain = R"(nodes:
+  r: {type: seq.range, params: {count: 12}}
+  sq: {type: test.square, foreach: x, in: {x: r.values}, params: {offset: 1}}
+  len: {type: seq.length, in: {frames: sq.y}}
+  other: {type: map.noise, params: {size: 16}}
+  blur: {type: map.blur, in: {map: other.map}}
+)";
+}  // namespace
+
+TEST_F(Scheduler, SecondRunComputesNothing) {
+  auto g = dir.write("g.yaml", kChain);
+  GraphRun first(g, cache());
+  EXPECT_EQ(first.count(NodeStatus::Computed), 5u);
+  GraphRun second(g, cache());
+  EXPECT_EQ(second.count(NodeStatus::Computed), 0u);
+  EXPECT_EQ(second.count(NodeStatus::Cached), 5u);
+  EXPECT_EQ(value_cast<Int>(second.value("len", "count"))->value, 12);
+}
+
+TEST_F(Scheduler, ChangingOneParamRecomputesExactlyItsDownstream) {
+  auto g = dir.write("g.yaml", kChain);
+  GraphRun first(g, cache());
+  GraphRun changed(g, cache(), {}, {"sq.offset=2"});
+  EXPECT_EQ(changed.status("r"), NodeStatus::Cached);
+  EXPECT_EQ(changed.status("sq"), NodeStatus::Computed);
+  EXPECT_EQ(changed.status("len"), NodeStatus::Computed);
+  EXPECT_EQ(changed.status("other"), NodeStatus::Cached);
+  EXPECT_EQ(changed.status("blur"), NodeStatus::Cached);
+  EXPECT_EQ(changed.count(NodeStatus::Computed), 2u);
+  auto y = value_cast<Sequence>(changed.value("sq", "y"));
+  EXPECT_EQ(value_cast<Scalar>(y->at(3))->value, 3.0 * 3.0 + 2);
+}
+
+TEST_F(Scheduler, CorruptEntryIsDetectedAndRecomputedWithSameResult) {
+  auto g = dir.write("g.yaml", kChain);
+  Key key;
+  Key content;
+  {
+    GraphRun first(g, cache());
+    auto i = first.index("blur");
+    key = first.plan.nodes[i].out_keys.at("map");
+    content = first.value("blur", "map")->content_key();
+  }
+  fs::path entry = DiskCache(cache()).entry_path(key);
+  {  // flip one payload byte: header and size still look fine
+    std::fstream f(entry, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(std::streamoff(fs::file_size(entry) / 2));
+    f.put('\x5a');
+  }
+  GraphRun second(g, cache());
+  EXPECT_EQ(second.value("blur", "map")->content_key(), content);
+  ASSERT_FALSE(second.reporter.warnings.empty());
+  EXPECT_NE(second.reporter.warnings[0].find("corrupt"), std::string::npos);
+  EXPECT_EQ(second.status("blur"), NodeStatus::Computed);
+
+  fs::resize_file(entry, fs::file_size(entry) - 10);  // truncated
+  GraphRun third(g, cache());
+  EXPECT_EQ(third.status("blur"), NodeStatus::Computed);
+  EXPECT_EQ(third.status("other"), NodeStatus::Cached);
+  EXPECT_EQ(third.value("blur", "map")->content_key(), content);
+}
+
+TEST_F(Scheduler, FailureNamesNodeSkipsDependentsAndStopsTheRun) {
+  auto g = dir.write("g.yaml", R"(nodes:
+  bad: {type: test.fail}
+  after: {type: test.sleep, in: {x: bad.y}, params: {seconds: 0}}
+  slow: {type: test.sleep, params: {seconds: 20}}
+)");
+  auto t0 = std::chrono::steady_clock::now();
+  RunOptions o;
+  o.jobs = 2;
+  GraphRun run(g, cache(), o);
+  double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(run.status("bad"), NodeStatus::Failed);
+  EXPECT_NE(run.exec->results()[run.index("bad")].error.find("deliberate failure"), std::string::npos);
+  EXPECT_EQ(run.status("after"), NodeStatus::Skipped);
+  EXPECT_EQ(run.status("slow"), NodeStatus::Skipped);  // cancelled, not run to the end
+  EXPECT_LT(secs, 15.0) << "the slow node should have been cancelled";
+}
+
+TEST_F(Scheduler, KeepGoingFinishesIndependentBranches) {
+  auto g = dir.write("g.yaml", R"(nodes:
+  bad: {type: test.fail}
+  after: {type: test.sleep, in: {x: bad.y}, params: {seconds: 0}}
+  slow: {type: test.sleep, params: {seconds: 0.3}}
+)");
+  RunOptions o;
+  o.keep_going = true;
+  GraphRun run(g, cache(), o);
+  EXPECT_EQ(run.status("bad"), NodeStatus::Failed);
+  EXPECT_EQ(run.status("after"), NodeStatus::Skipped);
+  EXPECT_EQ(run.status("slow"), NodeStatus::Computed);
+}
+
+TEST_F(Scheduler, InterruptStopsSlowNodeAndLeavesNoEntry) {
+  auto g = dir.write("g.yaml", "nodes:\n  slow: {type: test.sleep, params: {seconds: 30}}\n  next: {type: test.sleep, in: {x: slow.y}}\n");
+  std::atomic<bool> interrupt{false};
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    interrupt = true;
+  });
+  RunOptions o;
+  o.interrupt = &interrupt;
+  auto t0 = std::chrono::steady_clock::now();
+  GraphRun run(g, cache(), o);
+  stopper.join();
+  double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(run.status("slow"), NodeStatus::Skipped);
+  EXPECT_EQ(run.status("next"), NodeStatus::Skipped);
+  EXPECT_LT(secs, 15.0);
+  EXPECT_FALSE(run.cache->contains(run.plan.nodes[run.index("slow")].out_keys.at("y")));
+  size_t leftovers = 0;
+  for (auto& e : fs::directory_iterator(cache() / "tmp")) leftovers += e.is_regular_file();
+  EXPECT_EQ(leftovers, 0u);
+}
+
+TEST_F(Scheduler, ForeachOver200FramesEqualsSequentialLoopInOrder) {
+  auto g = dir.write("g.yaml", R"(nodes:
+  r: {type: seq.range, params: {count: 200, start: -3, step: 0.37}}
+  sq: {type: test.square, foreach: x, in: {x: r.values}, params: {offset: 0.5}}
+)");
+  RunOptions o;
+  o.jobs = 2;
+  o.frames_in_flight = 3;
+  GraphRun run(g, cache(), o);
+  auto y = value_cast<Sequence>(run.value("sq", "y"));
+  ASSERT_EQ(y->size(), 200u);
+  for (size_t i = 0; i < 200; ++i) {
+    double x = -3 + 0.37 * double(i);
+    EXPECT_DOUBLE_EQ(value_cast<Scalar>(y->at(i))->value, x * x + 0.5) << "frame " << i;
+  }
+  EXPECT_EQ(run.exec->results()[run.index("sq")].frames, 200u);
+}
+
+TEST_F(Scheduler, ForeachFailureNamesTheFrameAndKeepsFinishedFrames) {
+  auto g = dir.write("g.yaml", R"(nodes:
+  r: {type: seq.range, params: {count: 40}}
+  sq: {type: test.square, foreach: x, in: {x: r.values}, params: {log: ")" + (dir.path / "calls.txt").string() + R"("}}
+  f: {type: test.fail, foreach: x, in: {x: sq.y}, params: {frame: 17}}
+)");
+  RunOptions o;
+  o.jobs = 1;
+  GraphRun run(g, cache(), o);
+  EXPECT_EQ(run.status("f"), NodeStatus::Failed);
+  EXPECT_NE(run.exec->results()[run.index("f")].error.find("frame 17"), std::string::npos);
+  EXPECT_EQ(lines("calls.txt"), 40u);
+  GraphRun again(g, cache(), o);  // sq is cached whole; f fails again at frame 17
+  EXPECT_EQ(again.status("sq"), NodeStatus::Cached);
+  EXPECT_EQ(lines("calls.txt"), 40u);
+}
+
+TEST_F(Scheduler, SweepComputesSharedUpstreamOnce) {
+  std::string log = (dir.path / "calls.txt").string();
+  auto g = dir.write("g.yaml", R"(nodes:
+  r: {type: seq.range, params: {count: 5}}
+  up: {type: test.square, foreach: x, in: {x: r.values}, params: {log: ")" + log + R"("}}
+  down: {type: test.square, foreach: x, in: {x: up.y}}
+sweep:
+  grid: {down.offset: [0, 1, 2]}
+)");
+  GraphRun run(g, cache());
+  EXPECT_EQ(run.plan.nodes.size(), 5u);  // r, up, and three downs
+  EXPECT_EQ(lines("calls.txt"), 5u);     // up ran once per frame, not once per variant
+  EXPECT_EQ(run.count(NodeStatus::Computed), 5u);
+}
+
+TEST_F(Scheduler, SameGraphSameSeedIdenticalOutputs) {
+  auto g = dir.write("g.yaml", R"(nodes:
+  t: {type: seq.range, params: {count: 6, step: 0.1}}
+  n: {type: map.noise, foreach: z, in: {z: t.values}, params: {size: 32, seed: 11}}
+  b: {type: map.blur, foreach: map, in: {map: n.map}, params: {sigma: 1.5}}
+)");
+  RunOptions o;
+  o.jobs = 2;
+  GraphRun a(g, dir.path / "c1", o), b(g, dir.path / "c2", o);
+  EXPECT_EQ(a.value("b", "map")->content_key(), b.value("b", "map")->content_key());
+  GraphRun c(g, dir.path / "c3", o, {"n.seed=12"});
+  EXPECT_NE(a.value("b", "map")->content_key(), c.value("b", "map")->content_key());
+}
+
+TEST_F(Scheduler, TinyMemoryLimitStillGivesCorrectValues) {
+  auto g = dir.write("g.yaml", kChain);
+  RunOptions o;
+  o.mem_limit = 1;  // nothing fits: every value is re-read from disk
+  GraphRun run(g, cache(), o);
+  EXPECT_EQ(value_cast<Int>(run.value("len", "count"))->value, 12);
+  EXPECT_EQ(run.exec->memory().bytes(), 0u);
+}
+
+TEST_F(Scheduler, InterruptedForeachResumesFromFinishedFrames) {
+  std::string log = (dir.path / "calls.txt").string();
+  auto g = dir.write("g.yaml", R"(nodes:
+  r: {type: seq.range, params: {count: 30}}
+  s: {type: test.sleep, foreach: x, in: {x: r.values}, params: {seconds: 0.05, log: ")" + log + R"("}}
+)");
+  std::atomic<bool> interrupt{false};
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    interrupt = true;
+  });
+  RunOptions o;
+  o.jobs = 1;
+  o.interrupt = &interrupt;
+  GraphRun first(g, cache(), o);
+  stopper.join();
+  ASSERT_EQ(first.status("s"), NodeStatus::Skipped);
+  size_t done_before = lines("calls.txt");
+  ASSERT_GT(done_before, 0u);
+  ASSERT_LT(done_before, 30u);
+  GraphRun second(g, cache());
+  EXPECT_EQ(second.status("s"), NodeStatus::Computed);
+  auto r = second.exec->results()[second.index("s")];
+  EXPECT_GE(r.frames_cached, done_before - 1);  // the frame in flight at the interrupt may be redone
+  EXPECT_LE(lines("calls.txt"), 30u + 1);
+}

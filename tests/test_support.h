@@ -1,0 +1,92 @@
+#pragma once
+// Helpers shared by the engine tests: temporary folders, graph files, and an
+// in-process run that returns per-node statuses.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <string>
+
+#include "graph/cache.h"
+#include "graph/graph_def.h"
+#include "graph/plan.h"
+#include "graph/plugin.h"
+#include "graph/scheduler.h"
+#include "nodes/builtin_module.h"
+
+namespace furrow::test {
+
+namespace fs = std::filesystem;
+
+inline void load_all_nodes() {
+  builtin_registry();
+  load_plugins({std::string(FURROW_TEST_PLUGINS) + "/furrow_test_nodes.so"});
+}
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    std::random_device rd;
+    path = fs::temp_directory_path() / ("furrow-test-" + std::to_string(::getpid()) + "-" + std::to_string(rd()));
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  fs::path write(const std::string& name, const std::string& text) const {
+    fs::path p = path / name;
+    fs::create_directories(p.parent_path());
+    std::ofstream(p) << text;
+    return p;
+  }
+};
+
+inline std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+class SilentReporter : public Reporter {
+ public:
+  std::vector<std::string> warnings;
+  void message(bool warning, const std::string& m) override {
+    if (warning) warnings.push_back(m);
+  }
+};
+
+// Runs a graph in-process; keeps everything alive for inspection.
+struct GraphRun {
+  GraphDef graph;
+  Plan plan;
+  SilentReporter reporter;
+  std::unique_ptr<DiskCache> cache;
+  std::unique_ptr<Executor> exec;
+
+  GraphRun(const fs::path& file, const fs::path& cache_dir, RunOptions opts = {}, std::vector<std::string> sets = {}) {
+    LoadOptions lo;
+    lo.sets = std::move(sets);
+    graph = load_graph(file.string(), lo);
+    plan = make_plan(graph);
+    cache = std::make_unique<DiskCache>(cache_dir, [this](const std::string& m) { reporter.warnings.push_back(m); });
+    exec = std::make_unique<Executor>(plan, *cache, opts, reporter);
+    exec->run();
+  }
+  size_t count(NodeStatus s) const {
+    size_t n = 0;
+    for (auto& r : exec->results()) n += r.status == s;
+    return n;
+  }
+  size_t index(const std::string& id) const {
+    for (size_t i = 0; i < plan.nodes.size(); ++i)
+      if (plan.nodes[i].id == id) return i;
+    throw std::runtime_error("no plan node " + id);
+  }
+  NodeStatus status(const std::string& id) const { return exec->results()[index(id)].status; }
+  ValuePtr value(const std::string& id, const std::string& port) { return exec->get(index(id), port); }
+};
+
+}  // namespace furrow::test

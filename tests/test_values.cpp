@@ -1,0 +1,171 @@
+// Value types: content hashing, versioned serialization round trips, exports.
+#include <gtest/gtest.h>
+
+#include "graph/npy.h"
+#include "graph/registry.h"
+#include "graph/types/basic.h"
+#include "graph/types/float_map.h"
+#include "graph/types/matrix.h"
+#include "graph/types/mesh.h"
+#include "graph/types/metrics.h"
+#include "graph/types/model.h"
+#include "graph/types/sequence.h"
+#include "test_support.h"
+
+using namespace furrow;
+
+namespace {
+ValuePtr round_trip(const Value& v) {
+  BinaryWriter w;
+  v.serialize(w);
+  BinaryReader r(w.data());
+  auto& reg = Registry::global();
+  ValuePtr back = reg.deserialize(v.type_name(), reg.value_type_version(v.type_name()), r);
+  EXPECT_TRUE(r.at_end());
+  return back;
+}
+
+std::shared_ptr<Mesh> two_triangles_with_seam() {
+  auto m = std::make_shared<Mesh>();
+  auto& t = m->mesh;
+  auto a = t.add_vertex({0, 0, 0}), b = t.add_vertex({1, 0, 0}), c = t.add_vertex({1, 1, 0}), d = t.add_vertex({0, 1, 0.5});
+  t.add_face(a, b, c);
+  t.add_face(a, c, d);
+  t.request_halfedge_texcoords2D();
+  // The shared edge a-c gets different UVs in the two faces: a seam.
+  double u = 0;
+  for (auto f : t.faces())
+    for (auto h : t.fh_range(f)) {
+      u += 0.1;
+      t.set_texcoord2D(h, TriMesh::TexCoord2D(u, 1 - u));
+    }
+  auto disp = m->add_scalar_property("displacement");
+  for (auto v : t.vertices()) t.property(disp, v) = 0.01 * v.idx();
+  auto off = m->add_vector_property("offset");
+  for (auto v : t.vertices()) t.property(off, v) = OpenMesh::Vec3d(v.idx(), -v.idx(), 2.0);
+  return m;
+}
+}  // namespace
+
+TEST(Hash, LengthPrefixingSeparatesFields) {
+  Hasher a, b;
+  a.add("ab").add("c");
+  b.add("a").add("bc");
+  EXPECT_NE(a.digest(), b.digest());
+  Hasher z1, z2;
+  z1.add(0.0);
+  z2.add(-0.0);
+  EXPECT_EQ(z1.digest(), z2.digest());
+  Key k = a.digest();
+  EXPECT_EQ(Key::from_hex(k.hex()), k);
+  EXPECT_THROW(Key::from_hex("xyz"), std::invalid_argument);
+}
+
+TEST(Values, ScalarsStringsMatricesRoundTrip) {
+  Scalar s(3.25);
+  EXPECT_EQ(value_cast<Scalar>(round_trip(s))->value, 3.25);
+  String str("wrinkles");
+  EXPECT_EQ(value_cast<String>(round_trip(str))->value, "wrinkles");
+  Eigen::MatrixXd m(2, 3);
+  m << 1, 2, 3, 4, 5, 6;
+  Matrix mat(m);
+  auto back = value_cast<Matrix>(round_trip(mat));
+  EXPECT_EQ(back->value, m);
+  EXPECT_EQ(back->content_key(), mat.content_key());
+  Matrix other(m * 2);
+  EXPECT_NE(other.content_key(), mat.content_key());
+}
+
+TEST(Values, FloatMapRoundTripWithMask) {
+  FloatMap fm(4, 5, 2);
+  for (size_t i = 0; i < fm.data.size(); ++i) fm.data[i] = float(i) * 0.5f - 3;
+  fm.mask.assign(20, 1);
+  fm.mask[7] = 0;
+  auto back = value_cast<FloatMap>(round_trip(fm));
+  EXPECT_EQ(back->data, fm.data);
+  EXPECT_EQ(back->mask, fm.mask);
+  EXPECT_EQ(back->content_key(), fm.content_key());
+  EXPECT_FALSE(back->valid(1, 2));
+}
+
+TEST(Values, MeshRoundTripKeepsSeamsAndProperties) {
+  auto m = two_triangles_with_seam();
+  auto back = value_cast<Mesh>(round_trip(*m));
+  ASSERT_EQ(back->mesh.n_vertices(), 4u);
+  ASSERT_EQ(back->mesh.n_faces(), 2u);
+  ASSERT_TRUE(back->has_uvs());
+  std::vector<double> uv1, uv2;
+  for (auto f : m->mesh.faces())
+    for (auto h : m->mesh.fh_range(f)) uv1.push_back(m->mesh.texcoord2D(h)[0]);
+  for (auto f : back->mesh.faces())
+    for (auto h : back->mesh.fh_range(f)) uv2.push_back(back->mesh.texcoord2D(h)[0]);
+  EXPECT_EQ(uv1, uv2);
+  auto h = back->scalar_props.at("displacement");
+  EXPECT_DOUBLE_EQ(back->mesh.property(h, TriMesh::VertexHandle(3)), 0.03);
+  auto vh = back->vector_props.at("offset");
+  EXPECT_EQ(back->mesh.property(vh, TriMesh::VertexHandle(2)), OpenMesh::Vec3d(2, -2, 2));
+  EXPECT_EQ(back->content_key(), m->content_key());
+}
+
+TEST(Values, SequenceMetricsTableModelRoundTrip) {
+  Sequence seq("scalar", {std::make_shared<Scalar>(1), std::make_shared<Scalar>(2)}, {0.0, 0.1});
+  auto sb = value_cast<Sequence>(round_trip(seq));
+  ASSERT_EQ(sb->size(), 2u);
+  EXPECT_EQ(sb->item<Scalar>(1)->value, 2);
+  EXPECT_EQ(sb->times, seq.times);
+  EXPECT_EQ(sb->type_name(), "seq<scalar>");
+
+  Metrics m;
+  m.set("rms", 0.5);
+  m.set("frames", 10);
+  auto mb = value_cast<Metrics>(round_trip(m));
+  EXPECT_EQ(mb->values, m.values);
+
+  Table t;
+  t.columns = {"model", "mean"};
+  t.rows = {{std::string("VAE"), 5.43}, {std::string("WEN"), 5.81}};
+  auto tb = value_cast<Table>(round_trip(t));
+  EXPECT_EQ(tb->to_csv(), t.to_csv());
+  EXPECT_NE(t.to_markdown().find("| VAE | 5.43 |"), std::string::npos);
+
+  Model model;
+  model.kind = "vae";
+  model.metadata["latent"] = "128";
+  model.bytes = std::string("\0\1\2binary", 9);
+  auto mdb = value_cast<Model>(round_trip(model));
+  EXPECT_EQ(mdb->bytes, model.bytes);
+  EXPECT_EQ(mdb->metadata, model.metadata);
+}
+
+TEST(Values, TruncatedPayloadThrowsCorruptData) {
+  FloatMap fm(8, 8, 1, 1.f);
+  BinaryWriter w;
+  fm.serialize(w);
+  std::string cut = w.data().substr(0, w.data().size() / 2);
+  BinaryReader r(cut);
+  EXPECT_THROW(Registry::global().deserialize("float_map", 1, r), CorruptData);
+}
+
+TEST(Values, ExportsWriteReadableFiles) {
+  test::TempDir dir;
+  FloatMap fm(3, 4, 1);
+  for (size_t i = 0; i < fm.data.size(); ++i) fm.data[i] = float(i) - 5;
+  auto files = fm.export_to(dir.path / "map");
+  ASSERT_EQ(files.size(), 2u);  // .npy and .png
+  auto arr = read_npy(dir.path / "map.npy");
+  EXPECT_EQ(arr.shape, (std::vector<size_t>{3, 4}));
+  EXPECT_EQ(arr.data[11], 6.0);
+  EXPECT_TRUE(std::filesystem::file_size(dir.path / "map.png") > 0);
+
+  auto mesh = two_triangles_with_seam();
+  mesh->export_to(dir.path / "m");
+  std::string obj = test::read_text(dir.path / "m.obj");
+  EXPECT_NE(obj.find("f 1/1 2/2 3/3"), std::string::npos);
+  EXPECT_NE(obj.find("vt "), std::string::npos);
+
+  Metrics m;
+  m.set("a", 1.5);
+  m.export_to(dir.path / "m");
+  EXPECT_NE(test::read_text(dir.path / "m.json").find("\"a\": 1.5"), std::string::npos);
+  EXPECT_THROW(fm.export_to(dir.path / "x.jpg"), std::runtime_error);
+}
