@@ -1,1 +1,6 @@
-# benchmarks added below
+# `make bench`: engine overhead per node call and per foreach frame, and the
+# speed-up of a CPU-bound foreach at --jobs 2 over --jobs 1.
+add_executable(furrow-bench-engine engine_bench.cpp)
+target_link_libraries(furrow-bench-engine PRIVATE furrow_nodes furrow_graph)
+target_compile_definitions(furrow-bench-engine PRIVATE FURROW_TEST_PLUGINS="${CMAKE_BINARY_DIR}/test-plugins")
+add_dependencies(furrow-bench-engine furrow_test_nodes mapops)

@@ -55,7 +55,7 @@ class ConsoleReporter final : public Reporter {
     if (!tty_ && !quiet_) {
       // Plain logs: at most one progress line per node every 5 s, plus the last one.
       auto now = std::chrono::steady_clock::now();
-      if (done >= total || now - b.last_line > std::chrono::seconds(5)) {
+      if (done > 0 && (done >= total || now - b.last_line > std::chrono::seconds(5))) {
         b.last_line = now;
         line(fmt::format("{}: {:.0f}/{:.0f} {}", plan_.nodes[n].id, done, total, msg));
       }
