@@ -68,24 +68,7 @@ void DiskCache::write_entry(const Key& k, const std::string& type, uint32_t type
   uint64_t sum = checksum64(body.data() + 16, body.size() - 16);
   body.append(reinterpret_cast<const char*>(&sum), 8);
 
-  fs::path dest = entry_path(k);
-  fs::create_directories(dest.parent_path());
-  static std::atomic<uint64_t> counter{0};
-  fs::path tmp = root_ / "tmp" / fmt::format("{}.{}.{}", k.hex(), ::getpid(), counter++);
-  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw std::runtime_error(fmt::format("cache: cannot write {}", tmp.string()));
-  size_t off = 0;
-  while (off < body.size()) {
-    ssize_t n = ::write(fd, body.data() + off, body.size() - off);
-    if (n < 0) {
-      ::close(fd);
-      fs::remove(tmp);
-      throw std::runtime_error(fmt::format("cache: write failed for {} (disk full?)", tmp.string()));
-    }
-    off += size_t(n);
-  }
-  ::close(fd);
-  fs::rename(tmp, dest);  // atomic: readers see the old entry, none, or the whole new one
+  write_file_atomic(entry_path(k), body, root_ / "tmp");
 }
 
 void DiskCache::store(const Key& k, const Value& v, const std::string& node_type, const std::string& node_id) const {

@@ -17,11 +17,11 @@ std::filesystem::path with_default_extension(const std::filesystem::path& path, 
   return p;
 }
 
-void write_file_atomic(const std::filesystem::path& path, std::string_view bytes) {
+void write_file_atomic(const std::filesystem::path& path, std::string_view bytes, const std::filesystem::path& tmp_dir) {
   namespace fs = std::filesystem;
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
   static std::atomic<uint64_t> counter{0};
-  auto tmp = path;
+  auto tmp = tmp_dir.empty() ? path : tmp_dir / path.filename();
   tmp += ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
   {
     int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -32,7 +32,7 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view bytes
       if (n < 0) {
         ::close(fd);
         fs::remove(tmp);
-        throw std::runtime_error("write failed for " + path.string());
+        throw std::runtime_error("write failed for " + path.string() + " (disk full?)");
       }
       off += static_cast<size_t>(n);
     }

@@ -54,8 +54,11 @@ struct ValueTypeInfo {
 // Appends `suffix` as the extension when `path` has none.
 std::filesystem::path with_default_extension(const std::filesystem::path& path, const std::string& ext);
 
-// Writes `bytes` to `path` atomically (temporary file in the same folder, then rename).
-void write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
+// Writes `bytes` to `path` atomically: a temporary file (in `tmp_dir`, default
+// the same folder; it must be on the same filesystem), then rename(2), so a
+// reader sees the old file, none, or the whole new one.
+void write_file_atomic(const std::filesystem::path& path, std::string_view bytes,
+                       const std::filesystem::path& tmp_dir = {});
 
 template <class T>
 std::shared_ptr<const T> value_cast(const ValuePtr& v) {
