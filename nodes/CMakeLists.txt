@@ -2,6 +2,7 @@
 # (no engine dependency) and a thin node adapter; the adapters are collected
 # into one shared library, furrow_nodes, that the runner and tests link.
 add_subdirectory(noise)
+add_subdirectory(mesh_io)
 
 add_library(furrow_nodes SHARED
   builtin_module.cpp

@@ -2,22 +2,13 @@
 // Triangle meshes on OpenMesh, double precision, with per-corner UVs (halfedge
 // texture coordinates, so UV seams survive) and named per-vertex properties
 // held as OpenMesh property handles.
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <map>
 #include <string>
 
+#include "graph/types/tri_mesh.h"
 #include "graph/value.h"
 
 namespace furrow {
-
-struct MeshTraits : OpenMesh::DefaultTraits {
-  typedef OpenMesh::Vec3d Point;
-  typedef OpenMesh::Vec3d Normal;
-  typedef OpenMesh::Vec2d TexCoord2D;
-  VertexAttributes(OpenMesh::Attributes::Normal);
-  FaceAttributes(OpenMesh::Attributes::Normal);
-};
-using TriMesh = OpenMesh::TriMesh_ArrayKernelT<MeshTraits>;
 
 struct Mesh final : Value {
   TriMesh mesh;
