@@ -8,6 +8,7 @@
 
 #include "graph/types/mesh.h"
 #include "nodes/mesh_io/obj_reader.h"
+#include "test_meshes.h"
 #include "test_support.h"
 
 using namespace furrow;
@@ -32,19 +33,9 @@ std::string error_of(const fs::path& p, ObjReadOptions o = {}) {
 
 TEST(ObjReader, RoundTripKeepsPositionsAndSeamUVs) {
   TempDir d;
-  Mesh m;
-  auto& t = m.mesh;
-  auto a = t.add_vertex({0, 0, 0}), b = t.add_vertex({1, 0, 0}), c = t.add_vertex({1, 1, 0}), e = t.add_vertex({0, 1, 0.25});
-  t.add_face(a, b, c);
-  t.add_face(a, c, e);
-  t.request_halfedge_texcoords2D();
-  double u = 0;
-  for (auto f : t.faces())
-    for (auto h : t.fh_range(f)) {
-      u += 0.125;  // every corner distinct: a and c carry two UVs each (a seam)
-      t.set_texcoord2D(h, TriMesh::TexCoord2D(u, 1 - u));
-    }
-  m.export_to(d.path / "seam.obj");
+  auto mesh = test::two_triangles_with_seam(false);
+  const TriMesh& t = mesh->mesh;
+  mesh->export_to(d.path / "seam.obj");
   ObjReport rep;
   TriMesh back = read_obj(d.path / "seam.obj", {}, &rep);
   ASSERT_EQ(back.n_vertices(), 4u);

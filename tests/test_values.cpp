@@ -10,6 +10,7 @@
 #include "graph/types/metrics.h"
 #include "graph/types/model.h"
 #include "graph/types/sequence.h"
+#include "test_meshes.h"
 #include "test_support.h"
 
 using namespace furrow;
@@ -25,26 +26,6 @@ ValuePtr round_trip(const Value& v) {
   return back;
 }
 
-std::shared_ptr<Mesh> two_triangles_with_seam() {
-  auto m = std::make_shared<Mesh>();
-  auto& t = m->mesh;
-  auto a = t.add_vertex({0, 0, 0}), b = t.add_vertex({1, 0, 0}), c = t.add_vertex({1, 1, 0}), d = t.add_vertex({0, 1, 0.5});
-  t.add_face(a, b, c);
-  t.add_face(a, c, d);
-  t.request_halfedge_texcoords2D();
-  // The shared edge a-c gets different UVs in the two faces: a seam.
-  double u = 0;
-  for (auto f : t.faces())
-    for (auto h : t.fh_range(f)) {
-      u += 0.1;
-      t.set_texcoord2D(h, TriMesh::TexCoord2D(u, 1 - u));
-    }
-  auto disp = m->add_scalar_property("displacement");
-  for (auto v : t.vertices()) t.property(disp, v) = 0.01 * v.idx();
-  auto off = m->add_vector_property("offset");
-  for (auto v : t.vertices()) t.property(off, v) = OpenMesh::Vec3d(v.idx(), -v.idx(), 2.0);
-  return m;
-}
 }  // namespace
 
 TEST(Hash, LengthPrefixingSeparatesFields) {
@@ -89,7 +70,7 @@ TEST(Values, FloatMapRoundTripWithMask) {
 }
 
 TEST(Values, MeshRoundTripKeepsSeamsAndProperties) {
-  auto m = two_triangles_with_seam();
+  auto m = test::two_triangles_with_seam();
   auto back = value_cast<Mesh>(round_trip(*m));
   ASSERT_EQ(back->mesh.n_vertices(), 4u);
   ASSERT_EQ(back->mesh.n_faces(), 2u);
@@ -157,7 +138,7 @@ TEST(Values, ExportsWriteReadableFiles) {
   EXPECT_EQ(arr.data[11], 6.0);
   EXPECT_TRUE(std::filesystem::file_size(dir.path / "map.png") > 0);
 
-  auto mesh = two_triangles_with_seam();
+  auto mesh = test::two_triangles_with_seam();
   mesh->export_to(dir.path / "m");
   std::string obj = test::read_text(dir.path / "m.obj");
   EXPECT_NE(obj.find("f 1/1 2/2 3/3"), std::string::npos);

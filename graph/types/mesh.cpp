@@ -86,13 +86,13 @@ std::vector<std::filesystem::path> Mesh::export_to(const std::filesystem::path& 
     out += "# written by furrow\n";
     for (auto v : mesh.vertices()) {
       auto q = mesh.point(v);
-      out += fmt::format("v {:.9g} {:.9g} {:.9g}\n", q[0], q[1], q[2]);
+      out += fmt::format("v {} {} {}\n", q[0], q[1], q[2]);
     }
     if (has_uvs()) {
       for (auto f : mesh.faces())
         for (auto h : mesh.fh_range(f)) {
           auto t = mesh.texcoord2D(h);
-          out += fmt::format("vt {:.9g} {:.9g}\n", t[0], t[1]);
+          out += fmt::format("vt {} {}\n", t[0], t[1]);
         }
     }
     size_t corner = 1;
@@ -111,8 +111,8 @@ std::vector<std::filesystem::path> Mesh::export_to(const std::filesystem::path& 
     out += fmt::format("element face {}\nproperty list uchar int vertex_indices\nend_header\n", mesh.n_faces());
     for (auto v : mesh.vertices()) {
       auto q = mesh.point(v);
-      out += fmt::format("{:.9g} {:.9g} {:.9g}", q[0], q[1], q[2]);
-      for (auto& [name, h] : scalar_props) out += fmt::format(" {:.9g}", mesh.property(h, v));
+      out += fmt::format("{} {} {}", q[0], q[1], q[2]);
+      for (auto& [name, h] : scalar_props) out += fmt::format(" {}", mesh.property(h, v));
       out += "\n";
     }
     for (auto f : mesh.faces()) {
