@@ -1,8 +1,5 @@
 #include "graph/cache.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
 #include <utime.h>
 
 #include <fmt/format.h>

@@ -244,8 +244,6 @@ void Executor::compute_frames(size_t i, const std::map<std::string, ValuePtr>& i
   std::unique_ptr<Node> node = pn.def->type->make();
   std::atomic<size_t> cached{0};
   size_t next = 0, done = 0;
-  std::string first_error;
-  std::mutex err_mu;
   reporter_.progress(i, 0, double(n), "frames");
   tbb::parallel_pipeline(
       opts_.frames_in_flight,

@@ -61,7 +61,6 @@ class Executor {
   const MemoryCache& memory() const { return mem_; }
 
  private:
-  struct NodeState;
   class Context;
   void run_node(size_t i);
   void compute_node(size_t i);  // caller holds the node's mutex

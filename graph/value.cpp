@@ -4,8 +4,6 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <fstream>
-#include <random>
 #include <stdexcept>
 
 namespace furrow {

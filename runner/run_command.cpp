@@ -47,8 +47,6 @@ std::string iso_now() {
 int cmd_validate(const Common& c, const std::string& graph) {
   auto g = load(c, graph);
   if (!g) return kUsage;
-  size_t nodes = 0;
-  for (auto& v : g->variants) nodes += v.nodes.size();
   Plan plan = make_plan(*g);
   std::printf("%s: ok (%zu variant%s, %zu plan nodes)\n", graph.c_str(), g->variants.size(),
               g->variants.size() == 1 ? "" : "s", plan.nodes.size());
@@ -114,13 +112,10 @@ int cmd_run(const Common& c, const RunArgs& a) {
   info.run_id = h.digest().short_hex();
   bool exported = true;
   try {
-    if (ex.interrupted()) {
-      info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      export_and_record(plan, ex, info, *reporter);  // records statuses; completed outputs still export
-    } else {
-      info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      exported = export_and_record(plan, ex, info, *reporter);
-    }
+    // Also after an interruption: run.json records the statuses and the
+    // outputs of finished nodes still export.
+    info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    exported = export_and_record(plan, ex, info, *reporter);
   } catch (const std::exception& e) {
     reporter->message(true, fmt::format("writing the run folder failed: {}", e.what()));
     exported = false;

@@ -47,7 +47,7 @@ Eigen::MatrixXf fractal_noise(int rows, int cols, const NoiseParams& p, double z
   GradientNoise3 n(p.seed);
   Eigen::MatrixXf out(rows, cols);
   double norm = 0;
-  for (int o = 0, amp_i = 0; o < p.octaves; ++o, ++amp_i) norm += std::pow(p.persistence, o);
+  for (int o = 0; o < p.octaves; ++o) norm += std::pow(p.persistence, o);
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < cols; ++c) {
       double sum = 0, amp = 1, freq = 1.0 / p.feature_size;
