@@ -3,6 +3,9 @@
 # into one shared library, furrow_nodes, that the runner and tests link.
 add_subdirectory(noise)
 add_subdirectory(mesh_io)
+add_subdirectory(face_model)
+add_subdirectory(render)
+add_subdirectory(wrinkles)
 
 add_library(furrow_nodes SHARED
   builtin_module.cpp

@@ -1,0 +1,89 @@
+#include "nodes/face_model/face_model.h"
+
+#include <stdexcept>
+
+namespace furrow {
+
+int FaceModel::expression_index(const std::string& expression) const {
+  for (size_t i = 0; i < expression_names.size(); ++i)
+    if (expression_names[i] == expression) return int(i);
+  return -1;
+}
+
+void FaceModel::check() const {
+  const Eigen::Index rows = Eigen::Index(3 * n_vertices());
+  auto fail = [&](const std::string& what) { throw std::invalid_argument("face model '" + name + "': " + what); };
+  if (n_vertices() == 0) fail("the neutral mesh has no vertices");
+  if (identity_modes.size() && identity_modes.rows() != rows) fail("identity modes have the wrong number of rows");
+  if (expression_deltas.size() && expression_deltas.rows() != rows) fail("expression deltas have the wrong number of rows");
+  if (size_t(identity_modes.cols()) != identity_names.size()) fail("identity mode names do not match the modes");
+  if (size_t(expression_deltas.cols()) != expression_names.size()) fail("expression names do not match the deltas");
+  if (!identity_modes.allFinite() || !expression_deltas.allFinite()) fail("modes contain NaN or Inf");
+  for (int l : landmarks)
+    if (l < 0 || size_t(l) >= n_vertices()) fail("landmark index " + std::to_string(l) + " is out of range");
+}
+
+Eigen::VectorXd mesh_positions(const TriMesh& mesh) {
+  Eigen::VectorXd p(3 * mesh.n_vertices());
+  for (auto v : mesh.vertices()) {
+    auto q = mesh.point(v);
+    p.segment<3>(3 * v.idx()) << q[0], q[1], q[2];
+  }
+  return p;
+}
+
+void set_mesh_positions(TriMesh& mesh, const Eigen::VectorXd& positions) {
+  if (positions.size() != Eigen::Index(3 * mesh.n_vertices()))
+    throw std::invalid_argument("position vector has " + std::to_string(positions.size()) + " entries for " +
+                                std::to_string(mesh.n_vertices()) + " vertices");
+  for (auto v : mesh.vertices()) {
+    const int i = 3 * v.idx();
+    mesh.set_point(v, TriMesh::Point(positions[i], positions[i + 1], positions[i + 2]));
+  }
+  mesh.update_normals();
+}
+
+TriMesh mesh_with_positions(const TriMesh& topology, const Eigen::VectorXd& positions) {
+  TriMesh m = topology;
+  set_mesh_positions(m, positions);
+  return m;
+}
+
+Eigen::VectorXd identity_face(const FaceModel& model, const Eigen::VectorXd& w_id) {
+  Eigen::VectorXd p = mesh_positions(model.neutral);
+  const Eigen::Index k = std::min<Eigen::Index>(w_id.size(), model.identity_modes.cols());
+  if (k > 0) p += model.identity_modes.leftCols(k) * w_id.head(k);
+  return p;
+}
+
+Eigen::VectorXd vertex_areas(const TriMesh& topology, const Eigen::VectorXd& positions) {
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(Eigen::Index(topology.n_vertices()));
+  for (auto f : topology.faces()) {
+    int idx[3], k = 0;
+    for (auto v : topology.fv_range(f)) idx[k++] = v.idx();
+    Eigen::Vector3d p0 = positions.segment<3>(3 * idx[0]), p1 = positions.segment<3>(3 * idx[1]),
+                    p2 = positions.segment<3>(3 * idx[2]);
+    const double area = 0.5 * (p1 - p0).cross(p2 - p0).norm();
+    for (int i : idx) a[i] += area / 3.0;
+  }
+  return a;
+}
+
+Eigen::VectorXd expression_face(const FaceModel& model, const Eigen::VectorXd& w_id, const Eigen::VectorXd& w_exp,
+                                bool retarget) {
+  Eigen::VectorXd p = identity_face(model, w_id);
+  const Eigen::Index k = std::min<Eigen::Index>(w_exp.size(), model.expression_deltas.cols());
+  if (k == 0) return p;
+  Eigen::VectorXd delta = model.expression_deltas.leftCols(k) * w_exp.head(k);
+  if (retarget) {
+    const Eigen::VectorXd a0 = vertex_areas(model.neutral, mesh_positions(model.neutral));
+    const Eigen::VectorXd a1 = vertex_areas(model.neutral, p);
+    for (Eigen::Index v = 0; v < a0.size(); ++v) {
+      const double s = a0[v] > 0 ? std::sqrt(std::max(a1[v], 0.0) / a0[v]) : 1.0;
+      delta.segment<3>(3 * v) *= s;
+    }
+  }
+  return p + delta;
+}
+
+}  // namespace furrow

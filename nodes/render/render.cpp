@@ -1,0 +1,172 @@
+#include "nodes/render/render.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+namespace furrow {
+
+Camera frame_mesh(const TriMesh& mesh, const Eigen::Vector3d& view, double fov_degrees, double margin) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  for (auto v : mesh.vertices()) {
+    auto p = mesh.point(v);
+    const Eigen::Vector3d q(p[0], p[1], p[2]);
+    lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+  }
+  if (mesh.n_vertices() == 0) lo = hi = Eigen::Vector3d::Zero();
+  Camera cam;
+  cam.target = 0.5 * (lo + hi);
+  const double radius = std::max(0.5 * (hi - lo).norm(), 1e-9) * margin;
+  cam.fov_degrees = fov_degrees;
+  const double half = (fov_degrees > 0 ? fov_degrees : 20) * M_PI / 360.0;
+  cam.eye = cam.target + view.normalized() * (radius / std::sin(half));
+  cam.ortho_height = 2 * radius;
+  cam.up = std::abs(view.normalized().y()) > 0.99 ? Eigen::Vector3d(0, 0, -1) : Eigen::Vector3d(0, 1, 0);
+  return cam;
+}
+
+Eigen::Vector3d map_color(double t, ColorMap map) {
+  t = std::clamp(t, 0.0, 1.0);
+  if (map == ColorMap::Diverging) {  // blue - white - red
+    const Eigen::Vector3d blue(0.23, 0.30, 0.75), white(0.96, 0.96, 0.96), red(0.71, 0.02, 0.15);
+    return t < 0.5 ? Eigen::Vector3d(blue + (white - blue) * (t / 0.5)) : Eigen::Vector3d(white + (red - white) * ((t - 0.5) / 0.5));
+  }
+  // A perceptually ordered dark-blue → green → yellow ramp (viridis-like).
+  static const Eigen::Vector3d stops[5] = {{0.27, 0.00, 0.33}, {0.23, 0.32, 0.55}, {0.13, 0.57, 0.55},
+                                           {0.37, 0.79, 0.38}, {0.99, 0.91, 0.14}};
+  const double s = t * 4;
+  const int i = std::min(3, int(s));
+  return stops[i] + (stops[i + 1] - stops[i]) * (s - i);
+}
+
+cv::Mat render_mesh(const TriMesh& mesh, const RenderOptions& o) {
+  if (o.width < 1 || o.height < 1 || o.supersample < 1) throw std::invalid_argument("render: bad image size");
+  const size_t nv = mesh.n_vertices();
+  if (o.scalar && size_t(o.scalar->size()) != nv)
+    throw std::invalid_argument("render: the scalar has " + std::to_string(o.scalar->size()) + " values for " +
+                                std::to_string(nv) + " vertices");
+  const Camera cam = o.camera ? *o.camera : frame_mesh(mesh);
+  const int W = o.width * o.supersample, H = o.height * o.supersample;
+
+  // Camera frame: z toward the viewer.
+  const Eigen::Vector3d fwd = (cam.target - cam.eye).normalized();
+  const Eigen::Vector3d right = fwd.cross(cam.up).normalized();
+  const Eigen::Vector3d up = right.cross(fwd);
+  const bool ortho = cam.fov_degrees <= 0;
+  const double focal = ortho ? H / cam.ortho_height : 0.5 * H / std::tan(cam.fov_degrees * M_PI / 360.0);
+
+  // Vertex normals from the positions (area weighted), so a mesh whose
+  // stored normals are stale still shades correctly.
+  std::vector<Eigen::Vector3d> pos(nv), nrm(nv, Eigen::Vector3d::Zero()), cam_pos(nv), screen(nv);
+  for (auto v : mesh.vertices()) {
+    auto p = mesh.point(v);
+    pos[size_t(v.idx())] = Eigen::Vector3d(p[0], p[1], p[2]);
+  }
+  for (auto f : mesh.faces()) {
+    int id[3], k = 0;
+    for (auto v : mesh.fv_range(f)) id[k++] = v.idx();
+    const Eigen::Vector3d n = (pos[size_t(id[1])] - pos[size_t(id[0])]).cross(pos[size_t(id[2])] - pos[size_t(id[0])]);
+    for (int i : id) nrm[size_t(i)] += n;
+  }
+  for (size_t i = 0; i < nv; ++i) {
+    const Eigen::Vector3d d = pos[i] - cam.eye;
+    cam_pos[i] = Eigen::Vector3d(d.dot(right), d.dot(up), -d.dot(fwd));  // z < 0 in front
+    const double depth = -cam_pos[i].z();
+    const double s = ortho ? focal : focal / std::max(depth, 1e-9);
+    screen[i] = Eigen::Vector3d(0.5 * W + s * cam_pos[i].x(), 0.5 * H - s * cam_pos[i].y(), depth);
+    const Eigen::Vector3d n = nrm[i].normalized();
+    nrm[i] = Eigen::Vector3d(n.dot(right), n.dot(up), -n.dot(fwd));
+  }
+
+  std::vector<Eigen::Vector3d> colors;
+  if (o.scalar) {
+    double lo = o.scalar_min.value_or(0), hi = o.scalar_max.value_or(0);
+    if (!o.scalar_min || !o.scalar_max) {
+      const double mn = o.scalar->minCoeff(), mx = o.scalar->maxCoeff();
+      if (o.color_map == ColorMap::Diverging) {
+        const double m = std::max({std::abs(mn), std::abs(mx), 1e-300});
+        lo = o.scalar_min.value_or(-m), hi = o.scalar_max.value_or(m);
+      } else {
+        lo = o.scalar_min.value_or(mn), hi = o.scalar_max.value_or(mx);
+      }
+    }
+    const double span = hi > lo ? hi - lo : 1;
+    colors.resize(nv);
+    for (size_t i = 0; i < nv; ++i) colors[i] = map_color(((*o.scalar)[Eigen::Index(i)] - lo) / span, o.color_map);
+  }
+
+  cv::Mat img(H, W, CV_8UC3);
+  img.setTo(cv::Scalar(o.background.z() * 255, o.background.y() * 255, o.background.x() * 255));
+  std::vector<float> zbuf(size_t(W) * size_t(H), std::numeric_limits<float>::infinity());
+  const Eigen::Vector3d L = o.light_direction.normalized();
+  const Eigen::Vector3d half_vec = (L + Eigen::Vector3d(0, 0, 1)).normalized();
+
+  for (auto f : mesh.faces()) {
+    int id[3], k = 0;
+    for (auto v : mesh.fv_range(f)) id[k++] = v.idx();
+    const Eigen::Vector3d &a = screen[size_t(id[0])], &b = screen[size_t(id[1])], &c = screen[size_t(id[2])];
+    if (a.z() <= 0 || b.z() <= 0 || c.z() <= 0) continue;  // behind the camera
+    const double area = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+    if (std::abs(area) < 1e-12) continue;
+    const int x0 = std::max(0, int(std::floor(std::min({a.x(), b.x(), c.x()}))));
+    const int x1 = std::min(W - 1, int(std::ceil(std::max({a.x(), b.x(), c.x()}))));
+    const int y0 = std::max(0, int(std::floor(std::min({a.y(), b.y(), c.y()}))));
+    const int y1 = std::min(H - 1, int(std::ceil(std::max({a.y(), b.y(), c.y()}))));
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        const double px = x + 0.5, py = y + 0.5;
+        double w0 = ((b.x() - px) * (c.y() - py) - (b.y() - py) * (c.x() - px)) / area;
+        double w1 = ((c.x() - px) * (a.y() - py) - (c.y() - py) * (a.x() - px)) / area;
+        double w2 = 1 - w0 - w1;
+        if (w0 < 0 || w1 < 0 || w2 < 0) continue;
+        // Perspective-correct interpolation weights.
+        if (!ortho) {
+          w0 /= a.z(), w1 /= b.z(), w2 /= c.z();
+          const double s = w0 + w1 + w2;
+          w0 /= s, w1 /= s, w2 /= s;
+        }
+        const float depth = float(w0 * a.z() + w1 * b.z() + w2 * c.z());
+        float& zb = zbuf[size_t(y) * size_t(W) + size_t(x)];
+        if (depth >= zb) continue;
+        zb = depth;
+        Eigen::Vector3d n = (w0 * nrm[size_t(id[0])] + w1 * nrm[size_t(id[1])] + w2 * nrm[size_t(id[2])]).normalized();
+        if (n.z() < 0) n = -n;  // two-sided lighting
+        const double diffuse = std::max(0.0, n.dot(L));
+        const double spec = o.specular * std::pow(std::max(0.0, n.dot(half_vec)), 40);
+        const double shade = 0.18 + 0.82 * diffuse;
+        Eigen::Vector3d col;
+        if (o.scalar) {
+          const Eigen::Vector3d m = w0 * colors[size_t(id[0])] + w1 * colors[size_t(id[1])] + w2 * colors[size_t(id[2])];
+          col = m * (1 - o.shading_with_colors + o.shading_with_colors * shade) + Eigen::Vector3d::Constant(spec);
+        } else {
+          col = o.base_color * shade + Eigen::Vector3d::Constant(spec);
+        }
+        col = col.cwiseMax(0).cwiseMin(1);
+        img.at<cv::Vec3b>(y, x) = cv::Vec3b(uchar(std::lround(col.z() * 255)), uchar(std::lround(col.y() * 255)),
+                                            uchar(std::lround(col.x() * 255)));
+      }
+  }
+  if (o.supersample == 1) return img;
+  cv::Mat out;
+  cv::resize(img, out, cv::Size(o.width, o.height), 0, 0, cv::INTER_AREA);
+  return out;
+}
+
+cv::Mat hconcat_images(const std::vector<cv::Mat>& images, int gap) {
+  if (images.empty()) return {};
+  int h = 0, w = 0;
+  for (auto& im : images) h = std::max(h, im.rows), w += im.cols + gap;
+  cv::Mat out(h, w - gap, CV_8UC3, cv::Scalar(255, 255, 255));
+  int x = 0;
+  for (auto& im : images) {
+    cv::Mat bgr = im;
+    if (im.channels() == 1) cv::cvtColor(im, bgr, cv::COLOR_GRAY2BGR);
+    bgr.copyTo(out(cv::Rect(x, 0, im.cols, im.rows)));
+    x += im.cols + gap;
+  }
+  return out;
+}
+
+}  // namespace furrow
