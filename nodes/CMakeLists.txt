@@ -6,10 +6,25 @@ add_subdirectory(mesh_io)
 add_subdirectory(face_model)
 add_subdirectory(render)
 add_subdirectory(wrinkles)
+add_subdirectory(tensorize)
+add_subdirectory(bilinear)
+add_subdirectory(capture)
 
 add_library(furrow_nodes SHARED
   builtin_module.cpp
   core/sequence_nodes.cpp
   core/metrics_nodes.cpp
-  noise/noise_node.cpp)
-target_link_libraries(furrow_nodes PUBLIC furrow_graph PRIVATE furrow_noise)
+  core/split_node.cpp
+  noise/noise_node.cpp
+  face_model/face_model_value.cpp
+  face_model/face_model_nodes.cpp
+  wrinkles/wrinkle_node.cpp
+  render/render_nodes.cpp
+  tensorize/tensorize_nodes.cpp
+  bilinear/bilinear_value.cpp
+  bilinear/bilinear_nodes.cpp
+  capture/face_frame_value.cpp
+  capture/capture_nodes.cpp)
+target_link_libraries(furrow_nodes PUBLIC furrow_graph
+  PRIVATE furrow_noise furrow_face_model furrow_wrinkles furrow_render furrow_tensorize furrow_bilinear furrow_capture
+          opencv_core opencv_imgproc opencv_imgcodecs)

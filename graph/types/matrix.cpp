@@ -74,4 +74,19 @@ static ValueTypeInfo vector_info() {
 FURROW_VALUE_TYPE(matrix_info);
 FURROW_VALUE_TYPE(vector_info);
 
+void write_eigen(BinaryWriter& w, const Eigen::MatrixXd& m) {
+  w.i64(m.rows());
+  w.i64(m.cols());
+  w.pod_array(m.data(), size_t(m.size()));
+}
+
+Eigen::MatrixXd read_eigen(BinaryReader& r) {
+  const int64_t rows = r.i64(), cols = r.i64();
+  if (rows < 0 || cols < 0 || (rows && uint64_t(cols) > r.remaining() / 8 / uint64_t(rows)))
+    throw CorruptData("matrix shape past end of data");
+  Eigen::MatrixXd m(rows, cols);
+  r.pod_array(m.data(), size_t(m.size()));
+  return m;
+}
+
 }  // namespace furrow

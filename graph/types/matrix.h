@@ -31,4 +31,9 @@ struct Vector final : Value {
   std::string summary() const override;
 };
 
+// Raw (de)serialization of a dense matrix: rows, cols, column-major doubles.
+// For value types that embed matrices.
+void write_eigen(BinaryWriter& w, const Eigen::MatrixXd& m);
+Eigen::MatrixXd read_eigen(BinaryReader& r);
+
 }  // namespace furrow

@@ -15,12 +15,15 @@ namespace furrow {
 class GatherMetricsNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("metrics.gather", "1",
-                    "Summarises a sequence of per-frame metrics: for every name, its mean, sd, min, max "
-                    "and median over the frames (as NAME_mean, NAME_sd, ...), plus `frames`.")
+    return NodeSpec("metrics.gather", "2",
+                    "Summarises a sequence of per-frame metrics: for every name, its mean, sd, min, max, "
+                    "median or rms (root mean square) over the frames (as NAME_mean, NAME_sd, ...), plus `frames`; "
+                    "`bare` also reports one statistic under the plain NAME.")
         .input("frames", "seq<metrics>", "per-frame metrics")
         .output("metrics", "metrics", "the summary")
-        .param_strings("stats", {"mean", "sd", "min", "max", "median"}, "which statistics to report");
+        .param_strings("stats", {"mean", "sd", "min", "max", "median"}, "which statistics to report")
+        .param_choice("bare", "", {"", "mean", "sd", "min", "max", "median", "rms"},
+                      "statistic also reported under the plain name ('' for none)");
   }
   void compute(ComputeContext& ctx) const override {
     auto seq = ctx.in<Sequence>("frames");
@@ -47,12 +50,21 @@ class GatherMetricsNode final : public Node {
       std::sort(sorted.begin(), sorted.end());
       size_t n = sorted.size();
       double median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
-      for (auto& s : ctx.params().get_strings("stats")) {
-        double v = s == "mean" ? mean : s == "sd" ? sd : s == "min" ? sorted.front() : s == "max" ? sorted.back()
-                 : s == "median" ? median : NAN;
-        if (std::isnan(v)) throw std::runtime_error(fmt::format("unknown statistic '{}' (mean, sd, min, max, median)", s));
-        out->set(name + "_" + s, v);
-      }
+      double squares = 0;
+      for (double x : xs) squares += x * x;
+      const double rms = std::sqrt(squares / double(n));
+      auto stat = [&](const std::string& s) {
+        if (s == "mean") return mean;
+        if (s == "sd") return sd;
+        if (s == "min") return sorted.front();
+        if (s == "max") return sorted.back();
+        if (s == "median") return median;
+        if (s == "rms") return rms;
+        throw std::runtime_error(fmt::format("unknown statistic '{}' (mean, sd, min, max, median, rms)", s));
+      };
+      const std::string& bare = ctx.params().get_string("bare");
+      if (!bare.empty()) out->set(name, stat(bare));
+      for (auto& s : ctx.params().get_strings("stats")) out->set(name + "_" + s, stat(s));
     }
     ctx.out("metrics", std::move(out));
   }

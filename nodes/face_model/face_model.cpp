@@ -23,6 +23,32 @@ void FaceModel::check() const {
     if (l < 0 || size_t(l) >= n_vertices()) fail("landmark index " + std::to_string(l) + " is out of range");
 }
 
+Eigen::VectorXd expression_weights(const FaceModel& model, const std::vector<std::string>& specs) {
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(model.n_expressions());
+  for (const std::string& spec : specs) {
+    const auto eq = spec.find('=');
+    const std::string name = spec.substr(0, eq);
+    double weight = 1;
+    if (eq != std::string::npos) {
+      try {
+        size_t used = 0;
+        weight = std::stod(spec.substr(eq + 1), &used);
+        if (used != spec.size() - eq - 1) throw std::invalid_argument("trailing text");
+      } catch (const std::exception&) {
+        throw std::invalid_argument("expression weight '" + spec + "' is not name=number");
+      }
+    }
+    const int i = model.expression_index(name);
+    if (i < 0) {
+      std::string known;
+      for (auto& n : model.expression_names) known += (known.empty() ? "" : ", ") + n;
+      throw std::invalid_argument("face model '" + model.name + "' has no expression '" + name + "' (it has: " + known + ")");
+    }
+    w[i] += weight;
+  }
+  return w;
+}
+
 Eigen::VectorXd mesh_positions(const TriMesh& mesh) {
   Eigen::VectorXd p(3 * mesh.n_vertices());
   for (auto v : mesh.vertices()) {

@@ -33,6 +33,10 @@ struct FaceModel {
   void check() const;
 };
 
+// Expression weights from "name=weight" (or "name", weight 1) entries; an
+// unknown name throws std::invalid_argument listing the model's names.
+Eigen::VectorXd expression_weights(const FaceModel& model, const std::vector<std::string>& specs);
+
 // Stacked positions (x0,y0,z0,x1,...) of a mesh, and the reverse.
 Eigen::VectorXd mesh_positions(const TriMesh& mesh);
 void set_mesh_positions(TriMesh& mesh, const Eigen::VectorXd& positions);  // also updates normals

@@ -22,13 +22,13 @@ namespace furrow {
 
 struct WrinkleParams {
   double wavelength = 0.8;        // crest spacing (model units, cm) for an average subject
-  double depth = 0.09;            // furrow depth at saturating compression (cm)
+  double depth = 0.12;            // furrow depth at saturating compression (cm)
   double strain_threshold = 0.03; // compression below this makes no wrinkles
   double strain_saturation = 0.12;  // compression scale at which depth saturates
   double sharpness = 2.5;         // profile exponent: larger gives narrower furrows
   double subject_variation = 0.3; // relative spread of wavelength, depth, sharpness across subjects
-  double fine_detail = 0.004;     // amplitude of the static fine detail (cm)
-  double fine_detail_size = 0.25; // feature size of the fine detail (cm)
+  double fine_detail = 0.003;     // amplitude of the static fine detail (cm)
+  double fine_detail_size = 0.5;  // feature size of the fine detail (cm)
   int smoothing_iterations = 3;   // smoothing of the strain field over vertex neighbours
   uint64_t seed = 1;              // for the irregularity of furrows and the fine detail
 };

@@ -1,0 +1,49 @@
+#include "graph/types/image.h"
+
+#include <fmt/format.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "graph/registry.h"
+
+namespace furrow {
+
+void Image::hash(Hasher& h) const {
+  h.add(int64_t(height)).add(int64_t(width)).add(int64_t(channels));
+  h.add(std::string_view(reinterpret_cast<const char*>(pixels.data()), pixels.size()));
+}
+
+void Image::serialize(BinaryWriter& w) const {
+  w.i64(height);
+  w.i64(width);
+  w.i64(channels);
+  w.pod_vector(pixels);
+}
+
+std::vector<std::filesystem::path> Image::export_to(const std::filesystem::path& p) const {
+  auto file = with_default_extension(p, ".png");
+  const std::string ext = file.extension().string();
+  if (ext != ".png" && ext != ".jpg") throw std::runtime_error("an image exports as .png or .jpg, not '" + ext + "'");
+  cv::Mat m(height, width, channels == 1 ? CV_8UC1 : CV_8UC3, const_cast<uint8_t*>(pixels.data()));
+  std::vector<uchar> bytes;
+  if (!cv::imencode(ext, m, bytes)) throw std::runtime_error("could not encode " + file.string());
+  write_file_atomic(file, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  return {file};
+}
+
+std::string Image::summary() const { return fmt::format("image {}x{}x{}", width, height, channels); }
+
+static ValueTypeInfo image_info() {
+  return {"image", 1, "an 8-bit image (grey or BGR), exported as PNG", [](BinaryReader& r, uint32_t) -> ValuePtr {
+            auto im = std::make_shared<Image>();
+            im->height = int(r.i64()), im->width = int(r.i64()), im->channels = int(r.i64());
+            im->pixels = r.pod_vector<uint8_t>();
+            if (im->height < 0 || im->width < 0 || (im->channels != 1 && im->channels != 3) ||
+                im->pixels.size() != size_t(im->height) * size_t(im->width) * size_t(im->channels))
+              throw CorruptData("image shape does not match its pixels");
+            return im;
+          }};
+}
+FURROW_VALUE_TYPE(image_info);
+
+}  // namespace furrow

@@ -1,0 +1,149 @@
+# The training-data pipeline of the paper (section 4), on data Furrow makes
+# itself: face model -> synthetic captures (video + detailed meshes at 30 fps)
+# -> ingest at 10 fps -> bilinear model (N-mode SVD) -> per-frame fit ->
+# UV wrinkle maps, with a train/test split by frames.
+#
+#   furrow run graphs/dataset.yaml --out D                 # procedural face (default)
+#   furrow run graphs/dataset.yaml --out D --set face=ict  # ICT-FaceKit, from ict_folder
+#
+# ict_folder defaults to ../shared/data/ict-facekit-face beside the project;
+# point it at your own FaceXModel folder with --set ict_folder=/path/to/FaceXModel.
+vars:
+  face: procedural          # procedural | ict
+  ict_folder: ../../shared/data/ict-facekit-face
+  subjects: 3               # captured subjects
+  seconds: 4                # per subject, at 30 fps
+  model_subjects: 40        # identities in the bilinear model's data tensor
+  map_size: 256             # wrinkle maps are map_size x map_size
+  seed: 1
+
+include:
+  source:
+    file: "lib/face_${face}.yaml"
+    vars: {ict_folder: "${ict_folder}"}
+
+nodes:
+  # --- captures ---------------------------------------------------------
+  captured_subjects:
+    type: face.subjects
+    in: {model: source/model.model}
+    params: {count: "${subjects}", seed: "${seed}"}
+  capture:
+    type: capture.synthesize
+    in: {model: source/model.model, identities: captured_subjects.identities}
+    params: {seconds: "${seconds}", fps: 30, seed: "${seed}"}
+  ingest:
+    type: capture.ingest
+    in: {captures: capture.captures}
+    params: {fps: 10}
+
+  # --- bilinear model and per-frame fit ----------------------------------
+  model_subjects:
+    type: face.subjects
+    in: {model: source/model.model}
+    params: {count: "${model_subjects}", seed: 1000}
+  bilinear:
+    type: bilinear.build
+    in: {model: source/model.model, identities: model_subjects.identities}
+    params: {k_id: 50, k_exp: 25, held_out: 6}
+  fit:
+    type: bilinear.fit
+    foreach: frame
+    in: {bilinear: bilinear.bilinear, frame: ingest.frames}
+    params: {markers: landmarks}
+  fit_summary:
+    type: metrics.gather
+    in: {frames: fit.metrics}
+    params: {stats: [mean, max], bare: mean}
+
+  # --- wrinkle maps and the split -----------------------------------------
+  maps:
+    type: tensor.from_frame
+    foreach: frame
+    in: {frame: fit.frame, topology: ingest.topology}
+    params: {size: "${map_size}"}
+  map_summary:
+    type: metrics.gather
+    in: {frames: maps.metrics}
+    params: {stats: [max], bare: rms}
+  split:
+    type: seq.split
+    in: {frames: fit.frame}
+    params: {test_fraction: 0.25, block: 10, seed: "${seed}"}
+  split_maps:
+    type: seq.split
+    in: {frames: maps.map}
+    params: {test_fraction: 0.25, block: 10, seed: "${seed}"}
+
+  # --- pictures -------------------------------------------------------------
+  examples:
+    type: seq.slice
+    in: {frames: fit.frame}
+    params: {start: 4, step: 30}
+  example_coarse:
+    type: capture.frame_mesh
+    foreach: frame
+    in: {frame: examples.frames, topology: ingest.topology}
+    params: {which: coarse}
+  example_detailed:
+    type: capture.frame_mesh
+    foreach: frame
+    in: {frame: examples.frames, topology: ingest.topology}
+    params: {which: detailed}
+  coarse_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: example_coarse.mesh}
+    params: {width: 320, height: 400}
+  detailed_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: example_detailed.mesh}
+    params: {width: 320, height: 400}
+  displacement_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: example_coarse.mesh}
+    params: {width: 320, height: 400, property: displacement}
+  coarse_row: {type: image.row, in: {images: coarse_renders.image}}
+  detailed_row: {type: image.row, in: {images: detailed_renders.image}}
+  displacement_row: {type: image.row, in: {images: displacement_renders.image}}
+  example_maps:
+    type: seq.slice
+    in: {frames: maps.map}
+    params: {start: 4, step: 30}
+
+  # The familiar expression wrinkles on one subject, one picture each.
+  showcase_expressions:
+    type: face.expression_set
+    in: {model: source/model.model}
+    params:
+      expressions:
+        - browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1
+        - browDown_L=1+browDown_R=1
+        - eyeSquint_L=1+eyeSquint_R=1+cheekSquint_L=1+cheekSquint_R=1
+        - mouthSmile_L=1+mouthSmile_R=1
+        - noseSneer_L=1+noseSneer_R=1
+  showcase:
+    type: face.wrinkles
+    foreach: expression
+    in: {model: source/model.model, expression: showcase_expressions.expressions}
+  showcase_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: showcase.detailed}
+    params: {width: 360, height: 440, zoom: 1.0}
+  showcase_row: {type: image.row, in: {images: showcase_renders.image}}
+
+outputs:
+  fit_metrics: {from: fit_summary.metrics}
+  map_metrics: {from: map_summary.metrics}
+  split_metrics: {from: split.metrics}
+  bilinear_metrics: {from: bilinear.metrics}
+  renders_coarse: coarse_row.image
+  renders_detailed: detailed_row.image
+  renders_displacement: displacement_row.image
+  renders_expression_wrinkles: showcase_row.image
+  wrinkle_maps: example_maps.frames
+  train_maps: split_maps.train
+  test_maps: split_maps.test

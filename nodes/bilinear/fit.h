@@ -1,0 +1,49 @@
+#pragma once
+// Fitting the bilinear model to a face (paper Eq. 12–13): a rigid
+// (similarity) alignment first (Umeyama), then the identity vector with the
+// expression fixed to neutral (Eq. 12), then the expression vector (Eq. 13),
+// by regularised least squares on marker vertices or on all vertices,
+// alternating (alignment, identity, expression) until the fit stops
+// improving. Plain Eigen.
+#include <Eigen/Dense>
+#include <vector>
+
+#include "nodes/bilinear/bilinear_model.h"
+
+namespace furrow {
+
+struct Similarity {
+  double scale = 1;
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  Eigen::Vector3d apply(const Eigen::Vector3d& p) const { return scale * rotation * p + translation; }
+};
+
+// The similarity minimising Σ‖s·R·src_i + t − dst_i‖² (Umeyama 1991); points
+// as columns. `with_scale` false fixes s = 1.
+Similarity umeyama(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst, bool with_scale = true);
+
+struct FitOptions {
+  std::vector<int> markers;       // vertex indices to fit; empty: all vertices
+  double identity_regularization = 1e-6;    // λ relative to the data term's scale, on (w − mean)/sd
+  double expression_regularization = 1e-6;
+  int max_iterations = 200;
+  double tolerance = 1e-7;        // relative improvement of the marker RMS that stops the loop
+  bool rigid = true;              // estimate a similarity transform (else the target is in model space)
+};
+
+struct FitResult {
+  Eigen::VectorXd w_id, w_exp;
+  Similarity target_to_model;     // applied to the target before comparing with the model
+  double marker_rms = 0;          // RMS distance over the fitted vertices, in model units
+  int iterations = 0;
+  std::vector<double> history;    // marker RMS after each iteration
+};
+
+// `target` is stacked xyz with the model's vertex count.
+FitResult fit_bilinear(const BilinearModel& model, const Eigen::VectorXd& target, const FitOptions& options = {});
+
+// RMS per-vertex distance between two stacked-xyz position vectors.
+double rms_distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
+
+}  // namespace furrow

@@ -1,0 +1,340 @@
+#include "nodes/capture/capture.h"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "nodes/face_model/face_model.h"
+#include "nodes/mesh_io/obj_reader.h"
+#include "nodes/wrinkles/strain_wrinkles.h"
+
+namespace furrow {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string frame_file(const std::string& pattern, int frame) {
+  char buf[512];
+  std::snprintf(buf, sizeof(buf), pattern.c_str(), frame);
+  return buf;
+}
+
+std::string where(const fs::path& file, const YAML::Node& n) {
+  return n.Mark().line >= 0 ? fmt::format("{}:{}", file.string(), n.Mark().line + 1) : file.string();
+}
+
+}  // namespace
+
+CaptureInfo read_capture_info(const fs::path& folder) {
+  const fs::path file = folder / "capture.yaml";
+  YAML::Node y;
+  try {
+    y = YAML::LoadFile(file.string());
+  } catch (const YAML::BadFile&) {
+    throw CaptureError(file.string() + ": cannot open (not a capture folder?)");
+  } catch (const YAML::Exception& e) {
+    throw CaptureError(fmt::format("{}:{}: {}", file.string(), e.mark.line + 1, e.msg));
+  }
+  CaptureInfo c;
+  c.folder = folder;
+  auto get = [&](const char* key, auto& out, bool required) {
+    const YAML::Node n = y[key];
+    if (!n) {
+      if (required) throw CaptureError(fmt::format("{}: missing '{}'", file.string(), key));
+      return;
+    }
+    try {
+      out = n.as<std::decay_t<decltype(out)>>();
+    } catch (const YAML::Exception&) {
+      throw CaptureError(fmt::format("{}: '{}' has the wrong type", where(file, n), key));
+    }
+  };
+  std::string format;
+  get("format", format, true);
+  if (format != "furrow-capture 1")
+    throw CaptureError(fmt::format("{}: format '{}' is not 'furrow-capture 1'", where(file, y["format"]), format));
+  get("subject", c.subject, true);
+  get("fps", c.fps, true);
+  get("frames", c.frames, true);
+  get("units", c.units, false);
+  get("face_model", c.face_model, false);
+  get("video", c.video, false);
+  get("topology", c.topology, false);
+  get("coarse", c.coarse, false);
+  get("detailed", c.detailed, false);
+  get("displacement", c.displacement, false);
+  get("weights", c.weights, false);
+  get("expression_names", c.expression_names, false);
+  if (!(c.fps > 0)) throw CaptureError(fmt::format("{}: fps must be positive", where(file, y["fps"])));
+  if (c.frames < 0) throw CaptureError(fmt::format("{}: frames must not be negative", where(file, y["frames"])));
+  if (!c.detailed.empty() && !c.displacement.empty())
+    throw CaptureError(file.string() + ": give either 'detailed' or 'displacement', not both");
+  if ((!c.detailed.empty() || !c.displacement.empty()) && c.coarse.empty())
+    throw CaptureError(file.string() + ": per-frame wrinkles need per-frame 'coarse' meshes");
+  return c;
+}
+
+void write_capture_info(const CaptureInfo& c, const fs::path& file) {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  e << YAML::Key << "format" << YAML::Value << "furrow-capture 1";
+  e << YAML::Key << "subject" << YAML::Value << c.subject;
+  e << YAML::Key << "fps" << YAML::Value << c.fps;
+  e << YAML::Key << "frames" << YAML::Value << c.frames;
+  e << YAML::Key << "units" << YAML::Value << c.units;
+  e << YAML::Key << "face_model" << YAML::Value << c.face_model;
+  e << YAML::Key << "video" << YAML::Value << c.video;
+  e << YAML::Key << "topology" << YAML::Value << c.topology;
+  if (!c.coarse.empty()) e << YAML::Key << "coarse" << YAML::Value << c.coarse;
+  if (!c.detailed.empty()) e << YAML::Key << "detailed" << YAML::Value << c.detailed;
+  if (!c.displacement.empty()) e << YAML::Key << "displacement" << YAML::Value << c.displacement;
+  if (!c.weights.empty()) e << YAML::Key << "weights" << YAML::Value << c.weights;
+  if (!c.expression_names.empty()) e << YAML::Key << "expression_names" << YAML::Value << YAML::Flow << c.expression_names;
+  e << YAML::EndMap;
+  std::ofstream out(file);
+  out << e.c_str() << "\n";
+  if (!out) throw CaptureError(file.string() + ": write failed");
+}
+
+std::vector<fs::path> capture_folders(const fs::path& path) {
+  if (fs::exists(path / "capture.yaml")) return {path};
+  const fs::path index = path / "captures.yaml";
+  if (!fs::exists(index)) throw CaptureError(path.string() + ": neither capture.yaml nor captures.yaml found");
+  YAML::Node y;
+  try {
+    y = YAML::LoadFile(index.string());
+  } catch (const YAML::Exception& e) {
+    throw CaptureError(fmt::format("{}:{}: {}", index.string(), e.mark.line + 1, e.msg));
+  }
+  std::vector<fs::path> out;
+  if (!y["subjects"] || !y["subjects"].IsSequence()) throw CaptureError(index.string() + ": needs a 'subjects' list");
+  for (auto s : y["subjects"]) out.push_back(path / s.as<std::string>());
+  return out;
+}
+
+void write_npy_f32(const fs::path& file, const std::vector<size_t>& shape, const float* data) {
+  std::string dims;
+  size_t n = 1;
+  for (size_t d : shape) dims += std::to_string(d) + ",", n *= d;
+  if (shape.size() > 1) dims.pop_back();
+  std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (" + dims + "), }";
+  while ((10 + header.size() + 1) % 64) header += ' ';
+  header += '\n';
+  std::ofstream out(file, std::ios::binary);
+  out.write("\x93NUMPY\x01\x00", 8);
+  const uint16_t len = uint16_t(header.size());
+  out.write(reinterpret_cast<const char*>(&len), 2);
+  out << header;
+  out.write(reinterpret_cast<const char*>(data), std::streamsize(n * sizeof(float)));
+  if (!out) throw CaptureError(file.string() + ": write failed");
+}
+
+std::vector<float> read_npy_f32(const fs::path& file, std::vector<size_t>* shape_out) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw CaptureError(file.string() + ": missing or unreadable");
+  char magic[8];
+  uint16_t len = 0;
+  if (!in.read(magic, 8) || std::memcmp(magic, "\x93NUMPY", 6) != 0 || !in.read(reinterpret_cast<char*>(&len), 2))
+    throw CaptureError(file.string() + ": not an .npy file");
+  std::string header(len, '\0');
+  in.read(header.data(), len);
+  if (header.find("'<f4'") == std::string::npos || header.find("'fortran_order': False") == std::string::npos)
+    throw CaptureError(file.string() + ": expected little-endian float32 in C order");
+  const auto a = header.find('('), b = header.find(')');
+  std::vector<size_t> shape;
+  std::stringstream dims(header.substr(a + 1, b - a - 1));
+  size_t n = 1;
+  for (std::string d; std::getline(dims, d, ',');)
+    if (d.find_first_not_of(' ') != std::string::npos) shape.push_back(std::stoul(d)), n *= shape.back();
+  std::vector<float> data(n);
+  if (!in.read(reinterpret_cast<char*>(data.data()), std::streamsize(n * sizeof(float))))
+    throw CaptureError(file.string() + ": truncated (" + std::to_string(n) + " floats expected)");
+  if (shape_out) *shape_out = shape;
+  return data;
+}
+
+std::vector<int> resample_frames(int count, double src_fps, double dst_fps) {
+  std::vector<int> keep;
+  if (count <= 0) return keep;
+  if (!(src_fps > 0) || !(dst_fps > 0)) throw std::invalid_argument("resample: frame rates must be positive");
+  if (dst_fps >= src_fps) {
+    for (int i = 0; i < count; ++i) keep.push_back(i);
+    return keep;
+  }
+  const double duration = count / src_fps;
+  for (int k = 0;; ++k) {
+    const double t = k / dst_fps;
+    if (t >= duration - 0.5 / src_fps) break;
+    const int i = std::min(count - 1, int(std::lround(t * src_fps)));
+    if (keep.empty() || keep.back() != i) keep.push_back(i);
+  }
+  return keep;
+}
+
+Eigen::VectorXd normal_displacement(const TriMesh& topology, const Eigen::VectorXd& coarse, const Eigen::VectorXd& detailed) {
+  if (coarse.size() != detailed.size()) throw std::invalid_argument("normal_displacement: sizes differ");
+  const Eigen::MatrixX3d n = vertex_normals(topology, coarse);
+  Eigen::VectorXd d(n.rows());
+  for (Eigen::Index v = 0; v < n.rows(); ++v) d[v] = (detailed.segment<3>(3 * v) - coarse.segment<3>(3 * v)).dot(n.row(v).transpose());
+  return d;
+}
+
+namespace {
+
+Eigen::VectorXd read_positions(const CaptureInfo& c, const std::string& pattern, int frame, size_t vertices) {
+  const fs::path file = c.folder / frame_file(pattern, frame);
+  if (!fs::exists(file))
+    throw CaptureError(fmt::format("{}: frame {}: {} is missing", (c.folder / "capture.yaml").string(), frame, file.string()));
+  Eigen::VectorXd p;
+  if (file.extension() == ".npy") {
+    std::vector<size_t> shape;
+    const auto data = read_npy_f32(file, &shape);
+    p = Eigen::Map<const Eigen::VectorXf>(data.data(), Eigen::Index(data.size())).cast<double>();
+  } else {
+    p = mesh_positions(read_obj(file));
+  }
+  if (size_t(p.size()) != 3 * vertices)
+    throw CaptureError(fmt::format("{}: frame {}: {} has {} vertices, the topology has {}",
+                                   (c.folder / "capture.yaml").string(), frame, file.string(), p.size() / 3, vertices));
+  if (!p.allFinite()) throw CaptureError(fmt::format("{}: frame {}: NaN or Inf coordinates", file.string(), frame));
+  return p;
+}
+
+// weights.csv: frame, then identity and expression columns (header names id_*, exp_*).
+void read_weights(const CaptureInfo& c, std::vector<CaptureFrame>& frames) {
+  const fs::path file = c.folder / c.weights;
+  std::ifstream in(file);
+  if (!in) throw CaptureError(file.string() + ": missing");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> cols;
+  std::stringstream hs(line);
+  for (std::string h; std::getline(hs, h, ',');) cols.push_back(h);
+  std::vector<int> id_cols, exp_cols;
+  for (size_t i = 1; i < cols.size(); ++i) (cols[i].rfind("id_", 0) == 0 ? id_cols : exp_cols).push_back(int(i));
+  std::map<int, std::vector<double>> rows;
+  for (int ln = 2; std::getline(in, line); ++ln) {
+    if (line.empty()) continue;
+    std::vector<double> v;
+    std::stringstream ss(line);
+    try {
+      for (std::string x; std::getline(ss, x, ',');) v.push_back(std::stod(x));
+    } catch (const std::exception&) {
+      throw CaptureError(fmt::format("{}:{}: not a number", file.string(), ln));
+    }
+    if (v.size() != cols.size()) throw CaptureError(fmt::format("{}:{}: {} values, the header has {}", file.string(), ln, v.size(), cols.size()));
+    rows[int(v[0])] = v;
+  }
+  for (CaptureFrame& f : frames) {
+    auto it = rows.find(f.source_frame);
+    if (it == rows.end()) throw CaptureError(fmt::format("{}: no row for frame {}", file.string(), f.source_frame));
+    f.identity.resize(Eigen::Index(id_cols.size()));
+    f.expression.resize(Eigen::Index(exp_cols.size()));
+    for (size_t i = 0; i < id_cols.size(); ++i) f.identity[Eigen::Index(i)] = it->second[size_t(id_cols[i])];
+    for (size_t i = 0; i < exp_cols.size(); ++i) f.expression[Eigen::Index(i)] = it->second[size_t(exp_cols[i])];
+  }
+}
+
+cv::Mat thumbnail_of(const cv::Mat& frame, int width) {
+  if (width <= 0 || frame.empty()) return {};
+  cv::Mat out;
+  const int h = std::max(1, int(std::lround(double(frame.rows) * width / frame.cols)));
+  cv::resize(frame, out, cv::Size(width, h), 0, 0, cv::INTER_AREA);
+  return out;
+}
+
+// Decodes every frame's thumbnail (the video is read sequentially; seeking
+// is unreliable across codecs) and keeps those in `keep`.
+int decode_video(const fs::path& file, const std::vector<int>* keep_in, double* fps_out, int width,
+                 std::map<int, cv::Mat>& thumbs, const std::function<void(int, int)>& progress) {
+  cv::VideoCapture cap(file.string());
+  if (!cap.isOpened()) throw CaptureError(file.string() + ": cannot open or decode the video");
+  if (fps_out) *fps_out = cap.get(cv::CAP_PROP_FPS);
+  const int total = int(cap.get(cv::CAP_PROP_FRAME_COUNT));
+  std::set<int> keep;
+  if (keep_in) keep.insert(keep_in->begin(), keep_in->end());
+  cv::Mat frame;
+  int i = 0;
+  while (cap.read(frame)) {
+    if (frame.empty()) break;
+    if (!keep_in || keep.count(i)) thumbs[i] = thumbnail_of(frame, width);
+    ++i;
+    if (progress) progress(i, std::max(total, i));
+  }
+  if (i == 0) throw CaptureError(file.string() + ": no frame could be decoded");
+  return i;
+}
+
+}  // namespace
+
+IngestResult ingest_capture(const fs::path& path, const IngestOptions& o, const std::function<void(int, int)>& progress) {
+  IngestResult r;
+  if (fs::is_regular_file(path)) {  // a plain video: frames only
+    double fps = 0;
+    std::map<int, cv::Mat> all;
+    r.source_frames = decode_video(path, nullptr, &fps, o.thumbnail_width, all, progress);
+    if (!(fps > 0)) throw CaptureError(path.string() + ": the video does not state its frame rate");
+    for (int i : resample_frames(r.source_frames, fps, o.fps)) {
+      CaptureFrame f;
+      f.subject = path.stem().string();
+      f.source_frame = i, f.time = i / fps, f.thumbnail = all[i];
+      r.frames.push_back(std::move(f));
+      if (o.max_frames > 0 && int(r.frames.size()) >= o.max_frames) break;
+    }
+    return r;
+  }
+  for (const fs::path& folder : capture_folders(path)) {
+    const CaptureInfo c = read_capture_info(folder);
+    const bool has_geometry = !c.coarse.empty();
+    if (has_geometry) {
+      ObjReadOptions ro;
+      TriMesh topo = read_obj(folder / c.topology, ro);
+      if (r.topology.n_vertices() == 0) {
+        r.topology = topo;
+        r.expression_names = c.expression_names;
+      } else if (topo.n_vertices() != r.topology.n_vertices() || topo.n_faces() != r.topology.n_faces()) {
+        throw CaptureError((folder / c.topology).string() + ": topology differs from the first capture's");
+      }
+    }
+    const std::vector<int> keep = resample_frames(c.frames, c.fps, o.fps);
+    std::map<int, cv::Mat> thumbs;
+    const int decoded = decode_video(folder / c.video, &keep, nullptr, o.thumbnail_width, thumbs, progress);
+    if (decoded != c.frames)
+      throw CaptureError(fmt::format("{}: the video has {} frames, capture.yaml says {}", (folder / c.video).string(), decoded,
+                                     c.frames));
+    r.source_frames += decoded;
+    std::vector<CaptureFrame> frames;
+    for (int i : keep) {
+      CaptureFrame f;
+      f.subject = c.subject, f.source_frame = i, f.time = i / c.fps, f.thumbnail = thumbs[i];
+      if (has_geometry) {
+        const size_t nv = r.topology.n_vertices();
+        f.coarse = read_positions(c, c.coarse, i, nv);
+        if (!c.detailed.empty()) {
+          f.displacement = normal_displacement(r.topology, f.coarse, read_positions(c, c.detailed, i, nv));
+        } else if (!c.displacement.empty()) {
+          const fs::path file = folder / frame_file(c.displacement, i);
+          if (!fs::exists(file)) throw CaptureError(fmt::format("{}: frame {}: {} is missing", (folder / "capture.yaml").string(), i, file.string()));
+          const auto d = read_npy_f32(file);
+          if (d.size() != nv) throw CaptureError(fmt::format("{}: frame {}: {} values for {} vertices", file.string(), i, d.size(), nv));
+          f.displacement = Eigen::Map<const Eigen::VectorXf>(d.data(), Eigen::Index(d.size())).cast<double>();
+        }
+      }
+      frames.push_back(std::move(f));
+    }
+    if (!c.weights.empty()) read_weights(c, frames);
+    for (auto& f : frames) r.frames.push_back(std::move(f));
+  }
+  if (o.max_frames > 0 && int(r.frames.size()) > o.max_frames) r.frames.resize(size_t(o.max_frames));
+  return r;
+}
+
+}  // namespace furrow

@@ -1,0 +1,95 @@
+#pragma once
+// Capture folders: one subject's performance as a video plus per-frame
+// geometry. Layout (see README.md, "Capture folders"):
+//
+//   capture.yaml      format, subject, fps, frames, units, face model, file patterns
+//   video.avi         the performance (any codec OpenCV decodes)
+//   topology.obj      faces and UVs shared by every frame (vertex order of the frame files)
+//   coarse/%06d.npy   per-frame coarse positions, V×3 float32 (or .obj / .ply meshes)
+//   detailed/%06d.npy per-frame detailed positions (coarse + wrinkles), or instead
+//   displacement/%06d.npy  per-frame displacement along the coarse normal, V float32
+//   weights.csv       optional: frame, identity weights, expression weights per row
+//
+// A folder with captures.yaml (`subjects: [folder, ...]`) groups several.
+// Plain OpenCV/yaml-cpp/Eigen; no engine dependency.
+#include <Eigen/Dense>
+#include <filesystem>
+#include <functional>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "graph/types/tri_mesh.h"
+
+namespace furrow {
+
+struct CaptureError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct CaptureInfo {
+  std::filesystem::path folder;
+  std::string subject;
+  double fps = 30;
+  int frames = 0;
+  std::string units = "cm";
+  std::string face_model;  // a reference, e.g. "procedural rows=108" or a folder
+  std::string video = "video.avi";
+  std::string topology = "topology.obj";
+  std::string coarse;        // pattern with %06d, or empty
+  std::string detailed;      // pattern, or empty
+  std::string displacement;  // pattern, or empty
+  std::string weights;       // csv, or empty
+  std::vector<std::string> expression_names;
+};
+
+// Reads capture.yaml; errors name the file and line.
+CaptureInfo read_capture_info(const std::filesystem::path& folder);
+void write_capture_info(const CaptureInfo& info, const std::filesystem::path& file);
+// The capture folders under `path`: itself (capture.yaml) or those of captures.yaml.
+std::vector<std::filesystem::path> capture_folders(const std::filesystem::path& path);
+
+// Float32 .npy arrays (C order), the per-frame file format.
+void write_npy_f32(const std::filesystem::path& file, const std::vector<size_t>& shape, const float* data);
+std::vector<float> read_npy_f32(const std::filesystem::path& file, std::vector<size_t>* shape = nullptr);
+
+// One ingested frame.
+struct CaptureFrame {
+  std::string subject;
+  int source_frame = 0;     // index in the capture's own frame rate
+  double time = 0;          // seconds
+  cv::Mat thumbnail;        // 8-bit BGR, may be empty
+  Eigen::VectorXd coarse;   // 3V stacked positions, empty for a frames-only video
+  Eigen::VectorXd displacement;  // V, along the coarse normal; empty for frames-only
+  Eigen::VectorXd identity, expression;  // true weights if the capture has them
+};
+
+struct IngestOptions {
+  double fps = 10;          // target rate (the paper: 10 fps)
+  int thumbnail_width = 96;
+  int max_frames = 0;       // 0: all
+};
+
+struct IngestResult {
+  std::vector<CaptureFrame> frames;
+  TriMesh topology;         // empty for a frames-only video
+  std::vector<std::string> expression_names;
+  int source_frames = 0;    // frames decoded before resampling
+};
+
+// Which source frames a resampling from `source_fps` to `target_fps` keeps:
+// for each target time k/target_fps the nearest source frame (no repeats;
+// every frame when the target is not slower).
+std::vector<int> resample_frames(int source_count, double source_fps, double target_fps);
+
+// A capture folder, a folder of captures, or a plain video (frames only).
+// `progress(done, total)` is called per decoded frame.
+IngestResult ingest_capture(const std::filesystem::path& path, const IngestOptions& options,
+                            const std::function<void(int, int)>& progress = {});
+
+// Per-vertex (detailed − coarse) · n_coarse.
+Eigen::VectorXd normal_displacement(const TriMesh& topology, const Eigen::VectorXd& coarse,
+                                    const Eigen::VectorXd& detailed);
+
+}  // namespace furrow

@@ -1,0 +1,162 @@
+// capture.synthesize, capture.ingest, capture.frame_mesh, capture.thumbnail.
+#include <fmt/format.h>
+
+#include "graph/registry.h"
+#include "graph/types/basic.h"
+#include "graph/types/image.h"
+#include "graph/types/matrix.h"
+#include "graph/types/mesh.h"
+#include "graph/types/sequence.h"
+#include "nodes/face_model/face_model.h"
+#include "nodes/capture/face_frame_value.h"
+#include "nodes/capture/synthetic_capture.h"
+#include "nodes/face_model/face_model_value.h"
+#include "nodes/render/image_value_conversion.h"
+#include "nodes/wrinkles/wrinkle_node_params.h"
+
+namespace furrow {
+namespace fs = std::filesystem;
+
+class SynthesizeCaptureNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    NodeSpec s("capture.synthesize", "1",
+               "Synthetic captures with ground truth: each subject (a row of identities) performs smooth random "
+               "expression trajectories; writes capture folders (video via OpenCV's VideoWriter, per-frame coarse "
+               "and detailed positions, true weights) under the node's work folder.");
+    s.input("model", "face_model", "the face model")
+        .input("identities", "matrix", "one row of identity weights per subject")
+        .output("captures", "path", "the folder holding captures.yaml and one capture folder per subject")
+        .param_float("seconds", 4, "duration per subject", 0.05, 3600)
+        .param_float("fps", 30, "capture frame rate", 1, 1000)
+        .param_int("video_width", 160, "video width", 16, 4096)
+        .param_int("video_height", 200, "video height", 16, 4096)
+        .param_strings("expressions", {}, "expressions performed (empty: all)")
+        .param_float("keyframe_interval", 0.8, "seconds between expression targets", 0.05, 60)
+        .param_int("max_active", 2, "expressions active at once", 1, 10)
+        .param_float("max_weight", 1.0, "largest expression weight", 0, 2)
+        .param_int("seed", 1, "trajectory seed", 0, 1e15);
+    return add_wrinkle_params(s);
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto model = ctx.in<FaceModelValue>("model");
+    auto ids = ctx.in<Matrix>("identities");
+    const Params& p = ctx.params();
+    SyntheticCaptureOptions o;
+    o.seconds = p.get_float("seconds"), o.fps = p.get_float("fps");
+    o.video_width = int(p.get_int("video_width")), o.video_height = int(p.get_int("video_height"));
+    o.expressions = p.get_strings("expressions");
+    o.keyframe_interval = p.get_float("keyframe_interval");
+    o.max_active = int(p.get_int("max_active"));
+    o.max_weight = p.get_float("max_weight");
+    o.seed = uint64_t(p.get_int("seed"));
+    o.wrinkles = wrinkle_params_from(p);
+    o.face_model_reference = model->model.name;
+    // Written beside, then renamed: a crash leaves no half folder under the final name.
+    const fs::path final_dir = ctx.work_dir() / "captures", tmp = ctx.work_dir() / "captures.partial";
+    fs::remove_all(tmp);
+    write_synthetic_captures(tmp, model->model, ids->value, o, [&](int done, int total) {
+      ctx.check_cancelled();
+      ctx.progress().update(done, total, "frames");
+    });
+    fs::remove_all(final_dir);
+    fs::rename(tmp, final_dir);
+    ctx.out("captures", std::make_shared<Path>(final_dir));
+  }
+};
+FURROW_NODE(SynthesizeCaptureNode);
+
+class IngestCaptureNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("capture.ingest", "1",
+                    "Reads a capture folder, a folder of captures, or a plain video (frames only): decodes the video "
+                    "with OpenCV, resamples to a target rate, pairs each kept frame with its meshes and computes "
+                    "displacement = (detailed − coarse) · coarse normal.")
+        .input("captures", "path", "the capture (default: the source param)", true)
+        .output("frames", "seq<face_frame>", "the kept frames, with their times")
+        .output("topology", "mesh", "the shared topology with UVs (empty for a plain video)")
+        .param_path("source", std::string(), "a capture folder or a video file, when the captures input is unconnected")
+        .param_float("fps", 10, "target frame rate (the paper: 10 fps)", 0.01, 1000)
+        .param_int("thumbnail_width", 96, "thumbnail width in pixels (0: none)", 0, 4096)
+        .param_int("max_frames", 0, "keep at most this many frames (0: all)", 0, 1e9);
+  }
+  void compute(ComputeContext& ctx) const override {
+    fs::path src;
+    if (auto c = ctx.in<Path>("captures")) src = c->value;
+    else src = ctx.params().get_string("source");
+    if (src.empty()) throw std::runtime_error("capture.ingest: connect 'captures' or set the 'source' param");
+    if (!fs::exists(src)) throw std::runtime_error(src.string() + ": does not exist");
+    IngestOptions o;
+    o.fps = ctx.params().get_float("fps");
+    o.thumbnail_width = int(ctx.params().get_int("thumbnail_width"));
+    o.max_frames = int(ctx.params().get_int("max_frames"));
+    IngestResult r = ingest_capture(src, o, [&](int done, int total) {
+      ctx.check_cancelled();
+      ctx.progress().update(done, total, "decoding");
+    });
+    std::vector<ValuePtr> items;
+    std::vector<double> times;
+    for (auto& f : r.frames) {
+      auto v = std::make_shared<FaceFrameValue>();
+      times.push_back(f.time);
+      v->frame = std::move(f);
+      items.push_back(std::move(v));
+    }
+    ctx.log().info(fmt::format("{}: {} source frames -> {} frames at {} fps", src.string(), r.source_frames, items.size(), o.fps));
+    auto topo = std::make_shared<Mesh>();
+    topo->mesh = r.topology;
+    ctx.out("frames", std::make_shared<Sequence>("face_frame", std::move(items), std::move(times)));
+    ctx.out("topology", std::move(topo));
+  }
+};
+FURROW_NODE(IngestCaptureNode);
+
+class FrameMeshNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("capture.frame_mesh", "1",
+                    "A frame's coarse face as a mesh on the capture topology, with its per-vertex 'displacement'; "
+                    "or the detailed face (coarse moved along its normals).")
+        .input("frame", "face_frame", "the frame")
+        .input("topology", "mesh", "the capture's topology")
+        .output("mesh", "mesh", "the face")
+        .param_choice("which", "coarse", {"coarse", "detailed"}, "the coarse face, or coarse + wrinkles");
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto f = ctx.in<FaceFrameValue>("frame");
+    auto topo = ctx.in<Mesh>("topology");
+    if (f->frame.coarse.size() == 0) throw std::runtime_error("frame " + std::to_string(f->frame.source_frame) + " has no geometry");
+    if (size_t(f->frame.coarse.size()) != 3 * topo->mesh.n_vertices())
+      throw std::runtime_error(fmt::format("frame {}: {} vertices, the topology has {}", f->frame.source_frame,
+                                           f->frame.coarse.size() / 3, topo->mesh.n_vertices()));
+    const std::string which = ctx.params().get_string("which");
+    auto out = std::make_shared<Mesh>();
+    Eigen::VectorXd p = f->frame.coarse;
+    if (which == "detailed" && f->frame.displacement.size()) p = displace_along_normals(topo->mesh, p, f->frame.displacement);
+    out->mesh = mesh_with_positions(topo->mesh, p);
+    if (f->frame.displacement.size()) {
+      auto h = out->add_scalar_property("displacement");
+      for (auto v : out->mesh.vertices()) out->mesh.property(h, v) = f->frame.displacement[v.idx()];
+    }
+    ctx.out("mesh", std::move(out));
+  }
+};
+FURROW_NODE(FrameMeshNode);
+
+class FrameThumbnailNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("capture.thumbnail", "1", "A frame's video thumbnail as an image.")
+        .input("frame", "face_frame", "the frame")
+        .output("image", "image", "the thumbnail");
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto f = ctx.in<FaceFrameValue>("frame");
+    if (f->frame.thumbnail.empty()) throw std::runtime_error("frame " + std::to_string(f->frame.source_frame) + " has no thumbnail");
+    ctx.out("image", image_from_mat(f->frame.thumbnail));
+  }
+};
+FURROW_NODE(FrameThumbnailNode);
+
+}  // namespace furrow

@@ -1,0 +1,100 @@
+#include "nodes/capture/face_frame_value.h"
+
+#include <fmt/format.h>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "graph/registry.h"
+#include "graph/types/matrix.h"
+
+namespace furrow {
+
+void FaceFrameValue::serialize(BinaryWriter& w) const {
+  w.str(frame.subject);
+  w.i64(frame.source_frame);
+  w.f64(frame.time);
+  const cv::Mat& t = frame.thumbnail;
+  w.i64(t.rows), w.i64(t.cols), w.i64(t.empty() ? 0 : t.channels());
+  if (!t.empty()) {
+    cv::Mat c = t.isContinuous() ? t : t.clone();
+    w.pod_array(c.data, size_t(c.total() * c.elemSize()));
+  }
+  write_eigen(w, frame.coarse);
+  write_eigen(w, frame.displacement);
+  write_eigen(w, frame.identity);
+  write_eigen(w, frame.expression);
+  write_eigen(w, fit_identity);
+  write_eigen(w, fit_expression);
+  w.f64(fit_rms);
+}
+
+void FaceFrameValue::hash(Hasher& h) const {
+  BinaryWriter w;
+  serialize(w);
+  h.add(w.data());
+}
+
+size_t FaceFrameValue::byte_size() const {
+  return sizeof(*this) + frame.thumbnail.total() * frame.thumbnail.elemSize() +
+         size_t(frame.coarse.size() + frame.displacement.size() + frame.identity.size() + frame.expression.size()) * 8;
+}
+
+std::vector<std::filesystem::path> FaceFrameValue::export_to(const std::filesystem::path& p) const {
+  auto stem = p;
+  stem.replace_extension();
+  std::vector<std::filesystem::path> files;
+  if (!frame.thumbnail.empty()) {
+    std::vector<uchar> png;
+    cv::imencode(".png", frame.thumbnail, png);
+    const std::filesystem::path f = stem.string() + ".png";
+    write_file_atomic(f, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+    files.push_back(f);
+  }
+  nlohmann::ordered_json j;
+  j["subject"] = frame.subject;
+  j["source_frame"] = frame.source_frame;
+  j["time"] = frame.time;
+  j["vertices"] = frame.coarse.size() / 3;
+  auto vec = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+  if (frame.identity.size()) j["identity"] = vec(frame.identity);
+  if (frame.expression.size()) j["expression"] = vec(frame.expression);
+  if (fit_identity.size()) j["fit_identity"] = vec(fit_identity), j["fit_expression"] = vec(fit_expression), j["fit_rms"] = fit_rms;
+  const std::filesystem::path f = stem.string() + ".json";
+  write_file_atomic(f, j.dump(2) + "\n");
+  files.push_back(f);
+  return files;
+}
+
+std::string FaceFrameValue::summary() const {
+  return fmt::format("face frame {} #{} t={:.3f}s, {} vertices{}", frame.subject, frame.source_frame, frame.time,
+                     frame.coarse.size() / 3, fit_identity.size() ? fmt::format(", fitted rms {:.4g}", fit_rms) : "");
+}
+
+static ValueTypeInfo face_frame_info() {
+  return {"face_frame", 1, "one capture frame: time, thumbnail, coarse positions, displacement, weights, fit",
+          [](BinaryReader& r, uint32_t) -> ValuePtr {
+            auto v = std::make_shared<FaceFrameValue>();
+            CaptureFrame& f = v->frame;
+            f.subject = r.str();
+            f.source_frame = int(r.i64());
+            f.time = r.f64();
+            const int rows = int(r.i64()), cols = int(r.i64()), ch = int(r.i64());
+            if (ch) {
+              if (rows <= 0 || cols <= 0 || (ch != 1 && ch != 3)) throw CorruptData("face frame: bad thumbnail shape");
+              f.thumbnail = cv::Mat(rows, cols, ch == 1 ? CV_8UC1 : CV_8UC3);
+              r.pod_array(f.thumbnail.data, size_t(rows) * size_t(cols) * size_t(ch));
+            }
+            f.coarse = read_eigen(r);
+            f.displacement = read_eigen(r);
+            f.identity = read_eigen(r);
+            f.expression = read_eigen(r);
+            v->fit_identity = read_eigen(r);
+            v->fit_expression = read_eigen(r);
+            v->fit_rms = r.f64();
+            return v;
+          }};
+}
+FURROW_VALUE_TYPE(face_frame_info);
+
+}  // namespace furrow

@@ -1,0 +1,26 @@
+#pragma once
+// The "face_frame" value: one ingested capture frame (time, thumbnail, coarse
+// positions, displacement, true weights) plus, once fitted, the bilinear
+// model's identity/expression vectors and the fit residual.
+#include <cmath>
+
+#include "graph/value.h"
+#include "nodes/capture/capture.h"
+
+namespace furrow {
+
+struct FaceFrameValue final : Value {
+  CaptureFrame frame;
+  Eigen::VectorXd fit_identity, fit_expression;  // empty until fitted
+  double fit_rms = NAN;
+
+  std::string type_name() const override { return "face_frame"; }
+  void hash(Hasher& h) const override;
+  void serialize(BinaryWriter& w) const override;
+  size_t byte_size() const override;
+  // NAME.png (thumbnail) and NAME.json (time, subject, weights)
+  std::vector<std::filesystem::path> export_to(const std::filesystem::path& p) const override;
+  std::string summary() const override;
+};
+
+}  // namespace furrow

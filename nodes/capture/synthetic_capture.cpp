@@ -1,0 +1,118 @@
+#include "nodes/capture/synthetic_capture.h"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <opencv2/videoio.hpp>
+#include <random>
+
+#include "nodes/mesh_io/obj_writer.h"
+#include "nodes/render/render.h"
+
+namespace furrow {
+namespace fs = std::filesystem;
+
+Eigen::MatrixXd expression_trajectory(const FaceModel& model, const SyntheticCaptureOptions& o, uint64_t subject_seed) {
+  std::vector<int> pool;
+  if (o.expressions.empty()) {
+    for (int e = 0; e < model.n_expressions(); ++e) pool.push_back(e);
+  } else {
+    for (auto& name : o.expressions) {
+      const int e = model.expression_index(name);
+      if (e < 0) throw std::invalid_argument("synthetic capture: the face model has no expression '" + name + "'");
+      pool.push_back(e);
+    }
+  }
+  const int frames = std::max(1, int(std::lround(o.seconds * o.fps)));
+  const int keys = int(std::ceil(o.seconds / o.keyframe_interval)) + 2;
+  std::mt19937_64 rng(subject_seed);
+  std::uniform_real_distribution<double> uni(0, 1);
+  // Keyframe targets: the first is neutral; about a third return to neutral.
+  std::vector<Eigen::VectorXd> targets(size_t(keys), Eigen::VectorXd::Zero(model.n_expressions()));
+  for (int k = 1; k < keys && !pool.empty(); ++k) {
+    if (uni(rng) < 0.3) continue;
+    const int active = 1 + int(uni(rng) * std::max(1, o.max_active));
+    for (int a = 0; a < std::min(active, o.max_active); ++a) {
+      const int e = pool[size_t(uni(rng) * double(pool.size())) % pool.size()];
+      targets[size_t(k)][e] = o.max_weight * (0.5 + 0.5 * uni(rng));
+    }
+  }
+  Eigen::MatrixXd w(frames, model.n_expressions());
+  for (int i = 0; i < frames; ++i) {
+    const double t = i / o.fps / o.keyframe_interval;
+    const int k = std::min(int(t), keys - 2);
+    double s = std::clamp(t - k, 0.0, 1.0);
+    s = s * s * (3 - 2 * s);  // ease in and out between targets
+    w.row(i) = ((1 - s) * targets[size_t(k)] + s * targets[size_t(k + 1)]).transpose();
+  }
+  return w;
+}
+
+void write_synthetic_captures(const fs::path& root, const FaceModel& model, const Eigen::MatrixXd& identities,
+                              const SyntheticCaptureOptions& o, const std::function<void(int, int)>& progress) {
+  if (identities.rows() < 1) throw std::invalid_argument("synthetic capture: no subjects");
+  fs::create_directories(root);
+  const int frames = std::max(1, int(std::lround(o.seconds * o.fps)));
+  const int total = frames * int(identities.rows());
+  int done = 0;
+  // One camera for every subject and frame, framed on the model's neutral.
+  RenderOptions ro;
+  ro.width = o.video_width, ro.height = o.video_height, ro.supersample = 2;
+  Camera cam = frame_mesh(model.neutral, {0, 0, 1}, 20, 1.02);
+  cam.eye = cam.target + (cam.eye - cam.target) * std::max(1.0, double(o.video_height) / o.video_width);
+  ro.camera = cam;
+  std::vector<std::string> subjects;
+  for (Eigen::Index s = 0; s < identities.rows(); ++s) {
+    const std::string name = fmt::format("s{:02d}", s);
+    subjects.push_back(name);
+    const fs::path dir = root / name;
+    fs::create_directories(dir / "coarse");
+    fs::create_directories(dir / "detailed");
+    const Eigen::VectorXd w_id = identities.row(s).transpose();
+    const Eigen::VectorXd neutral = identity_face(model, w_id);
+    const SubjectTraits traits = subject_traits(w_id, o.wrinkles.subject_variation);
+    const Eigen::MatrixXd traj = expression_trajectory(model, o, o.seed * 7919 + uint64_t(s));
+    write_obj(dir / "topology.obj", mesh_with_positions(model.neutral, neutral));
+
+    CaptureInfo info;
+    info.folder = dir, info.subject = name, info.fps = o.fps, info.frames = frames, info.units = model.units;
+    info.face_model = o.face_model_reference.empty() ? model.name : o.face_model_reference;
+    info.coarse = "coarse/%06d.npy", info.detailed = "detailed/%06d.npy", info.weights = "weights.csv";
+    info.expression_names = model.expression_names;
+
+    cv::VideoWriter video((dir / info.video).string(), cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
+                          o.fps, cv::Size(o.video_width, o.video_height));
+    if (!video.isOpened()) throw CaptureError((dir / info.video).string() + ": OpenCV cannot write a Motion-JPEG AVI here");
+    std::ofstream csv(dir / "weights.csv");
+    csv << "frame";
+    for (Eigen::Index k = 0; k < w_id.size(); ++k) csv << ",id_" << k;
+    for (auto& e : model.expression_names) csv << ",exp_" << e;
+    csv << "\n";
+    for (int i = 0; i < frames; ++i) {
+      const Eigen::VectorXd w_exp = traj.row(i).transpose();
+      const Eigen::VectorXd coarse = expression_face(model, w_id, w_exp);
+      const Eigen::VectorXd disp = strain_wrinkles(model.neutral, neutral, coarse, o.wrinkles, traits);
+      const Eigen::VectorXd detailed = displace_along_normals(model.neutral, coarse, disp);
+      const Eigen::VectorXf cf = coarse.cast<float>(), df = detailed.cast<float>();
+      const std::vector<size_t> shape{model.n_vertices(), 3};
+      write_npy_f32(dir / fmt::format("coarse/{:06d}.npy", i), shape, cf.data());
+      write_npy_f32(dir / fmt::format("detailed/{:06d}.npy", i), shape, df.data());
+      csv << i;
+      for (Eigen::Index k = 0; k < w_id.size(); ++k) csv << fmt::format(",{}", w_id[k]);
+      for (Eigen::Index k = 0; k < w_exp.size(); ++k) csv << fmt::format(",{}", w_exp[k]);
+      csv << "\n";
+      video.write(render_mesh(mesh_with_positions(model.neutral, detailed), ro));
+      if (progress) progress(++done, total);
+    }
+    video.release();
+    csv.close();
+    if (!csv) throw CaptureError((dir / "weights.csv").string() + ": write failed");
+    write_capture_info(info, dir / "capture.yaml");
+  }
+  std::ofstream index(root / "captures.yaml");
+  index << "# synthetic captures written by furrow\nsubjects: [";
+  for (size_t i = 0; i < subjects.size(); ++i) index << (i ? ", " : "") << subjects[i];
+  index << "]\n";
+}
+
+}  // namespace furrow

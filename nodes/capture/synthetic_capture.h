@@ -1,0 +1,38 @@
+#pragma once
+// Synthetic captures with a ground truth: subjects of a face model perform
+// smooth random expression trajectories; each frame's coarse face, detailed
+// face (coarse + strain-driven wrinkles) and true weights are written in the
+// capture folder format, and the detailed faces are rendered into a real
+// video file with OpenCV's VideoWriter (Motion-JPEG AVI).
+#include <filesystem>
+#include <functional>
+
+#include "nodes/capture/capture.h"
+#include "nodes/face_model/face_model.h"
+#include "nodes/wrinkles/strain_wrinkles.h"
+
+namespace furrow {
+
+struct SyntheticCaptureOptions {
+  double seconds = 4;           // per subject
+  double fps = 30;
+  int video_width = 160, video_height = 200;
+  std::vector<std::string> expressions;  // the expressions performed (empty: all)
+  double keyframe_interval = 0.8;  // seconds between expression targets
+  int max_active = 2;              // expressions active at once
+  double max_weight = 1.0;
+  uint64_t seed = 1;
+  WrinkleParams wrinkles;
+  std::string face_model_reference;  // written into capture.yaml
+};
+
+// Writes one capture folder per row of `identities` (s00, s01, ...) and a
+// captures.yaml under `root`, which must not exist yet or be empty.
+// `progress(done, total)` counts frames.
+void write_synthetic_captures(const std::filesystem::path& root, const FaceModel& model, const Eigen::MatrixXd& identities,
+                              const SyntheticCaptureOptions& options, const std::function<void(int, int)>& progress = {});
+
+// The expression weights of one subject at every frame (frames × E).
+Eigen::MatrixXd expression_trajectory(const FaceModel& model, const SyntheticCaptureOptions& options, uint64_t subject_seed);
+
+}  // namespace furrow

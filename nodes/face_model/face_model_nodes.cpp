@@ -1,0 +1,172 @@
+// Face-model sources and instances as nodes: face.procedural, face.ict,
+// face.facewarehouse, face.subjects, face.instance.
+#include <fmt/format.h>
+
+#include <random>
+
+#include "graph/registry.h"
+#include "graph/types/matrix.h"
+#include "graph/types/mesh.h"
+#include "graph/types/sequence.h"
+#include "nodes/face_model/face_model_value.h"
+#include "nodes/face_model/facewarehouse.h"
+#include "nodes/face_model/ict_facekit.h"
+#include "nodes/face_model/procedural_face.h"
+
+namespace furrow {
+
+class ProceduralFaceNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("face.procedural", "1",
+                    "The embedded default face model: a procedural human face (height field over its own UV square) "
+                    "with 37 identity modes, 30 ARKit-style expressions and 68 landmarks, in cm.")
+        .output("model", "face_model", "the face model")
+        .param_int("rows", 108, "grid rows over the face height (108: about 6,100 vertices)", 24, 2000);
+  }
+  void compute(ComputeContext& ctx) const override {
+    ProceduralFaceOptions o;
+    o.rows = int(ctx.params().get_int("rows"));
+    auto v = std::make_shared<FaceModelValue>(make_procedural_face(o));
+    ctx.log().info(v->summary());
+    ctx.out("model", std::move(v));
+  }
+};
+FURROW_NODE(ProceduralFaceNode);
+
+class IctFaceNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("face.ict", "1",
+                    "ICT-FaceKit's FaceXModel folder (full upstream OBJs or the face-region cuts) as a face model: "
+                    "identity modes, expression deltas and the 68 landmarks of vertex_indices.json, in cm.")
+        .output("model", "face_model", "the face model")
+        .param_path("folder", std::nullopt, "the FaceXModel folder (with vertex_indices.json)")
+        .param_int("identities", 100, "identity modes to read (identity000.obj ...)", 0, 100)
+        .param_strings("expressions", {}, "expression shapes to read (empty: all listed in vertex_indices.json)")
+        .param_int("face_region_vertices", 9409, "keep the first N vertices (the face region); 0 keeps all", 0, 1e8);
+  }
+  void compute(ComputeContext& ctx) const override {
+    IctOptions o;
+    o.identities = int(ctx.params().get_int("identities"));
+    o.expressions = ctx.params().get_strings("expressions");
+    o.face_region_vertices = size_t(ctx.params().get_int("face_region_vertices"));
+    auto v = std::make_shared<FaceModelValue>(load_ict_facekit(ctx.params().get_string("folder"), o));
+    ctx.log().info(v->summary());
+    ctx.out("model", std::move(v));
+  }
+};
+FURROW_NODE(IctFaceNode);
+
+class FaceWarehouseNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("face.facewarehouse", "1",
+                    "FaceWarehouse per-tester blendshapes (Tester_k/Blendshape/shape.bs) as a face model; identity "
+                    "modes are the testers' neutrals minus the first's, expressions their mean deltas.")
+        .output("model", "face_model", "the face model")
+        .param_path("root", std::nullopt, "the FaceWarehouse folder holding the Tester_k folders")
+        .param_strings("testers", {"Tester_1"}, "tester folders under root")
+        .param_string("topology", "Tester_1/TrainingPose/pose_0.obj", "an OBJ under root giving faces and UVs")
+        .param_floats("landmarks", {}, "marker vertex indices (optional)");
+  }
+  void compute(ComputeContext& ctx) const override {
+    const std::filesystem::path root = ctx.params().get_string("root");
+    FaceWarehouseOptions o;
+    for (auto& t : ctx.params().get_strings("testers")) o.testers.push_back(root / t);
+    o.topology_obj = root / ctx.params().get_string("topology");
+    for (double l : ctx.params().get_floats("landmarks")) o.landmarks.push_back(int(l));
+    auto v = std::make_shared<FaceModelValue>(load_facewarehouse(o));
+    ctx.log().info(v->summary());
+    ctx.out("model", std::move(v));
+  }
+};
+FURROW_NODE(FaceWarehouseNode);
+
+class SubjectsNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("face.subjects", "1",
+                    "Random subjects: identity weight vectors drawn from N(0, (spread·σ)²) per mode, σ the model's "
+                    "plausible spread; one row per subject. Deterministic for a seed.")
+        .input("model", "face_model", "the face model")
+        .output("identities", "matrix", "subjects × identity modes")
+        .param_int("count", 8, "number of subjects", 1, 1e6)
+        .param_float("spread", 1.0, "multiplier of the model's identity spread", 0, 10)
+        .param_int("seed", 1, "random seed", 0, 1e15);
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto m = ctx.in<FaceModelValue>("model");
+    const int n = int(ctx.params().get_int("count")), k = m->model.n_identity_modes();
+    std::mt19937_64 rng(uint64_t(ctx.params().get_int("seed")));
+    std::normal_distribution<double> normal(0.0, m->model.identity_sigma * ctx.params().get_float("spread"));
+    Eigen::MatrixXd w(n, k);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < k; ++j) w(i, j) = normal(rng);
+    ctx.out("identities", std::make_shared<Matrix>(std::move(w)));
+  }
+};
+FURROW_NODE(SubjectsNode);
+
+class FaceInstanceNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("face.instance", "1",
+                    "One face of a model: a subject (identity weights) performing an expression, as a mesh with UVs.")
+        .input("model", "face_model", "the face model")
+        .input("identity", "vector", "identity weights (default: the identity param)", true)
+        .input("expression", "vector", "expression weights (default: the expressions param)", true)
+        .output("mesh", "mesh", "the face")
+        .param_floats("identity", {}, "identity weights when the identity input is unconnected (missing ones are 0)")
+        .param_strings("expressions", {}, "expression weights as name=weight when the expression input is unconnected")
+        .param_bool("retarget", true, "scale expression deltas by the subject's local size");
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto m = ctx.in<FaceModelValue>("model");
+    Eigen::VectorXd w_id, w_exp;
+    if (auto v = ctx.in<Vector>("identity")) w_id = v->value;
+    else {
+      auto& p = ctx.params().get_floats("identity");
+      w_id = Eigen::Map<const Eigen::VectorXd>(p.data(), Eigen::Index(p.size()));
+    }
+    if (auto v = ctx.in<Vector>("expression")) w_exp = v->value;
+    else w_exp = expression_weights(m->model, ctx.params().get_strings("expressions"));
+    auto out = std::make_shared<Mesh>();
+    out->mesh = mesh_with_positions(m->model.neutral, expression_face(m->model, w_id, w_exp, ctx.params().get_bool("retarget")));
+    ctx.out("mesh", std::move(out));
+  }
+};
+FURROW_NODE(FaceInstanceNode);
+
+}  // namespace furrow
+
+namespace furrow {
+
+class ExpressionSetNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("face.expression_set", "1",
+                    "A sequence of expression weight vectors, one per entry of `expressions`; an entry lists "
+                    "name=weight pairs separated by '+' (e.g. 'browInnerUp_L=1+browInnerUp_R=1'). Feed it to a "
+                    "foreach over face.wrinkles or face.instance.")
+        .input("model", "face_model", "the face model (names are checked against it)")
+        .output("expressions", "seq<vector>", "the weight vectors")
+        .param_strings("expressions", {}, "one entry per frame");
+  }
+  void compute(ComputeContext& ctx) const override {
+    const FaceModel& fm = ctx.in<FaceModelValue>("model")->model;
+    std::vector<ValuePtr> items;
+    for (const std::string& entry : ctx.params().get_strings("expressions")) {
+      std::vector<std::string> parts;
+      size_t start = 0;
+      for (size_t plus; (plus = entry.find('+', start)) != std::string::npos; start = plus + 1)
+        parts.push_back(entry.substr(start, plus - start));
+      parts.push_back(entry.substr(start));
+      items.push_back(std::make_shared<Vector>(expression_weights(fm, parts)));
+    }
+    ctx.out("expressions", std::make_shared<Sequence>("vector", std::move(items)));
+  }
+};
+FURROW_NODE(ExpressionSetNode);
+
+}  // namespace furrow

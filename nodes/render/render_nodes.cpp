@@ -1,0 +1,106 @@
+// render.mesh and image.row: the CPU renderer as nodes.
+#include <fmt/format.h>
+
+#include "graph/registry.h"
+#include "graph/types/image.h"
+#include "graph/types/mesh.h"
+#include "graph/types/sequence.h"
+#include "nodes/render/image_value_conversion.h"
+#include "nodes/render/render.h"
+
+namespace furrow {
+
+class RenderMeshNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("render.mesh", "1",
+                    "Renders a mesh to an image (z-buffer, smooth shading), optionally colour-mapping one of its "
+                    "per-vertex scalar properties.")
+        .input("mesh", "mesh", "the mesh")
+        .output("image", "image", "the picture")
+        .param_int("width", 512, "image width", 16, 8192)
+        .param_int("height", 600, "image height", 16, 8192)
+        .param_choice("view", "front", {"front", "left", "right", "three_quarter", "top"}, "camera direction")
+        .param_float("fov", 20, "vertical field of view in degrees (0: orthographic)", 0, 120)
+        .param_float("zoom", 1, "magnification about the mesh's centre", 0.1, 100)
+        .param_string("property", "", "per-vertex scalar property to colour-map ('' for plain skin)")
+        .param_choice("color_map", "diverging", {"diverging", "sequential"}, "colour map of the property")
+        .param_float("range", 0, "colour range ±range (diverging) or 0..range (sequential); 0 = automatic", 0, 1e12);
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto mesh = ctx.in<Mesh>("mesh");
+    const Params& p = ctx.params();
+    RenderOptions o;
+    o.width = int(p.get_int("width")), o.height = int(p.get_int("height"));
+    const std::string view = p.get_string("view");
+    Eigen::Vector3d dir(0, 0, 1);
+    if (view == "left") dir = {1, 0, 0.05};
+    if (view == "right") dir = {-1, 0, 0.05};
+    if (view == "three_quarter") dir = {0.6, 0.1, 0.8};
+    if (view == "top") dir = {0, 1, 0.3};
+    Camera cam = frame_mesh(mesh->mesh, dir, p.get_float("fov"), 1.08 / p.get_float("zoom"));
+    // The image may not be square: fit the mesh's radius to the shorter side.
+    if (o.width < o.height && cam.fov_degrees > 0) {
+      const Eigen::Vector3d d = cam.eye - cam.target;
+      cam.eye = cam.target + d * double(o.height) / o.width;
+    }
+    o.camera = cam;
+    Eigen::VectorXd scalar;
+    const std::string prop = p.get_string("property");
+    if (!prop.empty()) {
+      auto it = mesh->scalar_props.find(prop);
+      if (it == mesh->scalar_props.end()) {
+        std::string known;
+        for (auto& [n, _] : mesh->scalar_props) known += (known.empty() ? "" : ", ") + n;
+        throw std::runtime_error(fmt::format("the mesh has no scalar property '{}' (it has: {})", prop,
+                                             known.empty() ? "none" : known));
+      }
+      scalar.resize(Eigen::Index(mesh->mesh.n_vertices()));
+      for (auto v : mesh->mesh.vertices()) scalar[v.idx()] = mesh->mesh.property(it->second, v);
+      o.scalar = &scalar;
+      o.color_map = p.get_string("color_map") == "diverging" ? ColorMap::Diverging : ColorMap::Sequential;
+      if (const double r = p.get_float("range"); r > 0) {
+        o.scalar_min = o.color_map == ColorMap::Diverging ? -r : 0.0;
+        o.scalar_max = r;
+      }
+    }
+    ctx.out("image", image_from_mat(render_mesh(mesh->mesh, o)));
+  }
+};
+FURROW_NODE(RenderMeshNode);
+
+class ImageRowNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("image.row", "1", "Puts a sequence of images side by side (a figure strip).")
+        .input("images", "seq<image>", "the images, left to right")
+        .output("image", "image", "the strip")
+        .param_int("gap", 4, "white pixels between images", 0, 1000)
+        .param_int("columns", 0, "wrap into rows of this many images (0: one row)", 0, 1000);
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto seq = ctx.in<Sequence>("images");
+    if (seq->size() == 0) throw std::runtime_error("image.row: the sequence is empty");
+    const int gap = int(ctx.params().get_int("gap"));
+    int cols = int(ctx.params().get_int("columns"));
+    if (cols <= 0) cols = int(seq->size());
+    std::vector<cv::Mat> rows;
+    for (size_t start = 0; start < seq->size(); start += size_t(cols)) {
+      std::vector<cv::Mat> ims;
+      for (size_t i = start; i < std::min(seq->size(), start + size_t(cols)); ++i) ims.push_back(mat_from_image(*seq->item<Image>(i)));
+      rows.push_back(hconcat_images(ims, gap));
+    }
+    int width = 0;
+    for (auto& r : rows) width = std::max(width, r.cols);
+    cv::Mat out(0, width, CV_8UC3);
+    for (auto& r : rows) {
+      cv::Mat padded(r.rows + (out.rows ? gap : 0), width, CV_8UC3, cv::Scalar(255, 255, 255));
+      r.copyTo(padded(cv::Rect(0, out.rows ? gap : 0, r.cols, r.rows)));
+      out.push_back(padded);
+    }
+    ctx.out("image", image_from_mat(out));
+  }
+};
+FURROW_NODE(ImageRowNode);
+
+}  // namespace furrow

@@ -1,0 +1,117 @@
+// tensor.from_frame, tensor.from_mesh, tensor.to_mesh: wrinkle maps.
+#include <fmt/format.h>
+
+#include "graph/registry.h"
+#include "graph/types/float_map.h"
+#include "graph/types/mesh.h"
+#include "graph/types/metrics.h"
+#include "nodes/capture/face_frame_value.h"
+#include "nodes/tensorize/uv_map.h"
+
+namespace furrow {
+namespace {
+
+std::shared_ptr<FloatMap> to_float_map(const UvRaster& r, const std::vector<float>& values) {
+  auto m = std::make_shared<FloatMap>(r.height, r.width, 1);
+  m->data = values;
+  m->mask = r.mask;
+  return m;
+}
+
+// The map, and how well sampling it back reproduces the vertex values.
+std::shared_ptr<Metrics> encode_metrics(const TriMesh& mesh, const std::vector<float>& map, int size,
+                                        const Eigen::VectorXd& values) {
+  const Eigen::VectorXd back = sample_map(mesh, map, size, size);
+  auto m = std::make_shared<Metrics>();
+  const double n = std::max<double>(1, double(values.size()));
+  m->set("tensor_roundtrip_rms", std::sqrt((back - values).squaredNorm() / n));
+  m->set("displacement_rms", std::sqrt(values.squaredNorm() / n));
+  m->set("displacement_max_abs", values.size() ? values.cwiseAbs().maxCoeff() : 0.0);
+  return m;
+}
+
+NodeSpec& size_param(NodeSpec& s) { return s.param_int("size", 256, "map height and width (64..1024 typical)", 8, 8192); }
+
+}  // namespace
+
+class FrameToMapNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    NodeSpec s("tensor.from_frame", "1",
+               "A frame's per-vertex displacement as an H×W UV wrinkle map (paper section 4) with a validity mask, "
+               "and the round-trip error of sampling the map back at the vertices.");
+    s.input("frame", "face_frame", "the frame (with displacement)")
+        .input("topology", "mesh", "the capture's topology with UVs")
+        .output("map", "float_map", "the wrinkle map")
+        .output("metrics", "metrics", "tensor_roundtrip_rms, displacement_rms, displacement_max_abs");
+    return size_param(s);
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto f = ctx.in<FaceFrameValue>("frame");
+    auto topo = ctx.in<Mesh>("topology");
+    const Eigen::VectorXd& d = f->frame.displacement;
+    if (size_t(d.size()) != topo->mesh.n_vertices())
+      throw std::runtime_error(fmt::format("frame {}: {} displacement values, the topology has {} vertices",
+                                           f->frame.source_frame, d.size(), topo->mesh.n_vertices()));
+    const int size = int(ctx.params().get_int("size"));
+    const UvRaster r = rasterize_uv(topo->mesh, size, size);
+    const std::vector<float> map = values_to_map(r, d);
+    ctx.out("metrics", encode_metrics(topo->mesh, map, size, d));
+    ctx.out("map", to_float_map(r, map));
+  }
+};
+FURROW_NODE(FrameToMapNode);
+
+class MeshToMapNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    NodeSpec s("tensor.from_mesh", "1", "A per-vertex scalar property of a mesh as an H×W UV map with a validity mask.");
+    s.input("mesh", "mesh", "the mesh, with UVs")
+        .output("map", "float_map", "the map")
+        .output("metrics", "metrics", "tensor_roundtrip_rms, displacement_rms, displacement_max_abs")
+        .param_string("property", "displacement", "the scalar property");
+    return size_param(s);
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto mesh = ctx.in<Mesh>("mesh");
+    const std::string prop = ctx.params().get_string("property");
+    auto it = mesh->scalar_props.find(prop);
+    if (it == mesh->scalar_props.end()) throw std::runtime_error("the mesh has no scalar property '" + prop + "'");
+    Eigen::VectorXd d(Eigen::Index(mesh->mesh.n_vertices()));
+    for (auto v : mesh->mesh.vertices()) d[v.idx()] = mesh->mesh.property(it->second, v);
+    const int size = int(ctx.params().get_int("size"));
+    const UvRaster r = rasterize_uv(mesh->mesh, size, size);
+    const std::vector<float> map = values_to_map(r, d);
+    ctx.out("metrics", encode_metrics(mesh->mesh, map, size, d));
+    ctx.out("map", to_float_map(r, map));
+  }
+};
+FURROW_NODE(MeshToMapNode);
+
+class MapToMeshNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("tensor.to_mesh", "1",
+                    "Samples a UV map at the mesh's corner UVs (bilinear, averaged over a vertex's corners) into a "
+                    "per-vertex scalar property.")
+        .input("mesh", "mesh", "the mesh, with UVs")
+        .input("map", "float_map", "the map (channel 0)")
+        .output("mesh", "mesh", "the mesh with the property")
+        .param_string("property", "displacement", "name of the property written");
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto mesh = ctx.in<Mesh>("mesh");
+    auto map = ctx.in<FloatMap>("map");
+    std::vector<float> ch0(size_t(map->height) * size_t(map->width));
+    for (int y = 0; y < map->height; ++y)
+      for (int x = 0; x < map->width; ++x) ch0[size_t(y) * size_t(map->width) + size_t(x)] = map->at(y, x);
+    const Eigen::VectorXd v = sample_map(mesh->mesh, ch0, map->height, map->width);
+    auto out = std::make_shared<Mesh>(*mesh);
+    auto h = out->add_scalar_property(ctx.params().get_string("property"));
+    for (auto vh : out->mesh.vertices()) out->mesh.property(h, vh) = v[vh.idx()];
+    ctx.out("mesh", std::move(out));
+  }
+};
+FURROW_NODE(MapToMeshNode);
+
+}  // namespace furrow

@@ -1,0 +1,42 @@
+#pragma once
+// Tensorization (paper section 4): per-vertex values (displacement along the
+// normal) ↔ an H×W map over the mesh's UV layout. The forward direction
+// rasterizes every UV triangle with its own corner UVs, so UV seams are
+// handled per side, and interpolates barycentrically across the gaps
+// between vertices; the inverse samples the map bilinearly at each corner's
+// UV and averages a vertex's corners. Texels just outside the UV islands are
+// filled from their covered neighbours (so sampling at an island's edge
+// stays exact) but are not in the validity mask.
+// Row 0 of a map is v = 1 (top), texel (r, c) is centred at
+// u = (c + 0.5)/W, v = 1 − (r + 0.5)/H. Plain Eigen/OpenMesh.
+#include <Eigen/Dense>
+#include <cstdint>
+#include <vector>
+
+#include "graph/types/tri_mesh.h"
+
+namespace furrow {
+
+// Which triangle covers each texel, with barycentric weights: computed once
+// per topology and resolution, reused for every frame.
+struct UvRaster {
+  int height = 0, width = 0;
+  std::vector<int> triangle;       // H·W, −1 where no triangle covers the texel
+  std::vector<int> corner_vertex;  // 3 per triangle: vertex indices
+  std::vector<float> weights;      // 3 per texel (barycentric)
+  std::vector<uint8_t> mask;       // H·W, 1 = covered
+  int padding = 2;                 // rings of texels filled outside the islands
+  size_t covered() const;
+};
+
+// Throws std::invalid_argument if the mesh has no UVs or the size is out of 1..8192.
+UvRaster rasterize_uv(const TriMesh& mesh, int height, int width, int padding = 2);
+
+// H×W row-major values (float), with the padding ring filled; zero elsewhere.
+std::vector<float> values_to_map(const UvRaster& raster, const Eigen::VectorXd& vertex_values);
+
+// Bilinear samples at every corner's UV, averaged per vertex (a seam vertex
+// has several corners). `map` is H×W row-major.
+Eigen::VectorXd sample_map(const TriMesh& mesh, const std::vector<float>& map, int height, int width);
+
+}  // namespace furrow

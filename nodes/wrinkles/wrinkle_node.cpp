@@ -1,0 +1,57 @@
+// face.wrinkles: ground-truth wrinkles of one subject and expression.
+#include "graph/registry.h"
+#include "graph/types/matrix.h"
+#include "graph/types/mesh.h"
+#include "nodes/face_model/face_model_value.h"
+#include "nodes/wrinkles/wrinkle_node_params.h"
+
+namespace furrow {
+
+class WrinkleNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    NodeSpec s("face.wrinkles", "1",
+               "Strain-driven ground-truth wrinkles for a subject performing an expression: furrows across the "
+               "compression between the subject's neutral and expression faces, subject-dependent wavelength, depth "
+               "and sharpness, plus static fine detail.");
+    s.input("model", "face_model", "the face model")
+        .input("identity", "vector", "identity weights (default: the identity param)", true)
+        .input("expression", "vector", "expression weights (default: the expressions param)", true)
+        .output("coarse", "mesh", "the expression face, with per-vertex 'displacement' and 'compression'")
+        .output("detailed", "mesh", "the expression face moved along its normals by the displacement")
+        .param_floats("identity", {}, "identity weights when the identity input is unconnected")
+        .param_strings("expressions", {}, "expression weights as name=weight when the expression input is unconnected");
+    return add_wrinkle_params(s);
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto m = ctx.in<FaceModelValue>("model");
+    const FaceModel& fm = m->model;
+    Eigen::VectorXd w_id, w_exp;
+    if (auto v = ctx.in<Vector>("identity")) w_id = v->value;
+    else {
+      auto& p = ctx.params().get_floats("identity");
+      w_id = Eigen::Map<const Eigen::VectorXd>(p.data(), Eigen::Index(p.size()));
+    }
+    if (auto v = ctx.in<Vector>("expression")) w_exp = v->value;
+    else w_exp = expression_weights(fm, ctx.params().get_strings("expressions"));
+    const WrinkleParams wp = wrinkle_params_from(ctx.params());
+    const Eigen::VectorXd neutral = identity_face(fm, w_id), expr = expression_face(fm, w_id, w_exp);
+    WrinkleFields fields;
+    const Eigen::VectorXd disp =
+        strain_wrinkles(fm.neutral, neutral, expr, wp, subject_traits(w_id, wp.subject_variation), &fields);
+    auto coarse = std::make_shared<Mesh>();
+    coarse->mesh = mesh_with_positions(fm.neutral, expr);
+    auto hd = coarse->add_scalar_property("displacement"), hc = coarse->add_scalar_property("compression");
+    for (auto v : coarse->mesh.vertices()) {
+      coarse->mesh.property(hd, v) = disp[v.idx()];
+      coarse->mesh.property(hc, v) = fields.compression[v.idx()];
+    }
+    auto detailed = std::make_shared<Mesh>();
+    detailed->mesh = mesh_with_positions(fm.neutral, displace_along_normals(fm.neutral, expr, disp));
+    ctx.out("coarse", std::move(coarse));
+    ctx.out("detailed", std::move(detailed));
+  }
+};
+FURROW_NODE(WrinkleNode);
+
+}  // namespace furrow
