@@ -6,11 +6,12 @@
 #   furrow run graphs/dataset.yaml --out D                 # procedural face (default)
 #   furrow run graphs/dataset.yaml --out D --set face=ict  # ICT-FaceKit, from ict_folder
 #
-# ict_folder defaults to ../shared/data/ict-facekit-face beside the project;
-# point it at your own FaceXModel folder with --set ict_folder=/path/to/FaceXModel.
+# ict_folder defaults to ../shared/data/ict-facekit-face beside the project
+# (written relative to graphs/lib/, where it is used); point it at your own
+# FaceXModel folder with --set ict_folder=/absolute/path/to/FaceXModel.
 vars:
   face: procedural          # procedural | ict
-  ict_folder: ../../shared/data/ict-facekit-face
+  ict_folder: ../../../shared/data/ict-facekit-face
   subjects: 3               # captured subjects
   seconds: 4                # per subject, at 30 fps
   model_subjects: 40        # identities in the bilinear model's data tensor

@@ -17,7 +17,7 @@ namespace furrow {
 class BuildBilinearNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("bilinear.build", "1",
+    return NodeSpec("bilinear.build", "2",
                     "Builds the bilinear face model (Eq. 1-3): the data tensor of the given subjects × (neutral + "
                     "each chosen expression at full weight), its N-mode SVD from the Gram matrices of the identity "
                     "and expression unfoldings, truncation and the reduced core. Reports the reconstruction error "
@@ -109,7 +109,7 @@ FURROW_NODE(BuildBilinearNode);
 class FitBilinearNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("bilinear.fit", "1",
+    return NodeSpec("bilinear.fit", "2",
                     "Fits the bilinear model to a frame's coarse face (Eq. 12-13): Umeyama similarity, identity with "
                     "the neutral expression, then expression, regularised least squares on the landmark markers or "
                     "all vertices, alternating until converged. Run it with foreach over frames.")

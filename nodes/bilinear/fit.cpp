@@ -182,7 +182,7 @@ FitResult fit_bilinear(const BilinearModel& model, const Eigen::VectorXd& target
   double prev = INFINITY, damping = 1e-3;
   for (int it = 0; it < std::max(1, o.max_iterations); ++it) {
     if (o.rigid) {
-      res.target_to_model = umeyama(as_points(target_markers), as_points(sub.evaluate(res.w_id, res.w_exp)));
+      res.target_to_model = umeyama(as_points(target_markers), as_points(sub.evaluate(res.w_id, res.w_exp)), o.with_scale);
       Eigen::Matrix3Xd p = as_points(target_markers);
       for (Eigen::Index c = 0; c < p.cols(); ++c) p.col(c) = res.target_to_model.apply(p.col(c));
       aligned = Eigen::Map<Eigen::VectorXd>(p.data(), p.size());

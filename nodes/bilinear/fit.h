@@ -29,7 +29,10 @@ struct FitOptions {
   double expression_regularization = 1e-6;
   int max_iterations = 200;
   double tolerance = 1e-7;        // relative improvement of the marker RMS that stops the loop
-  bool rigid = true;              // estimate a similarity transform (else the target is in model space)
+  bool rigid = true;              // estimate a rigid transform (else the target is in model space)
+  // Also estimate a scale. Off by default: the model's own identity weights
+  // already scale the face, so a free scale makes the fit ambiguous.
+  bool with_scale = false;
 };
 
 struct FitResult {

@@ -1,0 +1,440 @@
+// Face data stages against independent expectations: the procedural face,
+// strain wrinkles on analytic deformations, the N-mode SVD, fitting with
+// known answers, tensorization round trips, capture resampling, synthetic
+// capture -> ingest, and readers on real data from ../shared/data.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <random>
+
+#include "nodes/bilinear/bilinear_model.h"
+#include "nodes/bilinear/fit.h"
+#include "nodes/capture/capture.h"
+#include "nodes/capture/synthetic_capture.h"
+#include "nodes/face_model/facewarehouse.h"
+#include "nodes/face_model/ict_facekit.h"
+#include "nodes/face_model/procedural_face.h"
+#include "nodes/mesh_io/obj_writer.h"
+#include "nodes/tensorize/uv_map.h"
+#include "nodes/wrinkles/strain_wrinkles.h"
+#include "test_meshes.h"
+#include "test_support.h"
+
+using namespace furrow;
+using furrow::test::TempDir;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path shared_data() {
+  if (const char* e = std::getenv("FURROW_DATA")) return e;
+  return fs::path(FURROW_SOURCE_DIR) / ".." / "shared" / "data";
+}
+
+const FaceModel& small_face() {
+  static const FaceModel m = make_procedural_face({48});
+  return m;
+}
+
+// A flat w×h grid (spacing 0.1) in the z = 0 plane with UVs.
+TriMesh flat_grid(int w, int h) {
+  TriMesh m;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) m.add_vertex(TriMesh::Point(0.1 * x, 0.1 * y, 0));
+  m.request_halfedge_texcoords2D();
+  for (int y = 0; y + 1 < h; ++y)
+    for (int x = 0; x + 1 < w; ++x) {
+      auto v = [&](int a, int b) { return TriMesh::VertexHandle(b * w + a); };
+      for (auto f : {m.add_face(v(x, y), v(x + 1, y), v(x + 1, y + 1)), m.add_face(v(x, y), v(x + 1, y + 1), v(x, y + 1))})
+        for (auto he : m.fh_range(f)) {
+          auto p = m.point(m.to_vertex_handle(he));
+          m.set_texcoord2D(he, TriMesh::TexCoord2D(p[0] / (0.1 * (w - 1)), p[1] / (0.1 * (h - 1))));
+        }
+    }
+  return m;
+}
+
+double rms(const Eigen::VectorXd& v) { return v.size() ? std::sqrt(v.squaredNorm() / double(v.size())) : 0.0; }
+
+}  // namespace
+
+TEST(ProceduralFace, DefaultHasTheAdvertisedContentAndIsDeterministic) {
+  const FaceModel a = make_procedural_face(), b = make_procedural_face();
+  EXPECT_GT(a.n_vertices(), 5500u);
+  EXPECT_LT(a.n_vertices(), 7000u);
+  EXPECT_GE(a.n_identity_modes(), 30);
+  EXPECT_GE(a.n_expressions(), 20);
+  EXPECT_EQ(a.landmarks.size(), 68u);
+  EXPECT_TRUE(a.neutral.has_halfedge_texcoords2D());
+  EXPECT_EQ(mesh_positions(a.neutral), mesh_positions(b.neutral));
+  EXPECT_EQ(a.identity_modes, b.identity_modes);
+  EXPECT_EQ(a.expression_deltas, b.expression_deltas);
+  for (auto f : a.neutral.faces())
+    for (auto h : a.neutral.fh_range(f)) {
+      auto t = a.neutral.texcoord2D(h);
+      ASSERT_GE(t[0], 0.0);
+      ASSERT_LE(t[0], 1.0);
+      ASSERT_GE(t[1], 0.0);
+      ASSERT_LE(t[1], 1.0);
+    }
+  for (const char* e : {"browInnerUp_L", "browDown_R", "eyeSquint_L", "mouthSmile_R", "noseSneer_L", "jawOpen", "mouthPucker"})
+    EXPECT_GE(a.expression_index(e), 0) << e;
+}
+
+TEST(ProceduralFace, LandmarksAreAnatomicallyOrdered) {
+  const FaceModel& m = small_face();
+  auto p = [&](int l) { return m.neutral.point(TriMesh::VertexHandle(m.landmarks[size_t(l)])); };
+  EXPECT_LT(p(8)[1], p(57)[1]);   // chin below the lower lip
+  EXPECT_LT(p(57)[1], p(33)[1]);  // mouth below the nose
+  EXPECT_LT(p(33)[1], p(27)[1]);  // nose tip below the nose root
+  EXPECT_LT(p(36)[0], p(45)[0]);  // right eye corner at -x, left at +x
+  EXPECT_GT(p(30)[2], p(36)[2]);  // the nose tip stands out of the eye sockets
+  EXPECT_GT(p(19)[1], p(37)[1]);  // brows above the eyes
+}
+
+TEST(ProceduralFace, BrowRaiseMovesTheBrowUpAndKeepsTheHairline) {
+  const FaceModel& m = small_face();
+  const Eigen::VectorXd w = expression_weights(m, {"browInnerUp_L=1"});
+  const Eigen::VectorXd p0 = mesh_positions(m.neutral), p1 = expression_face(m, Eigen::VectorXd(), w);
+  const int brow = m.landmarks[22];  // left inner brow
+  EXPECT_GT(p1[3 * brow + 1] - p0[3 * brow + 1], 0.2);
+  double top_motion = 0;  // the topmost vertices (hairline) barely move
+  for (auto v : m.neutral.vertices())
+    if (m.neutral.point(v)[1] > 9.0) top_motion = std::max(top_motion, (p1 - p0).segment<3>(3 * v.idx()).norm());
+  EXPECT_LT(top_motion, 0.05);
+  EXPECT_THROW(expression_weights(m, {"browRaise"}), std::invalid_argument);
+}
+
+TEST(Wrinkles, UniaxialCompressionMakesCrestsAcrossItAndStretchMakesNone) {
+  const TriMesh grid = flat_grid(81, 41);
+  const Eigen::VectorXd p0 = mesh_positions(grid);
+  Eigen::VectorXd squeezed = p0, stretched = p0;
+  for (Eigen::Index v = 0; v < p0.size() / 3; ++v) squeezed[3 * v] *= 0.8, stretched[3 * v] *= 1.2;
+  WrinkleParams prm;
+  prm.fine_detail = 0;
+  prm.wavelength = 1.0;
+  WrinkleFields f;
+  const Eigen::VectorXd d = strain_wrinkles(grid, p0, squeezed, prm, {}, &f);
+  // Compression 0.2 everywhere, along x.
+  EXPECT_NEAR(f.compression.mean(), 0.2, 0.01);
+  EXPECT_GT(std::abs(f.direction(1000, 0)), 0.99);
+  // Crests run along y: the displacement varies along x, hardly along y.
+  double along_x = 0, along_y = 0;
+  for (int y = 5; y < 36; ++y)
+    for (int x = 5; x < 75; ++x) {
+      along_x += std::abs(d[y * 81 + x + 1] - d[y * 81 + x]);
+      along_y += std::abs(d[(y + 1) * 81 + x] - d[y * 81 + x]);
+    }
+  EXPECT_GT(along_x, 4 * along_y);
+  EXPECT_GT(d.cwiseAbs().maxCoeff(), 0.3 * prm.depth);
+  // Stretching compresses nothing: no wrinkles at all.
+  const Eigen::VectorXd none = strain_wrinkles(grid, p0, stretched, prm);
+  EXPECT_EQ(none.cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(Wrinkles, AmplitudeGrowsWithCompressionAndDependsOnTheSubject) {
+  const TriMesh grid = flat_grid(61, 31);
+  const Eigen::VectorXd p0 = mesh_positions(grid);
+  WrinkleParams prm;
+  prm.fine_detail = 0;
+  double last = 0;
+  for (double s : {0.95, 0.9, 0.8}) {
+    Eigen::VectorXd p1 = p0;
+    for (Eigen::Index v = 0; v < p0.size() / 3; ++v) p1[3 * v] *= s;
+    const double a = rms(strain_wrinkles(grid, p0, p1, prm));
+    EXPECT_GT(a, last) << "scale " << s;
+    last = a;
+  }
+  const Eigen::VectorXd w1 = Eigen::VectorXd::Constant(10, 1.0), w2 = Eigen::VectorXd::Constant(10, -1.0);
+  const SubjectTraits t1 = subject_traits(w1, 0.3), t2 = subject_traits(w2, 0.3);
+  EXPECT_NE(t1.wavelength, t2.wavelength);
+  EXPECT_LE(std::abs(t1.wavelength - 1), 0.3);
+}
+
+TEST(Wrinkles, FamiliarExpressionWrinklesAppearWhereSkinCompresses) {
+  const FaceModel m = make_procedural_face({80});
+  const Eigen::VectorXd p0 = mesh_positions(m.neutral);
+  auto region_rms = [&](const Eigen::VectorXd& d, double ylo, double yhi, double xmax) {
+    double s = 0;
+    int n = 0;
+    for (auto v : m.neutral.vertices()) {
+      auto q = m.neutral.point(v);
+      if (q[1] >= ylo && q[1] <= yhi && std::abs(q[0]) <= xmax) s += d[v.idx()] * d[v.idx()], ++n;
+    }
+    return std::sqrt(s / std::max(n, 1));
+  };
+  WrinkleParams prm;
+  prm.fine_detail = 0;
+  const Eigen::VectorXd raise = strain_wrinkles(
+      m.neutral, p0, expression_face(m, {}, expression_weights(m, {"browInnerUp_L", "browInnerUp_R", "browOuterUp_L", "browOuterUp_R"})), prm);
+  EXPECT_GT(region_rms(raise, 5.0, 8.5, 4.0), 5 * region_rms(raise, -10, -6, 4.0));  // forehead, not chin
+  const Eigen::VectorXd smile = strain_wrinkles(m.neutral, p0, expression_face(m, {}, expression_weights(m, {"mouthSmile_L", "mouthSmile_R"})), prm);
+  EXPECT_GT(region_rms(smile, -6.0, -2.5, 4.0), 5 * region_rms(smile, 5.0, 8.5, 4.0));  // around the mouth, not the forehead
+}
+
+TEST(Bilinear, ReconstructionErrorFallsWithComponentsAndVanishesAtFullRank) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n01(0, 1);
+  FaceTensor t;
+  t.identities = 7, t.expressions = 5;
+  // A genuinely bilinear tensor plus a little noise: faces = Σ core·a_i·b_j.
+  const int rows = 60;
+  Eigen::MatrixXd A(7, 4), B(5, 3), core(rows, 12);
+  for (auto* m : {&A, &B, &core})
+    for (Eigen::Index i = 0; i < m->size(); ++i) m->data()[i] = n01(rng);
+  t.faces.resize(rows, 35);
+  for (int i = 0; i < 7; ++i)
+    for (int j = 0; j < 5; ++j) {
+      Eigen::VectorXd f = Eigen::VectorXd::Zero(rows);
+      for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 3; ++b) f += core.col(a * 3 + b) * A(i, a) * B(j, b);
+      for (int r = 0; r < rows; ++r) f[r] += 0.05 * n01(rng);
+      t.faces.col(i * 5 + j) = f;
+    }
+  auto error = [&](int kid, int kexp) {
+    const BilinearModel m = build_bilinear_model(t, kid, kexp);
+    double e = 0;
+    for (int i = 0; i < 7; ++i)
+      for (int j = 0; j < 5; ++j)
+        e += (m.evaluate(m.u_id.row(i).transpose(), m.u_exp.row(j).transpose()) - t.faces.col(i * 5 + j)).squaredNorm();
+    return std::sqrt(e / double(t.faces.size()));
+  };
+  const double e1 = error(1, 1), e2 = error(2, 2), e4 = error(4, 3), full = error(7, 5);
+  EXPECT_GT(e1, e2);
+  EXPECT_GT(e2, e4);
+  EXPECT_LT(e4, 0.06);  // the noise level
+  EXPECT_LT(full, 1e-10);
+  // The factor matrices are orthonormal.
+  const BilinearModel m = build_bilinear_model(t, 7, 5);
+  EXPECT_LT((m.u_id.transpose() * m.u_id - Eigen::MatrixXd::Identity(7, 7)).norm(), 1e-10);
+}
+
+TEST(Fit, UmeyamaRecoversAKnownSimilarity) {
+  std::mt19937_64 rng(2);
+  std::normal_distribution<double> n01(0, 1);
+  Eigen::Matrix3Xd src(3, 30);
+  for (Eigen::Index i = 0; i < src.size(); ++i) src.data()[i] = n01(rng);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Vector3d t(1, -2, 0.5);
+  const Eigen::Matrix3Xd dst = ((1.7 * R * src).colwise() + t);
+  const Similarity s = umeyama(src, dst);
+  EXPECT_NEAR(s.scale, 1.7, 1e-10);
+  EXPECT_LT((s.rotation - R).norm(), 1e-10);
+  EXPECT_LT((s.translation - t).norm(), 1e-10);
+}
+
+TEST(Fit, RecoversKnownWeightsOfANoisyTransformedModelFace) {
+  const FaceModel& fm = small_face();
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> n01(0, 1);
+  FaceTensor t;
+  t.identities = 12, t.expressions = 6;
+  t.faces.resize(Eigen::Index(3 * fm.n_vertices()), 72);
+  for (int i = 0; i < 12; ++i) {
+    Eigen::VectorXd w(fm.n_identity_modes());
+    for (auto& x : w) x = n01(rng);
+    for (int j = 0; j < 6; ++j) {
+      Eigen::VectorXd e = Eigen::VectorXd::Zero(fm.n_expressions());
+      if (j) e[fm.expression_index(std::vector<std::string>{"jawOpen", "mouthSmile_L", "browInnerUp_R", "eyeBlink_L", "mouthPucker"}[size_t(j - 1)])] = 1;
+      t.faces.col(i * 6 + j) = expression_face(fm, w, e);
+    }
+  }
+  const BilinearModel bm = build_bilinear_model(t, 12, 6);
+  // The truth: between two training subjects, half an expression.
+  const Eigen::VectorXd w_id = 0.5 * (bm.u_id.row(3) + bm.u_id.row(8)).transpose();
+  const Eigen::VectorXd w_exp = (0.5 * bm.u_exp.row(0) + 0.5 * bm.u_exp.row(2)).transpose();
+  const Eigen::VectorXd truth = bm.evaluate(w_id, w_exp);
+  // Moved rigidly, with 0.2 mm of noise.
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  Eigen::VectorXd target(truth.size());
+  for (Eigen::Index v = 0; v < truth.size() / 3; ++v) {
+    target.segment<3>(3 * v) = R * truth.segment<3>(3 * v) + Eigen::Vector3d(2, 1, -3);
+    for (int c = 0; c < 3; ++c) target[3 * v + c] += 0.02 * n01(rng);
+  }
+  FitOptions o;
+  const FitResult r = fit_bilinear(bm, target, o);
+  EXPECT_LT((r.target_to_model.rotation - R.transpose()).norm(), 1e-2);
+  // The weights are known only up to the model's scale ambiguity
+  // (s·w_id, w_exp/s), so compare their outer product and the face.
+  const Eigen::MatrixXd outer_true = w_id * w_exp.transpose(), outer_fit = r.w_id * r.w_exp.transpose();
+  const double cosine = (outer_fit.array() * outer_true.array()).sum() / (outer_fit.norm() * outer_true.norm());
+  EXPECT_GT(cosine, 0.98);
+  std::cout << "outer-product cosine " << cosine << ", relative error " << (outer_fit - outer_true).norm() / outer_true.norm() << "\n";
+  EXPECT_LT(rms_distance(bm.evaluate(r.w_id, r.w_exp), truth), 0.02);
+  EXPECT_LT(r.marker_rms, 0.02 * std::sqrt(3.0) * 1.1);  // the noise level
+  EXPECT_THROW(fit_bilinear(bm, Eigen::VectorXd::Zero(30), o), std::invalid_argument);
+}
+
+TEST(Tensorize, RoundTripIsSmallAgainstTheSignalAndExactForLinearFields) {
+  const FaceModel& fm = small_face();
+  Eigen::VectorXd smooth(Eigen::Index(fm.n_vertices())), linear(smooth.size());
+  for (auto v : fm.neutral.vertices()) {
+    auto p = fm.neutral.point(v);
+    smooth[v.idx()] = 0.1 * std::sin(p[0]) * std::cos(0.7 * p[1]);
+    linear[v.idx()] = 0.3 * p[0] - 0.2 * p[1] + 1;
+  }
+  // Interior vertices: away from the outline and the eye/mouth slits, where
+  // the padding ring (a mean of neighbours) only approximates the field.
+  std::vector<int> interior;
+  for (auto v : fm.neutral.vertices())
+    if (!fm.neutral.is_boundary(v)) {
+      bool near = false;
+      for (auto w : fm.neutral.vv_range(v)) near = near || fm.neutral.is_boundary(w);
+      if (!near) interior.push_back(v.idx());
+    }
+  double last = INFINITY;
+  for (int size : {64, 256, 1024}) {
+    const UvRaster r = rasterize_uv(fm.neutral, size, size);
+    EXPECT_GT(r.covered(), size_t(0.4 * size * size));
+    const Eigen::VectorXd back = sample_map(fm.neutral, values_to_map(r, smooth), size, size);
+    const double err = rms(back - smooth);
+    EXPECT_LT(err, last) << size;  // finer maps reproduce the field better
+    last = err;
+    if (size >= 256) EXPECT_LT(err, 0.05 * rms(smooth)) << size;
+    const Eigen::VectorXd back_linear = sample_map(fm.neutral, values_to_map(r, linear), size, size);
+    double worst = 0;
+    for (int v : interior) worst = std::max(worst, std::abs(back_linear[v] - linear[v]));
+    EXPECT_LT(worst, 1e-4) << size;  // bilinear sampling of a piecewise-linear raster is exact inside
+  }
+  EXPECT_THROW(rasterize_uv(fm.neutral, 0, 10), std::invalid_argument);
+}
+
+TEST(Tensorize, SeamCornersAreRasterizedOnBothSides) {
+  // Two triangles sharing the edge a-c, laid out as separate UV islands
+  // (a and c each have two UVs, one per island).
+  TriMesh m;
+  auto a = m.add_vertex({0, 0, 0}), b = m.add_vertex({1, 0, 0}), c = m.add_vertex({1, 1, 0}), d = m.add_vertex({0, 1, 0});
+  m.request_halfedge_texcoords2D();
+  const std::map<int, TriMesh::TexCoord2D> left = {{a.idx(), {0.05, 0.1}}, {b.idx(), {0.45, 0.1}}, {c.idx(), {0.45, 0.9}}};
+  const std::map<int, TriMesh::TexCoord2D> right = {{a.idx(), {0.55, 0.1}}, {c.idx(), {0.95, 0.9}}, {d.idx(), {0.55, 0.9}}};
+  for (auto [f, uv] : {std::pair{m.add_face(a, b, c), left}, std::pair{m.add_face(a, c, d), right}})
+    for (auto h : m.fh_range(f)) m.set_texcoord2D(h, uv.at(m.to_vertex_handle(h).idx()));
+  Eigen::VectorXd values(4);
+  values << 1, 2, 3, 4;
+  const UvRaster r = rasterize_uv(m, 128, 128);
+  const auto map = values_to_map(r, values);
+  // The gap between the islands stays outside the mask.
+  EXPECT_EQ(r.mask[size_t(64) * 128 + 64], 0);
+  const Eigen::VectorXd back = sample_map(m, map, 128, 128);
+  for (int v = 0; v < 4; ++v) EXPECT_NEAR(back[v], values[v], 0.05) << v;
+}
+
+TEST(Capture, ResamplingKeepsTheNearestFrames) {
+  EXPECT_EQ(resample_frames(12, 30, 10), (std::vector<int>{0, 3, 6, 9}));
+  EXPECT_EQ(resample_frames(5, 10, 30), (std::vector<int>{0, 1, 2, 3, 4}));
+  const auto mm = resample_frames(270, 23.976, 10);  // Megamind.avi
+  EXPECT_EQ(mm.size(), 113u);
+  for (size_t k = 0; k < mm.size(); ++k) EXPECT_LE(std::abs(mm[k] / 23.976 - k / 10.0), 0.5 / 23.976 + 1e-9);
+}
+
+TEST(Capture, SyntheticCaptureIngestsAtTenFpsWithTheTrueDisplacement) {
+  TempDir d;
+  const FaceModel& fm = small_face();
+  SyntheticCaptureOptions o;
+  o.seconds = 0.5, o.fps = 30, o.video_width = 64, o.video_height = 80;
+  Eigen::MatrixXd ids = Eigen::MatrixXd::Zero(2, fm.n_identity_modes());
+  ids(1, 0) = 1;
+  write_synthetic_captures(d.path / "caps", fm, ids, o);
+  IngestOptions io;
+  const IngestResult r = ingest_capture(d.path / "caps", io);
+  ASSERT_EQ(r.frames.size(), 10u);  // 2 subjects × 15 frames at 30 fps -> 5 each at 10 fps
+  EXPECT_EQ(r.source_frames, 30);
+  EXPECT_EQ(r.frames[1].source_frame, 3);
+  EXPECT_NEAR(r.frames[1].time, 0.1, 1e-12);
+  EXPECT_EQ(r.frames[5].subject, "s01");
+  EXPECT_FALSE(r.frames[0].thumbnail.empty());
+  // The displacement ingested from float32 meshes matches the generator's.
+  const CaptureFrame& f = r.frames[4];
+  const Eigen::VectorXd neutral = identity_face(fm, ids.row(0).transpose());
+  const Eigen::VectorXd coarse = expression_face(fm, ids.row(0).transpose(), f.expression);
+  const Eigen::VectorXd truth = strain_wrinkles(fm.neutral, neutral, coarse, o.wrinkles, subject_traits(ids.row(0).transpose(), o.wrinkles.subject_variation));
+  EXPECT_LT((f.displacement - truth).cwiseAbs().maxCoeff(), 1e-4);
+  EXPECT_LT(rms_distance(f.coarse, coarse), 1e-5);
+
+  // Bad inputs: a missing frame, a broken capture.yaml, a missing video.
+  fs::remove(d.path / "caps" / "s00" / "coarse" / "000006.npy");
+  try {
+    ingest_capture(d.path / "caps", io);
+    ADD_FAILURE() << "no error for a missing frame";
+  } catch (const CaptureError& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 6"), std::string::npos) << e.what();
+  }
+  std::ofstream(d.path / "caps" / "s01" / "capture.yaml") << "format: furrow-capture 1\nsubject: [unclosed\n";
+  EXPECT_THROW(ingest_capture(d.path / "caps" / "s01", io), CaptureError);
+  fs::remove(d.path / "caps" / "s00" / "video.avi");
+  try {
+    ingest_capture(d.path / "caps" / "s00", io);
+    ADD_FAILURE() << "no error for a missing video";
+  } catch (const CaptureError& e) {
+    EXPECT_NE(std::string(e.what()).find("video.avi"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Capture, PlainVideoIngestsFramesOnly) {
+  const fs::path video = "/usr/share/doc/opencv-doc/examples/data/Megamind.avi";
+  if (!fs::exists(video)) GTEST_SKIP() << video << " absent (apt-get install opencv-doc)";
+  IngestOptions o;
+  const IngestResult r = ingest_capture(video, o);
+  EXPECT_EQ(r.source_frames, 270);
+  EXPECT_EQ(r.frames.size(), resample_frames(270, 23.976, 10).size());
+  EXPECT_EQ(r.frames[0].thumbnail.cols, 96);
+  EXPECT_EQ(r.frames[0].coarse.size(), 0);
+  EXPECT_EQ(r.topology.n_vertices(), 0u);
+}
+
+TEST(FaceWarehouse, BlendshapeFileRoundTripsAndTruncationIsAnError) {
+  TempDir d;
+  const FaceModel& fm = small_face();
+  BlendshapeFile bs;
+  bs.vertices = int(fm.n_vertices()), bs.faces = int(fm.neutral.n_faces());
+  bs.shapes.push_back(mesh_positions(fm.neutral));
+  for (int e = 0; e < 3; ++e) bs.shapes.push_back(mesh_positions(fm.neutral) + fm.expression_deltas.col(e));
+  fs::create_directories(d.path / "Tester_1" / "Blendshape");
+  write_facewarehouse_bs(d.path / "Tester_1" / "Blendshape" / "shape.bs", bs);
+  write_obj(d.path / "topology.obj", fm.neutral);
+  FaceWarehouseOptions o;
+  o.testers = {d.path / "Tester_1"};
+  o.topology_obj = d.path / "topology.obj";
+  const FaceModel m = load_facewarehouse(o);
+  ASSERT_EQ(m.n_expressions(), 3);
+  EXPECT_LT((m.expression_deltas - fm.expression_deltas.leftCols(3)).cwiseAbs().maxCoeff(), 1e-5);
+  fs::resize_file(d.path / "Tester_1" / "Blendshape" / "shape.bs", 1000);
+  try {
+    load_facewarehouse(o);
+    ADD_FAILURE() << "no error for a truncated file";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+  }
+}
+
+TEST(IctFaceKit, LoadsTheFaceRegionWithLandmarksAndWrinklesUnderBrowRaise) {
+  const fs::path ict = shared_data() / "ict-facekit-face";
+  if (!fs::exists(ict / "vertex_indices.json")) GTEST_SKIP() << ict << " absent (see README: ICT-FaceKit)";
+  IctOptions o;
+  o.identities = 3;
+  o.expressions = {"browInnerUp_L", "browInnerUp_R", "mouthSmile_L"};
+  const FaceModel m = load_ict_facekit(ict, o);
+  EXPECT_EQ(m.n_vertices(), 9409u);
+  EXPECT_EQ(m.n_identity_modes(), 3);
+  EXPECT_EQ(m.landmarks.size(), 68u);
+  EXPECT_TRUE(m.neutral.has_halfedge_texcoords2D());
+  WrinkleParams prm;
+  prm.fine_detail = 0;
+  const Eigen::VectorXd p0 = mesh_positions(m.neutral);
+  const Eigen::VectorXd d = strain_wrinkles(m.neutral, p0, expression_face(m, {}, expression_weights(m, {"browInnerUp_L", "browInnerUp_R"})), prm);
+  // Forehead (above the brow landmarks) against the chin (below the lip landmarks).
+  const double brow_y = m.neutral.point(TriMesh::VertexHandle(m.landmarks[19]))[1];
+  const double chin_y = m.neutral.point(TriMesh::VertexHandle(m.landmarks[57]))[1];
+  const double x_lo = m.neutral.point(TriMesh::VertexHandle(m.landmarks[17]))[0], x_hi = m.neutral.point(TriMesh::VertexHandle(m.landmarks[26]))[0];
+  double fore = 0, chin = 0;
+  for (auto v : m.neutral.vertices()) {
+    auto q = m.neutral.point(v);
+    if (q[0] < x_lo || q[0] > x_hi) continue;
+    if (q[1] > brow_y + 0.5 && q[1] < brow_y + 5) fore = std::max(fore, std::abs(d[v.idx()]));
+    if (q[1] < chin_y) chin = std::max(chin, std::abs(d[v.idx()]));
+  }
+  EXPECT_GT(fore, 0.02);
+  EXPECT_GT(fore, 5 * chin);
+  EXPECT_THROW(load_ict_facekit(ict / "missing"), std::runtime_error);
+}
