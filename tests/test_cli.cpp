@@ -200,3 +200,23 @@ TEST(Cli, ExplainDotAndCacheCommands) {
   auto again = sh("explain g.yaml --cache c", d.path);
   EXPECT_NE(again.out.find("never computed"), std::string::npos) << again.out;
 }
+
+// The dataset graph, shrunk by vars so it runs in seconds: every required
+// metric is written, the renders exist, and a second run is all cached.
+TEST(Cli, DatasetGraphWritesItsMetricsAndRerunsCached) {
+  furrow::test::TempDir d;
+  const std::string graph = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "dataset.yaml").string();
+  const std::string sets = " --set subjects=1 --set seconds=1.5 --set model_subjects=5 --set map_size=64";
+  auto a = sh("run " + graph + " --out A --cache c -j 2" + sets, d.path);
+  ASSERT_EQ(a.code, 0) << a.out;
+  const auto m = read_json(d.path / "A" / "metrics.json");
+  for (const char* k : {"frames_train", "frames_test", "bilinear_rms", "fit_marker_rms", "tensor_roundtrip_rms", "displacement_rms"})
+    EXPECT_TRUE(m.contains(k)) << k;
+  EXPECT_EQ(m["frames_train"].get<double>() + m["frames_test"].get<double>(), 15.0);  // 1.5 s at 10 fps
+  EXPECT_LT(m["tensor_roundtrip_rms"].get<double>(), m["displacement_rms"].get<double>());
+  for (const char* f : {"renders_coarse.png", "renders_detailed.png", "renders_displacement.png", "renders_expression_wrinkles.png"})
+    EXPECT_TRUE(fs::exists(d.path / "A" / f)) << f;
+  auto b = sh("run " + graph + " --out B --cache c -j 2" + sets, d.path);
+  ASSERT_EQ(b.code, 0) << b.out;
+  for (auto& n : read_json(d.path / "B" / "run.json")["nodes"]) EXPECT_EQ(n["status"], "cached") << n["id"];
+}
