@@ -124,13 +124,7 @@ class FaceInstanceNode final : public Node {
   void compute(ComputeContext& ctx) const override {
     auto m = ctx.in<FaceModelValue>("model");
     Eigen::VectorXd w_id, w_exp;
-    if (auto v = ctx.in<Vector>("identity")) w_id = v->value;
-    else {
-      auto& p = ctx.params().get_floats("identity");
-      w_id = Eigen::Map<const Eigen::VectorXd>(p.data(), Eigen::Index(p.size()));
-    }
-    if (auto v = ctx.in<Vector>("expression")) w_exp = v->value;
-    else w_exp = expression_weights(m->model, ctx.params().get_strings("expressions"));
+    subject_and_expression(ctx, m->model, w_id, w_exp);
     auto out = std::make_shared<Mesh>();
     out->mesh = mesh_with_positions(m->model.neutral, expression_face(m->model, w_id, w_exp, ctx.params().get_bool("retarget")));
     ctx.out("mesh", std::move(out));

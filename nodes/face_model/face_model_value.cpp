@@ -63,6 +63,18 @@ std::string FaceModelValue::summary() const {
                      model.n_vertices(), model.n_identity_modes(), model.n_expressions(), model.landmarks.size());
 }
 
+void subject_and_expression(const ComputeContext& ctx, const FaceModel& model, Eigen::VectorXd& w_id,
+                            Eigen::VectorXd& w_exp) {
+  if (auto v = ctx.in<Vector>("identity")) {
+    w_id = v->value;
+  } else {
+    auto& p = ctx.params().get_floats("identity");
+    w_id = Eigen::Map<const Eigen::VectorXd>(p.data(), Eigen::Index(p.size()));
+  }
+  if (auto v = ctx.in<Vector>("expression")) w_exp = v->value;
+  else w_exp = expression_weights(model, ctx.params().get_strings("expressions"));
+}
+
 static ValueTypeInfo face_model_info() {
   return {"face_model", 1,
           "a linear face model: neutral mesh with UVs, identity modes, named expression deltas, landmarks, units",

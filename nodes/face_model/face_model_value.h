@@ -1,5 +1,6 @@
 #pragma once
 // The "face_model" value: a FaceModel flowing between nodes.
+#include "graph/node.h"
 #include "graph/value.h"
 #include "nodes/face_model/face_model.h"
 
@@ -17,5 +18,11 @@ struct FaceModelValue final : Value {
   std::vector<std::filesystem::path> export_to(const std::filesystem::path& p) const override;
   std::string summary() const override;
 };
+
+// The subject and expression a node works on: the optional `identity` /
+// `expression` vector inputs, else the `identity` (floats) and `expressions`
+// (name=weight) params. Shared by face.instance and face.wrinkles.
+void subject_and_expression(const ComputeContext& ctx, const FaceModel& model, Eigen::VectorXd& w_id,
+                            Eigen::VectorXd& w_exp);
 
 }  // namespace furrow

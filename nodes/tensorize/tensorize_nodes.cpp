@@ -30,6 +30,15 @@ std::shared_ptr<Metrics> encode_metrics(const TriMesh& mesh, const std::vector<f
   return m;
 }
 
+// Rasterizes `values` over the mesh's UVs and sets both outputs.
+void encode(ComputeContext& ctx, const TriMesh& mesh, const Eigen::VectorXd& values) {
+  const int size = int(ctx.params().get_int("size"));
+  const UvRaster r = rasterize_uv(mesh, size, size);
+  const std::vector<float> map = values_to_map(r, values);
+  ctx.out("metrics", encode_metrics(mesh, map, size, values));
+  ctx.out("map", to_float_map(r, map));
+}
+
 NodeSpec& size_param(NodeSpec& s) { return s.param_int("size", 256, "map height and width (64..1024 typical)", 8, 8192); }
 
 }  // namespace
@@ -53,11 +62,7 @@ class FrameToMapNode final : public Node {
     if (size_t(d.size()) != topo->mesh.n_vertices())
       throw std::runtime_error(fmt::format("frame {}: {} displacement values, the topology has {} vertices",
                                            f->frame.source_frame, d.size(), topo->mesh.n_vertices()));
-    const int size = int(ctx.params().get_int("size"));
-    const UvRaster r = rasterize_uv(topo->mesh, size, size);
-    const std::vector<float> map = values_to_map(r, d);
-    ctx.out("metrics", encode_metrics(topo->mesh, map, size, d));
-    ctx.out("map", to_float_map(r, map));
+    encode(ctx, topo->mesh, d);
   }
 };
 FURROW_NODE(FrameToMapNode);
@@ -79,11 +84,7 @@ class MeshToMapNode final : public Node {
     if (it == mesh->scalar_props.end()) throw std::runtime_error("the mesh has no scalar property '" + prop + "'");
     Eigen::VectorXd d(Eigen::Index(mesh->mesh.n_vertices()));
     for (auto v : mesh->mesh.vertices()) d[v.idx()] = mesh->mesh.property(it->second, v);
-    const int size = int(ctx.params().get_int("size"));
-    const UvRaster r = rasterize_uv(mesh->mesh, size, size);
-    const std::vector<float> map = values_to_map(r, d);
-    ctx.out("metrics", encode_metrics(mesh->mesh, map, size, d));
-    ctx.out("map", to_float_map(r, map));
+    encode(ctx, mesh->mesh, d);
   }
 };
 FURROW_NODE(MeshToMapNode);

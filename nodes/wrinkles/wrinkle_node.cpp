@@ -27,13 +27,7 @@ class WrinkleNode final : public Node {
     auto m = ctx.in<FaceModelValue>("model");
     const FaceModel& fm = m->model;
     Eigen::VectorXd w_id, w_exp;
-    if (auto v = ctx.in<Vector>("identity")) w_id = v->value;
-    else {
-      auto& p = ctx.params().get_floats("identity");
-      w_id = Eigen::Map<const Eigen::VectorXd>(p.data(), Eigen::Index(p.size()));
-    }
-    if (auto v = ctx.in<Vector>("expression")) w_exp = v->value;
-    else w_exp = expression_weights(fm, ctx.params().get_strings("expressions"));
+    subject_and_expression(ctx, fm, w_id, w_exp);
     const WrinkleParams wp = wrinkle_params_from(ctx.params());
     const Eigen::VectorXd neutral = identity_face(fm, w_id), expr = expression_face(fm, w_id, w_exp);
     WrinkleFields fields;
