@@ -18,4 +18,4 @@ add_dependencies(furrow_graph furrow_build_info)
 target_include_directories(furrow_graph PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(furrow_graph
   PUBLIC TBB::tbb Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json OpenMeshCore
-  PRIVATE yaml-cpp PkgConfig::XXHASH opencv_core opencv_imgcodecs ${CMAKE_DL_LIBS})
+  PRIVATE furrow_mesh_io yaml-cpp PkgConfig::XXHASH opencv_core opencv_imgcodecs ${CMAKE_DL_LIBS})

@@ -16,6 +16,7 @@ add_library(furrow_nodes SHARED
   core/metrics_nodes.cpp
   core/split_node.cpp
   noise/noise_node.cpp
+  mesh_io/mesh_nodes.cpp
   face_model/face_model_value.cpp
   face_model/face_model_nodes.cpp
   wrinkles/wrinkle_node.cpp
@@ -26,5 +27,5 @@ add_library(furrow_nodes SHARED
   capture/face_frame_value.cpp
   capture/capture_nodes.cpp)
 target_link_libraries(furrow_nodes PUBLIC furrow_graph
-  PRIVATE furrow_noise furrow_face_model furrow_wrinkles furrow_render furrow_tensorize furrow_bilinear furrow_capture
+  PRIVATE furrow_noise furrow_mesh_io furrow_face_model furrow_wrinkles furrow_render furrow_tensorize furrow_bilinear furrow_capture
           opencv_core opencv_imgproc opencv_imgcodecs)

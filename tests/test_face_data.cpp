@@ -15,6 +15,7 @@
 #include "nodes/face_model/facewarehouse.h"
 #include "nodes/face_model/ict_facekit.h"
 #include "nodes/face_model/procedural_face.h"
+#include "nodes/mesh_io/mesh_file.h"
 #include "nodes/mesh_io/obj_writer.h"
 #include "nodes/tensorize/uv_map.h"
 #include "nodes/wrinkles/strain_wrinkles.h"
@@ -368,6 +369,43 @@ TEST(Capture, SyntheticCaptureIngestsAtTenFpsWithTheTrueDisplacement) {
     ADD_FAILURE() << "no error for a missing video";
   } catch (const CaptureError& e) {
     EXPECT_NE(std::string(e.what()).find("video.avi"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Capture, PlyMeshFramesIngestLikeNpyFrames) {
+  TempDir d;
+  const FaceModel& fm = small_face();
+  SyntheticCaptureOptions o;
+  o.seconds = 0.3, o.fps = 30, o.video_width = 64, o.video_height = 80;
+  write_synthetic_captures(d.path / "caps", fm, Eigen::MatrixXd::Zero(1, fm.n_identity_modes()), o);
+  const fs::path s00 = d.path / "caps" / "s00";
+  const IngestResult from_npy = ingest_capture(s00, {});
+  // The same capture with its topology and per-frame meshes as PLY files.
+  CaptureInfo c = read_capture_info(s00);
+  const TriMesh topo = read_mesh(s00 / c.topology);
+  write_mesh(s00 / "topology.ply", topo);
+  for (const std::string which : {"coarse", "detailed"}) {
+    const std::string pattern = which == "coarse" ? c.coarse : c.detailed;
+    fs::create_directories(s00 / (which + "_ply"));
+    for (int i = 0; i < c.frames; ++i) {
+      char name[32];
+      std::snprintf(name, sizeof(name), pattern.c_str(), i);
+      const auto xyz = read_npy_f32(s00 / name);
+      const Eigen::VectorXd p = Eigen::Map<const Eigen::VectorXf>(xyz.data(), Eigen::Index(xyz.size())).cast<double>();
+      std::snprintf(name, sizeof(name), "%06d.ply", i);
+      write_mesh(s00 / (which + "_ply") / name, mesh_with_positions(topo, p));
+    }
+  }
+  c.topology = "topology.ply";
+  c.coarse = "coarse_ply/%06d.ply";
+  c.detailed = "detailed_ply/%06d.ply";
+  write_capture_info(c, s00 / "capture.yaml");
+  const IngestResult from_ply = ingest_capture(s00, {});
+  ASSERT_EQ(from_ply.frames.size(), from_npy.frames.size());
+  EXPECT_EQ(from_ply.topology.n_faces(), from_npy.topology.n_faces());
+  for (size_t k = 0; k < from_npy.frames.size(); ++k) {
+    EXPECT_EQ(from_ply.frames[k].coarse, from_npy.frames[k].coarse) << "frame " << k;
+    EXPECT_EQ(from_ply.frames[k].displacement, from_npy.frames[k].displacement) << "frame " << k;
   }
 }
 

@@ -1,13 +1,20 @@
-// OBJ reading: seams and permuted UVs kept per corner, polygons triangulated,
-// broken files rejected with file and line; the real ICT-FaceKit and MediaPipe
-// meshes from ../shared/data (skipped when absent).
+// OBJ and PLY: seams and permuted UVs kept per corner, polygons triangulated,
+// round trips exact, broken files rejected with file and line (or record and
+// byte); the real ICT-FaceKit and MediaPipe meshes from ../shared/data
+// (skipped when absent); mesh.load through the engine.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <set>
 
 #include "graph/types/mesh.h"
+#include "graph/types/metrics.h"
+#include "nodes/mesh_io/mesh_file.h"
 #include "nodes/mesh_io/obj_reader.h"
+#include "nodes/mesh_io/ply_reader.h"
+#include "nodes/mesh_io/ply_writer.h"
 #include "test_meshes.h"
 #include "test_support.h"
 
@@ -21,14 +28,62 @@ fs::path shared_data() {
   return fs::path(FURROW_SOURCE_DIR) / ".." / "shared" / "data";
 }
 
-std::string error_of(const fs::path& p, ObjReadOptions o = {}) {
+std::string error_of(const fs::path& p, MeshReadOptions o = {}) {
   try {
-    read_obj(p, o);
+    read_mesh(p, o);
   } catch (const MeshReadError& e) {
     return e.what();
   }
   return "";
 }
+// Corner UVs of each face keyed by vertex index, so that two meshes with the
+// same faces compare equal whatever corner a face starts at.
+std::vector<std::map<int, TriMesh::TexCoord2D>> corner_uvs(const TriMesh& m) {
+  std::vector<std::map<int, TriMesh::TexCoord2D>> out;
+  for (auto f : m.faces()) {
+    out.emplace_back();
+    for (auto h : m.fh_range(f)) out.back()[m.to_vertex_handle(h).idx()] = m.texcoord2D(h);
+  }
+  return out;
+}
+
+void expect_same_geometry(const TriMesh& a, const TriMesh& b, double uv_tolerance) {
+  ASSERT_EQ(a.n_vertices(), b.n_vertices());
+  ASSERT_EQ(a.n_faces(), b.n_faces());
+  for (auto v : a.vertices()) EXPECT_EQ(a.point(v), b.point(TriMesh::VertexHandle(v.idx()))) << "vertex " << v.idx();
+  for (auto f : a.faces()) {
+    std::vector<int> fa, fb;
+    for (auto v : a.fv_range(f)) fa.push_back(v.idx());
+    for (auto v : b.fv_range(TriMesh::FaceHandle(f.idx()))) fb.push_back(v.idx());
+    std::sort(fa.begin(), fa.end());
+    std::sort(fb.begin(), fb.end());
+    EXPECT_EQ(fa, fb) << "face " << f.idx();
+  }
+  ASSERT_EQ(a.has_halfedge_texcoords2D(), b.has_halfedge_texcoords2D());
+  if (!a.has_halfedge_texcoords2D()) return;
+  const auto ua = corner_uvs(a), ub = corner_uvs(b);
+  for (size_t f = 0; f < ua.size(); ++f)
+    for (const auto& [v, t] : ua[f]) {
+      ASSERT_TRUE(ub[f].count(v)) << "face " << f;
+      EXPECT_NEAR(t[0], ub[f].at(v)[0], uv_tolerance) << "face " << f << " vertex " << v;
+      EXPECT_NEAR(t[1], ub[f].at(v)[1], uv_tolerance) << "face " << f << " vertex " << v;
+    }
+}
+
+std::string bytes_of(std::initializer_list<std::string> parts) {
+  std::string s;
+  for (const auto& p : parts) s += p;
+  return s;
+}
+
+template <class T>
+std::string big_endian(T v) {
+  std::string b(sizeof(T), '\0');
+  std::memcpy(b.data(), &v, sizeof(T));
+  std::reverse(b.begin(), b.end());  // the test machines are little-endian hosts
+  return b;
+}
+
 }  // namespace
 
 TEST(ObjReader, RoundTripKeepsPositionsAndSeamUVs) {
@@ -36,7 +91,7 @@ TEST(ObjReader, RoundTripKeepsPositionsAndSeamUVs) {
   auto mesh = test::two_triangles_with_seam(false);
   const TriMesh& t = mesh->mesh;
   mesh->export_to(d.path / "seam.obj");
-  ObjReport rep;
+  MeshReadReport rep;
   TriMesh back = read_obj(d.path / "seam.obj", {}, &rep);
   ASSERT_EQ(back.n_vertices(), 4u);
   ASSERT_EQ(back.n_faces(), 2u);
@@ -55,7 +110,7 @@ TEST(ObjReader, RoundTripKeepsPositionsAndSeamUVs) {
 TEST(ObjReader, TriangulatesPolygonsAndResolvesNegativeIndices) {
   TempDir d;
   auto p = d.write("quad.obj", "# a quad and a triangle\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nf 1 2 3 4\nf -4 -1 -3\n");
-  ObjReport rep;
+  MeshReadReport rep;
   TriMesh m = read_obj(p, {}, &rep);
   EXPECT_EQ(rep.polygons, 2u);
   EXPECT_EQ(m.n_faces(), 3u);
@@ -65,11 +120,11 @@ TEST(ObjReader, TriangulatesPolygonsAndResolvesNegativeIndices) {
 TEST(ObjReader, DropsDegenerateAndOutsideFaces) {
   TempDir d;
   auto p = d.write("deg.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nf 1 2 3\nf 1 1 4\nf 1 2 4\nf 2 3 4\n");
-  ObjReport rep;
+  MeshReadReport rep;
   TriMesh m = read_obj(p, {}, &rep);
   EXPECT_EQ(rep.dropped_degenerate, 2u);  // collinear 1-2-3 and repeated 1-1-4
   EXPECT_EQ(m.n_faces(), 2u);
-  ObjReadOptions keep3;
+  MeshReadOptions keep3;
   keep3.keep_vertices = 3;
   EXPECT_NE(error_of(p, keep3).find("no usable faces"), std::string::npos);
 }
@@ -89,10 +144,10 @@ TEST(ObjReader, BrokenFilesNameFileAndLine) {
   EXPECT_NE(error_of(d.path / "missing.obj").find("missing.obj: cannot open"), std::string::npos);
   // Three triangles on one edge: non-manifold; strict mode names the line.
   auto nm = d.write("nm.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n");
-  ObjReport rep;
+  MeshReadReport rep;
   read_obj(nm, {}, &rep);
   EXPECT_EQ(rep.dropped_non_manifold, 1u);
-  ObjReadOptions strict;
+  MeshReadOptions strict;
   strict.strict_manifold = true;
   EXPECT_NE(error_of(nm, strict).find("nm.obj:8: this face makes the mesh non-manifold"), std::string::npos);
 }
@@ -100,7 +155,7 @@ TEST(ObjReader, BrokenFilesNameFileAndLine) {
 TEST(ObjReader, MediaPipeCanonicalFaceKeepsPermutedUVs) {
   fs::path f = shared_data() / "mediapipe-canonical" / "canonical_face_model.obj";
   if (!fs::exists(f)) GTEST_SKIP() << "MediaPipe canonical face not found at " << f << " (see README, Data)";
-  ObjReport rep;
+  MeshReadReport rep;
   TriMesh m = read_obj(f, {}, &rep);
   EXPECT_EQ(m.n_vertices(), 468u);
   EXPECT_EQ(m.n_faces(), 898u);
@@ -130,7 +185,7 @@ TEST(ObjReader, MediaPipeCanonicalFaceKeepsPermutedUVs) {
 TEST(ObjReader, IctFaceRegionLoadsEveryPolygonWithUVs) {
   fs::path f = shared_data() / "ict-facekit-face" / "generic_neutral_mesh.obj";
   if (!fs::exists(f)) GTEST_SKIP() << "ICT-FaceKit face region not found at " << f << " (see README, Data)";
-  ObjReport rep;
+  MeshReadReport rep;
   TriMesh m = read_obj(f, {}, &rep);
   EXPECT_EQ(m.n_vertices(), 9409u);
   EXPECT_EQ(rep.polygons, 9230u);
@@ -144,4 +199,149 @@ TEST(ObjReader, IctFaceRegionLoadsEveryPolygonWithUVs) {
       auto t = m.texcoord2D(h);
       ASSERT_TRUE(t[0] >= 0 && t[0] <= 1 && t[1] >= 0 && t[1] <= 1);
     }
+}
+
+TEST(PlyIo, BinaryAndAsciiRoundTripsKeepSeamsAndVertexProperties) {
+  TempDir d;
+  const TriMesh m = test::two_triangles_with_seam(false)->mesh;
+  VertexScalars scalars{{"displacement", {0.25, -1e-7, 3.0, 0.0}}, {"confidence", {1, 0.5, 0.25, 0.125}}};
+  for (bool binary : {true, false}) {
+    PlyWriteOptions o;
+    o.binary = binary;
+    o.vertex_scalars = scalars;
+    const fs::path p = d.path / (binary ? "b.ply" : "a.ply");
+    write_ply(p, m, o);
+    EXPECT_NE(test::read_text(p).find(binary ? "format binary_little_endian 1.0" : "format ascii 1.0"), std::string::npos);
+    MeshReadReport rep;
+    VertexScalars back_scalars;
+    const TriMesh back = read_mesh(p, {}, &rep, &back_scalars);
+    EXPECT_TRUE(rep.has_uvs);
+    EXPECT_EQ(rep.uvs, 6u);  // one per corner: the seam at a and c survives
+    expect_same_geometry(m, back, 1e-7);  // texcoords are float, positions double
+    EXPECT_EQ(back_scalars, scalars) << (binary ? "binary" : "ascii");
+  }
+  // OBJ -> PLY -> OBJ: the same mesh.
+  write_mesh(d.path / "m.obj", m);
+  write_mesh(d.path / "m.ply", read_mesh(d.path / "m.obj"));
+  expect_same_geometry(m, read_mesh(d.path / "m.ply"), 1e-7);
+}
+
+TEST(PlyIo, ReadsQuadsPerVertexUVsAndSkipsUnknownElements) {
+  TempDir d;
+  auto p = d.write("quad.ply",
+                   "ply\r\nformat ascii 1.0\r\ncomment a quad, a triangle, an edge element\r\nelement vertex 5\r\n"
+                   "property float32 x\r\nproperty float32 y\r\nproperty float32 z\r\nproperty float nx\r\nproperty float ny\r\n"
+                   "property float nz\r\nproperty float s\r\nproperty float t\r\nproperty uchar red\r\n"
+                   "element face 2\r\nproperty list uint8 int32 vertex_index\r\nproperty int flags\r\n"
+                   "element edge 1\r\nproperty int vertex1\r\nproperty int vertex2\r\nend_header\r\n"
+                   "0 0 0 0 0 1 0 0 255\r\n1 0 0 0 0 1 1 0 128\r\n1 1 0 0 0 1 1 1 0\r\n0 1 0 0 0 1 0 1 7\r\n"
+                   "2 0 0 0 0 1 0.5 0.5 9\r\n4 0 1 2 3 17\r\n3 1 4 2 0\r\n0 1\r\n");
+  MeshReadReport rep;
+  VertexScalars extra;
+  const TriMesh m = read_ply(p, {}, &rep, &extra);
+  EXPECT_EQ(rep.polygons, 2u);
+  EXPECT_EQ(m.n_faces(), 3u);  // the quad became two triangles
+  ASSERT_TRUE(rep.has_uvs);
+  EXPECT_EQ(rep.uvs, 5u);  // per vertex
+  for (auto h : m.halfedges())
+    if (!m.is_boundary(h)) {
+      const auto v = m.to_vertex_handle(h);
+      const auto q = m.point(v);
+      if (v.idx() < 4) EXPECT_EQ(m.texcoord2D(h), TriMesh::TexCoord2D(q[0], q[1]));
+    }
+  ASSERT_EQ(extra.size(), 1u);  // red; normals are recomputed, not kept
+  EXPECT_EQ(extra.at("red"), (std::vector<double>{255, 128, 0, 7, 9}));
+}
+
+TEST(PlyIo, ReadsBigEndianBinary) {
+  TempDir d;
+  std::string body;
+  const float xyz[4][3] = {{0, 0, 0}, {2, 0, 0}, {0, 2, 0}, {0, 0, 2}};
+  for (auto& v : xyz)
+    for (float c : v) body += big_endian(c);
+  const int faces[2][3] = {{0, 1, 2}, {0, 2, 3}};
+  for (auto& f : faces) {
+    body += big_endian<uint8_t>(3);
+    for (int i : f) body += big_endian<uint16_t>(uint16_t(i));
+    body += big_endian<uint8_t>(6);
+    for (int k = 0; k < 6; ++k) body += big_endian<double>(0.125 * k);
+  }
+  auto p = d.write("be.ply", bytes_of({"ply\nformat binary_big_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                                       "property float z\nelement face 2\nproperty list uchar ushort vertex_indices\n"
+                                       "property list uchar double texcoord\nend_header\n",
+                                       body}));
+  MeshReadReport rep;
+  const TriMesh m = read_ply(p, {}, &rep);
+  ASSERT_EQ(m.n_faces(), 2u);
+  EXPECT_EQ(m.point(TriMesh::VertexHandle(3)), TriMesh::Point(0, 0, 2));
+  EXPECT_EQ(rep.uvs, 6u);  // 3 corners x 2 faces
+  // Face 1's corner at vertex 3 is its third: texcoord values 4 and 5.
+  for (auto h : m.fh_range(TriMesh::FaceHandle(1)))
+    if (m.to_vertex_handle(h).idx() == 3) EXPECT_EQ(m.texcoord2D(h), TriMesh::TexCoord2D(0.5, 0.625));
+}
+
+TEST(PlyIo, BrokenFilesNameFileAndPlace) {
+  TempDir d;
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\nproperty double z\n";
+  EXPECT_NE(error_of(d.write("a.ply", "plx\n")).find("a.ply:1: not a PLY file"), std::string::npos);
+  EXPECT_NE(error_of(d.write("b.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty real x\n")).find("b.ply:4: unknown property type 'real'"),
+            std::string::npos);
+  EXPECT_NE(error_of(d.write("c.ply", head)).find("c.ply:7: the header has no end_header line"), std::string::npos);
+  EXPECT_NE(error_of(d.write("e.ply", head + "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                                              "0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n"))
+                .find("e.ply:13: face 0: vertex index 7 is out of range (3 vertices)"),
+            std::string::npos);
+  EXPECT_NE(error_of(d.write("f.ply", head + "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                                              "0 0 0\n1 0 0\nnan 1 0\n3 0 1 2\n"))
+                .find("f.ply:12: vertex 2: coordinate nan is not finite"),
+            std::string::npos);
+  EXPECT_NE(error_of(d.write("g.ply", head + "element face 1\nproperty list uchar int vertex_indices\n"
+                                              "property list uchar float texcoord\nend_header\n"
+                                              "0 0 0\n1 0 0\n0 1 0\n3 0 1 2 4 0 0 1 0\n"))
+                .find("g.ply:14: face 0: texcoord has 4 values for 3 corners (needs 6)"),
+            std::string::npos);
+  EXPECT_NE(error_of(d.write("h.ply", head + "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n"))
+                .find("h.ply:12: vertex 2: the file ends before all elements are read"),
+            std::string::npos);
+  // A binary file cut short names the element record and its byte.
+  std::string bin = ply_bytes(test::two_triangles_with_seam(false)->mesh);
+  bin.resize(bin.size() - 5);
+  EXPECT_NE(error_of(d.write("i.ply", bin)).find("i.ply: face 1 (byte "), std::string::npos) << error_of(d.path / "i.ply");
+  EXPECT_NE(error_of(d.write("j.stl", "solid\n")).find("j.stl: unknown mesh format '.stl'"), std::string::npos);
+}
+
+TEST(PlyIo, MediaPipeThroughPlyKeepsItsPermutedUVs) {
+  fs::path f = shared_data() / "mediapipe-canonical" / "canonical_face_model.obj";
+  if (!fs::exists(f)) GTEST_SKIP() << "MediaPipe canonical face not found at " << f << " (see README, Data)";
+  TempDir d;
+  const TriMesh m = read_obj(f);
+  write_mesh(d.path / "mp.ply", m);
+  expect_same_geometry(m, read_mesh(d.path / "mp.ply"), 1e-7);
+  write_mesh(d.path / "mp_ascii.ply", m, {}, true);
+  expect_same_geometry(m, read_mesh(d.path / "mp_ascii.ply"), 1e-7);
+}
+
+TEST(MeshLoadNode, LoadsPlyWithPropertiesThroughTheEngine) {
+  test::load_all_nodes();
+  TempDir d;
+  auto mesh = test::two_triangles_with_seam(true);
+  const auto files = mesh->export_to(d.path / "in.ply");
+  ASSERT_EQ(files.size(), 1u);
+  auto g = d.write("g.yaml", "nodes:\n  load:\n    type: mesh.load\n    params: {file: in.ply}\n"
+                             "outputs:\n  copy: {from: load.mesh, file: copy.ply}\n  report: load.metrics\n");
+  test::GraphRun run(g, d.path / "cache");
+  ASSERT_EQ(run.count(NodeStatus::Failed), 0u);
+  auto out = value_cast<Mesh>(run.value("load", "mesh"));
+  ASSERT_TRUE(out);
+  expect_same_geometry(mesh->mesh, out->mesh, 1e-7);
+  // Scalar property back by name; the vector property back from its _x/_y/_z triplet.
+  ASSERT_TRUE(out->scalar_props.count("displacement"));
+  ASSERT_TRUE(out->vector_props.count("offset"));
+  for (auto v : out->mesh.vertices()) {
+    EXPECT_EQ(out->mesh.property(out->scalar_props.at("displacement"), v), 0.01 * v.idx());
+    EXPECT_EQ(out->mesh.property(out->vector_props.at("offset"), v), OpenMesh::Vec3d(v.idx(), -v.idx(), 2.0));
+  }
+  auto metrics = value_cast<Metrics>(run.value("load", "metrics"));
+  ASSERT_TRUE(metrics);
+  EXPECT_EQ(*metrics->find("mesh_triangles"), 2.0);
 }

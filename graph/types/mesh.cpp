@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "graph/registry.h"
+#include "nodes/mesh_io/mesh_file.h"
 
 namespace furrow {
 
@@ -79,55 +80,26 @@ std::string Mesh::summary() const {
 }
 
 std::vector<std::filesystem::path> Mesh::export_to(const std::filesystem::path& p) const {
-  auto file = with_default_extension(p, ".obj");
-  std::string out;
-  auto ext = file.extension().string();
-  if (ext == ".obj") {
-    out += "# written by furrow\n";
-    for (auto v : mesh.vertices()) {
-      auto q = mesh.point(v);
-      out += fmt::format("v {} {} {}\n", q[0], q[1], q[2]);
-    }
-    if (has_uvs()) {
-      for (auto f : mesh.faces())
-        for (auto h : mesh.fh_range(f)) {
-          auto t = mesh.texcoord2D(h);
-          out += fmt::format("vt {} {}\n", t[0], t[1]);
-        }
-    }
-    size_t corner = 1;
-    for (auto f : mesh.faces()) {
-      out += "f";
-      for (auto h : mesh.fh_range(f)) {
-        int vi = mesh.to_vertex_handle(h).idx() + 1;
-        out += has_uvs() ? fmt::format(" {}/{}", vi, corner++) : fmt::format(" {}", vi);
-      }
-      out += "\n";
-    }
-  } else if (ext == ".ply") {
-    out += fmt::format("ply\nformat ascii 1.0\ncomment written by furrow\nelement vertex {}\n", mesh.n_vertices());
-    out += "property double x\nproperty double y\nproperty double z\n";
-    for (auto& [name, _] : scalar_props) out += fmt::format("property double {}\n", name);
-    out += fmt::format("element face {}\nproperty list uchar int vertex_indices\nend_header\n", mesh.n_faces());
-    for (auto v : mesh.vertices()) {
-      auto q = mesh.point(v);
-      out += fmt::format("{} {} {}", q[0], q[1], q[2]);
-      for (auto& [name, h] : scalar_props) out += fmt::format(" {}", mesh.property(h, v));
-      out += "\n";
-    }
-    for (auto f : mesh.faces()) {
-      out += "3";
-      for (auto v : mesh.fv_range(f)) out += fmt::format(" {}", v.idx());
-      out += "\n";
-    }
-  } else {
-    throw std::runtime_error(fmt::format("a mesh exports as .obj or .ply, not '{}'", ext));
+  const auto file = with_default_extension(p, ".obj");
+  const auto ext = file.extension().string();
+  if (ext != ".obj" && ext != ".ply") throw std::runtime_error(fmt::format("a mesh exports as .obj or .ply, not '{}'", ext));
+  // PLY carries the per-vertex properties too; a vector property becomes
+  // name_x, name_y, name_z (mesh.load puts such triplets back together).
+  VertexScalars scalars;
+  for (const auto& [name, h] : scalar_props) {
+    auto& out = scalars[name];
+    for (auto v : mesh.vertices()) out.push_back(mesh.property(h, v));
   }
-  write_file_atomic(file, out);
+  for (const auto& [name, h] : vector_props)
+    for (int k = 0; k < 3; ++k) {
+      auto& out = scalars[name + "_" + "xyz"[k]];
+      for (auto v : mesh.vertices()) out.push_back(mesh.property(h, v)[k]);
+    }
+  write_mesh(file, mesh, scalars);
   return {file};
 }
 
-static ValuePtr read_mesh(BinaryReader& r, uint32_t) {
+static ValuePtr deserialize_mesh(BinaryReader& r, uint32_t) {
   auto m = std::make_shared<Mesh>();
   uint64_t nv = r.u64();
   if (nv > r.remaining() / 24) throw CorruptData("mesh vertex count past end of data");
@@ -173,7 +145,7 @@ static ValuePtr read_mesh(BinaryReader& r, uint32_t) {
 }
 
 static ValueTypeInfo mesh_info() {
-  return {"mesh", 1, "a triangle mesh (OpenMesh) with per-corner UVs and named per-vertex properties", read_mesh};
+  return {"mesh", 1, "a triangle mesh (OpenMesh) with per-corner UVs and named per-vertex properties", deserialize_mesh};
 }
 FURROW_VALUE_TYPE(mesh_info);
 

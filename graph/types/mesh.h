@@ -28,7 +28,7 @@ struct Mesh final : Value {
   void hash(Hasher& h) const override;
   void serialize(BinaryWriter& w) const override;
   size_t byte_size() const override;
-  // .obj (default, with per-corner vt) or .ply
+  // .obj (default, with per-corner vt) or binary .ply (with the properties)
   std::vector<std::filesystem::path> export_to(const std::filesystem::path& p) const override;
   std::string summary() const override;
 };

@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "nodes/face_model/face_model.h"
-#include "nodes/mesh_io/obj_reader.h"
+#include "nodes/mesh_io/mesh_file.h"
 #include "nodes/wrinkles/strain_wrinkles.h"
 
 namespace furrow {
@@ -199,7 +199,7 @@ Eigen::VectorXd read_positions(const CaptureInfo& c, const std::string& pattern,
     const auto data = read_npy_f32(file, &shape);
     p = Eigen::Map<const Eigen::VectorXf>(data.data(), Eigen::Index(data.size())).cast<double>();
   } else {
-    p = mesh_positions(read_obj(file));
+    p = mesh_positions(read_mesh(file));
   }
   if (size_t(p.size()) != 3 * vertices)
     throw CaptureError(fmt::format("{}: frame {}: {} has {} vertices, the topology has {}",
@@ -295,8 +295,8 @@ IngestResult ingest_capture(const fs::path& path, const IngestOptions& o, const 
     const CaptureInfo c = read_capture_info(folder);
     const bool has_geometry = !c.coarse.empty();
     if (has_geometry) {
-      ObjReadOptions ro;
-      TriMesh topo = read_obj(folder / c.topology, ro);
+      MeshReadOptions ro;
+      TriMesh topo = read_mesh(folder / c.topology, ro);
       if (r.topology.n_vertices() == 0) {
         r.topology = topo;
         r.expression_names = c.expression_names;

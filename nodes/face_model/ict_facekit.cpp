@@ -13,7 +13,7 @@ namespace fs = std::filesystem;
 namespace {
 
 Eigen::VectorXd read_positions(const fs::path& file, size_t keep, size_t expected) {
-  ObjReadOptions o;
+  MeshReadOptions o;
   o.keep_vertices = keep;
   const TriMesh m = read_obj(file, o);
   if (m.n_vertices() != expected)
@@ -39,7 +39,7 @@ FaceModel load_ict_facekit(const fs::path& folder, const IctOptions& opt) {
   FaceModel model;
   model.name = "ict-facekit";
   model.units = "cm";
-  ObjReadOptions o;
+  MeshReadOptions o;
   o.keep_vertices = opt.face_region_vertices;
   model.neutral = read_obj(folder / "generic_neutral_mesh.obj", o);
   const size_t nv = model.neutral.n_vertices();

@@ -11,10 +11,6 @@ namespace furrow {
 
 namespace {
 
-struct Corner {
-  long v, t;  // 0-based; t = -1 when absent
-};
-
 [[noreturn]] void fail(const std::filesystem::path& p, size_t line, const std::string& msg) {
   throw MeshReadError(p.string() + ":" + std::to_string(line) + ": " + msg);
 }
@@ -32,13 +28,12 @@ double parse_number(const std::string& tok, const std::filesystem::path& p, size
 
 }  // namespace
 
-TriMesh read_obj(const std::filesystem::path& path, const ObjReadOptions& opts, ObjReport* report) {
+TriMesh read_obj(const std::filesystem::path& path, const MeshReadOptions& opts, MeshReadReport* report) {
   std::ifstream in(path);
   if (!in) throw MeshReadError(path.string() + ": cannot open");
-  std::vector<TriMesh::Point> positions;
-  std::vector<TriMesh::TexCoord2D> uvs;
-  std::vector<std::vector<Corner>> polys;
-  std::vector<size_t> poly_lines;
+  PolygonSoup soup;
+  auto& positions = soup.positions;
+  auto& uvs = soup.uvs;
   std::string text;
   size_t line = 0;
   int uv_faces = 0, plain_faces = 0;
@@ -57,10 +52,10 @@ TriMesh read_obj(const std::filesystem::path& path, const ObjReadOptions& opts, 
       if (!(ss >> a >> b)) fail(path, line, "a texture coordinate needs u v");
       uvs.emplace_back(parse_number(a, path, line), parse_number(b, path, line));
     } else if (tag == "f") {
-      std::vector<Corner> poly;
+      std::vector<PolygonCorner> poly;
       std::string tok;
       while (ss >> tok) {
-        Corner c{-1, -1};
+        PolygonCorner c;
         size_t s1 = tok.find('/');
         try {
           c.v = resolve(std::stol(tok.substr(0, s1)), positions.size());
@@ -86,56 +81,12 @@ TriMesh read_obj(const std::filesystem::path& path, const ObjReadOptions& opts, 
         if ((c.t >= 0) != with_uv) fail(path, line, "some corners of this face have texture coordinates and some do not");
       (with_uv ? uv_faces : plain_faces)++;
       if (uv_faces && plain_faces) fail(path, line, "faces with and without texture coordinates are mixed");
-      polys.push_back(std::move(poly));
-      poly_lines.push_back(line);
+      soup.polygons.push_back(std::move(poly));
+      soup.polygon_lines.push_back(line);
     }
     // vn, o, g, s, usemtl, mtllib, l: not needed for face geometry; ignored.
   }
-
-  ObjReport rep;
-  size_t keep = opts.keep_vertices ? std::min(opts.keep_vertices, positions.size()) : positions.size();
-  if (opts.keep_vertices > positions.size())
-    throw MeshReadError(path.string() + ": asked to keep " + std::to_string(opts.keep_vertices) + " vertices, the file has " +
-                        std::to_string(positions.size()));
-  TriMesh mesh;
-  for (size_t i = 0; i < keep; ++i) mesh.add_vertex(positions[i]);
-  const bool has_uv = uv_faces > 0;
-  if (has_uv) mesh.request_halfedge_texcoords2D();
-  for (size_t p = 0; p < polys.size(); ++p) {
-    const auto& poly = polys[p];
-    rep.polygons++;
-    bool outside = false;
-    for (auto& c : poly) outside = outside || size_t(c.v) >= keep;
-    if (outside) { rep.dropped_outside++; continue; }
-    for (size_t k = 1; k + 1 < poly.size(); ++k) {  // fan triangulation
-      const Corner tri[3] = {poly[0], poly[k], poly[k + 1]};
-      if (tri[0].v == tri[1].v || tri[1].v == tri[2].v || tri[0].v == tri[2].v) { rep.dropped_degenerate++; continue; }
-      auto e1 = positions[size_t(tri[1].v)] - positions[size_t(tri[0].v)];
-      auto e2 = positions[size_t(tri[2].v)] - positions[size_t(tri[0].v)];
-      if (OpenMesh::cross(e1, e2).norm() == 0.0) { rep.dropped_degenerate++; continue; }
-      auto f = mesh.add_face(TriMesh::VertexHandle(int(tri[0].v)), TriMesh::VertexHandle(int(tri[1].v)),
-                             TriMesh::VertexHandle(int(tri[2].v)));
-      if (!f.is_valid()) {
-        if (opts.strict_manifold) fail(path, poly_lines[p], "this face makes the mesh non-manifold");
-        rep.dropped_non_manifold++;
-        continue;
-      }
-      rep.triangles++;
-      if (has_uv)
-        for (auto h : mesh.fh_range(f)) {
-          int vi = mesh.to_vertex_handle(h).idx();
-          for (auto& c : tri)
-            if (c.v == vi) mesh.set_texcoord2D(h, uvs[size_t(c.t)]);
-        }
-    }
-  }
-  if (mesh.n_faces() == 0) throw MeshReadError(path.string() + ": no usable faces");
-  mesh.update_normals();
-  rep.vertices = mesh.n_vertices();
-  rep.uvs = uvs.size();
-  rep.has_uvs = has_uv;
-  if (report) *report = rep;
-  return mesh;
+  return build_tri_mesh(soup, opts, path.string(), [&](size_t l) { return path.string() + ":" + std::to_string(l); }, report);
 }
 
 }  // namespace furrow

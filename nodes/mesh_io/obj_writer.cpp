@@ -2,8 +2,7 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
-#include <stdexcept>
+#include "nodes/mesh_io/atomic_file.h"
 
 namespace furrow {
 
@@ -32,14 +31,6 @@ std::string obj_text(const TriMesh& mesh) {
   return out;
 }
 
-void write_obj(const std::filesystem::path& path, const TriMesh& mesh) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << obj_text(mesh);
-    if (!out) throw std::runtime_error(path.string() + ": write failed");
-  }
-  std::filesystem::rename(tmp, path);
-}
+void write_obj(const std::filesystem::path& path, const TriMesh& mesh) { write_bytes_atomic(path, obj_text(mesh)); }
 
 }  // namespace furrow

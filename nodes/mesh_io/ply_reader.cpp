@@ -1,0 +1,339 @@
+#include "nodes/mesh_io/ply_reader.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace furrow {
+
+namespace {
+
+enum class PlyType { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
+
+bool parse_type(const std::string& s, PlyType& t) {
+  static const std::pair<const char*, PlyType> names[] = {
+      {"char", PlyType::Int8},     {"int8", PlyType::Int8},       {"uchar", PlyType::UInt8},  {"uint8", PlyType::UInt8},
+      {"short", PlyType::Int16},   {"int16", PlyType::Int16},     {"ushort", PlyType::UInt16}, {"uint16", PlyType::UInt16},
+      {"int", PlyType::Int32},     {"int32", PlyType::Int32},     {"uint", PlyType::UInt32},  {"uint32", PlyType::UInt32},
+      {"float", PlyType::Float32}, {"float32", PlyType::Float32}, {"double", PlyType::Float64}, {"float64", PlyType::Float64}};
+  for (const auto& [name, type] : names)
+    if (s == name) { t = type; return true; }
+  return false;
+}
+
+size_t type_size(PlyType t) {
+  switch (t) {
+    case PlyType::Int8: case PlyType::UInt8: return 1;
+    case PlyType::Int16: case PlyType::UInt16: return 2;
+    case PlyType::Int32: case PlyType::UInt32: case PlyType::Float32: return 4;
+    case PlyType::Float64: return 8;
+  }
+  return 0;
+}
+
+struct PlyProperty {
+  std::string name;
+  PlyType type = PlyType::Float32;
+  bool is_list = false;
+  PlyType count_type = PlyType::UInt8;
+};
+
+struct PlyElement {
+  std::string name;
+  size_t count = 0;
+  std::vector<PlyProperty> props;
+};
+
+enum class PlyFormat { Ascii, BinaryLittleEndian, BinaryBigEndian };
+
+// The body of the file, read value by value in either encoding, knowing
+// where it is for messages.
+class PlyBody {
+ public:
+  PlyBody(std::string path, const std::string& bytes, size_t offset, size_t first_line, PlyFormat format)
+      : path_(std::move(path)), bytes_(bytes), pos_(offset), line_(first_line), format_(format) {}
+
+  double next(PlyType t) {
+    return format_ == PlyFormat::Ascii ? next_ascii() : next_binary(t);
+  }
+  // "file:line: face 3" (ascii) or "file: face 3 (byte N)" (binary): the
+  // record being read, for messages.
+  std::string where() const {
+    return format_ == PlyFormat::Ascii ? fmt::format("{}:{}: {} {}", path_, record_line_, element_, record_)
+                                       : fmt::format("{}: {} {} (byte {})", path_, element_, record_, pos_);
+  }
+  size_t record_line() const { return record_line_; }
+  bool ascii() const { return format_ == PlyFormat::Ascii; }
+  // Names the record about to be read; ascii records start on a new line.
+  void start_record(const std::string& element, size_t index) {
+    element_ = element;
+    record_ = index;
+    if (ascii()) skip_space();
+    record_line_ = line_;
+  }
+
+ private:
+  void skip_space() {
+    while (pos_ < bytes_.size() && std::isspace(static_cast<unsigned char>(bytes_[pos_]))) {
+      if (bytes_[pos_] == '\n') ++line_;
+      ++pos_;
+    }
+  }
+  double next_ascii() {
+    skip_space();
+    if (pos_ >= bytes_.size()) throw MeshReadError(where() + ": the file ends before all elements are read");
+    size_t end = pos_;
+    while (end < bytes_.size() && !std::isspace(static_cast<unsigned char>(bytes_[end]))) ++end;
+    const std::string tok = bytes_.substr(pos_, end - pos_);
+    char* stop = nullptr;
+    const double v = std::strtod(tok.c_str(), &stop);
+    if (stop == tok.c_str() || *stop != '\0') throw MeshReadError(where() + ": '" + tok + "' is not a number");
+    pos_ = end;
+    return v;
+  }
+  double next_binary(PlyType t) {
+    const size_t n = type_size(t);
+    if (pos_ + n > bytes_.size()) throw MeshReadError(where() + ": the file ends before all elements are read");
+    unsigned char b[8];
+    std::memcpy(b, bytes_.data() + pos_, n);
+    const bool big = format_ == PlyFormat::BinaryBigEndian;
+    const bool host_big = __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__;
+    if (big != host_big)
+      for (size_t i = 0; i < n / 2; ++i) std::swap(b[i], b[n - 1 - i]);
+    pos_ += n;
+    switch (t) {
+      case PlyType::Int8: { int8_t v; std::memcpy(&v, b, 1); return v; }
+      case PlyType::UInt8: { uint8_t v; std::memcpy(&v, b, 1); return v; }
+      case PlyType::Int16: { int16_t v; std::memcpy(&v, b, 2); return v; }
+      case PlyType::UInt16: { uint16_t v; std::memcpy(&v, b, 2); return v; }
+      case PlyType::Int32: { int32_t v; std::memcpy(&v, b, 4); return v; }
+      case PlyType::UInt32: { uint32_t v; std::memcpy(&v, b, 4); return v; }
+      case PlyType::Float32: { float v; std::memcpy(&v, b, 4); return v; }
+      case PlyType::Float64: { double v; std::memcpy(&v, b, 8); return v; }
+    }
+    return 0;
+  }
+
+  std::string path_;
+  const std::string& bytes_;
+  size_t pos_;
+  size_t line_;
+  PlyFormat format_;
+  std::string element_;
+  size_t record_ = 0, record_line_ = 0;
+};
+
+struct PlyHeader {
+  PlyFormat format = PlyFormat::Ascii;
+  std::vector<PlyElement> elements;
+  size_t body_offset = 0;
+  size_t body_line = 0;  // line number of the first body line (ascii)
+};
+
+PlyHeader parse_header(const std::string& file, const std::string& bytes) {
+  PlyHeader h;
+  size_t pos = 0, line = 0;
+  bool have_format = false;
+  auto fail = [&](const std::string& msg) -> MeshReadError { return MeshReadError(fmt::format("{}:{}: {}", file, line, msg)); };
+  while (true) {
+    const size_t nl = bytes.find('\n', pos);
+    ++line;
+    if (nl == std::string::npos) throw fail("the header has no end_header line");
+    std::string text = bytes.substr(pos, nl - pos);
+    pos = nl + 1;
+    if (!text.empty() && text.back() == '\r') text.pop_back();
+    std::istringstream ss(text);
+    std::string key;
+    ss >> key;
+    if (line == 1) {
+      if (key != "ply") throw MeshReadError(file + ":1: not a PLY file (it must start with 'ply')");
+      continue;
+    }
+    if (key.empty() || key == "comment" || key == "obj_info") continue;
+    if (key == "format") {
+      std::string f, version;
+      ss >> f >> version;
+      if (f == "ascii") h.format = PlyFormat::Ascii;
+      else if (f == "binary_little_endian") h.format = PlyFormat::BinaryLittleEndian;
+      else if (f == "binary_big_endian") h.format = PlyFormat::BinaryBigEndian;
+      else throw fail("unknown format '" + f + "' (ascii, binary_little_endian or binary_big_endian)");
+      if (version != "1.0") throw fail("unsupported PLY version '" + version + "'");
+      have_format = true;
+    } else if (key == "element") {
+      PlyElement e;
+      long long count = -1;
+      if (!(ss >> e.name >> count) || count < 0) throw fail("an element needs a name and a count");
+      e.count = size_t(count);
+      h.elements.push_back(std::move(e));
+    } else if (key == "property") {
+      if (h.elements.empty()) throw fail("a property before any element");
+      PlyProperty p;
+      std::string type;
+      ss >> type;
+      if (type == "list") {
+        std::string ct, it;
+        ss >> ct >> it >> p.name;
+        if (!parse_type(ct, p.count_type) || !parse_type(it, p.type)) throw fail("unknown type in 'property list " + ct + " " + it + "'");
+        if (p.count_type == PlyType::Float32 || p.count_type == PlyType::Float64) throw fail("a list count must be an integer type");
+        p.is_list = true;
+      } else {
+        ss >> p.name;
+        if (!parse_type(type, p.type)) throw fail("unknown property type '" + type + "'");
+      }
+      if (p.name.empty()) throw fail("a property needs a name");
+      h.elements.back().props.push_back(std::move(p));
+    } else if (key == "end_header") {
+      break;
+    } else {
+      throw fail("unknown header line '" + key + "'");
+    }
+  }
+  if (!have_format) throw MeshReadError(file + ": the header has no format line");
+  h.body_offset = pos;
+  h.body_line = line + 1;
+  return h;
+}
+
+int find_prop(const PlyElement& e, std::initializer_list<const char*> names) {
+  for (const char* n : names)
+    for (size_t i = 0; i < e.props.size(); ++i)
+      if (e.props[i].name == n) return int(i);
+  return -1;
+}
+
+long as_index(double v, const std::string& where, const std::string& what) {
+  if (!(v >= 0) || v != std::floor(v) || v > 2147483647.0) throw MeshReadError(fmt::format("{}: {} {} is not a valid index", where, what, v));
+  return long(v);
+}
+
+}  // namespace
+
+TriMesh read_ply(const std::filesystem::path& path, const MeshReadOptions& opts, MeshReadReport* report,
+                 VertexScalars* vertex_scalars) {
+  const std::string file = path.string();
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw MeshReadError(file + ": cannot open");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    bytes = ss.str();
+  }
+  const PlyHeader header = parse_header(file, bytes);
+  PlyBody body(file, bytes, header.body_offset, header.body_line, header.format);
+
+  PolygonSoup soup;
+  VertexScalars scalars;
+  bool vertex_uvs = false, corner_uvs = false;
+  std::vector<TriMesh::TexCoord2D> per_vertex_uv;
+  bool seen_vertex = false;
+  for (const PlyElement& e : header.elements) {
+    const bool is_vertex = e.name == "vertex", is_face = e.name == "face";
+    int ix = -1, iy = -1, iz = -1, iu = -1, iv = -1, iidx = -1, itex = -1;
+    std::vector<int> extra;  // vertex scalars kept by name
+    if (is_vertex) {
+      seen_vertex = true;
+      ix = find_prop(e, {"x"}), iy = find_prop(e, {"y"}), iz = find_prop(e, {"z"});
+      if (ix < 0 || iy < 0 || iz < 0) throw MeshReadError(file + ": the vertex element needs x, y and z properties");
+      iu = find_prop(e, {"u", "s", "texture_u", "texture_s"});
+      iv = find_prop(e, {"v", "t", "texture_v", "texture_t"});
+      vertex_uvs = iu >= 0 && iv >= 0;
+      for (size_t i = 0; i < e.props.size(); ++i) {
+        const auto& n = e.props[i].name;
+        if (int(i) == ix || int(i) == iy || int(i) == iz || int(i) == iu || int(i) == iv || e.props[i].is_list) continue;
+        if (n == "nx" || n == "ny" || n == "nz") continue;  // normals are recomputed
+        extra.push_back(int(i));
+        scalars[n].reserve(e.count);
+      }
+    } else if (is_face) {
+      if (!seen_vertex) throw MeshReadError(file + ": the face element comes before the vertex element");
+      iidx = find_prop(e, {"vertex_indices", "vertex_index"});
+      if (iidx < 0 || !e.props[size_t(iidx)].is_list) throw MeshReadError(file + ": the face element needs a vertex_indices list");
+      itex = find_prop(e, {"texcoord"});
+      if (itex >= 0 && !e.props[size_t(itex)].is_list) itex = -1;
+      corner_uvs = itex >= 0;
+    }
+    std::vector<double> values;
+    for (size_t r = 0; r < e.count; ++r) {
+      body.start_record(e.name, r);
+      const size_t line = body.record_line();
+      std::vector<PolygonCorner> poly;
+      std::vector<double> tex;
+      double xyz[3] = {0, 0, 0}, uv[2] = {0, 0};
+      for (size_t pi = 0; pi < e.props.size(); ++pi) {
+        const PlyProperty& p = e.props[pi];
+        if (!p.is_list) {
+          const double v = body.next(p.type);
+          if (!is_vertex) continue;
+          const int i = int(pi);
+          if (i == ix || i == iy || i == iz) {
+            if (!std::isfinite(v)) throw MeshReadError(body.where() + fmt::format(": coordinate {} is not finite", v));
+            xyz[i == ix ? 0 : i == iy ? 1 : 2] = v;
+          } else if (i == iu || i == iv) {
+            if (!std::isfinite(v)) throw MeshReadError(body.where() + fmt::format(": texture coordinate {} is not finite", v));
+            uv[i == iu ? 0 : 1] = v;
+          } else if (std::find(extra.begin(), extra.end(), i) != extra.end()) {
+            scalars[p.name].push_back(v);
+          }
+          continue;
+        }
+        const double count = body.next(p.count_type);
+        if (count < 0 || count > 1e6) throw MeshReadError(body.where() + fmt::format(": list length {} is not valid", count));
+        values.resize(size_t(count));
+        for (auto& v : values) v = body.next(p.type);
+        if (is_face && int(pi) == iidx) {
+          if (values.size() < 3) throw MeshReadError(body.where() + ": a face needs at least 3 corners");
+          for (double v : values) {
+            PolygonCorner c;
+            c.v = as_index(v, body.where(), "vertex index");
+            if (size_t(c.v) >= soup.positions.size())
+              throw MeshReadError(body.where() + fmt::format(": vertex index {} is out of range ({} vertices)", c.v,
+                                                             soup.positions.size()));
+            poly.push_back(c);
+          }
+        } else if (is_face && int(pi) == itex) {
+          tex = values;
+        }
+      }
+      if (is_vertex) {
+        soup.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
+        if (vertex_uvs) per_vertex_uv.emplace_back(uv[0], uv[1]);
+      } else if (is_face) {
+        if (corner_uvs) {
+          if (tex.size() != 2 * poly.size())
+            throw MeshReadError(body.where() + fmt::format(": texcoord has {} values for {} corners (needs {})", tex.size(),
+                                                           poly.size(), 2 * poly.size()));
+          for (size_t k = 0; k < poly.size(); ++k) {
+            if (!std::isfinite(tex[2 * k]) || !std::isfinite(tex[2 * k + 1]))
+              throw MeshReadError(body.where() + ": texture coordinate is not finite");
+            poly[k].t = long(soup.uvs.size());
+            soup.uvs.emplace_back(tex[2 * k], tex[2 * k + 1]);
+          }
+        } else if (vertex_uvs) {
+          for (auto& c : poly) c.t = c.v;
+        }
+        soup.polygons.push_back(std::move(poly));
+        soup.polygon_lines.push_back(body.ascii() ? line : r);
+      }
+    }
+  }
+  if (!seen_vertex) throw MeshReadError(file + ": no vertex element");
+  if (!corner_uvs && vertex_uvs) soup.uvs = per_vertex_uv;
+  const bool ascii = header.format == PlyFormat::Ascii;
+  TriMesh mesh = build_tri_mesh(
+      soup, opts, file,
+      [&](size_t l) { return ascii ? fmt::format("{}:{}", file, l) : fmt::format("{}: face {}", file, l); }, report);
+  if (vertex_scalars) {
+    for (auto& [name, v] : scalars) v.resize(mesh.n_vertices());  // keep_vertices may cut
+    *vertex_scalars = std::move(scalars);
+  }
+  return mesh;
+}
+
+}  // namespace furrow

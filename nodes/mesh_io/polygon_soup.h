@@ -1,0 +1,60 @@
+#pragma once
+// What every mesh reader produces before it becomes a TriMesh: positions,
+// texture coordinates indexed independently of positions (so UV seams and
+// permuted layouts survive), and polygons of (position, uv) corners with the
+// place in the file they came from. build_tri_mesh() turns that into the
+// triangle mesh the stages use, with the same checks for every format.
+#include <cstddef>
+#include <functional>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "graph/types/tri_mesh.h"
+
+namespace furrow {
+
+struct MeshReadError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct MeshReadOptions {
+  // Keep only the first N vertices (0: all); polygons that use others are
+  // dropped. ICT-FaceKit's face region is its first 9,409 vertices.
+  size_t keep_vertices = 0;
+  // Non-manifold polygons are an error (naming where) rather than dropped.
+  bool strict_manifold = false;
+};
+
+struct MeshReadReport {
+  size_t vertices = 0, uvs = 0, polygons = 0, triangles = 0;
+  size_t dropped_degenerate = 0, dropped_non_manifold = 0, dropped_outside = 0;
+  bool has_uvs = false;
+};
+
+// Named per-vertex scalars a file carries beside positions (PLY properties
+// such as "displacement"), one value per vertex.
+using VertexScalars = std::map<std::string, std::vector<double>>;
+
+struct PolygonCorner {
+  long v = -1;  // 0-based position index
+  long t = -1;  // 0-based uv index; -1 when the polygon has no UVs
+};
+
+struct PolygonSoup {
+  std::vector<TriMesh::Point> positions;
+  std::vector<TriMesh::TexCoord2D> uvs;
+  std::vector<std::vector<PolygonCorner>> polygons;  // indices already checked by the reader
+  std::vector<size_t> polygon_lines;                 // where each polygon is, for messages
+};
+
+// Fan-triangulates every polygon, drops degenerate triangles (repeated or
+// collinear corners), polygons outside keep_vertices, and (unless strict)
+// triangles that would make the mesh non-manifold; counts each in `report`.
+// `where(line)` formats a location prefix such as "face.obj:12".
+// Throws MeshReadError when no usable face remains.
+TriMesh build_tri_mesh(const PolygonSoup& soup, const MeshReadOptions& opts, const std::string& file,
+                       const std::function<std::string(size_t)>& where, MeshReadReport* report);
+
+}  // namespace furrow
