@@ -16,6 +16,7 @@ vars:
   seconds: 4                # per subject, at 30 fps
   model_subjects: 40        # identities in the bilinear model's data tensor
   map_size: 256             # wrinkle maps are map_size x map_size
+  fit_markers: landmarks    # landmarks (Eq. 12-13 on the 68 markers) | all (every vertex)
   seed: 1
 
 include:
@@ -51,7 +52,7 @@ nodes:
     type: bilinear.fit
     foreach: frame
     in: {bilinear: bilinear.bilinear, frame: ingest.frames}
-    params: {markers: landmarks}
+    params: {markers: "${fit_markers}"}
   fit_summary:
     type: metrics.gather
     in: {frames: fit.metrics}

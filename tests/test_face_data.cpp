@@ -267,6 +267,47 @@ TEST(Fit, RecoversKnownWeightsOfANoisyTransformedModelFace) {
   EXPECT_THROW(fit_bilinear(bm, Eigen::VectorXd::Zero(30), o), std::invalid_argument);
 }
 
+TEST(Fit, ThePriorKeepsALandmarkFitOfANewFacePlausible) {
+  // A subject the model has not seen, fitted on the 68 landmarks only: with
+  // 24 + 6 components the plain least squares (Eq. 12-13) bends the face
+  // between the landmarks; the prior (marker_noise) keeps it near the truth.
+  const FaceModel& fm = small_face();
+  std::mt19937_64 rng(21);
+  std::normal_distribution<double> n01(0, 1);
+  FaceTensor t;
+  t.identities = 24, t.expressions = 6;
+  t.faces.resize(Eigen::Index(3 * fm.n_vertices()), 24 * 6);
+  const std::vector<std::string> shapes{"jawOpen", "mouthSmile_L", "browInnerUp_R", "eyeBlink_L", "mouthPucker"};
+  auto face = [&](const Eigen::VectorXd& w, int j) {
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(fm.n_expressions());
+    if (j) e[fm.expression_index(shapes[size_t(j - 1)])] = 1;
+    return expression_face(fm, w, e);
+  };
+  for (int i = 0; i < 24; ++i) {
+    Eigen::VectorXd w(fm.n_identity_modes());
+    for (auto& x : w) x = fm.identity_sigma * n01(rng);
+    for (int j = 0; j < 6; ++j) t.faces.col(i * 6 + j) = face(w, j);
+  }
+  const BilinearModel bm = build_bilinear_model(t, 24, 6);
+  double plain = 0, with_prior = 0;
+  for (int k = 0; k < 3; ++k) {
+    Eigen::VectorXd w(fm.n_identity_modes());
+    for (auto& x : w) x = fm.identity_sigma * n01(rng);
+    const Eigen::VectorXd target = face(w, 1 + k);
+    FitOptions o;
+    o.markers = fm.landmarks;
+    o.rigid = false;
+    const FitResult a = fit_bilinear(bm, target, o);
+    o.marker_noise = 0.03;
+    const FitResult b = fit_bilinear(bm, target, o);
+    plain += rms_distance(bm.evaluate(a.w_id, a.w_exp), target) / 3;
+    with_prior += rms_distance(bm.evaluate(b.w_id, b.w_exp), target) / 3;
+    EXPECT_LT(a.marker_rms, b.marker_rms);  // the plain fit matches the landmarks more closely...
+  }
+  std::cout << "all-vertex rms: plain " << plain << ", with prior " << with_prior << "\n";
+  EXPECT_LT(with_prior, 0.7 * plain);  // ...and the face worse
+}
+
 TEST(Tensorize, RoundTripIsSmallAgainstTheSignalAndExactForLinearFields) {
   const FaceModel& fm = small_face();
   Eigen::VectorXd smooth(Eigen::Index(fm.n_vertices())), linear(smooth.size());

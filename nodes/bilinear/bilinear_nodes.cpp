@@ -109,7 +109,7 @@ FURROW_NODE(BuildBilinearNode);
 class FitBilinearNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("bilinear.fit", "2",
+    return NodeSpec("bilinear.fit", "3",
                     "Fits the bilinear model to a frame's coarse face (Eq. 12-13): Umeyama similarity, identity with "
                     "the neutral expression, then expression, regularised least squares on the landmark markers or "
                     "all vertices, alternating until converged. Run it with foreach over frames.")
@@ -118,8 +118,10 @@ class FitBilinearNode final : public Node {
         .output("frame", "face_frame", "the frame with fitted identity and expression vectors")
         .output("metrics", "metrics", "fit_marker_rms, fit_vertex_rms (after alignment, model units), fit_iterations")
         .param_choice("markers", "landmarks", {"landmarks", "all"}, "fit on the model's landmark vertices or on all vertices")
-        .param_float("identity_regularization", 1e-6, "weight of the identity prior", 0, 1e6)
-        .param_float("expression_regularization", 1e-6, "weight of the expression prior", 0, 1e6)
+        .param_float("marker_noise", 0.03,
+                     "expected RMS error of a marker coordinate, model units (sets the prior's weight; 0: no prior)", 0, 1e6)
+        .param_float("identity_prior", 1, "multiplies the identity prior's weight", 0, 1e6)
+        .param_float("expression_prior", 1, "multiplies the expression prior's weight", 0, 1e6)
         .param_int("iterations", 200, "most iterations", 1, 10000);
   }
   void compute(ComputeContext& ctx) const override {
@@ -132,8 +134,9 @@ class FitBilinearNode final : public Node {
       if (bm->landmarks.empty()) throw std::runtime_error("the bilinear model has no landmarks; use markers: all");
       o.markers = bm->landmarks;
     }
-    o.identity_regularization = ctx.params().get_float("identity_regularization");
-    o.expression_regularization = ctx.params().get_float("expression_regularization");
+    o.marker_noise = ctx.params().get_float("marker_noise");
+    o.identity_prior = ctx.params().get_float("identity_prior");
+    o.expression_prior = ctx.params().get_float("expression_prior");
     o.max_iterations = int(ctx.params().get_int("iterations"));
     const FitResult r = fit_bilinear(bm->model, target, o);
     // Error over every vertex, target aligned into the model's frame.

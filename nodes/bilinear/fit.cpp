@@ -49,7 +49,6 @@ Eigen::Matrix3Xd as_points(const Eigen::VectorXd& stacked) {
   return Eigen::Map<const Eigen::Matrix3Xd>(stacked.data(), 3, stacked.size() / 3);
 }
 
-// argmin ‖A w − b‖² + λ·s·‖(w − μ)/σ‖², s = mean diagonal of AᵀA so λ is scale free.
 // Least squares by QR with every column scaled to unit norm first: the
 // core's components differ in energy by many orders of magnitude, and an
 // unscaled rank-revealing QR would drop the small ones as "zero".
@@ -62,19 +61,19 @@ Eigen::VectorXd scaled_qr_solve(Eigen::MatrixXd A, const Eigen::VectorXd& b) {
   return (A.colPivHouseholderQr().solve(b).array() / norms.array()).matrix();
 }
 
+// argmin ‖A w − b‖² + λ·‖(w − μ)/σ‖².
 Eigen::VectorXd regularized_solve(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& mean,
                                   const Eigen::VectorXd& sd, double lambda) {
   // Solved as the augmented system [A; √w·I] w = [b; √w·μ] by QR: the normal
   // equations would square the (large) condition number of the core.
   const Eigen::Index k = A.cols(), m = A.rows();
-  const double s = A.colwise().squaredNorm().mean();
   Eigen::MatrixXd aug(m + k, k);
   Eigen::VectorXd rhs(m + k);
   aug.topRows(m) = A;
   rhs.head(m) = b;
   aug.bottomRows(k).setZero();
   for (Eigen::Index j = 0; j < k; ++j) {
-    const double w = std::sqrt(lambda * s) / sd[j];
+    const double w = std::sqrt(lambda) / sd[j];
     aug(m + j, j) = w;
     rhs[m + j] = w * mean[j];
   }
@@ -96,6 +95,9 @@ void prior(const Eigen::MatrixXd& rows, Eigen::VectorXd& mean, Eigen::VectorXd& 
 }
 
 
+double identity_lambda(const FitOptions& o) { return o.identity_prior * o.marker_noise * o.marker_noise; }
+double expression_lambda(const FitOptions& o) { return o.expression_prior * o.marker_noise * o.marker_noise; }
+
 // One Levenberg-Marquardt step on (w_id, w_exp) jointly; adapts `damping`.
 void joint_step(const BilinearModel& m, const Eigen::VectorXd& b, const Eigen::VectorXd& mi, const Eigen::VectorXd& si,
                 const Eigen::VectorXd& me, const Eigen::VectorXd& se, const FitOptions& o, Eigen::VectorXd& wi,
@@ -106,14 +108,9 @@ void joint_step(const BilinearModel& m, const Eigen::VectorXd& b, const Eigen::V
   J.rightCols(ke) = m.with_identity(wi);
   const Eigen::VectorXd r = J.leftCols(ki) * wi - b;
   Eigen::MatrixXd H = J.transpose() * J;
-  const double scale = H.diagonal().head(ki).mean();
-  const double scale_e = H.diagonal().tail(ke).mean();
-  Eigen::VectorXd g = J.transpose() * r;
   Eigen::VectorXd reg(ki + ke);
-  reg.head(ki) = o.identity_regularization * scale * si.array().square().inverse();
-  reg.tail(ke) = o.expression_regularization * scale_e * se.array().square().inverse();
-  g.head(ki) += reg.head(ki).cwiseProduct(wi - mi);
-  g.tail(ke) += reg.tail(ke).cwiseProduct(we - me);
+  reg.head(ki) = identity_lambda(o) * si.array().square().inverse();
+  reg.tail(ke) = expression_lambda(o) * se.array().square().inverse();
   H.diagonal() += reg;
   auto cost = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& c) {
     return (m.evaluate(a, c) - b).squaredNorm() + (reg.head(ki).cwiseProduct((a - mi).cwiseAbs2())).sum() +
@@ -189,8 +186,8 @@ FitResult fit_bilinear(const BilinearModel& model, const Eigen::VectorXd& target
     }
     if (it == 0) {
       // Eq. 12 with the neutral expression, then Eq. 13 with that identity.
-      res.w_id = regularized_solve(sub.with_expression(res.w_exp), aligned, mu_id, sd_id, o.identity_regularization);
-      res.w_exp = regularized_solve(sub.with_identity(res.w_id), aligned, mu_exp, sd_exp, o.expression_regularization);
+      res.w_id = regularized_solve(sub.with_expression(res.w_exp), aligned, mu_id, sd_id, identity_lambda(o));
+      res.w_exp = regularized_solve(sub.with_identity(res.w_id), aligned, mu_exp, sd_exp, expression_lambda(o));
     } else {
       // Plain alternation converges slowly on bilinear models (each step
       // ignores how the other vector would move), so later iterations take

@@ -25,8 +25,15 @@ Similarity umeyama(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst, boo
 
 struct FitOptions {
   std::vector<int> markers;       // vertex indices to fit; empty: all vertices
-  double identity_regularization = 1e-6;    // λ relative to the data term's scale, on (w − mean)/sd
-  double expression_regularization = 1e-6;
+  // The weights' Gaussian prior (mean and spread of the model's training
+  // faces): the fit minimises Σ‖model − target‖² + σ²·(α_id·‖(w_id − μ)/s‖²
+  // + α_exp·‖(w_exp − μ)/s‖²), the MAP estimate when each marker coordinate is
+  // off by noise of RMS σ = marker_noise (model units: measurement noise plus
+  // what the model cannot represent). Few markers and many components overfit
+  // without it; 0 fits without a prior.
+  double marker_noise = 0;
+  double identity_prior = 1;    // α_id
+  double expression_prior = 1;  // α_exp
   int max_iterations = 200;
   double tolerance = 1e-7;        // relative improvement of the marker RMS that stops the loop
   bool rigid = true;              // estimate a rigid transform (else the target is in model space)
