@@ -133,6 +133,14 @@ void DiskCache::remove(const Key& k) const {
   fs::remove(entry_path(k), ec);
 }
 
+namespace {
+// Whether `p` lies under `folder` (both made absolute and normal first).
+bool is_inside(const fs::path& p, const fs::path& folder) {
+  const fs::path a = fs::absolute(p).lexically_normal(), f = fs::absolute(folder).lexically_normal();
+  return std::mismatch(f.begin(), f.end(), a.begin(), a.end()).first == f.end();
+}
+}  // namespace
+
 ValuePtr DiskCache::load(const Key& k) const {
   fs::path p = entry_path(k);
   std::string all = read_all(p);
@@ -180,6 +188,15 @@ ValuePtr DiskCache::load(const Key& k) const {
     } else {
       v = Registry::global().deserialize(type, version, pr);
       if (!pr.at_end()) return corrupt("trailing bytes");
+      for (const auto& data : v->referenced_data()) {
+        std::error_code ec;
+        if (!fs::exists(data, ec)) {
+          warn(fmt::format("cache entry {} names {}, which is gone; it will be recomputed", k.short_hex(), data.string()));
+          remove(k);
+          return nullptr;
+        }
+        if (is_inside(data, root_ / "work")) ::utime(data.c_str(), nullptr);  // in use: gc keeps it
+      }
     }
     ::utime(p.c_str(), nullptr);  // last use, for gc
     return v;
@@ -207,14 +224,34 @@ std::vector<CacheEntryInfo> DiskCache::list() const {
   return out;
 }
 
+std::vector<CacheEntryInfo> DiskCache::work_folders() const {
+  std::vector<CacheEntryInfo> out;
+  std::error_code ec;
+  for (auto& e : fs::directory_iterator(root_ / "work", ec)) {
+    if (!e.is_directory()) continue;
+    CacheEntryInfo w;
+    w.type = "(work folder)";
+    w.path = e.path();
+    w.last_used = fs::last_write_time(e.path(), ec);
+    for (auto& f : fs::recursive_directory_iterator(e.path(), ec))
+      if (f.is_regular_file(ec)) w.bytes += f.file_size(ec);
+    out.push_back(w);
+  }
+  return out;
+}
+
 uint64_t DiskCache::total_bytes() const {
   uint64_t n = 0;
   for (auto& e : list()) n += e.bytes;
+  for (auto& e : work_folders()) n += e.bytes;
   return n;
 }
 
 size_t DiskCache::gc(uint64_t max_bytes) const {
+  // Entries and the folders nodes wrote compete on last use alike; an entry
+  // whose folder goes is recomputed when next needed (see referenced_data).
   auto entries = list();
+  for (auto& w : work_folders()) entries.push_back(std::move(w));
   std::sort(entries.begin(), entries.end(), [](auto& a, auto& b) { return a.last_used < b.last_used; });
   uint64_t total = 0;
   for (auto& e : entries) total += e.bytes;
@@ -222,7 +259,7 @@ size_t DiskCache::gc(uint64_t max_bytes) const {
   std::error_code ec;
   for (auto& e : entries) {
     if (total <= max_bytes) break;
-    if (fs::remove(e.path, ec)) {
+    if (fs::remove_all(e.path, ec) > 0) {
       total -= e.bytes;
       ++removed;
     }

@@ -54,9 +54,12 @@ class DiskCache {
   void remove(const Key& k) const;
 
   std::vector<CacheEntryInfo> list() const;
+  // Folders nodes wrote (ComputeContext::work_dir), with their sizes.
+  std::vector<CacheEntryInfo> work_folders() const;
+  // Entries plus work folders, in bytes.
   uint64_t total_bytes() const;
-  // Removes least-recently-used entries until the objects total at most
-  // max_bytes; returns the number removed.
+  // Removes least-recently-used entries and work folders until they total at
+  // most max_bytes; returns the number removed.
   size_t gc(uint64_t max_bytes) const;
   void clear() const;
 

@@ -31,6 +31,11 @@ class Value {
   virtual std::vector<std::filesystem::path> export_to(const std::filesystem::path& path) const = 0;
   // One-line human summary for logs and `furrow cache ls`.
   virtual std::string summary() const { return type_name(); }
+  // Files or folders outside the value that it stands for (a path value
+  // naming a folder a node wrote). The disk cache treats a cached value whose
+  // data is gone as a miss, so the node runs again instead of handing on a
+  // dangling reference.
+  virtual std::vector<std::filesystem::path> referenced_data() const { return {}; }
 
   Key content_key() const {
     Hasher h;

@@ -242,3 +242,38 @@ TEST_F(Scheduler, InterruptedForeachResumesFromFinishedFrames) {
   EXPECT_GE(r.frames_cached, done_before - 1);  // the frame in flight at the interrupt may be redone
   EXPECT_LE(lines("calls.txt"), 30u + 1);
 }
+
+TEST_F(Scheduler, AValueWhoseFolderIsGoneIsRecomputed) {
+  // capture.synthesize writes its captures into the cache's work folder and
+  // outputs that folder's path; when the folder goes (gc, a hand clean-up)
+  // the cached path must not be handed on.
+  auto g = dir.write("g.yaml", R"(nodes:
+  face: {type: face.procedural, params: {rows: 30}}
+  ids: {type: face.subjects, in: {model: face.model}, params: {count: 1}}
+  capture: {type: capture.synthesize, in: {model: face.model, identities: ids.identities},
+            params: {seconds: 0.2, video_width: 48, video_height: 60}}
+  ingest: {type: capture.ingest, in: {captures: capture.captures}}
+)");
+  fs::path folder;
+  {
+    GraphRun first(g, cache());
+    ASSERT_EQ(first.count(NodeStatus::Failed), 0u);
+    folder = value_cast<Path>(first.value("capture", "captures"))->value;
+    ASSERT_TRUE(fs::exists(folder / "captures.yaml"));
+  }
+  EXPECT_GT(DiskCache(cache()).work_folders().size(), 0u);
+  fs::remove_all(folder);
+  GraphRun second(g, cache(), {}, {"ingest.fps=5"});  // ingest needs the captures again
+  EXPECT_EQ(second.status("capture"), NodeStatus::Computed);
+  EXPECT_EQ(second.status("ingest"), NodeStatus::Computed);
+  EXPECT_TRUE(fs::exists(folder / "captures.yaml"));
+  ASSERT_FALSE(second.reporter.warnings.empty());
+  EXPECT_NE(second.reporter.warnings[0].find("which is gone"), std::string::npos) << second.reporter.warnings[0];
+  // gc counts and removes work folders as well as entries.
+  DiskCache c(cache());
+  EXPECT_GT(c.gc(0), 0u);
+  EXPECT_TRUE(c.work_folders().empty());
+  EXPECT_EQ(c.total_bytes(), 0u);
+  GraphRun third(g, cache(), {}, {"ingest.fps=2"});
+  EXPECT_EQ(third.count(NodeStatus::Failed), 0u);
+}

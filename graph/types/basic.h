@@ -51,6 +51,10 @@ struct Path final : Value {
   size_t byte_size() const override { return sizeof(*this) + value.native().size(); }
   std::vector<std::filesystem::path> export_to(const std::filesystem::path& p) const override;
   std::string summary() const override { return "path " + value.string(); }
+  std::vector<std::filesystem::path> referenced_data() const override {
+    if (value.empty()) return {};
+    return {value};
+  }
 };
 
 }  // namespace furrow
