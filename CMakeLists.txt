@@ -32,6 +32,8 @@ find_package(CLI11 REQUIRED)
 find_package(OpenMesh REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(GTest REQUIRED)
+# libtorch (Debian's libtorch-dev), for the learning stages only.
+find_package(Torch REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 

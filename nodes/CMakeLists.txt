@@ -9,6 +9,7 @@ add_subdirectory(wrinkles)
 add_subdirectory(tensorize)
 add_subdirectory(bilinear)
 add_subdirectory(capture)
+add_subdirectory(learning)
 
 add_library(furrow_nodes SHARED
   builtin_module.cpp
@@ -25,7 +26,11 @@ add_library(furrow_nodes SHARED
   bilinear/bilinear_value.cpp
   bilinear/bilinear_nodes.cpp
   capture/face_frame_value.cpp
-  capture/capture_nodes.cpp)
+  capture/capture_nodes.cpp
+  learning/learning_values.cpp
+  learning/vae_nodes.cpp
+  learning/wen_nodes.cpp
+  learning/evaluate_node.cpp)
 target_link_libraries(furrow_nodes PUBLIC furrow_graph
-  PRIVATE furrow_noise furrow_mesh_io furrow_face_model furrow_wrinkles furrow_render furrow_tensorize furrow_bilinear furrow_capture
+  PRIVATE furrow_noise furrow_mesh_io furrow_face_model furrow_wrinkles furrow_render furrow_tensorize furrow_bilinear furrow_capture furrow_learning
           opencv_core opencv_imgproc opencv_imgcodecs)

@@ -1,0 +1,9 @@
+# The learning stages (paper section 5): the VAE with its losses and the WEN,
+# trained and run with libtorch. libtorch stays inside this folder's .cpp
+# files; the headers the rest of Furrow includes (vae_training.h, wen.h,
+# map_set.h, training_hooks.h, vae_options.h) are plain.
+add_library(furrow_learning STATIC
+  vae_options.cpp vae_network.cpp map_losses.cpp map_tensors.cpp torch_state.cpp
+  vae_training.cpp vae_inference.cpp wen.cpp evaluation.cpp)
+target_include_directories(furrow_learning PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(furrow_learning PUBLIC Eigen3::Eigen PRIVATE ${TORCH_LIBRARIES} fmt::fmt)

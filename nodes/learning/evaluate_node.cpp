@@ -1,0 +1,89 @@
+// eval.wrinkles: Table 1 of the paper for one trained VAE + WEN pair.
+#include <fmt/format.h>
+
+#include "graph/registry.h"
+#include "graph/types/metrics.h"
+#include "nodes/learning/evaluation.h"
+#include "nodes/learning/learning_values.h"
+
+namespace furrow {
+
+namespace {
+
+std::vector<ValuePtr> as_maps(const MapSet& layout, const std::vector<float>& values) {
+  MapSet s = layout;
+  s.values = values;
+  std::vector<ValuePtr> out;
+  for (size_t i = 0; i < s.count(); ++i) out.push_back(float_map_from(s, i));
+  return out;
+}
+
+}  // namespace
+
+class EvaluateWrinklesNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("eval.wrinkles", "1",
+                    "Per-element error over a test split, as the paper's Table 1: the absolute per-texel difference "
+                    "inside the UV mask, in the maps' displacement units, as mean ± SD and median, for the VAE "
+                    "(reconstruction through the latent mean) and for the WEN (prediction from the identity and "
+                    "expression vectors, then the decoder); with the error maps (Fig. 4) and the predicted maps.")
+        .input("vae", "vae_model", "the trained VAE")
+        .input("wen", "wen_model", "the trained WEN")
+        .input("maps", "seq<float_map>", "test maps")
+        .input("frames", "seq<face_frame>", "their fitted frames, in the same order")
+        .output("metrics", "metrics", "vae_[tag_]mean, _sd, _median, _max and the same for wen_")
+        .output("table", "table", "Table 1: model, mean, SD, median")
+        .output("vae_maps", "seq<float_map>", "VAE reconstructions")
+        .output("wen_maps", "seq<float_map>", "WEN predictions")
+        .output("vae_errors", "seq<float_map>", "|VAE − truth| per texel")
+        .output("wen_errors", "seq<float_map>", "|WEN − truth| per texel")
+        .param_string("tag", "", "inserted into the metric names (vae_<tag>_mean), e.g. the loss of an ablation");
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto vae = ctx.in<VaeModelValue>("vae");
+    auto wen = ctx.in<WenModelValue>("wen");
+    auto maps = ctx.in<Sequence>("maps");
+    auto frames = ctx.in<Sequence>("frames");
+    if (maps->size() != frames->size())
+      throw std::runtime_error(fmt::format("{} test maps but {} test frames: they must pair up", maps->size(), frames->size()));
+    if (maps->size() == 0) throw std::runtime_error("the test split is empty");
+    const MapSet truth = map_set_from(*maps);
+    // VAE: through the latent mean.
+    const std::vector<float> recon = vae_decode(vae->vae, vae_encode(vae->vae, truth));
+    // WEN: from the fitted weights.
+    Eigen::MatrixXf x;
+    for (size_t i = 0; i < frames->size(); ++i) {
+      const Eigen::VectorXf f = frame_features(*frames->at(i), i);
+      if (i == 0) x.resize(Eigen::Index(frames->size()), f.size());
+      x.row(Eigen::Index(i)) = f.transpose();
+    }
+    const std::vector<float> pred = vae_decode(vae->vae, wen_predict(wen->wen, x));
+    std::vector<float> vae_err, wen_err;
+    const ErrorStats sv = map_errors(truth, recon, &vae_err), sw = map_errors(truth, pred, &wen_err);
+
+    const std::string tag = ctx.params().get_string("tag");
+    const std::string mid = tag.empty() ? "_" : "_" + tag + "_";
+    auto m = std::make_shared<Metrics>();
+    auto table = std::make_shared<Table>();
+    table->columns = {"model", "loss", "mean", "sd", "median", "mean_sd_x1e-3", "texels"};
+    for (const auto& [name, s] : {std::pair<std::string, ErrorStats>{"vae", sv}, {"wen", sw}}) {
+      m->set(name + mid + "mean", s.mean);
+      m->set(name + mid + "sd", s.sd);
+      m->set(name + mid + "median", s.median);
+      m->set(name + mid + "max", s.max);
+      table->rows.push_back({name == "vae" ? "VAE" : "WEN", vae->loss, s.mean, s.sd, s.median,
+                             fmt::format("{:.2f} ± {:.2f}", s.mean * 1e3, s.sd * 1e3), double(s.texels)});
+      ctx.log().info(fmt::format("{}: |error| mean {:.3g} ± {:.3g}, median {:.3g} over {} texels", name, s.mean, s.sd, s.median, s.texels));
+    }
+    ctx.out("metrics", std::move(m));
+    ctx.out("table", std::move(table));
+    ctx.out("vae_maps", std::make_shared<Sequence>("float_map", as_maps(truth, recon)));
+    ctx.out("wen_maps", std::make_shared<Sequence>("float_map", as_maps(truth, pred)));
+    ctx.out("vae_errors", std::make_shared<Sequence>("float_map", as_maps(truth, vae_err)));
+    ctx.out("wen_errors", std::make_shared<Sequence>("float_map", as_maps(truth, wen_err)));
+  }
+};
+FURROW_NODE(EvaluateWrinklesNode);
+
+}  // namespace furrow

@@ -1,0 +1,194 @@
+#include "nodes/learning/learning_values.h"
+
+#include <fmt/format.h>
+
+#include <nlohmann/json.hpp>
+
+#include "graph/registry.h"
+#include "nodes/capture/face_frame_value.h"
+
+namespace furrow {
+
+namespace {
+
+void write_history(BinaryWriter& w, const std::vector<EpochStats>& h) {
+  w.u64(h.size());
+  for (const auto& e : h) {
+    w.i64(e.epoch);
+    w.f64(e.loss), w.f64(e.recon), w.f64(e.kl), w.f64(e.seconds), w.f64(e.samples_per_second);
+  }
+}
+
+std::vector<EpochStats> read_history(BinaryReader& r) {
+  std::vector<EpochStats> h(r.u64());
+  for (auto& e : h) {
+    e.epoch = int(r.i64());
+    e.loss = r.f64(), e.recon = r.f64(), e.kl = r.f64(), e.seconds = r.f64(), e.samples_per_second = r.f64();
+  }
+  return h;
+}
+
+nlohmann::ordered_json history_json(const std::vector<EpochStats>& h) {
+  auto a = nlohmann::ordered_json::array();
+  for (const auto& e : h)
+    a.push_back({{"epoch", e.epoch}, {"loss", e.loss}, {"recon", e.recon}, {"kl", e.kl}, {"seconds", e.seconds},
+                 {"samples_per_second", e.samples_per_second}});
+  return a;
+}
+
+void write_floats(BinaryWriter& w, const Eigen::VectorXf& v) {
+  w.u64(uint64_t(v.size()));
+  w.bytes(v.data(), size_t(v.size()) * sizeof(float));
+}
+
+Eigen::VectorXf read_floats(BinaryReader& r) {
+  Eigen::VectorXf v(Eigen::Index(r.u64()));
+  r.bytes(v.data(), size_t(v.size()) * sizeof(float));
+  return v;
+}
+
+std::vector<std::filesystem::path> export_model(const std::filesystem::path& p, const nlohmann::ordered_json& j,
+                                                const std::string& weights) {
+  auto json = with_default_extension(p, ".json");
+  auto bin = json;
+  bin.replace_extension(".weights");
+  write_file_atomic(json, j.dump(1) + "\n");
+  write_file_atomic(bin, weights);
+  return {json, bin};
+}
+
+}  // namespace
+
+void VaeModelValue::serialize(BinaryWriter& w) const {
+  const auto& a = vae.arch;
+  w.i64(a.size), w.i64(a.latent), w.i64(a.base_channels), w.i64(a.max_channels);
+  w.f64(a.dropout);
+  w.str(a.decoder);
+  w.f64(vae.map_scale);
+  w.str(loss);
+  w.str(vae.state);
+  write_history(w, vae.history);
+}
+
+void VaeModelValue::hash(Hasher& h) const {
+  BinaryWriter w;
+  serialize(w);
+  h.add(w.data());
+}
+
+std::vector<std::filesystem::path> VaeModelValue::export_to(const std::filesystem::path& p) const {
+  const auto& a = vae.arch;
+  nlohmann::ordered_json j;
+  j["network"] = "furrow VAE (paper Fig. 3)";
+  j["size"] = a.size, j["latent"] = a.latent, j["base_channels"] = a.base_channels, j["max_channels"] = a.max_channels;
+  j["dropout"] = a.dropout, j["decoder"] = a.decoder, j["map_scale"] = vae.map_scale, j["loss"] = loss;
+  j["weights_format"] = "furrow tensor state 1 (see nodes/learning/torch_state.h)";
+  j["history"] = history_json(vae.history);
+  return export_model(p, j, vae.state);
+}
+
+std::string VaeModelValue::summary() const {
+  return fmt::format("VAE {0}×{0} -> {1} latent, {2} loss, {3} epochs", vae.arch.size, vae.arch.latent, loss, vae.history.size());
+}
+
+void WenModelValue::serialize(BinaryWriter& w) const {
+  const auto& a = wen.arch;
+  w.i64(a.inputs), w.i64(a.latent), w.i64(a.hidden), w.i64(a.layers);
+  w.f64(a.dropout);
+  write_floats(w, wen.feature_mean);
+  write_floats(w, wen.feature_sd);
+  w.str(wen.state);
+  write_history(w, wen.history);
+}
+
+void WenModelValue::hash(Hasher& h) const {
+  BinaryWriter w;
+  serialize(w);
+  h.add(w.data());
+}
+
+std::vector<std::filesystem::path> WenModelValue::export_to(const std::filesystem::path& p) const {
+  const auto& a = wen.arch;
+  nlohmann::ordered_json j;
+  j["network"] = "furrow WEN (paper section 5.1)";
+  j["inputs"] = a.inputs, j["latent"] = a.latent, j["hidden"] = a.hidden, j["layers"] = a.layers, j["dropout"] = a.dropout;
+  j["feature_mean"] = std::vector<float>(wen.feature_mean.data(), wen.feature_mean.data() + wen.feature_mean.size());
+  j["feature_sd"] = std::vector<float>(wen.feature_sd.data(), wen.feature_sd.data() + wen.feature_sd.size());
+  j["history"] = history_json(wen.history);
+  return export_model(p, j, wen.state);
+}
+
+std::string WenModelValue::summary() const {
+  return fmt::format("WEN {} -> {} ({} × {}), {} epochs", wen.arch.inputs, wen.arch.latent, wen.arch.layers, wen.arch.hidden,
+                     wen.history.size());
+}
+
+static ValueTypeInfo vae_info() {
+  return {"vae_model", 1, "a trained wrinkle VAE (architecture, map scale, weights, training history)",
+          [](BinaryReader& r, uint32_t) -> ValuePtr {
+            auto v = std::make_shared<VaeModelValue>();
+            auto& a = v->vae.arch;
+            a.size = int(r.i64()), a.latent = int(r.i64()), a.base_channels = int(r.i64()), a.max_channels = int(r.i64());
+            a.dropout = r.f64();
+            a.decoder = r.str();
+            v->vae.map_scale = r.f64();
+            v->loss = r.str();
+            v->vae.state = r.str();
+            v->vae.history = read_history(r);
+            return v;
+          }};
+}
+FURROW_VALUE_TYPE(vae_info);
+
+static ValueTypeInfo wen_info() {
+  return {"wen_model", 1, "a trained wrinkle embedding network (architecture, feature scaling, weights, history)",
+          [](BinaryReader& r, uint32_t) -> ValuePtr {
+            auto v = std::make_shared<WenModelValue>();
+            auto& a = v->wen.arch;
+            a.inputs = int(r.i64()), a.latent = int(r.i64()), a.hidden = int(r.i64()), a.layers = int(r.i64());
+            a.dropout = r.f64();
+            v->wen.feature_mean = read_floats(r);
+            v->wen.feature_sd = read_floats(r);
+            v->wen.state = r.str();
+            v->wen.history = read_history(r);
+            return v;
+          }};
+}
+FURROW_VALUE_TYPE(wen_info);
+
+MapSet map_set_from(const Sequence& maps) {
+  MapSet s;
+  for (size_t i = 0; i < maps.size(); ++i) {
+    auto m = maps.item<FloatMap>(i);
+    if (!m) throw std::runtime_error(fmt::format("map {}: not a float_map", i));
+    if (m->height != m->width || m->channels != 1)
+      throw std::runtime_error(fmt::format("map {} is {}×{}×{}; the VAE takes square one-channel maps", i, m->height, m->width, m->channels));
+    if (i == 0) s.size = m->height;
+    if (m->height != s.size) throw std::runtime_error(fmt::format("map {} is {}×{}, map 0 is {}×{}", i, m->height, m->width, s.size, s.size));
+    s.values.insert(s.values.end(), m->data.begin(), m->data.end());
+    if (m->mask.empty()) s.masks.insert(s.masks.end(), s.texels(), 1);
+    else s.masks.insert(s.masks.end(), m->mask.begin(), m->mask.end());
+  }
+  return s;
+}
+
+std::shared_ptr<FloatMap> float_map_from(const MapSet& set, size_t index) {
+  auto m = std::make_shared<FloatMap>(set.size, set.size, 1);
+  const size_t t = set.texels();
+  std::copy(set.values.begin() + long(index * t), set.values.begin() + long((index + 1) * t), m->data.begin());
+  if (!set.masks.empty()) m->mask.assign(set.masks.begin() + long(index * t), set.masks.begin() + long((index + 1) * t));
+  return m;
+}
+
+Eigen::VectorXf frame_features(const Value& v, size_t index) {
+  const auto* f = dynamic_cast<const FaceFrameValue*>(&v);
+  if (!f) throw std::runtime_error(fmt::format("frame {}: not a face_frame", index));
+  if (f->fit_identity.size() == 0 || f->fit_expression.size() == 0)
+    throw std::runtime_error(fmt::format("frame {} ({} source frame {}) has no fitted identity/expression vectors; run bilinear.fit first",
+                                         index, f->frame.subject, f->frame.source_frame));
+  Eigen::VectorXf x(f->fit_identity.size() + f->fit_expression.size());
+  x << f->fit_identity.cast<float>(), f->fit_expression.cast<float>();
+  return x;
+}
+
+}  // namespace furrow

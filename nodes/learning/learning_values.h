@@ -1,0 +1,46 @@
+#pragma once
+// The "vae_model" and "wen_model" values (trained networks as plain bytes:
+// no libtorch here) and the conversions the learning nodes share.
+#include <Eigen/Dense>
+
+#include "graph/types/float_map.h"
+#include "graph/types/sequence.h"
+#include "graph/value.h"
+#include "nodes/learning/map_set.h"
+#include "nodes/learning/vae_training.h"
+#include "nodes/learning/wen.h"
+
+namespace furrow {
+
+struct VaeModelValue final : Value {
+  TrainedVae vae;
+  std::string loss;  // what it was trained with, for reports
+  std::string type_name() const override { return "vae_model"; }
+  void hash(Hasher& h) const override;
+  void serialize(BinaryWriter& w) const override;
+  size_t byte_size() const override { return sizeof(*this) + vae.state.size(); }
+  // NAME.json (architecture, map scale, training history) and NAME.weights.
+  std::vector<std::filesystem::path> export_to(const std::filesystem::path& p) const override;
+  std::string summary() const override;
+};
+
+struct WenModelValue final : Value {
+  TrainedWen wen;
+  std::string type_name() const override { return "wen_model"; }
+  void hash(Hasher& h) const override;
+  void serialize(BinaryWriter& w) const override;
+  size_t byte_size() const override { return sizeof(*this) + wen.state.size(); }
+  std::vector<std::filesystem::path> export_to(const std::filesystem::path& p) const override;
+  std::string summary() const override;
+};
+
+// A seq<float_map> as one MapSet: square, one channel, all the same size;
+// errors name the offending map.
+MapSet map_set_from(const Sequence& maps);
+std::shared_ptr<FloatMap> float_map_from(const MapSet& set, size_t index);
+
+// The WEN's input for a fitted frame: [identity, expression] (throws when the
+// frame is not fitted).
+Eigen::VectorXf frame_features(const Value& face_frame, size_t index_for_messages);
+
+}  // namespace furrow

@@ -1,0 +1,17 @@
+#include "nodes/learning/map_tensors.h"
+
+namespace furrow {
+
+torch::Tensor maps_tensor(const MapSet& m, double scale) {
+  const int64_t n = int64_t(m.count()), s = m.size;
+  auto t = torch::from_blob(const_cast<float*>(m.values.data()), {n, 1, s, s}, torch::kFloat).clone();
+  return t / scale;
+}
+
+torch::Tensor masks_tensor(const MapSet& m) {
+  const int64_t n = int64_t(m.count()), s = m.size;
+  if (m.masks.empty()) return torch::ones({n, 1, s, s});
+  return torch::from_blob(const_cast<uint8_t*>(m.masks.data()), {n, 1, s, s}, torch::kUInt8).ne(0).to(torch::kFloat);
+}
+
+}  // namespace furrow

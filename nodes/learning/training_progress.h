@@ -1,0 +1,48 @@
+#pragma once
+// Bridges a training loop's hooks to a node's context: a progress bar with
+// epoch, loss terms and throughput, a log line per epoch, cancellation, and
+// the checkpoint folder in the node's work area.
+#include <fmt/format.h>
+
+#include <string>
+
+#include "graph/node.h"
+#include "nodes/learning/training_hooks.h"
+
+namespace furrow {
+
+class TrainingProgress {
+ public:
+  TrainingProgress(ComputeContext& ctx, std::string what, int epochs) : ctx_(ctx), what_(std::move(what)), epochs_(epochs) {}
+
+  TrainingHooks hooks() {
+    TrainingHooks h;
+    h.checkpoint_dir = ctx_.work_dir();
+    h.check_cancelled = [this] { ctx_.check_cancelled(); };
+    h.on_batch = [this](int epoch, int batch, int batches, double loss) {
+      ctx_.progress().update(double(epoch - 1) + double(batch) / batches, epochs_,
+                             fmt::format("{} epoch {}/{} batch {}/{} loss {:.4g}", what_, epoch, epochs_, batch, batches, loss));
+    };
+    h.on_epoch = [this](const EpochStats& e) {
+      const std::string terms = e.kl != 0 ? fmt::format(" (recon {:.4g}, KL {:.4g})", e.recon, e.kl) : "";
+      ctx_.log().info(fmt::format("{} epoch {}/{}: loss {:.5g}{}, {:.1f} samples/s", what_, e.epoch, epochs_, e.loss, terms,
+                                  e.samples_per_second));
+      ctx_.progress().update(e.epoch, epochs_, fmt::format("{} epoch {}/{} loss {:.4g}", what_, e.epoch, epochs_, e.loss));
+    };
+    return h;
+  }
+
+  // Samples per second over the epochs this run trained (resumed epochs included).
+  static double mean_throughput(const std::vector<EpochStats>& h) {
+    double seconds = 0, samples = 0;
+    for (const auto& e : h) seconds += e.seconds, samples += e.seconds * e.samples_per_second;
+    return seconds > 0 ? samples / seconds : 0;
+  }
+
+ private:
+  ComputeContext& ctx_;
+  std::string what_;
+  int epochs_;
+};
+
+}  // namespace furrow

@@ -1,0 +1,63 @@
+// vae_encode / vae_decode: the trained VAE in inference mode (batch norm
+// with its running statistics, no dropout, z = mu).
+#include <fmt/format.h>
+
+#include "nodes/learning/map_tensors.h"
+#include "nodes/learning/torch_state.h"
+#include "nodes/learning/vae_network.h"
+#include "nodes/learning/vae_training.h"
+
+namespace furrow {
+
+namespace {
+constexpr int64_t kChunk = 16;  // maps per forward pass: bounds memory at 1024²
+
+VaeNet restore(const TrainedVae& vae) {
+  VaeNet net(vae.arch);
+  load_state(*net, vae.state);
+  net->eval();
+  return net;
+}
+}  // namespace
+
+Eigen::MatrixXf vae_encode(const TrainedVae& vae, const MapSet& maps, Eigen::MatrixXf* logvar) {
+  if (maps.size != vae.arch.size)
+    throw std::invalid_argument(fmt::format("the maps are {0}×{0}, the VAE takes {1}×{1}", maps.size, vae.arch.size));
+  torch::NoGradGuard no_grad;
+  VaeNet net = restore(vae);
+  const torch::Tensor x = maps_tensor(maps, vae.map_scale) * masks_tensor(maps);
+  const int64_t n = x.size(0), k = vae.arch.latent;
+  Eigen::MatrixXf mu(n, k);
+  if (logvar) logvar->resize(n, k);
+  for (int64_t lo = 0; lo < n; lo += kChunk) {
+    const int64_t hi = std::min(n, lo + kChunk);
+    auto [m, lv] = net->encode(x.slice(0, lo, hi));
+    const auto ma = m.accessor<float, 2>(), la = lv.accessor<float, 2>();
+    for (int64_t i = lo; i < hi; ++i)
+      for (int64_t j = 0; j < k; ++j) {
+        mu(i, j) = ma[i - lo][j];
+        if (logvar) (*logvar)(i, j) = la[i - lo][j];
+      }
+  }
+  return mu;
+}
+
+std::vector<float> vae_decode(const TrainedVae& vae, const Eigen::MatrixXf& latents) {
+  if (latents.cols() != vae.arch.latent)
+    throw std::invalid_argument(fmt::format("latent vectors have {} values, the VAE {}", latents.cols(), vae.arch.latent));
+  torch::NoGradGuard no_grad;
+  VaeNet net = restore(vae);
+  const int64_t n = latents.rows(), k = latents.cols(), texels = int64_t(vae.arch.size) * vae.arch.size;
+  // Eigen is column-major; the tensor wants rows.
+  const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = latents;
+  const torch::Tensor z = torch::from_blob(const_cast<float*>(rows.data()), {n, k}, torch::kFloat).clone();
+  std::vector<float> out(size_t(n * texels));
+  for (int64_t lo = 0; lo < n; lo += kChunk) {
+    const int64_t hi = std::min(n, lo + kChunk);
+    const torch::Tensor y = (net->decode(z.slice(0, lo, hi)) * vae.map_scale).contiguous();
+    std::memcpy(out.data() + lo * texels, y.data_ptr<float>(), size_t((hi - lo) * texels) * sizeof(float));
+  }
+  return out;
+}
+
+}  // namespace furrow

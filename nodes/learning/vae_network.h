@@ -1,0 +1,33 @@
+#pragma once
+// The VAE as a libtorch module (paper Fig. 3). Internal to the learning
+// library: only its .cpp files include this (torch costs ~30 s per TU).
+#include <torch/torch.h>
+
+#include "nodes/learning/vae_options.h"
+
+namespace furrow {
+
+struct VaeOutput {
+  torch::Tensor reconstruction, mu, logvar;
+};
+
+class VaeNetImpl : public torch::nn::Module {
+ public:
+  explicit VaeNetImpl(const VaeArchitecture& a);
+  // x: N×1×S×S in tanh's range. Returns (mu, logvar), each N×latent.
+  std::pair<torch::Tensor, torch::Tensor> encode(const torch::Tensor& x);
+  // z: N×latent -> N×1×S×S in (-1, 1).
+  torch::Tensor decode(const torch::Tensor& z);
+  // Eq. 6: z = mu + exp(logvar/2)·eps while training, z = mu otherwise.
+  VaeOutput forward(const torch::Tensor& x);
+  const VaeArchitecture& architecture() const { return arch_; }
+
+ private:
+  VaeArchitecture arch_;
+  torch::nn::Sequential encoder_{nullptr}, decoder_{nullptr};
+  torch::nn::Linear to_mu_{nullptr}, to_logvar_{nullptr}, from_latent_{nullptr};
+  int bottleneck_channels_ = 0;
+};
+TORCH_MODULE(VaeNet);
+
+}  // namespace furrow

@@ -1,0 +1,104 @@
+// train_vae: Adam on Eq. 9 with the edge-aware (Eq. 8) or plain (Eq. 7) L1,
+// a checkpoint after every epoch, resumable, deterministic for a seed and a
+// thread count.
+#include "nodes/learning/vae_training.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <numeric>
+
+#include "nodes/learning/map_losses.h"
+#include "nodes/learning/map_tensors.h"
+#include "nodes/learning/torch_state.h"
+#include "nodes/learning/vae_network.h"
+
+namespace furrow {
+
+namespace {
+
+void check_inputs(const MapSet& train, const VaeTrainOptions& o) {
+  check_architecture(o.arch);
+  if (train.size != o.arch.size)
+    throw std::invalid_argument(fmt::format("the maps are {0}×{0}, the VAE is built for {1}×{1}", train.size, o.arch.size));
+  if (train.count() < 2) throw std::invalid_argument("VAE training needs at least 2 maps");
+  if (o.batch < 2) throw std::invalid_argument("VAE batch size must be at least 2 (batch norm)");
+  if (o.epochs < 1) throw std::invalid_argument("VAE epochs must be at least 1");
+  if (o.loss != "edge" && o.loss != "l1") throw std::invalid_argument("VAE loss '" + o.loss + "' is neither 'edge' nor 'l1'");
+}
+
+// The largest |value| over valid texels: maps divided by it lie in [-1, 1].
+double default_scale(const MapSet& m) {
+  double s = 0;
+  for (size_t i = 0; i < m.values.size(); ++i)
+    if (m.masks.empty() || m.masks[i]) s = std::max(s, double(std::abs(m.values[i])));
+  return s > 0 ? s : 1.0;
+}
+
+}  // namespace
+
+TrainedVae train_vae(const MapSet& train, const VaeTrainOptions& o, const TrainingHooks& hooks) {
+  check_inputs(train, o);
+  auto lock = lock_training();
+  TorchThreads threads(o.threads);
+  torch::manual_seed(o.seed);
+  VaeNet net(o.arch);
+  torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(o.learning_rate));
+
+  Checkpoint c;
+  c.shuffle.seed(o.seed);
+  c.map_scale = o.map_scale > 0 ? o.map_scale : default_scale(train);
+  load_checkpoint(hooks.checkpoint_dir, "vae", *net, opt, c);
+  const torch::Tensor mask = masks_tensor(train);
+  const torch::Tensor x = maps_tensor(train, c.map_scale) * mask;
+
+  const int64_t n = int64_t(train.count());
+  const int batches = int((n + o.batch - 1) / o.batch);
+  for (int epoch = c.epoch + 1; epoch <= o.epochs; ++epoch) {
+    const auto t0 = std::chrono::steady_clock::now();
+    net->train();
+    std::vector<int64_t> order(static_cast<size_t>(n));
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), c.shuffle);
+    double sum_loss = 0, sum_recon = 0, sum_kl = 0;
+    int used = 0, samples = 0;
+    for (int b = 0; b < batches; ++b) {
+      const int64_t lo = int64_t(b) * o.batch, hi = std::min<int64_t>(n, lo + o.batch);
+      if (hi - lo < 2) continue;  // batch norm cannot train on one map
+      if (hooks.check_cancelled) hooks.check_cancelled();
+      const auto idx = torch::tensor(std::vector<int64_t>(order.begin() + lo, order.begin() + hi));
+      const auto xb = x.index_select(0, idx), mb = mask.index_select(0, idx);
+      const VaeOutput out = net->forward(xb);
+      const auto recon = o.loss == "edge" ? edge_aware_l1(out.reconstruction, xb, mb, o.alpha)
+                                          : masked_l1(out.reconstruction, xb, mb);
+      const auto kl = kl_divergence(out.mu, out.logvar);
+      const auto total = o.w_recon * recon + o.kl_weight * kl;
+      const double loss = total.item<double>();
+      check_loss(loss, o.max_loss, epoch, b + 1, hooks.checkpoint_dir, c.epoch);
+      opt.zero_grad();
+      total.backward();
+      opt.step();
+      sum_loss += loss, sum_recon += recon.item<double>(), sum_kl += kl.item<double>();
+      ++used, samples += int(hi - lo);
+      if (hooks.on_batch) hooks.on_batch(epoch, b + 1, batches, loss);
+    }
+    EpochStats e;
+    e.epoch = epoch;
+    e.loss = sum_loss / std::max(1, used), e.recon = sum_recon / std::max(1, used), e.kl = sum_kl / std::max(1, used);
+    e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    e.samples_per_second = e.seconds > 0 ? samples / e.seconds : 0;
+    c.history.push_back(e);
+    c.epoch = epoch;
+    if (!hooks.checkpoint_dir.empty()) save_checkpoint(hooks.checkpoint_dir, "vae", *net, opt, c);
+    if (hooks.on_epoch) hooks.on_epoch(e);
+  }
+  TrainedVae r;
+  r.arch = o.arch;
+  r.map_scale = c.map_scale;
+  r.state = save_state(*net);
+  r.history = c.history;
+  return r;
+}
+
+}  // namespace furrow

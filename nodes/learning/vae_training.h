@@ -1,0 +1,54 @@
+#pragma once
+// Training the wrinkle VAE (paper section 5.1, Eq. 4-9) on a stack of maps,
+// and using it: plain in/out (MapSet, Eigen), libtorch inside the .cpp only.
+//
+//   VaeTrainOptions o;
+//   o.arch.size = 128;
+//   o.epochs = 20;
+//   TrainedVae vae = train_vae(train_maps, o, hooks);
+//   Eigen::MatrixXf z = vae_encode(vae, test_maps);     // latent means
+//   std::vector<float> back = vae_decode(vae, z);       // displacement units
+#include <Eigen/Dense>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "nodes/learning/map_set.h"
+#include "nodes/learning/training_hooks.h"
+#include "nodes/learning/vae_options.h"
+
+namespace furrow {
+
+struct VaeTrainOptions {
+  VaeArchitecture arch;
+  std::string loss = "edge";   // "edge": edge-aware L1 (Eq. 8); "l1": plain L1 (Eq. 7)
+  double alpha = 1000;         // Eq. 8's α, on maps in network units
+  double w_recon = 100;        // Eq. 9
+  double kl_weight = 1;        // multiplies the KL term (the paper: 1)
+  double learning_rate = 1e-4; // Adam
+  int batch = 6;
+  int epochs = 50;
+  uint64_t seed = 1;
+  int threads = 1;             // libtorch intra-op threads
+  // Network units = displacement / map_scale, so maps lie within tanh's
+  // range. 0: the largest |value| over the valid texels of the training maps.
+  double map_scale = 0;
+  double max_loss = 1e8;       // a larger batch loss counts as exploding
+};
+
+struct TrainedVae {
+  VaeArchitecture arch;
+  double map_scale = 1;
+  std::string state;           // parameters and buffers (see torch_state.h)
+  std::vector<EpochStats> history;
+};
+
+TrainedVae train_vae(const MapSet& train, const VaeTrainOptions& options, const TrainingHooks& hooks = {});
+
+// Latent means (N × latent) of the maps, the network in inference mode;
+// `logvar` receives the log-variances when given.
+Eigen::MatrixXf vae_encode(const TrainedVae& vae, const MapSet& maps, Eigen::MatrixXf* logvar = nullptr);
+// Maps (N × size × size, displacement units) decoded from latents (N × latent).
+std::vector<float> vae_decode(const TrainedVae& vae, const Eigen::MatrixXf& latents);
+
+}  // namespace furrow

@@ -1,0 +1,135 @@
+// train_wen / wen_predict: the WEN (Eq. 10) as a libtorch MLP.
+#include "nodes/learning/wen.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <numeric>
+
+#include "nodes/learning/torch_state.h"
+
+namespace furrow {
+
+namespace nn = torch::nn;
+
+namespace {
+
+class WenNetImpl : public nn::Module {
+ public:
+  explicit WenNetImpl(const WenArchitecture& a) {
+    if (a.inputs < 1 || a.latent < 1 || a.hidden < 1 || a.layers < 1) throw std::invalid_argument("WEN: sizes must be positive");
+    if (a.dropout < 0 || a.dropout >= 1) throw std::invalid_argument("WEN dropout must be in [0, 1)");
+    body_ = nn::Sequential();
+    int in = a.inputs;
+    for (int l = 0; l < a.layers; ++l) {
+      body_->push_back(nn::Linear(in, a.hidden));
+      body_->push_back(nn::BatchNorm1d(a.hidden));
+      body_->push_back(nn::LeakyReLU(nn::LeakyReLUOptions().negative_slope(0.2)));
+      if (a.dropout > 0) body_->push_back(nn::Dropout(a.dropout));
+      in = a.hidden;
+    }
+    body_->push_back(nn::Linear(in, a.latent));  // to the latent space, no activation
+    register_module("body", body_);
+  }
+  torch::Tensor forward(const torch::Tensor& x) { return body_->forward(x); }
+
+ private:
+  nn::Sequential body_{nullptr};
+};
+TORCH_MODULE(WenNet);
+
+torch::Tensor rows_tensor(const Eigen::MatrixXf& m) {
+  const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> r = m;
+  return torch::from_blob(const_cast<float*>(r.data()), {r.rows(), r.cols()}, torch::kFloat).clone();
+}
+
+Eigen::MatrixXf to_eigen(const torch::Tensor& t) {
+  const torch::Tensor c = t.contiguous();
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> r(c.size(0), c.size(1));
+  std::memcpy(r.data(), c.data_ptr<float>(), size_t(c.numel()) * sizeof(float));
+  return r;
+}
+
+torch::Tensor standardised(const TrainedWen& w, const Eigen::MatrixXf& features) {
+  const Eigen::MatrixXf z = (features.rowwise() - w.feature_mean.transpose()).array().rowwise() / w.feature_sd.transpose().array();
+  return rows_tensor(z);
+}
+
+}  // namespace
+
+TrainedWen train_wen(const Eigen::MatrixXf& features, const Eigen::MatrixXf& latents, const WenTrainOptions& o,
+                     const TrainingHooks& hooks) {
+  if (features.rows() != latents.rows())
+    throw std::invalid_argument(fmt::format("WEN: {} feature vectors but {} latent vectors", features.rows(), latents.rows()));
+  if (features.rows() < 2) throw std::invalid_argument("WEN training needs at least 2 samples");
+  if (o.batch < 2) throw std::invalid_argument("WEN batch size must be at least 2 (batch norm)");
+  if (!features.allFinite() || !latents.allFinite()) throw std::invalid_argument("WEN: features or latents are not finite");
+  TrainedWen r;
+  r.arch = o.arch;
+  r.arch.inputs = int(features.cols());
+  r.arch.latent = int(latents.cols());
+  r.feature_mean = features.colwise().mean().transpose();
+  r.feature_sd = ((features.rowwise() - r.feature_mean.transpose()).array().square().colwise().mean()).sqrt().transpose();
+  for (auto& s : r.feature_sd) s = std::max(s, 1e-8f);  // constant components stay 0
+
+  auto lock = lock_training();
+  TorchThreads threads(o.threads);
+  torch::manual_seed(o.seed);
+  WenNet net(r.arch);
+  torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(o.learning_rate));
+  Checkpoint c;
+  c.shuffle.seed(o.seed);
+  load_checkpoint(hooks.checkpoint_dir, "wen", *net, opt, c);
+  const torch::Tensor x = standardised(r, features), y = rows_tensor(latents);
+  const int64_t n = x.size(0);
+  const int batches = int((n + o.batch - 1) / o.batch);
+  for (int epoch = c.epoch + 1; epoch <= o.epochs; ++epoch) {
+    const auto t0 = std::chrono::steady_clock::now();
+    net->train();
+    std::vector<int64_t> order(static_cast<size_t>(n));
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), c.shuffle);
+    double sum = 0;
+    int used = 0, samples = 0;
+    for (int b = 0; b < batches; ++b) {
+      const int64_t lo = int64_t(b) * o.batch, hi = std::min<int64_t>(n, lo + o.batch);
+      if (hi - lo < 2) continue;  // batch norm cannot train on one sample
+      if (hooks.check_cancelled) hooks.check_cancelled();
+      const auto idx = torch::tensor(std::vector<int64_t>(order.begin() + lo, order.begin() + hi));
+      // Eq. 10: the L2 distance between the latent and its prediction, batch mean.
+      const auto loss_t = (net->forward(x.index_select(0, idx)) - y.index_select(0, idx)).norm(2, {1}).mean();
+      const double loss = loss_t.item<double>();
+      check_loss(loss, o.max_loss, epoch, b + 1, hooks.checkpoint_dir, c.epoch);
+      opt.zero_grad();
+      loss_t.backward();
+      opt.step();
+      sum += loss, ++used, samples += int(hi - lo);
+      if (hooks.on_batch) hooks.on_batch(epoch, b + 1, batches, loss);
+    }
+    EpochStats e;
+    e.epoch = epoch;
+    e.loss = e.recon = sum / std::max(1, used);
+    e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    e.samples_per_second = e.seconds > 0 ? samples / e.seconds : 0;
+    c.history.push_back(e);
+    c.epoch = epoch;
+    if (!hooks.checkpoint_dir.empty()) save_checkpoint(hooks.checkpoint_dir, "wen", *net, opt, c);
+    if (hooks.on_epoch) hooks.on_epoch(e);
+  }
+  r.state = save_state(*net);
+  r.history = c.history;
+  return r;
+}
+
+Eigen::MatrixXf wen_predict(const TrainedWen& wen, const Eigen::MatrixXf& features) {
+  if (features.cols() != wen.arch.inputs)
+    throw std::invalid_argument(fmt::format("WEN: feature vectors have {} values, the network takes {}", features.cols(), wen.arch.inputs));
+  torch::NoGradGuard no_grad;
+  WenNet net(wen.arch);
+  load_state(*net, wen.state);
+  net->eval();
+  return to_eigen(net->forward(standardised(wen, features)));
+}
+
+}  // namespace furrow

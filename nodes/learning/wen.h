@@ -1,0 +1,52 @@
+#pragma once
+// The Wrinkle Embedding Network (paper section 5.1, Eq. 10): fully connected
+// layers from a face's [identity, expression] vector to the VAE's latent
+// space. Plain in/out (Eigen), libtorch inside the .cpp only.
+//
+//   WenTrainOptions o;
+//   o.epochs = 75;
+//   TrainedWen wen = train_wen(features, latents, o, hooks);  // rows are samples
+//   Eigen::MatrixXf z = wen_predict(wen, new_features);       // then vae_decode
+#include <Eigen/Dense>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "nodes/learning/training_hooks.h"
+
+namespace furrow {
+
+struct WenArchitecture {
+  int inputs = 0;       // identity + expression components
+  int latent = 128;     // the VAE's latent size
+  int hidden = 1024;    // width of each hidden layer (the paper: 1024)
+  int layers = 4;       // hidden layers, each Linear, BN, LeakyReLU(0.2), dropout
+  double dropout = 0.2; // the paper's keep probability 0.8
+};
+
+struct WenTrainOptions {
+  WenArchitecture arch;          // inputs and latent are taken from the data
+  double learning_rate = 1e-3;   // Adam
+  int batch = 12;
+  int epochs = 75;
+  uint64_t seed = 1;
+  int threads = 1;
+  double max_loss = 1e8;
+};
+
+struct TrainedWen {
+  WenArchitecture arch;
+  // Features are standardised with the training set's mean and spread: the
+  // fitted weights' components differ in scale by orders of magnitude.
+  Eigen::VectorXf feature_mean, feature_sd;
+  std::string state;
+  std::vector<EpochStats> history;
+};
+
+// features: N × inputs, latents: N × latent (the VAE encoder's means).
+TrainedWen train_wen(const Eigen::MatrixXf& features, const Eigen::MatrixXf& latents, const WenTrainOptions& options,
+                     const TrainingHooks& hooks = {});
+// N × latent, the network in inference mode.
+Eigen::MatrixXf wen_predict(const TrainedWen& wen, const Eigen::MatrixXf& features);
+
+}  // namespace furrow

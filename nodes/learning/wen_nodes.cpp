@@ -1,0 +1,226 @@
+// wen.train, wen.predict, wen.sample, wen.interpolate: the Wrinkle Embedding
+// Network and what it does with the VAE's decoder (paper section 5, Fig. 13
+// and 18).
+#include <fmt/format.h>
+
+#include <array>
+#include <random>
+
+#include "graph/registry.h"
+#include "graph/types/metrics.h"
+#include "nodes/capture/face_frame_value.h"
+#include "nodes/learning/learning_values.h"
+#include "nodes/learning/training_progress.h"
+
+namespace furrow {
+
+namespace {
+
+// Rows of [identity, expression] for every frame of a sequence.
+Eigen::MatrixXf features_of(const Sequence& frames) {
+  Eigen::MatrixXf x;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const Eigen::VectorXf f = frame_features(*frames.at(i), i);
+    if (i == 0) x.resize(Eigen::Index(frames.size()), f.size());
+    if (f.size() != x.cols()) throw std::runtime_error(fmt::format("frame {} has {} weights, frame 0 has {}", i, f.size(), x.cols()));
+    x.row(Eigen::Index(i)) = f.transpose();
+  }
+  return x;
+}
+
+void check_pair(const VaeModelValue& vae, const WenModelValue& wen) {
+  if (vae.vae.arch.latent != wen.wen.arch.latent)
+    throw std::runtime_error(fmt::format("the WEN predicts {} latent values, the VAE has {}", wen.wen.arch.latent, vae.vae.arch.latent));
+}
+
+// Decoded maps carrying the template's mask (when given).
+std::vector<ValuePtr> decode_maps(const VaeModelValue& vae, const Eigen::MatrixXf& z, const FloatMap* templ) {
+  MapSet out;
+  out.size = vae.vae.arch.size;
+  out.values = vae_decode(vae.vae, z);
+  std::vector<ValuePtr> maps;
+  for (size_t i = 0; i < out.count(); ++i) {
+    auto m = float_map_from(out, i);
+    if (templ && templ->height == m->height && templ->width == m->width) m->mask = templ->mask;
+    maps.push_back(std::move(m));
+  }
+  return maps;
+}
+
+NodeSpec& predictor_inputs(NodeSpec& s) {
+  return s.input("vae", "vae_model", "the trained VAE (its decoder)")
+      .input("wen", "wen_model", "the trained WEN")
+      .input("template", "float_map", "a map whose UV mask the outputs take", true);
+}
+
+}  // namespace
+
+class TrainWenNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("wen.train", "1",
+                    "Trains the Wrinkle Embedding Network (paper section 5.1, Eq. 10): `layers` fully connected layers "
+                    "of `hidden` units, each with batch norm, LeakyReLU(0.2) and dropout, then a linear layer to the "
+                    "latent space, from a frame's standardised [identity, expression] vector to the VAE encoder's "
+                    "latent mean of its map; loss: the L2 distance. Adam; a checkpoint each epoch.")
+        .input("vae", "vae_model", "the trained VAE (its encoder gives the targets)")
+        .input("frames", "seq<face_frame>", "fitted training frames (identity and expression vectors)")
+        .input("maps", "seq<float_map>", "their wrinkle maps, in the same order")
+        .output("model", "wen_model", "the trained WEN")
+        .output("metrics", "metrics", "wen_train_loss, wen_samples_per_second, wen_epochs")
+        .param_int("epochs", 75, "training epochs (the paper: 75)", 1, 100000)
+        .param_int("batch", 12, "batch size (the paper: 12)", 2, 4096)
+        .param_float("learning_rate", 1e-3, "Adam learning rate (the paper: 1e-3)", 1e-9, 1)
+        .param_int("hidden", 1024, "units per hidden layer (the paper: 1024)", 1, 65536)
+        .param_int("layers", 4, "hidden layers (the paper: 4)", 1, 64)
+        .param_float("dropout", 0.2, "dropout probability (the paper keeps 0.8)", 0, 0.95)
+        .param_int("seed", 1, "initialisation, shuffling and dropout seed", 0, 1e15);
+  }
+  void compute(ComputeContext& ctx) const override {
+    const auto& p = ctx.params();
+    auto vae = ctx.in<VaeModelValue>("vae");
+    auto frames = ctx.in<Sequence>("frames");
+    auto maps = ctx.in<Sequence>("maps");
+    if (frames->size() != maps->size())
+      throw std::runtime_error(fmt::format("{} frames but {} maps: they must pair up", frames->size(), maps->size()));
+    const Eigen::MatrixXf x = features_of(*frames);
+    const Eigen::MatrixXf z = vae_encode(vae->vae, map_set_from(*maps));
+    WenTrainOptions o;
+    o.arch.hidden = int(p.get_int("hidden"));
+    o.arch.layers = int(p.get_int("layers"));
+    o.arch.dropout = p.get_float("dropout");
+    o.epochs = int(p.get_int("epochs"));
+    o.batch = int(p.get_int("batch"));
+    o.learning_rate = p.get_float("learning_rate");
+    o.seed = uint64_t(p.get_int("seed"));
+    o.threads = ctx.jobs();
+    ctx.log().info(fmt::format("{} samples, {} features -> {} latent, {} epochs, batch {}", x.rows(), x.cols(), z.cols(), o.epochs, o.batch));
+    TrainingProgress progress(ctx, "WEN", o.epochs);
+    auto v = std::make_shared<WenModelValue>();
+    v->wen = train_wen(x, z, o, progress.hooks());
+    auto m = std::make_shared<Metrics>();
+    m->set("wen_train_loss", v->wen.history.back().loss);
+    m->set("wen_samples_per_second", TrainingProgress::mean_throughput(v->wen.history));
+    m->set("wen_epochs", double(v->wen.history.size()));
+    ctx.log().info(v->summary());
+    ctx.out("model", std::move(v));
+    ctx.out("metrics", std::move(m));
+  }
+};
+FURROW_NODE(TrainWenNode);
+
+class PredictMapNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    NodeSpec s("wen.predict", "1",
+               "A frame's wrinkle map predicted from its identity and expression vectors: WEN, then the VAE's "
+               "decoder. Run it with foreach over frames.");
+    predictor_inputs(s).input("frame", "face_frame", "a fitted frame").output("map", "float_map", "the predicted map");
+    return s;
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto vae = ctx.in<VaeModelValue>("vae");
+    auto wen = ctx.in<WenModelValue>("wen");
+    check_pair(*vae, *wen);
+    const Eigen::MatrixXf x = frame_features(*ctx.in<FaceFrameValue>("frame"), ctx.frame().value_or(0)).transpose();
+    auto maps = decode_maps(*vae, wen_predict(wen->wen, x), ctx.in<FloatMap>("template").get());
+    ctx.set_output("map", maps.front());
+  }
+};
+FURROW_NODE(PredictMapNode);
+
+class SampleMapsNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    NodeSpec s("wen.sample", "1",
+               "Several plausible wrinkle maps for one face (paper Fig. 13): the WEN's input, standardised, plus "
+               "Gaussian noise of SD `sigma`, decoded; the first map is the noise-free prediction.");
+    predictor_inputs(s)
+        .input("frame", "face_frame", "a fitted frame")
+        .output("maps", "seq<float_map>", "count maps")
+        .param_int("count", 6, "maps to draw (the first without noise)", 1, 10000)
+        .param_float("sigma", 0.1, "noise SD on the standardised feature vector", 0, 100)
+        .param_int("seed", 1, "noise seed", 0, 1e15);
+    return s;
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto vae = ctx.in<VaeModelValue>("vae");
+    auto wen = ctx.in<WenModelValue>("wen");
+    check_pair(*vae, *wen);
+    const Eigen::VectorXf f = frame_features(*ctx.in<FaceFrameValue>("frame"), ctx.frame().value_or(0));
+    const int count = int(ctx.params().get_int("count"));
+    const double sigma = ctx.params().get_float("sigma");
+    std::mt19937_64 rng(uint64_t(ctx.params().get_int("seed")));
+    std::normal_distribution<float> n01(0, 1);
+    Eigen::MatrixXf x(count, f.size());
+    for (int i = 0; i < count; ++i) {
+      x.row(i) = f.transpose();
+      if (i > 0)  // noise in standardised units: each component by its training spread
+        for (Eigen::Index k = 0; k < f.size(); ++k) x(i, k) += float(sigma) * wen->wen.feature_sd[k] * n01(rng);
+    }
+    auto maps = decode_maps(*vae, wen_predict(wen->wen, x), ctx.in<FloatMap>("template").get());
+    ctx.out("maps", std::make_shared<Sequence>("float_map", std::move(maps)));
+  }
+};
+FURROW_NODE(SampleMapsNode);
+
+class InterpolateMapsNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    NodeSpec s("wen.interpolate", "1",
+               "Bilinear interpolation in latent space (paper Fig. 18): the four corners are the WEN's latents for "
+               "two identities × two expressions taken from frames; an N×N grid of decoded maps, row-major, rows "
+               "going from the first identity to the second, columns from the first expression to the second.");
+    predictor_inputs(s)
+        .input("frames", "seq<face_frame>", "fitted frames to take identities and expressions from")
+        .output("maps", "seq<float_map>", "grid × grid maps, row-major")
+        .param_floats("identity_frames", {0, 1}, "the two frames whose identity vectors are the rows' ends")
+        .param_floats("expression_frames", {0, 1}, "the two frames whose expression vectors are the columns' ends")
+        .param_int("grid", 5, "N: maps per side", 2, 64);
+    return s;
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto vae = ctx.in<VaeModelValue>("vae");
+    auto wen = ctx.in<WenModelValue>("wen");
+    check_pair(*vae, *wen);
+    auto frames = ctx.in<Sequence>("frames");
+    auto pick = [&](const char* param) {
+      const auto& v = ctx.params().get_floats(param);
+      if (v.size() != 2) throw std::runtime_error(fmt::format("{} needs two frame indices", param));
+      std::array<size_t, 2> out{};
+      for (int k = 0; k < 2; ++k) {
+        if (v[size_t(k)] < 0 || v[size_t(k)] >= double(frames->size()))
+          throw std::runtime_error(fmt::format("{}: frame {} is outside the {} frames", param, v[size_t(k)], frames->size()));
+        out[size_t(k)] = size_t(v[size_t(k)]);
+      }
+      return out;
+    };
+    const auto ids = pick("identity_frames"), exps = pick("expression_frames");
+    auto face = [&](size_t id_frame, size_t exp_frame) {
+      // [identity of one frame, expression of the other]
+      Eigen::VectorXf f = frame_features(*frames->at(id_frame), id_frame);
+      const auto fe = frames->item<FaceFrameValue>(exp_frame);
+      const Eigen::Index k_exp = fe->fit_expression.size();
+      f.tail(k_exp) = frame_features(*fe, exp_frame).tail(k_exp);
+      return f;
+    };
+    Eigen::MatrixXf corners(4, wen->wen.arch.inputs);
+    corners.row(0) = face(ids[0], exps[0]).transpose();
+    corners.row(1) = face(ids[0], exps[1]).transpose();
+    corners.row(2) = face(ids[1], exps[0]).transpose();
+    corners.row(3) = face(ids[1], exps[1]).transpose();
+    const Eigen::MatrixXf zc = wen_predict(wen->wen, corners);
+    const int n = int(ctx.params().get_int("grid"));
+    Eigen::MatrixXf z(n * n, zc.cols());
+    for (int r = 0; r < n; ++r)
+      for (int c = 0; c < n; ++c) {
+        const float u = float(r) / float(n - 1), v = float(c) / float(n - 1);
+        z.row(r * n + c) = (1 - u) * (1 - v) * zc.row(0) + (1 - u) * v * zc.row(1) + u * (1 - v) * zc.row(2) + u * v * zc.row(3);
+      }
+    auto maps = decode_maps(*vae, z, ctx.in<FloatMap>("template").get());
+    ctx.out("maps", std::make_shared<Sequence>("float_map", std::move(maps)));
+  }
+};
+FURROW_NODE(InterpolateMapsNode);
+
+}  // namespace furrow

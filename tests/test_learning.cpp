@@ -1,0 +1,253 @@
+// The learning stages: network shapes, the loss terms against hand-computed
+// and closed-form values, training that lowers the loss, checkpoint resume
+// that ends where an uninterrupted run ends, determinism, save/load, the
+// WEN, and Table 1's statistics.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "graph/registry.h"
+#include "nodes/learning/evaluation.h"
+#include "nodes/learning/learning_values.h"
+#include "nodes/learning/map_losses.h"
+#include "nodes/learning/torch_state.h"
+#include "nodes/learning/vae_network.h"
+#include "nodes/learning/vae_training.h"
+#include "nodes/learning/wen.h"
+#include "test_support.h"
+
+using namespace furrow;
+using furrow::test::TempDir;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Smooth stripe maps with a phase and an amplitude per map, a masked border.
+MapSet stripe_maps(int n, int size, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> u(0, 1);
+  MapSet s;
+  s.size = size;
+  for (int i = 0; i < n; ++i) {
+    const float phase = 6.28f * u(rng), amp = 0.02f + 0.03f * u(rng);
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x) {
+        const bool valid = x > 0 && y > 0 && x < size - 1 && y < size - 1;
+        s.values.push_back(valid ? amp * std::sin(0.8f * float(y) + phase) : 0.f);
+        s.masks.push_back(valid ? 1 : 0);
+      }
+  }
+  return s;
+}
+
+VaeTrainOptions tiny_vae(int size) {
+  VaeTrainOptions o;
+  o.arch.size = size;
+  o.arch.latent = 8;
+  o.arch.base_channels = 4;
+  o.arch.max_channels = 8;
+  o.epochs = 3;
+  o.learning_rate = 1e-3;
+  o.seed = 7;
+  return o;
+}
+
+}  // namespace
+
+TEST(Vae, ShapesThroughTheNetworkAtSeveralSizes) {
+  for (int size : {8, 64, 128, 256}) {
+    VaeArchitecture a;
+    a.size = size;
+    a.latent = 16;
+    a.base_channels = 2;
+    a.max_channels = 8;
+    EXPECT_EQ(a.depth(), int(std::log2(size)) - 2);
+    VaeNet net(a);
+    net->train();
+    const auto out = net->forward(torch::randn({3, 1, size, size}));
+    EXPECT_EQ(out.reconstruction.sizes(), (std::vector<int64_t>{3, 1, size, size})) << size;
+    EXPECT_EQ(out.mu.sizes(), (std::vector<int64_t>{3, 16})) << size;
+    EXPECT_EQ(out.logvar.sizes(), (std::vector<int64_t>{3, 16})) << size;
+    EXPECT_LE(out.reconstruction.abs().max().item<float>(), 1.f);  // tanh
+  }
+  VaeArchitecture resize;
+  resize.size = 64, resize.latent = 4, resize.base_channels = 2, resize.max_channels = 4, resize.decoder = "resize";
+  EXPECT_EQ(VaeNet(resize)->decode(torch::zeros({2, 4})).sizes(), (std::vector<int64_t>{2, 1, 64, 64}));
+  VaeArchitecture bad;
+  bad.size = 96;
+  EXPECT_THROW(check_architecture(bad), std::invalid_argument);
+}
+
+TEST(Losses, EdgeWeightMatchesAHandComputedCase) {
+  // 3×3 map, row-major:   0 1 3 / 0 0 0 / 2 2 2, the centre texel masked out.
+  auto truth = torch::tensor({0.f, 1.f, 3.f, 0.f, 0.f, 0.f, 2.f, 2.f, 2.f}).view({1, 1, 3, 3});
+  auto mask = torch::ones({1, 1, 3, 3});
+  mask[0][0][1][1] = 0;
+  const auto w = edge_weight(truth, mask, 10.0);
+  // G = max(|right − here|, |below − here|), a difference counting only when
+  // both its texels are valid.
+  auto expect = [&](int y, int x, double g) { EXPECT_NEAR(w[0][0][y][x].item<float>(), std::log(10.0 * g + 1), 1e-6) << y << "," << x; };
+  expect(0, 0, 1);  // right |1−0| = 1, below |0−0| = 0
+  expect(0, 1, 2);  // right |3−1| = 2, below is the masked centre
+  expect(0, 2, 3);  // no right, below |0−3| = 3
+  expect(1, 0, 2);  // right is masked, below |2−0| = 2
+  EXPECT_EQ(w[0][0][1][1].item<float>(), 0.f);  // masked texels weigh nothing
+  expect(1, 2, 2);  // below |2−0| = 2
+  expect(2, 0, 0);  // flat last row
+  expect(2, 2, 0);
+}
+
+TEST(Losses, MaskedL1AndKlAgainstClosedForms) {
+  auto truth = torch::tensor({1.f, 2.f, 3.f, 4.f}).view({1, 1, 2, 2});
+  auto pred = torch::tensor({1.5f, 2.f, 0.f, 4.f}).view({1, 1, 2, 2});
+  auto mask = torch::tensor({1.f, 1.f, 0.f, 1.f}).view({1, 1, 2, 2});
+  EXPECT_NEAR(masked_l1(pred, truth, mask).item<float>(), 0.5 / 3, 1e-6);  // the masked |3| does not count
+  // KL(N(mu, s^2) || N(0,1)) = log(1/s) + (s^2 + mu^2)/2 − 1/2, summed over dimensions.
+  auto mu = torch::tensor({0.5f, -1.f}).view({1, 2});
+  auto s = torch::tensor({0.8f, 2.f}).view({1, 2});
+  const double want = (std::log(1 / 0.8) + (0.64 + 0.25) / 2 - 0.5) + (std::log(1 / 2.0) + (4 + 1) / 2.0 - 0.5);
+  EXPECT_NEAR(kl_divergence(mu, torch::log(s * s)).item<float>(), want, 1e-5);
+  EXPECT_NEAR(kl_divergence(torch::zeros({4, 3}), torch::zeros({4, 3})).item<float>(), 0.f, 1e-7);
+}
+
+TEST(Vae, TrainingLowersTheLossAndIsDeterministic) {
+  const MapSet maps = stripe_maps(12, 16, 3);
+  VaeTrainOptions o = tiny_vae(16);
+  o.epochs = 25;
+  o.learning_rate = 3e-3;
+  o.arch.dropout = 0;
+  const TrainedVae a = train_vae(maps, o);
+  ASSERT_EQ(a.history.size(), 25u);
+  EXPECT_LT(a.history.back().recon, 0.5 * a.history.front().recon);
+  EXPECT_NEAR(a.map_scale, 0.05, 0.01);  // the largest |value| of the maps
+  const TrainedVae b = train_vae(maps, o);
+  EXPECT_EQ(a.state, b.state);  // same seed, same thread count: the same weights
+  o.seed = 8;
+  EXPECT_NE(train_vae(maps, o).state, a.state);
+  // Encode/decode shapes and units.
+  const Eigen::MatrixXf z = vae_encode(a, maps);
+  EXPECT_EQ(z.rows(), 12);
+  EXPECT_EQ(z.cols(), 8);
+  const std::vector<float> back = vae_decode(a, z);
+  ASSERT_EQ(back.size(), maps.values.size());
+  for (float v : back) ASSERT_LE(std::abs(v), a.map_scale * 1.0001);
+}
+
+TEST(Vae, AnInterruptedTrainingResumesToTheSameWeights) {
+  TempDir d;
+  const MapSet maps = stripe_maps(10, 16, 5);
+  VaeTrainOptions o = tiny_vae(16);
+  o.epochs = 4;
+  const TrainedVae straight = train_vae(maps, o);
+  TrainingHooks stop;
+  stop.checkpoint_dir = d.path / "ckpt";
+  int epochs_seen = 0;
+  stop.on_epoch = [&](const EpochStats& e) { epochs_seen = e.epoch; };
+  stop.check_cancelled = [&] {
+    if (epochs_seen == 2) throw std::runtime_error("interrupted");
+  };
+  EXPECT_THROW(train_vae(maps, o, stop), std::runtime_error);
+  ASSERT_TRUE(fs::exists(d.path / "ckpt" / "vae.ckpt"));
+  TrainingHooks resume;
+  resume.checkpoint_dir = d.path / "ckpt";
+  int first_epoch = 0;
+  resume.on_epoch = [&](const EpochStats& e) {
+    if (!first_epoch) first_epoch = e.epoch;
+  };
+  const TrainedVae resumed = train_vae(maps, o, resume);
+  EXPECT_EQ(first_epoch, 3);  // it went on after the checkpointed epoch 2
+  ASSERT_EQ(resumed.history.size(), 4u);
+  EXPECT_EQ(resumed.state, straight.state);
+  for (size_t i = 0; i < 4; ++i) EXPECT_EQ(resumed.history[i].loss, straight.history[i].loss) << "epoch " << i + 1;
+}
+
+TEST(Vae, ANanLossStopsWithAnErrorAndKeepsTheLastGoodCheckpoint) {
+  TempDir d;
+  MapSet maps = stripe_maps(8, 16, 9);
+  VaeTrainOptions o = tiny_vae(16);
+  o.epochs = 2;
+  o.map_scale = 0.05;
+  TrainingHooks h;
+  h.checkpoint_dir = d.path;
+  train_vae(maps, o, h);
+  const auto good = fs::last_write_time(d.path / "vae.ckpt");
+  maps.values[3 * 16 + 5] = NAN;  // a valid texel
+  o.epochs = 4;
+  try {
+    train_vae(maps, o, h);
+    ADD_FAILURE() << "no error for a NaN loss";
+  } catch (const TrainingError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("epoch 3, batch "), std::string::npos) << m;
+    EXPECT_NE(m.find("not a number"), std::string::npos) << m;
+    EXPECT_NE(m.find("checkpoint of epoch 2 is kept"), std::string::npos) << m;
+  }
+  EXPECT_EQ(fs::last_write_time(d.path / "vae.ckpt"), good);
+}
+
+TEST(Vae, ModelValueRoundTripsThroughItsSerialization) {
+  test::load_all_nodes();
+  const MapSet maps = stripe_maps(6, 16, 11);
+  VaeModelValue v;
+  v.vae = train_vae(maps, tiny_vae(16));
+  v.loss = "edge";
+  BinaryWriter w;
+  v.serialize(w);
+  BinaryReader r(w.data());
+  auto back = std::dynamic_pointer_cast<const VaeModelValue>(Registry::global().deserialize("vae_model", 1, r));
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->vae.state, v.vae.state);
+  EXPECT_EQ(back->content_key(), v.content_key());
+  EXPECT_EQ(vae_encode(back->vae, maps), vae_encode(v.vae, maps));
+  // A state for another architecture is refused, naming the tensor.
+  TrainedVae other = v.vae;
+  other.arch.latent = 9;
+  EXPECT_THROW(vae_encode(other, maps), std::runtime_error);
+}
+
+TEST(Wen, LearnsALinearMapAndIsDeterministic) {
+  std::mt19937_64 rng(1);
+  std::normal_distribution<float> n01(0, 1);
+  const int n = 120;
+  // Feature columns whose scales differ wildly, as fitted weights do; the
+  // target is linear in the standardised features.
+  Eigen::MatrixXf xs(n, 6), a(6, 4);
+  for (int i = 0; i < xs.size(); ++i) xs.data()[i] = n01(rng);
+  for (int i = 0; i < a.size(); ++i) a.data()[i] = n01(rng);
+  Eigen::MatrixXf x = xs;
+  x.col(0) *= 100.f;
+  for (int k = 1; k < 6; ++k) x.col(k) *= 0.01f;
+  const Eigen::MatrixXf z = xs * a;
+  WenTrainOptions o;
+  o.arch.hidden = 64;
+  o.arch.layers = 2;
+  o.epochs = 30;
+  o.seed = 3;
+  const TrainedWen w = train_wen(x, z, o);
+  EXPECT_LT(w.history.back().loss, 0.45 * w.history.front().loss);
+  const Eigen::MatrixXf p = wen_predict(w, x);
+  EXPECT_EQ(p.rows(), n);
+  EXPECT_EQ(p.cols(), 4);
+  EXPECT_LT((p - z).norm() / z.norm(), 0.5);
+  EXPECT_EQ(train_wen(x, z, o).state, w.state);
+  EXPECT_THROW(train_wen(x, z.topRows(10), o), std::invalid_argument);
+}
+
+TEST(Evaluation, ErrorStatisticsInsideTheMask) {
+  MapSet t;
+  t.size = 2;
+  t.values = {0, 1, 2, 3, 10, 10, 10, 10};
+  t.masks = {1, 1, 1, 0, 1, 1, 0, 0};
+  const std::vector<float> p = {1, 1, 0, 100, 10, 14, 0, 0};
+  std::vector<float> err;
+  const ErrorStats s = map_errors(t, p, &err);
+  // Valid errors: 1, 0, 2, 0, 4.
+  EXPECT_EQ(s.texels, 5u);
+  EXPECT_DOUBLE_EQ(s.mean, 7.0 / 5);
+  EXPECT_NEAR(s.sd, std::sqrt((1 + 0 + 4 + 0 + 16) / 5.0 - 1.96), 1e-12);
+  EXPECT_DOUBLE_EQ(s.median, 1.0);
+  EXPECT_DOUBLE_EQ(s.max, 4.0);
+  EXPECT_EQ(err[3], 0.f);  // masked: no error counted
+  EXPECT_THROW(map_errors(t, {1, 2}), std::invalid_argument);
+}
