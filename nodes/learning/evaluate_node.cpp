@@ -52,13 +52,7 @@ class EvaluateWrinklesNode final : public Node {
     // VAE: through the latent mean.
     const std::vector<float> recon = vae_decode(vae->vae, vae_encode(vae->vae, truth));
     // WEN: from the fitted weights.
-    Eigen::MatrixXf x;
-    for (size_t i = 0; i < frames->size(); ++i) {
-      const Eigen::VectorXf f = frame_features(*frames->at(i), i);
-      if (i == 0) x.resize(Eigen::Index(frames->size()), f.size());
-      x.row(Eigen::Index(i)) = f.transpose();
-    }
-    const std::vector<float> pred = vae_decode(vae->vae, wen_predict(wen->wen, x));
+    const std::vector<float> pred = vae_decode(vae->vae, wen_predict(wen->wen, frame_feature_rows(*frames)));
     std::vector<float> vae_err, wen_err;
     const ErrorStats sv = map_errors(truth, recon, &vae_err), sw = map_errors(truth, pred, &wen_err);
 

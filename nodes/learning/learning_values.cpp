@@ -192,3 +192,18 @@ Eigen::VectorXf frame_features(const Value& v, size_t index) {
 }
 
 }  // namespace furrow
+
+namespace furrow {
+
+Eigen::MatrixXf frame_feature_rows(const Sequence& frames) {
+  Eigen::MatrixXf x;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const Eigen::VectorXf f = frame_features(*frames.at(i), i);
+    if (i == 0) x.resize(Eigen::Index(frames.size()), f.size());
+    if (f.size() != x.cols()) throw std::runtime_error(fmt::format("frame {} has {} weights, frame 0 has {}", i, f.size(), x.cols()));
+    x.row(Eigen::Index(i)) = f.transpose();
+  }
+  return x;
+}
+
+}  // namespace furrow

@@ -42,5 +42,7 @@ std::shared_ptr<FloatMap> float_map_from(const MapSet& set, size_t index);
 // The WEN's input for a fitted frame: [identity, expression] (throws when the
 // frame is not fitted).
 Eigen::VectorXf frame_features(const Value& face_frame, size_t index_for_messages);
+// One row of frame_features per frame of a seq<face_frame>.
+Eigen::MatrixXf frame_feature_rows(const Sequence& frames);
 
 }  // namespace furrow

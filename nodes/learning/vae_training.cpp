@@ -6,12 +6,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
-#include <numeric>
 
 #include "nodes/learning/map_losses.h"
 #include "nodes/learning/map_tensors.h"
 #include "nodes/learning/torch_state.h"
+#include "nodes/learning/training_loop.h"
 #include "nodes/learning/vae_network.h"
 
 namespace furrow {
@@ -53,46 +52,16 @@ TrainedVae train_vae(const MapSet& train, const VaeTrainOptions& o, const Traini
   const torch::Tensor mask = masks_tensor(train);
   const torch::Tensor x = maps_tensor(train, c.map_scale) * mask;
 
-  const int64_t n = int64_t(train.count());
-  const int batches = int((n + o.batch - 1) / o.batch);
-  for (int epoch = c.epoch + 1; epoch <= o.epochs; ++epoch) {
-    const auto t0 = std::chrono::steady_clock::now();
-    net->train();
-    std::vector<int64_t> order(static_cast<size_t>(n));
-    std::iota(order.begin(), order.end(), 0);
-    std::shuffle(order.begin(), order.end(), c.shuffle);
-    double sum_loss = 0, sum_recon = 0, sum_kl = 0;
-    int used = 0, samples = 0;
-    for (int b = 0; b < batches; ++b) {
-      const int64_t lo = int64_t(b) * o.batch, hi = std::min<int64_t>(n, lo + o.batch);
-      if (hi - lo < 2) continue;  // batch norm cannot train on one map
-      if (hooks.check_cancelled) hooks.check_cancelled();
-      const auto idx = torch::tensor(std::vector<int64_t>(order.begin() + lo, order.begin() + hi));
-      const auto xb = x.index_select(0, idx), mb = mask.index_select(0, idx);
-      const VaeOutput out = net->forward(xb);
-      const auto recon = o.loss == "edge" ? edge_aware_l1(out.reconstruction, xb, mb, o.alpha)
-                                          : masked_l1(out.reconstruction, xb, mb);
-      const auto kl = kl_divergence(out.mu, out.logvar);
-      const auto total = o.w_recon * recon + o.kl_weight * kl;
-      const double loss = total.item<double>();
-      check_loss(loss, o.max_loss, epoch, b + 1, hooks.checkpoint_dir, c.epoch);
-      opt.zero_grad();
-      total.backward();
-      opt.step();
-      sum_loss += loss, sum_recon += recon.item<double>(), sum_kl += kl.item<double>();
-      ++used, samples += int(hi - lo);
-      if (hooks.on_batch) hooks.on_batch(epoch, b + 1, batches, loss);
-    }
-    EpochStats e;
-    e.epoch = epoch;
-    e.loss = sum_loss / std::max(1, used), e.recon = sum_recon / std::max(1, used), e.kl = sum_kl / std::max(1, used);
-    e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    e.samples_per_second = e.seconds > 0 ? samples / e.seconds : 0;
-    c.history.push_back(e);
-    c.epoch = epoch;
-    if (!hooks.checkpoint_dir.empty()) save_checkpoint(hooks.checkpoint_dir, "vae", *net, opt, c);
-    if (hooks.on_epoch) hooks.on_epoch(e);
-  }
+  EpochLoopOptions loop;
+  loop.samples = int64_t(train.count());
+  loop.batch = o.batch, loop.epochs = o.epochs, loop.max_loss = o.max_loss, loop.checkpoint_name = "vae";
+  run_epochs(loop, *net, opt, c, hooks, [&](const torch::Tensor& idx) {
+    const auto xb = x.index_select(0, idx), mb = mask.index_select(0, idx);
+    const VaeOutput out = net->forward(xb);
+    const auto recon = o.loss == "edge" ? edge_aware_l1(out.reconstruction, xb, mb, o.alpha) : masked_l1(out.reconstruction, xb, mb);
+    const auto kl = kl_divergence(out.mu, out.logvar);
+    return BatchLoss{o.w_recon * recon + o.kl_weight * kl, recon.item<double>(), kl.item<double>()};
+  });
   TrainedVae r;
   r.arch = o.arch;
   r.map_scale = c.map_scale;

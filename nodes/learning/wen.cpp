@@ -4,10 +4,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
-#include <numeric>
 
 #include "nodes/learning/torch_state.h"
+#include "nodes/learning/training_loop.h"
 
 namespace furrow {
 
@@ -82,41 +81,14 @@ TrainedWen train_wen(const Eigen::MatrixXf& features, const Eigen::MatrixXf& lat
   c.shuffle.seed(o.seed);
   load_checkpoint(hooks.checkpoint_dir, "wen", *net, opt, c);
   const torch::Tensor x = standardised(r, features), y = rows_tensor(latents);
-  const int64_t n = x.size(0);
-  const int batches = int((n + o.batch - 1) / o.batch);
-  for (int epoch = c.epoch + 1; epoch <= o.epochs; ++epoch) {
-    const auto t0 = std::chrono::steady_clock::now();
-    net->train();
-    std::vector<int64_t> order(static_cast<size_t>(n));
-    std::iota(order.begin(), order.end(), 0);
-    std::shuffle(order.begin(), order.end(), c.shuffle);
-    double sum = 0;
-    int used = 0, samples = 0;
-    for (int b = 0; b < batches; ++b) {
-      const int64_t lo = int64_t(b) * o.batch, hi = std::min<int64_t>(n, lo + o.batch);
-      if (hi - lo < 2) continue;  // batch norm cannot train on one sample
-      if (hooks.check_cancelled) hooks.check_cancelled();
-      const auto idx = torch::tensor(std::vector<int64_t>(order.begin() + lo, order.begin() + hi));
-      // Eq. 10: the L2 distance between the latent and its prediction, batch mean.
-      const auto loss_t = (net->forward(x.index_select(0, idx)) - y.index_select(0, idx)).norm(2, {1}).mean();
-      const double loss = loss_t.item<double>();
-      check_loss(loss, o.max_loss, epoch, b + 1, hooks.checkpoint_dir, c.epoch);
-      opt.zero_grad();
-      loss_t.backward();
-      opt.step();
-      sum += loss, ++used, samples += int(hi - lo);
-      if (hooks.on_batch) hooks.on_batch(epoch, b + 1, batches, loss);
-    }
-    EpochStats e;
-    e.epoch = epoch;
-    e.loss = e.recon = sum / std::max(1, used);
-    e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    e.samples_per_second = e.seconds > 0 ? samples / e.seconds : 0;
-    c.history.push_back(e);
-    c.epoch = epoch;
-    if (!hooks.checkpoint_dir.empty()) save_checkpoint(hooks.checkpoint_dir, "wen", *net, opt, c);
-    if (hooks.on_epoch) hooks.on_epoch(e);
-  }
+  EpochLoopOptions loop;
+  loop.samples = x.size(0);
+  loop.batch = o.batch, loop.epochs = o.epochs, loop.max_loss = o.max_loss, loop.checkpoint_name = "wen";
+  run_epochs(loop, *net, opt, c, hooks, [&](const torch::Tensor& idx) {
+    // Eq. 10: the L2 distance between the latent and its prediction, batch mean.
+    const auto loss = (net->forward(x.index_select(0, idx)) - y.index_select(0, idx)).norm(2, {1}).mean();
+    return BatchLoss{loss, loss.item<double>(), 0.0};
+  });
   r.state = save_state(*net);
   r.history = c.history;
   return r;

@@ -16,18 +16,6 @@ namespace furrow {
 
 namespace {
 
-// Rows of [identity, expression] for every frame of a sequence.
-Eigen::MatrixXf features_of(const Sequence& frames) {
-  Eigen::MatrixXf x;
-  for (size_t i = 0; i < frames.size(); ++i) {
-    const Eigen::VectorXf f = frame_features(*frames.at(i), i);
-    if (i == 0) x.resize(Eigen::Index(frames.size()), f.size());
-    if (f.size() != x.cols()) throw std::runtime_error(fmt::format("frame {} has {} weights, frame 0 has {}", i, f.size(), x.cols()));
-    x.row(Eigen::Index(i)) = f.transpose();
-  }
-  return x;
-}
-
 void check_pair(const VaeModelValue& vae, const WenModelValue& wen) {
   if (vae.vae.arch.latent != wen.wen.arch.latent)
     throw std::runtime_error(fmt::format("the WEN predicts {} latent values, the VAE has {}", wen.wen.arch.latent, vae.vae.arch.latent));
@@ -83,7 +71,7 @@ class TrainWenNode final : public Node {
     auto maps = ctx.in<Sequence>("maps");
     if (frames->size() != maps->size())
       throw std::runtime_error(fmt::format("{} frames but {} maps: they must pair up", frames->size(), maps->size()));
-    const Eigen::MatrixXf x = features_of(*frames);
+    const Eigen::MatrixXf x = frame_feature_rows(*frames);
     const Eigen::MatrixXf z = vae_encode(vae->vae, map_set_from(*maps));
     WenTrainOptions o;
     o.arch.hidden = int(p.get_int("hidden"));

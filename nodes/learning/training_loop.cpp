@@ -1,0 +1,48 @@
+#include "nodes/learning/training_loop.h"
+
+#include <algorithm>
+#include <chrono>
+#include <numeric>
+
+namespace furrow {
+
+void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim::Optimizer& optimizer, Checkpoint& c,
+                const TrainingHooks& hooks, const std::function<BatchLoss(const torch::Tensor& indices)>& loss_of) {
+  const int64_t n = o.samples;
+  const int batches = int((n + o.batch - 1) / o.batch);
+  for (int epoch = c.epoch + 1; epoch <= o.epochs; ++epoch) {
+    const auto t0 = std::chrono::steady_clock::now();
+    net.train();
+    std::vector<int64_t> order(static_cast<size_t>(n));
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), c.shuffle);
+    double sum_loss = 0, sum_recon = 0, sum_kl = 0;
+    int used = 0, samples = 0;
+    for (int b = 0; b < batches; ++b) {
+      const int64_t lo = int64_t(b) * o.batch, hi = std::min<int64_t>(n, lo + o.batch);
+      if (hi - lo < 2) continue;
+      if (hooks.check_cancelled) hooks.check_cancelled();
+      const BatchLoss l = loss_of(torch::tensor(std::vector<int64_t>(order.begin() + lo, order.begin() + hi)));
+      const double loss = l.total.item<double>();
+      check_loss(loss, o.max_loss, epoch, b + 1, hooks.checkpoint_dir, c.epoch);
+      optimizer.zero_grad();
+      l.total.backward();
+      optimizer.step();
+      sum_loss += loss, sum_recon += l.recon, sum_kl += l.kl;
+      ++used, samples += int(hi - lo);
+      if (hooks.on_batch) hooks.on_batch(epoch, b + 1, batches, loss);
+    }
+    EpochStats e;
+    e.epoch = epoch;
+    const double k = std::max(1, used);
+    e.loss = sum_loss / k, e.recon = sum_recon / k, e.kl = sum_kl / k;
+    e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    e.samples_per_second = e.seconds > 0 ? samples / e.seconds : 0;
+    c.history.push_back(e);
+    c.epoch = epoch;
+    if (!hooks.checkpoint_dir.empty()) save_checkpoint(hooks.checkpoint_dir, o.checkpoint_name, net, optimizer, c);
+    if (hooks.on_epoch) hooks.on_epoch(e);
+  }
+}
+
+}  // namespace furrow

@@ -1,0 +1,33 @@
+#pragma once
+// The epoch loop the VAE and the WEN share (internal: libtorch): shuffling,
+// batches, the loss check, Adam steps, per-epoch statistics and checkpoints.
+#include <torch/torch.h>
+
+#include <functional>
+#include <string>
+
+#include "nodes/learning/torch_state.h"
+
+namespace furrow {
+
+struct BatchLoss {
+  torch::Tensor total;     // what is minimised
+  double recon = 0, kl = 0;  // reported terms
+};
+
+struct EpochLoopOptions {
+  int64_t samples = 0;
+  int batch = 2;
+  int epochs = 1;
+  double max_loss = 1e8;
+  std::string checkpoint_name;  // "vae", "wen"
+};
+
+// Trains epochs c.epoch + 1 .. epochs: each shuffles the samples with
+// c.shuffle, cuts batches (a last batch of one sample is skipped: batch norm
+// cannot train on it), calls `loss_of(indices)` and steps the optimizer;
+// after each epoch appends to c.history, writes the checkpoint and reports.
+void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim::Optimizer& optimizer, Checkpoint& c,
+                const TrainingHooks& hooks, const std::function<BatchLoss(const torch::Tensor& indices)>& loss_of);
+
+}  // namespace furrow
