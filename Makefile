@@ -31,6 +31,7 @@ tour: demo
 
 bench: build
 	@$(BUILD)/bin/furrow-bench-engine
+	@$(BUILD)/bin/furrow-bench-learning $(JOBS)
 
 clean:
 	rm -rf $(BUILD)

@@ -4,3 +4,7 @@ add_executable(furrow-bench-engine engine_bench.cpp)
 target_link_libraries(furrow-bench-engine PRIVATE furrow_nodes furrow_graph)
 target_compile_definitions(furrow-bench-engine PRIVATE FURROW_TEST_PLUGINS="${CMAKE_BINARY_DIR}/test-plugins")
 add_dependencies(furrow-bench-engine furrow_test_nodes mapops)
+
+# `make bench`: VAE (128², 256², batch 6) and WEN training throughput.
+add_executable(furrow-bench-learning learning_bench.cpp)
+target_link_libraries(furrow-bench-learning PRIVATE furrow_nodes furrow_graph)

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -17,12 +18,51 @@ namespace furrow {
 std::string furrow_version() { return FURROW_VERSION; }
 std::string furrow_git_revision() { return FURROW_GIT_REVISION; }
 
+namespace {
+
+// sweep.csv and sweep.md: one row per variant (its label and swept values),
+// one column per exported metric, named output.metric, so an ablation reads
+// as one table.
+void write_sweep_table(const GraphDef& g, const std::vector<std::string>& columns,
+                       const std::map<std::string, std::map<std::string, double>>& cells, const fs::path& dir) {
+  std::vector<std::string> swept;
+  for (auto& v : g.variants)
+    for (auto& [k, _] : v.assignments)
+      if (std::find(swept.begin(), swept.end(), k) == swept.end()) swept.push_back(k);
+  std::string csv = "variant", md = "| variant";
+  for (auto& k : swept) csv += "," + k, md += " | " + k;
+  for (auto& c : columns) csv += "," + c, md += " | " + c;
+  csv += "\n", md += " |\n|---";
+  for (size_t i = 0; i < swept.size() + columns.size(); ++i) md += "|---";
+  md += "|\n";
+  for (auto& v : g.variants) {
+    std::map<std::string, std::string> assigned(v.assignments.begin(), v.assignments.end());
+    csv += v.label, md += "| " + v.label;
+    for (auto& k : swept) csv += "," + assigned[k], md += " | " + assigned[k];
+    auto row = cells.find(v.label);
+    for (auto& c : columns) {
+      std::string num, shown;
+      if (row != cells.end())
+        if (auto it = row->second.find(c); it != row->second.end()) num = fmt::format("{}", it->second), shown = fmt::format("{:.4g}", it->second);
+      csv += "," + num, md += " | " + shown;
+    }
+    csv += "\n", md += " |\n";
+  }
+  write_file_atomic(dir / "sweep.csv", csv);
+  write_file_atomic(dir / "sweep.md", md);
+}
+
+}  // namespace
+
 bool export_and_record(const Plan& plan, Executor& ex, const RunInfo& info, Reporter& reporter) {
   fs::create_directories(info.out_dir);
   bool ok = true;
   json outputs = json::array();
   struct MetricHit { std::string variant; double value; };
   std::map<std::string, std::vector<MetricHit>> metrics;  // name -> per variant
+  // For the sweep table: per variant, "output.metric" (names before any prefix).
+  std::vector<std::string> sweep_columns;
+  std::map<std::string, std::map<std::string, double>> sweep_cells;
 
   for (auto& o : plan.outputs) {
     const PlanNode& pn = plan.nodes[o.node];
@@ -59,7 +99,12 @@ bool export_and_record(const Plan& plan, Executor& ex, const RunInfo& info, Repo
       prov["files"] = fl;
       write_file_atomic(fs::path(base.string() + ".provenance.json"), prov.dump(2) + "\n");
       if (auto m = value_cast<Metrics>(v))
-        for (auto& [name, value] : m->values) metrics[o.def->metrics_prefix + name].push_back({o.variant, value});
+        for (auto& [name, value] : m->values) {
+          metrics[o.def->metrics_prefix + name].push_back({o.variant, value});
+          const std::string column = o.def->name + "." + name;
+          if (std::find(sweep_columns.begin(), sweep_columns.end(), column) == sweep_columns.end()) sweep_columns.push_back(column);
+          sweep_cells[o.variant][column] = value;
+        }
     } catch (const std::exception& e) {
       ok = false;
       rec["status"] = std::string("export failed: ") + e.what();
@@ -77,6 +122,7 @@ bool export_and_record(const Plan& plan, Executor& ex, const RunInfo& info, Repo
       for (auto& h : hits) mj[h.variant.empty() ? name : name + "@" + h.variant] = h.value;
   }
   if (!metrics.empty()) write_file_atomic(info.out_dir / "metrics.json", mj.dump(2) + "\n");
+  if (plan.graph->variants.size() > 1 && !sweep_columns.empty()) write_sweep_table(*plan.graph, sweep_columns, sweep_cells, info.out_dir);
 
   json run;
   run["furrow"] = {{"version", furrow_version()}, {"git", furrow_git_revision()}};

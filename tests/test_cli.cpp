@@ -220,3 +220,40 @@ TEST(Cli, DatasetGraphWritesItsMetricsAndRerunsCached) {
   ASSERT_EQ(b.code, 0) << b.out;
   for (auto& n : read_json(d.path / "B" / "run.json")["nodes"]) EXPECT_EQ(n["status"], "cached") << n["id"];
 }
+
+TEST(Cli, LearningGraphsValidate) {
+  furrow::test::TempDir d;
+  for (const char* g : {"train.yaml", "ablation-loss.yaml", "paper.yaml"}) {
+    auto r = sh("validate " + (fs::path(FURROW_SOURCE_DIR) / "graphs" / g).string(), d.path);
+    EXPECT_EQ(r.code, 0) << g << "\n" << r.out;
+    EXPECT_NE(r.out.find(": ok ("), std::string::npos) << r.out;
+  }
+}
+
+TEST(Cli, LossAblationWritesTable1MetricsAndTheSweepTable) {
+  furrow::test::TempDir d;
+  const std::string graph = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "ablation-loss.yaml").string();
+  const std::string sets = " --set subjects=2 --set seconds=1.5 --set model_subjects=5 --set map_size=32"
+                           " --set vae_epochs=2 --set wen_epochs=2";
+  auto a = sh("run " + graph + " --out T --cache c -j 2" + sets, d.path);
+  ASSERT_EQ(a.code, 0) << a.out;
+  const auto m = read_json(d.path / "T" / "metrics.json");
+  for (const char* model : {"vae", "wen"})
+    for (const char* loss : {"edge", "l1"})
+      for (const char* stat : {"mean", "sd", "median"}) {
+        const std::string k = std::string(model) + "_" + loss + "_" + stat;
+        ASSERT_TRUE(m.contains(k)) << k;
+        EXPECT_GT(m[k].get<double>(), 0) << k;
+      }
+  const std::string csv = furrow::test::read_text(d.path / "T" / "sweep.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;  // header + one row per loss
+  EXPECT_NE(csv.find("vae.mean"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("loss=l1,l1"), std::string::npos) << csv;
+  EXPECT_TRUE(fs::exists(d.path / "T" / "sweep.md"));
+  EXPECT_TRUE(fs::exists(d.path / "T" / "loss=edge" / "table1.md"));
+  // The dataset ran once for both variants.
+  const auto run = read_json(d.path / "T" / "run.json");
+  size_t captures = 0;
+  for (auto& n : run["nodes"]) captures += n["type"] == "capture.synthesize";
+  EXPECT_EQ(captures, 1u);
+}

@@ -10,6 +10,7 @@
 #include "graph/registry.h"
 #include "nodes/learning/evaluation.h"
 #include "nodes/learning/learning_values.h"
+#include "nodes/learning/map_encoding.h"
 #include "nodes/learning/map_losses.h"
 #include "nodes/learning/torch_state.h"
 #include "nodes/learning/vae_network.h"
@@ -111,6 +112,24 @@ TEST(Losses, MaskedL1AndKlAgainstClosedForms) {
   EXPECT_NEAR(kl_divergence(torch::zeros({4, 3}), torch::zeros({4, 3})).item<float>(), 0.f, 1e-7);
 }
 
+TEST(MapEncoding, AsinhIsLinearBelowTheKneeAndInvertible) {
+  MapSet m;
+  m.size = 2;
+  m.values = {0.001f, -0.001f, 0.04f, 9.f};
+  m.masks = {1, 1, 1, 0};  // the masked 9 is not the largest value
+  const MapEncoding e = fit_map_encoding(m, "asinh");
+  EXPECT_NEAR(e.range, 0.04, 1e-9);
+  EXPECT_NEAR(e.knee, std::sqrt((1e-6 + 1e-6 + 0.0016) / 3), 1e-9);  // RMS of the valid texels
+  EXPECT_NEAR(e.encode(double(0.04f)), 1.0, 1e-12);
+  EXPECT_NEAR(e.encode(-double(0.04f)), -1.0, 1e-12);
+  const double slope = 1 / (e.knee * std::asinh(e.range / e.knee));
+  EXPECT_NEAR(e.encode(1e-6), slope * 1e-6, 1e-9);  // linear near zero
+  for (double v : {-0.03, -1e-4, 0.0, 2e-3, 0.035}) EXPECT_NEAR(e.decode(e.encode(v)), v, 1e-12);
+  const MapEncoding lin = fit_map_encoding(m, "linear");
+  EXPECT_NEAR(lin.encode(0.02), 0.5, 1e-6);
+  EXPECT_THROW(fit_map_encoding(m, "log"), std::invalid_argument);
+}
+
 TEST(Vae, TrainingLowersTheLossAndIsDeterministic) {
   const MapSet maps = stripe_maps(12, 16, 3);
   VaeTrainOptions o = tiny_vae(16);
@@ -120,7 +139,7 @@ TEST(Vae, TrainingLowersTheLossAndIsDeterministic) {
   const TrainedVae a = train_vae(maps, o);
   ASSERT_EQ(a.history.size(), 25u);
   EXPECT_LT(a.history.back().recon, 0.5 * a.history.front().recon);
-  EXPECT_NEAR(a.map_scale, 0.05, 0.01);  // the largest |value| of the maps
+  EXPECT_NEAR(a.encoding.range, 0.05, 0.01);  // the largest |value| of the maps
   const TrainedVae b = train_vae(maps, o);
   EXPECT_EQ(a.state, b.state);  // same seed, same thread count: the same weights
   o.seed = 8;
@@ -131,7 +150,7 @@ TEST(Vae, TrainingLowersTheLossAndIsDeterministic) {
   EXPECT_EQ(z.cols(), 8);
   const std::vector<float> back = vae_decode(a, z);
   ASSERT_EQ(back.size(), maps.values.size());
-  for (float v : back) ASSERT_LE(std::abs(v), a.map_scale * 1.0001);
+  for (float v : back) ASSERT_LE(std::abs(v), a.encoding.range * 1.0001);  // tanh's ±1, decoded
 }
 
 TEST(Vae, AnInterruptedTrainingResumesToTheSameWeights) {
@@ -167,7 +186,7 @@ TEST(Vae, ANanLossStopsWithAnErrorAndKeepsTheLastGoodCheckpoint) {
   MapSet maps = stripe_maps(8, 16, 9);
   VaeTrainOptions o = tiny_vae(16);
   o.epochs = 2;
-  o.map_scale = 0.05;
+  o.map_range = 0.05;
   TrainingHooks h;
   h.checkpoint_dir = d.path;
   train_vae(maps, o, h);

@@ -1,5 +1,5 @@
 // Frame-sequence utilities: make a sequence of numbers, take a slice of a
-// sequence (e.g. a train/test split by frames), count frames.
+// sequence (e.g. a train/test split by frames), pick one frame, count frames.
 #include <fmt/format.h>
 
 #include "graph/registry.h"
@@ -59,6 +59,24 @@ class SliceNode final : public Node {
   }
 };
 FURROW_NODE(SliceNode);
+
+class ItemNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("seq.item", "1", "One frame of a sequence, by index (negative counts from the end).")
+        .input("frames", "seq<any>", "the sequence")
+        .output("item", "any", "the frame")
+        .param_int("index", 0, "which frame", -1e12, 1e12);
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto in = ctx.in<Sequence>("frames");
+    const int64_t n = int64_t(in->size()), i = ctx.params().get_int("index");
+    const int64_t k = i < 0 ? n + i : i;
+    if (k < 0 || k >= n) throw std::runtime_error("seq.item: index " + std::to_string(i) + " is outside the " + std::to_string(n) + " frames");
+    ctx.set_output("item", in->items[size_t(k)]);
+  }
+};
+FURROW_NODE(ItemNode);
 
 class LengthNode final : public Node {
  public:

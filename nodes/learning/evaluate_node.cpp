@@ -23,7 +23,7 @@ std::vector<ValuePtr> as_maps(const MapSet& layout, const std::vector<float>& va
 class EvaluateWrinklesNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("eval.wrinkles", "1",
+    return NodeSpec("eval.wrinkles", "2",
                     "Per-element error over a test split, as the paper's Table 1: the absolute per-texel difference "
                     "inside the UV mask, in the maps' displacement units, as mean ± SD and median, for the VAE "
                     "(reconstruction through the latent mean) and for the WEN (prediction from the identity and "
@@ -32,13 +32,14 @@ class EvaluateWrinklesNode final : public Node {
         .input("wen", "wen_model", "the trained WEN")
         .input("maps", "seq<float_map>", "test maps")
         .input("frames", "seq<face_frame>", "their fitted frames, in the same order")
-        .output("metrics", "metrics", "vae_[tag_]mean, _sd, _median, _max and the same for wen_")
+        .output("vae_metrics", "metrics", "the VAE's mean, sd, median and max |error| (give the output a metrics_prefix)")
+        .output("wen_metrics", "metrics", "the same for the WEN")
+        .output("baseline_metrics", "metrics", "the same for a map of zeros (no wrinkles): what the models must beat")
         .output("table", "table", "Table 1: model, mean, SD, median")
         .output("vae_maps", "seq<float_map>", "VAE reconstructions")
         .output("wen_maps", "seq<float_map>", "WEN predictions")
         .output("vae_errors", "seq<float_map>", "|VAE − truth| per texel")
-        .output("wen_errors", "seq<float_map>", "|WEN − truth| per texel")
-        .param_string("tag", "", "inserted into the metric names (vae_<tag>_mean), e.g. the loss of an ablation");
+        .output("wen_errors", "seq<float_map>", "|WEN − truth| per texel");
   }
   void compute(ComputeContext& ctx) const override {
     auto vae = ctx.in<VaeModelValue>("vae");
@@ -55,22 +56,21 @@ class EvaluateWrinklesNode final : public Node {
     const std::vector<float> pred = vae_decode(vae->vae, wen_predict(wen->wen, frame_feature_rows(*frames)));
     std::vector<float> vae_err, wen_err;
     const ErrorStats sv = map_errors(truth, recon, &vae_err), sw = map_errors(truth, pred, &wen_err);
+    const ErrorStats s0 = map_errors(truth, std::vector<float>(truth.values.size(), 0.f));
 
-    const std::string tag = ctx.params().get_string("tag");
-    const std::string mid = tag.empty() ? "_" : "_" + tag + "_";
-    auto m = std::make_shared<Metrics>();
     auto table = std::make_shared<Table>();
     table->columns = {"model", "loss", "mean", "sd", "median", "mean_sd_x1e-3", "texels"};
-    for (const auto& [name, s] : {std::pair<std::string, ErrorStats>{"vae", sv}, {"wen", sw}}) {
-      m->set(name + mid + "mean", s.mean);
-      m->set(name + mid + "sd", s.sd);
-      m->set(name + mid + "median", s.median);
-      m->set(name + mid + "max", s.max);
-      table->rows.push_back({name == "vae" ? "VAE" : "WEN", vae->loss, s.mean, s.sd, s.median,
+    for (const auto& [name, s] : {std::pair<std::string, ErrorStats>{"vae", sv}, {"wen", sw}, {"baseline", s0}}) {
+      auto m = std::make_shared<Metrics>();
+      m->set("mean", s.mean);
+      m->set("sd", s.sd);
+      m->set("median", s.median);
+      m->set("max", s.max);
+      ctx.out(name + "_metrics", std::move(m));
+      table->rows.push_back({name == "vae" ? "VAE" : name == "wen" ? "WEN" : "zero map", name == "baseline" ? "" : vae->loss, s.mean, s.sd, s.median,
                              fmt::format("{:.2f} ± {:.2f}", s.mean * 1e3, s.sd * 1e3), double(s.texels)});
       ctx.log().info(fmt::format("{}: |error| mean {:.3g} ± {:.3g}, median {:.3g} over {} texels", name, s.mean, s.sd, s.median, s.texels));
     }
-    ctx.out("metrics", std::move(m));
     ctx.out("table", std::move(table));
     ctx.out("vae_maps", std::make_shared<Sequence>("float_map", as_maps(truth, recon)));
     ctx.out("wen_maps", std::make_shared<Sequence>("float_map", as_maps(truth, pred)));

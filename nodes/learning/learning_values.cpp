@@ -64,7 +64,9 @@ void VaeModelValue::serialize(BinaryWriter& w) const {
   w.i64(a.size), w.i64(a.latent), w.i64(a.base_channels), w.i64(a.max_channels);
   w.f64(a.dropout);
   w.str(a.decoder);
-  w.f64(vae.map_scale);
+  w.str(vae.encoding.kind);
+  w.f64(vae.encoding.range);
+  w.f64(vae.encoding.knee);
   w.str(loss);
   w.str(vae.state);
   write_history(w, vae.history);
@@ -81,7 +83,8 @@ std::vector<std::filesystem::path> VaeModelValue::export_to(const std::filesyste
   nlohmann::ordered_json j;
   j["network"] = "furrow VAE (paper Fig. 3)";
   j["size"] = a.size, j["latent"] = a.latent, j["base_channels"] = a.base_channels, j["max_channels"] = a.max_channels;
-  j["dropout"] = a.dropout, j["decoder"] = a.decoder, j["map_scale"] = vae.map_scale, j["loss"] = loss;
+  j["dropout"] = a.dropout, j["decoder"] = a.decoder, j["loss"] = loss;
+  j["map_encoding"] = {{"kind", vae.encoding.kind}, {"range", vae.encoding.range}, {"knee", vae.encoding.knee}};
   j["weights_format"] = "furrow tensor state 1 (see nodes/learning/torch_state.h)";
   j["history"] = history_json(vae.history);
   return export_model(p, j, vae.state);
@@ -124,14 +127,16 @@ std::string WenModelValue::summary() const {
 }
 
 static ValueTypeInfo vae_info() {
-  return {"vae_model", 1, "a trained wrinkle VAE (architecture, map scale, weights, training history)",
+  return {"vae_model", 2, "a trained wrinkle VAE (architecture, map scale, weights, training history)",
           [](BinaryReader& r, uint32_t) -> ValuePtr {
             auto v = std::make_shared<VaeModelValue>();
             auto& a = v->vae.arch;
             a.size = int(r.i64()), a.latent = int(r.i64()), a.base_channels = int(r.i64()), a.max_channels = int(r.i64());
             a.dropout = r.f64();
             a.decoder = r.str();
-            v->vae.map_scale = r.f64();
+            v->vae.encoding.kind = r.str();
+            v->vae.encoding.range = r.f64();
+            v->vae.encoding.knee = r.f64();
             v->loss = r.str();
             v->vae.state = r.str();
             v->vae.history = read_history(r);

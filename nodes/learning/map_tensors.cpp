@@ -2,10 +2,16 @@
 
 namespace furrow {
 
-torch::Tensor maps_tensor(const MapSet& m, double scale) {
+torch::Tensor maps_tensor(const MapSet& m, const MapEncoding& e) {
   const int64_t n = int64_t(m.count()), s = m.size;
   auto t = torch::from_blob(const_cast<float*>(m.values.data()), {n, 1, s, s}, torch::kFloat).clone();
-  return t / scale;
+  if (e.kind == "asinh") return torch::asinh(t / e.knee) / std::asinh(e.range / e.knee);
+  return t / e.range;
+}
+
+torch::Tensor decode_maps(const torch::Tensor& u, const MapEncoding& e) {
+  if (e.kind == "asinh") return e.knee * torch::sinh(u * std::asinh(e.range / e.knee));
+  return u * e.range;
 }
 
 torch::Tensor masks_tensor(const MapSet& m) {

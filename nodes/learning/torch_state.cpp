@@ -109,7 +109,6 @@ void save_checkpoint(const std::filesystem::path& dir, const std::string& name, 
                      torch::optim::Optimizer& optimizer, const Checkpoint& c) {
   torch::serialize::OutputArchive ar;
   ar.write("epoch", torch::tensor(int64_t(c.epoch)));
-  ar.write("map_scale", torch::tensor(c.map_scale, torch::kDouble));
   ar.write("model_state", bytes_tensor(save_state(model)));
   torch::serialize::OutputArchive opt;
   optimizer.save(opt);
@@ -145,8 +144,6 @@ bool load_checkpoint(const std::filesystem::path& dir, const std::string& name, 
   };
   torch::Tensor t = read("epoch");
   c.epoch = int(t.item<int64_t>());
-  t = read("map_scale");
-  c.map_scale = t.item<double>();
   t = read("model_state");
   load_state(model, tensor_bytes(t));
   torch::serialize::InputArchive opt;

@@ -44,7 +44,6 @@ struct Checkpoint {
   int epoch = 0;  // epochs finished
   std::vector<EpochStats> history;
   std::mt19937_64 shuffle;
-  double map_scale = 1;
 };
 
 // Writes model, optimizer, libtorch's generator state and `c` to

@@ -7,7 +7,7 @@
 namespace furrow {
 
 void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim::Optimizer& optimizer, Checkpoint& c,
-                const TrainingHooks& hooks, const std::function<BatchLoss(const torch::Tensor& indices)>& loss_of) {
+                const TrainingHooks& hooks, const std::function<BatchLoss(const torch::Tensor& indices, double progress)>& loss_of) {
   const int64_t n = o.samples;
   const int batches = int((n + o.batch - 1) / o.batch);
   for (int epoch = c.epoch + 1; epoch <= o.epochs; ++epoch) {
@@ -22,7 +22,8 @@ void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim:
       const int64_t lo = int64_t(b) * o.batch, hi = std::min<int64_t>(n, lo + o.batch);
       if (hi - lo < 2) continue;
       if (hooks.check_cancelled) hooks.check_cancelled();
-      const BatchLoss l = loss_of(torch::tensor(std::vector<int64_t>(order.begin() + lo, order.begin() + hi)));
+      const BatchLoss l = loss_of(torch::tensor(std::vector<int64_t>(order.begin() + lo, order.begin() + hi)),
+                                  double(epoch - 1) + double(b) / double(batches));
       const double loss = l.total.item<double>();
       check_loss(loss, o.max_loss, epoch, b + 1, hooks.checkpoint_dir, c.epoch);
       optimizer.zero_grad();

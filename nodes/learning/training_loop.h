@@ -25,9 +25,10 @@ struct EpochLoopOptions {
 
 // Trains epochs c.epoch + 1 .. epochs: each shuffles the samples with
 // c.shuffle, cuts batches (a last batch of one sample is skipped: batch norm
-// cannot train on it), calls `loss_of(indices)` and steps the optimizer;
+// cannot train on it), calls `loss_of(indices, progress)` (progress: epochs
+// done so far, fractional, e.g. 2.5 halfway through the third) and steps the optimizer;
 // after each epoch appends to c.history, writes the checkpoint and reports.
 void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim::Optimizer& optimizer, Checkpoint& c,
-                const TrainingHooks& hooks, const std::function<BatchLoss(const torch::Tensor& indices)>& loss_of);
+                const TrainingHooks& hooks, const std::function<BatchLoss(const torch::Tensor& indices, double progress)>& loss_of);
 
 }  // namespace furrow

@@ -25,7 +25,7 @@ Eigen::MatrixXf vae_encode(const TrainedVae& vae, const MapSet& maps, Eigen::Mat
     throw std::invalid_argument(fmt::format("the maps are {0}×{0}, the VAE takes {1}×{1}", maps.size, vae.arch.size));
   torch::NoGradGuard no_grad;
   VaeNet net = restore(vae);
-  const torch::Tensor x = maps_tensor(maps, vae.map_scale) * masks_tensor(maps);
+  const torch::Tensor x = maps_tensor(maps, vae.encoding) * masks_tensor(maps);
   const int64_t n = x.size(0), k = vae.arch.latent;
   Eigen::MatrixXf mu(n, k);
   if (logvar) logvar->resize(n, k);
@@ -54,7 +54,7 @@ std::vector<float> vae_decode(const TrainedVae& vae, const Eigen::MatrixXf& late
   std::vector<float> out(size_t(n * texels));
   for (int64_t lo = 0; lo < n; lo += kChunk) {
     const int64_t hi = std::min(n, lo + kChunk);
-    const torch::Tensor y = (net->decode(z.slice(0, lo, hi)) * vae.map_scale).contiguous();
+    const torch::Tensor y = decode_maps(net->decode(z.slice(0, lo, hi)), vae.encoding).contiguous();
     std::memcpy(out.data() + lo * texels, y.data_ptr<float>(), size_t((hi - lo) * texels) * sizeof(float));
   }
   return out;

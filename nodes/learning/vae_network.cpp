@@ -55,7 +55,9 @@ VaeNetImpl::VaeNetImpl(const VaeArchitecture& a) : arch_(a) {
 
 std::pair<torch::Tensor, torch::Tensor> VaeNetImpl::encode(const torch::Tensor& x) {
   const auto h = encoder_->forward(x).flatten(1);
-  return {to_mu_->forward(h), to_logvar_->forward(h)};
+  // Clamped so that exp(logvar) stays finite when nothing else bounds it
+  // (a KL weight of 0); inside the range the gradient is untouched.
+  return {to_mu_->forward(h), to_logvar_->forward(h).clamp(-30, 20)};
 }
 
 torch::Tensor VaeNetImpl::decode(const torch::Tensor& z) {

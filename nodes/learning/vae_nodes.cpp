@@ -18,9 +18,10 @@ class TrainVaeNode final : public Node {
                     "base_channels to max_channels, each with batch norm, LeakyReLU(0.2) and dropout; linear layers to "
                     "the latent mean and log-variance; z = mu + sigma·eps (Eq. 6). Decoder: linear to 4×4, then "
                     "ConvTranspose2d(k5, s2, padding 2, output padding 1) layers (or nearest ×2 + Conv2d with "
-                    "decoder: resize; transpose measured faster on CPU with OpenBLAS), tanh last. Maps enter as "
-                    "displacement / map_scale (default: the largest |value| of the training maps, so they lie in "
-                    "[-1, 1]); texels outside the UV mask are zero in and never count in the loss. Loss: w_recon · "
+                    "decoder: resize; transpose measured faster on CPU with OpenBLAS), tanh last. Maps enter encoded "
+                    "into tanh's range (map_encoding; default asinh companding, linear below the knee = the training "
+                    "maps' RMS, logarithmic above, their largest |value| at ±1: wrinkle maps are sparse, and a linear "
+                    "scale either hides the fine detail or saturates the furrows); texels outside the UV mask are zero in and never count in the loss. Loss: w_recon · "
                     "(edge-aware or plain L1, a mean over valid texels) + KL (summed over latent dimensions); the "
                     "edge weight log(alpha·G + 1) takes G on the maps in those network units. Adam; a checkpoint each "
                     "epoch in the node's work folder, from which an interrupted run resumes.")
@@ -34,12 +35,16 @@ class TrainVaeNode final : public Node {
         .param_float("alpha", 1000, "edge weight's alpha (Eq. 8)", 0, 1e9)
         .param_float("w_recon", 100, "weight of the reconstruction term (Eq. 9)", 0, 1e9)
         .param_float("kl_weight", 1, "weight of the KL term (the paper: 1)", 0, 1e9)
+        .param_float("kl_warmup", 0, "epochs over which the KL weight ramps up from 0 (0: from the start)", 0, 1e6)
         .param_int("latent", 128, "latent dimension (the paper: 128)", 1, 4096)
         .param_int("base_channels", 16, "channels of the first convolution", 1, 1024)
         .param_int("max_channels", 256, "most channels of any convolution", 1, 4096)
         .param_float("dropout", 0.2, "dropout probability (the paper keeps 0.8)", 0, 0.95)
         .param_choice("decoder", "transpose", {"transpose", "resize"}, "decoder upsampling")
-        .param_float("map_scale", 0, "displacement per network unit (0: the training maps' largest |value|)", 0, 1e9)
+        .param_choice("map_encoding", "asinh", {"asinh", "linear"},
+                      "how maps enter tanh's range: asinh companding (linear below the knee, logarithmic above) or linear")
+        .param_float("map_range", 0, "displacement that maps to ±1 (0: the training maps' largest |value|)", 0, 1e9)
+        .param_float("map_knee", 0, "asinh's knee, in displacement units (0: the training maps' RMS)", 0, 1e9)
         .param_int("seed", 1, "initialisation, shuffling and dropout seed", 0, 1e15);
   }
   void compute(ComputeContext& ctx) const override {
@@ -59,7 +64,10 @@ class TrainVaeNode final : public Node {
     o.alpha = p.get_float("alpha");
     o.w_recon = p.get_float("w_recon");
     o.kl_weight = p.get_float("kl_weight");
-    o.map_scale = p.get_float("map_scale");
+    o.kl_warmup = p.get_float("kl_warmup");
+    o.map_encoding = p.get_string("map_encoding");
+    o.map_range = p.get_float("map_range");
+    o.map_knee = p.get_float("map_knee");
     o.seed = uint64_t(p.get_int("seed"));
     o.threads = ctx.jobs();
     ctx.log().info(fmt::format("{} maps of {}×{}, {} loss, {} epochs, batch {}", train.count(), train.size, train.size, o.loss,

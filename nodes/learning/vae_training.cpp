@@ -27,14 +27,6 @@ void check_inputs(const MapSet& train, const VaeTrainOptions& o) {
   if (o.loss != "edge" && o.loss != "l1") throw std::invalid_argument("VAE loss '" + o.loss + "' is neither 'edge' nor 'l1'");
 }
 
-// The largest |value| over valid texels: maps divided by it lie in [-1, 1].
-double default_scale(const MapSet& m) {
-  double s = 0;
-  for (size_t i = 0; i < m.values.size(); ++i)
-    if (m.masks.empty() || m.masks[i]) s = std::max(s, double(std::abs(m.values[i])));
-  return s > 0 ? s : 1.0;
-}
-
 }  // namespace
 
 TrainedVae train_vae(const MapSet& train, const VaeTrainOptions& o, const TrainingHooks& hooks) {
@@ -47,24 +39,28 @@ TrainedVae train_vae(const MapSet& train, const VaeTrainOptions& o, const Traini
 
   Checkpoint c;
   c.shuffle.seed(o.seed);
-  c.map_scale = o.map_scale > 0 ? o.map_scale : default_scale(train);
   load_checkpoint(hooks.checkpoint_dir, "vae", *net, opt, c);
   const torch::Tensor mask = masks_tensor(train);
-  const torch::Tensor x = maps_tensor(train, c.map_scale) * mask;
+  const MapEncoding encoding = fit_map_encoding(train, o.map_encoding, o.map_range, o.map_knee);
+  const torch::Tensor x = maps_tensor(train, encoding) * mask;
 
   EpochLoopOptions loop;
   loop.samples = int64_t(train.count());
   loop.batch = o.batch, loop.epochs = o.epochs, loop.max_loss = o.max_loss, loop.checkpoint_name = "vae";
-  run_epochs(loop, *net, opt, c, hooks, [&](const torch::Tensor& idx) {
+  run_epochs(loop, *net, opt, c, hooks, [&](const torch::Tensor& idx, double progress) {
     const auto xb = x.index_select(0, idx), mb = mask.index_select(0, idx);
     const VaeOutput out = net->forward(xb);
     const auto recon = o.loss == "edge" ? edge_aware_l1(out.reconstruction, xb, mb, o.alpha) : masked_l1(out.reconstruction, xb, mb);
     const auto kl = kl_divergence(out.mu, out.logvar);
-    return BatchLoss{o.w_recon * recon + o.kl_weight * kl, recon.item<double>(), kl.item<double>()};
+    // KL warm-up: its weight ramps from 0 to kl_weight over the first
+    // kl_warmup epochs, so the encoder learns to use the latent before the
+    // prior pulls it in (otherwise small data collapses onto the prior).
+    const double ramp = o.kl_warmup > 0 ? std::min(1.0, progress / o.kl_warmup) : 1.0;
+    return BatchLoss{o.w_recon * recon + ramp * o.kl_weight * kl, recon.item<double>(), kl.item<double>()};
   });
   TrainedVae r;
   r.arch = o.arch;
-  r.map_scale = c.map_scale;
+  r.encoding = encoding;
   r.state = save_state(*net);
   r.history = c.history;
   return r;

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "nodes/learning/map_encoding.h"
 #include "nodes/learning/map_set.h"
 #include "nodes/learning/training_hooks.h"
 #include "nodes/learning/vae_options.h"
@@ -25,20 +26,22 @@ struct VaeTrainOptions {
   double alpha = 1000;         // Eq. 8's α, on maps in network units
   double w_recon = 100;        // Eq. 9
   double kl_weight = 1;        // multiplies the KL term (the paper: 1)
+  double kl_warmup = 0;        // epochs over which the KL weight ramps up from 0 (0: none)
   double learning_rate = 1e-4; // Adam
   int batch = 6;
   int epochs = 50;
   uint64_t seed = 1;
   int threads = 1;             // libtorch intra-op threads
-  // Network units = displacement / map_scale, so maps lie within tanh's
-  // range. 0: the largest |value| over the valid texels of the training maps.
-  double map_scale = 0;
+  // How maps enter the network (see map_encoding.h): "asinh" or "linear";
+  // range 0: the training maps' largest |value|; knee 0: their RMS.
+  std::string map_encoding = "asinh";
+  double map_range = 0, map_knee = 0;
   double max_loss = 1e8;       // a larger batch loss counts as exploding
 };
 
 struct TrainedVae {
   VaeArchitecture arch;
-  double map_scale = 1;
+  MapEncoding encoding;
   std::string state;           // parameters and buffers (see torch_state.h)
   std::vector<EpochStats> history;
 };

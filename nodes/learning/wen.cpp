@@ -84,7 +84,7 @@ TrainedWen train_wen(const Eigen::MatrixXf& features, const Eigen::MatrixXf& lat
   EpochLoopOptions loop;
   loop.samples = x.size(0);
   loop.batch = o.batch, loop.epochs = o.epochs, loop.max_loss = o.max_loss, loop.checkpoint_name = "wen";
-  run_epochs(loop, *net, opt, c, hooks, [&](const torch::Tensor& idx) {
+  run_epochs(loop, *net, opt, c, hooks, [&](const torch::Tensor& idx, double) {
     // Eq. 10: the L2 distance between the latent and its prediction, batch mean.
     const auto loss = (net->forward(x.index_select(0, idx)) - y.index_select(0, idx)).norm(2, {1}).mean();
     return BatchLoss{loss, loss.item<double>(), 0.0};

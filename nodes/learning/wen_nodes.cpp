@@ -162,7 +162,7 @@ class InterpolateMapsNode final : public Node {
     predictor_inputs(s)
         .input("frames", "seq<face_frame>", "fitted frames to take identities and expressions from")
         .output("maps", "seq<float_map>", "grid × grid maps, row-major")
-        .param_floats("identity_frames", {0, 1}, "the two frames whose identity vectors are the rows' ends")
+        .param_floats("identity_frames", {0, 1}, "the two frames whose identity vectors are the rows' ends (negative: from the end)")
         .param_floats("expression_frames", {0, 1}, "the two frames whose expression vectors are the columns' ends")
         .param_int("grid", 5, "N: maps per side", 2, 64);
     return s;
@@ -176,10 +176,11 @@ class InterpolateMapsNode final : public Node {
       const auto& v = ctx.params().get_floats(param);
       if (v.size() != 2) throw std::runtime_error(fmt::format("{} needs two frame indices", param));
       std::array<size_t, 2> out{};
+      const double n = double(frames->size());
       for (int k = 0; k < 2; ++k) {
-        if (v[size_t(k)] < 0 || v[size_t(k)] >= double(frames->size()))
-          throw std::runtime_error(fmt::format("{}: frame {} is outside the {} frames", param, v[size_t(k)], frames->size()));
-        out[size_t(k)] = size_t(v[size_t(k)]);
+        const double i = v[size_t(k)] < 0 ? n + v[size_t(k)] : v[size_t(k)];  // negative: from the end
+        if (i < 0 || i >= n) throw std::runtime_error(fmt::format("{}: frame {} is outside the {} frames", param, v[size_t(k)], n));
+        out[size_t(k)] = size_t(i);
       }
       return out;
     };

@@ -1,4 +1,5 @@
-// face.wrinkles: ground-truth wrinkles of one subject and expression.
+// face.wrinkles: ground-truth wrinkles of one subject and expression;
+// mesh.displace: a per-vertex displacement applied along the normals.
 #include "graph/registry.h"
 #include "graph/types/matrix.h"
 #include "graph/types/mesh.h"
@@ -47,5 +48,35 @@ class WrinkleNode final : public Node {
   }
 };
 FURROW_NODE(WrinkleNode);
+
+}  // namespace furrow
+
+namespace furrow {
+
+class DisplaceMeshNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("mesh.displace", "1",
+                    "Moves every vertex along its (area-weighted) normal by a per-vertex scalar property times a "
+                    "scale: wrinkle displacement on a coarse face gives the detailed face.")
+        .input("mesh", "mesh", "the coarse mesh with the property")
+        .output("mesh", "mesh", "the displaced mesh (properties kept)")
+        .param_string("property", "displacement", "the scalar property, in the mesh's units")
+        .param_float("scale", 1, "multiplies the displacement", -1e6, 1e6);
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto in = ctx.in<Mesh>("mesh");
+    const std::string name = ctx.params().get_string("property");
+    auto it = in->scalar_props.find(name);
+    if (it == in->scalar_props.end()) throw std::runtime_error("the mesh has no scalar property '" + name + "'");
+    Eigen::VectorXd d(Eigen::Index(in->mesh.n_vertices()));
+    for (auto v : in->mesh.vertices()) d[v.idx()] = ctx.params().get_float("scale") * in->mesh.property(it->second, v);
+    auto out = std::make_shared<Mesh>(*in);
+    const Eigen::VectorXd moved = displace_along_normals(in->mesh, mesh_positions(in->mesh), d);
+    set_mesh_positions(out->mesh, moved);
+    ctx.out("mesh", std::move(out));
+  }
+};
+FURROW_NODE(DisplaceMeshNode);
 
 }  // namespace furrow

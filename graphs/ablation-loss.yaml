@@ -1,0 +1,48 @@
+# The paper's Table 1: the edge-aware loss (Eq. 8) against plain L1 (Eq. 7),
+# for the VAE and the WEN, everything else equal. The dataset is computed
+# once (its nodes are the same in both variants).
+#
+#   furrow run graphs/ablation-loss.yaml --out T
+#
+# T/metrics.json: vae_edge_mean, vae_edge_sd, vae_edge_median, vae_l1_..., and
+# the same for wen_; T/sweep.csv and T/sweep.md: the table, one row per loss;
+# T/loss=edge/, T/loss=l1/: each variant's Table 1 rows, error and predicted maps.
+vars:
+  face: procedural
+  ict_folder: ../../../shared/data/ict-facekit-face   # relative to graphs/lib
+  subjects: 6
+  seconds: 8
+  model_subjects: 40        # identities in the bilinear model's data tensor
+  map_size: 128
+  loss: edge
+  vae_epochs: 30
+  wen_epochs: 60
+  seed: 1
+
+include:
+  learn:
+    file: lib/learn.yaml
+    vars:
+      face: "${face}"
+      ict_folder: "${ict_folder}"
+      subjects: "${subjects}"
+      seconds: "${seconds}"
+      model_subjects: "${model_subjects}"
+      map_size: "${map_size}"
+      loss: "${loss}"
+      vae_epochs: "${vae_epochs}"
+      wen_epochs: "${wen_epochs}"
+      seed: "${seed}"
+
+sweep:
+  grid: {loss: [edge, l1]}
+
+outputs:
+  vae: {from: learn/eval.vae_metrics, metrics_prefix: "vae_${loss}_"}
+  wen: {from: learn/eval.wen_metrics, metrics_prefix: "wen_${loss}_"}
+  baseline: {from: learn/eval.baseline_metrics, metrics_prefix: "zero_map_${loss}_"}
+  table1: learn/eval.table
+  error_maps: learn/example_errors.frames
+  predicted_maps: learn/example_predictions.frames
+  true_maps: learn/example_truth.frames
+  renders_predicted: learn/predicted_row.image

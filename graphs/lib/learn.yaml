@@ -1,0 +1,158 @@
+# The learning stages (paper section 5) on the dataset graph: VAE on the
+# training maps, WEN from the fitted weights to the VAE's latents, Table 1 on
+# the test split, and pictures: predicted against true wrinkles, sampled
+# variations (Fig. 13), latent interpolation (Fig. 18). Included by
+# graphs/train.yaml, graphs/ablation-loss.yaml and graphs/paper.yaml.
+vars:
+  face: procedural
+  ict_folder: ../../../shared/data/ict-facekit-face   # relative to graphs/lib, where it is used
+  subjects: 6
+  seconds: 8
+  model_subjects: 40
+  map_size: 128
+  seed: 1
+  loss: edge             # edge (Eq. 8) | l1 (Eq. 7)
+  vae_epochs: 30
+  vae_batch: 6
+  vae_channels: 16
+  # A CPU budget is ~2,000 VAE steps where the paper had ~200,000. Measured on
+  # the default data (128², 20 epochs): with the paper's lr 1e-4, dropout 0.2
+  # and KL weight 1 the posterior collapses onto the prior and the VAE does no
+  # better than a map of zeros (7.1e-4 vs 7.4e-4 cm mean error); with lr 1e-3,
+  # no dropout and KL weight 0.01 it reaches 2.9e-4 cm. graphs/paper.yaml sets
+  # the paper's values.
+  vae_learning_rate: 1e-3
+  vae_dropout: 0
+  kl_weight: 0.01
+  wen_epochs: 60
+  wen_batch: 12
+
+include:
+  data:
+    file: ../dataset.yaml
+    vars:
+      face: "${face}"
+      ict_folder: "${ict_folder}"
+      subjects: "${subjects}"
+      seconds: "${seconds}"
+      model_subjects: "${model_subjects}"
+      map_size: "${map_size}"
+      seed: "${seed}"
+
+nodes:
+  vae:
+    type: vae.train
+    in: {maps: data/split_maps.train}
+    params:
+      loss: "${loss}"
+      epochs: "${vae_epochs}"
+      batch: "${vae_batch}"
+      base_channels: "${vae_channels}"
+      learning_rate: "${vae_learning_rate}"
+      dropout: "${vae_dropout}"
+      kl_weight: "${kl_weight}"
+      seed: "${seed}"
+  wen:
+    type: wen.train
+    in: {vae: vae.model, frames: data/split.train, maps: data/split_maps.train}
+    params: {epochs: "${wen_epochs}", batch: "${wen_batch}", seed: "${seed}"}
+  eval:
+    type: eval.wrinkles
+    in: {vae: vae.model, wen: wen.model, maps: data/split_maps.test, frames: data/split.test}
+
+  # --- predicted against true wrinkles on a few test frames ----------------
+  example_frames:
+    type: seq.slice
+    in: {frames: data/split.test}
+    params: {step: 10}
+  example_predictions:
+    type: seq.slice
+    in: {frames: eval.wen_maps}
+    params: {step: 10}
+  example_truth:
+    type: seq.slice
+    in: {frames: data/split_maps.test}
+    params: {step: 10}
+  example_errors:
+    type: seq.slice
+    in: {frames: eval.wen_errors}
+    params: {step: 10}
+  example_coarse:
+    type: capture.frame_mesh
+    foreach: frame
+    in: {frame: example_frames.frames, topology: data/ingest.topology}
+    params: {which: coarse}
+  example_true:
+    type: capture.frame_mesh
+    foreach: frame
+    in: {frame: example_frames.frames, topology: data/ingest.topology}
+    params: {which: detailed}
+  example_predicted_coarse:
+    type: tensor.to_mesh
+    foreach: [mesh, map]
+    in: {mesh: example_coarse.mesh, map: example_predictions.frames}
+  example_predicted:
+    type: mesh.displace
+    foreach: mesh
+    in: {mesh: example_predicted_coarse.mesh}
+  true_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: example_true.mesh}
+    params: {width: 280, height: 350}
+  predicted_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: example_predicted.mesh}
+    params: {width: 280, height: 350}
+  true_row: {type: image.row, in: {images: true_renders.image}}
+  predicted_row: {type: image.row, in: {images: predicted_renders.image}}
+
+  # --- Fig. 13: plausible variations of one test face ------------------------
+  sample_frame:
+    type: seq.item
+    in: {frames: data/split.test}
+    params: {index: 5}
+  samples:
+    type: wen.sample
+    in: {vae: vae.model, wen: wen.model, frame: sample_frame.item}
+    params: {count: 5, sigma: 0.3, seed: "${seed}"}
+  sample_coarse:
+    type: capture.frame_mesh
+    in: {frame: sample_frame.item, topology: data/ingest.topology}
+    params: {which: coarse}
+  sample_meshes:
+    type: tensor.to_mesh
+    foreach: map
+    in: {mesh: sample_coarse.mesh, map: samples.maps}
+  sample_detailed:
+    type: mesh.displace
+    foreach: mesh
+    in: {mesh: sample_meshes.mesh}
+  sample_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: sample_detailed.mesh}
+    params: {width: 280, height: 350}
+  sample_row: {type: image.row, in: {images: sample_renders.image}}
+
+  # --- Fig. 18: two identities x two expressions, interpolated in latent space
+  interpolation:
+    type: wen.interpolate
+    in: {vae: vae.model, wen: wen.model, frames: data/split.train}
+    # training frames of the first and the last subject; expressions of two frames a second apart
+    params: {identity_frames: [0, -1], expression_frames: [3, 13], grid: 4}
+  interpolation_meshes:
+    type: tensor.to_mesh
+    foreach: map
+    in: {mesh: sample_coarse.mesh, map: interpolation.maps}
+  interpolation_detailed:
+    type: mesh.displace
+    foreach: mesh
+    in: {mesh: interpolation_meshes.mesh}
+  interpolation_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: interpolation_detailed.mesh}
+    params: {width: 200, height: 250}
+  interpolation_grid: {type: image.row, in: {images: interpolation_renders.image}, params: {columns: 4}}

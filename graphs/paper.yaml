@@ -1,0 +1,45 @@
+# The paper's full settings (section 5.1): 1024 x 1024 wrinkle maps, VAE 50
+# epochs at batch 6 (Adam 1e-4), WEN 75 epochs at batch 12 (Adam 1e-3), a
+# 128-d latent, 50 identity and 25 expression components. On a 2-core CPU
+# this takes days; it is here for machines with the time.
+#
+#   furrow run graphs/paper.yaml --out P --jobs 16
+vars:
+  face: procedural
+  ict_folder: ../../../shared/data/ict-facekit-face   # relative to graphs/lib
+  subjects: 50              # the paper: 50 individuals
+  seconds: 60
+  model_subjects: 150       # FaceWarehouse: 150 subjects
+  map_size: 1024
+  loss: edge
+  seed: 1
+
+include:
+  learn:
+    file: lib/learn.yaml
+    vars:
+      face: "${face}"
+      ict_folder: "${ict_folder}"
+      subjects: "${subjects}"
+      seconds: "${seconds}"
+      model_subjects: "${model_subjects}"
+      map_size: "${map_size}"
+      loss: "${loss}"
+      vae_epochs: 50
+      vae_batch: 6
+      vae_learning_rate: 1e-4
+      vae_dropout: 0.2
+      kl_weight: 1
+      wen_epochs: 75
+      wen_batch: 12
+      seed: "${seed}"
+
+outputs:
+  vae_error: {from: learn/eval.vae_metrics, metrics_prefix: vae_}
+  wen_error: {from: learn/eval.wen_metrics, metrics_prefix: wen_}
+  table1: learn/eval.table
+  vae_model: learn/vae.model
+  wen_model: learn/wen.model
+  error_maps: learn/example_errors.frames
+  renders_true: learn/true_row.image
+  renders_predicted: learn/predicted_row.image

@@ -1,0 +1,54 @@
+# The learning pipeline of the paper (section 5) on the embedded default data:
+# dataset (graphs/dataset.yaml) -> VAE -> WEN -> Table 1 on the test split,
+# with pictures. Defaults finish in about 15 minutes on 2 cores.
+#
+#   furrow run graphs/train.yaml --out T
+#   furrow run graphs/train.yaml --out T --set loss=l1 map_size=256
+#
+# graphs/paper.yaml has the paper's full settings; graphs/ablation-loss.yaml
+# sweeps the loss (Table 1).
+vars:
+  face: procedural          # procedural | ict
+  ict_folder: ../../../shared/data/ict-facekit-face   # relative to graphs/lib
+  subjects: 6               # captured subjects, 8 s each at 30 fps -> 10 fps
+  seconds: 8
+  model_subjects: 40        # identities in the bilinear model's data tensor
+  map_size: 128             # wrinkle maps are map_size x map_size
+  loss: edge                # edge (Eq. 8) | l1 (Eq. 7)
+  vae_epochs: 30
+  wen_epochs: 60
+  seed: 1
+
+include:
+  learn:
+    file: lib/learn.yaml
+    vars:
+      face: "${face}"
+      ict_folder: "${ict_folder}"
+      subjects: "${subjects}"
+      seconds: "${seconds}"
+      model_subjects: "${model_subjects}"
+      map_size: "${map_size}"
+      loss: "${loss}"
+      vae_epochs: "${vae_epochs}"
+      wen_epochs: "${wen_epochs}"
+      seed: "${seed}"
+
+outputs:
+  data_metrics: {from: learn/data/split.metrics}
+  vae_training: {from: learn/vae.metrics}
+  wen_training: {from: learn/wen.metrics}
+  vae_error: {from: learn/eval.vae_metrics, metrics_prefix: vae_}
+  wen_error: {from: learn/eval.wen_metrics, metrics_prefix: wen_}
+  baseline_error: {from: learn/eval.baseline_metrics, metrics_prefix: zero_map_}
+  table1: learn/eval.table
+  vae_model: learn/vae.model
+  wen_model: learn/wen.model
+  error_maps: learn/example_errors.frames
+  predicted_maps: learn/example_predictions.frames
+  true_maps: learn/example_truth.frames
+  renders_true: learn/true_row.image
+  renders_predicted: learn/predicted_row.image
+  renders_samples: learn/sample_row.image
+  renders_interpolation: learn/interpolation_grid.image
+  interpolation_maps: learn/interpolation.maps

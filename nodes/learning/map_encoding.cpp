@@ -1,0 +1,35 @@
+#include "nodes/learning/map_encoding.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace furrow {
+
+double MapEncoding::encode(double v) const {
+  if (kind == "asinh") return std::asinh(v / knee) / std::asinh(range / knee);
+  return v / range;
+}
+
+double MapEncoding::decode(double u) const {
+  if (kind == "asinh") return knee * std::sinh(u * std::asinh(range / knee));
+  return u * range;
+}
+
+MapEncoding fit_map_encoding(const MapSet& m, const std::string& kind, double range, double knee) {
+  if (kind != "linear" && kind != "asinh") throw std::invalid_argument("map encoding '" + kind + "' is neither 'linear' nor 'asinh'");
+  double largest = 0, sq = 0;
+  size_t n = 0;
+  for (size_t i = 0; i < m.values.size(); ++i)
+    if (m.masks.empty() || m.masks[i]) {
+      const double v = std::abs(double(m.values[i]));
+      largest = std::max(largest, v), sq += v * v, ++n;
+    }
+  MapEncoding e;
+  e.kind = kind;
+  e.range = range > 0 ? range : largest > 0 ? largest : 1.0;
+  const double rms = n ? std::sqrt(sq / double(n)) : 0.0;
+  e.knee = knee > 0 ? knee : rms > 0 ? rms : e.range;
+  return e;
+}
+
+}  // namespace furrow
