@@ -3,6 +3,7 @@
 // second, with the default architectures, on this machine's threads.
 //
 //   furrow-bench-learning [threads]
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -29,23 +30,29 @@ MapSet random_maps(int count, int size) {
   return s;
 }
 
-// Throughput of the last of `epochs` epochs (the first warms caches up).
-double last_epoch_rate(const std::vector<EpochStats>& h) { return h.back().samples_per_second; }
+// The best epoch after the first (which warms caches and allocators up):
+// the machine's capacity, less exposed to other load than a mean.
+double last_epoch_rate(const std::vector<EpochStats>& h) {
+  double best = 0;
+  for (size_t i = 1; i < h.size(); ++i) best = std::max(best, h[i].samples_per_second);
+  return best;
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   const int threads = argc > 1 ? std::atoi(argv[1]) : int(std::max(1u, std::thread::hardware_concurrency()));
   std::printf("learning benchmarks, %d libtorch thread(s)\n", threads);
-  for (int size : {128, 256}) {
+  for (int size : {128, 256}) for (const char* loss : {"edge", "l1"}) {
     VaeTrainOptions o;
+    o.loss = loss;
     o.arch.size = size;
-    o.epochs = 2;
+    o.epochs = 4;
     o.batch = 6;
     o.threads = threads;
     const TrainedVae v = train_vae(random_maps(size == 128 ? 60 : 24, size), o);
-    std::printf("VAE %4d² batch 6 (base %d, max %d channels, latent %d): %7.1f maps/s\n", size, o.arch.base_channels,
-                o.arch.max_channels, o.arch.latent, last_epoch_rate(v.history));
+    std::printf("VAE %4d² batch 6, %-4s loss (base %d, max %d channels, latent %d): %7.1f maps/s\n", size, loss,
+                o.arch.base_channels, o.arch.max_channels, o.arch.latent, last_epoch_rate(v.history));
   }
   {
     std::mt19937_64 rng(2);
