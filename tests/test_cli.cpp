@@ -153,7 +153,15 @@ outputs:
           (char*)nullptr);
     _exit(98);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+  // Interrupt once some frames are stored (not after a fixed time: start-up
+  // of the binary, which loads libtorch, varies with the machine's load).
+  auto stored = [&] {
+    size_t n = 0;
+    std::error_code ec;
+    for (auto& e : fs::recursive_directory_iterator(d.path / "c" / "objects", ec)) n += e.path().extension() == ".frc";
+    return n;
+  };
+  for (int i = 0; i < 600 && stored() < 12; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   auto t0 = std::chrono::steady_clock::now();
   kill(pid, SIGINT);
   int status = 0;
