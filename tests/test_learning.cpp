@@ -4,8 +4,10 @@
 // WEN, and Table 1's statistics.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <random>
+#include <thread>
 
 #include "graph/registry.h"
 #include "nodes/learning/evaluation.h"
@@ -151,6 +153,23 @@ TEST(Vae, TrainingLowersTheLossAndIsDeterministic) {
   const std::vector<float> back = vae_decode(a, z);
   ASSERT_EQ(back.size(), maps.values.size());
   for (float v : back) ASSERT_LE(std::abs(v), a.encoding.range * 1.0001);  // tanh's ±1, decoded
+}
+
+TEST(Vae, ATrainingIsDeterministicWhileOtherThreadsBuildNetworks) {
+  // Inference elsewhere (another node's encode) builds networks, which draws
+  // from libtorch's process-wide generator; a training's draws must not move.
+  const MapSet maps = stripe_maps(10, 16, 4);
+  VaeTrainOptions o = tiny_vae(16);
+  o.arch.dropout = 0.2;  // dropout masks are drawn every batch
+  const TrainedVae alone = train_vae(maps, o);
+  std::atomic<bool> stop{false};
+  std::thread other([&] {
+    while (!stop) vae_encode(alone, maps);
+  });
+  const TrainedVae busy = train_vae(maps, o);
+  stop = true;
+  other.join();
+  EXPECT_EQ(busy.state, alone.state);
 }
 
 TEST(Vae, AnInterruptedTrainingResumesToTheSameWeights) {

@@ -1,6 +1,5 @@
 #include "nodes/learning/torch_state.h"
 
-#include <ATen/CPUGeneratorImpl.h>
 #include <fmt/format.h>
 
 #include <cmath>
@@ -36,6 +35,7 @@ std::vector<std::pair<std::string, torch::Tensor>> tensors_of(torch::nn::Module&
 }
 
 std::mutex training_mutex;
+std::mutex construction_mutex;
 
 }  // namespace
 
@@ -89,6 +89,16 @@ void load_state(torch::nn::Module& module, const std::string& bytes) {
 
 std::unique_lock<std::mutex> lock_training() { return std::unique_lock<std::mutex>(training_mutex); }
 
+std::unique_lock<std::mutex> lock_network_construction() { return std::unique_lock<std::mutex>(construction_mutex); }
+
+at::Generator training_generator(uint64_t seed) { return at::detail::createCPUGenerator(seed); }
+
+torch::Tensor SeededDropoutImpl::forward(const torch::Tensor& x) {
+  if (!is_training() || p_ <= 0) return x;
+  const auto keep = torch::empty_like(x).bernoulli_(1 - p_, generator_);
+  return x * keep / (1 - p_);
+}
+
 TorchThreads::TorchThreads(int threads) : previous_(torch::get_num_threads()) { torch::set_num_threads(std::max(1, threads)); }
 TorchThreads::~TorchThreads() { torch::set_num_threads(previous_); }
 
@@ -106,17 +116,17 @@ std::string tensor_bytes(const torch::Tensor& t) {
 }  // namespace
 
 void save_checkpoint(const std::filesystem::path& dir, const std::string& name, torch::nn::Module& model,
-                     torch::optim::Optimizer& optimizer, const Checkpoint& c) {
+                     torch::optim::Optimizer& optimizer, at::Generator& rng, const Checkpoint& c) {
   torch::serialize::OutputArchive ar;
   ar.write("epoch", torch::tensor(int64_t(c.epoch)));
   ar.write("model_state", bytes_tensor(save_state(model)));
   torch::serialize::OutputArchive opt;
   optimizer.save(opt);
   ar.write("optimizer", opt);
-  ar.write("torch_rng", at::detail::getDefaultCPUGenerator().get_state());
-  std::ostringstream rng;
-  rng << c.shuffle;
-  ar.write("shuffle_rng", bytes_tensor(rng.str()));
+  ar.write("torch_rng", rng.get_state());
+  std::ostringstream shuffle;
+  shuffle << c.shuffle;
+  ar.write("shuffle_rng", bytes_tensor(shuffle.str()));
   auto h = torch::zeros({int64_t(c.history.size()), 6}, torch::kDouble);
   for (size_t i = 0; i < c.history.size(); ++i) {
     const auto& e = c.history[i];
@@ -131,7 +141,7 @@ void save_checkpoint(const std::filesystem::path& dir, const std::string& name, 
 }
 
 bool load_checkpoint(const std::filesystem::path& dir, const std::string& name, torch::nn::Module& model,
-                     torch::optim::Optimizer& optimizer, Checkpoint& c) {
+                     torch::optim::Optimizer& optimizer, at::Generator& rng, Checkpoint& c) {
   const auto file = checkpoint_file(dir, name);
   if (dir.empty() || !std::filesystem::exists(file)) return false;
   torch::serialize::InputArchive ar;
@@ -150,11 +160,10 @@ bool load_checkpoint(const std::filesystem::path& dir, const std::string& name, 
   ar.read("optimizer", opt);
   optimizer.load(opt);
   t = read("torch_rng");
-  at::Generator gen = at::detail::getDefaultCPUGenerator();  // a handle on the shared generator
-  gen.set_state(t);
+  rng.set_state(t);
   t = read("shuffle_rng");
-  std::istringstream rng(tensor_bytes(t));
-  rng >> c.shuffle;
+  std::istringstream shuffle(tensor_bytes(t));
+  shuffle >> c.shuffle;
   t = read("history");
   c.history.clear();
   for (int64_t i = 0; i < t.size(0); ++i) {

@@ -1,6 +1,7 @@
 #pragma once
 // libtorch plumbing shared by the learning stages (internal: only the
 // learning library's .cpp files include it).
+#include <ATen/CPUGeneratorImpl.h>
 #include <torch/torch.h>
 
 #include <filesystem>
@@ -27,6 +28,29 @@ void load_state(torch::nn::Module& module, const std::string& bytes);
 // thread count however many nodes run in parallel.
 std::unique_lock<std::mutex> lock_training();
 
+// libtorch draws initial weights from its process-wide generator. Networks
+// are built under this lock (a training seeds that generator first), so a
+// network built by another node at the same time cannot shift a training's
+// draws. Everything random after construction (dropout masks, the VAE's
+// noise) comes from the training's own generator (see SeededDropout).
+std::unique_lock<std::mutex> lock_network_construction();
+
+// A generator of a training's own, seeded.
+at::Generator training_generator(uint64_t seed);
+
+// Dropout drawing its masks from a given generator (nn::Dropout uses the
+// process-wide one, which other nodes may draw from concurrently).
+class SeededDropoutImpl : public torch::nn::Module {
+ public:
+  SeededDropoutImpl(double p, at::Generator generator) : p_(p), generator_(std::move(generator)) {}
+  torch::Tensor forward(const torch::Tensor& x);
+
+ private:
+  double p_;
+  at::Generator generator_;
+};
+TORCH_MODULE(SeededDropout);
+
 // Sets libtorch's intra-op thread count for a scope, then restores it.
 class TorchThreads {
  public:
@@ -46,13 +70,13 @@ struct Checkpoint {
   std::mt19937_64 shuffle;
 };
 
-// Writes model, optimizer, libtorch's generator state and `c` to
+// Writes model, optimizer, the training generator's state and `c` to
 // dir/<name>.ckpt through a temporary file and a rename.
 void save_checkpoint(const std::filesystem::path& dir, const std::string& name, torch::nn::Module& model,
-                     torch::optim::Optimizer& optimizer, const Checkpoint& c);
+                     torch::optim::Optimizer& optimizer, at::Generator& rng, const Checkpoint& c);
 // Restores them when dir/<name>.ckpt exists; false when there is none.
 bool load_checkpoint(const std::filesystem::path& dir, const std::string& name, torch::nn::Module& model,
-                     torch::optim::Optimizer& optimizer, Checkpoint& c);
+                     torch::optim::Optimizer& optimizer, at::Generator& rng, Checkpoint& c);
 
 // Throws TrainingError when `loss` is NaN, infinite or above `limit`.
 void check_loss(double loss, double limit, int epoch, int batch, const std::filesystem::path& checkpoint_dir, int kept_epoch);

@@ -6,7 +6,7 @@
 
 namespace furrow {
 
-void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim::Optimizer& optimizer, Checkpoint& c,
+void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim::Optimizer& optimizer, at::Generator& rng, Checkpoint& c,
                 const TrainingHooks& hooks, const std::function<BatchLoss(const torch::Tensor& indices, double progress)>& loss_of) {
   const int64_t n = o.samples;
   const int batches = int((n + o.batch - 1) / o.batch);
@@ -41,7 +41,7 @@ void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim:
     e.samples_per_second = e.seconds > 0 ? samples / e.seconds : 0;
     c.history.push_back(e);
     c.epoch = epoch;
-    if (!hooks.checkpoint_dir.empty()) save_checkpoint(hooks.checkpoint_dir, o.checkpoint_name, net, optimizer, c);
+    if (!hooks.checkpoint_dir.empty()) save_checkpoint(hooks.checkpoint_dir, o.checkpoint_name, net, optimizer, rng, c);
     if (hooks.on_epoch) hooks.on_epoch(e);
   }
 }

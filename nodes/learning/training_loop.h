@@ -28,7 +28,7 @@ struct EpochLoopOptions {
 // cannot train on it), calls `loss_of(indices, progress)` (progress: epochs
 // done so far, fractional, e.g. 2.5 halfway through the third) and steps the optimizer;
 // after each epoch appends to c.history, writes the checkpoint and reports.
-void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim::Optimizer& optimizer, Checkpoint& c,
+void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim::Optimizer& optimizer, at::Generator& rng, Checkpoint& c,
                 const TrainingHooks& hooks, const std::function<BatchLoss(const torch::Tensor& indices, double progress)>& loss_of);
 
 }  // namespace furrow

@@ -13,7 +13,11 @@ namespace {
 constexpr int64_t kChunk = 16;  // maps per forward pass: bounds memory at 1024²
 
 VaeNet restore(const TrainedVae& vae) {
-  VaeNet net(vae.arch);
+  VaeNet net{nullptr};
+  {
+    auto building = lock_network_construction();  // initial weights are drawn, then overwritten
+    net = VaeNet(vae.arch);
+  }
   load_state(*net, vae.state);
   net->eval();
   return net;

@@ -6,14 +6,14 @@ namespace nn = torch::nn;
 
 namespace {
 // BN, LeakyReLU(0.2), dropout: what follows every layer but the last (Fig. 3).
-void add_post(nn::Sequential& s, int channels, double dropout) {
+void add_post(nn::Sequential& s, int channels, double dropout, const at::Generator& rng) {
   s->push_back(nn::BatchNorm2d(channels));
   s->push_back(nn::LeakyReLU(nn::LeakyReLUOptions().negative_slope(0.2)));
-  if (dropout > 0) s->push_back(nn::Dropout(dropout));
+  if (dropout > 0) s->push_back(SeededDropout(dropout, rng));
 }
 }  // namespace
 
-VaeNetImpl::VaeNetImpl(const VaeArchitecture& a) : arch_(a) {
+VaeNetImpl::VaeNetImpl(const VaeArchitecture& a, at::Generator rng) : arch_(a), rng_(std::move(rng)) {
   check_architecture(a);
   const int depth = a.depth();
   encoder_ = nn::Sequential();
@@ -22,7 +22,7 @@ VaeNetImpl::VaeNetImpl(const VaeArchitecture& a) : arch_(a) {
     const int out = a.channels(l);
     // kernel 5, stride 2, padding 2: exactly halves an even size
     encoder_->push_back(nn::Conv2d(nn::Conv2dOptions(in, out, 5).stride(2).padding(2)));
-    add_post(encoder_, out, a.dropout);
+    add_post(encoder_, out, a.dropout, rng_);
     in = out;
   }
   bottleneck_channels_ = in;
@@ -32,7 +32,7 @@ VaeNetImpl::VaeNetImpl(const VaeArchitecture& a) : arch_(a) {
   from_latent_ = nn::Linear(a.latent, flat);
 
   decoder_ = nn::Sequential();
-  add_post(decoder_, in, a.dropout);  // after from_latent_
+  add_post(decoder_, in, a.dropout, rng_);  // after from_latent_
   for (int l = depth - 1; l >= 0; --l) {
     const int out = l == 0 ? 1 : a.channels(l - 1);
     if (a.decoder == "transpose") {
@@ -43,7 +43,7 @@ VaeNetImpl::VaeNetImpl(const VaeArchitecture& a) : arch_(a) {
       decoder_->push_back(nn::Conv2d(nn::Conv2dOptions(in, out, 5).stride(1).padding(2)));
     }
     if (l == 0) decoder_->push_back(nn::Tanh());
-    else add_post(decoder_, out, a.dropout);
+    else add_post(decoder_, out, a.dropout, rng_);
     in = out;
   }
   register_module("encoder", encoder_);
@@ -68,7 +68,7 @@ torch::Tensor VaeNetImpl::decode(const torch::Tensor& z) {
 VaeOutput VaeNetImpl::forward(const torch::Tensor& x) {
   auto [mu, logvar] = encode(x);
   torch::Tensor z = mu;
-  if (is_training()) z = mu + torch::exp(0.5 * logvar) * torch::randn_like(mu);
+  if (is_training()) z = mu + torch::exp(0.5 * logvar) * torch::randn(mu.sizes(), rng_, mu.options());
   return {decode(z), mu, logvar};
 }
 

@@ -3,6 +3,7 @@
 // library: only its .cpp files include this (torch costs ~30 s per TU).
 #include <torch/torch.h>
 
+#include "nodes/learning/torch_state.h"
 #include "nodes/learning/vae_options.h"
 
 namespace furrow {
@@ -13,7 +14,9 @@ struct VaeOutput {
 
 class VaeNetImpl : public torch::nn::Module {
  public:
-  explicit VaeNetImpl(const VaeArchitecture& a);
+  // `rng` draws dropout masks and the reparameterisation's noise while
+  // training (undefined: libtorch's process-wide generator).
+  explicit VaeNetImpl(const VaeArchitecture& a, at::Generator rng = {});
   // x: N×1×S×S in tanh's range. Returns (mu, logvar), each N×latent.
   std::pair<torch::Tensor, torch::Tensor> encode(const torch::Tensor& x);
   // z: N×latent -> N×1×S×S in (-1, 1).
@@ -24,6 +27,7 @@ class VaeNetImpl : public torch::nn::Module {
 
  private:
   VaeArchitecture arch_;
+  at::Generator rng_;
   torch::nn::Sequential encoder_{nullptr}, decoder_{nullptr};
   torch::nn::Linear to_mu_{nullptr}, to_logvar_{nullptr}, from_latent_{nullptr};
   int bottleneck_channels_ = 0;

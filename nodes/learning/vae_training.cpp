@@ -33,13 +33,18 @@ TrainedVae train_vae(const MapSet& train, const VaeTrainOptions& o, const Traini
   check_inputs(train, o);
   auto lock = lock_training();
   TorchThreads threads(o.threads);
-  torch::manual_seed(o.seed);
-  VaeNet net(o.arch);
+  at::Generator rng = training_generator(o.seed);
+  VaeNet net{nullptr};
+  {
+    auto building = lock_network_construction();
+    torch::manual_seed(o.seed);
+    net = VaeNet(o.arch, rng);
+  }
   torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(o.learning_rate));
 
   Checkpoint c;
   c.shuffle.seed(o.seed);
-  load_checkpoint(hooks.checkpoint_dir, "vae", *net, opt, c);
+  load_checkpoint(hooks.checkpoint_dir, "vae", *net, opt, rng, c);
   const torch::Tensor mask = masks_tensor(train);
   const MapEncoding encoding = fit_map_encoding(train, o.map_encoding, o.map_range, o.map_knee);
   const torch::Tensor x = maps_tensor(train, encoding) * mask;
@@ -47,7 +52,7 @@ TrainedVae train_vae(const MapSet& train, const VaeTrainOptions& o, const Traini
   EpochLoopOptions loop;
   loop.samples = int64_t(train.count());
   loop.batch = o.batch, loop.epochs = o.epochs, loop.max_loss = o.max_loss, loop.checkpoint_name = "vae";
-  run_epochs(loop, *net, opt, c, hooks, [&](const torch::Tensor& idx, double progress) {
+  run_epochs(loop, *net, opt, rng, c, hooks, [&](const torch::Tensor& idx, double progress) {
     const auto xb = x.index_select(0, idx), mb = mask.index_select(0, idx);
     const VaeOutput out = net->forward(xb);
     const auto recon = o.loss == "edge" ? edge_aware_l1(out.reconstruction, xb, mb, o.alpha) : masked_l1(out.reconstruction, xb, mb);

@@ -16,7 +16,7 @@ namespace {
 
 class WenNetImpl : public nn::Module {
  public:
-  explicit WenNetImpl(const WenArchitecture& a) {
+  explicit WenNetImpl(const WenArchitecture& a, at::Generator rng = {}) {
     if (a.inputs < 1 || a.latent < 1 || a.hidden < 1 || a.layers < 1) throw std::invalid_argument("WEN: sizes must be positive");
     if (a.dropout < 0 || a.dropout >= 1) throw std::invalid_argument("WEN dropout must be in [0, 1)");
     body_ = nn::Sequential();
@@ -25,7 +25,7 @@ class WenNetImpl : public nn::Module {
       body_->push_back(nn::Linear(in, a.hidden));
       body_->push_back(nn::BatchNorm1d(a.hidden));
       body_->push_back(nn::LeakyReLU(nn::LeakyReLUOptions().negative_slope(0.2)));
-      if (a.dropout > 0) body_->push_back(nn::Dropout(a.dropout));
+      if (a.dropout > 0) body_->push_back(SeededDropout(a.dropout, rng));
       in = a.hidden;
     }
     body_->push_back(nn::Linear(in, a.latent));  // to the latent space, no activation
@@ -74,17 +74,22 @@ TrainedWen train_wen(const Eigen::MatrixXf& features, const Eigen::MatrixXf& lat
 
   auto lock = lock_training();
   TorchThreads threads(o.threads);
-  torch::manual_seed(o.seed);
-  WenNet net(r.arch);
+  at::Generator rng = training_generator(o.seed);
+  WenNet net{nullptr};
+  {
+    auto building = lock_network_construction();
+    torch::manual_seed(o.seed);
+    net = WenNet(r.arch, rng);
+  }
   torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(o.learning_rate));
   Checkpoint c;
   c.shuffle.seed(o.seed);
-  load_checkpoint(hooks.checkpoint_dir, "wen", *net, opt, c);
+  load_checkpoint(hooks.checkpoint_dir, "wen", *net, opt, rng, c);
   const torch::Tensor x = standardised(r, features), y = rows_tensor(latents);
   EpochLoopOptions loop;
   loop.samples = x.size(0);
   loop.batch = o.batch, loop.epochs = o.epochs, loop.max_loss = o.max_loss, loop.checkpoint_name = "wen";
-  run_epochs(loop, *net, opt, c, hooks, [&](const torch::Tensor& idx, double) {
+  run_epochs(loop, *net, opt, rng, c, hooks, [&](const torch::Tensor& idx, double) {
     // Eq. 10: the L2 distance between the latent and its prediction, batch mean.
     const auto loss = (net->forward(x.index_select(0, idx)) - y.index_select(0, idx)).norm(2, {1}).mean();
     return BatchLoss{loss, loss.item<double>(), 0.0};
@@ -98,7 +103,11 @@ Eigen::MatrixXf wen_predict(const TrainedWen& wen, const Eigen::MatrixXf& featur
   if (features.cols() != wen.arch.inputs)
     throw std::invalid_argument(fmt::format("WEN: feature vectors have {} values, the network takes {}", features.cols(), wen.arch.inputs));
   torch::NoGradGuard no_grad;
-  WenNet net(wen.arch);
+  WenNet net{nullptr};
+  {
+    auto building = lock_network_construction();  // initial weights are drawn, then overwritten
+    net = WenNet(wen.arch);
+  }
   load_state(*net, wen.state);
   net->eval();
   return to_eigen(net->forward(standardised(wen, features)));
