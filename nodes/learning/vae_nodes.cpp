@@ -12,7 +12,7 @@ namespace furrow {
 class TrainVaeNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("vae.train", "1",
+    return NodeSpec("vae.train", "2",
                     "Trains the wrinkle VAE (paper section 5.1, Fig. 3; Eq. 4-9) on wrinkle maps. Encoder: strided "
                     "Conv2d(k5, s2, padding 2) layers from the map size down to 4×4, channels doubling from "
                     "base_channels to max_channels, each with batch norm, LeakyReLU(0.2) and dropout; linear layers to "
