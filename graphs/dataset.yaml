@@ -16,6 +16,8 @@ vars:
   seconds: 4                # per subject, at 30 fps
   model_subjects: 40        # identities in the bilinear model's data tensor
   map_size: 256             # wrinkle maps are map_size x map_size
+  keyframe_interval: 0.8    # seconds per expression of the capture script
+  split_block: 10           # frames per train/test block
   fit_markers: landmarks    # landmarks (Eq. 12-13 on the 68 markers) | all (every vertex)
   seed: 1
 
@@ -33,7 +35,7 @@ nodes:
   capture:
     type: capture.synthesize
     in: {model: source/model.model, identities: captured_subjects.identities}
-    params: {seconds: "${seconds}", fps: 30, seed: "${seed}"}
+    params: {seconds: "${seconds}", fps: 30, keyframe_interval: "${keyframe_interval}", seed: "${seed}"}
   ingest:
     type: capture.ingest
     in: {captures: capture.captures}
@@ -71,11 +73,11 @@ nodes:
   split:
     type: seq.split
     in: {frames: fit.frame}
-    params: {test_fraction: 0.25, block: 10, seed: "${seed}"}
+    params: {test_fraction: 0.25, block: "${split_block}", seed: "${seed}"}
   split_maps:
     type: seq.split
     in: {frames: maps.map}
-    params: {test_fraction: 0.25, block: 10, seed: "${seed}"}
+    params: {test_fraction: 0.25, block: "${split_block}", seed: "${seed}"}
 
   # --- pictures -------------------------------------------------------------
   examples:

@@ -30,6 +30,7 @@ include:
       vae_learning_rate: 1e-4
       vae_dropout: 0.2
       kl_weight: 1
+      kl_warmup: 0
       wen_epochs: 75
       wen_batch: 12
       seed: "${seed}"

@@ -174,6 +174,54 @@ TEST(Wrinkles, FamiliarExpressionWrinklesAppearWhereSkinCompresses) {
   EXPECT_GT(region_rms(smile, -6.0, -2.5, 4.0), 5 * region_rms(smile, 5.0, 8.5, 4.0));  // around the mouth, not the forehead
 }
 
+// Real skin folds in the same places each time; a learned model relies on it.
+// Crests must not slide as an expression grows or another one joins in.
+TEST(Wrinkles, CrestsStayInPlaceAcrossIntensityAndCombination) {
+  const FaceModel m = make_procedural_face();
+  const Eigen::VectorXd w_id = Eigen::VectorXd::Zero(m.n_identity_modes());
+  const Eigen::VectorXd p0 = identity_face(m, w_id);
+  WrinkleParams prm;
+  prm.fine_detail = 0;
+  auto wrinkles = [&](std::vector<std::string> specs) {
+    return strain_wrinkles(m.neutral, p0, expression_face(m, w_id, expression_weights(m, specs)), prm);
+  };
+  // Correlation over where the reference has furrows (the other's extra furrows elsewhere do not count).
+  auto crest_correlation = [](const Eigen::VectorXd& ref, const Eigen::VectorXd& other) {
+    const Eigen::ArrayXd w = (ref.array().abs() > 0.005).cast<double>();
+    return (ref.array() * other.array() * w).sum() /
+           std::sqrt((ref.array().square() * w).sum() * (other.array().square() * w).sum());
+  };
+  const std::vector<std::string> raise = {"browInnerUp_L", "browInnerUp_R", "browOuterUp_L", "browOuterUp_R"};
+  const Eigen::VectorXd full = wrinkles(raise);
+  EXPECT_GT(crest_correlation(full, wrinkles({"browInnerUp_L=0.6", "browInnerUp_R=0.6", "browOuterUp_L=0.6", "browOuterUp_R=0.6"})), 0.95);
+  std::vector<std::string> with_smile = raise;
+  with_smile.insert(with_smile.end(), {"mouthSmile_L", "mouthSmile_R"});
+  EXPECT_GT(crest_correlation(full, wrinkles(with_smile)), 0.95);
+  const Eigen::VectorXd frown = wrinkles({"browDown_L", "browDown_R"});
+  EXPECT_GT(crest_correlation(frown, wrinkles({"browDown_L=0.6", "browDown_R=0.6"})), 0.9);
+  // Independent check that the measure can fail: frown and raise crest elsewhere.
+  EXPECT_LT(std::abs(crest_correlation(full, frown)), 0.5);
+}
+
+// The session protocol: every subject performs every expression of the pool.
+TEST(Capture, SessionProtocolPerformsEveryExpression) {
+  const FaceModel m = make_procedural_face();
+  SyntheticCaptureOptions o;
+  o.seconds = 0.8 * (m.n_expressions() + 1), o.fps = 10, o.keyframe_interval = 0.8, o.max_active = 1;
+  for (uint64_t subject : {1, 2}) {
+    const Eigen::MatrixXd w = expression_trajectory(m, o, subject);
+    // Keyframe k sits at frame 8k; each expression peaks alone at one of them.
+    for (int e = 0; e < m.n_expressions(); ++e) EXPECT_GE(w.col(e).maxCoeff(), 0.5 * o.max_weight) << m.expression_names[size_t(e)];
+  }
+  o.protocol = "random";
+  const Eigen::MatrixXd r = expression_trajectory(m, o, 1);
+  int unseen = 0;
+  for (int e = 0; e < m.n_expressions(); ++e) unseen += r.col(e).maxCoeff() < 0.5 * o.max_weight;
+  EXPECT_GT(unseen, 0);  // what the session protocol is for
+  o.protocol = "improvised";
+  EXPECT_THROW(expression_trajectory(m, o, 1), std::invalid_argument);
+}
+
 TEST(Bilinear, ReconstructionErrorFallsWithComponentsAndVanishesAtFullRank) {
   std::mt19937_64 rng(5);
   std::normal_distribution<double> n01(0, 1);

@@ -7,23 +7,26 @@ vars:
   face: procedural
   ict_folder: ../../../shared/data/ict-facekit-face   # relative to graphs/lib, where it is used
   subjects: 6
-  seconds: 8
+  seconds: 24            # per subject: every expression of the script twice
+  keyframe_interval: 0.4
+  split_block: 5         # test blocks of 0.5 s: another performance of the same expression trains
   model_subjects: 40
   map_size: 128
   seed: 1
   loss: edge             # edge (Eq. 8) | l1 (Eq. 7)
-  vae_epochs: 30
+  vae_epochs: 12
   vae_batch: 6
   vae_channels: 16
   # A CPU budget is ~2,000 VAE steps where the paper had ~200,000. Measured on
-  # the default data (128², 20 epochs): with the paper's lr 1e-4, dropout 0.2
-  # and KL weight 1 the posterior collapses onto the prior and the VAE does no
-  # better than a map of zeros (7.1e-4 vs 7.4e-4 cm mean error); with lr 1e-3,
-  # no dropout and KL weight 0.01 it reaches 2.9e-4 cm. graphs/paper.yaml sets
-  # the paper's values.
+  # the default data (128², 12 epochs): with the paper's lr 1e-4, dropout 0.2
+  # and KL weight 1 the posterior collapses onto the prior and the VAE
+  # returns the mean map; so does KL weight 0.01 once the fine detail is as
+  # small as real skin's. lr 1e-3, no dropout, KL weight 1e-4 ramped in over
+  # 4 epochs keep the latent in use. graphs/paper.yaml sets the paper's values.
   vae_learning_rate: 1e-3
   vae_dropout: 0
-  kl_weight: 0.01
+  kl_weight: 1e-4
+  kl_warmup: 4
   wen_epochs: 60
   wen_batch: 12
 
@@ -35,6 +38,8 @@ include:
       ict_folder: "${ict_folder}"
       subjects: "${subjects}"
       seconds: "${seconds}"
+      keyframe_interval: "${keyframe_interval}"
+      split_block: "${split_block}"
       model_subjects: "${model_subjects}"
       map_size: "${map_size}"
       seed: "${seed}"
@@ -51,6 +56,7 @@ nodes:
       learning_rate: "${vae_learning_rate}"
       dropout: "${vae_dropout}"
       kl_weight: "${kl_weight}"
+      kl_warmup: "${kl_warmup}"
       seed: "${seed}"
   wen:
     type: wen.train

@@ -20,9 +20,9 @@ namespace fs = std::filesystem;
 class SynthesizeCaptureNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec s("capture.synthesize", "1",
-               "Synthetic captures with ground truth: each subject (a row of identities) performs smooth random "
-               "expression trajectories; writes capture folders (video via OpenCV's VideoWriter, per-frame coarse "
+    NodeSpec s("capture.synthesize", "2",
+               "Synthetic captures with ground truth: each subject (a row of identities) performs smooth "
+               "expression trajectories (a session script through every expression, or random targets); writes capture folders (video via OpenCV's VideoWriter, per-frame coarse "
                "and detailed positions, true weights) under the node's work folder.");
     s.input("model", "face_model", "the face model")
         .input("identities", "matrix", "one row of identity weights per subject")
@@ -32,6 +32,9 @@ class SynthesizeCaptureNode final : public Node {
         .param_int("video_width", 160, "video width", 16, 4096)
         .param_int("video_height", 200, "video height", 16, 4096)
         .param_strings("expressions", {}, "expressions performed (empty: all)")
+        .param_string("protocol", "session",
+                      "session: every subject performs every expression, in a shuffled order, again and again; "
+                      "random: independent random expression targets")
         .param_float("keyframe_interval", 0.8, "seconds between expression targets", 0.05, 60)
         .param_int("max_active", 2, "expressions active at once", 1, 10)
         .param_float("max_weight", 1.0, "largest expression weight", 0, 2)
@@ -46,6 +49,7 @@ class SynthesizeCaptureNode final : public Node {
     o.seconds = p.get_float("seconds"), o.fps = p.get_float("fps");
     o.video_width = int(p.get_int("video_width")), o.video_height = int(p.get_int("video_height"));
     o.expressions = p.get_strings("expressions");
+    o.protocol = p.get_string("protocol");
     o.keyframe_interval = p.get_float("keyframe_interval");
     o.max_active = int(p.get_int("max_active"));
     o.max_weight = p.get_float("max_weight");

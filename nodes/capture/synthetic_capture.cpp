@@ -27,15 +27,36 @@ Eigen::MatrixXd expression_trajectory(const FaceModel& model, const SyntheticCap
   const int keys = int(std::ceil(o.seconds / o.keyframe_interval)) + 2;
   std::mt19937_64 rng(subject_seed);
   std::uniform_real_distribution<double> uni(0, 1);
-  // Keyframe targets: the first is neutral; about a third return to neutral.
+  // Keyframe targets; the first is neutral.
   std::vector<Eigen::VectorXd> targets(size_t(keys), Eigen::VectorXd::Zero(model.n_expressions()));
-  for (int k = 1; k < keys && !pool.empty(); ++k) {
-    if (uni(rng) < 0.3) continue;
-    const int active = 1 + int(uni(rng) * std::max(1, o.max_active));
-    for (int a = 0; a < std::min(active, o.max_active); ++a) {
-      const int e = pool[size_t(uni(rng) * double(pool.size())) % pool.size()];
-      targets[size_t(k)][e] = o.max_weight * (0.5 + 0.5 * uni(rng));
+  auto draw = [&] { return pool[size_t(uni(rng) * double(pool.size())) % pool.size()]; };
+  if (o.protocol == "session") {
+    // Like a capture session's script: the subject goes through every
+    // expression of the pool in a shuffled order, then again in another;
+    // some keyframes blend in a second, random expression. Every subject
+    // thus performs every expression (a model can learn each one's
+    // wrinkles), where random draws leave most expressions unseen for most
+    // subjects.
+    std::vector<int> order;
+    for (int k = 1; k < keys && !pool.empty(); ++k) {
+      if (order.empty()) {
+        order = pool;
+        for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[size_t(uni(rng) * double(i)) % i]);
+      }
+      targets[size_t(k)][order.back()] = o.max_weight * (0.5 + 0.5 * uni(rng));
+      order.pop_back();
+      for (int a = 1; a < o.max_active; ++a)
+        if (uni(rng) < 0.3) targets[size_t(k)][draw()] += o.max_weight * 0.5 * uni(rng);  // may stack on the same one
     }
+  } else if (o.protocol == "random") {
+    // Independent random targets; about a third return to neutral.
+    for (int k = 1; k < keys && !pool.empty(); ++k) {
+      if (uni(rng) < 0.3) continue;
+      const int active = 1 + int(uni(rng) * std::max(1, o.max_active));
+      for (int a = 0; a < std::min(active, o.max_active); ++a) targets[size_t(k)][draw()] = o.max_weight * (0.5 + 0.5 * uni(rng));
+    }
+  } else {
+    throw std::invalid_argument("synthetic capture: protocol '" + o.protocol + "' is neither 'session' nor 'random'");
   }
   Eigen::MatrixXd w(frames, model.n_expressions());
   for (int i = 0; i < frames; ++i) {

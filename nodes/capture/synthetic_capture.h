@@ -1,6 +1,6 @@
 #pragma once
 // Synthetic captures with a ground truth: subjects of a face model perform
-// smooth random expression trajectories; each frame's coarse face, detailed
+// smooth expression trajectories (a session script or random targets); each frame's coarse face, detailed
 // face (coarse + strain-driven wrinkles) and true weights are written in the
 // capture folder format, and the detailed faces are rendered into a real
 // video file with OpenCV's VideoWriter (Motion-JPEG AVI).
@@ -18,6 +18,9 @@ struct SyntheticCaptureOptions {
   double fps = 30;
   int video_width = 160, video_height = 200;
   std::vector<std::string> expressions;  // the expressions performed (empty: all)
+  // "session": every subject goes through all expressions in a shuffled
+  // order (again and again); "random": independent random targets.
+  std::string protocol = "session";
   double keyframe_interval = 0.8;  // seconds between expression targets
   int max_active = 2;              // expressions active at once
   double max_weight = 1.0;

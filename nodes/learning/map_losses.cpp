@@ -29,10 +29,9 @@ torch::Tensor masked_l1(const torch::Tensor& prediction, const torch::Tensor& tr
   return mean_over_valid((prediction - truth).abs(), mask);
 }
 
-torch::Tensor edge_aware_l1(const torch::Tensor& prediction, const torch::Tensor& truth, const torch::Tensor& mask,
-                            double alpha) {
-  const auto w = edge_weight(truth, mask, alpha).detach();
-  return mean_over_valid(w * (prediction - truth).abs(), mask);
+torch::Tensor weighted_l1(const torch::Tensor& prediction, const torch::Tensor& truth, const torch::Tensor& mask,
+                          const torch::Tensor& weight) {
+  return mean_over_valid(weight * (prediction - truth).abs(), mask);
 }
 
 torch::Tensor kl_divergence(const torch::Tensor& mu, const torch::Tensor& logvar) {

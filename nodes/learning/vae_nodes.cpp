@@ -12,7 +12,7 @@ namespace furrow {
 class TrainVaeNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("vae.train", "2",
+    return NodeSpec("vae.train", "3",
                     "Trains the wrinkle VAE (paper section 5.1, Fig. 3; Eq. 4-9) on wrinkle maps. Encoder: strided "
                     "Conv2d(k5, s2, padding 2) layers from the map size down to 4×4, channels doubling from "
                     "base_channels to max_channels, each with batch norm, LeakyReLU(0.2) and dropout; linear layers to "
@@ -23,7 +23,8 @@ class TrainVaeNode final : public Node {
                     "maps' RMS, logarithmic above, their largest |value| at ±1: wrinkle maps are sparse, and a linear "
                     "scale either hides the fine detail or saturates the furrows); texels outside the UV mask are zero in and never count in the loss. Loss: w_recon · "
                     "(edge-aware or plain L1, a mean over valid texels) + KL (summed over latent dimensions); the "
-                    "edge weight log(alpha·G + 1) takes G on the maps in those network units. Adam; a checkpoint each "
+                    "edge weight log(alpha·G + 1) takes G on the truth divided by the map range (largest |value| at 1, "
+                    "linear whatever the encoding: companding would flatten the furrows' edges). Adam; a checkpoint each "
                     "epoch in the node's work folder, from which an interrupted run resumes.")
         .input("maps", "seq<float_map>", "training wrinkle maps (square, one channel)")
         .output("model", "vae_model", "the trained VAE")

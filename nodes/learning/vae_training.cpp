@@ -48,6 +48,13 @@ TrainedVae train_vae(const MapSet& train, const VaeTrainOptions& o, const Traini
   const torch::Tensor mask = masks_tensor(train);
   const MapEncoding encoding = fit_map_encoding(train, o.map_encoding, o.map_range, o.map_knee);
   const torch::Tensor x = maps_tensor(train, encoding) * mask;
+  // Eq. 8's weights, once per map, from the truth divided by the map range
+  // (linear): the companding into tanh's range is a numerical device and
+  // would shrink a furrow's edges toward the fine detail's (measured: the
+  // weights then barely told them apart).
+  MapEncoding linear;
+  linear.kind = "linear", linear.range = encoding.range;
+  const torch::Tensor edge_weights = edge_weight(maps_tensor(train, linear) * mask, mask, o.alpha);
 
   EpochLoopOptions loop;
   loop.samples = int64_t(train.count());
@@ -55,7 +62,8 @@ TrainedVae train_vae(const MapSet& train, const VaeTrainOptions& o, const Traini
   run_epochs(loop, *net, opt, rng, c, hooks, [&](const torch::Tensor& idx, double progress) {
     const auto xb = x.index_select(0, idx), mb = mask.index_select(0, idx);
     const VaeOutput out = net->forward(xb);
-    const auto recon = o.loss == "edge" ? edge_aware_l1(out.reconstruction, xb, mb, o.alpha) : masked_l1(out.reconstruction, xb, mb);
+    const auto recon = o.loss == "edge" ? weighted_l1(out.reconstruction, xb, mb, edge_weights.index_select(0, idx))
+                                        : masked_l1(out.reconstruction, xb, mb);
     const auto kl = kl_divergence(out.mu, out.logvar);
     // KL warm-up: its weight ramps from 0 to kl_weight over the first
     // kl_warmup epochs, so the encoder learns to use the latent before the

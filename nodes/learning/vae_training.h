@@ -23,7 +23,7 @@ namespace furrow {
 struct VaeTrainOptions {
   VaeArchitecture arch;
   std::string loss = "edge";   // "edge": edge-aware L1 (Eq. 8); "l1": plain L1 (Eq. 7)
-  double alpha = 1000;         // Eq. 8's α, on maps in network units
+  double alpha = 1000;         // Eq. 8's α, on maps divided by the map range (largest |value| → 1)
   double w_recon = 100;        // Eq. 9
   double kl_weight = 1;        // multiplies the KL term (the paper: 1)
   double kl_warmup = 0;        // epochs over which the KL weight ramps up from 0 (0: none)

@@ -173,9 +173,11 @@ Eigen::VectorXd strain_wrinkles(const TriMesh& topology, const Eigen::VectorXd& 
   std::vector<int> order(static_cast<size_t>(nv));
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return f.compression[a] > f.compression[b]; });
+  // First within each wrinkling region alone, so that a region's signs do
+  // not depend on a path through smooth skin from another region (a smile
+  // used to flip parts of the forehead's field and move its crests).
   std::vector<uint8_t> seen(size_t(nv), 0);
-  for (int start : order) {
-    if (seen[size_t(start)]) continue;
+  auto align_from = [&](int start, double min_compression) {
     seen[size_t(start)] = 1;
     std::queue<int> q;
     q.push(start);
@@ -183,16 +185,21 @@ Eigen::VectorXd strain_wrinkles(const TriMesh& topology, const Eigen::VectorXd& 
       const int v = q.front();
       q.pop();
       for (int w : nb[size_t(v)]) {
-        if (seen[size_t(w)]) continue;
+        if (seen[size_t(w)] || f.compression[w] < min_compression) continue;
         seen[size_t(w)] = 1;
         if (f.direction.row(w).dot(f.direction.row(v)) < 0) f.direction.row(w) *= -1;
         q.push(w);
       }
     }
-  }
+  };
+  const double wrinkling = 0.5 * prm.strain_threshold;
+  for (int start : order)
+    if (!seen[size_t(start)] && f.compression[start] >= wrinkling) align_from(start, wrinkling);
+  for (int start : order)
+    if (!seen[size_t(start)]) align_from(start, -1);
 
   // Phase: least squares for φ_j − φ_i ≈ k·d̄·(p_j − p_i) on every edge,
-  // weighted toward compressed edges, with a tiny pull to 0 for uniqueness.
+  // weighted toward compressed edges, anchored below.
   const double wavelength = std::max(prm.wavelength * traits.wavelength, 1e-6);
   GradientNoise3 noise(seed);
   auto k_at = [&](const Eigen::Vector3d& p) {
@@ -209,7 +216,7 @@ Eigen::VectorXd strain_wrinkles(const TriMesh& topology, const Eigen::VectorXd& 
       const Eigen::Vector3d dv = f.direction.row(v).transpose(), dw = f.direction.row(w).transpose();
       const double agree = dv.dot(dw);
       const double strength = std::max(f.compression[v], f.compression[w]);
-      const double weight = 1e-3 + (agree > 0.5 ? smooth01(strength / prm.strain_threshold) : 0.0);
+      const double weight = 1e-6 + (agree > 0.5 ? smooth01(strength / prm.strain_threshold) : 0.0);
       const Eigen::Vector3d pv = at(p0, int(v)), pw = at(p0, w);
       const double target = k_at(0.5 * (pv + pw)) * (0.5 * (dv + dw)).dot(pw - pv);
       trip.emplace_back(int(v), w, -weight);
@@ -217,7 +224,24 @@ Eigen::VectorXd strain_wrinkles(const TriMesh& topology, const Eigen::VectorXd& 
       diag[v] += weight, diag[w] += weight;
       rhs[v] -= weight * target, rhs[w] += weight * target;
     }
-  for (Eigen::Index v = 0; v < nv; ++v) trip.emplace_back(int(v), int(v), diag[v] + 1e-8);
+  // Anchor: a pull of every vertex toward φ0 = k·d·(p − c), c the subject's
+  // face centre: the phase if k and d were constant. The edge terms alone fix
+  // φ only up to a constant per region, and that constant depended on the
+  // rest of the face, so crests slid as an expression grew or another joined
+  // in. Real skin folds in the same places each time (and a learned model
+  // needs it to): with this anchor a brow raise at 0.6 and at 1, or with a
+  // smile, has crests in the same places (correlation > 0.95, see
+  // test_face_data). As strong as one edge, so the edges still bend the crests
+  // and the slow wavelength noise still breaks them up locally. A flipped d
+  // flips φ0 and cos φ is even: the line field's sign does not matter.
+  constexpr double kAnchor = 1.0;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (Eigen::Index v = 0; v < nv; ++v) centre += at(p0, int(v));
+  centre /= double(std::max<Eigen::Index>(nv, 1));
+  for (Eigen::Index v = 0; v < nv; ++v) {
+    trip.emplace_back(int(v), int(v), diag[v] + kAnchor);
+    rhs[v] += kAnchor * (2 * M_PI / wavelength) * f.direction.row(v).dot(at(p0, int(v)) - centre);
+  }
   Eigen::SparseMatrix<double> L(nv, nv);
   L.setFromTriplets(trip.begin(), trip.end());
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(L);

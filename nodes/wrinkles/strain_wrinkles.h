@@ -27,7 +27,7 @@ struct WrinkleParams {
   double strain_saturation = 0.12;  // compression scale at which depth saturates
   double sharpness = 2.5;         // profile exponent: larger gives narrower furrows
   double subject_variation = 0.3; // relative spread of wavelength, depth, sharpness across subjects
-  double fine_detail = 0.003;     // amplitude of the static fine detail (cm)
+  double fine_detail = 0.0003;    // amplitude of the static fine detail (cm)
   double fine_detail_size = 0.5;  // feature size of the fine detail (cm)
   int smoothing_iterations = 3;   // smoothing of the strain field over vertex neighbours
   uint64_t seed = 1;              // for the irregularity of furrows and the fine detail

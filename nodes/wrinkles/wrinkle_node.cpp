@@ -11,7 +11,7 @@ namespace furrow {
 class WrinkleNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec s("face.wrinkles", "1",
+    NodeSpec s("face.wrinkles", "2",
                "Strain-driven ground-truth wrinkles for a subject performing an expression: furrows across the "
                "compression between the subject's neutral and expression faces, subject-dependent wavelength, depth "
                "and sharpness, plus static fine detail.");
