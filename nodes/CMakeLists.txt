@@ -10,6 +10,7 @@ add_subdirectory(tensorize)
 add_subdirectory(bilinear)
 add_subdirectory(capture)
 add_subdirectory(learning)
+add_subdirectory(transfer)
 
 add_library(furrow_nodes SHARED
   builtin_module.cpp

@@ -35,3 +35,5 @@ furrow_test(test_learning test_learning.cpp)
 # The learning code comes from furrow_nodes (one copy, one training lock);
 # libtorch for the tests of the internal network and loss functions.
 target_link_libraries(test_learning PRIVATE ${TORCH_LIBRARIES})
+furrow_test(test_transfer test_transfer.cpp)
+target_link_libraries(test_transfer PRIVATE furrow_transfer)

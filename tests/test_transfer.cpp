@@ -1,0 +1,176 @@
+// Deformation transfer (nodes/transfer): analytic cases that must come out
+// exact, reuse of one factorization, and the errors bad input must give.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "nodes/transfer/deformation_transfer.h"
+
+using namespace furrow;
+
+namespace {
+
+struct Grid {
+  Eigen::MatrixX3i F;
+  Eigen::MatrixX3d V;
+};
+
+// An n × n grid over [0, 1]², lifted into a smooth bump so it is not planar,
+// with alternating diagonals (an irregular-ish triangulation).
+Grid bumpy_grid(int n) {
+  Grid g;
+  g.V.resize(n * n, 3);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double x = double(j) / (n - 1), y = double(i) / (n - 1);
+      g.V.row(i * n + j) << x, y, 0.3 * std::exp(-8 * ((x - 0.5) * (x - 0.5) + (y - 0.4) * (y - 0.4)));
+    }
+  g.F.resize(2 * (n - 1) * (n - 1), 3);
+  int f = 0;
+  for (int i = 0; i + 1 < n; ++i)
+    for (int j = 0; j + 1 < n; ++j) {
+      const int a = i * n + j, b = a + 1, c = a + n, d = c + 1;
+      if ((i + j) % 2) g.F.row(f++) << a, b, d, g.F.row(f++) << a, d, c;
+      else g.F.row(f++) << a, b, c, g.F.row(f++) << b, d, c;
+    }
+  return g;
+}
+
+double relative_error(const Eigen::MatrixX3d& got, const Eigen::MatrixX3d& want) {
+  return (got - want).norm() / want.norm();
+}
+
+// A smooth non-affine deformation: bend around the y axis and twist.
+Eigen::MatrixX3d bend(const Eigen::MatrixX3d& V) {
+  Eigen::MatrixX3d out(V.rows(), 3);
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    const double x = V(i, 0), y = V(i, 1), z = V(i, 2), a = 0.9 * x, t = 0.4 * y;
+    const double r = 1.0 + z;
+    out.row(i) << r * std::sin(a), y + 0.1 * std::sin(3 * x), r * std::cos(a) - 1 + t * x;
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(DeformationTransfer, IdentityTransformsReturnTheTargetUnchanged) {
+  const Grid g = bumpy_grid(12);
+  const DeformationTransfer dt(g.F, g.V);
+  const TriangleTransforms identity(size_t(g.F.rows()), Eigen::Matrix3d::Identity());
+  const Eigen::MatrixX3d out = dt.solve(identity, g.V.row(0));
+  EXPECT_LT(relative_error(out, g.V), 1e-9);
+}
+
+TEST(DeformationTransfer, AGlobalAffineMapIsReproducedExactly) {
+  const Grid g = bumpy_grid(10);
+  Eigen::Matrix3d A;
+  A << 1.2, 0.3, -0.1, -0.2, 0.9, 0.25, 0.1, -0.15, 1.1;
+  const Eigen::MatrixX3d want = g.V * A.transpose();
+  // Measured from the deformed mesh, as a source gives them: in-plane each
+  // is A exactly (Sumner's normal column scales differently).
+  const TriangleTransforms q = deformation_gradients(g.F, g.V, want);
+  const Eigen::Vector3d e1 = (g.V.row(g.F(7, 1)) - g.V.row(g.F(7, 0))).transpose();
+  EXPECT_LT((q[7] * e1 - A * e1).norm(), 1e-12);
+  const DeformationTransfer dt(g.F, g.V, {0, 57});
+  Eigen::MatrixX3d pins(2, 3);
+  pins << want.row(0), want.row(57);
+  EXPECT_LT(relative_error(dt.solve(q, pins), want), 1e-9);
+}
+
+TEST(DeformationTransfer, SameTopologyTransferReproducesTheSourceDeformation) {
+  const Grid g = bumpy_grid(14);
+  const Eigen::MatrixX3d posed = bend(g.V);
+  const DeformationTransfer dt(g.F, g.V, {5});
+  const Eigen::MatrixX3d out = dt.solve(deformation_gradients(g.F, g.V, posed), posed.row(5));
+  EXPECT_LT(relative_error(out, posed), 1e-9);
+}
+
+TEST(DeformationTransfer, OneFactorizationServesEveryRightHandSide) {
+  const Grid g = bumpy_grid(9);
+  const DeformationTransfer reused(g.F, g.V);
+  const Eigen::MatrixX3d p1 = bend(g.V), p2 = bend(p1);
+  const auto q1 = deformation_gradients(g.F, g.V, p1), q2 = deformation_gradients(g.F, g.V, p2);
+  const Eigen::MatrixX3d a1 = reused.solve(q1, p1.row(0)), a2 = reused.solve(q2, p2.row(0));
+  const DeformationTransfer fresh(g.F, g.V);
+  EXPECT_EQ(a2, fresh.solve(q2, p2.row(0)));  // bit-identical: no state carried between solves
+  EXPECT_EQ(a1, reused.solve(q1, p1.row(0)));
+  EXPECT_GT((a1 - a2).norm(), 0.1);
+}
+
+TEST(DeformationTransfer, ACorrespondenceMapsTargetTrianglesToSourceTransforms) {
+  const Grid g = bumpy_grid(8);
+  Eigen::Matrix3d S = Eigen::Matrix3d::Identity();
+  S(0, 0) = 2;  // stretch along x
+  // Two source transforms; every target triangle names the second.
+  const TriangleTransforms source = {Eigen::Matrix3d::Identity(), S};
+  const std::vector<int> to_second(size_t(g.F.rows()), 1);
+  const DeformationTransfer dt(g.F, g.V);
+  const Eigen::MatrixX3d out = dt.solve(source, g.V.row(0), to_second);
+  // In-plane the stretch is exact; off-plane (the bump) only approximately,
+  // since S acts on Sumner's normal too.
+  const double width = out.col(0).maxCoeff() - out.col(0).minCoeff();
+  EXPECT_NEAR(width, 2.0, 0.05);
+  EXPECT_NEAR(out.col(1).maxCoeff() - out.col(1).minCoeff(), 1.0, 0.05);
+}
+
+TEST(DeformationTransfer, BadInputNamesWhatIsWrong) {
+  Grid g = bumpy_grid(5);
+  g.V.row(g.F(3, 1)) = g.V.row(g.F(3, 0));  // collapse triangle 3
+  try {
+    DeformationTransfer dt(g.F, g.V);
+    FAIL() << "a degenerate triangle was accepted";
+  } catch (const DegenerateTriangle& e) {
+    EXPECT_TRUE(e.triangle == 3 || std::string(e.what()).find("degenerate") != std::string::npos) << e.what();
+  }
+  const Grid ok = bumpy_grid(5);
+  EXPECT_THROW(DeformationTransfer(ok.F, ok.V, {25}), std::invalid_argument);  // out of range
+  EXPECT_THROW(DeformationTransfer(ok.F, ok.V, {2, 2}), std::invalid_argument);
+  const DeformationTransfer dt(ok.F, ok.V);
+  const TriangleTransforms q(size_t(ok.F.rows()), Eigen::Matrix3d::Identity());
+  EXPECT_THROW(dt.solve(TriangleTransforms(3, Eigen::Matrix3d::Identity()), ok.V.row(0)), std::invalid_argument);
+  EXPECT_THROW(dt.solve(q, ok.V.topRows(2)), std::invalid_argument);
+  EXPECT_THROW(dt.solve(q, ok.V.row(0), std::vector<int>(size_t(ok.F.rows()), 99)), std::invalid_argument);
+  Eigen::MatrixX3i bad = ok.F;
+  bad(0, 2) = 1000;
+  EXPECT_THROW(DeformationTransfer(bad, ok.V), std::invalid_argument);
+  EXPECT_THROW(deformation_gradients(ok.F, ok.V, ok.V.topRows(4)), std::invalid_argument);
+}
+
+// Eq. 15 against Eq. 14 on a jittery sequence: the source's transforms carry
+// independent per-frame noise; the temporal term must lower the
+// frame-to-frame change of the result, and λ = 0 must be Eq. 14 exactly.
+TEST(TemporalTransfer, TheTemporalTermLowersFrameToFrameJitter) {
+  const Grid g = bumpy_grid(10);
+  const DeformationTransfer dt(g.F, g.V);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0, 0.05);
+  std::vector<TriangleTransforms> frames;
+  for (int t = 0; t < 12; ++t) {
+    TriangleTransforms q(size_t(g.F.rows()));
+    for (auto& m : q) {
+      m = Eigen::Matrix3d::Identity();
+      m(0, 0) += 0.02 * t;  // a slow stretch...
+      for (int k = 0; k < 9; ++k) m(k / 3, k % 3) += noise(rng);  // ...with jitter
+    }
+    frames.push_back(q);
+  }
+  auto jitter = [&](double lambda) {
+    TriangleTransforms previous;
+    Eigen::MatrixX3d last;
+    double sum = 0;
+    for (size_t t = 0; t < frames.size(); ++t) {
+      const Eigen::MatrixX3d x = dt.solve(temporally_blended(frames[t], previous, lambda), g.V.row(0));
+      previous = deformation_gradients(g.F, g.V, x);
+      if (t) sum += (x - last).norm();
+      last = x;
+    }
+    return sum;
+  };
+  const double eq14 = jitter(0), eq15 = jitter(0.2);
+  EXPECT_LT(eq15, 0.9 * eq14) << "Eq. 14 " << eq14 << ", Eq. 15 " << eq15;
+  const TriangleTransforms some = frames[3];
+  EXPECT_EQ(dt.solve(temporally_blended(some, frames[2], 0), g.V.row(0)), dt.solve(some, g.V.row(0)));
+  EXPECT_THROW(temporally_blended(some, TriangleTransforms(2), 0.2), std::invalid_argument);
+  EXPECT_THROW(temporally_blended(some, frames[2], -1), std::invalid_argument);
+}
