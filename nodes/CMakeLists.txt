@@ -11,6 +11,7 @@ add_subdirectory(bilinear)
 add_subdirectory(capture)
 add_subdirectory(learning)
 add_subdirectory(transfer)
+add_subdirectory(subdivision)
 
 add_library(furrow_nodes SHARED
   builtin_module.cpp

@@ -5,36 +5,20 @@
 #include <cmath>
 #include <random>
 
+#include "grid_mesh.h"
 #include "nodes/transfer/deformation_transfer.h"
 
 using namespace furrow;
 
 namespace {
 
-struct Grid {
-  Eigen::MatrixX3i F;
-  Eigen::MatrixX3d V;
-};
+using Grid = furrow::testing::GridMesh;
 
-// An n × n grid over [0, 1]², lifted into a smooth bump so it is not planar,
-// with alternating diagonals (an irregular-ish triangulation).
+// The grid lifted into a smooth bump, so it is not planar.
 Grid bumpy_grid(int n) {
-  Grid g;
-  g.V.resize(n * n, 3);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const double x = double(j) / (n - 1), y = double(i) / (n - 1);
-      g.V.row(i * n + j) << x, y, 0.3 * std::exp(-8 * ((x - 0.5) * (x - 0.5) + (y - 0.4) * (y - 0.4)));
-    }
-  g.F.resize(2 * (n - 1) * (n - 1), 3);
-  int f = 0;
-  for (int i = 0; i + 1 < n; ++i)
-    for (int j = 0; j + 1 < n; ++j) {
-      const int a = i * n + j, b = a + 1, c = a + n, d = c + 1;
-      if ((i + j) % 2) g.F.row(f++) << a, b, d, g.F.row(f++) << a, d, c;
-      else g.F.row(f++) << a, b, c, g.F.row(f++) << b, d, c;
-    }
-  return g;
+  return furrow::testing::grid_mesh(n, [](double x, double y) {
+    return 0.3 * std::exp(-8 * ((x - 0.5) * (x - 0.5) + (y - 0.4) * (y - 0.4)));
+  });
 }
 
 double relative_error(const Eigen::MatrixX3d& got, const Eigen::MatrixX3d& want) {
