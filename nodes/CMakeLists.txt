@@ -12,6 +12,7 @@ add_subdirectory(capture)
 add_subdirectory(learning)
 add_subdirectory(transfer)
 add_subdirectory(subdivision)
+add_subdirectory(registration)
 
 add_library(furrow_nodes SHARED
   builtin_module.cpp

@@ -1,0 +1,66 @@
+#pragma once
+// Non-rigid registration of a source mesh onto a target surface of any
+// topology (the paper's section 6.1: S_n onto T_n and onto each T_e), by
+// optimal-step non-rigid ICP (Amberg, Romdhani & Vetter 2007): an affine
+// transform per source vertex, kept similar across edges by a stiffness
+// term that is relaxed stage by stage, pulled to the closest target points
+// (found with a k-d tree, on the target's triangles) and to the marker
+// correspondences. Closest points whose normals disagree, that lie on the
+// target's border, or that are too far are rejected.
+//
+// Units are normalised first: a similarity from the markers brings the
+// source into the target's frame and scale, and the solve runs on
+// coordinates divided by the target's size, so weights mean the same for
+// faces in cm, mm or metres.
+//
+//   NonRigidIcpOptions o;
+//   Registration r = register_nonrigid(Fs, Vs, Ft, Vt, markers, o);
+//   r.positions;            // the source's topology on the target's surface
+//   r.report.marker_rms;    // target units
+//
+// Plain Eigen (nanoflann for the k-d tree); no engine dependency.
+#include <Eigen/Dense>
+#include <functional>
+#include <utility>
+#include <vector>
+
+namespace furrow {
+
+struct NonRigidIcpOptions {
+  // Stiffness per stage, relaxed from rigid-like to flexible (Amberg's α).
+  std::vector<double> stiffness = {100, 50, 20, 10, 5, 2, 1, 0.5};
+  int iterations_per_stage = 3;    // closest points re-found this often per stage
+  double marker_weight = 10;       // β: markers as heavily weighted constraints
+  double max_normal_angle = 60;    // degrees; larger disagreement rejects a match
+  double max_distance = 0.1;       // fraction of the target's size beyond which a match is rejected
+  double translation_weight = 1;   // γ: the translation part's weight in the stiffness term
+  // Called after every iteration with (stage, iteration, surface RMS in target units).
+  std::function<void(int, int, double)> progress;
+};
+
+struct RegistrationReport {
+  double marker_rms = 0;      // registered source markers to target markers (target units)
+  double surface_rms = 0;     // accepted source vertices to their closest target points
+  double surface_max = 0;
+  double accepted = 0;        // share of source vertices with an accepted match at the end
+  double scale = 1;           // of the initial similarity (target units per source unit)
+  int iterations = 0;
+};
+
+struct Registration {
+  Eigen::MatrixX3d positions;  // source vertices, registered (target units)
+  RegistrationReport report;
+};
+
+// `markers`: (source vertex, target vertex) pairs, at least 4 not all in a
+// plane. Throws std::invalid_argument naming a marker out of range, a
+// triangle naming a missing vertex, or too few markers.
+Registration register_nonrigid(const Eigen::MatrixX3i& source_F, const Eigen::MatrixX3d& source_V, const Eigen::MatrixX3i& target_F,
+                               const Eigen::MatrixX3d& target_V, const std::vector<std::pair<int, int>>& markers,
+                               const NonRigidIcpOptions& options = {});
+
+// The closest point on triangle (a, b, c) to p (Ericson's region test).
+Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                          const Eigen::Vector3d& c);
+
+}  // namespace furrow
