@@ -12,33 +12,12 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
-#include <nanoflann.hpp>
 #include <set>
 
 #include "nodes/bilinear/fit.h"
+#include "nodes/registration/surface_locator.h"
 
 namespace furrow {
-
-Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                          const Eigen::Vector3d& c) {
-  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return a;
-  const Eigen::Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
-  const Eigen::Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
-  const double denom = 1 / (va + vb + vc);
-  return a + ab * (vb * denom) + ac * (vc * denom);
-}
 
 namespace {
 
@@ -63,57 +42,6 @@ Eigen::MatrixX3d vertex_normals(const Eigen::MatrixX3i& F, const Eigen::MatrixX3
   }
   return n;
 }
-
-// Closest points on the target surface: a k-d tree over its vertices gives
-// candidates, their triangles give the point.
-class TargetSurface {
- public:
-  TargetSurface(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V)
-      : F_(F), V_(V), tree_(3, std::cref(V_), 16), incident_(size_t(V.rows())), border_(size_t(V.rows()), 0) {
-    tree_.index->buildIndex();
-    std::map<std::pair<int, int>, int> edges;
-    for (Eigen::Index t = 0; t < F.rows(); ++t)
-      for (int k = 0; k < 3; ++k) {
-        incident_[size_t(F(t, k))].push_back(int(t));
-        int a = F(t, k), b = F(t, (k + 1) % 3);
-        if (a > b) std::swap(a, b);
-        ++edges[{a, b}];
-      }
-    for (auto& [e, n] : edges)
-      if (n == 1) border_[size_t(e.first)] = border_[size_t(e.second)] = 1;
-  }
-
-  struct Hit {
-    Eigen::Vector3d point, normal;
-    bool on_border;
-  };
-
-  Hit closest(const Eigen::Vector3d& p) const {
-    constexpr size_t k = 6;
-    std::array<Eigen::Index, k> idx;
-    std::array<double, k> d2;
-    const size_t found = tree_.index->knnSearch(p.data(), k, idx.data(), d2.data());
-    Hit best{V_.row(idx[0]).transpose(), Eigen::Vector3d::UnitZ(), border_[size_t(idx[0])] != 0};
-    double best_d = std::numeric_limits<double>::infinity();
-    for (size_t i = 0; i < found; ++i)
-      for (int t : incident_[size_t(idx[i])]) {
-        const Eigen::Vector3d a = V_.row(F_(t, 0)), b = V_.row(F_(t, 1)), c = V_.row(F_(t, 2));
-        const Eigen::Vector3d q = closest_point_on_triangle(p, a, b, c);
-        const double d = (q - p).squaredNorm();
-        if (d < best_d) best_d = d, best.point = q, best.normal = (b - a).cross(c - a).normalized();
-      }
-    best.on_border = border_[size_t(idx[0])] != 0;
-    return best;
-  }
-
- private:
-  using Tree = nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixX3d, 3, nanoflann::metric_L2_Simple>;
-  const Eigen::MatrixX3i& F_;
-  Eigen::MatrixX3d V_;
-  Tree tree_;
-  std::vector<std::vector<int>> incident_;
-  std::vector<uint8_t> border_;
-};
 
 }  // namespace
 
@@ -143,7 +71,7 @@ Registration register_nonrigid(const Eigen::MatrixX3i& Fs, const Eigen::MatrixX3
   Eigen::MatrixX3d Vs(n, 3);
   for (Eigen::Index i = 0; i < n; ++i) Vs.row(i) = (sim.apply(Vs_in.row(i).transpose()).transpose() - centre) / size;
   const Eigen::MatrixX3d Vt = (Vt_in.rowwise() - centre) / size;
-  const TargetSurface target(Ft, Vt);
+  const SurfaceLocator target(Ft, Vt);
   Eigen::MatrixX3d Ut(nm, 3);
   for (int k = 0; k < nm; ++k) Ut.row(k) = Vt.row(markers[size_t(k)].second);
 
@@ -174,7 +102,7 @@ Registration register_nonrigid(const Eigen::MatrixX3i& Fs, const Eigen::MatrixX3
     for (Eigen::Index i = 0; i < n; ++i) {
       const auto hit = target.closest(P.row(i).transpose());
       const double d = (hit.point - P.row(i).transpose()).norm();
-      const bool ok = !hit.on_border && d <= o.max_distance && std::abs(hit.normal.dot(normals.row(i).transpose())) >= cos_max;
+      const bool ok = !hit.near_border && d <= o.max_distance && std::abs(hit.normal.dot(normals.row(i).transpose())) >= cos_max;
       accepted[size_t(i)] = ok;
       U.row(i) = hit.point.transpose();
       if (ok) sum += d * d, ++count;

@@ -24,6 +24,8 @@
 #include <utility>
 #include <vector>
 
+#include "nodes/registration/surface_locator.h"
+
 namespace furrow {
 
 struct NonRigidIcpOptions {
@@ -58,9 +60,5 @@ struct Registration {
 Registration register_nonrigid(const Eigen::MatrixX3i& source_F, const Eigen::MatrixX3d& source_V, const Eigen::MatrixX3i& target_F,
                                const Eigen::MatrixX3d& target_V, const std::vector<std::pair<int, int>>& markers,
                                const NonRigidIcpOptions& options = {});
-
-// The closest point on triangle (a, b, c) to p (Ericson's region test).
-Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                          const Eigen::Vector3d& c);
 
 }  // namespace furrow

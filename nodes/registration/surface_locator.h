@@ -1,0 +1,41 @@
+#pragma once
+// Closest points on a triangle mesh: a k-d tree over the vertices gives
+// candidates, their triangles give the point, as (triangle, barycentric
+// coordinates) so the same surface point can be found on another shape of
+// the same mesh (a target's expression, an animation frame). Plain Eigen +
+// nanoflann.
+#include <Eigen/Dense>
+#include <memory>
+#include <vector>
+
+namespace furrow {
+
+struct SurfacePoint {
+  int triangle = -1;
+  Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();  // weights of the triangle's corners
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();      // the triangle's unit normal
+  bool near_border = false;                               // the nearest vertex is on the mesh's border
+};
+
+class SurfaceLocator {
+ public:
+  SurfaceLocator(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V);
+  ~SurfaceLocator();
+  SurfacePoint closest(const Eigen::Vector3d& p) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The closest point on triangle (a, b, c) to p (Ericson's region test).
+Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                          const Eigen::Vector3d& c);
+
+// Where `points` sit on shape V of mesh F, the same surface points on
+// another shape `other` of the same mesh.
+Eigen::MatrixX3d carry_surface_points(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& points,
+                                      const Eigen::MatrixX3d& other);
+
+}  // namespace furrow

@@ -1,0 +1,86 @@
+// Expression transfer between procedural faces of different resolution and
+// identity (paper Fig. 5): the reference takes on the target's expression;
+// the reference performing the same expression weights is the truth.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "nodes/face_model/face_model.h"
+#include "nodes/face_model/procedural_face.h"
+#include "nodes/transfer/expression_transfer.h"
+
+using namespace furrow;
+
+namespace {
+
+MeshArrays arrays_of(const TriMesh& m, const Eigen::VectorXd& stacked) {
+  MeshArrays a;
+  a.F.resize(m.n_faces(), 3);
+  for (auto f : m.faces()) {
+    int k = 0;
+    for (auto v : m.fv_range(f)) a.F(f.idx(), k++) = v.idx();
+  }
+  a.V.resize(stacked.size() / 3, 3);
+  for (Eigen::Index i = 0; i < a.V.rows(); ++i) a.V.row(i) = stacked.segment<3>(3 * i).transpose();
+  return a;
+}
+
+struct Outcome {
+  double extended, extended_registered, original, registration_only;  // RMS error relative to the true expression's RMS displacement
+};
+
+Outcome transfer_between(int reference_rows, int target_rows) {
+  const FaceModel ref = make_procedural_face({reference_rows}), tgt = make_procedural_face({target_rows});
+  Eigen::VectorXd w_id = Eigen::VectorXd::Zero(tgt.n_identity_modes());
+  for (Eigen::Index k = 0; k < w_id.size(); ++k) w_id[k] = 0.7 * std::cos(1.3 * double(k));
+  const Eigen::VectorXd w_exp = expression_weights(ref, {"jawOpen=0.6", "mouthSmile_L=0.8", "mouthSmile_R=0.8", "browInnerUp_L=1", "browInnerUp_R=1"});
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(ref.n_identity_modes());
+  const MeshArrays S = arrays_of(ref.neutral, identity_face(ref, zero));
+  const Eigen::MatrixX3d truth = arrays_of(ref.neutral, expression_face(ref, zero, w_exp)).V;
+  const MeshArrays Tn = arrays_of(tgt.neutral, identity_face(tgt, w_id));
+  const Eigen::MatrixX3d Te = arrays_of(tgt.neutral, expression_face(tgt, w_id, w_exp)).V;
+  std::vector<std::pair<int, int>> markers;
+  for (size_t k = 0; k < ref.landmarks.size(); ++k) markers.push_back({ref.landmarks[k], tgt.landmarks[k]});
+
+  const Registration rn = register_nonrigid(S.F, S.V, Tn.F, Tn.V, markers);
+  const Registration re = register_nonrigid(S.F, S.V, Tn.F, Te, markers);
+  const DeformationTransfer dt(S.F, S.V);
+  // S̃_e two ways: registered afresh (the paper), or S̃_n's surface points
+  // carried onto T_e (the target's expressions share its mesh).
+  const Eigen::MatrixX3d carried = carry_surface_points(Tn.F, Tn.V, rn.positions, Te);
+  const Eigen::MatrixX3d ext = extended_transfer(dt, S, rn.positions, carried);
+  const Eigen::MatrixX3d ext_registered = extended_transfer(dt, S, rn.positions, re.positions);
+  const auto corr = triangle_correspondence(S.F, rn.positions, Tn);
+  const Eigen::MatrixX3d orig = original_transfer(dt, S, Tn, Te, corr, rn.positions, re.positions);
+  const double scale = std::sqrt((truth - S.V).rowwise().squaredNorm().mean());
+  auto err = [&](const Eigen::MatrixX3d& x) { return std::sqrt((x - truth).rowwise().squaredNorm().mean()) / scale; };
+  // Without deformation transfer (Fig. 6): the registered expression itself,
+  // which has the target's identity, not the reference's.
+  const Outcome o{err(ext), err(ext_registered), err(orig), err(re.positions)};
+  std::printf("reference %d rows, target %d rows: relative RMS error extended %.3f (S~e registered: %.3f), original %.3f, "
+              "registration only %.3f\n",
+              reference_rows, target_rows, o.extended, o.extended_registered, o.original, o.registration_only);
+  return o;
+}
+
+}  // namespace
+
+// Measured (relative RMS error against the reference's true expression):
+//   reference 60 rows, target 60:  extended 0.036, original 0.065, registration only 0.43
+//   reference 40 rows, target 110: extended 0.105, original 0.083, registration only 0.52
+//   reference 30 rows, target 150: extended 0.136, original 0.133, registration only 0.49
+// (S̃_e registered afresh instead of carried: 0.24-0.27.) On these smooth
+// faces the paper's advantage for much denser targets does not show: a
+// small target triangle samples a smooth deformation well. Both schemes
+// must beat using the registration alone (Fig. 6), by far.
+TEST(ExpressionTransfer, BothSchemesRecoverTheExpressionAcrossTopologies) {
+  const Outcome same = transfer_between(60, 60);
+  EXPECT_LT(same.extended, 0.08);
+  EXPECT_LT(same.extended, same.original);
+  EXPECT_LT(same.extended, same.extended_registered);
+  const Outcome dense = transfer_between(40, 110);
+  EXPECT_LT(dense.extended, 0.2);
+  EXPECT_LT(dense.original, 0.2);
+  EXPECT_LT(dense.extended, 0.4 * dense.registration_only);
+  EXPECT_LT(dense.original, 0.4 * dense.registration_only);
+}
