@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "face_arrays.h"
 #include "nodes/face_model/face_model.h"
 #include "nodes/face_model/procedural_face.h"
 #include "nodes/transfer/expression_transfer.h"
@@ -13,17 +14,7 @@ using namespace furrow;
 
 namespace {
 
-MeshArrays arrays_of(const TriMesh& m, const Eigen::VectorXd& stacked) {
-  MeshArrays a;
-  a.F.resize(m.n_faces(), 3);
-  for (auto f : m.faces()) {
-    int k = 0;
-    for (auto v : m.fv_range(f)) a.F(f.idx(), k++) = v.idx();
-  }
-  a.V.resize(stacked.size() / 3, 3);
-  for (Eigen::Index i = 0; i < a.V.rows(); ++i) a.V.row(i) = stacked.segment<3>(3 * i).transpose();
-  return a;
-}
+MeshArrays arrays_of(const TriMesh& m, const Eigen::VectorXd& stacked) { return {furrow::testing::faces_of(m), furrow::testing::rows_of(stacked)}; }
 
 struct Outcome {
   double extended, extended_registered, original, registration_only;  // RMS error relative to the true expression's RMS displacement

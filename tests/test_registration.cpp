@@ -6,28 +6,17 @@
 
 #include <cmath>
 
+#include "face_arrays.h"
 #include "nodes/face_model/face_model.h"
 #include "nodes/face_model/procedural_face.h"
 #include "nodes/registration/nonrigid_icp.h"
 
 using namespace furrow;
+using furrow::testing::faces_of;
+using furrow::testing::rows_of;
 
 namespace {
 
-Eigen::MatrixX3i faces_of(const TriMesh& m) {
-  Eigen::MatrixX3i F(m.n_faces(), 3);
-  for (auto f : m.faces()) {
-    int k = 0;
-    for (auto v : m.fv_range(f)) F(f.idx(), k++) = v.idx();
-  }
-  return F;
-}
-
-Eigen::MatrixX3d rows_of(const Eigen::VectorXd& stacked) {
-  Eigen::MatrixX3d V(stacked.size() / 3, 3);
-  for (Eigen::Index i = 0; i < V.rows(); ++i) V.row(i) = stacked.segment<3>(3 * i).transpose();
-  return V;
-}
 
 double rms(const Eigen::MatrixX3d& a, const Eigen::MatrixX3d& b) { return std::sqrt((a - b).rowwise().squaredNorm().mean()); }
 

@@ -46,14 +46,22 @@ Eigen::Vector3d row3(const Eigen::MatrixX3d& m, int i) { return m.row(i).transpo
 }  // namespace
 
 TriangleTransforms deformation_gradients(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest,
-                                         const Eigen::MatrixX3d& deformed) {
+                                         const Eigen::MatrixX3d& deformed, int* degenerate) {
   if (rest.rows() != deformed.rows())
     throw std::invalid_argument(fmt::format("deformation gradients: rest has {} vertices, deformed {}", rest.rows(), deformed.rows()));
   check_mesh(F, rest.rows(), "deformation gradients");
   TriangleTransforms q(size_t(F.rows()));
+  if (degenerate) *degenerate = 0;
   for (Eigen::Index j = 0; j < F.rows(); ++j) {
-    const Eigen::Matrix3d v_inv = inverse_frame(triangle_frame(row3(rest, F(j, 0)), row3(rest, F(j, 1)), row3(rest, F(j, 2))),
-                                                int(j), "deformation gradients");
+    Eigen::Matrix3d v_inv;
+    try {
+      v_inv = inverse_frame(triangle_frame(row3(rest, F(j, 0)), row3(rest, F(j, 1)), row3(rest, F(j, 2))), int(j), "deformation gradients");
+    } catch (const DegenerateTriangle&) {
+      if (!degenerate) throw;
+      ++*degenerate;
+      q[size_t(j)] = Eigen::Matrix3d::Identity();
+      continue;
+    }
     q[size_t(j)] = triangle_frame(row3(deformed, F(j, 0)), row3(deformed, F(j, 1)), row3(deformed, F(j, 2))) * v_inv;
   }
   return q;

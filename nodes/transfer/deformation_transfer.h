@@ -33,10 +33,13 @@ Eigen::Matrix3d triangle_frame(const Eigen::Vector3d& a, const Eigen::Vector3d& 
 
 // Per triangle, Q = frame(deformed) · frame(rest)⁻¹: the linear part of the
 // affine map taking the rest triangle onto the deformed one (and its normal
-// onto the deformed normal). Throws std::invalid_argument naming the first
-// degenerate rest triangle, or for mismatched sizes.
+// onto the deformed normal). Throws std::invalid_argument for mismatched
+// sizes, and DegenerateTriangle naming the first degenerate rest triangle
+// unless `degenerate` is given: then such a triangle gets the identity and
+// is counted there (for rest shapes made by projection, where a few
+// triangles may collapse).
 TriangleTransforms deformation_gradients(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest,
-                                         const Eigen::MatrixX3d& deformed);
+                                         const Eigen::MatrixX3d& deformed, int* degenerate = nullptr);
 
 // Eq. 15's temporal term: argmin Σ‖M_s − M_t‖² + λ·Σ‖M_prev − M_t‖² over
 // the unknown M_t is Sumner's problem with each target replaced by

@@ -1,0 +1,79 @@
+#include "nodes/transfer/wrinkle_transfer.h"
+
+#include <fmt/format.h>
+
+#include "nodes/registration/surface_locator.h"
+
+namespace furrow {
+
+struct WrinkleTransfer::Impl {
+  Eigen::MatrixX3i target_F, reference_F;
+  Eigen::MatrixX3d target_neutral;
+  std::vector<SurfacePoint> anchors;  // per target vertex, where it sits on the reference
+  RegistrationReport report;
+  std::unique_ptr<DeformationTransfer> solver;
+};
+
+WrinkleTransfer::WrinkleTransfer(const Eigen::MatrixX3i& tF, const Eigen::MatrixX3d& tN, const Eigen::MatrixX3i& rF,
+                                 const Eigen::MatrixX3d& rN, const std::vector<std::pair<int, int>>& markers,
+                                 const NonRigidIcpOptions& registration)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.target_F = tF, m.reference_F = rF, m.target_neutral = tN;
+  const Registration r = register_nonrigid(tF, tN, rF, rN, markers, registration);
+  m.report = r.report;
+  const SurfaceLocator where(rF, rN);
+  m.anchors.resize(size_t(tN.rows()));
+  for (Eigen::Index i = 0; i < tN.rows(); ++i) m.anchors[size_t(i)] = where.closest(r.positions.row(i).transpose());
+  m.solver = std::make_unique<DeformationTransfer>(tF, tN);
+}
+
+WrinkleTransfer::~WrinkleTransfer() = default;
+
+const RegistrationReport& WrinkleTransfer::registration() const { return impl_->report; }
+
+Eigen::MatrixX3d WrinkleTransfer::on_reference(const Eigen::MatrixX3d& shape) const {
+  const Impl& m = *impl_;
+  Eigen::MatrixX3d out(Eigen::Index(m.anchors.size()), 3);
+  for (size_t i = 0; i < m.anchors.size(); ++i) {
+    const SurfacePoint& s = m.anchors[i];
+    out.row(Eigen::Index(i)) = s.barycentric[0] * shape.row(m.reference_F(s.triangle, 0)) +
+                               s.barycentric[1] * shape.row(m.reference_F(s.triangle, 1)) +
+                               s.barycentric[2] * shape.row(m.reference_F(s.triangle, 2));
+  }
+  return out;
+}
+
+Eigen::MatrixX3d WrinkleTransfer::frame(const Eigen::MatrixX3d& target_e, const Eigen::MatrixX3d& ref_e, const Eigen::MatrixX3d& ref_ew,
+                                        const TriangleTransforms& previous, double lambda, TriangleTransforms* realised) const {
+  const Impl& m = *impl_;
+  if (target_e.rows() != m.target_neutral.rows())
+    throw std::invalid_argument(fmt::format("wrinkle transfer: the target frame has {} vertices, its neutral {}", target_e.rows(),
+                                            m.target_neutral.rows()));
+  if (ref_e.rows() != ref_ew.rows())
+    throw std::invalid_argument(fmt::format("wrinkle transfer: the reference's coarse shape has {} vertices, its wrinkled one {}",
+                                            ref_e.rows(), ref_ew.rows()));
+  const Eigen::MatrixX3d hat_e = on_reference(ref_e), hat_ew = on_reference(ref_ew);
+  // M'_s. Target triangles whose corners land on one reference point (along
+  // the border, where the target reaches past the reference) get no wrinkle.
+  int collapsed = 0;
+  const TriangleTransforms wrinkles = deformation_gradients(m.target_F, hat_e, hat_ew, &collapsed);
+  const TriangleTransforms pose = deformation_gradients(m.target_F, m.target_neutral, target_e);  // T'_n → T'_e
+  // Eq. 15's term acts on the wrinkle transforms alone, so the coarse
+  // motion of the target is not held back by the previous frame.
+  const TriangleTransforms blended = temporally_blended(wrinkles, previous, lambda);
+  TriangleTransforms want(wrinkles.size());
+  for (size_t i = 0; i < want.size(); ++i) want[i] = blended[i] * pose[i];
+  const int pin = m.solver->pinned()[0];
+  Eigen::MatrixX3d x = m.solver->solve(want, target_e.row(pin));
+  // Translation: the wrinkles' mean displacement, as the reference has it.
+  const Eigen::RowVector3d shift = (hat_ew - hat_e).colwise().mean() - (x - target_e).colwise().mean();
+  x.rowwise() += shift;
+  if (realised) {
+    *realised = deformation_gradients(m.target_F, m.target_neutral, x);
+    for (size_t i = 0; i < realised->size(); ++i) (*realised)[i] = (*realised)[i] * pose[i].inverse();
+  }
+  return x;
+}
+
+}  // namespace furrow

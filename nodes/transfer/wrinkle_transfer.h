@@ -1,0 +1,58 @@
+#pragma once
+// Wrinkle transfer (the paper's section 6.3, Eq. 14 and 15): the wrinkles
+// the reference carries (Ŝ_e → Ŝ_{e+w}) move onto a target of another
+// topology (T'_e → T'_{e+w}) as per-triangle transforms.
+//
+// The paper deforms T'_e into Ŝ_e and into Ŝ_{e+w} for every frame. Here the
+// target's (subdivided) neutral T'_n is registered onto the reference's
+// neutral Ŝ_n once, as surface points of the reference mesh; every frame
+// then finds T̂'_e and T̂'_{e+w} by placing those points on Ŝ_e and Ŝ_{e+w}
+// (same reference mesh), which is cheaper and the same from frame to frame.
+// The solve runs on T'_n as the rest mesh, so one factorization serves the
+// whole animation: triangle i is asked to take the wrinkle transform
+// M'_s,i = T̂'_e → T̂'_{e+w} composed with its own T'_n → T'_e.
+//
+//   WrinkleTransfer wt(target_F, target_neutral, reference_F, reference_neutral, markers);
+//   TriangleTransforms prev;
+//   for each frame: x = wt.frame(target_e, ref_e, ref_e_wrinkled, prev, 0.2, &prev);
+//
+// Plain Eigen; no engine dependency.
+#include <Eigen/Dense>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "nodes/registration/nonrigid_icp.h"
+#include "nodes/transfer/deformation_transfer.h"
+
+namespace furrow {
+
+class WrinkleTransfer {
+ public:
+  // `markers`: (target vertex, reference vertex) pairs for registering the
+  // target's neutral onto the reference's.
+  WrinkleTransfer(const Eigen::MatrixX3i& target_F, const Eigen::MatrixX3d& target_neutral, const Eigen::MatrixX3i& reference_F,
+                  const Eigen::MatrixX3d& reference_neutral, const std::vector<std::pair<int, int>>& markers,
+                  const NonRigidIcpOptions& registration = {});
+  ~WrinkleTransfer();
+
+  // T'_{e+w} for one frame: the target's expression shape (T'_e), the
+  // reference's coarse (Ŝ_e) and wrinkled (Ŝ_{e+w}) shapes. With `previous`
+  // (the last frame's realised wrinkle transforms, empty for the first) and
+  // λ > 0, Eq. 15; λ = 0 is Eq. 14. `realised`, when given, receives this
+  // frame's wrinkle transforms (result relative to T'_e) for the next call.
+  Eigen::MatrixX3d frame(const Eigen::MatrixX3d& target_expression, const Eigen::MatrixX3d& reference_coarse,
+                         const Eigen::MatrixX3d& reference_wrinkled, const TriangleTransforms& previous = {}, double lambda = 0,
+                         TriangleTransforms* realised = nullptr) const;
+
+  const RegistrationReport& registration() const;
+  // The target's neutral vertices as points of the reference surface, on a
+  // reference shape (T̂' for that shape).
+  Eigen::MatrixX3d on_reference(const Eigen::MatrixX3d& reference_shape) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace furrow

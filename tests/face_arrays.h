@@ -1,0 +1,25 @@
+#pragma once
+// Plain arrays of a face model's meshes for the geometry tests: triangles
+// of an OpenMesh TriMesh, and stacked xyz positions as rows.
+#include <Eigen/Dense>
+
+#include "graph/types/tri_mesh.h"
+
+namespace furrow::testing {
+
+inline Eigen::MatrixX3i faces_of(const TriMesh& m) {
+  Eigen::MatrixX3i F(m.n_faces(), 3);
+  for (auto f : m.faces()) {
+    int k = 0;
+    for (auto v : m.fv_range(f)) F(f.idx(), k++) = v.idx();
+  }
+  return F;
+}
+
+inline Eigen::MatrixX3d rows_of(const Eigen::VectorXd& stacked) {
+  Eigen::MatrixX3d V(stacked.size() / 3, 3);
+  for (Eigen::Index i = 0; i < V.rows(); ++i) V.row(i) = stacked.segment<3>(3 * i).transpose();
+  return V;
+}
+
+}  // namespace furrow::testing

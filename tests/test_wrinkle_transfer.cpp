@@ -1,0 +1,116 @@
+// Wrinkle transfer (Eq. 14, 15) from a procedural reference onto a target
+// face of another resolution and identity: a known displacement field on the
+// reference must arrive on the target along its normals, and Eq. 15 must
+// lower frame-to-frame jitter against Eq. 14.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "face_arrays.h"
+#include "nodes/face_model/face_model.h"
+#include "nodes/face_model/procedural_face.h"
+#include "nodes/transfer/wrinkle_transfer.h"
+
+using namespace furrow;
+using furrow::testing::faces_of;
+using furrow::testing::rows_of;
+
+namespace {
+
+Eigen::MatrixX3d normals_of(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V) {
+  Eigen::MatrixX3d n = Eigen::MatrixX3d::Zero(V.rows(), 3);
+  for (Eigen::Index t = 0; t < F.rows(); ++t) {
+    const Eigen::RowVector3d fn = (V.row(F(t, 1)) - V.row(F(t, 0))).cross(V.row(F(t, 2)) - V.row(F(t, 0)));
+    for (int k = 0; k < 3; ++k) n.row(F(t, k)) += fn;
+  }
+  return n.rowwise().normalized();
+}
+
+struct Scene {
+  FaceModel ref = make_procedural_face({60}), tgt = make_procedural_face({90});
+  Eigen::MatrixX3i rF = faces_of(ref.neutral), tF = faces_of(tgt.neutral);
+  Eigen::VectorXd w_tgt = Eigen::VectorXd::Zero(tgt.n_identity_modes()), w_ref = Eigen::VectorXd::Zero(ref.n_identity_modes());
+  std::vector<std::pair<int, int>> markers;
+  Scene() {
+    for (Eigen::Index k = 0; k < w_tgt.size(); ++k) w_tgt[k] = 0.6 * std::sin(2.1 * double(k) + 1);
+    for (size_t k = 0; k < ref.landmarks.size(); ++k) markers.push_back({tgt.landmarks[k], ref.landmarks[k]});
+  }
+  // Forehead ripples on the reference: 2 cm wavelength, 0.05 cm deep.
+  Eigen::VectorXd ripples(const Eigen::MatrixX3d& neutral, double scale) const {
+    Eigen::VectorXd d(neutral.rows());
+    for (Eigen::Index i = 0; i < d.size(); ++i) {
+      const double y = neutral(i, 1), x = neutral(i, 0);
+      const double region = std::exp(-std::pow((y - 6.5) / 1.8, 2) - std::pow(x / 4.5, 2));
+      d[i] = scale * 0.05 * region * std::cos(2 * M_PI * y / 2.0);
+    }
+    return d;
+  }
+};
+
+std::string fmt_weight(const std::string& name, double w) { return name + "=" + std::to_string(w); }
+
+}  // namespace
+
+TEST(WrinkleTransfer, AKnownDisplacementArrivesOnTheTargetAlongItsNormals) {
+  const Scene s;
+  const Eigen::MatrixX3d ref_n = rows_of(identity_face(s.ref, s.w_ref)), tgt_n = rows_of(identity_face(s.tgt, s.w_tgt));
+  const WrinkleTransfer wt(s.tF, tgt_n, s.rF, ref_n, s.markers);
+  const Eigen::VectorXd w_exp = expression_weights(s.ref, {"browInnerUp_L=0.7", "browInnerUp_R=0.7"});
+  const Eigen::MatrixX3d ref_e = rows_of(expression_face(s.ref, s.w_ref, w_exp)), tgt_e = rows_of(expression_face(s.tgt, s.w_tgt, w_exp));
+  const Eigen::VectorXd d = s.ripples(ref_n, 1);
+  const Eigen::MatrixX3d ref_ew = ref_e + (normals_of(s.rF, ref_e).array().colwise() * d.array()).matrix();
+  const Eigen::MatrixX3d out = wt.frame(tgt_e, ref_e, ref_ew);
+  // Expected: the reference's displacement where each target vertex sits on it.
+  const Eigen::MatrixX3d at_coarse = wt.on_reference(ref_e), at_wrinkled = wt.on_reference(ref_ew);
+  const Eigen::MatrixX3d n_t = normals_of(s.tF, tgt_e);
+  double err = 0, sig = 0;
+  for (Eigen::Index i = 0; i < out.rows(); ++i) {
+    const double expected = (at_wrinkled.row(i) - at_coarse.row(i)).norm() * ((at_wrinkled.row(i) - at_coarse.row(i)).dot(n_t.row(i)) < 0 ? -1 : 1);
+    const double got = (out.row(i) - tgt_e.row(i)).dot(n_t.row(i));
+    err += (got - expected) * (got - expected), sig += expected * expected;
+  }
+  const double relative = std::sqrt(err / sig);
+  std::printf("wrinkle transfer: relative RMS error %.3f (signal RMS %.4f cm), registration surface RMS %.4f cm\n", relative,
+              std::sqrt(sig / double(out.rows())), wt.registration().surface_rms);
+  EXPECT_LT(relative, 0.35);  // measured 0.28
+  EXPECT_LT(wt.registration().surface_rms, 0.02);
+  // Without wrinkles the target keeps its own expression shape.
+  const Eigen::MatrixX3d plain = wt.frame(tgt_e, ref_e, ref_e);
+  EXPECT_LT(std::sqrt((plain - tgt_e).rowwise().squaredNorm().mean()), 1e-6);
+}
+
+TEST(WrinkleTransfer, TheTemporalTermLowersJitterAcrossFrames) {
+  const Scene s;
+  const Eigen::MatrixX3d ref_n = rows_of(identity_face(s.ref, s.w_ref)), tgt_n = rows_of(identity_face(s.tgt, s.w_tgt));
+  const WrinkleTransfer wt(s.tF, tgt_n, s.rF, ref_n, s.markers);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0, 0.01);  // per-frame jitter of a predicted map, cm
+  struct Frame {
+    Eigen::MatrixX3d tgt_e, ref_e, ref_ew;
+  };
+  std::vector<Frame> frames;
+  for (int t = 0; t < 8; ++t) {
+    const double w = 0.4 + 0.05 * t;
+    const Eigen::VectorXd w_exp = expression_weights(s.ref, {fmt_weight("browInnerUp_L", w), fmt_weight("browInnerUp_R", w)});
+    Frame f{rows_of(expression_face(s.tgt, s.w_tgt, w_exp)), rows_of(expression_face(s.ref, s.w_ref, w_exp)), {}};
+    Eigen::VectorXd d = s.ripples(ref_n, w);
+    for (Eigen::Index i = 0; i < d.size(); ++i) d[i] += std::abs(d[i]) > 1e-4 ? noise(rng) : 0.0;
+    f.ref_ew = f.ref_e + (normals_of(s.rF, f.ref_e).array().colwise() * d.array()).matrix();
+    frames.push_back(f);
+  }
+  auto jitter = [&](double lambda) {
+    TriangleTransforms previous;
+    Eigen::MatrixX3d last;
+    double sum = 0;
+    for (size_t t = 0; t < frames.size(); ++t) {
+      const Eigen::MatrixX3d w = wt.frame(frames[t].tgt_e, frames[t].ref_e, frames[t].ref_ew, previous, lambda, &previous) - frames[t].tgt_e;
+      if (t) sum += std::sqrt((w - last).rowwise().squaredNorm().mean());
+      last = w;
+    }
+    return sum / double(frames.size() - 1);
+  };
+  const double eq14 = jitter(0), eq15 = jitter(0.2);
+  std::printf("temporal jitter: Eq. 14 %.5f cm, Eq. 15 %.5f cm\n", eq14, eq15);
+  EXPECT_LT(eq15, 0.9 * eq14);  // measured 0.0102 vs 0.0130 cm
+}
