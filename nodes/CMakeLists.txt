@@ -33,7 +33,8 @@ add_library(furrow_nodes SHARED
   learning/learning_values.cpp
   learning/vae_nodes.cpp
   learning/wen_nodes.cpp
-  learning/evaluate_node.cpp)
+  learning/evaluate_node.cpp
+  subdivision/subdivision_node.cpp)
 target_link_libraries(furrow_nodes PUBLIC furrow_graph
-  PRIVATE furrow_noise furrow_mesh_io furrow_face_model furrow_wrinkles furrow_render furrow_tensorize furrow_bilinear furrow_capture furrow_learning
+  PRIVATE furrow_noise furrow_mesh_io furrow_face_model furrow_wrinkles furrow_render furrow_tensorize furrow_bilinear furrow_capture furrow_learning furrow_subdivision
           opencv_core opencv_imgproc opencv_imgcodecs)
