@@ -32,6 +32,7 @@ tour: demo
 bench: build
 	@$(BUILD)/bin/furrow-bench-engine
 	@$(BUILD)/bin/furrow-bench-learning $(JOBS)
+	@$(BUILD)/bin/furrow-bench-geometry
 
 clean:
 	rm -rf $(BUILD)

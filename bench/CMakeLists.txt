@@ -8,3 +8,7 @@ add_dependencies(furrow-bench-engine furrow_test_nodes mapops)
 # `make bench`: VAE (128², 256², batch 6) and WEN training throughput.
 add_executable(furrow-bench-learning learning_bench.cpp)
 target_link_libraries(furrow-bench-learning PRIVATE furrow_nodes furrow_graph)
+
+# `make bench`: section-6 geometry at ~500, 10k and 30k target vertices.
+add_executable(furrow-bench-geometry geometry_bench.cpp)
+target_link_libraries(furrow-bench-geometry PRIVATE furrow_transfer furrow_subdivision furrow_face_model fmt::fmt)

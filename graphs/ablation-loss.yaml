@@ -15,7 +15,7 @@ vars:
   model_subjects: 40        # identities in the bilinear model's data tensor
   map_size: 128
   loss: edge
-  vae_epochs: 12
+  vae_epochs: 30
   wen_epochs: 60
   seed: 1
 

@@ -14,7 +14,7 @@ vars:
   map_size: 128
   seed: 1
   loss: edge             # edge (Eq. 8) | l1 (Eq. 7)
-  vae_epochs: 12
+  vae_epochs: 30
   vae_batch: 6
   vae_channels: 16
   # A CPU budget is ~2,000 VAE steps where the paper had ~200,000. Measured on
@@ -22,7 +22,9 @@ vars:
   # and KL weight 1 the posterior collapses onto the prior and the VAE
   # returns the mean map; so does KL weight 0.01 once the fine detail is as
   # small as real skin's. lr 1e-3, no dropout, KL weight 1e-4 ramped in over
-  # 4 epochs keep the latent in use. graphs/paper.yaml sets the paper's values.
+  # 4 epochs keep the latent in use; the furrows come slowly (12 epochs: within
+  # 2% of the zero map; 40: 17% of their depth), hence 30 epochs.
+  # graphs/paper.yaml sets the paper's values.
   vae_learning_rate: 1e-3
   vae_dropout: 0
   kl_weight: 1e-4

@@ -110,6 +110,8 @@ Registration register_nonrigid(const Eigen::MatrixX3i& Fs, const Eigen::MatrixX3
     return std::make_pair(count ? std::sqrt(sum / count) : 0.0, count);
   };
 
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
+  bool analysed = false;
   for (size_t stage = 0; stage < o.stiffness.size(); ++stage) {
     const double alpha = o.stiffness[stage];
     for (int it = 0; it < o.iterations_per_stage; ++it) {
@@ -130,15 +132,20 @@ Registration register_nonrigid(const Eigen::MatrixX3i& Fs, const Eigen::MatrixX3
         for (int c = 0; c < 3; ++c) trip.emplace_back(at, 4 * int(v) + c, w * Vs(v, c));
         trip.emplace_back(at, 4 * int(v) + 3, w);
       };
-      for (Eigen::Index i = 0; i < n; ++i) {
-        if (accepted[size_t(i)]) homogeneous_row(row, i, 1.0), B.row(row) = U.row(i);
-        ++row;
+      // Rejected matches keep their entries at weight 0, so the matrix's
+      // pattern never changes and its ordering is computed once.
+      for (Eigen::Index i = 0; i < n; ++i, ++row) {
+        const double w = accepted[size_t(i)] ? 1.0 : 0.0;
+        homogeneous_row(row, i, w);
+        B.row(row) = w * U.row(i);
       }
       for (int k = 0; k < nm; ++k, ++row) homogeneous_row(row, markers[size_t(k)].first, o.marker_weight), B.row(row) = o.marker_weight * Ut.row(k);
       Eigen::SparseMatrix<double> A(row, 4 * n);
       A.setFromTriplets(trip.begin(), trip.end());
       const Eigen::SparseMatrix<double> At = A.transpose();
-      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(At * A);
+      const Eigen::SparseMatrix<double> normal = At * A;
+      if (!analysed) solver.analyzePattern(normal), analysed = true;
+      solver.factorize(normal);
       if (solver.info() != Eigen::Success) throw std::runtime_error("registration: the stiffness system could not be factorized");
       X = solver.solve(At * B);
       ++r.report.iterations;

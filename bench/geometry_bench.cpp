@@ -1,0 +1,94 @@
+// `make bench`, geometry: for procedural target faces of about 500, 10k and
+// 30k vertices, the cost of each section-6 step: deformation-transfer
+// factorization, a frame's transfer with the factorization reused,
+// registration (the target's neutral onto a 6k-vertex reference), adaptive
+// subdivision, and a whole wrinkle-transfer frame (Eq. 15).
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "nodes/face_model/face_model.h"
+#include "nodes/face_model/procedural_face.h"
+#include "nodes/subdivision/adaptive_loop.h"
+#include "nodes/transfer/wrinkle_transfer.h"
+
+using namespace furrow;
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Eigen::MatrixX3i faces_of(const TriMesh& m) {
+  Eigen::MatrixX3i F(Eigen::Index(m.n_faces()), 3);
+  for (auto f : m.faces()) {
+    int k = 0;
+    for (auto v : m.fv_range(f)) F(f.idx(), k++) = v.idx();
+  }
+  return F;
+}
+
+Eigen::MatrixX3d rows_of(const Eigen::VectorXd& s) {
+  Eigen::MatrixX3d V(s.size() / 3, 3);
+  for (Eigen::Index i = 0; i < V.rows(); ++i) V.row(i) = s.segment<3>(3 * i).transpose();
+  return V;
+}
+
+}  // namespace
+
+int main() {
+  const FaceModel ref = make_procedural_face();
+  const Eigen::MatrixX3i rF = faces_of(ref.neutral);
+  const Eigen::VectorXd w0 = Eigen::VectorXd::Zero(ref.n_identity_modes());
+  const Eigen::MatrixX3d ref_n = rows_of(identity_face(ref, w0));
+  const Eigen::VectorXd w_exp = expression_weights(ref, {"browInnerUp_L=0.8", "browInnerUp_R=0.8", "mouthSmile_L=0.6", "mouthSmile_R=0.6"});
+  const Eigen::MatrixX3d ref_e = rows_of(expression_face(ref, w0, w_exp));
+  Eigen::MatrixX3d ref_ew = ref_e;
+  for (Eigen::Index i = 0; i < ref_ew.rows(); ++i) ref_ew(i, 2) += 0.02 * std::cos(2 * M_PI * ref_n(i, 1) / 0.8);
+  fmt::print("geometry (reference: procedural face, {} vertices)\n", ref_n.rows());
+  fmt::print("{:>8} {:>8} | {:>10} {:>10} {:>12} {:>11} {:>12}\n", "vertices", "faces", "factor s", "frame s", "register s",
+             "subdiv s", "transfer s");
+  for (int rows : {31, 138, 240}) {
+    const FaceModel tgt = make_procedural_face({rows});
+    const Eigen::MatrixX3i tF = faces_of(tgt.neutral);
+    Eigen::VectorXd w_id = Eigen::VectorXd::Zero(tgt.n_identity_modes());
+    for (Eigen::Index k = 0; k < w_id.size(); ++k) w_id[k] = 0.5 * std::sin(double(k));
+    const Eigen::MatrixX3d tn = rows_of(identity_face(tgt, w_id)), te = rows_of(expression_face(tgt, w_id, w_exp));
+    std::vector<std::pair<int, int>> markers;
+    for (size_t k = 0; k < ref.landmarks.size(); ++k) markers.push_back({tgt.landmarks[k], ref.landmarks[k]});
+
+    auto t0 = std::chrono::steady_clock::now();
+    const DeformationTransfer dt(tF, tn);
+    const double factor = seconds_since(t0);
+    const TriangleTransforms q = deformation_gradients(tF, tn, te);
+    t0 = std::chrono::steady_clock::now();
+    const int reps = 5;
+    for (int r = 0; r < reps; ++r) (void)dt.solve(q, te.row(0));
+    const double frame = seconds_since(t0) / reps;
+
+    t0 = std::chrono::steady_clock::now();
+    const WrinkleTransfer wt(tF, tn, rF, ref_n, markers);  // registration + factorization
+    const double setup = seconds_since(t0);
+
+    Eigen::MatrixXd d(tn.rows(), 1);
+    for (Eigen::Index i = 0; i < d.rows(); ++i) d(i, 0) = tn(i, 1) > 4 ? 0.05 : 0.0;  // the forehead
+    AdaptiveLoopOptions so;
+    so.epsilon = 0.01, so.levels = 1;
+    t0 = std::chrono::steady_clock::now();
+    const SubdivisionPlan plan = plan_adaptive_loop(tF, {}, d, so);
+    const double subdiv = seconds_since(t0);
+
+    TriangleTransforms prev;
+    (void)wt.frame(te, ref_e, ref_ew, prev, 0.2, &prev);
+    t0 = std::chrono::steady_clock::now();
+    for (int r = 0; r < reps; ++r) (void)wt.frame(te, ref_e, ref_ew, prev, 0.2, &prev);
+    const double transfer = seconds_since(t0) / reps;
+    fmt::print("{:>8} {:>8} | {:>10.3f} {:>10.4f} {:>12.2f} {:>11.3f} {:>12.4f}   (subdivided to {} faces; registration {:.3f} of setup)\n",
+               tn.rows(), tF.rows(), factor, frame, setup - factor, subdiv, transfer, plan.F.rows(), (setup - factor) / setup);
+  }
+  fmt::print("factor: DT factorization of the target; frame: one expression with it reused; register: the target's neutral\n"
+             "onto the reference (NICP, 8 stiffness stages x 3); transfer: a whole Eq. 15 wrinkle-transfer frame\n"
+             "(surface points placed, transforms, solve). Synthesis before it (WEN + decoder) is in the learning bench.\n");
+}
