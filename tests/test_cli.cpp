@@ -265,3 +265,63 @@ TEST(Cli, LossAblationWritesTable1MetricsAndTheSweepTable) {
   for (auto& n : run["nodes"]) captures += n["type"] == "capture.synthesize";
   EXPECT_EQ(captures, 1u);
 }
+
+// The geometry nodes through the engine: registration of one procedural face
+// onto another of other resolution and identity, adaptive subdivision of a
+// wrinkled face; a rerun is cached; a marker out of range fails naming it.
+TEST(Cli, GeometryNodesRegisterAndSubdivide) {
+  TempDir d;
+  d.write("geo.yaml", R"(
+nodes:
+  ref: {type: face.procedural, params: {rows: 40}}
+  tgt: {type: face.procedural, params: {rows: 70}}
+  ref_n: {type: face.instance, in: {model: ref.model}}
+  tgt_n:
+    type: face.instance
+    in: {model: tgt.model}
+    params: {identity: [0.8, -0.5, 0.3, 0.6]}
+  reg:
+    type: mesh.register
+    in: {source: ref_n.mesh, target: tgt_n.mesh, source_model: ref.model, target_model: tgt.model}
+  wr:
+    type: face.wrinkles
+    in: {model: ref.model}
+    params: {expressions: [browInnerUp_L=1, browInnerUp_R=1]}
+  sub:
+    type: mesh.subdivide
+    in: {mesh: wr.coarse}
+    params: {epsilon: 0.01, levels: 2}
+outputs:
+  registration: {from: reg.metrics}
+  subdivision: {from: sub.metrics}
+  registered: reg.registered
+  subdivided: sub.mesh
+)");
+  auto a = sh("run geo.yaml --out A --cache c", d.path);
+  ASSERT_EQ(a.code, 0) << a.out;
+  const auto m = read_json(d.path / "A" / "metrics.json");
+  EXPECT_LT(m["registration_marker_rms"].get<double>(), 0.1) << m;  // cm; measured 0.056 (landmarks are nearest grid vertices)
+  EXPECT_LT(m["registration_surface_rms"].get<double>(), 0.02) << m;
+  EXPECT_GT(m["subdivided_faces"].get<double>(), m["input_faces"].get<double>()) << m;
+  EXPECT_TRUE(fs::exists(d.path / "A" / "subdivided.obj"));
+  auto b = sh("run geo.yaml --out B --cache c", d.path);
+  ASSERT_EQ(b.code, 0) << b.out;
+  for (auto& n : read_json(d.path / "B" / "run.json")["nodes"]) EXPECT_EQ(n["status"], "cached") << n["id"];
+  auto bad = sh("run geo.yaml --out C --cache c --set nothing=1", d.path);  // unknown var: a usage error, exit 2
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  d.write("bad.yaml", R"(
+nodes:
+  ref: {type: face.procedural, params: {rows: 40}}
+  ref_n: {type: face.instance, in: {model: ref.model}}
+  reg:
+    type: mesh.register
+    in: {source: ref_n.mesh, target: ref_n.mesh}
+    params: {source_markers: [0, 1, 2, 99999], target_markers: [0, 1, 2, 3]}
+outputs:
+  m: {from: reg.metrics}
+)");
+  auto c = sh("run bad.yaml --out D --cache c", d.path);
+  EXPECT_EQ(c.code, 1) << c.out;
+  EXPECT_NE(c.out.find("reg"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("99999"), std::string::npos) << c.out;
+}

@@ -8,59 +8,21 @@
 #include "graph/types/metrics.h"
 #include "graph/types/mesh.h"
 #include "graph/types/sequence.h"
+#include "nodes/mesh_io/mesh_arrays.h"
 #include "nodes/subdivision/adaptive_loop.h"
 
 namespace furrow {
 
 namespace {
 
-Eigen::MatrixX3i triangles_of(const TriMesh& m) {
-  Eigen::MatrixX3i F(Eigen::Index(m.n_faces()), 3);
-  for (auto f : m.faces()) {
-    int k = 0;
-    for (auto v : m.fv_range(f)) F(f.idx(), k++) = v.idx();
-  }
-  return F;
-}
-
-// Per-corner UVs in F's corner order (empty without UVs).
-Eigen::MatrixXd corner_uvs_of(const TriMesh& m) {
-  if (!m.has_halfedge_texcoords2D()) return {};
-  Eigen::MatrixXd uv(Eigen::Index(m.n_faces()), 6);
-  for (auto f : m.faces()) {
-    int c = 0;  // corners matched by vertex: fh_range and fv_range need not start at the same corner
-    for (auto v : m.fv_range(f)) {
-      for (auto h : m.fh_range(f))
-        if (m.to_vertex_handle(h) == v) uv(f.idx(), 2 * c) = m.texcoord2D(h)[0], uv(f.idx(), 2 * c + 1) = m.texcoord2D(h)[1];
-      ++c;
-    }
-  }
-  return uv;
-}
-
-Eigen::MatrixXd positions_of(const TriMesh& m) {
-  Eigen::MatrixXd P(Eigen::Index(m.n_vertices()), 3);
-  for (auto v : m.vertices())
-    for (int c = 0; c < 3; ++c) P(v.idx(), c) = m.point(v)[c];
-  return P;
-}
-
 std::shared_ptr<Mesh> refined(const Mesh& in, const SubdivisionPlan& plan, const std::string& where) {
   auto out = std::make_shared<Mesh>();
-  TriMesh& m = out->mesh;
-  const Eigen::MatrixXd P = plan.loop * positions_of(in.mesh);
-  for (Eigen::Index v = 0; v < P.rows(); ++v) m.add_vertex(TriMesh::Point(P(v, 0), P(v, 1), P(v, 2)));
-  const bool uv = plan.corner_uv.size() > 0;
-  if (uv) m.request_halfedge_texcoords2D();
-  for (Eigen::Index t = 0; t < plan.F.rows(); ++t) {
-    const auto f = m.add_face(TriMesh::VertexHandle(plan.F(t, 0)), TriMesh::VertexHandle(plan.F(t, 1)), TriMesh::VertexHandle(plan.F(t, 2)));
-    if (!f.is_valid()) throw std::runtime_error(fmt::format("{}: refined triangle {} could not be added (non-manifold input?)", where, t));
-    if (!uv) continue;
-    for (auto h : m.fh_range(f))
-      for (int k = 0; k < 3; ++k)
-        if (m.to_vertex_handle(h).idx() == plan.F(t, k)) m.set_texcoord2D(h, TriMesh::TexCoord2D(plan.corner_uv(t, 2 * k), plan.corner_uv(t, 2 * k + 1)));
+  try {
+    out->mesh = mesh_from_arrays(plan.F, plan.loop * positions_of(in.mesh), plan.corner_uv);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(fmt::format("{}: refined {}", where, e.what()));
   }
-  m.update_normals();
+  TriMesh& m = out->mesh;
   for (const auto& [name, h] : in.scalar_props) {
     Eigen::VectorXd d(Eigen::Index(in.mesh.n_vertices()));
     for (auto v : in.mesh.vertices()) d[v.idx()] = in.mesh.property(h, v);

@@ -1,0 +1,19 @@
+#pragma once
+// A TriMesh as plain arrays for the Eigen-only geometry libraries, and back:
+// triangles (F × 3 vertex indices), positions (V × 3), per-corner UVs
+// (F × 6, u0 v0 u1 v1 u2 v2, in F's corner order; empty without UVs).
+#include <Eigen/Dense>
+
+#include "graph/types/tri_mesh.h"
+
+namespace furrow {
+
+Eigen::MatrixX3i triangles_of(const TriMesh& mesh);
+Eigen::MatrixX3d positions_of(const TriMesh& mesh);
+Eigen::MatrixXd corner_uvs_of(const TriMesh& mesh);
+
+// A mesh from arrays; throws std::runtime_error naming a triangle OpenMesh
+// refuses (non-manifold). `corner_uv` may be empty.
+TriMesh mesh_from_arrays(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V, const Eigen::MatrixXd& corner_uv = {});
+
+}  // namespace furrow

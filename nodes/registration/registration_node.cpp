@@ -1,0 +1,91 @@
+// mesh.register: non-rigid registration of a source mesh onto a target
+// surface of any topology (paper 6.1), markers from lists or from the face
+// models' landmarks.
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "graph/registry.h"
+#include "graph/types/mesh.h"
+#include "graph/types/metrics.h"
+#include "nodes/face_model/face_model_value.h"
+#include "nodes/mesh_io/mesh_arrays.h"
+#include "nodes/registration/nonrigid_icp.h"
+
+namespace furrow {
+
+namespace {
+
+std::vector<int> indices_param(const Params& p, const std::string& name) {
+  std::vector<int> out;
+  for (double v : p.get_floats(name)) {
+    if (v != std::floor(v) || v < 0) throw std::runtime_error(fmt::format("mesh.register: param {} holds {}, not a vertex index", name, v));
+    out.push_back(int(v));
+  }
+  return out;
+}
+
+}  // namespace
+
+class RegisterNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("mesh.register", "1",
+                    "Non-rigid registration (optimal-step NICP, Amberg et al.) of the source onto the target surface: "
+                    "the source's topology and UVs on the target's shape. Markers: source_markers/target_markers, or "
+                    "the landmarks of source_model/target_model (same convention, e.g. iBUG 68). Units are normalised "
+                    "by a marker similarity first.")
+        .input("source", "mesh", "the mesh to deform (e.g. the reference neutral S_n)")
+        .input("target", "mesh", "the surface to reach (e.g. T_n or T_e)")
+        .input("source_model", "face_model", "landmarks of the source (when source_markers is empty)", true)
+        .input("target_model", "face_model", "landmarks of the target (when target_markers is empty)", true)
+        .output("registered", "mesh", "the source's topology on the target's surface")
+        .output("metrics", "metrics", "registration_marker_rms, registration_surface_rms, registration_surface_max, "
+                                      "registration_accepted, registration_scale")
+        .param_floats("source_markers", {}, "source vertex indices of the markers")
+        .param_floats("target_markers", {}, "target vertex indices, one per source marker")
+        .param_floats("stiffness", {100, 50, 20, 10, 5, 2, 1, 0.5}, "stiffness schedule, stiff to flexible")
+        .param_int("iterations", 3, "closest-point updates per stiffness", 1, 100)
+        .param_float("marker_weight", 10, "weight of the markers against one closest point", 0, 1e9)
+        .param_float("max_normal_angle", 60, "degrees; matches whose normals disagree more are rejected", 0, 180)
+        .param_float("max_distance", 0.1, "fraction of the target's size beyond which a match is rejected", 0, 1e9);
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto source = ctx.in<Mesh>("source");
+    auto target = ctx.in<Mesh>("target");
+    const Params& p = ctx.params();
+    std::vector<int> sm = indices_param(p, "source_markers"), tm = indices_param(p, "target_markers");
+    if (sm.empty() && ctx.has_input("source_model")) sm = ctx.in<FaceModelValue>("source_model")->model.landmarks;
+    if (tm.empty() && ctx.has_input("target_model")) tm = ctx.in<FaceModelValue>("target_model")->model.landmarks;
+    if (sm.size() != tm.size())
+      throw std::runtime_error(fmt::format("mesh.register: {} source markers but {} target markers", sm.size(), tm.size()));
+    std::vector<std::pair<int, int>> markers;
+    for (size_t k = 0; k < sm.size(); ++k) markers.push_back({sm[k], tm[k]});
+    NonRigidIcpOptions o;
+    o.stiffness = p.get_floats("stiffness");
+    o.iterations_per_stage = int(p.get_int("iterations"));
+    o.marker_weight = p.get_float("marker_weight");
+    o.max_normal_angle = p.get_float("max_normal_angle");
+    o.max_distance = p.get_float("max_distance");
+    const int total = int(o.stiffness.size()) * o.iterations_per_stage;
+    o.progress = [&](int stage, int it, double rms) {
+      ctx.check_cancelled();
+      ctx.progress().update(stage * o.iterations_per_stage + it + 1, total, fmt::format("iterations, surface RMS {:.4g}", rms));
+    };
+    const Registration r = register_nonrigid(triangles_of(source->mesh), positions_of(source->mesh), triangles_of(target->mesh),
+                                             positions_of(target->mesh), markers, o);
+    auto out = std::make_shared<Mesh>();
+    out->mesh = mesh_from_arrays(triangles_of(source->mesh), r.positions, corner_uvs_of(source->mesh));
+    auto m = std::make_shared<Metrics>();
+    m->set("registration_marker_rms", r.report.marker_rms);
+    m->set("registration_surface_rms", r.report.surface_rms);
+    m->set("registration_surface_max", r.report.surface_max);
+    m->set("registration_accepted", r.report.accepted);
+    m->set("registration_scale", r.report.scale);
+    ctx.out("registered", std::move(out));
+    ctx.out("metrics", std::move(m));
+  }
+};
+FURROW_NODE(RegisterNode);
+
+}  // namespace furrow
