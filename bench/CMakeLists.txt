@@ -11,4 +11,4 @@ target_link_libraries(furrow-bench-learning PRIVATE furrow_nodes furrow_graph)
 
 # `make bench`: section-6 geometry at ~500, 10k and 30k target vertices.
 add_executable(furrow-bench-geometry geometry_bench.cpp)
-target_link_libraries(furrow-bench-geometry PRIVATE furrow_transfer furrow_subdivision furrow_face_model fmt::fmt)
+target_link_libraries(furrow-bench-geometry PRIVATE furrow_transfer furrow_subdivision furrow_face_model furrow_mesh_io fmt::fmt)

@@ -10,6 +10,7 @@
 
 #include "nodes/face_model/face_model.h"
 #include "nodes/face_model/procedural_face.h"
+#include "nodes/mesh_io/mesh_arrays.h"
 #include "nodes/subdivision/adaptive_loop.h"
 #include "nodes/transfer/wrinkle_transfer.h"
 
@@ -19,15 +20,6 @@ namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-Eigen::MatrixX3i faces_of(const TriMesh& m) {
-  Eigen::MatrixX3i F(Eigen::Index(m.n_faces()), 3);
-  for (auto f : m.faces()) {
-    int k = 0;
-    for (auto v : m.fv_range(f)) F(f.idx(), k++) = v.idx();
-  }
-  return F;
 }
 
 Eigen::MatrixX3d rows_of(const Eigen::VectorXd& s) {
@@ -40,7 +32,7 @@ Eigen::MatrixX3d rows_of(const Eigen::VectorXd& s) {
 
 int main() {
   const FaceModel ref = make_procedural_face();
-  const Eigen::MatrixX3i rF = faces_of(ref.neutral);
+  const Eigen::MatrixX3i rF = triangles_of(ref.neutral);
   const Eigen::VectorXd w0 = Eigen::VectorXd::Zero(ref.n_identity_modes());
   const Eigen::MatrixX3d ref_n = rows_of(identity_face(ref, w0));
   const Eigen::VectorXd w_exp = expression_weights(ref, {"browInnerUp_L=0.8", "browInnerUp_R=0.8", "mouthSmile_L=0.6", "mouthSmile_R=0.6"});
@@ -52,7 +44,7 @@ int main() {
              "subdiv s", "transfer s");
   for (int rows : {31, 138, 240}) {
     const FaceModel tgt = make_procedural_face({rows});
-    const Eigen::MatrixX3i tF = faces_of(tgt.neutral);
+    const Eigen::MatrixX3i tF = triangles_of(tgt.neutral);
     Eigen::VectorXd w_id = Eigen::VectorXd::Zero(tgt.n_identity_modes());
     for (Eigen::Index k = 0; k < w_id.size(); ++k) w_id[k] = 0.5 * std::sin(double(k));
     const Eigen::MatrixX3d tn = rows_of(identity_face(tgt, w_id)), te = rows_of(expression_face(tgt, w_id, w_exp));
