@@ -291,7 +291,20 @@ nodes:
     type: mesh.subdivide
     in: {mesh: wr.coarse}
     params: {epsilon: 0.01, levels: 2}
+  ref_true:
+    type: face.instance
+    in: {model: ref.model}
+    params: {expressions: [jawOpen=0.5, browInnerUp_L=1, browInnerUp_R=1]}
+  tgt_e:
+    type: face.instance
+    in: {model: tgt.model}
+    params: {identity: [0.8, -0.5, 0.3, 0.6], expressions: [jawOpen=0.5, browInnerUp_L=1, browInnerUp_R=1]}
+  dt:
+    type: transfer.expression
+    in: {reference: ref_n.mesh, target_neutral: tgt_n.mesh, target_expression: tgt_e.mesh,
+         reference_model: ref.model, target_model: tgt.model, truth: ref_true.mesh}
 outputs:
+  transfer: {from: dt.metrics, metrics_prefix: dt_}
   registration: {from: reg.metrics}
   subdivision: {from: sub.metrics}
   registered: reg.registered
@@ -304,6 +317,7 @@ outputs:
   EXPECT_LT(m["registration_surface_rms"].get<double>(), 0.02) << m;
   EXPECT_GT(m["subdivided_faces"].get<double>(), m["input_faces"].get<double>()) << m;
   EXPECT_TRUE(fs::exists(d.path / "A" / "subdivided.obj"));
+  EXPECT_LT(m["dt_dt_expression_relative"].get<double>(), 0.2) << m;  // the reference took on the target's expression
   auto b = sh("run geo.yaml --out B --cache c", d.path);
   ASSERT_EQ(b.code, 0) << b.out;
   for (auto& n : read_json(d.path / "B" / "run.json")["nodes"]) EXPECT_EQ(n["status"], "cached") << n["id"];
