@@ -339,3 +339,21 @@ outputs:
   EXPECT_NE(c.out.find("reg"), std::string::npos) << c.out;
   EXPECT_NE(c.out.find("99999"), std::string::npos) << c.out;
 }
+
+// transfer.wrinkles on a short sequence: the reference's ground-truth
+// wrinkles onto another identity and resolution; Eq. 15 (lambda 0.2) gives
+// less frame-to-frame change than Eq. 14 (lambda 0) on the same frames.
+TEST(Cli, WrinkleTransferNodeRunsEq14AndEq15) {
+  TempDir d;
+  fs::copy_file(fs::path(FURROW_SOURCE_DIR) / "tests" / "data" / "wrinkle_transfer.yaml", d.path / "wt.yaml");
+  auto a = sh("run wt.yaml --out A --cache c --set lambda=0", d.path);
+  ASSERT_EQ(a.code, 0) << a.out;
+  auto b = sh("run wt.yaml --out B --cache c --set lambda=0.2", d.path);
+  ASSERT_EQ(b.code, 0) << b.out;
+  const auto ma = read_json(d.path / "A" / "metrics.json"), mb = read_json(d.path / "B" / "metrics.json");
+  EXPECT_EQ(ma["frames"].get<double>(), 4);
+  EXPECT_LT(ma["registration_surface_rms"].get<double>(), 0.02) << ma;
+  EXPECT_GT(ma["temporal_jitter"].get<double>(), 0) << ma;
+  EXPECT_LT(mb["temporal_jitter"].get<double>(), ma["temporal_jitter"].get<double>()) << ma << mb;
+  EXPECT_TRUE(fs::exists(d.path / "B" / "wrinkled" / "000003.obj"));
+}

@@ -1,0 +1,106 @@
+// transfer.wrinkles: the reference's wrinkles (Ŝ_e → Ŝ_{e+w}) onto a target
+// of another topology, frame by frame (paper 6.3, Eq. 14; Eq. 15 with
+// lambda > 0), one registration and one factorization for the whole sequence.
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "graph/registry.h"
+#include "graph/types/mesh.h"
+#include "graph/types/metrics.h"
+#include "graph/types/sequence.h"
+#include "nodes/face_model/face_model_value.h"
+#include "nodes/mesh_io/mesh_arrays.h"
+#include "nodes/transfer/wrinkle_transfer.h"
+
+namespace furrow {
+
+class WrinkleTransferNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("transfer.wrinkles", "1",
+                    "Transfers wrinkles from the reference to a target of another topology, for every frame: the "
+                    "target's neutral T'_n is registered onto the reference neutral once; per frame its points are "
+                    "placed on the reference's coarse and wrinkled shapes and the per-triangle wrinkle transforms, "
+                    "composed with the target's own pose, are solved for on T'_n (one factorization for all frames). "
+                    "lambda 0 is the paper's Eq. 14, lambda > 0 its Eq. 15 (temporal consistency, frames in order).")
+        .input("target_neutral", "mesh", "T'_n, the (subdivided) target neutral")
+        .input("target_frames", "seq<mesh>", "T'_e per frame (T'_n's topology)")
+        .input("reference_neutral", "mesh", "the reference neutral the markers refer to")
+        .input("reference_coarse", "seq<mesh>", "Ŝ_e per frame (reference topology)")
+        .input("reference_wrinkled", "seq<mesh>", "Ŝ_{e+w} per frame")
+        .input("target_model", "face_model", "landmarks of the target (markers)", true)
+        .input("reference_model", "face_model", "landmarks of the reference (markers)", true)
+        .output("frames", "seq<mesh>", "T'_{e+w} per frame, with the per-vertex 'wrinkle' displacement along the normals")
+        .output("metrics", "metrics", "registration_marker_rms, registration_surface_rms, temporal_jitter (mean RMS "
+                                      "frame-to-frame change of the wrinkle displacement), frames")
+        .param_float("lambda", 0.2, "Eq. 15's temporal weight (0: Eq. 14)", 0, 1e6)
+        .param_floats("target_markers", {}, "target vertex indices (empty: the target model's landmarks)")
+        .param_floats("reference_markers", {}, "reference vertex indices (empty: the reference model's landmarks)");
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto tn = ctx.in<Mesh>("target_neutral");
+    auto frames = ctx.in<Sequence>("target_frames");
+    auto rn = ctx.in<Mesh>("reference_neutral");
+    auto coarse = ctx.in<Sequence>("reference_coarse");
+    auto wrinkled = ctx.in<Sequence>("reference_wrinkled");
+    if (coarse->size() != frames->size() || wrinkled->size() != frames->size())
+      throw std::runtime_error(fmt::format("transfer.wrinkles: {} target frames, {} coarse and {} wrinkled reference frames",
+                                           frames->size(), coarse->size(), wrinkled->size()));
+    auto markers_of = [&](const char* param, const char* model) {
+      std::vector<int> out;
+      for (double v : ctx.params().get_floats(param)) out.push_back(int(v));
+      if (out.empty() && ctx.has_input(model)) out = ctx.in<FaceModelValue>(model)->model.landmarks;
+      return out;
+    };
+    const std::vector<int> tm = markers_of("target_markers", "target_model"), rm = markers_of("reference_markers", "reference_model");
+    if (tm.size() != rm.size() || tm.empty())
+      throw std::runtime_error(fmt::format("transfer.wrinkles: {} target and {} reference markers", tm.size(), rm.size()));
+    std::vector<std::pair<int, int>> markers;
+    for (size_t k = 0; k < tm.size(); ++k) markers.push_back({tm[k], rm[k]});
+    const Eigen::MatrixX3i tF = triangles_of(tn->mesh);
+    const Eigen::MatrixXd uv = corner_uvs_of(tn->mesh);
+    ctx.progress().update(0, double(frames->size()) + 1, "registering the target onto the reference");
+    const WrinkleTransfer wt(tF, positions_of(tn->mesh), triangles_of(rn->mesh), positions_of(rn->mesh), markers);
+    const double lambda = ctx.params().get_float("lambda");
+    TriangleTransforms previous;
+    Eigen::VectorXd last;
+    double jitter = 0;
+    std::vector<ValuePtr> out;
+    for (size_t t = 0; t < frames->size(); ++t) {
+      ctx.check_cancelled();
+      const auto te = frames->item<Mesh>(t);
+      if (te->mesh.n_vertices() != tn->mesh.n_vertices())
+        throw std::runtime_error(fmt::format("transfer.wrinkles: target frame {} has {} vertices, target_neutral {}", t,
+                                             te->mesh.n_vertices(), tn->mesh.n_vertices()));
+      const Eigen::MatrixX3d Te = positions_of(te->mesh);
+      const Eigen::MatrixX3d x = wt.frame(Te, positions_of(coarse->item<Mesh>(t)->mesh), positions_of(wrinkled->item<Mesh>(t)->mesh),
+                                          previous, lambda, &previous);
+      auto mesh = std::make_shared<Mesh>();
+      mesh->mesh = mesh_from_arrays(tF, x, uv);
+      // The displacement along the target frame's normals: what the renders and the jitter measure.
+      TriMesh normals_of = mesh_from_arrays(tF, Te);
+      Eigen::VectorXd d(Te.rows());
+      auto h = mesh->add_scalar_property("wrinkle");
+      for (auto v : mesh->mesh.vertices()) {
+        const auto n = normals_of.normal(v);
+        d[v.idx()] = (x(v.idx(), 0) - Te(v.idx(), 0)) * n[0] + (x(v.idx(), 1) - Te(v.idx(), 1)) * n[1] + (x(v.idx(), 2) - Te(v.idx(), 2)) * n[2];
+        mesh->mesh.property(h, v) = d[v.idx()];
+      }
+      if (t) jitter += std::sqrt((d - last).squaredNorm() / double(d.size()));
+      last = d;
+      out.push_back(std::move(mesh));
+      ctx.progress().update(double(t) + 2, double(frames->size()) + 1, "frames");
+    }
+    auto m = std::make_shared<Metrics>();
+    m->set("registration_marker_rms", wt.registration().marker_rms);
+    m->set("registration_surface_rms", wt.registration().surface_rms);
+    m->set("temporal_jitter", frames->size() > 1 ? jitter / double(frames->size() - 1) : 0.0);
+    m->set("frames", double(frames->size()));
+    ctx.out("frames", std::make_shared<Sequence>("mesh", std::move(out), frames->times));
+    ctx.out("metrics", std::move(m));
+  }
+};
+FURROW_NODE(WrinkleTransferNode);
+
+}  // namespace furrow

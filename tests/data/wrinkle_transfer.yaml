@@ -1,0 +1,35 @@
+# transfer.wrinkles on four frames of a growing brow raise: the procedural
+# reference (60 rows) carries its ground-truth wrinkles; the target is
+# another identity at 90 rows. Used by test_cli.
+vars:
+  lambda: 0.2
+nodes:
+  ref: {type: face.procedural, params: {rows: 60}}
+  tgt: {type: face.procedural, params: {rows: 90}}
+  exprs:
+    type: face.expression_set
+    in: {model: ref.model}
+    params:
+      expressions: [browInnerUp_L=0.5+browInnerUp_R=0.5, browInnerUp_L=0.6+browInnerUp_R=0.6, browInnerUp_L=0.7+browInnerUp_R=0.7, browInnerUp_L=0.8+browInnerUp_R=0.8]
+  ref_n: {type: face.instance, in: {model: ref.model}}
+  tgt_n:
+    type: face.instance
+    in: {model: tgt.model}
+    params: {identity: [0.8, -0.5, 0.3, 0.6]}
+  ref_wr:
+    type: face.wrinkles
+    foreach: expression
+    in: {model: ref.model, expression: exprs.expressions}
+  tgt_e:
+    type: face.instance
+    foreach: expression
+    in: {model: tgt.model, expression: exprs.expressions}
+    params: {identity: [0.8, -0.5, 0.3, 0.6]}
+  wt:
+    type: transfer.wrinkles
+    in: {target_neutral: tgt_n.mesh, target_frames: tgt_e.mesh, reference_neutral: ref_n.mesh,
+         reference_coarse: ref_wr.coarse, reference_wrinkled: ref_wr.detailed, target_model: tgt.model, reference_model: ref.model}
+    params: {lambda: "${lambda}"}
+outputs:
+  metrics: {from: wt.metrics}
+  wrinkled: wt.frames
