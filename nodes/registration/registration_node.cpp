@@ -10,22 +10,10 @@
 #include "graph/types/metrics.h"
 #include "nodes/face_model/face_model_value.h"
 #include "nodes/mesh_io/mesh_arrays.h"
+#include "nodes/registration/marker_params.h"
 #include "nodes/registration/nonrigid_icp.h"
 
 namespace furrow {
-
-namespace {
-
-std::vector<int> indices_param(const Params& p, const std::string& name) {
-  std::vector<int> out;
-  for (double v : p.get_floats(name)) {
-    if (v != std::floor(v) || v < 0) throw std::runtime_error(fmt::format("mesh.register: param {} holds {}, not a vertex index", name, v));
-    out.push_back(int(v));
-  }
-  return out;
-}
-
-}  // namespace
 
 class RegisterNode final : public Node {
  public:
@@ -54,13 +42,7 @@ class RegisterNode final : public Node {
     auto source = ctx.in<Mesh>("source");
     auto target = ctx.in<Mesh>("target");
     const Params& p = ctx.params();
-    std::vector<int> sm = indices_param(p, "source_markers"), tm = indices_param(p, "target_markers");
-    if (sm.empty() && ctx.has_input("source_model")) sm = ctx.in<FaceModelValue>("source_model")->model.landmarks;
-    if (tm.empty() && ctx.has_input("target_model")) tm = ctx.in<FaceModelValue>("target_model")->model.landmarks;
-    if (sm.size() != tm.size())
-      throw std::runtime_error(fmt::format("mesh.register: {} source markers but {} target markers", sm.size(), tm.size()));
-    std::vector<std::pair<int, int>> markers;
-    for (size_t k = 0; k < sm.size(); ++k) markers.push_back({sm[k], tm[k]});
+    const auto markers = marker_pairs(ctx, "mesh.register", "source_markers", "source_model", "target_markers", "target_model");
     NonRigidIcpOptions o;
     o.stiffness = p.get_floats("stiffness");
     o.iterations_per_stage = int(p.get_int("iterations"));

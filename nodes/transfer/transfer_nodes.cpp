@@ -9,6 +9,7 @@
 #include "graph/types/metrics.h"
 #include "nodes/face_model/face_model_value.h"
 #include "nodes/mesh_io/mesh_arrays.h"
+#include "nodes/registration/marker_params.h"
 #include "nodes/transfer/expression_transfer.h"
 
 namespace furrow {
@@ -42,18 +43,8 @@ class ExpressionTransferNode final : public Node {
     auto ref = ctx.in<Mesh>("reference");
     auto tn = ctx.in<Mesh>("target_neutral");
     auto te = ctx.in<Mesh>("target_expression");
-    auto markers_of = [&](const char* param, const char* model) {
-      std::vector<int> out;
-      for (double v : ctx.params().get_floats(param)) out.push_back(int(v));
-      if (out.empty() && ctx.has_input(model)) out = ctx.in<FaceModelValue>(model)->model.landmarks;
-      return out;
-    };
-    const std::vector<int> rm = markers_of("reference_markers", "reference_model"), tm = markers_of("target_markers", "target_model");
-    if (rm.size() != tm.size() || rm.empty())
-      throw std::runtime_error(fmt::format("transfer.expression: {} reference and {} target markers (connect the models or set both lists)",
-                                           rm.size(), tm.size()));
-    std::vector<std::pair<int, int>> markers;
-    for (size_t k = 0; k < rm.size(); ++k) markers.push_back({rm[k], tm[k]});
+    const auto markers =
+        marker_pairs(ctx, "transfer.expression", "reference_markers", "reference_model", "target_markers", "target_model");
     const MeshArrays S{triangles_of(ref->mesh), positions_of(ref->mesh)};
     const MeshArrays Tn{triangles_of(tn->mesh), positions_of(tn->mesh)};
     const Eigen::MatrixX3d Te = positions_of(te->mesh);

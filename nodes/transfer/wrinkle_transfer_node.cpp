@@ -11,6 +11,7 @@
 #include "graph/types/sequence.h"
 #include "nodes/face_model/face_model_value.h"
 #include "nodes/mesh_io/mesh_arrays.h"
+#include "nodes/registration/marker_params.h"
 #include "nodes/transfer/wrinkle_transfer.h"
 
 namespace furrow {
@@ -47,17 +48,8 @@ class WrinkleTransferNode final : public Node {
     if (coarse->size() != frames->size() || wrinkled->size() != frames->size())
       throw std::runtime_error(fmt::format("transfer.wrinkles: {} target frames, {} coarse and {} wrinkled reference frames",
                                            frames->size(), coarse->size(), wrinkled->size()));
-    auto markers_of = [&](const char* param, const char* model) {
-      std::vector<int> out;
-      for (double v : ctx.params().get_floats(param)) out.push_back(int(v));
-      if (out.empty() && ctx.has_input(model)) out = ctx.in<FaceModelValue>(model)->model.landmarks;
-      return out;
-    };
-    const std::vector<int> tm = markers_of("target_markers", "target_model"), rm = markers_of("reference_markers", "reference_model");
-    if (tm.size() != rm.size() || tm.empty())
-      throw std::runtime_error(fmt::format("transfer.wrinkles: {} target and {} reference markers", tm.size(), rm.size()));
-    std::vector<std::pair<int, int>> markers;
-    for (size_t k = 0; k < tm.size(); ++k) markers.push_back({tm[k], rm[k]});
+    const auto markers =
+        marker_pairs(ctx, "transfer.wrinkles", "target_markers", "target_model", "reference_markers", "reference_model");
     const Eigen::MatrixX3i tF = triangles_of(tn->mesh);
     const Eigen::MatrixXd uv = corner_uvs_of(tn->mesh);
     ctx.progress().update(0, double(frames->size()) + 1, "registering the target onto the reference");
