@@ -37,7 +37,8 @@ add_library(furrow_nodes SHARED
   subdivision/subdivision_node.cpp
   registration/registration_node.cpp
   transfer/transfer_nodes.cpp
-  transfer/wrinkle_transfer_node.cpp)
+  transfer/wrinkle_transfer_node.cpp
+  bilinear/reconstruct_node.cpp)
 target_link_libraries(furrow_nodes PUBLIC furrow_graph
   PRIVATE furrow_noise furrow_mesh_io furrow_face_model furrow_wrinkles furrow_render furrow_tensorize furrow_bilinear furrow_capture furrow_learning furrow_subdivision furrow_registration furrow_transfer
           opencv_core opencv_imgproc opencv_imgcodecs)

@@ -231,7 +231,7 @@ TEST(Cli, DatasetGraphWritesItsMetricsAndRerunsCached) {
 
 TEST(Cli, LearningGraphsValidate) {
   furrow::test::TempDir d;
-  for (const char* g : {"train.yaml", "ablation-loss.yaml", "paper.yaml"}) {
+  for (const char* g : {"train.yaml", "ablation-loss.yaml", "paper.yaml", "transfer.yaml"}) {
     auto r = sh("validate " + (fs::path(FURROW_SOURCE_DIR) / "graphs" / g).string(), d.path);
     EXPECT_EQ(r.code, 0) << g << "\n" << r.out;
     EXPECT_NE(r.out.find(": ok ("), std::string::npos) << r.out;

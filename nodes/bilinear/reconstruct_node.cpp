@@ -1,0 +1,67 @@
+// bilinear.reconstruct: the bilinear model's face for a fitted frame's
+// vectors (paper 6.2: Ŝ_e from w̃_id and w̃_exp, or Ŝ_n with the neutral
+// expression), on the model's topology with its UVs, in model space.
+#include <fmt/format.h>
+
+#include "graph/registry.h"
+#include "graph/types/mesh.h"
+#include "nodes/bilinear/bilinear_value.h"
+#include "nodes/capture/face_frame_value.h"
+#include "nodes/face_model/face_model.h"
+
+namespace furrow {
+
+class ReconstructBilinearNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("bilinear.reconstruct", "1",
+                    "The bilinear model's face C_r ×2 w_id ×3 w_exp for a fitted frame (Ŝ_e), or with the neutral "
+                    "expression (Ŝ_n), as a mesh on the model's topology (UVs kept), in model space. Run it with "
+                    "foreach over frames.")
+        .input("bilinear", "bilinear_model", "the bilinear model")
+        .input("frame", "face_frame", "a frame fitted by bilinear.fit")
+        .input("topology", "mesh", "the model's topology (e.g. the face model's neutral)")
+        .output("mesh", "mesh", "the reconstructed face")
+        .param_choice("expression", "fitted", {"fitted", "neutral"}, "the frame's fitted expression, or the neutral one");
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto bm = ctx.in<BilinearModelValue>("bilinear");
+    auto f = ctx.in<FaceFrameValue>("frame");
+    auto topo = ctx.in<Mesh>("topology");
+    if (f->fit_identity.size() == 0)
+      throw std::runtime_error(fmt::format("frame {} of {} is not fitted (run bilinear.fit first)", f->frame.source_frame, f->frame.subject));
+    if (size_t(bm->model.vertices) != topo->mesh.n_vertices())
+      throw std::runtime_error(fmt::format("the bilinear model has {} vertices, the topology {}", bm->model.vertices, topo->mesh.n_vertices()));
+    const Eigen::VectorXd w_exp = ctx.params().get_string("expression") == "neutral"
+                                      ? Eigen::VectorXd(bm->model.u_exp.row(bm->model.neutral_expression).transpose())
+                                      : f->fit_expression;
+    auto out = std::make_shared<Mesh>();
+    out->mesh = mesh_with_positions(topo->mesh, bm->model.evaluate(f->fit_identity, w_exp));
+    ctx.out("mesh", std::move(out));
+  }
+};
+FURROW_NODE(ReconstructBilinearNode);
+
+class FrameFromMeshNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("capture.frame_from_mesh", "1",
+                    "A face_frame whose coarse face is a mesh's positions (e.g. the reference with a target's "
+                    "expression, from transfer.expression), so bilinear.fit and the learned models can take it.")
+        .input("mesh", "mesh", "a face on the capture/model topology")
+        .output("frame", "face_frame", "the frame (no thumbnail, no displacement)")
+        .param_string("subject", "target", "subject name written into the frame")
+        .param_float("time", 0, "frame time, seconds", -1e9, 1e9);
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto m = ctx.in<Mesh>("mesh");
+    auto out = std::make_shared<FaceFrameValue>();
+    out->frame.subject = ctx.params().get_string("subject");
+    out->frame.time = ctx.params().get_float("time");
+    out->frame.coarse = mesh_positions(m->mesh);
+    ctx.out("frame", std::move(out));
+  }
+};
+FURROW_NODE(FrameFromMeshNode);
+
+}  // namespace furrow
