@@ -61,11 +61,16 @@ nodes:
 
   # --- 6.1: the reference with each target expression (Eq. 11) -----------
   reference_neutral: {type: face.instance, in: {model: learn/data/source/model.model}}
+  registered_neutral:
+    type: mesh.register
+    in: {source: reference_neutral.mesh, target: target_neutral.mesh,
+         source_model: learn/data/source/model.model, target_model: target_model.model}
   deformed:
     type: transfer.expression
     foreach: target_expression
     in: {reference: reference_neutral.mesh, target_neutral: target_neutral.mesh, target_expression: target_faces.mesh,
-         reference_model: learn/data/source/model.model, target_model: target_model.model}
+         reference_model: learn/data/source/model.model, target_model: target_model.model,
+         registered_neutral: registered_neutral.registered}
 
   # --- 6.2: fit (Eq. 12-13), predict the wrinkle map, build S^_e, S^_{e+w} --
   frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: deformed.expression}}
@@ -121,7 +126,8 @@ nodes:
   reference_row: {type: image.row, in: {images: reference_renders.image}}
 
 outputs:
-  transfer: {from: transfer.metrics}
+  registration: {from: registered_neutral.metrics}
+  transfer: {from: transfer.metrics, metrics_prefix: transfer_}
   target_wrinkled: transfer.frames
   predicted_maps: maps.map
   renders_target_coarse: coarse_row.image

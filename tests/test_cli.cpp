@@ -303,8 +303,13 @@ nodes:
     type: transfer.expression
     in: {reference: ref_n.mesh, target_neutral: tgt_n.mesh, target_expression: tgt_e.mesh,
          reference_model: ref.model, target_model: tgt.model, truth: ref_true.mesh}
+  dt_shared:
+    type: transfer.expression
+    in: {reference: ref_n.mesh, target_neutral: tgt_n.mesh, target_expression: tgt_e.mesh,
+         reference_model: ref.model, target_model: tgt.model, truth: ref_true.mesh, registered_neutral: reg.registered}
 outputs:
   transfer: {from: dt.metrics, metrics_prefix: dt_}
+  transfer_shared: {from: dt_shared.metrics, metrics_prefix: shared_}
   registration: {from: reg.metrics}
   subdivision: {from: sub.metrics}
   registered: reg.registered
@@ -318,6 +323,8 @@ outputs:
   EXPECT_GT(m["subdivided_faces"].get<double>(), m["input_faces"].get<double>()) << m;
   EXPECT_TRUE(fs::exists(d.path / "A" / "subdivided.obj"));
   EXPECT_LT(m["dt_dt_expression_relative"].get<double>(), 0.2) << m;  // the reference took on the target's expression
+  // Given the same registration from mesh.register, the same result.
+  EXPECT_NEAR(m["shared_dt_expression_relative"].get<double>(), m["dt_dt_expression_relative"].get<double>(), 1e-9) << m;
   auto b = sh("run geo.yaml --out B --cache c", d.path);
   ASSERT_EQ(b.code, 0) << b.out;
   for (auto& n : read_json(d.path / "B" / "run.json")["nodes"]) EXPECT_EQ(n["status"], "cached") << n["id"];

@@ -29,8 +29,12 @@ class ExpressionTransferNode final : public Node {
         .input("reference_model", "face_model", "landmarks of the reference (markers)", true)
         .input("target_model", "face_model", "landmarks of the target (markers)", true)
         .input("truth", "mesh", "the reference's true expression, when known: adds dt_expression_rms", true)
+        .input("registered_neutral", "mesh",
+               "S~_n, S_n already registered onto T_n (mesh.register): shared by every expression instead of "
+               "registering again",
+               true)
         .output("expression", "mesh", "S_e: the reference's identity and topology with the target's expression")
-        .output("metrics", "metrics", "registration_marker_rms, registration_surface_rms, and dt_expression_rms "
+        .output("metrics", "metrics", "registration_marker_rms, registration_surface_rms (when it registers), and dt_expression_rms "
                                       "(RMS distance to the truth) with dt_expression_relative (over the truth's RMS displacement)")
         .param_string("scheme", "extended", "extended (Eq. 11) | original (Sumner & Popovic)")
         .param_floats("reference_markers", {}, "reference vertex indices (empty: the reference model's landmarks)")
@@ -51,8 +55,16 @@ class ExpressionTransferNode final : public Node {
     if (Te.rows() != Tn.V.rows() || triangles_of(te->mesh) != Tn.F)
       throw std::runtime_error("transfer.expression: target_expression has another topology than target_neutral");
 
-    ctx.progress().update(0, 3, "register S_n onto T_n");
-    const Registration reg = register_nonrigid(S.F, S.V, Tn.F, Tn.V, markers);
+    Registration reg;
+    if (ctx.has_input("registered_neutral")) {
+      reg.positions = positions_of(ctx.in<Mesh>("registered_neutral")->mesh);
+      if (reg.positions.rows() != S.V.rows())
+        throw std::runtime_error(fmt::format("transfer.expression: registered_neutral has {} vertices, the reference {}",
+                                             reg.positions.rows(), S.V.rows()));
+    } else {
+      ctx.progress().update(0, 3, "register S_n onto T_n");
+      reg = register_nonrigid(S.F, S.V, Tn.F, Tn.V, markers);
+    }
     ctx.check_cancelled();
     ctx.progress().update(1, 3, "carry onto T_e, factorize");
     const Eigen::MatrixX3d Se_registered = carry_surface_points(Tn.F, Tn.V, reg.positions, Te);
@@ -65,8 +77,10 @@ class ExpressionTransferNode final : public Node {
     auto out = std::make_shared<Mesh>();
     out->mesh = mesh_from_arrays(S.F, Se, corner_uvs_of(ref->mesh));
     auto m = std::make_shared<Metrics>();
-    m->set("registration_marker_rms", reg.report.marker_rms);
-    m->set("registration_surface_rms", reg.report.surface_rms);
+    if (!ctx.has_input("registered_neutral")) {
+      m->set("registration_marker_rms", reg.report.marker_rms);
+      m->set("registration_surface_rms", reg.report.surface_rms);
+    }
     if (ctx.has_input("truth")) {
       const Eigen::MatrixX3d truth = positions_of(ctx.in<Mesh>("truth")->mesh);
       if (truth.rows() != Se.rows()) throw std::runtime_error("transfer.expression: truth has another vertex count than reference");
