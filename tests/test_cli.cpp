@@ -176,7 +176,9 @@ outputs:
   ASSERT_EQ(r.code, 0) << r.out;
   auto second = read_json(d.path / "B" / "run.json");
   for (auto& n : second["nodes"]) {
-    if (n["id"] == "r") EXPECT_EQ(n["status"], "cached");
+    if (n["id"] == "r") {
+      EXPECT_EQ(n["status"], "cached");
+    }
     if (n["id"] == "s") {
       EXPECT_EQ(n["status"], "computed");
       EXPECT_GT(n["frames_reused"].get<int>(), 5);

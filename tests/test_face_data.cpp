@@ -381,7 +381,9 @@ TEST(Tensorize, RoundTripIsSmallAgainstTheSignalAndExactForLinearFields) {
     const double err = rms(back - smooth);
     EXPECT_LT(err, last) << size;  // finer maps reproduce the field better
     last = err;
-    if (size >= 256) EXPECT_LT(err, 0.05 * rms(smooth)) << size;
+    if (size >= 256) {
+      EXPECT_LT(err, 0.05 * rms(smooth)) << size;
+    }
     const Eigen::VectorXd back_linear = sample_map(fm.neutral, values_to_map(r, linear), size, size);
     double worst = 0;
     for (int v : interior) worst = std::max(worst, std::abs(back_linear[v] - linear[v]));

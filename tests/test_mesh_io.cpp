@@ -247,7 +247,9 @@ TEST(PlyIo, ReadsQuadsPerVertexUVsAndSkipsUnknownElements) {
     if (!m.is_boundary(h)) {
       const auto v = m.to_vertex_handle(h);
       const auto q = m.point(v);
-      if (v.idx() < 4) EXPECT_EQ(m.texcoord2D(h), TriMesh::TexCoord2D(q[0], q[1]));
+      if (v.idx() < 4) {
+        EXPECT_EQ(m.texcoord2D(h), TriMesh::TexCoord2D(q[0], q[1]));
+      }
     }
   ASSERT_EQ(extra.size(), 1u);  // red; normals are recomputed, not kept
   EXPECT_EQ(extra.at("red"), (std::vector<double>{255, 128, 0, 7, 9}));
@@ -277,7 +279,9 @@ TEST(PlyIo, ReadsBigEndianBinary) {
   EXPECT_EQ(rep.uvs, 6u);  // 3 corners x 2 faces
   // Face 1's corner at vertex 3 is its third: texcoord values 4 and 5.
   for (auto h : m.fh_range(TriMesh::FaceHandle(1)))
-    if (m.to_vertex_handle(h).idx() == 3) EXPECT_EQ(m.texcoord2D(h), TriMesh::TexCoord2D(0.5, 0.625));
+    if (m.to_vertex_handle(h).idx() == 3) {
+      EXPECT_EQ(m.texcoord2D(h), TriMesh::TexCoord2D(0.5, 0.625));
+    }
 }
 
 TEST(PlyIo, BrokenFilesNameFileAndPlace) {
