@@ -4,17 +4,12 @@
 #include <Eigen/Dense>
 
 #include "graph/types/tri_mesh.h"
+#include "nodes/mesh_io/mesh_arrays.h"
 
 namespace furrow::testing {
 
-inline Eigen::MatrixX3i faces_of(const TriMesh& m) {
-  Eigen::MatrixX3i F(m.n_faces(), 3);
-  for (auto f : m.faces()) {
-    int k = 0;
-    for (auto v : m.fv_range(f)) F(f.idx(), k++) = v.idx();
-  }
-  return F;
-}
+// The project's own conversion (nodes/mesh_io/mesh_arrays.h).
+inline Eigen::MatrixX3i faces_of(const TriMesh& m) { return triangles_of(m); }
 
 inline Eigen::MatrixX3d rows_of(const Eigen::VectorXd& stacked) {
   Eigen::MatrixX3d V(stacked.size() / 3, 3);

@@ -101,6 +101,11 @@ SurfacePoint SurfaceLocator::closest(const Eigen::Vector3d& p) const {
   return best;
 }
 
+Eigen::Vector3d point_on(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& shape, const SurfacePoint& s) {
+  return s.barycentric[0] * shape.row(F(s.triangle, 0)).transpose() + s.barycentric[1] * shape.row(F(s.triangle, 1)).transpose() +
+         s.barycentric[2] * shape.row(F(s.triangle, 2)).transpose();
+}
+
 Eigen::MatrixX3d carry_surface_points(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& points,
                                       const Eigen::MatrixX3d& other) {
   if (other.rows() != V.rows())
@@ -108,9 +113,7 @@ Eigen::MatrixX3d carry_surface_points(const Eigen::MatrixX3i& F, const Eigen::Ma
   const SurfaceLocator where(F, V);
   Eigen::MatrixX3d out(points.rows(), 3);
   for (Eigen::Index i = 0; i < points.rows(); ++i) {
-    const SurfacePoint s = where.closest(points.row(i).transpose());
-    out.row(i) = s.barycentric[0] * other.row(F(s.triangle, 0)) + s.barycentric[1] * other.row(F(s.triangle, 1)) +
-                 s.barycentric[2] * other.row(F(s.triangle, 2));
+    out.row(i) = point_on(F, other, where.closest(points.row(i).transpose())).transpose();
   }
   return out;
 }

@@ -33,6 +33,9 @@ class SurfaceLocator {
 Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                           const Eigen::Vector3d& c);
 
+// The surface point `s` (found on one shape of mesh F) on another shape of F.
+Eigen::Vector3d point_on(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& shape, const SurfacePoint& s);
+
 // Where `points` sit on shape V of mesh F, the same surface points on
 // another shape `other` of the same mesh.
 Eigen::MatrixX3d carry_surface_points(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& points,

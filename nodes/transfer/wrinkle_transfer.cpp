@@ -35,12 +35,7 @@ const RegistrationReport& WrinkleTransfer::registration() const { return impl_->
 Eigen::MatrixX3d WrinkleTransfer::on_reference(const Eigen::MatrixX3d& shape) const {
   const Impl& m = *impl_;
   Eigen::MatrixX3d out(Eigen::Index(m.anchors.size()), 3);
-  for (size_t i = 0; i < m.anchors.size(); ++i) {
-    const SurfacePoint& s = m.anchors[i];
-    out.row(Eigen::Index(i)) = s.barycentric[0] * shape.row(m.reference_F(s.triangle, 0)) +
-                               s.barycentric[1] * shape.row(m.reference_F(s.triangle, 1)) +
-                               s.barycentric[2] * shape.row(m.reference_F(s.triangle, 2));
-  }
+  for (size_t i = 0; i < m.anchors.size(); ++i) out.row(Eigen::Index(i)) = point_on(m.reference_F, shape, m.anchors[i]).transpose();
   return out;
 }
 
