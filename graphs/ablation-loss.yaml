@@ -13,9 +13,9 @@ vars:
   subjects: 6
   seconds: 24
   model_subjects: 40        # identities in the bilinear model's data tensor
-  map_size: 128
+  map_size: 64
   loss: edge
-  vae_epochs: 30
+  vae_epochs: 100
   wen_epochs: 60
   seed: 1
 

@@ -13,9 +13,9 @@ vars:
   subjects: 6               # captured subjects, 8 s each at 30 fps -> 10 fps
   seconds: 24
   model_subjects: 40        # identities in the bilinear model's data tensor
-  map_size: 128             # wrinkle maps are map_size x map_size
+  map_size: 64              # wrinkle maps are map_size x map_size
   loss: edge                # edge (Eq. 8) | l1 (Eq. 7)
-  vae_epochs: 30
+  vae_epochs: 100
   wen_epochs: 60
   seed: 1
 

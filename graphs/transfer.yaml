@@ -14,9 +14,9 @@ vars:
   subjects: 6
   seconds: 24
   model_subjects: 40
-  map_size: 128
+  map_size: 64
   loss: edge
-  vae_epochs: 30
+  vae_epochs: 100
   wen_epochs: 60
   seed: 1
   target_rows: 70           # the target's grid rows (the reference has 108)

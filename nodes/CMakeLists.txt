@@ -23,8 +23,10 @@ add_library(furrow_nodes SHARED
   mesh_io/mesh_nodes.cpp
   face_model/face_model_value.cpp
   face_model/face_model_nodes.cpp
+  face_model/expression_animation_node.cpp
   wrinkles/wrinkle_node.cpp
   render/render_nodes.cpp
+  render/video_node.cpp
   tensorize/tensorize_nodes.cpp
   bilinear/bilinear_value.cpp
   bilinear/bilinear_nodes.cpp

@@ -366,3 +366,47 @@ TEST(Cli, WrinkleTransferNodeRunsEq14AndEq15) {
   EXPECT_LT(mb["temporal_jitter"].get<double>(), ma["temporal_jitter"].get<double>()) << ma << mb;
   EXPECT_TRUE(fs::exists(d.path / "B" / "wrinkled" / "000003.obj"));
 }
+
+// Subdivision decided by a first transfer's wrinkles (the union over the
+// frames) refines the target neutral and every frame alike, and the second
+// transfer runs on the refined target, its markers still the landmarks.
+TEST(Cli, TransferDecidesTheSubdivisionOfTargetAndFrames) {
+  TempDir d;
+  for (const char* f : {"wrinkle_transfer.yaml", "subdivided_transfer.yaml"})
+    fs::copy_file(fs::path(FURROW_SOURCE_DIR) / "tests" / "data" / f, d.path / f);
+  auto a = sh("run subdivided_transfer.yaml --out A --cache c", d.path);
+  ASSERT_EQ(a.code, 0) << a.out;
+  const auto m = read_json(d.path / "A" / "metrics.json");
+  const double in = m["input_faces"].get<double>(), out = m["subdivided_faces"].get<double>();
+  EXPECT_GT(m["flagged_faces"].get<double>(), 0) << m;
+  EXPECT_GT(out, in) << m;
+  EXPECT_LT(out, 2 * in) << m;  // only the wrinkled region grows
+  EXPECT_LT(m["fine_registration_marker_rms"].get<double>(), 0.1) << m;
+  EXPECT_LT(m["fine_registration_surface_rms"].get<double>(), 0.02) << m;
+  // Every frame has the refined topology.
+  const auto first = furrow::test::read_text(d.path / "A" / "fine_frames" / "000000.obj");
+  const auto last = furrow::test::read_text(d.path / "A" / "fine_frames" / "000003.obj");
+  auto count_lines = [](const std::string& obj, const std::string& tag) {
+    size_t n = 0;
+    for (size_t p = 0; (p = obj.find("\n" + tag + " ", p)) != std::string::npos; ++p) ++n;
+    return n;
+  };
+  EXPECT_EQ(double(count_lines(first, "f")), out);
+  EXPECT_EQ(count_lines(first, "f"), count_lines(last, "f"));
+  EXPECT_EQ(count_lines(first, "v"), count_lines(last, "v"));
+  // A decision mesh of another topology is an error naming the input.
+  d.write("bad.yaml", R"(
+include:
+  base: {file: wrinkle_transfer.yaml}
+nodes:
+  sub:
+    type: mesh.subdivide
+    in: {mesh: base/tgt_n.mesh, decide_by: base/ref_wr.coarse}
+    params: {property: displacement}
+outputs:
+  m: {from: sub.metrics}
+)");
+  auto b = sh("run bad.yaml --out B --cache c", d.path);
+  EXPECT_EQ(b.code, 1) << b.out;
+  EXPECT_NE(b.out.find("deciding mesh 0 has another topology"), std::string::npos) << b.out;
+}

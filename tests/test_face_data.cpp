@@ -12,6 +12,7 @@
 #include "nodes/bilinear/fit.h"
 #include "nodes/capture/capture.h"
 #include "nodes/capture/synthetic_capture.h"
+#include "nodes/face_model/expression_animation.h"
 #include "nodes/face_model/facewarehouse.h"
 #include "nodes/face_model/ict_facekit.h"
 #include "nodes/face_model/procedural_face.h"
@@ -105,6 +106,31 @@ TEST(ProceduralFace, BrowRaiseMovesTheBrowUpAndKeepsTheHairline) {
     if (m.neutral.point(v)[1] > 9.0) top_motion = std::max(top_motion, (p1 - p0).segment<3>(3 * v.idx()).norm());
   EXPECT_LT(top_motion, 0.05);
   EXPECT_THROW(expression_weights(m, {"browRaise"}), std::invalid_argument);
+}
+
+// Keyframes are held exactly, in-betweens ease monotonically from one key
+// to the next (smoothstep: symmetric about the midpoint), and the count is
+// keys·hold + (keys − 1)·transition.
+TEST(ExpressionAnimation, KeysAreHeldAndInBetweensEaseMonotonically) {
+  const Eigen::VectorXd a = Eigen::Vector2d(0, 1), b = Eigen::Vector2d(1, 0), c = Eigen::Vector2d(0.5, 0.5);
+  const auto f = keyframe_expressions({a, b, c}, 5, 2);
+  ASSERT_EQ(f.size(), 3u * 2 + 2u * 5);
+  EXPECT_EQ(f[0], a);
+  EXPECT_EQ(f[1], a);
+  EXPECT_EQ(f[7], b);
+  EXPECT_EQ(f[8], b);
+  EXPECT_EQ(f.back(), c);
+  for (int i = 2; i < 7; ++i) {
+    EXPECT_GT(f[i][0], f[i - 1][0]) << i;
+    EXPECT_NEAR(f[i][0] + f[i][1], 1.0, 1e-12) << i;  // on the segment from a to b
+  }
+  EXPECT_NEAR(f[4][0], 0.5, 1e-12);                      // the middle in-between of five
+  EXPECT_NEAR(f[2][0] + f[6][0], 1.0, 1e-12);            // symmetric ease
+  EXPECT_LT(f[2][0], 1.0 / 6.0);                         // slower than linear at the key
+  EXPECT_EQ(keyframe_expressions({a}, 3, 0).size(), 1u);  // a lone key is one frame
+  EXPECT_THROW(keyframe_expressions({}, 3, 1), std::invalid_argument);
+  EXPECT_THROW(keyframe_expressions({a, Eigen::VectorXd::Zero(3)}, 3, 1), std::invalid_argument);
+  EXPECT_THROW(keyframe_expressions({a, b}, 0, 0), std::invalid_argument);
 }
 
 TEST(Wrinkles, UniaxialCompressionMakesCrestsAcrossItAndStretchMakesNone) {

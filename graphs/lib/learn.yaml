@@ -11,10 +11,10 @@ vars:
   keyframe_interval: 0.4
   split_block: 5         # test blocks of 0.5 s: another performance of the same expression trains
   model_subjects: 40
-  map_size: 128
+  map_size: 64
   seed: 1
   loss: edge             # edge (Eq. 8) | l1 (Eq. 7)
-  vae_epochs: 30
+  vae_epochs: 100
   vae_batch: 6
   vae_channels: 16
   # A CPU budget is ~2,000 VAE steps where the paper had ~200,000. Measured on
@@ -22,8 +22,9 @@ vars:
   # and KL weight 1 the posterior collapses onto the prior and the VAE
   # returns the mean map; so does KL weight 0.01 once the fine detail is as
   # small as real skin's. lr 1e-3, no dropout, KL weight 1e-4 ramped in over
-  # 4 epochs keep the latent in use; the furrows come slowly (12 epochs: within
-  # 2% of the zero map; 40: 17% of their depth), hence 30 epochs.
+  # 4 epochs keep the latent in use; the furrows come slowly, and come sooner
+  # with smaller maps: 128² for 40 epochs reproduces 17% of the test furrows'
+  # depth, 64² for 100 epochs (~7 min) 53%, hence 64² and 100 epochs.
   # graphs/paper.yaml sets the paper's values.
   vae_learning_rate: 1e-3
   vae_dropout: 0

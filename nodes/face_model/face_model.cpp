@@ -49,6 +49,16 @@ Eigen::VectorXd expression_weights(const FaceModel& model, const std::vector<std
   return w;
 }
 
+Eigen::VectorXd expression_from_entry(const FaceModel& model, const std::string& entry) {
+  if (entry == "neutral") return Eigen::VectorXd::Zero(model.n_expressions());
+  std::vector<std::string> parts;
+  size_t start = 0;
+  for (size_t plus; (plus = entry.find('+', start)) != std::string::npos; start = plus + 1)
+    parts.push_back(entry.substr(start, plus - start));
+  parts.push_back(entry.substr(start));
+  return expression_weights(model, parts);
+}
+
 Eigen::VectorXd mesh_positions(const TriMesh& mesh) {
   Eigen::VectorXd p(3 * mesh.n_vertices());
   for (auto v : mesh.vertices()) {

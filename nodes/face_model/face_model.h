@@ -36,6 +36,9 @@ struct FaceModel {
 // Expression weights from "name=weight" (or "name", weight 1) entries; an
 // unknown name throws std::invalid_argument listing the model's names.
 Eigen::VectorXd expression_weights(const FaceModel& model, const std::vector<std::string>& specs);
+// One expression written as a single entry: name=weight pairs joined by
+// '+' ("browDown_L=1+browDown_R=0.5"); "neutral" is all zeros.
+Eigen::VectorXd expression_from_entry(const FaceModel& model, const std::string& entry);
 
 // Stacked positions (x0,y0,z0,x1,...) of a mesh, and the reverse.
 Eigen::VectorXd mesh_positions(const TriMesh& mesh);

@@ -141,7 +141,7 @@ class ExpressionSetNode final : public Node {
   static NodeSpec describe() {
     return NodeSpec("face.expression_set", "1",
                     "A sequence of expression weight vectors, one per entry of `expressions`; an entry lists "
-                    "name=weight pairs separated by '+' (e.g. 'browInnerUp_L=1+browInnerUp_R=1'). Feed it to a "
+                    "name=weight pairs separated by '+' (e.g. 'browInnerUp_L=1+browInnerUp_R=1'; 'neutral' for none). Feed it to a "
                     "foreach over face.wrinkles or face.instance.")
         .input("model", "face_model", "the face model (names are checked against it)")
         .output("expressions", "seq<vector>", "the weight vectors")
@@ -150,14 +150,8 @@ class ExpressionSetNode final : public Node {
   void compute(ComputeContext& ctx) const override {
     const FaceModel& fm = ctx.in<FaceModelValue>("model")->model;
     std::vector<ValuePtr> items;
-    for (const std::string& entry : ctx.params().get_strings("expressions")) {
-      std::vector<std::string> parts;
-      size_t start = 0;
-      for (size_t plus; (plus = entry.find('+', start)) != std::string::npos; start = plus + 1)
-        parts.push_back(entry.substr(start, plus - start));
-      parts.push_back(entry.substr(start));
-      items.push_back(std::make_shared<Vector>(expression_weights(fm, parts)));
-    }
+    for (const std::string& entry : ctx.params().get_strings("expressions"))
+      items.push_back(std::make_shared<Vector>(expression_from_entry(fm, entry)));
     ctx.out("expressions", std::make_shared<Sequence>("vector", std::move(items)));
   }
 };

@@ -17,7 +17,9 @@
 // Positions: new edge vertices by Loop's edge mask (3/8, 3/8, 1/8, 1/8;
 // midpoint on a boundary), old vertices by Loop's vertex mask where every
 // triangle around them is refined, unmoved elsewhere (so the unrefined part
-// keeps its shape exactly). Plain Eigen; no engine dependency.
+// keeps its shape exactly). Input vertices keep their indices (new ones
+// come after them), so landmarks and markers stay valid. Plain Eigen; no
+// engine dependency.
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <string>

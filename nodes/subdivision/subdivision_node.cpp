@@ -1,6 +1,6 @@
-// mesh.subdivide: adaptive Loop subdivision of a mesh, or of every frame of
-// an animation with one decision (the union over frames), so all frames get
-// the same topology. Positions follow Loop's rules; per-vertex properties
+// mesh.subdivide: adaptive Loop subdivision of a mesh and/or every frame of
+// an animation with one decision (the union over frames, possibly of other
+// meshes: a first transfer's wrinkles), so all of them get the same topology. Positions follow Loop's rules; per-vertex properties
 // and per-corner UVs interpolate linearly.
 #include <fmt/format.h>
 
@@ -46,16 +46,19 @@ std::shared_ptr<Mesh> refined(const Mesh& in, const SubdivisionPlan& plan, const
 class SubdivideNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("mesh.subdivide", "1",
+    return NodeSpec("mesh.subdivide", "2",
                     "Adaptive Loop subdivision (paper 6.3, Fig. 7): triangles whose wrinkle displacement (a scalar "
                     "property) exceeds epsilon at all three vertices (rule all, the paper's) or at any (rule max) are "
-                    "split, level by level, with red-green closure so the mesh stays conforming. Given frames, the "
-                    "decision is the union over all of them and every frame gets the same topology. Positions follow "
-                    "Loop's rules where refined (nothing moves elsewhere); properties and per-corner UVs interpolate.")
-        .input("mesh", "mesh", "one mesh (or connect frames)", true)
-        .input("frames", "seq<mesh>", "an animation: meshes of one topology", true)
-        .output("mesh", "mesh", "the refined mesh (the first frame's, given frames)")
-        .output("frames", "seq<mesh>", "every frame refined with the same topology (one item for a single mesh)")
+                    "split, level by level, with red-green closure so the mesh stays conforming. The decision is the "
+                    "union over all frames (of decide_by, else of the inputs), so the mesh and every frame get the "
+                    "same topology. Positions follow Loop's rules where refined (nothing moves elsewhere); "
+                    "properties and per-corner UVs interpolate.")
+        .input("mesh", "mesh", "a mesh to refine (e.g. a target's neutral)", true)
+        .input("frames", "seq<mesh>", "an animation to refine: meshes of the mesh's topology", true)
+        .input("decide_by", "seq<mesh>",
+               "meshes of that topology carrying the property (e.g. a first transfer's frames); default: the inputs", true)
+        .output("mesh", "mesh", "the refined mesh (the first refined frame when no mesh is given)")
+        .output("frames", "seq<mesh>", "every frame refined with the same topology (the mesh alone when no frames are given)")
         .output("metrics", "metrics", "input_faces, subdivided_faces, refined_faces, flagged_faces, vertices")
         .param_string("property", "displacement", "the per-vertex scalar deciding the refinement")
         .param_float("epsilon", 0.01, "threshold on |property| (model units)", 0, 1e9)
@@ -63,26 +66,40 @@ class SubdivideNode final : public Node {
         .param_int("levels", 1, "refinement levels", 0, 8);
   }
   void compute(ComputeContext& ctx) const override {
-    std::vector<std::shared_ptr<const Mesh>> frames;
+    std::shared_ptr<const Mesh> single;
+    std::vector<std::shared_ptr<const Mesh>> frames, deciders;
+    if (ctx.has_input("mesh")) single = ctx.in<Mesh>("mesh");
     if (ctx.has_input("frames")) {
       auto seq = ctx.in<Sequence>("frames");
+      if (seq->size() == 0) throw std::runtime_error("input 'frames' is empty");
       for (size_t i = 0; i < seq->size(); ++i) frames.push_back(seq->item<Mesh>(i));
-    } else if (ctx.has_input("mesh")) {
-      frames.push_back(ctx.in<Mesh>("mesh"));
-    } else {
-      throw std::runtime_error("mesh.subdivide: connect 'mesh' or 'frames'");
     }
-    if (frames.empty()) throw std::runtime_error("mesh.subdivide: 'frames' is empty");
-    const std::string prop = ctx.params().get_string("property");
-    const TriMesh& first = frames[0]->mesh;
+    if (!single && frames.empty()) throw std::runtime_error("connect 'mesh' or 'frames'");
+    if (ctx.has_input("decide_by")) {
+      auto seq = ctx.in<Sequence>("decide_by");
+      if (seq->size() == 0) throw std::runtime_error("input 'decide_by' is empty");
+      for (size_t i = 0; i < seq->size(); ++i) deciders.push_back(seq->item<Mesh>(i));
+    } else {
+      if (single) deciders.push_back(single);
+      deciders.insert(deciders.end(), frames.begin(), frames.end());
+    }
+    const TriMesh& first = single ? single->mesh : frames[0]->mesh;
     const Eigen::MatrixX3i F = triangles_of(first);
-    Eigen::MatrixXd d(Eigen::Index(first.n_vertices()), Eigen::Index(frames.size()));
-    for (size_t t = 0; t < frames.size(); ++t) {
-      const Mesh& f = *frames[t];
-      if (f.mesh.n_vertices() != first.n_vertices() || f.mesh.n_faces() != first.n_faces() || triangles_of(f.mesh) != F)
-        throw std::runtime_error(fmt::format("mesh.subdivide: frame {} has another topology than frame 0", t));
+    auto same_topology = [&](const Mesh& m, const std::string& what) {
+      if (m.mesh.n_vertices() != first.n_vertices() || m.mesh.n_faces() != first.n_faces() || triangles_of(m.mesh) != F)
+        throw std::runtime_error(fmt::format("{} has another topology ({} vertices, {} faces) than {} ({} vertices, {} faces)",
+                                             what, m.mesh.n_vertices(), m.mesh.n_faces(), single ? "'mesh'" : "frame 0",
+                                             first.n_vertices(), first.n_faces()));
+    };
+    for (size_t t = 0; t < frames.size(); ++t) same_topology(*frames[t], fmt::format("'frames' item {}", t));
+    const std::string prop = ctx.params().get_string("property");
+    Eigen::MatrixXd d(Eigen::Index(first.n_vertices()), Eigen::Index(deciders.size()));
+    for (size_t t = 0; t < deciders.size(); ++t) {
+      const Mesh& f = *deciders[t];
+      same_topology(f, fmt::format("deciding mesh {}", t));
       auto it = f.scalar_props.find(prop);
-      if (it == f.scalar_props.end()) throw std::runtime_error(fmt::format("mesh.subdivide: frame {} has no scalar property '{}'", t, prop));
+      if (it == f.scalar_props.end())
+        throw std::runtime_error(fmt::format("deciding mesh {} has no scalar property '{}'", t, prop));
       for (auto v : f.mesh.vertices()) d(v.idx(), Eigen::Index(t)) = f.mesh.property(it->second, v);
     }
     AdaptiveLoopOptions o;
@@ -91,7 +108,9 @@ class SubdivideNode final : public Node {
     o.levels = int(ctx.params().get_int("levels"));
     const SubdivisionPlan plan = plan_adaptive_loop(F, corner_uvs_of(first), d, o);
     std::vector<ValuePtr> items;
-    for (size_t t = 0; t < frames.size(); ++t) items.push_back(refined(*frames[t], plan, fmt::format("mesh.subdivide: frame {}", t)));
+    for (size_t t = 0; t < frames.size(); ++t) items.push_back(refined(*frames[t], plan, fmt::format("frame {}", t)));
+    ValuePtr mesh_out = single ? ValuePtr(refined(*single, plan, "mesh")) : items[0];
+    if (items.empty()) items.push_back(mesh_out);
     auto metrics = std::make_shared<Metrics>();
     metrics->set("input_faces", double(F.rows()));
     metrics->set("subdivided_faces", double(plan.F.rows()));
@@ -101,8 +120,10 @@ class SubdivideNode final : public Node {
     metrics->set("refined_faces", refined_count);
     metrics->set("flagged_faces", flagged);
     metrics->set("vertices", plan.vertices());
-    ctx.out("mesh", items[0]);
-    ctx.out("frames", std::make_shared<Sequence>("mesh", std::move(items)));
+    ctx.out("mesh", std::move(mesh_out));
+    std::vector<double> times;
+    if (ctx.has_input("frames")) times = ctx.in<Sequence>("frames")->times;
+    ctx.out("frames", std::make_shared<Sequence>("mesh", std::move(items), std::move(times)));
     ctx.out("metrics", std::move(metrics));
   }
 };

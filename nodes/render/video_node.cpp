@@ -1,0 +1,47 @@
+// video.encode: a sequence of images (per-frame renders) as a video.
+#include <fmt/format.h>
+
+#include "graph/registry.h"
+#include "graph/types/image.h"
+#include "graph/types/sequence.h"
+#include "graph/types/video.h"
+#include "nodes/render/image_value_conversion.h"
+#include "nodes/render/video_encoding.h"
+
+namespace furrow {
+
+class VideoEncodeNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("video.encode", "1",
+                    "Encodes a sequence of images of one size as a Motion-JPEG AVI (OpenCV's built-in writer: no "
+                    "codec library needed to write or play it back with OpenCV, ffmpeg or VLC).")
+        .input("images", "seq<image>", "the frames, in order")
+        .output("video", "video", "the video (exports as .avi)")
+        .param_float("fps", 0, "frames per second (0: from the sequence's frame times, else 30)", 0, 1000)
+        .param_int("quality", 90, "JPEG quality", 1, 100);
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto seq = ctx.in<Sequence>("images");
+    double fps = ctx.params().get_float("fps");
+    if (fps == 0) {
+      fps = 30;
+      if (seq->times.size() >= 2 && seq->times.back() > seq->times.front())
+        fps = double(seq->times.size() - 1) / (seq->times.back() - seq->times.front());
+    }
+    std::vector<cv::Mat> frames;
+    for (size_t i = 0; i < seq->size(); ++i) frames.push_back(mat_from_image(*seq->item<Image>(i)));
+    auto v = std::make_shared<Video>();
+    try {
+      v->avi = encode_mjpeg_avi(frames, fps, ctx.work_dir() / "encoding.avi", int(ctx.params().get_int("quality")));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(fmt::format("input 'images': {}", e.what()));
+    }
+    v->width = frames[0].cols, v->height = frames[0].rows, v->frames = int(frames.size()), v->fps = fps;
+    ctx.log().info(v->summary());
+    ctx.out("video", std::move(v));
+  }
+};
+FURROW_NODE(VideoEncodeNode);
+
+}  // namespace furrow

@@ -1,0 +1,95 @@
+// Video encoding: frames -> Motion-JPEG AVI -> frames (OpenCV's reader as
+// the independent check), determinism, bad input, and the video value's
+// cache round trip and export.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "graph/registry.h"
+#include "graph/types/video.h"
+#include "nodes/render/video_encoding.h"
+#include "test_support.h"
+
+using namespace furrow;
+using furrow::test::TempDir;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A disc moving across a gradient, frame t of n.
+cv::Mat moving_disc(int t, int width = 96, int height = 64) {
+  cv::Mat m(height, width, CV_8UC3);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) m.at<cv::Vec3b>(y, x) = cv::Vec3b(uchar(x * 2), uchar(y * 3), 128);
+  cv::circle(m, cv::Point(10 + 6 * t, height / 2), 9, cv::Scalar(250, 250, 250), cv::FILLED);
+  return m;
+}
+
+}  // namespace
+
+TEST(Video, MotionJpegRoundTripsFramesCountAndRate) {
+  TempDir d;
+  std::vector<cv::Mat> frames;
+  for (int t = 0; t < 12; ++t) frames.push_back(moving_disc(t));
+  const std::string avi = encode_mjpeg_avi(frames, 24.0, d.path / "scratch" / "v.avi");
+  EXPECT_FALSE(fs::exists(d.path / "scratch" / "v.avi"));  // the scratch file is gone
+  ASSERT_GT(avi.size(), 1000u);
+  EXPECT_EQ(avi.substr(0, 4), "RIFF");
+  EXPECT_EQ(avi.substr(8, 4), "AVI ");
+  const fs::path file = d.path / "back.avi";
+  write_file_atomic(file, avi);
+  cv::VideoCapture cap(file.string(), cv::CAP_OPENCV_MJPEG);
+  ASSERT_TRUE(cap.isOpened());
+  EXPECT_NEAR(cap.get(cv::CAP_PROP_FPS), 24.0, 1e-6);
+  int n = 0;
+  cv::Mat got;
+  while (cap.read(got)) {
+    ASSERT_LT(n, 12);
+    ASSERT_EQ(got.size(), frames[n].size());
+    cv::Mat diff;
+    cv::absdiff(got, frames[n], diff);
+    EXPECT_LT(cv::mean(diff)[0], 3.0) << "frame " << n;  // JPEG at quality 90
+    // The disc is where frame n put it, not where its neighbours did.
+    const cv::Vec3b centre = got.at<cv::Vec3b>(32, 10 + 6 * n);
+    EXPECT_GT(centre[1], 200) << "frame " << n;
+    ++n;
+  }
+  EXPECT_EQ(n, 12);
+  // Same frames, same bytes.
+  EXPECT_EQ(encode_mjpeg_avi(frames, 24.0, d.path / "again.avi"), avi);
+}
+
+TEST(Video, BadFramesAreNamed) {
+  TempDir d;
+  std::vector<cv::Mat> frames = {moving_disc(0), moving_disc(1), moving_disc(2), moving_disc(3, 80, 64)};
+  try {
+    encode_mjpeg_avi(frames, 30, d.path / "v.avi");
+    FAIL() << "a frame of another size was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 3 is 80x64x3"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(encode_mjpeg_avi({}, 30, d.path / "v.avi"), std::invalid_argument);
+  EXPECT_THROW(encode_mjpeg_avi({moving_disc(0)}, 0, d.path / "v.avi"), std::invalid_argument);
+}
+
+TEST(Video, ValueRoundTripsThroughTheCacheFormatAndExportsTheFile) {
+  TempDir d;
+  Video v;
+  v.width = 96, v.height = 64, v.frames = 2, v.fps = 12.5;
+  v.avi = encode_mjpeg_avi({moving_disc(0), moving_disc(1)}, 12.5, d.path / "s.avi");
+  BinaryWriter w;
+  v.serialize(w);
+  BinaryReader r(w.data());
+  auto& reg = Registry::global();
+  auto back = value_cast<Video>(reg.deserialize("video", reg.value_type_version("video"), r));
+  EXPECT_TRUE(r.at_end());
+  EXPECT_EQ(back->avi, v.avi);
+  EXPECT_EQ(back->fps, 12.5);
+  EXPECT_EQ(back->frames, 2);
+  const auto files = back->export_to(d.path / "clip");
+  ASSERT_EQ(files.size(), 1u);
+  EXPECT_EQ(files[0], d.path / "clip.avi");
+  EXPECT_EQ(furrow::test::read_text(files[0]), v.avi);
+  EXPECT_THROW(back->export_to(d.path / "clip.mp4"), std::runtime_error);
+}
