@@ -379,10 +379,16 @@ TEST(Cli, TransferDecidesTheSubdivisionOfTargetAndFrames) {
   const auto m = read_json(d.path / "A" / "metrics.json");
   const double in = m["input_faces"].get<double>(), out = m["subdivided_faces"].get<double>();
   EXPECT_GT(m["flagged_faces"].get<double>(), 0) << m;
+  EXPECT_LT(m["refined_faces"].get<double>(), 0.8 * in) << m;  // only the wrinkled region grows (measured 317 of 464)
   EXPECT_GT(out, in) << m;
-  EXPECT_LT(out, 2 * in) << m;  // only the wrinkled region grows
-  EXPECT_LT(m["fine_registration_marker_rms"].get<double>(), 0.1) << m;
+  // The 24-row target's landmarks are its nearest grid vertices: measured 0.18 cm.
+  EXPECT_LT(m["fine_registration_marker_rms"].get<double>(), 0.25) << m;
   EXPECT_LT(m["fine_registration_surface_rms"].get<double>(), 0.02) << m;
+  // Fig. 7: the coarse target keeps a tenth of the wrinkles' depth, the
+  // subdivided one most of it (measured 0.11 -> 0.60, error 3.9e-3 -> 1.6e-3 cm).
+  EXPECT_LT(m["coarse_wrinkle_kept"].get<double>(), 0.3) << m;
+  EXPECT_GT(m["fine_wrinkle_kept"].get<double>(), m["coarse_wrinkle_kept"].get<double>() + 0.3) << m;
+  EXPECT_LT(m["fine_wrinkle_rms"].get<double>(), 0.6 * m["coarse_wrinkle_rms"].get<double>()) << m;
   // Every frame has the refined topology.
   const auto first = furrow::test::read_text(d.path / "A" / "fine_frames" / "000000.obj");
   const auto last = furrow::test::read_text(d.path / "A" / "fine_frames" / "000003.obj");

@@ -10,6 +10,7 @@
 #include "face_arrays.h"
 #include "nodes/face_model/face_model.h"
 #include "nodes/face_model/procedural_face.h"
+#include "nodes/registration/vertex_normals.h"
 #include "nodes/transfer/wrinkle_transfer.h"
 
 using namespace furrow;
@@ -17,15 +18,6 @@ using furrow::testing::faces_of;
 using furrow::testing::rows_of;
 
 namespace {
-
-Eigen::MatrixX3d normals_of(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V) {
-  Eigen::MatrixX3d n = Eigen::MatrixX3d::Zero(V.rows(), 3);
-  for (Eigen::Index t = 0; t < F.rows(); ++t) {
-    const Eigen::RowVector3d fn = (V.row(F(t, 1)) - V.row(F(t, 0))).cross(V.row(F(t, 2)) - V.row(F(t, 0)));
-    for (int k = 0; k < 3; ++k) n.row(F(t, k)) += fn;
-  }
-  return n.rowwise().normalized();
-}
 
 struct Scene {
   FaceModel ref = make_procedural_face({60}), tgt = make_procedural_face({90});
@@ -59,11 +51,11 @@ TEST(WrinkleTransfer, AKnownDisplacementArrivesOnTheTargetAlongItsNormals) {
   const Eigen::VectorXd w_exp = expression_weights(s.ref, {"browInnerUp_L=0.7", "browInnerUp_R=0.7"});
   const Eigen::MatrixX3d ref_e = rows_of(expression_face(s.ref, s.w_ref, w_exp)), tgt_e = rows_of(expression_face(s.tgt, s.w_tgt, w_exp));
   const Eigen::VectorXd d = s.ripples(ref_n, 1);
-  const Eigen::MatrixX3d ref_ew = ref_e + (normals_of(s.rF, ref_e).array().colwise() * d.array()).matrix();
+  const Eigen::MatrixX3d ref_ew = ref_e + (vertex_normals(s.rF, ref_e).array().colwise() * d.array()).matrix();
   const Eigen::MatrixX3d out = wt.frame(tgt_e, ref_e, ref_ew);
   // Expected: the reference's displacement where each target vertex sits on it.
   const Eigen::MatrixX3d at_coarse = wt.on_reference(ref_e), at_wrinkled = wt.on_reference(ref_ew);
-  const Eigen::MatrixX3d n_t = normals_of(s.tF, tgt_e);
+  const Eigen::MatrixX3d n_t = vertex_normals(s.tF, tgt_e);
   double err = 0, sig = 0;
   for (Eigen::Index i = 0; i < out.rows(); ++i) {
     const double expected = (at_wrinkled.row(i) - at_coarse.row(i)).norm() * ((at_wrinkled.row(i) - at_coarse.row(i)).dot(n_t.row(i)) < 0 ? -1 : 1);
@@ -75,6 +67,17 @@ TEST(WrinkleTransfer, AKnownDisplacementArrivesOnTheTargetAlongItsNormals) {
               std::sqrt(sig / double(out.rows())), wt.registration().surface_rms);
   EXPECT_LT(relative, 0.35);  // measured 0.28
   EXPECT_LT(wt.registration().surface_rms, 0.02);
+  // Seen from the reference's vertices (the target's wrinkle interpolated
+  // over its triangles), a target denser than the ripples keeps their depth.
+  Eigen::VectorXd along(out.rows());
+  for (Eigen::Index i = 0; i < out.rows(); ++i) along[i] = (out.row(i) - tgt_e.row(i)).dot(n_t.row(i));
+  const WrinkleComparison c = wt.compare_on_reference(along, ref_e, ref_ew);
+  std::printf("on the reference: %g vertices, kept %.3f, error RMS %.5f of %.5f cm\n", c.samples, c.kept(), c.error_rms(),
+              c.reference_rms());
+  EXPECT_GT(c.samples, 0.5 * double(ref_n.rows()));
+  EXPECT_NEAR(c.kept(), 1.0, 0.2);
+  EXPECT_LT(c.error_rms(), 0.35 * c.reference_rms());
+  EXPECT_THROW(wt.compare_on_reference(along.head(10), ref_e, ref_ew), std::invalid_argument);
   // Without wrinkles the target keeps its own expression shape.
   const Eigen::MatrixX3d plain = wt.frame(tgt_e, ref_e, ref_e);
   EXPECT_LT(std::sqrt((plain - tgt_e).rowwise().squaredNorm().mean()), 1e-6);
@@ -96,7 +99,7 @@ TEST(WrinkleTransfer, TheTemporalTermLowersJitterAcrossFrames) {
     Frame f{rows_of(expression_face(s.tgt, s.w_tgt, w_exp)), rows_of(expression_face(s.ref, s.w_ref, w_exp)), {}};
     Eigen::VectorXd d = s.ripples(ref_n, w);
     for (Eigen::Index i = 0; i < d.size(); ++i) d[i] += std::abs(d[i]) > 1e-4 ? noise(rng) : 0.0;
-    f.ref_ew = f.ref_e + (normals_of(s.rF, f.ref_e).array().colwise() * d.array()).matrix();
+    f.ref_ew = f.ref_e + (vertex_normals(s.rF, f.ref_e).array().colwise() * d.array()).matrix();
     frames.push_back(f);
   }
   auto jitter = [&](double lambda) {

@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "nodes/registration/surface_locator.h"
+#include "nodes/registration/vertex_normals.h"
 
 namespace furrow {
 
@@ -10,6 +13,7 @@ struct WrinkleTransfer::Impl {
   Eigen::MatrixX3i target_F, reference_F;
   Eigen::MatrixX3d target_neutral;
   std::vector<SurfacePoint> anchors;  // per target vertex, where it sits on the reference
+  std::vector<std::pair<int, SurfacePoint>> reference_on_target;  // covered reference vertices on the registered target
   RegistrationReport report;
   std::unique_ptr<DeformationTransfer> solver;
 };
@@ -25,6 +29,16 @@ WrinkleTransfer::WrinkleTransfer(const Eigen::MatrixX3i& tF, const Eigen::Matrix
   const SurfaceLocator where(rF, rN);
   m.anchors.resize(size_t(tN.rows()));
   for (Eigen::Index i = 0; i < tN.rows(); ++i) m.anchors[size_t(i)] = where.closest(r.positions.row(i).transpose());
+  // Where each reference vertex sits on the registered target, for
+  // compare_on_reference: those beyond the target's border, or off its
+  // surface, are not covered.
+  const SurfaceLocator on_target(tF, r.positions);
+  Eigen::Vector3d lo = rN.colwise().minCoeff().transpose(), hi = rN.colwise().maxCoeff().transpose();
+  const double off_surface = 0.01 * (hi - lo).norm();
+  for (Eigen::Index v = 0; v < rN.rows(); ++v) {
+    const SurfacePoint s = on_target.closest(rN.row(v).transpose());
+    if (!s.near_border && (s.point - rN.row(v).transpose()).norm() < off_surface) m.reference_on_target.emplace_back(int(v), s);
+  }
   m.solver = std::make_unique<DeformationTransfer>(tF, tN);
 }
 
@@ -37,6 +51,34 @@ Eigen::MatrixX3d WrinkleTransfer::on_reference(const Eigen::MatrixX3d& shape) co
   Eigen::MatrixX3d out(Eigen::Index(m.anchors.size()), 3);
   for (size_t i = 0; i < m.anchors.size(); ++i) out.row(Eigen::Index(i)) = point_on(m.reference_F, shape, m.anchors[i]).transpose();
   return out;
+}
+
+WrinkleComparison& WrinkleComparison::operator+=(const WrinkleComparison& o) {
+  error_sq += o.error_sq, reference_sq += o.reference_sq, cross += o.cross, samples += o.samples;
+  return *this;
+}
+double WrinkleComparison::error_rms() const { return samples ? std::sqrt(error_sq / samples) : 0.0; }
+double WrinkleComparison::reference_rms() const { return samples ? std::sqrt(reference_sq / samples) : 0.0; }
+double WrinkleComparison::kept() const { return reference_sq > 0 ? cross / reference_sq : 0.0; }
+
+WrinkleComparison WrinkleTransfer::compare_on_reference(const Eigen::VectorXd& target_wrinkle, const Eigen::MatrixX3d& ref_e,
+                                                        const Eigen::MatrixX3d& ref_ew) const {
+  const Impl& m = *impl_;
+  if (target_wrinkle.size() != m.target_neutral.rows())
+    throw std::invalid_argument(fmt::format("wrinkle comparison: {} target values for {} target vertices", target_wrinkle.size(),
+                                            m.target_neutral.rows()));
+  const Eigen::MatrixX3d normals = vertex_normals(m.reference_F, ref_e);
+  WrinkleComparison c;
+  for (const auto& [vertex, s] : m.reference_on_target) {
+    const Eigen::Vector3i tri = m.target_F.row(s.triangle).transpose();
+    const double target = s.barycentric[0] * target_wrinkle[tri[0]] + s.barycentric[1] * target_wrinkle[tri[1]] +
+                          s.barycentric[2] * target_wrinkle[tri[2]];
+    // The registration's similarity maps target units to reference units.
+    const double reference = (ref_ew.row(vertex) - ref_e.row(vertex)).dot(normals.row(vertex)) / m.report.scale;
+    c.error_sq += (target - reference) * (target - reference), c.reference_sq += reference * reference;
+    c.cross += target * reference, c.samples += 1;
+  }
+  return c;
 }
 
 Eigen::MatrixX3d WrinkleTransfer::frame(const Eigen::MatrixX3d& target_e, const Eigen::MatrixX3d& ref_e, const Eigen::MatrixX3d& ref_ew,

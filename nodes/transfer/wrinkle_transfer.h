@@ -27,6 +27,17 @@
 
 namespace furrow {
 
+struct WrinkleComparison {
+  double error_sq = 0;      // Σ (target − reference)² over the samples
+  double reference_sq = 0;  // Σ reference²
+  double cross = 0;         // Σ target · reference
+  double samples = 0;       // reference vertices compared
+  WrinkleComparison& operator+=(const WrinkleComparison& o);
+  double error_rms() const;
+  double reference_rms() const;
+  double kept() const;      // least-squares slope of target on reference: 1 keeps the depth
+};
+
 class WrinkleTransfer {
  public:
   // `markers`: (target vertex, reference vertex) pairs for registering the
@@ -44,6 +55,15 @@ class WrinkleTransfer {
   Eigen::MatrixX3d frame(const Eigen::MatrixX3d& target_expression, const Eigen::MatrixX3d& reference_coarse,
                          const Eigen::MatrixX3d& reference_wrinkled, const TriangleTransforms& previous = {}, double lambda = 0,
                          TriangleTransforms* realised = nullptr) const;
+
+  // The target's wrinkle (a displacement per target vertex along its
+  // normals, as frame()'s result has it), interpolated linearly over the
+  // target's triangles at the reference's vertices, against the
+  // reference's own wrinkle there (Ŝ_{e+w} − Ŝ_e along Ŝ_e's normals, in
+  // target units): how much of the wrinkles a target's resolution keeps
+  // (Fig. 7). Reference vertices the target does not cover are left out.
+  WrinkleComparison compare_on_reference(const Eigen::VectorXd& target_wrinkle, const Eigen::MatrixX3d& reference_coarse,
+                                         const Eigen::MatrixX3d& reference_wrinkled) const;
 
   const RegistrationReport& registration() const;
   // The target's neutral vertices as points of the reference surface, on a

@@ -19,7 +19,7 @@ namespace furrow {
 class WrinkleTransferNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("transfer.wrinkles", "1",
+    return NodeSpec("transfer.wrinkles", "2",
                     "Transfers wrinkles from the reference to a target of another topology, for every frame: the "
                     "target's neutral T'_n is registered onto the reference neutral once; per frame its points are "
                     "placed on the reference's coarse and wrinkled shapes and the per-triangle wrinkle transforms, "
@@ -32,9 +32,14 @@ class WrinkleTransferNode final : public Node {
         .input("reference_wrinkled", "seq<mesh>", "Ŝ_{e+w} per frame")
         .input("target_model", "face_model", "landmarks of the target (markers)", true)
         .input("reference_model", "face_model", "landmarks of the reference (markers)", true)
-        .output("frames", "seq<mesh>", "T'_{e+w} per frame, with the per-vertex 'wrinkle' displacement along the normals")
-        .output("metrics", "metrics", "registration_marker_rms, registration_surface_rms, temporal_jitter (mean RMS "
-                                      "frame-to-frame change of the wrinkle displacement), frames")
+        .output("frames", "seq<mesh>",
+                "T'_{e+w} per frame, with the per-vertex 'wrinkle' displacement along T'_e's normals")
+        .output("metrics", "metrics",
+                "registration_marker_rms, registration_surface_rms, temporal_jitter (mean RMS frame-to-frame change "
+                "of the wrinkle displacement); at the reference's vertices that the target covers, the target's "
+                "wrinkle interpolated over its triangles against the reference's: wrinkle_rms (RMS difference), "
+                "reference_wrinkle_rms, wrinkle_kept (least-squares slope: 1 keeps the depth), "
+                "reference_vertices_compared; frames")
         .param_float("lambda", 0.2, "Eq. 15's temporal weight (0: Eq. 14)", 0, 1e6)
         .param_floats("target_markers", {}, "target vertex indices (empty: the target model's landmarks)")
         .param_floats("reference_markers", {}, "reference vertex indices (empty: the reference model's landmarks)");
@@ -58,6 +63,7 @@ class WrinkleTransferNode final : public Node {
     TriangleTransforms previous;
     Eigen::VectorXd last;
     double jitter = 0;
+    WrinkleComparison comparison;
     std::vector<ValuePtr> out;
     for (size_t t = 0; t < frames->size(); ++t) {
       ctx.check_cancelled();
@@ -79,6 +85,7 @@ class WrinkleTransferNode final : public Node {
         d[v.idx()] = (x(v.idx(), 0) - Te(v.idx(), 0)) * n[0] + (x(v.idx(), 1) - Te(v.idx(), 1)) * n[1] + (x(v.idx(), 2) - Te(v.idx(), 2)) * n[2];
         mesh->mesh.property(h, v) = d[v.idx()];
       }
+      comparison += wt.compare_on_reference(d, positions_of(coarse->item<Mesh>(t)->mesh), positions_of(wrinkled->item<Mesh>(t)->mesh));
       if (t) jitter += std::sqrt((d - last).squaredNorm() / double(d.size()));
       last = d;
       out.push_back(std::move(mesh));
@@ -88,6 +95,10 @@ class WrinkleTransferNode final : public Node {
     m->set("registration_marker_rms", wt.registration().marker_rms);
     m->set("registration_surface_rms", wt.registration().surface_rms);
     m->set("temporal_jitter", frames->size() > 1 ? jitter / double(frames->size() - 1) : 0.0);
+    m->set("wrinkle_rms", comparison.error_rms());
+    m->set("reference_wrinkle_rms", comparison.reference_rms());
+    m->set("wrinkle_kept", comparison.kept());
+    m->set("reference_vertices_compared", comparison.samples / std::max<double>(1.0, double(frames->size())));
     m->set("frames", double(frames->size()));
     ctx.out("frames", std::make_shared<Sequence>("mesh", std::move(out), frames->times));
     ctx.out("metrics", std::move(m));

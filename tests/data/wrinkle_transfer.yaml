@@ -1,11 +1,13 @@
 # transfer.wrinkles on four frames of a growing brow raise: the procedural
 # reference (60 rows) carries its ground-truth wrinkles; the target is
-# another identity at 90 rows. Used by test_cli.
+# another identity at 90 rows (vars change both). Used by test_cli.
 vars:
   lambda: 0.2
+  reference_rows: 60
+  target_rows: 90
 nodes:
-  ref: {type: face.procedural, params: {rows: 60}}
-  tgt: {type: face.procedural, params: {rows: 90}}
+  ref: {type: face.procedural, params: {rows: "${reference_rows}"}}
+  tgt: {type: face.procedural, params: {rows: "${target_rows}"}}
   exprs:
     type: face.expression_set
     in: {model: ref.model}
