@@ -24,10 +24,21 @@ build: configure
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 900
 
+# The whole method on the embedded data (graphs/demo.yaml), then where to look.
 demo: build
-	@$(FURROW) run graphs/examples/tour.yaml --out out/tour --jobs $(JOBS)
+	@$(FURROW) run graphs/demo.yaml --out out/demo --jobs $(JOBS)
+	@echo ""
+	@echo "Look at (in out/demo/):"
+	@echo "  renders_target_coarse.png / renders_target_wrinkled.png   the target's expressions without / with wrinkles (Fig. 11)"
+	@echo "  renders_target_wrinkled_without_subdivision.png            the same without adaptive subdivision (Fig. 7)"
+	@echo "  renders_reference_wrinkled.png                             the wrinkles synthesized on the reference"
+	@echo "  video.avi, renders_animation.png                           the animation: coarse | Eq. 14 | Eq. 15 (Fig. 9)"
+	@echo "  metrics.json                                               the comparisons as numbers (graphs/demo.yaml says which)"
+	@echo "  expressions/, animation/                                   the wrinkled target meshes (OBJ)"
 
-tour: demo
+# The engine's tour (vars, include, sweep, foreach, plugins) on noise maps.
+tour: build
+	@$(FURROW) run graphs/examples/tour.yaml --out out/tour --jobs $(JOBS)
 
 bench: build
 	@$(BUILD)/bin/furrow-bench-engine

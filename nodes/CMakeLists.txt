@@ -21,6 +21,7 @@ add_library(furrow_nodes SHARED
   core/split_node.cpp
   noise/noise_node.cpp
   mesh_io/mesh_nodes.cpp
+  mesh_io/mesh_distance_node.cpp
   face_model/face_model_value.cpp
   face_model/face_model_nodes.cpp
   face_model/expression_animation_node.cpp

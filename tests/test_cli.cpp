@@ -8,6 +8,7 @@
 #include <fcntl.h>
 
 #include <chrono>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -233,7 +234,7 @@ TEST(Cli, DatasetGraphWritesItsMetricsAndRerunsCached) {
 
 TEST(Cli, LearningGraphsValidate) {
   furrow::test::TempDir d;
-  for (const char* g : {"train.yaml", "ablation-loss.yaml", "paper.yaml", "transfer.yaml"}) {
+  for (const char* g : {"train.yaml", "ablation-loss.yaml", "paper.yaml", "transfer.yaml", "animate.yaml", "demo.yaml"}) {
     auto r = sh("validate " + (fs::path(FURROW_SOURCE_DIR) / "graphs" / g).string(), d.path);
     EXPECT_EQ(r.code, 0) << g << "\n" << r.out;
     EXPECT_NE(r.out.find(": ok ("), std::string::npos) << r.out;
@@ -415,4 +416,38 @@ outputs:
   auto b = sh("run bad.yaml --out B --cache c", d.path);
   EXPECT_EQ(b.code, 1) << b.out;
   EXPECT_NE(b.out.find("deciding mesh 0 has another topology"), std::string::npos) << b.out;
+}
+
+// graphs/demo.yaml end to end on a tiny budget: the metrics the README
+// promises, the renders, the video and the meshes; a rerun is all cached.
+TEST(Cli, DemoGraphWritesItsMetricsPicturesAndVideoAndRerunsCached) {
+  furrow::test::TempDir d;
+  const std::string graph = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "demo.yaml").string();
+  const std::string sets = " --set subjects=2 --set seconds=1.5 --set model_subjects=5 --set map_size=32"
+                           " --set vae_epochs=2 --set wen_epochs=2 --set target_rows=30"
+                           " --set animation_transition=1 --set animation_hold=1";
+  auto a = sh("run " + graph + " --out O --cache c -j 2" + sets, d.path);
+  ASSERT_EQ(a.code, 0) << a.out;
+  const auto m = read_json(d.path / "O" / "metrics.json");
+  for (const char* k : {"dt_expression_rms_extended", "dt_expression_rms_original", "dt_expression_rms_registration_only",
+                        "registration_marker_rms", "transfer_wrinkle_rms", "transfer_wrinkle_rms_without_subdivision",
+                        "temporal_jitter_eq14", "temporal_jitter_eq15", "subdivided_faces", "input_faces"}) {
+    ASSERT_TRUE(m.contains(k)) << k << " " << m;
+    EXPECT_TRUE(std::isfinite(m[k].get<double>())) << k;
+  }
+  EXPECT_GT(m["dt_expression_rms_extended"].get<double>(), 0);
+  EXPECT_LT(m["dt_expression_relative_original"].get<double>(), 1.0) << m;  // the expression came over
+  EXPECT_LT(m["registration_marker_rms"].get<double>(), 0.25) << m;
+  EXPECT_GE(m["subdivided_faces"].get<double>(), m["input_faces"].get<double>());
+  EXPECT_LE(m["temporal_jitter_eq15"].get<double>(), m["temporal_jitter_eq14"].get<double>()) << m;
+  EXPECT_EQ(m["animation_frames"].get<double>(), 11);  // 6 keys held 1 frame, 5 × 1 between
+  for (const char* f : {"renders_target_coarse.png", "renders_target_wrinkled.png", "renders_target_wrinkled_without_subdivision.png",
+                        "renders_reference_wrinkled.png", "renders_animation.png", "expressions/000003.obj", "animation/000010.obj"})
+    EXPECT_TRUE(fs::exists(d.path / "O" / f)) << f;
+  const std::string avi = furrow::test::read_text(d.path / "O" / "video.avi");
+  EXPECT_EQ(avi.substr(0, 4), "RIFF");
+  auto b = sh("run " + graph + " --out P --cache c -j 2" + sets, d.path);
+  ASSERT_EQ(b.code, 0) << b.out;
+  for (auto& n : read_json(d.path / "P" / "run.json")["nodes"]) EXPECT_EQ(n["status"], "cached") << n["id"];
+  EXPECT_EQ(furrow::test::read_text(d.path / "P" / "video.avi"), avi);
 }

@@ -97,4 +97,35 @@ class MergeMetricsNode final : public Node {
 };
 FURROW_NODE(MergeMetricsNode);
 
+// The names a report promises (demo.yaml's metrics.json), out of the
+// prefixed names a pipeline produces.
+class SelectMetricsNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("metrics.select", "1",
+                    "Picks metrics by name, optionally renaming them ('name' or 'name=new_name'), in the order given; "
+                    "a name that is not there is an error listing those that are.")
+        .input("metrics", "metrics", "the metrics")
+        .output("metrics", "metrics", "the picked metrics")
+        .param_strings("names", {}, "'name' or 'name=new_name' entries");
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto in = ctx.in<Metrics>("metrics");
+    auto out = std::make_shared<Metrics>();
+    for (const std::string& entry : ctx.params().get_strings("names")) {
+      const auto eq = entry.find('=');
+      const std::string name = entry.substr(0, eq), as = eq == std::string::npos ? name : entry.substr(eq + 1);
+      const double* v = in->find(name);
+      if (!v) {
+        std::string known;
+        for (auto& [n, _] : in->values) known += (known.empty() ? "" : ", ") + n;
+        throw std::runtime_error(fmt::format("param 'names': no metric '{}' (there are: {})", name, known));
+      }
+      out->set(as, *v);
+    }
+    ctx.out("metrics", std::move(out));
+  }
+};
+FURROW_NODE(SelectMetricsNode);
+
 }  // namespace furrow

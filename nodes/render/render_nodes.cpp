@@ -17,6 +17,7 @@ class RenderMeshNode final : public Node {
                     "Renders a mesh to an image (z-buffer, smooth shading), optionally colour-mapping one of its "
                     "per-vertex scalar properties.")
         .input("mesh", "mesh", "the mesh")
+        .input("frame_on", "mesh", "frame the camera on this mesh instead (a neutral: one camera for every frame of an animation)", true)
         .output("image", "image", "the picture")
         .param_int("width", 512, "image width", 16, 8192)
         .param_int("height", 600, "image height", 16, 8192)
@@ -38,7 +39,8 @@ class RenderMeshNode final : public Node {
     if (view == "right") dir = {-1, 0, 0.05};
     if (view == "three_quarter") dir = {0.6, 0.1, 0.8};
     if (view == "top") dir = {0, 1, 0.3};
-    Camera cam = frame_mesh(mesh->mesh, dir, p.get_float("fov"), 1.08 / p.get_float("zoom"));
+    const auto framed = ctx.has_input("frame_on") ? ctx.in<Mesh>("frame_on") : mesh;
+    Camera cam = frame_mesh(framed->mesh, dir, p.get_float("fov"), 1.08 / p.get_float("zoom"));
     // The image may not be square: fit the mesh's radius to the shorter side.
     if (o.width < o.height && cam.fov_degrees > 0) {
       const Eigen::Vector3d d = cam.eye - cam.target;
@@ -102,5 +104,27 @@ class ImageRowNode final : public Node {
   }
 };
 FURROW_NODE(ImageRowNode);
+
+// Per-frame comparisons (coarse | wrinkled) for a video: run with
+// foreach over both inputs.
+class ImagePairNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("image.pair", "1",
+                    "Two or three images side by side (e.g. a coarse and a wrinkled render of one frame; with foreach "
+                    "over both inputs, per frame).")
+        .input("left", "image", "the left image")
+        .input("right", "image", "the right image")
+        .input("third", "image", "a third image, rightmost", true)
+        .output("image", "image", "the images side by side")
+        .param_int("gap", 4, "white pixels between images", 0, 1000);
+  }
+  void compute(ComputeContext& ctx) const override {
+    std::vector<cv::Mat> ims = {mat_from_image(*ctx.in<Image>("left")), mat_from_image(*ctx.in<Image>("right"))};
+    if (ctx.has_input("third")) ims.push_back(mat_from_image(*ctx.in<Image>("third")));
+    ctx.out("image", image_from_mat(hconcat_images(ims, int(ctx.params().get_int("gap")))));
+  }
+};
+FURROW_NODE(ImagePairNode);
 
 }  // namespace furrow

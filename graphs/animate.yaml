@@ -1,0 +1,98 @@
+# An expression animation onto a face of another topology (paper 6.3,
+# Fig. 9): every frame through graphs/lib/wrinkle_target.yaml with one
+# subdivision decision for the whole sequence (the union over frames, so
+# every frame has the same topology) and the temporally consistent transfer
+# (Eq. 15, lambda 0.2); the same frames with Eq. 14 beside it for the
+# comparison; per-frame renders and a video (coarse | Eq. 14 | Eq. 15).
+#
+#   furrow run graphs/animate.yaml --out A
+#   furrow run graphs/animate.yaml --out A --set lambda=0.5 transition=12
+#
+# A/metrics.json: temporal_jitter_eq14, temporal_jitter_eq15 (mean RMS
+# frame-to-frame change of the wrinkle displacement, cm), subdivided_faces;
+# A/video.avi; A/frames/ (one PNG per frame).
+vars:
+  face: procedural
+  ict_folder: ../../../shared/data/ict-facekit-face   # relative to graphs/lib
+  subjects: 6
+  seconds: 24
+  model_subjects: 40
+  map_size: 64
+  loss: edge
+  vae_epochs: 100
+  wen_epochs: 60
+  seed: 1
+  target: procedural        # procedural | ict
+  target_rows: 70
+  transition: 6             # eased frames between keyframes
+  hold: 3                   # frames each keyframe is held
+  fps: 15
+  lambda: 0.2               # Eq. 15's weight
+  epsilon: 0.002
+  subdivision_levels: 2
+
+include:
+  wrinkles:
+    file: lib/wrinkle_target.yaml
+    vars:
+      face: "${face}"
+      ict_folder: "${ict_folder}"
+      subjects: "${subjects}"
+      seconds: "${seconds}"
+      model_subjects: "${model_subjects}"
+      map_size: "${map_size}"
+      loss: "${loss}"
+      vae_epochs: "${vae_epochs}"
+      wen_epochs: "${wen_epochs}"
+      seed: "${seed}"
+      target: "${target}"
+      target_rows: "${target_rows}"
+      keyframes:
+        - neutral
+        - browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1
+        - browInnerUp_L=0.3+browInnerUp_R=0.3
+        - browDown_L=1+browDown_R=1+eyeSquint_L=0.5+eyeSquint_R=0.5
+        - mouthSmile_L=1+mouthSmile_R=1+cheekSquint_L=0.6+cheekSquint_R=0.6
+        - neutral
+      transition: "${transition}"
+      hold: "${hold}"
+      fps: "${fps}"
+      epsilon: "${epsilon}"
+      subdivision_levels: "${subdivision_levels}"
+      lambda: "${lambda}"
+
+nodes:
+  # Eq. 14 on the same subdivided frames, for Fig. 9's comparison.
+  eq14:
+    type: transfer.wrinkles
+    in: {target_neutral: wrinkles/subdivided.mesh, target_frames: wrinkles/subdivided.frames,
+         reference_neutral: wrinkles/reference_fitted_neutral.mesh, reference_coarse: wrinkles/reference_coarse.mesh,
+         reference_wrinkled: wrinkles/reference_wrinkled.mesh, target_model: wrinkles/target/model.model,
+         reference_model: wrinkles/learn/data/source/model.model}
+    params: {lambda: 0}
+  eq14_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: eq14.frames, frame_on: wrinkles/target/neutral.mesh}
+    params: {width: 280, height: 350}
+  frame_images:
+    type: image.pair
+    foreach: [left, right, third]
+    in: {left: wrinkles/coarse_renders.image, right: eq14_renders.image, third: wrinkles/wrinkled_renders.image}
+  video: {type: video.encode, in: {images: frame_images.image}, params: {fps: "${fps}"}}
+  transfers:
+    type: metrics.merge
+    in: {a: wrinkles/transfer.metrics, b: eq14.metrics}
+    params: {prefixes: [eq15_, eq14_]}
+  jitter:
+    type: metrics.select
+    in: {metrics: transfers.metrics}
+    params: {names: [eq14_temporal_jitter=temporal_jitter_eq14, eq15_temporal_jitter=temporal_jitter_eq15]}
+
+outputs:
+  subdivision: {from: wrinkles/subdivided.metrics}
+  jitter: {from: jitter.metrics}
+  transfers: {from: transfers.metrics}
+  frames: frame_images.image
+  video: video.video
+  target_wrinkled: wrinkles/transfer.frames

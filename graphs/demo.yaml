@@ -1,0 +1,203 @@
+# `make demo`: the whole method on the embedded procedural data, small
+# enough for about 10 minutes on 2 cores (seconds when cached).
+#   data (4 subjects, 12 s each) -> VAE + WEN (64² maps) -> for a face of
+#   another topology (64 grid rows against the reference's 108, another
+#   identity): four expressions and a 48-frame animation, each given to the
+#   reference (Eq. 11), fitted (Eq. 12-13), wrinkles predicted, the target
+#   subdivided where they are and the wrinkles transferred (Eq. 14; Eq. 15
+#   for the animation).
+#
+#   furrow run graphs/demo.yaml --out out/demo
+#
+# out/demo/metrics.json (the paper's comparisons as numbers):
+#   dt_expression_rms_extended / _original / _registration_only   Fig. 5, 6 (cm; _relative too)
+#   registration_marker_rms, registration_surface_rms               6.1 (cm)
+#   transfer_wrinkle_rms / _without_subdivision, wrinkle_kept / ...  Fig. 7
+#   temporal_jitter_eq14 / _eq15                                     Fig. 9 (cm)
+#   subdivided_faces, input_faces
+# Pictures: renders_*.png (coarse | wrinkled, Fig. 11 style), video.avi
+# (animation: coarse | Eq. 14 | Eq. 15), meshes in expressions/ and animation/.
+vars:
+  subjects: 4
+  seconds: 12               # every expression of the capture script once
+  model_subjects: 30
+  map_size: 64
+  vae_epochs: 100
+  wen_epochs: 60
+  seed: 1
+  target_rows: 64
+  epsilon: 0.002
+  subdivision_levels: 2
+  animation_transition: 6   # eased frames between the animation's keyframes
+  animation_hold: 3         # frames each keyframe is held (6 keys: 48 frames)
+
+include:
+  stills:
+    file: lib/wrinkle_target.yaml
+    vars:
+      subjects: "${subjects}"
+      seconds: "${seconds}"
+      model_subjects: "${model_subjects}"
+      map_size: "${map_size}"
+      vae_epochs: "${vae_epochs}"
+      wen_epochs: "${wen_epochs}"
+      seed: "${seed}"
+      target_rows: "${target_rows}"
+      epsilon: "${epsilon}"
+      subdivision_levels: "${subdivision_levels}"
+      keyframes:
+        - browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1
+        - browDown_L=1+browDown_R=1
+        - eyeSquint_L=1+eyeSquint_R=1+cheekSquint_L=1+cheekSquint_R=1
+        - mouthSmile_L=1+mouthSmile_R=1
+      lambda: 0
+  animation:
+    file: lib/wrinkle_target.yaml
+    vars:
+      subjects: "${subjects}"
+      seconds: "${seconds}"
+      model_subjects: "${model_subjects}"
+      map_size: "${map_size}"
+      vae_epochs: "${vae_epochs}"
+      wen_epochs: "${wen_epochs}"
+      seed: "${seed}"
+      target_rows: "${target_rows}"
+      epsilon: "${epsilon}"
+      subdivision_levels: "${subdivision_levels}"
+      keyframes:
+        - neutral
+        - browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1
+        - browInnerUp_L=0.3+browInnerUp_R=0.3
+        - browDown_L=1+browDown_R=1+eyeSquint_L=0.5+eyeSquint_R=0.5
+        - mouthSmile_L=1+mouthSmile_R=1+cheekSquint_L=0.6+cheekSquint_R=0.6
+        - neutral
+      transition: "${animation_transition}"
+      hold: "${animation_hold}"
+      fps: 15
+      lambda: 0.2
+
+nodes:
+  # --- Fig. 5 and 6: the reference given the target's expressions, against
+  # the truth (the reference performing the same expression weights) ------
+  truth:
+    type: face.instance
+    foreach: expression
+    in: {model: stills/learn/data/source/model.model, expression: stills/target/expressions.expressions}
+  dt_extended:
+    type: transfer.expression
+    foreach: [target_expression, truth]
+    in: &dt_in
+      reference: stills/reference_neutral.mesh
+      target_neutral: stills/target/neutral.mesh
+      target_expression: stills/target/faces.mesh
+      reference_model: stills/learn/data/source/model.model
+      target_model: stills/target/model.model
+      registered_neutral: stills/registered_neutral.registered
+      truth: truth.mesh
+    params: {scheme: extended}
+  dt_original:
+    type: transfer.expression
+    foreach: [target_expression, truth]
+    in: *dt_in
+    params: {scheme: original}
+  # Without deformation transfer: the reference registered onto each T_e.
+  registered_expressions:
+    type: mesh.register
+    foreach: target
+    in: {source: stills/reference_neutral.mesh, target: stills/target/faces.mesh,
+         source_model: stills/learn/data/source/model.model, target_model: stills/target/model.model}
+  registration_only:
+    type: mesh.distance
+    foreach: [mesh, truth]
+    in: {mesh: registered_expressions.registered, truth: truth.mesh, rest: stills/reference_neutral.mesh}
+  dt_extended_mean: {type: metrics.gather, in: {frames: dt_extended.metrics}, params: {stats: [mean]}}
+  dt_original_mean: {type: metrics.gather, in: {frames: dt_original.metrics}, params: {stats: [mean]}}
+  registration_only_mean: {type: metrics.gather, in: {frames: registration_only.metrics}, params: {stats: [mean]}}
+
+  # --- Fig. 9: Eq. 14 on the animation's frames beside Eq. 15 -------------
+  eq14:
+    type: transfer.wrinkles
+    in: {target_neutral: animation/subdivided.mesh, target_frames: animation/subdivided.frames,
+         reference_neutral: animation/reference_fitted_neutral.mesh, reference_coarse: animation/reference_coarse.mesh,
+         reference_wrinkled: animation/reference_wrinkled.mesh, target_model: animation/target/model.model,
+         reference_model: animation/learn/data/source/model.model}
+    params: {lambda: 0}
+  eq14_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: eq14.frames, frame_on: animation/target/neutral.mesh}
+    params: {width: 280, height: 350}
+  video_frames:
+    type: image.pair
+    foreach: [left, right, third]
+    in: {left: animation/coarse_renders.image, right: eq14_renders.image, third: animation/wrinkled_renders.image}
+  video: {type: video.encode, in: {images: video_frames.image}, params: {fps: 15}}
+
+  # --- Fig. 7 and 11: pictures of the expressions --------------------------
+  unsubdivided_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: stills/coarse_transfer.frames, frame_on: stills/target/neutral.mesh}
+    params: {width: 280, height: 350}
+  coarse_row: {type: image.row, in: {images: stills/coarse_renders.image}}
+  wrinkled_row: {type: image.row, in: {images: stills/wrinkled_renders.image}}
+  unsubdivided_row: {type: image.row, in: {images: unsubdivided_renders.image}}
+  reference_row: {type: image.row, in: {images: stills/reference_renders.image}}
+  animation_strip:
+    type: seq.slice
+    in: {frames: video_frames.image}
+    params: {step: 8}
+  animation_row: {type: image.row, in: {images: animation_strip.frames}, params: {columns: 2}}
+
+  # --- the numbers, under the names the README promises ---------------------
+  expression_metrics:
+    type: metrics.merge
+    in: {a: dt_extended_mean.metrics, b: dt_original_mean.metrics, c: registration_only_mean.metrics, d: stills/registered_neutral.metrics}
+    params: {prefixes: [extended_, original_, registration_only_, ""]}
+  still_metrics:
+    type: metrics.merge
+    in: {a: stills/transfer.metrics, b: stills/coarse_transfer.metrics, c: stills/subdivided.metrics}
+    params: {prefixes: [subdivided_, unsubdivided_, ""]}
+  animation_metrics:
+    type: metrics.merge
+    in: {a: animation/transfer.metrics, b: eq14.metrics, c: animation/subdivided.metrics}
+    params: {prefixes: [eq15_, eq14_, animation_]}
+  all_metrics:
+    type: metrics.merge
+    in: {a: expression_metrics.metrics, b: still_metrics.metrics, c: animation_metrics.metrics}
+  summary:
+    type: metrics.select
+    in: {metrics: all_metrics.metrics}
+    params:
+      names:
+        - extended_dt_expression_rms_mean=dt_expression_rms_extended
+        - original_dt_expression_rms_mean=dt_expression_rms_original
+        - registration_only_rms_mean=dt_expression_rms_registration_only
+        - extended_dt_expression_relative_mean=dt_expression_relative_extended
+        - original_dt_expression_relative_mean=dt_expression_relative_original
+        - registration_only_relative_mean=dt_expression_relative_registration_only
+        - registration_marker_rms
+        - registration_surface_rms
+        - subdivided_wrinkle_rms=transfer_wrinkle_rms
+        - unsubdivided_wrinkle_rms=transfer_wrinkle_rms_without_subdivision
+        - subdivided_wrinkle_kept=wrinkle_kept
+        - unsubdivided_wrinkle_kept=wrinkle_kept_without_subdivision
+        - subdivided_reference_wrinkle_rms=reference_wrinkle_rms
+        - eq14_temporal_jitter=temporal_jitter_eq14
+        - eq15_temporal_jitter=temporal_jitter_eq15
+        - input_faces
+        - subdivided_faces
+        - animation_subdivided_faces
+        - eq15_frames=animation_frames
+
+outputs:
+  summary: {from: summary.metrics}
+  renders_target_coarse: coarse_row.image
+  renders_target_wrinkled: wrinkled_row.image
+  renders_target_wrinkled_without_subdivision: unsubdivided_row.image
+  renders_reference_wrinkled: reference_row.image
+  renders_animation: animation_row.image
+  video: video.video
+  expressions: stills/transfer.frames
+  animation: animation/transfer.frames
+  predicted_maps: stills/maps.map

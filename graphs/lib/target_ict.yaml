@@ -1,0 +1,29 @@
+# A target face for graphs/lib/wrinkle_target.yaml: ICT-FaceKit's face
+# region (quads, 9,409 vertices, its own 53 expression shapes) from
+# ict_folder (relative to graphs/lib), with the same vars as
+# target_procedural.yaml (`rows` is unused: the mesh is ICT's).
+vars:
+  rows: 0
+  identity: [0.8, -0.5, 0.3, 0.6, -0.4, 0.5]
+  keyframes: [neutral]
+  transition: 0
+  hold: 1
+  fps: 30
+  ict_folder: ../../../shared/data/ict-facekit-face
+nodes:
+  model:
+    type: face.ict
+    params: {folder: "${ict_folder}", identities: 20}
+  neutral:
+    type: face.instance
+    in: {model: model.model}
+    params: {identity: "${identity}"}
+  expressions:
+    type: face.expression_animation
+    in: {model: model.model}
+    params: {keyframes: "${keyframes}", transition: "${transition}", hold: "${hold}", fps: "${fps}"}
+  faces:
+    type: face.instance
+    foreach: expression
+    in: {model: model.model, expression: expressions.expressions}
+    params: {identity: "${identity}"}

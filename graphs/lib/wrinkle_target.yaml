@@ -1,0 +1,133 @@
+# The paper's section 6 on one target (a face of another topology with its
+# expressions or an animation), from the models lib/learn.yaml trains:
+#   6.1  the target's neutral registered onto the reference once; each
+#        target expression given to the reference (Eq. 11, transfer.expression)
+#   6.2  identity and expression vectors fitted (Eq. 12-13), the wrinkle map
+#        predicted (WEN -> decoder), S^_e and S^_{e+w} built
+#   6.3  a first transfer onto the coarse target says where the wrinkles are;
+#        the target and all its frames are subdivided there (one decision,
+#        the union over frames: one topology); the wrinkles go onto the
+#        subdivided target (Eq. 14, or Eq. 15 with lambda > 0).
+# Included by graphs/transfer.yaml, graphs/animate.yaml and graphs/demo.yaml.
+# The target comes from lib/target_${target}.yaml.
+vars:
+  face: procedural
+  ict_folder: ../../../shared/data/ict-facekit-face   # relative to graphs/lib
+  subjects: 6
+  seconds: 24
+  model_subjects: 40
+  map_size: 64
+  loss: edge
+  vae_epochs: 100
+  wen_epochs: 60
+  seed: 1
+  target: procedural            # procedural | ict
+  target_rows: 70               # procedural target's grid rows (the reference has 108)
+  target_identity: [0.9, -0.6, 0.4, 0.7, -0.3, 0.5]
+  keyframes: [browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1]
+  transition: 0                 # frames eased between keyframes (0: one frame per keyframe)
+  hold: 1
+  fps: 30
+  epsilon: 0.002                # cm of wrinkle displacement that asks for subdivision
+  subdivision_rule: max         # max: any corner above epsilon | all: every corner (the paper's wording)
+  subdivision_levels: 2
+  lambda: 0                     # 0: Eq. 14; > 0: Eq. 15 (temporal consistency)
+
+include:
+  learn:
+    file: learn.yaml
+    vars:
+      face: "${face}"
+      ict_folder: "${ict_folder}"
+      subjects: "${subjects}"
+      seconds: "${seconds}"
+      model_subjects: "${model_subjects}"
+      map_size: "${map_size}"
+      loss: "${loss}"
+      vae_epochs: "${vae_epochs}"
+      wen_epochs: "${wen_epochs}"
+      seed: "${seed}"
+  target:
+    file: "target_${target}.yaml"
+    vars:
+      rows: "${target_rows}"
+      identity: "${target_identity}"
+      keyframes: "${keyframes}"
+      transition: "${transition}"
+      hold: "${hold}"
+      fps: "${fps}"
+      ict_folder: "${ict_folder}"
+
+nodes:
+  # --- 6.1: the reference with each target expression (Eq. 11) -----------
+  reference_neutral: {type: face.instance, in: {model: learn/data/source/model.model}}
+  registered_neutral:
+    type: mesh.register
+    in: {source: reference_neutral.mesh, target: target/neutral.mesh,
+         source_model: learn/data/source/model.model, target_model: target/model.model}
+  deformed:
+    type: transfer.expression
+    foreach: target_expression
+    in: {reference: reference_neutral.mesh, target_neutral: target/neutral.mesh, target_expression: target/faces.mesh,
+         reference_model: learn/data/source/model.model, target_model: target/model.model,
+         registered_neutral: registered_neutral.registered}
+
+  # --- 6.2: fit (Eq. 12-13), predict the wrinkle map, build S^_e, S^_{e+w} --
+  frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: deformed.expression}}
+  fitted:
+    type: bilinear.fit
+    foreach: frame
+    in: {bilinear: learn/data/bilinear.bilinear, frame: frames.frame}
+  maps:
+    type: wen.predict
+    foreach: frame
+    in: {vae: learn/vae.model, wen: learn/wen.model, frame: fitted.frame}
+  reference_coarse:
+    type: bilinear.reconstruct
+    foreach: frame
+    in: {bilinear: learn/data/bilinear.bilinear, frame: fitted.frame, topology: learn/data/ingest.topology}
+  reference_maps:
+    type: tensor.to_mesh
+    foreach: [mesh, map]
+    in: {mesh: reference_coarse.mesh, map: maps.map}
+  reference_wrinkled: {type: mesh.displace, foreach: mesh, in: {mesh: reference_maps.mesh}}
+  first_fit: {type: seq.item, in: {frames: fitted.frame}}
+  reference_fitted_neutral:
+    type: bilinear.reconstruct
+    in: {bilinear: learn/data/bilinear.bilinear, frame: first_fit.item, topology: learn/data/ingest.topology}
+    params: {expression: neutral}
+
+  # --- 6.3: where the wrinkles are, subdivision there, the transfer -------
+  coarse_transfer:
+    type: transfer.wrinkles
+    in: {target_neutral: target/neutral.mesh, target_frames: target/faces.mesh, reference_neutral: reference_fitted_neutral.mesh,
+         reference_coarse: reference_coarse.mesh, reference_wrinkled: reference_wrinkled.mesh,
+         target_model: target/model.model, reference_model: learn/data/source/model.model}
+    params: {lambda: 0}
+  subdivided:
+    type: mesh.subdivide
+    in: {mesh: target/neutral.mesh, frames: target/faces.mesh, decide_by: coarse_transfer.frames}
+    params: {property: wrinkle, epsilon: "${epsilon}", rule: "${subdivision_rule}", levels: "${subdivision_levels}"}
+  transfer:
+    type: transfer.wrinkles
+    in: {target_neutral: subdivided.mesh, target_frames: subdivided.frames, reference_neutral: reference_fitted_neutral.mesh,
+         reference_coarse: reference_coarse.mesh, reference_wrinkled: reference_wrinkled.mesh,
+         target_model: target/model.model, reference_model: learn/data/source/model.model}
+    params: {lambda: "${lambda}"}
+
+  # --- pictures: the target coarse and wrinkled (Fig. 11 style) ------------
+  coarse_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: target/faces.mesh, frame_on: target/neutral.mesh}
+    params: {width: 280, height: 350}
+  wrinkled_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: transfer.frames, frame_on: target/neutral.mesh}
+    params: {width: 280, height: 350}
+  reference_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: reference_wrinkled.mesh, frame_on: reference_neutral.mesh}
+    params: {width: 280, height: 350}

@@ -1,0 +1,47 @@
+// mesh.distance: how far one mesh is from another of the same topology
+// (a result against its ground truth), for ablation metrics.
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "graph/registry.h"
+#include "graph/types/mesh.h"
+#include "graph/types/metrics.h"
+#include "nodes/mesh_io/mesh_arrays.h"
+
+namespace furrow {
+
+class MeshDistanceNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("mesh.distance", "1",
+                    "Per-vertex distance between two meshes of one topology (a result and its truth): RMS and "
+                    "maximum; given the rest shape the truth moved from, also the RMS relative to the truth's own "
+                    "RMS displacement from it.")
+        .input("mesh", "mesh", "the result")
+        .input("truth", "mesh", "the expected mesh (same vertex count)")
+        .input("rest", "mesh", "the truth's rest shape, for the relative error", true)
+        .output("metrics", "metrics", "rms, max, and relative (with rest)");
+  }
+  void compute(ComputeContext& ctx) const override {
+    const Eigen::MatrixX3d a = positions_of(ctx.in<Mesh>("mesh")->mesh), b = positions_of(ctx.in<Mesh>("truth")->mesh);
+    if (a.rows() != b.rows())
+      throw std::runtime_error(fmt::format("input 'mesh' has {} vertices, 'truth' {}", a.rows(), b.rows()));
+    if (a.rows() == 0) throw std::runtime_error("input 'mesh' is empty");
+    const Eigen::VectorXd d = (a - b).rowwise().norm();
+    auto m = std::make_shared<Metrics>();
+    const double rms = std::sqrt(d.squaredNorm() / double(d.size()));
+    m->set("rms", rms);
+    m->set("max", d.maxCoeff());
+    if (ctx.has_input("rest")) {
+      const Eigen::MatrixX3d r = positions_of(ctx.in<Mesh>("rest")->mesh);
+      if (r.rows() != b.rows()) throw std::runtime_error(fmt::format("input 'rest' has {} vertices, 'truth' {}", r.rows(), b.rows()));
+      const double moved = std::sqrt((b - r).rowwise().squaredNorm().mean());
+      m->set("relative", moved > 0 ? rms / moved : 0.0);
+    }
+    ctx.out("metrics", std::move(m));
+  }
+};
+FURROW_NODE(MeshDistanceNode);
+
+}  // namespace furrow
