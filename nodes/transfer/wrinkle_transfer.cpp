@@ -94,7 +94,16 @@ Eigen::MatrixX3d WrinkleTransfer::frame(const Eigen::MatrixX3d& target_e, const 
   // M'_s. Target triangles whose corners land on one reference point (along
   // the border, where the target reaches past the reference) get no wrinkle.
   int collapsed = 0;
-  const TriangleTransforms wrinkles = deformation_gradients(m.target_F, hat_e, hat_ew, &collapsed);
+  TriangleTransforms wrinkles = deformation_gradients(m.target_F, hat_e, hat_ew, &collapsed);
+  // Beyond the reference's border (a target with neck, ears or scalp) the
+  // reference says nothing about wrinkles: its points there are squashed
+  // onto the border, and their transforms would be noise.
+  for (size_t i = 0; i < wrinkles.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      if (m.anchors[size_t(m.target_F(Eigen::Index(i), k))].near_border) {
+        wrinkles[i].setIdentity();
+        break;
+      }
   const TriangleTransforms pose = deformation_gradients(m.target_F, m.target_neutral, target_e);  // T'_n → T'_e
   // Eq. 15's term acts on the wrinkle transforms alone, so the coarse
   // motion of the target is not held back by the previous frame.
