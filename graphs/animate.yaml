@@ -22,7 +22,8 @@ vars:
   vae_epochs: 100
   wen_epochs: 60
   seed: 1
-  target: procedural        # procedural | ict
+  target: procedural        # procedural | ict | mediapipe
+  mediapipe_file: ../../../shared/data/mediapipe-canonical/canonical_face_model.obj   # relative to graphs/lib
   target_rows: 70
   transition: 6             # eased frames between keyframes
   hold: 3                   # frames each keyframe is held
@@ -46,6 +47,7 @@ include:
       wen_epochs: "${wen_epochs}"
       seed: "${seed}"
       target: "${target}"
+      mediapipe_file: "${mediapipe_file}"
       target_rows: "${target_rows}"
       keyframes:
         - neutral

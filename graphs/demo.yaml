@@ -89,7 +89,7 @@ nodes:
     in: &dt_in
       reference: stills/reference_neutral.mesh
       target_neutral: stills/target/neutral.mesh
-      target_expression: stills/target/faces.mesh
+      target_expression: stills/target/faces.frames
       reference_model: stills/learn/data/source/model.model
       target_model: stills/target/model.model
       registered_neutral: stills/registered_neutral.registered
@@ -104,7 +104,7 @@ nodes:
   registered_expressions:
     type: mesh.register
     foreach: target
-    in: {source: stills/reference_neutral.mesh, target: stills/target/faces.mesh,
+    in: {source: stills/reference_neutral.mesh, target: stills/target/faces.frames,
          source_model: stills/learn/data/source/model.model, target_model: stills/target/model.model}
   registration_only:
     type: mesh.distance

@@ -22,7 +22,8 @@ vars:
   vae_epochs: 100
   wen_epochs: 60
   seed: 1
-  target: procedural        # procedural | ict
+  target: procedural        # procedural | ict | mediapipe
+  mediapipe_file: ../../../shared/data/mediapipe-canonical/canonical_face_model.obj   # relative to graphs/lib
   target_rows: 70
   epsilon: 0.002            # cm of wrinkle displacement that asks for subdivision
   subdivision_levels: 2
@@ -42,6 +43,7 @@ include:
       wen_epochs: "${wen_epochs}"
       seed: "${seed}"
       target: "${target}"
+      mediapipe_file: "${mediapipe_file}"
       target_rows: "${target_rows}"
       epsilon: "${epsilon}"
       subdivision_levels: "${subdivision_levels}"

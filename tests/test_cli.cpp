@@ -8,6 +8,8 @@
 #include <fcntl.h>
 
 #include <chrono>
+#include <fmt/format.h>
+#include <sstream>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -450,4 +452,71 @@ TEST(Cli, DemoGraphWritesItsMetricsPicturesAndVideoAndRerunsCached) {
   ASSERT_EQ(b.code, 0) << b.out;
   for (auto& n : read_json(d.path / "P" / "run.json")["nodes"]) EXPECT_EQ(n["status"], "cached") << n["id"];
   EXPECT_EQ(furrow::test::read_text(d.path / "P" / "video.avi"), avi);
+}
+
+// MediaPipe's canonical face as a target (graphs/lib/target_mediapipe.yaml):
+// a bare mesh with 18 of the 68 landmarks (-1 elsewhere) is registered onto
+// a procedural face and borrows its expressions; a brow raise lifts
+// MediaPipe's brows. Too few marker pairs is an error saying so.
+TEST(Cli, MediaPipeTargetBorrowsProceduralExpressions) {
+  const fs::path obj = furrow::test::shared_data() / "mediapipe-canonical" / "canonical_face_model.obj";
+  if (!fs::exists(obj)) GTEST_SKIP() << "MediaPipe canonical face not found at " << obj << " (see README, Data)";
+  furrow::test::TempDir d;
+  d.write("mp.yaml", fmt::format(R"(
+include:
+  target:
+    file: {}
+    vars:
+      rows: 60
+      mediapipe_file: {}
+      keyframes: [neutral, browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1]
+outputs:
+  registration: {{from: target/donor_registered.metrics}}
+  faces: target/faces.frames
+)",
+                                 (fs::path(FURROW_SOURCE_DIR) / "graphs" / "lib" / "target_mediapipe.yaml").string(), obj.string()));
+  auto a = sh("run mp.yaml --out A --cache c", d.path);
+  ASSERT_EQ(a.code, 0) << a.out;
+  const auto m = read_json(d.path / "A" / "metrics.json");
+  EXPECT_LT(m["registration_marker_rms"].get<double>(), 0.3) << m;   // cm, 18 markers
+  EXPECT_LT(m["registration_surface_rms"].get<double>(), 0.05) << m;
+  auto vertex_y = [](const fs::path& file, int index) {
+    std::ifstream in(file);
+    std::string tag;
+    int seen = 0;
+    double x, y, z;
+    for (std::string line; std::getline(in, line);) {
+      std::istringstream ls(line);
+      if (ls >> tag && tag == "v" && seen++ == index && ls >> x >> y >> z) return y;
+    }
+    return std::nan("");
+  };
+  // MediaPipe 105 and 334: the middle of the right and left brows.
+  for (int brow : {105, 334}) {
+    const double lift = vertex_y(d.path / "A" / "faces" / "000001.obj", brow) - vertex_y(d.path / "A" / "faces" / "000000.obj", brow);
+    EXPECT_GT(lift, 0.2) << "brow vertex " << brow;  // cm
+  }
+  d.write("few.yaml", fmt::format(R"(
+nodes:
+  mp: {{type: mesh.load, params: {{file: {}}}}}
+  model:
+    type: face.from_mesh
+    in: {{mesh: mp.mesh}}
+    params: {{landmarks: [1, 2, 3, {}]}}
+  proc: {{type: face.procedural, params: {{rows: 30}}}}
+  n: {{type: face.instance, in: {{model: proc.model}}}}
+  reg:
+    type: mesh.register
+    in: {{source: mp.mesh, target: n.mesh, source_model: model.model, target_model: proc.model}}
+outputs:
+  m: {{from: reg.metrics}}
+)",
+                                  obj.string(), [] {
+                                    std::string rest;
+                                    for (int k = 3; k < 68; ++k) rest += (k > 3 ? ", " : "") + std::string("-1");
+                                    return rest;
+                                  }()));
+  auto b = sh("run few.yaml --out B --cache c", d.path);
+  EXPECT_EQ(b.code, 1) << b.out;
+  EXPECT_NE(b.out.find("only 3 marker pairs"), std::string::npos) << b.out;
 }

@@ -24,15 +24,11 @@
 #include "test_support.h"
 
 using namespace furrow;
+using furrow::test::shared_data;
 using furrow::test::TempDir;
 namespace fs = std::filesystem;
 
 namespace {
-
-fs::path shared_data() {
-  if (const char* e = std::getenv("FURROW_DATA")) return e;
-  return fs::path(FURROW_SOURCE_DIR) / ".." / "shared" / "data";
-}
 
 const FaceModel& small_face() {
   static const FaceModel m = make_procedural_face({48});

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -44,6 +45,13 @@ struct TempDir {
     return p;
   }
 };
+
+// The real public data (ICT-FaceKit, MediaPipe): $FURROW_DATA, else
+// ../shared/data beside the project. Tests that use it skip when absent.
+inline fs::path shared_data() {
+  if (const char* e = std::getenv("FURROW_DATA")) return e;
+  return fs::path(FURROW_SOURCE_DIR) / ".." / "shared" / "data";
+}
 
 inline std::string read_text(const fs::path& p) {
   std::ifstream in(p);

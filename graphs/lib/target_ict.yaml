@@ -10,6 +10,7 @@ vars:
   hold: 1
   fps: 30
   ict_folder: ../../../shared/data/ict-facekit-face
+  mediapipe_file: ""
 nodes:
   model:
     type: face.ict
@@ -22,8 +23,9 @@ nodes:
     type: face.expression_animation
     in: {model: model.model}
     params: {keyframes: "${keyframes}", transition: "${transition}", hold: "${hold}", fps: "${fps}"}
-  faces:
+  expression_faces:
     type: face.instance
     foreach: expression
     in: {model: model.model, expression: expressions.expressions}
     params: {identity: "${identity}"}
+  faces: {type: seq.slice, in: {frames: expression_faces.mesh}}   # the interface: faces.frames

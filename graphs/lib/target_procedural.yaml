@@ -1,8 +1,8 @@
 # A target face for graphs/lib/wrinkle_target.yaml: the procedural face at
 # another resolution (rows) and identity, performing `keyframes` (held
 # `hold` frames, `transition` eased frames between; transition 0, hold 1:
-# one frame per keyframe). Nodes the pipeline uses: model, neutral, faces,
-# expressions.
+# one frame per keyframe). Every target file has these vars and nodes:
+# model.model, neutral.mesh, faces.frames (seq<mesh>), expressions.expressions.
 vars:
   rows: 70
   identity: [0.9, -0.6, 0.4, 0.7, -0.3, 0.5]
@@ -10,6 +10,7 @@ vars:
   transition: 0
   hold: 1
   fps: 30
+  mediapipe_file: ""
   ict_folder: ""
 nodes:
   model: {type: face.procedural, params: {rows: "${rows}"}}
@@ -21,8 +22,9 @@ nodes:
     type: face.expression_animation
     in: {model: model.model}
     params: {keyframes: "${keyframes}", transition: "${transition}", hold: "${hold}", fps: "${fps}"}
-  faces:
+  expression_faces:
     type: face.instance
     foreach: expression
     in: {model: model.model, expression: expressions.expressions}
     params: {identity: "${identity}"}
+  faces: {type: seq.slice, in: {frames: expression_faces.mesh}}   # the interface: faces.frames

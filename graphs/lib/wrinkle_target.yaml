@@ -21,7 +21,8 @@ vars:
   vae_epochs: 100
   wen_epochs: 60
   seed: 1
-  target: procedural            # procedural | ict
+  target: procedural            # procedural | ict | mediapipe (lib/target_*.yaml)
+  mediapipe_file: ../../../shared/data/mediapipe-canonical/canonical_face_model.obj   # relative to graphs/lib
   target_rows: 70               # procedural target's grid rows (the reference has 108)
   target_identity: [0.9, -0.6, 0.4, 0.7, -0.3, 0.5]
   keyframes: [browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1]
@@ -57,6 +58,7 @@ include:
       hold: "${hold}"
       fps: "${fps}"
       ict_folder: "${ict_folder}"
+      mediapipe_file: "${mediapipe_file}"
 
 nodes:
   # --- 6.1: the reference with each target expression (Eq. 11) -----------
@@ -68,7 +70,7 @@ nodes:
   deformed:
     type: transfer.expression
     foreach: target_expression
-    in: {reference: reference_neutral.mesh, target_neutral: target/neutral.mesh, target_expression: target/faces.mesh,
+    in: {reference: reference_neutral.mesh, target_neutral: target/neutral.mesh, target_expression: target/faces.frames,
          reference_model: learn/data/source/model.model, target_model: target/model.model,
          registered_neutral: registered_neutral.registered}
 
@@ -100,13 +102,13 @@ nodes:
   # --- 6.3: where the wrinkles are, subdivision there, the transfer -------
   coarse_transfer:
     type: transfer.wrinkles
-    in: {target_neutral: target/neutral.mesh, target_frames: target/faces.mesh, reference_neutral: reference_fitted_neutral.mesh,
+    in: {target_neutral: target/neutral.mesh, target_frames: target/faces.frames, reference_neutral: reference_fitted_neutral.mesh,
          reference_coarse: reference_coarse.mesh, reference_wrinkled: reference_wrinkled.mesh,
          target_model: target/model.model, reference_model: learn/data/source/model.model}
     params: {lambda: 0}
   subdivided:
     type: mesh.subdivide
-    in: {mesh: target/neutral.mesh, frames: target/faces.mesh, decide_by: coarse_transfer.frames}
+    in: {mesh: target/neutral.mesh, frames: target/faces.frames, decide_by: coarse_transfer.frames}
     params: {property: wrinkle, epsilon: "${epsilon}", rule: "${subdivision_rule}", levels: "${subdivision_levels}"}
   transfer:
     type: transfer.wrinkles
@@ -119,7 +121,7 @@ nodes:
   coarse_renders:
     type: render.mesh
     foreach: mesh
-    in: {mesh: target/faces.mesh, frame_on: target/neutral.mesh}
+    in: {mesh: target/faces.frames, frame_on: target/neutral.mesh}
     params: {width: 280, height: 350}
   wrinkled_renders:
     type: render.mesh

@@ -132,7 +132,8 @@ class FitBilinearNode final : public Node {
     FitOptions o;
     if (ctx.params().get_string("markers") == "landmarks") {
       if (bm->landmarks.empty()) throw std::runtime_error("the bilinear model has no landmarks; use markers: all");
-      o.markers = bm->landmarks;
+      for (int l : bm->landmarks)
+        if (l >= 0) o.markers.push_back(l);  // -1: a landmark the source lacks
     }
     o.marker_noise = ctx.params().get_float("marker_noise");
     o.identity_prior = ctx.params().get_float("identity_prior");

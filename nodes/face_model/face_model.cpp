@@ -20,7 +20,7 @@ void FaceModel::check() const {
   if (size_t(expression_deltas.cols()) != expression_names.size()) fail("expression names do not match the deltas");
   if (!identity_modes.allFinite() || !expression_deltas.allFinite()) fail("modes contain NaN or Inf");
   for (int l : landmarks)
-    if (l < 0 || size_t(l) >= n_vertices()) fail("landmark index " + std::to_string(l) + " is out of range");
+    if (l < -1 || (l >= 0 && size_t(l) >= n_vertices())) fail("landmark index " + std::to_string(l) + " is out of range");
 }
 
 Eigen::VectorXd expression_weights(const FaceModel& model, const std::vector<std::string>& specs) {

@@ -19,7 +19,7 @@ struct FaceModel {
   std::vector<std::string> identity_names;
   Eigen::MatrixXd expression_deltas;  // 3V × E; expression shape − neutral
   std::vector<std::string> expression_names;
-  std::vector<int> landmarks;     // 68 iBUG-convention vertex indices, or empty
+  std::vector<int> landmarks;     // 68 iBUG-convention vertex indices (-1: the source has no such point), or empty
   // Spread of identity weights the source considers plausible (standard
   // deviation of one weight), used when sampling random subjects.
   double identity_sigma = 1.0;

@@ -2,6 +2,7 @@
 // face.facewarehouse, face.subjects, face.instance.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <random>
 
 #include "graph/registry.h"
@@ -33,6 +34,43 @@ class ProceduralFaceNode final : public Node {
   }
 };
 FURROW_NODE(ProceduralFaceNode);
+
+// A face that comes as a bare mesh (e.g. MediaPipe's canonical face) as a
+// face model without modes, so its landmarks can serve as markers.
+class FaceFromMeshNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("face.from_mesh", "1",
+                    "A mesh as a face model without identity or expression modes, with landmark vertex indices in the "
+                    "iBUG 68 order (-1 where the mesh has no such point; pairs with -1 are left out of registrations), "
+                    "so a face known only as a mesh can be a registration or transfer target.")
+        .input("mesh", "mesh", "the neutral face")
+        .output("model", "face_model", "the face model")
+        .param_string("name", "mesh", "the model's name")
+        .param_floats("landmarks", {}, "68 vertex indices in iBUG order, -1 for a missing point (or empty)");
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto v = std::make_shared<FaceModelValue>();
+    FaceModel& fm = v->model;
+    fm.name = ctx.params().get_string("name");
+    fm.neutral = ctx.in<Mesh>("mesh")->mesh;
+    const Eigen::Index rows = 3 * Eigen::Index(fm.n_vertices());
+    fm.identity_modes.resize(rows, 0);
+    fm.expression_deltas.resize(rows, 0);
+    const auto marks = ctx.params().get_floats("landmarks");
+    if (!marks.empty() && marks.size() != 68)
+      throw std::invalid_argument(fmt::format("param 'landmarks' has {} entries; the iBUG order has 68", marks.size()));
+    for (size_t k = 0; k < marks.size(); ++k) {
+      if (marks[k] != std::floor(marks[k]) || marks[k] < -1 || marks[k] >= double(fm.n_vertices()))
+        throw std::invalid_argument(fmt::format("param 'landmarks'[{}] is {}: not -1 or a vertex index below {}", k, marks[k],
+                                                fm.n_vertices()));
+      fm.landmarks.push_back(int(marks[k]));
+    }
+    fm.check();
+    ctx.out("model", std::move(v));
+  }
+};
+FURROW_NODE(FaceFromMeshNode);
 
 class IctFaceNode final : public Node {
  public:

@@ -1,8 +1,10 @@
 #pragma once
 // Node-adapter helper: marker correspondences from two index-list params,
 // each falling back to a connected face model's landmarks (same convention
-// on both sides, e.g. iBUG 68). Throws naming the node when the two sides
-// differ in count or are empty, or when an entry is not an index.
+// on both sides, e.g. iBUG 68). A pair with -1 on either side (a landmark
+// one face lacks) is left out. Throws naming the node when the two sides
+// differ in count or fewer than 4 pairs remain, or when an entry is not an
+// index.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -19,7 +21,7 @@ inline std::vector<std::pair<int, int>> marker_pairs(const ComputeContext& ctx, 
   auto side = [&](const char* param, const char* model) {
     std::vector<int> out;
     for (double v : ctx.params().get_floats(param)) {
-      if (v != std::floor(v) || v < 0) throw std::runtime_error(fmt::format("{}: param {} holds {}, not a vertex index", node, param, v));
+      if (v != std::floor(v) || v < -1) throw std::runtime_error(fmt::format("{}: param {} holds {}, not a vertex index", node, param, v));
       out.push_back(int(v));
     }
     if (out.empty() && ctx.has_input(model)) out = ctx.in<FaceModelValue>(model)->model.landmarks;
@@ -30,7 +32,11 @@ inline std::vector<std::pair<int, int>> marker_pairs(const ComputeContext& ctx, 
     throw std::runtime_error(fmt::format("{}: {} {} and {} {} (connect {} and {}, or set both lists)", node, a.size(), first_param,
                                          b.size(), second_param, first_model, second_model));
   std::vector<std::pair<int, int>> pairs;
-  for (size_t k = 0; k < a.size(); ++k) pairs.push_back({a[k], b[k]});
+  for (size_t k = 0; k < a.size(); ++k)
+    if (a[k] >= 0 && b[k] >= 0) pairs.push_back({a[k], b[k]});
+  if (pairs.size() < 4)
+    throw std::runtime_error(fmt::format("{}: only {} marker pairs where both faces have the point (at least 4 needed)", node,
+                                         pairs.size()));
   return pairs;
 }
 
