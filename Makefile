@@ -44,6 +44,7 @@ bench: build
 	@$(BUILD)/bin/furrow-bench-engine
 	@$(BUILD)/bin/furrow-bench-learning $(JOBS)
 	@$(BUILD)/bin/furrow-bench-geometry
+	@$(BUILD)/bin/furrow-bench-pipeline
 
 clean:
 	rm -rf $(BUILD)

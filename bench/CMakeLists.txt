@@ -12,3 +12,8 @@ target_link_libraries(furrow-bench-learning PRIVATE furrow_nodes furrow_graph)
 # `make bench`: section-6 geometry at ~500, 10k and 30k target vertices.
 add_executable(furrow-bench-geometry geometry_bench.cpp)
 target_link_libraries(furrow-bench-geometry PRIVATE furrow_transfer furrow_subdivision furrow_face_model furrow_mesh_io fmt::fmt)
+
+# `make bench`: one animation frame through all of section 6 at ~500, 10k and 30k target vertices.
+add_executable(furrow-bench-pipeline pipeline_bench.cpp)
+target_link_libraries(furrow-bench-pipeline PRIVATE furrow_nodes furrow_graph furrow_transfer furrow_bilinear furrow_face_model
+                      furrow_mesh_io furrow_tensorize furrow_wrinkles fmt::fmt)

@@ -1,0 +1,145 @@
+// `make bench`, pipeline: the latency of one animation frame through the
+// whole of section 6 once the per-target setup is done, for procedural
+// targets of about 500, 10k and 30k vertices: Eq. 11 (the reference given
+// the frame's expression), the fit (Eq. 12-13), WEN + decoder (64² maps),
+// S^_e and S^_{e+w}, and the wrinkle transfer (Eq. 15). The networks are
+// the real architectures with one epoch of training on random data: their
+// cost does not depend on what they learnt.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include "nodes/bilinear/bilinear_model.h"
+#include "nodes/bilinear/fit.h"
+#include "nodes/face_model/face_model.h"
+#include "nodes/face_model/procedural_face.h"
+#include "nodes/learning/vae_training.h"
+#include "nodes/learning/wen.h"
+#include "nodes/mesh_io/mesh_arrays.h"
+#include "nodes/registration/surface_locator.h"
+#include "nodes/tensorize/uv_map.h"
+#include "nodes/transfer/expression_transfer.h"
+#include "nodes/transfer/wrinkle_transfer.h"
+#include "nodes/wrinkles/strain_wrinkles.h"
+
+using namespace furrow;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+Eigen::MatrixX3d rows_of(const Eigen::VectorXd& s) {
+  Eigen::MatrixX3d V(s.size() / 3, 3);
+  for (Eigen::Index i = 0; i < V.rows(); ++i) V.row(i) = s.segment<3>(3 * i).transpose();
+  return V;
+}
+
+Eigen::VectorXd stacked(const Eigen::MatrixX3d& V) {
+  Eigen::VectorXd s(3 * V.rows());
+  for (Eigen::Index i = 0; i < V.rows(); ++i) s.segment<3>(3 * i) = V.row(i).transpose();
+  return s;
+}
+
+// The bilinear model of the reference: 20 random identities, each neutral
+// and with every expression at full weight.
+BilinearModel reference_bilinear(const FaceModel& ref) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n01(0, 1);
+  FaceTensor t;
+  t.identities = 20, t.expressions = 1 + ref.n_expressions();
+  t.faces.resize(3 * Eigen::Index(ref.n_vertices()), t.identities * t.expressions);
+  t.expression_names.push_back("neutral");
+  for (auto& n : ref.expression_names) t.expression_names.push_back(n);
+  for (int i = 0; i < t.identities; ++i) {
+    Eigen::VectorXd w_id(ref.n_identity_modes());
+    for (Eigen::Index k = 0; k < w_id.size(); ++k) w_id[k] = 0.5 * ref.identity_sigma * n01(rng);
+    for (int j = 0; j < t.expressions; ++j) {
+      Eigen::VectorXd w_exp = Eigen::VectorXd::Zero(ref.n_expressions());
+      if (j) w_exp[j - 1] = 1;
+      t.faces.col(i * t.expressions + j) = expression_face(ref, w_id, w_exp);
+    }
+  }
+  return build_bilinear_model(t, 20, 25, 0);
+}
+
+}  // namespace
+
+int main() {
+  const FaceModel ref = make_procedural_face();
+  const Eigen::MatrixX3i rF = triangles_of(ref.neutral);
+  const Eigen::MatrixX3d ref_n = rows_of(identity_face(ref, Eigen::VectorXd::Zero(ref.n_identity_modes())));
+  const BilinearModel bilinear = reference_bilinear(ref);
+  const int map_size = 64;
+
+  VaeTrainOptions vo;
+  vo.arch.size = map_size, vo.epochs = 1, vo.batch = 6;
+  MapSet maps;
+  maps.size = map_size;
+  maps.values.assign(size_t(12 * map_size * map_size), 0.0f);
+  for (size_t i = 0; i < maps.values.size(); ++i) maps.values[i] = 0.01f * std::sin(0.37f * float(i % 977));
+  const TrainedVae vae = train_vae(maps, vo);
+  WenTrainOptions wo;
+  wo.epochs = 1;
+  Eigen::MatrixXf features = Eigen::MatrixXf::Random(24, bilinear.k_id() + bilinear.k_exp());
+  const TrainedWen wen = train_wen(features, Eigen::MatrixXf::Random(24, 128), wo);
+
+  FitOptions fo;
+  fo.markers = ref.landmarks;
+  fo.marker_noise = 0.05;
+  const Eigen::VectorXd w_exp = expression_weights(ref, {"browInnerUp_L=0.8", "browInnerUp_R=0.8", "mouthSmile_L=0.6", "mouthSmile_R=0.6"});
+  fmt::print("pipeline per frame (reference: procedural face, {} vertices; {}² maps; setup excluded)\n", ref_n.rows(), map_size);
+  fmt::print("{:>8} | {:>9} {:>8} {:>11} {:>9} {:>10} | {:>9} | {:>8}\n", "vertices", "Eq. 11 s", "fit s", "WEN+dec s", "S^_e+w s",
+             "transfer s", "frame s", "setup s");
+  for (int rows : {31, 138, 240}) {
+    const FaceModel tgt = make_procedural_face({rows});
+    const Eigen::MatrixX3i tF = triangles_of(tgt.neutral);
+    Eigen::VectorXd w_id = Eigen::VectorXd::Zero(tgt.n_identity_modes());
+    for (Eigen::Index k = 0; k < w_id.size(); ++k) w_id[k] = 0.5 * std::sin(double(k));
+    const Eigen::MatrixX3d tn = rows_of(identity_face(tgt, w_id)), te = rows_of(expression_face(tgt, w_id, w_exp));
+    std::vector<std::pair<int, int>> ref_to_tgt, tgt_to_ref;
+    for (size_t k = 0; k < ref.landmarks.size(); ++k) {
+      ref_to_tgt.push_back({ref.landmarks[k], tgt.landmarks[k]});
+      tgt_to_ref.push_back({tgt.landmarks[k], ref.landmarks[k]});
+    }
+    // Once per target: S~_n, the reference's factorization, the wrinkle transfer's registration and factorization.
+    auto t0 = Clock::now();
+    const Registration registered = register_nonrigid(rF, ref_n, tF, tn, ref_to_tgt);
+    const DeformationTransfer reference_dt(rF, ref_n);
+    const WrinkleTransfer wt(tF, tn, rF, ref_n, tgt_to_ref);
+    const double setup = seconds_since(t0);
+
+    double eq11 = 0, fit = 0, synth = 0, build = 0, transfer = 0;
+    const int reps = 3;
+    TriangleTransforms previous;
+    for (int r = 0; r < reps; ++r) {
+      t0 = Clock::now();
+      const Eigen::MatrixX3d s_tilde_e = carry_surface_points(tF, tn, registered.positions, te);
+      const Eigen::MatrixX3d s_e = extended_transfer(reference_dt, {rF, ref_n}, registered.positions, s_tilde_e);
+      eq11 += seconds_since(t0);
+      t0 = Clock::now();
+      const FitResult f = fit_bilinear(bilinear, stacked(s_e), fo);
+      fit += seconds_since(t0);
+      t0 = Clock::now();
+      Eigen::MatrixXf x(1, f.w_id.size() + f.w_exp.size());
+      x << f.w_id.transpose().cast<float>(), f.w_exp.transpose().cast<float>();
+      const std::vector<float> map = vae_decode(vae, wen_predict(wen, x));
+      synth += seconds_since(t0);
+      t0 = Clock::now();
+      const Eigen::VectorXd hat_e = bilinear.evaluate(f.w_id, f.w_exp);
+      const Eigen::VectorXd d = sample_map(ref.neutral, map, map_size, map_size);
+      const Eigen::VectorXd hat_ew = displace_along_normals(ref.neutral, hat_e, d);
+      build += seconds_since(t0);
+      t0 = Clock::now();
+      (void)wt.frame(te, rows_of(hat_e), rows_of(hat_ew), previous, 0.2, &previous);
+      transfer += seconds_since(t0);
+    }
+    const double total = (eq11 + fit + synth + build + transfer) / reps;
+    fmt::print("{:>8} | {:>9.4f} {:>8.4f} {:>11.4f} {:>9.4f} {:>10.4f} | {:>9.4f} | {:>8.2f}\n", tn.rows(), eq11 / reps, fit / reps,
+               synth / reps, build / reps, transfer / reps, total, setup);
+  }
+  fmt::print("frame: Eq. 11 (surface points carried, one solve on the reference) + fit + WEN and decoder + S^_e, S^_{{e+w}}\n"
+             "+ the Eq. 15 transfer; setup (once per target): both registrations and factorizations.\n");
+}
