@@ -13,19 +13,15 @@
 #include "nodes/mesh_io/mesh_arrays.h"
 #include "nodes/subdivision/adaptive_loop.h"
 #include "nodes/transfer/wrinkle_transfer.h"
+#include "bench_targets.h"
 
 using namespace furrow;
+using furrow::bench::rows_of;
 
 namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-Eigen::MatrixX3d rows_of(const Eigen::VectorXd& s) {
-  Eigen::MatrixX3d V(s.size() / 3, 3);
-  for (Eigen::Index i = 0; i < V.rows(); ++i) V.row(i) = s.segment<3>(3 * i).transpose();
-  return V;
 }
 
 }  // namespace
@@ -42,14 +38,11 @@ int main() {
   fmt::print("geometry (reference: procedural face, {} vertices)\n", ref_n.rows());
   fmt::print("{:>8} {:>8} | {:>10} {:>10} {:>12} {:>11} {:>12}\n", "vertices", "faces", "factor s", "frame s", "register s",
              "subdiv s", "transfer s");
-  for (int rows : {31, 138, 240}) {
-    const FaceModel tgt = make_procedural_face({rows});
-    const Eigen::MatrixX3i tF = triangles_of(tgt.neutral);
-    Eigen::VectorXd w_id = Eigen::VectorXd::Zero(tgt.n_identity_modes());
-    for (Eigen::Index k = 0; k < w_id.size(); ++k) w_id[k] = 0.5 * std::sin(double(k));
-    const Eigen::MatrixX3d tn = rows_of(identity_face(tgt, w_id)), te = rows_of(expression_face(tgt, w_id, w_exp));
-    std::vector<std::pair<int, int>> markers;
-    for (size_t k = 0; k < ref.landmarks.size(); ++k) markers.push_back({tgt.landmarks[k], ref.landmarks[k]});
+  for (int rows : bench::kTargetRows) {
+    const bench::Target target = bench::make_target(rows, ref, w_exp);
+    const Eigen::MatrixX3i& tF = target.F;
+    const Eigen::MatrixX3d &tn = target.neutral, &te = target.expression;
+    const std::vector<std::pair<int, int>>& markers = target.to_reference;
 
     auto t0 = std::chrono::steady_clock::now();
     const DeformationTransfer dt(tF, tn);

@@ -23,19 +23,15 @@
 #include "nodes/transfer/expression_transfer.h"
 #include "nodes/transfer/wrinkle_transfer.h"
 #include "nodes/wrinkles/strain_wrinkles.h"
+#include "bench_targets.h"
 
 using namespace furrow;
 using Clock = std::chrono::steady_clock;
+using furrow::bench::rows_of;
 
 namespace {
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-Eigen::MatrixX3d rows_of(const Eigen::VectorXd& s) {
-  Eigen::MatrixX3d V(s.size() / 3, 3);
-  for (Eigen::Index i = 0; i < V.rows(); ++i) V.row(i) = s.segment<3>(3 * i).transpose();
-  return V;
-}
 
 Eigen::VectorXd stacked(const Eigen::MatrixX3d& V) {
   Eigen::VectorXd s(3 * V.rows());
@@ -93,17 +89,13 @@ int main() {
   fmt::print("pipeline per frame (reference: procedural face, {} vertices; {}² maps; setup excluded)\n", ref_n.rows(), map_size);
   fmt::print("{:>8} | {:>9} {:>8} {:>11} {:>9} {:>10} | {:>9} | {:>8}\n", "vertices", "Eq. 11 s", "fit s", "WEN+dec s", "S^_e+w s",
              "transfer s", "frame s", "setup s");
-  for (int rows : {31, 138, 240}) {
-    const FaceModel tgt = make_procedural_face({rows});
-    const Eigen::MatrixX3i tF = triangles_of(tgt.neutral);
-    Eigen::VectorXd w_id = Eigen::VectorXd::Zero(tgt.n_identity_modes());
-    for (Eigen::Index k = 0; k < w_id.size(); ++k) w_id[k] = 0.5 * std::sin(double(k));
-    const Eigen::MatrixX3d tn = rows_of(identity_face(tgt, w_id)), te = rows_of(expression_face(tgt, w_id, w_exp));
-    std::vector<std::pair<int, int>> ref_to_tgt, tgt_to_ref;
-    for (size_t k = 0; k < ref.landmarks.size(); ++k) {
-      ref_to_tgt.push_back({ref.landmarks[k], tgt.landmarks[k]});
-      tgt_to_ref.push_back({tgt.landmarks[k], ref.landmarks[k]});
-    }
+  for (int rows : bench::kTargetRows) {
+    const bench::Target target = bench::make_target(rows, ref, w_exp);
+    const Eigen::MatrixX3i& tF = target.F;
+    const Eigen::MatrixX3d &tn = target.neutral, &te = target.expression;
+    const std::vector<std::pair<int, int>>& tgt_to_ref = target.to_reference;
+    std::vector<std::pair<int, int>> ref_to_tgt;
+    for (auto [t, r] : tgt_to_ref) ref_to_tgt.push_back({r, t});
     // Once per target: S~_n, the reference's factorization, the wrinkle transfer's registration and factorization.
     auto t0 = Clock::now();
     const Registration registered = register_nonrigid(rF, ref_n, tF, tn, ref_to_tgt);
