@@ -30,9 +30,10 @@ demo: build
 	@echo ""
 	@echo "Look at (in out/demo/):"
 	@echo "  renders_target_coarse.png / renders_target_wrinkled.png   the target's expressions without / with wrinkles (Fig. 11)"
-	@echo "  renders_target_wrinkled_without_subdivision.png            the same without adaptive subdivision (Fig. 7)"
-	@echo "  renders_reference_wrinkled.png                             the wrinkles synthesized on the reference"
-	@echo "  video.avi, renders_animation.png                           the animation: coarse | Eq. 14 | Eq. 15 (Fig. 9)"
+	@echo "  maps_target_wrinkled.png / maps_target_true_wrinkles.png   the transferred wrinkles colour-mapped, against the truth"
+	@echo "  maps_target_wrinkled_without_subdivision.png               the same without adaptive subdivision (Fig. 7)"
+	@echo "  renders_reference_wrinkled.png, maps_reference_wrinkled.png the wrinkles synthesized on the reference"
+	@echo "  video.avi, renders_animation.png                           the animation: coarse | Eq. 14 | Eq. 15 wrinkles (Fig. 9)"
 	@echo "  metrics.json                                               the comparisons as numbers (graphs/demo.yaml says which)"
 	@echo "  expressions/, animation/                                   the wrinkled target meshes (OBJ)"
 

@@ -3,7 +3,7 @@
 # subdivision decision for the whole sequence (the union over frames, so
 # every frame has the same topology) and the temporally consistent transfer
 # (Eq. 15, lambda 0.2); the same frames with Eq. 14 beside it for the
-# comparison; per-frame renders and a video (coarse | Eq. 14 | Eq. 15).
+# comparison; per-frame renders and a video (coarse | Eq. 14 | Eq. 15, the wrinkles colour-mapped).
 #
 #   furrow run graphs/animate.yaml --out A
 #   furrow run graphs/animate.yaml --out A --set lambda=0.5 transition=12
@@ -76,11 +76,11 @@ nodes:
     type: render.mesh
     foreach: mesh
     in: {mesh: eq14.frames, frame_on: wrinkles/target/neutral.mesh}
-    params: {width: 280, height: 350}
+    params: {width: 280, height: 350, property: wrinkle, range: 0.03}
   frame_images:
     type: image.pair
     foreach: [left, right, third]
-    in: {left: wrinkles/coarse_renders.image, right: eq14_renders.image, third: wrinkles/wrinkled_renders.image}
+    in: {left: wrinkles/coarse_renders.image, right: eq14_renders.image, third: wrinkles/wrinkle_map_renders.image}
   video: {type: video.encode, in: {images: frame_images.image}, params: {fps: "${fps}"}}
   transfers:
     type: metrics.merge

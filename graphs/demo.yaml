@@ -15,8 +15,10 @@
 #   transfer_wrinkle_rms / _without_subdivision, wrinkle_kept / ...  Fig. 7
 #   temporal_jitter_eq14 / _eq15                                     Fig. 9 (cm)
 #   subdivided_faces, input_faces
-# Pictures: renders_*.png (coarse | wrinkled, Fig. 11 style), video.avi
-# (animation: coarse | Eq. 14 | Eq. 15), meshes in expressions/ and animation/.
+# Pictures: renders_*.png (coarse, wrinkled, without subdivision, the
+# reference, the target's own ground truth: Fig. 11 style), maps_*.png (the
+# same wrinkles colour-mapped, ±0.3 mm), video.avi (animation: coarse |
+# Eq. 14 | Eq. 15), meshes in expressions/ and animation/.
 vars:
   subjects: 4
   seconds: 12               # every expression of the capture script once
@@ -126,23 +128,44 @@ nodes:
     type: render.mesh
     foreach: mesh
     in: {mesh: eq14.frames, frame_on: animation/target/neutral.mesh}
-    params: {width: 280, height: 350}
+    params: {width: 280, height: 350, property: wrinkle, range: 0.03}
   video_frames:
     type: image.pair
     foreach: [left, right, third]
-    in: {left: animation/coarse_renders.image, right: eq14_renders.image, third: animation/wrinkled_renders.image}
+    in: {left: animation/coarse_renders.image, right: eq14_renders.image, third: animation/wrinkle_map_renders.image}
   video: {type: video.encode, in: {images: video_frames.image}, params: {fps: 15}}
+
+  # --- the target's own ground-truth wrinkles (procedural: known), to compare
+  true_wrinkles:
+    type: face.wrinkles
+    foreach: expression
+    in: {model: stills/target/model.model, expression: stills/target/expressions.expressions}
+    params: {identity: [0.9, -0.6, 0.4, 0.7, -0.3, 0.5]}   # lib/wrinkle_target.yaml's target_identity
+  true_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: true_wrinkles.detailed, frame_on: stills/target/neutral.mesh}
+    params: {width: 280, height: 350}
+  true_map_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: true_wrinkles.coarse, frame_on: stills/target/neutral.mesh}
+    params: {width: 280, height: 350, property: displacement, range: 0.03}
 
   # --- Fig. 7 and 11: pictures of the expressions --------------------------
   unsubdivided_renders:
     type: render.mesh
     foreach: mesh
     in: {mesh: stills/coarse_transfer.frames, frame_on: stills/target/neutral.mesh}
-    params: {width: 280, height: 350}
+    params: {width: 280, height: 350, property: wrinkle, range: 0.03}
   coarse_row: {type: image.row, in: {images: stills/coarse_renders.image}}
   wrinkled_row: {type: image.row, in: {images: stills/wrinkled_renders.image}}
   unsubdivided_row: {type: image.row, in: {images: unsubdivided_renders.image}}
   reference_row: {type: image.row, in: {images: stills/reference_renders.image}}
+  true_row: {type: image.row, in: {images: true_renders.image}}
+  wrinkle_map_row: {type: image.row, in: {images: stills/wrinkle_map_renders.image}}
+  reference_map_row: {type: image.row, in: {images: stills/reference_map_renders.image}}
+  true_map_row: {type: image.row, in: {images: true_map_renders.image}}
   animation_strip:
     type: seq.slice
     in: {frames: video_frames.image}
@@ -194,8 +217,12 @@ outputs:
   summary: {from: summary.metrics}
   renders_target_coarse: coarse_row.image
   renders_target_wrinkled: wrinkled_row.image
-  renders_target_wrinkled_without_subdivision: unsubdivided_row.image
+  maps_target_wrinkled_without_subdivision: unsubdivided_row.image
   renders_reference_wrinkled: reference_row.image
+  renders_target_true_wrinkles: true_row.image
+  maps_target_wrinkled: wrinkle_map_row.image
+  maps_reference_wrinkled: reference_map_row.image
+  maps_target_true_wrinkles: true_map_row.image
   renders_animation: animation_row.image
   video: video.video
   expressions: stills/transfer.frames

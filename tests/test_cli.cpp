@@ -443,8 +443,9 @@ TEST(Cli, DemoGraphWritesItsMetricsPicturesAndVideoAndRerunsCached) {
   EXPECT_GE(m["subdivided_faces"].get<double>(), m["input_faces"].get<double>());
   EXPECT_LE(m["temporal_jitter_eq15"].get<double>(), m["temporal_jitter_eq14"].get<double>()) << m;
   EXPECT_EQ(m["animation_frames"].get<double>(), 11);  // 6 keys held 1 frame, 5 × 1 between
-  for (const char* f : {"renders_target_coarse.png", "renders_target_wrinkled.png", "renders_target_wrinkled_without_subdivision.png",
-                        "renders_reference_wrinkled.png", "renders_animation.png", "expressions/000003.obj", "animation/000010.obj"})
+  for (const char* f : {"renders_target_coarse.png", "renders_target_wrinkled.png", "maps_target_wrinkled_without_subdivision.png",
+                        "maps_target_wrinkled.png", "maps_target_true_wrinkles.png", "renders_reference_wrinkled.png",
+                        "renders_animation.png", "expressions/000003.obj", "animation/000010.obj"})
     EXPECT_TRUE(fs::exists(d.path / "O" / f)) << f;
   const std::string avi = furrow::test::read_text(d.path / "O" / "video.avi");
   EXPECT_EQ(avi.substr(0, 4), "RIFF");

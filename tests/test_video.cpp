@@ -1,7 +1,11 @@
 // Video encoding: frames -> Motion-JPEG AVI -> frames (OpenCV's reader as
 // the independent check), determinism, bad input, and the video value's
 // cache round trip and export.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -58,6 +62,40 @@ TEST(Video, MotionJpegRoundTripsFramesCountAndRate) {
   EXPECT_EQ(n, 12);
   // Same frames, same bytes.
   EXPECT_EQ(encode_mjpeg_avi(frames, 24.0, d.path / "again.avi"), avi);
+}
+
+// Busy frames (noise) decode cleanly: OpenCV 4.6's own MJPEG encoder
+// truncated about one frame in 40 of these (libjpeg on stderr: "Corrupt
+// JPEG data: premature end of data segment"), so the decoder's messages
+// are the check.
+TEST(Video, BusyFramesDecodeWithoutCorruption) {
+  TempDir d;
+  cv::RNG rng(1);
+  std::vector<cv::Mat> frames;
+  for (int t = 0; t < 200; ++t) {
+    cv::Mat m(200, 160, CV_8UC3, cv::Scalar(255, 255, 255)), noise(200, 160, CV_8UC3);
+    cv::circle(m, cv::Point(80, 100), 53, cv::Scalar(120, 150, 200), cv::FILLED);
+    rng.fill(noise, cv::RNG::UNIFORM, 0, 30);
+    frames.push_back(m - noise);
+  }
+  const fs::path file = d.path / "busy.avi";
+  write_file_atomic(file, encode_mjpeg_avi(frames, 30, d.path / "s.avi"));
+  // Catch what the decoder prints while reading every frame back.
+  const fs::path log = d.path / "decoder.log";
+  std::fflush(stderr);
+  const int saved = ::dup(2), sink = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  ::dup2(sink, 2);
+  int n = 0;
+  {
+    cv::VideoCapture cap(file.string(), cv::CAP_OPENCV_MJPEG);
+    for (cv::Mat got; cap.read(got);) ++n;
+  }
+  std::fflush(stderr);
+  ::dup2(saved, 2);
+  ::close(sink), ::close(saved);
+  EXPECT_EQ(n, 200);
+  const std::string messages = furrow::test::read_text(log);
+  EXPECT_EQ(messages.find("Corrupt JPEG"), std::string::npos) << messages.substr(0, 400);
 }
 
 TEST(Video, BadFramesAreNamed) {

@@ -24,7 +24,7 @@ vars:
   target: procedural            # procedural | ict | mediapipe (lib/target_*.yaml)
   mediapipe_file: ../../../shared/data/mediapipe-canonical/canonical_face_model.obj   # relative to graphs/lib
   target_rows: 70               # procedural target's grid rows (the reference has 108)
-  target_identity: [0.9, -0.6, 0.4, 0.7, -0.3, 0.5]
+  target_identity: [0.9, -0.6, 0.4, 0.7, -0.3, 0.5]   # procedural target's identity weights
   keyframes: [browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1]
   transition: 0                 # frames eased between keyframes (0: one frame per keyframe)
   hold: 1
@@ -133,3 +133,15 @@ nodes:
     foreach: mesh
     in: {mesh: reference_wrinkled.mesh, frame_on: reference_neutral.mesh}
     params: {width: 280, height: 350}
+  # The wrinkle displacement colour-mapped (blue furrows, red crests, ±0.3 mm):
+  # furrows a tenth of a millimetre deep hardly shade at this size.
+  wrinkle_map_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: transfer.frames, frame_on: target/neutral.mesh}
+    params: {width: 280, height: 350, property: wrinkle, range: 0.03}
+  reference_map_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: reference_maps.mesh, frame_on: reference_neutral.mesh}
+    params: {width: 280, height: 350, property: displacement, range: 0.03}

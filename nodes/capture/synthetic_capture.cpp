@@ -8,6 +8,7 @@
 
 #include "nodes/mesh_io/obj_writer.h"
 #include "nodes/render/render.h"
+#include "nodes/render/video_encoding.h"
 
 namespace furrow {
 namespace fs = std::filesystem;
@@ -101,9 +102,12 @@ void write_synthetic_captures(const fs::path& root, const FaceModel& model, cons
     info.coarse = "coarse/%06d.npy", info.detailed = "detailed/%06d.npy", info.weights = "weights.csv";
     info.expression_names = model.expression_names;
 
-    cv::VideoWriter video((dir / info.video).string(), cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
-                          o.fps, cv::Size(o.video_width, o.video_height));
-    if (!video.isOpened()) throw CaptureError((dir / info.video).string() + ": OpenCV cannot write a Motion-JPEG AVI here");
+    cv::VideoWriter video;
+    try {
+      video = open_mjpeg_writer(dir / info.video, o.fps, cv::Size(o.video_width, o.video_height));
+    } catch (const std::runtime_error& e) {
+      throw CaptureError(e.what());
+    }
     std::ofstream csv(dir / "weights.csv");
     csv << "frame";
     for (Eigen::Index k = 0; k < w_id.size(); ++k) csv << ",id_" << k;

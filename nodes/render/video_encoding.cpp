@@ -8,6 +8,16 @@
 
 namespace furrow {
 
+cv::VideoWriter open_mjpeg_writer(const std::filesystem::path& file, double fps, cv::Size size, int quality) {
+  const int mjpg = cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
+  cv::VideoWriter writer;
+  // FFmpeg's writer takes no quality parameter through OpenCV (it refuses
+  // to open with one); it has its own rate control.
+  if (writer.open(file.string(), cv::CAP_FFMPEG, mjpg, fps, size)) return writer;
+  if (writer.open(file.string(), cv::CAP_OPENCV_MJPEG, mjpg, fps, size, {cv::VIDEOWRITER_PROP_QUALITY, quality})) return writer;
+  throw std::runtime_error(file.string() + ": OpenCV cannot write a Motion-JPEG AVI here");
+}
+
 std::string encode_mjpeg_avi(const std::vector<cv::Mat>& frames, double fps, const std::filesystem::path& scratch,
                              int quality) {
   if (frames.empty()) throw std::invalid_argument("encode_mjpeg_avi: no frames");
@@ -22,10 +32,7 @@ std::string encode_mjpeg_avi(const std::vector<cv::Mat>& frames, double fps, con
   }
   std::filesystem::create_directories(scratch.parent_path());
   {
-    cv::VideoWriter writer;
-    const std::vector<int> params = {cv::VIDEOWRITER_PROP_QUALITY, quality};
-    if (!writer.open(scratch.string(), cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, size, params))
-      throw std::runtime_error(scratch.string() + ": OpenCV cannot write a Motion-JPEG AVI here");
+    cv::VideoWriter writer = open_mjpeg_writer(scratch, fps, size, quality);
     cv::Mat bgr;
     for (const cv::Mat& f : frames) {
       if (f.channels() == 1) {

@@ -14,12 +14,12 @@ class VideoEncodeNode final : public Node {
  public:
   static NodeSpec describe() {
     return NodeSpec("video.encode", "1",
-                    "Encodes a sequence of images of one size as a Motion-JPEG AVI (OpenCV's built-in writer: no "
-                    "codec library needed to write or play it back with OpenCV, ffmpeg or VLC).")
+                    "Encodes a sequence of images of one size as a Motion-JPEG AVI (through OpenCV's FFmpeg backend, "
+                    "else its own writer; plays back with OpenCV, ffmpeg or VLC; the same bytes for the same frames).")
         .input("images", "seq<image>", "the frames, in order")
         .output("video", "video", "the video (exports as .avi)")
         .param_float("fps", 0, "frames per second (0: from the sequence's frame times, else 30)", 0, 1000)
-        .param_int("quality", 90, "JPEG quality", 1, 100);
+        .param_int("quality", 90, "JPEG quality of OpenCV's own writer (used where OpenCV has no FFmpeg backend)", 1, 100);
   }
   void compute(ComputeContext& ctx) const override {
     auto seq = ctx.in<Sequence>("images");
