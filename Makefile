@@ -29,6 +29,7 @@ demo: build
 	@$(FURROW) run graphs/demo.yaml --out out/demo --jobs $(JOBS)
 	@echo ""
 	@echo "Look at (in out/demo/):"
+	@echo "  renders_reference_expressions_*.png                        the reference given the target's expressions: true, extended, original, registration only (Fig. 5, 6)"
 	@echo "  renders_target_coarse.png / renders_target_wrinkled.png   the target's expressions without / with wrinkles (Fig. 11)"
 	@echo "  maps_target_wrinkled.png / maps_target_true_wrinkles.png   the transferred wrinkles colour-mapped, against the truth"
 	@echo "  maps_target_wrinkled_without_subdivision.png               the same without adaptive subdivision (Fig. 7)"

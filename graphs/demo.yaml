@@ -15,7 +15,8 @@
 #   transfer_wrinkle_rms / _without_subdivision, wrinkle_kept / ...  Fig. 7
 #   temporal_jitter_eq14 / _eq15                                     Fig. 9 (cm)
 #   subdivided_faces, input_faces
-# Pictures: renders_*.png (coarse, wrinkled, without subdivision, the
+# Pictures: renders_reference_expressions_{true,extended,original,
+# registration_only}.png (Fig. 5, 6); renders_*.png (coarse, wrinkled, the
 # reference, the target's own ground truth: Fig. 11 style), maps_*.png (the
 # same wrinkles colour-mapped, ±0.3 mm), video.avi (animation: coarse |
 # Eq. 14 | Eq. 15), meshes in expressions/ and animation/.
@@ -152,6 +153,32 @@ nodes:
     in: {mesh: true_wrinkles.coarse, frame_on: stills/target/neutral.mesh}
     params: {width: 280, height: 350, property: displacement, range: 0.03}
 
+  # --- Fig. 5 and 6: the reference given each expression, three ways -------
+  truth_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: truth.mesh, frame_on: stills/reference_neutral.mesh}
+    params: {width: 280, height: 350}
+  extended_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: dt_extended.expression, frame_on: stills/reference_neutral.mesh}
+    params: {width: 280, height: 350}
+  original_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: dt_original.expression, frame_on: stills/reference_neutral.mesh}
+    params: {width: 280, height: 350}
+  registration_only_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: registered_expressions.registered, frame_on: stills/reference_neutral.mesh}
+    params: {width: 280, height: 350}
+  truth_row: {type: image.row, in: {images: truth_renders.image}}
+  extended_row: {type: image.row, in: {images: extended_renders.image}}
+  original_row: {type: image.row, in: {images: original_renders.image}}
+  registration_only_row: {type: image.row, in: {images: registration_only_renders.image}}
+
   # --- Fig. 7 and 11: pictures of the expressions --------------------------
   unsubdivided_renders:
     type: render.mesh
@@ -220,6 +247,10 @@ outputs:
   maps_target_wrinkled_without_subdivision: unsubdivided_row.image
   renders_reference_wrinkled: reference_row.image
   renders_target_true_wrinkles: true_row.image
+  renders_reference_expressions_true: truth_row.image
+  renders_reference_expressions_extended: extended_row.image
+  renders_reference_expressions_original: original_row.image
+  renders_reference_expressions_registration_only: registration_only_row.image
   maps_target_wrinkled: wrinkle_map_row.image
   maps_reference_wrinkled: reference_map_row.image
   maps_target_true_wrinkles: true_map_row.image

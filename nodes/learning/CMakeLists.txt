@@ -6,4 +6,4 @@ add_library(furrow_learning STATIC
   vae_options.cpp vae_network.cpp map_encoding.cpp map_losses.cpp map_tensors.cpp torch_state.cpp training_loop.cpp
   vae_training.cpp vae_inference.cpp wen.cpp evaluation.cpp)
 target_include_directories(furrow_learning PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(furrow_learning PUBLIC Eigen3::Eigen PRIVATE ${TORCH_LIBRARIES} fmt::fmt)
+target_link_libraries(furrow_learning PUBLIC Eigen3::Eigen PRIVATE ${TORCH_LIBRARIES} fmt::fmt ${CMAKE_DL_LIBS})

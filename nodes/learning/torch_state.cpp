@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <dlfcn.h>
+
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -99,8 +101,32 @@ torch::Tensor SeededDropoutImpl::forward(const torch::Tensor& x) {
   return x * keep / (1 - p_);
 }
 
-TorchThreads::TorchThreads(int threads) : previous_(torch::get_num_threads()) { torch::set_num_threads(std::max(1, threads)); }
-TorchThreads::~TorchThreads() { torch::set_num_threads(previous_); }
+namespace {
+// OpenBLAS (libtorch's BLAS on Debian) runs its own thread pool, as wide as
+// the machine, inside each of libtorch's intra-op threads: 2 + 2 threads on
+// 2 cores. Measured on the 64² VAE: 1 libtorch thread 240 maps/s, 2 with
+// OpenBLAS's default 90-165, 2 with OpenBLAS at one thread 270. Looked up at
+// run time so that another BLAS simply leaves this alone.
+using BlasThreadsSetter = void (*)(int);
+using BlasThreadsGetter = int (*)();
+BlasThreadsSetter openblas_setter() {
+  static const auto f = reinterpret_cast<BlasThreadsSetter>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  return f;
+}
+int openblas_threads() {
+  static const auto f = reinterpret_cast<BlasThreadsGetter>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+  return f ? f() : 0;
+}
+}  // namespace
+
+TorchThreads::TorchThreads(int threads) : previous_(torch::get_num_threads()), previous_blas_(openblas_threads()) {
+  torch::set_num_threads(std::max(1, threads));
+  if (auto set = openblas_setter(); set && previous_blas_ > 0) set(1);
+}
+TorchThreads::~TorchThreads() {
+  torch::set_num_threads(previous_);
+  if (auto set = openblas_setter(); set && previous_blas_ > 0) set(previous_blas_);
+}
 
 namespace {
 std::filesystem::path checkpoint_file(const std::filesystem::path& dir, const std::string& name) { return dir / (name + ".ckpt"); }

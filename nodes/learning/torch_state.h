@@ -51,7 +51,8 @@ class SeededDropoutImpl : public torch::nn::Module {
 };
 TORCH_MODULE(SeededDropout);
 
-// Sets libtorch's intra-op thread count for a scope, then restores it.
+// Sets libtorch's intra-op thread count for a scope (and OpenBLAS's to one
+// inside it, where OpenBLAS is the BLAS), then restores both.
 class TorchThreads {
  public:
   explicit TorchThreads(int threads);
@@ -61,6 +62,7 @@ class TorchThreads {
 
  private:
   int previous_;
+  int previous_blas_;  // 0: no OpenBLAS found
 };
 
 // Everything a training loop needs to resume exactly where it stopped.
