@@ -31,6 +31,7 @@ vars:
   lambda: 0.2               # Eq. 15's weight
   epsilon: 0.002
   subdivision_levels: 2
+  subdivision_rule: max     # max: any corner above epsilon | all: every corner (the paper's wording)
 
 include:
   wrinkles:
@@ -61,6 +62,7 @@ include:
       fps: "${fps}"
       epsilon: "${epsilon}"
       subdivision_levels: "${subdivision_levels}"
+      subdivision_rule: "${subdivision_rule}"
       lambda: "${lambda}"
 
 nodes:

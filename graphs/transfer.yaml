@@ -27,6 +27,7 @@ vars:
   target_rows: 70
   epsilon: 0.002            # cm of wrinkle displacement that asks for subdivision
   subdivision_levels: 2
+  subdivision_rule: max     # max: any corner above epsilon | all: every corner (the paper's wording)
 
 include:
   wrinkles:
@@ -47,6 +48,7 @@ include:
       target_rows: "${target_rows}"
       epsilon: "${epsilon}"
       subdivision_levels: "${subdivision_levels}"
+      subdivision_rule: "${subdivision_rule}"
       keyframes:
         - browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1
         - browDown_L=1+browDown_R=1
@@ -58,6 +60,8 @@ nodes:
   coarse_row: {type: image.row, in: {images: wrinkles/coarse_renders.image}}
   wrinkled_row: {type: image.row, in: {images: wrinkles/wrinkled_renders.image}}
   reference_row: {type: image.row, in: {images: wrinkles/reference_renders.image}}
+  wrinkle_map_row: {type: image.row, in: {images: wrinkles/wrinkle_map_renders.image}}
+  reference_map_row: {type: image.row, in: {images: wrinkles/reference_map_renders.image}}
 
 outputs:
   registration: {from: wrinkles/registered_neutral.metrics}
@@ -70,3 +74,5 @@ outputs:
   renders_target_coarse: coarse_row.image
   renders_target_wrinkled: wrinkled_row.image
   renders_reference_wrinkled: reference_row.image
+  maps_target_wrinkled: wrinkle_map_row.image        # the wrinkle displacement colour-mapped, ±0.3 mm
+  maps_reference_wrinkled: reference_map_row.image
