@@ -96,7 +96,8 @@ class SubdivideNode final : public Node {
     Eigen::MatrixXd d(Eigen::Index(first.n_vertices()), Eigen::Index(deciders.size()));
     for (size_t t = 0; t < deciders.size(); ++t) {
       const Mesh& f = *deciders[t];
-      same_topology(f, fmt::format("deciding mesh {}", t));
+      // The inputs themselves (the default) are checked above already.
+      if (ctx.has_input("decide_by")) same_topology(f, fmt::format("deciding mesh {}", t));
       auto it = f.scalar_props.find(prop);
       if (it == f.scalar_props.end())
         throw std::runtime_error(fmt::format("deciding mesh {} has no scalar property '{}'", t, prop));
