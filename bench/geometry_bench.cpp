@@ -2,7 +2,9 @@
 // 30k vertices, the cost of each section-6 step: deformation-transfer
 // factorization, a frame's transfer with the factorization reused,
 // registration (the target's neutral onto a 6k-vertex reference), adaptive
-// subdivision, and a whole wrinkle-transfer frame (Eq. 15).
+// subdivision, and a whole wrinkle-transfer frame (Eq. 15); then the
+// registration alone with CHOLMOD's supernodal Cholesky (the default)
+// against Eigen's simplicial LDLᵀ (what it used before), with residuals.
 #include <fmt/format.h>
 
 #include <chrono>
@@ -11,6 +13,7 @@
 #include "nodes/face_model/face_model.h"
 #include "nodes/face_model/procedural_face.h"
 #include "nodes/mesh_io/mesh_arrays.h"
+#include "nodes/registration/nonrigid_icp.h"
 #include "nodes/subdivision/adaptive_loop.h"
 #include "nodes/transfer/wrinkle_transfer.h"
 #include "bench_targets.h"
@@ -60,7 +63,7 @@ int main() {
     Eigen::MatrixXd d(tn.rows(), 1);
     for (Eigen::Index i = 0; i < d.rows(); ++i) d(i, 0) = tn(i, 1) > 4 ? 0.05 : 0.0;  // the forehead
     AdaptiveLoopOptions so;
-    so.epsilon = 0.01, so.levels = 1;
+    so.epsilon = 0.01, so.levels = 1, so.rule = "all";
     t0 = std::chrono::steady_clock::now();
     const SubdivisionPlan plan = plan_adaptive_loop(tF, {}, d, so);
     const double subdiv = seconds_since(t0);
@@ -76,4 +79,26 @@ int main() {
   fmt::print("factor: DT factorization of the target; frame: one expression with it reused; register: the target's neutral\n"
              "onto the reference (NICP, 8 stiffness stages x 3); transfer: a whole Eq. 15 wrinkle-transfer frame\n"
              "(surface points placed, transforms, solve). Synthesis before it (WEN + decoder) is in the learning bench.\n");
+
+  fmt::print("\nregistration, the target's neutral onto the reference: supernodal (CHOLMOD) vs simplicial (Eigen)\n");
+  fmt::print("{:>8} {:>11} | {:>9} {:>11} {:>11} {:>11} {:>9} | {:>7}\n", "vertices", "solver", "seconds", "surface", "accepted",
+             "markers", "rejected", "ratio");
+  for (int rows : bench::kTargetRows) {
+    const bench::Target target = bench::make_target(rows, ref, w_exp);
+    double supernodal_s = 0;
+    for (bool supernodal : {true, false}) {
+      NonRigidIcpOptions o;
+      o.supernodal = supernodal;
+      const auto t0 = std::chrono::steady_clock::now();
+      const Registration r = register_nonrigid(target.F, target.neutral, rF, ref_n, target.to_reference, o);
+      const double s = seconds_since(t0);
+      if (supernodal) supernodal_s = s;
+      fmt::print("{:>8} {:>11} | {:>9.2f} {:>11.5f} {:>11.5f} {:>11.5f} {:>9.4f} | {:>7}\n", target.neutral.rows(),
+                 supernodal ? "supernodal" : "simplicial", s, r.report.surface_rms, r.report.accepted_rms, r.report.marker_rms,
+                 r.report.rejected_fraction, supernodal ? std::string("1.0") : fmt::format("{:.1f}", s / supernodal_s));
+    }
+  }
+  fmt::print("surface: RMS distance of every registered vertex to the reference (cm); accepted: over vertices with an\n"
+             "accepted match; markers: RMS (cm); rejected: share of vertices without a match; ratio: seconds over the\n"
+             "supernodal run's. Same matrices, same answer: the solvers differ in speed only.\n");
 }

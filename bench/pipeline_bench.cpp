@@ -108,8 +108,8 @@ int main() {
     TriangleTransforms previous;
     for (int r = 0; r < reps; ++r) {
       t0 = Clock::now();
-      const Eigen::MatrixX3d s_tilde_e = carry_surface_points(tF, tn, registered.positions, te);
-      const Eigen::MatrixX3d s_e = extended_transfer(reference_dt, {rF, ref_n}, registered.positions, s_tilde_e);
+      const Eigen::MatrixX3d s_tilde_e = registered_expression({tF, tn}, te, registered.positions);
+      const Eigen::MatrixX3d s_e = extended_transfer(reference_dt, {rF, ref_n}, registered.positions, s_tilde_e).positions;
       eq11 += seconds_since(t0);
       t0 = Clock::now();
       const FitResult f = fit_bilinear(bilinear, stacked(s_e), fo);
@@ -132,6 +132,6 @@ int main() {
     fmt::print("{:>8} | {:>9.4f} {:>8.4f} {:>11.4f} {:>9.4f} {:>10.4f} | {:>9.4f} | {:>8.2f}\n", tn.rows(), eq11 / reps, fit / reps,
                synth / reps, build / reps, transfer / reps, total, setup);
   }
-  fmt::print("frame: Eq. 11 (surface points carried, one solve on the reference) + fit + WEN and decoder + S^_e, S^_{{e+w}}\n"
+  fmt::print("frame: Eq. 11 (S~_n carried onto T_e, one solve on the reference) + fit + WEN and decoder + S^_e, S^_{{e+w}}\n"
              "+ the Eq. 15 transfer; setup (once per target): both registrations and factorizations.\n");
 }

@@ -6,7 +6,7 @@
 # comparison; per-frame renders and a video (coarse | Eq. 14 | Eq. 15, the wrinkles colour-mapped).
 #
 #   furrow run graphs/animate.yaml --out A
-#   furrow run graphs/animate.yaml --out A --set lambda=0.5 transition=12
+#   furrow run graphs/animate.yaml --out A --set wrinkles/transfer.lambda=0.5 transition=12
 #
 # A/metrics.json: temporal_jitter_eq14, temporal_jitter_eq15 (mean RMS
 # frame-to-frame change of the wrinkle displacement, cm), subdivided_faces;
@@ -28,10 +28,6 @@ vars:
   transition: 6             # eased frames between keyframes
   hold: 3                   # frames each keyframe is held
   fps: 15
-  lambda: 0.2               # Eq. 15's weight
-  epsilon: 0.002
-  subdivision_levels: 2
-  subdivision_rule: max     # max: any corner above epsilon | all: every corner (the paper's wording)
 
 include:
   wrinkles:
@@ -60,10 +56,6 @@ include:
       transition: "${transition}"
       hold: "${hold}"
       fps: "${fps}"
-      epsilon: "${epsilon}"
-      subdivision_levels: "${subdivision_levels}"
-      subdivision_rule: "${subdivision_rule}"
-      lambda: "${lambda}"
 
 nodes:
   # Eq. 14 on the same subdivided frames, for Fig. 9's comparison.

@@ -1,6 +1,7 @@
 # The training-data pipeline of the paper (section 4), on data Furrow makes
 # itself: face model -> synthetic captures (video + detailed meshes at 30 fps)
-# -> ingest at 10 fps -> bilinear model (N-mode SVD) -> per-frame fit ->
+# -> ingest at 10 fps -> bilinear model (N-mode SVD) -> fit (one identity per
+# subject, one expression per frame, as the paper's section 4) ->
 # UV wrinkle maps, with a train/test split by frames.
 #
 #   furrow run graphs/dataset.yaml --out D                 # procedural face (default)
@@ -41,7 +42,7 @@ nodes:
     in: {captures: capture.captures}
     params: {fps: 10}
 
-  # --- bilinear model and per-frame fit ----------------------------------
+  # --- bilinear model; one identity per subject, the expression per frame --
   model_subjects:
     type: face.subjects
     in: {model: source/model.model}
@@ -50,10 +51,14 @@ nodes:
     type: bilinear.build
     in: {model: source/model.model, identities: model_subjects.identities}
     params: {k_id: 50, k_exp: 25, held_out: 6}
+  fit_identity:
+    type: bilinear.fit_identity
+    in: {bilinear: bilinear.bilinear, frames: ingest.frames}
+    params: {markers: "${fit_markers}"}
   fit:
     type: bilinear.fit
     foreach: frame
-    in: {bilinear: bilinear.bilinear, frame: ingest.frames}
+    in: {bilinear: bilinear.bilinear, frame: fit_identity.frames}
     params: {markers: "${fit_markers}"}
   fit_summary:
     type: metrics.gather
@@ -141,6 +146,7 @@ nodes:
 
 outputs:
   fit_metrics: {from: fit_summary.metrics}
+  fit_identity_metrics: {from: fit_identity.metrics}
   map_metrics: {from: map_summary.metrics}
   split_metrics: {from: split.metrics}
   bilinear_metrics: {from: bilinear.metrics}

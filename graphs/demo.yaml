@@ -11,7 +11,10 @@
 #
 # out/demo/metrics.json (the paper's comparisons as numbers):
 #   dt_expression_rms_extended / _original / _registration_only   Fig. 5, 6 (cm; _relative too)
-#   registration_marker_rms, registration_surface_rms               6.1 (cm)
+#   registration_marker_rms, registration_surface_rms / _max (every
+#   vertex, floating ones too), registration_rejected_fraction      6.1 (cm)
+#   fit_identity_spread (one identity for the target's frames vs one
+#   each), fit_identity_marker_rms / fit_frame_identity_marker_rms  6.2
 #   transfer_wrinkle_rms / _without_subdivision, wrinkle_kept / ...  Fig. 7
 #   temporal_jitter_eq14 / _eq15                                     Fig. 9 (cm)
 #   subdivided_faces, input_faces
@@ -29,8 +32,6 @@ vars:
   wen_epochs: 60
   seed: 1
   target_rows: 64
-  epsilon: 0.002
-  subdivision_levels: 2
   animation_transition: 6   # eased frames between the animation's keyframes
   animation_hold: 3         # frames each keyframe is held (6 keys: 48 frames)
 
@@ -46,14 +47,12 @@ include:
       wen_epochs: "${wen_epochs}"
       seed: "${seed}"
       target_rows: "${target_rows}"
-      epsilon: "${epsilon}"
-      subdivision_levels: "${subdivision_levels}"
       keyframes:
         - browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1
         - browDown_L=1+browDown_R=1
         - eyeSquint_L=1+eyeSquint_R=1+cheekSquint_L=1+cheekSquint_R=1
         - mouthSmile_L=1+mouthSmile_R=1
-      lambda: 0
+      lambda: 0               # separate expressions, not an animation: Eq. 14
   animation:
     file: lib/wrinkle_target.yaml
     vars:
@@ -65,8 +64,6 @@ include:
       wen_epochs: "${wen_epochs}"
       seed: "${seed}"
       target_rows: "${target_rows}"
-      epsilon: "${epsilon}"
-      subdivision_levels: "${subdivision_levels}"
       keyframes:
         - neutral
         - browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1
@@ -77,7 +74,6 @@ include:
       transition: "${animation_transition}"
       hold: "${animation_hold}"
       fps: 15
-      lambda: 0.2
 
 nodes:
   # --- Fig. 5 and 6: the reference given the target's expressions, against
@@ -137,20 +133,15 @@ nodes:
   video: {type: video.encode, in: {images: video_frames.image}, params: {fps: 15}}
 
   # --- the target's own ground-truth wrinkles (procedural: known), to compare
-  true_wrinkles:
-    type: face.wrinkles
-    foreach: expression
-    in: {model: stills/target/model.model, expression: stills/target/expressions.expressions}
-    params: {identity: [0.9, -0.6, 0.4, 0.7, -0.3, 0.5]}   # lib/wrinkle_target.yaml's target_identity
   true_renders:
     type: render.mesh
     foreach: mesh
-    in: {mesh: true_wrinkles.detailed, frame_on: stills/target/neutral.mesh}
+    in: {mesh: stills/target/true_wrinkles.detailed, frame_on: stills/target/neutral.mesh}
     params: {width: 280, height: 350}
   true_map_renders:
     type: render.mesh
     foreach: mesh
-    in: {mesh: true_wrinkles.coarse, frame_on: stills/target/neutral.mesh}
+    in: {mesh: stills/target/true_wrinkles.coarse, frame_on: stills/target/neutral.mesh}
     params: {width: 280, height: 350, property: displacement, range: 0.03}
 
   # --- Fig. 5 and 6: the reference given each expression, three ways -------
@@ -206,8 +197,8 @@ nodes:
     params: {prefixes: [extended_, original_, registration_only_, ""]}
   still_metrics:
     type: metrics.merge
-    in: {a: stills/transfer.metrics, b: stills/coarse_transfer.metrics, c: stills/subdivided.metrics}
-    params: {prefixes: [subdivided_, unsubdivided_, ""]}
+    in: {a: stills/transfer.metrics, b: stills/coarse_transfer.metrics, c: stills/subdivided.metrics, d: stills/target_identity.metrics}
+    params: {prefixes: [subdivided_, unsubdivided_, "", ""]}
   animation_metrics:
     type: metrics.merge
     in: {a: animation/transfer.metrics, b: eq14.metrics, c: animation/subdivided.metrics}
@@ -228,6 +219,12 @@ nodes:
         - registration_only_relative_mean=dt_expression_relative_registration_only
         - registration_marker_rms
         - registration_surface_rms
+        - registration_surface_max
+        - registration_rejected_fraction
+        - registration_accepted_rms
+        - fit_identity_spread
+        - fit_identity_marker_rms
+        - fit_frame_identity_marker_rms
         - subdivided_wrinkle_rms=transfer_wrinkle_rms
         - unsubdivided_wrinkle_rms=transfer_wrinkle_rms_without_subdivision
         - subdivided_wrinkle_kept=wrinkle_kept

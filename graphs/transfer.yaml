@@ -8,6 +8,7 @@
 #
 #   furrow run graphs/transfer.yaml --out X
 #   furrow run graphs/transfer.yaml --out X --set target=ict     # ICT-FaceKit (quads, 9,409 vertices)
+#   furrow run graphs/transfer.yaml --out X --set wrinkles/subdivided.epsilon=0.005   # less subdivision
 #
 # The default target is a procedural face of another resolution (70 rows
 # against the reference's 108) and identity.
@@ -25,9 +26,6 @@ vars:
   target: procedural        # procedural | ict | mediapipe
   mediapipe_file: ../../../shared/data/mediapipe-canonical/canonical_face_model.obj   # relative to graphs/lib
   target_rows: 70
-  epsilon: 0.002            # cm of wrinkle displacement that asks for subdivision
-  subdivision_levels: 2
-  subdivision_rule: max     # max: any corner above epsilon | all: every corner (the paper's wording)
 
 include:
   wrinkles:
@@ -46,15 +44,12 @@ include:
       target: "${target}"
       mediapipe_file: "${mediapipe_file}"
       target_rows: "${target_rows}"
-      epsilon: "${epsilon}"
-      subdivision_levels: "${subdivision_levels}"
-      subdivision_rule: "${subdivision_rule}"
       keyframes:
         - browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1
         - browDown_L=1+browDown_R=1
         - eyeSquint_L=1+eyeSquint_R=1+cheekSquint_L=1+cheekSquint_R=1
         - mouthSmile_L=1+mouthSmile_R=1
-      lambda: 0
+      lambda: 0             # separate expressions, not an animation: Eq. 14
 
 nodes:
   coarse_row: {type: image.row, in: {images: wrinkles/coarse_renders.image}}

@@ -31,6 +31,7 @@ add_library(furrow_nodes SHARED
   tensorize/tensorize_nodes.cpp
   bilinear/bilinear_value.cpp
   bilinear/bilinear_nodes.cpp
+  bilinear/fit_nodes.cpp
   capture/face_frame_value.cpp
   capture/capture_nodes.cpp
   learning/learning_values.cpp

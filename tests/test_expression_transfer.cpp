@@ -4,12 +4,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <random>
 
 #include "face_arrays.h"
 #include "nodes/face_model/face_model.h"
 #include "nodes/face_model/procedural_face.h"
+#include "nodes/registration/surface_locator.h"
 #include "nodes/transfer/expression_transfer.h"
+#include "nodes/transfer/sumner_correspondence.h"
 
 using namespace furrow;
 
@@ -17,82 +20,182 @@ namespace {
 
 MeshArrays arrays_of(const TriMesh& m, const Eigen::VectorXd& stacked) { return {furrow::testing::faces_of(m), furrow::testing::rows_of(stacked)}; }
 
-struct Outcome {
-  double extended, extended_registered, original, registration_only;  // RMS error relative to the true expression's RMS displacement
+double rms(const Eigen::MatrixX3d& a, const Eigen::MatrixX3d& b) { return std::sqrt((a - b).rowwise().squaredNorm().mean()); }
+
+struct Faces {
+  MeshArrays S, Tn;                   // reference neutral, target neutral
+  Eigen::MatrixX3d truth, Te;         // the reference's true expression, the target's expression
+  std::vector<std::pair<int, int>> markers;  // (reference vertex, target vertex)
 };
 
 // `scan_noise`: Gaussian noise (cm, per coordinate) on every vertex of the
 // target's neutral and expression, independently, as a captured scan has.
-Outcome transfer_between(int reference_rows, int target_rows, double scan_noise = 0) {
+Faces faces(int reference_rows, int target_rows, double scan_noise = 0) {
   const FaceModel ref = make_procedural_face({reference_rows}), tgt = make_procedural_face({target_rows});
   Eigen::VectorXd w_id = Eigen::VectorXd::Zero(tgt.n_identity_modes());
   for (Eigen::Index k = 0; k < w_id.size(); ++k) w_id[k] = 0.7 * std::cos(1.3 * double(k));
   const Eigen::VectorXd w_exp = expression_weights(ref, {"jawOpen=0.6", "mouthSmile_L=0.8", "mouthSmile_R=0.8", "browInnerUp_L=1", "browInnerUp_R=1"});
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(ref.n_identity_modes());
-  const MeshArrays S = arrays_of(ref.neutral, identity_face(ref, zero));
-  const Eigen::MatrixX3d truth = arrays_of(ref.neutral, expression_face(ref, zero, w_exp)).V;
-  MeshArrays Tn = arrays_of(tgt.neutral, identity_face(tgt, w_id));
-  Eigen::MatrixX3d Te = arrays_of(tgt.neutral, expression_face(tgt, w_id, w_exp)).V;
+  Faces f;
+  f.S = arrays_of(ref.neutral, identity_face(ref, zero));
+  f.truth = arrays_of(ref.neutral, expression_face(ref, zero, w_exp)).V;
+  f.Tn = arrays_of(tgt.neutral, identity_face(tgt, w_id));
+  f.Te = arrays_of(tgt.neutral, expression_face(tgt, w_id, w_exp)).V;
   if (scan_noise > 0) {
     std::mt19937_64 rng(11);
     std::normal_distribution<double> noise(0, scan_noise);
-    for (Eigen::Index i = 0; i < Te.size(); ++i) Tn.V.data()[i] += noise(rng), Te.data()[i] += noise(rng);
+    for (Eigen::Index i = 0; i < f.Te.size(); ++i) f.Tn.V.data()[i] += noise(rng), f.Te.data()[i] += noise(rng);
   }
-  std::vector<std::pair<int, int>> markers;
-  for (size_t k = 0; k < ref.landmarks.size(); ++k) markers.push_back({ref.landmarks[k], tgt.landmarks[k]});
+  for (size_t k = 0; k < ref.landmarks.size(); ++k) f.markers.push_back({ref.landmarks[k], tgt.landmarks[k]});
+  return f;
+}
 
-  const Registration rn = register_nonrigid(S.F, S.V, Tn.F, Tn.V, markers);
-  const Registration re = register_nonrigid(S.F, S.V, Tn.F, Te, markers);
-  const DeformationTransfer dt(S.F, S.V);
-  // S̃_e two ways: registered afresh (the paper), or S̃_n's surface points
-  // carried onto T_e (the target's expressions share its mesh).
-  const Eigen::MatrixX3d carried = carry_surface_points(Tn.F, Tn.V, rn.positions, Te);
-  const Eigen::MatrixX3d ext = extended_transfer(dt, S, rn.positions, carried);
-  const Eigen::MatrixX3d ext_registered = extended_transfer(dt, S, rn.positions, re.positions);
-  const auto corr = triangle_correspondence(S.F, rn.positions, Tn);
-  const Eigen::MatrixX3d orig = original_transfer(dt, S, Tn, Te, corr, rn.positions, re.positions);
-  const double scale = std::sqrt((truth - S.V).rowwise().squaredNorm().mean());
-  auto err = [&](const Eigen::MatrixX3d& x) { return std::sqrt((x - truth).rowwise().squaredNorm().mean()) / scale; };
-  // Without deformation transfer (Fig. 6): the registered expression itself,
-  // which has the target's identity, not the reference's.
-  const Outcome o{err(ext), err(ext_registered), err(orig), err(re.positions)};
-  std::printf("reference %d rows, target %d rows, scan noise %.3f cm: relative RMS error extended %.3f (S~e registered: %.3f), "
-              "original %.3f, registration only %.3f\n",
-              reference_rows, target_rows, scan_noise, o.extended, o.extended_registered, o.original, o.registration_only);
+std::vector<std::pair<int, int>> swapped(const std::vector<std::pair<int, int>>& pairs) {
+  std::vector<std::pair<int, int>> out;
+  for (auto [a, b] : pairs) out.emplace_back(b, a);
+  return out;
+}
+
+// The three schemes (and registration alone, Fig. 6) on one pair of faces.
+struct Outcome {
+  Eigen::MatrixX3d extended, original, nearest_centroid, registration_only;
+  int extended_identity = 0, original_identity = 0;
+};
+
+Outcome transfer(const Faces& f) {
+  const Registration rn = register_nonrigid(f.S.F, f.S.V, f.Tn.F, f.Tn.V, f.markers);
+  const Eigen::MatrixX3d Se = registered_expression(f.Tn, f.Te, rn.positions);
+  Outcome o;
+  const DeformationTransfer dt(f.S.F, f.S.V);
+  const TransferredExpression ext = extended_transfer(dt, f.S, rn.positions, Se);
+  o.extended = ext.positions, o.extended_identity = ext.identity_triangles;
+  TrianglePairs sumner;
+  for (auto [t, r] : sumner_correspondence(f.Tn.F, f.Tn.V, f.S.F, f.S.V, swapped(f.markers)).pairs) sumner.emplace_back(r, t);
+  const DeformationTransfer dt_sumner(f.S.F, f.S.V, {}, correspondence_weights(sumner, int(f.S.F.rows())));
+  const TransferredExpression orig = correspondence_transfer(dt_sumner, f.S, f.Tn, f.Te, sumner, rn.positions, Se);
+  o.original = orig.positions, o.original_identity = orig.identity_triangles;
+  const TrianglePairs nearest = nearest_centroid_correspondence(f.S.F, rn.positions, f.Tn);
+  const DeformationTransfer dt_nearest(f.S.F, f.S.V, {}, correspondence_weights(nearest, int(f.S.F.rows())));
+  o.nearest_centroid = correspondence_transfer(dt_nearest, f.S, f.Tn, f.Te, nearest, rn.positions, Se).positions;
+  o.registration_only = register_nonrigid(f.S.F, f.S.V, f.Tn.F, f.Te, f.markers).positions;
   return o;
+}
+
+// Relative RMS error against the truth (over the truth's RMS displacement).
+struct Errors {
+  double extended, original, nearest_centroid, registration_only;
+};
+
+Errors errors(int reference_rows, int target_rows, double scan_noise = 0) {
+  const Faces f = faces(reference_rows, target_rows, scan_noise);
+  const Outcome o = transfer(f);
+  const double scale = rms(f.truth, f.S.V);
+  const Errors e{rms(o.extended, f.truth) / scale, rms(o.original, f.truth) / scale, rms(o.nearest_centroid, f.truth) / scale,
+                 rms(o.registration_only, f.truth) / scale};
+  std::printf("reference %d rows, target %d rows, scan noise %.3f cm: relative RMS error extended %.3f, original (Sumner) %.3f, "
+              "nearest centroid %.3f, registration only %.3f; identity triangles extended %d, original %d\n",
+              reference_rows, target_rows, scan_noise, e.extended, e.original, e.nearest_centroid, e.registration_only,
+              o.extended_identity, o.original_identity);
+  return e;
 }
 
 }  // namespace
 
-// Measured (relative RMS error against the reference's true expression):
-//   reference 60 rows, target 60:  extended 0.036, original 0.065, registration only 0.43
-//   reference 40 rows, target 110: extended 0.105, original 0.083, registration only 0.52
-//   reference 30 rows, target 150: extended 0.136, original 0.133, registration only 0.49
-// (S̃_e registered afresh instead of carried: 0.24-0.27.) On these smooth,
-// noiseless faces the paper's advantage for much denser targets does not
-// show: a small target triangle samples a smooth deformation well (with
-// scan noise it does: the next test). Both schemes
-// must beat using the registration alone (Fig. 6), by far.
-TEST(ExpressionTransfer, BothSchemesRecoverTheExpressionAcrossTopologies) {
-  const Outcome same = transfer_between(60, 60);
-  EXPECT_LT(same.extended, 0.08);
-  EXPECT_LT(same.extended, same.original);
-  EXPECT_LT(same.extended, same.extended_registered);
-  const Outcome dense = transfer_between(40, 110);
-  EXPECT_LT(dense.extended, 0.2);
-  EXPECT_LT(dense.original, 0.2);
-  EXPECT_LT(dense.extended, 0.4 * dense.registration_only);
-  EXPECT_LT(dense.original, 0.4 * dense.registration_only);
+// With no expression (T_e = T_n) nothing may move: S̃_n and S̃_e are one set
+// of points, so every transform is the identity. (Before, S̃_e was S̃_n's
+// points snapped onto T_n while S̃_n floated off it past the target's
+// border, and that snap arrived in S_e as if it were expression.)
+TEST(ExpressionTransfer, NoExpressionLeavesTheReferenceWhereItIs) {
+  for (auto [reference_rows, target_rows] : {std::pair{60, 40}, std::pair{40, 110}}) {
+    Faces f = faces(reference_rows, target_rows);
+    f.Te = f.Tn.V;
+    const Outcome o = transfer(f);
+    EXPECT_LT(rms(o.extended, f.S.V), 1e-4) << reference_rows << " -> " << target_rows;  // cm
+    EXPECT_LT(rms(o.original, f.S.V), 1e-4) << reference_rows << " -> " << target_rows;
+    EXPECT_LT(rms(o.nearest_centroid, f.S.V), 1e-4) << reference_rows << " -> " << target_rows;
+  }
 }
 
-// Where the paper's advantage does show: a much denser target with scan
-// noise. Sumner's scheme gives each reference triangle one small target
-// triangle's transform, noise and all; the extended scheme carries the
-// target's surface at the reference's own, larger, triangles. Measured,
-// 40 -> 110 rows: noise 0.1 mm extended 0.107 vs original 0.155; 0.2 mm
-// 0.119 vs 0.285 (no noise: 0.105 vs 0.083).
-TEST(ExpressionTransfer, ExtendedBeatsOriginalOnANoisyDenseTarget) {
-  const Outcome noisy = transfer_between(40, 110, 0.01);
-  EXPECT_LT(noisy.extended, 0.15);
-  EXPECT_LT(noisy.extended, 0.8 * noisy.original);
+// S̃_e carries S̃_n with the target's own triangle motion: points on T_n land
+// on the same surface points of T_e, and a point off the surface keeps its
+// offset through the triangle's affine map (here a rigid motion, so the
+// distance to the surface is kept exactly).
+TEST(ExpressionTransfer, RegisteredExpressionCarriesPointsOnAndOffTheSurface) {
+  MeshArrays T;
+  T.F.resize(2, 3), T.V.resize(4, 3);
+  T.F << 0, 1, 2, 0, 2, 3;
+  T.V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::RowVector3d shift(0.3, -2, 5);
+  const Eigen::MatrixX3d Te = (T.V * R.transpose()).rowwise() + shift;
+  Eigen::MatrixX3d points(3, 3);
+  points << 0.25, 0.5, 0,  // on the square
+      0.5, 0.5, 0.2,       // above it
+      1.5, 0.5, 0;         // beyond its border
+  const Eigen::MatrixX3d carried = registered_expression(T, Te, points);
+  const Eigen::MatrixX3d want = (points * R.transpose()).rowwise() + shift;
+  EXPECT_LT(rms(carried, want), 1e-12) << carried;
+  EXPECT_LT(rms(registered_expression(T, T.V, points), points), 1e-15);
+}
+
+// Sumner's correspondence pairs triangles from both sides: on a coarse and a
+// dense face every triangle of each is in a pair, and the coarse face's
+// triangles each pair with several dense ones (many-to-many).
+TEST(ExpressionTransfer, SumnerCorrespondencePairsBothSidesManyToMany) {
+  const Faces f = faces(30, 70);
+  const SumnerCorrespondence c = sumner_correspondence(f.Tn.F, f.Tn.V, f.S.F, f.S.V, swapped(f.markers));
+  // Unpaired: a few dense triangles along the border, past the coarse face.
+  EXPECT_LT(c.unpaired_source, 0.01 * double(f.Tn.F.rows()));
+  EXPECT_EQ(c.unpaired_target, 0);
+  std::map<int, int> per_coarse;
+  for (auto [dense, coarse] : c.pairs) ++per_coarse[coarse];
+  EXPECT_EQ(per_coarse.size(), size_t(f.S.F.rows()));
+  double mean = 0;
+  for (auto [t, n] : per_coarse) mean += n;
+  mean /= double(per_coarse.size());
+  EXPECT_GT(mean, 2.5) << "dense triangles per coarse one";  // 70² / 30² ≈ 5.4 by area
+  // Step 1 put the dense face onto the coarse one (away from its border).
+  const SurfaceLocator coarse(f.S.F, f.S.V);
+  double sum = 0;
+  int inside = 0;
+  for (Eigen::Index v = 0; v < c.deformed_source.rows(); ++v) {
+    const SurfacePoint p = coarse.closest(c.deformed_source.row(v).transpose());
+    if (p.beyond_border) continue;
+    sum += (p.point - c.deformed_source.row(v).transpose()).squaredNorm(), ++inside;
+  }
+  EXPECT_GT(inside, 0.8 * double(c.deformed_source.rows()));
+  EXPECT_LT(std::sqrt(sum / inside), 0.02);  // cm, on a face 16 cm wide
+}
+
+// Fig. 5, measured (relative RMS error against the reference's true
+// expression; Sumner's correspondence as his paper builds it):
+//   reference 60 rows, target 60:  extended 0.033, original 0.039, nearest centroid 0.039, registration only 0.41
+//   reference 60 rows, target 40:  extended 0.136, original 0.172, nearest centroid 0.138, registration only 0.43
+//   reference 40 rows, target 110: extended 0.093, original 0.159, nearest centroid 0.054, registration only 0.52
+//   the same, 0.1 mm scan noise:  extended 0.095, original 0.162, nearest centroid 0.147
+//   the same, 0.2 mm scan noise:  extended 0.110, original 0.167, nearest centroid 0.292
+// The extended scheme beats Sumner's everywhere, most on the denser target
+// (the paper's finding): Sumner's correspondence comes from his own
+// deformation of the target onto the reference, which slides tangentially
+// where only smoothness and the pull to identity hold it, and each
+// reference triangle then averages the transforms of target triangles a
+// little off. The nearest_centroid baseline wins on the noiseless denser
+// target: one small target triangle, found through the NICP registration,
+// samples a smooth deformation well; with scan noise it brings the noise
+// along. Registration alone (Fig. 6) keeps the target's identity: far worse.
+TEST(ExpressionTransfer, ExtendedBeatsSumnersAtEqualCoarserAndDenserResolution) {
+  for (auto [reference_rows, target_rows] : {std::pair{60, 60}, std::pair{60, 40}, std::pair{40, 110}}) {
+    const Errors e = errors(reference_rows, target_rows);
+    EXPECT_LE(e.extended, e.original) << reference_rows << " -> " << target_rows;
+    EXPECT_LT(e.extended, 0.4 * e.registration_only) << reference_rows << " -> " << target_rows;
+    EXPECT_LT(e.original, 0.5 * e.registration_only) << reference_rows << " -> " << target_rows;
+    if (reference_rows == target_rows) EXPECT_LT(e.extended, 0.07);
+  }
+}
+
+TEST(ExpressionTransfer, ExtendedKeepsItsAccuracyOnANoisyDenseTarget) {
+  const Errors e = errors(40, 110, 0.01);
+  EXPECT_LT(e.extended, 0.13);
+  EXPECT_LT(e.extended, 0.8 * e.original);
+  EXPECT_LT(e.extended, 0.8 * e.nearest_centroid);
 }

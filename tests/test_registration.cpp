@@ -50,16 +50,23 @@ TEST(Registration, AFaceRegistersOntoAnotherResolutionIdentityAndUnit) {
   const double before = rms(source, truth);  // nowhere near: other units and pose
   const Registration r = register_nonrigid(faces_of(coarse.neutral), source, faces_of(fine.neutral), target, markers);
   const double err = rms(r.positions, truth);
-  std::printf("registration: true-correspondence RMS %.3f mm, surface RMS %.4f mm (max %.3f), markers %.3f mm, accepted %.3f, scale %.3f\n",
-              err, r.report.surface_rms, r.report.surface_max, r.report.marker_rms, r.report.accepted, r.report.scale);
+  std::printf("registration: true-correspondence RMS %.3f mm, surface RMS %.4f mm over all vertices (max %.3f; accepted only "
+              "%.4f), markers %.3f mm, rejected %.3f (beyond the border %.3f), scale %.3f\n",
+              err, r.report.surface_rms, r.report.surface_max, r.report.accepted_rms, r.report.marker_rms, r.report.rejected_fraction,
+              r.report.beyond_border_fraction, r.report.scale);
   EXPECT_GT(before, 100);
-  // Bounds (measured 1.33, 0.075, 0.012 mm, 0.90). The true-correspondence
-  // error is mostly the markers': a landmark is the nearest vertex, and the
-  // two grids' nearest vertices lie up to half a cell (~2 mm) apart.
+  // Bounds (measured 1.33 mm; surface 0.25 mm over all vertices, 0.080 over
+  // the accepted ones; markers 0.012 mm; 0.9% rejected, all past the
+  // target's border). The true-correspondence error is mostly the markers':
+  // a landmark is the nearest vertex, and the two grids' nearest vertices
+  // lie up to half a cell (~2 mm) apart.
   EXPECT_LT(err, 2.0);                  // mm, on a face 160 mm wide
-  EXPECT_LT(r.report.surface_rms, 0.15);
+  EXPECT_LT(r.report.surface_rms, 0.4);
+  EXPECT_LT(r.report.accepted_rms, 0.15);
   EXPECT_LT(r.report.marker_rms, 0.5);
-  EXPECT_GT(r.report.accepted, 0.85);   // the rest: the face's border, where matches are rejected
+  EXPECT_LT(r.report.rejected_fraction, 0.05);  // the face's border, where matches are rejected
+  EXPECT_LE(r.report.beyond_border_fraction, r.report.rejected_fraction);
+  EXPECT_LE(r.report.accepted_rms, r.report.surface_rms + 1e-12);  // all vertices include the floating ones
   EXPECT_NEAR(r.report.scale, 10, 1);
 }
 

@@ -66,7 +66,7 @@ void expect_conforming(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V) {
 TEST(AdaptiveLoop, RefinesOnlyTheFlaggedRegionAndStaysConforming) {
   const Grid g = grid(17);
   AdaptiveLoopOptions o;
-  o.epsilon = 0.5, o.levels = 3;
+  o.epsilon = 0.5, o.levels = 3, o.rule = "all";
   const SubdivisionPlan plan = plan_adaptive_loop(g.F, g.uv, disc(g.V, 0.5, 0.5, 0.2), o);
   const Eigen::MatrixX3d V = plan.loop * g.V;
   expect_conforming(plan.F, V);
@@ -138,7 +138,7 @@ TEST(AdaptiveLoop, UniformLevelFollowsLoopsMasks) {
 TEST(AdaptiveLoop, AnAnimationGetsTheUnionOfItsFramesDecisions) {
   const Grid g = grid(13);
   AdaptiveLoopOptions o;
-  o.epsilon = 0.5, o.levels = 1;
+  o.epsilon = 0.5, o.levels = 1, o.rule = "all";
   Eigen::MatrixXd frames(g.V.rows(), 2);
   frames.col(0) = disc(g.V, 0.25, 0.25, 0.15);
   frames.col(1) = disc(g.V, 0.75, 0.75, 0.15);

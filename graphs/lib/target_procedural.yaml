@@ -3,6 +3,8 @@
 # `hold` frames, `transition` eased frames between; transition 0, hold 1:
 # one frame per keyframe). Every target file has these vars and nodes:
 # model.model, neutral.mesh, faces.frames (seq<mesh>), expressions.expressions.
+# This one also knows its ground truth: true_wrinkles (face.wrinkles per
+# expression, .detailed and .coarse), for comparing the transferred wrinkles.
 vars:
   rows: 70
   identity: [0.9, -0.6, 0.4, 0.7, -0.3, 0.5]
@@ -28,3 +30,8 @@ nodes:
     in: {model: model.model, expression: expressions.expressions}
     params: {identity: "${identity}"}
   faces: {type: seq.slice, in: {frames: expression_faces.mesh}}   # the interface: faces.frames
+  true_wrinkles:
+    type: face.wrinkles
+    foreach: expression
+    in: {model: model.model, expression: expressions.expressions}
+    params: {identity: "${identity}"}

@@ -24,15 +24,15 @@ vars:
   target: procedural            # procedural | ict | mediapipe (lib/target_*.yaml)
   mediapipe_file: ../../../shared/data/mediapipe-canonical/canonical_face_model.obj   # relative to graphs/lib
   target_rows: 70               # procedural target's grid rows (the reference has 108)
-  target_identity: [0.9, -0.6, 0.4, 0.7, -0.3, 0.5]   # procedural target's identity weights
   keyframes: [browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1]
   transition: 0                 # frames eased between keyframes (0: one frame per keyframe)
   hold: 1
   fps: 30
-  epsilon: 0.002                # cm of wrinkle displacement that asks for subdivision
-  subdivision_rule: max         # max: any corner above epsilon | all: every corner (the paper's wording)
-  subdivision_levels: 2
-  lambda: 0                     # 0: Eq. 14; > 0: Eq. 15 (temporal consistency)
+  # Eq. 15's temporal weight: transfer.wrinkles' own default (the paper's
+  # 0.2), for animations; graphs of separate expressions set 0 (Eq. 14),
+  # since Eq. 15 would blend unrelated frames. Subdivision (epsilon, rule,
+  # levels) takes mesh.subdivide's defaults; --set wrinkles/subdivided.epsilon=...
+  lambda: 0.2
 
 include:
   learn:
@@ -52,7 +52,6 @@ include:
     file: "target_${target}.yaml"
     vars:
       rows: "${target_rows}"
-      identity: "${target_identity}"
       keyframes: "${keyframes}"
       transition: "${transition}"
       hold: "${hold}"
@@ -75,11 +74,16 @@ nodes:
          registered_neutral: registered_neutral.registered}
 
   # --- 6.2: fit (Eq. 12-13), predict the wrinkle map, build S^_e, S^_{e+w} --
+  # One identity for the target (all its frames are one individual), then
+  # each frame's expression for it.
   frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: deformed.expression}}
+  target_identity:
+    type: bilinear.fit_identity
+    in: {bilinear: learn/data/bilinear.bilinear, frames: frames.frame}
   fitted:
     type: bilinear.fit
     foreach: frame
-    in: {bilinear: learn/data/bilinear.bilinear, frame: frames.frame}
+    in: {bilinear: learn/data/bilinear.bilinear, frame: target_identity.frames}
   maps:
     type: wen.predict
     foreach: frame
@@ -109,7 +113,7 @@ nodes:
   subdivided:
     type: mesh.subdivide
     in: {mesh: target/neutral.mesh, frames: target/faces.frames, decide_by: coarse_transfer.frames}
-    params: {property: wrinkle, epsilon: "${epsilon}", rule: "${subdivision_rule}", levels: "${subdivision_levels}"}
+    params: {property: wrinkle}
   transfer:
     type: transfer.wrinkles
     in: {target_neutral: subdivided.mesh, target_frames: subdivided.frames, reference_neutral: reference_fitted_neutral.mesh,

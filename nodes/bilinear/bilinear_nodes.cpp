@@ -1,4 +1,4 @@
-// bilinear.build and bilinear.fit.
+// bilinear.build (bilinear.fit and bilinear.fit_identity: fit_nodes.cpp).
 #include <fmt/format.h>
 
 #include <random>
@@ -106,54 +106,5 @@ class BuildBilinearNode final : public Node {
 };
 FURROW_NODE(BuildBilinearNode);
 
-class FitBilinearNode final : public Node {
- public:
-  static NodeSpec describe() {
-    return NodeSpec("bilinear.fit", "3",
-                    "Fits the bilinear model to a frame's coarse face (Eq. 12-13): Umeyama similarity, identity with "
-                    "the neutral expression, then expression, regularised least squares on the landmark markers or "
-                    "all vertices, alternating until converged. Run it with foreach over frames.")
-        .input("bilinear", "bilinear_model", "the bilinear model")
-        .input("frame", "face_frame", "the frame (with coarse positions)")
-        .output("frame", "face_frame", "the frame with fitted identity and expression vectors")
-        .output("metrics", "metrics", "fit_marker_rms, fit_vertex_rms (after alignment, model units), fit_iterations")
-        .param_choice("markers", "landmarks", {"landmarks", "all"}, "fit on the model's landmark vertices or on all vertices")
-        .param_float("marker_noise", 0.03,
-                     "expected RMS error of a marker coordinate, model units (sets the prior's weight; 0: no prior)", 0, 1e6)
-        .param_float("identity_prior", 1, "multiplies the identity prior's weight", 0, 1e6)
-        .param_float("expression_prior", 1, "multiplies the expression prior's weight", 0, 1e6)
-        .param_int("iterations", 200, "most iterations", 1, 10000);
-  }
-  void compute(ComputeContext& ctx) const override {
-    auto bm = ctx.in<BilinearModelValue>("bilinear");
-    auto in = ctx.in<FaceFrameValue>("frame");
-    const Eigen::VectorXd& target = in->frame.coarse;
-    if (target.size() == 0) throw std::runtime_error(fmt::format("frame {} of {} has no coarse geometry to fit", in->frame.source_frame, in->frame.subject));
-    FitOptions o;
-    if (ctx.params().get_string("markers") == "landmarks") {
-      if (bm->landmarks.empty()) throw std::runtime_error("the bilinear model has no landmarks; use markers: all");
-      for (int l : bm->landmarks)
-        if (l >= 0) o.markers.push_back(l);  // -1: a landmark the source lacks
-    }
-    o.marker_noise = ctx.params().get_float("marker_noise");
-    o.identity_prior = ctx.params().get_float("identity_prior");
-    o.expression_prior = ctx.params().get_float("expression_prior");
-    o.max_iterations = int(ctx.params().get_int("iterations"));
-    const FitResult r = fit_bilinear(bm->model, target, o);
-    // Error over every vertex, target aligned into the model's frame.
-    Eigen::VectorXd aligned(target.size());
-    for (Eigen::Index v = 0; v < target.size() / 3; ++v) aligned.segment<3>(3 * v) = r.target_to_model.apply(target.segment<3>(3 * v));
-    const double vertex_rms = rms_distance(bm->model.evaluate(r.w_id, r.w_exp), aligned);
-    auto out = std::make_shared<FaceFrameValue>(*in);
-    out->fit_identity = r.w_id, out->fit_expression = r.w_exp, out->fit_rms = r.marker_rms;
-    auto m = std::make_shared<Metrics>();
-    m->set("fit_marker_rms", r.marker_rms);
-    m->set("fit_vertex_rms", vertex_rms);
-    m->set("fit_iterations", r.iterations);
-    ctx.out("frame", std::move(out));
-    ctx.out("metrics", std::move(m));
-  }
-};
-FURROW_NODE(FitBilinearNode);
 
 }  // namespace furrow

@@ -144,55 +144,63 @@ void joint_step(const BilinearModel& m, const Eigen::VectorXd& b, const Eigen::V
 
 }  // namespace
 
-FitResult fit_bilinear(const BilinearModel& model, const Eigen::VectorXd& target, const FitOptions& o) {
-  if (target.size() != 3 * Eigen::Index(model.vertices))
-    throw std::invalid_argument("fit: the target has " + std::to_string(target.size() / 3) + " vertices, the model " +
-                                std::to_string(model.vertices));
-  if (!target.allFinite()) throw std::invalid_argument("fit: the target has NaN or Inf coordinates");
-  const auto rows = marker_rows(o.markers, model.vertices);
-  const Eigen::Index m = Eigen::Index(rows.size());
-  auto pick = [&](const Eigen::VectorXd& v) {
-    Eigen::VectorXd out(m);
-    for (Eigen::Index i = 0; i < m; ++i) out[i] = v[rows[size_t(i)]];
-    return out;
-  };
-  auto pick_rows = [&](const Eigen::MatrixXd& a) {
-    Eigen::MatrixXd out(m, a.cols());
-    for (Eigen::Index i = 0; i < m; ++i) out.row(i) = a.row(rows[size_t(i)]);
-    return out;
-  };
-  Eigen::VectorXd mu_id, sd_id, mu_exp, sd_exp;
-  prior(model.u_id, mu_id, sd_id);
-  prior(model.u_exp, mu_exp, sd_exp);
-  // Only the fitted rows of the core matter: cut them out once, so each
-  // iteration costs O(markers · K_id · K_exp) rather than O(vertices · ...).
-  BilinearModel sub;
-  sub.vertices = int(m / 3);
-  sub.core = pick_rows(model.core);
-  sub.u_id = model.u_id, sub.u_exp = model.u_exp;
+namespace {
 
+// What every fit of one model with one set of options shares: the fitted
+// rows of the core (only those matter, so each iteration costs
+// O(markers · K_id · K_exp) rather than O(vertices · ...)) and the priors.
+struct FitSetup {
+  std::vector<Eigen::Index> rows;
+  BilinearModel sub;
+  Eigen::VectorXd mu_id, sd_id, mu_exp, sd_exp;
+  FitSetup(const BilinearModel& model, const FitOptions& o) : rows(marker_rows(o.markers, model.vertices)) {
+    prior(model.u_id, mu_id, sd_id);
+    prior(model.u_exp, mu_exp, sd_exp);
+    sub.vertices = int(rows.size() / 3);
+    sub.core.resize(Eigen::Index(rows.size()), model.core.cols());
+    for (size_t i = 0; i < rows.size(); ++i) sub.core.row(Eigen::Index(i)) = model.core.row(rows[i]);
+    sub.u_id = model.u_id, sub.u_exp = model.u_exp;
+  }
+  Eigen::VectorXd pick(const BilinearModel& model, const Eigen::VectorXd& target) const {
+    if (target.size() != 3 * Eigen::Index(model.vertices))
+      throw std::invalid_argument("fit: the target has " + std::to_string(target.size() / 3) + " vertices, the model " +
+                                  std::to_string(model.vertices));
+    if (!target.allFinite()) throw std::invalid_argument("fit: the target has NaN or Inf coordinates");
+    Eigen::VectorXd out(Eigen::Index(rows.size()));
+    for (size_t i = 0; i < rows.size(); ++i) out[Eigen::Index(i)] = target[rows[i]];
+    return out;
+  }
+  // The target's markers moved by the similarity onto the model's current face.
+  Eigen::VectorXd align(const Eigen::VectorXd& target_markers, FitResult& res, const FitOptions& o) const {
+    if (!o.rigid) return target_markers;
+    res.target_to_model = umeyama(as_points(target_markers), as_points(sub.evaluate(res.w_id, res.w_exp)), o.with_scale);
+    Eigen::Matrix3Xd p = as_points(target_markers);
+    for (Eigen::Index c = 0; c < p.cols(); ++c) p.col(c) = res.target_to_model.apply(p.col(c));
+    return Eigen::Map<Eigen::VectorXd>(p.data(), p.size());
+  }
+};
+
+}  // namespace
+
+FitResult fit_bilinear(const BilinearModel& model, const Eigen::VectorXd& target, const FitOptions& o) {
+  const FitSetup setup(model, o);
+  const BilinearModel& sub = setup.sub;
   FitResult res;
-  res.w_id = mu_id;
+  res.w_id = setup.mu_id;
   res.w_exp = model.u_exp.row(model.neutral_expression).transpose();
-  const Eigen::VectorXd target_markers = pick(target);
-  Eigen::VectorXd aligned = target_markers;
+  const Eigen::VectorXd target_markers = setup.pick(model, target);
   double prev = INFINITY, damping = 1e-3;
   for (int it = 0; it < std::max(1, o.max_iterations); ++it) {
-    if (o.rigid) {
-      res.target_to_model = umeyama(as_points(target_markers), as_points(sub.evaluate(res.w_id, res.w_exp)), o.with_scale);
-      Eigen::Matrix3Xd p = as_points(target_markers);
-      for (Eigen::Index c = 0; c < p.cols(); ++c) p.col(c) = res.target_to_model.apply(p.col(c));
-      aligned = Eigen::Map<Eigen::VectorXd>(p.data(), p.size());
-    }
+    const Eigen::VectorXd aligned = setup.align(target_markers, res, o);
     if (it == 0) {
       // Eq. 12 with the neutral expression, then Eq. 13 with that identity.
-      res.w_id = regularized_solve(sub.with_expression(res.w_exp), aligned, mu_id, sd_id, identity_lambda(o));
-      res.w_exp = regularized_solve(sub.with_identity(res.w_id), aligned, mu_exp, sd_exp, expression_lambda(o));
+      res.w_id = regularized_solve(sub.with_expression(res.w_exp), aligned, setup.mu_id, setup.sd_id, identity_lambda(o));
+      res.w_exp = regularized_solve(sub.with_identity(res.w_id), aligned, setup.mu_exp, setup.sd_exp, expression_lambda(o));
     } else {
       // Plain alternation converges slowly on bilinear models (each step
       // ignores how the other vector would move), so later iterations take
       // a joint damped Gauss-Newton step on both vectors of the same cost.
-      joint_step(sub, aligned, mu_id, sd_id, mu_exp, sd_exp, o, res.w_id, res.w_exp, damping);
+      joint_step(sub, aligned, setup.mu_id, setup.sd_id, setup.mu_exp, setup.sd_exp, o, res.w_id, res.w_exp, damping);
     }
     const double rms = rms_distance(sub.evaluate(res.w_id, res.w_exp), aligned);
     res.history.push_back(rms);
@@ -202,6 +210,105 @@ FitResult fit_bilinear(const BilinearModel& model, const Eigen::VectorXd& target
     prev = rms;
   }
   return res;
+}
+
+namespace {
+
+// Eq. 13 alone from `res` (its w_id fixed, its w_exp the start).
+void fit_expression_from(const FitSetup& setup, const Eigen::VectorXd& target_markers, const FitOptions& o, FitResult& res) {
+  double prev = INFINITY;
+  res.history.clear();
+  for (int it = 0; it < std::max(1, o.max_iterations); ++it) {
+    const Eigen::VectorXd aligned = setup.align(target_markers, res, o);
+    res.w_exp = regularized_solve(setup.sub.with_identity(res.w_id), aligned, setup.mu_exp, setup.sd_exp, expression_lambda(o));
+    const double rms = rms_distance(setup.sub.evaluate(res.w_id, res.w_exp), setup.align(target_markers, res, o));
+    res.history.push_back(rms);
+    res.iterations = it + 1;
+    res.marker_rms = rms;
+    if (rms == 0 || (it > 0 && prev - rms <= o.tolerance * prev)) break;
+    prev = rms;
+  }
+}
+
+}  // namespace
+
+FitResult fit_bilinear_expression(const BilinearModel& model, const Eigen::VectorXd& target, const Eigen::VectorXd& w_id,
+                                  const FitOptions& o) {
+  if (w_id.size() != model.u_id.cols())
+    throw std::invalid_argument("fit: an identity of " + std::to_string(w_id.size()) + " weights for a model of " +
+                                std::to_string(model.u_id.cols()));
+  const FitSetup setup(model, o);
+  FitResult res;
+  res.w_id = w_id;
+  res.w_exp = model.u_exp.row(model.neutral_expression).transpose();
+  fit_expression_from(setup, setup.pick(model, target), o, res);
+  return res;
+}
+
+SubjectFit fit_bilinear_subject(const BilinearModel& model, const std::vector<Eigen::VectorXd>& targets, const FitOptions& o) {
+  if (targets.empty()) throw std::invalid_argument("fit: a subject with no frames");
+  const FitSetup setup(model, o);
+  const BilinearModel& sub = setup.sub;
+  std::vector<Eigen::VectorXd> markers;
+  for (const auto& t : targets) markers.push_back(setup.pick(model, t));
+  SubjectFit out;
+  out.frames.resize(targets.size());
+  // Each frame's own fit: the start, and what one identity changes.
+  double own_sq = 0;
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(model.u_id.cols());
+  for (size_t f = 0; f < targets.size(); ++f) {
+    out.frames[f] = fit_bilinear(model, targets[f], o);
+    out.frame_identities.push_back(out.frames[f].w_id);
+    own_sq += out.frames[f].marker_rms * out.frames[f].marker_rms;
+    mean += out.frames[f].w_id / double(targets.size());
+  }
+  out.frame_identity_marker_rms = std::sqrt(own_sq / double(targets.size()));
+  out.w_id = mean;
+  const Eigen::Index k = mean.size();
+  double prev = INFINITY;
+  for (int it = 0; it < std::max(1, o.max_iterations); ++it) {
+    // Expressions (and alignments) given the subject's identity.
+    for (size_t f = 0; f < targets.size(); ++f) {
+      out.frames[f].w_id = out.w_id;
+      fit_expression_from(setup, markers[f], o, out.frames[f]);
+    }
+    // The identity over all frames at once: each frame's rows reduced to
+    // its R and Qᵀb (one QR per frame), stacked, one prior for all.
+    Eigen::MatrixXd R(Eigen::Index(targets.size()) * k, k);
+    Eigen::VectorXd c(Eigen::Index(targets.size()) * k);
+    for (size_t f = 0; f < targets.size(); ++f) {
+      const Eigen::MatrixXd A = sub.with_expression(out.frames[f].w_exp);
+      const Eigen::VectorXd b = setup.align(markers[f], out.frames[f], o);
+      Eigen::HouseholderQR<Eigen::MatrixXd> qr(A);
+      const Eigen::Index n = std::min(A.rows(), k);
+      Eigen::MatrixXd r = Eigen::MatrixXd::Zero(k, k);
+      r.topRows(n) = qr.matrixQR().topRows(n).triangularView<Eigen::Upper>();
+      Eigen::VectorXd qb = Eigen::VectorXd::Zero(k);
+      qb.head(n) = (qr.householderQ().transpose() * b).head(n);
+      R.middleRows(Eigen::Index(f) * k, k) = r;
+      c.segment(Eigen::Index(f) * k, k) = qb;
+    }
+    out.w_id = regularized_solve(R, c, setup.mu_id, setup.sd_id, identity_lambda(o));
+    double sq = 0;
+    for (size_t f = 0; f < targets.size(); ++f) {
+      out.frames[f].w_id = out.w_id;
+      const double rms = rms_distance(sub.evaluate(out.w_id, out.frames[f].w_exp), setup.align(markers[f], out.frames[f], o));
+      sq += rms * rms;
+    }
+    const double rms = std::sqrt(sq / double(targets.size()));
+    out.iterations = it + 1;
+    if (rms == 0 || (it > 0 && prev - rms <= o.tolerance * prev)) break;
+    prev = rms;
+  }
+  // The final expressions for the final identity.
+  double sq = 0;
+  for (size_t f = 0; f < targets.size(); ++f) {
+    out.frames[f].w_id = out.w_id;
+    fit_expression_from(setup, markers[f], o, out.frames[f]);
+    sq += out.frames[f].marker_rms * out.frames[f].marker_rms;
+  }
+  out.marker_rms = std::sqrt(sq / double(targets.size()));
+  return out;
 }
 
 }  // namespace furrow

@@ -53,6 +53,30 @@ struct FitResult {
 // `target` is stacked xyz with the model's vertex count.
 FitResult fit_bilinear(const BilinearModel& model, const Eigen::VectorXd& target, const FitOptions& options = {});
 
+// The expression and alignment of one frame with the identity given (Eq. 13
+// alone), alternating alignment and expression until the fit stops
+// improving.
+FitResult fit_bilinear_expression(const BilinearModel& model, const Eigen::VectorXd& target, const Eigen::VectorXd& w_id,
+                                  const FitOptions& options = {});
+
+// One identity for all frames of one individual, one expression and
+// alignment per frame: the paper's way (section 4: "one identity vector for
+// each individual and one expression vector for each video frame"). Starts
+// from the mean of the frames' own fits, then alternates the frames'
+// expressions (fit_bilinear_expression) with one identity solve over every
+// frame's markers at once (Eq. 12 with each frame's expression, one prior
+// for the subject) until the summed error stops improving.
+struct SubjectFit {
+  Eigen::VectorXd w_id;
+  std::vector<FitResult> frames;      // per frame: w_id (the subject's), w_exp, alignment, marker_rms
+  std::vector<Eigen::VectorXd> frame_identities;  // each frame's own identity (fit_bilinear), for comparison
+  double marker_rms = 0;              // over all frames' markers
+  double frame_identity_marker_rms = 0;  // the same with each frame's own identity
+  int iterations = 0;
+};
+SubjectFit fit_bilinear_subject(const BilinearModel& model, const std::vector<Eigen::VectorXd>& targets,
+                                const FitOptions& options = {});
+
 // RMS per-vertex distance between two stacked-xyz position vectors.
 double rms_distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
 

@@ -35,19 +35,36 @@ struct NonRigidIcpOptions {
   double marker_weight = 10;       // β: markers as heavily weighted constraints
   double max_normal_angle = 60;    // degrees; larger disagreement rejects a match
   double max_distance = 0.1;       // fraction of the target's size beyond which a match is rejected
+  // A match on the target's border is accepted when the vertex is at most
+  // this many of the target's mean edge lengths from it: a source whose
+  // border meets the target's lands on it, one reaching further floats.
+  double border_tolerance = 0.5;
   double translation_weight = 1;   // γ: the translation part's weight in the stiffness term
+  // The linear solver: CHOLMOD's supernodal Cholesky (default), or Eigen's
+  // simplicial LDLᵀ (make bench compares them).
+  bool supernodal = true;
   // Called after every iteration with (stage, iteration, surface RMS in target units).
   std::function<void(int, int, double)> progress;
 };
 
+// Distances in target units. The surface figures cover every source vertex,
+// rejected ones too: a source that reaches past the target's border has
+// vertices floating off the target, and a registration that hides them
+// misleads whatever uses its result.
 struct RegistrationReport {
-  double marker_rms = 0;      // registered source markers to target markers (target units)
-  double surface_rms = 0;     // accepted source vertices to their closest target points
-  double surface_max = 0;
-  double accepted = 0;        // share of source vertices with an accepted match at the end
-  double scale = 1;           // of the initial similarity (target units per source unit)
+  double marker_rms = 0;         // registered source markers to target markers
+  double surface_rms = 0;        // every source vertex to its closest target point
+  double surface_max = 0;        // the largest of those distances
+  double accepted_rms = 0;       // the same over accepted vertices only (what NICP fits)
+  double rejected_fraction = 0;  // share of source vertices with no accepted match at the end
+  double beyond_border_fraction = 0;  // of which: beyond the target's border
+  double scale = 1;              // of the initial similarity (target units per source unit)
   int iterations = 0;
 };
+
+// Above this rejected fraction a registration deserves a warning: the
+// source covers much more than the target (or the markers are off).
+constexpr double kLargeRejectedFraction = 0.1;
 
 struct Registration {
   Eigen::MatrixX3d positions;  // source vertices, registered (target units)

@@ -12,13 +12,14 @@
 #include "nodes/mesh_io/mesh_arrays.h"
 #include "nodes/registration/marker_params.h"
 #include "nodes/registration/nonrigid_icp.h"
+#include "nodes/registration/registration_metrics.h"
 
 namespace furrow {
 
 class RegisterNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("mesh.register", "1",
+    return NodeSpec("mesh.register", "2",
                     "Non-rigid registration (optimal-step NICP, Amberg et al.) of the source onto the target surface: "
                     "the source's topology and UVs on the target's shape. Markers: source_markers/target_markers, or "
                     "the landmarks of source_model/target_model (same convention, e.g. iBUG 68). Units are normalised "
@@ -28,8 +29,12 @@ class RegisterNode final : public Node {
         .input("source_model", "face_model", "landmarks of the source (when source_markers is empty)", true)
         .input("target_model", "face_model", "landmarks of the target (when target_markers is empty)", true)
         .output("registered", "mesh", "the source's topology on the target's surface")
-        .output("metrics", "metrics", "registration_marker_rms, registration_surface_rms, registration_surface_max, "
-                                      "registration_accepted, registration_scale")
+        .output("metrics", "metrics",
+                "registration_marker_rms; registration_surface_rms and registration_surface_max (every source "
+                "vertex to its closest target point, floating ones included); registration_rejected_fraction "
+                "(vertices with no accepted match: beyond the target's border, too far, or normals disagreeing; a "
+                "warning above 10%); registration_accepted_rms (the surface RMS over accepted vertices only: what NICP "
+                "fits); registration_scale (the marker similarity's)")
         .param_floats("source_markers", {}, "source vertex indices of the markers")
         .param_floats("target_markers", {}, "target vertex indices, one per source marker")
         .param_floats("stiffness", {100, 50, 20, 10, 5, 2, 1, 0.5}, "stiffness schedule, stiff to flexible")
@@ -59,11 +64,9 @@ class RegisterNode final : public Node {
     auto out = std::make_shared<Mesh>();
     out->mesh = mesh_from_arrays(triangles_of(source->mesh), r.positions, corner_uvs_of(source->mesh));
     auto m = std::make_shared<Metrics>();
-    m->set("registration_marker_rms", r.report.marker_rms);
-    m->set("registration_surface_rms", r.report.surface_rms);
-    m->set("registration_surface_max", r.report.surface_max);
-    m->set("registration_accepted", r.report.accepted);
+    set_registration_metrics(*m, r.report);
     m->set("registration_scale", r.report.scale);
+    if (r.report.rejected_fraction > kLargeRejectedFraction) ctx.log().warn(rejected_warning(r.report));
     ctx.out("registered", std::move(out));
     ctx.out("metrics", std::move(m));
   }

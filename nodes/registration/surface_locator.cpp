@@ -52,7 +52,9 @@ struct SurfaceLocator::Impl {
   Eigen::MatrixX3d V;
   Tree tree;
   std::vector<std::vector<int>> incident;
-  std::vector<uint8_t> border;
+  std::vector<uint8_t> border;        // per vertex: on a border edge
+  std::vector<uint8_t> border_edges;  // per triangle: bit k for edge (corner k, corner k+1) on the border
+  SurfacePoint search(const Eigen::Vector3d& p, const Eigen::Vector3d* normal, double min_cos) const;
 };
 
 SurfaceLocator::SurfaceLocator(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V) : impl_(std::make_unique<Impl>(F, V)) {
@@ -61,6 +63,7 @@ SurfaceLocator::SurfaceLocator(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d
   m.tree.index->buildIndex();
   m.incident.resize(size_t(V.rows()));
   m.border.assign(size_t(V.rows()), 0);
+  m.border_edges.assign(size_t(F.rows()), 0);
   std::map<std::pair<int, int>, int> edges;
   for (Eigen::Index t = 0; t < F.rows(); ++t)
     for (int k = 0; k < 3; ++k) {
@@ -73,49 +76,55 @@ SurfaceLocator::SurfaceLocator(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d
     }
   for (auto& [e, n] : edges)
     if (n == 1) m.border[size_t(e.first)] = m.border[size_t(e.second)] = 1;
+  for (Eigen::Index t = 0; t < F.rows(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      int a = F(t, k), b = F(t, (k + 1) % 3);
+      if (a > b) std::swap(a, b);
+      if (edges[{a, b}] == 1) m.border_edges[size_t(t)] |= uint8_t(1u << k);
+    }
 }
 
 SurfaceLocator::~SurfaceLocator() = default;
 
-SurfacePoint SurfaceLocator::closest(const Eigen::Vector3d& p) const {
-  const Impl& m = *impl_;
+SurfacePoint SurfaceLocator::closest(const Eigen::Vector3d& p) const { return impl_->search(p, nullptr, 0); }
+
+SurfacePoint SurfaceLocator::closest_compatible(const Eigen::Vector3d& p, const Eigen::Vector3d& normal, double min_cos) const {
+  return impl_->search(p, &normal, min_cos);
+}
+
+SurfacePoint SurfaceLocator::Impl::search(const Eigen::Vector3d& p, const Eigen::Vector3d* want_normal, double min_cos) const {
   constexpr size_t k = 6;
   std::array<Eigen::Index, k> idx;
   std::array<double, k> d2;
-  const size_t found = m.tree.index->knnSearch(p.data(), k, idx.data(), d2.data());
+  const size_t found = tree.index->knnSearch(p.data(), k, idx.data(), d2.data());
   SurfacePoint best;
-  best.point = m.V.row(idx[0]).transpose();
-  best.near_border = m.border[size_t(idx[0])] != 0;
+  if (!want_normal) best.point = V.row(idx[0]).transpose();
   double best_d = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < found; ++i)
-    for (int t : m.incident[size_t(idx[i])]) {
-      const Eigen::Vector3d a = m.V.row(m.F(t, 0)), b = m.V.row(m.F(t, 1)), c = m.V.row(m.F(t, 2));
+    for (int t : incident[size_t(idx[i])]) {
+      const Eigen::Vector3d a = V.row(F(t, 0)), b = V.row(F(t, 1)), c = V.row(F(t, 2));
+      const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
+      if (want_normal && !(n.dot(*want_normal) >= min_cos)) continue;
       const Eigen::Vector3d q = closest_point_on_triangle(p, a, b, c);
       const double d = (q - p).squaredNorm();
-      if (d < best_d) {
-        best_d = d, best.point = q, best.triangle = t;
-        best.normal = (b - a).cross(c - a).normalized();
-        best.barycentric = barycentric_of(q, a, b, c);
-      }
+      if (d < best_d) best_d = d, best.point = q, best.triangle = t, best.normal = n, best.barycentric = barycentric_of(q, a, b, c);
     }
+  if (best.found()) {
+    // On a border edge: the weight of the corner opposite it is zero. On a
+    // border vertex: its weight is one.
+    constexpr double tol = 1e-9;
+    for (int e = 0; e < 3; ++e) {
+      const bool on_edge = best.barycentric[(e + 2) % 3] <= tol, at_corner = best.barycentric[e] >= 1 - tol;
+      if ((on_edge && (border_edges[size_t(best.triangle)] >> e & 1u)) || (at_corner && border[size_t(F(best.triangle, e))]))
+        best.beyond_border = true;
+    }
+  }
   return best;
 }
 
 Eigen::Vector3d point_on(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& shape, const SurfacePoint& s) {
   return s.barycentric[0] * shape.row(F(s.triangle, 0)).transpose() + s.barycentric[1] * shape.row(F(s.triangle, 1)).transpose() +
          s.barycentric[2] * shape.row(F(s.triangle, 2)).transpose();
-}
-
-Eigen::MatrixX3d carry_surface_points(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& points,
-                                      const Eigen::MatrixX3d& other) {
-  if (other.rows() != V.rows())
-    throw std::invalid_argument(fmt::format("carry surface points: the other shape has {} vertices, the mesh {}", other.rows(), V.rows()));
-  const SurfaceLocator where(F, V);
-  Eigen::MatrixX3d out(points.rows(), 3);
-  for (Eigen::Index i = 0; i < points.rows(); ++i) {
-    out.row(i) = point_on(F, other, where.closest(points.row(i).transpose())).transpose();
-  }
-  return out;
 }
 
 }  // namespace furrow

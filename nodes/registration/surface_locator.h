@@ -15,7 +15,11 @@ struct SurfacePoint {
   Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();  // weights of the triangle's corners
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();      // the triangle's unit normal
-  bool near_border = false;                               // the nearest vertex is on the mesh's border
+  // The closest point lies on the mesh's border (a border edge or vertex):
+  // the query is beyond the surface's edge, its match only the edge's
+  // nearest point (or it sits exactly on the edge).
+  bool beyond_border = false;
+  bool found() const { return triangle >= 0; }
 };
 
 class SurfaceLocator {
@@ -23,6 +27,10 @@ class SurfaceLocator {
   SurfaceLocator(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V);
   ~SurfaceLocator();
   SurfacePoint closest(const Eigen::Vector3d& p) const;
+  // The closest point among triangles whose unit normal n_t has
+  // n_t · normal ≥ min_cos (Sumner's "closest valid point"); found() is
+  // false when none of the nearby triangles qualifies.
+  SurfacePoint closest_compatible(const Eigen::Vector3d& p, const Eigen::Vector3d& normal, double min_cos) const;
 
  private:
   struct Impl;
@@ -35,10 +43,5 @@ Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen:
 
 // The surface point `s` (found on one shape of mesh F) on another shape of F.
 Eigen::Vector3d point_on(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& shape, const SurfacePoint& s);
-
-// Where `points` sit on shape V of mesh F, the same surface points on
-// another shape `other` of the same mesh.
-Eigen::MatrixX3d carry_surface_points(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& points,
-                                      const Eigen::MatrixX3d& other);
 
 }  // namespace furrow

@@ -27,12 +27,15 @@
 
 namespace furrow {
 
+// The defaults are mesh.subdivide's and the graphs': 0.02 mm of wrinkle
+// displacement in cm-unit faces, two levels, the "max" rule.
 struct AdaptiveLoopOptions {
-  double epsilon = 0.01;      // wrinkle displacement threshold (model units)
-  // "all": a triangle is refined where |d| > ε at all three vertices (the
-  // paper's rule); "max": where it is at any of them.
-  std::string rule = "all";
-  int levels = 1;             // refinement levels (each at most halves edges)
+  double epsilon = 0.002;     // wrinkle displacement threshold (model units)
+  // "max": a triangle is refined where |d| > ε at any of its vertices (the
+  // paper's formula, max(d_1, d_2, d_3) > ε); "all": at all three (the
+  // paper's wording, "all the three ... larger than a threshold").
+  std::string rule = "max";
+  int levels = 2;             // refinement levels (each at most halves edges)
 };
 
 struct SubdivisionPlan {

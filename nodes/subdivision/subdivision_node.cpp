@@ -46,9 +46,10 @@ std::shared_ptr<Mesh> refined(const Mesh& in, const SubdivisionPlan& plan, const
 class SubdivideNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("mesh.subdivide", "2",
+    const AdaptiveLoopOptions defaults;
+    return NodeSpec("mesh.subdivide", "3",
                     "Adaptive Loop subdivision (paper 6.3, Fig. 7): triangles whose wrinkle displacement (a scalar "
-                    "property) exceeds epsilon at all three vertices (rule all, the paper's) or at any (rule max) are "
+                    "property) exceeds epsilon at any vertex (rule max, the paper's formula) or at all three (rule all, its wording) are "
                     "split, level by level, with red-green closure so the mesh stays conforming. The decision is the "
                     "union over all frames (of decide_by, else of the inputs), so the mesh and every frame get the "
                     "same topology. Positions follow Loop's rules where refined (nothing moves elsewhere); "
@@ -61,9 +62,10 @@ class SubdivideNode final : public Node {
         .output("frames", "seq<mesh>", "every frame refined with the same topology (the mesh alone when no frames are given)")
         .output("metrics", "metrics", "input_faces, subdivided_faces, refined_faces, flagged_faces, vertices")
         .param_string("property", "displacement", "the per-vertex scalar deciding the refinement")
-        .param_float("epsilon", 0.01, "threshold on |property| (model units)", 0, 1e9)
-        .param_string("rule", "all", "all: every vertex of the triangle above epsilon (the paper); max: any")
-        .param_int("levels", 1, "refinement levels", 0, 8);
+        .param_float("epsilon", defaults.epsilon, "threshold on |property| (model units; cm for Furrow's faces)", 0, 1e9)
+        .param_choice("rule", defaults.rule, {"max", "all"},
+                      "max: any vertex of the triangle above epsilon (the paper's formula); all: every vertex (its wording)")
+        .param_int("levels", defaults.levels, "refinement levels", 0, 8);
   }
   void compute(ComputeContext& ctx) const override {
     std::shared_ptr<const Mesh> single;

@@ -2,7 +2,8 @@
 // system per target mesh: rows are the entries of each triangle's transform
 // T_j = W_j · V_j⁻¹ (W_j the unknown frame, V_j the rest frame), columns the
 // free vertices and the fourth vertices; pinned vertices move to the
-// right-hand side. AᵀA is factorized once (SimplicialLDLT).
+// right-hand side; a weighted triangle's rows are scaled by √weight. AᵀA is
+// factorized once (SimplicialLDLT).
 #include "nodes/transfer/deformation_transfer.h"
 
 #include <fmt/format.h>
@@ -84,14 +85,44 @@ struct DeformationTransfer::Impl {
   std::vector<int> pinned_slot;             // per vertex: its row in pinned_positions, or -1
   Eigen::SparseMatrix<double> A;            // 3F × unknowns (free vertices, then fourth vertices)
   Eigen::SparseMatrix<double> A_pinned;     // 3F × pinned count
+  Eigen::VectorXd row_scale;                // per triangle: √weight, applied to its rows
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
 };
 
-DeformationTransfer::DeformationTransfer(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest, std::vector<int> pinned)
+Eigen::SparseMatrix<double> transform_operator(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest) {
+  check_mesh(F, rest.rows(), "deformation transfer");
+  const Eigen::Index nv = rest.rows(), nf = F.rows();
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(size_t(nf) * 12);
+  for (Eigen::Index j = 0; j < nf; ++j) {
+    const Eigen::Matrix3d v_inv =
+        inverse_frame(triangle_frame(row3(rest, F(j, 0)), row3(rest, F(j, 1)), row3(rest, F(j, 2))), int(j), "deformation transfer");
+    // Row (j, c) of T_j's coordinate r: Σ_k W(r,k)·V⁻¹(k,c) with W's columns
+    // x_b − x_a, x_c − x_a, x_4 − x_a: coefficients V⁻¹(0,c), V⁻¹(1,c),
+    // V⁻¹(2,c) and minus their sum on x_a.
+    for (int c = 0; c < 3; ++c) {
+      const Eigen::Index row = 3 * j + c;
+      t.emplace_back(row, F(j, 0), -(v_inv(0, c) + v_inv(1, c) + v_inv(2, c)));
+      t.emplace_back(row, F(j, 1), v_inv(0, c));
+      t.emplace_back(row, F(j, 2), v_inv(1, c));
+      t.emplace_back(row, nv + j, v_inv(2, c));
+    }
+  }
+  Eigen::SparseMatrix<double> g(3 * nf, nv + nf);
+  g.setFromTriplets(t.begin(), t.end());
+  return g;
+}
+
+DeformationTransfer::DeformationTransfer(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest, std::vector<int> pinned,
+                                         const Eigen::VectorXd& weights)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.nv = int(rest.rows()), m.nf = int(F.rows());
   check_mesh(F, rest.rows(), "deformation transfer");
+  if (weights.size() != 0 && weights.size() != m.nf)
+    throw std::invalid_argument(fmt::format("deformation transfer: {} weights for {} triangles", weights.size(), m.nf));
+  for (Eigen::Index j = 0; j < weights.size(); ++j)
+    if (!(weights[j] > 0)) throw std::invalid_argument(fmt::format("deformation transfer: triangle {} has weight {}", j, weights[j]));
   if (pinned.empty()) pinned = {0};
   m.column.assign(size_t(m.nv), 0);
   m.pinned_slot.assign(size_t(m.nv), -1);
@@ -106,25 +137,19 @@ DeformationTransfer::DeformationTransfer(const Eigen::MatrixX3i& F, const Eigen:
   for (int v = 0; v < m.nv; ++v) m.column[size_t(v)] = m.pinned_slot[size_t(v)] >= 0 ? -1 : free++;
   const int unknowns = free + m.nf;
 
+  // Split the transform operator's vertex columns into free unknowns and
+  // pinned ones; a triangle's rows are scaled by √weight.
+  const Eigen::SparseMatrix<double> g = transform_operator(F, rest);
   std::vector<Eigen::Triplet<double>> a, ap;
-  a.reserve(size_t(m.nf) * 12);
-  for (int j = 0; j < m.nf; ++j) {
-    const Eigen::Matrix3d v_inv =
-        inverse_frame(triangle_frame(row3(rest, F(j, 0)), row3(rest, F(j, 1)), row3(rest, F(j, 2))), j, "deformation transfer");
-    // Row (j, c) of T_j's coordinate r: Σ_k W(r,k)·V⁻¹(k,c) with W's columns
-    // x_b − x_a, x_c − x_a, x_4 − x_a: coefficients V⁻¹(0,c), V⁻¹(1,c),
-    // V⁻¹(2,c) and minus their sum on x_a.
-    for (int c = 0; c < 3; ++c) {
-      const int row = 3 * j + c;
-      const double coef[4] = {-(v_inv(0, c) + v_inv(1, c) + v_inv(2, c)), v_inv(0, c), v_inv(1, c), v_inv(2, c)};
-      for (int k = 0; k < 3; ++k) {
-        const int v = F(j, k);
-        if (m.column[size_t(v)] >= 0) a.emplace_back(row, m.column[size_t(v)], coef[k]);
-        else ap.emplace_back(row, m.pinned_slot[size_t(v)], coef[k]);
-      }
-      a.emplace_back(row, free + j, coef[3]);
+  a.reserve(size_t(g.nonZeros()));
+  for (int col = 0; col < g.outerSize(); ++col)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(g, col); it; ++it) {
+      const double w = weights.size() ? std::sqrt(weights[it.row() / 3]) : 1.0;
+      if (col >= m.nv) a.emplace_back(it.row(), free + (col - m.nv), w * it.value());
+      else if (m.column[size_t(col)] >= 0) a.emplace_back(it.row(), m.column[size_t(col)], w * it.value());
+      else ap.emplace_back(it.row(), m.pinned_slot[size_t(col)], w * it.value());
     }
-  }
+  m.row_scale = weights.size() ? Eigen::VectorXd(weights.cwiseSqrt()) : Eigen::VectorXd::Ones(m.nf);
   m.A.resize(3 * m.nf, unknowns);
   m.A.setFromTriplets(a.begin(), a.end());
   m.A_pinned.resize(3 * m.nf, Eigen::Index(m.pinned.size()));
@@ -162,7 +187,7 @@ Eigen::MatrixX3d DeformationTransfer::solve(const TriangleTransforms& transforms
       throw std::invalid_argument(fmt::format("deformation transfer: triangle {} corresponds to transform {}, there are {}", j, src,
                                               transforms.size()));
     const Eigen::Matrix3d& q = transforms[size_t(src)];
-    for (int c = 0; c < 3; ++c) B.row(3 * j + c) = q.col(c).transpose();
+    for (int c = 0; c < 3; ++c) B.row(3 * j + c) = m.row_scale[j] * q.col(c).transpose();
   }
   const Eigen::MatrixXd rhs = m.A.transpose() * (B - m.A_pinned * pinned_positions);
   const Eigen::MatrixXd x = m.solver.solve(rhs);

@@ -54,12 +54,23 @@ struct DegenerateTriangle : std::invalid_argument {
   int triangle;
 };
 
+// The linear map from a mesh's unknowns (its vertices, then one fourth
+// vertex per triangle, one coordinate at a time) to its triangles'
+// transforms relative to `rest`: row 3j + c gives column c of triangle j's
+// transform, for the coordinate the unknowns hold. 3F × (V + F). Throws as
+// deformation_gradients() does for a degenerate rest triangle.
+Eigen::SparseMatrix<double> transform_operator(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest);
+
 class DeformationTransfer {
  public:
   // Factorizes for the target mesh (F, rest). `pinned`: vertices whose
-  // positions each solve gives (at least one; empty means {0}). Throws
-  // DegenerateTriangle, or std::invalid_argument for an index out of range.
-  DeformationTransfer(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest, std::vector<int> pinned = {});
+  // positions each solve gives (at least one; empty means {0}).
+  // `weights`: per triangle, how much its mismatch counts (empty: 1 each;
+  // Sumner's many-to-many correspondence weighs a triangle by the number of
+  // pairs it is in). Throws DegenerateTriangle, or std::invalid_argument for
+  // an index out of range or a weight that is not positive.
+  DeformationTransfer(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest, std::vector<int> pinned = {},
+                      const Eigen::VectorXd& weights = {});
   ~DeformationTransfer();
   DeformationTransfer(DeformationTransfer&&) noexcept;
   DeformationTransfer& operator=(DeformationTransfer&&) noexcept;

@@ -4,17 +4,27 @@
 
 #include <nanoflann.hpp>
 
+#include "nodes/registration/surface_locator.h"
+
 namespace furrow {
 
 namespace {
 
-// DT fixes shapes up to a translation: move the result so its mean
-// displacement from the reference neutral is the registration's.
+// Deformation transfer fixes shapes up to a translation: move the result so
+// its mean displacement from the reference neutral is the registered
+// pair's. S̃_n and S̃_e are one set of points carried along with the
+// target, so that displacement is the expression's own.
 Eigen::MatrixX3d place(const Eigen::MatrixX3d& solved, const Eigen::MatrixX3d& rest, const Eigen::MatrixX3d& registered_neutral,
                        const Eigen::MatrixX3d& registered_expression) {
   const Eigen::RowVector3d want = (registered_expression - registered_neutral).colwise().mean();
   const Eigen::RowVector3d have = (solved - rest).colwise().mean();
   return solved.rowwise() + (want - have);
+}
+
+Eigen::MatrixX3d pins_of(const DeformationTransfer& dt, const MeshArrays& S) {
+  Eigen::MatrixX3d pins(Eigen::Index(dt.pinned().size()), 3);
+  for (size_t k = 0; k < dt.pinned().size(); ++k) pins.row(Eigen::Index(k)) = S.V.row(dt.pinned()[k]);
+  return pins;
 }
 
 Eigen::MatrixX3d centroids(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V) {
@@ -28,25 +38,48 @@ Eigen::Vector3d normal_of(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V, 
   return (b - a).cross(c - a).normalized();
 }
 
+
 }  // namespace
 
-Eigen::MatrixX3d extended_transfer(const DeformationTransfer& reference, const MeshArrays& S, const Eigen::MatrixX3d& Sn,
-                                   const Eigen::MatrixX3d& Se) {
+Eigen::MatrixX3d registered_expression(const MeshArrays& Tn, const Eigen::MatrixX3d& Te, const Eigen::MatrixX3d& Sn) {
+  if (Te.rows() != Tn.V.rows())
+    throw std::invalid_argument(fmt::format("registered expression: the target expression has {} vertices, its neutral {}", Te.rows(),
+                                            Tn.V.rows()));
+  const SurfaceLocator where(Tn.F, Tn.V);
+  int degenerate = 0;
+  const TriangleTransforms motion = deformation_gradients(Tn.F, Tn.V, Te, &degenerate);
+  Eigen::MatrixX3d out(Sn.rows(), 3);
+  for (Eigen::Index i = 0; i < Sn.rows(); ++i) {
+    const Eigen::Vector3d p = Sn.row(i).transpose();
+    const SurfacePoint s = where.closest(p);
+    // x ↦ Q (x − a_n) + a_e: on the triangle's plane the barycentric map,
+    // off it the offset moves with the triangle's frame (degenerate T_n
+    // triangles got the identity: the offset is kept as it is).
+    const Eigen::Vector3d on_neutral = s.point, on_expression = point_on(Tn.F, Te, s);
+    out.row(i) = (on_expression + motion[size_t(s.triangle)] * (p - on_neutral)).transpose();
+  }
+  return out;
+}
+
+TransferredExpression extended_transfer(const DeformationTransfer& reference, const MeshArrays& S, const Eigen::MatrixX3d& Sn,
+                                        const Eigen::MatrixX3d& Se) {
   if (Sn.rows() != S.V.rows() || Se.rows() != S.V.rows())
     throw std::invalid_argument(fmt::format("extended transfer: the registered shapes have {} and {} vertices, the reference {}",
                                             Sn.rows(), Se.rows(), S.V.rows()));
-  const TriangleTransforms q = deformation_gradients(S.F, Sn, Se);
-  Eigen::MatrixX3d pins(Eigen::Index(reference.pinned().size()), 3);
-  for (size_t k = 0; k < reference.pinned().size(); ++k) pins.row(Eigen::Index(k)) = S.V.row(reference.pinned()[k]);
-  return place(reference.solve(q, pins), S.V, Sn, Se);
+  TransferredExpression out;
+  // A triangle NICP collapsed in S̃_n has no transform: the identity, counted.
+  const TriangleTransforms q = deformation_gradients(S.F, Sn, Se, &out.identity_triangles);
+  out.positions = place(reference.solve(q, pins_of(reference, S)), S.V, Sn, Se);
+  return out;
 }
 
-std::vector<int> triangle_correspondence(const Eigen::MatrixX3i& F_ref, const Eigen::MatrixX3d& Sn, const MeshArrays& T) {
+TrianglePairs nearest_centroid_correspondence(const Eigen::MatrixX3i& F_ref, const Eigen::MatrixX3d& Sn, const MeshArrays& T) {
   const Eigen::MatrixX3d target_c = centroids(T.F, T.V), ref_c = centroids(F_ref, Sn);
   using Tree = nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixX3d, 3, nanoflann::metric_L2_Simple>;
   Tree tree(3, std::cref(target_c), 16);
   tree.index->buildIndex();
-  std::vector<int> out(size_t(F_ref.rows()));
+  TrianglePairs out;
+  out.reserve(size_t(F_ref.rows()));
   constexpr size_t k = 8;
   for (Eigen::Index t = 0; t < F_ref.rows(); ++t) {
     std::array<Eigen::Index, k> idx;
@@ -54,23 +87,48 @@ std::vector<int> triangle_correspondence(const Eigen::MatrixX3i& F_ref, const Ei
     const Eigen::Vector3d p = ref_c.row(t).transpose();
     const size_t found = tree.index->knnSearch(p.data(), k, idx.data(), d2.data());
     const Eigen::Vector3d n = normal_of(F_ref, Sn, t);
-    out[size_t(t)] = int(idx[0]);  // nearest, unless a nearby one has a compatible normal
+    int pick = int(idx[0]);  // nearest, unless a nearby one has a compatible normal
     for (size_t i = 0; i < found; ++i)
       if (normal_of(T.F, T.V, idx[i]).dot(n) > 0) {
-        out[size_t(t)] = int(idx[i]);
+        pick = int(idx[i]);
         break;
       }
+    out.emplace_back(int(t), pick);
   }
   return out;
 }
 
-Eigen::MatrixX3d original_transfer(const DeformationTransfer& reference, const MeshArrays& S, const MeshArrays& Tn,
-                                   const Eigen::MatrixX3d& Te, const std::vector<int>& correspondence, const Eigen::MatrixX3d& Sn,
-                                   const Eigen::MatrixX3d& Se) {
+Eigen::VectorXd correspondence_weights(const TrianglePairs& pairs, int reference_triangles) {
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(reference_triangles);
+  for (const auto& [r, t] : pairs) {
+    if (r < 0 || r >= reference_triangles)
+      throw std::invalid_argument(fmt::format("correspondence: reference triangle {} is out of range (0..{})", r, reference_triangles - 1));
+    w[r] += 1;
+  }
+  for (Eigen::Index j = 0; j < w.size(); ++j)
+    if (w[j] == 0) w[j] = 1;
+  return w;
+}
+
+TransferredExpression correspondence_transfer(const DeformationTransfer& reference, const MeshArrays& S, const MeshArrays& Tn,
+                                              const Eigen::MatrixX3d& Te, const TrianglePairs& pairs, const Eigen::MatrixX3d& Sn,
+                                              const Eigen::MatrixX3d& Se) {
+  if (reference.triangles() != S.F.rows())
+    throw std::invalid_argument("correspondence transfer: the solver is for another mesh than the reference");
   const TriangleTransforms q = deformation_gradients(Tn.F, Tn.V, Te);
-  Eigen::MatrixX3d pins(Eigen::Index(reference.pinned().size()), 3);
-  for (size_t k = 0; k < reference.pinned().size(); ++k) pins.row(Eigen::Index(k)) = S.V.row(reference.pinned()[k]);
-  return place(reference.solve(q, pins, correspondence), S.V, Sn, Se);
+  TriangleTransforms want(size_t(S.F.rows()), Eigen::Matrix3d::Zero());
+  std::vector<int> count(size_t(S.F.rows()), 0);
+  for (const auto& [r, t] : pairs) {
+    if (r < 0 || r >= S.F.rows() || t < 0 || t >= Tn.F.rows())
+      throw std::invalid_argument(fmt::format("correspondence transfer: pair ({}, {}) is out of range", r, t));
+    want[size_t(r)] += q[size_t(t)], ++count[size_t(r)];
+  }
+  TransferredExpression out;
+  for (size_t j = 0; j < want.size(); ++j)
+    if (count[j]) want[j] /= count[j];
+    else want[j].setIdentity(), ++out.identity_triangles;
+  out.positions = place(reference.solve(want, pins_of(reference, S)), S.V, Sn, Se);
+  return out;
 }
 
 }  // namespace furrow

@@ -1,20 +1,26 @@
 #pragma once
 // Giving the reference face a target's expression (the paper's section 6.1,
-// Fig. 5), two ways:
+// Fig. 5), three ways:
 //
-// - extended (the paper's Eq. 11): register the reference neutral S_n onto
-//   the target's neutral T_n and expression T_e (S̃_n, S̃_e: the reference's
-//   topology, the target's shapes), take the per-triangle transforms
-//   S̃_n → S̃_e and apply them one to one to S_n's own triangles;
-// - original (Sumner & Popović): transforms T_n → T_e on the target's
-//   triangles, given to each reference triangle through a triangle
-//   correspondence (the target triangle nearest to it once S_n is
-//   registered onto T_n, with compatible normals).
+// - extended (the paper's Eq. 11): the reference neutral S_n registered
+//   onto the target's neutral T_n (S̃_n) and carried onto its expression
+//   T_e (S̃_e, registered_expression() below: the same points, so the pair
+//   differs by the expression alone); the per-triangle transforms
+//   S̃_n → S̃_e applied one to one to S_n's own triangles;
+// - original (Sumner & Popović 2004): the transforms T_n → T_e of the
+//   target's triangles, given to the reference's through Sumner's own
+//   triangle correspondence (sumner_correspondence.h: many-to-many, both
+//   ways, thresholded);
+// - nearest_centroid: the same transforms through a cheaper
+//   correspondence, each reference triangle the one target triangle whose
+//   centroid is nearest once S_n is registered onto T_n (normals within
+//   90°). Not Sumner's; kept as a baseline.
 //
-// Both solve on the reference's rest mesh with one factorization (build a
-// DeformationTransfer for S_n once and pass it to every expression).
-// Translation, free in deformation transfer, is set so the mean
-// displacement equals the registration's. Plain Eigen; no engine dependency.
+// All solve on the reference's rest mesh (a DeformationTransfer for S_n,
+// built once per correspondence). Deformation transfer fixes the shape up
+// to a translation; it is set so the mean displacement equals the
+// registered pair's S̃_e − S̃_n (zero when T_e = T_n). Plain Eigen; no
+// engine dependency.
 #include <Eigen/Dense>
 #include <utility>
 #include <vector>
@@ -29,26 +35,47 @@ struct MeshArrays {
   Eigen::MatrixX3d V;
 };
 
-// The reference's neutral registered onto a target shape (S̃), with its report.
-struct RegisteredShape {
-  Eigen::MatrixX3d positions;
-  RegistrationReport report;
+// S̃_e from S̃_n: every registered vertex moves with the affine map T_n → T_e
+// (Sumner's frame, normal included) of the target triangle closest to it on
+// T_n. A vertex on T_n's surface lands on the same surface point of T_e; one
+// floating off T_n (NICP leaves vertices beyond the target's border to the
+// stiffness term) keeps its offset, turned and stretched with that
+// triangle. So S̃_n → S̃_e holds the expression and nothing else: with
+// T_e = T_n it is the identity.
+Eigen::MatrixX3d registered_expression(const MeshArrays& target_neutral, const Eigen::MatrixX3d& target_expression,
+                                       const Eigen::MatrixX3d& registered_neutral);
+
+struct TransferredExpression {
+  Eigen::MatrixX3d positions;  // S_e: the reference's topology and identity, the target's expression
+  // Reference triangles given the identity transform: degenerate in S̃_n
+  // (extended), or named by no correspondence pair (original).
+  int identity_triangles = 0;
 };
 
 // S_e by the extended scheme from S̃_n and S̃_e (the reference's topology).
-Eigen::MatrixX3d extended_transfer(const DeformationTransfer& reference, const MeshArrays& reference_neutral,
-                                   const Eigen::MatrixX3d& registered_neutral, const Eigen::MatrixX3d& registered_expression);
+TransferredExpression extended_transfer(const DeformationTransfer& reference, const MeshArrays& reference_neutral,
+                                        const Eigen::MatrixX3d& registered_neutral, const Eigen::MatrixX3d& registered_expression);
 
-// Sumner's triangle correspondence: for every reference triangle, the target
-// triangle whose centroid is nearest to the registered reference triangle's
-// among those whose normal is within 90° of it.
-std::vector<int> triangle_correspondence(const Eigen::MatrixX3i& reference_F, const Eigen::MatrixX3d& registered_neutral,
-                                         const MeshArrays& target_neutral);
+// (reference triangle, target triangle) pairs: which target transforms each
+// reference triangle should take on.
+using TrianglePairs = std::vector<std::pair<int, int>>;
 
-// S_e by the original scheme: T_n → T_e transforms through `correspondence`.
-Eigen::MatrixX3d original_transfer(const DeformationTransfer& reference, const MeshArrays& reference_neutral,
-                                   const MeshArrays& target_neutral, const Eigen::MatrixX3d& target_expression,
-                                   const std::vector<int>& correspondence, const Eigen::MatrixX3d& registered_neutral,
-                                   const Eigen::MatrixX3d& registered_expression);
+// The nearest_centroid correspondence: one pair per reference triangle.
+TrianglePairs nearest_centroid_correspondence(const Eigen::MatrixX3i& reference_F, const Eigen::MatrixX3d& registered_neutral,
+                                              const MeshArrays& target_neutral);
+
+// Per reference triangle, how many pairs name it (the weight
+// DeformationTransfer needs; 1 for a triangle no pair names, which then
+// takes the identity).
+Eigen::VectorXd correspondence_weights(const TrianglePairs& pairs, int reference_triangles);
+
+// S_e through a correspondence: each reference triangle takes the mean of
+// its target triangles' T_n → T_e transforms (with weight = their count this
+// is Sumner's least squares over all pairs). `reference` must be built with
+// correspondence_weights(pairs).
+TransferredExpression correspondence_transfer(const DeformationTransfer& reference, const MeshArrays& reference_neutral,
+                                              const MeshArrays& target_neutral, const Eigen::MatrixX3d& target_expression,
+                                              const TrianglePairs& pairs, const Eigen::MatrixX3d& registered_neutral,
+                                              const Eigen::MatrixX3d& registered_expression);
 
 }  // namespace furrow

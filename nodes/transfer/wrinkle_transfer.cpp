@@ -37,7 +37,7 @@ WrinkleTransfer::WrinkleTransfer(const Eigen::MatrixX3i& tF, const Eigen::Matrix
   const double off_surface = 0.01 * (hi - lo).norm();
   for (Eigen::Index v = 0; v < rN.rows(); ++v) {
     const SurfacePoint s = on_target.closest(rN.row(v).transpose());
-    if (!s.near_border && (s.point - rN.row(v).transpose()).norm() < off_surface) m.reference_on_target.emplace_back(int(v), s);
+    if (!s.beyond_border && (s.point - rN.row(v).transpose()).norm() < off_surface) m.reference_on_target.emplace_back(int(v), s);
   }
   m.solver = std::make_unique<DeformationTransfer>(tF, tN);
 }
@@ -100,7 +100,7 @@ Eigen::MatrixX3d WrinkleTransfer::frame(const Eigen::MatrixX3d& target_e, const 
   // onto the border, and their transforms would be noise.
   for (size_t i = 0; i < wrinkles.size(); ++i)
     for (int k = 0; k < 3; ++k)
-      if (m.anchors[size_t(m.target_F(Eigen::Index(i), k))].near_border) {
+      if (m.anchors[size_t(m.target_F(Eigen::Index(i), k))].beyond_border) {
         wrinkles[i].setIdentity();
         break;
       }

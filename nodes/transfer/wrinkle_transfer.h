@@ -38,6 +38,10 @@ struct WrinkleComparison {
   double kept() const;      // least-squares slope of target on reference: 1 keeps the depth
 };
 
+// Eq. 15's temporal weight as the paper sets it ("we experimentally set the
+// weight λ = 0.2").
+constexpr double kPaperTemporalLambda = 0.2;
+
 class WrinkleTransfer {
  public:
   // `markers`: (target vertex, reference vertex) pairs for registering the
@@ -50,10 +54,10 @@ class WrinkleTransfer {
   // T'_{e+w} for one frame: the target's expression shape (T'_e), the
   // reference's coarse (Ŝ_e) and wrinkled (Ŝ_{e+w}) shapes. With `previous`
   // (the last frame's realised wrinkle transforms, empty for the first) and
-  // λ > 0, Eq. 15; λ = 0 is Eq. 14. `realised`, when given, receives this
+  // λ > 0, Eq. 15; λ = 0 is Eq. 14 (and so is an empty `previous`). `realised`, when given, receives this
   // frame's wrinkle transforms (result relative to T'_e) for the next call.
   Eigen::MatrixX3d frame(const Eigen::MatrixX3d& target_expression, const Eigen::MatrixX3d& reference_coarse,
-                         const Eigen::MatrixX3d& reference_wrinkled, const TriangleTransforms& previous = {}, double lambda = 0,
+                         const Eigen::MatrixX3d& reference_wrinkled, const TriangleTransforms& previous = {}, double lambda = kPaperTemporalLambda,
                          TriangleTransforms* realised = nullptr) const;
 
   // The target's wrinkle (a displacement per target vertex along its

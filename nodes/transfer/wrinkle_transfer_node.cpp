@@ -12,6 +12,7 @@
 #include "nodes/face_model/face_model_value.h"
 #include "nodes/mesh_io/mesh_arrays.h"
 #include "nodes/registration/marker_params.h"
+#include "nodes/registration/registration_metrics.h"
 #include "nodes/transfer/wrinkle_transfer.h"
 
 namespace furrow {
@@ -19,7 +20,7 @@ namespace furrow {
 class WrinkleTransferNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("transfer.wrinkles", "3",
+    return NodeSpec("transfer.wrinkles", "4",
                     "Transfers wrinkles from the reference to a target of another topology, for every frame: the "
                     "target's neutral T'_n is registered onto the reference neutral once; per frame its points are "
                     "placed on the reference's coarse and wrinkled shapes and the per-triangle wrinkle transforms, "
@@ -35,12 +36,14 @@ class WrinkleTransferNode final : public Node {
         .output("frames", "seq<mesh>",
                 "T'_{e+w} per frame, with the per-vertex 'wrinkle' displacement along T'_e's normals")
         .output("metrics", "metrics",
-                "registration_marker_rms, registration_surface_rms, temporal_jitter (mean RMS frame-to-frame change "
+                "registration_marker_rms, registration_surface_rms, registration_surface_max, "
+                "registration_rejected_fraction (the target's neutral onto the reference's), temporal_jitter (mean RMS frame-to-frame change "
                 "of the wrinkle displacement); at the reference's vertices that the target covers, the target's "
                 "wrinkle interpolated over its triangles against the reference's: wrinkle_rms (RMS difference), "
                 "reference_wrinkle_rms, wrinkle_kept (least-squares slope: 1 keeps the depth), "
                 "reference_vertices_compared; frames")
-        .param_float("lambda", 0.2, "Eq. 15's temporal weight (0: Eq. 14)", 0, 1e6)
+        .param_float("lambda", kPaperTemporalLambda,
+                     "Eq. 15's temporal weight (the paper's 0.2; 0: Eq. 14, for frames that are not an animation)", 0, 1e6)
         .param_floats("target_markers", {}, "target vertex indices (empty: the target model's landmarks)")
         .param_floats("reference_markers", {}, "reference vertex indices (empty: the reference model's landmarks)");
   }
@@ -59,6 +62,9 @@ class WrinkleTransferNode final : public Node {
     const Eigen::MatrixXd uv = corner_uvs_of(tn->mesh);
     ctx.progress().update(0, double(frames->size()) + 1, "registering the target onto the reference");
     const WrinkleTransfer wt(tF, positions_of(tn->mesh), triangles_of(rn->mesh), positions_of(rn->mesh), markers);
+    // A target reaching past the reference (neck, scalp) is expected to
+    // float there; the warning says how much.
+    if (wt.registration().rejected_fraction > kLargeRejectedFraction) ctx.log().warn(rejected_warning(wt.registration()));
     const double lambda = ctx.params().get_float("lambda");
     TriangleTransforms previous;
     Eigen::VectorXd last;
@@ -92,8 +98,7 @@ class WrinkleTransferNode final : public Node {
       ctx.progress().update(double(t) + 2, double(frames->size()) + 1, "frames");
     }
     auto m = std::make_shared<Metrics>();
-    m->set("registration_marker_rms", wt.registration().marker_rms);
-    m->set("registration_surface_rms", wt.registration().surface_rms);
+    set_registration_metrics(*m, wt.registration());
     m->set("temporal_jitter", frames->size() > 1 ? jitter / double(frames->size() - 1) : 0.0);
     m->set("wrinkle_rms", comparison.error_rms());
     m->set("reference_wrinkle_rms", comparison.reference_rms());

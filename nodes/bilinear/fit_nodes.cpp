@@ -1,0 +1,168 @@
+// bilinear.fit_identity (one identity per subject over all its frames) and
+// bilinear.fit (per frame: the expression for that identity, or both vectors
+// when each frame is fitted on its own).
+#include <fmt/format.h>
+
+#include <map>
+
+#include "graph/registry.h"
+#include "graph/types/metrics.h"
+#include "graph/types/sequence.h"
+#include "nodes/bilinear/bilinear_value.h"
+#include "nodes/bilinear/fit.h"
+#include "nodes/capture/face_frame_value.h"
+
+namespace furrow {
+
+namespace {
+
+// The fitting params both nodes take.
+NodeSpec& fit_params(NodeSpec& spec) {
+  return spec.param_choice("markers", "landmarks", {"landmarks", "all"}, "fit on the model's landmark vertices or on all vertices")
+      .param_float("marker_noise", 0.03, "expected RMS error of a marker coordinate, model units (sets the prior's weight; 0: no prior)",
+                   0, 1e6)
+      .param_float("identity_prior", 1, "multiplies the identity prior's weight", 0, 1e6)
+      .param_float("expression_prior", 1, "multiplies the expression prior's weight", 0, 1e6)
+      .param_int("iterations", 200, "most iterations", 1, 10000);
+}
+
+FitOptions fit_options(const ComputeContext& ctx, const BilinearModelValue& bm) {
+  FitOptions o;
+  if (ctx.params().get_string("markers") == "landmarks") {
+    if (bm.landmarks.empty()) throw std::runtime_error("the bilinear model has no landmarks; use markers: all");
+    for (int l : bm.landmarks)
+      if (l >= 0) o.markers.push_back(l);  // -1: a landmark the source lacks
+  }
+  o.marker_noise = ctx.params().get_float("marker_noise");
+  o.identity_prior = ctx.params().get_float("identity_prior");
+  o.expression_prior = ctx.params().get_float("expression_prior");
+  o.max_iterations = int(ctx.params().get_int("iterations"));
+  return o;
+}
+
+const Eigen::VectorXd& coarse_of(const FaceFrameValue& f) {
+  if (f.frame.coarse.size() == 0)
+    throw std::runtime_error(fmt::format("frame {} of {} has no coarse geometry to fit", f.frame.source_frame, f.frame.subject));
+  return f.frame.coarse;
+}
+
+}  // namespace
+
+class FitIdentityNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    NodeSpec spec("bilinear.fit_identity", "1",
+                  "One identity vector per subject over all of its frames, as the paper fits its captures (section 4: "
+                  "one identity per individual, one expression per frame): frames grouped by subject, each subject's "
+                  "identity solved over every frame's markers at once, alternating with the frames' expressions and "
+                  "alignments. Feed its frames to bilinear.fit (identity: subject) for the per-frame expressions.");
+    spec.input("bilinear", "bilinear_model", "the bilinear model")
+        .input("frames", "seq<face_frame>", "the frames (with coarse positions), any number of subjects")
+        .output("frames", "seq<face_frame>", "the same frames carrying their subject's identity (and the joint fit's expression)")
+        .output("metrics", "metrics",
+                "fit_subjects; fit_identity_marker_rms (RMS over all frames' markers with one identity per subject) "
+                "against fit_frame_identity_marker_rms (each frame its own identity: the error one identity adds); "
+                "fit_identity_spread (RMS distance, model units, between each frame's own-identity neutral face and "
+                "its subject's: the identity jitter per-frame fitting had); fit_identity_iterations (mean)");
+    fit_params(spec);
+    return spec;
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto bm = ctx.in<BilinearModelValue>("bilinear");
+    auto frames = ctx.in<Sequence>("frames");
+    const FitOptions o = fit_options(ctx, *bm);
+    std::vector<std::string> order;
+    std::map<std::string, std::vector<size_t>> by_subject;
+    for (size_t i = 0; i < frames->size(); ++i) {
+      const std::string& s = frames->item<FaceFrameValue>(i)->frame.subject;
+      if (!by_subject.count(s)) order.push_back(s);
+      by_subject[s].push_back(i);
+    }
+    std::vector<ValuePtr> out(frames->size());
+    const Eigen::VectorXd neutral = bm->model.u_exp.row(bm->model.neutral_expression).transpose();
+    double sq = 0, own_sq = 0, spread_sq = 0, iterations = 0;
+    for (size_t k = 0; k < order.size(); ++k) {
+      ctx.check_cancelled();
+      ctx.progress().update(double(k), double(order.size()), fmt::format("subjects ({})", order[k]));
+      const std::vector<size_t>& idx = by_subject[order[k]];
+      std::vector<Eigen::VectorXd> targets;
+      for (size_t i : idx) targets.push_back(coarse_of(*frames->item<FaceFrameValue>(i)));
+      const SubjectFit fit = fit_bilinear_subject(bm->model, targets, o);
+      const Eigen::VectorXd subject_face = bm->model.evaluate(fit.w_id, neutral);
+      for (size_t j = 0; j < idx.size(); ++j) {
+        auto f = std::make_shared<FaceFrameValue>(*frames->item<FaceFrameValue>(idx[j]));
+        f->fit_identity = fit.w_id, f->fit_expression = fit.frames[j].w_exp, f->fit_rms = fit.frames[j].marker_rms;
+        out[idx[j]] = std::move(f);
+        const double d = rms_distance(bm->model.evaluate(fit.frame_identities[j], neutral), subject_face);
+        spread_sq += d * d;
+      }
+      sq += fit.marker_rms * fit.marker_rms * double(idx.size());
+      own_sq += fit.frame_identity_marker_rms * fit.frame_identity_marker_rms * double(idx.size());
+      iterations += fit.iterations;
+      ctx.log().info(fmt::format("{}: {} frames, marker RMS {:.4g} with one identity, {:.4g} with one per frame, {} iterations",
+                                 order[k], idx.size(), fit.marker_rms, fit.frame_identity_marker_rms, fit.iterations));
+    }
+    const double n = std::max<double>(1.0, double(frames->size()));
+    auto m = std::make_shared<Metrics>();
+    m->set("fit_subjects", double(order.size()));
+    m->set("fit_identity_marker_rms", std::sqrt(sq / n));
+    m->set("fit_frame_identity_marker_rms", std::sqrt(own_sq / n));
+    m->set("fit_identity_spread", std::sqrt(spread_sq / n));
+    m->set("fit_identity_iterations", iterations / std::max<double>(1.0, double(order.size())));
+    ctx.out("frames", std::make_shared<Sequence>("face_frame", std::move(out), frames->times));
+    ctx.out("metrics", std::move(m));
+  }
+};
+FURROW_NODE(FitIdentityNode);
+
+class FitBilinearNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    NodeSpec spec("bilinear.fit", "4",
+                  "Fits the bilinear model to a frame's coarse face: identity subject (the paper's way) keeps the "
+                  "identity bilinear.fit_identity gave the frame's subject and fits the expression (Eq. 13) with the "
+                  "alignment; identity frame fits both vectors on this frame alone (Eq. 12 with the neutral "
+                  "expression, then Eq. 13, then jointly until converged). Umeyama similarity, regularised least "
+                  "squares on the landmark markers or all vertices. Run it with foreach over frames.");
+    spec.input("bilinear", "bilinear_model", "the bilinear model")
+        .input("frame", "face_frame", "the frame (with coarse positions; with identity subject, from bilinear.fit_identity)")
+        .output("frame", "face_frame", "the frame with fitted identity and expression vectors")
+        .output("metrics", "metrics", "fit_marker_rms, fit_vertex_rms (after alignment, model units), fit_iterations")
+        .param_choice("identity", "subject", {"subject", "frame"},
+                      "subject: the frame's subject identity (bilinear.fit_identity) | frame: fit one for this frame");
+    fit_params(spec);
+    return spec;
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto bm = ctx.in<BilinearModelValue>("bilinear");
+    auto in = ctx.in<FaceFrameValue>("frame");
+    const Eigen::VectorXd& target = coarse_of(*in);
+    const FitOptions o = fit_options(ctx, *bm);
+    FitResult r;
+    if (ctx.params().get_string("identity") == "subject") {
+      if (in->fit_identity.size() == 0)
+        throw std::runtime_error(fmt::format(
+            "frame {} of {} carries no subject identity: pass the frames through bilinear.fit_identity first, or set "
+            "identity: frame",
+            in->frame.source_frame, in->frame.subject));
+      r = fit_bilinear_expression(bm->model, target, in->fit_identity, o);
+    } else {
+      r = fit_bilinear(bm->model, target, o);
+    }
+    // Error over every vertex, target aligned into the model's frame.
+    Eigen::VectorXd aligned(target.size());
+    for (Eigen::Index v = 0; v < target.size() / 3; ++v) aligned.segment<3>(3 * v) = r.target_to_model.apply(target.segment<3>(3 * v));
+    const double vertex_rms = rms_distance(bm->model.evaluate(r.w_id, r.w_exp), aligned);
+    auto out = std::make_shared<FaceFrameValue>(*in);
+    out->fit_identity = r.w_id, out->fit_expression = r.w_exp, out->fit_rms = r.marker_rms;
+    auto m = std::make_shared<Metrics>();
+    m->set("fit_marker_rms", r.marker_rms);
+    m->set("fit_vertex_rms", vertex_rms);
+    m->set("fit_iterations", r.iterations);
+    ctx.out("frame", std::move(out));
+    ctx.out("metrics", std::move(m));
+  }
+};
+FURROW_NODE(FitBilinearNode);
+
+}  // namespace furrow
