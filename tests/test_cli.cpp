@@ -437,13 +437,17 @@ TEST(Cli, DemoGraphWritesItsMetricsPicturesAndVideoAndRerunsCached) {
   ASSERT_EQ(a.code, 0) << a.out;
   const auto m = read_json(d.path / "O" / "metrics.json");
   for (const char* k : {"dt_expression_rms_extended", "dt_expression_rms_original", "dt_expression_rms_registration_only",
-                        "registration_marker_rms", "transfer_wrinkle_rms", "transfer_wrinkle_rms_without_subdivision",
+                        "registration_marker_rms", "registration_surface_rms", "registration_surface_max",
+                        "registration_rejected_fraction", "fit_identity_spread", "transfer_wrinkle_rms", "transfer_wrinkle_rms_without_subdivision",
                         "temporal_jitter_eq14", "temporal_jitter_eq15", "subdivided_faces", "input_faces"}) {
     ASSERT_TRUE(m.contains(k)) << k << " " << m;
     EXPECT_TRUE(std::isfinite(m[k].get<double>())) << k;
   }
   EXPECT_GT(m["dt_expression_rms_extended"].get<double>(), 0);
   EXPECT_LT(m["dt_expression_relative_original"].get<double>(), 1.0) << m;  // the expression came over
+  // Eq. 11 on a consistent pair beats Sumner's correspondence (the paper's Fig. 5).
+  EXPECT_LE(m["dt_expression_relative_extended"].get<double>(), m["dt_expression_relative_original"].get<double>()) << m;
+  EXPECT_LE(m["registration_surface_rms"].get<double>(), m["registration_surface_max"].get<double>()) << m;
   EXPECT_LT(m["registration_marker_rms"].get<double>(), 0.25) << m;
   EXPECT_GE(m["subdivided_faces"].get<double>(), m["input_faces"].get<double>());
   EXPECT_LE(m["temporal_jitter_eq15"].get<double>(), m["temporal_jitter_eq14"].get<double>()) << m;
@@ -458,6 +462,40 @@ TEST(Cli, DemoGraphWritesItsMetricsPicturesAndVideoAndRerunsCached) {
   ASSERT_EQ(b.code, 0) << b.out;
   for (auto& n : read_json(d.path / "P" / "run.json")["nodes"]) EXPECT_EQ(n["status"], "cached") << n["id"];
   EXPECT_EQ(furrow::test::read_text(d.path / "P" / "video.avi"), avi);
+}
+
+// Eq. 11 and Sumner's scheme on every bundled target with T_e = T_n: the
+// reference stays where it is (tests/data/no_expression.yaml), through the
+// node and the real loaders. MediaPipe and ICT run where ../shared/data has
+// them.
+TEST(Cli, NoExpressionLeavesTheReferenceInPlaceOnEveryBundledTarget) {
+  TempDir d;
+  const fs::path data = furrow::test::shared_data();
+  const std::string graph = (fs::path(FURROW_SOURCE_DIR) / "tests" / "data" / "no_expression.yaml").string();
+  struct Case {
+    std::string name, sets;
+    fs::path needs;
+  };
+  const std::vector<Case> cases = {
+      {"procedural, coarser", "--set target=procedural --set rows=40", {}},
+      {"procedural, denser", "--set target=procedural --set rows=110", {}},
+      {"mediapipe", "--set target=mediapipe --set mediapipe_file=" + (data / "mediapipe-canonical" / "canonical_face_model.obj").string(),
+       data / "mediapipe-canonical" / "canonical_face_model.obj"},
+      {"ict", "--set target=ict --set ict_folder=" + (data / "ict-facekit-face").string(), data / "ict-facekit-face"},
+  };
+  int k = 0;
+  for (const Case& c : cases) {
+    if (!c.needs.empty() && !fs::exists(c.needs)) {
+      std::printf("skipping the %s target: %s not found (see README, Data)\n", c.name.c_str(), c.needs.string().c_str());
+      continue;
+    }
+    const std::string out = "O" + std::to_string(k++);
+    auto r = sh("run " + graph + " --out " + out + " --cache c " + c.sets, d.path);
+    ASSERT_EQ(r.code, 0) << c.name << "\n" << r.out;
+    const auto m = read_json(d.path / out / "metrics.json");
+    for (const char* scheme : {"extended_", "original_", "nearest_centroid_"})
+      EXPECT_LT(m[std::string(scheme) + "dt_expression_rms"].get<double>(), 1e-4) << c.name << " " << scheme << m;  // cm
+  }
 }
 
 // MediaPipe's canonical face as a target (graphs/lib/target_mediapipe.yaml):

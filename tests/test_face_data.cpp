@@ -378,6 +378,69 @@ TEST(Fit, ThePriorKeepsALandmarkFitOfANewFacePlausible) {
   EXPECT_LT(with_prior, 0.7 * plain);  // ...and the face worse
 }
 
+// The paper fits one identity per individual and one expression per frame
+// (section 4). A subject performing five expressions, each frame turned a
+// little and noisy, fitted on the landmarks: frame by frame, the noise and
+// the expression pass for identity (the frames' own identities give neutral
+// faces that differ from each other); one identity for all frames fits the
+// markers about as well, every frame keeps it, and the expression fit for a
+// given identity (Eq. 13 alone) agrees with the subject fit's frames.
+TEST(Fit, OneIdentityPerSubjectFitsAllFramesAndRemovesTheIdentityJitter) {
+  const FaceModel& fm = small_face();
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n01(0, 1);
+  FaceTensor t;
+  t.identities = 24, t.expressions = 6;
+  t.faces.resize(Eigen::Index(3 * fm.n_vertices()), 24 * 6);
+  const std::vector<std::string> shapes{"jawOpen", "mouthSmile_L", "browInnerUp_R", "eyeBlink_L", "mouthPucker"};
+  auto weights = [&](int j, double amount) {
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(fm.n_expressions());
+    if (j) e[fm.expression_index(shapes[size_t(j - 1)])] = amount;
+    return e;
+  };
+  std::vector<Eigen::VectorXd> identities;
+  for (int i = 0; i < 24; ++i) {
+    Eigen::VectorXd w(fm.n_identity_modes());
+    for (auto& x : w) x = fm.identity_sigma * n01(rng);
+    identities.push_back(w);
+    for (int j = 0; j < 6; ++j) t.faces.col(i * 6 + j) = expression_face(fm, w, weights(j, 1.0));
+  }
+  const BilinearModel bm = build_bilinear_model(t, 24, 6);
+  // A subject the model holds, captured with 0.2 mm noise per coordinate:
+  // frame by frame, noise and expression pass for identity.
+  const Eigen::VectorXd subject = identities[3];
+  std::normal_distribution<double> noise(0, 0.02);
+  std::vector<Eigen::VectorXd> frames;
+  for (int f = 0; f < 10; ++f) {
+    Eigen::VectorXd face = expression_face(fm, subject, weights(1 + f % 5, 0.5 + 0.05 * f));
+    for (auto& x : face) x += noise(rng);
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.05 * (f - 5), Eigen::Vector3d::UnitY()).toRotationMatrix();
+    for (Eigen::Index v = 0; v < face.size() / 3; ++v) face.segment<3>(3 * v) = R * face.segment<3>(3 * v);
+    frames.push_back(face);
+  }
+  FitOptions o;
+  o.markers = fm.landmarks;
+  o.marker_noise = 0.03;
+  const SubjectFit s = fit_bilinear_subject(bm, frames, o);
+  const Eigen::VectorXd neutral = bm.u_exp.row(bm.neutral_expression).transpose();
+  const Eigen::VectorXd subject_face = bm.evaluate(s.w_id, neutral);
+  double spread = 0;
+  for (const auto& w : s.frame_identities) spread += std::pow(rms_distance(bm.evaluate(w, neutral), subject_face), 2);
+  spread = std::sqrt(spread / double(frames.size()));
+  std::printf("marker RMS one identity %.4f, one per frame %.4f (noise alone %.4f); per-frame identities' spread %.4f; %d rounds\n",
+              s.marker_rms, s.frame_identity_marker_rms, 0.02 * std::sqrt(3.0), spread, s.iterations);
+  EXPECT_LT(s.marker_rms, 1.15 * s.frame_identity_marker_rms);
+  EXPECT_LT(s.marker_rms, 1.5 * 0.02 * std::sqrt(3.0));
+  EXPECT_GT(spread, 0.01);  // cm: what one identity per frame lets jitter
+  EXPECT_LE(s.iterations, 30);
+  ASSERT_EQ(s.frames.size(), frames.size());
+  for (const auto& f : s.frames) EXPECT_EQ(f.w_id, s.w_id);
+  const FitResult again = fit_bilinear_expression(bm, frames[3], s.w_id, o);
+  EXPECT_NEAR(again.marker_rms, s.frames[3].marker_rms, 1e-3 * s.frames[3].marker_rms + 1e-9);
+  EXPECT_THROW(fit_bilinear_subject(bm, {}, o), std::invalid_argument);
+  EXPECT_THROW(fit_bilinear_expression(bm, frames[0], Eigen::VectorXd::Zero(3), o), std::invalid_argument);
+}
+
 TEST(Tensorize, RoundTripIsSmallAgainstTheSignalAndExactForLinearFields) {
   const FaceModel& fm = small_face();
   Eigen::VectorXd smooth(Eigen::Index(fm.n_vertices())), linear(smooth.size());

@@ -214,11 +214,13 @@ FitResult fit_bilinear(const BilinearModel& model, const Eigen::VectorXd& target
 
 namespace {
 
-// Eq. 13 alone from `res` (its w_id fixed, its w_exp the start).
-void fit_expression_from(const FitSetup& setup, const Eigen::VectorXd& target_markers, const FitOptions& o, FitResult& res) {
+// Eq. 13 alone from `res` (its w_id fixed, its w_exp the start), at most
+// `iterations` alternations of alignment and expression.
+void fit_expression_from(const FitSetup& setup, const Eigen::VectorXd& target_markers, const FitOptions& o, FitResult& res,
+                         int iterations) {
   double prev = INFINITY;
   res.history.clear();
-  for (int it = 0; it < std::max(1, o.max_iterations); ++it) {
+  for (int it = 0; it < std::max(1, iterations); ++it) {
     const Eigen::VectorXd aligned = setup.align(target_markers, res, o);
     res.w_exp = regularized_solve(setup.sub.with_identity(res.w_id), aligned, setup.mu_exp, setup.sd_exp, expression_lambda(o));
     const double rms = rms_distance(setup.sub.evaluate(res.w_id, res.w_exp), setup.align(target_markers, res, o));
@@ -241,7 +243,7 @@ FitResult fit_bilinear_expression(const BilinearModel& model, const Eigen::Vecto
   FitResult res;
   res.w_id = w_id;
   res.w_exp = model.u_exp.row(model.neutral_expression).transpose();
-  fit_expression_from(setup, setup.pick(model, target), o, res);
+  fit_expression_from(setup, setup.pick(model, target), o, res, o.max_iterations);
   return res;
 }
 
@@ -266,11 +268,17 @@ SubjectFit fit_bilinear_subject(const BilinearModel& model, const std::vector<Ei
   out.w_id = mean;
   const Eigen::Index k = mean.size();
   double prev = INFINITY;
-  for (int it = 0; it < std::max(1, o.max_iterations); ++it) {
-    // Expressions (and alignments) given the subject's identity.
+  // The alternation creeps along the bilinear model's gauge (identity and
+  // expression can trade a common scale, which only the priors pin): stop
+  // when a round gains less than 1e-5 of the error, or after 30 rounds.
+  const int rounds = std::min(std::max(1, o.max_iterations), 30);
+  const double tolerance = std::max(o.tolerance, 1e-5);
+  for (int it = 0; it < rounds; ++it) {
+    // Expressions (and alignments) given the subject's identity: a couple of
+    // alternations, warm-started, are enough between identity solves.
     for (size_t f = 0; f < targets.size(); ++f) {
       out.frames[f].w_id = out.w_id;
-      fit_expression_from(setup, markers[f], o, out.frames[f]);
+      fit_expression_from(setup, markers[f], o, out.frames[f], 2);
     }
     // The identity over all frames at once: each frame's rows reduced to
     // its R and Qᵀb (one QR per frame), stacked, one prior for all.
@@ -297,14 +305,14 @@ SubjectFit fit_bilinear_subject(const BilinearModel& model, const std::vector<Ei
     }
     const double rms = std::sqrt(sq / double(targets.size()));
     out.iterations = it + 1;
-    if (rms == 0 || (it > 0 && prev - rms <= o.tolerance * prev)) break;
+    if (rms == 0 || (it > 0 && prev - rms <= tolerance * prev)) break;
     prev = rms;
   }
   // The final expressions for the final identity.
   double sq = 0;
   for (size_t f = 0; f < targets.size(); ++f) {
     out.frames[f].w_id = out.w_id;
-    fit_expression_from(setup, markers[f], o, out.frames[f]);
+    fit_expression_from(setup, markers[f], o, out.frames[f], o.max_iterations);
     sq += out.frames[f].marker_rms * out.frames[f].marker_rms;
   }
   out.marker_rms = std::sqrt(sq / double(targets.size()));

@@ -3,6 +3,9 @@
 // when each frame is fitted on its own).
 #include <fmt/format.h>
 
+#include <tbb/parallel_for.h>
+
+#include <atomic>
 #include <map>
 
 #include "graph/registry.h"
@@ -80,14 +83,20 @@ class FitIdentityNode final : public Node {
     }
     std::vector<ValuePtr> out(frames->size());
     const Eigen::VectorXd neutral = bm->model.u_exp.row(bm->model.neutral_expression).transpose();
+    // Subjects are independent: fitted in parallel, gathered in order.
+    std::vector<SubjectFit> fits(order.size());
+    std::atomic<int> done{0};
+    tbb::parallel_for(size_t(0), order.size(), [&](size_t k) {
+      ctx.check_cancelled();
+      std::vector<Eigen::VectorXd> targets;
+      for (size_t i : by_subject.at(order[k])) targets.push_back(coarse_of(*frames->item<FaceFrameValue>(i)));
+      fits[k] = fit_bilinear_subject(bm->model, targets, o);
+      ctx.progress().update(double(++done), double(order.size()), "subjects");
+    });
     double sq = 0, own_sq = 0, spread_sq = 0, iterations = 0;
     for (size_t k = 0; k < order.size(); ++k) {
-      ctx.check_cancelled();
-      ctx.progress().update(double(k), double(order.size()), fmt::format("subjects ({})", order[k]));
       const std::vector<size_t>& idx = by_subject[order[k]];
-      std::vector<Eigen::VectorXd> targets;
-      for (size_t i : idx) targets.push_back(coarse_of(*frames->item<FaceFrameValue>(i)));
-      const SubjectFit fit = fit_bilinear_subject(bm->model, targets, o);
+      const SubjectFit& fit = fits[k];
       const Eigen::VectorXd subject_face = bm->model.evaluate(fit.w_id, neutral);
       for (size_t j = 0; j < idx.size(); ++j) {
         auto f = std::make_shared<FaceFrameValue>(*frames->item<FaceFrameValue>(idx[j]));
@@ -99,7 +108,7 @@ class FitIdentityNode final : public Node {
       sq += fit.marker_rms * fit.marker_rms * double(idx.size());
       own_sq += fit.frame_identity_marker_rms * fit.frame_identity_marker_rms * double(idx.size());
       iterations += fit.iterations;
-      ctx.log().info(fmt::format("{}: {} frames, marker RMS {:.4g} with one identity, {:.4g} with one per frame, {} iterations",
+      ctx.log().info(fmt::format("{}: {} frames, marker RMS {:.4g} with one identity, {:.4g} with one per frame, {} rounds",
                                  order[k], idx.size(), fit.marker_rms, fit.frame_identity_marker_rms, fit.iterations));
     }
     const double n = std::max<double>(1.0, double(frames->size()));
