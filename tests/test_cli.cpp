@@ -496,6 +496,29 @@ TEST(Cli, NoExpressionLeavesTheReferenceInPlaceOnEveryBundledTarget) {
     for (const char* scheme : {"extended_", "original_", "nearest_centroid_"})
       EXPECT_LT(m[std::string(scheme) + "dt_expression_rms"].get<double>(), 1e-4) << c.name << " " << scheme << m;  // cm
   }
+  // The other way round, ICT's head region (neck, scalp, ears) onto the
+  // procedural face: most of it has nothing to land on, and the run says so.
+  if (fs::exists(data / "ict-facekit-face")) {
+    d.write("ict_onto_face.yaml", fmt::format(R"(
+nodes:
+  ict: {{type: face.ict, params: {{folder: {}, identities: 0}}}}
+  ict_neutral: {{type: face.instance, in: {{model: ict.model}}}}
+  face: {{type: face.procedural, params: {{rows: 40}}}}
+  face_neutral: {{type: face.instance, in: {{model: face.model}}}}
+  reg:
+    type: mesh.register
+    in: {{source: ict_neutral.mesh, target: face_neutral.mesh, source_model: ict.model, target_model: face.model}}
+outputs:
+  m: {{from: reg.metrics}}
+)",
+                                           (data / "ict-facekit-face").string()));
+    auto r = sh("run ict_onto_face.yaml --out W --cache c", d.path);
+    ASSERT_EQ(r.code, 0) << r.out;
+    const auto m = read_json(d.path / "W" / "metrics.json");
+    EXPECT_GT(m["registration_rejected_fraction"].get<double>(), 0.1) << m;
+    EXPECT_GT(m["registration_surface_max"].get<double>(), 10 * m["registration_accepted_rms"].get<double>()) << m;
+    EXPECT_NE(r.out.find("have no accepted match"), std::string::npos) << r.out;
+  }
 }
 
 // MediaPipe's canonical face as a target (graphs/lib/target_mediapipe.yaml):
