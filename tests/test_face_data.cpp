@@ -337,6 +337,32 @@ TEST(Fit, RecoversKnownWeightsOfANoisyTransformedModelFace) {
   EXPECT_THROW(fit_bilinear(bm, Eigen::VectorXd::Zero(30), o), std::invalid_argument);
 }
 
+// A bilinear model of 24 random subjects (drawn from `rng`) of the small
+// face, each neutral and with five expressions at full weight.
+const std::vector<std::string> kFitShapes{"jawOpen", "mouthSmile_L", "browInnerUp_R", "eyeBlink_L", "mouthPucker"};
+
+Eigen::VectorXd fit_shape(int j, double amount) {  // j = 0: neutral, else kFitShapes[j - 1]
+  const FaceModel& fm = small_face();
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(fm.n_expressions());
+  if (j) e[fm.expression_index(kFitShapes[size_t(j - 1)])] = amount;
+  return e;
+}
+
+BilinearModel small_bilinear(std::mt19937_64& rng, std::vector<Eigen::VectorXd>* identities = nullptr) {
+  const FaceModel& fm = small_face();
+  std::normal_distribution<double> n01(0, 1);
+  FaceTensor t;
+  t.identities = 24, t.expressions = 6;
+  t.faces.resize(Eigen::Index(3 * fm.n_vertices()), 24 * 6);
+  for (int i = 0; i < 24; ++i) {
+    Eigen::VectorXd w(fm.n_identity_modes());
+    for (auto& x : w) x = fm.identity_sigma * n01(rng);
+    if (identities) identities->push_back(w);
+    for (int j = 0; j < 6; ++j) t.faces.col(i * 6 + j) = expression_face(fm, w, fit_shape(j, 1.0));
+  }
+  return build_bilinear_model(t, 24, 6);
+}
+
 TEST(Fit, ThePriorKeepsALandmarkFitOfANewFacePlausible) {
   // A subject the model has not seen, fitted on the 68 landmarks only: with
   // 24 + 6 components the plain least squares (Eq. 12-13) bends the face
@@ -344,21 +370,8 @@ TEST(Fit, ThePriorKeepsALandmarkFitOfANewFacePlausible) {
   const FaceModel& fm = small_face();
   std::mt19937_64 rng(21);
   std::normal_distribution<double> n01(0, 1);
-  FaceTensor t;
-  t.identities = 24, t.expressions = 6;
-  t.faces.resize(Eigen::Index(3 * fm.n_vertices()), 24 * 6);
-  const std::vector<std::string> shapes{"jawOpen", "mouthSmile_L", "browInnerUp_R", "eyeBlink_L", "mouthPucker"};
-  auto face = [&](const Eigen::VectorXd& w, int j) {
-    Eigen::VectorXd e = Eigen::VectorXd::Zero(fm.n_expressions());
-    if (j) e[fm.expression_index(shapes[size_t(j - 1)])] = 1;
-    return expression_face(fm, w, e);
-  };
-  for (int i = 0; i < 24; ++i) {
-    Eigen::VectorXd w(fm.n_identity_modes());
-    for (auto& x : w) x = fm.identity_sigma * n01(rng);
-    for (int j = 0; j < 6; ++j) t.faces.col(i * 6 + j) = face(w, j);
-  }
-  const BilinearModel bm = build_bilinear_model(t, 24, 6);
+  auto face = [&](const Eigen::VectorXd& w, int j) { return expression_face(fm, w, fit_shape(j, 1.0)); };
+  const BilinearModel bm = small_bilinear(rng);
   double plain = 0, with_prior = 0;
   for (int k = 0; k < 3; ++k) {
     Eigen::VectorXd w(fm.n_identity_modes());
@@ -388,24 +401,9 @@ TEST(Fit, ThePriorKeepsALandmarkFitOfANewFacePlausible) {
 TEST(Fit, OneIdentityPerSubjectFitsAllFramesAndRemovesTheIdentityJitter) {
   const FaceModel& fm = small_face();
   std::mt19937_64 rng(5);
-  std::normal_distribution<double> n01(0, 1);
-  FaceTensor t;
-  t.identities = 24, t.expressions = 6;
-  t.faces.resize(Eigen::Index(3 * fm.n_vertices()), 24 * 6);
-  const std::vector<std::string> shapes{"jawOpen", "mouthSmile_L", "browInnerUp_R", "eyeBlink_L", "mouthPucker"};
-  auto weights = [&](int j, double amount) {
-    Eigen::VectorXd e = Eigen::VectorXd::Zero(fm.n_expressions());
-    if (j) e[fm.expression_index(shapes[size_t(j - 1)])] = amount;
-    return e;
-  };
   std::vector<Eigen::VectorXd> identities;
-  for (int i = 0; i < 24; ++i) {
-    Eigen::VectorXd w(fm.n_identity_modes());
-    for (auto& x : w) x = fm.identity_sigma * n01(rng);
-    identities.push_back(w);
-    for (int j = 0; j < 6; ++j) t.faces.col(i * 6 + j) = expression_face(fm, w, weights(j, 1.0));
-  }
-  const BilinearModel bm = build_bilinear_model(t, 24, 6);
+  const BilinearModel bm = small_bilinear(rng, &identities);
+  auto weights = fit_shape;
   // A subject the model holds, captured with 0.2 mm noise per coordinate:
   // frame by frame, noise and expression pass for identity.
   const Eigen::VectorXd subject = identities[3];
