@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <random>
 
 #include "face_arrays.h"
@@ -117,4 +118,39 @@ TEST(WrinkleTransfer, TheTemporalTermLowersJitterAcrossFrames) {
   const double eq14 = jitter(0), eq15 = jitter(0.2);
   std::printf("temporal jitter: Eq. 14 %.5f cm, Eq. 15 %.5f cm\n", eq14, eq15);
   EXPECT_LT(eq15, 0.9 * eq14);  // measured 0.0102 vs 0.0130 cm
+}
+
+// The reference's map is extrapolated along its border (the outline, the
+// eye and mouth openings), so whatever the reference carries on its border
+// vertices must not reach the target: here 1 mm of noise on the border
+// vertices alone, and nothing else. Before the border band was left out,
+// the target triangles anchored on triangles touching it took the noise
+// (ICT's squint showed it as a broad wash).
+TEST(WrinkleTransfer, WhatTheReferenceCarriesOnItsBorderDoesNotReachTheTarget) {
+  const Scene s;
+  const Eigen::MatrixX3d ref_n = rows_of(identity_face(s.ref, s.w_ref)), tgt_n = rows_of(identity_face(s.tgt, s.w_tgt));
+  std::vector<int> uses(size_t(ref_n.rows()), 0);
+  std::map<std::pair<int, int>, int> edges;
+  for (Eigen::Index t = 0; t < s.rF.rows(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      int a = s.rF(t, k), b = s.rF(t, (k + 1) % 3);
+      if (a > b) std::swap(a, b);
+      ++edges[{a, b}];
+    }
+  Eigen::MatrixX3d noisy = ref_n;
+  const Eigen::MatrixX3d normals = vertex_normals(s.rF, ref_n);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0, 0.1);
+  int border = 0;
+  std::vector<uint8_t> on_border(size_t(ref_n.rows()), 0);
+  for (const auto& [e, n] : edges)
+    if (n == 1) on_border[size_t(e.first)] = on_border[size_t(e.second)] = 1;
+  for (Eigen::Index v = 0; v < ref_n.rows(); ++v)
+    if (on_border[size_t(v)]) noisy.row(v) += noise(rng) * normals.row(v), ++border;
+  ASSERT_GT(border, 100);
+  const WrinkleTransfer wt(s.tF, tgt_n, s.rF, ref_n, s.markers);
+  const Eigen::MatrixX3d out = wt.frame(tgt_n, ref_n, noisy, {}, 0);
+  const double moved = std::sqrt((out - tgt_n).rowwise().squaredNorm().mean());
+  std::printf("border noise 0.1 cm on %d reference vertices: target moved %.2e cm RMS\n", border, moved);
+  EXPECT_LT(moved, 1e-6);
 }

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <map>
 
 #include "nodes/registration/surface_locator.h"
 #include "nodes/registration/vertex_normals.h"
@@ -13,6 +14,10 @@ struct WrinkleTransfer::Impl {
   Eigen::MatrixX3i target_F, reference_F;
   Eigen::MatrixX3d target_neutral;
   std::vector<SurfacePoint> anchors;  // per target vertex, where it sits on the reference
+  // Per target vertex: the reference says nothing reliable about wrinkles
+  // there (its anchor lies past the reference's border or on a triangle
+  // touching it; see the constructor).
+  std::vector<uint8_t> outside;
   std::vector<std::pair<int, SurfacePoint>> reference_on_target;  // covered reference vertices on the registered target
   RegistrationReport report;
   std::unique_ptr<DeformationTransfer> solver;
@@ -29,6 +34,28 @@ WrinkleTransfer::WrinkleTransfer(const Eigen::MatrixX3i& tF, const Eigen::Matrix
   const SurfaceLocator where(rF, rN);
   m.anchors.resize(size_t(tN.rows()));
   for (Eigen::Index i = 0; i < tN.rows(); ++i) m.anchors[size_t(i)] = where.closest(r.positions.row(i).transpose());
+  // The reference's wrinkles along its border (the face's outline, the eye
+  // and mouth openings) come from the map's border texels, which are
+  // extrapolated: target triangles anchored there get no wrinkle. Only
+  // dropping those anchored past the border left ICT's squint with a broad
+  // red/blue wash from the reference's eye openings (wrinkle error at the
+  // reference's vertices 2.0e-3 cm against 1.5e-3 with the border band out).
+  std::map<std::pair<int, int>, int> edges;
+  for (Eigen::Index t = 0; t < rF.rows(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      int a = rF(t, k), b = rF(t, (k + 1) % 3);
+      if (a > b) std::swap(a, b);
+      ++edges[{a, b}];
+    }
+  std::vector<uint8_t> border(size_t(rN.rows()), 0);
+  for (const auto& [e, n] : edges)
+    if (n == 1) border[size_t(e.first)] = border[size_t(e.second)] = 1;
+  m.outside.assign(size_t(tN.rows()), 0);
+  for (size_t i = 0; i < m.anchors.size(); ++i) {
+    const SurfacePoint& a = m.anchors[i];
+    m.outside[i] = a.beyond_border || border[size_t(rF(a.triangle, 0))] || border[size_t(rF(a.triangle, 1))] ||
+                   border[size_t(rF(a.triangle, 2))];
+  }
   // Where each reference vertex sits on the registered target, for
   // compare_on_reference: those beyond the target's border, or off its
   // surface, are not covered.
@@ -97,10 +124,11 @@ Eigen::MatrixX3d WrinkleTransfer::frame(const Eigen::MatrixX3d& target_e, const 
   TriangleTransforms wrinkles = deformation_gradients(m.target_F, hat_e, hat_ew, &collapsed);
   // Beyond the reference's border (a target with neck, ears or scalp) the
   // reference says nothing about wrinkles: its points there are squashed
-  // onto the border, and their transforms would be noise.
+  // onto the border, and their transforms would be noise; along the border
+  // its map is extrapolated.
   for (size_t i = 0; i < wrinkles.size(); ++i)
     for (int k = 0; k < 3; ++k)
-      if (m.anchors[size_t(m.target_F(Eigen::Index(i), k))].beyond_border) {
+      if (m.outside[size_t(m.target_F(Eigen::Index(i), k))]) {
         wrinkles[i].setIdentity();
         break;
       }
@@ -112,9 +140,13 @@ Eigen::MatrixX3d WrinkleTransfer::frame(const Eigen::MatrixX3d& target_e, const 
   for (size_t i = 0; i < want.size(); ++i) want[i] = blended[i] * pose[i];
   const int pin = m.solver->pinned()[0];
   Eigen::MatrixX3d x = m.solver->solve(want, target_e.row(pin));
-  // Translation: the wrinkles' mean displacement, as the reference has it.
-  const Eigen::RowVector3d shift = (hat_ew - hat_e).colwise().mean() - (x - target_e).colwise().mean();
-  x.rowwise() += shift;
+  // Translation: the wrinkles' mean displacement, as the reference has it,
+  // over the vertices it says something about.
+  Eigen::RowVector3d want_mean = Eigen::RowVector3d::Zero(), have_mean = Eigen::RowVector3d::Zero();
+  double inside = 0;
+  for (Eigen::Index i = 0; i < x.rows(); ++i)
+    if (!m.outside[size_t(i)]) want_mean += hat_ew.row(i) - hat_e.row(i), have_mean += x.row(i) - target_e.row(i), inside += 1;
+  if (inside > 0) x.rowwise() += (want_mean - have_mean) / inside;
   if (realised) {
     *realised = deformation_gradients(m.target_F, m.target_neutral, x);
     for (size_t i = 0; i < realised->size(); ++i) (*realised)[i] = (*realised)[i] * pose[i].inverse();
