@@ -182,13 +182,14 @@ struct FitSetup {
 
 }  // namespace
 
-FitResult fit_bilinear(const BilinearModel& model, const Eigen::VectorXd& target, const FitOptions& o) {
-  const FitSetup setup(model, o);
+namespace {
+
+// Both vectors from the target's markers (fit_bilinear's loop).
+FitResult fit_both(const FitSetup& setup, const BilinearModel& model, const Eigen::VectorXd& target_markers, const FitOptions& o) {
   const BilinearModel& sub = setup.sub;
   FitResult res;
   res.w_id = setup.mu_id;
   res.w_exp = model.u_exp.row(model.neutral_expression).transpose();
-  const Eigen::VectorXd target_markers = setup.pick(model, target);
   double prev = INFINITY, damping = 1e-3;
   for (int it = 0; it < std::max(1, o.max_iterations); ++it) {
     const Eigen::VectorXd aligned = setup.align(target_markers, res, o);
@@ -212,18 +213,18 @@ FitResult fit_bilinear(const BilinearModel& model, const Eigen::VectorXd& target
   return res;
 }
 
-namespace {
-
 // Eq. 13 alone from `res` (its w_id fixed, its w_exp the start), at most
 // `iterations` alternations of alignment and expression.
 void fit_expression_from(const FitSetup& setup, const Eigen::VectorXd& target_markers, const FitOptions& o, FitResult& res,
                          int iterations) {
   double prev = INFINITY;
   res.history.clear();
+  // Each alignment serves the error of one step and the solve of the next.
+  Eigen::VectorXd aligned = setup.align(target_markers, res, o);
   for (int it = 0; it < std::max(1, iterations); ++it) {
-    const Eigen::VectorXd aligned = setup.align(target_markers, res, o);
     res.w_exp = regularized_solve(setup.sub.with_identity(res.w_id), aligned, setup.mu_exp, setup.sd_exp, expression_lambda(o));
-    const double rms = rms_distance(setup.sub.evaluate(res.w_id, res.w_exp), setup.align(target_markers, res, o));
+    aligned = setup.align(target_markers, res, o);
+    const double rms = rms_distance(setup.sub.evaluate(res.w_id, res.w_exp), aligned);
     res.history.push_back(rms);
     res.iterations = it + 1;
     res.marker_rms = rms;
@@ -233,6 +234,11 @@ void fit_expression_from(const FitSetup& setup, const Eigen::VectorXd& target_ma
 }
 
 }  // namespace
+
+FitResult fit_bilinear(const BilinearModel& model, const Eigen::VectorXd& target, const FitOptions& o) {
+  const FitSetup setup(model, o);
+  return fit_both(setup, model, setup.pick(model, target), o);
+}
 
 FitResult fit_bilinear_expression(const BilinearModel& model, const Eigen::VectorXd& target, const Eigen::VectorXd& w_id,
                                   const FitOptions& o) {
@@ -259,7 +265,7 @@ SubjectFit fit_bilinear_subject(const BilinearModel& model, const std::vector<Ei
   double own_sq = 0;
   Eigen::VectorXd mean = Eigen::VectorXd::Zero(model.u_id.cols());
   for (size_t f = 0; f < targets.size(); ++f) {
-    out.frames[f] = fit_bilinear(model, targets[f], o);
+    out.frames[f] = fit_both(setup, model, markers[f], o);
     out.frame_identities.push_back(out.frames[f].w_id);
     own_sq += out.frames[f].marker_rms * out.frames[f].marker_rms;
     mean += out.frames[f].w_id / double(targets.size());

@@ -21,6 +21,7 @@
 #include "nodes/registration/marker_frame.h"
 #include "nodes/registration/sparse_cholesky.h"
 #include "nodes/registration/surface_locator.h"
+#include "nodes/registration/triangle_measures.h"
 #include "nodes/registration/vertex_normals.h"
 
 namespace furrow {
@@ -98,10 +99,7 @@ Registration register_nonrigid(const Eigen::MatrixX3i& Fs, const Eigen::MatrixX3
   Eigen::MatrixX3d Ut(nm, 3);
   for (int k = 0; k < nm; ++k) Ut.row(k) = Vt.row(markers[size_t(k)].second);
   const double cos_max = std::cos(o.max_normal_angle * M_PI / 180);
-  double edge_sum = 0;
-  for (Eigen::Index t = 0; t < Ft.rows(); ++t)
-    for (int k = 0; k < 3; ++k) edge_sum += (Vt.row(Ft(t, k)) - Vt.row(Ft(t, (k + 1) % 3))).norm();
-  const double border_reach = o.border_tolerance * edge_sum / double(3 * Ft.rows());
+  const double border_reach = o.border_tolerance * mean_edge_length(Ft, Vt);
 
   // The constant parts of the normal equations.
   const Eigen::SparseMatrix<double> K = stiffness_matrix(n, edges_of(Fs), o.translation_weight);

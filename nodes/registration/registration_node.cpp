@@ -64,9 +64,8 @@ class RegisterNode final : public Node {
     auto out = std::make_shared<Mesh>();
     out->mesh = mesh_from_arrays(triangles_of(source->mesh), r.positions, corner_uvs_of(source->mesh));
     auto m = std::make_shared<Metrics>();
-    set_registration_metrics(*m, r.report);
+    report_registration(*m, ctx.log(), r.report);
     m->set("registration_scale", r.report.scale);
-    if (r.report.rejected_fraction > kLargeRejectedFraction) ctx.log().warn(rejected_warning(r.report));
     ctx.out("registered", std::move(out));
     ctx.out("metrics", std::move(m));
   }

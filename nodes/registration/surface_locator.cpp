@@ -92,6 +92,15 @@ SurfacePoint SurfaceLocator::closest_compatible(const Eigen::Vector3d& p, const 
   return impl_->search(p, &normal, min_cos);
 }
 
+bool SurfaceLocator::touches_border(const SurfacePoint& s) const {
+  const Impl& m = *impl_;
+  if (s.beyond_border) return true;
+  if (!s.found()) return false;
+  for (int k = 0; k < 3; ++k)
+    if (m.border[size_t(m.F(s.triangle, k))]) return true;
+  return false;
+}
+
 SurfacePoint SurfaceLocator::Impl::search(const Eigen::Vector3d& p, const Eigen::Vector3d* want_normal, double min_cos) const {
   constexpr size_t k = 6;
   std::array<Eigen::Index, k> idx;

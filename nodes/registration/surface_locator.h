@@ -31,6 +31,9 @@ class SurfaceLocator {
   // n_t · normal ≥ min_cos (Sumner's "closest valid point"); found() is
   // false when none of the nearby triangles qualifies.
   SurfacePoint closest_compatible(const Eigen::Vector3d& p, const Eigen::Vector3d& normal, double min_cos) const;
+  // `s` (found on this mesh) is beyond the border or on a triangle with a
+  // corner on it: the mesh's border band.
+  bool touches_border(const SurfacePoint& s) const;
 
  private:
   struct Impl;

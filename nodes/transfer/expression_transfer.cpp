@@ -5,6 +5,7 @@
 #include <nanoflann.hpp>
 
 #include "nodes/registration/surface_locator.h"
+#include "nodes/registration/triangle_measures.h"
 
 namespace furrow {
 
@@ -26,18 +27,6 @@ Eigen::MatrixX3d pins_of(const DeformationTransfer& dt, const MeshArrays& S) {
   for (size_t k = 0; k < dt.pinned().size(); ++k) pins.row(Eigen::Index(k)) = S.V.row(dt.pinned()[k]);
   return pins;
 }
-
-Eigen::MatrixX3d centroids(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V) {
-  Eigen::MatrixX3d c(F.rows(), 3);
-  for (Eigen::Index t = 0; t < F.rows(); ++t) c.row(t) = (V.row(F(t, 0)) + V.row(F(t, 1)) + V.row(F(t, 2))) / 3;
-  return c;
-}
-
-Eigen::Vector3d normal_of(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V, Eigen::Index t) {
-  const Eigen::Vector3d a = V.row(F(t, 0)), b = V.row(F(t, 1)), c = V.row(F(t, 2));
-  return (b - a).cross(c - a).normalized();
-}
-
 
 }  // namespace
 
@@ -74,7 +63,8 @@ TransferredExpression extended_transfer(const DeformationTransfer& reference, co
 }
 
 TrianglePairs nearest_centroid_correspondence(const Eigen::MatrixX3i& F_ref, const Eigen::MatrixX3d& Sn, const MeshArrays& T) {
-  const Eigen::MatrixX3d target_c = centroids(T.F, T.V), ref_c = centroids(F_ref, Sn);
+  const Eigen::MatrixX3d target_c = triangle_centroids(T.F, T.V), ref_c = triangle_centroids(F_ref, Sn);
+  const Eigen::MatrixX3d target_n = triangle_normals(T.F, T.V), ref_n = triangle_normals(F_ref, Sn);
   using Tree = nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixX3d, 3, nanoflann::metric_L2_Simple>;
   Tree tree(3, std::cref(target_c), 16);
   tree.index->buildIndex();
@@ -86,10 +76,10 @@ TrianglePairs nearest_centroid_correspondence(const Eigen::MatrixX3i& F_ref, con
     std::array<double, k> d2;
     const Eigen::Vector3d p = ref_c.row(t).transpose();
     const size_t found = tree.index->knnSearch(p.data(), k, idx.data(), d2.data());
-    const Eigen::Vector3d n = normal_of(F_ref, Sn, t);
+    const Eigen::Vector3d n = ref_n.row(t).transpose();
     int pick = int(idx[0]);  // nearest, unless a nearby one has a compatible normal
     for (size_t i = 0; i < found; ++i)
-      if (normal_of(T.F, T.V, idx[i]).dot(n) > 0) {
+      if (target_n.row(idx[i]).dot(n) > 0) {
         pick = int(idx[i]);
         break;
       }

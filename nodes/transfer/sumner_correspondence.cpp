@@ -17,6 +17,7 @@
 #include "nodes/registration/marker_frame.h"
 #include "nodes/registration/sparse_cholesky.h"
 #include "nodes/registration/surface_locator.h"
+#include "nodes/registration/triangle_measures.h"
 #include "nodes/registration/vertex_normals.h"
 #include "nodes/transfer/deformation_transfer.h"
 
@@ -60,28 +61,6 @@ Sparse selection(Eigen::Index n, const std::vector<int>& keep) {
   Sparse s(n, Eigen::Index(keep.size()));
   s.setFromTriplets(t.begin(), t.end());
   return s;
-}
-
-Eigen::MatrixX3d centroids(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V) {
-  Eigen::MatrixX3d c(F.rows(), 3);
-  for (Eigen::Index t = 0; t < F.rows(); ++t) c.row(t) = (V.row(F(t, 0)) + V.row(F(t, 1)) + V.row(F(t, 2))) / 3;
-  return c;
-}
-
-Eigen::MatrixX3d face_normals(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V) {
-  Eigen::MatrixX3d n(F.rows(), 3);
-  for (Eigen::Index t = 0; t < F.rows(); ++t) {
-    const Eigen::Vector3d a = V.row(F(t, 0)), b = V.row(F(t, 1)), c = V.row(F(t, 2));
-    n.row(t) = (b - a).cross(c - a).normalized().transpose();
-  }
-  return n;
-}
-
-double mean_edge(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V) {
-  double sum = 0;
-  for (Eigen::Index t = 0; t < F.rows(); ++t)
-    for (int k = 0; k < 3; ++k) sum += (V.row(F(t, k)) - V.row(F(t, (k + 1) % 3))).norm();
-  return sum / double(3 * F.rows());
 }
 
 // For every triangle of `from`, its closest compatible triangle of `to`
@@ -174,8 +153,9 @@ SumnerCorrespondence sumner_correspondence(const Eigen::MatrixX3i& Fs, const Eig
   }
 
   SumnerCorrespondence out;
-  const Eigen::MatrixX3d sc = centroids(Fs, P), tc = centroids(Ft, Vt), sn = face_normals(Fs, P), tn = face_normals(Ft, Vt);
-  const double threshold = o.threshold_edges * std::max(mean_edge(Fs, P), mean_edge(Ft, Vt));
+  const Eigen::MatrixX3d sc = triangle_centroids(Fs, P), tc = triangle_centroids(Ft, Vt), sn = triangle_normals(Fs, P),
+                         tn = triangle_normals(Ft, Vt);
+  const double threshold = o.threshold_edges * std::max(mean_edge_length(Fs, P), mean_edge_length(Ft, Vt));
   const std::vector<int> s_to_t = closest_compatible(sc, sn, tc, tn, threshold), t_to_s = closest_compatible(tc, tn, sc, sn, threshold);
   for (size_t i = 0; i < s_to_t.size(); ++i)
     if (s_to_t[i] >= 0) out.pairs.emplace_back(int(i), s_to_t[i]);

@@ -73,8 +73,7 @@ class ExpressionTransferNode final : public Node {
     } else {
       ctx.progress().update(0, 3, "register S_n onto T_n");
       reg = register_nonrigid(S.F, S.V, Tn.F, Tn.V, markers);
-      set_registration_metrics(*m, reg.report);
-      if (reg.report.rejected_fraction > kLargeRejectedFraction) ctx.log().warn(rejected_warning(reg.report));
+      report_registration(*m, ctx.log(), reg.report);
     }
     ctx.check_cancelled();
     ctx.progress().update(1, 3, "carry onto T_e, factorize");

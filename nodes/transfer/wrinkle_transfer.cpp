@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <map>
 
 #include "nodes/registration/surface_locator.h"
 #include "nodes/registration/vertex_normals.h"
@@ -40,22 +39,8 @@ WrinkleTransfer::WrinkleTransfer(const Eigen::MatrixX3i& tF, const Eigen::Matrix
   // dropping those anchored past the border left ICT's squint with a broad
   // red/blue wash from the reference's eye openings (wrinkle error at the
   // reference's vertices 2.0e-3 cm against 1.5e-3 with the border band out).
-  std::map<std::pair<int, int>, int> edges;
-  for (Eigen::Index t = 0; t < rF.rows(); ++t)
-    for (int k = 0; k < 3; ++k) {
-      int a = rF(t, k), b = rF(t, (k + 1) % 3);
-      if (a > b) std::swap(a, b);
-      ++edges[{a, b}];
-    }
-  std::vector<uint8_t> border(size_t(rN.rows()), 0);
-  for (const auto& [e, n] : edges)
-    if (n == 1) border[size_t(e.first)] = border[size_t(e.second)] = 1;
   m.outside.assign(size_t(tN.rows()), 0);
-  for (size_t i = 0; i < m.anchors.size(); ++i) {
-    const SurfacePoint& a = m.anchors[i];
-    m.outside[i] = a.beyond_border || border[size_t(rF(a.triangle, 0))] || border[size_t(rF(a.triangle, 1))] ||
-                   border[size_t(rF(a.triangle, 2))];
-  }
+  for (size_t i = 0; i < m.anchors.size(); ++i) m.outside[i] = where.touches_border(m.anchors[i]);
   // Where each reference vertex sits on the registered target, for
   // compare_on_reference: those beyond the target's border, or off its
   // surface, are not covered.

@@ -62,9 +62,6 @@ class WrinkleTransferNode final : public Node {
     const Eigen::MatrixXd uv = corner_uvs_of(tn->mesh);
     ctx.progress().update(0, double(frames->size()) + 1, "registering the target onto the reference");
     const WrinkleTransfer wt(tF, positions_of(tn->mesh), triangles_of(rn->mesh), positions_of(rn->mesh), markers);
-    // A target reaching past the reference (neck, scalp) is expected to
-    // float there; the warning says how much.
-    if (wt.registration().rejected_fraction > kLargeRejectedFraction) ctx.log().warn(rejected_warning(wt.registration()));
     const double lambda = ctx.params().get_float("lambda");
     TriangleTransforms previous;
     Eigen::VectorXd last;
@@ -98,7 +95,9 @@ class WrinkleTransferNode final : public Node {
       ctx.progress().update(double(t) + 2, double(frames->size()) + 1, "frames");
     }
     auto m = std::make_shared<Metrics>();
-    set_registration_metrics(*m, wt.registration());
+    // A target reaching past the reference (neck, scalp) floats there; the
+    // warning says how much.
+    report_registration(*m, ctx.log(), wt.registration());
     m->set("temporal_jitter", frames->size() > 1 ? jitter / double(frames->size() - 1) : 0.0);
     m->set("wrinkle_rms", comparison.error_rms());
     m->set("reference_wrinkle_rms", comparison.reference_rms());
