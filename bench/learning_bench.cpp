@@ -1,6 +1,7 @@
 // `make bench` (learning): VAE training throughput in maps per second at
-// 128² and 256² with batch 6, and WEN training throughput in samples per
-// second, with the default architectures, on this machine's threads.
+// 64², 128² and 256² with batch 6, on an idle machine and with another
+// process keeping one core busy (the normal case on a shared workstation or
+// a cluster node), and WEN training throughput in samples per second.
 //
 //   furrow-bench-learning [threads]
 #include <algorithm>
@@ -9,6 +10,11 @@
 #include <cstdlib>
 #include <random>
 #include <thread>
+
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "nodes/learning/vae_training.h"
 #include "nodes/learning/wen.h"
@@ -38,22 +44,62 @@ double last_epoch_rate(const std::vector<EpochStats>& h) {
   return best;
 }
 
+// One other process keeping one core busy while it lives (a spinning child,
+// killed by the pid this started; it also dies with the bench).
+class BusyCore {
+ public:
+  BusyCore() {
+    pid_ = fork();
+    if (pid_ == 0) {
+      prctl(PR_SET_PDEATHSIG, SIGKILL);
+      volatile unsigned long spin = 0;
+      for (;;) spin = spin + 1;
+    }
+    if (pid_ < 0) std::perror("fork");
+  }
+  ~BusyCore() {
+    if (pid_ > 0) kill(pid_, SIGKILL), waitpid(pid_, nullptr, 0);
+  }
+  BusyCore(const BusyCore&) = delete;
+  BusyCore& operator=(const BusyCore&) = delete;
+
+ private:
+  pid_t pid_ = -1;
+};
+
+double vae_rate(int size, const char* loss, int threads) {
+  VaeTrainOptions o;
+  o.loss = loss;
+  o.arch.size = size;
+  o.arch.dropout = 0;
+  o.epochs = 3;
+  o.batch = 6;
+  o.threads = threads;
+  const int maps = size <= 64 ? 240 : size <= 128 ? 120 : 30;  // a few seconds per epoch
+  return last_epoch_rate(train_vae(random_maps(maps, size), o).history);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int threads = argc > 1 ? std::atoi(argv[1]) : int(std::max(1u, std::thread::hardware_concurrency()));
-  std::printf("learning benchmarks, %d libtorch thread(s)\n", threads);
-  for (int size : {128, 256}) for (const char* loss : {"edge", "l1"}) {
-    VaeTrainOptions o;
-    o.loss = loss;
-    o.arch.size = size;
-    o.epochs = 4;
-    o.batch = 6;
-    o.threads = threads;
-    const TrainedVae v = train_vae(random_maps(size == 128 ? 60 : 24, size), o);
-    std::printf("VAE %4d² batch 6, %-4s loss (base %d, max %d channels, latent %d): %7.1f maps/s\n", size, loss,
-                o.arch.base_channels, o.arch.max_channels, o.arch.latent, last_epoch_rate(v.history));
-  }
+  const int jobs = argc > 1 ? std::atoi(argv[1]) : int(std::max(1u, std::thread::hardware_concurrency()));
+  std::printf("learning benchmarks: VAE batch 6, edge loss (Eq. 8), default architecture; threads = libtorch intra-op threads\n");
+  std::printf("'one core busy': another process spins on one core for the whole measurement\n\n");
+  std::printf("%6s %8s %12s %16s %8s\n", "size", "threads", "idle maps/s", "one busy maps/s", "ratio");
+  std::vector<int> thread_counts = {1};
+  if (jobs > 1) thread_counts.push_back(jobs);
+  for (int size : {64, 128, 256})
+    for (int threads : thread_counts) {
+      const double idle = vae_rate(size, "edge", threads);
+      double busy = 0;
+      {
+        BusyCore other;
+        busy = vae_rate(size, "edge", threads);
+      }
+      std::printf("%5d² %8d %12.1f %16.1f %8.2f\n", size, threads, idle, busy, busy / idle);
+      std::fflush(stdout);
+    }
+  std::printf("\nplain L1 (Eq. 7) at 128², %d thread(s): %.1f maps/s\n", jobs, vae_rate(128, "l1", jobs));
   {
     std::mt19937_64 rng(2);
     std::normal_distribution<float> n01(0, 1);
@@ -62,7 +108,7 @@ int main(int argc, char** argv) {
     for (int i = 0; i < z.size(); ++i) z.data()[i] = n01(rng);
     WenTrainOptions o;
     o.epochs = 2;
-    o.threads = threads;
+    o.threads = jobs;
     const TrainedWen w = train_wen(x, z, o);
     std::printf("WEN 65 -> 128 (4 x 1024) batch 12: %9.1f samples/s\n", last_epoch_rate(w.history));
   }

@@ -5,7 +5,8 @@
 #   furrow run graphs/ablation-loss.yaml --out T
 #
 # T/metrics.json: vae_edge_mean, vae_edge_sd, vae_edge_median, vae_l1_..., and
-# the same for wen_; T/sweep.csv and T/sweep.md: the table, one row per loss;
+# the same for wen_; at the vertices edge_tensor_roundtrip_kept,
+# edge_vae_vertex_kept, edge_wen_vertex_kept (and _vertex_rms), l1_...; T/sweep.csv and T/sweep.md: the table, one row per loss;
 # T/loss=edge/, T/loss=l1/: each variant's Table 1 rows, error and predicted maps.
 vars:
   face: procedural
@@ -13,10 +14,10 @@ vars:
   subjects: 6
   seconds: 24
   model_subjects: 40        # identities in the bilinear model's data tensor
-  map_size: 64
+  map_size: 128
   loss: edge
-  vae_epochs: 100
-  wen_epochs: 60
+  vae_epochs: 25
+  wen_epochs: 150
   seed: 1
 
 include:
@@ -41,6 +42,7 @@ outputs:
   vae: {from: learn/eval.vae_metrics, metrics_prefix: "vae_${loss}_"}
   wen: {from: learn/eval.wen_metrics, metrics_prefix: "wen_${loss}_"}
   baseline: {from: learn/eval.baseline_metrics, metrics_prefix: "zero_map_${loss}_"}
+  vertex: {from: learn/eval.vertex_metrics, metrics_prefix: "${loss}_"}
   table1: learn/eval.table
   error_maps: learn/example_errors.frames
   predicted_maps: learn/example_predictions.frames

@@ -17,10 +17,10 @@ vars:
   subjects: 6
   seconds: 24
   model_subjects: 40
-  map_size: 64
+  map_size: 128
   loss: edge
-  vae_epochs: 100
-  wen_epochs: 60
+  vae_epochs: 25
+  wen_epochs: 150
   seed: 1
   target: procedural        # procedural | ict | mediapipe
   mediapipe_file: ../../../shared/data/mediapipe-canonical/canonical_face_model.obj   # relative to graphs/lib
@@ -28,6 +28,8 @@ vars:
   transition: 6             # eased frames between keyframes
   hold: 3                   # frames each keyframe is held
   fps: 15
+  render_width: 328         # each of the video's three panels
+  render_height: 410
 
 include:
   wrinkles:
@@ -56,6 +58,8 @@ include:
       transition: "${transition}"
       hold: "${hold}"
       fps: "${fps}"
+      render_width: "${render_width}"
+      render_height: "${render_height}"
 
 nodes:
   # Eq. 14 on the same subdivided frames, for Fig. 9's comparison.
@@ -70,7 +74,7 @@ nodes:
     type: render.mesh
     foreach: mesh
     in: {mesh: eq14.frames, frame_on: wrinkles/target/neutral.mesh}
-    params: {width: 280, height: 350, property: wrinkle, range: 0.03}
+    params: {width: "${render_width}", height: "${render_height}", property: wrinkle, range: 0.03}
   frame_images:
     type: image.pair
     foreach: [left, right, third]

@@ -16,7 +16,7 @@ vars:
   subjects: 3               # captured subjects
   seconds: 4                # per subject, at 30 fps
   model_subjects: 40        # identities in the bilinear model's data tensor
-  map_size: 256             # wrinkle maps are map_size x map_size
+  map_size: 128             # wrinkle maps are map_size x map_size
   keyframe_interval: 0.8    # seconds per expression of the capture script
   split_block: 10           # frames per train/test block
   fit_markers: landmarks    # landmarks (Eq. 12-13 on the 68 markers) | all (every vertex)
@@ -103,17 +103,15 @@ nodes:
     type: render.mesh
     foreach: mesh
     in: {mesh: example_coarse.mesh}
-    params: {width: 320, height: 400}
   detailed_renders:
     type: render.mesh
     foreach: mesh
     in: {mesh: example_detailed.mesh}
-    params: {width: 320, height: 400}
   displacement_renders:
     type: render.mesh
     foreach: mesh
     in: {mesh: example_coarse.mesh}
-    params: {width: 320, height: 400, property: displacement}
+    params: {property: displacement}
   coarse_row: {type: image.row, in: {images: coarse_renders.image}}
   detailed_row: {type: image.row, in: {images: detailed_renders.image}}
   displacement_row: {type: image.row, in: {images: displacement_renders.image}}
@@ -141,7 +139,6 @@ nodes:
     type: render.mesh
     foreach: mesh
     in: {mesh: showcase.detailed}
-    params: {width: 360, height: 440, zoom: 1.0}
   showcase_row: {type: image.row, in: {images: showcase_renders.image}}
 
 outputs:

@@ -1,6 +1,6 @@
 # `make demo`: the whole method on the embedded procedural data, small
 # enough for about 10 minutes on 2 cores (seconds when cached).
-#   data (4 subjects, 12 s each) -> VAE + WEN (64² maps) -> for a face of
+#   data (3 subjects, 24 s each) -> VAE + WEN (128² maps) -> for a face of
 #   another topology (64 grid rows against the reference's 108, another
 #   identity): four expressions and a 48-frame animation, each given to the
 #   reference (Eq. 11), fitted (Eq. 12-13), wrinkles predicted, the target
@@ -18,22 +18,29 @@
 #   transfer_wrinkle_rms / _without_subdivision, wrinkle_kept / ...  Fig. 7
 #   temporal_jitter_eq14 / _eq15                                     Fig. 9 (cm)
 #   subdivided_faces, input_faces
+#   tensor_roundtrip_kept, vae_vertex_kept, wen_vertex_kept (and
+#   *_vertex_rms): on the learning's test frames, what of the true
+#   wrinkles' depth survives at the reference's vertices (the maps alone,
+#   the VAE, the WEN; 1 = all)
 # Pictures: renders_reference_expressions_{true,extended,original,
 # registration_only}.png (Fig. 5, 6); renders_*.png (coarse, wrinkled, the
 # reference, the target's own ground truth: Fig. 11 style), maps_*.png (the
 # same wrinkles colour-mapped, ±0.3 mm), video.avi (animation: coarse |
 # Eq. 14 | Eq. 15), meshes in expressions/ and animation/.
 vars:
-  subjects: 4
-  seconds: 12               # every expression of the capture script once
+  subjects: 3
+  seconds: 24               # every expression of the capture script twice: a test frame's
+                            # expression has another performance in training
   model_subjects: 30
-  map_size: 64
-  vae_epochs: 100
-  wen_epochs: 60
+  map_size: 128
+  vae_epochs: 15
+  wen_epochs: 150
   seed: 1
   target_rows: 64
   animation_transition: 6   # eased frames between the animation's keyframes
   animation_hold: 3         # frames each keyframe is held (6 keys: 48 frames)
+  video_width: 328          # each of the video's three panels (the stills take the renderer's 820 x 1024)
+  video_height: 410
 
 include:
   stills:
@@ -74,6 +81,8 @@ include:
       transition: "${animation_transition}"
       hold: "${animation_hold}"
       fps: 15
+      render_width: "${video_width}"
+      render_height: "${video_height}"
 
 nodes:
   # --- Fig. 5 and 6: the reference given the target's expressions, against
@@ -125,7 +134,7 @@ nodes:
     type: render.mesh
     foreach: mesh
     in: {mesh: eq14.frames, frame_on: animation/target/neutral.mesh}
-    params: {width: 280, height: 350, property: wrinkle, range: 0.03}
+    params: {width: "${video_width}", height: "${video_height}", property: wrinkle, range: 0.03}
   video_frames:
     type: image.pair
     foreach: [left, right, third]
@@ -137,34 +146,36 @@ nodes:
     type: render.mesh
     foreach: mesh
     in: {mesh: stills/target/true_wrinkles.detailed, frame_on: stills/target/neutral.mesh}
-    params: {width: 280, height: 350}
   true_map_renders:
     type: render.mesh
     foreach: mesh
     in: {mesh: stills/target/true_wrinkles.coarse, frame_on: stills/target/neutral.mesh}
-    params: {width: 280, height: 350, property: displacement, range: 0.03}
+    params: {property: displacement, range: 0.03}
+
+  # --- the learned wrinkle maps applied per pixel to the coarse reference
+  # (bump mapping at the map's resolution, no geometry added) ---------------
+  reference_bumped_renders:
+    type: render.mesh
+    foreach: [mesh, map]
+    in: {mesh: stills/reference_coarse.mesh, map: stills/maps.map, frame_on: stills/reference_neutral.mesh}
 
   # --- Fig. 5 and 6: the reference given each expression, three ways -------
   truth_renders:
     type: render.mesh
     foreach: mesh
     in: {mesh: truth.mesh, frame_on: stills/reference_neutral.mesh}
-    params: {width: 280, height: 350}
   extended_renders:
     type: render.mesh
     foreach: mesh
     in: {mesh: dt_extended.expression, frame_on: stills/reference_neutral.mesh}
-    params: {width: 280, height: 350}
   original_renders:
     type: render.mesh
     foreach: mesh
     in: {mesh: dt_original.expression, frame_on: stills/reference_neutral.mesh}
-    params: {width: 280, height: 350}
   registration_only_renders:
     type: render.mesh
     foreach: mesh
     in: {mesh: registered_expressions.registered, frame_on: stills/reference_neutral.mesh}
-    params: {width: 280, height: 350}
   truth_row: {type: image.row, in: {images: truth_renders.image}}
   extended_row: {type: image.row, in: {images: extended_renders.image}}
   original_row: {type: image.row, in: {images: original_renders.image}}
@@ -175,7 +186,7 @@ nodes:
     type: render.mesh
     foreach: mesh
     in: {mesh: stills/coarse_transfer.frames, frame_on: stills/target/neutral.mesh}
-    params: {width: 280, height: 350, property: wrinkle, range: 0.03}
+    params: {property: wrinkle, range: 0.03}
   coarse_row: {type: image.row, in: {images: stills/coarse_renders.image}}
   wrinkled_row: {type: image.row, in: {images: stills/wrinkled_renders.image}}
   unsubdivided_row: {type: image.row, in: {images: unsubdivided_renders.image}}
@@ -183,6 +194,7 @@ nodes:
   true_row: {type: image.row, in: {images: true_renders.image}}
   wrinkle_map_row: {type: image.row, in: {images: stills/wrinkle_map_renders.image}}
   reference_map_row: {type: image.row, in: {images: stills/reference_map_renders.image}}
+  reference_bumped_row: {type: image.row, in: {images: reference_bumped_renders.image}}
   true_map_row: {type: image.row, in: {images: true_map_renders.image}}
   animation_strip:
     type: seq.slice
@@ -205,7 +217,7 @@ nodes:
     params: {prefixes: [eq15_, eq14_, animation_]}
   all_metrics:
     type: metrics.merge
-    in: {a: expression_metrics.metrics, b: still_metrics.metrics, c: animation_metrics.metrics}
+    in: {a: expression_metrics.metrics, b: still_metrics.metrics, c: animation_metrics.metrics, d: stills/learn/eval.vertex_metrics}
   summary:
     type: metrics.select
     in: {metrics: all_metrics.metrics}
@@ -236,6 +248,13 @@ nodes:
         - subdivided_faces
         - animation_subdivided_faces
         - eq15_frames=animation_frames
+        - tensor_roundtrip_kept
+        - tensor_roundtrip_vertex_rms
+        - vae_vertex_kept
+        - vae_vertex_rms
+        - wen_vertex_kept
+        - wen_vertex_rms
+        - true_vertex_rms
 
 outputs:
   summary: {from: summary.metrics}
@@ -243,6 +262,7 @@ outputs:
   renders_target_wrinkled: wrinkled_row.image
   maps_target_wrinkled_without_subdivision: unsubdivided_row.image
   renders_reference_wrinkled: reference_row.image
+  renders_reference_wrinkle_maps: reference_bumped_row.image
   renders_target_true_wrinkles: true_row.image
   renders_reference_expressions_true: truth_row.image
   renders_reference_expressions_extended: extended_row.image

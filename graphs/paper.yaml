@@ -25,6 +25,8 @@ include:
       model_subjects: "${model_subjects}"
       map_size: "${map_size}"
       loss: "${loss}"
+      map_encoding: linear    # Eq. 7/8 on the displacement values themselves
+      vae_linear_path: false  # the paper's network alone
       vae_epochs: 50
       vae_batch: 6
       vae_learning_rate: 1e-4
@@ -38,6 +40,7 @@ include:
 outputs:
   vae_error: {from: learn/eval.vae_metrics, metrics_prefix: vae_}
   wen_error: {from: learn/eval.wen_metrics, metrics_prefix: wen_}
+  vertex_error: {from: learn/eval.vertex_metrics}
   table1: learn/eval.table
   vae_model: learn/vae.model
   wen_model: learn/wen.model

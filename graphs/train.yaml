@@ -13,10 +13,10 @@ vars:
   subjects: 6               # captured subjects, 8 s each at 30 fps -> 10 fps
   seconds: 24
   model_subjects: 40        # identities in the bilinear model's data tensor
-  map_size: 64              # wrinkle maps are map_size x map_size
+  map_size: 128             # wrinkle maps are map_size x map_size
   loss: edge                # edge (Eq. 8) | l1 (Eq. 7)
-  vae_epochs: 100
-  wen_epochs: 60
+  vae_epochs: 25
+  wen_epochs: 150
   seed: 1
 
 include:
@@ -41,6 +41,7 @@ outputs:
   vae_error: {from: learn/eval.vae_metrics, metrics_prefix: vae_}
   wen_error: {from: learn/eval.wen_metrics, metrics_prefix: wen_}
   baseline_error: {from: learn/eval.baseline_metrics, metrics_prefix: zero_map_}
+  vertex_error: {from: learn/eval.vertex_metrics}
   table1: learn/eval.table
   vae_model: learn/vae.model
   wen_model: learn/wen.model

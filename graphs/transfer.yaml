@@ -18,10 +18,10 @@ vars:
   subjects: 6
   seconds: 24
   model_subjects: 40
-  map_size: 64
+  map_size: 128
   loss: edge
-  vae_epochs: 100
-  wen_epochs: 60
+  vae_epochs: 25
+  wen_epochs: 150
   seed: 1
   target: procedural        # procedural | ict | mediapipe
   mediapipe_file: ../../../shared/data/mediapipe-canonical/canonical_face_model.obj   # relative to graphs/lib

@@ -439,7 +439,9 @@ TEST(Cli, DemoGraphWritesItsMetricsPicturesAndVideoAndRerunsCached) {
   for (const char* k : {"dt_expression_rms_extended", "dt_expression_rms_original", "dt_expression_rms_registration_only",
                         "registration_marker_rms", "registration_surface_rms", "registration_surface_max",
                         "registration_rejected_fraction", "fit_identity_spread", "transfer_wrinkle_rms", "transfer_wrinkle_rms_without_subdivision",
-                        "temporal_jitter_eq14", "temporal_jitter_eq15", "subdivided_faces", "input_faces"}) {
+                        "temporal_jitter_eq14", "temporal_jitter_eq15", "subdivided_faces", "input_faces",
+                        "tensor_roundtrip_kept", "tensor_roundtrip_vertex_rms", "vae_vertex_kept", "vae_vertex_rms",
+                        "wen_vertex_kept", "wen_vertex_rms"}) {
     ASSERT_TRUE(m.contains(k)) << k << " " << m;
     EXPECT_TRUE(std::isfinite(m[k].get<double>())) << k;
   }
@@ -452,10 +454,18 @@ TEST(Cli, DemoGraphWritesItsMetricsPicturesAndVideoAndRerunsCached) {
   EXPECT_GE(m["subdivided_faces"].get<double>(), m["input_faces"].get<double>());
   EXPECT_LE(m["temporal_jitter_eq15"].get<double>(), m["temporal_jitter_eq14"].get<double>()) << m;
   EXPECT_EQ(m["animation_frames"].get<double>(), 11);  // 6 keys held 1 frame, 5 × 1 between
+  // 32² maps keep part of the true depth at the vertices (0.3: a texel is
+  // wider than a furrow); a two-epoch model keeps less than its maps.
+  EXPECT_GT(m["tensor_roundtrip_kept"].get<double>(), 0.2) << m;
+  EXPECT_LT(m["tensor_roundtrip_kept"].get<double>(), 1.01) << m;
+  EXPECT_LT(m["wen_vertex_kept"].get<double>(), m["tensor_roundtrip_kept"].get<double>()) << m;
   for (const char* f : {"renders_target_coarse.png", "renders_target_wrinkled.png", "maps_target_wrinkled_without_subdivision.png",
                         "maps_target_wrinkled.png", "maps_target_true_wrinkles.png", "renders_reference_wrinkled.png",
-                        "renders_animation.png", "expressions/000003.obj", "animation/000010.obj"})
+                        "renders_animation.png", "renders_reference_wrinkle_maps.png", "expressions/000003.obj", "animation/000010.obj"})
     EXPECT_TRUE(fs::exists(d.path / "O" / f)) << f;
+  // The stills at the renderer's default size (1024 pixels high), the video's frames smaller.
+  EXPECT_EQ(furrow::test::png_size(d.path / "O" / "renders_target_wrinkled.png").second, 1024);
+  EXPECT_LT(furrow::test::png_size(d.path / "O" / "renders_animation.png").second, 1024);
   const std::string avi = furrow::test::read_text(d.path / "O" / "video.avi");
   EXPECT_EQ(avi.substr(0, 4), "RIFF");
   auto b = sh("run " + graph + " --out P --cache c -j 2" + sets, d.path);

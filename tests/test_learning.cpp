@@ -14,6 +14,7 @@
 #include "nodes/learning/learning_values.h"
 #include "nodes/learning/map_encoding.h"
 #include "nodes/learning/map_losses.h"
+#include "nodes/learning/principal_components.h"
 #include "nodes/learning/torch_state.h"
 #include "nodes/learning/vae_network.h"
 #include "nodes/learning/vae_training.h"
@@ -132,6 +133,77 @@ TEST(MapEncoding, AsinhIsLinearBelowTheKneeAndInvertible) {
   EXPECT_THROW(fit_map_encoding(m, "log"), std::invalid_argument);
 }
 
+TEST(PrincipalComponents, RecoverAPlantedSubspaceItsSpreadAndItsMean) {
+  // Rows = mean + 3·a·e0 + 0.5·b·e1 with a, b of unit variance: two directions,
+  // standard deviations 3 and 0.5.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n01(0, 1);
+  const int n = 400, t = 50;
+  Eigen::VectorXd e0 = Eigen::VectorXd::Zero(t), e1 = Eigen::VectorXd::Zero(t), mean(t);
+  for (int i = 0; i < t; ++i) e0[i] = std::sin(0.3 * i), e1[i] = std::cos(0.7 * i), mean[i] = 0.1 * i;
+  e0.normalize(), e1 -= e1.dot(e0) * e0, e1.normalize();
+  std::vector<double> a(n), b(n);
+  for (int r = 0; r < n; ++r) a[size_t(r)] = n01(rng), b[size_t(r)] = n01(rng);
+  auto standardise = [](std::vector<double>& v) {
+    double m = 0, s = 0;
+    for (double x : v) m += x;
+    m /= double(v.size());
+    for (double& x : v) x -= m, s += x * x;
+    s = std::sqrt(s / double(v.size() - 1));
+    for (double& x : v) x /= s;
+  };
+  standardise(a), standardise(b);
+  double ab = 0;  // b uncorrelated with a over the rows: the axes are then e0, e1 exactly
+  for (int r = 0; r < n; ++r) ab += a[size_t(r)] * b[size_t(r)];
+  for (int r = 0; r < n; ++r) b[size_t(r)] -= ab / double(n - 1) * a[size_t(r)];
+  standardise(b);
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows(n, t);
+  for (int r = 0; r < n; ++r) rows.row(r) = (mean + 3 * a[size_t(r)] * e0 + 0.5 * b[size_t(r)] * e1).cast<float>().transpose();
+  const PrincipalComponents pc = principal_components(rows, 10);
+  ASSERT_EQ(pc.sd.size(), 2);  // no variance elsewhere: the rest is dropped
+  EXPECT_NEAR(pc.sd[0], 3.0, 1e-3);
+  EXPECT_NEAR(pc.sd[1], 0.5, 1e-3);
+  EXPECT_NEAR(std::abs(pc.directions.col(0).cast<double>().dot(e0)), 1.0, 1e-5);
+  EXPECT_NEAR(std::abs(pc.directions.col(1).cast<double>().dot(e1)), 1.0, 1e-5);
+  EXPECT_LT((pc.mean.cast<double>() - mean).cwiseAbs().maxCoeff(), 1e-4);
+  // Strided to 100 rows: the same plane (its axes turn a little: a and b
+  // are not exactly uncorrelated over a subset).
+  const PrincipalComponents few = principal_components(rows, 10, 100);
+  ASSERT_EQ(few.sd.size(), 2);
+  for (const Eigen::VectorXd& e : {e0, e1}) EXPECT_NEAR((few.directions.cast<double>().transpose() * e).norm(), 1.0, 1e-5);
+  EXPECT_THROW(principal_components(rows.topRows(1), 3), std::invalid_argument);
+}
+
+TEST(Vae, ALinearPathStartsAtThePrincipalComponentsReconstruction) {
+  // Stripe maps are amp·sin(0.8y + phase): a rank-2 family, so a linear path
+  // with 8 latents reconstructs them before any real training; the paper's
+  // network after the same single, negligible step does not.
+  const MapSet maps = stripe_maps(12, 16, 3);
+  VaeTrainOptions o = tiny_vae(16);
+  o.epochs = 1, o.learning_rate = 1e-9, o.arch.dropout = 0, o.map_encoding = "linear";
+  auto worst_error = [&](const TrainedVae& v) {
+    const std::vector<float> back = vae_decode(v, vae_encode(v, maps));
+    double worst = 0;
+    for (size_t i = 0; i < back.size(); ++i) worst = std::max(worst, double(std::abs(back[i] - maps.values[i])));
+    return worst;
+  };
+  const double plain = worst_error(train_vae(maps, o));
+  o.arch.linear_path = true;
+  const TrainedVae linear = train_vae(maps, o);
+  EXPECT_LT(worst_error(linear), 1e-4);  // amplitudes up to 0.05
+  EXPECT_GT(plain, 100 * worst_error(linear));
+  // The architecture survives the model value's serialization.
+  VaeModelValue v;
+  v.vae = linear;
+  BinaryWriter w;
+  v.serialize(w);
+  BinaryReader r(w.data());
+  test::load_all_nodes();
+  const auto back = std::dynamic_pointer_cast<const VaeModelValue>(Registry::global().deserialize("vae_model", 3, r));
+  ASSERT_TRUE(back);
+  EXPECT_TRUE(back->vae.arch.linear_path);
+}
+
 TEST(Vae, TrainingLowersTheLossAndIsDeterministic) {
   const MapSet maps = stripe_maps(12, 16, 3);
   VaeTrainOptions o = tiny_vae(16);
@@ -233,7 +305,7 @@ TEST(Vae, ModelValueRoundTripsThroughItsSerialization) {
   BinaryWriter w;
   v.serialize(w);
   BinaryReader r(w.data());
-  auto back = std::dynamic_pointer_cast<const VaeModelValue>(Registry::global().deserialize("vae_model", 1, r));
+  auto back = std::dynamic_pointer_cast<const VaeModelValue>(Registry::global().deserialize("vae_model", 3, r));
   ASSERT_TRUE(back);
   EXPECT_EQ(back->vae.state, v.vae.state);
   EXPECT_EQ(back->content_key(), v.content_key());

@@ -58,6 +58,17 @@ inline std::string read_text(const fs::path& p) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
+// A PNG's width and height from its IHDR chunk ({0, 0} if it is not a PNG).
+inline std::pair<int, int> png_size(const fs::path& p) {
+  const std::string b = read_text(p);
+  if (b.size() < 24 || b.compare(1, 3, "PNG") != 0) return {0, 0};
+  auto be32 = [&](size_t o) {
+    return int((uint32_t(uint8_t(b[o])) << 24) | (uint32_t(uint8_t(b[o + 1])) << 16) | (uint32_t(uint8_t(b[o + 2])) << 8) |
+               uint32_t(uint8_t(b[o + 3])));
+  };
+  return {be32(16), be32(20)};
+}
+
 class SilentReporter : public Reporter {
  public:
   std::vector<std::string> warnings;

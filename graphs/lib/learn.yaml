@@ -11,26 +11,32 @@ vars:
   keyframe_interval: 0.4
   split_block: 5         # test blocks of 0.5 s: another performance of the same expression trains
   model_subjects: 40
-  map_size: 64
+  map_size: 128
   seed: 1
   loss: edge             # edge (Eq. 8) | l1 (Eq. 7)
-  vae_epochs: 100
+  map_encoding: asinh    # asinh (companded, see vae.train) | linear (the paper: the displacement values)
+  # The paper's network plus a linear path started at the training maps'
+  # principal components (vae.train's linear_path; paper.yaml: off).
+  # Measured on the demo's data at 128²: the vertex-domain kept depth of
+  # the VAE 0.13 -> 0.47 at 40 epochs, and 0.47 already at 10.
+  vae_linear_path: true
+  vae_epochs: 25
   vae_batch: 6
   vae_channels: 16
-  # A CPU budget is ~2,000 VAE steps where the paper had ~200,000. Measured on
-  # the default data (128², 12 epochs): with the paper's lr 1e-4, dropout 0.2
-  # and KL weight 1 the posterior collapses onto the prior and the VAE
-  # returns the mean map; so does KL weight 0.01 once the fine detail is as
-  # small as real skin's. lr 1e-3, no dropout, KL weight 1e-4 ramped in over
-  # 4 epochs keep the latent in use; the furrows come slowly, and come sooner
-  # with smaller maps: 128² for 40 epochs reproduces 17% of the test furrows'
-  # depth, 64² for 100 epochs (~7 min) 53%, hence 64² and 100 epochs.
-  # graphs/paper.yaml sets the paper's values.
+  # A CPU budget is a few thousand VAE steps where the paper had ~200,000.
+  # Measured on the default data (128², 12 epochs): with the paper's lr
+  # 1e-4, dropout 0.2 and KL weight 1 the posterior collapses onto the
+  # prior and the VAE returns the mean map; so does KL weight 0.01 once the
+  # fine detail is as small as real skin's. lr 1e-3, no dropout, KL weight
+  # 1e-4 ramped in over 4 epochs keep the latent in use. With the linear
+  # path the VAE starts at the principal components' reconstruction, and
+  # on the demo's data 10 epochs keep as much depth as 40 (0.47 at the
+  # vertices). graphs/paper.yaml sets the paper's values.
   vae_learning_rate: 1e-3
   vae_dropout: 0
   kl_weight: 1e-4
   kl_warmup: 4
-  wen_epochs: 60
+  wen_epochs: 150
   wen_batch: 12
 
 include:
@@ -53,6 +59,8 @@ nodes:
     in: {maps: data/split_maps.train}
     params:
       loss: "${loss}"
+      map_encoding: "${map_encoding}"
+      linear_path: "${vae_linear_path}"
       epochs: "${vae_epochs}"
       batch: "${vae_batch}"
       base_channels: "${vae_channels}"
@@ -67,7 +75,7 @@ nodes:
     params: {epochs: "${wen_epochs}", batch: "${wen_batch}", seed: "${seed}"}
   eval:
     type: eval.wrinkles
-    in: {vae: vae.model, wen: wen.model, maps: data/split_maps.test, frames: data/split.test}
+    in: {vae: vae.model, wen: wen.model, maps: data/split_maps.test, frames: data/split.test, topology: data/ingest.topology}
 
   # --- predicted against true wrinkles on a few test frames ----------------
   example_frames:
@@ -108,12 +116,10 @@ nodes:
     type: render.mesh
     foreach: mesh
     in: {mesh: example_true.mesh}
-    params: {width: 280, height: 350}
   predicted_renders:
     type: render.mesh
     foreach: mesh
     in: {mesh: example_predicted.mesh}
-    params: {width: 280, height: 350}
   true_row: {type: image.row, in: {images: true_renders.image}}
   predicted_row: {type: image.row, in: {images: predicted_renders.image}}
 
@@ -142,7 +148,6 @@ nodes:
     type: render.mesh
     foreach: mesh
     in: {mesh: sample_detailed.mesh}
-    params: {width: 280, height: 350}
   sample_row: {type: image.row, in: {images: sample_renders.image}}
 
   # --- Fig. 18: two identities x two expressions, interpolated in latent space
@@ -163,5 +168,5 @@ nodes:
     type: render.mesh
     foreach: mesh
     in: {mesh: interpolation_detailed.mesh}
-    params: {width: 200, height: 250}
+    params: {width: 410, height: 512}
   interpolation_grid: {type: image.row, in: {images: interpolation_renders.image}, params: {columns: 4}}

@@ -16,10 +16,10 @@ vars:
   subjects: 6
   seconds: 24
   model_subjects: 40
-  map_size: 64
+  map_size: 128
   loss: edge
-  vae_epochs: 100
-  wen_epochs: 60
+  vae_epochs: 25
+  wen_epochs: 150
   seed: 1
   target: procedural            # procedural | ict | mediapipe (lib/target_*.yaml)
   mediapipe_file: ../../../shared/data/mediapipe-canonical/canonical_face_model.obj   # relative to graphs/lib
@@ -33,6 +33,8 @@ vars:
   # since Eq. 15 would blend unrelated frames. Subdivision (epsilon, rule,
   # levels) takes mesh.subdivide's defaults; --set wrinkles/subdivided.epsilon=...
   lambda: 0.2
+  render_width: 820             # the pictures (a video's frames can be smaller)
+  render_height: 1024
 
 include:
   learn:
@@ -126,26 +128,26 @@ nodes:
     type: render.mesh
     foreach: mesh
     in: {mesh: target/faces.frames, frame_on: target/neutral.mesh}
-    params: {width: 280, height: 350}
+    params: {width: "${render_width}", height: "${render_height}"}
   wrinkled_renders:
     type: render.mesh
     foreach: mesh
     in: {mesh: transfer.frames, frame_on: target/neutral.mesh}
-    params: {width: 280, height: 350}
+    params: {width: "${render_width}", height: "${render_height}"}
   reference_renders:
     type: render.mesh
     foreach: mesh
     in: {mesh: reference_wrinkled.mesh, frame_on: reference_neutral.mesh}
-    params: {width: 280, height: 350}
+    params: {width: "${render_width}", height: "${render_height}"}
   # The wrinkle displacement colour-mapped (blue furrows, red crests, ±0.3 mm):
   # furrows a tenth of a millimetre deep hardly shade at this size.
   wrinkle_map_renders:
     type: render.mesh
     foreach: mesh
     in: {mesh: transfer.frames, frame_on: target/neutral.mesh}
-    params: {width: 280, height: 350, property: wrinkle, range: 0.03}
+    params: {width: "${render_width}", height: "${render_height}", property: wrinkle, range: 0.03}
   reference_map_renders:
     type: render.mesh
     foreach: mesh
     in: {mesh: reference_maps.mesh, frame_on: reference_neutral.mesh}
-    params: {width: 280, height: 350, property: displacement, range: 0.03}
+    params: {width: "${render_width}", height: "${render_height}", property: displacement, range: 0.03}

@@ -80,9 +80,7 @@ void write_synthetic_captures(const fs::path& root, const FaceModel& model, cons
   // One camera for every subject and frame, framed on the model's neutral.
   RenderOptions ro;
   ro.width = o.video_width, ro.height = o.video_height, ro.supersample = 2;
-  Camera cam = frame_mesh(model.neutral, {0, 0, 1}, 20, 1.02);
-  cam.eye = cam.target + (cam.eye - cam.target) * std::max(1.0, double(o.video_height) / o.video_width);
-  ro.camera = cam;
+  ro.camera = frame_mesh(model.neutral, {0, 0, 1}, 20, 1.1, double(o.video_width) / o.video_height);
   std::vector<std::string> subjects;
   for (Eigen::Index s = 0; s < identities.rows(); ++s) {
     const std::string name = fmt::format("s{:02d}", s);

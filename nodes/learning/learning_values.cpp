@@ -64,6 +64,7 @@ void VaeModelValue::serialize(BinaryWriter& w) const {
   w.i64(a.size), w.i64(a.latent), w.i64(a.base_channels), w.i64(a.max_channels);
   w.f64(a.dropout);
   w.str(a.decoder);
+  w.u8(a.linear_path ? 1 : 0);
   w.str(vae.encoding.kind);
   w.f64(vae.encoding.range);
   w.f64(vae.encoding.knee);
@@ -83,7 +84,7 @@ std::vector<std::filesystem::path> VaeModelValue::export_to(const std::filesyste
   nlohmann::ordered_json j;
   j["network"] = "furrow VAE (paper Fig. 3)";
   j["size"] = a.size, j["latent"] = a.latent, j["base_channels"] = a.base_channels, j["max_channels"] = a.max_channels;
-  j["dropout"] = a.dropout, j["decoder"] = a.decoder, j["loss"] = loss;
+  j["dropout"] = a.dropout, j["decoder"] = a.decoder, j["linear_path"] = a.linear_path, j["loss"] = loss;
   j["map_encoding"] = {{"kind", vae.encoding.kind}, {"range", vae.encoding.range}, {"knee", vae.encoding.knee}};
   j["weights_format"] = "furrow tensor state 1 (see nodes/learning/torch_state.h)";
   j["history"] = history_json(vae.history);
@@ -127,13 +128,14 @@ std::string WenModelValue::summary() const {
 }
 
 static ValueTypeInfo vae_info() {
-  return {"vae_model", 2, "a trained wrinkle VAE (architecture, map scale, weights, training history)",
-          [](BinaryReader& r, uint32_t) -> ValuePtr {
+  return {"vae_model", 3, "a trained wrinkle VAE (architecture, map scale, weights, training history)",
+          [](BinaryReader& r, uint32_t version) -> ValuePtr {
             auto v = std::make_shared<VaeModelValue>();
             auto& a = v->vae.arch;
             a.size = int(r.i64()), a.latent = int(r.i64()), a.base_channels = int(r.i64()), a.max_channels = int(r.i64());
             a.dropout = r.f64();
             a.decoder = r.str();
+            a.linear_path = version >= 3 && r.u8() != 0;
             v->vae.encoding.kind = r.str();
             v->vae.encoding.range = r.f64();
             v->vae.encoding.knee = r.f64();

@@ -11,6 +11,21 @@
 
 namespace furrow {
 
+// libtorch's intra-op threads for training. One by default: measured on 2
+// cores (furrow-bench-learning), a second thread adds 15-30% on an idle
+// machine but costs 3-4x as soon as another process keeps one core busy,
+// because every operation's parallel region waits at a barrier for the
+// thread that shares its core (OMP_WAIT_POLICY=passive only trades the idle
+// speed for it). One thread also leaves the other core to the graph's other
+// nodes, and the result does not depend on --jobs.
+inline constexpr const char* kTrainingThreadsDoc =
+    "libtorch intra-op threads (0: --jobs); more than 1 helps only on an otherwise idle machine";
+
+inline int training_threads(const ComputeContext& ctx) {
+  const int t = int(ctx.params().get_int("threads"));
+  return t > 0 ? t : ctx.jobs();
+}
+
 class TrainingProgress {
  public:
   TrainingProgress(ComputeContext& ctx, std::string what, int epochs) : ctx_(ctx), what_(std::move(what)), epochs_(epochs) {}

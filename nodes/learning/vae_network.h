@@ -3,6 +3,7 @@
 // library: only its .cpp files include this (torch costs ~30 s per TU).
 #include <torch/torch.h>
 
+#include "nodes/learning/principal_components.h"
 #include "nodes/learning/torch_state.h"
 #include "nodes/learning/vae_options.h"
 
@@ -23,6 +24,13 @@ class VaeNetImpl : public torch::nn::Module {
   torch::Tensor decode(const torch::Tensor& z);
   // Eq. 6: z = mu + exp(logvar/2)·eps while training, z = mu otherwise.
   VaeOutput forward(const torch::Tensor& x);
+  // With a linear path: starts it at the training maps' principal
+  // components (whitened codes) and silences the convolutions' outputs, so
+  // training begins at PCA's reconstruction and refines it.
+  void start_linear_path(const PrincipalComponents& pc);
+  // The linear path's parameters and all the others (empty / all without one).
+  std::vector<torch::Tensor> linear_path_parameters() const;
+  std::vector<torch::Tensor> convolutional_parameters() const;
   const VaeArchitecture& architecture() const { return arch_; }
 
  private:
@@ -30,6 +38,7 @@ class VaeNetImpl : public torch::nn::Module {
   at::Generator rng_;
   torch::nn::Sequential encoder_{nullptr}, decoder_{nullptr};
   torch::nn::Linear to_mu_{nullptr}, to_logvar_{nullptr}, from_latent_{nullptr};
+  torch::nn::Linear linear_encoder_{nullptr}, linear_decoder_{nullptr};  // architecture().linear_path
   int bottleneck_channels_ = 0;
 };
 TORCH_MODULE(VaeNet);

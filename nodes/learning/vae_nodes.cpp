@@ -12,7 +12,7 @@ namespace furrow {
 class TrainVaeNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("vae.train", "3",
+    return NodeSpec("vae.train", "5",
                     "Trains the wrinkle VAE (paper section 5.1, Fig. 3; Eq. 4-9) on wrinkle maps. Encoder: strided "
                     "Conv2d(k5, s2, padding 2) layers from the map size down to 4×4, channels doubling from "
                     "base_channels to max_channels, each with batch norm, LeakyReLU(0.2) and dropout; linear layers to "
@@ -42,11 +42,18 @@ class TrainVaeNode final : public Node {
         .param_int("max_channels", 256, "most channels of any convolution", 1, 4096)
         .param_float("dropout", 0.2, "dropout probability (the paper keeps 0.8)", 0, 0.95)
         .param_choice("decoder", "transpose", {"transpose", "resize"}, "decoder upsampling")
+        .param_bool("linear_path", false,
+                    "a linear path beside the convolutions, started at the training maps' principal components "
+                    "(latent mean += a whitened projection of the map; output = the convolutions' + a linear map of "
+                    "the latent, no tanh); the convolutions start silent and learn what the linear code misses. Not in "
+                    "the paper: on a CPU budget the paper's network alone learns the furrows too slowly")
+        .param_float("linear_path_learning_rate", 0.01, "the linear path's learning rate, relative to learning_rate", 0, 1e6)
         .param_choice("map_encoding", "asinh", {"asinh", "linear"},
                       "how maps enter tanh's range: asinh companding (linear below the knee, logarithmic above) or linear")
         .param_float("map_range", 0, "displacement that maps to ±1 (0: the training maps' largest |value|)", 0, 1e9)
         .param_float("map_knee", 0, "asinh's knee, in displacement units (0: the training maps' RMS)", 0, 1e9)
-        .param_int("seed", 1, "initialisation, shuffling and dropout seed", 0, 1e15);
+        .param_int("seed", 1, "initialisation, shuffling and dropout seed", 0, 1e15)
+        .param_int("threads", 1, kTrainingThreadsDoc, 0, 1024);
   }
   void compute(ComputeContext& ctx) const override {
     const auto& p = ctx.params();
@@ -58,6 +65,8 @@ class TrainVaeNode final : public Node {
     o.arch.max_channels = int(p.get_int("max_channels"));
     o.arch.dropout = p.get_float("dropout");
     o.arch.decoder = p.get_string("decoder");
+    o.arch.linear_path = p.get_bool("linear_path");
+    o.linear_path_learning_rate_scale = p.get_float("linear_path_learning_rate");
     o.loss = p.get_string("loss");
     o.epochs = int(p.get_int("epochs"));
     o.batch = int(p.get_int("batch"));
@@ -70,7 +79,7 @@ class TrainVaeNode final : public Node {
     o.map_range = p.get_float("map_range");
     o.map_knee = p.get_float("map_knee");
     o.seed = uint64_t(p.get_int("seed"));
-    o.threads = ctx.jobs();
+    o.threads = training_threads(ctx);
     ctx.log().info(fmt::format("{} maps of {}×{}, {} loss, {} epochs, batch {}", train.count(), train.size, train.size, o.loss,
                                o.epochs, o.batch));
     TrainingProgress progress(ctx, "VAE", o.epochs);

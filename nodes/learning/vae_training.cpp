@@ -40,7 +40,16 @@ TrainedVae train_vae(const MapSet& train, const VaeTrainOptions& o, const Traini
     torch::manual_seed(o.seed);
     net = VaeNet(o.arch, rng);
   }
-  torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(o.learning_rate));
+  // The linear path steps slower: Adam moves every weight by about the
+  // learning rate per step, and the principal directions' weights are
+  // ~1/size each, so the convolutions' rate would scramble them in a few
+  // steps (measured: the loss from PCA's start rose fivefold in an epoch).
+  std::vector<torch::optim::OptimizerParamGroup> groups;
+  groups.emplace_back(net->convolutional_parameters(), std::make_unique<torch::optim::AdamOptions>(o.learning_rate));
+  if (o.arch.linear_path)
+    groups.emplace_back(net->linear_path_parameters(),
+                        std::make_unique<torch::optim::AdamOptions>(o.learning_rate * o.linear_path_learning_rate_scale));
+  torch::optim::Adam opt(std::move(groups), torch::optim::AdamOptions(o.learning_rate));
 
   Checkpoint c;
   c.shuffle.seed(o.seed);
@@ -48,6 +57,11 @@ TrainedVae train_vae(const MapSet& train, const VaeTrainOptions& o, const Traini
   const torch::Tensor mask = masks_tensor(train);
   const MapEncoding encoding = fit_map_encoding(train, o.map_encoding, o.map_range, o.map_knee);
   const torch::Tensor x = maps_tensor(train, encoding) * mask;
+  if (o.arch.linear_path && c.epoch == 0) {
+    const torch::Tensor rows = x.reshape({x.size(0), -1}).contiguous();
+    const Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> m(rows.data_ptr<float>(), rows.size(0), rows.size(1));
+    net->start_linear_path(principal_components(m, o.arch.latent));
+  }
   // Eq. 8's weights, once per map, from the truth divided by the map range
   // (linear): the companding into tanh's range is a numerical device and
   // would shrink a furrow's edges toward the fine detail's (measured: the

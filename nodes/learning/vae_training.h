@@ -28,6 +28,7 @@ struct VaeTrainOptions {
   double kl_weight = 1;        // multiplies the KL term (the paper: 1)
   double kl_warmup = 0;        // epochs over which the KL weight ramps up from 0 (0: none)
   double learning_rate = 1e-4; // Adam
+  double linear_path_learning_rate_scale = 0.01;  // the linear path's rate, relative
   int batch = 6;
   int epochs = 50;
   uint64_t seed = 1;

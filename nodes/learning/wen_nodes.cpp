@@ -46,7 +46,7 @@ NodeSpec& predictor_inputs(NodeSpec& s) {
 class TrainWenNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("wen.train", "2",
+    return NodeSpec("wen.train", "3",
                     "Trains the Wrinkle Embedding Network (paper section 5.1, Eq. 10): `layers` fully connected layers "
                     "of `hidden` units, each with batch norm, LeakyReLU(0.2) and dropout, then a linear layer to the "
                     "latent space, from a frame's standardised [identity, expression] vector to the VAE encoder's "
@@ -62,7 +62,8 @@ class TrainWenNode final : public Node {
         .param_int("hidden", 1024, "units per hidden layer (the paper: 1024)", 1, 65536)
         .param_int("layers", 4, "hidden layers (the paper: 4)", 1, 64)
         .param_float("dropout", 0.2, "dropout probability (the paper keeps 0.8)", 0, 0.95)
-        .param_int("seed", 1, "initialisation, shuffling and dropout seed", 0, 1e15);
+        .param_int("seed", 1, "initialisation, shuffling and dropout seed", 0, 1e15)
+        .param_int("threads", 1, kTrainingThreadsDoc, 0, 1024);
   }
   void compute(ComputeContext& ctx) const override {
     const auto& p = ctx.params();
@@ -81,7 +82,7 @@ class TrainWenNode final : public Node {
     o.batch = int(p.get_int("batch"));
     o.learning_rate = p.get_float("learning_rate");
     o.seed = uint64_t(p.get_int("seed"));
-    o.threads = ctx.jobs();
+    o.threads = training_threads(ctx);
     ctx.log().info(fmt::format("{} samples, {} features -> {} latent, {} epochs, batch {}", x.rows(), x.cols(), z.cols(), o.epochs, o.batch));
     TrainingProgress progress(ctx, "WEN", o.epochs);
     auto v = std::make_shared<WenModelValue>();

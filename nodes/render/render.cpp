@@ -8,22 +8,29 @@
 
 namespace furrow {
 
-Camera frame_mesh(const TriMesh& mesh, const Eigen::Vector3d& view, double fov_degrees, double margin) {
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+Camera frame_mesh(const TriMesh& mesh, const Eigen::Vector3d& view, double fov_degrees, double margin, double aspect) {
+  Camera cam;
+  cam.fov_degrees = fov_degrees;
+  const Eigen::Vector3d back = view.normalized();
+  cam.up = std::abs(back.y()) > 0.99 ? Eigen::Vector3d(0, 0, -1) : Eigen::Vector3d(0, 1, 0);
+  // The image plane's axes, as render_mesh builds them.
+  const Eigen::Vector3d right = (-back).cross(cam.up).normalized(), up = right.cross(-back);
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;  // extent along right, up, back
   for (auto v : mesh.vertices()) {
-    auto p = mesh.point(v);
-    const Eigen::Vector3d q(p[0], p[1], p[2]);
-    lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+    const auto p = mesh.point(v);
+    const Eigen::Vector3d q(p[0], p[1], p[2]), e(q.dot(right), q.dot(up), q.dot(back));
+    lo = lo.cwiseMin(e), hi = hi.cwiseMax(e);
   }
   if (mesh.n_vertices() == 0) lo = hi = Eigen::Vector3d::Zero();
-  Camera cam;
-  cam.target = 0.5 * (lo + hi);
-  const double radius = std::max(0.5 * (hi - lo).norm(), 1e-9) * margin;
-  cam.fov_degrees = fov_degrees;
-  const double half = (fov_degrees > 0 ? fov_degrees : 20) * M_PI / 360.0;
-  cam.eye = cam.target + view.normalized() * (radius / std::sin(half));
-  cam.ortho_height = 2 * radius;
-  cam.up = std::abs(view.normalized().y()) > 0.99 ? Eigen::Vector3d(0, 0, -1) : Eigen::Vector3d(0, 1, 0);
+  const Eigen::Vector3d mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
+  cam.target = mid.x() * right + mid.y() * up + mid.z() * back;
+  // Half the visible height that holds the mesh's extent across the view.
+  const double half_height = std::max({half.y(), half.x() / std::max(aspect, 1e-9), 1e-9}) * margin;
+  cam.ortho_height = 2 * half_height;
+  const double half_angle = (fov_degrees > 0 ? fov_degrees : 20) * M_PI / 360.0;
+  // Distance to the nearest face of the box (the front of the face fills
+  // the frame there); the box's depth puts its centre that much further.
+  cam.eye = cam.target + back * (half_height / std::tan(half_angle) + half.z());
   return cam;
 }
 
@@ -41,12 +48,71 @@ Eigen::Vector3d map_color(double t, ColorMap map) {
   return stops[i] + (stops[i + 1] - stops[i]) * (s - i);
 }
 
+namespace {
+
+// Bilinear sample of a bump map at (u, v), clamped at its edges.
+double sample_bump(const BumpMap& b, double u, double v) {
+  const double fx = u * b.width - 0.5, fy = (1 - v) * b.height - 0.5;
+  const int x0 = int(std::floor(fx)), y0 = int(std::floor(fy));
+  const double ax = fx - x0, ay = fy - y0;
+  auto at = [&](int y, int x) {
+    y = std::clamp(y, 0, b.height - 1), x = std::clamp(x, 0, b.width - 1);
+    return double(b.values[size_t(y) * size_t(b.width) + size_t(x)]);
+  };
+  return (1 - ay) * ((1 - ax) * at(y0, x0) + ax * at(y0, x0 + 1)) + ay * ((1 - ax) * at(y0 + 1, x0) + ax * at(y0 + 1, x0 + 1));
+}
+
+// The surface gradient of a UV function on a triangle is d_u·g_u + d_v·g_v,
+// with (g_u, g_v) the dual basis of the tangents (∂P/∂u, ∂P/∂v).
+struct TriangleDualBasis {
+  Eigen::Vector3d g_u = Eigen::Vector3d::Zero(), g_v = Eigen::Vector3d::Zero();
+};
+TriangleDualBasis dual_basis(const Eigen::Vector3d p[3], const Eigen::Vector2d t[3]) {
+  const Eigen::Vector3d e1 = p[1] - p[0], e2 = p[2] - p[0];
+  const Eigen::Vector2d d1 = t[1] - t[0], d2 = t[2] - t[0];
+  const double det = d1.x() * d2.y() - d2.x() * d1.y();
+  TriangleDualBasis b;
+  if (std::abs(det) < 1e-14) return b;  // degenerate in UV: no bump there
+  const Eigen::Vector3d tu = (e1 * d2.y() - e2 * d1.y()) / det, tv = (e2 * d1.x() - e1 * d2.x()) / det;
+  Eigen::Matrix2d g;
+  g << tu.dot(tu), tu.dot(tv), tv.dot(tu), tv.dot(tv);
+  if (std::abs(g.determinant()) < 1e-24) return b;
+  const Eigen::Matrix2d gi = g.inverse();
+  b.g_u = gi(0, 0) * tu + gi(0, 1) * tv;
+  b.g_v = gi(1, 0) * tu + gi(1, 1) * tv;
+  return b;
+}
+
+// Brightness of a unit camera-space normal (z toward the viewer) and the
+// specular highlight, per material.
+struct Shade {
+  double diffuse, specular;
+};
+Shade shade(const Eigen::Vector3d& n, const RenderOptions& o) {
+  if (o.material == Material::Clay) {
+    static const Eigen::Vector3d key = Eigen::Vector3d(-0.45, 0.65, 0.62).normalized();
+    static const Eigen::Vector3d fill = Eigen::Vector3d(0.7, -0.1, 0.7).normalized();
+    static const Eigen::Vector3d half_key = (key + Eigen::Vector3d(0, 0, 1)).normalized();
+    const double d = 0.12 + 0.78 * std::max(0.0, n.dot(key)) + 0.22 * std::max(0.0, n.dot(fill));
+    return {d, 0.06 * std::pow(std::max(0.0, n.dot(half_key)), 24)};
+  }
+  const Eigen::Vector3d L = o.light_direction.normalized();
+  const Eigen::Vector3d half_vec = (L + Eigen::Vector3d(0, 0, 1)).normalized();
+  return {0.18 + 0.82 * std::max(0.0, n.dot(L)), o.specular * std::pow(std::max(0.0, n.dot(half_vec)), 40)};
+}
+
+}  // namespace
+
 cv::Mat render_mesh(const TriMesh& mesh, const RenderOptions& o) {
   if (o.width < 1 || o.height < 1 || o.supersample < 1) throw std::invalid_argument("render: bad image size");
   const size_t nv = mesh.n_vertices();
   if (o.scalar && size_t(o.scalar->size()) != nv)
     throw std::invalid_argument("render: the scalar has " + std::to_string(o.scalar->size()) + " values for " +
                                 std::to_string(nv) + " vertices");
+  if (o.bump) {
+    if (!mesh.has_halfedge_texcoords2D()) throw std::invalid_argument("render: a bump map needs the mesh's UVs; the mesh has none");
+    if (!o.bump->values || o.bump->height < 2 || o.bump->width < 2) throw std::invalid_argument("render: the bump map is empty");
+  }
   const Camera cam = o.camera ? *o.camera : frame_mesh(mesh);
   const int W = o.width * o.supersample, H = o.height * o.supersample;
 
@@ -100,12 +166,21 @@ cv::Mat render_mesh(const TriMesh& mesh, const RenderOptions& o) {
   cv::Mat img(H, W, CV_8UC3);
   img.setTo(cv::Scalar(o.background.z() * 255, o.background.y() * 255, o.background.x() * 255));
   std::vector<float> zbuf(size_t(W) * size_t(H), std::numeric_limits<float>::infinity());
-  const Eigen::Vector3d L = o.light_direction.normalized();
-  const Eigen::Vector3d half_vec = (L + Eigen::Vector3d(0, 0, 1)).normalized();
+  const Eigen::Vector3d base = o.material == Material::Clay ? Eigen::Vector3d(0.80, 0.80, 0.79) : o.base_color;
 
   for (auto f : mesh.faces()) {
     int id[3], k = 0;
-    for (auto v : mesh.fv_range(f)) id[k++] = v.idx();
+    Eigen::Vector2d uv[3];
+    for (auto h : mesh.fh_range(f)) {
+      id[k] = mesh.to_vertex_handle(h).idx();
+      if (o.bump) uv[k] = Eigen::Vector2d(mesh.texcoord2D(h)[0], mesh.texcoord2D(h)[1]);
+      ++k;
+    }
+    TriangleDualBasis basis;
+    if (o.bump) {
+      const Eigen::Vector3d p[3] = {cam_pos[size_t(id[0])], cam_pos[size_t(id[1])], cam_pos[size_t(id[2])]};
+      basis = dual_basis(p, uv);
+    }
     const Eigen::Vector3d &a = screen[size_t(id[0])], &b = screen[size_t(id[1])], &c = screen[size_t(id[2])];
     if (a.z() <= 0 || b.z() <= 0 || c.z() <= 0) continue;  // behind the camera
     const double area = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
@@ -132,16 +207,23 @@ cv::Mat render_mesh(const TriMesh& mesh, const RenderOptions& o) {
         if (depth >= zb) continue;
         zb = depth;
         Eigen::Vector3d n = (w0 * nrm[size_t(id[0])] + w1 * nrm[size_t(id[1])] + w2 * nrm[size_t(id[2])]).normalized();
-        if (n.z() < 0) n = -n;  // two-sided lighting
-        const double diffuse = std::max(0.0, n.dot(L));
-        const double spec = o.specular * std::pow(std::max(0.0, n.dot(half_vec)), 40);
-        const double shade = 0.18 + 0.82 * diffuse;
+        const bool back = n.z() < 0;
+        if (o.bump) {
+          // The displaced surface P + d·n has the normal n − ∇d (to first order).
+          const Eigen::Vector2d t = w0 * uv[0] + w1 * uv[1] + w2 * uv[2];
+          const double du = 1.0 / o.bump->width, dv = 1.0 / o.bump->height;
+          const double gu = (sample_bump(*o.bump, t.x() + du, t.y()) - sample_bump(*o.bump, t.x() - du, t.y())) / (2 * du);
+          const double gv = (sample_bump(*o.bump, t.x(), t.y() + dv) - sample_bump(*o.bump, t.x(), t.y() - dv)) / (2 * dv);
+          n = (n - o.bump->scale * (gu * basis.g_u + gv * basis.g_v)).normalized();
+        }
+        if (back) n = -n;  // two-sided lighting
+        const Shade sh = shade(n, o);
         Eigen::Vector3d col;
         if (o.scalar) {
           const Eigen::Vector3d m = w0 * colors[size_t(id[0])] + w1 * colors[size_t(id[1])] + w2 * colors[size_t(id[2])];
-          col = m * (1 - o.shading_with_colors + o.shading_with_colors * shade) + Eigen::Vector3d::Constant(spec);
+          col = m * (1 - o.shading_with_colors + o.shading_with_colors * sh.diffuse) + Eigen::Vector3d::Constant(sh.specular);
         } else {
-          col = o.base_color * shade + Eigen::Vector3d::Constant(spec);
+          col = base * sh.diffuse + Eigen::Vector3d::Constant(sh.specular);
         }
         col = col.cwiseMax(0).cwiseMin(1);
         img.at<cv::Vec3b>(y, x) = cv::Vec3b(uchar(std::lround(col.z() * 255)), uchar(std::lround(col.y() * 255)),

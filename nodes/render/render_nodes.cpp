@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include "graph/registry.h"
+#include "graph/types/float_map.h"
 #include "graph/types/image.h"
 #include "graph/types/mesh.h"
 #include "graph/types/sequence.h"
@@ -13,14 +14,19 @@ namespace furrow {
 class RenderMeshNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("render.mesh", "1",
-                    "Renders a mesh to an image (z-buffer, smooth shading), optionally colour-mapping one of its "
-                    "per-vertex scalar properties.")
+    return NodeSpec("render.mesh", "2",
+                    "Renders a mesh to an image (z-buffer, smooth shading; clay like the paper's figures, or skin), "
+                    "optionally colour-mapping one of its per-vertex scalar properties, and optionally with a UV "
+                    "displacement map applied per pixel (bump mapping: a coarse mesh shows the map's furrows at the "
+                    "map's resolution).")
         .input("mesh", "mesh", "the mesh")
+        .input("map", "float_map", "a displacement map over the mesh's UVs (channel 0, the mesh's units along the normal)", true)
         .input("frame_on", "mesh", "frame the camera on this mesh instead (a neutral: one camera for every frame of an animation)", true)
         .output("image", "image", "the picture")
-        .param_int("width", 512, "image width", 16, 8192)
-        .param_int("height", 600, "image height", 16, 8192)
+        .param_int("width", 820, "image width", 16, 8192)
+        .param_int("height", 1024, "image height", 16, 8192)
+        .param_choice("material", "clay", {"clay", "skin"}, "clay: neutral grey under a raking key light (the paper's figures); skin: warm, one light")
+        .param_float("map_scale", 1, "multiplies the displacement map's values", -1e6, 1e6)
         .param_choice("view", "front", {"front", "left", "right", "three_quarter", "top"}, "camera direction")
         .param_float("fov", 20, "vertical field of view in degrees (0: orthographic)", 0, 120)
         .param_float("zoom", 1, "magnification about the mesh's centre", 0.1, 100)
@@ -40,13 +46,16 @@ class RenderMeshNode final : public Node {
     if (view == "three_quarter") dir = {0.6, 0.1, 0.8};
     if (view == "top") dir = {0, 1, 0.3};
     const auto framed = ctx.has_input("frame_on") ? ctx.in<Mesh>("frame_on") : mesh;
-    Camera cam = frame_mesh(framed->mesh, dir, p.get_float("fov"), 1.08 / p.get_float("zoom"));
-    // The image may not be square: fit the mesh's radius to the shorter side.
-    if (o.width < o.height && cam.fov_degrees > 0) {
-      const Eigen::Vector3d d = cam.eye - cam.target;
-      cam.eye = cam.target + d * double(o.height) / o.width;
+    o.camera = frame_mesh(framed->mesh, dir, p.get_float("fov"), 1.05 / p.get_float("zoom"), double(o.width) / o.height);
+    o.material = p.get_string("material") == "clay" ? Material::Clay : Material::Skin;
+    std::vector<float> bump;
+    if (ctx.has_input("map")) {
+      auto map = ctx.in<FloatMap>("map");
+      bump.resize(size_t(map->height) * size_t(map->width));
+      for (int y = 0; y < map->height; ++y)
+        for (int x = 0; x < map->width; ++x) bump[size_t(y) * size_t(map->width) + size_t(x)] = map->at(y, x);
+      o.bump = BumpMap{bump.data(), map->height, map->width, p.get_float("map_scale")};
     }
-    o.camera = cam;
     Eigen::VectorXd scalar;
     const std::string prop = p.get_string("property");
     if (!prop.empty()) {

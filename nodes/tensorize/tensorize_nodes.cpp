@@ -1,11 +1,17 @@
 // tensor.from_frame, tensor.from_mesh, tensor.to_mesh: wrinkle maps.
 #include <fmt/format.h>
 
+#include <list>
+#include <mutex>
+
+#include "graph/hash.h"
 #include "graph/registry.h"
 #include "graph/types/float_map.h"
 #include "graph/types/mesh.h"
 #include "graph/types/metrics.h"
 #include "nodes/capture/face_frame_value.h"
+#include "nodes/tensorize/kept_depth.h"
+#include "nodes/tensorize/uv_fit.h"
 #include "nodes/tensorize/uv_map.h"
 
 namespace furrow {
@@ -18,42 +24,94 @@ std::shared_ptr<FloatMap> to_float_map(const UvRaster& r, const std::vector<floa
   return m;
 }
 
-// The map, and how well sampling it back reproduces the vertex values.
+// A factored fit per topology and size, shared by the frames that come
+// through one process (a sequence's frames share a topology: one
+// factorization, then a back-substitution each). A few are kept, the most
+// recently used first.
+// What a fit depends on: the corners' vertices and UVs (not the positions,
+// not the per-vertex properties).
+std::string fit_key(const TriMesh& mesh, int size) {
+  Hasher h;
+  h.add(size).add(uint64_t(mesh.n_vertices()));
+  for (auto f : mesh.faces())
+    for (auto he : mesh.fh_range(f)) {
+      const auto tc = mesh.texcoord2D(he);
+      h.add(mesh.to_vertex_handle(he).idx()).add(double(tc[0])).add(double(tc[1]));
+    }
+  return h.digest().hex();
+}
+
+std::shared_ptr<const UvFit> shared_fit(const TriMesh& mesh, int size) {
+  static std::mutex mutex;
+  static std::list<std::pair<std::string, std::shared_ptr<const UvFit>>> recent;
+  constexpr size_t kKept = 4;
+  if (!mesh.has_halfedge_texcoords2D()) throw std::invalid_argument("tensorize: the mesh has no UVs");
+  const std::string key = fit_key(mesh, size);
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (auto it = recent.begin(); it != recent.end(); ++it)
+      if (it->first == key) {
+        recent.splice(recent.begin(), recent, it);
+        return it->second;
+      }
+  }
+  auto fit = std::make_shared<const UvFit>(mesh, size);  // outside the lock: frames of other topologies go on
+  std::lock_guard<std::mutex> lock(mutex);
+  recent.emplace_front(key, fit);
+  if (recent.size() > kKept) recent.pop_back();
+  return fit;
+}
+
+// The map, and how much of the vertex values sampling it back keeps.
 std::shared_ptr<Metrics> encode_metrics(const TriMesh& mesh, const std::vector<float>& map, int size,
                                         const Eigen::VectorXd& values) {
   const Eigen::VectorXd back = sample_map(mesh, map, size, size);
+  const KeptDepth k = kept_depth(back, values);
   auto m = std::make_shared<Metrics>();
   const double n = std::max<double>(1, double(values.size()));
-  m->set("tensor_roundtrip_rms", std::sqrt((back - values).squaredNorm() / n));
+  m->set("tensor_roundtrip_rms", k.rms);
+  m->set("tensor_roundtrip_kept", k.kept);
   m->set("displacement_rms", std::sqrt(values.squaredNorm() / n));
   m->set("displacement_max_abs", values.size() ? values.cwiseAbs().maxCoeff() : 0.0);
   return m;
 }
 
-// Rasterizes `values` over the mesh's UVs and sets both outputs.
+// Encodes `values` over the mesh's UVs and sets both outputs.
 void encode(ComputeContext& ctx, const TriMesh& mesh, const Eigen::VectorXd& values) {
   const int size = int(ctx.params().get_int("size"));
-  const UvRaster r = rasterize_uv(mesh, size, size);
-  const std::vector<float> map = values_to_map(r, values);
+  UvRaster r;
+  std::vector<float> map;
+  if (ctx.params().get_string("encoding") == "fitted") {
+    const auto fit = shared_fit(mesh, size);
+    r = fit->raster(), map = fit->encode(values);
+  } else {
+    r = rasterize_uv(mesh, size, size), map = values_to_map(r, values);
+  }
   ctx.out("metrics", encode_metrics(mesh, map, size, values));
   ctx.out("map", to_float_map(r, map));
 }
 
-NodeSpec& size_param(NodeSpec& s) { return s.param_int("size", 256, "map height and width (64..1024 typical)", 8, 8192); }
+NodeSpec& encoding_params(NodeSpec& s) {
+  return s.param_int("size", 128, "map height and width (64..1024 typical)", 8, 8192)
+      .param_choice("encoding", "fitted", {"fitted", "rasterized"},
+                    "fitted: the texels whose bilinear samples at the vertices best reproduce the values (least "
+                    "squares; keeps 0.9 of the procedural furrows' depth at 128² where rasterizing keeps 0.7); "
+                    "rasterized: the piecewise-linear field point-sampled at texel centres");
+}
 
 }  // namespace
 
 class FrameToMapNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec s("tensor.from_frame", "1",
+    NodeSpec s("tensor.from_frame", "2",
                "A frame's per-vertex displacement as an H×W UV wrinkle map (paper section 4) with a validity mask, "
                "and the round-trip error of sampling the map back at the vertices.");
     s.input("frame", "face_frame", "the frame (with displacement)")
         .input("topology", "mesh", "the capture's topology with UVs")
         .output("map", "float_map", "the wrinkle map")
-        .output("metrics", "metrics", "tensor_roundtrip_rms, displacement_rms, displacement_max_abs");
-    return size_param(s);
+        .output("metrics", "metrics", "tensor_roundtrip_rms, tensor_roundtrip_kept (slope of the sampled-back values against the given ones), displacement_rms, displacement_max_abs");
+    return encoding_params(s);
   }
   void compute(ComputeContext& ctx) const override {
     auto f = ctx.in<FaceFrameValue>("frame");
@@ -70,12 +128,12 @@ FURROW_NODE(FrameToMapNode);
 class MeshToMapNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec s("tensor.from_mesh", "1", "A per-vertex scalar property of a mesh as an H×W UV map with a validity mask.");
+    NodeSpec s("tensor.from_mesh", "2", "A per-vertex scalar property of a mesh as an H×W UV map with a validity mask.");
     s.input("mesh", "mesh", "the mesh, with UVs")
         .output("map", "float_map", "the map")
-        .output("metrics", "metrics", "tensor_roundtrip_rms, displacement_rms, displacement_max_abs")
+        .output("metrics", "metrics", "tensor_roundtrip_rms, tensor_roundtrip_kept (slope of the sampled-back values against the given ones), displacement_rms, displacement_max_abs")
         .param_string("property", "displacement", "the scalar property");
-    return size_param(s);
+    return encoding_params(s);
   }
   void compute(ComputeContext& ctx) const override {
     auto mesh = ctx.in<Mesh>("mesh");

@@ -56,10 +56,33 @@ UvRaster rasterize_uv(const TriMesh& mesh, int H, int W, int padding) {
   return r;
 }
 
+void pad_map(std::vector<float>& map, std::vector<uint8_t> filled, int height, int width, int rings) {
+  // Each ring takes the mean of its already-filled 8-neighbours.
+  for (int ring = 0; ring < rings; ++ring) {
+    std::vector<uint8_t> next = filled;
+    std::vector<float> out = map;
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) {
+        const size_t i = size_t(y) * size_t(width) + size_t(x);
+        if (filled[i]) continue;
+        double s = 0;
+        int c = 0;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int yy = y + dy, xx = x + dx;
+            if (yy < 0 || xx < 0 || yy >= height || xx >= width) continue;
+            const size_t j = size_t(yy) * size_t(width) + size_t(xx);
+            if (filled[j]) s += map[j], ++c;
+          }
+        if (c) out[i] = float(s / c), next[i] = 1;
+      }
+    map.swap(out), filled.swap(next);
+  }
+}
+
 std::vector<float> values_to_map(const UvRaster& r, const Eigen::VectorXd& values) {
   const size_t n = size_t(r.height) * size_t(r.width);
   std::vector<float> map(n, 0.f);
-  std::vector<uint8_t> filled(r.mask);
   for (size_t i = 0; i < n; ++i) {
     const int t = r.triangle[i];
     if (t < 0) continue;
@@ -71,28 +94,23 @@ std::vector<float> values_to_map(const UvRaster& r, const Eigen::VectorXd& value
     }
     map[i] = float(v);
   }
-  // Padding: each ring takes the mean of its already-filled 8-neighbours.
-  for (int ring = 0; ring < r.padding; ++ring) {
-    std::vector<uint8_t> next = filled;
-    std::vector<float> out = map;
-    for (int y = 0; y < r.height; ++y)
-      for (int x = 0; x < r.width; ++x) {
-        const size_t i = size_t(y) * size_t(r.width) + size_t(x);
-        if (filled[i]) continue;
-        double s = 0;
-        int c = 0;
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int yy = y + dy, xx = x + dx;
-            if (yy < 0 || xx < 0 || yy >= r.height || xx >= r.width) continue;
-            const size_t j = size_t(yy) * size_t(r.width) + size_t(xx);
-            if (filled[j]) s += map[j], ++c;
-          }
-        if (c) out[i] = float(s / c), next[i] = 1;
-      }
-    map.swap(out), filled.swap(next);
-  }
+  pad_map(map, r.mask, r.height, r.width, r.padding);
   return map;
+}
+
+BilinearStencil bilinear_stencil(double u, double v, int H, int W) {
+  const double fx = u * W - 0.5, fy = (1 - v) * H - 0.5;
+  const int x0 = int(std::floor(fx)), y0 = int(std::floor(fy));
+  const double ax = fx - x0, ay = fy - y0;
+  BilinearStencil s;
+  const int xs[4] = {x0, x0 + 1, x0, x0 + 1}, ys[4] = {y0, y0, y0 + 1, y0 + 1};
+  const double ws[4] = {(1 - ay) * (1 - ax), (1 - ay) * ax, ay * (1 - ax), ay * ax};
+  for (int k = 0; k < 4; ++k) {
+    // Clamped at the map's edge, as a texture sampler with clamp-to-edge.
+    s.texel[k] = std::clamp(ys[k], 0, H - 1) * W + std::clamp(xs[k], 0, W - 1);
+    s.weight[k] = ws[k];
+  }
+  return s;
 }
 
 Eigen::VectorXd sample_map(const TriMesh& mesh, const std::vector<float>& map, int H, int W) {
@@ -100,18 +118,12 @@ Eigen::VectorXd sample_map(const TriMesh& mesh, const std::vector<float>& map, i
   if (map.size() != size_t(H) * size_t(W)) throw std::invalid_argument("tensorize: map size does not match");
   Eigen::VectorXd sum = Eigen::VectorXd::Zero(Eigen::Index(mesh.n_vertices()));
   Eigen::VectorXi count = Eigen::VectorXi::Zero(Eigen::Index(mesh.n_vertices()));
-  auto texel = [&](int y, int x) {
-    y = std::clamp(y, 0, H - 1), x = std::clamp(x, 0, W - 1);
-    return double(map[size_t(y) * size_t(W) + size_t(x)]);
-  };
   for (auto f : mesh.faces())
     for (auto h : mesh.fh_range(f)) {
       auto tc = mesh.texcoord2D(h);
-      const double fx = tc[0] * W - 0.5, fy = (1 - tc[1]) * H - 0.5;
-      const int x0 = int(std::floor(fx)), y0 = int(std::floor(fy));
-      const double ax = fx - x0, ay = fy - y0;
-      const double v = (1 - ay) * ((1 - ax) * texel(y0, x0) + ax * texel(y0, x0 + 1)) +
-                       ay * ((1 - ax) * texel(y0 + 1, x0) + ax * texel(y0 + 1, x0 + 1));
+      const BilinearStencil st = bilinear_stencil(tc[0], tc[1], H, W);
+      double v = 0;
+      for (int k = 0; k < 4; ++k) v += st.weight[k] * double(map[size_t(st.texel[k])]);
       const int vi = mesh.to_vertex_handle(h).idx();
       sum[vi] += v, count[vi] += 1;
     }

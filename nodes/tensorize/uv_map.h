@@ -35,6 +35,18 @@ UvRaster rasterize_uv(const TriMesh& mesh, int height, int width, int padding = 
 // H×W row-major values (float), with the padding ring filled; zero elsewhere.
 std::vector<float> values_to_map(const UvRaster& raster, const Eigen::VectorXd& vertex_values);
 
+// Fills `rings` rings of texels around the `filled` ones (H·W, nonzero =
+// filled), each with the mean of its already-filled 8-neighbours.
+void pad_map(std::vector<float>& map, std::vector<uint8_t> filled, int height, int width, int rings);
+
+// The four texels (row-major indices, clamped to the map) and weights that
+// bilinear sampling at (u, v) reads: sample_map's stencil.
+struct BilinearStencil {
+  int texel[4];
+  double weight[4];
+};
+BilinearStencil bilinear_stencil(double u, double v, int height, int width);
+
 // Bilinear samples at every corner's UV, averaged per vertex (a seam vertex
 // has several corners). `map` is H×W row-major.
 Eigen::VectorXd sample_map(const TriMesh& mesh, const std::vector<float>& map, int height, int width);
