@@ -17,7 +17,7 @@ vars:
   map_size: 128
   loss: edge
   vae_epochs: 25
-  wen_epochs: 150
+  wen_epochs: 1000
   seed: 1
 
 include:

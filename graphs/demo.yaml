@@ -34,7 +34,7 @@ vars:
   model_subjects: 30
   map_size: 128
   vae_epochs: 15
-  wen_epochs: 150
+  wen_epochs: 1000
   seed: 1
   target_rows: 64
   animation_transition: 6   # eased frames between the animation's keyframes
@@ -146,6 +146,10 @@ nodes:
     type: render.mesh
     foreach: mesh
     in: {mesh: stills/target/true_wrinkles.detailed, frame_on: stills/target/neutral.mesh}
+  true_dense_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: stills/target/dense_true_wrinkles.detailed, frame_on: stills/target/dense_neutral.mesh}
   true_map_renders:
     type: render.mesh
     foreach: mesh
@@ -192,6 +196,7 @@ nodes:
   unsubdivided_row: {type: image.row, in: {images: unsubdivided_renders.image}}
   reference_row: {type: image.row, in: {images: stills/reference_renders.image}}
   true_row: {type: image.row, in: {images: true_renders.image}}
+  true_dense_row: {type: image.row, in: {images: true_dense_renders.image}}
   wrinkle_map_row: {type: image.row, in: {images: stills/wrinkle_map_renders.image}}
   reference_map_row: {type: image.row, in: {images: stills/reference_map_renders.image}}
   reference_bumped_row: {type: image.row, in: {images: reference_bumped_renders.image}}
@@ -264,6 +269,7 @@ outputs:
   renders_reference_wrinkled: reference_row.image
   renders_reference_wrinkle_maps: reference_bumped_row.image
   renders_target_true_wrinkles: true_row.image
+  renders_target_true_wrinkles_dense: true_dense_row.image
   renders_reference_expressions_true: truth_row.image
   renders_reference_expressions_extended: extended_row.image
   renders_reference_expressions_original: original_row.image

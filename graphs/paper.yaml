@@ -35,6 +35,9 @@ include:
       kl_warmup: 0
       wen_epochs: 75
       wen_batch: 12
+      wen_layers: 4
+      wen_hidden: 1024
+      wen_dropout: 0.2
       seed: "${seed}"
 
 outputs:

@@ -1,6 +1,6 @@
 # The learning pipeline of the paper (section 5) on the embedded default data:
 # dataset (graphs/dataset.yaml) -> VAE -> WEN -> Table 1 on the test split,
-# with pictures. Defaults finish in about 15 minutes on 2 cores.
+# with pictures. Defaults finish in about 12 minutes on 2 cores (cold).
 #
 #   furrow run graphs/train.yaml --out T
 #   furrow run graphs/train.yaml --out T --set loss=l1 map_size=256
@@ -16,7 +16,7 @@ vars:
   map_size: 128             # wrinkle maps are map_size x map_size
   loss: edge                # edge (Eq. 8) | l1 (Eq. 7)
   vae_epochs: 25
-  wen_epochs: 150
+  wen_epochs: 1000
   seed: 1
 
 include:

@@ -21,7 +21,7 @@ vars:
   map_size: 128
   loss: edge
   vae_epochs: 25
-  wen_epochs: 150
+  wen_epochs: 1000
   seed: 1
   target: procedural        # procedural | ict | mediapipe
   mediapipe_file: ../../../shared/data/mediapipe-canonical/canonical_face_model.obj   # relative to graphs/lib

@@ -461,7 +461,7 @@ TEST(Cli, DemoGraphWritesItsMetricsPicturesAndVideoAndRerunsCached) {
   EXPECT_LT(m["wen_vertex_kept"].get<double>(), m["tensor_roundtrip_kept"].get<double>()) << m;
   for (const char* f : {"renders_target_coarse.png", "renders_target_wrinkled.png", "maps_target_wrinkled_without_subdivision.png",
                         "maps_target_wrinkled.png", "maps_target_true_wrinkles.png", "renders_reference_wrinkled.png",
-                        "renders_animation.png", "renders_reference_wrinkle_maps.png", "expressions/000003.obj", "animation/000010.obj"})
+                        "renders_animation.png", "renders_reference_wrinkle_maps.png", "renders_target_true_wrinkles_dense.png", "expressions/000003.obj", "animation/000010.obj"})
     EXPECT_TRUE(fs::exists(d.path / "O" / f)) << f;
   // The stills at the renderer's default size (1024 pixels high), the video's frames smaller.
   EXPECT_EQ(furrow::test::png_size(d.path / "O" / "renders_target_wrinkled.png").second, 1024);

@@ -35,3 +35,16 @@ nodes:
     foreach: expression
     in: {model: model.model, expression: expressions.expressions}
     params: {identity: "${identity}"}
+  # The same individual and expressions on the reference's resolution (108
+  # rows): the truth as a picture can show it (at the target's own rows a
+  # furrow spans two or three vertices and barely shades).
+  dense_model: {type: face.procedural}
+  dense_neutral:
+    type: face.instance
+    in: {model: dense_model.model}
+    params: {identity: "${identity}"}
+  dense_true_wrinkles:
+    type: face.wrinkles
+    foreach: expression
+    in: {model: dense_model.model, expression: expressions.expressions}
+    params: {identity: "${identity}"}

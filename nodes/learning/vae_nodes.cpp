@@ -12,7 +12,7 @@ namespace furrow {
 class TrainVaeNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("vae.train", "5",
+    return NodeSpec("vae.train", "6",
                     "Trains the wrinkle VAE (paper section 5.1, Fig. 3; Eq. 4-9) on wrinkle maps. Encoder: strided "
                     "Conv2d(k5, s2, padding 2) layers from the map size down to 4×4, channels doubling from "
                     "base_channels to max_channels, each with batch norm, LeakyReLU(0.2) and dropout; linear layers to "
@@ -44,8 +44,9 @@ class TrainVaeNode final : public Node {
         .param_choice("decoder", "transpose", {"transpose", "resize"}, "decoder upsampling")
         .param_bool("linear_path", false,
                     "a linear path beside the convolutions, started at the training maps' principal components "
-                    "(latent mean += a whitened projection of the map; output = the convolutions' + a linear map of "
-                    "the latent, no tanh); the convolutions start silent and learn what the linear code misses. Not in "
+                    "(the latent mean is the map's projection on them, one scale for every direction; the encoder's "
+                    "convolutions give the log-variance; output = the decoder's convolutions + a linear map of the "
+                    "latent, no tanh); the decoder's convolutions start silent and learn what the linear code misses. Not in "
                     "the paper: on a CPU budget the paper's network alone learns the furrows too slowly")
         .param_float("linear_path_learning_rate", 0.01, "the linear path's learning rate, relative to learning_rate", 0, 1e6)
         .param_choice("map_encoding", "asinh", {"asinh", "linear"},

@@ -15,9 +15,10 @@ struct VaeArchitecture {
   // deconvolutions; "resize": nearest-neighbour ×2 then Conv2d(k5, s1), the
   // same receptive field without the transposed convolution.
   std::string decoder = "transpose";
-  // A linear path beside the convolutions: the latent mean also takes a
-  // linear projection of the whole map, and the decoder's output is the
-  // convolutions' plus a linear map of the latent (no tanh). Training starts
+  // A linear path beside the convolutions: the latent mean is a linear
+  // projection of the whole map (the encoder's convolutions give the
+  // log-variance), and the decoder's output is the convolutions' plus a
+  // linear map of the latent (no tanh). Training starts
   // it at the maps' principal components, the convolutions silent; they
   // learn what the linear code leaves over. Not in the paper; see
   // vae.train's `linear_path` for why.

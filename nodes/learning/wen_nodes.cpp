@@ -46,7 +46,7 @@ NodeSpec& predictor_inputs(NodeSpec& s) {
 class TrainWenNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("wen.train", "3",
+    return NodeSpec("wen.train", "5",
                     "Trains the Wrinkle Embedding Network (paper section 5.1, Eq. 10): `layers` fully connected layers "
                     "of `hidden` units, each with batch norm, LeakyReLU(0.2) and dropout, then a linear layer to the "
                     "latent space, from a frame's standardised [identity, expression] vector to the VAE encoder's "
