@@ -58,8 +58,9 @@ VaeNetImpl::VaeNetImpl(const VaeArchitecture& a, at::Generator rng) : arch_(a), 
     const int64_t texels = int64_t(a.size) * a.size;
     linear_encoder_ = register_module("linear_encoder", nn::Linear(texels, a.latent));
     linear_decoder_ = register_module("linear_decoder", nn::Linear(a.latent, texels));
-    // Both start at zero: the network begins as the paper's and the linear
-    // path grows only as far as the loss asks for it.
+    // Zero until start_linear_path (train_vae calls it before the first
+    // epoch). to_mu_ stays constructed but unused on this path, so that the
+    // other layers' initial draws are the same with and without it.
     torch::NoGradGuard no_grad;
     for (auto* l : {&linear_encoder_, &linear_decoder_}) (*l)->weight.zero_(), (*l)->bias.zero_();
   }

@@ -25,8 +25,8 @@ class VaeNetImpl : public torch::nn::Module {
   // Eq. 6: z = mu + exp(logvar/2)·eps while training, z = mu otherwise.
   VaeOutput forward(const torch::Tensor& x);
   // With a linear path: starts it at the training maps' principal
-  // components (whitened codes) and silences the convolutions' outputs, so
-  // training begins at PCA's reconstruction and refines it.
+  // components (one scale for every direction) and silences the decoder's
+  // convolutions, so training begins at PCA's reconstruction and refines it.
   void start_linear_path(const PrincipalComponents& pc);
   // The linear path's parameters and all the others (empty / all without one).
   std::vector<torch::Tensor> linear_path_parameters() const;

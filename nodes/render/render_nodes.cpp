@@ -48,13 +48,18 @@ class RenderMeshNode final : public Node {
     const auto framed = ctx.has_input("frame_on") ? ctx.in<Mesh>("frame_on") : mesh;
     o.camera = frame_mesh(framed->mesh, dir, p.get_float("fov"), 1.05 / p.get_float("zoom"), double(o.width) / o.height);
     o.material = p.get_string("material") == "clay" ? Material::Clay : Material::Skin;
-    std::vector<float> bump;
+    std::shared_ptr<const FloatMap> map;
+    std::vector<float> channel0;  // only for a map of several channels
     if (ctx.has_input("map")) {
-      auto map = ctx.in<FloatMap>("map");
-      bump.resize(size_t(map->height) * size_t(map->width));
-      for (int y = 0; y < map->height; ++y)
-        for (int x = 0; x < map->width; ++x) bump[size_t(y) * size_t(map->width) + size_t(x)] = map->at(y, x);
-      o.bump = BumpMap{bump.data(), map->height, map->width, p.get_float("map_scale")};
+      map = ctx.in<FloatMap>("map");
+      const float* values = map->data.data();
+      if (map->channels != 1) {
+        channel0.resize(size_t(map->height) * size_t(map->width));
+        for (int y = 0; y < map->height; ++y)
+          for (int x = 0; x < map->width; ++x) channel0[size_t(y) * size_t(map->width) + size_t(x)] = map->at(y, x);
+        values = channel0.data();
+      }
+      o.bump = BumpMap{values, map->height, map->width, p.get_float("map_scale")};
     }
     Eigen::VectorXd scalar;
     const std::string prop = p.get_string("property");

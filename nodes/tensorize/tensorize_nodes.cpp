@@ -24,10 +24,6 @@ std::shared_ptr<FloatMap> to_float_map(const UvRaster& r, const std::vector<floa
   return m;
 }
 
-// A factored fit per topology and size, shared by the frames that come
-// through one process (a sequence's frames share a topology: one
-// factorization, then a back-substitution each). A few are kept, the most
-// recently used first.
 // What a fit depends on: the corners' vertices and UVs (not the positions,
 // not the per-vertex properties).
 std::string fit_key(const TriMesh& mesh, int size) {
@@ -41,6 +37,10 @@ std::string fit_key(const TriMesh& mesh, int size) {
   return h.digest().hex();
 }
 
+// A factored fit per topology and size, shared by the frames that come
+// through one process (a sequence's frames share a topology: one
+// factorization, then a back-substitution each). A few are kept, the most
+// recently used first.
 std::shared_ptr<const UvFit> shared_fit(const TriMesh& mesh, int size) {
   static std::mutex mutex;
   static std::list<std::pair<std::string, std::shared_ptr<const UvFit>>> recent;
@@ -79,14 +79,15 @@ std::shared_ptr<Metrics> encode_metrics(const TriMesh& mesh, const std::vector<f
 // Encodes `values` over the mesh's UVs and sets both outputs.
 void encode(ComputeContext& ctx, const TriMesh& mesh, const Eigen::VectorXd& values) {
   const int size = int(ctx.params().get_int("size"));
-  UvRaster r;
-  std::vector<float> map;
   if (ctx.params().get_string("encoding") == "fitted") {
     const auto fit = shared_fit(mesh, size);
-    r = fit->raster(), map = fit->encode(values);
-  } else {
-    r = rasterize_uv(mesh, size, size), map = values_to_map(r, values);
+    const std::vector<float> map = fit->encode(values);
+    ctx.out("metrics", encode_metrics(mesh, map, size, values));
+    ctx.out("map", to_float_map(fit->raster(), map));
+    return;
   }
+  const UvRaster r = rasterize_uv(mesh, size, size);
+  const std::vector<float> map = values_to_map(r, values);
   ctx.out("metrics", encode_metrics(mesh, map, size, values));
   ctx.out("map", to_float_map(r, map));
 }
@@ -95,7 +96,7 @@ NodeSpec& encoding_params(NodeSpec& s) {
   return s.param_int("size", 128, "map height and width (64..1024 typical)", 8, 8192)
       .param_choice("encoding", "fitted", {"fitted", "rasterized"},
                     "fitted: the texels whose bilinear samples at the vertices best reproduce the values (least "
-                    "squares; keeps 0.9 of the procedural furrows' depth at 128² where rasterizing keeps 0.7); "
+                    "squares; keeps 0.999 of the procedural furrows' depth at 128² where rasterizing keeps 0.68); "
                     "rasterized: the piecewise-linear field point-sampled at texel centres");
 }
 
