@@ -48,6 +48,7 @@ tour: build
 bench: build
 	@$(BUILD)/bin/furrow-bench-engine
 	@$(BUILD)/bin/furrow-bench-learning $(JOBS)
+	@$(BUILD)/bin/furrow-bench-memory
 	@$(BUILD)/bin/furrow-bench-geometry
 	@$(BUILD)/bin/furrow-bench-pipeline
 

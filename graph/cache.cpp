@@ -20,6 +20,7 @@ namespace {
 constexpr char kMagic[8] = {'F', 'U', 'R', 'R', 'O', 'W', 'C', '\0'};
 constexpr uint32_t kFormat = 1;
 constexpr const char* kFramesType = "furrow.frames";
+constexpr uint32_t kFramesVersion = 2;  // 1: no frame times
 
 std::string read_all(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -75,13 +76,37 @@ void DiskCache::store(const Key& k, const Value& v, const std::string& node_type
 }
 
 void DiskCache::store_frames(const Key& k, const std::string& elem_type, const std::vector<Key>& frames,
-                             const std::string& node_type, const std::string& node_id) const {
+                             const std::string& node_type, const std::string& node_id, const std::vector<double>& times) const {
   BinaryWriter w;
   w.str(elem_type);
   w.u64(frames.size());
   for (auto& f : frames) { w.u64(f.hi); w.u64(f.lo); }
-  write_entry(k, kFramesType, 1, w.data(), node_type, node_id);
+  w.pod_vector(times);
+  write_entry(k, kFramesType, kFramesVersion, w.data(), node_type, node_id);
 }
+
+namespace {
+// The cache as the store of a sequence's referenced frames. It outlives the
+// run that read the sequence (a value may), so it keeps its own DiskCache on
+// the same root; a frame that is gone by the time it is asked for cannot be
+// recomputed from here, so it is an error that says which and where.
+class CacheFrameStore final : public FrameStore {
+ public:
+  explicit CacheFrameStore(const fs::path& root) : cache_(root) {}
+  ValuePtr load_frame(const Key& k) const override {
+    if (auto v = cache_.load(k)) return v;
+    throw std::runtime_error(fmt::format("frame entry {} is gone from the cache {} (removed or corrupt since the sequence was "
+                                         "read); run the graph again to recompute it",
+                                         k.short_hex(), cache_.root().string()));
+  }
+  const fs::path& root() const override { return cache_.root(); }
+
+ private:
+  DiskCache cache_;
+};
+}  // namespace
+
+std::shared_ptr<const FrameStore> DiskCache::frame_store() const { return std::make_shared<CacheFrameStore>(root_); }
 
 std::optional<CacheEntryInfo> DiskCache::read_header(const fs::path& p, std::string* why) const {
   std::error_code ec;
@@ -172,19 +197,25 @@ ValuePtr DiskCache::load(const Key& k) const {
     BinaryReader pr(payload);
     ValuePtr v;
     if (type == kFramesType) {
+      // Frames stay on disk until a consumer asks for one; their entries are
+      // checked here (header and size, not the payload) so that a missing
+      // frame makes the sequence a miss, to be recomputed, now rather than
+      // an error halfway through a consumer.
       std::string elem = pr.str();
-      uint64_t n = pr.u64();
-      std::vector<ValuePtr> items;
-      for (uint64_t i = 0; i < n; ++i) {
-        Key fk{pr.u64(), pr.u64()};
-        auto item = load(fk);
-        if (!item) {  // a frame went missing: the whole sequence must be redone
+      const uint64_t n = pr.u64();
+      if (n > pr.remaining() / 16) throw CorruptData("frame count");
+      std::vector<Key> keys(n);
+      for (auto& fk : keys) {
+        fk.hi = pr.u64(), fk.lo = pr.u64();
+        if (!contains(fk)) {  // a frame went missing: the whole sequence must be redone
           remove(k);
           return nullptr;
         }
-        items.push_back(std::move(item));
       }
-      v = std::make_shared<Sequence>(elem, std::move(items));
+      std::vector<double> times = version >= 2 ? pr.pod_vector<double>() : std::vector<double>{};
+      if (!times.empty() && times.size() != n) throw CorruptData("frame times disagree");
+      if (!pr.at_end()) return corrupt("trailing bytes");
+      v = Sequence::referencing(elem, keys, frame_store(), std::move(times));
     } else {
       v = Registry::global().deserialize(type, version, pr);
       if (!pr.at_end()) return corrupt("trailing bytes");

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "graph/hash.h"
+#include "graph/types/sequence.h"
 #include "graph/value.h"
 
 namespace furrow {
@@ -49,9 +50,13 @@ class DiskCache {
   void store(const Key& k, const Value& v, const std::string& node_type, const std::string& node_id) const;
   // A foreach output: an entry listing its per-frame entries, so finished
   // frames are reused after an interruption and stored only once.
+  // load() gives such an entry back as a sequence that refers to its frames
+  // (see Sequence): they are read when a consumer asks for them.
   void store_frames(const Key& k, const std::string& elem_type, const std::vector<Key>& frames,
-                    const std::string& node_type, const std::string& node_id) const;
+                    const std::string& node_type, const std::string& node_id, const std::vector<double>& times = {}) const;
   void remove(const Key& k) const;
+  // This cache as the store of sequences that refer to its entries.
+  std::shared_ptr<const FrameStore> frame_store() const;
 
   std::vector<CacheEntryInfo> list() const;
   // Folders nodes wrote (ComputeContext::work_dir), with their sizes.

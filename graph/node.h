@@ -22,6 +22,13 @@
 //     }
 //   };
 //   FURROW_NODE(ScaleNode);
+//
+// A sequence output too long to hold (a frame per test map, per capture
+// frame) is appended a frame at a time; each frame goes to the cache at once:
+//
+//     void compute(furrow::ComputeContext& ctx) const override {   // output "maps": seq<float_map>
+//       for (int i = 0; i < 10000; ++i) ctx.append_frame("maps", make_map(i));
+//     }
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
@@ -115,6 +122,12 @@ class ComputeContext {
   virtual void set_output(const std::string& port, ValuePtr v) = 0;
   template <class T>
   void out(const std::string& port, std::shared_ptr<T> v) { set_output(port, std::shared_ptr<const T>(std::move(v))); }
+  // Adds `frame` to the seq<T> output `port`, built a frame at a time: the
+  // frame goes to the cache now and the output refers to it, so an output
+  // larger than memory is never held (a port is appended to or set, not
+  // both; a node that appends nothing to a port has set none). For nodes
+  // that run once; a foreach node's per-frame outputs are sequences already.
+  virtual void append_frame(const std::string& port, ValuePtr frame) = 0;
 
   virtual const Params& params() const = 0;
   virtual Progress& progress() = 0;

@@ -53,6 +53,30 @@ class Executor::Context final : public ComputeContext, public Progress, public L
       throw std::runtime_error(fmt::format("output '{}' is declared {} but the node produced {}", port, p->type, v->type_name()));
     outputs_[port] = std::move(v);
   }
+  void append_frame(const std::string& port, ValuePtr v) override {
+    const auto& pn = ex_.plan_.nodes[node_];
+    const PortSpec* p = pn.def->type->spec.find_output(port);
+    if (!p) throw std::runtime_error(fmt::format("node appends to an undeclared output '{}'", port));
+    if (p->type.rfind("seq<", 0) != 0) throw std::runtime_error(fmt::format("node appends frames to '{}', which is {}, not a sequence", port, p->type));
+    if (frame_) throw std::runtime_error(fmt::format("append_frame('{}') in a per-frame call: a foreach node's outputs are sequences already", port));
+    if (!v) throw std::runtime_error(fmt::format("node appends a null frame to '{}'", port));
+    const std::string elem = p->type.substr(4, p->type.size() - 5);
+    if (!type_accepts(elem, v->type_name()))
+      throw std::runtime_error(fmt::format("output '{}' is declared {} but the node appended a {}", port, p->type, v->type_name()));
+    if (outputs_.count(port)) throw std::runtime_error(fmt::format("node both sets and appends to output '{}'", port));
+    auto& a = appended_[port];
+    if (a.elem.empty()) a.elem = elem == "any" ? v->type_name() : elem;
+    const Key k = frame_key(pn.out_keys.at(port), a.keys.size());
+    ex_.cache_.store(k, *v, pn.def->type_name, pn.id);
+    a.keys.push_back(k);
+  }
+  // The appended outputs as sequences that refer to their frames.
+  void finish_appended() {
+    for (auto& [port, a] : appended_) {
+      if (outputs_.count(port)) throw std::runtime_error(fmt::format("node both sets and appends to output '{}'", port));
+      outputs_[port] = Sequence::referencing(a.elem, a.keys, ex_.cache_.frame_store());
+    }
+  }
   const Params& params() const override { return ex_.plan_.nodes[node_].def->params; }
   Progress& progress() override { return *this; }
   Logger& log() override { return *this; }
@@ -85,6 +109,11 @@ class Executor::Context final : public ComputeContext, public Progress, public L
   std::optional<size_t> frame_;
   Key key_;
   std::map<std::string, ValuePtr> outputs_;
+  struct Appended {
+    std::string elem;
+    std::vector<Key> keys;
+  };
+  std::map<std::string, Appended> appended_;
 };
 
 Executor::Executor(const Plan& plan, const DiskCache& cache, RunOptions opts, Reporter& reporter)
@@ -176,7 +205,13 @@ ValuePtr Executor::get(size_t node, const std::string& port) {
 }
 
 void Executor::store_output(size_t i, const Key& key, const ValuePtr& v) {
-  cache_.store(key, *v, plan_.nodes[i].def->type_name, plan_.nodes[i].id);
+  // A sequence of frames that are all entries of this cache (a split or a
+  // slice of a foreach output) is stored as their keys, not copied.
+  const auto seq = value_cast<Sequence>(v);
+  if (seq && seq->size() > 0 && seq->references_only(cache_.root()))
+    cache_.store_frames(key, seq->elem_type, seq->frame_keys(), plan_.nodes[i].def->type_name, plan_.nodes[i].id, seq->times);
+  else
+    cache_.store(key, *v, plan_.nodes[i].def->type_name, plan_.nodes[i].id);
   mem_.put(key, v);
 }
 
@@ -216,6 +251,7 @@ void Executor::compute_once(size_t i, const std::map<std::string, ValuePtr>& inp
   const PlanNode& pn = plan_.nodes[i];
   Context ctx(*this, i, inputs, std::nullopt, pn.key);
   pn.def->type->make()->compute(ctx);
+  ctx.finish_appended();
   for (auto& o : pn.def->type->spec.outputs()) {
     auto it = ctx.outputs().find(o.name);
     if (it == ctx.outputs().end()) throw std::runtime_error(fmt::format("the node did not set its output '{}'", o.name));

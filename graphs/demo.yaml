@@ -1,6 +1,6 @@
 # `make demo`: the whole method on the embedded procedural data, small
 # enough for about 10 minutes on 2 cores (seconds when cached).
-#   data (3 subjects, 24 s each) -> VAE + WEN (128² maps) -> for a face of
+#   data (3 subjects, 36 s each) -> VAE + WEN (128² maps) -> for a face of
 #   another topology (64 grid rows against the reference's 108, another
 #   identity): four expressions and a 48-frame animation, each given to the
 #   reference (Eq. 11), fitted (Eq. 12-13), wrinkles predicted, the target
@@ -29,11 +29,13 @@
 # Eq. 14 | Eq. 15), meshes in expressions/ and animation/.
 vars:
   subjects: 3
-  seconds: 24               # every expression of the capture script twice: a test frame's
-                            # expression has another performance in training
+  seconds: 36               # every expression of the capture script three times: a test
+                            # frame's expression has two other performances in training
+                            # (measured: twice, 24 s, the WEN kept 0.67 of the test depth;
+                            # three times 0.77, with 10 VAE epochs as with 15)
   model_subjects: 30
   map_size: 128
-  vae_epochs: 15
+  vae_epochs: 10
   wen_epochs: 1000
   seed: 1
   target_rows: 64

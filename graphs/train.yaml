@@ -10,12 +10,12 @@
 vars:
   face: procedural          # procedural | ict
   ict_folder: ../../../shared/data/ict-facekit-face   # relative to graphs/lib
-  subjects: 6               # captured subjects, 8 s each at 30 fps -> 10 fps
-  seconds: 24
+  subjects: 6               # captured subjects, 36 s each at 30 fps -> 10 fps
+  seconds: 36
   model_subjects: 40        # identities in the bilinear model's data tensor
   map_size: 128             # wrinkle maps are map_size x map_size
   loss: edge                # edge (Eq. 8) | l1 (Eq. 7)
-  vae_epochs: 25
+  vae_epochs: 15
   wen_epochs: 1000
   seed: 1
 

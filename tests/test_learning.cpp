@@ -9,6 +9,7 @@
 #include <random>
 #include <thread>
 
+#include "graph/cache.h"
 #include "graph/registry.h"
 #include "nodes/learning/evaluation.h"
 #include "nodes/learning/learning_values.h"
@@ -227,6 +228,66 @@ TEST(Vae, TrainingLowersTheLossAndIsDeterministic) {
   for (float v : back) ASSERT_LE(std::abs(v), a.encoding.range * 1.0001);  // tanh's ±1, decoded
 }
 
+namespace {
+// Counts what training reads.
+class CountingSource final : public MapSource {
+ public:
+  explicit CountingSource(const MapSource& inner) : inner_(inner) {}
+  size_t count() const override { return inner_.count(); }
+  int size() const override { return inner_.size(); }
+  void read(size_t i, float* v, uint8_t* m) const override {
+    ++reads;
+    inner_.read(i, v, m);
+  }
+  mutable std::atomic<size_t> reads{0};
+
+ private:
+  const MapSource& inner_;
+};
+}  // namespace
+
+TEST(Vae, StreamedTrainingReadsEachMapOncePerEpochAndLearnsWhatTheInMemoryOneLearns) {
+  test::load_all_nodes();
+  const MapSet maps = stripe_maps(12, 16, 3);
+  VaeTrainOptions o = tiny_vae(16);
+  o.arch.linear_path = true;
+  o.epochs = 4;
+  const TrainedVae in_memory = train_vae(maps, o);
+  // The maps as a foreach leaves them: one cache entry each, and the list.
+  TempDir dir;
+  DiskCache cache(dir.path / "cache");
+  std::vector<Key> keys;
+  for (size_t i = 0; i < maps.count(); ++i) {
+    keys.push_back(Key{42, i + 1});
+    cache.store(keys.back(), *float_map_from(maps, i), "test", "maps");
+  }
+  cache.store_frames(Key{42, 1000}, "float_map", keys, "test", "maps");
+  auto seq = value_cast<Sequence>(cache.load(Key{42, 1000}));
+  ASSERT_TRUE(seq && seq->references_only(cache.root()));
+  const SequenceMapSource streamed(seq);
+  CountingSource counted(streamed);
+  const TrainedVae from_cache = train_vae(counted, o);
+  EXPECT_EQ(from_cache.state, in_memory.state);
+  // The encoding's pass, the principal components' sample (all 12 here), then
+  // one read per map per epoch: nothing is read twice, nothing kept.
+  EXPECT_EQ(counted.reads.load(), 12u + 12u + 4u * 12u);
+  EXPECT_EQ(vae_encode(from_cache, streamed), vae_encode(in_memory, maps));
+}
+
+TEST(Vae, AMapOfAnotherSizeHalfwayThroughTheSetIsNamed) {
+  const MapSet maps = stripe_maps(10, 16, 4), small = stripe_maps(1, 8, 4);
+  std::vector<ValuePtr> items;
+  for (size_t i = 0; i < maps.count(); ++i) items.push_back(i == 6 ? ValuePtr(float_map_from(small, 0)) : ValuePtr(float_map_from(maps, i)));
+  const SequenceMapSource source(std::make_shared<Sequence>("float_map", std::move(items)));
+  VaeTrainOptions o = tiny_vae(16);
+  try {
+    train_vae(source, o);
+    FAIL() << "a map of 8×8 among 16×16 trained";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("map 6 is 8×8, map 0 is 16×16"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Vae, ATrainingIsDeterministicWhileOtherThreadsBuildNetworks) {
   // Inference elsewhere (another node's encode) builds networks, which draws
   // from libtorch's process-wide generator; a training's draws must not move.
@@ -340,8 +401,27 @@ TEST(Wen, LearnsALinearMapAndIsDeterministic) {
   EXPECT_EQ(p.rows(), n);
   EXPECT_EQ(p.cols(), 4);
   EXPECT_LT((p - z).norm() / z.norm(), 0.5);
-  EXPECT_EQ(train_wen(x, z, o).state, w.state);
+  EXPECT_EQ(train_wen(x, z, o).states, w.states);
   EXPECT_THROW(train_wen(x, z.topRows(10), o), std::invalid_argument);
+}
+
+TEST(Evaluation, TheStreamedMedianMatchesTheSortedOneOnAMillionErrors) {
+  // Log-normal errors spanning five decades, fed in uneven chunks.
+  std::mt19937_64 rng(5);
+  std::lognormal_distribution<double> d(std::log(1e-4), 2.5);
+  std::vector<float> truth(1000001, 0.f), pred(truth.size());
+  for (auto& p : pred) p = float(d(rng));
+  ErrorAccumulator a;
+  for (size_t lo = 0; lo < pred.size(); lo += 77777) {
+    const size_t n = std::min<size_t>(77777, pred.size() - lo);
+    a.add(truth.data() + lo, pred.data() + lo, nullptr, n);
+  }
+  std::vector<float> sorted = pred;
+  std::nth_element(sorted.begin(), sorted.begin() + 500000, sorted.end());
+  const ErrorStats s = a.result();
+  EXPECT_EQ(s.texels, pred.size());
+  EXPECT_NEAR(s.median / double(sorted[500000]), 1.0, 1.2e-4);
+  EXPECT_EQ(s.max, double(*std::max_element(pred.begin(), pred.end())));
 }
 
 TEST(Evaluation, ErrorStatisticsInsideTheMask) {
@@ -356,7 +436,7 @@ TEST(Evaluation, ErrorStatisticsInsideTheMask) {
   EXPECT_EQ(s.texels, 5u);
   EXPECT_DOUBLE_EQ(s.mean, 7.0 / 5);
   EXPECT_NEAR(s.sd, std::sqrt((1 + 0 + 4 + 0 + 16) / 5.0 - 1.96), 1e-12);
-  EXPECT_DOUBLE_EQ(s.median, 1.0);
+  EXPECT_NEAR(s.median, 1.0, 1.2e-4);  // read off a histogram bin (see ErrorAccumulator)
   EXPECT_DOUBLE_EQ(s.max, 4.0);
   EXPECT_EQ(err[3], 0.f);  // masked: no error counted
   EXPECT_THROW(map_errors(t, {1, 2}), std::invalid_argument);

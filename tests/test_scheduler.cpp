@@ -2,8 +2,10 @@
 // entries, failures, cancellation, sweeps, foreach order and determinism.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
+#include <unordered_set>
 
 #include "graph/types/basic.h"
 #include "graph/types/float_map.h"
@@ -276,4 +278,76 @@ TEST_F(Scheduler, AValueWhoseFolderIsGoneIsRecomputed) {
   EXPECT_EQ(c.total_bytes(), 0u);
   GraphRun third(g, cache(), {}, {"ingest.fps=2"});
   EXPECT_EQ(third.count(NodeStatus::Failed), 0u);
+}
+
+TEST_F(Scheduler, AForeachOutputStaysOnDiskAndASplitOfItRefersToItsFrames) {
+  // Training sets are foreach outputs split into train and test: neither the
+  // sequence a consumer gets nor the split's entries may hold the frames.
+  auto g = dir.write("g.yaml", R"(nodes:
+  r: {type: seq.range, params: {count: 50}}
+  n: {type: map.noise, foreach: z, in: {z: r.values}, params: {size: 64, seed: 3}}
+  split: {type: seq.split, in: {frames: n.map}, params: {block: 5, test_fraction: 0.2}}
+)");
+  std::vector<Key> all_frames;
+  {
+    GraphRun run(g, cache());
+    ASSERT_EQ(run.count(NodeStatus::Failed), 0u);
+    auto maps = value_cast<Sequence>(run.value("n", "map"));
+    ASSERT_EQ(maps->size(), 50u);
+    EXPECT_TRUE(maps->references_only(run.cache->root()));
+    EXPECT_LT(maps->byte_size(), 50u * 64 * 64 * sizeof(float) / 20);  // keys, not maps
+    all_frames = maps->frame_keys();
+    auto train = value_cast<Sequence>(run.value("split", "train")), test = value_cast<Sequence>(run.value("split", "test"));
+    EXPECT_EQ(train->size() + test->size(), 50u);
+    EXPECT_TRUE(train->references_only(run.cache->root()) && test->references_only(run.cache->root()));
+    // The split's entry lists keys (16 bytes a frame), it does not copy maps of 16 KiB.
+    const auto entry = run.cache->entry_path(run.plan.nodes[run.index("split")].out_keys.at("train"));
+    EXPECT_LT(fs::file_size(entry), 2000u);
+    // Frames load on demand and are the foreach's own frames, in order.
+    std::unordered_set<Key, KeyHash> seen;
+    for (const auto& k : train->frame_keys()) seen.insert(k);
+    for (const auto& k : test->frame_keys()) seen.insert(k);
+    EXPECT_EQ(seen.size(), 50u);
+    const auto first_train = train->frame_keys().front();
+    const size_t at = size_t(std::find(all_frames.begin(), all_frames.end(), first_train) - all_frames.begin());
+    EXPECT_EQ(train->at(0)->content_key(), maps->at(at)->content_key());
+    EXPECT_EQ(train->item<FloatMap>(0)->width, 64);
+  }
+  // A frame entry that goes (gc, a hand clean-up) makes the sequences misses:
+  // the foreach redoes that frame alone and the split is rebuilt.
+  DiskCache(cache()).remove(all_frames[7]);
+  GraphRun again(g, cache(), {}, {"split.seed=2"});
+  ASSERT_EQ(again.count(NodeStatus::Failed), 0u);
+  EXPECT_EQ(again.exec->results()[again.index("n")].frames_cached, 49u);
+  auto maps = value_cast<Sequence>(again.value("n", "map"));
+  EXPECT_EQ(maps->frame_keys(), all_frames);
+  auto train = value_cast<Sequence>(again.value("split", "train")), test = value_cast<Sequence>(again.value("split", "test"));
+  EXPECT_EQ(train->size() + test->size(), 50u);
+  for (size_t i = 0; i < train->size(); ++i) EXPECT_EQ(train->item<FloatMap>(i)->height, 64);
+}
+
+TEST_F(Scheduler, ANodeThatAppendsFramesOutputsASequenceThatRefersToThem) {
+  auto g = dir.write("g.yaml", R"(nodes:
+  up: {type: test.count_up, params: {count: 30}}
+  sq: {type: test.square, foreach: x, in: {x: up.values}}
+  len: {type: seq.length, in: {frames: up.values}}
+)");
+  {
+    GraphRun run(g, cache());
+    ASSERT_EQ(run.count(NodeStatus::Failed), 0u);
+    auto up = value_cast<Sequence>(run.value("up", "values"));
+    ASSERT_EQ(up->size(), 30u);
+    EXPECT_TRUE(up->references_only(run.cache->root()));  // each frame went to the cache as it came
+    auto sq = value_cast<Sequence>(run.value("sq", "y"));
+    for (size_t i = 0; i < 30; ++i) EXPECT_DOUBLE_EQ(value_cast<Scalar>(sq->at(i))->value, double(i * i));
+    EXPECT_EQ(value_cast<Int>(run.value("len", "count"))->value, 30);
+  }
+  GraphRun again(g, cache());  // read back from the cache as the same sequence
+  EXPECT_EQ(again.status("up"), NodeStatus::Cached);
+  EXPECT_DOUBLE_EQ(value_cast<Scalar>(value_cast<Sequence>(again.value("up", "values"))->at(29))->value, 29.0);
+  // A node that fails halfway leaves no output entry behind (its frames may stay, unlisted).
+  GraphRun failing(g, cache(), {}, {"up.fail_after=12"});
+  EXPECT_EQ(failing.status("up"), NodeStatus::Failed);
+  EXPECT_NE(failing.exec->results()[failing.index("up")].error.find("failing as asked"), std::string::npos);
+  EXPECT_FALSE(failing.cache->contains(failing.plan.nodes[failing.index("up")].out_keys.at("values")));
 }

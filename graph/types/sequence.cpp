@@ -6,18 +6,59 @@
 
 namespace furrow {
 
+Sequence::Sequence(std::string elem, std::vector<ValuePtr> values, std::vector<double> t)
+    : elem_type(std::move(elem)), times(std::move(t)) {
+  items_.reserve(values.size());
+  for (auto& v : values) items_.push_back(Item{std::move(v), {}, nullptr});
+}
+
+std::shared_ptr<Sequence> Sequence::referencing(std::string elem, const std::vector<Key>& keys,
+                                                std::shared_ptr<const FrameStore> store, std::vector<double> t) {
+  auto s = std::make_shared<Sequence>();
+  s->elem_type = std::move(elem);
+  s->times = std::move(t);
+  s->items_.reserve(keys.size());
+  for (const auto& k : keys) s->items_.push_back(Item{nullptr, k, store});
+  return s;
+}
+
+ValuePtr Sequence::at(size_t i) const {
+  const Item& it = items_.at(i);
+  return it.store ? it.store->load_frame(it.key) : it.value;
+}
+
+void Sequence::push_back(ValuePtr v) { items_.push_back(Item{std::move(v), {}, nullptr}); }
+
+void Sequence::push_from(const Sequence& other, size_t i) { items_.push_back(other.items_.at(i)); }
+
+bool Sequence::references_only(const std::filesystem::path& root) const {
+  for (const auto& it : items_)
+    if (!it.store || it.store->root() != root) return false;
+  return true;
+}
+
+std::vector<Key> Sequence::frame_keys() const {
+  std::vector<Key> keys;
+  keys.reserve(items_.size());
+  for (const auto& it : items_) keys.push_back(it.key);
+  return keys;
+}
+
+// The content, whether frames are held or referenced: a referenced frame is
+// loaded, hashed and let go.
 void Sequence::hash(Hasher& h) const {
-  h.add(elem_type).add(uint64_t(items.size()));
-  for (auto& v : items) h.add(v->content_key());
+  h.add(elem_type).add(uint64_t(items_.size()));
+  for (size_t i = 0; i < items_.size(); ++i) h.add(at(i)->content_key());
   h.add(uint64_t(times.size()));
   for (double t : times) h.add(t);
 }
 
 void Sequence::serialize(BinaryWriter& w) const {
   w.str(elem_type);
-  w.u64(items.size());
+  w.u64(items_.size());
   auto& reg = Registry::global();
-  for (auto& v : items) {
+  for (size_t i = 0; i < items_.size(); ++i) {
+    const ValuePtr v = at(i);
     BinaryWriter item;
     v->serialize(item);
     w.str(v->type_name());
@@ -29,21 +70,21 @@ void Sequence::serialize(BinaryWriter& w) const {
 
 size_t Sequence::byte_size() const {
   size_t n = sizeof(*this) + times.size() * sizeof(double);
-  for (auto& v : items) n += v->byte_size();
+  for (const auto& it : items_) n += it.value ? it.value->byte_size() + sizeof(Item) : sizeof(Item);
   return n;
 }
 
 std::vector<std::filesystem::path> Sequence::export_to(const std::filesystem::path& p) const {
   std::vector<std::filesystem::path> files;
   std::filesystem::create_directories(p);
-  for (size_t i = 0; i < items.size(); ++i) {
-    auto got = items[i]->export_to(p / fmt::format("{:06d}", i));
+  for (size_t i = 0; i < items_.size(); ++i) {
+    auto got = at(i)->export_to(p / fmt::format("{:06d}", i));
     files.insert(files.end(), got.begin(), got.end());
   }
   return files;
 }
 
-std::string Sequence::summary() const { return fmt::format("seq<{}> of {} frames", elem_type, items.size()); }
+std::string Sequence::summary() const { return fmt::format("seq<{}> of {} frames", elem_type, items_.size()); }
 
 static ValuePtr read_sequence(BinaryReader& r, uint32_t) {
   auto s = std::make_shared<Sequence>();
@@ -55,10 +96,10 @@ static ValuePtr read_sequence(BinaryReader& r, uint32_t) {
     uint32_t version = r.u32();
     std::string payload = r.str();
     BinaryReader item(payload);
-    s->items.push_back(reg.deserialize(type, version, item));
+    s->push_back(reg.deserialize(type, version, item));
   }
   s->times = r.pod_vector<double>();
-  if (!s->times.empty() && s->times.size() != s->items.size()) throw CorruptData("sequence times disagree");
+  if (!s->times.empty() && s->times.size() != s->size()) throw CorruptData("sequence times disagree");
   return s;
 }
 

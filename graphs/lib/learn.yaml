@@ -7,7 +7,7 @@ vars:
   face: procedural
   ict_folder: ../../../shared/data/ict-facekit-face   # relative to graphs/lib, where it is used
   subjects: 6
-  seconds: 24            # per subject: every expression of the script twice
+  seconds: 36            # per subject: every expression of the script three times
   keyframe_interval: 0.4
   split_block: 5         # test blocks of 0.5 s: another performance of the same expression trains
   model_subjects: 40
@@ -19,9 +19,9 @@ vars:
   # principal components (vae.train's linear_path; paper.yaml: off).
   # Measured at 128² on 4 subjects x 12 s: the vertex-domain kept depth of
   # the VAE 0.13 -> 0.47 at 40 epochs, and 0.47 already at 10; on the
-  # demo's 3 x 24 s, 0.81 at 15.
+  # demo's 3 x 24 s, 0.81 at 15; on 3 x 36 s 0.87 at 10, 0.86 at 15.
   vae_linear_path: true
-  vae_epochs: 25
+  vae_epochs: 15
   vae_batch: 6
   vae_channels: 16
   # A CPU budget is a few thousand VAE steps where the paper had ~200,000.
@@ -49,6 +49,8 @@ vars:
   wen_layers: 3
   wen_hidden: 256
   wen_dropout: 0
+  wen_schedule: constant
+  wen_ensemble: 1
 
 include:
   data:
@@ -84,7 +86,8 @@ nodes:
     type: wen.train
     in: {vae: vae.model, frames: data/split.train, maps: data/split_maps.train}
     params: {epochs: "${wen_epochs}", batch: "${wen_batch}", layers: "${wen_layers}", hidden: "${wen_hidden}",
-             dropout: "${wen_dropout}", seed: "${seed}"}
+             dropout: "${wen_dropout}", schedule: "${wen_schedule}", ensemble: "${wen_ensemble}",
+             seed: "${seed}"}
   eval:
     type: eval.wrinkles
     in: {vae: vae.model, wen: wen.model, maps: data/split_maps.test, frames: data/split.test, topology: data/ingest.topology}

@@ -52,7 +52,7 @@ class SliceNode final : public Node {
     auto out = std::make_shared<Sequence>();
     out->elem_type = in->elem_type;
     for (size_t i = start; i < stop; i += step) {
-      out->items.push_back(in->items[i]);
+      out->push_from(*in, i);
       if (!in->times.empty()) out->times.push_back(in->times[i]);
     }
     ctx.out("frames", std::move(out));
@@ -73,7 +73,7 @@ class ItemNode final : public Node {
     const int64_t n = int64_t(in->size()), i = ctx.params().get_int("index");
     const int64_t k = i < 0 ? n + i : i;
     if (k < 0 || k >= n) throw std::runtime_error("seq.item: index " + std::to_string(i) + " is outside the " + std::to_string(n) + " frames");
-    ctx.set_output("item", in->items[size_t(k)]);
+    ctx.set_output("item", in->at(size_t(k)));
   }
 };
 FURROW_NODE(ItemNode);

@@ -41,7 +41,7 @@ class SplitNode final : public Node {
     train->elem_type = test->elem_type = seq->elem_type;
     for (size_t i = 0; i < n; ++i) {
       Sequence& dst = is_test[i / block] ? *test : *train;
-      dst.items.push_back(seq->items[i]);
+      dst.push_from(*seq, i);
       if (!seq->times.empty()) dst.times.push_back(seq->times[i]);
     }
     auto m = std::make_shared<Metrics>();

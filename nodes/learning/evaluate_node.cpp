@@ -16,29 +16,15 @@ namespace furrow {
 
 namespace {
 
-std::vector<ValuePtr> as_maps(const MapSet& layout, const std::vector<float>& values) {
-  MapSet s = layout;
-  s.values = values;
-  std::vector<ValuePtr> out;
-  for (size_t i = 0; i < s.count(); ++i) out.push_back(float_map_from(s, i));
-  return out;
-}
+constexpr size_t kChunk = 16;  // test maps in memory at once
 
-// What a set of maps keeps of the test frames' true displacement at the
-// vertices, sampled back as every downstream stage samples them.
-KeptDepth vertex_kept(const TriMesh& topology, const MapSet& layout, const std::vector<float>& values, const Sequence& frames) {
-  KeptDepthSum sum;
-  const size_t texels = layout.texels();
-  for (size_t i = 0; i < layout.count(); ++i) {
-    const auto f = value_cast<FaceFrameValue>(frames.items[i]);
-    const Eigen::VectorXd& truth = f->frame.displacement;
-    if (size_t(truth.size()) != topology.n_vertices())
-      throw std::runtime_error(fmt::format("test frame {} (subject {}, source frame {}): {} displacement values, the topology has {} vertices",
-                                           i, f->frame.subject, f->frame.source_frame, truth.size(), topology.n_vertices()));
-    const std::vector<float> map(values.begin() + long(i * texels), values.begin() + long((i + 1) * texels));
-    sum.add(sample_map(topology, map, layout.size, layout.size), truth);
-  }
-  return sum.result();
+// Map k of a chunk as a float_map with the truth's mask.
+ValuePtr chunk_map(const MapSet& chunk, size_t k, const std::vector<float>& values) {
+  auto m = std::make_shared<FloatMap>(chunk.size, chunk.size, 1);
+  const size_t t = chunk.texels();
+  std::copy(values.begin() + long(k * t), values.begin() + long((k + 1) * t), m->data.begin());
+  m->mask.assign(chunk.masks.begin() + long(k * t), chunk.masks.begin() + long((k + 1) * t));
+  return m;
 }
 
 }  // namespace
@@ -46,11 +32,12 @@ KeptDepth vertex_kept(const TriMesh& topology, const MapSet& layout, const std::
 class EvaluateWrinklesNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("eval.wrinkles", "3",
+    return NodeSpec("eval.wrinkles", "4",
                     "Per-element error over a test split, as the paper's Table 1: the absolute per-texel difference "
                     "inside the UV mask, in the maps' displacement units, as mean ± SD and median, for the VAE "
                     "(reconstruction through the latent mean) and for the WEN (prediction from the identity and "
-                    "expression vectors, then the decoder); with the error maps (Fig. 4) and the predicted maps. In the vertex domain "
+                    "expression vectors, then the decoder); with the error maps (Fig. 4) and the predicted maps. The median is read "
+                    "off a histogram (within 0.012%); the test maps are read 16 at a time. In the vertex domain "
                     "too: each map sampled back at the topology's vertices against the frames' true displacement, as "
                     "kept depth (the least-squares slope, 1 = furrows as deep as the truth) and RMS error, for the "
                     "test maps themselves (the tensorization's round trip), the VAE and the WEN.")
@@ -79,17 +66,49 @@ class EvaluateWrinklesNode final : public Node {
     if (maps->size() != frames->size())
       throw std::runtime_error(fmt::format("{} test maps but {} test frames: they must pair up", maps->size(), frames->size()));
     if (maps->size() == 0) throw std::runtime_error("the test split is empty");
-    const MapSet truth = map_set_from(*maps);
-    // VAE: through the latent mean.
-    const std::vector<float> recon = vae_decode(vae->vae, vae_encode(vae->vae, truth));
-    // WEN: from the fitted weights.
-    const std::vector<float> pred = vae_decode(vae->vae, wen_predict(wen->wen, frame_feature_rows(*frames)));
-    std::vector<float> vae_err, wen_err;
-    const ErrorStats sv = map_errors(truth, recon, &vae_err), sw = map_errors(truth, pred, &wen_err);
-    const ErrorStats s0 = map_errors(truth, std::vector<float>(truth.values.size(), 0.f));
+    // A chunk of test maps at a time: the split need not fit in memory, and
+    // the maps this node outputs go to the cache as they are made.
+    const SequenceMapSource truth(maps);
+    const Eigen::MatrixXf predicted_latents = wen_predict(wen->wen, frame_feature_rows(*frames));
     const TriMesh& topology = ctx.in<Mesh>("topology")->mesh;
-    const KeptDepth kr = vertex_kept(topology, truth, truth.values, *frames), kv = vertex_kept(topology, truth, recon, *frames),
-                    kw = vertex_kept(topology, truth, pred, *frames);
+    ErrorAccumulator ev, ew, e0;
+    KeptDepthSum kr_sum, kv_sum, kw_sum;
+    for (size_t lo = 0; lo < truth.count(); lo += kChunk) {
+      ctx.check_cancelled();
+      const size_t hi = std::min(truth.count(), lo + kChunk);
+      std::vector<size_t> idx(hi - lo);
+      for (size_t i = lo; i < hi; ++i) idx[i - lo] = i;
+      const MapSet chunk = read_maps(truth, idx);
+      const std::vector<float> recon = vae_decode(vae->vae, vae_encode(vae->vae, chunk));  // VAE: through the latent mean
+      const std::vector<float> pred = vae_decode(vae->vae, predicted_latents.middleRows(Eigen::Index(lo), Eigen::Index(hi - lo)));
+      const size_t t = chunk.texels();
+      std::vector<float> vae_err(chunk.values.size()), wen_err(chunk.values.size());
+      const std::vector<float> zeros(chunk.values.size(), 0.f);
+      ev.add(chunk.values.data(), recon.data(), chunk.masks.data(), chunk.values.size(), vae_err.data());
+      ew.add(chunk.values.data(), pred.data(), chunk.masks.data(), chunk.values.size(), wen_err.data());
+      e0.add(chunk.values.data(), zeros.data(), chunk.masks.data(), chunk.values.size());
+      for (size_t k = 0; k < idx.size(); ++k) {
+        // What each map keeps of the frame's true displacement at the
+        // vertices, sampled back as every downstream stage samples them.
+        const size_t i = lo + k;
+        const auto f = frames->item<FaceFrameValue>(i);
+        const Eigen::VectorXd& d = f->frame.displacement;
+        if (size_t(d.size()) != topology.n_vertices())
+          throw std::runtime_error(fmt::format("test frame {} (subject {}, source frame {}): {} displacement values, the topology has {} vertices",
+                                               i, f->frame.subject, f->frame.source_frame, d.size(), topology.n_vertices()));
+        auto one = [&](const std::vector<float>& v) { return std::vector<float>(v.begin() + long(k * t), v.begin() + long((k + 1) * t)); };
+        kr_sum.add(sample_map(topology, one(chunk.values), chunk.size, chunk.size), d);
+        kv_sum.add(sample_map(topology, one(recon), chunk.size, chunk.size), d);
+        kw_sum.add(sample_map(topology, one(pred), chunk.size, chunk.size), d);
+        ctx.append_frame("vae_maps", chunk_map(chunk, k, recon));
+        ctx.append_frame("wen_maps", chunk_map(chunk, k, pred));
+        ctx.append_frame("vae_errors", chunk_map(chunk, k, vae_err));
+        ctx.append_frame("wen_errors", chunk_map(chunk, k, wen_err));
+      }
+      ctx.progress().update(double(hi), double(truth.count()), "test maps");
+    }
+    const ErrorStats sv = ev.result(), sw = ew.result(), s0 = e0.result();
+    const KeptDepth kr = kr_sum.result(), kv = kv_sum.result(), kw = kw_sum.result();
     auto vm = std::make_shared<Metrics>();
     vm->set("tensor_roundtrip_kept", kr.kept);
     vm->set("tensor_roundtrip_vertex_rms", kr.rms);
@@ -121,10 +140,6 @@ class EvaluateWrinklesNode final : public Node {
     }
     table->rows.push_back({"maps (round trip)", "", "", "", "", "", "", kr.kept, kr.rms});
     ctx.out("table", std::move(table));
-    ctx.out("vae_maps", std::make_shared<Sequence>("float_map", as_maps(truth, recon)));
-    ctx.out("wen_maps", std::make_shared<Sequence>("float_map", as_maps(truth, pred)));
-    ctx.out("vae_errors", std::make_shared<Sequence>("float_map", as_maps(truth, vae_err)));
-    ctx.out("wen_errors", std::make_shared<Sequence>("float_map", as_maps(truth, wen_err)));
   }
 };
 FURROW_NODE(EvaluateWrinklesNode);

@@ -101,7 +101,8 @@ void WenModelValue::serialize(BinaryWriter& w) const {
   w.f64(a.dropout);
   write_floats(w, wen.feature_mean);
   write_floats(w, wen.feature_sd);
-  w.str(wen.state);
+  w.u64(wen.states.size());
+  for (const auto& state : wen.states) w.str(state);
   write_history(w, wen.history);
 }
 
@@ -118,13 +119,23 @@ std::vector<std::filesystem::path> WenModelValue::export_to(const std::filesyste
   j["inputs"] = a.inputs, j["latent"] = a.latent, j["hidden"] = a.hidden, j["layers"] = a.layers, j["dropout"] = a.dropout;
   j["feature_mean"] = std::vector<float>(wen.feature_mean.data(), wen.feature_mean.data() + wen.feature_mean.size());
   j["feature_sd"] = std::vector<float>(wen.feature_sd.data(), wen.feature_sd.data() + wen.feature_sd.size());
+  j["ensemble"] = wen.states.size();
   j["history"] = history_json(wen.history);
-  return export_model(p, j, wen.state);
+  // Member 0 in NAME.weights (a single network: the whole model), the others
+  // in NAME.member<k>.weights.
+  auto files = export_model(p, j, wen.states.at(0));
+  for (size_t k = 1; k < wen.states.size(); ++k) {
+    auto member = files.back();
+    member.replace_extension(fmt::format(".member{}.weights", k));
+    write_file_atomic(member, wen.states[k]);
+    files.push_back(member);
+  }
+  return files;
 }
 
 std::string WenModelValue::summary() const {
-  return fmt::format("WEN {} -> {} ({} × {}), {} epochs", wen.arch.inputs, wen.arch.latent, wen.arch.layers, wen.arch.hidden,
-                     wen.history.size());
+  return fmt::format("WEN {} -> {} ({} × {}){}, {} epochs", wen.arch.inputs, wen.arch.latent, wen.arch.layers, wen.arch.hidden,
+                     wen.states.size() > 1 ? fmt::format(", ensemble of {}", wen.states.size()) : "", wen.history.size());
 }
 
 static ValueTypeInfo vae_info() {
@@ -148,35 +159,55 @@ static ValueTypeInfo vae_info() {
 FURROW_VALUE_TYPE(vae_info);
 
 static ValueTypeInfo wen_info() {
-  return {"wen_model", 1, "a trained wrinkle embedding network (architecture, feature scaling, weights, history)",
-          [](BinaryReader& r, uint32_t) -> ValuePtr {
+  return {"wen_model", 2, "a trained wrinkle embedding network (architecture, feature scaling, weights of each member, history)",
+          [](BinaryReader& r, uint32_t version) -> ValuePtr {
             auto v = std::make_shared<WenModelValue>();
             auto& a = v->wen.arch;
             a.inputs = int(r.i64()), a.latent = int(r.i64()), a.hidden = int(r.i64()), a.layers = int(r.i64());
             a.dropout = r.f64();
             v->wen.feature_mean = read_floats(r);
             v->wen.feature_sd = read_floats(r);
-            v->wen.state = r.str();
+            const uint64_t members = version >= 2 ? r.u64() : 1;  // 1: one network
+            if (members == 0 || members > 4096) throw CorruptData("WEN ensemble size");
+            for (uint64_t k = 0; k < members; ++k) v->wen.states.push_back(r.str());
             v->wen.history = read_history(r);
             return v;
           }};
 }
 FURROW_VALUE_TYPE(wen_info);
 
+namespace {
+std::shared_ptr<const FloatMap> checked_map(const Sequence& maps, size_t i, int size) {
+  auto m = maps.item<FloatMap>(i);
+  if (!m) throw std::runtime_error(fmt::format("map {}: not a float_map", i));
+  if (m->height != m->width || m->channels != 1)
+    throw std::runtime_error(fmt::format("map {} is {}×{}×{}; the VAE takes square one-channel maps", i, m->height, m->width, m->channels));
+  if (size > 0 && m->height != size) throw std::runtime_error(fmt::format("map {} is {}×{}, map 0 is {}×{}", i, m->height, m->width, size, size));
+  return m;
+}
+}  // namespace
+
 MapSet map_set_from(const Sequence& maps) {
   MapSet s;
   for (size_t i = 0; i < maps.size(); ++i) {
-    auto m = maps.item<FloatMap>(i);
-    if (!m) throw std::runtime_error(fmt::format("map {}: not a float_map", i));
-    if (m->height != m->width || m->channels != 1)
-      throw std::runtime_error(fmt::format("map {} is {}×{}×{}; the VAE takes square one-channel maps", i, m->height, m->width, m->channels));
+    auto m = checked_map(maps, i, s.size);
     if (i == 0) s.size = m->height;
-    if (m->height != s.size) throw std::runtime_error(fmt::format("map {} is {}×{}, map 0 is {}×{}", i, m->height, m->width, s.size, s.size));
     s.values.insert(s.values.end(), m->data.begin(), m->data.end());
     if (m->mask.empty()) s.masks.insert(s.masks.end(), s.texels(), 1);
     else s.masks.insert(s.masks.end(), m->mask.begin(), m->mask.end());
   }
   return s;
+}
+
+SequenceMapSource::SequenceMapSource(std::shared_ptr<const Sequence> maps) : maps_(std::move(maps)) {
+  if (maps_->size() > 0) size_ = checked_map(*maps_, 0, 0)->height;
+}
+
+void SequenceMapSource::read(size_t i, float* values, uint8_t* mask) const {
+  const auto m = checked_map(*maps_, i, size_);
+  std::copy(m->data.begin(), m->data.end(), values);
+  if (m->mask.empty()) std::fill_n(mask, m->data.size(), uint8_t(1));
+  else std::copy(m->mask.begin(), m->mask.end(), mask);
 }
 
 std::shared_ptr<FloatMap> float_map_from(const MapSet& set, size_t index) {

@@ -7,6 +7,7 @@
 #include "graph/types/sequence.h"
 #include "graph/value.h"
 #include "nodes/learning/map_set.h"
+#include "nodes/learning/map_source.h"
 #include "nodes/learning/vae_training.h"
 #include "nodes/learning/wen.h"
 
@@ -29,7 +30,11 @@ struct WenModelValue final : Value {
   std::string type_name() const override { return "wen_model"; }
   void hash(Hasher& h) const override;
   void serialize(BinaryWriter& w) const override;
-  size_t byte_size() const override { return sizeof(*this) + wen.state.size(); }
+  size_t byte_size() const override {
+    size_t n = sizeof(*this);
+    for (const auto& s : wen.states) n += s.size();
+    return n;
+  }
   std::vector<std::filesystem::path> export_to(const std::filesystem::path& p) const override;
   std::string summary() const override;
 };
@@ -37,6 +42,22 @@ struct WenModelValue final : Value {
 // A seq<float_map> as one MapSet: square, one channel, all the same size;
 // errors name the offending map.
 MapSet map_set_from(const Sequence& maps);
+// A seq<float_map> read a map at a time (frames that stay in the cache are
+// loaded when read, and let go): what training walks through. Checks map 0
+// on construction and each map as it is read, with the same errors as
+// map_set_from.
+class SequenceMapSource final : public MapSource {
+ public:
+  explicit SequenceMapSource(std::shared_ptr<const Sequence> maps);
+  size_t count() const override { return maps_->size(); }
+  int size() const override { return size_; }
+  void read(size_t i, float* values, uint8_t* mask) const override;
+
+ private:
+  std::shared_ptr<const FloatMap> checked(size_t i) const;
+  std::shared_ptr<const Sequence> maps_;
+  int size_ = 0;
+};
 std::shared_ptr<FloatMap> float_map_from(const MapSet& set, size_t index);
 
 // The WEN's input for a fitted frame: [identity, expression] (throws when the

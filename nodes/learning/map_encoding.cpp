@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 namespace furrow {
 
@@ -15,21 +16,31 @@ double MapEncoding::decode(double u) const {
   return u * range;
 }
 
-MapEncoding fit_map_encoding(const MapSet& m, const std::string& kind, double range, double knee) {
+MapEncoding fit_map_encoding(const MapSource& m, const std::string& kind, double range, double knee) {
   if (kind != "linear" && kind != "asinh") throw std::invalid_argument("map encoding '" + kind + "' is neither 'linear' nor 'asinh'");
   double largest = 0, sq = 0;
   size_t n = 0;
-  for (size_t i = 0; i < m.values.size(); ++i)
-    if (m.masks.empty() || m.masks[i]) {
-      const double v = std::abs(double(m.values[i]));
-      largest = std::max(largest, v), sq += v * v, ++n;
-    }
+  const size_t t = size_t(m.size()) * size_t(m.size());
+  std::vector<float> values(t);
+  std::vector<uint8_t> mask(t);
+  for (size_t k = 0; k < m.count(); ++k) {
+    m.read(k, values.data(), mask.data());
+    for (size_t i = 0; i < t; ++i)
+      if (mask[i]) {
+        const double v = std::abs(double(values[i]));
+        largest = std::max(largest, v), sq += v * v, ++n;
+      }
+  }
   MapEncoding e;
   e.kind = kind;
   e.range = range > 0 ? range : largest > 0 ? largest : 1.0;
   const double rms = n ? std::sqrt(sq / double(n)) : 0.0;
   e.knee = knee > 0 ? knee : rms > 0 ? rms : e.range;
   return e;
+}
+
+MapEncoding fit_map_encoding(const MapSet& m, const std::string& kind, double range, double knee) {
+  return fit_map_encoding(MapSetSource(m), kind, range, knee);
 }
 
 }  // namespace furrow

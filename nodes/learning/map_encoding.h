@@ -10,6 +10,7 @@
 #include <string>
 
 #include "nodes/learning/map_set.h"
+#include "nodes/learning/map_source.h"
 
 namespace furrow {
 
@@ -23,7 +24,8 @@ struct MapEncoding {
 };
 
 // range 0: the largest |value| over valid texels; knee 0: their RMS. Throws
-// for an unknown kind.
+// for an unknown kind. The source is read once, a map at a time.
+MapEncoding fit_map_encoding(const MapSource& train, const std::string& kind, double range = 0, double knee = 0);
 MapEncoding fit_map_encoding(const MapSet& train, const std::string& kind, double range = 0, double knee = 0);
 
 }  // namespace furrow

@@ -22,6 +22,13 @@ void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim:
       const int64_t lo = int64_t(b) * o.batch, hi = std::min<int64_t>(n, lo + o.batch);
       if (hi - lo < 2) continue;
       if (hooks.check_cancelled) hooks.check_cancelled();
+      if (o.next_batch)
+        for (int nb = b + 1; nb < batches; ++nb) {
+          const int64_t nlo = int64_t(nb) * o.batch, nhi = std::min<int64_t>(n, nlo + o.batch);
+          if (nhi - nlo < 2) continue;
+          o.next_batch(std::vector<int64_t>(order.begin() + nlo, order.begin() + nhi));
+          break;
+        }
       const BatchLoss l = loss_of(torch::tensor(std::vector<int64_t>(order.begin() + lo, order.begin() + hi)),
                                   double(epoch - 1) + double(b) / double(batches));
       const double loss = l.total.item<double>();

@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "nodes/learning/torch_state.h"
 
@@ -21,6 +22,9 @@ struct EpochLoopOptions {
   int epochs = 1;
   double max_loss = 1e8;
   std::string checkpoint_name;  // "vae", "wen"
+  // Called with the next batch's samples before the current batch's loss
+  // (none after an epoch's last batch), for a reader to fetch ahead.
+  std::function<void(const std::vector<int64_t>& next)> next_batch;
 };
 
 // Trains epochs c.epoch + 1 .. epochs: each shuffles the samples with

@@ -24,18 +24,20 @@ VaeNet restore(const TrainedVae& vae) {
 }
 }  // namespace
 
-Eigen::MatrixXf vae_encode(const TrainedVae& vae, const MapSet& maps, Eigen::MatrixXf* logvar) {
-  if (maps.size != vae.arch.size)
-    throw std::invalid_argument(fmt::format("the maps are {0}×{0}, the VAE takes {1}×{1}", maps.size, vae.arch.size));
+Eigen::MatrixXf vae_encode(const TrainedVae& vae, const MapSource& maps, Eigen::MatrixXf* logvar) {
+  if (maps.size() != vae.arch.size)
+    throw std::invalid_argument(fmt::format("the maps are {0}×{0}, the VAE takes {1}×{1}", maps.size(), vae.arch.size));
   torch::NoGradGuard no_grad;
   VaeNet net = restore(vae);
-  const torch::Tensor x = maps_tensor(maps, vae.encoding) * masks_tensor(maps);
-  const int64_t n = x.size(0), k = vae.arch.latent;
+  const int64_t n = int64_t(maps.count()), k = vae.arch.latent;
   Eigen::MatrixXf mu(n, k);
   if (logvar) logvar->resize(n, k);
   for (int64_t lo = 0; lo < n; lo += kChunk) {
     const int64_t hi = std::min(n, lo + kChunk);
-    auto [m, lv] = net->encode(x.slice(0, lo, hi));
+    std::vector<size_t> idx(size_t(hi - lo));
+    for (int64_t i = lo; i < hi; ++i) idx[size_t(i - lo)] = size_t(i);
+    const MapSet chunk = read_maps(maps, idx);
+    auto [m, lv] = net->encode(maps_tensor(chunk, vae.encoding) * masks_tensor(chunk));
     const auto ma = m.accessor<float, 2>(), la = lv.accessor<float, 2>();
     for (int64_t i = lo; i < hi; ++i)
       for (int64_t j = 0; j < k; ++j) {
@@ -44,6 +46,10 @@ Eigen::MatrixXf vae_encode(const TrainedVae& vae, const MapSet& maps, Eigen::Mat
       }
   }
   return mu;
+}
+
+Eigen::MatrixXf vae_encode(const TrainedVae& vae, const MapSet& maps, Eigen::MatrixXf* logvar) {
+  return vae_encode(vae, MapSetSource(maps), logvar);
 }
 
 std::vector<float> vae_decode(const TrainedVae& vae, const Eigen::MatrixXf& latents) {

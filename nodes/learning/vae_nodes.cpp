@@ -58,9 +58,10 @@ class TrainVaeNode final : public Node {
   }
   void compute(ComputeContext& ctx) const override {
     const auto& p = ctx.params();
-    const MapSet train = map_set_from(*ctx.in<Sequence>("maps"));
+    // The maps stay in the cache; training reads them a batch at a time.
+    const SequenceMapSource train(ctx.in<Sequence>("maps"));
     VaeTrainOptions o;
-    o.arch.size = train.size;
+    o.arch.size = train.size();
     o.arch.latent = int(p.get_int("latent"));
     o.arch.base_channels = int(p.get_int("base_channels"));
     o.arch.max_channels = int(p.get_int("max_channels"));
@@ -81,7 +82,7 @@ class TrainVaeNode final : public Node {
     o.map_knee = p.get_float("map_knee");
     o.seed = uint64_t(p.get_int("seed"));
     o.threads = training_threads(ctx);
-    ctx.log().info(fmt::format("{} maps of {}×{}, {} loss, {} epochs, batch {}", train.count(), train.size, train.size, o.loss,
+    ctx.log().info(fmt::format("{} maps of {}×{}, {} loss, {} epochs, batch {}", train.count(), train.size(), train.size(), o.loss,
                                o.epochs, o.batch));
     TrainingProgress progress(ctx, "VAE", o.epochs);
     auto v = std::make_shared<VaeModelValue>();
@@ -111,7 +112,7 @@ class EncodeMapsNode final : public Node {
   }
   void compute(ComputeContext& ctx) const override {
     auto vae = ctx.in<VaeModelValue>("model");
-    const Eigen::MatrixXf z = vae_encode(vae->vae, map_set_from(*ctx.in<Sequence>("maps")));
+    const Eigen::MatrixXf z = vae_encode(vae->vae, SequenceMapSource(ctx.in<Sequence>("maps")));
     ctx.out("latents", std::make_shared<Matrix>(z.cast<double>()));
   }
 };

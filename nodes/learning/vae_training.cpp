@@ -6,9 +6,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <deque>
+#include <future>
 
 #include "nodes/learning/map_losses.h"
 #include "nodes/learning/map_tensors.h"
+#include "nodes/learning/principal_components.h"
 #include "nodes/learning/torch_state.h"
 #include "nodes/learning/training_loop.h"
 #include "nodes/learning/vae_network.h"
@@ -17,19 +20,62 @@ namespace furrow {
 
 namespace {
 
-void check_inputs(const MapSet& train, const VaeTrainOptions& o) {
+void check_inputs(const MapSource& train, const VaeTrainOptions& o) {
   check_architecture(o.arch);
-  if (train.size != o.arch.size)
-    throw std::invalid_argument(fmt::format("the maps are {0}×{0}, the VAE is built for {1}×{1}", train.size, o.arch.size));
+  if (train.size() != o.arch.size)
+    throw std::invalid_argument(fmt::format("the maps are {0}×{0}, the VAE is built for {1}×{1}", train.size(), o.arch.size));
   if (train.count() < 2) throw std::invalid_argument("VAE training needs at least 2 maps");
   if (o.batch < 2) throw std::invalid_argument("VAE batch size must be at least 2 (batch norm)");
   if (o.epochs < 1) throw std::invalid_argument("VAE epochs must be at least 1");
   if (o.loss != "edge" && o.loss != "l1") throw std::invalid_argument("VAE loss '" + o.loss + "' is neither 'edge' nor 'l1'");
 }
 
+// Reads batches of maps, the next one on a second thread while the current
+// one trains. What it returns depends only on the indices asked for, so
+// training is as deterministic as with every map in memory.
+class BatchReader {
+ public:
+  explicit BatchReader(const MapSource& source) : source_(source) {}
+  ~BatchReader() {
+    for (auto& p : pending_) p.maps.wait();
+  }
+  // The training loop announces batch b + 1 before it asks for batch b.
+  void fetch_ahead(std::vector<size_t> indices) {
+    while (pending_.size() >= 2) pending_.front().maps.wait(), pending_.pop_front();
+    auto maps = std::async(std::launch::async, [this, indices] { return read_maps(source_, indices); });
+    pending_.push_back(Pending{std::move(indices), std::move(maps)});
+  }
+  MapSet read(const std::vector<size_t>& indices) {
+    if (!pending_.empty() && pending_.front().indices == indices) {
+      Pending p = std::move(pending_.front());
+      pending_.pop_front();
+      return p.maps.get();  // rethrows what the reader threw
+    }
+    return read_maps(source_, indices);  // an epoch's first batch: nobody announced it
+  }
+
+ private:
+  struct Pending {
+    std::vector<size_t> indices;
+    std::future<MapSet> maps;
+  };
+  const MapSource& source_;
+  std::deque<Pending> pending_;
+};
+
+std::vector<size_t> as_indices(const torch::Tensor& idx) {
+  const auto a = idx.contiguous();
+  const int64_t* p = a.data_ptr<int64_t>();
+  return std::vector<size_t>(p, p + a.numel());
+}
+
 }  // namespace
 
 TrainedVae train_vae(const MapSet& train, const VaeTrainOptions& o, const TrainingHooks& hooks) {
+  return train_vae(MapSetSource(train), o, hooks);
+}
+
+TrainedVae train_vae(const MapSource& train, const VaeTrainOptions& o, const TrainingHooks& hooks) {
   check_inputs(train, o);
   auto lock = lock_training();
   TorchThreads threads(o.threads);
@@ -54,29 +100,33 @@ TrainedVae train_vae(const MapSet& train, const VaeTrainOptions& o, const Traini
   Checkpoint c;
   c.shuffle.seed(o.seed);
   load_checkpoint(hooks.checkpoint_dir, "vae", *net, opt, rng, c);
-  const torch::Tensor mask = masks_tensor(train);
   const MapEncoding encoding = fit_map_encoding(train, o.map_encoding, o.map_range, o.map_knee);
-  const torch::Tensor x = maps_tensor(train, encoding) * mask;
   if (o.arch.linear_path && c.epoch == 0) {
-    const torch::Tensor rows = x.reshape({x.size(0), -1}).contiguous();
+    // At most 1,000 maps (evenly strided) in memory at once, whatever the
+    // data set's size: the components of a thousand maps are as good a start.
+    const MapSet sample = read_maps(train, strided_indices(train.count(), 1000));
+    const torch::Tensor xs = maps_tensor(sample, encoding) * masks_tensor(sample);
+    const torch::Tensor rows = xs.reshape({xs.size(0), -1}).contiguous();
     const Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> m(rows.data_ptr<float>(), rows.size(0), rows.size(1));
     net->start_linear_path(principal_components(m, o.arch.latent));
   }
-  // Eq. 8's weights, once per map, from the truth divided by the map range
-  // (linear): the companding into tanh's range is a numerical device and
-  // would shrink a furrow's edges toward the fine detail's (measured: the
-  // weights then barely told them apart).
+  // Eq. 8's weights from the truth divided by the map range (linear): the
+  // companding into tanh's range is a numerical device and would shrink a
+  // furrow's edges toward the fine detail's (measured: the weights then
+  // barely told them apart).
   MapEncoding linear;
   linear.kind = "linear", linear.range = encoding.range;
-  const torch::Tensor edge_weights = edge_weight(maps_tensor(train, linear) * mask, mask, o.alpha);
 
+  BatchReader reader(train);
   EpochLoopOptions loop;
   loop.samples = int64_t(train.count());
   loop.batch = o.batch, loop.epochs = o.epochs, loop.max_loss = o.max_loss, loop.checkpoint_name = "vae";
+  loop.next_batch = [&](const std::vector<int64_t>& next) { reader.fetch_ahead(std::vector<size_t>(next.begin(), next.end())); };
   run_epochs(loop, *net, opt, rng, c, hooks, [&](const torch::Tensor& idx, double progress) {
-    const auto xb = x.index_select(0, idx), mb = mask.index_select(0, idx);
+    const MapSet batch = reader.read(as_indices(idx));
+    const torch::Tensor mb = masks_tensor(batch), xb = maps_tensor(batch, encoding) * mb;
     const VaeOutput out = net->forward(xb);
-    const auto recon = o.loss == "edge" ? weighted_l1(out.reconstruction, xb, mb, edge_weights.index_select(0, idx))
+    const auto recon = o.loss == "edge" ? weighted_l1(out.reconstruction, xb, mb, edge_weight(maps_tensor(batch, linear) * mb, mb, o.alpha))
                                         : masked_l1(out.reconstruction, xb, mb);
     const auto kl = kl_divergence(out.mu, out.logvar);
     // KL warm-up: its weight ramps from 0 to kl_weight over the first

@@ -5,7 +5,7 @@
 //   VaeTrainOptions o;
 //   o.arch.size = 128;
 //   o.epochs = 20;
-//   TrainedVae vae = train_vae(train_maps, o, hooks);
+//   TrainedVae vae = train_vae(train_maps, o, hooks);   // a MapSet or a MapSource
 //   Eigen::MatrixXf z = vae_encode(vae, test_maps);     // latent means
 //   std::vector<float> back = vae_decode(vae, z);       // displacement units
 #include <Eigen/Dense>
@@ -15,6 +15,7 @@
 
 #include "nodes/learning/map_encoding.h"
 #include "nodes/learning/map_set.h"
+#include "nodes/learning/map_source.h"
 #include "nodes/learning/training_hooks.h"
 #include "nodes/learning/vae_options.h"
 
@@ -47,10 +48,17 @@ struct TrainedVae {
   std::vector<EpochStats> history;
 };
 
+// Reads the training maps from `train` a batch at a time (the next batch on a
+// second thread while one trains), so memory is bounded by the batch, not by
+// the data set; two passes before the first epoch: the encoding's range and
+// knee over all maps, and (linear path) the principal components of at most
+// 1,000 of them, evenly strided.
+TrainedVae train_vae(const MapSource& train, const VaeTrainOptions& options, const TrainingHooks& hooks = {});
 TrainedVae train_vae(const MapSet& train, const VaeTrainOptions& options, const TrainingHooks& hooks = {});
 
-// Latent means (N × latent) of the maps, the network in inference mode;
-// `logvar` receives the log-variances when given.
+// Latent means (N × latent) of the maps, the network in inference mode, read
+// a chunk at a time; `logvar` receives the log-variances when given.
+Eigen::MatrixXf vae_encode(const TrainedVae& vae, const MapSource& maps, Eigen::MatrixXf* logvar = nullptr);
 Eigen::MatrixXf vae_encode(const TrainedVae& vae, const MapSet& maps, Eigen::MatrixXf* logvar = nullptr);
 // Maps (N × size × size, displacement units) decoded from latents (N × latent).
 std::vector<float> vae_decode(const TrainedVae& vae, const Eigen::MatrixXf& latents);

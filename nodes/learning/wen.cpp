@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "nodes/learning/torch_state.h"
 #include "nodes/learning/training_loop.h"
@@ -72,45 +73,71 @@ TrainedWen train_wen(const Eigen::MatrixXf& features, const Eigen::MatrixXf& lat
   r.feature_sd = ((features.rowwise() - r.feature_mean.transpose()).array().square().colwise().mean()).sqrt().transpose();
   for (auto& s : r.feature_sd) s = std::max(s, 1e-8f);  // constant components stay 0
 
+  if (o.ensemble < 1) throw std::invalid_argument("WEN ensemble must have at least 1 member");
+  if (o.schedule != "constant" && o.schedule != "cosine")
+    throw std::invalid_argument("WEN learning-rate schedule '" + o.schedule + "' is neither 'constant' nor 'cosine'");
   auto lock = lock_training();
   TorchThreads threads(o.threads);
-  at::Generator rng = training_generator(o.seed);
-  WenNet net{nullptr};
-  {
-    auto building = lock_network_construction();
-    torch::manual_seed(o.seed);
-    net = WenNet(r.arch, rng);
-  }
-  torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(o.learning_rate));
-  Checkpoint c;
-  c.shuffle.seed(o.seed);
-  load_checkpoint(hooks.checkpoint_dir, "wen", *net, opt, rng, c);
   const torch::Tensor x = standardised(r, features), y = rows_tensor(latents);
-  EpochLoopOptions loop;
-  loop.samples = x.size(0);
-  loop.batch = o.batch, loop.epochs = o.epochs, loop.max_loss = o.max_loss, loop.checkpoint_name = "wen";
-  run_epochs(loop, *net, opt, rng, c, hooks, [&](const torch::Tensor& idx, double) {
-    // Eq. 10: the L2 distance between the latent and its prediction, batch mean.
-    const auto loss = (net->forward(x.index_select(0, idx)) - y.index_select(0, idx)).norm(2, {1}).mean();
-    return BatchLoss{loss, loss.item<double>(), 0.0};
-  });
-  r.state = save_state(*net);
-  r.history = c.history;
+  for (int member = 0; member < o.ensemble; ++member) {
+    const uint64_t seed = o.seed + uint64_t(member);
+    at::Generator rng = training_generator(seed);
+    WenNet net{nullptr};
+    {
+      auto building = lock_network_construction();
+      torch::manual_seed(seed);
+      net = WenNet(r.arch, rng);
+    }
+    torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(o.learning_rate));
+    Checkpoint c;
+    c.shuffle.seed(seed);
+    // Each member its own checkpoint: an interrupted ensemble resumes at the
+    // member and epoch it had reached.
+    const std::string name = member == 0 ? "wen" : fmt::format("wen_{}", member);
+    load_checkpoint(hooks.checkpoint_dir, name, *net, opt, rng, c);
+    EpochLoopOptions loop;
+    loop.samples = x.size(0);
+    loop.batch = o.batch, loop.epochs = o.epochs, loop.max_loss = o.max_loss, loop.checkpoint_name = name;
+    // The hooks see one run of ensemble × epochs epochs.
+    const int offset = member * o.epochs;
+    TrainingHooks h = hooks;
+    if (hooks.on_batch) h.on_batch = [&](int e, int b, int bs, double l) { hooks.on_batch(offset + e, b, bs, l); };
+    if (hooks.on_epoch) h.on_epoch = [&](EpochStats e) { e.epoch += offset, hooks.on_epoch(e); };
+    run_epochs(loop, *net, opt, rng, c, h, [&](const torch::Tensor& idx, double progress) {
+      if (o.schedule == "cosine") {
+        // Set from the progress alone, so a resumed run steps as an unbroken one.
+        const double rate = 0.5 * o.learning_rate * (1 + std::cos(M_PI * progress / double(o.epochs)));
+        for (auto& g : opt.param_groups()) static_cast<torch::optim::AdamOptions&>(g.options()).lr(rate);
+      }
+      // Eq. 10: the L2 distance between the latent and its prediction, batch mean.
+      const auto loss = (net->forward(x.index_select(0, idx)) - y.index_select(0, idx)).norm(2, {1}).mean();
+      return BatchLoss{loss, loss.item<double>(), 0.0};
+    });
+    r.states.push_back(save_state(*net));
+    for (EpochStats e : c.history) e.epoch += offset, r.history.push_back(e);
+  }
   return r;
 }
 
 Eigen::MatrixXf wen_predict(const TrainedWen& wen, const Eigen::MatrixXf& features) {
   if (features.cols() != wen.arch.inputs)
     throw std::invalid_argument(fmt::format("WEN: feature vectors have {} values, the network takes {}", features.cols(), wen.arch.inputs));
+  if (wen.states.empty()) throw std::invalid_argument("WEN: the model has no trained network");
   torch::NoGradGuard no_grad;
-  WenNet net{nullptr};
-  {
-    auto building = lock_network_construction();  // initial weights are drawn, then overwritten
-    net = WenNet(wen.arch);
+  const torch::Tensor x = standardised(wen, features);
+  torch::Tensor sum;
+  for (const std::string& state : wen.states) {
+    WenNet net{nullptr};
+    {
+      auto building = lock_network_construction();  // initial weights are drawn, then overwritten
+      net = WenNet(wen.arch);
+    }
+    load_state(*net, state);
+    net->eval();
+    const torch::Tensor z = net->forward(x);
+    sum = sum.defined() ? sum + z : z;
   }
-  load_state(*net, wen.state);
-  net->eval();
-  return to_eigen(net->forward(standardised(wen, features)));
+  return to_eigen(sum / double(wen.states.size()));
 }
 
 }  // namespace furrow

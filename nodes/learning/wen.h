@@ -27,8 +27,14 @@ struct WenArchitecture {
 struct WenTrainOptions {
   WenArchitecture arch;          // inputs and latent are taken from the data
   double learning_rate = 1e-3;   // Adam
+  // "constant" (the paper) or "cosine": the rate falls from learning_rate to
+  // 0 over the epochs, by half a cosine wave.
+  std::string schedule = "constant";
   int batch = 12;
   int epochs = 75;
+  // Networks trained alike from seeds seed, seed + 1, ...; the prediction is
+  // their mean (1: the paper's single network).
+  int ensemble = 1;
   uint64_t seed = 1;
   int threads = 1;
   double max_loss = 1e8;
@@ -39,14 +45,14 @@ struct TrainedWen {
   // Features are standardised with the training set's mean and spread: the
   // fitted weights' components differ in scale by orders of magnitude.
   Eigen::VectorXf feature_mean, feature_sd;
-  std::string state;
-  std::vector<EpochStats> history;
+  std::vector<std::string> states;   // one per member of the ensemble
+  std::vector<EpochStats> history;   // member after member
 };
 
 // features: N × inputs, latents: N × latent (the VAE encoder's means).
 TrainedWen train_wen(const Eigen::MatrixXf& features, const Eigen::MatrixXf& latents, const WenTrainOptions& options,
                      const TrainingHooks& hooks = {});
-// N × latent, the network in inference mode.
+// N × latent, the networks in inference mode (the members' mean).
 Eigen::MatrixXf wen_predict(const TrainedWen& wen, const Eigen::MatrixXf& features);
 
 }  // namespace furrow

@@ -46,7 +46,7 @@ NodeSpec& predictor_inputs(NodeSpec& s) {
 class TrainWenNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("wen.train", "5",
+    return NodeSpec("wen.train", "6",
                     "Trains the Wrinkle Embedding Network (paper section 5.1, Eq. 10): `layers` fully connected layers "
                     "of `hidden` units, each with batch norm, LeakyReLU(0.2) and dropout, then a linear layer to the "
                     "latent space, from a frame's standardised [identity, expression] vector to the VAE encoder's "
@@ -59,6 +59,10 @@ class TrainWenNode final : public Node {
         .param_int("epochs", 75, "training epochs (the paper: 75)", 1, 100000)
         .param_int("batch", 12, "batch size (the paper: 12)", 2, 4096)
         .param_float("learning_rate", 1e-3, "Adam learning rate (the paper: 1e-3)", 1e-9, 1)
+        .param_choice("schedule", "constant", {"constant", "cosine"},
+                      "the learning rate over the epochs: constant (the paper) or falling to 0 by half a cosine wave")
+        .param_int("ensemble", 1, "networks trained alike from seeds seed, seed + 1, ...; the prediction is their mean "
+                   "(1: the paper's single network)", 1, 1000)
         .param_int("hidden", 1024, "units per hidden layer (the paper: 1024)", 1, 65536)
         .param_int("layers", 4, "hidden layers (the paper: 4)", 1, 64)
         .param_float("dropout", 0.2, "dropout probability (the paper keeps 0.8)", 0, 0.95)
@@ -73,7 +77,7 @@ class TrainWenNode final : public Node {
     if (frames->size() != maps->size())
       throw std::runtime_error(fmt::format("{} frames but {} maps: they must pair up", frames->size(), maps->size()));
     const Eigen::MatrixXf x = frame_feature_rows(*frames);
-    const Eigen::MatrixXf z = vae_encode(vae->vae, map_set_from(*maps));
+    const Eigen::MatrixXf z = vae_encode(vae->vae, SequenceMapSource(maps));
     WenTrainOptions o;
     o.arch.hidden = int(p.get_int("hidden"));
     o.arch.layers = int(p.get_int("layers"));
@@ -81,10 +85,12 @@ class TrainWenNode final : public Node {
     o.epochs = int(p.get_int("epochs"));
     o.batch = int(p.get_int("batch"));
     o.learning_rate = p.get_float("learning_rate");
+    o.schedule = p.get_string("schedule");
+    o.ensemble = int(p.get_int("ensemble"));
     o.seed = uint64_t(p.get_int("seed"));
     o.threads = training_threads(ctx);
     ctx.log().info(fmt::format("{} samples, {} features -> {} latent, {} epochs, batch {}", x.rows(), x.cols(), z.cols(), o.epochs, o.batch));
-    TrainingProgress progress(ctx, "WEN", o.epochs);
+    TrainingProgress progress(ctx, "WEN", o.epochs * o.ensemble);
     auto v = std::make_shared<WenModelValue>();
     v->wen = train_wen(x, z, o, progress.hooks());
     auto m = std::make_shared<Metrics>();

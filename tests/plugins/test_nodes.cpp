@@ -1,6 +1,7 @@
 // Node types that exist to exercise the engine: a slow node that honours
 // cancellation, a node that throws, and a per-frame square that records how
-// often it ran (in a file named by a param, so separate processes can count).
+// often it ran (in a file named by a param, so separate processes can count),
+// and a node that appends its output a frame at a time.
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -84,6 +85,26 @@ class SquareNode final : public Node {
 };
 FURROW_NODE(SquareNode);
 
+// Appends its output a frame at a time (ComputeContext::append_frame),
+// optionally failing after `fail_after` frames.
+class CountUpNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("test.count_up", "1", "Frames 0, 1, ..., count − 1 (scalars), appended one at a time.")
+        .output("values", "seq<scalar>", "the numbers")
+        .param_int("count", 10, "frames", 0, 1e9)
+        .param_int("fail_after", -1, "throw after appending this many frames (-1: never)", -1, 1e9);
+  }
+  void compute(ComputeContext& ctx) const override {
+    const int64_t n = ctx.params().get_int("count"), fail = ctx.params().get_int("fail_after");
+    for (int64_t i = 0; i < n; ++i) {
+      if (i == fail) throw std::runtime_error("failing as asked");
+      ctx.append_frame("values", std::make_shared<Scalar>(double(i)));
+    }
+  }
+};
+FURROW_NODE(CountUpNode);
+
 }  // namespace furrow
 
-FURROW_PLUGIN("test_nodes", "Engine test nodes: sleep, fail, square")
+FURROW_PLUGIN("test_nodes", "Engine test nodes: sleep, fail, square, count_up")
