@@ -4,6 +4,8 @@
 // WEN, and Table 1's statistics.
 #include <gtest/gtest.h>
 
+#include <dlfcn.h>
+
 #include <atomic>
 #include <cmath>
 #include <random>
@@ -286,6 +288,32 @@ TEST(Vae, AMapOfAnotherSizeHalfwayThroughTheSetIsNamed) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("map 6 is 8×8, map 0 is 16×16"), std::string::npos) << e.what();
   }
+}
+
+TEST(Vae, LatentsDoNotDependOnTheThreadSettingsTheCallerLeft) {
+  // A node's thread inherits whatever libtorch and OpenBLAS settings earlier
+  // work left (measured: the WEN's targets differed between a cold demo run
+  // and a warm one); inference pins its own.
+  const MapSet maps = stripe_maps(32, 64, 3);
+  VaeTrainOptions o;
+  o.arch.size = 64;
+  o.epochs = 1;
+  o.arch.dropout = 0;
+  const TrainedVae v = train_vae(maps, o);
+  using BlasSetter = void (*)(int);
+  const auto set_blas = reinterpret_cast<BlasSetter>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  const int torch_before = torch::get_num_threads();
+  torch::set_num_threads(4);
+  if (set_blas) set_blas(4);
+  const Eigen::MatrixXf many = vae_encode(v, maps);
+  const std::vector<float> many_back = vae_decode(v, many);
+  torch::set_num_threads(1);
+  if (set_blas) set_blas(1);
+  const Eigen::MatrixXf one = vae_encode(v, maps);
+  const std::vector<float> one_back = vae_decode(v, one);
+  torch::set_num_threads(torch_before);
+  EXPECT_TRUE(many == one) << "largest difference " << (many - one).cwiseAbs().maxCoeff();
+  EXPECT_TRUE(many_back == one_back);
 }
 
 TEST(Vae, ATrainingIsDeterministicWhileOtherThreadsBuildNetworks) {

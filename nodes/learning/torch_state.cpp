@@ -1,5 +1,7 @@
 #include "nodes/learning/torch_state.h"
 
+#include <mutex>
+
 #include <fmt/format.h>
 
 #include <dlfcn.h>
@@ -119,13 +121,25 @@ int openblas_threads() {
 }
 }  // namespace
 
-TorchThreads::TorchThreads(int threads) : previous_(torch::get_num_threads()), previous_blas_(openblas_threads()) {
+namespace {
+std::mutex blas_mutex;
+int blas_scopes = 0;       // open TorchThreads scopes, all threads
+int blas_before_scopes = 0;  // OpenBLAS's count before the first opened (0: no OpenBLAS)
+}  // namespace
+
+TorchThreads::TorchThreads(int threads) : previous_(torch::get_num_threads()) {
   torch::set_num_threads(std::max(1, threads));
-  if (auto set = openblas_setter(); set && previous_blas_ > 0) set(1);
+  std::lock_guard<std::mutex> lock(blas_mutex);
+  if (blas_scopes++ == 0) {
+    blas_before_scopes = openblas_threads();
+    if (auto set = openblas_setter(); set && blas_before_scopes > 0) set(1);
+  }
 }
 TorchThreads::~TorchThreads() {
   torch::set_num_threads(previous_);
-  if (auto set = openblas_setter(); set && previous_blas_ > 0) set(previous_blas_);
+  std::lock_guard<std::mutex> lock(blas_mutex);
+  if (--blas_scopes == 0)
+    if (auto set = openblas_setter(); set && blas_before_scopes > 0) set(blas_before_scopes);
 }
 
 namespace {

@@ -52,7 +52,14 @@ class SeededDropoutImpl : public torch::nn::Module {
 TORCH_MODULE(SeededDropout);
 
 // Sets libtorch's intra-op thread count for a scope (and OpenBLAS's to one
-// inside it, where OpenBLAS is the BLAS), then restores both.
+// while any such scope is open, where OpenBLAS is the BLAS), then restores
+// both. Every libtorch computation of the learning stages, training and
+// inference, runs inside one: a result must not depend on what the calling
+// thread or the process did before (measured: the VAE's latents of the same
+// maps differed between a cold demo run and a warm one when encoded outside).
+// OpenBLAS's count is process-wide, so it is counted, not saved per scope:
+// set to one by the first scope to open, restored by the last to close, and
+// scopes on other threads never see it change under them.
 class TorchThreads {
  public:
   explicit TorchThreads(int threads);
@@ -62,7 +69,6 @@ class TorchThreads {
 
  private:
   int previous_;
-  int previous_blas_;  // 0: no OpenBLAS found
 };
 
 // Everything a training loop needs to resume exactly where it stopped.

@@ -1,5 +1,6 @@
 // vae_encode / vae_decode: the trained VAE in inference mode (batch norm
-// with its running statistics, no dropout, z = mu).
+// with its running statistics, no dropout, z = mu), on one libtorch thread
+// (see TorchThreads: the same numbers whatever ran before).
 #include <fmt/format.h>
 
 #include "nodes/learning/map_tensors.h"
@@ -28,6 +29,7 @@ Eigen::MatrixXf vae_encode(const TrainedVae& vae, const MapSource& maps, Eigen::
   if (maps.size() != vae.arch.size)
     throw std::invalid_argument(fmt::format("the maps are {0}×{0}, the VAE takes {1}×{1}", maps.size(), vae.arch.size));
   torch::NoGradGuard no_grad;
+  TorchThreads threads(1);
   VaeNet net = restore(vae);
   const int64_t n = int64_t(maps.count()), k = vae.arch.latent;
   Eigen::MatrixXf mu(n, k);
@@ -56,6 +58,7 @@ std::vector<float> vae_decode(const TrainedVae& vae, const Eigen::MatrixXf& late
   if (latents.cols() != vae.arch.latent)
     throw std::invalid_argument(fmt::format("latent vectors have {} values, the VAE {}", latents.cols(), vae.arch.latent));
   torch::NoGradGuard no_grad;
+  TorchThreads threads(1);
   VaeNet net = restore(vae);
   const int64_t n = latents.rows(), k = latents.cols(), texels = int64_t(vae.arch.size) * vae.arch.size;
   // Eigen is column-major; the tensor wants rows.

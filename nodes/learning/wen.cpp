@@ -124,6 +124,7 @@ Eigen::MatrixXf wen_predict(const TrainedWen& wen, const Eigen::MatrixXf& featur
     throw std::invalid_argument(fmt::format("WEN: feature vectors have {} values, the network takes {}", features.cols(), wen.arch.inputs));
   if (wen.states.empty()) throw std::invalid_argument("WEN: the model has no trained network");
   torch::NoGradGuard no_grad;
+  TorchThreads threads(1);  // the same numbers whatever ran before on this thread
   const torch::Tensor x = standardised(wen, features);
   torch::Tensor sum;
   for (const std::string& state : wen.states) {
