@@ -18,6 +18,6 @@ add_executable(furrow-bench-pipeline pipeline_bench.cpp)
 target_link_libraries(furrow-bench-pipeline PRIVATE furrow_nodes furrow_graph furrow_transfer furrow_bilinear furrow_face_model
                       furrow_mesh_io furrow_tensorize furrow_wrinkles fmt::fmt)
 
-# `make bench`: peak RSS of VAE training at 1,000 and 4,000 maps of 256², and at the paper's 1024².
+# `make bench`: peak RSS of VAE training at 1,000 and 4,000 maps of 256², and 12 and 48 at the paper's 1024².
 add_executable(furrow-bench-memory memory_bench.cpp)
 target_link_libraries(furrow-bench-memory PRIVATE furrow_nodes furrow_graph fmt::fmt)

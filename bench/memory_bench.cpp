@@ -66,9 +66,12 @@ VaeTrainOptions options(int size, bool paper) {
   o.threads = 1;
   if (paper) {  // graphs/paper.yaml's VAE
     o.arch.dropout = 0.2, o.map_encoding = "linear", o.learning_rate = 1e-4;
-  } else {  // the learning graphs' VAE, narrower so an epoch over 4,000 maps takes a minute
+  } else {
+    // The learning graphs' VAE with its linear path, narrower and at batch
+    // 32 so an epoch over 4,000 maps takes a minute or two (at 256² the
+    // linear path's 17M parameters make Adam's step the cost of a batch).
     o.arch.dropout = 0, o.arch.linear_path = true, o.arch.base_channels = 4, o.arch.max_channels = 32;
-    o.learning_rate = 1e-3;
+    o.learning_rate = 1e-3, o.batch = 32;
   }
   return o;
 }
@@ -109,9 +112,10 @@ int main(int argc, char** argv) {
     return child(argv[2], std::atoi(argv[3]), std::strcmp(argv[4], "paper") == 0, std::strcmp(argv[5], "memory") == 0);
 
   const fs::path base = fs::temp_directory_path() / fmt::format("furrow-bench-memory-{}", getpid());
-  std::printf("memory benchmark: peak RSS of one VAE training epoch (batch 6) against the number of training maps\n");
+  std::printf("memory benchmark: peak RSS of one VAE training epoch against the number of training maps\n");
   std::printf("maps in a disk cache as a foreach leaves them; 'streamed' = vae.train's reading, 'in memory' = the set loaded first\n\n");
-  std::printf("%-34s %6s %7s %14s %14s\n", "network", "size", "maps", "streamed MiB", "in memory MiB");
+  std::printf("%-40s %6s %7s %14s %14s\n", "network", "size", "maps", "streamed MiB", "in memory MiB");
+  std::fflush(stdout);
   struct Row {
     const char* name;
     int size;
@@ -119,10 +123,10 @@ int main(int argc, char** argv) {
     int maps;
     bool contrast;
   };
-  const Row rows[] = {{"learning graphs' (linear path), narrow", 256, false, 1000, true},
-                      {"learning graphs' (linear path), narrow", 256, false, 4000, true},
-                      {"graphs/paper.yaml's", 1024, true, 24, false},
-                      {"graphs/paper.yaml's", 1024, true, 96, false}};
+  const Row rows[] = {{"learning graphs' (linear path), narrow, b32", 256, false, 1000, true},
+                      {"learning graphs' (linear path), narrow, b32", 256, false, 4000, true},
+                      {"graphs/paper.yaml's", 1024, true, 12, false},
+                      {"graphs/paper.yaml's", 1024, true, 48, false}};
   int failures = 0;
   for (const Row& r : rows) {
     const fs::path root = base / fmt::format("{}-{}", r.size, r.maps);
@@ -133,7 +137,7 @@ int main(int argc, char** argv) {
     const double streamed = measure(root, r.size, r.paper, false);
     const double loaded = r.contrast ? measure(root, r.size, r.paper, true) : 0;
     failures += streamed < 0 || loaded < 0;
-    std::printf("%-34s %5d² %7d %14.0f %14s\n", r.name, r.size, r.maps, streamed, r.contrast ? fmt::format("{:.0f}", loaded).c_str() : "-");
+    std::printf("%-40s %5d² %7d %14.0f %14s\n", r.name, r.size, r.maps, streamed, r.contrast ? fmt::format("{:.0f}", loaded).c_str() : "-");
     std::fflush(stdout);
     std::error_code ec;
     fs::remove_all(root, ec);

@@ -131,6 +131,10 @@ TEST(MapEncoding, AsinhIsLinearBelowTheKneeAndInvertible) {
   const double slope = 1 / (e.knee * std::asinh(e.range / e.knee));
   EXPECT_NEAR(e.encode(1e-6), slope * 1e-6, 1e-9);  // linear near zero
   for (double v : {-0.03, -1e-4, 0.0, 2e-3, 0.035}) EXPECT_NEAR(e.decode(e.encode(v)), v, 1e-12);
+  // Beyond ±1 (a network output past the deepest training furrow) asinh's
+  // inverse would grow exponentially: decoding stops at the range.
+  EXPECT_NEAR(e.decode(3.0), e.range, 1e-12);
+  EXPECT_NEAR(e.decode(-50.0), -e.range, 1e-12);
   const MapEncoding lin = fit_map_encoding(m, "linear");
   EXPECT_NEAR(lin.encode(0.02), 0.5, 1e-6);
   EXPECT_THROW(fit_map_encoding(m, "log"), std::invalid_argument);
@@ -205,6 +209,20 @@ TEST(Vae, ALinearPathStartsAtThePrincipalComponentsReconstruction) {
   const auto back = std::dynamic_pointer_cast<const VaeModelValue>(Registry::global().deserialize("vae_model", 3, r));
   ASSERT_TRUE(back);
   EXPECT_TRUE(back->vae.arch.linear_path);
+}
+
+TEST(Vae, ALinearPathDecodesNothingDeeperThanTheDeepestTrainingMap) {
+  // The linear path's output has no tanh: a latent far outside the training
+  // codes must still decode within the training maps' range.
+  const MapSet maps = stripe_maps(12, 16, 3);
+  VaeTrainOptions o = tiny_vae(16);
+  o.arch.linear_path = true, o.arch.dropout = 0, o.epochs = 1;
+  const TrainedVae v = train_vae(maps, o);
+  const Eigen::MatrixXf far = 50 * vae_encode(v, maps);
+  float deepest = 0;
+  for (float x : vae_decode(v, far)) deepest = std::max(deepest, std::abs(x));
+  EXPECT_LE(deepest, v.encoding.range * 1.0001);
+  EXPECT_GT(deepest, 0.5 * v.encoding.range);  // and it does reach out: the clamp, not a collapse
 }
 
 TEST(Vae, TrainingLowersTheLossAndIsDeterministic) {

@@ -41,9 +41,11 @@ vars:
   # overshoot (measured on the demo's data: predicted wrinkles deeper than
   # the truth in the wrong places, RMS error above the zero map's, even on
   # the training frames); 3 × 256 without dropout at batch 32 fits and
-  # generalizes (test kept depth 0.67, RMS error 0.0013 of 0.0019 cm at
-  # 1,000 epochs: ~30 s; 2 × 256: 0.65, 4 × 256: 0.63, 2 × 512: 0.69 with
-  # a larger error). graphs/paper.yaml sets the paper's.
+  # generalizes (on 3 × 24 s: test kept depth 0.67, RMS error 0.0013 of
+  # 0.0019 cm at 1,000 epochs, ~30 s; 2 × 256: 0.65, 4 × 256: 0.63,
+  # 2 × 512: 0.69 with a larger error; on 3 × 36 s 0.76). A cosine schedule
+  # or an ensemble (wen_schedule, wen_ensemble) lowers the error a little
+  # and keeps less depth. graphs/paper.yaml sets the paper's.
   wen_epochs: 1000
   wen_batch: 32
   wen_layers: 3

@@ -32,7 +32,7 @@ ValuePtr chunk_map(const MapSet& chunk, size_t k, const std::vector<float>& valu
 class EvaluateWrinklesNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("eval.wrinkles", "4",
+    return NodeSpec("eval.wrinkles", "5",
                     "Per-element error over a test split, as the paper's Table 1: the absolute per-texel difference "
                     "inside the UV mask, in the maps' displacement units, as mean ± SD and median, for the VAE "
                     "(reconstruction through the latent mean) and for the WEN (prediction from the identity and "

@@ -1,5 +1,6 @@
 #include "nodes/learning/map_encoding.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -11,7 +12,8 @@ double MapEncoding::encode(double v) const {
   return v / range;
 }
 
-double MapEncoding::decode(double u) const {
+double MapEncoding::decode(double network_value) const {
+  const double u = std::clamp(network_value, -1.0, 1.0);  // the training range, as decode_maps
   if (kind == "asinh") return knee * std::sinh(u * std::asinh(range / knee));
   return u * range;
 }

@@ -20,7 +20,7 @@ struct MapEncoding {
   double knee = 1;              // asinh only: where it turns from linear to logarithmic
 
   double encode(double displacement) const;
-  double decode(double network_value) const;
+  double decode(double network_value) const;  // clamped to ±1: the training range
 };
 
 // range 0: the largest |value| over valid texels; knee 0: their RMS. Throws

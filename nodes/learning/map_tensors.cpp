@@ -9,7 +9,13 @@ torch::Tensor maps_tensor(const MapSet& m, const MapEncoding& e) {
   return t / e.range;
 }
 
-torch::Tensor decode_maps(const torch::Tensor& u, const MapEncoding& e) {
+torch::Tensor decode_maps(const torch::Tensor& network_values, const MapEncoding& e) {
+  // ±1 is the training maps' largest |value|. The linear path's output has
+  // no tanh, and beyond ±1 asinh's inverse grows exponentially (measured on
+  // train.yaml's test predictions: 0.27 cm inside the mask where the truth
+  // had 0.06, up to 436 cm outside it, which the vertices next to the mask
+  // border sample): nothing decodes deeper than the deepest training furrow.
+  const torch::Tensor u = network_values.clamp(-1, 1);
   if (e.kind == "asinh") return e.knee * torch::sinh(u * std::asinh(e.range / e.knee));
   return u * e.range;
 }

@@ -121,7 +121,7 @@ FURROW_NODE(EncodeMapsNode);
 class DecodeLatentsNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("vae.decode", "1",
+    return NodeSpec("vae.decode", "2",
                     "Wrinkle maps (displacement units) decoded from latent vectors, one per row; the mask of the "
                     "optional template map is put on each.")
         .input("model", "vae_model", "the trained VAE")

@@ -107,7 +107,7 @@ FURROW_NODE(TrainWenNode);
 class PredictMapNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec s("wen.predict", "1",
+    NodeSpec s("wen.predict", "2",
                "A frame's wrinkle map predicted from its identity and expression vectors: WEN, then the VAE's "
                "decoder. Run it with foreach over frames.");
     predictor_inputs(s).input("frame", "face_frame", "a fitted frame").output("map", "float_map", "the predicted map");
@@ -127,7 +127,7 @@ FURROW_NODE(PredictMapNode);
 class SampleMapsNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec s("wen.sample", "1",
+    NodeSpec s("wen.sample", "2",
                "Several plausible wrinkle maps for one face (paper Fig. 13): the WEN's input, standardised, plus "
                "Gaussian noise of SD `sigma`, decoded; the first map is the noise-free prediction.");
     predictor_inputs(s)
@@ -162,7 +162,7 @@ FURROW_NODE(SampleMapsNode);
 class InterpolateMapsNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec s("wen.interpolate", "1",
+    NodeSpec s("wen.interpolate", "2",
                "Bilinear interpolation in latent space (paper Fig. 18): the four corners are the WEN's latents for "
                "two identities × two expressions taken from frames; an N×N grid of decoded maps, row-major, rows "
                "going from the first identity to the second, columns from the first expression to the second.");
