@@ -84,8 +84,9 @@ int child(const fs::path& root, int size, bool paper, bool in_memory) {
     return 2;
   }
   const VaeTrainOptions o = options(size, paper);
-  if (in_memory) train_vae(map_set_from(*seq), o);
-  else train_vae(SequenceMapSource(seq), o);
+  const SequenceMapSource source(seq);
+  if (in_memory) train_vae(read_maps(source, 0, source.count()), o);
+  else train_vae(source, o);
   return 0;
 }
 

@@ -76,9 +76,7 @@ class EvaluateWrinklesNode final : public Node {
     for (size_t lo = 0; lo < truth.count(); lo += kChunk) {
       ctx.check_cancelled();
       const size_t hi = std::min(truth.count(), lo + kChunk);
-      std::vector<size_t> idx(hi - lo);
-      for (size_t i = lo; i < hi; ++i) idx[i - lo] = i;
-      const MapSet chunk = read_maps(truth, idx);
+      const MapSet chunk = read_maps(truth, lo, hi - lo);
       const std::vector<float> recon = vae_decode(vae->vae, vae_encode(vae->vae, chunk));  // VAE: through the latent mean
       const std::vector<float> pred = vae_decode(vae->vae, predicted_latents.middleRows(Eigen::Index(lo), Eigen::Index(hi - lo)));
       const size_t t = chunk.texels();
@@ -87,7 +85,7 @@ class EvaluateWrinklesNode final : public Node {
       ev.add(chunk.values.data(), recon.data(), chunk.masks.data(), chunk.values.size(), vae_err.data());
       ew.add(chunk.values.data(), pred.data(), chunk.masks.data(), chunk.values.size(), wen_err.data());
       e0.add(chunk.values.data(), zeros.data(), chunk.masks.data(), chunk.values.size());
-      for (size_t k = 0; k < idx.size(); ++k) {
+      for (size_t k = 0; k < hi - lo; ++k) {
         // What each map keeps of the frame's true displacement at the
         // vertices, sampled back as every downstream stage samples them.
         const size_t i = lo + k;

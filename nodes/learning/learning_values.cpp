@@ -187,18 +187,6 @@ std::shared_ptr<const FloatMap> checked_map(const Sequence& maps, size_t i, int 
 }
 }  // namespace
 
-MapSet map_set_from(const Sequence& maps) {
-  MapSet s;
-  for (size_t i = 0; i < maps.size(); ++i) {
-    auto m = checked_map(maps, i, s.size);
-    if (i == 0) s.size = m->height;
-    s.values.insert(s.values.end(), m->data.begin(), m->data.end());
-    if (m->mask.empty()) s.masks.insert(s.masks.end(), s.texels(), 1);
-    else s.masks.insert(s.masks.end(), m->mask.begin(), m->mask.end());
-  }
-  return s;
-}
-
 SequenceMapSource::SequenceMapSource(std::shared_ptr<const Sequence> maps) : maps_(std::move(maps)) {
   if (maps_->size() > 0) size_ = checked_map(*maps_, 0, 0)->height;
 }

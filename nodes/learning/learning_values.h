@@ -39,13 +39,11 @@ struct WenModelValue final : Value {
   std::string summary() const override;
 };
 
-// A seq<float_map> as one MapSet: square, one channel, all the same size;
-// errors name the offending map.
-MapSet map_set_from(const Sequence& maps);
 // A seq<float_map> read a map at a time (frames that stay in the cache are
-// loaded when read, and let go): what training walks through. Checks map 0
-// on construction and each map as it is read, with the same errors as
-// map_set_from.
+// loaded when read, and let go): what training walks through. Maps must be
+// square, one channel, all the size of map 0: checked for map 0 on
+// construction and for each map as it is read, errors naming the map.
+// read_maps(source, 0, source.count()) gives the whole sequence as a MapSet.
 class SequenceMapSource final : public MapSource {
  public:
   explicit SequenceMapSource(std::shared_ptr<const Sequence> maps);

@@ -23,9 +23,14 @@ MapSet read_maps(const MapSource& source, const std::vector<size_t>& indices) {
   return s;
 }
 
+MapSet read_maps(const MapSource& source, size_t first, size_t count) {
+  std::vector<size_t> indices(count);
+  for (size_t k = 0; k < count; ++k) indices[k] = first + k;
+  return read_maps(source, indices);
+}
+
 std::vector<size_t> strided_indices(size_t n, size_t max_count) {
   if (max_count == 0) return {};
-  // The same rows principal_components' own striding picks.
   const size_t stride = std::max<size_t>(1, (n + max_count - 1) / max_count);
   std::vector<size_t> idx;
   for (size_t i = 0; i < n; i += stride) idx.push_back(i);

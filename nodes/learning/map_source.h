@@ -39,8 +39,10 @@ class MapSetSource final : public MapSource {
 
 // The maps `indices` of `source`, in that order, as one MapSet (masks filled).
 MapSet read_maps(const MapSource& source, const std::vector<size_t>& indices);
+// Maps first .. first + count − 1.
+MapSet read_maps(const MapSource& source, size_t first, size_t count);
 // At most `max_count` indices of 0 .. n−1, evenly strided from 0 (all of them
-// when n ≤ max_count).
+// when n ≤ max_count); principal_components samples its rows so too.
 std::vector<size_t> strided_indices(size_t n, size_t max_count);
 
 }  // namespace furrow

@@ -1,5 +1,7 @@
 #include "nodes/learning/principal_components.h"
 
+#include "nodes/learning/map_source.h"
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -8,10 +10,10 @@ namespace furrow {
 PrincipalComponents principal_components(const Eigen::Ref<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>& rows,
                                          int count, int max_rows) {
   if (rows.rows() < 2) throw std::invalid_argument("principal components need at least 2 rows");
-  const Eigen::Index stride = std::max<Eigen::Index>(1, (rows.rows() + max_rows - 1) / max_rows);
-  const Eigen::Index n = (rows.rows() + stride - 1) / stride;
+  const std::vector<size_t> picked = strided_indices(size_t(rows.rows()), size_t(std::max(1, max_rows)));
+  const Eigen::Index n = Eigen::Index(picked.size());
   Eigen::MatrixXd x(n, rows.cols());
-  for (Eigen::Index i = 0; i < n; ++i) x.row(i) = rows.row(i * stride).cast<double>();
+  for (Eigen::Index i = 0; i < n; ++i) x.row(i) = rows.row(Eigen::Index(picked[size_t(i)])).cast<double>();
   PrincipalComponents pc;
   const Eigen::VectorXd mean = x.colwise().mean().transpose();
   x.rowwise() -= mean.transpose();

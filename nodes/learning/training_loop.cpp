@@ -18,26 +18,25 @@ void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim:
     std::shuffle(order.begin(), order.end(), c.shuffle);
     double sum_loss = 0, sum_recon = 0, sum_kl = 0;
     int used = 0, samples = 0;
-    for (int b = 0; b < batches; ++b) {
+    // Batch b's samples; empty for a last batch of one.
+    auto samples_of = [&](int b) {
       const int64_t lo = int64_t(b) * o.batch, hi = std::min<int64_t>(n, lo + o.batch);
-      if (hi - lo < 2) continue;
+      return hi - lo < 2 ? std::vector<int64_t>{} : std::vector<int64_t>(order.begin() + lo, order.begin() + hi);
+    };
+    for (int b = 0; b < batches; ++b) {
+      const std::vector<int64_t> batch = samples_of(b);
+      if (batch.empty()) continue;
       if (hooks.check_cancelled) hooks.check_cancelled();
-      if (o.next_batch)
-        for (int nb = b + 1; nb < batches; ++nb) {
-          const int64_t nlo = int64_t(nb) * o.batch, nhi = std::min<int64_t>(n, nlo + o.batch);
-          if (nhi - nlo < 2) continue;
-          o.next_batch(std::vector<int64_t>(order.begin() + nlo, order.begin() + nhi));
-          break;
-        }
-      const BatchLoss l = loss_of(torch::tensor(std::vector<int64_t>(order.begin() + lo, order.begin() + hi)),
-                                  double(epoch - 1) + double(b) / double(batches));
+      if (o.next_batch && b + 1 < batches)
+        if (std::vector<int64_t> next = samples_of(b + 1); !next.empty()) o.next_batch(next);
+      const BatchLoss l = loss_of(torch::tensor(batch), double(epoch - 1) + double(b) / double(batches));
       const double loss = l.total.item<double>();
       check_loss(loss, o.max_loss, epoch, b + 1, hooks.checkpoint_dir, c.epoch);
       optimizer.zero_grad();
       l.total.backward();
       optimizer.step();
       sum_loss += loss, sum_recon += l.recon, sum_kl += l.kl;
-      ++used, samples += int(hi - lo);
+      ++used, samples += int(batch.size());
       if (hooks.on_batch) hooks.on_batch(epoch, b + 1, batches, loss);
     }
     EpochStats e;

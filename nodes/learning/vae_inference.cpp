@@ -36,9 +36,7 @@ Eigen::MatrixXf vae_encode(const TrainedVae& vae, const MapSource& maps, Eigen::
   if (logvar) logvar->resize(n, k);
   for (int64_t lo = 0; lo < n; lo += kChunk) {
     const int64_t hi = std::min(n, lo + kChunk);
-    std::vector<size_t> idx(size_t(hi - lo));
-    for (int64_t i = lo; i < hi; ++i) idx[size_t(i - lo)] = size_t(i);
-    const MapSet chunk = read_maps(maps, idx);
+    const MapSet chunk = read_maps(maps, size_t(lo), size_t(hi - lo));
     auto [m, lv] = net->encode(maps_tensor(chunk, vae.encoding) * masks_tensor(chunk));
     const auto ma = m.accessor<float, 2>(), la = lv.accessor<float, 2>();
     for (int64_t i = lo; i < hi; ++i)
