@@ -15,11 +15,11 @@ vars:
   face: procedural
   ict_folder: ../../../shared/data/ict-facekit-face   # relative to graphs/lib
   subjects: 6
-  seconds: 36
+  seconds: 48
   model_subjects: 40
   map_size: 128
   loss: edge
-  vae_epochs: 15
+  vae_epochs: 12
   wen_epochs: 1000
   seed: 1
   target: procedural        # procedural | ict | mediapipe

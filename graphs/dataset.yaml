@@ -21,6 +21,16 @@ vars:
   split_block: 10           # frames per train/test block
   fit_markers: landmarks    # landmarks (Eq. 12-13 on the 68 markers) | all (every vertex)
   seed: 1
+  # The capture script: every expression alone, both sides of every sided
+  # pair together, and these whole-face gestures a capture session asks for
+  # (names shared by the procedural face and ICT-FaceKit). Measured on the
+  # demo: with single expressions only, the reference given a full brow
+  # raise kept 0.00 of its true forehead depth (a training subject 0.01).
+  gestures:
+    - browInnerUp_L+browInnerUp_R+browOuterUp_L+browOuterUp_R   # raised brows
+    - browDown_L+browDown_R+noseSneer_L=0.4+noseSneer_R=0.4     # scowl
+    - eyeSquint_L+eyeSquint_R+cheekSquint_L+cheekSquint_R       # squint
+    - mouthSmile_L+mouthSmile_R+cheekSquint_L=0.6+cheekSquint_R=0.6   # smile with the eyes
 
 include:
   source:
@@ -36,7 +46,8 @@ nodes:
   capture:
     type: capture.synthesize
     in: {model: source/model.model, identities: captured_subjects.identities}
-    params: {seconds: "${seconds}", fps: 30, keyframe_interval: "${keyframe_interval}", seed: "${seed}"}
+    params: {seconds: "${seconds}", fps: 30, keyframe_interval: "${keyframe_interval}", gestures: "${gestures}",
+             seed: "${seed}"}
   ingest:
     type: capture.ingest
     in: {captures: capture.captures}

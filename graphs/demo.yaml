@@ -1,6 +1,6 @@
 # `make demo`: the whole method on the embedded procedural data, small
 # enough for about 10 minutes on 2 cores (seconds when cached).
-#   data (3 subjects, 36 s each) -> VAE + WEN (128² maps) -> for a face of
+#   data (3 subjects, 48 s each) -> VAE + WEN (128² maps) -> for a face of
 #   another topology (64 grid rows against the reference's 108, another
 #   identity): four expressions and a 48-frame animation, each given to the
 #   reference (Eq. 11), fitted (Eq. 12-13), wrinkles predicted, the target
@@ -18,21 +18,27 @@
 #   transfer_wrinkle_rms / _without_subdivision, wrinkle_kept / ...  Fig. 7
 #   temporal_jitter_eq14 / _eq15                                     Fig. 9 (cm)
 #   subdivided_faces, input_faces
+#   reference_learned_kept / _rms / _truth_rms / _min_frame_kept: the
+#   WEN's wrinkles on the reference (a captured subject) for the four
+#   expressions against that subject's true wrinkles for them
 #   tensor_roundtrip_kept, vae_vertex_kept, wen_vertex_kept (and
 #   *_vertex_rms): on the learning's test frames, what of the true
 #   wrinkles' depth survives at the reference's vertices (the maps alone,
 #   the VAE, the WEN; 1 = all)
-# Pictures: renders_reference_expressions_{true,extended,original,
+# Pictures: renders_reference_wrinkled.png against
+# renders_reference_true_wrinkles.png (the learned wrinkles and the truth on
+# one face; maps_reference_* colour-mapped), renders_reference_expressions_{true,extended,original,
 # registration_only}.png (Fig. 5, 6); renders_*.png (coarse, wrinkled, the
 # reference, the target's own ground truth: Fig. 11 style), maps_*.png (the
 # same wrinkles colour-mapped, ±0.3 mm), video.avi (animation: coarse |
 # Eq. 14 | Eq. 15), meshes in expressions/ and animation/.
 vars:
   subjects: 3
-  seconds: 36               # every expression of the capture script three times: a test
-                            # frame's expression has two other performances in training
-                            # (measured: twice, 24 s, the WEN kept 0.67 of the test depth;
-                            # three times 0.77, with 10 VAE epochs as with 15)
+  seconds: 48               # the capture script (46 performances: every expression, both
+                            # sides together, four gestures) about twice: a test frame's
+                            # expression has another performance in training (measured:
+                            # 36 s, the WEN kept 0.65 of the test depth and 0.66 of the
+                            # reference's; 48 s 0.81 and 0.78)
   model_subjects: 30
   map_size: 128
   vae_epochs: 10
@@ -92,7 +98,8 @@ nodes:
   truth:
     type: face.instance
     foreach: expression
-    in: {model: stills/learn/data/source/model.model, expression: stills/target/expressions.expressions}
+    in: {model: stills/learn/data/source/model.model, identity: stills/reference_identity.vector,
+         expression: stills/target/expressions.expressions}
   dt_extended:
     type: transfer.expression
     foreach: [target_expression, truth]
@@ -158,6 +165,26 @@ nodes:
     in: {mesh: stills/target/true_wrinkles.coarse, frame_on: stills/target/neutral.mesh}
     params: {property: displacement, range: 0.03}
 
+  # --- the reference's own true wrinkles for the same expressions (its
+  # subject's, procedural: known), beside what the WEN predicted for it ----
+  reference_true_wrinkles:
+    type: face.wrinkles
+    foreach: expression
+    in: {model: stills/learn/data/source/model.model, identity: stills/reference_identity.vector,
+         expression: stills/target/expressions.expressions}
+  reference_learned:
+    type: mesh.kept_depth
+    in: {meshes: stills/reference_maps.mesh, truths: reference_true_wrinkles.coarse}
+  reference_true_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: reference_true_wrinkles.detailed, frame_on: stills/reference_neutral.mesh}
+  reference_true_map_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: reference_true_wrinkles.coarse, frame_on: stills/reference_neutral.mesh}
+    params: {property: displacement, range: 0.03}
+
   # --- the learned wrinkle maps applied per pixel to the coarse reference
   # (bump mapping at the map's resolution, no geometry added) ---------------
   reference_bumped_renders:
@@ -197,6 +224,8 @@ nodes:
   wrinkled_row: {type: image.row, in: {images: stills/wrinkled_renders.image}}
   unsubdivided_row: {type: image.row, in: {images: unsubdivided_renders.image}}
   reference_row: {type: image.row, in: {images: stills/reference_renders.image}}
+  reference_true_row: {type: image.row, in: {images: reference_true_renders.image}}
+  reference_true_map_row: {type: image.row, in: {images: reference_true_map_renders.image}}
   true_row: {type: image.row, in: {images: true_renders.image}}
   true_dense_row: {type: image.row, in: {images: true_dense_renders.image}}
   wrinkle_map_row: {type: image.row, in: {images: stills/wrinkle_map_renders.image}}
@@ -222,9 +251,13 @@ nodes:
     type: metrics.merge
     in: {a: animation/transfer.metrics, b: eq14.metrics, c: animation/subdivided.metrics}
     params: {prefixes: [eq15_, eq14_, animation_]}
+  learned_metrics:
+    type: metrics.merge
+    in: {a: stills/learn/eval.vertex_metrics, b: reference_learned.metrics}
+    params: {prefixes: ["", reference_learned_]}
   all_metrics:
     type: metrics.merge
-    in: {a: expression_metrics.metrics, b: still_metrics.metrics, c: animation_metrics.metrics, d: stills/learn/eval.vertex_metrics}
+    in: {a: expression_metrics.metrics, b: still_metrics.metrics, c: animation_metrics.metrics, d: learned_metrics.metrics}
   summary:
     type: metrics.select
     in: {metrics: all_metrics.metrics}
@@ -262,6 +295,10 @@ nodes:
         - wen_vertex_kept
         - wen_vertex_rms
         - true_vertex_rms
+        - reference_learned_kept
+        - reference_learned_rms
+        - reference_learned_truth_rms
+        - reference_learned_min_frame_kept
 
 outputs:
   summary: {from: summary.metrics}
@@ -270,6 +307,8 @@ outputs:
   maps_target_wrinkled_without_subdivision: unsubdivided_row.image
   renders_reference_wrinkled: reference_row.image
   renders_reference_wrinkle_maps: reference_bumped_row.image
+  renders_reference_true_wrinkles: reference_true_row.image
+  maps_reference_true_wrinkles: reference_true_map_row.image
   renders_target_true_wrinkles: true_row.image
   renders_target_true_wrinkles_dense: true_dense_row.image
   renders_reference_expressions_true: truth_row.image

@@ -10,12 +10,12 @@
 vars:
   face: procedural          # procedural | ict
   ict_folder: ../../../shared/data/ict-facekit-face   # relative to graphs/lib
-  subjects: 6               # captured subjects, 36 s each at 30 fps -> 10 fps
-  seconds: 36
+  subjects: 6               # captured subjects, 48 s each at 30 fps -> 10 fps
+  seconds: 48
   model_subjects: 40        # identities in the bilinear model's data tensor
   map_size: 128             # wrinkle maps are map_size x map_size
   loss: edge                # edge (Eq. 8) | l1 (Eq. 7)
-  vae_epochs: 15
+  vae_epochs: 12
   wen_epochs: 1000
   seed: 1
 

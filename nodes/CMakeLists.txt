@@ -19,9 +19,11 @@ add_library(furrow_nodes SHARED
   core/sequence_nodes.cpp
   core/metrics_nodes.cpp
   core/split_node.cpp
+  core/matrix_nodes.cpp
   noise/noise_node.cpp
   mesh_io/mesh_nodes.cpp
   mesh_io/mesh_distance_node.cpp
+  mesh_io/mesh_kept_depth_node.cpp
   face_model/face_model_value.cpp
   face_model/face_model_nodes.cpp
   face_model/expression_animation_node.cpp

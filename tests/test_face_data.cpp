@@ -225,15 +225,56 @@ TEST(Wrinkles, CrestsStayInPlaceAcrossIntensityAndCombination) {
   EXPECT_LT(std::abs(crest_correlation(full, frown)), 0.5);
 }
 
-// The session protocol: every subject performs every expression of the pool.
-TEST(Capture, SessionProtocolPerformsEveryExpression) {
+// What a capture performs: every expression alone, both sides of each sided
+// pair together, then the gestures, in that order.
+TEST(Capture, PerformancesAreSinglesBilateralPairsAndGestures) {
   const FaceModel m = make_procedural_face();
   SyntheticCaptureOptions o;
-  o.seconds = 0.8 * (m.n_expressions() + 1), o.fps = 10, o.keyframe_interval = 0.8, o.max_active = 1;
+  o.gestures = {"browInnerUp_L+browInnerUp_R+browOuterUp_L=0.5"};
+  const Eigen::MatrixXd p = capture_performances(m, o);
+  int sided = 0;
+  for (auto& n : m.expression_names) sided += n.size() > 2 && n.compare(n.size() - 2, 2, "_L") == 0;
+  ASSERT_EQ(p.rows(), m.n_expressions() + sided + 1);
+  for (int e = 0; e < m.n_expressions(); ++e) EXPECT_EQ(p.row(e).sum(), 1.0) << e;
+  const int down_l = m.expression_index("browDown_L"), down_r = m.expression_index("browDown_R");
+  bool frown = false;
+  for (Eigen::Index r = m.n_expressions(); r < p.rows() - 1; ++r) {
+    EXPECT_EQ(p.row(r).sum(), 2.0);
+    frown |= p(r, down_l) == 1 && p(r, down_r) == 1;
+  }
+  EXPECT_TRUE(frown);
+  EXPECT_DOUBLE_EQ(p.row(p.rows() - 1).sum(), 2.5);
+  EXPECT_EQ(p(p.rows() - 1, m.expression_index("browOuterUp_L")), 0.5);
+  o.bilateral = false;
+  EXPECT_EQ(capture_performances(m, o).rows(), m.n_expressions() + 1);
+  o.gestures = {"browInnerUp_L+frownHard"};
+  try {
+    capture_performances(m, o);
+    ADD_FAILURE() << "an unknown expression in a gesture must throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("browInnerUp_L+frownHard"), std::string::npos) << e.what();
+  }
+}
+
+// The session protocol: every subject performs everything of the pool, each
+// alone at one keyframe (max_active 1) at 0.5-1 of max_weight.
+TEST(Capture, SessionProtocolPerformsEveryExpressionPairAndGesture) {
+  const FaceModel m = make_procedural_face();
+  SyntheticCaptureOptions o;
+  o.gestures = {"browInnerUp_L+browInnerUp_R+browOuterUp_L+browOuterUp_R"};
+  const Eigen::MatrixXd pool = capture_performances(m, o);
+  o.seconds = 0.8 * double(pool.rows() + 1), o.fps = 10, o.keyframe_interval = 0.8, o.max_active = 1;
   for (uint64_t subject : {1, 2}) {
     const Eigen::MatrixXd w = expression_trajectory(m, o, subject);
-    // Keyframe k sits at frame 8k; each expression peaks alone at one of them.
-    for (int e = 0; e < m.n_expressions(); ++e) EXPECT_GE(w.col(e).maxCoeff(), 0.5 * o.max_weight) << m.expression_names[size_t(e)];
+    for (Eigen::Index r = 0; r < pool.rows(); ++r) {
+      // Keyframe k sits at frame 8k, where the weights are its target.
+      bool performed = false;
+      for (Eigen::Index f = 0; f < w.rows(); f += 8) {
+        const double c = w.row(f).dot(pool.row(r)) / pool.row(r).squaredNorm();
+        performed |= c >= 0.5 * o.max_weight - 1e-12 && (w.row(f) - c * pool.row(r)).norm() < 1e-12;
+      }
+      EXPECT_TRUE(performed) << "performance " << r << " of subject " << subject;
+    }
   }
   o.protocol = "random";
   const Eigen::MatrixXd r = expression_trajectory(m, o, 1);

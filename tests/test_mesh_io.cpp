@@ -9,6 +9,7 @@
 #include <cstring>
 #include <set>
 
+#include "graph/types/matrix.h"
 #include "graph/types/mesh.h"
 #include "graph/types/metrics.h"
 #include "nodes/mesh_io/mesh_file.h"
@@ -344,4 +345,53 @@ TEST(MeshLoadNode, LoadsPlyWithPropertiesThroughTheEngine) {
   auto metrics = value_cast<Metrics>(run.value("load", "metrics"));
   ASSERT_TRUE(metrics);
   EXPECT_EQ(*metrics->find("mesh_triangles"), 2.0);
+}
+
+// mesh.kept_depth against analytic cases: the truth itself keeps all of its
+// depth, wrinkles of half the depth (face.wrinkles' depth is a plain factor
+// once the fine detail is off) keep exactly half, with half the RMS error;
+// matrix.row hands face.wrinkles one subject of face.subjects.
+TEST(MeshKeptDepthNode, KeepsAllOfTheTruthAndHalfOfHalfTheDepth) {
+  test::load_all_nodes();
+  TempDir d;
+  auto g = d.write("g.yaml", R"(nodes:
+  model: {type: face.procedural, params: {rows: 40}}
+  subjects: {type: face.subjects, in: {model: model.model}, params: {count: 3, seed: 4}}
+  third: {type: matrix.row, in: {matrix: subjects.identities}, params: {row: -1}}
+  expressions: {type: face.expression_set, in: {model: model.model}, params: {expressions: [browDown_L+browDown_R, mouthSmile_L]}}
+  truth:
+    type: face.wrinkles
+    foreach: expression
+    in: {model: model.model, identity: third.vector, expression: expressions.expressions}
+    params: {fine_detail: 0}
+  half:
+    type: face.wrinkles
+    foreach: expression
+    in: {model: model.model, identity: third.vector, expression: expressions.expressions}
+    params: {fine_detail: 0, depth: 0.06}
+  kept_self: {type: mesh.kept_depth, in: {meshes: truth.coarse, truths: truth.coarse}}
+  kept_half: {type: mesh.kept_depth, in: {meshes: half.coarse, truths: truth.coarse}}
+  one_frame: {type: seq.slice, in: {frames: half.coarse}, params: {stop: 1}}
+  mismatched: {type: mesh.kept_depth, in: {meshes: one_frame.frames, truths: truth.coarse}}
+)");
+  RunOptions opts;
+  opts.keep_going = true;
+  test::GraphRun run(g, d.path / "cache", opts);
+  auto third = value_cast<Vector>(run.value("third", "vector"));
+  auto subjects = value_cast<Matrix>(run.value("subjects", "identities"));
+  ASSERT_TRUE(third && subjects);
+  EXPECT_EQ(third->value, subjects->value.row(2).transpose());
+  auto self = value_cast<Metrics>(run.value("kept_self", "metrics"));
+  auto half = value_cast<Metrics>(run.value("kept_half", "metrics"));
+  ASSERT_TRUE(self && half);
+  ASSERT_GT(*self->find("truth_rms"), 1e-3);  // the frames have wrinkles
+  EXPECT_NEAR(*self->find("kept"), 1.0, 1e-12);
+  EXPECT_EQ(*self->find("rms"), 0.0);
+  EXPECT_NEAR(*half->find("kept"), 0.5, 1e-9);
+  EXPECT_NEAR(*half->find("kept_001"), 0.5, 1e-9);
+  EXPECT_NEAR(*half->find("rms"), 0.5 * *half->find("truth_rms"), 1e-9);
+  EXPECT_NEAR(*half->find("result_rms"), 0.5 * *half->find("truth_rms"), 1e-9);
+  EXPECT_EQ(run.status("mismatched"), NodeStatus::Failed);
+  EXPECT_NE(run.exec->results()[run.index("mismatched")].error.find("1 frames, 'truths' 2"), std::string::npos)
+      << run.exec->results()[run.index("mismatched")].error;
 }

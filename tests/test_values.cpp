@@ -150,3 +150,22 @@ TEST(Values, ExportsWriteReadableFiles) {
   EXPECT_NE(test::read_text(dir.path / "m.json").find("\"a\": 1.5"), std::string::npos);
   EXPECT_THROW(fm.export_to(dir.path / "x.jpg"), std::runtime_error);
 }
+
+// A sequence exports one file per frame into a folder; an extension on the
+// name picks the frames' format (`file: faces.ply`: faces/000000.ply, with
+// the per-vertex properties PLY carries).
+TEST(Values, SequenceExportTakesTheFramesFormatFromTheName) {
+  test::TempDir dir;
+  Sequence seq;
+  seq.elem_type = "mesh";
+  seq.push_back(test::two_triangles_with_seam());
+  seq.push_back(test::two_triangles_with_seam());
+  auto files = seq.export_to(dir.path / "faces.ply");
+  ASSERT_EQ(files.size(), 2u);
+  EXPECT_EQ(files[1], dir.path / "faces" / "000001.ply");
+  EXPECT_EQ(test::read_text(files[0]).substr(0, 3), "ply");
+  files = seq.export_to(dir.path / "plain");
+  ASSERT_EQ(files.size(), 2u);
+  EXPECT_EQ(files[0], dir.path / "plain" / "000000.obj");
+  EXPECT_THROW(seq.export_to(dir.path / "faces.jpg"), std::runtime_error);
+}

@@ -75,10 +75,15 @@ size_t Sequence::byte_size() const {
 }
 
 std::vector<std::filesystem::path> Sequence::export_to(const std::filesystem::path& p) const {
+  // `file: meshes.ply` names the frames' format: the folder is `meshes/`
+  // and each frame `meshes/000000.ply` (without an extension, each frame
+  // takes its type's default).
+  const std::string ext = p.extension().string();
+  const std::filesystem::path folder = ext.empty() ? p : std::filesystem::path(p).replace_extension();
   std::vector<std::filesystem::path> files;
-  std::filesystem::create_directories(p);
+  std::filesystem::create_directories(folder);
   for (size_t i = 0; i < items_.size(); ++i) {
-    auto got = at(i)->export_to(p / fmt::format("{:06d}", i));
+    auto got = at(i)->export_to(folder / (fmt::format("{:06d}", i) + ext));
     files.insert(files.end(), got.begin(), got.end());
   }
   return files;

@@ -7,7 +7,7 @@ vars:
   face: procedural
   ict_folder: ../../../shared/data/ict-facekit-face   # relative to graphs/lib, where it is used
   subjects: 6
-  seconds: 36            # per subject: every expression of the script three times
+  seconds: 48            # per subject: the capture script (every expression, both sides, gestures) about twice
   keyframe_interval: 0.4
   split_block: 5         # test blocks of 0.5 s: another performance of the same expression trains
   model_subjects: 40
@@ -21,7 +21,7 @@ vars:
   # the VAE 0.13 -> 0.47 at 40 epochs, and 0.47 already at 10; on the
   # demo's 3 x 24 s, 0.81 at 15; on 3 x 36 s 0.87 at 10, 0.86 at 15.
   vae_linear_path: true
-  vae_epochs: 15
+  vae_epochs: 12
   vae_batch: 6
   vae_channels: 16
   # A CPU budget is a few thousand VAE steps where the paper had ~200,000.

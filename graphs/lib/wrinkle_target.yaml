@@ -14,11 +14,11 @@ vars:
   face: procedural
   ict_folder: ../../../shared/data/ict-facekit-face   # relative to graphs/lib
   subjects: 6
-  seconds: 36
+  seconds: 48
   model_subjects: 40
   map_size: 128
   loss: edge
-  vae_epochs: 15
+  vae_epochs: 12
   wen_epochs: 1000
   seed: 1
   target: procedural            # procedural | ict | mediapipe (lib/target_*.yaml)
@@ -33,6 +33,7 @@ vars:
   # since Eq. 15 would blend unrelated frames. Subdivision (epsilon, rule,
   # levels) takes mesh.subdivide's defaults; --set wrinkles/subdivided.epsilon=...
   lambda: 0.2
+  reference_subject: 0          # the captured subject (row of learn/data/captured_subjects) that is the reference
   render_width: 820             # the pictures (a video's frames can be smaller)
   render_height: 1024
 
@@ -63,7 +64,18 @@ include:
 
 nodes:
   # --- 6.1: the reference with each target expression (Eq. 11) -----------
-  reference_neutral: {type: face.instance, in: {model: learn/data/source/model.model}}
+  # The reference S_n is one of the captured subjects: the WEN is asked for
+  # the wrinkles of the face it deforms, and it knows a captured subject's
+  # (measured on the demo, a full brow raise on the reference: 0.55 of the
+  # true depth kept for a captured subject, 0.05 for the model's mean face,
+  # whose wrinkles three subjects cannot teach).
+  reference_identity:
+    type: matrix.row
+    in: {matrix: learn/data/captured_subjects.identities}
+    params: {row: "${reference_subject}"}
+  reference_neutral:
+    type: face.instance
+    in: {model: learn/data/source/model.model, identity: reference_identity.vector}
   registered_neutral:
     type: mesh.register
     in: {source: reference_neutral.mesh, target: target/neutral.mesh,

@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 class SynthesizeCaptureNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec s("capture.synthesize", "4",
+    NodeSpec s("capture.synthesize", "5",
                "Synthetic captures with ground truth: each subject (a row of identities) performs smooth "
                "expression trajectories (a session script through every expression, or random targets); writes capture folders (video via OpenCV's VideoWriter, per-frame coarse "
                "and detailed positions, true weights) under the node's work folder.");
@@ -32,8 +32,12 @@ class SynthesizeCaptureNode final : public Node {
         .param_int("video_width", 160, "video width", 16, 4096)
         .param_int("video_height", 200, "video height", 16, 4096)
         .param_strings("expressions", {}, "expressions performed (empty: all)")
+        .param_bool("bilateral", true, "also perform both sides of every sided pair at once (browDown_L + browDown_R)")
+        .param_strings("gestures", {},
+                       "more performances, each an entry of name=weight pairs joined by '+' (e.g. a full brow raise "
+                       "browInnerUp_L+browInnerUp_R+browOuterUp_L+browOuterUp_R)")
         .param_string("protocol", "session",
-                      "session: every subject performs every expression, in a shuffled order, again and again; "
+                      "session: every subject performs every expression, pair and gesture, in a shuffled order, again and again; "
                       "random: independent random expression targets")
         .param_float("keyframe_interval", 0.8, "seconds between expression targets", 0.05, 60)
         .param_int("max_active", 2, "expressions active at once", 1, 10)
@@ -49,6 +53,8 @@ class SynthesizeCaptureNode final : public Node {
     o.seconds = p.get_float("seconds"), o.fps = p.get_float("fps");
     o.video_width = int(p.get_int("video_width")), o.video_height = int(p.get_int("video_height"));
     o.expressions = p.get_strings("expressions");
+    o.bilateral = p.get_bool("bilateral");
+    o.gestures = p.get_strings("gestures");
     o.protocol = p.get_string("protocol");
     o.keyframe_interval = p.get_float("keyframe_interval");
     o.max_active = int(p.get_int("max_active"));

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <fstream>
 #include <opencv2/videoio.hpp>
 #include <random>
@@ -13,48 +14,76 @@
 namespace furrow {
 namespace fs = std::filesystem;
 
-Eigen::MatrixXd expression_trajectory(const FaceModel& model, const SyntheticCaptureOptions& o, uint64_t subject_seed) {
-  std::vector<int> pool;
+Eigen::MatrixXd capture_performances(const FaceModel& model, const SyntheticCaptureOptions& o) {
+  std::vector<int> singles;
   if (o.expressions.empty()) {
-    for (int e = 0; e < model.n_expressions(); ++e) pool.push_back(e);
+    for (int e = 0; e < model.n_expressions(); ++e) singles.push_back(e);
   } else {
     for (auto& name : o.expressions) {
       const int e = model.expression_index(name);
       if (e < 0) throw std::invalid_argument("synthetic capture: the face model has no expression '" + name + "'");
-      pool.push_back(e);
+      singles.push_back(e);
     }
   }
+  std::vector<Eigen::VectorXd> rows;
+  auto unit = [&](int e) {
+    Eigen::VectorXd w = Eigen::VectorXd::Zero(model.n_expressions());
+    w[e] = 1;
+    return w;
+  };
+  for (int e : singles) rows.push_back(unit(e));
+  if (o.bilateral)
+    for (int e : singles) {
+      const std::string& name = model.expression_names[size_t(e)];
+      if (name.size() < 2 || name.compare(name.size() - 2, 2, "_L") != 0) continue;
+      const int r = model.expression_index(name.substr(0, name.size() - 2) + "_R");
+      if (r >= 0 && std::find(singles.begin(), singles.end(), r) != singles.end()) rows.push_back(unit(e) + unit(r));
+    }
+  for (const std::string& g : o.gestures) {
+    try {
+      rows.push_back(expression_from_entry(model, g));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("synthetic capture: gesture '" + g + "': " + e.what());
+    }
+  }
+  Eigen::MatrixXd out(Eigen::Index(rows.size()), model.n_expressions());
+  for (size_t i = 0; i < rows.size(); ++i) out.row(Eigen::Index(i)) = rows[i].transpose();
+  return out;
+}
+
+Eigen::MatrixXd expression_trajectory(const FaceModel& model, const SyntheticCaptureOptions& o, uint64_t subject_seed) {
+  const Eigen::MatrixXd pool = capture_performances(model, o);
+  const int count = int(pool.rows());
   const int frames = std::max(1, int(std::lround(o.seconds * o.fps)));
   const int keys = int(std::ceil(o.seconds / o.keyframe_interval)) + 2;
   std::mt19937_64 rng(subject_seed);
   std::uniform_real_distribution<double> uni(0, 1);
   // Keyframe targets; the first is neutral.
   std::vector<Eigen::VectorXd> targets(size_t(keys), Eigen::VectorXd::Zero(model.n_expressions()));
-  auto draw = [&] { return pool[size_t(uni(rng) * double(pool.size())) % pool.size()]; };
+  auto draw = [&] { return pool.row(Eigen::Index(size_t(uni(rng) * double(count)) % size_t(count))).transpose(); };
   if (o.protocol == "session") {
     // Like a capture session's script: the subject goes through every
-    // expression of the pool in a shuffled order, then again in another;
-    // some keyframes blend in a second, random expression. Every subject
-    // thus performs every expression (a model can learn each one's
-    // wrinkles), where random draws leave most expressions unseen for most
-    // subjects.
+    // performance of the pool in a shuffled order, then again in another;
+    // some keyframes blend in a second, random one. Every subject thus
+    // performs everything (a model can learn each one's wrinkles), where
+    // random draws leave most expressions unseen for most subjects.
     std::vector<int> order;
-    for (int k = 1; k < keys && !pool.empty(); ++k) {
+    for (int k = 1; k < keys && count > 0; ++k) {
       if (order.empty()) {
-        order = pool;
+        for (int i = 0; i < count; ++i) order.push_back(i);
         for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[size_t(uni(rng) * double(i)) % i]);
       }
-      targets[size_t(k)][order.back()] = o.max_weight * (0.5 + 0.5 * uni(rng));
+      targets[size_t(k)] = o.max_weight * (0.5 + 0.5 * uni(rng)) * pool.row(order.back()).transpose();
       order.pop_back();
       for (int a = 1; a < o.max_active; ++a)
-        if (uni(rng) < 0.3) targets[size_t(k)][draw()] += o.max_weight * 0.5 * uni(rng);  // may stack on the same one
+        if (uni(rng) < 0.3) targets[size_t(k)] += o.max_weight * 0.5 * uni(rng) * draw();  // may stack on the same one
     }
   } else if (o.protocol == "random") {
     // Independent random targets; about a third return to neutral.
-    for (int k = 1; k < keys && !pool.empty(); ++k) {
+    for (int k = 1; k < keys && count > 0; ++k) {
       if (uni(rng) < 0.3) continue;
       const int active = 1 + int(uni(rng) * std::max(1, o.max_active));
-      for (int a = 0; a < std::min(active, o.max_active); ++a) targets[size_t(k)][draw()] = o.max_weight * (0.5 + 0.5 * uni(rng));
+      for (int a = 0; a < std::min(active, o.max_active); ++a) targets[size_t(k)] += o.max_weight * (0.5 + 0.5 * uni(rng)) * draw();
     }
   } else {
     throw std::invalid_argument("synthetic capture: protocol '" + o.protocol + "' is neither 'session' nor 'random'");

@@ -18,7 +18,14 @@ struct SyntheticCaptureOptions {
   double fps = 30;
   int video_width = 160, video_height = 200;
   std::vector<std::string> expressions;  // the expressions performed (empty: all)
-  // "session": every subject goes through all expressions in a shuffled
+  // What a subject performs besides each expression alone. People mostly
+  // move both sides of the face at once (a frown, a smile, raised brows),
+  // and the wrinkles of a bilateral or multi-region expression are not the
+  // sum of its parts (strain thresholds and saturates): a model that never
+  // saw both brows raised together keeps little of that forehead's furrows.
+  bool bilateral = true;              // X_L + X_R for every sided pair of `expressions`
+  std::vector<std::string> gestures;  // more, as entries "a=1+b=0.6" (expression_from_entry)
+  // "session": every subject goes through all performances in a shuffled
   // order (again and again); "random": independent random targets.
   std::string protocol = "session";
   double keyframe_interval = 0.8;  // seconds between expression targets
@@ -34,6 +41,10 @@ struct SyntheticCaptureOptions {
 // `progress(done, total)` counts frames.
 void write_synthetic_captures(const std::filesystem::path& root, const FaceModel& model, const Eigen::MatrixXd& identities,
                               const SyntheticCaptureOptions& options, const std::function<void(int, int)>& progress = {});
+
+// What the options perform, one row of expression weights each: every
+// expression alone, then the bilateral pairs, then the gestures.
+Eigen::MatrixXd capture_performances(const FaceModel& model, const SyntheticCaptureOptions& options);
 
 // The expression weights of one subject at every frame (frames × E).
 Eigen::MatrixXd expression_trajectory(const FaceModel& model, const SyntheticCaptureOptions& options, uint64_t subject_seed);
