@@ -14,7 +14,8 @@ vars:
   face: procedural          # procedural | ict
   ict_folder: ../../../shared/data/ict-facekit-face
   subjects: 3               # captured subjects
-  seconds: 4                # per subject, at 30 fps
+  seconds: 4                # per subject
+  capture_fps: 30           # the captured video's rate (ingested at 10 fps)
   model_subjects: 40        # identities in the bilinear model's data tensor
   map_size: 128             # wrinkle maps are map_size x map_size
   keyframe_interval: 0.8    # seconds per expression of the capture script
@@ -46,7 +47,7 @@ nodes:
   capture:
     type: capture.synthesize
     in: {model: source/model.model, identities: captured_subjects.identities}
-    params: {seconds: "${seconds}", fps: 30, keyframe_interval: "${keyframe_interval}", gestures: "${gestures}",
+    params: {seconds: "${seconds}", fps: "${capture_fps}", keyframe_interval: "${keyframe_interval}", gestures: "${gestures}",
              seed: "${seed}"}
   ingest:
     type: capture.ingest

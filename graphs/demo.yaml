@@ -35,7 +35,7 @@
 vars:
   subjects: 3
   seconds: 48               # the capture script (46 performances: every expression, both
-                            # sides together, four gestures) about twice: a test frame's
+                            # sides together, four gestures) 2.6 times: a test frame's
                             # expression has another performance in training (measured:
                             # 36 s, the WEN kept 0.65 of the test depth and 0.66 of the
                             # reference's; 48 s 0.81 and 0.78)

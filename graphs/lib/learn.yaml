@@ -7,7 +7,7 @@ vars:
   face: procedural
   ict_folder: ../../../shared/data/ict-facekit-face   # relative to graphs/lib, where it is used
   subjects: 6
-  seconds: 48            # per subject: the capture script (every expression, both sides, gestures) about twice
+  seconds: 48            # per subject: the capture script (every expression, both sides, gestures) 2.6 times
   keyframe_interval: 0.4
   split_block: 5         # test blocks of 0.5 s: another performance of the same expression trains
   model_subjects: 40
@@ -64,6 +64,10 @@ include:
       seconds: "${seconds}"
       keyframe_interval: "${keyframe_interval}"
       split_block: "${split_block}"
+      # Captured at the rate the learning ingests: the same training frames
+      # as a 30 fps capture with every third kept (the script is a function
+      # of time), at a third of the capture's cost (train.yaml: 191 s).
+      capture_fps: 10
       model_subjects: "${model_subjects}"
       map_size: "${map_size}"
       seed: "${seed}"
