@@ -35,7 +35,7 @@ demo: build
 	@echo "  maps_target_wrinkled_without_subdivision.png               the same without adaptive subdivision (Fig. 7)"
 	@echo "  renders_target_true_wrinkles.png                          the target's own ground-truth wrinkles, to compare with renders_target_wrinkled.png"
 	@echo "  renders_reference_wrinkled.png, maps_reference_wrinkled.png the wrinkles synthesized on the reference (a captured subject)"
-	@echo "  renders_reference_true_wrinkles.png, maps_reference_true_* that subject's true wrinkles for the same expressions"
+	@echo "  renders_reference_true_wrinkles.png, maps_reference_true_wrinkles.png: that subject's true wrinkles for the same expressions"
 	@echo "  renders_reference_wrinkle_maps.png                        the predicted maps bump-mapped per pixel onto the coarse reference"
 	@echo "  video.avi, renders_animation.png                           the animation: coarse | Eq. 14 | Eq. 15 wrinkles (Fig. 9)"
 	@echo "  metrics.json                                               the comparisons as numbers (graphs/demo.yaml says which),"

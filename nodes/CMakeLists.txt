@@ -24,6 +24,7 @@ add_library(furrow_nodes SHARED
   mesh_io/mesh_nodes.cpp
   mesh_io/mesh_distance_node.cpp
   mesh_io/mesh_kept_depth_node.cpp
+  mesh_io/mesh_properties.cpp
   face_model/face_model_value.cpp
   face_model/face_model_nodes.cpp
   face_model/expression_animation_node.cpp

@@ -10,22 +10,19 @@
 #include "graph/types/mesh.h"
 #include "graph/types/metrics.h"
 #include "graph/types/sequence.h"
+#include "nodes/mesh_io/mesh_properties.h"
 #include "nodes/tensorize/kept_depth.h"
 
 namespace furrow {
 
 namespace {
 
-Eigen::VectorXd scalar_property(const Mesh& m, const std::string& name, const std::string& what) {
-  auto it = m.scalar_props.find(name);
-  if (it == m.scalar_props.end()) {
-    std::string have;
-    for (auto& [n, h] : m.scalar_props) have += (have.empty() ? "" : ", ") + n;
-    throw std::runtime_error(fmt::format("{} has no per-vertex property '{}' (it has: {})", what, name, have.empty() ? "none" : have));
+Eigen::VectorXd frame_property(const Sequence& frames, size_t i, const std::string& name, const char* port) {
+  try {
+    return scalar_property(*frames.item<Mesh>(i), name);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(fmt::format("'{}' frame {}: {}", port, i, e.what()));
   }
-  Eigen::VectorXd out(Eigen::Index(m.mesh.n_vertices()));
-  for (auto v : m.mesh.vertices()) out[v.idx()] = m.mesh.property(it->second, v);
-  return out;
 }
 
 }  // namespace
@@ -53,23 +50,22 @@ class MeshKeptDepthNode final : public Node {
     const std::string prop = ctx.params().get_string("property"), truth_prop = ctx.params().get_string("truth_property");
     auto m = std::make_shared<Metrics>();
     KeptDepthSum all;
-    double result_ss = 0, n = 0, min_kept = 1e300;
+    double min_kept = 1e300;
     for (size_t i = 0; i < results->size(); ++i) {
-      const Eigen::VectorXd e = scalar_property(*results->item<Mesh>(i), prop, fmt::format("'meshes' frame {}", i));
-      const Eigen::VectorXd t = scalar_property(*truths->item<Mesh>(i), truth_prop, fmt::format("'truths' frame {}", i));
+      const Eigen::VectorXd e = frame_property(*results, i, prop, "meshes");
+      const Eigen::VectorXd t = frame_property(*truths, i, truth_prop, "truths");
       if (e.size() != t.size())
         throw std::runtime_error(fmt::format("frame {}: 'meshes' has {} vertices, 'truths' {}", i, e.size(), t.size()));
       all.add(e, t);
       const double k = kept_depth(e, t).kept;
       m->set(fmt::format("kept_{:03d}", i), k);
       min_kept = std::min(min_kept, k);
-      result_ss += e.squaredNorm(), n += double(e.size());
     }
     const KeptDepth k = all.result();
     m->set("kept", k.kept);
     m->set("rms", k.rms);
     m->set("truth_rms", k.truth_rms);
-    m->set("result_rms", std::sqrt(result_ss / n));
+    m->set("result_rms", k.estimate_rms);
     m->set("min_frame_kept", min_kept);
     ctx.out("metrics", std::move(m));
   }

@@ -8,6 +8,7 @@
 #include "graph/types/sequence.h"
 #include "nodes/render/image_value_conversion.h"
 #include "nodes/render/render.h"
+#include "nodes/mesh_io/mesh_properties.h"
 
 namespace furrow {
 
@@ -64,15 +65,7 @@ class RenderMeshNode final : public Node {
     Eigen::VectorXd scalar;
     const std::string prop = p.get_string("property");
     if (!prop.empty()) {
-      auto it = mesh->scalar_props.find(prop);
-      if (it == mesh->scalar_props.end()) {
-        std::string known;
-        for (auto& [n, _] : mesh->scalar_props) known += (known.empty() ? "" : ", ") + n;
-        throw std::runtime_error(fmt::format("the mesh has no scalar property '{}' (it has: {})", prop,
-                                             known.empty() ? "none" : known));
-      }
-      scalar.resize(Eigen::Index(mesh->mesh.n_vertices()));
-      for (auto v : mesh->mesh.vertices()) scalar[v.idx()] = mesh->mesh.property(it->second, v);
+      scalar = scalar_property(*mesh, prop);
       o.scalar = &scalar;
       o.color_map = p.get_string("color_map") == "diverging" ? ColorMap::Diverging : ColorMap::Sequential;
       if (const double r = p.get_float("range"); r > 0) {

@@ -10,6 +10,7 @@
 #include "graph/types/sequence.h"
 #include "nodes/mesh_io/mesh_arrays.h"
 #include "nodes/subdivision/adaptive_loop.h"
+#include "nodes/mesh_io/mesh_properties.h"
 
 namespace furrow {
 
@@ -100,10 +101,11 @@ class SubdivideNode final : public Node {
       const Mesh& f = *deciders[t];
       // The inputs themselves (the default) are checked above already.
       if (ctx.has_input("decide_by")) same_topology(f, fmt::format("deciding mesh {}", t));
-      auto it = f.scalar_props.find(prop);
-      if (it == f.scalar_props.end())
-        throw std::runtime_error(fmt::format("deciding mesh {} has no scalar property '{}'", t, prop));
-      for (auto v : f.mesh.vertices()) d(v.idx(), Eigen::Index(t)) = f.mesh.property(it->second, v);
+      try {
+        d.col(Eigen::Index(t)) = scalar_property(f, prop);
+      } catch (const std::runtime_error& e) {
+        throw std::runtime_error(fmt::format("deciding mesh {}: {}", t, e.what()));
+      }
     }
     AdaptiveLoopOptions o;
     o.epsilon = ctx.params().get_float("epsilon");

@@ -14,6 +14,7 @@ struct KeptDepth {
   double kept = 0;  // slope of estimate against truth
   double rms = 0;   // RMS of estimate − truth
   double truth_rms = 0;
+  double estimate_rms = 0;
 };
 
 // Accumulates over several fields (frames) so that the slope is one fit over
@@ -26,6 +27,7 @@ class KeptDepthSum {
       throw std::invalid_argument("kept depth: " + std::to_string(estimate.size()) + " estimated values for " +
                                   std::to_string(truth.size()) + " true ones");
     et_ += estimate.dot(truth), tt_ += truth.squaredNorm(), ee_ += (estimate - truth).squaredNorm();
+    ss_ += estimate.squaredNorm();
     n_ += double(truth.size());
   }
   KeptDepth result() const {
@@ -34,11 +36,12 @@ class KeptDepthSum {
     k.kept = tt_ > 0 ? et_ / tt_ : 0.0;
     k.rms = std::sqrt(ee_ / n_);
     k.truth_rms = std::sqrt(tt_ / n_);
+    k.estimate_rms = std::sqrt(ss_ / n_);
     return k;
   }
 
  private:
-  double et_ = 0, tt_ = 0, ee_ = 0, n_ = 0;
+  double et_ = 0, tt_ = 0, ee_ = 0, ss_ = 0, n_ = 0;
 };
 
 inline KeptDepth kept_depth(const Eigen::VectorXd& estimate, const Eigen::VectorXd& truth) {

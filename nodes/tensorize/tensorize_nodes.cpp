@@ -13,6 +13,7 @@
 #include "nodes/tensorize/kept_depth.h"
 #include "nodes/tensorize/uv_fit.h"
 #include "nodes/tensorize/uv_map.h"
+#include "nodes/mesh_io/mesh_properties.h"
 
 namespace furrow {
 namespace {
@@ -138,12 +139,7 @@ class MeshToMapNode final : public Node {
   }
   void compute(ComputeContext& ctx) const override {
     auto mesh = ctx.in<Mesh>("mesh");
-    const std::string prop = ctx.params().get_string("property");
-    auto it = mesh->scalar_props.find(prop);
-    if (it == mesh->scalar_props.end()) throw std::runtime_error("the mesh has no scalar property '" + prop + "'");
-    Eigen::VectorXd d(Eigen::Index(mesh->mesh.n_vertices()));
-    for (auto v : mesh->mesh.vertices()) d[v.idx()] = mesh->mesh.property(it->second, v);
-    encode(ctx, mesh->mesh, d);
+    encode(ctx, mesh->mesh, scalar_property(*mesh, ctx.params().get_string("property")));
   }
 };
 FURROW_NODE(MeshToMapNode);

@@ -5,6 +5,7 @@
 #include "graph/types/mesh.h"
 #include "nodes/face_model/face_model_value.h"
 #include "nodes/wrinkles/wrinkle_node_params.h"
+#include "nodes/mesh_io/mesh_properties.h"
 
 namespace furrow {
 
@@ -66,11 +67,7 @@ class DisplaceMeshNode final : public Node {
   }
   void compute(ComputeContext& ctx) const override {
     auto in = ctx.in<Mesh>("mesh");
-    const std::string name = ctx.params().get_string("property");
-    auto it = in->scalar_props.find(name);
-    if (it == in->scalar_props.end()) throw std::runtime_error("the mesh has no scalar property '" + name + "'");
-    Eigen::VectorXd d(Eigen::Index(in->mesh.n_vertices()));
-    for (auto v : in->mesh.vertices()) d[v.idx()] = ctx.params().get_float("scale") * in->mesh.property(it->second, v);
+    const Eigen::VectorXd d = ctx.params().get_float("scale") * scalar_property(*in, ctx.params().get_string("property"));
     auto out = std::make_shared<Mesh>(*in);
     const Eigen::VectorXd moved = displace_along_normals(in->mesh, mesh_positions(in->mesh), d);
     set_mesh_positions(out->mesh, moved);
