@@ -48,6 +48,7 @@ function(furrow_add_plugin name)
     CXX_VISIBILITY_PRESET hidden)
 endfunction()
 
+add_subdirectory(base)
 add_subdirectory(graph)
 add_subdirectory(nodes)
 add_subdirectory(plugins)

@@ -9,17 +9,12 @@
 
 #include "nodes/face_model/face_model.h"
 #include "nodes/face_model/procedural_face.h"
-#include "nodes/mesh_io/mesh_arrays.h"
+#include "base/mesh_arrays.h"
 
 namespace furrow::bench {
 
 inline const int kTargetRows[] = {31, 138, 240};
 
-inline Eigen::MatrixX3d rows_of(const Eigen::VectorXd& s) {
-  Eigen::MatrixX3d V(s.size() / 3, 3);
-  for (Eigen::Index i = 0; i < V.rows(); ++i) V.row(i) = s.segment<3>(3 * i).transpose();
-  return V;
-}
 
 struct Target {
   FaceModel model;

@@ -12,14 +12,13 @@
 
 #include "nodes/face_model/face_model.h"
 #include "nodes/face_model/procedural_face.h"
-#include "nodes/mesh_io/mesh_arrays.h"
+#include "base/mesh_arrays.h"
 #include "nodes/registration/nonrigid_icp.h"
 #include "nodes/subdivision/adaptive_loop.h"
 #include "nodes/transfer/wrinkle_transfer.h"
 #include "bench_targets.h"
 
 using namespace furrow;
-using furrow::bench::rows_of;
 
 namespace {
 

@@ -26,7 +26,7 @@
 #include <unistd.h>
 
 #include "graph/cache.h"
-#include "graph/types/float_map.h"
+#include "nodes/values/float_map.h"
 #include "graph/types/sequence.h"
 #include "nodes/builtin_module.h"
 #include "nodes/learning/learning_values.h"

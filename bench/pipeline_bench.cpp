@@ -17,7 +17,7 @@
 #include "nodes/face_model/procedural_face.h"
 #include "nodes/learning/vae_training.h"
 #include "nodes/learning/wen.h"
-#include "nodes/mesh_io/mesh_arrays.h"
+#include "base/mesh_arrays.h"
 #include "nodes/registration/surface_locator.h"
 #include "nodes/tensorize/uv_map.h"
 #include "nodes/transfer/expression_transfer.h"
@@ -27,7 +27,6 @@
 
 using namespace furrow;
 using Clock = std::chrono::steady_clock;
-using furrow::bench::rows_of;
 
 namespace {
 

@@ -9,13 +9,13 @@ add_custom_target(furrow_build_info
   BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/graph/build_info.h)
 
 add_library(furrow_graph SHARED
-  hash.cpp value.cpp npy.cpp params.cpp node.cpp registry.cpp diagnostics.cpp
+  hash.cpp value.cpp params.cpp node.cpp registry.cpp diagnostics.cpp
   yaml_loader.cpp validate.cpp plan.cpp cache.cpp scheduler.cpp progress.cpp
   run_record.cpp explain.cpp plugin.cpp engine_module.cpp
-  types/basic.cpp types/matrix.cpp types/float_map.cpp types/mesh.cpp
-  types/sequence.cpp types/metrics.cpp types/model.cpp types/image.cpp types/video.cpp)
+  types/basic.cpp types/matrix.cpp
+  types/sequence.cpp types/metrics.cpp types/model.cpp)
 add_dependencies(furrow_graph furrow_build_info)
 target_include_directories(furrow_graph PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(furrow_graph
-  PUBLIC TBB::tbb Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json OpenMeshCore
-  PRIVATE furrow_mesh_io yaml-cpp PkgConfig::XXHASH opencv_core opencv_imgcodecs ${CMAKE_DL_LIBS})
+  PUBLIC furrow_base TBB::tbb Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp PkgConfig::XXHASH ${CMAKE_DL_LIBS})

@@ -1,13 +1,11 @@
 // Registers the engine's own value types and the library versions that go
 // into every run record.
 #include <Eigen/Core>
-#include <OpenMesh/Core/System/config.h>
 #include <fmt/format.h>
 #include <oneapi/tbb/version.h>
 #include <xxhash.h>
 
 #include <nlohmann/json.hpp>
-#include <opencv2/core/version.hpp>
 
 #include "graph/registry.h"
 
@@ -26,8 +24,6 @@ static std::string compiler() {
 FURROW_LIBRARY_VERSION("oneTBB", TBB_VERSION_STRING);
 FURROW_LIBRARY_VERSION("Eigen", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION));
 FURROW_LIBRARY_VERSION("fmt", fmt::format("{}.{}.{}", FMT_VERSION / 10000, FMT_VERSION / 100 % 100, FMT_VERSION % 100));
-FURROW_LIBRARY_VERSION("OpenMesh", fmt::format("{}.{}", OM_VERSION >> 16, (OM_VERSION >> 8) & 0xff));
-FURROW_LIBRARY_VERSION("OpenCV", CV_VERSION);
 FURROW_LIBRARY_VERSION("nlohmann_json", fmt::format("{}.{}.{}", NLOHMANN_JSON_VERSION_MAJOR, NLOHMANN_JSON_VERSION_MINOR, NLOHMANN_JSON_VERSION_PATCH));
 FURROW_LIBRARY_VERSION("xxHash", fmt::format("{}.{}.{}", XXH_VERSION_MAJOR, XXH_VERSION_MINOR, XXH_VERSION_RELEASE));
 FURROW_LIBRARY_VERSION("compiler", compiler());

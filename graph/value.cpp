@@ -1,10 +1,5 @@
 #include "graph/value.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <atomic>
-#include <stdexcept>
 
 namespace furrow {
 
@@ -13,30 +8,6 @@ std::filesystem::path with_default_extension(const std::filesystem::path& path, 
   auto p = path;
   p += ext;
   return p;
-}
-
-void write_file_atomic(const std::filesystem::path& path, std::string_view bytes, const std::filesystem::path& tmp_dir) {
-  namespace fs = std::filesystem;
-  if (path.has_parent_path()) fs::create_directories(path.parent_path());
-  static std::atomic<uint64_t> counter{0};
-  auto tmp = tmp_dir.empty() ? path : tmp_dir / path.filename();
-  tmp += ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
-  {
-    int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd < 0) throw std::runtime_error("cannot write " + tmp.string());
-    size_t off = 0;
-    while (off < bytes.size()) {
-      ssize_t n = ::write(fd, bytes.data() + off, bytes.size() - off);
-      if (n < 0) {
-        ::close(fd);
-        fs::remove(tmp);
-        throw std::runtime_error("write failed for " + path.string() + " (disk full?)");
-      }
-      off += static_cast<size_t>(n);
-    }
-    ::close(fd);
-  }
-  fs::rename(tmp, path);
 }
 
 }  // namespace furrow

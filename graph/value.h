@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "base/atomic_file.h"  // write_file_atomic, what every export_to uses
 #include "graph/binary_io.h"
 #include "graph/hash.h"
 
@@ -59,11 +60,6 @@ struct ValueTypeInfo {
 // Appends `suffix` as the extension when `path` has none.
 std::filesystem::path with_default_extension(const std::filesystem::path& path, const std::string& ext);
 
-// Writes `bytes` to `path` atomically: a temporary file (in `tmp_dir`, default
-// the same folder; it must be on the same filesystem), then rename(2), so a
-// reader sees the old file, none, or the whole new one.
-void write_file_atomic(const std::filesystem::path& path, std::string_view bytes,
-                       const std::filesystem::path& tmp_dir = {});
 
 template <class T>
 std::shared_ptr<const T> value_cast(const ValuePtr& v) {

@@ -1,6 +1,9 @@
 # Built-in stages. Each folder holds the stage's algorithm as a plain library
 # (no engine dependency) and a thin node adapter; the adapters are collected
 # into one shared library, furrow_nodes, that the runner and tests link.
+# values/ holds the value types the stages exchange beyond the engine's own
+# (mesh, float map, image, video); furrow_nodes carries them too, so a plugin
+# that takes or gives them links furrow_nodes.
 add_subdirectory(noise)
 add_subdirectory(mesh_io)
 add_subdirectory(face_model)
@@ -16,6 +19,10 @@ add_subdirectory(registration)
 
 add_library(furrow_nodes SHARED
   builtin_module.cpp
+  values/mesh.cpp
+  values/float_map.cpp
+  values/image.cpp
+  values/video.cpp
   core/sequence_nodes.cpp
   core/metrics_nodes.cpp
   core/split_node.cpp
@@ -46,6 +53,6 @@ add_library(furrow_nodes SHARED
   transfer/transfer_nodes.cpp
   transfer/wrinkle_transfer_node.cpp
   bilinear/reconstruct_node.cpp)
-target_link_libraries(furrow_nodes PUBLIC furrow_graph
+target_link_libraries(furrow_nodes PUBLIC furrow_graph furrow_base
   PRIVATE furrow_noise furrow_mesh_io furrow_face_model furrow_wrinkles furrow_render furrow_tensorize furrow_bilinear furrow_capture furrow_learning furrow_subdivision furrow_registration furrow_transfer
-          opencv_core opencv_imgproc opencv_imgcodecs)
+          opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)

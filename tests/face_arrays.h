@@ -3,18 +3,14 @@
 // of an OpenMesh TriMesh, and stacked xyz positions as rows.
 #include <Eigen/Dense>
 
-#include "graph/types/tri_mesh.h"
-#include "nodes/mesh_io/mesh_arrays.h"
+#include "base/tri_mesh.h"
+#include "base/mesh_arrays.h"
 
 namespace furrow::testing {
 
-// The project's own conversion (nodes/mesh_io/mesh_arrays.h).
+// The project's own conversion (base/mesh_arrays.h).
 inline Eigen::MatrixX3i faces_of(const TriMesh& m) { return triangles_of(m); }
 
-inline Eigen::MatrixX3d rows_of(const Eigen::VectorXd& stacked) {
-  Eigen::MatrixX3d V(stacked.size() / 3, 3);
-  for (Eigen::Index i = 0; i < V.rows(); ++i) V.row(i) = stacked.segment<3>(3 * i).transpose();
-  return V;
-}
+using furrow::rows_of;
 
 }  // namespace furrow::testing

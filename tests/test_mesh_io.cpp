@@ -10,7 +10,7 @@
 #include <set>
 
 #include "graph/types/matrix.h"
-#include "graph/types/mesh.h"
+#include "nodes/values/mesh.h"
 #include "graph/types/metrics.h"
 #include "nodes/mesh_io/mesh_file.h"
 #include "nodes/mesh_io/obj_reader.h"

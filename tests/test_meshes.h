@@ -2,7 +2,7 @@
 // Small meshes with known answers, shared by the tests.
 #include <memory>
 
-#include "graph/types/mesh.h"
+#include "nodes/values/mesh.h"
 
 namespace furrow::test {
 

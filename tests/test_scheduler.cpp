@@ -8,7 +8,7 @@
 #include <unordered_set>
 
 #include "graph/types/basic.h"
-#include "graph/types/float_map.h"
+#include "nodes/values/float_map.h"
 #include "graph/types/sequence.h"
 #include "test_support.h"
 

@@ -1,12 +1,13 @@
 // Value types: content hashing, versioned serialization round trips, exports.
 #include <gtest/gtest.h>
 
-#include "graph/npy.h"
+#include "base/npy.h"
 #include "graph/registry.h"
+#include "nodes/builtin_module.h"
 #include "graph/types/basic.h"
-#include "graph/types/float_map.h"
+#include "nodes/values/float_map.h"
 #include "graph/types/matrix.h"
-#include "graph/types/mesh.h"
+#include "nodes/values/mesh.h"
 #include "graph/types/metrics.h"
 #include "graph/types/model.h"
 #include "graph/types/sequence.h"
@@ -20,7 +21,7 @@ ValuePtr round_trip(const Value& v) {
   BinaryWriter w;
   v.serialize(w);
   BinaryReader r(w.data());
-  auto& reg = Registry::global();
+  auto& reg = builtin_registry();
   ValuePtr back = reg.deserialize(v.type_name(), reg.value_type_version(v.type_name()), r);
   EXPECT_TRUE(r.at_end());
   return back;
@@ -124,7 +125,7 @@ TEST(Values, TruncatedPayloadThrowsCorruptData) {
   fm.serialize(w);
   std::string cut = w.data().substr(0, w.data().size() / 2);
   BinaryReader r(cut);
-  EXPECT_THROW(Registry::global().deserialize("float_map", 1, r), CorruptData);
+  EXPECT_THROW(builtin_registry().deserialize("float_map", 1, r), CorruptData);
 }
 
 TEST(Values, ExportsWriteReadableFiles) {

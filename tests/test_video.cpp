@@ -11,7 +11,8 @@
 #include <opencv2/videoio.hpp>
 
 #include "graph/registry.h"
-#include "graph/types/video.h"
+#include "nodes/builtin_module.h"
+#include "nodes/values/video.h"
 #include "nodes/render/video_encoding.h"
 #include "test_support.h"
 
@@ -119,7 +120,7 @@ TEST(Video, ValueRoundTripsThroughTheCacheFormatAndExportsTheFile) {
   BinaryWriter w;
   v.serialize(w);
   BinaryReader r(w.data());
-  auto& reg = Registry::global();
+  auto& reg = builtin_registry();
   auto back = value_cast<Video>(reg.deserialize("video", reg.value_type_version("video"), r));
   EXPECT_TRUE(r.at_end());
   EXPECT_EQ(back->avi, v.avi);

@@ -11,7 +11,7 @@
 #include "face_arrays.h"
 #include "nodes/face_model/face_model.h"
 #include "nodes/face_model/procedural_face.h"
-#include "nodes/registration/vertex_normals.h"
+#include "base/vertex_normals.h"
 #include "nodes/transfer/wrinkle_transfer.h"
 
 using namespace furrow;

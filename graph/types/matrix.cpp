@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "graph/npy.h"
+#include "base/npy.h"
 #include "graph/registry.h"
 
 namespace furrow {

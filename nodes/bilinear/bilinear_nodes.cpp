@@ -5,7 +5,7 @@
 
 #include "graph/registry.h"
 #include "graph/types/matrix.h"
-#include "graph/types/mesh.h"
+#include "nodes/values/mesh.h"
 #include "graph/types/metrics.h"
 #include "nodes/bilinear/bilinear_value.h"
 #include "nodes/bilinear/fit.h"

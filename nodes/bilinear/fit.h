@@ -8,20 +8,10 @@
 #include <Eigen/Dense>
 #include <vector>
 
+#include "base/similarity.h"
 #include "nodes/bilinear/bilinear_model.h"
 
 namespace furrow {
-
-struct Similarity {
-  double scale = 1;
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
-  Eigen::Vector3d apply(const Eigen::Vector3d& p) const { return scale * rotation * p + translation; }
-};
-
-// The similarity minimising Σ‖s·R·src_i + t − dst_i‖² (Umeyama 1991); points
-// as columns. `with_scale` false fixes s = 1.
-Similarity umeyama(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst, bool with_scale = true);
 
 struct FitOptions {
   std::vector<int> markers;       // vertex indices to fit; empty: all vertices

@@ -4,7 +4,7 @@
 #include <fmt/format.h>
 
 #include "graph/registry.h"
-#include "graph/types/mesh.h"
+#include "nodes/values/mesh.h"
 #include "nodes/bilinear/bilinear_value.h"
 #include "nodes/capture/face_frame_value.h"
 #include "nodes/face_model/face_model.h"

@@ -2,5 +2,5 @@
 add_library(furrow_capture STATIC capture.cpp synthetic_capture.cpp)
 target_include_directories(furrow_capture PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(furrow_capture
-  PUBLIC OpenMeshCore Eigen3::Eigen opencv_core
+  PUBLIC furrow_base opencv_core
   PRIVATE furrow_mesh_io furrow_face_model furrow_wrinkles furrow_render yaml-cpp fmt::fmt opencv_imgproc opencv_videoio)

@@ -12,6 +12,9 @@
 #include <set>
 #include <sstream>
 
+#include "base/mesh_arrays.h"
+#include "base/npy.h"
+#include "base/vertex_normals.h"
 #include "nodes/face_model/face_model.h"
 #include "nodes/mesh_io/mesh_file.h"
 #include "nodes/wrinkles/strain_wrinkles.h"
@@ -120,45 +123,16 @@ std::vector<fs::path> capture_folders(const fs::path& path) {
   return out;
 }
 
-void write_npy_f32(const fs::path& file, const std::vector<size_t>& shape, const float* data) {
-  std::string dims;
-  size_t n = 1;
-  for (size_t d : shape) dims += std::to_string(d) + ",", n *= d;
-  if (shape.size() > 1) dims.pop_back();
-  std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (" + dims + "), }";
-  while ((10 + header.size() + 1) % 64) header += ' ';
-  header += '\n';
-  std::ofstream out(file, std::ios::binary);
-  out.write("\x93NUMPY\x01\x00", 8);
-  const uint16_t len = uint16_t(header.size());
-  out.write(reinterpret_cast<const char*>(&len), 2);
-  out << header;
-  out.write(reinterpret_cast<const char*>(data), std::streamsize(n * sizeof(float)));
-  if (!out) throw CaptureError(file.string() + ": write failed");
-}
-
 std::vector<float> read_npy_f32(const fs::path& file, std::vector<size_t>* shape_out) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw CaptureError(file.string() + ": missing or unreadable");
-  char magic[8];
-  uint16_t len = 0;
-  if (!in.read(magic, 8) || std::memcmp(magic, "\x93NUMPY", 6) != 0 || !in.read(reinterpret_cast<char*>(&len), 2))
-    throw CaptureError(file.string() + ": not an .npy file");
-  std::string header(len, '\0');
-  in.read(header.data(), len);
-  if (header.find("'<f4'") == std::string::npos || header.find("'fortran_order': False") == std::string::npos)
-    throw CaptureError(file.string() + ": expected little-endian float32 in C order");
-  const auto a = header.find('('), b = header.find(')');
-  std::vector<size_t> shape;
-  std::stringstream dims(header.substr(a + 1, b - a - 1));
-  size_t n = 1;
-  for (std::string d; std::getline(dims, d, ',');)
-    if (d.find_first_not_of(' ') != std::string::npos) shape.push_back(std::stoul(d)), n *= shape.back();
-  std::vector<float> data(n);
-  if (!in.read(reinterpret_cast<char*>(data.data()), std::streamsize(n * sizeof(float))))
-    throw CaptureError(file.string() + ": truncated (" + std::to_string(n) + " floats expected)");
-  if (shape_out) *shape_out = shape;
-  return data;
+  if (!fs::exists(file)) throw CaptureError(file.string() + ": missing or unreadable");
+  NpyArray a;
+  try {
+    a = read_npy(file);
+  } catch (const std::runtime_error& e) {
+    throw CaptureError(e.what());
+  }
+  if (shape_out) *shape_out = a.shape;
+  return std::vector<float>(a.data.begin(), a.data.end());  // float32 files: exact
 }
 
 std::vector<int> resample_frames(int count, double src_fps, double dst_fps) {
@@ -181,7 +155,7 @@ std::vector<int> resample_frames(int count, double src_fps, double dst_fps) {
 
 Eigen::VectorXd normal_displacement(const TriMesh& topology, const Eigen::VectorXd& coarse, const Eigen::VectorXd& detailed) {
   if (coarse.size() != detailed.size()) throw std::invalid_argument("normal_displacement: sizes differ");
-  const Eigen::MatrixX3d n = vertex_normals(topology, coarse);
+  const Eigen::MatrixX3d n = vertex_normals(triangles_of(topology), rows_of(coarse));
   Eigen::VectorXd d(n.rows());
   for (Eigen::Index v = 0; v < n.rows(); ++v) d[v] = (detailed.segment<3>(3 * v) - coarse.segment<3>(3 * v)).dot(n.row(v).transpose());
   return d;

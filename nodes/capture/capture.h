@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "graph/types/tri_mesh.h"
+#include "base/tri_mesh.h"
 
 namespace furrow {
 
@@ -50,8 +50,7 @@ void write_capture_info(const CaptureInfo& info, const std::filesystem::path& fi
 // The capture folders under `path`: itself (capture.yaml) or those of captures.yaml.
 std::vector<std::filesystem::path> capture_folders(const std::filesystem::path& path);
 
-// Float32 .npy arrays (C order), the per-frame file format.
-void write_npy_f32(const std::filesystem::path& file, const std::vector<size_t>& shape, const float* data);
+// A frame file (.npy, C order; base/npy.h writes them) as floats.
 std::vector<float> read_npy_f32(const std::filesystem::path& file, std::vector<size_t>* shape = nullptr);
 
 // One ingested frame.

@@ -3,9 +3,9 @@
 
 #include "graph/registry.h"
 #include "graph/types/basic.h"
-#include "graph/types/image.h"
+#include "nodes/values/image.h"
 #include "graph/types/matrix.h"
-#include "graph/types/mesh.h"
+#include "nodes/values/mesh.h"
 #include "graph/types/sequence.h"
 #include "nodes/face_model/face_model.h"
 #include "nodes/capture/face_frame_value.h"

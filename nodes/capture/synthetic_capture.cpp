@@ -7,6 +7,7 @@
 #include <opencv2/videoio.hpp>
 #include <random>
 
+#include "base/npy.h"
 #include "nodes/mesh_io/obj_writer.h"
 #include "nodes/render/render.h"
 #include "nodes/render/video_encoding.h"
@@ -147,8 +148,8 @@ void write_synthetic_captures(const fs::path& root, const FaceModel& model, cons
       const Eigen::VectorXd detailed = displace_along_normals(model.neutral, coarse, disp);
       const Eigen::VectorXf cf = coarse.cast<float>(), df = detailed.cast<float>();
       const std::vector<size_t> shape{model.n_vertices(), 3};
-      write_npy_f32(dir / fmt::format("coarse/{:06d}.npy", i), shape, cf.data());
-      write_npy_f32(dir / fmt::format("detailed/{:06d}.npy", i), shape, df.data());
+      write_npy(dir / fmt::format("coarse/{:06d}.npy", i), shape, cf.data());
+      write_npy(dir / fmt::format("detailed/{:06d}.npy", i), shape, df.data());
       csv << i;
       for (Eigen::Index k = 0; k < w_id.size(); ++k) csv << fmt::format(",{}", w_id[k]);
       for (Eigen::Index k = 0; k < w_exp.size(); ++k) csv << fmt::format(",{}", w_exp[k]);

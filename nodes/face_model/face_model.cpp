@@ -76,7 +76,6 @@ void set_mesh_positions(TriMesh& mesh, const Eigen::VectorXd& positions) {
     const int i = 3 * v.idx();
     mesh.set_point(v, TriMesh::Point(positions[i], positions[i + 1], positions[i + 2]));
   }
-  mesh.update_normals();
 }
 
 TriMesh mesh_with_positions(const TriMesh& topology, const Eigen::VectorXd& positions) {

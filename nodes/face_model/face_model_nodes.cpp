@@ -7,7 +7,7 @@
 
 #include "graph/registry.h"
 #include "graph/types/matrix.h"
-#include "graph/types/mesh.h"
+#include "nodes/values/mesh.h"
 #include "graph/types/sequence.h"
 #include "nodes/face_model/face_model_value.h"
 #include "nodes/face_model/facewarehouse.h"

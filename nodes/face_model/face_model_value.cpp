@@ -6,7 +6,7 @@
 
 #include "graph/registry.h"
 #include "graph/types/matrix.h"
-#include "graph/types/mesh.h"
+#include "nodes/values/mesh.h"
 
 namespace furrow {
 

@@ -345,7 +345,6 @@ FaceModel make_procedural_face(const ProceduralFaceOptions& options) {
       mesh.set_texcoord2D(h, TriMesh::TexCoord2D((q.x() - kX0) / (kX1 - kX0), (q.y() - kY0) / (kY1 - kY0)));
     }
   }
-  mesh.update_normals();
 
   // Identity modes: central differences of the surface in each parameter;
   // one unit of weight is one standard deviation of that trait.

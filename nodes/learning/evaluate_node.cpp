@@ -4,7 +4,7 @@
 #include <map>
 
 #include "graph/registry.h"
-#include "graph/types/mesh.h"
+#include "nodes/values/mesh.h"
 #include "graph/types/metrics.h"
 #include "nodes/capture/face_frame_value.h"
 #include "nodes/tensorize/kept_depth.h"

@@ -3,7 +3,7 @@
 // no libtorch here) and the conversions the learning nodes share.
 #include <Eigen/Dense>
 
-#include "graph/types/float_map.h"
+#include "nodes/values/float_map.h"
 #include "graph/types/sequence.h"
 #include "graph/value.h"
 #include "nodes/learning/map_set.h"

@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include "graph/registry.h"
-#include "graph/types/mesh.h"
+#include "nodes/values/mesh.h"
 #include "graph/types/metrics.h"
-#include "nodes/mesh_io/mesh_arrays.h"
+#include "base/mesh_arrays.h"
 
 namespace furrow {
 

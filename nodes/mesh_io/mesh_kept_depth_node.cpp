@@ -7,7 +7,7 @@
 #include <algorithm>
 
 #include "graph/registry.h"
-#include "graph/types/mesh.h"
+#include "nodes/values/mesh.h"
 #include "graph/types/metrics.h"
 #include "graph/types/sequence.h"
 #include "nodes/mesh_io/mesh_properties.h"

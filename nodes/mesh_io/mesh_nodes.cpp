@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include "graph/registry.h"
-#include "graph/types/mesh.h"
+#include "nodes/values/mesh.h"
 #include "graph/types/metrics.h"
 #include "nodes/mesh_io/mesh_file.h"
 

@@ -5,7 +5,7 @@
 #include <Eigen/Dense>
 #include <string>
 
-#include "graph/types/mesh.h"
+#include "nodes/values/mesh.h"
 
 namespace furrow {
 

@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "nodes/mesh_io/atomic_file.h"
+#include "base/atomic_file.h"
 
 namespace furrow {
 
@@ -31,6 +31,6 @@ std::string obj_text(const TriMesh& mesh) {
   return out;
 }
 
-void write_obj(const std::filesystem::path& path, const TriMesh& mesh) { write_bytes_atomic(path, obj_text(mesh)); }
+void write_obj(const std::filesystem::path& path, const TriMesh& mesh) { write_file_atomic(path, obj_text(mesh)); }
 
 }  // namespace furrow

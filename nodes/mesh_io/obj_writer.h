@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "graph/types/tri_mesh.h"
+#include "base/tri_mesh.h"
 
 namespace furrow {
 

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "nodes/mesh_io/atomic_file.h"
+#include "base/atomic_file.h"
 
 namespace furrow {
 
@@ -80,7 +80,7 @@ std::string ply_bytes(const TriMesh& mesh, const PlyWriteOptions& opts) {
 }
 
 void write_ply(const std::filesystem::path& path, const TriMesh& mesh, const PlyWriteOptions& opts) {
-  write_bytes_atomic(path, ply_bytes(mesh, opts));
+  write_file_atomic(path, ply_bytes(mesh, opts));
 }
 
 }  // namespace furrow

@@ -47,7 +47,6 @@ TriMesh build_tri_mesh(const PolygonSoup& soup, const MeshReadOptions& opts, con
     }
   }
   if (mesh.n_faces() == 0) throw MeshReadError(file + ": no usable faces");
-  mesh.update_normals();
   rep.vertices = mesh.n_vertices();
   rep.uvs = soup.uvs.size();
   rep.has_uvs = has_uv;

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "graph/types/tri_mesh.h"
+#include "base/tri_mesh.h"
 
 namespace furrow {
 

@@ -1,7 +1,7 @@
 // map.noise: the fractal-noise algorithm as a node.
 #include "graph/registry.h"
 #include "graph/types/basic.h"
-#include "graph/types/float_map.h"
+#include "nodes/values/float_map.h"
 #include "nodes/noise/fractal_noise.h"
 
 namespace furrow {

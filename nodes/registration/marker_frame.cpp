@@ -5,7 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "nodes/bilinear/fit.h"
+#include "base/similarity.h"
 
 namespace furrow {
 

@@ -22,7 +22,7 @@
 #include "nodes/registration/sparse_cholesky.h"
 #include "nodes/registration/surface_locator.h"
 #include "nodes/registration/triangle_measures.h"
-#include "nodes/registration/vertex_normals.h"
+#include "base/vertex_normals.h"
 
 namespace furrow {
 

@@ -3,7 +3,7 @@
 #include <opencv2/core.hpp>
 #include <stdexcept>
 
-#include "graph/types/image.h"
+#include "nodes/values/image.h"
 
 namespace furrow {
 

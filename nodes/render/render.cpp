@@ -6,6 +6,9 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "base/mesh_arrays.h"
+#include "base/vertex_normals.h"
+
 namespace furrow {
 
 Camera frame_mesh(const TriMesh& mesh, const Eigen::Vector3d& view, double fov_degrees, double margin, double aspect) {
@@ -125,16 +128,12 @@ cv::Mat render_mesh(const TriMesh& mesh, const RenderOptions& o) {
 
   // Vertex normals from the positions (area weighted), so a mesh whose
   // stored normals are stale still shades correctly.
-  std::vector<Eigen::Vector3d> pos(nv), nrm(nv, Eigen::Vector3d::Zero()), cam_pos(nv), screen(nv);
+  const Eigen::MatrixX3d vertex_normal = vertex_normals(triangles_of(mesh), positions_of(mesh));
+  std::vector<Eigen::Vector3d> pos(nv), nrm(nv), cam_pos(nv), screen(nv);
   for (auto v : mesh.vertices()) {
     auto p = mesh.point(v);
     pos[size_t(v.idx())] = Eigen::Vector3d(p[0], p[1], p[2]);
-  }
-  for (auto f : mesh.faces()) {
-    int id[3], k = 0;
-    for (auto v : mesh.fv_range(f)) id[k++] = v.idx();
-    const Eigen::Vector3d n = (pos[size_t(id[1])] - pos[size_t(id[0])]).cross(pos[size_t(id[2])] - pos[size_t(id[0])]);
-    for (int i : id) nrm[size_t(i)] += n;
+    nrm[size_t(v.idx())] = vertex_normal.row(v.idx()).transpose();
   }
   for (size_t i = 0; i < nv; ++i) {
     const Eigen::Vector3d d = pos[i] - cam.eye;
@@ -142,7 +141,7 @@ cv::Mat render_mesh(const TriMesh& mesh, const RenderOptions& o) {
     const double depth = -cam_pos[i].z();
     const double s = ortho ? focal : focal / std::max(depth, 1e-9);
     screen[i] = Eigen::Vector3d(0.5 * W + s * cam_pos[i].x(), 0.5 * H - s * cam_pos[i].y(), depth);
-    const Eigen::Vector3d n = nrm[i].normalized();
+    const Eigen::Vector3d n = nrm[i];
     nrm[i] = Eigen::Vector3d(n.dot(right), n.dot(up), -n.dot(fwd));
   }
 

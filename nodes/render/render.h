@@ -8,7 +8,7 @@
 #include <opencv2/core.hpp>
 #include <optional>
 
-#include "graph/types/tri_mesh.h"
+#include "base/tri_mesh.h"
 
 namespace furrow {
 

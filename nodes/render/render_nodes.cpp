@@ -2,9 +2,9 @@
 #include <fmt/format.h>
 
 #include "graph/registry.h"
-#include "graph/types/float_map.h"
-#include "graph/types/image.h"
-#include "graph/types/mesh.h"
+#include "nodes/values/float_map.h"
+#include "nodes/values/image.h"
+#include "nodes/values/mesh.h"
 #include "graph/types/sequence.h"
 #include "nodes/render/image_value_conversion.h"
 #include "nodes/render/render.h"

@@ -2,9 +2,9 @@
 #include <fmt/format.h>
 
 #include "graph/registry.h"
-#include "graph/types/image.h"
+#include "nodes/values/image.h"
 #include "graph/types/sequence.h"
-#include "graph/types/video.h"
+#include "nodes/values/video.h"
 #include "nodes/render/image_value_conversion.h"
 #include "nodes/render/video_encoding.h"
 

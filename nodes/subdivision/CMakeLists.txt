@@ -2,4 +2,4 @@
 # plain Eigen, no engine dependency.
 add_library(furrow_subdivision STATIC adaptive_loop.cpp)
 target_include_directories(furrow_subdivision PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(furrow_subdivision PUBLIC Eigen3::Eigen PRIVATE fmt::fmt)
+target_link_libraries(furrow_subdivision PUBLIC furrow_base PRIVATE fmt::fmt)

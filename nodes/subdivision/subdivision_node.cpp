@@ -6,9 +6,9 @@
 
 #include "graph/registry.h"
 #include "graph/types/metrics.h"
-#include "graph/types/mesh.h"
+#include "nodes/values/mesh.h"
 #include "graph/types/sequence.h"
-#include "nodes/mesh_io/mesh_arrays.h"
+#include "base/mesh_arrays.h"
 #include "nodes/subdivision/adaptive_loop.h"
 #include "nodes/mesh_io/mesh_properties.h"
 

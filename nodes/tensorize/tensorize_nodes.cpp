@@ -6,8 +6,8 @@
 
 #include "graph/hash.h"
 #include "graph/registry.h"
-#include "graph/types/float_map.h"
-#include "graph/types/mesh.h"
+#include "nodes/values/float_map.h"
+#include "nodes/values/mesh.h"
 #include "graph/types/metrics.h"
 #include "nodes/capture/face_frame_value.h"
 #include "nodes/tensorize/kept_depth.h"

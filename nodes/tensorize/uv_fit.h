@@ -22,7 +22,7 @@
 #include <memory>
 #include <vector>
 
-#include "graph/types/tri_mesh.h"
+#include "base/tri_mesh.h"
 #include "nodes/tensorize/uv_map.h"
 
 namespace furrow {

@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "graph/types/tri_mesh.h"
+#include "base/tri_mesh.h"
 
 namespace furrow {
 

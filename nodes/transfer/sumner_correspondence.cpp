@@ -18,7 +18,7 @@
 #include "nodes/registration/sparse_cholesky.h"
 #include "nodes/registration/surface_locator.h"
 #include "nodes/registration/triangle_measures.h"
-#include "nodes/registration/vertex_normals.h"
+#include "base/vertex_normals.h"
 #include "nodes/transfer/deformation_transfer.h"
 
 namespace furrow {

@@ -5,10 +5,10 @@
 #include <cmath>
 
 #include "graph/registry.h"
-#include "graph/types/mesh.h"
+#include "nodes/values/mesh.h"
 #include "graph/types/metrics.h"
 #include "nodes/face_model/face_model_value.h"
-#include "nodes/mesh_io/mesh_arrays.h"
+#include "base/mesh_arrays.h"
 #include "nodes/registration/marker_params.h"
 #include "nodes/registration/registration_metrics.h"
 #include "nodes/transfer/expression_transfer.h"

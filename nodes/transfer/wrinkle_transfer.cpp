@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "nodes/registration/surface_locator.h"
-#include "nodes/registration/vertex_normals.h"
+#include "base/vertex_normals.h"
 
 namespace furrow {
 

@@ -6,11 +6,12 @@
 #include <cmath>
 
 #include "graph/registry.h"
-#include "graph/types/mesh.h"
+#include "nodes/values/mesh.h"
 #include "graph/types/metrics.h"
 #include "graph/types/sequence.h"
 #include "nodes/face_model/face_model_value.h"
-#include "nodes/mesh_io/mesh_arrays.h"
+#include "base/mesh_arrays.h"
+#include "base/vertex_normals.h"
 #include "nodes/registration/marker_params.h"
 #include "nodes/registration/registration_metrics.h"
 #include "nodes/transfer/wrinkle_transfer.h"
@@ -20,7 +21,7 @@ namespace furrow {
 class WrinkleTransferNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("transfer.wrinkles", "7",
+    return NodeSpec("transfer.wrinkles", "8",
                     "Transfers wrinkles from the reference to a target of another topology, for every frame: the "
                     "target's neutral T'_n is registered onto the reference neutral once; per frame its points are "
                     "placed on the reference's coarse and wrinkled shapes and the per-triangle wrinkle transforms, "
@@ -80,14 +81,10 @@ class WrinkleTransferNode final : public Node {
       auto mesh = std::make_shared<Mesh>();
       mesh->mesh = mesh_from_arrays(tF, x, uv);
       // The displacement along the target frame's normals: what the renders and the jitter measure.
-      TriMesh normals_of = mesh_from_arrays(tF, Te);
-      Eigen::VectorXd d(Te.rows());
+      const Eigen::MatrixX3d n = vertex_normals(tF, Te);
+      const Eigen::VectorXd d = ((x - Te).array() * n.array()).rowwise().sum();
       auto h = mesh->add_scalar_property("wrinkle");
-      for (auto v : mesh->mesh.vertices()) {
-        const auto n = normals_of.normal(v);
-        d[v.idx()] = (x(v.idx(), 0) - Te(v.idx(), 0)) * n[0] + (x(v.idx(), 1) - Te(v.idx(), 1)) * n[1] + (x(v.idx(), 2) - Te(v.idx(), 2)) * n[2];
-        mesh->mesh.property(h, v) = d[v.idx()];
-      }
+      for (auto v : mesh->mesh.vertices()) mesh->mesh.property(h, v) = d[v.idx()];
       comparison += wt.compare_on_reference(d, positions_of(coarse->item<Mesh>(t)->mesh), positions_of(wrinkled->item<Mesh>(t)->mesh));
       if (t) jitter += std::sqrt((d - last).squaredNorm() / double(d.size()));
       last = d;

@@ -7,26 +7,12 @@
 #include <queue>
 #include <stdexcept>
 
+#include "base/mesh_arrays.h"
+#include "base/vertex_normals.h"
 #include "nodes/noise/fractal_noise.h"
 
 namespace furrow {
 namespace {
-
-struct Tri {
-  int v[3];
-};
-
-std::vector<Tri> triangles_of(const TriMesh& m) {
-  std::vector<Tri> t;
-  t.reserve(m.n_faces());
-  for (auto f : m.faces()) {
-    Tri tri{};
-    int k = 0;
-    for (auto v : m.fv_range(f)) tri.v[k++] = v.idx();
-    t.push_back(tri);
-  }
-  return t;
-}
 
 std::vector<std::vector<int>> neighbours_of(const TriMesh& m) {
   std::vector<std::vector<int>> nb(m.n_vertices());
@@ -79,24 +65,11 @@ SubjectTraits subject_traits(const Eigen::VectorXd& w, double variation) {
   return t;
 }
 
-Eigen::MatrixX3d vertex_normals(const TriMesh& topology, const Eigen::VectorXd& p) {
-  Eigen::MatrixX3d n = Eigen::MatrixX3d::Zero(Eigen::Index(topology.n_vertices()), 3);
-  for (const Tri& t : triangles_of(topology)) {
-    const Eigen::Vector3d fn = (at(p, t.v[1]) - at(p, t.v[0])).cross(at(p, t.v[2]) - at(p, t.v[0]));
-    for (int v : t.v) n.row(v) += fn.transpose();
-  }
-  for (Eigen::Index i = 0; i < n.rows(); ++i) {
-    const double len = n.row(i).norm();
-    if (len > 0) n.row(i) /= len;
-  }
-  return n;
-}
-
 Eigen::VectorXd displace_along_normals(const TriMesh& topology, const Eigen::VectorXd& p, const Eigen::VectorXd& d) {
   if (d.size() != Eigen::Index(topology.n_vertices()))
     throw std::invalid_argument("displacement has " + std::to_string(d.size()) + " values for " +
                                 std::to_string(topology.n_vertices()) + " vertices");
-  const Eigen::MatrixX3d n = vertex_normals(topology, p);
+  const Eigen::MatrixX3d n = vertex_normals(triangles_of(topology), rows_of(p));
   Eigen::VectorXd out = p;
   for (Eigen::Index v = 0; v < d.size(); ++v) out.segment<3>(3 * v) += d[v] * n.row(v).transpose();
   return out;
@@ -105,14 +78,15 @@ Eigen::VectorXd displace_along_normals(const TriMesh& topology, const Eigen::Vec
 WrinkleFields compression_field(const TriMesh& topology, const Eigen::VectorXd& p0, const Eigen::VectorXd& p1,
                                 int smoothing_iterations) {
   check_sizes(topology, p0, p1);
-  const auto tris = triangles_of(topology);
+  const Eigen::MatrixX3i tris = triangles_of(topology);
   const Eigen::Index nv = Eigen::Index(topology.n_vertices());
   // Per-vertex area-weighted sums of compression and of the compression
   // structure tensor c·d·dᵀ (a line field: d and −d are the same).
   Eigen::VectorXd area = Eigen::VectorXd::Zero(nv), csum = Eigen::VectorXd::Zero(nv);
   std::vector<Eigen::Matrix3d> tensor(size_t(nv), Eigen::Matrix3d::Zero());
-  for (const Tri& t : tris) {
-    const Eigen::Vector3d e1 = at(p0, t.v[1]) - at(p0, t.v[0]), e2 = at(p0, t.v[2]) - at(p0, t.v[0]);
+  for (Eigen::Index f = 0; f < tris.rows(); ++f) {
+    const int t[3] = {tris(f, 0), tris(f, 1), tris(f, 2)};
+    const Eigen::Vector3d e1 = at(p0, t[1]) - at(p0, t[0]), e2 = at(p0, t[2]) - at(p0, t[0]);
     const Eigen::Vector3d n = e1.cross(e2);
     const double a = 0.5 * n.norm();
     if (a <= 1e-300) continue;
@@ -120,15 +94,15 @@ WrinkleFields compression_field(const TriMesh& topology, const Eigen::VectorXd& 
     Eigen::Matrix2d rest;
     rest << e1.norm(), e2.dot(t1), 0, e2.dot(t2);
     Eigen::Matrix<double, 3, 2> deformed;
-    deformed.col(0) = at(p1, t.v[1]) - at(p1, t.v[0]);
-    deformed.col(1) = at(p1, t.v[2]) - at(p1, t.v[0]);
+    deformed.col(0) = at(p1, t[1]) - at(p1, t[0]);
+    deformed.col(1) = at(p1, t[2]) - at(p1, t[0]);
     const Eigen::Matrix<double, 3, 2> F = deformed * rest.inverse();
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(F.transpose() * F);  // right Cauchy-Green tensor
     const double stretch = std::sqrt(std::max(es.eigenvalues()[0], 0.0));    // smallest principal stretch
     const double c = std::max(0.0, 1.0 - stretch);
     const Eigen::Vector2d u = es.eigenvectors().col(0);
     const Eigen::Vector3d d = (u.x() * t1 + u.y() * t2).normalized();
-    for (int v : t.v) {
+    for (int v : t) {
       area[v] += a;
       csum[v] += a * c;
       tensor[size_t(v)] += a * c * d * d.transpose();

@@ -16,7 +16,7 @@
 #include <Eigen/Dense>
 #include <cstdint>
 
-#include "graph/types/tri_mesh.h"
+#include "base/tri_mesh.h"
 
 namespace furrow {
 
@@ -62,8 +62,5 @@ WrinkleFields compression_field(const TriMesh& topology, const Eigen::VectorXd& 
 // Positions moved along their vertex normals by per-vertex displacement.
 Eigen::VectorXd displace_along_normals(const TriMesh& topology, const Eigen::VectorXd& positions,
                                        const Eigen::VectorXd& displacement);
-
-// Area-weighted unit vertex normals of a position vector (V×3).
-Eigen::MatrixX3d vertex_normals(const TriMesh& topology, const Eigen::VectorXd& positions);
 
 }  // namespace furrow

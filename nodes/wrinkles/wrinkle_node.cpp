@@ -2,7 +2,7 @@
 // mesh.displace: a per-vertex displacement applied along the normals.
 #include "graph/registry.h"
 #include "graph/types/matrix.h"
-#include "graph/types/mesh.h"
+#include "nodes/values/mesh.h"
 #include "nodes/face_model/face_model_value.h"
 #include "nodes/wrinkles/wrinkle_node_params.h"
 #include "nodes/mesh_io/mesh_properties.h"

@@ -1,7 +1,7 @@
 // The mapops plugin: masked float-map operations as nodes.
 #include "graph/plugin.h"
 #include "graph/registry.h"
-#include "graph/types/float_map.h"
+#include "nodes/values/float_map.h"
 #include "graph/types/metrics.h"
 #include "plugins/mapops/map_ops.h"
 

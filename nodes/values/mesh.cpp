@@ -1,4 +1,4 @@
-#include "graph/types/mesh.h"
+#include "nodes/values/mesh.h"
 
 #include <fmt/format.h>
 
@@ -69,8 +69,8 @@ void Mesh::hash(Hasher& h) const {
 }
 
 size_t Mesh::byte_size() const {
-  size_t n = sizeof(*this) + mesh.n_vertices() * (3 * sizeof(double) + 3 * sizeof(double) + 64) +
-             mesh.n_faces() * (3 * sizeof(double) + 16) + mesh.n_halfedges() * (16 + 2 * sizeof(double));
+  size_t n = sizeof(*this) + mesh.n_vertices() * (3 * sizeof(double) + 64) +
+             mesh.n_faces() * 16 + mesh.n_halfedges() * (16 + 2 * sizeof(double));
   n += mesh.n_vertices() * (scalar_props.size() * sizeof(double) + vector_props.size() * 3 * sizeof(double));
   return n;
 }
@@ -140,7 +140,6 @@ static ValuePtr deserialize_mesh(BinaryReader& r, uint32_t) {
       m->mesh.property(h, v) = OpenMesh::Vec3d(x, y, z);
     }
   }
-  m->mesh.update_normals();
   return m;
 }
 

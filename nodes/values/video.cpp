@@ -1,4 +1,4 @@
-#include "graph/types/video.h"
+#include "nodes/values/video.h"
 
 #include <fmt/format.h>
 

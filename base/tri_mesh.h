@@ -1,7 +1,9 @@
 #pragma once
 // The triangle-mesh kernel every geometry stage uses: OpenMesh, double
 // precision, per-corner (halfedge) UVs so UV seams survive. Plain OpenMesh,
-// no engine dependency, so algorithms can include it alone.
+// no engine dependency, so algorithms can include it alone. It stores no
+// normals: base/vertex_normals.h computes them from the positions, so they
+// are never stale and every stage uses the same ones.
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 
 namespace furrow {
@@ -10,8 +12,6 @@ struct MeshTraits : OpenMesh::DefaultTraits {
   typedef OpenMesh::Vec3d Point;
   typedef OpenMesh::Vec3d Normal;
   typedef OpenMesh::Vec2d TexCoord2D;
-  VertexAttributes(OpenMesh::Attributes::Normal);
-  FaceAttributes(OpenMesh::Attributes::Normal);
 };
 using TriMesh = OpenMesh::TriMesh_ArrayKernelT<MeshTraits>;
 

@@ -1,4 +1,4 @@
-#include "graph/types/float_map.h"
+#include "nodes/values/float_map.h"
 
 #include <fmt/format.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 
-#include "graph/npy.h"
+#include "base/npy.h"
 #include "graph/registry.h"
 
 namespace furrow {

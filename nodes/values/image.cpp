@@ -1,4 +1,4 @@
-#include "graph/types/image.h"
+#include "nodes/values/image.h"
 
 #include <fmt/format.h>
 

@@ -5,7 +5,7 @@
 #include <map>
 #include <string>
 
-#include "graph/types/tri_mesh.h"
+#include "base/tri_mesh.h"
 #include "graph/value.h"
 
 namespace furrow {

@@ -1,4 +1,4 @@
-#include "nodes/mesh_io/mesh_arrays.h"
+#include "base/mesh_arrays.h"
 
 #include <fmt/format.h>
 
@@ -20,6 +20,19 @@ Eigen::MatrixX3d positions_of(const TriMesh& m) {
   for (auto v : m.vertices())
     for (int c = 0; c < 3; ++c) P(v.idx(), c) = m.point(v)[c];
   return P;
+}
+
+Eigen::MatrixX3d rows_of(const Eigen::VectorXd& stacked) {
+  if (stacked.size() % 3) throw std::invalid_argument(fmt::format("stacked positions: {} values is not a multiple of 3", stacked.size()));
+  Eigen::MatrixX3d V(stacked.size() / 3, 3);
+  for (Eigen::Index i = 0; i < V.rows(); ++i) V.row(i) = stacked.segment<3>(3 * i).transpose();
+  return V;
+}
+
+Eigen::VectorXd stacked_of(const Eigen::MatrixX3d& rows) {
+  Eigen::VectorXd s(3 * rows.rows());
+  for (Eigen::Index i = 0; i < rows.rows(); ++i) s.segment<3>(3 * i) = rows.row(i).transpose();
+  return s;
 }
 
 Eigen::MatrixXd corner_uvs_of(const TriMesh& m) {
@@ -49,7 +62,6 @@ TriMesh mesh_from_arrays(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V, c
       for (int k = 0; k < 3; ++k)
         if (m.to_vertex_handle(h).idx() == F(t, k)) m.set_texcoord2D(h, TriMesh::TexCoord2D(corner_uv(t, 2 * k), corner_uv(t, 2 * k + 1)));
   }
-  m.update_normals();
   return m;
 }
 

@@ -1,4 +1,4 @@
-#include "graph/npy.h"
+#include "base/npy.h"
 
 #include <fmt/format.h>
 
@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "graph/value.h"
+#include "base/atomic_file.h"
 
 namespace furrow {
 

@@ -1,4 +1,4 @@
-#include "nodes/registration/vertex_normals.h"
+#include "base/vertex_normals.h"
 
 namespace furrow {
 

@@ -1,0 +1,20 @@
+#pragma once
+// Whole-file writes that a reader (or a crash) never sees half done: the
+// bytes go to a temporary file first, then rename(2) puts it in place, so the
+// path holds the old file, none, or the whole new one.
+//
+//   write_file_atomic("out/metrics.json", text);
+//   write_file_atomic(cache / "ab12", bytes, cache / "tmp");  // temporary elsewhere
+#include <filesystem>
+#include <string_view>
+
+namespace furrow {
+
+// Creates the parent folder when missing. The temporary goes into `tmp_dir`
+// (default: beside `path`; it must be on the same filesystem) and is unique per
+// process and call, so concurrent writers never share one. Throws
+// std::runtime_error naming the path when the write fails (disk full).
+void write_file_atomic(const std::filesystem::path& path, std::string_view bytes,
+                       const std::filesystem::path& tmp_dir = {});
+
+}  // namespace furrow
