@@ -23,6 +23,20 @@
 //   };
 //   FURROW_NODE(ScaleNode);
 //
+// A foreach node whose frames share costly state (a factorization, a
+// correspondence) builds it once per run in setup(), and every frame reads it:
+//
+//     struct Factored : furrow::FrameSetup { Solver solver; };
+//     std::unique_ptr<const furrow::FrameSetup> setup(furrow::ComputeContext& ctx) const override {
+//       auto s = std::make_unique<Factored>();
+//       s->solver.factorize(*ctx.in<furrow::Mesh>("rest"));    // a port not iterated over
+//       return s;
+//     }
+//     void compute(furrow::ComputeContext& ctx) const override {  // once per frame
+//       const auto& solver = ctx.setup<Factored>().solver;
+//       ctx.out("mesh", solve(solver, *ctx.in<furrow::Mesh>("frame")));
+//     }
+//
 // A sequence output too long to hold (a frame per test map, per capture
 // frame) is appended a frame at a time; each frame goes to the cache at once:
 //
@@ -110,6 +124,11 @@ class Logger {
   virtual void warn(const std::string& msg) = 0;
 };
 
+// State a foreach node shares across the frames of one run (see Node::setup).
+struct FrameSetup {
+  virtual ~FrameSetup() = default;
+};
+
 class ComputeContext {
  public:
   virtual ~ComputeContext() = default;
@@ -146,6 +165,12 @@ class ComputeContext {
   virtual int jobs() const = 0;
   // The node's id in the graph and its type, for messages.
   virtual std::string node_id() const = 0;
+  // In a foreach node's per-frame compute: what its setup() built for this
+  // run (null when it built nothing, and outside per-frame calls).
+  virtual const FrameSetup* frame_setup() const { return nullptr; }
+  // The same, as the node's own type; throws when there is none.
+  template <class T>
+  const T& setup() const;
 };
 
 class Node {
@@ -154,6 +179,14 @@ class Node {
   // What the result depends on beyond type, version, params and input keys
   // (e.g. a model file named by a string param). Default: nothing more.
   virtual void hash(const Params& params, Hasher& h) const {}
+  // For a foreach node: state all of one run's frames share, built once from
+  // the params and the inputs that are not iterated over (those ports read
+  // as unset here), after the cache is checked (never when every frame is
+  // cached) and before the first frame computes. Frames then run in
+  // parallel and read it through ComputeContext::setup<T>(), so it must not
+  // change during compute. The node's cache key covers everything it reads.
+  // Default: no setup.
+  virtual std::unique_ptr<const FrameSetup> setup(ComputeContext& ctx) const { return nullptr; }
   virtual void compute(ComputeContext& ctx) const = 0;
 };
 
@@ -174,6 +207,13 @@ std::shared_ptr<const T> ComputeContext::in(const std::string& port) const {
   auto t = std::dynamic_pointer_cast<const T>(v);
   if (!t) throw std::runtime_error(describe_type_mismatch(node_id(), port, typeid(T).name(), v->type_name()));
   return t;
+}
+
+template <class T>
+const T& ComputeContext::setup() const {
+  const auto* t = dynamic_cast<const T*>(frame_setup());
+  if (!t) throw std::logic_error(node_id() + ": the node's per-run setup is missing (setup() is for foreach nodes)");
+  return *t;
 }
 
 }  // namespace furrow

@@ -37,8 +37,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 // The ComputeContext a node sees for one call (the whole node, or one frame).
 class Executor::Context final : public ComputeContext, public Progress, public Logger {
  public:
-  Context(Executor& ex, size_t node, std::map<std::string, ValuePtr> inputs, std::optional<size_t> frame, Key key)
-      : ex_(ex), node_(node), inputs_(std::move(inputs)), frame_(frame), key_(key) {}
+  Context(Executor& ex, size_t node, std::map<std::string, ValuePtr> inputs, std::optional<size_t> frame, Key key,
+          const FrameSetup* setup = nullptr)
+      : ex_(ex), node_(node), inputs_(std::move(inputs)), frame_(frame), key_(key), setup_(setup) {}
 
   ValuePtr input(const std::string& port) const override {
     auto it = inputs_.find(port);
@@ -100,6 +101,8 @@ class Executor::Context final : public ComputeContext, public Progress, public L
   void info(const std::string& msg) override { ex_.reporter_.log(node_, false, frame_ ? fmt::format("frame {}: {}", *frame_, msg) : msg); }
   void warn(const std::string& msg) override { ex_.reporter_.log(node_, true, frame_ ? fmt::format("frame {}: {}", *frame_, msg) : msg); }
 
+  const FrameSetup* frame_setup() const override { return setup_; }
+
   std::map<std::string, ValuePtr>& outputs() { return outputs_; }
 
  private:
@@ -108,6 +111,7 @@ class Executor::Context final : public ComputeContext, public Progress, public L
   std::map<std::string, ValuePtr> inputs_;
   std::optional<size_t> frame_;
   Key key_;
+  const FrameSetup* setup_ = nullptr;
   std::map<std::string, ValuePtr> outputs_;
   struct Appended {
     std::string elem;
@@ -278,6 +282,16 @@ void Executor::compute_frames(size_t i, const std::map<std::string, ValuePtr>& i
   auto frame_out = [&](size_t f, const std::string& port) { return output_key(fkeys[f], port); };
 
   std::unique_ptr<Node> node = pn.def->type->make();
+  // The node's per-run setup, built by the first frame that has to compute
+  // (none when all are cached), with the iterated ports unset.
+  std::once_flag setup_once;
+  std::unique_ptr<const FrameSetup> setup;
+  auto build_setup = [&] {
+    std::map<std::string, ValuePtr> shared = inputs;
+    for (auto& [port, s] : seqs) shared.erase(port);
+    Context sctx(*this, i, std::move(shared), std::nullopt, pn.key);
+    setup = node->setup(sctx);
+  };
   std::atomic<size_t> cached{0};
   size_t next = 0, done = 0;
   reporter_.progress(i, 0, double(n), "frames");
@@ -294,9 +308,10 @@ void Executor::compute_frames(size_t i, const std::map<std::string, ValuePtr>& i
                                              bool all = true;
                                              for (auto& o : spec.outputs()) all = all && cache_.contains(frame_out(f, o.name));
                                              if (all) { ++cached; return f; }  // finished before an interruption
+                                             std::call_once(setup_once, build_setup);
                                              std::map<std::string, ValuePtr> in = inputs;
                                              for (auto& [port, s] : seqs) in[port] = s->at(f);
-                                             Context ctx(*this, i, std::move(in), f, fkeys[f]);
+                                             Context ctx(*this, i, std::move(in), f, fkeys[f], setup.get());
                                              try {
                                                node->compute(ctx);
                                                for (auto& o : spec.outputs()) {

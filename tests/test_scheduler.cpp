@@ -7,9 +7,12 @@
 #include <thread>
 #include <unordered_set>
 
+#include "base/mesh_arrays.h"
 #include "graph/types/basic.h"
 #include "nodes/values/float_map.h"
 #include "graph/types/sequence.h"
+#include "nodes/transfer/deformation_transfer.h"
+#include "nodes/values/mesh.h"
 #include "test_support.h"
 
 using namespace furrow;
@@ -161,6 +164,76 @@ TEST_F(Scheduler, ForeachOver200FramesEqualsSequentialLoopInOrder) {
     EXPECT_DOUBLE_EQ(value_cast<Scalar>(y->at(i))->value, x * x + 0.5) << "frame " << i;
   }
   EXPECT_EQ(run.exec->results()[run.index("sq")].frames, 200u);
+}
+
+// Node::setup: built once per run for all frames, from the shared inputs
+// only; not at all when every frame is cached; again when a shared input
+// changes.
+TEST_F(Scheduler, AForeachNodesSetupIsBuiltOncePerRunAndNeverWhenCached) {
+  const std::string log = (dir.path / "setup.log").string();
+  auto g = dir.write("g.yaml", std::string(R"(nodes:
+  r: {type: seq.range, params: {count: 40, start: 1}}
+  one: {type: test.sleep, params: {seconds: 0}}
+  two: {type: test.sleep, in: {x: one.y}, params: {seconds: 0}}
+  f: {type: test.affine, foreach: x, in: {a: two.y, x: r.values}, params: {b: 0.5, log: ")") + log + R"("}}
+)");
+  RunOptions o;
+  o.jobs = 2;
+  o.frames_in_flight = 4;
+  GraphRun first(g, cache(), o);
+  EXPECT_EQ(lines("setup.log"), 1u);
+  auto y = value_cast<Sequence>(first.value("f", "y"));
+  ASSERT_EQ(y->size(), 40u);
+  for (size_t i = 0; i < 40; ++i) EXPECT_DOUBLE_EQ(value_cast<Scalar>(y->at(i))->value, 2.0 * double(i + 1) + 0.5) << i;
+  GraphRun second(g, cache(), o);
+  EXPECT_EQ(second.status("f"), NodeStatus::Cached);
+  EXPECT_EQ(lines("setup.log"), 1u);
+  GraphRun changed(g, cache(), o, {"f.b=1.5"});  // a new key: 40 frames again, one setup
+  EXPECT_EQ(changed.status("f"), NodeStatus::Computed);
+  EXPECT_EQ(lines("setup.log"), 2u);
+}
+
+// transfer.expression over a sequence: the registration, closest points and
+// the reference's factorization are its per-run setup, so N expressions
+// factorize once (each frame alone did before), and give what one call per
+// expression gives.
+TEST_F(Scheduler, TransferExpressionOverFramesFactorizesOnce) {
+  auto g = dir.write("g.yaml", R"(nodes:
+  ref: {type: face.procedural, params: {rows: 30}}
+  tgt: {type: face.procedural, params: {rows: 45}}
+  ref_n: {type: face.instance, in: {model: ref.model}}
+  tgt_n: {type: face.instance, in: {model: tgt.model}, params: {identity: [0.8, -0.5, 0.3]}}
+  weights:
+    type: face.expression_set
+    in: {model: tgt.model}
+    params: {expressions: [jawOpen=0.5, browInnerUp_L=1+browInnerUp_R=1, mouthSmile_L=1, eyeBlink_R=1]}
+  tgt_e:
+    type: face.instance
+    foreach: expression
+    in: {model: tgt.model, expression: weights.expressions}
+    params: {identity: [0.8, -0.5, 0.3]}
+  dt:
+    type: transfer.expression
+    foreach: target_expression
+    in: {reference: ref_n.mesh, target_neutral: tgt_n.mesh, target_expression: tgt_e.mesh,
+         reference_model: ref.model, target_model: tgt.model}
+  third: {type: seq.item, in: {frames: tgt_e.mesh}, params: {index: 2}}
+  dt_one:
+    type: transfer.expression
+    in: {reference: ref_n.mesh, target_neutral: tgt_n.mesh, target_expression: third.item,
+         reference_model: ref.model, target_model: tgt.model}
+)");
+  RunOptions o;
+  o.jobs = 2;
+  const long before = DeformationTransfer::factorizations();
+  GraphRun run(g, cache(), o);
+  EXPECT_EQ(DeformationTransfer::factorizations() - before, 2);  // dt's 4 frames once, dt_one once (was 5)
+  auto frames = value_cast<Sequence>(run.value("dt", "expression"));
+  ASSERT_EQ(frames->size(), 4u);
+  const Eigen::MatrixX3d a = positions_of(value_cast<Mesh>(frames->at(2))->mesh);
+  const Eigen::MatrixX3d b = positions_of(value_cast<Mesh>(run.value("dt_one", "expression"))->mesh);
+  EXPECT_EQ(a, b);                                    // the shared setup changes nothing
+  EXPECT_GT((a - positions_of(value_cast<Mesh>(run.value("ref_n", "mesh"))->mesh)).norm(), 1.0);  // cm: it moved
 }
 
 TEST_F(Scheduler, ForeachFailureNamesTheFrameAndKeepsFinishedFrames) {

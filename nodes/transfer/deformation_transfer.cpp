@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/SparseCholesky>
+#include <atomic>
 #include <cmath>
 
 namespace furrow {
@@ -156,6 +157,7 @@ DeformationTransfer::DeformationTransfer(const Eigen::MatrixX3i& F, const Eigen:
   m.A_pinned.setFromTriplets(ap.begin(), ap.end());
   const Eigen::SparseMatrix<double> normal = Eigen::SparseMatrix<double>(m.A.transpose()) * m.A;
   m.solver.compute(normal);
+  factorization_count().fetch_add(1, std::memory_order_relaxed);
   if (m.solver.info() != Eigen::Success)
     throw std::invalid_argument("deformation transfer: the system is singular (a part of the mesh with no pinned vertex and no triangle?)");
 }
@@ -163,6 +165,12 @@ DeformationTransfer::DeformationTransfer(const Eigen::MatrixX3i& F, const Eigen:
 DeformationTransfer::~DeformationTransfer() = default;
 DeformationTransfer::DeformationTransfer(DeformationTransfer&&) noexcept = default;
 DeformationTransfer& DeformationTransfer::operator=(DeformationTransfer&&) noexcept = default;
+
+std::atomic<long>& DeformationTransfer::factorization_count() {
+  static std::atomic<long> n{0};
+  return n;
+}
+long DeformationTransfer::factorizations() { return factorization_count().load(); }
 
 int DeformationTransfer::vertices() const { return impl_->nv; }
 int DeformationTransfer::triangles() const { return impl_->nf; }

@@ -17,6 +17,7 @@
 // Plain Eigen in and out; no engine dependency.
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
+#include <atomic>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -87,8 +88,12 @@ class DeformationTransfer {
   int vertices() const;
   int triangles() const;
   const std::vector<int>& pinned() const;
+  // Factorizations done in this process so far (every constructor does
+  // one): how tests and benchmarks check that frames share one.
+  static long factorizations();
 
  private:
+  static std::atomic<long>& factorization_count();
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -5,6 +5,7 @@
 #include <nanoflann.hpp>
 
 #include "nodes/registration/surface_locator.h"
+#include "nodes/transfer/sumner_correspondence.h"
 #include "nodes/registration/triangle_measures.h"
 
 namespace furrow {
@@ -30,17 +31,26 @@ Eigen::MatrixX3d pins_of(const DeformationTransfer& dt, const MeshArrays& S) {
 
 }  // namespace
 
-Eigen::MatrixX3d registered_expression(const MeshArrays& Tn, const Eigen::MatrixX3d& Te, const Eigen::MatrixX3d& Sn) {
+std::vector<SurfacePoint> closest_on(const MeshArrays& Tn, const Eigen::MatrixX3d& Sn) {
+  const SurfaceLocator where(Tn.F, Tn.V);
+  std::vector<SurfacePoint> out(size_t(Sn.rows()));
+  for (Eigen::Index i = 0; i < Sn.rows(); ++i) out[size_t(i)] = where.closest(Sn.row(i).transpose());
+  return out;
+}
+
+Eigen::MatrixX3d registered_expression(const MeshArrays& Tn, const Eigen::MatrixX3d& Te, const Eigen::MatrixX3d& Sn,
+                                       const std::vector<SurfacePoint>& closest) {
   if (Te.rows() != Tn.V.rows())
     throw std::invalid_argument(fmt::format("registered expression: the target expression has {} vertices, its neutral {}", Te.rows(),
                                             Tn.V.rows()));
-  const SurfaceLocator where(Tn.F, Tn.V);
+  if (closest.size() != size_t(Sn.rows()))
+    throw std::invalid_argument(fmt::format("registered expression: {} closest points for {} registered vertices", closest.size(), Sn.rows()));
   int degenerate = 0;
   const TriangleTransforms motion = deformation_gradients(Tn.F, Tn.V, Te, &degenerate);
   Eigen::MatrixX3d out(Sn.rows(), 3);
   for (Eigen::Index i = 0; i < Sn.rows(); ++i) {
     const Eigen::Vector3d p = Sn.row(i).transpose();
-    const SurfacePoint s = where.closest(p);
+    const SurfacePoint& s = closest[size_t(i)];
     // x ↦ Q (x − a_n) + a_e: on the triangle's plane the barycentric map,
     // off it the offset moves with the triangle's frame (degenerate T_n
     // triangles got the identity: the offset is kept as it is).
@@ -48,6 +58,10 @@ Eigen::MatrixX3d registered_expression(const MeshArrays& Tn, const Eigen::Matrix
     out.row(i) = (on_expression + motion[size_t(s.triangle)] * (p - on_neutral)).transpose();
   }
   return out;
+}
+
+Eigen::MatrixX3d registered_expression(const MeshArrays& Tn, const Eigen::MatrixX3d& Te, const Eigen::MatrixX3d& Sn) {
+  return registered_expression(Tn, Te, Sn, closest_on(Tn, Sn));
 }
 
 TransferredExpression extended_transfer(const DeformationTransfer& reference, const MeshArrays& S, const Eigen::MatrixX3d& Sn,
@@ -119,6 +133,60 @@ TransferredExpression correspondence_transfer(const DeformationTransfer& referen
     else want[j].setIdentity(), ++out.identity_triangles;
   out.positions = place(reference.solve(want, pins_of(reference, S)), S.V, Sn, Se);
   return out;
+}
+
+ExpressionScheme expression_scheme(const std::string& name) {
+  if (name == "extended") return ExpressionScheme::extended;
+  if (name == "original") return ExpressionScheme::original;
+  if (name == "nearest_centroid") return ExpressionScheme::nearest_centroid;
+  throw std::invalid_argument(fmt::format("expression transfer: scheme '{}' is none of extended, original, nearest_centroid", name));
+}
+
+namespace {
+
+Eigen::MatrixX3d registered_or_register(const MeshArrays& S, const MeshArrays& Tn, const std::vector<std::pair<int, int>>& markers,
+                                        Eigen::MatrixX3d given, std::optional<RegistrationReport>& report) {
+  if (given.size()) {
+    if (given.rows() != S.V.rows())
+      throw std::invalid_argument(fmt::format("expression transfer: the registered neutral has {} vertices, the reference {}", given.rows(),
+                                              S.V.rows()));
+    return given;
+  }
+  Registration r = register_nonrigid(S.F, S.V, Tn.F, Tn.V, markers);
+  report = r.report;
+  return std::move(r.positions);
+}
+
+TrianglePairs pairs_for(ExpressionScheme scheme, const MeshArrays& S, const MeshArrays& Tn, const Eigen::MatrixX3d& Sn,
+                        const std::vector<std::pair<int, int>>& markers) {
+  if (scheme == ExpressionScheme::extended) return {};
+  if (scheme == ExpressionScheme::nearest_centroid) return nearest_centroid_correspondence(S.F, Sn, Tn);
+  // Sumner's correspondence deforms the transforms' source (T_n) onto the
+  // reference; its pairs come back as (target, reference).
+  std::vector<std::pair<int, int>> target_to_reference;
+  for (auto [r, t] : markers) target_to_reference.emplace_back(t, r);
+  TrianglePairs pairs;
+  for (auto [t, r] : sumner_correspondence(Tn.F, Tn.V, S.F, S.V, target_to_reference).pairs) pairs.emplace_back(r, t);
+  return pairs;
+}
+
+}  // namespace
+
+ExpressionTransfer::ExpressionTransfer(MeshArrays reference, MeshArrays target_neutral, ExpressionScheme scheme,
+                                       const std::vector<std::pair<int, int>>& markers, Eigen::MatrixX3d registered_neutral)
+    : reference_(std::move(reference)),
+      target_neutral_(std::move(target_neutral)),
+      scheme_(scheme),
+      registered_neutral_(registered_or_register(reference_, target_neutral_, markers, std::move(registered_neutral), report_)),
+      closest_(closest_on(target_neutral_, registered_neutral_)),
+      pairs_(pairs_for(scheme, reference_, target_neutral_, registered_neutral_, markers)),
+      solver_(reference_.F, reference_.V, {},
+              scheme == ExpressionScheme::extended ? Eigen::VectorXd() : correspondence_weights(pairs_, int(reference_.F.rows()))) {}
+
+TransferredExpression ExpressionTransfer::transfer(const Eigen::MatrixX3d& Te) const {
+  const Eigen::MatrixX3d Se = registered_expression(target_neutral_, Te, registered_neutral_, closest_);
+  if (scheme_ == ExpressionScheme::extended) return extended_transfer(solver_, reference_, registered_neutral_, Se);
+  return correspondence_transfer(solver_, reference_, target_neutral_, Te, pairs_, registered_neutral_, Se);
 }
 
 }  // namespace furrow

@@ -22,10 +22,13 @@
 // registered pair's S̃_e − S̃_n (zero when T_e = T_n). Plain Eigen; no
 // engine dependency.
 #include <Eigen/Dense>
+#include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "nodes/registration/nonrigid_icp.h"
+#include "nodes/registration/surface_locator.h"
 #include "nodes/transfer/deformation_transfer.h"
 
 namespace furrow {
@@ -44,6 +47,11 @@ struct MeshArrays {
 // T_e = T_n it is the identity.
 Eigen::MatrixX3d registered_expression(const MeshArrays& target_neutral, const Eigen::MatrixX3d& target_expression,
                                        const Eigen::MatrixX3d& registered_neutral);
+// The same with each registered vertex's closest point on T_n given (they
+// do not change with the expression: closest_on() finds them once).
+std::vector<SurfacePoint> closest_on(const MeshArrays& target_neutral, const Eigen::MatrixX3d& registered_neutral);
+Eigen::MatrixX3d registered_expression(const MeshArrays& target_neutral, const Eigen::MatrixX3d& target_expression,
+                                       const Eigen::MatrixX3d& registered_neutral, const std::vector<SurfacePoint>& closest);
 
 struct TransferredExpression {
   Eigen::MatrixX3d positions;  // S_e: the reference's topology and identity, the target's expression
@@ -77,5 +85,45 @@ TransferredExpression correspondence_transfer(const DeformationTransfer& referen
                                               const MeshArrays& target_neutral, const Eigen::MatrixX3d& target_expression,
                                               const TrianglePairs& pairs, const Eigen::MatrixX3d& registered_neutral,
                                               const Eigen::MatrixX3d& registered_expression);
+
+// The three schemes for any number of expressions of one target: the
+// registration (unless given), the correspondence and the factorization
+// are done once, in the constructor; transfer() is one solve per
+// expression, safe to call from several threads at once.
+//
+//   ExpressionTransfer et(S, Tn, ExpressionScheme::extended, markers);
+//   for (const auto& Te : frames) Se.push_back(et.transfer(Te).positions);
+enum class ExpressionScheme { extended, original, nearest_centroid };
+
+// "extended", "original" or "nearest_centroid"; throws std::invalid_argument otherwise.
+ExpressionScheme expression_scheme(const std::string& name);
+
+class ExpressionTransfer {
+ public:
+  // `markers`: (reference vertex, target vertex) pairs, for the
+  // registration and Sumner's correspondence. `registered_neutral`: S̃_n
+  // when the caller registered already (empty: registered here).
+  ExpressionTransfer(MeshArrays reference, MeshArrays target_neutral, ExpressionScheme scheme,
+                     const std::vector<std::pair<int, int>>& markers, Eigen::MatrixX3d registered_neutral = {});
+
+  // S_e for one target expression (T_n's topology; throws
+  // std::invalid_argument for another vertex count).
+  TransferredExpression transfer(const Eigen::MatrixX3d& target_expression) const;
+
+  const MeshArrays& reference() const { return reference_; }
+  // The registration's report, when the constructor registered.
+  const std::optional<RegistrationReport>& registration() const { return report_; }
+  // Correspondence pairs (original, nearest_centroid); 0 for extended.
+  size_t correspondence_pairs() const { return pairs_.size(); }
+
+ private:
+  MeshArrays reference_, target_neutral_;
+  ExpressionScheme scheme_;
+  std::optional<RegistrationReport> report_;  // before registered_neutral_: its initializer sets it
+  Eigen::MatrixX3d registered_neutral_;
+  std::vector<SurfacePoint> closest_;  // S̃_n's vertices on T_n
+  TrianglePairs pairs_;
+  DeformationTransfer solver_;
+};
 
 }  // namespace furrow

@@ -12,7 +12,6 @@
 #include "nodes/registration/marker_params.h"
 #include "nodes/registration/registration_metrics.h"
 #include "nodes/transfer/expression_transfer.h"
-#include "nodes/transfer/sumner_correspondence.h"
 
 namespace furrow {
 
@@ -50,69 +49,66 @@ class ExpressionTransferNode final : public Node {
         .param_floats("reference_markers", {}, "reference vertex indices (empty: the reference model's landmarks)")
         .param_floats("target_markers", {}, "target vertex indices (empty: the target model's landmarks)");
   }
-  void compute(ComputeContext& ctx) const override {
-    const std::string scheme = ctx.params().get_string("scheme");
-    auto ref = ctx.in<Mesh>("reference");
-    auto tn = ctx.in<Mesh>("target_neutral");
-    auto te = ctx.in<Mesh>("target_expression");
-    const auto markers =
-        marker_pairs(ctx, "transfer.expression", "reference_markers", "reference_model", "target_markers", "target_model");
-    const MeshArrays S{triangles_of(ref->mesh), positions_of(ref->mesh)};
-    const MeshArrays Tn{triangles_of(tn->mesh), positions_of(tn->mesh)};
-    const Eigen::MatrixX3d Te = positions_of(te->mesh);
-    if (Te.rows() != Tn.V.rows() || triangles_of(te->mesh) != Tn.F)
-      throw std::runtime_error("transfer.expression: target_expression has another topology than target_neutral");
+  // Run per frame (foreach over target_expression), the registration,
+  // correspondence and factorization are built once for all frames.
+  std::unique_ptr<const FrameSetup> setup(ComputeContext& ctx) const override { return prepare(ctx); }
 
-    auto m = std::make_shared<Metrics>();
-    Registration reg;
-    if (ctx.has_input("registered_neutral")) {
-      reg.positions = positions_of(ctx.in<Mesh>("registered_neutral")->mesh);
-      if (reg.positions.rows() != S.V.rows())
-        throw std::runtime_error(fmt::format("transfer.expression: registered_neutral has {} vertices, the reference {}",
-                                             reg.positions.rows(), S.V.rows()));
-    } else {
-      ctx.progress().update(0, 3, "register S_n onto T_n");
-      reg = register_nonrigid(S.F, S.V, Tn.F, Tn.V, markers);
-      report_registration(*m, ctx.log(), reg.report);
-    }
-    ctx.check_cancelled();
-    ctx.progress().update(1, 3, "carry onto T_e, factorize");
-    const Eigen::MatrixX3d Se_registered = registered_expression(Tn, Te, reg.positions);
-    TransferredExpression Se;
-    if (scheme == "extended") {
-      const DeformationTransfer dt(S.F, S.V);
-      ctx.progress().update(2, 3, "solve");
-      Se = extended_transfer(dt, S, reg.positions, Se_registered);
-    } else {
-      TrianglePairs pairs;
-      if (scheme == "original") {
-        // Sumner's correspondence deforms the transforms' source (T_n) onto
-        // the reference; its pairs come back as (target, reference).
-        std::vector<std::pair<int, int>> target_to_reference;
-        for (auto [r, t] : markers) target_to_reference.emplace_back(t, r);
-        for (auto [t, r] : sumner_correspondence(Tn.F, Tn.V, S.F, S.V, target_to_reference).pairs) pairs.emplace_back(r, t);
-      } else {
-        pairs = nearest_centroid_correspondence(S.F, reg.positions, Tn);
-      }
-      m->set("correspondence_pairs", double(pairs.size()));
-      const DeformationTransfer dt(S.F, S.V, {}, correspondence_weights(pairs, int(S.F.rows())));
-      ctx.progress().update(2, 3, "solve");
-      Se = correspondence_transfer(dt, S, Tn, Te, pairs, reg.positions, Se_registered);
-    }
+  void compute(ComputeContext& ctx) const override {
+    std::unique_ptr<const Prepared> own;
+    const Prepared* p = dynamic_cast<const Prepared*>(ctx.frame_setup());
+    if (!p) own = prepare(ctx), p = own.get();  // one call for one expression
+    const ExpressionTransfer& et = p->transfer;
+    auto te = ctx.in<Mesh>("target_expression");
+    const Eigen::MatrixX3i te_F = triangles_of(te->mesh);
+    if (Eigen::Index(te->mesh.n_vertices()) != p->target_vertices || te_F.rows() != p->target_F.rows() || te_F != p->target_F)
+      throw std::runtime_error("target_expression has another topology than target_neutral");
+    const TransferredExpression Se = et.transfer(positions_of(te->mesh));
+
+    auto m = std::make_shared<Metrics>(p->metrics);
     m->set("dt_identity_triangles", Se.identity_triangles);
     auto out = std::make_shared<Mesh>();
-    out->mesh = mesh_from_arrays(S.F, Se.positions, corner_uvs_of(ref->mesh));
+    out->mesh = mesh_from_arrays(et.reference().F, Se.positions, p->reference_uv);
     if (ctx.has_input("truth")) {
       const Eigen::MatrixX3d truth = positions_of(ctx.in<Mesh>("truth")->mesh);
-      if (truth.rows() != Se.positions.rows())
-        throw std::runtime_error("transfer.expression: truth has another vertex count than reference");
+      if (truth.rows() != Se.positions.rows()) throw std::runtime_error("truth has another vertex count than reference");
       const double rms = std::sqrt((Se.positions - truth).rowwise().squaredNorm().mean());
-      const double motion = std::sqrt((truth - S.V).rowwise().squaredNorm().mean());
+      const double motion = std::sqrt((truth - et.reference().V).rowwise().squaredNorm().mean());
       m->set("dt_expression_rms", rms);
       m->set("dt_expression_relative", motion > 0 ? rms / motion : 0.0);
     }
     ctx.out("expression", std::move(out));
     ctx.out("metrics", std::move(m));
+  }
+
+ private:
+  struct Prepared : FrameSetup {
+    explicit Prepared(ExpressionTransfer t) : transfer(std::move(t)) {}
+    ExpressionTransfer transfer;
+    Eigen::MatrixX3i target_F;
+    Eigen::Index target_vertices = 0;
+    Eigen::MatrixXd reference_uv;
+    Metrics metrics;  // what every expression reports alike (registration, pairs)
+  };
+
+  static std::unique_ptr<const Prepared> prepare(ComputeContext& ctx) {
+    auto ref = ctx.in<Mesh>("reference");
+    auto tn = ctx.in<Mesh>("target_neutral");
+    Eigen::MatrixX3d registered;
+    if (ctx.has_input("registered_neutral")) registered = positions_of(ctx.in<Mesh>("registered_neutral")->mesh);
+    else ctx.progress().update(0, 2, "register S_n onto T_n");
+    const auto markers =
+        marker_pairs(ctx, "transfer.expression", "reference_markers", "reference_model", "target_markers", "target_model");
+    const ExpressionScheme scheme = expression_scheme(ctx.params().get_string("scheme"));
+    auto p = std::make_unique<Prepared>(ExpressionTransfer({triangles_of(ref->mesh), positions_of(ref->mesh)},
+                                                           {triangles_of(tn->mesh), positions_of(tn->mesh)}, scheme, markers,
+                                                           std::move(registered)));
+    p->target_F = triangles_of(tn->mesh);
+    p->target_vertices = Eigen::Index(tn->mesh.n_vertices());
+    p->reference_uv = corner_uvs_of(ref->mesh);
+    if (p->transfer.registration()) report_registration(p->metrics, ctx.log(), *p->transfer.registration());
+    if (scheme != ExpressionScheme::extended) p->metrics.set("correspondence_pairs", double(p->transfer.correspondence_pairs()));
+    ctx.progress().update(1, 2, "solve");
+    return p;
   }
 };
 FURROW_NODE(ExpressionTransferNode);

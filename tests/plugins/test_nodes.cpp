@@ -1,7 +1,8 @@
 // Node types that exist to exercise the engine: a slow node that honours
 // cancellation, a node that throws, and a per-frame square that records how
 // often it ran (in a file named by a param, so separate processes can count),
-// and a node that appends its output a frame at a time.
+// a node that appends its output a frame at a time, and a per-frame node
+// with a per-run setup.
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -105,6 +106,37 @@ class CountUpNode final : public Node {
 };
 FURROW_NODE(CountUpNode);
 
+// y = a·x + b per frame, with a·… "factorized" once per run in setup()
+// (Node::setup): the setup reads the shared input a, never the iterated x,
+// and logs each build.
+class AffineNode final : public Node {
+  struct Factor : FrameSetup {
+    double a = 0;
+  };
+
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("test.affine", "1", "y = a·x + b for each frame x; a taken once per run (setup); logs each setup.")
+        .input("a", "scalar", "the factor every frame shares")
+        .input("x", "scalar", "a number (iterated)")
+        .output("y", "scalar", "a·x + b")
+        .param_float("b", 0, "added")
+        .param_string("log", "", "file to append a line to on each setup");
+  }
+  std::unique_ptr<const FrameSetup> setup(ComputeContext& ctx) const override {
+    if (ctx.has_input("x")) throw std::logic_error("the iterated port must be unset in setup");
+    record_call(ctx.params().get_string("log"), "setup " + ctx.node_id());
+    auto f = std::make_unique<Factor>();
+    f->a = ctx.in<Scalar>("a")->value;
+    return f;
+  }
+  void compute(ComputeContext& ctx) const override {
+    const double a = ctx.setup<Factor>().a;
+    ctx.out("y", std::make_shared<Scalar>(a * ctx.in<Scalar>("x")->value + ctx.params().get_float("b")));
+  }
+};
+FURROW_NODE(AffineNode);
+
 }  // namespace furrow
 
-FURROW_PLUGIN("test_nodes", "Engine test nodes: sleep, fail, square, count_up")
+FURROW_PLUGIN("test_nodes", "Engine test nodes: sleep, fail, square, count_up, affine")
