@@ -53,6 +53,11 @@ NodeSpec& NodeSpec::param_strings(std::string name, std::vector<std::string> def
   ParamSpec p; p.name = std::move(name); p.kind = ParamKind::StringList; p.default_value = std::move(def); p.doc = std::move(doc);
   return param(std::move(p));
 }
+NodeSpec& NodeSpec::param_choices(std::string name, std::vector<std::string> def, std::vector<std::string> choices, std::string doc) {
+  ParamSpec p; p.name = std::move(name); p.kind = ParamKind::StringList; p.default_value = std::move(def);
+  p.choices = std::move(choices); p.doc = std::move(doc);
+  return param(std::move(p));
+}
 NodeSpec& NodeSpec::param_untracked(ParamSpec p) {
   p.affects_result = false;
   return param(std::move(p));

@@ -84,6 +84,8 @@ class NodeSpec {
   NodeSpec& param_path(std::string name, std::optional<std::string> def, std::string doc, bool input_file = true);
   NodeSpec& param_floats(std::string name, std::vector<double> def, std::string doc);
   NodeSpec& param_strings(std::string name, std::vector<std::string> def, std::string doc);
+  // A list whose every entry is one of `choices` (furrow validate names a stray one).
+  NodeSpec& param_choices(std::string name, std::vector<std::string> def, std::vector<std::string> choices, std::string doc);
   // Params that never change the result (e.g. a progress interval).
   NodeSpec& param_untracked(ParamSpec p);
 

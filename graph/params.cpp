@@ -52,6 +52,12 @@ std::string ParamSpec::check(const ParamValue& v) const {
         return fmt::format("'{}' is not one of: {}", s, fmt::join(choices, ", "));
       return {};
     }
+    case ParamKind::StringList:
+      if (choices.empty()) return {};
+      for (const auto& s : std::get<std::vector<std::string>>(v))
+        if (std::find(choices.begin(), choices.end(), s) == choices.end())
+          return fmt::format("'{}' is not one of: {}", s, fmt::join(choices, ", "));
+      return {};
     default: return {};
   }
 }

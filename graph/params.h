@@ -25,7 +25,7 @@ struct ParamSpec {
   ParamKind kind = ParamKind::Float;
   std::optional<ParamValue> default_value;  // none: the param is required
   std::optional<double> min, max;           // Int and Float (inclusive)
-  std::vector<std::string> choices;         // Choice
+  std::vector<std::string> choices;         // Choice; StringList: what each entry may be (empty: anything)
   std::string doc;
   // Path params naming an input file: its content goes into the cache key.
   bool input_file = false;

@@ -14,10 +14,11 @@ vars:
   subjects: 6
   seconds: 48
   model_subjects: 40        # identities in the bilinear model's data tensor
+  expression_modes: 100     # all of the model's expression components (procedural: 31)
   map_size: 128
   loss: edge
-  vae_epochs: 12
-  wen_epochs: 1000
+  vae_epochs: 20
+  wen_epochs: 2000
   seed: 1
 
 include:
@@ -29,6 +30,7 @@ include:
       subjects: "${subjects}"
       seconds: "${seconds}"
       model_subjects: "${model_subjects}"
+      expression_modes: "${expression_modes}"
       map_size: "${map_size}"
       loss: "${loss}"
       vae_epochs: "${vae_epochs}"

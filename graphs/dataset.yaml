@@ -17,6 +17,7 @@ vars:
   seconds: 4                # per subject
   capture_fps: 30           # the captured video's rate (ingested at 10 fps)
   model_subjects: 40        # identities in the bilinear model's data tensor
+  expression_modes: 25      # expression components the bilinear model keeps (more than the model has: all)
   map_size: 128             # wrinkle maps are map_size x map_size
   keyframe_interval: 0.8    # seconds per expression of the capture script
   split_block: 10           # frames per train/test block
@@ -62,7 +63,7 @@ nodes:
   bilinear:
     type: bilinear.build
     in: {model: source/model.model, identities: model_subjects.identities}
-    params: {k_id: 50, k_exp: 25, held_out: 6}
+    params: {k_id: 50, k_exp: "${expression_modes}", held_out: 6}
   fit_identity:
     type: bilinear.fit_identity
     in: {bilinear: bilinear.bilinear, frames: ingest.frames}

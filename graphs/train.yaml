@@ -13,10 +13,11 @@ vars:
   subjects: 6               # captured subjects, 48 s each at 30 fps -> 10 fps
   seconds: 48
   model_subjects: 40        # identities in the bilinear model's data tensor
+  expression_modes: 100     # all of the model's expression components (procedural: 31)
   map_size: 128             # wrinkle maps are map_size x map_size
   loss: edge                # edge (Eq. 8) | l1 (Eq. 7)
-  vae_epochs: 12
-  wen_epochs: 1000
+  vae_epochs: 20
+  wen_epochs: 2000
   seed: 1
 
 include:
@@ -28,6 +29,7 @@ include:
       subjects: "${subjects}"
       seconds: "${seconds}"
       model_subjects: "${model_subjects}"
+      expression_modes: "${expression_modes}"
       map_size: "${map_size}"
       loss: "${loss}"
       vae_epochs: "${vae_epochs}"

@@ -77,6 +77,31 @@ TEST(Cli, UnknownNodeTypeInTourFailsValidationWithFileAndLine) {
   EXPECT_NE(r.out.find("did you mean 'map.blur'"), std::string::npos) << r.out;
 }
 
+// Every enumeration is a choice the loader checks: a typo fails validation
+// with the file, line and the allowed values, before anything runs.
+TEST(Cli, EnumerationTyposFailValidationWithFileAndLine) {
+  TempDir d;
+  const std::vector<std::pair<std::string, std::string>> typos = {
+      {"  sub: {type: mesh.subdivide, in: {mesh: ref_n.mesh}, params: {rule: maxx}}\n", "'maxx' is not one of: max, all"},
+      {"  cap: {type: capture.synthesize, in: {model: ref.model, identities: ids.identities}, params: {protocol: sesion}}\n"
+       "  ids: {type: face.subjects, in: {model: ref.model}}\n",
+       "'sesion' is not one of: session, random"},
+      {"  fits: {type: metrics.gather, in: {frames: none.frames}, params: {stats: [mean, meen]}}\n"
+       "  none: {type: seq.range}\n",
+       "'meen' is not one of: mean, sd, min, max, median, rms"},
+      {"  dt: {type: transfer.expression, in: {reference: ref_n.mesh, target_neutral: ref_n.mesh, target_expression: ref_n.mesh},"
+       " params: {scheme: extnded}}\n",
+       "'extnded' is not one of"},
+  };
+  for (const auto& [node, message] : typos) {
+    d.write("g.yaml", "nodes:\n  ref: {type: face.procedural, params: {rows: 30}}\n  ref_n: {type: face.instance, in: {model: ref.model}}\n" + node);
+    auto r = sh("validate g.yaml", d.path);
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_NE(r.out.find("g.yaml:4:"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(message), std::string::npos) << r.out;
+  }
+}
+
 TEST(Cli, ExitCodesForFailureAndUsage) {
   TempDir d;
   d.write("fail.yaml", "nodes:\n  bad: {type: test.fail}\n");

@@ -11,6 +11,7 @@ vars:
   keyframe_interval: 0.4
   split_block: 5         # test blocks of 0.5 s: another performance of the same expression trains
   model_subjects: 40
+  expression_modes: 25
   map_size: 128
   seed: 1
   loss: edge             # edge (Eq. 8) | l1 (Eq. 7)
@@ -69,6 +70,7 @@ include:
       # of time), at a third of the capture's cost (train.yaml: 191 s).
       capture_fps: 10
       model_subjects: "${model_subjects}"
+      expression_modes: "${expression_modes}"
       map_size: "${map_size}"
       seed: "${seed}"
 

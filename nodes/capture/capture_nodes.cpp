@@ -36,7 +36,7 @@ class SynthesizeCaptureNode final : public Node {
         .param_strings("gestures", {},
                        "more performances, each an entry of name=weight pairs joined by '+' (e.g. a full brow raise "
                        "browInnerUp_L+browInnerUp_R+browOuterUp_L+browOuterUp_R)")
-        .param_string("protocol", "session",
+        .param_choice("protocol", "session", {"session", "random"},
                       "session: every subject performs every expression, pair and gesture, in a shuffled order, again and again; "
                       "random: independent random expression targets")
         .param_float("keyframe_interval", 0.8, "seconds between expression targets", 0.05, 60)

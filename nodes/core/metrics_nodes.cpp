@@ -21,7 +21,8 @@ class GatherMetricsNode final : public Node {
                     "`bare` also reports one statistic under the plain NAME.")
         .input("frames", "seq<metrics>", "per-frame metrics")
         .output("metrics", "metrics", "the summary")
-        .param_strings("stats", {"mean", "sd", "min", "max", "median"}, "which statistics to report")
+        .param_choices("stats", {"mean", "sd", "min", "max", "median"}, {"mean", "sd", "min", "max", "median", "rms"},
+                       "which statistics to report")
         .param_choice("bare", "", {"", "mean", "sd", "min", "max", "median", "rms"},
                       "statistic also reported under the plain name ('' for none)");
   }
