@@ -286,10 +286,10 @@ class Loader {
     const ParsedFile* inc = parse(path.string(), loc_of(f.path, file_node));
     if (!inc) return;
     Scope vars;
+    std::set<std::string> declared;
+    if (auto dv = inc->root["vars"]; dv && dv.IsMap())
+      for (auto kv : dv) declared.insert(kv.first.as<std::string>(""));
     if (vars_node && vars_node.IsMap()) {
-      std::set<std::string> declared;
-      if (auto dv = inc->root["vars"]; dv && dv.IsMap())
-        for (auto kv : dv) declared.insert(kv.first.as<std::string>(""));
       for (auto kv : vars_node) {
         auto vn = kv.first.as<std::string>("");
         if (!declared.count(vn))
@@ -298,6 +298,13 @@ class Loader {
         vars[vn] = subst(kv.second, f.path, lookup);
       }
     }
+    // A var the included file declares and the include does not set takes
+    // the including file's var of the same name, when it has one: a graph
+    // states `seconds: 36` once, and every file it includes (and they
+    // include) computes with it.
+    for (const auto& vn : declared)
+      if (!vars.count(vn))
+        if (auto v = lookup(vn, at)) vars[vn] = *v;
     std::string inner_prefix = prefix + name + "/";
     size_t before = out.order.size();
     expand(*inc, inner_prefix, vars, out, stack, overrides, used_overrides);

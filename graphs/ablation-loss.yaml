@@ -24,18 +24,6 @@ vars:
 include:
   learn:
     file: lib/learn.yaml
-    vars:
-      face: "${face}"
-      ict_folder: "${ict_folder}"
-      subjects: "${subjects}"
-      seconds: "${seconds}"
-      model_subjects: "${model_subjects}"
-      expression_modes: "${expression_modes}"
-      map_size: "${map_size}"
-      loss: "${loss}"
-      vae_epochs: "${vae_epochs}"
-      wen_epochs: "${wen_epochs}"
-      seed: "${seed}"
 
 sweep:
   grid: {loss: [edge, l1]}

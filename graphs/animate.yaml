@@ -35,19 +35,6 @@ include:
   wrinkles:
     file: lib/wrinkle_target.yaml
     vars:
-      face: "${face}"
-      ict_folder: "${ict_folder}"
-      subjects: "${subjects}"
-      seconds: "${seconds}"
-      model_subjects: "${model_subjects}"
-      map_size: "${map_size}"
-      loss: "${loss}"
-      vae_epochs: "${vae_epochs}"
-      wen_epochs: "${wen_epochs}"
-      seed: "${seed}"
-      target: "${target}"
-      mediapipe_file: "${mediapipe_file}"
-      target_rows: "${target_rows}"
       keyframes:
         - neutral
         - browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1
@@ -55,11 +42,6 @@ include:
         - browDown_L=1+browDown_R=1+eyeSquint_L=0.5+eyeSquint_R=0.5
         - mouthSmile_L=1+mouthSmile_R=1+cheekSquint_L=0.6+cheekSquint_R=0.6
         - neutral
-      transition: "${transition}"
-      hold: "${hold}"
-      fps: "${fps}"
-      render_width: "${render_width}"
-      render_height: "${render_height}"
 
 nodes:
   # Eq. 14 on the same subdivided frames, for Fig. 9's comparison.

@@ -54,14 +54,6 @@ include:
   stills:
     file: lib/wrinkle_target.yaml
     vars:
-      subjects: "${subjects}"
-      seconds: "${seconds}"
-      model_subjects: "${model_subjects}"
-      map_size: "${map_size}"
-      vae_epochs: "${vae_epochs}"
-      wen_epochs: "${wen_epochs}"
-      seed: "${seed}"
-      target_rows: "${target_rows}"
       keyframes:
         - browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1
         - browDown_L=1+browDown_R=1
@@ -71,14 +63,6 @@ include:
   animation:
     file: lib/wrinkle_target.yaml
     vars:
-      subjects: "${subjects}"
-      seconds: "${seconds}"
-      model_subjects: "${model_subjects}"
-      map_size: "${map_size}"
-      vae_epochs: "${vae_epochs}"
-      wen_epochs: "${wen_epochs}"
-      seed: "${seed}"
-      target_rows: "${target_rows}"
       keyframes:
         - neutral
         - browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1

@@ -18,13 +18,6 @@ include:
   learn:
     file: lib/learn.yaml
     vars:
-      face: "${face}"
-      ict_folder: "${ict_folder}"
-      subjects: "${subjects}"
-      seconds: "${seconds}"
-      model_subjects: "${model_subjects}"
-      map_size: "${map_size}"
-      loss: "${loss}"
       map_encoding: linear    # Eq. 7/8 on the displacement values themselves
       vae_linear_path: false  # the paper's network alone
       vae_epochs: 50
@@ -38,7 +31,6 @@ include:
       wen_layers: 4
       wen_hidden: 1024
       wen_dropout: 0.2
-      seed: "${seed}"
 
 outputs:
   vae_error: {from: learn/eval.vae_metrics, metrics_prefix: vae_}

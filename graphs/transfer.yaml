@@ -31,19 +31,6 @@ include:
   wrinkles:
     file: lib/wrinkle_target.yaml
     vars:
-      face: "${face}"
-      ict_folder: "${ict_folder}"
-      subjects: "${subjects}"
-      seconds: "${seconds}"
-      model_subjects: "${model_subjects}"
-      map_size: "${map_size}"
-      loss: "${loss}"
-      vae_epochs: "${vae_epochs}"
-      wen_epochs: "${wen_epochs}"
-      seed: "${seed}"
-      target: "${target}"
-      mediapipe_file: "${mediapipe_file}"
-      target_rows: "${target_rows}"
       keyframes:
         - browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1
         - browDown_L=1+browDown_R=1

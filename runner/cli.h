@@ -27,7 +27,7 @@ bool load_nodes(const Common& c);
 
 int cmd_run(const Common& c, const RunArgs& a);
 int cmd_validate(const Common& c, const std::string& graph);
-int cmd_explain(const Common& c, const std::string& graph);
+int cmd_explain(const Common& c, const std::string& graph, bool keys = false);
 int cmd_dot(const Common& c, const std::string& graph);
 int cmd_nodes(const Common& c);
 int cmd_describe(const Common& c, const std::string& type);

@@ -72,6 +72,8 @@ int main(int argc, char** argv) {
   add_common(v, true);
   auto* e = app.add_subcommand("explain", "say per node whether a run would use the cache or recompute, and why");
   e->add_option("graph", graph, "graph file")->required();
+  bool keys = false;
+  e->add_flag("--keys", keys, "also print each node's cache key (two graphs with the same keys compute the same)");
   add_common(e, true);
   auto* d = app.add_subcommand("dot", "print the graph as Graphviz text, nodes coloured by cache state");
   d->add_option("graph", graph, "graph file")->required();
@@ -96,7 +98,7 @@ int main(int argc, char** argv) {
   }
   if (r->parsed()) return cmd_run(common, run);
   if (v->parsed()) return cmd_validate(common, graph);
-  if (e->parsed()) return cmd_explain(common, graph);
+  if (e->parsed()) return cmd_explain(common, graph, keys);
   if (d->parsed()) return cmd_dot(common, graph);
   if (n->parsed()) return cmd_nodes(common);
   if (ds->parsed()) return cmd_describe(common, type);

@@ -53,7 +53,7 @@ int cmd_validate(const Common& c, const std::string& graph) {
   return kOk;
 }
 
-int cmd_explain(const Common& c, const std::string& graph) {
+int cmd_explain(const Common& c, const std::string& graph, bool keys) {
   auto g = load(c, graph);
   if (!g) return kUsage;
   Plan plan = make_plan(*g);
@@ -62,6 +62,7 @@ int cmd_explain(const Common& c, const std::string& graph) {
   size_t w = 4, recompute = 0;
   for (auto& n : plan.nodes) w = std::max(w, n.id.size());
   for (size_t i = 0; i < plan.nodes.size(); ++i) {
+    if (keys) std::printf("%s  ", plan.nodes[i].key.hex().c_str());
     std::printf("%-*s  %-9s  %s\n", int(w), plan.nodes[i].id.c_str(), ex[i].cached ? "cached" : "recompute",
                 ex[i].reason.c_str());
     recompute += !ex[i].cached;

@@ -184,6 +184,39 @@ nodes:
   EXPECT_EQ(v.nodes.at("len").inputs.at("frames").node, "sub/cut");
 }
 
+// An included file's var takes the include's setting, else the including
+// file's var of that name (through every level), else its own default;
+// --set on the top var reaches all of them.
+TEST_F(Loader, IncludedFilesInheritTheIncludersVarsOfTheSameName) {
+  dir.write("lib/leaf.yaml", R"(vars: {count: 2, step: 1, start: 0}
+nodes:
+  r: {type: seq.range, params: {count: "${count}", step: "${step}", start: "${start}"}}
+)");
+  dir.write("lib/middle.yaml", R"(vars: {count: 3, step: 5}
+include:
+  leaf: leaf.yaml
+  pinned: {file: leaf.yaml, vars: {count: 9}}
+)");
+  auto f = dir.write("g.yaml", R"(vars: {count: 4, start: 100}
+include:
+  mid: lib/middle.yaml
+  direct: lib/leaf.yaml
+)");
+  GraphDef g = load_graph(f.string());
+  const auto& v = g.variants[0];
+  EXPECT_EQ(v.nodes.at("mid/leaf/r").params.get_int("count"), 4);      // the top's, through middle (which declares it)
+  EXPECT_EQ(v.nodes.at("mid/leaf/r").params.get_float("step"), 5);     // middle's own
+  EXPECT_EQ(v.nodes.at("mid/leaf/r").params.get_float("start"), 0);    // middle declares no start: the leaf's default
+  EXPECT_EQ(v.nodes.at("mid/pinned/r").params.get_int("count"), 9);    // the include's setting wins
+  EXPECT_EQ(v.nodes.at("direct/r").params.get_float("start"), 100);    // the top's
+  LoadOptions o;
+  o.sets = {"count=6"};
+  GraphDef h = load_graph(f.string(), o);
+  EXPECT_EQ(h.variants[0].nodes.at("mid/leaf/r").params.get_int("count"), 6);
+  EXPECT_EQ(h.variants[0].nodes.at("direct/r").params.get_int("count"), 6);
+  EXPECT_EQ(h.variants[0].nodes.at("mid/pinned/r").params.get_int("count"), 9);
+}
+
 TEST_F(Loader, SweepGridAndZipMakeVariants) {
   auto f = dir.write("g.yaml", R"(vars: {n: 4, seed: 1}
 nodes:

@@ -59,20 +59,10 @@ include:
   data:
     file: ../dataset.yaml
     vars:
-      face: "${face}"
-      ict_folder: "${ict_folder}"
-      subjects: "${subjects}"
-      seconds: "${seconds}"
-      keyframe_interval: "${keyframe_interval}"
-      split_block: "${split_block}"
       # Captured at the rate the learning ingests: the same training frames
       # as a 30 fps capture with every third kept (the script is a function
       # of time), at a third of the capture's cost (train.yaml: 191 s).
       capture_fps: 10
-      model_subjects: "${model_subjects}"
-      expression_modes: "${expression_modes}"
-      map_size: "${map_size}"
-      seed: "${seed}"
 
 nodes:
   vae:

@@ -40,27 +40,10 @@ vars:
 include:
   learn:
     file: learn.yaml
-    vars:
-      face: "${face}"
-      ict_folder: "${ict_folder}"
-      subjects: "${subjects}"
-      seconds: "${seconds}"
-      model_subjects: "${model_subjects}"
-      map_size: "${map_size}"
-      loss: "${loss}"
-      vae_epochs: "${vae_epochs}"
-      wen_epochs: "${wen_epochs}"
-      seed: "${seed}"
   target:
     file: "target_${target}.yaml"
     vars:
       rows: "${target_rows}"
-      keyframes: "${keyframes}"
-      transition: "${transition}"
-      hold: "${hold}"
-      fps: "${fps}"
-      ict_folder: "${ict_folder}"
-      mediapipe_file: "${mediapipe_file}"
 
 nodes:
   # --- 6.1: the reference with each target expression (Eq. 11) -----------
