@@ -91,4 +91,10 @@ Key Hasher::digest() const {
 
 uint64_t checksum64(const void* data, size_t n) { return XXH3_64bits(data, n); }
 
+Hasher& hash_file_or_absence(Hasher& h, const std::filesystem::path& p) {
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(p, ec)) return h.add("file").add_file_content(p);
+  return h.add("missing").add(p.string());
+}
+
 }  // namespace furrow

@@ -57,4 +57,8 @@ class Hasher {
 // 64-bit checksum of a buffer (cache entry integrity).
 uint64_t checksum64(const void* data, size_t n);
 
+// For Node::hash: a file's content when it exists, else a marker that it is
+// missing (so compute's own error names it, and creating it recomputes).
+Hasher& hash_file_or_absence(Hasher& h, const std::filesystem::path& p);
+
 }  // namespace furrow

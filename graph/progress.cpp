@@ -65,7 +65,8 @@ class ConsoleReporter final : public Reporter {
     std::lock_guard<std::mutex> lk(mu_);
     active_.erase(n);
     const auto& id = plan_.nodes[n].id;
-    if (r.status == NodeStatus::Failed) line(fmt::format("error: node '{}' failed: {}", id, r.error));
+    // The engine names the node and its type; a node's own message says what went wrong.
+    if (r.status == NodeStatus::Failed) line(fmt::format("error: node '{}' ({}) failed: {}", id, plan_.nodes[n].def->type_name, r.error));
     else if (quiet_) return;
     else if (r.status == NodeStatus::Computed)
       line(fmt::format("{}: computed in {:.2f}s{}", id, r.seconds,

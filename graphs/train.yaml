@@ -1,6 +1,6 @@
 # The learning pipeline of the paper (section 5) on the embedded default data:
 # dataset (graphs/dataset.yaml) -> VAE -> WEN -> Table 1 on the test split,
-# with pictures. Defaults finish in about 13 minutes on 2 cores (cold).
+# with pictures. Defaults finish in about 18 minutes on 2 cores (cold).
 #
 #   furrow run graphs/train.yaml --out T
 #   furrow run graphs/train.yaml --out T --set loss=l1 map_size=256

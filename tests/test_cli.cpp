@@ -107,7 +107,7 @@ TEST(Cli, ExitCodesForFailureAndUsage) {
   d.write("fail.yaml", "nodes:\n  bad: {type: test.fail}\n");
   auto r = sh("run fail.yaml --out o --cache c --plugin " + test_plugin(), d.path);
   EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_NE(r.out.find("node 'bad' failed: deliberate failure"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("node 'bad' (test.fail) failed: deliberate failure"), std::string::npos) << r.out;
   EXPECT_EQ(read_json(d.path / "o" / "run.json")["nodes"][0]["status"], "failed");
   EXPECT_EQ(sh("run missing.yaml", d.path).code, 2);
   EXPECT_EQ(sh("frobnicate", d.path).code, 2);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
 #include <thread>
 #include <unordered_set>
 
@@ -234,6 +235,30 @@ TEST_F(Scheduler, TransferExpressionOverFramesFactorizesOnce) {
   const Eigen::MatrixX3d b = positions_of(value_cast<Mesh>(run.value("dt_one", "expression"))->mesh);
   EXPECT_EQ(a, b);                                    // the shared setup changes nothing
   EXPECT_GT((a - positions_of(value_cast<Mesh>(run.value("ref_n", "mesh"))->mesh)).norm(), 1.0);  // cm: it moved
+}
+
+// Node::hash in use: face.facewarehouse's key covers the files it reads
+// (each tester's shape.bs, the topology OBJ), not the rest of the root.
+TEST_F(Scheduler, FaceWarehouseKeyFollowsTheFilesItReadsOnly) {
+  const fs::path root = dir.path / "fw";
+  auto put = [&](const fs::path& rel, const std::string& text) {
+    fs::create_directories((root / rel).parent_path());
+    std::ofstream(root / rel) << text;
+  };
+  put("Tester_1/Blendshape/shape.bs", "shapes");
+  put("Tester_1/TrainingPose/pose_0.obj", "topology");
+  put("Tester_1/TrainingPose/pose_5.obj", "another pose");
+  auto g = dir.write("g.yaml", "nodes:\n  fw: {type: face.facewarehouse, params: {root: \"" + root.string() + "\"}}\n");
+  auto key = [&] { return make_plan(load_graph(g.string())).nodes.at(0).key; };
+  const Key k0 = key();
+  put("Tester_1/TrainingPose/pose_5.obj", "edited");   // not read
+  put("Tester_2/Blendshape/shape.bs", "not listed");   // not a listed tester
+  EXPECT_EQ(key(), k0);
+  put("Tester_1/Blendshape/shape.bs", "shapes, edited");
+  const Key k1 = key();
+  EXPECT_NE(k1, k0);
+  put("Tester_1/TrainingPose/pose_0.obj", "topology, edited");
+  EXPECT_NE(key(), k1);
 }
 
 TEST_F(Scheduler, ForeachFailureNamesTheFrameAndKeepsFinishedFrames) {

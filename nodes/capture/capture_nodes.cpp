@@ -95,7 +95,7 @@ class IngestCaptureNode final : public Node {
     fs::path src;
     if (auto c = ctx.in<Path>("captures")) src = c->value;
     else src = ctx.params().get_string("source");
-    if (src.empty()) throw std::runtime_error("capture.ingest: connect 'captures' or set the 'source' param");
+    if (src.empty()) throw std::runtime_error("connect 'captures' or set the 'source' param");
     if (!fs::exists(src)) throw std::runtime_error(src.string() + ": does not exist");
     IngestOptions o;
     o.fps = ctx.params().get_float("fps");

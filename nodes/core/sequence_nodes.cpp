@@ -72,7 +72,7 @@ class ItemNode final : public Node {
     auto in = ctx.in<Sequence>("frames");
     const int64_t n = int64_t(in->size()), i = ctx.params().get_int("index");
     const int64_t k = i < 0 ? n + i : i;
-    if (k < 0 || k >= n) throw std::runtime_error("seq.item: index " + std::to_string(i) + " is outside the " + std::to_string(n) + " frames");
+    if (k < 0 || k >= n) throw std::runtime_error("index " + std::to_string(i) + " is outside the " + std::to_string(n) + " frames");
     ctx.set_output("item", in->at(size_t(k)));
   }
 };

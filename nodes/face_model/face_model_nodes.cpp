@@ -99,14 +99,23 @@ FURROW_NODE(IctFaceNode);
 class FaceWarehouseNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("face.facewarehouse", "1",
+    return NodeSpec("face.facewarehouse", "2",
                     "FaceWarehouse per-tester blendshapes (Tester_k/Blendshape/shape.bs) as a face model; identity "
                     "modes are the testers' neutrals minus the first's, expressions their mean deltas.")
         .output("model", "face_model", "the face model")
-        .param_path("root", std::nullopt, "the FaceWarehouse folder holding the Tester_k folders")
+        .param_path("root", std::nullopt, "the FaceWarehouse folder holding the Tester_k folders", /*input_file=*/false)
         .param_strings("testers", {"Tester_1"}, "tester folders under root")
         .param_string("topology", "Tester_1/TrainingPose/pose_0.obj", "an OBJ under root giving faces and UVs")
         .param_floats("landmarks", {}, "marker vertex indices (optional)");
+  }
+  // The result depends on the files compute reads, not on the whole root:
+  // FaceWarehouse holds every tester's 20 training poses and more (GBs),
+  // which a key over the folder would read at every plan and which an
+  // unrelated edit there would invalidate.
+  void hash(const Params& p, Hasher& h) const override {
+    const std::filesystem::path root = p.get_string("root");
+    for (auto& t : p.get_strings("testers")) hash_file_or_absence(h, root / t / "Blendshape" / "shape.bs");
+    hash_file_or_absence(h, root / p.get_string("topology"));
   }
   void compute(ComputeContext& ctx) const override {
     const std::filesystem::path root = ctx.params().get_string("root");

@@ -16,12 +16,12 @@
 
 namespace furrow {
 
-inline std::vector<std::pair<int, int>> marker_pairs(const ComputeContext& ctx, const std::string& node, const char* first_param,
+inline std::vector<std::pair<int, int>> marker_pairs(const ComputeContext& ctx, const char* first_param,
                                                      const char* first_model, const char* second_param, const char* second_model) {
   auto side = [&](const char* param, const char* model) {
     std::vector<int> out;
     for (double v : ctx.params().get_floats(param)) {
-      if (v != std::floor(v) || v < -1) throw std::runtime_error(fmt::format("{}: param {} holds {}, not a vertex index", node, param, v));
+      if (v != std::floor(v) || v < -1) throw std::runtime_error(fmt::format("param {} holds {}, not a vertex index", param, v));
       out.push_back(int(v));
     }
     if (out.empty() && ctx.has_input(model)) out = ctx.in<FaceModelValue>(model)->model.landmarks;
@@ -29,14 +29,13 @@ inline std::vector<std::pair<int, int>> marker_pairs(const ComputeContext& ctx, 
   };
   const std::vector<int> a = side(first_param, first_model), b = side(second_param, second_model);
   if (a.size() != b.size() || a.empty())
-    throw std::runtime_error(fmt::format("{}: {} {} and {} {} (connect {} and {}, or set both lists)", node, a.size(), first_param,
+    throw std::runtime_error(fmt::format("{} {} and {} {} (connect {} and {}, or set both lists)", a.size(), first_param,
                                          b.size(), second_param, first_model, second_model));
   std::vector<std::pair<int, int>> pairs;
   for (size_t k = 0; k < a.size(); ++k)
     if (a[k] >= 0 && b[k] >= 0) pairs.push_back({a[k], b[k]});
   if (pairs.size() < 4)
-    throw std::runtime_error(fmt::format("{}: only {} marker pairs where both faces have the point (at least 4 needed)", node,
-                                         pairs.size()));
+    throw std::runtime_error(fmt::format("only {} marker pairs where both faces have the point (at least 4 needed)", pairs.size()));
   return pairs;
 }
 

@@ -47,7 +47,7 @@ class RegisterNode final : public Node {
     auto source = ctx.in<Mesh>("source");
     auto target = ctx.in<Mesh>("target");
     const Params& p = ctx.params();
-    const auto markers = marker_pairs(ctx, "mesh.register", "source_markers", "source_model", "target_markers", "target_model");
+    const auto markers = marker_pairs(ctx, "source_markers", "source_model", "target_markers", "target_model");
     NonRigidIcpOptions o;
     o.stiffness = p.get_floats("stiffness");
     o.iterations_per_stage = int(p.get_int("iterations"));

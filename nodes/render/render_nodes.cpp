@@ -89,7 +89,7 @@ class ImageRowNode final : public Node {
   }
   void compute(ComputeContext& ctx) const override {
     auto seq = ctx.in<Sequence>("images");
-    if (seq->size() == 0) throw std::runtime_error("image.row: the sequence is empty");
+    if (seq->size() == 0) throw std::runtime_error("the sequence is empty");
     const int gap = int(ctx.params().get_int("gap"));
     int cols = int(ctx.params().get_int("columns"));
     if (cols <= 0) cols = int(seq->size());

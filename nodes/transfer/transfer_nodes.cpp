@@ -97,7 +97,7 @@ class ExpressionTransferNode final : public Node {
     if (ctx.has_input("registered_neutral")) registered = positions_of(ctx.in<Mesh>("registered_neutral")->mesh);
     else ctx.progress().update(0, 2, "register S_n onto T_n");
     const auto markers =
-        marker_pairs(ctx, "transfer.expression", "reference_markers", "reference_model", "target_markers", "target_model");
+        marker_pairs(ctx, "reference_markers", "reference_model", "target_markers", "target_model");
     const ExpressionScheme scheme = expression_scheme(ctx.params().get_string("scheme"));
     auto p = std::make_unique<Prepared>(ExpressionTransfer({triangles_of(ref->mesh), positions_of(ref->mesh)},
                                                            {triangles_of(tn->mesh), positions_of(tn->mesh)}, scheme, markers,

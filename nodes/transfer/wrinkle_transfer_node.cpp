@@ -55,10 +55,10 @@ class WrinkleTransferNode final : public Node {
     auto coarse = ctx.in<Sequence>("reference_coarse");
     auto wrinkled = ctx.in<Sequence>("reference_wrinkled");
     if (coarse->size() != frames->size() || wrinkled->size() != frames->size())
-      throw std::runtime_error(fmt::format("transfer.wrinkles: {} target frames, {} coarse and {} wrinkled reference frames",
+      throw std::runtime_error(fmt::format("{} target frames, {} coarse and {} wrinkled reference frames",
                                            frames->size(), coarse->size(), wrinkled->size()));
     const auto markers =
-        marker_pairs(ctx, "transfer.wrinkles", "target_markers", "target_model", "reference_markers", "reference_model");
+        marker_pairs(ctx, "target_markers", "target_model", "reference_markers", "reference_model");
     const Eigen::MatrixX3i tF = triangles_of(tn->mesh);
     const Eigen::MatrixXd uv = corner_uvs_of(tn->mesh);
     ctx.progress().update(0, double(frames->size()) + 1, "registering the target onto the reference");
@@ -73,7 +73,7 @@ class WrinkleTransferNode final : public Node {
       ctx.check_cancelled();
       const auto te = frames->item<Mesh>(t);
       if (te->mesh.n_vertices() != tn->mesh.n_vertices())
-        throw std::runtime_error(fmt::format("transfer.wrinkles: target frame {} has {} vertices, target_neutral {}", t,
+        throw std::runtime_error(fmt::format("target frame {} has {} vertices, target_neutral {}", t,
                                              te->mesh.n_vertices(), tn->mesh.n_vertices()));
       const Eigen::MatrixX3d Te = positions_of(te->mesh);
       const Eigen::MatrixX3d x = wt.frame(Te, positions_of(coarse->item<Mesh>(t)->mesh), positions_of(wrinkled->item<Mesh>(t)->mesh),
