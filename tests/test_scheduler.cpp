@@ -13,6 +13,8 @@
 #include "nodes/values/float_map.h"
 #include "graph/types/sequence.h"
 #include "nodes/transfer/deformation_transfer.h"
+#include "nodes/mesh_io/mesh_properties.h"
+#include "nodes/values/image.h"
 #include "nodes/values/mesh.h"
 #include "test_support.h"
 
@@ -259,6 +261,51 @@ TEST_F(Scheduler, FaceWarehouseKeyFollowsTheFilesItReadsOnly) {
   EXPECT_NE(k1, k0);
   put("Tester_1/TrainingPose/pose_0.obj", "topology, edited");
   EXPECT_NE(key(), k1);
+}
+
+// The node types no shipped graph uses, run: map.resize (area averaging
+// keeps an all-valid map's mean when halving), tensor.from_mesh (a per-vertex
+// property to a map and, through tensor.to_mesh, back), capture.thumbnail (a
+// captured frame's video picture).
+TEST_F(Scheduler, MapResizeTensorFromMeshAndCaptureThumbnailRun) {
+  auto g = dir.write("g.yaml", R"(nodes:
+  noise: {type: map.noise, params: {size: 32}}
+  half: {type: map.resize, in: {map: noise.map}, params: {size: 16}}
+  face: {type: face.procedural, params: {rows: 40}}
+  wrinkles:
+    type: face.wrinkles
+    in: {model: face.model}
+    params: {expressions: [browInnerUp_L=1, browInnerUp_R=1]}
+  map: {type: tensor.from_mesh, in: {mesh: wrinkles.coarse}, params: {size: 128}}
+  back: {type: tensor.to_mesh, in: {mesh: wrinkles.coarse, map: map.map}, params: {property: sampled}}
+  one: {type: face.subjects, in: {model: face.model}, params: {count: 1}}
+  capture:
+    type: capture.synthesize
+    in: {model: face.model, identities: one.identities}
+    params: {seconds: 0.5, fps: 10, video_width: 64, video_height: 80, expressions: [jawOpen]}
+  ingest: {type: capture.ingest, in: {captures: capture.captures}, params: {thumbnail_width: 48}}
+  first: {type: seq.item, in: {frames: ingest.frames}, params: {index: 0}}
+  thumb: {type: capture.thumbnail, in: {frame: first.item}}
+)");
+  GraphRun run(g, cache());
+  ASSERT_EQ(run.count(NodeStatus::Failed), 0u);
+  const auto big = value_cast<FloatMap>(run.value("noise", "map")), small = value_cast<FloatMap>(run.value("half", "map"));
+  ASSERT_EQ(small->width, 16);
+  ASSERT_EQ(small->height, 16);
+  double mb = 0, ms = 0;
+  for (float x : big->data) mb += x;
+  for (float x : small->data) ms += x;
+  EXPECT_NEAR(ms / double(small->data.size()), mb / double(big->data.size()), 1e-5);
+
+  const auto mesh = value_cast<Mesh>(run.value("back", "mesh"));
+  const Eigen::VectorXd truth = scalar_property(*mesh, "displacement"), sampled = scalar_property(*mesh, "sampled");
+  ASSERT_GT(truth.cwiseAbs().maxCoeff(), 0.01);  // cm: the brow raise wrinkles
+  EXPECT_GT(truth.dot(sampled) / truth.squaredNorm(), 0.95);  // the fitted map keeps the depth (0.999 at the learning's size)
+
+  const auto thumb = value_cast<Image>(run.value("thumb", "image"));
+  EXPECT_EQ(thumb->width, 48);
+  EXPECT_GT(thumb->height, 0);
+  EXPECT_NE(*std::min_element(thumb->pixels.begin(), thumb->pixels.end()), *std::max_element(thumb->pixels.begin(), thumb->pixels.end()));
 }
 
 TEST_F(Scheduler, ForeachFailureNamesTheFrameAndKeepsFinishedFrames) {
