@@ -9,6 +9,13 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
+# What to build beside the engine, the runner and the stages that need no
+# libtorch (cmake -DFURROW_WITH_TORCH=OFF: no vae.*/wen.*/eval.* nodes, so the
+# learning graphs do not validate; the rest runs as usual).
+option(FURROW_WITH_TORCH "build the learning stages (VAE, WEN, evaluation) on libtorch" ON)
+option(FURROW_BUILD_TESTS "build the GoogleTest suites (make test)" ON)
+option(FURROW_BUILD_BENCH "build the benchmarks (make bench; only with FURROW_BUILD_TESTS, whose plugin the engine bench runs)" ON)
+
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
@@ -31,13 +38,17 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenMesh REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
-find_package(GTest REQUIRED)
 # libtorch (Debian's libtorch-dev), for the learning stages only.
-find_package(Torch REQUIRED)
+if(FURROW_WITH_TORCH)
+  find_package(Torch REQUIRED)
+endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 
-enable_testing()
+if(FURROW_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+endif()
 
 # A plugin is a MODULE library placed where furrow looks for plugins.
 function(furrow_add_plugin name)
@@ -53,5 +64,10 @@ add_subdirectory(graph)
 add_subdirectory(nodes)
 add_subdirectory(plugins)
 add_subdirectory(runner)
-add_subdirectory(bench)
-add_subdirectory(tests)
+if(FURROW_BUILD_TESTS)
+  add_subdirectory(tests)
+  # The engine bench runs the tests' plugin nodes, so the benchmarks come with the tests.
+  if(FURROW_BUILD_BENCH)
+    add_subdirectory(bench)
+  endif()
+endif()

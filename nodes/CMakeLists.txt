@@ -12,7 +12,9 @@ add_subdirectory(wrinkles)
 add_subdirectory(tensorize)
 add_subdirectory(bilinear)
 add_subdirectory(capture)
-add_subdirectory(learning)
+if(FURROW_WITH_TORCH)
+  add_subdirectory(learning)
+endif()
 add_subdirectory(transfer)
 add_subdirectory(subdivision)
 add_subdirectory(registration)
@@ -44,15 +46,16 @@ add_library(furrow_nodes SHARED
   bilinear/fit_nodes.cpp
   capture/face_frame_value.cpp
   capture/capture_nodes.cpp
-  learning/learning_values.cpp
-  learning/vae_nodes.cpp
-  learning/wen_nodes.cpp
-  learning/evaluate_node.cpp
   subdivision/subdivision_node.cpp
   registration/registration_node.cpp
   transfer/transfer_nodes.cpp
   transfer/wrinkle_transfer_node.cpp
   bilinear/reconstruct_node.cpp)
 target_link_libraries(furrow_nodes PUBLIC furrow_graph furrow_base
-  PRIVATE furrow_noise furrow_mesh_io furrow_face_model furrow_wrinkles furrow_render furrow_tensorize furrow_bilinear furrow_capture furrow_learning furrow_subdivision furrow_registration furrow_transfer
+  PRIVATE furrow_noise furrow_mesh_io furrow_face_model furrow_wrinkles furrow_render furrow_tensorize furrow_bilinear furrow_capture furrow_subdivision furrow_registration furrow_transfer
           opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+
+if(FURROW_WITH_TORCH)
+  target_sources(furrow_nodes PRIVATE learning/learning_values.cpp learning/vae_nodes.cpp learning/wen_nodes.cpp learning/evaluate_node.cpp)
+  target_link_libraries(furrow_nodes PRIVATE furrow_learning)
+endif()

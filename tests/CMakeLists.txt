@@ -31,10 +31,12 @@ furrow_test(test_mesh_io test_mesh_io.cpp)
 target_link_libraries(test_mesh_io PRIVATE furrow_mesh_io)
 furrow_test(test_face_data test_face_data.cpp)
 target_link_libraries(test_face_data PRIVATE furrow_face_model furrow_wrinkles furrow_bilinear furrow_tensorize furrow_capture furrow_mesh_io)
-furrow_test(test_learning test_learning.cpp)
-# The learning code comes from furrow_nodes (one copy, one training lock);
-# libtorch for the tests of the internal network and loss functions.
-target_link_libraries(test_learning PRIVATE ${TORCH_LIBRARIES})
+if(FURROW_WITH_TORCH)
+  furrow_test(test_learning test_learning.cpp)
+  # The learning code comes from furrow_nodes (one copy, one training lock);
+  # libtorch for the tests of the internal network and loss functions.
+  target_link_libraries(test_learning PRIVATE ${TORCH_LIBRARIES})
+endif()
 furrow_test(test_transfer test_transfer.cpp)
 target_link_libraries(test_transfer PRIVATE furrow_transfer)
 furrow_test(test_subdivision test_subdivision.cpp)

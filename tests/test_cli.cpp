@@ -260,6 +260,7 @@ TEST(Cli, DatasetGraphWritesItsMetricsAndRerunsCached) {
 }
 
 TEST(Cli, LearningGraphsValidate) {
+  FURROW_SKIP_WITHOUT_LEARNING();
   furrow::test::TempDir d;
   for (const char* g : {"train.yaml", "ablation-loss.yaml", "paper.yaml", "transfer.yaml", "animate.yaml", "demo.yaml"}) {
     auto r = sh("validate " + (fs::path(FURROW_SOURCE_DIR) / "graphs" / g).string(), d.path);
@@ -269,6 +270,7 @@ TEST(Cli, LearningGraphsValidate) {
 }
 
 TEST(Cli, LossAblationWritesTable1MetricsAndTheSweepTable) {
+  FURROW_SKIP_WITHOUT_LEARNING();
   furrow::test::TempDir d;
   const std::string graph = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "ablation-loss.yaml").string();
   const std::string sets = " --set subjects=2 --set seconds=1.5 --set model_subjects=5 --set map_size=32"
@@ -453,6 +455,7 @@ outputs:
 // graphs/demo.yaml end to end on a tiny budget: the metrics the README
 // promises, the renders, the video and the meshes; a rerun is all cached.
 TEST(Cli, DemoGraphWritesItsMetricsPicturesAndVideoAndRerunsCached) {
+  FURROW_SKIP_WITHOUT_LEARNING();
   furrow::test::TempDir d;
   const std::string graph = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "demo.yaml").string();
   const std::string sets = " --set subjects=2 --set seconds=1.5 --set model_subjects=5 --set map_size=32"

@@ -27,6 +27,10 @@ inline void load_all_nodes() {
   load_plugins({std::string(FURROW_TEST_PLUGINS) + "/furrow_test_nodes.so"});
 }
 
+// Whether this build has the learning stages (cmake -DFURROW_WITH_TORCH=OFF
+// leaves them out); tests that run them skip, saying so, where it does not.
+inline bool built_with_learning() { return builtin_registry().find_node("vae.train") != nullptr; }
+
 struct TempDir {
   fs::path path;
   TempDir() {
@@ -109,3 +113,6 @@ struct GraphRun {
 };
 
 }  // namespace furrow::test
+
+#define FURROW_SKIP_WITHOUT_LEARNING() \
+  if (!::furrow::test::built_with_learning()) GTEST_SKIP() << "built without libtorch (-DFURROW_WITH_TORCH=OFF): no learning stages"
