@@ -29,12 +29,6 @@ Eigen::MatrixX3d rows_of(const Eigen::VectorXd& stacked) {
   return V;
 }
 
-Eigen::VectorXd stacked_of(const Eigen::MatrixX3d& rows) {
-  Eigen::VectorXd s(3 * rows.rows());
-  for (Eigen::Index i = 0; i < rows.rows(); ++i) s.segment<3>(3 * i) = rows.row(i).transpose();
-  return s;
-}
-
 Eigen::MatrixXd corner_uvs_of(const TriMesh& m) {
   if (!m.has_halfedge_texcoords2D()) return {};
   Eigen::MatrixXd uv(Eigen::Index(m.n_faces()), 6);

@@ -17,9 +17,8 @@ Eigen::MatrixX3d positions_of(const TriMesh& mesh);
 Eigen::MatrixXd corner_uvs_of(const TriMesh& mesh);
 
 // Stacked xyz positions (3·V: x0 y0 z0 x1 ...), the face model's and the
-// bilinear model's layout, as V × 3 rows and back.
+// bilinear model's layout, as V × 3 rows.
 Eigen::MatrixX3d rows_of(const Eigen::VectorXd& stacked);
-Eigen::VectorXd stacked_of(const Eigen::MatrixX3d& rows);
 
 // A mesh from arrays; throws std::runtime_error naming a triangle OpenMesh
 // refuses (non-manifold). `corner_uv` may be empty.

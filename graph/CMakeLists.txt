@@ -13,7 +13,7 @@ add_library(furrow_graph SHARED
   yaml_loader.cpp validate.cpp plan.cpp cache.cpp scheduler.cpp progress.cpp
   run_record.cpp explain.cpp plugin.cpp engine_module.cpp
   types/basic.cpp types/matrix.cpp
-  types/sequence.cpp types/metrics.cpp types/model.cpp)
+  types/sequence.cpp types/metrics.cpp)
 add_dependencies(furrow_graph furrow_build_info)
 target_include_directories(furrow_graph PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(furrow_graph

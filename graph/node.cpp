@@ -58,10 +58,6 @@ NodeSpec& NodeSpec::param_choices(std::string name, std::vector<std::string> def
   p.choices = std::move(choices); p.doc = std::move(doc);
   return param(std::move(p));
 }
-NodeSpec& NodeSpec::param_untracked(ParamSpec p) {
-  p.affects_result = false;
-  return param(std::move(p));
-}
 
 const PortSpec* NodeSpec::find_input(const std::string& n) const {
   for (auto& p : inputs_) if (p.name == n) return &p;

@@ -86,8 +86,6 @@ class NodeSpec {
   NodeSpec& param_strings(std::string name, std::vector<std::string> def, std::string doc);
   // A list whose every entry is one of `choices` (furrow validate names a stray one).
   NodeSpec& param_choices(std::string name, std::vector<std::string> def, std::vector<std::string> choices, std::string doc);
-  // Params that never change the result (e.g. a progress interval).
-  NodeSpec& param_untracked(ParamSpec p);
 
   const std::string& type() const { return type_; }
   const std::string& version() const { return version_; }

@@ -29,8 +29,6 @@ struct ParamSpec {
   std::string doc;
   // Path params naming an input file: its content goes into the cache key.
   bool input_file = false;
-  // Params that cannot change the result (e.g. a log interval) stay out of the key.
-  bool affects_result = true;
 
   // Checks a value of the right variant against range/choices; returns an
   // error message or empty.

@@ -50,7 +50,6 @@ Key node_key(const NodeDef& n, const std::map<std::string, Key>& input_keys) {
   h.add(uint64_t(n.foreach_ports.size()));
   for (auto& p : n.foreach_ports) h.add(p);
   for (auto& p : spec.params()) {
-    if (!p.affects_result) continue;
     h.add(p.name);
     const ParamValue& v = n.params.get(p.name);
     if (p.kind == ParamKind::Path && p.input_file && !std::get<std::string>(v).empty())

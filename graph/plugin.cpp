@@ -26,7 +26,6 @@ fs::path self_exe_dir() {
 }
 }  // namespace
 
-const std::vector<PluginInfo>& loaded_plugins() { return g_loaded; }
 
 PluginInfo load_plugin(const fs::path& file) {
   std::lock_guard<std::mutex> lk(g_mu);

@@ -33,8 +33,6 @@ PluginInfo load_plugin(const std::filesystem::path& file);
 // folders, ':'-separated), then each explicit path. Already loaded files are skipped.
 std::vector<PluginInfo> load_plugins(const std::vector<std::string>& explicit_paths, bool include_default = true);
 
-const std::vector<PluginInfo>& loaded_plugins();
-
 }  // namespace furrow
 
 #define FURROW_PLUGIN(name, doc)                                                                   \

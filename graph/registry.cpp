@@ -69,13 +69,6 @@ std::vector<std::string> Registry::node_type_names() const {
   return out;
 }
 
-std::vector<std::string> Registry::value_type_names() const {
-  std::lock_guard<std::mutex> lk(mu_);
-  std::vector<std::string> out;
-  for (auto& [n, _] : values_) out.push_back(n);
-  return out;
-}
-
 std::map<std::string, std::string> Registry::library_versions() const {
   std::lock_guard<std::mutex> lk(mu_);
   return libs_;

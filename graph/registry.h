@@ -29,7 +29,6 @@ class Registry {
   bool has_value_type(const std::string& name) const;
   std::vector<const NodeType*> nodes() const;  // sorted by type name
   std::vector<std::string> node_type_names() const;
-  std::vector<std::string> value_type_names() const;
   std::map<std::string, std::string> library_versions() const;
 
   ValuePtr deserialize(const std::string& type, uint32_t version, BinaryReader& r) const;

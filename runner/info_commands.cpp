@@ -50,7 +50,6 @@ int cmd_describe(const Common& c, const std::string& type) {
     if (p.min || p.max)
       extra += fmt::format(", range [{}, {}]", p.min ? fmt::format("{}", *p.min) : "-inf", p.max ? fmt::format("{}", *p.max) : "inf");
     if (!p.choices.empty()) extra += fmt::format(", one of {}", fmt::join(p.choices, " | "));
-    if (!p.affects_result) extra += ", not part of the cache key";
     out += fmt::format("  {:<14} {:<12} {}  ({})\n", p.name, param_kind_name(p.kind), p.doc, extra.substr(1));
   }
   out += "\nWith `foreach: <input>` a node runs once per frame of a sequence on that input; its outputs become seq<T>.\n";

@@ -9,7 +9,6 @@
 #include "graph/types/matrix.h"
 #include "nodes/values/mesh.h"
 #include "graph/types/metrics.h"
-#include "graph/types/model.h"
 #include "graph/types/sequence.h"
 #include "test_meshes.h"
 #include "test_support.h"
@@ -89,7 +88,7 @@ TEST(Values, MeshRoundTripKeepsSeamsAndProperties) {
   EXPECT_EQ(back->content_key(), m->content_key());
 }
 
-TEST(Values, SequenceMetricsTableModelRoundTrip) {
+TEST(Values, SequenceMetricsAndTableRoundTrip) {
   Sequence seq("scalar", {std::make_shared<Scalar>(1), std::make_shared<Scalar>(2)}, {0.0, 0.1});
   auto sb = value_cast<Sequence>(round_trip(seq));
   ASSERT_EQ(sb->size(), 2u);
@@ -109,14 +108,6 @@ TEST(Values, SequenceMetricsTableModelRoundTrip) {
   auto tb = value_cast<Table>(round_trip(t));
   EXPECT_EQ(tb->to_csv(), t.to_csv());
   EXPECT_NE(t.to_markdown().find("| VAE | 5.43 |"), std::string::npos);
-
-  Model model;
-  model.kind = "vae";
-  model.metadata["latent"] = "128";
-  model.bytes = std::string("\0\1\2binary", 9);
-  auto mdb = value_cast<Model>(round_trip(model));
-  EXPECT_EQ(mdb->bytes, model.bytes);
-  EXPECT_EQ(mdb->metadata, model.metadata);
 }
 
 TEST(Values, TruncatedPayloadThrowsCorruptData) {

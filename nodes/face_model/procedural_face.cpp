@@ -257,7 +257,6 @@ std::vector<Eigen::Vector2d> canonical_landmarks() {
 
 }  // namespace
 
-const std::vector<std::string>& procedural_identity_names() { return kParamNames; }
 
 FaceModel make_procedural_face(const ProceduralFaceOptions& options) {
   if (options.rows < 24 || options.rows > 2000)

@@ -21,7 +21,4 @@ struct ProceduralFaceOptions {
 
 FaceModel make_procedural_face(const ProceduralFaceOptions& options = {});
 
-// Names of the identity parameters, in mode order.
-const std::vector<std::string>& procedural_identity_names();
-
 }  // namespace furrow
