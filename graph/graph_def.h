@@ -17,6 +17,7 @@ struct NodeType;
 struct PortRef {
   std::string node, port;
   SourceLoc loc;
+  bool reported = false;  // already an error (an include's interface lacks it): validation says no more
   std::string str() const { return node + "." + port; }
 };
 

@@ -8,6 +8,10 @@ NodeSpec& NodeSpec::input(std::string name, std::string type, std::string doc, b
   inputs_.push_back(PortSpec{std::move(name), std::move(type), std::move(doc), optional});
   return *this;
 }
+NodeSpec& NodeSpec::named_inputs(std::string type, std::string doc) {
+  named_inputs_ = PortSpec{"<name>", std::move(type), std::move(doc), true};
+  return *this;
+}
 NodeSpec& NodeSpec::output(std::string name, std::string type, std::string doc) {
   outputs_.push_back(PortSpec{std::move(name), std::move(type), std::move(doc), false});
   return *this;
@@ -61,7 +65,7 @@ NodeSpec& NodeSpec::param_choices(std::string name, std::vector<std::string> def
 
 const PortSpec* NodeSpec::find_input(const std::string& n) const {
   for (auto& p : inputs_) if (p.name == n) return &p;
-  return nullptr;
+  return named_inputs_ ? &*named_inputs_ : nullptr;
 }
 const PortSpec* NodeSpec::find_output(const std::string& n) const {
   for (auto& p : outputs_) if (p.name == n) return &p;

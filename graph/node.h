@@ -73,6 +73,10 @@ class NodeSpec {
       : type_(std::move(type)), version_(std::move(version)), doc_(std::move(doc)) {}
 
   NodeSpec& input(std::string name, std::string type, std::string doc, bool optional = false);
+  // Inputs the graph names (any number, each of `type`, all optional), for a
+  // node that combines what it is given under the names it is given them
+  // (metrics.merge); ComputeContext::input_ports() lists the connected ones.
+  NodeSpec& named_inputs(std::string type, std::string doc);
   NodeSpec& output(std::string name, std::string type, std::string doc);
   NodeSpec& param(ParamSpec p);
   NodeSpec& param_bool(std::string name, bool def, std::string doc);
@@ -91,6 +95,7 @@ class NodeSpec {
   const std::string& version() const { return version_; }
   const std::string& doc() const { return doc_; }
   const std::vector<PortSpec>& inputs() const { return inputs_; }
+  const std::optional<PortSpec>& named_inputs() const { return named_inputs_; }
   const std::vector<PortSpec>& outputs() const { return outputs_; }
   const std::vector<ParamSpec>& params() const { return params_; }
   const PortSpec* find_input(const std::string& n) const;
@@ -100,6 +105,7 @@ class NodeSpec {
  private:
   std::string type_, version_, doc_;
   std::vector<PortSpec> inputs_, outputs_;
+  std::optional<PortSpec> named_inputs_;
   std::vector<ParamSpec> params_;
 };
 
@@ -135,6 +141,8 @@ class ComputeContext {
 
   virtual ValuePtr input(const std::string& port) const = 0;  // null if optional and unconnected
   bool has_input(const std::string& port) const { return input(port) != nullptr; }
+  // The connected input ports, by name.
+  virtual std::vector<std::string> input_ports() const = 0;
   template <class T>
   std::shared_ptr<const T> in(const std::string& port) const;
 

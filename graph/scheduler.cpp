@@ -41,6 +41,12 @@ class Executor::Context final : public ComputeContext, public Progress, public L
           const FrameSetup* setup = nullptr)
       : ex_(ex), node_(node), inputs_(std::move(inputs)), frame_(frame), key_(key), setup_(setup) {}
 
+  std::vector<std::string> input_ports() const override {
+    std::vector<std::string> out;
+    for (auto& [port, v] : inputs_)
+      if (v) out.push_back(port);
+    return out;
+  }
   ValuePtr input(const std::string& port) const override {
     auto it = inputs_.find(port);
     return it == inputs_.end() ? nullptr : it->second;

@@ -19,6 +19,7 @@ std::vector<std::string> port_names(const std::vector<PortSpec>& ports) {
 
 // Resolves "node" (no port) to the node's only output; checks node and port exist.
 bool check_ref(Variant& v, PortRef& ref, const std::string& who, Diagnostics& d) {
+  if (ref.reported) return false;
   auto it = v.nodes.find(ref.node);
   if (it == v.nodes.end()) {
     d.error(ref.loc, fmt::format("{}: no node '{}'{}", who, ref.node, did_you_mean(ref.node, v.order)));

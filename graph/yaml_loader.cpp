@@ -32,10 +32,10 @@ SourceLoc loc_of(const std::string& file, const YAML::Node& n) {
   return {file, m.line + 1, m.column + 1};
 }
 
-const std::vector<std::string> kTopKeys{"vars", "include", "nodes", "outputs", "sweep", "doc"};
+const std::vector<std::string> kTopKeys{"vars", "include", "defaults", "nodes", "outputs", "sweep", "doc"};
 const std::vector<std::string> kNodeKeys{"type", "params", "in", "foreach", "doc"};
 const std::vector<std::string> kIncludeKeys{"file", "vars", "in"};
-const std::vector<std::string> kOutputKeys{"from", "file", "metrics_prefix"};
+const std::vector<std::string> kOutputKeys{"from", "file", "metrics_prefix", "export"};
 
 struct ParsedFile {
   std::string path;  // as opened
@@ -44,6 +44,22 @@ struct ParsedFile {
 };
 
 using Scope = std::map<std::string, YAML::Node>;
+// Sets m[k] = v without YAML::Node's assignment, which would rewrite the
+// node that m[k] shares with every copy of it (its parsed file, the
+// including files' scopes), not just this entry.
+template <class Map, class V>
+void put(Map& m, const std::string& k, V v) {
+  m.erase(k);
+  m.emplace(k, std::move(v));
+}
+// A var's value with the folder of the file whose scope holds it (a !path
+// var declared further down is anchored there).
+struct AmbientVar {
+  YAML::Node value;
+  fs::path dir;
+};
+using Ambient = std::map<std::string, AmbientVar>;
+using TypeDefaults = std::map<std::string, std::map<std::string, std::pair<YAML::Node, SourceLoc>>>;  // type -> param -> value
 using ParamOverrides = std::map<std::string, std::map<std::string, YAML::Node>>;  // node id -> param -> value
 
 std::string scalar_text(const YAML::Node& n) {
@@ -88,6 +104,26 @@ class Loader {
     return &files_.emplace(path, std::move(f)).first->second;
   }
 
+  // A var declared `!path` holds a path relative to the file that wrote its
+  // value (its own default: the declaring file; an include's vars: entry or
+  // an inherited value: the including file; --set: the working folder), made
+  // absolute there, so `../shared/data` means the same wherever it is used.
+  static bool is_path_var(const YAML::Node& declared) { return declared.Tag() == "!path"; }
+  static YAML::Node anchored(const YAML::Node& value, const fs::path& dir) {
+    if (!value.IsScalar() || value.Scalar().empty()) return value;
+    const fs::path p = value.Scalar();
+    if (p.is_absolute()) return value;
+    return YAML::Node((dir / p).lexically_normal().string());
+  }
+  // The file's vars declared `!path`.
+  static std::set<std::string> path_vars(const ParsedFile& f) {
+    std::set<std::string> out;
+    if (auto dv = f.root["vars"]; dv && dv.IsMap())
+      for (auto kv : dv)
+        if (is_path_var(kv.second)) out.insert(kv.first.as<std::string>(""));
+    return out;
+  }
+
   // Resolves a file's vars: defaults from its vars: block, `overrides` win.
   Scope resolve_vars(const ParsedFile& f, const Scope& overrides) {
     Scope out = overrides;
@@ -109,6 +145,7 @@ class Loader {
       }
       busy.insert(name);
       YAML::Node value = subst(r->second, f.path, lookup);
+      if (is_path_var(r->second)) value = anchored(value, f.dir);
       busy.erase(name);
       out[name] = value;
       return value;
@@ -173,11 +210,20 @@ class Loader {
     return YAML::Node(result);
   }
 
+  // What a file receives from the files above it.
+  struct Inherited {
+    Scope vars;                      // its declared vars, as the include set or passed them
+    Ambient ambient;                 // every var of the files above, for its own includes
+    std::vector<std::string> stack;  // the files above (include cycles)
+  };
+
   // Adds the nodes of `f` under `prefix` to `out`.
-  void expand(const ParsedFile& f, const std::string& prefix, const Scope& var_overrides, Variant& out,
-              std::vector<std::string> stack, const ParamOverrides& overrides, std::set<std::string>& used_overrides) {
-    stack.push_back(fs::weakly_canonical(f.path).string());
-    Scope scope = resolve_vars(f, var_overrides);
+  void expand(const ParsedFile& f, const std::string& prefix, const Inherited& from_above, Variant& out,
+              const ParamOverrides& overrides, std::set<std::string>& used_overrides) {
+    Inherited here;
+    here.stack = from_above.stack;
+    here.stack.push_back(fs::weakly_canonical(f.path).string());
+    Scope scope = resolve_vars(f, from_above.vars);
     Lookup lookup = [&](const std::string& name, const SourceLoc&) -> std::optional<YAML::Node> {
       auto it = scope.find(name);
       if (it == scope.end()) return std::nullopt;
@@ -185,82 +231,148 @@ class Loader {
     };
     if (prefix.empty())
       for (auto& [k, v] : scope) out.vars[k] = scalar_text(v);
+    here.ambient = from_above.ambient;
+    for (auto& [k, v] : scope) put(here.ambient, k, AmbientVar{v, f.dir});
+    const TypeDefaults defaults = read_defaults(f, lookup);
 
     // Includes first, so that this file's nodes can connect to them.
     if (auto inc = f.root["include"]) {
       if (!inc.IsMap()) d_.error(loc_of(f.path, inc), "include: must map a prefix to a file or {file, vars, in}");
       else
-        for (auto kv : inc) expand_include(f, prefix, kv.first, kv.second, lookup, out, stack, overrides, used_overrides);
+        for (auto kv : inc) expand_include(f, prefix, kv.first, kv.second, lookup, here, out, overrides, used_overrides);
     }
 
-    auto nodes = f.root["nodes"];
-    if (!nodes) return;
-    if (!nodes.IsMap()) { d_.error(loc_of(f.path, nodes), "nodes: must be a mapping of id: {type, params, in}"); return; }
-    for (auto kv : nodes) {
-      std::string local = kv.first.as<std::string>("");
-      SourceLoc at = loc_of(f.path, kv.first);
-      if (local.empty() || local.find_first_of(". @") != std::string::npos) {
-        d_.error(at, fmt::format("node id '{}' must be non-empty without '.', '@' or spaces", local));
+    if (auto nodes = f.root["nodes"]) {
+      if (!nodes.IsMap()) d_.error(loc_of(f.path, nodes), "nodes: must be a mapping of id: {type, params, in}");
+      else
+        for (auto kv : nodes) read_node(f, prefix, kv.first, kv.second, lookup, defaults, out, overrides, used_overrides);
+    }
+    if (!prefix.empty()) read_interface(f, prefix, lookup);
+  }
+
+  // One entry of nodes:, typed against its node type's spec.
+  void read_node(const ParsedFile& f, const std::string& prefix, const YAML::Node& key, const YAML::Node& body,
+                 const Lookup& lookup, const TypeDefaults& defaults, Variant& out, const ParamOverrides& overrides,
+                 std::set<std::string>& used_overrides) {
+    std::string local = key.as<std::string>("");
+    SourceLoc at = loc_of(f.path, key);
+    if (local.empty() || local.find_first_of(". @") != std::string::npos) {
+      d_.error(at, fmt::format("node id '{}' must be non-empty without '.', '@' or spaces", local));
+      return;
+    }
+    std::string id = prefix + local;
+    if (out.nodes.count(id)) { d_.error(at, fmt::format("node '{}' is defined twice", id)); return; }
+    if (includes_.count(id)) { d_.error(at, fmt::format("node '{}' has the name of an include of this file", id)); return; }
+    NodeDef nd;
+    nd.id = id;
+    nd.loc = at;
+    if (!body.IsMap()) { d_.error(at, fmt::format("node '{}': expected a mapping with type:", id)); return; }
+    for (auto k : body) {
+      auto name = k.first.as<std::string>("");
+      if (std::find(kNodeKeys.begin(), kNodeKeys.end(), name) == kNodeKeys.end())
+        d_.error(loc_of(f.path, k.first), fmt::format("node '{}': unknown key '{}'{}", id, name, did_you_mean(name, kNodeKeys)));
+    }
+    auto type = body["type"];
+    if (!type || !type.IsScalar()) { d_.error(at, fmt::format("node '{}': missing type:", id)); return; }
+    nd.type_name = type.Scalar();
+    nd.type = Registry::global().find_node(nd.type_name);
+    if (!nd.type)
+      d_.error(at, fmt::format("node '{}': unknown node type '{}'{}", id, nd.type_name,
+                               did_you_mean(nd.type_name, Registry::global().node_type_names())));
+
+    // Params: the type's defaults: entries, the node's own, then --set / sweep overrides.
+    std::map<std::string, std::pair<YAML::Node, SourceLoc>> given;
+    if (auto d = defaults.find(nd.type_name); d != defaults.end()) given = d->second;
+    if (auto ps = body["params"]) {
+      if (!ps.IsMap()) d_.error(loc_of(f.path, ps), fmt::format("node '{}': params: must be a mapping", id));
+      else
+        for (auto p : ps) put(given, p.first.as<std::string>(""), std::pair{subst(p.second, f.path, lookup), loc_of(f.path, p.first)});
+    }
+    if (auto ov = overrides.find(id); ov != overrides.end()) {
+      used_overrides.insert(id);
+      for (auto& [pname, pv] : ov->second) put(given, pname, std::pair{pv, SourceLoc{"--set " + id + "." + pname, 0, 0}});
+    }
+    if (nd.type) type_params(nd, given);
+
+    if (auto ins = body["in"]) {
+      if (!ins.IsMap()) d_.error(loc_of(f.path, ins), fmt::format("node '{}': in: must map port: node.port", id));
+      else
+        for (auto p : ins) {
+          auto port = p.first.as<std::string>("");
+          auto ref = subst(p.second, f.path, lookup);
+          if (!ref.IsScalar()) { d_.error(loc_of(f.path, p.second), fmt::format("node '{}': input '{}' must be node.port", id, port)); continue; }
+          nd.inputs[port] = parse_ref(ref.Scalar(), prefix, loc_of(f.path, p.second));
+        }
+    }
+    if (auto fe = body["foreach"]) {
+      auto v = subst(fe, f.path, lookup);
+      if (v.IsScalar()) nd.foreach_ports.push_back(v.Scalar());
+      else if (v.IsSequence()) for (auto e : v) nd.foreach_ports.push_back(e.as<std::string>(""));
+      else d_.error(loc_of(f.path, fe), fmt::format("node '{}': foreach: names an input port (or a list to zip)", id));
+      for (auto& p : nd.foreach_ports) nd.param_locs["foreach:" + p] = loc_of(f.path, fe);
+    }
+    out.order.push_back(id);
+    out.nodes.emplace(id, std::move(nd));
+  }
+
+  // defaults: type -> {param: value}, for every node of that type in this
+  // file where the node does not set the param. Not for the files it
+  // includes: a learning graph's pictures keep their size when a video
+  // graph that includes it renders small (its vars say what it takes).
+  TypeDefaults read_defaults(const ParsedFile& f, const Lookup& lookup) {
+    TypeDefaults out;
+    auto defaults = f.root["defaults"];
+    if (!defaults) return out;
+    if (!defaults.IsMap()) { d_.error(loc_of(f.path, defaults), "defaults: must map a node type to {param: value}"); return out; }
+    for (auto kv : defaults) {
+      const std::string type = kv.first.as<std::string>("");
+      const NodeType* t = Registry::global().find_node(type);
+      if (!t) {
+        d_.error(loc_of(f.path, kv.first), fmt::format("defaults: unknown node type '{}'{}", type,
+                                                       did_you_mean(type, Registry::global().node_type_names())));
         continue;
       }
-      std::string id = prefix + local;
-      if (out.nodes.count(id)) { d_.error(at, fmt::format("node '{}' is defined twice", id)); continue; }
-      NodeDef nd;
-      nd.id = id;
-      nd.loc = at;
-      YAML::Node body = kv.second;
-      if (!body.IsMap()) { d_.error(at, fmt::format("node '{}': expected a mapping with type:", id)); continue; }
-      for (auto k : body) {
-        auto key = k.first.as<std::string>("");
-        if (std::find(kNodeKeys.begin(), kNodeKeys.end(), key) == kNodeKeys.end())
-          d_.error(loc_of(f.path, k.first), fmt::format("node '{}': unknown key '{}'{}", id, key, did_you_mean(key, kNodeKeys)));
+      if (!kv.second.IsMap()) { d_.error(loc_of(f.path, kv.second), fmt::format("defaults: {}: must map a param to a value", type)); continue; }
+      for (auto p : kv.second) {
+        const std::string name = p.first.as<std::string>("");
+        if (!t->spec.find_param(name)) {
+          std::vector<std::string> names;
+          for (auto& ps : t->spec.params()) names.push_back(ps.name);
+          d_.error(loc_of(f.path, p.first), fmt::format("defaults: {} has no param '{}'{}", type, name, did_you_mean(name, names)));
+          continue;
+        }
+        put(out[type], name, std::pair{subst(p.second, f.path, lookup), loc_of(f.path, p.first)});
       }
-      auto type = body["type"];
-      if (!type || !type.IsScalar()) { d_.error(at, fmt::format("node '{}': missing type:", id)); continue; }
-      nd.type_name = type.Scalar();
-      nd.type = Registry::global().find_node(nd.type_name);
-      if (!nd.type)
-        d_.error(at, fmt::format("node '{}': unknown node type '{}'{}", id, nd.type_name,
-                                 did_you_mean(nd.type_name, Registry::global().node_type_names())));
+    }
+    return out;
+  }
 
-      // Params: file values, then --set / sweep overrides.
-      std::map<std::string, std::pair<YAML::Node, SourceLoc>> given;
-      if (auto ps = body["params"]) {
-        if (!ps.IsMap()) d_.error(loc_of(f.path, ps), fmt::format("node '{}': params: must be a mapping", id));
-        else
-          for (auto p : ps) given[p.first.as<std::string>("")] = {subst(p.second, f.path, lookup), loc_of(f.path, p.first)};
-      }
-      if (auto ov = overrides.find(id); ov != overrides.end()) {
-        used_overrides.insert(id);
-        for (auto& [pname, pv] : ov->second) given[pname] = {pv, SourceLoc{"--set " + id + "." + pname, 0, 0}};
-      }
-      if (nd.type) type_params(nd, given);
-
-      if (auto ins = body["in"]) {
-        if (!ins.IsMap()) d_.error(loc_of(f.path, ins), fmt::format("node '{}': in: must map port: node.port", id));
-        else
-          for (auto p : ins) {
-            auto port = p.first.as<std::string>("");
-            auto ref = subst(p.second, f.path, lookup);
-            if (!ref.IsScalar()) { d_.error(loc_of(f.path, p.second), fmt::format("node '{}': input '{}' must be node.port", id, port)); continue; }
-            nd.inputs[port] = parse_ref(ref.Scalar(), prefix, loc_of(f.path, p.second));
-          }
-      }
-      if (auto fe = body["foreach"]) {
-        auto v = subst(fe, f.path, lookup);
-        if (v.IsScalar()) nd.foreach_ports.push_back(v.Scalar());
-        else if (v.IsSequence()) for (auto e : v) nd.foreach_ports.push_back(e.as<std::string>(""));
-        else d_.error(loc_of(f.path, fe), fmt::format("node '{}': foreach: names an input port (or a list to zip)", id));
-        for (auto& p : nd.foreach_ports) nd.param_locs["foreach:" + p] = loc_of(f.path, fe);
-      }
-      out.order.push_back(id);
-      out.nodes.emplace(id, std::move(nd));
+  // An included file's outputs: are its interface: the including file
+  // connects to `include.name` and never reaches into the file's nodes. An
+  // entry names a port (node.port), a node (its ports: include.name.port) or
+  // one of the file's own includes (its interface: include.name.entry...).
+  void read_interface(const ParsedFile& f, const std::string& prefix, const Lookup& lookup) {
+    auto outs = f.root["outputs"];
+    if (!outs || !outs.IsMap()) return;  // a malformed outputs: is reported when the file runs at the top
+    auto& interface = interfaces_[prefix.substr(0, prefix.size() - 1)];
+    for (auto kv : outs) {
+      YAML::Node from = kv.second.IsMap() ? child(kv.second, "from") : kv.second;
+      if (!from || !from.IsScalar()) continue;
+      interface[kv.first.as<std::string>("")] = parse_ref(subst(from, f.path, lookup).Scalar(), prefix, loc_of(f.path, from));
     }
   }
 
+ public:
+  // Interfaces belong to one sweep variant (a var may change them).
+  void begin_variant() {
+    interfaces_.clear();
+    includes_.clear();
+  }
+
+ private:
   void expand_include(const ParsedFile& f, const std::string& prefix, const YAML::Node& key, const YAML::Node& spec,
-                      const Lookup& lookup, Variant& out, const std::vector<std::string>& stack,
-                      const ParamOverrides& overrides, std::set<std::string>& used_overrides) {
+                      const Lookup& lookup, const Inherited& here, Variant& out, const ParamOverrides& overrides,
+                      std::set<std::string>& used_overrides) {
     std::string name = key.as<std::string>("");
     SourceLoc at = loc_of(f.path, key);
     YAML::Node file_node, vars_node, in_node;
@@ -279,35 +391,42 @@ class Loader {
     std::string rel = subst(file_node, f.path, lookup).Scalar();
     fs::path path = fs::path(rel).is_absolute() ? fs::path(rel) : f.dir / rel;
     std::string canon = fs::weakly_canonical(path).string();
-    if (std::find(stack.begin(), stack.end(), canon) != stack.end()) {
+    if (std::find(here.stack.begin(), here.stack.end(), canon) != here.stack.end()) {
       d_.error(loc_of(f.path, file_node), fmt::format("include '{}' includes itself ({})", name, rel));
       return;
     }
     const ParsedFile* inc = parse(path.string(), loc_of(f.path, file_node));
     if (!inc) return;
-    Scope vars;
+    includes_.insert(prefix + name);
+    Inherited inner;
+    inner.stack = here.stack;
+    inner.ambient = here.ambient;
     std::set<std::string> declared;
     if (auto dv = inc->root["vars"]; dv && dv.IsMap())
       for (auto kv : dv) declared.insert(kv.first.as<std::string>(""));
+    const std::set<std::string> paths = path_vars(*inc);
     if (vars_node && vars_node.IsMap()) {
       for (auto kv : vars_node) {
         auto vn = kv.first.as<std::string>("");
         if (!declared.count(vn))
           d_.error(loc_of(f.path, kv.first), fmt::format("include '{}': {} declares no var '{}'{}", name, rel, vn,
                                                           did_you_mean(vn, {declared.begin(), declared.end()})));
-        vars[vn] = subst(kv.second, f.path, lookup);
+        YAML::Node value = subst(kv.second, f.path, lookup);
+        inner.vars[vn] = paths.count(vn) ? anchored(value, f.dir) : value;  // written in the including file
       }
     }
     // A var the included file declares and the include does not set takes
-    // the including file's var of the same name, when it has one: a graph
-    // states `seconds: 36` once, and every file it includes (and they
-    // include) computes with it.
+    // the value of the same name from the files above, when one has it: a
+    // graph states `seconds: 36` once, and every file it includes (and
+    // they include) computes with it, whether or not the files between
+    // declare it.
     for (const auto& vn : declared)
-      if (!vars.count(vn))
-        if (auto v = lookup(vn, at)) vars[vn] = *v;
+      if (!inner.vars.count(vn))
+        if (auto a = here.ambient.find(vn); a != here.ambient.end())
+          inner.vars[vn] = paths.count(vn) ? anchored(a->second.value, a->second.dir) : a->second.value;
     std::string inner_prefix = prefix + name + "/";
     size_t before = out.order.size();
-    expand(*inc, inner_prefix, vars, out, stack, overrides, used_overrides);
+    expand(*inc, inner_prefix, inner, out, overrides, used_overrides);
     // Wire the includer's connections into the included nodes' open inputs.
     if (in_node && in_node.IsMap())
       for (auto kv : in_node) {
@@ -328,12 +447,47 @@ class Loader {
       }
   }
 
+ public:
+  // `node.port`, `node` (its only output), or a path through include
+  // interfaces: `include.entry[.entry...][.port]` (see read_interface). A
+  // reference to an include itself (no entry left) stays as it is, for the
+  // error that names its outputs.
   PortRef parse_ref(const std::string& s, const std::string& prefix, const SourceLoc& at) {
-    PortRef r;
-    r.loc = at;
-    auto dot = s.rfind('.');
-    if (dot == std::string::npos) { r.node = prefix + s; r.port = ""; }
-    else { r.node = prefix + s.substr(0, dot); r.port = s.substr(dot + 1); }
+    std::vector<std::string> parts;
+    for (size_t start = 0;;) {
+      const size_t dot = s.find('.', start);
+      parts.push_back(s.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+      if (dot == std::string::npos) break;
+      start = dot + 1;
+    }
+    PortRef r{prefix + parts[0], "", at};
+    auto broken = [&](std::string message) {
+      d_.error(at, std::move(message));
+      r.reported = true;
+      return r;
+    };
+    for (size_t i = 1; i < parts.size(); ++i) {
+      auto it = interfaces_.find(r.node);
+      if (it == interfaces_.end()) {
+        if (includes_.count(r.node))
+          return broken(fmt::format("include '{}' declares no outputs: to connect to (in '{}')", r.node, s));
+        if (i + 1 != parts.size() || !r.port.empty())
+          return broken(fmt::format("'{}': '{}' is a node, and a node's port ends a reference", s, r.node));
+        r.port = parts[i];
+        return r;
+      }
+      auto entry = it->second.find(parts[i]);
+      if (entry == it->second.end()) {
+        std::vector<std::string> names;
+        for (auto& [n, _] : it->second) names.push_back(n);
+        return broken(fmt::format("include '{}' has no output '{}'{} (its outputs: {})", r.node, parts[i],
+                                  did_you_mean(parts[i], names), fmt::join(names, ", ")));
+      }
+      r.node = entry->second.node;
+      r.port = entry->second.port;
+      if (!r.port.empty() && i + 1 != parts.size())
+        return broken(fmt::format("'{}': '{}' of include '{}' is a port, and a port ends a reference", s, parts[i], it->first));
+    }
     return r;
   }
 
@@ -441,6 +595,8 @@ class Loader {
  private:
   Diagnostics& d_;
   std::map<std::string, ParsedFile> files_;
+  std::map<std::string, std::map<std::string, PortRef>> interfaces_;  // include id -> its outputs: entries
+  std::set<std::string> includes_;                                    // include ids (no node takes one)
   Hasher file_hash_;
 };
 
@@ -524,6 +680,7 @@ void read_outputs(const ParsedFile& f, Loader& loader, Variant& out, Diagnostics
     o.name = kv.first.as<std::string>("");
     o.loc = loc_of(f.path, kv.first);
     YAML::Node from;
+    bool exported = true;  // export: false: an entry of the file's interface only (see read_interface)
     if (kv.second.IsScalar()) from.reset(kv.second);
     else if (kv.second.IsMap()) {
       for (auto k : kv.second) {
@@ -534,9 +691,12 @@ void read_outputs(const ParsedFile& f, Loader& loader, Variant& out, Diagnostics
       from.reset(child(kv.second, "from"));
       if (auto fl = kv.second["file"]) o.file = loader.subst(fl, f.path, lookup).Scalar();
       if (auto mp = kv.second["metrics_prefix"]) o.metrics_prefix = loader.subst(mp, f.path, lookup).Scalar();
+      if (auto ex = kv.second["export"]; ex && !YAML::convert<bool>::decode(ex, exported))
+        d.error(loc_of(f.path, ex), fmt::format("output '{}': export: is true or false", o.name));
     }
     if (!from || !from.IsScalar()) { d.error(o.loc, fmt::format("output '{}': needs from: node.port", o.name)); continue; }
     o.from = loader.parse_ref(loader.subst(from, f.path, lookup).Scalar(), "", loc_of(f.path, from));
+    if (!exported) continue;
     if (o.file.empty()) o.file = o.name;
     if (o.file.find("..") != std::string::npos || fs::path(o.file).is_absolute())
       d.error(o.loc, fmt::format("output '{}': file '{}' must stay inside the run folder", o.name, o.file));
@@ -579,6 +739,10 @@ GraphDef load_graph(const std::string& file, const LoadOptions& opts) {
   std::set<std::string> declared_vars;
   if (auto dv = top->root["vars"]; dv && dv.IsMap())
     for (auto kv : dv) declared_vars.insert(kv.first.as<std::string>(""));
+  // A path var set on the command line is relative to where furrow runs.
+  const std::set<std::string> top_paths = Loader::path_vars(*top);
+  for (auto& a : sets)
+    if (top_paths.count(a.name)) a.value = Loader::anchored(a.value, fs::current_path());
 
   auto sweep_variants = expand_sweep(*top, d);
   for (auto& sweep : sweep_variants) {
@@ -592,9 +756,9 @@ GraphDef load_graph(const std::string& file, const LoadOptions& opts) {
         if (!declared_vars.count(a.name))
           d.error({origin, 0, 0}, fmt::format("no var '{}' in {}{}", a.name, file,
                                               did_you_mean(a.name, {declared_vars.begin(), declared_vars.end()})));
-        var_over[a.name] = a.value;
+        put(var_over, a.name, a.value);
       } else {
-        param_over[a.name.substr(0, dot)][a.name.substr(dot + 1)] = a.value;
+        put(param_over[a.name.substr(0, dot)], a.name.substr(dot + 1), a.value);
       }
     };
     for (auto& a : sweep) {
@@ -605,7 +769,10 @@ GraphDef load_graph(const std::string& file, const LoadOptions& opts) {
     for (auto& a : sets) apply(a, "--set " + a.name);
     for (size_t i = 0; i < labels.size(); ++i) v.label += (i ? "," : "") + labels[i];
     std::set<std::string> used;
-    loader.expand(*top, "", var_over, v, {}, param_over, used);
+    loader.begin_variant();
+    Loader::Inherited top_level;
+    top_level.vars = var_over;
+    loader.expand(*top, "", top_level, v, param_over, used);
     for (auto& [node, _] : param_over)
       if (!used.count(node)) {
         std::vector<std::string> ids(v.order.begin(), v.order.end());

@@ -10,7 +10,7 @@
 # T/loss=edge/, T/loss=l1/: each variant's Table 1 rows, error and predicted maps.
 vars:
   face: procedural
-  ict_folder: ../../../shared/data/ict-facekit-face   # relative to graphs/lib
+  ict_folder: !path ../../shared/data/ict-facekit-face   # beside the project
   subjects: 6
   seconds: 48
   model_subjects: 40        # identities in the bilinear model's data tensor
@@ -29,12 +29,12 @@ sweep:
   grid: {loss: [edge, l1]}
 
 outputs:
-  vae: {from: learn/eval.vae_metrics, metrics_prefix: "vae_${loss}_"}
-  wen: {from: learn/eval.wen_metrics, metrics_prefix: "wen_${loss}_"}
-  baseline: {from: learn/eval.baseline_metrics, metrics_prefix: "zero_map_${loss}_"}
-  vertex: {from: learn/eval.vertex_metrics, metrics_prefix: "${loss}_"}
-  table1: learn/eval.table
-  error_maps: learn/example_errors.frames
-  predicted_maps: learn/example_predictions.frames
-  true_maps: learn/example_truth.frames
-  renders_predicted: learn/predicted_row.image
+  vae: {from: learn.eval.vae_metrics, metrics_prefix: "vae_${loss}_"}
+  wen: {from: learn.eval.wen_metrics, metrics_prefix: "wen_${loss}_"}
+  baseline: {from: learn.eval.baseline_metrics, metrics_prefix: "zero_map_${loss}_"}
+  vertex: {from: learn.eval.vertex_metrics, metrics_prefix: "${loss}_"}
+  table1: learn.eval.table
+  error_maps: learn.example_errors
+  predicted_maps: learn.example_predictions
+  true_maps: learn.example_truth
+  renders_predicted: learn.renders_predicted

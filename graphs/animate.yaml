@@ -3,7 +3,7 @@
 # subdivision decision for the whole sequence (the union over frames, so
 # every frame has the same topology) and the temporally consistent transfer
 # (Eq. 15, lambda 0.2); the same frames with Eq. 14 beside it for the
-# comparison; per-frame renders and a video (coarse | Eq. 14 | Eq. 15, the wrinkles colour-mapped).
+# comparison (the include's eq14); per-frame renders and a video (coarse | Eq. 14 | Eq. 15, the wrinkles colour-mapped).
 #
 #   furrow run graphs/animate.yaml --out A
 #   furrow run graphs/animate.yaml --out A --set wrinkles/transfer.lambda=0.5 transition=12
@@ -13,7 +13,7 @@
 # A/video.avi; A/frames/ (one PNG per frame).
 vars:
   face: procedural
-  ict_folder: ../../../shared/data/ict-facekit-face   # relative to graphs/lib
+  ict_folder: !path ../../shared/data/ict-facekit-face   # beside the project
   subjects: 6
   seconds: 48
   model_subjects: 40
@@ -23,7 +23,7 @@ vars:
   wen_epochs: 1000
   seed: 1
   target: procedural        # procedural | ict | mediapipe
-  mediapipe_file: ../../../shared/data/mediapipe-canonical/canonical_face_model.obj   # relative to graphs/lib
+  mediapipe_file: !path ../../shared/data/mediapipe-canonical/canonical_face_model.obj
   target_rows: 70
   transition: 6             # eased frames between keyframes
   hold: 3                   # frames each keyframe is held
@@ -44,37 +44,21 @@ include:
         - neutral
 
 nodes:
-  # Eq. 14 on the same subdivided frames, for Fig. 9's comparison.
-  eq14:
-    type: transfer.wrinkles
-    in: {target_neutral: wrinkles/subdivided.mesh, target_frames: wrinkles/subdivided.frames,
-         reference_neutral: wrinkles/reference_fitted_neutral.mesh, reference_coarse: wrinkles/reference_coarse.mesh,
-         reference_wrinkled: wrinkles/reference_wrinkled.mesh, target_model: wrinkles/target/model.model,
-         reference_model: wrinkles/learn/data/source/model.model}
-    params: {lambda: 0}
-  eq14_renders:
-    type: render.mesh
-    foreach: mesh
-    in: {mesh: eq14.frames, frame_on: wrinkles/target/neutral.mesh}
-    params: {width: "${render_width}", height: "${render_height}", property: wrinkle, range: 0.03}
   frame_images:
     type: image.pair
     foreach: [left, right, third]
-    in: {left: wrinkles/coarse_renders.image, right: eq14_renders.image, third: wrinkles/wrinkle_map_renders.image}
+    in: {left: wrinkles.coarse_renders, right: wrinkles.eq14_map_renders, third: wrinkles.wrinkle_map_renders}
   video: {type: video.encode, in: {images: frame_images.image}, params: {fps: "${fps}"}}
-  transfers:
-    type: metrics.merge
-    in: {a: wrinkles/transfer.metrics, b: eq14.metrics}
-    params: {prefixes: [eq15_, eq14_]}
+  transfers: {type: metrics.merge, in: {eq15_: wrinkles.transfer.metrics, eq14_: wrinkles.eq14.metrics}}
   jitter:
     type: metrics.select
     in: {metrics: transfers.metrics}
     params: {names: [eq14_temporal_jitter=temporal_jitter_eq14, eq15_temporal_jitter=temporal_jitter_eq15]}
 
 outputs:
-  subdivision: {from: wrinkles/subdivided.metrics}
+  subdivision: {from: wrinkles.subdivided.metrics}
   jitter: {from: jitter.metrics}
   transfers: {from: transfers.metrics}
   frames: frame_images.image
   video: video.video
-  target_wrinkled: wrinkles/transfer.frames
+  target_wrinkled: wrinkles.transfer.frames

@@ -12,7 +12,7 @@
 # FaceXModel folder with --set ict_folder=/absolute/path/to/FaceXModel.
 vars:
   face: procedural          # procedural | ict
-  ict_folder: ../../../shared/data/ict-facekit-face
+  ict_folder: !path ../../shared/data/ict-facekit-face   # beside the project
   subjects: 3               # captured subjects
   seconds: 4                # per subject
   capture_fps: 30           # the captured video's rate (ingested at 10 fps)
@@ -37,7 +37,6 @@ vars:
 include:
   source:
     file: "lib/face_${face}.yaml"
-    vars: {ict_folder: "${ict_folder}"}
 
 nodes:
   # --- captures ---------------------------------------------------------
@@ -167,3 +166,9 @@ outputs:
   wrinkle_maps: example_maps.frames
   train_maps: split_maps.train
   test_maps: split_maps.test
+  # What lib/learn.yaml connects to, beyond the above (not written when this file runs).
+  model: {from: source.model, export: false}
+  captured_subjects: {from: captured_subjects.identities, export: false}
+  bilinear: {from: bilinear.bilinear, export: false}
+  topology: {from: ingest.topology, export: false}
+  split: {from: split, export: false}                  # .train, .test: the fitted frames

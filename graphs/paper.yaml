@@ -6,7 +6,7 @@
 #   furrow run graphs/paper.yaml --out P --jobs 16
 vars:
   face: procedural
-  ict_folder: ../../../shared/data/ict-facekit-face   # relative to graphs/lib
+  ict_folder: !path ../../shared/data/ict-facekit-face   # beside the project
   subjects: 50              # the paper: 50 individuals
   seconds: 60
   model_subjects: 150       # FaceWarehouse: 150 subjects
@@ -33,12 +33,12 @@ include:
       wen_dropout: 0.2
 
 outputs:
-  vae_error: {from: learn/eval.vae_metrics, metrics_prefix: vae_}
-  wen_error: {from: learn/eval.wen_metrics, metrics_prefix: wen_}
-  vertex_error: {from: learn/eval.vertex_metrics}
-  table1: learn/eval.table
-  vae_model: learn/vae.model
-  wen_model: learn/wen.model
-  error_maps: learn/example_errors.frames
-  renders_true: learn/true_row.image
-  renders_predicted: learn/predicted_row.image
+  vae_error: {from: learn.eval.vae_metrics, metrics_prefix: vae_}
+  wen_error: {from: learn.eval.wen_metrics, metrics_prefix: wen_}
+  vertex_error: {from: learn.eval.vertex_metrics}
+  table1: learn.eval.table
+  vae_model: learn.vae.model
+  wen_model: learn.wen.model
+  error_maps: learn.example_errors
+  renders_true: learn.renders_true
+  renders_predicted: learn.renders_predicted

@@ -9,7 +9,7 @@
 # sweeps the loss (Table 1).
 vars:
   face: procedural          # procedural | ict
-  ict_folder: ../../../shared/data/ict-facekit-face   # relative to graphs/lib
+  ict_folder: !path ../../shared/data/ict-facekit-face   # beside the project
   subjects: 6               # captured subjects, 48 s each at 30 fps -> 10 fps
   seconds: 48
   model_subjects: 40        # identities in the bilinear model's data tensor
@@ -25,21 +25,21 @@ include:
     file: lib/learn.yaml
 
 outputs:
-  data_metrics: {from: learn/data/split.metrics}
-  vae_training: {from: learn/vae.metrics}
-  wen_training: {from: learn/wen.metrics}
-  vae_error: {from: learn/eval.vae_metrics, metrics_prefix: vae_}
-  wen_error: {from: learn/eval.wen_metrics, metrics_prefix: wen_}
-  baseline_error: {from: learn/eval.baseline_metrics, metrics_prefix: zero_map_}
-  vertex_error: {from: learn/eval.vertex_metrics}
-  table1: learn/eval.table
-  vae_model: learn/vae.model
-  wen_model: learn/wen.model
-  error_maps: learn/example_errors.frames
-  predicted_maps: learn/example_predictions.frames
-  true_maps: learn/example_truth.frames
-  renders_true: learn/true_row.image
-  renders_predicted: learn/predicted_row.image
-  renders_samples: learn/sample_row.image
-  renders_interpolation: learn/interpolation_grid.image
-  interpolation_maps: learn/interpolation.maps
+  data_metrics: {from: learn.data.split_metrics}
+  vae_training: {from: learn.vae.metrics}
+  wen_training: {from: learn.wen.metrics}
+  vae_error: {from: learn.eval.vae_metrics, metrics_prefix: vae_}
+  wen_error: {from: learn.eval.wen_metrics, metrics_prefix: wen_}
+  baseline_error: {from: learn.eval.baseline_metrics, metrics_prefix: zero_map_}
+  vertex_error: {from: learn.eval.vertex_metrics}
+  table1: learn.eval.table
+  vae_model: learn.vae.model
+  wen_model: learn.wen.model
+  error_maps: learn.example_errors
+  predicted_maps: learn.example_predictions
+  true_maps: learn.example_truth
+  renders_true: learn.renders_true
+  renders_predicted: learn.renders_predicted
+  renders_samples: learn.renders_samples
+  renders_interpolation: learn.renders_interpolation
+  interpolation_maps: learn.interpolation_maps

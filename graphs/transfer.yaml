@@ -14,7 +14,7 @@
 # against the reference's 108) and identity.
 vars:
   face: procedural
-  ict_folder: ../../../shared/data/ict-facekit-face   # relative to graphs/lib
+  ict_folder: !path ../../shared/data/ict-facekit-face   # beside the project
   subjects: 6
   seconds: 48
   model_subjects: 40
@@ -24,7 +24,7 @@ vars:
   wen_epochs: 1000
   seed: 1
   target: procedural        # procedural | ict | mediapipe
-  mediapipe_file: ../../../shared/data/mediapipe-canonical/canonical_face_model.obj   # relative to graphs/lib
+  mediapipe_file: !path ../../shared/data/mediapipe-canonical/canonical_face_model.obj
   target_rows: 70
 
 include:
@@ -39,20 +39,20 @@ include:
       lambda: 0             # separate expressions, not an animation: Eq. 14
 
 nodes:
-  coarse_row: {type: image.row, in: {images: wrinkles/coarse_renders.image}}
-  wrinkled_row: {type: image.row, in: {images: wrinkles/wrinkled_renders.image}}
-  reference_row: {type: image.row, in: {images: wrinkles/reference_renders.image}}
-  wrinkle_map_row: {type: image.row, in: {images: wrinkles/wrinkle_map_renders.image}}
-  reference_map_row: {type: image.row, in: {images: wrinkles/reference_map_renders.image}}
+  coarse_row: {type: image.row, in: {images: wrinkles.coarse_renders}}
+  wrinkled_row: {type: image.row, in: {images: wrinkles.wrinkled_renders}}
+  reference_row: {type: image.row, in: {images: wrinkles.reference_renders}}
+  wrinkle_map_row: {type: image.row, in: {images: wrinkles.wrinkle_map_renders}}
+  reference_map_row: {type: image.row, in: {images: wrinkles.reference_map_renders}}
 
 outputs:
-  registration: {from: wrinkles/registered_neutral.metrics}
-  subdivision: {from: wrinkles/subdivided.metrics}
-  coarse_transfer: {from: wrinkles/coarse_transfer.metrics, metrics_prefix: coarse_transfer_}
-  transfer: {from: wrinkles/transfer.metrics, metrics_prefix: transfer_}
-  target_wrinkled: wrinkles/transfer.frames
-  target_coarse: wrinkles/subdivided.frames
-  predicted_maps: wrinkles/maps.map
+  registration: {from: wrinkles.registered_neutral.metrics}
+  subdivision: {from: wrinkles.subdivided.metrics}
+  coarse_transfer: {from: wrinkles.coarse_transfer.metrics, metrics_prefix: coarse_transfer_}
+  transfer: {from: wrinkles.transfer.metrics, metrics_prefix: transfer_}
+  target_wrinkled: wrinkles.transfer.frames
+  target_coarse: wrinkles.subdivided.frames
+  predicted_maps: wrinkles.maps
   renders_target_coarse: coarse_row.image
   renders_target_wrinkled: wrinkled_row.image
   renders_reference_wrinkled: reference_row.image

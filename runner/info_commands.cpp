@@ -36,9 +36,10 @@ int cmd_describe(const Common& c, const std::string& type) {
   std::string out = fmt::format("{} (version {}){}\n  {}\n", s.type(), s.version(),
                                 t->origin == "builtin" ? "" : " from " + t->origin, s.doc());
   out += "\ninputs:\n";
-  if (s.inputs().empty()) out += "  (none)\n";
+  if (s.inputs().empty() && !s.named_inputs()) out += "  (none)\n";
   for (auto& p : s.inputs())
     out += fmt::format("  {:<14} {:<18} {}{}\n", p.name, p.type, p.doc, p.optional ? " (optional)" : "");
+  if (auto& p = s.named_inputs()) out += fmt::format("  {:<14} {:<18} {} (any number, named in the graph)\n", p->name, p->type, p->doc);
   out += "\noutputs:\n";
   for (auto& p : s.outputs()) out += fmt::format("  {:<14} {:<18} {}\n", p.name, p.type, p.doc);
   out += "\nparams:\n";

@@ -577,7 +577,7 @@ include:
       keyframes: [neutral, browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1]
 outputs:
   registration: {{from: target/donor_registered.metrics}}
-  faces: target/faces.frames
+  faces: target.faces
 )",
                                  (fs::path(FURROW_SOURCE_DIR) / "graphs" / "lib" / "target_mediapipe.yaml").string(), obj.string()));
   auto a = sh("run mp.yaml --out A --cache c", d.path);

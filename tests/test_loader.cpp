@@ -184,8 +184,8 @@ nodes:
   EXPECT_EQ(v.nodes.at("len").inputs.at("frames").node, "sub/cut");
 }
 
-// An included file's var takes the include's setting, else the including
-// file's var of that name (through every level), else its own default;
+// An included file's var takes the include's setting, else the var of that
+// name from the files above (through every level), else its own default;
 // --set on the top var reaches all of them.
 TEST_F(Loader, IncludedFilesInheritTheIncludersVarsOfTheSameName) {
   dir.write("lib/leaf.yaml", R"(vars: {count: 2, step: 1, start: 0}
@@ -206,7 +206,7 @@ include:
   const auto& v = g.variants[0];
   EXPECT_EQ(v.nodes.at("mid/leaf/r").params.get_int("count"), 4);      // the top's, through middle (which declares it)
   EXPECT_EQ(v.nodes.at("mid/leaf/r").params.get_float("step"), 5);     // middle's own
-  EXPECT_EQ(v.nodes.at("mid/leaf/r").params.get_float("start"), 0);    // middle declares no start: the leaf's default
+  EXPECT_EQ(v.nodes.at("mid/leaf/r").params.get_float("start"), 100);  // through middle, which does not declare it
   EXPECT_EQ(v.nodes.at("mid/pinned/r").params.get_int("count"), 9);    // the include's setting wins
   EXPECT_EQ(v.nodes.at("direct/r").params.get_float("start"), 100);    // the top's
   LoadOptions o;
@@ -215,6 +215,118 @@ include:
   EXPECT_EQ(h.variants[0].nodes.at("mid/leaf/r").params.get_int("count"), 6);
   EXPECT_EQ(h.variants[0].nodes.at("direct/r").params.get_int("count"), 6);
   EXPECT_EQ(h.variants[0].nodes.at("mid/pinned/r").params.get_int("count"), 9);
+}
+
+// A var declared `!path` is relative to the file that wrote its value, not to
+// the file that uses it: the top graph says ../data/m.obj once, and a piece
+// two folders down loads that file.
+TEST_F(Loader, PathVarsAreRelativeToTheFileThatWritesThem) {
+  dir.write("data/m.obj", "v 0 0 0\n");
+  dir.write("graphs/lib/piece.yaml", R"(vars:
+  file: !path ""   # from the including graph
+nodes:
+  load: {type: mesh.load, params: {file: "${file}"}}
+)");
+  auto f = dir.write("graphs/top.yaml", R"(vars:
+  file: !path ../data/m.obj
+include:
+  inherited: lib/piece.yaml
+  given: {file: lib/piece.yaml, vars: {file: ../data/m.obj}}
+)");
+  GraphDef g = load_graph(f.string());
+  const std::string want = std::filesystem::weakly_canonical(dir.path / "data" / "m.obj").string();
+  EXPECT_EQ(g.variants[0].nodes.at("inherited/load").params.get_string("file"), want);
+  EXPECT_EQ(g.variants[0].nodes.at("given/load").params.get_string("file"), want);
+}
+
+// An included file's outputs: are its interface: a port, a node (its ports)
+// or an include of its own (its interface), reached as include.name...
+TEST_F(Loader, IncludesAreConnectedThroughTheirDeclaredOutputs) {
+  dir.write("inner.yaml", R"(nodes:
+  r: {type: seq.range, params: {count: 3}}
+outputs:
+  values: r.values
+)");
+  dir.write("middle.yaml", R"(include:
+  source: inner.yaml
+nodes:
+  split: {type: seq.split, in: {frames: source.values}}
+outputs:
+  source: source
+  split: split
+  train: split.train
+)");
+  auto f = dir.write("top.yaml", R"(include:
+  m: middle.yaml
+nodes:
+  a: {type: seq.slice, in: {frames: m.train}}
+  b: {type: seq.slice, in: {frames: m.split.test}}
+  c: {type: seq.slice, in: {frames: m.source.values}}
+outputs:
+  test: m.split.test
+)");
+  const Variant& v = load_graph(f.string()).variants[0];
+  EXPECT_EQ(v.nodes.at("m/split").inputs.at("frames").str(), "m/source/r.values");
+  EXPECT_EQ(v.nodes.at("a").inputs.at("frames").str(), "m/split.train");
+  EXPECT_EQ(v.nodes.at("b").inputs.at("frames").str(), "m/split.test");
+  EXPECT_EQ(v.nodes.at("c").inputs.at("frames").str(), "m/source/r.values");
+  EXPECT_EQ(v.outputs.at(0).from.str(), "m/split.test");
+
+  auto ds = errors(R"(include:
+  m: middle.yaml
+  bare: {file: inner.yaml}
+nodes:
+  a: {type: seq.slice, in: {frames: m.trian}}
+  b: {type: seq.slice, in: {frames: m.train.more}}
+  bare: {type: seq.range}
+)");
+  EXPECT_TRUE(has(ds, 5, "include 'm' has no output 'trian' (did you mean 'train'?) (its outputs: source, split, train)"));
+  EXPECT_TRUE(has(ds, 6, "is a port, and a port ends a reference"));
+  EXPECT_TRUE(has(ds, 7, "node 'bare' has the name of an include"));
+}
+
+// defaults: give every node of a type in the file its params where the node
+// does not set them; the files it includes keep their own.
+TEST_F(Loader, TypeDefaultsApplyToTheFilesOwnNodesAndYieldToTheirParams) {
+  dir.write("inner.yaml", R"(defaults:
+  seq.range: {count: 3, step: 2}
+nodes:
+  plain: {type: seq.range}
+  own: {type: seq.range, params: {count: 9}}
+)");
+  auto f = dir.write("top.yaml", R"(defaults:
+  seq.range: {count: 5}
+include:
+  in: inner.yaml
+nodes:
+  here: {type: seq.range}
+  set: {type: seq.range, params: {count: 1}}
+)");
+  const Variant& v = load_graph(f.string()).variants[0];
+  EXPECT_EQ(v.nodes.at("here").params.get_int("count"), 5);
+  EXPECT_EQ(v.nodes.at("here").params.get_float("step"), 1.0);      // the type's own default
+  EXPECT_EQ(v.nodes.at("set").params.get_int("count"), 1);          // the node's own param wins
+  EXPECT_EQ(v.nodes.at("in/plain").params.get_int("count"), 3);     // the included file's defaults, not the top's
+  EXPECT_EQ(v.nodes.at("in/plain").params.get_float("step"), 2.0);
+  EXPECT_EQ(v.nodes.at("in/own").params.get_int("count"), 9);
+  LoadOptions o;
+  o.sets = {"here.count=8"};
+  EXPECT_EQ(load_graph(f.string(), o).variants[0].nodes.at("here").params.get_int("count"), 8);  // --set wins
+
+  auto ds = errors("defaults:\n  seq.rnage: {count: 2}\n  seq.slice: {stpo: 2}\n  seq.range: {count: -1}\nnodes:\n  r: {type: seq.range}\n");
+  EXPECT_TRUE(has(ds, 2, "defaults: unknown node type 'seq.rnage' (did you mean 'seq.range'?)"));
+  EXPECT_TRUE(has(ds, 3, "defaults: seq.slice has no param 'stpo' (did you mean 'stop'?)"));
+  EXPECT_TRUE(has(ds, 4, "param 'count'"));  // typed where a node takes it, at the default's line
+}
+
+// A var reaches every file below that declares it, through files that do not.
+TEST_F(Loader, VarsPassThroughFilesThatDoNotDeclareThem) {
+  dir.write("inner.yaml", "vars: {n: 2}\nnodes:\n  r: {type: seq.range, params: {count: \"${n}\"}}\n");
+  dir.write("middle.yaml", "include:\n  i: inner.yaml\n");
+  auto f = dir.write("top.yaml", "vars: {n: 7}\ninclude:\n  m: middle.yaml\n");
+  EXPECT_EQ(load_graph(f.string()).variants[0].nodes.at("m/i/r").params.get_int("count"), 7);
+  auto alone = dir.write("alone.yaml", "include:\n  m: middle.yaml\n");
+  EXPECT_EQ(load_graph(alone.string()).variants[0].nodes.at("m/i/r").params.get_int("count"), 2);
 }
 
 TEST_F(Loader, SweepGridAndZipMakeVariants) {

@@ -10,6 +10,7 @@
 
 #include "base/mesh_arrays.h"
 #include "graph/types/basic.h"
+#include "graph/types/metrics.h"
 #include "nodes/values/float_map.h"
 #include "graph/types/sequence.h"
 #include "nodes/transfer/deformation_transfer.h"
@@ -306,6 +307,27 @@ TEST_F(Scheduler, MapResizeTensorFromMeshAndCaptureThumbnailRun) {
   EXPECT_EQ(thumb->width, 48);
   EXPECT_GT(thumb->height, 0);
   EXPECT_NE(*std::min_element(thumb->pixels.begin(), thumb->pixels.end()), *std::max_element(thumb->pixels.begin(), thumb->pixels.end()));
+}
+
+// metrics.merge takes its inputs under the names the graph gives them: a
+// name ending in '_' prefixes that input's metrics, another only labels it;
+// two inputs that give one name are an error naming both.
+TEST_F(Scheduler, MetricsMergePrefixesByInputNameAndRefusesACollision) {
+  auto g = dir.write("g.yaml", R"(nodes:
+  r: {type: seq.range, params: {count: 8}}
+  quarter: {type: seq.split, in: {frames: r.values}, params: {test_fraction: 0.25, block: 1}}
+  half: {type: seq.split, in: {frames: r.values}, params: {test_fraction: 0.5, block: 1}}
+  merged: {type: metrics.merge, in: {half_: half.metrics, quarter: quarter.metrics}}
+  clash: {type: metrics.merge, in: {one: half.metrics, other: quarter.metrics}}
+)");
+  GraphRun run(g, cache());
+  const auto m = value_cast<Metrics>(run.value("merged", "metrics"));
+  ASSERT_TRUE(m->find("half_frames_test") && m->find("frames_test"));
+  EXPECT_EQ(*m->find("half_frames_test"), 4.0);
+  EXPECT_EQ(*m->find("frames_test"), 2.0);
+  EXPECT_EQ(run.status("clash"), NodeStatus::Failed);
+  EXPECT_NE(run.exec->results()[run.index("clash")].error.find("inputs 'one' and 'other' both give 'frames_train'"), std::string::npos)
+      << run.exec->results()[run.index("clash")].error;
 }
 
 TEST_F(Scheduler, ForeachFailureNamesTheFrameAndKeepsFinishedFrames) {

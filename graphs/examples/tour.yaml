@@ -1,6 +1,7 @@
 # A tour of the graph format, on real nodes (runs in seconds):
 #  vars      size, frame count and seed, each overridable with --set
-#  include   the animated-noise sub-graph under the prefix gen/
+#  include   the animated-noise sub-graph under the prefix gen/, through its
+#            interface (its outputs:, here gen.frames); its vars inherited by name
 #  foreach   per-frame blur (plugin node map.blur), detail extraction and statistics
 #  sweep     two blur widths; the noise frames upstream are computed once for both
 #  plugin    map.blur, map.diff and map.stats come from the mapops plugin
@@ -10,20 +11,18 @@ vars:
   seed: 7
 
 include:
-  gen:
-    file: lib/animated_noise.yaml
-    vars: {size: "${size}", frames: "${frames}", seed: "${seed}"}
+  gen: lib/animated_noise.yaml
 
 nodes:
   smooth:
     type: map.blur
     foreach: map
-    in: {map: gen/noise.map}
+    in: {map: gen.frames}
     params: {sigma: 2.0}
   detail:
     type: map.diff
     foreach: [a, b]
-    in: {a: gen/noise.map, b: smooth.map}
+    in: {a: gen.frames, b: smooth.map}
   detail_stats:
     type: map.stats
     foreach: map

@@ -5,7 +5,7 @@
 # graphs/train.yaml, graphs/ablation-loss.yaml and graphs/paper.yaml.
 vars:
   face: procedural
-  ict_folder: ../../../shared/data/ict-facekit-face   # relative to graphs/lib, where it is used
+  ict_folder: !path ""   # from the including graph
   subjects: 6
   seconds: 48            # per subject: the capture script (every expression, both sides, gestures) 2.6 times
   keyframe_interval: 0.4
@@ -67,7 +67,7 @@ include:
 nodes:
   vae:
     type: vae.train
-    in: {maps: data/split_maps.train}
+    in: {maps: data.train_maps}
     params:
       loss: "${loss}"
       map_encoding: "${map_encoding}"
@@ -82,18 +82,18 @@ nodes:
       seed: "${seed}"
   wen:
     type: wen.train
-    in: {vae: vae.model, frames: data/split.train, maps: data/split_maps.train}
+    in: {vae: vae.model, frames: data.split.train, maps: data.train_maps}
     params: {epochs: "${wen_epochs}", batch: "${wen_batch}", layers: "${wen_layers}", hidden: "${wen_hidden}",
              dropout: "${wen_dropout}", schedule: "${wen_schedule}", ensemble: "${wen_ensemble}",
              seed: "${seed}"}
   eval:
     type: eval.wrinkles
-    in: {vae: vae.model, wen: wen.model, maps: data/split_maps.test, frames: data/split.test, topology: data/ingest.topology}
+    in: {vae: vae.model, wen: wen.model, maps: data.test_maps, frames: data.split.test, topology: data.topology}
 
   # --- predicted against true wrinkles on a few test frames ----------------
   example_frames:
     type: seq.slice
-    in: {frames: data/split.test}
+    in: {frames: data.split.test}
     params: {step: 10}
   example_predictions:
     type: seq.slice
@@ -101,7 +101,7 @@ nodes:
     params: {step: 10}
   example_truth:
     type: seq.slice
-    in: {frames: data/split_maps.test}
+    in: {frames: data.test_maps}
     params: {step: 10}
   example_errors:
     type: seq.slice
@@ -110,12 +110,12 @@ nodes:
   example_coarse:
     type: capture.frame_mesh
     foreach: frame
-    in: {frame: example_frames.frames, topology: data/ingest.topology}
+    in: {frame: example_frames.frames, topology: data.topology}
     params: {which: coarse}
   example_true:
     type: capture.frame_mesh
     foreach: frame
-    in: {frame: example_frames.frames, topology: data/ingest.topology}
+    in: {frame: example_frames.frames, topology: data.topology}
     params: {which: detailed}
   example_predicted_coarse:
     type: tensor.to_mesh
@@ -139,7 +139,7 @@ nodes:
   # --- Fig. 13: plausible variations of one test face ------------------------
   sample_frame:
     type: seq.item
-    in: {frames: data/split.test}
+    in: {frames: data.split.test}
     params: {index: 5}
   samples:
     type: wen.sample
@@ -147,7 +147,7 @@ nodes:
     params: {count: 5, sigma: 0.3, seed: "${seed}"}
   sample_coarse:
     type: capture.frame_mesh
-    in: {frame: sample_frame.item, topology: data/ingest.topology}
+    in: {frame: sample_frame.item, topology: data.topology}
     params: {which: coarse}
   sample_meshes:
     type: tensor.to_mesh
@@ -166,7 +166,7 @@ nodes:
   # --- Fig. 18: two identities x two expressions, interpolated in latent space
   interpolation:
     type: wen.interpolate
-    in: {vae: vae.model, wen: wen.model, frames: data/split.train}
+    in: {vae: vae.model, wen: wen.model, frames: data.split.train}
     # training frames of the first and the last subject; expressions of two frames a second apart
     params: {identity_frames: [0, -1], expression_frames: [3, 13], grid: 4}
   interpolation_meshes:
@@ -183,3 +183,17 @@ nodes:
     in: {mesh: interpolation_detailed.mesh}
     params: {width: 410, height: 512}
   interpolation_grid: {type: image.row, in: {images: interpolation_renders.image}, params: {columns: 4}}
+
+outputs:   # the interface of the learning, for the graphs that include this file
+  data: data                          # the dataset's outputs: data.bilinear, data.model, ...
+  vae: vae                            # .model, .metrics
+  wen: wen
+  eval: eval                          # .vae_metrics, .wen_metrics, .baseline_metrics, .vertex_metrics, .table
+  example_errors: example_errors.frames
+  example_predictions: example_predictions.frames
+  example_truth: example_truth.frames
+  renders_true: true_row.image
+  renders_predicted: predicted_row.image
+  renders_samples: sample_row.image
+  renders_interpolation: interpolation_grid.image
+  interpolation_maps: interpolation.maps

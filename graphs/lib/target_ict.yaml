@@ -9,8 +9,7 @@ vars:
   transition: 0
   hold: 1
   fps: 30
-  ict_folder: ../../../shared/data/ict-facekit-face
-  mediapipe_file: ""
+  ict_folder: !path ""   # from the including graph
 nodes:
   model:
     type: face.ict
@@ -28,4 +27,9 @@ nodes:
     foreach: expression
     in: {model: model.model, expression: expressions.expressions}
     params: {identity: "${identity}"}
-  faces: {type: seq.slice, in: {frames: expression_faces.mesh}}   # the interface: faces.frames
+
+outputs:   # what every target file gives lib/wrinkle_target.yaml
+  model: model.model
+  neutral: neutral.mesh
+  faces: expression_faces.mesh
+  expressions: expressions.expressions

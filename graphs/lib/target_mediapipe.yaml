@@ -13,8 +13,7 @@ vars:
   transition: 0
   hold: 1
   fps: 30
-  ict_folder: ""
-  mediapipe_file: ../../../shared/data/mediapipe-canonical/canonical_face_model.obj
+  mediapipe_file: !path ""   # from the including graph
 nodes:
   neutral: {type: mesh.load, params: {file: "${mediapipe_file}"}}
   model:
@@ -54,4 +53,9 @@ nodes:
     foreach: target_expression
     in: {reference: neutral.mesh, target_neutral: donor_neutral.mesh, target_expression: donor_faces.mesh,
          reference_model: model.model, target_model: donor_model.model, registered_neutral: donor_registered.registered}
-  faces: {type: seq.slice, in: {frames: expression_faces.expression}}   # the interface: faces.frames
+
+outputs:   # what every target file gives lib/wrinkle_target.yaml
+  model: model.model
+  neutral: neutral.mesh
+  faces: expression_faces.expression
+  expressions: expressions.expressions

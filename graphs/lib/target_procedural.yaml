@@ -1,10 +1,10 @@
 # A target face for graphs/lib/wrinkle_target.yaml: the procedural face at
 # another resolution (rows) and identity, performing `keyframes` (held
 # `hold` frames, `transition` eased frames between; transition 0, hold 1:
-# one frame per keyframe). Every target file has these vars and nodes:
-# model.model, neutral.mesh, faces.frames (seq<mesh>), expressions.expressions.
-# This one also knows its ground truth: true_wrinkles (face.wrinkles per
-# expression, .detailed and .coarse), for comparing the transferred wrinkles.
+# one frame per keyframe). Every target file has these vars and the
+# outputs model, neutral, faces (seq<mesh>) and expressions. This one also
+# knows its ground truth: true_wrinkles (face.wrinkles per expression,
+# .detailed and .coarse), for comparing the transferred wrinkles.
 vars:
   rows: 70
   identity: [0.9, -0.6, 0.4, 0.7, -0.3, 0.5]
@@ -12,8 +12,6 @@ vars:
   transition: 0
   hold: 1
   fps: 30
-  mediapipe_file: ""
-  ict_folder: ""
 nodes:
   model: {type: face.procedural, params: {rows: "${rows}"}}
   neutral:
@@ -29,7 +27,6 @@ nodes:
     foreach: expression
     in: {model: model.model, expression: expressions.expressions}
     params: {identity: "${identity}"}
-  faces: {type: seq.slice, in: {frames: expression_faces.mesh}}   # the interface: faces.frames
   true_wrinkles:
     type: face.wrinkles
     foreach: expression
@@ -48,3 +45,12 @@ nodes:
     foreach: expression
     in: {model: dense_model.model, expression: expressions.expressions}
     params: {identity: "${identity}"}
+
+outputs:
+  model: model.model
+  neutral: neutral.mesh
+  faces: expression_faces.mesh
+  expressions: expressions.expressions
+  true_wrinkles: true_wrinkles          # .detailed, .coarse
+  dense_neutral: dense_neutral.mesh
+  dense_true_wrinkles: dense_true_wrinkles

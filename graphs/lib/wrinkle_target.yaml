@@ -1,148 +1,109 @@
-# The paper's section 6 on one target (a face of another topology with its
-# expressions or an animation), from the models lib/learn.yaml trains:
-#   6.1  the target's neutral registered onto the reference once; each
-#        target expression given to the reference (Eq. 11, transfer.expression)
-#   6.2  identity and expression vectors fitted (Eq. 12-13), the wrinkle map
-#        predicted (WEN -> decoder), S^_e and S^_{e+w} built
-#   6.3  a first transfer onto the coarse target says where the wrinkles are;
-#        the target and all its frames are subdivided there (one decision,
-#        the union over frames: one topology); the wrinkles go onto the
-#        subdivided target (Eq. 14, or Eq. 15 with lambda > 0).
-# Included by graphs/transfer.yaml, graphs/animate.yaml and graphs/demo.yaml.
-# The target comes from lib/target_${target}.yaml.
+# The paper's section 6 on one target (a face of another topology, from
+# lib/target_${target}.yaml), with the models lib/learn.yaml trains (its vars
+# come from the including graph): 6.1 each target expression given to the
+# reference (Eq. 11); 6.2 fitted (Eq. 12-13), its wrinkle map predicted, S^_e
+# and S^_{e+w} built; 6.3 a first transfer says where the target needs
+# subdivision, one decision for all frames, and the wrinkles go onto the
+# subdivided target (Eq. 15; Eq. 14 with lambda 0, and eq14 beside it).
 vars:
-  face: procedural
-  ict_folder: ../../../shared/data/ict-facekit-face   # relative to graphs/lib
-  subjects: 6
-  seconds: 48
-  model_subjects: 40
-  map_size: 128
-  loss: edge
-  vae_epochs: 12
-  wen_epochs: 1000
-  seed: 1
   target: procedural            # procedural | ict | mediapipe (lib/target_*.yaml)
-  mediapipe_file: ../../../shared/data/mediapipe-canonical/canonical_face_model.obj   # relative to graphs/lib
   target_rows: 70               # procedural target's grid rows (the reference has 108)
   keyframes: [browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1]
   transition: 0                 # frames eased between keyframes (0: one frame per keyframe)
   hold: 1
   fps: 30
-  # Eq. 15's temporal weight: transfer.wrinkles' own default (the paper's
-  # 0.2), for animations; graphs of separate expressions set 0 (Eq. 14),
-  # since Eq. 15 would blend unrelated frames. Subdivision (epsilon, rule,
-  # levels) takes mesh.subdivide's defaults; --set wrinkles/subdivided.epsilon=...
-  lambda: 0.2
-  reference_subject: 0          # the captured subject (row of learn/data/captured_subjects) that is the reference
+  lambda: 0.2                   # Eq. 15's temporal weight (the paper's); separate expressions: 0
+  reference_subject: 0          # the captured subject (row of learn.data.captured_subjects) that is the reference
   render_width: 820             # the pictures (a video's frames can be smaller)
   render_height: 1024
 
 include:
-  learn:
-    file: learn.yaml
-  target:
-    file: "target_${target}.yaml"
-    vars:
-      rows: "${target_rows}"
+  learn: learn.yaml
+  target: {file: "target_${target}.yaml", vars: {rows: "${target_rows}"}}
+
+defaults:
+  render.mesh: {width: "${render_width}", height: "${render_height}"}
 
 nodes:
   # --- 6.1: the reference with each target expression (Eq. 11) -----------
-  # The reference S_n is one of the captured subjects: the WEN is asked for
-  # the wrinkles of the face it deforms, and it knows a captured subject's
-  # (measured on the demo, a full brow raise on the reference: 0.55 of the
-  # true depth kept for a captured subject, 0.05 for the model's mean face,
-  # whose wrinkles three subjects cannot teach).
-  reference_identity:
-    type: matrix.row
-    in: {matrix: learn/data/captured_subjects.identities}
-    params: {row: "${reference_subject}"}
-  reference_neutral:
-    type: face.instance
-    in: {model: learn/data/source/model.model, identity: reference_identity.vector}
+  # The reference is a captured subject, whose wrinkles the WEN knows (the
+  # demo's brow raise kept 0.55 of the true depth; the model's mean face 0.05).
+  reference_identity: {type: matrix.row, in: {matrix: learn.data.captured_subjects}, params: {row: "${reference_subject}"}}
+  reference_neutral: {type: face.instance, in: {model: learn.data.model, identity: reference_identity.vector}}
   registered_neutral:
     type: mesh.register
-    in: {source: reference_neutral.mesh, target: target/neutral.mesh,
-         source_model: learn/data/source/model.model, target_model: target/model.model}
+    in: {source: reference_neutral.mesh, target: target.neutral, source_model: learn.data.model, target_model: target.model}
   deformed:
     type: transfer.expression
     foreach: target_expression
-    in: {reference: reference_neutral.mesh, target_neutral: target/neutral.mesh, target_expression: target/faces.frames,
-         reference_model: learn/data/source/model.model, target_model: target/model.model,
-         registered_neutral: registered_neutral.registered}
+    in: {reference: reference_neutral.mesh, target_neutral: target.neutral, target_expression: target.faces,
+         reference_model: learn.data.model, target_model: target.model, registered_neutral: registered_neutral.registered}
 
   # --- 6.2: fit (Eq. 12-13), predict the wrinkle map, build S^_e, S^_{e+w} --
-  # One identity for the target (all its frames are one individual), then
-  # each frame's expression for it.
+  # One identity for the target (its frames are one individual), then each frame's expression.
   frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: deformed.expression}}
-  target_identity:
-    type: bilinear.fit_identity
-    in: {bilinear: learn/data/bilinear.bilinear, frames: frames.frame}
-  fitted:
-    type: bilinear.fit
-    foreach: frame
-    in: {bilinear: learn/data/bilinear.bilinear, frame: target_identity.frames}
-  maps:
-    type: wen.predict
-    foreach: frame
-    in: {vae: learn/vae.model, wen: learn/wen.model, frame: fitted.frame}
+  target_identity: {type: bilinear.fit_identity, in: {bilinear: learn.data.bilinear, frames: frames.frame}}
+  fitted: {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: target_identity.frames}}
+  maps: {type: wen.predict, foreach: frame, in: {vae: learn.vae.model, wen: learn.wen.model, frame: fitted.frame}}
   reference_coarse:
-    type: bilinear.reconstruct
-    foreach: frame
-    in: {bilinear: learn/data/bilinear.bilinear, frame: fitted.frame, topology: learn/data/ingest.topology}
-  reference_maps:
-    type: tensor.to_mesh
-    foreach: [mesh, map]
-    in: {mesh: reference_coarse.mesh, map: maps.map}
+    {type: bilinear.reconstruct, foreach: frame, in: {bilinear: learn.data.bilinear, frame: fitted.frame, topology: learn.data.topology}}
+  reference_maps: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: reference_coarse.mesh, map: maps.map}}
   reference_wrinkled: {type: mesh.displace, foreach: mesh, in: {mesh: reference_maps.mesh}}
   first_fit: {type: seq.item, in: {frames: fitted.frame}}
   reference_fitted_neutral:
     type: bilinear.reconstruct
-    in: {bilinear: learn/data/bilinear.bilinear, frame: first_fit.item, topology: learn/data/ingest.topology}
+    in: {bilinear: learn.data.bilinear, frame: first_fit.item, topology: learn.data.topology}
     params: {expression: neutral}
 
   # --- 6.3: where the wrinkles are, subdivision there, the transfer -------
   coarse_transfer:
     type: transfer.wrinkles
-    in: {target_neutral: target/neutral.mesh, target_frames: target/faces.frames, reference_neutral: reference_fitted_neutral.mesh,
+    in: {target_neutral: target.neutral, target_frames: target.faces, reference_neutral: reference_fitted_neutral.mesh,
          reference_coarse: reference_coarse.mesh, reference_wrinkled: reference_wrinkled.mesh,
-         target_model: target/model.model, reference_model: learn/data/source/model.model}
+         target_model: target.model, reference_model: learn.data.model}
     params: {lambda: 0}
   subdivided:
     type: mesh.subdivide
-    in: {mesh: target/neutral.mesh, frames: target/faces.frames, decide_by: coarse_transfer.frames}
-    params: {property: wrinkle}
+    in: {mesh: target.neutral, frames: target.faces, decide_by: coarse_transfer.frames}
+    params: {property: wrinkle}   # epsilon, rule, levels: mesh.subdivide's (--set <include>/subdivided.epsilon=...)
   transfer:
     type: transfer.wrinkles
-    in: {target_neutral: subdivided.mesh, target_frames: subdivided.frames, reference_neutral: reference_fitted_neutral.mesh,
-         reference_coarse: reference_coarse.mesh, reference_wrinkled: reference_wrinkled.mesh,
-         target_model: target/model.model, reference_model: learn/data/source/model.model}
+    in: &subdivided_in
+      {target_neutral: subdivided.mesh, target_frames: subdivided.frames, reference_neutral: reference_fitted_neutral.mesh,
+       reference_coarse: reference_coarse.mesh, reference_wrinkled: reference_wrinkled.mesh,
+       target_model: target.model, reference_model: learn.data.model}
     params: {lambda: "${lambda}"}
+  eq14: {type: transfer.wrinkles, in: *subdivided_in, params: {lambda: 0}}   # with lambda 0 it is `transfer` (one node)
 
-  # --- pictures: the target coarse and wrinkled (Fig. 11 style) ------------
-  coarse_renders:
-    type: render.mesh
-    foreach: mesh
-    in: {mesh: target/faces.frames, frame_on: target/neutral.mesh}
-    params: {width: "${render_width}", height: "${render_height}"}
-  wrinkled_renders:
-    type: render.mesh
-    foreach: mesh
-    in: {mesh: transfer.frames, frame_on: target/neutral.mesh}
-    params: {width: "${render_width}", height: "${render_height}"}
-  reference_renders:
-    type: render.mesh
-    foreach: mesh
-    in: {mesh: reference_wrinkled.mesh, frame_on: reference_neutral.mesh}
-    params: {width: "${render_width}", height: "${render_height}"}
-  # The wrinkle displacement colour-mapped (blue furrows, red crests, ±0.3 mm):
-  # furrows a tenth of a millimetre deep hardly shade at this size.
+  # --- pictures: the target coarse and wrinkled (Fig. 11 style); the wrinkle
+  # displacement colour-mapped (blue furrows, red crests, ±0.3 mm) --------
+  coarse_renders: {type: render.mesh, foreach: mesh, in: {mesh: target.faces, frame_on: target.neutral}}
+  wrinkled_renders: {type: render.mesh, foreach: mesh, in: {mesh: transfer.frames, frame_on: target.neutral}}
+  reference_renders: {type: render.mesh, foreach: mesh, in: {mesh: reference_wrinkled.mesh, frame_on: reference_neutral.mesh}}
   wrinkle_map_renders:
-    type: render.mesh
-    foreach: mesh
-    in: {mesh: transfer.frames, frame_on: target/neutral.mesh}
-    params: {width: "${render_width}", height: "${render_height}", property: wrinkle, range: 0.03}
-  reference_map_renders:
-    type: render.mesh
-    foreach: mesh
-    in: {mesh: reference_maps.mesh, frame_on: reference_neutral.mesh}
-    params: {width: "${render_width}", height: "${render_height}", property: displacement, range: 0.03}
+    {type: render.mesh, foreach: mesh, in: {mesh: transfer.frames, frame_on: target.neutral}, params: {property: wrinkle, range: 0.03}}
+  eq14_map_renders:
+    {type: render.mesh, foreach: mesh, in: {mesh: eq14.frames, frame_on: target.neutral}, params: {property: wrinkle, range: 0.03}}
+  reference_map_renders: {type: render.mesh, foreach: mesh, in: {mesh: reference_maps.mesh, frame_on: reference_neutral.mesh},
+                          params: {property: displacement, range: 0.03}}
+
+outputs:   # the interface (a node: its ports; an include: its outputs)
+  learn: learn
+  target: target
+  reference_identity: reference_identity.vector
+  reference_neutral: reference_neutral.mesh
+  registered_neutral: registered_neutral            # .registered, .metrics
+  target_identity: target_identity                  # .metrics
+  maps: maps.map
+  reference_coarse: reference_coarse.mesh
+  reference_maps: reference_maps.mesh
+  coarse_transfer: coarse_transfer                  # .frames, .metrics
+  subdivided: subdivided                            # .mesh, .frames, .metrics
+  transfer: transfer
+  eq14: eq14
+  coarse_renders: coarse_renders.image
+  wrinkled_renders: wrinkled_renders.image
+  reference_renders: reference_renders.image
+  wrinkle_map_renders: wrinkle_map_renders.image
+  eq14_map_renders: eq14_map_renders.image
+  reference_map_renders: reference_map_renders.image

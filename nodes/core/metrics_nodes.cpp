@@ -75,23 +75,25 @@ FURROW_NODE(GatherMetricsNode);
 class MergeMetricsNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("metrics.merge", "1", "Merges up to four metrics values into one, each under its own prefix.")
-        .input("a", "metrics", "first metrics")
-        .input("b", "metrics", "second metrics", true)
-        .input("c", "metrics", "third metrics", true)
-        .input("d", "metrics", "fourth metrics", true)
-        .output("metrics", "metrics", "all names, prefixed")
-        .param_strings("prefixes", {"", "", "", ""}, "prefix for a, b, c, d");
+    return NodeSpec("metrics.merge", "2",
+                    "Merges metrics values into one. Each input is named in the graph: a name ending in '_' is the "
+                    "prefix of that input's metrics (in: {extended_: a.metrics} gives extended_rms), any other name "
+                    "only labels it. A name two inputs give is an error naming both.")
+        .named_inputs("metrics", "metrics to merge")
+        .output("metrics", "metrics", "all names, prefixed where their input's name says");
   }
   void compute(ComputeContext& ctx) const override {
     auto out = std::make_shared<Metrics>();
-    const auto& prefixes = ctx.params().get_strings("prefixes");
-    const char* ports[] = {"a", "b", "c", "d"};
-    for (int i = 0; i < 4; ++i) {
-      auto m = ctx.in<Metrics>(ports[i]);
-      if (!m) continue;
-      std::string prefix = size_t(i) < prefixes.size() ? prefixes[size_t(i)] : "";
-      for (auto& [name, v] : m->values) out->set(prefix + name, v);
+    std::map<std::string, std::string> given_by;  // merged name -> input port
+    for (const std::string& port : ctx.input_ports()) {
+      const std::string prefix = port.back() == '_' ? port : "";
+      for (auto& [name, v] : ctx.in<Metrics>(port)->values) {
+        auto [it, fresh] = given_by.emplace(prefix + name, port);
+        if (!fresh)
+          throw std::invalid_argument(fmt::format("inputs '{}' and '{}' both give '{}': give one a prefix (a name ending in '_')",
+                                                  it->second, port, prefix + name));
+        out->set(prefix + name, v);
+      }
     }
     ctx.out("metrics", std::move(out));
   }

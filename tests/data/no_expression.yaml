@@ -7,26 +7,26 @@ vars:
   target: procedural
   rows: 40
   graphs_lib: ../../graphs/lib
-  ict_folder: ../../../shared/data/ict-facekit-face          # relative to graphs/lib
-  mediapipe_file: ../../../shared/data/mediapipe-canonical/canonical_face_model.obj
+  ict_folder: !path ../../../shared/data/ict-facekit-face   # beside the project; the target files inherit both
+  mediapipe_file: !path ../../../shared/data/mediapipe-canonical/canonical_face_model.obj
 include:
   target:
     file: "${graphs_lib}/target_${target}.yaml"
-    vars: {rows: "${rows}", ict_folder: "${ict_folder}", mediapipe_file: "${mediapipe_file}"}
+    vars: {rows: "${rows}"}
 nodes:
   reference_model: {type: face.procedural, params: {rows: 60}}
   reference: {type: face.instance, in: {model: reference_model.model}}
   registered:
     type: mesh.register
-    in: {source: reference.mesh, target: target/neutral.mesh, source_model: reference_model.model, target_model: target/model.model}
+    in: {source: reference.mesh, target: target.neutral, source_model: reference_model.model, target_model: target.model}
   extended:
     type: transfer.expression
     in: &in
       reference: reference.mesh
-      target_neutral: target/neutral.mesh
-      target_expression: target/neutral.mesh
+      target_neutral: target.neutral
+      target_expression: target.neutral
       reference_model: reference_model.model
-      target_model: target/model.model
+      target_model: target.model
       registered_neutral: registered.registered
       truth: reference.mesh
     params: {scheme: extended}

@@ -1,5 +1,6 @@
 # A reusable sub-graph: an animated fractal-noise field, one map per frame.
-# Include it with a prefix and pass size/frames/seed as vars.
+# Include it with a prefix; size/frames/seed come from the including file's
+# vars of those names (or its include's vars:). Its interface: frames.
 vars:
   size: 64
   frames: 24
@@ -13,3 +14,6 @@ nodes:
     foreach: z
     in: {z: times.values}
     params: {size: "${size}", feature_size: 20, octaves: 5, seed: "${seed}"}
+
+outputs:
+  frames: noise.map
