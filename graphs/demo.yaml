@@ -9,8 +9,8 @@
 #
 #   furrow run graphs/demo.yaml --out out/demo
 #
-# out/demo/metrics.json: the paper's comparisons as numbers (README, "The
-# demo", lists them: Fig. 5, 6, 7, 9, sections 6.1, 6.2, and the kept depth
+# out/demo/metrics.json: the paper's comparisons as numbers (README, "Transfer,
+# animation and the demo", lists them: Fig. 5, 6, 7, 9, 6.1, 6.2, the kept depth
 # of the learned wrinkles); renders_*.png and maps_*.png: the pictures
 # (coarse, wrinkled, the truth; maps_*: colour-mapped, ±0.3 mm); video.avi:
 # the animation (coarse | Eq. 14 | Eq. 15); meshes in expressions/, animation/.

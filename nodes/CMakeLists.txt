@@ -46,6 +46,7 @@ add_library(furrow_nodes SHARED
   bilinear/fit_nodes.cpp
   capture/face_frame_value.cpp
   capture/capture_nodes.cpp
+  capture/frame_from_mesh_node.cpp
   subdivision/subdivision_node.cpp
   registration/registration_node.cpp
   transfer/transfer_nodes.cpp

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "nodes/bilinear/bilinear_model.h"
+#include "nodes/bilinear/face_tensor.h"
 #include "nodes/bilinear/fit.h"
 #include "nodes/capture/capture.h"
 #include "nodes/capture/synthetic_capture.h"
@@ -320,6 +321,44 @@ TEST(Bilinear, ReconstructionErrorFallsWithComponentsAndVanishesAtFullRank) {
   // The factor matrices are orthonormal.
   const BilinearModel m = build_bilinear_model(t, 7, 5);
   EXPECT_LT((m.u_id.transpose() * m.u_id - Eigen::MatrixXd::Identity(7, 7)).norm(), 1e-10);
+}
+
+// The data tensor of a linear face model: column i·E + j is identity i with
+// expression j at weight 1 (j = 0 neutral); the bilinear model built on all
+// of it reproduces its faces, and new subjects fit about as well as the
+// truncation allows.
+TEST(Bilinear, FaceTensorOfAFaceModelHoldsEachIdentitysExpressionsAndFitsNewSubjects) {
+  const FaceModel fm = make_procedural_face({30});
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> normal(0, fm.identity_sigma);
+  Eigen::MatrixXd ids(5, fm.n_identity_modes());
+  for (Eigen::Index k = 0; k < ids.size(); ++k) ids.data()[k] = normal(rng);
+  const std::vector<std::string> chosen = {"browInnerUp_L", "jawOpen"};
+  int called = 0;
+  const FaceTensor t = face_tensor_of(fm, ids, chosen, [&](int i) { EXPECT_EQ(i, called++); });
+  EXPECT_EQ(called, 5);
+  ASSERT_EQ(t.expressions, 3);
+  EXPECT_EQ(t.expression_names, (std::vector<std::string>{"neutral", "browInnerUp_L", "jawOpen"}));
+  Eigen::VectorXd jaw = Eigen::VectorXd::Zero(fm.n_expressions());
+  jaw[fm.expression_index("jawOpen")] = 1;
+  EXPECT_LT((t.faces.col(3 * 3 + 2) - expression_face(fm, ids.row(3).transpose(), jaw)).norm(), 1e-12);
+  EXPECT_LT((t.faces.col(3 * 3 + 0) - expression_face(fm, ids.row(3).transpose(), Eigen::VectorXd::Zero(fm.n_expressions()))).norm(),
+            1e-12);
+  EXPECT_EQ(face_tensor_of(fm, ids, {}).expressions, fm.n_expressions() + 1);  // empty: every expression
+  EXPECT_THROW(face_tensor_of(fm, ids, {"jawOpne"}), std::invalid_argument);
+
+  const BilinearModel full = build_bilinear_model(t, 5, 3), cut = build_bilinear_model(t, 2, 3);
+  const BilinearQuality qf = bilinear_quality(full, t), qc = bilinear_quality(cut, t);
+  EXPECT_LT(qf.train_rms, 1e-9);
+  EXPECT_NEAR(qf.id_energy_kept, 1.0, 1e-12);
+  EXPECT_GT(qc.train_rms, 1e-4);
+  EXPECT_LT(qc.id_energy_kept, 1.0);
+  // Five training subjects span little of the identity space: a new subject
+  // fits worse than the training faces reproduce, and the same seed gives
+  // the same subjects.
+  const double held = held_out_fit_rms(full, fm, t, 4, 9);
+  EXPECT_GT(held, qf.train_rms);
+  EXPECT_EQ(held, held_out_fit_rms(full, fm, t, 4, 9));
 }
 
 TEST(Fit, UmeyamaRecoversAKnownSimilarity) {

@@ -4,6 +4,7 @@
 // lower frame-to-frame jitter against Eq. 14.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <map>
 #include <random>
@@ -12,6 +13,7 @@
 #include "nodes/face_model/face_model.h"
 #include "nodes/face_model/procedural_face.h"
 #include "base/vertex_normals.h"
+#include "nodes/transfer/wrinkle_sequence.h"
 #include "nodes/transfer/wrinkle_transfer.h"
 
 using namespace furrow;
@@ -118,6 +120,50 @@ TEST(WrinkleTransfer, TheTemporalTermLowersJitterAcrossFrames) {
   const double eq14 = jitter(0), eq15 = jitter(0.2);
   std::printf("temporal jitter: Eq. 14 %.5f cm, Eq. 15 %.5f cm\n", eq14, eq15);
   EXPECT_LT(eq15, 0.9 * eq14);  // measured 0.0102 vs 0.0130 cm
+}
+
+// WrinkleSequence (what transfer.wrinkles runs): frame by frame the same
+// result as WrinkleTransfer::frame with the last frame's transforms, the
+// displacement along the target frame's normals, and the jitter of that
+// displacement, lower with Eq. 15.
+TEST(WrinkleTransfer, ASequenceCarriesEachFramesTransformsIntoTheNextAndMeasuresItsJitter) {
+  const Scene s;
+  const Eigen::MatrixX3d ref_n = rows_of(identity_face(s.ref, s.w_ref)), tgt_n = rows_of(identity_face(s.tgt, s.w_tgt));
+  const WrinkleTransfer wt(s.tF, tgt_n, s.rF, ref_n, s.markers);
+  std::mt19937 rng(6);
+  std::normal_distribution<double> noise(0, 0.01);
+  std::vector<std::array<Eigen::MatrixX3d, 3>> frames;  // T'_e, Ŝ_e, Ŝ_{e+w}
+  for (int t = 0; t < 5; ++t) {
+    const double w = 0.5 + 0.1 * t;
+    const Eigen::VectorXd w_exp = expression_weights(s.ref, {fmt_weight("browInnerUp_L", w), fmt_weight("browInnerUp_R", w)});
+    const Eigen::MatrixX3d ref_e = rows_of(expression_face(s.ref, s.w_ref, w_exp));
+    Eigen::VectorXd d = s.ripples(ref_n, w);
+    for (Eigen::Index i = 0; i < d.size(); ++i) d[i] += std::abs(d[i]) > 1e-4 ? noise(rng) : 0.0;
+    frames.push_back({rows_of(expression_face(s.tgt, s.w_tgt, w_exp)), ref_e,
+                      ref_e + (vertex_normals(s.rF, ref_e).array().colwise() * d.array()).matrix()});
+  }
+  auto run = [&](double lambda) {
+    WrinkleSequence seq(wt, s.tF, tgt_n.rows(), lambda);
+    TriangleTransforms previous;
+    Eigen::VectorXd last;
+    double jitter = 0;
+    for (size_t t = 0; t < frames.size(); ++t) {
+      const auto& [te, re, rew] = frames[t];
+      const WrinkledFrame got = seq.next(te, re, rew);
+      const Eigen::MatrixX3d want = wt.frame(te, re, rew, previous, lambda, &previous);
+      EXPECT_LT((got.positions - want).cwiseAbs().maxCoeff(), 1e-12);
+      const Eigen::VectorXd along = ((want - te).array() * vertex_normals(s.tF, te).array()).rowwise().sum();
+      EXPECT_LT((got.displacement - along).cwiseAbs().maxCoeff(), 1e-12);
+      if (t) jitter += std::sqrt((along - last).squaredNorm() / double(along.size()));
+      last = along;
+    }
+    EXPECT_EQ(seq.frames(), frames.size());
+    EXPECT_NEAR(seq.temporal_jitter(), jitter / double(frames.size() - 1), 1e-15);
+    EXPECT_GT(seq.comparison().samples, 0);
+    EXPECT_THROW(seq.next(frames[0][0].topRows(10), frames[0][1], frames[0][2]), std::invalid_argument);
+    return seq.temporal_jitter();
+  };
+  EXPECT_LT(run(0.2), run(0));
 }
 
 // The reference's map is extrapolated along its border (the outline, the

@@ -42,26 +42,4 @@ class ReconstructBilinearNode final : public Node {
 };
 FURROW_NODE(ReconstructBilinearNode);
 
-class FrameFromMeshNode final : public Node {
- public:
-  static NodeSpec describe() {
-    return NodeSpec("capture.frame_from_mesh", "1",
-                    "A face_frame whose coarse face is a mesh's positions (e.g. the reference with a target's "
-                    "expression, from transfer.expression), so bilinear.fit and the learned models can take it.")
-        .input("mesh", "mesh", "a face on the capture/model topology")
-        .output("frame", "face_frame", "the frame (no thumbnail, no displacement)")
-        .param_string("subject", "target", "subject name written into the frame")
-        .param_float("time", 0, "frame time, seconds", -1e9, 1e9);
-  }
-  void compute(ComputeContext& ctx) const override {
-    auto m = ctx.in<Mesh>("mesh");
-    auto out = std::make_shared<FaceFrameValue>();
-    out->frame.subject = ctx.params().get_string("subject");
-    out->frame.time = ctx.params().get_float("time");
-    out->frame.coarse = mesh_positions(m->mesh);
-    ctx.out("frame", std::move(out));
-  }
-};
-FURROW_NODE(FrameFromMeshNode);
-
 }  // namespace furrow

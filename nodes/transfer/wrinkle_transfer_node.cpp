@@ -3,18 +3,15 @@
 // lambda > 0), one registration and one factorization for the whole sequence.
 #include <fmt/format.h>
 
-#include <cmath>
-
 #include "graph/registry.h"
 #include "nodes/values/mesh.h"
 #include "graph/types/metrics.h"
 #include "graph/types/sequence.h"
 #include "nodes/face_model/face_model_value.h"
 #include "base/mesh_arrays.h"
-#include "base/vertex_normals.h"
 #include "nodes/registration/marker_params.h"
 #include "nodes/registration/registration_metrics.h"
-#include "nodes/transfer/wrinkle_transfer.h"
+#include "nodes/transfer/wrinkle_sequence.h"
 
 namespace furrow {
 
@@ -55,7 +52,7 @@ class WrinkleTransferNode final : public Node {
     auto coarse = ctx.in<Sequence>("reference_coarse");
     auto wrinkled = ctx.in<Sequence>("reference_wrinkled");
     if (coarse->size() != frames->size() || wrinkled->size() != frames->size())
-      throw std::runtime_error(fmt::format("{} target frames, {} coarse and {} wrinkled reference frames",
+      throw std::invalid_argument(fmt::format("{} target frames, {} coarse and {} wrinkled reference frames",
                                            frames->size(), coarse->size(), wrinkled->size()));
     const auto markers =
         marker_pairs(ctx, "target_markers", "target_model", "reference_markers", "reference_model");
@@ -63,31 +60,16 @@ class WrinkleTransferNode final : public Node {
     const Eigen::MatrixXd uv = corner_uvs_of(tn->mesh);
     ctx.progress().update(0, double(frames->size()) + 1, "registering the target onto the reference");
     const WrinkleTransfer wt(tF, positions_of(tn->mesh), triangles_of(rn->mesh), positions_of(rn->mesh), markers);
-    const double lambda = ctx.params().get_float("lambda");
-    TriangleTransforms previous;
-    Eigen::VectorXd last;
-    double jitter = 0;
-    WrinkleComparison comparison;
+    WrinkleSequence sequence(wt, tF, Eigen::Index(tn->mesh.n_vertices()), ctx.params().get_float("lambda"));
     std::vector<ValuePtr> out;
     for (size_t t = 0; t < frames->size(); ++t) {
       ctx.check_cancelled();
-      const auto te = frames->item<Mesh>(t);
-      if (te->mesh.n_vertices() != tn->mesh.n_vertices())
-        throw std::runtime_error(fmt::format("target frame {} has {} vertices, target_neutral {}", t,
-                                             te->mesh.n_vertices(), tn->mesh.n_vertices()));
-      const Eigen::MatrixX3d Te = positions_of(te->mesh);
-      const Eigen::MatrixX3d x = wt.frame(Te, positions_of(coarse->item<Mesh>(t)->mesh), positions_of(wrinkled->item<Mesh>(t)->mesh),
-                                          previous, lambda, &previous);
+      const WrinkledFrame w = sequence.next(positions_of(frames->item<Mesh>(t)->mesh), positions_of(coarse->item<Mesh>(t)->mesh),
+                                            positions_of(wrinkled->item<Mesh>(t)->mesh));
       auto mesh = std::make_shared<Mesh>();
-      mesh->mesh = mesh_from_arrays(tF, x, uv);
-      // The displacement along the target frame's normals: what the renders and the jitter measure.
-      const Eigen::MatrixX3d n = vertex_normals(tF, Te);
-      const Eigen::VectorXd d = ((x - Te).array() * n.array()).rowwise().sum();
+      mesh->mesh = mesh_from_arrays(tF, w.positions, uv);
       auto h = mesh->add_scalar_property("wrinkle");
-      for (auto v : mesh->mesh.vertices()) mesh->mesh.property(h, v) = d[v.idx()];
-      comparison += wt.compare_on_reference(d, positions_of(coarse->item<Mesh>(t)->mesh), positions_of(wrinkled->item<Mesh>(t)->mesh));
-      if (t) jitter += std::sqrt((d - last).squaredNorm() / double(d.size()));
-      last = d;
+      for (auto v : mesh->mesh.vertices()) mesh->mesh.property(h, v) = w.displacement[v.idx()];
       out.push_back(std::move(mesh));
       ctx.progress().update(double(t) + 2, double(frames->size()) + 1, "frames");
     }
@@ -95,7 +77,8 @@ class WrinkleTransferNode final : public Node {
     // A target reaching past the reference (neck, scalp) floats there; the
     // warning says how much.
     report_registration(*m, ctx.log(), wt.registration());
-    m->set("temporal_jitter", frames->size() > 1 ? jitter / double(frames->size() - 1) : 0.0);
+    const WrinkleComparison& comparison = sequence.comparison();
+    m->set("temporal_jitter", sequence.temporal_jitter());
     m->set("wrinkle_rms", comparison.error_rms());
     m->set("reference_wrinkle_rms", comparison.reference_rms());
     m->set("wrinkle_kept", comparison.kept());

@@ -1,0 +1,31 @@
+#include "nodes/transfer/wrinkle_sequence.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "base/vertex_normals.h"
+
+namespace furrow {
+
+WrinkleSequence::WrinkleSequence(const WrinkleTransfer& transfer, Eigen::MatrixX3i target_F, Eigen::Index target_vertices,
+                                 double lambda)
+    : transfer_(transfer), target_F_(std::move(target_F)), target_vertices_(target_vertices), lambda_(lambda) {}
+
+WrinkledFrame WrinkleSequence::next(const Eigen::MatrixX3d& Te, const Eigen::MatrixX3d& coarse, const Eigen::MatrixX3d& wrinkled) {
+  if (Te.rows() != target_vertices_)
+    throw std::invalid_argument(fmt::format("target frame {} has {} vertices, target_neutral {}", frames_, Te.rows(), target_vertices_));
+  WrinkledFrame out;
+  out.positions = transfer_.frame(Te, coarse, wrinkled, previous_, lambda_, &previous_);
+  // Along the target frame's normals: what the renders show and the jitter measures.
+  const Eigen::MatrixX3d n = vertex_normals(target_F_, Te);
+  out.displacement = ((out.positions - Te).array() * n.array()).rowwise().sum();
+  comparison_ += transfer_.compare_on_reference(out.displacement, coarse, wrinkled);
+  if (frames_) jitter_sum_ += std::sqrt((out.displacement - last_).squaredNorm() / double(out.displacement.size()));
+  last_ = out.displacement;
+  ++frames_;
+  return out;
+}
+
+}  // namespace furrow
