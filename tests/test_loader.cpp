@@ -2,6 +2,7 @@
 // reported with its file:line:column, all at once.
 #include <gtest/gtest.h>
 
+#include "graph/param_binding.h"
 #include "test_support.h"
 
 using namespace furrow;
@@ -358,4 +359,55 @@ TEST_F(Loader, SetOverridesVarsAndParamsAndReportsUnknownNames) {
   EXPECT_EQ(g.variants[0].nodes.at("r").params.get_float("step"), 0.25);
   auto ds = errors("vars: {n: 4}\nnodes:\n  r: {type: seq.range}\n", {"m=1", "q.step=2", "r.count=abc"});
   EXPECT_EQ(ds.size(), 3u);
+}
+
+// A node's params bound to an options struct: the defaults are the struct's,
+// ranges and choices are the spec's, the declaration order is kept, and
+// read() gives the struct back with what the graph set.
+TEST(ParamBinding, DeclaresTheStructsDefaultsAndReadsTheParamsBack) {
+  struct Inner {
+    int levels = 2;
+    std::string rule = "max";
+  };
+  struct Options {
+    double epsilon = 0.002;
+    bool flag = true;
+    uint64_t seed = 7;
+    std::vector<double> markers{1, 2};
+    Inner inner;
+    int untouched = 42;  // not bound: read() keeps the base's
+  };
+  const auto binding = ParamBinding<Options>()
+                           .add("epsilon", &Options::epsilon, "threshold", 0, 1)
+                           .add("levels", &Options::inner, &Inner::levels, "levels", 0, 8)
+                           .choice("rule", &Options::inner, &Inner::rule, {"max", "all"}, "rule")
+                           .add("flag", &Options::flag, "flag")
+                           .add("seed", &Options::seed, "seed", 0, 1e15)
+                           .add("markers", &Options::markers, "markers");
+  const NodeSpec spec = binding.declare(NodeSpec("test.bound", "1", "bound params"));
+  std::vector<std::string> names;
+  for (auto& p : spec.params()) names.push_back(p.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"epsilon", "levels", "rule", "flag", "seed", "markers"}));
+  EXPECT_EQ(std::get<double>(*spec.find_param("epsilon")->default_value), 0.002);
+  EXPECT_EQ(std::get<int64_t>(*spec.find_param("levels")->default_value), 2);
+  EXPECT_EQ(spec.find_param("levels")->max, 8.0);
+  EXPECT_EQ(spec.find_param("rule")->kind, ParamKind::Choice);
+  EXPECT_NE(spec.find_param("rule")->check(ParamValue(std::string("maxx"))), "");
+  EXPECT_EQ(spec.find_param("flag")->kind, ParamKind::Bool);
+  EXPECT_EQ(std::get<int64_t>(*spec.find_param("seed")->default_value), 7);
+  EXPECT_EQ(std::get<std::vector<double>>(*spec.find_param("markers")->default_value), (std::vector<double>{1, 2}));
+
+  Params p;
+  p.set("epsilon", 0.5), p.set("levels", int64_t(3)), p.set("rule", std::string("all")), p.set("flag", false);
+  p.set("seed", int64_t(9)), p.set("markers", std::vector<double>{4});
+  Options base;
+  base.untouched = 5;
+  const Options o = binding.read(p, base);
+  EXPECT_EQ(o.epsilon, 0.5);
+  EXPECT_EQ(o.inner.levels, 3);
+  EXPECT_EQ(o.inner.rule, "all");
+  EXPECT_FALSE(o.flag);
+  EXPECT_EQ(o.seed, 9u);
+  EXPECT_EQ(o.markers, (std::vector<double>{4}));
+  EXPECT_EQ(o.untouched, 5);
 }

@@ -1,6 +1,7 @@
 // capture.synthesize, capture.ingest, capture.frame_mesh, capture.thumbnail.
 #include <fmt/format.h>
 
+#include "graph/param_binding.h"
 #include "graph/registry.h"
 #include "graph/types/basic.h"
 #include "nodes/values/image.h"
@@ -17,6 +18,38 @@
 namespace furrow {
 namespace fs = std::filesystem;
 
+namespace {
+const ParamBinding<SyntheticCaptureOptions>& capture_params() {
+  using O = SyntheticCaptureOptions;
+  static const auto binding = ParamBinding<O>()
+      .add("seconds", &O::seconds, "duration per subject", 0.05, 3600)
+      .add("fps", &O::fps, "capture frame rate", 1, 1000)
+      .add("video_width", &O::video_width, "video width", 16, 4096)
+      .add("video_height", &O::video_height, "video height", 16, 4096)
+      .add("expressions", &O::expressions, "expressions performed (empty: all)")
+      .add("bilateral", &O::bilateral, "also perform both sides of every sided pair at once (browDown_L + browDown_R)")
+      .add("gestures", &O::gestures,
+           "more performances, each an entry of name=weight pairs joined by '+' (e.g. a full brow raise "
+           "browInnerUp_L+browInnerUp_R+browOuterUp_L+browOuterUp_R)")
+      .choice("protocol", &O::protocol, {"session", "random"},
+              "session: every subject performs every expression, pair and gesture, in a shuffled order, again and again; "
+              "random: independent random expression targets")
+      .add("keyframe_interval", &O::keyframe_interval, "seconds between expression targets", 0.05, 60)
+      .add("max_active", &O::max_active, "expressions active at once", 1, 10)
+      .add("max_weight", &O::max_weight, "largest expression weight", 0, 2)
+      .add("seed", &O::seed, "trajectory seed", 0, 1e15);
+  return binding;
+}
+
+const ParamBinding<IngestOptions>& ingest_params() {
+  static const auto binding = ParamBinding<IngestOptions>()
+      .add("fps", &IngestOptions::fps, "target frame rate (the paper: 10 fps)", 0.01, 1000)
+      .add("thumbnail_width", &IngestOptions::thumbnail_width, "thumbnail width in pixels (0: none)", 0, 4096)
+      .add("max_frames", &IngestOptions::max_frames, "keep at most this many frames (0: all)", 0, 1e9);
+  return binding;
+}
+}  // namespace
+
 class SynthesizeCaptureNode final : public Node {
  public:
   static NodeSpec describe() {
@@ -26,41 +59,14 @@ class SynthesizeCaptureNode final : public Node {
                "and detailed positions, true weights) under the node's work folder.");
     s.input("model", "face_model", "the face model")
         .input("identities", "matrix", "one row of identity weights per subject")
-        .output("captures", "path", "the folder holding captures.yaml and one capture folder per subject")
-        .param_float("seconds", 4, "duration per subject", 0.05, 3600)
-        .param_float("fps", 30, "capture frame rate", 1, 1000)
-        .param_int("video_width", 160, "video width", 16, 4096)
-        .param_int("video_height", 200, "video height", 16, 4096)
-        .param_strings("expressions", {}, "expressions performed (empty: all)")
-        .param_bool("bilateral", true, "also perform both sides of every sided pair at once (browDown_L + browDown_R)")
-        .param_strings("gestures", {},
-                       "more performances, each an entry of name=weight pairs joined by '+' (e.g. a full brow raise "
-                       "browInnerUp_L+browInnerUp_R+browOuterUp_L+browOuterUp_R)")
-        .param_choice("protocol", "session", {"session", "random"},
-                      "session: every subject performs every expression, pair and gesture, in a shuffled order, again and again; "
-                      "random: independent random expression targets")
-        .param_float("keyframe_interval", 0.8, "seconds between expression targets", 0.05, 60)
-        .param_int("max_active", 2, "expressions active at once", 1, 10)
-        .param_float("max_weight", 1.0, "largest expression weight", 0, 2)
-        .param_int("seed", 1, "trajectory seed", 0, 1e15);
-    return add_wrinkle_params(s);
+        .output("captures", "path", "the folder holding captures.yaml and one capture folder per subject");
+    return add_wrinkle_params(capture_params().declare(s));
   }
   void compute(ComputeContext& ctx) const override {
     auto model = ctx.in<FaceModelValue>("model");
     auto ids = ctx.in<Matrix>("identities");
-    const Params& p = ctx.params();
-    SyntheticCaptureOptions o;
-    o.seconds = p.get_float("seconds"), o.fps = p.get_float("fps");
-    o.video_width = int(p.get_int("video_width")), o.video_height = int(p.get_int("video_height"));
-    o.expressions = p.get_strings("expressions");
-    o.bilateral = p.get_bool("bilateral");
-    o.gestures = p.get_strings("gestures");
-    o.protocol = p.get_string("protocol");
-    o.keyframe_interval = p.get_float("keyframe_interval");
-    o.max_active = int(p.get_int("max_active"));
-    o.max_weight = p.get_float("max_weight");
-    o.seed = uint64_t(p.get_int("seed"));
-    o.wrinkles = wrinkle_params_from(p);
+    SyntheticCaptureOptions o = capture_params().read(ctx.params());
+    o.wrinkles = wrinkle_params_from(ctx.params());
     o.face_model_reference = model->model.name;
     // Written beside, then renamed: a crash leaves no half folder under the final name.
     const fs::path final_dir = ctx.work_dir() / "captures", tmp = ctx.work_dir() / "captures.partial";
@@ -79,17 +85,14 @@ FURROW_NODE(SynthesizeCaptureNode);
 class IngestCaptureNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("capture.ingest", "1",
+    return ingest_params().declare(NodeSpec("capture.ingest", "1",
                     "Reads a capture folder, a folder of captures, or a plain video (frames only): decodes the video "
                     "with OpenCV, resamples to a target rate, pairs each kept frame with its meshes and computes "
                     "displacement = (detailed − coarse) · coarse normal.")
         .input("captures", "path", "the capture (default: the source param)", true)
         .output("frames", "seq<face_frame>", "the kept frames, with their times")
         .output("topology", "mesh", "the shared topology with UVs (empty for a plain video)")
-        .param_path("source", std::string(), "a capture folder or a video file, when the captures input is unconnected")
-        .param_float("fps", 10, "target frame rate (the paper: 10 fps)", 0.01, 1000)
-        .param_int("thumbnail_width", 96, "thumbnail width in pixels (0: none)", 0, 4096)
-        .param_int("max_frames", 0, "keep at most this many frames (0: all)", 0, 1e9);
+        .param_path("source", std::string(), "a capture folder or a video file, when the captures input is unconnected"));
   }
   void compute(ComputeContext& ctx) const override {
     fs::path src;
@@ -97,10 +100,7 @@ class IngestCaptureNode final : public Node {
     else src = ctx.params().get_string("source");
     if (src.empty()) throw std::runtime_error("connect 'captures' or set the 'source' param");
     if (!fs::exists(src)) throw std::runtime_error(src.string() + ": does not exist");
-    IngestOptions o;
-    o.fps = ctx.params().get_float("fps");
-    o.thumbnail_width = int(ctx.params().get_int("thumbnail_width"));
-    o.max_frames = int(ctx.params().get_int("max_frames"));
+    const IngestOptions o = ingest_params().read(ctx.params());
     IngestResult r = ingest_capture(src, o, [&](int done, int total) {
       ctx.check_cancelled();
       ctx.progress().update(done, total, "decoding");

@@ -1,6 +1,7 @@
 // vae.train, vae.encode, vae.decode: the wrinkle VAE as nodes.
 #include <fmt/format.h>
 
+#include "graph/param_binding.h"
 #include "graph/registry.h"
 #include "graph/types/matrix.h"
 #include "graph/types/metrics.h"
@@ -9,10 +10,47 @@
 
 namespace furrow {
 
+namespace {
+// vae.train's knobs, bound to the training options and their architecture
+// (in the spec's order of old: it is part of the cache key).
+const ParamBinding<VaeTrainOptions>& vae_training_params() {
+  using O = VaeTrainOptions;
+  using A = VaeArchitecture;
+  static const auto binding = ParamBinding<O>()
+      .choice("loss", &O::loss, {"edge", "l1"}, "edge-aware L1 (Eq. 8) or plain L1 (Eq. 7)")
+      .add("epochs", &O::epochs, "training epochs (the paper: 50)", 1, 100000)
+      .add("batch", &O::batch, "batch size (the paper: 6)", 2, 4096)
+      .add("learning_rate", &O::learning_rate, "Adam learning rate (the paper: 1e-4)", 1e-9, 1)
+      .add("alpha", &O::alpha, "edge weight's alpha (Eq. 8)", 0, 1e9)
+      .add("w_recon", &O::w_recon, "weight of the reconstruction term (Eq. 9)", 0, 1e9)
+      .add("kl_weight", &O::kl_weight, "weight of the KL term (the paper: 1)", 0, 1e9)
+      .add("kl_warmup", &O::kl_warmup, "epochs over which the KL weight ramps up from 0 (0: from the start)", 0, 1e6)
+      .add("latent", &O::arch, &A::latent, "latent dimension (the paper: 128)", 1, 4096)
+      .add("base_channels", &O::arch, &A::base_channels, "channels of the first convolution", 1, 1024)
+      .add("max_channels", &O::arch, &A::max_channels, "most channels of any convolution", 1, 4096)
+      .add("dropout", &O::arch, &A::dropout, "dropout probability (the paper keeps 0.8)", 0, 0.95)
+      .choice("decoder", &O::arch, &A::decoder, {"transpose", "resize"}, "decoder upsampling")
+      .add("linear_path", &O::arch, &A::linear_path,
+           "a linear path beside the convolutions, started at the training maps' principal components "
+           "(the latent mean is the map's projection on them, one scale for every direction; the encoder's "
+           "convolutions give the log-variance; output = the decoder's convolutions + a linear map of the "
+           "latent, no tanh); the decoder's convolutions start silent and learn what the linear code misses. Not in "
+           "the paper: on a CPU budget the paper's network alone learns the furrows too slowly")
+      .add("linear_path_learning_rate", &O::linear_path_learning_rate_scale, "the linear path's learning rate, relative to learning_rate",
+           0, 1e6)
+      .choice("map_encoding", &O::map_encoding, {"asinh", "linear"},
+              "how maps enter tanh's range: asinh companding (linear below the knee, logarithmic above) or linear")
+      .add("map_range", &O::map_range, "displacement that maps to ±1 (0: the training maps' largest |value|)", 0, 1e9)
+      .add("map_knee", &O::map_knee, "asinh's knee, in displacement units (0: the training maps' RMS)", 0, 1e9)
+      .add("seed", &O::seed, "initialisation, shuffling and dropout seed", 0, 1e15);
+  return binding;
+}
+}  // namespace
+
 class TrainVaeNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("vae.train", "6",
+    NodeSpec spec = NodeSpec("vae.train", "6",
                     "Trains the wrinkle VAE (paper section 5.1, Fig. 3; Eq. 4-9) on wrinkle maps. Encoder: strided "
                     "Conv2d(k5, s2, padding 2) layers from the map size down to 4×4, channels doubling from "
                     "base_channels to max_channels, each with batch norm, LeakyReLU(0.2) and dropout; linear layers to "
@@ -28,59 +66,15 @@ class TrainVaeNode final : public Node {
                     "epoch in the node's work folder, from which an interrupted run resumes.")
         .input("maps", "seq<float_map>", "training wrinkle maps (square, one channel)")
         .output("model", "vae_model", "the trained VAE")
-        .output("metrics", "metrics", "vae_train_loss, vae_train_recon, vae_train_kl, vae_maps_per_second, vae_epochs")
-        .param_choice("loss", "edge", {"edge", "l1"}, "edge-aware L1 (Eq. 8) or plain L1 (Eq. 7)")
-        .param_int("epochs", 50, "training epochs (the paper: 50)", 1, 100000)
-        .param_int("batch", 6, "batch size (the paper: 6)", 2, 4096)
-        .param_float("learning_rate", 1e-4, "Adam learning rate (the paper: 1e-4)", 1e-9, 1)
-        .param_float("alpha", 1000, "edge weight's alpha (Eq. 8)", 0, 1e9)
-        .param_float("w_recon", 100, "weight of the reconstruction term (Eq. 9)", 0, 1e9)
-        .param_float("kl_weight", 1, "weight of the KL term (the paper: 1)", 0, 1e9)
-        .param_float("kl_warmup", 0, "epochs over which the KL weight ramps up from 0 (0: from the start)", 0, 1e6)
-        .param_int("latent", 128, "latent dimension (the paper: 128)", 1, 4096)
-        .param_int("base_channels", 16, "channels of the first convolution", 1, 1024)
-        .param_int("max_channels", 256, "most channels of any convolution", 1, 4096)
-        .param_float("dropout", 0.2, "dropout probability (the paper keeps 0.8)", 0, 0.95)
-        .param_choice("decoder", "transpose", {"transpose", "resize"}, "decoder upsampling")
-        .param_bool("linear_path", false,
-                    "a linear path beside the convolutions, started at the training maps' principal components "
-                    "(the latent mean is the map's projection on them, one scale for every direction; the encoder's "
-                    "convolutions give the log-variance; output = the decoder's convolutions + a linear map of the "
-                    "latent, no tanh); the decoder's convolutions start silent and learn what the linear code misses. Not in "
-                    "the paper: on a CPU budget the paper's network alone learns the furrows too slowly")
-        .param_float("linear_path_learning_rate", 0.01, "the linear path's learning rate, relative to learning_rate", 0, 1e6)
-        .param_choice("map_encoding", "asinh", {"asinh", "linear"},
-                      "how maps enter tanh's range: asinh companding (linear below the knee, logarithmic above) or linear")
-        .param_float("map_range", 0, "displacement that maps to ±1 (0: the training maps' largest |value|)", 0, 1e9)
-        .param_float("map_knee", 0, "asinh's knee, in displacement units (0: the training maps' RMS)", 0, 1e9)
-        .param_int("seed", 1, "initialisation, shuffling and dropout seed", 0, 1e15)
-        .param_int("threads", 1, kTrainingThreadsDoc, 0, 1024);
+        .output("metrics", "metrics", "vae_train_loss, vae_train_recon, vae_train_kl, vae_maps_per_second, vae_epochs");
+    return vae_training_params().declare(spec).param_int("threads", 1, kTrainingThreadsDoc, 0, 1024);
   }
   void compute(ComputeContext& ctx) const override {
     const auto& p = ctx.params();
     // The maps stay in the cache; training reads them a batch at a time.
     const SequenceMapSource train(ctx.in<Sequence>("maps"));
-    VaeTrainOptions o;
+    VaeTrainOptions o = vae_training_params().read(p);
     o.arch.size = train.size();
-    o.arch.latent = int(p.get_int("latent"));
-    o.arch.base_channels = int(p.get_int("base_channels"));
-    o.arch.max_channels = int(p.get_int("max_channels"));
-    o.arch.dropout = p.get_float("dropout");
-    o.arch.decoder = p.get_string("decoder");
-    o.arch.linear_path = p.get_bool("linear_path");
-    o.linear_path_learning_rate_scale = p.get_float("linear_path_learning_rate");
-    o.loss = p.get_string("loss");
-    o.epochs = int(p.get_int("epochs"));
-    o.batch = int(p.get_int("batch"));
-    o.learning_rate = p.get_float("learning_rate");
-    o.alpha = p.get_float("alpha");
-    o.w_recon = p.get_float("w_recon");
-    o.kl_weight = p.get_float("kl_weight");
-    o.kl_warmup = p.get_float("kl_warmup");
-    o.map_encoding = p.get_string("map_encoding");
-    o.map_range = p.get_float("map_range");
-    o.map_knee = p.get_float("map_knee");
-    o.seed = uint64_t(p.get_int("seed"));
     o.threads = training_threads(ctx);
     ctx.log().info(fmt::format("{} maps of {}×{}, {} loss, {} epochs, batch {}", train.count(), train.size(), train.size(), o.loss,
                                o.epochs, o.batch));

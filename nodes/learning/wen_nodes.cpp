@@ -6,6 +6,7 @@
 #include <array>
 #include <random>
 
+#include "graph/param_binding.h"
 #include "graph/registry.h"
 #include "graph/types/metrics.h"
 #include "nodes/capture/face_frame_value.h"
@@ -43,10 +44,32 @@ NodeSpec& predictor_inputs(NodeSpec& s) {
 
 }  // namespace
 
+namespace {
+// wen.train's knobs, bound to the training options and their architecture
+// (in the spec's order of old: it is part of the cache key).
+const ParamBinding<WenTrainOptions>& wen_training_params() {
+  using O = WenTrainOptions;
+  using A = WenArchitecture;
+  static const auto binding = ParamBinding<O>()
+      .add("epochs", &O::epochs, "training epochs (the paper: 75)", 1, 100000)
+      .add("batch", &O::batch, "batch size (the paper: 12)", 2, 4096)
+      .add("learning_rate", &O::learning_rate, "Adam learning rate (the paper: 1e-3)", 1e-9, 1)
+      .choice("schedule", &O::schedule, {"constant", "cosine"},
+              "the learning rate over the epochs: constant (the paper) or falling to 0 by half a cosine wave")
+      .add("ensemble", &O::ensemble, "networks trained alike from seeds seed, seed + 1, ...; the prediction is their mean "
+           "(1: the paper's single network)", 1, 1000)
+      .add("hidden", &O::arch, &A::hidden, "units per hidden layer (the paper: 1024)", 1, 65536)
+      .add("layers", &O::arch, &A::layers, "hidden layers (the paper: 4)", 1, 64)
+      .add("dropout", &O::arch, &A::dropout, "dropout probability (the paper keeps 0.8)", 0, 0.95)
+      .add("seed", &O::seed, "initialisation, shuffling and dropout seed", 0, 1e15);
+  return binding;
+}
+}  // namespace
+
 class TrainWenNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("wen.train", "6",
+    NodeSpec spec = NodeSpec("wen.train", "6",
                     "Trains the Wrinkle Embedding Network (paper section 5.1, Eq. 10): `layers` fully connected layers "
                     "of `hidden` units, each with batch norm, LeakyReLU(0.2) and dropout, then a linear layer to the "
                     "latent space, from a frame's standardised [identity, expression] vector to the VAE encoder's "
@@ -55,19 +78,8 @@ class TrainWenNode final : public Node {
         .input("frames", "seq<face_frame>", "fitted training frames (identity and expression vectors)")
         .input("maps", "seq<float_map>", "their wrinkle maps, in the same order")
         .output("model", "wen_model", "the trained WEN")
-        .output("metrics", "metrics", "wen_train_loss, wen_samples_per_second, wen_epochs")
-        .param_int("epochs", 75, "training epochs (the paper: 75)", 1, 100000)
-        .param_int("batch", 12, "batch size (the paper: 12)", 2, 4096)
-        .param_float("learning_rate", 1e-3, "Adam learning rate (the paper: 1e-3)", 1e-9, 1)
-        .param_choice("schedule", "constant", {"constant", "cosine"},
-                      "the learning rate over the epochs: constant (the paper) or falling to 0 by half a cosine wave")
-        .param_int("ensemble", 1, "networks trained alike from seeds seed, seed + 1, ...; the prediction is their mean "
-                   "(1: the paper's single network)", 1, 1000)
-        .param_int("hidden", 1024, "units per hidden layer (the paper: 1024)", 1, 65536)
-        .param_int("layers", 4, "hidden layers (the paper: 4)", 1, 64)
-        .param_float("dropout", 0.2, "dropout probability (the paper keeps 0.8)", 0, 0.95)
-        .param_int("seed", 1, "initialisation, shuffling and dropout seed", 0, 1e15)
-        .param_int("threads", 1, kTrainingThreadsDoc, 0, 1024);
+        .output("metrics", "metrics", "wen_train_loss, wen_samples_per_second, wen_epochs");
+    return wen_training_params().declare(spec).param_int("threads", 1, kTrainingThreadsDoc, 0, 1024);
   }
   void compute(ComputeContext& ctx) const override {
     const auto& p = ctx.params();
@@ -78,16 +90,7 @@ class TrainWenNode final : public Node {
       throw std::runtime_error(fmt::format("{} frames but {} maps: they must pair up", frames->size(), maps->size()));
     const Eigen::MatrixXf x = frame_feature_rows(*frames);
     const Eigen::MatrixXf z = vae_encode(vae->vae, SequenceMapSource(maps));
-    WenTrainOptions o;
-    o.arch.hidden = int(p.get_int("hidden"));
-    o.arch.layers = int(p.get_int("layers"));
-    o.arch.dropout = p.get_float("dropout");
-    o.epochs = int(p.get_int("epochs"));
-    o.batch = int(p.get_int("batch"));
-    o.learning_rate = p.get_float("learning_rate");
-    o.schedule = p.get_string("schedule");
-    o.ensemble = int(p.get_int("ensemble"));
-    o.seed = uint64_t(p.get_int("seed"));
+    WenTrainOptions o = wen_training_params().read(p);
     o.threads = training_threads(ctx);
     ctx.log().info(fmt::format("{} samples, {} features -> {} latent, {} epochs, batch {}", x.rows(), x.cols(), z.cols(), o.epochs, o.batch));
     TrainingProgress progress(ctx, "WEN", o.epochs * o.ensemble);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "graph/param_binding.h"
 #include "graph/registry.h"
 #include "nodes/values/mesh.h"
 #include "graph/types/metrics.h"
@@ -16,10 +17,23 @@
 
 namespace furrow {
 
+namespace {
+const ParamBinding<NonRigidIcpOptions>& registration_params() {
+  using O = NonRigidIcpOptions;
+  static const auto binding = ParamBinding<O>()
+      .add("stiffness", &O::stiffness, "stiffness schedule, stiff to flexible")
+      .add("iterations", &O::iterations_per_stage, "closest-point updates per stiffness", 1, 100)
+      .add("marker_weight", &O::marker_weight, "weight of the markers against one closest point", 0, 1e9)
+      .add("max_normal_angle", &O::max_normal_angle, "degrees; matches whose normals disagree more are rejected", 0, 180)
+      .add("max_distance", &O::max_distance, "fraction of the target's size beyond which a match is rejected", 0, 1e9);
+  return binding;
+}
+}  // namespace
+
 class RegisterNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("mesh.register", "2",
+    return registration_params().declare(NodeSpec("mesh.register", "2",
                     "Non-rigid registration (optimal-step NICP, Amberg et al.) of the source onto the target surface: "
                     "the source's topology and UVs on the target's shape. Markers: source_markers/target_markers, or "
                     "the landmarks of source_model/target_model (same convention, e.g. iBUG 68). Units are normalised "
@@ -36,24 +50,14 @@ class RegisterNode final : public Node {
                 "warning above 10%); registration_accepted_rms (the surface RMS over accepted vertices only: what NICP "
                 "fits); registration_scale (the marker similarity's)")
         .param_floats("source_markers", {}, "source vertex indices of the markers")
-        .param_floats("target_markers", {}, "target vertex indices, one per source marker")
-        .param_floats("stiffness", {100, 50, 20, 10, 5, 2, 1, 0.5}, "stiffness schedule, stiff to flexible")
-        .param_int("iterations", 3, "closest-point updates per stiffness", 1, 100)
-        .param_float("marker_weight", 10, "weight of the markers against one closest point", 0, 1e9)
-        .param_float("max_normal_angle", 60, "degrees; matches whose normals disagree more are rejected", 0, 180)
-        .param_float("max_distance", 0.1, "fraction of the target's size beyond which a match is rejected", 0, 1e9);
+        .param_floats("target_markers", {}, "target vertex indices, one per source marker"));
   }
   void compute(ComputeContext& ctx) const override {
     auto source = ctx.in<Mesh>("source");
     auto target = ctx.in<Mesh>("target");
     const Params& p = ctx.params();
     const auto markers = marker_pairs(ctx, "source_markers", "source_model", "target_markers", "target_model");
-    NonRigidIcpOptions o;
-    o.stiffness = p.get_floats("stiffness");
-    o.iterations_per_stage = int(p.get_int("iterations"));
-    o.marker_weight = p.get_float("marker_weight");
-    o.max_normal_angle = p.get_float("max_normal_angle");
-    o.max_distance = p.get_float("max_distance");
+    NonRigidIcpOptions o = registration_params().read(p);
     const int total = int(o.stiffness.size()) * o.iterations_per_stage;
     o.progress = [&](int stage, int it, double rms) {
       ctx.check_cancelled();

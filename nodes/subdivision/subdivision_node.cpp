@@ -4,6 +4,7 @@
 // and per-corner UVs interpolate linearly.
 #include <fmt/format.h>
 
+#include "graph/param_binding.h"
 #include "graph/registry.h"
 #include "graph/types/metrics.h"
 #include "nodes/values/mesh.h"
@@ -42,13 +43,21 @@ std::shared_ptr<Mesh> refined(const Mesh& in, const SubdivisionPlan& plan, const
   return out;
 }
 
+const ParamBinding<AdaptiveLoopOptions>& subdivision_params() {
+  static const auto binding = ParamBinding<AdaptiveLoopOptions>()
+      .add("epsilon", &AdaptiveLoopOptions::epsilon, "threshold on |property| (model units; cm for Furrow's faces)", 0, 1e9)
+      .choice("rule", &AdaptiveLoopOptions::rule, {"max", "all"},
+              "max: any vertex of the triangle above epsilon (the paper's formula); all: every vertex (its wording)")
+      .add("levels", &AdaptiveLoopOptions::levels, "refinement levels", 0, 8);
+  return binding;
+}
+
 }  // namespace
 
 class SubdivideNode final : public Node {
  public:
   static NodeSpec describe() {
-    const AdaptiveLoopOptions defaults;
-    return NodeSpec("mesh.subdivide", "3",
+    return subdivision_params().declare(NodeSpec("mesh.subdivide", "3",
                     "Adaptive Loop subdivision (paper 6.3, Fig. 7): triangles whose wrinkle displacement (a scalar "
                     "property) exceeds epsilon at any vertex (rule max, the paper's formula) or at all three (rule all, its wording) are "
                     "split, level by level, with red-green closure so the mesh stays conforming. The decision is the "
@@ -62,11 +71,7 @@ class SubdivideNode final : public Node {
         .output("mesh", "mesh", "the refined mesh (the first refined frame when no mesh is given)")
         .output("frames", "seq<mesh>", "every frame refined with the same topology (the mesh alone when no frames are given)")
         .output("metrics", "metrics", "input_faces, subdivided_faces, refined_faces, flagged_faces, vertices")
-        .param_string("property", "displacement", "the per-vertex scalar deciding the refinement")
-        .param_float("epsilon", defaults.epsilon, "threshold on |property| (model units; cm for Furrow's faces)", 0, 1e9)
-        .param_choice("rule", defaults.rule, {"max", "all"},
-                      "max: any vertex of the triangle above epsilon (the paper's formula); all: every vertex (its wording)")
-        .param_int("levels", defaults.levels, "refinement levels", 0, 8);
+        .param_string("property", "displacement", "the per-vertex scalar deciding the refinement"));
   }
   void compute(ComputeContext& ctx) const override {
     std::shared_ptr<const Mesh> single;
@@ -107,11 +112,7 @@ class SubdivideNode final : public Node {
         throw std::runtime_error(fmt::format("deciding mesh {}: {}", t, e.what()));
       }
     }
-    AdaptiveLoopOptions o;
-    o.epsilon = ctx.params().get_float("epsilon");
-    o.rule = ctx.params().get_string("rule");
-    o.levels = int(ctx.params().get_int("levels"));
-    const SubdivisionPlan plan = plan_adaptive_loop(F, corner_uvs_of(first), d, o);
+    const SubdivisionPlan plan = plan_adaptive_loop(F, corner_uvs_of(first), d, subdivision_params().read(ctx.params()));
     std::vector<ValuePtr> items;
     for (size_t t = 0; t < frames.size(); ++t) items.push_back(refined(*frames[t], plan, fmt::format("frame {}", t)));
     ValuePtr mesh_out = single ? ValuePtr(refined(*single, plan, "mesh")) : items[0];
