@@ -52,96 +52,83 @@ void write_sweep_table(const GraphDef& g, const std::vector<std::string>& column
   write_file_atomic(dir / "sweep.md", md);
 }
 
-}  // namespace
-
-bool export_and_record(const Plan& plan, Executor& ex, const RunInfo& info, Reporter& reporter) {
-  fs::create_directories(info.out_dir);
-  bool ok = true;
-  json outputs = json::array();
-  struct MetricHit { std::string variant; double value; };
-  std::map<std::string, std::vector<MetricHit>> metrics;  // name -> per variant
-  // For the sweep table: per variant, "output.metric" (names before any prefix).
+// What the exported metrics outputs gave: per name, each variant's value
+// (metrics.json), and per variant the "output.metric" cells (the sweep table).
+struct ExportedMetrics {
+  struct Hit {
+    std::string variant;
+    double value;
+  };
+  std::map<std::string, std::vector<Hit>> by_name;
   std::vector<std::string> sweep_columns;
   std::map<std::string, std::map<std::string, double>> sweep_cells;
 
-  for (auto& o : plan.outputs) {
-    const PlanNode& pn = plan.nodes[o.node];
-    auto status = ex.results()[o.node].status;
-    json rec;
-    rec["name"] = o.def->name;
-    if (!o.variant.empty()) rec["variant"] = o.variant;
-    rec["node"] = pn.id;
-    rec["port"] = o.port;
-    rec["key"] = pn.out_keys.at(o.port).hex();
-    if (status != NodeStatus::Computed && status != NodeStatus::Cached) {
-      rec["status"] = "not exported: node " + std::string(status_name(status));
-      outputs.push_back(rec);
-      continue;
+  void add(const PlanOutput& o, const Metrics& m) {
+    for (auto& [name, value] : m.values) {
+      by_name[o.def->metrics_prefix + name].push_back({o.variant, value});
+      const std::string column = o.def->name + "." + name;
+      if (std::find(sweep_columns.begin(), sweep_columns.end(), column) == sweep_columns.end()) sweep_columns.push_back(column);
+      sweep_cells[o.variant][column] = value;
     }
-    fs::path base = info.out_dir;
-    if (!o.variant.empty()) base /= o.variant;  // one folder per sweep variant
-    base /= o.def->file;
-    try {
-      ValuePtr v = ex.get(o.node, o.port);
-      auto files = v->export_to(base);
-      json fl = json::array();
-      for (auto& f : files) fl.push_back(fs::relative(f, info.out_dir).string());
-      rec["files"] = fl;
-      json prov;
-      prov["output"] = o.def->name;
-      prov["node"] = pn.id;
-      prov["type"] = pn.def->type_name;
-      prov["port"] = o.port;
-      prov["key"] = rec["key"];
-      prov["run"] = info.run_id;
-      prov["graph"] = plan.graph->abs_file;
-      if (!o.variant.empty()) prov["variant"] = o.variant;
-      prov["files"] = fl;
-      write_file_atomic(fs::path(base.string() + ".provenance.json"), prov.dump(2) + "\n");
-      if (auto m = value_cast<Metrics>(v))
-        for (auto& [name, value] : m->values) {
-          metrics[o.def->metrics_prefix + name].push_back({o.variant, value});
-          const std::string column = o.def->name + "." + name;
-          if (std::find(sweep_columns.begin(), sweep_columns.end(), column) == sweep_columns.end()) sweep_columns.push_back(column);
-          sweep_cells[o.variant][column] = value;
-        }
-    } catch (const std::exception& e) {
-      ok = false;
-      rec["status"] = std::string("export failed: ") + e.what();
-      reporter.message(true, fmt::format("export of output '{}' failed: {}", o.def->name, e.what()));
-    }
-    outputs.push_back(rec);
   }
-
   // metrics.json: one flat object. A name that several variants produce gets
   // the variant label appended, so nothing is silently overwritten.
-  json mj = json::object();
-  for (auto& [name, hits] : metrics) {
-    if (hits.size() == 1) mj[name] = hits[0].value;
-    else
-      for (auto& h : hits) mj[h.variant.empty() ? name : name + "@" + h.variant] = h.value;
+  json flat() const {
+    json mj = json::object();
+    for (auto& [name, hits] : by_name) {
+      if (hits.size() == 1) mj[name] = hits[0].value;
+      else
+        for (auto& h : hits) mj[h.variant.empty() ? name : name + "@" + h.variant] = h.value;
+    }
+    return mj;
   }
-  if (!metrics.empty()) write_file_atomic(info.out_dir / "metrics.json", mj.dump(2) + "\n");
-  if (plan.graph->variants.size() > 1 && !sweep_columns.empty()) write_sweep_table(*plan.graph, sweep_columns, sweep_cells, info.out_dir);
+};
 
-  json run;
-  run["furrow"] = {{"version", furrow_version()}, {"git", furrow_git_revision()}};
-  run["graph"] = {{"file", plan.graph->abs_file}, {"hash", plan.graph->file_hash}};
-  std::string status = ex.interrupted() ? "interrupted" : ex.failed() ? "failed" : "ok";
-  run["run"] = {{"id", info.run_id}, {"started", info.started}, {"seconds", info.seconds},
-                {"jobs", info.jobs}, {"status", status}, {"sets", info.sets}};
-  run["libraries"] = Registry::global().library_versions();
-  json variants = json::array();
-  for (auto& v : plan.graph->variants) {
-    json vj;
-    vj["label"] = v.label;
-    json assigned = json::object();
-    for (auto& [k, val] : v.assignments) assigned[k] = val;
-    vj["assignments"] = assigned;
-    vj["vars"] = v.vars;
-    variants.push_back(vj);
+// Exports one output (its files and NAME.provenance.json); returns its run.json record.
+json export_output(const Plan& plan, Executor& ex, const RunInfo& info, const PlanOutput& o, ExportedMetrics& metrics,
+                   Reporter& reporter, bool& ok) {
+  const PlanNode& pn = plan.nodes[o.node];
+  const auto status = ex.results()[o.node].status;
+  json rec;
+  rec["name"] = o.def->name;
+  if (!o.variant.empty()) rec["variant"] = o.variant;
+  rec["node"] = pn.id;
+  rec["port"] = o.port;
+  rec["key"] = pn.out_keys.at(o.port).hex();
+  if (status != NodeStatus::Computed && status != NodeStatus::Cached) {
+    rec["status"] = "not exported: node " + std::string(status_name(status));
+    return rec;
   }
-  run["variants"] = variants;
+  fs::path base = info.out_dir;
+  if (!o.variant.empty()) base /= o.variant;  // one folder per sweep variant
+  base /= o.def->file;
+  try {
+    ValuePtr v = ex.get(o.node, o.port);
+    json files = json::array();
+    for (auto& f : v->export_to(base)) files.push_back(fs::relative(f, info.out_dir).string());
+    rec["files"] = files;
+    json prov;
+    prov["output"] = o.def->name;
+    prov["node"] = pn.id;
+    prov["type"] = pn.def->type_name;
+    prov["port"] = o.port;
+    prov["key"] = rec["key"];
+    prov["run"] = info.run_id;
+    prov["graph"] = plan.graph->abs_file;
+    if (!o.variant.empty()) prov["variant"] = o.variant;
+    prov["files"] = files;
+    write_file_atomic(fs::path(base.string() + ".provenance.json"), prov.dump(2) + "\n");
+    if (auto m = value_cast<Metrics>(v)) metrics.add(o, *m);
+  } catch (const std::exception& e) {
+    ok = false;
+    rec["status"] = std::string("export failed: ") + e.what();
+    reporter.message(true, fmt::format("export of output '{}' failed: {}", o.def->name, e.what()));
+  }
+  return rec;
+}
+
+// run.json's record of every planned node: key, status, time, frames, params.
+json node_records(const Plan& plan, Executor& ex) {
   json nodes = json::array();
   for (size_t i = 0; i < plan.nodes.size(); ++i) {
     const PlanNode& pn = plan.nodes[i];
@@ -162,7 +149,44 @@ bool export_and_record(const Plan& plan, Executor& ex, const RunInfo& info, Repo
     if (!r.error.empty()) n["error"] = r.error;
     nodes.push_back(n);
   }
-  run["nodes"] = nodes;
+  return nodes;
+}
+
+json variant_records(const GraphDef& g) {
+  json variants = json::array();
+  for (auto& v : g.variants) {
+    json vj;
+    vj["label"] = v.label;
+    json assigned = json::object();
+    for (auto& [k, val] : v.assignments) assigned[k] = val;
+    vj["assignments"] = assigned;
+    vj["vars"] = v.vars;
+    variants.push_back(vj);
+  }
+  return variants;
+}
+
+}  // namespace
+
+bool export_and_record(const Plan& plan, Executor& ex, const RunInfo& info, Reporter& reporter) {
+  fs::create_directories(info.out_dir);
+  bool ok = true;
+  json outputs = json::array();
+  ExportedMetrics metrics;
+  for (auto& o : plan.outputs) outputs.push_back(export_output(plan, ex, info, o, metrics, reporter, ok));
+  if (!metrics.by_name.empty()) write_file_atomic(info.out_dir / "metrics.json", metrics.flat().dump(2) + "\n");
+  if (plan.graph->variants.size() > 1 && !metrics.sweep_columns.empty())
+    write_sweep_table(*plan.graph, metrics.sweep_columns, metrics.sweep_cells, info.out_dir);
+
+  json run;
+  run["furrow"] = {{"version", furrow_version()}, {"git", furrow_git_revision()}};
+  run["graph"] = {{"file", plan.graph->abs_file}, {"hash", plan.graph->file_hash}};
+  const std::string status = ex.interrupted() ? "interrupted" : ex.failed() ? "failed" : "ok";
+  run["run"] = {{"id", info.run_id}, {"started", info.started}, {"seconds", info.seconds},
+                {"jobs", info.jobs}, {"status", status}, {"sets", info.sets}};
+  run["libraries"] = Registry::global().library_versions();
+  run["variants"] = variant_records(*plan.graph);
+  run["nodes"] = node_records(plan, ex);
   run["outputs"] = outputs;
   write_file_atomic(info.out_dir / "run.json", run.dump(2) + "\n");
   return ok;

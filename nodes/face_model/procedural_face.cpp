@@ -255,30 +255,28 @@ std::vector<Eigen::Vector2d> canonical_landmarks() {
   return l;
 }
 
-}  // namespace
+// The face's grid: rows × cols points over the canonical rectangle.
+struct FaceGrid {
+  int rows = 0, cols = 0;
+  double dx = 0, dy = 0;
+  double x(int c) const { return kX0 + c * dx; }
+  double y(int r) const { return kY0 + r * dy; }
+};
 
-
-FaceModel make_procedural_face(const ProceduralFaceOptions& options) {
-  if (options.rows < 24 || options.rows > 2000)
-    throw std::invalid_argument("procedural face: rows must be between 24 and 2000, not " + std::to_string(options.rows));
-  const int rows = options.rows;
-  const int cols = int(std::lround(rows * (kX1 - kX0) / (kY1 - kY0)));
-  const double dx = (kX1 - kX0) / (cols - 1), dy = (kY1 - kY0) / (rows - 1);
-  auto grid_x = [&](int c) { return kX0 + c * dx; };
-  auto grid_y = [&](int r) { return kY0 + r * dy; };
-
-  // Cells (quads between grid points) that belong to the face: inside the
-  // outline and outside the slits. A slit is at least one cell tall.
-  const std::vector<Slit> slits = {{-kEyeX, kEyeY, kEyeHalfWidth, std::max(kEyeHalfHeight, 0.6 * dy)},
-                                   {kEyeX, kEyeY, kEyeHalfWidth, std::max(kEyeHalfHeight, 0.6 * dy)},
-                                   {0, kMouthY, kMouthHalfWidth, std::max(kMouthHalfHeight, 0.6 * dy)}};
-  std::vector<uint8_t> keep(size_t(rows - 1) * size_t(cols - 1));
-  auto cell = [&](int r, int c) -> uint8_t& { return keep[size_t(r) * size_t(cols - 1) + size_t(c)]; };
-  for (int r = 0; r + 1 < rows; ++r)
-    for (int c = 0; c + 1 < cols; ++c) {
+// Cells (quads between grid points) that belong to the face: inside the
+// outline and outside the slits (a slit at least one cell tall), without
+// bow ties.
+std::vector<uint8_t> face_cells(const FaceGrid& g) {
+  const std::vector<Slit> slits = {{-kEyeX, kEyeY, kEyeHalfWidth, std::max(kEyeHalfHeight, 0.6 * g.dy)},
+                                   {kEyeX, kEyeY, kEyeHalfWidth, std::max(kEyeHalfHeight, 0.6 * g.dy)},
+                                   {0, kMouthY, kMouthHalfWidth, std::max(kMouthHalfHeight, 0.6 * g.dy)}};
+  std::vector<uint8_t> keep(size_t(g.rows - 1) * size_t(g.cols - 1));
+  auto cell = [&](int r, int c) -> uint8_t& { return keep[size_t(r) * size_t(g.cols - 1) + size_t(c)]; };
+  for (int r = 0; r + 1 < g.rows; ++r)
+    for (int c = 0; c + 1 < g.cols; ++c) {
       bool inside = true;
-      for (int k = 0; k < 4; ++k) inside = inside && outline_value(grid_x(c + (k & 1)), grid_y(r + (k >> 1))) <= 1.0;
-      const double cx = grid_x(c) + dx / 2, cy = grid_y(r) + dy / 2;
+      for (int k = 0; k < 4; ++k) inside = inside && outline_value(g.x(c + (k & 1)), g.y(r + (k >> 1))) <= 1.0;
+      const double cx = g.x(c) + g.dx / 2, cy = g.y(r) + g.dy / 2;
       for (const Slit& s : slits) inside = inside && !s.contains(cx, cy);
       cell(r, c) = inside;
     }
@@ -286,8 +284,8 @@ FaceModel make_procedural_face(const ProceduralFaceOptions& options) {
   // non-manifold "bow tie"; drop one of the pair until none is left.
   for (bool changed = true; changed;) {
     changed = false;
-    for (int r = 1; r + 1 < rows; ++r)
-      for (int c = 1; c + 1 < cols; ++c) {
+    for (int r = 1; r + 1 < g.rows; ++r)
+      for (int c = 1; c + 1 < g.cols; ++c) {
         uint8_t& a = cell(r - 1, c - 1);
         uint8_t& b = cell(r - 1, c);
         uint8_t& d = cell(r, c - 1);
@@ -296,26 +294,26 @@ FaceModel make_procedural_face(const ProceduralFaceOptions& options) {
         if (b && d && !a && !e) b = 0, changed = true;
       }
   }
+  return keep;
+}
 
-  FaceModel model;
-  model.name = "procedural";
-  model.units = "cm";
-  TriMesh& mesh = model.neutral;
-  std::vector<int> vertex_of(size_t(rows) * size_t(cols), -1);
-  std::vector<Eigen::Vector2d> canonical;
-  auto vertex = [&](int r, int c) {
-    int& v = vertex_of[size_t(r) * size_t(cols) + size_t(c)];
+// The kept cells as triangles (alternating diagonals) over the grid points
+// they use, numbered in order of first use; `canonical` gets those points.
+std::vector<std::array<int, 3>> grid_triangles(const FaceGrid& g, const std::vector<uint8_t>& keep,
+                                               std::vector<Eigen::Vector2d>& canonical) {
+  std::vector<int> vertex_of(size_t(g.rows) * size_t(g.cols), -1);
+  auto vertex = [&](const std::pair<int, int>& rc) {
+    int& v = vertex_of[size_t(rc.first) * size_t(g.cols) + size_t(rc.second)];
     if (v < 0) {
       v = int(canonical.size());
-      canonical.emplace_back(grid_x(c), grid_y(r));
+      canonical.emplace_back(g.x(rc.second), g.y(rc.first));
     }
     return v;
   };
-  std::vector<std::array<int, 3>> triangles;
   std::vector<std::array<std::pair<int, int>, 3>> triangle_grid;
-  for (int r = 0; r + 1 < rows; ++r)
-    for (int c = 0; c + 1 < cols; ++c) {
-      if (!cell(r, c)) continue;
+  for (int r = 0; r + 1 < g.rows; ++r)
+    for (int c = 0; c + 1 < g.cols; ++c) {
+      if (!keep[size_t(r) * size_t(g.cols - 1) + size_t(c)]) continue;
       // Alternate the diagonal so the triangulation has no preferred direction.
       const bool flip = (r + c) % 2;
       const std::pair<int, int> p00{r, c}, p01{r, c + 1}, p10{r + 1, c}, p11{r + 1, c + 1};
@@ -327,9 +325,13 @@ FaceModel make_procedural_face(const ProceduralFaceOptions& options) {
         triangle_grid.push_back({p01, p11, p10});
       }
     }
-  for (auto& t : triangle_grid) triangles.push_back({vertex(t[0].first, t[0].second), vertex(t[1].first, t[1].second),
-                                                     vertex(t[2].first, t[2].second)});
+  std::vector<std::array<int, 3>> triangles;
+  for (auto& t : triangle_grid) triangles.push_back({vertex(t[0]), vertex(t[1]), vertex(t[2])});
+  return triangles;
+}
 
+// The neutral surface over the canonical points, with UVs from the canonical rectangle.
+void build_neutral_mesh(TriMesh& mesh, const std::vector<Eigen::Vector2d>& canonical, const std::vector<std::array<int, 3>>& triangles) {
   const Params neutral_params{};
   for (auto& q : canonical) {
     Eigen::Vector3d p = surface_point(q.x(), q.y(), neutral_params);
@@ -344,9 +346,12 @@ FaceModel make_procedural_face(const ProceduralFaceOptions& options) {
       mesh.set_texcoord2D(h, TriMesh::TexCoord2D((q.x() - kX0) / (kX1 - kX0), (q.y() - kY0) / (kY1 - kY0)));
     }
   }
+}
 
-  // Identity modes: central differences of the surface in each parameter;
-  // one unit of weight is one standard deviation of that trait.
+// Identity modes: central differences of the surface in each parameter;
+// one unit of weight is one standard deviation of that trait. Expression
+// deltas: each expression's field at the neutral's points.
+void add_modes(FaceModel& model, const std::vector<Eigen::Vector2d>& canonical) {
   const Eigen::Index n = Eigen::Index(canonical.size());
   model.identity_modes.resize(3 * n, kParamCount);
   model.identity_names = kParamNames;
@@ -358,19 +363,21 @@ FaceModel make_procedural_face(const ProceduralFaceOptions& options) {
       model.identity_modes.col(k).segment<3>(3 * v) = surface_point(q.x(), q.y(), plus) - surface_point(q.x(), q.y(), minus);
     }
   }
-
   const auto defs = expression_definitions();
   model.expression_deltas.resize(3 * n, Eigen::Index(defs.size()));
   for (size_t e = 0; e < defs.size(); ++e) {
     model.expression_names.push_back(defs[e].name);
     for (Eigen::Index v = 0; v < n; ++v) {
-      auto p = mesh.point(TriMesh::VertexHandle(int(v)));
+      auto p = model.neutral.point(TriMesh::VertexHandle(int(v)));
       const Eigen::Vector3d q(canonical[size_t(v)].x(), canonical[size_t(v)].y(), p[2]);
       model.expression_deltas.col(Eigen::Index(e)).segment<3>(3 * v) = defs[e].field(q);
     }
   }
+}
 
-  // Landmarks: the vertex nearest to each canonical landmark position.
+// Landmarks: the vertex nearest to each canonical landmark position.
+std::vector<int> nearest_landmarks(const std::vector<Eigen::Vector2d>& canonical) {
+  std::vector<int> out;
   for (const Eigen::Vector2d& l : canonical_landmarks()) {
     int best = 0;
     double best_d = 1e300;
@@ -378,8 +385,28 @@ FaceModel make_procedural_face(const ProceduralFaceOptions& options) {
       const double d = (canonical[v] - l).squaredNorm();
       if (d < best_d) best_d = d, best = int(v);
     }
-    model.landmarks.push_back(best);
+    out.push_back(best);
   }
+  return out;
+}
+
+}  // namespace
+
+FaceModel make_procedural_face(const ProceduralFaceOptions& options) {
+  if (options.rows < 24 || options.rows > 2000)
+    throw std::invalid_argument("procedural face: rows must be between 24 and 2000, not " + std::to_string(options.rows));
+  FaceGrid g;
+  g.rows = options.rows;
+  g.cols = int(std::lround(g.rows * (kX1 - kX0) / (kY1 - kY0)));
+  g.dx = (kX1 - kX0) / (g.cols - 1), g.dy = (kY1 - kY0) / (g.rows - 1);
+  std::vector<Eigen::Vector2d> canonical;
+  const auto triangles = grid_triangles(g, face_cells(g), canonical);
+  FaceModel model;
+  model.name = "procedural";
+  model.units = "cm";
+  build_neutral_mesh(model.neutral, canonical, triangles);
+  add_modes(model, canonical);
+  model.landmarks = nearest_landmarks(canonical);
   model.identity_sigma = 1.0;
   model.check();
   return model;

@@ -64,49 +64,67 @@ class EvaluateWrinklesNode final : public Node {
     auto maps = ctx.in<Sequence>("maps");
     auto frames = ctx.in<Sequence>("frames");
     if (maps->size() != frames->size())
-      throw std::runtime_error(fmt::format("{} test maps but {} test frames: they must pair up", maps->size(), frames->size()));
-    if (maps->size() == 0) throw std::runtime_error("the test split is empty");
+      throw std::invalid_argument(fmt::format("{} test maps but {} test frames: they must pair up", maps->size(), frames->size()));
+    if (maps->size() == 0) throw std::invalid_argument("the test split is empty");
     // A chunk of test maps at a time: the split need not fit in memory, and
     // the maps this node outputs go to the cache as they are made.
     const SequenceMapSource truth(maps);
     const Eigen::MatrixXf predicted_latents = wen_predict(wen->wen, frame_feature_rows(*frames));
     const TriMesh& topology = ctx.in<Mesh>("topology")->mesh;
-    ErrorAccumulator ev, ew, e0;
-    KeptDepthSum kr_sum, kv_sum, kw_sum;
+    Totals totals;
     for (size_t lo = 0; lo < truth.count(); lo += kChunk) {
       ctx.check_cancelled();
       const size_t hi = std::min(truth.count(), lo + kChunk);
-      const MapSet chunk = read_maps(truth, lo, hi - lo);
-      const std::vector<float> recon = vae_decode(vae->vae, vae_encode(vae->vae, chunk));  // VAE: through the latent mean
-      const std::vector<float> pred = vae_decode(vae->vae, predicted_latents.middleRows(Eigen::Index(lo), Eigen::Index(hi - lo)));
-      const size_t t = chunk.texels();
-      std::vector<float> vae_err(chunk.values.size()), wen_err(chunk.values.size());
-      const std::vector<float> zeros(chunk.values.size(), 0.f);
-      ev.add(chunk.values.data(), recon.data(), chunk.masks.data(), chunk.values.size(), vae_err.data());
-      ew.add(chunk.values.data(), pred.data(), chunk.masks.data(), chunk.values.size(), wen_err.data());
-      e0.add(chunk.values.data(), zeros.data(), chunk.masks.data(), chunk.values.size());
-      for (size_t k = 0; k < hi - lo; ++k) {
-        // What each map keeps of the frame's true displacement at the
-        // vertices, sampled back as every downstream stage samples them.
-        const size_t i = lo + k;
-        const auto f = frames->item<FaceFrameValue>(i);
-        const Eigen::VectorXd& d = f->frame.displacement;
-        if (size_t(d.size()) != topology.n_vertices())
-          throw std::runtime_error(fmt::format("test frame {} (subject {}, source frame {}): {} displacement values, the topology has {} vertices",
-                                               i, f->frame.subject, f->frame.source_frame, d.size(), topology.n_vertices()));
-        auto one = [&](const std::vector<float>& v) { return std::vector<float>(v.begin() + long(k * t), v.begin() + long((k + 1) * t)); };
-        kr_sum.add(sample_map(topology, one(chunk.values), chunk.size, chunk.size), d);
-        kv_sum.add(sample_map(topology, one(recon), chunk.size, chunk.size), d);
-        kw_sum.add(sample_map(topology, one(pred), chunk.size, chunk.size), d);
-        ctx.append_frame("vae_maps", chunk_map(chunk, k, recon));
-        ctx.append_frame("wen_maps", chunk_map(chunk, k, pred));
-        ctx.append_frame("vae_errors", chunk_map(chunk, k, vae_err));
-        ctx.append_frame("wen_errors", chunk_map(chunk, k, wen_err));
-      }
+      add_chunk(ctx, vae->vae, predicted_latents, read_maps(truth, lo, hi - lo), lo, *frames, topology, totals);
       ctx.progress().update(double(hi), double(truth.count()), "test maps");
     }
-    const ErrorStats sv = ev.result(), sw = ew.result(), s0 = e0.result();
-    const KeptDepth kr = kr_sum.result(), kv = kv_sum.result(), kw = kw_sum.result();
+    output_results(ctx, totals, vae->loss);
+  }
+
+ private:
+  struct Totals {
+    ErrorAccumulator vae, wen, zero;            // map domain
+    KeptDepthSum roundtrip, vae_kept, wen_kept;  // at the vertices
+  };
+
+  // One chunk of test maps (the first at `lo`): the VAE's reconstruction
+  // and the WEN's prediction against the truth, in the map domain and at the
+  // vertices; the maps and errors go to the outputs as they are made.
+  static void add_chunk(ComputeContext& ctx, const TrainedVae& vae, const Eigen::MatrixXf& predicted_latents, const MapSet& chunk,
+                        size_t lo, const Sequence& frames, const TriMesh& topology, Totals& totals) {
+    const size_t n = chunk.count();
+    const std::vector<float> recon = vae_decode(vae, vae_encode(vae, chunk));  // VAE: through the latent mean
+    const std::vector<float> pred = vae_decode(vae, predicted_latents.middleRows(Eigen::Index(lo), Eigen::Index(n)));
+    const size_t t = chunk.texels();
+    std::vector<float> vae_err(chunk.values.size()), wen_err(chunk.values.size());
+    const std::vector<float> zeros(chunk.values.size(), 0.f);
+    totals.vae.add(chunk.values.data(), recon.data(), chunk.masks.data(), chunk.values.size(), vae_err.data());
+    totals.wen.add(chunk.values.data(), pred.data(), chunk.masks.data(), chunk.values.size(), wen_err.data());
+    totals.zero.add(chunk.values.data(), zeros.data(), chunk.masks.data(), chunk.values.size());
+    for (size_t k = 0; k < n; ++k) {
+      // What each map keeps of the frame's true displacement at the
+      // vertices, sampled back as every downstream stage samples them.
+      const size_t i = lo + k;
+      const auto f = frames.item<FaceFrameValue>(i);
+      const Eigen::VectorXd& d = f->frame.displacement;
+      if (size_t(d.size()) != topology.n_vertices())
+        throw std::invalid_argument(fmt::format("test frame {} (subject {}, source frame {}): {} displacement values, the topology has {} vertices",
+                                                i, f->frame.subject, f->frame.source_frame, d.size(), topology.n_vertices()));
+      auto one = [&](const std::vector<float>& v) { return std::vector<float>(v.begin() + long(k * t), v.begin() + long((k + 1) * t)); };
+      totals.roundtrip.add(sample_map(topology, one(chunk.values), chunk.size, chunk.size), d);
+      totals.vae_kept.add(sample_map(topology, one(recon), chunk.size, chunk.size), d);
+      totals.wen_kept.add(sample_map(topology, one(pred), chunk.size, chunk.size), d);
+      ctx.append_frame("vae_maps", chunk_map(chunk, k, recon));
+      ctx.append_frame("wen_maps", chunk_map(chunk, k, pred));
+      ctx.append_frame("vae_errors", chunk_map(chunk, k, vae_err));
+      ctx.append_frame("wen_errors", chunk_map(chunk, k, wen_err));
+    }
+  }
+
+  // vertex_metrics, the three map-domain metrics and Table 1.
+  static void output_results(ComputeContext& ctx, const Totals& totals, const std::string& loss) {
+    const ErrorStats sv = totals.vae.result(), sw = totals.wen.result(), s0 = totals.zero.result();
+    const KeptDepth kr = totals.roundtrip.result(), kv = totals.vae_kept.result(), kw = totals.wen_kept.result();
     auto vm = std::make_shared<Metrics>();
     vm->set("tensor_roundtrip_kept", kr.kept);
     vm->set("tensor_roundtrip_vertex_rms", kr.rms);
@@ -131,8 +149,8 @@ class EvaluateWrinklesNode final : public Node {
       m->set("median", s.median);
       m->set("max", s.max);
       ctx.out(name + "_metrics", std::move(m));
-      table->rows.push_back({name == "vae" ? "VAE" : name == "wen" ? "WEN" : "zero map", name == "baseline" ? "" : vae->loss, s.mean, s.sd, s.median,
-                             fmt::format("{:.2f} ± {:.2f}", s.mean * 1e3, s.sd * 1e3), double(s.texels),
+      table->rows.push_back({name == "vae" ? "VAE" : name == "wen" ? "WEN" : "zero map", name == "baseline" ? "" : loss, s.mean, s.sd,
+                             s.median, fmt::format("{:.2f} ± {:.2f}", s.mean * 1e3, s.sd * 1e3), double(s.texels),
                              vertex.at(name).kept, vertex.at(name).rms});
       ctx.log().info(fmt::format("{}: |error| mean {:.3g} ± {:.3g}, median {:.3g} over {} texels", name, s.mean, s.sd, s.median, s.texels));
     }

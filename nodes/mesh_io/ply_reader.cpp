@@ -212,126 +212,148 @@ long as_index(double v, const std::string& where, const std::string& what) {
   return long(v);
 }
 
+std::string read_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw MeshReadError(path.string() + ": cannot open");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Which of an element's properties Furrow reads, by column.
+struct ElementLayout {
+  bool is_vertex = false, is_face = false;
+  int ix = -1, iy = -1, iz = -1, iu = -1, iv = -1, iidx = -1, itex = -1;
+  std::vector<int> extra;  // vertex scalars kept by name
+};
+
+// What the records read so far have given.
+struct PlyContent {
+  PolygonSoup soup;
+  VertexScalars scalars;
+  bool seen_vertex = false, vertex_uvs = false, corner_uvs = false;
+  std::vector<TriMesh::TexCoord2D> per_vertex_uv;
+};
+
+ElementLayout layout_of(const PlyElement& e, const std::string& file, PlyContent& c) {
+  ElementLayout L;
+  L.is_vertex = e.name == "vertex", L.is_face = e.name == "face";
+  if (L.is_vertex) {
+    c.seen_vertex = true;
+    L.ix = find_prop(e, {"x"}), L.iy = find_prop(e, {"y"}), L.iz = find_prop(e, {"z"});
+    if (L.ix < 0 || L.iy < 0 || L.iz < 0) throw MeshReadError(file + ": the vertex element needs x, y and z properties");
+    L.iu = find_prop(e, {"u", "s", "texture_u", "texture_s"});
+    L.iv = find_prop(e, {"v", "t", "texture_v", "texture_t"});
+    c.vertex_uvs = L.iu >= 0 && L.iv >= 0;
+    for (size_t i = 0; i < e.props.size(); ++i) {
+      const auto& n = e.props[i].name;
+      const int col = int(i);
+      if (col == L.ix || col == L.iy || col == L.iz || col == L.iu || col == L.iv || e.props[i].is_list) continue;
+      if (n == "nx" || n == "ny" || n == "nz") continue;  // normals are recomputed
+      L.extra.push_back(col);
+      c.scalars[n].reserve(e.count);
+    }
+  } else if (L.is_face) {
+    if (!c.seen_vertex) throw MeshReadError(file + ": the face element comes before the vertex element");
+    L.iidx = find_prop(e, {"vertex_indices", "vertex_index"});
+    if (L.iidx < 0 || !e.props[size_t(L.iidx)].is_list) throw MeshReadError(file + ": the face element needs a vertex_indices list");
+    L.itex = find_prop(e, {"texcoord"});
+    if (L.itex >= 0 && !e.props[size_t(L.itex)].is_list) L.itex = -1;
+    c.corner_uvs = L.itex >= 0;
+  }
+  return L;
+}
+
+// A face record's corners and their texture coordinates into the soup.
+void add_face(PlyBody& body, std::vector<PolygonCorner> poly, const std::vector<double>& tex, size_t record, size_t line,
+              PlyContent& c) {
+  if (c.corner_uvs) {
+    if (tex.size() != 2 * poly.size())
+      throw MeshReadError(body.where() +
+                          fmt::format(": texcoord has {} values for {} corners (needs {})", tex.size(), poly.size(), 2 * poly.size()));
+    for (size_t k = 0; k < poly.size(); ++k) {
+      if (!std::isfinite(tex[2 * k]) || !std::isfinite(tex[2 * k + 1])) throw MeshReadError(body.where() + ": texture coordinate is not finite");
+      poly[k].t = long(c.soup.uvs.size());
+      c.soup.uvs.emplace_back(tex[2 * k], tex[2 * k + 1]);
+    }
+  } else if (c.vertex_uvs) {
+    for (auto& corner : poly) corner.t = corner.v;
+  }
+  c.soup.polygons.push_back(std::move(poly));
+  c.soup.polygon_lines.push_back(body.ascii() ? line : record);
+}
+
+// One record of element `e`.
+void read_record(PlyBody& body, const PlyElement& e, const ElementLayout& L, size_t r, PlyContent& c) {
+  body.start_record(e.name, r);
+  const size_t line = body.record_line();
+  std::vector<PolygonCorner> poly;
+  std::vector<double> tex, values;
+  double xyz[3] = {0, 0, 0}, uv[2] = {0, 0};
+  for (size_t pi = 0; pi < e.props.size(); ++pi) {
+    const PlyProperty& p = e.props[pi];
+    if (!p.is_list) {
+      const double v = body.next(p.type);
+      if (!L.is_vertex) continue;
+      const int i = int(pi);
+      if (i == L.ix || i == L.iy || i == L.iz) {
+        if (!std::isfinite(v)) throw MeshReadError(body.where() + fmt::format(": coordinate {} is not finite", v));
+        xyz[i == L.ix ? 0 : i == L.iy ? 1 : 2] = v;
+      } else if (i == L.iu || i == L.iv) {
+        if (!std::isfinite(v)) throw MeshReadError(body.where() + fmt::format(": texture coordinate {} is not finite", v));
+        uv[i == L.iu ? 0 : 1] = v;
+      } else if (std::find(L.extra.begin(), L.extra.end(), i) != L.extra.end()) {
+        c.scalars[p.name].push_back(v);
+      }
+      continue;
+    }
+    const double count = body.next(p.count_type);
+    if (count < 0 || count > 1e6) throw MeshReadError(body.where() + fmt::format(": list length {} is not valid", count));
+    values.resize(size_t(count));
+    for (auto& v : values) v = body.next(p.type);
+    if (L.is_face && int(pi) == L.iidx) {
+      if (values.size() < 3) throw MeshReadError(body.where() + ": a face needs at least 3 corners");
+      for (double v : values) {
+        PolygonCorner corner;
+        corner.v = as_index(v, body.where(), "vertex index");
+        if (size_t(corner.v) >= c.soup.positions.size())
+          throw MeshReadError(body.where() + fmt::format(": vertex index {} is out of range ({} vertices)", corner.v, c.soup.positions.size()));
+        poly.push_back(corner);
+      }
+    } else if (L.is_face && int(pi) == L.itex) {
+      tex = values;
+    }
+  }
+  if (L.is_vertex) {
+    c.soup.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
+    if (c.vertex_uvs) c.per_vertex_uv.emplace_back(uv[0], uv[1]);
+  } else if (L.is_face) {
+    add_face(body, std::move(poly), tex, r, line, c);
+  }
+}
+
 }  // namespace
 
 TriMesh read_ply(const std::filesystem::path& path, const MeshReadOptions& opts, MeshReadReport* report,
                  VertexScalars* vertex_scalars) {
   const std::string file = path.string();
-  std::string bytes;
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw MeshReadError(file + ": cannot open");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    bytes = ss.str();
-  }
+  const std::string bytes = read_bytes(path);
   const PlyHeader header = parse_header(file, bytes);
   PlyBody body(file, bytes, header.body_offset, header.body_line, header.format);
-
-  PolygonSoup soup;
-  VertexScalars scalars;
-  bool vertex_uvs = false, corner_uvs = false;
-  std::vector<TriMesh::TexCoord2D> per_vertex_uv;
-  bool seen_vertex = false;
+  PlyContent c;
   for (const PlyElement& e : header.elements) {
-    const bool is_vertex = e.name == "vertex", is_face = e.name == "face";
-    int ix = -1, iy = -1, iz = -1, iu = -1, iv = -1, iidx = -1, itex = -1;
-    std::vector<int> extra;  // vertex scalars kept by name
-    if (is_vertex) {
-      seen_vertex = true;
-      ix = find_prop(e, {"x"}), iy = find_prop(e, {"y"}), iz = find_prop(e, {"z"});
-      if (ix < 0 || iy < 0 || iz < 0) throw MeshReadError(file + ": the vertex element needs x, y and z properties");
-      iu = find_prop(e, {"u", "s", "texture_u", "texture_s"});
-      iv = find_prop(e, {"v", "t", "texture_v", "texture_t"});
-      vertex_uvs = iu >= 0 && iv >= 0;
-      for (size_t i = 0; i < e.props.size(); ++i) {
-        const auto& n = e.props[i].name;
-        if (int(i) == ix || int(i) == iy || int(i) == iz || int(i) == iu || int(i) == iv || e.props[i].is_list) continue;
-        if (n == "nx" || n == "ny" || n == "nz") continue;  // normals are recomputed
-        extra.push_back(int(i));
-        scalars[n].reserve(e.count);
-      }
-    } else if (is_face) {
-      if (!seen_vertex) throw MeshReadError(file + ": the face element comes before the vertex element");
-      iidx = find_prop(e, {"vertex_indices", "vertex_index"});
-      if (iidx < 0 || !e.props[size_t(iidx)].is_list) throw MeshReadError(file + ": the face element needs a vertex_indices list");
-      itex = find_prop(e, {"texcoord"});
-      if (itex >= 0 && !e.props[size_t(itex)].is_list) itex = -1;
-      corner_uvs = itex >= 0;
-    }
-    std::vector<double> values;
-    for (size_t r = 0; r < e.count; ++r) {
-      body.start_record(e.name, r);
-      const size_t line = body.record_line();
-      std::vector<PolygonCorner> poly;
-      std::vector<double> tex;
-      double xyz[3] = {0, 0, 0}, uv[2] = {0, 0};
-      for (size_t pi = 0; pi < e.props.size(); ++pi) {
-        const PlyProperty& p = e.props[pi];
-        if (!p.is_list) {
-          const double v = body.next(p.type);
-          if (!is_vertex) continue;
-          const int i = int(pi);
-          if (i == ix || i == iy || i == iz) {
-            if (!std::isfinite(v)) throw MeshReadError(body.where() + fmt::format(": coordinate {} is not finite", v));
-            xyz[i == ix ? 0 : i == iy ? 1 : 2] = v;
-          } else if (i == iu || i == iv) {
-            if (!std::isfinite(v)) throw MeshReadError(body.where() + fmt::format(": texture coordinate {} is not finite", v));
-            uv[i == iu ? 0 : 1] = v;
-          } else if (std::find(extra.begin(), extra.end(), i) != extra.end()) {
-            scalars[p.name].push_back(v);
-          }
-          continue;
-        }
-        const double count = body.next(p.count_type);
-        if (count < 0 || count > 1e6) throw MeshReadError(body.where() + fmt::format(": list length {} is not valid", count));
-        values.resize(size_t(count));
-        for (auto& v : values) v = body.next(p.type);
-        if (is_face && int(pi) == iidx) {
-          if (values.size() < 3) throw MeshReadError(body.where() + ": a face needs at least 3 corners");
-          for (double v : values) {
-            PolygonCorner c;
-            c.v = as_index(v, body.where(), "vertex index");
-            if (size_t(c.v) >= soup.positions.size())
-              throw MeshReadError(body.where() + fmt::format(": vertex index {} is out of range ({} vertices)", c.v,
-                                                             soup.positions.size()));
-            poly.push_back(c);
-          }
-        } else if (is_face && int(pi) == itex) {
-          tex = values;
-        }
-      }
-      if (is_vertex) {
-        soup.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
-        if (vertex_uvs) per_vertex_uv.emplace_back(uv[0], uv[1]);
-      } else if (is_face) {
-        if (corner_uvs) {
-          if (tex.size() != 2 * poly.size())
-            throw MeshReadError(body.where() + fmt::format(": texcoord has {} values for {} corners (needs {})", tex.size(),
-                                                           poly.size(), 2 * poly.size()));
-          for (size_t k = 0; k < poly.size(); ++k) {
-            if (!std::isfinite(tex[2 * k]) || !std::isfinite(tex[2 * k + 1]))
-              throw MeshReadError(body.where() + ": texture coordinate is not finite");
-            poly[k].t = long(soup.uvs.size());
-            soup.uvs.emplace_back(tex[2 * k], tex[2 * k + 1]);
-          }
-        } else if (vertex_uvs) {
-          for (auto& c : poly) c.t = c.v;
-        }
-        soup.polygons.push_back(std::move(poly));
-        soup.polygon_lines.push_back(body.ascii() ? line : r);
-      }
-    }
+    const ElementLayout L = layout_of(e, file, c);
+    for (size_t r = 0; r < e.count; ++r) read_record(body, e, L, r, c);
   }
-  if (!seen_vertex) throw MeshReadError(file + ": no vertex element");
-  if (!corner_uvs && vertex_uvs) soup.uvs = per_vertex_uv;
+  if (!c.seen_vertex) throw MeshReadError(file + ": no vertex element");
+  if (!c.corner_uvs && c.vertex_uvs) c.soup.uvs = c.per_vertex_uv;
   const bool ascii = header.format == PlyFormat::Ascii;
   TriMesh mesh = build_tri_mesh(
-      soup, opts, file,
+      c.soup, opts, file,
       [&](size_t l) { return ascii ? fmt::format("{}:{}", file, l) : fmt::format("{}: face {}", file, l); }, report);
   if (vertex_scalars) {
-    for (auto& [name, v] : scalars) v.resize(mesh.n_vertices());  // keep_vertices may cut
-    *vertex_scalars = std::move(scalars);
+    for (auto& [name, v] : c.scalars) v.resize(mesh.n_vertices());  // keep_vertices may cut
+    *vertex_scalars = std::move(c.scalars);
   }
   return mesh;
 }

@@ -84,6 +84,64 @@ Eigen::SparseMatrix<double> data_matrix(const Eigen::MatrixX3d& Vs, const Eigen:
   return d;
 }
 
+// The markers' constant part of the normal equations: β² h hᵀ on each
+// marker vertex's block, and β² h uᵀ on the right-hand side.
+struct MarkerTerms {
+  Eigen::SparseMatrix<double> normal;
+  Eigen::MatrixXd rhs;
+};
+MarkerTerms marker_terms(const Eigen::MatrixX3d& Vs, const std::vector<std::pair<int, int>>& markers, const Eigen::MatrixX3d& Ut,
+                         double weight) {
+  const Eigen::Index n = Vs.rows();
+  Eigen::VectorXd marker_w = Eigen::VectorXd::Zero(n);
+  for (size_t k = 0; k < markers.size(); ++k) marker_w[markers[k].first] += weight * weight;
+  MarkerTerms m{data_matrix(Vs, marker_w), Eigen::MatrixXd::Zero(4 * n, 3)};
+  for (size_t k = 0; k < markers.size(); ++k) {
+    const int v = markers[k].first;
+    const Eigen::Vector4d h(Vs(v, 0), Vs(v, 1), Vs(v, 2), 1.0);
+    m.rhs.middleRows(4 * v, 4) += weight * weight * h * Ut.row(Eigen::Index(k));
+  }
+  return m;
+}
+
+// The source under the per-vertex affine transforms X (4 rows per vertex).
+Eigen::MatrixX3d deformed(const Eigen::MatrixX3d& Vs, const Eigen::MatrixXd& X) {
+  Eigen::MatrixX3d P(Vs.rows(), 3);
+  for (Eigen::Index i = 0; i < Vs.rows(); ++i) P.row(i) = Vs.row(i) * X.block(4 * i, 0, 3, 3) + X.row(4 * i + 3);
+  return P;
+}
+
+// Each deformed source vertex's closest target point, and whether the match
+// is accepted (near enough, normals agreeing, not off the target's border).
+struct Matches {
+  Eigen::VectorXd accepted;     // W's diagonal: 1 accepted, 0 rejected
+  std::vector<uint8_t> beyond;  // matched past the target's border
+  Eigen::MatrixX3d points;
+  Eigen::VectorXd distance;
+  double accepted_rms = 0;
+};
+Matches closest_matches(const SurfaceLocator& target, const Eigen::MatrixX3i& Fs, const Eigen::MatrixX3d& P, double cos_max,
+                        double border_reach, double max_distance) {
+  const Eigen::Index n = P.rows();
+  Matches m{Eigen::VectorXd::Zero(n), std::vector<uint8_t>(size_t(n), 0), Eigen::MatrixX3d(n, 3), Eigen::VectorXd(n), 0};
+  const Eigen::MatrixX3d normals = vertex_normals(Fs, P);
+  double sum = 0;
+  int count = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto hit = target.closest(P.row(i).transpose());
+    const double d = (hit.point - P.row(i).transpose()).norm();
+    const bool off_border = hit.beyond_border && d > border_reach;
+    const bool ok = !off_border && d <= max_distance && std::abs(hit.normal.dot(normals.row(i).transpose())) >= cos_max;
+    m.accepted[i] = ok ? 1.0 : 0.0;
+    m.beyond[size_t(i)] = off_border;
+    m.points.row(i) = hit.point.transpose();
+    m.distance[i] = d;
+    if (ok) sum += d * d, ++count;
+  }
+  m.accepted_rms = count ? std::sqrt(sum / count) : 0.0;
+  return m;
+}
+
 }  // namespace
 
 Registration register_nonrigid(const Eigen::MatrixX3i& Fs, const Eigen::MatrixX3d& Vs_in, const Eigen::MatrixX3i& Ft,
@@ -100,61 +158,26 @@ Registration register_nonrigid(const Eigen::MatrixX3i& Fs, const Eigen::MatrixX3
   for (int k = 0; k < nm; ++k) Ut.row(k) = Vt.row(markers[size_t(k)].second);
   const double cos_max = std::cos(o.max_normal_angle * M_PI / 180);
   const double border_reach = o.border_tolerance * mean_edge_length(Ft, Vt);
+  auto match = [&](const Eigen::MatrixX3d& P) { return closest_matches(target, Fs, P, cos_max, border_reach, o.max_distance); };
 
   // The constant parts of the normal equations.
   const Eigen::SparseMatrix<double> K = stiffness_matrix(n, edges_of(Fs), o.translation_weight);
-  Eigen::VectorXd marker_w = Eigen::VectorXd::Zero(n);
-  for (int k = 0; k < nm; ++k) marker_w[markers[size_t(k)].first] += o.marker_weight * o.marker_weight;
-  const Eigen::SparseMatrix<double> L = data_matrix(Vs, marker_w);
-  Eigen::MatrixXd marker_rhs = Eigen::MatrixXd::Zero(4 * n, 3);
-  for (int k = 0; k < nm; ++k) {
-    const int v = markers[size_t(k)].first;
-    const Eigen::Vector4d h(Vs(v, 0), Vs(v, 1), Vs(v, 2), 1.0);
-    marker_rhs.middleRows(4 * v, 4) += o.marker_weight * o.marker_weight * h * Ut.row(k);
-  }
+  const MarkerTerms marker = marker_terms(Vs, markers, Ut, o.marker_weight);
 
   Eigen::MatrixXd X(4 * n, 3);
   for (Eigen::Index i = 0; i < n; ++i) X.block(4 * i, 0, 4, 3) << Eigen::Matrix3d::Identity(), Eigen::RowVector3d::Zero();
-  auto deformed = [&] {
-    Eigen::MatrixX3d P(n, 3);
-    for (Eigen::Index i = 0; i < n; ++i) P.row(i) = Vs.row(i) * X.block(4 * i, 0, 3, 3) + X.row(4 * i + 3);
-    return P;
-  };
-
   Registration r;
-  Eigen::VectorXd accepted = Eigen::VectorXd::Zero(n);  // W's diagonal: 1 accepted, 0 rejected
-  std::vector<uint8_t> beyond(size_t(n), 0);
-  Eigen::MatrixX3d U(n, 3);
-  Eigen::VectorXd distance(n);
-  auto match = [&](const Eigen::MatrixX3d& P) {
-    const Eigen::MatrixX3d normals = vertex_normals(Fs, P);
-    double sum = 0;
-    int count = 0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const auto hit = target.closest(P.row(i).transpose());
-      const double d = (hit.point - P.row(i).transpose()).norm();
-      const bool off_border = hit.beyond_border && d > border_reach;
-      const bool ok = !off_border && d <= o.max_distance && std::abs(hit.normal.dot(normals.row(i).transpose())) >= cos_max;
-      accepted[i] = ok ? 1.0 : 0.0;
-      beyond[size_t(i)] = off_border;
-      U.row(i) = hit.point.transpose();
-      distance[i] = d;
-      if (ok) sum += d * d, ++count;
-    }
-    return count ? std::sqrt(sum / count) : 0.0;
-  };
-
   SparseCholesky solver(o.supernodal ? SparseCholesky::Method::supernodal : SparseCholesky::Method::simplicial);
   for (size_t stage = 0; stage < o.stiffness.size(); ++stage) {
     const double alpha = o.stiffness[stage];
     for (int it = 0; it < o.iterations_per_stage; ++it) {
-      const double rms = match(deformed());
-      const Eigen::SparseMatrix<double> normal = (alpha * alpha) * K + data_matrix(Vs, accepted) + L;
-      Eigen::MatrixXd rhs = marker_rhs;
+      const Matches m = match(deformed(Vs, X));
+      const Eigen::SparseMatrix<double> normal = (alpha * alpha) * K + data_matrix(Vs, m.accepted) + marker.normal;
+      Eigen::MatrixXd rhs = marker.rhs;
       for (Eigen::Index i = 0; i < n; ++i)
-        if (accepted[i] > 0) {
+        if (m.accepted[i] > 0) {
           const Eigen::Vector4d h(Vs(i, 0), Vs(i, 1), Vs(i, 2), 1.0);
-          rhs.middleRows(4 * i, 4) += h * U.row(i);
+          rhs.middleRows(4 * i, 4) += h * m.points.row(i);
         }
       try {
         solver.factorize(normal);
@@ -163,19 +186,19 @@ Registration register_nonrigid(const Eigen::MatrixX3i& Fs, const Eigen::MatrixX3
       }
       X = solver.solve(rhs);
       ++r.report.iterations;
-      if (o.progress) o.progress(int(stage), it, rms * frame.size);
+      if (o.progress) o.progress(int(stage), it, m.accepted_rms * frame.size);
     }
   }
-  const Eigen::MatrixX3d P = deformed();
-  const double accepted_rms = match(P);
+  const Eigen::MatrixX3d P = deformed(Vs, X);
+  const Matches last = match(P);
   double msum = 0;
   for (int k = 0; k < nm; ++k) msum += (P.row(markers[size_t(k)].first) - Ut.row(k)).squaredNorm();
   r.report.marker_rms = std::sqrt(msum / nm) * frame.size;
-  r.report.surface_rms = std::sqrt(distance.squaredNorm() / double(n)) * frame.size;
-  r.report.surface_max = distance.maxCoeff() * frame.size;
-  r.report.accepted_rms = accepted_rms * frame.size;
-  r.report.rejected_fraction = 1 - accepted.sum() / double(n);
-  r.report.beyond_border_fraction = double(std::count(beyond.begin(), beyond.end(), 1)) / double(n);
+  r.report.surface_rms = std::sqrt(last.distance.squaredNorm() / double(n)) * frame.size;
+  r.report.surface_max = last.distance.maxCoeff() * frame.size;
+  r.report.accepted_rms = last.accepted_rms * frame.size;
+  r.report.rejected_fraction = 1 - last.accepted.sum() / double(n);
+  r.report.beyond_border_fraction = double(std::count(last.beyond.begin(), last.beyond.end(), 1)) / double(n);
   r.report.scale = frame.scale;
   r.positions = frame.to_target_units(P);
   return r;

@@ -104,130 +104,162 @@ Shade shade(const Eigen::Vector3d& n, const RenderOptions& o) {
   return {0.18 + 0.82 * std::max(0.0, n.dot(L)), o.specular * std::pow(std::max(0.0, n.dot(half_vec)), 40)};
 }
 
-}  // namespace
-
-cv::Mat render_mesh(const TriMesh& mesh, const RenderOptions& o) {
+void check_render_inputs(const TriMesh& mesh, const RenderOptions& o) {
   if (o.width < 1 || o.height < 1 || o.supersample < 1) throw std::invalid_argument("render: bad image size");
-  const size_t nv = mesh.n_vertices();
-  if (o.scalar && size_t(o.scalar->size()) != nv)
+  if (o.scalar && size_t(o.scalar->size()) != mesh.n_vertices())
     throw std::invalid_argument("render: the scalar has " + std::to_string(o.scalar->size()) + " values for " +
-                                std::to_string(nv) + " vertices");
+                                std::to_string(mesh.n_vertices()) + " vertices");
   if (o.bump) {
     if (!mesh.has_halfedge_texcoords2D()) throw std::invalid_argument("render: a bump map needs the mesh's UVs; the mesh has none");
     if (!o.bump->values || o.bump->height < 2 || o.bump->width < 2) throw std::invalid_argument("render: the bump map is empty");
   }
-  const Camera cam = o.camera ? *o.camera : frame_mesh(mesh);
-  const int W = o.width * o.supersample, H = o.height * o.supersample;
+}
 
-  // Camera frame: z toward the viewer.
+// The vertices in the camera's frame (z toward the viewer), on the W × H
+// screen (x, y in pixels, z the depth), and their normals in camera space.
+struct ProjectedVertices {
+  std::vector<Eigen::Vector3d> camera, screen, normal;
+  bool ortho = false;
+};
+ProjectedVertices project_vertices(const TriMesh& mesh, const Camera& cam, int W, int H) {
   const Eigen::Vector3d fwd = (cam.target - cam.eye).normalized();
   const Eigen::Vector3d right = fwd.cross(cam.up).normalized();
   const Eigen::Vector3d up = right.cross(fwd);
-  const bool ortho = cam.fov_degrees <= 0;
-  const double focal = ortho ? H / cam.ortho_height : 0.5 * H / std::tan(cam.fov_degrees * M_PI / 360.0);
-
+  ProjectedVertices pv;
+  pv.ortho = cam.fov_degrees <= 0;
+  const double focal = pv.ortho ? H / cam.ortho_height : 0.5 * H / std::tan(cam.fov_degrees * M_PI / 360.0);
   // Vertex normals from the positions (area weighted), so a mesh whose
   // stored normals are stale still shades correctly.
   const Eigen::MatrixX3d vertex_normal = vertex_normals(triangles_of(mesh), positions_of(mesh));
-  std::vector<Eigen::Vector3d> pos(nv), nrm(nv), cam_pos(nv), screen(nv);
+  const size_t nv = mesh.n_vertices();
+  pv.camera.resize(nv), pv.screen.resize(nv), pv.normal.resize(nv);
   for (auto v : mesh.vertices()) {
-    auto p = mesh.point(v);
-    pos[size_t(v.idx())] = Eigen::Vector3d(p[0], p[1], p[2]);
-    nrm[size_t(v.idx())] = vertex_normal.row(v.idx()).transpose();
+    const size_t i = size_t(v.idx());
+    const auto p = mesh.point(v);
+    const Eigen::Vector3d d = Eigen::Vector3d(p[0], p[1], p[2]) - cam.eye;
+    pv.camera[i] = Eigen::Vector3d(d.dot(right), d.dot(up), -d.dot(fwd));  // z < 0 in front
+    const double depth = -pv.camera[i].z();
+    const double s = pv.ortho ? focal : focal / std::max(depth, 1e-9);
+    pv.screen[i] = Eigen::Vector3d(0.5 * W + s * pv.camera[i].x(), 0.5 * H - s * pv.camera[i].y(), depth);
+    const Eigen::Vector3d n = vertex_normal.row(v.idx()).transpose();
+    pv.normal[i] = Eigen::Vector3d(n.dot(right), n.dot(up), -n.dot(fwd));
   }
-  for (size_t i = 0; i < nv; ++i) {
-    const Eigen::Vector3d d = pos[i] - cam.eye;
-    cam_pos[i] = Eigen::Vector3d(d.dot(right), d.dot(up), -d.dot(fwd));  // z < 0 in front
-    const double depth = -cam_pos[i].z();
-    const double s = ortho ? focal : focal / std::max(depth, 1e-9);
-    screen[i] = Eigen::Vector3d(0.5 * W + s * cam_pos[i].x(), 0.5 * H - s * cam_pos[i].y(), depth);
-    const Eigen::Vector3d n = nrm[i];
-    nrm[i] = Eigen::Vector3d(n.dot(right), n.dot(up), -n.dot(fwd));
-  }
+  return pv;
+}
 
+// Each vertex's colour under the colour map (empty without a scalar).
+std::vector<Eigen::Vector3d> vertex_colors(const RenderOptions& o, size_t nv) {
   std::vector<Eigen::Vector3d> colors;
-  if (o.scalar) {
-    double lo = o.scalar_min.value_or(0), hi = o.scalar_max.value_or(0);
-    if (!o.scalar_min || !o.scalar_max) {
-      const double mn = o.scalar->minCoeff(), mx = o.scalar->maxCoeff();
-      if (o.color_map == ColorMap::Diverging) {
-        const double m = std::max({std::abs(mn), std::abs(mx), 1e-300});
-        lo = o.scalar_min.value_or(-m), hi = o.scalar_max.value_or(m);
-      } else {
-        lo = o.scalar_min.value_or(mn), hi = o.scalar_max.value_or(mx);
-      }
+  if (!o.scalar) return colors;
+  double lo = o.scalar_min.value_or(0), hi = o.scalar_max.value_or(0);
+  if (!o.scalar_min || !o.scalar_max) {
+    const double mn = o.scalar->minCoeff(), mx = o.scalar->maxCoeff();
+    if (o.color_map == ColorMap::Diverging) {
+      const double m = std::max({std::abs(mn), std::abs(mx), 1e-300});
+      lo = o.scalar_min.value_or(-m), hi = o.scalar_max.value_or(m);
+    } else {
+      lo = o.scalar_min.value_or(mn), hi = o.scalar_max.value_or(mx);
     }
-    const double span = hi > lo ? hi - lo : 1;
-    colors.resize(nv);
-    for (size_t i = 0; i < nv; ++i) colors[i] = map_color(((*o.scalar)[Eigen::Index(i)] - lo) / span, o.color_map);
   }
+  const double span = hi > lo ? hi - lo : 1;
+  colors.resize(nv);
+  for (size_t i = 0; i < nv; ++i) colors[i] = map_color(((*o.scalar)[Eigen::Index(i)] - lo) / span, o.color_map);
+  return colors;
+}
+
+// One triangle of the mesh, as the rasterizer needs it.
+struct ScreenTriangle {
+  int id[3];
+  Eigen::Vector2d uv[3];     // with a bump map
+  TriangleDualBasis basis;   // with a bump map
+};
+
+// The colour of a pixel of `t` at barycentric weights w (perspective-corrected).
+Eigen::Vector3d pixel_color(const ScreenTriangle& t, const double w[3], const ProjectedVertices& pv,
+                            const std::vector<Eigen::Vector3d>& colors, const Eigen::Vector3d& base, const RenderOptions& o) {
+  Eigen::Vector3d n = (w[0] * pv.normal[size_t(t.id[0])] + w[1] * pv.normal[size_t(t.id[1])] + w[2] * pv.normal[size_t(t.id[2])]).normalized();
+  const bool back = n.z() < 0;
+  if (o.bump) {
+    // The displaced surface P + d·n has the normal n − ∇d (to first order).
+    const Eigen::Vector2d uv = w[0] * t.uv[0] + w[1] * t.uv[1] + w[2] * t.uv[2];
+    const double du = 1.0 / o.bump->width, dv = 1.0 / o.bump->height;
+    const double gu = (sample_bump(*o.bump, uv.x() + du, uv.y()) - sample_bump(*o.bump, uv.x() - du, uv.y())) / (2 * du);
+    const double gv = (sample_bump(*o.bump, uv.x(), uv.y() + dv) - sample_bump(*o.bump, uv.x(), uv.y() - dv)) / (2 * dv);
+    n = (n - o.bump->scale * (gu * t.basis.g_u + gv * t.basis.g_v)).normalized();
+  }
+  if (back) n = -n;  // two-sided lighting
+  const Shade sh = shade(n, o);
+  Eigen::Vector3d col;
+  if (o.scalar) {
+    const Eigen::Vector3d m = w[0] * colors[size_t(t.id[0])] + w[1] * colors[size_t(t.id[1])] + w[2] * colors[size_t(t.id[2])];
+    col = m * (1 - o.shading_with_colors + o.shading_with_colors * sh.diffuse) + Eigen::Vector3d::Constant(sh.specular);
+  } else {
+    col = base * sh.diffuse + Eigen::Vector3d::Constant(sh.specular);
+  }
+  return col.cwiseMax(0).cwiseMin(1);
+}
+
+// Scan-converts one triangle into `img` against the depth buffer.
+void rasterize(const ScreenTriangle& t, const ProjectedVertices& pv, const std::vector<Eigen::Vector3d>& colors,
+               const Eigen::Vector3d& base, const RenderOptions& o, cv::Mat& img, std::vector<float>& zbuf) {
+  const int W = img.cols, H = img.rows;
+  const Eigen::Vector3d &a = pv.screen[size_t(t.id[0])], &b = pv.screen[size_t(t.id[1])], &c = pv.screen[size_t(t.id[2])];
+  if (a.z() <= 0 || b.z() <= 0 || c.z() <= 0) return;  // behind the camera
+  const double area = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+  if (std::abs(area) < 1e-12) return;
+  const int x0 = std::max(0, int(std::floor(std::min({a.x(), b.x(), c.x()}))));
+  const int x1 = std::min(W - 1, int(std::ceil(std::max({a.x(), b.x(), c.x()}))));
+  const int y0 = std::max(0, int(std::floor(std::min({a.y(), b.y(), c.y()}))));
+  const int y1 = std::min(H - 1, int(std::ceil(std::max({a.y(), b.y(), c.y()}))));
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) {
+      const double px = x + 0.5, py = y + 0.5;
+      double w[3];
+      w[0] = ((b.x() - px) * (c.y() - py) - (b.y() - py) * (c.x() - px)) / area;
+      w[1] = ((c.x() - px) * (a.y() - py) - (c.y() - py) * (a.x() - px)) / area;
+      w[2] = 1 - w[0] - w[1];
+      if (w[0] < 0 || w[1] < 0 || w[2] < 0) continue;
+      if (!pv.ortho) {  // perspective-correct interpolation weights
+        w[0] /= a.z(), w[1] /= b.z(), w[2] /= c.z();
+        const double s = w[0] + w[1] + w[2];
+        w[0] /= s, w[1] /= s, w[2] /= s;
+      }
+      const float depth = float(w[0] * a.z() + w[1] * b.z() + w[2] * c.z());
+      float& zb = zbuf[size_t(y) * size_t(W) + size_t(x)];
+      if (depth >= zb) continue;
+      zb = depth;
+      const Eigen::Vector3d col = pixel_color(t, w, pv, colors, base, o);
+      img.at<cv::Vec3b>(y, x) =
+          cv::Vec3b(uchar(std::lround(col.z() * 255)), uchar(std::lround(col.y() * 255)), uchar(std::lround(col.x() * 255)));
+    }
+}
+
+}  // namespace
+
+cv::Mat render_mesh(const TriMesh& mesh, const RenderOptions& o) {
+  check_render_inputs(mesh, o);
+  const Camera cam = o.camera ? *o.camera : frame_mesh(mesh);
+  const int W = o.width * o.supersample, H = o.height * o.supersample;
+  const ProjectedVertices pv = project_vertices(mesh, cam, W, H);
+  const std::vector<Eigen::Vector3d> colors = vertex_colors(o, mesh.n_vertices());
+  const Eigen::Vector3d base = o.material == Material::Clay ? Eigen::Vector3d(0.80, 0.80, 0.79) : o.base_color;
 
   cv::Mat img(H, W, CV_8UC3);
   img.setTo(cv::Scalar(o.background.z() * 255, o.background.y() * 255, o.background.x() * 255));
   std::vector<float> zbuf(size_t(W) * size_t(H), std::numeric_limits<float>::infinity());
-  const Eigen::Vector3d base = o.material == Material::Clay ? Eigen::Vector3d(0.80, 0.80, 0.79) : o.base_color;
-
   for (auto f : mesh.faces()) {
-    int id[3], k = 0;
-    Eigen::Vector2d uv[3];
+    ScreenTriangle t;
+    int k = 0;
     for (auto h : mesh.fh_range(f)) {
-      id[k] = mesh.to_vertex_handle(h).idx();
-      if (o.bump) uv[k] = Eigen::Vector2d(mesh.texcoord2D(h)[0], mesh.texcoord2D(h)[1]);
+      t.id[k] = mesh.to_vertex_handle(h).idx();
+      if (o.bump) t.uv[k] = Eigen::Vector2d(mesh.texcoord2D(h)[0], mesh.texcoord2D(h)[1]);
       ++k;
     }
-    TriangleDualBasis basis;
     if (o.bump) {
-      const Eigen::Vector3d p[3] = {cam_pos[size_t(id[0])], cam_pos[size_t(id[1])], cam_pos[size_t(id[2])]};
-      basis = dual_basis(p, uv);
+      const Eigen::Vector3d p[3] = {pv.camera[size_t(t.id[0])], pv.camera[size_t(t.id[1])], pv.camera[size_t(t.id[2])]};
+      t.basis = dual_basis(p, t.uv);
     }
-    const Eigen::Vector3d &a = screen[size_t(id[0])], &b = screen[size_t(id[1])], &c = screen[size_t(id[2])];
-    if (a.z() <= 0 || b.z() <= 0 || c.z() <= 0) continue;  // behind the camera
-    const double area = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
-    if (std::abs(area) < 1e-12) continue;
-    const int x0 = std::max(0, int(std::floor(std::min({a.x(), b.x(), c.x()}))));
-    const int x1 = std::min(W - 1, int(std::ceil(std::max({a.x(), b.x(), c.x()}))));
-    const int y0 = std::max(0, int(std::floor(std::min({a.y(), b.y(), c.y()}))));
-    const int y1 = std::min(H - 1, int(std::ceil(std::max({a.y(), b.y(), c.y()}))));
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x) {
-        const double px = x + 0.5, py = y + 0.5;
-        double w0 = ((b.x() - px) * (c.y() - py) - (b.y() - py) * (c.x() - px)) / area;
-        double w1 = ((c.x() - px) * (a.y() - py) - (c.y() - py) * (a.x() - px)) / area;
-        double w2 = 1 - w0 - w1;
-        if (w0 < 0 || w1 < 0 || w2 < 0) continue;
-        // Perspective-correct interpolation weights.
-        if (!ortho) {
-          w0 /= a.z(), w1 /= b.z(), w2 /= c.z();
-          const double s = w0 + w1 + w2;
-          w0 /= s, w1 /= s, w2 /= s;
-        }
-        const float depth = float(w0 * a.z() + w1 * b.z() + w2 * c.z());
-        float& zb = zbuf[size_t(y) * size_t(W) + size_t(x)];
-        if (depth >= zb) continue;
-        zb = depth;
-        Eigen::Vector3d n = (w0 * nrm[size_t(id[0])] + w1 * nrm[size_t(id[1])] + w2 * nrm[size_t(id[2])]).normalized();
-        const bool back = n.z() < 0;
-        if (o.bump) {
-          // The displaced surface P + d·n has the normal n − ∇d (to first order).
-          const Eigen::Vector2d t = w0 * uv[0] + w1 * uv[1] + w2 * uv[2];
-          const double du = 1.0 / o.bump->width, dv = 1.0 / o.bump->height;
-          const double gu = (sample_bump(*o.bump, t.x() + du, t.y()) - sample_bump(*o.bump, t.x() - du, t.y())) / (2 * du);
-          const double gv = (sample_bump(*o.bump, t.x(), t.y() + dv) - sample_bump(*o.bump, t.x(), t.y() - dv)) / (2 * dv);
-          n = (n - o.bump->scale * (gu * basis.g_u + gv * basis.g_v)).normalized();
-        }
-        if (back) n = -n;  // two-sided lighting
-        const Shade sh = shade(n, o);
-        Eigen::Vector3d col;
-        if (o.scalar) {
-          const Eigen::Vector3d m = w0 * colors[size_t(id[0])] + w1 * colors[size_t(id[1])] + w2 * colors[size_t(id[2])];
-          col = m * (1 - o.shading_with_colors + o.shading_with_colors * sh.diffuse) + Eigen::Vector3d::Constant(sh.specular);
-        } else {
-          col = base * sh.diffuse + Eigen::Vector3d::Constant(sh.specular);
-        }
-        col = col.cwiseMax(0).cwiseMin(1);
-        img.at<cv::Vec3b>(y, x) = cv::Vec3b(uchar(std::lround(col.z() * 255)), uchar(std::lround(col.y() * 255)),
-                                            uchar(std::lround(col.x() * 255)));
-      }
+    rasterize(t, pv, colors, base, o, img, zbuf);
   }
   if (o.supersample == 1) return img;
   cv::Mat out;

@@ -134,22 +134,18 @@ WrinkleFields compression_field(const TriMesh& topology, const Eigen::VectorXd& 
   return f;
 }
 
-Eigen::VectorXd strain_wrinkles(const TriMesh& topology, const Eigen::VectorXd& p0, const Eigen::VectorXd& p1,
-                                const WrinkleParams& prm, const SubjectTraits& traits, WrinkleFields* out_fields) {
-  WrinkleFields f = compression_field(topology, p0, p1, prm.smoothing_iterations);
-  const Eigen::Index nv = f.compression.size();
-  const auto nb = neighbours_of(topology);
-  const uint64_t seed = prm.seed * 0x9e3779b97f4a7c15ull ^ traits.seed;
+namespace {
 
-  // Align the signs of the line field: walk outward from the most
-  // compressed vertices, flipping each newly reached direction to agree with
-  // the vertex it was reached from.
+// Aligns the signs of the line field: walk outward from the most compressed
+// vertices, flipping each newly reached direction to agree with the vertex it
+// was reached from. First within each wrinkling region alone, so that a
+// region's signs do not depend on a path through smooth skin from another
+// region (a smile used to flip parts of the forehead's field and move its crests).
+void align_directions(WrinkleFields& f, const std::vector<std::vector<int>>& nb, double strain_threshold) {
+  const Eigen::Index nv = f.compression.size();
   std::vector<int> order(static_cast<size_t>(nv));
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return f.compression[a] > f.compression[b]; });
-  // First within each wrinkling region alone, so that a region's signs do
-  // not depend on a path through smooth skin from another region (a smile
-  // used to flip parts of the forehead's field and move its crests).
   std::vector<uint8_t> seen(size_t(nv), 0);
   auto align_from = [&](int start, double min_compression) {
     seen[size_t(start)] = 1;
@@ -166,15 +162,18 @@ Eigen::VectorXd strain_wrinkles(const TriMesh& topology, const Eigen::VectorXd& 
       }
     }
   };
-  const double wrinkling = 0.5 * prm.strain_threshold;
+  const double wrinkling = 0.5 * strain_threshold;
   for (int start : order)
     if (!seen[size_t(start)] && f.compression[start] >= wrinkling) align_from(start, wrinkling);
   for (int start : order)
     if (!seen[size_t(start)]) align_from(start, -1);
+}
 
-  // Phase: least squares for φ_j − φ_i ≈ k·d̄·(p_j − p_i) on every edge,
-  // weighted toward compressed edges, anchored below.
-  const double wavelength = std::max(prm.wavelength * traits.wavelength, 1e-6);
+// The crests' phase: least squares for φ_j − φ_i ≈ k·d̄·(p_j − p_i) on every
+// edge, weighted toward compressed edges, anchored below.
+Eigen::VectorXd crest_phase(const WrinkleFields& f, const std::vector<std::vector<int>>& nb, const Eigen::VectorXd& p0,
+                            double wavelength, double strain_threshold, uint64_t seed) {
+  const Eigen::Index nv = f.compression.size();
   GradientNoise3 noise(seed);
   auto k_at = [&](const Eigen::Vector3d& p) {
     // Slow variation of the local wavelength bends and breaks the crests.
@@ -190,7 +189,7 @@ Eigen::VectorXd strain_wrinkles(const TriMesh& topology, const Eigen::VectorXd& 
       const Eigen::Vector3d dv = f.direction.row(v).transpose(), dw = f.direction.row(w).transpose();
       const double agree = dv.dot(dw);
       const double strength = std::max(f.compression[v], f.compression[w]);
-      const double weight = 1e-6 + (agree > 0.5 ? smooth01(strength / prm.strain_threshold) : 0.0);
+      const double weight = 1e-6 + (agree > 0.5 ? smooth01(strength / strain_threshold) : 0.0);
       const Eigen::Vector3d pv = at(p0, int(v)), pw = at(p0, w);
       const double target = k_at(0.5 * (pv + pw)) * (0.5 * (dv + dw)).dot(pw - pv);
       trip.emplace_back(int(v), w, -weight);
@@ -220,9 +219,14 @@ Eigen::VectorXd strain_wrinkles(const TriMesh& topology, const Eigen::VectorXd& 
   L.setFromTriplets(trip.begin(), trip.end());
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(L);
   if (solver.info() != Eigen::Success) throw std::runtime_error("wrinkles: phase system could not be factorised");
-  f.phase = solver.solve(rhs);
+  return solver.solve(rhs);
+}
 
-  // Furrow profile, amplitude from compression, irregular along the crests.
+// The furrow profile, its amplitude from compression, irregular along the
+// crests, plus the static fine detail.
+Eigen::VectorXd furrow_displacement(const WrinkleFields& f, const Eigen::VectorXd& p0, const WrinkleParams& prm,
+                                    const SubjectTraits& traits, double wavelength, uint64_t seed) {
+  const Eigen::Index nv = f.compression.size();
   const double sharp = std::max(0.5, prm.sharpness * traits.sharpness);
   const double depth = prm.depth * traits.depth;
   GradientNoise3 detail(seed ^ 0xfeedULL), breakup(seed ^ 0xb1ea7ULL);
@@ -242,6 +246,20 @@ Eigen::VectorXd strain_wrinkles(const TriMesh& topology, const Eigen::VectorXd& 
                             0.5 * detail(2 * p.x() * fs + 17.1, 2 * p.y() * fs, 2 * p.z() * fs));
     disp[v] = d;
   }
+  return disp;
+}
+
+}  // namespace
+
+Eigen::VectorXd strain_wrinkles(const TriMesh& topology, const Eigen::VectorXd& p0, const Eigen::VectorXd& p1,
+                                const WrinkleParams& prm, const SubjectTraits& traits, WrinkleFields* out_fields) {
+  WrinkleFields f = compression_field(topology, p0, p1, prm.smoothing_iterations);
+  const auto nb = neighbours_of(topology);
+  const uint64_t seed = prm.seed * 0x9e3779b97f4a7c15ull ^ traits.seed;
+  align_directions(f, nb, prm.strain_threshold);
+  const double wavelength = std::max(prm.wavelength * traits.wavelength, 1e-6);
+  f.phase = crest_phase(f, nb, p0, wavelength, prm.strain_threshold, seed);
+  Eigen::VectorXd disp = furrow_displacement(f, p0, prm, traits, wavelength, seed);
   if (out_fields) *out_fields = std::move(f);
   return disp;
 }
