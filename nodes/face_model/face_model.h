@@ -42,7 +42,7 @@ Eigen::VectorXd expression_from_entry(const FaceModel& model, const std::string&
 
 // Stacked positions (x0,y0,z0,x1,...) of a mesh, and the reverse.
 Eigen::VectorXd mesh_positions(const TriMesh& mesh);
-void set_mesh_positions(TriMesh& mesh, const Eigen::VectorXd& positions);  // also updates normals
+void set_mesh_positions(TriMesh& mesh, const Eigen::VectorXd& positions);  // positions only (TriMesh stores no normals)
 TriMesh mesh_with_positions(const TriMesh& topology, const Eigen::VectorXd& positions);
 
 // The subject's neutral face: neutral + identity_modes · w_id (missing
