@@ -4,6 +4,8 @@
 
 #include <stdexcept>
 
+#include "base/mesh_arrays.h"
+
 namespace furrow {
 
 Eigen::VectorXd scalar_property(const Mesh& mesh, const std::string& name) {
@@ -16,6 +18,32 @@ Eigen::VectorXd scalar_property(const Mesh& mesh, const std::string& name) {
   }
   Eigen::VectorXd out(Eigen::Index(mesh.mesh.n_vertices()));
   for (auto v : mesh.mesh.vertices()) out[v.idx()] = mesh.mesh.property(it->second, v);
+  return out;
+}
+
+Mesh remeshed(const Mesh& in, const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V, const Eigen::MatrixXd& corner_uv,
+              const Eigen::SparseMatrix<double>& property_map) {
+  if (property_map.rows() != V.rows() || property_map.cols() != Eigen::Index(in.mesh.n_vertices()))
+    throw std::invalid_argument(fmt::format("the property map is {} × {} for {} new and {} old vertices", property_map.rows(),
+                                            property_map.cols(), V.rows(), in.mesh.n_vertices()));
+  Mesh out;
+  out.mesh = mesh_from_arrays(F, V, corner_uv);
+  TriMesh& m = out.mesh;
+  for (const auto& [name, h] : in.scalar_props) {
+    Eigen::VectorXd d(Eigen::Index(in.mesh.n_vertices()));
+    for (auto v : in.mesh.vertices()) d[v.idx()] = in.mesh.property(h, v);
+    const Eigen::VectorXd r = property_map * d;
+    auto oh = out.add_scalar_property(name);
+    for (auto v : m.vertices()) m.property(oh, v) = r[v.idx()];
+  }
+  for (const auto& [name, h] : in.vector_props) {
+    Eigen::MatrixXd d(Eigen::Index(in.mesh.n_vertices()), 3);
+    for (auto v : in.mesh.vertices())
+      for (int c = 0; c < 3; ++c) d(v.idx(), c) = in.mesh.property(h, v)[c];
+    const Eigen::MatrixXd r = property_map * d;
+    auto oh = out.add_vector_property(name);
+    for (auto v : m.vertices()) m.property(oh, v) = OpenMesh::Vec3d(r(v.idx(), 0), r(v.idx(), 1), r(v.idx(), 2));
+  }
   return out;
 }
 

@@ -1,8 +1,9 @@
 #pragma once
-// A mesh value's named per-vertex scalar as a plain vector, for the node
-// adapters that hand one to an algorithm (render, tensorize, displace,
-// subdivide, kept depth).
+// A mesh value's named per-vertex data as plain Eigen, for the node
+// adapters that hand it to an algorithm (render, tensorize, displace,
+// subdivide, kept depth), and back.
 #include <Eigen/Dense>
+#include <Eigen/SparseCore>
 #include <string>
 
 #include "nodes/values/mesh.h"
@@ -12,5 +13,13 @@ namespace furrow {
 // Throws std::runtime_error "the mesh has no scalar property 'x' (it has:
 // a, b)" when the mesh lacks it.
 Eigen::VectorXd scalar_property(const Mesh& mesh, const std::string& name);
+
+// `in` on another topology (triangles F, positions V, corner UVs F.rows() × 6
+// or empty), each of its per-vertex scalar and vector properties carried
+// over as `property_map` × the old values (new vertices × old vertices: an
+// interpolation such as a subdivision's). Throws std::invalid_argument for
+// a map of the wrong shape.
+Mesh remeshed(const Mesh& in, const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V, const Eigen::MatrixXd& corner_uv,
+              const Eigen::SparseMatrix<double>& property_map);
 
 }  // namespace furrow

@@ -18,29 +18,11 @@ namespace furrow {
 namespace {
 
 std::shared_ptr<Mesh> refined(const Mesh& in, const SubdivisionPlan& plan, const std::string& where) {
-  auto out = std::make_shared<Mesh>();
   try {
-    out->mesh = mesh_from_arrays(plan.F, plan.loop * positions_of(in.mesh), plan.corner_uv);
+    return std::make_shared<Mesh>(remeshed(in, plan.F, plan.loop * positions_of(in.mesh), plan.corner_uv, plan.linear));
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(fmt::format("{}: refined {}", where, e.what()));
   }
-  TriMesh& m = out->mesh;
-  for (const auto& [name, h] : in.scalar_props) {
-    Eigen::VectorXd d(Eigen::Index(in.mesh.n_vertices()));
-    for (auto v : in.mesh.vertices()) d[v.idx()] = in.mesh.property(h, v);
-    const Eigen::VectorXd r = plan.linear * d;
-    auto oh = out->add_scalar_property(name);
-    for (auto v : m.vertices()) m.property(oh, v) = r[v.idx()];
-  }
-  for (const auto& [name, h] : in.vector_props) {
-    Eigen::MatrixXd d(Eigen::Index(in.mesh.n_vertices()), 3);
-    for (auto v : in.mesh.vertices())
-      for (int c = 0; c < 3; ++c) d(v.idx(), c) = in.mesh.property(h, v)[c];
-    const Eigen::MatrixXd r = plan.linear * d;
-    auto oh = out->add_vector_property(name);
-    for (auto v : m.vertices()) m.property(oh, v) = OpenMesh::Vec3d(r(v.idx(), 0), r(v.idx(), 1), r(v.idx(), 2));
-  }
-  return out;
 }
 
 const ParamBinding<AdaptiveLoopOptions>& subdivision_params() {
