@@ -11,6 +11,8 @@
 
 #include "graph/graph_def.h"
 #include "graph/registry.h"
+#include "graph/yaml_params.h"
+#include "graph/yaml_sweep.h"
 
 namespace fs = std::filesystem;
 
@@ -24,12 +26,6 @@ YAML::Node child(const YAML::Node& m, const char* k) {
   if (m.IsMap())
     if (auto c = m[k]) return c;
   return YAML::Node(YAML::NodeType::Undefined);
-}
-
-SourceLoc loc_of(const std::string& file, const YAML::Node& n) {
-  auto m = n.Mark();
-  if (m.line < 0) return {file, 0, 0};
-  return {file, m.line + 1, m.column + 1};
 }
 
 const std::vector<std::string> kTopKeys{"vars", "include", "defaults", "nodes", "outputs", "sweep", "doc"};
@@ -61,13 +57,6 @@ struct AmbientVar {
 using Ambient = std::map<std::string, AmbientVar>;
 using TypeDefaults = std::map<std::string, std::map<std::string, std::pair<YAML::Node, SourceLoc>>>;  // type -> param -> value
 using ParamOverrides = std::map<std::string, std::map<std::string, YAML::Node>>;  // node id -> param -> value
-
-std::string scalar_text(const YAML::Node& n) {
-  if (n.IsScalar()) return n.Scalar();
-  YAML::Emitter e;
-  e << YAML::Flow << n;
-  return e.c_str();
-}
 
 class Loader {
  public:
@@ -507,87 +496,9 @@ class Loader {
         continue;
       }
       nd.param_locs[p.name] = it->second.second;
-      auto value = convert(p, it->second.first, it->second.second, nd);
+      auto value = param_from_yaml(p, it->second.first, it->second.second, nd.id, d_);
       if (value) nd.params.set(p.name, *value);
     }
-  }
-
-  std::optional<ParamValue> convert(const ParamSpec& p, const YAML::Node& n, const SourceLoc& at, const NodeDef& nd) {
-    auto fail = [&](const std::string& what) -> std::optional<ParamValue> {
-      d_.error(at, fmt::format("node '{}': param '{}' {}", nd.id, p.name, what));
-      return std::nullopt;
-    };
-    auto want = [&](const char* kind) {
-      return fmt::format("expects {}, got '{}'", kind, scalar_text(n));
-    };
-    std::optional<ParamValue> v;
-    try {
-      switch (p.kind) {
-        case ParamKind::Bool: {
-          if (!n.IsScalar()) return fail(want("true or false"));
-          bool b;
-          if (!YAML::convert<bool>::decode(n, b)) return fail(want("true or false"));
-          v = b;
-          break;
-        }
-        case ParamKind::Int: {
-          if (!n.IsScalar()) return fail(want("an integer"));
-          int64_t i;
-          if (!YAML::convert<int64_t>::decode(n, i)) {
-            double d;  // accept 3.0 but not 3.5
-            if (YAML::convert<double>::decode(n, d) && d == double(int64_t(d))) i = int64_t(d);
-            else return fail(want("an integer"));
-          }
-          v = i;
-          break;
-        }
-        case ParamKind::Float: {
-          double d;
-          if (!n.IsScalar() || !YAML::convert<double>::decode(n, d)) return fail(want("a number"));
-          v = d;
-          break;
-        }
-        case ParamKind::String:
-        case ParamKind::Choice:
-          if (!n.IsScalar()) return fail(want("a string"));
-          v = n.Scalar();
-          break;
-        case ParamKind::Path: {
-          if (!n.IsScalar()) return fail(want("a path"));
-          fs::path path = n.Scalar();
-          // Relative paths are relative to the file that wrote them.
-          if (!path.empty() && path.is_relative() && at.line > 0)
-            path = fs::absolute(at.file).parent_path() / path;
-          v = path.empty() ? std::string() : path.lexically_normal().string();
-          break;
-        }
-        case ParamKind::FloatList: {
-          std::vector<double> l;
-          auto one = [&](const YAML::Node& e) {
-            double d;
-            if (!e.IsScalar() || !YAML::convert<double>::decode(e, d)) return false;
-            l.push_back(d);
-            return true;
-          };
-          if (n.IsSequence()) { for (auto e : n) if (!one(e)) return fail(want("a list of numbers")); }
-          else if (!one(n)) return fail(want("a list of numbers"));
-          v = l;
-          break;
-        }
-        case ParamKind::StringList: {
-          std::vector<std::string> l;
-          if (n.IsSequence()) { for (auto e : n) l.push_back(scalar_text(e)); }
-          else if (n.IsScalar()) l.push_back(n.Scalar());
-          else return fail(want("a list of strings"));
-          v = l;
-          break;
-        }
-      }
-    } catch (const YAML::Exception& e) {
-      return fail(want(param_kind_name(p.kind)));
-    }
-    if (auto err = p.check(*v); !err.empty()) return fail(err);
-    return v;
   }
 
   Key file_hash() const { return file_hash_.digest(); }
@@ -599,72 +510,6 @@ class Loader {
   std::set<std::string> includes_;                                    // include ids (no node takes one)
   Hasher file_hash_;
 };
-
-struct Assignment {
-  std::string name;  // var, or node.param
-  YAML::Node value;
-};
-
-// Expands sweep: into the list of variants (each a list of assignments).
-std::vector<std::vector<Assignment>> expand_sweep(const ParsedFile& f, Diagnostics& d) {
-  auto sweep = f.root["sweep"];
-  std::vector<std::vector<std::vector<Assignment>>> axes;  // axis -> choice -> assignments
-  if (!sweep) return {{}};
-  if (!sweep.IsMap()) { d.error(loc_of(f.path, sweep), "sweep: must have grid: and/or zip:"); return {{}}; }
-  for (auto kv : sweep) {
-    auto k = kv.first.as<std::string>("");
-    if (k != "grid" && k != "zip")
-      d.error(loc_of(f.path, kv.first), fmt::format("sweep: unknown key '{}'{}", k, did_you_mean(k, {"grid", "zip"})));
-  }
-  if (auto grid = sweep["grid"]) {
-    if (!grid.IsMap()) d.error(loc_of(f.path, grid), "sweep.grid: must map a name to a list of values");
-    else
-      for (auto kv : grid) {
-        if (!kv.second.IsSequence() || kv.second.size() == 0) {
-          d.error(loc_of(f.path, kv.second), fmt::format("sweep.grid.{}: needs a non-empty list", kv.first.Scalar()));
-          continue;
-        }
-        std::vector<std::vector<Assignment>> axis;
-        for (auto v : kv.second) axis.push_back({{kv.first.Scalar(), v}});
-        axes.push_back(axis);
-      }
-  }
-  if (auto zip = sweep["zip"]) {
-    std::vector<YAML::Node> groups;
-    if (zip.IsMap()) groups.push_back(zip);
-    else if (zip.IsSequence()) for (auto g : zip) groups.push_back(g);
-    for (auto& g : groups) {
-      if (!g.IsMap()) { d.error(loc_of(f.path, g), "sweep.zip: each group maps names to equal-length lists"); continue; }
-      size_t n = 0;
-      bool ok = true;
-      for (auto kv : g) {
-        if (!kv.second.IsSequence()) { ok = false; d.error(loc_of(f.path, kv.second), "sweep.zip: values must be lists"); continue; }
-        if (n && kv.second.size() != n) {
-          ok = false;
-          d.error(loc_of(f.path, kv.second), fmt::format("sweep.zip: '{}' has {} values, the group has {}", kv.first.Scalar(), kv.second.size(), n));
-        }
-        n = std::max(n, size_t(kv.second.size()));
-      }
-      if (!ok || n == 0) continue;
-      std::vector<std::vector<Assignment>> axis(n);
-      for (auto kv : g)
-        for (size_t i = 0; i < n; ++i) axis[i].push_back({kv.first.Scalar(), kv.second[i]});
-      axes.push_back(axis);
-    }
-  }
-  std::vector<std::vector<Assignment>> variants{{}};
-  for (auto& axis : axes) {
-    std::vector<std::vector<Assignment>> next;
-    for (auto& v : variants)
-      for (auto& choice : axis) {
-        auto w = v;
-        w.insert(w.end(), choice.begin(), choice.end());
-        next.push_back(w);
-      }
-    variants = std::move(next);
-  }
-  return variants;
-}
 
 void read_outputs(const ParsedFile& f, Loader& loader, Variant& out, Diagnostics& d) {
   auto outs = f.root["outputs"];
@@ -744,7 +589,7 @@ GraphDef load_graph(const std::string& file, const LoadOptions& opts) {
   for (auto& a : sets)
     if (top_paths.count(a.name)) a.value = Loader::anchored(a.value, fs::current_path());
 
-  auto sweep_variants = expand_sweep(*top, d);
+  auto sweep_variants = expand_sweep(top->root, top->path, d);
   for (auto& sweep : sweep_variants) {
     Variant v;
     Scope var_over;

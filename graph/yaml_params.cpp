@@ -1,0 +1,103 @@
+#include "graph/yaml_params.h"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+
+namespace fs = std::filesystem;
+
+namespace furrow {
+
+SourceLoc loc_of(const std::string& file, const YAML::Node& n) {
+  auto m = n.Mark();
+  if (m.line < 0) return {file, 0, 0};
+  return {file, m.line + 1, m.column + 1};
+}
+
+std::string scalar_text(const YAML::Node& n) {
+  if (n.IsScalar()) return n.Scalar();
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  return e.c_str();
+}
+
+std::optional<ParamValue> param_from_yaml(const ParamSpec& p, const YAML::Node& n, const SourceLoc& at, const std::string& node_id,
+                                        Diagnostics& d) {
+  auto fail = [&](const std::string& what) -> std::optional<ParamValue> {
+    d.error(at, fmt::format("node '{}': param '{}' {}", node_id, p.name, what));
+    return std::nullopt;
+  };
+  auto want = [&](const char* kind) {
+    return fmt::format("expects {}, got '{}'", kind, scalar_text(n));
+  };
+  std::optional<ParamValue> v;
+  try {
+    switch (p.kind) {
+      case ParamKind::Bool: {
+        if (!n.IsScalar()) return fail(want("true or false"));
+        bool b;
+        if (!YAML::convert<bool>::decode(n, b)) return fail(want("true or false"));
+        v = b;
+        break;
+      }
+      case ParamKind::Int: {
+        if (!n.IsScalar()) return fail(want("an integer"));
+        int64_t i;
+        if (!YAML::convert<int64_t>::decode(n, i)) {
+          double d;  // accept 3.0 but not 3.5
+          if (YAML::convert<double>::decode(n, d) && d == double(int64_t(d))) i = int64_t(d);
+          else return fail(want("an integer"));
+        }
+        v = i;
+        break;
+      }
+      case ParamKind::Float: {
+        double d;
+        if (!n.IsScalar() || !YAML::convert<double>::decode(n, d)) return fail(want("a number"));
+        v = d;
+        break;
+      }
+      case ParamKind::String:
+      case ParamKind::Choice:
+        if (!n.IsScalar()) return fail(want("a string"));
+        v = n.Scalar();
+        break;
+      case ParamKind::Path: {
+        if (!n.IsScalar()) return fail(want("a path"));
+        fs::path path = n.Scalar();
+        // Relative paths are relative to the file that wrote them.
+        if (!path.empty() && path.is_relative() && at.line > 0)
+          path = fs::absolute(at.file).parent_path() / path;
+        v = path.empty() ? std::string() : path.lexically_normal().string();
+        break;
+      }
+      case ParamKind::FloatList: {
+        std::vector<double> l;
+        auto one = [&](const YAML::Node& e) {
+          double d;
+          if (!e.IsScalar() || !YAML::convert<double>::decode(e, d)) return false;
+          l.push_back(d);
+          return true;
+        };
+        if (n.IsSequence()) { for (auto e : n) if (!one(e)) return fail(want("a list of numbers")); }
+        else if (!one(n)) return fail(want("a list of numbers"));
+        v = l;
+        break;
+      }
+      case ParamKind::StringList: {
+        std::vector<std::string> l;
+        if (n.IsSequence()) { for (auto e : n) l.push_back(scalar_text(e)); }
+        else if (n.IsScalar()) l.push_back(n.Scalar());
+        else return fail(want("a list of strings"));
+        v = l;
+        break;
+      }
+    }
+  } catch (const YAML::Exception& e) {
+    return fail(want(param_kind_name(p.kind)));
+  }
+  if (auto err = p.check(*v); !err.empty()) return fail(err);
+  return v;
+}
+
+}  // namespace furrow

@@ -1,0 +1,27 @@
+#pragma once
+// Graph-file values as typed params: a YAML value converted to the kind a
+// ParamSpec says (bool, int, float, string, choice, path, lists), checked
+// against its range and choices; helpers the loader's files share.
+#include <yaml-cpp/yaml.h>
+
+#include <optional>
+#include <string>
+
+#include "graph/diagnostics.h"
+#include "graph/params.h"
+
+namespace furrow {
+
+// The node's position in its file (line and column from 1; 0 when unknown).
+SourceLoc loc_of(const std::string& file, const YAML::Node& n);
+
+// A scalar's text, or a sequence or map in YAML flow style, for messages and vars.
+std::string scalar_text(const YAML::Node& n);
+
+// `n` as param `p` of node `node_id`; on a mismatch, an error at `at` and
+// nothing. A relative path is made absolute against the folder of the file
+// that wrote it (at.file).
+std::optional<ParamValue> param_from_yaml(const ParamSpec& p, const YAML::Node& n, const SourceLoc& at, const std::string& node_id,
+                                          Diagnostics& d);
+
+}  // namespace furrow
