@@ -199,7 +199,8 @@ class Loader {
     return YAML::Node(result);
   }
 
-  // What a file receives from the files above it.
+  // What a file receives from the files above it (expand() fills one for
+  // its includes: its stack and ambient; expand_include() adds their vars).
   struct Inherited {
     Scope vars;                      // its declared vars, as the include set or passed them
     Ambient ambient;                 // every var of the files above, for its own includes

@@ -357,6 +357,15 @@ TEST(Bilinear, FaceTensorOfAFaceModelHoldsEachIdentitysExpressionsAndFitsNewSubj
   // fits worse than the training faces reproduce, and the same seed gives
   // the same subjects.
   const double held = held_out_fit_rms(full, fm, t, 4, 9);
+  // With more training subjects the model spans more of the identity space,
+  // and new subjects fit closer.
+  Eigen::MatrixXd many(30, fm.n_identity_modes());
+  for (Eigen::Index k = 0; k < many.size(); ++k) many.data()[k] = normal(rng);
+  const FaceTensor wide = face_tensor_of(fm, many, chosen);
+  const double held_many = held_out_fit_rms(build_bilinear_model(wide, 30, 3), fm, wide, 4, 9);
+  std::printf("held-out fit RMS: 5 training subjects %.3g cm, 30 subjects %.3g cm (training faces %.2g)\n", held, held_many,
+              qf.train_rms);
+  EXPECT_LT(held_many, 0.5 * held);  // measured 0.029 vs 0.33 cm
   EXPECT_GT(held, qf.train_rms);
   EXPECT_EQ(held, held_out_fit_rms(full, fm, t, 4, 9));
 }

@@ -86,7 +86,7 @@ class MergeMetricsNode final : public Node {
     auto out = std::make_shared<Metrics>();
     std::map<std::string, std::string> given_by;  // merged name -> input port
     for (const std::string& port : ctx.input_ports()) {
-      const std::string prefix = port.back() == '_' ? port : "";
+      const std::string prefix = !port.empty() && port.back() == '_' ? port : "";
       for (auto& [name, v] : ctx.in<Metrics>(port)->values) {
         auto [it, fresh] = given_by.emplace(prefix + name, port);
         if (!fresh)
