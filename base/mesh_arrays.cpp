@@ -29,6 +29,12 @@ Eigen::MatrixX3d rows_of(const Eigen::VectorXd& stacked) {
   return V;
 }
 
+Eigen::VectorXd stacked_of(const Eigen::MatrixX3d& V) {
+  Eigen::VectorXd stacked(3 * V.rows());
+  for (Eigen::Index i = 0; i < V.rows(); ++i) stacked.segment<3>(3 * i) = V.row(i).transpose();
+  return stacked;
+}
+
 Eigen::MatrixXd corner_uvs_of(const TriMesh& m) {
   if (!m.has_halfedge_texcoords2D()) return {};
   Eigen::MatrixXd uv(Eigen::Index(m.n_faces()), 6);

@@ -16,9 +16,12 @@ Eigen::MatrixX3i triangles_of(const TriMesh& mesh);
 Eigen::MatrixX3d positions_of(const TriMesh& mesh);
 Eigen::MatrixXd corner_uvs_of(const TriMesh& mesh);
 
-// Stacked xyz positions (3·V: x0 y0 z0 x1 ...), the face model's and the
-// bilinear model's layout, as V × 3 rows.
+// Positions cross every library boundary as V × 3 rows. Stacked xyz
+// (3·V: x0 y0 z0 x1 ...) is the layout of a linear model's columns only
+// (face-model modes, the bilinear data tensor and core, where a face is one
+// column); these two convert between the layouts, exactly.
 Eigen::MatrixX3d rows_of(const Eigen::VectorXd& stacked);
+Eigen::VectorXd stacked_of(const Eigen::MatrixX3d& rows);
 
 // A mesh from arrays; throws std::runtime_error naming a triangle OpenMesh
 // refuses (non-manifold). `corner_uv` may be empty.

@@ -29,8 +29,8 @@ inline Target make_target(int rows, const FaceModel& reference, const Eigen::Vec
   t.F = triangles_of(t.model.neutral);
   Eigen::VectorXd w_id = Eigen::VectorXd::Zero(t.model.n_identity_modes());
   for (Eigen::Index k = 0; k < w_id.size(); ++k) w_id[k] = 0.5 * std::sin(double(k));
-  t.neutral = rows_of(identity_face(t.model, w_id));
-  t.expression = rows_of(expression_face(t.model, w_id, w_exp));
+  t.neutral = identity_face(t.model, w_id);
+  t.expression = expression_face(t.model, w_id, w_exp);
   for (size_t k = 0; k < reference.landmarks.size(); ++k) t.to_reference.push_back({t.model.landmarks[k], reference.landmarks[k]});
   return t;
 }

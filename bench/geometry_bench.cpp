@@ -32,9 +32,9 @@ int main() {
   const FaceModel ref = make_procedural_face();
   const Eigen::MatrixX3i rF = triangles_of(ref.neutral);
   const Eigen::VectorXd w0 = Eigen::VectorXd::Zero(ref.n_identity_modes());
-  const Eigen::MatrixX3d ref_n = rows_of(identity_face(ref, w0));
+  const Eigen::MatrixX3d ref_n = identity_face(ref, w0);
   const Eigen::VectorXd w_exp = expression_weights(ref, {"browInnerUp_L=0.8", "browInnerUp_R=0.8", "mouthSmile_L=0.6", "mouthSmile_R=0.6"});
-  const Eigen::MatrixX3d ref_e = rows_of(expression_face(ref, w0, w_exp));
+  const Eigen::MatrixX3d ref_e = expression_face(ref, w0, w_exp);
   Eigen::MatrixX3d ref_ew = ref_e;
   for (Eigen::Index i = 0; i < ref_ew.rows(); ++i) ref_ew(i, 2) += 0.02 * std::cos(2 * M_PI * ref_n(i, 1) / 0.8);
   fmt::print("geometry (reference: procedural face, {} vertices)\n", ref_n.rows());

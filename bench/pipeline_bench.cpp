@@ -32,12 +32,6 @@ namespace {
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-Eigen::VectorXd stacked(const Eigen::MatrixX3d& V) {
-  Eigen::VectorXd s(3 * V.rows());
-  for (Eigen::Index i = 0; i < V.rows(); ++i) s.segment<3>(3 * i) = V.row(i).transpose();
-  return s;
-}
-
 // The bilinear model of the reference: 20 random identities, each neutral
 // and with every expression at full weight.
 BilinearModel reference_bilinear(const FaceModel& ref) {
@@ -54,7 +48,7 @@ BilinearModel reference_bilinear(const FaceModel& ref) {
     for (int j = 0; j < t.expressions; ++j) {
       Eigen::VectorXd w_exp = Eigen::VectorXd::Zero(ref.n_expressions());
       if (j) w_exp[j - 1] = 1;
-      t.faces.col(i * t.expressions + j) = expression_face(ref, w_id, w_exp);
+      t.faces.col(i * t.expressions + j) = stacked_of(expression_face(ref, w_id, w_exp));
     }
   }
   return build_bilinear_model(t, 20, 25, 0);
@@ -65,7 +59,7 @@ BilinearModel reference_bilinear(const FaceModel& ref) {
 int main() {
   const FaceModel ref = make_procedural_face();
   const Eigen::MatrixX3i rF = triangles_of(ref.neutral);
-  const Eigen::MatrixX3d ref_n = rows_of(identity_face(ref, Eigen::VectorXd::Zero(ref.n_identity_modes())));
+  const Eigen::MatrixX3d ref_n = identity_face(ref, Eigen::VectorXd::Zero(ref.n_identity_modes()));
   const BilinearModel bilinear = reference_bilinear(ref);
   const int map_size = 64;
 
@@ -111,7 +105,7 @@ int main() {
       const Eigen::MatrixX3d s_e = extended_transfer(reference_dt, {rF, ref_n}, registered.positions, s_tilde_e).positions;
       eq11 += seconds_since(t0);
       t0 = Clock::now();
-      const FitResult f = fit_bilinear(bilinear, stacked(s_e), fo);
+      const FitResult f = fit_bilinear(bilinear, s_e, fo);
       fit += seconds_since(t0);
       t0 = Clock::now();
       Eigen::MatrixXf x(1, f.w_id.size() + f.w_exp.size());
@@ -119,12 +113,12 @@ int main() {
       const std::vector<float> map = vae_decode(vae, wen_predict(wen, x));
       synth += seconds_since(t0);
       t0 = Clock::now();
-      const Eigen::VectorXd hat_e = bilinear.evaluate(f.w_id, f.w_exp);
+      const Eigen::MatrixX3d hat_e = bilinear.face(f.w_id, f.w_exp);
       const Eigen::VectorXd d = sample_map(ref.neutral, map, map_size, map_size);
-      const Eigen::VectorXd hat_ew = displace_along_normals(ref.neutral, hat_e, d);
+      const Eigen::MatrixX3d hat_ew = displace_along_normals(ref.neutral, hat_e, d);
       build += seconds_since(t0);
       t0 = Clock::now();
-      (void)wt.frame(te, rows_of(hat_e), rows_of(hat_ew), previous, 0.2, &previous);
+      (void)wt.frame(te, hat_e, hat_ew, previous, 0.2, &previous);
       transfer += seconds_since(t0);
     }
     const double total = (eq11 + fit + synth + build + transfer) / reps;

@@ -58,6 +58,29 @@ using Ambient = std::map<std::string, AmbientVar>;
 using TypeDefaults = std::map<std::string, std::map<std::string, std::pair<YAML::Node, SourceLoc>>>;  // type -> param -> value
 using ParamOverrides = std::map<std::string, std::map<std::string, YAML::Node>>;  // node id -> param -> value
 
+// One outputs: entry, `name: node.port` or `name: {from:, file:, ...}`:
+// unknown keys and a missing from: reported; returns from: (null when
+// missing). Shared by a top file's outputs and an included file's interface.
+YAML::Node output_from(const ParsedFile& f, const std::string& name, const YAML::Node& value, Diagnostics& d) {
+  YAML::Node from;
+  if (value.IsScalar()) from.reset(value);
+  else if (value.IsMap()) {
+    for (auto k : value) {
+      auto kk = k.first.as<std::string>("");
+      if (std::find(kOutputKeys.begin(), kOutputKeys.end(), kk) == kOutputKeys.end())
+        d.error(loc_of(f.path, k.first), fmt::format("output '{}': unknown key '{}'{}", name, kk, did_you_mean(kk, kOutputKeys)));
+    }
+    from.reset(child(value, "from"));
+  }
+  if (!from || !from.IsScalar()) {
+    d.error(loc_of(f.path, value), fmt::format("output '{}': needs from: node.port", name));
+    return YAML::Node(YAML::NodeType::Undefined);
+  }
+  return from;
+}
+
+const char* const kOutputsShape = "outputs: must map a name to node.port or {from, file, metrics_prefix, export}";
+
 class Loader {
  public:
   Loader(Diagnostics& d) : d_(d) {}
@@ -343,12 +366,17 @@ class Loader {
   // one of the file's own includes (its interface: include.name.entry...).
   void read_interface(const ParsedFile& f, const std::string& prefix, const Lookup& lookup) {
     auto outs = f.root["outputs"];
-    if (!outs || !outs.IsMap()) return;  // a malformed outputs: is reported when the file runs at the top
+    if (!outs) return;
+    // A file included several times reports a malformed entry once.
+    Diagnostics quiet;
+    Diagnostics& d = interface_checked_.insert(f.path).second ? d_ : quiet;
+    if (!outs.IsMap()) return d.error(loc_of(f.path, outs), kOutputsShape);
     auto& interface = interfaces_[prefix.substr(0, prefix.size() - 1)];
     for (auto kv : outs) {
-      YAML::Node from = kv.second.IsMap() ? child(kv.second, "from") : kv.second;
-      if (!from || !from.IsScalar()) continue;
-      interface[kv.first.as<std::string>("")] = parse_ref(subst(from, f.path, lookup).Scalar(), prefix, loc_of(f.path, from));
+      const std::string name = kv.first.as<std::string>("");
+      const YAML::Node from = output_from(f, name, kv.second, d);
+      if (!from) continue;
+      interface[name] = parse_ref(subst(from, f.path, lookup).Scalar(), prefix, loc_of(f.path, from));
     }
   }
 
@@ -509,13 +537,14 @@ class Loader {
   std::map<std::string, ParsedFile> files_;
   std::map<std::string, std::map<std::string, PortRef>> interfaces_;  // include id -> its outputs: entries
   std::set<std::string> includes_;                                    // include ids (no node takes one)
+  std::set<fs::path> interface_checked_;                              // files whose outputs: were checked
   Hasher file_hash_;
 };
 
 void read_outputs(const ParsedFile& f, Loader& loader, Variant& out, Diagnostics& d) {
   auto outs = f.root["outputs"];
   if (!outs) return;
-  if (!outs.IsMap()) { d.error(loc_of(f.path, outs), "outputs: must map a name to node.port or {from, file, metrics_prefix}"); return; }
+  if (!outs.IsMap()) { d.error(loc_of(f.path, outs), kOutputsShape); return; }
   Loader::Lookup lookup = [&](const std::string& name, const SourceLoc&) -> std::optional<YAML::Node> {
     auto it = out.vars.find(name);
     if (it == out.vars.end()) return std::nullopt;
@@ -525,22 +554,15 @@ void read_outputs(const ParsedFile& f, Loader& loader, Variant& out, Diagnostics
     OutputDef o;
     o.name = kv.first.as<std::string>("");
     o.loc = loc_of(f.path, kv.first);
-    YAML::Node from;
     bool exported = true;  // export: false: an entry of the file's interface only (see read_interface)
-    if (kv.second.IsScalar()) from.reset(kv.second);
-    else if (kv.second.IsMap()) {
-      for (auto k : kv.second) {
-        auto kk = k.first.as<std::string>("");
-        if (std::find(kOutputKeys.begin(), kOutputKeys.end(), kk) == kOutputKeys.end())
-          d.error(loc_of(f.path, k.first), fmt::format("output '{}': unknown key '{}'{}", o.name, kk, did_you_mean(kk, kOutputKeys)));
-      }
-      from.reset(child(kv.second, "from"));
+    const YAML::Node from = output_from(f, o.name, kv.second, d);
+    if (kv.second.IsMap()) {
       if (auto fl = kv.second["file"]) o.file = loader.subst(fl, f.path, lookup).Scalar();
       if (auto mp = kv.second["metrics_prefix"]) o.metrics_prefix = loader.subst(mp, f.path, lookup).Scalar();
       if (auto ex = kv.second["export"]; ex && !YAML::convert<bool>::decode(ex, exported))
         d.error(loc_of(f.path, ex), fmt::format("output '{}': export: is true or false", o.name));
     }
-    if (!from || !from.IsScalar()) { d.error(o.loc, fmt::format("output '{}': needs from: node.port", o.name)); continue; }
+    if (!from) continue;
     o.from = loader.parse_ref(loader.subst(from, f.path, lookup).Scalar(), "", loc_of(f.path, from));
     if (!exported) continue;
     if (o.file.empty()) o.file = o.name;

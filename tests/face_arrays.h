@@ -1,6 +1,6 @@
 #pragma once
 // Plain arrays of a face model's meshes for the geometry tests: triangles
-// of an OpenMesh TriMesh, and stacked xyz positions as rows.
+// of an OpenMesh TriMesh.
 #include <Eigen/Dense>
 
 #include "base/tri_mesh.h"
@@ -10,7 +10,5 @@ namespace furrow::testing {
 
 // The project's own conversion (base/mesh_arrays.h).
 inline Eigen::MatrixX3i faces_of(const TriMesh& m) { return triangles_of(m); }
-
-using furrow::rows_of;
 
 }  // namespace furrow::testing

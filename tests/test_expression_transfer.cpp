@@ -18,7 +18,7 @@ using namespace furrow;
 
 namespace {
 
-MeshArrays arrays_of(const TriMesh& m, const Eigen::VectorXd& stacked) { return {furrow::testing::faces_of(m), furrow::testing::rows_of(stacked)}; }
+MeshArrays arrays_of(const TriMesh& m, const Eigen::MatrixX3d& V) { return {furrow::testing::faces_of(m), V}; }
 
 double rms(const Eigen::MatrixX3d& a, const Eigen::MatrixX3d& b) { return std::sqrt((a - b).rowwise().squaredNorm().mean()); }
 

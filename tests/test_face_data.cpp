@@ -8,6 +8,7 @@
 #include <map>
 #include <random>
 
+#include "base/mesh_arrays.h"
 #include "nodes/bilinear/bilinear_model.h"
 #include "nodes/bilinear/face_tensor.h"
 #include "nodes/bilinear/fit.h"
@@ -66,7 +67,7 @@ TEST(ProceduralFace, DefaultHasTheAdvertisedContentAndIsDeterministic) {
   EXPECT_GE(a.n_expressions(), 20);
   EXPECT_EQ(a.landmarks.size(), 68u);
   EXPECT_TRUE(a.neutral.has_halfedge_texcoords2D());
-  EXPECT_EQ(mesh_positions(a.neutral), mesh_positions(b.neutral));
+  EXPECT_EQ(positions_of(a.neutral), positions_of(b.neutral));
   EXPECT_EQ(a.identity_modes, b.identity_modes);
   EXPECT_EQ(a.expression_deltas, b.expression_deltas);
   for (auto f : a.neutral.faces())
@@ -95,12 +96,12 @@ TEST(ProceduralFace, LandmarksAreAnatomicallyOrdered) {
 TEST(ProceduralFace, BrowRaiseMovesTheBrowUpAndKeepsTheHairline) {
   const FaceModel& m = small_face();
   const Eigen::VectorXd w = expression_weights(m, {"browInnerUp_L=1"});
-  const Eigen::VectorXd p0 = mesh_positions(m.neutral), p1 = expression_face(m, Eigen::VectorXd(), w);
+  const Eigen::MatrixX3d p0 = positions_of(m.neutral), p1 = expression_face(m, Eigen::VectorXd(), w);
   const int brow = m.landmarks[22];  // left inner brow
-  EXPECT_GT(p1[3 * brow + 1] - p0[3 * brow + 1], 0.2);
+  EXPECT_GT(p1(brow, 1) - p0(brow, 1), 0.2);
   double top_motion = 0;  // the topmost vertices (hairline) barely move
   for (auto v : m.neutral.vertices())
-    if (m.neutral.point(v)[1] > 9.0) top_motion = std::max(top_motion, (p1 - p0).segment<3>(3 * v.idx()).norm());
+    if (m.neutral.point(v)[1] > 9.0) top_motion = std::max(top_motion, (p1 - p0).row(v.idx()).norm());
   EXPECT_LT(top_motion, 0.05);
   EXPECT_THROW(expression_weights(m, {"browRaise"}), std::invalid_argument);
 }
@@ -132,9 +133,9 @@ TEST(ExpressionAnimation, KeysAreHeldAndInBetweensEaseMonotonically) {
 
 TEST(Wrinkles, UniaxialCompressionMakesCrestsAcrossItAndStretchMakesNone) {
   const TriMesh grid = flat_grid(81, 41);
-  const Eigen::VectorXd p0 = mesh_positions(grid);
-  Eigen::VectorXd squeezed = p0, stretched = p0;
-  for (Eigen::Index v = 0; v < p0.size() / 3; ++v) squeezed[3 * v] *= 0.8, stretched[3 * v] *= 1.2;
+  const Eigen::MatrixX3d p0 = positions_of(grid);
+  Eigen::MatrixX3d squeezed = p0, stretched = p0;
+  squeezed.col(0) *= 0.8, stretched.col(0) *= 1.2;
   WrinkleParams prm;
   prm.fine_detail = 0;
   prm.wavelength = 1.0;
@@ -159,13 +160,13 @@ TEST(Wrinkles, UniaxialCompressionMakesCrestsAcrossItAndStretchMakesNone) {
 
 TEST(Wrinkles, AmplitudeGrowsWithCompressionAndDependsOnTheSubject) {
   const TriMesh grid = flat_grid(61, 31);
-  const Eigen::VectorXd p0 = mesh_positions(grid);
+  const Eigen::MatrixX3d p0 = positions_of(grid);
   WrinkleParams prm;
   prm.fine_detail = 0;
   double last = 0;
   for (double s : {0.95, 0.9, 0.8}) {
-    Eigen::VectorXd p1 = p0;
-    for (Eigen::Index v = 0; v < p0.size() / 3; ++v) p1[3 * v] *= s;
+    Eigen::MatrixX3d p1 = p0;
+    p1.col(0) *= s;
     const double a = rms(strain_wrinkles(grid, p0, p1, prm));
     EXPECT_GT(a, last) << "scale " << s;
     last = a;
@@ -178,7 +179,7 @@ TEST(Wrinkles, AmplitudeGrowsWithCompressionAndDependsOnTheSubject) {
 
 TEST(Wrinkles, FamiliarExpressionWrinklesAppearWhereSkinCompresses) {
   const FaceModel m = make_procedural_face({80});
-  const Eigen::VectorXd p0 = mesh_positions(m.neutral);
+  const Eigen::MatrixX3d p0 = positions_of(m.neutral);
   auto region_rms = [&](const Eigen::VectorXd& d, double ylo, double yhi, double xmax) {
     double s = 0;
     int n = 0;
@@ -202,7 +203,7 @@ TEST(Wrinkles, FamiliarExpressionWrinklesAppearWhereSkinCompresses) {
 TEST(Wrinkles, CrestsStayInPlaceAcrossIntensityAndCombination) {
   const FaceModel m = make_procedural_face();
   const Eigen::VectorXd w_id = Eigen::VectorXd::Zero(m.n_identity_modes());
-  const Eigen::VectorXd p0 = identity_face(m, w_id);
+  const Eigen::MatrixX3d p0 = identity_face(m, w_id);
   WrinkleParams prm;
   prm.fine_detail = 0;
   auto wrinkles = [&](std::vector<std::string> specs) {
@@ -341,8 +342,8 @@ TEST(Bilinear, FaceTensorOfAFaceModelHoldsEachIdentitysExpressionsAndFitsNewSubj
   EXPECT_EQ(t.expression_names, (std::vector<std::string>{"neutral", "browInnerUp_L", "jawOpen"}));
   Eigen::VectorXd jaw = Eigen::VectorXd::Zero(fm.n_expressions());
   jaw[fm.expression_index("jawOpen")] = 1;
-  EXPECT_LT((t.faces.col(3 * 3 + 2) - expression_face(fm, ids.row(3).transpose(), jaw)).norm(), 1e-12);
-  EXPECT_LT((t.faces.col(3 * 3 + 0) - expression_face(fm, ids.row(3).transpose(), Eigen::VectorXd::Zero(fm.n_expressions()))).norm(),
+  EXPECT_LT((t.faces.col(3 * 3 + 2) - stacked_of(expression_face(fm, ids.row(3).transpose(), jaw))).norm(), 1e-12);
+  EXPECT_LT((t.faces.col(3 * 3 + 0) - stacked_of(expression_face(fm, ids.row(3).transpose(), Eigen::VectorXd::Zero(fm.n_expressions())))).norm(),
             1e-12);
   EXPECT_EQ(face_tensor_of(fm, ids, {}).expressions, fm.n_expressions() + 1);  // empty: every expression
   EXPECT_THROW(face_tensor_of(fm, ids, {"jawOpne"}), std::invalid_argument);
@@ -397,20 +398,20 @@ TEST(Fit, RecoversKnownWeightsOfANoisyTransformedModelFace) {
     for (int j = 0; j < 6; ++j) {
       Eigen::VectorXd e = Eigen::VectorXd::Zero(fm.n_expressions());
       if (j) e[fm.expression_index(std::vector<std::string>{"jawOpen", "mouthSmile_L", "browInnerUp_R", "eyeBlink_L", "mouthPucker"}[size_t(j - 1)])] = 1;
-      t.faces.col(i * 6 + j) = expression_face(fm, w, e);
+      t.faces.col(i * 6 + j) = stacked_of(expression_face(fm, w, e));
     }
   }
   const BilinearModel bm = build_bilinear_model(t, 12, 6);
   // The truth: between two training subjects, half an expression.
   const Eigen::VectorXd w_id = 0.5 * (bm.u_id.row(3) + bm.u_id.row(8)).transpose();
   const Eigen::VectorXd w_exp = (0.5 * bm.u_exp.row(0) + 0.5 * bm.u_exp.row(2)).transpose();
-  const Eigen::VectorXd truth = bm.evaluate(w_id, w_exp);
+  const Eigen::MatrixX3d truth = bm.face(w_id, w_exp);
   // Moved rigidly, with 0.2 mm of noise.
   const Eigen::Matrix3d R = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  Eigen::VectorXd target(truth.size());
-  for (Eigen::Index v = 0; v < truth.size() / 3; ++v) {
-    target.segment<3>(3 * v) = R * truth.segment<3>(3 * v) + Eigen::Vector3d(2, 1, -3);
-    for (int c = 0; c < 3; ++c) target[3 * v + c] += 0.02 * n01(rng);
+  Eigen::MatrixX3d target(truth.rows(), 3);
+  for (Eigen::Index v = 0; v < truth.rows(); ++v) {
+    target.row(v) = (R * truth.row(v).transpose() + Eigen::Vector3d(2, 1, -3)).transpose();
+    for (int c = 0; c < 3; ++c) target(v, c) += 0.02 * n01(rng);
   }
   FitOptions o;
   const FitResult r = fit_bilinear(bm, target, o);
@@ -421,9 +422,9 @@ TEST(Fit, RecoversKnownWeightsOfANoisyTransformedModelFace) {
   const double cosine = (outer_fit.array() * outer_true.array()).sum() / (outer_fit.norm() * outer_true.norm());
   EXPECT_GT(cosine, 0.98);
   std::cout << "outer-product cosine " << cosine << ", relative error " << (outer_fit - outer_true).norm() / outer_true.norm() << "\n";
-  EXPECT_LT(rms_distance(bm.evaluate(r.w_id, r.w_exp), truth), 0.02);
+  EXPECT_LT(rms_distance(bm.face(r.w_id, r.w_exp), truth), 0.02);
   EXPECT_LT(r.marker_rms, 0.02 * std::sqrt(3.0) * 1.1);  // the noise level
-  EXPECT_THROW(fit_bilinear(bm, Eigen::VectorXd::Zero(30), o), std::invalid_argument);
+  EXPECT_THROW(fit_bilinear(bm, Eigen::MatrixX3d::Zero(10, 3), o), std::invalid_argument);
 }
 
 // A bilinear model of 24 random subjects (drawn from `rng`) of the small
@@ -447,7 +448,7 @@ BilinearModel small_bilinear(std::mt19937_64& rng, std::vector<Eigen::VectorXd>*
     Eigen::VectorXd w(fm.n_identity_modes());
     for (auto& x : w) x = fm.identity_sigma * n01(rng);
     if (identities) identities->push_back(w);
-    for (int j = 0; j < 6; ++j) t.faces.col(i * 6 + j) = expression_face(fm, w, fit_shape(j, 1.0));
+    for (int j = 0; j < 6; ++j) t.faces.col(i * 6 + j) = stacked_of(expression_face(fm, w, fit_shape(j, 1.0)));
   }
   return build_bilinear_model(t, 24, 6);
 }
@@ -465,15 +466,15 @@ TEST(Fit, ThePriorKeepsALandmarkFitOfANewFacePlausible) {
   for (int k = 0; k < 3; ++k) {
     Eigen::VectorXd w(fm.n_identity_modes());
     for (auto& x : w) x = fm.identity_sigma * n01(rng);
-    const Eigen::VectorXd target = face(w, 1 + k);
+    const Eigen::MatrixX3d target = face(w, 1 + k);
     FitOptions o;
     o.markers = fm.landmarks;
     o.rigid = false;
     const FitResult a = fit_bilinear(bm, target, o);
     o.marker_noise = 0.03;
     const FitResult b = fit_bilinear(bm, target, o);
-    plain += rms_distance(bm.evaluate(a.w_id, a.w_exp), target) / 3;
-    with_prior += rms_distance(bm.evaluate(b.w_id, b.w_exp), target) / 3;
+    plain += rms_distance(bm.face(a.w_id, a.w_exp), target) / 3;
+    with_prior += rms_distance(bm.face(b.w_id, b.w_exp), target) / 3;
     EXPECT_LT(a.marker_rms, b.marker_rms);  // the plain fit matches the landmarks more closely...
   }
   std::cout << "all-vertex rms: plain " << plain << ", with prior " << with_prior << "\n";
@@ -497,12 +498,13 @@ TEST(Fit, OneIdentityPerSubjectFitsAllFramesAndRemovesTheIdentityJitter) {
   // frame by frame, noise and expression pass for identity.
   const Eigen::VectorXd subject = identities[3];
   std::normal_distribution<double> noise(0, 0.02);
-  std::vector<Eigen::VectorXd> frames;
+  std::vector<Eigen::MatrixX3d> frames;
   for (int f = 0; f < 10; ++f) {
-    Eigen::VectorXd face = expression_face(fm, subject, weights(1 + f % 5, 0.5 + 0.05 * f));
-    for (auto& x : face) x += noise(rng);
+    Eigen::MatrixX3d face = expression_face(fm, subject, weights(1 + f % 5, 0.5 + 0.05 * f));
+    for (Eigen::Index v = 0; v < face.rows(); ++v)  // vertex by vertex: the noise draws in the order they always had
+      for (int c = 0; c < 3; ++c) face(v, c) += noise(rng);
     const Eigen::Matrix3d R = Eigen::AngleAxisd(0.05 * (f - 5), Eigen::Vector3d::UnitY()).toRotationMatrix();
-    for (Eigen::Index v = 0; v < face.size() / 3; ++v) face.segment<3>(3 * v) = R * face.segment<3>(3 * v);
+    face = (face * R.transpose()).eval();
     frames.push_back(face);
   }
   FitOptions o;
@@ -510,9 +512,9 @@ TEST(Fit, OneIdentityPerSubjectFitsAllFramesAndRemovesTheIdentityJitter) {
   o.marker_noise = 0.03;
   const SubjectFit s = fit_bilinear_subject(bm, frames, o);
   const Eigen::VectorXd neutral = bm.u_exp.row(bm.neutral_expression).transpose();
-  const Eigen::VectorXd subject_face = bm.evaluate(s.w_id, neutral);
+  const Eigen::MatrixX3d subject_face = bm.face(s.w_id, neutral);
   double spread = 0;
-  for (const auto& w : s.frame_identities) spread += std::pow(rms_distance(bm.evaluate(w, neutral), subject_face), 2);
+  for (const auto& w : s.frame_identities) spread += std::pow(rms_distance(bm.face(w, neutral), subject_face), 2);
   spread = std::sqrt(spread / double(frames.size()));
   std::printf("marker RMS one identity %.4f, one per frame %.4f (noise alone %.4f); per-frame identities' spread %.4f; %d rounds\n",
               s.marker_rms, s.frame_identity_marker_rms, 0.02 * std::sqrt(3.0), spread, s.iterations);
@@ -610,8 +612,8 @@ TEST(Capture, SyntheticCaptureIngestsAtTenFpsWithTheTrueDisplacement) {
   EXPECT_FALSE(r.frames[0].thumbnail.empty());
   // The displacement ingested from float32 meshes matches the generator's.
   const CaptureFrame& f = r.frames[4];
-  const Eigen::VectorXd neutral = identity_face(fm, ids.row(0).transpose());
-  const Eigen::VectorXd coarse = expression_face(fm, ids.row(0).transpose(), f.expression);
+  const Eigen::MatrixX3d neutral = identity_face(fm, ids.row(0).transpose());
+  const Eigen::MatrixX3d coarse = expression_face(fm, ids.row(0).transpose(), f.expression);
   const Eigen::VectorXd truth = strain_wrinkles(fm.neutral, neutral, coarse, o.wrinkles, subject_traits(ids.row(0).transpose(), o.wrinkles.subject_variation));
   EXPECT_LT((f.displacement - truth).cwiseAbs().maxCoeff(), 1e-4);
   EXPECT_LT(rms_distance(f.coarse, coarse), 1e-5);
@@ -654,7 +656,7 @@ TEST(Capture, PlyMeshFramesIngestLikeNpyFrames) {
       char name[32];
       std::snprintf(name, sizeof(name), pattern.c_str(), i);
       const auto xyz = read_npy_f32(s00 / name);
-      const Eigen::VectorXd p = Eigen::Map<const Eigen::VectorXf>(xyz.data(), Eigen::Index(xyz.size())).cast<double>();
+      const Eigen::MatrixX3d p = rows_of(Eigen::Map<const Eigen::VectorXf>(xyz.data(), Eigen::Index(xyz.size())).cast<double>());
       std::snprintf(name, sizeof(name), "%06d.ply", i);
       write_mesh(s00 / (which + "_ply") / name, mesh_with_positions(topo, p));
     }
@@ -680,7 +682,7 @@ TEST(Capture, PlainVideoIngestsFramesOnly) {
   EXPECT_EQ(r.source_frames, 270);
   EXPECT_EQ(r.frames.size(), resample_frames(270, 23.976, 10).size());
   EXPECT_EQ(r.frames[0].thumbnail.cols, 96);
-  EXPECT_EQ(r.frames[0].coarse.size(), 0);
+  EXPECT_EQ(r.frames[0].coarse.rows(), 0);
   EXPECT_EQ(r.topology.n_vertices(), 0u);
 }
 
@@ -689,8 +691,8 @@ TEST(FaceWarehouse, BlendshapeFileRoundTripsAndTruncationIsAnError) {
   const FaceModel& fm = small_face();
   BlendshapeFile bs;
   bs.vertices = int(fm.n_vertices()), bs.faces = int(fm.neutral.n_faces());
-  bs.shapes.push_back(mesh_positions(fm.neutral));
-  for (int e = 0; e < 3; ++e) bs.shapes.push_back(mesh_positions(fm.neutral) + fm.expression_deltas.col(e));
+  bs.shapes.push_back(positions_of(fm.neutral));
+  for (int e = 0; e < 3; ++e) bs.shapes.push_back(positions_of(fm.neutral) + rows_of(fm.expression_deltas.col(e)));
   fs::create_directories(d.path / "Tester_1" / "Blendshape");
   write_facewarehouse_bs(d.path / "Tester_1" / "Blendshape" / "shape.bs", bs);
   write_obj(d.path / "topology.obj", fm.neutral);
@@ -722,7 +724,7 @@ TEST(IctFaceKit, LoadsTheFaceRegionWithLandmarksAndWrinklesUnderBrowRaise) {
   EXPECT_TRUE(m.neutral.has_halfedge_texcoords2D());
   WrinkleParams prm;
   prm.fine_detail = 0;
-  const Eigen::VectorXd p0 = mesh_positions(m.neutral);
+  const Eigen::MatrixX3d p0 = positions_of(m.neutral);
   const Eigen::VectorXd d = strain_wrinkles(m.neutral, p0, expression_face(m, {}, expression_weights(m, {"browInnerUp_L", "browInnerUp_R"})), prm);
   // Forehead (above the brow landmarks) against the chin (below the lip landmarks).
   const double brow_y = m.neutral.point(TriMesh::VertexHandle(m.landmarks[19]))[1];

@@ -286,6 +286,40 @@ nodes:
   EXPECT_TRUE(has(ds, 7, "node 'bare' has the name of an include"));
 }
 
+// An included file's outputs: are checked like a top file's, and a file
+// included twice reports each broken entry once, at its own file and line.
+TEST_F(Loader, ABrokenInterfaceEntryIsReportedOnceInTheIncludedFile) {
+  dir.write("piece.yaml", R"(nodes:
+  r: {type: seq.range, params: {count: 3}}
+outputs:
+  values: r.values
+  typo: {form: r.values}
+  empty: {file: x}
+)");
+  auto ds = errors(R"(include:
+  one: piece.yaml
+  two: piece.yaml
+nodes:
+  a: {type: seq.slice, in: {frames: one.values}}
+)");
+  auto at = [&](int line, const std::string& fragment) {
+    int n = 0;
+    for (const auto& d : ds)
+      if (d.loc.file.find("piece.yaml") != std::string::npos && d.loc.line == line &&
+          d.message.find(fragment) != std::string::npos)
+        ++n;
+    return n;
+  };
+  EXPECT_EQ(at(5, "output 'typo': unknown key 'form' (did you mean 'from'?)"), 1);
+  EXPECT_EQ(at(5, "output 'typo': needs from: node.port"), 1);
+  EXPECT_EQ(at(6, "output 'empty': needs from: node.port"), 1);
+  EXPECT_EQ(ds.size(), 3u);
+
+  dir.write("piece.yaml", "nodes:\n  r: {type: seq.range}\noutputs: [r.values]\n");
+  ds = errors("include:\n  one: piece.yaml\n");
+  EXPECT_EQ(at(3, "outputs: must map a name to node.port"), 1);
+}
+
 // defaults: give every node of a type in the file its params where the node
 // does not set them; the files it includes keep their own.
 TEST_F(Loader, TypeDefaultsApplyToTheFilesOwnNodesAndYieldToTheirParams) {

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <set>
 
+#include "base/mesh_arrays.h"
 #include "graph/types/matrix.h"
 #include "nodes/values/mesh.h"
 #include "graph/types/metrics.h"
@@ -82,6 +83,31 @@ std::string big_endian(T v) {
 }
 
 }  // namespace
+
+// Positions cross library boundaries as V × 3 rows; linear models keep
+// faces as stacked columns. The conversions must be exact and agree with
+// the mesh: row v is vertex v, stacked entry 3v + c its coordinate c.
+TEST(MeshArrays, StackedAndRowLayoutsConvertExactlyAndMatchTheMesh) {
+  Eigen::VectorXd stacked(12);
+  for (Eigen::Index i = 0; i < stacked.size(); ++i) stacked[i] = 0.5 * double(i) - 1.0 / 3.0;
+  const Eigen::MatrixX3d rows = rows_of(stacked);
+  ASSERT_EQ(rows.rows(), 4);
+  for (int v = 0; v < 4; ++v)
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(rows(v, c), stacked[3 * v + c]);
+  EXPECT_EQ(stacked_of(rows), stacked);
+  EXPECT_THROW(rows_of(Eigen::VectorXd::Zero(7)), std::invalid_argument);
+  EXPECT_EQ(stacked_of(Eigen::MatrixX3d(0, 3)).size(), 0);
+
+  auto mesh = test::two_triangles_with_seam(false);
+  const TriMesh& t = mesh->mesh;
+  const Eigen::MatrixX3d V = positions_of(t);
+  for (auto v : t.vertices())
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(V(v.idx(), c), t.point(v)[c]);
+  const TriMesh back = mesh_from_arrays(triangles_of(t), V, corner_uvs_of(t));
+  EXPECT_EQ(positions_of(back), V);
+  EXPECT_EQ(triangles_of(back), triangles_of(t));
+  EXPECT_EQ(corner_uvs_of(back), corner_uvs_of(t));
+}
 
 TEST(ObjReader, RoundTripKeepsPositionsAndSeamUVs) {
   TempDir d;

@@ -13,7 +13,6 @@
 
 using namespace furrow;
 using furrow::testing::faces_of;
-using furrow::testing::rows_of;
 
 namespace {
 
@@ -41,9 +40,9 @@ TEST(Registration, AFaceRegistersOntoAnotherResolutionIdentityAndUnit) {
     Eigen::MatrixX3d out = (V * R.transpose()) * 10.0;
     return Eigen::MatrixX3d(out.rowwise() + Eigen::RowVector3d(40, -25, 300));
   };
-  const Eigen::MatrixX3d source = rows_of(mesh_positions(coarse.neutral));
-  const Eigen::MatrixX3d target = to_target_frame(rows_of(identity_face(fine, w_target)));
-  const Eigen::MatrixX3d truth = to_target_frame(rows_of(identity_face(coarse, w_target)));
+  const Eigen::MatrixX3d source = positions_of(coarse.neutral);
+  const Eigen::MatrixX3d target = to_target_frame(identity_face(fine, w_target));
+  const Eigen::MatrixX3d truth = to_target_frame(identity_face(coarse, w_target));
   std::vector<std::pair<int, int>> markers;
   for (size_t k = 0; k < coarse.landmarks.size(); ++k) markers.push_back({coarse.landmarks[k], fine.landmarks[k]});
 
@@ -73,7 +72,7 @@ TEST(Registration, AFaceRegistersOntoAnotherResolutionIdentityAndUnit) {
 TEST(Registration, BadInputNamesTheMarkerOrTriangle) {
   const FaceModel m = make_procedural_face({30});
   const Eigen::MatrixX3i F = faces_of(m.neutral);
-  const Eigen::MatrixX3d V = rows_of(mesh_positions(m.neutral));
+  const Eigen::MatrixX3d V = positions_of(m.neutral);
   std::vector<std::pair<int, int>> markers = {{0, 0}, {1, 1}, {2, 2}, {int(V.rows()), 3}};
   try {
     register_nonrigid(F, V, F, V, markers);

@@ -27,7 +27,7 @@ struct WrinkledFace {
   std::vector<Eigen::VectorXd> wrinkles;
   WrinkledFace() {
     const Eigen::VectorXd w_id = Eigen::VectorXd::Zero(model.n_identity_modes());
-    const Eigen::VectorXd neutral = identity_face(model, w_id);
+    const Eigen::MatrixX3d neutral = identity_face(model, w_id);
     for (const std::vector<std::string>& specs :
          {std::vector<std::string>{"browInnerUp_L", "browInnerUp_R", "browOuterUp_L", "browOuterUp_R"},
           {"browDown_L", "browDown_R"},

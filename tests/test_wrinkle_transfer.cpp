@@ -18,7 +18,6 @@
 
 using namespace furrow;
 using furrow::testing::faces_of;
-using furrow::testing::rows_of;
 
 namespace {
 
@@ -49,10 +48,10 @@ std::string fmt_weight(const std::string& name, double w) { return name + "=" + 
 
 TEST(WrinkleTransfer, AKnownDisplacementArrivesOnTheTargetAlongItsNormals) {
   const Scene s;
-  const Eigen::MatrixX3d ref_n = rows_of(identity_face(s.ref, s.w_ref)), tgt_n = rows_of(identity_face(s.tgt, s.w_tgt));
+  const Eigen::MatrixX3d ref_n = identity_face(s.ref, s.w_ref), tgt_n = identity_face(s.tgt, s.w_tgt);
   const WrinkleTransfer wt(s.tF, tgt_n, s.rF, ref_n, s.markers);
   const Eigen::VectorXd w_exp = expression_weights(s.ref, {"browInnerUp_L=0.7", "browInnerUp_R=0.7"});
-  const Eigen::MatrixX3d ref_e = rows_of(expression_face(s.ref, s.w_ref, w_exp)), tgt_e = rows_of(expression_face(s.tgt, s.w_tgt, w_exp));
+  const Eigen::MatrixX3d ref_e = expression_face(s.ref, s.w_ref, w_exp), tgt_e = expression_face(s.tgt, s.w_tgt, w_exp);
   const Eigen::VectorXd d = s.ripples(ref_n, 1);
   const Eigen::MatrixX3d ref_ew = ref_e + (vertex_normals(s.rF, ref_e).array().colwise() * d.array()).matrix();
   const Eigen::MatrixX3d out = wt.frame(tgt_e, ref_e, ref_ew);
@@ -89,7 +88,7 @@ TEST(WrinkleTransfer, AKnownDisplacementArrivesOnTheTargetAlongItsNormals) {
 
 TEST(WrinkleTransfer, TheTemporalTermLowersJitterAcrossFrames) {
   const Scene s;
-  const Eigen::MatrixX3d ref_n = rows_of(identity_face(s.ref, s.w_ref)), tgt_n = rows_of(identity_face(s.tgt, s.w_tgt));
+  const Eigen::MatrixX3d ref_n = identity_face(s.ref, s.w_ref), tgt_n = identity_face(s.tgt, s.w_tgt);
   const WrinkleTransfer wt(s.tF, tgt_n, s.rF, ref_n, s.markers);
   std::mt19937 rng(5);
   std::normal_distribution<double> noise(0, 0.01);  // per-frame jitter of a predicted map, cm
@@ -100,7 +99,7 @@ TEST(WrinkleTransfer, TheTemporalTermLowersJitterAcrossFrames) {
   for (int t = 0; t < 8; ++t) {
     const double w = 0.4 + 0.05 * t;
     const Eigen::VectorXd w_exp = expression_weights(s.ref, {fmt_weight("browInnerUp_L", w), fmt_weight("browInnerUp_R", w)});
-    Frame f{rows_of(expression_face(s.tgt, s.w_tgt, w_exp)), rows_of(expression_face(s.ref, s.w_ref, w_exp)), {}};
+    Frame f{expression_face(s.tgt, s.w_tgt, w_exp), expression_face(s.ref, s.w_ref, w_exp), {}};
     Eigen::VectorXd d = s.ripples(ref_n, w);
     for (Eigen::Index i = 0; i < d.size(); ++i) d[i] += std::abs(d[i]) > 1e-4 ? noise(rng) : 0.0;
     f.ref_ew = f.ref_e + (vertex_normals(s.rF, f.ref_e).array().colwise() * d.array()).matrix();
@@ -128,7 +127,7 @@ TEST(WrinkleTransfer, TheTemporalTermLowersJitterAcrossFrames) {
 // displacement, lower with Eq. 15.
 TEST(WrinkleTransfer, ASequenceCarriesEachFramesTransformsIntoTheNextAndMeasuresItsJitter) {
   const Scene s;
-  const Eigen::MatrixX3d ref_n = rows_of(identity_face(s.ref, s.w_ref)), tgt_n = rows_of(identity_face(s.tgt, s.w_tgt));
+  const Eigen::MatrixX3d ref_n = identity_face(s.ref, s.w_ref), tgt_n = identity_face(s.tgt, s.w_tgt);
   const WrinkleTransfer wt(s.tF, tgt_n, s.rF, ref_n, s.markers);
   std::mt19937 rng(6);
   std::normal_distribution<double> noise(0, 0.01);
@@ -136,10 +135,10 @@ TEST(WrinkleTransfer, ASequenceCarriesEachFramesTransformsIntoTheNextAndMeasures
   for (int t = 0; t < 5; ++t) {
     const double w = 0.5 + 0.1 * t;
     const Eigen::VectorXd w_exp = expression_weights(s.ref, {fmt_weight("browInnerUp_L", w), fmt_weight("browInnerUp_R", w)});
-    const Eigen::MatrixX3d ref_e = rows_of(expression_face(s.ref, s.w_ref, w_exp));
+    const Eigen::MatrixX3d ref_e = expression_face(s.ref, s.w_ref, w_exp);
     Eigen::VectorXd d = s.ripples(ref_n, w);
     for (Eigen::Index i = 0; i < d.size(); ++i) d[i] += std::abs(d[i]) > 1e-4 ? noise(rng) : 0.0;
-    frames.push_back({rows_of(expression_face(s.tgt, s.w_tgt, w_exp)), ref_e,
+    frames.push_back({expression_face(s.tgt, s.w_tgt, w_exp), ref_e,
                       ref_e + (vertex_normals(s.rF, ref_e).array().colwise() * d.array()).matrix()});
   }
   auto run = [&](double lambda) {
@@ -174,7 +173,7 @@ TEST(WrinkleTransfer, ASequenceCarriesEachFramesTransformsIntoTheNextAndMeasures
 // (ICT's squint showed it as a broad wash).
 TEST(WrinkleTransfer, WhatTheReferenceCarriesOnItsBorderDoesNotReachTheTarget) {
   const Scene s;
-  const Eigen::MatrixX3d ref_n = rows_of(identity_face(s.ref, s.w_ref)), tgt_n = rows_of(identity_face(s.tgt, s.w_tgt));
+  const Eigen::MatrixX3d ref_n = identity_face(s.ref, s.w_ref), tgt_n = identity_face(s.tgt, s.w_tgt);
   std::vector<int> uses(size_t(ref_n.rows()), 0);
   std::map<std::pair<int, int>, int> edges;
   for (Eigen::Index t = 0; t < s.rF.rows(); ++t)

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "base/mesh_arrays.h"
+
 namespace furrow {
 namespace {
 
@@ -78,6 +80,10 @@ Eigen::MatrixXd BilinearModel::with_identity(const Eigen::VectorXd& w_id) const 
 
 Eigen::VectorXd BilinearModel::evaluate(const Eigen::VectorXd& w_id, const Eigen::VectorXd& w_exp) const {
   return with_expression(w_exp) * w_id;
+}
+
+Eigen::MatrixX3d BilinearModel::face(const Eigen::VectorXd& w_id, const Eigen::VectorXd& w_exp) const {
+  return rows_of(evaluate(w_id, w_exp));
 }
 
 }  // namespace furrow

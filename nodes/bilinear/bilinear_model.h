@@ -29,7 +29,9 @@ struct BilinearModel {
 
   int k_id() const { return int(u_id.cols()); }
   int k_exp() const { return int(u_exp.cols()); }
-  // V = C_r ×2 w_id ×3 w_exp (stacked xyz).
+  // V = C_r ×2 w_id ×3 w_exp as V × 3 positions, the layout every library
+  // takes; evaluate gives the same face as the core's stacked column.
+  Eigen::MatrixX3d face(const Eigen::VectorXd& w_id, const Eigen::VectorXd& w_exp) const;
   Eigen::VectorXd evaluate(const Eigen::VectorXd& w_id, const Eigen::VectorXd& w_exp) const;
   // C_r ×3 w_exp as a 3V × K_id matrix (linear in w_id), and C_r ×2 w_id
   // as a 3V × K_exp matrix (linear in w_exp).

@@ -7,6 +7,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "base/mesh_arrays.h"
 #include "nodes/bilinear/fit.h"
 
 namespace furrow {
@@ -42,7 +43,7 @@ FaceTensor face_tensor_of(const FaceModel& model, const Eigen::MatrixXd& identit
     for (int j = 0; j < t.expressions; ++j) {
       Eigen::VectorXd w_exp = Eigen::VectorXd::Zero(model.n_expressions());
       if (j > 0) w_exp[exprs[size_t(j - 1)]] = 1;
-      t.faces.col(Eigen::Index(i) * t.expressions + j) = expression_face(model, w_id, w_exp);
+      t.faces.col(Eigen::Index(i) * t.expressions + j) = stacked_of(expression_face(model, w_id, w_exp));
     }
   }
   return t;
@@ -57,7 +58,7 @@ BilinearQuality bilinear_quality(const BilinearModel& bm, const FaceTensor& t) {
   for (int i = 0; i < t.identities; ++i)
     for (int j = 0; j < t.expressions; ++j) {
       const Eigen::VectorXd v = bm.evaluate(bm.u_id.row(i).transpose(), bm.u_exp.row(j).transpose());
-      const double r = rms_distance(v, t.faces.col(Eigen::Index(i) * t.expressions + j));
+      const double r = stacked_rms_distance(v, t.faces.col(Eigen::Index(i) * t.expressions + j));
       sum += r * r;
     }
   q.train_rms = std::sqrt(sum / (double(t.identities) * t.expressions));

@@ -4,12 +4,19 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/mesh_arrays.h"
+
 namespace furrow {
 
-double rms_distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+double stacked_rms_distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   if (a.size() != b.size() || a.size() % 3) throw std::invalid_argument("rms_distance: sizes differ");
   if (a.size() == 0) return 0;
   return std::sqrt((a - b).squaredNorm() / double(a.size() / 3));
+}
+
+double rms_distance(const Eigen::MatrixX3d& a, const Eigen::MatrixX3d& b) {
+  if (a.rows() != b.rows()) throw std::invalid_argument("rms_distance: sizes differ");
+  return stacked_rms_distance(stacked_of(a), stacked_of(b));  // one summation order for both layouts
 }
 
 namespace {
@@ -144,13 +151,14 @@ struct FitSetup {
     for (size_t i = 0; i < rows.size(); ++i) sub.core.row(Eigen::Index(i)) = model.core.row(rows[i]);
     sub.u_id = model.u_id, sub.u_exp = model.u_exp;
   }
-  Eigen::VectorXd pick(const BilinearModel& model, const Eigen::VectorXd& target) const {
-    if (target.size() != 3 * Eigen::Index(model.vertices))
-      throw std::invalid_argument("fit: the target has " + std::to_string(target.size() / 3) + " vertices, the model " +
+  // The target's marker coordinates, stacked like the sub-model's core rows.
+  Eigen::VectorXd pick(const BilinearModel& model, const Eigen::MatrixX3d& target) const {
+    if (target.rows() != Eigen::Index(model.vertices))
+      throw std::invalid_argument("fit: the target has " + std::to_string(target.rows()) + " vertices, the model " +
                                   std::to_string(model.vertices));
     if (!target.allFinite()) throw std::invalid_argument("fit: the target has NaN or Inf coordinates");
     Eigen::VectorXd out(Eigen::Index(rows.size()));
-    for (size_t i = 0; i < rows.size(); ++i) out[Eigen::Index(i)] = target[rows[i]];
+    for (size_t i = 0; i < rows.size(); ++i) out[Eigen::Index(i)] = target(rows[i] / 3, rows[i] % 3);
     return out;
   }
   // The target's markers moved by the similarity onto the model's current face.
@@ -186,7 +194,7 @@ FitResult fit_both(const FitSetup& setup, const BilinearModel& model, const Eige
       // a joint damped Gauss-Newton step on both vectors of the same cost.
       joint_step(sub, aligned, setup.mu_id, setup.sd_id, setup.mu_exp, setup.sd_exp, o, res.w_id, res.w_exp, damping);
     }
-    const double rms = rms_distance(sub.evaluate(res.w_id, res.w_exp), aligned);
+    const double rms = stacked_rms_distance(sub.evaluate(res.w_id, res.w_exp), aligned);
     res.history.push_back(rms);
     res.iterations = it + 1;
     res.marker_rms = rms;
@@ -207,7 +215,7 @@ void fit_expression_from(const FitSetup& setup, const Eigen::VectorXd& target_ma
   for (int it = 0; it < std::max(1, iterations); ++it) {
     res.w_exp = regularized_solve(setup.sub.with_identity(res.w_id), aligned, setup.mu_exp, setup.sd_exp, expression_lambda(o));
     aligned = setup.align(target_markers, res, o);
-    const double rms = rms_distance(setup.sub.evaluate(res.w_id, res.w_exp), aligned);
+    const double rms = stacked_rms_distance(setup.sub.evaluate(res.w_id, res.w_exp), aligned);
     res.history.push_back(rms);
     res.iterations = it + 1;
     res.marker_rms = rms;
@@ -218,12 +226,12 @@ void fit_expression_from(const FitSetup& setup, const Eigen::VectorXd& target_ma
 
 }  // namespace
 
-FitResult fit_bilinear(const BilinearModel& model, const Eigen::VectorXd& target, const FitOptions& o) {
+FitResult fit_bilinear(const BilinearModel& model, const Eigen::MatrixX3d& target, const FitOptions& o) {
   const FitSetup setup(model, o);
   return fit_both(setup, model, setup.pick(model, target), o);
 }
 
-FitResult fit_bilinear_expression(const BilinearModel& model, const Eigen::VectorXd& target, const Eigen::VectorXd& w_id,
+FitResult fit_bilinear_expression(const BilinearModel& model, const Eigen::MatrixX3d& target, const Eigen::VectorXd& w_id,
                                   const FitOptions& o) {
   if (w_id.size() != model.u_id.cols())
     throw std::invalid_argument("fit: an identity of " + std::to_string(w_id.size()) + " weights for a model of " +
@@ -236,7 +244,7 @@ FitResult fit_bilinear_expression(const BilinearModel& model, const Eigen::Vecto
   return res;
 }
 
-SubjectFit fit_bilinear_subject(const BilinearModel& model, const std::vector<Eigen::VectorXd>& targets, const FitOptions& o) {
+SubjectFit fit_bilinear_subject(const BilinearModel& model, const std::vector<Eigen::MatrixX3d>& targets, const FitOptions& o) {
   if (targets.empty()) throw std::invalid_argument("fit: a subject with no frames");
   const FitSetup setup(model, o);
   const BilinearModel& sub = setup.sub;
@@ -289,7 +297,7 @@ SubjectFit fit_bilinear_subject(const BilinearModel& model, const std::vector<Ei
     double sq = 0;
     for (size_t f = 0; f < targets.size(); ++f) {
       out.frames[f].w_id = out.w_id;
-      const double rms = rms_distance(sub.evaluate(out.w_id, out.frames[f].w_exp), setup.align(markers[f], out.frames[f], o));
+      const double rms = stacked_rms_distance(sub.evaluate(out.w_id, out.frames[f].w_exp), setup.align(markers[f], out.frames[f], o));
       sq += rms * rms;
     }
     const double rms = std::sqrt(sq / double(targets.size()));

@@ -40,13 +40,13 @@ struct FitResult {
   std::vector<double> history;    // marker RMS after each iteration
 };
 
-// `target` is stacked xyz with the model's vertex count.
-FitResult fit_bilinear(const BilinearModel& model, const Eigen::VectorXd& target, const FitOptions& options = {});
+// `target` is V × 3 with the model's vertex count.
+FitResult fit_bilinear(const BilinearModel& model, const Eigen::MatrixX3d& target, const FitOptions& options = {});
 
 // The expression and alignment of one frame with the identity given (Eq. 13
 // alone), alternating alignment and expression until the fit stops
 // improving.
-FitResult fit_bilinear_expression(const BilinearModel& model, const Eigen::VectorXd& target, const Eigen::VectorXd& w_id,
+FitResult fit_bilinear_expression(const BilinearModel& model, const Eigen::MatrixX3d& target, const Eigen::VectorXd& w_id,
                                   const FitOptions& options = {});
 
 // One identity for all frames of one individual, one expression and
@@ -64,10 +64,12 @@ struct SubjectFit {
   double frame_identity_marker_rms = 0;  // the same with each frame's own identity
   int iterations = 0;
 };
-SubjectFit fit_bilinear_subject(const BilinearModel& model, const std::vector<Eigen::VectorXd>& targets,
+SubjectFit fit_bilinear_subject(const BilinearModel& model, const std::vector<Eigen::MatrixX3d>& targets,
                                 const FitOptions& options = {});
 
-// RMS per-vertex distance between two stacked-xyz position vectors.
-double rms_distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
+// RMS per-vertex distance between two faces (V × 3), and between two of a
+// linear model's stacked columns (the same sum, in the same order).
+double rms_distance(const Eigen::MatrixX3d& a, const Eigen::MatrixX3d& b);
+double stacked_rms_distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
 
 }  // namespace furrow

@@ -43,7 +43,7 @@ FitOptions fit_options(const ComputeContext& ctx, const BilinearModelValue& bm) 
   return o;
 }
 
-const Eigen::VectorXd& coarse_of(const FaceFrameValue& f) {
+const Eigen::MatrixX3d& coarse_of(const FaceFrameValue& f) {
   if (f.frame.coarse.size() == 0)
     throw std::runtime_error(fmt::format("frame {} of {} has no coarse geometry to fit", f.frame.source_frame, f.frame.subject));
   return f.frame.coarse;
@@ -88,7 +88,7 @@ class FitIdentityNode final : public Node {
     std::atomic<int> done{0};
     tbb::parallel_for(size_t(0), order.size(), [&](size_t k) {
       ctx.check_cancelled();
-      std::vector<Eigen::VectorXd> targets;
+      std::vector<Eigen::MatrixX3d> targets;
       for (size_t i : by_subject.at(order[k])) targets.push_back(coarse_of(*frames->item<FaceFrameValue>(i)));
       fits[k] = fit_bilinear_subject(bm->model, targets, o);
       ctx.progress().update(double(++done), double(order.size()), "subjects");
@@ -97,12 +97,12 @@ class FitIdentityNode final : public Node {
     for (size_t k = 0; k < order.size(); ++k) {
       const std::vector<size_t>& idx = by_subject[order[k]];
       const SubjectFit& fit = fits[k];
-      const Eigen::VectorXd subject_face = bm->model.evaluate(fit.w_id, neutral);
+      const Eigen::MatrixX3d subject_face = bm->model.face(fit.w_id, neutral);
       for (size_t j = 0; j < idx.size(); ++j) {
         auto f = std::make_shared<FaceFrameValue>(*frames->item<FaceFrameValue>(idx[j]));
         f->fit_identity = fit.w_id, f->fit_expression = fit.frames[j].w_exp, f->fit_rms = fit.frames[j].marker_rms;
         out[idx[j]] = std::move(f);
-        const double d = rms_distance(bm->model.evaluate(fit.frame_identities[j], neutral), subject_face);
+        const double d = rms_distance(bm->model.face(fit.frame_identities[j], neutral), subject_face);
         spread_sq += d * d;
       }
       sq += fit.marker_rms * fit.marker_rms * double(idx.size());
@@ -145,7 +145,7 @@ class FitBilinearNode final : public Node {
   void compute(ComputeContext& ctx) const override {
     auto bm = ctx.in<BilinearModelValue>("bilinear");
     auto in = ctx.in<FaceFrameValue>("frame");
-    const Eigen::VectorXd& target = coarse_of(*in);
+    const Eigen::MatrixX3d& target = coarse_of(*in);
     const FitOptions o = fit_options(ctx, *bm);
     FitResult r;
     if (ctx.params().get_string("identity") == "subject") {
@@ -159,9 +159,9 @@ class FitBilinearNode final : public Node {
       r = fit_bilinear(bm->model, target, o);
     }
     // Error over every vertex, target aligned into the model's frame.
-    Eigen::VectorXd aligned(target.size());
-    for (Eigen::Index v = 0; v < target.size() / 3; ++v) aligned.segment<3>(3 * v) = r.target_to_model.apply(target.segment<3>(3 * v));
-    const double vertex_rms = rms_distance(bm->model.evaluate(r.w_id, r.w_exp), aligned);
+    Eigen::MatrixX3d aligned(target.rows(), 3);
+    for (Eigen::Index v = 0; v < target.rows(); ++v) aligned.row(v) = r.target_to_model.apply(target.row(v).transpose()).transpose();
+    const double vertex_rms = rms_distance(bm->model.face(r.w_id, r.w_exp), aligned);
     auto out = std::make_shared<FaceFrameValue>(*in);
     out->fit_identity = r.w_id, out->fit_expression = r.w_exp, out->fit_rms = r.marker_rms;
     auto m = std::make_shared<Metrics>();

@@ -36,7 +36,7 @@ class ReconstructBilinearNode final : public Node {
                                       ? Eigen::VectorXd(bm->model.u_exp.row(bm->model.neutral_expression).transpose())
                                       : f->fit_expression;
     auto out = std::make_shared<Mesh>();
-    out->mesh = mesh_with_positions(topo->mesh, bm->model.evaluate(f->fit_identity, w_exp));
+    out->mesh = mesh_with_positions(topo->mesh, bm->model.face(f->fit_identity, w_exp));
     ctx.out("mesh", std::move(out));
   }
 };

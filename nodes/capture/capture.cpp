@@ -153,31 +153,35 @@ std::vector<int> resample_frames(int count, double src_fps, double dst_fps) {
   return keep;
 }
 
-Eigen::VectorXd normal_displacement(const TriMesh& topology, const Eigen::VectorXd& coarse, const Eigen::VectorXd& detailed) {
-  if (coarse.size() != detailed.size()) throw std::invalid_argument("normal_displacement: sizes differ");
-  const Eigen::MatrixX3d n = vertex_normals(triangles_of(topology), rows_of(coarse));
+Eigen::VectorXd normal_displacement(const TriMesh& topology, const Eigen::MatrixX3d& coarse, const Eigen::MatrixX3d& detailed) {
+  if (coarse.rows() != detailed.rows()) throw std::invalid_argument("normal_displacement: sizes differ");
+  const Eigen::MatrixX3d n = vertex_normals(triangles_of(topology), coarse);
   Eigen::VectorXd d(n.rows());
-  for (Eigen::Index v = 0; v < n.rows(); ++v) d[v] = (detailed.segment<3>(3 * v) - coarse.segment<3>(3 * v)).dot(n.row(v).transpose());
+  for (Eigen::Index v = 0; v < n.rows(); ++v) d[v] = (detailed.row(v) - coarse.row(v)).dot(n.row(v));
   return d;
 }
 
 namespace {
 
-Eigen::VectorXd read_positions(const CaptureInfo& c, const std::string& pattern, int frame, size_t vertices) {
+Eigen::MatrixX3d read_positions(const CaptureInfo& c, const std::string& pattern, int frame, size_t vertices) {
   const fs::path file = c.folder / frame_file(pattern, frame);
   if (!fs::exists(file))
     throw CaptureError(fmt::format("{}: frame {}: {} is missing", (c.folder / "capture.yaml").string(), frame, file.string()));
-  Eigen::VectorXd p;
+  Eigen::MatrixX3d p;
   if (file.extension() == ".npy") {
     std::vector<size_t> shape;
     const auto data = read_npy_f32(file, &shape);
-    p = Eigen::Map<const Eigen::VectorXf>(data.data(), Eigen::Index(data.size())).cast<double>();
+    if (shape.size() != 2 || shape[1] != 3)
+      throw CaptureError(fmt::format("{}: frame {}: {} is not a V × 3 array", (c.folder / "capture.yaml").string(), frame,
+                                     file.string()));
+    using RowsF = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;  // .npy C order: x y z per row
+    p = Eigen::Map<const RowsF>(data.data(), Eigen::Index(shape[0]), 3).cast<double>();
   } else {
-    p = mesh_positions(read_mesh(file));
+    p = positions_of(read_mesh(file));
   }
-  if (size_t(p.size()) != 3 * vertices)
+  if (size_t(p.rows()) != vertices)
     throw CaptureError(fmt::format("{}: frame {}: {} has {} vertices, the topology has {}",
-                                   (c.folder / "capture.yaml").string(), frame, file.string(), p.size() / 3, vertices));
+                                   (c.folder / "capture.yaml").string(), frame, file.string(), p.rows(), vertices));
   if (!p.allFinite()) throw CaptureError(fmt::format("{}: frame {}: NaN or Inf coordinates", file.string(), frame));
   return p;
 }

@@ -59,7 +59,7 @@ struct CaptureFrame {
   int source_frame = 0;     // index in the capture's own frame rate
   double time = 0;          // seconds
   cv::Mat thumbnail;        // 8-bit BGR, may be empty
-  Eigen::VectorXd coarse;   // 3V stacked positions, empty for a frames-only video
+  Eigen::MatrixX3d coarse;  // V × 3 positions, empty for a frames-only video
   Eigen::VectorXd displacement;  // V, along the coarse normal; empty for frames-only
   Eigen::VectorXd identity, expression;  // true weights if the capture has them
 };
@@ -88,7 +88,7 @@ IngestResult ingest_capture(const std::filesystem::path& path, const IngestOptio
                             const std::function<void(int, int)>& progress = {});
 
 // Per-vertex (detailed − coarse) · n_coarse.
-Eigen::VectorXd normal_displacement(const TriMesh& topology, const Eigen::VectorXd& coarse,
-                                    const Eigen::VectorXd& detailed);
+Eigen::VectorXd normal_displacement(const TriMesh& topology, const Eigen::MatrixX3d& coarse,
+                                    const Eigen::MatrixX3d& detailed);
 
 }  // namespace furrow

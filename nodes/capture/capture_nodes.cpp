@@ -137,12 +137,12 @@ class FrameMeshNode final : public Node {
     auto f = ctx.in<FaceFrameValue>("frame");
     auto topo = ctx.in<Mesh>("topology");
     if (f->frame.coarse.size() == 0) throw std::runtime_error("frame " + std::to_string(f->frame.source_frame) + " has no geometry");
-    if (size_t(f->frame.coarse.size()) != 3 * topo->mesh.n_vertices())
+    if (size_t(f->frame.coarse.rows()) != topo->mesh.n_vertices())
       throw std::runtime_error(fmt::format("frame {}: {} vertices, the topology has {}", f->frame.source_frame,
-                                           f->frame.coarse.size() / 3, topo->mesh.n_vertices()));
+                                           f->frame.coarse.rows(), topo->mesh.n_vertices()));
     const std::string which = ctx.params().get_string("which");
     auto out = std::make_shared<Mesh>();
-    Eigen::VectorXd p = f->frame.coarse;
+    Eigen::MatrixX3d p = f->frame.coarse;
     if (which == "detailed" && f->frame.displacement.size()) p = displace_along_normals(topo->mesh, p, f->frame.displacement);
     out->mesh = mesh_with_positions(topo->mesh, p);
     if (f->frame.displacement.size()) {

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "graph/registry.h"
+#include "base/mesh_arrays.h"
 #include "graph/types/matrix.h"
 
 namespace furrow {
@@ -20,7 +21,7 @@ void FaceFrameValue::serialize(BinaryWriter& w) const {
     cv::Mat c = t.isContinuous() ? t : t.clone();
     w.pod_array(c.data, size_t(c.total() * c.elemSize()));
   }
-  write_eigen(w, frame.coarse);
+  write_eigen(w, stacked_of(frame.coarse));  // stacked, as face_frame 1 has always stored it
   write_eigen(w, frame.displacement);
   write_eigen(w, frame.identity);
   write_eigen(w, frame.expression);
@@ -55,7 +56,7 @@ std::vector<std::filesystem::path> FaceFrameValue::export_to(const std::filesyst
   j["subject"] = frame.subject;
   j["source_frame"] = frame.source_frame;
   j["time"] = frame.time;
-  j["vertices"] = frame.coarse.size() / 3;
+  j["vertices"] = frame.coarse.rows();
   auto vec = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
   if (frame.identity.size()) j["identity"] = vec(frame.identity);
   if (frame.expression.size()) j["expression"] = vec(frame.expression);
@@ -68,7 +69,7 @@ std::vector<std::filesystem::path> FaceFrameValue::export_to(const std::filesyst
 
 std::string FaceFrameValue::summary() const {
   return fmt::format("face frame {} #{} t={:.3f}s, {} vertices{}", frame.subject, frame.source_frame, frame.time,
-                     frame.coarse.size() / 3, fit_identity.size() ? fmt::format(", fitted rms {:.4g}", fit_rms) : "");
+                     frame.coarse.rows(), fit_identity.size() ? fmt::format(", fitted rms {:.4g}", fit_rms) : "");
 }
 
 static ValueTypeInfo face_frame_info() {
@@ -85,7 +86,9 @@ static ValueTypeInfo face_frame_info() {
               f.thumbnail = cv::Mat(rows, cols, ch == 1 ? CV_8UC1 : CV_8UC3);
               r.pod_array(f.thumbnail.data, size_t(rows) * size_t(cols) * size_t(ch));
             }
-            f.coarse = read_eigen(r);
+            const Eigen::MatrixXd stacked = read_eigen(r);
+            if (stacked.cols() > 1 || stacked.size() % 3) throw CorruptData("face frame: coarse positions are not stacked xyz");
+            f.coarse = rows_of(stacked.reshaped());
             f.displacement = read_eigen(r);
             f.identity = read_eigen(r);
             f.expression = read_eigen(r);

@@ -1,6 +1,7 @@
 // capture.frame_from_mesh: a mesh as a captured frame's coarse face, so the
 // fitting and the learned models take faces that come from elsewhere (the
 // reference with a target's expression, paper 6.2).
+#include "base/mesh_arrays.h"
 #include "graph/registry.h"
 #include "nodes/capture/face_frame_value.h"
 #include "nodes/face_model/face_model.h"
@@ -24,7 +25,7 @@ class FrameFromMeshNode final : public Node {
     auto out = std::make_shared<FaceFrameValue>();
     out->frame.subject = ctx.params().get_string("subject");
     out->frame.time = ctx.params().get_float("time");
-    out->frame.coarse = mesh_positions(m->mesh);
+    out->frame.coarse = positions_of(m->mesh);
     ctx.out("frame", std::move(out));
   }
 };

@@ -119,7 +119,7 @@ void write_synthetic_captures(const fs::path& root, const FaceModel& model, cons
     fs::create_directories(dir / "coarse");
     fs::create_directories(dir / "detailed");
     const Eigen::VectorXd w_id = identities.row(s).transpose();
-    const Eigen::VectorXd neutral = identity_face(model, w_id);
+    const Eigen::MatrixX3d neutral = identity_face(model, w_id);
     const SubjectTraits traits = subject_traits(w_id, o.wrinkles.subject_variation);
     const Eigen::MatrixXd traj = expression_trajectory(model, o, o.seed * 7919 + uint64_t(s));
     write_obj(dir / "topology.obj", mesh_with_positions(model.neutral, neutral));
@@ -143,10 +143,11 @@ void write_synthetic_captures(const fs::path& root, const FaceModel& model, cons
     csv << "\n";
     for (int i = 0; i < frames; ++i) {
       const Eigen::VectorXd w_exp = traj.row(i).transpose();
-      const Eigen::VectorXd coarse = expression_face(model, w_id, w_exp);
+      const Eigen::MatrixX3d coarse = expression_face(model, w_id, w_exp);
       const Eigen::VectorXd disp = strain_wrinkles(model.neutral, neutral, coarse, o.wrinkles, traits);
-      const Eigen::VectorXd detailed = displace_along_normals(model.neutral, coarse, disp);
-      const Eigen::VectorXf cf = coarse.cast<float>(), df = detailed.cast<float>();
+      const Eigen::MatrixX3d detailed = displace_along_normals(model.neutral, coarse, disp);
+      using RowsF = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;  // .npy C order: x y z per row
+      const RowsF cf = coarse.cast<float>(), df = detailed.cast<float>();
       const std::vector<size_t> shape{model.n_vertices(), 3};
       write_npy(dir / fmt::format("coarse/{:06d}.npy", i), shape, cf.data());
       write_npy(dir / fmt::format("detailed/{:06d}.npy", i), shape, df.data());

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "base/mesh_arrays.h"
+
 namespace furrow {
 
 int FaceModel::expression_index(const std::string& expression) const {
@@ -59,66 +61,63 @@ Eigen::VectorXd expression_from_entry(const FaceModel& model, const std::string&
   return expression_weights(model, parts);
 }
 
-Eigen::VectorXd mesh_positions(const TriMesh& mesh) {
-  Eigen::VectorXd p(3 * mesh.n_vertices());
-  for (auto v : mesh.vertices()) {
-    auto q = mesh.point(v);
-    p.segment<3>(3 * v.idx()) << q[0], q[1], q[2];
-  }
-  return p;
-}
-
-void set_mesh_positions(TriMesh& mesh, const Eigen::VectorXd& positions) {
-  if (positions.size() != Eigen::Index(3 * mesh.n_vertices()))
-    throw std::invalid_argument("position vector has " + std::to_string(positions.size()) + " entries for " +
+void set_mesh_positions(TriMesh& mesh, const Eigen::MatrixX3d& positions) {
+  if (positions.rows() != Eigen::Index(mesh.n_vertices()))
+    throw std::invalid_argument("positions have " + std::to_string(positions.rows()) + " rows for " +
                                 std::to_string(mesh.n_vertices()) + " vertices");
   for (auto v : mesh.vertices()) {
-    const int i = 3 * v.idx();
-    mesh.set_point(v, TriMesh::Point(positions[i], positions[i + 1], positions[i + 2]));
+    const int i = v.idx();
+    mesh.set_point(v, TriMesh::Point(positions(i, 0), positions(i, 1), positions(i, 2)));
   }
 }
 
-TriMesh mesh_with_positions(const TriMesh& topology, const Eigen::VectorXd& positions) {
+TriMesh mesh_with_positions(const TriMesh& topology, const Eigen::MatrixX3d& positions) {
   TriMesh m = topology;
   set_mesh_positions(m, positions);
   return m;
 }
 
-Eigen::VectorXd identity_face(const FaceModel& model, const Eigen::VectorXd& w_id) {
-  Eigen::VectorXd p = mesh_positions(model.neutral);
+// The stacked neutral plus the modes' contribution: the sums a linear model
+// is made of, done in its own layout.
+static Eigen::VectorXd stacked_identity_face(const FaceModel& model, const Eigen::VectorXd& w_id) {
+  Eigen::VectorXd p = stacked_of(positions_of(model.neutral));
   const Eigen::Index k = std::min<Eigen::Index>(w_id.size(), model.identity_modes.cols());
   if (k > 0) p += model.identity_modes.leftCols(k) * w_id.head(k);
   return p;
 }
 
-Eigen::VectorXd vertex_areas(const TriMesh& topology, const Eigen::VectorXd& positions) {
+Eigen::MatrixX3d identity_face(const FaceModel& model, const Eigen::VectorXd& w_id) {
+  return rows_of(stacked_identity_face(model, w_id));
+}
+
+Eigen::VectorXd vertex_areas(const TriMesh& topology, const Eigen::MatrixX3d& positions) {
   Eigen::VectorXd a = Eigen::VectorXd::Zero(Eigen::Index(topology.n_vertices()));
   for (auto f : topology.faces()) {
     int idx[3], k = 0;
     for (auto v : topology.fv_range(f)) idx[k++] = v.idx();
-    Eigen::Vector3d p0 = positions.segment<3>(3 * idx[0]), p1 = positions.segment<3>(3 * idx[1]),
-                    p2 = positions.segment<3>(3 * idx[2]);
+    const Eigen::Vector3d p0 = positions.row(idx[0]).transpose(), p1 = positions.row(idx[1]).transpose(),
+                          p2 = positions.row(idx[2]).transpose();
     const double area = 0.5 * (p1 - p0).cross(p2 - p0).norm();
     for (int i : idx) a[i] += area / 3.0;
   }
   return a;
 }
 
-Eigen::VectorXd expression_face(const FaceModel& model, const Eigen::VectorXd& w_id, const Eigen::VectorXd& w_exp,
-                                bool retarget) {
-  Eigen::VectorXd p = identity_face(model, w_id);
+Eigen::MatrixX3d expression_face(const FaceModel& model, const Eigen::VectorXd& w_id, const Eigen::VectorXd& w_exp,
+                                 bool retarget) {
+  const Eigen::VectorXd p = stacked_identity_face(model, w_id);
   const Eigen::Index k = std::min<Eigen::Index>(w_exp.size(), model.expression_deltas.cols());
-  if (k == 0) return p;
+  if (k == 0) return rows_of(p);
   Eigen::VectorXd delta = model.expression_deltas.leftCols(k) * w_exp.head(k);
   if (retarget) {
-    const Eigen::VectorXd a0 = vertex_areas(model.neutral, mesh_positions(model.neutral));
-    const Eigen::VectorXd a1 = vertex_areas(model.neutral, p);
+    const Eigen::VectorXd a0 = vertex_areas(model.neutral, positions_of(model.neutral));
+    const Eigen::VectorXd a1 = vertex_areas(model.neutral, rows_of(p));
     for (Eigen::Index v = 0; v < a0.size(); ++v) {
       const double s = a0[v] > 0 ? std::sqrt(std::max(a1[v], 0.0) / a0[v]) : 1.0;
       delta.segment<3>(3 * v) *= s;
     }
   }
-  return p + delta;
+  return rows_of(p + delta);
 }
 
 }  // namespace furrow

@@ -40,23 +40,23 @@ Eigen::VectorXd expression_weights(const FaceModel& model, const std::vector<std
 // '+' ("browDown_L=1+browDown_R=0.5"); "neutral" is all zeros.
 Eigen::VectorXd expression_from_entry(const FaceModel& model, const std::string& entry);
 
-// Stacked positions (x0,y0,z0,x1,...) of a mesh, and the reverse.
-Eigen::VectorXd mesh_positions(const TriMesh& mesh);
-void set_mesh_positions(TriMesh& mesh, const Eigen::VectorXd& positions);  // positions only (TriMesh stores no normals)
-TriMesh mesh_with_positions(const TriMesh& topology, const Eigen::VectorXd& positions);
+// A mesh's positions are V × 3 rows (base/mesh_arrays.h: positions_of);
+// the modes above are stacked columns, and these functions convert.
+void set_mesh_positions(TriMesh& mesh, const Eigen::MatrixX3d& positions);  // positions only (TriMesh stores no normals)
+TriMesh mesh_with_positions(const TriMesh& topology, const Eigen::MatrixX3d& positions);
 
 // The subject's neutral face: neutral + identity_modes · w_id (missing
-// trailing weights are zero).
-Eigen::VectorXd identity_face(const FaceModel& model, const Eigen::VectorXd& w_id);
+// trailing weights are zero), V × 3.
+Eigen::MatrixX3d identity_face(const FaceModel& model, const Eigen::VectorXd& w_id);
 
-// A subject performing an expression. With `retarget`, each vertex's
+// A subject performing an expression, V × 3. With `retarget`, each vertex's
 // expression delta is scaled by the subject's local size relative to the
 // model's neutral (square root of the one-ring area ratio), so a larger face
 // moves more: expressions then interact with identity, as real ones do.
-Eigen::VectorXd expression_face(const FaceModel& model, const Eigen::VectorXd& w_id, const Eigen::VectorXd& w_exp,
-                                bool retarget = true);
+Eigen::MatrixX3d expression_face(const FaceModel& model, const Eigen::VectorXd& w_id, const Eigen::VectorXd& w_exp,
+                                 bool retarget = true);
 
 // Per-vertex one-ring area (a third of each incident triangle's area).
-Eigen::VectorXd vertex_areas(const TriMesh& topology, const Eigen::VectorXd& positions);
+Eigen::VectorXd vertex_areas(const TriMesh& topology, const Eigen::MatrixX3d& positions);
 
 }  // namespace furrow

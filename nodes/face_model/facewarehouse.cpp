@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <fstream>
 
+#include "base/mesh_arrays.h"
 #include "nodes/mesh_io/obj_reader.h"
 
 namespace furrow {
@@ -26,11 +27,11 @@ BlendshapeFile read_facewarehouse_bs(const fs::path& file) {
   for (int s = 0; s <= shapes; ++s) {
     if (!in.read(reinterpret_cast<char*>(buf.data()), std::streamsize(buf.size() * sizeof(float))))
       throw std::runtime_error(fmt::format("{}: ends inside shape {} of {} (file truncated?)", file.string(), s, shapes + 1));
-    Eigen::VectorXd p(Eigen::Index(buf.size()));
+    Eigen::MatrixX3d p(vertices, 3);
     for (size_t i = 0; i < buf.size(); ++i) {
       if (!std::isfinite(buf[i]))
         throw std::runtime_error(fmt::format("{}: shape {} vertex {} is not finite", file.string(), s, i / 3));
-      p[Eigen::Index(i)] = buf[i];
+      p(Eigen::Index(i / 3), Eigen::Index(i % 3)) = buf[i];
     }
     bs.shapes.push_back(std::move(p));
   }
@@ -43,10 +44,11 @@ void write_facewarehouse_bs(const fs::path& file, const BlendshapeFile& bs) {
   const int32_t header[3] = {int32_t(bs.shapes.size()) - 1, bs.vertices, bs.faces};
   out.write(reinterpret_cast<const char*>(header), sizeof(header));
   for (const auto& s : bs.shapes)
-    for (Eigen::Index i = 0; i < s.size(); ++i) {
-      const float f = float(s[i]);
-      out.write(reinterpret_cast<const char*>(&f), sizeof(f));
-    }
+    for (Eigen::Index v = 0; v < s.rows(); ++v)
+      for (int c = 0; c < 3; ++c) {
+        const float f = float(s(v, c));
+        out.write(reinterpret_cast<const char*>(&f), sizeof(f));
+      }
   if (!out) throw std::runtime_error(file.string() + ": write failed");
 }
 
@@ -69,17 +71,18 @@ FaceModel load_facewarehouse(const FaceWarehouseOptions& opt) {
       throw std::runtime_error(fmt::format("{}: {} shapes, the first tester has {}", f.string(), b.shapes.size(),
                                            testers.front().shapes.size()));
   }
-  const Eigen::VectorXd& base = testers.front().shapes.front();
+  const Eigen::MatrixX3d& base = testers.front().shapes.front();
   set_mesh_positions(model.neutral, base);
+  // The model's modes are stacked columns (face_model.h).
   model.identity_modes.resize(3 * nv, Eigen::Index(testers.size() - 1));
   for (size_t k = 1; k < testers.size(); ++k) {
-    model.identity_modes.col(Eigen::Index(k - 1)) = testers[k].shapes.front() - base;
+    model.identity_modes.col(Eigen::Index(k - 1)) = stacked_of(testers[k].shapes.front() - base);
     model.identity_names.push_back(opt.testers[k].filename().string());
   }
   const size_t shapes = testers.front().shapes.size() - 1;
   model.expression_deltas = Eigen::MatrixXd::Zero(3 * nv, Eigen::Index(shapes));
   for (size_t s = 0; s < shapes; ++s) {
-    for (const auto& b : testers) model.expression_deltas.col(Eigen::Index(s)) += b.shapes[s + 1] - b.shapes.front();
+    for (const auto& b : testers) model.expression_deltas.col(Eigen::Index(s)) += stacked_of(b.shapes[s + 1] - b.shapes.front());
     model.expression_deltas.col(Eigen::Index(s)) /= double(testers.size());
     model.expression_names.push_back(fmt::format("pose_{}", s + 1));
   }

@@ -13,7 +13,7 @@ namespace furrow {
 
 struct BlendshapeFile {
   int vertices = 0, faces = 0;
-  std::vector<Eigen::VectorXd> shapes;  // neutral first; stacked xyz
+  std::vector<Eigen::MatrixX3d> shapes;  // neutral first; V × 3 each
 };
 BlendshapeFile read_facewarehouse_bs(const std::filesystem::path& file);
 void write_facewarehouse_bs(const std::filesystem::path& file, const BlendshapeFile& bs);

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "base/mesh_arrays.h"
 #include "nodes/mesh_io/obj_reader.h"
 
 namespace furrow {
@@ -19,7 +20,7 @@ Eigen::VectorXd read_positions(const fs::path& file, size_t keep, size_t expecte
   if (m.n_vertices() != expected)
     throw std::runtime_error(fmt::format("{}: has {} vertices, the neutral mesh has {}", file.string(), m.n_vertices(),
                                          expected));
-  return mesh_positions(m);
+  return stacked_of(positions_of(m));  // a column of the model being built
 }
 
 }  // namespace
@@ -43,7 +44,7 @@ FaceModel load_ict_facekit(const fs::path& folder, const IctOptions& opt) {
   o.keep_vertices = opt.face_region_vertices;
   model.neutral = read_obj(folder / "generic_neutral_mesh.obj", o);
   const size_t nv = model.neutral.n_vertices();
-  const Eigen::VectorXd neutral = mesh_positions(model.neutral);
+  const Eigen::VectorXd neutral = stacked_of(positions_of(model.neutral));
 
   std::vector<Eigen::VectorXd> ids;
   for (int k = 0; k < opt.identities; ++k) {

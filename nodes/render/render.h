@@ -64,6 +64,7 @@ struct RenderOptions {
 // Returns an 8-bit BGR image (OpenCV's channel order).
 cv::Mat render_mesh(const TriMesh& mesh, const RenderOptions& options = {});
 
+
 // Colour of a scalar under a map, components in [0,1] (RGB).
 Eigen::Vector3d map_color(double t, ColorMap map);
 

@@ -1,77 +1,78 @@
 // render.mesh and image.row: the CPU renderer as nodes.
 #include <fmt/format.h>
 
+#include "graph/param_binding.h"
 #include "graph/registry.h"
 #include "nodes/values/float_map.h"
 #include "nodes/values/image.h"
 #include "nodes/values/mesh.h"
 #include "graph/types/sequence.h"
 #include "nodes/render/image_value_conversion.h"
+#include "nodes/render/picture_settings.h"
 #include "nodes/render/render.h"
 #include "nodes/mesh_io/mesh_properties.h"
 
 namespace furrow {
+namespace {
+
+const ParamBinding<PictureSettings>& picture_params() {
+  using S = PictureSettings;
+  static const auto b =
+      ParamBinding<S>()
+          .add("width", &S::width, "image width", 16, 8192)
+          .add("height", &S::height, "image height", 16, 8192)
+          .choice("material", &S::material, {"clay", "skin"},
+                  "clay: neutral grey under a raking key light (the paper's figures); skin: warm, one light")
+          .add("map_scale", &S::map_scale, "multiplies the displacement map's values", -1e6, 1e6)
+          .choice("view", &S::view, {"front", "left", "right", "three_quarter", "top"}, "camera direction")
+          .add("fov", &S::fov, "vertical field of view in degrees (0: orthographic)", 0, 120)
+          .add("zoom", &S::zoom, "magnification about the mesh's centre", 0.1, 100)
+          .add("property", &S::property, "per-vertex scalar property to colour-map ('' for plain skin)")
+          .choice("color_map", &S::color_map, {"diverging", "sequential"}, "colour map of the property")
+          .add("range", &S::range, "colour range ±range (diverging) or 0..range (sequential); 0 = automatic", 0, 1e12);
+  return b;
+}
+
+// Channel 0 of a map, row-major (the bump map reads one channel).
+std::vector<float> first_channel(const FloatMap& map) {
+  std::vector<float> c(size_t(map.height) * size_t(map.width));
+  for (int y = 0; y < map.height; ++y)
+    for (int x = 0; x < map.width; ++x) c[size_t(y) * size_t(map.width) + size_t(x)] = map.at(y, x);
+  return c;
+}
+
+}  // namespace
 
 class RenderMeshNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("render.mesh", "2",
-                    "Renders a mesh to an image (z-buffer, smooth shading; clay like the paper's figures, or skin), "
-                    "optionally colour-mapping one of its per-vertex scalar properties, and optionally with a UV "
-                    "displacement map applied per pixel (bump mapping: a coarse mesh shows the map's furrows at the "
-                    "map's resolution).")
-        .input("mesh", "mesh", "the mesh")
-        .input("map", "float_map", "a displacement map over the mesh's UVs (channel 0, the mesh's units along the normal)", true)
-        .input("frame_on", "mesh", "frame the camera on this mesh instead (a neutral: one camera for every frame of an animation)", true)
-        .output("image", "image", "the picture")
-        .param_int("width", 820, "image width", 16, 8192)
-        .param_int("height", 1024, "image height", 16, 8192)
-        .param_choice("material", "clay", {"clay", "skin"}, "clay: neutral grey under a raking key light (the paper's figures); skin: warm, one light")
-        .param_float("map_scale", 1, "multiplies the displacement map's values", -1e6, 1e6)
-        .param_choice("view", "front", {"front", "left", "right", "three_quarter", "top"}, "camera direction")
-        .param_float("fov", 20, "vertical field of view in degrees (0: orthographic)", 0, 120)
-        .param_float("zoom", 1, "magnification about the mesh's centre", 0.1, 100)
-        .param_string("property", "", "per-vertex scalar property to colour-map ('' for plain skin)")
-        .param_choice("color_map", "diverging", {"diverging", "sequential"}, "colour map of the property")
-        .param_float("range", 0, "colour range ±range (diverging) or 0..range (sequential); 0 = automatic", 0, 1e12);
+    return picture_params().declare(
+        NodeSpec("render.mesh", "2",
+                 "Renders a mesh to an image (z-buffer, smooth shading; clay like the paper's figures, or skin), "
+                 "optionally colour-mapping one of its per-vertex scalar properties, and optionally with a UV "
+                 "displacement map applied per pixel (bump mapping: a coarse mesh shows the map's furrows at the "
+                 "map's resolution).")
+            .input("mesh", "mesh", "the mesh")
+            .input("map", "float_map", "a displacement map over the mesh's UVs (channel 0, the mesh's units along the normal)", true)
+            .input("frame_on", "mesh", "frame the camera on this mesh instead (a neutral: one camera for every frame of an animation)", true)
+            .output("image", "image", "the picture"));
   }
   void compute(ComputeContext& ctx) const override {
     auto mesh = ctx.in<Mesh>("mesh");
-    const Params& p = ctx.params();
-    RenderOptions o;
-    o.width = int(p.get_int("width")), o.height = int(p.get_int("height"));
-    const std::string view = p.get_string("view");
-    Eigen::Vector3d dir(0, 0, 1);
-    if (view == "left") dir = {1, 0, 0.05};
-    if (view == "right") dir = {-1, 0, 0.05};
-    if (view == "three_quarter") dir = {0.6, 0.1, 0.8};
-    if (view == "top") dir = {0, 1, 0.3};
+    const PictureSettings s = picture_params().read(ctx.params());
     const auto framed = ctx.has_input("frame_on") ? ctx.in<Mesh>("frame_on") : mesh;
-    o.camera = frame_mesh(framed->mesh, dir, p.get_float("fov"), 1.05 / p.get_float("zoom"), double(o.width) / o.height);
-    o.material = p.get_string("material") == "clay" ? Material::Clay : Material::Skin;
+    RenderOptions o = picture_options(s, framed->mesh);
     std::shared_ptr<const FloatMap> map;
     std::vector<float> channel0;  // only for a map of several channels
     if (ctx.has_input("map")) {
       map = ctx.in<FloatMap>("map");
-      const float* values = map->data.data();
-      if (map->channels != 1) {
-        channel0.resize(size_t(map->height) * size_t(map->width));
-        for (int y = 0; y < map->height; ++y)
-          for (int x = 0; x < map->width; ++x) channel0[size_t(y) * size_t(map->width) + size_t(x)] = map->at(y, x);
-        values = channel0.data();
-      }
-      o.bump = BumpMap{values, map->height, map->width, p.get_float("map_scale")};
+      if (map->channels != 1) channel0 = first_channel(*map);
+      o.bump = BumpMap{map->channels != 1 ? channel0.data() : map->data.data(), map->height, map->width, s.map_scale};
     }
     Eigen::VectorXd scalar;
-    const std::string prop = p.get_string("property");
-    if (!prop.empty()) {
-      scalar = scalar_property(*mesh, prop);
+    if (!s.property.empty()) {
+      scalar = scalar_property(*mesh, s.property);
       o.scalar = &scalar;
-      o.color_map = p.get_string("color_map") == "diverging" ? ColorMap::Diverging : ColorMap::Sequential;
-      if (const double r = p.get_float("range"); r > 0) {
-        o.scalar_min = o.color_map == ColorMap::Diverging ? -r : 0.0;
-        o.scalar_max = r;
-      }
     }
     ctx.out("image", image_from_mat(render_mesh(mesh->mesh, o)));
   }

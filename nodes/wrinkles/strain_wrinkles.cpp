@@ -21,12 +21,12 @@ std::vector<std::vector<int>> neighbours_of(const TriMesh& m) {
   return nb;
 }
 
-Eigen::Vector3d at(const Eigen::VectorXd& p, int v) { return p.segment<3>(3 * v); }
+Eigen::Vector3d at(const Eigen::MatrixX3d& p, int v) { return p.row(v).transpose(); }
 
-void check_sizes(const TriMesh& topology, const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  const auto n = Eigen::Index(3 * topology.n_vertices());
-  if (a.size() != n || b.size() != n)
-    throw std::invalid_argument("wrinkles: position vectors do not match the mesh's " +
+void check_sizes(const TriMesh& topology, const Eigen::MatrixX3d& a, const Eigen::MatrixX3d& b) {
+  const auto n = Eigen::Index(topology.n_vertices());
+  if (a.rows() != n || b.rows() != n)
+    throw std::invalid_argument("wrinkles: positions do not match the mesh's " +
                                 std::to_string(topology.n_vertices()) + " vertices");
 }
 
@@ -65,17 +65,17 @@ SubjectTraits subject_traits(const Eigen::VectorXd& w, double variation) {
   return t;
 }
 
-Eigen::VectorXd displace_along_normals(const TriMesh& topology, const Eigen::VectorXd& p, const Eigen::VectorXd& d) {
+Eigen::MatrixX3d displace_along_normals(const TriMesh& topology, const Eigen::MatrixX3d& p, const Eigen::VectorXd& d) {
   if (d.size() != Eigen::Index(topology.n_vertices()))
     throw std::invalid_argument("displacement has " + std::to_string(d.size()) + " values for " +
                                 std::to_string(topology.n_vertices()) + " vertices");
-  const Eigen::MatrixX3d n = vertex_normals(triangles_of(topology), rows_of(p));
-  Eigen::VectorXd out = p;
-  for (Eigen::Index v = 0; v < d.size(); ++v) out.segment<3>(3 * v) += d[v] * n.row(v).transpose();
+  const Eigen::MatrixX3d n = vertex_normals(triangles_of(topology), p);
+  Eigen::MatrixX3d out = p;
+  for (Eigen::Index v = 0; v < d.size(); ++v) out.row(v) += d[v] * n.row(v);
   return out;
 }
 
-WrinkleFields compression_field(const TriMesh& topology, const Eigen::VectorXd& p0, const Eigen::VectorXd& p1,
+WrinkleFields compression_field(const TriMesh& topology, const Eigen::MatrixX3d& p0, const Eigen::MatrixX3d& p1,
                                 int smoothing_iterations) {
   check_sizes(topology, p0, p1);
   const Eigen::MatrixX3i tris = triangles_of(topology);
@@ -171,7 +171,7 @@ void align_directions(WrinkleFields& f, const std::vector<std::vector<int>>& nb,
 
 // The crests' phase: least squares for φ_j − φ_i ≈ k·d̄·(p_j − p_i) on every
 // edge, weighted toward compressed edges, anchored below.
-Eigen::VectorXd crest_phase(const WrinkleFields& f, const std::vector<std::vector<int>>& nb, const Eigen::VectorXd& p0,
+Eigen::VectorXd crest_phase(const WrinkleFields& f, const std::vector<std::vector<int>>& nb, const Eigen::MatrixX3d& p0,
                             double wavelength, double strain_threshold, uint64_t seed) {
   const Eigen::Index nv = f.compression.size();
   GradientNoise3 noise(seed);
@@ -224,7 +224,7 @@ Eigen::VectorXd crest_phase(const WrinkleFields& f, const std::vector<std::vecto
 
 // The furrow profile, its amplitude from compression, irregular along the
 // crests, plus the static fine detail.
-Eigen::VectorXd furrow_displacement(const WrinkleFields& f, const Eigen::VectorXd& p0, const WrinkleParams& prm,
+Eigen::VectorXd furrow_displacement(const WrinkleFields& f, const Eigen::MatrixX3d& p0, const WrinkleParams& prm,
                                     const SubjectTraits& traits, double wavelength, uint64_t seed) {
   const Eigen::Index nv = f.compression.size();
   const double sharp = std::max(0.5, prm.sharpness * traits.sharpness);
@@ -251,7 +251,7 @@ Eigen::VectorXd furrow_displacement(const WrinkleFields& f, const Eigen::VectorX
 
 }  // namespace
 
-Eigen::VectorXd strain_wrinkles(const TriMesh& topology, const Eigen::VectorXd& p0, const Eigen::VectorXd& p1,
+Eigen::VectorXd strain_wrinkles(const TriMesh& topology, const Eigen::MatrixX3d& p0, const Eigen::MatrixX3d& p1,
                                 const WrinkleParams& prm, const SubjectTraits& traits, WrinkleFields* out_fields) {
   WrinkleFields f = compression_field(topology, p0, p1, prm.smoothing_iterations);
   const auto nb = neighbours_of(topology);

@@ -50,17 +50,17 @@ struct WrinkleFields {
 };
 
 // Per-vertex displacement along the expression face's normal. Positions are
-// stacked xyz (3·V). `fields`, when given, receives the intermediate fields.
-Eigen::VectorXd strain_wrinkles(const TriMesh& topology, const Eigen::VectorXd& neutral_positions,
-                                const Eigen::VectorXd& expression_positions, const WrinkleParams& params,
+// V × 3. `fields`, when given, receives the intermediate fields.
+Eigen::VectorXd strain_wrinkles(const TriMesh& topology, const Eigen::MatrixX3d& neutral_positions,
+                                const Eigen::MatrixX3d& expression_positions, const WrinkleParams& params,
                                 const SubjectTraits& traits = {}, WrinkleFields* fields = nullptr);
 
 // Per-vertex compression and direction alone (used by tests and figures).
-WrinkleFields compression_field(const TriMesh& topology, const Eigen::VectorXd& neutral_positions,
-                                const Eigen::VectorXd& expression_positions, int smoothing_iterations);
+WrinkleFields compression_field(const TriMesh& topology, const Eigen::MatrixX3d& neutral_positions,
+                                const Eigen::MatrixX3d& expression_positions, int smoothing_iterations);
 
 // Positions moved along their vertex normals by per-vertex displacement.
-Eigen::VectorXd displace_along_normals(const TriMesh& topology, const Eigen::VectorXd& positions,
-                                       const Eigen::VectorXd& displacement);
+Eigen::MatrixX3d displace_along_normals(const TriMesh& topology, const Eigen::MatrixX3d& positions,
+                                        const Eigen::VectorXd& displacement);
 
 }  // namespace furrow

@@ -6,6 +6,7 @@
 #include "nodes/face_model/face_model_value.h"
 #include "nodes/wrinkles/wrinkle_node_params.h"
 #include "nodes/mesh_io/mesh_properties.h"
+#include "base/mesh_arrays.h"
 
 namespace furrow {
 
@@ -31,7 +32,7 @@ class WrinkleNode final : public Node {
     Eigen::VectorXd w_id, w_exp;
     subject_and_expression(ctx, fm, w_id, w_exp);
     const WrinkleParams wp = wrinkle_params_from(ctx.params());
-    const Eigen::VectorXd neutral = identity_face(fm, w_id), expr = expression_face(fm, w_id, w_exp);
+    const Eigen::MatrixX3d neutral = identity_face(fm, w_id), expr = expression_face(fm, w_id, w_exp);
     WrinkleFields fields;
     const Eigen::VectorXd disp =
         strain_wrinkles(fm.neutral, neutral, expr, wp, subject_traits(w_id, wp.subject_variation), &fields);
@@ -69,8 +70,7 @@ class DisplaceMeshNode final : public Node {
     auto in = ctx.in<Mesh>("mesh");
     const Eigen::VectorXd d = ctx.params().get_float("scale") * scalar_property(*in, ctx.params().get_string("property"));
     auto out = std::make_shared<Mesh>(*in);
-    const Eigen::VectorXd moved = displace_along_normals(in->mesh, mesh_positions(in->mesh), d);
-    set_mesh_positions(out->mesh, moved);
+    set_mesh_positions(out->mesh, displace_along_normals(in->mesh, positions_of(in->mesh), d));
     ctx.out("mesh", std::move(out));
   }
 };
