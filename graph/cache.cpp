@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "graph/binary_io.h"
+#include "graph/cache_entry.h"
 #include "graph/registry.h"
 #include "graph/types/sequence.h"
 
@@ -17,8 +18,6 @@ namespace fs = std::filesystem;
 namespace furrow {
 
 namespace {
-constexpr char kMagic[8] = {'F', 'U', 'R', 'R', 'O', 'W', 'C', '\0'};
-constexpr uint32_t kFormat = 1;
 constexpr const char* kFramesType = "furrow.frames";
 constexpr uint32_t kFramesVersion = 2;  // 1: no frame times
 
@@ -47,26 +46,10 @@ fs::path DiskCache::recipe_path(const std::string& recipe_id) const { return roo
 
 void DiskCache::write_entry(const Key& k, const std::string& type, uint32_t type_version, const std::string& payload,
                             const std::string& node_type, const std::string& node_id) const {
-  BinaryWriter header;
-  header.u64(k.hi);
-  header.u64(k.lo);
-  header.str(type);
-  header.u32(type_version);
-  header.str(node_type);
-  header.str(node_id);
-  header.i64(std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count());
-  BinaryWriter file;
-  file.bytes(kMagic, 8);
-  file.u32(kFormat);
-  file.u32(uint32_t(header.data().size()));
-  file.bytes(header.data().data(), header.data().size());
-  file.u64(payload.size());
-  std::string body = file.take();
-  body += payload;
-  uint64_t sum = checksum64(body.data() + 16, body.size() - 16);
-  body.append(reinterpret_cast<const char*>(&sum), 8);
-
-  write_file_atomic(entry_path(k), body, root_ / "tmp");
+  EntryHeader h;
+  h.key = k, h.type = type, h.type_version = type_version, h.node_type = node_type, h.node_id = node_id;
+  h.written = std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  write_file_atomic(entry_path(k), encode_entry(h, payload), root_ / "tmp");
 }
 
 void DiskCache::store(const Key& k, const Value& v, const std::string& node_type, const std::string& node_id) const {
@@ -108,46 +91,27 @@ class CacheFrameStore final : public FrameStore {
 
 std::shared_ptr<const FrameStore> DiskCache::frame_store() const { return std::make_shared<CacheFrameStore>(root_); }
 
-std::optional<CacheEntryInfo> DiskCache::read_header(const fs::path& p, std::string* why) const {
+std::optional<CacheEntryInfo> DiskCache::read_header(const fs::path& p, EntryFault* fault) const {
+  const EntryPeek peek = peek_entry(p);
+  if (fault) *fault = peek.fault;
+  if (peek.fault != EntryFault::None) return std::nullopt;
+  CacheEntryInfo info;
+  info.key = peek.header.key;
+  info.type = peek.header.type;
+  info.node_type = peek.header.node_type;
+  info.node_id = peek.header.node_id;
+  info.bytes = peek.file_size;
+  info.path = p;
   std::error_code ec;
-  auto size = fs::file_size(p, ec);
-  if (ec) { if (why) *why = "missing"; return std::nullopt; }
-  std::ifstream in(p, std::ios::binary);
-  char head[16];
-  if (!in.read(head, 16) || std::memcmp(head, kMagic, 8) != 0) { if (why) *why = "bad magic"; return std::nullopt; }
-  uint32_t format, hlen;
-  std::memcpy(&format, head + 8, 4);
-  std::memcpy(&hlen, head + 12, 4);
-  if (format != kFormat || hlen > (1u << 20) || 16 + uint64_t(hlen) + 16 > size) { if (why) *why = "bad header"; return std::nullopt; }
-  std::string h(hlen + 8, '\0');
-  if (!in.read(h.data(), std::streamsize(h.size()))) { if (why) *why = "truncated header"; return std::nullopt; }
-  try {
-    BinaryReader r(h);
-    CacheEntryInfo info;
-    info.key.hi = r.u64();
-    info.key.lo = r.u64();
-    info.type = r.str();
-    r.u32();
-    info.node_type = r.str();
-    info.node_id = r.str();
-    r.i64();
-    uint64_t plen = r.u64();
-    if (16 + uint64_t(hlen) + 8 + plen + 8 != size) { if (why) *why = "truncated"; return std::nullopt; }
-    info.bytes = size;
-    info.path = p;
-    info.last_used = fs::last_write_time(p, ec);
-    return info;
-  } catch (const CorruptData&) {
-    if (why) *why = "bad header";
-    return std::nullopt;
-  }
+  info.last_used = fs::last_write_time(p, ec);
+  return info;
 }
 
 bool DiskCache::contains(const Key& k) const {
-  std::string why;
-  auto info = read_header(entry_path(k), &why);
-  if (!info && why != "missing") {
-    warn(fmt::format("cache entry {} is corrupt ({}); it will be recomputed", k.short_hex(), why));
+  EntryFault fault;
+  auto info = read_header(entry_path(k), &fault);
+  if (!info && fault != EntryFault::Missing) {
+    warn(fmt::format("cache entry {} is corrupt ({}); it will be recomputed", k.short_hex(), describe(fault)));
     remove(k);
   }
   return info && info->key == k;
@@ -175,26 +139,13 @@ ValuePtr DiskCache::load(const Key& k) const {
     remove(k);
     return nullptr;
   };
-  if (all.size() < 40 || std::memcmp(all.data(), kMagic, 8) != 0) return corrupt("bad magic");
-  uint64_t sum;
-  std::memcpy(&sum, all.data() + all.size() - 8, 8);
-  if (checksum64(all.data() + 16, all.size() - 24) != sum) return corrupt("checksum mismatch");
+  const DecodedEntry entry = decode_entry(all);
+  if (entry.fault != EntryFault::None) return corrupt(describe(entry.fault));
+  if (entry.header.key != k) return corrupt("key mismatch");  // a file moved or copied to another key's name
+  const std::string& type = entry.header.type;
+  const uint32_t version = entry.header.type_version;
   try {
-    BinaryReader r(std::string_view(all).substr(8, all.size() - 16));
-    if (r.u32() != kFormat) return corrupt("unknown format");
-    uint32_t hlen = r.u32();
-    std::string header(hlen, '\0');
-    r.bytes(header.data(), hlen);
-    BinaryReader h(header);
-    Key stored{h.u64(), h.u64()};
-    if (stored != k) return corrupt("key mismatch");
-    std::string type = h.str();
-    uint32_t version = h.u32();
-    uint64_t plen = r.u64();
-    if (plen != r.remaining()) return corrupt("payload length");
-    std::string payload(plen, '\0');
-    r.bytes(payload.data(), plen);
-    BinaryReader pr(payload);
+    BinaryReader pr(entry.payload);
     ValuePtr v;
     if (type == kFramesType) {
       // Frames stay on disk until a consumer asks for one; their entries are
@@ -241,11 +192,11 @@ std::vector<CacheEntryInfo> DiskCache::list() const {
   std::error_code ec;
   for (auto& e : fs::recursive_directory_iterator(root_ / "objects", ec)) {
     if (!e.is_regular_file() || e.path().extension() != ".frc") continue;
-    std::string why;
-    if (auto info = read_header(e.path(), &why)) out.push_back(*info);
+    EntryFault fault;
+    if (auto info = read_header(e.path(), &fault)) out.push_back(*info);
     else {
       CacheEntryInfo bad;
-      bad.type = "(corrupt: " + why + ")";
+      bad.type = std::string("(corrupt: ") + describe(fault) + ")";
       bad.path = e.path();
       bad.bytes = fs::file_size(e.path(), ec);
       bad.last_used = fs::last_write_time(e.path(), ec);

@@ -20,6 +20,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "graph/cache_entry.h"
 #include "graph/hash.h"
 #include "graph/types/sequence.h"
 #include "graph/value.h"
@@ -75,7 +76,7 @@ class DiskCache {
  private:
   void write_entry(const Key& k, const std::string& type, uint32_t type_version, const std::string& payload,
                    const std::string& node_type, const std::string& node_id) const;
-  std::optional<CacheEntryInfo> read_header(const std::filesystem::path& p, std::string* why) const;
+  std::optional<CacheEntryInfo> read_header(const std::filesystem::path& p, EntryFault* fault) const;
   void warn(const std::string& m) const {
     if (warn_) warn_(m);
   }

@@ -65,11 +65,7 @@ YAML::Node output_from(const ParsedFile& f, const std::string& name, const YAML:
   YAML::Node from;
   if (value.IsScalar()) from.reset(value);
   else if (value.IsMap()) {
-    for (auto k : value) {
-      auto kk = k.first.as<std::string>("");
-      if (std::find(kOutputKeys.begin(), kOutputKeys.end(), kk) == kOutputKeys.end())
-        d.error(loc_of(f.path, k.first), fmt::format("output '{}': unknown key '{}'{}", name, kk, did_you_mean(kk, kOutputKeys)));
-    }
+    check_keys(f.path, value, kOutputKeys, fmt::format("output '{}'", name), d);
     from.reset(child(value, "from"));
   }
   if (!from || !from.IsScalar()) {
@@ -108,11 +104,7 @@ class Loader {
       d_.error(loc_of(path, f.root), "a graph file is a mapping with vars:, include:, nodes:, outputs:, sweep:");
       return nullptr;
     }
-    for (auto kv : f.root) {
-      auto k = kv.first.as<std::string>("");
-      if (std::find(kTopKeys.begin(), kTopKeys.end(), k) == kTopKeys.end())
-        d_.error(loc_of(path, kv.first), fmt::format("unknown top-level key '{}'{}", k, did_you_mean(k, kTopKeys)));
-    }
+    check_keys(path, f.root, kTopKeys, "top level", d_);
     return &files_.emplace(path, std::move(f)).first->second;
   }
 
@@ -280,11 +272,7 @@ class Loader {
     nd.id = id;
     nd.loc = at;
     if (!body.IsMap()) { d_.error(at, fmt::format("node '{}': expected a mapping with type:", id)); return; }
-    for (auto k : body) {
-      auto name = k.first.as<std::string>("");
-      if (std::find(kNodeKeys.begin(), kNodeKeys.end(), name) == kNodeKeys.end())
-        d_.error(loc_of(f.path, k.first), fmt::format("node '{}': unknown key '{}'{}", id, name, did_you_mean(name, kNodeKeys)));
-    }
+    check_keys(f.path, body, kNodeKeys, fmt::format("node '{}'", id), d_);
     auto type = body["type"];
     if (!type || !type.IsScalar()) { d_.error(at, fmt::format("node '{}': missing type:", id)); return; }
     nd.type_name = type.Scalar();
@@ -396,11 +384,7 @@ class Loader {
     YAML::Node file_node, vars_node, in_node;
     if (spec.IsScalar()) file_node.reset(spec);
     else if (spec.IsMap()) {
-      for (auto k : spec) {
-        auto kk = k.first.as<std::string>("");
-        if (std::find(kIncludeKeys.begin(), kIncludeKeys.end(), kk) == kIncludeKeys.end())
-          d_.error(loc_of(f.path, k.first), fmt::format("include '{}': unknown key '{}'{}", name, kk, did_you_mean(kk, kIncludeKeys)));
-      }
+      check_keys(f.path, spec, kIncludeKeys, fmt::format("include '{}'", name), d_);
       file_node.reset(child(spec, "file"));
       vars_node.reset(child(spec, "vars"));
       in_node.reset(child(spec, "in"));

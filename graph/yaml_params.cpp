@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 
 namespace fs = std::filesystem;
@@ -12,6 +13,15 @@ SourceLoc loc_of(const std::string& file, const YAML::Node& n) {
   auto m = n.Mark();
   if (m.line < 0) return {file, 0, 0};
   return {file, m.line + 1, m.column + 1};
+}
+
+void check_keys(const std::string& file, const YAML::Node& map, const std::vector<std::string>& allowed, const std::string& what,
+                Diagnostics& d) {
+  for (auto kv : map) {
+    const std::string k = kv.first.as<std::string>("");
+    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
+      d.error(loc_of(file, kv.first), fmt::format("{}: unknown key '{}'{}", what, k, did_you_mean(k, allowed)));
+  }
 }
 
 std::string scalar_text(const YAML::Node& n) {

@@ -6,6 +6,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "graph/diagnostics.h"
 #include "graph/params.h"
@@ -14,6 +15,11 @@ namespace furrow {
 
 // The node's position in its file (line and column from 1; 0 when unknown).
 SourceLoc loc_of(const std::string& file, const YAML::Node& n);
+
+// Every key of mapping `map` that is not in `allowed`: an error at the key,
+// "<what>: unknown key 'k' (did you mean 'x'?)", what being e.g. "node 'a'".
+void check_keys(const std::string& file, const YAML::Node& map, const std::vector<std::string>& allowed, const std::string& what,
+                Diagnostics& d);
 
 // A scalar's text, or a sequence or map in YAML flow style, for messages and vars.
 std::string scalar_text(const YAML::Node& n);

@@ -11,11 +11,7 @@ std::vector<std::vector<Assignment>> expand_sweep(const YAML::Node& root, const 
   std::vector<std::vector<std::vector<Assignment>>> axes;  // axis -> choice -> assignments
   if (!sweep) return {{}};
   if (!sweep.IsMap()) { d.error(loc_of(path, sweep), "sweep: must have grid: and/or zip:"); return {{}}; }
-  for (auto kv : sweep) {
-    auto k = kv.first.as<std::string>("");
-    if (k != "grid" && k != "zip")
-      d.error(loc_of(path, kv.first), fmt::format("sweep: unknown key '{}'{}", k, did_you_mean(k, {"grid", "zip"})));
-  }
+  check_keys(path, sweep, {"grid", "zip"}, "sweep", d);
   if (auto grid = sweep["grid"]) {
     if (!grid.IsMap()) d.error(loc_of(path, grid), "sweep.grid: must map a name to a list of values");
     else

@@ -65,6 +65,27 @@ TEST_F(Loader, UnknownNodeTypeNamesLineAndSuggests) {
   EXPECT_NE(ds[0].loc.file.find("g.yaml"), std::string::npos);
 }
 
+// One check for every mapping's keys: the top level, a node, an include,
+// an output and a sweep each name the stray key, its line and the key meant.
+TEST_F(Loader, AStrayKeyAnywhereIsNamedWithTheKeyMeant) {
+  dir.write("piece.yaml", "nodes:\n  r: {type: seq.range}\n");
+  auto ds = errors(R"(nodse: {}
+include:
+  p: {fiel: piece.yaml}
+nodes:
+  a: {type: seq.range, parms: {count: 2}}
+outputs:
+  o: {from: a.values, flie: o}
+sweep:
+  gird: {}
+)");
+  EXPECT_TRUE(has(ds, 1, "top level: unknown key 'nodse' (did you mean 'nodes'?)"));
+  EXPECT_TRUE(has(ds, 3, "include 'p': unknown key 'fiel' (did you mean 'file'?)"));
+  EXPECT_TRUE(has(ds, 5, "node 'a': unknown key 'parms' (did you mean 'params'?)"));
+  EXPECT_TRUE(has(ds, 7, "output 'o': unknown key 'flie' (did you mean 'file'?)"));
+  EXPECT_TRUE(has(ds, 9, "sweep: unknown key 'gird' (did you mean 'grid'?)"));
+}
+
 TEST_F(Loader, UnknownPortAndUnknownNode) {
   auto ds = errors(R"(nodes:
   r: {type: seq.range}

@@ -9,6 +9,7 @@
 #include <unordered_set>
 
 #include "base/mesh_arrays.h"
+#include "graph/cache_entry.h"
 #include "graph/types/basic.h"
 #include "graph/types/metrics.h"
 #include "nodes/values/float_map.h"
@@ -67,6 +68,52 @@ TEST_F(Scheduler, ChangingOneParamRecomputesExactlyItsDownstream) {
   EXPECT_EQ(changed.count(NodeStatus::Computed), 2u);
   auto y = value_cast<Sequence>(changed.value("sq", "y"));
   EXPECT_EQ(value_cast<Scalar>(y->at(3))->value, 3.0 * 3.0 + 2);
+}
+
+// The entry format in one place: what encode writes, peek and decode read
+// back, and each kind of damage is named for what it is.
+TEST(CacheEntry, RoundTripsAndNamesEachFault) {
+  TempDir d;
+  EntryHeader h;
+  h.key = {0x0123456789abcdefull, 0xfedcba9876543210ull};
+  h.type = "scalar", h.type_version = 3, h.node_type = "seq.range", h.node_id = "r", h.written = 1700000000;
+  const std::string payload = "payload bytes", file = encode_entry(h, payload);
+  const DecodedEntry back = decode_entry(file);
+  ASSERT_EQ(back.fault, EntryFault::None);
+  EXPECT_EQ(back.header.key, h.key);
+  EXPECT_EQ(back.header.type, "scalar");
+  EXPECT_EQ(back.header.type_version, 3u);
+  EXPECT_EQ(back.header.node_type, "seq.range");
+  EXPECT_EQ(back.header.node_id, "r");
+  EXPECT_EQ(back.header.written, 1700000000);
+  EXPECT_EQ(back.payload, payload);
+
+  auto write = [&](const std::string& bytes) {
+    const fs::path p = d.path / "e.frc";
+    std::ofstream(p, std::ios::binary) << bytes;
+    return p;
+  };
+  const EntryPeek peek = peek_entry(write(file));
+  EXPECT_EQ(peek.fault, EntryFault::None);
+  EXPECT_EQ(peek.header.node_id, "r");
+  EXPECT_EQ(peek.file_size, file.size());
+
+  std::string flipped = file;
+  flipped[file.size() - 12] ^= 0x20;  // inside the payload: only the checksum can tell
+  EXPECT_EQ(peek_entry(write(flipped)).fault, EntryFault::None);
+  EXPECT_EQ(decode_entry(flipped).fault, EntryFault::ChecksumMismatch);
+  const std::string cut = file.substr(0, file.size() - 5);
+  EXPECT_EQ(peek_entry(write(cut)).fault, EntryFault::Truncated);
+  EXPECT_NE(decode_entry(cut).fault, EntryFault::None);
+  std::string magic = file;
+  magic[0] = 'X';
+  EXPECT_EQ(decode_entry(magic).fault, EntryFault::BadMagic);
+  EXPECT_EQ(peek_entry(write(magic)).fault, EntryFault::BadMagic);
+  std::string format = file;
+  format[8] = 9;
+  EXPECT_EQ(decode_entry(format).fault, EntryFault::UnknownFormat);
+  EXPECT_EQ(peek_entry(d.path / "absent.frc").fault, EntryFault::Missing);
+  EXPECT_STREQ(describe(EntryFault::ChecksumMismatch), "checksum mismatch");
 }
 
 TEST_F(Scheduler, CorruptEntryIsDetectedAndRecomputedWithSameResult) {
