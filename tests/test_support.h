@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <mutex>
 #include <random>
 #include <string>
 
@@ -75,10 +76,18 @@ inline std::pair<int, int> png_size(const fs::path& p) {
 
 class SilentReporter : public Reporter {
  public:
-  std::vector<std::string> warnings;
+  std::vector<std::string> warnings;       // the run's own (cache, plan)
+  std::vector<std::string> node_warnings;  // what nodes logged as warnings
   void message(bool warning, const std::string& m) override {
     if (warning) warnings.push_back(m);
   }
+  void log(size_t, bool warning, const std::string& m) override {
+    std::lock_guard<std::mutex> lock(mu_);  // nodes log from worker threads
+    if (warning) node_warnings.push_back(m);
+  }
+
+ private:
+  std::mutex mu_;
 };
 
 // Runs a graph in-process; keeps everything alive for inspection.

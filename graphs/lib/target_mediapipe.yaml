@@ -18,7 +18,7 @@ nodes:
   neutral: {type: mesh.load, params: {file: "${mediapipe_file}"}}
   model:
     type: face.from_mesh
-    in: {mesh: neutral.mesh}
+    in: {mesh: neutral.mesh, source_vertex: neutral.source_vertex}   # landmarks are the file's indices
     params:
       name: mediapipe-canonical
       #           0    1   2   3   4   5   6   7   8   9  10  11  12  13  14  15  16

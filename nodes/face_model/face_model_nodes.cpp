@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <map>
 #include <random>
 
 #include "graph/registry.h"
@@ -40,11 +41,14 @@ FURROW_NODE(ProceduralFaceNode);
 class FaceFromMeshNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("face.from_mesh", "1",
+    return NodeSpec("face.from_mesh", "2",
                     "A mesh as a face model without identity or expression modes, with landmark vertex indices in the "
                     "iBUG 68 order (-1 where the mesh has no such point; pairs with -1 are left out of registrations), "
                     "so a face known only as a mesh can be a registration or transfer target.")
         .input("mesh", "mesh", "the neutral face")
+        .input("source_vertex", "vector",
+               "each vertex's index in the file the landmarks were written against (mesh.load's source_vertex); "
+               "default: the mesh's own indices", true)
         .output("model", "face_model", "the face model")
         .param_string("name", "mesh", "the model's name")
         .param_floats("landmarks", {}, "68 vertex indices in iBUG order, -1 for a missing point (or empty)");
@@ -60,11 +64,30 @@ class FaceFromMeshNode final : public Node {
     const auto marks = ctx.params().get_floats("landmarks");
     if (!marks.empty() && marks.size() != 68)
       throw std::invalid_argument(fmt::format("param 'landmarks' has {} entries; the iBUG order has 68", marks.size()));
-    for (size_t k = 0; k < marks.size(); ++k) {
-      if (marks[k] != std::floor(marks[k]) || marks[k] < -1 || marks[k] >= double(fm.n_vertices()))
-        throw std::invalid_argument(fmt::format("param 'landmarks'[{}] is {}: not -1 or a vertex index below {}", k, marks[k],
+    // File index -> mesh index, where the loader dropped vertices.
+    std::map<long, int> of_file;
+    long file_vertices = long(fm.n_vertices());
+    if (ctx.has_input("source_vertex")) {
+      const Eigen::VectorXd& src = ctx.in<Vector>("source_vertex")->value;
+      if (src.size() != Eigen::Index(fm.n_vertices()))
+        throw std::invalid_argument(fmt::format("input 'source_vertex' has {} entries for a mesh of {} vertices", src.size(),
                                                 fm.n_vertices()));
-      fm.landmarks.push_back(int(marks[k]));
+      for (Eigen::Index v = 0; v < src.size(); ++v) of_file[long(src[v])] = int(v), file_vertices = std::max(file_vertices, long(src[v]) + 1);
+    }
+    for (size_t k = 0; k < marks.size(); ++k) {
+      if (marks[k] != std::floor(marks[k]) || marks[k] < -1 || marks[k] >= double(file_vertices))
+        throw std::invalid_argument(fmt::format("param 'landmarks'[{}] is {}: not -1 or a vertex index below {}", k, marks[k],
+                                                file_vertices));
+      int mark = int(marks[k]);
+      if (mark >= 0 && !of_file.empty()) {
+        auto it = of_file.find(mark);
+        if (it == of_file.end())
+          throw std::invalid_argument(fmt::format("param 'landmarks'[{}] is file vertex {}, which no triangle uses (mesh.load "
+                                                  "dropped it): pick a vertex on the surface",
+                                                  k, mark));
+        mark = it->second;
+      }
+      fm.landmarks.push_back(mark);
     }
     fm.check();
     ctx.out("model", std::move(v));

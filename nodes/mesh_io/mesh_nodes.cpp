@@ -4,6 +4,7 @@
 
 #include "graph/registry.h"
 #include "nodes/values/mesh.h"
+#include "graph/types/matrix.h"
 #include "graph/types/metrics.h"
 #include "nodes/mesh_io/mesh_file.h"
 
@@ -42,39 +43,71 @@ void attach_properties(Mesh& m, VertexScalars scalars) {
 
 }  // namespace
 
+// What the hygiene did, as warnings a user reads and metrics a graph keeps.
+void report_hygiene(const MeshReadReport& rep, const std::string& file, Logger& log, Metrics& m) {
+  if (rep.dropped_degenerate || rep.dropped_non_manifold)
+    log.warn(fmt::format("{}: dropped {} degenerate and {} non-manifold triangles", file, rep.dropped_degenerate,
+                         rep.dropped_non_manifold));
+  if (rep.reoriented)
+    log.warn(fmt::format("{}: {} of {} triangles were wound against their neighbours or inward; rewound outward", file,
+                         rep.reoriented, rep.triangles));
+  if (rep.non_orientable)
+    log.warn(fmt::format("{}: {} of {} pieces cannot be wound consistently (a fold such as a Möbius strip)", file,
+                         rep.non_orientable, rep.components));
+  if (rep.dropped_unreferenced)
+    log.warn(fmt::format("{}: dropped {} vertices no triangle uses (landmark indices still refer to the file's "
+                         "vertices: connect source_vertex to face.from_mesh)", file, rep.dropped_unreferenced));
+  m.set("mesh_vertices", double(rep.vertices));
+  m.set("mesh_triangles", double(rep.triangles));
+  m.set("mesh_dropped_degenerate", double(rep.dropped_degenerate));
+  m.set("mesh_dropped_non_manifold", double(rep.dropped_non_manifold));
+  m.set("mesh_dropped_unreferenced", double(rep.dropped_unreferenced));
+  m.set("mesh_reoriented", double(rep.reoriented));
+  m.set("mesh_components", double(rep.components));
+  m.set("mesh_non_orientable", double(rep.non_orientable));
+  m.set("mesh_boundary_loops", double(rep.boundary_loops));
+}
+
 class MeshLoadNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("mesh.load", "1",
+    return NodeSpec("mesh.load", "2",
                     "An OBJ or PLY mesh file (ascii or binary PLY) as a triangle mesh: per-corner UVs and seams kept, "
                     "polygons triangulated, degenerate and non-manifold faces dropped and counted, PLY vertex properties "
-                    "kept by name.")
+                    "kept by name. For meshes from elsewhere (on by default): windings made consistent and outward, "
+                    "vertices no triangle uses dropped (source_vertex maps the rest to the file's indices), holes counted.")
         .output("mesh", "mesh", "the mesh")
-        .output("metrics", "metrics", "mesh_vertices, mesh_triangles, mesh_dropped_degenerate, mesh_dropped_non_manifold")
+        .output("metrics", "metrics",
+                "mesh_vertices, mesh_triangles, mesh_dropped_degenerate, mesh_dropped_non_manifold, "
+                "mesh_dropped_unreferenced, mesh_reoriented, mesh_components, mesh_non_orientable, mesh_boundary_loops")
+        .output("source_vertex", "vector", "each vertex's index in the file (for landmark lists written against the file)")
         .param_path("file", std::nullopt, "the .obj or .ply file")
         .param_int("keep_vertices", 0, "keep only the first N vertices (0: all); faces using others are dropped", 0, 1e9)
-        .param_bool("strict", false, "a non-manifold face is an error rather than dropped");
+        .param_bool("strict", false, "a non-manifold face is an error rather than dropped")
+        .param_bool("orient", true, "wind every triangle consistently with its neighbours, and outward")
+        .param_bool("drop_unreferenced", true, "drop vertices no triangle uses (a stray vertex has nothing to deform with)");
   }
   void compute(ComputeContext& ctx) const override {
     MeshReadOptions o;
     o.keep_vertices = size_t(ctx.params().get_int("keep_vertices"));
     o.strict_manifold = ctx.params().get_bool("strict");
+    o.orient = ctx.params().get_bool("orient");
+    o.drop_unreferenced = ctx.params().get_bool("drop_unreferenced");
     MeshReadReport rep;
     VertexScalars scalars;
     auto m = std::make_shared<Mesh>();
-    m->mesh = read_mesh(ctx.params().get_string("file"), o, &rep, &scalars);
+    const std::string file = ctx.params().get_string("file");
+    m->mesh = read_mesh(file, o, &rep, &scalars);
     attach_properties(*m, std::move(scalars));
-    if (rep.dropped_degenerate || rep.dropped_non_manifold)
-      ctx.log().warn(fmt::format("dropped {} degenerate and {} non-manifold triangles", rep.dropped_degenerate,
-                                 rep.dropped_non_manifold));
-    ctx.log().info(m->summary());
     auto metrics = std::make_shared<Metrics>();
-    metrics->set("mesh_vertices", double(rep.vertices));
-    metrics->set("mesh_triangles", double(rep.triangles));
-    metrics->set("mesh_dropped_degenerate", double(rep.dropped_degenerate));
-    metrics->set("mesh_dropped_non_manifold", double(rep.dropped_non_manifold));
+    report_hygiene(rep, file, ctx.log(), *metrics);
+    ctx.log().info(m->summary());
+    Eigen::VectorXd source(Eigen::Index(m->mesh.n_vertices()));
+    for (Eigen::Index v = 0; v < source.size(); ++v)
+      source[v] = rep.source_vertex.empty() ? double(v) : double(rep.source_vertex[size_t(v)]);
     ctx.out("mesh", std::move(m));
     ctx.out("metrics", std::move(metrics));
+    ctx.out("source_vertex", std::make_shared<Vector>(std::move(source)));
   }
 };
 FURROW_NODE(MeshLoadNode);

@@ -348,11 +348,21 @@ TriMesh read_ply(const std::filesystem::path& path, const MeshReadOptions& opts,
   if (!c.seen_vertex) throw MeshReadError(file + ": no vertex element");
   if (!c.corner_uvs && c.vertex_uvs) c.soup.uvs = c.per_vertex_uv;
   const bool ascii = header.format == PlyFormat::Ascii;
+  MeshReadReport rep;
   TriMesh mesh = build_tri_mesh(
       c.soup, opts, file,
-      [&](size_t l) { return ascii ? fmt::format("{}:{}", file, l) : fmt::format("{}: face {}", file, l); }, report);
+      [&](size_t l) { return ascii ? fmt::format("{}:{}", file, l) : fmt::format("{}: face {}", file, l); }, &rep);
+  if (report) *report = rep;
   if (vertex_scalars) {
-    for (auto& [name, v] : c.scalars) v.resize(mesh.n_vertices());  // keep_vertices may cut
+    const std::vector<size_t>& from = rep.source_vertex;
+    for (auto& [name, v] : c.scalars) {
+      if (!from.empty()) {  // drop_unreferenced moved the vertices
+        std::vector<double> moved(from.size());
+        for (size_t i = 0; i < from.size(); ++i) moved[i] = v[from[i]];
+        v.swap(moved);
+      }
+      v.resize(mesh.n_vertices());  // keep_vertices may cut
+    }
     *vertex_scalars = std::move(c.scalars);
   }
   return mesh;

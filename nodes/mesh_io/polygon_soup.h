@@ -25,11 +25,23 @@ struct MeshReadOptions {
   size_t keep_vertices = 0;
   // Non-manifold polygons are an error (naming where) rather than dropped.
   bool strict_manifold = false;
+  // Hygiene for meshes from elsewhere (scans, other tools): make the winding
+  // consistent and outward before OpenMesh sees it (orient_triangles.h),
+  // and drop vertices no kept triangle uses (report.source_vertex maps the
+  // kept ones back to the file's indices, for landmark lists).
+  bool orient = false;
+  bool drop_unreferenced = false;
 };
 
 struct MeshReadReport {
   size_t vertices = 0, uvs = 0, polygons = 0, triangles = 0;
   size_t dropped_degenerate = 0, dropped_non_manifold = 0, dropped_outside = 0;
+  size_t dropped_unreferenced = 0;
+  size_t reoriented = 0;              // triangles whose winding `orient` changed
+  size_t components = 0;              // edge-connected pieces (with `orient`)
+  size_t non_orientable = 0;          // pieces no winding makes consistent
+  size_t boundary_loops = 0;          // holes and open rims (a face mask has its rim, eyes and mouth)
+  std::vector<size_t> source_vertex;  // file index of each vertex; empty: the identity
   bool has_uvs = false;
 };
 
@@ -51,7 +63,8 @@ struct PolygonSoup {
 
 // Fan-triangulates every polygon, drops degenerate triangles (repeated or
 // collinear corners), polygons outside keep_vertices, and (unless strict)
-// triangles that would make the mesh non-manifold; counts each in `report`.
+// triangles that would make the mesh non-manifold; with the options, orients
+// and drops unreferenced vertices; counts each in `report`.
 // `where(line)` formats a location prefix such as "face.obj:12".
 // Throws MeshReadError when no usable face remains.
 TriMesh build_tri_mesh(const PolygonSoup& soup, const MeshReadOptions& opts, const std::string& file,

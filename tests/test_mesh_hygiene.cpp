@@ -1,0 +1,209 @@
+// Meshes from elsewhere, read with the hygiene options: reversed and
+// half-reversed winding made consistent and outward, stray vertices
+// dropped with their file indices kept, holes counted; on meshes the
+// project makes itself (the procedural face) and on the real MediaPipe and
+// ICT-FaceKit meshes (skipped when ../shared/data is absent).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <set>
+
+#include "base/mesh_arrays.h"
+#include "nodes/face_model/procedural_face.h"
+#include "nodes/mesh_io/mesh_file.h"
+#include "nodes/face_model/face_model_value.h"
+#include "nodes/mesh_io/orient_triangles.h"
+#include "graph/types/metrics.h"
+#include "nodes/values/mesh.h"
+#include "test_support.h"
+
+using namespace furrow;
+using furrow::test::shared_data;
+using furrow::test::TempDir;
+namespace fs = std::filesystem;
+
+namespace {
+
+const TriMesh& face() {
+  static const TriMesh m = make_procedural_face({40}).neutral;
+  return m;
+}
+
+// An OBJ of `V` and `F` (no UVs), as a tool that got some winding wrong
+// would write it: `reverse(t)` says which triangles to write reversed,
+// `stray` vertices are written first, unused.
+fs::path write_obj(const fs::path& p, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
+                   const std::function<bool(int)>& reverse, int stray = 0, const std::set<int>& skip = {}) {
+  std::ofstream out(p);
+  out.precision(17);  // positions back exactly
+  for (int s = 0; s < stray; ++s) out << "v " << 100 + s << " 0 0\n";
+  for (Eigen::Index v = 0; v < V.rows(); ++v) out << "v " << V(v, 0) << ' ' << V(v, 1) << ' ' << V(v, 2) << '\n';
+  for (Eigen::Index t = 0; t < F.rows(); ++t) {
+    if (skip.count(int(t))) continue;
+    const int a = F(t, 0) + 1 + stray, b = F(t, 1) + 1 + stray, c = F(t, 2) + 1 + stray;
+    if (reverse(int(t))) out << "f " << a << ' ' << c << ' ' << b << '\n';
+    else out << "f " << a << ' ' << b << ' ' << c << '\n';
+  }
+  return p;
+}
+
+// Each triangle as its vertex cycle starting at its smallest index, so two
+// windings compare equal exactly when they agree.
+std::multiset<std::array<int, 3>> cycles(const Eigen::MatrixX3i& F) {
+  std::multiset<std::array<int, 3>> out;
+  for (Eigen::Index t = 0; t < F.rows(); ++t) {
+    int k = 0;
+    for (int j = 1; j < 3; ++j)
+      if (F(t, j) < F(t, k)) k = j;
+    out.insert({F(t, k), F(t, (k + 1) % 3), F(t, (k + 2) % 3)});
+  }
+  return out;
+}
+
+MeshReadOptions hygiene() {
+  MeshReadOptions o;
+  o.orient = true, o.drop_unreferenced = true;
+  return o;
+}
+
+}  // namespace
+
+// The procedural face is written outward; read back with every triangle
+// reversed, or with its left half reversed, the hygiene gives the original
+// winding, triangle for triangle. Without it, the half-reversed file loses
+// faces at the seam (OpenMesh refuses them) and the reversed one faces in.
+TEST(MeshHygiene, ReversedAndHalfReversedWindingComeBackOutward) {
+  TempDir d;
+  const Eigen::MatrixX3d V = positions_of(face());
+  const Eigen::MatrixX3i F = triangles_of(face());
+  const auto want = cycles(F);
+  MeshReadReport rep;
+  const TriMesh clean = read_mesh(write_obj(d.path / "clean.obj", V, F, [](int) { return false; }), hygiene(), &rep);
+  EXPECT_EQ(rep.reoriented, 0u);
+  EXPECT_EQ(rep.components, 1u);
+  EXPECT_EQ(cycles(triangles_of(clean)), want);
+
+  const fs::path all = write_obj(d.path / "all.obj", V, F, [](int) { return true; });
+  const TriMesh flipped = read_mesh(all, hygiene(), &rep);
+  EXPECT_EQ(rep.reoriented, size_t(F.rows()));
+  EXPECT_EQ(cycles(triangles_of(flipped)), want);
+  EXPECT_NE(cycles(triangles_of(read_mesh(all))), want);  // as written, without the option
+
+  auto left = [&](int t) { return V(F(t, 0), 0) + V(F(t, 1), 0) + V(F(t, 2), 0) < 0; };
+  const fs::path half = write_obj(d.path / "half.obj", V, F, left);
+  MeshReadReport plain;
+  read_mesh(half, {}, &plain);
+  EXPECT_GT(plain.dropped_non_manifold, 0u);
+  const TriMesh mended = read_mesh(half, hygiene(), &rep);
+  EXPECT_EQ(rep.dropped_non_manifold, 0u);
+  EXPECT_EQ(rep.non_orientable, 0u);
+  EXPECT_EQ(cycles(triangles_of(mended)), want);
+  EXPECT_EQ(positions_of(mended), positions_of(clean));
+}
+
+// Stray vertices (unused, before the face's) are dropped and each kept
+// vertex remembers its index in the file; a hole cut into the cheek is one
+// more boundary loop, and vertices only the cut triangles used go too.
+TEST(MeshHygiene, StrayVerticesAreDroppedWithTheirFileIndicesAndHolesCounted) {
+  TempDir d;
+  const Eigen::MatrixX3d V = positions_of(face());
+  const Eigen::MatrixX3i F = triangles_of(face());
+  MeshReadReport rep;
+  read_mesh(write_obj(d.path / "clean.obj", V, F, [](int) { return false; }), hygiene(), &rep);
+  const size_t loops = rep.boundary_loops;
+  EXPECT_GE(loops, 1u);  // the rim, and eyes or mouth where the face is open
+
+  const TriMesh stray = read_mesh(write_obj(d.path / "stray.obj", V, F, [](int) { return false; }, 7), hygiene(), &rep);
+  EXPECT_EQ(rep.dropped_unreferenced, 7u);
+  EXPECT_EQ(positions_of(stray), V);
+  ASSERT_EQ(rep.source_vertex.size(), size_t(V.rows()));
+  for (size_t i = 0; i < rep.source_vertex.size(); ++i) ASSERT_EQ(rep.source_vertex[i], i + 7);
+
+  // The triangles around an interior vertex near the cheek: one hole.
+  int centre = -1;
+  for (auto v : face().vertices())
+    if (!face().is_boundary(v) && face().point(v)[0] > 2.0 && std::abs(face().point(v)[1]) < 1.0) { centre = v.idx(); break; }
+  ASSERT_GE(centre, 0);
+  std::set<int> around;
+  for (Eigen::Index t = 0; t < F.rows(); ++t)
+    if (F(t, 0) == centre || F(t, 1) == centre || F(t, 2) == centre) around.insert(int(t));
+  const TriMesh holed = read_mesh(write_obj(d.path / "hole.obj", V, F, [](int) { return false; }, 3, around), hygiene(), &rep);
+  EXPECT_EQ(rep.boundary_loops, loops + 1);
+  EXPECT_EQ(rep.dropped_unreferenced, 4u);  // the 3 strays and the hole's centre
+  EXPECT_EQ(holed.n_vertices(), face().n_vertices() - 1);
+  EXPECT_EQ(std::count(rep.source_vertex.begin(), rep.source_vertex.end(), size_t(centre + 3)), 0);
+}
+
+// A closed shape's winding is outward when its signed volume is positive:
+// a tetrahedron written inward is turned as a whole.
+TEST(MeshHygiene, AClosedShapeWrittenInwardIsTurnedOutward) {
+  const std::vector<TriMesh::Point> p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  std::vector<std::array<int, 3>> inward = {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};  // normals toward the inside
+  const OrientationReport r = orient_triangles(inward, p);
+  EXPECT_EQ(r.components, 1u);
+  EXPECT_EQ(r.components_turned_outward, 1u);
+  EXPECT_EQ(r.reversed, 4u);
+  double volume = 0;
+  for (const auto& t : inward) volume += OpenMesh::dot(p[size_t(t[0])], OpenMesh::cross(p[size_t(t[1])], p[size_t(t[2])])) / 6;
+  EXPECT_NEAR(volume, 1.0 / 6.0, 1e-12);
+}
+
+// The real meshes are already consistent and outward: the hygiene leaves
+// them alone (a check that "outward" means what the project's data means).
+TEST(MeshHygiene, TheRealMeshesNeedNoRewinding) {
+  const fs::path mp = shared_data() / "mediapipe-canonical" / "canonical_face_model.obj";
+  const fs::path ict = shared_data() / "ict-facekit-face" / "generic_neutral_mesh.obj";
+  if (!fs::exists(mp) || !fs::exists(ict)) GTEST_SKIP() << "../shared/data absent (see README: Data)";
+  MeshReadReport rep;
+  const TriMesh m = read_mesh(mp, hygiene(), &rep);
+  EXPECT_EQ(rep.reoriented, 0u);
+  EXPECT_EQ(rep.dropped_non_manifold, 0u);
+  EXPECT_EQ(m.n_vertices(), 468u);
+  MeshReadOptions o = hygiene();
+  o.keep_vertices = 9409;
+  read_mesh(ict, o, &rep);
+  EXPECT_EQ(rep.reoriented, 0u);
+  std::printf("ICT face region: %zu components, %zu boundary loops, %zu unreferenced dropped\n", rep.components,
+              rep.boundary_loops, rep.dropped_unreferenced);
+}
+
+// Through the engine: mesh.load rewinds a half-reversed file with 5 stray
+// vertices and warns; face.from_mesh, given source_vertex, reads landmark
+// lists written against the file's indices, and names a landmark that sat
+// on a dropped vertex.
+TEST(MeshHygiene, MeshLoadMendsAndFaceFromMeshMapsFileLandmarks) {
+  test::load_all_nodes();
+  TempDir d;
+  const Eigen::MatrixX3d V = positions_of(face());
+  const Eigen::MatrixX3i F = triangles_of(face());
+  write_obj(d.path / "scan.obj", V, F, [&](int t) { return V(F(t, 0), 0) < 0; }, 5);
+  std::string marks = "[";
+  for (int k = 0; k < 68; ++k) marks += (k ? ", " : "") + std::to_string(k < 3 ? 5 + 10 * k : -1);
+  marks += "]";
+  const std::string graph = "nodes:\n  load: {type: mesh.load, params: {file: scan.obj}}\n"
+                            "  model: {type: face.from_mesh, in: {mesh: load.mesh, source_vertex: load.source_vertex},"
+                            " params: {landmarks: " + marks + "}}\n";
+  test::GraphRun run(d.write("g.yaml", graph), d.path / "cache");
+  ASSERT_EQ(run.count(NodeStatus::Failed), 0u);
+  auto mesh = value_cast<Mesh>(run.value("load", "mesh"));
+  EXPECT_EQ(cycles(triangles_of(mesh->mesh)), cycles(F));
+  auto m = value_cast<Metrics>(run.value("load", "metrics"));
+  EXPECT_EQ(*m->find("mesh_dropped_unreferenced"), 5.0);
+  EXPECT_GT(*m->find("mesh_reoriented"), 0.0);
+  EXPECT_EQ(*m->find("mesh_dropped_non_manifold"), 0.0);
+  bool warned = false;
+  for (const auto& w : run.reporter.node_warnings) warned |= w.find("rewound outward") != std::string::npos;
+  EXPECT_TRUE(warned);
+  auto fm = value_cast<FaceModelValue>(run.value("model", "model"));
+  ASSERT_EQ(fm->model.landmarks.size(), 68u);
+  EXPECT_EQ(fm->model.landmarks[0], 0);   // file vertex 5: the first after the strays
+  EXPECT_EQ(fm->model.landmarks[2], 20);  // file vertex 25
+  EXPECT_EQ(fm->model.landmarks[3], -1);
+
+  std::string on_stray = graph;
+  on_stray.replace(on_stray.find("[5, "), 4, "[2, ");
+  test::GraphRun bad(d.write("bad.yaml", on_stray), d.path / "cache");
+  ASSERT_EQ(bad.status("model"), NodeStatus::Failed);
+  EXPECT_NE(bad.exec->results()[bad.index("model")].error.find("is file vertex 2, which no triangle uses"), std::string::npos)
+      << bad.exec->results()[bad.index("model")].error;
+}
