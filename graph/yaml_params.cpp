@@ -75,6 +75,9 @@ std::optional<ParamValue> param_from_yaml(const ParamSpec& p, const YAML::Node& 
       case ParamKind::Path: {
         if (!n.IsScalar()) return fail(want("a path"));
         fs::path path = n.Scalar();
+        // A required path left empty (often a var nobody set) names no file;
+        // said here, not later as "unknown mesh format ''".
+        if (path.empty() && !p.default_value) return fail("is required and empty (set it, or the var that fills it)");
         // Relative paths are relative to the file that wrote them.
         if (!path.empty() && path.is_relative() && at.line > 0)
           path = fs::absolute(at.file).parent_path() / path;

@@ -684,6 +684,63 @@ TEST(Capture, PlainVideoIngestsFramesOnly) {
   EXPECT_EQ(r.frames[0].thumbnail.cols, 96);
   EXPECT_EQ(r.frames[0].coarse.rows(), 0);
   EXPECT_EQ(r.topology.n_vertices(), 0u);
+  EXPECT_TRUE(r.damaged.empty());
+}
+
+// A real video damaged the ways downloads and disks damage them: cut in
+// half, 200 bytes flipped, or not a video at all. Each says so, naming the
+// file and the first bad frame; strict makes the first two errors.
+TEST(Capture, ADamagedVideoSaysHowAndWhereAndStrictRefusesIt) {
+  const fs::path video = "/usr/share/doc/opencv-doc/examples/data/Megamind.avi";
+  if (!fs::exists(video)) GTEST_SKIP() << video << " absent (apt-get install opencv-doc)";
+  TempDir d;
+  std::ifstream in(video, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto write = [&](const std::string& name, const std::string& content) {
+    std::ofstream(d.path / name, std::ios::binary) << content;
+    return d.path / name;
+  };
+  const fs::path half = write("half.avi", bytes.substr(0, bytes.size() / 2));
+  std::string flipped = bytes;
+  std::mt19937_64 rng(3);
+  for (int k = 0; k < 200; ++k) flipped[20000 + rng() % (bytes.size() - 40000)] ^= char(0xff);
+  const fs::path flip = write("flip.avi", flipped);
+
+  IngestOptions o;
+  IngestResult r = ingest_capture(half, o);
+  ASSERT_EQ(r.damaged.size(), 1u);
+  EXPECT_EQ(r.damaged[0].stated, 270);
+  EXPECT_EQ(r.damaged[0].decoded, r.source_frames);
+  EXPECT_LT(r.source_frames, 200);
+  EXPECT_EQ(r.damaged[0].first_bad, r.source_frames);  // cut: the frames after the last decoded one are gone
+  EXPECT_NE(r.damaged[0].describe().find("half.avi: " + std::to_string(r.source_frames) + " of 270 frames decoded"),
+            std::string::npos)
+      << r.damaged[0].describe();
+
+  // Flipped bytes: the decoder stops early or jumps over frames it cannot
+  // decode (which of the two depends on where the bytes fall).
+  r = ingest_capture(flip, o);
+  ASSERT_EQ(r.damaged.size(), 1u);
+  EXPECT_LT(r.damaged[0].decoded, 270);
+  EXPECT_GE(r.damaged[0].first_bad, 0);
+  EXPECT_LT(r.damaged[0].first_bad, 270);
+  std::printf("%s\n%s\n", ingest_capture(half, o).damaged[0].describe().c_str(), r.damaged[0].describe().c_str());
+
+  o.strict = true;
+  for (const fs::path& f : {half, flip}) {
+    try {
+      ingest_capture(f, o);
+      ADD_FAILURE() << "strict ingest of " << f << " did not fail";
+    } catch (const CaptureError& e) {
+      EXPECT_NE(std::string(e.what()).find("the first frame missing is"), std::string::npos) << e.what();
+    }
+  }
+  try {
+    ingest_capture(write("junk.avi", std::string(50000, 'x')), o);
+    ADD_FAILURE() << "junk decoded";
+  } catch (const CaptureError& e) {
+    EXPECT_NE(std::string(e.what()).find("junk.avi: cannot open or decode the video"), std::string::npos) << e.what();
+  }
 }
 
 TEST(FaceWarehouse, BlendshapeFileRoundTripsAndTruncationIsAnError) {

@@ -86,6 +86,20 @@ sweep:
   EXPECT_TRUE(has(ds, 9, "sweep: unknown key 'gird' (did you mean 'grid'?)"));
 }
 
+// A required path that a var left empty is an error at validation, naming
+// the node and param, rather than "unknown mesh format ''" at run time.
+TEST_F(Loader, ARequiredPathLeftEmptyIsAnError) {
+  auto ds = errors(R"(vars:
+  file: !path ""
+nodes:
+  load: {type: mesh.load, params: {file: "${file}"}}
+)");
+  EXPECT_TRUE(has(ds, 4, "node 'load': param 'file' is required and empty"));
+  EXPECT_TRUE(errors(R"(nodes:
+  load: {type: mesh.load, params: {file: m.obj}}
+)").empty());
+}
+
 TEST_F(Loader, UnknownPortAndUnknownNode) {
   auto ds = errors(R"(nodes:
   r: {type: seq.range}

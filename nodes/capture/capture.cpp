@@ -8,6 +8,7 @@
 #include <fstream>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <opencv2/videoio/registry.hpp>
 #include <map>
 #include <set>
 #include <sstream>
@@ -229,36 +230,69 @@ cv::Mat thumbnail_of(const cv::Mat& frame, int width) {
   return out;
 }
 
+// FFmpeg where OpenCV has it: the other backends OpenCV would try after it
+// fail on a broken file with pages of their own messages that bury ours.
+cv::VideoCapture open_video(const fs::path& file) {
+  const int api = cv::videoio_registry::hasBackend(cv::CAP_FFMPEG) ? cv::CAP_FFMPEG : cv::CAP_ANY;
+  cv::VideoCapture cap(file.string(), api);
+  if (!cap.isOpened())
+    throw CaptureError(file.string() + ": cannot open or decode the video (not a video, an unsupported codec, or damaged)");
+  return cap;
+}
+
 // Decodes every frame's thumbnail (the video is read sequentially; seeking
-// is unreliable across codecs) and keeps those in `keep`.
-int decode_video(const fs::path& file, const std::vector<int>* keep_in, double* fps_out, int width,
-                 std::map<int, cv::Mat>& thumbs, const std::function<void(int, int)>& progress) {
-  cv::VideoCapture cap(file.string());
-  if (!cap.isOpened()) throw CaptureError(file.string() + ": cannot open or decode the video");
+// is unreliable across codecs) and keeps those in `keep`. The frame
+// position after each read shows frames the decoder jumped over; the
+// container's count, frames missing at the end.
+VideoCheck decode_video(const fs::path& file, const std::vector<int>* keep_in, double* fps_out, int width,
+                        std::map<int, cv::Mat>& thumbs, const std::function<void(int, int)>& progress) {
+  cv::VideoCapture cap = open_video(file);
   if (fps_out) *fps_out = cap.get(cv::CAP_PROP_FPS);
-  const int total = int(cap.get(cv::CAP_PROP_FRAME_COUNT));
+  VideoCheck check;
+  check.file = file;
+  check.stated = std::max(0, int(cap.get(cv::CAP_PROP_FRAME_COUNT)));
   std::set<int> keep;
   if (keep_in) keep.insert(keep_in->begin(), keep_in->end());
   cv::Mat frame;
-  int i = 0;
+  int i = 0, consumed = 0;  // frames decoded; frames the decoder has gone through
   while (cap.read(frame)) {
     if (frame.empty()) break;
     if (!keep_in || keep.count(i)) thumbs[i] = thumbnail_of(frame, width);
     ++i;
-    if (progress) progress(i, std::max(total, i));
+    const int position = int(std::lround(cap.get(cv::CAP_PROP_POS_FRAMES)));
+    if (position > consumed + 1) {  // a backend without positions reports 0 or -1: no gaps seen
+      if (check.first_bad < 0) check.first_bad = consumed;
+      check.skipped += position - consumed - 1;
+    }
+    consumed = std::max(consumed + 1, position);
+    if (progress) progress(i, std::max(check.stated, i));
   }
   if (i == 0) throw CaptureError(file.string() + ": no frame could be decoded");
-  return i;
+  check.decoded = i;
+  if (check.stated > consumed && check.first_bad < 0) check.first_bad = consumed;
+  return check;
 }
 
 }  // namespace
+
+std::string VideoCheck::describe() const {
+  std::string s = fmt::format("{}: {} of {} frames decoded", file.string(), decoded, stated > 0 ? std::to_string(stated) : "?");
+  if (skipped) s += fmt::format(" ({} skipped inside)", skipped);
+  if (first_bad >= 0) s += fmt::format("; the first frame missing is {}", first_bad);
+  return s;
+}
 
 IngestResult ingest_capture(const fs::path& path, const IngestOptions& o, const std::function<void(int, int)>& progress) {
   IngestResult r;
   if (fs::is_regular_file(path)) {  // a plain video: frames only
     double fps = 0;
     std::map<int, cv::Mat> all;
-    r.source_frames = decode_video(path, nullptr, &fps, o.thumbnail_width, all, progress);
+    const VideoCheck check = decode_video(path, nullptr, &fps, o.thumbnail_width, all, progress);
+    r.source_frames = check.decoded;
+    if (!check.intact()) {
+      if (o.strict) throw CaptureError(check.describe());
+      r.damaged.push_back(check);
+    }
     if (!(fps > 0)) throw CaptureError(path.string() + ": the video does not state its frame rate");
     for (int i : resample_frames(r.source_frames, fps, o.fps)) {
       CaptureFrame f;
@@ -284,7 +318,11 @@ IngestResult ingest_capture(const fs::path& path, const IngestOptions& o, const 
     }
     const std::vector<int> keep = resample_frames(c.frames, c.fps, o.fps);
     std::map<int, cv::Mat> thumbs;
-    const int decoded = decode_video(folder / c.video, &keep, nullptr, o.thumbnail_width, thumbs, progress);
+    const VideoCheck check = decode_video(folder / c.video, &keep, nullptr, o.thumbnail_width, thumbs, progress);
+    const int decoded = check.decoded;
+    // A capture's frames pair with its meshes by index: a skipped frame
+    // would shift every later one.
+    if (!check.intact()) throw CaptureError(check.describe() + " (a capture folder's frames pair with its meshes by index)");
     if (decoded != c.frames)
       throw CaptureError(fmt::format("{}: the video has {} frames, capture.yaml says {}", (folder / c.video).string(), decoded,
                                      c.frames));

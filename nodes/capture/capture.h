@@ -68,6 +68,21 @@ struct IngestOptions {
   double fps = 10;          // target rate (the paper: 10 fps)
   int thumbnail_width = 96;
   int max_frames = 0;       // 0: all
+  bool strict = false;      // a damaged video is a CaptureError rather than a VideoCheck to warn about
+};
+
+// What decoding a video found against what its container states: frames
+// missing at the end (a cut file) or skipped inside (the decoder jumped
+// over packets it could not decode; the frame positions show the gap).
+struct VideoCheck {
+  std::filesystem::path file;
+  int decoded = 0;    // frames decoded
+  int stated = 0;     // the container's frame count (0: it states none)
+  int skipped = 0;    // frames jumped over inside the video
+  int first_bad = -1; // the first frame missing or skipped; -1: none (frames decoded with errors are not seen)
+  bool intact() const { return first_bad < 0; }
+  // "video.avi: 232 of 270 frames decoded (38 skipped inside); the first frame missing is 3"
+  std::string describe() const;
 };
 
 struct IngestResult {
@@ -75,6 +90,7 @@ struct IngestResult {
   TriMesh topology;         // empty for a frames-only video
   std::vector<std::string> expression_names;
   int source_frames = 0;    // frames decoded before resampling
+  std::vector<VideoCheck> damaged;  // videos that decoded short (none with `strict`: that throws)
 };
 
 // Which source frames a resampling from `source_fps` to `target_fps` keeps:

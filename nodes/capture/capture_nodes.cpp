@@ -45,7 +45,9 @@ const ParamBinding<IngestOptions>& ingest_params() {
   static const auto binding = ParamBinding<IngestOptions>()
       .add("fps", &IngestOptions::fps, "target frame rate (the paper: 10 fps)", 0.01, 1000)
       .add("thumbnail_width", &IngestOptions::thumbnail_width, "thumbnail width in pixels (0: none)", 0, 4096)
-      .add("max_frames", &IngestOptions::max_frames, "keep at most this many frames (0: all)", 0, 1e9);
+      .add("max_frames", &IngestOptions::max_frames, "keep at most this many frames (0: all)", 0, 1e9)
+      .add("strict", &IngestOptions::strict,
+           "a plain video that decodes short (cut, or frames the decoder skipped) is an error rather than a warning");
   return binding;
 }
 }  // namespace
@@ -113,6 +115,7 @@ class IngestCaptureNode final : public Node {
       v->frame = std::move(f);
       items.push_back(std::move(v));
     }
+    for (const VideoCheck& v : r.damaged) ctx.log().warn(v.describe() + " (strict: true makes this an error)");
     ctx.log().info(fmt::format("{}: {} source frames -> {} frames at {} fps", src.string(), r.source_frames, items.size(), o.fps));
     auto topo = std::make_shared<Mesh>();
     topo->mesh = r.topology;
