@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <random>
 
@@ -11,8 +12,10 @@
 #include "nodes/face_model/face_model.h"
 #include "nodes/face_model/procedural_face.h"
 #include "nodes/registration/surface_locator.h"
+#include "nodes/transfer/deformation_check.h"
 #include "nodes/transfer/expression_transfer.h"
 #include "nodes/transfer/sumner_correspondence.h"
+#include "test_support.h"
 
 using namespace furrow;
 
@@ -198,4 +201,132 @@ TEST(ExpressionTransfer, ExtendedKeepsItsAccuracyOnANoisyDenseTarget) {
   EXPECT_LT(e.extended, 0.13);
   EXPECT_LT(e.extended, 0.8 * e.original);
   EXPECT_LT(e.extended, 0.8 * e.nearest_centroid);
+}
+
+// The plausibility check on Eq. 11's results: the reference given real
+// expressions of another face (a wide jaw, a smile, a brow raise, all at
+// once) passes without a warning; the same face crushed into a shell a third
+// its size, mirrored (its triangles turned inside out) or thrown 30 % of its size
+// fails, each naming what is wrong.
+TEST(DeformationCheck, RealExpressionsPassAndCrushedMirroredOrThrownFacesFail) {
+  const FaceModel ref = make_procedural_face({60}), tgt = make_procedural_face({44});
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(ref.n_identity_modes());
+  Eigen::VectorXd w_id = Eigen::VectorXd::Zero(tgt.n_identity_modes());
+  for (Eigen::Index k = 0; k < w_id.size(); ++k) w_id[k] = 0.7 * std::cos(1.3 * double(k));
+  const MeshArrays S = arrays_of(ref.neutral, identity_face(ref, zero)), Tn = arrays_of(tgt.neutral, identity_face(tgt, w_id));
+  std::vector<std::pair<int, int>> markers;
+  for (size_t k = 0; k < ref.landmarks.size(); ++k) markers.push_back({ref.landmarks[k], tgt.landmarks[k]});
+  const ExpressionTransfer et(S, Tn, ExpressionScheme::extended, markers);
+  const DeformationLimits limits;
+  for (const std::vector<std::string> e : {std::vector<std::string>{"jawOpen=1"}, {"mouthSmile_L", "mouthSmile_R"},
+                                          {"browInnerUp_L", "browInnerUp_R", "browOuterUp_L", "browOuterUp_R"},
+                                          {"jawOpen=0.8", "mouthPucker", "eyeBlink_L", "browDown_R"}}) {
+    const Eigen::MatrixX3d Te = expression_face(tgt, w_id, expression_weights(tgt, e));
+    const Eigen::MatrixX3d Se = et.transfer(Te).positions;
+    const DeformationCheck driving = check_deformation(Tn.F, Tn.V, Te), c = check_deformation(S.F, S.V, Se);
+    const DeformationVerdict v = judge(c, limits, driving);
+    std::printf("%-12s flipped %.4f%%, max motion %.3f (driving %.3f), rms %.3f (%.3f), extent x %.3f y %.3f z %.3f\n", e[0].c_str(),
+                100 * c.flipped, c.max_motion, driving.max_motion, c.rms_motion, driving.rms_motion, c.extent_after[0] / c.extent_before[0],
+                c.extent_after[1] / c.extent_before[1], c.extent_after[2] / c.extent_before[2]);
+    EXPECT_TRUE(v.message.empty()) << e[0] << ": " << v.message;
+  }
+  DeformationCheck still;  // a driving shape that hardly moves
+  still.max_motion = 0.02;
+  // A shell a third the size, centred where the face was.
+  const Eigen::RowVector3d centre = S.V.colwise().mean();
+  const Eigen::MatrixX3d crushed = ((S.V.rowwise() - centre) / 3.0).rowwise() + centre;
+  DeformationVerdict v = judge(check_deformation(S.F, S.V, crushed), limits, still);
+  EXPECT_TRUE(v.fails);
+  EXPECT_NE(v.message.find("the bounding box goes from"), std::string::npos) << v.message;
+  // Mirrored left to right about its centre: the same face to the eye,
+  // every triangle turned inside out (what an inverted winding does).
+  Eigen::MatrixX3d mirrored = S.V;
+  mirrored.col(0) = 2 * centre[0] - mirrored.col(0).array();
+  v = judge(check_deformation(S.F, S.V, mirrored), limits, still);
+  EXPECT_TRUE(v.fails);
+  EXPECT_NE(v.message.find("of the triangles flip"), std::string::npos) << v.message;
+  EXPECT_GT(check_deformation(S.F, S.V, mirrored).flipped, 0.8);  // all but the side walls, which face along x
+  Eigen::MatrixX3d thrown = S.V;
+  const double diagonal = check_deformation(S.F, S.V, S.V).extent_before.norm();
+  for (Eigen::Index i = 0; i < thrown.rows(); ++i)
+    if (thrown(i, 1) < centre[1]) thrown(i, 2) += 0.3 * diagonal;  // the lower face pushed far forward
+  v = judge(check_deformation(S.F, S.V, thrown), limits, still);
+  EXPECT_TRUE(v.fails);
+  EXPECT_NE(v.message.find("vertices move up to"), std::string::npos) << v.message;
+  EXPECT_THROW(check_deformation(S.F, S.V, S.V.topRows(3)), std::invalid_argument);
+}
+
+// Through the engine, the route a user's scan takes (lib/target_mediapipe):
+// mesh.load, face.from_mesh, then Eq. 11 from a procedural donor. The face
+// alone gets the donor's wide jaw plausibly; the same face with a skull shell
+// behind it (a stand-in for a whole head) fails, saying what moved: the
+// skull moved 4.1 cm on average under the jaw (RMS motion 3.3× the donor's;
+// the face alone 1.07×); with check: warn it runs and warns.
+TEST(DeformationCheck, Eq11OnAFaceWithASkullBehindItFailsNamingWhatMoved) {
+  test::load_all_nodes();
+  test::TempDir d;
+  const FaceModel face = make_procedural_face({40});
+  const Eigen::MatrixX3d V = positions_of(face.neutral);
+  const Eigen::MatrixX3i F = triangles_of(face.neutral);
+  auto write = [&](const std::string& name, bool skull) {
+    std::ofstream out(d.path / name);
+    out.precision(17);
+    for (Eigen::Index v = 0; v < V.rows(); ++v) out << "v " << V(v, 0) << ' ' << V(v, 1) << ' ' << V(v, 2) << "\n";
+    const Eigen::RowVector3d lo = V.colwise().minCoeff(), hi = V.colwise().maxCoeff();
+    const double r = 0.55 * (hi[0] - lo[0]);
+    const int rings = 12, segs = 24;
+    if (skull) {  // a closed shell behind the face: rings of a sphere, then its two poles
+      for (int i = 1; i < rings; ++i)
+        for (int j = 0; j < segs; ++j) {
+          const double th = M_PI * i / rings, ph = 2 * M_PI * j / segs;
+          out << "v " << 0.5 * (lo[0] + hi[0]) + r * std::sin(th) * std::cos(ph) << ' ' << 0.5 * (lo[1] + hi[1]) + r * std::cos(th)
+              << ' ' << lo[2] - 0.3 * r - r * std::sin(th) * std::sin(ph) << "\n";
+        }
+      out << "v " << 0.5 * (lo[0] + hi[0]) << ' ' << 0.5 * (lo[1] + hi[1]) + r << ' ' << lo[2] - 0.3 * r << "\n";
+      out << "v " << 0.5 * (lo[0] + hi[0]) << ' ' << 0.5 * (lo[1] + hi[1]) - r << ' ' << lo[2] - 0.3 * r << "\n";
+    }
+    for (Eigen::Index t = 0; t < F.rows(); ++t) out << "f " << F(t, 0) + 1 << ' ' << F(t, 1) + 1 << ' ' << F(t, 2) + 1 << "\n";
+    if (skull) {
+      const long base = long(V.rows()) + 1;
+      auto at = [&](int i, int j) { return base + long(i - 1) * segs + (j % segs); };
+      for (int i = 1; i + 1 < rings; ++i)
+        for (int j = 0; j < segs; ++j)
+          out << "f " << at(i, j) << ' ' << at(i + 1, j) << ' ' << at(i, j + 1) << "\nf " << at(i, j + 1) << ' ' << at(i + 1, j)
+              << ' ' << at(i + 1, j + 1) << "\n";
+      const long top = base + long(rings - 1) * segs, bottom = top + 1;
+      for (int j = 0; j < segs; ++j)
+        out << "f " << top << ' ' << at(1, j) << ' ' << at(1, j + 1) << "\nf " << bottom << ' ' << at(rings - 1, j + 1) << ' '
+            << at(rings - 1, j) << "\n";
+    }
+  };
+  write("face.obj", false);
+  write("head.obj", true);
+  std::string marks;
+  for (int l : face.landmarks) marks += (marks.empty() ? "" : ", ") + std::to_string(l);
+  auto graph = [&](const std::string& file, const std::string& check) {
+    return d.write(file + "-" + check + ".yaml",
+                   "nodes:\n"
+                   "  scan: {type: mesh.load, params: {file: " + file + "}}\n"
+                   "  scan_model: {type: face.from_mesh, in: {mesh: scan.mesh, source_vertex: scan.source_vertex}, params: {landmarks: [" + marks + "]}}\n"
+                   "  donor: {type: face.procedural, params: {rows: 44}}\n"
+                   "  donor_neutral: {type: face.instance, in: {model: donor.model}}\n"
+                   "  donor_jaw: {type: face.instance, in: {model: donor.model}, params: {expressions: [jawOpen=1]}}\n"
+                   "  eq11: {type: transfer.expression, in: {reference: scan.mesh, target_neutral: donor_neutral.mesh,"
+                   " target_expression: donor_jaw.mesh, reference_model: scan_model.model, target_model: donor.model},"
+                   " params: {check: " + check + "}}\n");
+  };
+  test::GraphRun plain(graph("face.obj", "fail"), d.path / "cache");
+  ASSERT_EQ(plain.status("eq11"), NodeStatus::Computed) << plain.exec->results()[plain.index("eq11")].error;
+  EXPECT_TRUE(plain.reporter.node_warnings.empty()) << plain.reporter.node_warnings[0];
+
+  test::GraphRun head(graph("head.obj", "fail"), d.path / "cache");
+  ASSERT_EQ(head.status("eq11"), NodeStatus::Failed);
+  const std::string& why = head.exec->results()[head.index("eq11")].error;
+  EXPECT_NE(why.find("S_e, the reference with this expression: "), std::string::npos) << why;
+  EXPECT_NE(why.find("a whole head for a face"), std::string::npos) << why;
+
+  test::GraphRun let_through(graph("head.obj", "warn"), d.path / "cache");
+  EXPECT_EQ(let_through.status("eq11"), NodeStatus::Computed);
+  ASSERT_FALSE(let_through.reporter.node_warnings.empty());
+  std::printf("%s\n", let_through.reporter.node_warnings.back().c_str());
 }

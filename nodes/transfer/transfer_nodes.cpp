@@ -11,14 +11,16 @@
 #include "base/mesh_arrays.h"
 #include "nodes/registration/marker_params.h"
 #include "nodes/registration/registration_metrics.h"
+#include "nodes/transfer/deformation_check.h"
 #include "nodes/transfer/expression_transfer.h"
+#include "nodes/transfer/plausibility_param.h"
 
 namespace furrow {
 
 class ExpressionTransferNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("transfer.expression", "2",
+    NodeSpec spec("transfer.expression", "3",
                     "Gives the reference neutral S_n the expression of a target of another topology (T_n -> T_e). "
                     "scheme extended (the paper's Eq. 11): S_n registered onto T_n (NICP: S~_n), carried onto T_e with "
                     "the target's own triangle motion (S~_e: the same points, so S~_n -> S~_e is the expression alone), "
@@ -26,8 +28,8 @@ class ExpressionTransferNode final : public Node {
                     "original (Sumner & Popovic 2004): the T_n -> T_e transforms given to S_n's triangles through "
                     "Sumner's correspondence (T_n deformed onto S_n with smoothness, identity and closest-point terms, "
                     "then compatible triangles paired from both sides); nearest_centroid: the same transforms through "
-                    "one nearest registered triangle each (a cheaper baseline, not Sumner's). One sparse solve on S_n.")
-        .input("reference", "mesh", "the reference neutral S_n")
+                    "one nearest registered triangle each (a cheaper baseline, not Sumner's). One sparse solve on S_n.");
+    spec.input("reference", "mesh", "the reference neutral S_n")
         .input("target_neutral", "mesh", "the target's neutral T_n")
         .input("target_expression", "mesh", "the target's expression T_e (T_n's topology)")
         .input("reference_model", "face_model", "landmarks of the reference (markers)", true)
@@ -43,11 +45,13 @@ class ExpressionTransferNode final : public Node {
                 "correspondence pair); original: correspondence_pairs; when it registers: registration_marker_rms, "
                 "registration_surface_rms, registration_surface_max, registration_rejected_fraction; with truth: "
                 "dt_expression_rms (RMS distance to the truth) and dt_expression_relative (over the truth's RMS "
-                "displacement)")
+                "displacement); dt_flipped, dt_max_motion (over the reference's size) and dt_driving_motion (the "
+                "target's T_n -> T_e, over its size): the plausibility check")
         .param_choice("scheme", "extended", {"extended", "original", "nearest_centroid"},
                       "extended (Eq. 11) | original (Sumner & Popovic's correspondence) | nearest_centroid (baseline)")
         .param_floats("reference_markers", {}, "reference vertex indices (empty: the reference model's landmarks)")
         .param_floats("target_markers", {}, "target vertex indices (empty: the target model's landmarks)");
+    return add_check_param(spec);
   }
   // Run per frame (foreach over target_expression), the registration,
   // correspondence and factorization are built once for all frames.
@@ -62,10 +66,24 @@ class ExpressionTransferNode final : public Node {
     const Eigen::MatrixX3i te_F = triangles_of(te->mesh);
     if (Eigen::Index(te->mesh.n_vertices()) != p->target_vertices || te_F.rows() != p->target_F.rows() || te_F != p->target_F)
       throw std::runtime_error("target_expression has another topology than target_neutral");
-    const TransferredExpression Se = et.transfer(positions_of(te->mesh));
+    const Eigen::MatrixX3d Te = positions_of(te->mesh);
+    const TransferredExpression Se = et.transfer(Te);
+    // S_n -> S_e should move about as much as T_n -> T_e does, relative to
+    // each face's size; a whole head, another unit or an inverted winding
+    // shows as far more motion, a crushed box or flipped triangles.
+    const DeformationCheck driving = check_deformation(p->target_F, p->target_V, Te, p->target_size);
+    const DeformationCheck made = check_deformation(et.reference().F, et.reference().V, Se.positions, p->reference_size);
 
     auto m = std::make_shared<Metrics>(p->metrics);
     m->set("dt_identity_triangles", Se.identity_triangles);
+    m->set("dt_flipped", made.flipped);
+    m->set("dt_max_motion", made.max_motion);
+    m->set("dt_driving_motion", driving.max_motion);
+    m->set("dt_rms_motion", made.rms_motion);
+    m->set("dt_driving_rms_motion", driving.rms_motion);
+    apply_verdict(ctx, judge(made, {}, driving), "S_e, the reference with this expression",
+                  "a reference that reaches far past the target (a whole head for a face), different units, or an "
+                  "inverted winding");
     auto out = std::make_shared<Mesh>();
     out->mesh = mesh_from_arrays(et.reference().F, Se.positions, p->reference_uv);
     if (ctx.has_input("truth")) {
@@ -85,6 +103,8 @@ class ExpressionTransferNode final : public Node {
     explicit Prepared(ExpressionTransfer t) : transfer(std::move(t)) {}
     ExpressionTransfer transfer;
     Eigen::MatrixX3i target_F;
+    Eigen::MatrixX3d target_V;  // T_n
+    double reference_size = 0, target_size = 0;  // face_size of the markers: motion compares across units and heads
     Eigen::Index target_vertices = 0;
     Eigen::MatrixXd reference_uv;
     Metrics metrics;  // what every expression reports alike (registration, pairs)
@@ -103,6 +123,11 @@ class ExpressionTransferNode final : public Node {
                                                            {triangles_of(tn->mesh), positions_of(tn->mesh)}, scheme, markers,
                                                            std::move(registered)));
     p->target_F = triangles_of(tn->mesh);
+    p->target_V = positions_of(tn->mesh);
+    std::vector<int> on_reference, on_target;
+    for (auto [r, t] : markers) on_reference.push_back(r), on_target.push_back(t);
+    p->reference_size = face_size(p->transfer.reference().V, on_reference);
+    p->target_size = face_size(p->target_V, on_target);
     p->target_vertices = Eigen::Index(tn->mesh.n_vertices());
     p->reference_uv = corner_uvs_of(ref->mesh);
     if (p->transfer.registration()) report_registration(p->metrics, ctx.log(), *p->transfer.registration());

@@ -3,6 +3,8 @@
 // lambda > 0), one registration and one factorization for the whole sequence.
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "graph/registry.h"
 #include "nodes/values/mesh.h"
 #include "graph/types/metrics.h"
@@ -11,6 +13,8 @@
 #include "base/mesh_arrays.h"
 #include "nodes/registration/marker_params.h"
 #include "nodes/registration/registration_metrics.h"
+#include "nodes/transfer/deformation_check.h"
+#include "nodes/transfer/plausibility_param.h"
 #include "nodes/transfer/wrinkle_sequence.h"
 
 namespace furrow {
@@ -18,13 +22,13 @@ namespace furrow {
 class WrinkleTransferNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("transfer.wrinkles", "8",
+    NodeSpec spec("transfer.wrinkles", "9",
                     "Transfers wrinkles from the reference to a target of another topology, for every frame: the "
                     "target's neutral T'_n is registered onto the reference neutral once; per frame its points are "
                     "placed on the reference's coarse and wrinkled shapes and the per-triangle wrinkle transforms, "
                     "composed with the target's own pose, are solved for on T'_n (one factorization for all frames). "
-                    "lambda 0 is the paper's Eq. 14, lambda > 0 its Eq. 15 (temporal consistency, frames in order).")
-        .input("target_neutral", "mesh", "T'_n, the (subdivided) target neutral")
+                    "lambda 0 is the paper's Eq. 14, lambda > 0 its Eq. 15 (temporal consistency, frames in order).");
+    spec.input("target_neutral", "mesh", "T'_n, the (subdivided) target neutral")
         .input("target_frames", "seq<mesh>", "T'_e per frame (T'_n's topology)")
         .input("reference_neutral", "mesh", "the reference neutral the markers refer to")
         .input("reference_coarse", "seq<mesh>", "Ŝ_e per frame (reference topology)")
@@ -39,11 +43,13 @@ class WrinkleTransferNode final : public Node {
                 "of the wrinkle displacement); at the reference's vertices that the target covers, the target's "
                 "wrinkle interpolated over its triangles against the reference's: wrinkle_rms (RMS difference), "
                 "reference_wrinkle_rms, wrinkle_kept (least-squares slope: 1 keeps the depth), "
-                "reference_vertices_compared; frames")
+                "reference_vertices_compared; frames; wrinkle_flipped and wrinkle_max_motion (T'_e -> T'_{e+w}, the "
+                "worst frame, over the target's size): the plausibility check")
         .param_float("lambda", kPaperTemporalLambda,
                      "Eq. 15's temporal weight (the paper's 0.2; 0: Eq. 14, for frames that are not an animation)", 0, 1e6)
         .param_floats("target_markers", {}, "target vertex indices (empty: the target model's landmarks)")
         .param_floats("reference_markers", {}, "reference vertex indices (empty: the reference model's landmarks)");
+    return add_check_param(spec);
   }
   void compute(ComputeContext& ctx) const override {
     auto tn = ctx.in<Mesh>("target_neutral");
@@ -61,11 +67,24 @@ class WrinkleTransferNode final : public Node {
     ctx.progress().update(0, double(frames->size()) + 1, "registering the target onto the reference");
     const WrinkleTransfer wt(tF, positions_of(tn->mesh), triangles_of(rn->mesh), positions_of(rn->mesh), markers);
     WrinkleSequence sequence(wt, tF, Eigen::Index(tn->mesh.n_vertices()), ctx.params().get_float("lambda"));
+    const Eigen::MatrixX3i rF = triangles_of(rn->mesh);
+    std::vector<int> on_target, on_reference;
+    for (auto [t, r] : markers) on_target.push_back(t), on_reference.push_back(r);
+    const double target_size = face_size(positions_of(tn->mesh), on_target),
+                 reference_size = face_size(positions_of(rn->mesh), on_reference);
     std::vector<ValuePtr> out;
+    double worst_flipped = 0, worst_motion = 0;
     for (size_t t = 0; t < frames->size(); ++t) {
       ctx.check_cancelled();
-      const WrinkledFrame w = sequence.next(positions_of(frames->item<Mesh>(t)->mesh), positions_of(coarse->item<Mesh>(t)->mesh),
-                                            positions_of(wrinkled->item<Mesh>(t)->mesh));
+      const Eigen::MatrixX3d te = positions_of(frames->item<Mesh>(t)->mesh), se = positions_of(coarse->item<Mesh>(t)->mesh),
+                             sew = positions_of(wrinkled->item<Mesh>(t)->mesh);
+      const WrinkledFrame w = sequence.next(te, se, sew);
+      // The wrinkles should move the target about as little as they move
+      // the reference (relative to each one's size).
+      const DeformationCheck made = check_deformation(tF, te, w.positions, target_size);
+      worst_flipped = std::max(worst_flipped, made.flipped), worst_motion = std::max(worst_motion, made.max_motion);
+      apply_verdict(ctx, judge(made, {}, check_deformation(rF, se, sew, reference_size)), fmt::format("frame {}'s T'_{{e+w}}", t),
+                    "the target and the reference disagree in units or winding, or the registration failed");
       auto mesh = std::make_shared<Mesh>();
       mesh->mesh = mesh_from_arrays(tF, w.positions, uv);
       auto h = mesh->add_scalar_property("wrinkle");
@@ -84,6 +103,8 @@ class WrinkleTransferNode final : public Node {
     m->set("wrinkle_kept", comparison.kept());
     m->set("reference_vertices_compared", comparison.samples / std::max<double>(1.0, double(frames->size())));
     m->set("frames", double(frames->size()));
+    m->set("wrinkle_flipped", worst_flipped);
+    m->set("wrinkle_max_motion", worst_motion);
     ctx.out("frames", std::make_shared<Sequence>("mesh", std::move(out), frames->times));
     ctx.out("metrics", std::move(m));
   }
