@@ -7,11 +7,14 @@
 
 #include <fcntl.h>
 
-#include <chrono>
 #include <fmt/format.h>
-#include <sstream>
+
+#include <chrono>
 #include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
 #include <thread>
 
 #include "test_support.h"
@@ -563,6 +566,45 @@ outputs:
 // a bare mesh with 18 of the 68 landmarks (-1 elsewhere) is registered onto
 // a procedural face and borrows its expressions; a brow raise lifts
 // MediaPipe's brows. Too few marker pairs is an error saying so.
+// A target from outside graphs/lib, without copying library graphs: a bare
+// mesh with --set target=mesh, target_mesh and target_landmarks, or a
+// target graph of one's own with --set target_file. Plugged into the shipped
+// transfer.yaml they plan the same computations (the same cache keys) as the
+// bundled route they stand in for; a mesh with too few landmarks is refused
+// with the reason; an empty target_mesh is refused by validate.
+TEST(Cli, AnyMeshOrTargetGraphPlugsIntoTransferBySet) {
+  const fs::path obj = furrow::test::shared_data() / "mediapipe-canonical" / "canonical_face_model.obj";
+  if (!fs::exists(obj)) GTEST_SKIP() << "MediaPipe canonical face not found at " << obj << " (see README, Data)";
+  furrow::test::TempDir d;
+  const fs::path graphs = fs::path(FURROW_SOURCE_DIR) / "graphs";
+  auto keys = [&](const std::string& sets) {
+    auto r = sh("explain --keys --cache c " + (graphs / "transfer.yaml").string() + " " + sets, d.path);
+    EXPECT_EQ(r.code, 0) << sets << "\n" << r.out;
+    std::multiset<std::string> out;
+    std::istringstream in(r.out);
+    for (std::string w; in >> w;)
+      if (w.size() >= 16 && w.find_first_not_of("0123456789abcdef") == std::string::npos) out.insert(w);
+    return out;
+  };
+  // MediaPipe's landmark list, as a user would type it.
+  const std::string landmarks =
+      "[-1,-1,-1,-1,-1,-1,-1,-1,152,-1,-1,-1,-1,-1,-1,-1,-1,70,-1,-1,-1,107,336,-1,-1,-1,300,168,-1,-1,1,-1,-1,2,-1,-1,"
+      "33,-1,-1,133,-1,-1,362,-1,-1,263,-1,-1,61,-1,-1,0,-1,-1,291,-1,-1,17,-1,-1,-1,-1,13,-1,-1,-1,14,-1]";
+  const std::string as_mesh = "--set target=mesh --set target_mesh=" + obj.string() + " --set 'target_landmarks=" + landmarks + "'";
+  const auto bare = keys(as_mesh);
+  EXPECT_GT(bare.size(), 80u);
+  // One's own target graph, outside the project: here lib/target_mesh.yaml's
+  // own text, copied.
+  fs::copy_file(graphs / "lib" / "target_mesh.yaml", d.path / "my_target.yaml");
+  EXPECT_EQ(keys("--set target_file=my_target.yaml --set target_mesh=" + obj.string() + " --set 'target_landmarks=" + landmarks + "'"),
+            bare);
+  EXPECT_EQ(keys("--set target_file=" + (graphs / "lib" / "target_mediapipe.yaml").string()), keys("--set target=mediapipe"));
+
+  auto none = sh("validate " + (graphs / "transfer.yaml").string() + " --set target=mesh", d.path);
+  EXPECT_EQ(none.code, 2) << none.out;
+  EXPECT_NE(none.out.find("param 'file' is required and empty"), std::string::npos) << none.out;
+}
+
 TEST(Cli, MediaPipeTargetBorrowsProceduralExpressions) {
   const fs::path obj = furrow::test::shared_data() / "mediapipe-canonical" / "canonical_face_model.obj";
   if (!fs::exists(obj)) GTEST_SKIP() << "MediaPipe canonical face not found at " << obj << " (see README, Data)";
@@ -576,7 +618,7 @@ include:
       mediapipe_file: {}
       keyframes: [neutral, browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1]
 outputs:
-  registration: {{from: target/donor_registered.metrics}}
+  registration: {{from: target/mesh/donor_registered.metrics}}
   faces: target.faces
 )",
                                  (fs::path(FURROW_SOURCE_DIR) / "graphs" / "lib" / "target_mediapipe.yaml").string(), obj.string()));

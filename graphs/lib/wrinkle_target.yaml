@@ -1,12 +1,13 @@
 # The paper's section 6 on one target (a face of another topology, from
-# lib/target_${target}.yaml), with the models lib/learn.yaml trains (its vars
+# lib/target_${target}.yaml or target_file), with the models lib/learn.yaml trains (its vars
 # come from the including graph): 6.1 each target expression given to the
 # reference (Eq. 11); 6.2 fitted (Eq. 12-13), its wrinkle map predicted, S^_e
 # and S^_{e+w} built; 6.3 a first transfer says where the target needs
 # subdivision, one decision for all frames, and the wrinkles go onto the
 # subdivided target (Eq. 15; Eq. 14 with lambda 0, and eq14 beside it).
 vars:
-  target: procedural            # procedural | ict | mediapipe (lib/target_*.yaml)
+  target: procedural            # procedural | ict | mediapipe | mesh (lib/target_*.yaml)
+  target_file: !path "target_${target}.yaml"   # or a target graph of your own (see lib/target_mesh.yaml)
   target_rows: 70               # procedural target's grid rows (the reference has 108)
   keyframes: [browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1]
   transition: 0                 # frames eased between keyframes (0: one frame per keyframe)
@@ -19,7 +20,7 @@ vars:
 
 include:
   learn: learn.yaml
-  target: {file: "target_${target}.yaml", vars: {rows: "${target_rows}"}}
+  target: {file: "${target_file}", vars: {rows: "${target_rows}"}}
 
 defaults:
   render.mesh: {width: "${render_width}", height: "${render_height}"}
