@@ -9,7 +9,13 @@
 #include "face_arrays.h"
 #include "nodes/face_model/face_model.h"
 #include "nodes/face_model/procedural_face.h"
+#include "graph/types/basic.h"
+#include "graph/types/metrics.h"
+#include "nodes/mesh_io/mesh_file.h"
 #include "nodes/registration/nonrigid_icp.h"
+#include "nodes/registration/unit_ratio.h"
+#include "nodes/wrinkles/strain_wrinkles.h"
+#include "test_support.h"
 
 using namespace furrow;
 using furrow::testing::faces_of;
@@ -84,4 +90,67 @@ TEST(Registration, BadInputNamesTheMarkerOrTriangle) {
   Eigen::MatrixX3i bad = F;
   bad(5, 1) = -2;
   EXPECT_THROW(register_nonrigid(F, V, bad, V, {{0, 0}, {1, 1}, {2, 2}, {3, 3}}), std::invalid_argument);
+}
+
+// Scales the faces' sizes say: a fifth either way is two people; ten times,
+// a target in mm against a source in cm; a tenth, the other way round.
+TEST(UnitRatio, ReadsCommonChangesOfUnitsAndNothingElse) {
+  EXPECT_EQ(unit_ratio(1.15).ratio, 1.0);
+  EXPECT_EQ(unit_ratio(0.62).ratio, 1.0);
+  EXPECT_TRUE(unit_ratio(1.15).reading.empty());
+  EXPECT_EQ(unit_ratio(9.4).ratio, 10.0);
+  EXPECT_EQ(unit_ratio(9.4).reading, "the target looks to be in millimetres where the source is in centimetres");
+  EXPECT_DOUBLE_EQ(unit_ratio(0.104).ratio, 0.1);
+  EXPECT_EQ(unit_ratio(0.104).reading, "the source looks to be in millimetres where the target is in centimetres");
+  EXPECT_EQ(unit_ratio(0.0098).ratio, 0.01);
+  EXPECT_DOUBLE_EQ(unit_ratio(103).ratio, 100.0);
+  EXPECT_NE(unit_ratio(103).reading.find("the source looks to be in metres"), std::string::npos);
+  EXPECT_DOUBLE_EQ(unit_ratio(0.41).ratio, 1 / 2.54);
+  EXPECT_EQ(unit_ratio(5).ratio, 5.0);  // no common unit: the scale itself, unnamed
+  EXPECT_FALSE(unit_ratio(5).known());
+}
+
+// The same face with brow-raise wrinkles in cm and in mm: mesh.register of
+// the cm face onto the mm one reports units_scale 10 and warns which side
+// is in which unit; mesh.subdivide given that scale refines the mm face
+// exactly as the cm face with the same epsilon (in cm); without it, the mm
+// face's ten-times-larger displacements refine far more.
+TEST(UnitRatio, ARegistrationFindsMillimetresAndSubdivisionKeepsItsThresholdInCentimetres) {
+  test::load_all_nodes();
+  test::TempDir d;
+  const FaceModel m = make_procedural_face({30});
+  const Eigen::MatrixX3d neutral = positions_of(m.neutral);
+  const Eigen::MatrixX3d raised =
+      expression_face(m, {}, expression_weights(m, {"browInnerUp_L", "browInnerUp_R", "browOuterUp_L", "browOuterUp_R"}));
+  WrinkleParams prm;
+  prm.fine_detail = 0;
+  const Eigen::VectorXd disp = strain_wrinkles(m.neutral, neutral, raised, prm);
+  for (double unit : {1.0, 10.0}) {
+    VertexScalars scalars;
+    scalars["displacement"] = std::vector<double>(disp.data(), disp.data() + disp.size());
+    for (double& x : scalars["displacement"]) x *= unit;
+    write_mesh(d.path / (unit == 1 ? "cm.ply" : "mm.ply"), mesh_with_positions(m.neutral, raised * unit), scalars);
+  }
+  std::string marks;
+  for (int l : m.landmarks) marks += (marks.empty() ? "" : ", ") + std::to_string(l);
+  const auto g = d.write("g.yaml", "nodes:\n"
+                                   "  cm: {type: mesh.load, params: {file: cm.ply}}\n"
+                                   "  mm: {type: mesh.load, params: {file: mm.ply}}\n"
+                                   "  reg: {type: mesh.register, in: {source: cm.mesh, target: mm.mesh}, params: {source_markers: [" + marks +
+                                   "], target_markers: [" + marks + "]}}\n"
+                                   "  sub_cm: {type: mesh.subdivide, in: {mesh: cm.mesh}, params: {property: displacement}}\n"
+                                   "  sub_mm: {type: mesh.subdivide, in: {mesh: mm.mesh, units_scale: reg.units_scale}, params: {property: displacement}}\n"
+                                   "  sub_mm_raw: {type: mesh.subdivide, in: {mesh: mm.mesh}, params: {property: displacement}}\n");
+  test::GraphRun run(g, d.path / "cache");
+  ASSERT_EQ(run.count(NodeStatus::Failed), 0u);
+  EXPECT_EQ(value_cast<Scalar>(run.value("reg", "units_scale"))->value, 10.0);
+  EXPECT_NEAR(*value_cast<Metrics>(run.value("reg", "metrics"))->find("registration_scale"), 10.0, 0.5);
+  bool warned = false;
+  for (const auto& w : run.reporter.node_warnings)
+    warned |= w.find("the target looks to be in millimetres where the source is in centimetres") != std::string::npos;
+  EXPECT_TRUE(warned);
+  auto faces = [&](const std::string& id) { return *value_cast<Metrics>(run.value(id, "metrics"))->find("subdivided_faces"); };
+  EXPECT_GT(faces("sub_cm"), double(m.neutral.n_faces()));  // the brow raise is refined
+  EXPECT_EQ(faces("sub_mm"), faces("sub_cm"));
+  EXPECT_GT(faces("sub_mm_raw"), faces("sub_cm"));
 }

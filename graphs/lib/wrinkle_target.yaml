@@ -65,7 +65,7 @@ nodes:
     params: {lambda: 0}
   subdivided:
     type: mesh.subdivide
-    in: {mesh: target.neutral, frames: target.faces, decide_by: coarse_transfer.frames}
+    in: {mesh: target.neutral, frames: target.faces, decide_by: coarse_transfer.frames, units_scale: registered_neutral.units_scale}
     params: {property: wrinkle}   # epsilon, rule, levels: mesh.subdivide's (--set <include>/subdivided.epsilon=...)
   transfer:
     type: transfer.wrinkles

@@ -1,7 +1,8 @@
 #pragma once
 // Node-adapter helper: a registration's report as metrics (the names every
 // node that registers uses), with a warning in the node's log when many
-// source vertices found no match.
+// source vertices found no match, or when the two faces' sizes say their
+// units differ.
 #include <fmt/format.h>
 
 #include <string>
@@ -9,6 +10,7 @@
 #include "graph/node.h"
 #include "graph/types/metrics.h"
 #include "nodes/registration/nonrigid_icp.h"
+#include "nodes/registration/unit_ratio.h"
 
 namespace furrow {
 
@@ -18,6 +20,17 @@ inline void report_registration(Metrics& m, Logger& log, const RegistrationRepor
   m.set("registration_surface_max", r.surface_max);
   m.set("registration_rejected_fraction", r.rejected_fraction);
   m.set("registration_accepted_rms", r.accepted_rms);
+  m.set("registration_scale", r.scale);
+  const UnitRatio units = unit_ratio(r.scale);
+  m.set("registration_unit_ratio", units.ratio);
+  if (units.ratio != 1)
+    log.warn(units.known()
+                 ? fmt::format("registration: the target is {:.3g} times the source's size: {} (thresholds given in the "
+                               "source's units are scaled by {:.4g} where a node takes units_scale)",
+                               r.scale, units.reading, units.ratio)
+                 : fmt::format("registration: the target is {:.3g} times the source's size, which no common change of "
+                               "units explains: are the markers on the same points of both faces?",
+                               r.scale));
   if (r.rejected_fraction <= kLargeRejectedFraction) return;
   log.warn(fmt::format(
       "registration: {:.0f}% of the source's vertices have no accepted match ({:.0f}% beyond the target's border); they "

@@ -8,6 +8,7 @@
 #include "graph/param_binding.h"
 #include "graph/registry.h"
 #include "nodes/values/mesh.h"
+#include "graph/types/basic.h"
 #include "graph/types/metrics.h"
 #include "nodes/face_model/face_model_value.h"
 #include "base/mesh_arrays.h"
@@ -33,7 +34,7 @@ const ParamBinding<NonRigidIcpOptions>& registration_params() {
 class RegisterNode final : public Node {
  public:
   static NodeSpec describe() {
-    return registration_params().declare(NodeSpec("mesh.register", "2",
+    return registration_params().declare(NodeSpec("mesh.register", "3",
                     "Non-rigid registration (optimal-step NICP, Amberg et al.) of the source onto the target surface: "
                     "the source's topology and UVs on the target's shape. Markers: source_markers/target_markers, or "
                     "the landmarks of source_model/target_model (same convention, e.g. iBUG 68). Units are normalised "
@@ -43,12 +44,15 @@ class RegisterNode final : public Node {
         .input("source_model", "face_model", "landmarks of the source (when source_markers is empty)", true)
         .input("target_model", "face_model", "landmarks of the target (when target_markers is empty)", true)
         .output("registered", "mesh", "the source's topology on the target's surface")
+        .output("units_scale", "scalar",
+                "target units per source unit when the faces' sizes show a change of units (10: the target in mm where "
+                "the source is in cm), else 1: for thresholds given in the source's units (mesh.subdivide)")
         .output("metrics", "metrics",
                 "registration_marker_rms; registration_surface_rms and registration_surface_max (every source "
                 "vertex to its closest target point, floating ones included); registration_rejected_fraction "
                 "(vertices with no accepted match: beyond the target's border, too far, or normals disagreeing; a "
                 "warning above 10%); registration_accepted_rms (the surface RMS over accepted vertices only: what NICP "
-                "fits); registration_scale (the marker similarity's)")
+                "fits); registration_scale (the marker similarity's), registration_unit_ratio (units_scale)")
         .param_floats("source_markers", {}, "source vertex indices of the markers")
         .param_floats("target_markers", {}, "target vertex indices, one per source marker"));
   }
@@ -69,8 +73,8 @@ class RegisterNode final : public Node {
     out->mesh = mesh_from_arrays(triangles_of(source->mesh), r.positions, corner_uvs_of(source->mesh));
     auto m = std::make_shared<Metrics>();
     report_registration(*m, ctx.log(), r.report);
-    m->set("registration_scale", r.report.scale);
     ctx.out("registered", std::move(out));
+    ctx.out("units_scale", std::make_shared<Scalar>(unit_ratio(r.report.scale).ratio));
     ctx.out("metrics", std::move(m));
   }
 };

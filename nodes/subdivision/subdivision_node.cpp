@@ -6,6 +6,7 @@
 
 #include "graph/param_binding.h"
 #include "graph/registry.h"
+#include "graph/types/basic.h"
 #include "graph/types/metrics.h"
 #include "nodes/values/mesh.h"
 #include "graph/types/sequence.h"
@@ -48,6 +49,9 @@ class SubdivideNode final : public Node {
                     "properties and per-corner UVs interpolate.")
         .input("mesh", "mesh", "a mesh to refine (e.g. a target's neutral)", true)
         .input("frames", "seq<mesh>", "an animation to refine: meshes of the mesh's topology", true)
+        .input("units_scale", "scalar",
+               "the mesh's units per unit of epsilon (mesh.register's units_scale: epsilon stays in the reference's "
+               "units for a target in mm or m); default 1", true)
         .input("decide_by", "seq<mesh>",
                "meshes of that topology carrying the property (e.g. a first transfer's frames); default: the inputs", true)
         .output("mesh", "mesh", "the refined mesh (the first refined frame when no mesh is given)")
@@ -94,7 +98,13 @@ class SubdivideNode final : public Node {
         throw std::runtime_error(fmt::format("deciding mesh {}: {}", t, e.what()));
       }
     }
-    const SubdivisionPlan plan = plan_adaptive_loop(F, corner_uvs_of(first), d, subdivision_params().read(ctx.params()));
+    AdaptiveLoopOptions options = subdivision_params().read(ctx.params());
+    if (ctx.has_input("units_scale")) {
+      const double s = ctx.in<Scalar>("units_scale")->value;
+      if (!(s > 0)) throw std::invalid_argument(fmt::format("input 'units_scale' is {}; it must be positive", s));
+      options.epsilon *= s;
+    }
+    const SubdivisionPlan plan = plan_adaptive_loop(F, corner_uvs_of(first), d, options);
     std::vector<ValuePtr> items;
     for (size_t t = 0; t < frames.size(); ++t) items.push_back(refined(*frames[t], plan, fmt::format("frame {}", t)));
     ValuePtr mesh_out = single ? ValuePtr(refined(*single, plan, "mesh")) : items[0];

@@ -1,0 +1,25 @@
+#pragma once
+// Which change of units a registration's scale shows. Two human faces
+// differ in size by a fifth or so; a target ten times the source's size is
+// in millimetres where the source is in centimetres, not a large person.
+//
+//   UnitRatio u = unit_ratio(report.scale);   // 9.4 -> ratio 10, "the target looks to be in millimetres ..."
+//   epsilon *= u.ratio;                       // a threshold in the source's units, in the target's
+//
+// Plain C++; no engine dependency.
+#include <string>
+
+namespace furrow {
+
+struct UnitRatio {
+  double ratio = 1;     // target units per source unit: 1 (same units), 10, 0.01, 2.54, ... or the scale itself
+  std::string reading;  // which side is in which unit, one of them taken as cm; empty for 1 or no common unit
+  bool known() const { return ratio == 1 || !reading.empty(); }
+};
+
+// 1 for scales within [0.5, 2]; else the nearest change between centimetres
+// and millimetres, metres, inches or feet (either side in cm) within a factor
+// 1.3 of `scale`; else `scale` itself with no reading.
+UnitRatio unit_ratio(double scale);
+
+}  // namespace furrow
