@@ -49,6 +49,7 @@ add_library(furrow_nodes SHARED
   capture/frame_from_mesh_node.cpp
   subdivision/subdivision_node.cpp
   registration/registration_node.cpp
+  registration/landmarks_node.cpp
   transfer/transfer_nodes.cpp
   transfer/wrinkle_transfer_node.cpp
   bilinear/reconstruct_node.cpp)

@@ -12,6 +12,8 @@
 #include "graph/types/basic.h"
 #include "graph/types/metrics.h"
 #include "nodes/mesh_io/mesh_file.h"
+#include "graph/types/matrix.h"
+#include "nodes/face_model/face_model_value.h"
 #include "nodes/registration/nonrigid_icp.h"
 #include "nodes/registration/unit_ratio.h"
 #include "nodes/wrinkles/strain_wrinkles.h"
@@ -153,4 +155,62 @@ TEST(UnitRatio, ARegistrationFindsMillimetresAndSubdivisionKeepsItsThresholdInCe
   EXPECT_GT(faces("sub_cm"), double(m.neutral.n_faces()));  // the brow raise is refined
   EXPECT_EQ(faces("sub_mm"), faces("sub_cm"));
   EXPECT_GT(faces("sub_mm_raw"), faces("sub_cm"));
+}
+
+// Landmarks without typing all 68: a procedural face of another resolution
+// and identity, 8 of its landmarks given (eye and mouth corners, nose tip,
+// chin, two brow points); face.complete_landmarks finds the other 60 by
+// registering a reference that has them all. Each found landmark lies near
+// the face's true one (it knows them: the procedural face is the truth);
+// fewer than 5 given is refused with the reason.
+TEST(CompleteLandmarks, EightGivenLandmarksFindTheRestNearTheTruth) {
+  test::load_all_nodes();
+  test::TempDir d;
+  const std::vector<int> kGiven = {36, 45, 30, 48, 54, 8, 19, 24};
+  const FaceModel truth = make_procedural_face({44});
+  auto given = [&](const std::vector<int>& which) {
+    std::string s;
+    for (int k = 0; k < 68; ++k) {
+      const bool keep = std::find(which.begin(), which.end(), k) != which.end();
+      s += (k ? ", " : "") + std::to_string(keep ? truth.landmarks[size_t(k)] : -1);
+    }
+    return s;
+  };
+  auto graph = [&](const std::string& name, const std::vector<int>& which) {
+    return d.write(name, "nodes:\n"
+                         "  target_model: {type: face.procedural, params: {rows: 44}}\n"
+                         "  face: {type: face.instance, in: {model: target_model.model}, params: {identity: [0.8, -0.5, 0.3, 0.6]}}\n"
+                         "  partial: {type: face.from_mesh, in: {mesh: face.mesh}, params: {landmarks: [" + given(which) + "]}}\n"
+                         "  reference: {type: face.procedural, params: {rows: 60}}\n"
+                         "  complete: {type: face.complete_landmarks, in: {model: partial.model, reference: reference.model}}\n");
+  };
+  test::GraphRun run(graph("g.yaml", kGiven), d.path / "cache");
+  ASSERT_EQ(run.count(NodeStatus::Failed), 0u) << run.exec->results()[run.index("complete")].error;
+  const FaceModel& done = value_cast<FaceModelValue>(run.value("complete", "model"))->model;
+  const TriMesh& face = value_cast<FaceModelValue>(run.value("partial", "model"))->model.neutral;
+  ASSERT_EQ(done.landmarks.size(), 68u);
+  double worst = 0, sum = 0;
+  int n = 0;
+  for (size_t k = 0; k < 68; ++k) {
+    if (std::find(kGiven.begin(), kGiven.end(), int(k)) != kGiven.end()) {
+      EXPECT_EQ(done.landmarks[k], truth.landmarks[k]);  // given ones are kept
+      continue;
+    }
+    ASSERT_GE(done.landmarks[k], 0) << "landmark " << k;
+    const double e = (face.point(TriMesh::VertexHandle(done.landmarks[k])) - face.point(TriMesh::VertexHandle(truth.landmarks[k]))).norm();
+    worst = std::max(worst, e), sum += e, ++n;
+  }
+  std::printf("found %d landmarks: mean %.3f cm, worst %.3f cm from the truth\n", n, sum / n, worst);
+  EXPECT_EQ(n, 60);
+  EXPECT_LT(sum / n, 0.3);  // cm, on a face about 20 cm tall
+  EXPECT_LT(worst, 1.0);
+  auto m = value_cast<Metrics>(run.value("complete", "metrics"));
+  EXPECT_EQ(*m->find("landmarks_given"), 8.0);
+  EXPECT_EQ(*m->find("landmarks_found"), 60.0);
+  EXPECT_EQ(value_cast<Vector>(run.value("complete", "landmarks"))->value.size(), 68);
+
+  test::GraphRun few(graph("few.yaml", {36, 45, 30, 48}), d.path / "cache");
+  ASSERT_EQ(few.status("complete"), NodeStatus::Failed);
+  EXPECT_NE(few.exec->results()[few.index("complete")].error.find("only 4 landmarks are given"), std::string::npos)
+      << few.exec->results()[few.index("complete")].error;
 }

@@ -1,0 +1,95 @@
+// face.complete_landmarks: a face's 68 landmarks from a few given ones, by
+// registering a reference that has all of them (complete_landmarks.h).
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "base/mesh_arrays.h"
+#include "graph/registry.h"
+#include "graph/types/matrix.h"
+#include "graph/types/metrics.h"
+#include "nodes/face_model/face_model_value.h"
+#include "nodes/registration/complete_landmarks.h"
+#include "nodes/registration/registration_metrics.h"
+#include "nodes/values/mesh.h"
+
+namespace furrow {
+
+class CompleteLandmarksNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("face.complete_landmarks", "1",
+                    "The rest of a face's 68 iBUG landmarks from at least 5 given ones (face.from_mesh's): the "
+                    "reference model's neutral, which has all 68, is registered onto the face with the given pairs as "
+                    "markers, and each missing landmark is the face's vertex nearest to where the reference's landed. "
+                    "Export `landmarks` (a CSV or .npy of vertex indices) to check and correct them, and render "
+                    "`marked` with property landmark to see where they are.")
+        .input("model", "face_model", "the face with the landmarks it has (-1 for the rest)")
+        .input("reference", "face_model", "a model with all 68 landmarks (e.g. face.procedural)")
+        .output("model", "face_model", "the face with every landmark the reference has")
+        .output("landmarks", "vector", "the 68 vertex indices (-1 where the reference has none either)")
+        .output("marked", "mesh", "the face with a per-vertex 'landmark' property: 1 at given landmarks, 2 at found ones")
+        .output("metrics", "metrics",
+                "landmarks_given, landmarks_found, landmark_residual_mean and _max (the face's units: the registered "
+                "reference landmark to the vertex chosen), registration_*")
+        .param_float("residual_warn", 0.1, "warn of a found landmark farther than this from where the reference's "
+                                           "landed, as a fraction of the given landmarks' spread", 0, 1e9);
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto face = ctx.in<FaceModelValue>("model");
+    auto reference = ctx.in<FaceModelValue>("reference");
+    const FaceModel& fm = face->model;
+    const FaceModel& rm = reference->model;
+    if (rm.landmarks.empty()) throw std::invalid_argument("the reference model has no landmarks");
+    std::vector<int> given = fm.landmarks;
+    given.resize(rm.landmarks.size(), -1);
+    const Eigen::MatrixX3d V = positions_of(fm.neutral);
+    const LandmarkCompletion c =
+        complete_landmarks(triangles_of(rm.neutral), positions_of(rm.neutral), rm.landmarks, triangles_of(fm.neutral), V, given);
+    auto m = std::make_shared<Metrics>();
+    report_registration(*m, ctx.log(), c.registration);
+    // Spread of the given landmarks: the face's size, whatever its units.
+    Eigen::RowVector3d centre = Eigen::RowVector3d::Zero();
+    int n_given = 0;
+    for (int v : given)
+      if (v >= 0) centre += V.row(v), ++n_given;
+    centre /= std::max(1, n_given);
+    double spread = 0;
+    for (int v : given)
+      if (v >= 0) spread += (V.row(v) - centre).squaredNorm();
+    spread = std::sqrt(spread / std::max(1, n_given));
+    double sum = 0, worst = 0;
+    int found = 0;
+    std::vector<std::string> far;
+    for (size_t k = 0; k < c.landmarks.size(); ++k) {
+      if (!c.found[k]) continue;
+      ++found, sum += c.residual[k], worst = std::max(worst, c.residual[k]);
+      if (c.residual[k] > ctx.params().get_float("residual_warn") * spread) far.push_back(std::to_string(k));
+    }
+    if (!far.empty())
+      ctx.log().warn(fmt::format("landmarks {} landed off the face (residual above {:.0f}% of the landmarks' spread): check "
+                                 "them in `marked`, or give them",
+                                 fmt::join(far, ", "), 100 * ctx.params().get_float("residual_warn")));
+    m->set("landmarks_given", double(n_given));
+    m->set("landmarks_found", double(found));
+    m->set("landmark_residual_mean", found ? sum / found : 0.0);
+    m->set("landmark_residual_max", worst);
+    auto model = std::make_shared<FaceModelValue>(*face);
+    model->model.landmarks = c.landmarks;
+    Eigen::VectorXd list(Eigen::Index(c.landmarks.size()));
+    for (size_t k = 0; k < c.landmarks.size(); ++k) list[Eigen::Index(k)] = c.landmarks[k];
+    auto marked = std::make_shared<Mesh>();
+    marked->mesh = fm.neutral;
+    auto h = marked->add_scalar_property("landmark");
+    for (auto v : marked->mesh.vertices()) marked->mesh.property(h, v) = 0;
+    for (size_t k = 0; k < c.landmarks.size(); ++k)
+      if (c.landmarks[k] >= 0) marked->mesh.property(h, TriMesh::VertexHandle(c.landmarks[k])) = c.found[k] ? 2 : 1;
+    ctx.out("model", std::move(model));
+    ctx.out("landmarks", std::make_shared<Vector>(std::move(list)));
+    ctx.out("marked", std::move(marked));
+    ctx.out("metrics", std::move(m));
+  }
+};
+FURROW_NODE(CompleteLandmarksNode);
+
+}  // namespace furrow
