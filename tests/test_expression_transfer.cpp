@@ -15,6 +15,8 @@
 #include "nodes/transfer/deformation_check.h"
 #include "nodes/transfer/expression_transfer.h"
 #include "nodes/transfer/sumner_correspondence.h"
+#include "base/mesh_arrays.h"
+#include "nodes/values/mesh.h"
 #include "test_support.h"
 
 using namespace furrow;
@@ -258,11 +260,14 @@ TEST(DeformationCheck, RealExpressionsPassAndCrushedMirroredOrThrownFacesFail) {
 
 // Through the engine, the route a user's scan takes (lib/target_mediapipe):
 // mesh.load, face.from_mesh, then Eq. 11 from a procedural donor. The face
-// alone gets the donor's wide jaw plausibly; the same face with a skull shell
-// behind it (a stand-in for a whole head) fails, saying what moved: the
-// skull moved 4.1 cm on average under the jaw (RMS motion 3.3× the donor's;
-// the face alone 1.07×); with check: warn it runs and warns.
-TEST(DeformationCheck, Eq11OnAFaceWithASkullBehindItFailsNamingWhatMoved) {
+// alone gets the donor's wide jaw plausibly and silently. The same face with
+// a skull shell behind it (a stand-in for a whole head, whose front the
+// registration pulls onto the donor's face) gets a skull that moves with the
+// jaw (2.4 cm on average; RMS motion 26% of the face's size where the
+// donor's is 14%): the check says so, naming what moved. Handling whole heads
+// (the skull held still) is still to come; until then the warning is what
+// keeps the result from passing silently. check: off silences it.
+TEST(DeformationCheck, Eq11OnAFaceWithASkullBehindItWarnsOfWhatMoved) {
   test::load_all_nodes();
   test::TempDir d;
   const FaceModel face = make_procedural_face({40});
@@ -320,13 +325,19 @@ TEST(DeformationCheck, Eq11OnAFaceWithASkullBehindItFailsNamingWhatMoved) {
   EXPECT_TRUE(plain.reporter.node_warnings.empty()) << plain.reporter.node_warnings[0];
 
   test::GraphRun head(graph("head.obj", "fail"), d.path / "cache");
-  ASSERT_EQ(head.status("eq11"), NodeStatus::Failed);
-  const std::string& why = head.exec->results()[head.index("eq11")].error;
-  EXPECT_NE(why.find("S_e, the reference with this expression: "), std::string::npos) << why;
-  EXPECT_NE(why.find("a whole head for a face"), std::string::npos) << why;
+  ASSERT_EQ(head.status("eq11"), NodeStatus::Computed) << head.exec->results()[head.index("eq11")].error;
+  const Eigen::MatrixX3d before = positions_of(value_cast<Mesh>(head.value("scan", "mesh"))->mesh);
+  const Eigen::MatrixX3d after = positions_of(value_cast<Mesh>(head.value("eq11", "expression"))->mesh);
+  const double skull_motion = (after - before).bottomRows(before.rows() - V.rows()).rowwise().norm().mean();
+  std::printf("the skull moves %.2f cm on average\n", skull_motion);
+  EXPECT_GT(skull_motion, 1.0);  // the wrong result the warning is about
+  bool said = false;
+  for (const auto& w : head.reporter.node_warnings)
+    said |= w.find("S_e, the reference with this expression: the RMS motion is") != std::string::npos &&
+            w.find("parts move that should stay") != std::string::npos;
+  EXPECT_TRUE(said);
 
-  test::GraphRun let_through(graph("head.obj", "warn"), d.path / "cache");
-  EXPECT_EQ(let_through.status("eq11"), NodeStatus::Computed);
-  ASSERT_FALSE(let_through.reporter.node_warnings.empty());
-  std::printf("%s\n", let_through.reporter.node_warnings.back().c_str());
+  test::GraphRun quiet(graph("head.obj", "off"), d.path / "cache");
+  EXPECT_EQ(quiet.status("eq11"), NodeStatus::Computed);
+  for (const auto& w : quiet.reporter.node_warnings) EXPECT_EQ(w.find("S_e,"), std::string::npos) << w;
 }

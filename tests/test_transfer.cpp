@@ -46,6 +46,34 @@ TEST(DeformationTransfer, IdentityTransformsReturnTheTargetUnchanged) {
   EXPECT_LT(relative_error(out, g.V), 1e-9);
 }
 
+// A mesh in two pieces (a face and an eyeball, a scan and a stray shell):
+// each piece has a translation of its own, so each gets a pin. With only
+// vertex 0 pinned, the second piece's translation was free and the system
+// singular (a skull shell behind a face drifted 4 cm on average under a jaw).
+// Identity transforms keep both pieces where they are; a piece's pin holds
+// it when the other moves.
+TEST(DeformationTransfer, EveryPieceIsPinnedAndStaysWhereItIs) {
+  const Grid a = bumpy_grid(8), b = bumpy_grid(6);
+  Eigen::MatrixX3i F(a.F.rows() + b.F.rows(), 3);
+  Eigen::MatrixX3d V(a.V.rows() + b.V.rows(), 3);
+  F << a.F, (b.F.array() + int(a.V.rows())).matrix();
+  V << a.V, (b.V.rowwise() + Eigen::RowVector3d(3, 0, 0));
+  const DeformationTransfer dt(F, V);
+  ASSERT_EQ(dt.pinned().size(), 2u);
+  EXPECT_EQ(dt.pinned()[0], 0);
+  EXPECT_EQ(dt.pinned()[1], int(a.V.rows()));
+  const TriangleTransforms identity(size_t(F.rows()), Eigen::Matrix3d::Identity());
+  Eigen::MatrixX3d pins(2, 3);
+  pins << V.row(0), V.row(a.V.rows());
+  EXPECT_LT(relative_error(dt.solve(identity, pins), V), 1e-9);
+  // The first piece scaled by 1.5 about its pin; the second keeps its shape and place.
+  TriangleTransforms grow = identity;
+  for (Eigen::Index t = 0; t < a.F.rows(); ++t) grow[size_t(t)] *= 1.5;
+  const Eigen::MatrixX3d out = dt.solve(grow, pins);
+  EXPECT_LT(relative_error(out.bottomRows(b.V.rows()), V.bottomRows(b.V.rows())), 1e-9);
+  EXPECT_LT(relative_error(out.topRows(a.V.rows()), ((a.V.rowwise() - a.V.row(0)) * 1.5).rowwise() + a.V.row(0)), 1e-9);
+}
+
 TEST(DeformationTransfer, AGlobalAffineMapIsReproducedExactly) {
   const Grid g = bumpy_grid(10);
   Eigen::Matrix3d A;

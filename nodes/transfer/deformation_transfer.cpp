@@ -114,6 +114,29 @@ Eigen::SparseMatrix<double> transform_operator(const Eigen::MatrixX3i& F, const 
   return g;
 }
 
+namespace {
+// The lowest vertex index of each edge-connected piece (a vertex no
+// triangle uses is a piece of its own), in increasing order: for a
+// connected mesh, {0}.
+std::vector<int> first_vertex_of_each_piece(const Eigen::MatrixX3i& F, int nv) {
+  std::vector<int> up(static_cast<size_t>(nv));
+  for (int v = 0; v < nv; ++v) up[size_t(v)] = v;
+  auto root = [&](int v) {
+    while (up[size_t(v)] != v) v = up[size_t(v)] = up[size_t(up[size_t(v)])];
+    return v;
+  };
+  for (Eigen::Index t = 0; t < F.rows(); ++t)
+    for (int k = 1; k < 3; ++k) {
+      const int a = root(F(t, 0)), b = root(F(t, k));
+      if (a != b) up[size_t(std::max(a, b))] = std::min(a, b);  // the lower index stays the root
+    }
+  std::vector<int> firsts;
+  for (int v = 0; v < nv; ++v)
+    if (root(v) == v) firsts.push_back(v);
+  return firsts;
+}
+}  // namespace
+
 DeformationTransfer::DeformationTransfer(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest, std::vector<int> pinned,
                                          const Eigen::VectorXd& weights)
     : impl_(std::make_unique<Impl>()) {
@@ -124,7 +147,7 @@ DeformationTransfer::DeformationTransfer(const Eigen::MatrixX3i& F, const Eigen:
     throw std::invalid_argument(fmt::format("deformation transfer: {} weights for {} triangles", weights.size(), m.nf));
   for (Eigen::Index j = 0; j < weights.size(); ++j)
     if (!(weights[j] > 0)) throw std::invalid_argument(fmt::format("deformation transfer: triangle {} has weight {}", j, weights[j]));
-  if (pinned.empty()) pinned = {0};
+  if (pinned.empty()) pinned = first_vertex_of_each_piece(F, m.nv);
   m.column.assign(size_t(m.nv), 0);
   m.pinned_slot.assign(size_t(m.nv), -1);
   for (size_t k = 0; k < pinned.size(); ++k) {

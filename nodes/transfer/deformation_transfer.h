@@ -65,7 +65,9 @@ Eigen::SparseMatrix<double> transform_operator(const Eigen::MatrixX3i& F, const 
 class DeformationTransfer {
  public:
   // Factorizes for the target mesh (F, rest). `pinned`: vertices whose
-  // positions each solve gives (at least one; empty means {0}).
+  // positions each solve gives (empty: the first vertex of every connected
+  // piece, as each piece has a translation of its own to fix: a scan with a
+  // separate eyeball or a stray vertex made the system singular).
   // `weights`: per triangle, how much its mismatch counts (empty: 1 each;
   // Sumner's many-to-many correspondence weighs a triangle by the number of
   // pairs it is in). Throws DegenerateTriangle, or std::invalid_argument for
