@@ -36,6 +36,7 @@ add_library(furrow_nodes SHARED
   mesh_io/mesh_properties.cpp
   face_model/face_model_value.cpp
   face_model/face_model_nodes.cpp
+  face_model/head_node.cpp
   face_model/expression_animation_node.cpp
   wrinkles/wrinkle_node.cpp
   render/render_nodes.cpp

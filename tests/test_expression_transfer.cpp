@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <random>
 
@@ -15,8 +14,6 @@
 #include "nodes/transfer/deformation_check.h"
 #include "nodes/transfer/expression_transfer.h"
 #include "nodes/transfer/sumner_correspondence.h"
-#include "base/mesh_arrays.h"
-#include "nodes/values/mesh.h"
 #include "test_support.h"
 
 using namespace furrow;
@@ -258,86 +255,51 @@ TEST(DeformationCheck, RealExpressionsPassAndCrushedMirroredOrThrownFacesFail) {
   EXPECT_THROW(check_deformation(S.F, S.V, S.V.topRows(3)), std::invalid_argument);
 }
 
-// Through the engine, the route a user's scan takes (lib/target_mediapipe):
-// mesh.load, face.from_mesh, then Eq. 11 from a procedural donor. The face
-// alone gets the donor's wide jaw plausibly and silently. The same face with
-// a skull shell behind it (a stand-in for a whole head, whose front the
-// registration pulls onto the donor's face) gets a skull that moves with the
-// jaw (2.4 cm on average; RMS motion 26% of the face's size where the
-// donor's is 14%): the check says so, naming what moved. Handling whole heads
-// (the skull held still) is still to come; until then the warning is what
-// keeps the result from passing silently. check: off silences it.
-TEST(DeformationCheck, Eq11OnAFaceWithASkullBehindItWarnsOfWhatMoved) {
+// Through the engine, the route a user's scan takes (lib/target_mesh):
+// mesh.load, face.from_mesh, then Eq. 11 from a procedural donor's wide jaw.
+// The face alone gets it plausibly and silently. The same face closed into
+// a whole head (mesh.close_into_head: scalp, back of the head, under the
+// jaw) tears at the neck (measured: 3 % of its triangles flip, vertices move
+// up to 1.5 times the face's size): the check fails the frame, saying what
+// is wrong; check: warn lets it through with the warning, check: off
+// silently. Holding the rest of a head still is issue 15's open part.
+TEST(DeformationCheck, Eq11OnAWholeHeadFailsSayingWhatIsWrong) {
   test::load_all_nodes();
   test::TempDir d;
-  const FaceModel face = make_procedural_face({40});
-  const Eigen::MatrixX3d V = positions_of(face.neutral);
-  const Eigen::MatrixX3i F = triangles_of(face.neutral);
-  auto write = [&](const std::string& name, bool skull) {
-    std::ofstream out(d.path / name);
-    out.precision(17);
-    for (Eigen::Index v = 0; v < V.rows(); ++v) out << "v " << V(v, 0) << ' ' << V(v, 1) << ' ' << V(v, 2) << "\n";
-    const Eigen::RowVector3d lo = V.colwise().minCoeff(), hi = V.colwise().maxCoeff();
-    const double r = 0.55 * (hi[0] - lo[0]);
-    const int rings = 12, segs = 24;
-    if (skull) {  // a closed shell behind the face: rings of a sphere, then its two poles
-      for (int i = 1; i < rings; ++i)
-        for (int j = 0; j < segs; ++j) {
-          const double th = M_PI * i / rings, ph = 2 * M_PI * j / segs;
-          out << "v " << 0.5 * (lo[0] + hi[0]) + r * std::sin(th) * std::cos(ph) << ' ' << 0.5 * (lo[1] + hi[1]) + r * std::cos(th)
-              << ' ' << lo[2] - 0.3 * r - r * std::sin(th) * std::sin(ph) << "\n";
-        }
-      out << "v " << 0.5 * (lo[0] + hi[0]) << ' ' << 0.5 * (lo[1] + hi[1]) + r << ' ' << lo[2] - 0.3 * r << "\n";
-      out << "v " << 0.5 * (lo[0] + hi[0]) << ' ' << 0.5 * (lo[1] + hi[1]) - r << ' ' << lo[2] - 0.3 * r << "\n";
-    }
-    for (Eigen::Index t = 0; t < F.rows(); ++t) out << "f " << F(t, 0) + 1 << ' ' << F(t, 1) + 1 << ' ' << F(t, 2) + 1 << "\n";
-    if (skull) {
-      const long base = long(V.rows()) + 1;
-      auto at = [&](int i, int j) { return base + long(i - 1) * segs + (j % segs); };
-      for (int i = 1; i + 1 < rings; ++i)
-        for (int j = 0; j < segs; ++j)
-          out << "f " << at(i, j) << ' ' << at(i + 1, j) << ' ' << at(i, j + 1) << "\nf " << at(i, j + 1) << ' ' << at(i + 1, j)
-              << ' ' << at(i + 1, j + 1) << "\n";
-      const long top = base + long(rings - 1) * segs, bottom = top + 1;
-      for (int j = 0; j < segs; ++j)
-        out << "f " << top << ' ' << at(1, j) << ' ' << at(1, j + 1) << "\nf " << bottom << ' ' << at(rings - 1, j + 1) << ' '
-            << at(rings - 1, j) << "\n";
-    }
-  };
-  write("face.obj", false);
-  write("head.obj", true);
-  std::string marks;
-  for (int l : face.landmarks) marks += (marks.empty() ? "" : ", ") + std::to_string(l);
-  auto graph = [&](const std::string& file, const std::string& check) {
-    return d.write(file + "-" + check + ".yaml",
+  auto graph = [&](const std::string& scan, const std::string& check) {
+    return d.write(scan + "-" + check + ".yaml",
                    "nodes:\n"
-                   "  scan: {type: mesh.load, params: {file: " + file + "}}\n"
-                   "  scan_model: {type: face.from_mesh, in: {mesh: scan.mesh, source_vertex: scan.source_vertex}, params: {landmarks: [" + marks + "]}}\n"
+                   "  model: {type: face.procedural, params: {rows: 40}}\n"
+                   "  face: {type: face.instance, in: {model: model.model}}\n"
+                   "  head: {type: mesh.close_into_head, in: {mesh: face.mesh}}\n"
                    "  donor: {type: face.procedural, params: {rows: 44}}\n"
                    "  donor_neutral: {type: face.instance, in: {model: donor.model}}\n"
                    "  donor_jaw: {type: face.instance, in: {model: donor.model}, params: {expressions: [jawOpen=1]}}\n"
-                   "  eq11: {type: transfer.expression, in: {reference: scan.mesh, target_neutral: donor_neutral.mesh,"
-                   " target_expression: donor_jaw.mesh, reference_model: scan_model.model, target_model: donor.model},"
+                   "  eq11: {type: transfer.expression, in: {reference: " + scan + ".mesh, target_neutral: donor_neutral.mesh,"
+                   " target_expression: donor_jaw.mesh, reference_model: model.model, target_model: donor.model},"
                    " params: {check: " + check + "}}\n");
   };
-  test::GraphRun plain(graph("face.obj", "fail"), d.path / "cache");
+  auto said = [](const test::GraphRun& run) {
+    for (const auto& w : run.reporter.node_warnings)
+      if (w.find("S_e, the reference with this expression: ") != std::string::npos) return true;
+    return false;
+  };
+  test::GraphRun plain(graph("face", "fail"), d.path / "cache");
   ASSERT_EQ(plain.status("eq11"), NodeStatus::Computed) << plain.exec->results()[plain.index("eq11")].error;
-  EXPECT_TRUE(plain.reporter.node_warnings.empty()) << plain.reporter.node_warnings[0];
+  EXPECT_FALSE(said(plain));
 
-  test::GraphRun head(graph("head.obj", "fail"), d.path / "cache");
-  ASSERT_EQ(head.status("eq11"), NodeStatus::Computed) << head.exec->results()[head.index("eq11")].error;
-  const Eigen::MatrixX3d before = positions_of(value_cast<Mesh>(head.value("scan", "mesh"))->mesh);
-  const Eigen::MatrixX3d after = positions_of(value_cast<Mesh>(head.value("eq11", "expression"))->mesh);
-  const double skull_motion = (after - before).bottomRows(before.rows() - V.rows()).rowwise().norm().mean();
-  std::printf("the skull moves %.2f cm on average\n", skull_motion);
-  EXPECT_GT(skull_motion, 1.0);  // the wrong result the warning is about
-  bool said = false;
-  for (const auto& w : head.reporter.node_warnings)
-    said |= w.find("S_e, the reference with this expression: the RMS motion is") != std::string::npos &&
-            w.find("parts move that should stay") != std::string::npos;
-  EXPECT_TRUE(said);
+  test::GraphRun head(graph("head", "fail"), d.path / "cache");
+  ASSERT_EQ(head.status("eq11"), NodeStatus::Failed);
+  const std::string& why = head.exec->results()[head.index("eq11")].error;
+  EXPECT_NE(why.find("S_e, the reference with this expression: "), std::string::npos) << why;
+  EXPECT_NE(why.find("of the triangles flip"), std::string::npos) << why;
+  EXPECT_NE(why.find("a whole head for a face"), std::string::npos) << why;
+  EXPECT_NE(why.find("check: warn lets it through"), std::string::npos) << why;
 
-  test::GraphRun quiet(graph("head.obj", "off"), d.path / "cache");
+  test::GraphRun warned(graph("head", "warn"), d.path / "cache");
+  EXPECT_EQ(warned.status("eq11"), NodeStatus::Computed);
+  EXPECT_TRUE(said(warned));
+  test::GraphRun quiet(graph("head", "off"), d.path / "cache");
   EXPECT_EQ(quiet.status("eq11"), NodeStatus::Computed);
-  for (const auto& w : quiet.reporter.node_warnings) EXPECT_EQ(w.find("S_e,"), std::string::npos) << w;
+  EXPECT_FALSE(said(quiet));
 }

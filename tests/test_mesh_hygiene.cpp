@@ -10,6 +10,7 @@
 
 #include "base/mesh_arrays.h"
 #include "nodes/face_model/procedural_face.h"
+#include "nodes/face_model/procedural_head.h"
 #include "nodes/mesh_io/mesh_file.h"
 #include "nodes/face_model/face_model_value.h"
 #include "nodes/mesh_io/orient_triangles.h"
@@ -206,4 +207,31 @@ TEST(MeshHygiene, MeshLoadMendsAndFaceFromMeshMapsFileLandmarks) {
   ASSERT_EQ(bad.status("model"), NodeStatus::Failed);
   EXPECT_NE(bad.exec->results()[bad.index("model")].error.find("is file vertex 2, which no triangle uses"), std::string::npos)
       << bad.exec->results()[bad.index("model")].error;
+}
+
+// The procedural face closed into a head (the test mesh for whole-head
+// targets): one connected piece, its winding consistent and outward (the
+// hygiene rewinds nothing), the rim closed (one boundary loop fewer: the
+// eyes and mouth stay open), the face's vertices first and unmoved, and a
+// skull deeper than it is wide, behind the face.
+TEST(MeshHygiene, TheProceduralFaceClosesIntoAWholeHead) {
+  TempDir d;
+  const TriMesh head = close_into_head(face());
+  write_mesh(d.path / "head.obj", head);
+  MeshReadReport face_rep, head_rep;
+  write_mesh(d.path / "face.obj", face());
+  read_mesh(d.path / "face.obj", hygiene(), &face_rep);
+  const TriMesh back = read_mesh(d.path / "head.obj", hygiene(), &head_rep);
+  EXPECT_EQ(head_rep.components, 1u);
+  EXPECT_EQ(head_rep.reoriented, 0u);
+  EXPECT_EQ(head_rep.dropped_non_manifold, 0u);
+  EXPECT_EQ(head_rep.dropped_degenerate, 0u);
+  EXPECT_EQ(head_rep.boundary_loops, face_rep.boundary_loops - 1);
+  const Eigen::MatrixX3d V = positions_of(face()), H = positions_of(back);
+  ASSERT_GT(H.rows(), V.rows());
+  EXPECT_LT((H.topRows(V.rows()) - V).cwiseAbs().maxCoeff(), 1e-6);  // OBJ's digits
+  const Eigen::RowVector3d face_lo = V.colwise().minCoeff(), head_lo = H.colwise().minCoeff(), head_hi = H.colwise().maxCoeff();
+  EXPECT_LT(head_lo[2], face_lo[2] - 10);  // the back of the head, well behind the face
+  std::printf("head: %lld vertices (face %lld), box %.1f x %.1f x %.1f cm\n", (long long)H.rows(), (long long)V.rows(),
+              head_hi[0] - head_lo[0], head_hi[1] - head_lo[1], head_hi[2] - head_lo[2]);
 }

@@ -44,15 +44,17 @@ double face_size(const Eigen::MatrixX3d& V, const std::vector<int>& vertices);
 // and a failing one; motion is judged against the driving shape's own (the
 // target's T_n -> T_e, relative to its size), so a wide-open jaw is fine
 // where the target opens its jaw: its largest motion, and its RMS motion,
-// which shows what moves that should not (measured: a face with a skull
-// shell behind it, given a wide jaw, moved 3.3× the donor's RMS; the face
-// alone 1.07×).
+// which shows what moves that should not.
 struct DeformationLimits {
-  double flipped_warn = 0.01, flipped_fail = 0.10;  // fractions of triangles
-  double extent_warn = 1.25, extent_fail = 1.6;     // a box side may grow or shrink by this factor
-  double motion_warn = 2.0, motion_fail = 4.0;      // largest motion, × (the driving's + motion_slack)
-  double motion_slack = 0.1;                        // of the size: small expressions
-  double rms_warn = 1.5, rms_fail = 2.5;            // RMS motion, × (the driving's + rms_slack)
+  // Measured, as ratios to these allowances: real expressions of procedural
+  // faces and MediaPipe reach at most 0.85 (largest motion) and 0.88 (RMS)
+  // with no flip; a procedural face closed into a whole head, given a wide
+  // jaw, 2.8 and 1.54 with 3 % of its triangles flipped (its neck torn).
+  double flipped_warn = 0.005, flipped_fail = 0.02;  // fractions of triangles
+  double extent_warn = 1.25, extent_fail = 1.6;      // a box side may grow or shrink by this factor
+  double motion_warn = 1.5, motion_fail = 2.5;       // largest motion, × (the driving's + motion_slack)
+  double motion_slack = 0.1;                         // of the size: small expressions
+  double rms_warn = 1.2, rms_fail = 1.5;             // RMS motion, × (the driving's + rms_slack)
   double rms_slack = 0.02;
 };
 
