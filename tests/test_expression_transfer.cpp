@@ -14,6 +14,9 @@
 #include "nodes/transfer/deformation_check.h"
 #include "nodes/transfer/expression_transfer.h"
 #include "nodes/transfer/sumner_correspondence.h"
+#include "base/mesh_arrays.h"
+#include "graph/types/metrics.h"
+#include "nodes/values/mesh.h"
 #include "test_support.h"
 
 using namespace furrow;
@@ -255,28 +258,33 @@ TEST(DeformationCheck, RealExpressionsPassAndCrushedMirroredOrThrownFacesFail) {
   EXPECT_THROW(check_deformation(S.F, S.V, S.V.topRows(3)), std::invalid_argument);
 }
 
-// Through the engine, the route a user's scan takes (lib/target_mesh):
-// mesh.load, face.from_mesh, then Eq. 11 from a procedural donor's wide jaw.
-// The face alone gets it plausibly and silently. The same face closed into
-// a whole head (mesh.close_into_head: scalp, back of the head, under the
-// jaw) tears at the neck (measured: 3 % of its triangles flip, vertices move
-// up to 1.5 times the face's size): the check fails the frame, saying what
-// is wrong; check: warn lets it through with the warning, check: off
-// silently. Holding the rest of a head still is issue 15's open part.
-TEST(DeformationCheck, Eq11OnAWholeHeadFailsSayingWhatIsWrong) {
+// Through the engine, the route a user's scan takes (lib/target_mesh), on
+// the procedural face closed into a whole head (mesh.close_into_head:
+// scalp, back of the head, under the jaw) given a donor's wide jaw by
+// Eq. 11. Registered, the head's back floats far past the donor's face; it
+// used to swing on the lever of the border triangles' turn (3 % of the
+// triangles flipped, vertices moved 1.5 times the face's size, the neck
+// torn). Now what floats past a tenth of the target's size fades out of the
+// target's motion: the face region opens its jaw as the face alone does,
+// the back of the head stays where it was, and the check passes silently.
+TEST(DeformationCheck, Eq11GivesAWholeHeadTheFacesExpression) {
   test::load_all_nodes();
   test::TempDir d;
-  auto graph = [&](const std::string& scan, const std::string& check) {
+  const FaceModel face = make_procedural_face({40});
+  std::string own;
+  for (int k = 0; k < 68; ++k) own += (k ? ", " : "") + std::to_string(face.landmarks[size_t(k)]);
+  auto graph = [&](const std::string& scan, const std::string& marks, const std::string& check) {
     return d.write(scan + "-" + check + ".yaml",
                    "nodes:\n"
                    "  model: {type: face.procedural, params: {rows: 40}}\n"
                    "  face: {type: face.instance, in: {model: model.model}}\n"
                    "  head: {type: mesh.close_into_head, in: {mesh: face.mesh}}\n"
+                   "  scan_model: {type: face.from_mesh, in: {mesh: " + scan + ".mesh}, params: {landmarks: [" + marks + "]}}\n"
                    "  donor: {type: face.procedural, params: {rows: 44}}\n"
                    "  donor_neutral: {type: face.instance, in: {model: donor.model}}\n"
                    "  donor_jaw: {type: face.instance, in: {model: donor.model}, params: {expressions: [jawOpen=1]}}\n"
                    "  eq11: {type: transfer.expression, in: {reference: " + scan + ".mesh, target_neutral: donor_neutral.mesh,"
-                   " target_expression: donor_jaw.mesh, reference_model: model.model, target_model: donor.model},"
+                   " target_expression: donor_jaw.mesh, reference_model: scan_model.model, target_model: donor.model},"
                    " params: {check: " + check + "}}\n");
   };
   auto said = [](const test::GraphRun& run) {
@@ -284,22 +292,30 @@ TEST(DeformationCheck, Eq11OnAWholeHeadFailsSayingWhatIsWrong) {
       if (w.find("S_e, the reference with this expression: ") != std::string::npos) return true;
     return false;
   };
-  test::GraphRun plain(graph("face", "fail"), d.path / "cache");
-  ASSERT_EQ(plain.status("eq11"), NodeStatus::Computed) << plain.exec->results()[plain.index("eq11")].error;
-  EXPECT_FALSE(said(plain));
+  auto positions = [](test::GraphRun& run, const std::string& id, const std::string& port) {
+    return positions_of(value_cast<Mesh>(run.value(id, port))->mesh);
+  };
+  test::GraphRun alone(graph("face", own, "fail"), d.path / "cache");
+  ASSERT_EQ(alone.status("eq11"), NodeStatus::Computed) << alone.exec->results()[alone.index("eq11")].error;
+  EXPECT_FALSE(said(alone));
 
-  test::GraphRun head(graph("head", "fail"), d.path / "cache");
-  ASSERT_EQ(head.status("eq11"), NodeStatus::Failed);
-  const std::string& why = head.exec->results()[head.index("eq11")].error;
-  EXPECT_NE(why.find("S_e, the reference with this expression: "), std::string::npos) << why;
-  EXPECT_NE(why.find("of the triangles flip"), std::string::npos) << why;
-  EXPECT_NE(why.find("a whole head for a face"), std::string::npos) << why;
-  EXPECT_NE(why.find("check: warn lets it through"), std::string::npos) << why;
+  test::GraphRun head(graph("head", own, "fail"), d.path / "cache");
+  ASSERT_EQ(head.status("eq11"), NodeStatus::Computed) << head.exec->results()[head.index("eq11")].error;
+  EXPECT_FALSE(said(head));
+  const Eigen::MatrixX3d before = positions(head, "head", "mesh"), after = positions(head, "eq11", "expression");
+  const Eigen::MatrixX3d face_alone = positions(alone, "eq11", "expression");
+  const Eigen::Index nf = face_alone.rows();
+  const double face_rms = std::sqrt((after.topRows(nf) - face_alone).rowwise().squaredNorm().mean());
+  const Eigen::VectorXd back_motion = (after - before).bottomRows(before.rows() - nf).rowwise().norm();
+  std::printf("whole head: its face %.3f cm RMS from the face alone's; the rest moves %.3f cm on average, the back pole %.4f\n",
+              face_rms, back_motion.mean(), back_motion[back_motion.size() - 1]);
+  EXPECT_LT(face_rms, 0.2);                                // cm: the face region takes the expression as the face alone does
+  EXPECT_LT(back_motion[back_motion.size() - 1], 0.05);    // cm: the back of the head stays
+  EXPECT_LT(*value_cast<Metrics>(head.value("eq11", "metrics"))->find("dt_flipped"), 0.005);
 
-  test::GraphRun warned(graph("head", "warn"), d.path / "cache");
-  EXPECT_EQ(warned.status("eq11"), NodeStatus::Computed);
-  EXPECT_TRUE(said(warned));
-  test::GraphRun quiet(graph("head", "off"), d.path / "cache");
+  // check: off is quiet, as is a plausible result; the fail path itself is
+  // DeformationCheck.RealExpressionsPassAndCrushedMirroredOrThrownFacesFail's.
+  test::GraphRun quiet(graph("head", own, "off"), d.path / "cache");
   EXPECT_EQ(quiet.status("eq11"), NodeStatus::Computed);
   EXPECT_FALSE(said(quiet));
 }

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include <nanoflann.hpp>
 
 #include "nodes/registration/surface_locator.h"
@@ -39,7 +41,7 @@ std::vector<SurfacePoint> closest_on(const MeshArrays& Tn, const Eigen::MatrixX3
 }
 
 Eigen::MatrixX3d registered_expression(const MeshArrays& Tn, const Eigen::MatrixX3d& Te, const Eigen::MatrixX3d& Sn,
-                                       const std::vector<SurfacePoint>& closest) {
+                                       const std::vector<SurfacePoint>& closest, double reach) {
   if (Te.rows() != Tn.V.rows())
     throw std::invalid_argument(fmt::format("registered expression: the target expression has {} vertices, its neutral {}", Te.rows(),
                                             Tn.V.rows()));
@@ -55,7 +57,14 @@ Eigen::MatrixX3d registered_expression(const MeshArrays& Tn, const Eigen::Matrix
     // off it the offset moves with the triangle's frame (degenerate T_n
     // triangles got the identity: the offset is kept as it is).
     const Eigen::Vector3d on_neutral = s.point, on_expression = point_on(Tn.F, Te, s);
-    out.row(i) = (on_expression + motion[size_t(s.triangle)] * (p - on_neutral)).transpose();
+    const Eigen::Vector3d follows = on_expression + motion[size_t(s.triangle)] * (p - on_neutral);
+    const double d = (p - on_neutral).norm();
+    if (!(d > reach)) {
+      out.row(i) = follows.transpose();
+      continue;
+    }
+    const double t = std::min((d - reach) / (2 * reach), 1.0), w = 1 - t * t * (3 - 2 * t);
+    out.row(i) = (p + w * (follows - p)).transpose();
   }
   return out;
 }
@@ -184,7 +193,16 @@ ExpressionTransfer::ExpressionTransfer(MeshArrays reference, MeshArrays target_n
               scheme == ExpressionScheme::extended ? Eigen::VectorXd() : correspondence_weights(pairs_, int(reference_.F.rows()))) {}
 
 TransferredExpression ExpressionTransfer::transfer(const Eigen::MatrixX3d& Te) const {
-  const Eigen::MatrixX3d Se = registered_expression(target_neutral_, Te, registered_neutral_, closest_);
+  // Registered vertices farther than a tenth of the target's size from it
+  // (the back of a whole head, a neck) follow its motion less and less, and
+  // not at all beyond three tenths. Measured on the procedural face closed
+  // into a head, given a wide jaw: without the fade 3 % of its triangles
+  // flipped and vertices moved up to 1.5 times the face's size; with it 0.2 %
+  // and 0.46 (the face alone: 0.46). Vertices closer follow fully: the
+  // demo's float 0.28 cm at most, MediaPipe's past a procedural face 2.1 cm,
+  // of a 25 cm target.
+  const double reach = 0.1 * (target_neutral_.V.colwise().maxCoeff() - target_neutral_.V.colwise().minCoeff()).norm();
+  const Eigen::MatrixX3d Se = registered_expression(target_neutral_, Te, registered_neutral_, closest_, reach);
   if (scheme_ == ExpressionScheme::extended) return extended_transfer(solver_, reference_, registered_neutral_, Se);
   return correspondence_transfer(solver_, reference_, target_neutral_, Te, pairs_, registered_neutral_, Se);
 }

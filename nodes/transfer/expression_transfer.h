@@ -22,6 +22,7 @@
 // registered pair's S̃_e − S̃_n (zero when T_e = T_n). Plain Eigen; no
 // engine dependency.
 #include <Eigen/Dense>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -49,9 +50,14 @@ Eigen::MatrixX3d registered_expression(const MeshArrays& target_neutral, const E
                                        const Eigen::MatrixX3d& registered_neutral);
 // The same with each registered vertex's closest point on T_n given (they
 // do not change with the expression: closest_on() finds them once).
+// `reach`: a vertex farther than this from T_n follows its motion less and
+// less (smoothly), not at all beyond 3 × reach, so the back of a whole head
+// does not swing on the lever of a border triangle's turn; infinite: every
+// vertex follows (ExpressionTransfer uses a tenth of T_n's size).
 std::vector<SurfacePoint> closest_on(const MeshArrays& target_neutral, const Eigen::MatrixX3d& registered_neutral);
 Eigen::MatrixX3d registered_expression(const MeshArrays& target_neutral, const Eigen::MatrixX3d& target_expression,
-                                       const Eigen::MatrixX3d& registered_neutral, const std::vector<SurfacePoint>& closest);
+                                       const Eigen::MatrixX3d& registered_neutral, const std::vector<SurfacePoint>& closest,
+                                       double reach = std::numeric_limits<double>::infinity());
 
 struct TransferredExpression {
   Eigen::MatrixX3d positions;  // S_e: the reference's topology and identity, the target's expression
