@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "base/face_size.h"
 #include "base/mesh_arrays.h"
 #include "graph/registry.h"
 #include "graph/types/matrix.h"
@@ -48,16 +49,12 @@ class CompleteLandmarksNode final : public Node {
         complete_landmarks(triangles_of(rm.neutral), positions_of(rm.neutral), rm.landmarks, triangles_of(fm.neutral), V, given);
     auto m = std::make_shared<Metrics>();
     report_registration(*m, ctx.log(), c.registration);
-    // Spread of the given landmarks: the face's size, whatever its units.
-    Eigen::RowVector3d centre = Eigen::RowVector3d::Zero();
-    int n_given = 0;
+    // The given landmarks' spread: the face's size, whatever its units.
+    std::vector<int> given_vertices;
     for (int v : given)
-      if (v >= 0) centre += V.row(v), ++n_given;
-    centre /= std::max(1, n_given);
-    double spread = 0;
-    for (int v : given)
-      if (v >= 0) spread += (V.row(v) - centre).squaredNorm();
-    spread = std::sqrt(spread / std::max(1, n_given));
+      if (v >= 0) given_vertices.push_back(v);
+    const int n_given = int(given_vertices.size());
+    const double spread = face_size(V, given_vertices);
     double sum = 0, worst = 0;
     int found = 0;
     std::vector<std::string> far;

@@ -20,19 +20,6 @@ Eigen::Vector3d normal(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, Eig
 }
 }  // namespace
 
-double face_size(const Eigen::MatrixX3d& V, const std::vector<int>& vertices) {
-  if (vertices.size() < 3) return 0;
-  Eigen::RowVector3d centre = Eigen::RowVector3d::Zero();
-  for (int v : vertices) {
-    if (v < 0 || v >= V.rows()) throw std::invalid_argument(fmt::format("face_size: vertex {} is out of range", v));
-    centre += V.row(v);
-  }
-  centre /= double(vertices.size());
-  double sq = 0;
-  for (int v : vertices) sq += (V.row(v) - centre).squaredNorm();
-  return std::sqrt(sq / double(vertices.size()));
-}
-
 DeformationCheck check_deformation(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& before, const Eigen::MatrixX3d& after,
                                    double size) {
   if (before.rows() != after.rows())

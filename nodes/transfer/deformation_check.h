@@ -15,7 +15,8 @@
 // Plain Eigen; no engine dependency.
 #include <Eigen/Dense>
 #include <string>
-#include <vector>
+
+#include "base/face_size.h"
 
 namespace furrow {
 
@@ -31,14 +32,9 @@ struct DeformationCheck {
 // `before` and `after` on triangles F; throws std::invalid_argument when the
 // sizes disagree. `size` is the face's size in the mesh's units; 0: the
 // bounding-box diagonal. A head's bounding box is not its face's: pass
-// face_size() of its landmarks, so that motion compares across meshes and units.
+// face_size() of its landmarks (base/face_size.h), so that motion compares across meshes and units.
 DeformationCheck check_deformation(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& before, const Eigen::MatrixX3d& after,
                                    double size = 0);
-
-// The RMS distance of `vertices` of V from their centroid (landmarks span a
-// face the same way on any mesh: the ratio of two meshes' values is their
-// unit ratio); 0 for fewer than 3 vertices.
-double face_size(const Eigen::MatrixX3d& V, const std::vector<int>& vertices);
 
 // Where a deformation stops being plausible. Each limit has a warning level
 // and a failing one; motion is judged against the driving shape's own (the

@@ -119,11 +119,12 @@ class ExpressionTransferNode final : public Node {
     const auto markers =
         marker_pairs(ctx, "reference_markers", "reference_model", "target_markers", "target_model");
     const ExpressionScheme scheme = expression_scheme(ctx.params().get_string("scheme"));
-    auto p = std::make_unique<Prepared>(ExpressionTransfer({triangles_of(ref->mesh), positions_of(ref->mesh)},
-                                                           {triangles_of(tn->mesh), positions_of(tn->mesh)}, scheme, markers,
-                                                           std::move(registered)));
-    p->target_F = triangles_of(tn->mesh);
-    p->target_V = positions_of(tn->mesh);
+    const Eigen::MatrixX3i tF = triangles_of(tn->mesh);
+    const Eigen::MatrixX3d tV = positions_of(tn->mesh);
+    auto p = std::make_unique<Prepared>(ExpressionTransfer({triangles_of(ref->mesh), positions_of(ref->mesh)}, {tF, tV}, scheme,
+                                                           markers, std::move(registered)));
+    p->target_F = tF;
+    p->target_V = tV;
     std::vector<int> on_reference, on_target;
     for (auto [r, t] : markers) on_reference.push_back(r), on_target.push_back(t);
     p->reference_size = face_size(p->transfer.reference().V, on_reference);

@@ -62,16 +62,15 @@ class WrinkleTransferNode final : public Node {
                                            frames->size(), coarse->size(), wrinkled->size()));
     const auto markers =
         marker_pairs(ctx, "target_markers", "target_model", "reference_markers", "reference_model");
-    const Eigen::MatrixX3i tF = triangles_of(tn->mesh);
+    const Eigen::MatrixX3i tF = triangles_of(tn->mesh), rF = triangles_of(rn->mesh);
+    const Eigen::MatrixX3d tV = positions_of(tn->mesh), rV = positions_of(rn->mesh);
     const Eigen::MatrixXd uv = corner_uvs_of(tn->mesh);
     ctx.progress().update(0, double(frames->size()) + 1, "registering the target onto the reference");
-    const WrinkleTransfer wt(tF, positions_of(tn->mesh), triangles_of(rn->mesh), positions_of(rn->mesh), markers);
+    const WrinkleTransfer wt(tF, tV, rF, rV, markers);
     WrinkleSequence sequence(wt, tF, Eigen::Index(tn->mesh.n_vertices()), ctx.params().get_float("lambda"));
-    const Eigen::MatrixX3i rF = triangles_of(rn->mesh);
     std::vector<int> on_target, on_reference;
     for (auto [t, r] : markers) on_target.push_back(t), on_reference.push_back(r);
-    const double target_size = face_size(positions_of(tn->mesh), on_target),
-                 reference_size = face_size(positions_of(rn->mesh), on_reference);
+    const double target_size = face_size(tV, on_target), reference_size = face_size(rV, on_reference);
     std::vector<ValuePtr> out;
     double worst_flipped = 0, worst_motion = 0;
     for (size_t t = 0; t < frames->size(); ++t) {
