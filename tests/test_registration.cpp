@@ -14,6 +14,7 @@
 #include "nodes/mesh_io/mesh_file.h"
 #include "graph/types/matrix.h"
 #include "nodes/face_model/face_model_value.h"
+#include "nodes/values/mesh.h"
 #include "nodes/registration/nonrigid_icp.h"
 #include "nodes/registration/unit_ratio.h"
 #include "nodes/wrinkles/strain_wrinkles.h"
@@ -162,7 +163,7 @@ TEST(UnitRatio, ARegistrationFindsMillimetresAndSubdivisionKeepsItsThresholdInCe
 // chin, two brow points); face.complete_landmarks finds the other 60 by
 // registering a reference that has them all. Each found landmark lies near
 // the face's true one (it knows them: the procedural face is the truth);
-// fewer than 5 given is refused with the reason.
+// with 4 given the face is found without markers first, the 4 kept.
 TEST(CompleteLandmarks, EightGivenLandmarksFindTheRestNearTheTruth) {
   test::load_all_nodes();
   test::TempDir d;
@@ -209,8 +210,29 @@ TEST(CompleteLandmarks, EightGivenLandmarksFindTheRestNearTheTruth) {
   EXPECT_EQ(*m->find("landmarks_found"), 60.0);
   EXPECT_EQ(value_cast<Vector>(run.value("complete", "landmarks"))->value.size(), 68);
 
+  // Fewer than 5 given: the face is found without markers, the given kept.
   test::GraphRun few(graph("few.yaml", {36, 45, 30, 48}), d.path / "cache");
-  ASSERT_EQ(few.status("complete"), NodeStatus::Failed);
-  EXPECT_NE(few.exec->results()[few.index("complete")].error.find("only 4 landmarks are given"), std::string::npos)
-      << few.exec->results()[few.index("complete")].error;
+  ASSERT_EQ(few.count(NodeStatus::Failed), 0u) << few.exec->results()[few.index("complete")].error;
+  const FaceModel& rough = value_cast<FaceModelValue>(few.value("complete", "model"))->model;
+  auto fm = value_cast<Metrics>(few.value("complete", "metrics"));
+  EXPECT_EQ(*fm->find("landmarks_automatic"), 1.0);
+  EXPECT_GT(*fm->find("landmark_search_fit"), 0.85);
+  double few_sum = 0;
+  for (size_t k = 0; k < 68; ++k) {
+    if (k == 36 || k == 45 || k == 30 || k == 48) { EXPECT_EQ(rough.landmarks[k], truth.landmarks[k]); continue; }
+    few_sum += (face.point(TriMesh::VertexHandle(rough.landmarks[k])) - face.point(TriMesh::VertexHandle(truth.landmarks[k]))).norm();
+  }
+  EXPECT_LT(few_sum / 64, 0.4);
+  const Eigen::VectorXd& residual = value_cast<Vector>(few.value("complete", "residual"))->value;
+  ASSERT_EQ(residual.size(), 68);
+  EXPECT_EQ(residual[36], 0.0);
+  EXPECT_GT(residual.maxCoeff(), 0.0);
+  // The picture's marks: a disc per landmark, given (1) and found (2).
+  auto marked = value_cast<Mesh>(few.value("complete", "marked"));
+  ASSERT_TRUE(marked->scalar_props.count("landmark"));
+  const auto h = marked->scalar_props.at("landmark");
+  int ones = 0, twos = 0;
+  for (auto v : marked->mesh.vertices()) ones += marked->mesh.property(h, v) == 1, twos += marked->mesh.property(h, v) == 2;
+  EXPECT_GE(ones, 4);
+  EXPECT_GE(twos, 50);  // distinct vertices (on this coarse face a disc is its vertex; some landmarks share one)
 }

@@ -7,6 +7,15 @@
 #include <stdexcept>
 
 namespace furrow {
+namespace {
+
+int nearest_vertex(const Eigen::MatrixX3d& V, const Eigen::RowVector3d& p) {
+  Eigen::Index nearest = 0;
+  (V.rowwise() - p).rowwise().squaredNorm().minCoeff(&nearest);
+  return int(nearest);
+}
+
+}  // namespace
 
 LandmarkCompletion complete_landmarks(const Eigen::MatrixX3i& reference_F, const Eigen::MatrixX3d& reference_V,
                                       const std::vector<int>& reference_landmarks, const Eigen::MatrixX3i& F,
@@ -20,25 +29,42 @@ LandmarkCompletion complete_landmarks(const Eigen::MatrixX3i& reference_F, const
     if (given[k] >= V.rows()) throw std::invalid_argument(fmt::format("landmark {} is vertex {}, past the face's {}", k, given[k], V.rows()));
     if (given[k] >= 0 && reference_landmarks[k] >= 0) pairs.emplace_back(reference_landmarks[k], given[k]);
   }
-  // Fewer cannot pin a face's pose and proportions (4 fix a similarity only).
-  if (pairs.size() < 5)
-    throw std::invalid_argument(fmt::format(
-        "only {} landmarks are given where the reference has them too; at least 5 are needed to find the rest (e.g. the "
-        "outer eye corners 36 and 45, the nose tip 30, the mouth corners 48 and 54)",
-        pairs.size()));
   LandmarkCompletion out;
-  const Registration r = register_nonrigid(reference_F, reference_V, F, V, pairs, options);
-  out.registration = r.report;
+  NonRigidIcpOptions icp = options;
+  // Fewer cannot pin a face's pose and proportions (4 fix a similarity
+  // only): the face is found without markers, and every landmark the
+  // reference has is guessed from there, held loosely (a guess is off by a
+  // few millimetres; NICP's surface term is what places it).
+  if (pairs.size() < 5) {
+    out.automatic = true;
+    UnmarkedAlignmentOptions search;
+    for (size_t k = kFirstInnerLandmark; k < reference_landmarks.size(); ++k)
+      if (reference_landmarks[k] >= 0) search.focus.push_back(reference_landmarks[k]);
+    out.alignment = align_unmarked(reference_F, reference_V, F, V, search);
+    if (out.alignment.fit < kLeastFaceFit)
+      throw std::runtime_error(fmt::format(
+          "complete_landmarks: no place on the mesh fits the reference face (fit {:.2f} at best, under {}, from {} "
+          "starts): give at least 5 landmarks (e.g. the outer eye corners 36 and 45, the nose tip 30, the "
+          "mouth corners 48 and 54)",
+          out.alignment.fit, kLeastFaceFit, out.alignment.starts));
+    pairs.clear();
+    for (size_t k = 0; k < given.size(); ++k) {
+      if (reference_landmarks[k] < 0) continue;
+      int at = given[k];
+      if (at < 0) at = nearest_vertex(V, out.alignment.transform.apply(reference_V.row(reference_landmarks[k]).transpose()).transpose());
+      pairs.emplace_back(reference_landmarks[k], at);
+    }
+    icp.marker_weight = options.marker_weight * kGuessedMarkerWeight;
+  }
+  const Registration r = register_nonrigid(reference_F, reference_V, F, V, pairs, icp);
   out.landmarks = given;
   out.residual.assign(given.size(), 0.0);
   out.found.assign(given.size(), false);
   for (size_t k = 0; k < given.size(); ++k) {
     if (given[k] >= 0 || reference_landmarks[k] < 0) continue;
     const Eigen::RowVector3d p = r.positions.row(reference_landmarks[k]);
-    Eigen::Index nearest = 0;
-    const double d2 = (V.rowwise() - p).rowwise().squaredNorm().minCoeff(&nearest);
-    out.landmarks[k] = int(nearest);
-    out.residual[k] = std::sqrt(d2);
+    out.landmarks[k] = nearest_vertex(V, p);
+    out.residual[k] = (V.row(out.landmarks[k]) - p).norm();
     out.found[k] = true;
   }
   return out;

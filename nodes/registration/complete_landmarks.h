@@ -14,6 +14,7 @@
 #include <Eigen/Dense>
 #include <vector>
 
+#include "nodes/registration/align_unmarked.h"
 #include "nodes/registration/nonrigid_icp.h"
 
 namespace furrow {
@@ -23,11 +24,28 @@ struct LandmarkCompletion {
   std::vector<double> residual;   // distance from the registered reference landmark to that vertex; 0 where given
   std::vector<bool> found;        // chosen here (not given)
   RegistrationReport registration;
+  bool automatic = false;          // fewer than 5 given: the face was found without markers
+  UnmarkedAlignment alignment;     // how (when automatic)
 };
 
+// Below this fit of the markerless search (align_unmarked.h) the mesh is not
+// taken to hold a face like the reference's (a face laid upside down on a
+// real face fits about 0.6, the right way up 0.66-0.70, on a face like the
+// reference 0.9 and more); below the second the landmarks are rough.
+constexpr double kLeastFaceFit = 0.45;
+constexpr double kCloseFaceFit = 0.85;
+// iBUG 17 on (brows, nose, eyes, mouth): the part of a face that the
+// markerless search fits, where faces differ least (0-16 are the jaw line).
+constexpr size_t kFirstInnerLandmark = 17;
+// A guessed marker's weight against a given one's.
+constexpr double kGuessedMarkerWeight = 0.05;
+
 // `reference_landmarks` and `given` are in the same order (iBUG 68), -1
-// where missing. Throws std::invalid_argument when the lists differ in
-// length or fewer than 5 pairs are given on both faces.
+// where missing. With fewer than 5 given (none at all, say), the face is
+// first found without markers (align_unmarked.h) and every landmark guessed
+// from there; the given ones are kept. Throws std::invalid_argument when the
+// lists differ in length, std::runtime_error when no place on the mesh fits
+// the reference.
 LandmarkCompletion complete_landmarks(const Eigen::MatrixX3i& reference_F, const Eigen::MatrixX3d& reference_V,
                                       const std::vector<int>& reference_landmarks, const Eigen::MatrixX3i& F,
                                       const Eigen::MatrixX3d& V, const std::vector<int>& given,

@@ -16,25 +16,50 @@
 
 namespace furrow {
 
+namespace {
+
+// The landmarks as the picture shows them: a small disc around each (a
+// single vertex of a dense mesh is a pixel), 1 where given, 2 where found.
+void mark_landmarks(Mesh& marked, const Eigen::MatrixX3d& V, const LandmarkCompletion& c, double radius) {
+  auto h = marked.add_scalar_property("landmark");
+  for (auto v : marked.mesh.vertices()) marked.mesh.property(h, v) = 0;
+  for (size_t k = 0; k < c.landmarks.size(); ++k) {
+    if (c.landmarks[k] < 0) continue;
+    const Eigen::RowVector3d at = V.row(c.landmarks[k]);
+    for (Eigen::Index v = 0; v < V.rows(); ++v)
+      if ((V.row(v) - at).norm() <= radius || v == c.landmarks[k])
+        marked.mesh.property(h, TriMesh::VertexHandle(int(v))) = c.found[k] ? 2 : 1;
+  }
+}
+
+}  // namespace
+
 class CompleteLandmarksNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("face.complete_landmarks", "1",
-                    "The rest of a face's 68 iBUG landmarks from at least 5 given ones (face.from_mesh's): the "
-                    "reference model's neutral, which has all 68, is registered onto the face with the given pairs as "
-                    "markers, and each missing landmark is the face's vertex nearest to where the reference's landed. "
-                    "Export `landmarks` (a CSV or .npy of vertex indices) to check and correct them, and render "
+    return NodeSpec("face.complete_landmarks", "2",
+                    "A face's 68 iBUG landmarks from a few given ones (face.from_mesh's), or from none: the reference "
+                    "model's neutral, which has all 68, is registered onto the face with the given pairs as markers, "
+                    "and each missing landmark is the face's vertex nearest to where the reference's landed. With fewer "
+                    "than 5 given, the face is first found without markers (every way of laying the reference's "
+                    "principal axes on the mesh's, ICP from each, the best fit kept) and every landmark guessed from "
+                    "there. Export `landmarks` (a CSV or .npy of vertex indices) to check and correct them, and render "
                     "`marked` with property landmark to see where they are.")
-        .input("model", "face_model", "the face with the landmarks it has (-1 for the rest)")
+        .input("model", "face_model", "the face with the landmarks it has (-1 for the rest; none at all is allowed)")
         .input("reference", "face_model", "a model with all 68 landmarks (e.g. face.procedural)")
         .output("model", "face_model", "the face with every landmark the reference has")
         .output("landmarks", "vector", "the 68 vertex indices (-1 where the reference has none either)")
-        .output("marked", "mesh", "the face with a per-vertex 'landmark' property: 1 at given landmarks, 2 at found ones")
+        .output("residual", "vector",
+                "per landmark, the face's units: the registered reference landmark to the vertex chosen (0 where given, "
+                "-1 where there is none)")
+        .output("marked", "mesh",
+                "the face with a per-vertex 'landmark' property: 1 around given landmarks, 2 around found ones")
         .output("metrics", "metrics",
-                "landmarks_given, landmarks_found, landmark_residual_mean and _max (the face's units: the registered "
-                "reference landmark to the vertex chosen), registration_*")
+                "landmarks_given, landmarks_found, landmark_residual_mean and _max (the face's units), "
+                "landmarks_automatic (1: fewer than 5 given), landmark_search_fit and _runner_up (the markerless "
+                "search's fit, 0-1, and the best one elsewhere), registration_*")
         .param_float("residual_warn", 0.1, "warn of a found landmark farther than this from where the reference's "
-                                           "landed, as a fraction of the given landmarks' spread", 0, 1e9);
+                                           "landed, as a fraction of the landmarks' spread", 0, 1e9);
   }
   void compute(ComputeContext& ctx) const override {
     auto face = ctx.in<FaceModelValue>("model");
@@ -49,12 +74,16 @@ class CompleteLandmarksNode final : public Node {
         complete_landmarks(triangles_of(rm.neutral), positions_of(rm.neutral), rm.landmarks, triangles_of(fm.neutral), V, given);
     auto m = std::make_shared<Metrics>();
     report_registration(*m, ctx.log(), c.registration);
-    // The given landmarks' spread: the face's size, whatever its units.
-    std::vector<int> given_vertices;
-    for (int v : given)
-      if (v >= 0) given_vertices.push_back(v);
-    const int n_given = int(given_vertices.size());
-    const double spread = face_size(V, given_vertices);
+    if (c.automatic && c.alignment.fit < kCloseFaceFit)
+      ctx.log().warn(fmt::format("the reference fits this face loosely (fit {:.2f}, under {}): the landmarks found are "
+                                 "rough (on real faces about 1 cm): check them in `marked`, or give at least 5",
+                                 c.alignment.fit, kCloseFaceFit));
+    // The landmarks' spread: the face's size, whatever its units.
+    std::vector<int> all;
+    for (int v : c.landmarks)
+      if (v >= 0) all.push_back(v);
+    const double spread = face_size(V, all);
+    const int n_given = int(std::count_if(given.begin(), given.end(), [](int v) { return v >= 0; }));
     double sum = 0, worst = 0;
     int found = 0;
     std::vector<std::string> far;
@@ -71,21 +100,29 @@ class CompleteLandmarksNode final : public Node {
     m->set("landmarks_found", double(found));
     m->set("landmark_residual_mean", found ? sum / found : 0.0);
     m->set("landmark_residual_max", worst);
+    m->set("landmarks_automatic", c.automatic ? 1.0 : 0.0);
+    if (c.automatic) {
+      m->set("landmark_search_fit", c.alignment.fit);
+      m->set("landmark_search_runner_up", c.alignment.runner_up_fit);
+    }
     auto model = std::make_shared<FaceModelValue>(*face);
     model->model.landmarks = c.landmarks;
-    Eigen::VectorXd list(Eigen::Index(c.landmarks.size()));
-    for (size_t k = 0; k < c.landmarks.size(); ++k) list[Eigen::Index(k)] = c.landmarks[k];
+    Eigen::VectorXd list(Eigen::Index(c.landmarks.size())), residual(Eigen::Index(c.landmarks.size()));
+    for (size_t k = 0; k < c.landmarks.size(); ++k)
+      list[Eigen::Index(k)] = c.landmarks[k], residual[Eigen::Index(k)] = c.landmarks[k] < 0 ? -1 : c.residual[k];
     auto marked = std::make_shared<Mesh>();
     marked->mesh = fm.neutral;
-    auto h = marked->add_scalar_property("landmark");
-    for (auto v : marked->mesh.vertices()) marked->mesh.property(h, v) = 0;
-    for (size_t k = 0; k < c.landmarks.size(); ++k)
-      if (c.landmarks[k] >= 0) marked->mesh.property(h, TriMesh::VertexHandle(c.landmarks[k])) = c.found[k] ? 2 : 1;
+    mark_landmarks(*marked, V, c, kMarkRadius * spread);
     ctx.out("model", std::move(model));
     ctx.out("landmarks", std::make_shared<Vector>(std::move(list)));
+    ctx.out("residual", std::make_shared<Vector>(std::move(residual)));
     ctx.out("marked", std::move(marked));
     ctx.out("metrics", std::move(m));
   }
+
+ private:
+  // The marks' radius, a fraction of the landmarks' spread (about 3 mm on a face).
+  static constexpr double kMarkRadius = 0.06;
 };
 FURROW_NODE(CompleteLandmarksNode);
 

@@ -1,0 +1,152 @@
+// Landmarks with none given (nodes/registration/complete_landmarks.h,
+// align_unmarked.h): a face in any pose and unit, a whole head, and the
+// real MediaPipe and ICT meshes get their 68 iBUG points found by laying
+// the procedural reference on them without markers, then registering it.
+// Each is compared with an independent truth: the procedural face's own
+// landmarks (a height field over its UV square: the same point at any
+// resolution), ICT-FaceKit's published list, MediaPipe's 18 numbered points.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "base/mesh_arrays.h"
+#include "nodes/face_model/face_model.h"
+#include "nodes/face_model/ict_facekit.h"
+#include "nodes/face_model/procedural_face.h"
+#include "nodes/face_model/procedural_head.h"
+#include "nodes/mesh_io/mesh_file.h"
+#include "nodes/registration/complete_landmarks.h"
+#include "test_support.h"
+
+using namespace furrow;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Found {
+  double mean = 0, worst = 0;
+  int compared = 0;
+  LandmarkCompletion completion;
+};
+
+// Landmarks found with none given, against `truth` (-1: not compared), in
+// the face's units divided by `unit` (so cm for every case).
+Found find_and_compare(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V, const std::vector<int>& truth, double unit = 1) {
+  static const FaceModel reference = make_procedural_face({60});
+  Found f;
+  f.completion = complete_landmarks(triangles_of(reference.neutral), positions_of(reference.neutral), reference.landmarks, F, V,
+                                    std::vector<int>(68, -1));
+  double sum = 0;
+  for (size_t k = 0; k < truth.size(); ++k) {
+    if (truth[k] < 0) continue;
+    const double e = (V.row(f.completion.landmarks[k]) - V.row(truth[k])).norm() / unit;
+    sum += e, f.worst = std::max(f.worst, e), ++f.compared;
+  }
+  f.mean = f.compared ? sum / f.compared : 0;
+  std::printf("  %d compared: mean %.3f cm, worst %.3f cm; alignment fit %.3f (runner-up %.3f) of %d starts\n", f.compared,
+              f.mean, f.worst, f.completion.alignment.fit, f.completion.alignment.runner_up_fit,
+              f.completion.alignment.starts);
+  return f;
+}
+
+Eigen::Matrix3d turned(double ax, double ay, double az) {
+  return (Eigen::AngleAxisd(az, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(ay, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(ax, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+const FaceModel& target_model() {
+  static const FaceModel m = make_procedural_face({44});
+  return m;
+}
+
+Eigen::MatrixX3d target_face() {
+  Eigen::VectorXd id = Eigen::VectorXd::Zero(target_model().n_identity_modes());
+  const double w[] = {0.8, -0.5, 0.3, 0.6};
+  for (int k = 0; k < 4 && k < id.size(); ++k) id[k] = w[k];
+  return identity_face(target_model(), id);
+}
+
+}  // namespace
+
+TEST(LandmarksFound, AFaceInAnyPoseAndUnitWithNoneGiven) {
+  const FaceModel& m = target_model();
+  const Eigen::MatrixX3i F = triangles_of(m.neutral);
+  const Eigen::MatrixX3d V = target_face();
+  std::printf("as built (cm):\n");
+  const Found plain = find_and_compare(F, V, m.landmarks);
+  EXPECT_EQ(plain.compared, 68);
+  EXPECT_LT(plain.mean, 0.4);
+  EXPECT_LT(plain.worst, 1.5);
+  EXPECT_GT(plain.completion.alignment.fit, kCloseFaceFit);
+  EXPECT_TRUE(plain.completion.automatic);
+  std::printf("turned 70, -40, 150 degrees, in mm, moved 2 m:\n");
+  const Eigen::Matrix3d R = turned(1.2, -0.7, 2.6);
+  const Eigen::MatrixX3d W = ((10 * V * R.transpose()).rowwise() + Eigen::RowVector3d(2000, -500, 300));
+  const Found posed = find_and_compare(F, W, m.landmarks, 10);
+  EXPECT_LT(posed.mean, 0.4);
+  EXPECT_LT(posed.worst, 1.5);
+  EXPECT_NEAR(posed.completion.alignment.transform.scale, 10, 1.5);  // mm per cm
+}
+
+// A mesh that holds no face: a clear error, not 68 vertices picked anywhere.
+TEST(LandmarksFound, NoFaceIsAClearError) {
+  TriMesh box;
+  std::vector<TriMesh::VertexHandle> v;
+  for (int k = 0; k < 8; ++k) v.push_back(box.add_vertex(TriMesh::Point(k & 1 ? 20 : 0, k & 2 ? 20 : 0, k & 4 ? 20 : 0)));
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& q : quads) box.add_face(v[q[0]], v[q[1]], v[q[2]]), box.add_face(v[q[0]], v[q[2]], v[q[3]]);
+  try {
+    find_and_compare(triangles_of(box), positions_of(box), {});
+    ADD_FAILURE() << "no error for a box";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("give at least 5 landmarks"), std::string::npos) << e.what();
+  }
+}
+
+TEST(LandmarksFound, AWholeHeadWithNoneGiven) {
+  const FaceModel& m = target_model();
+  const TriMesh head = close_into_head(mesh_with_positions(m.neutral, target_face()));
+  const Eigen::MatrixX3d V = positions_of(head);
+  ASSERT_GT(V.rows(), Eigen::Index(m.n_vertices()));
+  std::printf("closed into a head (%d vertices):\n", int(V.rows()));
+  const Found f = find_and_compare(triangles_of(head), V, m.landmarks);
+  EXPECT_LT(f.mean, 0.4);
+  EXPECT_LT(f.worst, 1.5);
+}
+
+TEST(LandmarksFound, MediaPipeAndIctWithNoneGiven) {
+  const fs::path mp = test::shared_data() / "mediapipe-canonical" / "canonical_face_model.obj";
+  const fs::path ict = test::shared_data() / "ict-facekit-face";
+  if (!fs::exists(mp) && !fs::exists(ict)) GTEST_SKIP() << test::shared_data() << " has neither MediaPipe nor ICT (see README: Data)";
+  if (fs::exists(mp)) {
+    // MediaPipe's numbering has 18 of the 68 (graphs/lib/target_mediapipe.yaml).
+    std::vector<int> truth(68, -1);
+    const std::pair<int, int> known[] = {{8, 152}, {17, 70}, {21, 107}, {22, 336}, {26, 300}, {27, 168}, {30, 1}, {33, 2}, {36, 33},
+                                         {39, 133}, {42, 362}, {45, 263}, {48, 61}, {51, 0}, {54, 291}, {57, 17}, {62, 13}, {66, 14}};
+    for (auto [k, v] : known) truth[size_t(k)] = v;
+    MeshReadOptions o;
+    const TriMesh mesh = read_mesh(mp, o);
+    std::printf("MediaPipe canonical face (%d vertices):\n", int(mesh.n_vertices()));
+    const Found f = find_and_compare(triangles_of(mesh), positions_of(mesh), truth);
+    // With 8 of its 18 given, the other 10 land 0.45 cm off on average; with
+    // none, the pitch the real face's shape leaves (8-10 degrees) adds about
+    // half a centimetre. Upside down they would be 8 cm off.
+    EXPECT_LT(f.mean, 1.3);
+    EXPECT_LT(f.worst, 2.5);
+    EXPECT_LT(f.completion.alignment.fit, kCloseFaceFit);  // the reason to check them
+  }
+  if (fs::exists(ict / "vertex_indices.json")) {
+    IctOptions o;
+    o.identities = 0;
+    o.expressions = {"browInnerUp_L"};
+    const FaceModel m = load_ict_facekit(ict, o);
+    std::printf("ICT-FaceKit face region (%d vertices):\n", int(m.n_vertices()));
+    const Found f = find_and_compare(triangles_of(m.neutral), positions_of(m.neutral), m.landmarks);
+    // ICT's own landmark convention differs from the procedural face's: even
+    // with 8 given the other 60 land 0.94 cm from ICT's list on average.
+    EXPECT_LT(f.mean, 2.0);
+    EXPECT_LT(f.worst, 4.5);
+  }
+}
