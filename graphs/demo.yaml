@@ -5,7 +5,9 @@
 #   identity): four expressions and a 48-frame animation, each given to the
 #   reference (Eq. 11), fitted (Eq. 12-13), wrinkles predicted, the target
 #   subdivided where they are and the wrinkles transferred (Eq. 14; Eq. 15
-#   for the animation), through lib/wrinkle_target.yaml twice.
+#   for the animation), through lib/wrinkle_target.yaml; and the same for a
+#   whole head with no landmarks given (lib/target_head.yaml: a brow raise and
+#   a smile; renders_head_*, maps_head_*, head_landmarks.png).
 #
 #   furrow run graphs/demo.yaml --out out/demo
 #
@@ -54,6 +56,18 @@ include:
       fps: 15
       render_width: "${video_width}"
       render_height: "${video_height}"
+  # A whole head (lib/target_head.yaml: a procedural face of another identity
+  # closed into a head with scalp, neck and the back of the head), no
+  # landmarks given: they are found, and the face region takes the brow
+  # raise and the smile and their wrinkles while the rest of the head stays.
+  head:
+    file: lib/wrinkle_target.yaml
+    vars:
+      target: head
+      keyframes:
+        - browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1
+        - mouthSmile_L=1+mouthSmile_R=1
+      lambda: 0
 
 nodes:
   # --- Fig. 5 and 6: the reference given the target's expressions, against
@@ -138,6 +152,18 @@ nodes:
   reference_map_row: {type: image.row, in: {images: stills.reference_map_renders}}
   reference_bumped_row: {type: image.row, in: {images: reference_bumped_renders.image}}
   true_map_row: {type: image.row, in: {images: true_map_renders.image}}
+  head_dt_worst: {type: metrics.gather, in: {frames: head.target.expression_metrics}, params: {stats: [max]}}
+  # From three quarters, where a whole head shows as one: scalp, ear side, under the jaw.
+  head_side_renders:
+    {type: render.mesh, foreach: mesh, in: {mesh: head.transfer.frames, frame_on: head.target.neutral}, params: {view: three_quarter}}
+  head_side_map_renders:
+    {type: render.mesh, foreach: mesh, in: {mesh: head.transfer.frames, frame_on: head.target.neutral},
+     params: {view: three_quarter, property: wrinkle, range: 0.03}}
+  head_side_row: {type: image.row, in: {images: head_side_renders.image}}
+  head_side_map_row: {type: image.row, in: {images: head_side_map_renders.image}}
+  head_coarse_row: {type: image.row, in: {images: head.coarse_renders}}
+  head_wrinkled_row: {type: image.row, in: {images: head.wrinkled_renders}}
+  head_map_row: {type: image.row, in: {images: head.wrinkle_map_renders}}
   animation_strip: {type: seq.slice, in: {frames: video_frames.image}, params: {step: 8}}
   animation_row: {type: image.row, in: {images: animation_strip.frames}, params: {columns: 2}}
 
@@ -148,7 +174,8 @@ nodes:
          registration: stills.registered_neutral.metrics, subdivided_: stills.transfer.metrics,
          unsubdivided_: stills.coarse_transfer.metrics, subdivision: stills.subdivided.metrics, fit: stills.target_identity.metrics,
          eq15_: animation.transfer.metrics, eq14_: animation.eq14.metrics, animation_: animation.subdivided.metrics,
-         learned: stills.learn.eval.vertex_metrics, reference_learned_: reference_learned.metrics}
+         learned: stills.learn.eval.vertex_metrics, reference_learned_: reference_learned.metrics,
+         head_: head.transfer.metrics, head_expression_: head_dt_worst.metrics, head_landmarks_: head.target.landmarks.metrics}
   summary:
     type: metrics.select
     in: {metrics: all_metrics.metrics}
@@ -167,7 +194,10 @@ nodes:
         eq14_temporal_jitter=temporal_jitter_eq14, eq15_temporal_jitter=temporal_jitter_eq15,
         input_faces, subdivided_faces, animation_subdivided_faces, eq15_frames=animation_frames,
         tensor_roundtrip_kept, tensor_roundtrip_vertex_rms, vae_vertex_kept, vae_vertex_rms, wen_vertex_kept, wen_vertex_rms,
-        true_vertex_rms, reference_learned_kept, reference_learned_rms, reference_learned_truth_rms, reference_learned_min_frame_kept]
+        true_vertex_rms, reference_learned_kept, reference_learned_rms, reference_learned_truth_rms, reference_learned_min_frame_kept,
+        head_wrinkle_kept, head_wrinkle_rms, head_reference_wrinkle_rms, head_wrinkle_flipped, head_expression_dt_flipped_max,
+        head_expression_dt_max_motion_max, head_expression_dt_driving_motion_max, head_landmarks_landmark_search_fit=head_landmark_search_fit,
+        head_landmarks_landmark_residual_mean=head_landmark_residual_mean]
 
 outputs:
   summary: {from: summary.metrics}
@@ -188,6 +218,13 @@ outputs:
   maps_reference_wrinkled: reference_map_row.image
   maps_target_true_wrinkles: true_map_row.image
   renders_animation: animation_row.image
+  renders_head_coarse: head_coarse_row.image
+  renders_head_wrinkled: head_wrinkled_row.image
+  maps_head_wrinkled: head_map_row.image
+  renders_head_wrinkled_three_quarter: head_side_row.image
+  maps_head_wrinkled_three_quarter: head_side_map_row.image
+  head_landmarks: head.target.landmark_render
+  head_expressions: head.transfer.frames
   video: video.video
   expressions: stills.transfer.frames
   animation: animation.transfer.frames

@@ -17,25 +17,16 @@
 #include <sstream>
 #include <thread>
 
+#include "run_furrow.h"
 #include "test_support.h"
 
+using furrow::test::read_json;
+using furrow::test::Result;
+using furrow::test::sh;
 using furrow::test::TempDir;
 namespace fs = std::filesystem;
 
 namespace {
-struct Result {
-  int code;
-  std::string out;
-};
-
-Result sh(const std::string& args, const fs::path& dir) {
-  fs::path log = dir / "cmd.log";
-  std::string cmd = "cd '" + dir.string() + "' && " + std::string(FURROW_BIN) + " " + args + " > '" + log.string() + "' 2>&1";
-  int rc = std::system(cmd.c_str());
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, furrow::test::read_text(log)};
-}
-
-nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(furrow::test::read_text(p)); }
 
 std::string test_plugin() { return std::string(FURROW_TEST_PLUGINS) + "/furrow_test_nodes.so"; }
 
@@ -503,6 +494,14 @@ TEST(Cli, DemoGraphWritesItsMetricsPicturesAndVideoAndRerunsCached) {
   ASSERT_EQ(b.code, 0) << b.out;
   for (auto& n : read_json(d.path / "P" / "run.json")["nodes"]) EXPECT_EQ(n["status"], "cached") << n["id"];
   EXPECT_EQ(furrow::test::read_text(d.path / "P" / "video.avi"), avi);
+  // The whole head (lib/target_head.yaml), its landmarks found: nothing
+  // flips, Eq. 11 moves it about as much as the donor moves, the pictures are there.
+  EXPECT_GT(m["head_landmark_search_fit"].get<double>(), 0.85) << m;
+  EXPECT_EQ(m["head_wrinkle_flipped"].get<double>(), 0) << m;
+  EXPECT_LT(m["head_expression_dt_flipped_max"].get<double>(), 0.005) << m;
+  EXPECT_LT(m["head_expression_dt_max_motion_max"].get<double>(), 1.5 * m["head_expression_dt_driving_motion_max"].get<double>() + 0.1) << m;
+  for (const char* f : {"renders_head_wrinkled.png", "maps_head_wrinkled_three_quarter.png", "head_landmarks.png", "head_expressions/000001.obj"})
+    EXPECT_TRUE(fs::exists(d.path / "O" / f)) << f;
 }
 
 // Eq. 11 and Sumner's scheme on every bundled target with T_e = T_n: the
@@ -594,8 +593,12 @@ TEST(Cli, AnyMeshOrTargetGraphPlugsIntoTransferBySet) {
   const auto bare = keys(as_mesh);
   EXPECT_GT(bare.size(), 80u);
   // One's own target graph, outside the project: here lib/target_mesh.yaml's
-  // own text, copied.
-  fs::copy_file(graphs / "lib" / "target_mesh.yaml", d.path / "my_target.yaml");
+  // own text, copied, including the library's piece by its absolute path.
+  std::string own = furrow::test::read_text(graphs / "lib" / "target_mesh.yaml");
+  const std::string piece = "file: borrowed_expressions.yaml";
+  ASSERT_NE(own.find(piece), std::string::npos);
+  own.replace(own.find(piece), piece.size(), "file: " + (graphs / "lib" / "borrowed_expressions.yaml").string());
+  d.write("my_target.yaml", own);
   EXPECT_EQ(keys("--set target_file=my_target.yaml --set target_mesh=" + obj.string() + " --set 'target_landmarks=" + landmarks + "'"),
             bare);
   EXPECT_EQ(keys("--set target_file=" + (graphs / "lib" / "target_mediapipe.yaml").string()), keys("--set target=mediapipe"));
@@ -618,7 +621,7 @@ include:
       mediapipe_file: {}
       keyframes: [neutral, browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1]
 outputs:
-  registration: {{from: target/mesh/donor_registered.metrics}}
+  registration: {{from: target/mesh/borrowed/donor_registered.metrics}}
   faces: target.faces
 )",
                                  (fs::path(FURROW_SOURCE_DIR) / "graphs" / "lib" / "target_mediapipe.yaml").string(), obj.string()));

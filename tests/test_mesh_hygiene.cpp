@@ -16,11 +16,13 @@
 #include "nodes/mesh_io/orient_triangles.h"
 #include "graph/types/metrics.h"
 #include "nodes/values/mesh.h"
+#include "obj_writer.h"
 #include "test_support.h"
 
 using namespace furrow;
 using furrow::test::shared_data;
 using furrow::test::TempDir;
+using furrow::test::write_obj;
 namespace fs = std::filesystem;
 
 namespace {
@@ -28,24 +30,6 @@ namespace {
 const TriMesh& face() {
   static const TriMesh m = make_procedural_face({40}).neutral;
   return m;
-}
-
-// An OBJ of `V` and `F` (no UVs), as a tool that got some winding wrong
-// would write it: `reverse(t)` says which triangles to write reversed,
-// `stray` vertices are written first, unused.
-fs::path write_obj(const fs::path& p, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                   const std::function<bool(int)>& reverse, int stray = 0, const std::set<int>& skip = {}) {
-  std::ofstream out(p);
-  out.precision(17);  // positions back exactly
-  for (int s = 0; s < stray; ++s) out << "v " << 100 + s << " 0 0\n";
-  for (Eigen::Index v = 0; v < V.rows(); ++v) out << "v " << V(v, 0) << ' ' << V(v, 1) << ' ' << V(v, 2) << '\n';
-  for (Eigen::Index t = 0; t < F.rows(); ++t) {
-    if (skip.count(int(t))) continue;
-    const int a = F(t, 0) + 1 + stray, b = F(t, 1) + 1 + stray, c = F(t, 2) + 1 + stray;
-    if (reverse(int(t))) out << "f " << a << ' ' << c << ' ' << b << '\n';
-    else out << "f " << a << ' ' << b << ' ' << c << '\n';
-  }
-  return p;
 }
 
 // Each triangle as its vertex cycle starting at its smallest index, so two

@@ -217,6 +217,8 @@ TEST(CompleteLandmarks, EightGivenLandmarksFindTheRestNearTheTruth) {
   auto fm = value_cast<Metrics>(few.value("complete", "metrics"));
   EXPECT_EQ(*fm->find("landmarks_automatic"), 1.0);
   EXPECT_GT(*fm->find("landmark_search_fit"), 0.85);
+  EXPECT_GT(*fm->find("registration_surface_rms"), 0.0);  // the registration's own report, not defaults
+  EXPECT_LT(*fm->find("registration_surface_rms"), 0.1);
   double few_sum = 0;
   for (size_t k = 0; k < 68; ++k) {
     if (k == 36 || k == 45 || k == 30 || k == 48) { EXPECT_EQ(rough.landmarks[k], truth.landmarks[k]); continue; }
@@ -227,12 +229,12 @@ TEST(CompleteLandmarks, EightGivenLandmarksFindTheRestNearTheTruth) {
   ASSERT_EQ(residual.size(), 68);
   EXPECT_EQ(residual[36], 0.0);
   EXPECT_GT(residual.maxCoeff(), 0.0);
-  // The picture's marks: a disc per landmark, given (1) and found (2).
+  // The picture's marks: a disc per landmark, given (-1) and found (1).
   auto marked = value_cast<Mesh>(few.value("complete", "marked"));
   ASSERT_TRUE(marked->scalar_props.count("landmark"));
   const auto h = marked->scalar_props.at("landmark");
-  int ones = 0, twos = 0;
-  for (auto v : marked->mesh.vertices()) ones += marked->mesh.property(h, v) == 1, twos += marked->mesh.property(h, v) == 2;
-  EXPECT_GE(ones, 4);
-  EXPECT_GE(twos, 50);  // distinct vertices (on this coarse face a disc is its vertex; some landmarks share one)
+  int given_marks = 0, found_marks = 0;
+  for (auto v : marked->mesh.vertices()) given_marks += marked->mesh.property(h, v) == -1, found_marks += marked->mesh.property(h, v) == 1;
+  EXPECT_GE(given_marks, 4);
+  EXPECT_GE(found_marks, 50);  // distinct vertices (on this coarse face a disc is its vertex; some landmarks share one)
 }

@@ -34,4 +34,7 @@ outputs:   # what every target file gives lib/wrinkle_target.yaml
   model: mesh.model
   neutral: mesh.neutral
   faces: mesh.faces
+  expression_metrics: mesh.expression_metrics
   expressions: mesh.expressions
+  landmarks: mesh.landmarks           # the other 50 found (.landmarks, .residual, .marked)
+  landmark_render: mesh.landmark_render

@@ -6,7 +6,7 @@
 # subdivision, one decision for all frames, and the wrinkles go onto the
 # subdivided target (Eq. 15; Eq. 14 with lambda 0, and eq14 beside it).
 vars:
-  target: procedural            # procedural | ict | mediapipe | mesh (lib/target_*.yaml)
+  target: procedural            # procedural | ict | mediapipe | mesh | head (lib/target_*.yaml)
   target_file: !path "target_${target}.yaml"   # or a target graph of your own (see lib/target_mesh.yaml)
   target_rows: 70               # procedural target's grid rows (the reference has 108)
   keyframes: [browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1]

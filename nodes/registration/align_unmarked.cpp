@@ -109,6 +109,7 @@ Eigen::Vector3d placement(const Samples& s, const Eigen::MatrixX3d& target_V, do
 struct Attempt {
   Similarity transform;
   double fit = 0, fit_rms = 0;
+  double unit = 1;  // the change of units this start assumes (its scale's centre)
   bool alive = true;
 };
 
@@ -120,7 +121,7 @@ class Icp {
   // One step: closest compatible points, the far tail trimmed, Umeyama;
   // the scale kept within `scale_range` of the units' (a shape unlike the
   // reference's, more curved say, otherwise shrinks it onto a patch).
-  void step(Attempt& a, double unit, double scale_range) const {
+  void step(Attempt& a, double scale_range) const {
     std::vector<int> idx;
     std::vector<Eigen::Vector3d> hit;
     std::vector<double> dist;
@@ -142,7 +143,7 @@ class Icp {
       a.transform.scale = scale;
     } else {
       a.transform = furrow::umeyama(from, to, true);
-      const double clamped = std::clamp(a.transform.scale, unit / scale_range, unit * scale_range);
+      const double clamped = std::clamp(a.transform.scale, a.unit / scale_range, a.unit * scale_range);
       if (clamped != a.transform.scale) {
         // The best translation for that scale and rotation: the centroids matched.
         a.transform.scale = clamped;
@@ -194,26 +195,29 @@ UnmarkedAlignment align_unmarked(const Eigen::MatrixX3i& source_F, const Eigen::
   const Samples s = sample_source(source_F, source_V, options, false);
   const SurfaceLocator target(target_F, target_V);
   const PrincipalFrame fs = principal_frame(source_V), ft = principal_frame(target_V);
-  // The scale to start from: the change of units the spreads suggest (a
-  // face and a whole head in one unit differ by less than 2x, so 1), never
-  // the spread ratio itself, which a face's depth or a neck would skew.
-  const double unit = unit_ratio(std::sqrt(ft.spread2 / std::max(fs.spread2, 1e-300))).ratio;
+  // The scales to start from: the change of units the spreads suggest,
+  // taking the target as a face like the source or as a whole head (whose
+  // spread is about 1.5 times its face's): a face and a head in one unit
+  // both give 1, a head in mm 10 (its spread ratio, 15, is no unit change).
+  const double spread_ratio = std::sqrt(ft.spread2 / std::max(fs.spread2, 1e-300));
+  std::vector<double> units = {unit_ratio(spread_ratio).ratio};
+  if (const double as_head = unit_ratio(spread_ratio / 1.5).ratio; std::abs(as_head / units[0] - 1) > 0.01) units.push_back(as_head);
   const Icp icp(s, target, options);
   std::vector<Attempt> attempts;
-  for (double scale : {unit})
+  for (double unit : units)
     for (const Eigen::Matrix3d& G : box_rotations()) {
       Attempt a;
-      a.transform.scale = scale;
+      a.unit = a.transform.scale = unit;
       a.transform.rotation = ft.axes * G * fs.axes.transpose();
-      a.transform.translation = placement(s, target_V, scale, a.transform.rotation, ft.centroid);
-      for (int it = 0; it < options.coarse_iterations && a.alive; ++it) icp.step(a, unit, 1);
+      a.transform.translation = placement(s, target_V, unit, a.transform.rotation, ft.centroid);
+      for (int it = 0; it < options.coarse_iterations && a.alive; ++it) icp.step(a, 1);
       if (a.alive) icp.score(a);
       attempts.push_back(a);
     }
   std::sort(attempts.begin(), attempts.end(), better);
   const size_t finalists = std::min(attempts.size(), size_t(std::max(options.finalists, 1)));
   for (size_t k = 0; k < finalists; ++k) {
-    for (int it = 0; it < options.fine_iterations && attempts[k].alive; ++it) icp.step(attempts[k], unit, options.scale_range);
+    for (int it = 0; it < options.fine_iterations && attempts[k].alive; ++it) icp.step(attempts[k], options.scale_range);
     if (attempts[k].alive) icp.score(attempts[k]);
   }
   std::sort(attempts.begin(), attempts.begin() + long(finalists), better);
@@ -222,7 +226,7 @@ UnmarkedAlignment align_unmarked(const Eigen::MatrixX3i& source_F, const Eigen::
   if (!options.focus.empty() && attempts[0].alive) {
     const Samples inner = sample_source(source_F, source_V, options, true);
     const Icp refine(inner, target, options);
-    for (int it = 0; it < options.fine_iterations && attempts[0].alive; ++it) refine.step(attempts[0], unit, options.scale_range);
+    for (int it = 0; it < options.fine_iterations && attempts[0].alive; ++it) refine.step(attempts[0], options.scale_range);
     if (attempts[0].alive) icp.score(attempts[0]);
   }
   UnmarkedAlignment out;

@@ -3,8 +3,8 @@
 // first step of finding a new mesh's landmarks. Faces come in any pose, unit
 // and extent (a face region, a whole head with neck and scalp), so the search
 // starts from every way of matching the two shapes' principal axes (the 24
-// rotations of a box onto a box), at the scale of the change of units their
-// spreads suggest, each placed where the source's front meets the target's
+// rotations of a box onto a box), at the change of units their spreads
+// suggest (the target taken as a face, and as a whole head), each placed where the source's front meets the target's
 // surface in its facing direction, and runs trimmed rigid ICP from each; the
 // best few go on with the scale free within a person's range, and the
 // winner is refined on the `focus` region. A start is judged by its fit: the
@@ -33,7 +33,7 @@ namespace furrow {
 
 struct UnmarkedAlignmentOptions {
   int samples = 600;              // source vertices used (evenly strided)
-  int coarse_iterations = 10;     // rigid ICP steps from each of the 24 starts
+  int coarse_iterations = 10;     // rigid ICP steps from each of the 24 (or 48) starts
   int fine_iterations = 40;       // further steps for the best few
   int finalists = 4;
   double max_normal_angle = 60;   // degrees; a match whose normal disagrees more is not one

@@ -57,6 +57,7 @@ LandmarkCompletion complete_landmarks(const Eigen::MatrixX3i& reference_F, const
     icp.marker_weight = options.marker_weight * kGuessedMarkerWeight;
   }
   const Registration r = register_nonrigid(reference_F, reference_V, F, V, pairs, icp);
+  out.registration = r.report;
   out.landmarks = given;
   out.residual.assign(given.size(), 0.0);
   out.found.assign(given.size(), false);

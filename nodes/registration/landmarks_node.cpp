@@ -19,7 +19,8 @@ namespace furrow {
 namespace {
 
 // The landmarks as the picture shows them: a small disc around each (a
-// single vertex of a dense mesh is a pixel), 1 where given, 2 where found.
+// single vertex of a dense mesh is a pixel): -1 where given, 1 where found,
+// blue and red in render.mesh's diverging colours.
 void mark_landmarks(Mesh& marked, const Eigen::MatrixX3d& V, const LandmarkCompletion& c, double radius) {
   auto h = marked.add_scalar_property("landmark");
   for (auto v : marked.mesh.vertices()) marked.mesh.property(h, v) = 0;
@@ -28,7 +29,7 @@ void mark_landmarks(Mesh& marked, const Eigen::MatrixX3d& V, const LandmarkCompl
     const Eigen::RowVector3d at = V.row(c.landmarks[k]);
     for (Eigen::Index v = 0; v < V.rows(); ++v)
       if ((V.row(v) - at).norm() <= radius || v == c.landmarks[k])
-        marked.mesh.property(h, TriMesh::VertexHandle(int(v))) = c.found[k] ? 2 : 1;
+        marked.mesh.property(h, TriMesh::VertexHandle(int(v))) = c.found[k] ? 1 : -1;
   }
 }
 
@@ -48,21 +49,26 @@ class CompleteLandmarksNode final : public Node {
         .input("model", "face_model", "the face with the landmarks it has (-1 for the rest; none at all is allowed)")
         .input("reference", "face_model", "a model with all 68 landmarks (e.g. face.procedural)")
         .output("model", "face_model", "the face with every landmark the reference has")
-        .output("landmarks", "vector", "the 68 vertex indices (-1 where the reference has none either)")
+        .output("landmarks", "vector", "the 68 vertex indices (-1 where the reference has none either, or it landed off the face)")
         .output("residual", "vector",
                 "per landmark, the face's units: the registered reference landmark to the vertex chosen (0 where given, "
                 "-1 where there is none)")
         .output("marked", "mesh",
-                "the face with a per-vertex 'landmark' property: 1 around given landmarks, 2 around found ones")
+                "the face with a per-vertex 'landmark' property: -1 around given landmarks, 1 around found ones "
+                "(render.mesh with property landmark, range 1: blue and red)")
         .output("metrics", "metrics",
-                "landmarks_given, landmarks_found, landmark_residual_mean and _max (the face's units), "
+                "landmarks_given, landmarks_found, landmarks_left_out, landmark_residual_mean and _max (the face's units, "
+                "over those found), "
                 "landmarks_automatic (1: fewer than 5 given), landmark_search_fit and _runner_up (the markerless "
                 "search's fit, 0-1, and the best one elsewhere), registration_*")
-        .param_float("residual_warn", 0.1, "warn of a found landmark farther than this from where the reference's "
-                                           "landed, as a fraction of the landmarks' spread", 0, 1e9);
+        .param_float("residual_limit", 0.1, "a found landmark farther than this from where the reference's landed, as a "
+                                            "fraction of the landmarks' spread, is left out (-1) with a warning: the "
+                                            "reference's point floats past the face (a jaw line past a mask's border), "
+                                            "and as a marker it would pull the face there", 0, 1e9);
   }
   void compute(ComputeContext& ctx) const override {
     auto face = ctx.in<FaceModelValue>("model");
+    const double limit = ctx.params().get_float("residual_limit");
     auto reference = ctx.in<FaceModelValue>("reference");
     const FaceModel& fm = face->model;
     const FaceModel& rm = reference->model;
@@ -70,7 +76,7 @@ class CompleteLandmarksNode final : public Node {
     std::vector<int> given = fm.landmarks;
     given.resize(rm.landmarks.size(), -1);
     const Eigen::MatrixX3d V = positions_of(fm.neutral);
-    const LandmarkCompletion c =
+    LandmarkCompletion c =
         complete_landmarks(triangles_of(rm.neutral), positions_of(rm.neutral), rm.landmarks, triangles_of(fm.neutral), V, given);
     auto m = std::make_shared<Metrics>();
     report_registration(*m, ctx.log(), c.registration);
@@ -89,15 +95,20 @@ class CompleteLandmarksNode final : public Node {
     std::vector<std::string> far;
     for (size_t k = 0; k < c.landmarks.size(); ++k) {
       if (!c.found[k]) continue;
+      if (c.residual[k] > limit * spread) {
+        far.push_back(std::to_string(k));
+        c.landmarks[k] = -1, c.found[k] = false;
+        continue;
+      }
       ++found, sum += c.residual[k], worst = std::max(worst, c.residual[k]);
-      if (c.residual[k] > ctx.params().get_float("residual_warn") * spread) far.push_back(std::to_string(k));
     }
     if (!far.empty())
-      ctx.log().warn(fmt::format("landmarks {} landed off the face (residual above {:.0f}% of the landmarks' spread): check "
-                                 "them in `marked`, or give them",
-                                 fmt::join(far, ", "), 100 * ctx.params().get_float("residual_warn")));
+      ctx.log().warn(fmt::format("landmarks {} landed off the face (residual above {:.0f}% of the landmarks' spread) and "
+                                 "are left out: the mesh may not reach there (give them if it does)",
+                                 fmt::join(far, ", "), 100 * limit));
     m->set("landmarks_given", double(n_given));
     m->set("landmarks_found", double(found));
+    m->set("landmarks_left_out", double(far.size()));
     m->set("landmark_residual_mean", found ? sum / found : 0.0);
     m->set("landmark_residual_max", worst);
     m->set("landmarks_automatic", c.automatic ? 1.0 : 0.0);

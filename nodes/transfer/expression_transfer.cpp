@@ -3,12 +3,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include <nanoflann.hpp>
 
 #include "nodes/registration/surface_locator.h"
 #include "nodes/transfer/sumner_correspondence.h"
 #include "nodes/registration/triangle_measures.h"
+#include "nodes/registration/unit_ratio.h"
 
 namespace furrow {
 
@@ -18,9 +20,14 @@ namespace {
 // its mean displacement from the reference neutral is the registered
 // pair's. S̃_n and S̃_e are one set of points carried along with the
 // target, so that displacement is the expression's own.
+// The registered pair is in the target's units: a target in mm moves the
+// registered points ten times as far as the reference (in cm) moves, so
+// that displacement is taken back into the reference's units first.
 Eigen::MatrixX3d place(const Eigen::MatrixX3d& solved, const Eigen::MatrixX3d& rest, const Eigen::MatrixX3d& registered_neutral,
                        const Eigen::MatrixX3d& registered_expression) {
-  const Eigen::RowVector3d want = (registered_expression - registered_neutral).colwise().mean();
+  auto radius = [](const Eigen::MatrixX3d& V) { return std::sqrt((V.rowwise() - V.colwise().mean()).rowwise().squaredNorm().mean()); };
+  const double units = unit_ratio(radius(registered_neutral) / std::max(radius(rest), 1e-300)).ratio;  // target units per reference unit
+  const Eigen::RowVector3d want = (registered_expression - registered_neutral).colwise().mean() / units;
   const Eigen::RowVector3d have = (solved - rest).colwise().mean();
   return solved.rowwise() + (want - have);
 }

@@ -20,7 +20,7 @@ namespace furrow {
 class ExpressionTransferNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec spec("transfer.expression", "3",
+    NodeSpec spec("transfer.expression", "4",
                     "Gives the reference neutral S_n the expression of a target of another topology (T_n -> T_e). "
                     "scheme extended (the paper's Eq. 11): S_n registered onto T_n (NICP: S~_n), carried onto T_e with "
                     "the target's own triangle motion (S~_e: the same points, so S~_n -> S~_e is the expression alone), "

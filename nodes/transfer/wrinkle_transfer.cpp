@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "nodes/registration/surface_locator.h"
+#include "nodes/registration/unit_ratio.h"
 #include "base/vertex_normals.h"
 
 namespace furrow {
@@ -19,6 +20,7 @@ struct WrinkleTransfer::Impl {
   std::vector<uint8_t> outside;
   std::vector<std::pair<int, SurfacePoint>> reference_on_target;  // covered reference vertices on the registered target
   RegistrationReport report;
+  double units = 1;  // reference units per target unit (100: the target in m, the reference in cm)
   std::unique_ptr<DeformationTransfer> solver;
 };
 
@@ -30,6 +32,7 @@ WrinkleTransfer::WrinkleTransfer(const Eigen::MatrixX3i& tF, const Eigen::Matrix
   m.target_F = tF, m.reference_F = rF, m.target_neutral = tN;
   const Registration r = register_nonrigid(tF, tN, rF, rN, markers, registration);
   m.report = r.report;
+  m.units = unit_ratio(r.report.scale).ratio;
   const SurfaceLocator where(rF, rN);
   m.anchors.resize(size_t(tN.rows()));
   for (Eigen::Index i = 0; i < tN.rows(); ++i) m.anchors[size_t(i)] = where.closest(r.positions.row(i).transpose());
@@ -125,13 +128,14 @@ Eigen::MatrixX3d WrinkleTransfer::frame(const Eigen::MatrixX3d& target_e, const 
   for (size_t i = 0; i < want.size(); ++i) want[i] = blended[i] * pose[i];
   const int pin = m.solver->pinned()[0];
   Eigen::MatrixX3d x = m.solver->solve(want, target_e.row(pin));
-  // Translation: the wrinkles' mean displacement, as the reference has it,
-  // over the vertices it says something about.
+  // Translation: the wrinkles' mean displacement, as the reference has it
+  // (in its units, taken into the target's), over the vertices it says
+  // something about.
   Eigen::RowVector3d want_mean = Eigen::RowVector3d::Zero(), have_mean = Eigen::RowVector3d::Zero();
   double inside = 0;
   for (Eigen::Index i = 0; i < x.rows(); ++i)
     if (!m.outside[size_t(i)]) want_mean += hat_ew.row(i) - hat_e.row(i), have_mean += x.row(i) - target_e.row(i), inside += 1;
-  if (inside > 0) x.rowwise() += (want_mean - have_mean) / inside;
+  if (inside > 0) x.rowwise() += (want_mean / m.units - have_mean) / inside;
   if (realised) {
     *realised = deformation_gradients(m.target_F, m.target_neutral, x);
     for (size_t i = 0; i < realised->size(); ++i) (*realised)[i] = (*realised)[i] * pose[i].inverse();

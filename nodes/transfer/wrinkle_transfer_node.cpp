@@ -22,7 +22,7 @@ namespace furrow {
 class WrinkleTransferNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec spec("transfer.wrinkles", "9",
+    NodeSpec spec("transfer.wrinkles", "10",
                     "Transfers wrinkles from the reference to a target of another topology, for every frame: the "
                     "target's neutral T'_n is registered onto the reference neutral once; per frame its points are "
                     "placed on the reference's coarse and wrinkled shapes and the per-triangle wrinkle transforms, "

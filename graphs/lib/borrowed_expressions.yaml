@@ -1,0 +1,64 @@
+# A face known only as a mesh, made a target for lib/wrinkle_target.yaml:
+# its landmarks completed (or found, with none given), and the procedural
+# face's expressions given to it. Included by lib/target_mesh.yaml (a mesh
+# file) and lib/target_head.yaml (a whole head), which feed it the mesh:
+#
+#   include:
+#     borrowed:
+#       file: borrowed_expressions.yaml
+#       in: {given.mesh: M, donor_registered.source: M, expression_faces.reference: M}
+#
+# `target_landmarks`: 68 vertex indices of the file in iBUG order, -1 where
+# the mesh has no such point (given.source_vertex maps them where loading
+# dropped vertices). face.complete_landmarks finds the rest: from 5 or more
+# given by registering the donor, which has all 68; from fewer (none at all)
+# by finding the face without markers first. Each keyframe of the donor (a
+# procedural face of `rows` rows and `identity`) is given to the mesh by
+# deformation transfer (Eq. 11); transfer.expression stops a result that is
+# not plausible, naming the frame.
+vars:
+  rows: 108
+  identity: [0.9, -0.6, 0.4, 0.7, -0.3, 0.5]
+  keyframes: [neutral]
+  transition: 0
+  hold: 1
+  fps: 30
+  target_landmarks: []      # from the including graph
+  target_name: mesh
+nodes:
+  given:
+    type: face.from_mesh
+    params: {name: "${target_name}", landmarks: "${target_landmarks}"}
+  donor_model: {type: face.procedural, params: {rows: "${rows}"}}
+  model: {type: face.complete_landmarks, in: {model: given.model, reference: donor_model.model}}
+  donor_neutral:
+    type: face.instance
+    in: {model: donor_model.model}
+    params: {identity: "${identity}"}
+  expressions:
+    type: face.expression_animation
+    in: {model: donor_model.model}
+    params: {keyframes: "${keyframes}", transition: "${transition}", hold: "${hold}", fps: "${fps}"}
+  donor_faces:
+    type: face.instance
+    foreach: expression
+    in: {model: donor_model.model, expression: expressions.expressions}
+    params: {identity: "${identity}"}
+  donor_registered:
+    type: mesh.register
+    in: {target: donor_neutral.mesh, source_model: model.model, target_model: donor_model.model}
+  expression_faces:
+    type: transfer.expression
+    foreach: target_expression
+    in: {target_neutral: donor_neutral.mesh, target_expression: donor_faces.mesh,
+         reference_model: model.model, target_model: donor_model.model, registered_neutral: donor_registered.registered}
+  # Where the landmarks are: given (blue) and found (red) marked on the mesh.
+  landmark_render: {type: render.mesh, in: {mesh: model.marked}, params: {property: landmark, range: 1}}
+
+outputs:
+  model: model.model
+  faces: expression_faces.expression
+  expression_metrics: expression_faces.metrics   # per frame: Eq. 11's check (dt_flipped, dt_max_motion, ...)
+  expressions: expressions.expressions
+  landmarks: model                    # .landmarks, .residual, .marked, .metrics
+  landmark_render: landmark_render.image

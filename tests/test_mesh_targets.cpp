@@ -1,0 +1,230 @@
+// Users' meshes as targets, end to end through graphs/lib/target_mesh.yaml
+// as `furrow run` runs it: loaded with the hygiene, landmarks found with
+// none given, the procedural face's brow raise borrowed by Eq. 11 and
+// checked. The meshes are ones the project makes itself (the procedural
+// face closed into a whole head) written as users' tools write them: in mm
+// and in m, reversed and half-reversed, with a hole and stray vertices; and
+// the real MediaPipe and ICT meshes, without landmark lists. Each gives a
+// plausible result (the brows go up, the back of the head stays, nothing
+// flips) and each repaired mesh gives the clean mesh's result within a
+// stated tolerance.
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "base/mesh_arrays.h"
+#include "nodes/face_model/face_model.h"
+#include "nodes/face_model/ict_facekit.h"
+#include "nodes/face_model/procedural_face.h"
+#include "nodes/face_model/procedural_head.h"
+#include "nodes/mesh_io/mesh_file.h"
+#include "obj_writer.h"
+#include "run_furrow.h"
+#include "test_support.h"
+
+using namespace furrow;
+using furrow::test::read_json;
+using furrow::test::sh;
+using furrow::test::TempDir;
+using furrow::test::write_obj;
+namespace fs = std::filesystem;
+
+namespace {
+
+const FaceModel& face_model() {
+  static const FaceModel m = make_procedural_face({40});
+  return m;
+}
+
+// The whole head: a face of another identity than the donor's, closed.
+const TriMesh& head() {
+  static const TriMesh h = [] {
+    Eigen::VectorXd id = Eigen::VectorXd::Zero(face_model().n_identity_modes());
+    const double w[] = {-0.5, 0.7, -0.3, 0.4};
+    for (int k = 0; k < 4 && k < id.size(); ++k) id[k] = w[k];
+    return close_into_head(mesh_with_positions(face_model().neutral, identity_face(face_model(), id)));
+  }();
+  return h;
+}
+
+struct TargetRun {
+  int code = -1;
+  std::string out;
+  Eigen::MatrixX3d neutral, raised;  // the borrowed frames (the mesh as loaded: strays dropped)
+  nlohmann::json check, landmarks;    // Eq. 11's check (worst frame), face.complete_landmarks' metrics
+};
+
+// lib/target_mesh.yaml on `mesh` with a neutral and a brow-raise keyframe.
+TargetRun run_target(const TempDir& d, const std::string& name, const fs::path& mesh, const std::string& landmarks = "[]") {
+  d.write(name + ".yaml", fmt::format(R"(
+include:
+  t:
+    file: {}
+    vars:
+      rows: 40
+      target_mesh: {}
+      target_landmarks: {}
+      keyframes: [neutral, browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1]
+nodes:
+  worst: {{type: metrics.gather, in: {{frames: t.expression_metrics}}, params: {{stats: [max]}}}}
+outputs:
+  faces: t.faces
+  check: {{from: worst.metrics, file: check.json}}
+  landmarks: {{from: t.landmarks.metrics, file: landmarks.json}}
+)",
+                                      (fs::path(FURROW_SOURCE_DIR) / "graphs" / "lib" / "target_mesh.yaml").string(),
+                                      mesh.string(), landmarks));
+  TargetRun r;
+  const auto res = sh("run " + name + ".yaml --out " + name + " --cache c", d.path);
+  r.code = res.code, r.out = res.out;
+  if (r.code != 0) return r;
+  r.neutral = positions_of(read_mesh(d.path / name / "faces" / "000000.obj"));
+  r.raised = positions_of(read_mesh(d.path / name / "faces" / "000001.obj"));
+  r.check = read_json(d.path / name / "check.json");
+  r.landmarks = read_json(d.path / name / "landmarks.json");
+  return r;
+}
+
+double rms(const Eigen::MatrixX3d& a, const Eigen::MatrixX3d& b) { return std::sqrt((a - b).rowwise().squaredNorm().mean()); }
+
+// The brow raise came over and nothing else moved much: the mid-brow
+// landmarks go up, the back of the head (its last vertex, the pole) stays,
+// no triangle flips, the bounding box keeps its size.
+void expect_plausible(const TargetRun& r, const std::string& what, double unit = 1) {
+  ASSERT_EQ(r.code, 0) << what << "\n" << r.out;
+  for (int brow : {19, 24}) {
+    const int v = face_model().landmarks[size_t(brow)];
+    EXPECT_GT((r.raised(v, 1) - r.neutral(v, 1)) / unit, 0.2) << what << ": brow landmark " << brow;  // cm
+  }
+  EXPECT_LT((r.raised.bottomRows(1) - r.neutral.bottomRows(1)).norm() / unit, 0.05) << what << ": the back of the head";
+  EXPECT_LT(r.check["dt_flipped_max"].get<double>(), 0.005) << what << " " << r.check;
+  const Eigen::RowVector3d e0 = r.neutral.colwise().maxCoeff() - r.neutral.colwise().minCoeff();
+  const Eigen::RowVector3d e1 = r.raised.colwise().maxCoeff() - r.raised.colwise().minCoeff();
+  EXPECT_LT((e1 - e0).cwiseAbs().maxCoeff() / e0.maxCoeff(), 0.02) << what << ": the head kept its size";
+}
+
+bool as_written(int) { return false; }
+
+// The head written clean, and its result: what the repaired ones are held to.
+TargetRun run_clean_head(const TempDir& d) {
+  return run_target(d, "clean", write_obj(d.path / "head.obj", positions_of(head()), triangles_of(head()), as_written));
+}
+
+}  // namespace
+
+// The head in cm, mm and m, reversed, half reversed: the same result.
+TEST(MeshTargets, AWholeHeadInAnyUnitAndWindingBorrowsTheExpression) {
+  TempDir d;
+  const TargetRun clean = run_clean_head(d);
+  expect_plausible(clean, "the clean head");
+  const Eigen::MatrixX3d V = positions_of(head());
+  const Eigen::MatrixX3i F = triangles_of(head());
+  ASSERT_EQ(clean.code, 0);
+  EXPECT_GT(clean.landmarks["landmark_search_fit"].get<double>(), 0.85) << clean.landmarks;
+  std::printf("clean head: %d vertices, brow lift %.3f cm, search fit %.3f\n", int(V.rows()),
+              clean.raised(face_model().landmarks[19], 1) - clean.neutral(face_model().landmarks[19], 1),
+              clean.landmarks["landmark_search_fit"].get<double>());
+  struct Variant {
+    std::string name;
+    double unit;
+    std::function<bool(int)> reverse;
+    double tolerance;  // cm RMS against the clean head's result
+  };
+  const std::vector<Variant> variants = {
+      {"mm", 10, as_written, 0.01},
+      {"m", 0.01, as_written, 0.01},
+      {"reversed", 1, [](int) { return true; }, 1e-4},
+      {"half_reversed", 1, [&](int t) { return V(F(t, 0), 0) < 0; }, 1e-4},
+  };
+  for (const Variant& v : variants) {
+    const TargetRun r = run_target(d, v.name, write_obj(d.path / (v.name + ".obj"), v.unit * V, F, v.reverse));
+    expect_plausible(r, v.name, v.unit);
+    if (r.code != 0) continue;
+    const double off = rms(r.raised / v.unit, clean.raised);
+    std::printf("%s: %.2e cm RMS from the clean head's result\n", v.name.c_str(), off);
+    EXPECT_LT(off, v.tolerance) << v.name;
+  }
+}
+
+// A hole (the triangles around a cheek vertex) and stray vertices: the
+// strays and the hole's centre are dropped, the rest matches the clean
+// head's result; the hole is named in the log.
+TEST(MeshTargets, AHoleWithStrayVerticesGivesTheCleanResultAroundIt) {
+  TempDir d;
+  const TargetRun clean = run_clean_head(d);
+  ASSERT_EQ(clean.code, 0) << clean.out;
+  const Eigen::MatrixX3d V = positions_of(head());
+  const Eigen::MatrixX3i F = triangles_of(head());
+  int centre = -1;
+  for (auto v : head().vertices())
+    if (!head().is_boundary(v) && head().point(v)[0] > 2.0 && std::abs(head().point(v)[1]) < 1.0 && v.idx() < int(face_model().n_vertices())) {
+      centre = v.idx();
+      break;
+    }
+  ASSERT_GE(centre, 0);
+  std::set<int> around;
+  for (Eigen::Index t = 0; t < F.rows(); ++t)
+    if (F(t, 0) == centre || F(t, 1) == centre || F(t, 2) == centre) around.insert(int(t));
+  const TargetRun holed = run_target(d, "holed", write_obj(d.path / "holed.obj", V, F, as_written, 5, around));
+  ASSERT_EQ(holed.code, 0) << holed.out;
+  EXPECT_NE(holed.out.find("hole"), std::string::npos) << holed.out;
+  ASSERT_EQ(holed.raised.rows(), V.rows() - 1);
+  // Loaded vertex i is head vertex i, or i + 1 past the dropped centre.
+  Eigen::MatrixX3d clean_at(V.rows() - 1, 3);
+  for (Eigen::Index i = 0; i < clean_at.rows(); ++i) clean_at.row(i) = clean.raised.row(i < centre ? i : i + 1);
+  const double off = rms(holed.raised, clean_at);
+  std::printf("holed: %.2e cm RMS from the clean head's result\n", off);
+  EXPECT_LT(off, 0.02);
+}
+
+// The real meshes, no landmark list: found, and the expression comes over.
+TEST(MeshTargets, MediaPipeAndIctWithoutLandmarksBorrowTheExpression) {
+  const fs::path mp = test::shared_data() / "mediapipe-canonical" / "canonical_face_model.obj";
+  const fs::path ict = test::shared_data() / "ict-facekit-face" / "generic_neutral_mesh.obj";
+  if (!fs::exists(mp) && !fs::exists(ict)) GTEST_SKIP() << test::shared_data() << " has neither MediaPipe nor ICT (see README: Data)";
+  TempDir d;
+  if (fs::exists(mp)) {
+    const std::string given18 =
+        "[-1,-1,-1,-1,-1,-1,-1,-1,152,-1,-1,-1,-1,-1,-1,-1,-1,70,-1,-1,-1,107,336,-1,-1,-1,300,168,-1,-1,1,-1,-1,2,-1,-1,"
+        "33,-1,-1,133,-1,-1,362,-1,-1,263,-1,-1,61,-1,-1,0,-1,-1,291,-1,-1,17,-1,-1,-1,-1,13,-1,-1,-1,14,-1]";
+    const TargetRun found = run_target(d, "mp_found", mp), given = run_target(d, "mp_given", mp, given18);
+    ASSERT_EQ(found.code, 0) << found.out;
+    ASSERT_EQ(given.code, 0) << given.out;
+    for (int brow : {105, 334}) EXPECT_GT(found.raised(brow, 1) - found.neutral(brow, 1), 0.2) << "MediaPipe brow " << brow;
+    EXPECT_LT(found.check["dt_flipped_max"].get<double>(), 0.005) << found.check;
+    const double off = rms(found.raised - found.neutral, given.raised - given.neutral);
+    const double own = rms(given.raised, given.neutral);
+    std::printf("MediaPipe: the expression with landmarks found is %.3f cm RMS from the one with the 18 given (whose own RMS is %.3f)\n",
+                off, own);
+    // Found landmarks sit about 1 cm off (the pitch the procedural
+    // reference takes on a real face), which moves the brow raise's centre:
+    // measured 0.19 cm RMS apart, mostly at the glabella, and the brows lift
+    // 0.63 cm against 0.73 with the 18 given. Plausible both ways; a face
+    // placed upside down would not lift the brows at all.
+    EXPECT_LT(off, 0.25);
+    for (int brow : {105, 334}) {
+      const double lift = found.raised(brow, 1) - found.neutral(brow, 1), truth = given.raised(brow, 1) - given.neutral(brow, 1);
+      EXPECT_LT(std::abs(lift - truth), 0.25 * truth) << "MediaPipe brow " << brow << ": " << lift << " against " << truth;
+    }
+  }
+  if (fs::exists(ict)) {
+    const TargetRun found = run_target(d, "ict_found", ict);
+    ASSERT_EQ(found.code, 0) << found.out;
+    EXPECT_LT(found.check["dt_flipped_max"].get<double>(), 0.005) << found.check;
+    // ICT's own list (vertex_indices.json), independent of the search: the brows go up.
+    IctOptions o;
+    o.identities = 0;
+    o.expressions = {"browInnerUp_L"};
+    const FaceModel ict_model = load_ict_facekit(ict.parent_path(), o);
+    ASSERT_EQ(found.raised.rows(), Eigen::Index(ict_model.n_vertices()));
+    for (int brow : {19, 24}) {
+      const int v = ict_model.landmarks[size_t(brow)];
+      EXPECT_GT(found.raised(v, 1) - found.neutral(v, 1), 0.2) << "ICT brow landmark " << brow;
+    }
+    std::printf("ICT: search fit %.3f, Eq. 11 largest motion %.3f (driving %.3f)\n", found.landmarks["landmark_search_fit"].get<double>(),
+                found.check["dt_max_motion_max"].get<double>(), found.check["dt_driving_motion_max"].get<double>());
+  }
+}
