@@ -22,10 +22,11 @@ vars:
   vae_epochs: 12
   wen_epochs: 1000
   seed: 1
-  target: procedural        # procedural | ict | mediapipe | mesh (target_mesh, target_landmarks)
+  target: procedural        # procedural | ict | mediapipe | head | mesh (target_mesh, target_landmarks, target_units)
   target_file: !path "lib/target_${target}.yaml"   # or a target graph of your own, with lib/target_mesh.yaml's vars and outputs
   target_mesh: !path ""     # target=mesh: your face (OBJ or PLY)
-  target_landmarks: []      # target=mesh: 68 vertex indices of that file in iBUG order, -1 where it has none (>= 4 given)
+  target_landmarks: []      # target=mesh: 68 vertex indices of that file in iBUG order, -1 where it has none (none: found)
+  target_units: auto        # the target's unit if known (mm, cm, m, in, ft): checked against its size
   mediapipe_file: !path ../../shared/data/mediapipe-canonical/canonical_face_model.obj
   target_rows: 70
   transition: 6             # eased frames between keyframes

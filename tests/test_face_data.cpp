@@ -724,6 +724,10 @@ TEST(Capture, ADamagedVideoSaysHowAndWhereAndStrictRefusesIt) {
   EXPECT_LT(r.damaged[0].decoded, 270);
   EXPECT_GE(r.damaged[0].first_bad, 0);
   EXPECT_LT(r.damaged[0].first_bad, 270);
+  // The decoder's own complaints are counted, not left on the terminal.
+  EXPECT_GT(r.damaged[0].decode_errors, 0);
+  EXPECT_GE(r.damaged[0].first_error_frame, 0);
+  EXPECT_NE(r.damaged[0].describe().find("decoder error"), std::string::npos) << r.damaged[0].describe();
   std::printf("%s\n%s\n", ingest_capture(half, o).damaged[0].describe().c_str(), r.damaged[0].describe().c_str());
 
   o.strict = true;

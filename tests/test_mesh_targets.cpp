@@ -57,9 +57,13 @@ struct TargetRun {
   nlohmann::json check, landmarks;    // Eq. 11's check (worst frame), face.complete_landmarks' metrics
 };
 
-// lib/target_mesh.yaml on `mesh` with a neutral and a brow-raise keyframe.
-TargetRun run_target(const TempDir& d, const std::string& name, const fs::path& mesh, const std::string& landmarks = "[]") {
+// lib/target_mesh.yaml on `mesh` with a neutral and a brow-raise keyframe;
+// `units`: the mesh's unit as the user states it.
+TargetRun run_target(const TempDir& d, const std::string& name, const fs::path& mesh, const std::string& landmarks = "[]",
+                     const std::string& units = "auto") {
   d.write(name + ".yaml", fmt::format(R"(
+vars:
+  target_units: {}
 include:
   t:
     file: {}
@@ -75,7 +79,7 @@ outputs:
   check: {{from: worst.metrics, file: check.json}}
   landmarks: {{from: t.landmarks.metrics, file: landmarks.json}}
 )",
-                                      (fs::path(FURROW_SOURCE_DIR) / "graphs" / "lib" / "target_mesh.yaml").string(),
+                                      units, (fs::path(FURROW_SOURCE_DIR) / "graphs" / "lib" / "target_mesh.yaml").string(),
                                       mesh.string(), landmarks));
   TargetRun r;
   const auto res = sh("run " + name + ".yaml --out " + name + " --cache c", d.path);
@@ -147,6 +151,15 @@ TEST(MeshTargets, AWholeHeadInAnyUnitAndWindingBorrowsTheExpression) {
     std::printf("%s: %.2e cm RMS from the clean head's result\n", v.name.c_str(), off);
     EXPECT_LT(off, v.tolerance) << v.name;
   }
+  // Units stated: right, the same result; wrong, an error that says what the sizes show.
+  const fs::path mm = d.path / "mm.obj";
+  const TargetRun stated = run_target(d, "stated_mm", mm, "[]", "mm");
+  ASSERT_EQ(stated.code, 0) << stated.out;
+  EXPECT_LT(rms(stated.raised / 10, clean.raised), 0.01);
+  const TargetRun wrong = run_target(d, "stated_cm", mm, "[]", "cm");
+  EXPECT_EQ(wrong.code, 1) << wrong.out;
+  EXPECT_NE(wrong.out.find("the target is said to be in cm and the source in cm"), std::string::npos) << wrong.out;
+  EXPECT_NE(wrong.out.find("it looks like the source in mm"), std::string::npos) << wrong.out;
 }
 
 // A hole (the triangles around a cheek vertex) and stray vertices: the

@@ -113,6 +113,20 @@ TEST(UnitRatio, ReadsCommonChangesOfUnitsAndNothingElse) {
   EXPECT_FALSE(unit_ratio(5).known());
 }
 
+// Units a user states: their ratio, and a measured scale checked against it.
+TEST(UnitRatio, StatedUnitsAreCheckedAgainstTheMeasuredScale) {
+  EXPECT_DOUBLE_EQ(stated_unit_ratio("cm", "mm"), 10.0);
+  EXPECT_DOUBLE_EQ(stated_unit_ratio("mm", "m"), 0.001);
+  EXPECT_DOUBLE_EQ(stated_unit_ratio("in", "cm"), 2.54);
+  EXPECT_THROW(stated_unit_ratio("cm", "furlong"), std::invalid_argument);
+  EXPECT_EQ(stated_units_disagree("cm", "mm", 9.1), "");   // a smaller person in mm
+  EXPECT_EQ(stated_units_disagree("cm", "cm", 1.4), "");
+  const std::string why = stated_units_disagree("cm", "cm", 9.6);  // said cm, measured mm
+  EXPECT_NE(why.find("it looks like the target in mm"), std::string::npos) << why;
+  EXPECT_NE(stated_units_disagree("cm", "m", 1.0).find("the target in cm"), std::string::npos);
+  EXPECT_NE(stated_units_disagree("cm", "cm", 5).find("neither looks to be in a unit"), std::string::npos);
+}
+
 // The same face with brow-raise wrinkles in cm and in mm: mesh.register of
 // the cm face onto the mm one reports units_scale 10 and warns which side
 // is in which unit; mesh.subdivide given that scale refines the mm face

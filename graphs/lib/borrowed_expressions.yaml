@@ -25,6 +25,7 @@ vars:
   fps: 30
   target_landmarks: []      # from the including graph
   target_name: mesh
+  target_units: auto        # the mesh's unit if known (mm, cm, m, in, ft): checked against its size
 nodes:
   given:
     type: face.from_mesh
@@ -47,6 +48,7 @@ nodes:
   donor_registered:
     type: mesh.register
     in: {target: donor_neutral.mesh, source_model: model.model, target_model: donor_model.model}
+    params: {source_units: "${target_units}", target_units: cm}   # the procedural donor is in cm
   expression_faces:
     type: transfer.expression
     foreach: target_expression

@@ -14,6 +14,8 @@ vars:
   hold: 1
   fps: 30
   lambda: 0.2                   # Eq. 15's temporal weight (the paper's); separate expressions: 0
+  target_units: auto            # the target's unit if known (mm, cm, m, in, ft): checked against its size
+  reference_units: cm           # the learned reference's (every bundled model is in cm)
   reference_subject: 0          # the captured subject (row of learn.data.captured_subjects) that is the reference
   render_width: 820             # the pictures (a video's frames can be smaller)
   render_height: 1024
@@ -34,6 +36,7 @@ nodes:
   registered_neutral:
     type: mesh.register
     in: {source: reference_neutral.mesh, target: target.neutral, source_model: learn.data.model, target_model: target.model}
+    params: {source_units: "${reference_units}", target_units: "${target_units}"}
   deformed:
     type: transfer.expression
     foreach: target_expression

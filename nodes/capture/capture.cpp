@@ -1,4 +1,5 @@
 #include "nodes/capture/capture.h"
+#include "nodes/capture/decoder_log.h"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -246,6 +247,7 @@ cv::VideoCapture open_video(const fs::path& file) {
 // container's count, frames missing at the end.
 VideoCheck decode_video(const fs::path& file, const std::vector<int>* keep_in, double* fps_out, int width,
                         std::map<int, cv::Mat>& thumbs, const std::function<void(int, int)>& progress) {
+  DecoderLog log;
   cv::VideoCapture cap = open_video(file);
   if (fps_out) *fps_out = cap.get(cv::CAP_PROP_FPS);
   VideoCheck check;
@@ -255,8 +257,8 @@ VideoCheck decode_video(const fs::path& file, const std::vector<int>* keep_in, d
   if (keep_in) keep.insert(keep_in->begin(), keep_in->end());
   cv::Mat frame;
   int i = 0, consumed = 0;  // frames decoded; frames the decoder has gone through
-  while (cap.read(frame)) {
-    if (frame.empty()) break;
+  for (;; log.at_frame(i)) {
+    if (!cap.read(frame) || frame.empty()) break;
     if (!keep_in || keep.count(i)) thumbs[i] = thumbnail_of(frame, width);
     ++i;
     const int position = int(std::lround(cap.get(cv::CAP_PROP_POS_FRAMES)));
@@ -267,8 +269,10 @@ VideoCheck decode_video(const fs::path& file, const std::vector<int>* keep_in, d
     consumed = std::max(consumed + 1, position);
     if (progress) progress(i, std::max(check.stated, i));
   }
-  if (i == 0) throw CaptureError(file.string() + ": no frame could be decoded");
+  if (i == 0) throw CaptureError(file.string() + ": no frame could be decoded" +
+                                 (log.errors() ? " (the decoder: " + log.first_message() + ")" : std::string()));
   check.decoded = i;
+  check.decode_errors = log.errors(), check.first_error_frame = log.first_frame(), check.first_error = log.first_message();
   if (check.stated > consumed && check.first_bad < 0) check.first_bad = consumed;
   return check;
 }
@@ -279,6 +283,9 @@ std::string VideoCheck::describe() const {
   std::string s = fmt::format("{}: {} of {} frames decoded", file.string(), decoded, stated > 0 ? std::to_string(stated) : "?");
   if (skipped) s += fmt::format(" ({} skipped inside)", skipped);
   if (first_bad >= 0) s += fmt::format("; the first frame missing is {}", first_bad);
+  if (decode_errors)
+    s += fmt::format("; {} decoder error{}, the first while reading frame {}: {}", decode_errors, decode_errors == 1 ? "" : "s",
+                     first_error_frame, first_error);
   return s;
 }
 
@@ -322,7 +329,11 @@ IngestResult ingest_capture(const fs::path& path, const IngestOptions& o, const 
     const int decoded = check.decoded;
     // A capture's frames pair with its meshes by index: a skipped frame
     // would shift every later one.
-    if (!check.intact()) throw CaptureError(check.describe() + " (a capture folder's frames pair with its meshes by index)");
+    if (!check.complete()) throw CaptureError(check.describe() + " (a capture folder's frames pair with its meshes by index)");
+    if (!check.intact()) {  // every frame there, some patched over by the decoder: the pairing holds
+      if (o.strict) throw CaptureError(check.describe());
+      r.damaged.push_back(check);
+    }
     if (decoded != c.frames)
       throw CaptureError(fmt::format("{}: the video has {} frames, capture.yaml says {}", (folder / c.video).string(), decoded,
                                      c.frames));

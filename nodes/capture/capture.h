@@ -73,15 +73,22 @@ struct IngestOptions {
 
 // What decoding a video found against what its container states: frames
 // missing at the end (a cut file) or skipped inside (the decoder jumped
-// over packets it could not decode; the frame positions show the gap).
+// over packets it could not decode; the frame positions show the gap), and
+// the decoder's own errors (decoder_log.h: a damaged packet it patched over
+// still gives a frame).
 struct VideoCheck {
   std::filesystem::path file;
   int decoded = 0;    // frames decoded
   int stated = 0;     // the container's frame count (0: it states none)
   int skipped = 0;    // frames jumped over inside the video
-  int first_bad = -1; // the first frame missing or skipped; -1: none (frames decoded with errors are not seen)
-  bool intact() const { return first_bad < 0; }
-  // "video.avi: 232 of 270 frames decoded (38 skipped inside); the first frame missing is 3"
+  int first_bad = -1; // the first frame missing or skipped; -1: none
+  int decode_errors = 0;       // the decoder's messages at error level
+  int first_error_frame = -1;  // the frame being read at the first of them (the decoder may work a few ahead)
+  std::string first_error;     // its text
+  bool complete() const { return first_bad < 0; }              // every frame the container states is there
+  bool intact() const { return complete() && decode_errors == 0; }  // and decoded without an error
+  // "video.avi: 232 of 270 frames decoded (38 skipped inside); the first frame missing is 3;
+  //  41 decoder errors, the first while reading frame 3: ..."
   std::string describe() const;
 };
 
@@ -90,7 +97,7 @@ struct IngestResult {
   TriMesh topology;         // empty for a frames-only video
   std::vector<std::string> expression_names;
   int source_frames = 0;    // frames decoded before resampling
-  std::vector<VideoCheck> damaged;  // videos that decoded short (none with `strict`: that throws)
+  std::vector<VideoCheck> damaged;  // videos that decoded short or with errors (none with `strict`: that throws)
 };
 
 // Which source frames a resampling from `source_fps` to `target_fps` keeps:

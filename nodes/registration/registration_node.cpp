@@ -15,6 +15,7 @@
 #include "nodes/registration/marker_params.h"
 #include "nodes/registration/nonrigid_icp.h"
 #include "nodes/registration/registration_metrics.h"
+#include "nodes/registration/unit_ratio.h"
 
 namespace furrow {
 
@@ -29,6 +30,23 @@ const ParamBinding<NonRigidIcpOptions>& registration_params() {
       .add("max_distance", &O::max_distance, "fraction of the target's size beyond which a match is rejected", 0, 1e9);
   return binding;
 }
+std::vector<std::string> units_choices() {
+  std::vector<std::string> out = {"auto"};
+  for (const auto& u : unit_names()) out.push_back(u);
+  return out;
+}
+
+// Stated units win where both are given and the sizes agree; else the sizes'.
+double units_scale(const Params& p, double measured, Metrics& m) {
+  const std::string source = p.get_string("source_units"), target = p.get_string("target_units");
+  if (source == "auto" || target == "auto") return unit_ratio(measured).ratio;
+  if (const std::string why = stated_units_disagree(source, target, measured); !why.empty())
+    throw std::invalid_argument(why + " (state the units it is in, or leave them auto)");
+  const double stated = stated_unit_ratio(source, target);
+  m.set("registration_unit_ratio", stated);
+  return stated;
+}
+
 }  // namespace
 
 class RegisterNode final : public Node {
@@ -38,7 +56,7 @@ class RegisterNode final : public Node {
                     "Non-rigid registration (optimal-step NICP, Amberg et al.) of the source onto the target surface: "
                     "the source's topology and UVs on the target's shape. Markers: source_markers/target_markers, or "
                     "the landmarks of source_model/target_model (same convention, e.g. iBUG 68). Units are normalised "
-                    "by a marker similarity first.")
+                    "by a marker similarity first; source_units and target_units, when stated, are checked against it.")
         .input("source", "mesh", "the mesh to deform (e.g. the reference neutral S_n)")
         .input("target", "mesh", "the surface to reach (e.g. T_n or T_e)")
         .input("source_model", "face_model", "landmarks of the source (when source_markers is empty)", true)
@@ -54,7 +72,12 @@ class RegisterNode final : public Node {
                 "warning above 10%); registration_accepted_rms (the surface RMS over accepted vertices only: what NICP "
                 "fits); registration_scale (the marker similarity's), registration_unit_ratio (units_scale)")
         .param_floats("source_markers", {}, "source vertex indices of the markers")
-        .param_floats("target_markers", {}, "target vertex indices, one per source marker"));
+        .param_floats("target_markers", {}, "target vertex indices, one per source marker")
+        .param_choice("source_units", "auto", units_choices(), "the source's unit, if known (auto: not stated)")
+        .param_choice("target_units", "auto", units_choices(),
+                      "the target's unit, if known: with both stated, units_scale is their ratio, and a registration "
+                      "whose sizes say otherwise (a face in mm said to be in cm) is an error naming what they show; "
+                      "auto: units_scale from the sizes alone"));
   }
   void compute(ComputeContext& ctx) const override {
     auto source = ctx.in<Mesh>("source");
@@ -74,7 +97,7 @@ class RegisterNode final : public Node {
     auto m = std::make_shared<Metrics>();
     report_registration(*m, ctx.log(), r.report);
     ctx.out("registered", std::move(out));
-    ctx.out("units_scale", std::make_shared<Scalar>(unit_ratio(r.report.scale).ratio));
+    ctx.out("units_scale", std::make_shared<Scalar>(units_scale(p, r.report.scale, *m)));
     ctx.out("metrics", std::move(m));
   }
 };

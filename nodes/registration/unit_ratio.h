@@ -8,6 +8,7 @@
 //
 // Plain C++; no engine dependency.
 #include <string>
+#include <vector>
 
 namespace furrow {
 
@@ -21,5 +22,18 @@ struct UnitRatio {
 // and millimetres, metres, inches or feet (either side in cm) within a factor
 // 1.3 of `scale`; else `scale` itself with no reading.
 UnitRatio unit_ratio(double scale);
+
+// The units a user can state: mm, cm, m, in, ft.
+const std::vector<std::string>& unit_names();
+
+// Target units per source unit for stated units ("cm", "mm": 10). Throws
+// std::invalid_argument for a name unit_names() lacks.
+double stated_unit_ratio(const std::string& source_units, const std::string& target_units);
+
+// Empty when a registration's measured `scale` agrees with the stated
+// ratio (within 2x: people differ by a fifth or so), else why not, naming
+// the units the sizes show ("the target is said to be in mm, but measures
+// 0.1 times the source: it looks to be in cm").
+std::string stated_units_disagree(const std::string& source_units, const std::string& target_units, double scale);
 
 }  // namespace furrow
