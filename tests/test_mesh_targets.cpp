@@ -110,6 +110,15 @@ void expect_plausible(const TargetRun& r, const std::string& what, double unit =
   EXPECT_LT((e1 - e0).cwiseAbs().maxCoeff() / e0.maxCoeff(), 0.02) << what << ": the head kept its size";
 }
 
+// A brow raise leaves the mouth: the inner lips (`upper`, `lower`) keep
+// their gap and the chin stays. (Eq. 11 once parted a morphable face's lips
+// by 2.9 mm in every frame.) Measured: within 0.003 cm and 0.027 cm.
+void expect_mouth_stays(const TargetRun& r, int upper, int lower, int chin, const std::string& what) {
+  const double gap0 = (r.neutral.row(upper) - r.neutral.row(lower)).norm(), gap1 = (r.raised.row(upper) - r.raised.row(lower)).norm();
+  EXPECT_LT(std::abs(gap1 - gap0), 0.05) << what << ": the lips part";
+  EXPECT_LT((r.raised.row(chin) - r.neutral.row(chin)).norm(), 0.1) << what << ": the chin moves";
+}
+
 bool as_written(int) { return false; }
 
 // The head written clean, and its result: what the repaired ones are held to.
@@ -207,6 +216,7 @@ TEST(MeshTargets, MediaPipeAndIctWithoutLandmarksBorrowTheExpression) {
     ASSERT_EQ(found.code, 0) << found.out;
     ASSERT_EQ(given.code, 0) << given.out;
     for (int brow : {105, 334}) EXPECT_GT(found.raised(brow, 1) - found.neutral(brow, 1), 0.2) << "MediaPipe brow " << brow;
+    expect_mouth_stays(found, 13, 14, 152, "MediaPipe");
     EXPECT_LT(found.check["dt_flipped_max"].get<double>(), 0.005) << found.check;
     const double off = rms(found.raised - found.neutral, given.raised - given.neutral);
     const double own = rms(given.raised, given.neutral);
@@ -237,6 +247,7 @@ TEST(MeshTargets, MediaPipeAndIctWithoutLandmarksBorrowTheExpression) {
       const int v = ict_model.landmarks[size_t(brow)];
       EXPECT_GT(found.raised(v, 1) - found.neutral(v, 1), 0.2) << "ICT brow landmark " << brow;
     }
+    expect_mouth_stays(found, ict_model.landmarks[62], ict_model.landmarks[66], ict_model.landmarks[8], "ICT");
     std::printf("ICT: search fit %.3f, Eq. 11 largest motion %.3f (driving %.3f)\n", found.landmarks["landmark_search_fit"].get<double>(),
                 found.check["dt_max_motion_max"].get<double>(), found.check["dt_driving_motion_max"].get<double>());
   }
