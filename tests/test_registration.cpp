@@ -93,6 +93,20 @@ TEST(Registration, BadInputNamesTheMarkerOrTriangle) {
   Eigen::MatrixX3i bad = F;
   bad(5, 1) = -2;
   EXPECT_THROW(register_nonrigid(F, V, bad, V, {{0, 0}, {1, 1}, {2, 2}, {3, 3}}), std::invalid_argument);
+  // A stray vertex (a hole's centre left in the file): named, with the fix,
+  // where it used to be "the stiffness system could not be factorized".
+  Eigen::MatrixX3d stray(V.rows() + 1, 3);
+  stray << V, Eigen::RowVector3d(100, 0, 0);
+  try {
+    register_nonrigid(F, stray, F, V, {{0, 0}, {1, 1}, {2, 2}, {3, 3}});
+    FAIL() << "a stray source vertex was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("1 of the source's vertices are in no triangle (the first: vertex " +
+                                         std::to_string(V.rows()) + ")"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("drop_unreferenced"), std::string::npos) << e.what();
+  }
 }
 
 // Scales the faces' sizes say: a fifth either way is two people; ten times,

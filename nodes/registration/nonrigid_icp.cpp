@@ -36,6 +36,21 @@ void check_mesh(const Eigen::MatrixX3i& F, Eigen::Index nv, const char* which) {
         throw std::invalid_argument(fmt::format("registration: {} triangle {} names vertex {}, the mesh has {}", which, t, F(t, k), nv));
 }
 
+// A source vertex in no triangle has no stiffness term: nothing holds its
+// transform and the system is singular. Said up front, with the fix.
+void check_every_vertex_used(const Eigen::MatrixX3i& F, Eigen::Index nv) {
+  std::vector<char> used(size_t(nv), 0);
+  for (Eigen::Index t = 0; t < F.rows(); ++t)
+    for (int k = 0; k < 3; ++k) used[size_t(F(t, k))] = 1;
+  const auto unused = std::count(used.begin(), used.end(), 0);
+  if (unused == 0) return;
+  const auto first = std::find(used.begin(), used.end(), 0) - used.begin();
+  throw std::invalid_argument(fmt::format(
+      "registration: {} of the source's vertices are in no triangle (the first: vertex {}), so nothing holds them; "
+      "drop them when loading (mesh.load's drop_unreferenced, on by default)",
+      unused, first));
+}
+
 std::vector<std::pair<int, int>> edges_of(const Eigen::MatrixX3i& F) {
   std::set<std::pair<int, int>> edge_set;
   for (Eigen::Index t = 0; t < F.rows(); ++t)
@@ -149,6 +164,7 @@ Registration register_nonrigid(const Eigen::MatrixX3i& Fs, const Eigen::MatrixX3
                                const NonRigidIcpOptions& o) {
   check_mesh(Fs, Vs_in.rows(), "source");
   check_mesh(Ft, Vt_in.rows(), "target");
+  check_every_vertex_used(Fs, Vs_in.rows());
   const MarkerFrame frame = marker_frame(Vs_in, Vt_in, markers, "registration");
   const Eigen::MatrixX3d &Vs = frame.source, &Vt = frame.target;
   const Eigen::Index n = Vs.rows();
@@ -182,7 +198,9 @@ Registration register_nonrigid(const Eigen::MatrixX3i& Fs, const Eigen::MatrixX3
       try {
         solver.factorize(normal);
       } catch (const std::runtime_error&) {
-        throw std::runtime_error("registration: the stiffness system could not be factorized");
+        throw std::runtime_error(
+            "registration: the stiffness system could not be factorized (a piece of the source with no marker and no "
+            "match on the target, or degenerate triangles)");
       }
       X = solver.solve(rhs);
       ++r.report.iterations;
