@@ -202,6 +202,21 @@ TEST(MeshTargets, AHoleWithStrayVerticesGivesTheCleanResultAroundIt) {
   EXPECT_LT(off, 0.02);
 }
 
+// Landmarks given but on other points (the list in reverse order): the
+// registrations would look fine by their own measures and put the brow raise
+// on the chin, so the markers' fit refuses it, saying what to check.
+TEST(MeshTargets, ALandmarkListInAnotherOrderIsRefused) {
+  TempDir d;
+  const fs::path obj = write_obj(d.path / "head.obj", positions_of(head()), triangles_of(head()), as_written);
+  std::string reversed = "[";
+  for (size_t k = 0; k < 68; ++k) reversed += (k ? ", " : "") + std::to_string(face_model().landmarks[67 - k]);
+  reversed += "]";
+  const TargetRun r = run_target(d, "reversed", obj, reversed);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("the markers are not the same points on the two faces"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the same (iBUG 68) order"), std::string::npos) << r.out;
+}
+
 // The real meshes, no landmark list: found, and the expression comes over.
 TEST(MeshTargets, MediaPipeAndIctWithoutLandmarksBorrowTheExpression) {
   const fs::path mp = test::shared_data() / "mediapipe-canonical" / "canonical_face_model.obj";

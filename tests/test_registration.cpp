@@ -63,6 +63,7 @@ TEST(Registration, AFaceRegistersOntoAnotherResolutionIdentityAndUnit) {
               err, r.report.surface_rms, r.report.surface_max, r.report.accepted_rms, r.report.marker_rms, r.report.rejected_fraction,
               r.report.beyond_border_fraction, r.report.scale);
   EXPECT_GT(before, 100);
+  EXPECT_LT(r.report.marker_misfit, 0.12);  // the same points on two people, whatever the units and pose
   // Bounds (measured 1.33 mm; surface 0.25 mm over all vertices, 0.080 over
   // the accepted ones; markers 0.012 mm; 0.9% rejected, all past the
   // target's border). The true-correspondence error is mostly the markers':
@@ -93,6 +94,15 @@ TEST(Registration, BadInputNamesTheMarkerOrTriangle) {
   Eigen::MatrixX3i bad = F;
   bad(5, 1) = -2;
   EXPECT_THROW(register_nonrigid(F, V, bad, V, {{0, 0}, {1, 1}, {2, 2}, {3, 3}}), std::invalid_argument);
+  // Markers on other points: landmarks paired in reverse order.
+  std::vector<std::pair<int, int>> crossed;
+  for (size_t k = 0; k < m.landmarks.size(); ++k) crossed.push_back({m.landmarks[k], m.landmarks[m.landmarks.size() - 1 - k]});
+  try {
+    register_nonrigid(F, V, F, V, crossed);
+    FAIL() << "crossed markers were accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("the markers are not the same points"), std::string::npos) << e.what();
+  }
   // A stray vertex (a hole's centre left in the file): named, with the fix,
   // where it used to be "the stiffness system could not be factorized".
   Eigen::MatrixX3d stray(V.rows() + 1, 3);

@@ -28,6 +28,15 @@ MarkerFrame marker_frame(const Eigen::MatrixX3d& Vs, const Eigen::MatrixX3d& Vt,
   f.size = std::sqrt((Vt.rowwise() - f.centre).rowwise().squaredNorm().mean());
   if (!(f.size > 0)) throw std::invalid_argument(fmt::format("{}: the target has no extent", who));
   f.scale = sim.scale;
+  double apart2 = 0;
+  double worst = -1;
+  for (int k = 0; k < nm; ++k) {
+    const double d2 = (sim.apply(ms.col(k)) - mt.col(k)).squaredNorm();
+    apart2 += d2;
+    if (d2 > worst) worst = d2, f.worst_marker = k;
+  }
+  const double spread2 = (mt.colwise() - mt.rowwise().mean()).colwise().squaredNorm().mean();
+  f.marker_misfit = spread2 > 0 ? std::sqrt(apart2 / nm / spread2) : 0;
   f.source.resize(Vs.rows(), 3);
   for (Eigen::Index i = 0; i < Vs.rows(); ++i) f.source.row(i) = (sim.apply(Vs.row(i).transpose()).transpose() - f.centre) / f.size;
   f.target = (Vt.rowwise() - f.centre) / f.size;

@@ -16,6 +16,11 @@ struct MarkerFrame {
   Eigen::RowVector3d centre = Eigen::RowVector3d::Zero();
   double size = 1;                  // the target's RMS radius
   double scale = 1;                 // the similarity's (target units per source unit)
+  // How far the markers stay apart after the similarity, RMS, over the
+  // target markers' own RMS spread: 0 for the same points of one shape,
+  // about 0.05-0.1 for two people, near 1 for markers on other points.
+  double marker_misfit = 0;
+  int worst_marker = 0;             // the marker farthest off after the similarity
   // Positions in the common frame back in the target's units.
   Eigen::MatrixX3d to_target_units(const Eigen::MatrixX3d& p) const { return (p * size).rowwise() + centre; }
 };

@@ -166,6 +166,16 @@ Registration register_nonrigid(const Eigen::MatrixX3i& Fs, const Eigen::MatrixX3
   check_mesh(Ft, Vt_in.rows(), "target");
   check_every_vertex_used(Fs, Vs_in.rows());
   const MarkerFrame frame = marker_frame(Vs_in, Vt_in, markers, "registration");
+  // Markers on other points of the two faces (a list in another order, a
+  // typo) give a registration that looks fine by its own measures and puts
+  // the expression in the wrong place: refused here.
+  if (frame.marker_misfit > kMarkerMisfitLimit)
+    throw std::invalid_argument(fmt::format(
+        "registration: the markers are not the same points on the two faces: after the best similarity they stay {:.2f} "
+        "of their spread apart (the same points on two people: 0.03-0.12), marker {} (source vertex {}, target vertex {}) "
+        "the farthest; check that both landmark lists are in the same (iBUG 68) order",
+        frame.marker_misfit, frame.worst_marker, markers[size_t(frame.worst_marker)].first,
+        markers[size_t(frame.worst_marker)].second));
   const Eigen::MatrixX3d &Vs = frame.source, &Vt = frame.target;
   const Eigen::Index n = Vs.rows();
   const int nm = int(markers.size());
@@ -218,6 +228,8 @@ Registration register_nonrigid(const Eigen::MatrixX3i& Fs, const Eigen::MatrixX3
   r.report.rejected_fraction = 1 - last.accepted.sum() / double(n);
   r.report.beyond_border_fraction = double(std::count(last.beyond.begin(), last.beyond.end(), 1)) / double(n);
   r.report.scale = frame.scale;
+  r.report.marker_misfit = frame.marker_misfit;
+  r.report.worst_marker = frame.worst_marker;
   r.positions = frame.to_target_units(P);
   return r;
 }

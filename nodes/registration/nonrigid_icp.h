@@ -59,8 +59,17 @@ struct RegistrationReport {
   double rejected_fraction = 0;  // share of source vertices with no accepted match at the end
   double beyond_border_fraction = 0;  // of which: beyond the target's border
   double scale = 1;              // of the initial similarity (target units per source unit)
+  double marker_misfit = 0;      // the markers' RMS distance after it, over their spread (marker_frame.h)
+  int worst_marker = -1;         // the marker farthest off after it
   int iterations = 0;
 };
+
+// Above the first markers misfit (RegistrationReport::marker_misfit) a
+// registration warns, above the second it is refused: measured 0.03-0.12 for
+// the same points on two people (procedural faces, MediaPipe's 18, ICT's 68,
+// found ones), 0.93 for a landmark list in reverse order.
+constexpr double kMarkerMisfitWarning = 0.25;
+constexpr double kMarkerMisfitLimit = 0.5;
 
 // Above this rejected fraction a registration deserves a warning: the
 // source covers much more than the target (or the markers are off).
@@ -73,7 +82,8 @@ struct Registration {
 
 // `markers`: (source vertex, target vertex) pairs, at least 4 not all in a
 // plane. Throws std::invalid_argument naming a marker out of range, a
-// triangle naming a missing vertex, or too few markers.
+// triangle naming a missing vertex, too few markers, or markers that are not
+// the same points on both (a misfit above kMarkerMisfitLimit).
 Registration register_nonrigid(const Eigen::MatrixX3i& source_F, const Eigen::MatrixX3d& source_V, const Eigen::MatrixX3i& target_F,
                                const Eigen::MatrixX3d& target_V, const std::vector<std::pair<int, int>>& markers,
                                const NonRigidIcpOptions& options = {});

@@ -21,6 +21,7 @@ inline void report_registration(Metrics& m, Logger& log, const RegistrationRepor
   m.set("registration_rejected_fraction", r.rejected_fraction);
   m.set("registration_accepted_rms", r.accepted_rms);
   m.set("registration_scale", r.scale);
+  m.set("registration_marker_misfit", r.marker_misfit);
   const UnitRatio units = unit_ratio(r.scale);
   m.set("registration_unit_ratio", units.ratio);
   if (units.ratio != 1)
@@ -31,6 +32,10 @@ inline void report_registration(Metrics& m, Logger& log, const RegistrationRepor
                  : fmt::format("registration: the target is {:.3g} times the source's size, which no common change of "
                                "units explains: are the markers on the same points of both faces?",
                                r.scale));
+  if (r.marker_misfit > kMarkerMisfitWarning)
+    log.warn(fmt::format("registration: the markers stay {:.2f} of their spread apart after the best similarity (the same "
+                         "points on two people: 0.03-0.12; marker {} the farthest): are some landmarks on other points?",
+                         r.marker_misfit, r.worst_marker));
   if (r.rejected_fraction <= kLargeRejectedFraction) return;
   log.warn(fmt::format(
       "registration: {:.0f}% of the source's vertices have no accepted match ({:.0f}% beyond the target's border); they "
