@@ -27,6 +27,7 @@ vars:
   target_file: !path "lib/target_${target}.yaml"   # or a target graph of your own, with lib/target_mesh.yaml's vars and outputs
   target_mesh: !path ""     # target=mesh: your face (OBJ or PLY)
   target_landmarks: []      # target=mesh: 68 vertex indices of that file in iBUG order, -1 where it has none (none: found)
+  target_landmarks_file: !path ""   # target=mesh: the same list from a file, e.g. the target_landmarks.csv a run wrote, corrected
   target_units: auto        # the target's unit if known (mm, cm, m, in, ft): checked against its size
   mediapipe_file: !path ../../shared/data/mediapipe-canonical/canonical_face_model.obj
   target_rows: 70
@@ -62,3 +63,6 @@ outputs:
   renders_reference_wrinkled: reference_row.image
   maps_target_wrinkled: wrinkle_map_row.image        # the wrinkle displacement colour-mapped, ±0.3 mm
   maps_reference_wrinkled: reference_map_row.image
+  target_landmarks: {from: wrinkles.target.landmarks.landmarks, file: target_landmarks.csv}   # 68 vertex indices (-1: none)
+  target_landmark_residuals: {from: wrinkles.target.landmarks.residual, file: target_landmark_residuals.csv}
+  renders_target_landmarks: wrinkles.target.landmark_render   # blue given, red found

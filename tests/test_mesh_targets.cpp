@@ -58,12 +58,14 @@ struct TargetRun {
 };
 
 // lib/target_mesh.yaml on `mesh` with a neutral and a brow-raise keyframe;
-// `units`: the mesh's unit as the user states it.
+// `units`: the mesh's unit as the user states it; `landmarks_file`: the list
+// from a file instead. The landmarks it used are written to landmarks.csv.
 TargetRun run_target(const TempDir& d, const std::string& name, const fs::path& mesh, const std::string& landmarks = "[]",
-                     const std::string& units = "auto") {
+                     const std::string& units = "auto", const fs::path& landmarks_file = {}) {
   d.write(name + ".yaml", fmt::format(R"(
 vars:
   target_units: {}
+  target_landmarks_file: !path "{}"
 include:
   t:
     file: {}
@@ -78,8 +80,9 @@ outputs:
   faces: t.faces
   check: {{from: worst.metrics, file: check.json}}
   landmarks: {{from: t.landmarks.metrics, file: landmarks.json}}
+  landmark_list: {{from: t.landmarks.landmarks, file: landmarks.csv}}
 )",
-                                      units, (fs::path(FURROW_SOURCE_DIR) / "graphs" / "lib" / "target_mesh.yaml").string(),
+                                      units, landmarks_file.string(), (fs::path(FURROW_SOURCE_DIR) / "graphs" / "lib" / "target_mesh.yaml").string(),
                                       mesh.string(), landmarks));
   TargetRun r;
   const auto res = sh("run " + name + ".yaml --out " + name + " --cache c", d.path);
@@ -215,6 +218,26 @@ TEST(MeshTargets, ALandmarkListInAnotherOrderIsRefused) {
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("the markers are not the same points on the two faces"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("the same (iBUG 68) order"), std::string::npos) << r.out;
+}
+
+// The list furrow wrote out, given back as a file (as a user corrects it):
+// the same result; a file with a typo is an error naming its file and line.
+TEST(MeshTargets, WrittenLandmarksGivenBackAsAFileGiveTheSameResult) {
+  TempDir d;
+  const TargetRun found = run_clean_head(d);
+  ASSERT_EQ(found.code, 0) << found.out;
+  const fs::path list = d.path / "clean" / "landmarks.csv";
+  ASSERT_TRUE(fs::exists(list));
+  const TargetRun again = run_target(d, "again", d.path / "head.obj", "[]", "auto", list);
+  ASSERT_EQ(again.code, 0) << again.out;
+  EXPECT_EQ(again.landmarks["landmarks_given"].get<double>(), 68);
+  EXPECT_LT(rms(again.raised, found.raised), 1e-9);
+  std::string text = furrow::test::read_text(list);
+  text.replace(text.find('\n') + 1, 0, "12x\n");
+  d.write("typo.csv", text);
+  const TargetRun typo = run_target(d, "typo", d.path / "head.obj", "[]", "auto", d.path / "typo.csv");
+  EXPECT_EQ(typo.code, 1) << typo.out;
+  EXPECT_NE(typo.out.find("typo.csv:2: '12x' is not a vertex index"), std::string::npos) << typo.out;
 }
 
 // The real meshes, no landmark list: found, and the expression comes over.

@@ -24,12 +24,13 @@ vars:
   hold: 1
   fps: 30
   target_landmarks: []      # from the including graph
+  target_landmarks_file: !path ""   # or the list from a file (CSV, text or .npy): e.g. X/target_landmarks.csv, corrected
   target_name: mesh
   target_units: auto        # the mesh's unit if known (mm, cm, m, in, ft): checked against its size
 nodes:
   given:
     type: face.from_mesh
-    params: {name: "${target_name}", landmarks: "${target_landmarks}"}
+    params: {name: "${target_name}", landmarks: "${target_landmarks}", landmarks_file: "${target_landmarks_file}"}
   donor_model: {type: face.procedural, params: {rows: "${rows}"}}
   model: {type: face.complete_landmarks, in: {model: given.model, reference: donor_model.model}}
   donor_neutral:

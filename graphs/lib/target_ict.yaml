@@ -28,8 +28,14 @@ nodes:
     in: {model: model.model, expression: expressions.expressions}
     params: {identity: "${identity}"}
 
+  # Where its landmarks are (all given: nothing to find), as every target shows them.
+  landmarks: {type: face.complete_landmarks, in: {model: model.model, reference: model.model}}
+  landmark_render: {type: render.mesh, in: {mesh: landmarks.marked}, params: {property: landmark, range: 1}}
+
 outputs:   # what every target file gives lib/wrinkle_target.yaml
   model: model.model
   neutral: neutral.mesh
   faces: expression_faces.mesh
   expressions: expressions.expressions
+  landmarks: landmarks                  # .landmarks, .residual, .marked, .metrics
+  landmark_render: landmark_render.image

@@ -46,6 +46,10 @@ nodes:
     in: {model: dense_model.model, expression: expressions.expressions}
     params: {identity: "${identity}"}
 
+  # Where its landmarks are (all given: nothing to find), as every target shows them.
+  landmarks: {type: face.complete_landmarks, in: {model: model.model, reference: model.model}}
+  landmark_render: {type: render.mesh, in: {mesh: landmarks.marked}, params: {property: landmark, range: 1}}
+
 outputs:
   model: model.model
   neutral: neutral.mesh
@@ -54,3 +58,5 @@ outputs:
   true_wrinkles: true_wrinkles          # .detailed, .coarse
   dense_neutral: dense_neutral.mesh
   dense_true_wrinkles: dense_true_wrinkles
+  landmarks: landmarks                  # .landmarks, .residual, .marked, .metrics
+  landmark_render: landmark_render.image

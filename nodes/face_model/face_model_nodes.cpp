@@ -11,6 +11,7 @@
 #include "nodes/values/mesh.h"
 #include "graph/types/sequence.h"
 #include "nodes/face_model/face_model_value.h"
+#include "nodes/face_model/landmark_file.h"
 #include "nodes/face_model/facewarehouse.h"
 #include "nodes/face_model/ict_facekit.h"
 #include "nodes/face_model/procedural_face.h"
@@ -41,7 +42,7 @@ FURROW_NODE(ProceduralFaceNode);
 class FaceFromMeshNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("face.from_mesh", "2",
+    return NodeSpec("face.from_mesh", "3",
                     "A mesh as a face model without identity or expression modes, with landmark vertex indices in the "
                     "iBUG 68 order (-1 where the mesh has no such point; pairs with -1 are left out of registrations), "
                     "so a face known only as a mesh can be a registration or transfer target.")
@@ -51,7 +52,10 @@ class FaceFromMeshNode final : public Node {
                "default: the mesh's own indices", true)
         .output("model", "face_model", "the face model")
         .param_string("name", "mesh", "the model's name")
-        .param_floats("landmarks", {}, "68 vertex indices in iBUG order, -1 for a missing point (or empty)");
+        .param_floats("landmarks", {}, "68 vertex indices in iBUG order, -1 for a missing point (or empty)")
+        .param_path("landmarks_file", std::string(),
+                    "the same list from a file instead (CSV or text: numbers separated by commas, spaces or newlines; "
+                    "or .npy), e.g. the one face.complete_landmarks wrote out, corrected");
   }
   void compute(ComputeContext& ctx) const override {
     auto v = std::make_shared<FaceModelValue>();
@@ -61,9 +65,13 @@ class FaceFromMeshNode final : public Node {
     const Eigen::Index rows = 3 * Eigen::Index(fm.n_vertices());
     fm.identity_modes.resize(rows, 0);
     fm.expression_deltas.resize(rows, 0);
-    const auto marks = ctx.params().get_floats("landmarks");
+    const std::string file = ctx.params().get_string("landmarks_file");
+    if (!file.empty() && !ctx.params().get_floats("landmarks").empty())
+      throw std::invalid_argument("params 'landmarks' and 'landmarks_file' are both given: give one");
+    const auto marks = file.empty() ? ctx.params().get_floats("landmarks") : read_landmark_file(file);
+    const std::string from = file.empty() ? "param 'landmarks'" : file;
     if (!marks.empty() && marks.size() != 68)
-      throw std::invalid_argument(fmt::format("param 'landmarks' has {} entries; the iBUG order has 68", marks.size()));
+      throw std::invalid_argument(fmt::format("{} has {} entries; the iBUG order has 68", from, marks.size()));
     // File index -> mesh index, where the loader dropped vertices.
     std::map<long, int> of_file;
     long file_vertices = long(fm.n_vertices());
@@ -76,15 +84,15 @@ class FaceFromMeshNode final : public Node {
     }
     for (size_t k = 0; k < marks.size(); ++k) {
       if (marks[k] != std::floor(marks[k]) || marks[k] < -1 || marks[k] >= double(file_vertices))
-        throw std::invalid_argument(fmt::format("param 'landmarks'[{}] is {}: not -1 or a vertex index below {}", k, marks[k],
+        throw std::invalid_argument(fmt::format("{}[{}] is {}: not -1 or a vertex index below {}", from, k, marks[k],
                                                 file_vertices));
       int mark = int(marks[k]);
       if (mark >= 0 && !of_file.empty()) {
         auto it = of_file.find(mark);
         if (it == of_file.end())
-          throw std::invalid_argument(fmt::format("param 'landmarks'[{}] is file vertex {}, which no triangle uses (mesh.load "
+          throw std::invalid_argument(fmt::format("{}[{}] is file vertex {}, which no triangle uses (mesh.load "
                                                   "dropped it): pick a vertex on the surface",
-                                                  k, mark));
+                                                  from, k, mark));
         mark = it->second;
       }
       fm.landmarks.push_back(mark);

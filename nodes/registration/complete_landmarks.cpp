@@ -30,6 +30,16 @@ LandmarkCompletion complete_landmarks(const Eigen::MatrixX3i& reference_F, const
     if (given[k] >= 0 && reference_landmarks[k] >= 0) pairs.emplace_back(reference_landmarks[k], given[k]);
   }
   LandmarkCompletion out;
+  // Nothing missing (a model that has all its landmarks): nothing to register.
+  bool missing = false;
+  for (size_t k = 0; k < given.size(); ++k) missing = missing || (given[k] < 0 && reference_landmarks[k] >= 0);
+  if (!missing) {
+    out.landmarks = given;
+    out.residual.assign(given.size(), 0.0);
+    out.found.assign(given.size(), false);
+    return out;
+  }
+  out.registered = true;
   NonRigidIcpOptions icp = options;
   // Fewer cannot pin a face's pose and proportions (4 fix a similarity
   // only): the face is found without markers, and every landmark the

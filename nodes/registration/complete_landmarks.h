@@ -24,6 +24,7 @@ struct LandmarkCompletion {
   std::vector<double> residual;   // distance from the registered reference landmark to that vertex; 0 where given
   std::vector<bool> found;        // chosen here (not given)
   RegistrationReport registration;
+  bool registered = false;         // false when every landmark was given: nothing to find
   bool automatic = false;          // fewer than 5 given: the face was found without markers
   UnmarkedAlignment alignment;     // how (when automatic)
 };

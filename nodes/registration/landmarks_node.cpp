@@ -79,7 +79,7 @@ class CompleteLandmarksNode final : public Node {
     LandmarkCompletion c =
         complete_landmarks(triangles_of(rm.neutral), positions_of(rm.neutral), rm.landmarks, triangles_of(fm.neutral), V, given);
     auto m = std::make_shared<Metrics>();
-    report_registration(*m, ctx.log(), c.registration);
+    if (c.registered) report_registration(*m, ctx.log(), c.registration);
     if (c.automatic && c.alignment.fit < kCloseFaceFit)
       ctx.log().warn(fmt::format("the reference fits this face loosely (fit {:.2f}, under {}): the landmarks found are "
                                  "rough (on real faces about 1 cm): check them in `marked`, or give at least 5",

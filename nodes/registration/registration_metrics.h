@@ -40,7 +40,7 @@ inline void report_registration(Metrics& m, Logger& log, const RegistrationRepor
   log.warn(fmt::format(
       "registration: {:.0f}% of the source's vertices have no accepted match ({:.0f}% beyond the target's border); they "
       "follow their neighbours only (surface RMS over all vertices {:.3g}, largest {:.3g}, target units). A source much "
-      "larger than the target, or markers off?",
+      "larger than the target (a whole head onto a face: expected), or markers off?",
       100 * r.rejected_fraction, 100 * r.beyond_border_fraction, r.surface_rms, r.surface_max));
 }
 
