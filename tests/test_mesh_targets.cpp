@@ -57,15 +57,26 @@ struct TargetRun {
   nlohmann::json check, landmarks;    // Eq. 11's check (worst frame), face.complete_landmarks' metrics
 };
 
-// lib/target_mesh.yaml on `mesh` with a neutral and a brow-raise keyframe;
-// `units`: the mesh's unit as the user states it; `landmarks_file`: the list
-// from a file instead. The landmarks it used are written to landmarks.csv.
-TargetRun run_target(const TempDir& d, const std::string& name, const fs::path& mesh, const std::string& landmarks = "[]",
-                     const std::string& units = "auto", const fs::path& landmarks_file = {}) {
+// What a user says of the mesh beside the file (lib/borrowed_expressions.yaml's vars).
+struct Said {
+  std::string landmarks = "[]";   // target_landmarks
+  std::string units = "auto";     // target_units
+  fs::path landmarks_file;        // target_landmarks_file
+  std::string loose = "fail";     // target_landmarks_loose
+  Said with_landmarks(std::string v) const { Said s = *this; s.landmarks = std::move(v); return s; }
+  Said with_units(std::string v) const { Said s = *this; s.units = std::move(v); return s; }
+  Said with_landmarks_file(fs::path v) const { Said s = *this; s.landmarks_file = std::move(v); return s; }
+  Said with_loose(std::string v) const { Said s = *this; s.loose = std::move(v); return s; }
+};
+
+// lib/target_mesh.yaml on `mesh` with a neutral and a brow-raise keyframe.
+// The landmarks it used are written to landmarks.csv.
+TargetRun run_target(const TempDir& d, const std::string& name, const fs::path& mesh, const Said& said = {}) {
   d.write(name + ".yaml", fmt::format(R"(
 vars:
   target_units: {}
   target_landmarks_file: !path "{}"
+  target_landmarks_loose: {}
 include:
   t:
     file: {}
@@ -82,8 +93,9 @@ outputs:
   landmarks: {{from: t.landmarks.metrics, file: landmarks.json}}
   landmark_list: {{from: t.landmarks.landmarks, file: landmarks.csv}}
 )",
-                                      units, landmarks_file.string(), (fs::path(FURROW_SOURCE_DIR) / "graphs" / "lib" / "target_mesh.yaml").string(),
-                                      mesh.string(), landmarks));
+                                      said.units, said.landmarks_file.string(), said.loose,
+                                      (fs::path(FURROW_SOURCE_DIR) / "graphs" / "lib" / "target_mesh.yaml").string(), mesh.string(),
+                                      said.landmarks));
   TargetRun r;
   const auto res = sh("run " + name + ".yaml --out " + name + " --cache c", d.path);
   r.code = res.code, r.out = res.out;
@@ -165,10 +177,10 @@ TEST(MeshTargets, AWholeHeadInAnyUnitAndWindingBorrowsTheExpression) {
   }
   // Units stated: right, the same result; wrong, an error that says what the sizes show.
   const fs::path mm = d.path / "mm.obj";
-  const TargetRun stated = run_target(d, "stated_mm", mm, "[]", "mm");
+  const TargetRun stated = run_target(d, "stated_mm", mm, Said().with_units("mm"));
   ASSERT_EQ(stated.code, 0) << stated.out;
   EXPECT_LT(rms(stated.raised / 10, clean.raised), 0.01);
-  const TargetRun wrong = run_target(d, "stated_cm", mm, "[]", "cm");
+  const TargetRun wrong = run_target(d, "stated_cm", mm, Said().with_units("cm"));
   EXPECT_EQ(wrong.code, 1) << wrong.out;
   EXPECT_NE(wrong.out.find("the target is said to be in cm and the source in cm"), std::string::npos) << wrong.out;
   EXPECT_NE(wrong.out.find("it looks like the source in mm"), std::string::npos) << wrong.out;
@@ -214,7 +226,7 @@ TEST(MeshTargets, ALandmarkListInAnotherOrderIsRefused) {
   std::string reversed = "[";
   for (size_t k = 0; k < 68; ++k) reversed += (k ? ", " : "") + std::to_string(face_model().landmarks[67 - k]);
   reversed += "]";
-  const TargetRun r = run_target(d, "reversed", obj, reversed);
+  const TargetRun r = run_target(d, "reversed", obj, Said().with_landmarks(reversed));
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("the markers are not the same points on the two faces"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("the same (iBUG 68) order"), std::string::npos) << r.out;
@@ -228,14 +240,14 @@ TEST(MeshTargets, WrittenLandmarksGivenBackAsAFileGiveTheSameResult) {
   ASSERT_EQ(found.code, 0) << found.out;
   const fs::path list = d.path / "clean" / "landmarks.csv";
   ASSERT_TRUE(fs::exists(list));
-  const TargetRun again = run_target(d, "again", d.path / "head.obj", "[]", "auto", list);
+  const TargetRun again = run_target(d, "again", d.path / "head.obj", Said().with_landmarks_file(list));
   ASSERT_EQ(again.code, 0) << again.out;
   EXPECT_EQ(again.landmarks["landmarks_given"].get<double>(), 68);
   EXPECT_LT(rms(again.raised, found.raised), 1e-9);
   std::string text = furrow::test::read_text(list);
   text.replace(text.find('\n') + 1, 0, "12x\n");
   d.write("typo.csv", text);
-  const TargetRun typo = run_target(d, "typo", d.path / "head.obj", "[]", "auto", d.path / "typo.csv");
+  const TargetRun typo = run_target(d, "typo", d.path / "head.obj", Said().with_landmarks_file(d.path / "typo.csv"));
   EXPECT_EQ(typo.code, 1) << typo.out;
   EXPECT_NE(typo.out.find("typo.csv:2: '12x' is not a vertex index"), std::string::npos) << typo.out;
 }
@@ -250,7 +262,15 @@ TEST(MeshTargets, MediaPipeAndIctWithoutLandmarksBorrowTheExpression) {
     const std::string given18 =
         "[-1,-1,-1,-1,-1,-1,-1,-1,152,-1,-1,-1,-1,-1,-1,-1,-1,70,-1,-1,-1,107,336,-1,-1,-1,300,168,-1,-1,1,-1,-1,2,-1,-1,"
         "33,-1,-1,133,-1,-1,362,-1,-1,263,-1,-1,61,-1,-1,0,-1,-1,291,-1,-1,17,-1,-1,-1,-1,13,-1,-1,-1,14,-1]";
-    const TargetRun found = run_target(d, "mp_found", mp), given = run_target(d, "mp_given", mp, given18);
+    // None given: the procedural reference fits a real face loosely, and the
+    // landmarks it would find are about 1 cm off (the smile's creases land
+    // on the lips): said and stopped, unless the user takes rough ones.
+    const TargetRun refused = run_target(d, "mp_refused", mp);
+    EXPECT_EQ(refused.code, 1) << refused.out;
+    EXPECT_NE(refused.out.find("the reference fits this face loosely"), std::string::npos) << refused.out;
+    EXPECT_NE(refused.out.find("give at least 5"), std::string::npos) << refused.out;
+    const TargetRun found = run_target(d, "mp_found", mp, Said().with_loose("warn"));
+    const TargetRun given = run_target(d, "mp_given", mp, Said().with_landmarks(given18));
     ASSERT_EQ(found.code, 0) << found.out;
     ASSERT_EQ(given.code, 0) << given.out;
     for (int brow : {105, 334}) EXPECT_GT(found.raised(brow, 1) - found.neutral(brow, 1), 0.2) << "MediaPipe brow " << brow;
@@ -260,11 +280,11 @@ TEST(MeshTargets, MediaPipeAndIctWithoutLandmarksBorrowTheExpression) {
     const double own = rms(given.raised, given.neutral);
     std::printf("MediaPipe: the expression with landmarks found is %.3f cm RMS from the one with the 18 given (whose own RMS is %.3f)\n",
                 off, own);
-    // Found landmarks sit about 1 cm off (the pitch the procedural
-    // reference takes on a real face), which moves the brow raise's centre:
-    // measured 0.19 cm RMS apart, mostly at the glabella, and the brows lift
-    // 0.63 cm against 0.73 with the 18 given. Plausible both ways; a face
-    // placed upside down would not lift the brows at all.
+    // Taken anyway, found landmarks sit about 1 cm off (the pitch the
+    // procedural reference takes on a real face), which moves the brow
+    // raise's centre: measured 0.19 cm RMS apart, mostly at the glabella, and
+    // the brows lift 0.63 cm against 0.73 with the 18 given. A face placed
+    // upside down would not lift the brows at all.
     EXPECT_LT(off, 0.25);
     for (int brow : {105, 334}) {
       const double lift = found.raised(brow, 1) - found.neutral(brow, 1), truth = given.raised(brow, 1) - given.neutral(brow, 1);
@@ -272,7 +292,7 @@ TEST(MeshTargets, MediaPipeAndIctWithoutLandmarksBorrowTheExpression) {
     }
   }
   if (fs::exists(ict)) {
-    const TargetRun found = run_target(d, "ict_found", ict);
+    const TargetRun found = run_target(d, "ict_found", ict, Said().with_loose("warn"));
     ASSERT_EQ(found.code, 0) << found.out;
     EXPECT_LT(found.check["dt_flipped_max"].get<double>(), 0.005) << found.check;
     // ICT's own list (vertex_indices.json), independent of the search: the brows go up.

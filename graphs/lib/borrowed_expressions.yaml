@@ -27,12 +27,16 @@ vars:
   target_landmarks_file: !path ""   # or the list from a file (CSV, text or .npy): e.g. X/target_landmarks.csv, corrected
   target_name: mesh
   target_units: auto        # the mesh's unit if known (mm, cm, m, in, ft): checked against its size
+  target_landmarks_loose: fail   # none given and the reference fits loosely (a real face): fail, or warn and go on
 nodes:
   given:
     type: face.from_mesh
     params: {name: "${target_name}", landmarks: "${target_landmarks}", landmarks_file: "${target_landmarks_file}"}
   donor_model: {type: face.procedural, params: {rows: "${rows}"}}
-  model: {type: face.complete_landmarks, in: {model: given.model, reference: donor_model.model}}
+  model:
+    type: face.complete_landmarks
+    in: {model: given.model, reference: donor_model.model}
+    params: {loose_fit: "${target_landmarks_loose}"}
   donor_neutral:
     type: face.instance
     in: {model: donor_model.model}

@@ -38,7 +38,7 @@ void mark_landmarks(Mesh& marked, const Eigen::MatrixX3d& V, const LandmarkCompl
 class CompleteLandmarksNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("face.complete_landmarks", "2",
+    return NodeSpec("face.complete_landmarks", "3",
                     "A face's 68 iBUG landmarks from a few given ones (face.from_mesh's), or from none: the reference "
                     "model's neutral, which has all 68, is registered onto the face with the given pairs as markers, "
                     "and each missing landmark is the face's vertex nearest to where the reference's landed. With fewer "
@@ -61,6 +61,10 @@ class CompleteLandmarksNode final : public Node {
                 "over those found), "
                 "landmarks_automatic (1: fewer than 5 given), landmark_search_fit and _runner_up (the markerless "
                 "search's fit, 0-1, and the best one elsewhere), registration_*")
+        .param_choice("loose_fit", "fail", {"fail", "warn"},
+                      "with fewer than 5 given, a markerless search that fits the reference loosely (under 0.85: a "
+                      "real face against the procedural reference, whose landmarks come out about 1 cm off and move "
+                      "wrinkles with them) stops with the reason (fail), or goes on with a warning (warn)")
         .param_float("residual_limit", 0.1, "a found landmark farther than this from where the reference's landed, as a "
                                             "fraction of the landmarks' spread, is left out (-1) with a warning: the "
                                             "reference's point floats past the face (a jaw line past a mask's border), "
@@ -80,10 +84,15 @@ class CompleteLandmarksNode final : public Node {
         complete_landmarks(triangles_of(rm.neutral), positions_of(rm.neutral), rm.landmarks, triangles_of(fm.neutral), V, given);
     auto m = std::make_shared<Metrics>();
     if (c.registered) report_registration(*m, ctx.log(), c.registration);
-    if (c.automatic && c.alignment.fit < kCloseFaceFit)
-      ctx.log().warn(fmt::format("the reference fits this face loosely (fit {:.2f}, under {}): the landmarks found are "
-                                 "rough (on real faces about 1 cm): check them in `marked`, or give at least 5",
-                                 c.alignment.fit, kCloseFaceFit));
+    if (c.automatic && c.alignment.fit < kCloseFaceFit) {
+      const std::string why = fmt::format(
+          "the reference fits this face loosely (fit {:.2f}, under {}): landmarks found without markers would be rough (on "
+          "real faces about 1 cm off, and the wrinkles with them); give at least 5 (e.g. the outer eye corners 36 and 45, "
+          "the nose tip 30, the mouth corners 48 and 54: the rest are found from them), or take rough ones with loose_fit: warn",
+          c.alignment.fit, kCloseFaceFit);
+      if (ctx.params().get_string("loose_fit") == "fail") throw std::invalid_argument(why);
+      ctx.log().warn(why);
+    }
     // The landmarks' spread: the face's size, whatever its units.
     std::vector<int> all;
     for (int v : c.landmarks)
