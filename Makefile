@@ -38,6 +38,7 @@ demo: build
 	@echo "  renders_reference_true_wrinkles.png, maps_reference_true_wrinkles.png: that subject's true wrinkles for the same expressions"
 	@echo "  renders_reference_wrinkle_maps.png                        the predicted maps bump-mapped per pixel onto the coarse reference"
 	@echo "  video.avi, renders_animation.png                           the animation: coarse | Eq. 14 | Eq. 15 wrinkles (Fig. 9)"
+	@echo "  maps_head_wrinkled_three_quarter.png, head_landmarks.png  a whole head (scalp, neck) as the target, its landmarks found"
 	@echo "  metrics.json                                               the comparisons as numbers (graphs/demo.yaml says which),"
 	@echo "                                                             wen_vertex_kept, reference_learned_kept: how much of the true"
 	@echo "                                                             wrinkles' depth the learned ones keep (test frames; the reference)"
