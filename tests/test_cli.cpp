@@ -603,6 +603,16 @@ TEST(Cli, AnyMeshOrTargetGraphPlugsIntoTransferBySet) {
             bare);
   EXPECT_EQ(keys("--set target_file=" + (graphs / "lib" / "target_mediapipe.yaml").string()), keys("--set target=mediapipe"));
 
+  // The README's one-command path (graphs/examples/mesh_target.yaml) plans,
+  // and with a mesh of one's own as well.
+  if (fs::exists(furrow::test::shared_data() / "ict-facekit-face")) {  // its default landmark reference
+    auto example = sh("validate " + (graphs / "examples" / "mesh_target.yaml").string(), d.path);
+    EXPECT_EQ(example.code, 0) << example.out;
+  }
+  auto own_mesh = sh("validate " + (graphs / "examples" / "mesh_target.yaml").string() + " --set target_mesh=" + obj.string() +
+                         " --set landmark_reference=donor",
+                     d.path);
+  EXPECT_EQ(own_mesh.code, 0) << own_mesh.out;
   auto none = sh("validate " + (graphs / "transfer.yaml").string() + " --set target=mesh", d.path);
   EXPECT_EQ(none.code, 2) << none.out;
   EXPECT_NE(none.out.find("param 'file' is required and empty"), std::string::npos) << none.out;

@@ -44,9 +44,9 @@ Found find_and_compare(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V, con
     sum += e, f.worst = std::max(f.worst, e), ++f.compared;
   }
   f.mean = f.compared ? sum / f.compared : 0;
-  std::printf("  %d compared: mean %.3f cm, worst %.3f cm; alignment fit %.3f (runner-up %.3f) of %d starts\n", f.compared,
-              f.mean, f.worst, f.completion.alignment.fit, f.completion.alignment.runner_up_fit,
-              f.completion.alignment.starts);
+  std::printf("  %d compared: mean %.3f cm, worst %.3f cm; alignment fit %.3f, inner %.3f (runner-up %.3f) of %d starts\n",
+              f.compared, f.mean, f.worst, f.completion.alignment.fit, f.completion.alignment.inner_fit,
+              f.completion.alignment.runner_up_fit, f.completion.alignment.starts);
   return f;
 }
 
@@ -54,6 +54,12 @@ Eigen::Matrix3d turned(double ax, double ay, double az) {
   return (Eigen::AngleAxisd(az, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(ay, Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(ax, Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
+}
+
+// The 18 of the iBUG 68 that MediaPipe's numbering has (graphs/lib/target_mediapipe.yaml).
+std::vector<std::pair<int, int>> mediapipe_numbered() {
+  return {{8, 152}, {17, 70},  {21, 107}, {22, 336}, {26, 300}, {27, 168}, {30, 1},   {33, 2},  {36, 33},
+          {39, 133}, {42, 362}, {45, 263}, {48, 61},  {51, 0},   {54, 291}, {57, 17}, {62, 13}, {66, 14}};
 }
 
 const FaceModel& target_model() {
@@ -79,7 +85,7 @@ TEST(LandmarksFound, AFaceInAnyPoseAndUnitWithNoneGiven) {
   EXPECT_EQ(plain.compared, 68);
   EXPECT_LT(plain.mean, 0.4);
   EXPECT_LT(plain.worst, 1.5);
-  EXPECT_GT(plain.completion.alignment.fit, kCloseFaceFit);
+  EXPECT_GT(plain.completion.alignment.inner_fit, kCloseFaceFit);
   EXPECT_TRUE(plain.completion.automatic);
   std::printf("turned 70, -40, 150 degrees, in mm, moved 2 m:\n");
   const Eigen::Matrix3d R = turned(1.2, -0.7, 2.6);
@@ -123,9 +129,7 @@ TEST(LandmarksFound, MediaPipeAndIctWithNoneGiven) {
   if (fs::exists(mp)) {
     // MediaPipe's numbering has 18 of the 68 (graphs/lib/target_mediapipe.yaml).
     std::vector<int> truth(68, -1);
-    const std::pair<int, int> known[] = {{8, 152}, {17, 70}, {21, 107}, {22, 336}, {26, 300}, {27, 168}, {30, 1}, {33, 2}, {36, 33},
-                                         {39, 133}, {42, 362}, {45, 263}, {48, 61}, {51, 0}, {54, 291}, {57, 17}, {62, 13}, {66, 14}};
-    for (auto [k, v] : known) truth[size_t(k)] = v;
+    for (auto [k, v] : mediapipe_numbered()) truth[size_t(k)] = v;
     MeshReadOptions o;
     const TriMesh mesh = read_mesh(mp, o);
     std::printf("MediaPipe canonical face (%d vertices):\n", int(mesh.n_vertices()));
@@ -135,7 +139,7 @@ TEST(LandmarksFound, MediaPipeAndIctWithNoneGiven) {
     // half a centimetre. Upside down they would be 8 cm off.
     EXPECT_LT(f.mean, 1.3);
     EXPECT_LT(f.worst, 2.5);
-    EXPECT_LT(f.completion.alignment.fit, kCloseFaceFit);  // the reason to check them
+    EXPECT_LT(f.completion.alignment.inner_fit, kCloseFaceFit);  // the reason they are refused by default
   }
   if (fs::exists(ict / "vertex_indices.json")) {
     IctOptions o;
@@ -149,4 +153,33 @@ TEST(LandmarksFound, MediaPipeAndIctWithNoneGiven) {
     EXPECT_LT(f.mean, 2.0);
     EXPECT_LT(f.worst, 4.5);
   }
+}
+
+// A real face as the reference (ICT-FaceKit's, with its 68 landmarks) finds
+// MediaPipe's landmarks without markers where the procedural one is 1 cm
+// off: the pitch a real face's forehead and chin give the procedural face
+// is not there between two real faces.
+TEST(LandmarksFound, ARealReferenceFindsARealFacesLandmarks) {
+  const fs::path mp = test::shared_data() / "mediapipe-canonical" / "canonical_face_model.obj";
+  const fs::path ict = test::shared_data() / "ict-facekit-face";
+  if (!fs::exists(mp) || !fs::exists(ict / "vertex_indices.json"))
+    GTEST_SKIP() << test::shared_data() << " lacks MediaPipe or ICT (see README: Data)";
+  IctOptions o;
+  o.identities = 0;
+  o.expressions = {"browInnerUp_L"};
+  const FaceModel reference = load_ict_facekit(ict, o);
+  const TriMesh mesh = read_mesh(mp);
+  const Eigen::MatrixX3d V = positions_of(mesh);
+  const LandmarkCompletion c = complete_landmarks(triangles_of(reference.neutral), positions_of(reference.neutral), reference.landmarks,
+                                                  triangles_of(mesh), V, std::vector<int>(68, -1));
+  double sum = 0, worst = 0;
+  int n = 0;
+  for (auto [k, v] : mediapipe_numbered()) {
+    const double e = (V.row(c.landmarks[size_t(k)]) - V.row(v)).norm();
+    sum += e, worst = std::max(worst, e), ++n;
+  }
+  std::printf("ICT as the reference on MediaPipe: %d compared, mean %.3f cm, worst %.3f cm; inner fit %.3f\n", n, sum / n, worst,
+              c.alignment.inner_fit);
+  EXPECT_LT(sum / n, 0.3);  // measured 0.107
+  EXPECT_GT(c.alignment.inner_fit, kCloseFaceFit);
 }

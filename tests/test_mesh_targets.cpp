@@ -63,10 +63,12 @@ struct Said {
   std::string units = "auto";     // target_units
   fs::path landmarks_file;        // target_landmarks_file
   std::string loose = "fail";     // target_landmarks_loose
+  std::string reference = "donor";  // landmark_reference (ict: ICT-FaceKit from ../shared/data)
   Said with_landmarks(std::string v) const { Said s = *this; s.landmarks = std::move(v); return s; }
   Said with_units(std::string v) const { Said s = *this; s.units = std::move(v); return s; }
   Said with_landmarks_file(fs::path v) const { Said s = *this; s.landmarks_file = std::move(v); return s; }
   Said with_loose(std::string v) const { Said s = *this; s.loose = std::move(v); return s; }
+  Said with_reference(std::string v) const { Said s = *this; s.reference = std::move(v); return s; }
 };
 
 // lib/target_mesh.yaml on `mesh` with a neutral and a brow-raise keyframe.
@@ -77,6 +79,8 @@ vars:
   target_units: {}
   target_landmarks_file: !path "{}"
   target_landmarks_loose: {}
+  landmark_reference: {}
+  ict_folder: !path "{}"
 include:
   t:
     file: {}
@@ -93,7 +97,8 @@ outputs:
   landmarks: {{from: t.landmarks.metrics, file: landmarks.json}}
   landmark_list: {{from: t.landmarks.landmarks, file: landmarks.csv}}
 )",
-                                      said.units, said.landmarks_file.string(), said.loose,
+                                      said.units, said.landmarks_file.string(), said.loose, said.reference,
+                                      (test::shared_data() / "ict-facekit-face").string(),
                                       (fs::path(FURROW_SOURCE_DIR) / "graphs" / "lib" / "target_mesh.yaml").string(), mesh.string(),
                                       said.landmarks));
   TargetRun r;
@@ -267,7 +272,8 @@ TEST(MeshTargets, MediaPipeAndIctWithoutLandmarksBorrowTheExpression) {
     // on the lips): said and stopped, unless the user takes rough ones.
     const TargetRun refused = run_target(d, "mp_refused", mp);
     EXPECT_EQ(refused.code, 1) << refused.out;
-    EXPECT_NE(refused.out.find("the reference fits this face loosely"), std::string::npos) << refused.out;
+    EXPECT_NE(refused.out.find("the reference fits this face's inner face loosely"), std::string::npos) << refused.out;
+    EXPECT_NE(refused.out.find("landmark_reference: ict"), std::string::npos) << refused.out;
     EXPECT_NE(refused.out.find("give at least 5"), std::string::npos) << refused.out;
     const TargetRun found = run_target(d, "mp_found", mp, Said().with_loose("warn"));
     const TargetRun given = run_target(d, "mp_given", mp, Said().with_landmarks(given18));
@@ -289,6 +295,15 @@ TEST(MeshTargets, MediaPipeAndIctWithoutLandmarksBorrowTheExpression) {
     for (int brow : {105, 334}) {
       const double lift = found.raised(brow, 1) - found.neutral(brow, 1), truth = given.raised(brow, 1) - given.neutral(brow, 1);
       EXPECT_LT(std::abs(lift - truth), 0.25 * truth) << "MediaPipe brow " << brow << ": " << lift << " against " << truth;
+    }
+    // A real face as the reference (ICT-FaceKit's) finds them closely: no
+    // refusal, and the result is the 18-given one's within a fraction.
+    if (fs::exists(ict)) {
+      const TargetRun real = run_target(d, "mp_ict_reference", mp, Said().with_reference("ict"));
+      ASSERT_EQ(real.code, 0) << real.out;
+      const double off_real = rms(real.raised - real.neutral, given.raised - given.neutral);
+      std::printf("MediaPipe, landmarks found with ICT as the reference: %.3f cm RMS from the 18-given result\n", off_real);
+      EXPECT_LT(off_real, 0.5 * off);
     }
   }
   if (fs::exists(ict)) {

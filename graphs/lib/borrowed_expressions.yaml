@@ -28,6 +28,9 @@ vars:
   target_name: mesh
   target_units: auto        # the mesh's unit if known (mm, cm, m, in, ft): checked against its size
   target_landmarks_loose: fail   # none given and the reference fits loosely (a real face): fail, or warn and go on
+  landmark_reference: donor # the face the landmarks are found with: donor (procedural) | ict (a real face, for real meshes)
+include:
+  landmark_reference: {file: "landmark_reference_${landmark_reference}.yaml"}
 nodes:
   given:
     type: face.from_mesh
@@ -35,7 +38,7 @@ nodes:
   donor_model: {type: face.procedural, params: {rows: "${rows}"}}
   model:
     type: face.complete_landmarks
-    in: {model: given.model, reference: donor_model.model}
+    in: {model: given.model, reference: landmark_reference.model}
     params: {loose_fit: "${target_landmarks_loose}"}
   donor_neutral:
     type: face.instance

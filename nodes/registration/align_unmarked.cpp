@@ -221,17 +221,24 @@ UnmarkedAlignment align_unmarked(const Eigen::MatrixX3i& source_F, const Eigen::
     if (attempts[k].alive) icp.score(attempts[k]);
   }
   std::sort(attempts.begin(), attempts.begin() + long(finalists), better);
+  double inner_fit = -1;
   // The winner refined on the inner face alone, where faces differ least
   // (a forehead's slope or a chin otherwise tilts it further).
   if (!options.focus.empty() && attempts[0].alive) {
     const Samples inner = sample_source(source_F, source_V, options, true);
     const Icp refine(inner, target, options);
     for (int it = 0; it < options.fine_iterations && attempts[0].alive; ++it) refine.step(attempts[0], options.scale_range);
-    if (attempts[0].alive) icp.score(attempts[0]);
+    if (attempts[0].alive) {
+      Attempt inner_score = attempts[0];
+      refine.score(inner_score);
+      inner_fit = inner_score.fit;
+      icp.score(attempts[0]);
+    }
   }
   UnmarkedAlignment out;
   out.transform = attempts[0].transform;
   out.fit = attempts[0].fit;
+  out.inner_fit = inner_fit < 0 ? attempts[0].fit : inner_fit;
   out.fit_rms = attempts[0].fit_rms;
   out.starts = int(attempts.size());
   // The best start that put the source somewhere else: how clear the choice was.

@@ -52,6 +52,7 @@ struct UnmarkedAlignmentOptions {
 struct UnmarkedAlignment {
   Similarity transform;           // source -> target
   double fit = 0;                 // 0 (nothing on the target) to 1 (every sample on it)
+  double inner_fit = 0;           // the same over the focus region (the inner face); `fit` without one
   double fit_rms = 0;             // the distance of the samples within r, source units
   double runner_up_fit = 0;       // the best start that ended elsewhere (more than a tenth of the source apart)
   int starts = 0;

@@ -29,12 +29,14 @@ struct LandmarkCompletion {
   UnmarkedAlignment alignment;     // how (when automatic)
 };
 
-// Below this fit of the markerless search (align_unmarked.h) the mesh is not
-// taken to hold a face like the reference's (a face laid upside down on a
-// real face fits about 0.6, the right way up 0.66-0.70, on a face like the
-// reference 0.9 and more); below the second the landmarks are rough.
+// Below the first fit of the markerless search (align_unmarked.h, over the
+// whole reference) the mesh is not taken to hold a face like the
+// reference's (a box: an error); below the second, over the inner face, the
+// landmarks are rough. Measured: the procedural reference on procedural
+// faces and heads 0.9 and more, on MediaPipe 0.74 and ICT 0.70 (landmarks
+// about 1 cm off); ICT-FaceKit as the reference on MediaPipe 0.84 (0.11 cm).
 constexpr double kLeastFaceFit = 0.45;
-constexpr double kCloseFaceFit = 0.85;
+constexpr double kCloseFaceFit = 0.8;
 // iBUG 17 on (brows, nose, eyes, mouth): the part of a face that the
 // markerless search fits, where faces differ least (0-16 are the jaw line).
 constexpr size_t kFirstInnerLandmark = 17;

@@ -59,12 +59,13 @@ class CompleteLandmarksNode final : public Node {
         .output("metrics", "metrics",
                 "landmarks_given, landmarks_found, landmarks_left_out, landmark_residual_mean and _max (the face's units, "
                 "over those found), "
-                "landmarks_automatic (1: fewer than 5 given), landmark_search_fit and _runner_up (the markerless "
-                "search's fit, 0-1, and the best one elsewhere), registration_*")
+                "landmarks_automatic (1: fewer than 5 given), landmark_search_fit, _inner_fit and _runner_up (the "
+                "markerless search's fit, 0-1, over the whole reference and its inner face, and the best one "
+                "elsewhere), registration_*")
         .param_choice("loose_fit", "fail", {"fail", "warn"},
-                      "with fewer than 5 given, a markerless search that fits the reference loosely (under 0.85: a "
-                      "real face against the procedural reference, whose landmarks come out about 1 cm off and move "
-                      "wrinkles with them) stops with the reason (fail), or goes on with a warning (warn)")
+                      "with fewer than 5 given, a markerless search that fits the reference's inner face loosely "
+                      "(under 0.8: a real face against the procedural reference, whose landmarks come out about 1 cm "
+                      "off and move wrinkles with them) stops with the reason (fail), or goes on with a warning (warn)")
         .param_float("residual_limit", 0.1, "a found landmark farther than this from where the reference's landed, as a "
                                             "fraction of the landmarks' spread, is left out (-1) with a warning: the "
                                             "reference's point floats past the face (a jaw line past a mask's border), "
@@ -84,12 +85,13 @@ class CompleteLandmarksNode final : public Node {
         complete_landmarks(triangles_of(rm.neutral), positions_of(rm.neutral), rm.landmarks, triangles_of(fm.neutral), V, given);
     auto m = std::make_shared<Metrics>();
     if (c.registered) report_registration(*m, ctx.log(), c.registration);
-    if (c.automatic && c.alignment.fit < kCloseFaceFit) {
+    if (c.automatic && c.alignment.inner_fit < kCloseFaceFit) {
       const std::string why = fmt::format(
-          "the reference fits this face loosely (fit {:.2f}, under {}): landmarks found without markers would be rough (on "
-          "real faces about 1 cm off, and the wrinkles with them); give at least 5 (e.g. the outer eye corners 36 and 45, "
-          "the nose tip 30, the mouth corners 48 and 54: the rest are found from them), or take rough ones with loose_fit: warn",
-          c.alignment.fit, kCloseFaceFit);
+          "the reference fits this face's inner face loosely (fit {:.2f}, under {}): landmarks found without markers would be "
+          "rough (the procedural reference on a real face: about 1 cm off, and the wrinkles with them); give at least 5 (e.g. "
+          "the outer eye corners 36 and 45, the nose tip 30, the mouth corners 48 and 54: the rest are found from them), use "
+          "a real face as the reference (landmark_reference: ict), or take rough ones with loose_fit: warn",
+          c.alignment.inner_fit, kCloseFaceFit);
       if (ctx.params().get_string("loose_fit") == "fail") throw std::invalid_argument(why);
       ctx.log().warn(why);
     }
@@ -123,6 +125,7 @@ class CompleteLandmarksNode final : public Node {
     m->set("landmarks_automatic", c.automatic ? 1.0 : 0.0);
     if (c.automatic) {
       m->set("landmark_search_fit", c.alignment.fit);
+      m->set("landmark_search_inner_fit", c.alignment.inner_fit);
       m->set("landmark_search_runner_up", c.alignment.runner_up_fit);
     }
     auto model = std::make_shared<FaceModelValue>(*face);

@@ -1,0 +1,44 @@
+# "This mesh, these expressions", on the models `make demo` trained (the same
+# learning vars as graphs/demo.yaml, so after it this takes seconds): a bare
+# mesh file as the target, no landmarks given, the brow raise and the smile.
+#
+#   furrow run graphs/examples/mesh_target.yaml --out M --set target_mesh=scan.obj
+#
+# The default mesh is MediaPipe's canonical face from ../shared/data (see
+# README: Data). Its landmarks are found with ICT-FaceKit's face as the
+# reference (landmark_reference: ict, from ict_folder): on a real face the
+# procedural one is about 1 cm off. M/renders_target_landmarks.png shows
+# them, M/target_landmarks.csv lists them (correct it and give it back with
+# --set target_landmarks_file=M/target_landmarks.csv); M/maps_target_wrinkled.png
+# has the wrinkles colour-mapped, M/renders_target_wrinkled.png shaded.
+vars:
+  subjects: 3               # graphs/demo.yaml's learning
+  seconds: 48
+  model_subjects: 30
+  map_size: 128
+  vae_epochs: 10
+  wen_epochs: 1000
+  seed: 1
+  target_mesh: !path ../../../shared/data/mediapipe-canonical/canonical_face_model.obj
+  target_landmarks: []
+  target_units: auto
+  landmark_reference: ict   # donor for meshes shaped like the procedural face
+  ict_folder: !path ../../../shared/data/ict-facekit-face
+  keyframes:
+    - browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1
+    - mouthSmile_L=1+mouthSmile_R=1
+include:
+  wrinkles:
+    file: ../lib/wrinkle_target.yaml
+    vars: {target: mesh, keyframes: "${keyframes}", lambda: 0, target_rows: 64}
+nodes:
+  wrinkled_row: {type: image.row, in: {images: wrinkles.wrinkled_renders}}
+  wrinkle_map_row: {type: image.row, in: {images: wrinkles.wrinkle_map_renders}}
+outputs:
+  renders_target_wrinkled: wrinkled_row.image
+  maps_target_wrinkled: wrinkle_map_row.image
+  renders_target_landmarks: wrinkles.target.landmark_render
+  target_landmarks: {from: wrinkles.target.landmarks.landmarks, file: target_landmarks.csv}
+  target_landmark_residuals: {from: wrinkles.target.landmarks.residual, file: target_landmark_residuals.csv}
+  target_wrinkled: wrinkles.transfer.frames
+  transfer: {from: wrinkles.transfer.metrics}
