@@ -1,4 +1,5 @@
 #include "graph/scheduler.h"
+#include "graph/key_lock.h"
 
 #include <fmt/format.h>
 #include <tbb/flow_graph.h>
@@ -234,6 +235,15 @@ void Executor::compute_node(size_t i) {
   try {
     std::map<std::string, ValuePtr> inputs;
     for (auto& [port, in] : pn.inputs) inputs[port] = get(in.node, in.port);
+    // One process at a time computes a node of a shared cache (key_lock.h);
+    // one that waited for another finds its entries.
+    const KeyLock held(cache_.root() / "locks", pn.key.hex(), [this] { return stopped(); });
+    if (held.waited() && outputs_cached(i)) {
+      r.status = NodeStatus::Cached;
+      r.seconds = seconds_since(t0);
+      reporter_.finished(i, r);
+      return;
+    }
     // Isolation keeps nested parallel work inside this node from stealing
     // other nodes' tasks while this thread holds the node's lock.
     tbb::this_task_arena::isolate([&] {

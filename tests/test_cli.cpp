@@ -253,6 +253,41 @@ TEST(Cli, DatasetGraphWritesItsMetricsAndRerunsCached) {
   for (auto& n : read_json(d.path / "B" / "run.json")["nodes"]) EXPECT_EQ(n["status"], "cached") << n["id"];
 }
 
+// Four `furrow run`s of the (shrunk) dataset graph at once on one cold
+// cache, five times: every run exits 0 with the same outputs, and the cache
+// stays usable (a later run is all cached). Before the per-key lock
+// (graph/key_lock.h) 18 of 24 such runs failed: they wrote the same
+// capture.synthesize work folder at once, and a half-renamed folder broke
+// every later run on that cache.
+TEST(Cli, ConcurrentColdRunsOnOneCacheAgree) {
+  furrow::test::TempDir d;
+  const std::string graph = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "dataset.yaml").string();
+  const std::string sets = " --set subjects=1 --set seconds=1.5 --set model_subjects=5 --set map_size=64";
+  for (int round = 0; round < 5; ++round) {
+    const std::string cache = "c" + std::to_string(round);
+    std::string cmd = "cd '" + d.path.string() + "' && (";
+    for (int k = 0; k < 4; ++k) {
+      const std::string tag = std::to_string(round) + "_" + std::to_string(k);
+      cmd += "(" + std::string(FURROW_BIN) + " run " + graph + " --out O" + tag + " --cache " + cache + " -j 1" + sets + " > log" + tag +
+             " 2>&1; echo $? > rc" + tag + ") & ";
+    }
+    cmd += "wait)";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    const std::string first = std::to_string(round) + "_0";
+    for (int k = 0; k < 4; ++k) {
+      const std::string tag = std::to_string(round) + "_" + std::to_string(k);
+      EXPECT_EQ(furrow::test::read_text(d.path / ("rc" + tag)), "0\n") << "round " << round << " run " << k << ":\n"
+                                                                      << furrow::test::read_text(d.path / ("log" + tag));
+      for (const char* f : {"metrics.json", "renders_coarse.png", "renders_displacement.png"})
+        EXPECT_EQ(furrow::test::read_text(d.path / ("O" + tag) / f), furrow::test::read_text(d.path / ("O" + first) / f))
+            << "round " << round << " run " << k << ": " << f;
+    }
+    auto again = sh("run " + graph + " --out A" + std::to_string(round) + " --cache " + cache + " -j 1" + sets, d.path);
+    ASSERT_EQ(again.code, 0) << again.out;
+    for (auto& n : read_json(d.path / ("A" + std::to_string(round)) / "run.json")["nodes"]) EXPECT_EQ(n["status"], "cached") << n["id"];
+  }
+}
+
 TEST(Cli, LearningGraphsValidate) {
   FURROW_SKIP_WITHOUT_LEARNING();
   furrow::test::TempDir d;
