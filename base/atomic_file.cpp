@@ -29,9 +29,22 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view bytes
       }
       off += static_cast<size_t>(n);
     }
-    ::close(fd);
+    // On disk before the rename publishes it: after a power cut a renamed
+    // entry is whole, never empty. close() can report a failed write too.
+    const bool synced = ::fdatasync(fd) == 0;
+    const bool closed = ::close(fd) == 0;
+    if (!synced || !closed) {
+      fs::remove(tmp);
+      throw std::runtime_error("write failed for " + path.string() + " (disk full or I/O error)");
+    }
   }
   fs::rename(tmp, path);
+  // The rename itself reaches the disk with its folder's.
+  const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  if (int dir = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dir >= 0) {
+    ::fsync(dir);
+    ::close(dir);
+  }
 }
 
 }  // namespace furrow

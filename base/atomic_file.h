@@ -1,7 +1,9 @@
 #pragma once
 // Whole-file writes that a reader (or a crash) never sees half done: the
 // bytes go to a temporary file first, then rename(2) puts it in place, so the
-// path holds the old file, none, or the whole new one.
+// path holds the old file, none, or the whole new one; the file is synced
+// before the rename and its folder after, so a power cut cannot leave a
+// renamed but empty file either.
 //
 //   write_file_atomic("out/metrics.json", text);
 //   write_file_atomic(cache / "ab12", bytes, cache / "tmp");  // temporary elsewhere

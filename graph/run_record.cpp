@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <cctype>
+#include <cstring>
+
 #include <algorithm>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -14,6 +17,22 @@ namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 
 namespace furrow {
+
+namespace {
+
+// A sweep variant's folder: its label ("sigma=1.0,seed=2") with every
+// character a path would read as structure replaced, so no swept value
+// ("../x", "/etc") leads outside the run folder (an output's own `file:` is
+// checked by the loader).
+std::string variant_folder(const std::string& variant) {
+  std::string out;
+  for (char c : variant)
+    out += (std::isalnum(static_cast<unsigned char>(c)) || std::strchr("._=,+-@[]", c)) && c != '\0' ? c : '_';
+  if (out.empty() || out == "." || out == "..") out = "_" + out;
+  return out;
+}
+
+}  // namespace
 
 std::string furrow_version() { return FURROW_VERSION; }
 std::string furrow_git_revision() { return FURROW_GIT_REVISION; }
@@ -100,7 +119,7 @@ json export_output(const Plan& plan, Executor& ex, const RunInfo& info, const Pl
     return rec;
   }
   fs::path base = info.out_dir;
-  if (!o.variant.empty()) base /= o.variant;  // one folder per sweep variant
+  if (!o.variant.empty()) base /= variant_folder(o.variant);  // one folder per sweep variant
   base /= o.def->file;
   try {
     ValuePtr v = ex.get(o.node, o.port);

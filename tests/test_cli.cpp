@@ -288,6 +288,28 @@ TEST(Cli, ConcurrentColdRunsOnOneCacheAgree) {
   }
 }
 
+// A swept value that reads as a path ("../../../escape", which used to
+// write into the folder above the run folder) names its variant's
+// folder inside the run folder, never outside it: the folder name keeps the
+// label with the path characters replaced.
+TEST(Cli, SweptValuesNeverWriteOutsideTheRunFolder) {
+  TempDir d;
+  fs::create_directories(d.path / "w");
+  d.write("w/g.yaml", R"(nodes:
+  r: {type: seq.range, params: {count: 2}}
+  sq: {type: test.square, foreach: x, in: {x: r.values}}
+outputs:
+  y: sq.y
+sweep:
+  grid: {sq.log: ["", "../../../escape"]}
+)");
+  auto r = sh("run g.yaml --out O --cache c --plugin " + test_plugin(), d.path / "w");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_FALSE(fs::exists(d.path / "escape"));
+  EXPECT_FALSE(fs::exists(d.path / "w" / "escape"));
+  EXPECT_TRUE(fs::exists(d.path / "w" / "O" / "sq.log=.._.._.._escape" / "y")) << r.out;
+}
+
 TEST(Cli, LearningGraphsValidate) {
   FURROW_SKIP_WITHOUT_LEARNING();
   furrow::test::TempDir d;
