@@ -165,6 +165,15 @@ TEST(ObjReader, BrokenFilesNameFileAndLine) {
   EXPECT_NE(error_of(d.write("f.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1 2/1 3/1\n")).find("f.obj:4: texture index"),
             std::string::npos);
   EXPECT_NE(error_of(d.path / "missing.obj").find("missing.obj: cannot open"), std::string::npos);
+  // Indices are whole tokens: these used to read as vertex 2, 1 and 1.
+  const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\n";
+  EXPECT_NE(error_of(d.write("g.obj", tri + "f 2%2/1 1/1 3/1\n")).find("g.obj:5: bad face corner '2%2/1': '2%2' is not an index"),
+            std::string::npos);
+  EXPECT_NE(error_of(d.write("h.obj", tri + "f 1.9 2 3\n")).find("h.obj:5: bad face corner '1.9'"), std::string::npos);
+  EXPECT_NE(error_of(d.write("i.obj", tri + "f 1x 2 3\n")).find("i.obj:5: bad face corner '1x'"), std::string::npos);
+  EXPECT_NE(error_of(d.write("j.obj", tri + "f 1/1/q 2/1/1 3/1/1\n")).find("j.obj:5: bad face corner '1/1/q'"), std::string::npos);
+  const std::string nul("v 0 0 1\0" "5\n", 10);  // a NUL inside a coordinate used to end it
+  EXPECT_NE(error_of(d.write("k.obj", nul)).find("k.obj:1: '1"), std::string::npos);
   // Three triangles on one edge: non-manifold; strict mode names the line.
   auto nm = d.write("nm.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n");
   MeshReadReport rep;

@@ -21,9 +21,25 @@ long resolve(long idx, size_t count) { return idx > 0 ? idx - 1 : idx < 0 ? long
 double parse_number(const std::string& tok, const std::filesystem::path& p, size_t line) {
   char* end = nullptr;
   double v = std::strtod(tok.c_str(), &end);
-  if (end == tok.c_str() || *end != '\0') fail(p, line, "'" + tok + "' is not a number");
+  // The whole token: "1x" is not 1, and a NUL inside it is not its end.
+  if (end == tok.c_str() || end != tok.c_str() + tok.size()) fail(p, line, "'" + tok + "' is not a number");
   if (!std::isfinite(v)) fail(p, line, "coordinate '" + tok + "' is not finite");
   return v;
+}
+
+// A face corner's index field: an optional sign and digits, nothing else
+// ("1.9", "1x" and "2%2" used to read as 1, 1 and 2). Empty gives 0 (absent).
+long parse_index(const std::string& field, const std::string& corner, const std::filesystem::path& p, size_t line) {
+  if (field.empty()) return 0;
+  size_t k = field[0] == '-' || field[0] == '+' ? 1 : 0;
+  if (k == field.size()) fail(p, line, "bad face corner '" + corner + "'");
+  for (size_t i = k; i < field.size(); ++i)
+    if (field[i] < '0' || field[i] > '9') fail(p, line, "bad face corner '" + corner + "': '" + field + "' is not an index");
+  try {
+    return std::stol(field);
+  } catch (const std::logic_error&) {
+    fail(p, line, "bad face corner '" + corner + "': index '" + field + "' out of range");
+  }
 }
 
 }  // namespace
@@ -56,16 +72,19 @@ TriMesh read_obj(const std::filesystem::path& path, const MeshReadOptions& opts,
       std::string tok;
       while (ss >> tok) {
         PolygonCorner c;
-        size_t s1 = tok.find('/');
-        try {
-          c.v = resolve(std::stol(tok.substr(0, s1)), positions.size());
-          if (s1 != std::string::npos) {
-            size_t s2 = tok.find('/', s1 + 1);
-            std::string t = tok.substr(s1 + 1, s2 == std::string::npos ? std::string::npos : s2 - s1 - 1);
-            if (!t.empty()) c.t = resolve(std::stol(t), uvs.size());
+        const size_t s1 = tok.find('/');
+        const std::string v = tok.substr(0, s1);
+        if (v.empty()) fail(path, line, "bad face corner '" + tok + "'");
+        c.v = resolve(parse_index(v, tok, path, line), positions.size());
+        if (s1 != std::string::npos) {
+          const size_t s2 = tok.find('/', s1 + 1);
+          const std::string t = tok.substr(s1 + 1, s2 == std::string::npos ? std::string::npos : s2 - s1 - 1);
+          if (!t.empty()) c.t = resolve(parse_index(t, tok, path, line), uvs.size());
+          if (s2 != std::string::npos) {
+            const std::string n = tok.substr(s2 + 1);  // the normal's index: checked, not used
+            if (n.find('/') != std::string::npos) fail(path, line, "bad face corner '" + tok + "'");
+            parse_index(n, tok, path, line);
           }
-        } catch (const std::logic_error&) {
-          fail(path, line, "bad face corner '" + tok + "'");
         }
         if (c.v < 0 || size_t(c.v) >= positions.size())
           fail(path, line, "vertex index in '" + tok + "' is out of range (" + std::to_string(positions.size()) + " vertices so far)");
