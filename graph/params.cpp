@@ -1,5 +1,7 @@
 #include "graph/params.h"
 
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -35,6 +37,8 @@ std::string param_value_text(const ParamValue& v) {
 
 std::string ParamSpec::check(const ParamValue& v) const {
   auto in_range = [&](double x) -> std::string {
+    // NaN compares false with every bound, so it passed them all (a map of NaN, exit 0).
+    if (!std::isfinite(x)) return fmt::format("{} is not a finite number", x);
     if (min && x < *min) return fmt::format("{} is below the minimum {}", x, *min);
     if (max && x > *max) return fmt::format("{} is above the maximum {}", x, *max);
     return {};

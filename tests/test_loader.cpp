@@ -119,8 +119,12 @@ TEST_F(Loader, ParamErrors) {
   b: {type: seq.range, params: {count: -4}}
   c: {type: seq.range, params: {cuont: 3}}
   d: {type: map.noise, params: {size: 2.5}}
+  e: {type: map.blur, params: {sigma: .nan}}
+  f: {type: seq.range, params: {step: -.inf}}
 )");
   EXPECT_TRUE(has(ds, 2, "param 'count' expects an integer, got 'many'"));
+  EXPECT_TRUE(has(ds, 6, "nan is not a finite number"));  // NaN passed every range check
+  EXPECT_TRUE(has(ds, 7, "-inf is not a finite number"));
   EXPECT_TRUE(has(ds, 3, "-4 is below the minimum 0"));
   EXPECT_TRUE(has(ds, 4, "unknown param 'cuont' (did you mean 'count'?)"));
   EXPECT_TRUE(has(ds, 5, "param 'size' expects an integer"));
