@@ -3,6 +3,7 @@
 
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <unistd.h>
 
 #include "graph/plugin.h"
@@ -96,12 +97,24 @@ int main(int argc, char** argv) {
     int code = app.exit(err);
     return code == 0 ? 0 : kUsage;
   }
-  if (r->parsed()) return cmd_run(common, run);
-  if (v->parsed()) return cmd_validate(common, graph);
-  if (e->parsed()) return cmd_explain(common, graph, keys);
-  if (d->parsed()) return cmd_dot(common, graph);
-  if (n->parsed()) return cmd_nodes(common);
-  if (ds->parsed()) return cmd_describe(common, type);
-  if (c->parsed()) return cmd_cache(common, action, max_size);
+  // One handler for whatever a command lets escape, so nothing ends in
+  // std::terminate (exit 134, no file named): a folder that cannot be made
+  // or read (a --cache that is a regular file, a read-only place) is a usage
+  // error naming the path; anything else, a failure with its message.
+  try {
+    if (r->parsed()) return cmd_run(common, run);
+    if (v->parsed()) return cmd_validate(common, graph);
+    if (e->parsed()) return cmd_explain(common, graph, keys);
+    if (d->parsed()) return cmd_dot(common, graph);
+    if (n->parsed()) return cmd_nodes(common);
+    if (ds->parsed()) return cmd_describe(common, type);
+    if (c->parsed()) return cmd_cache(common, action, max_size);
+  } catch (const std::filesystem::filesystem_error& err) {
+    std::fprintf(stderr, "furrow: %s\n", err.what());
+    return kUsage;
+  } catch (const std::exception& err) {
+    std::fprintf(stderr, "furrow: error: %s\n", err.what());
+    return 1;
+  }
   return kUsage;
 }

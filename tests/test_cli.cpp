@@ -310,6 +310,21 @@ sweep:
   EXPECT_TRUE(fs::exists(d.path / "w" / "O" / "sq.log=.._.._.._escape" / "y")) << r.out;
 }
 
+// A --cache that cannot be made (a regular file in the way) is a usage
+// error naming the path, in every command that opens the cache; it used to
+// end in std::terminate (exit 134).
+TEST(Cli, ACacheThatCannotBeMadeIsAUsageErrorNamingIt) {
+  TempDir d;
+  copy_tour(d.path);
+  d.write("afile", "not a folder");
+  for (const std::string cmd : {"run tour.yaml --out O --cache afile", "explain tour.yaml --cache afile/x", "dot tour.yaml --cache afile"}) {
+    auto r = sh(cmd, d.path);
+    EXPECT_EQ(r.code, 2) << cmd << "\n" << r.out;
+    EXPECT_NE(r.out.find("afile"), std::string::npos) << cmd << "\n" << r.out;
+    EXPECT_EQ(r.out.find("terminate called"), std::string::npos) << cmd << "\n" << r.out;
+  }
+}
+
 TEST(Cli, LearningGraphsValidate) {
   FURROW_SKIP_WITHOUT_LEARNING();
   furrow::test::TempDir d;
