@@ -30,15 +30,13 @@ LandmarkCompletion complete_landmarks(const Eigen::MatrixX3i& reference_F, const
     if (given[k] >= 0 && reference_landmarks[k] >= 0) pairs.emplace_back(reference_landmarks[k], given[k]);
   }
   LandmarkCompletion out;
+  out.landmarks = given;
+  out.residual.assign(given.size(), 0.0);
+  out.found.assign(given.size(), false);
   // Nothing missing (a model that has all its landmarks): nothing to register.
   bool missing = false;
   for (size_t k = 0; k < given.size(); ++k) missing = missing || (given[k] < 0 && reference_landmarks[k] >= 0);
-  if (!missing) {
-    out.landmarks = given;
-    out.residual.assign(given.size(), 0.0);
-    out.found.assign(given.size(), false);
-    return out;
-  }
+  if (!missing) return out;
   out.registered = true;
   NonRigidIcpOptions icp = options;
   // Fewer cannot pin a face's pose and proportions (4 fix a similarity
@@ -68,9 +66,6 @@ LandmarkCompletion complete_landmarks(const Eigen::MatrixX3i& reference_F, const
   }
   const Registration r = register_nonrigid(reference_F, reference_V, F, V, pairs, icp);
   out.registration = r.report;
-  out.landmarks = given;
-  out.residual.assign(given.size(), 0.0);
-  out.found.assign(given.size(), false);
   for (size_t k = 0; k < given.size(); ++k) {
     if (given[k] >= 0 || reference_landmarks[k] < 0) continue;
     const Eigen::RowVector3d p = r.positions.row(reference_landmarks[k]);

@@ -7,14 +7,42 @@
 
 namespace furrow {
 
+namespace {
+
+// The units faces come in: the name a user states, the one a message
+// reads, and how many make a centimetre.
+struct Unit {
+  const char* name;
+  const char* reading;
+  double per_cm;
+};
+constexpr Unit kUnits[] = {{"mm", "millimetres", 10}, {"cm", "centimetres", 1}, {"m", "metres", 0.01},
+                           {"in", "inches", 1 / 2.54}, {"ft", "feet", 1 / 30.48}};
+
+// How far a size may be from a unit's and still read as it: people differ by a fifth or so.
+const double kUnitTolerance = std::log(1.3);
+
+double per_cm(const std::string& name) {
+  for (const Unit& u : kUnits)
+    if (name == u.name) return u.per_cm;
+  throw std::invalid_argument(fmt::format("unknown unit '{}' (one of {})", name, fmt::join(unit_names(), ", ")));
+}
+
+// The unit within kUnitTolerance of `per_centimetre`, or empty.
+std::string unit_near(double per_centimetre) {
+  for (const Unit& u : kUnits)
+    if (std::abs(std::log(per_centimetre / u.per_cm)) < kUnitTolerance) return u.name;
+  return "";
+}
+
+}  // namespace
+
 UnitRatio unit_ratio(double scale) {
   if (!(scale > 0) || (scale >= 0.5 && scale <= 2)) return {};
-  // Units per centimetre of the units faces come in.
-  static const struct { double per_cm; const char* name; } kUnits[] = {
-      {10, "millimetres"}, {0.01, "metres"}, {1 / 2.54, "inches"}, {1 / 30.48, "feet"}};
   UnitRatio best{scale, ""};
-  double closest = std::log(1.3);
-  for (const auto& u : kUnits)
+  double closest = kUnitTolerance;
+  for (const Unit& u : kUnits) {
+    if (u.per_cm == 1) continue;  // one side is taken as cm
     for (bool target_side : {true, false}) {
       // The target in u where the source is in cm, or the source in u where the target is.
       const double ratio = target_side ? u.per_cm : 1 / u.per_cm;
@@ -22,35 +50,19 @@ UnitRatio unit_ratio(double scale) {
       if (off >= closest) continue;
       closest = off;
       best.ratio = ratio;
-      best.reading = target_side ? std::string("the target looks to be in ") + u.name + " where the source is in centimetres"
-                                 : std::string("the source looks to be in ") + u.name + " where the target is in centimetres";
+      best.reading = std::string(target_side ? "the target" : "the source") + " looks to be in " + u.reading + " where the " +
+                     (target_side ? "source" : "target") + " is in centimetres";
     }
+  }
   return best;
 }
 
-namespace {
-
-// Units per centimetre, by the names a user states.
-double per_cm(const std::string& name) {
-  if (name == "mm") return 10;
-  if (name == "cm") return 1;
-  if (name == "m") return 0.01;
-  if (name == "in") return 1 / 2.54;
-  if (name == "ft") return 1 / 30.48;
-  throw std::invalid_argument(fmt::format("unknown unit '{}' (one of mm, cm, m, in, ft)", name));
-}
-
-// The stated unit within a factor 1.3 of `per_centimetre`, or empty.
-std::string unit_near(double per_centimetre) {
-  for (const auto& u : unit_names())
-    if (std::abs(std::log(per_centimetre / per_cm(u))) < std::log(1.3)) return u;
-  return "";
-}
-
-}  // namespace
-
 const std::vector<std::string>& unit_names() {
-  static const std::vector<std::string> names = {"mm", "cm", "m", "in", "ft"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const Unit& u : kUnits) out.push_back(u.name);
+    return out;
+  }();
   return names;
 }
 
@@ -69,7 +81,7 @@ std::string stated_units_disagree(const std::string& source_units, const std::st
                      "size where that would be {:.3g}: {}",
                      target_units, source_units, scale, stated,
                      readings.empty() ? std::string("neither looks to be in a unit furrow knows")
-                                      : "it looks like " + fmt::format("{}", fmt::join(readings, " or ")));
+                                      : fmt::format("it looks like {}", fmt::join(readings, " or ")));
 }
 
 }  // namespace furrow
