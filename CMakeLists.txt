@@ -15,6 +15,10 @@ endif()
 option(FURROW_WITH_TORCH "build the learning stages (VAE, WEN, evaluation) on libtorch" ON)
 option(FURROW_BUILD_TESTS "build the GoogleTest suites (make test)" ON)
 option(FURROW_BUILD_BENCH "build the benchmarks (make bench; only with FURROW_BUILD_TESTS, whose plugin the engine bench runs)" ON)
+# make sanitize: everything with AddressSanitizer and UBSan (its own build
+# folder). make fuzz: the loaders' libFuzzer targets (clang), sanitized alike.
+option(FURROW_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FURROW_FUZZ "build the libFuzzer targets in tests/fuzz (needs clang; implies FURROW_SANITIZE)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -29,6 +33,15 @@ set(FURROW_PLUGIN_DIR ${CMAKE_BINARY_DIR}/lib/furrow/plugins)
 set(CMAKE_BUILD_RPATH ${CMAKE_BINARY_DIR}/lib)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(FURROW_SANITIZE OR FURROW_FUZZ)
+  # Undefined behaviour stops the process (no recover), so a test or a
+  # fuzzer run fails on it instead of printing and going on.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(FURROW_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(TBB REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
@@ -64,6 +77,9 @@ add_subdirectory(graph)
 add_subdirectory(nodes)
 add_subdirectory(plugins)
 add_subdirectory(runner)
+if(FURROW_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 if(FURROW_BUILD_TESTS)
   add_subdirectory(tests)
   # The engine bench runs the tests' plugin nodes, so the benchmarks come with the tests.

@@ -5,7 +5,7 @@ JOBS ?= 2
 TYPE ?= Release
 FURROW := $(BUILD)/bin/furrow
 
-.PHONY: all deps configure build test demo bench tour clean
+.PHONY: all deps configure build test demo bench tour clean sanitize fuzz
 
 all: build
 
@@ -54,6 +54,24 @@ bench: build
 	@$(BUILD)/bin/furrow-bench-memory
 	@$(BUILD)/bin/furrow-bench-geometry
 	@$(BUILD)/bin/furrow-bench-pipeline
+
+# The whole suite built with AddressSanitizer and UBSan in its own folder
+# (build-sanitize), then run. Leak checking is off: libtorch, OpenCV and TBB
+# keep allocations to the end of the process by design.
+SANITIZE_BUILD ?= build-sanitize
+sanitize: deps
+	@if [ ! -f $(SANITIZE_BUILD)/CMakeCache.txt ]; then \
+	  cmake -S . -B $(SANITIZE_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFURROW_SANITIZE=ON -DFURROW_BUILD_BENCH=OFF; \
+	fi
+	@cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	@cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --output-on-failure -j $(JOBS) --timeout 2700
+
+# The loaders' libFuzzer targets (OBJ, PLY, npy, capture.yaml, graph YAML),
+# each run FUZZ_SECONDS (default 60) from a seed corpus: scripts/fuzz.sh.
+fuzz:
+	@scripts/install-deps.sh deps/debian-packages.txt deps/debian-packages-fuzz.txt
+	@JOBS=$(JOBS) scripts/fuzz.sh
 
 clean:
 	rm -rf $(BUILD)

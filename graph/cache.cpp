@@ -1,7 +1,5 @@
 #include "graph/cache.h"
 
-#include <utime.h>
-
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -25,6 +23,16 @@ std::string read_all(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   if (!in) return {};
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+}  // namespace
+
+namespace {
+// Marks a file as just used, for gc's least-recently-used order. A file that
+// cannot be touched (a read-only cache) is still read: gc may take it sooner,
+// which costs a recompute, never a wrong result.
+void touch(const fs::path& p) {
+  std::error_code ec;
+  fs::last_write_time(p, fs::file_time_type::clock::now(), ec);
 }
 }  // namespace
 
@@ -75,7 +83,7 @@ namespace {
 // recomputed from here, so it is an error that says which and where.
 class CacheFrameStore final : public FrameStore {
  public:
-  explicit CacheFrameStore(const fs::path& root) : cache_(root) {}
+  explicit CacheFrameStore(DiskCache cache) : cache_(std::move(cache)) {}
   ValuePtr load_frame(const Key& k) const override {
     if (auto v = cache_.load(k)) return v;
     throw std::runtime_error(fmt::format("frame entry {} is gone from the cache {} (removed or corrupt since the sequence was "
@@ -89,7 +97,28 @@ class CacheFrameStore final : public FrameStore {
 };
 }  // namespace
 
-std::shared_ptr<const FrameStore> DiskCache::frame_store() const { return std::make_shared<CacheFrameStore>(root_); }
+std::shared_ptr<const FrameStore> DiskCache::frame_store() const {
+  // Its repairs go to this cache's log; it does not warn, as it may outlive
+  // the run (and the reporter) whose warnings this cache prints.
+  DiskCache quiet = *this;
+  quiet.warn_ = {};
+  return std::make_shared<CacheFrameStore>(std::move(quiet));
+}
+
+void DiskCache::discard(const Key& k, const std::string& node_id, const std::string& why) const {
+  warn(fmt::format("cache entry {}{} is corrupt ({}); it will be recomputed", k.short_hex(),
+                   node_id.empty() ? "" : " of " + node_id, why));
+  {
+    std::lock_guard<std::mutex> lk(repairs_->mu);
+    repairs_->found.push_back(CacheRepair{k, node_id, why});
+  }
+  remove(k);
+}
+
+std::vector<CacheRepair> DiskCache::repairs() const {
+  std::lock_guard<std::mutex> lk(repairs_->mu);
+  return repairs_->found;
+}
 
 std::optional<CacheEntryInfo> DiskCache::read_header(const fs::path& p, EntryFault* fault) const {
   const EntryPeek peek = peek_entry(p);
@@ -110,16 +139,49 @@ std::optional<CacheEntryInfo> DiskCache::read_header(const fs::path& p, EntryFau
 bool DiskCache::contains(const Key& k) const {
   EntryFault fault;
   auto info = read_header(entry_path(k), &fault);
-  if (!info && fault != EntryFault::Missing) {
-    warn(fmt::format("cache entry {} is corrupt ({}); it will be recomputed", k.short_hex(), describe(fault)));
-    remove(k);
+  if (!info) {
+    if (fault != EntryFault::Missing) discard(k, "", describe(fault));
+    return false;
   }
-  return info && info->key == k;
+  // A file under another key's name (copied, swapped, a header byte flipped)
+  // is as wrong as a bad checksum, and says so.
+  if (info->key != k) {
+    discard(k, info->node_id, "stored under another key, " + info->key.short_hex());
+    return false;
+  }
+  return true;
+}
+
+bool DiskCache::verify(const Key& k) const {
+  const std::string all = read_all(entry_path(k));
+  if (all.empty()) {
+    std::error_code ec;
+    if (fs::exists(entry_path(k), ec)) discard(k, "", "empty");
+    return false;
+  }
+  const DecodedEntry entry = decode_entry(all);
+  if (entry.fault != EntryFault::None) {
+    discard(k, "", describe(entry.fault));
+    return false;
+  }
+  if (entry.header.key != k) {
+    discard(k, entry.header.node_id, "stored under another key, " + entry.header.key.short_hex());
+    return false;
+  }
+  return true;
+}
+
+bool DiskCache::frames_intact(const std::vector<Key>& frames) const {
+  bool all = true;
+  for (const Key& f : frames) all = verify(f) && all;  // no short cut: every bad frame goes now
+  return all;
 }
 
 void DiskCache::remove(const Key& k) const {
   std::error_code ec;
   fs::remove(entry_path(k), ec);
+  if (ec && ec != std::errc::no_such_file_or_directory)
+    throw std::runtime_error(fmt::format("cannot remove the damaged cache entry {}: {}", entry_path(k).string(), ec.message()));
 }
 
 namespace {
@@ -134,14 +196,14 @@ ValuePtr DiskCache::load(const Key& k) const {
   fs::path p = entry_path(k);
   std::string all = read_all(p);
   if (all.empty()) return nullptr;
+  const DecodedEntry entry = decode_entry(all);
   auto corrupt = [&](const std::string& why) -> ValuePtr {
-    warn(fmt::format("cache entry {} is corrupt ({}); it will be recomputed", k.short_hex(), why));
-    remove(k);
+    discard(k, entry.fault == EntryFault::None ? entry.header.node_id : "", why);
     return nullptr;
   };
-  const DecodedEntry entry = decode_entry(all);
   if (entry.fault != EntryFault::None) return corrupt(describe(entry.fault));
-  if (entry.header.key != k) return corrupt("key mismatch");  // a file moved or copied to another key's name
+  // A file moved or copied to another key's name.
+  if (entry.header.key != k) return corrupt("stored under another key, " + entry.header.key.short_hex());
   const std::string& type = entry.header.type;
   const uint32_t version = entry.header.type_version;
   try {
@@ -149,23 +211,21 @@ ValuePtr DiskCache::load(const Key& k) const {
     ValuePtr v;
     if (type == kFramesType) {
       // Frames stay on disk until a consumer asks for one; their entries are
-      // checked here (header and size, not the payload) so that a missing
-      // frame makes the sequence a miss, to be recomputed, now rather than
-      // an error halfway through a consumer.
+      // verified here (checksums too) so that a missing or damaged frame
+      // makes the sequence a miss, recomputed now with every other bad
+      // frame, rather than an error halfway through a consumer.
       std::string elem = pr.str();
       const uint64_t n = pr.u64();
       if (n > pr.remaining() / 16) throw CorruptData("frame count");
       std::vector<Key> keys(n);
-      for (auto& fk : keys) {
-        fk.hi = pr.u64(), fk.lo = pr.u64();
-        if (!contains(fk)) {  // a frame went missing: the whole sequence must be redone
-          remove(k);
-          return nullptr;
-        }
-      }
+      for (auto& fk : keys) fk.hi = pr.u64(), fk.lo = pr.u64();
       std::vector<double> times = version >= 2 ? pr.pod_vector<double>() : std::vector<double>{};
       if (!times.empty() && times.size() != n) throw CorruptData("frame times disagree");
       if (!pr.at_end()) return corrupt("trailing bytes");
+      if (!frames_intact(keys)) {  // the list itself is sound: it goes quietly, to be rewritten
+        remove(k);
+        return nullptr;
+      }
       v = Sequence::referencing(elem, keys, frame_store(), std::move(times));
     } else {
       v = Registry::global().deserialize(type, version, pr);
@@ -177,10 +237,10 @@ ValuePtr DiskCache::load(const Key& k) const {
           remove(k);
           return nullptr;
         }
-        if (is_inside(data, root_ / "work")) ::utime(data.c_str(), nullptr);  // in use: gc keeps it
+        if (is_inside(data, root_ / "work")) touch(data);  // in use: gc keeps it
       }
     }
-    ::utime(p.c_str(), nullptr);  // last use, for gc
+    touch(p);  // last use, for gc
     return v;
   } catch (const CorruptData& e) {
     return corrupt(e.what());

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <functional>
 #include <list>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -26,6 +27,14 @@
 #include "graph/value.h"
 
 namespace furrow {
+
+// An entry found damaged and removed, to be recomputed: what run.json lists
+// under "cache_repairs".
+struct CacheRepair {
+  Key key;
+  std::string node_id;  // from the entry's header where it could be read
+  std::string why;      // "checksum mismatch", "key mismatch", ...
+};
 
 struct CacheEntryInfo {
   Key key;
@@ -46,6 +55,9 @@ class DiskCache {
 
   // Cheap presence check: the entry exists and its header and size are intact.
   bool contains(const Key& k) const;
+  // Full check without decoding the value: header, size, checksum and the
+  // key it was stored under. A damaged entry is reported and removed.
+  bool verify(const Key& k) const;
   // Loads and verifies an entry; nullptr if missing or corrupt.
   ValuePtr load(const Key& k) const;
   void store(const Key& k, const Value& v, const std::string& node_type, const std::string& node_id) const;
@@ -69,6 +81,10 @@ class DiskCache {
   size_t gc(uint64_t max_bytes) const;
   void clear() const;
 
+  // Every entry this cache (and the frame stores it handed out) found
+  // damaged and removed so far, in the order found.
+  std::vector<CacheRepair> repairs() const;
+
   std::filesystem::path work_dir(const Key& node_key) const;
   std::filesystem::path recipe_path(const std::string& recipe_id) const;
   std::filesystem::path entry_path(const Key& k) const;
@@ -80,8 +96,18 @@ class DiskCache {
   void warn(const std::string& m) const {
     if (warn_) warn_(m);
   }
+  // Warns, records the repair and removes the entry.
+  void discard(const Key& k, const std::string& node_id, const std::string& why) const;
+  // True when every frame a frame-list payload names verifies; every bad
+  // one is discarded (not only the first), so one recompute repairs them all.
+  bool frames_intact(const std::vector<Key>& frames) const;
+  struct RepairLog {
+    std::mutex mu;
+    std::vector<CacheRepair> found;
+  };
   std::filesystem::path root_;
   WarnFn warn_;
+  std::shared_ptr<RepairLog> repairs_ = std::make_shared<RepairLog>();
 };
 
 // Keeps recently used values in memory up to a byte budget (LRU).

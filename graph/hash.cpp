@@ -1,7 +1,9 @@
 #include "graph/hash.h"
 
 #include <xxhash.h>
+#include <fmt/format.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -71,7 +73,7 @@ Hasher& Hasher::add(const Key& k) { return add(k.hi).add(k.lo); }
 
 Hasher& Hasher::add_file_content(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + p.string());
+  if (!in) throw std::runtime_error(fmt::format("cannot read {}: {}", p.string(), std::strerror(errno)));
   std::vector<char> buf(1 << 20);
   uint64_t total = 0;
   Hasher inner;
@@ -81,6 +83,7 @@ Hasher& Hasher::add_file_content(const std::filesystem::path& p) {
     inner.add_bytes(buf.data(), got);
     total += got;
   }
+  if (in.bad()) throw std::runtime_error("cannot read " + p.string() + " to its end");
   return add(total).add(inner.digest());
 }
 

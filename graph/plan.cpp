@@ -3,8 +3,8 @@
 #include <fmt/format.h>
 
 #include <filesystem>
-#include <functional>
 
+#include "graph/diagnostics.h"
 #include "graph/registry.h"
 
 namespace fs = std::filesystem;
@@ -25,25 +25,56 @@ Key output_key(const Key& key, const std::string& port) {
 
 namespace {
 
+// A folder param names a data set (ICT-FaceKit's is 127 MB in 60 files), not
+// a system folder: hashing /usr/lib's content took over a minute before the
+// first node ran. Past these the param is an error that says so.
+constexpr size_t kMaxFolderFiles = 20000;
+constexpr uint64_t kMaxFolderBytes = uint64_t(4) << 30;
+
+// Kernel and device files are not data: their reads never end (/dev/zero),
+// change between reads (/proc) or block.
+bool is_system_path(const fs::path& p) {
+  std::error_code ec;
+  const fs::path c = fs::weakly_canonical(fs::absolute(p), ec);
+  const std::string s = (ec ? p : c).string();
+  for (const char* root : {"/proc/", "/sys/", "/dev/"})
+    if (s.rfind(root, 0) == 0) return true;
+  return false;
+}
+
 // A param naming an input file or folder contributes its content, not its
-// location, so that two checkouts share cache entries.
+// location, so that two checkouts share cache entries. Throws what is wrong
+// with the path (the caller adds where the param is set).
 void hash_input_path(Hasher& h, const std::string& p) {
   std::error_code ec;
-  if (fs::is_regular_file(p, ec)) {
+  if (is_system_path(p)) throw std::runtime_error(fmt::format("'{}' is a system file, not data", p));
+  const fs::file_status st = fs::status(p, ec);
+  if (fs::is_regular_file(st)) {
     h.add("file").add(fs::path(p).filename().string()).add_file_content(p);
-  } else if (fs::is_directory(p, ec)) {
+  } else if (fs::is_directory(st)) {
     std::vector<fs::path> files;
-    for (auto& e : fs::recursive_directory_iterator(p, ec))
-      if (e.is_regular_file()) files.push_back(e.path());
+    uint64_t bytes = 0;
+    fs::recursive_directory_iterator it(p, ec), end;
+    for (; !ec && it != end; it.increment(ec)) {
+      if (!it->is_regular_file(ec)) continue;
+      files.push_back(it->path());
+      bytes += it->file_size(ec);
+      if (files.size() > kMaxFolderFiles || bytes > kMaxFolderBytes)
+        throw std::runtime_error(fmt::format("the folder '{}' holds over {} files or {}: name the data's own folder", p,
+                                             kMaxFolderFiles, "4 GiB"));
+    }
+    if (ec) throw std::runtime_error(fmt::format("cannot list the folder '{}': {}", p, ec.message()));
     std::sort(files.begin(), files.end());
     h.add("dir").add(uint64_t(files.size()));
     for (auto& f : files) h.add(fs::relative(f, p).string()).add_file_content(f);
+  } else if (fs::exists(st)) {
+    throw std::runtime_error(fmt::format("'{}' is neither a file nor a folder", p));
   } else {
-    h.add("missing").add(p);
+    h.add("missing").add(p);  // the node reports it, or it is an output to be made
   }
 }
 
-Key node_key(const NodeDef& n, const std::map<std::string, Key>& input_keys) {
+Key node_key(const std::string& id, const NodeDef& n, const std::map<std::string, Key>& input_keys) {
   Hasher h;
   const NodeSpec& spec = n.type->spec;
   h.add("furrow.node/1").add(spec.type()).add(spec.version());
@@ -52,9 +83,15 @@ Key node_key(const NodeDef& n, const std::map<std::string, Key>& input_keys) {
   for (auto& p : spec.params()) {
     h.add(p.name);
     const ParamValue& v = n.params.get(p.name);
-    if (p.kind == ParamKind::Path && p.input_file && !std::get<std::string>(v).empty())
-      hash_input_path(h, std::get<std::string>(v));
-    else
+    if (p.kind == ParamKind::Path && p.input_file && !std::get<std::string>(v).empty()) {
+      try {
+        hash_input_path(h, std::get<std::string>(v));
+      } catch (const std::exception& e) {
+        Diagnostics d;
+        d.error(n.param_locs.count(p.name) ? n.param_locs.at(p.name) : n.loc, fmt::format("node '{}' param '{}': {}", id, p.name, e.what()));
+        throw GraphError(std::move(d));
+      }
+    } else
       hash_param_value(h, v);
   }
   h.add("extra");
@@ -75,17 +112,17 @@ Plan make_plan(const GraphDef& g) {
   for (size_t vi = 0; vi < g.variants.size(); ++vi) {
     const Variant& v = g.variants[vi];
     auto& index = variant_index[vi];
-    std::function<size_t(const std::string&)> visit = [&](const std::string& id) -> size_t {
-      if (auto it = index.find(id); it != index.end()) return it->second;
+    // Adds node `id`, its inputs all planned already.
+    auto add = [&](const std::string& id) {
       const NodeDef& n = v.nodes.at(id);
       std::map<std::string, Key> in_keys;
       std::map<std::string, PlanInput> inputs;
       for (auto& [port, ref] : n.inputs) {
-        size_t up = visit(ref.node);
+        const size_t up = index.at(ref.node);
         in_keys[port] = plan.nodes[up].out_keys.at(ref.port);
         inputs[port] = PlanInput{up, ref.port, ref.str()};
       }
-      Key k = node_key(n, in_keys);
+      Key k = node_key(id, n, in_keys);
       size_t idx;
       if (auto it = by_key.find(k); it != by_key.end()) {
         idx = it->second;
@@ -107,9 +144,22 @@ Plan make_plan(const GraphDef& g) {
       }
       plan.nodes[idx].variants.push_back(v.label);
       index[id] = idx;
-      return idx;
     };
-    for (auto& id : v.order) visit(id);
+    // Upstream first, by a walk with its own stack (validate_variant has
+    // ruled out cycles; a deep chain must not overflow the thread's stack).
+    for (auto& root : v.order) {
+      if (index.count(root)) continue;
+      std::vector<std::string> todo{root};
+      while (!todo.empty()) {
+        const std::string id = todo.back();
+        if (index.count(id)) { todo.pop_back(); continue; }
+        bool ready = true;
+        const auto& inputs = v.nodes.at(id).inputs;
+        for (auto it = inputs.rbegin(); it != inputs.rend(); ++it)  // reversed: the first port is planned first
+          if (!index.count(it->second.node)) { todo.push_back(it->second.node); ready = false; }
+        if (ready) { add(id); todo.pop_back(); }
+      }
+    }
     for (auto& o : v.outputs) {
       PlanOutput po;
       po.def = &o;

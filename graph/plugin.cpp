@@ -1,4 +1,5 @@
 #include "graph/plugin.h"
+#include "graph/plugin_marker.h"
 
 #include <dlfcn.h>
 #include <unistd.h>
@@ -34,6 +35,12 @@ PluginInfo load_plugin(const fs::path& file) {
   if (!fs::is_regular_file(canon)) throw std::runtime_error(fmt::format("plugin '{}': no such file", file.string()));
   for (auto& p : g_loaded)
     if (p.file == canon) return p;
+  // Checked in the file first: dlopen would run the library's constructors.
+  const PluginMarker mark = read_plugin_marker(canon);
+  if (!mark.abi) throw std::runtime_error(fmt::format("'{}' is not a Furrow plugin: {}", file.string(), mark.problem));
+  if (*mark.abi != FURROW_ENGINE_ABI)
+    throw std::runtime_error(fmt::format("plugin '{}' was built for engine ABI {}, this furrow has ABI {}: rebuild the plugin",
+                                         file.string(), *mark.abi, FURROW_ENGINE_ABI));
   void* h = ::dlopen(canon.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!h) throw std::runtime_error(fmt::format("plugin '{}' could not be loaded: {}", file.string(), ::dlerror()));
   using AbiFn = int (*)();

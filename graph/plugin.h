@@ -6,8 +6,9 @@
 //
 //   FURROW_PLUGIN("mapops", "Float-map operations: blur, resize, statistics")
 //
-// The engine first asks the plugin for the ABI version it was built against
-// and refuses a mismatch before any of the plugin's registrations run.
+// The engine reads the ABI version the plugin was built against from the
+// file (plugin_marker.h) and refuses a mismatch, or a library that is not a
+// plugin, before loading it: no code of a refused library runs.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -35,7 +36,11 @@ std::vector<PluginInfo> load_plugins(const std::vector<std::string>& explicit_pa
 
 }  // namespace furrow
 
+#define FURROW_PLUGIN_STR2(x) #x
+#define FURROW_PLUGIN_STR(x) FURROW_PLUGIN_STR2(x)
 #define FURROW_PLUGIN(name, doc)                                                                   \
+  extern "C" __attribute__((section(".furrow_plugin"), used, visibility("default")))               \
+  const char furrow_plugin_marker[] = "furrow-plugin abi=" FURROW_PLUGIN_STR(FURROW_ENGINE_ABI);   \
   extern "C" __attribute__((visibility("default"))) int furrow_plugin_abi() { return FURROW_ENGINE_ABI; } \
   extern "C" __attribute__((visibility("default"))) const char* furrow_plugin_name() { return name; }     \
   extern "C" __attribute__((visibility("default"))) const char* furrow_plugin_doc() { return doc; }       \

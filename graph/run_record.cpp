@@ -200,9 +200,15 @@ bool export_and_record(const Plan& plan, Executor& ex, const RunInfo& info, Repo
   json run;
   run["furrow"] = {{"version", furrow_version()}, {"git", furrow_git_revision()}};
   run["graph"] = {{"file", plan.graph->abs_file}, {"hash", plan.graph->file_hash}};
-  const std::string status = ex.interrupted() ? "interrupted" : ex.failed() ? "failed" : "ok";
+  const std::string status = ex.interrupted() ? "interrupted" : ex.failed() || !ok ? "failed" : "ok";
   run["run"] = {{"id", info.run_id}, {"started", info.started}, {"seconds", info.seconds},
                 {"jobs", info.jobs}, {"status", status}, {"sets", info.sets}};
+  // Entries found damaged this run, removed and recomputed (or left to the
+  // next run where the run stopped first).
+  json repairs = json::array();
+  for (const CacheRepair& rep : ex.cache().repairs())
+    repairs.push_back({{"key", rep.key.hex()}, {"node", rep.node_id}, {"why", rep.why}});
+  run["cache_repairs"] = repairs;
   run["libraries"] = Registry::global().library_versions();
   run["variants"] = variant_records(*plan.graph);
   run["nodes"] = node_records(plan, ex);

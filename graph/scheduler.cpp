@@ -137,8 +137,10 @@ Executor::Executor(const Plan& plan, const DiskCache& cache, RunOptions opts, Re
 Executor::~Executor() = default;
 
 bool Executor::failed() const {
+  // A node skipped because an input could not be had (a NodeFailure) did
+  // not give its outputs: the run failed, though no node of it threw.
   for (auto& r : results_)
-    if (r.status == NodeStatus::Failed) return true;
+    if (r.status == NodeStatus::Failed || (r.status == NodeStatus::Skipped && !interrupted())) return true;
   return false;
 }
 
@@ -322,7 +324,7 @@ void Executor::compute_frames(size_t i, const std::map<std::string, ValuePtr>& i
                                            [&](size_t f) -> size_t {
                                              if (stopped()) return f;
                                              bool all = true;
-                                             for (auto& o : spec.outputs()) all = all && cache_.contains(frame_out(f, o.name));
+                                             for (auto& o : spec.outputs()) all = all && cache_.verify(frame_out(f, o.name));
                                              if (all) { ++cached; return f; }  // finished before an interruption
                                              std::call_once(setup_once, build_setup);
                                              std::map<std::string, ValuePtr> in = inputs;

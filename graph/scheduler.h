@@ -55,10 +55,12 @@ class Executor {
   ValuePtr get(size_t node, const std::string& port);
 
   const std::vector<NodeResult>& results() const { return results_; }
+  // A node failed, or one was skipped for a reason other than an interruption.
   bool failed() const;
   bool interrupted() const { return opts_.interrupt && opts_.interrupt->load(); }
   bool stopped() const { return stop_.load() || interrupted(); }
   const MemoryCache& memory() const { return mem_; }
+  const DiskCache& cache() const { return cache_; }
 
  private:
   class Context;

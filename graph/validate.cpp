@@ -3,7 +3,6 @@
 // ports are sequence inputs, and there is no cycle.
 #include <fmt/format.h>
 
-#include <functional>
 
 #include "graph/graph_def.h"
 #include "graph/registry.h"
@@ -78,28 +77,44 @@ void validate_variant(Variant& v, Diagnostics& d) {
   }
   for (auto& o : v.outputs) check_ref(v, o.from, fmt::format("output '{}'", o.name), d);
 
-  // Cycle detection by depth-first search; prints the cycle.
-  std::map<std::string, int> state;  // 0 new, 1 on stack, 2 done
-  std::vector<std::string> stack;
-  std::function<void(const std::string&)> visit = [&](const std::string& id) {
+  // Cycle detection by depth-first search; prints the cycle. The walk keeps
+  // its own stack: a chain of tens of thousands of nodes (a generated graph)
+  // would overflow the thread's stack as recursion.
+  std::map<std::string, int> state;  // 0 new, 1 on the path, 2 done
+  struct Step {
+    std::string id;
+    std::map<std::string, PortRef>::const_iterator next, end;
+  };
+  std::vector<Step> path;
+  auto enter = [&](const std::string& id) {
     state[id] = 1;
-    stack.push_back(id);
-    for (auto& [port, ref] : v.nodes.at(id).inputs) {
+    const auto& inputs = v.nodes.at(id).inputs;
+    path.push_back(Step{id, inputs.begin(), inputs.end()});
+  };
+  for (auto& root : v.order) {
+    if (state[root] != 0) continue;
+    enter(root);
+    while (!path.empty()) {
+      Step& top = path.back();
+      if (top.next == top.end) {
+        state[top.id] = 2;
+        path.pop_back();
+        continue;
+      }
+      const PortRef& ref = (top.next++)->second;
       if (!v.nodes.count(ref.node)) continue;
       if (state[ref.node] == 1) {
-        auto from = std::find(stack.begin(), stack.end(), ref.node);
-        std::vector<std::string> cyc(from, stack.end());
-        std::reverse(cyc.begin(), cyc.end());  // data flows upstream -> downstream
+        std::vector<std::string> cyc;
+        for (auto it = path.rbegin(); it != path.rend(); ++it) {  // data flows upstream -> downstream
+          cyc.push_back(it->id);
+          if (it->id == ref.node) break;
+        }
         d.error(v.nodes.at(ref.node).loc, fmt::format("cycle: {} -> {}", fmt::join(cyc, " -> "), cyc.front()));
       } else if (state[ref.node] == 0) {
-        visit(ref.node);
+        enter(ref.node);  // invalidates `top`
       }
     }
-    stack.pop_back();
-    state[id] = 2;
-  };
-  for (auto& id : v.order)
-    if (state[id] == 0) visit(id);
+  }
 }
 
 }  // namespace furrow

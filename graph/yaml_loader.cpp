@@ -4,8 +4,11 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <set>
 
@@ -56,7 +59,7 @@ struct AmbientVar {
 };
 using Ambient = std::map<std::string, AmbientVar>;
 using TypeDefaults = std::map<std::string, std::map<std::string, std::pair<YAML::Node, SourceLoc>>>;  // type -> param -> value
-using ParamOverrides = std::map<std::string, std::map<std::string, YAML::Node>>;  // node id -> param -> value
+using ParamOverrides = std::map<std::string, std::map<std::string, std::pair<YAML::Node, SourceLoc>>>;  // node id -> param -> value, where set
 
 // One outputs: entry, `name: node.port` or `name: {from:, file:, ...}`:
 // unknown keys and a missing from: reported; returns from: (null when
@@ -75,6 +78,33 @@ YAML::Node output_from(const ParsedFile& f, const std::string& name, const YAML:
   return from;
 }
 
+// YAML aliases let a few hundred bytes stand for billions of nodes ("a: &a
+// [x, x, ...]", "b: &b [*a, *a, ...]", ...), and the loader copies what it
+// substitutes into. A graph file is a few thousand nodes at most; past this
+// many, as expanded, it is refused before anything walks it.
+constexpr size_t kMaxExpandedNodes = 200000;
+
+// Whether `root`, with every alias expanded, has more than `limit` nodes.
+// Counts with its own stack and stops at the limit, so it costs at most
+// `limit` steps whatever the file.
+bool expands_past(const YAML::Node& root, size_t limit) {
+  std::vector<YAML::Node> todo{root};
+  size_t seen = 0;
+  while (!todo.empty()) {
+    YAML::Node n = todo.back();
+    todo.pop_back();
+    if (++seen > limit) return true;
+    if (n.IsSequence())
+      for (auto e : n) todo.push_back(e);
+    else if (n.IsMap())
+      for (auto kv : n) {
+        todo.push_back(kv.first);
+        todo.push_back(kv.second);
+      }
+  }
+  return false;
+}
+
 const char* const kOutputsShape = "outputs: must map a name to node.port or {from, file, metrics_prefix, export}";
 
 class Loader {
@@ -84,9 +114,20 @@ class Loader {
   const ParsedFile* parse(const std::string& path, const SourceLoc& from) {
     auto it = files_.find(path);
     if (it != files_.end()) return &it->second;
-    if (!fs::exists(path)) {
-      d_.error(from.line ? from : SourceLoc{path, 0, 0},
-               from.line ? fmt::format("include '{}' not found", path) : fmt::format("graph file '{}' not found", path));
+    const SourceLoc where = from.line ? from : SourceLoc{path, 0, 0};
+    const std::string what = from.line ? fmt::format("include '{}'", path) : fmt::format("graph file '{}'", path);
+    std::error_code ec;
+    const fs::file_status st = fs::status(path, ec);
+    if (!fs::exists(st)) {
+      d_.error(where, what + " not found");
+      return nullptr;
+    }
+    if (!fs::is_regular_file(st)) {
+      d_.error(where, what + (fs::is_directory(st) ? " is a folder, not a graph file" : " is not a regular file"));
+      return nullptr;
+    }
+    if (std::ifstream probe(path); !probe) {
+      d_.error(where, fmt::format("{} cannot be read: {}", what, std::strerror(errno)));
       return nullptr;
     }
     ParsedFile f;
@@ -97,6 +138,11 @@ class Loader {
       file_hash_.add(path).add_file_content(path);
     } catch (const YAML::Exception& e) {
       d_.error({path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
+      return nullptr;
+    }
+    if (expands_past(f.root, kMaxExpandedNodes)) {
+      d_.error({path, 1, 1}, fmt::format("the file expands to more than {} YAML nodes (aliases of aliases?); a graph file is far smaller",
+                                         kMaxExpandedNodes));
       return nullptr;
     }
     if (f.root.IsNull()) f.root = YAML::Node(YAML::NodeType::Map);
@@ -291,7 +337,13 @@ class Loader {
     }
     if (auto ov = overrides.find(id); ov != overrides.end()) {
       used_overrides.insert(id);
-      for (auto& [pname, pv] : ov->second) put(given, pname, std::pair{pv, SourceLoc{"--set " + id + "." + pname, 0, 0}});
+      // The file's own values are checked too, though these replace them:
+      // a bad value must not hide behind a sweep and surface when it ends.
+      if (nd.type) {
+        NodeDef as_written = nd;
+        type_params(as_written, given, false);
+      }
+      for (auto& [pname, pv] : ov->second) put(given, pname, pv);
     }
     if (nd.type) type_params(nd, given);
 
@@ -381,6 +433,12 @@ class Loader {
                       std::set<std::string>& used_overrides) {
     std::string name = key.as<std::string>("");
     SourceLoc at = loc_of(f.path, key);
+    // Its nodes are named <name>/<id> and its outputs <name>.<output>: a dot
+    // or an @ would make those references ambiguous, as in a node id.
+    if (name.empty() || name.find_first_of(". @/") != std::string::npos) {
+      d_.error(at, fmt::format("include id '{}' must be non-empty without '.', '@', '/' or spaces", name));
+      return;
+    }
     YAML::Node file_node, vars_node, in_node;
     if (spec.IsScalar()) file_node.reset(spec);
     else if (spec.IsMap()) {
@@ -493,7 +551,9 @@ class Loader {
     return r;
   }
 
-  void type_params(NodeDef& nd, const std::map<std::string, std::pair<YAML::Node, SourceLoc>>& given) {
+  // `given` typed into nd.params; with `complete` false only what is given
+  // is checked (a value an override replaces), no param is missing.
+  void type_params(NodeDef& nd, const std::map<std::string, std::pair<YAML::Node, SourceLoc>>& given, bool complete = true) {
     const NodeSpec& spec = nd.type->spec;
     std::vector<std::string> names;
     for (auto& p : spec.params()) names.push_back(p.name);
@@ -504,6 +564,7 @@ class Loader {
     for (auto& p : spec.params()) {
       auto it = given.find(p.name);
       if (it == given.end()) {
+        if (!complete) continue;
         if (p.default_value) nd.params.set(p.name, *p.default_value);
         else d_.error(nd.loc, fmt::format("node '{}' ({}): required param '{}' is not set", nd.id, spec.type(), p.name));
         continue;
@@ -584,8 +645,12 @@ GraphDef load_graph(const std::string& file, const LoadOptions& opts) {
       d.error({"--set " + s, 0, 0}, "value is not valid YAML: " + e.msg);
       continue;
     }
+    if (expands_past(v, kMaxExpandedNodes)) {
+      d.error({"--set " + s.substr(0, eq), 0, 0}, fmt::format("the value expands to more than {} YAML nodes", kMaxExpandedNodes));
+      continue;
+    }
     if (v.IsNull()) v = YAML::Node(std::string());
-    sets.push_back({s.substr(0, eq), v});
+    sets.push_back({s.substr(0, eq), v, SourceLoc{"--set " + s, 0, 0}});
   }
 
   std::set<std::string> declared_vars;
@@ -602,33 +667,33 @@ GraphDef load_graph(const std::string& file, const LoadOptions& opts) {
     Scope var_over;
     ParamOverrides param_over;
     std::vector<std::string> labels;
-    auto apply = [&](const Assignment& a, const std::string& origin) {
+    auto apply = [&](const Assignment& a) {
       auto dot = a.name.rfind('.');
       if (dot == std::string::npos) {
         if (!declared_vars.count(a.name))
-          d.error({origin, 0, 0}, fmt::format("no var '{}' in {}{}", a.name, file,
-                                              did_you_mean(a.name, {declared_vars.begin(), declared_vars.end()})));
+          d.error(a.loc, fmt::format("no var '{}' in {}{}", a.name, file,
+                                     did_you_mean(a.name, {declared_vars.begin(), declared_vars.end()})));
         put(var_over, a.name, a.value);
       } else {
-        put(param_over[a.name.substr(0, dot)], a.name.substr(dot + 1), a.value);
+        put(param_over[a.name.substr(0, dot)], a.name.substr(dot + 1), std::pair{a.value, a.loc});
       }
     };
     for (auto& a : sweep) {
-      apply(a, "sweep " + a.name);
+      apply(a);
       v.assignments.emplace_back(a.name, scalar_text(a.value));
       labels.push_back(a.name + "=" + scalar_text(a.value));
     }
-    for (auto& a : sets) apply(a, "--set " + a.name);
+    for (auto& a : sets) apply(a);
     for (size_t i = 0; i < labels.size(); ++i) v.label += (i ? "," : "") + labels[i];
     std::set<std::string> used;
     loader.begin_variant();
     Loader::Inherited top_level;
     top_level.vars = var_over;
     loader.expand(*top, "", top_level, v, param_over, used);
-    for (auto& [node, _] : param_over)
+    for (auto& [node, by_param] : param_over)
       if (!used.count(node)) {
         std::vector<std::string> ids(v.order.begin(), v.order.end());
-        d.error({"--set/sweep " + node, 0, 0}, fmt::format("no node '{}' to set a param on{}", node, did_you_mean(node, ids)));
+        d.error(by_param.begin()->second.second, fmt::format("no node '{}' to set a param on{}", node, did_you_mean(node, ids)));
       }
     read_outputs(*top, loader, v, d);
     validate_variant(v, d);

@@ -21,7 +21,7 @@ std::vector<std::vector<Assignment>> expand_sweep(const YAML::Node& root, const 
           continue;
         }
         std::vector<std::vector<Assignment>> axis;
-        for (auto v : kv.second) axis.push_back({{kv.first.Scalar(), v}});
+        for (auto v : kv.second) axis.push_back({{kv.first.Scalar(), v, loc_of(path, v)}});
         axes.push_back(axis);
       }
   }
@@ -44,7 +44,7 @@ std::vector<std::vector<Assignment>> expand_sweep(const YAML::Node& root, const 
       if (!ok || n == 0) continue;
       std::vector<std::vector<Assignment>> axis(n);
       for (auto kv : g)
-        for (size_t i = 0; i < n; ++i) axis[i].push_back({kv.first.Scalar(), kv.second[i]});
+        for (size_t i = 0; i < n; ++i) axis[i].push_back({kv.first.Scalar(), kv.second[i], loc_of(path, kv.second[i])});
       axes.push_back(axis);
     }
   }

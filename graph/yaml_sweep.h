@@ -13,6 +13,7 @@ namespace furrow {
 struct Assignment {
   std::string name;  // var, or node.param
   YAML::Node value;
+  SourceLoc loc;     // the value's file:line (sweep:), or "--set name=value"
 };
 
 // Every variant's assignments, in order (one empty variant without sweep:).

@@ -21,6 +21,11 @@ namespace fs = std::filesystem;
 namespace furrow::cli {
 
 namespace {
+void print_graph_error(const GraphError& e, const std::string& file) {
+  std::fputs(e.what(), stderr);
+  std::fprintf(stderr, "furrow: %zu error%s in %s\n", e.diags.items().size(), e.diags.items().size() == 1 ? "" : "s", file.c_str());
+}
+
 // Loads and validates; prints every diagnostic and returns nullopt on error.
 std::optional<GraphDef> load(const Common& c, const std::string& file) {
   if (!load_nodes(c)) return std::nullopt;
@@ -29,9 +34,18 @@ std::optional<GraphDef> load(const Common& c, const std::string& file) {
     opts.sets = c.sets;
     return load_graph(file, opts);
   } catch (const GraphError& e) {
-    std::fputs(e.what(), stderr);
-    std::fprintf(stderr, "furrow: %zu error%s in %s\n", e.diags.items().size(), e.diags.items().size() == 1 ? "" : "s",
-                 file.c_str());
+    print_graph_error(e, file);
+    return std::nullopt;
+  }
+}
+
+// The plan, or nullopt after printing what stops it (an input path param
+// that cannot be hashed: unreadable, a system file, a huge folder).
+std::optional<Plan> plan_of(const GraphDef& g, const std::string& file) {
+  try {
+    return make_plan(g);
+  } catch (const GraphError& e) {
+    print_graph_error(e, file);
     return std::nullopt;
   }
 }
@@ -47,7 +61,9 @@ std::string iso_now() {
 int cmd_validate(const Common& c, const std::string& graph) {
   auto g = load(c, graph);
   if (!g) return kUsage;
-  Plan plan = make_plan(*g);
+  auto planned = plan_of(*g, graph);
+  if (!planned) return kUsage;
+  Plan& plan = *planned;
   std::printf("%s: ok (%zu variant%s, %zu plan nodes)\n", graph.c_str(), g->variants.size(),
               g->variants.size() == 1 ? "" : "s", plan.nodes.size());
   return kOk;
@@ -56,7 +72,9 @@ int cmd_validate(const Common& c, const std::string& graph) {
 int cmd_explain(const Common& c, const std::string& graph, bool keys) {
   auto g = load(c, graph);
   if (!g) return kUsage;
-  Plan plan = make_plan(*g);
+  auto planned = plan_of(*g, graph);
+  if (!planned) return kUsage;
+  Plan& plan = *planned;
   DiskCache cache(default_cache_root(c.cache), [](const std::string& m) { std::fprintf(stderr, "warning: %s\n", m.c_str()); });
   auto ex = explain(plan, cache);
   size_t w = 4, recompute = 0;
@@ -74,7 +92,9 @@ int cmd_explain(const Common& c, const std::string& graph, bool keys) {
 int cmd_dot(const Common& c, const std::string& graph) {
   auto g = load(c, graph);
   if (!g) return kUsage;
-  Plan plan = make_plan(*g);
+  auto planned = plan_of(*g, graph);
+  if (!planned) return kUsage;
+  Plan& plan = *planned;
   DiskCache cache(default_cache_root(c.cache));
   std::fputs(to_dot(plan, explain(plan, cache)).c_str(), stdout);
   return kOk;
@@ -86,7 +106,9 @@ int cmd_run(const Common& c, const RunArgs& a) {
   std::string started = iso_now();
   auto g = load(c, a.graph);
   if (!g) return kUsage;
-  Plan plan = make_plan(*g);
+  auto planned = plan_of(*g, a.graph);
+  if (!planned) return kUsage;
+  Plan& plan = *planned;
   RunOptions opts;
   opts.jobs = a.jobs;
   opts.keep_going = a.keep_going;
@@ -126,8 +148,6 @@ int cmd_run(const Common& c, const RunArgs& a) {
   std::fprintf(stderr, "run folder: %s\n", info.out_dir.c_str());
   if (ex.interrupted()) return kInterrupted;
   if (ex.failed() || !exported) return kNodeFailed;
-  for (auto& r : ex.results())
-    if (r.status == NodeStatus::Skipped) return kNodeFailed;
   return kOk;
 }
 

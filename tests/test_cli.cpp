@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cstring>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -118,16 +119,29 @@ TEST(Cli, PluginsGoodAndBad) {
   EXPECT_EQ(desc.code, 0);
   EXPECT_NE(desc.out.find("mapops.so"), std::string::npos) << desc.out;
   EXPECT_NE(desc.out.find("sigma"), std::string::npos);
-  auto abi = sh(std::string("nodes --plugin ") + FURROW_TEST_PLUGINS + "/furrow_wrong_abi.so", d.path);
-  EXPECT_EQ(abi.code, 2);
-  EXPECT_NE(abi.out.find("built for engine ABI 999"), std::string::npos) << abi.out;
-  auto notp = sh(std::string("nodes --plugin ") + FURROW_TEST_PLUGINS + "/furrow_not_a_plugin.so", d.path);
-  EXPECT_EQ(notp.code, 2);
-  EXPECT_NE(notp.out.find("is not a Furrow plugin"), std::string::npos) << notp.out;
+  // Refused from the file's mark: the libraries' constructors never run
+  // (each would leave the file ran.txt), for nodes, validate and run alike.
+  for (const std::string cmd : {"nodes", "validate g.yaml", "run g.yaml --cache c"}) {
+    d.write("g.yaml", "nodes:\n  n: {type: map.noise, params: {size: 8}}\n");
+    const std::string env = "FURROW_TEST_CONSTRUCTOR_RAN=" + (d.path / "ran.txt").string() + " ";
+    // The command on `lib`, as sh() runs it but with the constructors' file named.
+    auto refused = [&](const std::string& lib) {
+      const std::string args = cmd + " --plugin " + FURROW_TEST_PLUGINS + "/" + lib;
+      const int rc = std::system(("cd '" + d.path.string() + "' && " + env + FURROW_BIN + " " + args + " > out.log 2>&1").c_str());
+      return Result{WEXITSTATUS(rc), furrow::test::read_text(d.path / "out.log")};
+    };
+    auto abi = refused("furrow_wrong_abi.so");
+    EXPECT_EQ(abi.code, 2) << cmd;
+    EXPECT_NE(abi.out.find("built for engine ABI 999"), std::string::npos) << abi.out;
+    auto notp = refused("furrow_not_a_plugin.so");
+    EXPECT_EQ(notp.code, 2) << cmd;
+    EXPECT_NE(notp.out.find("is not a Furrow plugin: it has no Furrow plugin mark"), std::string::npos) << notp.out;
+    EXPECT_FALSE(fs::exists(d.path / "ran.txt")) << cmd << ": a refused library's constructor ran";
+  }
   d.write("junk.so", "not an ELF file");
   auto junk = sh("nodes --plugin junk.so", d.path);
   EXPECT_EQ(junk.code, 2);
-  EXPECT_NE(junk.out.find("could not be loaded"), std::string::npos) << junk.out;
+  EXPECT_NE(junk.out.find("is not a Furrow plugin: not an ELF file"), std::string::npos) << junk.out;
   EXPECT_EQ(sh("describe test.square", d.path).code, 2);  // not loaded without the plugin...
   std::string cmd = "FURROW_PLUGIN_PATH=" + std::string(FURROW_TEST_PLUGINS) + "/furrow_test_nodes.so";
   int rc = std::system(("cd '" + d.path.string() + "' && " + cmd + " " + FURROW_BIN + " describe test.square > /dev/null 2>&1").c_str());
@@ -292,6 +306,75 @@ TEST(Cli, ConcurrentColdRunsOnOneCacheAgree) {
 // write into the folder above the run folder) names its variant's
 // folder inside the run folder, never outside it: the folder name keeps the
 // label with the path characters replaced.
+namespace {
+// The cache entries (objects/*/*.frc) whose header names node `node_id`,
+// frame lists ("furrow.frames") left out or only those.
+std::vector<fs::path> entries_of(const fs::path& cache, const std::string& node_id, bool frame_lists) {
+  std::vector<fs::path> out;
+  for (auto& e : fs::recursive_directory_iterator(cache / "objects")) {
+    if (e.path().extension() != ".frc") continue;
+    const std::string bytes = furrow::test::read_text(e.path()).substr(0, 400);
+    // The header's node id (u64 length, then the text): `node_id`, or
+    // `node_id@variant` where sweep variants compute it apart.
+    bool named = false;
+    for (size_t at = bytes.find(node_id); at != std::string::npos && at >= 8; at = bytes.find(node_id, at + 1)) {
+      uint64_t n = 0;
+      std::memcpy(&n, bytes.data() + at - 8, 8);
+      const std::string id = bytes.substr(at, n);
+      named = named || id == node_id || id.rfind(node_id + "@", 0) == 0;
+    }
+    const bool list = bytes.find("furrow.frames") != std::string::npos;
+    if (named && list == frame_lists) out.push_back(e.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void flip_middle_byte(const fs::path& f) {
+  std::fstream io(f, std::ios::in | std::ios::out | std::ios::binary);
+  const auto at = std::streamoff(fs::file_size(f) / 2);
+  io.seekg(at);
+  const char c = char(io.get());
+  io.seekp(at);
+  io.put(char(c ^ 0x5a));
+}
+}  // namespace
+
+// Every frame of a foreach output damaged: one with another frame's entry
+// under its name, the others with a payload byte flipped (headers and sizes
+// still look right). One rerun
+// recomputes them all, exits 0, gives the same outputs and lists the repairs.
+TEST(Cli, EveryCorruptFrameOfAForeachIsRepairedInOneRerun) {
+  TempDir d;
+  copy_tour(d.path);
+  const std::string small = " --set frames=12 --set size=48 -j 2";
+  auto a = sh("run tour.yaml --out A --cache c" + small, d.path);
+  ASSERT_EQ(a.code, 0) << a.out;
+  // detail's frames feed the exported first four (seq.slice refers to them).
+  const auto detail = entries_of(d.path / "c", "detail", false);
+  ASSERT_EQ(detail.size(), 24u);  // 12 frames, two blur widths
+  fs::copy_file(detail[1], detail[0], fs::copy_options::overwrite_existing);  // another key's entry under this name
+  for (size_t i = 1; i < detail.size(); ++i) flip_middle_byte(detail[i]);
+
+  auto b = sh("run tour.yaml --out B --cache c" + small, d.path);
+  ASSERT_EQ(b.code, 0) << b.out;
+  EXPECT_NE(b.out.find("is corrupt (checksum mismatch)"), std::string::npos) << b.out;
+  EXPECT_NE(b.out.find("stored under another key"), std::string::npos) << b.out;
+  const auto run = read_json(d.path / "B" / "run.json");
+  EXPECT_EQ(run["run"]["status"], "ok");
+  EXPECT_EQ(run["cache_repairs"].size(), 24u) << run["cache_repairs"];
+  for (auto& n : run["nodes"])
+    if (n["id"].get<std::string>().rfind("detail@", 0) == 0) EXPECT_EQ(n["status"], "computed") << n;
+  EXPECT_EQ(read_json(d.path / "A" / "metrics.json"), read_json(d.path / "B" / "metrics.json"));
+  for (const char* png : {"smooth.sigma=1.0/detail/000000.png", "smooth.sigma=4.0/detail/000003.png"})
+    EXPECT_EQ(furrow::test::read_text(d.path / "A" / png), furrow::test::read_text(d.path / "B" / png)) << png;
+  auto c = sh("run tour.yaml --out C --cache c" + small, d.path);
+  ASSERT_EQ(c.code, 0) << c.out;
+  const auto again = read_json(d.path / "C" / "run.json");
+  EXPECT_TRUE(again["cache_repairs"].empty());
+  for (auto& n : again["nodes"]) EXPECT_EQ(n["status"], "cached") << n["id"];
+}
+
 TEST(Cli, SweptValuesNeverWriteOutsideTheRunFolder) {
   TempDir d;
   fs::create_directories(d.path / "w");

@@ -346,6 +346,49 @@ TEST(PlyIo, BrokenFilesNameFileAndPlace) {
   EXPECT_NE(error_of(d.write("j.stl", "solid\n")).find("j.stl: unknown mesh format '.stl'"), std::string::npos);
 }
 
+// What an outside battery found accepted or crashing: each is now an error
+// naming the file and the line (or byte), and none reads past the data.
+TEST(PlyIo, HeadersThatDisagreeWithTheDataAreErrors) {
+  TempDir d;
+  const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
+  const std::string verts = "0 0 0\n1 0 0\n0 1 0\n1 1 0\n";
+  const std::string faces = "element face 2\nproperty list uchar int vertex_indices\n";
+  auto expect_error = [&](const std::string& name, const std::string& text, const std::string& want) {
+    const std::string e = error_of(d.write(name, text));
+    EXPECT_NE(e.find(name + want), std::string::npos) << name << ": " << e;
+  };
+  // Two vertex elements, u,v on the second: once an out-of-bounds read.
+  expect_error("two.ply", "ply\nformat ascii 1.0\nelement vertex 4\n" + xyz + "element vertex 4\nproperty float u\nproperty float v\n" +
+                              faces + "end_header\n" + verts + "0 0\n1 0\n0 1\n1 1\n3 0 1 2\n3 1 3 2\n",
+               ":7: a second 'vertex' element (the first is on line 3)");
+  // A face count lower than the faces in the file: the rest were dropped.
+  expect_error("fewer.ply", "ply\nformat ascii 1.0\nelement vertex 4\n" + xyz + "element face 1\nproperty list uchar int vertex_indices\n"
+                                "end_header\n" + verts + "3 0 1 2\n3 1 3 2\n",
+               ":15: data after the last element's records");
+  // A value the properties do not account for.
+  expect_error("wide.ply", "ply\nformat ascii 1.0\nelement vertex 4\n" + xyz + faces + "end_header\n0 0 0 9\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n3 1 3 2\n",
+               ":10: vertex 0: more values on the line");
+  // An integer property's value must be an integer its type holds.
+  expect_error("half.ply", "ply\nformat ascii 1.0\nelement vertex 4\n" + xyz + faces + "end_header\n" + verts + "3.5 0 1 2\n3 1 3 2\n",
+               ":14: face 0: '3.5' is not a uchar");
+  expect_error("big.ply", "ply\nformat ascii 1.0\nelement vertex 4\n" + xyz + "property uchar red\n" + faces + "end_header\n"
+                              "0 0 0 999\n1 0 0 1\n0 1 0 1\n1 1 0 1\n3 0 1 2\n3 1 3 2\n",
+               ":11: vertex 0: '999' is not a uchar (an integer from 0 to 255)");
+  // A count the file cannot hold fails at once, before any allocation.
+  expect_error("huge.ply", "ply\nformat ascii 1.0\nelement vertex 1000000000000\n" + xyz + "end_header\n" + verts,
+               ":3: element 'vertex' claims 1000000000000 records, which cannot fit in the 24 bytes left");
+  expect_error("longlist.ply", "ply\nformat ascii 1.0\nelement vertex 4\n" + xyz + faces + "end_header\n" + verts + "250 0 1 2\n",
+               ":14: face 0: list length 250 is not valid");
+  // Binary: trailing bytes are data the header does not count.
+  std::string bin = ply_bytes(test::two_triangles_with_seam(false)->mesh);
+  expect_error("tail.ply", bin + "xyzw", ": 4 bytes after the last element's records");
+  // An element of 10^12 records of nothing has no bytes to read: it is
+  // skipped at once (it once looped for minutes, deaf to Ctrl-C).
+  const std::string empty_records = "ply\nformat ascii 1.0\nelement vertex 4\n" + xyz + faces + "element nothing 1000000000000\nend_header\n" +
+                                    verts + "3 0 1 2\n3 1 3 2\n";
+  EXPECT_EQ(read_ply(d.write("nothing.ply", empty_records)).n_faces(), 2u);
+}
+
 TEST(PlyIo, MediaPipeThroughPlyKeepsItsPermutedUVs) {
   fs::path f = shared_data() / "mediapipe-canonical" / "canonical_face_model.obj";
   if (!fs::exists(f)) GTEST_SKIP() << "MediaPipe canonical face not found at " << f << " (see README, Data)";

@@ -27,6 +27,39 @@ bool parse_type(const std::string& s, PlyType& t) {
   return false;
 }
 
+std::pair<double, double> integer_range(PlyType t) {
+  switch (t) {
+    case PlyType::Int8: return {-128, 127};
+    case PlyType::UInt8: return {0, 255};
+    case PlyType::Int16: return {-32768, 32767};
+    case PlyType::UInt16: return {0, 65535};
+    case PlyType::Int32: return {-2147483648.0, 2147483647.0};
+    case PlyType::UInt32: return {0, 4294967295.0};
+    default: return {-HUGE_VAL, HUGE_VAL};
+  }
+}
+
+const char* type_name(PlyType t) {
+  switch (t) {
+    case PlyType::Int8: return "char";
+    case PlyType::UInt8: return "uchar";
+    case PlyType::Int16: return "short";
+    case PlyType::UInt16: return "ushort";
+    case PlyType::Int32: return "int";
+    case PlyType::UInt32: return "uint";
+    case PlyType::Float32: return "float";
+    case PlyType::Float64: return "double";
+  }
+  return "?";
+}
+
+// A token for a message: control bytes (a NUL, say) shown as \xNN.
+std::string printable(const std::string& s) {
+  std::string out;
+  for (unsigned char ch : s.substr(0, 40)) out += std::isprint(ch) ? std::string(1, char(ch)) : fmt::format("\\x{:02x}", ch);
+  return s.size() > 40 ? out + "..." : out;
+}
+
 size_t type_size(PlyType t) {
   switch (t) {
     case PlyType::Int8: case PlyType::UInt8: return 1;
@@ -47,6 +80,7 @@ struct PlyProperty {
 struct PlyElement {
   std::string name;
   size_t count = 0;
+  size_t line = 0;  // its header line, for messages
   std::vector<PlyProperty> props;
 };
 
@@ -60,8 +94,28 @@ class PlyBody {
       : path_(std::move(path)), bytes_(bytes), pos_(offset), line_(first_line), format_(format) {}
 
   double next(PlyType t) {
-    return format_ == PlyFormat::Ascii ? next_ascii() : next_binary(t);
+    return format_ == PlyFormat::Ascii ? next_ascii(t) : next_binary(t);
   }
+  // Ascii: the rest of the record's line must be blank. A value left there
+  // means the header's properties and the data disagree; reading on would
+  // shift every later record silently.
+  void end_record() {
+    if (!ascii()) return;
+    while (pos_ < bytes_.size() && bytes_[pos_] != '\n' && std::isspace(static_cast<unsigned char>(bytes_[pos_]))) ++pos_;
+    if (pos_ < bytes_.size() && bytes_[pos_] != '\n')
+      throw MeshReadError(where() + ": more values on the line than the header's properties for " + element_);
+  }
+  // After the last record: nothing but white space may follow (ascii), no
+  // byte at all (binary). Either means the header's counts are lower than
+  // the data, and part of the mesh would be dropped without a word.
+  void expect_end() {
+    if (ascii()) skip_space();
+    if (pos_ >= bytes_.size()) return;
+    throw MeshReadError(ascii() ? fmt::format("{}:{}: data after the last element's records: the header's counts are lower than the file's", path_, line_)
+                                : fmt::format("{}: {} bytes after the last element's records: the header's counts are lower than the file's",
+                                              path_, bytes_.size() - pos_));
+  }
+  size_t remaining() const { return bytes_.size() - pos_; }
   // "file:line: face 3" (ascii) or "file: face 3 (byte N)" (binary): the
   // record being read, for messages.
   std::string where() const {
@@ -85,7 +139,7 @@ class PlyBody {
       ++pos_;
     }
   }
-  double next_ascii() {
+  double next_ascii(PlyType t) {
     skip_space();
     if (pos_ >= bytes_.size()) throw MeshReadError(where() + ": the file ends before all elements are read");
     size_t end = pos_;
@@ -93,7 +147,15 @@ class PlyBody {
     const std::string tok = bytes_.substr(pos_, end - pos_);
     char* stop = nullptr;
     const double v = std::strtod(tok.c_str(), &stop);
-    if (stop == tok.c_str() || *stop != '\0') throw MeshReadError(where() + ": '" + tok + "' is not a number");
+    if (stop == tok.c_str() || *stop != '\0' || tok.size() != std::strlen(tok.c_str()))
+      throw MeshReadError(where() + ": '" + printable(tok) + "' is not a number");
+    // An integer property holds an integer its type can hold: "3.5" as a
+    // list length, or 999 as a uchar, is a broken file, not a rounding.
+    if (t != PlyType::Float32 && t != PlyType::Float64) {
+      const auto [lo, hi] = integer_range(t);
+      if (v != std::floor(v) || v < lo || v > hi)
+        throw MeshReadError(where() + fmt::format(": '{}' is not a {} (an integer from {} to {})", tok, type_name(t), lo, hi));
+    }
     pos_ = end;
     return v;
   }
@@ -168,8 +230,13 @@ PlyHeader parse_header(const std::string& file, const std::string& bytes) {
     } else if (key == "element") {
       PlyElement e;
       long long count = -1;
-      if (!(ss >> e.name >> count) || count < 0) throw fail("an element needs a name and a count");
+      std::string rest;
+      if (!(ss >> e.name >> count) || count < 0 || (ss >> rest)) throw fail("an element needs a name and a count");
+      for (const PlyElement& before : h.elements)
+        if (before.name == e.name && (e.name == "vertex" || e.name == "face"))
+          throw fail(fmt::format("a second '{}' element (the first is on line {}): a mesh has one", e.name, before.line));
       e.count = size_t(count);
+      e.line = line;
       h.elements.push_back(std::move(e));
     } else if (key == "property") {
       if (h.elements.empty()) throw fail("a property before any element");
@@ -218,6 +285,19 @@ std::string read_bytes(const std::filesystem::path& path) {
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+// The element's records must fit in what is left of the file, each taking
+// at least its fixed-size values (binary) or a character per value (ascii).
+// Checked before anything is allocated for them, so a header claiming 10^12
+// records fails at once instead of reserving or looping for minutes.
+void check_fits(const PlyElement& e, const PlyBody& body, const std::string& file) {
+  size_t least = 0;
+  for (const PlyProperty& p : e.props) least += body.ascii() ? 1 : type_size(p.is_list ? p.count_type : p.type);
+  if (least == 0 || e.count == 0) return;
+  if (e.count > body.remaining() / least)
+    throw MeshReadError(fmt::format("{}:{}: element '{}' claims {} records, which cannot fit in the {} bytes left in the file", file,
+                                    e.line, e.name, e.count, body.remaining()));
 }
 
 // Which of an element's properties Furrow reads, by column.
@@ -308,7 +388,9 @@ void read_record(PlyBody& body, const PlyElement& e, const ElementLayout& L, siz
       continue;
     }
     const double count = body.next(p.count_type);
-    if (count < 0 || count > 1e6) throw MeshReadError(body.where() + fmt::format(": list length {} is not valid", count));
+    const size_t least = body.ascii() ? 1 : type_size(p.type);  // bytes each listed value takes, at the least
+    if (count < 0 || count > 1e6 || size_t(count) > body.remaining() / least)
+      throw MeshReadError(body.where() + fmt::format(": list length {} is not valid (the file has {} bytes left)", count, body.remaining()));
     values.resize(size_t(count));
     for (auto& v : values) v = body.next(p.type);
     if (L.is_face && int(pi) == L.iidx) {
@@ -324,6 +406,7 @@ void read_record(PlyBody& body, const PlyElement& e, const ElementLayout& L, siz
       tex = values;
     }
   }
+  body.end_record();
   if (L.is_vertex) {
     c.soup.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
     if (c.vertex_uvs) c.per_vertex_uv.emplace_back(uv[0], uv[1]);
@@ -342,9 +425,12 @@ TriMesh read_ply(const std::filesystem::path& path, const MeshReadOptions& opts,
   PlyBody body(file, bytes, header.body_offset, header.body_line, header.format);
   PlyContent c;
   for (const PlyElement& e : header.elements) {
+    check_fits(e, body, file);
     const ElementLayout L = layout_of(e, file, c);
+    if (e.props.empty()) continue;  // records of nothing: no bytes to read
     for (size_t r = 0; r < e.count; ++r) read_record(body, e, L, r, c);
   }
+  body.expect_end();
   if (!c.seen_vertex) throw MeshReadError(file + ": no vertex element");
   if (!c.corner_uvs && c.vertex_uvs) c.soup.uvs = c.per_vertex_uv;
   const bool ascii = header.format == PlyFormat::Ascii;

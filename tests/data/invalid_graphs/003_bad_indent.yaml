@@ -1,0 +1,4 @@
+nodes:
+  n:
+    type: map.noise
+   params: {size: 8}

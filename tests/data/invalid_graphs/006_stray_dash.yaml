@@ -1,0 +1,3 @@
+nodes:
+  - n: {type: map.noise}
+  m: {type: map.noise}

@@ -1,0 +1,2 @@
+nodez:
+  n: {type: map.noise, params: {size: 8}}

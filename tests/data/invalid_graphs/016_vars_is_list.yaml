@@ -1,0 +1,3 @@
+vars: [a, b]
+nodes:
+  n: {type: map.noise, params: {size: 8}}

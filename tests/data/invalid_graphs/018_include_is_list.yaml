@@ -1,0 +1,3 @@
+include: [lib/ok.yaml]
+nodes:
+  n: {type: map.noise, params: {size: 8}}

@@ -1,0 +1,3 @@
+defaults: [map.noise]
+nodes:
+  n: {type: map.noise, params: {size: 8}}

@@ -1,0 +1,3 @@
+nodes:
+  n: {type: map.noise, params: {size: 8}}
+sweep: [a]

@@ -1,0 +1,2 @@
+nodes:
+  n: {params: {size: 8}}

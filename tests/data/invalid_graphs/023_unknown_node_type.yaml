@@ -1,0 +1,2 @@
+nodes:
+  n: {type: map.noize}

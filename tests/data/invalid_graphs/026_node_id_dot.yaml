@@ -1,0 +1,2 @@
+nodes:
+  a.b: {type: map.noise}

@@ -1,0 +1,2 @@
+nodes:
+  "": {type: map.noise}

@@ -1,0 +1,3 @@
+nodes:
+  n: {type: map.blur, in: [m.map]}
+  m: {type: map.noise}

@@ -1,0 +1,2 @@
+nodes:
+  n: {type: map.noise, params: {seed: 99999999999999999999999}}

@@ -1,0 +1,2 @@
+nodes:
+  t: {type: seq.range, params: {count: -3}}

@@ -1,0 +1,3 @@
+nodes:
+  n: {type: map.noise}
+  s: {type: map.stats, in: {map: n.map}, params: {absolute: maybe}}

@@ -1,0 +1,2 @@
+nodes:
+  b: {type: map.blur, in: {map: b.map}}

@@ -1,0 +1,4 @@
+nodes:
+  n: {type: map.noise, params: {size: 8}}
+outputs:
+  o: {from: n.map, fille: o.png}

@@ -1,0 +1,4 @@
+vars:
+  a: "${a}"
+nodes:
+  n: {type: map.noise, params: {size: "${a}"}}

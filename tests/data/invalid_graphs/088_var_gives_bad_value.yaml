@@ -1,0 +1,4 @@
+vars:
+  size: 0
+nodes:
+  n: {type: map.noise, params: {size: "${size}"}}

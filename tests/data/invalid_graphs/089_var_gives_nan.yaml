@@ -1,0 +1,4 @@
+vars:
+  fs: .nan
+nodes:
+  n: {type: map.noise, params: {feature_size: "${fs}"}}

@@ -1,0 +1,4 @@
+vars:
+  size: [1, 2]
+nodes:
+  n: {type: map.noise, params: {size: "${size}"}}

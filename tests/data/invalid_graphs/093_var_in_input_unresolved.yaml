@@ -1,0 +1,3 @@
+nodes:
+  n: {type: map.noise, params: {size: 8}}
+  b: {type: map.blur, in: {map: "${src}.map"}}

@@ -1,0 +1,4 @@
+include:
+  g: lib
+nodes:
+  n: {type: map.noise, params: {size: 8}}

@@ -1,0 +1,4 @@
+include:
+  g: .
+nodes:
+  n: {type: map.noise, params: {size: 8}}

@@ -1,0 +1,4 @@
+include:
+  g.h: lib/ok.yaml
+nodes:
+  n: {type: map.noise, params: {size: 8}}

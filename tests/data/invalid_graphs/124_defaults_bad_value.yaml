@@ -1,0 +1,4 @@
+defaults:
+  map.noise: {octaves: 99}
+nodes:
+  n: {type: map.noise}

@@ -1,0 +1,2 @@
+nodes:
+  m: {type: mesh.load, params: {file: /dev/zero}}

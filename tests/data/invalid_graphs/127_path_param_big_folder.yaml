@@ -1,0 +1,2 @@
+nodes:
+  f: {type: face.ict, params: {folder: /usr}}
