@@ -65,8 +65,15 @@ struct LoadOptions {
 // problem found (exit status 2 in the CLI).
 GraphDef load_graph(const std::string& file, const LoadOptions& opts = {});
 
-// Checks one resolved variant: edges, types, required inputs, cycles.
+// Checks one resolved variant: edges, types, required inputs, cycles, then
+// what each node's infer() can tell before anything runs (foreach lengths
+// that disagree, map sizes a node cannot take).
 void validate_variant(Variant& v, Diagnostics& diags);
+
+// The variant's node ids, every node after the nodes it takes input from
+// (each node's inputs in port order, depth first). The variant must have no
+// cycle (validate_variant reports one). Walks with its own stack.
+std::vector<std::string> upstream_first(const Variant& v);
 
 // Output type of a node's port, taking `foreach` into account ("" if unknown).
 std::string output_type(const NodeDef& n, const std::string& port);

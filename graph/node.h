@@ -48,6 +48,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -181,9 +182,29 @@ class ComputeContext {
   const T& setup() const;
 };
 
+// What `furrow validate` can know of a value before anything runs, for the
+// checks that would otherwise fail hundreds of entries into a run (see
+// Node::infer). For a sequence, map_size is each frame's.
+struct StaticFacts {
+  std::optional<size_t> frames;  // a sequence's length
+  std::optional<int> map_size;   // a float_map's height and width
+};
+using FactsByPort = std::map<std::string, StaticFacts>;
+
 class Node {
  public:
   virtual ~Node() = default;
+  // At validate, in graph order: what this node's outputs will be (`out`,
+  // by output port) from its params and what is known of its inputs (`in`,
+  // by connected port; a foreach port's facts are one frame's, and the
+  // engine gives a foreach node's outputs their frame count itself). Throw
+  // std::invalid_argument for what cannot run (a map size the node cannot
+  // take): furrow validate reports it at the node's line before anything
+  // computes. Default: nothing known, nothing checked.
+  //   void infer(const Params& p, const FactsByPort&, FactsByPort& out) const override {
+  //     out["map"].map_size = int(p.get_int("size"));
+  //   }
+  virtual void infer(const Params& params, const FactsByPort& in, FactsByPort& out) const {}
   // What the result depends on beyond type, version, params and input keys
   // (e.g. a model file named by a string param). Default: nothing more.
   virtual void hash(const Params& params, Hasher& h) const {}

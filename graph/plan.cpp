@@ -145,21 +145,7 @@ Plan make_plan(const GraphDef& g) {
       plan.nodes[idx].variants.push_back(v.label);
       index[id] = idx;
     };
-    // Upstream first, by a walk with its own stack (validate_variant has
-    // ruled out cycles; a deep chain must not overflow the thread's stack).
-    for (auto& root : v.order) {
-      if (index.count(root)) continue;
-      std::vector<std::string> todo{root};
-      while (!todo.empty()) {
-        const std::string id = todo.back();
-        if (index.count(id)) { todo.pop_back(); continue; }
-        bool ready = true;
-        const auto& inputs = v.nodes.at(id).inputs;
-        for (auto it = inputs.rbegin(); it != inputs.rend(); ++it)  // reversed: the first port is planned first
-          if (!index.count(it->second.node)) { todo.push_back(it->second.node); ready = false; }
-        if (ready) { add(id); todo.pop_back(); }
-      }
-    }
+    for (auto& id : upstream_first(v)) add(id);  // validate_variant has ruled out cycles
     for (auto& o : v.outputs) {
       PlanOutput po;
       po.def = &o;

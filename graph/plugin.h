@@ -16,7 +16,7 @@
 #include "graph/registry.h"
 
 // Bump whenever a change to the engine's headers breaks plugins built before it.
-#define FURROW_ENGINE_ABI 1
+#define FURROW_ENGINE_ABI 2  // 2: Node::infer
 
 namespace furrow {
 

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -80,8 +81,10 @@ YAML::Node output_from(const ParsedFile& f, const std::string& name, const YAML:
 
 // YAML aliases let a few hundred bytes stand for billions of nodes ("a: &a
 // [x, x, ...]", "b: &b [*a, *a, ...]", ...), and the loader copies what it
-// substitutes into. A graph file is a few thousand nodes at most; past this
-// many, as expanded, it is refused before anything walks it.
+// substitutes into. Without aliases a file has fewer nodes than bytes (each
+// takes a character and a separator), so a file may expand to as many nodes
+// as it has bytes, and at least this many: a generated graph of 40000 nodes
+// loads, a bomb's expansion stays proportional to its size.
 constexpr size_t kMaxExpandedNodes = 200000;
 
 // Whether `root`, with every alias expanded, has more than `limit` nodes.
@@ -140,9 +143,9 @@ class Loader {
       d_.error({path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
       return nullptr;
     }
-    if (expands_past(f.root, kMaxExpandedNodes)) {
-      d_.error({path, 1, 1}, fmt::format("the file expands to more than {} YAML nodes (aliases of aliases?); a graph file is far smaller",
-                                         kMaxExpandedNodes));
+    const size_t limit = std::max<size_t>(kMaxExpandedNodes, fs::file_size(path, ec));
+    if (expands_past(f.root, limit)) {
+      d_.error({path, 1, 1}, fmt::format("the file expands to more than {} YAML nodes, more than it has bytes (aliases of aliases?)", limit));
       return nullptr;
     }
     if (f.root.IsNull()) f.root = YAML::Node(YAML::NodeType::Map);

@@ -2,7 +2,10 @@
 // reported with its file:line:column, all at once.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include "graph/param_binding.h"
+#include "graph/plan.h"
 #include "test_support.h"
 
 using namespace furrow;
@@ -172,6 +175,38 @@ TEST_F(Loader, CycleIsPrinted) {
       EXPECT_TRUE(rotation) << d.message;
     }
   EXPECT_TRUE(found);
+}
+
+// Generated graphs can be long: the checks and the plan walk with their own
+// stacks (recursion overflowed the thread's stack at 15000 nodes, SIGSEGV),
+// and a 40000-node cycle is reported, not followed down.
+TEST_F(Loader, ChainsOfTensOfThousandsOfNodesLoadAndTheirCyclesAreFound) {
+  std::string chain = "nodes:\n  n0: {type: map.noise, params: {size: 8}}\n";
+  for (int i = 1; i < 30000; ++i) chain += fmt::format("  n{}: {{type: map.blur, in: {{map: n{}.map}}}}\n", i, i - 1);
+  const GraphDef g = load_graph(dir.write("chain.yaml", chain).string());
+  const Plan plan = make_plan(g);
+  ASSERT_EQ(plan.nodes.size(), 30000u);
+  EXPECT_EQ(plan.nodes.front().id, "n0");  // upstream first
+  EXPECT_EQ(plan.nodes.back().id, "n29999");
+  std::string cycle = "nodes:\n";
+  for (int i = 0; i < 40000; ++i) cycle += fmt::format("  n{}: {{type: map.blur, in: {{map: n{}.map}}}}\n", i, (i + 39999) % 40000);
+  const auto e = errors(cycle);
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].message.rfind("cycle: ", 0), 0u);
+  EXPECT_NE(e[0].message.find("n39999 -> n0"), std::string::npos);
+}
+
+// A YAML alias bomb (each list 10 aliases of the one before) is refused
+// before anything expands it; it took minutes at five levels.
+TEST_F(Loader, AnAliasBombIsRefusedAtOnce) {
+  std::string bomb = "vars:\n  a: &a [x, x, x, x, x, x, x, x, x, x]\n";
+  for (char c = 'b'; c <= 'h'; ++c) {
+    bomb += fmt::format("  {}: &{} [", c, c);
+    for (int k = 0; k < 10; ++k) bomb += fmt::format("{}*{}", k ? ", " : "", char(c - 1));
+    bomb += "]\n";
+  }
+  bomb += "nodes:\n  n: {type: map.noise}\n";
+  EXPECT_TRUE(has(errors(bomb), 1, "expands to more than 200000 YAML nodes"));
 }
 
 TEST_F(Loader, UnresolvedVarAndMissingInclude) {

@@ -18,6 +18,9 @@ class RangeNode final : public Node {
         .param_float("step", 1, "increment between frames")
         .param_float("fps", 30, "frame rate used for the frame times", 1e-6, 1e6);
   }
+  void infer(const Params& p, const FactsByPort&, FactsByPort& out) const override {
+    out["values"].frames = size_t(p.get_int("count"));
+  }
   void compute(ComputeContext& ctx) const override {
     const Params& p = ctx.params();
     auto n = size_t(p.get_int("count"));
@@ -43,6 +46,17 @@ class SliceNode final : public Node {
         .param_int("start", 0, "first frame", 0, 1e12)
         .param_int("stop", -1, "one past the last frame; -1 for the end", -1, 1e12)
         .param_int("step", 1, "take every step-th frame", 1, 1e12);
+  }
+  void infer(const Params& p, const FactsByPort& in, FactsByPort& out) const override {
+    auto it = in.find("frames");
+    if (it == in.end()) return;
+    StaticFacts f = it->second;
+    if (f.frames) {
+      const size_t start = size_t(p.get_int("start")), step = size_t(p.get_int("step"));
+      const size_t stop = p.get_int("stop") < 0 ? *f.frames : std::min(*f.frames, size_t(p.get_int("stop")));
+      f.frames = stop > start ? (stop - start + step - 1) / step : 0;
+    }
+    out["frames"] = f;
   }
   void compute(ComputeContext& ctx) const override {
     auto in = ctx.in<Sequence>("frames");

@@ -69,6 +69,15 @@ class TrainVaeNode final : public Node {
         .output("metrics", "metrics", "vae_train_loss, vae_train_recon, vae_train_kl, vae_maps_per_second, vae_epochs");
     return vae_training_params().declare(spec).param_int("threads", 1, kTrainingThreadsDoc, 0, 1024);
   }
+  // The map size the maps' producer will give, checked now: found when
+  // training starts, it failed after every map had been computed.
+  void infer(const Params&, const FactsByPort& in, FactsByPort&) const override {
+    auto it = in.find("maps");
+    if (it == in.end() || !it->second.map_size) return;
+    VaeArchitecture a;
+    a.size = *it->second.map_size;
+    check_architecture(a);
+  }
   void compute(ComputeContext& ctx) const override {
     const auto& p = ctx.params();
     // The maps stay in the cache; training reads them a batch at a time.

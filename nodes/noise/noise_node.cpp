@@ -21,6 +21,7 @@ class NoiseMapNode final : public Node {
         .param_float("amplitude", 1.0, "multiplier applied to the result", -1e9, 1e9)
         .param_int("seed", 1, "noise seed", 0, 1e15);
   }
+  void infer(const Params& p, const FactsByPort&, FactsByPort& out) const override { out["map"].map_size = int(p.get_int("size")); }
   void compute(ComputeContext& ctx) const override {
     const Params& p = ctx.params();
     NoiseParams np;

@@ -115,6 +115,7 @@ class FrameToMapNode final : public Node {
         .output("metrics", "metrics", "tensor_roundtrip_rms, tensor_roundtrip_kept (slope of the sampled-back values against the given ones), displacement_rms, displacement_max_abs");
     return encoding_params(s);
   }
+  void infer(const Params& p, const FactsByPort&, FactsByPort& out) const override { out["map"].map_size = int(p.get_int("size")); }
   void compute(ComputeContext& ctx) const override {
     auto f = ctx.in<FaceFrameValue>("frame");
     auto topo = ctx.in<Mesh>("topology");
@@ -137,6 +138,7 @@ class MeshToMapNode final : public Node {
         .param_string("property", "displacement", "the scalar property");
     return encoding_params(s);
   }
+  void infer(const Params& p, const FactsByPort&, FactsByPort& out) const override { out["map"].map_size = int(p.get_int("size")); }
   void compute(ComputeContext& ctx) const override {
     auto mesh = ctx.in<Mesh>("mesh");
     encode(ctx, mesh->mesh, scalar_property(*mesh, ctx.params().get_string("property")));

@@ -1,4 +1,9 @@
 // The mapops plugin: masked float-map operations as nodes.
+#include <fmt/format.h>
+
+#include <optional>
+#include <stdexcept>
+
 #include "graph/plugin.h"
 #include "graph/registry.h"
 #include "nodes/values/float_map.h"
@@ -31,6 +36,9 @@ class BlurNode final : public Node {
         .output("map", "float_map", "blurred map, same mask")
         .param_float("sigma", 1.0, "standard deviation in texels", 0, 1000);
   }
+  void infer(const Params&, const FactsByPort& in, FactsByPort& out) const override {
+    if (auto it = in.find("map"); it != in.end()) out["map"].map_size = it->second.map_size;
+  }
   void compute(ComputeContext& ctx) const override {
     ctx.out("map", from_map(mapops::gaussian_blur(to_map(*ctx.in<FloatMap>("map"), "map.blur"), ctx.params().get_float("sigma"))));
   }
@@ -45,6 +53,7 @@ class ResizeNode final : public Node {
         .output("map", "float_map", "resampled map")
         .param_int("size", 256, "output height and width", 1, 16384);
   }
+  void infer(const Params& p, const FactsByPort&, FactsByPort& out) const override { out["map"].map_size = int(p.get_int("size")); }
   void compute(ComputeContext& ctx) const override {
     int s = int(ctx.params().get_int("size"));
     ctx.out("map", from_map(mapops::resize(to_map(*ctx.in<FloatMap>("map"), "map.resize"), s, s)));
@@ -60,6 +69,12 @@ class DiffNode final : public Node {
         .input("b", "float_map", "second map, same size")
         .output("map", "float_map", "difference")
         .param_bool("absolute", false, "take the absolute difference");
+  }
+  void infer(const Params&, const FactsByPort& in, FactsByPort& out) const override {
+    auto a = in.find("a"), b = in.find("b");
+    const std::optional<int> sa = a == in.end() ? std::nullopt : a->second.map_size, sb = b == in.end() ? std::nullopt : b->second.map_size;
+    if (sa && sb && *sa != *sb) throw std::invalid_argument(fmt::format("a is {0}×{0} and b {1}×{1}: the maps must be one size", *sa, *sb));
+    out["map"].map_size = sa ? sa : sb;
   }
   void compute(ComputeContext& ctx) const override {
     ctx.out("map", from_map(mapops::difference(to_map(*ctx.in<FloatMap>("a"), "map.diff a"),
