@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
+#include <optional>
 
 #include "graph/binary_io.h"
 #include "graph/cache_entry.h"
@@ -60,7 +62,88 @@ void DiskCache::write_entry(const Key& k, const std::string& type, uint32_t type
   write_file_atomic(entry_path(k), encode_entry(h, payload), root_ / "tmp");
 }
 
+namespace {
+// The files a value's data is (a file, or every file under a folder), each
+// with its size and content hash: an entry's data manifest.
+struct DataFile {
+  std::string path;
+  uint64_t size = 0;
+  Key content;
+};
+
+std::vector<DataFile> data_files(const std::vector<fs::path>& data) {
+  std::vector<DataFile> out;
+  auto add = [&](const fs::path& f) {
+    std::error_code ec;
+    DataFile d;
+    d.path = f.string();
+    d.size = fs::file_size(f, ec);
+    Hasher h;
+    h.add_file_content(f);
+    d.content = h.digest();
+    out.push_back(std::move(d));
+  };
+  for (const fs::path& p : data) {
+    std::error_code ec;
+    if (fs::is_regular_file(p, ec)) add(p);
+    else if (fs::is_directory(p, ec)) {
+      std::vector<fs::path> files;
+      for (auto& e : fs::recursive_directory_iterator(p, ec))
+        if (e.is_regular_file(ec)) files.push_back(e.path());
+      std::sort(files.begin(), files.end());
+      for (auto& f : files) add(f);
+    }
+  }
+  return out;
+}
+
+std::string encode_manifest(const std::vector<DataFile>& files) {
+  BinaryWriter w;
+  w.u64(files.size());
+  for (auto& f : files) {
+    w.str(f.path);
+    w.u64(f.size);
+    w.u64(f.content.hi);
+    w.u64(f.content.lo);
+  }
+  std::string body = w.take();
+  const uint64_t sum = checksum64(body.data(), body.size());
+  body.append(reinterpret_cast<const char*>(&sum), 8);
+  return body;
+}
+
+// nullopt when the manifest itself is damaged.
+std::optional<std::vector<DataFile>> decode_manifest(const std::string& all) {
+  if (all.size() < 16) return std::nullopt;
+  uint64_t sum;
+  std::memcpy(&sum, all.data() + all.size() - 8, 8);
+  if (checksum64(all.data(), all.size() - 8) != sum) return std::nullopt;
+  try {
+    BinaryReader r(std::string_view(all).substr(0, all.size() - 8));
+    const uint64_t n = r.u64();
+    if (n > r.remaining() / 32) return std::nullopt;
+    std::vector<DataFile> files(n);
+    for (auto& f : files) {
+      f.path = r.str();
+      f.size = r.u64();
+      f.content.hi = r.u64();
+      f.content.lo = r.u64();
+    }
+    return files;
+  } catch (const CorruptData&) {
+    return std::nullopt;
+  }
+}
+}  // namespace
+
+fs::path DiskCache::manifest_path(const Key& k) const { return entry_path(k).string() + ".data"; }
+
 void DiskCache::store(const Key& k, const Value& v, const std::string& node_type, const std::string& node_id) const {
+  // Data a value stands for (files a node wrote in its work folder) is
+  // verified like the entry itself: its manifest goes first, so an entry is
+  // never without one.
+  if (const auto data = v.referenced_data(); !data.empty())
+    write_file_atomic(manifest_path(k), encode_manifest(data_files(data)), root_ / "tmp");
   BinaryWriter w;
   v.serialize(w);
   write_entry(k, v.type_name(), Registry::global().value_type_version(v.type_name()), w.data(), node_type, node_id);
@@ -178,10 +261,38 @@ bool DiskCache::frames_intact(const std::vector<Key>& frames) const {
 }
 
 void DiskCache::remove(const Key& k) const {
-  std::error_code ec;
-  fs::remove(entry_path(k), ec);
-  if (ec && ec != std::errc::no_such_file_or_directory)
-    throw std::runtime_error(fmt::format("cannot remove the damaged cache entry {}: {}", entry_path(k).string(), ec.message()));
+  for (const fs::path& p : {entry_path(k), manifest_path(k)}) {
+    std::error_code ec;
+    fs::remove(p, ec);
+    if (ec && ec != std::errc::no_such_file_or_directory)
+      throw std::runtime_error(fmt::format("cannot remove the damaged cache entry {}: {}", p.string(), ec.message()));
+  }
+}
+
+std::string DiskCache::data_damage(const Key& k) const {
+  const std::string all = read_all(manifest_path(k));
+  if (all.empty()) return {};  // written before manifests: only its presence is checked
+  const auto files = decode_manifest(all);
+  if (!files) return "its data manifest is damaged";
+  for (const DataFile& f : *files) {
+    std::error_code ec;
+    const uint64_t size = fs::file_size(f.path, ec);
+    if (ec) return f.path + " is gone";
+    Hasher h;
+    bool same = size == f.size;
+    try {
+      same = same && h.add_file_content(f.path).digest() == f.content;
+    } catch (const std::exception&) {
+      return f.path + " cannot be read";
+    }
+    if (!same) {
+      // The node rewrites its folder when it runs again; a damaged file
+      // left there could be taken for finished work by one that resumes.
+      fs::remove(f.path, ec);
+      return f.path + " changed since it was written";
+    }
+  }
+  return {};
 }
 
 namespace {
@@ -230,6 +341,7 @@ ValuePtr DiskCache::load(const Key& k) const {
     } else {
       v = Registry::global().deserialize(type, version, pr);
       if (!pr.at_end()) return corrupt("trailing bytes");
+      if (const std::string damage = data_damage(k); !damage.empty()) return corrupt(damage);
       for (const auto& data : v->referenced_data()) {
         std::error_code ec;
         if (!fs::exists(data, ec)) {
@@ -301,6 +413,7 @@ size_t DiskCache::gc(uint64_t max_bytes) const {
   std::error_code ec;
   for (auto& e : entries) {
     if (total <= max_bytes) break;
+    if (e.path.extension() == ".frc") fs::remove(e.path.string() + ".data", ec);  // its data manifest, if any
     if (fs::remove_all(e.path, ec) > 0) {
       total -= e.bytes;
       ++removed;

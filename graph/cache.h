@@ -3,6 +3,8 @@
 //
 // Layout under the cache root:
 //   objects/ab/<key>.frc   one value per entry: header, payload, checksum
+//   objects/ab/<key>.frc.data  for a value standing for files (a folder a
+//                          node wrote): each file's path, size and hash
 //   tmp/                   entries being written (renamed into objects/)
 //   recipes/<id>.json      what each graph node was last computed from (for explain)
 //   work/<node key>/       node working areas (checkpoints) that survive crashes
@@ -101,6 +103,11 @@ class DiskCache {
   // True when every frame a frame-list payload names verifies; every bad
   // one is discarded (not only the first), so one recompute repairs them all.
   bool frames_intact(const std::vector<Key>& frames) const;
+  // Where an entry lists the files its value stands for (see store()).
+  std::filesystem::path manifest_path(const Key& k) const;
+  // "" when the files k's manifest lists are as written (or it has none),
+  // else what is wrong; a changed file is removed.
+  std::string data_damage(const Key& k) const;
   struct RepairLog {
     std::mutex mu;
     std::vector<CacheRepair> found;

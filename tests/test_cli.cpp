@@ -375,6 +375,35 @@ TEST(Cli, EveryCorruptFrameOfAForeachIsRepairedInOneRerun) {
   for (auto& n : again["nodes"]) EXPECT_EQ(n["status"], "cached") << n["id"];
 }
 
+// A file a node wrote in its work folder (capture.synthesize's captures) is
+// verified like a cache entry: one byte changed, the next run that needs it
+// recomputes the node (which rewrites the file as it was) instead of
+// reading the damaged one, and says so.
+TEST(Cli, ADamagedFileInAWorkFolderIsRecomputedNotHandedOn) {
+  TempDir d;
+  const std::string graph = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "dataset.yaml").string();
+  const std::string sets = " --cache c -j 2 --set subjects=1 --set seconds=1.5 --set model_subjects=5 --set map_size=64";
+  auto a = sh("run " + graph + " --out A" + sets, d.path);
+  ASSERT_EQ(a.code, 0) << a.out;
+  std::vector<fs::path> npys;
+  for (auto& e : fs::recursive_directory_iterator(d.path / "c" / "work"))
+    if (e.path().extension() == ".npy" && e.path().string().find("/captures/") != std::string::npos) npys.push_back(e.path());
+  ASSERT_FALSE(npys.empty());
+  std::sort(npys.begin(), npys.end());
+  const fs::path victim = npys[npys.size() / 2];
+  const std::string original = furrow::test::read_text(victim);
+  flip_middle_byte(victim);
+  auto b = sh("run " + graph + " --out B --set ingest.fps=5" + sets, d.path);  // ingest reads the captures again
+  ASSERT_EQ(b.code, 0) << b.out;
+  EXPECT_NE(b.out.find(fs::relative(victim, d.path).string() + " changed since it was written"), std::string::npos) << b.out;
+  const auto run = read_json(d.path / "B" / "run.json");
+  ASSERT_EQ(run["cache_repairs"].size(), 1u) << run["cache_repairs"];
+  EXPECT_EQ(run["cache_repairs"][0]["node"], "capture");
+  for (auto& n : run["nodes"])
+    if (n["id"] == "capture") EXPECT_EQ(n["status"], "computed");
+  EXPECT_EQ(furrow::test::read_text(victim), original) << "the recomputed capture is the one first written";
+}
+
 TEST(Cli, SweptValuesNeverWriteOutsideTheRunFolder) {
   TempDir d;
   fs::create_directories(d.path / "w");

@@ -484,7 +484,7 @@ TEST_F(Scheduler, AValueWhoseFolderIsGoneIsRecomputed) {
   EXPECT_EQ(second.status("ingest"), NodeStatus::Computed);
   EXPECT_TRUE(fs::exists(folder / "captures.yaml"));
   ASSERT_FALSE(second.reporter.warnings.empty());
-  EXPECT_NE(second.reporter.warnings[0].find("which is gone"), std::string::npos) << second.reporter.warnings[0];
+  EXPECT_NE(second.reporter.warnings[0].find((folder / "captures.yaml").string() + " is gone"), std::string::npos) << second.reporter.warnings[0];
   // gc counts and removes work folders as well as entries.
   DiskCache c(cache());
   EXPECT_GT(c.gc(0), 0u);
