@@ -2,6 +2,7 @@
 // two processes on one cache, and Ctrl-C followed by a resumed run.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -402,6 +403,30 @@ TEST(Cli, ADamagedFileInAWorkFolderIsRecomputedNotHandedOn) {
   for (auto& n : run["nodes"])
     if (n["id"] == "capture") EXPECT_EQ(n["status"], "computed");
   EXPECT_EQ(furrow::test::read_text(victim), original) << "the recomputed capture is the one first written";
+}
+
+// Paths that are not data: a FIFO (reading it would block for ever) as an
+// input file param and as an include, and a kernel file. Each is an error at
+// its file:line before anything runs; before, a path param under /proc threw
+// past validate (exit 134).
+TEST(Cli, PathsThatAreNotDataAreErrorsAtTheirLine) {
+  TempDir d;
+  ASSERT_EQ(::mkfifo((d.path / "pipe").c_str(), 0600), 0);
+  d.write("param.yaml", "nodes:\n  m: {type: mesh.load, params: {file: pipe}}\n");
+  auto p = sh("validate param.yaml", d.path);
+  EXPECT_EQ(p.code, 2);
+  EXPECT_NE(p.out.find("param.yaml:2:"), std::string::npos) << p.out;
+  EXPECT_NE(p.out.find("is neither a file nor a folder"), std::string::npos) << p.out;
+  d.write("inc.yaml", "include:\n  g: pipe\nnodes:\n  n: {type: map.noise, params: {size: 8}}\n");
+  auto i = sh("run inc.yaml --cache c --out o", d.path);
+  EXPECT_EQ(i.code, 2);
+  EXPECT_NE(i.out.find("inc.yaml:2:"), std::string::npos) << i.out;
+  EXPECT_NE(i.out.find("is not a regular file"), std::string::npos) << i.out;
+  d.write("proc.yaml", "nodes:\n  m: {type: mesh.load, params: {file: /proc/self/status}}\n");
+  auto k = sh("explain proc.yaml --cache c", d.path);
+  EXPECT_EQ(k.code, 2);
+  EXPECT_NE(k.out.find("proc.yaml:2:"), std::string::npos) << k.out;
+  EXPECT_NE(k.out.find("is a system file, not data"), std::string::npos) << k.out;
 }
 
 TEST(Cli, SweptValuesNeverWriteOutsideTheRunFolder) {
