@@ -38,7 +38,9 @@ void touch(const fs::path& p) {
 }
 }  // namespace
 
-DiskCache::DiskCache(fs::path root, WarnFn warn) : root_(std::move(root)), warn_(std::move(warn)) {
+// The root is made absolute: paths into it (a work folder a Path value names,
+// a data manifest's files) then mean the same from any working folder.
+DiskCache::DiskCache(fs::path root, WarnFn warn) : root_(fs::absolute(root).lexically_normal()), warn_(std::move(warn)) {
   fs::create_directories(root_ / "objects");
   fs::create_directories(root_ / "tmp");
   fs::create_directories(root_ / "recipes");

@@ -396,7 +396,7 @@ TEST(Cli, ADamagedFileInAWorkFolderIsRecomputedNotHandedOn) {
   flip_middle_byte(victim);
   auto b = sh("run " + graph + " --out B --set ingest.fps=5" + sets, d.path);  // ingest reads the captures again
   ASSERT_EQ(b.code, 0) << b.out;
-  EXPECT_NE(b.out.find(fs::relative(victim, d.path).string() + " changed since it was written"), std::string::npos) << b.out;
+  EXPECT_NE(b.out.find(victim.string() + " changed since it was written"), std::string::npos) << b.out;
   const auto run = read_json(d.path / "B" / "run.json");
   ASSERT_EQ(run["cache_repairs"].size(), 1u) << run["cache_repairs"];
   EXPECT_EQ(run["cache_repairs"][0]["node"], "capture");

@@ -66,8 +66,10 @@ TEST(InvalidGraphs, RunRefusesEachAndComputesNothing) {
   for (const Case& c : corpus()) {
     expect_refusal(c, sh("run '" + (kCorpus / c.file).string() + "' --cache c --out o -q", d.path));
     EXPECT_FALSE(fs::exists(d.path / "o")) << c.file << ": a refused run wrote its run folder";
-    if (fs::exists(d.path / "c" / "objects"))
-      for (auto& e : fs::recursive_directory_iterator(d.path / "c" / "objects"))
+    if (fs::exists(d.path / "c" / "objects")) {
+      for (auto& e : fs::recursive_directory_iterator(d.path / "c" / "objects")) {
         EXPECT_FALSE(e.is_regular_file()) << c.file << ": a refused run stored " << e.path();
+      }
+    }
   }
 }
