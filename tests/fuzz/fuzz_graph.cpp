@@ -49,7 +49,9 @@ FURROW_NODE(Source);
 }  // namespace furrow::fuzz
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  furrow::register_this_module(furrow::Registry::global());
+  // The registry may have taken this program's FURROW_NODE lines already
+  // (it registers the module that creates it); register them only if not.
+  if (!furrow::Registry::global().find_node("fz.every")) furrow::register_this_module(furrow::Registry::global());
   const auto lib = furrow::fuzz::scratch() / "lib";
   std::filesystem::create_directories(lib);
   std::ofstream(lib / "sub.yaml") << "vars:\n  n: 2\nnodes:\n  s: {type: fz.source, params: {count: \"${n}\"}}\noutputs:\n  values: s.values\n";
