@@ -36,7 +36,10 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(FURROW_SANITIZE OR FURROW_FUZZ)
   # Undefined behaviour stops the process (no recover), so a test or a
   # fuzzer run fails on it instead of printing and going on.
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  # vptr is left out: oneTBB's flow graph (its headers, instantiated in our
+  # scheduler) casts a task to its type as it frees it, which UBSan reports
+  # on every run; ASan still sees any use after free there.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(FURROW_FUZZ)

@@ -17,7 +17,9 @@ struct CorruptData : std::runtime_error {
 
 class BinaryWriter {
  public:
-  void bytes(const void* p, size_t n) { buf_.append(static_cast<const char*>(p), n); }
+  void bytes(const void* p, size_t n) {
+    if (n) buf_.append(static_cast<const char*>(p), n);  // p may be null when n is 0
+  }
   void u8(uint8_t v) { bytes(&v, 1); }
   void u32(uint32_t v) { bytes(&v, 4); }
   void u64(uint64_t v) { bytes(&v, 8); }
@@ -46,7 +48,7 @@ class BinaryReader {
   explicit BinaryReader(std::string_view d) : d_(d) {}
   void bytes(void* p, size_t n) {
     need(n);
-    std::memcpy(p, d_.data() + pos_, n);
+    if (n) std::memcpy(p, d_.data() + pos_, n);  // an empty vector's data() may be null: memcpy's UB (UBSan found it)
     pos_ += n;
   }
   uint8_t u8() { uint8_t v; bytes(&v, 1); return v; }

@@ -81,11 +81,11 @@ YAML::Node output_from(const ParsedFile& f, const std::string& name, const YAML:
 
 // YAML aliases let a few hundred bytes stand for billions of nodes ("a: &a
 // [x, x, ...]", "b: &b [*a, *a, ...]", ...), and the loader copies what it
-// substitutes into. Without aliases a file has fewer nodes than bytes (each
-// takes a character and a separator), so a file may expand to as many nodes
-// as it has bytes, and at least this many: a generated graph of 40000 nodes
-// loads, a bomb's expansion stays proportional to its size.
-constexpr size_t kMaxExpandedNodes = 200000;
+// substitutes into. Without aliases a file has at most a node per two bytes
+// (a flow list of one-character scalars), so a file may expand to that many
+// nodes, and at least this many: a generated graph of 40000 nodes (2 MB,
+// 280000 nodes) loads, a bomb's expansion stays proportional to its size.
+constexpr size_t kMaxExpandedNodes = 20000;
 
 // Whether `root`, with every alias expanded, has more than `limit` nodes.
 // Counts with its own stack and stops at the limit, so it costs at most
@@ -107,6 +107,28 @@ bool expands_past(const YAML::Node& root, size_t limit) {
   }
   return false;
 }
+
+// How many nodes `root` has with its aliases expanded, counted up to `limit`.
+size_t expanded_size(const YAML::Node& root, size_t limit) {
+  std::vector<YAML::Node> todo{root};
+  size_t seen = 0;
+  while (!todo.empty() && seen < limit) {
+    YAML::Node n = todo.back();
+    todo.pop_back();
+    ++seen;
+    if (n.IsSequence())
+      for (auto e : n) todo.push_back(e);
+    else if (n.IsMap())
+      for (auto kv : n) todo.push_back(kv.second);
+  }
+  return seen;
+}
+
+// Nodes that substituting vars may make in one graph (includes and sweep
+// variants together): this many plus one per byte of the files read. The
+// bundled graphs make 6 (the tour) to 273 (the demo); a generated graph
+// makes about one per param it sets through a var, a few bytes each.
+constexpr size_t kSubstitutedNodesFloor = 20000;
 
 const char* const kOutputsShape = "outputs: must map a name to node.port or {from, file, metrics_prefix, export}";
 
@@ -143,9 +165,11 @@ class Loader {
       d_.error({path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
       return nullptr;
     }
-    const size_t limit = std::max<size_t>(kMaxExpandedNodes, fs::file_size(path, ec));
+    const size_t bytes = fs::file_size(path, ec);
+    bytes_read_ += bytes;
+    const size_t limit = std::max<size_t>(kMaxExpandedNodes, bytes / 2);
     if (expands_past(f.root, limit)) {
-      d_.error({path, 1, 1}, fmt::format("the file expands to more than {} YAML nodes, more than it has bytes (aliases of aliases?)", limit));
+      d_.error({path, 1, 1}, fmt::format("the file expands to more than {} YAML nodes through its aliases (aliases of aliases?)", limit));
       return nullptr;
     }
     if (f.root.IsNull()) f.root = YAML::Node(YAML::NodeType::Map);
@@ -184,7 +208,14 @@ class Loader {
     if (auto v = f.root["vars"]) {
       if (!v.IsMap()) d_.error(loc_of(f.path, v), "vars: must be a mapping of name: value");
       else
-        for (auto kv : v) raw[kv.first.as<std::string>("")] = kv.second;
+        for (auto kv : v) {
+          // put, not raw[k] = v: Node's assignment would rewrite the first
+          // value's node in the parsed file (a second 'a:' turned an
+          // anchored list into a cycle of aliases, found by fuzz_graph).
+          const std::string name = kv.first.as<std::string>("");
+          if (raw.count(name)) d_.error(loc_of(f.path, kv.first), fmt::format("var '{}' is declared twice", name));
+          put(raw, name, kv.second);
+        }
     }
     std::set<std::string> busy;
     std::function<std::optional<YAML::Node>(const std::string&, const SourceLoc&)> lookup;
@@ -200,7 +231,7 @@ class Loader {
       YAML::Node value = subst(r->second, f.path, lookup);
       if (is_path_var(r->second)) value = anchored(value, f.dir);
       busy.erase(name);
-      out[name] = value;
+      put(out, name, value);
       return value;
     };
     for (auto& [name, node] : raw) lookup(name, loc_of(f.path, node));
@@ -209,16 +240,24 @@ class Loader {
 
   using Lookup = std::function<std::optional<YAML::Node>(const std::string&, const SourceLoc&)>;
 
-  // Substitutes ${name} and ${env:NAME} in every scalar of `n`.
+  // Substitutes ${name} and ${env:NAME} in every scalar of `n`, into a copy
+  // (callers assign to what they get: a shared node would be rewritten in
+  // the parsed file); what is copied counts against the budget (spend()).
   YAML::Node subst(const YAML::Node& n, const std::string& file, const Lookup& lookup) {
     if (n.IsSequence()) {
       YAML::Node out(YAML::NodeType::Sequence);
-      for (auto e : n) out.push_back(subst(e, file, lookup));
+      for (auto e : n) {
+        if (!spend(1, file)) return out;
+        out.push_back(subst(e, file, lookup));
+      }
       return out;
     }
     if (n.IsMap()) {
       YAML::Node out(YAML::NodeType::Map);
-      for (auto kv : n) out[kv.first.Scalar()] = subst(kv.second, file, lookup);
+      for (auto kv : n) {
+        if (!spend(1, file)) return out;
+        out[kv.first.Scalar()] = subst(kv.second, file, lookup);
+      }
       return out;
     }
     if (!n.IsScalar() || n.Scalar().find("${") == std::string::npos) return n;
@@ -242,6 +281,9 @@ class Loader {
     };
     if (s.size() > 3 && s.rfind("${", 0) == 0 && s.find('}') == s.size() - 1) {
       auto v = value_of(s.substr(2, s.size() - 3));
+      // A var's value is copied at every use: vars of vars of lists grow
+      // tenfold a line ("b: [${a}, ${a}, ...]"), as aliases do.
+      if (!spend(expanded_size(*v, budget() + 1), file)) return YAML::Node("");
       YAML::Node out = YAML::Clone(*v);
       return out;
     }
@@ -475,7 +517,7 @@ class Loader {
           d_.error(loc_of(f.path, kv.first), fmt::format("include '{}': {} declares no var '{}'{}", name, rel, vn,
                                                           did_you_mean(vn, {declared.begin(), declared.end()})));
         YAML::Node value = subst(kv.second, f.path, lookup);
-        inner.vars[vn] = paths.count(vn) ? anchored(value, f.dir) : value;  // written in the including file
+        put(inner.vars, vn, paths.count(vn) ? anchored(value, f.dir) : value);  // written in the including file
       }
     }
     // A var the included file declares and the include does not set takes
@@ -486,7 +528,7 @@ class Loader {
     for (const auto& vn : declared)
       if (!inner.vars.count(vn))
         if (auto a = here.ambient.find(vn); a != here.ambient.end())
-          inner.vars[vn] = paths.count(vn) ? anchored(a->second.value, a->second.dir) : a->second.value;
+          put(inner.vars, vn, paths.count(vn) ? anchored(a->second.value, a->second.dir) : a->second.value);
     std::string inner_prefix = prefix + name + "/";
     size_t before = out.order.size();
     expand(*inc, inner_prefix, inner, out, overrides, used_overrides);
@@ -581,6 +623,21 @@ class Loader {
   Key file_hash() const { return file_hash_.digest(); }
 
  private:
+  size_t budget() const { return kSubstitutedNodesFloor + bytes_read_; }
+  // Counts `n` nodes made by substitution; false (with one error) once the
+  // graph has made more than budget().
+  bool spend(size_t n, const std::string& file) {
+    made_ += n;
+    if (made_ <= budget()) return true;
+    if (!over_budget_)
+      d_.error({file, 1, 1}, fmt::format("substituting vars makes more than {} YAML nodes (vars of vars of lists?); "
+                                         "a graph needs far fewer", budget()));
+    over_budget_ = true;
+    return false;
+  }
+  size_t made_ = 0, bytes_read_ = 0;
+  bool over_budget_ = false;
+
   Diagnostics& d_;
   std::map<std::string, ParsedFile> files_;
   std::map<std::string, std::map<std::string, PortRef>> interfaces_;  // include id -> its outputs: entries

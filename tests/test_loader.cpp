@@ -206,7 +206,7 @@ TEST_F(Loader, AnAliasBombIsRefusedAtOnce) {
     bomb += "]\n";
   }
   bomb += "nodes:\n  n: {type: map.noise}\n";
-  EXPECT_TRUE(has(errors(bomb), 1, "expands to more than 200000 YAML nodes"));
+  EXPECT_TRUE(has(errors(bomb), 1, "expands to more than 20000 YAML nodes"));
 }
 
 TEST_F(Loader, UnresolvedVarAndMissingInclude) {
@@ -340,7 +340,8 @@ nodes:
 outputs:
   test: m.split.test
 )");
-  const Variant& v = load_graph(f.string()).variants[0];
+  const GraphDef g = load_graph(f.string());  // kept: v refers into it
+  const Variant& v = g.variants[0];
   EXPECT_EQ(v.nodes.at("m/split").inputs.at("frames").str(), "m/source/r.values");
   EXPECT_EQ(v.nodes.at("a").inputs.at("frames").str(), "m/split.train");
   EXPECT_EQ(v.nodes.at("b").inputs.at("frames").str(), "m/split.test");
@@ -411,7 +412,8 @@ nodes:
   here: {type: seq.range}
   set: {type: seq.range, params: {count: 1}}
 )");
-  const Variant& v = load_graph(f.string()).variants[0];
+  const GraphDef g = load_graph(f.string());  // kept: v refers into it
+  const Variant& v = g.variants[0];
   EXPECT_EQ(v.nodes.at("here").params.get_int("count"), 5);
   EXPECT_EQ(v.nodes.at("here").params.get_float("step"), 1.0);      // the type's own default
   EXPECT_EQ(v.nodes.at("set").params.get_int("count"), 1);          // the node's own param wins
