@@ -54,6 +54,7 @@ bench: build
 	@$(BUILD)/bin/furrow-bench-memory
 	@$(BUILD)/bin/furrow-bench-geometry
 	@$(BUILD)/bin/furrow-bench-pipeline
+	@bench/slurm_bench.sh $(BUILD)
 
 # The whole suite built with AddressSanitizer and UBSan in its own folder
 # (build-sanitize), then run. Leak checking is off: libtorch, OpenCV and TBB

@@ -21,6 +21,15 @@ struct PortRef {
   std::string str() const { return node + "." + port; }
 };
 
+// What a node asks of a cluster's scheduler (`resources: {cpus: 2, mem: 4G,
+// time: "1:00:00"}` in YAML; see the Slurm executor). Not part of the cache
+// key: where and with how much a node runs does not change what it computes.
+struct NodeResources {
+  int cpus = 0;       // 0: the run's default
+  std::string mem;    // Slurm's --mem: "4G", "500M"
+  std::string time;   // Slurm's --time: "90", "1:00:00", "2-00:00:00"
+};
+
 struct NodeDef {
   std::string id;
   const NodeType* type = nullptr;
@@ -30,6 +39,7 @@ struct NodeDef {
   std::map<std::string, SourceLoc> param_locs;
   std::map<std::string, PortRef> inputs;     // connected input ports
   std::vector<std::string> foreach_ports;    // empty: runs once
+  NodeResources resources;
 };
 
 struct OutputDef {

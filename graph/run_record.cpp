@@ -147,7 +147,7 @@ json export_output(const Plan& plan, Executor& ex, const RunInfo& info, const Pl
 }
 
 // run.json's record of every planned node: key, status, time, frames, params.
-json node_records(const Plan& plan, Executor& ex) {
+json node_records(const Plan& plan, Executor& ex, const RunInfo& info) {
   json nodes = json::array();
   for (size_t i = 0; i < plan.nodes.size(); ++i) {
     const PlanNode& pn = plan.nodes[i];
@@ -166,6 +166,8 @@ json node_records(const Plan& plan, Executor& ex) {
     for (auto& [name, v] : pn.def->params.all()) params[name] = param_value_text(v);
     n["params"] = params;
     if (!r.error.empty()) n["error"] = r.error;
+    if (auto x = info.node_extras.find(pn.id); x != info.node_extras.end())
+      for (auto& [k, v] : x->second.items()) n[k] = v;
     nodes.push_back(n);
   }
   return nodes;
@@ -202,7 +204,7 @@ bool export_and_record(const Plan& plan, Executor& ex, const RunInfo& info, Repo
   run["graph"] = {{"file", plan.graph->abs_file}, {"hash", plan.graph->file_hash}};
   const std::string status = ex.interrupted() ? "interrupted" : ex.failed() || !ok ? "failed" : "ok";
   run["run"] = {{"id", info.run_id}, {"started", info.started}, {"seconds", info.seconds},
-                {"jobs", info.jobs}, {"status", status}, {"sets", info.sets}};
+                {"jobs", info.jobs}, {"executor", info.executor}, {"status", status}, {"sets", info.sets}};
   // Entries found damaged this run, removed and recomputed (or left to the
   // next run where the run stopped first).
   json repairs = json::array();
@@ -211,7 +213,7 @@ bool export_and_record(const Plan& plan, Executor& ex, const RunInfo& info, Repo
   run["cache_repairs"] = repairs;
   run["libraries"] = Registry::global().library_versions();
   run["variants"] = variant_records(*plan.graph);
-  run["nodes"] = node_records(plan, ex);
+  run["nodes"] = node_records(plan, ex, info);
   run["outputs"] = outputs;
   write_file_atomic(info.out_dir / "run.json", run.dump(2) + "\n");
   return ok;

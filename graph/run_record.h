@@ -4,6 +4,8 @@
 // (every exported metrics output, merged) and a provenance file beside each
 // exported file.
 #include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -18,6 +20,10 @@ struct RunInfo {
   int jobs = 1;
   double seconds = 0;
   std::string started;  // ISO-8601
+  std::string executor = "local";  // or "slurm"
+  // Per plan node id, fields merged into its run.json record (the Slurm
+  // executor's job ids, hosts and seconds; the tail of a failed job's log).
+  std::map<std::string, nlohmann::ordered_json> node_extras;
 };
 
 // Exports every output whose node succeeded; returns false if any export failed.

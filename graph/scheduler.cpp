@@ -7,6 +7,7 @@
 #include <tbb/task_arena.h>
 
 #include <chrono>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "graph/registry.h"
@@ -173,7 +174,8 @@ void Executor::run_node(size_t i) {
   // returns normally, so dependents are always signalled: no hang on failure.
   NodeResult& r = results_[i];
   std::lock_guard<std::mutex> lk(*locks_[i]);
-  if (r.status != NodeStatus::Pending) return;  // computed on demand already
+  if (r.status != NodeStatus::Pending) return;  // computed on demand already, or set_result()
+  if (opts_.only && !opts_.only->wants(i)) return;  // another process's part of the plan
   for (size_t d : plan_.nodes[i].deps) {
     auto s = results_[d].status;
     if (s == NodeStatus::Failed || s == NodeStatus::Skipped) {
@@ -210,7 +212,8 @@ ValuePtr Executor::get(size_t node, const std::string& port) {
   if (results_[node].status == NodeStatus::Failed) throw NodeFailure(fmt::format("upstream '{}' failed", plan_.nodes[node].id));
   results_[node] = NodeResult{};
   compute_node(node);
-  if (results_[node].status != NodeStatus::Computed)
+  // Cached: another process computed it while this one waited for its lock.
+  if (results_[node].status != NodeStatus::Computed && results_[node].status != NodeStatus::Cached)
     throw NodeFailure(fmt::format("upstream '{}' {}: {}", plan_.nodes[node].id, status_name(results_[node].status), results_[node].error));
   if (auto v = mem_.get(k)) return v;
   if (auto v = cache_.load(k)) return v;
@@ -238,9 +241,13 @@ void Executor::compute_node(size_t i) {
     std::map<std::string, ValuePtr> inputs;
     for (auto& [port, in] : pn.inputs) inputs[port] = get(in.node, in.port);
     // One process at a time computes a node of a shared cache (key_lock.h);
-    // one that waited for another finds its entries.
-    const KeyLock held(cache_.root() / "locks", pn.key.hex(), [this] { return stopped(); });
-    if (held.waited() && outputs_cached(i)) {
+    // one that waited for another finds its entries. Not for a share of a
+    // node's frames: the array tasks of one node must run side by side, and
+    // their chunks are disjoint.
+    const bool in_part = opts_.only && opts_.only->chunks(i) && pn.foreach();
+    std::optional<KeyLock> held;
+    if (!in_part) held.emplace(cache_.root() / "locks", pn.key.hex(), [this] { return stopped(); });
+    if (held && held->waited() && outputs_cached(i)) {
       r.status = NodeStatus::Cached;
       r.seconds = seconds_since(t0);
       reporter_.finished(i, r);
@@ -294,7 +301,15 @@ void Executor::compute_frames(size_t i, const std::map<std::string, ValuePtr>& i
     n = s->size();
     seqs[port] = s;
   }
-  results_[i].frames = n;
+  // This process's frames: all of them, or its chunks (WorkSelection).
+  const FrameChunks* part = opts_.only ? opts_.only->chunks(i) : nullptr;
+  std::vector<size_t> mine;
+  for (size_t f = 0; f < n; ++f)
+    if (!part || part->owns(f)) mine.push_back(f);
+  const size_t taken = mine.size();
+  results_[i].frames = taken;
+  results_[i].sequence_frames = n;
+  results_[i].partial = part != nullptr;
   std::vector<Key> fkeys(n);
   for (size_t f = 0; f < n; ++f) fkeys[f] = frame_key(pn.key, f);
   auto frame_out = [&](size_t f, const std::string& port) { return output_key(fkeys[f], port); };
@@ -312,13 +327,13 @@ void Executor::compute_frames(size_t i, const std::map<std::string, ValuePtr>& i
   };
   std::atomic<size_t> cached{0};
   size_t next = 0, done = 0;
-  reporter_.progress(i, 0, double(n), "frames");
+  reporter_.progress(i, 0, double(taken), "frames");
   tbb::parallel_pipeline(
       opts_.frames_in_flight,
       tbb::make_filter<void, size_t>(tbb::filter_mode::serial_in_order,
                                      [&](tbb::flow_control& fc) -> size_t {
-                                       if (next >= n || stopped()) { fc.stop(); return 0; }
-                                       return next++;
+                                       if (next >= taken || stopped()) { fc.stop(); return 0; }
+                                       return mine[next++];
                                      }) &
           tbb::make_filter<size_t, size_t>(tbb::filter_mode::parallel,
                                            [&](size_t f) -> size_t {
@@ -347,10 +362,19 @@ void Executor::compute_frames(size_t i, const std::map<std::string, ValuePtr>& i
                                            }) &
           tbb::make_filter<size_t, void>(tbb::filter_mode::serial_in_order, [&](size_t) {
             ++done;
-            reporter_.progress(i, double(done), double(n), "frames");
+            reporter_.progress(i, double(done), double(taken), "frames");
           }));
-  if (stopped() && done < n) throw Cancelled();
+  if (stopped() && done < taken) throw Cancelled();
   results_[i].frames_cached = cached;
+  // A share of the frames: the sequence entries are written by the process
+  // that finds every frame present (the last task to finish, or the run that
+  // gathers, which verifies each frame as it reuses it).
+  if (part) {
+    for (size_t f = 0; f < n; ++f)
+      for (auto& o : spec.outputs())
+        if (!cache_.contains(frame_out(f, o.name))) return;
+    results_[i].partial = false;
+  }
   for (auto& o : spec.outputs()) {
     std::vector<Key> keys(n);
     for (size_t f = 0; f < n; ++f) keys[f] = frame_out(f, o.name);

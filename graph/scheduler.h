@@ -11,6 +11,7 @@
 
 #include "graph/cache.h"
 #include "graph/plan.h"
+#include "graph/work_selection.h"
 
 namespace furrow {
 
@@ -20,7 +21,9 @@ const char* status_name(NodeStatus s);
 struct NodeResult {
   NodeStatus status = NodeStatus::Pending;
   double seconds = 0;
-  size_t frames = 0, frames_cached = 0;  // foreach nodes
+  size_t frames = 0, frames_cached = 0;  // foreach nodes: frames this run took, of them reused
+  size_t sequence_frames = 0;            // foreach nodes: the whole sequence's length
+  bool partial = false;                  // only some chunks of frames were this run's (WorkSelection)
   std::string error;                     // failure or skip reason
 };
 
@@ -41,6 +44,9 @@ struct RunOptions {
   uint64_t mem_limit = 2ull << 30;
   size_t frames_in_flight = 0;              // 0: 2 x jobs
   const std::atomic<bool>* interrupt = nullptr;  // set by SIGINT
+  // Compute only this part of the plan (nullptr: all of it); the rest stays
+  // pending unless a selected node needs an output the cache lacks.
+  const WorkSelection* only = nullptr;
 };
 
 class Executor {
@@ -55,6 +61,10 @@ class Executor {
   ValuePtr get(size_t node, const std::string& port);
 
   const std::vector<NodeResult>& results() const { return results_; }
+  // Sets a node's result before run() (it is then not run: a node that
+  // another process failed, so that its dependents are skipped), or after
+  // (what run.json says of a node that another process computed).
+  void set_result(size_t node, NodeResult r) { results_.at(node) = std::move(r); }
   // A node failed, or one was skipped for a reason other than an interruption.
   bool failed() const;
   bool interrupted() const { return opts_.interrupt && opts_.interrupt->load(); }

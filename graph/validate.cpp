@@ -9,6 +9,7 @@
 
 #include "graph/graph_def.h"
 #include "graph/registry.h"
+#include "graph/static_facts.h"
 
 namespace furrow {
 
@@ -69,46 +70,6 @@ std::vector<std::string> upstream_first(const Variant& v) {
   return order;
 }
 
-namespace {
-// Node::infer over the variant, upstream first; its complaints, and foreach
-// inputs of known, different lengths, become errors at the node.
-void check_static_facts(const Variant& v, Diagnostics& d) {
-  std::map<std::string, FactsByPort> facts;  // node id -> output port -> facts
-  for (const std::string& id : upstream_first(v)) {
-    const NodeDef& n = v.nodes.at(id);
-    if (!n.type) continue;
-    FactsByPort in;
-    for (auto& [port, ref] : n.inputs)
-      if (auto f = facts.find(ref.node); f != facts.end())
-        if (auto p = f->second.find(ref.port); p != f->second.end()) in[port] = p->second;
-    std::optional<size_t> frames;
-    std::string first_port;
-    bool agree = true;
-    for (auto& port : n.foreach_ports) {
-      auto it = in.find(port);
-      if (it == in.end()) continue;
-      if (it->second.frames) {
-        if (frames && *frames != *it->second.frames) {
-          d.error(n.loc, fmt::format("node '{}': foreach inputs disagree in length: '{}' has {} frames, '{}' has {}", id, first_port,
-                                     *frames, port, *it->second.frames));
-          agree = false;
-        }
-        if (!frames) frames = it->second.frames, first_port = port;
-      }
-      it->second.frames.reset();  // the node sees one frame
-    }
-    FactsByPort out;
-    try {
-      n.type->make()->infer(n.params, in, out);
-    } catch (const std::exception& e) {  // std::invalid_argument by contract; anything else is said the same way
-      d.error(n.loc, fmt::format("node '{}' ({}): {}", id, n.type_name, e.what()));
-    }
-    if (!n.foreach_ports.empty())
-      for (auto& [_, f] : out) f.frames = agree ? frames : std::nullopt;
-    facts[id] = std::move(out);
-  }
-}
-}  // namespace
 
 void validate_variant(Variant& v, Diagnostics& d) {
   for (auto& id : v.order) {
@@ -184,7 +145,7 @@ void validate_variant(Variant& v, Diagnostics& d) {
   // Facts flow along edges that are all sound; on a broken graph (here or
   // in what the loader found before: an unknown type, a bad param) they
   // would only add noise to the errors already found.
-  if (d.ok()) check_static_facts(v, d);
+  if (d.ok()) infer_static_facts(v, &d);
 }
 
 }  // namespace furrow

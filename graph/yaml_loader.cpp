@@ -16,6 +16,7 @@
 #include "graph/graph_def.h"
 #include "graph/registry.h"
 #include "graph/yaml_params.h"
+#include "graph/yaml_resources.h"
 #include "graph/yaml_sweep.h"
 
 namespace fs = std::filesystem;
@@ -33,7 +34,7 @@ YAML::Node child(const YAML::Node& m, const char* k) {
 }
 
 const std::vector<std::string> kTopKeys{"vars", "include", "defaults", "nodes", "outputs", "sweep", "doc"};
-const std::vector<std::string> kNodeKeys{"type", "params", "in", "foreach", "doc"};
+const std::vector<std::string> kNodeKeys{"type", "params", "in", "foreach", "resources", "doc"};
 const std::vector<std::string> kIncludeKeys{"file", "vars", "in"};
 const std::vector<std::string> kOutputKeys{"from", "file", "metrics_prefix", "export"};
 
@@ -409,6 +410,7 @@ class Loader {
       else d_.error(loc_of(f.path, fe), fmt::format("node '{}': foreach: names an input port (or a list to zip)", id));
       for (auto& p : nd.foreach_ports) nd.param_locs["foreach:" + p] = loc_of(f.path, fe);
     }
+    if (auto res = body["resources"]) read_node_resources(f.path, res, subst(res, f.path, lookup), id, nd.resources, d_);
     out.order.push_back(id);
     out.nodes.emplace(id, std::move(nd));
   }

@@ -1,6 +1,7 @@
 #pragma once
 // Shared pieces of the furrow command line.
 #include <atomic>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -20,12 +21,35 @@ struct RunArgs {
   bool keep_going = false, quiet = false;
   std::string mem_limit = "2G";
   size_t frames_in_flight = 0;
+  // Where the work runs: "local" (this process's threads) or "slurm".
+  std::string executor = "local";
+  std::vector<std::string> slurm_args;  // passed to every sbatch (--slurm-arg=--partition=gpu)
+  size_t frames_per_task = 8;           // a foreach array task's chunk of frames (slurm, --shard)
+  bool detach = false;                  // slurm: return once submitted
+  std::string shard;                    // "I/N": compute the I-th of N parts, export nothing
+  double poll_seconds = 2;              // slurm: how often squeue is asked
+};
+
+// `furrow job`: what one Slurm job (or array task) runs; internal.
+struct JobArgs {
+  std::string graph;
+  std::vector<std::string> nodes, keys;  // plan node ids and the keys they were submitted with
+  size_t frames_per_task = 0, tasks = 0;  // an array task's chunks (FrameChunks); 0: whole nodes
+  long task = -1;                         // this task; -1: $SLURM_ARRAY_TASK_ID
+  std::string record_dir;                 // where the result record goes
+  int jobs = 1;
 };
 
 // Loads built-in nodes and plugins; prints the error and returns false on failure.
 bool load_nodes(const Common& c);
 
 int cmd_run(const Common& c, const RunArgs& a);
+// --executor slurm, and a local run into a folder whose submission still runs.
+int cmd_run_slurm(const Common& c, const RunArgs& a);
+int cmd_job(const Common& c, const JobArgs& a);
+// Whether run folder `run_dir` has a Slurm submission with jobs still queued or running.
+bool has_running_submission(const std::filesystem::path& run_dir);
+int cmd_status(const Common& c, const std::string& run_dir);
 int cmd_validate(const Common& c, const std::string& graph);
 int cmd_explain(const Common& c, const std::string& graph, bool keys = false);
 int cmd_dot(const Common& c, const std::string& graph);

@@ -65,6 +65,15 @@ int main(int argc, char** argv) {
   r->add_option("--mem-limit", run.mem_limit, "in-memory value cache budget (e.g. 512M, 4G)");
   r->add_option("--frames-in-flight", run.frames_in_flight, "max foreach frames in flight (default 2 x jobs)");
   r->add_flag("--quiet,-q", run.quiet, "only warnings, errors and the summary");
+  r->add_option("--executor", run.executor, "where the work runs: local (threads here) or slurm (jobs; README: On a cluster)")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  r->add_option("--slurm-arg", run.slurm_args, "an sbatch option for every job, e.g. --slurm-arg=--partition=short (repeatable)")
+      ->allow_extra_args(false);
+  r->add_option("--frames-per-task", run.frames_per_task, "frames per foreach array task (slurm) or chunk (--shard)")
+      ->check(CLI::Range(1, 1000000));
+  r->add_flag("--detach", run.detach, "slurm: return once the jobs are submitted (then: furrow status DIR)");
+  r->add_option("--shard", run.shard, "compute only part I of N (I/N) into the shared cache; export nothing");
+  r->add_option("--poll", run.poll_seconds, "slurm: seconds between squeue calls")->check(CLI::Range(0.1, 600.0));
   add_common(r, true);
 
   std::string graph;
@@ -85,6 +94,22 @@ int main(int argc, char** argv) {
   auto* ds = app.add_subcommand("describe", "show a node type's ports, params and docs");
   ds->add_option("type", type, "node type")->required();
   add_common(ds, false);
+  JobArgs job;
+  auto* jb = app.add_subcommand("job", "internal: what one Slurm job or array task of `run --executor slurm` runs");
+  jb->group("");  // not listed in --help: users never type it
+  jb->add_option("graph", job.graph, "graph file")->required();
+  jb->add_option("--node", job.nodes, "plan node id (repeatable, in order)")->required();
+  jb->add_option("--key", job.keys, "the key each --node was submitted with");
+  jb->add_option("--frames-per-task", job.frames_per_task, "an array task's chunk of frames");
+  jb->add_option("--tasks", job.tasks, "the array's task count");
+  jb->add_option("--task", job.task, "this task (default $SLURM_ARRAY_TASK_ID)");
+  jb->add_option("--record", job.record_dir, "folder for the result record")->required();
+  jb->add_option("--jobs,-j", job.jobs, "threads")->check(CLI::Range(1, 1024));
+  add_common(jb, true);
+  std::string status_dir;
+  auto* st = app.add_subcommand("status", "where a Slurm submission into a run folder stands (after run --detach)");
+  st->add_option("dir", status_dir, "run folder")->required();
+  add_common(st, false);
   auto* c = app.add_subcommand("cache", "inspect or trim the cache: ls | du | gc --max-size S | clear");
   std::string action, max_size;
   c->add_option("action", action, "ls, du, gc or clear")->required()->check(CLI::IsMember({"ls", "du", "gc", "clear"}));
@@ -109,6 +134,8 @@ int main(int argc, char** argv) {
     if (n->parsed()) return cmd_nodes(common);
     if (ds->parsed()) return cmd_describe(common, type);
     if (c->parsed()) return cmd_cache(common, action, max_size);
+    if (jb->parsed()) return cmd_job(common, job);
+    if (st->parsed()) return cmd_status(common, status_dir);
   } catch (const std::filesystem::filesystem_error& err) {
     std::fprintf(stderr, "furrow: %s\n", err.what());
     return kUsage;

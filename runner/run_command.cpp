@@ -14,52 +14,17 @@
 #include "graph/progress.h"
 #include "graph/run_record.h"
 #include "graph/scheduler.h"
+#include "graph/shard.h"
 #include "runner/cli.h"
+#include "runner/graph_setup.h"
 
 namespace fs = std::filesystem;
 
 namespace furrow::cli {
 
-namespace {
-void print_graph_error(const GraphError& e, const std::string& file) {
-  std::fputs(e.what(), stderr);
-  std::fprintf(stderr, "furrow: %zu error%s in %s\n", e.diags.items().size(), e.diags.items().size() == 1 ? "" : "s", file.c_str());
-}
-
-// Loads and validates; prints every diagnostic and returns nullopt on error.
-std::optional<GraphDef> load(const Common& c, const std::string& file) {
-  if (!load_nodes(c)) return std::nullopt;
-  try {
-    LoadOptions opts;
-    opts.sets = c.sets;
-    return load_graph(file, opts);
-  } catch (const GraphError& e) {
-    print_graph_error(e, file);
-    return std::nullopt;
-  }
-}
-
-// The plan, or nullopt after printing what stops it (an input path param
-// that cannot be hashed: unreadable, a system file, a huge folder).
-std::optional<Plan> plan_of(const GraphDef& g, const std::string& file) {
-  try {
-    return make_plan(g);
-  } catch (const GraphError& e) {
-    print_graph_error(e, file);
-    return std::nullopt;
-  }
-}
-
-std::string iso_now() {
-  auto t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  return fmt::format("{:%Y-%m-%dT%H:%M:%SZ}", tm);
-}
-}  // namespace
 
 int cmd_validate(const Common& c, const std::string& graph) {
-  auto g = load(c, graph);
+  auto g = load_checked_graph(c, graph);
   if (!g) return kUsage;
   auto planned = plan_of(*g, graph);
   if (!planned) return kUsage;
@@ -70,7 +35,7 @@ int cmd_validate(const Common& c, const std::string& graph) {
 }
 
 int cmd_explain(const Common& c, const std::string& graph, bool keys) {
-  auto g = load(c, graph);
+  auto g = load_checked_graph(c, graph);
   if (!g) return kUsage;
   auto planned = plan_of(*g, graph);
   if (!planned) return kUsage;
@@ -90,7 +55,7 @@ int cmd_explain(const Common& c, const std::string& graph, bool keys) {
 }
 
 int cmd_dot(const Common& c, const std::string& graph) {
-  auto g = load(c, graph);
+  auto g = load_checked_graph(c, graph);
   if (!g) return kUsage;
   auto planned = plan_of(*g, graph);
   if (!planned) return kUsage;
@@ -100,11 +65,25 @@ int cmd_dot(const Common& c, const std::string& graph) {
   return kOk;
 }
 
+namespace {
+// "I/N" -> {I, N}; nullopt (after saying why) when it is not one.
+std::optional<std::pair<size_t, size_t>> parse_shard(const std::string& s) {
+  size_t i = 0, n = 0;
+  char slash = 0, extra = 0;
+  if (std::sscanf(s.c_str(), "%zu%c%zu%c", &i, &slash, &n, &extra) != 3 || slash != '/' || n == 0 || i >= n || n > 100000) {
+    std::fprintf(stderr, "furrow: --shard '%s': expected I/N with 0 <= I < N (e.g. 0/4 ... 3/4)\n", s.c_str());
+    return std::nullopt;
+  }
+  return std::pair{i, n};
+}
+}  // namespace
+
 int cmd_run(const Common& c, const RunArgs& a) {
+  if (a.executor == "slurm") return cmd_run_slurm(c, a);
   install_interrupt_handler();
   auto t0 = std::chrono::steady_clock::now();
   std::string started = iso_now();
-  auto g = load(c, a.graph);
+  auto g = load_checked_graph(c, a.graph);
   if (!g) return kUsage;
   auto planned = plan_of(*g, a.graph);
   if (!planned) return kUsage;
@@ -120,32 +99,41 @@ int cmd_run(const Common& c, const RunArgs& a) {
     std::fprintf(stderr, "furrow: --mem-limit: %s\n", e.what());
     return kUsage;
   }
+  const fs::path out_dir = a.out.empty() ? fs::path("out") / fs::path(a.graph).stem() : fs::path(a.out);
+  // A Slurm submission into this folder still running: follow it, then
+  // export (computing here what it computes would do the work twice).
+  if (a.shard.empty() && has_running_submission(out_dir)) return cmd_run_slurm(c, a);
+
   auto reporter = make_console_reporter(plan, isatty(STDERR_FILENO), a.quiet);
   DiskCache cache(default_cache_root(c.cache), [&](const std::string& m) { reporter->message(true, m); });
+  std::optional<WorkSelection> shard;
+  if (!a.shard.empty()) {
+    auto part = parse_shard(a.shard);
+    if (!part) return kUsage;
+    std::vector<bool> pending(plan.nodes.size());
+    for (size_t i = 0; i < plan.nodes.size(); ++i)
+      for (auto& [_, k] : plan.nodes[i].out_keys) pending[i] = pending[i] || !cache.contains(k);
+    shard = shard_selection(plan, pending, part->first, part->second, a.frames_per_task);
+    opts.only = &*shard;
+  }
   Executor ex(plan, cache, opts, *reporter);
   ex.run();
+  if (shard) {
+    // A shard exports nothing: the run that gathers (without --shard) does.
+    reporter.reset();
+    std::fputs(("\n" + summary_table(plan, ex.results())).c_str(), stderr);
+    std::fprintf(stderr, "shard %s: done; `furrow run %s` without --shard (same --set and --cache) gathers and exports\n",
+                 a.shard.c_str(), a.graph.c_str());
+    if (ex.interrupted()) return kInterrupted;
+    return ex.failed() ? kNodeFailed : kOk;
+  }
 
   RunInfo info;
-  info.out_dir = a.out.empty() ? fs::path("out") / fs::path(a.graph).stem() : fs::path(a.out);
+  info.out_dir = out_dir;
   info.sets = c.sets;
   info.jobs = a.jobs;
   info.started = started;
-  Hasher h;
-  h.add(started).add(plan.graph->file_hash).add(uint64_t(::getpid()));
-  info.run_id = h.digest().short_hex();
-  bool exported = true;
-  try {
-    // Also after an interruption: run.json records the statuses and the
-    // outputs of finished nodes still export.
-    info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    exported = export_and_record(plan, ex, info, *reporter);
-  } catch (const std::exception& e) {
-    reporter->message(true, fmt::format("writing the run folder failed: {}", e.what()));
-    exported = false;
-  }
-  reporter.reset();
-  std::fputs(("\n" + summary_table(plan, ex.results())).c_str(), stderr);
-  std::fprintf(stderr, "run folder: %s\n", info.out_dir.c_str());
+  const bool exported = export_and_summarize(plan, ex, info, reporter, t0);
   if (ex.interrupted()) return kInterrupted;
   if (ex.failed() || !exported) return kNodeFailed;
   return kOk;

@@ -60,3 +60,7 @@ furrow_test(test_landmarks_found test_landmarks_found.cpp)
 target_link_libraries(test_landmarks_found PRIVATE furrow_registration furrow_face_model furrow_mesh_io)
 furrow_test(test_mesh_targets test_mesh_targets.cpp)
 target_link_libraries(test_mesh_targets PRIVATE furrow_face_model furrow_mesh_io)
+# The Slurm executor on a local one-node cluster that each test process
+# starts and stops (scripts/local-slurm.sh) with its own folder and ports,
+# so ctest may run them side by side.
+furrow_test(test_slurm test_slurm.cpp)

@@ -25,6 +25,14 @@ inline Result sh(const std::string& args, const std::filesystem::path& dir) {
   return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, read_text(log)};
 }
 
+// The engine's tour (graphs/examples/tour.yaml and its include) into `to`.
+inline void copy_tour(const std::filesystem::path& to) {
+  const std::filesystem::path src = std::filesystem::path(FURROW_SOURCE_DIR) / "graphs" / "examples";
+  std::filesystem::create_directories(to / "lib");
+  std::filesystem::copy_file(src / "tour.yaml", to / "tour.yaml");
+  std::filesystem::copy_file(src / "lib" / "animated_noise.yaml", to / "lib" / "animated_noise.yaml");
+}
+
 inline nlohmann::json read_json(const std::filesystem::path& p) { return nlohmann::json::parse(read_text(p)); }
 
 }  // namespace furrow::test

@@ -26,18 +26,13 @@ using furrow::test::read_json;
 using furrow::test::Result;
 using furrow::test::sh;
 using furrow::test::TempDir;
+using furrow::test::copy_tour;
 namespace fs = std::filesystem;
 
 namespace {
 
 std::string test_plugin() { return std::string(FURROW_TEST_PLUGINS) + "/furrow_test_nodes.so"; }
 
-void copy_tour(const fs::path& to) {
-  fs::path src = fs::path(FURROW_SOURCE_DIR) / "graphs" / "examples";
-  fs::create_directories(to / "lib");
-  fs::copy_file(src / "tour.yaml", to / "tour.yaml");
-  fs::copy_file(src / "lib" / "animated_noise.yaml", to / "lib" / "animated_noise.yaml");
-}
 }  // namespace
 
 TEST(Cli, TourRunsThenRerunsFullyCached) {
