@@ -13,6 +13,7 @@ furrow=$(cd "$build/bin" && pwd)/furrow
 plugin=$(cd "$build/test-plugins" && pwd)/furrow_test_nodes.so
 here=$(cd "$(dirname "$0")/.." && pwd)
 work=$(mktemp -d /tmp/furrow-slurm-bench.XXXXXX)
+chmod 0755 "$work"  # munged (user munge) must reach the cluster folder inside
 export FURROW_SLURM_DIR=$work/cluster FURROW_SLURM_PORT=$((20000 + 2 * ($$ % 10000)))
 if ! "$here/scripts/local-slurm.sh" start > "$work/start.log" 2>&1; then
   echo "slurm bench: skipped, no local cluster: $(tail -2 "$work/start.log")"
@@ -32,7 +33,7 @@ timed() {
     rm -rf c o
     local t0 t1
     t0=$(now)
-    "$@" --cache c --out o --quiet > run.log 2>&1 || { echo "failed: $*"; tail -5 run.log; exit 1; }
+    "$@" --cache c --out o --quiet > run.log 2>&1 || { echo "failed: $*" >&2; tail -5 run.log >&2; exit 1; }
     t1=$(now)
     ts+=("$(awk -v a="$t0" -v b="$t1" 'BEGIN{print b-a}')")
   done
@@ -52,13 +53,13 @@ outputs:
   t: t.y
 YAML
 cat > frames.yaml <<'YAML'
-vars: {work: 60000000}
+vars: {work: 25000000}
 nodes:
   n: {type: seq.range, params: {count: 48}}
   burn: {type: test.square, foreach: x, in: {x: n.values}, params: {work: "${work}"}}
-  total: {type: metrics.gather, in: {frames: burn.y}, params: {stats: [mean]}}
+  total: {type: seq.length, in: {frames: burn.y}}
 outputs:
-  total: total.metrics
+  total: total.count
 YAML
 
 P="--plugin $plugin"

@@ -89,6 +89,10 @@ start() {
   fi
   mkdir -p "$dir/state" "$dir/spool" "$dir/munge"
   chmod 0755 "$dir"
+  if ! runuser -u munge -- test -x "$dir"; then
+    say "munged runs as user munge and cannot reach $dir: make the folders above it searchable (chmod o+x), or set FURROW_SLURM_DIR elsewhere"
+    exit 1
+  fi
   # munged refuses a socket folder others may write to, and runs as munge.
   chown munge:munge "$dir/munge"
   chmod 0700 "$dir/munge"
