@@ -126,7 +126,7 @@ bool watch_jobs(std::vector<JobView>& jobs, const Plan& plan, const DiskCache& c
   for (size_t i = 0; i < plan.nodes.size(); ++i) index[plan.nodes[i].id] = i;
   std::map<std::string, size_t> job_of_id;
   for (size_t k = 0; k < jobs.size(); ++k) job_of_id[jobs[k].job.id] = k;
-  std::set<size_t> started, reported;
+  std::set<size_t> started, reported, queued_said;
   std::map<size_t, size_t> shown_frames, shown_tasks;
   auto cancel = [&](size_t k, const std::string& why) {
     JobView& j = jobs[k];
@@ -175,6 +175,14 @@ bool watch_jobs(std::vector<JobView>& jobs, const Plan& plan, const DiskCache& c
         running = running || t.state == TaskState::Running || t.state == TaskState::Done;
         failed = failed || (t.final() && t.state != TaskState::Done && j.cancelled_why.empty());
         tasks_done += t.state == TaskState::Done;
+      }
+      if (!running && !j.final() && queued_said.insert(k).second) {
+        std::string why;
+        for (auto& t : j.tasks)
+          if (t.state == TaskState::Queued && !t.why.empty()) why = t.why;
+        reporter.message(false, fmt::format("{}: queued as Slurm job {}{}{}", j.job.name, j.job.id,
+                                            j.job.tasks ? fmt::format(" ({} array tasks)", j.job.tasks) : "",
+                                            why.empty() ? "" : fmt::format(", waiting: {}", why)));
       }
       if (running && started.insert(k).second)
         for (auto& id : j.job.nodes)

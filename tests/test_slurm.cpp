@@ -38,7 +38,10 @@ std::map<std::string, std::string> exported(const fs::path& dir) {
   for (auto& e : fs::recursive_directory_iterator(dir)) {
     if (!e.is_regular_file()) continue;
     const std::string rel = fs::relative(e.path(), dir).string();
-    if (rel == "run.json" || rel.rfind("slurm/", 0) == 0 || rel.find(".provenance.json") != std::string::npos) continue;
+    // The record and the run page hold times and hosts; the exports must not.
+    if (rel == "run.json" || rel == "graph.dot" || rel == "index.html" || rel.rfind("report/", 0) == 0 || rel.rfind("slurm/", 0) == 0 ||
+        rel.find(".provenance.json") != std::string::npos)
+      continue;
     out[rel] = read_text(e.path());
   }
   return out;
@@ -62,7 +65,9 @@ class LocalSlurm : public ::testing::Test {
     const int rc = std::system((env_ + " '" + script().string() + "' start > '" + dir_.string() + ".log' 2>&1").c_str());
     up_ = WIFEXITED(rc) && WEXITSTATUS(rc) == 0;
     why_ = read_text(dir_.string() + ".log");
-    if (WIFEXITED(rc) && WEXITSTATUS(rc) == 3) why_ = "Slurm is not installed here (make deps installs it): " + why_;
+    // Exit 3: the packages are not there (or not root). Anything else is a
+    // cluster that should have started and did not: a failure, not a skip.
+    not_here_ = WIFEXITED(rc) && WEXITSTATUS(rc) == 3;
     if (up_) ::setenv("SLURM_CONF", (dir_ / "slurm.conf").c_str(), 1);
   }
   static void TearDownTestSuite() {
@@ -72,11 +77,12 @@ class LocalSlurm : public ::testing::Test {
     fs::remove(dir_.string() + ".log", ec);
   }
   void SetUp() override {
-    if (!up_) GTEST_SKIP() << "no local Slurm cluster: " << why_;
+    if (!up_ && not_here_) GTEST_SKIP() << "Slurm cannot run here (make deps installs slurmctld, slurmd, slurm-client, munge): " << why_;
+    if (!up_) FAIL() << "scripts/local-slurm.sh start failed: " << why_;
   }
   static inline fs::path dir_;
   static inline std::string env_, why_;
-  static inline bool up_ = false;
+  static inline bool up_ = false, not_here_ = false;
 };
 
 // A furrow command in the background, for what a test does while it runs.
@@ -153,6 +159,32 @@ TEST_F(LocalSlurm, AFrameGraphRunsAsJobArraysAndGivesTheLocalRunsFiles) {
   auto again = sh("run tour.yaml --out S --cache cs --set size=32 --executor slurm --poll 0.2", d.path);
   ASSERT_EQ(again.code, 0) << again.out;
   EXPECT_NE(again.out.find("nothing to submit"), std::string::npos) << again.out;
+}
+
+// The animation of graphs/animate.yaml (capture, fit, VAE and WEN training,
+// reference deformation, subdivision, Eq. 14 and 15 transfer, renders and a
+// video) at a tiny budget: 90 plan nodes, its foreach nodes as arrays of 3
+// tasks; the same bytes as a local run.
+TEST_F(LocalSlurm, TheAnimationAtATinyBudgetGivesTheLocalRunsFiles) {
+  if (!furrow::test::built_with_learning()) GTEST_SKIP() << "built without libtorch: no VAE/WEN nodes";
+  TempDir d;
+  const std::string graph = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "animate.yaml").string();
+  const std::string sets = " --set subjects=2 --set seconds=6 --set model_subjects=6 --set map_size=32 --set vae_epochs=1"
+                           " --set wen_epochs=20 --set transition=1 --set hold=1 --set render_width=64 --set render_height=80"
+                           " --set target_rows=24";
+  auto local = sh("run " + graph + sets + " --out L --cache cl -j 2 --quiet", d.path);
+  ASSERT_EQ(local.code, 0) << local.out;
+  auto slurm = sh("run " + graph + sets + " --out S --cache cs --executor slurm --frames-per-task 4 --poll 0.3 --quiet", d.path);
+  ASSERT_EQ(slurm.code, 0) << slurm.out;
+  EXPECT_EQ(read_text(d.path / "S" / "metrics.json"), read_text(d.path / "L" / "metrics.json"));
+  const auto a = exported(d.path / "L"), b = exported(d.path / "S");
+  EXPECT_GT(a.size(), 20u);
+  EXPECT_TRUE(a == b) << a.size() << " local files, " << b.size() << " from Slurm";
+  auto run = read_json(d.path / "S" / "run.json");
+  size_t arrays = 0;
+  for (auto& n : run["nodes"])
+    if (n.contains("slurm") && n["slurm"]["tasks"].size() >= 2) ++arrays;
+  EXPECT_GE(arrays, 5u) << "the per-frame stages ran as arrays of tasks";
 }
 
 TEST_F(LocalSlurm, ACancelledArrayTaskIsResumedFrameByFrame) {
@@ -260,6 +292,42 @@ outputs:
   auto done = sh("status S", d.path);
   EXPECT_NE(done.out.find("tasks done"), std::string::npos) << done.out;
   EXPECT_EQ(sh("status L", d.path).code, 2) << "a folder without a submission";
+}
+
+TEST_F(LocalSlurm, CtrlCOfTheSubmitterCancelsItsJobsAndExits130) {
+  TempDir d;
+  d.write("g.yaml", R"(
+nodes:
+  n: {type: test.count_up, params: {count: 8}}
+  slow: {type: test.sleep, foreach: x, in: {x: n.values}, params: {seconds: 2.0}}
+outputs:
+  values: slow.y
+)");
+  Background submit("run g.yaml --out S --plugin " + test_plugin() + " --cache c --executor slurm --frames-per-task 2 --poll 0.2", d.path);
+  std::vector<std::string> ids;
+  for (int i = 0; i < 300 && ids.size() < 2; ++i) {
+    std::this_thread::sleep_for(100ms);
+    try {
+      const auto sub = read_json(d.path / "S/slurm/submission.json");
+      ids.clear();
+      for (auto& j : sub["jobs"]) ids.push_back(j["id"]);
+    } catch (...) {
+    }
+  }
+  ASSERT_EQ(ids.size(), 2u) << read_text(submit.log);
+  std::this_thread::sleep_for(1500ms);
+  ::kill(submit.pid, SIGINT);
+  EXPECT_EQ(submit.wait(), 130) << read_text(submit.log);
+  // None of its jobs is left queued or running.
+  for (int i = 0; i < 50; ++i) {
+    std::string left;
+    for (auto& id : ids) left += squeue_line(id);
+    if (left.find("PENDING") == std::string::npos && left.find("RUNNING") == std::string::npos) break;
+    std::this_thread::sleep_for(200ms);
+    ASSERT_LT(i, 49) << "still queued or running after Ctrl-C: " << left;
+  }
+  EXPECT_NE(read_text(submit.log).find("scancel " + ids[0]), std::string::npos) << read_text(submit.log);
+  EXPECT_EQ(read_json(d.path / "S" / "run.json")["run"]["status"], "interrupted");
 }
 
 TEST(Shard, ShardsOnOneCacheThenAGatheringRunGiveTheLocalRunsFiles) {

@@ -68,7 +68,7 @@ nodes:
   vae:
     type: vae.train
     in: {maps: data.train_maps}
-    resources: {cpus: 2, mem: 8G}   # on a cluster (--executor slurm): its threads and memory
+    resources: {cpus: 2, mem: 4G}   # on a cluster (--executor slurm): its threads and memory
     params:
       loss: "${loss}"
       map_encoding: "${map_encoding}"
