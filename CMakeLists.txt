@@ -54,6 +54,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenMesh REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(OpenEXR CONFIG REQUIRED)  # float maps as 32-bit EXR (nodes/values/exr_file.cpp)
 # libtorch (Debian's libtorch-dev), for the learning stages only.
 if(FURROW_WITH_TORCH)
   find_package(Torch REQUIRED)

@@ -43,6 +43,9 @@ demo: build
 	@echo "                                                             wen_vertex_kept, reference_learned_kept: how much of the true"
 	@echo "                                                             wrinkles' depth the learned ones keep (test frames; the reference)"
 	@echo "  expressions/, animation/                                   the wrinkled target meshes (OBJ)"
+	@echo ""
+	@echo "All of it on one page (graph, timeline, metrics, pictures, training curves, 3D viewer):"
+	@echo "  $(CURDIR)/out/demo/index.html"
 
 # The engine's tour (vars, include, sweep, foreach, plugins) on noise maps.
 tour: build

@@ -59,24 +59,32 @@ std::vector<Explanation> explain(const Plan& plan, const DiskCache& cache) {
   return out;
 }
 
-std::string to_dot(const Plan& plan, const std::vector<Explanation>& ex) {
+std::string to_dot(const Plan& plan, const std::vector<DotStyle>& styles) {
   auto q = [](const std::string& s) {
     std::string o;
-    for (char c : s) o += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+    for (char c : s) o += (c == '"' || c == '\\') ? std::string("\\") + c : c == '\n' ? std::string("\\n") : std::string(1, c);
     return "\"" + o + "\"";
   };
   std::string out = "digraph furrow {\n  rankdir=LR;\n  node [shape=box, style=\"rounded,filled\", fontname=\"Helvetica\"];\n";
   for (size_t i = 0; i < plan.nodes.size(); ++i) {
     const auto& n = plan.nodes[i];
-    std::string label = n.id + "\\n" + n.def->type_name + (n.foreach() ? " (foreach)" : "");
-    out += fmt::format("  {} [label={}, fillcolor={}, tooltip={}];\n", q(n.id), q(label),
-                       ex[i].cached ? "\"#b7e4a7\"" : "\"#f8c27a\"", q(ex[i].reason));
+    // A real line break, which q() writes as dot's \n (escaping a literal
+    // backslash-n instead showed "\n" in the box).
+    std::string label = n.id + "\n" + n.def->type_name + (n.foreach() ? " (foreach)" : "");
+    out += fmt::format("  {} [label={}, fillcolor={}, tooltip={}{}];\n", q(n.id), q(label), q(styles[i].fill),
+                       q(styles[i].tooltip), styles[i].url.empty() ? "" : ", URL=" + q(styles[i].url));
   }
   for (auto& n : plan.nodes)
     for (auto& [port, in] : n.inputs)
       out += fmt::format("  {} -> {} [label={}];\n", q(plan.nodes[in.node].id), q(n.id), q(in.port + " -> " + port));
   out += "}\n";
   return out;
+}
+
+std::string to_dot(const Plan& plan, const std::vector<Explanation>& ex) {
+  std::vector<DotStyle> styles;
+  for (auto& e : ex) styles.push_back({e.cached ? "#b7e4a7" : "#f8c27a", e.reason, ""});
+  return to_dot(plan, styles);
 }
 
 }  // namespace furrow

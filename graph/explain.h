@@ -17,7 +17,15 @@ struct Explanation {
 
 std::vector<Explanation> explain(const Plan& plan, const DiskCache& cache);
 
-// Graphviz text; nodes coloured green (cached) or orange (would compute).
+// How one node is drawn: fill colour, tooltip and, where given, a link
+// (an SVG made from the text keeps it: the run page links nodes to their row).
+struct DotStyle {
+  std::string fill, tooltip, url;
+};
+
+// Graphviz text, left to right, one box per plan node, edges labelled by port.
+std::string to_dot(const Plan& plan, const std::vector<DotStyle>& styles);
+// Nodes coloured green (cached) or orange (would compute).
 std::string to_dot(const Plan& plan, const std::vector<Explanation>& ex);
 
 }  // namespace furrow

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "graph/build_info.h"
+#include "graph/explain.h"
 #include "graph/registry.h"
 #include "graph/types/metrics.h"
 
@@ -39,6 +40,15 @@ std::string furrow_git_revision() { return FURROW_GIT_REVISION; }
 
 namespace {
 
+// A CSV cell: quoted (RFC 4180) when it holds a comma, quote or line break,
+// as a variant's label "sigma=1.0,seed=2" does.
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string o = "\"";
+  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return o + "\"";
+}
+
 // sweep.csv and sweep.md: one row per variant (its label and swept values),
 // one column per exported metric, named output.metric, so an ablation reads
 // as one table.
@@ -56,8 +66,8 @@ void write_sweep_table(const GraphDef& g, const std::vector<std::string>& column
   md += "|\n";
   for (auto& v : g.variants) {
     std::map<std::string, std::string> assigned(v.assignments.begin(), v.assignments.end());
-    csv += v.label, md += "| " + v.label;
-    for (auto& k : swept) csv += "," + assigned[k], md += " | " + assigned[k];
+    csv += csv_field(v.label), md += "| " + v.label;
+    for (auto& k : swept) csv += "," + csv_field(assigned[k]), md += " | " + assigned[k];
     auto row = cells.find(v.label);
     for (auto& c : columns) {
       std::string num, shown;
@@ -173,6 +183,36 @@ json node_records(const Plan& plan, Executor& ex, const RunInfo& info) {
   return nodes;
 }
 
+// run.json's timeline: what each worker computed when (graph/timeline.h),
+// a foreach node's back-to-back frames on one worker as one bar.
+json timeline_records(const Plan& plan, const Executor& ex) {
+  json bars = json::array();
+  for (const TimelineBar& b : ex.timeline().bars()) {
+    json j = {{"node", plan.nodes[b.node].id}, {"worker", b.worker}, {"start", b.start}, {"end", b.end}};
+    if (b.frames) j["frames"] = {b.first_frame, b.last_frame, b.frame_count};
+    bars.push_back(j);
+  }
+  return bars;
+}
+
+// graph.dot: the plan coloured by what this run did, each node linked to its
+// row on the run page (index.html#node-ID); `furrow report` lays it out.
+std::string status_dot(const Plan& plan, const Executor& ex) {
+  std::vector<DotStyle> styles;
+  for (size_t i = 0; i < plan.nodes.size(); ++i) {
+    const NodeResult& r = ex.results()[i];
+    const char* fill = r.status == NodeStatus::Computed ? "#f8c27a"
+                       : r.status == NodeStatus::Cached ? "#b7e4a7"
+                       : r.status == NodeStatus::Failed ? "#f28b82"
+                       : r.status == NodeStatus::Skipped ? "#d5d5d5"
+                                                        : "#ffffff";
+    std::string tip = fmt::format("{}: {} ({:.3g} s)", plan.nodes[i].id, status_name(r.status), r.seconds);
+    if (!r.error.empty()) tip += " " + r.error;
+    styles.push_back({fill, tip, "#node-" + plan.nodes[i].id});
+  }
+  return to_dot(plan, styles);
+}
+
 json variant_records(const GraphDef& g) {
   json variants = json::array();
   for (auto& v : g.variants) {
@@ -215,6 +255,8 @@ bool export_and_record(const Plan& plan, Executor& ex, const RunInfo& info, Repo
   run["variants"] = variant_records(*plan.graph);
   run["nodes"] = node_records(plan, ex, info);
   run["outputs"] = outputs;
+  run["timeline"] = timeline_records(plan, ex);
+  write_file_atomic(info.out_dir / "graph.dot", status_dot(plan, ex));
   write_file_atomic(info.out_dir / "run.json", run.dump(2) + "\n");
   return ok;
 }

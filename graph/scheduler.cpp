@@ -256,8 +256,13 @@ void Executor::compute_node(size_t i) {
     // Isolation keeps nested parallel work inside this node from stealing
     // other nodes' tasks while this thread holds the node's lock.
     tbb::this_task_arena::isolate([&] {
-      if (pn.foreach()) compute_frames(i, inputs);
-      else compute_once(i, inputs);
+      if (pn.foreach()) {
+        compute_frames(i, inputs);  // records a span per frame
+      } else {
+        const auto started = std::chrono::steady_clock::now();
+        compute_once(i, inputs);
+        timeline_.record(i, started, std::chrono::steady_clock::now(), std::nullopt);
+      }
     });
     r.status = NodeStatus::Computed;
     save_recipe(i);
@@ -341,6 +346,8 @@ void Executor::compute_frames(size_t i, const std::map<std::string, ValuePtr>& i
                                              bool all = true;
                                              for (auto& o : spec.outputs()) all = all && cache_.verify(frame_out(f, o.name));
                                              if (all) { ++cached; return f; }  // finished before an interruption
+                                             // The first computed frame's bar includes the node's setup.
+                                             const auto started = std::chrono::steady_clock::now();
                                              std::call_once(setup_once, build_setup);
                                              std::map<std::string, ValuePtr> in = inputs;
                                              for (auto& [port, s] : seqs) in[port] = s->at(f);
@@ -358,6 +365,7 @@ void Executor::compute_frames(size_t i, const std::map<std::string, ValuePtr>& i
                                              } catch (const std::exception& e) {
                                                throw std::runtime_error(fmt::format("frame {}: {}", f, e.what()));
                                              }
+                                             timeline_.record(i, started, std::chrono::steady_clock::now(), f);
                                              return f;
                                            }) &
           tbb::make_filter<size_t, void>(tbb::filter_mode::serial_in_order, [&](size_t) {

@@ -11,6 +11,7 @@
 
 #include "graph/cache.h"
 #include "graph/plan.h"
+#include "graph/timeline.h"
 #include "graph/work_selection.h"
 
 namespace furrow {
@@ -70,6 +71,8 @@ class Executor {
   bool interrupted() const { return opts_.interrupt && opts_.interrupt->load(); }
   bool stopped() const { return stop_.load() || interrupted(); }
   const MemoryCache& memory() const { return mem_; }
+  // When each node (and each run of a foreach node's frames) ran, and on which worker.
+  const Timeline& timeline() const { return timeline_; }
   const DiskCache& cache() const { return cache_; }
 
  private:
@@ -90,6 +93,7 @@ class Executor {
   std::vector<NodeResult> results_;
   std::vector<std::unique_ptr<std::mutex>> locks_;
   std::atomic<bool> stop_{false};
+  Timeline timeline_;
 };
 
 }  // namespace furrow

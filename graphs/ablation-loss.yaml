@@ -34,6 +34,7 @@ outputs:
   baseline: {from: learn.eval.baseline_metrics, metrics_prefix: "zero_map_${loss}_"}
   vertex: {from: learn.eval.vertex_metrics, metrics_prefix: "${loss}_"}
   table1: learn.eval.table
+  vae_history: {from: learn.vae.history, file: training/vae}   # loss per epoch, per variant
   error_maps: learn.example_errors
   predicted_maps: learn.example_predictions
   true_maps: learn.example_truth

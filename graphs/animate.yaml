@@ -69,6 +69,8 @@ outputs:
   frames: frame_images.image
   video: video.video
   target_wrinkled: wrinkles.transfer.frames
+  training_vae: {from: wrinkles.learn.vae.history, file: training/vae}   # loss per epoch: the run page's curves
+  training_wen: {from: wrinkles.learn.wen.history, file: training/wen}
   target_landmarks: {from: wrinkles.target.landmarks.landmarks, file: target_landmarks.csv}   # 68 vertex indices (-1: none)
   target_landmark_residuals: {from: wrinkles.target.landmarks.residual, file: target_landmark_residuals.csv}
   renders_target_landmarks: wrinkles.target.landmark_render   # blue given, red found

@@ -229,3 +229,5 @@ outputs:
   expressions: stills.transfer.frames
   animation: animation.transfer.frames
   predicted_maps: stills.maps
+  training_vae: {from: stills.learn.vae.history, file: training/vae}   # loss per epoch: the run page's curves
+  training_wen: {from: stills.learn.wen.history, file: training/wen}

@@ -35,6 +35,8 @@ outputs:
   table1: learn.eval.table
   vae_model: learn.vae.model
   wen_model: learn.wen.model
+  vae_history: {from: learn.vae.history, file: training/vae}   # loss per epoch: the run page's curves
+  wen_history: {from: learn.wen.history, file: training/wen}
   error_maps: learn.example_errors
   predicted_maps: learn.example_predictions
   true_maps: learn.example_truth

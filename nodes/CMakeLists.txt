@@ -23,6 +23,7 @@ add_library(furrow_nodes SHARED
   builtin_module.cpp
   values/mesh.cpp
   values/float_map.cpp
+  values/exr_file.cpp
   values/image.cpp
   values/video.cpp
   core/sequence_nodes.cpp
@@ -56,7 +57,7 @@ add_library(furrow_nodes SHARED
   bilinear/reconstruct_node.cpp)
 target_link_libraries(furrow_nodes PUBLIC furrow_graph furrow_base
   PRIVATE furrow_noise furrow_mesh_io furrow_face_model furrow_wrinkles furrow_render furrow_tensorize furrow_bilinear furrow_capture furrow_subdivision furrow_registration furrow_transfer
-          opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+          opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio OpenEXR::OpenEXR)
 
 if(FURROW_WITH_TORCH)
   target_sources(furrow_nodes PRIVATE learning/learning_values.cpp learning/vae_nodes.cpp learning/wen_nodes.cpp learning/evaluate_node.cpp)

@@ -1,4 +1,24 @@
+# The run page (runner/report/): its HTML, CSS and JavaScript compiled in.
+set(FURROW_REPORT_ASSETS
+  ${CMAKE_CURRENT_SOURCE_DIR}/report/assets/index.html
+  ${CMAKE_CURRENT_SOURCE_DIR}/report/assets/report.css
+  ${CMAKE_CURRENT_SOURCE_DIR}/report/assets/report.js
+  ${CMAKE_CURRENT_SOURCE_DIR}/report/assets/viewer.js)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp
+  COMMAND ${CMAKE_COMMAND} "-DASSETS=${FURROW_REPORT_ASSETS}" -DOUT=${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/report/embed_assets.cmake
+  DEPENDS ${FURROW_REPORT_ASSETS} ${CMAKE_CURRENT_SOURCE_DIR}/report/embed_assets.cmake
+  COMMENT "Embedding the run page's assets"
+  VERBATIM)
+add_library(furrow_report STATIC
+  report/report.cpp report/mesh_preview.cpp report/media.cpp report/base64.cpp process.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp)
+target_include_directories(furrow_report PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(furrow_report PUBLIC furrow_nodes furrow_graph PRIVATE furrow_mesh_io
+  opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+
 add_executable(furrow main.cpp run_command.cpp graph_setup.cpp info_commands.cpp cache_commands.cpp
-  job_command.cpp status_command.cpp process.cpp slurm_client.cpp slurm_submit.cpp slurm_watch.cpp slurm_run.cpp
-  cluster_records.cpp)
-target_link_libraries(furrow PRIVATE furrow_nodes furrow_graph CLI11::CLI11)
+  job_command.cpp status_command.cpp slurm_client.cpp slurm_submit.cpp slurm_watch.cpp slurm_run.cpp
+  cluster_records.cpp report_command.cpp)
+target_link_libraries(furrow PRIVATE furrow_report furrow_nodes furrow_graph CLI11::CLI11)

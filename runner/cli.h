@@ -50,6 +50,10 @@ int cmd_job(const Common& c, const JobArgs& a);
 // Whether run folder `run_dir` has a Slurm submission with jobs still queued or running.
 bool has_running_submission(const std::filesystem::path& run_dir);
 int cmd_status(const Common& c, const std::string& run_dir);
+// `furrow report DIR`: rewrites DIR/index.html (runner/report/report.h).
+int cmd_report(const Common& c, const std::string& run_dir);
+// Writes the run page after a run; says where, or why not (never fails the run).
+void write_run_page(const Common& c, const std::filesystem::path& run_dir);
 int cmd_validate(const Common& c, const std::string& graph);
 int cmd_explain(const Common& c, const std::string& graph, bool keys = false);
 int cmd_dot(const Common& c, const std::string& graph);

@@ -110,6 +110,11 @@ int main(int argc, char** argv) {
   auto* st = app.add_subcommand("status", "where a Slurm submission into a run folder stands (after run --detach)");
   st->add_option("dir", status_dir, "run folder")->required();
   add_common(st, false);
+  std::string report_dir;
+  auto* rp = app.add_subcommand("report", "write (again) a run folder's page, DIR/index.html: graph, timeline, metrics, "
+                                          "pictures, training curves, 3D viewer");
+  rp->add_option("dir", report_dir, "run folder (with run.json)")->required();
+  add_common(rp, false);
   auto* c = app.add_subcommand("cache", "inspect or trim the cache: ls | du | gc --max-size S | clear");
   std::string action, max_size;
   c->add_option("action", action, "ls, du, gc or clear")->required()->check(CLI::IsMember({"ls", "du", "gc", "clear"}));
@@ -136,6 +141,7 @@ int main(int argc, char** argv) {
     if (c->parsed()) return cmd_cache(common, action, max_size);
     if (jb->parsed()) return cmd_job(common, job);
     if (st->parsed()) return cmd_status(common, status_dir);
+    if (rp->parsed()) return cmd_report(common, report_dir);
   } catch (const std::filesystem::filesystem_error& err) {
     std::fprintf(stderr, "furrow: %s\n", err.what());
     return kUsage;

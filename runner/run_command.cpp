@@ -134,6 +134,7 @@ int cmd_run(const Common& c, const RunArgs& a) {
   info.jobs = a.jobs;
   info.started = started;
   const bool exported = export_and_summarize(plan, ex, info, reporter, t0);
+  write_run_page(c, info.out_dir);
   if (ex.interrupted()) return kInterrupted;
   if (ex.failed() || !exported) return kNodeFailed;
   return kOk;

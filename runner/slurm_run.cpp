@@ -168,6 +168,7 @@ int cmd_run_slurm(const Common& c, const RunArgs& a) {
   info.executor = "slurm";
   info.node_extras = outcome.extras;
   const bool exported = export_and_summarize(plan, ex, info, reporter, t0);
+  write_run_page(c, info.out_dir);
   if (!finished || ex.interrupted()) return kInterrupted;
   if (ex.failed() || !exported) return kNodeFailed;
   return kOk;

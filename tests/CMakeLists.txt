@@ -65,3 +65,8 @@ target_link_libraries(test_mesh_targets PRIVATE furrow_face_model furrow_mesh_io
 # starts and stops (scripts/local-slurm.sh) with its own folder and ports,
 # so ctest may run them side by side.
 furrow_test(test_slurm test_slurm.cpp)
+furrow_test(test_exr test_exr.cpp)
+target_link_libraries(test_exr PRIVATE opencv_imgcodecs)
+# The run page: its data and, in headless Chromium, how it loads and draws.
+furrow_test(test_report test_report.cpp)
+target_link_libraries(test_report PRIVATE furrow_mesh_io opencv_imgcodecs opencv_videoio)

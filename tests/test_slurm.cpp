@@ -183,8 +183,8 @@ TEST_F(LocalSlurm, TheAnimationAtATinyBudgetGivesTheLocalRunsFiles) {
   auto run = read_json(d.path / "S" / "run.json");
   size_t arrays = 0;
   for (auto& n : run["nodes"])
-    if (n.contains("slurm") && n["slurm"]["tasks"].size() >= 2) ++arrays;
-  EXPECT_GE(arrays, 5u) << "the per-frame stages ran as arrays of tasks";
+    if (n.contains("slurm") && n["slurm"]["tasks"].size() >= 3) ++arrays;
+  EXPECT_GE(arrays, 5u) << "the per-frame stages ran as arrays of at least 3 tasks";
 }
 
 TEST_F(LocalSlurm, ACancelledArrayTaskIsResumedFrameByFrame) {

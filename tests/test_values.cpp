@@ -124,7 +124,7 @@ TEST(Values, ExportsWriteReadableFiles) {
   FloatMap fm(3, 4, 1);
   for (size_t i = 0; i < fm.data.size(); ++i) fm.data[i] = float(i) - 5;
   auto files = fm.export_to(dir.path / "map");
-  ASSERT_EQ(files.size(), 2u);  // .npy and .png
+  ASSERT_EQ(files.size(), 3u);  // .npy, .exr and .png
   auto arr = read_npy(dir.path / "map.npy");
   EXPECT_EQ(arr.shape, (std::vector<size_t>{3, 4}));
   EXPECT_EQ(arr.data[11], 6.0);

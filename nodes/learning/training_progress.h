@@ -7,6 +7,7 @@
 #include <string>
 
 #include "graph/node.h"
+#include "graph/types/metrics.h"
 #include "nodes/learning/training_hooks.h"
 
 namespace furrow {
@@ -45,6 +46,22 @@ class TrainingProgress {
       ctx_.progress().update(e.epoch, epochs_, fmt::format("{} epoch {}/{} loss {:.4g}", what_, e.epoch, epochs_, e.loss));
     };
     return h;
+  }
+
+  // The loss per epoch as a table: what the run page draws as training
+  // curves. Columns epoch, loss, recon, kl (VAE) or epoch, loss (WEN); no
+  // times, so the output is the same on every run with the same seed (the
+  // throughput is in the metrics and the log).
+  static std::shared_ptr<Table> history_table(const std::vector<EpochStats>& h, bool with_terms) {
+    auto t = std::make_shared<Table>();
+    t->columns = {"epoch", "loss"};
+    if (with_terms) t->columns.insert(t->columns.end(), {"recon", "kl"});
+    for (const auto& e : h) {
+      std::vector<Cell> row{double(e.epoch), e.loss};
+      if (with_terms) row.insert(row.end(), {e.recon, e.kl});
+      t->rows.push_back(std::move(row));
+    }
+    return t;
   }
 
   // Samples per second over the epochs this run trained (resumed epochs included).

@@ -66,7 +66,8 @@ class TrainVaeNode final : public Node {
                     "epoch in the node's work folder, from which an interrupted run resumes.")
         .input("maps", "seq<float_map>", "training wrinkle maps (square, one channel)")
         .output("model", "vae_model", "the trained VAE")
-        .output("metrics", "metrics", "vae_train_loss, vae_train_recon, vae_train_kl, vae_maps_per_second, vae_epochs");
+        .output("metrics", "metrics", "vae_train_loss, vae_train_recon, vae_train_kl, vae_maps_per_second, vae_epochs")
+        .output("history", "table", "per epoch: epoch, loss, recon, kl (training curves)");
     return vae_training_params().declare(spec).param_int("threads", 1, kTrainingThreadsDoc, 0, 1024);
   }
   // The map size the maps' producer will give, checked now: found when
@@ -99,6 +100,7 @@ class TrainVaeNode final : public Node {
     m->set("vae_maps_per_second", progress.mean_throughput(v->vae.history));
     m->set("vae_epochs", double(v->vae.history.size()));
     ctx.log().info(v->summary());
+    ctx.out("history", TrainingProgress::history_table(v->vae.history, true));
     ctx.out("model", std::move(v));
     ctx.out("metrics", std::move(m));
   }

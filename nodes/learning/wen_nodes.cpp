@@ -78,7 +78,9 @@ class TrainWenNode final : public Node {
         .input("frames", "seq<face_frame>", "fitted training frames (identity and expression vectors)")
         .input("maps", "seq<float_map>", "their wrinkle maps, in the same order")
         .output("model", "wen_model", "the trained WEN")
-        .output("metrics", "metrics", "wen_train_loss, wen_samples_per_second, wen_epochs");
+        .output("metrics", "metrics", "wen_train_loss, wen_samples_per_second, wen_epochs")
+        .output("history", "table", "per epoch (the ensemble's members one after another): epoch, loss "
+                                    "(training curves)");
     return wen_training_params().declare(spec).param_int("threads", 1, kTrainingThreadsDoc, 0, 1024);
   }
   void compute(ComputeContext& ctx) const override {
@@ -101,6 +103,7 @@ class TrainWenNode final : public Node {
     m->set("wen_samples_per_second", TrainingProgress::mean_throughput(v->wen.history));
     m->set("wen_epochs", double(v->wen.history.size()));
     ctx.log().info(v->summary());
+    ctx.out("history", TrainingProgress::history_table(v->wen.history, false));
     ctx.out("model", std::move(v));
     ctx.out("metrics", std::move(m));
   }

@@ -22,7 +22,7 @@ namespace furrow {
 class WrinkleTransferNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec spec("transfer.wrinkles", "10",
+    NodeSpec spec("transfer.wrinkles", "11",
                     "Transfers wrinkles from the reference to a target of another topology, for every frame: the "
                     "target's neutral T'_n is registered onto the reference neutral once; per frame its points are "
                     "placed on the reference's coarse and wrinkled shapes and the per-triangle wrinkle transforms, "
@@ -36,7 +36,8 @@ class WrinkleTransferNode final : public Node {
         .input("target_model", "face_model", "landmarks of the target (markers)", true)
         .input("reference_model", "face_model", "landmarks of the reference (markers)", true)
         .output("frames", "seq<mesh>",
-                "T'_{e+w} per frame, with the per-vertex 'wrinkle' displacement along T'_e's normals")
+                "T'_{e+w} per frame, with the per-vertex 'wrinkle' displacement along T'_e's normals and T'_e itself as the "
+                "vector property 'coarse'")
         .output("metrics", "metrics",
                 "registration_marker_rms, registration_surface_rms, registration_surface_max, "
                 "registration_rejected_fraction (the target's neutral onto the reference's), temporal_jitter (mean RMS frame-to-frame change "
@@ -87,7 +88,13 @@ class WrinkleTransferNode final : public Node {
       auto mesh = std::make_shared<Mesh>();
       mesh->mesh = mesh_from_arrays(tF, w.positions, uv);
       auto h = mesh->add_scalar_property("wrinkle");
-      for (auto v : mesh->mesh.vertices()) mesh->mesh.property(h, v) = w.displacement[v.idx()];
+      // T'_e rides along, so a viewer can show the frame without wrinkles
+      // (the run page's toggle) and a PLY export carries both.
+      auto hc = mesh->add_vector_property("coarse");
+      for (auto v : mesh->mesh.vertices()) {
+        mesh->mesh.property(h, v) = w.displacement[v.idx()];
+        mesh->mesh.property(hc, v) = OpenMesh::Vec3d(te(v.idx(), 0), te(v.idx(), 1), te(v.idx(), 2));
+      }
       out.push_back(std::move(mesh));
       ctx.progress().update(double(t) + 2, double(frames->size()) + 1, "frames");
     }

@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "base/npy.h"
+#include "nodes/values/exr_file.h"
 #include "graph/registry.h"
 
 namespace furrow {
@@ -62,14 +63,54 @@ void write_map_png(const FloatMap& m, const std::filesystem::path& file) {
   write_file_atomic(file, std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
 }
 
+namespace {
+
+// A 16-bit grey PNG keeps 65,536 levels where the 8-bit colour ramp keeps
+// 256: for tools that take displacement as PNG but not EXR. Zero is 32768
+// and one step is `scale`, written beside it (NAME.png.json) so the values
+// can be recovered: value = (pixel - 32768) * scale. Masked texels are 0.
+std::vector<std::filesystem::path> write_map_png16(const FloatMap& m, const std::filesystem::path& file) {
+  float amp = 0;
+  for (int y = 0; y < m.height; ++y)
+    for (int x = 0; x < m.width; ++x)
+      if (m.valid(y, x) && std::isfinite(m.at(y, x))) amp = std::max(amp, std::abs(m.at(y, x)));
+  const double scale = amp > 0 ? double(amp) / 32767.0 : 1.0;
+  cv::Mat img(m.height, m.width, CV_16UC1);
+  for (int y = 0; y < m.height; ++y)
+    for (int x = 0; x < m.width; ++x) {
+      const float v = m.at(y, x);
+      img.at<uint16_t>(y, x) = m.valid(y, x) && std::isfinite(v)
+                                   ? uint16_t(std::clamp(std::lround(32768.0 + double(v) / scale), 1L, 65535L))
+                                   : uint16_t(0);
+    }
+  std::vector<uchar> buf;
+  if (!cv::imencode(".png", img, buf)) throw std::runtime_error("PNG encoding failed for " + file.string());
+  write_file_atomic(file, std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
+  const auto side = std::filesystem::path(file.string() + ".json");
+  write_file_atomic(side, fmt::format("{{\"zero\": 32768, \"scale\": {:.9g}, \"masked\": 0, \"value\": \"(pixel - zero) * scale\", "
+                                      "\"channel\": 0}}\n",
+                                      scale));
+  return {file, side};
+}
+
+ExrImage exr_of(const FloatMap& m) { return {m.height, m.width, m.channels, m.data, m.mask}; }
+
+}  // namespace
+
 std::vector<std::filesystem::path> FloatMap::export_to(const std::filesystem::path& p) const {
   std::vector<std::filesystem::path> files;
   auto ext = p.extension().string();
   std::vector<size_t> shape{size_t(height), size_t(width)};
   if (channels > 1) shape.push_back(size_t(channels));
+  if (ext == ".png16") return write_map_png16(*this, std::filesystem::path(p).replace_extension(".png"));
   if (ext.empty() || ext == ".npy") {
     auto f = with_default_extension(p, ".npy");
     write_npy(f, shape, data.data());
+    files.push_back(f);
+  }
+  if (ext.empty() || ext == ".exr") {
+    auto f = ext.empty() ? std::filesystem::path(p.string() + ".exr") : p;
+    write_exr(f, exr_of(*this));
     files.push_back(f);
   }
   if (ext.empty() || ext == ".png") {
@@ -77,7 +118,8 @@ std::vector<std::filesystem::path> FloatMap::export_to(const std::filesystem::pa
     write_map_png(*this, f);
     files.push_back(f);
   }
-  if (files.empty()) throw std::runtime_error(fmt::format("a float_map exports as .npy or .png, not '{}'", ext));
+  if (files.empty())
+    throw std::runtime_error(fmt::format("a float_map exports as .npy, .exr, .png or .png16 (a 16-bit PNG), not '{}'", ext));
   return files;
 }
 

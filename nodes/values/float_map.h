@@ -25,8 +25,10 @@ struct FloatMap final : Value {
   void hash(Hasher& h) const override;
   void serialize(BinaryWriter& w) const override;
   size_t byte_size() const override { return sizeof(*this) + data.size() * sizeof(float) + mask.size(); }
-  // No extension: writes NAME.npy (float32, H×W×C) and a viewable NAME.png.
-  // ".npy" or ".png" writes just that one.
+  // No extension: writes NAME.npy (float32, H×W×C), NAME.exr (32-bit float,
+  // the mask as alpha; exr_file.h) and a viewable NAME.png. ".npy", ".exr" or
+  // ".png" writes just that one; ".png16" writes NAME.png as 16-bit grey with
+  // its scale in NAME.png.json (value = (pixel - 32768) * scale).
   std::vector<std::filesystem::path> export_to(const std::filesystem::path& p) const override;
   std::string summary() const override;
 };

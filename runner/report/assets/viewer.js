@@ -1,0 +1,188 @@
+// The run page's 3D viewer on three.js (report/vendor/, copied from Debian's
+// libjs-three): rotate and zoom (OrbitControls), a frame slider over the
+// frames `furrow report` prepared, wrinkles on/off (the mesh's coarse shape)
+// and colour by wrinkle displacement. Mesh data arrives as scripts
+// (report/meshes/ID.js call furrowMesh), loaded only when shown.
+(function () {
+  'use strict';
+  var meshes = {}, waiting = {};
+
+  function decode(b64, Type) {
+    var bin = atob(b64), bytes = new Uint8Array(bin.length);
+    for (var i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
+    return new Type(bytes.buffer);
+  }
+  window.furrowMesh = function (id, d) {
+    meshes[id] = {
+      vertices: d.vertices, faces: d.faces,
+      positions: decode(d.positions, Float32Array), indices: decode(d.indices, Uint32Array),
+      wrinkle: d.wrinkle ? decode(d.wrinkle, Float32Array) : null, wrinkleName: d.wrinkle_name, wrinkleMax: d.wrinkle_max || 0,
+      coarse: d.coarse ? decode(d.coarse, Float32Array) : null
+    };
+    (waiting[id] || []).forEach(function (f) { f(meshes[id]); });
+    delete waiting[id];
+  };
+  function loadScript(src) {
+    return new Promise(function (resolve, reject) {
+      var s = document.createElement('script');
+      s.src = src;
+      s.onload = resolve;
+      s.onerror = function () { reject(new Error('cannot load ' + src)); };
+      document.head.appendChild(s);
+    });
+  }
+  function loadThree() {
+    if (window.THREE && window.THREE.OrbitControls) return Promise.resolve();
+    return loadScript('report/vendor/three.min.js').then(function () { return loadScript('report/vendor/OrbitControls.js'); });
+  }
+  function loadMesh(frame) {
+    if (meshes[frame.id]) return Promise.resolve(meshes[frame.id]);
+    return new Promise(function (resolve, reject) {
+      (waiting[frame.id] = waiting[frame.id] || []).push(resolve);
+      loadScript(frame.script).catch(reject);
+    });
+  }
+
+  // Blue (into the surface) - white - red (out of it), symmetric about 0.
+  function ramp(t) {
+    t = Math.max(-1, Math.min(1, t));
+    return t >= 0 ? [1, 1 - t, 1 - t] : [1 + t, 1 + t, 1];
+  }
+
+  var state = null;  // the one viewer on the page
+
+  function setup(container) {
+    var THREE = window.THREE;
+    var renderer;
+    try {
+      renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    } catch (e) {
+      container.textContent = 'WebGL is not available in this browser: ' + e.message;
+      document.body.setAttribute('data-viewer', 'no-webgl');
+      return null;
+    }
+    renderer.setPixelRatio(window.devicePixelRatio || 1);
+    container.appendChild(renderer.domElement);
+    var scene = new THREE.Scene();
+    scene.background = new THREE.Color(0x1e2227);
+    var camera = new THREE.PerspectiveCamera(30, 1, 0.001, 1000);
+    scene.add(new THREE.HemisphereLight(0xffffff, 0x404050, 0.55));
+    var key = new THREE.DirectionalLight(0xffffff, 0.75);
+    camera.add(key);
+    key.position.set(0.4, 0.6, 1);
+    scene.add(camera);
+    var controls = new THREE.OrbitControls(camera, renderer.domElement);
+    controls.enableDamping = false;
+    var s = { THREE: THREE, renderer: renderer, scene: scene, camera: camera, controls: controls, container: container, mesh: null, fitted: null };
+    var draw = function () { renderer.render(scene, camera); };
+    s.draw = draw;
+    controls.addEventListener('change', draw);
+    var resize = function () {
+      var w = container.clientWidth || 800, h = container.clientHeight || 560;
+      renderer.setSize(w, h);
+      camera.aspect = w / h;
+      camera.updateProjectionMatrix();
+      draw();
+    };
+    s.resize = resize;
+    window.addEventListener('resize', resize);
+    resize();
+    return s;
+  }
+
+  function controlsFor(output, frameIndex) {
+    var box = document.getElementById('viewer-controls');
+    box.innerHTML = '';
+    var title = document.createElement('b');
+    title.textContent = output.name + '  ';
+    box.appendChild(title);
+    var slider = null;
+    if (output.frames.length > 1) {
+      slider = document.createElement('input');
+      slider.type = 'range'; slider.min = 0; slider.max = output.frames.length - 1; slider.value = frameIndex;
+      slider.id = 'viewer-frame';
+      box.appendChild(document.createTextNode('frame '));
+      box.appendChild(slider);
+    }
+    var frameLabel = document.createElement('span');
+    box.appendChild(frameLabel);
+    var f0 = output.frames[0];
+    // ?wrinkles=0 and ?colour=1 preset the toggles (links, screenshots).
+    var params = new URLSearchParams(window.location.search);
+    var wr = null, col = null;
+    if (f0.coarse) {
+      var l1 = document.createElement('label');
+      wr = document.createElement('input'); wr.type = 'checkbox'; wr.checked = params.get('wrinkles') !== '0'; wr.id = 'viewer-wrinkles';
+      l1.appendChild(wr); l1.appendChild(document.createTextNode(' wrinkles'));
+      box.appendChild(l1);
+    }
+    if (f0.wrinkle) {
+      var l2 = document.createElement('label');
+      col = document.createElement('input'); col.type = 'checkbox'; col.checked = params.get('colour') === '1'; col.id = 'viewer-colour';
+      l2.appendChild(col); l2.appendChild(document.createTextNode(' colour by displacement'));
+      box.appendChild(l2);
+    }
+    var update = function () { show(output, slider ? Number(slider.value) : 0, { wrinkles: wr ? wr.checked : true, colour: col ? col.checked : false }, frameLabel); };
+    [slider, wr, col].forEach(function (c) { if (c) c.addEventListener('input', update); });
+    return update;
+  }
+
+  function show(output, index, opts, frameLabel) {
+    var frame = output.frames[Math.max(0, Math.min(output.frames.length - 1, index))];
+    frameLabel.textContent = ' ' + frame.frame + ' (' + frame.vertices + ' vertices, ' + frame.faces + ' triangles)  ';
+    loadMesh(frame).then(function (m) {
+      var s = state, THREE = s.THREE;
+      var geo = new THREE.BufferGeometry();
+      var pos = (!opts.wrinkles && m.coarse) ? m.coarse : m.positions;
+      geo.setAttribute('position', new THREE.BufferAttribute(pos, 3));
+      geo.setIndex(new THREE.BufferAttribute(m.indices, 1));
+      geo.computeVertexNormals();
+      var legend = document.getElementById('viewer-legend');
+      var material;
+      if (opts.colour && m.wrinkle) {
+        var amp = m.wrinkleMax > 0 ? m.wrinkleMax : 1, colors = new Float32Array(m.vertices * 3);
+        for (var i = 0; i < m.vertices; i++) {
+          var c = ramp(m.wrinkle[i] / amp);
+          colors[3 * i] = c[0]; colors[3 * i + 1] = c[1]; colors[3 * i + 2] = c[2];
+        }
+        geo.setAttribute('color', new THREE.BufferAttribute(colors, 3));
+        material = new THREE.MeshPhongMaterial({ vertexColors: THREE.VertexColors, shininess: 10, side: THREE.DoubleSide });
+        legend.innerHTML = '';
+        legend.appendChild(document.createTextNode(m.wrinkleName + ': -' + amp.toPrecision(3)));
+        var r = document.createElement('span'); r.className = 'ramp'; legend.appendChild(r);
+        legend.appendChild(document.createTextNode('+' + amp.toPrecision(3) + ' (mesh units, along the normals)'));
+      } else {
+        material = new THREE.MeshPhongMaterial({ color: 0xd8c0a8, specular: 0x222222, shininess: 18, side: THREE.DoubleSide });
+        legend.textContent = 'drag: rotate, wheel: zoom, right drag: pan' + (m.coarse ? (opts.wrinkles ? ' | wrinkled' : ' | coarse (wrinkles off)') : '');
+      }
+      if (s.mesh) { s.scene.remove(s.mesh); s.mesh.geometry.dispose(); s.mesh.material.dispose(); }
+      s.mesh = new THREE.Mesh(geo, material);
+      s.scene.add(s.mesh);
+      if (s.fitted !== output.name) {  // frame the first shape; later frames keep the view
+        geo.computeBoundingSphere();
+        var bs = geo.boundingSphere, d = bs.radius / Math.sin(s.camera.fov * Math.PI / 360);
+        s.controls.target.copy(bs.center);
+        s.camera.position.set(bs.center.x, bs.center.y, bs.center.z + d * 1.05);
+        s.camera.near = d / 100; s.camera.far = d * 10;
+        s.camera.updateProjectionMatrix();
+        s.controls.update();
+        s.fitted = output.name;
+      }
+      s.draw();
+      document.body.setAttribute('data-viewer', 'drawn');
+    }).catch(function (e) { console.error('viewer: ' + e.message); });
+  }
+
+  window.FurrowViewer = {
+    open: function (output, frameIndex) {
+      var container = document.getElementById('viewer-canvas');
+      document.body.setAttribute('data-viewer', 'loading');
+      loadThree().then(function () {
+        if (!state) state = setup(container);
+        if (!state) return;
+        state.resize();
+        controlsFor(output, frameIndex || 0)();
+      }).catch(function (e) { console.error('viewer: ' + e.message); });
+    }
+  };
+})();
