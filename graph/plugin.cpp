@@ -28,7 +28,7 @@ fs::path self_exe_dir() {
 }  // namespace
 
 
-PluginInfo load_plugin(const fs::path& file) {
+PluginInfo load_plugin(const fs::path& file, const std::string& origin) {
   std::lock_guard<std::mutex> lk(g_mu);
   std::error_code ec;
   fs::path canon = fs::weakly_canonical(file, ec);
@@ -61,7 +61,7 @@ PluginInfo load_plugin(const fs::path& file) {
                                          file.string(), got, FURROW_ENGINE_ABI));
   }
   try {
-    Registry::global().set_loading_origin(canon.string());
+    Registry::global().set_loading_origin(origin.empty() ? canon.string() : origin);
     reg(&Registry::global());
     Registry::global().set_loading_origin("");
   } catch (const std::exception& e) {

@@ -27,7 +27,8 @@ struct PluginInfo {
 
 // Loads one plugin file; throws std::runtime_error with a clear reason
 // (not a plugin, another ABI, missing dependency, duplicate node types).
-PluginInfo load_plugin(const std::filesystem::path& file);
+// `origin`: what its node types say they come from (default: the file).
+PluginInfo load_plugin(const std::filesystem::path& file, const std::string& origin = "");
 
 // Loads every plugin in: the default folder next to the furrow binary
 // (../lib/furrow/plugins), each entry of FURROW_PLUGIN_PATH (files or

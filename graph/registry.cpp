@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace furrow {
@@ -43,20 +44,82 @@ void Registry::add_library_version(const std::string& name, const std::string& v
   libs_[name] = version;
 }
 
-const NodeType* Registry::find_node(const std::string& type) const {
+void Registry::add_lazy_module(std::string name, std::vector<std::string> node_types, std::vector<std::string> value_types,
+                               std::function<void()> load) {
+  auto m = std::make_unique<LazyModule>();
+  m->name = std::move(name), m->node_types = std::move(node_types), m->value_types = std::move(value_types), m->load = std::move(load);
   std::lock_guard<std::mutex> lk(mu_);
-  auto it = nodes_.find(type);
-  return it == nodes_.end() ? nullptr : it->second.get();
+  lazy_.push_back(std::move(m));
+}
+
+// The registry's own lock is not held while a module loads: its
+// registrations take it.
+void Registry::load_module(LazyModule& m) const {
+  std::lock_guard<std::mutex> once(m.loading);
+  if (m.loaded) return;
+  try {
+    m.load();
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("Furrow's {} module could not be loaded: {}", m.name, e.what()));
+  }
+  m.loaded = true;
+}
+
+void Registry::load_module_for(const std::string& node_type, const std::string& value_type) const {
+  LazyModule* found = nullptr;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    for (auto& m : lazy_) {
+      const auto& names = node_type.empty() ? m->value_types : m->node_types;
+      const std::string& want = node_type.empty() ? value_type : node_type;
+      if (std::find(names.begin(), names.end(), want) != names.end()) found = m.get();
+    }
+  }
+  if (found) load_module(*found);
+}
+
+void Registry::load_lazy_modules() const {
+  std::vector<LazyModule*> all;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    for (auto& m : lazy_) all.push_back(m.get());
+  }
+  for (auto* m : all) load_module(*m);
+}
+
+std::vector<std::string> Registry::loaded_modules() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  std::vector<std::string> out;
+  for (auto& m : lazy_)
+    if (m->loaded) out.push_back(m->name);
+  return out;
+}
+
+const NodeType* Registry::find_node(const std::string& type) const {
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      if (auto it = nodes_.find(type); it != nodes_.end()) return it->second.get();
+    }
+    if (attempt == 0) load_module_for(type, "");
+  }
+  return nullptr;
 }
 
 bool Registry::has_value_type(const std::string& name) const {
   if (name == "any") return true;
   if (is_seq_type(name)) return has_value_type(seq_elem_type(name));
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    if (values_.count(name)) return true;
+  }
+  load_module_for("", name);
   std::lock_guard<std::mutex> lk(mu_);
   return values_.count(name) > 0;
 }
 
 std::vector<const NodeType*> Registry::nodes() const {
+  load_lazy_modules();
   std::lock_guard<std::mutex> lk(mu_);
   std::vector<const NodeType*> out;
   for (auto& [_, t] : nodes_) out.push_back(t.get());
@@ -64,8 +127,12 @@ std::vector<const NodeType*> Registry::nodes() const {
 }
 
 std::vector<std::string> Registry::node_type_names() const {
+  std::lock_guard<std::mutex> lk(mu_);
   std::vector<std::string> out;
-  for (auto* t : nodes()) out.push_back(t->spec.type());
+  for (auto& [name, _] : nodes_) out.push_back(name);
+  for (auto& m : lazy_)
+    if (!m->loaded) out.insert(out.end(), m->node_types.begin(), m->node_types.end());
+  std::sort(out.begin(), out.end());
   return out;
 }
 
@@ -76,6 +143,7 @@ std::map<std::string, std::string> Registry::library_versions() const {
 
 uint32_t Registry::value_type_version(const std::string& type) const {
   std::string base = is_seq_type(type) ? "seq" : type;
+  has_value_type(base);  // loads the module that declares it
   std::lock_guard<std::mutex> lk(mu_);
   auto it = values_.find(base);
   if (it == values_.end()) throw std::runtime_error(fmt::format("unknown value type '{}'", type));
@@ -84,6 +152,7 @@ uint32_t Registry::value_type_version(const std::string& type) const {
 
 ValuePtr Registry::deserialize(const std::string& type, uint32_t version, BinaryReader& r) const {
   std::string base = is_seq_type(type) ? "seq" : type;
+  has_value_type(base);  // loads the module that declares it
   Deserializer d;
   {
     std::lock_guard<std::mutex> lk(mu_);

@@ -28,17 +28,45 @@ class Registry {
   // Knows "seq<T>" for every registered T.
   bool has_value_type(const std::string& name) const;
   std::vector<const NodeType*> nodes() const;  // sorted by type name
+  // Every node type name, those of modules not loaded yet included (for
+  // "did you mean"), without loading them.
   std::vector<std::string> node_type_names() const;
   std::map<std::string, std::string> library_versions() const;
 
   ValuePtr deserialize(const std::string& type, uint32_t version, BinaryReader& r) const;
+
+  // A module of built-in types loaded only when first needed: loading
+  // libtorch for the learning stages costs about 0.7 s and 160 MB, which a
+  // graph without them (and validate, explain, a warm rerun) should not pay.
+  // `load` registers the module's types (a dlopen); find_node,
+  // has_value_type, deserialize and value_type_version call it for a name the
+  // module declares, once, and nodes() for all modules. The names declared
+  // here must be what the module registers (a test checks).
+  void add_lazy_module(std::string name, std::vector<std::string> node_types, std::vector<std::string> value_types,
+                       std::function<void()> load);
+  // Loads every lazy module not loaded yet (listing every type: furrow nodes).
+  void load_lazy_modules() const;
+  // The modules loaded so far, by name.
+  std::vector<std::string> loaded_modules() const;
   // While a plugin registers, the node types it adds are attributed to it.
   void set_loading_origin(const std::string& origin);
   uint32_t value_type_version(const std::string& type) const;
 
  private:
   Registry() = default;
+  struct LazyModule {
+    std::string name;
+    std::vector<std::string> node_types, value_types;
+    std::function<void()> load;
+    std::mutex loading;  // one loader at a time; a failed load may be tried again
+    bool loaded = false;
+  };
+  // Loads the module that declares this node (or value) type, if any and not loaded.
+  void load_module_for(const std::string& node_type, const std::string& value_type) const;
+  void load_module(LazyModule& m) const;
+
   mutable std::mutex mu_;
+  std::vector<std::unique_ptr<LazyModule>> lazy_;
   std::map<std::string, std::unique_ptr<NodeType>> nodes_;
   std::map<std::string, ValueTypeInfo> values_;
   std::map<std::string, std::string> libs_;

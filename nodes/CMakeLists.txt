@@ -59,7 +59,17 @@ target_link_libraries(furrow_nodes PUBLIC furrow_graph furrow_base
   PRIVATE furrow_noise furrow_mesh_io furrow_face_model furrow_wrinkles furrow_render furrow_tensorize furrow_bilinear furrow_capture furrow_subdivision furrow_registration furrow_transfer
           opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio OpenEXR::OpenEXR)
 
+# The learning stages are a module of their own, loaded when a graph names
+# one of their types: libtorch costs 0.7 s and 160 MB at start-up, which
+# validate, explain and graphs without learning should not pay. A shared
+# library (not a MODULE) so the learning tests can link it too: one copy of
+# the code in a process, however it was loaded.
 if(FURROW_WITH_TORCH)
-  target_sources(furrow_nodes PRIVATE learning/learning_values.cpp learning/vae_nodes.cpp learning/wen_nodes.cpp learning/evaluate_node.cpp)
-  target_link_libraries(furrow_nodes PRIVATE furrow_learning)
+  add_library(furrow_learning_nodes SHARED learning/learning_module.cpp learning/learning_values.cpp learning/vae_nodes.cpp
+    learning/wen_nodes.cpp learning/evaluate_node.cpp)
+  target_link_libraries(furrow_learning_nodes PUBLIC furrow_nodes PRIVATE furrow_learning opencv_core ${TORCH_LIBRARIES})
+  target_link_options(furrow_learning_nodes PRIVATE -Wl,--no-undefined)
+  set_target_properties(furrow_learning_nodes PROPERTIES PREFIX "" OUTPUT_NAME learning
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/furrow/modules)
+  target_compile_definitions(furrow_nodes PRIVATE FURROW_LEARNING_MODULE=1)
 endif()

@@ -5,6 +5,11 @@
 #include <OpenMesh/Core/System/config.h>
 #include <opencv2/core/version.hpp>
 
+#include <dlfcn.h>
+
+#include <filesystem>
+
+#include "graph/plugin.h"
 #include "graph/registry.h"
 
 namespace furrow {
@@ -13,7 +18,29 @@ namespace furrow {
 FURROW_LIBRARY_VERSION("OpenMesh", fmt::format("{}.{}", OM_VERSION >> 16, (OM_VERSION >> 8) & 0xff));
 FURROW_LIBRARY_VERSION("OpenCV", CV_VERSION);
 
-void register_builtin_nodes(Registry& r) { register_this_module(r); }
+namespace {
+
+// Built-in modules live beside this library: <lib>/furrow/modules/NAME.so.
+std::filesystem::path module_file(const std::string& name) {
+  Dl_info info{};
+  if (::dladdr(reinterpret_cast<void*>(&register_builtin_nodes), &info) == 0 || !info.dli_fname)
+    throw std::runtime_error("cannot tell where libfurrow_nodes.so is, to find the " + name + " module");
+  return std::filesystem::path(info.dli_fname).parent_path() / "furrow" / "modules" / (name + ".so");
+}
+
+}  // namespace
+
+void register_builtin_nodes(Registry& r) {
+  register_this_module(r);
+#ifdef FURROW_LEARNING_MODULE
+  // libtorch's stages, loaded when a graph (or a cache entry) names one of
+  // these; nodes/learning/learning_module.cpp is that module.
+  r.add_lazy_module("learning",
+                    {"eval.wrinkles", "vae.decode", "vae.encode", "vae.train", "wen.interpolate", "wen.predict", "wen.sample",
+                     "wen.train"},
+                    {"vae_model", "wen_model"}, [] { load_plugin(module_file("learning"), "builtin"); });
+#endif
+}
 
 Registry& builtin_registry() {
   static Registry& r = [] () -> Registry& {

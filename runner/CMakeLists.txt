@@ -22,3 +22,6 @@ add_executable(furrow main.cpp run_command.cpp graph_setup.cpp info_commands.cpp
   job_command.cpp status_command.cpp slurm_client.cpp slurm_submit.cpp slurm_watch.cpp slurm_run.cpp
   cluster_records.cpp report_command.cpp)
 target_link_libraries(furrow PRIVATE furrow_report furrow_nodes furrow_graph CLI11::CLI11)
+if(FURROW_WITH_TORCH)
+  add_dependencies(furrow furrow_learning_nodes)  # loaded when a graph names a learning node type
+endif()

@@ -18,6 +18,9 @@ function(furrow_test name)
     FURROW_TEST_PLUGINS="${CMAKE_BINARY_DIR}/test-plugins"
     FURROW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${name} furrow furrow_test_nodes furrow_wrong_abi furrow_not_a_plugin mapops)
+  if(FURROW_WITH_TORCH)
+    add_dependencies(${name} furrow_learning_nodes)  # loaded at run time when a test names a learning type
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -37,9 +40,10 @@ furrow_test(test_face_data test_face_data.cpp)
 target_link_libraries(test_face_data PRIVATE furrow_face_model furrow_wrinkles furrow_bilinear furrow_tensorize furrow_capture furrow_mesh_io)
 if(FURROW_WITH_TORCH)
   furrow_test(test_learning test_learning.cpp)
-  # The learning code comes from furrow_nodes (one copy, one training lock);
+  # The learning code comes from the learning module, linked (one copy, one
+  # training lock, whether the registry or the linker loaded it);
   # libtorch for the tests of the internal network and loss functions.
-  target_link_libraries(test_learning PRIVATE ${TORCH_LIBRARIES})
+  target_link_libraries(test_learning PRIVATE furrow_learning_nodes ${TORCH_LIBRARIES})
 endif()
 furrow_test(test_transfer test_transfer.cpp)
 target_link_libraries(test_transfer PRIVATE furrow_transfer)

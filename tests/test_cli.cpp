@@ -889,3 +889,25 @@ outputs:
   EXPECT_EQ(b.code, 1) << b.out;
   EXPECT_NE(b.out.find("only 3 marker pairs"), std::string::npos) << b.out;
 }
+
+// libtorch (0.7 s, 160 MB at start-up) loads only for a graph that names a
+// learning node: the dynamic loader's own log says which libraries came in.
+TEST(Cli, LibtorchLoadsOnlyForAGraphWithLearningNodes) {
+  if (!furrow::test::built_with_learning()) GTEST_SKIP() << "built without libtorch";
+  TempDir d;
+  copy_tour(d.path);
+  auto tour = sh("validate tour.yaml", d.path);
+  ASSERT_EQ(tour.code, 0) << tour.out;
+  auto loaded = [&](const std::string& args) {
+    const std::string cmd = "cd '" + d.path.string() + "' && LD_DEBUG=files " + std::string(FURROW_BIN) + " " + args + " 2>&1";
+    std::string out;
+    FILE* p = ::popen(cmd.c_str(), "r");
+    char buf[4096];
+    while (p && std::fgets(buf, sizeof buf, p)) out += buf;
+    if (p) ::pclose(p);
+    return out;
+  };
+  EXPECT_EQ(loaded("validate tour.yaml").find("libtorch"), std::string::npos) << "the tour has no learning node";
+  const std::string demo = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "train.yaml").string();
+  EXPECT_NE(loaded("validate " + demo).find("libtorch"), std::string::npos) << "train.yaml trains the VAE";
+}

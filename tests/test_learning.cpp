@@ -487,3 +487,27 @@ TEST(Evaluation, ErrorStatisticsInsideTheMask) {
   EXPECT_EQ(err[3], 0.f);  // masked: no error counted
   EXPECT_THROW(map_errors(t, {1, 2}), std::invalid_argument);
 }
+
+// The learning stages are a module loaded on first use
+// (nodes/builtin_module.cpp declares its types): what it declares must be
+// exactly what it registers, or a graph would find a type only after
+// something else loaded the module.
+TEST(LearningModule, DeclaresExactlyTheTypesItRegisters) {
+  Registry& r = builtin_registry();
+  ASSERT_TRUE(r.loaded_modules().empty()) << "nothing has named a learning type yet";
+  const std::vector<std::string> declared = r.node_type_names();  // built-in and declared, nothing loaded
+  r.load_lazy_modules();
+  EXPECT_EQ(r.loaded_modules(), std::vector<std::string>{"learning"});
+  std::vector<std::string> registered;
+  for (const NodeType* t : r.nodes()) registered.push_back(t->spec.type());
+  EXPECT_EQ(registered, declared);
+  for (const char* v : {"vae_model", "wen_model"}) EXPECT_TRUE(r.has_value_type(v)) << v;
+  EXPECT_NE(r.library_versions().count("libtorch"), 0u);
+}
+
+TEST(LearningModule, LoadsWhenACacheEntryOfItsTypeIsRead) {
+  Registry& r = builtin_registry();
+  ASSERT_TRUE(r.loaded_modules().empty());
+  EXPECT_EQ(r.value_type_version("vae_model"), 3u);
+  EXPECT_EQ(r.loaded_modules(), std::vector<std::string>{"learning"});
+}
