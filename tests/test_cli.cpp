@@ -162,7 +162,11 @@ outputs:
   EXPECT_EQ(read_json(d.path / "A" / "metrics.json"), read_json(d.path / "B" / "metrics.json"));
   auto again = sh("run g.yaml --cache shared --out C", d.path);
   EXPECT_EQ(again.code, 0);
-  for (auto& n : read_json(d.path / "C" / "run.json")["nodes"]) EXPECT_EQ(n["status"], "cached");
+  {
+    // Held: a range-for over a temporary's member would read freed memory.
+    const auto record = read_json(d.path / "C" / "run.json");
+    for (auto& n : record["nodes"]) EXPECT_EQ(n["status"], "cached");
+  }
 }
 
 TEST(Cli, SigintStopsThenResumedRunReusesFinishedWork) {
@@ -260,7 +264,11 @@ TEST(Cli, DatasetGraphWritesItsMetricsAndRerunsCached) {
     EXPECT_TRUE(fs::exists(d.path / "A" / f)) << f;
   auto b = sh("run " + graph + " --out B --cache c -j 2" + sets, d.path);
   ASSERT_EQ(b.code, 0) << b.out;
-  for (auto& n : read_json(d.path / "B" / "run.json")["nodes"]) EXPECT_EQ(n["status"], "cached") << n["id"];
+  {
+    // Held: a range-for over a temporary's member would read freed memory.
+    const auto record = read_json(d.path / "B" / "run.json");
+    for (auto& n : record["nodes"]) EXPECT_EQ(n["status"], "cached") << n["id"];
+  }
 }
 
 // Four `furrow run`s of the (shrunk) dataset graph at once on one cold
@@ -294,7 +302,11 @@ TEST(Cli, ConcurrentColdRunsOnOneCacheAgree) {
     }
     auto again = sh("run " + graph + " --out A" + std::to_string(round) + " --cache " + cache + " -j 1" + sets, d.path);
     ASSERT_EQ(again.code, 0) << again.out;
-    for (auto& n : read_json(d.path / ("A" + std::to_string(round)) / "run.json")["nodes"]) EXPECT_EQ(n["status"], "cached") << n["id"];
+    {
+      // Held: a range-for over a temporary's member would read freed memory.
+      const auto record = read_json(d.path / ("A" + std::to_string(round)) / "run.json");
+      for (auto& n : record["nodes"]) EXPECT_EQ(n["status"], "cached") << n["id"];
+    }
   }
 }
 
@@ -560,7 +572,11 @@ outputs:
   EXPECT_NEAR(m["shared_dt_expression_relative"].get<double>(), m["dt_dt_expression_relative"].get<double>(), 1e-9) << m;
   auto b = sh("run geo.yaml --out B --cache c", d.path);
   ASSERT_EQ(b.code, 0) << b.out;
-  for (auto& n : read_json(d.path / "B" / "run.json")["nodes"]) EXPECT_EQ(n["status"], "cached") << n["id"];
+  {
+    // Held: a range-for over a temporary's member would read freed memory.
+    const auto record = read_json(d.path / "B" / "run.json");
+    for (auto& n : record["nodes"]) EXPECT_EQ(n["status"], "cached") << n["id"];
+  }
   auto bad = sh("run geo.yaml --out C --cache c --set nothing=1", d.path);  // unknown var: a usage error, exit 2
   EXPECT_EQ(bad.code, 2) << bad.out;
   d.write("bad.yaml", R"(
@@ -696,7 +712,11 @@ TEST(Cli, DemoGraphWritesItsMetricsPicturesAndVideoAndRerunsCached) {
   EXPECT_EQ(avi.substr(0, 4), "RIFF");
   auto b = sh("run " + graph + " --out P --cache c -j 2" + sets, d.path);
   ASSERT_EQ(b.code, 0) << b.out;
-  for (auto& n : read_json(d.path / "P" / "run.json")["nodes"]) EXPECT_EQ(n["status"], "cached") << n["id"];
+  {
+    // Held: a range-for over a temporary's member would read freed memory.
+    const auto record = read_json(d.path / "P" / "run.json");
+    for (auto& n : record["nodes"]) EXPECT_EQ(n["status"], "cached") << n["id"];
+  }
   EXPECT_EQ(furrow::test::read_text(d.path / "P" / "video.avi"), avi);
   // The whole head (lib/target_head.yaml), its landmarks found: nothing
   // flips, Eq. 11 moves it about as much as the donor moves, the pictures are there.

@@ -77,7 +77,8 @@ class FitIdentityNode final : public Node {
     std::vector<std::string> order;
     std::map<std::string, std::vector<size_t>> by_subject;
     for (size_t i = 0; i < frames->size(); ++i) {
-      const std::string& s = frames->item<FaceFrameValue>(i)->frame.subject;
+      // A copy: the frame may live only as long as the pointer item() returns.
+      const std::string s = frames->item<FaceFrameValue>(i)->frame.subject;
       if (!by_subject.count(s)) order.push_back(s);
       by_subject[s].push_back(i);
     }
