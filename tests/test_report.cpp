@@ -107,10 +107,14 @@ class TourPage : public ::testing::Test {
     dir_ = new TempDir;
     furrow::test::copy_tour(dir_->path);
     auto r = sh("run tour.yaml --set size=32 --set frames=10 --out O --cache c -j 2 --quiet", dir_->path);
-    ASSERT_EQ(r.code, 0) << r.out;
+    run_code_ = r.code;
     run_output_ = r.out;
   }
   static void TearDownTestSuite() { delete dir_; }
+  // A failure here, not in SetUpTestSuite: gtest reports the tests of a
+  // suite whose set-up failed as skipped, which ctest counts as passing.
+  void SetUp() override { ASSERT_EQ(run_code_, 0) << run_output_; }
+  static inline int run_code_ = -1;
   static fs::path run() { return dir_->path / "O"; }
   static TempDir* dir_;
   static std::string run_output_;
@@ -230,12 +234,16 @@ class AnimationPage : public ::testing::Test {
                     " --set wen_epochs=20 --set transition=1 --set hold=1 --set render_width=64 --set render_height=80"
                     " --set target_rows=24 --out O --cache c -j 2 --quiet",
                 dir_->path);
-    ASSERT_EQ(r.code, 0) << r.out;
+    run_code_ = r.code;
+    run_output_ = r.out;
   }
   static void TearDownTestSuite() { delete dir_; }
   void SetUp() override {
     if (!furrow::test::built_with_learning()) GTEST_SKIP() << "built without libtorch: no animation graph";
+    ASSERT_EQ(run_code_, 0) << run_output_;  // here: a failed SetUpTestSuite reads as skipped
   }
+  static inline int run_code_ = -1;
+  static inline std::string run_output_;
   static fs::path run() { return dir_->path / "O"; }
   static TempDir* dir_;
 };
