@@ -6,3 +6,10 @@
 add_library(furrow_base STATIC mesh_arrays.cpp vertex_normals.cpp face_size.cpp similarity.cpp atomic_file.cpp npy.cpp)
 target_include_directories(furrow_base PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(furrow_base PUBLIC OpenMeshCore Eigen3::Eigen PRIVATE fmt::fmt)
+
+# PNG and JPEG on libpng and libjpeg-turbo (image_codec.h says why not OpenCV's imgcodecs).
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
+add_library(furrow_image_codec STATIC image_codec.cpp)
+target_include_directories(furrow_image_codec PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(furrow_image_codec PRIVATE PNG::PNG JPEG::JPEG fmt::fmt)

@@ -1,18 +1,43 @@
 #include "base/atomic_file.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
 namespace furrow {
 
+namespace {
+
+// Whether `path` is a regular file holding exactly `bytes`: a rerun
+// rewrites every export, page and record with what they already hold, and
+// each rewrite costs two syncs and a rename (most of a warm rerun's time).
+bool holds_exactly(const std::filesystem::path& path, std::string_view bytes) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  struct stat st {};
+  bool same = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && uint64_t(st.st_size) == bytes.size();
+  char buf[65536];
+  for (size_t off = 0; same && off < bytes.size();) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n <= 0 || size_t(n) > bytes.size() - off || std::memcmp(buf, bytes.data() + off, size_t(n)) != 0) same = false;
+    else off += size_t(n);
+  }
+  ::close(fd);
+  return same;
+}
+
+}  // namespace
+
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes, const std::filesystem::path& tmp_dir) {
   namespace fs = std::filesystem;
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  if (holds_exactly(path, bytes)) return;
   static std::atomic<uint64_t> counter{0};
   auto tmp = tmp_dir.empty() ? path : tmp_dir / path.filename();
   tmp += ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);

@@ -3,7 +3,10 @@
 // bytes go to a temporary file first, then rename(2) puts it in place, so the
 // path holds the old file, none, or the whole new one; the file is synced
 // before the rename and its folder after, so a power cut cannot leave a
-// renamed but empty file either.
+// renamed but empty file either. A file that holds exactly these bytes
+// already is left as it is (no write, no sync, its time kept): reruns write
+// the same exports and pages again, and a kept time tells what derives from
+// the file (the run page's thumbnails) that it has not changed.
 //
 //   write_file_atomic("out/metrics.json", text);
 //   write_file_atomic(cache / "ab12", bytes, cache / "tmp");  // temporary elsewhere

@@ -458,6 +458,12 @@ void MemoryCache::put(const Key& k, const ValuePtr& v) {
     map_.erase(last);
     lru_.pop_back();
   }
+  peak_ = std::max(peak_, used_);  // after eviction: what it went on holding
+}
+
+uint64_t MemoryCache::peak_bytes() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return peak_;
 }
 
 uint64_t MemoryCache::bytes() const {

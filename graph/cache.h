@@ -124,6 +124,9 @@ class MemoryCache {
   ValuePtr get(const Key& k);
   void put(const Key& k, const ValuePtr& v);
   uint64_t bytes() const;
+  // The most it held at once this run, and its budget (--mem-limit).
+  uint64_t peak_bytes() const;
+  uint64_t limit() const { return max_; }
   uint64_t hits() const { return hits_; }
 
  private:
@@ -133,7 +136,7 @@ class MemoryCache {
     std::list<Key>::iterator pos;
   };
   mutable std::mutex mu_;
-  uint64_t max_, used_ = 0, hits_ = 0;
+  uint64_t max_, used_ = 0, peak_ = 0, hits_ = 0;
   std::list<Key> lru_;  // front = most recent
   std::unordered_map<Key, Slot, KeyHash> map_;
 };

@@ -155,7 +155,10 @@ class ComputeContext {
   // larger than memory is never held (a port is appended to or set, not
   // both; a node that appends nothing to a port has set none). For nodes
   // that run once; a foreach node's per-frame outputs are sequences already.
-  virtual void append_frame(const std::string& port, ValuePtr frame) = 0;
+  // With `time` (seconds), every frame of the port has one; the output
+  // carries them as its frame times.
+  virtual void append_frame(const std::string& port, ValuePtr frame, std::optional<double> time) = 0;
+  void append_frame(const std::string& port, ValuePtr frame) { append_frame(port, std::move(frame), std::nullopt); }
 
   virtual const Params& params() const = 0;
   virtual Progress& progress() = 0;

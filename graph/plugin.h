@@ -16,7 +16,7 @@
 #include "graph/registry.h"
 
 // Bump whenever a change to the engine's headers breaks plugins built before it.
-#define FURROW_ENGINE_ABI 2  // 2: Node::infer
+#define FURROW_ENGINE_ABI 3  // 2: Node::infer; 3: ComputeContext::append_frame with frame times
 
 namespace furrow {
 

@@ -78,6 +78,17 @@ void Registry::load_module_for(const std::string& node_type, const std::string& 
   if (found) load_module(*found);
 }
 
+void Registry::load_module(const std::string& name) const {
+  LazyModule* found = nullptr;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    for (auto& m : lazy_)
+      if (m->name == name) found = m.get();
+  }
+  if (!found) throw std::runtime_error(fmt::format("Furrow has no module named '{}'", name));
+  load_module(*found);
+}
+
 void Registry::load_lazy_modules() const {
   std::vector<LazyModule*> all;
   {

@@ -44,6 +44,8 @@ class Registry {
   // here must be what the module registers (a test checks).
   void add_lazy_module(std::string name, std::vector<std::string> node_types, std::vector<std::string> value_types,
                        std::function<void()> load);
+  // Loads the lazy module of this name (once); throws for a name no module has.
+  void load_module(const std::string& name) const;
   // Loads every lazy module not loaded yet (listing every type: furrow nodes).
   void load_lazy_modules() const;
   // The modules loaded so far, by name.

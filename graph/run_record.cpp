@@ -1,6 +1,7 @@
 #include "graph/run_record.h"
 
 #include <fmt/format.h>
+#include <sys/resource.h>
 
 #include <cctype>
 #include <cstring>
@@ -229,6 +230,15 @@ json variant_records(const GraphDef& g) {
 
 }  // namespace
 
+// The process's peak resident memory so far, and the in-memory value
+// layer's peak against its budget (--mem-limit): what a long sequence costs.
+static json memory_record(const Executor& ex) {
+  struct rusage ru {};
+  ::getrusage(RUSAGE_SELF, &ru);
+  return {{"peak_rss_bytes", uint64_t(ru.ru_maxrss) * 1024}, {"layer_peak_bytes", ex.memory().peak_bytes()},
+          {"layer_limit_bytes", ex.memory().limit()}};
+}
+
 bool export_and_record(const Plan& plan, Executor& ex, const RunInfo& info, Reporter& reporter) {
   fs::create_directories(info.out_dir);
   bool ok = true;
@@ -251,6 +261,7 @@ bool export_and_record(const Plan& plan, Executor& ex, const RunInfo& info, Repo
   for (const CacheRepair& rep : ex.cache().repairs())
     repairs.push_back({{"key", rep.key.hex()}, {"node", rep.node_id}, {"why", rep.why}});
   run["cache_repairs"] = repairs;
+  run["memory"] = memory_record(ex);
   run["libraries"] = Registry::global().library_versions();
   run["variants"] = variant_records(*plan.graph);
   run["nodes"] = node_records(plan, ex, info);

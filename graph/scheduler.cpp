@@ -62,7 +62,7 @@ class Executor::Context final : public ComputeContext, public Progress, public L
       throw std::runtime_error(fmt::format("output '{}' is declared {} but the node produced {}", port, p->type, v->type_name()));
     outputs_[port] = std::move(v);
   }
-  void append_frame(const std::string& port, ValuePtr v) override {
+  void append_frame(const std::string& port, ValuePtr v, std::optional<double> time) override {
     const auto& pn = ex_.plan_.nodes[node_];
     const PortSpec* p = pn.def->type->spec.find_output(port);
     if (!p) throw std::runtime_error(fmt::format("node appends to an undeclared output '{}'", port));
@@ -74,6 +74,9 @@ class Executor::Context final : public ComputeContext, public Progress, public L
       throw std::runtime_error(fmt::format("output '{}' is declared {} but the node appended a {}", port, p->type, v->type_name()));
     if (outputs_.count(port)) throw std::runtime_error(fmt::format("node both sets and appends to output '{}'", port));
     auto& a = appended_[port];
+    if (!a.keys.empty() && time.has_value() != !a.times.empty())
+      throw std::runtime_error(fmt::format("node appends frames to '{}' with a time and without: all or none have one", port));
+    if (time) a.times.push_back(*time);
     if (a.elem.empty()) a.elem = elem == "any" ? v->type_name() : elem;
     const Key k = frame_key(pn.out_keys.at(port), a.keys.size());
     ex_.cache_.store(k, *v, pn.def->type_name, pn.id);
@@ -83,7 +86,7 @@ class Executor::Context final : public ComputeContext, public Progress, public L
   void finish_appended() {
     for (auto& [port, a] : appended_) {
       if (outputs_.count(port)) throw std::runtime_error(fmt::format("node both sets and appends to output '{}'", port));
-      outputs_[port] = Sequence::referencing(a.elem, a.keys, ex_.cache_.frame_store());
+      outputs_[port] = Sequence::referencing(a.elem, a.keys, ex_.cache_.frame_store(), a.times);
     }
   }
   const Params& params() const override { return ex_.plan_.nodes[node_].def->params; }
@@ -124,6 +127,7 @@ class Executor::Context final : public ComputeContext, public Progress, public L
   struct Appended {
     std::string elem;
     std::vector<Key> keys;
+    std::vector<double> times;  // none, or one per frame
   };
   std::map<std::string, Appended> appended_;
 };

@@ -11,6 +11,7 @@ add_subdirectory(render)
 add_subdirectory(wrinkles)
 add_subdirectory(tensorize)
 add_subdirectory(bilinear)
+add_subdirectory(video)
 add_subdirectory(capture)
 if(FURROW_WITH_TORCH)
   add_subdirectory(learning)
@@ -41,7 +42,6 @@ add_library(furrow_nodes SHARED
   face_model/expression_animation_node.cpp
   wrinkles/wrinkle_node.cpp
   render/render_nodes.cpp
-  render/video_node.cpp
   tensorize/tensorize_nodes.cpp
   bilinear/bilinear_value.cpp
   bilinear/bilinear_nodes.cpp
@@ -56,8 +56,19 @@ add_library(furrow_nodes SHARED
   transfer/wrinkle_transfer_node.cpp
   bilinear/reconstruct_node.cpp)
 target_link_libraries(furrow_nodes PUBLIC furrow_graph furrow_base
-  PRIVATE furrow_noise furrow_mesh_io furrow_face_model furrow_wrinkles furrow_render furrow_tensorize furrow_bilinear furrow_capture furrow_subdivision furrow_registration furrow_transfer
-          opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio OpenEXR::OpenEXR)
+  PRIVATE furrow_noise furrow_mesh_io furrow_face_model furrow_wrinkles furrow_render furrow_tensorize furrow_bilinear furrow_subdivision furrow_registration furrow_transfer
+          furrow_image_codec opencv_core opencv_imgproc OpenEXR::OpenEXR)
+
+# The stages that write or decode video files (capture.synthesize,
+# capture.ingest, video.encode) and the run page's WebM re-encoding are the
+# video module, loaded when a graph names one of them: OpenCV's video I/O
+# costs about 0.2 s and 245 shared libraries at start-up (nodes/video/).
+add_library(furrow_video_nodes SHARED video_module.cpp video/video_node.cpp video/capture_video_nodes.cpp)
+target_link_libraries(furrow_video_nodes PUBLIC furrow_nodes PRIVATE furrow_capture furrow_video_io furrow_render
+  furrow_face_model furrow_wrinkles furrow_mesh_io fmt::fmt)
+target_link_options(furrow_video_nodes PRIVATE -Wl,--no-undefined)
+set_target_properties(furrow_video_nodes PROPERTIES PREFIX "" OUTPUT_NAME video
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/furrow/modules)
 
 # The learning stages are a module of their own, loaded when a graph names
 # one of their types: libtorch costs 0.7 s and 160 MB at start-up, which

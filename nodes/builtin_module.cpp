@@ -16,7 +16,7 @@ namespace furrow {
 
 // The geometry and image libraries the stages use (the engine uses neither).
 FURROW_LIBRARY_VERSION("OpenMesh", fmt::format("{}.{}", OM_VERSION >> 16, (OM_VERSION >> 8) & 0xff));
-FURROW_LIBRARY_VERSION("OpenCV", CV_VERSION);
+FURROW_LIBRARY_VERSION("OpenCV", CV_VERSION);  // core and imgproc here; video I/O in the video module
 
 namespace {
 
@@ -32,6 +32,9 @@ std::filesystem::path module_file(const std::string& name) {
 
 void register_builtin_nodes(Registry& r) {
   register_this_module(r);
+  // OpenCV's video I/O (nodes/video_module.cpp).
+  r.add_lazy_module("video", {"capture.ingest", "capture.synthesize", "video.encode"}, {},
+                    [] { load_plugin(module_file("video"), "builtin"); });
 #ifdef FURROW_LEARNING_MODULE
   // libtorch's stages, loaded when a graph (or a cache entry) names one of
   // these; nodes/learning/learning_module.cpp is that module.

@@ -15,13 +15,14 @@ add_library(furrow_report STATIC
   report/report.cpp report/mesh_preview.cpp report/media.cpp report/base64.cpp process.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp)
 target_include_directories(furrow_report PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(furrow_report PUBLIC furrow_nodes furrow_graph PRIVATE furrow_mesh_io
-  opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+target_link_libraries(furrow_report PUBLIC furrow_nodes furrow_graph PRIVATE furrow_mesh_io furrow_image_codec
+  opencv_core opencv_imgproc)
 
 add_executable(furrow main.cpp run_command.cpp graph_setup.cpp info_commands.cpp cache_commands.cpp
   job_command.cpp status_command.cpp slurm_client.cpp slurm_submit.cpp slurm_watch.cpp slurm_run.cpp
   cluster_records.cpp report_command.cpp)
 target_link_libraries(furrow PRIVATE furrow_report furrow_nodes furrow_graph CLI11::CLI11)
+add_dependencies(furrow furrow_video_nodes)  # loaded when a graph names a video node type or the run page has a video
 if(FURROW_WITH_TORCH)
   add_dependencies(furrow furrow_learning_nodes)  # loaded when a graph names a learning node type
 endif()

@@ -3,6 +3,7 @@
 
 #include <fmt/chrono.h>
 #include <fmt/format.h>
+#include <sys/resource.h>
 
 #include <chrono>
 #include <cstdio>
@@ -49,6 +50,15 @@ std::string iso_now() {
   return fmt::format("{:%Y-%m-%dT%H:%M:%SZ}", tm);
 }
 
+// One line: the peak resident memory and what the in-memory layer held.
+static std::string memory_summary(const Executor& ex) {
+  struct rusage ru {};
+  ::getrusage(RUSAGE_SELF, &ru);
+  return fmt::format("memory: peak {} resident; in-memory values at most {} of --mem-limit {}\n",
+                     format_size(uint64_t(ru.ru_maxrss) * 1024), format_size(ex.memory().peak_bytes()),
+                     format_size(ex.memory().limit()));
+}
+
 bool export_and_summarize(const Plan& plan, Executor& ex, RunInfo& info, std::unique_ptr<Reporter>& reporter,
                           std::chrono::steady_clock::time_point t0) {
   Hasher h;
@@ -66,6 +76,7 @@ bool export_and_summarize(const Plan& plan, Executor& ex, RunInfo& info, std::un
   }
   reporter.reset();
   std::fputs(("\n" + summary_table(plan, ex.results())).c_str(), stderr);
+  std::fputs(memory_summary(ex).c_str(), stderr);
   std::fprintf(stderr, "run folder: %s\n", info.out_dir.c_str());
   return exported;
 }

@@ -17,7 +17,7 @@ function(furrow_test name)
     FURROW_BIN="${CMAKE_BINARY_DIR}/bin/furrow"
     FURROW_TEST_PLUGINS="${CMAKE_BINARY_DIR}/test-plugins"
     FURROW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(${name} furrow furrow_test_nodes furrow_wrong_abi furrow_not_a_plugin mapops)
+  add_dependencies(${name} furrow furrow_video_nodes furrow_test_nodes furrow_wrong_abi furrow_not_a_plugin mapops)
   if(FURROW_WITH_TORCH)
     add_dependencies(${name} furrow_learning_nodes)  # loaded at run time when a test names a learning type
   endif()
@@ -56,7 +56,7 @@ target_link_libraries(test_expression_transfer PRIVATE furrow_transfer furrow_fa
 furrow_test(test_wrinkle_transfer test_wrinkle_transfer.cpp)
 target_link_libraries(test_wrinkle_transfer PRIVATE furrow_transfer furrow_face_model furrow_mesh_io)
 furrow_test(test_video test_video.cpp)
-target_link_libraries(test_video PRIVATE furrow_render opencv_videoio opencv_imgproc)
+target_link_libraries(test_video PRIVATE furrow_render furrow_video_io opencv_videoio opencv_imgproc)
 furrow_test(test_tensorize test_tensorize.cpp)
 target_link_libraries(test_tensorize PRIVATE furrow_face_model furrow_wrinkles furrow_tensorize yaml-cpp)
 furrow_test(test_render test_render.cpp)
@@ -69,6 +69,8 @@ target_link_libraries(test_mesh_targets PRIVATE furrow_face_model furrow_mesh_io
 # starts and stops (scripts/local-slurm.sh) with its own folder and ports,
 # so ctest may run them side by side.
 furrow_test(test_slurm test_slurm.cpp)
+furrow_test(test_image_codec test_image_codec.cpp)
+target_link_libraries(test_image_codec PRIVATE furrow_image_codec opencv_imgcodecs)
 furrow_test(test_exr test_exr.cpp)
 target_link_libraries(test_exr PRIVATE opencv_imgcodecs)
 # The run page: its data and, in headless Chromium, how it loads and draws.

@@ -912,22 +912,49 @@ outputs:
 
 // libtorch (0.7 s, 160 MB at start-up) loads only for a graph that names a
 // learning node: the dynamic loader's own log says which libraries came in.
+// What the dynamic loader says it loaded while furrow ran these arguments in `dir`.
+std::string libraries_loaded(const fs::path& dir, const std::string& args) {
+  const std::string cmd = "cd '" + dir.string() + "' && LD_DEBUG=files " + std::string(FURROW_BIN) + " " + args + " 2>&1";
+  std::string out;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  char buf[4096];
+  while (p && std::fgets(buf, sizeof buf, p)) out += buf;
+  if (p) ::pclose(p);
+  return out;
+}
+
 TEST(Cli, LibtorchLoadsOnlyForAGraphWithLearningNodes) {
   if (!furrow::test::built_with_learning()) GTEST_SKIP() << "built without libtorch";
   TempDir d;
   copy_tour(d.path);
   auto tour = sh("validate tour.yaml", d.path);
   ASSERT_EQ(tour.code, 0) << tour.out;
-  auto loaded = [&](const std::string& args) {
-    const std::string cmd = "cd '" + d.path.string() + "' && LD_DEBUG=files " + std::string(FURROW_BIN) + " " + args + " 2>&1";
-    std::string out;
-    FILE* p = ::popen(cmd.c_str(), "r");
-    char buf[4096];
-    while (p && std::fgets(buf, sizeof buf, p)) out += buf;
-    if (p) ::pclose(p);
-    return out;
-  };
+  auto loaded = [&](const std::string& args) { return libraries_loaded(d.path, args); };
   EXPECT_EQ(loaded("validate tour.yaml").find("libtorch"), std::string::npos) << "the tour has no learning node";
   const std::string demo = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "train.yaml").string();
   EXPECT_NE(loaded("validate " + demo).find("libtorch"), std::string::npos) << "train.yaml trains the VAE";
+}
+
+// OpenCV's image codecs and video I/O (GDAL, FFmpeg: about 0.2 s and 245
+// libraries) load only for a graph that writes or decodes video; PNG
+// exports and the run page's thumbnails do without them.
+TEST(Cli, VideoIoLoadsOnlyForAGraphWithVideoNodes) {
+  TempDir d;
+  copy_tour(d.path);
+  for (const char* args : {"validate tour.yaml", "run tour.yaml --out o --cache c --set frames=3 --set size=32"}) {
+    const std::string out = libraries_loaded(d.path, args);
+    EXPECT_NE(out.find("libopencv_core"), std::string::npos) << args << ": the loader's log is not what this test reads";
+    EXPECT_EQ(out.find("libopencv_videoio"), std::string::npos) << args;
+    EXPECT_EQ(out.find("libopencv_imgcodecs"), std::string::npos) << args;
+  }
+  int pngs = 0, thumbs = 0;
+  for (const auto& e : fs::recursive_directory_iterator(d.path / "o")) {
+    pngs += e.path().extension() == ".png" && e.path().parent_path().filename() == "detail";
+    thumbs += e.path().extension() == ".jpg" && e.path().string().find("/thumbs/") != std::string::npos;
+  }
+  EXPECT_EQ(pngs, 2 * 3) << "each variant's 3 detail frames as PNG";
+  EXPECT_EQ(thumbs, 2 * 3) << "with a thumbnail each";
+  const std::string dataset = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "dataset.yaml").string();
+  EXPECT_NE(libraries_loaded(d.path, "validate " + dataset).find("libopencv_videoio"), std::string::npos)
+      << "dataset.yaml synthesizes captures (video)";
 }

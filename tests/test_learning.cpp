@@ -497,7 +497,7 @@ TEST(LearningModule, DeclaresExactlyTheTypesItRegisters) {
   ASSERT_TRUE(r.loaded_modules().empty()) << "nothing has named a learning type yet";
   const std::vector<std::string> declared = r.node_type_names();  // built-in and declared, nothing loaded
   r.load_lazy_modules();
-  EXPECT_EQ(r.loaded_modules(), std::vector<std::string>{"learning"});
+  EXPECT_EQ(r.loaded_modules(), (std::vector<std::string>{"video", "learning"}));  // every module, in declaration order
   std::vector<std::string> registered;
   for (const NodeType* t : r.nodes()) registered.push_back(t->spec.type());
   EXPECT_EQ(registered, declared);

@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <fstream>
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -13,7 +15,7 @@
 #include "graph/registry.h"
 #include "nodes/builtin_module.h"
 #include "nodes/values/video.h"
-#include "nodes/render/video_encoding.h"
+#include "nodes/video/video_encoding.h"
 #include "test_support.h"
 
 using namespace furrow;
@@ -131,4 +133,54 @@ TEST(Video, ValueRoundTripsThroughTheCacheFormatAndExportsTheFile) {
   EXPECT_EQ(files[0], d.path / "clip.avi");
   EXPECT_EQ(furrow::test::read_text(files[0]), v.avi);
   EXPECT_THROW(back->export_to(d.path / "clip.mp4"), std::runtime_error);
+}
+
+// The stages that write or decode video are a module loaded on first use
+// (nodes/builtin_module.cpp declares its types): loading it must add exactly
+// the types it declared, or a graph would find one only after something
+// else loaded the module.
+TEST(VideoModule, DeclaresExactlyTheTypesItRegisters) {
+  Registry& r = builtin_registry();
+  const auto loaded = r.loaded_modules();
+  ASSERT_EQ(std::count(loaded.begin(), loaded.end(), "video"), 0) << "nothing has named a video type yet";
+  const std::vector<std::string> before = r.node_type_names();  // built-in and declared
+  r.load_module("video");
+  const auto now = r.loaded_modules();
+  EXPECT_EQ(std::count(now.begin(), now.end(), "video"), 1);
+  EXPECT_EQ(r.node_type_names(), before) << "a type the module registers is not declared, or the reverse";
+  for (const char* t : {"capture.ingest", "capture.synthesize", "video.encode"}) {
+    const NodeType* n = r.find_node(t);
+    ASSERT_NE(n, nullptr) << t;
+    EXPECT_EQ(n->origin, "builtin") << t;
+  }
+  EXPECT_THROW(r.load_module("no such module"), std::runtime_error);
+}
+
+// The run page's WebM comes from the video module, which the first call
+// loads; OpenCV's reader checks the result independently.
+TEST(VideoModule, TranscodesToWebmForTheRunPage) {
+  TempDir d;
+  std::vector<cv::Mat> frames;
+  for (int t = 0; t < 8; ++t) frames.push_back(moving_disc(t));
+  write_file_atomic(d.path / "v.avi", encode_mjpeg_avi(frames, 12.0, d.path / "scratch.avi"));
+  std::string why;
+  ASSERT_TRUE(transcode_video_to_webm(d.path / "v.avi", d.path / "page" / "v.webm", why)) << why;
+  const auto loaded = builtin_registry().loaded_modules();
+  EXPECT_EQ(std::count(loaded.begin(), loaded.end(), "video"), 1);
+  EXPECT_FALSE(fs::exists(d.path / "page" / "v.webm.partial.webm"));
+  std::ifstream in(d.path / "page" / "v.webm", std::ios::binary);
+  char magic[4] = {};
+  in.read(magic, 4);
+  EXPECT_EQ(std::string(magic, 4), std::string("\x1a\x45\xdf\xa3", 4)) << "an EBML (Matroska/WebM) file";
+  cv::VideoCapture cap((d.path / "page" / "v.webm").string());
+  ASSERT_TRUE(cap.isOpened());
+  int n = 0;
+  cv::Mat got;
+  while (cap.read(got)) {
+    ASSERT_EQ(got.size(), frames[0].size());
+    ++n;
+  }
+  EXPECT_EQ(n, 8);
+  EXPECT_FALSE(transcode_video_to_webm(d.path / "missing.avi", d.path / "page" / "m.webm", why));
+  EXPECT_NE(why.find("missing.avi"), std::string::npos) << why;
 }

@@ -82,7 +82,6 @@ class FitIdentityNode final : public Node {
       if (!by_subject.count(s)) order.push_back(s);
       by_subject[s].push_back(i);
     }
-    std::vector<ValuePtr> out(frames->size());
     const Eigen::VectorXd neutral = bm->model.u_exp.row(bm->model.neutral_expression).transpose();
     // Subjects are independent: fitted in parallel, gathered in order.
     std::vector<SubjectFit> fits(order.size());
@@ -95,14 +94,14 @@ class FitIdentityNode final : public Node {
       ctx.progress().update(double(++done), double(order.size()), "subjects");
     });
     double sq = 0, own_sq = 0, spread_sq = 0, iterations = 0;
+    // Where frame i's fit is: subject k, its j-th frame.
+    std::vector<std::pair<size_t, size_t>> fit_of(frames->size());
     for (size_t k = 0; k < order.size(); ++k) {
       const std::vector<size_t>& idx = by_subject[order[k]];
       const SubjectFit& fit = fits[k];
       const Eigen::MatrixX3d subject_face = bm->model.face(fit.w_id, neutral);
       for (size_t j = 0; j < idx.size(); ++j) {
-        auto f = std::make_shared<FaceFrameValue>(*frames->item<FaceFrameValue>(idx[j]));
-        f->fit_identity = fit.w_id, f->fit_expression = fit.frames[j].w_exp, f->fit_rms = fit.frames[j].marker_rms;
-        out[idx[j]] = std::move(f);
+        fit_of[idx[j]] = {k, j};
         const double d = rms_distance(bm->model.face(fit.frame_identities[j], neutral), subject_face);
         spread_sq += d * d;
       }
@@ -119,7 +118,14 @@ class FitIdentityNode final : public Node {
     m->set("fit_frame_identity_marker_rms", std::sqrt(own_sq / n));
     m->set("fit_identity_spread", std::sqrt(spread_sq / n));
     m->set("fit_identity_iterations", iterations / std::max<double>(1.0, double(order.size())));
-    ctx.out("frames", std::make_shared<Sequence>("face_frame", std::move(out), frames->times));
+    // The frames in their order, each to the cache as it is made: a long
+    // capture is never held.
+    for (size_t i = 0; i < frames->size(); ++i) {
+      const auto [k, j] = fit_of[i];
+      auto f = std::make_shared<FaceFrameValue>(*frames->item<FaceFrameValue>(i));
+      f->fit_identity = fits[k].w_id, f->fit_expression = fits[k].frames[j].w_exp, f->fit_rms = fits[k].frames[j].marker_rms;
+      ctx.append_frame("frames", std::move(f), frames->times.empty() ? std::nullopt : std::optional<double>(frames->times[i]));
+    }
     ctx.out("metrics", std::move(m));
   }
 };

@@ -6,4 +6,4 @@ add_library(furrow_capture STATIC capture.cpp decoder_log.cpp synthetic_capture.
 target_include_directories(furrow_capture PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(furrow_capture
   PUBLIC furrow_base opencv_core
-  PRIVATE furrow_mesh_io furrow_face_model furrow_wrinkles furrow_render yaml-cpp fmt::fmt opencv_imgproc opencv_videoio PkgConfig::AVUTIL)
+  PRIVATE furrow_mesh_io furrow_face_model furrow_wrinkles furrow_render furrow_video_io yaml-cpp fmt::fmt opencv_imgproc opencv_videoio PkgConfig::AVUTIL)

@@ -3,8 +3,9 @@
 #include <fmt/format.h>
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/core.hpp>
 
+#include "base/image_codec.h"
 #include "graph/registry.h"
 #include "base/mesh_arrays.h"
 #include "graph/types/matrix.h"
@@ -46,10 +47,9 @@ std::vector<std::filesystem::path> FaceFrameValue::export_to(const std::filesyst
   stem.replace_extension();
   std::vector<std::filesystem::path> files;
   if (!frame.thumbnail.empty()) {
-    std::vector<uchar> png;
-    cv::imencode(".png", frame.thumbnail, png);
+    const cv::Mat t = frame.thumbnail.isContinuous() ? frame.thumbnail : frame.thumbnail.clone();
     const std::filesystem::path f = stem.string() + ".png";
-    write_file_atomic(f, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+    write_file_atomic(f, encode_png(t.data, t.cols, t.rows, t.channels(), t.depth() == CV_16U ? 16 : 8));
     files.push_back(f);
   }
   nlohmann::ordered_json j;

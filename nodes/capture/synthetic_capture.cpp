@@ -10,7 +10,7 @@
 #include "base/npy.h"
 #include "nodes/mesh_io/obj_writer.h"
 #include "nodes/render/render.h"
-#include "nodes/render/video_encoding.h"
+#include "nodes/video/video_encoding.h"
 
 namespace furrow {
 namespace fs = std::filesystem;

@@ -59,25 +59,23 @@ class SubdivideNode final : public Node {
         .output("metrics", "metrics", "input_faces, subdivided_faces, refined_faces, flagged_faces, vertices")
         .param_string("property", "displacement", "the per-vertex scalar deciding the refinement"));
   }
+  // Frames are read one at a time, twice (the decision over all of them, then
+  // each refined and appended): a long animation is never held.
   void compute(ComputeContext& ctx) const override {
     std::shared_ptr<const Mesh> single;
-    std::vector<std::shared_ptr<const Mesh>> frames, deciders;
+    std::shared_ptr<const Sequence> frames, deciders;
     if (ctx.has_input("mesh")) single = ctx.in<Mesh>("mesh");
     if (ctx.has_input("frames")) {
-      auto seq = ctx.in<Sequence>("frames");
-      if (seq->size() == 0) throw std::runtime_error("input 'frames' is empty");
-      for (size_t i = 0; i < seq->size(); ++i) frames.push_back(seq->item<Mesh>(i));
+      frames = ctx.in<Sequence>("frames");
+      if (frames->size() == 0) throw std::runtime_error("input 'frames' is empty");
     }
-    if (!single && frames.empty()) throw std::runtime_error("connect 'mesh' or 'frames'");
+    if (!single && !frames) throw std::runtime_error("connect 'mesh' or 'frames'");
     if (ctx.has_input("decide_by")) {
-      auto seq = ctx.in<Sequence>("decide_by");
-      if (seq->size() == 0) throw std::runtime_error("input 'decide_by' is empty");
-      for (size_t i = 0; i < seq->size(); ++i) deciders.push_back(seq->item<Mesh>(i));
-    } else {
-      if (single) deciders.push_back(single);
-      deciders.insert(deciders.end(), frames.begin(), frames.end());
+      deciders = ctx.in<Sequence>("decide_by");
+      if (deciders->size() == 0) throw std::runtime_error("input 'decide_by' is empty");
     }
-    const TriMesh& first = single ? single->mesh : frames[0]->mesh;
+    const std::shared_ptr<const Mesh> frame0 = frames ? frames->item<Mesh>(0) : nullptr;
+    const TriMesh& first = single ? single->mesh : frame0->mesh;
     const Eigen::MatrixX3i F = triangles_of(first);
     auto same_topology = [&](const Mesh& m, const std::string& what) {
       if (m.mesh.n_vertices() != first.n_vertices() || m.mesh.n_faces() != first.n_faces() || triangles_of(m.mesh) != F)
@@ -85,18 +83,28 @@ class SubdivideNode final : public Node {
                                              what, m.mesh.n_vertices(), m.mesh.n_faces(), single ? "'mesh'" : "frame 0",
                                              first.n_vertices(), first.n_faces()));
     };
-    for (size_t t = 0; t < frames.size(); ++t) same_topology(*frames[t], fmt::format("'frames' item {}", t));
     const std::string prop = ctx.params().get_string("property");
-    Eigen::MatrixXd d(Eigen::Index(first.n_vertices()), Eigen::Index(deciders.size()));
-    for (size_t t = 0; t < deciders.size(); ++t) {
-      const Mesh& f = *deciders[t];
-      // The inputs themselves (the default) are checked above already.
-      if (ctx.has_input("decide_by")) same_topology(f, fmt::format("deciding mesh {}", t));
+    // The deciding meshes: decide_by's, else the mesh and the frames.
+    const size_t n_frames = frames ? frames->size() : 0;
+    const size_t n_deciders = deciders ? deciders->size() : size_t(single ? 1 : 0) + n_frames;
+    Eigen::MatrixXd d(Eigen::Index(first.n_vertices()), Eigen::Index(n_deciders));
+    for (size_t t = 0; t < n_deciders; ++t) {
+      ctx.check_cancelled();
+      std::shared_ptr<const Mesh> f;
+      std::string what;
+      if (deciders) f = deciders->item<Mesh>(t), what = fmt::format("deciding mesh {}", t);
+      else if (single && t == 0) f = single, what = "'mesh'";
+      else {
+        const size_t i = t - (single ? 1 : 0);
+        f = frames->item<Mesh>(i), what = fmt::format("'frames' item {}", i);
+      }
+      same_topology(*f, what);
       try {
-        d.col(Eigen::Index(t)) = scalar_property(f, prop);
+        d.col(Eigen::Index(t)) = scalar_property(*f, prop);
       } catch (const std::runtime_error& e) {
         throw std::runtime_error(fmt::format("deciding mesh {}: {}", t, e.what()));
       }
+      ctx.progress().update(double(t + 1), double(n_deciders + n_frames), "deciding");
     }
     AdaptiveLoopOptions options = subdivision_params().read(ctx.params());
     if (ctx.has_input("units_scale")) {
@@ -105,10 +113,19 @@ class SubdivideNode final : public Node {
       options.epsilon *= s;
     }
     const SubdivisionPlan plan = plan_adaptive_loop(F, corner_uvs_of(first), d, options);
-    std::vector<ValuePtr> items;
-    for (size_t t = 0; t < frames.size(); ++t) items.push_back(refined(*frames[t], plan, fmt::format("frame {}", t)));
-    ValuePtr mesh_out = single ? ValuePtr(refined(*single, plan, "mesh")) : items[0];
-    if (items.empty()) items.push_back(mesh_out);
+    ValuePtr mesh_out;
+    for (size_t t = 0; t < n_frames; ++t) {
+      ctx.check_cancelled();
+      const auto f = frames->item<Mesh>(t);
+      if (deciders) same_topology(*f, fmt::format("'frames' item {}", t));  // checked while deciding otherwise
+      ValuePtr r = refined(*f, plan, fmt::format("frame {}", t));
+      if (t == 0 && !single) mesh_out = r;
+      ctx.append_frame("frames", std::move(r),
+                       frames->times.empty() ? std::nullopt : std::optional<double>(frames->times[t]));
+      ctx.progress().update(double(n_deciders + t + 1), double(n_deciders + n_frames), "refining");
+    }
+    if (single) mesh_out = refined(*single, plan, "mesh");
+    if (n_frames == 0) ctx.append_frame("frames", mesh_out);
     auto metrics = std::make_shared<Metrics>();
     metrics->set("input_faces", double(F.rows()));
     metrics->set("subdivided_faces", double(plan.F.rows()));
@@ -119,9 +136,6 @@ class SubdivideNode final : public Node {
     metrics->set("flagged_faces", flagged);
     metrics->set("vertices", plan.vertices());
     ctx.out("mesh", std::move(mesh_out));
-    std::vector<double> times;
-    if (ctx.has_input("frames")) times = ctx.in<Sequence>("frames")->times;
-    ctx.out("frames", std::make_shared<Sequence>("mesh", std::move(items), std::move(times)));
     ctx.out("metrics", std::move(metrics));
   }
 };

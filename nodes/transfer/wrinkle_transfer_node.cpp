@@ -72,7 +72,6 @@ class WrinkleTransferNode final : public Node {
     std::vector<int> on_target, on_reference;
     for (auto [t, r] : markers) on_target.push_back(t), on_reference.push_back(r);
     const double target_size = face_size(tV, on_target), reference_size = face_size(rV, on_reference);
-    std::vector<ValuePtr> out;
     double worst_flipped = 0, worst_motion = 0;
     for (size_t t = 0; t < frames->size(); ++t) {
       ctx.check_cancelled();
@@ -95,7 +94,8 @@ class WrinkleTransferNode final : public Node {
         mesh->mesh.property(h, v) = w.displacement[v.idx()];
         mesh->mesh.property(hc, v) = OpenMesh::Vec3d(te(v.idx(), 0), te(v.idx(), 1), te(v.idx(), 2));
       }
-      out.push_back(std::move(mesh));
+      // To the cache now: the frames are never all in memory.
+      ctx.append_frame("frames", std::move(mesh), frames->times.empty() ? std::nullopt : std::optional<double>(frames->times[t]));
       ctx.progress().update(double(t) + 2, double(frames->size()) + 1, "frames");
     }
     auto m = std::make_shared<Metrics>();
@@ -111,7 +111,6 @@ class WrinkleTransferNode final : public Node {
     m->set("frames", double(frames->size()));
     m->set("wrinkle_flipped", worst_flipped);
     m->set("wrinkle_max_motion", worst_motion);
-    ctx.out("frames", std::make_shared<Sequence>("mesh", std::move(out), frames->times));
     ctx.out("metrics", std::move(m));
   }
 };

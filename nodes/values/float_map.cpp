@@ -4,8 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/core.hpp>
 
+#include "base/image_codec.h"
 #include "base/npy.h"
 #include "nodes/values/exr_file.h"
 #include "graph/registry.h"
@@ -58,9 +59,7 @@ void write_map_png(const FloatMap& m, const std::filesystem::path& file) {
         px = {g, g, g};
       }
     }
-  std::vector<uchar> buf;
-  if (!cv::imencode(".png", img, buf)) throw std::runtime_error("PNG encoding failed for " + file.string());
-  write_file_atomic(file, std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
+  write_file_atomic(file, encode_png(img.data, img.cols, img.rows, img.channels(), img.depth() == CV_16U ? 16 : 8));
 }
 
 namespace {
@@ -83,9 +82,7 @@ std::vector<std::filesystem::path> write_map_png16(const FloatMap& m, const std:
                                    ? uint16_t(std::clamp(std::lround(32768.0 + double(v) / scale), 1L, 65535L))
                                    : uint16_t(0);
     }
-  std::vector<uchar> buf;
-  if (!cv::imencode(".png", img, buf)) throw std::runtime_error("PNG encoding failed for " + file.string());
-  write_file_atomic(file, std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
+  write_file_atomic(file, encode_png(img.data, img.cols, img.rows, img.channels(), img.depth() == CV_16U ? 16 : 8));
   const auto side = std::filesystem::path(file.string() + ".json");
   write_file_atomic(side, fmt::format("{{\"zero\": 32768, \"scale\": {:.9g}, \"masked\": 0, \"value\": \"(pixel - zero) * scale\", "
                                       "\"channel\": 0}}\n",

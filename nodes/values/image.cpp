@@ -2,8 +2,7 @@
 
 #include <fmt/format.h>
 
-#include <opencv2/imgcodecs.hpp>
-
+#include "base/image_codec.h"
 #include "graph/registry.h"
 
 namespace furrow {
@@ -24,10 +23,8 @@ std::vector<std::filesystem::path> Image::export_to(const std::filesystem::path&
   auto file = with_default_extension(p, ".png");
   const std::string ext = file.extension().string();
   if (ext != ".png" && ext != ".jpg") throw std::runtime_error("an image exports as .png or .jpg, not '" + ext + "'");
-  cv::Mat m(height, width, channels == 1 ? CV_8UC1 : CV_8UC3, const_cast<uint8_t*>(pixels.data()));
-  std::vector<uchar> bytes;
-  if (!cv::imencode(ext, m, bytes)) throw std::runtime_error("could not encode " + file.string());
-  write_file_atomic(file, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  write_file_atomic(file, ext == ".png" ? encode_png(pixels.data(), width, height, channels, 8)
+                                        : encode_jpeg(pixels.data(), width, height, channels, 95));
   return {file};
 }
 

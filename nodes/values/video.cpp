@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <atomic>
+
 #include "graph/registry.h"
+#include "nodes/builtin_module.h"
 
 namespace furrow {
 
@@ -28,6 +31,18 @@ std::vector<std::filesystem::path> Video::export_to(const std::filesystem::path&
 
 std::string Video::summary() const {
   return fmt::format("video {}x{}, {} frames at {:g} fps ({} KB)", width, height, frames, fps, avi.size() / 1024);
+}
+
+namespace {
+std::atomic<WebmTranscoder> g_transcoder{nullptr};
+}  // namespace
+
+void install_webm_transcoder(WebmTranscoder transcoder) { g_transcoder = transcoder; }
+
+bool transcode_video_to_webm(const std::filesystem::path& video, const std::filesystem::path& webm, std::string& why) {
+  if (!g_transcoder) builtin_registry().load_module("video");
+  if (!g_transcoder) throw std::runtime_error("the video module loaded but installed no WebM transcoder");
+  return g_transcoder.load()(video, webm, why);
 }
 
 static ValueTypeInfo video_info() {

@@ -11,6 +11,7 @@
 
 #include "base/atomic_file.h"
 #include "graph/cache.h"
+#include "graph/hash.h"
 #include "graph/types/sequence.h"
 #include "nodes/values/mesh.h"
 #include "runner/process.h"
@@ -338,9 +339,18 @@ class PageBuilder {
   }
 
   // Graphviz lays graph.dot out as SVG, inlined so its node links work.
+  // graph.svg keeps the checksum of the graph.dot it was laid out from: a
+  // rerun with the same graph and statuses reuses it (dot takes 0.1 s).
   std::string graph_svg() {
     const fs::path dot = dir_ / "graph.dot";
     if (!fs::exists(dot)) return "<p class=\"note\">No graph.dot in this run folder (written by furrow run).</p>";
+    const std::string dot_text = read_text(dot);
+    const std::string mark = fmt::format("<!-- laid out from graph.dot {:016x} -->\n", checksum64(dot_text.data(), dot_text.size()));
+    std::error_code ec;
+    if (fs::exists(assets_ / "graph.svg", ec)) {
+      const std::string kept = read_text(assets_ / "graph.svg");
+      if (auto at = kept.find(mark); at != std::string::npos) return kept.substr(at + mark.size());
+    }
     if (!cli::on_path("dot")) {
       warn("Graphviz's dot is not on PATH (Debian package graphviz): the page shows no graph");
       return "<p class=\"note\">Graphviz (dot) is not installed: no graph drawn. graph.dot is in the run folder.</p>";
@@ -351,9 +361,10 @@ class PageBuilder {
       return "<p class=\"note\">Graphviz could not lay out graph.dot.</p>";
     }
     std::string svg = r.out;
-    if (auto at = svg.find("<svg"); at != std::string::npos) svg = svg.substr(at);  // drop the XML prolog and doctype
-    write_file_atomic(assets_ / "graph.svg", r.out);
-    return svg;
+    const auto at = svg.find("<svg");
+    if (at == std::string::npos) return svg;
+    write_file_atomic(assets_ / "graph.svg", svg.substr(0, at) + mark + svg.substr(at));
+    return svg.substr(at);  // without the XML prolog and doctype
   }
 
   fs::path dir_;

@@ -6,7 +6,7 @@
 #include "graph/types/sequence.h"
 #include "nodes/values/video.h"
 #include "nodes/render/image_value_conversion.h"
-#include "nodes/render/video_encoding.h"
+#include "nodes/video/video_encoding.h"
 
 namespace furrow {
 
@@ -29,15 +29,21 @@ class VideoEncodeNode final : public Node {
       if (seq->times.size() >= 2 && seq->times.back() > seq->times.front())
         fps = double(seq->times.size() - 1) / (seq->times.back() - seq->times.front());
     }
-    std::vector<cv::Mat> frames;
-    for (size_t i = 0; i < seq->size(); ++i) frames.push_back(mat_from_image(*seq->item<Image>(i)));
+    // Frames are read one at a time: a long sequence is never held.
     auto v = std::make_shared<Video>();
+    auto frame_at = [&](size_t i) {
+      ctx.check_cancelled();
+      ctx.progress().update(double(i), double(seq->size()), "frames");
+      cv::Mat m = mat_from_image(*seq->item<Image>(i));
+      if (i == 0) v->width = m.cols, v->height = m.rows;
+      return m;
+    };
     try {
-      v->avi = encode_mjpeg_avi(frames, fps, ctx.work_dir() / "encoding.avi", int(ctx.params().get_int("quality")));
+      v->avi = encode_mjpeg_avi(seq->size(), frame_at, fps, ctx.work_dir() / "encoding.avi", int(ctx.params().get_int("quality")));
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(fmt::format("input 'images': {}", e.what()));
     }
-    v->width = frames[0].cols, v->height = frames[0].rows, v->frames = int(frames.size()), v->fps = fps;
+    v->frames = int(seq->size()), v->fps = fps;
     ctx.log().info(v->summary());
     ctx.out("video", std::move(v));
   }

@@ -7,11 +7,13 @@
 // for the same frames on one installation.
 //
 //   std::string avi = encode_mjpeg_avi(frames, 30.0, work / "video.avi");
+//   std::string avi = encode_mjpeg_avi(n, [&](size_t i) { return render(i); }, 30.0, work / "video.avi");
 //   cv::VideoWriter w = open_mjpeg_writer(file, 30.0, {160, 200});  // streaming
 //
 // The writer needs a file, so `scratch` is written and removed. Plain
 // OpenCV; no engine dependency.
 #include <filesystem>
+#include <functional>
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
 #include <string>
@@ -28,5 +30,10 @@ cv::VideoWriter open_mjpeg_writer(const std::filesystem::path& file, double fps,
 
 std::string encode_mjpeg_avi(const std::vector<cv::Mat>& frames, double fps, const std::filesystem::path& scratch,
                              int quality = 90);
+// The same from frames asked for one at a time, in order (a long sequence
+// is never held): frame_at(i) for i < count. A bad frame is an error when it
+// is reached, with the scratch file removed by the next encode.
+std::string encode_mjpeg_avi(size_t count, const std::function<cv::Mat(size_t)>& frame_at, double fps,
+                             const std::filesystem::path& scratch, int quality = 90);
 
 }  // namespace furrow

@@ -1,0 +1,128 @@
+// capture.synthesize and capture.ingest: the capture stages that write or
+// decode video, built into the video module (nodes/video_module.cpp) with
+// OpenCV's video I/O, which the rest of Furrow does not load.
+#include <fmt/format.h>
+
+#include "graph/param_binding.h"
+#include "graph/registry.h"
+#include "graph/types/basic.h"
+#include "graph/types/matrix.h"
+#include "graph/types/sequence.h"
+#include "nodes/capture/capture.h"
+#include "nodes/capture/face_frame_value.h"
+#include "nodes/capture/synthetic_capture.h"
+#include "nodes/face_model/face_model_value.h"
+#include "nodes/values/mesh.h"
+#include "nodes/wrinkles/wrinkle_node_params.h"
+
+namespace furrow {
+namespace fs = std::filesystem;
+
+namespace {
+const ParamBinding<SyntheticCaptureOptions>& capture_params() {
+  using O = SyntheticCaptureOptions;
+  static const auto binding = ParamBinding<O>()
+      .add("seconds", &O::seconds, "duration per subject", 0.05, 3600)
+      .add("fps", &O::fps, "capture frame rate", 1, 1000)
+      .add("video_width", &O::video_width, "video width", 16, 4096)
+      .add("video_height", &O::video_height, "video height", 16, 4096)
+      .add("expressions", &O::expressions, "expressions performed (empty: all)")
+      .add("bilateral", &O::bilateral, "also perform both sides of every sided pair at once (browDown_L + browDown_R)")
+      .add("gestures", &O::gestures,
+           "more performances, each an entry of name=weight pairs joined by '+' (e.g. a full brow raise "
+           "browInnerUp_L+browInnerUp_R+browOuterUp_L+browOuterUp_R)")
+      .choice("protocol", &O::protocol, {"session", "random"},
+              "session: every subject performs every expression, pair and gesture, in a shuffled order, again and again; "
+              "random: independent random expression targets")
+      .add("keyframe_interval", &O::keyframe_interval, "seconds between expression targets", 0.05, 60)
+      .add("max_active", &O::max_active, "expressions active at once", 1, 10)
+      .add("max_weight", &O::max_weight, "largest expression weight", 0, 2)
+      .add("seed", &O::seed, "trajectory seed", 0, 1e15);
+  return binding;
+}
+
+const ParamBinding<IngestOptions>& ingest_params() {
+  static const auto binding = ParamBinding<IngestOptions>()
+      .add("fps", &IngestOptions::fps, "target frame rate (the paper: 10 fps)", 0.01, 1000)
+      .add("thumbnail_width", &IngestOptions::thumbnail_width, "thumbnail width in pixels (0: none)", 0, 4096)
+      .add("max_frames", &IngestOptions::max_frames, "keep at most this many frames (0: all)", 0, 1e9)
+      .add("strict", &IngestOptions::strict,
+           "a plain video that decodes short (cut, or frames the decoder skipped) is an error rather than a warning");
+  return binding;
+}
+}  // namespace
+
+class SynthesizeCaptureNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    NodeSpec s("capture.synthesize", "5",
+               "Synthetic captures with ground truth: each subject (a row of identities) performs smooth "
+               "expression trajectories (a session script through every expression, or random targets); writes capture folders (video via OpenCV's VideoWriter, per-frame coarse "
+               "and detailed positions, true weights) under the node's work folder.");
+    s.input("model", "face_model", "the face model")
+        .input("identities", "matrix", "one row of identity weights per subject")
+        .output("captures", "path", "the folder holding captures.yaml and one capture folder per subject");
+    return add_wrinkle_params(capture_params().declare(s));
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto model = ctx.in<FaceModelValue>("model");
+    auto ids = ctx.in<Matrix>("identities");
+    SyntheticCaptureOptions o = capture_params().read(ctx.params());
+    o.wrinkles = wrinkle_params_from(ctx.params());
+    o.face_model_reference = model->model.name;
+    // Written beside, then renamed: a crash leaves no half folder under the final name.
+    const fs::path final_dir = ctx.work_dir() / "captures", tmp = ctx.work_dir() / "captures.partial";
+    fs::remove_all(tmp);
+    write_synthetic_captures(tmp, model->model, ids->value, o, [&](int done, int total) {
+      ctx.check_cancelled();
+      ctx.progress().update(done, total, "frames");
+    });
+    fs::remove_all(final_dir);
+    fs::rename(tmp, final_dir);
+    ctx.out("captures", std::make_shared<Path>(final_dir));
+  }
+};
+FURROW_NODE(SynthesizeCaptureNode);
+
+class IngestCaptureNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return ingest_params().declare(NodeSpec("capture.ingest", "1",
+                    "Reads a capture folder, a folder of captures, or a plain video (frames only): decodes the video "
+                    "with OpenCV, resamples to a target rate, pairs each kept frame with its meshes and computes "
+                    "displacement = (detailed − coarse) · coarse normal.")
+        .input("captures", "path", "the capture (default: the source param)", true)
+        .output("frames", "seq<face_frame>", "the kept frames, with their times")
+        .output("topology", "mesh", "the shared topology with UVs (empty for a plain video)")
+        .param_path("source", std::string(), "a capture folder or a video file, when the captures input is unconnected"));
+  }
+  void compute(ComputeContext& ctx) const override {
+    fs::path src;
+    if (auto c = ctx.in<Path>("captures")) src = c->value;
+    else src = ctx.params().get_string("source");
+    if (src.empty()) throw std::runtime_error("connect 'captures' or set the 'source' param");
+    if (!fs::exists(src)) throw std::runtime_error(src.string() + ": does not exist");
+    const IngestOptions o = ingest_params().read(ctx.params());
+    IngestResult r = ingest_capture(src, o, [&](int done, int total) {
+      ctx.check_cancelled();
+      ctx.progress().update(done, total, "decoding");
+    });
+    std::vector<ValuePtr> items;
+    std::vector<double> times;
+    for (auto& f : r.frames) {
+      auto v = std::make_shared<FaceFrameValue>();
+      times.push_back(f.time);
+      v->frame = std::move(f);
+      items.push_back(std::move(v));
+    }
+    for (const VideoCheck& v : r.damaged) ctx.log().warn(v.describe() + " (strict: true makes this an error)");
+    ctx.log().info(fmt::format("{}: {} source frames -> {} frames at {} fps", src.string(), r.source_frames, items.size(), o.fps));
+    auto topo = std::make_shared<Mesh>();
+    topo->mesh = r.topology;
+    ctx.out("frames", std::make_shared<Sequence>("face_frame", std::move(items), std::move(times)));
+    ctx.out("topology", std::move(topo));
+  }
+};
+FURROW_NODE(IngestCaptureNode);
+
+}  // namespace furrow
