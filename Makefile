@@ -58,6 +58,7 @@ bench: build
 	@$(BUILD)/bin/furrow-bench-geometry
 	@$(BUILD)/bin/furrow-bench-pipeline
 	@bench/slurm_bench.sh $(BUILD)
+	@bench/animate_memory.sh $(BUILD) $(JOBS)
 
 # The whole suite built with AddressSanitizer and UBSan in its own folder
 # (build-sanitize), then run. Leak checking is off: libtorch, OpenCV and TBB

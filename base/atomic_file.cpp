@@ -34,7 +34,9 @@ bool holds_exactly(const std::filesystem::path& path, std::string_view bytes) {
 
 }  // namespace
 
-void write_file_atomic(const std::filesystem::path& path, std::string_view bytes, const std::filesystem::path& tmp_dir) {
+namespace {
+
+void write_atomic(const std::filesystem::path& path, std::string_view bytes, const std::filesystem::path& tmp_dir, bool sync) {
   namespace fs = std::filesystem;
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
   if (holds_exactly(path, bytes)) return;
@@ -56,7 +58,7 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view bytes
     }
     // On disk before the rename publishes it: after a power cut a renamed
     // entry is whole, never empty. close() can report a failed write too.
-    const bool synced = ::fdatasync(fd) == 0;
+    const bool synced = !sync || ::fdatasync(fd) == 0;
     const bool closed = ::close(fd) == 0;
     if (!synced || !closed) {
       fs::remove(tmp);
@@ -64,12 +66,32 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view bytes
     }
   }
   fs::rename(tmp, path);
+  if (!sync) return;
   // The rename itself reaches the disk with its folder's.
   const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
   if (int dir = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dir >= 0) {
     ::fsync(dir);
     ::close(dir);
   }
+}
+
+}  // namespace
+
+void write_file_atomic(const std::filesystem::path& path, std::string_view bytes, const std::filesystem::path& tmp_dir) {
+  write_atomic(path, bytes, tmp_dir, true);
+}
+
+void write_file_atomic_unsynced(const std::filesystem::path& path, std::string_view bytes,
+                                const std::filesystem::path& tmp_dir) {
+  write_atomic(path, bytes, tmp_dir, false);
+}
+
+void sync_filesystem(const std::filesystem::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw std::runtime_error("cannot open " + path.string() + " to sync it");
+  const bool ok = ::syncfs(fd) == 0;
+  ::close(fd);
+  if (!ok) throw std::runtime_error("syncing the filesystem of " + path.string() + " failed (I/O error)");
 }
 
 }  // namespace furrow

@@ -22,4 +22,15 @@ namespace furrow {
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes,
                        const std::filesystem::path& tmp_dir = {});
 
+// The same without the two syncs, for files whose damage is detected and
+// repaired (checksummed cache entries) and that a later sync_filesystem()
+// makes durable in one go: a sync per file costs more than the rest of the
+// write (0.05-1.8 ms against ~10 us; the most of a foreach frame's cost).
+void write_file_atomic_unsynced(const std::filesystem::path& path, std::string_view bytes,
+                                const std::filesystem::path& tmp_dir = {});
+
+// Everything written to the filesystem holding `path` so far reaches the
+// disk (syncfs(2)). Throws naming the path when it cannot.
+void sync_filesystem(const std::filesystem::path& path);
+
 }  // namespace furrow

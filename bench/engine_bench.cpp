@@ -5,8 +5,14 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <thread>
+#include <vector>
 
+#include <tbb/flow_graph.h>
+#include <tbb/task_arena.h>
+
+#include "base/atomic_file.h"
 #include "graph/cache.h"
 #include "graph/graph_def.h"
 #include "graph/plan.h"
@@ -49,6 +55,53 @@ Timed run(const fs::path& graph, const fs::path& cache_dir, int jobs) {
   }
   return {s, computed};
 }
+// The median of `reps` calls of f() (each a fresh measurement, in seconds).
+template <class F>
+double median_of(int reps, F f) {
+  std::vector<double> v;
+  for (int r = 0; r < reps; ++r) v.push_back(f());
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// What the engine writes per computed node of the chain, done by raw
+// oneTBB: a flow graph of `n` nodes in a chain, each computing x*x + 1 and
+// writing an entry-sized file (synced, renamed into place) and a
+// recipe-sized one (unsynced), the engine's two writes. The engine's
+// figure over this one is its own cost.
+double raw_tbb_chain(int n, const fs::path& dir, size_t entry_bytes, size_t recipe_bytes) {
+  fs::create_directories(dir / "objects");
+  fs::create_directories(dir / "tmp");
+  fs::create_directories(dir / "recipes");
+  const std::string entry(entry_bytes, 'e'), recipe(recipe_bytes, 'r');
+  std::vector<double> x(size_t(n), 0);
+  tbb::task_arena arena(2);
+  double seconds = 0;
+  arena.execute([&] {
+    tbb::flow::graph g;
+    std::vector<std::unique_ptr<tbb::flow::continue_node<tbb::flow::continue_msg>>> nodes;
+    for (int i = 0; i < n; ++i)
+      nodes.push_back(std::make_unique<tbb::flow::continue_node<tbb::flow::continue_msg>>(g, [&, i](const tbb::flow::continue_msg&) {
+        x[size_t(i)] = (i ? x[size_t(i - 1)] * x[size_t(i - 1)] : 0) + 1;
+        write_file_atomic(dir / "objects" / fmt::format("{}.frc", i), entry, dir / "tmp");
+        write_file_atomic_unsynced(dir / "recipes" / fmt::format("{}.json", i), recipe);
+      }));
+    for (int i = 1; i < n; ++i) tbb::flow::make_edge(*nodes[size_t(i - 1)], *nodes[size_t(i)]);
+    const auto t0 = std::chrono::steady_clock::now();
+    nodes[0]->try_put(tbb::flow::continue_msg());
+    g.wait_for_all();
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  });
+  return seconds;
+}
+
+// The average size of the files under `dir` (what the engine wrote per node).
+size_t mean_file_size(const fs::path& dir) {
+  size_t bytes = 0, files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) bytes += e.file_size(), ++files;
+  return files ? bytes / files : 0;
+}
 }  // namespace
 
 int main() {
@@ -56,33 +109,57 @@ int main() {
   load_plugins({std::string(FURROW_TEST_PLUGINS) + "/furrow_test_nodes.so"});
   g_dir = fs::temp_directory_path() / fmt::format("furrow-bench-{}", ::getpid());
   fs::create_directories(g_dir);
-  fmt::print("furrow engine benchmark ({} hardware threads)\n", std::thread::hardware_concurrency());
+  fmt::print("furrow engine benchmark ({} hardware threads; each figure the median of 5 runs, cold caches; {})\n",
+             std::thread::hardware_concurrency(), g_dir.string());
 
-  // 1. Per node call: a chain of 400 trivial nodes (each computes x*x + 1).
+  // 1. Per node call: a chain of 400 trivial nodes (each computes x*x + 1),
+  // against raw oneTBB doing the same writes.
   const int chain = 400;
   std::string text = "nodes:\n  n0: {type: seq.range, params: {count: 1}}\n  s0: {type: seq.length, in: {frames: n0.values}}\n";
   text += "  c0: {type: test.sleep, params: {seconds: 0}}\n";
   for (int i = 1; i < chain; ++i) text += fmt::format("  c{}: {{type: test.sleep, in: {{x: c{}.y}}, params: {{seconds: 0}}}}\n", i, i - 1);
   auto nodes = write_graph("nodes.yaml", text);
-  auto cold = run(nodes, g_dir / "c-nodes", 2);
-  auto warm = run(nodes, g_dir / "c-nodes", 2);
-  fmt::print("node call overhead, computed (load+plan excluded, cache write included): {:.1f} us/node over {} nodes\n",
-             1e6 * cold.seconds / double(cold.computed), cold.computed);
-  fmt::print("node call overhead, cached rerun (presence check only): {:.1f} us/node\n", 1e6 * warm.seconds / double(chain + 2));
+  int rep = 0;
+  size_t computed = 0;
+  const double engine = median_of(5, [&] {
+    const fs::path c = g_dir / fmt::format("c-nodes-{}", rep++);
+    const Timed t = run(nodes, c, 2);
+    computed = t.computed;
+    return t.seconds;
+  });
+  const fs::path sample = g_dir / "c-nodes-0";
+  const size_t entry_bytes = mean_file_size(sample / "objects"), recipe_bytes = mean_file_size(sample / "recipes");
+  const double raw = median_of(5, [&] { return raw_tbb_chain(int(computed), g_dir / fmt::format("raw-{}", rep++), entry_bytes, recipe_bytes); });
+  fmt::print("node call, computed (load+plan excluded, cache writes included): {:.1f} us/node over {} nodes; raw oneTBB with "
+             "the same writes ({} B entry synced, {} B recipe): {:.1f} us/node; ratio {:.2f} (target <= 1.2)\n",
+             1e6 * engine / double(computed), computed, entry_bytes, recipe_bytes, 1e6 * raw / double(computed), engine / raw);
+  const double warm = median_of(5, [&] { return run(nodes, g_dir / "c-nodes-0", 2).seconds; });
+  fmt::print("node call, cached rerun (presence check only): {:.1f} us/node\n", 1e6 * warm / double(chain + 2));
 
-  // 2. Per foreach frame: 20000 trivial frames.
+  // 2. Per foreach frame: 20000 trivial frames, their entries synced once
+  // at the node's end; a rerun whose frame list is gone reads and verifies
+  // every frame (what a rerun after an interruption does).
   const int frames = 20000;
   auto fe = write_graph("frames.yaml", fmt::format(R"(nodes:
   r: {{type: seq.range, params: {{count: {}}}}}
   sq: {{type: test.square, foreach: x, in: {{x: r.values}}}}
 )", frames));
   for (int jobs : {1, 2}) {
-    auto t = run(fe, g_dir / fmt::format("c-frames-{}", jobs), jobs);
-    fmt::print("foreach overhead at --jobs {}: {:.1f} us/frame over {} frames (cache write included)\n", jobs,
-               1e6 * t.seconds / frames, frames);
+    const double t = median_of(5, [&] { return run(fe, g_dir / fmt::format("c-frames-{}-{}", jobs, rep++), jobs).seconds; });
+    fmt::print("foreach, computed at --jobs {}: {:.1f} us/frame over {} frames (cache writes included; target <= 10)\n", jobs,
+               1e6 * t / frames, frames);
   }
-  auto tw = run(fe, g_dir / "c-frames-2", 2);
-  fmt::print("foreach fully cached rerun: {:.3f} s for {} frames\n", tw.seconds, frames);
+  const fs::path fc = g_dir / "c-frames-reuse";
+  run(fe, fc, 2);
+  const Plan fplan = make_plan(load_graph(fe.string()));
+  Key list{};
+  for (const PlanNode& pn : fplan.nodes)
+    if (pn.id == "sq") list = pn.out_keys.at("y");
+  const double reuse = median_of(5, [&] {
+    DiskCache(fc).remove(list);
+    return run(fe, fc, 2).seconds;
+  });
+  fmt::print("foreach, every frame verified and reused (its frame list removed): {:.1f} us/frame\n", 1e6 * reuse / frames);
 
   // 3. CPU-bound foreach: 48 fractal-noise maps of 192x192, 6 octaves.
   auto cpu = write_graph("cpu.yaml", R"(nodes:

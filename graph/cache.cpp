@@ -57,12 +57,15 @@ fs::path DiskCache::work_dir(const Key& node_key) const { return root_ / "work" 
 fs::path DiskCache::recipe_path(const std::string& recipe_id) const { return root_ / "recipes" / (recipe_id + ".json"); }
 
 void DiskCache::write_entry(const Key& k, const std::string& type, uint32_t type_version, const std::string& payload,
-                            const std::string& node_type, const std::string& node_id) const {
+                            const std::string& node_type, const std::string& node_id, Durability durability) const {
   EntryHeader h;
   h.key = k, h.type = type, h.type_version = type_version, h.node_type = node_type, h.node_id = node_id;
   h.written = std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-  write_file_atomic(entry_path(k), encode_entry(h, payload), root_ / "tmp");
+  if (durability == Durability::Now) write_file_atomic(entry_path(k), encode_entry(h, payload), root_ / "tmp");
+  else write_file_atomic_unsynced(entry_path(k), encode_entry(h, payload), root_ / "tmp");
 }
+
+void DiskCache::sync() const { sync_filesystem(root_ / "objects"); }
 
 namespace {
 // The files a value's data is (a file, or every file under a folder), each
@@ -140,15 +143,18 @@ std::optional<std::vector<DataFile>> decode_manifest(const std::string& all) {
 
 fs::path DiskCache::manifest_path(const Key& k) const { return entry_path(k).string() + ".data"; }
 
-void DiskCache::store(const Key& k, const Value& v, const std::string& node_type, const std::string& node_id) const {
+void DiskCache::store(const Key& k, const Value& v, const std::string& node_type, const std::string& node_id,
+                      Durability durability) const {
   // Data a value stands for (files a node wrote in its work folder) is
   // verified like the entry itself: its manifest goes first, so an entry is
   // never without one.
-  if (const auto data = v.referenced_data(); !data.empty())
-    write_file_atomic(manifest_path(k), encode_manifest(data_files(data)), root_ / "tmp");
+  if (const auto data = v.referenced_data(); !data.empty()) {
+    if (durability == Durability::Now) write_file_atomic(manifest_path(k), encode_manifest(data_files(data)), root_ / "tmp");
+    else write_file_atomic_unsynced(manifest_path(k), encode_manifest(data_files(data)), root_ / "tmp");
+  }
   BinaryWriter w;
   v.serialize(w);
-  write_entry(k, v.type_name(), Registry::global().value_type_version(v.type_name()), w.data(), node_type, node_id);
+  write_entry(k, v.type_name(), Registry::global().value_type_version(v.type_name()), w.data(), node_type, node_id, durability);
 }
 
 void DiskCache::store_frames(const Key& k, const std::string& elem_type, const std::vector<Key>& frames,

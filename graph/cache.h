@@ -47,6 +47,12 @@ struct CacheEntryInfo {
   std::filesystem::path path;
 };
 
+// When a stored entry reaches the disk: before store() returns, or with the
+// next DiskCache::sync() (a foreach node's frames: one sync for all of them
+// instead of one each; a frame lost to a power cut before it fails its
+// checksum and is recomputed, like any damaged entry).
+enum class Durability { Now, AtNextSync };
+
 class DiskCache {
  public:
   // Reports corrupt entries (warnings); may be empty.
@@ -62,7 +68,10 @@ class DiskCache {
   bool verify(const Key& k) const;
   // Loads and verifies an entry; nullptr if missing or corrupt.
   ValuePtr load(const Key& k) const;
-  void store(const Key& k, const Value& v, const std::string& node_type, const std::string& node_id) const;
+  void store(const Key& k, const Value& v, const std::string& node_type, const std::string& node_id,
+             Durability durability = Durability::Now) const;
+  // Entries stored AtNextSync so far reach the disk (the filesystem's syncfs).
+  void sync() const;
   // A foreach output: an entry listing its per-frame entries, so finished
   // frames are reused after an interruption and stored only once.
   // load() gives such an entry back as a sequence that refers to its frames
@@ -93,7 +102,7 @@ class DiskCache {
 
  private:
   void write_entry(const Key& k, const std::string& type, uint32_t type_version, const std::string& payload,
-                   const std::string& node_type, const std::string& node_id) const;
+                   const std::string& node_type, const std::string& node_id, Durability durability = Durability::Now) const;
   std::optional<CacheEntryInfo> read_header(const std::filesystem::path& p, EntryFault* fault) const;
   void warn(const std::string& m) const {
     if (warn_) warn_(m);

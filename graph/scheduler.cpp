@@ -79,11 +79,12 @@ class Executor::Context final : public ComputeContext, public Progress, public L
     if (time) a.times.push_back(*time);
     if (a.elem.empty()) a.elem = elem == "any" ? v->type_name() : elem;
     const Key k = frame_key(pn.out_keys.at(port), a.keys.size());
-    ex_.cache_.store(k, *v, pn.def->type_name, pn.id);
+    ex_.cache_.store(k, *v, pn.def->type_name, pn.id, Durability::AtNextSync);  // synced in finish_appended
     a.keys.push_back(k);
   }
   // The appended outputs as sequences that refer to their frames.
   void finish_appended() {
+    if (!appended_.empty()) ex_.cache_.sync();  // the frames on disk before the entry that lists them
     for (auto& [port, a] : appended_) {
       if (outputs_.count(port)) throw std::runtime_error(fmt::format("node both sets and appends to output '{}'", port));
       outputs_[port] = Sequence::referencing(a.elem, a.keys, ex_.cache_.frame_store(), a.times);
@@ -362,7 +363,9 @@ void Executor::compute_frames(size_t i, const std::map<std::string, ValuePtr>& i
                                                  auto it = ctx.outputs().find(o.name);
                                                  if (it == ctx.outputs().end())
                                                    throw std::runtime_error(fmt::format("the node did not set its output '{}'", o.name));
-                                                 cache_.store(frame_out(f, o.name), *it->second, pn.def->type_name, pn.id);
+                                                 // Synced with all the others below.
+                                                 cache_.store(frame_out(f, o.name), *it->second, pn.def->type_name, pn.id,
+                                                              Durability::AtNextSync);
                                                }
                                              } catch (const Cancelled&) {
                                                throw;
@@ -378,6 +381,9 @@ void Executor::compute_frames(size_t i, const std::map<std::string, ValuePtr>& i
           }));
   if (stopped() && done < taken) throw Cancelled();
   results_[i].frames_cached = cached;
+  // One sync for every frame computed, before the entries that list them
+  // (and before another process, a Slurm task's gatherer, reads them).
+  if (cached < taken) cache_.sync();
   // A share of the frames: the sequence entries are written by the process
   // that finds every frame present (the last task to finish, or the run that
   // gathers, which verifies each frame as it reuses it).
@@ -409,7 +415,9 @@ void Executor::save_recipe(size_t i) const {
   for (auto& [port, in] : pn.inputs)
     ins[port] = {{"from", in.from}, {"key", plan_.nodes[in.node].out_keys.at(in.port).hex()}};
   j["inputs"] = ins;
-  write_file_atomic(cache_.recipe_path(pn.recipe_id), j.dump(2));
+  // What explain reads to say why a node recomputes: not worth a sync (a
+  // recipe lost to a power cut makes explain say "no record").
+  write_file_atomic_unsynced(cache_.recipe_path(pn.recipe_id), j.dump(2));
 }
 
 }  // namespace furrow

@@ -618,6 +618,26 @@ TEST(Capture, SyntheticCaptureIngestsAtTenFpsWithTheTrueDisplacement) {
   EXPECT_LT((f.displacement - truth).cwiseAbs().maxCoeff(), 1e-4);
   EXPECT_LT(rms_distance(f.coarse, coarse), 1e-5);
 
+  // Handed to a sink as they are made (what capture.ingest does, so a long
+  // capture is never held): the same frames in the same order, none kept.
+  std::vector<CaptureFrame> sunk;
+  const IngestResult streamed = ingest_capture(d.path / "caps", io, {}, [&](CaptureFrame&& fr) { sunk.push_back(std::move(fr)); });
+  EXPECT_TRUE(streamed.frames.empty());
+  EXPECT_EQ(streamed.source_frames, r.source_frames);
+  ASSERT_EQ(sunk.size(), r.frames.size());
+  for (size_t i = 0; i < sunk.size(); ++i) {
+    EXPECT_EQ(sunk[i].subject, r.frames[i].subject) << i;
+    EXPECT_EQ(sunk[i].source_frame, r.frames[i].source_frame) << i;
+    EXPECT_EQ(sunk[i].coarse, r.frames[i].coarse) << i;
+    EXPECT_EQ(sunk[i].displacement, r.frames[i].displacement) << i;
+    EXPECT_EQ(sunk[i].expression, r.frames[i].expression) << i;
+  }
+  io.max_frames = 7;
+  sunk.clear();
+  ingest_capture(d.path / "caps", io, {}, [&](CaptureFrame&& fr) { sunk.push_back(std::move(fr)); });
+  EXPECT_EQ(sunk.size(), 7u);
+  io.max_frames = 0;
+
   // Bad inputs: a missing frame, a broken capture.yaml, a missing video.
   fs::remove(d.path / "caps" / "s00" / "coarse" / "000006.npy");
   try {

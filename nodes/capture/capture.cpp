@@ -189,7 +189,21 @@ Eigen::MatrixX3d read_positions(const CaptureInfo& c, const std::string& pattern
 }
 
 // weights.csv: frame, then identity and expression columns (header names id_*, exp_*).
-void read_weights(const CaptureInfo& c, std::vector<CaptureFrame>& frames) {
+struct WeightsTable {
+  std::filesystem::path file;
+  std::vector<int> id_cols, exp_cols;
+  std::map<int, std::vector<double>> rows;  // by source frame
+  void apply(CaptureFrame& f) const {
+    auto it = rows.find(f.source_frame);
+    if (it == rows.end()) throw CaptureError(fmt::format("{}: no row for frame {}", file.string(), f.source_frame));
+    f.identity.resize(Eigen::Index(id_cols.size()));
+    f.expression.resize(Eigen::Index(exp_cols.size()));
+    for (size_t i = 0; i < id_cols.size(); ++i) f.identity[Eigen::Index(i)] = it->second[size_t(id_cols[i])];
+    for (size_t i = 0; i < exp_cols.size(); ++i) f.expression[Eigen::Index(i)] = it->second[size_t(exp_cols[i])];
+  }
+};
+
+WeightsTable read_weights(const CaptureInfo& c) {
   const fs::path file = c.folder / c.weights;
   std::ifstream in(file);
   if (!in) throw CaptureError(file.string() + ": missing");
@@ -198,9 +212,9 @@ void read_weights(const CaptureInfo& c, std::vector<CaptureFrame>& frames) {
   std::vector<std::string> cols;
   std::stringstream hs(line);
   for (std::string h; std::getline(hs, h, ',');) cols.push_back(h);
-  std::vector<int> id_cols, exp_cols;
-  for (size_t i = 1; i < cols.size(); ++i) (cols[i].rfind("id_", 0) == 0 ? id_cols : exp_cols).push_back(int(i));
-  std::map<int, std::vector<double>> rows;
+  WeightsTable t;
+  t.file = file;
+  for (size_t i = 1; i < cols.size(); ++i) (cols[i].rfind("id_", 0) == 0 ? t.id_cols : t.exp_cols).push_back(int(i));
   for (int ln = 2; std::getline(in, line); ++ln) {
     if (line.empty()) continue;
     std::vector<double> v;
@@ -211,16 +225,9 @@ void read_weights(const CaptureInfo& c, std::vector<CaptureFrame>& frames) {
       throw CaptureError(fmt::format("{}:{}: not a number", file.string(), ln));
     }
     if (v.size() != cols.size()) throw CaptureError(fmt::format("{}:{}: {} values, the header has {}", file.string(), ln, v.size(), cols.size()));
-    rows[int(v[0])] = v;
+    t.rows[int(v[0])] = v;
   }
-  for (CaptureFrame& f : frames) {
-    auto it = rows.find(f.source_frame);
-    if (it == rows.end()) throw CaptureError(fmt::format("{}: no row for frame {}", file.string(), f.source_frame));
-    f.identity.resize(Eigen::Index(id_cols.size()));
-    f.expression.resize(Eigen::Index(exp_cols.size()));
-    for (size_t i = 0; i < id_cols.size(); ++i) f.identity[Eigen::Index(i)] = it->second[size_t(id_cols[i])];
-    for (size_t i = 0; i < exp_cols.size(); ++i) f.expression[Eigen::Index(i)] = it->second[size_t(exp_cols[i])];
-  }
+  return t;
 }
 
 cv::Mat thumbnail_of(const cv::Mat& frame, int width) {
@@ -245,21 +252,30 @@ cv::VideoCapture open_video(const fs::path& file) {
 // is unreliable across codecs) and keeps those in `keep`. The frame
 // position after each read shows frames the decoder jumped over; the
 // container's count, frames missing at the end.
-VideoCheck decode_video(const fs::path& file, const std::vector<int>* keep_in, double* fps_out, int width,
-                        std::map<int, cv::Mat>& thumbs, const std::function<void(int, int)>& progress) {
+// `keep_of(fps, stated count)` says which frames to keep once the video is
+// open (null: all); each kept frame goes to `kept(index, thumbnail)` as it
+// is decoded, so a long video is never held.
+using KeepFn = std::function<std::vector<int>(double fps, int stated)>;
+using KeptFn = std::function<void(int frame, cv::Mat&& thumbnail)>;
+VideoCheck decode_video(const fs::path& file, const KeepFn& keep_of, double* fps_out, int width, const KeptFn& kept,
+                        const std::function<void(int, int)>& progress) {
   DecoderLog log;
   cv::VideoCapture cap = open_video(file);
-  if (fps_out) *fps_out = cap.get(cv::CAP_PROP_FPS);
+  const double fps = cap.get(cv::CAP_PROP_FPS);
+  if (fps_out) *fps_out = fps;
   VideoCheck check;
   check.file = file;
   check.stated = std::max(0, int(cap.get(cv::CAP_PROP_FRAME_COUNT)));
   std::set<int> keep;
-  if (keep_in) keep.insert(keep_in->begin(), keep_in->end());
+  if (keep_of) {
+    const std::vector<int> k = keep_of(fps, check.stated);
+    keep.insert(k.begin(), k.end());
+  }
   cv::Mat frame;
   int i = 0, consumed = 0;  // frames decoded; frames the decoder has gone through
   for (;; log.at_frame(i)) {
     if (!cap.read(frame) || frame.empty()) break;
-    if (!keep_in || keep.count(i)) thumbs[i] = thumbnail_of(frame, width);
+    if (!keep_of || keep.count(i)) kept(i, thumbnail_of(frame, width));
     ++i;
     const int position = int(std::lround(cap.get(cv::CAP_PROP_POS_FRAMES)));
     if (position > consumed + 1) {  // a backend without positions reports 0 or -1: no gaps seen
@@ -289,25 +305,47 @@ std::string VideoCheck::describe() const {
   return s;
 }
 
-IngestResult ingest_capture(const fs::path& path, const IngestOptions& o, const std::function<void(int, int)>& progress) {
+IngestResult ingest_capture(const fs::path& path, const IngestOptions& o, const std::function<void(int, int)>& progress,
+                            const FrameSink& sink) {
   IngestResult r;
+  int emitted = 0;
+  const auto full = [&] { return o.max_frames > 0 && emitted >= o.max_frames; };
+  auto emit = [&](CaptureFrame&& f) {
+    if (full()) return;
+    ++emitted;
+    if (sink) sink(std::move(f));
+    else r.frames.push_back(std::move(f));
+  };
   if (fs::is_regular_file(path)) {  // a plain video: frames only
     double fps = 0;
-    std::map<int, cv::Mat> all;
-    const VideoCheck check = decode_video(path, nullptr, &fps, o.thumbnail_width, all, progress);
+    // The kept frames follow from the rate and the count the container
+    // states; one that states none is decoded whole first (its thumbnails
+    // held), as the count is known only at its end.
+    std::map<int, cv::Mat> held;
+    bool stated = false;
+    const auto keep_of = [&](double f, int count) -> std::vector<int> {
+      if (!(f > 0)) throw CaptureError(path.string() + ": the video does not state its frame rate");
+      stated = count > 0;
+      if (!stated) return {};
+      return resample_frames(count, f, o.fps);
+    };
+    const auto frame_of = [&](int i, cv::Mat&& thumb) {
+      CaptureFrame f;
+      f.subject = path.stem().string();
+      f.source_frame = i, f.time = i / fps, f.thumbnail = std::move(thumb);
+      return f;
+    };
+    const VideoCheck check = decode_video(path, keep_of, &fps, o.thumbnail_width, [&](int i, cv::Mat&& thumb) {
+      if (stated) emit(frame_of(i, std::move(thumb)));
+      else held[i] = std::move(thumb);
+    }, progress);
     r.source_frames = check.decoded;
     if (!check.intact()) {
       if (o.strict) throw CaptureError(check.describe());
       r.damaged.push_back(check);
     }
-    if (!(fps > 0)) throw CaptureError(path.string() + ": the video does not state its frame rate");
-    for (int i : resample_frames(r.source_frames, fps, o.fps)) {
-      CaptureFrame f;
-      f.subject = path.stem().string();
-      f.source_frame = i, f.time = i / fps, f.thumbnail = all[i];
-      r.frames.push_back(std::move(f));
-      if (o.max_frames > 0 && int(r.frames.size()) >= o.max_frames) break;
-    }
+    if (!stated)
+      for (int i : resample_frames(r.source_frames, fps, o.fps)) emit(frame_of(i, std::move(held[i])));
     return r;
   }
   for (const fs::path& folder : capture_folders(path)) {
@@ -323,25 +361,16 @@ IngestResult ingest_capture(const fs::path& path, const IngestOptions& o, const 
         throw CaptureError((folder / c.topology).string() + ": topology differs from the first capture's");
       }
     }
+    const std::optional<WeightsTable> weights = c.weights.empty() ? std::nullopt : std::optional<WeightsTable>(read_weights(c));
     const std::vector<int> keep = resample_frames(c.frames, c.fps, o.fps);
-    std::map<int, cv::Mat> thumbs;
-    const VideoCheck check = decode_video(folder / c.video, &keep, nullptr, o.thumbnail_width, thumbs, progress);
-    const int decoded = check.decoded;
-    // A capture's frames pair with its meshes by index: a skipped frame
-    // would shift every later one.
-    if (!check.complete()) throw CaptureError(check.describe() + " (a capture folder's frames pair with its meshes by index)");
-    if (!check.intact()) {  // every frame there, some patched over by the decoder: the pairing holds
-      if (o.strict) throw CaptureError(check.describe());
-      r.damaged.push_back(check);
-    }
-    if (decoded != c.frames)
-      throw CaptureError(fmt::format("{}: the video has {} frames, capture.yaml says {}", (folder / c.video).string(), decoded,
-                                     c.frames));
-    r.source_frames += decoded;
-    std::vector<CaptureFrame> frames;
-    for (int i : keep) {
+    // Each kept frame is paired with its meshes and handed on as it is
+    // decoded. The checks below come at the video's end: a video that
+    // decodes short fails the ingest, frames handed on before included.
+    const VideoCheck check = decode_video(folder / c.video, [&](double, int) { return keep; }, nullptr, o.thumbnail_width,
+                                          [&](int i, cv::Mat&& thumb) {
+      if (full()) return;
       CaptureFrame f;
-      f.subject = c.subject, f.source_frame = i, f.time = i / c.fps, f.thumbnail = thumbs[i];
+      f.subject = c.subject, f.source_frame = i, f.time = i / c.fps, f.thumbnail = std::move(thumb);
       if (has_geometry) {
         const size_t nv = r.topology.n_vertices();
         f.coarse = read_positions(c, c.coarse, i, nv);
@@ -355,12 +384,22 @@ IngestResult ingest_capture(const fs::path& path, const IngestOptions& o, const 
           f.displacement = Eigen::Map<const Eigen::VectorXf>(d.data(), Eigen::Index(d.size())).cast<double>();
         }
       }
-      frames.push_back(std::move(f));
+      if (weights) weights->apply(f);
+      emit(std::move(f));
+    }, progress);
+    const int decoded = check.decoded;
+    // A capture's frames pair with its meshes by index: a skipped frame
+    // would shift every later one.
+    if (!check.complete()) throw CaptureError(check.describe() + " (a capture folder's frames pair with its meshes by index)");
+    if (!check.intact()) {  // every frame there, some patched over by the decoder: the pairing holds
+      if (o.strict) throw CaptureError(check.describe());
+      r.damaged.push_back(check);
     }
-    if (!c.weights.empty()) read_weights(c, frames);
-    for (auto& f : frames) r.frames.push_back(std::move(f));
+    if (decoded != c.frames)
+      throw CaptureError(fmt::format("{}: the video has {} frames, capture.yaml says {}", (folder / c.video).string(), decoded,
+                                     c.frames));
+    r.source_frames += decoded;
   }
-  if (o.max_frames > 0 && int(r.frames.size()) > o.max_frames) r.frames.resize(size_t(o.max_frames));
   return r;
 }
 

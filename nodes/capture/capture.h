@@ -106,9 +106,14 @@ struct IngestResult {
 std::vector<int> resample_frames(int source_count, double source_fps, double target_fps);
 
 // A capture folder, a folder of captures, or a plain video (frames only).
-// `progress(done, total)` is called per decoded frame.
+// `progress(done, total)` is called per decoded frame. With a `sink`, each
+// frame goes to it as soon as it is made, in order, and the result's
+// `frames` stays empty: a 10,000-frame capture is never held. A check that
+// fails at a video's end (it decodes short) throws after the frames before it
+// were handed on.
+using FrameSink = std::function<void(CaptureFrame&& frame)>;
 IngestResult ingest_capture(const std::filesystem::path& path, const IngestOptions& options,
-                            const std::function<void(int, int)>& progress = {});
+                            const std::function<void(int, int)>& progress = {}, const FrameSink& sink = {});
 
 // Per-vertex (detailed − coarse) · n_coarse.
 Eigen::VectorXd normal_displacement(const TriMesh& topology, const Eigen::MatrixX3d& coarse,

@@ -103,23 +103,26 @@ class IngestCaptureNode final : public Node {
     if (src.empty()) throw std::runtime_error("connect 'captures' or set the 'source' param");
     if (!fs::exists(src)) throw std::runtime_error(src.string() + ": does not exist");
     const IngestOptions o = ingest_params().read(ctx.params());
-    IngestResult r = ingest_capture(src, o, [&](int done, int total) {
-      ctx.check_cancelled();
-      ctx.progress().update(done, total, "decoding");
-    });
-    std::vector<ValuePtr> items;
-    std::vector<double> times;
-    for (auto& f : r.frames) {
-      auto v = std::make_shared<FaceFrameValue>();
-      times.push_back(f.time);
-      v->frame = std::move(f);
-      items.push_back(std::move(v));
-    }
+    // Each frame goes to the cache as it is decoded: a long capture is never held.
+    size_t kept = 0;
+    IngestResult r = ingest_capture(
+        src, o,
+        [&](int done, int total) {
+          ctx.check_cancelled();
+          ctx.progress().update(done, total, "decoding");
+        },
+        [&](CaptureFrame&& f) {
+          auto v = std::make_shared<FaceFrameValue>();
+          const double time = f.time;
+          v->frame = std::move(f);
+          ctx.append_frame("frames", std::move(v), time);
+          ++kept;
+        });
+    if (kept == 0) throw std::runtime_error(src.string() + ": no frame kept");
     for (const VideoCheck& v : r.damaged) ctx.log().warn(v.describe() + " (strict: true makes this an error)");
-    ctx.log().info(fmt::format("{}: {} source frames -> {} frames at {} fps", src.string(), r.source_frames, items.size(), o.fps));
+    ctx.log().info(fmt::format("{}: {} source frames -> {} frames at {} fps", src.string(), r.source_frames, kept, o.fps));
     auto topo = std::make_shared<Mesh>();
     topo->mesh = r.topology;
-    ctx.out("frames", std::make_shared<Sequence>("face_frame", std::move(items), std::move(times)));
     ctx.out("topology", std::move(topo));
   }
 };
