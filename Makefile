@@ -52,6 +52,7 @@ tour: build
 	@$(FURROW) run graphs/examples/tour.yaml --out out/tour --jobs $(JOBS)
 
 bench: build
+	@bench/start_bench.sh $(BUILD)
 	@$(BUILD)/bin/furrow-bench-engine
 	@$(BUILD)/bin/furrow-bench-learning $(JOBS)
 	@$(BUILD)/bin/furrow-bench-memory

@@ -7,7 +7,9 @@
 // against Eigen's simplicial LDLᵀ (what it used before), with residuals.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
+#include <vector>
 #include <cmath>
 
 #include "nodes/face_model/face_model.h"
@@ -38,25 +40,38 @@ int main() {
   Eigen::MatrixX3d ref_ew = ref_e;
   for (Eigen::Index i = 0; i < ref_ew.rows(); ++i) ref_ew(i, 2) += 0.02 * std::cos(2 * M_PI * ref_n(i, 1) / 0.8);
   fmt::print("geometry (reference: procedural face, {} vertices)\n", ref_n.rows());
-  fmt::print("{:>8} {:>8} | {:>10} {:>10} {:>12} {:>11} {:>12}\n", "vertices", "faces", "factor s", "frame s", "register s",
-             "subdiv s", "transfer s");
+  fmt::print("{:>8} {:>8} | {:>10} {:>10} {:>12} {:>10} {:>11} {:>12}\n", "vertices", "faces", "factor s", "frame s", "register s",
+             "setup s", "subdiv s", "transfer s");
   for (int rows : bench::kTargetRows) {
     const bench::Target target = bench::make_target(rows, ref, w_exp);
     const Eigen::MatrixX3i& tF = target.F;
     const Eigen::MatrixX3d &tn = target.neutral, &te = target.expression;
     const std::vector<std::pair<int, int>>& markers = target.to_reference;
 
+    // Each figure the median of 5 (the factorizations and setups once: they
+    // are the slow ones and vary less).
+    auto median5 = [](auto f) {
+      std::vector<double> v;
+      for (int r = 0; r < 5; ++r) {
+        const auto t = std::chrono::steady_clock::now();
+        f();
+        v.push_back(seconds_since(t));
+      }
+      std::sort(v.begin(), v.end());
+      return v[2];
+    };
     auto t0 = std::chrono::steady_clock::now();
     const DeformationTransfer dt(tF, tn);
     const double factor = seconds_since(t0);
-    const TriangleTransforms q = deformation_gradients(tF, tn, te);
-    t0 = std::chrono::steady_clock::now();
-    const int reps = 5;
-    for (int r = 0; r < reps; ++r) (void)dt.solve(q, te.row(0));
-    const double frame = seconds_since(t0) / reps;
+    // A frame of deformation transfer is the source's gradients and the solve.
+    const double frame = median5([&] { (void)dt.solve(deformation_gradients(tF, tn, te), te.row(0)); });
 
     t0 = std::chrono::steady_clock::now();
-    const WrinkleTransfer wt(tF, tn, rF, ref_n, markers);  // registration + factorization
+    const Registration registered = register_nonrigid(tF, tn, rF, ref_n, markers, NonRigidIcpOptions{});
+    const double register_s = seconds_since(t0);
+    (void)registered;
+    t0 = std::chrono::steady_clock::now();
+    const WrinkleTransfer wt(tF, tn, rF, ref_n, markers);  // registration, surface locators, factorization
     const double setup = seconds_since(t0);
 
     Eigen::MatrixXd d(tn.rows(), 1);
@@ -69,15 +84,15 @@ int main() {
 
     TriangleTransforms prev;
     (void)wt.frame(te, ref_e, ref_ew, prev, 0.2, &prev);
-    t0 = std::chrono::steady_clock::now();
-    for (int r = 0; r < reps; ++r) (void)wt.frame(te, ref_e, ref_ew, prev, 0.2, &prev);
-    const double transfer = seconds_since(t0) / reps;
-    fmt::print("{:>8} {:>8} | {:>10.3f} {:>10.4f} {:>12.2f} {:>11.3f} {:>12.4f}   (subdivided to {} faces; registration {:.3f} of setup)\n",
-               tn.rows(), tF.rows(), factor, frame, setup - factor, subdiv, transfer, plan.F.rows(), (setup - factor) / setup);
+    const double transfer = median5([&] { (void)wt.frame(te, ref_e, ref_ew, prev, 0.2, &prev); });
+    fmt::print("{:>8} {:>8} | {:>10.3f} {:>10.4f} {:>12.2f} {:>10.2f} {:>11.3f} {:>12.4f}   (subdivided to {} faces)\n", tn.rows(),
+               tF.rows(), factor, frame, register_s, setup, subdiv, transfer, plan.F.rows());
   }
-  fmt::print("factor: DT factorization of the target; frame: one expression with it reused; register: the target's neutral\n"
-             "onto the reference (NICP, 8 stiffness stages x 3); transfer: a whole Eq. 15 wrinkle-transfer frame\n"
-             "(surface points placed, transforms, solve). Synthesis before it (WEN + decoder) is in the learning bench.\n");
+  fmt::print("factor: DT factorization of the target; frame: one expression's gradients and solve with it reused (median\n"
+             "of 5); register: the target's neutral onto the reference alone (NICP, 8 stiffness stages x 3); setup: the\n"
+             "whole transfer set-up (registration, surface locators, factorization); transfer: a whole Eq. 15 wrinkle-\n"
+             "transfer frame (surface points placed, transforms, solve; median of 5). Synthesis before it (WEN + decoder)\n"
+             "is in the learning bench.\n");
 
   fmt::print("\nregistration, the target's neutral onto the reference: supernodal (CHOLMOD) vs simplicial (Eigen)\n");
   fmt::print("{:>8} {:>11} | {:>9} {:>11} {:>11} {:>11} {:>9} | {:>7}\n", "vertices", "solver", "seconds", "surface", "accepted",

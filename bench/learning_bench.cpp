@@ -1,5 +1,5 @@
 // `make bench` (learning): VAE training throughput in maps per second at
-// 64², 128² and 256² with batch 6, on an idle machine and with another
+// 64² (the graphs' default size), 128² and 256² with batch 6, the median of 5 epochs, on an idle machine and with another
 // process keeping one core busy (the normal case on a shared workstation or
 // a cluster node), and WEN training throughput in samples per second.
 //
@@ -36,12 +36,14 @@ MapSet random_maps(int count, int size) {
   return s;
 }
 
-// The best epoch after the first (which warms caches and allocators up):
-// the machine's capacity, less exposed to other load than a mean.
+// The median epoch after the first (which warms caches and allocators up):
+// what a user's epochs take, where the best of a few would flatter.
 double last_epoch_rate(const std::vector<EpochStats>& h) {
-  double best = 0;
-  for (size_t i = 1; i < h.size(); ++i) best = std::max(best, h[i].samples_per_second);
-  return best;
+  std::vector<double> rates;
+  for (size_t i = 1; i < h.size(); ++i) rates.push_back(h[i].samples_per_second);
+  if (rates.empty()) return 0;
+  std::sort(rates.begin(), rates.end());
+  return rates[rates.size() / 2];
 }
 
 // One other process keeping one core busy while it lives (a spinning child,
@@ -72,10 +74,10 @@ double vae_rate(int size, const char* loss, int threads) {
   o.loss = loss;
   o.arch.size = size;
   o.arch.dropout = 0;
-  o.epochs = 3;
+  o.epochs = 6;  // the median of epochs 2-6
   o.batch = 6;
   o.threads = threads;
-  const int maps = size <= 64 ? 240 : size <= 128 ? 120 : 30;  // a few seconds per epoch
+  const int maps = size <= 64 ? 240 : size <= 128 ? 120 : 60;  // 10 or more steps an epoch, a few seconds
   return last_epoch_rate(train_vae(random_maps(maps, size), o).history);
 }
 
@@ -107,7 +109,7 @@ int main(int argc, char** argv) {
     for (int i = 0; i < x.size(); ++i) x.data()[i] = n01(rng);
     for (int i = 0; i < z.size(); ++i) z.data()[i] = n01(rng);
     WenTrainOptions o;
-    o.epochs = 2;
+    o.epochs = 4;  // the median of epochs 2-4
     o.threads = jobs;
     const TrainedWen w = train_wen(x, z, o);
     std::printf("WEN 65 -> 128 (4 x 1024) batch 12: %9.1f samples/s\n", last_epoch_rate(w.history));
