@@ -32,10 +32,6 @@ bool holds_exactly(const std::filesystem::path& path, std::string_view bytes) {
   return same;
 }
 
-}  // namespace
-
-namespace {
-
 void write_atomic(const std::filesystem::path& path, std::string_view bytes, const std::filesystem::path& tmp_dir, bool sync) {
   namespace fs = std::filesystem;
   if (path.has_parent_path()) fs::create_directories(path.parent_path());

@@ -56,13 +56,20 @@ fs::path DiskCache::work_dir(const Key& node_key) const { return root_ / "work" 
 
 fs::path DiskCache::recipe_path(const std::string& recipe_id) const { return root_ / "recipes" / (recipe_id + ".json"); }
 
+namespace {
+// An entry's file, synced now or left to the next DiskCache::sync().
+void write_cache_file(const fs::path& path, const std::string& bytes, const fs::path& tmp_dir, Durability durability) {
+  if (durability == Durability::Now) write_file_atomic(path, bytes, tmp_dir);
+  else write_file_atomic_unsynced(path, bytes, tmp_dir);
+}
+}  // namespace
+
 void DiskCache::write_entry(const Key& k, const std::string& type, uint32_t type_version, const std::string& payload,
                             const std::string& node_type, const std::string& node_id, Durability durability) const {
   EntryHeader h;
   h.key = k, h.type = type, h.type_version = type_version, h.node_type = node_type, h.node_id = node_id;
   h.written = std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-  if (durability == Durability::Now) write_file_atomic(entry_path(k), encode_entry(h, payload), root_ / "tmp");
-  else write_file_atomic_unsynced(entry_path(k), encode_entry(h, payload), root_ / "tmp");
+  write_cache_file(entry_path(k), encode_entry(h, payload), root_ / "tmp", durability);
 }
 
 void DiskCache::sync() const { sync_filesystem(root_ / "objects"); }
@@ -148,10 +155,8 @@ void DiskCache::store(const Key& k, const Value& v, const std::string& node_type
   // Data a value stands for (files a node wrote in its work folder) is
   // verified like the entry itself: its manifest goes first, so an entry is
   // never without one.
-  if (const auto data = v.referenced_data(); !data.empty()) {
-    if (durability == Durability::Now) write_file_atomic(manifest_path(k), encode_manifest(data_files(data)), root_ / "tmp");
-    else write_file_atomic_unsynced(manifest_path(k), encode_manifest(data_files(data)), root_ / "tmp");
-  }
+  if (const auto data = v.referenced_data(); !data.empty())
+    write_cache_file(manifest_path(k), encode_manifest(data_files(data)), root_ / "tmp", durability);
   BinaryWriter w;
   v.serialize(w);
   write_entry(k, v.type_name(), Registry::global().value_type_version(v.type_name()), w.data(), node_type, node_id, durability);

@@ -230,13 +230,10 @@ json variant_records(const GraphDef& g) {
 
 }  // namespace
 
-// The process's peak resident memory so far, and the in-memory value
-// layer's peak against its budget (--mem-limit): what a long sequence costs.
-static json memory_record(const Executor& ex) {
+MemoryUse memory_use(const Executor& ex) {
   struct rusage ru {};
   ::getrusage(RUSAGE_SELF, &ru);
-  return {{"peak_rss_bytes", uint64_t(ru.ru_maxrss) * 1024}, {"layer_peak_bytes", ex.memory().peak_bytes()},
-          {"layer_limit_bytes", ex.memory().limit()}};
+  return {uint64_t(ru.ru_maxrss) * 1024, ex.memory().peak_bytes(), ex.memory().limit()};
 }
 
 bool export_and_record(const Plan& plan, Executor& ex, const RunInfo& info, Reporter& reporter) {
@@ -261,7 +258,9 @@ bool export_and_record(const Plan& plan, Executor& ex, const RunInfo& info, Repo
   for (const CacheRepair& rep : ex.cache().repairs())
     repairs.push_back({{"key", rep.key.hex()}, {"node", rep.node_id}, {"why", rep.why}});
   run["cache_repairs"] = repairs;
-  run["memory"] = memory_record(ex);
+  const MemoryUse mem = memory_use(ex);
+  run["memory"] = {{"peak_rss_bytes", mem.peak_rss_bytes}, {"layer_peak_bytes", mem.layer_peak_bytes},
+                   {"layer_limit_bytes", mem.layer_limit_bytes}};
   run["libraries"] = Registry::global().library_versions();
   run["variants"] = variant_records(*plan.graph);
   run["nodes"] = node_records(plan, ex, info);

@@ -26,6 +26,14 @@ struct RunInfo {
   std::map<std::string, nlohmann::ordered_json> node_extras;
 };
 
+// The process's peak resident memory so far, and the in-memory value
+// layer's peak against its budget (--mem-limit): what a long sequence costs.
+// run.json's `memory`, and the line that ends a run.
+struct MemoryUse {
+  uint64_t peak_rss_bytes = 0, layer_peak_bytes = 0, layer_limit_bytes = 0;
+};
+MemoryUse memory_use(const Executor& ex);
+
 // Exports every output whose node succeeded; returns false if any export failed.
 bool export_and_record(const Plan& plan, Executor& ex, const RunInfo& info, Reporter& reporter);
 

@@ -3,7 +3,6 @@
 
 #include <fmt/chrono.h>
 #include <fmt/format.h>
-#include <sys/resource.h>
 
 #include <chrono>
 #include <cstdio>
@@ -52,11 +51,9 @@ std::string iso_now() {
 
 // One line: the peak resident memory and what the in-memory layer held.
 static std::string memory_summary(const Executor& ex) {
-  struct rusage ru {};
-  ::getrusage(RUSAGE_SELF, &ru);
-  return fmt::format("memory: peak {} resident; in-memory values at most {} of --mem-limit {}\n",
-                     format_size(uint64_t(ru.ru_maxrss) * 1024), format_size(ex.memory().peak_bytes()),
-                     format_size(ex.memory().limit()));
+  const MemoryUse m = memory_use(ex);
+  return fmt::format("memory: peak {} resident; in-memory values at most {} of --mem-limit {}\n", format_size(m.peak_rss_bytes),
+                     format_size(m.layer_peak_bytes), format_size(m.layer_limit_bytes));
 }
 
 bool export_and_summarize(const Plan& plan, Executor& ex, RunInfo& info, std::unique_ptr<Reporter>& reporter,

@@ -8,6 +8,7 @@
 // slicing copies references, not frames; the engine stores an all-reference
 // sequence as a list of keys.
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "graph/value.h"
@@ -34,6 +35,8 @@ struct Sequence final : Value {
                                                std::shared_ptr<const FrameStore> store, std::vector<double> t = {});
 
   size_t size() const { return items_.size(); }
+  // Frame i's time, where the sequence has times (what append_frame takes).
+  std::optional<double> time_of(size_t i) const { return times.empty() ? std::nullopt : std::optional<double>(times.at(i)); }
   // Frame i, loaded from the store when it is a reference.
   ValuePtr at(size_t i) const;
   template <class T>

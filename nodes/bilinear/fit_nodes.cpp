@@ -124,7 +124,7 @@ class FitIdentityNode final : public Node {
       const auto [k, j] = fit_of[i];
       auto f = std::make_shared<FaceFrameValue>(*frames->item<FaceFrameValue>(i));
       f->fit_identity = fits[k].w_id, f->fit_expression = fits[k].frames[j].w_exp, f->fit_rms = fits[k].frames[j].marker_rms;
-      ctx.append_frame("frames", std::move(f), frames->times.empty() ? std::nullopt : std::optional<double>(frames->times[i]));
+      ctx.append_frame("frames", std::move(f), frames->time_of(i));
     }
     ctx.out("metrics", std::move(m));
   }

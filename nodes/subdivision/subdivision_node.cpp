@@ -120,8 +120,7 @@ class SubdivideNode final : public Node {
       if (deciders) same_topology(*f, fmt::format("'frames' item {}", t));  // checked while deciding otherwise
       ValuePtr r = refined(*f, plan, fmt::format("frame {}", t));
       if (t == 0 && !single) mesh_out = r;
-      ctx.append_frame("frames", std::move(r),
-                       frames->times.empty() ? std::nullopt : std::optional<double>(frames->times[t]));
+      ctx.append_frame("frames", std::move(r), frames->time_of(t));
       ctx.progress().update(double(n_deciders + t + 1), double(n_deciders + n_frames), "refining");
     }
     if (single) mesh_out = refined(*single, plan, "mesh");

@@ -95,7 +95,7 @@ class WrinkleTransferNode final : public Node {
         mesh->mesh.property(hc, v) = OpenMesh::Vec3d(te(v.idx(), 0), te(v.idx(), 1), te(v.idx(), 2));
       }
       // To the cache now: the frames are never all in memory.
-      ctx.append_frame("frames", std::move(mesh), frames->times.empty() ? std::nullopt : std::optional<double>(frames->times[t]));
+      ctx.append_frame("frames", std::move(mesh), frames->time_of(t));
       ctx.progress().update(double(t) + 2, double(frames->size()) + 1, "frames");
     }
     auto m = std::make_shared<Metrics>();

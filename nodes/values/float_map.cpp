@@ -59,7 +59,7 @@ void write_map_png(const FloatMap& m, const std::filesystem::path& file) {
         px = {g, g, g};
       }
     }
-  write_file_atomic(file, encode_png(img.data, img.cols, img.rows, img.channels(), img.depth() == CV_16U ? 16 : 8));
+  write_file_atomic(file, encode_png(img.data, img.cols, img.rows, 3, 8));
 }
 
 namespace {
@@ -82,7 +82,7 @@ std::vector<std::filesystem::path> write_map_png16(const FloatMap& m, const std:
                                    ? uint16_t(std::clamp(std::lround(32768.0 + double(v) / scale), 1L, 65535L))
                                    : uint16_t(0);
     }
-  write_file_atomic(file, encode_png(img.data, img.cols, img.rows, img.channels(), img.depth() == CV_16U ? 16 : 8));
+  write_file_atomic(file, encode_png(img.data, img.cols, img.rows, 1, 16));
   const auto side = std::filesystem::path(file.string() + ".json");
   write_file_atomic(side, fmt::format("{{\"zero\": 32768, \"scale\": {:.9g}, \"masked\": 0, \"value\": \"(pixel - zero) * scale\", "
                                       "\"channel\": 0}}\n",
