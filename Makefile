@@ -55,6 +55,7 @@ bench: build
 	@bench/start_bench.sh $(BUILD)
 	@$(BUILD)/bin/furrow-bench-engine
 	@$(BUILD)/bin/furrow-bench-learning $(JOBS)
+	@bench/vae_vs_pytorch.py $(BUILD)
 	@$(BUILD)/bin/furrow-bench-memory
 	@$(BUILD)/bin/furrow-bench-geometry
 	@$(BUILD)/bin/furrow-bench-pipeline

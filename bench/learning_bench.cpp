@@ -4,11 +4,13 @@
 // a cluster node), and WEN training throughput in samples per second.
 //
 //   furrow-bench-learning [threads]
+//   furrow-bench-learning --vae-rate SIZE THREADS   one VAE figure, maps/s (bench/vae_vs_pytorch.py)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
+#include <string>
 #include <thread>
 
 #include <signal.h>
@@ -84,6 +86,10 @@ double vae_rate(int size, const char* loss, int threads) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 4 && std::string(argv[1]) == "--vae-rate") {
+    std::printf("%.2f\n", vae_rate(std::atoi(argv[2]), "edge", std::atoi(argv[3])));
+    return 0;
+  }
   const int jobs = argc > 1 ? std::atoi(argv[1]) : int(std::max(1u, std::thread::hardware_concurrency()));
   std::printf("learning benchmarks: VAE batch 6, edge loss (Eq. 8), default architecture; threads = libtorch intra-op threads\n");
   std::printf("'one core busy': another process spins on one core for the whole measurement\n\n");

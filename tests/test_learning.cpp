@@ -13,6 +13,7 @@
 
 #include "graph/cache.h"
 #include "graph/registry.h"
+#include "nodes/learning/adjoint_transposed_conv.h"
 #include "nodes/learning/evaluation.h"
 #include "nodes/learning/learning_values.h"
 #include "nodes/learning/map_encoding.h"
@@ -84,6 +85,38 @@ TEST(Vae, ShapesThroughTheNetworkAtSeveralSizes) {
   VaeArchitecture bad;
   bad.size = 96;
   EXPECT_THROW(check_architecture(bad), std::invalid_argument);
+}
+
+TEST(Vae, TheAdjointTransposedConvolutionIsLibtorchsOneWithItsGradients) {
+  // The decoder's layer (k5, stride 2, padding 2, output padding 1) and two
+  // other shapes, on non-square inputs: the same initial parameters from the
+  // same seed, the same output and the same gradients for input, weight and
+  // bias, to float rounding of values of order 1-100.
+  struct Shape {
+    int in, out, k, stride, pad, out_pad, h, w;
+  };
+  for (const Shape& c : {Shape{3, 5, 5, 2, 2, 1, 6, 9}, Shape{4, 2, 3, 2, 1, 1, 5, 4}, Shape{2, 3, 4, 2, 1, 0, 7, 3}}) {
+    const auto o = torch::nn::ConvTranspose2dOptions(c.in, c.out, c.k).stride(c.stride).padding(c.pad).output_padding(c.out_pad);
+    torch::manual_seed(7);
+    torch::nn::ConvTranspose2d reference(o);
+    torch::manual_seed(7);
+    AdjointConvTranspose2d adjoint(o);
+    ASSERT_TRUE(torch::equal(reference->weight, adjoint->weight));
+    ASSERT_TRUE(torch::equal(reference->bias, adjoint->bias));
+    const torch::Tensor x0 = torch::randn({2, c.in, c.h, c.w});
+    const torch::Tensor x1 = x0.clone().requires_grad_(), x2 = x0.clone().requires_grad_();
+    const torch::Tensor y1 = reference->forward(x1), y2 = adjoint->forward(x2);
+    ASSERT_EQ(y1.sizes(), y2.sizes());
+    EXPECT_LT((y1 - y2).abs().max().item<float>(), 1e-5f);
+    const torch::Tensor g = torch::randn(y1.sizes());
+    (y1 * g).sum().backward();
+    (y2 * g).sum().backward();
+    EXPECT_LT((x1.grad() - x2.grad()).abs().max().item<float>(), 1e-4f);
+    EXPECT_LT((reference->weight.grad() - adjoint->weight.grad()).abs().max().item<float>(), 1e-4f);
+    EXPECT_LT((reference->bias.grad() - adjoint->bias.grad()).abs().max().item<float>(), 1e-4f);
+    EXPECT_GT(adjoint->weight.grad().abs().max().item<float>(), 0.1f);  // a gradient that could differ
+  }
+  EXPECT_THROW(AdjointConvTranspose2d(torch::nn::ConvTranspose2dOptions(2, 2, 3).groups(2)), std::invalid_argument);
 }
 
 TEST(Losses, EdgeWeightMatchesAHandComputedCase) {
