@@ -19,7 +19,7 @@ namespace furrow {
 
 namespace {
 constexpr const char* kFramesType = "furrow.frames";
-constexpr uint32_t kFramesVersion = 2;  // 1: no frame times
+constexpr uint32_t kFramesVersion = 3;  // 1: no frame times; 2: no pack folders
 
 std::string read_all(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -169,7 +169,69 @@ void DiskCache::store_frames(const Key& k, const std::string& elem_type, const s
   w.u64(frames.size());
   for (auto& f : frames) { w.u64(f.hi); w.u64(f.lo); }
   w.pod_vector(times);
+  // The pack folders holding any of them: what a reader scans first.
+  const std::vector<Key> groups = packs_->groups_of(frames);
+  w.u64(groups.size());
+  for (auto& g : groups) { w.u64(g.hi); w.u64(g.lo); }
   write_entry(k, kFramesType, kFramesVersion, w.data(), node_type, node_id);
+}
+
+fs::path DiskCache::pack_folder(const Key& group) const { return root_ / "objects" / "packs" / group.hex(); }
+
+std::unique_ptr<FramePackWriter> DiskCache::open_pack(const Key& group) const {
+  return std::make_unique<FramePackWriter>(pack_folder(group));
+}
+
+bool DiskCache::store_packed(FramePackWriter& pack, const Key& group, const Key& k, const Value& v, const std::string& node_type,
+                             const std::string& node_id) const {
+  EntryHeader h;
+  h.key = k, h.node_type = node_type, h.node_id = node_id;
+  h.written = std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  const bool loose = !v.referenced_data().empty();
+  std::string payload;
+  if (loose) {
+    store(k, v, node_type, node_id, Durability::AtNextSync);
+    h.type = kLooseFrameMarker;
+  } else {
+    BinaryWriter w;
+    v.serialize(w);
+    payload = w.take();
+    h.type = v.type_name(), h.type_version = Registry::global().value_type_version(h.type);
+  }
+  packs_->insert(k, PackSlot{group, loose, pack.append(encode_entry(h, payload))});
+  return loose;
+}
+
+void DiskCache::scan_packs(const Key& group) const {
+  const fs::path folder = pack_folder(group);
+  packs_->scan(folder, group, [&](const Key& k, const std::string& node_id, const std::string& why) {
+    warn(fmt::format("cache entry {}{} is corrupt ({}); it will be recomputed", k.empty() ? "?" : k.short_hex(),
+                     node_id.empty() ? "" : " of " + node_id, why));
+    std::lock_guard<std::mutex> lk(repairs_->mu);
+    repairs_->found.push_back(CacheRepair{k, node_id, why});
+  });
+  // Read: gc keeps them (its order is last use).
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(folder, ec))
+    if (e.path().extension() == ".frp") touch(e.path());
+}
+
+bool DiskCache::has_frame(const Key& k) const {
+  const auto slot = packs_->find(k);
+  if (!slot) return false;
+  return !slot->loose || verify(k);
+}
+
+std::string DiskCache::read_packed_entry(const Key& k, const PackSlot& slot, std::string& why) const {
+  std::string bytes = read_packed(slot.at);
+  if (bytes.empty()) {
+    why = slot.at.file.filename().string() + " is gone or shorter";
+    return {};
+  }
+  const DecodedEntry d = decode_entry(bytes);
+  if (d.fault != EntryFault::None) why = describe(d.fault);
+  else if (d.header.key != k) why = "stored under another key, " + d.header.key.short_hex();
+  return why.empty() ? bytes : std::string();
 }
 
 namespace {
@@ -233,6 +295,7 @@ std::optional<CacheEntryInfo> DiskCache::read_header(const fs::path& p, EntryFau
 }
 
 bool DiskCache::contains(const Key& k) const {
+  if (auto slot = packs_->find(k); slot && !slot->loose) return true;  // checked when scanned or written
   EntryFault fault;
   auto info = read_header(entry_path(k), &fault);
   if (!info) {
@@ -249,6 +312,7 @@ bool DiskCache::contains(const Key& k) const {
 }
 
 bool DiskCache::verify(const Key& k) const {
+  if (auto slot = packs_->find(k); slot && !slot->loose) return true;  // checked when scanned or written
   const std::string all = read_all(entry_path(k));
   if (all.empty()) {
     std::error_code ec;
@@ -268,12 +332,14 @@ bool DiskCache::verify(const Key& k) const {
 }
 
 bool DiskCache::frames_intact(const std::vector<Key>& frames) const {
+  // Packed frames are checked when their pack is scanned; the others here.
   bool all = true;
   for (const Key& f : frames) all = verify(f) && all;  // no short cut: every bad frame goes now
   return all;
 }
 
 void DiskCache::remove(const Key& k) const {
+  packs_->erase(k);
   for (const fs::path& p : {entry_path(k), manifest_path(k)}) {
     std::error_code ec;
     fs::remove(p, ec);
@@ -318,7 +384,19 @@ bool is_inside(const fs::path& p, const fs::path& folder) {
 
 ValuePtr DiskCache::load(const Key& k) const {
   fs::path p = entry_path(k);
-  std::string all = read_all(p);
+  std::string all;
+  const auto slot = packs_->find(k);
+  if (slot && !slot->loose) {
+    std::string why;
+    all = read_packed_entry(k, *slot, why);
+    if (!why.empty()) {
+      discard(k, "", why);
+      return nullptr;
+    }
+    p = slot->at.file;
+  } else {
+    all = read_all(p);
+  }
   if (all.empty()) return nullptr;
   const DecodedEntry entry = decode_entry(all);
   auto corrupt = [&](const std::string& why) -> ValuePtr {
@@ -345,6 +423,15 @@ ValuePtr DiskCache::load(const Key& k) const {
       for (auto& fk : keys) fk.hi = pr.u64(), fk.lo = pr.u64();
       std::vector<double> times = version >= 2 ? pr.pod_vector<double>() : std::vector<double>{};
       if (!times.empty() && times.size() != n) throw CorruptData("frame times disagree");
+      if (version >= 3) {
+        const uint64_t groups = pr.u64();
+        if (groups > pr.remaining() / 16) throw CorruptData("pack count");
+        for (uint64_t g = 0; g < groups; ++g) {
+          Key group;
+          group.hi = pr.u64(), group.lo = pr.u64();
+          scan_packs(group);
+        }
+      }
       if (!pr.at_end()) return corrupt("trailing bytes");
       if (!frames_intact(keys)) {  // the list itself is sound: it goes quietly, to be rewritten
         remove(k);
@@ -365,17 +452,43 @@ ValuePtr DiskCache::load(const Key& k) const {
         if (is_inside(data, root_ / "work")) touch(data);  // in use: gc keeps it
       }
     }
-    touch(p);  // last use, for gc
+    if (!slot || slot->loose) touch(p);  // last use, for gc (a pack: when scanned)
     return v;
   } catch (const CorruptData& e) {
     return corrupt(e.what());
   }
 }
 
+namespace {
+// A pack as one entry of `furrow cache ls` and gc: its folder's key, the
+// node its first record names.
+CacheEntryInfo pack_info(const fs::path& pack) {
+  CacheEntryInfo info;
+  info.type = "furrow.frame-pack";
+  info.path = pack;
+  std::error_code ec;
+  info.bytes = fs::file_size(pack, ec);
+  info.last_used = fs::last_write_time(pack, ec);
+  try {
+    info.key = Key::from_hex(pack.parent_path().filename().string());
+  } catch (const std::invalid_argument&) {
+  }
+  scan_pack(pack, 0, [&](const PackedRecord& r) {
+    if (r.fault == EntryFault::None) info.node_type = r.header.node_type, info.node_id = r.header.node_id;
+    return false;
+  });
+  return info;
+}
+}  // namespace
+
 std::vector<CacheEntryInfo> DiskCache::list() const {
   std::vector<CacheEntryInfo> out;
   std::error_code ec;
   for (auto& e : fs::recursive_directory_iterator(root_ / "objects", ec)) {
+    if (e.is_regular_file() && e.path().extension() == ".frp") {
+      out.push_back(pack_info(e.path()));
+      continue;
+    }
     if (!e.is_regular_file() || e.path().extension() != ".frc") continue;
     EntryFault fault;
     if (auto info = read_header(e.path(), &fault)) out.push_back(*info);
@@ -436,6 +549,7 @@ size_t DiskCache::gc(uint64_t max_bytes) const {
 }
 
 void DiskCache::clear() const {
+  packs_->clear();
   for (auto sub : {"objects", "tmp", "recipes", "work"}) {
     std::error_code ec;
     fs::remove_all(root_ / sub, ec);

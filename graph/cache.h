@@ -5,6 +5,8 @@
 //   objects/ab/<key>.frc   one value per entry: header, payload, checksum
 //   objects/ab/<key>.frc.data  for a value standing for files (a folder a
 //                          node wrote): each file's path, size and hash
+//   objects/packs/<node key>/<writer>.frp  a foreach node's frames, appended
+//                          to one file per process (graph/frame_pack.h)
 //   tmp/                   entries being written (renamed into objects/)
 //   recipes/<id>.json      what each graph node was last computed from (for explain)
 //   work/<node key>/       node working areas (checkpoints) that survive crashes
@@ -24,7 +26,9 @@
 #include <vector>
 
 #include "graph/cache_entry.h"
+#include "graph/frame_pack.h"
 #include "graph/hash.h"
+#include "graph/pack_index.h"
 #include "graph/types/sequence.h"
 #include "graph/value.h"
 
@@ -78,7 +82,26 @@ class DiskCache {
   // (see Sequence): they are read when a consumer asks for them.
   void store_frames(const Key& k, const std::string& elem_type, const std::vector<Key>& frames,
                     const std::string& node_type, const std::string& node_id, const std::vector<double>& times = {}) const;
+  // A packed frame cannot go alone (its pack holds others): this process
+  // forgets it, and its record goes when gc takes the pack.
   void remove(const Key& k) const;
+
+  // A foreach node's frames, appended to packs of `group` (the node's key)
+  // instead of a file each. open_pack starts this process's pack;
+  // store_packed appends a frame to it (thread-safe; a value standing for
+  // files is stored as its own entry, synced at the next sync(), and the
+  // pack gets a marker). scan_packs reads what the group's packs hold that
+  // this process has not seen (an interrupted run's frames, other Slurm
+  // tasks' shares), checksums included; damaged records are reported and
+  // left out. has_frame: the frame is in a scanned or written pack and
+  // whole (a loose one: its entry verified); no probe of the disk for a
+  // frame that is not.
+  std::unique_ptr<FramePackWriter> open_pack(const Key& group) const;
+  // Returns true when the frame went loose (the caller syncs those).
+  bool store_packed(FramePackWriter& pack, const Key& group, const Key& k, const Value& v, const std::string& node_type,
+                    const std::string& node_id) const;
+  void scan_packs(const Key& group) const;
+  bool has_frame(const Key& k) const;
   // This cache as the store of sequences that refer to its entries.
   std::shared_ptr<const FrameStore> frame_store() const;
 
@@ -121,9 +144,13 @@ class DiskCache {
     std::mutex mu;
     std::vector<CacheRepair> found;
   };
+  std::filesystem::path pack_folder(const Key& group) const;
+  // A packed frame's entry, read back and checked ("" and `why` set when damaged or gone).
+  std::string read_packed_entry(const Key& k, const PackSlot& slot, std::string& why) const;
   std::filesystem::path root_;
   WarnFn warn_;
   std::shared_ptr<RepairLog> repairs_ = std::make_shared<RepairLog>();
+  std::shared_ptr<PackIndex> packs_ = std::make_shared<PackIndex>();
 };
 
 // Keeps recently used values in memory up to a byte budget (LRU).

@@ -100,6 +100,33 @@ EntryPeek peek_entry(const fs::path& p) {
   return out;
 }
 
+EntryFault entry_extent(std::string_view bytes, uint64_t& length) {
+  if (bytes.size() < kPrefix) return EntryFault::TruncatedHeader;
+  uint32_t hlen = 0;
+  // The header length's bound checked against any size: the record's end is
+  // what is being found.
+  const EntryFault f = check_prefix(bytes.data(), UINT64_MAX / 2, hlen);
+  if (f != EntryFault::None) return f;
+  if (bytes.size() < kPrefix + uint64_t(hlen) + 8) return EntryFault::TruncatedHeader;
+  uint64_t plen;
+  std::memcpy(&plen, bytes.data() + kPrefix + hlen, 8);
+  if (plen > UINT64_MAX / 4) return EntryFault::BadHeader;
+  length = kPrefix + uint64_t(hlen) + 8 + plen + 8;
+  return EntryFault::None;
+}
+
+bool read_header_unchecked(std::string_view bytes, EntryHeader& header) {
+  uint32_t hlen = 0;
+  if (bytes.size() < kPrefix || check_prefix(bytes.data(), bytes.size(), hlen) != EntryFault::None) return false;
+  try {
+    BinaryReader r(bytes.substr(kPrefix, hlen));
+    header = read_header_fields(r);
+    return true;
+  } catch (const CorruptData&) {
+    return false;
+  }
+}
+
 DecodedEntry decode_entry(std::string_view all) {
   DecodedEntry out;
   if (all.size() < 40) return out.fault = EntryFault::BadMagic, out;

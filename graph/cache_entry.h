@@ -45,6 +45,16 @@ struct EntryPeek {
 };
 EntryPeek peek_entry(const std::filesystem::path& file);
 
+// How long the entry starting at `bytes` is, from its prefix and header
+// length alone (a pack's records lie back to back): None with `length` set,
+// BadMagic / UnknownFormat / BadHeader for bytes that are no entry's start,
+// TruncatedHeader when `bytes` ends before the length could be read.
+EntryFault entry_extent(std::string_view bytes, uint64_t& length);
+
+// The header of an entry whose checksum failed, where it still parses: for
+// saying which entry was damaged. False when it does not.
+bool read_header_unchecked(std::string_view bytes, EntryHeader& header);
+
 // A whole file, checksum included. `payload` views into `file`.
 struct DecodedEntry {
   EntryFault fault = EntryFault::None;

@@ -335,6 +335,14 @@ void Executor::compute_frames(size_t i, const std::map<std::string, ValuePtr>& i
     Context sctx(*this, i, std::move(shared), std::nullopt, pn.key);
     setup = node->setup(sctx);
   };
+  // The frames go to a pack of this node's (graph/frame_pack.h), opened by
+  // the first frame that computes; the ones already in its packs (an
+  // interrupted run's, or another task's share) are found without a probe
+  // of the disk per frame.
+  cache_.scan_packs(pn.key);
+  std::once_flag pack_once;
+  std::unique_ptr<FramePackWriter> pack;
+  std::atomic<bool> any_loose{false};
   std::atomic<size_t> cached{0};
   size_t next = 0, done = 0;
   reporter_.progress(i, 0, double(taken), "frames");
@@ -349,7 +357,7 @@ void Executor::compute_frames(size_t i, const std::map<std::string, ValuePtr>& i
                                            [&](size_t f) -> size_t {
                                              if (stopped()) return f;
                                              bool all = true;
-                                             for (auto& o : spec.outputs()) all = all && cache_.verify(frame_out(f, o.name));
+                                             for (auto& o : spec.outputs()) all = all && cache_.has_frame(frame_out(f, o.name));
                                              if (all) { ++cached; return f; }  // finished before an interruption
                                              // The first computed frame's bar includes the node's setup.
                                              const auto started = std::chrono::steady_clock::now();
@@ -364,8 +372,10 @@ void Executor::compute_frames(size_t i, const std::map<std::string, ValuePtr>& i
                                                  if (it == ctx.outputs().end())
                                                    throw std::runtime_error(fmt::format("the node did not set its output '{}'", o.name));
                                                  // Synced with all the others below.
-                                                 cache_.store(frame_out(f, o.name), *it->second, pn.def->type_name, pn.id,
-                                                              Durability::AtNextSync);
+                                                 std::call_once(pack_once, [&] { pack = cache_.open_pack(pn.key); });
+                                                 if (cache_.store_packed(*pack, pn.key, frame_out(f, o.name), *it->second,
+                                                                         pn.def->type_name, pn.id))
+                                                   any_loose = true;
                                                }
                                              } catch (const Cancelled&) {
                                                throw;
@@ -383,14 +393,16 @@ void Executor::compute_frames(size_t i, const std::map<std::string, ValuePtr>& i
   results_[i].frames_cached = cached;
   // One sync for every frame computed, before the entries that list them
   // (and before another process, a Slurm task's gatherer, reads them).
-  if (cached < taken) cache_.sync();
+  if (pack) pack->sync();
+  if (any_loose) cache_.sync();
   // A share of the frames: the sequence entries are written by the process
   // that finds every frame present (the last task to finish, or the run that
   // gathers, which verifies each frame as it reuses it).
   if (part) {
+    cache_.scan_packs(pn.key);  // the other tasks' packs, as they are now
     for (size_t f = 0; f < n; ++f)
       for (auto& o : spec.outputs())
-        if (!cache_.contains(frame_out(f, o.name))) return;
+        if (!cache_.has_frame(frame_out(f, o.name))) return;
     results_[i].partial = false;
   }
   for (auto& o : spec.outputs()) {

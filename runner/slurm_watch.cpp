@@ -28,8 +28,9 @@ constexpr int kGracePolls = 4;
 size_t frames_in_cache(const PlanNode& pn, const DiskCache& cache, size_t n) {
   const std::string port = pn.def->type->spec.outputs().empty() ? "" : pn.def->type->spec.outputs().front().name;
   if (port.empty()) return 0;
+  cache.scan_packs(pn.key);  // what the tasks appended since the last poll
   size_t got = 0;
-  for (size_t f = 0; f < n; ++f) got += cache.contains(output_key(frame_key(pn.key, f), port));
+  for (size_t f = 0; f < n; ++f) got += cache.has_frame(output_key(frame_key(pn.key, f), port));
   return got;
 }
 

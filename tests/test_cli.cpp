@@ -191,12 +191,7 @@ outputs:
   }
   // Interrupt once some frames are stored (not after a fixed time: start-up
   // of the binary, which loads libtorch, varies with the machine's load).
-  auto stored = [&] {
-    size_t n = 0;
-    std::error_code ec;
-    for (auto& e : fs::recursive_directory_iterator(d.path / "c" / "objects", ec)) n += e.path().extension() == ".frc";
-    return n;
-  };
+  auto stored = [&] { return furrow::test::packed_frames(d.path / "c", "s").size(); };
   for (int i = 0; i < 600 && stored() < 12; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   auto t0 = std::chrono::steady_clock::now();
   kill(pid, SIGINT);
@@ -348,9 +343,9 @@ void flip_middle_byte(const fs::path& f) {
 }
 }  // namespace
 
-// Every frame of a foreach output damaged: one with another frame's entry
-// under its name, the others with a payload byte flipped (headers and sizes
-// still look right). One rerun
+// Every frame of a foreach output damaged, a payload byte flipped in each
+// record of its packs (headers and lengths still read right), and one of its
+// frame lists holding the other's entry under its name. One rerun
 // recomputes them all, exits 0, gives the same outputs and lists the repairs.
 TEST(Cli, EveryCorruptFrameOfAForeachIsRepairedInOneRerun) {
   TempDir d;
@@ -359,18 +354,21 @@ TEST(Cli, EveryCorruptFrameOfAForeachIsRepairedInOneRerun) {
   auto a = sh("run tour.yaml --out A --cache c" + small, d.path);
   ASSERT_EQ(a.code, 0) << a.out;
   // detail's frames feed the exported first four (seq.slice refers to them).
-  const auto detail = entries_of(d.path / "c", "detail", false);
-  ASSERT_EQ(detail.size(), 24u);  // 12 frames, two blur widths
-  fs::copy_file(detail[1], detail[0], fs::copy_options::overwrite_existing);  // another key's entry under this name
-  for (size_t i = 1; i < detail.size(); ++i) flip_middle_byte(detail[i]);
+  const auto detail = furrow::test::packed_frames(d.path / "c", "detail");
+  ASSERT_EQ(detail.size(), 24u);  // 12 frames, two blur widths, in their packs
+  for (const auto& frame : detail) furrow::test::damage_packed(frame.at);
+  // And the frame lists: one holds the other's entry under its name.
+  const auto lists = entries_of(d.path / "c", "detail", true);
+  ASSERT_EQ(lists.size(), 2u);
+  fs::copy_file(lists[1], lists[0], fs::copy_options::overwrite_existing);
 
   auto b = sh("run tour.yaml --out B --cache c" + small, d.path);
   ASSERT_EQ(b.code, 0) << b.out;
-  EXPECT_NE(b.out.find("is corrupt (checksum mismatch)"), std::string::npos) << b.out;
+  EXPECT_NE(b.out.find("is corrupt (checksum mismatch in "), std::string::npos) << b.out;  // names the pack
   EXPECT_NE(b.out.find("stored under another key"), std::string::npos) << b.out;
   const auto run = read_json(d.path / "B" / "run.json");
   EXPECT_EQ(run["run"]["status"], "ok");
-  EXPECT_EQ(run["cache_repairs"].size(), 24u) << run["cache_repairs"];
+  EXPECT_EQ(run["cache_repairs"].size(), 25u) << run["cache_repairs"];  // 24 frames and a list
   for (auto& n : run["nodes"])
     if (n["id"].get<std::string>().rfind("detail@", 0) == 0) EXPECT_EQ(n["status"], "computed") << n;
   EXPECT_EQ(read_json(d.path / "A" / "metrics.json"), read_json(d.path / "B" / "metrics.json"));

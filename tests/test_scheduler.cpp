@@ -10,6 +10,8 @@
 
 #include "base/mesh_arrays.h"
 #include "graph/cache_entry.h"
+#include "graph/frame_pack.h"
+#include "graph/pack_index.h"
 #include "graph/types/basic.h"
 #include "graph/types/metrics.h"
 #include "nodes/values/float_map.h"
@@ -114,6 +116,119 @@ TEST(CacheEntry, RoundTripsAndNamesEachFault) {
   EXPECT_EQ(decode_entry(format).fault, EntryFault::UnknownFormat);
   EXPECT_EQ(peek_entry(d.path / "absent.frc").fault, EntryFault::Missing);
   EXPECT_STREQ(describe(EntryFault::ChecksumMismatch), "checksum mismatch");
+}
+
+namespace {
+// An entry of `bytes` payload bytes under key {1, i}.
+std::string numbered_record(uint64_t i, size_t bytes) {
+  EntryHeader h;
+  h.key = {1, i};
+  h.type = "test.bytes", h.node_type = "test", h.node_id = "n";
+  return encode_entry(h, std::string(bytes, char('a' + i % 26)));
+}
+}  // namespace
+
+TEST(FramePack, ParallelWritersRecordsAllScanBackAndATornTailEndsTheScan) {
+  TempDir d;
+  fs::path file;
+  {
+    FramePackWriter w(d.path / "g");
+    file = w.path();
+    std::vector<std::thread> writers;
+    for (uint64_t t = 0; t < 2; ++t)
+      writers.emplace_back([&, t] {
+        for (uint64_t i = t; i < 1000; i += 2) w.append(numbered_record(i, 1 + (i * 37) % 3000));
+      });
+    for (auto& t : writers) t.join();
+    w.sync();
+  }
+  std::vector<bool> seen(1000, false);
+  uint64_t last_start = 0;
+  const uint64_t end = scan_pack(file, 0, [&](const PackedRecord& r) {
+    EXPECT_EQ(r.fault, EntryFault::None);
+    const uint64_t i = r.header.key.lo;
+    EXPECT_EQ(r.payload, std::string(1 + (i * 37) % 3000, char('a' + i % 26))) << i;
+    EXPECT_FALSE(seen[i]) << i;
+    seen[i] = true;
+    last_start = r.at.offset;
+    return true;
+  });
+  EXPECT_EQ(std::count(seen.begin(), seen.end(), true), 1000);
+  EXPECT_EQ(end, fs::file_size(file));
+  // A crash halfway through the last record: the scan stops at its start,
+  // which is where a later scan of the grown file goes on.
+  fs::resize_file(file, last_start + 20);
+  size_t whole = 0;
+  EXPECT_EQ(scan_pack(file, 0, [&](const PackedRecord&) { return ++whole > 0; }), last_start);
+  EXPECT_EQ(whole, 999u);
+  EXPECT_EQ(scan_pack(d.path / "absent.frp", 7, [](const PackedRecord&) { return true; }), 7u);
+}
+
+TEST(FramePack, ADamagedRecordIsReportedOnceAndTheOnesAfterItStillCount) {
+  TempDir d;
+  std::vector<PackedEntry> at;
+  {
+    FramePackWriter w(d.path / "g");
+    for (uint64_t i = 0; i < 5; ++i) at.push_back(w.append(numbered_record(i, 100)));
+  }
+  furrow::test::damage_packed(at[2]);
+  const Key group{9, 9};
+  std::vector<Key> reported;
+  auto damaged = [&](const Key& k, const std::string& node_id, const std::string& why) {
+    reported.push_back(k);
+    EXPECT_EQ(node_id, "n");
+    EXPECT_NE(why.find("checksum mismatch in "), std::string::npos) << why;
+  };
+  PackIndex first;
+  first.scan(d.path / "g", group, damaged);
+  ASSERT_EQ(reported, (std::vector<Key>{Key{1, 2}}));
+  for (uint64_t i : {0, 1, 3, 4}) {
+    const auto slot = first.find(Key{1, i});
+    ASSERT_TRUE(slot) << i;
+    EXPECT_EQ(slot->group, group);
+    EXPECT_EQ(slot->at.offset, at[i].offset);
+  }
+  EXPECT_FALSE(first.find(Key{1, 2}));
+  EXPECT_EQ(first.groups_of({Key{1, 0}, Key{1, 2}, Key{1, 4}}), std::vector<Key>{group});
+  // Set aside: another process's scan steps over it without a word, and a
+  // record appended later (its frame recomputed) is found by a rescan.
+  PackIndex second;
+  second.scan(d.path / "g", group, damaged);
+  EXPECT_EQ(reported.size(), 1u);
+  EXPECT_FALSE(second.find(Key{1, 2}));
+  {
+    FramePackWriter again(d.path / "g");
+    again.append(numbered_record(2, 100));
+  }
+  second.scan(d.path / "g", group, damaged);
+  EXPECT_TRUE(second.find(Key{1, 2}));
+  EXPECT_EQ(reported.size(), 1u);
+}
+
+TEST_F(Scheduler, AForeachsFramesLiveInOnePackThatLsListsAndGcTakesWhole) {
+  auto g = dir.write("g.yaml", R"(nodes:
+  r: {type: seq.range, params: {count: 40}}
+  sq: {type: test.square, foreach: x, in: {x: r.values}}
+)");
+  { GraphRun run(g, cache()); ASSERT_EQ(run.count(NodeStatus::Failed), 0u); }
+  size_t packs = 0, loose_frames = 0;
+  for (const auto& e : DiskCache(cache()).list()) {
+    if (e.type == "furrow.frame-pack") {
+      ++packs;
+      EXPECT_EQ(e.node_id, "sq");
+    }
+    loose_frames += e.node_id == "sq" && e.type == "scalar";
+  }
+  EXPECT_EQ(packs, 1u);
+  EXPECT_EQ(loose_frames, 0u);
+  EXPECT_EQ(furrow::test::packed_frames(cache(), "sq").size(), 40u);
+  // gc takes the pack as one entry: every frame is recomputed, none is lost half-way.
+  DiskCache(cache()).gc(0);
+  GraphRun again(g, cache());
+  EXPECT_EQ(again.status("sq"), NodeStatus::Computed);
+  EXPECT_EQ(again.exec->results()[again.index("sq")].frames_cached, 0u);
+  auto y = value_cast<Sequence>(again.value("sq", "y"));
+  for (size_t i = 0; i < 40; ++i) EXPECT_DOUBLE_EQ(value_cast<Scalar>(y->at(i))->value, double(i * i));
 }
 
 TEST_F(Scheduler, CorruptEntryIsDetectedAndRecomputedWithSameResult) {
@@ -527,9 +642,13 @@ TEST_F(Scheduler, AForeachOutputStaysOnDiskAndASplitOfItRefersToItsFrames) {
     EXPECT_EQ(train->at(0)->content_key(), maps->at(at)->content_key());
     EXPECT_EQ(train->item<FloatMap>(0)->width, 64);
   }
-  // A frame entry that goes (gc, a hand clean-up) makes the sequences misses:
-  // the foreach redoes that frame alone and the split is rebuilt.
-  DiskCache(cache()).remove(all_frames[7]);
+  // A damaged frame (its record in the foreach's pack) makes the sequences
+  // misses: the foreach redoes that frame alone and the split is rebuilt.
+  const auto packed = furrow::test::packed_frames(cache(), "n");
+  ASSERT_EQ(packed.size(), 50u);
+  const auto seventh = std::find_if(packed.begin(), packed.end(), [&](const auto& r) { return r.key == all_frames[7]; });
+  ASSERT_NE(seventh, packed.end());
+  furrow::test::damage_packed(seventh->at);
   GraphRun again(g, cache(), {}, {"split.seed=2"});
   ASSERT_EQ(again.count(NodeStatus::Failed), 0u);
   EXPECT_EQ(again.exec->results()[again.index("n")].frames_cached, 49u);

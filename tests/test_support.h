@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
 #include <memory>
 #include <mutex>
@@ -72,6 +73,39 @@ inline std::pair<int, int> png_size(const fs::path& p) {
                uint32_t(uint8_t(b[o + 3])));
   };
   return {be32(16), be32(20)};
+}
+
+// The records of the cache's frame packs (graph/frame_pack.h) whose header
+// names `node_id` (or `node_id@variant`), with their keys, in file order.
+struct PackedFrame {
+  Key key;
+  PackedEntry at;
+};
+inline std::vector<PackedFrame> packed_frames(const fs::path& cache, const std::string& node_id) {
+  std::vector<fs::path> packs;
+  std::error_code ec;
+  for (auto& e : fs::recursive_directory_iterator(cache / "objects" / "packs", ec))
+    if (e.path().extension() == ".frp") packs.push_back(e.path());
+  std::sort(packs.begin(), packs.end());
+  std::vector<PackedFrame> out;
+  for (const auto& p : packs)
+    scan_pack(p, 0, [&](const PackedRecord& r) {
+      const std::string& id = r.header.node_id;
+      if (r.fault == EntryFault::None && (id == node_id || id.rfind(node_id + "@", 0) == 0)) out.push_back({r.header.key, r.at});
+      return true;
+    });
+  return out;
+}
+
+// Flips one byte in the middle of a packed record's payload: its framing
+// still reads, its checksum fails.
+inline void damage_packed(const PackedEntry& at) {
+  std::fstream io(at.file, std::ios::in | std::ios::out | std::ios::binary);
+  const auto where = std::streamoff(at.offset + at.length - 8 - (at.length - 8) / 8);
+  io.seekg(where);
+  const char c = char(io.get());
+  io.seekp(where);
+  io.put(char(c ^ 0x5a));
 }
 
 class SilentReporter : public Reporter {

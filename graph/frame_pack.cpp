@@ -1,0 +1,172 @@
+#include "graph/frame_pack.h"
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <random>
+#include <stdexcept>
+
+namespace fs = std::filesystem;
+
+namespace furrow {
+
+namespace {
+constexpr char kPackMagic[8] = {'F', 'U', 'R', 'R', 'O', 'W', 'P', '\0'};
+constexpr uint32_t kPackFormat = 1;
+constexpr uint64_t kPackHeader = 12;
+
+constexpr char kEntryMagic[8] = {'F', 'U', 'R', 'R', 'O', 'W', 'C', '\0'};
+// A record found damaged and set aside: its magic overwritten with this one,
+// its lengths kept, so that later scans step over it without reporting it
+// again (its frame was recomputed into another pack).
+constexpr char kDeadMagic[8] = {'F', 'U', 'R', 'R', 'O', 'W', 'X', '\0'};
+
+std::string errno_text() { return std::strerror(errno); }
+
+// entry_extent for a live or a set-aside record.
+EntryFault record_extent(std::string_view bytes, uint64_t& length, bool& dead) {
+  dead = bytes.size() >= 8 && std::memcmp(bytes.data(), kDeadMagic, 8) == 0;
+  if (!dead) return entry_extent(bytes, length);
+  std::string live(bytes.substr(0, std::min<size_t>(bytes.size(), (1u << 20) + 64)));
+  std::memcpy(live.data(), kEntryMagic, 8);
+  return entry_extent(live, length);
+}
+
+// pid, a per-process count and a random tag: two processes (Slurm tasks on
+// several machines share one cache, and may share a pid) never pick one name.
+std::string unique_pack_name() {
+  static std::atomic<uint64_t> count{0};
+  static const uint64_t tag = std::random_device{}() ^ (uint64_t(std::random_device{}()) << 32);
+  return fmt::format("{}-{}-{:016x}.frp", ::getpid(), count++, tag);
+}
+
+void write_all_at(int fd, const char* data, size_t n, uint64_t offset, const fs::path& file) {
+  while (n > 0) {
+    const ssize_t w = ::pwrite(fd, data, n, off_t(offset));
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) throw std::runtime_error(fmt::format("{}: write failed: {}", file.string(), w < 0 ? errno_text() : "no progress"));
+    data += w, n -= size_t(w), offset += uint64_t(w);
+  }
+}
+}  // namespace
+
+FramePackWriter::FramePackWriter(const fs::path& folder) {
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  path_ = folder / unique_pack_name();
+  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::runtime_error(fmt::format("{}: cannot create the frame pack: {}", path_.string(), errno_text()));
+  char header[kPackHeader];
+  std::memcpy(header, kPackMagic, 8);
+  std::memcpy(header + 8, &kPackFormat, 4);
+  write_all_at(fd_, header, kPackHeader, 0, path_);
+  end_ = kPackHeader;
+}
+
+FramePackWriter::~FramePackWriter() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+PackedEntry FramePackWriter::append(std::string_view record) {
+  uint64_t at;
+  {
+    // Only the space is reserved under the lock: the writes of parallel
+    // frames go on side by side, each into its own range.
+    std::lock_guard<std::mutex> lk(mu_);
+    at = end_;
+    end_ += record.size();
+  }
+  write_all_at(fd_, record.data(), record.size(), at, path_);
+  return PackedEntry{path_, at, record.size()};
+}
+
+void FramePackWriter::sync() {
+  if (::fdatasync(fd_) != 0) throw std::runtime_error(fmt::format("{}: sync failed: {}", path_.string(), errno_text()));
+  if (named_durably_) return;
+  // The new file's name, once: without it a power cut could lose the whole
+  // pack though its bytes were synced.
+  const int dir = ::open(path_.parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir >= 0) ::fsync(dir), ::close(dir);
+  named_durably_ = true;
+}
+
+uint64_t scan_pack(const fs::path& file, uint64_t from, const std::function<bool(const PackedRecord&)>& each) {
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return from;
+  struct stat st;
+  if (::fstat(fd, &st) != 0 || st.st_size < off_t(kPackHeader)) {
+    ::close(fd);
+    return from;
+  }
+  const uint64_t size = uint64_t(st.st_size);
+  // Mapped, not read: a pack of large frames need not fit in memory to be
+  // checked, and the pages stay in the page cache for the loads after.
+  void* map = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+  ::close(fd);
+  if (map == MAP_FAILED) return from;
+  const std::string_view all(static_cast<const char*>(map), size);
+  uint64_t pos = std::max<uint64_t>(from, kPackHeader);
+  if (std::memcmp(all.data(), kPackMagic, 8) != 0 || std::memcmp(all.data() + 8, &kPackFormat, 4) != 0) {
+    PackedRecord r;
+    r.at = PackedEntry{file, 0, size};
+    r.fault = EntryFault::BadMagic;
+    each(r);
+    ::munmap(map, size);
+    return from;
+  }
+  while (pos < size) {
+    uint64_t length = 0;
+    bool dead = false;
+    const EntryFault extent = record_extent(all.substr(pos), length, dead);
+    // A record cut short (a crash, or a writer still at work): the whole
+    // ones end here. Bytes that are no record's start (a hole a crashed
+    // parallel writer left): nothing after them can be found either.
+    if (extent != EntryFault::None || length > size - pos) break;
+    if (dead) {
+      pos += length;
+      continue;
+    }
+    PackedRecord r;
+    r.at = PackedEntry{file, pos, length};
+    const DecodedEntry d = decode_entry(all.substr(pos, length));
+    r.fault = d.fault;
+    if (d.fault == EntryFault::None) r.header = d.header, r.payload = d.payload;
+    pos += length;
+    if (!each(r)) break;
+  }
+  ::munmap(map, size);
+  return pos;
+}
+
+std::string read_packed(const PackedEntry& at) {
+  const int fd = ::open(at.file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return {};
+  std::string bytes(at.length, '\0');
+  size_t got = 0;
+  while (got < at.length) {
+    const ssize_t r = ::pread(fd, bytes.data() + got, at.length - got, off_t(at.offset + got));
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) break;
+    got += size_t(r);
+  }
+  ::close(fd);
+  if (got < at.length) return {};
+  return bytes;
+}
+
+bool set_aside(const PackedEntry& at) {
+  const int fd = ::open(at.file.c_str(), O_WRONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool ok = ::pwrite(fd, kDeadMagic, 8, off_t(at.offset)) == 8;
+  ::close(fd);
+  return ok;
+}
+
+}  // namespace furrow
