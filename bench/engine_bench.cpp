@@ -55,13 +55,17 @@ Timed run(const fs::path& graph, const fs::path& cache_dir, int jobs) {
   }
   return {s, computed};
 }
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
 // The median of `reps` calls of f() (each a fresh measurement, in seconds).
 template <class F>
 double median_of(int reps, F f) {
   std::vector<double> v;
   for (int r = 0; r < reps; ++r) v.push_back(f());
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
+  return median(std::move(v));
 }
 
 // What the engine writes per computed node of the chain, done by raw
@@ -120,20 +124,28 @@ int main() {
   for (int i = 1; i < chain; ++i) text += fmt::format("  c{}: {{type: test.sleep, in: {{x: c{}.y}}, params: {{seconds: 0}}}}\n", i, i - 1);
   auto nodes = write_graph("nodes.yaml", text);
   int rep = 0;
-  size_t computed = 0;
-  const double engine = median_of(5, [&] {
-    const fs::path c = g_dir / fmt::format("c-nodes-{}", rep++);
-    const Timed t = run(nodes, c, 2);
-    computed = t.computed;
-    return t.seconds;
-  });
-  const fs::path sample = g_dir / "c-nodes-0";
+  // One cold engine run to learn what it writes, then 7 pairs: an engine
+  // run, then raw oneTBB's, each pair's ratio taken on its own. The chain's
+  // time is mostly the entries' syncs, which drift with the disk by ±30%
+  // over a minute; side by side, the drift weighs on both of a pair alike.
+  const Timed sample_run = run(nodes, g_dir / "c-nodes-sample", 2);
+  const size_t computed = sample_run.computed;
+  const fs::path sample = g_dir / "c-nodes-sample";
   const size_t entry_bytes = mean_file_size(sample / "objects"), recipe_bytes = mean_file_size(sample / "recipes");
-  const double raw = median_of(5, [&] { return raw_tbb_chain(int(computed), g_dir / fmt::format("raw-{}", rep++), entry_bytes, recipe_bytes); });
+  std::vector<double> engine_s, raw_s, ratios;
+  for (int pair = 0; pair < 7; ++pair) {
+    engine_s.push_back(run(nodes, g_dir / fmt::format("c-nodes-{}", rep++), 2).seconds);
+    raw_s.push_back(raw_tbb_chain(int(computed), g_dir / fmt::format("raw-{}", rep++), entry_bytes, recipe_bytes));
+    ratios.push_back(engine_s.back() / raw_s.back());
+  }
+  const double engine = median(engine_s), raw = median(raw_s);
+  std::sort(ratios.begin(), ratios.end());
   fmt::print("node call, computed (load+plan excluded, cache writes included): {:.1f} us/node over {} nodes; raw oneTBB with "
-             "the same writes ({} B entry synced, {} B recipe): {:.1f} us/node; ratio {:.2f} (target <= 1.2)\n",
-             1e6 * engine / double(computed), computed, entry_bytes, recipe_bytes, 1e6 * raw / double(computed), engine / raw);
-  const double warm = median_of(5, [&] { return run(nodes, g_dir / "c-nodes-0", 2).seconds; });
+             "the same writes ({} B entry synced, {} B recipe): {:.1f} us/node; ratio {:.2f}, the median of 7 side-by-side pairs "
+             "(range {:.2f}-{:.2f}; target <= 1.2)\n",
+             1e6 * engine / double(computed), computed, entry_bytes, recipe_bytes, 1e6 * raw / double(computed), median(ratios),
+             ratios.front(), ratios.back());
+  const double warm = median_of(5, [&] { return run(nodes, sample, 2).seconds; });
   fmt::print("node call, cached rerun (presence check only): {:.1f} us/node\n", 1e6 * warm / double(chain + 2));
 
   // 2. Per foreach frame: 20000 trivial frames, their entries synced once
