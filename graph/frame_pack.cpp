@@ -1,7 +1,6 @@
 #include "graph/frame_pack.h"
 
 #include <fcntl.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -97,6 +96,21 @@ void FramePackWriter::sync() {
   named_durably_ = true;
 }
 
+namespace {
+// Reads up to n bytes at offset into buf (resized to what was read).
+void read_at(int fd, uint64_t offset, size_t n, std::string& buf) {
+  buf.resize(n);
+  size_t got = 0;
+  while (got < n) {
+    const ssize_t r = ::pread(fd, buf.data() + got, n - got, off_t(offset + got));
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) break;
+    got += size_t(r);
+  }
+  buf.resize(got);
+}
+}  // namespace
+
 uint64_t scan_pack(const fs::path& file, uint64_t from, const std::function<bool(const PackedRecord&)>& each) {
   const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return from;
@@ -106,25 +120,31 @@ uint64_t scan_pack(const fs::path& file, uint64_t from, const std::function<bool
     return from;
   }
   const uint64_t size = uint64_t(st.st_size);
-  // Mapped, not read: a pack of large frames need not fit in memory to be
-  // checked, and the pages stay in the page cache for the loads after.
-  void* map = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
-  ::close(fd);
-  if (map == MAP_FAILED) return from;
-  const std::string_view all(static_cast<const char*>(map), size);
-  uint64_t pos = std::max<uint64_t>(from, kPackHeader);
-  if (std::memcmp(all.data(), kPackMagic, 8) != 0 || std::memcmp(all.data() + 8, &kPackFormat, 4) != 0) {
+  // Read a record at a time into one buffer, not mapped whole: a pack of
+  // 480 animation meshes mapped for its scan put its ~400 MiB in the run's
+  // resident set (bench/animate_memory.sh: 1,109 MiB peak at 480 frames
+  // against 669 at 48); read, memory is the largest record's.
+  std::string head, record;
+  read_at(fd, 0, kPackHeader, head);
+  if (head.size() < kPackHeader || std::memcmp(head.data(), kPackMagic, 8) != 0 || std::memcmp(head.data() + 8, &kPackFormat, 4) != 0) {
+    ::close(fd);
     PackedRecord r;
     r.at = PackedEntry{file, 0, size};
     r.fault = EntryFault::BadMagic;
     each(r);
-    ::munmap(map, size);
     return from;
   }
+  uint64_t pos = std::max<uint64_t>(from, kPackHeader);
+  constexpr size_t kLongestHead = (1u << 20) + 24;  // prefix, the largest header, the payload length
   while (pos < size) {
+    // The prefix first, then as much of the header as it says there is.
+    read_at(fd, pos, size_t(std::min<uint64_t>(16, size - pos)), head);
+    uint32_t hlen = 0;
+    if (head.size() == 16) std::memcpy(&hlen, head.data() + 12, 4);
+    if (head.size() == 16 && hlen + 24 <= kLongestHead) read_at(fd, pos, size_t(std::min<uint64_t>(hlen + 24, size - pos)), head);
     uint64_t length = 0;
     bool dead = false;
-    const EntryFault extent = record_extent(all.substr(pos), length, dead);
+    const EntryFault extent = record_extent(head, length, dead);
     // A record cut short (a crash, or a writer still at work): the whole
     // ones end here. Bytes that are no record's start (a hole a crashed
     // parallel writer left): nothing after them can be found either.
@@ -133,31 +153,27 @@ uint64_t scan_pack(const fs::path& file, uint64_t from, const std::function<bool
       pos += length;
       continue;
     }
+    read_at(fd, pos, size_t(length), record);
+    if (record.size() < length) break;
     PackedRecord r;
     r.at = PackedEntry{file, pos, length};
-    const DecodedEntry d = decode_entry(all.substr(pos, length));
+    const DecodedEntry d = decode_entry(record);
     r.fault = d.fault;
     if (d.fault == EntryFault::None) r.header = d.header, r.payload = d.payload;
     pos += length;
     if (!each(r)) break;
   }
-  ::munmap(map, size);
+  ::close(fd);
   return pos;
 }
 
 std::string read_packed(const PackedEntry& at) {
   const int fd = ::open(at.file.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return {};
-  std::string bytes(at.length, '\0');
-  size_t got = 0;
-  while (got < at.length) {
-    const ssize_t r = ::pread(fd, bytes.data() + got, at.length - got, off_t(at.offset + got));
-    if (r < 0 && errno == EINTR) continue;
-    if (r <= 0) break;
-    got += size_t(r);
-  }
+  std::string bytes;
+  read_at(fd, at.offset, size_t(at.length), bytes);
   ::close(fd);
-  if (got < at.length) return {};
+  if (bytes.size() < at.length) return {};
   return bytes;
 }
 

@@ -8,6 +8,15 @@ NodeSpec& NodeSpec::input(std::string name, std::string type, std::string doc, b
   inputs_.push_back(PortSpec{std::move(name), std::move(type), std::move(doc), optional});
   return *this;
 }
+NodeSpec& NodeSpec::holds_whole_sequence(const std::string& name, std::string why) {
+  for (auto& p : inputs_)
+    if (p.name == name) {
+      if (p.type.rfind("seq<", 0) != 0) throw std::logic_error(type_ + ": holds_whole_sequence on '" + name + "', which is " + p.type);
+      p.holds_whole = std::move(why);
+      return *this;
+    }
+  throw std::logic_error(type_ + ": holds_whole_sequence on undeclared input '" + name + "'");
+}
 NodeSpec& NodeSpec::named_inputs(std::string type, std::string doc) {
   named_inputs_ = PortSpec{"<name>", std::move(type), std::move(doc), true};
   return *this;

@@ -65,6 +65,10 @@ struct PortSpec {
   std::string type;  // a registered value type name, "seq<T>", or "any"
   std::string doc;
   bool optional = false;
+  // Not empty: the node keeps every frame of this sequence input in memory
+  // at once (sequences otherwise stream, a frame at a time), and why. The
+  // engine warns when such a sequence would not fit in --mem-limit.
+  std::string holds_whole;
 };
 
 class NodeSpec {
@@ -78,6 +82,10 @@ class NodeSpec {
   // node that combines what it is given under the names it is given them
   // (metrics.merge); ComputeContext::input_ports() lists the connected ones.
   NodeSpec& named_inputs(std::string type, std::string doc);
+  // Declares that the node holds all of sequence input `name` in memory
+  // (see PortSpec::holds_whole). Throws std::logic_error for an undeclared
+  // or non-sequence input.
+  NodeSpec& holds_whole_sequence(const std::string& name, std::string why);
   NodeSpec& output(std::string name, std::string type, std::string doc);
   NodeSpec& param(ParamSpec p);
   NodeSpec& param_bool(std::string name, bool def, std::string doc);

@@ -6,6 +6,7 @@
 #include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
 #include <optional>
 #include <nlohmann/json.hpp>
@@ -258,6 +259,7 @@ void Executor::compute_node(size_t i) {
       reporter_.finished(i, r);
       return;
     }
+    check_whole_sequences(i, inputs);
     // Isolation keeps nested parallel work inside this node from stealing
     // other nodes' tasks while this thread holds the node's lock.
     tbb::this_task_arena::isolate([&] {
@@ -284,6 +286,23 @@ void Executor::compute_node(size_t i) {
   }
   r.seconds = seconds_since(t0);
   reporter_.finished(i, r);
+}
+
+void Executor::check_whole_sequences(size_t i, const std::map<std::string, ValuePtr>& inputs) {
+  const PlanNode& pn = plan_.nodes[i];
+  for (const PortSpec& p : pn.def->type->spec.inputs()) {
+    if (p.holds_whole.empty()) continue;
+    if (std::find(pn.def->foreach_ports.begin(), pn.def->foreach_ports.end(), p.name) != pn.def->foreach_ports.end()) continue;
+    const auto it = inputs.find(p.name);
+    const auto seq = it == inputs.end() ? nullptr : value_cast<Sequence>(it->second);
+    if (!seq || seq->size() == 0) continue;
+    // The first frame's size for every frame's: what one load costs to know.
+    const uint64_t frame = seq->at(0)->byte_size(), total = frame * seq->size();
+    if (total > mem_.limit())
+      reporter_.log(i, true, fmt::format("holds all of its input '{}' in memory ({}): {} frames of about {}, {} in all, more than "
+                                         "--mem-limit {}", p.name, p.holds_whole, seq->size(), format_size(frame),
+                                         format_size(total), format_size(mem_.limit())));
+  }
 }
 
 void Executor::compute_once(size_t i, const std::map<std::string, ValuePtr>& inputs) {

@@ -80,6 +80,9 @@ class Executor {
   void run_node(size_t i);
   void compute_node(size_t i);  // caller holds the node's mutex
   void compute_once(size_t i, const std::map<std::string, ValuePtr>& inputs);
+  // Warns where a sequence that node i holds whole (PortSpec::holds_whole)
+  // would not fit in --mem-limit.
+  void check_whole_sequences(size_t i, const std::map<std::string, ValuePtr>& inputs);
   void compute_frames(size_t i, const std::map<std::string, ValuePtr>& inputs);
   bool outputs_cached(size_t i) const;
   void save_recipe(size_t i) const;

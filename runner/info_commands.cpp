@@ -38,7 +38,8 @@ int cmd_describe(const Common& c, const std::string& type) {
   out += "\ninputs:\n";
   if (s.inputs().empty() && !s.named_inputs()) out += "  (none)\n";
   for (auto& p : s.inputs())
-    out += fmt::format("  {:<14} {:<18} {}{}\n", p.name, p.type, p.doc, p.optional ? " (optional)" : "");
+    out += fmt::format("  {:<14} {:<18} {}{}{}\n", p.name, p.type, p.doc, p.optional ? " (optional)" : "",
+                       p.holds_whole.empty() ? "" : " (held in memory whole: " + p.holds_whole + ")");
   if (auto& p = s.named_inputs()) out += fmt::format("  {:<14} {:<18} {} (any number, named in the graph)\n", p->name, p->type, p->doc);
   out += "\noutputs:\n";
   for (auto& p : s.outputs()) out += fmt::format("  {:<14} {:<18} {}\n", p.name, p.type, p.doc);

@@ -231,6 +231,34 @@ TEST_F(Scheduler, AForeachsFramesLiveInOnePackThatLsListsAndGcTakesWhole) {
   for (size_t i = 0; i < 40; ++i) EXPECT_DOUBLE_EQ(value_cast<Scalar>(y->at(i))->value, double(i * i));
 }
 
+TEST_F(Scheduler, ANodeThatHoldsAWholeSequenceIsToldWhereItWouldNotFitTheMemoryLimit) {
+  auto g = dir.write("g.yaml", R"(nodes:
+  r: {type: seq.range, params: {count: 200}}
+  sq: {type: test.square, foreach: x, in: {x: r.values}}
+  sum: {type: test.sum_all, in: {values: sq.y}}
+)");
+  auto holds = [](const std::vector<std::string>& warnings) {
+    return std::count_if(warnings.begin(), warnings.end(), [](const std::string& w) {
+      return w.find("holds all of its input 'values' in memory (they are summed together): 200 frames of about") != std::string::npos;
+    });
+  };
+  RunOptions small;
+  small.mem_limit = 1024;  // 200 scalars of 8 bytes or more do not fit
+  {
+    GraphRun run(g, cache(), small);
+    ASSERT_EQ(run.count(NodeStatus::Failed), 0u);
+    EXPECT_DOUBLE_EQ(value_cast<Scalar>(run.value("sum", "sum"))->value, 199.0 * 200 * 399 / 6);
+    EXPECT_EQ(holds(run.reporter.node_warnings), 1) << ::testing::PrintToString(run.reporter.node_warnings);
+  }
+  GraphRun roomy(g, cache() / "other");  // 2 GiB: fits, nothing said
+  EXPECT_EQ(holds(roomy.reporter.node_warnings), 0);
+  // The builtin that does it, and declarations that cannot hold.
+  EXPECT_FALSE(builtin_registry().find_node("image.row")->spec.find_input("images")->holds_whole.empty());
+  EXPECT_TRUE(builtin_registry().find_node("seq.length")->spec.find_input("frames")->holds_whole.empty());  // counts, streams
+  EXPECT_THROW(NodeSpec("t.x", "1", "").input("a", "scalar", "").holds_whole_sequence("a", "why"), std::logic_error);
+  EXPECT_THROW(NodeSpec("t.x", "1", "").holds_whole_sequence("b", "why"), std::logic_error);
+}
+
 TEST_F(Scheduler, CorruptEntryIsDetectedAndRecomputedWithSameResult) {
   auto g = dir.write("g.yaml", kChain);
   Key key;

@@ -84,6 +84,7 @@ class ImageRowNode final : public Node {
   static NodeSpec describe() {
     return NodeSpec("image.row", "1", "Puts a sequence of images side by side (a figure strip).")
         .input("images", "seq<image>", "the images, left to right")
+        .holds_whole_sequence("images", "the strip is all of them side by side")
         .output("image", "image", "the strip")
         .param_int("gap", 4, "white pixels between images", 0, 1000)
         .param_int("columns", 0, "wrap into rows of this many images (0: one row)", 0, 1000);

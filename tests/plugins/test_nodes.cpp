@@ -12,6 +12,7 @@
 #include "graph/plugin.h"
 #include "graph/registry.h"
 #include "graph/types/basic.h"
+#include "graph/types/sequence.h"
 
 namespace furrow {
 
@@ -85,6 +86,27 @@ class SquareNode final : public Node {
   }
 };
 FURROW_NODE(SquareNode);
+
+// Reads all of a sequence before it answers, and says so
+// (NodeSpec::holds_whole_sequence): the sum of its frames.
+class SumAllNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("test.sum_all", "1", "The sum of a sequence's numbers, all of them held at once.")
+        .input("values", "seq<scalar>", "the numbers")
+        .holds_whole_sequence("values", "they are summed together")
+        .output("sum", "scalar", "their sum");
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto seq = ctx.in<Sequence>("values");
+    std::vector<ValuePtr> held;
+    for (size_t i = 0; i < seq->size(); ++i) held.push_back(seq->at(i));
+    double sum = 0;
+    for (auto& v : held) sum += value_cast<Scalar>(v)->value;
+    ctx.out("sum", std::make_shared<Scalar>(sum));
+  }
+};
+FURROW_NODE(SumAllNode);
 
 // Appends its output a frame at a time (ComputeContext::append_frame),
 // optionally failing after `fail_after` frames.
