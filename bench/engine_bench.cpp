@@ -70,8 +70,9 @@ double median_of(int reps, F f) {
 
 // What the engine writes per computed node of the chain, done by raw
 // oneTBB: a flow graph of `n` nodes in a chain, each computing x*x + 1 and
-// writing an entry-sized file (synced, renamed into place) and a
-// recipe-sized one (unsynced), the engine's two writes. The engine's
+// writing an entry-sized file (synced, renamed into place, in the
+// objects/<first byte>/ layout) and a recipe-sized one (unsynced), the
+// engine's two writes. The engine's
 // figure over this one is its own cost.
 double raw_tbb_chain(int n, const fs::path& dir, size_t entry_bytes, size_t recipe_bytes) {
   fs::create_directories(dir / "objects");
@@ -87,7 +88,10 @@ double raw_tbb_chain(int n, const fs::path& dir, size_t entry_bytes, size_t reci
     for (int i = 0; i < n; ++i)
       nodes.push_back(std::make_unique<tbb::flow::continue_node<tbb::flow::continue_msg>>(g, [&, i](const tbb::flow::continue_msg&) {
         x[size_t(i)] = (i ? x[size_t(i - 1)] * x[size_t(i - 1)] : 0) + 1;
-        write_file_atomic(dir / "objects" / fmt::format("{}.frc", i), entry, dir / "tmp");
+        // In a subfolder per key's first byte, as the engine's entries: a
+        // cold cache creates ~200 of the 256 along a 400-node chain.
+        const unsigned byte = (unsigned(i) * 0x9E3779B1u) >> 24;
+        write_file_atomic(dir / "objects" / fmt::format("{:02x}", byte) / fmt::format("{}.frc", i), entry, dir / "tmp");
         write_file_atomic_unsynced(dir / "recipes" / fmt::format("{}.json", i), recipe);
       }));
     for (int i = 1; i < n; ++i) tbb::flow::make_edge(*nodes[size_t(i - 1)], *nodes[size_t(i)]);
@@ -124,7 +128,7 @@ int main() {
   for (int i = 1; i < chain; ++i) text += fmt::format("  c{}: {{type: test.sleep, in: {{x: c{}.y}}, params: {{seconds: 0}}}}\n", i, i - 1);
   auto nodes = write_graph("nodes.yaml", text);
   int rep = 0;
-  // One cold engine run to learn what it writes, then 7 pairs: an engine
+  // One cold engine run to learn what it writes, then 9 pairs: an engine
   // run, then raw oneTBB's, each pair's ratio taken on its own. The chain's
   // time is mostly the entries' syncs, which drift with the disk by ±30%
   // over a minute; side by side, the drift weighs on both of a pair alike.
@@ -133,7 +137,7 @@ int main() {
   const fs::path sample = g_dir / "c-nodes-sample";
   const size_t entry_bytes = mean_file_size(sample / "objects"), recipe_bytes = mean_file_size(sample / "recipes");
   std::vector<double> engine_s, raw_s, ratios;
-  for (int pair = 0; pair < 7; ++pair) {
+  for (int pair = 0; pair < 9; ++pair) {
     engine_s.push_back(run(nodes, g_dir / fmt::format("c-nodes-{}", rep++), 2).seconds);
     raw_s.push_back(raw_tbb_chain(int(computed), g_dir / fmt::format("raw-{}", rep++), entry_bytes, recipe_bytes));
     ratios.push_back(engine_s.back() / raw_s.back());
@@ -141,7 +145,7 @@ int main() {
   const double engine = median(engine_s), raw = median(raw_s);
   std::sort(ratios.begin(), ratios.end());
   fmt::print("node call, computed (load+plan excluded, cache writes included): {:.1f} us/node over {} nodes; raw oneTBB with "
-             "the same writes ({} B entry synced, {} B recipe): {:.1f} us/node; ratio {:.2f}, the median of 7 side-by-side pairs "
+             "the same writes ({} B entry synced, {} B recipe): {:.1f} us/node; ratio {:.2f}, the median of 9 side-by-side pairs "
              "(range {:.2f}-{:.2f}; target <= 1.2)\n",
              1e6 * engine / double(computed), computed, entry_bytes, recipe_bytes, 1e6 * raw / double(computed), median(ratios),
              ratios.front(), ratios.back());

@@ -111,6 +111,31 @@ void read_at(int fd, uint64_t offset, size_t n, std::string& buf) {
 }
 }  // namespace
 
+namespace {
+// The pack read forward through a window of at least 1 MiB: small records
+// (a scalar frame's is ~100 bytes) cost no read each; one larger than the
+// window gets a window of its own size.
+class PackReader {
+ public:
+  PackReader(int fd, uint64_t size) : fd_(fd), size_(size) {}
+  // Bytes [at, at + n) clipped to the file; valid until the next call.
+  std::string_view view(uint64_t at, uint64_t n) {
+    n = std::min(n, size_ - std::min(at, size_));
+    if (at < start_ || at + n > start_ + window_.size()) {
+      start_ = at;
+      read_at(fd_, at, size_t(std::max<uint64_t>(n, std::min<uint64_t>(kWindow, size_ - at))), window_);
+    }
+    return std::string_view(window_).substr(size_t(at - start_), size_t(std::min<uint64_t>(n, window_.size() - (at - start_))));
+  }
+
+ private:
+  static constexpr uint64_t kWindow = 1u << 20;
+  int fd_;
+  uint64_t size_, start_ = 0;
+  std::string window_;
+};
+}  // namespace
+
 uint64_t scan_pack(const fs::path& file, uint64_t from, const std::function<bool(const PackedRecord&)>& each) {
   const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return from;
@@ -120,12 +145,12 @@ uint64_t scan_pack(const fs::path& file, uint64_t from, const std::function<bool
     return from;
   }
   const uint64_t size = uint64_t(st.st_size);
-  // Read a record at a time into one buffer, not mapped whole: a pack of
-  // 480 animation meshes mapped for its scan put its ~400 MiB in the run's
-  // resident set (bench/animate_memory.sh: 1,109 MiB peak at 480 frames
-  // against 669 at 48); read, memory is the largest record's.
-  std::string head, record;
-  read_at(fd, 0, kPackHeader, head);
+  // Read through a window, not mapped whole: a pack of 480 animation meshes
+  // mapped for its scan put its ~400 MiB in the run's resident set
+  // (bench/animate_memory.sh: 1,109 MiB peak at 480 frames against 669 at
+  // 48); read, memory is the window's or the largest record's.
+  PackReader in(fd, size);
+  const std::string_view head = in.view(0, kPackHeader);
   if (head.size() < kPackHeader || std::memcmp(head.data(), kPackMagic, 8) != 0 || std::memcmp(head.data() + 8, &kPackFormat, 4) != 0) {
     ::close(fd);
     PackedRecord r;
@@ -135,16 +160,16 @@ uint64_t scan_pack(const fs::path& file, uint64_t from, const std::function<bool
     return from;
   }
   uint64_t pos = std::max<uint64_t>(from, kPackHeader);
-  constexpr size_t kLongestHead = (1u << 20) + 24;  // prefix, the largest header, the payload length
+  constexpr uint64_t kLongestHead = (1u << 20) + 24;  // prefix, the largest header, the payload length
   while (pos < size) {
     // The prefix first, then as much of the header as it says there is.
-    read_at(fd, pos, size_t(std::min<uint64_t>(16, size - pos)), head);
+    std::string_view prefix = in.view(pos, 16);
     uint32_t hlen = 0;
-    if (head.size() == 16) std::memcpy(&hlen, head.data() + 12, 4);
-    if (head.size() == 16 && hlen + 24 <= kLongestHead) read_at(fd, pos, size_t(std::min<uint64_t>(hlen + 24, size - pos)), head);
+    if (prefix.size() == 16) std::memcpy(&hlen, prefix.data() + 12, 4);
+    const std::string_view record_head = in.view(pos, std::min<uint64_t>(uint64_t(hlen) + 24, kLongestHead));
     uint64_t length = 0;
     bool dead = false;
-    const EntryFault extent = record_extent(head, length, dead);
+    const EntryFault extent = record_extent(record_head, length, dead);
     // A record cut short (a crash, or a writer still at work): the whole
     // ones end here. Bytes that are no record's start (a hole a crashed
     // parallel writer left): nothing after them can be found either.
@@ -153,7 +178,7 @@ uint64_t scan_pack(const fs::path& file, uint64_t from, const std::function<bool
       pos += length;
       continue;
     }
-    read_at(fd, pos, size_t(length), record);
+    const std::string_view record = in.view(pos, length);
     if (record.size() < length) break;
     PackedRecord r;
     r.at = PackedEntry{file, pos, length};

@@ -15,10 +15,13 @@
 namespace furrow {
 
 KeyLock::KeyLock(const std::filesystem::path& folder, const std::string& name, const std::function<bool()>& cancelled) {
-  std::error_code ec;
-  std::filesystem::create_directories(folder, ec);
   const std::filesystem::path file = folder / name;
   fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0 && errno == ENOENT) {  // a new cache: the folder first (not a stat per node)
+    std::error_code ec;
+    std::filesystem::create_directories(folder, ec);
+    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  }
   if (fd_ < 0) throw std::runtime_error(file.string() + ": cannot create the lock file: " + std::strerror(errno));
   while (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     if (errno != EWOULDBLOCK && errno != EINTR) {
