@@ -5,6 +5,7 @@
 //
 //   furrow-bench-learning [threads]
 //   furrow-bench-learning --vae-rate SIZE THREADS   one VAE figure, maps/s (bench/vae_vs_pytorch.py)
+//   furrow-bench-learning --vae-parameters SIZE     the default VAE's parameter count at that size
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -86,6 +87,12 @@ double vae_rate(int size, const char* loss, int threads) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 3 && std::string(argv[1]) == "--vae-parameters") {
+    VaeArchitecture a;
+    a.size = std::atoi(argv[2]);
+    std::printf("%lld\n", static_cast<long long>(vae_parameter_count(a)));
+    return 0;
+  }
   if (argc == 4 && std::string(argv[1]) == "--vae-rate") {
     std::printf("%.2f\n", vae_rate(std::atoi(argv[2]), "edge", std::atoi(argv[3])));
     return 0;

@@ -175,6 +175,13 @@ def main():
           f"torch {torch.__version__} for Python, Furrow on the same libtorch")
     print(f"{'size':>6} {'threads':>8} {'Furrow':>10} {'PyTorch':>10} {'ratio':>7}   rounds (Furrow / PyTorch)")
     for size in [int(s) for s in a.sizes.split(",")]:
+        # The same network: the same parameter count, or no comparison.
+        exe = os.path.join(a.build, "bin", "furrow-bench-learning")
+        ours_n = int(subprocess.run([exe, "--vae-parameters", str(size)], check=True, capture_output=True, text=True).stdout)
+        theirs_n = sum(p.numel() for p in Vae(size).parameters())
+        if ours_n != theirs_n:
+            sys.exit(f"{size}²: Furrow's VAE has {ours_n} parameters, the Python one {theirs_n}: not the same network")
+        print(f"{size:>5}²  {ours_n:,} parameters on both sides")
         for threads in [int(t) for t in a.threads.split(",")]:
             ours, theirs = [], []
             for _ in range(a.rounds):

@@ -15,6 +15,7 @@
 #include "graph/registry.h"
 #include "nodes/learning/adjoint_transposed_conv.h"
 #include "nodes/learning/evaluation.h"
+#include "nodes/learning/fused_adam.h"
 #include "nodes/learning/learning_values.h"
 #include "nodes/learning/map_encoding.h"
 #include "nodes/learning/map_losses.h"
@@ -85,6 +86,57 @@ TEST(Vae, ShapesThroughTheNetworkAtSeveralSizes) {
   VaeArchitecture bad;
   bad.size = 96;
   EXPECT_THROW(check_architecture(bad), std::invalid_argument);
+}
+
+TEST(FusedAdam, TakesLibtorchsAdamStepsAndKeepsItsState) {
+  // Two copies of a small network, two parameter groups at different rates
+  // (as the VAE's linear path), 30 steps on the same gradients: the same
+  // parameters and moments to float rounding, and the same step counts.
+  auto make = [] {
+    torch::manual_seed(3);
+    return torch::nn::Sequential(torch::nn::Linear(5, 7), torch::nn::Tanh(), torch::nn::Linear(7, 2));
+  };
+  torch::nn::Sequential a = make(), b = make();
+  auto groups = [](torch::nn::Sequential& n) {
+    std::vector<torch::optim::OptimizerParamGroup> g;
+    g.emplace_back(n[0]->parameters(), std::make_unique<torch::optim::AdamOptions>(1e-2));
+    g.emplace_back(n[2]->parameters(), std::make_unique<torch::optim::AdamOptions>(3e-3));
+    return g;
+  };
+  torch::optim::Adam reference(groups(a), torch::optim::AdamOptions(1e-2));
+  FusedAdam fused(groups(b), torch::optim::AdamOptions(1e-2));
+  const torch::Tensor x = torch::randn({16, 5}), y = torch::randn({16, 2});
+  for (int step = 0; step < 30; ++step) {
+    for (auto [net, opt] : {std::pair<torch::nn::Sequential*, torch::optim::Optimizer*>{&a, &reference}, {&b, &fused}}) {
+      opt->zero_grad();
+      ((*net)->forward(x) - y).pow(2).mean().backward();
+      opt->step();
+    }
+  }
+  const auto pa = a->parameters(), pb = b->parameters();
+  ASSERT_EQ(pa.size(), pb.size());
+  for (size_t i = 0; i < pa.size(); ++i) {
+    EXPECT_LT((pa[i] - pb[i]).abs().max().item<float>(), 1e-5f) << i;
+    EXPECT_GT((pa[i] - make()->parameters()[i]).abs().max().item<float>(), 1e-2f) << i;  // they did move
+    const auto& sa = static_cast<torch::optim::AdamParamState&>(*reference.state().at(c10::guts::to_string(pa[i].unsafeGetTensorImpl())));
+    const auto& sb = static_cast<torch::optim::AdamParamState&>(*fused.state().at(c10::guts::to_string(pb[i].unsafeGetTensorImpl())));
+    EXPECT_EQ(sa.step(), 30);
+    EXPECT_EQ(sb.step(), 30);
+    EXPECT_LT((sa.exp_avg() - sb.exp_avg()).abs().max().item<float>(), 1e-6f) << i;
+    EXPECT_LT((sa.exp_avg_sq() - sb.exp_avg_sq()).abs().max().item<float>(), 1e-7f) << i;
+  }
+  FusedAdam decaying(b->parameters(), torch::optim::AdamOptions(1e-2).weight_decay(0.1));
+  EXPECT_THROW(decaying.step(), std::invalid_argument);
+}
+
+TEST(Vae, ParameterCountOfASmallArchitectureByHand) {
+  // Size 8 (one strided layer), latent 4, 2 channels: conv 1->2 k5 (50 + 2),
+  // BN 2 (4), mu and logvar 32->4 (132 each), 4->32 (160), BN 2 (4),
+  // transposed conv 2->1 k5 (50 + 1). bench/vae_vs_pytorch.py checks the
+  // Python network against this count.
+  VaeArchitecture a;
+  a.size = 8, a.latent = 4, a.base_channels = 2, a.max_channels = 8;
+  EXPECT_EQ(vae_parameter_count(a), 52 + 4 + 132 + 132 + 160 + 4 + 51);
 }
 
 TEST(Vae, TheAdjointTransposedConvolutionIsLibtorchsOneWithItsGradients) {

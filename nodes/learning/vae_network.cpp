@@ -1,6 +1,7 @@
 #include "nodes/learning/vae_network.h"
 
 #include "nodes/learning/adjoint_transposed_conv.h"
+#include "nodes/learning/vae_training.h"
 
 namespace furrow {
 
@@ -10,7 +11,7 @@ namespace {
 // BN, LeakyReLU(0.2), dropout: what follows every layer but the last (Fig. 3).
 void add_post(nn::Sequential& s, int channels, double dropout, const at::Generator& rng) {
   s->push_back(nn::BatchNorm2d(channels));
-  s->push_back(nn::LeakyReLU(nn::LeakyReLUOptions().negative_slope(0.2)));
+  s->push_back(nn::LeakyReLU(nn::LeakyReLUOptions().negative_slope(0.2).inplace(true)));  // on batch norm's fresh output
   if (dropout > 0) s->push_back(SeededDropout(dropout, rng));
 }
 }  // namespace
@@ -146,6 +147,12 @@ VaeOutput VaeNetImpl::forward(const torch::Tensor& x) {
   torch::Tensor z = mu;
   if (is_training()) z = mu + torch::exp(0.5 * logvar) * torch::randn(mu.sizes(), rng_, mu.options());
   return {decode(z), mu, logvar};
+}
+
+int64_t vae_parameter_count(const VaeArchitecture& a) {
+  int64_t n = 0;
+  for (const auto& p : VaeNet(a)->parameters()) n += p.numel();
+  return n;
 }
 
 }  // namespace furrow

@@ -9,6 +9,7 @@
 #include <deque>
 #include <future>
 
+#include "nodes/learning/fused_adam.h"
 #include "nodes/learning/map_losses.h"
 #include "nodes/learning/map_tensors.h"
 #include "nodes/learning/principal_components.h"
@@ -95,7 +96,7 @@ TrainedVae train_vae(const MapSource& train, const VaeTrainOptions& o, const Tra
   if (o.arch.linear_path)
     groups.emplace_back(net->linear_path_parameters(),
                         std::make_unique<torch::optim::AdamOptions>(o.learning_rate * o.linear_path_learning_rate_scale));
-  torch::optim::Adam opt(std::move(groups), torch::optim::AdamOptions(o.learning_rate));
+  FusedAdam opt(std::move(groups), torch::optim::AdamOptions(o.learning_rate));
 
   Checkpoint c;
   c.shuffle.seed(o.seed);

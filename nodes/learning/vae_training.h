@@ -60,6 +60,10 @@ TrainedVae train_vae(const MapSet& train, const VaeTrainOptions& options, const 
 // a chunk at a time; `logvar` receives the log-variances when given.
 Eigen::MatrixXf vae_encode(const TrainedVae& vae, const MapSource& maps, Eigen::MatrixXf* logvar = nullptr);
 Eigen::MatrixXf vae_encode(const TrainedVae& vae, const MapSet& maps, Eigen::MatrixXf* logvar = nullptr);
+// The number of trained parameters (weights and biases; batch norm's
+// running statistics are buffers, not counted) of a VAE of this architecture.
+int64_t vae_parameter_count(const VaeArchitecture& a);
+
 // Maps (N × size × size, displacement units) decoded from latents (N × latent).
 std::vector<float> vae_decode(const TrainedVae& vae, const Eigen::MatrixXf& latents);
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "nodes/learning/fused_adam.h"
 #include "nodes/learning/torch_state.h"
 #include "nodes/learning/training_loop.h"
 
@@ -88,7 +89,7 @@ TrainedWen train_wen(const Eigen::MatrixXf& features, const Eigen::MatrixXf& lat
       torch::manual_seed(seed);
       net = WenNet(r.arch, rng);
     }
-    torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(o.learning_rate));
+    FusedAdam opt(net->parameters(), torch::optim::AdamOptions(o.learning_rate));
     Checkpoint c;
     c.shuffle.seed(seed);
     // Each member its own checkpoint: an interrupted ensemble resumes at the
