@@ -72,8 +72,7 @@ double median_of(int reps, F f) {
 // oneTBB: a flow graph of `n` nodes in a chain, each computing x*x + 1 and
 // writing an entry-sized file (synced, renamed into place, in the
 // objects/<first byte>/ layout) and a recipe-sized one (unsynced), the
-// engine's two writes. The engine's
-// figure over this one is its own cost.
+// engine's two writes. The engine's figure over this one is its own cost.
 double raw_tbb_chain(int n, const fs::path& dir, size_t entry_bytes, size_t recipe_bytes) {
   fs::create_directories(dir / "objects");
   fs::create_directories(dir / "tmp");
@@ -117,7 +116,7 @@ int main() {
   load_plugins({std::string(FURROW_TEST_PLUGINS) + "/furrow_test_nodes.so"});
   g_dir = fs::temp_directory_path() / fmt::format("furrow-bench-{}", ::getpid());
   fs::create_directories(g_dir);
-  fmt::print("furrow engine benchmark ({} hardware threads; each figure the median of 5 runs, cold caches; {})\n",
+  fmt::print("furrow engine benchmark ({} hardware threads; each figure the median of 5 runs unless it says, cold caches; {})\n",
              std::thread::hardware_concurrency(), g_dir.string());
 
   // 1. Per node call: a chain of 400 trivial nodes (each computes x*x + 1),

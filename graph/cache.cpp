@@ -64,12 +64,21 @@ void write_cache_file(const fs::path& path, const std::string& bytes, const fs::
 }
 }  // namespace
 
-void DiskCache::write_entry(const Key& k, const std::string& type, uint32_t type_version, const std::string& payload,
-                            const std::string& node_type, const std::string& node_id, Durability durability) const {
+namespace {
+// An entry's header, written now.
+EntryHeader header_for(const Key& k, const std::string& type, uint32_t type_version, const std::string& node_type,
+                       const std::string& node_id) {
   EntryHeader h;
   h.key = k, h.type = type, h.type_version = type_version, h.node_type = node_type, h.node_id = node_id;
   h.written = std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-  write_cache_file(entry_path(k), encode_entry(h, payload), root_ / "tmp", durability);
+  return h;
+}
+}  // namespace
+
+void DiskCache::write_entry(const Key& k, const std::string& type, uint32_t type_version, const std::string& payload,
+                            const std::string& node_type, const std::string& node_id, Durability durability) const {
+  write_cache_file(entry_path(k), encode_entry(header_for(k, type, type_version, node_type, node_id), payload), root_ / "tmp",
+                   durability);
 }
 
 void DiskCache::sync() const { sync_filesystem(root_ / "objects"); }
@@ -184,54 +193,34 @@ std::unique_ptr<FramePackWriter> DiskCache::open_pack(const Key& group) const {
 
 bool DiskCache::store_packed(FramePackWriter& pack, const Key& group, const Key& k, const Value& v, const std::string& node_type,
                              const std::string& node_id) const {
-  EntryHeader h;
-  h.key = k, h.node_type = node_type, h.node_id = node_id;
-  h.written = std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
   const bool loose = !v.referenced_data().empty();
-  std::string payload;
+  std::string record;
   if (loose) {
     store(k, v, node_type, node_id, Durability::AtNextSync);
-    h.type = kLooseFrameMarker;
+    record = encode_entry(header_for(k, kLooseFrameMarker, 0, node_type, node_id), {});
   } else {
     BinaryWriter w;
     v.serialize(w);
-    payload = w.take();
-    h.type = v.type_name(), h.type_version = Registry::global().value_type_version(h.type);
+    record = encode_entry(header_for(k, v.type_name(), Registry::global().value_type_version(v.type_name()), node_type, node_id), w.data());
   }
-  packs_->insert(k, PackSlot{group, loose, pack.append(encode_entry(h, payload))});
+  packs_->insert(k, PackSlot{group, loose, pack.append(record)});
   return loose;
 }
 
 void DiskCache::scan_packs(const Key& group) const {
-  const fs::path folder = pack_folder(group);
-  packs_->scan(folder, group, [&](const Key& k, const std::string& node_id, const std::string& why) {
+  const std::vector<fs::path> packs = packs_->scan(pack_folder(group), group, [&](const Key& k, const std::string& node_id, const std::string& why) {
     warn(fmt::format("cache entry {}{} is corrupt ({}); it will be recomputed", k.empty() ? "?" : k.short_hex(),
                      node_id.empty() ? "" : " of " + node_id, why));
     std::lock_guard<std::mutex> lk(repairs_->mu);
     repairs_->found.push_back(CacheRepair{k, node_id, why});
   });
-  // Read: gc keeps them (its order is last use).
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(folder, ec))
-    if (e.path().extension() == ".frp") touch(e.path());
+  for (const fs::path& p : packs) touch(p);  // read: gc keeps them (its order is last use)
 }
 
 bool DiskCache::has_frame(const Key& k) const {
   const auto slot = packs_->find(k);
   if (!slot) return false;
   return !slot->loose || verify(k);
-}
-
-std::string DiskCache::read_packed_entry(const Key& k, const PackSlot& slot, std::string& why) const {
-  std::string bytes = read_packed(slot.at);
-  if (bytes.empty()) {
-    why = slot.at.file.filename().string() + " is gone or shorter";
-    return {};
-  }
-  const DecodedEntry d = decode_entry(bytes);
-  if (d.fault != EntryFault::None) why = describe(d.fault);
-  else if (d.header.key != k) why = "stored under another key, " + d.header.key.short_hex();
-  return why.empty() ? bytes : std::string();
 }
 
 namespace {
@@ -387,10 +376,10 @@ ValuePtr DiskCache::load(const Key& k) const {
   std::string all;
   const auto slot = packs_->find(k);
   if (slot && !slot->loose) {
-    std::string why;
-    all = read_packed_entry(k, *slot, why);
-    if (!why.empty()) {
-      discard(k, "", why);
+    // Checked below as a file's bytes are: checksum, key, payload.
+    all = read_packed(slot->at);
+    if (all.empty()) {
+      discard(k, "", slot->at.file.filename().string() + " is gone or shorter");
       return nullptr;
     }
     p = slot->at.file;

@@ -145,8 +145,6 @@ class DiskCache {
     std::vector<CacheRepair> found;
   };
   std::filesystem::path pack_folder(const Key& group) const;
-  // A packed frame's entry, read back and checked ("" and `why` set when damaged or gone).
-  std::string read_packed_entry(const Key& k, const PackSlot& slot, std::string& why) const;
   std::filesystem::path root_;
   WarnFn warn_;
   std::shared_ptr<RepairLog> repairs_ = std::make_shared<RepairLog>();

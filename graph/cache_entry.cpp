@@ -11,6 +11,7 @@ namespace furrow {
 
 namespace {
 constexpr char kMagic[8] = {'F', 'U', 'R', 'R', 'O', 'W', 'C', '\0'};
+constexpr char kSetAsideMagic[8] = {'F', 'U', 'R', 'R', 'O', 'W', 'X', '\0'};
 constexpr uint32_t kFormat = 1;
 constexpr size_t kPrefix = 16;           // magic, format, header length
 constexpr uint32_t kMaxHeader = 1u << 20;
@@ -100,12 +101,18 @@ EntryPeek peek_entry(const fs::path& p) {
   return out;
 }
 
-EntryFault entry_extent(std::string_view bytes, uint64_t& length) {
+std::string_view set_aside_magic() { return std::string_view(kSetAsideMagic, 8); }
+
+EntryFault entry_extent(std::string_view bytes, uint64_t& length, bool& set_aside) {
   if (bytes.size() < kPrefix) return EntryFault::TruncatedHeader;
+  set_aside = std::memcmp(bytes.data(), kSetAsideMagic, 8) == 0;
+  char prefix[kPrefix];
+  std::memcpy(prefix, bytes.data(), kPrefix);
+  if (set_aside) std::memcpy(prefix, kMagic, 8);  // framed like any entry
   uint32_t hlen = 0;
   // The header length's bound checked against any size: the record's end is
   // what is being found.
-  const EntryFault f = check_prefix(bytes.data(), UINT64_MAX / 2, hlen);
+  const EntryFault f = check_prefix(prefix, UINT64_MAX / 2, hlen);
   if (f != EntryFault::None) return f;
   if (bytes.size() < kPrefix + uint64_t(hlen) + 8) return EntryFault::TruncatedHeader;
   uint64_t plen;

@@ -48,8 +48,13 @@ EntryPeek peek_entry(const std::filesystem::path& file);
 // How long the entry starting at `bytes` is, from its prefix and header
 // length alone (a pack's records lie back to back): None with `length` set,
 // BadMagic / UnknownFormat / BadHeader for bytes that are no entry's start,
-// TruncatedHeader when `bytes` ends before the length could be read.
-EntryFault entry_extent(std::string_view bytes, uint64_t& length);
+// TruncatedHeader when `bytes` ends before the length could be read. An
+// entry set aside (mark_set_aside) has its length too, and `set_aside` true.
+EntryFault entry_extent(std::string_view bytes, uint64_t& length, bool& set_aside);
+
+// The 8 bytes that replace a damaged entry's magic in a pack, lengths kept,
+// so that readers step over it without reporting it again.
+std::string_view set_aside_magic();
 
 // The header of an entry whose checksum failed, where it still parses: for
 // saying which entry was damaged. False when it does not.

@@ -21,22 +21,7 @@ constexpr char kPackMagic[8] = {'F', 'U', 'R', 'R', 'O', 'W', 'P', '\0'};
 constexpr uint32_t kPackFormat = 1;
 constexpr uint64_t kPackHeader = 12;
 
-constexpr char kEntryMagic[8] = {'F', 'U', 'R', 'R', 'O', 'W', 'C', '\0'};
-// A record found damaged and set aside: its magic overwritten with this one,
-// its lengths kept, so that later scans step over it without reporting it
-// again (its frame was recomputed into another pack).
-constexpr char kDeadMagic[8] = {'F', 'U', 'R', 'R', 'O', 'W', 'X', '\0'};
-
 std::string errno_text() { return std::strerror(errno); }
-
-// entry_extent for a live or a set-aside record.
-EntryFault record_extent(std::string_view bytes, uint64_t& length, bool& dead) {
-  dead = bytes.size() >= 8 && std::memcmp(bytes.data(), kDeadMagic, 8) == 0;
-  if (!dead) return entry_extent(bytes, length);
-  std::string live(bytes.substr(0, std::min<size_t>(bytes.size(), (1u << 20) + 64)));
-  std::memcpy(live.data(), kEntryMagic, 8);
-  return entry_extent(live, length);
-}
 
 // pid, a per-process count and a random tag: two processes (Slurm tasks on
 // several machines share one cache, and may share a pid) never pick one name.
@@ -109,9 +94,7 @@ void read_at(int fd, uint64_t offset, size_t n, std::string& buf) {
   }
   buf.resize(got);
 }
-}  // namespace
 
-namespace {
 // The pack read forward through a window of at least 1 MiB: small records
 // (a scalar frame's is ~100 bytes) cost no read each; one larger than the
 // window gets a window of its own size.
@@ -169,7 +152,7 @@ uint64_t scan_pack(const fs::path& file, uint64_t from, const std::function<bool
     const std::string_view record_head = in.view(pos, std::min<uint64_t>(uint64_t(hlen) + 24, kLongestHead));
     uint64_t length = 0;
     bool dead = false;
-    const EntryFault extent = record_extent(record_head, length, dead);
+    const EntryFault extent = entry_extent(record_head, length, dead);
     // A record cut short (a crash, or a writer still at work): the whole
     // ones end here. Bytes that are no record's start (a hole a crashed
     // parallel writer left): nothing after them can be found either.
@@ -185,6 +168,7 @@ uint64_t scan_pack(const fs::path& file, uint64_t from, const std::function<bool
     const DecodedEntry d = decode_entry(record);
     r.fault = d.fault;
     if (d.fault == EntryFault::None) r.header = d.header, r.payload = d.payload;
+    else read_header_unchecked(record, r.header);  // what still tells which it was
     pos += length;
     if (!each(r)) break;
   }
@@ -205,7 +189,7 @@ std::string read_packed(const PackedEntry& at) {
 bool set_aside(const PackedEntry& at) {
   const int fd = ::open(at.file.c_str(), O_WRONLY | O_CLOEXEC);
   if (fd < 0) return false;
-  const bool ok = ::pwrite(fd, kDeadMagic, 8, off_t(at.offset)) == 8;
+  const bool ok = ::pwrite(fd, set_aside_magic().data(), 8, off_t(at.offset)) == 8;
   ::close(fd);
   return ok;
 }

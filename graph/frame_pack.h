@@ -1,7 +1,8 @@
 #pragma once
 // Many cache entries in one file: a foreach node's frames. A file per frame
-// cost a create, a write and a rename each (about 30 of a trivial frame's
-// 40 us in furrow-bench-engine); a pack appends them to one file, each
+// cost a create, a write and a rename each, and a failed open and stat to
+// find it missing (a trivial frame 44.5 us in furrow-bench-engine, 4.7 in a
+// pack); a pack appends them to one file, each
 // record an entry exactly as cache_entry.h encodes it (its header names its
 // key, its checksum covers it), so a pack needs no index of its own:
 //
@@ -65,7 +66,7 @@ class FramePackWriter {
 struct PackedRecord {
   PackedEntry at;
   EntryFault fault = EntryFault::None;
-  EntryHeader header;  // valid when fault is None
+  EntryHeader header;  // checked when fault is None; else what still parses (or empty)
   std::string_view payload;  // into the pack: valid during the call only
 };
 

@@ -6,7 +6,7 @@ namespace fs = std::filesystem;
 
 namespace furrow {
 
-void PackIndex::scan(const fs::path& folder, const Key& group, const DamagedFn& damaged) {
+std::vector<fs::path> PackIndex::scan(const fs::path& folder, const Key& group, const DamagedFn& damaged) {
   // One scan at a time (they are few: one per node or frame list read), so
   // no record is read twice; lookups go on meanwhile.
   std::lock_guard<std::mutex> scanning(scan_mu_);
@@ -26,9 +26,7 @@ void PackIndex::scan(const fs::path& folder, const Key& group, const DamagedFn& 
       if (r.fault == EntryFault::None) {
         found.emplace_back(r.header.key, PackSlot{group, r.header.type == kLooseFrameMarker, r.at});
       } else if (damaged) {
-        EntryHeader h;
-        const bool named = r.fault != EntryFault::BadMagic && read_header_unchecked(read_packed(r.at), h);
-        damaged(named ? h.key : Key{}, named ? h.node_id : "", std::string(describe(r.fault)) + " in " + p.filename().string());
+        damaged(r.header.key, r.header.node_id, std::string(describe(r.fault)) + " in " + p.filename().string());
         if (r.fault != EntryFault::BadMagic) set_aside(r.at);  // reported once; its frame is recomputed elsewhere
       }
       return true;
@@ -37,6 +35,7 @@ void PackIndex::scan(const fs::path& folder, const Key& group, const DamagedFn& 
     scanned_to_[p.string()] = to;
     for (auto& [k, slot] : found) slots_[k] = std::move(slot);
   }
+  return packs;
 }
 
 void PackIndex::insert(const Key& key, PackSlot slot) {

@@ -36,8 +36,9 @@ class PackIndex {
   // Reads what was appended to the packs in `folder` since the last scan
   // (every record of a pack not seen before). Whole records enter the index
   // (a later record of a key replaces an earlier one); each damaged one is
-  // passed to `damaged` once, with what its header still tells.
-  void scan(const std::filesystem::path& folder, const Key& group, const DamagedFn& damaged);
+  // passed to `damaged` once, with what its header still tells. Returns the
+  // packs the folder holds.
+  std::vector<std::filesystem::path> scan(const std::filesystem::path& folder, const Key& group, const DamagedFn& damaged);
   void insert(const Key& key, PackSlot slot);
   std::optional<PackSlot> find(const Key& key) const;
   void erase(const Key& key);

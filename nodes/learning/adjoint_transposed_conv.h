@@ -10,8 +10,9 @@
 //
 // Measured on the decoder's six layers at 256², batch 6, one thread, forward
 // + backward: 62 ms against 130 ms for nn::ConvTranspose2d (the layer at 32²
-// -> 64²: 12.4 ms against 38.9 ms); results agree to float rounding (largest
-// difference 3e-6 of the largest value; see test_learning).
+// -> 64²: 12.4 ms against 38.9 ms, both in a Python prototype of the same
+// calls); results agree to float rounding (there: output within 3e-6,
+// weight gradients within 9e-6 of their largest; test_learning checks it).
 //
 //   decoder->push_back(AdjointConvTranspose2d(nn::ConvTranspose2dOptions(in, out, 5).stride(2).padding(2).output_padding(1)));
 //

@@ -8,8 +8,8 @@ namespace furrow {
 namespace {
 // One parameter's update, in float as libtorch's (its scalars cast to the
 // tensor's type), element by element.
-void fused_update(float* __restrict p, const float* __restrict g, float* __restrict m, float* __restrict v, int64_t n, float b1, float b2, float one_minus_b1, float one_minus_b2,
-                  float sqrt_bc2, float eps, float step_size) {
+void fused_update(float* __restrict p, const float* __restrict g, float* __restrict m, float* __restrict v, int64_t n, float b1,
+                  float b2, float one_minus_b1, float one_minus_b2, float sqrt_bc2, float eps, float step_size) {
   for (int64_t i = 0; i < n; ++i) {
     const float gi = g[i];
     const float mi = m[i] * b1 + one_minus_b1 * gi;
@@ -32,8 +32,6 @@ torch::Tensor FusedAdam::step(LossClosure closure) {
   for (auto& group : param_groups_) {
     const auto& o = static_cast<const torch::optim::AdamOptions&>(group.options());
     if (o.weight_decay() != 0 || o.amsgrad()) {
-      // Not fused: the library's own step for such a group would need the
-      // whole optimizer; these options are not used by Furrow's training.
       throw std::invalid_argument("FusedAdam: weight decay and AMSGrad are not fused; use torch::optim::Adam");
     }
     for (auto& p : group.params()) {

@@ -7,7 +7,8 @@
 // training step. This one reads the gradient, the parameter and the two
 // moments once and writes the three once, with the same formula, options
 // and state (AdamParamState: checkpoints written by either load in the
-// other). Weight decay and AMSGrad are left to torch::optim::Adam's step.
+// other). Weight decay and AMSGrad are not fused: step() refuses a group
+// that sets them (Furrow's training uses neither).
 //
 //   FusedAdam opt(groups, torch::optim::AdamOptions(1e-4));   // as torch::optim::Adam
 //
