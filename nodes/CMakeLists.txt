@@ -41,6 +41,7 @@ add_library(furrow_nodes SHARED
   face_model/head_node.cpp
   face_model/expression_animation_node.cpp
   wrinkles/wrinkle_node.cpp
+  wrinkles/realism_node.cpp
   render/render_nodes.cpp
   tensorize/tensorize_nodes.cpp
   bilinear/bilinear_value.cpp

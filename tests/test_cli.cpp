@@ -625,7 +625,12 @@ TEST(Cli, TransferDecidesTheSubdivisionOfTargetAndFrames) {
   const auto m = read_json(d.path / "A" / "metrics.json");
   const double in = m["input_faces"].get<double>(), out = m["subdivided_faces"].get<double>();
   EXPECT_GT(m["flagged_faces"].get<double>(), 0) << m;
-  EXPECT_LT(m["refined_faces"].get<double>(), 0.8 * in) << m;  // only the wrinkled region grows (measured 317 of 464)
+  // Not the whole face: the forehead's furrows, which since the irregular
+  // generator (issue 31) break up and wobble over the forehead's whole width
+  // and, 6.5 mm apart, alias on the 60-row reference, flag faces over most
+  // of this 24-row target, red-green closure adding their neighbours
+  // (measured 438 of 464 refined; 317 with the straight 8 mm lines before).
+  EXPECT_LT(m["refined_faces"].get<double>(), 0.95 * in) << m;
   EXPECT_GT(out, in) << m;
   // The 24-row target's landmarks are its nearest grid vertices: measured 0.18 cm.
   EXPECT_LT(m["fine_registration_marker_rms"].get<double>(), 0.25) << m;

@@ -21,6 +21,7 @@
 #include "nodes/mesh_io/mesh_file.h"
 #include "nodes/mesh_io/obj_writer.h"
 #include "nodes/tensorize/uv_map.h"
+#include "nodes/wrinkles/skin_layout.h"
 #include "nodes/wrinkles/strain_wrinkles.h"
 #include "test_meshes.h"
 #include "test_support.h"
@@ -614,7 +615,9 @@ TEST(Capture, SyntheticCaptureIngestsAtTenFpsWithTheTrueDisplacement) {
   const CaptureFrame& f = r.frames[4];
   const Eigen::MatrixX3d neutral = identity_face(fm, ids.row(0).transpose());
   const Eigen::MatrixX3d coarse = expression_face(fm, ids.row(0).transpose(), f.expression);
-  const Eigen::VectorXd truth = strain_wrinkles(fm.neutral, neutral, coarse, o.wrinkles, subject_traits(ids.row(0).transpose(), o.wrinkles.subject_variation));
+  const Eigen::VectorXd truth = strain_wrinkles(fm.neutral, neutral, coarse, o.wrinkles,
+                                                subject_traits(ids.row(0).transpose(), o.wrinkles.subject_variation, o.age),
+                                                nullptr, skin_layout(fm));
   EXPECT_LT((f.displacement - truth).cwiseAbs().maxCoeff(), 1e-4);
   EXPECT_LT(rms_distance(f.coarse, coarse), 1e-5);
 

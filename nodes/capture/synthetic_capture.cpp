@@ -11,6 +11,7 @@
 #include "nodes/mesh_io/obj_writer.h"
 #include "nodes/render/render.h"
 #include "nodes/video/video_encoding.h"
+#include "nodes/wrinkles/skin_layout.h"
 
 namespace furrow {
 namespace fs = std::filesystem;
@@ -103,6 +104,9 @@ Eigen::MatrixXd expression_trajectory(const FaceModel& model, const SyntheticCap
 void write_synthetic_captures(const fs::path& root, const FaceModel& model, const Eigen::MatrixXd& identities,
                               const SyntheticCaptureOptions& o, const std::function<void(int, int)>& progress) {
   if (identities.rows() < 1) throw std::invalid_argument("synthetic capture: no subjects");
+  if (!o.ages.empty() && Eigen::Index(o.ages.size()) != identities.rows())
+    throw std::invalid_argument(fmt::format("synthetic capture: {} ages for {} subjects", o.ages.size(), identities.rows()));
+  const SkinLayout layout = skin_layout(model);
   fs::create_directories(root);
   const int frames = std::max(1, int(std::lround(o.seconds * o.fps)));
   const int total = frames * int(identities.rows());
@@ -120,7 +124,8 @@ void write_synthetic_captures(const fs::path& root, const FaceModel& model, cons
     fs::create_directories(dir / "detailed");
     const Eigen::VectorXd w_id = identities.row(s).transpose();
     const Eigen::MatrixX3d neutral = identity_face(model, w_id);
-    const SubjectTraits traits = subject_traits(w_id, o.wrinkles.subject_variation);
+    const double age = o.ages.empty() ? o.age : o.ages[size_t(s)];
+    const SubjectTraits traits = subject_traits(w_id, o.wrinkles.subject_variation, age);
     const Eigen::MatrixXd traj = expression_trajectory(model, o, o.seed * 7919 + uint64_t(s));
     write_obj(dir / "topology.obj", mesh_with_positions(model.neutral, neutral));
 
@@ -144,7 +149,7 @@ void write_synthetic_captures(const fs::path& root, const FaceModel& model, cons
     for (int i = 0; i < frames; ++i) {
       const Eigen::VectorXd w_exp = traj.row(i).transpose();
       const Eigen::MatrixX3d coarse = expression_face(model, w_id, w_exp);
-      const Eigen::VectorXd disp = strain_wrinkles(model.neutral, neutral, coarse, o.wrinkles, traits);
+      const Eigen::VectorXd disp = strain_wrinkles(model.neutral, neutral, coarse, o.wrinkles, traits, nullptr, layout);
       const Eigen::MatrixX3d detailed = displace_along_normals(model.neutral, coarse, disp);
       using RowsF = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;  // .npy C order: x y z per row
       const RowsF cf = coarse.cast<float>(), df = detailed.cast<float>();

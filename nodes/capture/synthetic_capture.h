@@ -33,6 +33,10 @@ struct SyntheticCaptureOptions {
   double max_weight = 1.0;
   uint64_t seed = 1;
   WrinkleParams wrinkles;
+  // Each subject's age in years (one per row of identities), or empty: every
+  // subject is `age` years old.
+  std::vector<double> ages;
+  double age = kReferenceAge;
   std::string face_model_reference;  // written into capture.yaml
 };
 

@@ -164,24 +164,38 @@ FURROW_NODE(FaceWarehouseNode);
 class SubjectsNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("face.subjects", "1",
+    return NodeSpec("face.subjects", "2",
                     "Random subjects: identity weight vectors drawn from N(0, (spread·σ)²) per mode, σ the model's "
-                    "plausible spread; one row per subject. Deterministic for a seed.")
+                    "plausible spread; one row per subject; and their ages, uniform between age_min and age_max. "
+                    "Deterministic for a seed (the identities do not depend on the ages' range).")
         .input("model", "face_model", "the face model")
         .output("identities", "matrix", "subjects × identity modes")
+        .output("ages", "vector", "each subject's age in years")
         .param_int("count", 8, "number of subjects", 1, 1e6)
         .param_float("spread", 1.0, "multiplier of the model's identity spread", 0, 10)
+        .param_float("age_min", 20, "youngest age drawn (years)", 10, 95)
+        .param_float("age_max", 70, "oldest age drawn (years)", 10, 95)
         .param_int("seed", 1, "random seed", 0, 1e15);
   }
   void compute(ComputeContext& ctx) const override {
     auto m = ctx.in<FaceModelValue>("model");
     const int n = int(ctx.params().get_int("count")), k = m->model.n_identity_modes();
-    std::mt19937_64 rng(uint64_t(ctx.params().get_int("seed")));
+    const double age_min = ctx.params().get_float("age_min"), age_max = ctx.params().get_float("age_max");
+    if (age_max < age_min) throw std::runtime_error(fmt::format("param 'age_max' ({}) is below 'age_min' ({})", age_max, age_min));
+    const uint64_t seed = uint64_t(ctx.params().get_int("seed"));
+    std::mt19937_64 rng(seed);
     std::normal_distribution<double> normal(0.0, m->model.identity_sigma * ctx.params().get_float("spread"));
     Eigen::MatrixXd w(n, k);
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < k; ++j) w(i, j) = normal(rng);
+    // Ages from a stream of their own, so that the identities of a seed stay
+    // those they were before subjects had ages.
+    std::mt19937_64 age_rng(seed ^ 0xa9e5u);
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    Eigen::VectorXd ages(n);
+    for (int i = 0; i < n; ++i) ages[i] = age_min + (age_max - age_min) * uniform(age_rng);
     ctx.out("identities", std::make_shared<Matrix>(std::move(w)));
+    ctx.out("ages", std::make_shared<Vector>(std::move(ages)));
   }
 };
 FURROW_NODE(SubjectsNode);

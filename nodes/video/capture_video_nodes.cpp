@@ -37,7 +37,8 @@ const ParamBinding<SyntheticCaptureOptions>& capture_params() {
       .add("keyframe_interval", &O::keyframe_interval, "seconds between expression targets", 0.05, 60)
       .add("max_active", &O::max_active, "expressions active at once", 1, 10)
       .add("max_weight", &O::max_weight, "largest expression weight", 0, 2)
-      .add("seed", &O::seed, "trajectory seed", 0, 1e15);
+      .add("seed", &O::seed, "trajectory seed", 0, 1e15)
+      .add("age", &O::age, "every subject's age in years when the ages input is unconnected", 10, 95);
   return binding;
 }
 
@@ -55,12 +56,13 @@ const ParamBinding<IngestOptions>& ingest_params() {
 class SynthesizeCaptureNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec s("capture.synthesize", "5",
+    NodeSpec s("capture.synthesize", "6",
                "Synthetic captures with ground truth: each subject (a row of identities) performs smooth "
                "expression trajectories (a session script through every expression, or random targets); writes capture folders (video via OpenCV's VideoWriter, per-frame coarse "
                "and detailed positions, true weights) under the node's work folder.");
     s.input("model", "face_model", "the face model")
         .input("identities", "matrix", "one row of identity weights per subject")
+        .input("ages", "vector", "each subject's age in years (default: the age param for all)", true)
         .output("captures", "path", "the folder holding captures.yaml and one capture folder per subject");
     return add_wrinkle_params(capture_params().declare(s));
   }
@@ -70,6 +72,10 @@ class SynthesizeCaptureNode final : public Node {
     SyntheticCaptureOptions o = capture_params().read(ctx.params());
     o.wrinkles = wrinkle_params_from(ctx.params());
     o.face_model_reference = model->model.name;
+    if (ctx.has_input("ages")) {
+      const Eigen::VectorXd a = ctx.in<Vector>("ages")->value;
+      o.ages.assign(a.data(), a.data() + a.size());
+    }
     // Written beside, then renamed: a crash leaves no half folder under the final name.
     const fs::path final_dir = ctx.work_dir() / "captures", tmp = ctx.work_dir() / "captures.partial";
     fs::remove_all(tmp);

@@ -1,5 +1,6 @@
 #include "nodes/wrinkles/strain_wrinkles.h"
 
+#include <Eigen/Geometry>
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
@@ -47,22 +48,38 @@ double unit_hash(uint64_t x) {
 
 }  // namespace
 
-SubjectTraits subject_traits(const Eigen::VectorXd& w, double variation) {
+SubjectTraits subject_traits(const Eigen::VectorXd& w, double variation, double age) {
   // Fixed pseudo-random projections of the identity weights; tanh keeps the
-  // traits within 1 ± variation however extreme the subject.
+  // traits within 1 ± variation however extreme the subject. Smooth in w, so
+  // a subject between two others wrinkles between them (a seed hashed from
+  // w, as before, made every face's pattern unrelated to every other's).
   auto projection = [&](uint64_t salt) {
     double s = 0;
     for (Eigen::Index k = 0; k < w.size(); ++k) s += w[k] * unit_hash(salt * 1000003ull + uint64_t(k));
     return std::tanh(s / std::sqrt(double(std::max<Eigen::Index>(1, w.size())) / 3.0));
   };
   SubjectTraits t;
-  t.wavelength = 1 + variation * projection(1);
+  // The wavelength varies least: a subject's crests move by its change times
+  // their distance from the layout's origin, and beyond a quarter of a
+  // wavelength the pattern is another.
+  t.wavelength = 1 + 0.4 * variation * projection(1);
   t.depth = 1 + variation * projection(2);
   t.sharpness = 1 + variation * projection(3);
-  uint64_t seed = 0x51ed27u;
-  for (Eigen::Index k = 0; k < w.size(); ++k) seed = seed * 1099511628211ull ^ uint64_t(std::llround(w[k] * 1e6));
-  t.seed = seed;
+  t.asymmetry = 0.5 * variation * projection(4);
+  // Up to about half a wavelength: lines in one person break and wobble in
+  // other places than in another.
+  t.pattern_offset = 0.6 * Eigen::Vector3d(projection(5), projection(6), projection(7));
+  t.age = age;
   return t;
+}
+
+AgeEffect age_effect(double age) {
+  const double t = (std::clamp(age, 10.0, 95.0) - kReferenceAge) / 30.0;
+  AgeEffect e;
+  e.dynamic_depth = 1 + 0.4 * t;
+  e.strain_threshold = 1 - 0.3 * t;
+  e.static_detail = 1 + 0.5 * t;
+  return e;
 }
 
 Eigen::MatrixX3d displace_along_normals(const TriMesh& topology, const Eigen::MatrixX3d& p, const Eigen::VectorXd& d) {
@@ -172,13 +189,16 @@ void align_directions(WrinkleFields& f, const std::vector<std::vector<int>>& nb,
 // The crests' phase: least squares for φ_j − φ_i ≈ k·d̄·(p_j − p_i) on every
 // edge, weighted toward compressed edges, anchored below.
 Eigen::VectorXd crest_phase(const WrinkleFields& f, const std::vector<std::vector<int>>& nb, const Eigen::MatrixX3d& p0,
-                            double wavelength, double strain_threshold, uint64_t seed) {
+                            const Eigen::MatrixX3d& pattern, const Eigen::Vector3d& origin,
+                            const Eigen::Vector3d& offset, double wavelength,
+                            double strain_threshold, double irregularity, uint64_t seed) {
   const Eigen::Index nv = f.compression.size();
   GradientNoise3 noise(seed);
-  auto k_at = [&](const Eigen::Vector3d& p) {
-    // Slow variation of the local wavelength bends and breaks the crests.
-    const double s = 1.0 / (3.0 * wavelength);
-    return 2 * M_PI / wavelength * (1 + 0.12 * noise(p.x() * s, p.y() * s, p.z() * s));
+  auto k_at = [&](int a, int b) {
+    // Variation of the local wavelength over a few crests: the spacing of
+    // real lines changes along the forehead by about a quarter.
+    const Eigen::Vector3d p = 0.5 * (at(pattern, a) + at(pattern, b)) / (2.5 * wavelength) + offset;
+    return 2 * M_PI / wavelength * (1 + (0.12 + 0.1 * irregularity) * noise(p.x(), p.y(), p.z()));
   };
   std::vector<Eigen::Triplet<double>> trip;
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nv);
@@ -191,7 +211,7 @@ Eigen::VectorXd crest_phase(const WrinkleFields& f, const std::vector<std::vecto
       const double strength = std::max(f.compression[v], f.compression[w]);
       const double weight = 1e-6 + (agree > 0.5 ? smooth01(strength / strain_threshold) : 0.0);
       const Eigen::Vector3d pv = at(p0, int(v)), pw = at(p0, w);
-      const double target = k_at(0.5 * (pv + pw)) * (0.5 * (dv + dw)).dot(pw - pv);
+      const double target = k_at(int(v), w) * (0.5 * (dv + dw)).dot(pw - pv);
       trip.emplace_back(int(v), w, -weight);
       trip.emplace_back(w, int(v), -weight);
       diag[v] += weight, diag[w] += weight;
@@ -208,12 +228,13 @@ Eigen::VectorXd crest_phase(const WrinkleFields& f, const std::vector<std::vecto
   // and the slow wavelength noise still breaks them up locally. A flipped d
   // flips φ0 and cos φ is even: the line field's sign does not matter.
   constexpr double kAnchor = 1.0;
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  for (Eigen::Index v = 0; v < nv; ++v) centre += at(p0, int(v));
-  centre /= double(std::max<Eigen::Index>(nv, 1));
+  // The anchor dominates the solution beyond a few edges (its weight is an
+  // edge's, the Laplacian's is small at long wavelengths), so crests lie
+  // where φ0 puts them: on the pattern's coordinates, the same skin for
+  // every subject, measured from the layout's origin.
   for (Eigen::Index v = 0; v < nv; ++v) {
     trip.emplace_back(int(v), int(v), diag[v] + kAnchor);
-    rhs[v] += kAnchor * (2 * M_PI / wavelength) * f.direction.row(v).dot(at(p0, int(v)) - centre);
+    rhs[v] += kAnchor * (2 * M_PI / wavelength) * f.direction.row(v).dot(at(pattern, int(v)) - origin);
   }
   Eigen::SparseMatrix<double> L(nv, nv);
   L.setFromTriplets(trip.begin(), trip.end());
@@ -222,44 +243,104 @@ Eigen::VectorXd crest_phase(const WrinkleFields& f, const std::vector<std::vecto
   return solver.solve(rhs);
 }
 
+// Noise lattices are axis-aligned: sampled with the face's axes they print a
+// grid of crosses into the skin. A fixed oblique turn of the domain hides it.
+Eigen::Vector3d oblique(const Eigen::Vector3d& p) {
+  static const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.61, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  return turn * p;
+}
+
+// A layout field's value at v, or `fallback` where the layout leaves it empty.
+double field_at(const Eigen::VectorXd& f, Eigen::Index v, double fallback) { return f.size() ? f[v] : fallback; }
+
 // The furrow profile, its amplitude from compression, irregular along the
-// crests, plus the static fine detail.
-Eigen::VectorXd furrow_displacement(const WrinkleFields& f, const Eigen::MatrixX3d& p0, const WrinkleParams& prm,
-                                    const SubjectTraits& traits, double wavelength, uint64_t seed) {
+// crests; in fold zones one crease instead of ripples.
+Eigen::VectorXd furrow_displacement(const WrinkleFields& f, const Eigen::MatrixX3d& pattern, const SkinLayout& layout,
+                                    const WrinkleParams& prm, const SubjectTraits& traits, double wavelength,
+                                    uint64_t seed) {
   const Eigen::Index nv = f.compression.size();
+  const AgeEffect age = age_effect(traits.age);
   const double sharp = std::max(0.5, prm.sharpness * traits.sharpness);
-  const double depth = prm.depth * traits.depth;
-  GradientNoise3 detail(seed ^ 0xfeedULL), breakup(seed ^ 0xb1ea7ULL);
+  const double depth = prm.depth * traits.depth * age.dynamic_depth;
+  const double threshold = prm.strain_threshold * age.strain_threshold;
+  const double irregular = std::clamp(prm.irregularity, 0.0, 2.0);
+  GradientNoise3 breakup(seed ^ 0xb1ea7ULL), wobble(seed ^ 0x3a0bb1eULL);
+  const Eigen::Vector3d offset = traits.pattern_offset;
   Eigen::VectorXd disp(nv);
   for (Eigen::Index v = 0; v < nv; ++v) {
-    const Eigen::Vector3d p = at(p0, int(v));
-    const double c = f.compression[v];
-    const double excess = std::max(0.0, c - prm.strain_threshold);
-    double amp = depth * (1 - std::exp(-excess / std::max(prm.strain_saturation, 1e-9)));
-    const double bs = 1.0 / (2.5 * wavelength);
-    amp *= std::clamp(0.75 + 0.6 * breakup(p.x() * bs, p.y() * bs, p.z() * bs), 0.15, 1.2);
-    const double u = 0.5 * (1 + std::cos(f.phase[v]));
-    double d = amp * (0.3 - std::pow(u, sharp));
-    // Static fine detail: two octaves of noise on the neutral skin.
-    const double fs = 1.0 / std::max(prm.fine_detail_size, 1e-9);
-    d += prm.fine_detail * (detail(p.x() * fs, p.y() * fs, p.z() * fs) +
-                            0.5 * detail(2 * p.x() * fs + 17.1, 2 * p.y() * fs, 2 * p.z() * fs));
-    disp[v] = d;
+    const Eigen::Vector3d q = oblique(at(pattern, int(v)) / wavelength) + offset;
+    const double excess = std::max(0.0, f.compression[v] - threshold);
+    double amp = depth * field_at(layout.depth_scale, v, 1.0) * (1 + traits.asymmetry * field_at(layout.side, v, 0.0)) *
+                 (1 - std::exp(-excess / std::max(prm.strain_saturation, 1e-9)));
+    // Lines break off and change depth along their length: an amplitude
+    // that falls to nothing over a few millimetres here and there (a
+    // correlation length of about a wavelength; before, 2.5 wavelengths,
+    // and the lines ran unbroken across the forehead).
+    const double bs = 1.0 / (1.0 + 1.5 * (1 - std::min(irregular, 1.0)));
+    const double b = breakup(q.x() * bs, q.y() * bs, q.z() * bs);
+    amp *= std::clamp(0.75 + (0.6 + 0.5 * irregular) * b, 0.1 * (1 - std::min(irregular, 1.0)), 1.25);
+    // Crests wobble about their lines by up to a quarter of a wavelength.
+    // and their spacing drifts by about a quarter over a few lines.
+    const double phase = f.phase[v] + irregular * (1.3 * wobble(0.9 * q.x() + 7.3, 0.9 * q.y(), 0.9 * q.z()) +
+                                                   2.0 * wobble(0.4 * q.x() - 3.1, 0.4 * q.y() + 11.7, 0.4 * q.z()));
+    const double u = 0.5 * (1 + std::cos(phase));
+    const double ripple = amp * (0.3 - std::pow(u, sharp));
+    // Where the face folds (a fold zone), the skin gives one crease along the
+    // fold's line, with the skin beside it bulging a little: a smile's
+    // nasolabial fold, not a row of ripples across the cheek.
+    const double zone = field_at(layout.fold_zone, v, 0.0);
+    const double crease = amp * prm.fold_depth * (0.15 - field_at(layout.fold_profile, v, 0.0));
+    disp[v] = (1 - zone) * ripple + zone * crease;
   }
   return disp;
 }
 
 }  // namespace
 
+Eigen::VectorXd static_detail(const Eigen::MatrixX3d& pattern, const WrinkleParams& prm, const SubjectTraits& traits) {
+  // Two octaves of noise on the skin, the same point of skin at every frame;
+  // it grows with age (age_effect).
+  const uint64_t seed = prm.seed * 0x9e3779b97f4a7c15ull;
+  GradientNoise3 detail(seed ^ 0xfeedULL);
+  const double amplitude = prm.fine_detail * age_effect(traits.age).static_detail;
+  const double fs = 1.0 / std::max(prm.fine_detail_size, 1e-9);
+  const Eigen::Vector3d offset = traits.pattern_offset;
+  Eigen::VectorXd d(pattern.rows());
+  for (Eigen::Index v = 0; v < pattern.rows(); ++v) {
+    // The second octave at 2/3 of the size, not 1/2: finer than that, a
+    // face of the default resolution (2 mm between vertices) cannot hold it.
+    const Eigen::Vector3d p = oblique(at(pattern, int(v)) * fs) + offset;
+    d[v] = amplitude * (detail(p.x(), p.y(), p.z()) + 0.5 * detail(1.5 * p.x() + 17.1, 1.5 * p.y(), 1.5 * p.z()));
+  }
+  return d;
+}
+
 Eigen::VectorXd strain_wrinkles(const TriMesh& topology, const Eigen::MatrixX3d& p0, const Eigen::MatrixX3d& p1,
-                                const WrinkleParams& prm, const SubjectTraits& traits, WrinkleFields* out_fields) {
+                                const WrinkleParams& prm, const SubjectTraits& traits, WrinkleFields* out_fields,
+                                const SkinLayout& layout) {
   WrinkleFields f = compression_field(topology, p0, p1, prm.smoothing_iterations);
+  const Eigen::Index nv = f.compression.size();
+  auto check = [&](Eigen::Index rows, const char* what) {
+    if (rows != 0 && rows != nv)
+      throw std::invalid_argument(std::string("wrinkles: the skin layout's ") + what + " has " + std::to_string(rows) +
+                                  " rows for " + std::to_string(nv) + " vertices");
+  };
+  check(layout.pattern.rows(), "pattern");
+  check(layout.depth_scale.size(), "depth_scale");
+  check(layout.side.size(), "side");
+  check(layout.fold_zone.size(), "fold_zone");
+  check(layout.fold_profile.size(), "fold_profile");
+  const Eigen::MatrixX3d& pattern = layout.pattern.rows() ? layout.pattern : p0;
   const auto nb = neighbours_of(topology);
-  const uint64_t seed = prm.seed * 0x9e3779b97f4a7c15ull ^ traits.seed;
+  const uint64_t seed = prm.seed * 0x9e3779b97f4a7c15ull;
   align_directions(f, nb, prm.strain_threshold);
   const double wavelength = std::max(prm.wavelength * traits.wavelength, 1e-6);
-  f.phase = crest_phase(f, nb, p0, wavelength, prm.strain_threshold, seed);
-  Eigen::VectorXd disp = furrow_displacement(f, p0, prm, traits, wavelength, seed);
+  Eigen::Vector3d origin = pattern.colwise().mean().transpose();
+  if (layout.origin) origin = *layout.origin;
+  f.phase = crest_phase(f, nb, p0, pattern, origin, traits.pattern_offset, wavelength, prm.strain_threshold,
+                        std::clamp(prm.irregularity, 0.0, 2.0), seed);
+  Eigen::VectorXd disp = furrow_displacement(f, pattern, layout, prm, traits, wavelength, seed);
+  disp += static_detail(pattern, prm, traits);
   if (out_fields) *out_fields = std::move(f);
   return disp;
 }

@@ -4,6 +4,7 @@
 #include "graph/types/matrix.h"
 #include "nodes/values/mesh.h"
 #include "nodes/face_model/face_model_value.h"
+#include "nodes/wrinkles/skin_layout.h"
 #include "nodes/wrinkles/wrinkle_node_params.h"
 #include "nodes/mesh_io/mesh_properties.h"
 #include "base/mesh_arrays.h"
@@ -13,17 +14,19 @@ namespace furrow {
 class WrinkleNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec s("face.wrinkles", "2",
+    NodeSpec s("face.wrinkles", "3",
                "Strain-driven ground-truth wrinkles for a subject performing an expression: furrows across the "
-               "compression between the subject's neutral and expression faces, subject-dependent wavelength, depth "
-               "and sharpness, plus static fine detail.");
+               "compression between the subject's neutral and expression faces, irregular along their lines, one "
+               "crease in the nasolabial folds, with identity-dependent wavelength, depth, sharpness, asymmetry and "
+               "pattern, deepening with age, plus static fine detail that grows with age.");
     s.input("model", "face_model", "the face model")
         .input("identity", "vector", "identity weights (default: the identity param)", true)
         .input("expression", "vector", "expression weights (default: the expressions param)", true)
         .output("coarse", "mesh", "the expression face, with per-vertex 'displacement' and 'compression'")
         .output("detailed", "mesh", "the expression face moved along its normals by the displacement")
         .param_floats("identity", {}, "identity weights when the identity input is unconnected")
-        .param_strings("expressions", {}, "expression weights as name=weight when the expression input is unconnected");
+        .param_strings("expressions", {}, "expression weights as name=weight when the expression input is unconnected")
+        .param_float("age", kReferenceAge, "the subject's age in years (deeper, more and finer-lined skin with age)", 10, 95);
     return add_wrinkle_params(s);
   }
   void compute(ComputeContext& ctx) const override {
@@ -35,7 +38,8 @@ class WrinkleNode final : public Node {
     const Eigen::MatrixX3d neutral = identity_face(fm, w_id), expr = expression_face(fm, w_id, w_exp);
     WrinkleFields fields;
     const Eigen::VectorXd disp =
-        strain_wrinkles(fm.neutral, neutral, expr, wp, subject_traits(w_id, wp.subject_variation), &fields);
+        strain_wrinkles(fm.neutral, neutral, expr, wp,
+                        subject_traits(w_id, wp.subject_variation, ctx.params().get_float("age")), &fields, skin_layout(fm));
     auto coarse = std::make_shared<Mesh>();
     coarse->mesh = mesh_with_positions(fm.neutral, expr);
     auto hd = coarse->add_scalar_property("displacement"), hc = coarse->add_scalar_property("compression");

@@ -14,7 +14,9 @@ inline const ParamBinding<WrinkleParams>& wrinkle_params() {
       .add("strain_saturation", &WrinkleParams::strain_saturation, "compression scale at which depth saturates", 1e-6, 10)
       .add("sharpness", &WrinkleParams::sharpness, "furrow profile exponent (larger: narrower furrows)", 0.5, 50)
       .add("subject_variation", &WrinkleParams::subject_variation, "spread of wavelength/depth/sharpness across subjects", 0, 0.9)
-      .add("fine_detail", &WrinkleParams::fine_detail, "amplitude of the static fine detail (model units)", 0, 1e6)
+      .add("irregularity", &WrinkleParams::irregularity, "0: straight even furrows; 1: real skin's broken, wobbling lines", 0, 2)
+      .add("fold_depth", &WrinkleParams::fold_depth, "a fold zone's single crease, relative to a furrow's depth", 0, 10)
+      .add("fine_detail", &WrinkleParams::fine_detail, "amplitude of the static fine detail at age 35 (model units)", 0, 1e6)
       .add("fine_detail_size", &WrinkleParams::fine_detail_size, "feature size of the fine detail (model units)", 1e-6, 1e6)
       .add("smoothing", &WrinkleParams::smoothing_iterations, "smoothing passes over the strain field", 0, 100)
       .add("wrinkle_seed", &WrinkleParams::seed, "seed of the furrow irregularity and fine detail", 0, 1e15);

@@ -18,10 +18,14 @@ nodes:
     type: face.instance
     in: {model: tgt.model}
     params: {identity: [0.8, -0.5, 0.3, 0.6]}
+  # Without the static fine detail: it covers the whole face (0.04 mm RMS at
+  # rest, as real skin's), and these tests follow where the brow raise's
+  # furrows go (subdivided_transfer.yaml: only their region is refined).
   ref_wr:
     type: face.wrinkles
     foreach: expression
     in: {model: ref.model, expression: exprs.expressions}
+    params: {fine_detail: 0}
   tgt_e:
     type: face.instance
     foreach: expression

@@ -1,0 +1,231 @@
+// The skin the generator wrinkles, against independent expectations: face
+// regions where their names say on any pose and units, the realism measure
+// on analytic fields, and the generator against real captured detail (the
+// figures of issue 31, docs/wrinkle-model.md), with age and identity.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "base/mesh_arrays.h"
+#include "nodes/face_model/face_regions.h"
+#include "nodes/face_model/procedural_face.h"
+#include "nodes/wrinkles/skin_layout.h"
+#include "nodes/wrinkles/strain_wrinkles.h"
+#include "nodes/wrinkles/wrinkle_realism.h"
+
+using namespace furrow;
+
+namespace {
+
+const FaceModel& face() {
+  static const FaceModel m = make_procedural_face();
+  return m;
+}
+
+Eigen::VectorXd weights_of(const FaceModel& m, const std::string& entry) { return expression_from_entry(m, entry); }
+
+const char* kRaise = "browInnerUp_L+browInnerUp_R+browOuterUp_L+browOuterUp_R";
+const char* kFrown = "browDown_L+browDown_R";
+const char* kSmile = "mouthSmile_L+mouthSmile_R";
+
+// One subject's true wrinkles for an expression entry at an age.
+Eigen::VectorXd truth(const Eigen::VectorXd& w_id, const std::string& expression, double age) {
+  const FaceModel& m = face();
+  static const SkinLayout layout = skin_layout(m);
+  const WrinkleParams prm;
+  const Eigen::MatrixX3d neutral = identity_face(m, w_id);
+  const Eigen::MatrixX3d expr = expression == "neutral" ? neutral : expression_face(m, w_id, weights_of(m, expression));
+  return strain_wrinkles(m.neutral, neutral, expr, prm, subject_traits(w_id, prm.subject_variation, age), nullptr, layout);
+}
+
+WrinkleRealism realism(const Eigen::VectorXd& d) {
+  return measure_wrinkle_realism(triangles_of(face().neutral), positions_of(face().neutral), face().landmarks, d, 10.0);
+}
+
+Eigen::VectorXd random_identity(int seed) {
+  std::mt19937_64 rng{uint64_t(seed)};
+  std::normal_distribution<double> normal(0, 1);
+  Eigen::VectorXd w(face().n_identity_modes());
+  for (Eigen::Index k = 0; k < w.size(); ++k) w[k] = normal(rng);
+  return w;
+}
+
+double correlation(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  const Eigen::ArrayXd x = a.array() - a.mean(), y = b.array() - b.mean();
+  return (x * y).sum() / std::sqrt(x.square().sum() * y.square().sum());
+}
+
+}  // namespace
+
+TEST(FaceRegions, SitWhereTheirNamesSayInAnyPoseAndUnits) {
+  const FaceModel& m = face();
+  const Eigen::MatrixX3d p = positions_of(m.neutral);
+  const FaceRegions r = face_regions(p, m.landmarks);
+  ASSERT_EQ(r.weights.cols(), Eigen::Index(region_names().size()));
+  EXPECT_NEAR(r.iod, 6.4, 0.1);  // the procedural eyes sit at x = ±3.2 cm
+  EXPECT_GE(r.weights.minCoeff(), 0.0);
+  EXPECT_LE(r.weights.maxCoeff(), 1.0);
+  auto lm = [&](int i) { return p.row(m.landmarks[size_t(i)]); };
+  for (const std::string& name : region_names()) {
+    const Eigen::VectorXd w = r.weights.col(r.index(name));
+    int core = 0;
+    for (Eigen::Index v = 0; v < w.size(); ++v) {
+      if (w[v] < 0.99) continue;
+      ++core;
+      const double x = p(v, 0), y = p(v, 1);
+      // +x is the subject's left; landmark 45 the left eye's outer corner, 36 the right's.
+      if (name == "forehead") EXPECT_GT(y, lm(19).y()) << v;
+      if (name == "glabella") EXPECT_LT(std::abs(x), std::abs(lm(22).x())) << v;
+      if (name == "crows_feet_L") EXPECT_GT(x, lm(45).x()) << v;
+      if (name == "crows_feet_R") EXPECT_LT(x, lm(36).x()) << v;
+      if (name == "under_eye_L") EXPECT_TRUE(x > 0 && y < lm(46).y()) << v;
+      // The procedural face's nasolabial groove runs from (1.4, -2.6) to (2.9, -5.8) cm.
+      if (name == "nasolabial_L") EXPECT_LT(distance_to_segment({x, y}, {{1.4, -2.6}, {2.9, -5.8}}), 0.8) << v;
+      if (name == "chin") EXPECT_LT(y, lm(57).y()) << v;
+    }
+    EXPECT_GT(core, 20) << name << " has no core";
+  }
+  // The same face in millimetres, turned and moved: the same weights.
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.4, Eigen::Vector3d(0.2, 1, 0.1).normalized()).toRotationMatrix();
+  const Eigen::MatrixX3d moved = ((10.0 * p) * turn.transpose()).rowwise() + Eigen::RowVector3d(30, -5, 12);
+  const FaceRegions r2 = face_regions(moved, m.landmarks);
+  EXPECT_LT((r2.weights - r.weights).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_NEAR(r2.iod, 10 * r.iod, 1e-9);
+  EXPECT_THROW(face_regions(p, {1, 2, 3}), std::invalid_argument);
+}
+
+TEST(WrinkleRealism, MeasuresKnownLinesSpacingDepthAndRegularity) {
+  // 1 mm between vertices: a 7 mm sine drawn linearly between them keeps
+  // its RMS within a few per cent (at the default 2 mm, 0.77 of it).
+  const FaceModel m = make_procedural_face({216});
+  const Eigen::MatrixX3d p = positions_of(m.neutral);
+  auto realism = [&](const Eigen::VectorXd& d) {
+    return measure_wrinkle_realism(triangles_of(m.neutral), p, m.landmarks, d, 10.0);
+  };
+  // Straight horizontal lines 7 mm apart, 0.1 mm deep (RMS 0.1/√2 mm).
+  // Lines across the measure's frame (frontal, so its distances are those
+  // of the face seen from the front: on the forehead, which slopes back, a
+  // few per cent below distances along the skin).
+  const FaceRegions r = face_regions(p, m.landmarks);
+  Eigen::VectorXd lines(p.rows()), broken(p.rows());
+  for (Eigen::Index v = 0; v < p.rows(); ++v) {
+    const double x = r.frame(v, 0) * r.iod, y = r.frame(v, 1) * r.iod;
+    lines[v] = 0.01 * std::sin(2 * M_PI * y / 0.7);
+    // The same lines changing sign every 10 mm along their length: shifted
+    // 10 mm along the line, the map is its own negative.
+    broken[v] = lines[v] * std::cos(2 * M_PI * x / 2.0);
+  }
+  const WrinkleRealism a = realism(lines);
+  EXPECT_NEAR(a.forehead_spacing_mm, 7.0, 0.3);
+  EXPECT_GT(a.forehead_regularity, 0.9);
+  EXPECT_NEAR(a.region_rms_mm.at("forehead"), 0.1 / std::sqrt(2.0), 0.006);
+  EXPECT_NEAR(a.region_rms_mm.at("glabella"), 0.1 / std::sqrt(2.0), 0.006);
+  const WrinkleRealism b = realism(broken);
+  EXPECT_LT(b.forehead_regularity, -0.8);
+  // A smooth field (a shape, not detail) is removed by the band-pass.
+  Eigen::VectorXd smooth(p.rows());
+  for (Eigen::Index v = 0; v < p.rows(); ++v) smooth[v] = 0.05 * std::sin(2 * M_PI * p(v, 1) / 12.0);
+  EXPECT_LT(realism(smooth).face_rms_mm, 0.05 * 10 * 0.05);
+  EXPECT_TRUE(std::isnan(realism(Eigen::VectorXd::Zero(p.rows())).forehead_spacing_mm));
+}
+
+// The figures real captured detail gives (ten young adults, 20 expressions
+// each, band-passed maps at about 1 mm per texel; issue 31): forehead lines
+// 7.2 ± 1.6 mm apart with a shifted self-correlation of 0.29 ± 0.17, the
+// frown's glabella 0.096 ± 0.036 mm RMS, the smile's nasolabial region
+// 0.058 ± 0.018, the skin at rest 0.04-0.07. The generator at age 30, the
+// mean face and four random subjects, must lie in the issue's bands.
+TEST(Wrinkles, TheGeneratorsTruthLooksLikeRealCapturedDetail) {
+  std::vector<Eigen::VectorXd> subjects = {Eigen::VectorXd::Zero(face().n_identity_modes())};
+  for (int s = 1; s <= 4; ++s) subjects.push_back(random_identity(s));
+  double glabella = 0, nasolabial = 0;
+  for (size_t s = 0; s < subjects.size(); ++s) {
+    SCOPED_TRACE("subject " + std::to_string(s));
+    const WrinkleRealism raise = realism(truth(subjects[s], kRaise, 30));
+    EXPECT_GE(raise.forehead_spacing_mm, 6.0);
+    EXPECT_LE(raise.forehead_spacing_mm, 10.0);
+    EXPECT_LE(raise.forehead_regularity, 0.6);
+    EXPECT_GT(raise.region_rms_mm.at("forehead"), 0.05);
+    const double g = realism(truth(subjects[s], kFrown, 30)).region_rms_mm.at("glabella");
+    EXPECT_GE(g, 0.05);
+    EXPECT_LE(g, 0.15);
+    const WrinkleRealism smile = realism(truth(subjects[s], kSmile, 30));
+    for (const char* side : {"nasolabial_L", "nasolabial_R"}) {
+      EXPECT_GE(smile.region_rms_mm.at(side), 0.03) << side;
+      EXPECT_LE(smile.region_rms_mm.at(side), 0.10) << side;
+    }
+    EXPECT_GE(realism(truth(subjects[s], "neutral", 30)).face_rms_mm, 0.02);
+    glabella += g / double(subjects.size());
+    nasolabial += 0.5 * (smile.region_rms_mm.at("nasolabial_L") + smile.region_rms_mm.at("nasolabial_R")) / double(subjects.size());
+  }
+  // On average within a standard deviation and a half of the real means.
+  EXPECT_NEAR(glabella, 0.096, 1.5 * 0.036);
+  EXPECT_NEAR(nasolabial, 0.058, 1.5 * 0.018);
+}
+
+// A smile folds the cheek into one crease along the nasolabial line, not a
+// row of ripples: across the fold, the profile has one deep trough.
+TEST(Wrinkles, ASmileMakesOneNasolabialCrease) {
+  const FaceModel& m = face();
+  const Eigen::VectorXd d = truth(Eigen::VectorXd::Zero(m.n_identity_modes()), kSmile, 35);
+  const FaceRegions r = face_regions(positions_of(m.neutral), m.landmarks);
+  // Vertices near the middle of the left crease line, binned by their signed
+  // distance across it (IOD), from 0.3 inside to 0.3 outside.
+  const CreaseLine& line = r.nasolabial[0];
+  const Eigen::Vector2d along = (line.to - line.from).normalized(), across(-along.y(), along.x());
+  const Eigen::Vector2d mid = 0.5 * (line.from + line.to);
+  constexpr int kBins = 24;
+  std::vector<double> sum(kBins, 0), count(kBins, 0);
+  for (Eigen::Index v = 0; v < d.size(); ++v) {
+    const Eigen::Vector2d q = r.frame.row(v).transpose() - mid;
+    if (std::abs(q.dot(along)) > 0.08) continue;
+    const int bin = int(std::floor((q.dot(across) + 0.3) / 0.6 * kBins));
+    if (bin < 0 || bin >= kBins) continue;
+    sum[size_t(bin)] += d[v], count[size_t(bin)] += 1;
+  }
+  std::vector<double> profile;
+  for (int b = 0; b < kBins; ++b) profile.push_back(count[size_t(b)] ? sum[size_t(b)] / count[size_t(b)] : 0);
+  const auto deepest = std::min_element(profile.begin(), profile.end());
+  const int at = int(deepest - profile.begin());
+  EXPECT_NEAR(at, kBins / 2, 2) << "the trough lies on the crease line";
+  // Troughs (local minima below a third of the deepest) other than the crease's.
+  int others = 0;
+  for (int b = 1; b + 1 < kBins; ++b)
+    if (std::abs(b - at) > 2 && profile[size_t(b)] < profile[size_t(b - 1)] && profile[size_t(b)] < profile[size_t(b + 1)] &&
+        profile[size_t(b)] < *deepest / 3)
+      ++others;
+  EXPECT_EQ(others, 0);
+}
+
+TEST(Wrinkles, AgeDeepensTheWrinklesAndTheDetailAtRest) {
+  const Eigen::VectorXd w = random_identity(7);
+  double last_raise = 0, last_rest = 0;
+  for (double age : {20.0, 35.0, 50.0, 65.0, 80.0}) {
+    const double raise = realism(truth(w, kRaise, age)).region_rms_mm.at("forehead");
+    const double rest = realism(truth(w, "neutral", age)).face_rms_mm;
+    EXPECT_GT(raise, last_raise * 1.05) << age;
+    EXPECT_GT(rest, last_rest * 1.05) << age;
+    last_raise = raise, last_rest = rest;
+  }
+  const AgeEffect young = age_effect(20), reference = age_effect(kReferenceAge), old = age_effect(80);
+  EXPECT_DOUBLE_EQ(reference.dynamic_depth, 1.0);
+  EXPECT_LT(young.dynamic_depth, 1.0);
+  EXPECT_GT(old.dynamic_depth, 1.0);
+  EXPECT_LT(old.strain_threshold, young.strain_threshold);
+}
+
+// Different people wrinkle differently, and alike people alike: the truth a
+// model can learn is a smooth function of identity.
+TEST(Wrinkles, SubjectsWrinkleDifferentlyAndSmoothlyInIdentity) {
+  const Eigen::VectorXd a = random_identity(11), b = random_identity(12);
+  const Eigen::VectorXd da = truth(a, kRaise, 35), db = truth(b, kRaise, 35);
+  EXPECT_LT(correlation(da, db), 0.8);
+  const Eigen::VectorXd near = a + 0.05 * (b - a);
+  EXPECT_GT(correlation(da, truth(near, kRaise, 35)), 0.95);
+  // Traits move little for a small change of identity.
+  const SubjectTraits ta = subject_traits(a, 0.3), tn = subject_traits(near, 0.3);
+  EXPECT_LT(std::abs(ta.depth - tn.depth), 0.05);
+  EXPECT_LT((ta.pattern_offset - tn.pattern_offset).norm(), 0.1);
+}
