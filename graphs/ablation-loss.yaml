@@ -11,8 +11,9 @@
 vars:
   face: procedural
   ict_folder: !path ../../shared/data/ict-facekit-face   # beside the project
-  subjects: 6
-  seconds: 48
+  subjects: 48              # many people, a few seconds each; the last 8 held out of the learning
+  seconds: 6
+  held_out_subjects: 8
   model_subjects: 40        # identities in the bilinear model's data tensor
   expression_modes: 100     # all of the model's expression components (procedural: 31)
   map_size: 128

@@ -23,6 +23,9 @@ vars:
   split_block: 10           # frames per train/test block
   fit_markers: landmarks    # landmarks (Eq. 12-13 on the 68 markers) | all (every vertex)
   seed: 1
+  age_min: 20               # the captured subjects' ages, drawn uniformly (years)
+  age_max: 80
+  held_out_subjects: 0      # the last subjects, held out of the learning entirely (held_out_frames/maps)
   # The capture script: every expression alone, both sides of every sided
   # pair together, and these whole-face gestures a capture session asks for
   # (names shared by the procedural face and ICT-FaceKit). Measured on the
@@ -43,10 +46,10 @@ nodes:
   captured_subjects:
     type: face.subjects
     in: {model: source/model.model}
-    params: {count: "${subjects}", seed: "${seed}"}
+    params: {count: "${subjects}", seed: "${seed}", age_min: "${age_min}", age_max: "${age_max}"}
   capture:
     type: capture.synthesize
-    in: {model: source/model.model, identities: captured_subjects.identities}
+    in: {model: source/model.model, identities: captured_subjects.identities, ages: captured_subjects.ages}
     params: {seconds: "${seconds}", fps: "${capture_fps}", keyframe_interval: "${keyframe_interval}", gestures: "${gestures}",
              seed: "${seed}"}
   ingest:
@@ -87,13 +90,19 @@ nodes:
     type: metrics.gather
     in: {frames: maps.metrics}
     params: {stats: [max], bare: rms}
+  # Whole subjects out of the learning (none by default), then the captured
+  # subjects' frames split into train and test blocks.
+  subject_split:
+    type: capture.split_subjects
+    in: {frames: fit.frame, maps: maps.map}
+    params: {held_out: "${held_out_subjects}"}
   split:
     type: seq.split
-    in: {frames: fit.frame}
+    in: {frames: subject_split.captured_frames}
     params: {test_fraction: 0.25, block: "${split_block}", seed: "${seed}"}
   split_maps:
     type: seq.split
-    in: {frames: maps.map}
+    in: {frames: subject_split.captured_maps}
     params: {test_fraction: 0.25, block: "${split_block}", seed: "${seed}"}
 
   # --- pictures -------------------------------------------------------------
@@ -158,6 +167,7 @@ outputs:
   fit_identity_metrics: {from: fit_identity.metrics}
   map_metrics: {from: map_summary.metrics}
   split_metrics: {from: split.metrics}
+  subject_split_metrics: {from: subject_split.metrics}
   bilinear_metrics: {from: bilinear.metrics}
   renders_coarse: coarse_row.image
   renders_detailed: detailed_row.image
@@ -169,6 +179,9 @@ outputs:
   # What lib/learn.yaml connects to, beyond the above (not written when this file runs).
   model: {from: source.model, export: false}
   captured_subjects: {from: captured_subjects.identities, export: false}
+  captured_ages: {from: captured_subjects.ages, export: false}
   bilinear: {from: bilinear.bilinear, export: false}
   topology: {from: ingest.topology, export: false}
   split: {from: split, export: false}                  # .train, .test: the fitted frames
+  held_out_frames: {from: subject_split.held_out_frames, export: false}   # the held-out subjects' fitted frames
+  held_out_maps: {from: subject_split.held_out_maps, export: false}       # and their maps

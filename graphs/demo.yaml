@@ -17,14 +17,19 @@
 # (coarse, wrinkled, the truth; maps_*: colour-mapped, ±0.3 mm); video.avi:
 # the animation (coarse | Eq. 14 | Eq. 15); meshes in expressions/, animation/.
 vars:
-  subjects: 3
-  seconds: 48               # the capture script 2.6 times: a test frame's expression has another
-                            # performance in training (36 s: the WEN kept 0.65 of the depth; 48 s 0.81)
+  # Many people, a few seconds each (issue 31): 24 subjects of 6 s, each
+  # performing a shuffled mix of the capture script; the last 4 never reach
+  # the learning, so what it keeps on faces it never saw is measured
+  # (unseen_wen_vertex_kept). Before: 3 subjects of 48 s, the same frames.
+  subjects: 24
+  seconds: 6
+  held_out_subjects: 4
   model_subjects: 30
   map_size: 128
   vae_epochs: 10
   wen_epochs: 1000
   seed: 1
+  age: 35                   # the age every face's wrinkles are predicted (and their truths made) for
   target_rows: 64
   animation_transition: 6   # eased frames between the animation's keyframes
   animation_hold: 3         # frames each keyframe is held (6 keys: 48 frames)
@@ -112,6 +117,7 @@ nodes:
     type: face.wrinkles
     foreach: expression
     in: {model: stills.learn.data.model, identity: stills.reference_identity, expression: stills.target.expressions}
+    params: {age: "${age}"}
   reference_learned: {type: mesh.kept_depth, in: {meshes: stills.reference_maps, truths: reference_true_wrinkles.coarse}}
 
   # --- renders (each a row of the four expressions): the target's own ground
@@ -175,6 +181,7 @@ nodes:
          unsubdivided_: stills.coarse_transfer.metrics, subdivision: stills.subdivided.metrics, fit: stills.target_identity.metrics,
          eq15_: animation.transfer.metrics, eq14_: animation.eq14.metrics, animation_: animation.subdivided.metrics,
          learned: stills.learn.eval.vertex_metrics, reference_learned_: reference_learned.metrics,
+         unseen_: stills.learn.eval_unseen.vertex_metrics,
          head_: head.transfer.metrics, head_expression_: head_dt_worst.metrics, head_landmarks_: head.target.landmarks.metrics}
   summary:
     type: metrics.select
@@ -194,6 +201,7 @@ nodes:
         eq14_temporal_jitter=temporal_jitter_eq14, eq15_temporal_jitter=temporal_jitter_eq15,
         input_faces, subdivided_faces, animation_subdivided_faces, eq15_frames=animation_frames,
         tensor_roundtrip_kept, tensor_roundtrip_vertex_rms, vae_vertex_kept, vae_vertex_rms, wen_vertex_kept, wen_vertex_rms,
+        unseen_wen_vertex_kept, unseen_wen_vertex_rms, unseen_true_vertex_rms, unseen_vae_vertex_kept,
         true_vertex_rms, reference_learned_kept, reference_learned_rms, reference_learned_truth_rms, reference_learned_min_frame_kept,
         head_wrinkle_kept, head_wrinkle_rms, head_reference_wrinkle_rms, head_wrinkle_flipped, head_expression_dt_flipped_max,
         head_expression_dt_max_motion_max, head_expression_dt_driving_motion_max, head_landmarks_landmark_search_fit=head_landmark_search_fit,

@@ -9,6 +9,7 @@ vars:
   ict_folder: !path ../../shared/data/ict-facekit-face   # beside the project
   subjects: 50              # the paper: 50 individuals
   seconds: 60
+  held_out_subjects: 5      # a tenth of them, for the faces-never-seen measure (Fig. 14)
   model_subjects: 150       # FaceWarehouse: 150 subjects
   map_size: 1024
   loss: edge

@@ -10,8 +10,9 @@
 vars:
   face: procedural          # procedural | ict
   ict_folder: !path ../../shared/data/ict-facekit-face   # beside the project
-  subjects: 6               # captured subjects, 48 s each at 30 fps -> 10 fps
-  seconds: 48
+  subjects: 48              # captured subjects, 6 s each at 10 fps; the last 8 never reach the learning
+  seconds: 6
+  held_out_subjects: 8
   model_subjects: 40        # identities in the bilinear model's data tensor
   expression_modes: 100     # all of the model's expression components (procedural: 31)
   map_size: 128             # wrinkle maps are map_size x map_size
@@ -32,6 +33,9 @@ outputs:
   wen_error: {from: learn.eval.wen_metrics, metrics_prefix: wen_}
   baseline_error: {from: learn.eval.baseline_metrics, metrics_prefix: zero_map_}
   vertex_error: {from: learn.eval.vertex_metrics}
+  # The same on the subjects the learning never saw (identity generalization).
+  unseen_vertex_error: {from: learn.eval_unseen.vertex_metrics, metrics_prefix: unseen_}
+  subject_split: {from: learn.data.subject_split_metrics}
   table1: learn.eval.table
   vae_model: learn.vae.model
   wen_model: learn.wen.model

@@ -15,8 +15,9 @@
 vars:
   face: procedural
   ict_folder: !path ../../shared/data/ict-facekit-face   # beside the project
-  subjects: 6
-  seconds: 48
+  subjects: 48              # many people, a few seconds each; the last 8 held out of the learning
+  seconds: 6
+  held_out_subjects: 8
   model_subjects: 40
   map_size: 128
   loss: edge

@@ -35,10 +35,12 @@ add_library(furrow_nodes SHARED
   mesh_io/mesh_nodes.cpp
   mesh_io/mesh_distance_node.cpp
   mesh_io/mesh_kept_depth_node.cpp
+  mesh_io/mesh_patterns_node.cpp
   mesh_io/mesh_properties.cpp
   face_model/face_model_value.cpp
   face_model/face_model_nodes.cpp
   face_model/head_node.cpp
+  face_model/face_grid_node.cpp
   face_model/expression_animation_node.cpp
   wrinkles/wrinkle_node.cpp
   wrinkles/realism_node.cpp
@@ -50,6 +52,7 @@ add_library(furrow_nodes SHARED
   capture/face_frame_value.cpp
   capture/capture_nodes.cpp
   capture/frame_from_mesh_node.cpp
+  capture/split_subjects_node.cpp
   subdivision/subdivision_node.cpp
   registration/registration_node.cpp
   registration/landmarks_node.cpp

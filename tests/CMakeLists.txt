@@ -45,7 +45,7 @@ if(FURROW_WITH_TORCH)
   # The learning code comes from the learning module, linked (one copy, one
   # training lock, whether the registry or the linker loaded it);
   # libtorch for the tests of the internal network and loss functions.
-  target_link_libraries(test_learning PRIVATE furrow_learning_nodes ${TORCH_LIBRARIES})
+  target_link_libraries(test_learning PRIVATE furrow_learning_nodes opencv_core ${TORCH_LIBRARIES})
 endif()
 furrow_test(test_transfer test_transfer.cpp)
 target_link_libraries(test_transfer PRIVATE furrow_transfer)

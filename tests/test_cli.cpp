@@ -266,6 +266,81 @@ TEST(Cli, DatasetGraphWritesItsMetricsAndRerunsCached) {
   }
 }
 
+// Whole subjects held out of the learning: the last ones, every frame of
+// them and none of the others, the maps paired with them; each frame says
+// the age its capture gave its subject (drawn between age_min and age_max).
+// A figure's grid (face.grid: every subject × expression × age, zipped),
+// wrinkles made per cell at the cell's age, compared with mesh.patterns and
+// joined by seq.concat: against themselves the patterns correlate perfectly
+// and each is closest to its own truth; older cells are deeper.
+TEST(Cli, AGridOfSubjectsExpressionsAndAgesGivesEveryCellItsOwnWrinkles) {
+  furrow::test::TempDir d;
+  d.write("g.yaml", R"(nodes:
+  face: {type: face.procedural, params: {rows: 40}}
+  people: {type: face.subjects, in: {model: face.model}, params: {count: 2, seed: 5}}
+  expressions:
+    type: face.expression_set
+    in: {model: face.model}
+    params: {expressions: [browInnerUp_L+browInnerUp_R+browOuterUp_L+browOuterUp_R, browDown_L+browDown_R]}
+  grid: {type: face.grid, in: {identities: people.identities, expressions: expressions.expressions}, params: {ages: [25, 75]}}
+  wrinkles:
+    type: face.wrinkles
+    foreach: [identity, expression, age]
+    in: {model: face.model, identity: grid.identities, expression: grid.expressions, age: grid.ages}
+  same: {type: mesh.patterns, in: {results: wrinkles.coarse, truths: wrinkles.coarse}, params: {group_stride: 4}}
+  young: {type: seq.slice, in: {frames: wrinkles.coarse}, params: {step: 2}}
+  old: {type: seq.slice, in: {frames: wrinkles.coarse}, params: {start: 1, step: 2}}
+  ages: {type: mesh.kept_depth, in: {meshes: old.frames, truths: young.frames}}
+  both: {type: seq.concat, in: {first: young.frames, second: old.frames}}
+  count: {type: seq.length, in: {frames: both.frames}}
+outputs:
+  same: same.metrics
+  ages: {from: ages.metrics, metrics_prefix: old_over_young_}
+  count: count.count
+)");
+  auto r = sh("run g.yaml --out O --cache c", d.path);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto m = read_json(d.path / "O" / "metrics.json");
+  EXPECT_NEAR(m["pattern_correlation"].get<double>(), 1.0, 1e-9) << m;
+  EXPECT_EQ(m["own_truth_closer"].get<double>(), 1.0) << m;
+  EXPECT_EQ(m["pairs"].get<double>(), 28.0) << m;  // 8 cells
+  // Each cell at 75 against the same cell at 25: deeper, the same lines.
+  EXPECT_GT(m["old_over_young_kept"].get<double>(), 1.2) << m;
+  EXPECT_EQ(furrow::test::read_text(d.path / "O" / "count.txt"), "8\n");
+}
+
+TEST(Cli, DatasetGraphHoldsOutWholeSubjectsWithTheirAges) {
+  furrow::test::TempDir d;
+  const std::string graph = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "dataset.yaml").string();
+  const std::string sets = " --set subjects=3 --set seconds=1 --set model_subjects=5 --set map_size=32 --set held_out_subjects=1"
+                           " --set age_min=30 --set age_max=60";
+  auto a = sh("run " + graph + " --out A --cache c -j 2" + sets, d.path);
+  ASSERT_EQ(a.code, 0) << a.out;
+  const auto m = read_json(d.path / "A" / "metrics.json");
+  EXPECT_EQ(m["subjects_captured"].get<double>(), 2) << m;
+  EXPECT_EQ(m["subjects_held_out"].get<double>(), 1) << m;
+  EXPECT_EQ(m["frames_held_out"].get<double>(), 10) << m;  // 1 s at 10 fps
+  EXPECT_EQ(m["frames_captured"].get<double>(), 20) << m;
+  EXPECT_EQ(m["frames_train"].get<double>() + m["frames_test"].get<double>(), 20.0) << m;
+  // The captures say their subjects' ages, in the range asked for.
+  std::set<double> ages;
+  for (const auto& e : fs::recursive_directory_iterator(d.path / "c")) {
+    if (e.path().filename() != "capture.yaml") continue;
+    const std::string text = furrow::test::read_text(e.path());
+    const size_t at = text.find("\nage: ");
+    ASSERT_NE(at, std::string::npos) << e.path() << ":\n" << text;
+    const double age = std::stod(text.substr(at + 6));
+    EXPECT_GE(age, 30) << e.path();
+    EXPECT_LE(age, 60) << e.path();
+    ages.insert(age);
+  }
+  EXPECT_EQ(ages.size(), 3u) << "each subject has an age of its own";
+  // Holding out every subject leaves nothing to learn from: an error naming the param.
+  auto all = sh("run " + graph + " --out B --cache c -j 2" + sets + " --set held_out_subjects=3", d.path);
+  EXPECT_EQ(all.code, 1) << all.out;
+  EXPECT_NE(all.out.find("held_out"), std::string::npos) << all.out;
+}
+
 // Four `furrow run`s of the (shrunk) dataset graph at once on one cold
 // cache, five times: every run exits 0 with the same outputs, and the cache
 // stays usable (a later run is all cached). Before the per-key lock
@@ -481,7 +556,7 @@ TEST(Cli, LossAblationWritesTable1MetricsAndTheSweepTable) {
   FURROW_SKIP_WITHOUT_LEARNING();
   furrow::test::TempDir d;
   const std::string graph = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "ablation-loss.yaml").string();
-  const std::string sets = " --set subjects=2 --set seconds=1.5 --set model_subjects=5 --set map_size=32"
+  const std::string sets = " --set subjects=3 --set seconds=1.5 --set model_subjects=5 --set map_size=32 --set held_out_subjects=1"
                            " --set vae_epochs=2 --set wen_epochs=2";
   auto a = sh("run " + graph + " --out T --cache c -j 2" + sets, d.path);
   ASSERT_EQ(a.code, 0) << a.out;
@@ -675,7 +750,7 @@ TEST(Cli, DemoGraphWritesItsMetricsPicturesAndVideoAndRerunsCached) {
   FURROW_SKIP_WITHOUT_LEARNING();
   furrow::test::TempDir d;
   const std::string graph = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "demo.yaml").string();
-  const std::string sets = " --set subjects=2 --set seconds=1.5 --set model_subjects=5 --set map_size=32"
+  const std::string sets = " --set subjects=3 --set seconds=1.5 --set model_subjects=5 --set map_size=32 --set held_out_subjects=1"
                            " --set vae_epochs=2 --set wen_epochs=2 --set target_rows=30"
                            " --set animation_transition=1 --set animation_hold=1";
   auto a = sh("run " + graph + " --out O --cache c -j 2" + sets, d.path);
@@ -721,6 +796,14 @@ TEST(Cli, DemoGraphWritesItsMetricsPicturesAndVideoAndRerunsCached) {
     for (auto& n : record["nodes"]) EXPECT_EQ(n["status"], "cached") << n["id"];
   }
   EXPECT_EQ(furrow::test::read_text(d.path / "P" / "video.avi"), avi);
+  // The target's own identity for the WEN (the transfer graphs' own_identity):
+  // other maps for the same expressions; the reference's identity, the same ones.
+  auto own = sh("run " + graph + " --out Q --cache c -j 2" + sets + " --set stills/maps.identity_from_input=true", d.path);
+  ASSERT_EQ(own.code, 0) << own.out;
+  EXPECT_NE(furrow::test::read_text(d.path / "Q" / "predicted_maps" / "000000.npy"),
+            furrow::test::read_text(d.path / "O" / "predicted_maps" / "000000.npy"));
+  EXPECT_EQ(furrow::test::read_text(d.path / "P" / "predicted_maps" / "000000.npy"),
+            furrow::test::read_text(d.path / "O" / "predicted_maps" / "000000.npy"));
   // The whole head (lib/target_head.yaml), its landmarks found: nothing
   // flips, Eq. 11 moves it about as much as the donor moves, the pictures are there.
   EXPECT_GT(m["head_landmark_search_fit"].get<double>(), 0.85) << m;

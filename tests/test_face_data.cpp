@@ -617,9 +617,11 @@ TEST(Capture, SyntheticCaptureIngestsAtTenFpsWithTheTrueDisplacement) {
   const Eigen::MatrixX3d coarse = expression_face(fm, ids.row(0).transpose(), f.expression);
   const Eigen::VectorXd truth = strain_wrinkles(fm.neutral, neutral, coarse, o.wrinkles,
                                                 subject_traits(ids.row(0).transpose(), o.wrinkles.subject_variation, o.age),
-                                                nullptr, skin_layout(fm));
+                                                nullptr, skin_layout(fm), expression_face(fm, Eigen::VectorXd(), f.expression));
   EXPECT_LT((f.displacement - truth).cwiseAbs().maxCoeff(), 1e-4);
   EXPECT_LT(rms_distance(f.coarse, coarse), 1e-5);
+  // Every frame carries its subject's age (the options' age: none given per subject).
+  for (const CaptureFrame& fr : r.frames) EXPECT_DOUBLE_EQ(fr.age, o.age);
 
   // Handed to a sink as they are made (what capture.ingest does, so a long
   // capture is never held): the same frames in the same order, none kept.
@@ -658,6 +660,38 @@ TEST(Capture, SyntheticCaptureIngestsAtTenFpsWithTheTrueDisplacement) {
   } catch (const CaptureError& e) {
     EXPECT_NE(std::string(e.what()).find("video.avi"), std::string::npos) << e.what();
   }
+}
+
+// A subject's age in capture.yaml reaches every ingested frame; one that is
+// no person's age is an error at its line; a capture without one has none.
+TEST(Capture, TheAgeOfACapturesSubjectReachesItsFramesAndABadOneIsAnErrorAtItsLine) {
+  TempDir d;
+  const FaceModel& fm = small_face();
+  SyntheticCaptureOptions o;
+  o.seconds = 0.2, o.fps = 10, o.video_width = 32, o.video_height = 40;
+  o.ages = {27.5, 64};
+  write_synthetic_captures(d.path / "caps", fm, Eigen::MatrixXd::Zero(2, fm.n_identity_modes()), o);
+  EXPECT_DOUBLE_EQ(read_capture_info(d.path / "caps" / "s00").age, 27.5);
+  const IngestResult r = ingest_capture(d.path / "caps", IngestOptions{});
+  ASSERT_EQ(r.frames.size(), 4u);
+  EXPECT_DOUBLE_EQ(r.frames.front().age, 27.5);
+  EXPECT_DOUBLE_EQ(r.frames.back().age, 64);
+  EXPECT_THROW(write_synthetic_captures(d.path / "bad", fm, Eigen::MatrixXd::Zero(3, fm.n_identity_modes()), o), std::invalid_argument);
+  // Edited by hand: a negative age, then none.
+  const fs::path yaml = d.path / "caps" / "s01" / "capture.yaml";
+  std::string text = furrow::test::read_text(yaml);
+  const size_t at = text.find("age: 64");
+  ASSERT_NE(at, std::string::npos) << text;
+  std::ofstream(yaml) << text.substr(0, at) << "age: -3\n";
+  try {
+    read_capture_info(d.path / "caps" / "s01");
+    ADD_FAILURE() << "a negative age was accepted";
+  } catch (const CaptureError& e) {
+    EXPECT_NE(std::string(e.what()).find("capture.yaml:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("age"), std::string::npos) << e.what();
+  }
+  std::ofstream(yaml) << text.substr(0, at);
+  EXPECT_TRUE(std::isnan(read_capture_info(d.path / "caps" / "s01").age));
 }
 
 TEST(Capture, PlyMeshFramesIngestLikeNpyFrames) {

@@ -13,6 +13,7 @@
 
 #include "graph/cache.h"
 #include "graph/registry.h"
+#include "nodes/capture/face_frame_value.h"
 #include "nodes/learning/adjoint_transposed_conv.h"
 #include "nodes/learning/evaluation.h"
 #include "nodes/learning/fused_adam.h"
@@ -534,6 +535,50 @@ TEST(Wen, LearnsALinearMapAndIsDeterministic) {
   EXPECT_LT((p - z).norm() / z.norm(), 0.5);
   EXPECT_EQ(train_wen(x, z, o).states, w.states);
   EXPECT_THROW(train_wen(x, z.topRows(10), o), std::invalid_argument);
+}
+
+// A frame as the WEN's input: [identity, age, expression] for a WEN that
+// takes age, the age the frame's capture gave, an override, or the default
+// where the frame has none; training refuses a frame without one.
+TEST(Wen, AFramesAgeSitsBetweenIdentityAndExpressionAndRoundTripsWithTheModel) {
+  test::load_all_nodes();
+  FaceFrameValue f;
+  f.fit_identity = Eigen::Vector2d(1, 2);
+  f.fit_expression = Eigen::Vector3d(3, 4, 5);
+  EXPECT_EQ(frame_features(f, 0).size(), 5);  // without age, as every WEN before
+  FeatureRecipe with_age;
+  with_age.age = true;
+  Eigen::VectorXf x = frame_features(f, 0, with_age);
+  ASSERT_EQ(x.size(), 6);
+  EXPECT_FLOAT_EQ(x[2], float(kDefaultAge));  // the frame has no age
+  EXPECT_FLOAT_EQ(x[3], 3.f);
+  f.frame.age = 61;
+  EXPECT_FLOAT_EQ(frame_features(f, 0, with_age)[2], 61.f);
+  with_age.age_override = 20;
+  EXPECT_FLOAT_EQ(frame_features(f, 0, with_age)[2], 20.f);
+  FeatureRecipe training;
+  training.age = training.require_age = true;
+  f.frame.age = std::numeric_limits<double>::quiet_NaN();
+  f.frame.subject = "s03";
+  try {
+    frame_features(f, 7, training);
+    ADD_FAILURE() << "a frame without an age trained";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("s03"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("age"), std::string::npos) << e.what();
+  }
+  // The model says whether it takes age, through its serialization.
+  WenModelValue w;
+  w.wen.arch.inputs = 6;
+  w.wen.states = {"x"};
+  w.takes_age = true;
+  BinaryWriter out;
+  w.serialize(out);
+  BinaryReader in(out.data());
+  auto back = std::dynamic_pointer_cast<const WenModelValue>(Registry::global().deserialize("wen_model", 3, in));
+  ASSERT_TRUE(back);
+  EXPECT_TRUE(back->takes_age);
+  EXPECT_EQ(back->content_key(), w.content_key());
 }
 
 TEST(Evaluation, TheStreamedMedianMatchesTheSortedOneOnAMillionErrors) {

@@ -230,7 +230,7 @@ class AnimationPage : public ::testing::Test {
     dir_ = new TempDir;
     const std::string graph = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "animate.yaml").string();
     auto r = sh("run " + graph +
-                    " --set subjects=2 --set seconds=6 --set model_subjects=6 --set map_size=32 --set vae_epochs=2"
+                    " --set subjects=2 --set seconds=6 --set model_subjects=6 --set map_size=32 --set vae_epochs=2 --set held_out_subjects=1"
                     " --set wen_epochs=20 --set transition=1 --set hold=1 --set render_width=64 --set render_height=80"
                     " --set target_rows=24 --out O --cache c -j 2 --quiet",
                 dir_->path);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "base/mesh_arrays.h"
@@ -37,7 +38,9 @@ Eigen::VectorXd truth(const Eigen::VectorXd& w_id, const std::string& expression
   const WrinkleParams prm;
   const Eigen::MatrixX3d neutral = identity_face(m, w_id);
   const Eigen::MatrixX3d expr = expression == "neutral" ? neutral : expression_face(m, w_id, weights_of(m, expression));
-  return strain_wrinkles(m.neutral, neutral, expr, prm, subject_traits(w_id, prm.subject_variation, age), nullptr, layout);
+  const Eigen::MatrixX3d mean_expr = expression == "neutral" ? positions_of(m.neutral)
+                                                              : expression_face(m, Eigen::VectorXd(), weights_of(m, expression));
+  return strain_wrinkles(m.neutral, neutral, expr, prm, subject_traits(w_id, prm.subject_variation, age), nullptr, layout, mean_expr);
 }
 
 WrinkleRealism realism(const Eigen::VectorXd& d) {
@@ -228,4 +231,32 @@ TEST(Wrinkles, SubjectsWrinkleDifferentlyAndSmoothlyInIdentity) {
   const SubjectTraits ta = subject_traits(a, 0.3), tn = subject_traits(near, 0.3);
   EXPECT_LT(std::abs(ta.depth - tn.depth), 0.05);
   EXPECT_LT((ta.pattern_offset - tn.pattern_offset).norm(), 0.1);
+}
+
+// What makes a new face's wrinkles learnable from other people's: the lines
+// lie on the same skin for everyone (the pattern's own compression places
+// them), so the mean of seven other subjects' wrinkles for an expression
+// already keeps most of an eighth's depth; what differs (depth, sharpness,
+// asymmetry, where lines break, the static detail) is a smooth function of
+// identity for the learning to add. Measured 0.90; 0.67 with the pattern
+// shifted by 0.25 wavelength per unit of identity and the spacing changing
+// with age; 0.13 with each subject's own compression placing its crests.
+TEST(Wrinkles, OtherPeoplesWrinklesForAnExpressionKeepMostOfANewFacesDepth) {
+  const char* exprs[] = {kRaise, kFrown, kSmile, "eyeSquint_L+eyeSquint_R+cheekSquint_L+cheekSquint_R"};
+  constexpr int kSubjects = 8;
+  double kept = 0;
+  int n = 0;
+  for (const char* e : exprs) {
+    std::vector<Eigen::VectorXd> t;
+    for (int s = 0; s < kSubjects; ++s) t.push_back(truth(random_identity(100 + s), e, 35));
+    for (int s = 0; s < kSubjects; ++s) {
+      Eigen::VectorXd mean = Eigen::VectorXd::Zero(t[0].size());
+      for (int o = 0; o < kSubjects; ++o)
+        if (o != s) mean += t[size_t(o)] / (kSubjects - 1);
+      kept += mean.dot(t[size_t(s)]) / t[size_t(s)].squaredNorm(), ++n;
+    }
+  }
+  std::printf("the mean of 7 other subjects keeps %.3f of an eighth's depth\n", kept / n);
+  EXPECT_GT(kept / n, 0.6);
+  EXPECT_LT(kept / n, 0.95) << "the subjects should still differ";
 }

@@ -169,7 +169,7 @@ TEST_F(LocalSlurm, TheAnimationAtATinyBudgetGivesTheLocalRunsFiles) {
   if (!furrow::test::built_with_learning()) GTEST_SKIP() << "built without libtorch: no VAE/WEN nodes";
   TempDir d;
   const std::string graph = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "animate.yaml").string();
-  const std::string sets = " --set subjects=2 --set seconds=6 --set model_subjects=6 --set map_size=32 --set vae_epochs=1"
+  const std::string sets = " --set subjects=2 --set seconds=6 --set model_subjects=6 --set map_size=32 --set vae_epochs=1 --set held_out_subjects=1"
                            " --set wen_epochs=20 --set transition=1 --set hold=1 --set render_width=64 --set render_height=80"
                            " --set target_rows=24";
   auto local = sh("run " + graph + sets + " --out L --cache cl -j 2 --quiet", d.path);

@@ -6,14 +6,17 @@
 vars:
   face: procedural
   ict_folder: !path ""   # from the including graph
-  subjects: 6
-  seconds: 48            # per subject: the capture script (every expression, both sides, gestures) 2.6 times
+  subjects: 24
+  seconds: 6             # per subject: a shuffled part of the capture script (every expression, both sides, gestures)
   keyframe_interval: 0.4
   split_block: 5         # test blocks of 0.5 s: another performance of the same expression trains
   model_subjects: 40
   expression_modes: 25
   map_size: 128
   seed: 1
+  # The last subjects never reach the learning: eval_unseen measures what it
+  # keeps on faces it never saw (eval, other performances of the subjects it saw).
+  held_out_subjects: 4
   loss: edge             # edge (Eq. 8) | l1 (Eq. 7)
   map_encoding: asinh    # asinh (companded, see vae.train) | linear (the paper: the displacement values)
   # The paper's network plus a linear path started at the training maps'
@@ -90,6 +93,9 @@ nodes:
   eval:
     type: eval.wrinkles
     in: {vae: vae.model, wen: wen.model, maps: data.test_maps, frames: data.split.test, topology: data.topology}
+  eval_unseen:
+    type: eval.wrinkles
+    in: {vae: vae.model, wen: wen.model, maps: data.held_out_maps, frames: data.held_out_frames, topology: data.topology}
 
   # --- predicted against true wrinkles on a few test frames ----------------
   example_frames:
@@ -190,6 +196,7 @@ outputs:   # the interface of the learning, for the graphs that include this fil
   vae: vae                            # .model, .metrics
   wen: wen
   eval: eval                          # .vae_metrics, .wen_metrics, .baseline_metrics, .vertex_metrics, .table
+  eval_unseen: eval_unseen            # the same on the held-out subjects' frames
   example_errors: example_errors.frames
   example_predictions: example_predictions.frames
   example_truth: example_truth.frames

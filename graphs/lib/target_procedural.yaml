@@ -12,6 +12,7 @@ vars:
   transition: 0
   hold: 1
   fps: 30
+  age: 35            # the age of its true wrinkles (years)
 nodes:
   model: {type: face.procedural, params: {rows: "${rows}"}}
   neutral:
@@ -31,7 +32,7 @@ nodes:
     type: face.wrinkles
     foreach: expression
     in: {model: model.model, expression: expressions.expressions}
-    params: {identity: "${identity}"}
+    params: {identity: "${identity}", age: "${age}"}
   # The same individual and expressions on the reference's resolution (108
   # rows): the truth as a picture can show it (at the target's own rows a
   # furrow spans two or three vertices and barely shades).
@@ -44,7 +45,7 @@ nodes:
     type: face.wrinkles
     foreach: expression
     in: {model: dense_model.model, expression: expressions.expressions}
-    params: {identity: "${identity}"}
+    params: {identity: "${identity}", age: "${age}"}
 
   # Where its landmarks are (all given: nothing to find), as every target shows them.
   landmarks: {type: face.complete_landmarks, in: {model: model.model, reference: model.model}}

@@ -17,6 +17,12 @@ vars:
   target_units: auto            # the target's unit if known (mm, cm, m, in, ft): checked against its size
   reference_units: cm           # the learned reference's (every bundled model is in cm)
   reference_subject: 0          # the captured subject (row of learn.data.captured_subjects) that is the reference
+  age: 35                       # the age the wrinkles are predicted for (years; the WEN learned from 20-80)
+  # Whose identity the WEN takes: false, the reference's (the paper); true,
+  # the target's own shape fitted in the bilinear model (Eq. 12 on the
+  # registered target), so that two targets with one expression get wrinkles
+  # of their own.
+  own_identity: false
   render_width: 820             # the pictures (a video's frames can be smaller)
   render_height: 1024
 
@@ -48,7 +54,15 @@ nodes:
   frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: deformed.expression}}
   target_identity: {type: bilinear.fit_identity, in: {bilinear: learn.data.bilinear, frames: frames.frame}}
   fitted: {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: target_identity.frames}}
-  maps: {type: wen.predict, foreach: frame, in: {vae: learn.vae.model, wen: learn.wen.model, frame: fitted.frame}}
+  # The target's own identity: the reference registered onto the target's
+  # neutral has the reference's topology and the target's shape.
+  target_shape: {type: capture.frame_from_mesh, in: {mesh: registered_neutral.registered}, params: {subject: target}}
+  target_own_identity: {type: bilinear.fit, in: {bilinear: learn.data.bilinear, frame: target_shape.frame}, params: {identity: frame}}
+  maps:
+    type: wen.predict
+    foreach: frame
+    in: {vae: learn.vae.model, wen: learn.wen.model, frame: fitted.frame, identity: target_own_identity.frame}
+    params: {age: "${age}", identity_from_input: "${own_identity}"}
   reference_coarse:
     {type: bilinear.reconstruct, foreach: frame, in: {bilinear: learn.data.bilinear, frame: fitted.frame, topology: learn.data.topology}}
   reference_maps: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: reference_coarse.mesh, map: maps.map}}
@@ -99,6 +113,7 @@ outputs:   # the interface (a node: its ports; an include: its outputs)
   registered_neutral: registered_neutral            # .registered, .metrics
   target_identity: target_identity                  # .metrics
   maps: maps.map
+  target_own_identity: target_own_identity.frame     # the target fitted in the bilinear model (own_identity)
   reference_coarse: reference_coarse.mesh
   reference_maps: reference_maps.mesh
   coarse_transfer: coarse_transfer                  # .frames, .metrics

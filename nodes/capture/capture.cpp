@@ -78,6 +78,9 @@ CaptureInfo read_capture_info(const fs::path& folder) {
   get("displacement", c.displacement, false);
   get("weights", c.weights, false);
   get("expression_names", c.expression_names, false);
+  get("age", c.age, false);
+  if (y["age"] && !(c.age >= 0 && c.age <= 150))
+    throw CaptureError(fmt::format("{}: age {} is not a person's age in years", where(file, y["age"]), c.age));
   if (!(c.fps > 0)) throw CaptureError(fmt::format("{}: fps must be positive", where(file, y["fps"])));
   if (c.frames < 0) throw CaptureError(fmt::format("{}: frames must not be negative", where(file, y["frames"])));
   if (!c.detailed.empty() && !c.displacement.empty())
@@ -103,6 +106,7 @@ void write_capture_info(const CaptureInfo& c, const fs::path& file) {
   if (!c.displacement.empty()) e << YAML::Key << "displacement" << YAML::Value << c.displacement;
   if (!c.weights.empty()) e << YAML::Key << "weights" << YAML::Value << c.weights;
   if (!c.expression_names.empty()) e << YAML::Key << "expression_names" << YAML::Value << YAML::Flow << c.expression_names;
+  if (std::isfinite(c.age)) e << YAML::Key << "age" << YAML::Value << c.age;
   e << YAML::EndMap;
   std::ofstream out(file);
   out << e.c_str() << "\n";
@@ -370,7 +374,7 @@ IngestResult ingest_capture(const fs::path& path, const IngestOptions& o, const 
                                           [&](int i, cv::Mat&& thumb) {
       if (full()) return;
       CaptureFrame f;
-      f.subject = c.subject, f.source_frame = i, f.time = i / c.fps, f.thumbnail = std::move(thumb);
+      f.subject = c.subject, f.source_frame = i, f.time = i / c.fps, f.thumbnail = std::move(thumb), f.age = c.age;
       if (has_geometry) {
         const size_t nv = r.topology.n_vertices();
         f.coarse = read_positions(c, c.coarse, i, nv);

@@ -14,6 +14,7 @@
 // Plain OpenCV/yaml-cpp/Eigen; no engine dependency.
 #include <Eigen/Dense>
 #include <filesystem>
+#include <limits>
 #include <functional>
 #include <opencv2/core.hpp>
 #include <optional>
@@ -42,6 +43,10 @@ struct CaptureInfo {
   std::string displacement;  // pattern, or empty
   std::string weights;       // csv, or empty
   std::vector<std::string> expression_names;
+  // The subject's age in years (optional `age:`); NaN where the capture
+  // does not say. Wrinkles deepen with age, and the learning takes it as
+  // an input beside identity and expression.
+  double age = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Reads capture.yaml; errors name the file and line.
@@ -62,6 +67,7 @@ struct CaptureFrame {
   Eigen::MatrixX3d coarse;  // V × 3 positions, empty for a frames-only video
   Eigen::VectorXd displacement;  // V, along the coarse normal; empty for frames-only
   Eigen::VectorXd identity, expression;  // true weights if the capture has them
+  double age = std::numeric_limits<double>::quiet_NaN();  // the subject's, NaN where unknown
 };
 
 struct IngestOptions {

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
@@ -29,6 +31,7 @@ void FaceFrameValue::serialize(BinaryWriter& w) const {
   write_eigen(w, fit_identity);
   write_eigen(w, fit_expression);
   w.f64(fit_rms);
+  w.f64(frame.age);  // face_frame 2
 }
 
 void FaceFrameValue::hash(Hasher& h) const {
@@ -56,6 +59,7 @@ std::vector<std::filesystem::path> FaceFrameValue::export_to(const std::filesyst
   j["subject"] = frame.subject;
   j["source_frame"] = frame.source_frame;
   j["time"] = frame.time;
+  if (std::isfinite(frame.age)) j["age"] = frame.age;
   j["vertices"] = frame.coarse.rows();
   auto vec = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
   if (frame.identity.size()) j["identity"] = vec(frame.identity);
@@ -73,8 +77,8 @@ std::string FaceFrameValue::summary() const {
 }
 
 static ValueTypeInfo face_frame_info() {
-  return {"face_frame", 1, "one capture frame: time, thumbnail, coarse positions, displacement, weights, fit",
-          [](BinaryReader& r, uint32_t) -> ValuePtr {
+  return {"face_frame", 2, "one capture frame: time, thumbnail, coarse positions, displacement, weights, fit, age",
+          [](BinaryReader& r, uint32_t version) -> ValuePtr {
             auto v = std::make_shared<FaceFrameValue>();
             CaptureFrame& f = v->frame;
             f.subject = r.str();
@@ -95,6 +99,7 @@ static ValueTypeInfo face_frame_info() {
             v->fit_identity = read_eigen(r);
             v->fit_expression = read_eigen(r);
             v->fit_rms = r.f64();
+            if (version >= 2) f.age = r.f64();
             return v;
           }};
 }

@@ -134,6 +134,7 @@ void write_synthetic_captures(const fs::path& root, const FaceModel& model, cons
     info.face_model = o.face_model_reference.empty() ? model.name : o.face_model_reference;
     info.coarse = "coarse/%06d.npy", info.detailed = "detailed/%06d.npy", info.weights = "weights.csv";
     info.expression_names = model.expression_names;
+    info.age = age;
 
     cv::VideoWriter video;
     try {
@@ -149,7 +150,8 @@ void write_synthetic_captures(const fs::path& root, const FaceModel& model, cons
     for (int i = 0; i < frames; ++i) {
       const Eigen::VectorXd w_exp = traj.row(i).transpose();
       const Eigen::MatrixX3d coarse = expression_face(model, w_id, w_exp);
-      const Eigen::VectorXd disp = strain_wrinkles(model.neutral, neutral, coarse, o.wrinkles, traits, nullptr, layout);
+      const Eigen::VectorXd disp = strain_wrinkles(model.neutral, neutral, coarse, o.wrinkles, traits, nullptr, layout,
+                                                   expression_face(model, Eigen::VectorXd(), w_exp));
       const Eigen::MatrixX3d detailed = displace_along_normals(model.neutral, coarse, disp);
       using RowsF = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;  // .npy C order: x y z per row
       const RowsF cf = coarse.cast<float>(), df = detailed.cast<float>();

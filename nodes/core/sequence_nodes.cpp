@@ -105,4 +105,31 @@ class LengthNode final : public Node {
 };
 FURROW_NODE(LengthNode);
 
+class ConcatNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("seq.concat", "1",
+                    "Two sequences one after the other (the first's frames, then the second's), e.g. two faces' "
+                    "results to compare as one set. Frame times are kept when both have them.")
+        .input("first", "seq<any>", "the first frames")
+        .input("second", "seq<any>", "the frames after them, of the same type")
+        .output("frames", "seq<any>", "both");
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto a = ctx.in<Sequence>("first"), b = ctx.in<Sequence>("second");
+    if (a->size() && b->size() && a->elem_type != b->elem_type)
+      throw std::runtime_error("input 'first' holds " + a->elem_type + ", 'second' " + b->elem_type);
+    auto out = std::make_shared<Sequence>();
+    out->elem_type = a->size() ? a->elem_type : b->elem_type;
+    const bool times = !a->times.empty() && !b->times.empty();
+    for (const Sequence* s : {a.get(), b.get()})
+      for (size_t i = 0; i < s->size(); ++i) {
+        out->push_from(*s, i);
+        if (times) out->times.push_back(s->times[i]);
+      }
+    ctx.out("frames", std::move(out));
+  }
+};
+FURROW_NODE(ConcatNode);
+
 }  // namespace furrow

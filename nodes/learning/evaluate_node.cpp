@@ -32,7 +32,7 @@ ValuePtr chunk_map(const MapSet& chunk, size_t k, const std::vector<float>& valu
 class EvaluateWrinklesNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("eval.wrinkles", "5",
+    return NodeSpec("eval.wrinkles", "6",
                     "Per-element error over a test split, as the paper's Table 1: the absolute per-texel difference "
                     "inside the UV mask, in the maps' displacement units, as mean ± SD and median, for the VAE "
                     "(reconstruction through the latent mean) and for the WEN (prediction from the identity and "
@@ -69,7 +69,9 @@ class EvaluateWrinklesNode final : public Node {
     // A chunk of test maps at a time: the split need not fit in memory, and
     // the maps this node outputs go to the cache as they are made.
     const SequenceMapSource truth(maps);
-    const Eigen::MatrixXf predicted_latents = wen_predict(wen->wen, frame_feature_rows(*frames));
+    FeatureRecipe recipe;
+    recipe.age = wen->takes_age;  // each test frame's own age
+    const Eigen::MatrixXf predicted_latents = wen_predict(wen->wen, frame_feature_rows(*frames, recipe));
     const TriMesh& topology = ctx.in<Mesh>("topology")->mesh;
     Totals totals;
     for (size_t lo = 0; lo < truth.count(); lo += kChunk) {

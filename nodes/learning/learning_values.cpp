@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "graph/registry.h"
@@ -104,6 +106,7 @@ void WenModelValue::serialize(BinaryWriter& w) const {
   w.u64(wen.states.size());
   for (const auto& state : wen.states) w.str(state);
   write_history(w, wen.history);
+  w.u64(takes_age ? 1 : 0);  // wen_model 3
 }
 
 void WenModelValue::hash(Hasher& h) const {
@@ -116,7 +119,7 @@ std::vector<std::filesystem::path> WenModelValue::export_to(const std::filesyste
   const auto& a = wen.arch;
   nlohmann::ordered_json j;
   j["network"] = "furrow WEN (paper section 5.1)";
-  j["inputs"] = a.inputs, j["latent"] = a.latent, j["hidden"] = a.hidden, j["layers"] = a.layers, j["dropout"] = a.dropout;
+  j["inputs"] = a.inputs, j["takes_age"] = takes_age, j["latent"] = a.latent, j["hidden"] = a.hidden, j["layers"] = a.layers, j["dropout"] = a.dropout;
   j["feature_mean"] = std::vector<float>(wen.feature_mean.data(), wen.feature_mean.data() + wen.feature_mean.size());
   j["feature_sd"] = std::vector<float>(wen.feature_sd.data(), wen.feature_sd.data() + wen.feature_sd.size());
   j["ensemble"] = wen.states.size();
@@ -159,7 +162,8 @@ static ValueTypeInfo vae_info() {
 FURROW_VALUE_TYPE(vae_info);
 
 static ValueTypeInfo wen_info() {
-  return {"wen_model", 2, "a trained wrinkle embedding network (architecture, feature scaling, weights of each member, history)",
+  return {"wen_model", 3, "a trained wrinkle embedding network (architecture, feature scaling, weights of each member, history, "
+          "whether it takes age)",
           [](BinaryReader& r, uint32_t version) -> ValuePtr {
             auto v = std::make_shared<WenModelValue>();
             auto& a = v->wen.arch;
@@ -171,6 +175,7 @@ static ValueTypeInfo wen_info() {
             if (members == 0 || members > 4096) throw CorruptData("WEN ensemble size");
             for (uint64_t k = 0; k < members; ++k) v->wen.states.push_back(r.str());
             v->wen.history = read_history(r);
+            if (version >= 3) v->takes_age = r.u64() != 0;
             return v;
           }};
 }
@@ -206,25 +211,49 @@ std::shared_ptr<FloatMap> float_map_from(const MapSet& set, size_t index) {
   return m;
 }
 
-Eigen::VectorXf frame_features(const Value& v, size_t index) {
+Eigen::VectorXf frame_features(const Value& v, size_t index, const FeatureRecipe& recipe) {
   const auto* f = dynamic_cast<const FaceFrameValue*>(&v);
   if (!f) throw std::runtime_error(fmt::format("frame {}: not a face_frame", index));
   if (f->fit_identity.size() == 0 || f->fit_expression.size() == 0)
     throw std::runtime_error(fmt::format("frame {} ({} source frame {}) has no fitted identity/expression vectors; run bilinear.fit first",
                                          index, f->frame.subject, f->frame.source_frame));
-  Eigen::VectorXf x(f->fit_identity.size() + f->fit_expression.size());
-  x << f->fit_identity.cast<float>(), f->fit_expression.cast<float>();
+  if (!recipe.age) {
+    Eigen::VectorXf x(f->fit_identity.size() + f->fit_expression.size());
+    x << f->fit_identity.cast<float>(), f->fit_expression.cast<float>();
+    return x;
+  }
+  double age = recipe.age_override;
+  if (!std::isfinite(age)) age = f->frame.age;
+  if (!std::isfinite(age)) {
+    if (recipe.require_age)
+      throw std::runtime_error(fmt::format("frame {} ({} source frame {}) has no age: give the capture an 'age:' in its "
+                                           "capture.yaml, or train with age_input: off",
+                                           index, f->frame.subject, f->frame.source_frame));
+    age = kDefaultAge;
+  }
+  // Identity, then age (a trait of the subject, like identity), then the
+  // expression: wen.interpolate swaps expressions as the vector's tail.
+  Eigen::VectorXf x(f->fit_identity.size() + 1 + f->fit_expression.size());
+  x << f->fit_identity.cast<float>(), float(age), f->fit_expression.cast<float>();
   return x;
+}
+
+bool every_frame_has_an_age(const Sequence& frames) {
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const auto* f = dynamic_cast<const FaceFrameValue*>(frames.at(i).get());
+    if (!f || !std::isfinite(f->frame.age)) return false;
+  }
+  return frames.size() > 0;
 }
 
 }  // namespace furrow
 
 namespace furrow {
 
-Eigen::MatrixXf frame_feature_rows(const Sequence& frames) {
+Eigen::MatrixXf frame_feature_rows(const Sequence& frames, const FeatureRecipe& recipe) {
   Eigen::MatrixXf x;
   for (size_t i = 0; i < frames.size(); ++i) {
-    const Eigen::VectorXf f = frame_features(*frames.at(i), i);
+    const Eigen::VectorXf f = frame_features(*frames.at(i), i, recipe);
     if (i == 0) x.resize(Eigen::Index(frames.size()), f.size());
     if (f.size() != x.cols()) throw std::runtime_error(fmt::format("frame {} has {} weights, frame 0 has {}", i, f.size(), x.cols()));
     x.row(Eigen::Index(i)) = f.transpose();

@@ -1,4 +1,5 @@
 #pragma once
+#include <limits>
 // The "vae_model" and "wen_model" values (trained networks as plain bytes:
 // no libtorch here) and the conversions the learning nodes share.
 #include <Eigen/Dense>
@@ -27,6 +28,9 @@ struct VaeModelValue final : Value {
 
 struct WenModelValue final : Value {
   TrainedWen wen;
+  // Whether the WEN takes the subject's age as an input (frame_features:
+  // between identity and expression); WENs trained before there were ages do not.
+  bool takes_age = false;
   std::string type_name() const override { return "wen_model"; }
   void hash(Hasher& h) const override;
   void serialize(BinaryWriter& w) const override;
@@ -58,10 +62,25 @@ class SequenceMapSource final : public MapSource {
 };
 std::shared_ptr<FloatMap> float_map_from(const MapSet& set, size_t index);
 
-// The WEN's input for a fitted frame: [identity, expression] (throws when the
-// frame is not fitted).
-Eigen::VectorXf frame_features(const Value& face_frame, size_t index_for_messages);
+// The age a prediction uses for a frame whose capture gives none (and the
+// generator's reference age).
+constexpr double kDefaultAge = 35;
+
+// How a frame becomes the WEN's input.
+struct FeatureRecipe {
+  bool age = false;  // [identity, age, expression] rather than [identity, expression]
+  // The age to use instead of the frame's own (NaN: the frame's, or
+  // kDefaultAge where the frame has none). `require_age`: a frame without
+  // an age is an error (training: every sample must say what it learns from).
+  double age_override = std::numeric_limits<double>::quiet_NaN();
+  bool require_age = false;
+};
+
+// The WEN's input for a fitted frame (throws when the frame is not fitted).
+Eigen::VectorXf frame_features(const Value& face_frame, size_t index_for_messages, const FeatureRecipe& recipe = {});
 // One row of frame_features per frame of a seq<face_frame>.
-Eigen::MatrixXf frame_feature_rows(const Sequence& frames);
+Eigen::MatrixXf frame_feature_rows(const Sequence& frames, const FeatureRecipe& recipe = {});
+// Whether every frame of the sequence has an age.
+bool every_frame_has_an_age(const Sequence& frames);
 
 }  // namespace furrow

@@ -77,6 +77,9 @@ TrainedWen train_wen(const Eigen::MatrixXf& features, const Eigen::MatrixXf& lat
   if (o.ensemble < 1) throw std::invalid_argument("WEN ensemble must have at least 1 member");
   if (o.schedule != "constant" && o.schedule != "cosine")
     throw std::invalid_argument("WEN learning-rate schedule '" + o.schedule + "' is neither 'constant' nor 'cosine'");
+  if (o.input_noise < 0 || o.noisy_inputs < 0 || o.noisy_inputs > features.cols())
+    throw std::invalid_argument(fmt::format("WEN: input noise {} on {} of {} inputs", o.input_noise, o.noisy_inputs, features.cols()));
+  const int64_t noisy = o.noisy_inputs;
   auto lock = lock_training();
   TorchThreads threads(o.threads);
   const torch::Tensor x = standardised(r, features), y = rows_tensor(latents);
@@ -110,8 +113,13 @@ TrainedWen train_wen(const Eigen::MatrixXf& features, const Eigen::MatrixXf& lat
         const double rate = 0.5 * o.learning_rate * (1 + std::cos(M_PI * progress / double(o.epochs)));
         for (auto& g : opt.param_groups()) static_cast<torch::optim::AdamOptions&>(g.options()).lr(rate);
       }
+      torch::Tensor batch = x.index_select(0, idx);
+      if (o.input_noise > 0 && noisy) {
+        const torch::Tensor noise = torch::randn({batch.size(0), noisy}, rng, torch::kFloat) * o.input_noise;
+        batch = torch::cat({batch.narrow(1, 0, noisy) + noise, batch.narrow(1, noisy, batch.size(1) - noisy)}, 1);
+      }
       // Eq. 10: the L2 distance between the latent and its prediction, batch mean.
-      const auto loss = (net->forward(x.index_select(0, idx)) - y.index_select(0, idx)).norm(2, {1}).mean();
+      const auto loss = (net->forward(batch) - y.index_select(0, idx)).norm(2, {1}).mean();
       return BatchLoss{loss, loss.item<double>(), 0.0};
     });
     r.states.push_back(save_state(*net));

@@ -35,6 +35,13 @@ struct WenTrainOptions {
   // Networks trained alike from seeds seed, seed + 1, ...; the prediction is
   // their mean (1: the paper's single network).
   int ensemble = 1;
+  // Gaussian noise of this SD (standardised units) added to the first
+  // `noisy_inputs` features of every training batch: for the identity, so
+  // that the network cannot tell a few dozen training people apart by
+  // directions of identity no new face shares, and learns what varies
+  // smoothly with identity instead (0: the paper's plain regression).
+  double input_noise = 0;
+  int noisy_inputs = 0;
   uint64_t seed = 1;
   int threads = 1;
   double max_loss = 1e8;

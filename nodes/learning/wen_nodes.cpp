@@ -8,6 +8,7 @@
 
 #include "graph/param_binding.h"
 #include "graph/registry.h"
+#include "graph/types/basic.h"
 #include "graph/types/metrics.h"
 #include "nodes/capture/face_frame_value.h"
 #include "nodes/learning/learning_values.h"
@@ -34,6 +35,21 @@ std::vector<ValuePtr> decode_maps(const VaeModelValue& vae, const Eigen::MatrixX
     maps.push_back(std::move(m));
   }
   return maps;
+}
+
+// How a trained WEN reads frames, with the age a node's `age` param asks for
+// (negative: each frame's own).
+FeatureRecipe recipe_of(const WenModelValue& wen, double age_param) {
+  FeatureRecipe r;
+  r.age = wen.takes_age;
+  if (age_param >= 0) r.age_override = age_param;
+  return r;
+}
+
+NodeSpec& age_param(NodeSpec& s) {
+  return s.param_float("age", -1,
+                       "the subject's age in years for the prediction (a WEN trained with ages); -1: each frame's own "
+                       "(its capture's age:), or 35 where it has none", -1, 120);
 }
 
 NodeSpec& predictor_inputs(NodeSpec& s) {
@@ -69,7 +85,7 @@ const ParamBinding<WenTrainOptions>& wen_training_params() {
 class TrainWenNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec spec = NodeSpec("wen.train", "6",
+    NodeSpec spec = NodeSpec("wen.train", "7",
                     "Trains the Wrinkle Embedding Network (paper section 5.1, Eq. 10): `layers` fully connected layers "
                     "of `hidden` units, each with batch norm, LeakyReLU(0.2) and dropout, then a linear layer to the "
                     "latent space, from a frame's standardised [identity, expression] vector to the VAE encoder's "
@@ -81,7 +97,16 @@ class TrainWenNode final : public Node {
         .output("metrics", "metrics", "wen_train_loss, wen_samples_per_second, wen_epochs")
         .output("history", "table", "per epoch (the ensemble's members one after another): epoch, loss "
                                     "(training curves)");
-    return wen_training_params().declare(spec).param_int("threads", 1, kTrainingThreadsDoc, 0, 1024);
+    return wen_training_params()
+        .declare(spec)
+        .param_int("threads", 1, kTrainingThreadsDoc, 0, 1024)
+        .param_float("identity_noise", 0,
+                     "SD of Gaussian noise (standardised units) on the identity inputs of every training batch: the "
+                     "network then learns what varies smoothly with identity rather than telling the training people "
+                     "apart (0: the paper's plain regression)", 0, 100)
+        .param_choice("age_input", "auto", {"auto", "on", "off"},
+                      "the subject's age as an input between identity and expression: auto when every training frame "
+                      "has one (its capture's age:), on (then every frame must), off");
   }
   void compute(ComputeContext& ctx) const override {
     const auto& p = ctx.params();
@@ -90,14 +115,22 @@ class TrainWenNode final : public Node {
     auto maps = ctx.in<Sequence>("maps");
     if (frames->size() != maps->size())
       throw std::runtime_error(fmt::format("{} frames but {} maps: they must pair up", frames->size(), maps->size()));
-    const Eigen::MatrixXf x = frame_feature_rows(*frames);
+    const std::string age_input = p.get_string("age_input");
+    FeatureRecipe recipe;
+    recipe.age = age_input == "on" || (age_input == "auto" && every_frame_has_an_age(*frames));
+    recipe.require_age = true;
+    const Eigen::MatrixXf x = frame_feature_rows(*frames, recipe);
     const Eigen::MatrixXf z = vae_encode(vae->vae, SequenceMapSource(maps));
     WenTrainOptions o = wen_training_params().read(p);
     o.threads = training_threads(ctx);
-    ctx.log().info(fmt::format("{} samples, {} features -> {} latent, {} epochs, batch {}", x.rows(), x.cols(), z.cols(), o.epochs, o.batch));
+    o.input_noise = p.get_float("identity_noise");
+    o.noisy_inputs = frames->size() ? int(frames->item<FaceFrameValue>(0)->fit_identity.size()) : 0;
+    ctx.log().info(fmt::format("{} samples, {} features{} -> {} latent, {} epochs, batch {}", x.rows(), x.cols(),
+                               recipe.age ? " (age among them)" : "", z.cols(), o.epochs, o.batch));
     TrainingProgress progress(ctx, "WEN", o.epochs * o.ensemble);
     auto v = std::make_shared<WenModelValue>();
     v->wen = train_wen(x, z, o, progress.hooks());
+    v->takes_age = recipe.age;
     auto m = std::make_shared<Metrics>();
     m->set("wen_train_loss", v->wen.history.back().loss);
     m->set("wen_samples_per_second", TrainingProgress::mean_throughput(v->wen.history));
@@ -113,17 +146,37 @@ FURROW_NODE(TrainWenNode);
 class PredictMapNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec s("wen.predict", "2",
-               "A frame's wrinkle map predicted from its identity and expression vectors: WEN, then the VAE's "
-               "decoder. Run it with foreach over frames.");
-    predictor_inputs(s).input("frame", "face_frame", "a fitted frame").output("map", "float_map", "the predicted map");
-    return s;
+    NodeSpec s("wen.predict", "3",
+               "A frame's wrinkle map predicted from its identity and expression vectors (and age, for a WEN trained "
+               "with ages): WEN, then the VAE's decoder. Run it with foreach over frames. With identity_from_input, "
+               "the identity is the identity input's instead of the frame's: e.g. a target's own shape fitted in the "
+               "bilinear model, so that two targets with the same expression get wrinkles of their own.");
+    predictor_inputs(s)
+        .input("frame", "face_frame", "a fitted frame")
+        .input("identity", "face_frame", "a fitted frame whose identity vector the WEN takes (with identity_from_input)", true)
+        .input("age", "scalar", "the age for this frame (years; before the age param)", true)
+        .output("map", "float_map", "the predicted map")
+        .param_bool("identity_from_input", false,
+                    "take the identity from the identity input rather than from the frame (the paper: the frame's)");
+    return age_param(s);
   }
   void compute(ComputeContext& ctx) const override {
     auto vae = ctx.in<VaeModelValue>("vae");
     auto wen = ctx.in<WenModelValue>("wen");
     check_pair(*vae, *wen);
-    const Eigen::MatrixXf x = frame_features(*ctx.in<FaceFrameValue>("frame"), ctx.frame().value_or(0)).transpose();
+    auto frame = ctx.in<FaceFrameValue>("frame");
+    if (ctx.params().get_bool("identity_from_input")) {
+      if (!ctx.has_input("identity")) throw std::runtime_error("identity_from_input is set, but input 'identity' is not connected");
+      auto id = ctx.in<FaceFrameValue>("identity");
+      if (id->fit_identity.size() != frame->fit_identity.size())
+        throw std::runtime_error(fmt::format("input 'identity' has {} identity weights, the frame {}: fit both with the same "
+                                             "bilinear model", id->fit_identity.size(), frame->fit_identity.size()));
+      auto swapped = std::make_shared<FaceFrameValue>(*frame);
+      swapped->fit_identity = id->fit_identity;
+      frame = swapped;
+    }
+    const double age = ctx.has_input("age") ? ctx.in<Scalar>("age")->value : ctx.params().get_float("age");
+    const Eigen::MatrixXf x = frame_features(*frame, ctx.frame().value_or(0), recipe_of(*wen, age)).transpose();
     auto maps = decode_maps(*vae, wen_predict(wen->wen, x), ctx.in<FloatMap>("template").get());
     ctx.set_output("map", maps.front());
   }
@@ -133,7 +186,7 @@ FURROW_NODE(PredictMapNode);
 class SampleMapsNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec s("wen.sample", "2",
+    NodeSpec s("wen.sample", "3",
                "Several plausible wrinkle maps for one face (paper Fig. 13): the WEN's input, standardised, plus "
                "Gaussian noise of SD `sigma`, decoded; the first map is the noise-free prediction.");
     predictor_inputs(s)
@@ -142,13 +195,14 @@ class SampleMapsNode final : public Node {
         .param_int("count", 6, "maps to draw (the first without noise)", 1, 10000)
         .param_float("sigma", 0.1, "noise SD on the standardised feature vector", 0, 100)
         .param_int("seed", 1, "noise seed", 0, 1e15);
-    return s;
+    return age_param(s);
   }
   void compute(ComputeContext& ctx) const override {
     auto vae = ctx.in<VaeModelValue>("vae");
     auto wen = ctx.in<WenModelValue>("wen");
     check_pair(*vae, *wen);
-    const Eigen::VectorXf f = frame_features(*ctx.in<FaceFrameValue>("frame"), ctx.frame().value_or(0));
+    const Eigen::VectorXf f =
+        frame_features(*ctx.in<FaceFrameValue>("frame"), ctx.frame().value_or(0), recipe_of(*wen, ctx.params().get_float("age")));
     const int count = int(ctx.params().get_int("count"));
     const double sigma = ctx.params().get_float("sigma");
     std::mt19937_64 rng(uint64_t(ctx.params().get_int("seed")));
@@ -168,7 +222,7 @@ FURROW_NODE(SampleMapsNode);
 class InterpolateMapsNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec s("wen.interpolate", "2",
+    NodeSpec s("wen.interpolate", "3",
                "Bilinear interpolation in latent space (paper Fig. 18): the four corners are the WEN's latents for "
                "two identities × two expressions taken from frames; an N×N grid of decoded maps, row-major, rows "
                "going from the first identity to the second, columns from the first expression to the second.");
@@ -200,10 +254,11 @@ class InterpolateMapsNode final : public Node {
     const auto ids = pick("identity_frames"), exps = pick("expression_frames");
     auto face = [&](size_t id_frame, size_t exp_frame) {
       // [identity of one frame, expression of the other]
-      Eigen::VectorXf f = frame_features(*frames->at(id_frame), id_frame);
+      const FeatureRecipe recipe = recipe_of(*wen, -1);
+      Eigen::VectorXf f = frame_features(*frames->at(id_frame), id_frame, recipe);
       const auto fe = frames->item<FaceFrameValue>(exp_frame);
       const Eigen::Index k_exp = fe->fit_expression.size();
-      f.tail(k_exp) = frame_features(*fe, exp_frame).tail(k_exp);
+      f.tail(k_exp) = frame_features(*fe, exp_frame, recipe).tail(k_exp);
       return f;
     };
     Eigen::MatrixXf corners(4, wen->wen.arch.inputs);

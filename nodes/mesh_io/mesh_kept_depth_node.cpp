@@ -30,14 +30,18 @@ Eigen::VectorXd frame_property(const Sequence& frames, size_t i, const std::stri
 class MeshKeptDepthNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("mesh.kept_depth", "1",
+    return NodeSpec("mesh.kept_depth", "2",
                     "How much of a true per-vertex displacement the results keep, over all frames: the "
                     "least-squares slope of result against truth through the origin (kept: 1 all of the depth, "
                     "0.5 furrows half as deep, 0 nothing in the right places) and the RMS error, as the learning's "
-                    "vertex-domain measures; per frame too (kept_000, ...).")
+                    "vertex-domain measures; per frame too (kept_000, result_rms_000, truth_rms_000, ...), with the "
+                    "range of result RMS over truth RMS across frames and whether each RMS rises frame to frame "
+                    "(e.g. over ages in order).")
         .input("meshes", "seq<mesh>", "the results, each with the property")
         .input("truths", "seq<mesh>", "the truths, frame by frame, of the results' vertex count")
-        .output("metrics", "metrics", "kept, rms, truth_rms, result_rms, min_frame_kept, kept_NNN per frame")
+        .output("metrics", "metrics",
+                "kept, rms, truth_rms, result_rms, min_frame_kept, rms_ratio_min, rms_ratio_max, result_rms_rising, "
+                "truth_rms_rising (1 or 0), and kept_NNN, result_rms_NNN, truth_rms_NNN per frame")
         .param_string("property", "displacement", "the results' per-vertex scalar")
         .param_string("truth_property", "displacement", "the truths' per-vertex scalar");
   }
@@ -50,16 +54,26 @@ class MeshKeptDepthNode final : public Node {
     const std::string prop = ctx.params().get_string("property"), truth_prop = ctx.params().get_string("truth_property");
     auto m = std::make_shared<Metrics>();
     KeptDepthSum all;
-    double min_kept = 1e300;
+    double min_kept = 1e300, ratio_min = 1e300, ratio_max = -1e300, last_result = -1, last_truth = -1;
+    bool result_rising = true, truth_rising = true;
     for (size_t i = 0; i < results->size(); ++i) {
       const Eigen::VectorXd e = frame_property(*results, i, prop, "meshes");
       const Eigen::VectorXd t = frame_property(*truths, i, truth_prop, "truths");
       if (e.size() != t.size())
         throw std::runtime_error(fmt::format("frame {}: 'meshes' has {} vertices, 'truths' {}", i, e.size(), t.size()));
       all.add(e, t);
-      const double k = kept_depth(e, t).kept;
-      m->set(fmt::format("kept_{:03d}", i), k);
-      min_kept = std::min(min_kept, k);
+      const KeptDepth one = kept_depth(e, t);
+      m->set(fmt::format("kept_{:03d}", i), one.kept);
+      m->set(fmt::format("result_rms_{:03d}", i), one.estimate_rms);
+      m->set(fmt::format("truth_rms_{:03d}", i), one.truth_rms);
+      min_kept = std::min(min_kept, one.kept);
+      if (one.truth_rms > 0) {
+        ratio_min = std::min(ratio_min, one.estimate_rms / one.truth_rms);
+        ratio_max = std::max(ratio_max, one.estimate_rms / one.truth_rms);
+      }
+      result_rising = result_rising && one.estimate_rms > last_result;
+      truth_rising = truth_rising && one.truth_rms > last_truth;
+      last_result = one.estimate_rms, last_truth = one.truth_rms;
     }
     const KeptDepth k = all.result();
     m->set("kept", k.kept);
@@ -67,6 +81,9 @@ class MeshKeptDepthNode final : public Node {
     m->set("truth_rms", k.truth_rms);
     m->set("result_rms", k.estimate_rms);
     m->set("min_frame_kept", min_kept);
+    if (ratio_max >= 0) m->set("rms_ratio_min", ratio_min), m->set("rms_ratio_max", ratio_max);
+    m->set("result_rms_rising", result_rising ? 1 : 0);
+    m->set("truth_rms_rising", truth_rising ? 1 : 0);
     ctx.out("metrics", std::move(m));
   }
 };

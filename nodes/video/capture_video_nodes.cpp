@@ -56,7 +56,7 @@ const ParamBinding<IngestOptions>& ingest_params() {
 class SynthesizeCaptureNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec s("capture.synthesize", "6",
+    NodeSpec s("capture.synthesize", std::string("7.") + kWrinkleModelVersion,
                "Synthetic captures with ground truth: each subject (a row of identities) performs smooth "
                "expression trajectories (a session script through every expression, or random targets); writes capture folders (video via OpenCV's VideoWriter, per-frame coarse "
                "and detailed positions, true weights) under the node's work folder.");

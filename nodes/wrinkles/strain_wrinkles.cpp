@@ -62,13 +62,13 @@ SubjectTraits subject_traits(const Eigen::VectorXd& w, double variation, double 
   // The wavelength varies least: a subject's crests move by its change times
   // their distance from the layout's origin, and beyond a quarter of a
   // wavelength the pattern is another.
-  t.wavelength = 1 + 0.4 * variation * projection(1);
+  t.wavelength = 1 + 0.07 * variation * projection(1);
   t.depth = 1 + variation * projection(2);
   t.sharpness = 1 + variation * projection(3);
   t.asymmetry = 0.5 * variation * projection(4);
   // Up to about half a wavelength: lines in one person break and wobble in
   // other places than in another.
-  t.pattern_offset = 0.6 * Eigen::Vector3d(projection(5), projection(6), projection(7));
+  t.pattern_offset = 0.15 * Eigen::Vector3d(projection(5), projection(6), projection(7));
   t.age = age;
   return t;
 }
@@ -304,7 +304,7 @@ Eigen::VectorXd static_detail(const Eigen::MatrixX3d& pattern, const WrinklePara
   GradientNoise3 detail(seed ^ 0xfeedULL);
   const double amplitude = prm.fine_detail * age_effect(traits.age).static_detail;
   const double fs = 1.0 / std::max(prm.fine_detail_size, 1e-9);
-  const Eigen::Vector3d offset = traits.pattern_offset;
+  const Eigen::Vector3d offset = 0.5 * traits.pattern_offset;
   Eigen::VectorXd d(pattern.rows());
   for (Eigen::Index v = 0; v < pattern.rows(); ++v) {
     // The second octave at 2/3 of the size, not 1/2: finer than that, a
@@ -317,7 +317,7 @@ Eigen::VectorXd static_detail(const Eigen::MatrixX3d& pattern, const WrinklePara
 
 Eigen::VectorXd strain_wrinkles(const TriMesh& topology, const Eigen::MatrixX3d& p0, const Eigen::MatrixX3d& p1,
                                 const WrinkleParams& prm, const SubjectTraits& traits, WrinkleFields* out_fields,
-                                const SkinLayout& layout) {
+                                const SkinLayout& layout, const Eigen::MatrixX3d& pattern_expression) {
   WrinkleFields f = compression_field(topology, p0, p1, prm.smoothing_iterations);
   const Eigen::Index nv = f.compression.size();
   auto check = [&](Eigen::Index rows, const char* what) {
@@ -337,8 +337,22 @@ Eigen::VectorXd strain_wrinkles(const TriMesh& topology, const Eigen::MatrixX3d&
   const double wavelength = std::max(prm.wavelength * traits.wavelength, 1e-6);
   Eigen::Vector3d origin = pattern.colwise().mean().transpose();
   if (layout.origin) origin = *layout.origin;
-  f.phase = crest_phase(f, nb, p0, pattern, origin, traits.pattern_offset, wavelength, prm.strain_threshold,
-                        std::clamp(prm.irregularity, 0.0, 2.0), seed);
+  // Where the crests lie: from the pattern's own compression under the same
+  // expression when it is given (the mean face: the same lines on every
+  // face, as a point of skin folds where it folds), else from the subject's.
+  // A subject's own directions turned its crests about the origin: a few
+  // degrees moved lines 5 cm away by a wavelength, and the mean of other
+  // people's wrinkles kept 0.28 of a new person's depth.
+  if (pattern_expression.rows() && layout.pattern.rows()) {
+    check(pattern_expression.rows(), "pattern expression");
+    WrinkleFields pf = compression_field(topology, layout.pattern, pattern_expression, prm.smoothing_iterations);
+    align_directions(pf, nb, prm.strain_threshold);
+    f.phase = crest_phase(pf, nb, layout.pattern, pattern, origin, traits.pattern_offset, wavelength, prm.strain_threshold,
+                          std::clamp(prm.irregularity, 0.0, 2.0), seed);
+  } else {
+    f.phase = crest_phase(f, nb, p0, pattern, origin, traits.pattern_offset, wavelength, prm.strain_threshold,
+                          std::clamp(prm.irregularity, 0.0, 2.0), seed);
+  }
   Eigen::VectorXd disp = furrow_displacement(f, pattern, layout, prm, traits, wavelength, seed);
   disp += static_detail(pattern, prm, traits);
   if (out_fields) *out_fields = std::move(f);

@@ -23,6 +23,11 @@
 
 namespace furrow {
 
+// The generator's own version: every node that makes ground-truth wrinkles
+// puts it into its version, so a change of the model (not only of a node)
+// recomputes what the cache holds. Raise it with every change of the output.
+constexpr const char* kWrinkleModelVersion = "w3";
+
 struct WrinkleParams {
   double wavelength = 0.65;       // crest spacing (model units, cm) for an average subject
   double depth = 0.12;            // furrow depth at saturating compression (cm)
@@ -72,6 +77,9 @@ SubjectTraits subject_traits(const Eigen::VectorXd& identity_weights, double var
 //   dynamic depth     1 + 0.4·t    (20: 0.8, 35: 1, 50: 1.2, 65: 1.4, 80: 1.6)
 //   strain threshold  1 − 0.3·t    (older skin folds at smaller compression)
 //   static detail     1 + 0.5·t    (20: 0.75, 50: 1.25, 80: 1.75)
+// Age leaves the lines' spacing alone: a change of spacing moves crests far
+// from their anchor by whole wavelengths, and a learning that must find a
+// person's lines from their age would lose them.
 struct AgeEffect {
   double dynamic_depth = 1, strain_threshold = 1, static_detail = 1;
 };
@@ -104,10 +112,14 @@ struct WrinkleFields {
 
 // Per-vertex displacement along the expression face's normal. Positions are
 // V × 3. `fields`, when given, receives the intermediate fields.
+// `pattern_expression`: the layout's pattern face (the model's mean face)
+// performing the same expression; given, the crests' phase comes from its
+// compression, so every subject's lines lie on the same skin, and the
+// subject's own compression sets only how deep they are.
 Eigen::VectorXd strain_wrinkles(const TriMesh& topology, const Eigen::MatrixX3d& neutral_positions,
                                 const Eigen::MatrixX3d& expression_positions, const WrinkleParams& params,
                                 const SubjectTraits& traits = {}, WrinkleFields* fields = nullptr,
-                                const SkinLayout& layout = {});
+                                const SkinLayout& layout = {}, const Eigen::MatrixX3d& pattern_expression = {});
 
 // The static fine detail alone (what the skin carries at rest), per vertex.
 Eigen::VectorXd static_detail(const Eigen::MatrixX3d& pattern_positions, const WrinkleParams& params,

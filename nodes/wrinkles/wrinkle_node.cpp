@@ -1,6 +1,9 @@
 // face.wrinkles: ground-truth wrinkles of one subject and expression;
 // mesh.displace: a per-vertex displacement applied along the normals.
+#include <fmt/format.h>
+
 #include "graph/registry.h"
+#include "graph/types/basic.h"
 #include "graph/types/matrix.h"
 #include "nodes/values/mesh.h"
 #include "nodes/face_model/face_model_value.h"
@@ -14,7 +17,7 @@ namespace furrow {
 class WrinkleNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec s("face.wrinkles", "3",
+    NodeSpec s("face.wrinkles", std::string("4.") + kWrinkleModelVersion,
                "Strain-driven ground-truth wrinkles for a subject performing an expression: furrows across the "
                "compression between the subject's neutral and expression faces, irregular along their lines, one "
                "crease in the nasolabial folds, with identity-dependent wavelength, depth, sharpness, asymmetry and "
@@ -22,6 +25,7 @@ class WrinkleNode final : public Node {
     s.input("model", "face_model", "the face model")
         .input("identity", "vector", "identity weights (default: the identity param)", true)
         .input("expression", "vector", "expression weights (default: the expressions param)", true)
+        .input("age", "scalar", "the subject's age in years (default: the age param)", true)
         .output("coarse", "mesh", "the expression face, with per-vertex 'displacement' and 'compression'")
         .output("detailed", "mesh", "the expression face moved along its normals by the displacement")
         .param_floats("identity", {}, "identity weights when the identity input is unconnected")
@@ -35,11 +39,14 @@ class WrinkleNode final : public Node {
     Eigen::VectorXd w_id, w_exp;
     subject_and_expression(ctx, fm, w_id, w_exp);
     const WrinkleParams wp = wrinkle_params_from(ctx.params());
+    const double age = ctx.has_input("age") ? ctx.in<Scalar>("age")->value : ctx.params().get_float("age");
+    if (!(age >= 0 && age <= 150)) throw std::runtime_error(fmt::format("input 'age' is {}, not a person's age in years", age));
     const Eigen::MatrixX3d neutral = identity_face(fm, w_id), expr = expression_face(fm, w_id, w_exp);
     WrinkleFields fields;
     const Eigen::VectorXd disp =
         strain_wrinkles(fm.neutral, neutral, expr, wp,
-                        subject_traits(w_id, wp.subject_variation, ctx.params().get_float("age")), &fields, skin_layout(fm));
+                        subject_traits(w_id, wp.subject_variation, age), &fields, skin_layout(fm),
+                        expression_face(fm, Eigen::VectorXd(), w_exp));
     auto coarse = std::make_shared<Mesh>();
     coarse->mesh = mesh_with_positions(fm.neutral, expr);
     auto hd = coarse->add_scalar_property("displacement"), hc = coarse->add_scalar_property("compression");

@@ -1,0 +1,181 @@
+# The paper's Fig. 10 and what issue 31 asks of identity and age: the demo's
+# models (the same vars as graphs/demo.yaml, so its cache serves) predict the
+# wrinkles of faces they never saw and of faces they did, for the four demo
+# expressions, against the truth (procedural data: known); two faces of
+# different identity get wrinkles of their own (the transfer graphs'
+# own_identity); one face over ages 20 to 80.
+#
+#   furrow run graphs/identities.yaml --out I
+#
+# I/metrics.json: identity_unseen_kept, identity_captured_kept (the least-
+# squares slope of predicted against true displacement at the reference's
+# vertices, 1 = all of the depth), identity_pattern_correlation (the
+# pairwise distances of the predicted maps against those of the true ones),
+# identity_own_truth_closer (of the two targets, the fraction closer to their
+# own truth than to the other's), age_monotone, age_ratio_min, age_ratio_max
+# (predicted over true RMS at each age). I/renders_unseen_predicted.png and
+# I/renders_unseen_true.png: the grid, a row per face (colour-mapped, ±0.3 mm).
+# About 3 minutes on 2 cores with the demo's models cached (make demo first);
+# about 8 cold.
+vars:
+  subjects: 24
+  seconds: 6
+  held_out_subjects: 4
+  model_subjects: 30
+  map_size: 128
+  vae_epochs: 10
+  wen_epochs: 1000
+  seed: 1
+  age: 35
+  novel_subjects: 10       # faces never captured (another seed than the captured ones')
+  grid_cells: 16           # the pictures: the first 4 of them × the 4 expressions
+
+include:
+  learn: {file: lib/learn.yaml}
+
+nodes:
+  expressions:
+    type: face.expression_set
+    in: {model: learn.data.model}
+    params:
+      expressions:
+        - browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1
+        - browDown_L=1+browDown_R=1
+        - eyeSquint_L=1+eyeSquint_R=1+cheekSquint_L=1+cheekSquint_R=1
+        - mouthSmile_L=1+mouthSmile_R=1
+
+  # --- faces never captured, and captured ones, × the four expressions -----
+  novel: {type: face.subjects, in: {model: learn.data.model}, params: {count: "${novel_subjects}", seed: 777}}
+  unseen_grid: {type: face.grid, in: {identities: novel.identities, expressions: expressions.expressions}, params: {ages: ["${age}"]}}
+  captured_grid:
+    type: face.grid
+    in: {identities: learn.data.captured_subjects, expressions: expressions.expressions}
+    params: {ages: ["${age}"], subjects: "${novel_subjects}"}
+
+  unseen_truth:
+    type: face.wrinkles
+    foreach: [identity, expression, age]
+    in: {model: learn.data.model, identity: unseen_grid.identities, expression: unseen_grid.expressions, age: unseen_grid.ages}
+  captured_truth:
+    type: face.wrinkles
+    foreach: [identity, expression, age]
+    in: {model: learn.data.model, identity: captured_grid.identities, expression: captured_grid.expressions,
+         age: captured_grid.ages}
+  # Each face fitted on its own (Eq. 12-13), its map predicted, drawn on its coarse face.
+  unseen_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: unseen_truth.coarse}}
+  unseen_fitted:
+    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: unseen_frames.frame}, params: {identity: frame}}
+  unseen_maps:
+    type: wen.predict
+    foreach: [frame, age]
+    in: {vae: learn.vae.model, wen: learn.wen.model, frame: unseen_fitted.frame, age: unseen_grid.ages}
+  unseen_predicted: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: unseen_truth.coarse, map: unseen_maps.map}}
+  captured_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: captured_truth.coarse}}
+  captured_fitted:
+    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: captured_frames.frame}, params: {identity: frame}}
+  captured_maps:
+    type: wen.predict
+    foreach: [frame, age]
+    in: {vae: learn.vae.model, wen: learn.wen.model, frame: captured_fitted.frame, age: captured_grid.ages}
+  captured_predicted: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: captured_truth.coarse, map: captured_maps.map}}
+
+  unseen_kept: {type: mesh.kept_depth, in: {meshes: unseen_predicted.mesh, truths: unseen_truth.coarse}}
+  captured_kept: {type: mesh.kept_depth, in: {meshes: captured_predicted.mesh, truths: captured_truth.coarse}}
+  unseen_patterns: {type: mesh.patterns, in: {results: unseen_predicted.mesh, truths: unseen_truth.coarse}, params: {group_stride: 4}}
+
+  # --- two faces given the same expressions, each taking the WEN's identity
+  # from its own shape (wen.predict's identity_from_input, which the transfer
+  # graphs' own_identity sets): each closer to its own truth than to the
+  # other's? The expression comes, as in the transfer, on the reference (the
+  # first captured subject); the identity from each face fitted at rest.
+  own_expressions: {type: seq.slice, in: {frames: expressions.expressions}, params: {stop: 2}}
+  reference_identity: {type: matrix.row, in: {matrix: learn.data.captured_subjects}, params: {row: 0}}
+  reference_faces:
+    {type: face.instance, foreach: expression, in: {model: learn.data.model, identity: reference_identity.vector, expression: own_expressions.frames}}
+  reference_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: reference_faces.mesh}}
+  reference_fitted:
+    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: reference_frames.frame}, params: {identity: frame}}
+  face_a: {type: face.instance, in: {model: learn.data.model}, params: {identity: [0.9, -0.6, 0.4, 0.7, -0.3, 0.5]}}
+  face_b: {type: face.instance, in: {model: learn.data.model}, params: {identity: [-1.2, 0.8, -0.9, -0.4, 1.1, -0.7]}}
+  face_a_frame: {type: capture.frame_from_mesh, in: {mesh: face_a.mesh}}
+  face_b_frame: {type: capture.frame_from_mesh, in: {mesh: face_b.mesh}}
+  face_a_identity: {type: bilinear.fit, in: {bilinear: learn.data.bilinear, frame: face_a_frame.frame}, params: {identity: frame}}
+  face_b_identity: {type: bilinear.fit, in: {bilinear: learn.data.bilinear, frame: face_b_frame.frame}, params: {identity: frame}}
+  own_maps_a:
+    type: wen.predict
+    foreach: frame
+    in: {vae: learn.vae.model, wen: learn.wen.model, frame: reference_fitted.frame, identity: face_a_identity.frame}
+    params: {identity_from_input: true, age: "${age}"}
+  own_maps_b:
+    type: wen.predict
+    foreach: frame
+    in: {vae: learn.vae.model, wen: learn.wen.model, frame: reference_fitted.frame, identity: face_b_identity.frame}
+    params: {identity_from_input: true, age: "${age}"}
+  own_truth_a:
+    type: face.wrinkles
+    foreach: expression
+    in: {model: learn.data.model, expression: own_expressions.frames}
+    params: {identity: [0.9, -0.6, 0.4, 0.7, -0.3, 0.5], age: "${age}"}
+  own_truth_b:
+    type: face.wrinkles
+    foreach: expression
+    in: {model: learn.data.model, expression: own_expressions.frames}
+    params: {identity: [-1.2, 0.8, -0.9, -0.4, 1.1, -0.7], age: "${age}"}
+  own_predicted_a: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: own_truth_a.coarse, map: own_maps_a.map}}
+  own_predicted_b: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: own_truth_b.coarse, map: own_maps_b.map}}
+  own_results: {type: seq.concat, in: {first: own_predicted_a.mesh, second: own_predicted_b.mesh}}
+  own_truths: {type: seq.concat, in: {first: own_truth_a.coarse, second: own_truth_b.coarse}}
+  # Items 0, 1 (face a) against 2, 3 (face b), expression by expression.
+  own_patterns: {type: mesh.patterns, in: {results: own_results.frames, truths: own_truths.frames}, params: {group_stride: 2}}
+
+  # --- one face over ages ---------------------------------------------------
+  age_grid:
+    type: face.grid
+    in: {identities: novel.identities, expressions: expressions.expressions}
+    params: {ages: [20, 35, 50, 65, 80], subjects: 1}
+  age_raise: {type: seq.slice, in: {frames: age_grid.identities}, params: {stop: 5}}
+  age_raise_expressions: {type: seq.slice, in: {frames: age_grid.expressions}, params: {stop: 5}}
+  age_raise_ages: {type: seq.slice, in: {frames: age_grid.ages}, params: {stop: 5}}
+  age_truth:
+    type: face.wrinkles
+    foreach: [identity, expression, age]
+    in: {model: learn.data.model, identity: age_raise.frames, expression: age_raise_expressions.frames, age: age_raise_ages.frames}
+  age_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: age_truth.coarse}}
+  age_fitted:
+    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: age_frames.frame}, params: {identity: frame}}
+  age_maps:
+    type: wen.predict
+    foreach: [frame, age]
+    in: {vae: learn.vae.model, wen: learn.wen.model, frame: age_fitted.frame, age: age_raise_ages.frames}
+  age_predicted: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: age_truth.coarse, map: age_maps.map}}
+  age_kept: {type: mesh.kept_depth, in: {meshes: age_predicted.mesh, truths: age_truth.coarse}}
+
+  # --- pictures: the first grid_rows faces never seen, predicted and true ---
+  unseen_shown: {type: seq.slice, in: {frames: unseen_predicted.mesh}, params: {stop: "${grid_cells}"}}
+  unseen_true_shown: {type: seq.slice, in: {frames: unseen_truth.coarse}, params: {stop: "${grid_cells}"}}
+  unseen_renders:
+    {type: render.mesh, foreach: mesh, in: {mesh: unseen_shown.frames}, params: {property: displacement, range: 0.03, width: 410, height: 512}}
+  unseen_true_renders:
+    {type: render.mesh, foreach: mesh, in: {mesh: unseen_true_shown.frames}, params: {property: displacement, range: 0.03, width: 410, height: 512}}
+  unseen_grid_picture: {type: image.row, in: {images: unseen_renders.image}, params: {columns: 4}}
+  unseen_true_grid_picture: {type: image.row, in: {images: unseen_true_renders.image}, params: {columns: 4}}
+
+  summary:
+    type: metrics.merge
+    in: {unseen_: unseen_kept.metrics, captured_: captured_kept.metrics, patterns_: unseen_patterns.metrics,
+         own_: own_patterns.metrics, age_: age_kept.metrics}
+  named:
+    type: metrics.select
+    in: {metrics: summary.metrics}
+    params:
+      names: [unseen_kept=identity_unseen_kept, captured_kept=identity_captured_kept,
+              patterns_pattern_correlation=identity_pattern_correlation, own_own_truth_closer=identity_own_truth_closer,
+              age_result_rms_rising=age_monotone, age_truth_rms_rising=age_truth_monotone,
+              age_rms_ratio_min=age_ratio_min, age_rms_ratio_max=age_ratio_max,
+              unseen_truth_rms, unseen_result_rms, captured_truth_rms, captured_result_rms]
+
+outputs:
+  metrics: {from: named.metrics}
+  age_per_frame: {from: age_kept.metrics, metrics_prefix: age_}   # age_result_rms_000 ... at 20, 35, 50, 65, 80
+  renders_unseen_predicted: unseen_grid_picture.image
+  renders_unseen_true: unseen_true_grid_picture.image

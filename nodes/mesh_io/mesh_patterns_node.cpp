@@ -1,0 +1,91 @@
+// mesh.patterns: whether results differ from each other as their truths do
+// (different faces with the same expression get distinct wrinkles, the
+// paper's Fig. 10), and whether each result is closer to its own truth than
+// to the others'.
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "graph/registry.h"
+#include "graph/types/metrics.h"
+#include "graph/types/sequence.h"
+#include "nodes/mesh_io/mesh_properties.h"
+#include "nodes/values/mesh.h"
+
+namespace furrow {
+
+namespace {
+
+double rms_between(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return std::sqrt((a - b).squaredNorm() / double(std::max<Eigen::Index>(a.size(), 1)));
+}
+
+std::vector<Eigen::VectorXd> properties(const Sequence& s, const std::string& name, const char* port) {
+  std::vector<Eigen::VectorXd> out;
+  for (size_t i = 0; i < s.size(); ++i) {
+    try {
+      out.push_back(scalar_property(*s.item<Mesh>(i), name));
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(fmt::format("input '{}' frame {}: {}", port, i, e.what()));
+    }
+    if (out.back().size() != out.front().size())
+      throw std::runtime_error(fmt::format("input '{}' frame {} has {} vertices, frame 0 {}", port, i, out.back().size(), out.front().size()));
+  }
+  return out;
+}
+
+}  // namespace
+
+class MeshPatternsNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("mesh.patterns", "1",
+                    "Whether results differ as their truths do: the Pearson correlation between the pairwise RMS "
+                    "distances of the results and those of the truths (every pair i < j), and the fraction of results "
+                    "closer (RMS) to their own truth than to every other truth of the same group (items i and j are of "
+                    "a group when i and j leave the same remainder by `group_stride`: in a subject-major grid of M "
+                    "expressions, stride M compares different subjects with the same expression).")
+        .input("results", "seq<mesh>", "the results, each with the property")
+        .input("truths", "seq<mesh>", "their truths, item by item")
+        .output("metrics", "metrics", "pattern_correlation, own_truth_closer, pairs")
+        .param_string("property", "displacement", "the results' per-vertex scalar")
+        .param_string("truth_property", "displacement", "the truths' per-vertex scalar")
+        .param_int("group_stride", 1, "items i, j are compared for own_truth_closer when i ≡ j mod this (1: all)", 1, 1e9);
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto rs = ctx.in<Sequence>("results");
+    auto ts = ctx.in<Sequence>("truths");
+    if (rs->size() != ts->size())
+      throw std::runtime_error(fmt::format("input 'results' has {} items, 'truths' {}", rs->size(), ts->size()));
+    if (rs->size() < 2) throw std::runtime_error("input 'results' needs two items or more to compare");
+    const auto r = properties(*rs, ctx.params().get_string("property"), "results");
+    const auto t = properties(*ts, ctx.params().get_string("truth_property"), "truths");
+    if (r.front().size() != t.front().size())
+      throw std::runtime_error(fmt::format("results have {} vertices, truths {}", r.front().size(), t.front().size()));
+    const size_t n = r.size(), stride = size_t(ctx.params().get_int("group_stride"));
+    double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0, pairs = 0;
+    for (size_t i = 0; i < n; ++i)
+      for (size_t j = i + 1; j < n; ++j) {
+        const double x = rms_between(r[i], r[j]), y = rms_between(t[i], t[j]);
+        sx += x, sy += y, sxx += x * x, syy += y * y, sxy += x * y, pairs += 1;
+      }
+    const double cov = sxy / pairs - sx * sy / (pairs * pairs), vx = sxx / pairs - sx * sx / (pairs * pairs),
+                 vy = syy / pairs - sy * sy / (pairs * pairs);
+    double closer = 0, compared = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const double own = rms_between(r[i], t[i]);
+      bool any = false, best = true;
+      for (size_t j = 0; j < n; ++j)
+        if (j != i && j % stride == i % stride) any = true, best = best && own < rms_between(r[i], t[j]);
+      if (any) closer += best ? 1 : 0, compared += 1;
+    }
+    auto m = std::make_shared<Metrics>();
+    m->set("pattern_correlation", vx > 0 && vy > 0 ? cov / std::sqrt(vx * vy) : 0.0);
+    if (compared > 0) m->set("own_truth_closer", closer / compared);
+    m->set("pairs", pairs);
+    ctx.out("metrics", std::move(m));
+  }
+};
+FURROW_NODE(MeshPatternsNode);
+
+}  // namespace furrow
