@@ -39,6 +39,8 @@ demo: build
 	@echo "  renders_reference_wrinkle_maps.png                        the predicted maps bump-mapped per pixel onto the coarse reference"
 	@echo "  video.avi, renders_animation.png                           the animation: coarse | Eq. 14 | Eq. 15 wrinkles (Fig. 9)"
 	@echo "  maps_head_wrinkled_three_quarter.png, head_landmarks.png  a whole head (scalp, neck) as the target, its landmarks found"
+	@echo "  maps_new_faces_brow_raise.png, maps_age_brow_raise.png     four faces never seen with one brow raise; one of them at 20-80"
+	@echo "  maps_region_gains.png                                      the reference's raise: none, forehead x2, forehead 0, glabella 0"
 	@echo "  metrics.json                                               the comparisons as numbers (graphs/demo.yaml says which),"
 	@echo "                                                             wen_vertex_kept, reference_learned_kept: how much of the true"
 	@echo "                                                             wrinkles' depth the learned ones keep (test frames; the reference)"

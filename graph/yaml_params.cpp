@@ -101,6 +101,10 @@ std::optional<ParamValue> param_from_yaml(const ParamSpec& p, const YAML::Node& 
         std::vector<std::string> l;
         if (n.IsSequence()) { for (auto e : n) l.push_back(scalar_text(e)); }
         else if (n.IsScalar()) l.push_back(n.Scalar());
+        // A map is its entries as key=value, in order: `{forehead: 1.5}`
+        // means what `[forehead=1.5]` does, for params of named values (not
+        // for a list of choices, whose entries are names alone).
+        else if (n.IsMap() && p.choices.empty()) { for (auto kv : n) l.push_back(scalar_text(kv.first) + "=" + scalar_text(kv.second)); }
         else return fail(want("a list of strings"));
         v = l;
         break;

@@ -33,6 +33,12 @@ vars:
   target_units: auto        # the target's unit if known (mm, cm, m, in, ft): checked against its size
   mediapipe_file: !path ../../shared/data/mediapipe-canonical/canonical_face_model.obj
   target_rows: 70
+  # What the predicted wrinkles are for: the age (years), the WEN's identity
+  # (false: the reference's, the paper; true: the target's own shape), and a
+  # gain per face region, e.g. --set 'wrinkle_gain={forehead: 1.5, nasolabial_L: 0}'.
+  age: 35
+  own_identity: false
+  wrinkle_gain: {}
   transition: 6             # eased frames between keyframes
   hold: 3                   # frames each keyframe is held
   fps: 15

@@ -25,6 +25,8 @@ vars:
   seed: 1
   age_min: 20               # the captured subjects' ages, drawn uniformly (years)
   age_max: 80
+  age_sessions: 1           # sessions per subject (capture.synthesize's sessions), session_years apart in age
+  session_years: 30
   held_out_subjects: 0      # the last subjects, held out of the learning entirely (held_out_frames/maps)
   # The capture script: every expression alone, both sides of every sided
   # pair together, and these whole-face gestures a capture session asks for
@@ -51,7 +53,7 @@ nodes:
     type: capture.synthesize
     in: {model: source/model.model, identities: captured_subjects.identities, ages: captured_subjects.ages}
     params: {seconds: "${seconds}", fps: "${capture_fps}", keyframe_interval: "${keyframe_interval}", gestures: "${gestures}",
-             seed: "${seed}"}
+             seed: "${seed}", sessions: "${age_sessions}", session_years: "${session_years}"}
   ingest:
     type: capture.ingest
     in: {captures: capture.captures}

@@ -30,6 +30,9 @@ vars:
   wen_epochs: 1000
   seed: 1
   age: 35                   # the age every face's wrinkles are predicted (and their truths made) for
+  own_identity: false       # true: the WEN takes each target's own identity (fitted), not the reference's
+  control_expression: browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1   # the controls' rows
+  wrinkle_gain: {}          # a gain per face region, e.g. --set 'wrinkle_gain={forehead: 1.5, nasolabial_L: 0}'
   target_rows: 64
   animation_transition: 6   # eased frames between the animation's keyframes
   animation_hold: 3         # frames each keyframe is held (6 keys: 48 frames)
@@ -173,6 +176,57 @@ nodes:
   animation_strip: {type: seq.slice, in: {frames: video_frames.image}, params: {step: 8}}
   animation_row: {type: image.row, in: {images: animation_strip.frames}, params: {columns: 2}}
 
+  # --- controls (issue 31): four faces the learning never saw with the same
+  # brow raise, one of them at five ages, and the reference's predicted brow
+  # raise under region gains; each predicted by the WEN from the face itself
+  # (fitted on its own), colour-mapped ------------------------------------
+  raise: {type: face.expression_set, in: {model: stills.learn.data.model}, params: {expressions: ["${control_expression}"]}}
+  new_faces: {type: face.subjects, in: {model: stills.learn.data.model}, params: {count: 4, seed: 777}}
+  faces_grid: {type: face.grid, in: {identities: new_faces.identities, expressions: raise.expressions}, params: {ages: ["${age}"]}}
+  ages_grid:
+    {type: face.grid, in: {identities: new_faces.identities, expressions: raise.expressions}, params: {ages: [20, 35, 50, 65, 80], subjects: 1}}
+  control_faces: {type: seq.concat, in: {first: faces_grid.identities, second: ages_grid.identities}}
+  control_expressions: {type: seq.concat, in: {first: faces_grid.expressions, second: ages_grid.expressions}}
+  control_ages: {type: seq.concat, in: {first: faces_grid.ages, second: ages_grid.ages}}
+  control_truth:
+    type: face.wrinkles
+    foreach: [identity, expression, age]
+    in: {model: stills.learn.data.model, identity: control_faces.frames, expression: control_expressions.frames, age: control_ages.frames}
+  control_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: control_truth.coarse}}
+  control_fitted:
+    {type: bilinear.fit, foreach: frame, in: {bilinear: stills.learn.data.bilinear, frame: control_frames.frame}, params: {identity: frame}}
+  control_maps:
+    type: wen.predict
+    foreach: [frame, age]
+    in: {vae: stills.learn.vae.model, wen: stills.learn.wen.model, frame: control_fitted.frame, age: control_ages.frames}
+  control_predicted: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: control_truth.coarse, map: control_maps.map}}
+  control_renders:
+    {type: render.mesh, foreach: mesh, in: {mesh: control_predicted.mesh}, params: {property: displacement, range: 0.03, width: 410, height: 512}}
+  identity_strip: {type: seq.slice, in: {frames: control_renders.image}, params: {stop: 4}}
+  age_strip: {type: seq.slice, in: {frames: control_renders.image}, params: {start: 4}}
+  identity_row: {type: image.row, in: {images: identity_strip.frames}}
+  age_row: {type: image.row, in: {images: age_strip.frames}}
+  # The reference's predicted brow raise (the stills' first map) under gains.
+  reference_raise_map: {type: seq.item, in: {frames: stills.maps}}
+  reference_raise_mesh: {type: seq.item, in: {frames: stills.reference_coarse}}
+  gain_none: {type: map.region_gain, in: {map: reference_raise_map.item, model: stills.learn.data.model}}
+  gain_forehead_up: {type: map.region_gain, in: {map: reference_raise_map.item, model: stills.learn.data.model}, params: {gains: {forehead: 2}}}
+  gain_forehead_off: {type: map.region_gain, in: {map: reference_raise_map.item, model: stills.learn.data.model}, params: {gains: {forehead: 0}}}
+  gain_glabella_off:
+    {type: map.region_gain, in: {map: reference_raise_map.item, model: stills.learn.data.model}, params: {gains: {glabella: 0, forehead: 0.5}}}
+  gain_mesh_none: {type: tensor.to_mesh, in: {mesh: reference_raise_mesh.item, map: gain_none.map}}
+  gain_mesh_up: {type: tensor.to_mesh, in: {mesh: reference_raise_mesh.item, map: gain_forehead_up.map}}
+  gain_mesh_off: {type: tensor.to_mesh, in: {mesh: reference_raise_mesh.item, map: gain_forehead_off.map}}
+  gain_mesh_glabella: {type: tensor.to_mesh, in: {mesh: reference_raise_mesh.item, map: gain_glabella_off.map}}
+  gain_render_none: {type: render.mesh, in: {mesh: gain_mesh_none.mesh, frame_on: stills.reference_neutral}, params: {property: displacement, range: 0.03, width: 410, height: 512}}
+  gain_render_up: {type: render.mesh, in: {mesh: gain_mesh_up.mesh, frame_on: stills.reference_neutral}, params: {property: displacement, range: 0.03, width: 410, height: 512}}
+  gain_render_off: {type: render.mesh, in: {mesh: gain_mesh_off.mesh, frame_on: stills.reference_neutral}, params: {property: displacement, range: 0.03, width: 410, height: 512}}
+  gain_render_glabella:
+    {type: render.mesh, in: {mesh: gain_mesh_glabella.mesh, frame_on: stills.reference_neutral}, params: {property: displacement, range: 0.03, width: 410, height: 512}}
+  gain_pair_a: {type: image.pair, in: {left: gain_render_none.image, right: gain_render_up.image}}
+  gain_pair_b: {type: image.pair, in: {left: gain_render_off.image, right: gain_render_glabella.image}}
+  gain_row: {type: image.pair, in: {left: gain_pair_a.image, right: gain_pair_b.image}}
+
   # --- the numbers, under the names the README promises ---------------------
   all_metrics:
     type: metrics.merge
@@ -209,6 +263,9 @@ nodes:
 
 outputs:
   summary: {from: summary.metrics}
+  maps_new_faces_brow_raise: identity_row.image      # four faces never seen, one brow raise
+  maps_age_brow_raise: age_row.image                 # one of them at 20, 35, 50, 65, 80
+  maps_region_gains: gain_row.image                  # the reference's raise: no gain, forehead x2, forehead off, glabella off + forehead x0.5
   renders_target_coarse: coarse_row.image
   renders_target_wrinkled: wrinkled_row.image
   maps_target_wrinkled_without_subdivision: unsubdivided_row.image

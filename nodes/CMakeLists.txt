@@ -46,6 +46,7 @@ add_library(furrow_nodes SHARED
   wrinkles/realism_node.cpp
   render/render_nodes.cpp
   tensorize/tensorize_nodes.cpp
+  tensorize/region_gain_node.cpp
   bilinear/bilinear_value.cpp
   bilinear/bilinear_nodes.cpp
   bilinear/fit_nodes.cpp

@@ -677,6 +677,19 @@ TEST(Capture, TheAgeOfACapturesSubjectReachesItsFramesAndABadOneIsAnErrorAtItsLi
   EXPECT_DOUBLE_EQ(r.frames.front().age, 27.5);
   EXPECT_DOUBLE_EQ(r.frames.back().age, 64);
   EXPECT_THROW(write_synthetic_captures(d.path / "bad", fm, Eigen::MatrixXd::Zero(3, fm.n_identity_modes()), o), std::invalid_argument);
+  // Two sessions per subject, 30 years apart around its age, sharing its
+  // seconds: folders s00a, s00b of subject s00, the same frame budget.
+  SyntheticCaptureOptions two = o;
+  two.seconds = 0.4, two.sessions = 2, two.session_years = 30;
+  write_synthetic_captures(d.path / "sessions", fm, Eigen::MatrixXd::Zero(2, fm.n_identity_modes()), two);
+  EXPECT_EQ(read_capture_info(d.path / "sessions" / "s00a").subject, "s00");
+  EXPECT_DOUBLE_EQ(read_capture_info(d.path / "sessions" / "s00a").age, 12.5);  // 27.5 - 15
+  EXPECT_DOUBLE_EQ(read_capture_info(d.path / "sessions" / "s00b").age, 42.5);
+  EXPECT_DOUBLE_EQ(read_capture_info(d.path / "sessions" / "s01b").age, 79);
+  const IngestResult sessions = ingest_capture(d.path / "sessions", IngestOptions{});
+  ASSERT_EQ(sessions.frames.size(), 8u);  // 2 subjects × 2 sessions × 0.2 s at 10 fps
+  EXPECT_EQ(sessions.frames[2].subject, "s00");
+  EXPECT_DOUBLE_EQ(sessions.frames[2].age, 42.5);
   // Edited by hand: a negative age, then none.
   const fs::path yaml = d.path / "caps" / "s01" / "capture.yaml";
   std::string text = furrow::test::read_text(yaml);

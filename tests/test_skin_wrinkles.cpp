@@ -7,14 +7,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <random>
 
 #include "base/mesh_arrays.h"
 #include "nodes/face_model/face_regions.h"
 #include "nodes/face_model/procedural_face.h"
+#include "nodes/mesh_io/mesh_file.h"
 #include "nodes/wrinkles/skin_layout.h"
 #include "nodes/wrinkles/strain_wrinkles.h"
 #include "nodes/wrinkles/wrinkle_realism.h"
+#include "run_furrow.h"
 
 using namespace furrow;
 
@@ -259,4 +262,68 @@ TEST(Wrinkles, OtherPeoplesWrinklesForAnExpressionKeepMostOfANewFacesDepth) {
   std::printf("the mean of 7 other subjects keeps %.3f of an eighth's depth\n", kept / n);
   EXPECT_GT(kept / n, 0.6);
   EXPECT_LT(kept / n, 0.95) << "the subjects should still differ";
+}
+
+// map.region_gain through the CLI on a brow raise's and a frown's truth
+// (their maps, 256²): gain g scales a region's core by g (within 5%), and
+// away from every region and its soft border nothing changes (within 2%
+// of the region's RMS); an unknown region is an error at validate.
+TEST(RegionGain, ScalesARegionsWrinklesAndLeavesTheRestAlone) {
+  furrow::test::TempDir d;
+  d.write("g.yaml", R"(nodes:
+  face: {type: face.procedural, params: {rows: 108}}
+  wrinkles:
+    type: face.wrinkles
+    in: {model: face.model}
+    params: {expressions: [browInnerUp_L, browInnerUp_R, browOuterUp_L, browOuterUp_R, browDown_L=0.7, browDown_R=0.7], fine_detail: 0}
+  map: {type: tensor.from_mesh, in: {mesh: wrinkles.coarse}, params: {size: 256}}
+  gained: {type: map.region_gain, in: {map: map.map, model: face.model}, params: {gains: {forehead: 2, glabella: 0}}}
+  plain: {type: tensor.to_mesh, in: {mesh: wrinkles.coarse, map: map.map}, params: {property: plain}}
+  both: {type: tensor.to_mesh, in: {mesh: plain.mesh, map: gained.map}, params: {property: gained}}
+outputs:
+  both: {from: both.mesh, file: both.ply}
+)");
+  auto r = furrow::test::sh("run g.yaml --out O --cache c", d.path);
+  ASSERT_EQ(r.code, 0) << r.out;
+  VertexScalars props;
+  read_mesh(d.path / "O" / "both.ply", {}, nullptr, &props);
+  ASSERT_TRUE(props.count("plain") && props.count("gained"));
+  const FaceModel& m = face();
+  const FaceRegions reg = face_regions(positions_of(m.neutral), m.landmarks);
+  auto rms_where = [&](const std::vector<double>& v, const std::function<bool(Eigen::Index)>& in) {
+    double s = 0, n = 0;
+    for (Eigen::Index i = 0; i < Eigen::Index(v.size()); ++i)
+      if (in(i)) s += v[size_t(i)] * v[size_t(i)], n += 1;
+    return std::sqrt(s / std::max(n, 1.0));
+  };
+  const auto& plain = props["plain"];
+  const auto& gained = props["gained"];
+  std::vector<double> change(plain.size());
+  for (size_t i = 0; i < plain.size(); ++i) change[i] = gained[i] - plain[i];
+  auto core = [&](const char* name) { return [&, c = reg.index(name)](Eigen::Index i) { return reg.weights(i, c) > 0.999; }; };
+  const double forehead = rms_where(plain, core("forehead"));
+  ASSERT_GT(forehead, 1e-4);
+  EXPECT_NEAR(rms_where(gained, core("forehead")) / forehead, 2.0, 0.1);
+  const double glabella = rms_where(plain, core("glabella"));
+  ASSERT_GT(glabella, 1e-4);
+  EXPECT_LT(rms_where(gained, core("glabella")), 0.05 * glabella);
+  // Outside: no region's weight, and at least one border band (0.08 IOD) from every region.
+  auto outside = [&](Eigen::Index i) {
+    for (const char* name : {"forehead", "glabella"}) {
+      const int c = reg.index(name);
+      for (Eigen::Index j = 0; j < reg.weights.rows(); ++j)
+        if (reg.weights(j, c) > 0 && (reg.frame.row(j) - reg.frame.row(i)).norm() < reg.border) return false;
+    }
+    return true;
+  };
+  EXPECT_LT(rms_where(change, outside), 0.02 * forehead);
+  std::printf("forehead x%.3f, glabella x%.3f, outside change %.4f of the forehead's RMS\n",
+              rms_where(gained, core("forehead")) / forehead, rms_where(gained, core("glabella")) / glabella,
+              rms_where(change, outside) / forehead);
+  d.write("bad.yaml", furrow::test::read_text(d.path / "g.yaml").replace(
+                          furrow::test::read_text(d.path / "g.yaml").find("glabella: 0"), 11, "glabela: 0"));
+  auto bad = furrow::test::sh("validate bad.yaml", d.path);
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("no face region 'glabela'"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("bad.yaml:"), std::string::npos) << bad.out;
 }

@@ -17,6 +17,14 @@ vars:
   # The last subjects never reach the learning: eval_unseen measures what it
   # keeps on faces it never saw (eval, other performances of the subjects it saw).
   held_out_subjects: 4
+  # Each person captured twice, 30 years apart (ages 35-65 ± 15: 20 to 80):
+  # with one age per person, age is one more trait that tells the people
+  # apart, and the WEN learned the person instead of the age (predicted RMS
+  # 0.0078 -> 0.0084 cm over ages 20-80 where the truth went 0.0070 -> 0.0160).
+  age_sessions: 2
+  session_years: 30
+  age_min: 35
+  age_max: 65
   loss: edge             # edge (Eq. 8) | l1 (Eq. 7)
   map_encoding: asinh    # asinh (companded, see vae.train) | linear (the paper: the displacement values)
   # The paper's network plus a linear path started at the training maps'

@@ -23,6 +23,10 @@ vars:
   # registered target), so that two targets with one expression get wrinkles
   # of their own.
   own_identity: false
+  # Per-region gain on the predicted map before synthesis and transfer
+  # (map.region_gain): {forehead: 1.5, nasolabial_L: 0}; regions forehead,
+  # glabella, crows_feet_L/R, under_eye_L/R, nasolabial_L/R, cheek_L/R, chin.
+  wrinkle_gain: {}
   render_width: 820             # the pictures (a video's frames can be smaller)
   render_height: 1024
 
@@ -65,7 +69,8 @@ nodes:
     params: {age: "${age}", identity_from_input: "${own_identity}"}
   reference_coarse:
     {type: bilinear.reconstruct, foreach: frame, in: {bilinear: learn.data.bilinear, frame: fitted.frame, topology: learn.data.topology}}
-  reference_maps: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: reference_coarse.mesh, map: maps.map}}
+  gained: {type: map.region_gain, foreach: map, in: {map: maps.map, model: learn.data.model}, params: {gains: "${wrinkle_gain}"}}
+  reference_maps: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: reference_coarse.mesh, map: gained.map}}
   reference_wrinkled: {type: mesh.displace, foreach: mesh, in: {mesh: reference_maps.mesh}}
   first_fit: {type: seq.item, in: {frames: fitted.frame}}
   reference_fitted_neutral:
@@ -112,7 +117,8 @@ outputs:   # the interface (a node: its ports; an include: its outputs)
   reference_neutral: reference_neutral.mesh
   registered_neutral: registered_neutral            # .registered, .metrics
   target_identity: target_identity                  # .metrics
-  maps: maps.map
+  maps: gained.map                                  # the predicted maps, region gains applied
+  gain_maps: gained.gain_map                        # where the gains apply (1: none)
   target_own_identity: target_own_identity.frame     # the target fitted in the bilinear model (own_identity)
   reference_coarse: reference_coarse.mesh
   reference_maps: reference_maps.mesh

@@ -37,6 +37,12 @@ struct SyntheticCaptureOptions {
   // subject is `age` years old.
   std::vector<double> ages;
   double age = kReferenceAge;
+  // Each subject captured in this many sessions (folders s00a, s00b, ... of
+  // the same subject), `session_years` apart in age around the subject's
+  // age, sharing its `seconds`: a learning then sees one person at several
+  // ages and can tell what age does from who the person is.
+  int sessions = 1;
+  double session_years = 30;
   std::string face_model_reference;  // written into capture.yaml
 };
 

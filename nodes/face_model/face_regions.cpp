@@ -72,6 +72,21 @@ const std::vector<std::string>& region_names() {
   return names;
 }
 
+Eigen::VectorXd region_gain_field(const FaceRegions& regions, const std::vector<std::pair<std::string, double>>& gains) {
+  Eigen::VectorXd g = Eigen::VectorXd::Ones(regions.weights.rows());
+  for (const auto& [name, gain] : gains) {
+    const int r = regions.index(name);
+    if (r < 0) {
+      std::string known;
+      for (const std::string& n : regions.names) known += (known.empty() ? "" : ", ") + n;
+      throw std::invalid_argument("no face region '" + name + "' (the regions: " + known + ")");
+    }
+    if (!(gain >= 0)) throw std::invalid_argument("region '" + name + "': a gain must be 0 or more, not " + std::to_string(gain));
+    g += (gain - 1) * regions.weights.col(r);
+  }
+  return g.cwiseMax(0.0);
+}
+
 double distance_to_segment(const Eigen::Vector2d& p, const CreaseLine& line) {
   const Eigen::Vector2d ab = line.to - line.from;
   const double t = ab.squaredNorm() > 0 ? std::clamp((p - line.from).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;

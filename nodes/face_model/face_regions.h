@@ -51,6 +51,13 @@ constexpr double kRegionBorder = 0.08;
 FaceRegions face_regions(const Eigen::MatrixX3d& positions, const std::vector<int>& landmarks,
                          double border = kRegionBorder);
 
+// Per-vertex gain from per-region gains: 1 + Σ (gain_r − 1)·weight_r, so a
+// region's core takes its gain, the soft border blends to 1 outside, and
+// where two regions' borders overlap their changes add. Throws
+// std::invalid_argument naming an unknown region (and listing the names) or
+// a negative gain.
+Eigen::VectorXd region_gain_field(const FaceRegions& regions, const std::vector<std::pair<std::string, double>>& gains);
+
 // Distance (IOD) of a landmark-frame point from a segment.
 double distance_to_segment(const Eigen::Vector2d& p, const CreaseLine& line);
 

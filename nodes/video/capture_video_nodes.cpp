@@ -38,7 +38,11 @@ const ParamBinding<SyntheticCaptureOptions>& capture_params() {
       .add("max_active", &O::max_active, "expressions active at once", 1, 10)
       .add("max_weight", &O::max_weight, "largest expression weight", 0, 2)
       .add("seed", &O::seed, "trajectory seed", 0, 1e15)
-      .add("age", &O::age, "every subject's age in years when the ages input is unconnected", 10, 95);
+      .add("age", &O::age, "every subject's age in years when the ages input is unconnected", 10, 95)
+      .add("sessions", &O::sessions,
+           "sessions per subject (folders s00a, s00b, ... of one subject), session_years apart in age around the "
+           "subject's, sharing its seconds", 1, 26)
+      .add("session_years", &O::session_years, "years between a subject's sessions", 0, 80);
   return binding;
 }
 
