@@ -176,6 +176,17 @@ nodes:
   animation_strip: {type: seq.slice, in: {frames: video_frames.image}, params: {step: 8}}
   animation_row: {type: image.row, in: {images: animation_strip.frames}, params: {columns: 2}}
 
+  # --- how real the wrinkles look, the learned and the true (wrinkles.realism;
+  # docs/wrinkle-model.md has the real figures) --------------------------
+  learned_realism:
+    type: wrinkles.realism
+    in: {model: stills.learn.data.model, meshes: stills.reference_maps}
+    params: {labels: [raise, frown, squint, smile]}
+  true_realism:
+    type: wrinkles.realism
+    in: {model: stills.learn.data.model, meshes: reference_true_wrinkles.coarse}
+    params: {labels: [raise, frown, squint, smile]}
+
   # --- controls (issue 31): four faces the learning never saw with the same
   # brow raise, one of them at five ages, and the reference's predicted brow
   # raise under region gains; each predicted by the WEN from the face itself
@@ -263,6 +274,8 @@ nodes:
 
 outputs:
   summary: {from: summary.metrics}
+  realism_learned: {from: learned_realism.metrics, metrics_prefix: learned_}   # learned_raise_forehead_spacing_mm, ...
+  realism_true: {from: true_realism.metrics, metrics_prefix: true_}
   maps_new_faces_brow_raise: identity_row.image      # four faces never seen, one brow raise
   maps_age_brow_raise: age_row.image                 # one of them at 20, 35, 50, 65, 80
   maps_region_gains: gain_row.image                  # the reference's raise: no gain, forehead x2, forehead off, glabella off + forehead x0.5
