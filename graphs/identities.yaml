@@ -15,8 +15,8 @@
 # own truth than to the other's), age_monotone, age_ratio_min, age_ratio_max
 # (predicted over true RMS at each age). I/renders_unseen_predicted.png and
 # I/renders_unseen_true.png: the grid, a row per face (colour-mapped, ±0.3 mm).
-# About 3 minutes on 2 cores with the demo's models cached (make demo first);
-# about 8 cold.
+# 10 s on 2 cores with the demo's models cached (make demo first: measured
+# after it); cold it trains them first, as the demo does (about 5 minutes).
 vars:
   subjects: 24
   seconds: 6
