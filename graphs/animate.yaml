@@ -39,6 +39,7 @@ vars:
   age: 35
   own_identity: false
   wrinkle_gain: {}
+  strict: false             # an input outside what the WEN learned: an error rather than a warning
   transition: 6             # eased frames between keyframes
   hold: 3                   # frames each keyframe is held
   fps: 15

@@ -33,6 +33,7 @@ vars:
   own_identity: false       # true: the WEN takes each target's own identity (fitted), not the reference's
   control_expression: browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1   # the controls' rows
   wrinkle_gain: {}          # a gain per face region, e.g. --set 'wrinkle_gain={forehead: 1.5, nasolabial_L: 0}'
+  strict: false             # an input outside what the WEN learned: an error rather than a warning
   target_rows: 64
   animation_transition: 6   # eased frames between the animation's keyframes
   animation_hold: 3         # frames each keyframe is held (6 keys: 48 frames)

@@ -13,7 +13,10 @@
 # pairwise distances of the predicted maps against those of the true ones),
 # identity_own_truth_closer (of the two targets, the fraction closer to their
 # own truth than to the other's), age_monotone, age_ratio_min, age_ratio_max
-# (predicted over true RMS at each age). I/renders_unseen_predicted.png and
+# (predicted over true RMS at each age), ood_auroc, ood_false_warning_rate,
+# ood_detection_rate (wen.predict's novelty score telling identities 4 SD
+# out, expression combinations never captured and ages 8 and 95 from the
+# test split). I/renders_unseen_predicted.png and
 # I/renders_unseen_true.png: the grid, a row per face (colour-mapped, ±0.3 mm).
 # 10 s on 2 cores with the demo's models cached (make demo first: measured
 # after it); cold it trains them first, as the demo does (about 5 minutes).
@@ -160,10 +163,50 @@ nodes:
   unseen_grid_picture: {type: image.row, in: {images: unseen_renders.image}, params: {columns: 4}}
   unseen_true_grid_picture: {type: image.row, in: {images: unseen_true_renders.image}, params: {columns: 4}}
 
+  # --- inputs outside what the WEN learned, against its test split --------
+  # (wen.predict's novelty: identities beyond 3 SD, expression combinations
+  # never captured, ages outside the trained range) ------------------------
+  test_novelty:
+    type: wen.predict
+    foreach: frame
+    in: {vae: learn.vae.model, wen: learn.wen.model, frame: learn.data.split.test}
+  far_people: {type: face.subjects, in: {model: learn.data.model}, params: {count: 10, seed: 888, spread: 4}}
+  combos:
+    type: face.expression_set
+    in: {model: learn.data.model}
+    params:
+      expressions:
+        - browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1+mouthSmile_L=1+mouthSmile_R=1+jawOpen=1
+        - browDown_L=1+browDown_R=1+mouthPucker=1+cheekPuff=1+eyeBlink_L=1
+        - eyeWide_L=1+eyeWide_R=1+mouthFrown_L=1+mouthFrown_R=1+noseSneer_L=1+noseSneer_R=1+jawOpen=1
+  far_identity_grid: {type: face.grid, in: {identities: far_people.identities, expressions: expressions.expressions}, params: {ages: ["${age}"]}}
+  combo_grid: {type: face.grid, in: {identities: novel.identities, expressions: combos.expressions}, params: {ages: ["${age}"]}}
+  far_age_grid: {type: face.grid, in: {identities: novel.identities, expressions: expressions.expressions}, params: {ages: [8, 95]}}
+  outlier_identities:
+    type: seq.concat
+    in: {first: far_identity_grid.identities, second: combo_grid.identities}
+  outlier_expressions: {type: seq.concat, in: {first: far_identity_grid.expressions, second: combo_grid.expressions}}
+  outlier_ages: {type: seq.concat, in: {first: far_identity_grid.ages, second: combo_grid.ages}}
+  all_outlier_identities: {type: seq.concat, in: {first: outlier_identities.frames, second: far_age_grid.identities}}
+  all_outlier_expressions: {type: seq.concat, in: {first: outlier_expressions.frames, second: far_age_grid.expressions}}
+  all_outlier_ages: {type: seq.concat, in: {first: outlier_ages.frames, second: far_age_grid.ages}}
+  outlier_faces:
+    type: face.instance
+    foreach: [identity, expression]
+    in: {model: learn.data.model, identity: all_outlier_identities.frames, expression: all_outlier_expressions.frames}
+  outlier_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: outlier_faces.mesh}}
+  outlier_fitted:
+    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: outlier_frames.frame}, params: {identity: frame}}
+  outlier_novelty:
+    type: wen.predict
+    foreach: [frame, age]
+    in: {vae: learn.vae.model, wen: learn.wen.model, frame: outlier_fitted.frame, age: all_outlier_ages.frames}
+  ood: {type: metrics.auroc, in: {negatives: test_novelty.novelty, positives: outlier_novelty.novelty}}
+
   summary:
     type: metrics.merge
     in: {unseen_: unseen_kept.metrics, captured_: captured_kept.metrics, patterns_: unseen_patterns.metrics,
-         own_: own_patterns.metrics, age_: age_kept.metrics}
+         own_: own_patterns.metrics, age_: age_kept.metrics, ood_: ood.metrics}
   named:
     type: metrics.select
     in: {metrics: summary.metrics}
@@ -172,6 +215,7 @@ nodes:
               patterns_pattern_correlation=identity_pattern_correlation, own_own_truth_closer=identity_own_truth_closer,
               age_result_rms_rising=age_monotone, age_truth_rms_rising=age_truth_monotone,
               age_rms_ratio_min=age_ratio_min, age_rms_ratio_max=age_ratio_max,
+              ood_auroc, ood_negatives_above=ood_false_warning_rate, ood_positives_above=ood_detection_rate,
               unseen_truth_rms, unseen_result_rms, captured_truth_rms, captured_result_rms]
 
 outputs:

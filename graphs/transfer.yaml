@@ -40,6 +40,7 @@ vars:
   age: 35
   own_identity: false
   wrinkle_gain: {}
+  strict: false             # an input outside what the WEN learned: an error rather than a warning
 
 include:
   wrinkles:

@@ -17,6 +17,7 @@
 #include "nodes/learning/adjoint_transposed_conv.h"
 #include "nodes/learning/evaluation.h"
 #include "nodes/learning/fused_adam.h"
+#include "nodes/learning/input_novelty.h"
 #include "nodes/learning/learning_values.h"
 #include "nodes/learning/map_encoding.h"
 #include "nodes/learning/map_losses.h"
@@ -575,10 +576,55 @@ TEST(Wen, AFramesAgeSitsBetweenIdentityAndExpressionAndRoundTripsWithTheModel) {
   BinaryWriter out;
   w.serialize(out);
   BinaryReader in(out.data());
-  auto back = std::dynamic_pointer_cast<const WenModelValue>(Registry::global().deserialize("wen_model", 3, in));
+  auto back = std::dynamic_pointer_cast<const WenModelValue>(Registry::global().deserialize("wen_model", 4, in));
   ASSERT_TRUE(back);
   EXPECT_TRUE(back->takes_age);
   EXPECT_EQ(back->content_key(), w.content_key());
+}
+
+// What the WEN was trained on, and inputs outside it: an identity 3 SD out
+// on every component, an expression combination never trained, an age past
+// the trained range are each named; the training rows themselves and a new
+// identity of the training spread are not.
+TEST(Novelty, NamesAnIdentityAnExpressionAndAnAgeOutsideTheTrainingAndNotTheTrainingItself) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<float> n01(0, 1);
+  const int n = 600, k_id = 8, k_exp = 4;
+  // Expressions: one of four single expressions at a random intensity.
+  Eigen::MatrixXf x(n, k_id + 1 + k_exp);
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < k_id; ++k) x(i, k) = n01(rng);
+    x(i, k_id) = 20 + float(i % 61);  // ages 20..80
+    x.row(i).tail(k_exp).setZero();
+    x(i, k_id + 1 + i % k_exp) = 0.2f + 0.8f * float((i / k_exp) % 10) / 9.f;
+  }
+  const Eigen::VectorXf mean = x.colwise().mean().transpose();
+  const Eigen::VectorXf sd = ((x.rowwise() - mean.transpose()).array().square().colwise().mean()).sqrt().transpose();
+  const NoveltyModel m = fit_novelty(x, k_id, true, mean, sd);
+  int warned = 0;
+  for (int i = 0; i < n; ++i) warned += score_novelty(m, x.row(i).transpose()).unusual;
+  EXPECT_EQ(warned, 0);
+  Eigen::VectorXf usual = x.row(5).transpose();
+  for (int k = 0; k < k_id; ++k) usual[k] = n01(rng);
+  EXPECT_FALSE(score_novelty(m, usual).unusual) << score_novelty(m, usual).why;
+  Eigen::VectorXf far = usual;
+  for (int k = 0; k < k_id; ++k) far[k] = mean[k] + (k % 2 ? -3.f : 3.f) * sd[k];
+  const Novelty id = score_novelty(m, far);
+  EXPECT_TRUE(id.unusual);
+  EXPECT_NEAR(id.identity, 3.0, 0.01);
+  EXPECT_NE(id.why.find("identity"), std::string::npos) << id.why;
+  Eigen::VectorXf combo = usual;
+  combo.tail(k_exp).setConstant(1.f);  // every expression at once: never trained
+  const Novelty e = score_novelty(m, combo);
+  EXPECT_TRUE(e.unusual);
+  EXPECT_NE(e.why.find("expression"), std::string::npos) << e.why;
+  Eigen::VectorXf old = usual;
+  old[k_id] = 95;
+  const Novelty a = score_novelty(m, old);
+  EXPECT_TRUE(a.unusual);
+  EXPECT_NEAR(a.age_outside, 15, 1e-4);
+  EXPECT_NE(a.why.find("age"), std::string::npos) << a.why;
+  EXPECT_FALSE(score_novelty(NoveltyModel{}, far).unusual) << "a WEN trained before novelty was kept warns of nothing";
 }
 
 TEST(Evaluation, TheStreamedMedianMatchesTheSortedOneOnAMillionErrors) {

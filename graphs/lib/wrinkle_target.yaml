@@ -27,6 +27,9 @@ vars:
   # (map.region_gain): {forehead: 1.5, nasolabial_L: 0}; regions forehead,
   # glabella, crows_feet_L/R, under_eye_L/R, nasolabial_L/R, cheek_L/R, chin.
   wrinkle_gain: {}
+  # An input outside what the WEN learned (identity, expression, age) is a
+  # warning naming it; strict makes it an error.
+  strict: false
   render_width: 820             # the pictures (a video's frames can be smaller)
   render_height: 1024
 
@@ -66,7 +69,7 @@ nodes:
     type: wen.predict
     foreach: frame
     in: {vae: learn.vae.model, wen: learn.wen.model, frame: fitted.frame, identity: target_own_identity.frame}
-    params: {age: "${age}", identity_from_input: "${own_identity}"}
+    params: {age: "${age}", identity_from_input: "${own_identity}", strict: "${strict}"}
   reference_coarse:
     {type: bilinear.reconstruct, foreach: frame, in: {bilinear: learn.data.bilinear, frame: fitted.frame, topology: learn.data.topology}}
   gained: {type: map.region_gain, foreach: map, in: {map: maps.map, model: learn.data.model}, params: {gains: "${wrinkle_gain}"}}

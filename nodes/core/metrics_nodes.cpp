@@ -131,4 +131,51 @@ class SelectMetricsNode final : public Node {
 };
 FURROW_NODE(SelectMetricsNode);
 
+// metrics.auroc: how well one metric of each frame tells two sets apart.
+class AurocNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("metrics.auroc", "1",
+                    "How well a per-frame score tells positives (e.g. inputs outside what a model learned) from "
+                    "negatives (a test split): the area under the ROC curve (1: every positive above every negative; "
+                    "0.5: chance; ties count a half), and the share of each set above a threshold.")
+        .input("negatives", "seq<metrics>", "frames that should score low")
+        .input("positives", "seq<metrics>", "frames that should score high")
+        .output("metrics", "metrics", "auroc, negatives_above (share of negatives above the threshold), positives_above, "
+                                      "negatives, positives")
+        .param_string("score", "novelty_score", "the metric compared")
+        .param_float("threshold", 1, "the decision threshold for the shares above it");
+  }
+  void compute(ComputeContext& ctx) const override {
+    const std::string name = ctx.params().get_string("score");
+    auto read = [&](const char* port) {
+      auto seq = ctx.in<Sequence>(port);
+      std::vector<double> v;
+      for (size_t i = 0; i < seq->size(); ++i) {
+        const double* x = seq->item<Metrics>(i)->find(name);
+        if (!x) throw std::runtime_error(fmt::format("input '{}' frame {} has no metric '{}'", port, i, name));
+        v.push_back(*x);
+      }
+      if (v.empty()) throw std::runtime_error(fmt::format("input '{}' is empty", port));
+      return v;
+    };
+    const std::vector<double> neg = read("negatives"), pos = read("positives");
+    double wins = 0;
+    for (double p : pos)
+      for (double q : neg) wins += p > q ? 1 : p == q ? 0.5 : 0;
+    const double t = ctx.params().get_float("threshold");
+    auto above = [&](const std::vector<double>& v) {
+      return double(std::count_if(v.begin(), v.end(), [&](double x) { return x > t; })) / double(v.size());
+    };
+    auto m = std::make_shared<Metrics>();
+    m->set("auroc", wins / (double(pos.size()) * double(neg.size())));
+    m->set("negatives_above", above(neg));
+    m->set("positives_above", above(pos));
+    m->set("negatives", double(neg.size()));
+    m->set("positives", double(pos.size()));
+    ctx.out("metrics", std::move(m));
+  }
+};
+FURROW_NODE(AurocNode);
+
 }  // namespace furrow

@@ -4,7 +4,7 @@
 # map_set.h, training_hooks.h, vae_options.h) are plain.
 add_library(furrow_learning STATIC
   vae_options.cpp vae_network.cpp adjoint_transposed_conv.cpp fused_adam.cpp map_source.cpp map_encoding.cpp map_losses.cpp map_tensors.cpp torch_state.cpp training_loop.cpp
-  vae_training.cpp vae_inference.cpp wen.cpp evaluation.cpp principal_components.cpp)
+  vae_training.cpp vae_inference.cpp wen.cpp evaluation.cpp principal_components.cpp input_novelty.cpp)
 target_include_directories(furrow_learning PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(furrow_learning PUBLIC Eigen3::Eigen PRIVATE ${TORCH_LIBRARIES} fmt::fmt ${CMAKE_DL_LIBS})
 # The fused Adam step's loop vectorizes its square roots only when they need

@@ -107,6 +107,13 @@ void WenModelValue::serialize(BinaryWriter& w) const {
   for (const auto& state : wen.states) w.str(state);
   write_history(w, wen.history);
   w.u64(takes_age ? 1 : 0);  // wen_model 3
+  // wen_model 4: the novelty model.
+  const NoveltyModel& n = novelty;
+  w.i64(n.identity_count), w.i64(n.expression_count), w.u64(n.has_age ? 1 : 0);
+  write_floats(w, n.mean), write_floats(w, n.sd);
+  w.i64(n.expressions.rows());
+  write_floats(w, Eigen::Map<const Eigen::VectorXf>(n.expressions.data(), n.expressions.size()));
+  w.f64(n.identity_limit), w.f64(n.expression_limit), w.f64(n.age_min), w.f64(n.age_max), w.f64(n.age_margin);
 }
 
 void WenModelValue::hash(Hasher& h) const {
@@ -162,8 +169,8 @@ static ValueTypeInfo vae_info() {
 FURROW_VALUE_TYPE(vae_info);
 
 static ValueTypeInfo wen_info() {
-  return {"wen_model", 3, "a trained wrinkle embedding network (architecture, feature scaling, weights of each member, history, "
-          "whether it takes age)",
+  return {"wen_model", 4, "a trained wrinkle embedding network (architecture, feature scaling, weights of each member, history, "
+          "whether it takes age, what it was trained on)",
           [](BinaryReader& r, uint32_t version) -> ValuePtr {
             auto v = std::make_shared<WenModelValue>();
             auto& a = v->wen.arch;
@@ -176,6 +183,17 @@ static ValueTypeInfo wen_info() {
             for (uint64_t k = 0; k < members; ++k) v->wen.states.push_back(r.str());
             v->wen.history = read_history(r);
             if (version >= 3) v->takes_age = r.u64() != 0;
+            if (version >= 4) {
+              NoveltyModel& n = v->novelty;
+              n.identity_count = int(r.i64()), n.expression_count = int(r.i64()), n.has_age = r.u64() != 0;
+              n.mean = read_floats(r), n.sd = read_floats(r);
+              const int64_t rows = r.i64();
+              const Eigen::VectorXf e = read_floats(r);
+              if (rows < 0 || n.expression_count < 0 || e.size() != rows * n.expression_count)
+                throw CorruptData("WEN novelty model: expression table size");
+              n.expressions = Eigen::Map<const Eigen::MatrixXf>(e.data(), rows, n.expression_count);
+              n.identity_limit = r.f64(), n.expression_limit = r.f64(), n.age_min = r.f64(), n.age_max = r.f64(), n.age_margin = r.f64();
+            }
             return v;
           }};
 }

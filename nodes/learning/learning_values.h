@@ -10,6 +10,7 @@
 #include "nodes/learning/map_set.h"
 #include "nodes/learning/map_source.h"
 #include "nodes/learning/vae_training.h"
+#include "nodes/learning/input_novelty.h"
 #include "nodes/learning/wen.h"
 
 namespace furrow {
@@ -31,6 +32,9 @@ struct WenModelValue final : Value {
   // Whether the WEN takes the subject's age as an input (frame_features:
   // between identity and expression); WENs trained before there were ages do not.
   bool takes_age = false;
+  // What the WEN was trained on, to tell an input outside it (wen.predict's
+  // novelty); empty for WENs trained before it was kept.
+  NoveltyModel novelty;
   std::string type_name() const override { return "wen_model"; }
   void hash(Hasher& h) const override;
   void serialize(BinaryWriter& w) const override;

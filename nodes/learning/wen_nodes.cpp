@@ -85,7 +85,7 @@ const ParamBinding<WenTrainOptions>& wen_training_params() {
 class TrainWenNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec spec = NodeSpec("wen.train", "7",
+    NodeSpec spec = NodeSpec("wen.train", "8",
                     "Trains the Wrinkle Embedding Network (paper section 5.1, Eq. 10): `layers` fully connected layers "
                     "of `hidden` units, each with batch norm, LeakyReLU(0.2) and dropout, then a linear layer to the "
                     "latent space, from a frame's standardised [identity, expression] vector to the VAE encoder's "
@@ -131,6 +131,7 @@ class TrainWenNode final : public Node {
     auto v = std::make_shared<WenModelValue>();
     v->wen = train_wen(x, z, o, progress.hooks());
     v->takes_age = recipe.age;
+    v->novelty = fit_novelty(x, o.noisy_inputs, recipe.age, v->wen.feature_mean, v->wen.feature_sd);
     auto m = std::make_shared<Metrics>();
     m->set("wen_train_loss", v->wen.history.back().loss);
     m->set("wen_samples_per_second", TrainingProgress::mean_throughput(v->wen.history));
@@ -146,16 +147,23 @@ FURROW_NODE(TrainWenNode);
 class PredictMapNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec s("wen.predict", "3",
+    NodeSpec s("wen.predict", "4",
                "A frame's wrinkle map predicted from its identity and expression vectors (and age, for a WEN trained "
                "with ages): WEN, then the VAE's decoder. Run it with foreach over frames. With identity_from_input, "
                "the identity is the identity input's instead of the frame's: e.g. a target's own shape fitted in the "
-               "bilinear model, so that two targets with the same expression get wrinkles of their own.");
+               "bilinear model, so that two targets with the same expression get wrinkles of their own. Each input is "
+               "scored against what the WEN was trained on (identity, expression, age: input_novelty.h); an unusual "
+               "one is a warning naming what is unusual and how far, or with strict an error.");
     predictor_inputs(s)
         .input("frame", "face_frame", "a fitted frame")
         .input("identity", "face_frame", "a fitted frame whose identity vector the WEN takes (with identity_from_input)", true)
         .input("age", "scalar", "the age for this frame (years; before the age param)", true)
         .output("map", "float_map", "the predicted map")
+        .output("novelty", "metrics",
+                "novelty_identity (RMS SD), novelty_expression (distance to the nearest trained expression over the "
+                "limit), novelty_age (years outside the trained range), novelty_score (the largest part over its "
+                "limit: above 1 is unusual), novelty_unusual (1 or 0)")
+        .param_bool("strict", false, "an input outside what the WEN was trained on is an error, not a warning")
         .param_bool("identity_from_input", false,
                     "take the identity from the identity input rather than from the frame (the paper: the frame's)");
     return age_param(s);
@@ -177,6 +185,20 @@ class PredictMapNode final : public Node {
     }
     const double age = ctx.has_input("age") ? ctx.in<Scalar>("age")->value : ctx.params().get_float("age");
     const Eigen::MatrixXf x = frame_features(*frame, ctx.frame().value_or(0), recipe_of(*wen, age)).transpose();
+    const Novelty n = score_novelty(wen->novelty, x.row(0).transpose());
+    if (n.unusual) {
+      // The log already names the node and the frame.
+      const std::string what = fmt::format("{}: outside what the WEN was trained on: {}", frame->frame.subject, n.why);
+      if (ctx.params().get_bool("strict")) throw std::runtime_error(what + " (strict)");
+      ctx.log().warn(what + "; its wrinkles may be poor (strict: true makes this an error)");
+    }
+    auto novelty = std::make_shared<Metrics>();
+    novelty->set("novelty_identity", n.identity);
+    novelty->set("novelty_expression", n.expression);
+    novelty->set("novelty_age", n.age_outside);
+    novelty->set("novelty_score", n.score);
+    novelty->set("novelty_unusual", n.unusual ? 1 : 0);
+    ctx.out("novelty", std::move(novelty));
     auto maps = decode_maps(*vae, wen_predict(wen->wen, x), ctx.in<FloatMap>("template").get());
     ctx.set_output("map", maps.front());
   }

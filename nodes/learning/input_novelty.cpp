@@ -1,0 +1,95 @@
+#include "nodes/learning/input_novelty.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+namespace furrow {
+namespace {
+
+double nearest_distance(const Eigen::MatrixXf& reference, const Eigen::VectorXf& x, Eigen::Index skip = -1) {
+  double best = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < reference.rows(); ++i)
+    if (i != skip) best = std::min(best, double((reference.row(i).transpose() - x).squaredNorm()));
+  return std::sqrt(best);
+}
+
+}  // namespace
+
+NoveltyModel fit_novelty(const Eigen::MatrixXf& features, int identity_count, bool has_age, const Eigen::VectorXf& mean,
+                         const Eigen::VectorXf& sd) {
+  const int age_cols = has_age ? 1 : 0;
+  if (features.rows() < 2 || identity_count < 0 || identity_count + age_cols > features.cols() || mean.size() != features.cols() ||
+      sd.size() != features.cols())
+    throw std::invalid_argument("novelty: features and their standardisation disagree in size");
+  NoveltyModel m;
+  m.identity_count = identity_count, m.has_age = has_age;
+  m.expression_count = int(features.cols()) - identity_count - age_cols;
+  m.mean = mean, m.sd = sd;
+  const Eigen::MatrixXf z = (features.rowwise() - mean.transpose()).array().rowwise() / sd.transpose().array();
+  double id_max = 0;
+  for (Eigen::Index i = 0; i < z.rows(); ++i)
+    if (identity_count > 0) id_max = std::max(id_max, std::sqrt(double(z.row(i).head(identity_count).squaredNorm()) / identity_count));
+  m.identity_limit = 1.5 * std::max(id_max, 1.0);
+  // Every frame, or an even spread of them past kNoveltyReference.
+  const Eigen::Index n = z.rows(), keep = std::min<Eigen::Index>(n, kNoveltyReference);
+  m.expressions.resize(keep, m.expression_count);
+  for (Eigen::Index k = 0; k < keep; ++k) m.expressions.row(k) = z.row(k * n / keep).tail(m.expression_count);
+  std::vector<double> d(static_cast<size_t>(keep), 0.0);
+  for (Eigen::Index k = 0; k < keep; ++k) d[size_t(k)] = nearest_distance(m.expressions, m.expressions.row(k).transpose(), k);
+  std::sort(d.begin(), d.end());
+  const double q = d[std::min(d.size() - 1, size_t(std::floor(0.995 * double(d.size() - 1))))];
+  m.expression_limit = 1.5 * std::max(q, 0.25);  // a floor: repeated frames lie at distance 0
+  if (has_age) {
+    const Eigen::VectorXf age = features.col(identity_count);
+    m.age_min = age.minCoeff(), m.age_max = age.maxCoeff();
+  }
+  return m;
+}
+
+Novelty score_novelty(const NoveltyModel& m, const Eigen::VectorXf& x) {
+  Novelty r;
+  if (m.empty()) return r;
+  if (x.size() != m.mean.size())
+    throw std::invalid_argument(fmt::format("novelty: {} inputs for a model of {}", x.size(), m.mean.size()));
+  const Eigen::VectorXf z = (x - m.mean).array() / m.sd.array();
+  std::vector<std::string> unusual;
+  if (m.identity_count > 0) {
+    const Eigen::VectorXf id = z.head(m.identity_count);
+    r.identity = std::sqrt(double(id.squaredNorm()) / m.identity_count);
+    if (r.identity > m.identity_limit) {
+      std::vector<int> order(size_t(m.identity_count));
+      std::iota(order.begin(), order.end(), 0);
+      std::sort(order.begin(), order.end(), [&](int a, int b) { return std::abs(id[a]) > std::abs(id[b]); });
+      std::string parts;
+      for (size_t k = 0; k < std::min<size_t>(3, order.size()); ++k)
+        parts += fmt::format("{}{} at {:+.1f} SD", k ? ", " : "", order[k], id[order[k]]);
+      unusual.push_back(fmt::format("the identity (RMS {:.1f} SD over its {} components, above {:.1f}; furthest: {})", r.identity,
+                                    m.identity_count, m.identity_limit, parts));
+    }
+  }
+  if (m.expression_count > 0 && m.expressions.rows() > 0) {
+    r.expression = nearest_distance(m.expressions, z.tail(m.expression_count)) / m.expression_limit;
+    if (r.expression > 1)
+      unusual.push_back(fmt::format("the expression ({:.1f} times further from every trained expression than trained ones lie "
+                                    "from each other: a combination never captured?)",
+                                    r.expression));
+  }
+  if (m.has_age) {
+    const double age = x[m.identity_count];
+    r.age_outside = std::max({0.0, m.age_min - age, age - m.age_max});
+    if (r.age_outside > m.age_margin)
+      unusual.push_back(fmt::format("the age ({:.0f} years, trained {:.0f} to {:.0f})", age, m.age_min, m.age_max));
+  }
+  r.score = std::max({m.identity_limit > 0 ? r.identity / m.identity_limit : 0.0, r.expression,
+                      m.has_age ? r.age_outside / std::max(m.age_margin, 1e-9) : 0.0});
+  r.unusual = !unusual.empty();
+  for (size_t k = 0; k < unusual.size(); ++k) r.why += (k ? "; " : "") + unusual[k];
+  return r;
+}
+
+}  // namespace furrow
