@@ -15,17 +15,6 @@
 
 namespace furrow {
 
-namespace {
-
-Eigen::VectorXd frame_property(const Sequence& frames, size_t i, const std::string& name, const char* port) {
-  try {
-    return scalar_property(*frames.item<Mesh>(i), name);
-  } catch (const std::runtime_error& e) {
-    throw std::runtime_error(fmt::format("'{}' frame {}: {}", port, i, e.what()));
-  }
-}
-
-}  // namespace
 
 class MeshKeptDepthNode final : public Node {
  public:
@@ -57,8 +46,8 @@ class MeshKeptDepthNode final : public Node {
     double min_kept = 1e300, ratio_min = 1e300, ratio_max = -1e300, last_result = -1, last_truth = -1;
     bool result_rising = true, truth_rising = true;
     for (size_t i = 0; i < results->size(); ++i) {
-      const Eigen::VectorXd e = frame_property(*results, i, prop, "meshes");
-      const Eigen::VectorXd t = frame_property(*truths, i, truth_prop, "truths");
+      const Eigen::VectorXd e = frame_scalar_property(*results, i, prop, "meshes");
+      const Eigen::VectorXd t = frame_scalar_property(*truths, i, truth_prop, "truths");
       if (e.size() != t.size())
         throw std::runtime_error(fmt::format("frame {}: 'meshes' has {} vertices, 'truths' {}", i, e.size(), t.size()));
       all.add(e, t);

@@ -23,11 +23,7 @@ double rms_between(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 std::vector<Eigen::VectorXd> properties(const Sequence& s, const std::string& name, const char* port) {
   std::vector<Eigen::VectorXd> out;
   for (size_t i = 0; i < s.size(); ++i) {
-    try {
-      out.push_back(scalar_property(*s.item<Mesh>(i), name));
-    } catch (const std::runtime_error& e) {
-      throw std::runtime_error(fmt::format("input '{}' frame {}: {}", port, i, e.what()));
-    }
+    out.push_back(frame_scalar_property(s, i, name, port));
     if (out.back().size() != out.front().size())
       throw std::runtime_error(fmt::format("input '{}' frame {} has {} vertices, frame 0 {}", port, i, out.back().size(), out.front().size()));
   }

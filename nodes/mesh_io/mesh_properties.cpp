@@ -8,6 +8,14 @@
 
 namespace furrow {
 
+Eigen::VectorXd frame_scalar_property(const Sequence& frames, size_t i, const std::string& name, const std::string& port) {
+  try {
+    return scalar_property(*frames.item<Mesh>(i), name);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(fmt::format("input '{}' frame {}: {}", port, i, e.what()));
+  }
+}
+
 Eigen::VectorXd scalar_property(const Mesh& mesh, const std::string& name) {
   auto it = mesh.scalar_props.find(name);
   if (it == mesh.scalar_props.end()) {

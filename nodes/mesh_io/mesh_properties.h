@@ -6,6 +6,7 @@
 #include <Eigen/SparseCore>
 #include <string>
 
+#include "graph/types/sequence.h"
 #include "nodes/values/mesh.h"
 
 namespace furrow {
@@ -13,6 +14,10 @@ namespace furrow {
 // Throws std::runtime_error "the mesh has no scalar property 'x' (it has:
 // a, b)" when the mesh lacks it.
 Eigen::VectorXd scalar_property(const Mesh& mesh, const std::string& name);
+
+// The same for frame i of a seq<mesh> input, the error naming the port and
+// the frame ("input 'meshes' frame 3: the mesh has no ...").
+Eigen::VectorXd frame_scalar_property(const Sequence& frames, size_t i, const std::string& name, const std::string& port);
 
 // `in` on another topology (triangles F, positions V, corner UVs F.rows() × 6
 // or empty), each of its per-vertex scalar and vector properties carried

@@ -60,12 +60,7 @@ class WrinkleRealismNode final : public Node {
     auto m = std::make_shared<Metrics>();
     for (size_t i = 0; i < frames->size(); ++i) {
       const std::string label = labels.empty() ? fmt::format("{:03d}", i) : labels[i];
-      Eigen::VectorXd d;
-      try {
-        d = scalar_property(*frames->item<Mesh>(i), ctx.params().get_string("property"));
-      } catch (const std::runtime_error& e) {
-        throw std::runtime_error(fmt::format("input 'meshes' frame {}: {}", i, e.what()));
-      }
+      const Eigen::VectorXd d = frame_scalar_property(*frames, i, ctx.params().get_string("property"), "meshes");
       if (d.size() != rest.rows())
         throw std::runtime_error(fmt::format("input 'meshes' frame {} has {} vertices, the model {}", i, d.size(), rest.rows()));
       const WrinkleRealism r = measure_wrinkle_realism(F, rest, fm.landmarks, d, mm_per_unit, o);
