@@ -238,6 +238,11 @@ nodes:
   gain_pair_a: {type: image.pair, in: {left: gain_render_none.image, right: gain_render_up.image}}
   gain_pair_b: {type: image.pair, in: {left: gain_render_off.image, right: gain_render_glabella.image}}
   gain_row: {type: image.pair, in: {left: gain_pair_a.image, right: gain_pair_b.image}}
+  # Where the regions lie: on the reference (where the map's gains apply)
+  # and on the target (where the transfer's apply), each from its own landmarks.
+  regions_reference: {type: render.face_regions, in: {mesh: stills.reference_neutral, model: stills.learn.data.model}, params: {width: 410, height: 512}}
+  regions_target: {type: render.face_regions, in: {mesh: stills.target.neutral, model: stills.target.model}, params: {width: 410, height: 512}}
+  regions_row: {type: image.pair, in: {left: regions_reference.image, right: regions_target.image}}
 
   # --- the numbers, under the names the README promises ---------------------
   all_metrics:
@@ -280,6 +285,7 @@ outputs:
   maps_new_faces_brow_raise: identity_row.image      # four faces never seen, one brow raise
   maps_age_brow_raise: age_row.image                 # one of them at 20, 35, 50, 65, 80
   maps_region_gains: gain_row.image                  # the reference's raise: no gain, forehead x2, forehead off, glabella off + forehead x0.5
+  renders_face_regions: regions_row.image            # the regions wrinkle_gain names, on the reference and on the target
   renders_target_coarse: coarse_row.image
   renders_target_wrinkled: wrinkled_row.image
   maps_target_wrinkled_without_subdivision: unsubdivided_row.image

@@ -13,13 +13,17 @@
 # pairwise distances of the predicted maps against those of the true ones),
 # identity_own_truth_closer (of the two targets, the fraction closer to their
 # own truth than to the other's), age_monotone, age_ratio_min, age_ratio_max
-# (predicted over true RMS at each age), ood_auroc, ood_false_warning_rate,
+# (predicted over true RMS at each age), region_gain_error, region_leakage
+# (mesh.region_gain_check, the worst of: the reference's vertices with the
+# map gained; the target of another topology after transfer, coarse and
+# subdivided; _reference, _transferred, _subdivided beside them), ood_auroc, ood_false_warning_rate,
 # ood_detection_rate (wen.predict's novelty score telling identities 4 SD
 # out, expression combinations never captured and ages 8 and 95 from the
 # test split). I/renders_unseen_predicted.png and
 # I/renders_unseen_true.png: the grid, a row per face (colour-mapped, ±0.3 mm).
-# 10 s on 2 cores with the demo's models cached (make demo first: measured
-# after it); cold it trains them first, as the demo does (about 5 minutes).
+# About 30 s on 2 cores with the demo's models cached (make demo first:
+# measured after it; most of it the gained target's transfer); cold it
+# trains them first, as the demo does (about 5 minutes).
 vars:
   subjects: 24
   seconds: 6
@@ -31,10 +35,30 @@ vars:
   seed: 1
   age: 35
   novel_subjects: 10       # faces never captured (another seed than the captured ones')
+  target_rows: 64          # the region gains' target of another topology (the demo's: its cache serves)
+  # The region gains measured, on the reference and after transfer: one
+  # region up, one down, one off, one side only.
+  check_gains: {forehead: 2, glabella: 0.5, crows_feet_L: 0, nasolabial_R: 1.5}
   grid_cells: 16           # the pictures: the first 4 of them × the 4 expressions
 
 include:
   learn: {file: lib/learn.yaml}
+  # The four expressions on a procedural target of another topology (64 grid
+  # rows against the reference's 108, another identity), transferred without
+  # and with the region gains (lib/wrinkle_target.yaml, as make demo's stills).
+  plain_target:
+    file: lib/wrinkle_target.yaml
+    vars:
+      keyframes: &four_expressions
+        - browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1
+        - browDown_L=1+browDown_R=1
+        - eyeSquint_L=1+eyeSquint_R=1+cheekSquint_L=1+cheekSquint_R=1
+        - mouthSmile_L=1+mouthSmile_R=1
+      lambda: 0
+      wrinkle_gain: {}
+  gained_target:
+    file: lib/wrinkle_target.yaml
+    vars: {keyframes: *four_expressions, lambda: 0, wrinkle_gain: "${check_gains}"}
 
 nodes:
   expressions:
@@ -153,6 +177,48 @@ nodes:
   age_predicted: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: age_truth.coarse, map: age_maps.map}}
   age_kept: {type: mesh.kept_depth, in: {meshes: age_predicted.mesh, truths: age_truth.coarse}}
 
+  # --- region gains: on the reference's vertices (the first novel face's
+  # four predicted maps, gained), and after transfer to the target (its
+  # coarse transfer: the target's own vertices, before subdivision), each
+  # measured in its own face regions ---------------------------------------
+  gain_maps: {type: seq.slice, in: {frames: unseen_maps.map}, params: {stop: 4}}
+  gain_meshes: {type: seq.slice, in: {frames: unseen_truth.coarse}, params: {stop: 4}}
+  gain_applied: {type: map.region_gain, foreach: map, in: {map: gain_maps.frames, model: learn.data.model}, params: {gains: "${check_gains}"}}
+  gain_before: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: gain_meshes.frames, map: gain_maps.frames}}
+  gain_after: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: gain_meshes.frames, map: gain_applied.map}}
+  gain_reference:
+    type: mesh.region_gain_check
+    in: {before: gain_before.mesh, after: gain_after.mesh, model: learn.data.model}
+    params: {gains: "${check_gains}"}
+  gain_transferred:
+    type: mesh.region_gain_check
+    in: {before: plain_target.coarse_transfer.frames, after: gained_target.coarse_transfer.frames, model: plain_target.target.model,
+         neutral: plain_target.target.neutral}
+    params: {gains: "${check_gains}", property: wrinkle}
+  # And on the subdivided target the user gets: the gained transfer onto the
+  # plain run's subdivision (one topology for both).
+  gained_on_plain_subdivision:
+    type: transfer.wrinkles
+    in: {target_neutral: plain_target.subdivided.mesh, target_frames: plain_target.subdivided.frames,
+         reference_neutral: plain_target.reference_fitted_neutral, reference_coarse: plain_target.reference_coarse,
+         reference_wrinkled: plain_target.reference_wrinkled, target_model: plain_target.target.model,
+         reference_model: learn.data.model}
+    params: {lambda: 0, gains: "${check_gains}"}
+  gain_subdivided:
+    type: mesh.region_gain_check
+    in: {before: plain_target.transfer.frames, after: gained_on_plain_subdivision.frames, model: plain_target.target.model,
+         neutral: plain_target.subdivided.mesh}
+    params: {gains: "${check_gains}", property: wrinkle}
+  gain_both:
+    type: metrics.merge
+    in: {reference_: gain_reference.metrics, transferred_: gain_transferred.metrics, subdivided_: gain_subdivided.metrics}
+  gain_worst:
+    type: metrics.largest
+    in: {metrics: gain_both.metrics}
+    params:
+      largest: ["region_gain_error=reference_gain_error,transferred_gain_error,subdivided_gain_error",
+                "region_leakage=reference_leakage,transferred_leakage,subdivided_leakage"]
+
   # --- pictures: the first grid_rows faces never seen, predicted and true ---
   unseen_shown: {type: seq.slice, in: {frames: unseen_predicted.mesh}, params: {stop: "${grid_cells}"}}
   unseen_true_shown: {type: seq.slice, in: {frames: unseen_truth.coarse}, params: {stop: "${grid_cells}"}}
@@ -206,7 +272,8 @@ nodes:
   summary:
     type: metrics.merge
     in: {unseen_: unseen_kept.metrics, captured_: captured_kept.metrics, patterns_: unseen_patterns.metrics,
-         own_: own_patterns.metrics, age_: age_kept.metrics, ood_: ood.metrics}
+         own_: own_patterns.metrics, age_: age_kept.metrics, ood_: ood.metrics, gains: gain_worst.metrics,
+         gain_: gain_both.metrics}
   named:
     type: metrics.select
     in: {metrics: summary.metrics}
@@ -215,11 +282,16 @@ nodes:
               patterns_pattern_correlation=identity_pattern_correlation, own_own_truth_closer=identity_own_truth_closer,
               age_result_rms_rising=age_monotone, age_truth_rms_rising=age_truth_monotone,
               age_rms_ratio_min=age_ratio_min, age_rms_ratio_max=age_ratio_max,
+              region_gain_error, region_leakage, gain_reference_gain_error=region_gain_error_reference,
+              gain_transferred_gain_error=region_gain_error_transferred, gain_reference_leakage=region_leakage_reference,
+              gain_transferred_leakage=region_leakage_transferred,
+              gain_subdivided_gain_error=region_gain_error_subdivided, gain_subdivided_leakage=region_leakage_subdivided,
               ood_auroc, ood_negatives_above=ood_false_warning_rate, ood_positives_above=ood_detection_rate,
               unseen_truth_rms, unseen_result_rms, captured_truth_rms, captured_result_rms]
 
 outputs:
   metrics: {from: named.metrics}
-  age_per_frame: {from: age_kept.metrics, metrics_prefix: age_}   # age_result_rms_000 ... at 20, 35, 50, 65, 80
+  age_per_frame: {from: age_kept.metrics, metrics_prefix: age_}
+  region_gains: {from: gain_both.metrics, metrics_prefix: gain_}   # gain_transferred_ratio_forehead_000 ...: per frame and region   # age_result_rms_000 ... at 20, 35, 50, 65, 80
   renders_unseen_predicted: unseen_grid_picture.image
   renders_unseen_true: unseen_true_grid_picture.image

@@ -36,6 +36,7 @@ add_library(furrow_nodes SHARED
   mesh_io/mesh_distance_node.cpp
   mesh_io/mesh_kept_depth_node.cpp
   mesh_io/mesh_patterns_node.cpp
+  mesh_io/mesh_region_gain_node.cpp
   mesh_io/mesh_properties.cpp
   face_model/face_model_value.cpp
   face_model/face_model_nodes.cpp
@@ -45,6 +46,8 @@ add_library(furrow_nodes SHARED
   wrinkles/wrinkle_node.cpp
   wrinkles/realism_node.cpp
   render/render_nodes.cpp
+  render/face_regions_picture_node.cpp
+  render/caption_node.cpp
   tensorize/tensorize_nodes.cpp
   tensorize/region_gain_node.cpp
   bilinear/bilinear_value.cpp

@@ -19,6 +19,7 @@
 #include <sstream>
 #include <thread>
 
+#include "base/image_codec.h"
 #include "run_furrow.h"
 #include "test_support.h"
 
@@ -167,6 +168,47 @@ outputs:
     const auto record = read_json(d.path / "C" / "run.json");
     for (auto& n : record["nodes"]) EXPECT_EQ(n["status"], "cached");
   }
+}
+
+// metrics.gather's per_frame gives each frame's value beside the summary;
+// image.caption writes a frame's metrics under its picture; and
+// render.face_regions draws the regions with a legend beside the face.
+TEST(Cli, PerFrameMetricsCaptionsAndTheFaceRegionsPicture) {
+  TempDir d;
+  d.write("g.yaml", R"(nodes:
+  t: {type: seq.range, params: {count: 3, step: 0.5}}
+  n: {type: map.noise, foreach: z, in: {z: t.values}, params: {size: 32}}
+  s: {type: map.stats, foreach: map, in: {map: n.map}}
+  g: {type: metrics.gather, in: {frames: s.metrics}, params: {stats: [max], per_frame: true}}
+  face: {type: face.procedural, params: {rows: 40}}
+  neutral: {type: face.instance, in: {model: face.model}}
+  regions: {type: render.face_regions, in: {mesh: neutral.mesh, model: face.model}, params: {width: 128, height: 160}}
+  captioned: {type: image.caption, in: {image: regions.image, metrics: g.metrics}, params: {text: "largest {mean_max:.3f}"}}
+outputs:
+  summary: g.metrics
+  regions: {from: regions.image, file: regions.png}
+  captioned: {from: captioned.image, file: captioned.png}
+)");
+  auto r = sh("run g.yaml --out A --cache c", d.path);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto m = read_json(d.path / "A" / "metrics.json");
+  double largest = -1e300;
+  for (const char* k : {"mean_000", "mean_001", "mean_002"}) {
+    ASSERT_TRUE(m.contains(k)) << m;
+    largest = std::max(largest, m[k].get<double>());
+  }
+  EXPECT_DOUBLE_EQ(m["mean_max"].get<double>(), largest);
+  EXPECT_FALSE(m.contains("mean_003"));
+  const furrow::DecodedImage regions = furrow::read_image_file(d.path / "A" / "regions.png");
+  EXPECT_EQ(regions.height, 160);
+  EXPECT_GT(regions.width, 128 + 60);  // the legend beside the face
+  const furrow::DecodedImage captioned = furrow::read_image_file(d.path / "A" / "captioned.png");
+  EXPECT_EQ(captioned.width, regions.width);
+  EXPECT_GT(captioned.height, regions.height + 10);  // the caption's strip
+  d.write("bad.yaml", furrow::test::read_text(d.path / "g.yaml").replace(furrow::test::read_text(d.path / "g.yaml").find("{mean_max"), 9, "{maen_max"));
+  auto bad = sh("run bad.yaml --out B --cache c", d.path);
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.out.find("no value 'maen_max'"), std::string::npos) << bad.out;
 }
 
 TEST(Cli, SigintStopsThenResumedRunReusesFinishedWork) {
@@ -545,7 +587,8 @@ TEST(Cli, ACacheThatCannotBeMadeIsAUsageErrorNamingIt) {
 TEST(Cli, LearningGraphsValidate) {
   FURROW_SKIP_WITHOUT_LEARNING();
   furrow::test::TempDir d;
-  for (const char* g : {"train.yaml", "ablation-loss.yaml", "paper.yaml", "transfer.yaml", "animate.yaml", "demo.yaml"}) {
+  for (const char* g : {"train.yaml", "ablation-loss.yaml", "paper.yaml", "transfer.yaml", "animate.yaml", "demo.yaml",
+                        "identities.yaml", "outliers.yaml", "realism.yaml", "dataset.yaml"}) {
     auto r = sh("validate " + (fs::path(FURROW_SOURCE_DIR) / "graphs" / g).string(), d.path);
     EXPECT_EQ(r.code, 0) << g << "\n" << r.out;
     EXPECT_NE(r.out.find(": ok ("), std::string::npos) << r.out;
@@ -781,7 +824,8 @@ TEST(Cli, DemoGraphWritesItsMetricsPicturesAndVideoAndRerunsCached) {
   EXPECT_LT(m["wen_vertex_kept"].get<double>(), m["tensor_roundtrip_kept"].get<double>()) << m;
   for (const char* f : {"renders_target_coarse.png", "renders_target_wrinkled.png", "maps_target_wrinkled_without_subdivision.png",
                         "maps_target_wrinkled.png", "maps_target_true_wrinkles.png", "renders_reference_wrinkled.png",
-                        "renders_animation.png", "renders_reference_wrinkle_maps.png", "renders_target_true_wrinkles_dense.png", "expressions/000003.obj", "animation/000010.obj"})
+                        "renders_animation.png", "renders_reference_wrinkle_maps.png", "renders_target_true_wrinkles_dense.png", "renders_face_regions.png",
+                        "expressions/000003.obj", "animation/000010.obj"})
     EXPECT_TRUE(fs::exists(d.path / "O" / f)) << f;
   // The stills at the renderer's default size (1024 pixels high), the video's frames smaller.
   EXPECT_EQ(furrow::test::png_size(d.path / "O" / "renders_target_wrinkled.png").second, 1024);

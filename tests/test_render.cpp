@@ -4,7 +4,9 @@
 
 #include <cmath>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
+#include "nodes/render/caption.h"
 #include "nodes/render/render.h"
 
 using namespace furrow;
@@ -116,4 +118,52 @@ TEST(Render, ABumpMapNeedsUvsAndValues) {
   EXPECT_THROW(render_mesh(no_uv, o), std::invalid_argument);
   o.bump = BumpMap{nullptr, 4, 4, 1.0};
   EXPECT_THROW(render_mesh(plane(3, [](double, double) { return 0.0; }), o), std::invalid_argument);
+}
+
+// Per-vertex colours: a mesh coloured red on one half and blue on the other
+// renders red and blue there (shaded, so compared by dominant channel), and
+// a colour count that is not the vertex count is an error.
+TEST(Render, VertexColoursShowWhereTheyAreGiven) {
+  TriMesh m = plane(20, [](double, double) { return 0.0; });
+  Eigen::MatrixX3d rgb(m.n_vertices(), 3);
+  for (auto v : m.vertices()) rgb.row(v.idx()) = m.point(v)[0] < 0 ? Eigen::RowVector3d(1, 0, 0) : Eigen::RowVector3d(0, 0, 1);
+  RenderOptions o;
+  o.width = o.height = 64;
+  o.vertex_rgb = &rgb;
+  const cv::Mat img = render_mesh(m, o);
+  int red_left = 0, blue_right = 0, painted = 0;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);  // BGR
+      if (p[0] == 255 && p[1] == 255 && p[2] == 255) continue;
+      ++painted;
+      if (x < img.cols / 2 - 4 && p[2] > p[0] + 40) ++red_left;
+      if (x > img.cols / 2 + 4 && p[0] > p[2] + 40) ++blue_right;
+    }
+  ASSERT_GT(painted, 500);
+  EXPECT_GT(red_left + blue_right, painted * 3 / 4);
+  Eigen::MatrixX3d few = rgb.topRows(3);
+  o.vertex_rgb = &few;
+  EXPECT_THROW(render_mesh(m, o), std::invalid_argument);
+}
+
+// Captions: placeholders filled with their formats, braces escaped, an
+// unknown name or an unclosed brace an error; the strip is added below.
+TEST(Render, CaptionsFillTheirValuesAndGoBelowThePicture) {
+  const double score = 3.14159, age = 12;
+  auto lookup = [&](const std::string& n) -> const double* { return n == "score" ? &score : n == "age" ? &age : nullptr; };
+  EXPECT_EQ(fill_caption("score {score:.1f}, age {age:.0f} {{y}}", lookup), "score 3.1, age 12 {y}");
+  EXPECT_EQ(fill_caption("plain", lookup), "plain");
+  EXPECT_THROW(fill_caption("{missing}", lookup), std::invalid_argument);
+  EXPECT_THROW(fill_caption("{score", lookup), std::invalid_argument);
+  EXPECT_THROW(fill_caption("{score:.q}", lookup), std::invalid_argument);
+  const cv::Mat img(40, 200, CV_8UC3, cv::Scalar(0, 0, 0));
+  const cv::Mat out = add_caption(img, "one\ntwo");
+  EXPECT_EQ(out.cols, img.cols);
+  EXPECT_GT(out.rows, img.rows + 20);
+  EXPECT_EQ(cv::countNonZero(out(cv::Rect(0, 0, 200, 40)).reshape(1)), 0);  // the picture itself untouched
+  cv::Mat strip;
+  cv::cvtColor(out(cv::Rect(0, 40, 200, out.rows - 40)), strip, cv::COLOR_BGR2GRAY);
+  EXPECT_GT(cv::countNonZero(strip < 128), 20);  // text drawn
+  EXPECT_EQ(add_caption(img, "").rows, img.rows);
 }

@@ -13,6 +13,7 @@
 #include "base/mesh_arrays.h"
 #include "nodes/face_model/face_regions.h"
 #include "nodes/face_model/procedural_face.h"
+#include "nodes/face_model/region_gain_check.h"
 #include "nodes/mesh_io/mesh_file.h"
 #include "nodes/wrinkles/skin_layout.h"
 #include "nodes/wrinkles/strain_wrinkles.h"
@@ -280,8 +281,23 @@ TEST(RegionGain, ScalesARegionsWrinklesAndLeavesTheRestAlone) {
   gained: {type: map.region_gain, in: {map: map.map, model: face.model}, params: {gains: {forehead: 2, glabella: 0}}}
   plain: {type: tensor.to_mesh, in: {mesh: wrinkles.coarse, map: map.map}, params: {property: plain}}
   both: {type: tensor.to_mesh, in: {mesh: plain.mesh, map: gained.map}, params: {property: gained}}
+  # The same as a sequence of one frame, measured by mesh.region_gain_check.
+  exprs:
+    type: face.expression_set
+    in: {model: face.model}
+    params: {expressions: [browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1+browDown_L=0.7+browDown_R=0.7]}
+  seq_wrinkles: {type: face.wrinkles, foreach: expression, in: {model: face.model, expression: exprs.expressions}, params: {fine_detail: 0}}
+  seq_maps: {type: tensor.from_mesh, foreach: mesh, in: {mesh: seq_wrinkles.coarse}, params: {size: 256}}
+  seq_gained: {type: map.region_gain, foreach: map, in: {map: seq_maps.map, model: face.model}, params: {gains: {forehead: 2, glabella: 0}}}
+  seq_plain: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: seq_wrinkles.coarse, map: seq_maps.map}}
+  seq_both: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: seq_wrinkles.coarse, map: seq_gained.map}}
+  checked:
+    type: mesh.region_gain_check
+    in: {before: seq_plain.mesh, after: seq_both.mesh, model: face.model}
+    params: {gains: {forehead: 2, glabella: 0}, property: displacement}
 outputs:
   both: {from: both.mesh, file: both.ply}
+  check: checked.metrics
 )");
   auto r = furrow::test::sh("run g.yaml --out O --cache c", d.path);
   ASSERT_EQ(r.code, 0) << r.out;
@@ -320,10 +336,58 @@ outputs:
   std::printf("forehead x%.3f, glabella x%.3f, outside change %.4f of the forehead's RMS\n",
               rms_where(gained, core("forehead")) / forehead, rms_where(gained, core("glabella")) / glabella,
               rms_where(change, outside) / forehead);
+  // The node that identities.yaml measures with says the same.
+  const auto metrics = furrow::test::read_json(d.path / "O" / "metrics.json");
+  const double node_error = metrics.at("gain_error").get<double>();
+  const double node_leakage = metrics.at("leakage").get<double>();
+  EXPECT_LT(node_error, 0.05) << metrics;
+  EXPECT_LT(node_leakage, 0.02) << metrics;
+  EXPECT_NEAR(node_error, std::abs(rms_where(gained, core("forehead")) / forehead / 2 - 1), 0.05) << metrics;
+  std::printf("mesh.region_gain_check: gain_error %.4f, leakage %.4f\n", node_error, node_leakage);
   d.write("bad.yaml", furrow::test::read_text(d.path / "g.yaml").replace(
                           furrow::test::read_text(d.path / "g.yaml").find("glabella: 0"), 11, "glabela: 0"));
   auto bad = furrow::test::sh("validate bad.yaml", d.path);
   EXPECT_EQ(bad.code, 2) << bad.out;
   EXPECT_NE(bad.out.find("no face region 'glabela'"), std::string::npos) << bad.out;
   EXPECT_NE(bad.out.find("bad.yaml:"), std::string::npos) << bad.out;
+}
+
+// check_region_gain on analytic cases: the exact gain field leaves no error
+// and no leakage; a core scaled 5% too much is an error of 0.05; a known
+// change outside is reported as its RMS over the cores' RMS.
+TEST(RegionGain, TheCheckMeasuresScalingAndLeakageExactly) {
+  const FaceModel& m = face();
+  const FaceRegions reg = face_regions(positions_of(m.neutral), m.landmarks);
+  const std::vector<std::pair<std::string, double>> gains = {{"forehead", 2}, {"chin", 0}, {"cheek_L", 1}};
+  std::mt19937_64 rng{5};
+  std::normal_distribution<double> normal(0, 1);
+  Eigen::VectorXd before(reg.weights.rows());
+  for (Eigen::Index v = 0; v < before.size(); ++v) before[v] = 0.01 * normal(rng);
+  const Eigen::VectorXd field = region_gain_field(reg, gains);
+  const Eigen::VectorXd exact = before.cwiseProduct(field);
+  RegionGainCheck c = check_region_gain(reg, gains, before, exact);
+  ASSERT_EQ(c.regions.size(), 2u);  // cheek_L's gain 1 is no change
+  EXPECT_NEAR(c.regions[0].ratio, 2.0, 1e-12);
+  EXPECT_NEAR(c.regions[1].ratio, 0.0, 1e-12);
+  EXPECT_LT(c.gain_error, 1e-12);
+  EXPECT_LT(c.leakage, 1e-12);
+  EXPECT_GT(c.outside_vertices, before.size() / 3);
+  // The forehead's core 2.1 times: error 0.05.
+  Eigen::VectorXd over = exact;
+  const int fh = reg.index("forehead");
+  for (Eigen::Index v = 0; v < over.size(); ++v)
+    if (reg.weights(v, fh) >= 1 - 1e-9) over[v] = 2.1 * before[v];
+  EXPECT_NEAR(check_region_gain(reg, gains, before, over).gain_error, 0.05, 1e-9);
+  // 0.001 added at every outside vertex against cores of RMS r: leakage 0.001 / r.
+  Eigen::VectorXd leaked = exact;
+  double core_sum = 0;
+  int core_n = 0;
+  for (Eigen::Index v = 0; v < leaked.size(); ++v) {
+    const double wf = reg.weights(v, fh), wc = reg.weights(v, reg.index("chin"));
+    if (wf <= 1e-9 && wc <= 1e-9) leaked[v] += 0.001;
+    if ((wf >= 1 - 1e-9 && wc <= 1e-9) || (wc >= 1 - 1e-9 && wf <= 1e-9)) core_sum += before[v] * before[v], ++core_n;
+  }
+  EXPECT_NEAR(check_region_gain(reg, gains, before, leaked).leakage, 0.001 / std::sqrt(core_sum / core_n), 1e-9);
+  EXPECT_THROW(check_region_gain(reg, {{"temple", 2}}, before, exact), std::invalid_argument);
+  EXPECT_THROW(check_region_gain(reg, gains, before.head(10), exact), std::invalid_argument);
 }

@@ -165,6 +165,35 @@ TEST(WrinkleTransfer, ASequenceCarriesEachFramesTransformsIntoTheNextAndMeasures
   EXPECT_LT(run(0.2), run(0));
 }
 
+// A per-vertex gain on the target (region gains in the target's regions):
+// the result moves from T'_e by exactly gain times the ungained wrinkle, the
+// comparison with the reference is of the ungained transfer, and a gain of
+// the wrong size is an error.
+TEST(WrinkleTransfer, AGainOnTheTargetScalesExactlyWhatReachesIt) {
+  const Scene s;
+  const Eigen::MatrixX3d ref_n = identity_face(s.ref, s.w_ref), tgt_n = identity_face(s.tgt, s.w_tgt);
+  const WrinkleTransfer wt(s.tF, tgt_n, s.rF, ref_n, s.markers);
+  const Eigen::VectorXd w_exp = expression_weights(s.ref, {fmt_weight("browInnerUp_L", 0.8), fmt_weight("browInnerUp_R", 0.8)});
+  const Eigen::MatrixX3d ref_e = expression_face(s.ref, s.w_ref, w_exp), te = expression_face(s.tgt, s.w_tgt, w_exp);
+  const Eigen::VectorXd d = s.ripples(ref_n, 0.8);
+  const Eigen::MatrixX3d ref_ew = ref_e + (vertex_normals(s.rF, ref_e).array().colwise() * d.array()).matrix();
+  WrinkleSequence plain(wt, s.tF, tgt_n.rows(), 0);
+  const WrinkledFrame a = plain.next(te, ref_e, ref_ew);
+  // Gain 0 on the left half (x > 0), 2 on the right.
+  Eigen::VectorXd g(tgt_n.rows());
+  for (Eigen::Index v = 0; v < g.size(); ++v) g[v] = tgt_n(v, 0) > 0 ? 0.0 : 2.0;
+  WrinkleSequence gained(wt, s.tF, tgt_n.rows(), 0);
+  gained.set_gain(g);
+  const WrinkledFrame b = gained.next(te, ref_e, ref_ew);
+  ASSERT_GT(a.displacement.cwiseAbs().maxCoeff(), 1e-3);
+  for (Eigen::Index v = 0; v < g.size(); ++v) {
+    EXPECT_NEAR(b.displacement[v], g[v] * a.displacement[v], 1e-12) << v;
+    EXPECT_LT((b.positions.row(v) - (te.row(v) + g[v] * (a.positions.row(v) - te.row(v)))).norm(), 1e-12) << v;
+  }
+  EXPECT_NEAR(gained.comparison().kept(), plain.comparison().kept(), 1e-12);
+  EXPECT_THROW(gained.set_gain(Eigen::VectorXd::Ones(5)), std::invalid_argument);
+}
+
 // The reference's map is extrapolated along its border (the outline, the
 // eye and mouth openings), so whatever the reference carries on its border
 // vertices must not reach the target: here 1 mm of noise on the border

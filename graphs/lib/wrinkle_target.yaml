@@ -23,8 +23,9 @@ vars:
   # registered target), so that two targets with one expression get wrinkles
   # of their own.
   own_identity: false
-  # Per-region gain on the predicted map before synthesis and transfer
-  # (map.region_gain): {forehead: 1.5, nasolabial_L: 0}; regions forehead,
+  # Per-region gain on the predicted map (map.region_gain) and on what the
+  # transfer brings to the target, in its own regions (transfer.wrinkles'
+  # gains): {forehead: 1.5, nasolabial_L: 0}; regions forehead,
   # glabella, crows_feet_L/R, under_eye_L/R, nasolabial_L/R, cheek_L/R, chin.
   wrinkle_gain: {}
   # An input outside what the WEN learned (identity, expression, age) is a
@@ -72,9 +73,15 @@ nodes:
     params: {age: "${age}", identity_from_input: "${own_identity}", strict: "${strict}"}
   reference_coarse:
     {type: bilinear.reconstruct, foreach: frame, in: {bilinear: learn.data.bilinear, frame: fitted.frame, topology: learn.data.topology}}
-  gained: {type: map.region_gain, foreach: map, in: {map: maps.map, model: learn.data.model}, params: {gains: "${wrinkle_gain}"}}
-  reference_maps: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: reference_coarse.mesh, map: gained.map}}
+  reference_maps: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: reference_coarse.mesh, map: maps.map}}
   reference_wrinkled: {type: mesh.displace, foreach: mesh, in: {mesh: reference_maps.mesh}}
+  # Region gains: on the reference's map for its pictures and the maps
+  # written out; on the target by the transfer itself, in the target's own
+  # regions (a gain on the reference alone reaches the target smeared by the
+  # transfer's least squares: a region off kept 4-11% of its wrinkles).
+  gained: {type: map.region_gain, foreach: map, in: {map: maps.map, model: learn.data.model}, params: {gains: "${wrinkle_gain}"}}
+  gained_reference_maps: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: reference_coarse.mesh, map: gained.map}}
+  gained_reference_wrinkled: {type: mesh.displace, foreach: mesh, in: {mesh: gained_reference_maps.mesh}}
   first_fit: {type: seq.item, in: {frames: fitted.frame}}
   reference_fitted_neutral:
     type: bilinear.reconstruct
@@ -87,7 +94,7 @@ nodes:
     in: {target_neutral: target.neutral, target_frames: target.faces, reference_neutral: reference_fitted_neutral.mesh,
          reference_coarse: reference_coarse.mesh, reference_wrinkled: reference_wrinkled.mesh,
          target_model: target.model, reference_model: learn.data.model}
-    params: {lambda: 0}
+    params: {lambda: 0, gains: "${wrinkle_gain}"}
   subdivided:
     type: mesh.subdivide
     in: {mesh: target.neutral, frames: target.faces, decide_by: coarse_transfer.frames, units_scale: registered_neutral.units_scale}
@@ -98,19 +105,19 @@ nodes:
       {target_neutral: subdivided.mesh, target_frames: subdivided.frames, reference_neutral: reference_fitted_neutral.mesh,
        reference_coarse: reference_coarse.mesh, reference_wrinkled: reference_wrinkled.mesh,
        target_model: target.model, reference_model: learn.data.model}
-    params: {lambda: "${lambda}"}
-  eq14: {type: transfer.wrinkles, in: *subdivided_in, params: {lambda: 0}}   # with lambda 0 it is `transfer` (one node)
+    params: {lambda: "${lambda}", gains: "${wrinkle_gain}"}
+  eq14: {type: transfer.wrinkles, in: *subdivided_in, params: {lambda: 0, gains: "${wrinkle_gain}"}}   # with lambda 0 it is `transfer` (one node)
 
   # --- pictures: the target coarse and wrinkled (Fig. 11 style); the wrinkle
   # displacement colour-mapped (blue furrows, red crests, ±0.3 mm) --------
   coarse_renders: {type: render.mesh, foreach: mesh, in: {mesh: target.faces, frame_on: target.neutral}}
   wrinkled_renders: {type: render.mesh, foreach: mesh, in: {mesh: transfer.frames, frame_on: target.neutral}}
-  reference_renders: {type: render.mesh, foreach: mesh, in: {mesh: reference_wrinkled.mesh, frame_on: reference_neutral.mesh}}
+  reference_renders: {type: render.mesh, foreach: mesh, in: {mesh: gained_reference_wrinkled.mesh, frame_on: reference_neutral.mesh}}
   wrinkle_map_renders:
     {type: render.mesh, foreach: mesh, in: {mesh: transfer.frames, frame_on: target.neutral}, params: {property: wrinkle, range: 0.03}}
   eq14_map_renders:
     {type: render.mesh, foreach: mesh, in: {mesh: eq14.frames, frame_on: target.neutral}, params: {property: wrinkle, range: 0.03}}
-  reference_map_renders: {type: render.mesh, foreach: mesh, in: {mesh: reference_maps.mesh, frame_on: reference_neutral.mesh},
+  reference_map_renders: {type: render.mesh, foreach: mesh, in: {mesh: gained_reference_maps.mesh, frame_on: reference_neutral.mesh},
                           params: {property: displacement, range: 0.03}}
 
 outputs:   # the interface (a node: its ports; an include: its outputs)
@@ -124,7 +131,10 @@ outputs:   # the interface (a node: its ports; an include: its outputs)
   gain_maps: gained.gain_map                        # where the gains apply (1: none)
   target_own_identity: target_own_identity.frame     # the target fitted in the bilinear model (own_identity)
   reference_coarse: reference_coarse.mesh
-  reference_maps: reference_maps.mesh
+  reference_maps: reference_maps.mesh                # the predicted wrinkles on S^_e, before region gains
+  gained_reference_maps: gained_reference_maps.mesh  # with them (the reference's pictures)
+  reference_wrinkled: reference_wrinkled.mesh        # S^_{e+w} as transferred (the gains apply on the target)
+  reference_fitted_neutral: reference_fitted_neutral.mesh
   coarse_transfer: coarse_transfer                  # .frames, .metrics
   subdivided: subdivided                            # .mesh, .frames, .metrics
   transfer: transfer

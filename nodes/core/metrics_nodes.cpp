@@ -2,6 +2,8 @@
 // several metrics values into one under prefixes.
 #include <fmt/format.h>
 
+#include <limits>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -15,16 +17,18 @@ namespace furrow {
 class GatherMetricsNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("metrics.gather", "2",
+    return NodeSpec("metrics.gather", "3",
                     "Summarises a sequence of per-frame metrics: for every name, its mean, sd, min, max, "
                     "median or rms (root mean square) over the frames (as NAME_mean, NAME_sd, ...), plus `frames`; "
-                    "`bare` also reports one statistic under the plain NAME.")
+                    "`bare` also reports one statistic under the plain NAME, and `per_frame` every frame's value "
+                    "(NAME_000, NAME_001, ...).")
         .input("frames", "seq<metrics>", "per-frame metrics")
         .output("metrics", "metrics", "the summary")
         .param_choices("stats", {"mean", "sd", "min", "max", "median"}, {"mean", "sd", "min", "max", "median", "rms"},
                        "which statistics to report")
         .param_choice("bare", "", {"", "mean", "sd", "min", "max", "median", "rms"},
-                      "statistic also reported under the plain name ('' for none)");
+                      "statistic also reported under the plain name ('' for none)")
+        .param_bool("per_frame", false, "also every frame's value as NAME_NNN (frame number, from 000)");
   }
   void compute(ComputeContext& ctx) const override {
     auto seq = ctx.in<Sequence>("frames");
@@ -67,6 +71,11 @@ class GatherMetricsNode final : public Node {
       if (!bare.empty()) out->set(name, stat(bare));
       for (auto& s : ctx.params().get_strings("stats")) out->set(name + "_" + s, stat(s));
     }
+    if (ctx.params().get_bool("per_frame"))
+      for (size_t i = 0; i < seq->size(); ++i) {
+        const auto frame = seq->item<Metrics>(i);  // held: its values are iterated
+        for (auto& [name, v] : frame->values) out->set(fmt::format("{}_{:03d}", name, i), v);
+      }
     ctx.out("metrics", std::move(out));
   }
 };
@@ -100,6 +109,15 @@ class MergeMetricsNode final : public Node {
 };
 FURROW_NODE(MergeMetricsNode);
 
+// A metric a param names; the error lists those there are.
+static double named_metric(const Metrics& m, const std::string& name, const char* param) {
+  const double* v = m.find(name);
+  if (v) return *v;
+  std::string known;
+  for (auto& [n, _] : m.values) known += (known.empty() ? "" : ", ") + n;
+  throw std::runtime_error(fmt::format("param '{}': no metric '{}' (there are: {})", param, name, known));
+}
+
 // The names a report promises (demo.yaml's metrics.json), out of the
 // prefixed names a pipeline produces.
 class SelectMetricsNode final : public Node {
@@ -118,18 +136,50 @@ class SelectMetricsNode final : public Node {
     for (const std::string& entry : ctx.params().get_strings("names")) {
       const auto eq = entry.find('=');
       const std::string name = entry.substr(0, eq), as = eq == std::string::npos ? name : entry.substr(eq + 1);
-      const double* v = in->find(name);
-      if (!v) {
-        std::string known;
-        for (auto& [n, _] : in->values) known += (known.empty() ? "" : ", ") + n;
-        throw std::runtime_error(fmt::format("param 'names': no metric '{}' (there are: {})", name, known));
-      }
-      out->set(as, *v);
+      out->set(as, named_metric(*in, name, "names"));
     }
     ctx.out("metrics", std::move(out));
   }
 };
 FURROW_NODE(SelectMetricsNode);
+
+// A worst case over several measurements of one thing (a gain's error on
+// the reference and after transfer): what a requirement is checked against.
+class LargestMetricsNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("metrics.largest", "1",
+                    "New metrics, each the largest of several named ones: 'new_name=a,b,c' entries (e.g. "
+                    "region_gain_error=reference_gain_error,transferred_gain_error); a name that is not there is an "
+                    "error listing those that are.")
+        .input("metrics", "metrics", "the metrics")
+        .output("metrics", "metrics", "one metric per entry")
+        .param_strings("largest", {}, "'new_name=a,b,...' entries");
+  }
+  void infer(const Params& p, const FactsByPort&, FactsByPort&) const override {
+    for (const std::string& entry : p.get_strings("largest"))
+      if (entry.find('=') == std::string::npos || entry.find('=') == 0 || entry.back() == '=')
+        throw std::invalid_argument(fmt::format("param 'largest': '{}' is not new_name=a,b,...", entry));
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto in = ctx.in<Metrics>("metrics");
+    auto out = std::make_shared<Metrics>();
+    for (const std::string& entry : ctx.params().get_strings("largest")) {
+      const auto eq = entry.find('=');
+      double best = -std::numeric_limits<double>::infinity();
+      size_t from = eq + 1;
+      while (from <= entry.size()) {
+        const size_t comma = std::min(entry.find(',', from), entry.size());
+        const std::string name = entry.substr(from, comma - from);
+        best = std::max(best, named_metric(*in, name, "largest"));
+        from = comma + 1;
+      }
+      out->set(entry.substr(0, eq), best);
+    }
+    ctx.out("metrics", std::move(out));
+  }
+};
+FURROW_NODE(LargestMetricsNode);
 
 // metrics.auroc: how well one metric of each frame tells two sets apart.
 class AurocNode final : public Node {

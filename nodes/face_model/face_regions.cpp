@@ -1,5 +1,7 @@
 #include "nodes/face_model/face_regions.h"
 
+#include <cstdlib>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -72,19 +74,36 @@ const std::vector<std::string>& region_names() {
   return names;
 }
 
-Eigen::VectorXd region_gain_field(const FaceRegions& regions, const std::vector<std::pair<std::string, double>>& gains) {
-  Eigen::VectorXd g = Eigen::VectorXd::Ones(regions.weights.rows());
+void check_region_gains(const std::vector<std::pair<std::string, double>>& gains) {
+  const auto& names = region_names();
   for (const auto& [name, gain] : gains) {
-    const int r = regions.index(name);
-    if (r < 0) {
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
       std::string known;
-      for (const std::string& n : regions.names) known += (known.empty() ? "" : ", ") + n;
+      for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
       throw std::invalid_argument("no face region '" + name + "' (the regions: " + known + ")");
     }
     if (!(gain >= 0)) throw std::invalid_argument("region '" + name + "': a gain must be 0 or more, not " + std::to_string(gain));
-    g += (gain - 1) * regions.weights.col(r);
   }
+}
+
+Eigen::VectorXd region_gain_field(const FaceRegions& regions, const std::vector<std::pair<std::string, double>>& gains) {
+  check_region_gains(gains);
+  Eigen::VectorXd g = Eigen::VectorXd::Ones(regions.weights.rows());
+  for (const auto& [name, gain] : gains) g += (gain - 1) * regions.weights.col(regions.index(name));
   return g.cwiseMax(0.0);
+}
+
+std::vector<std::pair<std::string, double>> parse_region_gains(const std::vector<std::string>& entries) {
+  std::vector<std::pair<std::string, double>> out;
+  for (const std::string& e : entries) {
+    const size_t eq = e.find('=');
+    char* end = nullptr;
+    const double g = eq == std::string::npos ? 0 : std::strtod(e.c_str() + eq + 1, &end);
+    if (eq == std::string::npos || eq == 0 || end == e.c_str() + eq + 1 || *end != 0)
+      throw std::invalid_argument("param 'gains': '" + e + "' is not region=gain (e.g. forehead=1.5, or {forehead: 1.5})");
+    out.emplace_back(e.substr(0, eq), g);
+  }
+  return out;
 }
 
 double distance_to_segment(const Eigen::Vector2d& p, const CreaseLine& line) {

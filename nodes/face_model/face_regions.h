@@ -58,6 +58,16 @@ FaceRegions face_regions(const Eigen::MatrixX3d& positions, const std::vector<in
 // a negative gain.
 Eigen::VectorXd region_gain_field(const FaceRegions& regions, const std::vector<std::pair<std::string, double>>& gains);
 
+// Region gains from "region=gain" entries (as a graph's {forehead: 1.5}
+// arrives). Throws std::invalid_argument on an entry that is not one, e.g.
+// "param 'gains': 'forehead' is not region=gain (...)". Names are checked by
+// region_gain_field.
+std::vector<std::pair<std::string, double>> parse_region_gains(const std::vector<std::string>& entries);
+
+// Throws std::invalid_argument naming an unknown region (and listing the
+// names) or a negative gain: what a node checks at validate.
+void check_region_gains(const std::vector<std::pair<std::string, double>>& gains);
+
 // Distance (IOD) of a landmark-frame point from a segment.
 double distance_to_segment(const Eigen::Vector2d& p, const CreaseLine& line);
 

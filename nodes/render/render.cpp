@@ -109,6 +109,9 @@ void check_render_inputs(const TriMesh& mesh, const RenderOptions& o) {
   if (o.scalar && size_t(o.scalar->size()) != mesh.n_vertices())
     throw std::invalid_argument("render: the scalar has " + std::to_string(o.scalar->size()) + " values for " +
                                 std::to_string(mesh.n_vertices()) + " vertices");
+  if (o.vertex_rgb && size_t(o.vertex_rgb->rows()) != mesh.n_vertices())
+    throw std::invalid_argument("render: " + std::to_string(o.vertex_rgb->rows()) + " vertex colours for " +
+                                std::to_string(mesh.n_vertices()) + " vertices");
   if (o.bump) {
     if (!mesh.has_halfedge_texcoords2D()) throw std::invalid_argument("render: a bump map needs the mesh's UVs; the mesh has none");
     if (!o.bump->values || o.bump->height < 2 || o.bump->width < 2) throw std::invalid_argument("render: the bump map is empty");
@@ -147,9 +150,13 @@ ProjectedVertices project_vertices(const TriMesh& mesh, const Camera& cam, int W
   return pv;
 }
 
-// Each vertex's colour under the colour map (empty without a scalar).
+// Each vertex's colour under the colour map, or as given (empty with neither).
 std::vector<Eigen::Vector3d> vertex_colors(const RenderOptions& o, size_t nv) {
   std::vector<Eigen::Vector3d> colors;
+  if (!o.scalar && o.vertex_rgb) {
+    for (size_t i = 0; i < nv; ++i) colors.push_back(o.vertex_rgb->row(Eigen::Index(i)).transpose().cwiseMax(0).cwiseMin(1));
+    return colors;
+  }
   if (!o.scalar) return colors;
   double lo = o.scalar_min.value_or(0), hi = o.scalar_max.value_or(0);
   if (!o.scalar_min || !o.scalar_max) {
@@ -190,7 +197,7 @@ Eigen::Vector3d pixel_color(const ScreenTriangle& t, const double w[3], const Pr
   if (back) n = -n;  // two-sided lighting
   const Shade sh = shade(n, o);
   Eigen::Vector3d col;
-  if (o.scalar) {
+  if (!colors.empty()) {
     const Eigen::Vector3d m = w[0] * colors[size_t(t.id[0])] + w[1] * colors[size_t(t.id[1])] + w[2] * colors[size_t(t.id[2])];
     col = m * (1 - o.shading_with_colors + o.shading_with_colors * sh.diffuse) + Eigen::Vector3d::Constant(sh.specular);
   } else {

@@ -57,6 +57,9 @@ struct RenderOptions {
   ColorMap color_map = ColorMap::Diverging;
   // Scalar range; unset: symmetric about 0 (diverging) or min..max (sequential).
   std::optional<double> scalar_min, scalar_max;
+  // Or colours given per vertex (V × 3 RGB in [0, 1], e.g. face regions),
+  // shaded as the colour map is; a scalar wins when both are set.
+  const Eigen::MatrixX3d* vertex_rgb = nullptr;
   double shading_with_colors = 0.6;  // how much shading darkens the colour map
   std::optional<BumpMap> bump;       // needs the mesh's UVs
 };

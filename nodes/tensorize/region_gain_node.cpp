@@ -7,70 +7,42 @@
 
 #include <algorithm>
 
-#include <cstdlib>
-
 #include "graph/registry.h"
 #include "nodes/face_model/face_model_value.h"
 #include "nodes/face_model/face_regions.h"
+#include "nodes/face_model/region_gains_param.h"
 #include "nodes/tensorize/uv_map.h"
 #include "nodes/values/float_map.h"
 #include "base/mesh_arrays.h"
 
 namespace furrow {
 
-namespace {
-
-std::vector<std::pair<std::string, double>> parse_gains(const std::vector<std::string>& entries) {
-  std::vector<std::pair<std::string, double>> out;
-  for (const std::string& e : entries) {
-    const size_t eq = e.find('=');
-    char* end = nullptr;
-    const double g = eq == std::string::npos ? 0 : std::strtod(e.c_str() + eq + 1, &end);
-    if (eq == std::string::npos || eq == 0 || end == e.c_str() + eq + 1 || *end != 0)
-      throw std::runtime_error(fmt::format("param 'gains': '{}' is not region=gain (e.g. forehead=1.5, or {{forehead: 1.5}})", e));
-    out.emplace_back(e.substr(0, eq), g);
-  }
-  return out;
-}
-
-}  // namespace
 
 class RegionGainNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("map.region_gain", "1",
+    NodeSpec spec("map.region_gain", "1",
                     "Scales a wrinkle map per named face region: forehead, glabella, crows_feet_L/R, under_eye_L/R, "
                     "nasolabial_L/R, cheek_L/R, chin (L: the subject's left), placed from the model's 68 landmarks on "
                     "its mean face with soft borders 0.08 inter-ocular distances wide (about 5 mm): a region's core "
                     "takes its gain, the band blends to 1 outside it, overlapping borders add their changes. With no "
-                    "gains the map passes unchanged.")
-        .input("map", "float_map", "a wrinkle map in the model's UV layout (wen.predict's)")
+                    "gains the map passes unchanged.");
+    spec.input("map", "float_map", "a wrinkle map in the model's UV layout (wen.predict's)")
         .input("model", "face_model", "the face model the map belongs to (its landmarks and UVs place the regions)")
         .output("map", "float_map", "the map with the gains applied")
-        .output("gain_map", "float_map", "the gain at each texel (1 where none applies)")
-        .param_strings("gains", {}, "region=gain entries, or a map {forehead: 1.5, nasolabial_L: 0}");
+        .output("gain_map", "float_map", "the gain at each texel (1 where none applies)");
+    return add_gains_param(spec, "the gains");
   }
   // At validate: a gain for a region that does not exist, or no region=gain
   // entry, is reported at the node's line before anything runs.
   void infer(const Params& p, const FactsByPort& in, FactsByPort& out) const override {
-    std::vector<std::pair<std::string, double>> gains;
-    try {
-      gains = parse_gains(p.get_strings("gains"));
-    } catch (const std::runtime_error& e) {
-      throw std::invalid_argument(e.what());
-    }
-    const auto& names = region_names();
-    for (const auto& [name, gain] : gains) {
-      if (std::find(names.begin(), names.end(), name) == names.end())
-        throw std::invalid_argument(fmt::format("param 'gains': no face region '{}' (the regions: {})", name, fmt::join(names, ", ")));
-      if (!(gain >= 0)) throw std::invalid_argument(fmt::format("param 'gains': region '{}' has gain {}; a gain is 0 or more", name, gain));
-    }
+    region_gains_param(p);  // std::invalid_argument: at the node's line
     if (auto it = in.find("map"); it != in.end()) out["map"] = out["gain_map"] = it->second;
   }
   void compute(ComputeContext& ctx) const override {
     auto in = ctx.in<FloatMap>("map");
     const FaceModel& fm = ctx.in<FaceModelValue>("model")->model;
-    const auto gains = parse_gains(ctx.params().get_strings("gains"));
+    const auto gains = region_gains_param(ctx.params());
     auto gain_map = std::make_shared<FloatMap>(in->height, in->width, 1, 1.f);
     gain_map->mask = in->mask;
     if (gains.empty()) {

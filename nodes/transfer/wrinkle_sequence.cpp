@@ -13,6 +13,12 @@ WrinkleSequence::WrinkleSequence(const WrinkleTransfer& transfer, Eigen::MatrixX
                                  double lambda)
     : transfer_(transfer), target_F_(std::move(target_F)), target_vertices_(target_vertices), lambda_(lambda) {}
 
+void WrinkleSequence::set_gain(Eigen::VectorXd gain) {
+  if (gain.size() && gain.size() != target_vertices_)
+    throw std::invalid_argument(fmt::format("a wrinkle gain for {} vertices, the target has {}", gain.size(), target_vertices_));
+  gain_ = std::move(gain);
+}
+
 WrinkledFrame WrinkleSequence::next(const Eigen::MatrixX3d& Te, const Eigen::MatrixX3d& coarse, const Eigen::MatrixX3d& wrinkled) {
   if (Te.rows() != target_vertices_)
     throw std::invalid_argument(fmt::format("target frame {} has {} vertices, target_neutral {}", frames_, Te.rows(), target_vertices_));
@@ -22,6 +28,10 @@ WrinkledFrame WrinkleSequence::next(const Eigen::MatrixX3d& Te, const Eigen::Mat
   const Eigen::MatrixX3d n = vertex_normals(target_F_, Te);
   out.displacement = ((out.positions - Te).array() * n.array()).rowwise().sum();
   comparison_ += transfer_.compare_on_reference(out.displacement, coarse, wrinkled);
+  if (gain_.size()) {
+    out.positions = Te + gain_.asDiagonal() * (out.positions - Te);
+    out.displacement = out.displacement.cwiseProduct(gain_);
+  }
   if (frames_) jitter_sum_ += std::sqrt((out.displacement - last_).squaredNorm() / double(out.displacement.size()));
   last_ = out.displacement;
   ++frames_;

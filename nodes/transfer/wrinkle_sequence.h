@@ -32,6 +32,17 @@ class WrinkleSequence {
   WrinkledFrame next(const Eigen::MatrixX3d& target_expression, const Eigen::MatrixX3d& reference_coarse,
                      const Eigen::MatrixX3d& reference_wrinkled);
 
+  // Per-vertex gain on what reaches the target (region gains placed on the
+  // target's own face regions, region_gain_field): each frame's result
+  // becomes T'_e + g·(T'_{e+w} − T'_e). Scaling after the solve keeps a
+  // region's scaling exact and the rest untouched, where a gain on the
+  // reference's map alone would reach the target through the solve's
+  // least squares, smeared (a region off kept 4-11% of its wrinkles, 2-5%
+  // leaked outside). comparison() measures the transfer before the gain;
+  // the jitter, what comes out. Empty (the default): no gain. Throws
+  // std::invalid_argument when the size is not the target's vertex count.
+  void set_gain(Eigen::VectorXd gain);
+
   size_t frames() const { return frames_; }
   // Mean RMS change of the displacement from one frame to the next (0 for one frame).
   double temporal_jitter() const { return frames_ > 1 ? jitter_sum_ / double(frames_ - 1) : 0.0; }
@@ -45,6 +56,7 @@ class WrinkleSequence {
   double lambda_;
   TriangleTransforms previous_;
   Eigen::VectorXd last_;
+  Eigen::VectorXd gain_;
   size_t frames_ = 0;
   double jitter_sum_ = 0;
   WrinkleComparison comparison_;

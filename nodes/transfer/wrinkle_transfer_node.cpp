@@ -10,6 +10,7 @@
 #include "graph/types/metrics.h"
 #include "graph/types/sequence.h"
 #include "nodes/face_model/face_model_value.h"
+#include "nodes/face_model/region_gains_param.h"
 #include "base/mesh_arrays.h"
 #include "nodes/registration/marker_params.h"
 #include "nodes/registration/registration_metrics.h"
@@ -22,12 +23,14 @@ namespace furrow {
 class WrinkleTransferNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec spec("transfer.wrinkles", "11",
+    NodeSpec spec("transfer.wrinkles", "12",
                     "Transfers wrinkles from the reference to a target of another topology, for every frame: the "
                     "target's neutral T'_n is registered onto the reference neutral once; per frame its points are "
                     "placed on the reference's coarse and wrinkled shapes and the per-triangle wrinkle transforms, "
                     "composed with the target's own pose, are solved for on T'_n (one factorization for all frames). "
-                    "lambda 0 is the paper's Eq. 14, lambda > 0 its Eq. 15 (temporal consistency, frames in order).");
+                    "lambda 0 is the paper's Eq. 14, lambda > 0 its Eq. 15 (temporal consistency, frames in order). "
+                    "Region gains scale what reaches the target in the target's own face regions (placed from its "
+                    "model's 68 landmarks).");
     spec.input("target_neutral", "mesh", "T'_n, the (subdivided) target neutral")
         .input("target_frames", "seq<mesh>", "T'_e per frame (T'_n's topology)")
         .input("reference_neutral", "mesh", "the reference neutral the markers refer to")
@@ -50,7 +53,25 @@ class WrinkleTransferNode final : public Node {
                      "Eq. 15's temporal weight (the paper's 0.2; 0: Eq. 14, for frames that are not an animation)", 0, 1e6)
         .param_floats("target_markers", {}, "target vertex indices (empty: the target model's landmarks)")
         .param_floats("reference_markers", {}, "reference vertex indices (empty: the reference model's landmarks)");
+    add_gains_param(spec, "per-region gains on the transferred wrinkles, in the target's regions (the graphs' wrinkle_gain)");
     return add_check_param(spec);
+  }
+  void infer(const Params& p, const FactsByPort&, FactsByPort&) const override { region_gains_param(p); }
+  // The gain at each vertex of the (subdivided) target neutral: its regions
+  // from the target model's landmarks, which a subdivision keeps (input
+  // vertices keep their indices). Empty when no gain is asked.
+  static Eigen::VectorXd target_gain(ComputeContext& ctx, const Eigen::MatrixX3d& target_neutral) {
+    const auto gains = region_gains_param(ctx.params());
+    bool any = false;
+    for (const auto& [name, g] : gains) any = any || g != 1;
+    if (!any) return {};
+    if (!ctx.has_input("target_model"))
+      throw std::runtime_error("param 'gains' needs input 'target_model': its 68 landmarks place the face regions on the target");
+    try {
+      return region_gain_field(face_regions(target_neutral, ctx.in<FaceModelValue>("target_model")->model.landmarks), gains);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(fmt::format("param 'gains': the target's face regions: {}", e.what()));
+    }
   }
   void compute(ComputeContext& ctx) const override {
     auto tn = ctx.in<Mesh>("target_neutral");
@@ -69,6 +90,7 @@ class WrinkleTransferNode final : public Node {
     ctx.progress().update(0, double(frames->size()) + 1, "registering the target onto the reference");
     const WrinkleTransfer wt(tF, tV, rF, rV, markers);
     WrinkleSequence sequence(wt, tF, Eigen::Index(tn->mesh.n_vertices()), ctx.params().get_float("lambda"));
+    sequence.set_gain(target_gain(ctx, tV));
     std::vector<int> on_target, on_reference;
     for (auto [t, r] : markers) on_target.push_back(t), on_reference.push_back(r);
     const double target_size = face_size(tV, on_target), reference_size = face_size(rV, on_reference);
