@@ -33,11 +33,15 @@ vars:
   # (names shared by the procedural face and ICT-FaceKit). Measured on the
   # demo: with single expressions only, the reference given a full brow
   # raise kept 0.00 of its true forehead depth (a training subject 0.01).
-  gestures:
+  gestures: &gestures
     - browInnerUp_L+browInnerUp_R+browOuterUp_L+browOuterUp_R   # raised brows
     - browDown_L+browDown_R+noseSneer_L=0.4+noseSneer_R=0.4     # scowl
     - eyeSquint_L+eyeSquint_R+cheekSquint_L+cheekSquint_R       # squint
     - mouthSmile_L+mouthSmile_R+cheekSquint_L=0.6+cheekSquint_R=0.6   # smile with the eyes
+  # Every session opens with these, at full strength, before its shuffled
+  # script: with a few seconds per person the script reaches a third of the
+  # performances, so a gesture was seen on a third of the people (issue 31).
+  opening: *gestures
 
 include:
   source:
@@ -53,6 +57,7 @@ nodes:
     type: capture.synthesize
     in: {model: source/model.model, identities: captured_subjects.identities, ages: captured_subjects.ages}
     params: {seconds: "${seconds}", fps: "${capture_fps}", keyframe_interval: "${keyframe_interval}", gestures: "${gestures}",
+             opening: "${opening}",
              seed: "${seed}", sessions: "${age_sessions}", session_years: "${session_years}"}
   ingest:
     type: capture.ingest

@@ -293,5 +293,6 @@ outputs:
   metrics: {from: named.metrics}
   age_per_frame: {from: age_kept.metrics, metrics_prefix: age_}
   region_gains: {from: gain_both.metrics, metrics_prefix: gain_}   # gain_transferred_ratio_forehead_000 ...: per frame and region   # age_result_rms_000 ... at 20, 35, 50, 65, 80
+  own_per_item: {from: own_patterns.metrics, metrics_prefix: own_}   # own_own_distance_000, own_other_distance_000, ...: each prediction to its own truth and the other face's
   renders_unseen_predicted: unseen_grid_picture.image
   renders_unseen_true: unseen_true_grid_picture.image

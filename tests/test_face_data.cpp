@@ -288,6 +288,31 @@ TEST(Capture, SessionProtocolPerformsEveryExpressionPairAndGesture) {
   EXPECT_THROW(expression_trajectory(m, o, 1), std::invalid_argument);
 }
 
+// An opening: every session begins with its entries, in order, at
+// max_weight, one per keyframe, whatever the subject; then the shuffled
+// script goes on; an unknown expression in it is an error naming it.
+TEST(Capture, EverySessionOpensWithTheStandardSet) {
+  const FaceModel m = make_procedural_face();
+  SyntheticCaptureOptions o;
+  o.opening = {"browInnerUp_L+browInnerUp_R+browOuterUp_L+browOuterUp_R", "mouthSmile_L=0.5+mouthSmile_R=0.5"};
+  o.seconds = 4, o.fps = 10, o.keyframe_interval = 0.4, o.max_weight = 0.9;
+  for (uint64_t subject : {1, 2, 3}) {
+    const Eigen::MatrixXd w = expression_trajectory(m, o, subject);
+    // Keyframe k sits at frame 4k.
+    for (size_t k = 0; k < o.opening.size(); ++k)
+      EXPECT_LT((w.row(Eigen::Index(4 * (k + 1))).transpose() - 0.9 * expression_from_entry(m, o.opening[k])).norm(), 1e-12)
+          << "subject " << subject << ", opening " << k;
+    EXPECT_GT((w.row(12) - w.row(8)).norm(), 1e-3) << "the script goes on after the opening";
+  }
+  o.opening = {"browInnerUp_L+frownHard"};
+  try {
+    expression_trajectory(m, o, 1);
+    ADD_FAILURE() << "an unknown expression in the opening must throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("opening 'browInnerUp_L+frownHard'"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Bilinear, ReconstructionErrorFallsWithComponentsAndVanishesAtFullRank) {
   std::mt19937_64 rng(5);
   std::normal_distribution<double> n01(0, 1);

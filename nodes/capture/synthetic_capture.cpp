@@ -69,8 +69,17 @@ Eigen::MatrixXd expression_trajectory(const FaceModel& model, const SyntheticCap
     // some keyframes blend in a second, random one. Every subject thus
     // performs everything (a model can learn each one's wrinkles), where
     // random draws leave most expressions unseen for most subjects.
+    int k0 = 1;
+    for (const std::string& entry : o.opening) {
+      if (k0 >= keys) break;
+      try {
+        targets[size_t(k0++)] = o.max_weight * expression_from_entry(model, entry);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument("synthetic capture: opening '" + entry + "': " + e.what());
+      }
+    }
     std::vector<int> order;
-    for (int k = 1; k < keys && count > 0; ++k) {
+    for (int k = k0; k < keys && count > 0; ++k) {
       if (order.empty()) {
         for (int i = 0; i < count; ++i) order.push_back(i);
         for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[size_t(uni(rng) * double(i)) % i]);

@@ -28,6 +28,13 @@ struct SyntheticCaptureOptions {
   // "session": every subject goes through all performances in a shuffled
   // order (again and again); "random": independent random targets.
   std::string protocol = "session";
+  // Performances every session opens with, in order and at max_weight,
+  // before its shuffled script (session protocol only): a capture
+  // protocol's standard set. With a few seconds per person the shuffled
+  // script reaches a third of the performances, so without an opening a
+  // given expression is seen on a third of the people, and how its
+  // wrinkles differ from person to person is what a learning then misses.
+  std::vector<std::string> opening;
   double keyframe_interval = 0.8;  // seconds between expression targets
   int max_active = 2;              // expressions active at once
   double max_weight = 1.0;

@@ -35,7 +35,7 @@ std::vector<Eigen::VectorXd> properties(const Sequence& s, const std::string& na
 class MeshPatternsNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("mesh.patterns", "1",
+    return NodeSpec("mesh.patterns", "2",
                     "Whether results differ as their truths do: the Pearson correlation between the pairwise RMS "
                     "distances of the results and those of the truths (every pair i < j), and the fraction of results "
                     "closer (RMS) to their own truth than to every other truth of the same group (items i and j are of "
@@ -43,7 +43,9 @@ class MeshPatternsNode final : public Node {
                     "expressions, stride M compares different subjects with the same expression).")
         .input("results", "seq<mesh>", "the results, each with the property")
         .input("truths", "seq<mesh>", "their truths, item by item")
-        .output("metrics", "metrics", "pattern_correlation, own_truth_closer, pairs")
+        .output("metrics", "metrics",
+                "pattern_correlation, own_truth_closer, pairs; per item own_distance_NNN (RMS to its own truth) and "
+                "other_distance_NNN (to the nearest other truth of its group)")
         .param_string("property", "displacement", "the results' per-vertex scalar")
         .param_string("truth_property", "displacement", "the truths' per-vertex scalar")
         .param_int("group_stride", 1, "items i, j are compared for own_truth_closer when i ≡ j mod this (1: all)", 1, 1e9);
@@ -67,15 +69,18 @@ class MeshPatternsNode final : public Node {
       }
     const double cov = sxy / pairs - sx * sy / (pairs * pairs), vx = sxx / pairs - sx * sx / (pairs * pairs),
                  vy = syy / pairs - sy * sy / (pairs * pairs);
+    auto m = std::make_shared<Metrics>();
     double closer = 0, compared = 0;
     for (size_t i = 0; i < n; ++i) {
       const double own = rms_between(r[i], t[i]);
-      bool any = false, best = true;
+      double nearest_other = 1e300;
       for (size_t j = 0; j < n; ++j)
-        if (j != i && j % stride == i % stride) any = true, best = best && own < rms_between(r[i], t[j]);
-      if (any) closer += best ? 1 : 0, compared += 1;
+        if (j != i && j % stride == i % stride) nearest_other = std::min(nearest_other, rms_between(r[i], t[j]));
+      if (nearest_other == 1e300) continue;
+      closer += own < nearest_other ? 1 : 0, compared += 1;
+      m->set(fmt::format("own_distance_{:03d}", i), own);
+      m->set(fmt::format("other_distance_{:03d}", i), nearest_other);
     }
-    auto m = std::make_shared<Metrics>();
     m->set("pattern_correlation", vx > 0 && vy > 0 ? cov / std::sqrt(vx * vy) : 0.0);
     if (compared > 0) m->set("own_truth_closer", closer / compared);
     m->set("pairs", pairs);

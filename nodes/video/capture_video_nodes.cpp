@@ -34,6 +34,9 @@ const ParamBinding<SyntheticCaptureOptions>& capture_params() {
       .choice("protocol", &O::protocol, {"session", "random"},
               "session: every subject performs every expression, pair and gesture, in a shuffled order, again and again; "
               "random: independent random expression targets")
+      .add("opening", &O::opening,
+           "performances every session opens with, in order, at max_weight, before the shuffled script (session "
+           "protocol): a standard set every subject shows; entries as in gestures")
       .add("keyframe_interval", &O::keyframe_interval, "seconds between expression targets", 0.05, 60)
       .add("max_active", &O::max_active, "expressions active at once", 1, 10)
       .add("max_weight", &O::max_weight, "largest expression weight", 0, 2)
