@@ -595,6 +595,44 @@ TEST(Cli, LearningGraphsValidate) {
   }
 }
 
+// The paper's limitation 3 on a tiny budget: a WEN trained on single
+// expressions only (no gestures, no opening) given the full brow raise,
+// which once kept 0.00 of its depth silently, now warns naming the
+// expression; a training frame does not; strict makes the warning an error
+// naming the node and the frame.
+TEST(Cli, AnExpressionNeverCapturedWarnsAndStrictStops) {
+  FURROW_SKIP_WITHOUT_LEARNING();
+  furrow::test::TempDir d;
+  const std::string learn = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "lib" / "learn.yaml").string();
+  d.write("g.yaml", "vars:\n  subjects: 4\n  held_out_subjects: 1\n  seconds: 1.5\n  model_subjects: 5\n  map_size: 32\n"
+                    "  vae_epochs: 2\n  wen_epochs: 2\n  gestures: []\n  opening: []\n  strict: false\n"
+                    "include:\n  learn: {file: " + learn + "}\n" + R"(nodes:
+  raise: {type: face.expression_set, in: {model: learn.data.model}, params: {expressions: [browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1]}}
+  raise_face: {type: face.instance, foreach: expression, in: {model: learn.data.model, expression: raise.expressions}}
+  raise_frame: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: raise_face.mesh}}
+  trained: {type: seq.slice, in: {frames: learn.data.split.train}, params: {stop: 1}}
+  asked: {type: seq.concat, in: {first: trained.frames, second: raise_frame.frame}}
+  fitted: {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: asked.frames}, params: {identity: frame}}
+  maps: {type: wen.predict, foreach: frame, in: {vae: learn.vae.model, wen: learn.wen.model, frame: fitted.frame}, params: {strict: "${strict}"}}
+  scores: {type: metrics.gather, in: {frames: maps.novelty}, params: {stats: [max], per_frame: true}}
+outputs:
+  scores: scores.metrics
+)");
+  auto r = sh("run g.yaml --out O --cache c -j 2", d.path);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto m = read_json(d.path / "O" / "metrics.json");
+  EXPECT_LT(m["novelty_expression_000"].get<double>(), 1.0) << m;  // a training frame's own expression
+  EXPECT_GT(m["novelty_expression_001"].get<double>(), 1.0) << m;  // the full raise, never captured
+  EXPECT_EQ(m["novelty_unusual_001"].get<double>(), 1.0) << m;
+  EXPECT_NE(r.out.find("maps: frame 1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("outside what the WEN was trained on"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the expression ("), std::string::npos) << r.out;
+  auto strict = sh("run g.yaml --out S --cache c -j 2 --set strict=true", d.path);
+  EXPECT_NE(strict.code, 0) << strict.out;
+  EXPECT_NE(strict.out.find("node 'maps'"), std::string::npos) << strict.out;
+  EXPECT_NE(strict.out.find("frame 1"), std::string::npos) << strict.out;
+}
+
 TEST(Cli, LossAblationWritesTable1MetricsAndTheSweepTable) {
   FURROW_SKIP_WITHOUT_LEARNING();
   furrow::test::TempDir d;

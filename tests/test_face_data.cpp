@@ -83,6 +83,47 @@ TEST(ProceduralFace, DefaultHasTheAdvertisedContentAndIsDeterministic) {
     EXPECT_GE(a.expression_index(e), 0) << e;
 }
 
+// The face's edges are curves, not the grid's staircase: along the outline
+// the boundary turns at most 20 degrees from one vertex to the next (a
+// staircase turns 90), at 108 rows and at 44; at 108 rows each eye opening
+// and the mouth is one loop that turns sharply (over 60 degrees) only at
+// its two corners, each one vertex or two where the tip falls between
+// grid points (at 44 an eye has 12 vertices: a polygon, not a curve).
+TEST(ProceduralFace, TheOutlineTheEyesAndTheMouthAreSmoothCurves) {
+  for (int rows : {108, 44}) {
+    const FaceModel m = make_procedural_face({rows});
+    const TriMesh& mesh = m.neutral;
+    std::vector<std::vector<TriMesh::VertexHandle>> loops;
+    std::vector<char> seen(mesh.n_halfedges(), 0);
+    for (auto h : mesh.halfedges()) {
+      if (!mesh.is_boundary(h) || seen[size_t(h.idx())]) continue;
+      std::vector<TriMesh::VertexHandle> loop;
+      for (auto g = h; !seen[size_t(g.idx())]; g = mesh.next_halfedge_handle(g)) {
+        seen[size_t(g.idx())] = 1;
+        loop.push_back(mesh.from_vertex_handle(g));
+      }
+      loops.push_back(loop);
+    }
+    ASSERT_EQ(loops.size(), 4u) << rows << " rows: the outline, two eyes, the mouth";
+    std::sort(loops.begin(), loops.end(), [](auto& a, auto& b) { return a.size() > b.size(); });
+    for (size_t l = 0; l < loops.size(); ++l) {
+      const auto& loop = loops[l];
+      int sharp = 0;
+      double largest = 0;
+      for (size_t i = 0; i < loop.size(); ++i) {
+        const auto a = mesh.point(loop[(i + loop.size() - 1) % loop.size()]), b = mesh.point(loop[i]),
+                   c = mesh.point(loop[(i + 1) % loop.size()]);
+        const Eigen::Vector2d u(b[0] - a[0], b[1] - a[1]), w(c[0] - b[0], c[1] - b[1]);
+        const double turn = std::abs(std::atan2(u.x() * w.y() - u.y() * w.x(), u.dot(w))) * 180 / M_PI;
+        largest = std::max(largest, turn);
+        sharp += turn > 60;
+      }
+      if (l == 0) EXPECT_LT(largest, 20.0) << rows << " rows: the outline";
+      else if (rows == 108) EXPECT_LE(sharp, 4) << rows << " rows: opening " << l << " (" << loop.size() << " vertices)";
+    }
+  }
+}
+
 TEST(ProceduralFace, LandmarksAreAnatomicallyOrdered) {
   const FaceModel& m = small_face();
   auto p = [&](int l) { return m.neutral.point(TriMesh::VertexHandle(m.landmarks[size_t(l)])); };

@@ -627,6 +627,45 @@ TEST(Novelty, NamesAnIdentityAnExpressionAndAnAgeOutsideTheTrainingAndNotTheTrai
   EXPECT_FALSE(score_novelty(NoveltyModel{}, far).unusual) << "a WEN trained before novelty was kept warns of nothing";
 }
 
+// Calibrated on a test split that strays further than the training did (an
+// identity spread twice the training's): before, part of it warns; after,
+// at most 1%, while a face 6 SD out on every component still warns and the
+// limits only ever widen.
+TEST(Novelty, CalibrationOnTheTestSplitLeavesAtMostOnePercentWarning) {
+  std::mt19937_64 rng(4);
+  std::normal_distribution<float> n01(0, 1);
+  const int k_id = 6, k_exp = 3;
+  auto rows = [&](int n, float spread) {
+    Eigen::MatrixXf x(n, k_id + k_exp);
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < k_id; ++k) x(i, k) = spread * n01(rng);
+      x.row(i).tail(k_exp).setZero();
+      x(i, k_id + i % k_exp) = 0.3f + 0.7f * float((i / k_exp) % 8) / 7.f;
+    }
+    return x;
+  };
+  const Eigen::MatrixXf train = rows(300, 1), test = rows(400, 2.0f);
+  const Eigen::VectorXf mean = train.colwise().mean().transpose();
+  const Eigen::VectorXf sd = ((train.rowwise() - mean.transpose()).array().square().colwise().mean()).sqrt().transpose();
+  NoveltyModel m = fit_novelty(train, k_id, false, mean, sd);
+  const double identity_limit = m.identity_limit, expression_limit = m.expression_limit;
+  const double before = calibrate_novelty(m, test);
+  EXPECT_GT(before, 0.01) << "the wider test split warned before";
+  int warned = 0;
+  for (Eigen::Index i = 0; i < test.rows(); ++i) warned += score_novelty(m, test.row(i).transpose()).unusual;
+  EXPECT_LE(warned, 4) << "of 400";
+  EXPECT_GE(m.identity_limit, identity_limit);
+  EXPECT_GE(m.expression_limit, expression_limit);
+  Eigen::VectorXf far = test.row(0).transpose();
+  for (int k = 0; k < k_id; ++k) far[k] = mean[k] + (k % 2 ? -6.f : 6.f) * sd[k];
+  EXPECT_TRUE(score_novelty(m, far).unusual) << score_novelty(m, far).why;
+  // A calibration split like the training itself changes nothing.
+  NoveltyModel same = fit_novelty(train, k_id, false, mean, sd);
+  calibrate_novelty(same, rows(300, 1));
+  EXPECT_LE(same.identity_limit, identity_limit * 1.2);
+  EXPECT_THROW(calibrate_novelty(same, Eigen::MatrixXf::Zero(3, 2)), std::invalid_argument);
+}
+
 TEST(Evaluation, TheStreamedMedianMatchesTheSortedOneOnAMillionErrors) {
   // Log-normal errors spanning five decades, fed in uneven chunks.
   std::mt19937_64 rng(5);

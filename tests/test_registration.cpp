@@ -228,7 +228,7 @@ TEST(CompleteLandmarks, EightGivenLandmarksFindTheRestNearTheTruth) {
   const FaceModel& done = value_cast<FaceModelValue>(run.value("complete", "model"))->model;
   const TriMesh& face = value_cast<FaceModelValue>(run.value("partial", "model"))->model.neutral;
   ASSERT_EQ(done.landmarks.size(), 68u);
-  double worst = 0, sum = 0;
+  double worst = 0, worst_jaw = 0, sum = 0;
   int n = 0;
   for (size_t k = 0; k < 68; ++k) {
     if (std::find(kGiven.begin(), kGiven.end(), int(k)) != kGiven.end()) {
@@ -237,12 +237,19 @@ TEST(CompleteLandmarks, EightGivenLandmarksFindTheRestNearTheTruth) {
     }
     ASSERT_GE(done.landmarks[k], 0) << "landmark " << k;
     const double e = (face.point(TriMesh::VertexHandle(done.landmarks[k])) - face.point(TriMesh::VertexHandle(truth.landmarks[k]))).norm();
-    worst = std::max(worst, e), sum += e, ++n;
+    // The jaw line's points (0-16) may slide along it: a contour has no
+    // feature to pin a point to (since the outline is smooth, its points
+    // are no longer the staircase's corners).
+    if (k <= 16) worst_jaw = std::max(worst_jaw, e);
+    else worst = std::max(worst, e);
+    sum += e, ++n;
   }
-  std::printf("found %d landmarks: mean %.3f cm, worst %.3f cm from the truth\n", n, sum / n, worst);
+  std::printf("found %d landmarks: mean %.3f cm, worst %.3f cm (the jaw line's %.3f) from the truth\n", n, sum / n, worst,
+              worst_jaw);
   EXPECT_EQ(n, 60);
   EXPECT_LT(sum / n, 0.3);  // cm, on a face about 20 cm tall
   EXPECT_LT(worst, 1.0);
+  EXPECT_LT(worst_jaw, 1.5);
   auto m = value_cast<Metrics>(run.value("complete", "metrics"));
   EXPECT_EQ(*m->find("landmarks_given"), 8.0);
   EXPECT_EQ(*m->find("landmarks_found"), 60.0);

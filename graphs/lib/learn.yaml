@@ -94,7 +94,7 @@ nodes:
       seed: "${seed}"
   wen:
     type: wen.train
-    in: {vae: vae.model, frames: data.split.train, maps: data.train_maps}
+    in: {vae: vae.model, frames: data.split.train, maps: data.train_maps, calibration: data.split.test}   # novelty limits: <= 1% of the test split warns
     params: {epochs: "${wen_epochs}", batch: "${wen_batch}", layers: "${wen_layers}", hidden: "${wen_hidden}",
              dropout: "${wen_dropout}", schedule: "${wen_schedule}", ensemble: "${wen_ensemble}",
              seed: "${seed}"}

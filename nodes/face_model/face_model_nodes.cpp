@@ -21,7 +21,7 @@ namespace furrow {
 class ProceduralFaceNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("face.procedural", "1",
+    return NodeSpec("face.procedural", "2",
                     "The embedded default face model: a procedural human face (height field over its own UV square) "
                     "with 37 identity modes, 30 ARKit-style expressions and 68 landmarks, in cm.")
         .output("model", "face_model", "the face model")

@@ -9,7 +9,7 @@ namespace furrow {
 class CloseIntoHeadNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("mesh.close_into_head", "1",
+    return NodeSpec("mesh.close_into_head", "2",
                     "A face mesh closed into a whole head: its outer rim swept back over an ellipsoid to a pole behind "
                     "the skull (scalp, temples, back of the head, under the jaw), one connected surface with the face's "
                     "winding; the face's vertices keep their indices, so its landmarks still hold. A scanned head's "

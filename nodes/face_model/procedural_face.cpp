@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <stdexcept>
 
 namespace furrow {
@@ -50,6 +51,27 @@ struct Slit {
 constexpr double kEyeX = 3.2, kEyeY = 2.0, kEyeHalfWidth = 1.35, kEyeHalfHeight = 0.28;
 constexpr double kMouthY = -5.2, kMouthHalfWidth = 2.3, kMouthHalfHeight = 0.12;
 
+// An eye opening: an almond, pointed at the corners, the upper lid arched
+// higher than the lower.
+struct Almond {
+  double cx, cy, half_width, upper, lower;
+  bool contains(double x, double y) const {
+    const double u = (x - cx) / half_width;
+    if (std::abs(u) >= 1) return false;
+    const double v = y - cy, h = v >= 0 ? upper * std::pow(1 - u * u, 0.75) : lower * std::pow(1 - u * u, 0.9);
+    return std::abs(v) < h;
+  }
+};
+
+// The eye openings and the mouth's, each at least a grid cell (dy) tall so
+// that a coarse grid still opens them.
+std::vector<Almond> eye_openings(double dy) {
+  const double scale = std::max(1.0, 1.2 * dy / (2 * kEyeHalfHeight));
+  const double upper = 1.15 * kEyeHalfHeight * scale, lower = 0.85 * kEyeHalfHeight * scale;
+  return {{-kEyeX, kEyeY, kEyeHalfWidth, upper, lower}, {kEyeX, kEyeY, kEyeHalfWidth, upper, lower}};
+}
+Slit mouth_slit(double dy) { return {0, kMouthY, kMouthHalfWidth, std::max(kMouthHalfHeight, 0.6 * dy)}; }
+
 // Outline of the face: a superellipse, narrower toward the jaw; its top is
 // the hairline, a fixed boundary.
 double outline_value(double x, double y) {
@@ -62,6 +84,33 @@ Eigen::Vector2d outline_point(double phi) {
   const double y = (s >= 0 ? 10.0 : -11.0) * std::pow(std::abs(s), e);
   const double a = y >= 0 ? 7.4 : 7.4 * (1 - 0.25 * (-y / 11.0));
   return {(c >= 0 ? a : -a) * std::pow(std::abs(c), e), y};
+}
+
+double sigmoid(double t) { return 1 / (1 + std::exp(-t)); }
+
+// The lids: a rounded margin around each almond opening (the upper thicker)
+// and the fold above the upper lid. `ax` is |x|.
+double eyelids(double ax, double y) {
+  const double u = (ax - kEyeX) / kEyeHalfWidth, v = y - kEyeY;
+  if (std::abs(u) > 1.6 || std::abs(v) > 1.5) return 0;
+  const double w = std::max(0.0, 1 - u * u);
+  const double h = v >= 0 ? 1.15 * kEyeHalfHeight * std::pow(w, 0.75) : 0.85 * kEyeHalfHeight * std::pow(w, 0.9);
+  const double outside = std::abs(u) < 1 ? std::abs(v) - h : std::hypot((std::abs(u) - 1) * kEyeHalfWidth, v);
+  const double margin = (v >= 0 ? 0.12 : 0.07) * gauss(outside - 0.12, 0.11);
+  const double fold = v > 0 ? -0.06 * gauss(v - h - 0.5, 0.12) * std::pow(w, 0.5) : 0.0;
+  return margin + fold;
+}
+
+// The lips' red: raised between the mouth line and a vermilion border (a
+// cupid's bow above, a fuller curve below), with a soft edge.
+double lip_volume(double x, double y) {
+  const double half = kMouthHalfWidth + 0.1;
+  if (std::abs(x) >= half || std::abs(y - kMouthY) > 1.4) return 0;
+  const double t = 1 - (x / half) * (x / half);
+  const double upper = kMouthY + 0.55 * std::pow(t, 0.6) + 0.08 * gauss(std::abs(x) - 0.45, 0.25) - 0.06 * gauss(x, 0.15);
+  const double lower = kMouthY - 0.72 * std::pow(t, 0.7);
+  const double inside = y >= kMouthY ? sigmoid((upper - y) / 0.06) : sigmoid((y - lower) / 0.06);
+  return 0.16 * std::pow(t, 0.3) * inside;
 }
 
 // Height of the neutral surface at canonical (x, y) for identity params p.
@@ -103,6 +152,7 @@ double height(double x, double y, const Params& p) {
     f -= (0.12 + 0.05 * p[NasolabialDepth]) * gauss((q - (a + t * (b - a))).norm(), 0.35);
   }
   f += (0.6 + 0.2 * p[Prognathism]) * gauss2(x, y + 5.0, 2.6, 1.8);
+  f += eyelids(ax, y) + lip_volume(x, y);
   f += (0.35 + 0.12 * p[UpperLip]) * gauss2(x, y + 4.85, 1.9, 0.38);
   f += (0.38 + 0.12 * p[LowerLip]) * gauss2(x, y + 5.6, 1.6, 0.42);
   f -= (0.08 + 0.03 * p[Philtrum]) * gauss2(x, y + 3.9, 0.22, 0.5);
@@ -267,9 +317,8 @@ struct FaceGrid {
 // outline and outside the slits (a slit at least one cell tall), without
 // bow ties.
 std::vector<uint8_t> face_cells(const FaceGrid& g) {
-  const std::vector<Slit> slits = {{-kEyeX, kEyeY, kEyeHalfWidth, std::max(kEyeHalfHeight, 0.6 * g.dy)},
-                                   {kEyeX, kEyeY, kEyeHalfWidth, std::max(kEyeHalfHeight, 0.6 * g.dy)},
-                                   {0, kMouthY, kMouthHalfWidth, std::max(kMouthHalfHeight, 0.6 * g.dy)}};
+  const std::vector<Almond> eyes = eye_openings(g.dy);
+  const Slit mouth = mouth_slit(g.dy);
   std::vector<uint8_t> keep(size_t(g.rows - 1) * size_t(g.cols - 1));
   auto cell = [&](int r, int c) -> uint8_t& { return keep[size_t(r) * size_t(g.cols - 1) + size_t(c)]; };
   for (int r = 0; r + 1 < g.rows; ++r)
@@ -277,7 +326,8 @@ std::vector<uint8_t> face_cells(const FaceGrid& g) {
       bool inside = true;
       for (int k = 0; k < 4; ++k) inside = inside && outline_value(g.x(c + (k & 1)), g.y(r + (k >> 1))) <= 1.0;
       const double cx = g.x(c) + g.dx / 2, cy = g.y(r) + g.dy / 2;
-      for (const Slit& s : slits) inside = inside && !s.contains(cx, cy);
+      for (const Almond& e : eyes) inside = inside && !e.contains(cx, cy);
+      inside = inside && !mouth.contains(cx, cy);
       cell(r, c) = inside;
     }
   // A grid point whose kept cells are only a diagonal pair would make a
@@ -297,6 +347,91 @@ std::vector<uint8_t> face_cells(const FaceGrid& g) {
   return keep;
 }
 
+// The grid's boundary is a staircase of cell edges; its vertices go onto
+// the curves the cells were cut by, so the face's outline, its eye openings
+// and its mouth are smooth at any resolution. Eyes: almond openings
+// (pointed corners, the upper lid arched higher than the lower), the cells
+// removed as the slits say. Each boundary vertex moves along the ray from
+// its curve's centre (every curve is star-shaped about it) to where the
+// ray leaves the curve, slides along it toward its neighbours' midpoint
+// (even spacing, no slivers), and goes back where a move would fold or
+// squash a triangle. 108 rows: every outline vertex on the curve, the
+// smallest triangle 8% of a grid triangle's area.
+
+// Where the ray from c through q leaves the region `inside` (bisection; q
+// itself when the ray never leaves within twice q's distance).
+template <class Inside>
+Eigen::Vector2d onto_curve(const Eigen::Vector2d& c, const Eigen::Vector2d& q, const Inside& inside) {
+  const Eigen::Vector2d d = q - c;
+  double lo = 0.05, hi = 2.0;
+  if (!inside(c + lo * d) || inside(c + hi * d)) return q;
+  for (int i = 0; i < 50; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (inside(c + mid * d) ? lo : hi) = mid;
+  }
+  return c + 0.5 * (lo + hi) * d;
+}
+
+double signed_area(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+  return 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+}
+
+void smooth_boundaries(const FaceGrid& g, const std::vector<std::array<int, 3>>& triangles, std::vector<Eigen::Vector2d>& canonical) {
+  std::map<std::pair<int, int>, int> edge_uses;
+  for (const auto& t : triangles)
+    for (int k = 0; k < 3; ++k) ++edge_uses[{std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3])}];
+  // Each boundary vertex's two neighbours along its loop.
+  std::vector<std::vector<int>> along(canonical.size());
+  for (const auto& [e, n] : edge_uses)
+    if (n == 1) along[size_t(e.first)].push_back(e.second), along[size_t(e.second)].push_back(e.first);
+  // Which curve a boundary vertex belongs to: an eye's, the mouth's or the outline.
+  const std::vector<Almond> eyes = eye_openings(g.dy);
+  const Slit mouth = mouth_slit(g.dy);
+  auto project = [&](const Eigen::Vector2d& q) -> Eigen::Vector2d {
+    for (const Almond& eye : eyes)
+      if (std::abs(q.x() - eye.cx) < eye.half_width + 2 * g.dx && std::abs(q.y() - eye.cy) < eye.upper + 2 * g.dy)
+        return onto_curve({eye.cx, eye.cy}, q, [&](const Eigen::Vector2d& p) { return eye.contains(p.x(), p.y()); });
+    if (std::abs(q.x()) < mouth.hx + 2 * g.dx && std::abs(q.y() - mouth.cy) < mouth.hy + 2 * g.dy)
+      return onto_curve({mouth.cx, mouth.cy}, q, [&](const Eigen::Vector2d& p) { return mouth.contains(p.x(), p.y()); });
+    return onto_curve({0, 0}, q, [](const Eigen::Vector2d& p) { return outline_value(p.x(), p.y()) <= 1.0; });
+  };
+  const std::vector<Eigen::Vector2d> original = canonical;
+  const double reach = 1.5 * std::hypot(g.dx, g.dy);
+  auto settle = [&](size_t v, const Eigen::Vector2d& q) {
+    const Eigen::Vector2d to = project(q);
+    if ((to - original[v]).norm() <= reach) canonical[v] = to;
+  };
+  for (size_t v = 0; v < canonical.size(); ++v)
+    if (along[v].size() == 2) settle(v, canonical[v]);
+  // The staircase's inner and outer corners land unevenly on the curve;
+  // a few rounds of sliding each toward its neighbours' midpoint along the
+  // curve spread them out, so no triangle at the edge is a sliver.
+  for (int round = 0; round < 4; ++round) {
+    const std::vector<Eigen::Vector2d> now = canonical;
+    for (size_t v = 0; v < canonical.size(); ++v)
+      if (along[v].size() == 2)
+        settle(v, 0.5 * now[v] + 0.25 * (now[size_t(along[v][0])] + now[size_t(along[v][1])]));
+  }
+  // Undo the moves that fold or squash a triangle (the one of its vertices
+  // that moved furthest first), until none does.
+  const double cell_area = 0.5 * g.dx * g.dy;
+  for (bool undone = true; undone;) {
+    undone = false;
+    for (const auto& t : triangles) {
+      const double before = signed_area(original[size_t(t[0])], original[size_t(t[1])], original[size_t(t[2])]);
+      const double after = signed_area(canonical[size_t(t[0])], canonical[size_t(t[1])], canonical[size_t(t[2])]);
+      if (after * before > 0 && std::abs(after) >= 0.05 * cell_area) continue;
+      int furthest = -1;
+      double moved = 0;
+      for (int v : t)
+        if ((canonical[size_t(v)] - original[size_t(v)]).norm() > moved) moved = (canonical[size_t(v)] - original[size_t(v)]).norm(), furthest = v;
+      if (furthest < 0) continue;
+      canonical[size_t(furthest)] = original[size_t(furthest)];
+      undone = true;
+    }
+  }
+}
+
 // The kept cells as triangles (alternating diagonals) over the grid points
 // they use, numbered in order of first use; `canonical` gets those points.
 std::vector<std::array<int, 3>> grid_triangles(const FaceGrid& g, const std::vector<uint8_t>& keep,
@@ -314,8 +449,18 @@ std::vector<std::array<int, 3>> grid_triangles(const FaceGrid& g, const std::vec
   for (int r = 0; r + 1 < g.rows; ++r)
     for (int c = 0; c + 1 < g.cols; ++c) {
       if (!keep[size_t(r) * size_t(g.cols - 1) + size_t(c)]) continue;
-      // Alternate the diagonal so the triangulation has no preferred direction.
-      const bool flip = (r + c) % 2;
+      // Alternate the diagonal so the triangulation has no preferred
+      // direction, except at an outer corner of the boundary's staircase:
+      // there the diagonal runs through the corner, which would otherwise
+      // make a triangle of three boundary vertices that the smooth curve
+      // flattens into a sliver.
+      auto kept = [&](int rr, int cc) {
+        return rr >= 0 && cc >= 0 && rr + 1 < g.rows && cc + 1 < g.cols && keep[size_t(rr) * size_t(g.cols - 1) + size_t(cc)];
+      };
+      const bool below = kept(r - 1, c), above = kept(r + 1, c), left = kept(r, c - 1), right = kept(r, c + 1);
+      const bool exposed00 = !below && !left, exposed11 = !above && !right, exposed01 = !below && !right, exposed10 = !above && !left;
+      bool flip = (r + c) % 2;
+      if (int(exposed00) + int(exposed11) + int(exposed01) + int(exposed10) == 1) flip = exposed01 || exposed10;
       const std::pair<int, int> p00{r, c}, p01{r, c + 1}, p10{r + 1, c}, p11{r + 1, c + 1};
       if (!flip) {
         triangle_grid.push_back({p00, p01, p11});
@@ -401,6 +546,7 @@ FaceModel make_procedural_face(const ProceduralFaceOptions& options) {
   g.dx = (kX1 - kX0) / (g.cols - 1), g.dy = (kY1 - kY0) / (g.rows - 1);
   std::vector<Eigen::Vector2d> canonical;
   const auto triangles = grid_triangles(g, face_cells(g), canonical);
+  smooth_boundaries(g, triangles, canonical);
   FaceModel model;
   model.name = "procedural";
   model.units = "cm";

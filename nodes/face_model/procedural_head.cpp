@@ -47,14 +47,18 @@ TriMesh close_into_head(const TriMesh& face, int rings) {
   if (rings < 1) throw std::invalid_argument("close_into_head: rings must be at least 1");
   const std::vector<TriMesh::VertexHandle> rim = outer_rim(face);
   if (rim.size() < 3) throw std::invalid_argument("close_into_head: the mesh has no boundary to close");
-  // The skull: an ellipsoid as wide as the rim, centred behind the face.
+  // The skull: an ellipsoid a little wider than the rim, its dome rising
+  // above the hairline (the face ends there, the cranium does not), centred
+  // behind the face; so the sides and the back swell out from the rim as a
+  // head's do, rather than running straight back from it.
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
   for (auto v : rim) {
     const auto p = face.point(v);
     for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], p[c]), hi[c] = std::max(hi[c], p[c]);
   }
-  const Eigen::Vector3d radii(0.5 * (hi[0] - lo[0]), 0.5 * (hi[1] - lo[1]), 0.5 * (hi[1] - lo[1]));
-  const Eigen::Vector3d centre(0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), hi[2] - radii[2]);
+  const double half_width = 0.5 * (hi[0] - lo[0]), half_height = 0.5 * (hi[1] - lo[1]);
+  const Eigen::Vector3d radii(1.1 * half_width, 1.05 * half_height, 0.95 * half_height);
+  const Eigen::Vector3d centre(0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]) + 0.12 * half_height, hi[2] - 0.85 * radii[2]);
   const Eigen::Vector3d back(0, 0, -1);
   TriMesh head = face;
   std::vector<std::vector<TriMesh::VertexHandle>> ring{rim};

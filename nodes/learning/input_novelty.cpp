@@ -51,6 +51,28 @@ NoveltyModel fit_novelty(const Eigen::MatrixXf& features, int identity_count, bo
   return m;
 }
 
+double calibrate_novelty(NoveltyModel& m, const Eigen::MatrixXf& features, double false_warning_rate, double margin) {
+  if (m.empty() || features.rows() == 0) return 0;
+  if (features.cols() != m.mean.size())
+    throw std::invalid_argument(fmt::format("novelty: {} calibration inputs for a model of {}", features.cols(), m.mean.size()));
+  std::vector<double> identity, expression;
+  double warned = 0;
+  for (Eigen::Index i = 0; i < features.rows(); ++i) {
+    const Eigen::VectorXf x = features.row(i).transpose();
+    warned += score_novelty(m, x).unusual ? 1 : 0;
+    const Eigen::VectorXf z = (x - m.mean).array() / m.sd.array();
+    if (m.identity_count > 0) identity.push_back(std::sqrt(double(z.head(m.identity_count).squaredNorm()) / m.identity_count));
+    if (m.expression_count > 0 && m.expressions.rows() > 0) expression.push_back(nearest_distance(m.expressions, z.tail(m.expression_count)));
+  }
+  auto quantile = [&](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1, size_t(std::floor((1 - false_warning_rate) * double(v.size() - 1))))];
+  };
+  if (!identity.empty()) m.identity_limit = std::max(m.identity_limit, margin * quantile(identity));
+  if (!expression.empty()) m.expression_limit = std::max(m.expression_limit, margin * quantile(expression));
+  return warned / double(features.rows());
+}
+
 Novelty score_novelty(const NoveltyModel& m, const Eigen::VectorXf& x) {
   Novelty r;
   if (m.empty()) return r;

@@ -41,6 +41,15 @@ constexpr int kNoveltyReference = 2000;
 NoveltyModel fit_novelty(const Eigen::MatrixXf& features, int identity_count, bool has_age, const Eigen::VectorXf& mean,
                          const Eigen::VectorXf& sd);
 
+// Calibrated on held-out frames of the same kind as the training (the test
+// split): each limit widens, where it must, to `margin` × the
+// (1 − false_warning_rate) quantile of those frames' scores, so that at most
+// that share of them warns; never narrower than the training's own limit.
+// Returns the share of `features` that warned before. Throws
+// std::invalid_argument for rows of another width.
+double calibrate_novelty(NoveltyModel& model, const Eigen::MatrixXf& features, double false_warning_rate = 0.01,
+                         double margin = 1.1);
+
 struct Novelty {
   double identity = 0;    // RMS z
   double expression = 0;  // nearest-expression distance over expression_limit (1: at the limit)

@@ -85,7 +85,7 @@ const ParamBinding<WenTrainOptions>& wen_training_params() {
 class TrainWenNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec spec = NodeSpec("wen.train", "8",
+    NodeSpec spec = NodeSpec("wen.train", "9",
                     "Trains the Wrinkle Embedding Network (paper section 5.1, Eq. 10): `layers` fully connected layers "
                     "of `hidden` units, each with batch norm, LeakyReLU(0.2) and dropout, then a linear layer to the "
                     "latent space, from a frame's standardised [identity, expression] vector to the VAE encoder's "
@@ -93,8 +93,14 @@ class TrainWenNode final : public Node {
         .input("vae", "vae_model", "the trained VAE (its encoder gives the targets)")
         .input("frames", "seq<face_frame>", "fitted training frames (identity and expression vectors)")
         .input("maps", "seq<float_map>", "their wrinkle maps, in the same order")
+        .input("calibration", "seq<face_frame>",
+               "held-out fitted frames of the same people (the test split): the novelty limits widen where needed so "
+               "that at most 1% of them warns", true)
         .output("model", "wen_model", "the trained WEN")
-        .output("metrics", "metrics", "wen_train_loss, wen_samples_per_second, wen_epochs")
+        .output("metrics", "metrics",
+                "wen_train_loss, wen_samples_per_second, wen_epochs; novelty_identity_limit, novelty_expression_limit "
+                "and, with calibration frames, calibration_frames and calibration_warned_before (their share above "
+                "the training's own limits)")
         .output("history", "table", "per epoch (the ensemble's members one after another): epoch, loss "
                                     "(training curves)");
     return wen_training_params()
@@ -133,6 +139,16 @@ class TrainWenNode final : public Node {
     v->takes_age = recipe.age;
     v->novelty = fit_novelty(x, o.noisy_inputs, recipe.age, v->wen.feature_mean, v->wen.feature_sd);
     auto m = std::make_shared<Metrics>();
+    if (ctx.has_input("calibration")) {
+      auto held = ctx.in<Sequence>("calibration");
+      FeatureRecipe calibration_recipe = recipe;
+      calibration_recipe.require_age = recipe.age;
+      const Eigen::MatrixXf hx = frame_feature_rows(*held, calibration_recipe);
+      m->set("calibration_warned_before", calibrate_novelty(v->novelty, hx));
+      m->set("calibration_frames", double(hx.rows()));
+    }
+    m->set("novelty_identity_limit", v->novelty.identity_limit);
+    m->set("novelty_expression_limit", v->novelty.expression_limit);
     m->set("wen_train_loss", v->wen.history.back().loss);
     m->set("wen_samples_per_second", TrainingProgress::mean_throughput(v->wen.history));
     m->set("wen_epochs", double(v->wen.history.size()));
