@@ -24,7 +24,10 @@ vars:
   subjects: 24
   seconds: 6
   held_out_subjects: 4
-  model_subjects: 30
+  # Identities in the bilinear model: more than the face's 37 modes, so a
+  # fitted face keeps all of its identity (identities.yaml, captured faces:
+  # 30 kept 0.79 of their depth, 40 keep 0.83).
+  model_subjects: 40
   map_size: 128
   vae_epochs: 10
   wen_epochs: 1000

@@ -22,7 +22,7 @@ vars:
   subjects: 24
   seconds: 6
   held_out_subjects: 4
-  model_subjects: 30
+  model_subjects: 40
   map_size: 128
   vae_epochs: 10
   wen_epochs: 1000
