@@ -23,7 +23,7 @@
 # I/renders_unseen_true.png: the grid, a row per face (colour-mapped, ±0.3 mm).
 # About 45 s on 2 cores with the demo's models cached (make demo first:
 # measured after it; most of it the gained target's transfer); cold it
-# trains them first, as the demo does (about 5 minutes).
+# trains them first, as the demo does (about 6 minutes).
 vars:
   subjects: 24
   seconds: 6
