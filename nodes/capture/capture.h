@@ -14,8 +14,8 @@
 // Plain OpenCV/yaml-cpp/Eigen; no engine dependency.
 #include <Eigen/Dense>
 #include <filesystem>
-#include <limits>
 #include <functional>
+#include <limits>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>

@@ -38,10 +38,11 @@ class SplitSubjectsNode final : public Node {
     std::shared_ptr<const Sequence> maps = ctx.has_input("maps") ? ctx.in<Sequence>("maps") : nullptr;
     if (maps && maps->size() != frames->size())
       throw std::runtime_error(fmt::format("input 'maps' has {} items for {} frames: they must pair up", maps->size(), frames->size()));
-    std::vector<std::string> subjects;  // in order of first appearance
+    // Each frame's subject, read once (frames in the cache load when read).
+    std::vector<std::string> subject_of(frames->size()), subjects;  // subjects: in order of first appearance
     for (size_t i = 0; i < frames->size(); ++i) {
-      const std::string& s = frames->item<FaceFrameValue>(i)->frame.subject;
-      if (std::find(subjects.begin(), subjects.end(), s) == subjects.end()) subjects.push_back(s);
+      subject_of[i] = frames->item<FaceFrameValue>(i)->frame.subject;
+      if (std::find(subjects.begin(), subjects.end(), subject_of[i]) == subjects.end()) subjects.push_back(subject_of[i]);
     }
     std::set<std::string> held;
     const auto named = ctx.params().get_strings("subjects");
@@ -67,7 +68,7 @@ class SplitSubjectsNode final : public Node {
     auto cf = make(frames->elem_type), hf = make(frames->elem_type);
     auto cm = make(maps ? maps->elem_type : "any"), hm = make(maps ? maps->elem_type : "any");
     for (size_t i = 0; i < frames->size(); ++i) {
-      const bool out = held.count(frames->item<FaceFrameValue>(i)->frame.subject) > 0;
+      const bool out = held.count(subject_of[i]) > 0;
       Sequence& f = out ? *hf : *cf;
       f.push_from(*frames, i);
       if (!frames->times.empty()) f.times.push_back(frames->times[i]);

@@ -2,10 +2,9 @@
 // several metrics values into one under prefixes.
 #include <fmt/format.h>
 
-#include <limits>
-
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "graph/registry.h"
@@ -202,7 +201,8 @@ class AurocNode final : public Node {
       auto seq = ctx.in<Sequence>(port);
       std::vector<double> v;
       for (size_t i = 0; i < seq->size(); ++i) {
-        const double* x = seq->item<Metrics>(i)->find(name);
+        const auto frame = seq->item<Metrics>(i);  // held: a frame from the cache lives as long as this pointer
+        const double* x = frame->find(name);
         if (!x) throw std::runtime_error(fmt::format("input '{}' frame {} has no metric '{}'", port, i, name));
         v.push_back(*x);
       }

@@ -32,4 +32,11 @@ inline std::vector<std::pair<std::string, double>> region_gains_param(const Para
   }
 }
 
+// Whether any of the gains changes anything (a gain of 1 does not).
+inline bool any_region_gain(const std::vector<std::pair<std::string, double>>& gains) {
+  for (const auto& [name, g] : gains)
+    if (g != 1) return true;
+  return false;
+}
+
 }  // namespace furrow

@@ -18,6 +18,17 @@ double nearest_distance(const Eigen::MatrixXf& reference, const Eigen::VectorXf&
   return std::sqrt(best);
 }
 
+// RMS of the identity's standardised components (z: a standardised input).
+double identity_rms(const Eigen::VectorXf& z, int identity_count) {
+  return std::sqrt(double(z.head(identity_count).squaredNorm()) / identity_count);
+}
+
+// The q-quantile of v (sorted in place), the value at or below it.
+double quantile(std::vector<double>& v, double q) {
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, size_t(std::floor(q * double(v.size() - 1))))];
+}
+
 }  // namespace
 
 NoveltyModel fit_novelty(const Eigen::MatrixXf& features, int identity_count, bool has_age, const Eigen::VectorXf& mean,
@@ -32,8 +43,7 @@ NoveltyModel fit_novelty(const Eigen::MatrixXf& features, int identity_count, bo
   m.mean = mean, m.sd = sd;
   const Eigen::MatrixXf z = (features.rowwise() - mean.transpose()).array().rowwise() / sd.transpose().array();
   double id_max = 0;
-  for (Eigen::Index i = 0; i < z.rows(); ++i)
-    if (identity_count > 0) id_max = std::max(id_max, std::sqrt(double(z.row(i).head(identity_count).squaredNorm()) / identity_count));
+  for (Eigen::Index i = 0; i < z.rows() && identity_count > 0; ++i) id_max = std::max(id_max, identity_rms(z.row(i).transpose(), identity_count));
   m.identity_limit = 1.5 * std::max(id_max, 1.0);
   // Every frame, or an even spread of them past kNoveltyReference.
   const Eigen::Index n = z.rows(), keep = std::min<Eigen::Index>(n, kNoveltyReference);
@@ -41,9 +51,7 @@ NoveltyModel fit_novelty(const Eigen::MatrixXf& features, int identity_count, bo
   for (Eigen::Index k = 0; k < keep; ++k) m.expressions.row(k) = z.row(k * n / keep).tail(m.expression_count);
   std::vector<double> d(static_cast<size_t>(keep), 0.0);
   for (Eigen::Index k = 0; k < keep; ++k) d[size_t(k)] = nearest_distance(m.expressions, m.expressions.row(k).transpose(), k);
-  std::sort(d.begin(), d.end());
-  const double q = d[std::min(d.size() - 1, size_t(std::floor(0.995 * double(d.size() - 1))))];
-  m.expression_limit = 1.5 * std::max(q, 0.25);  // a floor: repeated frames lie at distance 0
+  m.expression_limit = 1.5 * std::max(quantile(d, 0.995), 0.25);  // a floor: repeated frames lie at distance 0
   if (has_age) {
     const Eigen::VectorXf age = features.col(identity_count);
     m.age_min = age.minCoeff(), m.age_max = age.maxCoeff();
@@ -55,21 +63,18 @@ double calibrate_novelty(NoveltyModel& m, const Eigen::MatrixXf& features, doubl
   if (m.empty() || features.rows() == 0) return 0;
   if (features.cols() != m.mean.size())
     throw std::invalid_argument(fmt::format("novelty: {} calibration inputs for a model of {}", features.cols(), m.mean.size()));
+  // The scores themselves: identity RMS and the nearest-expression
+  // distance (score_novelty gives it over the current limit).
   std::vector<double> identity, expression;
   double warned = 0;
   for (Eigen::Index i = 0; i < features.rows(); ++i) {
-    const Eigen::VectorXf x = features.row(i).transpose();
-    warned += score_novelty(m, x).unusual ? 1 : 0;
-    const Eigen::VectorXf z = (x - m.mean).array() / m.sd.array();
-    if (m.identity_count > 0) identity.push_back(std::sqrt(double(z.head(m.identity_count).squaredNorm()) / m.identity_count));
-    if (m.expression_count > 0 && m.expressions.rows() > 0) expression.push_back(nearest_distance(m.expressions, z.tail(m.expression_count)));
+    const Novelty n = score_novelty(m, features.row(i).transpose());
+    warned += n.unusual ? 1 : 0;
+    if (m.identity_count > 0) identity.push_back(n.identity);
+    if (m.expression_count > 0 && m.expressions.rows() > 0) expression.push_back(n.expression * m.expression_limit);
   }
-  auto quantile = [&](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[std::min(v.size() - 1, size_t(std::floor((1 - false_warning_rate) * double(v.size() - 1))))];
-  };
-  if (!identity.empty()) m.identity_limit = std::max(m.identity_limit, margin * quantile(identity));
-  if (!expression.empty()) m.expression_limit = std::max(m.expression_limit, margin * quantile(expression));
+  if (!identity.empty()) m.identity_limit = std::max(m.identity_limit, margin * quantile(identity, 1 - false_warning_rate));
+  if (!expression.empty()) m.expression_limit = std::max(m.expression_limit, margin * quantile(expression, 1 - false_warning_rate));
   return warned / double(features.rows());
 }
 
@@ -82,7 +87,7 @@ Novelty score_novelty(const NoveltyModel& m, const Eigen::VectorXf& x) {
   std::vector<std::string> unusual;
   if (m.identity_count > 0) {
     const Eigen::VectorXf id = z.head(m.identity_count);
-    r.identity = std::sqrt(double(id.squaredNorm()) / m.identity_count);
+    r.identity = identity_rms(z, m.identity_count);
     if (r.identity > m.identity_limit) {
       std::vector<int> order(size_t(m.identity_count));
       std::iota(order.begin(), order.end(), 0);

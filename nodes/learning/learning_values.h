@@ -1,8 +1,8 @@
 #pragma once
-#include <limits>
 // The "vae_model" and "wen_model" values (trained networks as plain bytes:
 // no libtorch here) and the conversions the learning nodes share.
 #include <Eigen/Dense>
+#include <limits>
 
 #include "nodes/values/float_map.h"
 #include "graph/types/sequence.h"

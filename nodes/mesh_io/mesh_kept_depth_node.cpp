@@ -15,7 +15,6 @@
 
 namespace furrow {
 
-
 class MeshKeptDepthNode final : public Node {
  public:
   static NodeSpec describe() {

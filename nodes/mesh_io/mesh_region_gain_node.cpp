@@ -40,9 +40,7 @@ class MeshRegionGainCheckNode final : public Node {
     return add_gains_param(spec, "the gains applied");
   }
   void infer(const Params& p, const FactsByPort&, FactsByPort&) const override {
-    bool any = false;
-    for (const auto& [name, g] : region_gains_param(p)) any = any || g != 1;
-    if (!any) throw std::invalid_argument("param 'gains': no gain other than 1, so nothing to check");
+    if (!any_region_gain(region_gains_param(p))) throw std::invalid_argument("param 'gains': no gain other than 1, so nothing to check");
   }
   void compute(ComputeContext& ctx) const override {
     auto before = ctx.in<Sequence>("before");

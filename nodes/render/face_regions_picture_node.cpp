@@ -31,6 +31,8 @@ const Eigen::Vector3d kNoRegion{0.82, 0.82, 0.82};
 // The weights as colours: a region's core in its colour, its band blending
 // to grey, overlapping bands mixed.
 Eigen::MatrixX3d region_colors(const FaceRegions& r) {
+  if (region_palette().size() != size_t(r.weights.cols()))
+    throw std::logic_error(fmt::format("render.face_regions: {} colours for {} regions", region_palette().size(), r.weights.cols()));
   Eigen::MatrixX3d c(r.weights.rows(), 3);
   for (Eigen::Index v = 0; v < r.weights.rows(); ++v) {
     const double total = r.weights.row(v).sum();

@@ -3,9 +3,6 @@
 // region (face_regions.h, placed from the model's landmarks, soft borders),
 // before synthesis and transfer.
 #include <fmt/format.h>
-#include <fmt/ranges.h>
-
-#include <algorithm>
 
 #include "graph/registry.h"
 #include "nodes/face_model/face_model_value.h"
@@ -16,7 +13,6 @@
 #include "base/mesh_arrays.h"
 
 namespace furrow {
-
 
 class RegionGainNode final : public Node {
  public:

@@ -62,9 +62,7 @@ class WrinkleTransferNode final : public Node {
   // vertices keep their indices). Empty when no gain is asked.
   static Eigen::VectorXd target_gain(ComputeContext& ctx, const Eigen::MatrixX3d& target_neutral) {
     const auto gains = region_gains_param(ctx.params());
-    bool any = false;
-    for (const auto& [name, g] : gains) any = any || g != 1;
-    if (!any) return {};
+    if (!any_region_gain(gains)) return {};
     if (!ctx.has_input("target_model"))
       throw std::runtime_error("param 'gains' needs input 'target_model': its 68 landmarks place the face regions on the target");
     try {
