@@ -208,8 +208,19 @@ nodes:
     foreach: [identity, expression, age]
     in: {model: stills.learn.data.model, identity: control_faces.frames, expression: control_expressions.frames, age: control_ages.frames}
   control_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: control_truth.coarse}}
+  # Fitted as a target is: the identity at rest on about 1,000 vertices
+  # (Eq. 12), the expression for it (Eq. 13).
+  control_neutral: {type: face.instance, foreach: identity, in: {model: stills.learn.data.model, identity: control_faces.frames}}
+  control_neutral_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: control_neutral.mesh}}
+  control_neutral_fitted:
+    type: bilinear.fit
+    foreach: frame
+    in: {bilinear: stills.learn.data.bilinear, frame: control_neutral_frames.frame}
+    params: {identity: frame, markers: dense}
   control_fitted:
-    {type: bilinear.fit, foreach: frame, in: {bilinear: stills.learn.data.bilinear, frame: control_frames.frame}, params: {identity: frame}}
+    type: bilinear.fit
+    foreach: [frame, identity]
+    in: {bilinear: stills.learn.data.bilinear, frame: control_frames.frame, identity: control_neutral_fitted.frame}
   control_maps:
     type: wen.predict
     foreach: [frame, age]

@@ -88,18 +88,30 @@ nodes:
     foreach: [identity, expression, age]
     in: {model: learn.data.model, identity: captured_grid.identities, expression: captured_grid.expressions,
          age: captured_grid.ages}
-  # Each face fitted on its own (Eq. 12-13), its map predicted, drawn on its coarse face.
+  # Each face fitted as the paper fits a target: its identity at rest (Eq.
+  # 12, on about 1,000 of its vertices: the 68 landmarks leave most of its
+  # shape unseen), then each expression for that identity (Eq. 13); its map
+  # predicted, drawn on its coarse face. (Each identity's neutral appears
+  # once per expression: the cache computes it once.)
   unseen_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: unseen_truth.coarse}}
+  unseen_neutral: {type: face.instance, foreach: identity, in: {model: learn.data.model, identity: unseen_grid.identities}}
+  unseen_neutral_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: unseen_neutral.mesh}}
+  unseen_neutral_fitted:
+    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: unseen_neutral_frames.frame}, params: {identity: frame, markers: dense}}
   unseen_fitted:
-    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: unseen_frames.frame}, params: {identity: frame}}
+    {type: bilinear.fit, foreach: [frame, identity], in: {bilinear: learn.data.bilinear, frame: unseen_frames.frame, identity: unseen_neutral_fitted.frame}}
   unseen_maps:
     type: wen.predict
     foreach: [frame, age]
     in: {vae: learn.vae.model, wen: learn.wen.model, frame: unseen_fitted.frame, age: unseen_grid.ages}
   unseen_predicted: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: unseen_truth.coarse, map: unseen_maps.map}}
   captured_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: captured_truth.coarse}}
+  captured_neutral: {type: face.instance, foreach: identity, in: {model: learn.data.model, identity: captured_grid.identities}}
+  captured_neutral_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: captured_neutral.mesh}}
+  captured_neutral_fitted:
+    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: captured_neutral_frames.frame}, params: {identity: frame, markers: dense}}
   captured_fitted:
-    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: captured_frames.frame}, params: {identity: frame}}
+    {type: bilinear.fit, foreach: [frame, identity], in: {bilinear: learn.data.bilinear, frame: captured_frames.frame, identity: captured_neutral_fitted.frame}}
   captured_maps:
     type: wen.predict
     foreach: [frame, age]
@@ -126,8 +138,8 @@ nodes:
   face_b: {type: face.instance, in: {model: learn.data.model}, params: {identity: [-1.2, 0.8, -0.9, -0.4, 1.1, -0.7]}}
   face_a_frame: {type: capture.frame_from_mesh, in: {mesh: face_a.mesh}}
   face_b_frame: {type: capture.frame_from_mesh, in: {mesh: face_b.mesh}}
-  face_a_identity: {type: bilinear.fit, in: {bilinear: learn.data.bilinear, frame: face_a_frame.frame}, params: {identity: frame}}
-  face_b_identity: {type: bilinear.fit, in: {bilinear: learn.data.bilinear, frame: face_b_frame.frame}, params: {identity: frame}}
+  face_a_identity: {type: bilinear.fit, in: {bilinear: learn.data.bilinear, frame: face_a_frame.frame}, params: {identity: frame, markers: dense}}
+  face_b_identity: {type: bilinear.fit, in: {bilinear: learn.data.bilinear, frame: face_b_frame.frame}, params: {identity: frame, markers: dense}}
   own_maps_a:
     type: wen.predict
     foreach: frame
@@ -168,8 +180,12 @@ nodes:
     foreach: [identity, expression, age]
     in: {model: learn.data.model, identity: age_raise.frames, expression: age_raise_expressions.frames, age: age_raise_ages.frames}
   age_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: age_truth.coarse}}
+  age_neutral: {type: face.instance, foreach: identity, in: {model: learn.data.model, identity: age_raise.frames}}
+  age_neutral_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: age_neutral.mesh}}
+  age_neutral_fitted:
+    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: age_neutral_frames.frame}, params: {identity: frame, markers: dense}}
   age_fitted:
-    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: age_frames.frame}, params: {identity: frame}}
+    {type: bilinear.fit, foreach: [frame, identity], in: {bilinear: learn.data.bilinear, frame: age_frames.frame, identity: age_neutral_fitted.frame}}
   age_maps:
     type: wen.predict
     foreach: [frame, age]
@@ -261,8 +277,12 @@ nodes:
     foreach: [identity, expression]
     in: {model: learn.data.model, identity: all_outlier_identities.frames, expression: all_outlier_expressions.frames}
   outlier_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: outlier_faces.mesh}}
+  outlier_neutral: {type: face.instance, foreach: identity, in: {model: learn.data.model, identity: all_outlier_identities.frames}}
+  outlier_neutral_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: outlier_neutral.mesh}}
+  outlier_neutral_fitted:
+    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: outlier_neutral_frames.frame}, params: {identity: frame, markers: dense}}
   outlier_fitted:
-    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: outlier_frames.frame}, params: {identity: frame}}
+    {type: bilinear.fit, foreach: [frame, identity], in: {bilinear: learn.data.bilinear, frame: outlier_frames.frame, identity: outlier_neutral_fitted.frame}}
   outlier_novelty:
     type: wen.predict
     foreach: [frame, age]

@@ -65,13 +65,19 @@ nodes:
   exps: {type: seq.concat, in: {first: normal_grid.expressions, second: outer_exps.frames}}
   ages: {type: seq.concat, in: {first: normal_grid.ages, second: outer_ages.frames}}
 
-  # --- each face's truth, fitted on its own (Eq. 12-13), its map predicted -
+  # --- each face's truth, fitted on its own (its identity at rest on about
+  # 1,000 vertices, Eq. 12; the expression for it, Eq. 13), its map predicted
   truth:
     type: face.wrinkles
     foreach: [identity, expression, age]
     in: {model: learn.data.model, identity: ids.frames, expression: exps.frames, age: ages.frames}
   frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: truth.coarse}}
-  fitted: {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: frames.frame}, params: {identity: frame}}
+  neutral: {type: face.instance, foreach: identity, in: {model: learn.data.model, identity: ids.frames}}
+  neutral_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: neutral.mesh}}
+  neutral_fitted:
+    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: neutral_frames.frame}, params: {identity: frame, markers: dense}}
+  fitted:
+    {type: bilinear.fit, foreach: [frame, identity], in: {bilinear: learn.data.bilinear, frame: frames.frame, identity: neutral_fitted.frame}}
   predicted_maps:
     type: wen.predict
     foreach: [frame, age]

@@ -597,6 +597,58 @@ TEST(Fit, OneIdentityPerSubjectFitsAllFramesAndRemovesTheIdentityJitter) {
   EXPECT_THROW(fit_bilinear_expression(bm, frames[0], Eigen::VectorXd::Zero(3), o), std::invalid_argument);
 }
 
+// 68 landmarks leave most of a face's shape unseen (cheeks, temples,
+// forehead): a subject's identity solved once more on every vertex of its
+// most neutral frames (identity_frames) comes far closer to its true shape,
+// and on a thinned-out set of vertices (the node's "dense") about as close;
+// the frames' expressions, still fitted on the landmarks, fit them as well.
+TEST(Fit, TheIdentityOnTheWholeFaceOfTheMostNeutralFramesRecoversWhatTheLandmarksMiss) {
+  const FaceModel& fm = small_face();
+  std::mt19937_64 rng(7);
+  std::vector<Eigen::VectorXd> identities;
+  const BilinearModel bm = small_bilinear(rng, &identities);
+  const Eigen::VectorXd subject = identities[5];
+  std::normal_distribution<double> noise(0, 0.003);
+  std::vector<Eigen::MatrixX3d> frames;
+  for (int f = 0; f < 6; ++f) {  // frame 0 at rest, the others each an expression
+    Eigen::MatrixX3d face = expression_face(fm, subject, fit_shape(f % 6 == 0 ? 0 : 1 + (f - 1) % 5, 0.7));
+    for (Eigen::Index v = 0; v < face.rows(); ++v)
+      for (int c = 0; c < 3; ++c) face(v, c) += noise(rng);
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.04 * (f - 3), Eigen::Vector3d::UnitY()).toRotationMatrix();
+    frames.push_back((face * R.transpose()).eval());
+  }
+  const Eigen::MatrixX3d truth = expression_face(fm, subject, fit_shape(0, 0));
+  FitOptions o;
+  o.markers = fm.landmarks;
+  o.marker_noise = 0.03;
+  const SubjectFit landmarks_only = fit_bilinear_subject(bm, frames, o);
+  o.identity_frames = 1;
+  const SubjectFit whole_face = fit_bilinear_subject(bm, frames, o);
+  o.identity_frames = 3;
+  const SubjectFit three = fit_bilinear_subject(bm, frames, o);
+  for (int v = 0; v < int(fm.n_vertices()); v += 6) o.identity_markers.push_back(v);
+  const SubjectFit thinned = fit_bilinear_subject(bm, frames, o);
+  // How near the identity can come to the face at rest: its best
+  // expression on every vertex (the weights are known only up to the
+  // model's scale between identity and expression), against the truth.
+  FitOptions every_vertex;
+  every_vertex.marker_noise = 0.03;
+  auto at_rest = [&](const SubjectFit& s) {
+    const FitResult r = fit_bilinear_expression(bm, frames[0], s.w_id, every_vertex);
+    return rms_distance(bm.face(s.w_id, r.w_exp), truth);
+  };
+  const double before = at_rest(landmarks_only), after = at_rest(whole_face), after_three = at_rest(three),
+               after_thinned = at_rest(thinned);
+  std::printf("face at rest off by %.4f on the landmarks, %.4f on every vertex of 1 frame, %.4f of 3, %.4f of every 6th (cm)\n",
+              before, after, after_three, after_thinned);
+  EXPECT_LT(after, 0.2 * before);
+  EXPECT_LT(after, 0.003);  // cm: the noise (0.03 mm a coordinate) averaged over the face
+  EXPECT_LT(after_three, 0.003);
+  EXPECT_LT(after_thinned, 0.003);
+  EXPECT_LT(whole_face.marker_rms, 1.2 * landmarks_only.marker_rms);
+  for (const auto& f : whole_face.frames) EXPECT_EQ(f.w_id, whole_face.w_id);
+}
+
 TEST(Tensorize, RoundTripIsSmallAgainstTheSignalAndExactForLinearFields) {
   const FaceModel& fm = small_face();
   Eigen::VectorXd smooth(Eigen::Index(fm.n_vertices())), linear(smooth.size());

@@ -60,12 +60,16 @@ nodes:
   # --- 6.2: fit (Eq. 12-13), predict the wrinkle map, build S^_e, S^_{e+w} --
   # One identity for the target (its frames are one individual), then each frame's expression.
   frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: deformed.expression}}
-  target_identity: {type: bilinear.fit_identity, in: {bilinear: learn.data.bilinear, frames: frames.frame}}
+  # The identity refined on the whole face of its most neutral frames, as the
+  # learning's captures are (dataset.yaml's fit_identity_frames).
+  target_identity:
+    {type: bilinear.fit_identity, in: {bilinear: learn.data.bilinear, frames: frames.frame}, params: {identity_frames: 3}}
   fitted: {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: target_identity.frames}}
   # The target's own identity: the reference registered onto the target's
   # neutral has the reference's topology and the target's shape.
   target_shape: {type: capture.frame_from_mesh, in: {mesh: registered_neutral.registered}, params: {subject: target}}
-  target_own_identity: {type: bilinear.fit, in: {bilinear: learn.data.bilinear, frame: target_shape.frame}, params: {identity: frame}}
+  target_own_identity:
+    {type: bilinear.fit, in: {bilinear: learn.data.bilinear, frame: target_shape.frame}, params: {identity: frame, markers: dense}}
   maps:
     type: wen.predict
     foreach: frame

@@ -1,5 +1,6 @@
 #include "nodes/bilinear/fit.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -224,6 +225,76 @@ void fit_expression_from(const FitSetup& setup, const Eigen::VectorXd& target_ma
   }
 }
 
+// The identity over all given frames at once (Eq. 12 with each frame's
+// expression and alignment): each frame's rows reduced to its R and Qᵀb
+// (one QR per frame), stacked, one prior for all.
+Eigen::VectorXd solve_subject_identity(const FitSetup& setup, const std::vector<Eigen::VectorXd>& markers,
+                                       std::vector<FitResult>& frames, const FitOptions& o) {
+  const Eigen::Index k = setup.mu_id.size();
+  Eigen::MatrixXd R(Eigen::Index(markers.size()) * k, k);
+  Eigen::VectorXd c(Eigen::Index(markers.size()) * k);
+  for (size_t f = 0; f < markers.size(); ++f) {
+    const Eigen::MatrixXd A = setup.sub.with_expression(frames[f].w_exp);
+    const Eigen::VectorXd b = setup.align(markers[f], frames[f], o);
+    Eigen::HouseholderQR<Eigen::MatrixXd> qr(A);
+    const Eigen::Index n = std::min(A.rows(), k);
+    Eigen::MatrixXd r = Eigen::MatrixXd::Zero(k, k);
+    r.topRows(n) = qr.matrixQR().topRows(n).triangularView<Eigen::Upper>();
+    Eigen::VectorXd qb = Eigen::VectorXd::Zero(k);
+    qb.head(n) = (qr.householderQ().transpose() * b).head(n);
+    R.middleRows(Eigen::Index(f) * k, k) = r;
+    c.segment(Eigen::Index(f) * k, k) = qb;
+  }
+  return regularized_solve(R, c, setup.mu_id, setup.sd_id, identity_lambda(o));
+}
+
+// The subject's identity solved again on o.identity_markers (every vertex
+// when empty) over its o.identity_frames most neutral frames (the smallest standardized
+// expression; their markers' fit decides), alternating with those frames'
+// expressions and alignments on the same vertices.
+void refine_identity_on_all_vertices(const BilinearModel& model, const std::vector<Eigen::MatrixX3d>& targets,
+                                     const FitOptions& o, SubjectFit& out) {
+  FitOptions all = o;
+  all.markers = o.identity_markers;
+  const FitSetup setup(model, all);
+  const Eigen::VectorXd neutral = model.u_exp.row(model.neutral_expression).transpose();
+  std::vector<size_t> order(targets.size());
+  for (size_t f = 0; f < order.size(); ++f) order[f] = f;
+  auto expression_size = [&](size_t f) { return ((out.frames[f].w_exp - neutral).array() / setup.sd_exp.array()).matrix().norm(); };
+  const size_t n = std::min(order.size(), size_t(o.identity_frames));
+  std::partial_sort(order.begin(), order.begin() + std::ptrdiff_t(n), order.end(),
+                    [&](size_t a, size_t b) { return expression_size(a) < expression_size(b) || (expression_size(a) == expression_size(b) && a < b); });
+  std::vector<Eigen::VectorXd> points;
+  std::vector<FitResult> chosen;
+  for (size_t i = 0; i < n; ++i) {
+    points.push_back(setup.pick(model, targets[order[i]]));
+    chosen.push_back(out.frames[order[i]]);
+  }
+  // The most neutral frame fitted on its own (both vectors, jointly: the
+  // alternation below creeps along the model's gauge and, started from the
+  // markers' identity, stopped 9 times further from the truth), as Eq. 12
+  // fits a face at rest; further frames then refine that identity.
+  chosen[0] = fit_both(setup, model, points[0], all);
+  out.w_id = chosen[0].w_id;
+  double prev = INFINITY;
+  for (int it = 0; n > 1 && it < 10; ++it) {
+    for (size_t i = 0; i < n; ++i) {
+      chosen[i].w_id = out.w_id;
+      fit_expression_from(setup, points[i], all, chosen[i], 2);
+    }
+    out.w_id = solve_subject_identity(setup, points, chosen, all);
+    double sq = 0;
+    for (size_t i = 0; i < n; ++i) {
+      chosen[i].w_id = out.w_id;
+      const double rms = stacked_rms_distance(setup.sub.evaluate(out.w_id, chosen[i].w_exp), setup.align(points[i], chosen[i], all));
+      sq += rms * rms;
+    }
+    const double rms = std::sqrt(sq / double(n));
+    if (rms == 0 || (it > 0 && prev - rms <= 1e-4 * prev)) break;
+    prev = rms;
+  }
+}
+
 }  // namespace
 
 FitResult fit_bilinear(const BilinearModel& model, const Eigen::MatrixX3d& target, const FitOptions& o) {
@@ -263,7 +334,6 @@ SubjectFit fit_bilinear_subject(const BilinearModel& model, const std::vector<Ei
   }
   out.frame_identity_marker_rms = std::sqrt(own_sq / double(targets.size()));
   out.w_id = mean;
-  const Eigen::Index k = mean.size();
   double prev = INFINITY;
   // The alternation creeps along the bilinear model's gauge (identity and
   // expression can trade a common scale, which only the priors pin): stop
@@ -277,23 +347,7 @@ SubjectFit fit_bilinear_subject(const BilinearModel& model, const std::vector<Ei
       out.frames[f].w_id = out.w_id;
       fit_expression_from(setup, markers[f], o, out.frames[f], 2);
     }
-    // The identity over all frames at once: each frame's rows reduced to
-    // its R and Qᵀb (one QR per frame), stacked, one prior for all.
-    Eigen::MatrixXd R(Eigen::Index(targets.size()) * k, k);
-    Eigen::VectorXd c(Eigen::Index(targets.size()) * k);
-    for (size_t f = 0; f < targets.size(); ++f) {
-      const Eigen::MatrixXd A = sub.with_expression(out.frames[f].w_exp);
-      const Eigen::VectorXd b = setup.align(markers[f], out.frames[f], o);
-      Eigen::HouseholderQR<Eigen::MatrixXd> qr(A);
-      const Eigen::Index n = std::min(A.rows(), k);
-      Eigen::MatrixXd r = Eigen::MatrixXd::Zero(k, k);
-      r.topRows(n) = qr.matrixQR().topRows(n).triangularView<Eigen::Upper>();
-      Eigen::VectorXd qb = Eigen::VectorXd::Zero(k);
-      qb.head(n) = (qr.householderQ().transpose() * b).head(n);
-      R.middleRows(Eigen::Index(f) * k, k) = r;
-      c.segment(Eigen::Index(f) * k, k) = qb;
-    }
-    out.w_id = regularized_solve(R, c, setup.mu_id, setup.sd_id, identity_lambda(o));
+    out.w_id = solve_subject_identity(setup, markers, out.frames, o);
     double sq = 0;
     for (size_t f = 0; f < targets.size(); ++f) {
       out.frames[f].w_id = out.w_id;
@@ -305,6 +359,7 @@ SubjectFit fit_bilinear_subject(const BilinearModel& model, const std::vector<Ei
     if (rms == 0 || (it > 0 && prev - rms <= tolerance * prev)) break;
     prev = rms;
   }
+  if (o.identity_frames > 0) refine_identity_on_all_vertices(model, targets, o, out);
   // The final expressions for the final identity.
   double sq = 0;
   for (size_t f = 0; f < targets.size(); ++f) {

@@ -25,6 +25,15 @@ struct FitOptions {
   double identity_prior = 1;    // α_id
   double expression_prior = 1;  // α_exp
   int max_iterations = 200;
+  // fit_bilinear_subject only: the subject's identity solved once more on
+  // identity_markers over its this many most neutral frames (0: the
+  // markers only). 68 landmarks leave most of a face's shape unseen (a neutral
+  // procedural face fitted on them is 1.3 mm off over its vertices, on all
+  // of them 0.013 mm), and an identity that misses the cheeks and the
+  // forehead misses what a person's wrinkles follow. The frames' expressions
+  // stay on the markers.
+  int identity_frames = 0;
+  std::vector<int> identity_markers;  // the vertices that solve uses (empty: all)
   double tolerance = 1e-7;        // relative improvement of the marker RMS that stops the loop
   bool rigid = true;              // estimate a rigid transform (else the target is in model space)
   // Also estimate a scale. Off by default: the model's own identity weights

@@ -5,6 +5,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <atomic>
 #include <map>
 
@@ -21,7 +22,9 @@ namespace {
 
 // The fitting params both nodes take.
 NodeSpec& fit_params(NodeSpec& spec) {
-  return spec.param_choice("markers", "landmarks", {"landmarks", "all"}, "fit on the model's landmark vertices or on all vertices")
+  return spec.param_choice("markers", "landmarks", {"landmarks", "dense", "all"},
+                           "fit on the model's landmark vertices, on about 1,000 vertices spread over the face (dense: "
+                           "the shape the landmarks miss, at a sixth of all's cost on the procedural face), or on all")
       .param_float("marker_noise", 0.03, "expected RMS error of a marker coordinate, model units (sets the prior's weight; 0: no prior)",
                    0, 1e6)
       .param_float("identity_prior", 1, "multiplies the identity prior's weight", 0, 1e6)
@@ -29,9 +32,21 @@ NodeSpec& fit_params(NodeSpec& spec) {
       .param_int("iterations", 200, "most iterations", 1, 10000);
 }
 
+// About 1,000 vertices spread over the face: every k-th (the models'
+// vertices run row by row over the face, so a stride samples all of it).
+std::vector<int> dense_markers(int vertices) {
+  const int stride = std::max(1, vertices / 1000);
+  std::vector<int> out;
+  for (int v = 0; v < vertices; v += stride) out.push_back(v);
+  return out;
+}
+
 FitOptions fit_options(const ComputeContext& ctx, const BilinearModelValue& bm) {
   FitOptions o;
-  if (ctx.params().get_string("markers") == "landmarks") {
+  o.identity_markers = dense_markers(bm.model.vertices);
+  if (ctx.params().get_string("markers") == "dense") {
+    o.markers = o.identity_markers;
+  } else if (ctx.params().get_string("markers") == "landmarks") {
     if (bm.landmarks.empty()) throw std::runtime_error("the bilinear model has no landmarks; use markers: all");
     for (int l : bm.landmarks)
       if (l >= 0) o.markers.push_back(l);  // -1: a landmark the source lacks
@@ -54,7 +69,7 @@ const Eigen::MatrixX3d& coarse_of(const FaceFrameValue& f) {
 class FitIdentityNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec spec("bilinear.fit_identity", "1",
+    NodeSpec spec("bilinear.fit_identity", "2",
                   "One identity vector per subject over all of its frames, as the paper fits its captures (section 4: "
                   "one identity per individual, one expression per frame): frames grouped by subject, each subject's "
                   "identity solved over every frame's markers at once, alternating with the frames' expressions and "
@@ -68,12 +83,18 @@ class FitIdentityNode final : public Node {
                 "fit_identity_spread (RMS distance, model units, between each frame's own-identity neutral face and "
                 "its subject's: the identity jitter per-frame fitting had); fit_identity_iterations (mean)");
     fit_params(spec);
+    spec.param_int("identity_frames", 0,
+                   "after the markers' fit, each subject's identity solved again on about 1,000 vertices spread over the "
+                   "face (markers dense) over its this many most neutral frames (0: markers only); for captures in the "
+                   "model's topology, whose landmarks leave most of the face's shape unseen",
+                   0, 1000);
     return spec;
   }
   void compute(ComputeContext& ctx) const override {
     auto bm = ctx.in<BilinearModelValue>("bilinear");
     auto frames = ctx.in<Sequence>("frames");
-    const FitOptions o = fit_options(ctx, *bm);
+    FitOptions o = fit_options(ctx, *bm);
+    o.identity_frames = int(ctx.params().get_int("identity_frames"));
     std::vector<std::string> order;
     std::map<std::string, std::vector<size_t>> by_subject;
     for (size_t i = 0; i < frames->size(); ++i) {
@@ -139,9 +160,12 @@ class FitBilinearNode final : public Node {
                   "identity bilinear.fit_identity gave the frame's subject and fits the expression (Eq. 13) with the "
                   "alignment; identity frame fits both vectors on this frame alone (Eq. 12 with the neutral "
                   "expression, then Eq. 13, then jointly until converged). Umeyama similarity, regularised least "
-                  "squares on the landmark markers or all vertices. Run it with foreach over frames.");
+                  "squares on the landmark markers or all vertices. Run it with foreach over frames. With input "
+                  "'identity' (identity subject), the identity is that frame's: e.g. the face's neutral fitted on every "
+                  "vertex, as Eq. 12 fits a target at rest before Eq. 13 fits its expressions.");
     spec.input("bilinear", "bilinear_model", "the bilinear model")
         .input("frame", "face_frame", "the frame (with coarse positions; with identity subject, from bilinear.fit_identity)")
+        .input("identity", "face_frame", "a fitted frame whose identity this frame takes (identity subject; optional)", true)
         .output("frame", "face_frame", "the frame with fitted identity and expression vectors")
         .output("metrics", "metrics", "fit_marker_rms, fit_vertex_rms (after alignment, model units), fit_iterations")
         .param_choice("identity", "subject", {"subject", "frame"},
@@ -156,13 +180,21 @@ class FitBilinearNode final : public Node {
     const FitOptions o = fit_options(ctx, *bm);
     FitResult r;
     if (ctx.params().get_string("identity") == "subject") {
-      if (in->fit_identity.size() == 0)
+      if (ctx.has_input("identity")) {
+        auto given = ctx.in<FaceFrameValue>("identity");
+        if (given->fit_identity.size() == 0)
+          throw std::runtime_error(fmt::format("input 'identity' (frame {} of {}) carries no fitted identity: fit it first",
+                                               given->frame.source_frame, given->frame.subject));
+        r = fit_bilinear_expression(bm->model, target, given->fit_identity, o);
+      } else if (in->fit_identity.size() == 0)
         throw std::runtime_error(fmt::format(
             "frame {} of {} carries no subject identity: pass the frames through bilinear.fit_identity first, or set "
             "identity: frame",
             in->frame.source_frame, in->frame.subject));
-      r = fit_bilinear_expression(bm->model, target, in->fit_identity, o);
+      else
+        r = fit_bilinear_expression(bm->model, target, in->fit_identity, o);
     } else {
+      if (ctx.has_input("identity")) throw std::runtime_error("input 'identity' is connected, but identity is frame: set identity: subject");
       r = fit_bilinear(bm->model, target, o);
     }
     // Error over every vertex, target aligned into the model's frame.
