@@ -32,6 +32,7 @@ include:
       wen_layers: 4
       wen_hidden: 1024
       wen_dropout: 0.2
+      wen_identity_noise: 0    # the paper's plain regression
 
 outputs:
   vae_error: {from: learn.eval.vae_metrics, metrics_prefix: vae_}

@@ -63,6 +63,13 @@ vars:
   wen_layers: 3
   wen_hidden: 256
   wen_dropout: 0
+  # Noise on the identity inputs (wen.train's identity_noise, standardised
+  # units): with 20 training people the network otherwise tells them apart by
+  # directions of identity no new face shares. Measured on identities.yaml
+  # (identities fitted on the whole face): 0.5 keeps captured faces' depth
+  # 0.86 (0: 0.82), pattern correlation 0.82 (0.79), age ratio 0.81-0.94
+  # (0.71-0.91); faces never captured 0.80 either way.
+  wen_identity_noise: 0.5
   wen_schedule: constant
   wen_ensemble: 1
 
@@ -97,6 +104,7 @@ nodes:
     in: {vae: vae.model, frames: data.split.train, maps: data.train_maps, calibration: data.split.test}   # novelty limits: <= 1% of the test split warns
     params: {epochs: "${wen_epochs}", batch: "${wen_batch}", layers: "${wen_layers}", hidden: "${wen_hidden}",
              dropout: "${wen_dropout}", schedule: "${wen_schedule}", ensemble: "${wen_ensemble}",
+             identity_noise: "${wen_identity_noise}",
              seed: "${seed}"}
   eval:
     type: eval.wrinkles
