@@ -21,9 +21,10 @@
 # out, expression combinations never captured and ages 8 and 95 from the
 # test split). I/renders_unseen_predicted.png and
 # I/renders_unseen_true.png: the grid, a row per face (colour-mapped, ±0.3 mm).
-# About 45 s on 2 cores with the demo's models cached (make demo first:
-# measured after it; most of it the gained target's transfer); cold it
-# trains them first, as the demo does (about 6 minutes).
+# About 4 minutes on 2 cores with the demo's models cached (make demo first:
+# measured after it; most of it the 235 faces' fits at rest on the whole
+# face, then the gained target's transfer); cold it trains them first, as
+# the demo does (about 6 minutes more).
 vars:
   subjects: 24
   seconds: 6

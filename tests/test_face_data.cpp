@@ -645,6 +645,13 @@ TEST(Fit, TheIdentityOnTheWholeFaceOfTheMostNeutralFramesRecoversWhatTheLandmark
   EXPECT_LT(after, 0.003);  // cm: the noise (0.03 mm a coordinate) averaged over the face
   EXPECT_LT(after_three, 0.003);
   EXPECT_LT(after_thinned, 0.003);
+  // The scale between identity and expression is pinned (the first
+  // expression component at the neutral's): the identity's neutral face,
+  // the neutral expression's own weights, is the face at rest.
+  const Eigen::VectorXd neutral = bm.u_exp.row(bm.neutral_expression).transpose();
+  const double neutral_off = rms_distance(bm.face(whole_face.w_id, neutral), truth);
+  std::printf("the identity's neutral face off by %.4f cm\n", neutral_off);
+  EXPECT_LT(neutral_off, 0.01);
   EXPECT_LT(whole_face.marker_rms, 1.2 * landmarks_only.marker_rms);
   for (const auto& f : whole_face.frames) EXPECT_EQ(f.w_id, whole_face.w_id);
 }

@@ -176,6 +176,21 @@ struct FitSetup {
 
 namespace {
 
+// The model's one ambiguity: (s·w_id, w_exp/s) is the same face. Pinned
+// where the training faces pin it: the first expression component, which
+// every expression of them shares (their common part: 0.41 ± 0.01 over the
+// small test model's six), is the neutral's. Otherwise a fit from its own
+// start drifts in s, and the neutral face of its identity (w_exp the
+// neutral's) came out 1.2 cm from the face at rest; the WEN, which takes
+// both vectors, saw the same face under another s.
+void pin_scale(const BilinearModel& model, FitResult& res) {
+  const double target = model.u_exp(model.neutral_expression, 0);
+  if (res.w_exp.size() == 0 || std::abs(res.w_exp[0]) < 1e-12 || std::abs(target) < 1e-12) return;
+  const double s = res.w_exp[0] / target;
+  res.w_id *= s;
+  res.w_exp /= s;
+}
+
 // Both vectors from the target's markers (fit_bilinear's loop).
 FitResult fit_both(const FitSetup& setup, const BilinearModel& model, const Eigen::VectorXd& target_markers, const FitOptions& o) {
   const BilinearModel& sub = setup.sub;
@@ -202,6 +217,7 @@ FitResult fit_both(const FitSetup& setup, const BilinearModel& model, const Eige
     if (rms == 0 || (it > 0 && prev - rms <= o.tolerance * prev)) break;
     prev = rms;
   }
+  pin_scale(model, res);
   return res;
 }
 

@@ -69,7 +69,7 @@ const Eigen::MatrixX3d& coarse_of(const FaceFrameValue& f) {
 class FitIdentityNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec spec("bilinear.fit_identity", "2",
+    NodeSpec spec("bilinear.fit_identity", "3",
                   "One identity vector per subject over all of its frames, as the paper fits its captures (section 4: "
                   "one identity per individual, one expression per frame): frames grouped by subject, each subject's "
                   "identity solved over every frame's markers at once, alternating with the frames' expressions and "
@@ -155,7 +155,7 @@ FURROW_NODE(FitIdentityNode);
 class FitBilinearNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec spec("bilinear.fit", "4",
+    NodeSpec spec("bilinear.fit", "5",
                   "Fits the bilinear model to a frame's coarse face: identity subject (the paper's way) keeps the "
                   "identity bilinear.fit_identity gave the frame's subject and fits the expression (Eq. 13) with the "
                   "alignment; identity frame fits both vectors on this frame alone (Eq. 12 with the neutral "
