@@ -598,8 +598,10 @@ TEST(Cli, LearningGraphsValidate) {
 // The paper's limitation 3 on a tiny budget: a WEN trained on single
 // expressions only (no gestures, no opening) given the full brow raise,
 // which once kept 0.00 of its depth silently, now warns naming the
-// expression; a training frame does not; strict makes the warning an error
-// naming the node and the frame.
+// expression (the face fitted on its own, on the whole face); a training
+// frame, its expression fitted again for its subject's identity as the
+// learning fitted it, does not; strict makes the warning an error naming
+// the node and the frame.
 TEST(Cli, AnExpressionNeverCapturedWarnsAndStrictStops) {
   FURROW_SKIP_WITHOUT_LEARNING();
   furrow::test::TempDir d;
@@ -611,9 +613,10 @@ TEST(Cli, AnExpressionNeverCapturedWarnsAndStrictStops) {
   raise_face: {type: face.instance, foreach: expression, in: {model: learn.data.model, expression: raise.expressions}}
   raise_frame: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: raise_face.mesh}}
   trained: {type: seq.slice, in: {frames: learn.data.split.train}, params: {stop: 1}}
-  asked: {type: seq.concat, in: {first: trained.frames, second: raise_frame.frame}}
-  fitted: {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: asked.frames}, params: {identity: frame}}
-  maps: {type: wen.predict, foreach: frame, in: {vae: learn.vae.model, wen: learn.wen.model, frame: fitted.frame}, params: {strict: "${strict}"}}
+  trained_fitted: {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: trained.frames}}
+  raise_fitted: {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: raise_frame.frame}, params: {identity: frame, markers: dense}}
+  fitted: {type: seq.concat, in: {first: trained_fitted.frame, second: raise_fitted.frame}}
+  maps: {type: wen.predict, foreach: frame, in: {vae: learn.vae.model, wen: learn.wen.model, frame: fitted.frames}, params: {strict: "${strict}"}}
   scores: {type: metrics.gather, in: {frames: maps.novelty}, params: {stats: [max], per_frame: true}}
 outputs:
   scores: scores.metrics
