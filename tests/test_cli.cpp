@@ -211,6 +211,61 @@ outputs:
   EXPECT_NE(bad.out.find("no value 'maen_max'"), std::string::npos) << bad.out;
 }
 
+// metrics.auroc against the pairwise count done here from the same frames'
+// values (gathered per frame), its shares above a threshold, the identical
+// sets' 0.5; metrics.largest the largest of the names it is given; a score
+// a frame lacks is an error naming the port and the frame.
+TEST(Cli, AurocCountsThePairsAndLargestTakesTheLargest) {
+  TempDir d;
+  d.write("g.yaml", R"(nodes:
+  low: {type: seq.range, params: {count: 6, step: 0.37}}
+  high: {type: seq.range, params: {count: 5, start: 1.3, step: 0.41}}
+  low_maps: {type: map.noise, foreach: z, in: {z: low.values}, params: {size: 16}}
+  high_maps: {type: map.noise, foreach: z, in: {z: high.values}, params: {size: 16}}
+  low_stats: {type: map.stats, foreach: map, in: {map: low_maps.map}}
+  high_stats: {type: map.stats, foreach: map, in: {map: high_maps.map}}
+  low_each: {type: metrics.gather, in: {frames: low_stats.metrics}, params: {stats: [max], per_frame: true}}
+  high_each: {type: metrics.gather, in: {frames: high_stats.metrics}, params: {stats: [max], per_frame: true}}
+  auroc: {type: metrics.auroc, in: {negatives: low_stats.metrics, positives: high_stats.metrics}, params: {score: mean, threshold: 0}}
+  same: {type: metrics.auroc, in: {negatives: low_stats.metrics, positives: low_stats.metrics}, params: {score: mean}}
+  both: {type: metrics.merge, in: {low_: low_each.metrics, high_: high_each.metrics}}
+  largest: {type: metrics.largest, in: {metrics: both.metrics}, params: {largest: ["top=low_mean_max,high_mean_max"]}}
+outputs:
+  auroc: auroc.metrics
+  same: {from: same.metrics, metrics_prefix: same_}
+  each: both.metrics
+  largest: {from: largest.metrics, metrics_prefix: largest_}
+)");
+  auto r = sh("run g.yaml --out A --cache c", d.path);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto m = read_json(d.path / "A" / "metrics.json");
+  std::vector<double> low, high;
+  for (int i = 0; i < 6; ++i) low.push_back(m[fmt::format("low_mean_{:03d}", i)].get<double>());
+  for (int i = 0; i < 5; ++i) high.push_back(m[fmt::format("high_mean_{:03d}", i)].get<double>());
+  double wins = 0;
+  for (double p : high)
+    for (double q : low) wins += p > q ? 1 : p == q ? 0.5 : 0;
+  const double expected = wins / 30;
+  EXPECT_GT(expected, 0.0);  // the two sets overlap: neither 0 nor 1 is a given
+  EXPECT_LT(expected, 1.0);
+  EXPECT_DOUBLE_EQ(m["auroc"].get<double>(), expected) << m;
+  auto share_above_zero = [](const std::vector<double>& v) {
+    return double(std::count_if(v.begin(), v.end(), [](double x) { return x > 0; })) / double(v.size());
+  };
+  EXPECT_DOUBLE_EQ(m["negatives_above"].get<double>(), share_above_zero(low));
+  EXPECT_DOUBLE_EQ(m["positives_above"].get<double>(), share_above_zero(high));
+  EXPECT_EQ(m["negatives"].get<double>(), 6);
+  EXPECT_EQ(m["positives"].get<double>(), 5);
+  EXPECT_DOUBLE_EQ(m["same_auroc"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(m["largest_top"].get<double>(), std::max(m["low_mean_max"].get<double>(), m["high_mean_max"].get<double>()));
+  std::string text = furrow::test::read_text(d.path / "g.yaml");
+  text.replace(text.find("score: mean, threshold: 0"), 11, "score: maen");
+  d.write("bad.yaml", text);
+  auto bad = sh("run bad.yaml --out B --cache c", d.path);
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.out.find("input 'negatives' frame 0 has no metric 'maen'"), std::string::npos) << bad.out;
+}
+
 TEST(Cli, SigintStopsThenResumedRunReusesFinishedWork) {
   TempDir d;
   d.write("g.yaml", R"(nodes:
