@@ -22,8 +22,9 @@ vars:
   keyframe_interval: 0.8    # seconds per expression of the capture script
   split_block: 10           # frames per train/test block
   fit_markers: landmarks    # landmarks (Eq. 12-13 on the 68 markers) | all (every vertex)
-  # Each subject's identity solved once more on every vertex over its 3 most
-  # neutral frames (bilinear.fit_identity's identity_frames; 0: landmarks only).
+  # Each subject's identity solved once more on about 1,000 vertices over its
+  # 3 most neutral frames (bilinear.fit_identity's identity_frames; 0:
+  # landmarks only).
   fit_identity_frames: 3
   seed: 1
   age_min: 20               # the captured subjects' ages, drawn uniformly (years)

@@ -92,8 +92,9 @@ nodes:
   # Each face fitted as the paper fits a target: its identity at rest (Eq.
   # 12, on about 1,000 of its vertices: the 68 landmarks leave most of its
   # shape unseen), then each expression for that identity (Eq. 13); its map
-  # predicted, drawn on its coarse face. (Each identity's neutral appears
-  # once per expression: the cache computes it once.)
+  # predicted, drawn on its coarse face. (Each identity's neutral is fitted
+  # once per expression: a foreach's frames are cached by position, not by
+  # content, so the repeats are computed again.)
   unseen_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: unseen_truth.coarse}}
   unseen_neutral: {type: face.instance, foreach: identity, in: {model: learn.data.model, identity: unseen_grid.identities}}
   unseen_neutral_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: unseen_neutral.mesh}}

@@ -17,7 +17,7 @@
 # kept_NNN (the share of the true depth kept) and rms_NNN (the error, cm), and
 # per group: normal_kept, far_kept (3 and 4.5 SD), normal_novelty_max,
 # far_novelty_min.
-# About 5 s on 2 cores with the demo's models cached (make demo first).
+# About 30 s on 2 cores with the demo's models cached (make demo first).
 vars:
   subjects: 24
   seconds: 6

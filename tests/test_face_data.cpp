@@ -8,6 +8,7 @@
 #include <map>
 #include <random>
 
+#include "base/boundary_loops.h"
 #include "base/mesh_arrays.h"
 #include "nodes/bilinear/bilinear_model.h"
 #include "nodes/bilinear/face_tensor.h"
@@ -93,17 +94,7 @@ TEST(ProceduralFace, TheOutlineTheEyesAndTheMouthAreSmoothCurves) {
   for (int rows : {108, 44}) {
     const FaceModel m = make_procedural_face({rows});
     const TriMesh& mesh = m.neutral;
-    std::vector<std::vector<TriMesh::VertexHandle>> loops;
-    std::vector<char> seen(mesh.n_halfedges(), 0);
-    for (auto h : mesh.halfedges()) {
-      if (!mesh.is_boundary(h) || seen[size_t(h.idx())]) continue;
-      std::vector<TriMesh::VertexHandle> loop;
-      for (auto g = h; !seen[size_t(g.idx())]; g = mesh.next_halfedge_handle(g)) {
-        seen[size_t(g.idx())] = 1;
-        loop.push_back(mesh.from_vertex_handle(g));
-      }
-      loops.push_back(loop);
-    }
+    std::vector<std::vector<TriMesh::VertexHandle>> loops = boundary_loops(mesh);
     ASSERT_EQ(loops.size(), 4u) << rows << " rows: the outline, two eyes, the mouth";
     std::sort(loops.begin(), loops.end(), [](auto& a, auto& b) { return a.size() > b.size(); });
     for (size_t l = 0; l < loops.size(); ++l) {
@@ -118,8 +109,11 @@ TEST(ProceduralFace, TheOutlineTheEyesAndTheMouthAreSmoothCurves) {
         largest = std::max(largest, turn);
         sharp += turn > 60;
       }
-      if (l == 0) EXPECT_LT(largest, 20.0) << rows << " rows: the outline";
-      else if (rows == 108) EXPECT_LE(sharp, 4) << rows << " rows: opening " << l << " (" << loop.size() << " vertices)";
+      if (l == 0) {
+        EXPECT_LT(largest, 20.0) << rows << " rows: the outline";
+      } else if (rows == 108) {
+        EXPECT_LE(sharp, 4) << rows << " rows: opening " << l << " (" << loop.size() << " vertices)";
+      }
     }
   }
 }
@@ -611,7 +605,7 @@ TEST(Fit, TheIdentityOnTheWholeFaceOfTheMostNeutralFramesRecoversWhatTheLandmark
   std::normal_distribution<double> noise(0, 0.003);
   std::vector<Eigen::MatrixX3d> frames;
   for (int f = 0; f < 6; ++f) {  // frame 0 at rest, the others each an expression
-    Eigen::MatrixX3d face = expression_face(fm, subject, fit_shape(f % 6 == 0 ? 0 : 1 + (f - 1) % 5, 0.7));
+    Eigen::MatrixX3d face = expression_face(fm, subject, fit_shape(f, 0.7));  // fit_shape(0, ·): neutral
     for (Eigen::Index v = 0; v < face.rows(); ++v)
       for (int c = 0; c < 3; ++c) face(v, c) += noise(rng);
     const Eigen::Matrix3d R = Eigen::AngleAxisd(0.04 * (f - 3), Eigen::Vector3d::UnitY()).toRotationMatrix();

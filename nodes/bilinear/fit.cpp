@@ -265,26 +265,25 @@ Eigen::VectorXd solve_subject_identity(const FitSetup& setup, const std::vector<
 }
 
 // The subject's identity solved again on o.identity_markers (every vertex
-// when empty) over its o.identity_frames most neutral frames (the smallest standardized
-// expression; their markers' fit decides), alternating with those frames'
-// expressions and alignments on the same vertices.
-void refine_identity_on_all_vertices(const BilinearModel& model, const std::vector<Eigen::MatrixX3d>& targets,
+// when empty) over its o.identity_frames most neutral frames (the smallest
+// standardized expression; their markers' fit decides), alternating with
+// those frames' expressions and alignments on the same vertices.
+void refine_identity_on_the_whole_face(const BilinearModel& model, const std::vector<Eigen::MatrixX3d>& targets,
                                      const FitOptions& o, SubjectFit& out) {
   FitOptions all = o;
   all.markers = o.identity_markers;
   const FitSetup setup(model, all);
   const Eigen::VectorXd neutral = model.u_exp.row(model.neutral_expression).transpose();
-  std::vector<size_t> order(targets.size());
-  for (size_t f = 0; f < order.size(); ++f) order[f] = f;
-  auto expression_size = [&](size_t f) { return ((out.frames[f].w_exp - neutral).array() / setup.sd_exp.array()).matrix().norm(); };
+  std::vector<std::pair<double, size_t>> order;  // (expression size, frame): ties to the earlier frame
+  for (size_t f = 0; f < targets.size(); ++f)
+    order.emplace_back(((out.frames[f].w_exp - neutral).array() / setup.sd_exp.array()).matrix().norm(), f);
   const size_t n = std::min(order.size(), size_t(o.identity_frames));
-  std::partial_sort(order.begin(), order.begin() + std::ptrdiff_t(n), order.end(),
-                    [&](size_t a, size_t b) { return expression_size(a) < expression_size(b) || (expression_size(a) == expression_size(b) && a < b); });
+  std::partial_sort(order.begin(), order.begin() + std::ptrdiff_t(n), order.end());
   std::vector<Eigen::VectorXd> points;
   std::vector<FitResult> chosen;
   for (size_t i = 0; i < n; ++i) {
-    points.push_back(setup.pick(model, targets[order[i]]));
-    chosen.push_back(out.frames[order[i]]);
+    points.push_back(setup.pick(model, targets[order[i].second]));
+    chosen.push_back(out.frames[order[i].second]);
   }
   // The most neutral frame fitted on its own (both vectors, jointly: the
   // alternation below creeps along the model's gauge and, started from the
@@ -375,7 +374,7 @@ SubjectFit fit_bilinear_subject(const BilinearModel& model, const std::vector<Ei
     if (rms == 0 || (it > 0 && prev - rms <= tolerance * prev)) break;
     prev = rms;
   }
-  if (o.identity_frames > 0) refine_identity_on_all_vertices(model, targets, o, out);
+  if (o.identity_frames > 0) refine_identity_on_the_whole_face(model, targets, o, out);
   // The final expressions for the final identity.
   double sq = 0;
   for (size_t f = 0; f < targets.size(); ++f) {

@@ -24,7 +24,7 @@ namespace {
 NodeSpec& fit_params(NodeSpec& spec) {
   return spec.param_choice("markers", "landmarks", {"landmarks", "dense", "all"},
                            "fit on the model's landmark vertices, on about 1,000 vertices spread over the face (dense: "
-                           "the shape the landmarks miss, at a sixth of all's cost on the procedural face), or on all")
+                           "the shape the landmarks miss, with a sixth of all's vertices on the procedural face), or on all")
       .param_float("marker_noise", 0.03, "expected RMS error of a marker coordinate, model units (sets the prior's weight; 0: no prior)",
                    0, 1e6)
       .param_float("identity_prior", 1, "multiplies the identity prior's weight", 0, 1e6)
@@ -180,19 +180,16 @@ class FitBilinearNode final : public Node {
     const FitOptions o = fit_options(ctx, *bm);
     FitResult r;
     if (ctx.params().get_string("identity") == "subject") {
-      if (ctx.has_input("identity")) {
-        auto given = ctx.in<FaceFrameValue>("identity");
-        if (given->fit_identity.size() == 0)
-          throw std::runtime_error(fmt::format("input 'identity' (frame {} of {}) carries no fitted identity: fit it first",
-                                               given->frame.source_frame, given->frame.subject));
-        r = fit_bilinear_expression(bm->model, target, given->fit_identity, o);
-      } else if (in->fit_identity.size() == 0)
-        throw std::runtime_error(fmt::format(
-            "frame {} of {} carries no subject identity: pass the frames through bilinear.fit_identity first, or set "
-            "identity: frame",
-            in->frame.source_frame, in->frame.subject));
-      else
-        r = fit_bilinear_expression(bm->model, target, in->fit_identity, o);
+      // The identity of input 'identity' where connected, else the frame's own subject's.
+      const auto given = ctx.has_input("identity") ? ctx.in<FaceFrameValue>("identity") : in;
+      if (given->fit_identity.size() == 0)
+        throw std::runtime_error(
+            given != in ? fmt::format("input 'identity' (frame {} of {}) carries no fitted identity: fit it first",
+                                      given->frame.source_frame, given->frame.subject)
+                        : fmt::format("frame {} of {} carries no subject identity: pass the frames through "
+                                      "bilinear.fit_identity first, or set identity: frame",
+                                      in->frame.source_frame, in->frame.subject));
+      r = fit_bilinear_expression(bm->model, target, given->fit_identity, o);
     } else {
       if (ctx.has_input("identity")) throw std::runtime_error("input 'identity' is connected, but identity is frame: set identity: subject");
       r = fit_bilinear(bm->model, target, o);

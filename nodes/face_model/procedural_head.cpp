@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "base/boundary_loops.h"
+
 namespace furrow {
 
 namespace {
@@ -14,17 +16,9 @@ namespace {
 // The longest boundary loop (the rim; eyes and mouth are shorter), in the
 // direction of its boundary halfedges.
 std::vector<TriMesh::VertexHandle> outer_rim(const TriMesh& m) {
-  std::vector<char> seen(m.n_halfedges(), 0);
   std::vector<TriMesh::VertexHandle> best;
-  for (auto h : m.halfedges()) {
-    if (!m.is_boundary(h) || seen[size_t(h.idx())]) continue;
-    std::vector<TriMesh::VertexHandle> loop;
-    for (auto g = h; !seen[size_t(g.idx())]; g = m.next_halfedge_handle(g)) {
-      seen[size_t(g.idx())] = 1;
-      loop.push_back(m.from_vertex_handle(g));
-    }
+  for (auto& loop : boundary_loops(m))
     if (loop.size() > best.size()) best = std::move(loop);
-  }
   return best;
 }
 

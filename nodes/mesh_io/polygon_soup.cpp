@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 
+#include "base/boundary_loops.h"
 #include "nodes/mesh_io/orient_triangles.h"
 
 namespace furrow {
@@ -82,17 +83,6 @@ TriMesh assemble(const std::vector<SoupTriangle>& tris, const PolygonSoup& soup,
   return mesh;
 }
 
-size_t boundary_loops(const TriMesh& m) {
-  std::vector<char> seen(m.n_halfedges(), 0);
-  size_t loops = 0;
-  for (auto h : m.halfedges()) {
-    if (!m.is_boundary(h) || seen[size_t(h.idx())]) continue;
-    ++loops;
-    for (auto g = h; !seen[size_t(g.idx())]; g = m.next_halfedge_handle(g)) seen[size_t(g.idx())] = 1;
-  }
-  return loops;
-}
-
 }  // namespace
 
 TriMesh build_tri_mesh(const PolygonSoup& soup, const MeshReadOptions& opts, const std::string& file,
@@ -132,7 +122,7 @@ TriMesh build_tri_mesh(const PolygonSoup& soup, const MeshReadOptions& opts, con
   rep.vertices = mesh.n_vertices();
   rep.uvs = soup.uvs.size();
   rep.has_uvs = has_uv;
-  rep.boundary_loops = boundary_loops(mesh);
+  rep.boundary_loops = boundary_loops(mesh).size();
   if (report) *report = rep;
   return mesh;
 }
