@@ -11,8 +11,11 @@
 # squares slope of predicted against true displacement at the reference's
 # vertices, 1 = all of the depth), identity_pattern_correlation (the
 # pairwise distances of the predicted maps against those of the true ones),
-# identity_own_truth_closer (of the two targets, the fraction closer to their
-# own truth than to the other's), age_monotone, age_ratio_min, age_ratio_max
+# identity_own_truth_closer (of the two targets' pairs, one per expression,
+# the fraction where each is closer to its own truth than to the other's),
+# identity_unseen_pairs_apart (the same over every two faces never captured
+# with the same expression, each fitted itself: 0.25 is what chance gives
+# two coin tosses), age_monotone, age_ratio_min, age_ratio_max
 # (predicted over true RMS at each age), region_gain_error, region_leakage
 # (mesh.region_gain_check, the worst of: the reference's vertices with the
 # map gained; the target of another topology after transfer, coarse and
@@ -134,8 +137,16 @@ nodes:
   reference_faces:
     {type: face.instance, foreach: expression, in: {model: learn.data.model, identity: reference_identity.vector, expression: own_expressions.frames}}
   reference_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: reference_faces.mesh}}
+  # The reference fitted as the transfer graphs fit it: its identity on its
+  # whole face at rest, then each expression for that identity (on the
+  # landmarks alone the brow raise's expression kept 0.62 of the reference's
+  # own depth, on the whole face 0.98).
+  reference_rest: {type: face.instance, in: {model: learn.data.model, identity: reference_identity.vector}}
+  reference_rest_frame: {type: capture.frame_from_mesh, in: {mesh: reference_rest.mesh}}
+  reference_rest_fitted:
+    {type: bilinear.fit, in: {bilinear: learn.data.bilinear, frame: reference_rest_frame.frame}, params: {identity: frame, markers: dense}}
   reference_fitted:
-    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: reference_frames.frame}, params: {identity: frame}}
+    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: reference_frames.frame, identity: reference_rest_fitted.frame}}
   face_a: {type: face.instance, in: {model: learn.data.model}, params: {identity: [0.9, -0.6, 0.4, 0.7, -0.3, 0.5]}}
   face_b: {type: face.instance, in: {model: learn.data.model}, params: {identity: [-1.2, 0.8, -0.9, -0.4, 1.1, -0.7]}}
   face_a_frame: {type: capture.frame_from_mesh, in: {mesh: face_a.mesh}}
@@ -301,7 +312,8 @@ nodes:
     in: {metrics: summary.metrics}
     params:
       names: [unseen_kept=identity_unseen_kept, captured_kept=identity_captured_kept,
-              patterns_pattern_correlation=identity_pattern_correlation, own_own_truth_closer=identity_own_truth_closer,
+              patterns_pattern_correlation=identity_pattern_correlation, own_pairs_apart=identity_own_truth_closer,
+              patterns_pairs_apart=identity_unseen_pairs_apart,
               age_result_rms_rising=age_monotone, age_truth_rms_rising=age_truth_monotone,
               age_rms_ratio_min=age_ratio_min, age_rms_ratio_max=age_ratio_max,
               region_gain_error, region_leakage, gain_reference_gain_error=region_gain_error_reference,

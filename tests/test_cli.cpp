@@ -369,7 +369,8 @@ TEST(Cli, DatasetGraphWritesItsMetricsAndRerunsCached) {
 // A figure's grid (face.grid: every subject × expression × age, zipped),
 // wrinkles made per cell at the cell's age, compared with mesh.patterns and
 // joined by seq.concat: against themselves the patterns correlate perfectly
-// and each is closest to its own truth; older cells are deeper.
+// and each is closest to its own truth (each pair apart); results swapped
+// within their pairs are each closer to the other's; older cells are deeper.
 TEST(Cli, AGridOfSubjectsExpressionsAndAgesGivesEveryCellItsOwnWrinkles) {
   furrow::test::TempDir d;
   d.write("g.yaml", R"(nodes:
@@ -389,9 +390,14 @@ TEST(Cli, AGridOfSubjectsExpressionsAndAgesGivesEveryCellItsOwnWrinkles) {
   old: {type: seq.slice, in: {frames: wrinkles.coarse}, params: {start: 1, step: 2}}
   ages: {type: mesh.kept_depth, in: {meshes: old.frames, truths: young.frames}}
   both: {type: seq.concat, in: {first: young.frames, second: old.frames}}
+  # Each young cell's result is its old cell's truth and the other way round:
+  # every result is closer to the other truth of its pair.
+  swapped: {type: seq.concat, in: {first: old.frames, second: young.frames}}
+  crossed: {type: mesh.patterns, in: {results: swapped.frames, truths: both.frames}, params: {group_stride: 4}}
   count: {type: seq.length, in: {frames: both.frames}}
 outputs:
   same: same.metrics
+  crossed: {from: crossed.metrics, metrics_prefix: crossed_}
   ages: {from: ages.metrics, metrics_prefix: old_over_young_}
   count: count.count
 )");
@@ -401,6 +407,11 @@ outputs:
   EXPECT_NEAR(m["pattern_correlation"].get<double>(), 1.0, 1e-9) << m;
   EXPECT_EQ(m["own_truth_closer"].get<double>(), 1.0) << m;
   EXPECT_EQ(m["pairs"].get<double>(), 28.0) << m;  // 8 cells
+  EXPECT_EQ(m["pairs_apart"].get<double>(), 1.0) << m;
+  EXPECT_EQ(m["group_pairs"].get<double>(), 4.0) << m;  // cells i and i + 4
+  EXPECT_EQ(m["crossed_pairs_apart"].get<double>(), 0.0) << m;
+  EXPECT_EQ(m["crossed_own_truth_closer"].get<double>(), 0.0) << m;
+  EXPECT_EQ(m["crossed_group_pairs"].get<double>(), 4.0) << m;
   // Each cell at 75 against the same cell at 25: deeper, the same lines.
   EXPECT_GT(m["old_over_young_kept"].get<double>(), 1.2) << m;
   EXPECT_EQ(furrow::test::read_text(d.path / "O" / "count.txt"), "8\n");

@@ -35,7 +35,7 @@ std::vector<Eigen::VectorXd> properties(const Sequence& s, const std::string& na
 class MeshPatternsNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("mesh.patterns", "2",
+    return NodeSpec("mesh.patterns", "3",
                     "Whether results differ as their truths do: the Pearson correlation between the pairwise RMS "
                     "distances of the results and those of the truths (every pair i < j), and the fraction of results "
                     "closer (RMS) to their own truth than to every other truth of the same group (items i and j are of "
@@ -44,8 +44,10 @@ class MeshPatternsNode final : public Node {
         .input("results", "seq<mesh>", "the results, each with the property")
         .input("truths", "seq<mesh>", "their truths, item by item")
         .output("metrics", "metrics",
-                "pattern_correlation, own_truth_closer, pairs; per item own_distance_NNN (RMS to its own truth) and "
-                "other_distance_NNN (to the nearest other truth of its group)")
+                "pattern_correlation, own_truth_closer, pairs; pairs_apart (of the pairs i < j of a group, the "
+                "share where each result is closer to its own truth than to the other's) and group_pairs (how many); "
+                "per item own_distance_NNN (RMS to its own truth) and other_distance_NNN (to the nearest other truth "
+                "of its group)")
         .param_string("property", "displacement", "the results' per-vertex scalar")
         .param_string("truth_property", "displacement", "the truths' per-vertex scalar")
         .param_int("group_stride", 1, "items i, j are compared for own_truth_closer when i ≡ j mod this (1: all)", 1, 1e9);
@@ -81,6 +83,16 @@ class MeshPatternsNode final : public Node {
       m->set(fmt::format("own_distance_{:03d}", i), own);
       m->set(fmt::format("other_distance_{:03d}", i), nearest_other);
     }
+    // The pairs: i < j of a group where each result is closer to its own
+    // truth than to the other's.
+    double pairs_apart = 0, group_pairs = 0;
+    for (size_t i = 0; i < n; ++i)
+      for (size_t j = i + 1; j < n; ++j) {
+        if (j % stride != i % stride) continue;
+        group_pairs += 1;
+        pairs_apart += rms_between(r[i], t[i]) < rms_between(r[i], t[j]) && rms_between(r[j], t[j]) < rms_between(r[j], t[i]);
+      }
+    if (group_pairs > 0) m->set("pairs_apart", pairs_apart / group_pairs), m->set("group_pairs", group_pairs);
     m->set("pattern_correlation", vx > 0 && vy > 0 ? cov / std::sqrt(vx * vy) : 0.0);
     if (compared > 0) m->set("own_truth_closer", closer / compared);
     m->set("pairs", pairs);
