@@ -185,6 +185,14 @@ class ComputeContext {
   virtual int jobs() const = 0;
   // The node's id in the graph and its type, for messages.
   virtual std::string node_id() const = 0;
+  // The node's id in the plan alone (include prefixes, no frame): what
+  // `--set ID.param=value` names.
+  virtual std::string plan_id() const { return node_id(); }
+  // Advice a message can give that works on whatever graph the user ran:
+  // "--set ID.param=value" for one of this node's params.
+  std::string set_advice(const std::string& param, const std::string& value) const {
+    return "--set " + plan_id() + "." + param + "=" + value;
+  }
   // In a foreach node's per-frame compute: what its setup() built for this
   // run (null when it built nothing, and outside per-frame calls).
   virtual const FrameSetup* frame_setup() const { return nullptr; }

@@ -106,6 +106,7 @@ class Executor::Context final : public ComputeContext, public Progress, public L
   std::string node_id() const override {
     return frame_ ? fmt::format("{} frame {}", ex_.plan_.nodes[node_].id, *frame_) : ex_.plan_.nodes[node_].id;
   }
+  std::string plan_id() const override { return ex_.plan_.nodes[node_].id; }
 
   // Per-frame calls report progress at the frame level instead.
   void update(double done, double total, const std::string& message) override {

@@ -14,13 +14,15 @@
 vars:
   face: procedural
   ict_folder: !path ../../shared/data/ict-facekit-face   # beside the project
-  subjects: 48              # many people, a few seconds each; the last 8 held out of the learning
+  # The learning: graphs/demo.yaml's (the same vars: after `make demo` its
+  # models are reused, and this takes seconds to a few minutes).
+  subjects: 24              # many people, a few seconds each; the last 4 held out of the learning
   seconds: 6
-  held_out_subjects: 8
+  held_out_subjects: 4
   model_subjects: 40
   map_size: 128
   loss: edge
-  vae_epochs: 12
+  vae_epochs: 10
   wen_epochs: 1000
   seed: 1
   target: procedural        # procedural | ict | mediapipe | head | mesh (target_mesh, target_landmarks, target_units)

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -1077,6 +1078,47 @@ TEST(Cli, AnyMeshOrTargetGraphPlugsIntoTransferBySet) {
   auto none = sh("validate " + (graphs / "transfer.yaml").string() + " --set target=mesh", d.path);
   EXPECT_EQ(none.code, 2) << none.out;
   EXPECT_NE(none.out.find("param 'file' is required and empty"), std::string::npos) << none.out;
+}
+
+// A new user's route: `make demo`, then one command for their own face
+// (graphs/transfer.yaml --set target=mesh, graphs/examples/mesh_target.yaml,
+// graphs/animate.yaml): each plans the demo's VAE and WEN under the same
+// cache keys, so that it reuses the models the demo trained instead of
+// training others; and each declares the vars the messages on that route
+// name (target_landmarks_loose, landmark_reference, target_landmarks_file,
+// target_units, strict), so that the advice can be followed there.
+TEST(Cli, TheRoutesForOnesOwnFaceReuseTheDemosModelsAndTakeTheAdvicesVars) {
+  furrow::test::TempDir d;
+  d.write("face.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n");
+  const fs::path graphs = fs::path(FURROW_SOURCE_DIR) / "graphs";
+  auto learned = [&](const std::string& graph, const std::string& sets) {
+    auto r = sh("explain --keys --cache c " + (graphs / graph).string() + " " + sets, d.path);
+    EXPECT_EQ(r.code, 0) << graph << "\n" << r.out;
+    std::map<std::string, std::string> keys;  // "vae" / "wen" -> key
+    std::istringstream in(r.out);
+    for (std::string line; std::getline(in, line);) {
+      std::istringstream words(line);
+      std::string key, node;
+      words >> key >> node;
+      for (const char* stage : {"vae", "wen"})
+        if (node.size() > 10 && node.compare(node.size() - 10, 10, std::string("/learn/") + stage) == 0) keys[stage] = key;
+    }
+    return keys;
+  };
+  const std::string mesh = " --set target_mesh=face.obj --set landmark_reference=donor";
+  const auto demo = learned("demo.yaml", "");
+  ASSERT_EQ(demo.size(), 2u);
+  EXPECT_EQ(learned("transfer.yaml", "--set target=mesh" + mesh), demo);
+  EXPECT_EQ(learned("animate.yaml", "--set target=mesh" + mesh), demo);
+  EXPECT_EQ(learned("examples/mesh_target.yaml", mesh), demo);
+  const std::string advice =
+      " --set target_landmarks_loose=warn --set target_landmarks_file=face.csv --set target_units=in --set strict=true";
+  d.write("face.csv", "-1\n");
+  for (const char* g : {"transfer.yaml", "animate.yaml", "examples/mesh_target.yaml"}) {
+    auto r = sh("validate " + (graphs / g).string() + (std::string(g).find("examples") == std::string::npos ? " --set target=mesh" : "") + mesh + advice,
+                d.path);
+    EXPECT_EQ(r.code, 0) << g << "\n" << r.out;
+  }
 }
 
 TEST(Cli, MediaPipeTargetBorrowsProceduralExpressions) {

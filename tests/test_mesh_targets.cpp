@@ -273,9 +273,18 @@ TEST(MeshTargets, MediaPipeAndIctWithoutLandmarksBorrowTheExpression) {
     const TargetRun refused = run_target(d, "mp_refused", mp);
     EXPECT_EQ(refused.code, 1) << refused.out;
     EXPECT_NE(refused.out.find("the reference fits this face's inner face loosely"), std::string::npos) << refused.out;
-    EXPECT_NE(refused.out.find("landmark_reference: ict"), std::string::npos) << refused.out;
+    EXPECT_NE(refused.out.find("--set landmark_reference=ict"), std::string::npos) << refused.out;
+    EXPECT_NE(refused.out.find("--set target_landmarks_loose=warn"), std::string::npos) << refused.out;
     EXPECT_NE(refused.out.find("give at least 5"), std::string::npos) << refused.out;
     const TargetRun found = run_target(d, "mp_found", mp, Said().with_loose("warn"));
+    // The advice works on the graph that printed it: the node's own --set,
+    // as the message gives it, takes the rough landmarks there too.
+    const std::string advice = "--set t/borrowed/model.loose_fit=warn";
+    EXPECT_NE(refused.out.find(advice), std::string::npos) << refused.out;
+    const auto advised = sh("run mp_refused.yaml --out mp_advised --cache c " + advice, d.path);
+    EXPECT_EQ(advised.code, 0) << advised.out;
+    EXPECT_EQ(furrow::test::read_text(d.path / "mp_advised" / "landmarks.csv"),
+              furrow::test::read_text(d.path / "mp_found" / "landmarks.csv"));
     const TargetRun given = run_target(d, "mp_given", mp, Said().with_landmarks(given18));
     ASSERT_EQ(found.code, 0) << found.out;
     ASSERT_EQ(given.code, 0) << given.out;

@@ -132,7 +132,14 @@ TEST(UnitRatio, ReadsCommonChangesOfUnitsAndNothingElse) {
   EXPECT_EQ(unit_ratio(0.0098).ratio, 0.01);
   EXPECT_DOUBLE_EQ(unit_ratio(103).ratio, 100.0);
   EXPECT_NE(unit_ratio(103).reading.find("the source looks to be in metres"), std::string::npos);
-  EXPECT_DOUBLE_EQ(unit_ratio(0.41).ratio, 1 / 2.54);
+  // Near inches: units unknown (a face drawn at a scale of its own measures
+  // anything), the inches mentioned, the scale itself kept.
+  EXPECT_DOUBLE_EQ(unit_ratio(0.41).ratio, 0.41);
+  EXPECT_FALSE(unit_ratio(0.41).known());
+  EXPECT_EQ(unit_ratio(0.41).maybe, "the target in inches where the source is in centimetres");
+  EXPECT_DOUBLE_EQ(unit_ratio(2.4).ratio, 2.4);
+  EXPECT_EQ(unit_ratio(2.4).maybe, "the source in inches where the target is in centimetres");
+  EXPECT_TRUE(unit_ratio(9.4).maybe.empty());
   EXPECT_EQ(unit_ratio(5).ratio, 5.0);  // no common unit: the scale itself, unnamed
   EXPECT_FALSE(unit_ratio(5).known());
 }

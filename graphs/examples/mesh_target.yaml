@@ -12,18 +12,26 @@
 # --set target_landmarks_file=M/target_landmarks.csv); M/maps_target_wrinkled.png
 # has the wrinkles colour-mapped, M/renders_target_wrinkled.png shaded.
 vars:
-  subjects: 3               # graphs/demo.yaml's learning
-  seconds: 48
-  model_subjects: 30
+  subjects: 24              # graphs/demo.yaml's learning: its cached models are reused
+  seconds: 6
+  held_out_subjects: 4
+  model_subjects: 40
   map_size: 128
   vae_epochs: 10
   wen_epochs: 1000
   seed: 1
   target_mesh: !path ../../../shared/data/mediapipe-canonical/canonical_face_model.obj
-  target_landmarks: []
-  target_units: auto
+  target_landmarks: []      # 68 vertex indices of the file in iBUG order, -1 where it has none (none: found)
+  target_landmarks_file: !path ""   # the same list from a file, e.g. M/target_landmarks.csv, corrected
+  target_landmarks_loose: fail   # none given and the reference fits loosely: fail, or warn and take them
+  target_units: auto        # the mesh's unit if known (mm, cm, m, in, ft): checked against its size
   landmark_reference: ict   # donor for meshes shaped like the procedural face
   ict_folder: !path ../../../shared/data/ict-facekit-face
+  # What the predicted wrinkles are for (as graphs/transfer.yaml's).
+  age: 35
+  own_identity: false
+  wrinkle_gain: {}
+  strict: false
   keyframes:
     - browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1
     - mouthSmile_L=1+mouthSmile_R=1

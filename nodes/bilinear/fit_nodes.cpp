@@ -47,7 +47,8 @@ FitOptions fit_options(const ComputeContext& ctx, const BilinearModelValue& bm) 
   if (ctx.params().get_string("markers") == "dense") {
     o.markers = o.identity_markers;
   } else if (ctx.params().get_string("markers") == "landmarks") {
-    if (bm.landmarks.empty()) throw std::runtime_error("the bilinear model has no landmarks; use markers: all");
+    if (bm.landmarks.empty())
+      throw std::runtime_error("the bilinear model has no landmarks: fit on its vertices (" + ctx.set_advice("markers", "dense") + ")");
     for (int l : bm.landmarks)
       if (l >= 0) o.markers.push_back(l);  // -1: a landmark the source lacks
   }
@@ -187,11 +188,12 @@ class FitBilinearNode final : public Node {
             given != in ? fmt::format("input 'identity' (frame {} of {}) carries no fitted identity: fit it first",
                                       given->frame.source_frame, given->frame.subject)
                         : fmt::format("frame {} of {} carries no subject identity: pass the frames through "
-                                      "bilinear.fit_identity first, or set identity: frame",
-                                      in->frame.source_frame, in->frame.subject));
+                                      "bilinear.fit_identity first, or fit each frame's own ({})",
+                                      in->frame.source_frame, in->frame.subject, ctx.set_advice("identity", "frame")));
       r = fit_bilinear_expression(bm->model, target, given->fit_identity, o);
     } else {
-      if (ctx.has_input("identity")) throw std::runtime_error("input 'identity' is connected, but identity is frame: set identity: subject");
+      if (ctx.has_input("identity"))
+        throw std::runtime_error("input 'identity' is connected, but identity is frame: " + ctx.set_advice("identity", "subject"));
       r = fit_bilinear(bm->model, target, o);
     }
     // Error over every vertex, target aligned into the model's frame.

@@ -206,7 +206,8 @@ class PredictMapNode final : public Node {
       // The log already names the node and the frame.
       const std::string what = fmt::format("{}: outside what the WEN was trained on: {}", frame->frame.subject, n.why);
       if (ctx.params().get_bool("strict")) throw std::runtime_error(what + " (strict)");
-      ctx.log().warn(what + "; its wrinkles may be poor (strict: true makes this an error)");
+      ctx.log().warn(what + "; its wrinkles may be poor (" + ctx.set_advice("strict", "true") +
+                     " makes this an error; the transfer graphs: --set strict=true)");
     }
     auto novelty = std::make_shared<Metrics>();
     novelty->set("novelty_identity", n.identity);

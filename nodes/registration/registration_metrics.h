@@ -26,12 +26,15 @@ inline void report_registration(Metrics& m, Logger& log, const RegistrationRepor
   m.set("registration_unit_ratio", units.ratio);
   if (units.ratio != 1)
     log.warn(units.known()
-                 ? fmt::format("registration: the target is {:.3g} times the source's size: {} (thresholds given in the "
-                               "source's units are scaled by {:.4g} where a node takes units_scale)",
+                 ? fmt::format("registration: the target measures {:.3g} times the source's size: {} (thresholds given in "
+                               "the source's units are scaled by {:.4g} where a node takes units_scale; where it is in "
+                               "another unit, state it: the transfer graphs' --set target_units=mm, cm, m, in or ft)",
                                r.scale, units.reading, units.ratio)
-                 : fmt::format("registration: the target is {:.3g} times the source's size, which no common change of "
-                               "units explains: are the markers on the same points of both faces?",
-                               r.scale));
+                 : fmt::format("registration: units unknown: the target measures {:.3g} times the source's size{}; going "
+                               "on in the source's units, thresholds scaled by {:.3g} (where it has a unit, state it: the "
+                               "transfer graphs' --set target_units=mm, cm, m, in or ft; if it is a face of the usual size, "
+                               "are the markers on the same points of both faces?)",
+                               r.scale, units.maybe.empty() ? "" : " (as it would with " + units.maybe + ")", units.ratio));
   if (r.marker_misfit > kMarkerMisfitWarning)
     log.warn(fmt::format("registration: the markers stay {:.2f} of their spread apart after the best similarity (the same "
                          "points on two people: 0.03-0.12; marker {} the farthest): are some landmarks on other points?",

@@ -39,7 +39,7 @@ std::string unit_near(double per_centimetre) {
 
 UnitRatio unit_ratio(double scale) {
   if (!(scale > 0) || (scale >= 0.5 && scale <= 2)) return {};
-  UnitRatio best{scale, ""};
+  UnitRatio best{scale, "", ""};
   double closest = kUnitTolerance;
   for (const Unit& u : kUnits) {
     if (u.per_cm == 1) continue;  // one side is taken as cm
@@ -49,9 +49,16 @@ UnitRatio unit_ratio(double scale) {
       const double off = std::abs(std::log(scale / ratio));
       if (off >= closest) continue;
       closest = off;
-      best.ratio = ratio;
-      best.reading = std::string(target_side ? "the target" : "the source") + " looks to be in " + u.reading + " where the " +
-                     (target_side ? "source" : "target") + " is in centimetres";
+      const std::string which = std::string(target_side ? "the target" : "the source") + " in " + u.reading + " where the " +
+                                (target_side ? "source" : "target") + " is in centimetres";
+      // A power of ten is a change of units; 2.54 or 30.48 may be one, or a
+      // face drawn at a scale of its own.
+      const bool metric = std::abs(std::log10(u.per_cm) - std::round(std::log10(u.per_cm))) < 1e-9;
+      best.ratio = metric ? ratio : scale;
+      best.reading = metric ? std::string(target_side ? "the target" : "the source") + " looks to be in " + u.reading +
+                                  " where the " + (target_side ? "source" : "target") + " is in centimetres"
+                            : "";
+      best.maybe = metric ? "" : which;
     }
   }
   return best;

@@ -13,14 +13,21 @@
 namespace furrow {
 
 struct UnitRatio {
-  double ratio = 1;     // target units per source unit: 1 (same units), 10, 0.01, 2.54, ... or the scale itself
+  double ratio = 1;     // target units per source unit: 1 (same units), 10, 0.01, ... or the scale itself
   std::string reading;  // which side is in which unit, one of them taken as cm; empty for 1 or no common unit
+  // Units unknown, but the scale is near inches or feet against
+  // centimetres: which ("the target in inches where the source is in
+  // centimetres"), to mention, not to assume.
+  std::string maybe;
   bool known() const { return ratio == 1 || !reading.empty(); }
 };
 
 // 1 for scales within [0.5, 2]; else the nearest change between centimetres
-// and millimetres, metres, inches or feet (either side in cm) within a factor
-// 1.3 of `scale`; else `scale` itself with no reading.
+// and millimetres or metres (either side in cm) within a factor 1.3 of
+// `scale`; else `scale` itself with no reading. Inches and feet are 2.54 and
+// 30.48 centimetres, within the spread of faces drawn at a scale of their
+// own (a sculpted head 2.4 times a real one is not in inches): a scale near
+// them is units unknown, with `maybe` saying which it would be.
 UnitRatio unit_ratio(double scale);
 
 // The units a user can state: mm, cm, m, in, ft.

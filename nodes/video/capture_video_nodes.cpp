@@ -132,7 +132,7 @@ class IngestCaptureNode final : public Node {
           ++kept;
         });
     if (kept == 0) throw std::runtime_error(src.string() + ": no frame kept");
-    for (const VideoCheck& v : r.damaged) ctx.log().warn(v.describe() + " (strict: true makes this an error)");
+    for (const VideoCheck& v : r.damaged) ctx.log().warn(v.describe() + " (" + ctx.set_advice("strict", "true") + " makes this an error)");
     ctx.log().info(fmt::format("{}: {} source frames -> {} frames at {} fps", src.string(), r.source_frames, kept, o.fps));
     auto topo = std::make_shared<Mesh>();
     topo->mesh = r.topology;
