@@ -78,7 +78,7 @@ outputs:
   transfers: {from: transfers.metrics}
   frames: frame_images.image
   video: video.video
-  target_wrinkled: wrinkles.transfer.frames
+  target_wrinkled: wrinkles.whole             # with the mesh's other pieces (eyeballs, teeth), if any
   training_vae: {from: wrinkles.learn.vae.history, file: training/vae}   # loss per epoch: the run page's curves
   training_wen: {from: wrinkles.learn.wen.history, file: training/wen}
   target_landmarks: {from: wrinkles.target.landmarks.landmarks, file: target_landmarks.csv}   # 68 vertex indices (-1: none)

@@ -72,7 +72,7 @@ outputs:
   subdivision: {from: wrinkles.subdivided.metrics}
   coarse_transfer: {from: wrinkles.coarse_transfer.metrics, metrics_prefix: coarse_transfer_}
   transfer: {from: wrinkles.transfer.metrics, metrics_prefix: transfer_}
-  target_wrinkled: wrinkles.transfer.frames
+  target_wrinkled: wrinkles.whole             # with the mesh's other pieces (eyeballs, teeth), if any
   target_coarse: wrinkles.subdivided.frames
   predicted_maps: wrinkles.maps
   renders_target_coarse: coarse_row.image

@@ -36,6 +36,7 @@ add_library(furrow_nodes SHARED
   mesh_io/mesh_distance_node.cpp
   mesh_io/mesh_kept_depth_node.cpp
   mesh_io/mesh_patterns_node.cpp
+  mesh_io/mesh_pieces_nodes.cpp
   mesh_io/mesh_region_gain_node.cpp
   mesh_io/mesh_properties.cpp
   face_model/face_model_value.cpp

@@ -9,6 +9,8 @@
 #include <set>
 
 #include "base/mesh_arrays.h"
+#include "base/mesh_pieces.h"
+#include "base/piece_motion.h"
 #include "nodes/face_model/procedural_face.h"
 #include "nodes/face_model/procedural_head.h"
 #include "nodes/mesh_io/mesh_file.h"
@@ -218,4 +220,67 @@ TEST(MeshHygiene, TheProceduralFaceClosesIntoAWholeHead) {
   EXPECT_LT(head_lo[2], face_lo[2] - 10);  // the back of the head, well behind the face
   std::printf("head: %lld vertices (face %lld), box %.1f x %.1f x %.1f cm\n", (long long)H.rows(), (long long)V.rows(),
               head_hi[0] - head_lo[0], head_hi[1] - head_lo[1], head_hi[2] - head_lo[2]);
+}
+
+// Three pieces (a square of two triangles, a lone triangle, a vertex no
+// triangle uses) with their areas; the part on some vertices keeps only the
+// triangles all of whose corners it has, renumbered, with their UVs.
+TEST(MeshPieces, FindsEachPieceWithItsAreaAndCutsAPartOut) {
+  Eigen::MatrixX3d V(8, 3);
+  V << 5, 5, 5,  // a lone vertex, first
+      0, 0, 0, 2, 0, 0, 2, 2, 0, 0, 2, 0,  // a 2 x 2 square
+      10, 0, 0, 13, 0, 0, 10, 4, 0;        // a triangle of area 6
+  Eigen::MatrixX3i F(3, 3);
+  F << 5, 6, 7, 1, 2, 3, 1, 3, 4;
+  const MeshPieces p = mesh_pieces(F, V);
+  ASSERT_EQ(p.vertices.size(), 3u);
+  EXPECT_EQ(p.vertices[0], std::vector<int>{0});
+  EXPECT_EQ(p.vertices[1], (std::vector<int>{1, 2, 3, 4}));
+  EXPECT_EQ(p.vertices[2], (std::vector<int>{5, 6, 7}));
+  EXPECT_EQ(p.triangles, (std::vector<int>{0, 2, 1}));
+  EXPECT_DOUBLE_EQ(p.area[1], 4.0);
+  EXPECT_DOUBLE_EQ(p.area[2], 6.0);
+  EXPECT_EQ(p.piece_of[6], 2);
+  Eigen::MatrixXd uv(3, 6);
+  for (int t = 0; t < 3; ++t) uv.row(t) << t, 0, t, 1, t, 2;
+  const MeshPart square = mesh_part(F, V, uv, p.vertices[1]);
+  ASSERT_EQ(square.F.rows(), 2);
+  EXPECT_EQ(square.F.row(0), Eigen::RowVector3i(0, 1, 2));
+  EXPECT_EQ(square.F.row(1), Eigen::RowVector3i(0, 2, 3));
+  EXPECT_EQ(square.corner_uv(0, 0), 1.0);  // the file's second triangle
+  EXPECT_EQ(square.V.row(3), V.row(4));
+  EXPECT_EQ(square.source, (std::vector<int>{1, 2, 3, 4}));
+  EXPECT_EQ(mesh_part(F, V, uv, {1, 2, 5}).F.rows(), 0);  // no triangle has all its corners there
+  EXPECT_THROW(mesh_part(F, V, uv, {2, 1}), std::invalid_argument);
+}
+
+// A face moved rigidly carries every piece by the same motion, exactly; the
+// face shifted where one piece holds on moves that piece by the shift and
+// leaves the other.
+TEST(PieceMotion, APieceTakesTheRigidMotionOfTheFaceNearestToIt) {
+  const Eigen::MatrixX3d face = positions_of(make_procedural_face({24}).neutral);
+  Eigen::MatrixX3d pieces(6, 3);
+  const Eigen::RowVector3d a = face.row(10), b = face.row(face.rows() - 10);
+  pieces << a + Eigen::RowVector3d(0, 0, -0.5), a + Eigen::RowVector3d(0.3, 0, -0.5), a + Eigen::RowVector3d(0, 0.3, -0.5),
+      b + Eigen::RowVector3d(0, 0, -0.5), b + Eigen::RowVector3d(0.3, 0, -0.5), b + Eigen::RowVector3d(0, 0.3, -0.5);
+  Eigen::MatrixX3i pieces_F(2, 3);
+  pieces_F << 0, 1, 2, 3, 4, 5;
+  const PieceAnchors anchors = anchor_pieces(face, pieces_F, pieces);
+  ASSERT_EQ(anchors.piece_vertices.size(), 2u);
+  for (const auto& an : anchors.anchors) EXPECT_GE(an.size(), size_t(kMinPieceAnchors));
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::RowVector3d t(0.5, -1, 2);
+  const Eigen::MatrixX3d moved_face = (face * R.transpose()).rowwise() + t;
+  const Eigen::MatrixX3d carried = carry_pieces(anchors, face, moved_face, pieces);
+  const Eigen::MatrixX3d expected = (pieces * R.transpose()).rowwise() + t;
+  EXPECT_LT((carried - expected).cwiseAbs().maxCoeff(), 1e-9);
+  // Only the face near the first piece moves (a shift): the first piece
+  // follows it, the second stays.
+  Eigen::MatrixX3d bent = face;
+  for (int f : anchors.anchors[0]) bent.row(f) += Eigen::RowVector3d(0, 0.2, 0);
+  const Eigen::MatrixX3d after = carry_pieces(anchors, face, bent, pieces);
+  const Eigen::MatrixX3d shifted = pieces.topRows(3).rowwise() + Eigen::RowVector3d(0, 0.2, 0);
+  EXPECT_LT((after.topRows(3) - shifted).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((after.bottomRows(3) - pieces.bottomRows(3)).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_THROW(carry_pieces(anchors, face, face.topRows(5), pieces), std::invalid_argument);
 }

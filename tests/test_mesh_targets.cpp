@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 
 #include "base/mesh_arrays.h"
 #include "nodes/face_model/face_model.h"
@@ -332,5 +333,173 @@ TEST(MeshTargets, MediaPipeAndIctWithoutLandmarksBorrowTheExpression) {
     expect_mouth_stays(found, ict_model.landmarks[62], ict_model.landmarks[66], ict_model.landmarks[8], "ICT");
     std::printf("ICT: search fit %.3f, Eq. 11 largest motion %.3f (driving %.3f)\n", found.landmarks["landmark_search_fit"].get<double>(),
                 found.check["dt_max_motion_max"].get<double>(), found.check["dt_driving_motion_max"].get<double>());
+  }
+}
+
+namespace {
+
+// A closed sphere (UV rings), appended to V and F.
+void add_sphere(Eigen::MatrixX3d& V, Eigen::MatrixX3i& F, const Eigen::RowVector3d& centre, double radius) {
+  const int rings = 8, segments = 12, base = int(V.rows());
+  std::vector<Eigen::RowVector3d> p = {centre + Eigen::RowVector3d(0, radius, 0)};
+  for (int r = 1; r < rings; ++r)
+    for (int s = 0; s < segments; ++s) {
+      const double th = M_PI * r / rings, ph = 2 * M_PI * s / segments;
+      p.push_back(centre + radius * Eigen::RowVector3d(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph)));
+    }
+  p.push_back(centre - Eigen::RowVector3d(0, radius, 0));
+  std::vector<Eigen::RowVector3i> t;
+  const int south = int(p.size()) - 1;
+  auto ring = [&](int r, int s) { return base + 1 + (r - 1) * segments + (s % segments); };
+  for (int s = 0; s < segments; ++s) {
+    t.push_back({base, ring(1, s + 1), ring(1, s)});
+    t.push_back({base + south, ring(rings - 1, s), ring(rings - 1, s + 1)});
+    for (int r = 1; r + 1 < rings; ++r) {
+      t.push_back({ring(r, s), ring(r, s + 1), ring(r + 1, s)});
+      t.push_back({ring(r, s + 1), ring(r + 1, s + 1), ring(r + 1, s)});
+    }
+  }
+  V.conservativeResize(V.rows() + Eigen::Index(p.size()), 3);
+  for (size_t i = 0; i < p.size(); ++i) V.row(base + Eigen::Index(i)) = p[i];
+  const Eigen::Index f0 = F.rows();
+  F.conservativeResize(f0 + Eigen::Index(t.size()), 3);
+  for (size_t i = 0; i < t.size(); ++i) F.row(f0 + Eigen::Index(i)) = t[i];
+}
+
+// A curved strip (a row of teeth, a mouth interior): `n` quads along x,
+// bent back by `bend` at its ends.
+void add_strip(Eigen::MatrixX3d& V, Eigen::MatrixX3i& F, const Eigen::RowVector3d& centre, double width, double height, double bend,
+               const Eigen::RowVector3d& back) {
+  const int n = 8, base = int(V.rows());
+  V.conservativeResize(V.rows() + 2 * (n + 1), 3);
+  for (int i = 0; i <= n; ++i) {
+    const double u = double(i) / n - 0.5;
+    const Eigen::RowVector3d at = centre + Eigen::RowVector3d(u * width, 0, 0) + 4 * u * u * bend * back;
+    V.row(base + 2 * i) = at - Eigen::RowVector3d(0, height / 2, 0);
+    V.row(base + 2 * i + 1) = at + Eigen::RowVector3d(0, height / 2, 0);
+  }
+  const Eigen::Index f0 = F.rows();
+  F.conservativeResize(f0 + 2 * n, 3);
+  for (int i = 0; i < n; ++i) {
+    const int a = base + 2 * i;
+    F.row(f0 + 2 * i) << a, a + 2, a + 1;
+    F.row(f0 + 2 * i + 1) << a + 1, a + 2, a + 3;
+  }
+}
+
+double largest_distance_change(const Eigen::MatrixX3d& a, const Eigen::MatrixX3d& b) {
+  double worst = 0;
+  for (Eigen::Index i = 0; i < a.rows(); ++i)
+    for (Eigen::Index j = i + 1; j < a.rows(); ++j) worst = std::max(worst, std::abs((a.row(i) - a.row(j)).norm() - (b.row(i) - b.row(j)).norm()));
+  return worst;
+}
+
+}  // namespace
+
+// A head in pieces, as game and scan heads come: the skin, and beside it two
+// eyeballs, upper and lower teeth and a mouth interior, written before the
+// skin in the file. The face piece is found (the largest; with the landmarks
+// given, the one that has them), the brow raise and an open jaw come over
+// with no flipped triangle, and on every frame each piece is back, moved
+// rigidly (its own distances kept): the lower teeth with the chin, the
+// upper ones and the eyeballs much less when the jaw opens. The landmarks written are the
+// file's indices. (Before: mesh.register stopped, its stiffness system
+// singular on the pieces nothing held.)
+TEST(MeshTargets, AHeadInPiecesTransfersWithThePiecesCarriedRigidly) {
+  TempDir d;
+  const Eigen::MatrixX3d skin = positions_of(head());
+  const Eigen::MatrixX3i skin_F = triangles_of(head());
+  const auto& lm = face_model().landmarks;
+  auto at = [&](int k) { return Eigen::RowVector3d(skin.row(lm[size_t(k)])); };
+  const Eigen::RowVector3d eye_l = 0.5 * (at(36) + at(39)), eye_r = 0.5 * (at(42) + at(45));
+  const Eigen::RowVector3d mouth = 0.5 * (at(62) + at(66));
+  Eigen::RowVector3d forward = (at(30) - (eye_l + eye_r + mouth) / 3).normalized();
+  const double eye_gap = (eye_r - eye_l).norm();
+  Eigen::MatrixX3d V(0, 3);
+  Eigen::MatrixX3i F(0, 3);
+  std::vector<std::pair<std::string, Eigen::Index>> starts;  // each piece's first vertex
+  auto mark = [&](const std::string& name) { starts.push_back({name, V.rows()}); };
+  mark("eye_l"), add_sphere(V, F, eye_l - 0.35 * eye_gap * forward, 0.3 * eye_gap);
+  mark("eye_r"), add_sphere(V, F, eye_r - 0.35 * eye_gap * forward, 0.3 * eye_gap);
+  // The teeth behind the lips, a row above the lips' line and one below.
+  const Eigen::RowVector3d up(0, 0.15 * eye_gap, 0);
+  mark("teeth_upper"), add_strip(V, F, mouth - 0.15 * eye_gap * forward + up, 0.5 * eye_gap, 0.12 * eye_gap, 0.1 * eye_gap, -forward);
+  mark("teeth_lower"), add_strip(V, F, mouth - 0.15 * eye_gap * forward - up, 0.45 * eye_gap, 0.12 * eye_gap, 0.1 * eye_gap, -forward);
+  mark("mouth"), add_strip(V, F, mouth - 0.4 * eye_gap * forward, 0.7 * eye_gap, 0.3 * eye_gap, 0.2 * eye_gap, -forward);
+  const Eigen::Index pieces_vertices = V.rows();
+  starts.push_back({"end", pieces_vertices});
+  V.conservativeResize(pieces_vertices + skin.rows(), 3);
+  V.bottomRows(skin.rows()) = skin;
+  F.conservativeResize(F.rows() + skin_F.rows(), 3);
+  F.bottomRows(skin_F.rows()) = (skin_F.array() + int(pieces_vertices)).matrix();
+  write_obj(d.path / "pieces.obj", V, F, as_written);
+
+  // The landmarks of the skin, in the file's indices.
+  std::string given = "[";
+  for (size_t k = 0; k < lm.size(); ++k) given += (k ? "," : "") + std::to_string(lm[k] + int(pieces_vertices));
+  given += "]";
+  for (const std::string& landmarks : {std::string("[]"), given}) {
+    const std::string name = landmarks == "[]" ? "found" : "given";
+    d.write(name + ".yaml", fmt::format(R"(
+include:
+  t:
+    file: {}
+    vars:
+      rows: 40
+      target_mesh: {}
+      target_landmarks: {}
+      keyframes: [neutral, browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1, jawOpen=1]
+nodes:
+  whole: {{type: mesh.carry_pieces, foreach: frame, in: {{rest: t.neutral, frame: t.faces, pieces: t.pieces}}}}
+  worst: {{type: metrics.gather, in: {{frames: t.expression_metrics}}, params: {{stats: [max]}}}}
+outputs:
+  whole: whole.mesh
+  check: {{from: worst.metrics, file: check.json}}
+  pieces: {{from: t.pieces_metrics, file: pieces.json}}
+  landmark_list: {{from: t.landmarks.landmarks, file: landmarks.csv}}
+)",
+                                        (fs::path(FURROW_SOURCE_DIR) / "graphs" / "lib" / "target_mesh.yaml").string(),
+                                        (d.path / "pieces.obj").string(), landmarks));
+    const auto r = sh("run " + name + ".yaml --out " + name + " --cache c", d.path);
+    ASSERT_EQ(r.code, 0) << r.out;
+    const auto pieces = read_json(d.path / name / "pieces.json");
+    EXPECT_EQ(pieces["pieces"].get<double>(), 5) << pieces;
+    EXPECT_EQ(pieces["face_vertices"].get<double>(), double(skin.rows())) << pieces;
+    EXPECT_EQ(pieces["pieces_vertices"].get<double>(), double(pieces_vertices)) << pieces;
+    EXPECT_LT(read_json(d.path / name / "check.json")["dt_flipped_max"].get<double>(), 0.005);
+    std::vector<Eigen::MatrixX3d> frames;
+    for (int f = 0; f < 3; ++f) frames.push_back(positions_of(read_mesh(d.path / name / "whole" / fmt::format("{:06d}.obj", f))));
+    ASSERT_EQ(frames[0].rows(), V.rows());
+    // The whole: the skin first, then the pieces in the file's order.
+    auto piece = [&](const Eigen::MatrixX3d& w, size_t k) {
+      return Eigen::MatrixX3d(w.middleRows(skin.rows() + starts[k].second, starts[k + 1].second - starts[k].second));
+    };
+    auto centre_motion = [&](size_t k, int f) { return Eigen::RowVector3d(piece(frames[size_t(f)], k).colwise().mean() - piece(frames[0], k).colwise().mean()); };
+    for (size_t k = 0; k + 1 < starts.size(); ++k) {
+      // At rest where the file has them; rigid in every frame.
+      EXPECT_LT((piece(frames[0], k) - V.middleRows(starts[k].second, starts[k + 1].second - starts[k].second)).cwiseAbs().maxCoeff(), 0.02)
+          << name << " " << starts[k].first;
+      for (int f = 1; f < 3; ++f)
+        EXPECT_LT(largest_distance_change(piece(frames[0], k), piece(frames[size_t(f)], k)), 1e-6) << name << " " << starts[k].first << " frame " << f;
+    }
+    const Eigen::Index chin = lm[8];
+    const double chin_drop = frames[0](chin, 1) - frames[2](chin, 1);
+    EXPECT_GT(chin_drop, 0.3) << name << ": the jaw opens";
+    EXPECT_GT(-centre_motion(3, 2).y(), 0.6 * chin_drop) << name << ": the lower teeth go down with the chin";
+    EXPECT_LT(centre_motion(2, 2).norm(), 0.4 * chin_drop) << name << ": the upper teeth stay with the upper lip";
+    for (size_t k : {size_t(0), size_t(1)})
+      EXPECT_LT(centre_motion(k, 2).norm(), 0.25 * chin_drop) << name << " " << starts[k].first << " with the jaw open";
+    std::printf("%s: chin down %.3f cm; lower teeth %.3f, upper %.3f, eyeballs %.3f / %.3f cm\n", name.c_str(), chin_drop,
+                -centre_motion(3, 2).y(), centre_motion(2, 2).norm(), centre_motion(0, 2).norm(), centre_motion(1, 2).norm());
+    // The landmarks written are the file's indices (the skin's, offset).
+    const std::string csv = furrow::test::read_text(d.path / name / "landmarks.csv");
+    std::istringstream in(csv);
+    int matched = 0, k = 0;
+    for (std::string line; std::getline(in, line) && k < int(lm.size()); ++k)
+      if (!line.empty() && std::stol(line) >= 0) {
+        EXPECT_GE(std::stol(line), pieces_vertices) << name << " landmark " << k << " on a piece";
+        matched += std::stol(line) == lm[size_t(k)] + pieces_vertices;
+      }
+    if (name == "given") EXPECT_EQ(matched, int(lm.size()));
   }
 }

@@ -48,5 +48,5 @@ outputs:
   renders_target_landmarks: wrinkles.target.landmark_render
   target_landmarks: {from: wrinkles.target.landmarks.landmarks, file: target_landmarks.csv}
   target_landmark_residuals: {from: wrinkles.target.landmarks.residual, file: target_landmark_residuals.csv}
-  target_wrinkled: wrinkles.transfer.frames
+  target_wrinkled: wrinkles.whole             # with the mesh's other pieces (eyeballs, teeth), if any
   transfer: {from: wrinkles.transfer.metrics}

@@ -23,6 +23,7 @@ nodes:
     in: {model: face_model.model}
     params: {identity: "${head_identity}"}
   neutral: {type: mesh.close_into_head, in: {mesh: face.mesh}}
+  pieces: {type: mesh.split_pieces, in: {mesh: neutral.mesh}}   # one piece: none besides the face
 include:
   borrowed:
     file: borrowed_expressions.yaml
@@ -32,6 +33,7 @@ include:
 outputs:   # what every target file gives lib/wrinkle_target.yaml
   model: borrowed.model
   neutral: neutral.mesh
+  pieces: pieces.pieces               # what is not the face (none here)
   faces: borrowed.faces
   expression_metrics: borrowed.expression_metrics
   expressions: borrowed.expressions

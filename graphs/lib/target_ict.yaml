@@ -32,9 +32,12 @@ nodes:
   landmarks: {type: face.complete_landmarks, in: {model: model.model, reference: model.model}}
   landmark_render: {type: render.mesh, in: {mesh: landmarks.marked}, params: {property: landmark, range: 1}}
 
+  pieces: {type: mesh.split_pieces, in: {mesh: neutral.mesh}}   # one piece: none besides the face
+
 outputs:   # what every target file gives lib/wrinkle_target.yaml
   model: model.model
   neutral: neutral.mesh
+  pieces: pieces.pieces               # what is not the face (none here)
   faces: expression_faces.mesh
   expressions: expressions.expressions
   landmarks: landmarks                  # .landmarks, .residual, .marked, .metrics

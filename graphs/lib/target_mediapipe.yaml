@@ -33,6 +33,7 @@ include:
 outputs:   # what every target file gives lib/wrinkle_target.yaml
   model: mesh.model
   neutral: mesh.neutral
+  pieces: mesh.pieces
   faces: mesh.faces
   expression_metrics: mesh.expression_metrics
   expressions: mesh.expressions

@@ -5,7 +5,8 @@
 #   furrow run graphs/transfer.yaml --out X --set target=mesh --set target_mesh=scan.obj
 #
 # The mesh is cleaned on load (windings made consistent and outward, stray
-# vertices dropped), its landmarks completed or found (lib/borrowed_expressions.yaml:
+# vertices dropped), split into its face piece and the rest (eyeballs,
+# teeth, a mouth interior: carried back on at the end), its landmarks completed or found (lib/borrowed_expressions.yaml:
 # `target_landmarks`, 68 vertex indices of the file in iBUG order, -1 where
 # missing; none given: found without markers, roughly, with a picture
 # X/<prefix>/landmark_render.png and the indices to correct), and it borrows
@@ -20,17 +21,28 @@ vars:
   target_mesh: !path ""     # from the including graph
   target_landmarks: []      # from the including graph
   target_name: mesh
+  target_landmarks_file: !path ""   # from the including graph
 nodes:
-  neutral: {type: mesh.load, params: {file: "${target_mesh}"}}
+  loaded: {type: mesh.load, params: {file: "${target_mesh}"}}
+  # A mesh in pieces (eyeballs, teeth, a mouth interior beside the skin):
+  # the face piece is the target; the rest go back on every frame at the end
+  # (lib/wrinkle_target.yaml's whole), carried with the face part nearest.
+  neutral:
+    type: mesh.split_pieces
+    in: {mesh: loaded.mesh, source_vertex: loaded.source_vertex}
+    params: {landmarks: "${target_landmarks}", landmarks_file: "${target_landmarks_file}"}
 include:
   borrowed:
     file: borrowed_expressions.yaml
-    in: {given.mesh: neutral.mesh, given.source_vertex: neutral.source_vertex,   # landmarks are the file's indices
-         donor_registered.source: neutral.mesh, expression_faces.reference: neutral.mesh}
+    in: {given.mesh: neutral.face, given.source_vertex: neutral.source_vertex,   # landmarks are the file's indices
+         model.source_vertex: neutral.source_vertex,                             # and are written as such
+         donor_registered.source: neutral.face, expression_faces.reference: neutral.face}
 
 outputs:   # what every target file gives lib/wrinkle_target.yaml
   model: borrowed.model
-  neutral: neutral.mesh
+  neutral: neutral.face
+  pieces: neutral.pieces              # what is not the face (empty for most targets)
+  pieces_metrics: neutral.metrics
   faces: borrowed.faces
   expression_metrics: borrowed.expression_metrics
   expressions: borrowed.expressions

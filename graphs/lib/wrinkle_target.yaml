@@ -111,11 +111,16 @@ nodes:
        target_model: target.model, reference_model: learn.data.model}
     params: {lambda: "${lambda}", gains: "${wrinkle_gain}"}
   eq14: {type: transfer.wrinkles, in: *subdivided_in, params: {lambda: 0, gains: "${wrinkle_gain}"}}   # with lambda 0 it is `transfer` (one node)
+  # The target's other pieces (eyeballs, teeth: lib/target_mesh.yaml), none
+  # for most targets, back on every frame, each carried rigidly with the face
+  # part nearest to it.
+  whole: {type: mesh.carry_pieces, foreach: frame, in: {rest: subdivided.mesh, frame: transfer.frames, pieces: target.pieces}}
+  whole_coarse: {type: mesh.carry_pieces, foreach: frame, in: {rest: target.neutral, frame: target.faces, pieces: target.pieces}}
 
   # --- pictures: the target coarse and wrinkled (Fig. 11 style); the wrinkle
   # displacement colour-mapped (blue furrows, red crests, ±0.3 mm) --------
-  coarse_renders: {type: render.mesh, foreach: mesh, in: {mesh: target.faces, frame_on: target.neutral}}
-  wrinkled_renders: {type: render.mesh, foreach: mesh, in: {mesh: transfer.frames, frame_on: target.neutral}}
+  coarse_renders: {type: render.mesh, foreach: mesh, in: {mesh: whole_coarse.mesh, frame_on: target.neutral}}
+  wrinkled_renders: {type: render.mesh, foreach: mesh, in: {mesh: whole.mesh, frame_on: target.neutral}}
   reference_renders: {type: render.mesh, foreach: mesh, in: {mesh: gained_reference_wrinkled.mesh, frame_on: reference_neutral.mesh}}
   wrinkle_map_renders:
     {type: render.mesh, foreach: mesh, in: {mesh: transfer.frames, frame_on: target.neutral}, params: {property: wrinkle, range: 0.03}}
@@ -143,6 +148,8 @@ outputs:   # the interface (a node: its ports; an include: its outputs)
   subdivided: subdivided                            # .mesh, .frames, .metrics
   transfer: transfer
   eq14: eq14
+  whole: whole.mesh                                  # transfer.frames with the target's other pieces
+  whole_coarse: whole_coarse.mesh                    # target.faces with them
   coarse_renders: coarse_renders.image
   wrinkled_renders: wrinkled_renders.image
   reference_renders: reference_renders.image

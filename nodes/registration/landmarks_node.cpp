@@ -38,7 +38,7 @@ void mark_landmarks(Mesh& marked, const Eigen::MatrixX3d& V, const LandmarkCompl
 class CompleteLandmarksNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("face.complete_landmarks", "3",
+    return NodeSpec("face.complete_landmarks", "4",
                     "A face's 68 iBUG landmarks from a few given ones (face.from_mesh's), or from none: the reference "
                     "model's neutral, which has all 68, is registered onto the face with the given pairs as markers, "
                     "and each missing landmark is the face's vertex nearest to where the reference's landed. With fewer "
@@ -48,8 +48,13 @@ class CompleteLandmarksNode final : public Node {
                     "`marked` with property landmark to see where they are.")
         .input("model", "face_model", "the face with the landmarks it has (-1 for the rest; none at all is allowed)")
         .input("reference", "face_model", "a model with all 68 landmarks (e.g. face.procedural)")
+        .input("source_vertex", "vector",
+               "each vertex's index in the file the face came from (mesh.load's, mesh.split_pieces'): `landmarks` is "
+               "then written in the file's indices, as a user gives them back", true)
         .output("model", "face_model", "the face with every landmark the reference has")
-        .output("landmarks", "vector", "the 68 vertex indices (-1 where the reference has none either, or it landed off the face)")
+        .output("landmarks", "vector",
+                "the 68 vertex indices (in the file's, with source_vertex; -1 where the reference has none either, or "
+                "it landed off the face)")
         .output("residual", "vector",
                 "per landmark, the face's units: the registered reference landmark to the vertex chosen (0 where given, "
                 "-1 where there is none)")
@@ -133,8 +138,14 @@ class CompleteLandmarksNode final : public Node {
     auto model = std::make_shared<FaceModelValue>(*face);
     model->model.landmarks = c.landmarks;
     Eigen::VectorXd list(Eigen::Index(c.landmarks.size())), residual(Eigen::Index(c.landmarks.size()));
-    for (size_t k = 0; k < c.landmarks.size(); ++k)
-      list[Eigen::Index(k)] = c.landmarks[k], residual[Eigen::Index(k)] = c.landmarks[k] < 0 ? -1 : c.residual[k];
+    auto source = ctx.has_input("source_vertex") ? ctx.in<Vector>("source_vertex") : nullptr;
+    if (source && source->value.size() != V.rows())
+      throw std::invalid_argument(fmt::format("input 'source_vertex' has {} entries for a face of {} vertices", source->value.size(), V.rows()));
+    for (size_t k = 0; k < c.landmarks.size(); ++k) {
+      const int v = c.landmarks[k];
+      list[Eigen::Index(k)] = v < 0 ? -1.0 : source ? source->value[v] : double(v);
+      residual[Eigen::Index(k)] = v < 0 ? -1 : c.residual[k];
+    }
     auto marked = std::make_shared<Mesh>();
     marked->mesh = fm.neutral;
     mark_landmarks(*marked, V, c, kMarkRadius * spread);

@@ -12,6 +12,8 @@
 #include <atomic>
 #include <cmath>
 
+#include "base/mesh_pieces.h"
+
 namespace furrow {
 
 Eigen::Matrix3d triangle_frame(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
@@ -114,28 +116,6 @@ Eigen::SparseMatrix<double> transform_operator(const Eigen::MatrixX3i& F, const 
   return g;
 }
 
-namespace {
-// The lowest vertex index of each edge-connected piece (a vertex no
-// triangle uses is a piece of its own), in increasing order: for a
-// connected mesh, {0}.
-std::vector<int> first_vertex_of_each_piece(const Eigen::MatrixX3i& F, int nv) {
-  std::vector<int> up(static_cast<size_t>(nv));
-  for (int v = 0; v < nv; ++v) up[size_t(v)] = v;
-  auto root = [&](int v) {
-    while (up[size_t(v)] != v) v = up[size_t(v)] = up[size_t(up[size_t(v)])];
-    return v;
-  };
-  for (Eigen::Index t = 0; t < F.rows(); ++t)
-    for (int k = 1; k < 3; ++k) {
-      const int a = root(F(t, 0)), b = root(F(t, k));
-      if (a != b) up[size_t(std::max(a, b))] = std::min(a, b);  // the lower index stays the root
-    }
-  std::vector<int> firsts;
-  for (int v = 0; v < nv; ++v)
-    if (root(v) == v) firsts.push_back(v);
-  return firsts;
-}
-}  // namespace
 
 DeformationTransfer::DeformationTransfer(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest, std::vector<int> pinned,
                                          const Eigen::VectorXd& weights)
@@ -147,7 +127,8 @@ DeformationTransfer::DeformationTransfer(const Eigen::MatrixX3i& F, const Eigen:
     throw std::invalid_argument(fmt::format("deformation transfer: {} weights for {} triangles", weights.size(), m.nf));
   for (Eigen::Index j = 0; j < weights.size(); ++j)
     if (!(weights[j] > 0)) throw std::invalid_argument(fmt::format("deformation transfer: triangle {} has weight {}", j, weights[j]));
-  if (pinned.empty()) pinned = first_vertex_of_each_piece(F, m.nv);
+  if (pinned.empty())  // the lowest vertex of each connected piece: every piece held at one point
+    for (const std::vector<int>& piece : mesh_pieces(F, rest).vertices) pinned.push_back(piece.front());
   m.column.assign(size_t(m.nv), 0);
   m.pinned_slot.assign(size_t(m.nv), -1);
   for (size_t k = 0; k < pinned.size(); ++k) {
