@@ -52,6 +52,11 @@ bool has_running_submission(const std::filesystem::path& run_dir);
 int cmd_status(const Common& c, const std::string& run_dir);
 // `furrow report DIR`: rewrites DIR/index.html (runner/report/report.h).
 int cmd_report(const Common& c, const std::string& run_dir);
+// `furrow pick MESH`: writes the landmark picking page (runner/report/pick_page.h).
+struct PickArgs {
+  std::string mesh, out, landmarks;
+};
+int cmd_pick(const PickArgs& a);
 // Writes the run page after a run; says where, or why not (never fails the run).
 void write_run_page(const Common& c, const std::filesystem::path& run_dir);
 int cmd_validate(const Common& c, const std::string& graph);

@@ -115,6 +115,12 @@ int main(int argc, char** argv) {
                                           "pictures, training curves, 3D viewer");
   rp->add_option("dir", report_dir, "run folder (with run.json)")->required();
   add_common(rp, false);
+  PickArgs pick;
+  auto* pk = app.add_subcommand("pick", "write a page that places a mesh's 68 landmarks by clicking (offline, in a browser) "
+                                        "and saves target_landmarks.csv");
+  pk->add_option("mesh", pick.mesh, "the mesh (OBJ or PLY)")->required();
+  pk->add_option("--out", pick.out, "the page's folder (default: MESH's stem + _pick, here)");
+  pk->add_option("--landmarks", pick.landmarks, "a landmark list to start from, e.g. a run's target_landmarks.csv");
   auto* c = app.add_subcommand("cache", "inspect or trim the cache: ls | du | gc --max-size S | clear");
   std::string action, max_size;
   c->add_option("action", action, "ls, du, gc or clear")->required()->check(CLI::IsMember({"ls", "du", "gc", "clear"}));
@@ -142,6 +148,7 @@ int main(int argc, char** argv) {
     if (jb->parsed()) return cmd_job(common, job);
     if (st->parsed()) return cmd_status(common, status_dir);
     if (rp->parsed()) return cmd_report(common, report_dir);
+    if (pk->parsed()) return cmd_pick(pick);
   } catch (const std::filesystem::filesystem_error& err) {
     std::fprintf(stderr, "furrow: %s\n", err.what());
     return kUsage;

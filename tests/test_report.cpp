@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstring>
 #include <map>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -357,4 +358,72 @@ TEST_F(AnimationPage, ChromiumShowsThePageWithoutErrorsAndTheViewerDrawsAMesh) {
   if (!have_chromium()) GTEST_SKIP() << "chromium is not installed (Debian package chromium; make deps installs it)";
   chromium_loads_the_page_without_errors_and_finds_its_parts(run());
   the_viewer_draws_a_mesh_in_the_middle_of_the_window(run());
+}
+
+// furrow pick on a bundled face (the procedural one, written as an OBJ): in
+// headless Chromium, scripted clicks where five known vertices are drawn
+// (the outer eye corners, the nose tip, the mouth corners: what the
+// pipeline needs) go through the page's own mouse handlers; the CSV the
+// page saves holds exactly those file vertices (-1 elsewhere), and a run
+// given it (lib/target_mesh.yaml's target_landmarks_file) takes them as its
+// landmarks and finds the rest; that run's page links a picking page for
+// its mesh, started from the landmarks it used.
+TEST(PickPage, ClicksOnKnownVerticesWriteTheCsvARunTakes) {
+  if (!have_chromium()) GTEST_SKIP() << "chromium is not installed (Debian package chromium; make deps installs it)";
+  TempDir d;
+  d.write("face.yaml", R"(nodes:
+  face: {type: face.procedural, params: {rows: 60}}
+  neutral: {type: face.instance, in: {model: face.model}}
+outputs:
+  neutral: {from: neutral.mesh, file: face.obj}
+  model: {from: face.model, file: model.json}
+)");
+  auto made = sh("run face.yaml --out F --cache c --quiet", d.path);
+  ASSERT_EQ(made.code, 0) << made.out;
+  const json model = read_json(d.path / "F" / "model.json");
+  std::map<int, int> clicks;  // landmark -> file vertex
+  std::string script;
+  for (int k : {36, 45, 30, 48, 54}) {
+    clicks[k] = model["landmarks"][size_t(k)].get<int>();
+    script += (script.empty() ? "" : ",") + std::to_string(k) + ":" + std::to_string(clicks[k]);
+  }
+  auto pick = sh("pick F/face.obj --out P", d.path);
+  ASSERT_EQ(pick.code, 0) << pick.out;
+  ASSERT_TRUE(fs::exists(d.path / "P" / "pick.html"));
+  TempDir work;
+  const std::string dom =
+      chromium(work.path, "file://" + fs::absolute(d.path / "P" / "pick.html").string() + "?script=" + script + "&finish=1", "--dump-dom");
+  EXPECT_EQ(attribute(dom, "data-done"), "1") << dom.substr(0, 3000);
+  EXPECT_EQ(attribute(dom, "data-clicks"), "5");
+  const auto at = dom.find("<div id=\"csv\">");
+  ASSERT_NE(at, std::string::npos) << dom.substr(0, 3000);
+  const std::string csv = dom.substr(at + 14, dom.find("</div>", at) - at - 14);
+  std::istringstream in(csv);
+  std::vector<long> saved;
+  for (std::string w; in >> w;) saved.push_back(std::stol(w));
+  ASSERT_EQ(saved.size(), 68u) << csv;
+  for (int k = 0; k < 68; ++k) EXPECT_EQ(saved[size_t(k)], clicks.count(k) ? clicks[k] : -1) << "landmark " << k;
+  d.write("target_landmarks.csv", csv);
+  d.write("target.yaml", "vars:\n  target_mesh: !path F/face.obj\ninclude:\n  t:\n    file: " +
+                             (fs::path(FURROW_SOURCE_DIR) / "graphs" / "lib" / "target_mesh.yaml").string() +
+                             "\n    vars: {rows: 40, target_landmarks_file: target_landmarks.csv}\n"
+                             "outputs:\n  landmarks: {from: t.landmarks.landmarks, file: target_landmarks.csv}\n"
+                             "  landmark_metrics: {from: t.landmarks.metrics, file: landmark_metrics.json}\n");
+  auto run = sh("run target.yaml --out T --cache c", d.path);
+  ASSERT_EQ(run.code, 0) << run.out;
+  EXPECT_EQ(read_json(d.path / "T" / "landmark_metrics.json")["landmarks_given"].get<double>(), 5);
+  std::istringstream used(read_text(d.path / "T" / "target_landmarks.csv"));
+  std::vector<long> taken;
+  for (std::string w; used >> w;) taken.push_back(std::stol(w));
+  ASSERT_EQ(taken.size(), 68u);
+  for (const auto& [k, v] : clicks) EXPECT_EQ(taken[size_t(k)], v) << "landmark " << k;
+  EXPECT_GT(std::count_if(taken.begin(), taken.end(), [](long v) { return v >= 0; }), 50) << "the rest found from the five";
+  // The run's page links a picking page for its mesh, started from the landmarks the run used.
+  ASSERT_TRUE(fs::exists(d.path / "T" / "pick.html"));
+  const std::string mesh_js = read_text(d.path / "T" / "pick" / "mesh.js");
+  const json page_data = json::parse(mesh_js.substr(11, mesh_js.rfind(");") - 11));  // furrowPick(...);
+  int shown = 0;
+  for (const auto& v : page_data["landmarks"]) shown += v.get<int>() >= 0;
+  EXPECT_EQ(shown, std::count_if(taken.begin(), taken.end(), [](long v) { return v >= 0; }));
+  EXPECT_NE(read_text(d.path / "T" / "report" / "data.js").find("\"pick\":{"), std::string::npos);
 }

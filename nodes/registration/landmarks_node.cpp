@@ -94,8 +94,9 @@ class CompleteLandmarksNode final : public Node {
       const std::string why = fmt::format(
           "the reference fits this face's inner face loosely (fit {:.2f}, under {}): landmarks found without markers would be "
           "rough (the procedural reference on a real face: about 1 cm off, and the wrinkles with them); give at least 5 (e.g. "
-          "the outer eye corners 36 and 45, the nose tip 30, the mouth corners 48 and 54: the rest are found from them; the "
-          "transfer graphs: --set target_landmarks_file=FILE, a CSV of 68 vertex indices in iBUG order, -1 where unknown), "
+          "the outer eye corners 36 and 45, the nose tip 30, the mouth corners 48 and 54: the rest are found from them; "
+          "`furrow pick MESH` writes a page to click them on, and the run page links one; the transfer graphs: --set "
+          "target_landmarks_file=FILE, the CSV it saves: 68 vertex indices in iBUG order, -1 where unknown), "
           "use a real face as the reference (the transfer graphs: --set landmark_reference=ict), or take rough ones "
           "({}; the transfer graphs: --set target_landmarks_loose=warn)",
           c.alignment.inner_fit, kCloseFaceFit, ctx.set_advice("loose_fit", "warn"));

@@ -17,6 +17,8 @@
 #include "runner/process.h"
 #include "runner/report/media.h"
 #include "runner/report/mesh_preview.h"
+#include "runner/report/pick_page.h"
+#include "runner/report/three_vendor.h"
 
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
@@ -24,10 +26,6 @@ using json = nlohmann::ordered_json;
 namespace furrow::report {
 
 namespace {
-
-// Where Debian's libjs-three puts three.js and the classic (non-module)
-// OrbitControls: ES modules do not load from file://, these do.
-const fs::path kThreeDir = "/usr/share/javascript/three";
 
 std::string read_text(const fs::path& f) {
   std::ifstream in(f, std::ios::binary);
@@ -142,6 +140,7 @@ class PageBuilder {
     data["sweep"] = sweep_table(data["metrics"]);
     data["outputs"] = output_sections();
     data["viewer"] = copy_three();
+    data["pick"] = pick_page();
     data["warnings"] = warnings_;
     write_file_atomic(assets_ / "data.js", "window.FURROW_REPORT = " + data.dump() + ";\n");
     for (const char* a : {"report.js", "viewer.js", "report.css"}) write_file_atomic(assets_ / a, report_asset(a));
@@ -320,22 +319,32 @@ class PageBuilder {
   // three.js into the run folder, so the page needs nothing from outside it.
   json copy_three() {
     json v;
-    const fs::path vendor = assets_ / "vendor";
-    const std::pair<const char*, fs::path> files[] = {{"three.min.js", kThreeDir / "three.min.js"},
-                                                      {"OrbitControls.js", kThreeDir / "examples/js/controls/OrbitControls.js"}};
-    for (auto& [name, from] : files) {
-      std::error_code ec;
-      if (!fs::exists(from, ec)) {
-        warn(fmt::format("{} is missing (Debian package libjs-three): the page has no 3D viewer", from.string()));
-        v["available"] = false;
-        return v;
-      }
-      fs::create_directories(vendor);
-      const fs::path to = vendor / name;
-      if (!fs::exists(to, ec) || fs::file_size(to, ec) != fs::file_size(from, ec)) write_file_atomic(to, read_text(from));
-    }
-    v["available"] = true;
+    v["available"] = copy_three_js(assets_ / "vendor", [&](const std::string& m) { warn(m); });
     return v;
+  }
+
+  // A run on a mesh of the user's (a transfer graph's target_mesh): the
+  // page to place its landmarks by clicking, DIR/pick.html, started from
+  // the landmarks the run used (target_landmarks.csv) where it wrote them.
+  json pick_page() {
+    for (const json& variant : run_.value("variants", json::array())) {
+      const json vars = variant.value("vars", json::object());
+      const std::string mesh = vars.value("target_mesh", std::string());
+      if (mesh.empty() || (vars.contains("target") && vars.value("target", std::string()) != "mesh")) continue;
+      std::error_code ec;
+      if (!fs::exists(mesh, ec)) continue;
+      PickOptions po;
+      if (fs::exists(dir_ / "target_landmarks.csv", ec)) po.landmarks_file = dir_ / "target_landmarks.csv";
+      po.warn = [&](const std::string& m) { warn(m); };
+      try {
+        write_pick_page(mesh, dir_, po);
+      } catch (const std::exception& e) {
+        warn(fmt::format("the landmark picking page was not written: {}", e.what()));
+        return nullptr;
+      }
+      return json{{"page", "pick.html"}, {"mesh", mesh}, {"from_run", !po.landmarks_file.empty()}};
+    }
+    return nullptr;
   }
 
   // Graphviz lays graph.dot out as SVG, inlined so its node links work.

@@ -56,6 +56,14 @@
     if (run.sets && run.sets.length) facts.push('--set ' + run.sets.join(' '));
     h.appendChild(el('div', { cls: 'sub', text: facts.join(' | ') }));
     h.appendChild(el('div', { cls: 'sub', text: graph.file || '' }));
+    if (R.pick) {
+      var p = el('div', { cls: 'sub' });
+      p.appendChild(document.createTextNode('The target mesh\'s landmarks: '));
+      p.appendChild(el('a', { href: R.pick.page, text: 'place or correct them by clicking' }));
+      p.appendChild(document.createTextNode(R.pick.from_run ? ' (starting from the ones this run used), ' : ', '));
+      p.appendChild(el('span', { text: 'then --set target_landmarks_file=target_landmarks.csv' }));
+      h.appendChild(p);
+    }
     var toc = section('toc');
     ['graph', 'timeline', 'nodes', 'metrics', 'sweep', 'training', 'pictures', 'videos', 'meshes'].forEach(function (id) {
       toc.appendChild(el('a', { href: '#' + id, text: id }));
