@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <random>
 
 #include "base/mesh_arrays.h"
 #include "nodes/face_model/face_model.h"
@@ -182,4 +183,47 @@ TEST(LandmarksFound, ARealReferenceFindsARealFacesLandmarks) {
               c.alignment.inner_fit);
   EXPECT_LT(sum / n, 0.3);  // measured 0.107
   EXPECT_GT(c.alignment.inner_fit, kCloseFaceFit);
+}
+
+// ICT-FaceKit people the search never saw (its identity modes at random
+// weights; the search's reference is ICT's mean face, which has none of
+// them), as face regions and closed into whole heads, found with none
+// given: against ICT's own landmark list on each.
+TEST(LandmarksFound, IctPeopleNeverSeenAsFacesAndHeads) {
+  const fs::path ict = test::shared_data() / "ict-facekit-face";
+  if (!fs::exists(ict / "vertex_indices.json")) GTEST_SKIP() << test::shared_data() << " lacks ICT-FaceKit (see README: Data)";
+  IctOptions o;
+  o.identities = 40;  // of 100: the reading is most of the test's time
+  o.expressions = {"browInnerUp_L"};
+  const FaceModel people = load_ict_facekit(ict, o);
+  IctOptions mean_only = o;
+  mean_only.identities = 0;
+  const FaceModel reference = load_ict_facekit(ict, mean_only);
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal(0, people.identity_sigma);
+  double worst_mean = 0, worst = 0;
+  for (int person = 0; person < 3; ++person) {
+    Eigen::VectorXd w(people.n_identity_modes());
+    for (Eigen::Index k = 0; k < w.size(); ++k) w[k] = normal(rng);
+    const Eigen::MatrixX3d face = identity_face(people, w);
+    for (bool head : {false, true}) {
+      const TriMesh mesh = head ? close_into_head(mesh_with_positions(people.neutral, face)) : mesh_with_positions(people.neutral, face);
+      const Eigen::MatrixX3d V = positions_of(mesh);
+      const LandmarkCompletion c = complete_landmarks(triangles_of(reference.neutral), positions_of(reference.neutral),
+                                                      reference.landmarks, triangles_of(mesh), V, std::vector<int>(68, -1));
+      double sum = 0, far = 0;
+      int n = 0;
+      for (size_t k = 0; k < people.landmarks.size(); ++k) {
+        if (people.landmarks[k] < 0 || c.landmarks[k] < 0) continue;
+        const double e = (V.row(c.landmarks[k]) - V.row(people.landmarks[k])).norm();
+        sum += e, far = std::max(far, e), ++n;
+      }
+      std::printf("ICT person %d%s: %d compared, mean %.3f cm, worst %.3f cm; inner fit %.3f\n", person, head ? " (head)" : "", n,
+                  sum / std::max(n, 1), far, c.alignment.inner_fit);
+      worst_mean = std::max(worst_mean, sum / std::max(n, 1)), worst = std::max(worst, far);
+    }
+  }
+  // Measured: mean 0.024-0.063 cm, worst 0.33-0.46 cm (the issue asks 0.3 and 1).
+  EXPECT_LT(worst_mean, 0.3);
+  EXPECT_LT(worst, 1.0);
 }

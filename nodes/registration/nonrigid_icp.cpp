@@ -210,7 +210,8 @@ Registration register_nonrigid(const Eigen::MatrixX3i& Fs, const Eigen::MatrixX3
       } catch (const std::runtime_error&) {
         throw std::runtime_error(
             "registration: the stiffness system could not be factorized (a piece of the source with no marker and no "
-            "match on the target, or degenerate triangles)");
+            "match on the target, such as an eyeball or teeth beside the skin: mesh.split_pieces takes them off, as "
+            "graphs/lib/target_mesh.yaml does; or degenerate triangles)");
       }
       X = solver.solve(rhs);
       ++r.report.iterations;
