@@ -7,10 +7,12 @@
 // resolution), ICT-FaceKit's published list, MediaPipe's 18 numbered points.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
 
+#include "base/boundary_loops.h"
 #include "base/mesh_arrays.h"
 #include "nodes/face_model/face_model.h"
 #include "nodes/face_model/ict_facekit.h"
@@ -73,6 +75,55 @@ Eigen::MatrixX3d target_face() {
   const double w[] = {0.8, -0.5, 0.3, 0.6};
   for (int k = 0; k < 4 && k < id.size(); ++k) id[k] = w[k];
   return identity_face(target_model(), id);
+}
+
+}  // namespace
+
+namespace {
+
+// A bust from a face region: below the eyes, its rim hangs down into a neck
+// that widens into shoulders and a chest (rings of the rim, each lower,
+// further out and a little forward), one connected surface with the face.
+TriMesh bust_of(const TriMesh& face) {
+  const Eigen::MatrixX3d V = positions_of(face);
+  const Eigen::MatrixX3i F = triangles_of(face);
+  std::vector<std::vector<TriMesh::VertexHandle>> loops = boundary_loops(face);
+  const auto rim = *std::max_element(loops.begin(), loops.end(), [](const auto& a, const auto& b) { return a.size() < b.size(); });
+  const Eigen::RowVector3d lo = V.colwise().minCoeff(), hi = V.colwise().maxCoeff(), mid = 0.5 * (lo + hi);
+  const double height = hi.y() - lo.y(), cut = mid.y();
+  // The rim's run below `cut`, in loop order (the loop may start inside it).
+  const size_t n = rim.size();
+  size_t start = 0;
+  while (start < n && !(V(rim[start].idx(), 1) >= cut && V(rim[(start + 1) % n].idx(), 1) < cut)) ++start;
+  std::vector<int> run;
+  for (size_t i = 1; i <= n; ++i) {
+    const int v = rim[(start + i) % n].idx();
+    if (V(v, 1) >= cut) break;
+    run.push_back(v);
+  }
+  const int rings = 10;
+  Eigen::MatrixX3d out(V.rows() + Eigen::Index(run.size()) * rings, 3);
+  out.topRows(V.rows()) = V;
+  std::vector<Eigen::RowVector3i> tris;
+  for (Eigen::Index t = 0; t < F.rows(); ++t) tris.push_back(F.row(t));
+  auto id = [&](int ring, size_t i) { return ring == 0 ? run[i] : int(V.rows()) + (ring - 1) * int(run.size()) + int(i); };
+  for (int r = 1; r <= rings; ++r) {
+    const double t = double(r) / rings;
+    for (size_t i = 0; i < run.size(); ++i) {
+      const Eigen::RowVector3d p = V.row(run[i]);
+      const double side = (p.x() - mid.x());
+      out.row(id(r, i)) = Eigen::RowVector3d(mid.x() + side * (1 + 2.2 * t * t), p.y() - 0.9 * height * t, p.z() - 0.3 * height * t + 0.25 * height * t * t);
+    }
+    for (size_t i = 0; i + 1 < run.size(); ++i) {
+      // The rim's edge i -> i + 1 runs along its boundary halfedge, which
+      // no face uses: these triangles take it in that direction.
+      tris.push_back({id(r - 1, i), id(r - 1, i + 1), id(r, i + 1)});
+      tris.push_back({id(r - 1, i), id(r, i + 1), id(r, i)});
+    }
+  }
+  Eigen::MatrixX3i T(Eigen::Index(tris.size()), 3);
+  for (size_t i = 0; i < tris.size(); ++i) T.row(Eigen::Index(i)) = tris[i];
+  return mesh_from_arrays(T, out);
 }
 
 }  // namespace
@@ -183,13 +234,32 @@ TEST(LandmarksFound, ARealReferenceFindsARealFacesLandmarks) {
               c.alignment.inner_fit);
   EXPECT_LT(sum / n, 0.3);  // measured 0.107
   EXPECT_GT(c.alignment.inner_fit, kCloseFaceFit);
+  // MediaPipe as a bust (a neck, shoulders and a chest below its face:
+  // another topology than ICT's). Before the search started on the
+  // target's top and on the inner face alone: 3.5 cm off, inner fit 0.64
+  // (the reference's ears and neck pulled onto the shoulders).
+  const TriMesh bust = bust_of(mesh);
+  const Eigen::MatrixX3d B = positions_of(bust);
+  const LandmarkCompletion b = complete_landmarks(triangles_of(reference.neutral), positions_of(reference.neutral), reference.landmarks,
+                                                  triangles_of(bust), B, std::vector<int>(68, -1));
+  double bsum = 0, bworst = 0;
+  for (auto [k, v] : mediapipe_numbered()) {
+    const double e = (B.row(b.landmarks[size_t(k)]) - B.row(v)).norm();
+    bsum += e, bworst = std::max(bworst, e);
+  }
+  std::printf("ICT as the reference on MediaPipe as a bust: mean %.3f cm, worst %.3f cm; inner fit %.3f, fit %.3f, %d starts, scale %.3f\n", bsum / n, bworst,
+              b.alignment.inner_fit, b.alignment.fit, b.alignment.starts, b.alignment.transform.scale);
+  EXPECT_LT(bsum / n, 0.3);  // measured 0.139
+  EXPECT_LT(bworst, 1.0);    // 0.895
 }
+
 
 // ICT-FaceKit people the search never saw (its identity modes at random
 // weights; the search's reference is ICT's mean face, which has none of
-// them), as face regions and closed into whole heads, found with none
+// them), as face regions, closed into whole heads and as busts (a neck,
+// shoulders and a chest hanging from the face's rim), found with none
 // given: against ICT's own landmark list on each.
-TEST(LandmarksFound, IctPeopleNeverSeenAsFacesAndHeads) {
+TEST(LandmarksFound, IctPeopleNeverSeenAsFacesHeadsAndBusts) {
   const fs::path ict = test::shared_data() / "ict-facekit-face";
   if (!fs::exists(ict / "vertex_indices.json")) GTEST_SKIP() << test::shared_data() << " lacks ICT-FaceKit (see README: Data)";
   IctOptions o;
@@ -206,8 +276,9 @@ TEST(LandmarksFound, IctPeopleNeverSeenAsFacesAndHeads) {
     Eigen::VectorXd w(people.n_identity_modes());
     for (Eigen::Index k = 0; k < w.size(); ++k) w[k] = normal(rng);
     const Eigen::MatrixX3d face = identity_face(people, w);
-    for (bool head : {false, true}) {
-      const TriMesh mesh = head ? close_into_head(mesh_with_positions(people.neutral, face)) : mesh_with_positions(people.neutral, face);
+    for (const char* kind : {"face", "head", "bust"}) {
+      const TriMesh alone = mesh_with_positions(people.neutral, face);
+      const TriMesh mesh = kind[0] == 'h' ? close_into_head(alone) : kind[0] == 'b' ? bust_of(alone) : alone;
       const Eigen::MatrixX3d V = positions_of(mesh);
       const LandmarkCompletion c = complete_landmarks(triangles_of(reference.neutral), positions_of(reference.neutral),
                                                       reference.landmarks, triangles_of(mesh), V, std::vector<int>(68, -1));
@@ -218,12 +289,12 @@ TEST(LandmarksFound, IctPeopleNeverSeenAsFacesAndHeads) {
         const double e = (V.row(c.landmarks[k]) - V.row(people.landmarks[k])).norm();
         sum += e, far = std::max(far, e), ++n;
       }
-      std::printf("ICT person %d%s: %d compared, mean %.3f cm, worst %.3f cm; inner fit %.3f\n", person, head ? " (head)" : "", n,
+      std::printf("ICT person %d as a %s: %d compared, mean %.3f cm, worst %.3f cm; inner fit %.3f\n", person, kind, n,
                   sum / std::max(n, 1), far, c.alignment.inner_fit);
       worst_mean = std::max(worst_mean, sum / std::max(n, 1)), worst = std::max(worst, far);
     }
   }
-  // Measured: mean 0.024-0.063 cm, worst 0.33-0.46 cm (the issue asks 0.3 and 1).
+  // Measured: mean 0.024-0.063 cm, worst 0.28-0.46 cm (the issue asks 0.3 and 1).
   EXPECT_LT(worst_mean, 0.3);
   EXPECT_LT(worst, 1.0);
 }

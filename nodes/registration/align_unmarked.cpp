@@ -189,6 +189,59 @@ bool better(const Attempt& a, const Attempt& b) {
 
 }  // namespace
 
+namespace {
+
+// Every start from `samples` (the whole source, or its inner face), coarse
+// rigid ICP from each, the best few refined with the scale free; sorted,
+// best first.
+std::vector<Attempt> search(const Samples& s, const SurfaceLocator& target, const Eigen::MatrixX3d& target_V,
+                            const PrincipalFrame& fs, const PrincipalFrame& ft, const std::vector<double>& units,
+                            const UnmarkedAlignmentOptions& options) {
+  const Icp icp(s, target, options);
+  std::vector<Attempt> attempts;
+  // The source's height along its up, for the starts on the target's top.
+  const Eigen::VectorXd up_heights = s.points.transpose() * options.source_up;
+  const double source_height = options.source_up.isZero() ? 0 : up_heights.maxCoeff() - up_heights.minCoeff();
+  for (double unit : units)
+    for (const Eigen::Matrix3d& G : box_rotations()) {
+      const Eigen::Matrix3d R = ft.axes * G * fs.axes.transpose();
+      std::vector<Eigen::Vector3d> places = {placement(s, target_V, unit, R, ft.centroid)};
+      if (source_height > 0) {
+        // The target's top along the turned source's up, about a face high.
+        const Eigen::Vector3d u = R * options.source_up.normalized();
+        const Eigen::VectorXd along = target_V * u;
+        const double top = along.maxCoeff(), reach = 1.2 * unit * source_height;
+        std::vector<Eigen::Index> rows;
+        for (Eigen::Index v = 0; v < target_V.rows(); ++v)
+          if (along[v] >= top - reach) rows.push_back(v);
+        if (rows.size() >= 3 && rows.size() < size_t(target_V.rows())) {
+          Eigen::MatrixX3d top_part(Eigen::Index(rows.size()), 3);
+          for (size_t i = 0; i < rows.size(); ++i) top_part.row(Eigen::Index(i)) = target_V.row(rows[i]);
+          places.push_back(placement(s, top_part, unit, R, top_part.colwise().mean().transpose()));
+        }
+      }
+      for (const Eigen::Vector3d& t : places) {
+        Attempt a;
+        a.unit = a.transform.scale = unit;
+        a.transform.rotation = R;
+        a.transform.translation = t;
+        for (int it = 0; it < options.coarse_iterations && a.alive; ++it) icp.step(a, 1);
+        if (a.alive) icp.score(a);
+        attempts.push_back(a);
+      }
+    }
+  std::sort(attempts.begin(), attempts.end(), better);
+  const size_t finalists = std::min(attempts.size(), size_t(std::max(options.finalists, 1)));
+  for (size_t k = 0; k < finalists; ++k) {
+    for (int it = 0; it < options.fine_iterations && attempts[k].alive; ++it) icp.step(attempts[k], options.scale_range);
+    if (attempts[k].alive) icp.score(attempts[k]);
+  }
+  std::sort(attempts.begin(), attempts.begin() + long(finalists), better);
+  return attempts;
+}
+
+}  // namespace
+
 UnmarkedAlignment align_unmarked(const Eigen::MatrixX3i& source_F, const Eigen::MatrixX3d& source_V, const Eigen::MatrixX3i& target_F,
                                  const Eigen::MatrixX3d& target_V, const UnmarkedAlignmentOptions& options) {
   if (source_F.rows() == 0 || target_F.rows() == 0) throw std::invalid_argument("align_unmarked: a mesh has no triangles");
@@ -202,37 +255,37 @@ UnmarkedAlignment align_unmarked(const Eigen::MatrixX3i& source_F, const Eigen::
   const double spread_ratio = std::sqrt(ft.spread2 / std::max(fs.spread2, 1e-300));
   std::vector<double> units = {unit_ratio(spread_ratio).ratio};
   if (const double as_head = unit_ratio(spread_ratio / 1.5).ratio; std::abs(as_head / units[0] - 1) > 0.01) units.push_back(as_head);
+  std::vector<Attempt> attempts = search(s, target, target_V, fs, ft, units, options);
   const Icp icp(s, target, options);
-  std::vector<Attempt> attempts;
-  for (double unit : units)
-    for (const Eigen::Matrix3d& G : box_rotations()) {
-      Attempt a;
-      a.unit = a.transform.scale = unit;
-      a.transform.rotation = ft.axes * G * fs.axes.transpose();
-      a.transform.translation = placement(s, target_V, unit, a.transform.rotation, ft.centroid);
-      for (int it = 0; it < options.coarse_iterations && a.alive; ++it) icp.step(a, 1);
-      if (a.alive) icp.score(a);
-      attempts.push_back(a);
-    }
-  std::sort(attempts.begin(), attempts.end(), better);
-  const size_t finalists = std::min(attempts.size(), size_t(std::max(options.finalists, 1)));
-  for (size_t k = 0; k < finalists; ++k) {
-    for (int it = 0; it < options.fine_iterations && attempts[k].alive; ++it) icp.step(attempts[k], options.scale_range);
-    if (attempts[k].alive) icp.score(attempts[k]);
-  }
-  std::sort(attempts.begin(), attempts.begin() + long(finalists), better);
   double inner_fit = -1;
   // The winner refined on the inner face alone, where faces differ least
-  // (a forehead's slope or a chin otherwise tilts it further).
+  // (a forehead's slope or a chin otherwise tilts it further); and a second
+  // search on the inner face alone from every start, for a target whose
+  // surroundings the source's outer parts would fit wrongly (ears and a neck
+  // pulled onto a bust's shoulders), its winner refined alike. The one whose
+  // whole source then fits better wins: an inner face alone also fits
+  // places that are no face (a procedural reference's, on ICT's face, 11 cm
+  // off at an inner fit of 0.77 where the right place has 0.71).
   if (!options.focus.empty() && attempts[0].alive) {
     const Samples inner = sample_source(source_F, source_V, options, true);
     const Icp refine(inner, target, options);
-    for (int it = 0; it < options.fine_iterations && attempts[0].alive; ++it) refine.step(attempts[0], options.scale_range);
-    if (attempts[0].alive) {
-      Attempt inner_score = attempts[0];
-      refine.score(inner_score);
-      inner_fit = inner_score.fit;
-      icp.score(attempts[0]);
+    auto refined = [&](Attempt a) {
+      for (int it = 0; it < options.fine_iterations && a.alive; ++it) refine.step(a, options.scale_range);
+      Attempt scored = a;
+      if (a.alive) refine.score(scored);
+      return std::make_pair(a, a.alive ? scored.fit : -1.0);
+    };
+    auto [whole_best, whole_inner] = refined(attempts[0]);
+    const std::vector<Attempt> inner_attempts = search(inner, target, target_V, fs, ft, units, options);
+    auto [inner_best, inner_inner] = inner_attempts[0].alive ? refined(inner_attempts[0]) : std::make_pair(inner_attempts[0], -1.0);
+    if (whole_best.alive) icp.score(whole_best);
+    if (inner_best.alive) icp.score(inner_best);
+    if (inner_best.alive && (!whole_best.alive || inner_best.fit > whole_best.fit)) {
+      attempts.insert(attempts.begin(), inner_best);
+      inner_fit = inner_inner;
+    } else {
+      attempts[0] = whole_best;
+      inner_fit = whole_inner;
     }
   }
   UnmarkedAlignment out;

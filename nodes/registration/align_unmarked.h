@@ -5,9 +5,14 @@
 // starts from every way of matching the two shapes' principal axes (the 24
 // rotations of a box onto a box), at the change of units their spreads
 // suggest (the target taken as a face, and as a whole head), each placed where the source's front meets the target's
-// surface in its facing direction, and runs trimmed rigid ICP from each; the
+// surface in its facing direction (over the whole target, and over its top
+// along the source's up: a bust's chest sticks out further than its nose),
+// and runs trimmed rigid ICP from each; the
 // best few go on with the scale free within a person's range, and the
-// winner is refined on the `focus` region. A start is judged by its fit: the
+// winner is refined on the `focus` region; the same search is run again
+// with the focus region's samples alone (a bust's shoulders otherwise take
+// the reference's ears and neck), and of the two refined winners the one
+// whose whole source fits better is kept. A start is judged by its fit: the
 // share of source points on the target, each counted 1 - (d / r)^2 for a
 // distance d under r, in the source's own units (a face shrunk onto any
 // patch of a head fits that patch closely in the target's units, but not
@@ -21,7 +26,10 @@
 // in mm, or closed into a head is found exactly; on MediaPipe's and ICT's
 // real faces the procedural reference ends 8-10 degrees off in pitch (their
 // foreheads and chins are shaped otherwise), which leaves found landmarks
-// about 1 cm off: rough, to be checked.
+// about 1 cm off: rough, to be checked. ICT's mean face as the reference
+// finds MediaPipe's landmarks 0.11 cm off on average, on MediaPipe made a
+// bust 0.14 (3.5 before the top starts and the inner search), on ICT people
+// it never saw as faces, heads and busts 0.02-0.06.
 //
 // Plain Eigen (the surface locator's nanoflann); no engine dependency.
 #include <Eigen/Dense>
@@ -47,6 +55,11 @@ struct UnmarkedAlignmentOptions {
   // where faces agree (a forehead's slope, a jaw's width, a neck differ).
   std::vector<int> focus;
   double focus_reach = 1.15;
+  // The source's up (every bundled reference face is y-up): each start is
+  // also placed on the top of the target along it, within 1.2 times the
+  // source's height, so that a bust's or a body's face is found where a
+  // chest sticks out further than the nose. Zero: no such starts.
+  Eigen::Vector3d source_up = Eigen::Vector3d::UnitY();
 };
 
 struct UnmarkedAlignment {
