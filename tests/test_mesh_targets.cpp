@@ -503,3 +503,30 @@ outputs:
     if (name == "given") EXPECT_EQ(matched, int(lm.size()));
   }
 }
+
+// A head beside a body three times its area (a character's separate meshes),
+// the body first in the file, no landmarks given: the face piece is the one
+// the reference fits, not the largest; its brows go up.
+TEST(MeshTargets, TheFacePieceIsTheOneTheReferenceFitsNotTheLargest) {
+  TempDir d;
+  const Eigen::MatrixX3d skin = positions_of(head());
+  const Eigen::MatrixX3i skin_F = triangles_of(head());
+  const Eigen::RowVector3d lo = skin.colwise().minCoeff(), hi = skin.colwise().maxCoeff();
+  const double size = (hi - lo).maxCoeff();
+  Eigen::MatrixX3d V(0, 3);
+  Eigen::MatrixX3i F(0, 3);
+  add_sphere(V, F, Eigen::RowVector3d(0.5 * (lo.x() + hi.x()), lo.y() - 1.1 * size, 0.5 * (lo.z() + hi.z())), 1.0 * size);
+  const Eigen::Index body = V.rows();
+  V.conservativeResize(body + skin.rows(), 3);
+  V.bottomRows(skin.rows()) = skin;
+  F.conservativeResize(F.rows() + skin_F.rows(), 3);
+  F.bottomRows(skin_F.rows()) = (skin_F.array() + int(body)).matrix();
+  const TargetRun r = run_target(d, "beside", write_obj(d.path / "beside.obj", V, F, as_written));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("the reference fits it best"), std::string::npos) << r.out;
+  ASSERT_EQ(r.neutral.rows(), skin.rows()) << "the face piece is the head";
+  for (int brow : {19, 24}) {
+    const int v = face_model().landmarks[size_t(brow)];
+    EXPECT_GT(r.raised(v, 1) - r.neutral(v, 1), 0.2) << "brow landmark " << brow;
+  }
+}

@@ -71,4 +71,5 @@ outputs:
   expression_metrics: expression_faces.metrics   # per frame: Eq. 11's check (dt_flipped, dt_max_motion, ...)
   expressions: expressions.expressions
   landmarks: model                    # .landmarks, .residual, .marked, .metrics
+  landmark_reference: landmark_reference.model   # the face they are found with
   landmark_render: landmark_render.image

@@ -22,6 +22,12 @@ vars:
   target_landmarks: []      # from the including graph
   target_name: mesh
   target_landmarks_file: !path ""   # from the including graph
+include:
+  borrowed:
+    file: borrowed_expressions.yaml
+    in: {given.mesh: neutral.face, given.source_vertex: neutral.source_vertex,   # landmarks are the file's indices
+         model.source_vertex: neutral.source_vertex,                             # and are written as such
+         donor_registered.source: neutral.face, expression_faces.reference: neutral.face}
 nodes:
   loaded: {type: mesh.load, params: {file: "${target_mesh}"}}
   # A mesh in pieces (eyeballs, teeth, a mouth interior beside the skin):
@@ -29,14 +35,9 @@ nodes:
   # (lib/wrinkle_target.yaml's whole), carried with the face part nearest.
   neutral:
     type: mesh.split_pieces
-    in: {mesh: loaded.mesh, source_vertex: loaded.source_vertex}
+    # borrowed's landmark reference tells the face piece by its fit where no landmarks are given
+    in: {mesh: loaded.mesh, source_vertex: loaded.source_vertex, reference: borrowed.landmark_reference}
     params: {landmarks: "${target_landmarks}", landmarks_file: "${target_landmarks_file}"}
-include:
-  borrowed:
-    file: borrowed_expressions.yaml
-    in: {given.mesh: neutral.face, given.source_vertex: neutral.source_vertex,   # landmarks are the file's indices
-         model.source_vertex: neutral.source_vertex,                             # and are written as such
-         donor_registered.source: neutral.face, expression_faces.reference: neutral.face}
 
 outputs:   # what every target file gives lib/wrinkle_target.yaml
   model: borrowed.model

@@ -15,7 +15,10 @@
 #include "graph/registry.h"
 #include "graph/types/matrix.h"
 #include "graph/types/metrics.h"
+#include "nodes/face_model/face_model_value.h"
 #include "nodes/face_model/landmark_file.h"
+#include "nodes/registration/align_unmarked.h"
+#include "nodes/registration/complete_landmarks.h"
 #include "nodes/values/mesh.h"
 
 namespace furrow {
@@ -67,12 +70,15 @@ std::vector<int> landmark_vertices(const Params& p, const Eigen::VectorXd* sourc
 class SplitPiecesNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("mesh.split_pieces", "1",
+    return NodeSpec("mesh.split_pieces", "2",
                     "A mesh's connected pieces: the face piece, which the stages work on, and the rest (eyeballs, "
                     "teeth, a mouth interior, lashes: a registration has nothing to hold them by), reported with their "
-                    "sizes. The face piece is the one with the most given landmarks, else the largest by area. "
-                    "mesh.carry_pieces puts the rest back on each frame.")
+                    "sizes. The face piece is the one with the most given landmarks; with none given, of the pieces at "
+                    "least a tenth of the largest's area, the one the reference face fits best (the markerless search's "
+                    "inner fit: a head beside a larger body), else the largest. mesh.carry_pieces puts the rest back on "
+                    "each frame.")
         .input("mesh", "mesh", "the mesh, any number of pieces")
+        .input("reference", "face_model", "the face the landmarks are found with, to tell the face piece by its fit", true)
         .input("source_vertex", "vector", "each vertex's index in the file (mesh.load's), for the landmarks", true)
         .output("face", "mesh", "the face piece")
         .output("source_vertex", "vector", "each face vertex's index in the file (or in the input mesh)")
@@ -100,7 +106,26 @@ class SplitPiecesNode final : public Node {
     std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
       return marks_on[a] != marks_on[b] ? marks_on[a] > marks_on[b] : pieces.area[a] > pieces.area[b];
     });
-    const size_t face = order.front();
+    size_t face = order.front();
+    std::string chosen_by = marks.empty() ? "the largest" : fmt::format("with {} of the {} landmarks given", marks_on[face], marks.size());
+    // No landmarks: the large pieces judged by how the reference fits each.
+    if (marks.empty() && ctx.has_input("reference")) {
+      const FaceModel& ref = ctx.in<FaceModelValue>("reference")->model;
+      UnmarkedAlignmentOptions search;
+      for (size_t k = kFirstInnerLandmark; k < ref.landmarks.size(); ++k)
+        if (ref.landmarks[k] >= 0) search.focus.push_back(ref.landmarks[k]);
+      std::vector<size_t> large;
+      for (size_t k : order)
+        if (pieces.triangles[k] > 0 && pieces.area[k] >= 0.1 * pieces.area[order.front()]) large.push_back(k);
+      double best = -1;
+      for (size_t k : large.size() > 1 ? large : std::vector<size_t>()) {
+        const MeshPart part = mesh_part(F, V, Eigen::MatrixXd(), pieces.vertices[k]);
+        const UnmarkedAlignment a = align_unmarked(triangles_of(ref.neutral), positions_of(ref.neutral), part.F, part.V, search);
+        ctx.log().info(fmt::format("piece of {} vertices: the reference fits it {:.2f} (inner face)", pieces.vertices[k].size(), a.inner_fit));
+        if (a.inner_fit > best) best = a.inner_fit, face = k;
+      }
+      if (best >= 0) chosen_by = fmt::format("the reference fits it best: {:.2f}", best);
+    }
     std::vector<int> rest;
     for (size_t k = 0; k < pieces.vertices.size(); ++k)
       if (k != face && pieces.triangles[k] > 0) rest.insert(rest.end(), pieces.vertices[k].begin(), pieces.vertices[k].end());
@@ -125,10 +150,9 @@ class SplitPiecesNode final : public Node {
     }
     const int elsewhere = int(marks.size()) - marks_on[face];
     if (others > 0)
-      ctx.log().info(fmt::format("the face is a piece of {} vertices{}; {} other piece{} carried with it: {}{}",
-                                 pieces.vertices[face].size(),
-                                 marks.empty() ? " (the largest)" : fmt::format(" (with {} of the {} landmarks given)", marks_on[face], marks.size()),
-                                 others, others == 1 ? "" : "s", fmt::join(sizes, "; "), others > 12 ? "; ..." : ""));
+      ctx.log().info(fmt::format("the face is a piece of {} vertices ({}); {} other piece{} carried with it: {}{}",
+                                 pieces.vertices[face].size(), chosen_by, others, others == 1 ? "" : "s", fmt::join(sizes, "; "),
+                                 others > 12 ? "; ..." : ""));
     if (elsewhere > 0)
       ctx.log().warn(fmt::format("{} of the {} landmarks given lie on other pieces than the face's: they are not used",
                                  elsewhere, marks.size()));
