@@ -72,12 +72,17 @@ class MeshPatternsNode final : public Node {
     const double cov = sxy / pairs - sx * sy / (pairs * pairs), vx = sxx / pairs - sx * sx / (pairs * pairs),
                  vy = syy / pairs - sy * sy / (pairs * pairs);
     auto m = std::make_shared<Metrics>();
+    // Result i to truth j within a group, each once (-1: other groups).
+    Eigen::MatrixXd d = Eigen::MatrixXd::Constant(Eigen::Index(n), Eigen::Index(n), -1);
+    for (size_t i = 0; i < n; ++i)
+      for (size_t j = 0; j < n; ++j)
+        if (j % stride == i % stride) d(Eigen::Index(i), Eigen::Index(j)) = rms_between(r[i], t[j]);
     double closer = 0, compared = 0;
     for (size_t i = 0; i < n; ++i) {
-      const double own = rms_between(r[i], t[i]);
+      const double own = d(Eigen::Index(i), Eigen::Index(i));
       double nearest_other = 1e300;
       for (size_t j = 0; j < n; ++j)
-        if (j != i && j % stride == i % stride) nearest_other = std::min(nearest_other, rms_between(r[i], t[j]));
+        if (j != i && j % stride == i % stride) nearest_other = std::min(nearest_other, d(Eigen::Index(i), Eigen::Index(j)));
       if (nearest_other == 1e300) continue;
       closer += own < nearest_other ? 1 : 0, compared += 1;
       m->set(fmt::format("own_distance_{:03d}", i), own);
@@ -86,11 +91,11 @@ class MeshPatternsNode final : public Node {
     // The pairs: i < j of a group where each result is closer to its own
     // truth than to the other's.
     double pairs_apart = 0, group_pairs = 0;
-    for (size_t i = 0; i < n; ++i)
-      for (size_t j = i + 1; j < n; ++j) {
-        if (j % stride != i % stride) continue;
+    for (Eigen::Index i = 0; i < Eigen::Index(n); ++i)
+      for (Eigen::Index j = i + 1; j < Eigen::Index(n); ++j) {
+        if (d(i, j) < 0) continue;
         group_pairs += 1;
-        pairs_apart += rms_between(r[i], t[i]) < rms_between(r[i], t[j]) && rms_between(r[j], t[j]) < rms_between(r[j], t[i]);
+        pairs_apart += d(i, i) < d(i, j) && d(j, j) < d(j, i);
       }
     if (group_pairs > 0) m->set("pairs_apart", pairs_apart / group_pairs), m->set("group_pairs", group_pairs);
     m->set("pattern_correlation", vx > 0 && vy > 0 ? cov / std::sqrt(vx * vy) : 0.0);

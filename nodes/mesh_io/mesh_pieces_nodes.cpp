@@ -17,7 +17,6 @@
 #include "graph/types/metrics.h"
 #include "nodes/face_model/face_model_value.h"
 #include "nodes/face_model/landmark_file.h"
-#include "nodes/registration/align_unmarked.h"
 #include "nodes/registration/complete_landmarks.h"
 #include "nodes/values/mesh.h"
 
@@ -111,20 +110,20 @@ class SplitPiecesNode final : public Node {
     // No landmarks: the large pieces judged by how the reference fits each.
     if (marks.empty() && ctx.has_input("reference")) {
       const FaceModel& ref = ctx.in<FaceModelValue>("reference")->model;
-      UnmarkedAlignmentOptions search;
-      for (size_t k = kFirstInnerLandmark; k < ref.landmarks.size(); ++k)
-        if (ref.landmarks[k] >= 0) search.focus.push_back(ref.landmarks[k]);
       std::vector<size_t> large;
       for (size_t k : order)
         if (pieces.triangles[k] > 0 && pieces.area[k] >= 0.1 * pieces.area[order.front()]) large.push_back(k);
-      double best = -1;
-      for (size_t k : large.size() > 1 ? large : std::vector<size_t>()) {
-        const MeshPart part = mesh_part(F, V, Eigen::MatrixXd(), pieces.vertices[k]);
-        const UnmarkedAlignment a = align_unmarked(triangles_of(ref.neutral), positions_of(ref.neutral), part.F, part.V, search);
-        ctx.log().info(fmt::format("piece of {} vertices: the reference fits it {:.2f} (inner face)", pieces.vertices[k].size(), a.inner_fit));
-        if (a.inner_fit > best) best = a.inner_fit, face = k;
+      if (large.size() > 1) {  // one large piece: nothing to judge
+        const UnmarkedAlignmentOptions search = inner_face_search(ref.landmarks);
+        double best = -1;
+        for (size_t k : large) {
+          const MeshPart part = mesh_part(F, V, Eigen::MatrixXd(), pieces.vertices[k]);
+          const UnmarkedAlignment a = align_unmarked(triangles_of(ref.neutral), positions_of(ref.neutral), part.F, part.V, search);
+          ctx.log().info(fmt::format("piece of {} vertices: the reference fits it {:.2f} (inner face)", pieces.vertices[k].size(), a.inner_fit));
+          if (a.inner_fit > best) best = a.inner_fit, face = k;
+        }
+        chosen_by = fmt::format("the reference fits it best: {:.2f}", best);
       }
-      if (best >= 0) chosen_by = fmt::format("the reference fits it best: {:.2f}", best);
     }
     std::vector<int> rest;
     for (size_t k = 0; k < pieces.vertices.size(); ++k)
@@ -187,21 +186,26 @@ class CarryPiecesNode final : public Node {
         .param_choice("carry", "follow", {"follow", "stay"},
                       "follow: each piece moves rigidly with the face part nearest to it; stay: left in place");
   }
+  // Run per frame (foreach over frame): the pieces and their anchors on the
+  // rest face are found once for all frames.
+  std::unique_ptr<const FrameSetup> setup(ComputeContext& ctx) const override { return prepare(ctx); }
+
   void compute(ComputeContext& ctx) const override {
+    std::unique_ptr<const Prepared> own;
+    const Prepared* p = dynamic_cast<const Prepared*>(ctx.frame_setup());
+    if (!p) own = prepare(ctx), p = own.get();  // one call for one frame
     auto frame = ctx.in<Mesh>("frame");
-    auto pieces = ctx.in<Mesh>("pieces");
-    if (pieces->mesh.n_vertices() == 0) {
+    if (p->pv.rows() == 0) {
       ctx.set_output("mesh", frame);
       return;
     }
-    const Eigen::MatrixX3d rest = positions_of(ctx.in<Mesh>("rest")->mesh), now = positions_of(frame->mesh);
-    if (rest.rows() != now.rows())
+    const Eigen::MatrixX3d now = positions_of(frame->mesh);
+    if (p->rest.rows() != now.rows())
       throw std::invalid_argument(fmt::format("input 'frame' has {} vertices, 'rest' {}: the frames must be of the rest face",
-                                              now.rows(), rest.rows()));
-    const Eigen::MatrixX3i pf = triangles_of(pieces->mesh);
-    const Eigen::MatrixX3d pv = positions_of(pieces->mesh);
-    const Eigen::MatrixX3d moved =
-        ctx.params().get_string("carry") == "stay" ? pv : carry_pieces(anchor_pieces(rest, pf, pv), rest, now, pv);
+                                              now.rows(), p->rest.rows()));
+    const Eigen::MatrixX3i& pf = p->pf;
+    const Eigen::MatrixX3d& pv = p->pv;
+    const Eigen::MatrixX3d moved = p->follow ? carry_pieces(p->anchors, p->rest, now, pv) : pv;
     const Eigen::MatrixX3i ff = triangles_of(frame->mesh);
     Eigen::MatrixX3i F(ff.rows() + pf.rows(), 3);
     F << ff, (pf.array() + int(now.rows())).matrix();
@@ -211,7 +215,7 @@ class CarryPiecesNode final : public Node {
     if (frame->has_uvs()) {
       uv = Eigen::MatrixXd::Zero(F.rows(), 6);  // a piece without UVs: its corners at (0, 0)
       uv.topRows(ff.rows()) = corner_uvs_of(frame->mesh);
-      if (pieces->has_uvs()) uv.bottomRows(pf.rows()) = corner_uvs_of(pieces->mesh);
+      if (p->pieces_uv.size()) uv.bottomRows(pf.rows()) = p->pieces_uv;
     }
     auto out = std::make_shared<Mesh>();
     out->mesh = mesh_from_arrays(F, V, uv);
@@ -228,6 +232,27 @@ class CarryPiecesNode final : public Node {
             v < nf ? frame->mesh.property(h, TriMesh::VertexHandle(int(v))) : OpenMesh::Vec3d(V(v, 0), V(v, 1), V(v, 2));
     }
     ctx.out("mesh", std::move(out));
+  }
+
+ private:
+  struct Prepared : FrameSetup {
+    Eigen::MatrixX3d rest, pv;  // the rest face's and the pieces' positions
+    Eigen::MatrixX3i pf;
+    Eigen::MatrixXd pieces_uv;  // empty without UVs
+    PieceAnchors anchors;
+    bool follow = true;
+  };
+  static std::unique_ptr<const Prepared> prepare(ComputeContext& ctx) {
+    auto p = std::make_unique<Prepared>();
+    auto pieces = ctx.in<Mesh>("pieces");
+    if (pieces->mesh.n_vertices() == 0) return p;
+    p->rest = positions_of(ctx.in<Mesh>("rest")->mesh);
+    p->pf = triangles_of(pieces->mesh);
+    p->pv = positions_of(pieces->mesh);
+    if (pieces->has_uvs()) p->pieces_uv = corner_uvs_of(pieces->mesh);
+    p->follow = ctx.params().get_string("carry") == "follow";
+    if (p->follow) p->anchors = anchor_pieces(p->rest, p->pf, p->pv);
+    return p;
   }
 };
 FURROW_NODE(CarryPiecesNode);

@@ -17,6 +17,13 @@ int nearest_vertex(const Eigen::MatrixX3d& V, const Eigen::RowVector3d& p) {
 
 }  // namespace
 
+UnmarkedAlignmentOptions inner_face_search(const std::vector<int>& reference_landmarks) {
+  UnmarkedAlignmentOptions search;
+  for (size_t k = kFirstInnerLandmark; k < reference_landmarks.size(); ++k)
+    if (reference_landmarks[k] >= 0) search.focus.push_back(reference_landmarks[k]);
+  return search;
+}
+
 LandmarkCompletion complete_landmarks(const Eigen::MatrixX3i& reference_F, const Eigen::MatrixX3d& reference_V,
                                       const std::vector<int>& reference_landmarks, const Eigen::MatrixX3i& F,
                                       const Eigen::MatrixX3d& V, const std::vector<int>& given,
@@ -45,9 +52,7 @@ LandmarkCompletion complete_landmarks(const Eigen::MatrixX3i& reference_F, const
   // few millimetres; NICP's surface term is what places it).
   if (pairs.size() < 5) {
     out.automatic = true;
-    UnmarkedAlignmentOptions search;
-    for (size_t k = kFirstInnerLandmark; k < reference_landmarks.size(); ++k)
-      if (reference_landmarks[k] >= 0) search.focus.push_back(reference_landmarks[k]);
+    const UnmarkedAlignmentOptions search = inner_face_search(reference_landmarks);
     out.alignment = align_unmarked(reference_F, reference_V, F, V, search);
     if (out.alignment.fit < kLeastFaceFit)
       throw std::runtime_error(fmt::format(

@@ -40,6 +40,9 @@ constexpr double kCloseFaceFit = 0.8;
 // iBUG 17 on (brows, nose, eyes, mouth): the part of a face that the
 // markerless search fits, where faces differ least (0-16 are the jaw line).
 constexpr size_t kFirstInnerLandmark = 17;
+// The markerless search's options for a reference with these landmarks:
+// its inner face (iBUG 17 on) as the focus.
+UnmarkedAlignmentOptions inner_face_search(const std::vector<int>& reference_landmarks);
 // A guessed marker's weight against a given one's.
 constexpr double kGuessedMarkerWeight = 0.05;
 
