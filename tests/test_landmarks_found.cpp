@@ -12,6 +12,9 @@
 #include <cstdio>
 #include <random>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include "base/boundary_loops.h"
 #include "base/mesh_arrays.h"
 #include "nodes/face_model/face_model.h"
@@ -33,13 +36,21 @@ struct Found {
   LandmarkCompletion completion;
 };
 
+// The reference's bends the node uses (face.complete_landmarks' articulations).
+std::vector<ReferenceArticulation> bends_of(const FaceModel& reference) {
+  std::vector<ReferenceArticulation> bends;
+  for (const std::string& name : kReferenceArticulations)
+    if (const int e = reference.expression_index(name); e >= 0) bends.push_back({name, rows_of(reference.expression_deltas.col(e))});
+  return bends;
+}
+
 // Landmarks found with none given, against `truth` (-1: not compared), in
 // the face's units divided by `unit` (so cm for every case).
 Found find_and_compare(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V, const std::vector<int>& truth, double unit = 1) {
   static const FaceModel reference = make_procedural_face({60});
   Found f;
   f.completion = complete_landmarks(triangles_of(reference.neutral), positions_of(reference.neutral), reference.landmarks, F, V,
-                                    std::vector<int>(68, -1));
+                                    std::vector<int>(68, -1), bends_of(reference));
   double sum = 0;
   for (size_t k = 0; k < truth.size(); ++k) {
     if (truth[k] < 0) continue;
@@ -47,9 +58,10 @@ Found find_and_compare(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V, con
     sum += e, f.worst = std::max(f.worst, e), ++f.compared;
   }
   f.mean = f.compared ? sum / f.compared : 0;
-  std::printf("  %d compared: mean %.3f cm, worst %.3f cm; alignment fit %.3f, inner %.3f (runner-up %.3f) of %d starts\n",
+  std::printf("  %d compared: mean %.3f cm, worst %.3f cm; alignment fit %.3f, inner %.3f (runner-up %.3f) of %d starts; bent by %s\n",
               f.compared, f.mean, f.worst, f.completion.alignment.fit, f.completion.alignment.inner_fit,
-              f.completion.alignment.runner_up_fit, f.completion.alignment.starts);
+              f.completion.alignment.runner_up_fit, f.completion.alignment.starts,
+              fmt::format("{:.3g}", fmt::join(f.completion.articulation_weights, ", ")).c_str());
   return f;
 }
 
@@ -148,6 +160,26 @@ TEST(LandmarksFound, AFaceInAnyPoseAndUnitWithNoneGiven) {
   EXPECT_NEAR(posed.completion.alignment.transform.scale, 10, 1.5);  // mm per cm
 }
 
+// The procedural face with its jaw open and its eyes closed, found with the
+// procedural reference bent by its own jawOpen and eyeBlinks.
+TEST(LandmarksFound, AFaceWithItsJawOpenAndEyesClosed) {
+  const FaceModel& m = target_model();
+  Eigen::VectorXd id = Eigen::VectorXd::Zero(m.n_identity_modes());
+  const double w[] = {0.8, -0.5, 0.3, 0.6};
+  for (int k = 0; k < 4 && k < id.size(); ++k) id[k] = w[k];
+  for (const double jaw : {0.6, 1.0}) {
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(m.n_expressions());
+    e[m.expression_index("jawOpen")] = jaw;
+    e[m.expression_index("eyeBlink_L")] = e[m.expression_index("eyeBlink_R")] = 1;
+    std::printf("jaw open %.1f, eyes closed:\n", jaw);
+    const Found f = find_and_compare(triangles_of(m.neutral), expression_face(m, id, e), m.landmarks);
+    EXPECT_LT(f.mean, 0.4);
+    EXPECT_LT(f.worst, 1.5);
+    ASSERT_EQ(f.completion.articulation_weights.size(), 3u);
+    EXPECT_NEAR(f.completion.articulation_weights[0], jaw, 0.25);
+  }
+}
+
 // A mesh that holds no face: a clear error, not 68 vertices picked anywhere.
 TEST(LandmarksFound, NoFaceIsAClearError) {
   TriMesh box;
@@ -211,19 +243,83 @@ TEST(LandmarksFound, MediaPipeAndIctWithNoneGiven) {
 // MediaPipe's landmarks without markers where the procedural one is 1 cm
 // off: the pitch a real face's forehead and chin give the procedural face
 // is not there between two real faces.
+namespace {
+
+bool has_ict() { return fs::exists(test::shared_data() / "ict-facekit-face" / "vertex_indices.json"); }
+
+// ICT-FaceKit with the expressions the search bends its reference by, and
+// `identities` of its 100 identity modes.
+FaceModel load_ict_with_bends(int identities) {
+  IctOptions o;
+  o.identities = identities;
+  o.expressions = {"jawOpen", "eyeBlink_L", "eyeBlink_R"};
+  return load_ict_facekit(test::shared_data() / "ict-facekit-face", o);
+}
+
+// ICT's mean face: the reference face.ict gives the transfer graphs (which has every expression).
+const FaceModel& ict_reference() {
+  static const FaceModel m = load_ict_with_bends(0);
+  return m;
+}
+
+// People of ICT's first 40 identity modes (of 100: the reading is most of the tests' time).
+const FaceModel& ict_people() {
+  static const FaceModel m = load_ict_with_bends(40);
+  return m;
+}
+
+Eigen::VectorXd ict_person(int person) {
+  std::mt19937_64 rng(11 + uint64_t(person));
+  std::normal_distribution<double> normal(0, ict_people().identity_sigma);
+  Eigen::VectorXd w(ict_people().n_identity_modes());
+  for (Eigen::Index k = 0; k < w.size(); ++k) w[k] = normal(rng);
+  return w;
+}
+
+struct IctFound {
+  double mean = 0, worst = 0;
+  std::vector<double> bends;  // jawOpen, eyeBlink_L, eyeBlink_R
+  std::string summary;
+};
+
+// An ICT person's face as a face region, a closed head or a bust; its
+// landmarks found with ICT's mean face and none given, against ICT's list.
+IctFound find_on_ict_person(const Eigen::MatrixX3d& face, const std::string& kind) {
+  const FaceModel& people = ict_people();
+  const FaceModel& reference = ict_reference();
+  const TriMesh alone = mesh_with_positions(people.neutral, face);
+  const TriMesh mesh = kind == "head" ? close_into_head(alone) : kind == "bust" ? bust_of(alone) : alone;
+  const Eigen::MatrixX3d V = positions_of(mesh);
+  const LandmarkCompletion c = complete_landmarks(triangles_of(reference.neutral), positions_of(reference.neutral), reference.landmarks,
+                                                  triangles_of(mesh), V, std::vector<int>(68, -1), bends_of(reference));
+  IctFound f;
+  double sum = 0;
+  int n = 0, far_at = -1;
+  for (size_t k = 0; k < people.landmarks.size(); ++k) {
+    if (people.landmarks[k] < 0 || c.landmarks[k] < 0) continue;
+    const double e = (V.row(c.landmarks[k]) - V.row(people.landmarks[k])).norm();
+    sum += e, ++n;
+    if (e > f.worst) f.worst = e, far_at = int(k);
+  }
+  f.mean = sum / std::max(n, 1);
+  f.bends = c.articulation_weights;
+  f.summary = fmt::format("{} compared, mean {:.3f} cm, worst {:.3f} cm (landmark {}); inner fit {:.3f}; bent by {:.3g}", n, f.mean,
+                          f.worst, far_at, c.alignment.inner_fit, fmt::join(f.bends, ", "));
+  return f;
+}
+
+}  // namespace
+
 TEST(LandmarksFound, ARealReferenceFindsARealFacesLandmarks) {
   const fs::path mp = test::shared_data() / "mediapipe-canonical" / "canonical_face_model.obj";
   const fs::path ict = test::shared_data() / "ict-facekit-face";
   if (!fs::exists(mp) || !fs::exists(ict / "vertex_indices.json"))
     GTEST_SKIP() << test::shared_data() << " lacks MediaPipe or ICT (see README: Data)";
-  IctOptions o;
-  o.identities = 0;
-  o.expressions = {"browInnerUp_L"};
-  const FaceModel reference = load_ict_facekit(ict, o);
+  const FaceModel& reference = ict_reference();
   const TriMesh mesh = read_mesh(mp);
   const Eigen::MatrixX3d V = positions_of(mesh);
   const LandmarkCompletion c = complete_landmarks(triangles_of(reference.neutral), positions_of(reference.neutral), reference.landmarks,
-                                                  triangles_of(mesh), V, std::vector<int>(68, -1));
+                                                  triangles_of(mesh), V, std::vector<int>(68, -1), bends_of(reference));
   double sum = 0, worst = 0;
   int n = 0;
   for (auto [k, v] : mediapipe_numbered()) {
@@ -241,7 +337,7 @@ TEST(LandmarksFound, ARealReferenceFindsARealFacesLandmarks) {
   const TriMesh bust = bust_of(mesh);
   const Eigen::MatrixX3d B = positions_of(bust);
   const LandmarkCompletion b = complete_landmarks(triangles_of(reference.neutral), positions_of(reference.neutral), reference.landmarks,
-                                                  triangles_of(bust), B, std::vector<int>(68, -1));
+                                                  triangles_of(bust), B, std::vector<int>(68, -1), bends_of(reference));
   double bsum = 0, bworst = 0;
   for (auto [k, v] : mediapipe_numbered()) {
     const double e = (B.row(b.landmarks[size_t(k)]) - B.row(v)).norm();
@@ -260,41 +356,43 @@ TEST(LandmarksFound, ARealReferenceFindsARealFacesLandmarks) {
 // shoulders and a chest hanging from the face's rim), found with none
 // given: against ICT's own landmark list on each.
 TEST(LandmarksFound, IctPeopleNeverSeenAsFacesHeadsAndBusts) {
-  const fs::path ict = test::shared_data() / "ict-facekit-face";
-  if (!fs::exists(ict / "vertex_indices.json")) GTEST_SKIP() << test::shared_data() << " lacks ICT-FaceKit (see README: Data)";
-  IctOptions o;
-  o.identities = 40;  // of 100: the reading is most of the test's time
-  o.expressions = {"browInnerUp_L"};
-  const FaceModel people = load_ict_facekit(ict, o);
-  IctOptions mean_only = o;
-  mean_only.identities = 0;
-  const FaceModel reference = load_ict_facekit(ict, mean_only);
-  std::mt19937_64 rng(11);
-  std::normal_distribution<double> normal(0, people.identity_sigma);
+  if (!has_ict()) GTEST_SKIP() << test::shared_data() << " lacks ICT-FaceKit (see README: Data)";
   double worst_mean = 0, worst = 0;
   for (int person = 0; person < 3; ++person) {
-    Eigen::VectorXd w(people.n_identity_modes());
-    for (Eigen::Index k = 0; k < w.size(); ++k) w[k] = normal(rng);
-    const Eigen::MatrixX3d face = identity_face(people, w);
+    const Eigen::MatrixX3d face = identity_face(ict_people(), ict_person(person));
     for (const char* kind : {"face", "head", "bust"}) {
-      const TriMesh alone = mesh_with_positions(people.neutral, face);
-      const TriMesh mesh = kind[0] == 'h' ? close_into_head(alone) : kind[0] == 'b' ? bust_of(alone) : alone;
-      const Eigen::MatrixX3d V = positions_of(mesh);
-      const LandmarkCompletion c = complete_landmarks(triangles_of(reference.neutral), positions_of(reference.neutral),
-                                                      reference.landmarks, triangles_of(mesh), V, std::vector<int>(68, -1));
-      double sum = 0, far = 0;
-      int n = 0;
-      for (size_t k = 0; k < people.landmarks.size(); ++k) {
-        if (people.landmarks[k] < 0 || c.landmarks[k] < 0) continue;
-        const double e = (V.row(c.landmarks[k]) - V.row(people.landmarks[k])).norm();
-        sum += e, far = std::max(far, e), ++n;
-      }
-      std::printf("ICT person %d as a %s: %d compared, mean %.3f cm, worst %.3f cm; inner fit %.3f\n", person, kind, n,
-                  sum / std::max(n, 1), far, c.alignment.inner_fit);
-      worst_mean = std::max(worst_mean, sum / std::max(n, 1)), worst = std::max(worst, far);
+      const IctFound f = find_on_ict_person(face, kind);
+      std::printf("ICT person %d as a %s: %s\n", person, kind, f.summary.c_str());
+      worst_mean = std::max(worst_mean, f.mean), worst = std::max(worst, f.worst);
+      // A neutral face keeps the reference unbent, or nearly: measured at most 0.25 (a blink).
+      for (double w : f.bends) EXPECT_LE(w, 0.25) << "person " << person << " as a " << kind;
     }
   }
-  // Measured: mean 0.024-0.063 cm, worst 0.28-0.46 cm (the issue asks 0.3 and 1).
+  // Measured: mean 0.017-0.063 cm, worst 0.31-0.46 cm (the issue asks 0.3 and 1).
+  EXPECT_LT(worst_mean, 0.3);
+  EXPECT_LT(worst, 1.0);
+}
+
+// The same people with their jaws open and their eyes closed: a reference
+// with its mouth shut and its eyes open put the chin and lower lip on the
+// open mouth's lips (1.0 cm off on average, 4.4 at worst) until the search
+// bent it by its own jawOpen and eyeBlinks (articulate_reference.h).
+TEST(LandmarksFound, IctPeopleWithTheirJawsOpenAndEyesClosed) {
+  if (!has_ict()) GTEST_SKIP() << test::shared_data() << " lacks ICT-FaceKit (see README: Data)";
+  const FaceModel& people = ict_people();
+  double worst_mean = 0, worst = 0;
+  struct Case { const char* kind; double jaw, blink; };
+  for (int person = 0; person < 3; ++person)
+    for (const Case c : {Case{"face", 1, 1}, Case{"bust", 0.5, 0}, Case{"head", 1, 1}}) {
+      Eigen::VectorXd e = Eigen::VectorXd::Zero(people.n_expressions());
+      e[people.expression_index("jawOpen")] = c.jaw;
+      e[people.expression_index("eyeBlink_L")] = e[people.expression_index("eyeBlink_R")] = c.blink;
+      const IctFound f = find_on_ict_person(expression_face(people, ict_person(person), e), c.kind);
+      std::printf("ICT person %d as a %s, jaw open %.1f, eyes closed %.1f: %s\n", person, c.kind, c.jaw, c.blink, f.summary.c_str());
+      worst_mean = std::max(worst_mean, f.mean), worst = std::max(worst, f.worst);
+      EXPECT_NEAR(f.bends[0], c.jaw, 0.25) << "jawOpen, person " << person << " as a " << c.kind;
+    }
+  // Measured: mean 0.018-0.093 cm, worst 0.19-0.48 cm.
   EXPECT_LT(worst_mean, 0.3);
   EXPECT_LT(worst, 1.0);
 }

@@ -333,6 +333,20 @@ TEST(MeshTargets, MediaPipeAndIctWithoutLandmarksBorrowTheExpression) {
     expect_mouth_stays(found, ict_model.landmarks[62], ict_model.landmarks[66], ict_model.landmarks[8], "ICT");
     std::printf("ICT: search fit %.3f, Eq. 11 largest motion %.3f (driving %.3f)\n", found.landmarks["landmark_search_fit"].get<double>(),
                 found.check["dt_max_motion_max"].get<double>(), found.check["dt_driving_motion_max"].get<double>());
+    // ICT's own face with its jaw open (its jawOpen shape, a file beside the
+    // neutral), ICT as the reference: the search bends the reference's jaw
+    // open as far, and finds ICT's list (tests/test_landmarks_found.cpp
+    // measures people the reference never saw).
+    const TargetRun open = run_target(d, "ict_jaw_open", ict.parent_path() / "jawOpen.obj", Said().with_reference("ict"));
+    ASSERT_EQ(open.code, 0) << open.out;
+    EXPECT_NEAR(open.landmarks["landmark_search_bent_jawOpen"].get<double>(), 1.0, 0.125) << open.landmarks;
+    EXPECT_NE(open.out.find("the reference bent by jawOpen"), std::string::npos) << open.out;
+    std::istringstream listed(furrow::test::read_text(d.path / "ict_jaw_open" / "landmarks.csv"));
+    int same = 0;
+    double v = 0;
+    for (size_t k = 0; k < ict_model.landmarks.size() && listed >> v; ++k) same += int(v) == ict_model.landmarks[k];
+    EXPECT_GE(same, 66) << "of ICT's 68 landmarks found on its jaw-open face";
+    EXPECT_LT(open.check["dt_flipped_max"].get<double>(), 0.005) << open.check;
   }
 }
 

@@ -5,7 +5,7 @@
 # BLAS, several times faster than Eigen's simplicial LDLᵀ on dense targets.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
-add_library(furrow_registration STATIC align_unmarked.cpp complete_landmarks.cpp marker_frame.cpp unit_ratio.cpp nonrigid_icp.cpp sparse_cholesky.cpp surface_locator.cpp triangle_measures.cpp)
+add_library(furrow_registration STATIC align_unmarked.cpp articulate_reference.cpp complete_landmarks.cpp marker_frame.cpp unit_ratio.cpp nonrigid_icp.cpp sparse_cholesky.cpp surface_locator.cpp triangle_measures.cpp)
 target_include_directories(furrow_registration PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(furrow_registration PRIVATE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(furrow_registration PUBLIC furrow_base PRIVATE fmt::fmt ${CHOLMOD_LIBRARY} ${CMAKE_DL_LIBS})

@@ -240,6 +240,18 @@ std::vector<Attempt> search(const Samples& s, const SurfaceLocator& target, cons
   return attempts;
 }
 
+// `a` refined by `refine` (the focus region's samples) with the scale free;
+// scored over the whole source by `whole`; returns its fit over the focus
+// region (-1 where the ICP lost the target).
+double refine_on(const Icp& refine, const Icp& whole, Attempt& a, const UnmarkedAlignmentOptions& options) {
+  for (int it = 0; it < options.fine_iterations && a.alive; ++it) refine.step(a, options.scale_range);
+  if (!a.alive) return -1;
+  Attempt scored = a;
+  refine.score(scored);
+  whole.score(a);
+  return scored.fit;
+}
+
 }  // namespace
 
 UnmarkedAlignment align_unmarked(const Eigen::MatrixX3i& source_F, const Eigen::MatrixX3d& source_V, const Eigen::MatrixX3i& target_F,
@@ -269,17 +281,11 @@ UnmarkedAlignment align_unmarked(const Eigen::MatrixX3i& source_F, const Eigen::
   if (!options.focus.empty() && attempts[0].alive) {
     const Samples inner = sample_source(source_F, source_V, options, true);
     const Icp refine(inner, target, options);
-    auto refined = [&](Attempt a) {
-      for (int it = 0; it < options.fine_iterations && a.alive; ++it) refine.step(a, options.scale_range);
-      Attempt scored = a;
-      if (a.alive) refine.score(scored);
-      return std::make_pair(a, a.alive ? scored.fit : -1.0);
-    };
-    auto [whole_best, whole_inner] = refined(attempts[0]);
+    Attempt whole_best = attempts[0];
+    const double whole_inner = refine_on(refine, icp, whole_best, options);
     const std::vector<Attempt> inner_attempts = search(inner, target, target_V, fs, ft, units, options);
-    auto [inner_best, inner_inner] = inner_attempts[0].alive ? refined(inner_attempts[0]) : std::make_pair(inner_attempts[0], -1.0);
-    if (whole_best.alive) icp.score(whole_best);
-    if (inner_best.alive) icp.score(inner_best);
+    Attempt inner_best = inner_attempts[0];
+    const double inner_inner = inner_best.alive ? refine_on(refine, icp, inner_best, options) : -1.0;
     if (inner_best.alive && (!whole_best.alive || inner_best.fit > whole_best.fit)) {
       attempts.insert(attempts.begin(), inner_best);
       inner_fit = inner_inner;
@@ -302,6 +308,26 @@ UnmarkedAlignment align_unmarked(const Eigen::MatrixX3i& source_F, const Eigen::
   };
   for (size_t k = 1; k < attempts.size(); ++k)
     if (apart(attempts[k].transform, out.transform)) { out.runner_up_fit = attempts[k].fit; break; }
+  return out;
+}
+
+UnmarkedAlignment refine_unmarked(const Eigen::MatrixX3i& source_F, const Eigen::MatrixX3d& source_V, const SurfaceLocator& target,
+                                  const Similarity& start, const UnmarkedAlignmentOptions& options) {
+  if (source_F.rows() == 0) throw std::invalid_argument("refine_unmarked: the source has no triangles");
+  const Samples s = sample_source(source_F, source_V, options, false);
+  const Samples inner = sample_source(source_F, source_V, options, !options.focus.empty());
+  const Icp whole(s, target, options), refine(inner, target, options);
+  Attempt a;
+  a.transform = start;
+  // The scale stays within `scale_range` of where it starts: the search
+  // already chose the change of units.
+  a.unit = start.scale;
+  UnmarkedAlignment out;
+  out.inner_fit = refine_on(refine, whole, a, options);
+  out.transform = a.transform;
+  out.fit = a.alive ? a.fit : 0;
+  out.fit_rms = a.fit_rms;
+  out.starts = 1;
   return out;
 }
 

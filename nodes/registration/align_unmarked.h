@@ -29,13 +29,17 @@
 // about 1 cm off: rough, to be checked. ICT's mean face as the reference
 // finds MediaPipe's landmarks 0.11 cm off on average, on MediaPipe made a
 // bust 0.14 (3.5 before the top starts and the inner search), on ICT people
-// it never saw as faces, heads and busts 0.02-0.06.
+// it never saw as faces, heads and busts 0.02-0.06. A face in another
+// expression (its jaw open) is fitted by bending the reference afterwards
+// (articulate_reference.h), each bend's alignment refined from the found one
+// (refine_unmarked below).
 //
 // Plain Eigen (the surface locator's nanoflann); no engine dependency.
 #include <Eigen/Dense>
 #include <vector>
 
 #include "base/similarity.h"
+#include "nodes/registration/surface_locator.h"
 
 namespace furrow {
 
@@ -74,5 +78,13 @@ struct UnmarkedAlignment {
 // Throws std::invalid_argument for a mesh without triangles.
 UnmarkedAlignment align_unmarked(const Eigen::MatrixX3i& source_F, const Eigen::MatrixX3d& source_V, const Eigen::MatrixX3i& target_F,
                                  const Eigen::MatrixX3d& target_V, const UnmarkedAlignmentOptions& options = {});
+
+// The alignment refined from `start` (a found one, for a source bent
+// another way, say its jaw opened): fine ICP on the focus region with the
+// scale within `scale_range` of start's, scored as align_unmarked scores
+// (`fit` 0 and `inner_fit` -1 where the ICP lost the target). The target
+// comes as its locator, built once for many refinements.
+UnmarkedAlignment refine_unmarked(const Eigen::MatrixX3i& source_F, const Eigen::MatrixX3d& source_V, const SurfaceLocator& target,
+                                  const Similarity& start, const UnmarkedAlignmentOptions& options = {});
 
 }  // namespace furrow

@@ -27,6 +27,7 @@ UnmarkedAlignmentOptions inner_face_search(const std::vector<int>& reference_lan
 LandmarkCompletion complete_landmarks(const Eigen::MatrixX3i& reference_F, const Eigen::MatrixX3d& reference_V,
                                       const std::vector<int>& reference_landmarks, const Eigen::MatrixX3i& F,
                                       const Eigen::MatrixX3d& V, const std::vector<int>& given,
+                                      const std::vector<ReferenceArticulation>& articulations,
                                       const NonRigidIcpOptions& options) {
   if (given.size() != reference_landmarks.size())
     throw std::invalid_argument(fmt::format("complete_landmarks: {} landmarks given, the reference has {}", given.size(),
@@ -46,6 +47,7 @@ LandmarkCompletion complete_landmarks(const Eigen::MatrixX3i& reference_F, const
   if (!missing) return out;
   out.registered = true;
   NonRigidIcpOptions icp = options;
+  Eigen::MatrixX3d reference = reference_V;  // as bent by the articulations, when automatic
   // Fewer cannot pin a face's pose and proportions (4 fix a similarity
   // only): the face is found without markers, and every landmark the
   // reference has is guessed from there, held loosely (a guess is off by a
@@ -60,16 +62,22 @@ LandmarkCompletion complete_landmarks(const Eigen::MatrixX3i& reference_F, const
           "starts): give at least 5 landmarks (e.g. the outer eye corners 36 and 45, the nose tip 30, the "
           "mouth corners 48 and 54)",
           out.alignment.fit, kLeastFaceFit, out.alignment.starts));
+    if (!articulations.empty()) {
+      ArticulatedReference bent = articulate_reference(reference_F, reference_V, articulations, F, V, out.alignment, search);
+      reference = std::move(bent.positions);
+      out.alignment = bent.alignment;
+      out.articulation_weights = bent.weights;
+    }
     pairs.clear();
     for (size_t k = 0; k < given.size(); ++k) {
       if (reference_landmarks[k] < 0) continue;
       int at = given[k];
-      if (at < 0) at = nearest_vertex(V, out.alignment.transform.apply(reference_V.row(reference_landmarks[k]).transpose()).transpose());
+      if (at < 0) at = nearest_vertex(V, out.alignment.transform.apply(reference.row(reference_landmarks[k]).transpose()).transpose());
       pairs.emplace_back(reference_landmarks[k], at);
     }
     icp.marker_weight = options.marker_weight * kGuessedMarkerWeight;
   }
-  const Registration r = register_nonrigid(reference_F, reference_V, F, V, pairs, icp);
+  const Registration r = register_nonrigid(reference_F, reference, F, V, pairs, icp);
   out.registration = r.report;
   for (size_t k = 0; k < given.size(); ++k) {
     if (given[k] >= 0 || reference_landmarks[k] < 0) continue;

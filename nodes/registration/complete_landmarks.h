@@ -12,9 +12,11 @@
 //
 // Plain Eigen; no engine dependency.
 #include <Eigen/Dense>
+#include <string>
 #include <vector>
 
 #include "nodes/registration/align_unmarked.h"
+#include "nodes/registration/articulate_reference.h"
 #include "nodes/registration/nonrigid_icp.h"
 
 namespace furrow {
@@ -26,7 +28,8 @@ struct LandmarkCompletion {
   RegistrationReport registration;
   bool registered = false;         // false when every landmark was given: nothing to find
   bool automatic = false;          // fewer than 5 given: the face was found without markers
-  UnmarkedAlignment alignment;     // how (when automatic)
+  UnmarkedAlignment alignment;     // how (when automatic): for the reference as bent
+  std::vector<double> articulation_weights;  // per articulation given, the weight the search bent the reference by (when automatic)
 };
 
 // Below the first fit of the markerless search (align_unmarked.h, over the
@@ -43,18 +46,25 @@ constexpr size_t kFirstInnerLandmark = 17;
 // The markerless search's options for a reference with these landmarks:
 // its inner face (iBUG 17 on) as the focus.
 UnmarkedAlignmentOptions inner_face_search(const std::vector<int>& reference_landmarks);
+// The expressions a reference is bent by, where it has them (ICT-FaceKit's
+// and the procedural face's names): a face scanned with its mouth open or
+// its eyes closed.
+inline const std::vector<std::string> kReferenceArticulations = {"jawOpen", "eyeBlink", "eyeBlink_L", "eyeBlink_R"};
 // A guessed marker's weight against a given one's.
 constexpr double kGuessedMarkerWeight = 0.05;
 
 // `reference_landmarks` and `given` are in the same order (iBUG 68), -1
 // where missing. With fewer than 5 given (none at all, say), the face is
 // first found without markers (align_unmarked.h) and every landmark guessed
-// from there; the given ones are kept. Throws std::invalid_argument when the
+// from there; the given ones are kept. The reference is then bent by
+// `articulations` (its jaw opened, its eyes closed: articulate_reference.h)
+// as far as the face asks, and registered so. Throws std::invalid_argument when the
 // lists differ in length, std::runtime_error when no place on the mesh fits
 // the reference.
 LandmarkCompletion complete_landmarks(const Eigen::MatrixX3i& reference_F, const Eigen::MatrixX3d& reference_V,
                                       const std::vector<int>& reference_landmarks, const Eigen::MatrixX3i& F,
                                       const Eigen::MatrixX3d& V, const std::vector<int>& given,
+                                      const std::vector<ReferenceArticulation>& articulations = {},
                                       const NonRigidIcpOptions& options = {});
 
 }  // namespace furrow

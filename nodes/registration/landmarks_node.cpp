@@ -38,13 +38,14 @@ void mark_landmarks(Mesh& marked, const Eigen::MatrixX3d& V, const LandmarkCompl
 class CompleteLandmarksNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("face.complete_landmarks", "4",
+    return NodeSpec("face.complete_landmarks", "5",
                     "A face's 68 iBUG landmarks from a few given ones (face.from_mesh's), or from none: the reference "
                     "model's neutral, which has all 68, is registered onto the face with the given pairs as markers, "
                     "and each missing landmark is the face's vertex nearest to where the reference's landed. With fewer "
                     "than 5 given, the face is first found without markers (every way of laying the reference's "
                     "principal axes on the mesh's, ICP from each, the best fit kept) and every landmark guessed from "
-                    "there. Export `landmarks` (a CSV or .npy of vertex indices) to check and correct them, and render "
+                    "there, and the reference bent by its own jaw opening and blinks as far as the face's (a face scanned with "
+                    "its mouth open or its eyes closed). Export `landmarks` (a CSV or .npy of vertex indices) to check and correct them, and render "
                     "`marked` with property landmark to see where they are.")
         .input("model", "face_model", "the face with the landmarks it has (-1 for the rest; none at all is allowed)")
         .input("reference", "face_model", "a model with all 68 landmarks (e.g. face.procedural)")
@@ -66,11 +67,16 @@ class CompleteLandmarksNode final : public Node {
                 "over those found), "
                 "landmarks_automatic (1: fewer than 5 given), landmark_search_fit, _inner_fit and _runner_up (the "
                 "markerless search's fit, 0-1, over the whole reference and its inner face, and the best one "
-                "elsewhere), registration_*")
+                "elsewhere), landmark_search_bent_NAME (the weight the reference was bent by, per articulation it "
+                "has), registration_*")
         .param_choice("loose_fit", "fail", {"fail", "warn"},
                       "with fewer than 5 given, a markerless search that fits the reference's inner face loosely "
                       "(under 0.8: a real face against the procedural reference, whose landmarks come out about 1 cm "
                       "off and move wrinkles with them) stops with the reason (fail), or goes on with a warning (warn)")
+        .param_strings("articulations", kReferenceArticulations,
+                       "with fewer than 5 given, the reference's expressions the search may bend it by, each at a "
+                       "weight 0-1 (those it has; [] for none): a closed reference on an open mouth puts the chin "
+                       "and lower lip on the lips (ICT people with the jaw open: 4.4 cm off, 0.5 with jawOpen)")
         .param_float("residual_limit", 0.1, "a found landmark farther than this from where the reference's landed, as a "
                                             "fraction of the landmarks' spread, is left out (-1) with a warning: the "
                                             "reference's point floats past the face (a jaw line past a mask's border), "
@@ -86,8 +92,11 @@ class CompleteLandmarksNode final : public Node {
     std::vector<int> given = fm.landmarks;
     given.resize(rm.landmarks.size(), -1);
     const Eigen::MatrixX3d V = positions_of(fm.neutral);
-    LandmarkCompletion c =
-        complete_landmarks(triangles_of(rm.neutral), positions_of(rm.neutral), rm.landmarks, triangles_of(fm.neutral), V, given);
+    std::vector<ReferenceArticulation> articulations;
+    for (const std::string& name : ctx.params().get_strings("articulations"))
+      if (const int e = rm.expression_index(name); e >= 0) articulations.push_back({name, rows_of(rm.expression_deltas.col(e))});
+    LandmarkCompletion c = complete_landmarks(triangles_of(rm.neutral), positions_of(rm.neutral), rm.landmarks,
+                                              triangles_of(fm.neutral), V, given, articulations);
     auto m = std::make_shared<Metrics>();
     if (c.registered) report_registration(*m, ctx.log(), c.registration);
     if (c.automatic && c.alignment.inner_fit < kCloseFaceFit) {
@@ -135,6 +144,11 @@ class CompleteLandmarksNode final : public Node {
       m->set("landmark_search_fit", c.alignment.fit);
       m->set("landmark_search_inner_fit", c.alignment.inner_fit);
       m->set("landmark_search_runner_up", c.alignment.runner_up_fit);
+      for (size_t i = 0; i < articulations.size(); ++i) {
+        m->set("landmark_search_bent_" + articulations[i].name, c.articulation_weights[i]);
+        if (c.articulation_weights[i] > 0)
+          ctx.log().info(fmt::format("the reference bent by {} at {:.3g} to fit the face", articulations[i].name, c.articulation_weights[i]));
+      }
     }
     auto model = std::make_shared<FaceModelValue>(*face);
     model->model.landmarks = c.landmarks;
