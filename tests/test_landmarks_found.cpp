@@ -396,3 +396,38 @@ TEST(LandmarksFound, IctPeopleWithTheirJawsOpenAndEyesClosed) {
   EXPECT_LT(worst_mean, 0.3);
   EXPECT_LT(worst, 1.0);
 }
+
+// Five landmarks given (the eye corners, the nose tip, the mouth corners:
+// what the picking page asks for first) pin the pose but not an open jaw:
+// the reference is bent from where they place it, as in the search.
+TEST(LandmarksFound, FiveGivenOnAnOpenMouthBendTheReferenceToo) {
+  if (!has_ict()) GTEST_SKIP() << test::shared_data() << " lacks ICT-FaceKit (see README: Data)";
+  const FaceModel& people = ict_people();
+  const FaceModel& reference = ict_reference();
+  double worst_mean = 0, worst = 0;
+  for (int person = 0; person < 3; ++person) {
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(people.n_expressions());
+    e[people.expression_index("jawOpen")] = e[people.expression_index("eyeBlink_L")] = e[people.expression_index("eyeBlink_R")] = 1;
+    const Eigen::MatrixX3d V = expression_face(people, ict_person(person), e);
+    std::vector<int> given(68, -1);
+    for (int k : {30, 36, 45, 48, 54}) given[size_t(k)] = people.landmarks[size_t(k)];
+    const LandmarkCompletion c = complete_landmarks(triangles_of(reference.neutral), positions_of(reference.neutral), reference.landmarks,
+                                                    triangles_of(people.neutral), V, given, bends_of(reference));
+    EXPECT_FALSE(c.automatic);
+    double sum = 0, far = 0;
+    int n = 0;
+    for (size_t k = 0; k < 68; ++k) {
+      if (people.landmarks[k] < 0 || c.landmarks[k] < 0 || given[k] >= 0) continue;
+      const double d = (V.row(c.landmarks[k]) - V.row(people.landmarks[k])).norm();
+      sum += d, far = std::max(far, d), ++n;
+    }
+    std::printf("ICT person %d, jaw open, eyes closed, 5 given: the other %d %.3f cm off on average, %.3f at worst; bent by %s\n", person, n,
+                sum / n, far, fmt::format("{:.3g}", fmt::join(c.articulation_weights, ", ")).c_str());
+    worst_mean = std::max(worst_mean, sum / n), worst = std::max(worst, far);
+    ASSERT_EQ(c.articulation_weights.size(), 3u);
+    EXPECT_NEAR(c.articulation_weights[0], 1.0, 0.125);
+  }
+  // Measured: 0.035-0.092 cm on average, 0.75 at worst (unbent: 0.71-0.81 and 4.6).
+  EXPECT_LT(worst_mean, 0.3);
+  EXPECT_LT(worst, 1.0);
+}

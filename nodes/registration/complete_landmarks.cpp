@@ -47,7 +47,7 @@ LandmarkCompletion complete_landmarks(const Eigen::MatrixX3i& reference_F, const
   if (!missing) return out;
   out.registered = true;
   NonRigidIcpOptions icp = options;
-  Eigen::MatrixX3d reference = reference_V;  // as bent by the articulations, when automatic
+  Eigen::MatrixX3d reference = reference_V;  // as bent by the articulations
   // Fewer cannot pin a face's pose and proportions (4 fix a similarity
   // only): the face is found without markers, and every landmark the
   // reference has is guessed from there, held loosely (a guess is off by a
@@ -76,6 +76,21 @@ LandmarkCompletion complete_landmarks(const Eigen::MatrixX3i& reference_F, const
       pairs.emplace_back(reference_landmarks[k], at);
     }
     icp.marker_weight = options.marker_weight * kGuessedMarkerWeight;
+  } else if (!articulations.empty()) {
+    // Given landmarks (5 clicked, say) pin the pose but not an open jaw or
+    // closed eyes: the reference is bent as in the search, from the
+    // similarity the given pairs make (ICT people with the jaw open and 5
+    // given: the chin 4.4 cm off unbent).
+    Eigen::Matrix3Xd from(3, Eigen::Index(pairs.size())), to(3, Eigen::Index(pairs.size()));
+    for (size_t i = 0; i < pairs.size(); ++i)
+      from.col(Eigen::Index(i)) = reference_V.row(pairs[i].first).transpose(), to.col(Eigen::Index(i)) = V.row(pairs[i].second).transpose();
+    const UnmarkedAlignmentOptions search = inner_face_search(reference_landmarks);
+    const UnmarkedAlignment placed = refine_unmarked(reference_F, reference_V, SurfaceLocator(F, V), umeyama(from, to), search);
+    if (placed.inner_fit >= 0) {
+      ArticulatedReference bent = articulate_reference(reference_F, reference_V, articulations, F, V, placed, search);
+      reference = std::move(bent.positions);
+      out.articulation_weights = bent.weights;
+    }
   }
   const Registration r = register_nonrigid(reference_F, reference, F, V, pairs, icp);
   out.registration = r.report;

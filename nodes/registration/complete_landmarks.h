@@ -29,7 +29,7 @@ struct LandmarkCompletion {
   bool registered = false;         // false when every landmark was given: nothing to find
   bool automatic = false;          // fewer than 5 given: the face was found without markers
   UnmarkedAlignment alignment;     // how (when automatic): for the reference as bent
-  std::vector<double> articulation_weights;  // per articulation given, the weight the search bent the reference by (when automatic)
+  std::vector<double> articulation_weights;  // per articulation given, the weight the reference was bent by (empty: not bent, e.g. every landmark given)
 };
 
 // Below the first fit of the markerless search (align_unmarked.h, over the
@@ -58,7 +58,8 @@ constexpr double kGuessedMarkerWeight = 0.05;
 // first found without markers (align_unmarked.h) and every landmark guessed
 // from there; the given ones are kept. The reference is then bent by
 // `articulations` (its jaw opened, its eyes closed: articulate_reference.h)
-// as far as the face asks, and registered so. Throws std::invalid_argument when the
+// as far as the face asks, from where the search or the given landmarks
+// placed it, and registered so. Throws std::invalid_argument when the
 // lists differ in length, std::runtime_error when no place on the mesh fits
 // the reference.
 LandmarkCompletion complete_landmarks(const Eigen::MatrixX3i& reference_F, const Eigen::MatrixX3d& reference_V,

@@ -38,7 +38,7 @@ void mark_landmarks(Mesh& marked, const Eigen::MatrixX3d& V, const LandmarkCompl
 class CompleteLandmarksNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("face.complete_landmarks", "5",
+    return NodeSpec("face.complete_landmarks", "6",
                     "A face's 68 iBUG landmarks from a few given ones (face.from_mesh's), or from none: the reference "
                     "model's neutral, which has all 68, is registered onto the face with the given pairs as markers, "
                     "and each missing landmark is the face's vertex nearest to where the reference's landed. With fewer "
@@ -74,9 +74,10 @@ class CompleteLandmarksNode final : public Node {
                       "(under 0.8: a real face against the procedural reference, whose landmarks come out about 1 cm "
                       "off and move wrinkles with them) stops with the reason (fail), or goes on with a warning (warn)")
         .param_strings("articulations", kReferenceArticulations,
-                       "with fewer than 5 given, the reference's expressions the search may bend it by, each at a "
-                       "weight 0-1 (those it has; [] for none): a closed reference on an open mouth puts the chin "
-                       "and lower lip on the lips (ICT people with the jaw open: 4.4 cm off, 0.5 with jawOpen)")
+                       "the reference's expressions it may be bent by before it is registered (from where the search "
+                       "or the given landmarks placed it), each at a weight 0-1 (those it has; [] for none): a closed "
+                       "reference on an open mouth puts the chin and lower lip on the lips (ICT people with the jaw open "
+                       "and eyes closed: 4.4 cm off at worst unbent, 0.75 bent)")
         .param_float("residual_limit", 0.1, "a found landmark farther than this from where the reference's landed, as a "
                                             "fraction of the landmarks' spread, is left out (-1) with a warning: the "
                                             "reference's point floats past the face (a jaw line past a mask's border), "
@@ -144,11 +145,11 @@ class CompleteLandmarksNode final : public Node {
       m->set("landmark_search_fit", c.alignment.fit);
       m->set("landmark_search_inner_fit", c.alignment.inner_fit);
       m->set("landmark_search_runner_up", c.alignment.runner_up_fit);
-      for (size_t i = 0; i < articulations.size(); ++i) {
-        m->set("landmark_search_bent_" + articulations[i].name, c.articulation_weights[i]);
-        if (c.articulation_weights[i] > 0)
-          ctx.log().info(fmt::format("the reference bent by {} at {:.3g} to fit the face", articulations[i].name, c.articulation_weights[i]));
-      }
+    }
+    for (size_t i = 0; i < c.articulation_weights.size(); ++i) {
+      m->set("landmark_search_bent_" + articulations[i].name, c.articulation_weights[i]);
+      if (c.articulation_weights[i] > 0)
+        ctx.log().info(fmt::format("the reference bent by {} at {:.3g} to fit the face", articulations[i].name, c.articulation_weights[i]));
     }
     auto model = std::make_shared<FaceModelValue>(*face);
     model->model.landmarks = c.landmarks;
