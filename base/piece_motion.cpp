@@ -44,6 +44,37 @@ PieceAnchors anchor_pieces(const Eigen::MatrixX3d& face_rest, const Eigen::Matri
   return a;
 }
 
+namespace {
+
+// The rigid motion of the anchors' best-agreeing half (least trimmed
+// squares by concentration steps: fit, keep the half that the fit moves
+// best, fit again, until that half is the same): a socket's lids move
+// over the eyeball while the rest of its rim stays, and the eyeball goes
+// with the rest, not down with the lids. Anchors that all move rigidly give
+// the plain fit.
+Similarity trimmed_rigid_motion(const Eigen::Matrix3Xd& from, const Eigen::Matrix3Xd& to) {
+  Similarity motion = umeyama(from, to, false);
+  const Eigen::Index n = from.cols(), half = std::max<Eigen::Index>(3, (n + 1) / 2);
+  if (n <= half) return motion;
+  std::vector<Eigen::Index> order(static_cast<size_t>(n)), kept;
+  for (int step = 0; step < kTrimSteps; ++step) {
+    std::vector<double> residual(static_cast<size_t>(n));
+    for (Eigen::Index i = 0; i < n; ++i) residual[size_t(i)] = (motion.apply(from.col(i)) - to.col(i)).squaredNorm();
+    std::iota(order.begin(), order.end(), Eigen::Index(0));
+    std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return residual[size_t(a)] < residual[size_t(b)]; });
+    std::vector<Eigen::Index> best(order.begin(), order.begin() + half);
+    std::sort(best.begin(), best.end());
+    if (best == kept) break;
+    kept = std::move(best);
+    Eigen::Matrix3Xd f(3, half), t(3, half);
+    for (Eigen::Index i = 0; i < half; ++i) f.col(i) = from.col(kept[size_t(i)]), t.col(i) = to.col(kept[size_t(i)]);
+    motion = umeyama(f, t, false);
+  }
+  return motion;
+}
+
+}  // namespace
+
 Eigen::MatrixX3d carry_pieces(const PieceAnchors& a, const Eigen::MatrixX3d& face_rest, const Eigen::MatrixX3d& face_frame,
                               const Eigen::MatrixX3d& pieces_rest) {
   if (face_frame.rows() != face_rest.rows())
@@ -55,7 +86,7 @@ Eigen::MatrixX3d carry_pieces(const PieceAnchors& a, const Eigen::MatrixX3d& fac
     Eigen::Matrix3Xd from(3, Eigen::Index(anchors.size())), to(3, Eigen::Index(anchors.size()));
     for (size_t i = 0; i < anchors.size(); ++i)
       from.col(Eigen::Index(i)) = face_rest.row(anchors[i]).transpose(), to.col(Eigen::Index(i)) = face_frame.row(anchors[i]).transpose();
-    const Similarity motion = umeyama(from, to, false);
+    const Similarity motion = trimmed_rigid_motion(from, to);
     for (int v : a.piece_vertices[k]) out.row(v) = motion.apply(pieces_rest.row(v).transpose()).transpose();
   }
   return out;

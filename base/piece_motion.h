@@ -4,9 +4,11 @@
 // piece is anchored to the face's rest vertex nearest to each of its own
 // vertices (and, where that gives fewer than kMinPieceAnchors, the ones
 // nearest its centre), and takes in every frame the rigid motion (rotation
-// and translation, Umeyama without scale) that best maps those anchors'
-// rest positions onto the frame's. So an eyeball moves with its socket's
-// rim, the lower teeth with the lower lip and chin, and no piece bends.
+// and translation, Umeyama without scale) that best maps the better half of
+// those anchors' rest positions onto the frame's (least trimmed squares:
+// the half that moves together). So an eyeball moves with its socket's rim
+// but not down with the lids that close over it, the lower teeth with the
+// lower lip and chin, and no piece bends.
 //
 //   PieceAnchors a = anchor_pieces(face_rest, pieces_F, pieces_V);
 //   Eigen::MatrixX3d moved = carry_pieces(a, face_rest, face_frame, pieces_V);
@@ -17,6 +19,8 @@
 namespace furrow {
 
 constexpr int kMinPieceAnchors = 12;
+// Concentration steps of the trimmed fit at most (it settles in 2-4).
+constexpr int kTrimSteps = 10;
 
 struct PieceAnchors {
   std::vector<std::vector<int>> piece_vertices;  // per piece, its vertices (of the pieces' mesh)

@@ -256,7 +256,8 @@ TEST(MeshPieces, FindsEachPieceWithItsAreaAndCutsAPartOut) {
 
 // A face moved rigidly carries every piece by the same motion, exactly; the
 // face shifted where one piece holds on moves that piece by the shift and
-// leaves the other.
+// leaves the other; a piece goes with the larger part of its anchors that
+// moves together.
 TEST(PieceMotion, APieceTakesTheRigidMotionOfTheFaceNearestToIt) {
   const Eigen::MatrixX3d face = positions_of(make_procedural_face({24}).neutral);
   Eigen::MatrixX3d pieces(6, 3);
@@ -282,5 +283,18 @@ TEST(PieceMotion, APieceTakesTheRigidMotionOfTheFaceNearestToIt) {
   const Eigen::MatrixX3d shifted = pieces.topRows(3).rowwise() + Eigen::RowVector3d(0, 0.2, 0);
   EXPECT_LT((after.topRows(3) - shifted).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_LT((after.bottomRows(3) - pieces.bottomRows(3)).cwiseAbs().maxCoeff(), 1e-9);
+  // A third of its anchors move alone (lids closing over an eyeball): the
+  // piece goes with the two thirds that stay, exactly; with two thirds
+  // moving together, it goes with them.
+  const std::vector<int>& held = anchors.anchors[0];
+  for (const double share : {1.0 / 3, 2.0 / 3}) {
+    Eigen::MatrixX3d lids = face;
+    const size_t moving = size_t(share * double(held.size()));
+    for (size_t i = 0; i < moving; ++i) lids.row(held[i]) += Eigen::RowVector3d(0, -0.4, 0.1);
+    const Eigen::MatrixX3d carried_lids = carry_pieces(anchors, face, lids, pieces);
+    const Eigen::MatrixX3d expected_lids =
+        share < 0.5 ? Eigen::MatrixX3d(pieces.topRows(3)) : Eigen::MatrixX3d(pieces.topRows(3).rowwise() + Eigen::RowVector3d(0, -0.4, 0.1));
+    EXPECT_LT((carried_lids.topRows(3) - expected_lids).cwiseAbs().maxCoeff(), 1e-9) << share << " of the anchors moving";
+  }
   EXPECT_THROW(carry_pieces(anchors, face, face.topRows(5), pieces), std::invalid_argument);
 }

@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "base/mesh_arrays.h"
+#include "base/similarity.h"
 #include "nodes/face_model/face_model.h"
 #include "nodes/face_model/ict_facekit.h"
 #include "nodes/face_model/procedural_face.h"
@@ -419,6 +420,16 @@ double largest_distance_change(const Eigen::MatrixX3d& a, const Eigen::MatrixX3d
 // upper ones and the eyeballs much less when the jaw opens. The landmarks written are the
 // file's indices. (Before: mesh.register stopped, its stiffness system
 // singular on the pieces nothing held.)
+namespace {
+
+// The angle (degrees) of the rotation that best maps one copy of a piece onto another.
+double rotation_angle(const Eigen::MatrixX3d& a, const Eigen::MatrixX3d& b) {
+  const Similarity s = furrow::umeyama(Eigen::Matrix3Xd(a.transpose()), Eigen::Matrix3Xd(b.transpose()), false);
+  return Eigen::AngleAxisd(s.rotation).angle() * 180 / 3.14159265358979323846;
+}
+
+}  // namespace
+
 TEST(MeshTargets, AHeadInPiecesTransfersWithThePiecesCarriedRigidly) {
   TempDir d;
   const Eigen::MatrixX3d skin = positions_of(head());
@@ -462,7 +473,7 @@ include:
       rows: 40
       target_mesh: {}
       target_landmarks: {}
-      keyframes: [neutral, browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1, jawOpen=1]
+      keyframes: [neutral, browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1, jawOpen=1, eyeBlink_L=1+eyeBlink_R=1]
 nodes:
   whole: {{type: mesh.carry_pieces, foreach: frame, in: {{rest: t.neutral, frame: t.faces, pieces: t.pieces}}}}
   worst: {{type: metrics.gather, in: {{frames: t.expression_metrics}}, params: {{stats: [max]}}}}
@@ -482,7 +493,7 @@ outputs:
     EXPECT_EQ(pieces["pieces_vertices"].get<double>(), double(pieces_vertices)) << pieces;
     EXPECT_LT(read_json(d.path / name / "check.json")["dt_flipped_max"].get<double>(), 0.005);
     std::vector<Eigen::MatrixX3d> frames;
-    for (int f = 0; f < 3; ++f) frames.push_back(positions_of(read_mesh(d.path / name / "whole" / fmt::format("{:06d}.obj", f))));
+    for (int f = 0; f < 4; ++f) frames.push_back(positions_of(read_mesh(d.path / name / "whole" / fmt::format("{:06d}.obj", f))));
     ASSERT_EQ(frames[0].rows(), V.rows());
     // The whole: the skin first, then the pieces in the file's order.
     auto piece = [&](const Eigen::MatrixX3d& w, size_t k) {
@@ -493,7 +504,7 @@ outputs:
       // At rest where the file has them; rigid in every frame.
       EXPECT_LT((piece(frames[0], k) - V.middleRows(starts[k].second, starts[k + 1].second - starts[k].second)).cwiseAbs().maxCoeff(), 0.02)
           << name << " " << starts[k].first;
-      for (int f = 1; f < 3; ++f)
+      for (int f = 1; f < 4; ++f)
         EXPECT_LT(largest_distance_change(piece(frames[0], k), piece(frames[size_t(f)], k)), 1e-6) << name << " " << starts[k].first << " frame " << f;
     }
     const Eigen::Index chin = lm[8];
@@ -505,6 +516,17 @@ outputs:
       EXPECT_LT(centre_motion(k, 2).norm(), 0.25 * chin_drop) << name << " " << starts[k].first << " with the jaw open";
     std::printf("%s: chin down %.3f cm; lower teeth %.3f, upper %.3f, eyeballs %.3f / %.3f cm\n", name.c_str(), chin_drop,
                 -centre_motion(3, 2).y(), centre_motion(2, 2).norm(), centre_motion(0, 2).norm(), centre_motion(1, 2).norm());
+    // The eyes closed: the upper lids come down over the eyeballs, which
+    // stay in their sockets (they turn with the head, not with the lids).
+    const double lid_drop = frames[0](lm[37], 1) - frames[3](lm[37], 1);
+    EXPECT_GT(lid_drop, 0.2) << name << ": the eyes close";
+    for (size_t k : {size_t(0), size_t(1)}) {
+      EXPECT_LT(centre_motion(k, 3).norm(), 0.1 * lid_drop) << name << " " << starts[k].first << " with the eyes closed";
+      EXPECT_LT(rotation_angle(piece(frames[0], k), piece(frames[3], k)), 2.0) << name << " " << starts[k].first << " with the eyes closed";
+    }
+    std::printf("%s: lids down %.3f cm; eyeballs %.3f / %.3f cm, turned %.2f / %.2f degrees\n", name.c_str(), lid_drop,
+                centre_motion(0, 3).norm(), centre_motion(1, 3).norm(), rotation_angle(piece(frames[0], 0), piece(frames[3], 0)),
+                rotation_angle(piece(frames[0], 1), piece(frames[3], 1)));
     // The landmarks written are the file's indices (the skin's, offset).
     const std::string csv = furrow::test::read_text(d.path / name / "landmarks.csv");
     std::istringstream in(csv);

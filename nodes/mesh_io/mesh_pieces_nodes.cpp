@@ -173,7 +173,7 @@ FURROW_NODE(SplitPiecesNode);
 class CarryPiecesNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("mesh.carry_pieces", "1",
+    return NodeSpec("mesh.carry_pieces", "2",
                     "A face frame with the pieces mesh.split_pieces took off put back: each piece moved rigidly with "
                     "the face vertices nearest to its own at rest (at least 12: base/piece_motion.h), "
                     "or left where it was (carry: stay). The pieces' vertices follow the frame's; their scalar "
