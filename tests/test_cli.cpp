@@ -1112,13 +1112,31 @@ TEST(Cli, TheRoutesForOnesOwnFaceReuseTheDemosModelsAndTakeTheAdvicesVars) {
   EXPECT_EQ(learned("animate.yaml", "--set target=mesh" + mesh), demo);
   EXPECT_EQ(learned("examples/mesh_target.yaml", mesh), demo);
   const std::string advice =
-      " --set target_landmarks_loose=warn --set target_landmarks_file=face.csv --set target_units=in --set strict=true";
+      " --set target_landmarks_loose=warn --set target_landmarks_file=face.csv --set target_units=in --set strict=true"
+      " --set ict_folder=.";
   d.write("face.csv", "-1\n");
   for (const char* g : {"transfer.yaml", "animate.yaml", "examples/mesh_target.yaml"}) {
     auto r = sh("validate " + (graphs / g).string() + (std::string(g).find("examples") == std::string::npos ? " --set target=mesh" : "") + mesh + advice,
                 d.path);
     EXPECT_EQ(r.code, 0) << g << "\n" << r.out;
   }
+}
+
+// ICT-FaceKit is the user's own copy: where it is missing, the error says
+// where to get it and the --set that gives it, and the node's own --set
+// reaches it on the graph that was run.
+TEST(Cli, AMissingIctFolderSaysWhereToGetItAndHowToGiveIt) {
+  furrow::test::TempDir d;
+  d.write("ict.yaml", "nodes:\n  reference: {type: face.ict, params: {folder: !path nowhere, identities: 0}}\noutputs:\n  model: reference.model\n");
+  const auto r = sh("run ict.yaml --out o --cache c", d.path);
+  EXPECT_NE(r.code, 0) << r.out;
+  for (const char* said : {"no ICT-FaceKit FaceXModel folder at", "github.com/ICT-VGL/ICT-FaceKit", "--set ict_folder=/path/to/FaceXModel",
+                           "--set reference.folder=/path/to/FaceXModel", "--set landmark_reference=donor"})
+    EXPECT_NE(r.out.find(said), std::string::npos) << said << "\n" << r.out;
+  const fs::path ict = furrow::test::shared_data() / "ict-facekit-face";
+  if (!fs::exists(ict / "vertex_indices.json")) GTEST_SKIP() << "the advice itself needs ICT-FaceKit at " << ict << " (see README: Data)";
+  const auto advised = sh("run ict.yaml --out o --cache c --set reference.folder=" + ict.string(), d.path);
+  EXPECT_EQ(advised.code, 0) << advised.out;
 }
 
 TEST(Cli, MediaPipeTargetBorrowsProceduralExpressions) {

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <random>
 
@@ -17,6 +18,8 @@
 #include "nodes/face_model/procedural_face.h"
 
 namespace furrow {
+
+namespace fs = std::filesystem;
 
 class ProceduralFaceNode final : public Node {
  public:
@@ -120,7 +123,19 @@ class IctFaceNode final : public Node {
     o.identities = int(ctx.params().get_int("identities"));
     o.expressions = ctx.params().get_strings("expressions");
     o.face_region_vertices = size_t(ctx.params().get_int("face_region_vertices"));
-    auto v = std::make_shared<FaceModelValue>(load_ict_facekit(ctx.params().get_string("folder"), o));
+    const fs::path folder = ctx.params().get_string("folder");
+    // Users point Furrow at their own copy (it is not bundled): say where to
+    // get it and how to give it, on the graph that was run.
+    if (!fs::exists(folder / "vertex_indices.json"))
+      throw std::invalid_argument(fmt::format(
+          "no ICT-FaceKit FaceXModel folder at '{}' (no vertex_indices.json there): get it from the public ICT-FaceKit "
+          "repository (MIT; git clone https://github.com/ICT-VGL/ICT-FaceKit, its FaceXModel folder) and give it "
+          "(the graphs that read it: --set ict_folder=/path/to/FaceXModel; this node: {}); where it is only the "
+          "face that landmarks are found with (the transfer graphs' landmark_reference=ict), --set "
+          "landmark_reference=donor finds them with the procedural face instead (rough on a real face: then give "
+          "5, clicked on the page `furrow pick MESH` writes)",
+          folder.string(), ctx.set_advice("folder", "/path/to/FaceXModel")));
+    auto v = std::make_shared<FaceModelValue>(load_ict_facekit(folder, o));
     ctx.log().info(v->summary());
     ctx.out("model", std::move(v));
   }
