@@ -10,6 +10,8 @@
 #include <cstring>
 #include <map>
 #include <sstream>
+#include <Eigen/Dense>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -426,4 +428,34 @@ outputs:
   for (const auto& v : page_data["landmarks"]) shown += v.get<int>() >= 0;
   EXPECT_EQ(shown, std::count_if(taken.begin(), taken.end(), [](long v) { return v >= 0; }));
   EXPECT_NE(read_text(d.path / "T" / "report" / "data.js").find("\"pick\":{"), std::string::npos);
+  // The page looks at the face whichever way the mesh faces, where the
+  // landmarks given with it span one: the same face turned z-up (looking
+  // along -y, as scans often are) opens looking along -y with the five
+  // given, from +z without.
+  std::istringstream obj(read_text(d.path / "F" / "face.obj"));
+  std::string turned;
+  for (std::string line; std::getline(obj, line);) {
+    if (line.rfind("v ", 0) == 0) {
+      std::istringstream v(line.substr(2));
+      double x = 0, y = 0, z = 0;
+      v >> x >> y >> z;
+      line = fmt::format("v {} {} {}", x, -z, y);
+    }
+    turned += line + "\n";
+  }
+  d.write("turned.obj", turned);
+  auto view_of = [&](const std::string& args) {
+    auto r = sh("pick turned.obj --out " + args, d.path);
+    EXPECT_EQ(r.code, 0) << r.out;
+    const std::string page = fs::absolute(d.path / args.substr(0, args.find(' ')) / "pick.html").string();
+    std::istringstream view(attribute(chromium(work.path, "file://" + page, "--dump-dom"), "data-view"));
+    Eigen::Vector3d dir = Eigen::Vector3d::Zero();
+    char comma = 0;
+    view >> dir.x() >> comma >> dir.y() >> comma >> dir.z();
+    return dir;
+  };
+  const Eigen::Vector3d given_view = view_of("P_given --landmarks target_landmarks.csv");
+  EXPECT_GT(given_view.dot(Eigen::Vector3d(0, -1, 0)), 0.95) << given_view.transpose();
+  const Eigen::Vector3d bare_view = view_of("P_bare");
+  EXPECT_GT(bare_view.dot(Eigen::Vector3d(0, 0, 1)), 0.999) << bare_view.transpose();
 }

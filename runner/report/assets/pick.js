@@ -107,17 +107,14 @@
     var sphere = geometry.boundingSphere;
     st.THREE = THREE, st.scene = scene, st.camera = camera, st.mesh = mesh, st.renderer = renderer, st.container = container;
     st.markerRadius = sphere.radius * 0.012;
-    // Looking at the face: from +z (where the bundled faces and most tools face), the whole mesh in view.
-    camera.position.set(sphere.center.x, sphere.center.y, sphere.center.z + sphere.radius / Math.tan(15 * Math.PI / 180) * 1.05);
+    st.sphere = sphere;
     camera.near = sphere.radius / 100, camera.far = sphere.radius * 100;
-    var controls = renderer ? new THREE.OrbitControls(camera, renderer.domElement) : null;
-    if (controls) {
-      controls.target.copy(sphere.center);
-      controls.enableDamping = false;
-      controls.addEventListener('change', draw);
-    }
-    camera.lookAt(sphere.center);
-    st.controls = controls;
+    // Looking at the face: along the face the given landmarks span where
+    // there are enough (a scan may be z-up or face any way), else from +z
+    // (where the bundled faces and most tools face); the whole mesh in view.
+    var facing = faceView();
+    if (facing) lookFrom(facing.dir, facing.up);
+    else lookFrom(new THREE.Vector3(0, 0, 1), new THREE.Vector3(0, 1, 0));
     if (renderer) {
       container.appendChild(renderer.domElement);
       var resize = function () {
@@ -134,6 +131,12 @@
       document.addEventListener('mousemove', onMove);
       document.addEventListener('mouseup', onUp);
     }
+    document.getElementById('side-view').onclick = nextSide;
+    document.getElementById('roll-view').onclick = roll;
+    document.getElementById('face-view').onclick = function () {
+      var f = faceView();
+      if (f) lookFrom(f.dir, f.up);
+    };
     document.getElementById('skip').onclick = function () { st.current = nextUnplaced(st.current); refresh(); };
     document.getElementById('undo').onclick = undo;
     document.getElementById('clear').onclick = function () { set(st.current, -1); refresh(); };
@@ -144,6 +147,66 @@
   }
 
   function draw() { if (st && st.renderer) st.renderer.render(st.scene, st.camera); }
+
+  // The camera at `dir` from the mesh's centre (a unit vector), `up` up,
+  // the whole mesh in view. OrbitControls takes the up it is made with, so
+  // a new up needs new controls.
+  function lookFrom(dir, up) {
+    var THREE = st.THREE, c = st.sphere.center, dist = st.sphere.radius / Math.tan(15 * Math.PI / 180) * 1.05;
+    st.camera.position.copy(c).addScaledVector(dir, dist);
+    st.camera.up.copy(up);
+    st.camera.lookAt(c);
+    if (st.renderer) {
+      if (st.controls) st.controls.dispose();
+      st.controls = new THREE.OrbitControls(st.camera, st.renderer.domElement);
+      st.controls.target.copy(c);
+      st.controls.enableDamping = false;
+      st.controls.addEventListener('change', draw);
+    }
+    st.view = { dir: dir.clone(), up: up.clone() };
+    document.body.setAttribute('data-view', [dir.x, dir.y, dir.z].map(function (x) { return x.toFixed(3); }).join(','));
+    draw();
+  }
+  // The direction the face looks and its up, from the given landmarks: the
+  // outer eye corners (36, 45) and the mouth (its corners 48, 54, or a lip's
+  // middle); null without them.
+  function faceView() {
+    var THREE = st.THREE, p = st.d.positions;
+    var at = function (k) {
+      var v = st.marks[k];
+      return v >= 0 ? new THREE.Vector3(p[3 * v], p[3 * v + 1], p[3 * v + 2]) : null;
+    };
+    var right = at(36), left = at(45);
+    var mouths = [48, 54, 51, 57, 62, 66].map(at).filter(function (m) { return m; });
+    if (!right || !left || !mouths.length) return null;
+    var mouth = new THREE.Vector3();
+    mouths.forEach(function (m) { mouth.add(m); });
+    mouth.multiplyScalar(1 / mouths.length);
+    var eyes = right.clone().add(left).multiplyScalar(0.5);
+    var across = left.clone().sub(right), up = eyes.clone().sub(mouth);
+    // The subject's left on the viewer's right: the face looks along across × up.
+    var dir = across.clone().cross(up);
+    if (dir.lengthSq() === 0) return null;
+    dir.normalize();
+    up.addScaledVector(dir, -up.dot(dir)).normalize();
+    return { dir: dir, up: up };
+  }
+  // The next of the six sides along the mesh's axes, and a quarter turn
+  // about the view: every axis-aligned view in a few clicks.
+  var SIDES = [[0, 0, 1], [1, 0, 0], [0, 0, -1], [-1, 0, 0], [0, 1, 0], [0, -1, 0]];
+  function nextSide() {
+    var THREE = st.THREE, dir = st.view.dir, k = 0, best = -Infinity;
+    SIDES.forEach(function (s, i) {
+      var d = dir.x * s[0] + dir.y * s[1] + dir.z * s[2];
+      if (d > best) best = d, k = i;
+    });
+    var s = SIDES[(k + 1) % SIDES.length], next = new THREE.Vector3(s[0], s[1], s[2]);
+    var up = Math.abs(next.y) > 0.5 ? new THREE.Vector3(0, 0, -next.y) : new THREE.Vector3(0, 1, 0);
+    lookFrom(next, up);
+  }
+  function roll() {
+    lookFrom(st.view.dir, st.view.up.clone().applyAxisAngle(st.view.dir, Math.PI / 2));
+  }
 
   // The vertex under a window position: the nearest corner of the triangle hit first.
   function vertexAt(x, y) {
