@@ -62,7 +62,7 @@ target_link_libraries(test_video PRIVATE furrow_render furrow_video_io opencv_vi
 furrow_test(test_tensorize test_tensorize.cpp)
 target_link_libraries(test_tensorize PRIVATE furrow_face_model furrow_wrinkles furrow_tensorize yaml-cpp)
 furrow_test(test_render test_render.cpp)
-target_link_libraries(test_render PRIVATE furrow_render opencv_core)
+target_link_libraries(test_render PRIVATE furrow_render furrow_face_model opencv_core)
 furrow_test(test_landmarks_found test_landmarks_found.cpp)
 target_link_libraries(test_landmarks_found PRIVATE furrow_registration furrow_face_model furrow_mesh_io)
 furrow_test(test_mesh_targets test_mesh_targets.cpp)

@@ -7,6 +7,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include "nodes/render/caption.h"
+#include "base/face_facing.h"
+#include "base/mesh_arrays.h"
+#include "nodes/face_model/face_model.h"
+#include "nodes/face_model/procedural_face.h"
+#include "nodes/render/picture_settings.h"
 #include "nodes/render/render.h"
 
 using namespace furrow;
@@ -166,4 +171,33 @@ TEST(Render, CaptionsFillTheirValuesAndGoBelowThePicture) {
   cv::cvtColor(out(cv::Rect(0, 40, 200, out.rows - 40)), strip, cv::COLOR_BGR2GRAY);
   EXPECT_GT(cv::countNonZero(strip < 128), 20);  // text drawn
   EXPECT_EQ(add_caption(img, "").rows, img.rows);
+}
+
+// A face written in another axis convention (z-up, looking along -y, as
+// scans often are) is pictured as the same face written y-up: its facing
+// (base/face_facing.h) is exactly the turn, and the renders agree pixel for
+// pixel; a face tilted a little keeps the upright frame.
+TEST(Render, AFaceWrittenZUpIsPicturedFromItsFront) {
+  const FaceModel m = make_procedural_face({40});
+  const Eigen::MatrixX3d V = positions_of(m.neutral);
+  EXPECT_TRUE(face_facing(V, m.landmarks).isIdentity());
+  Eigen::Matrix3d turn;  // (x, y, z) -> (x, -z, y): up to +z, front to -y
+  turn << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+  const Eigen::MatrixX3d turned = V * turn.transpose();
+  const Eigen::Matrix3d facing = face_facing(turned, m.landmarks);
+  EXPECT_TRUE(facing.isApprox(turn)) << facing;
+  const Eigen::Matrix3d tilt = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  EXPECT_TRUE(face_facing(V * tilt.transpose(), m.landmarks).isIdentity());
+  EXPECT_TRUE(face_facing(V, std::vector<int>(68, -1)).isIdentity()) << "no landmarks: as written";
+  PictureSettings s;
+  s.width = 200, s.height = 240;
+  const TriMesh turned_mesh = mesh_with_positions(m.neutral, turned);
+  const cv::Mat upright = render_mesh(m.neutral, picture_options(s, m.neutral));
+  const cv::Mat as_turned = render_mesh(turned_mesh, picture_options(s, turned_mesh, facing));
+  const cv::Mat from_z = render_mesh(turned_mesh, picture_options(s, turned_mesh));
+  cv::Mat diff;
+  cv::absdiff(upright, as_turned, diff);
+  EXPECT_LT(cv::mean(diff)[0], 0.5) << "the turned face, seen from its front, is the upright one's picture";
+  cv::absdiff(upright, from_z, diff);
+  EXPECT_GT(cv::mean(diff)[0], 20) << "from +z it is another picture (the top of the head)";
 }

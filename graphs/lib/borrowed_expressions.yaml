@@ -63,7 +63,8 @@ nodes:
     in: {target_neutral: donor_neutral.mesh, target_expression: donor_faces.mesh,
          reference_model: model.model, target_model: donor_model.model, registered_neutral: donor_registered.registered}
   # Where the landmarks are: given (blue) and found (red) marked on the mesh.
-  landmark_render: {type: render.mesh, in: {mesh: model.marked}, params: {property: landmark, range: 1}}
+  facing: {type: face.facing, in: {model: model.model}}   # so a mesh written z-up is pictured from its face's front
+  landmark_render: {type: render.mesh, in: {mesh: model.marked, facing: facing.facing}, params: {property: landmark, range: 1}}
 
 outputs:
   model: model.model

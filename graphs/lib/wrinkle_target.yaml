@@ -118,14 +118,18 @@ nodes:
   whole_coarse: {type: mesh.carry_pieces, foreach: frame, in: {rest: target.neutral, frame: target.faces, pieces: target.pieces}}
 
   # --- pictures: the target coarse and wrinkled (Fig. 11 style); the wrinkle
-  # displacement colour-mapped (blue furrows, red crests, ±0.3 mm) --------
-  coarse_renders: {type: render.mesh, foreach: mesh, in: {mesh: whole_coarse.mesh, frame_on: target.neutral}}
-  wrinkled_renders: {type: render.mesh, foreach: mesh, in: {mesh: whole.mesh, frame_on: target.neutral}}
+  # displacement colour-mapped (blue furrows, red crests, ±0.3 mm); seen
+  # from the target face's front, whichever axis it looks along ----------
+  facing: {type: face.facing, in: {model: target.model}}
+  coarse_renders: {type: render.mesh, foreach: mesh, in: {mesh: whole_coarse.mesh, frame_on: target.neutral, facing: facing.facing}}
+  wrinkled_renders: {type: render.mesh, foreach: mesh, in: {mesh: whole.mesh, frame_on: target.neutral, facing: facing.facing}}
   reference_renders: {type: render.mesh, foreach: mesh, in: {mesh: gained_reference_wrinkled.mesh, frame_on: reference_neutral.mesh}}
   wrinkle_map_renders:
-    {type: render.mesh, foreach: mesh, in: {mesh: transfer.frames, frame_on: target.neutral}, params: {property: wrinkle, range: 0.03}}
+    {type: render.mesh, foreach: mesh, in: {mesh: transfer.frames, frame_on: target.neutral, facing: facing.facing},
+     params: {property: wrinkle, range: 0.03}}
   eq14_map_renders:
-    {type: render.mesh, foreach: mesh, in: {mesh: eq14.frames, frame_on: target.neutral}, params: {property: wrinkle, range: 0.03}}
+    {type: render.mesh, foreach: mesh, in: {mesh: eq14.frames, frame_on: target.neutral, facing: facing.facing},
+     params: {property: wrinkle, range: 0.03}}
   reference_map_renders: {type: render.mesh, foreach: mesh, in: {mesh: gained_reference_maps.mesh, frame_on: reference_neutral.mesh},
                           params: {property: displacement, range: 0.03}}
 

@@ -7,6 +7,8 @@
 #include <map>
 #include <random>
 
+#include "base/face_facing.h"
+#include "base/mesh_arrays.h"
 #include "graph/registry.h"
 #include "graph/types/matrix.h"
 #include "nodes/values/mesh.h"
@@ -141,6 +143,30 @@ class IctFaceNode final : public Node {
   }
 };
 FURROW_NODE(IctFaceNode);
+
+// Which way a face looks: the frame render.mesh takes as `facing`, so
+// pictures of a mesh in another axis convention show its face.
+class FaceFacingNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("face.facing", "1",
+                    "Which way a face looks, from its landmarks (the outer eye corners and the mouth): a 3x3 rotation "
+                    "whose columns are the face's right, up and front in the mesh's coordinates, snapped to the mesh's "
+                    "axes (base/face_facing.h): identity for a y-up face looking along +z, and where the landmarks are "
+                    "missing. Give it to render.mesh's `facing` so a mesh written z-up is pictured from its front, upright.")
+        .input("model", "face_model", "the face with its landmarks (face.complete_landmarks')")
+        .output("facing", "matrix", "the face's frame: columns right, up, front");
+  }
+  void compute(ComputeContext& ctx) const override {
+    const FaceModel& m = ctx.in<FaceModelValue>("model")->model;
+    const Eigen::Matrix3d f = face_facing(positions_of(m.neutral), m.landmarks);
+    if (!f.isIdentity())
+      ctx.log().info(fmt::format("the face looks along ({:g}, {:g}, {:g}), its up ({:g}, {:g}, {:g}): pictured so", f(0, 2), f(1, 2),
+                                 f(2, 2), f(0, 1), f(1, 1), f(2, 1)));
+    ctx.out("facing", std::make_shared<Matrix>(Eigen::MatrixXd(f)));
+  }
+};
+FURROW_NODE(FaceFacingNode);
 
 class FaceWarehouseNode final : public Node {
  public:

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "base/box_rotations.h"
 #include "base/vertex_normals.h"
 #include "nodes/registration/surface_locator.h"
 #include "nodes/registration/unit_ratio.h"
@@ -33,20 +34,6 @@ PrincipalFrame principal_frame(const Eigen::MatrixX3d& V) {
   if (f.axes.determinant() < 0) f.axes.col(2) *= -1;
   f.spread2 = C.trace();
   return f;
-}
-
-// The 24 rotations that map the coordinate axes onto (signed) coordinate
-// axes: every way of laying one box's axes onto another's.
-std::vector<Eigen::Matrix3d> box_rotations() {
-  std::vector<Eigen::Matrix3d> out;
-  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-  for (const auto& p : perms)
-    for (int signs = 0; signs < 8; ++signs) {
-      Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
-      for (int r = 0; r < 3; ++r) G(r, p[r]) = (signs >> r) & 1 ? -1 : 1;
-      if (G.determinant() > 0) out.push_back(G);
-    }
-  return out;
 }
 
 struct Samples {

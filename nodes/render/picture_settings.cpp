@@ -15,13 +15,13 @@ Eigen::Vector3d view_direction(const std::string& view) {
   throw std::invalid_argument("unknown view '" + view + "' (front, left, right, three_quarter, top)");
 }
 
-RenderOptions picture_options(const PictureSettings& s, const TriMesh& frame_on) {
+RenderOptions picture_options(const PictureSettings& s, const TriMesh& frame_on, const Eigen::Matrix3d& facing) {
   RenderOptions o;
   o.width = s.width, o.height = s.height;
   if (s.material != "clay" && s.material != "skin") throw std::invalid_argument("unknown material '" + s.material + "' (clay, skin)");
   o.material = s.material == "clay" ? Material::Clay : Material::Skin;
   // margin 1.05 / zoom: the framed mesh fills the picture with 5 % to spare.
-  o.camera = frame_mesh(frame_on, view_direction(s.view), s.fov, 1.05 / s.zoom, double(o.width) / o.height);
+  o.camera = frame_mesh(frame_on, view_direction(s.view), s.fov, 1.05 / s.zoom, double(o.width) / o.height, facing);
   if (s.color_map != "diverging" && s.color_map != "sequential")
     throw std::invalid_argument("unknown colour map '" + s.color_map + "' (diverging, sequential)");
   if (!s.property.empty()) {

@@ -29,7 +29,9 @@ struct PictureSettings {
   double range = 0;                     // ±range (diverging) or 0..range (sequential); 0: automatic
 };
 // Throws std::invalid_argument naming an unknown material, view or colour map.
-RenderOptions picture_options(const PictureSettings& settings, const TriMesh& frame_on);
+// `facing`: the face's frame in the mesh's coordinates (frame_mesh's).
+RenderOptions picture_options(const PictureSettings& settings, const TriMesh& frame_on,
+                              const Eigen::Matrix3d& facing = Eigen::Matrix3d::Identity());
 // The direction (target toward eye) a named view looks from.
 Eigen::Vector3d view_direction(const std::string& view);
 

@@ -11,11 +11,12 @@
 
 namespace furrow {
 
-Camera frame_mesh(const TriMesh& mesh, const Eigen::Vector3d& view, double fov_degrees, double margin, double aspect) {
+Camera frame_mesh(const TriMesh& mesh, const Eigen::Vector3d& view, double fov_degrees, double margin, double aspect,
+                  const Eigen::Matrix3d& facing) {
   Camera cam;
   cam.fov_degrees = fov_degrees;
-  const Eigen::Vector3d back = view.normalized();
-  cam.up = std::abs(back.y()) > 0.99 ? Eigen::Vector3d(0, 0, -1) : Eigen::Vector3d(0, 1, 0);
+  const Eigen::Vector3d back = facing * view.normalized();
+  cam.up = facing * (std::abs(view.normalized().y()) > 0.99 ? Eigen::Vector3d(0, 0, -1) : Eigen::Vector3d(0, 1, 0));
   // The image plane's axes, as render_mesh builds them.
   const Eigen::Vector3d right = (-back).cross(cam.up).normalized(), up = right.cross(-back);
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;  // extent along right, up, back

@@ -20,9 +20,12 @@ struct Camera {
 
 // A camera looking at the mesh from direction `view` (from the target
 // toward the eye), as close as lets the mesh's extent across the view fill
-// an image of `aspect` = width / height, times `margin`.
+// an image of `aspect` = width / height, times `margin`. `view` and the
+// camera's up are in `facing`'s frame (columns: the face's right, up and
+// front in the mesh's coordinates, base/face_facing.h): a mesh written z-up
+// is seen upright from its face's front.
 Camera frame_mesh(const TriMesh& mesh, const Eigen::Vector3d& view = {0, 0, 1}, double fov_degrees = 20,
-                  double margin = 1.08, double aspect = 1);
+                  double margin = 1.08, double aspect = 1, const Eigen::Matrix3d& facing = Eigen::Matrix3d::Identity());
 
 enum class ColorMap { Diverging, Sequential };
 

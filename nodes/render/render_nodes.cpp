@@ -3,6 +3,7 @@
 
 #include "graph/param_binding.h"
 #include "graph/registry.h"
+#include "graph/types/matrix.h"
 #include "nodes/values/float_map.h"
 #include "nodes/values/image.h"
 #include "nodes/values/mesh.h"
@@ -55,13 +56,24 @@ class RenderMeshNode final : public Node {
             .input("mesh", "mesh", "the mesh")
             .input("map", "float_map", "a displacement map over the mesh's UVs (channel 0, the mesh's units along the normal)", true)
             .input("frame_on", "mesh", "frame the camera on this mesh instead (a neutral: one camera for every frame of an animation)", true)
+            .input("facing", "matrix",
+                   "the face's frame in the mesh's coordinates (face.facing's: columns right, up, front): `view` is "
+                   "taken in it, so a mesh written z-up or facing -z is seen from its face's front, upright (without: "
+                   "front is +z, up +y)", true)
             .output("image", "image", "the picture"));
   }
   void compute(ComputeContext& ctx) const override {
     auto mesh = ctx.in<Mesh>("mesh");
     const PictureSettings s = picture_params().read(ctx.params());
     const auto framed = ctx.has_input("frame_on") ? ctx.in<Mesh>("frame_on") : mesh;
-    RenderOptions o = picture_options(s, framed->mesh);
+    Eigen::Matrix3d facing = Eigen::Matrix3d::Identity();
+    if (ctx.has_input("facing")) {
+      const Eigen::MatrixXd& f = ctx.in<Matrix>("facing")->value;
+      if (f.rows() != 3 || f.cols() != 3 || !(f.transpose() * f).isApprox(Eigen::Matrix3d::Identity(), 1e-6) || f.determinant() < 0)
+        throw std::invalid_argument(fmt::format("input 'facing' is a {}x{} matrix, not a rotation (face.facing's)", f.rows(), f.cols()));
+      facing = f;
+    }
+    RenderOptions o = picture_options(s, framed->mesh, facing);
     std::shared_ptr<const FloatMap> map;
     std::vector<float> channel0;  // only for a map of several channels
     if (ctx.has_input("map")) {
