@@ -37,7 +37,7 @@ vars:
   target_landmarks: []      # target=mesh: 68 vertex indices of that file in iBUG order, -1 where it has none (none: found)
   target_landmarks_file: !path ""   # target=mesh: the same list from a file, e.g. the target_landmarks.csv a run wrote, corrected
   target_landmarks_loose: fail   # target=mesh, none given, a real face: landmarks found are rough (warn: take them)
-  landmark_reference: donor # target=mesh: the face its landmarks are found with: donor (procedural) | ict (ict_folder; for real faces)
+  landmark_reference: auto  # target=mesh: the face its landmarks are found with: auto (ict where ict_folder has it, else donor) | donor (procedural) | ict
   target_units: auto        # the target's unit if known (mm, cm, m, in, ft): checked against its size
   mediapipe_file: !path ../../shared/data/mediapipe-canonical/canonical_face_model.obj
   target_rows: 70

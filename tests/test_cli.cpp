@@ -1113,7 +1113,7 @@ TEST(Cli, TheRoutesForOnesOwnFaceReuseTheDemosModelsAndTakeTheAdvicesVars) {
   EXPECT_EQ(learned("examples/mesh_target.yaml", mesh), demo);
   const std::string advice =
       " --set target_landmarks_loose=warn --set target_landmarks_file=face.csv --set target_units=in --set strict=true"
-      " --set ict_folder=.";
+      " --set ict_folder=. --set landmark_reference=auto";
   d.write("face.csv", "-1\n");
   for (const char* g : {"transfer.yaml", "animate.yaml", "examples/mesh_target.yaml"}) {
     auto r = sh("validate " + (graphs / g).string() + (std::string(g).find("examples") == std::string::npos ? " --set target=mesh" : "") + mesh + advice,
@@ -1137,6 +1137,29 @@ TEST(Cli, AMissingIctFolderSaysWhereToGetItAndHowToGiveIt) {
   if (!fs::exists(ict / "vertex_indices.json")) GTEST_SKIP() << "the advice itself needs ICT-FaceKit at " << ict << " (see README: Data)";
   const auto advised = sh("run ict.yaml --out o --cache c --set reference.folder=" + ict.string(), d.path);
   EXPECT_EQ(advised.code, 0) << advised.out;
+}
+
+// The one-command route's landmark reference (landmark_reference: auto):
+// ICT-FaceKit's real face where ict_folder holds it, else the embedded
+// procedural face, saying which and why.
+TEST(Cli, TheAutomaticLandmarkReferenceIsIctWhereItIsThereElseTheProceduralFace) {
+  furrow::test::TempDir d;
+  d.write("ref.yaml", "vars:\n  ict_folder: !path nowhere\ninclude:\n  r: {file: " +
+                          (fs::path(FURROW_SOURCE_DIR) / "graphs" / "lib" / "landmark_reference_auto.yaml").string() +
+                          ", vars: {rows: 40}}\noutputs:\n  model: {from: r.model, file: model.json}\n");
+  const auto bare = sh("run ref.yaml --out bare --cache c", d.path);
+  ASSERT_EQ(bare.code, 0) << bare.out;
+  EXPECT_EQ(read_json(d.path / "bare" / "model.json")["name"], "procedural");
+  EXPECT_NE(bare.out.find("landmarks are found with the procedural face: no ICT-FaceKit at"), std::string::npos) << bare.out;
+  EXPECT_NE(bare.out.find("--set ict_folder="), std::string::npos) << bare.out;
+  const fs::path ict = furrow::test::shared_data() / "ict-facekit-face";
+  if (!fs::exists(ict / "vertex_indices.json")) GTEST_SKIP() << "ICT-FaceKit not at " << ict << " (see README: Data)";
+  const auto real = sh("run ref.yaml --out real --cache c --set ict_folder=" + ict.string(), d.path);
+  ASSERT_EQ(real.code, 0) << real.out;
+  const auto model = read_json(d.path / "real" / "model.json");
+  EXPECT_EQ(model["name"], "ict-facekit");
+  EXPECT_EQ(model["vertices"].get<int>(), 9409);
+  EXPECT_NE(real.out.find("landmarks are found with ICT-FaceKit's face"), std::string::npos) << real.out;
 }
 
 TEST(Cli, MediaPipeTargetBorrowsProceduralExpressions) {

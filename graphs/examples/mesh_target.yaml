@@ -6,8 +6,9 @@
 #
 # The default mesh is MediaPipe's canonical face from ../shared/data (see
 # README: Data). Its landmarks are found with ICT-FaceKit's face as the
-# reference (landmark_reference: ict, from ict_folder): on a real face the
-# procedural one is about 1 cm off. M/renders_target_landmarks.png shows
+# reference where ict_folder holds it (landmark_reference: auto), else with
+# the embedded procedural face, which on a real face is about 1 cm off (the
+# run then stops, saying what to give). M/renders_target_landmarks.png shows
 # them, M/target_landmarks.csv lists them (correct it and give it back with
 # --set target_landmarks_file=M/target_landmarks.csv); M/maps_target_wrinkled.png
 # has the wrinkles colour-mapped, M/renders_target_wrinkled.png shaded.
@@ -25,7 +26,7 @@ vars:
   target_landmarks_file: !path ""   # the same list from a file, e.g. M/target_landmarks.csv, corrected
   target_landmarks_loose: fail   # none given and the reference fits loosely: fail, or warn and take them
   target_units: auto        # the mesh's unit if known (mm, cm, m, in, ft): checked against its size
-  landmark_reference: ict   # donor for meshes shaped like the procedural face
+  landmark_reference: auto  # ict where ict_folder has it, else donor (the procedural face); or name one
   ict_folder: !path ../../../shared/data/ict-facekit-face
   # What the predicted wrinkles are for (as graphs/transfer.yaml's).
   age: 35

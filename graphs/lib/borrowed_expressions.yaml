@@ -28,7 +28,7 @@ vars:
   target_name: mesh
   target_units: auto        # the mesh's unit if known (mm, cm, m, in, ft): checked against its size
   target_landmarks_loose: fail   # none given and the reference fits loosely (a real face): fail, or warn and go on
-  landmark_reference: donor # the face the landmarks are found with: donor (procedural) | ict (a real face, for real meshes)
+  landmark_reference: donor # the face the landmarks are found with: donor (procedural) | ict (a real face, for real meshes) | auto (ict where ict_folder has it)
 include:
   landmark_reference: {file: "landmark_reference_${landmark_reference}.yaml"}
 nodes:

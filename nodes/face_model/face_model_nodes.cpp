@@ -144,6 +144,45 @@ class IctFaceNode final : public Node {
 };
 FURROW_NODE(IctFaceNode);
 
+// The face a mesh's landmarks are found with where the user did not say:
+// ICT-FaceKit's real face where its folder is there (landmarks on a real
+// scan about 0.1 cm off against the procedural face's 1 cm), else the
+// embedded procedural one, so the one-command route works with or without
+// the user's copy of ICT-FaceKit.
+class LandmarkReferenceNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("face.landmark_reference", "1",
+                    "The reference face.complete_landmarks finds a mesh's landmarks with, chosen by what is there: "
+                    "ICT-FaceKit's mean face (every expression, no identity mode) where `ict_folder` holds its "
+                    "FaceXModel, else the procedural face (embedded; rough on real faces). The transfer graphs' "
+                    "landmark_reference=auto.")
+        .output("model", "face_model", "the reference")
+        .param_path("ict_folder", std::string(""), "ICT-FaceKit's FaceXModel folder (with vertex_indices.json), or '' for none")
+        .param_int("rows", 108, "the procedural face's grid rows, where it is the one", 24, 2000);
+  }
+  void compute(ComputeContext& ctx) const override {
+    const fs::path folder = ctx.params().get_string("ict_folder");
+    std::shared_ptr<FaceModelValue> v;
+    if (!folder.empty() && fs::exists(folder / "vertex_indices.json")) {
+      IctOptions o;
+      o.identities = 0;
+      v = std::make_shared<FaceModelValue>(load_ict_facekit(folder, o));
+      ctx.log().info(fmt::format("landmarks are found with ICT-FaceKit's face ({})", folder.string()));
+    } else {
+      ProceduralFaceOptions o;
+      o.rows = int(ctx.params().get_int("rows"));
+      v = std::make_shared<FaceModelValue>(make_procedural_face(o));
+      ctx.log().info(fmt::format(
+          "landmarks are found with the procedural face: no ICT-FaceKit at '{}' (a real face's come out about 1 cm off "
+          "with it; get ICT-FaceKit, MIT, from the public ICT-FaceKit repository and --set ict_folder=/path/to/FaceXModel)",
+          folder.string()));
+    }
+    ctx.out("model", std::move(v));
+  }
+};
+FURROW_NODE(LandmarkReferenceNode);
+
 // Which way a face looks: the frame render.mesh takes as `facing`, so
 // pictures of a mesh in another axis convention show its face.
 class FaceFacingNode final : public Node {

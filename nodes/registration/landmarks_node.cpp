@@ -96,8 +96,17 @@ class CompleteLandmarksNode final : public Node {
     std::vector<ReferenceArticulation> articulations;
     for (const std::string& name : ctx.params().get_strings("articulations"))
       if (const int e = rm.expression_index(name); e >= 0) articulations.push_back({name, rows_of(rm.expression_deltas.col(e))});
-    LandmarkCompletion c = complete_landmarks(triangles_of(rm.neutral), positions_of(rm.neutral), rm.landmarks,
-                                              triangles_of(fm.neutral), V, given, articulations);
+    LandmarkCompletion c;
+    try {
+      c = complete_landmarks(triangles_of(rm.neutral), positions_of(rm.neutral), rm.landmarks, triangles_of(fm.neutral), V, given,
+                             articulations);
+    } catch (const std::runtime_error& e) {
+      // No place fits this reference: the other one may (ICT-FaceKit's real
+      // face and the procedural one differ in extent and shape).
+      throw std::runtime_error(fmt::format("{}; or find them with the other reference face (the transfer graphs: --set "
+                                           "landmark_reference=donor, or =ict)",
+                                           e.what()));
+    }
     auto m = std::make_shared<Metrics>();
     if (c.registered) report_registration(*m, ctx.log(), c.registration);
     if (c.automatic && c.alignment.inner_fit < kCloseFaceFit) {
