@@ -5,7 +5,8 @@ set(FURROW_REPORT_ASSETS
   ${CMAKE_CURRENT_SOURCE_DIR}/report/assets/report.js
   ${CMAKE_CURRENT_SOURCE_DIR}/report/assets/viewer.js
   ${CMAKE_CURRENT_SOURCE_DIR}/report/assets/pick.html
-  ${CMAKE_CURRENT_SOURCE_DIR}/report/assets/pick.js)
+  ${CMAKE_CURRENT_SOURCE_DIR}/report/assets/pick.js
+  ${CMAKE_CURRENT_SOURCE_DIR}/report/assets/view_turns.js)
 add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp
   COMMAND ${CMAKE_COMMAND} "-DASSETS=${FURROW_REPORT_ASSETS}" -DOUT=${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp

@@ -345,6 +345,12 @@ void the_viewer_draws_a_mesh_in_the_middle_of_the_window(const fs::path& run) {
       drawn += std::abs(p[0] - 0x27) + std::abs(p[1] - 0x22) + std::abs(p[2] - 0x1e) > 40;
     }
   EXPECT_GT(double(drawn) / double(total), 0.5) << "the centre of the screenshot is mostly background";
+  // Its view buttons turn it to another side: one "next side" looks from -y
+  // (a z-up scan's front), a roll keeps the direction.
+  const std::string turned = chromium(work.path, url + "&turns=side,roll", "--dump-dom");
+  EXPECT_EQ(attribute(turned, "data-errors"), "0");
+  EXPECT_EQ(attribute(turned, "data-viewer-view"), "0,-1,0") << turned.substr(0, 2000);
+  EXPECT_NE(turned.find("id=\"viewer-roll\""), std::string::npos);
   if (const char* keep = std::getenv("FURROW_KEEP_SCREENSHOT")) fs::copy_file(work.path / "shot.png", keep, fs::copy_options::overwrite_existing);
 }
 

@@ -65,6 +65,7 @@ fs::path write_pick_page(const fs::path& mesh_file, const fs::path& out_dir, con
   copy_three_js(out_dir / "pick" / "vendor", o.warn);
   write_file_atomic(out_dir / "pick" / "mesh.js", "furrowPick(" + d.dump() + ");\n");
   write_file_atomic(out_dir / "pick" / "pick.js", report_asset("pick.js"));
+  write_file_atomic(out_dir / "pick" / "view_turns.js", report_asset("view_turns.js"));
   const fs::path page = out_dir / "pick.html";
   write_file_atomic(page, report_asset("pick.html"));
   return page;

@@ -143,7 +143,7 @@ class PageBuilder {
     data["pick"] = pick_page();
     data["warnings"] = warnings_;
     write_file_atomic(assets_ / "data.js", "window.FURROW_REPORT = " + data.dump() + ";\n");
-    for (const char* a : {"report.js", "viewer.js", "report.css"}) write_file_atomic(assets_ / a, report_asset(a));
+    for (const char* a : {"report.js", "viewer.js", "view_turns.js", "report.css"}) write_file_atomic(assets_ / a, report_asset(a));
     std::string page = report_asset("index.html");
     replace(page, "{{TITLE}}", html_escape(fs::path(data["graph"].value("file", std::string("run"))).filename().string() + " — " +
                                            data["run"].value("status", std::string("?"))));

@@ -149,19 +149,15 @@
   function draw() { if (st && st.renderer) st.renderer.render(st.scene, st.camera); }
 
   // The camera at `dir` from the mesh's centre (a unit vector), `up` up,
-  // the whole mesh in view. OrbitControls takes the up it is made with, so
-  // a new up needs new controls.
+  // the whole mesh in view (view_turns.js).
   function lookFrom(dir, up) {
-    var THREE = st.THREE, c = st.sphere.center, dist = st.sphere.radius / Math.tan(15 * Math.PI / 180) * 1.05;
-    st.camera.position.copy(c).addScaledVector(dir, dist);
-    st.camera.up.copy(up);
-    st.camera.lookAt(c);
-    if (st.renderer) {
-      if (st.controls) st.controls.dispose();
-      st.controls = new THREE.OrbitControls(st.camera, st.renderer.domElement);
-      st.controls.target.copy(c);
-      st.controls.enableDamping = false;
-      st.controls.addEventListener('change', draw);
+    if (st.renderer)
+      st.controls = furrowViewTurns.lookFrom(st.THREE, st.camera, st.controls, st.renderer.domElement, st.sphere.center,
+                                             st.sphere.radius, dir, up, draw);
+    else {
+      st.camera.position.copy(st.sphere.center).addScaledVector(dir, st.sphere.radius * 4);
+      st.camera.up.copy(up);
+      st.camera.lookAt(st.sphere.center);
     }
     st.view = { dir: dir.clone(), up: up.clone() };
     document.body.setAttribute('data-view', [dir.x, dir.y, dir.z].map(function (x) { return x.toFixed(3); }).join(','));
@@ -193,19 +189,13 @@
   }
   // The next of the six sides along the mesh's axes, and a quarter turn
   // about the view: every axis-aligned view in a few clicks.
-  var SIDES = [[0, 0, 1], [1, 0, 0], [0, 0, -1], [-1, 0, 0], [0, 1, 0], [0, -1, 0]];
   function nextSide() {
-    var THREE = st.THREE, dir = st.view.dir, k = 0, best = -Infinity;
-    SIDES.forEach(function (s, i) {
-      var d = dir.x * s[0] + dir.y * s[1] + dir.z * s[2];
-      if (d > best) best = d, k = i;
-    });
-    var s = SIDES[(k + 1) % SIDES.length], next = new THREE.Vector3(s[0], s[1], s[2]);
-    var up = Math.abs(next.y) > 0.5 ? new THREE.Vector3(0, 0, -next.y) : new THREE.Vector3(0, 1, 0);
-    lookFrom(next, up);
+    var v = furrowViewTurns.nextSide(st.THREE, st.view);
+    lookFrom(v.dir, v.up);
   }
   function roll() {
-    lookFrom(st.view.dir, st.view.up.clone().applyAxisAngle(st.view.dir, Math.PI / 2));
+    var v = furrowViewTurns.roll(st.view);
+    lookFrom(v.dir, v.up);
   }
 
   // The vertex under a window position: the nearest corner of the triangle hit first.

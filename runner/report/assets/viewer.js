@@ -122,9 +122,28 @@
       l2.appendChild(col); l2.appendChild(document.createTextNode(' colour by displacement'));
       box.appendChild(l2);
     }
+    // A mesh written z-up or facing -z: turn the view to any side (view_turns.js).
+    [['next side', 'side'], ['roll', 'roll']].forEach(function (b) {
+      var button = document.createElement('button');
+      button.textContent = b[0];
+      button.id = 'viewer-' + b[1];
+      button.onclick = function () { turn(b[1]); };
+      box.appendChild(button);
+    });
     var update = function () { show(output, slider ? Number(slider.value) : 0, { wrinkles: wr ? wr.checked : true, colour: col ? col.checked : false }, frameLabel); };
     [slider, wr, col].forEach(function (c) { if (c) c.addEventListener('input', update); });
     return update;
+  }
+
+  function turn(how) {
+    var s = state;
+    if (!s || !s.bounds) return;
+    var v = how === 'roll' ? furrowViewTurns.roll(s.view) : furrowViewTurns.nextSide(s.THREE, s.view);
+    s.controls = furrowViewTurns.lookFrom(s.THREE, s.camera, s.controls, s.renderer.domElement, s.bounds.center, s.bounds.radius,
+                                          v.dir, v.up, s.draw);
+    s.view = v;
+    document.body.setAttribute('data-viewer-view', [v.dir.x, v.dir.y, v.dir.z].join(','));
+    s.draw();
   }
 
   function show(output, index, opts, frameLabel) {
@@ -159,6 +178,9 @@
       s.mesh = new THREE.Mesh(geo, material);
       s.scene.add(s.mesh);
       if (s.fitted !== output.name) {  // frame the first shape; later frames keep the view
+        if (s.view && !(s.view.dir.z === 1 && s.view.up.y === 1))  // turned for another output: upright controls again
+          s.controls = furrowViewTurns.lookFrom(THREE, s.camera, s.controls, s.renderer.domElement, new THREE.Vector3(), 1,
+                                                new THREE.Vector3(0, 0, 1), new THREE.Vector3(0, 1, 0), s.draw);
         geo.computeBoundingSphere();
         var bs = geo.boundingSphere, d = bs.radius / Math.sin(s.camera.fov * Math.PI / 360);
         s.controls.target.copy(bs.center);
@@ -167,6 +189,14 @@
         s.camera.updateProjectionMatrix();
         s.controls.update();
         s.fitted = output.name;
+        s.bounds = bs.clone();
+        s.view = { dir: new THREE.Vector3(0, 0, 1), up: new THREE.Vector3(0, 1, 0) };
+        // ?turns=side,roll presets the view buttons (links, screenshots), once.
+        var turns = new URLSearchParams(window.location.search).get('turns');
+        if (turns && !s.turned) {
+          s.turned = true;
+          turns.split(',').forEach(turn);
+        }
       }
       s.draw();
       document.body.setAttribute('data-viewer', 'drawn');
