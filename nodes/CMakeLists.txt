@@ -19,6 +19,7 @@ endif()
 add_subdirectory(transfer)
 add_subdirectory(subdivision)
 add_subdirectory(registration)
+add_subdirectory(performance)
 
 add_library(furrow_nodes SHARED
   builtin_module.cpp
