@@ -7,6 +7,7 @@
 #
 #   furrow run graphs/animate.yaml --out A
 #   furrow run graphs/animate.yaml --out A --set wrinkles/transfer.lambda=0.5 transition=12
+#   furrow run graphs/animate.yaml --out A --set performance=take.csv --set performance_seconds=2
 #
 # A/metrics.json: temporal_jitter_eq14, temporal_jitter_eq15 (mean RMS
 # frame-to-frame change of the wrinkle displacement, cm), subdivided_faces;
@@ -42,6 +43,12 @@ vars:
   own_identity: false
   wrinkle_gain: {}
   strict: false             # an input outside what the WEN learned: an error rather than a warning
+  # A captured performance instead of the keyframes: an ARKit CSV in the
+  # Live Link Face layout (--set performance=take.csv), its timecode rate and
+  # how much of it to play (0: all; each frame is a whole transfer).
+  performance: !path ""
+  performance_timecode_fps: 60
+  performance_seconds: 0
   transition: 6             # eased frames between keyframes
   hold: 3                   # frames each keyframe is held
   fps: 15

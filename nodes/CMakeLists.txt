@@ -66,7 +66,7 @@ add_library(furrow_nodes SHARED
   transfer/wrinkle_transfer_node.cpp
   bilinear/reconstruct_node.cpp)
 target_link_libraries(furrow_nodes PUBLIC furrow_graph furrow_base
-  PRIVATE furrow_noise furrow_mesh_io furrow_face_model furrow_wrinkles furrow_render furrow_tensorize furrow_bilinear furrow_subdivision furrow_registration furrow_transfer
+  PRIVATE furrow_noise furrow_mesh_io furrow_face_model furrow_wrinkles furrow_render furrow_tensorize furrow_bilinear furrow_subdivision furrow_registration furrow_transfer furrow_performance
           furrow_image_codec opencv_core opencv_imgproc OpenEXR::OpenEXR)
 
 # The stages that write or decode video files (capture.synthesize,

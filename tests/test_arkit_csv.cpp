@@ -7,10 +7,16 @@
 
 #include <algorithm>
 
+#include <filesystem>
+#include <sstream>
+
+#include "base/npy.h"
 #include "nodes/performance/arkit_csv.h"
+#include "run_furrow.h"
 #include "test_support.h"
 
 using namespace furrow;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -137,4 +143,53 @@ TEST(ArkitCsv, ResamplingIsLinearBetweenCapturedFrames) {
   ASSERT_EQ(s.weights.rows(), 3);
   EXPECT_DOUBLE_EQ(s.weights(1, 0), 0.8);
   EXPECT_THROW(resample(t, 0), std::invalid_argument);
+}
+
+// A Live Link Face take drives a face model's expressions by name through
+// face.expression_animation's `performance`: the procedural face (ARKit's
+// BrowInnerUp to its browInnerUp_L and _R) and ICT-FaceKit's, resampled to
+// the graph's fps.
+TEST(ArkitCsv, ATakeDrivesTheProceduralFaceAndIct) {
+  test::TempDir d;
+  std::string take = live_link_header() + "\n";
+  // One second at 60 fps: the jaw opens 0 -> 1, BrowInnerUp (column 45) falls 1 -> 0.
+  for (int k = 0; k <= 60; ++k) {
+    std::string r = row(k < 60 ? fmt::format("00:00:05:{:02d}.000", k) : std::string("00:00:06:00.000"), 0, 0, k / 60.0, 0);
+    std::vector<std::string> cells;
+    std::istringstream in(r);
+    for (std::string c; std::getline(in, c, ',');) cells.push_back(c);
+    cells[45] = fmt::format("{}", 1 - k / 60.0);
+    take += fmt::format("{}\n", fmt::join(cells, ","));
+  }
+  d.write("take.csv", take);
+  const fs::path ict = test::shared_data() / "ict-facekit-face";
+  const bool has_ict = fs::exists(ict / "vertex_indices.json");
+  for (const std::string face : {"procedural", "ict"}) {
+    if (face == "ict" && !has_ict) continue;
+    const std::string model = face == "ict" ? fmt::format("{{type: face.ict, params: {{folder: !path {}, identities: 0}}}}", ict.string())
+                                            : "{type: face.procedural, params: {rows: 24}}";
+    d.write(face + ".yaml", "nodes:\n  face: " + model +
+                                "\n  anim: {type: face.expression_animation, in: {model: face.model}, params: {performance: !path take.csv, fps: 30}}\n"
+                                "outputs:\n  model: {from: face.model, file: model.json}\n  expressions: anim.expressions\n");
+    const auto r = test::sh("run " + face + ".yaml --out " + face + " --cache c", d.path);
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("31 frames at 30 fps"), std::string::npos) << r.out;
+    const auto names = test::read_json(d.path / face / "model.json")["expressions"];
+    auto at = [&](const std::string& n) {
+      for (size_t i = 0; i < names.size(); ++i)
+        if (names[i] == n) return i;
+      ADD_FAILURE() << face << " has no " << n;
+      return size_t(0);
+    };
+    size_t frames = 0;
+    for (auto& e : fs::directory_iterator(d.path / face / "expressions")) frames += e.path().extension() == ".npy";
+    EXPECT_EQ(frames, 31u) << face;
+    const NpyArray half = read_npy(d.path / face / "expressions" / "000015.npy");  // 0.5 s
+    ASSERT_EQ(half.data.size(), names.size()) << face;
+    EXPECT_NEAR(half.data[at("jawOpen")], 0.5, 1e-9) << face;
+    EXPECT_NEAR(half.data[at("browInnerUp_L")], 0.5, 1e-9) << face;
+    EXPECT_NEAR(half.data[at("browInnerUp_R")], 0.5, 1e-9) << face;
+    EXPECT_NEAR(half.data[at("mouthSmile_L")], 0, 1e-12) << face;
+  }
+  if (!has_ict) GTEST_SKIP() << "ICT-FaceKit not at " << ict << " (see README: Data): the procedural face only";
 }

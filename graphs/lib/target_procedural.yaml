@@ -9,6 +9,9 @@ vars:
   rows: 70
   identity: [0.9, -0.6, 0.4, 0.7, -0.3, 0.5]
   keyframes: [neutral]
+  performance: !path ""          # from the including graph: an ARKit CSV played instead of the keyframes
+  performance_timecode_fps: 60
+  performance_seconds: 0
   transition: 0
   hold: 1
   fps: 30
@@ -22,7 +25,8 @@ nodes:
   expressions:
     type: face.expression_animation
     in: {model: model.model}
-    params: {keyframes: "${keyframes}", transition: "${transition}", hold: "${hold}", fps: "${fps}"}
+    params: {keyframes: "${keyframes}", transition: "${transition}", hold: "${hold}", fps: "${fps}",
+             performance: "${performance}", timecode_fps: "${performance_timecode_fps}", seconds: "${performance_seconds}"}
   expression_faces:
     type: face.instance
     foreach: expression

@@ -1,5 +1,5 @@
 # Performances: blendshape weight tracks captured elsewhere (an ARKit CSV in
 # the Live Link Face layout), read and resampled as plain data; no engine dependency.
-add_library(furrow_performance STATIC arkit_csv.cpp)
+add_library(furrow_performance STATIC arkit_csv.cpp track_to_expressions.cpp)
 target_include_directories(furrow_performance PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(furrow_performance PUBLIC Eigen3::Eigen PRIVATE fmt::fmt)
