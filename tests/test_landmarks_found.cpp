@@ -368,7 +368,7 @@ TEST(LandmarksFound, IctPeopleNeverSeenAsFacesHeadsAndBusts) {
       for (double w : f.bends) EXPECT_LE(w, 0.25) << "person " << person << " as a " << kind;
     }
   }
-  // Measured: mean 0.017-0.063 cm, worst 0.31-0.46 cm (the issue asks 0.3 and 1).
+  // Measured: mean 0.012-0.050 cm, worst 0.26-0.41 cm (the issue asks 0.3 and 1).
   EXPECT_LT(worst_mean, 0.3);
   EXPECT_LT(worst, 1.0);
 }
@@ -392,7 +392,7 @@ TEST(LandmarksFound, IctPeopleWithTheirJawsOpenAndEyesClosed) {
       worst_mean = std::max(worst_mean, f.mean), worst = std::max(worst, f.worst);
       EXPECT_NEAR(f.bends[0], c.jaw, 0.25) << "jawOpen, person " << person << " as a " << c.kind;
     }
-  // Measured: mean 0.018-0.093 cm, worst 0.19-0.48 cm.
+  // Measured: mean 0.028-0.139 cm, worst 0.30-0.75 cm (an eyelid of person 2, its blinks not taken).
   EXPECT_LT(worst_mean, 0.3);
   EXPECT_LT(worst, 1.0);
 }

@@ -23,6 +23,16 @@ namespace furrow {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// ICT-FaceKit is the user's own copy, never bundled: where it is, and how a
+// folder is told to be one.
+constexpr const char* kWhereIctFaceKitIs =
+    "the public ICT-FaceKit repository (MIT; git clone https://github.com/ICT-VGL/ICT-FaceKit, its FaceXModel folder)";
+bool has_ict_facekit(const fs::path& folder) { return fs::exists(folder / "vertex_indices.json"); }
+
+}  // namespace
+
 class ProceduralFaceNode final : public Node {
  public:
   static NodeSpec describe() {
@@ -128,15 +138,14 @@ class IctFaceNode final : public Node {
     const fs::path folder = ctx.params().get_string("folder");
     // Users point Furrow at their own copy (it is not bundled): say where to
     // get it and how to give it, on the graph that was run.
-    if (!fs::exists(folder / "vertex_indices.json"))
+    if (!has_ict_facekit(folder))
       throw std::invalid_argument(fmt::format(
-          "no ICT-FaceKit FaceXModel folder at '{}' (no vertex_indices.json there): get it from the public ICT-FaceKit "
-          "repository (MIT; git clone https://github.com/ICT-VGL/ICT-FaceKit, its FaceXModel folder) and give it "
+          "no ICT-FaceKit FaceXModel folder at '{}' (no vertex_indices.json there): get it from {} and give it "
           "(the graphs that read it: --set ict_folder=/path/to/FaceXModel; this node: {}); where it is only the "
           "face that landmarks are found with (the transfer graphs' landmark_reference=ict), --set "
           "landmark_reference=donor finds them with the procedural face instead (rough on a real face: then give "
           "5, clicked on the page `furrow pick MESH` writes)",
-          folder.string(), ctx.set_advice("folder", "/path/to/FaceXModel")));
+          folder.string(), kWhereIctFaceKitIs, ctx.set_advice("folder", "/path/to/FaceXModel")));
     auto v = std::make_shared<FaceModelValue>(load_ict_facekit(folder, o));
     ctx.log().info(v->summary());
     ctx.out("model", std::move(v));
@@ -164,7 +173,7 @@ class LandmarkReferenceNode final : public Node {
   void compute(ComputeContext& ctx) const override {
     const fs::path folder = ctx.params().get_string("ict_folder");
     std::shared_ptr<FaceModelValue> v;
-    if (!folder.empty() && fs::exists(folder / "vertex_indices.json")) {
+    if (!folder.empty() && has_ict_facekit(folder)) {
       IctOptions o;
       o.identities = 0;
       v = std::make_shared<FaceModelValue>(load_ict_facekit(folder, o));
@@ -175,8 +184,8 @@ class LandmarkReferenceNode final : public Node {
       v = std::make_shared<FaceModelValue>(make_procedural_face(o));
       ctx.log().info(fmt::format(
           "landmarks are found with the procedural face: no ICT-FaceKit at '{}' (a real face's come out about 1 cm off "
-          "with it; get ICT-FaceKit, MIT, from the public ICT-FaceKit repository and --set ict_folder=/path/to/FaceXModel)",
-          folder.string()));
+          "with it; get ICT-FaceKit from {} and --set ict_folder=/path/to/FaceXModel)",
+          folder.string(), kWhereIctFaceKitIs));
     }
     ctx.out("model", std::move(v));
   }

@@ -77,20 +77,18 @@ double region_agreement(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& bent,
 
 ArticulatedReference articulate_reference(const Eigen::MatrixX3i& reference_F, const Eigen::MatrixX3d& reference_V,
                                           const std::vector<ReferenceArticulation>& articulations, const Eigen::MatrixX3i& target_F,
-                                          const Eigen::MatrixX3d& target_V, const UnmarkedAlignment& found,
-                                          const UnmarkedAlignmentOptions& options) {
+                                          const Eigen::MatrixX3d& target_V, const SurfaceLocator& target,
+                                          const UnmarkedAlignment& found, const UnmarkedAlignmentOptions& options) {
   for (const ReferenceArticulation& a : articulations)
     if (a.delta.rows() != reference_V.rows())
       throw std::invalid_argument(fmt::format("articulate_reference: '{}' moves {} vertices of a reference of {}", a.name,
                                               a.delta.rows(), reference_V.rows()));
-  const SurfaceLocator target(target_F, target_V);
   const Eigen::MatrixX3d target_N = vertex_normals(target_F, target_V);
   const double diagonal = (reference_V.colwise().maxCoeff() - reference_V.colwise().minCoeff()).norm();
   const double min_cos = std::cos(options.max_normal_angle * kPi / 180);
   ArticulatedReference out;
   out.positions = reference_V;
   out.weights.assign(articulations.size(), 0.0);
-  out.agreement.assign(articulations.size(), 0.0);
   out.alignment = found;
   for (size_t i = 0; i < articulations.size(); ++i) {
     const std::vector<int> region = moved_region(articulations[i].delta);
@@ -111,11 +109,10 @@ ArticulatedReference articulate_reference(const Eigen::MatrixX3i& reference_F, c
     auto attempt = [&](double w) {
       if (w <= 0 || w > 1) return;
       const Eigen::MatrixX3d bent = out.positions + w * articulations[i].delta;
-      const UnmarkedAlignment r = refine_unmarked(reference_F, bent, target, out.alignment.transform, options);
-      ++out.refinements;
-      if (r.inner_fit < out.alignment.inner_fit - kArticulationMargin) return;  // the rest of the face fits worse
-      const double a = agreement(bent, r.transform);
-      if (a > best) best = a, best_w = w, best_positions = bent, best_alignment = r;
+      const UnmarkedAlignment refined = refine_unmarked(reference_F, bent, target, out.alignment.transform, options);
+      if (refined.inner_fit < out.alignment.inner_fit - kArticulationMargin) return;  // the rest of the face fits worse
+      const double a = agreement(bent, refined.transform);
+      if (a > best) best = a, best_w = w, best_positions = bent, best_alignment = refined;
     };
     for (double w : {0.25, 0.5, 0.75, 1.0}) attempt(w);
     if (best_w > 0) {
@@ -123,13 +120,11 @@ ArticulatedReference articulate_reference(const Eigen::MatrixX3i& reference_F, c
       attempt(coarse - 0.125);
       attempt(coarse + 0.125);
     }
-    out.agreement[i] = unbent;
     if (best_w > 0 && best > unbent + kArticulationMargin) {
       out.positions = std::move(best_positions);
       out.alignment = best_alignment;
       out.alignment.starts = found.starts, out.alignment.runner_up_fit = found.runner_up_fit;
       out.weights[i] = best_w;
-      out.agreement[i] = best;
     }
   }
   return out;

@@ -11,7 +11,7 @@
 // the face, the face's there on the reference), if by a margin over the
 // unbent reference and with the rest of the inner face fitting as well.
 //
-//   ArticulatedReference a = articulate_reference(ref_F, ref_V, {{"jawOpen", dJaw}}, F, V, found, search);
+//   ArticulatedReference a = articulate_reference(ref_F, ref_V, {{"jawOpen", dJaw}}, F, V, SurfaceLocator(F, V), found, search);
 //   a.positions;      // ref_V + 0.75 dJaw, say: the reference to register
 //   a.weights[0];     // 0.75
 //   a.alignment;      // its similarity onto the face, refined
@@ -34,9 +34,7 @@ struct ReferenceArticulation {
 struct ArticulatedReference {
   Eigen::MatrixX3d positions;    // the reference bent by the chosen weights
   std::vector<double> weights;   // per articulation, 0 to 1
-  std::vector<double> agreement; // per articulation, 0-1: how well the part it moves agrees with the face at that weight
   UnmarkedAlignment alignment;   // the found one refined for the bent reference (as found where all weights are 0)
-  int refinements = 0;
 };
 
 // An articulation's weight must agree this much better (0-1) than the
@@ -44,12 +42,13 @@ struct ArticulatedReference {
 // worse at most.
 constexpr double kArticulationMargin = 0.01;
 
-// `found`: align_unmarked's alignment of the unbent reference, with
-// `options` its search's (the focus: the inner face). Throws
+// `found`: the unbent reference's alignment onto the target (align_unmarked's,
+// or refined from given landmarks), with `options` its search's (the focus:
+// the inner face); `target`: the target's locator (F, V's). Throws
 // std::invalid_argument for a delta of another size than the reference.
 ArticulatedReference articulate_reference(const Eigen::MatrixX3i& reference_F, const Eigen::MatrixX3d& reference_V,
                                           const std::vector<ReferenceArticulation>& articulations, const Eigen::MatrixX3i& target_F,
-                                          const Eigen::MatrixX3d& target_V,
+                                          const Eigen::MatrixX3d& target_V, const SurfaceLocator& target,
                                           const UnmarkedAlignment& found, const UnmarkedAlignmentOptions& options);
 
 }  // namespace furrow

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 namespace furrow {
@@ -52,18 +53,20 @@ LandmarkCompletion complete_landmarks(const Eigen::MatrixX3i& reference_F, const
   // only): the face is found without markers, and every landmark the
   // reference has is guessed from there, held loosely (a guess is off by a
   // few millimetres; NICP's surface term is what places it).
+  const UnmarkedAlignmentOptions search = inner_face_search(reference_landmarks);
+  std::optional<SurfaceLocator> locator;  // the face's, for the bending (built once, where there is any)
+  if (!articulations.empty()) locator.emplace(F, V);
   if (pairs.size() < 5) {
     out.automatic = true;
-    const UnmarkedAlignmentOptions search = inner_face_search(reference_landmarks);
     out.alignment = align_unmarked(reference_F, reference_V, F, V, search);
     if (out.alignment.fit < kLeastFaceFit)
-      throw std::runtime_error(fmt::format(
+      throw NoFaceFits(fmt::format(
           "complete_landmarks: no place on the mesh fits the reference face (fit {:.2f} at best, under {}, from {} "
           "starts): give at least 5 landmarks (e.g. the outer eye corners 36 and 45, the nose tip 30, the "
           "mouth corners 48 and 54)",
           out.alignment.fit, kLeastFaceFit, out.alignment.starts));
-    if (!articulations.empty()) {
-      ArticulatedReference bent = articulate_reference(reference_F, reference_V, articulations, F, V, out.alignment, search);
+    if (locator) {
+      ArticulatedReference bent = articulate_reference(reference_F, reference_V, articulations, F, V, *locator, out.alignment, search);
       reference = std::move(bent.positions);
       out.alignment = bent.alignment;
       out.articulation_weights = bent.weights;
@@ -76,7 +79,7 @@ LandmarkCompletion complete_landmarks(const Eigen::MatrixX3i& reference_F, const
       pairs.emplace_back(reference_landmarks[k], at);
     }
     icp.marker_weight = options.marker_weight * kGuessedMarkerWeight;
-  } else if (!articulations.empty()) {
+  } else if (locator) {
     // Given landmarks (5 clicked, say) pin the pose but not an open jaw or
     // closed eyes: the reference is bent as in the search, from the
     // similarity the given pairs make (ICT people with the jaw open and 5
@@ -84,10 +87,9 @@ LandmarkCompletion complete_landmarks(const Eigen::MatrixX3i& reference_F, const
     Eigen::Matrix3Xd from(3, Eigen::Index(pairs.size())), to(3, Eigen::Index(pairs.size()));
     for (size_t i = 0; i < pairs.size(); ++i)
       from.col(Eigen::Index(i)) = reference_V.row(pairs[i].first).transpose(), to.col(Eigen::Index(i)) = V.row(pairs[i].second).transpose();
-    const UnmarkedAlignmentOptions search = inner_face_search(reference_landmarks);
-    const UnmarkedAlignment placed = refine_unmarked(reference_F, reference_V, SurfaceLocator(F, V), umeyama(from, to), search);
+    const UnmarkedAlignment placed = refine_unmarked(reference_F, reference_V, *locator, umeyama(from, to), search);
     if (placed.inner_fit >= 0) {
-      ArticulatedReference bent = articulate_reference(reference_F, reference_V, articulations, F, V, placed, search);
+      ArticulatedReference bent = articulate_reference(reference_F, reference_V, articulations, F, V, *locator, placed, search);
       reference = std::move(bent.positions);
       out.articulation_weights = bent.weights;
     }

@@ -12,6 +12,7 @@
 //
 // Plain Eigen; no engine dependency.
 #include <Eigen/Dense>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,12 @@ inline const std::vector<std::string> kReferenceArticulations = {"jawOpen", "eye
 // A guessed marker's weight against a given one's.
 constexpr double kGuessedMarkerWeight = 0.05;
 
+// No place on the mesh fits the reference (a box; a reference of another
+// extent than the face): a caller may offer another reference.
+struct NoFaceFits : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // `reference_landmarks` and `given` are in the same order (iBUG 68), -1
 // where missing. With fewer than 5 given (none at all, say), the face is
 // first found without markers (align_unmarked.h) and every landmark guessed
@@ -60,7 +67,7 @@ constexpr double kGuessedMarkerWeight = 0.05;
 // `articulations` (its jaw opened, its eyes closed: articulate_reference.h)
 // as far as the face asks, from where the search or the given landmarks
 // placed it, and registered so. Throws std::invalid_argument when the
-// lists differ in length, std::runtime_error when no place on the mesh fits
+// lists differ in length, NoFaceFits when no place on the mesh fits
 // the reference.
 LandmarkCompletion complete_landmarks(const Eigen::MatrixX3i& reference_F, const Eigen::MatrixX3d& reference_V,
                                       const std::vector<int>& reference_landmarks, const Eigen::MatrixX3i& F,

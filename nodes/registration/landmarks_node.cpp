@@ -100,10 +100,10 @@ class CompleteLandmarksNode final : public Node {
     try {
       c = complete_landmarks(triangles_of(rm.neutral), positions_of(rm.neutral), rm.landmarks, triangles_of(fm.neutral), V, given,
                              articulations);
-    } catch (const std::runtime_error& e) {
+    } catch (const NoFaceFits& e) {
       // No place fits this reference: the other one may (ICT-FaceKit's real
       // face and the procedural one differ in extent and shape).
-      throw std::runtime_error(fmt::format("{}; or find them with the other reference face (the transfer graphs: --set "
+      throw NoFaceFits(fmt::format("{}; or find them with the other reference face (the transfer graphs: --set "
                                            "landmark_reference=donor, or =ict)",
                                            e.what()));
     }
