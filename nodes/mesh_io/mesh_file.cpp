@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cctype>
 
+#include <fmt/format.h>
+
+#include "nodes/mesh_io/gltf_reader.h"
 #include "nodes/mesh_io/obj_reader.h"
 #include "nodes/mesh_io/obj_writer.h"
 #include "nodes/mesh_io/ply_reader.h"
@@ -16,6 +19,29 @@ std::string lower_extension(const std::filesystem::path& p) {
   std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
   return e;
 }
+
+// A glTF scene as one mesh; its morph targets as vertex scalars
+// morph_NAME_x, _y, _z (mesh.load makes each a vector property morph_NAME).
+TriMesh read_gltf_mesh(const std::filesystem::path& path, const MeshReadOptions& opts, MeshReadReport* report,
+                       VertexScalars* vertex_scalars) {
+  GltfScene s = read_gltf(path);
+  MeshReadReport rep;
+  TriMesh mesh = build_tri_mesh(s.soup, opts, path.string(), s.where, &rep);
+  rep.warnings = s.warnings;
+  if (vertex_scalars) {
+    vertex_scalars->clear();
+    const std::vector<size_t>& from = rep.source_vertex;
+    for (size_t k = 0; k < s.morph_names.size(); ++k)
+      for (int c = 0; c < 3; ++c) {
+        std::vector<double> v(mesh.n_vertices());
+        for (size_t i = 0; i < v.size(); ++i) v[i] = s.morph_deltas[k][from.empty() ? i : from[i]][c];
+        (*vertex_scalars)[fmt::format("{}{}_{}", kMorphPrefix, s.morph_names[k], "xyz"[c])] = std::move(v);
+      }
+  }
+  if (report) *report = rep;
+  return mesh;
+}
+
 }  // namespace
 
 TriMesh read_mesh(const std::filesystem::path& path, const MeshReadOptions& opts, MeshReadReport* report,
@@ -26,7 +52,8 @@ TriMesh read_mesh(const std::filesystem::path& path, const MeshReadOptions& opts
     return read_obj(path, opts, report);
   }
   if (ext == ".ply") return read_ply(path, opts, report, vertex_scalars);
-  throw MeshReadError(path.string() + ": unknown mesh format '" + ext + "' (.obj or .ply)");
+  if (ext == ".glb" || ext == ".gltf") return read_gltf_mesh(path, opts, report, vertex_scalars);
+  throw MeshReadError(path.string() + ": unknown mesh format '" + ext + "' (.obj, .ply, .glb or .gltf)");
 }
 
 void write_mesh(const std::filesystem::path& path, const TriMesh& mesh, const VertexScalars& vertex_scalars, bool ply_ascii) {

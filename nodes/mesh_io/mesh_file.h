@@ -1,5 +1,7 @@
 #pragma once
-// One entry point for mesh files, by extension (.obj or .ply, any case):
+// One entry point for mesh files, by extension (.obj, .ply, .glb or .gltf,
+// any case; a glTF scene's morph targets come as vertex scalars
+// morph_NAME_x/_y/_z, its clips from gltf_reader.h):
 //
 //   MeshReadReport rep;
 //   VertexScalars extra;                       // PLY vertex properties, by name
@@ -10,6 +12,10 @@
 #include "nodes/mesh_io/polygon_soup.h"
 
 namespace furrow {
+
+// The prefix of a morph target's vertex property (morph_jawOpen: each
+// vertex's offset at weight 1).
+inline constexpr const char* kMorphPrefix = "morph_";
 
 // Throws MeshReadError for an unknown extension or a broken file.
 TriMesh read_mesh(const std::filesystem::path& path, const MeshReadOptions& opts = {}, MeshReadReport* report = nullptr,

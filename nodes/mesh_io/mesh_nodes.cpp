@@ -1,5 +1,5 @@
-// mesh.load: an OBJ or PLY file as a mesh value (export one with an output's
-// `file: name.ply` or `.obj`).
+// mesh.load: an OBJ, PLY or glTF file as a mesh value (export one with an
+// output's `file: name.ply` or `.obj`).
 #include <fmt/format.h>
 
 #include "graph/registry.h"
@@ -45,6 +45,7 @@ void attach_properties(Mesh& m, VertexScalars scalars) {
 
 // What the hygiene did, as warnings a user reads and metrics a graph keeps.
 void report_hygiene(const MeshReadReport& rep, const std::string& file, Logger& log, Metrics& m) {
+  for (const std::string& w : rep.warnings) log.warn(w);
   if (rep.dropped_degenerate || rep.dropped_non_manifold)
     log.warn(fmt::format("{}: dropped {} degenerate and {} non-manifold triangles", file, rep.dropped_degenerate,
                          rep.dropped_non_manifold));
@@ -72,16 +73,18 @@ class MeshLoadNode final : public Node {
  public:
   static NodeSpec describe() {
     return NodeSpec("mesh.load", "2",
-                    "An OBJ or PLY mesh file (ascii or binary PLY) as a triangle mesh: per-corner UVs and seams kept, "
-                    "polygons triangulated, degenerate and non-manifold faces dropped and counted, PLY vertex properties "
-                    "kept by name. For meshes from elsewhere (on by default): windings made consistent and outward, "
+                    "An OBJ, PLY (ascii or binary) or glTF 2.0 (.glb, .gltf) mesh file as a triangle mesh: per-corner UVs "
+                    "and seams kept, polygons triangulated, degenerate and non-manifold faces dropped and counted, PLY "
+                    "vertex properties kept by name. A glTF scene: every triangle primitive placed by its node, welded "
+                    "at UV seams, its morph targets as vector properties morph_NAME (meshopt-compressed, quantized "
+                    "and sparse data read; skins ignored). For meshes from elsewhere (on by default): windings made consistent and outward, "
                     "vertices no triangle uses dropped (source_vertex maps the rest to the file's indices), holes counted.")
         .output("mesh", "mesh", "the mesh")
         .output("metrics", "metrics",
                 "mesh_vertices, mesh_triangles, mesh_dropped_degenerate, mesh_dropped_non_manifold, "
                 "mesh_dropped_unreferenced, mesh_reoriented, mesh_components, mesh_non_orientable, mesh_boundary_loops")
         .output("source_vertex", "vector", "each vertex's index in the file (for landmark lists written against the file)")
-        .param_path("file", std::nullopt, "the .obj or .ply file")
+        .param_path("file", std::nullopt, "the .obj, .ply, .glb or .gltf file")
         .param_int("keep_vertices", 0, "keep only the first N vertices (0: all); faces using others are dropped", 0, 1e9)
         .param_bool("strict", false, "a non-manifold face is an error rather than dropped")
         .param_bool("orient", true, "wind every triangle consistently with its neighbours, and outward")

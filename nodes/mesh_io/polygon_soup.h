@@ -43,6 +43,7 @@ struct MeshReadReport {
   size_t boundary_loops = 0;          // holes and open rims (a face mask has its rim, eyes and mouth)
   std::vector<size_t> source_vertex;  // file index of each vertex; empty: the identity
   bool has_uvs = false;
+  std::vector<std::string> warnings;  // what a format's reader left out (glTF: skins, node motion)
 };
 
 // Named per-vertex scalars a file carries beside positions (PLY properties
