@@ -8,10 +8,12 @@
 #   furrow run graphs/animate.yaml --out A
 #   furrow run graphs/animate.yaml --out A --set wrinkles/transfer.lambda=0.5 transition=12
 #   furrow run graphs/animate.yaml --out A --set performance=take.csv --set performance_seconds=2
+#   furrow run graphs/animate.yaml --out A --set target=mesh --set target_mesh=face.glb --set performance=face.glb
 #
 # A/metrics.json: temporal_jitter_eq14, temporal_jitter_eq15 (mean RMS
 # frame-to-frame change of the wrinkle displacement, cm), subdivided_faces;
-# A/video.avi; A/frames/ (one PNG per frame).
+# A/video.avi; A/frames/ (one PNG per frame); A/target_wrinkled/ (one OBJ per
+# frame) and A/target_wrinkled.glb (them as one animated glTF).
 vars:
   face: procedural
   ict_folder: !path ../../shared/data/ict-facekit-face   # beside the project
@@ -28,7 +30,7 @@ vars:
   seed: 1
   target: procedural        # procedural | ict | mediapipe | head | mesh (target_mesh, target_landmarks, target_units)
   target_file: !path "lib/target_${target}.yaml"   # or a target graph of your own, with lib/target_mesh.yaml's vars and outputs
-  target_mesh: !path ""     # target=mesh: your face (OBJ or PLY)
+  target_mesh: !path ""     # target=mesh: your face (OBJ, PLY, or glTF/GLB: its morph targets perform the animation)
   target_landmarks: []      # target=mesh: 68 vertex indices of that file in iBUG order, -1 where it has none (none: found)
   target_landmarks_file: !path ""   # target=mesh: the same list from a file, e.g. the target_landmarks.csv a run wrote, corrected
   target_landmarks_loose: fail   # target=mesh, none given, a real face: landmarks found are rough (warn: take them)
@@ -44,11 +46,18 @@ vars:
   wrinkle_gain: {}
   strict: false             # an input outside what the WEN learned: an error rather than a warning
   # A captured performance instead of the keyframes: an ARKit CSV in the
-  # Live Link Face layout (--set performance=take.csv), its timecode rate and
-  # how much of it to play (0: all; each frame is a whole transfer).
+  # Live Link Face layout (--set performance=take.csv) or a glTF/GLB clip of
+  # morph weights (--set performance=face.glb: a rigged face's own clip), a
+  # CSV's timecode rate, a glTF's clip by name ('': the first), and how much
+  # of it to play (0: all; each frame is a whole transfer).
   performance: !path ""
   performance_timecode_fps: 60
+  performance_clip: ""
   performance_seconds: 0
+  # target=mesh, a glTF face with morph targets of its own: perform with them
+  # (own), borrow the donor's by Eq. 11 (borrowed), or own where the
+  # animation moves any of them (auto).
+  target_expressions: auto
   transition: 6             # eased frames between keyframes
   hold: 3                   # frames each keyframe is held
   fps: 15
@@ -73,6 +82,10 @@ nodes:
     foreach: [left, right, third]
     in: {left: wrinkles.coarse_renders, right: wrinkles.eq14_map_renders, third: wrinkles.wrinkle_map_renders}
   video: {type: video.encode, in: {images: frame_images.image}, params: {fps: "${fps}"}}
+  # The wrinkled animation as one GLB (the first frame the mesh, each later
+  # frame a morph target, a clip at the frames' times): what an engine or a
+  # DCC tool imports; the run page's viewer plays it.
+  glb: {type: mesh.export_gltf, in: {frames: wrinkles.whole}, params: {fps: "${fps}", name: "${target}"}}
   transfers: {type: metrics.merge, in: {eq15_: wrinkles.transfer.metrics, eq14_: wrinkles.eq14.metrics}}
   jitter:
     type: metrics.select
@@ -86,6 +99,8 @@ outputs:
   frames: frame_images.image
   video: video.video
   target_wrinkled: wrinkles.whole             # with the mesh's other pieces (eyeballs, teeth), if any
+  target_wrinkled_glb: {from: glb.glb, file: target_wrinkled.glb}   # the same frames as one animated GLB
+  glb: {from: glb.metrics}
   training_vae: {from: wrinkles.learn.vae.history, file: training/vae}   # loss per epoch: the run page's curves
   training_wen: {from: wrinkles.learn.wen.history, file: training/wen}
   target_landmarks: {from: wrinkles.target.landmarks.landmarks, file: target_landmarks.csv}   # 68 vertex indices (-1: none)

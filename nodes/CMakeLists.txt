@@ -28,12 +28,14 @@ add_library(furrow_nodes SHARED
   values/exr_file.cpp
   values/image.cpp
   values/video.cpp
+  values/gltf_file.cpp
   core/sequence_nodes.cpp
   core/metrics_nodes.cpp
   core/split_node.cpp
   core/matrix_nodes.cpp
   noise/noise_node.cpp
   mesh_io/mesh_nodes.cpp
+  mesh_io/mesh_gltf_node.cpp
   mesh_io/mesh_distance_node.cpp
   mesh_io/mesh_kept_depth_node.cpp
   mesh_io/mesh_patterns_node.cpp
@@ -45,6 +47,7 @@ add_library(furrow_nodes SHARED
   face_model/head_node.cpp
   face_model/face_grid_node.cpp
   face_model/expression_animation_node.cpp
+  performance/morph_animation_node.cpp
   wrinkles/wrinkle_node.cpp
   wrinkles/realism_node.cpp
   render/render_nodes.cpp

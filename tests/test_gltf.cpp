@@ -13,11 +13,15 @@
 #include <set>
 #include <tuple>
 
+#include "base/mesh_arrays.h"
 #include "grid_mesh.h"
+#include "nodes/face_model/face_model.h"
+#include "nodes/face_model/procedural_face.h"
 #include "nodes/mesh_io/glb_container.h"
 #include "nodes/mesh_io/gltf_reader.h"
 #include "nodes/mesh_io/gltf_writer.h"
 #include "nodes/mesh_io/mesh_file.h"
+#include "run_furrow.h"
 #include "test_support.h"
 
 using namespace furrow;
@@ -201,4 +205,83 @@ TEST(Gltf, BrokenFilesAreErrorsNamingTheFile) {
   const nlohmann::json empty = {{"asset", {{"version", "2.0"}}}, {"nodes", {{{"name", "x"}}}}};
   EXPECT_NE(error_reading(write_file(d, "empty.gltf", empty.dump())).find("empty.gltf: the scene has no triangles"), std::string::npos)
       << error_reading(d.path / "empty.gltf");
+}
+
+namespace {
+
+// The procedural face rigged as a glTF face is: its neutral and a few of its
+// expressions as morph targets named as ARKit rigs name them (browInnerUp
+// unsplit, mouthSmileLeft in the long spelling), and a clip of 4 keys.
+GltfMorphMesh rigged_procedural_face(const FaceModel& fm) {
+  const Eigen::VectorXd id = (Eigen::VectorXd(4) << 0.5, -0.4, 0.3, 0.2).finished();
+  GltfMorphMesh m;
+  m.F = triangles_of(fm.neutral);
+  m.V = identity_face(fm, id);
+  m.corner_uv = corner_uvs_of(fm.neutral);
+  const std::vector<std::pair<std::string, std::vector<std::string>>> rig = {
+      {"jawOpen", {"jawOpen"}}, {"browInnerUp", {"browInnerUp_L", "browInnerUp_R"}}, {"mouthSmileLeft", {"mouthSmile_L"}}};
+  for (const auto& [name, parts] : rig) {
+    m.morph_names.push_back(name);
+    m.morph_deltas.push_back(expression_face(fm, id, expression_weights(fm, parts)) - m.V);
+  }
+  m.clip_name = "take";
+  m.clip_times = {0, 0.1, 0.2, 0.3};
+  m.clip_weights.resize(4, 3);
+  m.clip_weights << 0, 1, 0, 0.3, 0.6, 0, 0.6, 0.3, 0.2, 1, 0, 0.4;  // jaw opens as the brows fall
+  return m;
+}
+
+}  // namespace
+
+// The route the README gives a rigged face: animate.yaml with target=mesh,
+// target_mesh=FACE.glb and performance=FACE.glb (its own clip). The face
+// performs with its own targets (no Eq. 11), and the run folder's GLB has
+// the clip's frames, the OBJs' vertices, and the first OBJ as its mesh.
+TEST(GltfRoute, ARiggedGlbPlaysItsOwnClipThroughAnimateAndComesBackAsAGlb) {
+  FURROW_SKIP_WITHOUT_LEARNING();
+  const test::TempDir d;
+  const FaceModel fm = make_procedural_face({40});
+  write_file(d, "face.glb", write_glb(rigged_procedural_face(fm), {.meshopt = true}));
+  std::string landmarks = "[";
+  for (size_t i = 0; i < fm.landmarks.size(); ++i) landmarks += (i ? "," : "") + std::to_string(fm.landmarks[i]);
+  landmarks += "]";
+  const std::string graph = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "animate.yaml").string();
+  const std::string sets = " --set subjects=3 --set seconds=1.5 --set model_subjects=5 --set map_size=32 --set held_out_subjects=1"
+                           " --set vae_epochs=2 --set wen_epochs=2 --set fps=10 --set render_width=120 --set render_height=150"
+                           " --set target=mesh --set target_mesh=face.glb --set performance=face.glb --set 'target_landmarks=" +
+                           landmarks + "'";
+  const auto r = test::sh("run " + graph + " --out A --cache c -j 2" + sets, d.path);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("the face performs 4 frames with its own morph targets (3 of 3 moved)"), std::string::npos) << r.out;
+  // Eq. 11 gives the donor's expressions to no frame (6.1's, onto the reference, still runs).
+  bool seen = false;
+  const auto record = test::read_json(d.path / "A" / "run.json");  // held: a range-for over a temporary's member reads freed memory
+  for (const auto& n : record["nodes"])
+    if (n["id"] == "wrinkles/target/borrowed/expression_faces") {
+      seen = true;
+      EXPECT_EQ(n["frames"], 0) << "Eq. 11 ran for a face that performs itself: " << n;
+    }
+  EXPECT_TRUE(seen);
+
+  const GltfScene glb = read_gltf(d.path / "A" / "target_wrinkled.glb");
+  ASSERT_EQ(glb.clips.size(), 1u);
+  EXPECT_EQ(glb.clips[0].times.size(), 4u);  // 0.3 s at 10 fps
+  EXPECT_NEAR(glb.clips[0].times.back(), 0.3, 1e-6);
+  const TriMesh first = read_mesh(d.path / "A" / "target_wrinkled" / "000000.obj");
+  ASSERT_EQ(glb.soup.positions.size(), first.n_vertices());
+  double worst = 0;
+  for (auto v : first.vertices()) worst = std::max(worst, (first.point(v) - glb.soup.positions[size_t(v.idx())]).norm());
+  EXPECT_LT(worst, 1e-5) << "the GLB's mesh is not the first frame's OBJ";
+  // The last frame is its morph target: the jaw open, as the face's own jawOpen opens it.
+  const TriMesh last = read_mesh(d.path / "A" / "target_wrinkled" / "000003.obj");
+  ASSERT_EQ(glb.morph_deltas.size(), 3u);
+  double worst_last = 0, moved = 0;
+  for (auto v : last.vertices()) {
+    const auto expected = last.point(v) - first.point(v);
+    worst_last = std::max(worst_last, (expected - glb.morph_deltas[2][size_t(v.idx())]).norm());
+    moved = std::max(moved, expected.norm());
+  }
+  EXPECT_LT(worst_last, 1e-5);
+  const Eigen::MatrixX3d jaw = rigged_procedural_face(fm).morph_deltas[0];
+  EXPECT_GT(moved, 0.8 * jaw.rowwise().norm().maxCoeff()) << "the jaw did not open";
 }

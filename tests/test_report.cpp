@@ -14,8 +14,10 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "nodes/mesh_io/gltf_reader.h"
 #include "nodes/mesh_io/mesh_file.h"
 #include "run_furrow.h"
 #include "test_support.h"
@@ -354,6 +356,46 @@ void the_viewer_draws_a_mesh_in_the_middle_of_the_window(const fs::path& run) {
   if (const char* keep = std::getenv("FURROW_KEEP_SCREENSHOT")) fs::copy_file(work.path / "shot.png", keep, fs::copy_options::overwrite_existing);
 }
 
+// The exported GLB (animate.yaml's target_wrinkled.glb) plays with its clip
+// in the viewer (GLTFLoader, AnimationMixer): stopped at the first and the
+// last keyframe, the face is drawn both times and not the same.
+void the_viewer_plays_the_exported_glb_and_its_frames_differ(const fs::path& run) {
+  const json data = page_data(run);
+  const json* o = output_named(data, "target_wrinkled_glb", "gltf");
+  ASSERT_NE(o, nullptr);
+  ASSERT_TRUE(o->contains("script")) << *o;
+  const furrow::GltfScene glb = furrow::read_gltf(run / (*o)["file"].get<std::string>());
+  ASSERT_EQ(glb.clips.size(), 1u);
+  const double end = glb.clips[0].times.back();
+  ASSERT_GT(end, 0);
+  TempDir work;
+  std::vector<cv::Mat> shots;
+  for (const double t : {0.0, end}) {
+    const std::string url = "file://" + fs::absolute(run / "index.html").string() + "?play=target_wrinkled_glb&t=" + fmt::format("{}", t);
+    const std::string dom = chromium(work.path, url, "--dump-dom");
+    EXPECT_EQ(attribute(dom, "data-viewer"), "drawn") << dom.substr(0, 3000);
+    EXPECT_EQ(attribute(dom, "data-errors"), "0") << dom.substr(0, 3000);
+    EXPECT_NEAR(std::stod("0" + attribute(dom, "data-viewer-time")), t, 1e-3);
+    const fs::path png = work.path / fmt::format("t{}.png", shots.size());
+    chromium(work.path, url, "--screenshot='" + png.string() + "'");
+    shots.push_back(cv::imread(png.string()));
+    ASSERT_FALSE(shots.back().empty());
+  }
+  ASSERT_EQ(shots[0].size(), shots[1].size());
+  cv::Mat diff;
+  cv::absdiff(shots[0], shots[1], diff);
+  cv::cvtColor(diff, diff, cv::COLOR_BGR2GRAY);
+  const int changed = cv::countNonZero(diff > 24);
+  EXPECT_GT(changed, 200) << "the first and last keyframes look the same";
+  size_t face = 0;  // pixels that are not the viewer's background, in the first
+  for (int y = 0; y < shots[0].rows; ++y)
+    for (int x = 0; x < shots[0].cols; ++x) {
+      const cv::Vec3b p = shots[0].at<cv::Vec3b>(y, x);
+      face += std::abs(p[0] - 0x27) + std::abs(p[1] - 0x22) + std::abs(p[2] - 0x1e) > 40;
+    }
+  EXPECT_GT(face, size_t(shots[0].total() / 20)) << "the face is not drawn";
+}
+
 }  // namespace
 
 TEST_F(AnimationPage, ThePageHoldsTheMeshesCurvesAndVideoOfTheRun) {
@@ -366,6 +408,11 @@ TEST_F(AnimationPage, ChromiumShowsThePageWithoutErrorsAndTheViewerDrawsAMesh) {
   if (!have_chromium()) GTEST_SKIP() << "chromium is not installed (Debian package chromium; make deps installs it)";
   chromium_loads_the_page_without_errors_and_finds_its_parts(run());
   the_viewer_draws_a_mesh_in_the_middle_of_the_window(run());
+}
+
+TEST_F(AnimationPage, ChromiumPlaysTheExportedGlbWithItsClip) {
+  if (!have_chromium()) GTEST_SKIP() << "chromium is not installed (Debian package chromium; make deps installs it)";
+  the_viewer_plays_the_exported_glb_and_its_frames_differ(run());
 }
 
 // furrow pick on a bundled face (the procedural one, written as an OBJ): in

@@ -22,6 +22,7 @@ vars:
   keyframes: [neutral]
   performance: !path ""          # from the including graph: an ARKit CSV played instead of the keyframes
   performance_timecode_fps: 60
+  performance_clip: ""
   performance_seconds: 0
   transition: 0
   hold: 1
@@ -51,7 +52,8 @@ nodes:
     type: face.expression_animation
     in: {model: donor_model.model}
     params: {keyframes: "${keyframes}", transition: "${transition}", hold: "${hold}", fps: "${fps}",
-             performance: "${performance}", timecode_fps: "${performance_timecode_fps}", seconds: "${performance_seconds}"}
+             performance: "${performance}", timecode_fps: "${performance_timecode_fps}", clip: "${performance_clip}",
+             seconds: "${performance_seconds}"}
   donor_faces:
     type: face.instance
     foreach: expression

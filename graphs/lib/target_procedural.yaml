@@ -9,8 +9,9 @@ vars:
   rows: 70
   identity: [0.9, -0.6, 0.4, 0.7, -0.3, 0.5]
   keyframes: [neutral]
-  performance: !path ""          # from the including graph: an ARKit CSV played instead of the keyframes
+  performance: !path ""          # from the including graph: an ARKit CSV or a glTF clip played instead of the keyframes
   performance_timecode_fps: 60
+  performance_clip: ""
   performance_seconds: 0
   transition: 0
   hold: 1
@@ -26,7 +27,8 @@ nodes:
     type: face.expression_animation
     in: {model: model.model}
     params: {keyframes: "${keyframes}", transition: "${transition}", hold: "${hold}", fps: "${fps}",
-             performance: "${performance}", timecode_fps: "${performance_timecode_fps}", seconds: "${performance_seconds}"}
+             performance: "${performance}", timecode_fps: "${performance_timecode_fps}", clip: "${performance_clip}",
+             seconds: "${performance_seconds}"}
   expression_faces:
     type: face.instance
     foreach: expression

@@ -108,9 +108,10 @@ FURROW_NODE(LengthNode);
 class ConcatNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("seq.concat", "1",
+    return NodeSpec("seq.concat", "2",
                     "Two sequences one after the other (the first's frames, then the second's), e.g. two faces' "
-                    "results to compare as one set. Frame times are kept when both have them.")
+                    "results to compare as one set, or one route's frames and another's where only one has any. Frame "
+                    "times are kept when both have them (an empty one has none to lose).")
         .input("first", "seq<any>", "the first frames")
         .input("second", "seq<any>", "the frames after them, of the same type")
         .output("frames", "seq<any>", "both");
@@ -121,7 +122,7 @@ class ConcatNode final : public Node {
       throw std::runtime_error("input 'first' holds " + a->elem_type + ", 'second' " + b->elem_type);
     auto out = std::make_shared<Sequence>();
     out->elem_type = a->size() ? a->elem_type : b->elem_type;
-    const bool times = !a->times.empty() && !b->times.empty();
+    const bool times = (a->size() || b->size()) && (!a->size() || !a->times.empty()) && (!b->size() || !b->times.empty());
     for (const Sequence* s : {a.get(), b.get()})
       for (size_t i = 0; i < s->size(); ++i) {
         out->push_from(*s, i);

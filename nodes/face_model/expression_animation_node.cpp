@@ -11,7 +11,7 @@
 #include "graph/types/sequence.h"
 #include "nodes/face_model/expression_animation.h"
 #include "nodes/face_model/face_model_value.h"
-#include "nodes/performance/arkit_csv.h"
+#include "nodes/performance/performance_file.h"
 #include "nodes/performance/track_to_expressions.h"
 
 namespace furrow {
@@ -33,9 +33,10 @@ class ExpressionAnimationNode final : public Node {
         .param_int("hold", 2, "frames each keyframe is held", 0, 100000)
         .param_float("fps", 30, "frames per second (frame times)", 1e-3, 1e6)
         .param_path("performance", std::string(""),
-                    "an ARKit CSV (Live Link Face: Timecode, BlendShapeCount, EyeBlinkLeft, ...) to play instead of "
-                    "the keyframes ('' for none)")
-        .param_float("timecode_fps", 60, "the performance's timecode rate (what its frame field counts)", 1e-3, 1e6)
+                    "an ARKit CSV (Live Link Face: Timecode, BlendShapeCount, EyeBlinkLeft, ...) or a .glb/.gltf "
+                    "with a clip of morph weights, to play instead of the keyframes ('' for none)")
+        .param_float("timecode_fps", 60, "a CSV performance's timecode rate (what its frame field counts)", 1e-3, 1e6)
+        .param_string("clip", std::string(""), "a glTF performance's clip, by name ('': the first that moves morph weights)")
         .param_float("seconds", 0, "play the performance's first this many seconds (0: all)", 0, 1e9);
   }
   void compute(ComputeContext& ctx) const override {
@@ -68,13 +69,10 @@ class ExpressionAnimationNode final : public Node {
   // The captured weights at `fps`, in the model's expression order.
   static std::shared_ptr<Sequence> performance(ComputeContext& ctx, const FaceModel& fm, const std::string& file, double fps) {
     std::vector<std::string> warnings, unused;
-    WeightTrack track = resample(read_arkit_csv(file, {ctx.params().get_float("timecode_fps")}, warnings), fps);
+    WeightTrack track =
+        resample(read_performance(file, {ctx.params().get_float("timecode_fps"), ctx.params().get_string("clip")}, warnings), fps);
     for (const std::string& w : warnings) ctx.log().warn(w);
-    if (const double seconds = ctx.params().get_float("seconds"); seconds > 0) {
-      const Eigen::Index keep = std::min<Eigen::Index>(track.weights.rows(), Eigen::Index(std::floor(seconds * fps + 1e-9)) + 1);
-      track.weights.conservativeResize(keep, Eigen::NoChange);
-      track.times.resize(size_t(keep));
-    }
+    keep_first_seconds(track, ctx.params().get_float("seconds"), fps);
     const Eigen::MatrixXd w = track_to_expressions(track, fm.expression_names, unused);
     if (!unused.empty())
       ctx.log().warn(fmt::format("{}: {} blendshape(s) move in the performance that the model '{}' has no expression for: {}", file,

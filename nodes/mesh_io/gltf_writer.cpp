@@ -81,19 +81,26 @@ std::string write_glb(const GltfMorphMesh& m, const GltfWriteOptions& options) {
     throw std::invalid_argument("write_glb: clip_weights is clip_times × morph targets");
   if (nf == 0 || m.F.minCoeff() < 0 || m.F.maxCoeff() >= nv) throw std::invalid_argument("write_glb: triangles index past the vertices");
 
-  // glTF vertices: one per (position, uv) pair.
-  std::vector<Eigen::Index> source;  // glTF vertex -> mesh vertex
-  std::vector<float> uv;
+  // glTF vertices: one per (position, uv) pair. Vertex v's first pair is
+  // glTF vertex v, the seam's other copies follow the mesh's vertices, so a
+  // reader that welds them (read_gltf) gives the mesh's own vertex order
+  // back: landmark lists and per-frame OBJs keep their indices.
+  std::vector<Eigen::Index> source(static_cast<size_t>(nv));  // glTF vertex -> mesh vertex
+  for (Eigen::Index v = 0; v < nv; ++v) source[size_t(v)] = v;
+  std::vector<float> uv(size_t(nv) * 2, 0.0f);
+  std::vector<bool> placed(size_t(nv), false);
   std::vector<unsigned> index(size_t(nf) * 3);
   std::map<std::tuple<Eigen::Index, double, double>, unsigned> vertex_of;
   for (Eigen::Index f = 0; f < nf; ++f)
     for (int c = 0; c < 3; ++c) {
       const Eigen::Index v = m.F(f, c);
       const double u = m.corner_uv.size() ? m.corner_uv(f, 2 * c) : 0, w = m.corner_uv.size() ? m.corner_uv(f, 2 * c + 1) : 0;
-      auto [it, fresh] = vertex_of.try_emplace({v, u, w}, unsigned(source.size()));
+      const unsigned next = placed[size_t(v)] ? unsigned(source.size()) : unsigned(v);
+      auto [it, fresh] = vertex_of.try_emplace({v, u, w}, next);
       if (fresh) {
-        source.push_back(v);
-        uv.push_back(float(u)), uv.push_back(float(1.0 - w));  // glTF's v runs down the image
+        if (placed[size_t(v)]) source.push_back(v), uv.push_back(0.0f), uv.push_back(0.0f);
+        placed[size_t(v)] = true;
+        uv[2 * size_t(it->second)] = float(u), uv[2 * size_t(it->second) + 1] = float(1.0 - w);  // glTF's v runs down the image
       }
       index[size_t(f * 3 + c)] = it->second;
     }

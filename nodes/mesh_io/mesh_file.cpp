@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "base/file_extension.h"
 #include "nodes/mesh_io/gltf_reader.h"
 #include "nodes/mesh_io/obj_reader.h"
 #include "nodes/mesh_io/obj_writer.h"
@@ -14,11 +15,6 @@
 namespace furrow {
 
 namespace {
-std::string lower_extension(const std::filesystem::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return e;
-}
 
 // A glTF scene as one mesh; its morph targets as vertex scalars
 // morph_NAME_x, _y, _z (mesh.load makes each a vector property morph_NAME).

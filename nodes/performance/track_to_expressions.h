@@ -2,7 +2,8 @@
 // A weight track (arkit_csv.h) as a face model's expression weights: each
 // track name drives the model's expression of that name, or where the model
 // splits it by side (ICT's browInnerUp_L and _R for ARKit's one BrowInnerUp)
-// both halves; the model's other expressions stay 0.
+// both halves; a track split by side drives a model's one unsplit
+// expression with the mean of its halves; the model's other expressions stay 0.
 //
 //   std::vector<std::string> unused;
 //   Eigen::MatrixXd w = track_to_expressions(track, model.expression_names, unused);  // frames × model expressions

@@ -30,6 +30,13 @@ OpenMesh::VPropHandleT<OpenMesh::Vec3d> Mesh::add_vector_property(const std::str
   return h;
 }
 
+void Mesh::remove_vector_property(const std::string& name) {
+  auto it = vector_props.find(name);
+  if (it == vector_props.end()) return;
+  mesh.remove_property(it->second);
+  vector_props.erase(it);
+}
+
 void Mesh::serialize(BinaryWriter& w) const {
   w.u64(mesh.n_vertices());
   for (auto v : mesh.vertices()) {

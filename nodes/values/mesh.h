@@ -23,6 +23,7 @@ struct Mesh final : Value {
   bool has_uvs() const { return mesh.has_halfedge_texcoords2D(); }
   OpenMesh::VPropHandleT<double> add_scalar_property(const std::string& name);
   OpenMesh::VPropHandleT<OpenMesh::Vec3d> add_vector_property(const std::string& name);
+  void remove_vector_property(const std::string& name);  // none of that name: nothing to do
 
   std::string type_name() const override { return "mesh"; }
   void hash(Hasher& h) const override;

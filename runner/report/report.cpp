@@ -10,11 +10,13 @@
 #include <sstream>
 
 #include "base/atomic_file.h"
+#include "base/file_extension.h"
 #include "graph/cache.h"
 #include "graph/hash.h"
 #include "graph/types/sequence.h"
 #include "nodes/values/mesh.h"
 #include "runner/process.h"
+#include "runner/report/base64.h"
 #include "runner/report/media.h"
 #include "runner/report/mesh_preview.h"
 #include "runner/report/pick_page.h"
@@ -50,19 +52,14 @@ std::string slug(const std::string& s) {
   return o;
 }
 
-std::string lower_ext(const fs::path& f) {
-  std::string e = f.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return e;
-}
-
-enum class Kind { Picture, Video, Mesh, Table, Other };
+enum class Kind { Picture, Video, Mesh, Gltf, Table, Other };
 
 Kind kind_of(const fs::path& f) {
-  const std::string e = lower_ext(f);
+  const std::string e = lower_extension(f);
   if (e == ".png" || e == ".jpg" || e == ".jpeg") return Kind::Picture;
   if (e == ".avi" || e == ".mp4" || e == ".mkv" || e == ".webm" || e == ".mov") return Kind::Video;
   if (e == ".obj" || e == ".ply") return Kind::Mesh;
+  if (e == ".glb") return Kind::Gltf;
   if (e == ".csv") return Kind::Table;
   return Kind::Other;
 }
@@ -224,6 +221,8 @@ class PageBuilder {
       if (auto it = by_kind.find(Kind::Video); it != by_kind.end())
         for (auto& f : it->second) sections.push_back(video(base, id, f));
       if (auto it = by_kind.find(Kind::Mesh); it != by_kind.end()) sections.push_back(meshes(base, id, o.value("key", ""), it->second));
+      if (auto it = by_kind.find(Kind::Gltf); it != by_kind.end())
+        for (auto& f : it->second) sections.push_back(gltf(base, id, f));
       if (auto it = by_kind.find(Kind::Table); it != by_kind.end())
         for (auto& f : it->second) sections.push_back(table(base, f));
     }
@@ -254,7 +253,7 @@ class PageBuilder {
   json video(json s, const std::string& id, const fs::path& f) {
     s["kind"] = "video";
     s["file"] = f.generic_string();
-    if (lower_ext(f) == ".webm" || lower_ext(f) == ".mp4") {
+    if (lower_extension(f) == ".webm" || lower_extension(f) == ".mp4") {
       s["src"] = f.generic_string();
       return s;
     }
@@ -298,6 +297,31 @@ class PageBuilder {
     }
     s["count"] = files.size();
     s["frames"] = frames;
+    return s;
+  }
+
+  // A GLB for the viewer to play with its clip (three.js's GLTFLoader and
+  // AnimationMixer): its bytes in a script, as the meshes travel, since a
+  // page opened from file:// may load scripts but not fetch files.
+  json gltf(json s, const std::string& id, const fs::path& f) {
+    s["kind"] = "gltf";
+    s["file"] = f.generic_string();
+    const fs::path script = fs::path("report/meshes") / (id + ".glb.js");
+    try {
+      const std::string bytes = read_text(dir_ / f);
+      s["bytes"] = bytes.size();
+      if (bytes.size() > o_.max_glb_bytes) {
+        warn(fmt::format("'{}' ({} MB) is linked, not played in the viewer (over {} MB)", f.generic_string(), bytes.size() >> 20,
+                         o_.max_glb_bytes >> 20));
+        return s;
+      }
+      fs::create_directories(dir_ / script.parent_path());
+      write_file_atomic(dir_ / script, fmt::format("furrowGlb({}, \"{}\");\n", json(id).dump(), base64(bytes.data(), bytes.size())));
+      s["id"] = id;
+      s["script"] = script.generic_string();
+    } catch (const std::exception& e) {
+      warn(fmt::format("'{}' is not in the viewer: {}", f.generic_string(), e.what()));
+    }
     return s;
   }
 

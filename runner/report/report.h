@@ -19,6 +19,7 @@ struct ReportOptions {
   std::filesystem::path cache_root;   // empty: meshes from their exported files only
   std::function<void(const std::string&)> warn;  // what the page could not show, and why
   size_t mesh_frames = 24;            // frames of a mesh sequence the viewer gets (evenly spaced)
+  size_t max_glb_bytes = 200u << 20;  // a larger GLB is linked, not played (its script is a third larger)
   int thumbnail_width = 360;          // pixels
 };
 

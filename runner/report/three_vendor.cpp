@@ -17,7 +17,8 @@ const fs::path kThreeDir = "/usr/share/javascript/three";  // Debian's libjs-thr
 
 bool copy_three_js(const fs::path& vendor, const std::function<void(const std::string&)>& warn) {
   const std::pair<const char*, fs::path> files[] = {{"three.min.js", kThreeDir / "three.min.js"},
-                                                    {"OrbitControls.js", kThreeDir / "examples/js/controls/OrbitControls.js"}};
+                                                    {"OrbitControls.js", kThreeDir / "examples/js/controls/OrbitControls.js"},
+                                                    {"GLTFLoader.js", kThreeDir / "examples/js/loaders/GLTFLoader.js"}};
   for (auto& [name, from] : files) {
     std::error_code ec;
     if (!fs::exists(from, ec)) {

@@ -293,7 +293,9 @@
 
   function meshes() {
     var outs = (R.outputs || []).filter(function (o) { return o.kind === 'meshes' && o.frames.length; });
-    if (!outs.length) {
+    var glbs = (R.outputs || []).filter(function (o) { return o.kind === 'gltf'; });
+    var params = new URLSearchParams(window.location.search);
+    if (!outs.length && !glbs.length) {
       empty('meshes', 'No meshes were exported.');
       section('viewer-panel').style.display = 'none';
       return;
@@ -306,16 +308,38 @@
         o.frames.length + ' in the viewer, ' + o.frames[0].vertices + ' vertices' + (o.frames[0].wrinkle ? ', wrinkle displacement' : '') +
         (o.frames[0].coarse ? ', coarse shape' : '') })]));
     });
+    // Animated GLBs: played with their clip (?play=NAME, ?t=SECONDS to stop at a time).
+    glbs.forEach(function (o) {
+      var kids = [el('a', { href: o.file, text: o.name }), ' '];
+      if (o.script) {
+        var a = el('a', { href: '?play=' + encodeURIComponent(o.name) + '#meshes', text: 'play' });
+        a.addEventListener('click', function (e) { e.preventDefault(); window.FurrowViewer.play(o); section('meshes').scrollIntoView(); });
+        kids.push(a, ' ');
+      }
+      kids.push(el('span', { cls: 'sub', text: caption(o) + ' | glTF, ' + Math.round(o.bytes / 1024) + ' KB' + (o.script ? '' : ' (too large to play here)') }));
+      list.appendChild(el('div', { id: 'out-' + o.name }, kids));
+    });
     section('meshes').insertBefore(list, section('viewer-panel'));
-    var params = new URLSearchParams(window.location.search);
-    var want = params.get('view');
-    var chosen = outs.filter(function (o) { return o.name === want; })[0];
-    if (want && !chosen) console.warn('no mesh output named ' + want);
-    if (chosen) document.body.classList.add('viewer-only');
     if (!R.viewer || !R.viewer.available) {
       section('viewer-canvas').appendChild(el('p', { cls: 'note', text: 'three.js is missing (Debian package libjs-three): no 3D viewer.' }));
       return;
     }
+    var played = glbs.filter(function (o) { return o.name === params.get('play') && o.script; })[0];
+    if (params.get('play') && !played) console.warn('no playable glTF output named ' + params.get('play'));
+    if (played) {
+      document.body.classList.add('viewer-only');
+      window.FurrowViewer.play(played, params.has('t') ? Number(params.get('t')) : null);
+      return;
+    }
+    if (!outs.length) {  // a GLB only: play it
+      var first = glbs.filter(function (o) { return o.script; })[0];
+      if (first) window.FurrowViewer.play(first, null);
+      return;
+    }
+    var want = params.get('view');
+    var chosen = outs.filter(function (o) { return o.name === want; })[0];
+    if (want && !chosen) console.warn('no mesh output named ' + want);
+    if (chosen) document.body.classList.add('viewer-only');
     window.FurrowViewer.open(chosen || outs[0], Number(params.get('frame') || 0));
   }
 

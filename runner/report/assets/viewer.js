@@ -1,11 +1,13 @@
 // The run page's 3D viewer on three.js (report/vendor/, copied from Debian's
 // libjs-three): rotate and zoom (OrbitControls), a frame slider over the
 // frames `furrow report` prepared, wrinkles on/off (the mesh's coarse shape)
-// and colour by wrinkle displacement. Mesh data arrives as scripts
-// (report/meshes/ID.js call furrowMesh), loaded only when shown.
+// and colour by wrinkle displacement; and an exported GLB played with its
+// clip (GLTFLoader, AnimationMixer: play/pause, a time slider, ?t=SECONDS
+// to stop at a time). Mesh data arrives as scripts (report/meshes/ID.js
+// call furrowMesh, ID.glb.js furrowGlb), loaded only when shown.
 (function () {
   'use strict';
-  var meshes = {}, waiting = {};
+  var meshes = {}, waiting = {}, glbs = {}, glbWaiting = {};
 
   function decode(b64, Type) {
     var bin = atob(b64), bytes = new Uint8Array(bin.length);
@@ -22,6 +24,11 @@
     (waiting[id] || []).forEach(function (f) { f(meshes[id]); });
     delete waiting[id];
   };
+  window.furrowGlb = function (id, b64) {
+    glbs[id] = decode(b64, Uint8Array).buffer;
+    (glbWaiting[id] || []).forEach(function (f) { f(glbs[id]); });
+    delete glbWaiting[id];
+  };
   function loadScript(src) {
     return new Promise(function (resolve, reject) {
       var s = document.createElement('script');
@@ -34,6 +41,16 @@
   function loadThree() {
     if (window.THREE && window.THREE.OrbitControls) return Promise.resolve();
     return loadScript('report/vendor/three.min.js').then(function () { return loadScript('report/vendor/OrbitControls.js'); });
+  }
+  function loadGlb(output) {
+    if (glbs[output.id]) return Promise.resolve(glbs[output.id]);
+    var loader = window.THREE.GLTFLoader ? Promise.resolve() : loadScript('report/vendor/GLTFLoader.js');
+    return loader.then(function () {
+      return new Promise(function (resolve, reject) {
+        (glbWaiting[output.id] = glbWaiting[output.id] || []).push(resolve);
+        loadScript(output.script).catch(reject);
+      });
+    });
   }
   function loadMesh(frame) {
     if (meshes[frame.id]) return Promise.resolve(meshes[frame.id]);
@@ -146,6 +163,97 @@
     s.draw();
   }
 
+  // What the viewer shows goes: a mesh, or a played GLB and its clock.
+  function clear(s) {
+    if (s.mesh) {
+      s.scene.remove(s.mesh);
+      s.mesh.traverse(function (o) { if (o.geometry) o.geometry.dispose(); if (o.material) o.material.dispose(); });
+      s.mesh = null;
+    }
+    s.mixer = null;
+  }
+
+  function fit(s, bs, name) {
+    var THREE = s.THREE;
+    var d = bs.radius / Math.sin(s.camera.fov * Math.PI / 360);
+    s.controls.target.copy(bs.center);
+    s.camera.position.set(bs.center.x, bs.center.y, bs.center.z + d * 1.05);
+    s.camera.near = d / 100; s.camera.far = d * 10;
+    s.camera.updateProjectionMatrix();
+    s.controls.update();
+    s.fitted = name;
+    s.bounds = bs.clone();
+    s.view = { dir: new THREE.Vector3(0, 0, 1), up: new THREE.Vector3(0, 1, 0) };
+  }
+
+  // A GLB with its first clip: playing, or stopped at `at` seconds (?t=).
+  function play(output, at) {
+    var s = state, THREE = s.THREE;
+    var box = document.getElementById('viewer-controls');
+    box.innerHTML = '';
+    var title = document.createElement('b');
+    title.textContent = output.name + '  ';
+    box.appendChild(title);
+    var button = document.createElement('button');
+    button.id = 'viewer-play';
+    var slider = document.createElement('input');
+    slider.type = 'range'; slider.min = 0; slider.step = 0.001; slider.id = 'viewer-time';
+    var label = document.createElement('span');
+    box.appendChild(button); box.appendChild(document.createTextNode(' time ')); box.appendChild(slider); box.appendChild(label);
+    document.getElementById('viewer-legend').textContent = 'drag: rotate, wheel: zoom, right drag: pan | ' + output.file;
+    loadGlb(output).then(function (buffer) {
+      new THREE.GLTFLoader().parse(buffer, '', function (gltf) {
+        clear(s);
+        var root = gltf.scene;
+        root.traverse(function (o) {
+          if (!o.isMesh) return;
+          var morphs = !!(o.geometry.morphAttributes && o.geometry.morphAttributes.position);
+          o.material = new THREE.MeshPhongMaterial({ color: 0xd8c0a8, specular: 0x222222, shininess: 18, side: THREE.DoubleSide,
+                                                     morphTargets: morphs, morphNormals: morphs && !!o.geometry.morphAttributes.normal });
+        });
+        s.mesh = root;
+        s.scene.add(root);
+        var bs = new THREE.Sphere();
+        new THREE.Box3().setFromObject(root).getBoundingSphere(bs);
+        fit(s, bs, output.name);
+        var clip = gltf.animations[0];
+        var duration = clip ? clip.duration : 0;
+        slider.max = duration;
+        var mixer = clip ? new THREE.AnimationMixer(root) : null;
+        if (mixer) mixer.clipAction(clip).play();
+        s.mixer = mixer;
+        var paused = at !== null && at !== undefined && !isNaN(at);
+        var time = paused ? Math.min(Math.max(at, 0), duration) : 0;
+        var setTime = function (t) {
+          time = t;
+          if (mixer) mixer.setTime(duration > 0 ? t % (duration + 1e-9) : 0);
+          slider.value = t;
+          label.textContent = ' ' + t.toFixed(2) + ' / ' + duration.toFixed(2) + ' s  ';
+          s.draw();
+          document.body.setAttribute('data-viewer-time', t.toFixed(3));
+        };
+        var last = null;
+        var tick = function (now) {
+          if (s.mixer !== mixer || paused) return;  // another output shown, or stopped
+          if (last !== null) setTime((time + (now - last) / 1000) % (duration > 0 ? duration : 1));
+          last = now;
+          window.requestAnimationFrame(tick);
+        };
+        var toggle = function (stop) {
+          paused = stop;
+          button.textContent = paused ? 'play' : 'pause';
+          last = null;
+          if (!paused) window.requestAnimationFrame(tick);
+        };
+        button.onclick = function () { toggle(!paused); };
+        slider.addEventListener('input', function () { toggle(true); setTime(Number(slider.value)); });
+        setTime(time);
+        toggle(paused);
+        document.body.setAttribute('data-viewer', 'drawn');
+      }, function (e) { console.error('viewer: ' + output.file + ': ' + (e && e.message || e)); });
+    }).catch(function (e) { console.error('viewer: ' + e.message); });
+  }
+
   function show(output, index, opts, frameLabel) {
     var frame = output.frames[Math.max(0, Math.min(output.frames.length - 1, index))];
     frameLabel.textContent = ' ' + frame.frame + ' (' + frame.vertices + ' vertices, ' + frame.faces + ' triangles)  ';
@@ -174,7 +282,7 @@
         material = new THREE.MeshPhongMaterial({ color: 0xd8c0a8, specular: 0x222222, shininess: 18, side: THREE.DoubleSide });
         legend.textContent = 'drag: rotate, wheel: zoom, right drag: pan' + (m.coarse ? (opts.wrinkles ? ' | wrinkled' : ' | coarse (wrinkles off)') : '');
       }
-      if (s.mesh) { s.scene.remove(s.mesh); s.mesh.geometry.dispose(); s.mesh.material.dispose(); }
+      clear(s);
       s.mesh = new THREE.Mesh(geo, material);
       s.scene.add(s.mesh);
       if (s.fitted !== output.name) {  // frame the first shape; later frames keep the view
@@ -182,15 +290,7 @@
           s.controls = furrowViewTurns.lookFrom(THREE, s.camera, s.controls, s.renderer.domElement, new THREE.Vector3(), 1,
                                                 new THREE.Vector3(0, 0, 1), new THREE.Vector3(0, 1, 0), s.draw);
         geo.computeBoundingSphere();
-        var bs = geo.boundingSphere, d = bs.radius / Math.sin(s.camera.fov * Math.PI / 360);
-        s.controls.target.copy(bs.center);
-        s.camera.position.set(bs.center.x, bs.center.y, bs.center.z + d * 1.05);
-        s.camera.near = d / 100; s.camera.far = d * 10;
-        s.camera.updateProjectionMatrix();
-        s.controls.update();
-        s.fitted = output.name;
-        s.bounds = bs.clone();
-        s.view = { dir: new THREE.Vector3(0, 0, 1), up: new THREE.Vector3(0, 1, 0) };
+        fit(s, geo.boundingSphere, output.name);
         // ?turns=side,roll presets the view buttons (links, screenshots), once.
         var turns = new URLSearchParams(window.location.search).get('turns');
         if (turns && !s.turned) {
@@ -203,16 +303,21 @@
     }).catch(function (e) { console.error('viewer: ' + e.message); });
   }
 
+  // three.js loaded and the one viewer set up, then `then`.
+  function withViewer(then) {
+    var container = document.getElementById('viewer-canvas');
+    document.body.setAttribute('data-viewer', 'loading');
+    loadThree().then(function () {
+      if (!state) state = setup(container);
+      if (!state) return;
+      state.resize();
+      then();
+    }).catch(function (e) { console.error('viewer: ' + e.message); });
+  }
+
   window.FurrowViewer = {
-    open: function (output, frameIndex) {
-      var container = document.getElementById('viewer-canvas');
-      document.body.setAttribute('data-viewer', 'loading');
-      loadThree().then(function () {
-        if (!state) state = setup(container);
-        if (!state) return;
-        state.resize();
-        controlsFor(output, frameIndex || 0)();
-      }).catch(function (e) { console.error('viewer: ' + e.message); });
-    }
+    // A GLB output (report's kind 'gltf'), playing; stopped at `at` seconds when given.
+    play: function (output, at) { withViewer(function () { play(output, at); }); },
+    open: function (output, frameIndex) { withViewer(function () { controlsFor(output, frameIndex || 0)(); }); }
   };
 })();

@@ -1,0 +1,141 @@
+// mesh.morph_animation: a face that has morph targets of its own (a glTF
+// face rigged as blendshapes: ARKit's 52, a DCC tool's) performs the
+// animation with them, T_e = T + sum_k w_k D_k, rather than borrowing the
+// donor's expressions by deformation transfer (Eq. 11). Beside the frames it
+// passes the donor's animation on only where the face does not perform it,
+// so that lib/target_mesh.yaml computes one of the two routes, never both.
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "graph/registry.h"
+#include "graph/types/metrics.h"
+#include "graph/types/sequence.h"
+#include "nodes/mesh_io/mesh_file.h"
+#include "nodes/performance/keyframe_track.h"
+#include "nodes/performance/performance_file.h"
+#include "nodes/performance/track_to_expressions.h"
+#include "nodes/values/mesh.h"
+
+namespace furrow {
+
+class MorphAnimationNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("mesh.morph_animation", "1",
+                    "A face with morph targets of its own (vector properties morph_NAME, from a glTF file) performing "
+                    "the animation with them: each frame the neutral plus the targets' offsets by the frame's weights. "
+                    "The animation is a performance (an ARKit CSV or a glTF clip, resampled to `fps`) or keyframes, "
+                    "names matched as face.expression_animation matches them (ARKit's BrowInnerUp drives browInnerUp_L "
+                    "and _R; keyframes' browInnerUp_L and _R drive one browInnerUp). `use: auto` performs with the "
+                    "face's targets where it has any that the animation moves, else passes the donor's animation "
+                    "(`expressions`) on to be borrowed.")
+        .input("mesh", "mesh", "the face's neutral, with its morph targets as vector properties morph_NAME")
+        .input("expressions", "seq<vector>", "the donor's animation (face.expression_animation), passed on where borrowed")
+        .output("neutral", "mesh", "the neutral without the morph properties (what the stages downstream take)")
+        .output("faces", "seq<mesh>", "the frames the face performs itself (none where it borrows)")
+        .output("borrowed", "seq<vector>", "the donor's animation where the face borrows it (none where it performs)")
+        .output("metrics", "metrics", "morph_targets, morph_own (1: performed with its targets), morph_frames, morph_matched, morph_unmatched")
+        .param_choice("use", "auto", {"auto", "own", "borrowed"},
+                      "own: the face's targets (an error without any the animation moves); borrowed: the donor's by Eq. 11")
+        .param_strings("keyframes", {"neutral"}, "the expressions to pass through, in order")
+        .param_int("transition", 8, "frames strictly between two keyframes", 0, 100000)
+        .param_int("hold", 2, "frames each keyframe is held", 0, 100000)
+        .param_float("fps", 30, "frames per second", 1e-3, 1e6)
+        .param_path("performance", std::string(""), "an ARKit CSV or a .glb/.gltf clip to play instead of the keyframes ('' for none)")
+        .param_float("timecode_fps", 60, "a CSV performance's timecode rate", 1e-3, 1e6)
+        .param_string("clip", std::string(""), "a glTF performance's clip, by name ('': the first)")
+        .param_float("seconds", 0, "play the performance's first this many seconds (0: all)", 0, 1e9);
+  }
+
+  void compute(ComputeContext& ctx) const override {
+    const auto face = ctx.in<Mesh>("mesh");
+    const std::string prefix = kMorphPrefix;
+    std::vector<std::string> names;  // the face's targets, in Furrow's spelling
+    std::vector<OpenMesh::VPropHandleT<OpenMesh::Vec3d>> handles;
+    auto neutral = std::make_shared<Mesh>(*face);
+    for (const auto& [name, h] : face->vector_props)
+      if (name.rfind(prefix, 0) == 0) {
+        names.push_back(furrow_expression_name(name.substr(prefix.size())));
+        handles.push_back(h);
+        neutral->remove_vector_property(name);
+      }
+    const WeightTrack track = animation(ctx);
+    std::vector<std::string> unused;
+    const Eigen::MatrixXd w = track_to_expressions(track, names, unused);
+    std::vector<std::string> moving, matched;
+    for (size_t k = 0; k < track.names.size(); ++k)
+      if (track.weights.rows() && track.weights.col(Eigen::Index(k)).cwiseAbs().maxCoeff() > 0) moving.push_back(track.names[k]);
+    for (const std::string& n : moving)
+      if (std::find(unused.begin(), unused.end(), n) == unused.end()) matched.push_back(n);
+
+    const std::string use = ctx.params().get_string("use");
+    const bool own = use == "own" || (use == "auto" && !names.empty() && !matched.empty());
+    auto metrics = std::make_shared<Metrics>();
+    metrics->set("morph_targets", double(names.size()));
+    metrics->set("morph_own", own ? 1.0 : 0.0);
+    metrics->set("morph_matched", double(matched.size()));
+    metrics->set("morph_unmatched", double(unused.size()));
+    auto faces = std::make_shared<Sequence>();
+    faces->elem_type = "mesh";
+    auto borrowed = std::make_shared<Sequence>();
+    borrowed->elem_type = "vector";
+    if (own) {
+      if (names.empty())
+        throw std::runtime_error("use: own, but the face has no morph targets of its own (a glTF file's; use: auto or borrowed "
+                                 "borrows the donor's expressions by Eq. 11)");
+      if (matched.empty())
+        throw std::runtime_error(fmt::format("use: own, but the animation moves none of the face's {} morph targets (it moves: {}; "
+                                             "the face has: {})", names.size(), fmt::join(moving, ", "), fmt::join(names, ", ")));
+      if (!unused.empty())
+        ctx.log().warn(fmt::format("{} name(s) move in the animation that the face has no morph target for: {}", unused.size(),
+                                   fmt::join(unused, ", ")));
+      ctx.log().info(fmt::format("the face performs {} frames with its own morph targets ({} of {} moved)", w.rows(), matched.size(), names.size()));
+      for (Eigen::Index f = 0; f < w.rows(); ++f) {
+        auto frame = std::make_shared<Mesh>(*neutral);
+        for (auto v : frame->mesh.vertices()) {
+          TriMesh::Point p = face->mesh.point(v);
+          for (size_t k = 0; k < handles.size(); ++k)
+            if (const double wk = w(f, Eigen::Index(k)); wk != 0) p += wk * face->mesh.property(handles[k], v);
+          frame->mesh.set_point(v, p);
+        }
+        faces->push_back(frame);
+        faces->times.push_back(track.times[size_t(f)]);
+      }
+      metrics->set("morph_frames", double(w.rows()));
+    } else {
+      if (!names.empty())
+        ctx.log().info(fmt::format("the face's {} morph targets are not used (use: {}; the animation moves {} of them): its "
+                                   "expressions are borrowed from the donor", names.size(), use, matched.size()));
+      const auto donor = ctx.in<Sequence>("expressions");
+      for (size_t i = 0; i < donor->size(); ++i) {
+        borrowed->push_from(*donor, i);
+        if (!donor->times.empty()) borrowed->times.push_back(donor->times[i]);
+      }
+      metrics->set("morph_frames", 0.0);
+    }
+    ctx.out("neutral", std::move(neutral));
+    ctx.out("faces", std::move(faces));
+    ctx.out("borrowed", std::move(borrowed));
+    ctx.out("metrics", std::move(metrics));
+  }
+
+ private:
+  static WeightTrack animation(ComputeContext& ctx) {
+    const double fps = ctx.params().get_float("fps");
+    const std::string file = ctx.params().get_string("performance");
+    if (file.empty())
+      return keyframe_track(ctx.params().get_strings("keyframes"), int(ctx.params().get_int("transition")),
+                            int(ctx.params().get_int("hold")), fps);
+    std::vector<std::string> warnings;
+    WeightTrack t = resample(read_performance(file, {ctx.params().get_float("timecode_fps"), ctx.params().get_string("clip")}, warnings), fps);
+    for (const std::string& w : warnings) ctx.log().warn(w);
+    keep_first_seconds(t, ctx.params().get_float("seconds"), fps);
+    return t;
+  }
+};
+FURROW_NODE(MorphAnimationNode);
+
+}  // namespace furrow
