@@ -13,7 +13,10 @@
 # A/metrics.json: temporal_jitter_eq14, temporal_jitter_eq15 (mean RMS
 # frame-to-frame change of the wrinkle displacement, cm), subdivided_faces;
 # A/video.avi; A/frames/ (one PNG per frame); A/target_wrinkled/ (one OBJ per
-# frame) and A/target_wrinkled.glb (them as one animated glTF).
+# frame) and A/target_wrinkled.glb (them as one animated glTF);
+# A/wrinkle_maps/ (displacement/*.exr and normal/*.png per key expression,
+# weights.csv per frame; metrics wrinkle_maps_relative, how closely they
+# reproduce the frames).
 vars:
   face: procedural
   ict_folder: !path ../../shared/data/ict-facekit-face   # beside the project
@@ -61,6 +64,8 @@ vars:
   transition: 6             # eased frames between keyframes
   hold: 3                   # frames each keyframe is held
   fps: 15
+  wrinkle_map_size: 512     # the animated wrinkle maps' size (A/wrinkle_maps/)
+  wrinkle_map_keys: 6       # their key expressions, at most
   render_width: 328         # each of the video's three panels
   render_height: 410
 
@@ -86,6 +91,14 @@ nodes:
   # frame a morph target, a clip at the frames' times): what an engine or a
   # DCC tool imports; the run page's viewer plays it.
   glb: {type: mesh.export_gltf, in: {frames: wrinkles.whole}, params: {fps: "${fps}", name: "${target}"}}
+  # The same wrinkles as engines apply them: a few key expressions' maps in
+  # the target's UV layout (displacement EXR, tangent-space normals as 16-bit
+  # PNG) and per-frame blend weights; metrics say how closely they reproduce
+  # every frame at the vertices.
+  wrinkle_maps:
+    type: map.animated_wrinkles
+    in: {frames: wrinkles.transfer.frames}
+    params: {size: "${wrinkle_map_size}", keys: "${wrinkle_map_keys}", fps: "${fps}"}
   transfers: {type: metrics.merge, in: {eq15_: wrinkles.transfer.metrics, eq14_: wrinkles.eq14.metrics}}
   jitter:
     type: metrics.select
@@ -101,6 +114,10 @@ outputs:
   target_wrinkled: wrinkles.whole             # with the mesh's other pieces (eyeballs, teeth), if any
   target_wrinkled_glb: {from: glb.glb, file: target_wrinkled.glb}   # the same frames as one animated GLB
   glb: {from: glb.metrics}
+  wrinkle_map_displacement: {from: wrinkle_maps.displacement, file: wrinkle_maps/displacement.exr}   # one per key
+  wrinkle_map_normals: {from: wrinkle_maps.normals, file: wrinkle_maps/normal.png16}                 # 16-bit PNG
+  wrinkle_map_weights: {from: wrinkle_maps.weights, file: wrinkle_maps/weights.csv}                  # per frame
+  wrinkle_maps: {from: wrinkle_maps.metrics}
   training_vae: {from: wrinkles.learn.vae.history, file: training/vae}   # loss per epoch: the run page's curves
   training_wen: {from: wrinkles.learn.wen.history, file: training/wen}
   target_landmarks: {from: wrinkles.target.landmarks.landmarks, file: target_landmarks.csv}   # 68 vertex indices (-1: none)

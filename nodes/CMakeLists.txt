@@ -54,6 +54,8 @@ add_library(furrow_nodes SHARED
   render/face_regions_picture_node.cpp
   render/caption_node.cpp
   tensorize/tensorize_nodes.cpp
+  tensorize/shared_fit.cpp
+  tensorize/animated_wrinkles_node.cpp
   tensorize/region_gain_node.cpp
   bilinear/bilinear_value.cpp
   bilinear/bilinear_nodes.cpp

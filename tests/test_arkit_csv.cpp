@@ -69,6 +69,11 @@ TEST(ArkitCsv, ColumnsAreReadByNameAndTimecodesCountFramesWithTheirFraction) {
   EXPECT_EQ(furrow_expression_name("JawLeft"), "jawLeft");  // a direction, not a side (ICT's spelling)
   EXPECT_EQ(furrow_expression_name("MouthRight"), "mouthRight");
   EXPECT_EQ(arkit_blendshape_names().size(), 52u);
+  // Rigs' target names: a blendshape node or namespace before the name, either spelling.
+  EXPECT_EQ(rig_expression_name("blendShape1.eyeBlink_L"), "eyeBlink_L");
+  EXPECT_EQ(rig_expression_name("head:EyeBlinkLeft"), "eyeBlink_L");
+  EXPECT_EQ(rig_expression_name("eyeBlinkLeft"), "eyeBlink_L");
+  EXPECT_EQ(rig_expression_name("jawLeft"), "jawLeft");
   test::TempDir d;
   d.write("take.csv", live_link_header() + "\r\n" + row("00:00:10:00.000", 0.1, 0.2, 0.5, 1) + "\r\n" +
                           row("00:00:10:01.000", 0.1, 0.2, 0.6, 0.5) + "\r\n" + row("00:00:10:02.500", 0.1, 0.2, 0.7, 0) + "\r\n");

@@ -13,6 +13,7 @@
 #include <set>
 #include <tuple>
 
+#include "base/image_codec.h"
 #include "base/mesh_arrays.h"
 #include "grid_mesh.h"
 #include "nodes/face_model/face_model.h"
@@ -211,7 +212,8 @@ namespace {
 
 // The procedural face rigged as a glTF face is: its neutral and a few of its
 // expressions as morph targets named as ARKit rigs name them (browInnerUp
-// unsplit, mouthSmileLeft in the long spelling), and a clip of 4 keys.
+// unsplit, mouthSmileLeft in the long spelling, the blendshape node's name
+// before a '.' as in three.js's facecap.glb), and a clip of 4 keys.
 GltfMorphMesh rigged_procedural_face(const FaceModel& fm) {
   const Eigen::VectorXd id = (Eigen::VectorXd(4) << 0.5, -0.4, 0.3, 0.2).finished();
   GltfMorphMesh m;
@@ -219,7 +221,8 @@ GltfMorphMesh rigged_procedural_face(const FaceModel& fm) {
   m.V = identity_face(fm, id);
   m.corner_uv = corner_uvs_of(fm.neutral);
   const std::vector<std::pair<std::string, std::vector<std::string>>> rig = {
-      {"jawOpen", {"jawOpen"}}, {"browInnerUp", {"browInnerUp_L", "browInnerUp_R"}}, {"mouthSmileLeft", {"mouthSmile_L"}}};
+      {"blendShape1.jawOpen", {"jawOpen"}}, {"blendShape1.browInnerUp", {"browInnerUp_L", "browInnerUp_R"}},
+      {"blendShape1.mouthSmileLeft", {"mouthSmile_L"}}};
   for (const auto& [name, parts] : rig) {
     m.morph_names.push_back(name);
     m.morph_deltas.push_back(expression_face(fm, id, expression_weights(fm, parts)) - m.V);
@@ -284,4 +287,21 @@ TEST(GltfRoute, ARiggedGlbPlaysItsOwnClipThroughAnimateAndComesBackAsAGlb) {
   EXPECT_LT(worst_last, 1e-5);
   const Eigen::MatrixX3d jaw = rigged_procedural_face(fm).morph_deltas[0];
   EXPECT_GT(moved, 0.8 * jaw.rowwise().norm().maxCoeff()) << "the jaw did not open";
+
+  // The animated wrinkle maps in the face's own UVs: a displacement EXR and a
+  // 16-bit normal PNG per key, weights per frame, and how closely they give
+  // the frames back.
+  const auto maps = test::read_json(d.path / "A" / "metrics.json");
+  const int keys = int(maps["wrinkle_maps_keys"].get<double>());
+  ASSERT_GE(keys, 1);
+  EXPECT_LT(maps["wrinkle_maps_relative"].get<double>(), 0.05) << maps;
+  for (int k = 0; k < keys; ++k) {
+    EXPECT_TRUE(fs::exists(d.path / "A" / "wrinkle_maps" / "displacement" / fmt::format("{:06d}.exr", k)));
+    const DecodedImage normal = read_image_file(d.path / "A" / "wrinkle_maps" / "normal" / fmt::format("{:06d}.png", k));
+    EXPECT_EQ(normal.bit_depth, 16);
+    EXPECT_EQ(normal.channels, 3);
+    EXPECT_EQ(normal.width, 512);
+  }
+  const std::string weights = test::read_text(d.path / "A" / "wrinkle_maps" / "weights.csv");
+  EXPECT_EQ(std::count(weights.begin(), weights.end(), '\n'), 5) << weights;  // the header and 4 frames
 }

@@ -4,11 +4,14 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <array>
 #include <iostream>
 #include <map>
 
 #include "nodes/face_model/procedural_face.h"
 #include "nodes/tensorize/kept_depth.h"
+#include "nodes/tensorize/key_wrinkles.h"
+#include "nodes/tensorize/normal_map.h"
 #include "nodes/tensorize/uv_fit.h"
 #include "nodes/tensorize/uv_map.h"
 #include "nodes/wrinkles/strain_wrinkles.h"
@@ -128,4 +131,69 @@ TEST(Tensorize, TheLearningGraphsMapSizeKeepsTheFurrowsDepth) {
   const KeptDepth k = fitted_round_trip(wrinkled_face().model.neutral, size, wrinkled_face().wrinkles);
   EXPECT_GE(k.kept, 0.84) << size << "²";
   EXPECT_LT(k.rms, 0.5 * k.truth_rms) << size << "²";
+}
+
+// Animated wrinkle maps (key_wrinkles.h): an animation that blends the four
+// expression groups' true wrinkles is four keys, the frames' weights
+// exactly its blend; baked into 256² maps and blended back at the vertices
+// by those weights, every frame's wrinkles come back within 5% RMS.
+TEST(AnimatedWrinkleMaps, FourBlendedExpressionsAreFourKeysAndTheirMapsReproduceEveryFrame) {
+  const WrinkledFace& face = wrinkled_face();
+  const Eigen::Index V = face.wrinkles[0].size();
+  const int frames = 12;
+  Eigen::MatrixXd blend(frames, 4), D(V, frames);
+  for (int f = 0; f < frames; ++f) {
+    for (int e = 0; e < 4; ++e) blend(f, e) = std::max(0.0, std::sin(0.7 * f + 1.3 * e));  // each group rises and falls in turn
+    D.col(f).setZero();
+    for (int e = 0; e < 4; ++e) D.col(f) += blend(f, e) * face.wrinkles[size_t(e)];
+  }
+  const KeyWrinkles k = choose_key_wrinkles(D, 6, 1e-6);
+  ASSERT_EQ(k.keys.size(), 4u);
+  EXPECT_LT(k.relative_rms, 1e-9);
+  Eigen::MatrixXd K(V, 4);
+  for (int j = 0; j < 4; ++j) K.col(j) = D.col(k.keys[size_t(j)]);
+  EXPECT_LT((K * k.weights.transpose() - D).norm(), 1e-9 * D.norm());
+  // Fewer keys allowed: the best of them, and the error says what is left.
+  const KeyWrinkles two = choose_key_wrinkles(D, 2, 0);
+  EXPECT_EQ(two.keys.size(), 2u);
+  EXPECT_GT(two.relative_rms, 0.05);
+  // Baked and blended back.
+  const UvFit fit(face.model.neutral, 256);
+  Eigen::MatrixXd sampled(V, 4);
+  for (int j = 0; j < 4; ++j) sampled.col(j) = sample_map(face.model.neutral, fit.encode(K.col(j)), 256, 256);
+  const Eigen::MatrixXd back = sampled * k.weights.transpose();
+  for (int f = 0; f < frames; ++f)
+    if (D.col(f).norm() > 0) EXPECT_LT((back.col(f) - D.col(f)).norm() / D.col(f).norm(), 0.05) << "frame " << f;
+  EXPECT_THROW(choose_key_wrinkles(D, 0, 0), std::invalid_argument);
+}
+
+// The tangent-space normal map of a displacement that rises linearly along u
+// on a flat square whose UVs are its (x, y) scaled by 2: a unit of length
+// spans two of u, so the slope along the surface is 2a and
+// n = normalize(-2a, 0, 1) everywhere inside.
+TEST(AnimatedWrinkleMaps, TheNormalMapOfARampIsTheRampsTiltInTangentSpace) {
+  TriMesh m;
+  m.request_halfedge_texcoords2D();
+  const TriMesh::VertexHandle v[4] = {m.add_vertex({0, 0, 0}), m.add_vertex({0.5, 0, 0}), m.add_vertex({0.5, 0.5, 0}), m.add_vertex({0, 0.5, 0})};
+  for (const auto& tri : {std::array<int, 3>{0, 1, 2}, std::array<int, 3>{0, 2, 3}}) {
+    const auto f = m.add_face(v[tri[0]], v[tri[1]], v[tri[2]]);
+    for (auto h : m.fh_range(f)) {
+      const auto p = m.point(m.to_vertex_handle(h));
+      m.set_texcoord2D(h, {2 * p[0], 2 * p[1]});
+    }
+  }
+  const int size = 64;
+  const UvRaster r = rasterize_uv(m, size, size);
+  const double a = 0.3;
+  std::vector<float> h(size_t(size) * size);
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) h[size_t(y) * size + size_t(x)] = float(a * (x + 0.5) / size);  // a·u
+  const std::vector<float> n = tangent_normal_map(m, r, h);
+  const Eigen::Vector3d expected = Eigen::Vector3d(-2 * a, 0, 1).normalized();
+  for (int y = 2; y < size - 2; ++y)
+    for (int x = 2; x < size - 2; ++x) {
+      const size_t i = size_t(y) * size + size_t(x);
+      ASSERT_GE(r.triangle[i], 0);
+      for (int c = 0; c < 3; ++c) ASSERT_NEAR(n[3 * i + size_t(c)], 0.5 * (expected[c] + 1), 1e-5) << x << "," << y;
+    }
 }

@@ -81,6 +81,11 @@ std::string furrow_expression_name(const std::string& arkit) {
   return n;
 }
 
+std::string rig_expression_name(const std::string& rig_name) {
+  const size_t cut = rig_name.find_last_of(".:|");
+  return furrow_expression_name(cut == std::string::npos ? rig_name : rig_name.substr(cut + 1));
+}
+
 WeightTrack read_arkit_csv(const std::filesystem::path& file, const ArkitCsvOptions& options, std::vector<std::string>& warnings) {
   if (!(options.timecode_fps > 0)) throw std::invalid_argument("read_arkit_csv: the timecode rate must be positive");
   std::ifstream in(file);

@@ -35,6 +35,10 @@ struct ArkitCsvOptions {
 // (EyeBlinkLeft -> eyeBlink_L, JawOpen -> jawOpen), kept where it is the
 // direction (JawLeft -> jawLeft, MouthRight -> mouthRight).
 std::string furrow_expression_name(const std::string& arkit_name);
+// A rig's target name in Furrow's spelling: what follows the last '.', ':'
+// or '|' (a DCC tool's node or namespace: facecap.glb's
+// "blendShape1.jawOpen", Maya's "head:jawOpen"), then as above.
+std::string rig_expression_name(const std::string& rig_name);
 // The 52 ARKit blendshape names, as ARKit spells them.
 const std::vector<std::string>& arkit_blendshape_names();
 

@@ -58,7 +58,7 @@ class MorphAnimationNode final : public Node {
     auto neutral = std::make_shared<Mesh>(*face);
     for (const auto& [name, h] : face->vector_props)
       if (name.rfind(prefix, 0) == 0) {
-        names.push_back(furrow_expression_name(name.substr(prefix.size())));
+        names.push_back(rig_expression_name(name.substr(prefix.size())));
         handles.push_back(h);
         neutral->remove_vector_property(name);
       }

@@ -36,7 +36,7 @@ WeightTrack gltf_track(const std::filesystem::path& file, const std::string& wan
   if (clips.size() > 1 && wanted.empty())
     warnings.push_back(fmt::format("{}: {} clips; playing the first, '{}'", file.string(), clips.size(), clip->name));
   WeightTrack t;
-  for (const std::string& n : clip->names) t.names.push_back(furrow_expression_name(n));
+  for (const std::string& n : clip->names) t.names.push_back(rig_expression_name(n));
   t.times = clip->times;
   t.weights = clip->weights;
   return t;

@@ -1,8 +1,6 @@
 // tensor.from_frame, tensor.from_mesh, tensor.to_mesh: wrinkle maps.
 #include <fmt/format.h>
 
-#include <list>
-#include <mutex>
 
 #include "graph/hash.h"
 #include "graph/registry.h"
@@ -11,6 +9,7 @@
 #include "graph/types/metrics.h"
 #include "nodes/capture/face_frame_value.h"
 #include "nodes/tensorize/kept_depth.h"
+#include "nodes/tensorize/shared_fit.h"
 #include "nodes/tensorize/uv_fit.h"
 #include "nodes/tensorize/uv_map.h"
 #include "nodes/mesh_io/mesh_properties.h"
@@ -23,44 +22,6 @@ std::shared_ptr<FloatMap> to_float_map(const UvRaster& r, const std::vector<floa
   m->data = values;
   m->mask = r.mask;
   return m;
-}
-
-// What a fit depends on: the corners' vertices and UVs (not the positions,
-// not the per-vertex properties).
-std::string fit_key(const TriMesh& mesh, int size) {
-  Hasher h;
-  h.add(size).add(uint64_t(mesh.n_vertices()));
-  for (auto f : mesh.faces())
-    for (auto he : mesh.fh_range(f)) {
-      const auto tc = mesh.texcoord2D(he);
-      h.add(mesh.to_vertex_handle(he).idx()).add(double(tc[0])).add(double(tc[1]));
-    }
-  return h.digest().hex();
-}
-
-// A factored fit per topology and size, shared by the frames that come
-// through one process (a sequence's frames share a topology: one
-// factorization, then a back-substitution each). A few are kept, the most
-// recently used first.
-std::shared_ptr<const UvFit> shared_fit(const TriMesh& mesh, int size) {
-  static std::mutex mutex;
-  static std::list<std::pair<std::string, std::shared_ptr<const UvFit>>> recent;
-  constexpr size_t kKept = 4;
-  if (!mesh.has_halfedge_texcoords2D()) throw std::invalid_argument("tensorize: the mesh has no UVs");
-  const std::string key = fit_key(mesh, size);
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    for (auto it = recent.begin(); it != recent.end(); ++it)
-      if (it->first == key) {
-        recent.splice(recent.begin(), recent, it);
-        return it->second;
-      }
-  }
-  auto fit = std::make_shared<const UvFit>(mesh, size);  // outside the lock: frames of other topologies go on
-  std::lock_guard<std::mutex> lock(mutex);
-  recent.emplace_front(key, fit);
-  if (recent.size() > kKept) recent.pop_back();
-  return fit;
 }
 
 // The map, and how much of the vertex values sampling it back keeps.

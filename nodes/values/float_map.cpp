@@ -69,6 +69,19 @@ namespace {
 // and one step is `scale`, written beside it (NAME.png.json) so the values
 // can be recovered: value = (pixel - 32768) * scale. Masked texels are 0.
 std::vector<std::filesystem::path> write_map_png16(const FloatMap& m, const std::filesystem::path& file) {
+  if (m.channels == 3) {
+    // Three channels are colours in 0..1 (a normal map's (n + 1) / 2): a
+    // 16-bit RGB PNG, each channel scaled by 65535.
+    std::vector<uint16_t> bgr(size_t(m.height) * size_t(m.width) * 3);
+    for (size_t i = 0; i < bgr.size() / 3; ++i)
+      for (size_t c = 0; c < 3; ++c) {
+        const float v = m.data[3 * i + 2 - c];  // OpenCV's order: B, G, R
+        bgr[3 * i + c] = uint16_t(std::lround(std::clamp(std::isfinite(v) ? double(v) : 0.0, 0.0, 1.0) * 65535.0));
+      }
+    write_file_atomic(file, encode_png(bgr.data(), m.width, m.height, 3, 16));
+    return {file};
+  }
+  if (m.channels != 1) throw std::runtime_error(fmt::format("a {}-channel float_map has no 16-bit PNG form (1 or 3 channels)", m.channels));
   float amp = 0;
   for (int y = 0; y < m.height; ++y)
     for (int x = 0; x < m.width; ++x)

@@ -28,7 +28,8 @@ struct FloatMap final : Value {
   // No extension: writes NAME.npy (float32, H×W×C), NAME.exr (32-bit float,
   // the mask as alpha; exr_file.h) and a viewable NAME.png. ".npy", ".exr" or
   // ".png" writes just that one; ".png16" writes NAME.png as 16-bit grey with
-  // its scale in NAME.png.json (value = (pixel - 32768) * scale).
+  // its scale in NAME.png.json (value = (pixel - 32768) * scale), or for 3
+  // channels in 0..1 (a normal map) a 16-bit RGB PNG (value · 65535).
   std::vector<std::filesystem::path> export_to(const std::filesystem::path& p) const override;
   std::string summary() const override;
 };
