@@ -5,6 +5,16 @@
 // S^_e and S^_{e+w}, and the wrinkle transfer (Eq. 15). The networks are
 // the real architectures with one epoch of training on random data: their
 // cost does not depend on what they learnt.
+//
+// Then the real-time path (nodes/transfer/realtime_wrinkles.h) on the 10k
+// target, side by side with the full path on the same 30 frames of one
+// expression rising and falling: the WEN input from the frame's expression
+// weight (the fits of the neutral and the full expression, made once,
+// blended), the networks restored once (LoadedWen, LoadedVae), the map onto
+// the target through one precomputed sparse operator, Eq. 15 in its
+// per-triangle closed form. One line, `real-time path: ...`, with both
+// paths' frames per second and how far the real-time wrinkles are from the
+// full path's.
 #include <fmt/format.h>
 
 #include <chrono>
@@ -20,7 +30,9 @@
 #include "base/mesh_arrays.h"
 #include "nodes/registration/surface_locator.h"
 #include "nodes/tensorize/uv_map.h"
+#include "base/vertex_normals.h"
 #include "nodes/transfer/expression_transfer.h"
+#include "nodes/transfer/realtime_wrinkles.h"
 #include "nodes/transfer/wrinkle_transfer.h"
 #include "nodes/wrinkles/strain_wrinkles.h"
 #include "bench_targets.h"
@@ -52,6 +64,105 @@ BilinearModel reference_bilinear(const FaceModel& ref) {
     }
   }
   return build_bilinear_model(t, 20, 25, 0);
+}
+
+// The wrinkle of T'_{e+w} over T'_e, along T'_e's normals: what both paths
+// are compared by.
+Eigen::VectorXd wrinkle_along_normals(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& coarse, const Eigen::MatrixX3d& wrinkled) {
+  return (vertex_normals(F, coarse).cwiseProduct(wrinkled - coarse)).rowwise().sum();
+}
+
+void real_time_path(const FaceModel& ref, const Eigen::MatrixX3i& rF, const Eigen::MatrixX3d& ref_n, const BilinearModel& bilinear,
+                    const TrainedVae& vae, const TrainedWen& wen, const FitOptions& fo, const Eigen::VectorXd& w_exp) {
+  const bench::Target target = bench::make_target(138, ref, w_exp);
+  const Eigen::MatrixX3i& tF = target.F;
+  std::vector<std::pair<int, int>> ref_to_tgt;
+  for (auto [t, r] : target.to_reference) ref_to_tgt.push_back({r, t});
+  const Registration registered = register_nonrigid(rF, ref_n, tF, target.neutral, ref_to_tgt);
+  const DeformationTransfer reference_dt(rF, ref_n);
+  const WrinkleTransfer wt(tF, target.neutral, rF, ref_n, target.to_reference);
+  const int frames = 30;
+  std::vector<Eigen::MatrixX3d> shapes;
+  std::vector<double> weight;
+  for (int f = 0; f < frames; ++f) {
+    weight.push_back(0.5 - 0.5 * std::cos(2 * M_PI * f / frames));
+    shapes.push_back(target.neutral + weight.back() * (target.expression - target.neutral));
+  }
+  auto features = [](const FitResult& f) {
+    Eigen::MatrixXf x(1, f.w_id.size() + f.w_exp.size());
+    x << f.w_id.transpose().cast<float>(), f.w_exp.transpose().cast<float>();
+    return x;
+  };
+  auto fit_of = [&](const Eigen::MatrixX3d& te) {
+    const Eigen::MatrixX3d s_tilde_e = registered_expression({tF, target.neutral}, te, registered.positions);
+    return fit_bilinear(bilinear, extended_transfer(reference_dt, {rF, ref_n}, registered.positions, s_tilde_e).positions, fo);
+  };
+
+  // The full path, every frame as lib/wrinkle_target.yaml computes it.
+  std::vector<Eigen::VectorXd> full_wrinkles;
+  std::vector<Eigen::MatrixXf> full_features;
+  TriangleTransforms previous;
+  auto t0 = Clock::now();
+  for (int f = 0; f < frames; ++f) {
+    const FitResult fit = fit_of(shapes[size_t(f)]);
+    full_features.push_back(features(fit));
+    const std::vector<float> map = vae_decode(vae, wen_predict(wen, full_features.back()));
+    const Eigen::MatrixX3d hat_e = bilinear.face(fit.w_id, fit.w_exp);
+    const Eigen::MatrixX3d hat_ew = displace_along_normals(ref.neutral, hat_e, sample_map(ref.neutral, map, vae.arch.size, vae.arch.size));
+    const Eigen::MatrixX3d x = wt.frame(shapes[size_t(f)], hat_e, hat_ew, previous, kPaperTemporalLambda, &previous);
+    full_wrinkles.push_back(wrinkle_along_normals(tF, shapes[size_t(f)], x));
+  }
+  const double full_fps = frames / seconds_since(t0);
+
+  // The real-time path: once per target, the WEN input at the expression's
+  // two ends, the networks, the map-to-target operator.
+  t0 = Clock::now();
+  const FitResult at_neutral = fit_of(target.neutral), at_full = fit_of(target.expression);
+  const Eigen::MatrixXf x0 = features(at_neutral), x1 = features(at_full);
+  const LoadedWen loaded_wen(wen);
+  const LoadedVae loaded_vae(vae);
+  const RealtimeWrinkleTransfer rt(ref.neutral, ref_n, vae.arch.size, tF, wt.on_reference(ref_n));
+  const double setup = seconds_since(t0);
+  std::vector<Eigen::VectorXd> fast_wrinkles;
+  Eigen::VectorXd wrinkle;
+  double input_error = 0, input_norm = 0;
+  const int rounds = 5;  // the frames five times over: a steadier rate
+  t0 = Clock::now();
+  for (int round = 0; round < rounds; ++round) {
+    wrinkle.resize(0);
+    for (int f = 0; f < frames; ++f) {
+      const Eigen::MatrixXf x = x0 + float(weight[size_t(f)]) * (x1 - x0);
+      const std::vector<float> map = loaded_vae.decode(loaded_wen.predict(x));
+      const Eigen::MatrixX3d out = rt.frame(shapes[size_t(f)], map, kPaperTemporalLambda, wrinkle);
+      if (round == 0) {
+        fast_wrinkles.push_back(wrinkle);
+        input_error += (x - full_features[size_t(f)]).squaredNorm(), input_norm += full_features[size_t(f)].squaredNorm();
+      }
+      (void)out;
+    }
+  }
+  const double fast_fps = rounds * frames / seconds_since(t0);
+  double diff = 0, norm = 0;
+  for (int f = 0; f < frames; ++f) {
+    diff += (fast_wrinkles[size_t(f)] - full_wrinkles[size_t(f)]).squaredNorm();
+    norm += full_wrinkles[size_t(f)].squaredNorm();
+  }
+  // The transfer alone, on the full path's own maps: what the linearisation costs.
+  double transfer_diff = 0;
+  {
+    Eigen::VectorXd w;
+    TriangleTransforms prev;
+    for (int f = 0; f < frames; ++f) {
+      const FitResult fit = fit_of(shapes[size_t(f)]);
+      const std::vector<float> map = vae_decode(vae, wen_predict(wen, features(fit)));
+      (void)rt.frame(shapes[size_t(f)], map, kPaperTemporalLambda, w);
+      transfer_diff += (w - full_wrinkles[size_t(f)]).squaredNorm();
+    }
+  }
+  fmt::print("real-time path: {} vertices, {:.1f} fps (full path {:.1f} fps) on one core, {}² maps; wrinkles {:.1f}% RMS from the "
+             "full path's ({:.1f}% from the transfer's linearisation, WEN inputs {:.2f}% from the fits); setup {:.2f} s\n",
+             target.neutral.rows(), fast_fps, full_fps, vae.arch.size, 100 * std::sqrt(diff / norm), 100 * std::sqrt(transfer_diff / norm),
+             100 * std::sqrt(input_error / input_norm), setup);
 }
 
 }  // namespace
@@ -127,4 +238,13 @@ int main() {
   }
   fmt::print("frame: Eq. 11 (S~_n carried onto T_e, one solve on the reference) + fit + WEN and decoder + S^_e, S^_{{e+w}}\n"
              "+ the Eq. 15 transfer; setup (once per target): both registrations and factorizations.\n");
+  real_time_path(ref, rF, ref_n, bilinear, vae, wen, fo, w_exp);
+  // The demo's maps are 128² (graphs/demo.yaml map_size): the decoder's cost grows with them.
+  VaeTrainOptions vo128 = vo;
+  vo128.arch.size = 128;
+  MapSet maps128;
+  maps128.size = 128;
+  maps128.values.assign(size_t(12 * 128 * 128), 0.0f);
+  for (size_t i = 0; i < maps128.values.size(); ++i) maps128.values[i] = 0.01f * std::sin(0.37f * float(i % 977));
+  real_time_path(ref, rF, ref_n, bilinear, train_vae(maps128, vo128), wen, fo, w_exp);
 }

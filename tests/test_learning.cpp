@@ -332,6 +332,7 @@ TEST(Vae, TrainingLowersTheLossAndIsDeterministic) {
   EXPECT_EQ(z.cols(), 8);
   const std::vector<float> back = vae_decode(a, z);
   ASSERT_EQ(back.size(), maps.values.size());
+  EXPECT_EQ(LoadedVae(a).decode(z), back);  // restored once (the real-time path): the same maps
   for (float v : back) ASSERT_LE(std::abs(v), a.encoding.range * 1.0001);  // tanh's ±1, decoded
 }
 
@@ -534,6 +535,11 @@ TEST(Wen, LearnsALinearMapAndIsDeterministic) {
   EXPECT_EQ(p.rows(), n);
   EXPECT_EQ(p.cols(), 4);
   EXPECT_LT((p - z).norm() / z.norm(), 0.5);
+  // Restored once (the real-time path): the same numbers for the same batch,
+  // and a row at a time to float rounding (a batch of one sums in another order).
+  const LoadedWen loaded(w);
+  EXPECT_EQ(loaded.predict(x), p);
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(loaded.predict(x.row(i)).isApprox(p.row(i), 1e-5f)) << "row " << i;
   EXPECT_EQ(train_wen(x, z, o).states, w.states);
   EXPECT_THROW(train_wen(x, z.topRows(10), o), std::invalid_argument);
 }

@@ -4,6 +4,7 @@
 // lower frame-to-frame jitter against Eq. 14.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -14,6 +15,9 @@
 #include "nodes/face_model/procedural_face.h"
 #include "base/vertex_normals.h"
 #include "nodes/transfer/wrinkle_sequence.h"
+#include "nodes/transfer/realtime_wrinkles.h"
+#include "base/mesh_arrays.h"
+#include "grid_mesh.h"
 #include "nodes/transfer/wrinkle_transfer.h"
 
 using namespace furrow;
@@ -227,4 +231,41 @@ TEST(WrinkleTransfer, WhatTheReferenceCarriesOnItsBorderDoesNotReachTheTarget) {
   const double moved = std::sqrt((out - tgt_n).rowwise().squaredNorm().mean());
   std::printf("border noise 0.1 cm on %d reference vertices: target moved %.2e cm RMS\n", border, moved);
   EXPECT_LT(moved, 1e-6);
+}
+
+// The real-time transfer (realtime_wrinkles.h) on a flat reference whose
+// UVs are its (x, y) and a finer target on the same square: a map that is a
+// ramp in u becomes that ramp at the target's vertices (sampling and
+// barycentric weights reproduce linear fields), along the target's normals;
+// with a previous frame's wrinkle, Eq. 15's closed form blends the two.
+TEST(RealtimeWrinkles, ALinearMapArrivesExactlyAndEq15BlendsWithThePreviousFrame) {
+  const auto ref = furrow::testing::grid_mesh(9), tgt = furrow::testing::grid_mesh(23);
+  Eigen::MatrixXd uv(ref.F.rows(), 6);
+  for (Eigen::Index f = 0; f < ref.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) uv(f, 2 * c) = ref.V(ref.F(f, c), 0), uv(f, 2 * c + 1) = ref.V(ref.F(f, c), 1);
+  const TriMesh reference = mesh_from_arrays(ref.F, ref.V, uv);
+  const int size = 64;
+  const RealtimeWrinkleTransfer rt(reference, ref.V, size, tgt.F, tgt.V, 2.0);  // the target twice the reference's units
+  std::vector<float> map(size_t(size) * size);
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) map[size_t(y) * size + size_t(x)] = float(0.01 * (x + 0.5) / size);  // 0.01 · u
+  Eigen::VectorXd wrinkle;
+  const Eigen::MatrixX3d out = rt.frame(tgt.V, map, 0.2, wrinkle);
+  const Eigen::MatrixX3d n = vertex_normals(tgt.F, tgt.V);
+  int checked = 0;
+  for (Eigen::Index v = 0; v < tgt.V.rows(); ++v) {
+    // Away from the border column of reference vertices, which sample the
+    // map's clamped edge texels: there the field is no longer linear.
+    const double u = tgt.V(v, 0), expected = 2.0 * 0.01 * u;
+    if (u < 0.125 - 1e-12 || u > 0.875 + 1e-12) continue;
+    ++checked;
+    ASSERT_NEAR(wrinkle[v], expected, 1e-9) << "vertex " << v;
+    ASSERT_LT((out.row(v) - tgt.V.row(v) - expected * n.row(v)).norm(), 1e-9);
+  }
+  EXPECT_GT(checked, 300);
+  // The next frame, a map of zeros: Eq. 15 keeps λ/(1+λ) of the last wrinkle.
+  const Eigen::VectorXd last = wrinkle;
+  (void)rt.frame(tgt.V, std::vector<float>(map.size(), 0.0f), 0.2, wrinkle);
+  EXPECT_LT((wrinkle - last * (0.2 / 1.2)).norm(), 1e-12);
+  EXPECT_THROW(rt.wrinkle_of(std::vector<float>(10, 0.0f)), std::invalid_argument);
 }

@@ -52,23 +52,44 @@ Eigen::MatrixXf vae_encode(const TrainedVae& vae, const MapSet& maps, Eigen::Mat
   return vae_encode(vae, MapSetSource(maps), logvar);
 }
 
-std::vector<float> vae_decode(const TrainedVae& vae, const Eigen::MatrixXf& latents) {
-  if (latents.cols() != vae.arch.latent)
-    throw std::invalid_argument(fmt::format("latent vectors have {} values, the VAE {}", latents.cols(), vae.arch.latent));
+struct LoadedVae::Impl {
+  VaeArchitecture arch;
+  MapEncoding encoding;
+  VaeNet net{nullptr};
+};
+
+LoadedVae::LoadedVae(const TrainedVae& vae) : impl_(std::make_unique<Impl>()) {
+  impl_->arch = vae.arch, impl_->encoding = vae.encoding;
+  impl_->net = restore(vae);
+}
+
+LoadedVae::~LoadedVae() = default;
+
+int LoadedVae::size() const { return impl_->arch.size; }
+
+std::vector<float> LoadedVae::decode(const Eigen::MatrixXf& latents) const {
+  const VaeArchitecture& arch = impl_->arch;
+  if (latents.cols() != arch.latent)
+    throw std::invalid_argument(fmt::format("latent vectors have {} values, the VAE {}", latents.cols(), arch.latent));
   torch::NoGradGuard no_grad;
   TorchThreads threads(1);
-  VaeNet net = restore(vae);
-  const int64_t n = latents.rows(), k = latents.cols(), texels = int64_t(vae.arch.size) * vae.arch.size;
+  const int64_t n = latents.rows(), k = latents.cols(), texels = int64_t(arch.size) * arch.size;
   // Eigen is column-major; the tensor wants rows.
   const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = latents;
   const torch::Tensor z = torch::from_blob(const_cast<float*>(rows.data()), {n, k}, torch::kFloat).clone();
   std::vector<float> out(size_t(n * texels));
   for (int64_t lo = 0; lo < n; lo += kChunk) {
     const int64_t hi = std::min(n, lo + kChunk);
-    const torch::Tensor y = decode_maps(net->decode(z.slice(0, lo, hi)), vae.encoding).contiguous();
+    const torch::Tensor y = decode_maps(impl_->net->decode(z.slice(0, lo, hi)), impl_->encoding).contiguous();
     std::memcpy(out.data() + lo * texels, y.data_ptr<float>(), size_t((hi - lo) * texels) * sizeof(float));
   }
   return out;
+}
+
+std::vector<float> vae_decode(const TrainedVae& vae, const Eigen::MatrixXf& latents) {
+  if (latents.cols() != vae.arch.latent)
+    throw std::invalid_argument(fmt::format("latent vectors have {} values, the VAE {}", latents.cols(), vae.arch.latent));
+  return LoadedVae(vae).decode(latents);
 }
 
 }  // namespace furrow

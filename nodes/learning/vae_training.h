@@ -10,6 +10,7 @@
 //   std::vector<float> back = vae_decode(vae, z);       // displacement units
 #include <Eigen/Dense>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -66,5 +67,21 @@ int64_t vae_parameter_count(const VaeArchitecture& a);
 
 // Maps (N × size × size, displacement units) decoded from latents (N × latent).
 std::vector<float> vae_decode(const TrainedVae& vae, const Eigen::MatrixXf& latents);
+
+// The VAE restored once, for a frame at a time (vae_decode restores it from
+// its saved state on every call). decode() gives vae_decode's numbers.
+class LoadedVae {
+ public:
+  explicit LoadedVae(const TrainedVae& vae);
+  ~LoadedVae();
+  LoadedVae(const LoadedVae&) = delete;
+  LoadedVae& operator=(const LoadedVae&) = delete;
+  std::vector<float> decode(const Eigen::MatrixXf& latents) const;
+  int size() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace furrow

@@ -128,14 +128,14 @@ TrainedWen train_wen(const Eigen::MatrixXf& features, const Eigen::MatrixXf& lat
   return r;
 }
 
-Eigen::MatrixXf wen_predict(const TrainedWen& wen, const Eigen::MatrixXf& features) {
-  if (features.cols() != wen.arch.inputs)
-    throw std::invalid_argument(fmt::format("WEN: feature vectors have {} values, the network takes {}", features.cols(), wen.arch.inputs));
+struct LoadedWen::Impl {
+  TrainedWen wen;  // the standardisation and the architecture
+  std::vector<WenNet> nets;
+};
+
+LoadedWen::LoadedWen(const TrainedWen& wen) : impl_(std::make_unique<Impl>()) {
   if (wen.states.empty()) throw std::invalid_argument("WEN: the model has no trained network");
-  torch::NoGradGuard no_grad;
-  TorchThreads threads(1);  // the same numbers whatever ran before on this thread
-  const torch::Tensor x = standardised(wen, features);
-  torch::Tensor sum;
+  impl_->wen.arch = wen.arch, impl_->wen.feature_mean = wen.feature_mean, impl_->wen.feature_sd = wen.feature_sd;
   for (const std::string& state : wen.states) {
     WenNet net{nullptr};
     {
@@ -144,10 +144,31 @@ Eigen::MatrixXf wen_predict(const TrainedWen& wen, const Eigen::MatrixXf& featur
     }
     load_state(*net, state);
     net->eval();
+    impl_->nets.push_back(net);
+  }
+}
+
+LoadedWen::~LoadedWen() = default;
+
+Eigen::MatrixXf LoadedWen::predict(const Eigen::MatrixXf& features) const {
+  const TrainedWen& wen = impl_->wen;
+  if (features.cols() != wen.arch.inputs)
+    throw std::invalid_argument(fmt::format("WEN: feature vectors have {} values, the network takes {}", features.cols(), wen.arch.inputs));
+  torch::NoGradGuard no_grad;
+  TorchThreads threads(1);  // the same numbers whatever ran before on this thread
+  const torch::Tensor x = standardised(wen, features);
+  torch::Tensor sum;
+  for (WenNet net : impl_->nets) {  // a module holder: a shared pointer to the network
     const torch::Tensor z = net->forward(x);
     sum = sum.defined() ? sum + z : z;
   }
-  return to_eigen(sum / double(wen.states.size()));
+  return to_eigen(sum / double(impl_->nets.size()));
+}
+
+Eigen::MatrixXf wen_predict(const TrainedWen& wen, const Eigen::MatrixXf& features) {
+  if (features.cols() != wen.arch.inputs)
+    throw std::invalid_argument(fmt::format("WEN: feature vectors have {} values, the network takes {}", features.cols(), wen.arch.inputs));
+  return LoadedWen(wen).predict(features);
 }
 
 }  // namespace furrow

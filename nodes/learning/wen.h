@@ -9,6 +9,7 @@
 //   Eigen::MatrixXf z = wen_predict(wen, new_features);       // then vae_decode
 #include <Eigen/Dense>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -61,5 +62,22 @@ TrainedWen train_wen(const Eigen::MatrixXf& features, const Eigen::MatrixXf& lat
                      const TrainingHooks& hooks = {});
 // N × latent, the networks in inference mode (the members' mean).
 Eigen::MatrixXf wen_predict(const TrainedWen& wen, const Eigen::MatrixXf& features);
+
+// The WEN restored once, for a frame at a time (wen_predict restores the
+// networks from their saved states on every call: most of its cost for one
+// frame). predict() gives wen_predict's numbers.
+class LoadedWen {
+ public:
+  // Throws std::invalid_argument for a model with no trained network.
+  explicit LoadedWen(const TrainedWen& wen);
+  ~LoadedWen();
+  LoadedWen(const LoadedWen&) = delete;
+  LoadedWen& operator=(const LoadedWen&) = delete;
+  Eigen::MatrixXf predict(const Eigen::MatrixXf& features) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace furrow

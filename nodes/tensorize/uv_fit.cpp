@@ -29,21 +29,14 @@ UvFit::UvFit(const TriMesh& mesh, int size, double prior_weight)
   // (one ring outside an island's edge can be read).
   for (size_t t = 0; t < raster_.mask.size(); ++t)
     if (raster_.mask[t]) unknown(int(t));
-  std::vector<int> corners(mesh.n_vertices(), 0);
-  for (auto f : mesh.faces())
-    for (auto h : mesh.fh_range(f)) ++corners[size_t(mesh.to_vertex_handle(h).idx())];
+  // A: sample_map's operator on the unknowns.
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> S = sampling_operator(mesh, H, W);
   std::vector<Eigen::Triplet<double>> a;
-  for (auto f : mesh.faces())
-    for (auto h : mesh.fh_range(f)) {
-      const auto tc = mesh.texcoord2D(h);
-      const int v = mesh.to_vertex_handle(h).idx();
-      const BilinearStencil st = bilinear_stencil(tc[0], tc[1], H, W);
-      for (int k = 0; k < 4; ++k)
-        if (st.weight[k] != 0) a.emplace_back(v, unknown(st.texel[k]), st.weight[k] / corners[size_t(v)]);
-    }
+  for (Eigen::Index v = 0; v < S.outerSize(); ++v)
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(S, v); it; ++it) a.emplace_back(int(v), unknown(int(it.col())), it.value());
   const int n = int(s.unknown_texel.size());
   s.sampling.resize(Eigen::Index(mesh.n_vertices()), n);
-  s.sampling.setFromTriplets(a.begin(), a.end());  // duplicates (clamped stencils, seams) add up
+  s.sampling.setFromTriplets(a.begin(), a.end());
   Eigen::SparseMatrix<double> normal = Eigen::SparseMatrix<double>(s.sampling.transpose()) * s.sampling;
   Eigen::SparseMatrix<double> prior(n, n);
   prior.setIdentity();

@@ -132,4 +132,23 @@ Eigen::VectorXd sample_map(const TriMesh& mesh, const std::vector<float>& map, i
   return sum;
 }
 
+Eigen::SparseMatrix<double, Eigen::RowMajor> sampling_operator(const TriMesh& mesh, int H, int W) {
+  if (!mesh.has_halfedge_texcoords2D()) throw std::invalid_argument("tensorize: the mesh has no UVs");
+  std::vector<int> corners(mesh.n_vertices(), 0);
+  for (auto f : mesh.faces())
+    for (auto h : mesh.fh_range(f)) ++corners[size_t(mesh.to_vertex_handle(h).idx())];
+  std::vector<Eigen::Triplet<double>> a;
+  for (auto f : mesh.faces())
+    for (auto h : mesh.fh_range(f)) {
+      const auto tc = mesh.texcoord2D(h);
+      const int v = mesh.to_vertex_handle(h).idx();
+      const BilinearStencil st = bilinear_stencil(tc[0], tc[1], H, W);
+      for (int k = 0; k < 4; ++k)
+        if (st.weight[k] != 0) a.emplace_back(v, st.texel[k], st.weight[k] / corners[size_t(v)]);
+    }
+  Eigen::SparseMatrix<double, Eigen::RowMajor> S(Eigen::Index(mesh.n_vertices()), Eigen::Index(H) * W);
+  S.setFromTriplets(a.begin(), a.end());  // duplicates (clamped stencils, seams) add up
+  return S;
+}
+
 }  // namespace furrow

@@ -10,6 +10,7 @@
 // Row 0 of a map is v = 1 (top), texel (r, c) is centred at
 // u = (c + 0.5)/W, v = 1 − (r + 0.5)/H. Plain Eigen/OpenMesh.
 #include <Eigen/Dense>
+#include <Eigen/SparseCore>
 #include <cstdint>
 #include <vector>
 
@@ -50,5 +51,7 @@ BilinearStencil bilinear_stencil(double u, double v, int height, int width);
 // Bilinear samples at every corner's UV, averaged per vertex (a seam vertex
 // has several corners). `map` is H×W row-major.
 Eigen::VectorXd sample_map(const TriMesh& mesh, const std::vector<float>& map, int height, int width);
+// sample_map as a matrix: vertices × H·W texels (sample_map(map) = S · map).
+Eigen::SparseMatrix<double, Eigen::RowMajor> sampling_operator(const TriMesh& mesh, int height, int width);
 
 }  // namespace furrow
