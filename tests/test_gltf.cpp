@@ -305,3 +305,45 @@ TEST(GltfRoute, ARiggedGlbPlaysItsOwnClipThroughAnimateAndComesBackAsAGlb) {
   const std::string weights = test::read_text(d.path / "A" / "wrinkle_maps" / "weights.csv");
   EXPECT_EQ(std::count(weights.begin(), weights.end(), '\n'), 5) << weights;  // the header and 4 frames
 }
+
+// An ARKit CSV drives a glTF face's own morph targets (mesh.morph_animation,
+// no learning needed): halfway through the take the face is its neutral plus
+// half its jawOpen and half its browInnerUp, to the float precision the GLB
+// holds; `use: own` on a take that moves none of its targets is an error
+// naming what it moves and what the face has.
+TEST(GltfRoute, AnArkitTakeDrivesAGlbFacesOwnTargetsExactly) {
+  const test::TempDir d;
+  const FaceModel fm = make_procedural_face({30});
+  const GltfMorphMesh rig = rigged_procedural_face(fm);
+  write_file(d, "face.glb", write_glb(rig));
+  d.write("take.csv", "Timecode,BlendShapeCount,JawOpen,BrowInnerUp,MouthSmileLeft\n00:00:00:00.000,3,0,1,0\n00:00:01:00.000,3,1,0,0\n");
+  d.write("tongue.csv", "Timecode,BlendShapeCount,TongueOut\n00:00:00:00.000,1,0\n00:00:01:00.000,1,1\n");
+  d.write("g.yaml", R"(vars: {take: !path take.csv, use: auto}
+nodes:
+  face: {type: mesh.load, params: {file: !path face.glb, orient: false}}
+  donor: {type: face.procedural, params: {rows: 24}}
+  donor_animation: {type: face.expression_animation, in: {model: donor.model}}
+  own: {type: mesh.morph_animation, in: {mesh: face.mesh, expressions: donor_animation.expressions}, params: {performance: "${take}", fps: 10, use: "${use}"}}
+outputs:
+  faces: {from: own.faces, file: faces.obj}
+  own: {from: own.metrics}
+)");
+  const auto r = test::sh("run g.yaml --out A --cache c", d.path);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto m = test::read_json(d.path / "A" / "metrics.json");
+  EXPECT_EQ(m["morph_own"], 1);
+  EXPECT_EQ(m["morph_frames"], 11);
+  EXPECT_EQ(m["morph_targets"], 3);
+  const TriMesh half = read_mesh(d.path / "A" / "faces" / "000005.obj");
+  ASSERT_EQ(half.n_vertices(), size_t(rig.V.rows()));
+  double worst = 0;
+  for (auto v : half.vertices()) {
+    const Eigen::Vector3d expected = rig.V.row(v.idx()) + 0.5 * rig.morph_deltas[0].row(v.idx()) + 0.5 * rig.morph_deltas[1].row(v.idx());
+    const auto p = half.point(v);
+    worst = std::max(worst, (Eigen::Vector3d(p[0], p[1], p[2]) - expected).norm());
+  }
+  EXPECT_LT(worst, 1e-5);
+  const auto bad = test::sh("run g.yaml --out B --cache c --set take=tongue.csv --set use=own", d.path);
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.out.find("the animation moves none of the face's 3 morph targets (it moves: tongueOut; the face has: "), std::string::npos) << bad.out;
+}

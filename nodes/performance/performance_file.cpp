@@ -22,7 +22,9 @@ WeightTrack gltf_track(const std::filesystem::path& file, const std::string& wan
   } catch (const MeshReadError& e) {
     throw std::runtime_error(e.what());
   }
-  if (clips.empty()) throw std::runtime_error(fmt::format("{}: no animation clip moves morph weights (nothing to perform)", file.string()));
+  if (clips.empty())
+    throw std::runtime_error(fmt::format("{}: no animation clip moves morph weights, so it has nothing to perform: give a performance "
+                                         "that has one (a glTF clip, an ARKit CSV), or none to play the keyframes", file.string()));
   const GltfClip* clip = &clips.front();
   if (!wanted.empty()) {
     auto it = std::find_if(clips.begin(), clips.end(), [&](const GltfClip& c) { return c.name == wanted; });

@@ -213,8 +213,14 @@
         });
         s.mesh = root;
         s.scene.add(root);
-        var bs = new THREE.Sphere();
-        new THREE.Box3().setFromObject(root).getBoundingSphere(bs);
+        // Framed on the first frame's own positions: three's bounds of a
+        // mesh with morph targets widen by every target's reach (one per frame here).
+        var box = new THREE.Box3(), bs = new THREE.Sphere();
+        root.updateMatrixWorld(true);
+        root.traverse(function (o) {
+          if (o.isMesh) box.union(new THREE.Box3().setFromBufferAttribute(o.geometry.attributes.position).applyMatrix4(o.matrixWorld));
+        });
+        box.getBoundingSphere(bs);
         fit(s, bs, output.name);
         var clip = gltf.animations[0];
         var duration = clip ? clip.duration : 0;
