@@ -72,7 +72,13 @@ Eigen::VectorXd wrinkle_along_normals(const Eigen::MatrixX3i& F, const Eigen::Ma
   return (vertex_normals(F, coarse).cwiseProduct(wrinkled - coarse)).rowwise().sum();
 }
 
-void real_time_path(const FaceModel& ref, const Eigen::MatrixX3i& rF, const Eigen::MatrixX3d& ref_n, const BilinearModel& bilinear,
+struct RealTime {
+  long vertices = 0;
+  int map_size = 0;
+  double fps = 0, full_fps = 0, off = 0, transfer_off = 0, input_off = 0, setup = 0;
+};
+
+RealTime real_time_path(const FaceModel& ref, const Eigen::MatrixX3i& rF, const Eigen::MatrixX3d& ref_n, const BilinearModel& bilinear,
                     const TrainedVae& vae, const TrainedWen& wen, const FitOptions& fo, const Eigen::VectorXd& w_exp) {
   const bench::Target target = bench::make_target(138, ref, w_exp);
   const Eigen::MatrixX3i& tF = target.F;
@@ -159,10 +165,8 @@ void real_time_path(const FaceModel& ref, const Eigen::MatrixX3i& rF, const Eige
       transfer_diff += (w - full_wrinkles[size_t(f)]).squaredNorm();
     }
   }
-  fmt::print("real-time path: {} vertices, {:.1f} fps (full path {:.1f} fps) on one core, {}² maps; wrinkles {:.1f}% RMS from the "
-             "full path's ({:.1f}% from the transfer's linearisation, WEN inputs {:.2f}% from the fits); setup {:.2f} s\n",
-             target.neutral.rows(), fast_fps, full_fps, vae.arch.size, 100 * std::sqrt(diff / norm), 100 * std::sqrt(transfer_diff / norm),
-             100 * std::sqrt(input_error / input_norm), setup);
+  return {long(target.neutral.rows()), vae.arch.size, fast_fps, full_fps, std::sqrt(diff / norm), std::sqrt(transfer_diff / norm),
+          std::sqrt(input_error / input_norm), setup};
 }
 
 }  // namespace
@@ -238,7 +242,7 @@ int main() {
   }
   fmt::print("frame: Eq. 11 (S~_n carried onto T_e, one solve on the reference) + fit + WEN and decoder + S^_e, S^_{{e+w}}\n"
              "+ the Eq. 15 transfer; setup (once per target): both registrations and factorizations.\n");
-  real_time_path(ref, rF, ref_n, bilinear, vae, wen, fo, w_exp);
+  const RealTime small = real_time_path(ref, rF, ref_n, bilinear, vae, wen, fo, w_exp);
   // The demo's maps are 128² (graphs/demo.yaml map_size): the decoder's cost grows with them.
   VaeTrainOptions vo128 = vo;
   vo128.arch.size = 128;
@@ -246,5 +250,10 @@ int main() {
   maps128.size = 128;
   maps128.values.assign(size_t(12 * 128 * 128), 0.0f);
   for (size_t i = 0; i < maps128.values.size(); ++i) maps128.values[i] = 0.01f * std::sin(0.37f * float(i % 977));
-  real_time_path(ref, rF, ref_n, bilinear, train_vae(maps128, vo128), wen, fo, w_exp);
+  const RealTime demo = real_time_path(ref, rF, ref_n, bilinear, train_vae(maps128, vo128), wen, fo, w_exp);
+  fmt::print("real-time path: {} vertices, {:.1f} fps (full path {:.1f} fps) with the demo's {}² maps, {:.1f} fps (full path {:.1f} fps) "
+             "with {}²; one core; wrinkles {:.1f}% and {:.1f}% RMS from the full path's ({:.1f}% and {:.1f}% on the full path's own maps: "
+             "the transfer's linearisation; WEN inputs {:.2f}% from the per-frame fits); setup {:.2f} s\n",
+             demo.vertices, demo.fps, demo.full_fps, demo.map_size, small.fps, small.full_fps, small.map_size, 100 * demo.off,
+             100 * small.off, 100 * demo.transfer_off, 100 * small.transfer_off, 100 * demo.input_off, demo.setup);
 }

@@ -347,3 +347,55 @@ outputs:
   EXPECT_NE(bad.code, 0);
   EXPECT_NE(bad.out.find("the animation moves none of the face's 3 morph targets (it moves: tongueOut; the face has: "), std::string::npos) << bad.out;
 }
+
+// A scene of several meshes as exporters write a head (the face, an eye):
+// each placed by its own node under a parent's transform, kept apart (no
+// shared positions: two pieces), a skinned node read in its bind pose and
+// a clip's node rotations named in warnings.
+TEST(Gltf, SeveralMeshesArePlacedByTheirNodesAndSkinsAndNodeMotionAreWarnedAbout) {
+  std::string bin;
+  auto putf = [&](float v) { bin.append(reinterpret_cast<const char*>(&v), 4); };
+  for (float v : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) putf(v);  // one triangle, both meshes use it
+  for (float v : {0.f, 1.f}) putf(v);                                     // clip times
+  for (float v : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f}) putf(v);       // two rotations (x, y, z, w)
+  const nlohmann::json j = {
+      {"asset", {{"version", "2.0"}}},
+      {"scene", 0},
+      {"scenes", {{{"nodes", {0}}}}},
+      {"nodes", {{{"children", {1, 2}}, {"translation", {0, 0, 5}}},
+                 {{"mesh", 0}, {"name", "face"}},
+                 {{"mesh", 1}, {"name", "eye"}, {"translation", {3, 0, 0}}, {"skin", 0}},
+                 {{"name", "joint"}}}},
+      {"skins", {{{"joints", {3}}}}},
+      {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}}}}}}}, {{"primitives", {{{"attributes", {{"POSITION", 0}}}}}}}}},
+      {"buffers", {{{"byteLength", bin.size()}}}},
+      {"bufferViews", {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 36}},
+                       {{"buffer", 0}, {"byteOffset", 36}, {"byteLength", 8}},
+                       {{"buffer", 0}, {"byteOffset", 44}, {"byteLength", 32}}}},
+      {"accessors", {{{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}, {"min", {0, 0, 0}}, {"max", {1, 1, 0}}},
+                     {{"bufferView", 1}, {"componentType", 5126}, {"count", 2}, {"type", "SCALAR"}, {"min", {0}}, {"max", {1}}},
+                     {{"bufferView", 2}, {"componentType", 5126}, {"count", 2}, {"type", "VEC4"}}}},
+  };
+  nlohmann::json scene = j;
+  scene["animations"] = nlohmann::json::parse(R"([{"samplers": [{"input": 1, "output": 2}],
+                                                   "channels": [{"sampler": 0, "target": {"node": 2, "path": "rotation"}}]}])");
+  const test::TempDir d;
+  const GltfScene s = read_gltf(write_file(d, "head.glb", join_glb({scene.dump(), bin})));
+  EXPECT_EQ(s.meshes, 2u);
+  EXPECT_EQ(s.primitives, 2u);
+  ASSERT_EQ(s.soup.positions.size(), 6u);
+  EXPECT_EQ(s.welded, 0u);
+  EXPECT_NEAR(s.soup.positions[0][2], 5, 1e-12);  // the face under its parent's translation
+  EXPECT_NEAR(s.soup.positions[3][0], 0, 1e-12);  // the skinned eye in its bind pose: no node transform
+  EXPECT_TRUE(s.clips.empty());                   // the clip moves a node, no morph weights
+  std::string warnings;
+  for (const auto& w : s.warnings) warnings += w + "\n";
+  EXPECT_NE(warnings.find("1 skinned mesh node(s): skinning ignored"), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("1 animation channel(s) move nodes"), std::string::npos) << warnings;
+  // As one mesh: two pieces.
+  MeshReadReport rep;
+  MeshReadOptions o;
+  o.orient = true;
+  read_mesh(d.path / "head.glb", o, &rep);
+  EXPECT_EQ(rep.components, 2u);
+}
