@@ -57,6 +57,12 @@ struct PickArgs {
   std::string mesh, out, landmarks;
 };
 int cmd_pick(const PickArgs& a);
+// `furrow diff A B`: two run folders compared (runner/diff/).
+struct DiffArgs {
+  std::string a, b, out;
+  bool all_metrics = false;
+};
+int cmd_diff(const DiffArgs& a);
 // Writes the run page after a run; says where, or why not (never fails the run).
 void write_run_page(const Common& c, const std::filesystem::path& run_dir);
 int cmd_validate(const Common& c, const std::string& graph);

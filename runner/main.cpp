@@ -121,6 +121,13 @@ int main(int argc, char** argv) {
   pk->add_option("mesh", pick.mesh, "the mesh (OBJ or PLY)")->required();
   pk->add_option("--out", pick.out, "the page's folder (default: MESH's stem + _pick, here)");
   pk->add_option("--landmarks", pick.landmarks, "a landmark list to start from, e.g. a run's target_landmarks.csv");
+  DiffArgs diff;
+  auto* df = app.add_subcommand("diff", "compare two run folders: the vars, params and graph that differ, the nodes below "
+                                        "them, the outputs and metrics side by side, and a page of both runs' pictures");
+  df->add_option("a", diff.a, "the first run folder")->required();
+  df->add_option("b", diff.b, "the second run folder")->required();
+  df->add_option("--out", diff.out, "the page's folder (default: A_vs_B beside B)");
+  df->add_flag("--all", diff.all_metrics, "list every metric, not only those that changed");
   auto* c = app.add_subcommand("cache", "inspect or trim the cache: ls | du | gc --max-size S | clear");
   std::string action, max_size;
   c->add_option("action", action, "ls, du, gc or clear")->required()->check(CLI::IsMember({"ls", "du", "gc", "clear"}));
@@ -149,6 +156,7 @@ int main(int argc, char** argv) {
     if (st->parsed()) return cmd_status(common, status_dir);
     if (rp->parsed()) return cmd_report(common, report_dir);
     if (pk->parsed()) return cmd_pick(pick);
+    if (df->parsed()) return cmd_diff(diff);
   } catch (const std::filesystem::filesystem_error& err) {
     std::fprintf(stderr, "furrow: %s\n", err.what());
     return kUsage;

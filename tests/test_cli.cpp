@@ -56,6 +56,36 @@ TEST(Cli, TourRunsThenRerunsFullyCached) {
   EXPECT_NE(b.out.find("cached"), std::string::npos);  // the summary table
 }
 
+// furrow diff on two runs of the tour, the second with one var changed: it
+// names the var, the node given the other param (the noise's seed) apart
+// from the nodes below it, the outputs and metrics that changed, and writes
+// a page with both runs' pictures side by side; a run against itself is the
+// same; a folder that is not a run is a usage error naming it.
+TEST(Cli, DiffNamesTheChangedVarTheNodeItReachesAndTheNodesBelow) {
+  TempDir d;
+  copy_tour(d.path);
+  ASSERT_EQ(sh("run tour.yaml --out A --cache c -j 2 --set frames=6 --quiet", d.path).code, 0);
+  ASSERT_EQ(sh("run tour.yaml --out B --cache c -j 2 --set frames=6 --set seed=8 --quiet", d.path).code, 0);
+  const auto r = sh("diff A B", d.path);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("vars:\n  seed: 7 -> 8\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--set:\n  seed=8: only in B\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("nodes given other params (1):\n  gen/noise (map.noise).seed: 7 -> 8\n"), std::string::npos) << r.out;
+  for (const char* below : {"  smooth@smooth.sigma=1.0 (map.blur)", "  detail@smooth.sigma=4.0 (map.diff)", "  detail_stats@smooth.sigma=1.0 (map.stats)",
+                            "  summary@smooth.sigma=4.0 (metrics.gather)"})
+    EXPECT_NE(r.out.find(below), std::string::npos) << below << "\n" << r.out;
+  EXPECT_EQ(r.out.find("gen/times"), std::string::npos) << "an unchanged node listed\n" << r.out;
+  EXPECT_NE(r.out.find("metrics that changed"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  detail_max_max@smooth.sigma=1.0 "), std::string::npos) << r.out;
+  const std::string page = furrow::test::read_text(d.path / "A_vs_B" / "index.html");
+  EXPECT_NE(page.find("<img src=\"../A/smooth.sigma=1.0/detail/000000.png\">"), std::string::npos) << page.substr(0, 3000);
+  EXPECT_NE(page.find("<img src=\"../B/smooth.sigma=1.0/detail/000000.png\">"), std::string::npos);
+  EXPECT_NE(sh("diff A A --out AA", d.path).out.find("the runs are the same"), std::string::npos);
+  const auto bad = sh("diff A nowhere", d.path);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("nowhere: no run.json there: not a run folder"), std::string::npos) << bad.out;
+}
+
 TEST(Cli, UnknownNodeTypeInTourFailsValidationWithFileAndLine) {
   TempDir d;
   copy_tour(d.path);
@@ -956,6 +986,18 @@ TEST(Cli, DemoGraphWritesItsMetricsPicturesAndVideoAndRerunsCached) {
             furrow::test::read_text(d.path / "O" / "predicted_maps" / "000000.npy"));
   EXPECT_EQ(furrow::test::read_text(d.path / "P" / "predicted_maps" / "000000.npy"),
             furrow::test::read_text(d.path / "O" / "predicted_maps" / "000000.npy"));
+  // furrow diff of the demo and the demo with one var changed: the var, the
+  // nodes it reaches, the nodes below them; the learning above is the same.
+  auto aged = sh("run " + graph + " --out R --cache c -j 2 --quiet" + sets + " --set age=70", d.path);
+  ASSERT_EQ(aged.code, 0) << aged.out;
+  const auto diff = sh("diff O R", d.path);
+  ASSERT_EQ(diff.code, 0) << diff.out;
+  EXPECT_NE(diff.out.find("vars:\n  age: 35 -> 70\n"), std::string::npos) << diff.out;
+  EXPECT_NE(diff.out.find("  stills/maps (wen.predict).age: 35 -> 70\n"), std::string::npos) << diff.out;
+  EXPECT_NE(diff.out.find("nodes below a change"), std::string::npos) << diff.out;
+  EXPECT_NE(diff.out.find("  stills/transfer (transfer.wrinkles)\n"), std::string::npos) << diff.out;
+  EXPECT_EQ(diff.out.find("stills/learn/vae "), std::string::npos) << "the learning did not change\n" << diff.out;
+  EXPECT_TRUE(fs::exists(d.path / "O_vs_R" / "index.html"));
   // The whole head (lib/target_head.yaml), its landmarks found: nothing
   // flips, Eq. 11 moves it about as much as the donor moves, the pictures are there.
   EXPECT_GT(m["head_landmark_search_fit"].get<double>(), 0.85) << m;

@@ -1,0 +1,19 @@
+#pragma once
+// The page of `furrow diff A B`: DIR/index.html with what differs (vars,
+// params, nodes, metrics side by side) and, for every picture output whose
+// value differs, A's and B's pictures side by side (a sequence: its first,
+// middle and last frames). The pictures are linked from the run folders
+// (relative paths), not copied; the page needs no script.
+//
+//   write_diff_page("A_vs_B", "A", "B", diff_runs(read_run("A"), read_run("B")));
+#include <filesystem>
+
+#include "runner/diff/run_diff.h"
+
+namespace furrow {
+
+// Returns the page's path. Throws std::runtime_error when it cannot be written.
+std::filesystem::path write_diff_page(const std::filesystem::path& dir, const std::filesystem::path& run_a,
+                                      const std::filesystem::path& run_b, const RunDiff& diff);
+
+}  // namespace furrow
