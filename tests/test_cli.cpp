@@ -86,6 +86,32 @@ TEST(Cli, DiffNamesTheChangedVarTheNodeItReachesAndTheNodesBelow) {
   EXPECT_NE(bad.out.find("nowhere: no run.json there: not a run folder"), std::string::npos) << bad.out;
 }
 
+// The reuse the graphs claim: transfer.yaml, animate.yaml and
+// examples/mesh_target.yaml learn what graphs/demo.yaml learns (their
+// headers: after `make demo` its models are reused). At their defaults the
+// VAE's and the WEN's cache keys are the demo's, so none of them trains.
+TEST(Cli, TheTransferGraphsLearnWhatTheDemoLearnsAtTheirDefaults) {
+  TempDir d;
+  const fs::path graphs = fs::path(FURROW_SOURCE_DIR) / "graphs";
+  auto learning_keys = [&](const std::string& graph) {
+    const auto r = sh("explain --keys --cache c " + (graphs / graph).string(), d.path);
+    EXPECT_EQ(r.code, 0) << graph << "\n" << r.out;
+    std::map<std::string, std::string> keys;  // vae, wen -> key
+    std::istringstream in(r.out);
+    for (std::string line; std::getline(in, line);) {
+      std::istringstream words(line);
+      std::string key, id;
+      words >> key >> id;
+      for (const char* net : {"vae", "wen"})
+        if (id.size() > 10 && id.compare(id.size() - 10, 10, std::string("/learn/") + net) == 0) keys[net] = key;
+    }
+    EXPECT_EQ(keys.size(), 2u) << graph << "\n" << r.out.substr(0, 2000);
+    return keys;
+  };
+  const auto demo = learning_keys("demo.yaml");
+  for (const char* g : {"transfer.yaml", "animate.yaml", "examples/mesh_target.yaml"}) EXPECT_EQ(learning_keys(g), demo) << g;
+}
+
 TEST(Cli, UnknownNodeTypeInTourFailsValidationWithFileAndLine) {
   TempDir d;
   copy_tour(d.path);
@@ -998,6 +1024,21 @@ TEST(Cli, DemoGraphWritesItsMetricsPicturesAndVideoAndRerunsCached) {
   EXPECT_NE(diff.out.find("  stills/transfer (transfer.wrinkles)\n"), std::string::npos) << diff.out;
   EXPECT_EQ(diff.out.find("stills/learn/vae "), std::string::npos) << "the learning did not change\n" << diff.out;
   EXPECT_TRUE(fs::exists(d.path / "O_vs_R" / "index.html"));
+  // After the demo, the transfer graphs given the same learning vars have no learning to do.
+  const std::string learning = " --set subjects=3 --set seconds=1.5 --set model_subjects=5 --set map_size=32 --set held_out_subjects=1"
+                               " --set vae_epochs=2 --set wen_epochs=2";
+  for (const char* g : {"transfer.yaml", "animate.yaml", "examples/mesh_target.yaml"}) {
+    const auto ex = sh("explain --cache c " + (fs::path(FURROW_SOURCE_DIR) / "graphs" / g).string() + learning, d.path);
+    ASSERT_EQ(ex.code, 0) << g << "\n" << ex.out;
+    std::istringstream in(ex.out);
+    size_t learning_nodes = 0;
+    for (std::string line; std::getline(in, line);)
+      if (line.find("/learn/") != std::string::npos) {
+        ++learning_nodes;
+        EXPECT_NE(line.find(" cached "), std::string::npos) << g << ": " << line;
+      }
+    EXPECT_GT(learning_nodes, 10u) << g;
+  }
   // The whole head (lib/target_head.yaml), its landmarks found: nothing
   // flips, Eq. 11 moves it about as much as the donor moves, the pictures are there.
   EXPECT_GT(m["head_landmark_search_fit"].get<double>(), 0.85) << m;
