@@ -12,6 +12,7 @@
 
 #include "base/mesh_arrays.h"
 #include "nodes/face_model/face_regions.h"
+#include "nodes/face_model/region_comparison.h"
 #include "nodes/face_model/procedural_face.h"
 #include "nodes/face_model/region_gain_check.h"
 #include "nodes/mesh_io/mesh_file.h"
@@ -390,4 +391,29 @@ TEST(RegionGain, TheCheckMeasuresScalingAndLeakageExactly) {
   EXPECT_NEAR(check_region_gain(reg, gains, before, leaked).leakage, 0.001 / std::sqrt(core_sum / core_n), 1e-9);
   EXPECT_THROW(check_region_gain(reg, {{"temple", 2}}, before, exact), std::invalid_argument);
   EXPECT_THROW(check_region_gain(reg, gains, before.head(10), exact), std::invalid_argument);
+}
+
+// Transferred wrinkles against the truth per region (region_comparison.h):
+// a result half as deep as a forehead-only truth keeps 0.5 of it there and
+// puts nothing outside the forehead; the same with a constant offset over
+// the whole face has exactly that offset as its RMS outside.
+TEST(RegionComparison, KeptDepthPerRegionAndWhatLandsOutsideTheWrinkledRegions) {
+  const FaceModel m = make_procedural_face({60});
+  const Eigen::MatrixX3d p = identity_face(m, Eigen::VectorXd::Zero(m.n_identity_modes()));
+  const FaceRegions r = face_regions(p, m.landmarks);
+  const Eigen::VectorXd truth = 0.01 * r.weights.col(r.index("forehead"));
+  const RegionComparison half = compare_by_region(0.5 * truth, truth, r);
+  const int forehead = half.index("forehead");
+  ASSERT_GE(forehead, 0);
+  EXPECT_NEAR(half.kept[forehead], 0.5, 1e-12);
+  EXPECT_TRUE(half.wrinkled[size_t(forehead)]);
+  EXPECT_FALSE(half.wrinkled[size_t(half.index("chin"))]);
+  EXPECT_EQ(half.outside_rms, 0.0);
+  EXPECT_EQ(half.outside_ratio, 0.0);
+  EXPECT_EQ(half.truth_outside_ratio, 0.0);
+  const RegionComparison offset = compare_by_region(0.5 * truth + Eigen::VectorXd::Constant(truth.size(), 0.002), truth, r);
+  EXPECT_NEAR(offset.outside_rms, 0.002, 1e-15);
+  EXPECT_GT(offset.outside_ratio, 0.2);  // 0.002 against about 0.007 inside
+  EXPECT_LT(offset.outside_ratio, 0.4);
+  EXPECT_THROW(compare_by_region(truth.head(10), truth, r), std::invalid_argument);
 }

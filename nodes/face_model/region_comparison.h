@@ -1,0 +1,37 @@
+#pragma once
+// Transferred wrinkles against a face's own true ones, region by region (the
+// paper's Fig. 17 as a measurement): per face region (face_regions.h), how
+// much of the true depth the result keeps and the RMS of the difference,
+// each vertex weighted by its region weight; and whether the result puts
+// wrinkles where the truth has none: the result's RMS outside the regions
+// that hold the truth's wrinkles over its RMS inside them (a low-frequency
+// offset over the whole face shows as a large ratio).
+//
+//   RegionComparison c = compare_by_region(result, truth, face_regions(V, landmarks));
+//   c.kept[c.index("forehead")];  c.outside_ratio;
+//
+// Plain Eigen; no engine dependency.
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+#include "nodes/face_model/face_regions.h"
+
+namespace furrow {
+
+struct RegionComparison {
+  std::vector<std::string> regions;
+  Eigen::VectorXd kept, rms, truth_rms, result_rms;  // per region (weighted by the region's weights)
+  std::vector<bool> wrinkled;                        // the truth's RMS there is at least `wrinkled_fraction` of the largest region's
+  double inside_rms = 0, outside_rms = 0;            // the result's, where a wrinkled region's weight is > 0.5 / where every one's is 0
+  double outside_ratio = 0;                          // outside_rms / inside_rms (0 when nothing is inside)
+  double truth_outside_ratio = 0;                    // the same of the truth: what the result's is to be read against
+  int index(const std::string& name) const;          // -1 when unknown
+};
+
+// result and truth: one value per vertex of the regions' mesh. Throws
+// std::invalid_argument for sizes that disagree.
+RegionComparison compare_by_region(const Eigen::VectorXd& result, const Eigen::VectorXd& truth, const FaceRegions& regions,
+                                   double wrinkled_fraction = 0.25);
+
+}  // namespace furrow

@@ -1,0 +1,98 @@
+// mesh.region_wrinkles: transferred wrinkles against the target's own true
+// ones, per face region and per frame (the paper's Fig. 17 as numbers), and
+// how much the result puts where the truth has no wrinkles
+// (nodes/face_model/region_comparison.h).
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "base/mesh_arrays.h"
+#include "graph/registry.h"
+#include "graph/types/metrics.h"
+#include "graph/types/sequence.h"
+#include "nodes/face_model/face_model_value.h"
+#include "nodes/face_model/region_comparison.h"
+#include "nodes/mesh_io/mesh_properties.h"
+#include "nodes/values/mesh.h"
+
+namespace furrow {
+
+class MeshRegionWrinklesNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("mesh.region_wrinkles", "2",
+                    "Results against truths per face region (forehead, glabella, crow's feet, ...): the kept depth (the "
+                    "least-squares slope through the origin) and the RMS error, each vertex weighted by its region "
+                    "weight; and the results' RMS outside the regions that hold the truth's wrinkles over their RMS "
+                    "inside them (outside_ratio: an offset over the whole face, or wrinkles in the wrong place, raise "
+                    "it). A result with more vertices than the truth (a subdivided target, whose input vertices keep "
+                    "their indices) is compared at the truth's vertices.")
+        .input("meshes", "seq<mesh>", "the results, each with the property (e.g. transfer.wrinkles' frames)")
+        .input("truths", "seq<mesh>", "the true wrinkles, frame by frame (e.g. face.wrinkles' coarse)")
+        .input("model", "face_model", "the truths' face model (its 68 landmarks place the regions)")
+        .input("neutral", "mesh", "the truths' neutral shape, where the regions are placed (default: the model's neutral)", true)
+        .output("table", "table", "frame, region, kept, rms, truth_rms, result_rms, wrinkled (1: the truth's wrinkles are there)")
+        .output("metrics", "metrics",
+                "kept_REGION and rms_REGION over every frame (wrinkled regions only), outside_ratio_NNN and "
+                "truth_outside_ratio_NNN (the truth's own, to read it against) per frame, outside_ratio_max, "
+                "kept_wrinkled (over the wrinkled regions of every frame)")
+        .param_string("property", "wrinkle", "the results' per-vertex scalar")
+        .param_string("truth_property", "displacement", "the truths' per-vertex scalar")
+        .param_float("wrinkled_fraction", 0.25, "a region holds wrinkles where the truth's RMS there is this part of the largest region's", 0, 1);
+  }
+  void compute(ComputeContext& ctx) const override {
+    const auto results = ctx.in<Sequence>("meshes"), truths = ctx.in<Sequence>("truths");
+    if (results->size() == 0) throw std::runtime_error("input 'meshes' is empty");
+    if (results->size() != truths->size())
+      throw std::runtime_error(fmt::format("input 'meshes' has {} frames, 'truths' {}", results->size(), truths->size()));
+    const FaceModel& fm = ctx.in<FaceModelValue>("model")->model;
+    FaceRegions regions;
+    try {
+      regions = face_regions(positions_of(ctx.has_input("neutral") ? ctx.in<Mesh>("neutral")->mesh : fm.neutral), fm.landmarks);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(fmt::format("input 'model': {}", e.what()));
+    }
+    const std::string prop = ctx.params().get_string("property"), truth_prop = ctx.params().get_string("truth_property");
+    const double fraction = ctx.params().get_float("wrinkled_fraction");
+    auto table = std::make_shared<Table>();
+    table->columns = {"frame", "region", "kept", "rms", "truth_rms", "result_rms", "wrinkled"};
+    auto m = std::make_shared<Metrics>();
+    const size_t R = regions.names.size();
+    std::vector<double> et(R, 0), tt(R, 0), err(R, 0), weight(R, 0);
+    double all_et = 0, all_tt = 0, worst_ratio = 0;
+    for (size_t f = 0; f < results->size(); ++f) {
+      const Eigen::VectorXd t = frame_scalar_property(*truths, f, truth_prop, "truths");
+      Eigen::VectorXd e = frame_scalar_property(*results, f, prop, "meshes");
+      if (e.size() < t.size())
+        throw std::runtime_error(fmt::format("frame {}: 'meshes' has {} vertices, fewer than the truth's {}", f, e.size(), t.size()));
+      e.conservativeResize(t.size());  // a subdivided result's input vertices come first
+      if (t.size() != regions.weights.rows())
+        throw std::runtime_error(fmt::format("frame {}: the truth has {} vertices, the regions' face {}", f, t.size(), regions.weights.rows()));
+      const RegionComparison c = compare_by_region(e, t, regions, fraction);
+      for (size_t k = 0; k < R; ++k) {
+        table->rows.push_back({double(f), c.regions[k], c.kept[Eigen::Index(k)], c.rms[Eigen::Index(k)], c.truth_rms[Eigen::Index(k)],
+                               c.result_rms[Eigen::Index(k)], c.wrinkled[k] ? 1.0 : 0.0});
+        if (!c.wrinkled[k]) continue;
+        const Eigen::VectorXd w = regions.weights.col(Eigen::Index(k));
+        const double se = (w.array() * e.array() * t.array()).sum(), st = (w.array() * t.array().square()).sum();
+        et[k] += se, tt[k] += st, all_et += se, all_tt += st;
+        err[k] += (w.array() * (e - t).array().square()).sum(), weight[k] += w.sum();
+      }
+      m->set(fmt::format("outside_ratio_{:03d}", f), c.outside_ratio);
+      m->set(fmt::format("truth_outside_ratio_{:03d}", f), c.truth_outside_ratio);
+      worst_ratio = std::max(worst_ratio, c.outside_ratio);
+    }
+    for (size_t k = 0; k < R; ++k)
+      if (tt[k] > 0) {
+        m->set("kept_" + regions.names[k], et[k] / tt[k]);
+        m->set("rms_" + regions.names[k], std::sqrt(err[k] / weight[k]));
+      }
+    m->set("kept_wrinkled", all_tt > 0 ? all_et / all_tt : 0.0);
+    m->set("outside_ratio_max", worst_ratio);
+    ctx.out("table", std::move(table));
+    ctx.out("metrics", std::move(m));
+  }
+};
+FURROW_NODE(MeshRegionWrinklesNode);
+
+}  // namespace furrow
