@@ -112,6 +112,33 @@ TEST(Cli, TheTransferGraphsLearnWhatTheDemoLearnsAtTheirDefaults) {
   for (const char* g : {"transfer.yaml", "animate.yaml", "examples/mesh_target.yaml", "paper/fig17.yaml"}) EXPECT_EQ(learning_keys(g), demo) << g;
 }
 
+// graphs/paper/fig05.yaml (10 s): on the sparse target the extended scheme
+// (Eq. 11) is closer to the truth than the original for each of the six
+// expressions; on the dense one (30,587 vertices) on the mean, not on every
+// expression (the smile and jawOpen go to the original, by 3% and 13%:
+// docs/method-and-results.md); the figure stays at its measured values.
+TEST(Cli, PaperFig05ExtendedAgainstTheOriginalOnASparseAndADenseTarget) {
+  TempDir d;
+  const auto r = sh("run " + (fs::path(FURROW_SOURCE_DIR) / "graphs" / "paper" / "fig05.yaml").string() + " --out F --cache c --quiet", d.path);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto m = read_json(d.path / "F" / "metrics.json");
+  auto value = [&](const std::string& scheme, const std::string& what, int rows) {
+    const std::string k = fmt::format("{}_dt_expression_relative_{}@target_rows={}", scheme, what, rows);
+    EXPECT_TRUE(m.contains(k)) << k;
+    return m.contains(k) ? m[k].get<double>() : 0.0;
+  };
+  for (int e = 0; e < 6; ++e) {
+    const std::string frame = fmt::format("{:03d}", e);
+    EXPECT_LT(value("extended", frame, 40), value("original", frame, 40)) << "expression " << e;
+  }
+  EXPECT_LT(value("extended", "mean", 240), value("original", "mean", 240));
+  // Measured when the graph was made (2026-12-24).
+  EXPECT_NEAR(value("extended", "mean", 40), 0.0733, 0.002);
+  EXPECT_NEAR(value("original", "mean", 40), 0.1287, 0.002);
+  EXPECT_NEAR(value("extended", "mean", 240), 0.0383, 0.002);
+  EXPECT_NEAR(value("original", "mean", 240), 0.0435, 0.002);
+}
+
 TEST(Cli, UnknownNodeTypeInTourFailsValidationWithFileAndLine) {
   TempDir d;
   copy_tour(d.path);
@@ -711,7 +738,7 @@ TEST(Cli, LearningGraphsValidate) {
   FURROW_SKIP_WITHOUT_LEARNING();
   furrow::test::TempDir d;
   for (const char* g : {"train.yaml", "ablation-loss.yaml", "paper.yaml", "transfer.yaml", "animate.yaml", "demo.yaml",
-                        "identities.yaml", "outliers.yaml", "realism.yaml", "dataset.yaml", "paper/fig17.yaml"}) {
+                        "identities.yaml", "outliers.yaml", "realism.yaml", "dataset.yaml", "paper/fig17.yaml", "paper/fig05.yaml"}) {
     auto r = sh("validate " + (fs::path(FURROW_SOURCE_DIR) / "graphs" / g).string(), d.path);
     EXPECT_EQ(r.code, 0) << g << "\n" << r.out;
     EXPECT_NE(r.out.find(": ok ("), std::string::npos) << r.out;

@@ -5,8 +5,10 @@
 # the RMS error in each region, and outside_ratio_NNN, the transferred
 # displacement's RMS outside the regions that hold the truth's wrinkles over
 # its RMS inside them (an offset over the whole face raises it), beside the
-# truth's own (truth_outside_ratio_NNN): the procedural face's static
-# wrinkles reach every region, so both are read together.
+# truth's own (truth_outside_ratio_NNN). Each expression's own wrinkles are
+# compared (its change from the neutral, the first frame): the procedural
+# skin's static wrinkles reach every region and would hide what the
+# expression puts where.
 #
 #   furrow run graphs/paper/fig17.yaml --out F17
 #
@@ -15,7 +17,7 @@
 # expressions onto a 64-row target); cold, the demo's learning first (about
 # 6 minutes). F17/regions.csv: frame, region, kept, rms, truth_rms,
 # result_rms, wrinkled; F17/metrics.json: kept_REGION, rms_REGION,
-# outside_ratio_000..003, truth_outside_ratio_000..003, outside_ratio_max;
+# outside_ratio_001..004, truth_outside_ratio_001..004, outside_ratio_max;
 # F17/renders_target_wrinkled: the transferred wrinkles colour-mapped.
 vars:
   subjects: 24
@@ -35,6 +37,7 @@ include:
     file: ../lib/wrinkle_target.yaml
     vars:
       keyframes:
+        - neutral             # first: the static wrinkles, subtracted from each expression's
         - browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1
         - browDown_L=1+browDown_R=1
         - eyeSquint_L=1+eyeSquint_R=1+cheekSquint_L=1+cheekSquint_R=1
@@ -46,6 +49,7 @@ nodes:
     type: mesh.region_wrinkles
     in: {meshes: wrinkles.transfer.frames, truths: wrinkles.target.true_wrinkles.coarse,
          model: wrinkles.target.model, neutral: wrinkles.target.neutral}
+    params: {subtract_first: true}
 
 outputs:
   regions: {from: regions.table, file: regions.csv}

@@ -20,13 +20,14 @@ namespace furrow {
 class MeshRegionWrinklesNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("mesh.region_wrinkles", "2",
+    return NodeSpec("mesh.region_wrinkles", "3",
                     "Results against truths per face region (forehead, glabella, crow's feet, ...): the kept depth (the "
                     "least-squares slope through the origin) and the RMS error, each vertex weighted by its region "
                     "weight; and the results' RMS outside the regions that hold the truth's wrinkles over their RMS "
                     "inside them (outside_ratio: an offset over the whole face, or wrinkles in the wrong place, raise "
                     "it). A result with more vertices than the truth (a subdivided target, whose input vertices keep "
-                    "their indices) is compared at the truth's vertices.")
+                    "their indices) is compared at the truth's vertices. With `subtract_first`, each later frame's change from "
+                    "the first (a neutral) is compared: the expression's own wrinkles, without the static ones both carry.")
         .input("meshes", "seq<mesh>", "the results, each with the property (e.g. transfer.wrinkles' frames)")
         .input("truths", "seq<mesh>", "the true wrinkles, frame by frame (e.g. face.wrinkles' coarse)")
         .input("model", "face_model", "the truths' face model (its 68 landmarks place the regions)")
@@ -38,6 +39,7 @@ class MeshRegionWrinklesNode final : public Node {
                 "kept_wrinkled (over the wrinkled regions of every frame)")
         .param_string("property", "wrinkle", "the results' per-vertex scalar")
         .param_string("truth_property", "displacement", "the truths' per-vertex scalar")
+        .param_bool("subtract_first", false, "compare each later frame's change from the first (give a neutral first)")
         .param_float("wrinkled_fraction", 0.25, "a region holds wrinkles where the truth's RMS there is this part of the largest region's", 0, 1);
   }
   void compute(ComputeContext& ctx) const override {
@@ -60,12 +62,24 @@ class MeshRegionWrinklesNode final : public Node {
     const size_t R = regions.names.size();
     std::vector<double> et(R, 0), tt(R, 0), err(R, 0), weight(R, 0);
     double all_et = 0, all_tt = 0, worst_ratio = 0;
-    for (size_t f = 0; f < results->size(); ++f) {
-      const Eigen::VectorXd t = frame_scalar_property(*truths, f, truth_prop, "truths");
-      Eigen::VectorXd e = frame_scalar_property(*results, f, prop, "meshes");
+    const bool relative = ctx.params().get_bool("subtract_first");
+    if (relative && results->size() < 2) throw std::runtime_error("subtract_first: one frame only, nothing after the first to compare");
+    auto frame = [&](size_t f, Eigen::VectorXd& e, Eigen::VectorXd& t) {
+      t = frame_scalar_property(*truths, f, truth_prop, "truths");
+      e = frame_scalar_property(*results, f, prop, "meshes");
       if (e.size() < t.size())
         throw std::runtime_error(fmt::format("frame {}: 'meshes' has {} vertices, fewer than the truth's {}", f, e.size(), t.size()));
       e.conservativeResize(t.size());  // a subdivided result's input vertices come first
+    };
+    Eigen::VectorXd e0, t0;
+    if (relative) frame(0, e0, t0);
+    for (size_t f = relative ? 1 : 0; f < results->size(); ++f) {
+      Eigen::VectorXd e, t;
+      frame(f, e, t);
+      if (relative) {
+        if (t0.size() != t.size()) throw std::runtime_error(fmt::format("frame {}: another vertex count than the first's", f));
+        e -= e0, t -= t0;
+      }
       if (t.size() != regions.weights.rows())
         throw std::runtime_error(fmt::format("frame {}: the truth has {} vertices, the regions' face {}", f, t.size(), regions.weights.rows()));
       const RegionComparison c = compare_by_region(e, t, regions, fraction);
