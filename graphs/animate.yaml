@@ -61,6 +61,7 @@ vars:
   # (own), borrow the donor's by Eq. 11 (borrowed), or own where the
   # animation moves any of them (auto).
   target_expressions: auto
+  registration_jitter: 0    # a registration per frame (cm RMS; graphs/paper/fig09.yaml): what makes Eq. 14 flicker
   transition: 6             # eased frames between keyframes
   hold: 3                   # frames each keyframe is held
   fps: 15

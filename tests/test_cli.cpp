@@ -139,6 +139,35 @@ TEST(Cli, PaperFig05ExtendedAgainstTheOriginalOnASparseAndADenseTarget) {
   EXPECT_NEAR(value("original", "mean", 240), 0.0435, 0.002);
 }
 
+// graphs/paper/fig09.yaml on a tiny budget: with a registration per frame
+// Eq. 14 flickers and Eq. 15 damps it by its closed form's factor,
+// (1 - a) / sqrt(1 + a) with a = lambda / (1 + lambda): 0.77 at the paper's
+// lambda 0.2, 0.41 at lambda 1; with one registration for all frames the
+// jitter is far smaller.
+TEST(Cli, PaperFig09Eq15DampsTheFlickerOfAPerFrameRegistration) {
+  FURROW_SKIP_WITHOUT_LEARNING();
+  TempDir d;
+  const std::string graph = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "paper" / "fig09.yaml").string();
+  const std::string sets = " --cache c -j 2 --quiet --set subjects=3 --set seconds=1.5 --set model_subjects=5 --set map_size=32"
+                           " --set held_out_subjects=1 --set vae_epochs=2 --set wen_epochs=2 --set transition=2 --set hold=2"
+                           " --set target_rows=24 --set render_width=64 --set render_height=80";
+  auto ratio = [&](const std::string& out, const std::string& more) {
+    const auto r = sh("run " + graph + " --out " + out + sets + more, d.path);
+    EXPECT_EQ(r.code, 0) << r.out;
+    return read_json(d.path / out / "metrics.json");
+  };
+  const auto paper = ratio("A", "");
+  EXPECT_GT(paper["jitter_ratio"].get<double>(), 0.6) << paper;
+  EXPECT_LT(paper["jitter_ratio"].get<double>(), 0.9) << paper;
+  const auto strong = ratio("B", " --set animation/wrinkles/transfer.lambda=1");
+  EXPECT_LE(strong["jitter_ratio"].get<double>(), 0.5) << strong;
+  EXPECT_EQ(strong["temporal_jitter_eq14"], paper["temporal_jitter_eq14"]);  // Eq. 14 is the same run
+  const auto still = ratio("C", " --set registration_jitter=0");
+  EXPECT_LT(still["temporal_jitter_eq14"].get<double>(), 0.5 * paper["temporal_jitter_eq14"].get<double>()) << still << paper;
+  EXPECT_TRUE(fs::exists(d.path / "A" / "two_frames.png"));
+  EXPECT_TRUE(fs::exists(d.path / "A" / "video.avi"));
+}
+
 TEST(Cli, UnknownNodeTypeInTourFailsValidationWithFileAndLine) {
   TempDir d;
   copy_tour(d.path);
@@ -738,7 +767,7 @@ TEST(Cli, LearningGraphsValidate) {
   FURROW_SKIP_WITHOUT_LEARNING();
   furrow::test::TempDir d;
   for (const char* g : {"train.yaml", "ablation-loss.yaml", "paper.yaml", "transfer.yaml", "animate.yaml", "demo.yaml",
-                        "identities.yaml", "outliers.yaml", "realism.yaml", "dataset.yaml", "paper/fig17.yaml", "paper/fig05.yaml"}) {
+                        "identities.yaml", "outliers.yaml", "realism.yaml", "dataset.yaml", "paper/fig17.yaml", "paper/fig05.yaml", "paper/fig09.yaml"}) {
     auto r = sh("validate " + (fs::path(FURROW_SOURCE_DIR) / "graphs" / g).string(), d.path);
     EXPECT_EQ(r.code, 0) << g << "\n" << r.out;
     EXPECT_NE(r.out.find(": ok ("), std::string::npos) << r.out;

@@ -14,6 +14,11 @@ vars:
   hold: 1
   fps: 30
   lambda: 0.2                   # Eq. 15's temporal weight (the paper's); separate expressions: 0
+  # A registration per frame as the paper's (and trackers') instead of one
+  # for all frames: the target's points on the reference slide by a smooth
+  # random field of this RMS (cm), another each frame, the same for Eq. 14
+  # and Eq. 15 (graphs/paper/fig09.yaml). 0: one registration.
+  registration_jitter: 0
   target_units: auto            # the target's unit if known (mm, cm, m, in, ft): checked against its size
   reference_units: cm           # the learned reference's (every bundled model is in cm)
   reference_subject: 0          # the captured subject (row of learn.data.captured_subjects) that is the reference
@@ -109,8 +114,8 @@ nodes:
       {target_neutral: subdivided.mesh, target_frames: subdivided.frames, reference_neutral: reference_fitted_neutral.mesh,
        reference_coarse: reference_coarse.mesh, reference_wrinkled: reference_wrinkled.mesh,
        target_model: target.model, reference_model: learn.data.model}
-    params: {lambda: "${lambda}", gains: "${wrinkle_gain}"}
-  eq14: {type: transfer.wrinkles, in: *subdivided_in, params: {lambda: 0, gains: "${wrinkle_gain}"}}   # with lambda 0 it is `transfer` (one node)
+    params: {lambda: "${lambda}", gains: "${wrinkle_gain}", registration_jitter: "${registration_jitter}"}
+  eq14: {type: transfer.wrinkles, in: *subdivided_in, params: {lambda: 0, gains: "${wrinkle_gain}", registration_jitter: "${registration_jitter}"}}   # with lambda 0 it is `transfer` (one node)
   # The target's other pieces (eyeballs, teeth: lib/target_mesh.yaml), none
   # for most targets, back on every frame, each carried rigidly with the face
   # part nearest to it.

@@ -142,6 +142,32 @@ class SelectMetricsNode final : public Node {
 };
 FURROW_NODE(SelectMetricsNode);
 
+// One measurement relative to another (Eq. 15's jitter over Eq. 14's): what
+// a figure's claim is stated in.
+class RatioMetricsNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("metrics.ratio", "1",
+                    "One metric over another, as a metric of its own; a name that is not there is an error listing those "
+                    "that are, a zero denominator an error naming it.")
+        .input("metrics", "metrics", "the metrics")
+        .output("metrics", "metrics", "the ratio, named `name`")
+        .param_string("name", "ratio", "the ratio's name")
+        .param_string("numerator", "", "the metric on top")
+        .param_string("denominator", "", "the metric below");
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto in = ctx.in<Metrics>("metrics");
+    const double top = named_metric(*in, ctx.params().get_string("numerator"), "numerator");
+    const double below = named_metric(*in, ctx.params().get_string("denominator"), "denominator");
+    if (below == 0) throw std::runtime_error("denominator '" + ctx.params().get_string("denominator") + "' is 0");
+    auto out = std::make_shared<Metrics>();
+    out->set(ctx.params().get_string("name"), top / below);
+    ctx.out("metrics", std::move(out));
+  }
+};
+FURROW_NODE(RatioMetricsNode);
+
 // A worst case over several measurements of one thing (a gain's error on
 // the reference and after transfer): what a requirement is checked against.
 class LargestMetricsNode final : public Node {

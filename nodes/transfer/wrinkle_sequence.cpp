@@ -23,7 +23,12 @@ WrinkledFrame WrinkleSequence::next(const Eigen::MatrixX3d& Te, const Eigen::Mat
   if (Te.rows() != target_vertices_)
     throw std::invalid_argument(fmt::format("target frame {} has {} vertices, target_neutral {}", frames_, Te.rows(), target_vertices_));
   WrinkledFrame out;
-  out.positions = transfer_.frame(Te, coarse, wrinkled, previous_, lambda_, &previous_);
+  if (jitter_sigma_ > 0) {
+    const std::vector<SurfacePoint> anchors = transfer_.jittered_anchors(jitter_sigma_, jitter_seed_ + frames_);
+    out.positions = transfer_.frame(Te, coarse, wrinkled, previous_, lambda_, &previous_, &anchors);
+  } else {
+    out.positions = transfer_.frame(Te, coarse, wrinkled, previous_, lambda_, &previous_);
+  }
   // Along the target frame's normals: what the renders show and the jitter measures.
   const Eigen::MatrixX3d n = vertex_normals(target_F_, Te);
   out.displacement = ((out.positions - Te).array() * n.array()).rowwise().sum();

@@ -42,6 +42,9 @@ class WrinkleSequence {
   // the jitter, what comes out. Empty (the default): no gain. Throws
   // std::invalid_argument when the size is not the target's vertex count.
   void set_gain(Eigen::VectorXd gain);
+  // A registration per frame, as the paper's (WrinkleTransfer::jittered_anchors):
+  // RMS `sigma` in reference units, frame f's field drawn from seed + f. 0: one registration.
+  void set_registration_jitter(double sigma, uint64_t seed) { jitter_sigma_ = sigma, jitter_seed_ = seed; }
 
   size_t frames() const { return frames_; }
   // Mean RMS change of the displacement from one frame to the next (0 for one frame).
@@ -58,6 +61,8 @@ class WrinkleSequence {
   Eigen::VectorXd last_;
   Eigen::VectorXd gain_;
   size_t frames_ = 0;
+  double jitter_sigma_ = 0;
+  uint64_t jitter_seed_ = 0;
   double jitter_sum_ = 0;
   WrinkleComparison comparison_;
 };

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <random>
 
 #include "nodes/registration/surface_locator.h"
 #include "nodes/registration/unit_ratio.h"
@@ -22,6 +23,8 @@ struct WrinkleTransfer::Impl {
   RegistrationReport report;
   double units = 1;  // reference units per target unit (100: the target in m, the reference in cm)
   std::unique_ptr<DeformationTransfer> solver;
+  Eigen::MatrixX3d reference_neutral;
+  std::unique_ptr<SurfaceLocator> reference_surface;  // for putting jittered points back on it
 };
 
 WrinkleTransfer::WrinkleTransfer(const Eigen::MatrixX3i& tF, const Eigen::MatrixX3d& tN, const Eigen::MatrixX3i& rF,
@@ -33,7 +36,9 @@ WrinkleTransfer::WrinkleTransfer(const Eigen::MatrixX3i& tF, const Eigen::Matrix
   const Registration r = register_nonrigid(tF, tN, rF, rN, markers, registration);
   m.report = r.report;
   m.units = unit_ratio(r.report.scale).ratio;
-  const SurfaceLocator where(rF, rN);
+  m.reference_neutral = rN;
+  m.reference_surface = std::make_unique<SurfaceLocator>(rF, rN);
+  const SurfaceLocator& where = *m.reference_surface;
   m.anchors.resize(size_t(tN.rows()));
   for (Eigen::Index i = 0; i < tN.rows(); ++i) m.anchors[size_t(i)] = where.closest(r.positions.row(i).transpose());
   // The reference's wrinkles along its border (the face's outline, the eye
@@ -96,8 +101,45 @@ WrinkleComparison WrinkleTransfer::compare_on_reference(const Eigen::VectorXd& t
   return c;
 }
 
+std::vector<SurfacePoint> WrinkleTransfer::jittered_anchors(double sigma, uint64_t seed) const {
+  const Impl& m = *impl_;
+  if (sigma <= 0) return m.anchors;
+  // A smooth field: a few random plane waves per axis, about the face's
+  // size over 1.5 to 4 in wavelength, scaled to RMS sigma.
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n01(0, 1);
+  const Eigen::Vector3d lo = m.reference_neutral.colwise().minCoeff().transpose(), hi = m.reference_neutral.colwise().maxCoeff().transpose();
+  const double size = (hi - lo).norm();
+  struct Wave { Eigen::Vector3d k, amplitude; double phase; };
+  std::vector<Wave> waves;
+  for (int w = 0; w < 6; ++w) {
+    Eigen::Vector3d dir(n01(rng), n01(rng), n01(rng));
+    dir.normalize();
+    const double wavelength = size / (1.5 + 2.5 * std::uniform_real_distribution<double>(0, 1)(rng));
+    waves.push_back({dir * (2 * M_PI / wavelength), Eigen::Vector3d(n01(rng), n01(rng), n01(rng)),
+                     std::uniform_real_distribution<double>(0, 2 * M_PI)(rng)});
+  }
+  std::vector<Eigen::Vector3d> offsets(m.anchors.size());
+  double sq = 0;
+  for (size_t i = 0; i < m.anchors.size(); ++i) {
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();
+    for (const Wave& w : waves) d += w.amplitude * std::sin(w.k.dot(m.anchors[i].point) + w.phase);
+    d -= d.dot(m.anchors[i].normal) * m.anchors[i].normal;  // along the surface: a registration slides
+    offsets[i] = d, sq += d.squaredNorm();
+  }
+  const double scale = sq > 0 ? sigma / std::sqrt(sq / double(m.anchors.size())) : 0.0;
+  std::vector<SurfacePoint> out = m.anchors;
+  for (size_t i = 0; i < out.size(); ++i) {
+    if (m.outside[i]) continue;  // past the border the reference says nothing anyway
+    const SurfacePoint s = m.reference_surface->closest(m.anchors[i].point + scale * offsets[i]);
+    if (s.found()) out[i] = s;
+  }
+  return out;
+}
+
 Eigen::MatrixX3d WrinkleTransfer::frame(const Eigen::MatrixX3d& target_e, const Eigen::MatrixX3d& ref_e, const Eigen::MatrixX3d& ref_ew,
-                                        const TriangleTransforms& previous, double lambda, TriangleTransforms* realised) const {
+                                        const TriangleTransforms& previous, double lambda, TriangleTransforms* realised,
+                                        const std::vector<SurfacePoint>* anchors) const {
   const Impl& m = *impl_;
   if (target_e.rows() != m.target_neutral.rows())
     throw std::invalid_argument(fmt::format("wrinkle transfer: the target frame has {} vertices, its neutral {}", target_e.rows(),
@@ -105,7 +147,16 @@ Eigen::MatrixX3d WrinkleTransfer::frame(const Eigen::MatrixX3d& target_e, const 
   if (ref_e.rows() != ref_ew.rows())
     throw std::invalid_argument(fmt::format("wrinkle transfer: the reference's coarse shape has {} vertices, its wrinkled one {}",
                                             ref_e.rows(), ref_ew.rows()));
-  const Eigen::MatrixX3d hat_e = on_reference(ref_e), hat_ew = on_reference(ref_ew);
+  Eigen::MatrixX3d hat_e, hat_ew;
+  if (anchors) {
+    if (anchors->size() != m.anchors.size()) throw std::invalid_argument("wrinkle transfer: anchors for another target");
+    hat_e.resize(Eigen::Index(anchors->size()), 3), hat_ew.resize(Eigen::Index(anchors->size()), 3);
+    for (size_t i = 0; i < anchors->size(); ++i)
+      hat_e.row(Eigen::Index(i)) = point_on(m.reference_F, ref_e, (*anchors)[i]).transpose(),
+      hat_ew.row(Eigen::Index(i)) = point_on(m.reference_F, ref_ew, (*anchors)[i]).transpose();
+  } else {
+    hat_e = on_reference(ref_e), hat_ew = on_reference(ref_ew);
+  }
   // M'_s. Target triangles whose corners land on one reference point (along
   // the border, where the target reaches past the reference) get no wrinkle.
   int collapsed = 0;

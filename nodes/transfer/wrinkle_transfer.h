@@ -18,11 +18,13 @@
 //
 // Plain Eigen; no engine dependency.
 #include <Eigen/Dense>
+#include <cstdint>
 #include <memory>
 #include <utility>
 #include <vector>
 
 #include "nodes/registration/nonrigid_icp.h"
+#include "nodes/registration/surface_locator.h"
 #include "nodes/transfer/deformation_transfer.h"
 
 namespace furrow {
@@ -56,9 +58,18 @@ class WrinkleTransfer {
   // (the last frame's realised wrinkle transforms, empty for the first) and
   // λ > 0, Eq. 15; λ = 0 is Eq. 14 (and so is an empty `previous`). `realised`, when given, receives this
   // frame's wrinkle transforms (result relative to T'_e) for the next call.
+  // `anchors`, when given, replace the registration's for this frame (a
+  // per-frame registration: jittered_anchors).
   Eigen::MatrixX3d frame(const Eigen::MatrixX3d& target_expression, const Eigen::MatrixX3d& reference_coarse,
                          const Eigen::MatrixX3d& reference_wrinkled, const TriangleTransforms& previous = {}, double lambda = kPaperTemporalLambda,
-                         TriangleTransforms* realised = nullptr) const;
+                         TriangleTransforms* realised = nullptr, const std::vector<SurfacePoint>* anchors = nullptr) const;
+
+  // The target's points on the reference as a per-frame registration would
+  // leave them (the paper registers every frame, and trackers err smoothly
+  // from frame to frame): each moved along the reference surface by a
+  // smooth random field of RMS `sigma` (reference units), drawn from
+  // `seed`, and put back on the surface. sigma 0: the registration's own.
+  std::vector<SurfacePoint> jittered_anchors(double sigma, uint64_t seed) const;
 
   // The target's wrinkle (a displacement per target vertex along its
   // normals, as frame()'s result has it), interpolated linearly over the

@@ -52,7 +52,12 @@ class WrinkleTransferNode final : public Node {
         .param_float("lambda", kPaperTemporalLambda,
                      "Eq. 15's temporal weight (the paper's 0.2; 0: Eq. 14, for frames that are not an animation)", 0, 1e6)
         .param_floats("target_markers", {}, "target vertex indices (empty: the target model's landmarks)")
-        .param_floats("reference_markers", {}, "reference vertex indices (empty: the reference model's landmarks)");
+        .param_floats("reference_markers", {}, "reference vertex indices (empty: the reference model's landmarks)")
+        .param_float("registration_jitter", 0,
+                     "a registration per frame, as the paper's and as trackers err: the target's points on the reference "
+                     "slide by a smooth random field of this RMS (reference units, cm for the bundled models), another each "
+                     "frame (0: one registration for every frame). What makes Eq. 14 flicker (Fig. 9)", 0, 1e6)
+        .param_int("jitter_seed", 1, "the per-frame fields' seed (frame f: seed + f)", 0, 1e9);
     add_gains_param(spec, "per-region gains on the transferred wrinkles, in the target's regions (the graphs' wrinkle_gain)");
     return add_check_param(spec);
   }
@@ -89,6 +94,7 @@ class WrinkleTransferNode final : public Node {
     const WrinkleTransfer wt(tF, tV, rF, rV, markers);
     WrinkleSequence sequence(wt, tF, Eigen::Index(tn->mesh.n_vertices()), ctx.params().get_float("lambda"));
     sequence.set_gain(target_gain(ctx, tV));
+    sequence.set_registration_jitter(ctx.params().get_float("registration_jitter"), uint64_t(ctx.params().get_int("jitter_seed")));
     std::vector<int> on_target, on_reference;
     for (auto [t, r] : markers) on_target.push_back(t), on_reference.push_back(r);
     const double target_size = face_size(tV, on_target), reference_size = face_size(rV, on_reference);

@@ -1,0 +1,52 @@
+# The paper's Fig. 9: Eq. 14 against Eq. 15 on an animation whose target is
+# registered anew every frame, as the paper does (and as a tracker's frames
+# err): the target's points on the reference slide by a smooth random field
+# of `registration_jitter` RMS (cm), another each frame, the same for both
+# equations. Eq. 14 solves each frame alone and flickers; Eq. 15's temporal
+# term (the paper's lambda 0.2) holds each frame's wrinkles toward the last.
+# graphs/animate.yaml with the jitter on; with it off (one registration for
+# all frames, Furrow's default) the two are almost the same.
+#
+#   furrow run graphs/paper/fig09.yaml --out F9
+#   furrow run graphs/paper/fig09.yaml --out F9 --set animation/wrinkles/transfer.lambda=1
+#
+# The learning vars are graphs/demo.yaml's (after `make demo` its models are
+# reused). F9/metrics.json: temporal_jitter_eq14, temporal_jitter_eq15 (mean
+# RMS frame-to-frame change of the wrinkle displacement, cm) and
+# jitter_ratio (Eq. 15 over Eq. 14); F9/video.avi: coarse | Eq. 14 | Eq. 15;
+# F9/two_frames.png: two consecutive frames of it side by side.
+vars:
+  subjects: 24
+  seconds: 6
+  held_out_subjects: 4
+  model_subjects: 40
+  map_size: 128
+  vae_epochs: 10
+  wen_epochs: 1000
+  seed: 1
+  registration_jitter: 0.05   # cm RMS: half a millimetre, a good tracker's frame-to-frame error
+  transition: 6
+  hold: 3
+  fps: 15
+  target_rows: 70             # the procedural target (graphs/animate.yaml's)
+  render_width: 328           # each of the video's three panels
+  render_height: 410
+
+include:
+  animation:
+    file: ../animate.yaml
+    vars: {registration_jitter: "${registration_jitter}"}
+
+nodes:
+  consecutive: {type: seq.slice, in: {frames: animation.frames}, params: {start: 4, stop: 6}}
+  two_frames: {type: image.row, in: {images: consecutive.frames}}
+  ratio:
+    type: metrics.ratio
+    in: {metrics: animation.jitter}
+    params: {name: jitter_ratio, numerator: temporal_jitter_eq15, denominator: temporal_jitter_eq14}
+
+outputs:
+  jitter: {from: animation.jitter}
+  ratio: {from: ratio.metrics}
+  video: animation.video
+  two_frames: two_frames.image
