@@ -109,7 +109,9 @@ TEST(Cli, TheTransferGraphsLearnWhatTheDemoLearnsAtTheirDefaults) {
     return keys;
   };
   const auto demo = learning_keys("demo.yaml");
-  for (const char* g : {"transfer.yaml", "animate.yaml", "examples/mesh_target.yaml", "paper/fig17.yaml"}) EXPECT_EQ(learning_keys(g), demo) << g;
+  for (const char* g : {"transfer.yaml", "animate.yaml", "examples/mesh_target.yaml", "paper/fig09.yaml", "paper/fig10.yaml",
+                        "paper/fig14.yaml", "paper/fig17.yaml"})
+    EXPECT_EQ(learning_keys(g), demo) << g;
 }
 
 // graphs/paper/fig05.yaml (10 s): on the sparse target the extended scheme
@@ -767,7 +769,8 @@ TEST(Cli, LearningGraphsValidate) {
   FURROW_SKIP_WITHOUT_LEARNING();
   furrow::test::TempDir d;
   for (const char* g : {"train.yaml", "ablation-loss.yaml", "paper.yaml", "transfer.yaml", "animate.yaml", "demo.yaml",
-                        "identities.yaml", "outliers.yaml", "realism.yaml", "dataset.yaml", "paper/fig17.yaml", "paper/fig05.yaml", "paper/fig09.yaml"}) {
+                        "identities.yaml", "outliers.yaml", "realism.yaml", "dataset.yaml", "paper/fig17.yaml", "paper/fig05.yaml", "paper/fig09.yaml",
+                        "paper/fig10.yaml", "paper/fig14.yaml"}) {
     auto r = sh("validate " + (fs::path(FURROW_SOURCE_DIR) / "graphs" / g).string(), d.path);
     EXPECT_EQ(r.code, 0) << g << "\n" << r.out;
     EXPECT_NE(r.out.find(": ok ("), std::string::npos) << r.out;
