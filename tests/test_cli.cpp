@@ -1035,6 +1035,10 @@ TEST(Cli, DemoGraphWritesItsMetricsPicturesAndVideoAndRerunsCached) {
   EXPECT_LT(m["dt_expression_relative_original"].get<double>(), 1.0) << m;  // the expression came over
   // Eq. 11 on a consistent pair beats Sumner's correspondence (the paper's Fig. 5).
   EXPECT_LE(m["dt_expression_relative_extended"].get<double>(), m["dt_expression_relative_original"].get<double>()) << m;
+  // Fig. 5 pinned at this budget (no learning in it: the data's reference, subject 0, and the
+  // 30-row target), measured 2026-12-24: a change to Eq. 11, Sumner's scheme or the data moves it.
+  EXPECT_NEAR(m["dt_expression_relative_extended"].get<double>(), 0.1029, 0.003) << m;
+  EXPECT_NEAR(m["dt_expression_relative_original"].get<double>(), 0.1893, 0.003) << m;
   EXPECT_LE(m["registration_surface_rms"].get<double>(), m["registration_surface_max"].get<double>()) << m;
   EXPECT_LT(m["registration_marker_rms"].get<double>(), 0.25) << m;
   EXPECT_GE(m["subdivided_faces"].get<double>(), m["input_faces"].get<double>());
