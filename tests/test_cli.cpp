@@ -110,7 +110,7 @@ TEST(Cli, TheTransferGraphsLearnWhatTheDemoLearnsAtTheirDefaults) {
   };
   const auto demo = learning_keys("demo.yaml");
   for (const char* g : {"transfer.yaml", "animate.yaml", "examples/mesh_target.yaml", "paper/fig09.yaml", "paper/fig10.yaml",
-                        "paper/fig14.yaml", "paper/fig17.yaml"})
+                        "paper/fig13.yaml", "paper/fig14.yaml", "paper/fig17.yaml"})
     EXPECT_EQ(learning_keys(g), demo) << g;
 }
 
@@ -168,6 +168,26 @@ TEST(Cli, PaperFig09Eq15DampsTheFlickerOfAPerFrameRegistration) {
   EXPECT_LT(still["temporal_jitter_eq14"].get<double>(), 0.5 * paper["temporal_jitter_eq14"].get<double>()) << still << paper;
   EXPECT_TRUE(fs::exists(d.path / "A" / "two_frames.png"));
   EXPECT_TRUE(fs::exists(d.path / "A" / "video.avi"));
+}
+
+// graphs/paper/fig13.yaml on a tiny budget: variants of one expression's
+// wrinkles, drawn by the WEN and transferred onto the target: the first (no
+// noise) is the reference for the spread, the others differ from it.
+TEST(Cli, PaperFig13GivesTheTargetVariantsOfItsWrinkles) {
+  FURROW_SKIP_WITHOUT_LEARNING();
+  TempDir d;
+  const auto r = sh("run " + (fs::path(FURROW_SOURCE_DIR) / "graphs" / "paper" / "fig13.yaml").string() +
+                        " --out F --cache c -j 2 --quiet --set subjects=3 --set seconds=1.5 --set model_subjects=5 --set map_size=32"
+                        " --set held_out_subjects=1 --set vae_epochs=2 --set wen_epochs=2 --set target_rows=30 --set variants=3 --set sigma=1",
+                    d.path);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto m = read_json(d.path / "F" / "metrics.json");
+  EXPECT_EQ(m["variant_frames"], 3);
+  EXPECT_EQ(m["variant_rms_000"], 0);
+  EXPECT_GT(m["variant_rms_001"].get<double>(), 0) << m;
+  EXPECT_GT(m["variant_rms_002"].get<double>(), 0) << m;
+  EXPECT_NE(m["variant_rms_001"], m["variant_rms_002"]);
+  EXPECT_TRUE(fs::exists(d.path / "F" / "renders_target_variants.png"));
 }
 
 TEST(Cli, UnknownNodeTypeInTourFailsValidationWithFileAndLine) {
@@ -770,7 +790,7 @@ TEST(Cli, LearningGraphsValidate) {
   furrow::test::TempDir d;
   for (const char* g : {"train.yaml", "ablation-loss.yaml", "paper.yaml", "transfer.yaml", "animate.yaml", "demo.yaml",
                         "identities.yaml", "outliers.yaml", "realism.yaml", "dataset.yaml", "paper/fig17.yaml", "paper/fig05.yaml", "paper/fig09.yaml",
-                        "paper/fig10.yaml", "paper/fig14.yaml"}) {
+                        "paper/fig10.yaml", "paper/fig13.yaml", "paper/fig14.yaml"}) {
     auto r = sh("validate " + (fs::path(FURROW_SOURCE_DIR) / "graphs" / g).string(), d.path);
     EXPECT_EQ(r.code, 0) << g << "\n" << r.out;
     EXPECT_NE(r.out.find(": ok ("), std::string::npos) << r.out;

@@ -145,6 +145,7 @@ outputs:   # the interface (a node: its ports; an include: its outputs)
   reference_neutral: reference_neutral.mesh
   registered_neutral: registered_neutral            # .registered, .metrics
   target_identity: target_identity                  # .metrics
+  fitted: fitted.frame                              # each frame fitted (Eq. 12-13): what the WEN takes
   maps: gained.map                                  # the predicted maps, region gains applied
   gain_maps: gained.gain_map                        # where the gains apply (1: none)
   target_own_identity: target_own_identity.frame     # the target fitted in the bilinear model (own_identity)

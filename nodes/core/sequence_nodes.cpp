@@ -105,6 +105,30 @@ class LengthNode final : public Node {
 };
 FURROW_NODE(LengthNode);
 
+// One value as many times as another sequence has frames, with its times:
+// what a sequence node that pairs frames (transfer.wrinkles: target frames
+// with reference frames) takes when one side does not change (one target
+// expression under several sampled wrinkle maps, Fig. 13).
+class RepeatNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("seq.repeat", "1", "One value repeated once per frame of `like` (its frame times too).")
+        .input("value", "any", "the value")
+        .input("like", "seq<any>", "as many frames as this")
+        .output("frames", "seq<any>", "the value, once per frame of `like`");
+  }
+  void compute(ComputeContext& ctx) const override {
+    const ValuePtr v = ctx.input("value");
+    const auto like = ctx.in<Sequence>("like");
+    auto out = std::make_shared<Sequence>();
+    out->elem_type = v->type_name();
+    for (size_t i = 0; i < like->size(); ++i) out->push_back(v);
+    out->times = like->times;
+    ctx.out("frames", std::move(out));
+  }
+};
+FURROW_NODE(RepeatNode);
+
 class ConcatNode final : public Node {
  public:
   static NodeSpec describe() {
