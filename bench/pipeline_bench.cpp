@@ -107,12 +107,13 @@ RealTime real_time_path(const FaceModel& ref, const Eigen::MatrixX3i& rF, const 
   // The full path, every frame as lib/wrinkle_target.yaml computes it.
   std::vector<Eigen::VectorXd> full_wrinkles;
   std::vector<Eigen::MatrixXf> full_features;
+  std::vector<std::vector<float>> full_maps;  // for the transfer alone, below
   TriangleTransforms previous;
   auto t0 = Clock::now();
   for (int f = 0; f < frames; ++f) {
     const FitResult fit = fit_of(shapes[size_t(f)]);
     full_features.push_back(features(fit));
-    const std::vector<float> map = vae_decode(vae, wen_predict(wen, full_features.back()));
+    const std::vector<float>& map = full_maps.emplace_back(vae_decode(vae, wen_predict(wen, full_features.back())));
     const Eigen::MatrixX3d hat_e = bilinear.face(fit.w_id, fit.w_exp);
     const Eigen::MatrixX3d hat_ew = displace_along_normals(ref.neutral, hat_e, sample_map(ref.neutral, map, vae.arch.size, vae.arch.size));
     const Eigen::MatrixX3d x = wt.frame(shapes[size_t(f)], hat_e, hat_ew, previous, kPaperTemporalLambda, &previous);
@@ -157,11 +158,8 @@ RealTime real_time_path(const FaceModel& ref, const Eigen::MatrixX3i& rF, const 
   double transfer_diff = 0;
   {
     Eigen::VectorXd w;
-    TriangleTransforms prev;
     for (int f = 0; f < frames; ++f) {
-      const FitResult fit = fit_of(shapes[size_t(f)]);
-      const std::vector<float> map = vae_decode(vae, wen_predict(wen, features(fit)));
-      (void)rt.frame(shapes[size_t(f)], map, kPaperTemporalLambda, w);
+      (void)rt.frame(shapes[size_t(f)], full_maps[size_t(f)], kPaperTemporalLambda, w);
       transfer_diff += (w - full_wrinkles[size_t(f)]).squaredNorm();
     }
   }

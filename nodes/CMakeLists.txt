@@ -49,6 +49,7 @@ add_library(furrow_nodes SHARED
   face_model/face_grid_node.cpp
   face_model/expression_animation_node.cpp
   performance/morph_animation_node.cpp
+  performance/animation_params.cpp
   wrinkles/wrinkle_node.cpp
   wrinkles/realism_node.cpp
   render/render_nodes.cpp

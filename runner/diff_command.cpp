@@ -25,7 +25,7 @@ int cmd_diff(const DiffArgs& a) {
   std::fputs(format_diff(d, na, nb, a.all_metrics).c_str(), stdout);
   std::fflush(stdout);
   const fs::path out = a.out.empty() ? fs::path(a.b).parent_path() / (na + "_vs_" + nb) : fs::path(a.out);
-  std::fprintf(stderr, "diff page: %s\n", write_diff_page(out, a.a, a.b, d).c_str());
+  std::fprintf(stderr, "diff page: %s\n", write_diff_page(out, a.a, a.b, ra, rb, d).c_str());
   return kOk;
 }
 

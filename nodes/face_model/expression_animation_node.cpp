@@ -11,7 +11,7 @@
 #include "graph/types/sequence.h"
 #include "nodes/face_model/expression_animation.h"
 #include "nodes/face_model/face_model_value.h"
-#include "nodes/performance/performance_file.h"
+#include "nodes/performance/animation_params.h"
 #include "nodes/performance/track_to_expressions.h"
 
 namespace furrow {
@@ -19,31 +19,22 @@ namespace furrow {
 class ExpressionAnimationNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("face.expression_animation", "2",
-                    "An expression animation: the weights hold at each keyframe for `hold` frames and ease to the next "
-                    "over `transition` frames (smoothstep). A keyframe is written as in face.expression_set "
-                    "('browDown_L=1+browDown_R=1', or 'neutral'). Or a captured performance: an ARKit CSV in the Live "
-                    "Link Face layout (`performance`), its weights resampled to `fps` and given to the model's "
-                    "expressions of the same names (ARKit's BrowInnerUp to ICT's browInnerUp_L and _R). Frame times "
-                    "are index/fps.")
-        .input("model", "face_model", "the face model (names are checked against it)")
-        .output("expressions", "seq<vector>", "one weight vector per frame")
-        .param_strings("keyframes", {"neutral"}, "the expressions to pass through, in order")
-        .param_int("transition", 8, "frames strictly between two keyframes", 0, 100000)
-        .param_int("hold", 2, "frames each keyframe is held", 0, 100000)
-        .param_float("fps", 30, "frames per second (frame times)", 1e-3, 1e6)
-        .param_path("performance", std::string(""),
-                    "an ARKit CSV (Live Link Face: Timecode, BlendShapeCount, EyeBlinkLeft, ...) or a .glb/.gltf "
-                    "with a clip of morph weights, to play instead of the keyframes ('' for none)")
-        .param_float("timecode_fps", 60, "a CSV performance's timecode rate (what its frame field counts)", 1e-3, 1e6)
-        .param_string("clip", std::string(""), "a glTF performance's clip, by name ('': the first that moves morph weights)")
-        .param_float("seconds", 0, "play the performance's first this many seconds (0: all)", 0, 1e9);
+    NodeSpec spec("face.expression_animation", "2",
+                  "An expression animation: the weights hold at each keyframe for `hold` frames and ease to the next "
+                  "over `transition` frames (smoothstep). A keyframe is written as in face.expression_set "
+                  "('browDown_L=1+browDown_R=1', or 'neutral'). Or a captured performance (`performance`): an ARKit CSV in the Live "
+                  "Link Face layout, or a glTF/GLB clip of morph weights (a rigged face's animation), its weights resampled to `fps` and given to the model's "
+                  "expressions of the same names (ARKit's BrowInnerUp to ICT's browInnerUp_L and _R). Frame times "
+                  "are index/fps.");
+    spec.input("model", "face_model", "the face model (names are checked against it)")
+        .output("expressions", "seq<vector>", "one weight vector per frame");
+    return animation_params(spec);
   }
   void compute(ComputeContext& ctx) const override {
     const FaceModel& fm = ctx.in<FaceModelValue>("model")->model;
     const double fps = ctx.params().get_float("fps");
-    if (const std::string file = ctx.params().get_string("performance"); !file.empty()) {
-      ctx.out("expressions", performance(ctx, fm, file, fps));
+    if (const auto track = performance_param(ctx)) {
+      ctx.out("expressions", performance(ctx, fm, *track, fps));
       return;
     }
     std::vector<Eigen::VectorXd> keys;
@@ -67,12 +58,9 @@ class ExpressionAnimationNode final : public Node {
 
  private:
   // The captured weights at `fps`, in the model's expression order.
-  static std::shared_ptr<Sequence> performance(ComputeContext& ctx, const FaceModel& fm, const std::string& file, double fps) {
-    std::vector<std::string> warnings, unused;
-    WeightTrack track =
-        resample(read_performance(file, {ctx.params().get_float("timecode_fps"), ctx.params().get_string("clip")}, warnings), fps);
-    for (const std::string& w : warnings) ctx.log().warn(w);
-    keep_first_seconds(track, ctx.params().get_float("seconds"), fps);
+  static std::shared_ptr<Sequence> performance(ComputeContext& ctx, const FaceModel& fm, const WeightTrack& track, double fps) {
+    const std::string file = ctx.params().get_string("performance");
+    std::vector<std::string> unused;
     const Eigen::MatrixXd w = track_to_expressions(track, fm.expression_names, unused);
     if (!unused.empty())
       ctx.log().warn(fmt::format("{}: {} blendshape(s) move in the performance that the model '{}' has no expression for: {}", file,

@@ -19,13 +19,16 @@ RegionComparison compare_by_region(const Eigen::VectorXd& e, const Eigen::Vector
   c.regions = r.names;
   const Eigen::Index R = Eigen::Index(r.names.size());
   c.kept = c.rms = c.truth_rms = c.result_rms = Eigen::VectorXd::Zero(R);
+  c.sum_et = c.sum_tt = c.sum_error_sq = c.sum_weight = Eigen::VectorXd::Zero(R);
   for (Eigen::Index k = 0; k < R; ++k) {
     const Eigen::VectorXd w = r.weights.col(k);
     const double sw = w.sum();
     if (sw <= 0) continue;
     const double tt = (w.array() * t.array().square()).sum(), et = (w.array() * e.array() * t.array()).sum();
+    c.sum_et[k] = et, c.sum_tt[k] = tt, c.sum_weight[k] = sw;
+    c.sum_error_sq[k] = (w.array() * (e - t).array().square()).sum();
     c.kept[k] = tt > 0 ? et / tt : 0.0;
-    c.rms[k] = std::sqrt((w.array() * (e - t).array().square()).sum() / sw);
+    c.rms[k] = std::sqrt(c.sum_error_sq[k] / sw);
     c.truth_rms[k] = std::sqrt(tt / sw);
     c.result_rms[k] = std::sqrt((w.array() * e.array().square()).sum() / sw);
   }

@@ -22,6 +22,9 @@ namespace furrow {
 struct RegionComparison {
   std::vector<std::string> regions;
   Eigen::VectorXd kept, rms, truth_rms, result_rms;  // per region (weighted by the region's weights)
+  // The weighted sums they come from, per region, so that several frames
+  // add up to one fit: Σ w·e·t, Σ w·t², Σ w·(e − t)², Σ w.
+  Eigen::VectorXd sum_et, sum_tt, sum_error_sq, sum_weight;
   std::vector<bool> wrinkled;                        // the truth's RMS there is at least `wrinkled_fraction` of the largest region's
   double inside_rms = 0, outside_rms = 0;            // the result's, where a wrinkled region's weight is > 0.5 / where every one's is 0
   double outside_ratio = 0;                          // outside_rms / inside_rms (0 when nothing is inside)

@@ -83,7 +83,7 @@ struct Reader {
     if (bv.buffer < 0 || size_t(bv.buffer) >= model.buffers.size()) throw MeshReadError(fmt::format("{}: no buffer {}", what, bv.buffer));
     const auto& data = model.buffers[size_t(bv.buffer)].data;
     const size_t size = size_t(tinygltf::GetComponentSizeInBytes(uint32_t(component_type)));
-    if (size == 0 || size > 4 || std::isnan(normalized_component(reinterpret_cast<const unsigned char*>("\0\0\0\0"), component_type, false)))
+    if (component_type == TINYGLTF_COMPONENT_TYPE_INT || size == 0 || size > 4)  // normalized_component reads the others
       throw MeshReadError(fmt::format("{}: component type {} is not one glTF allows here", what, component_type));
     const size_t stride = bv.byteStride ? bv.byteStride : size * components;
     const size_t start = bv.byteOffset + offset;
@@ -272,7 +272,6 @@ GltfScene read_gltf(const std::filesystem::path& file) {
   std::set<int> meshes_seen;
   // Welding: a position key (the doubles' bits) to the soup positions there.
   std::map<std::array<double, 3>, std::vector<size_t>> at_position;
-  struct Pending { std::vector<Eigen::Vector3d> deltas; };
 
   auto visit = [&](auto&& self, int node_index, const Mat4& parent) -> void {
     const auto& node = model.nodes.at(size_t(node_index));
@@ -317,32 +316,27 @@ GltfScene read_gltf(const std::filesystem::path& file) {
           s.morph_names.push_back(names[k]);
           s.morph_deltas.emplace_back(s.soup.positions.size(), TriMesh::Point(0, 0, 0));
         }
-        for (auto& d : s.morph_deltas) d.resize(s.soup.positions.size(), TriMesh::Point(0, 0, 0));
         // This primitive's vertices: placed, welded to an equal earlier one (same place, same motion).
         const Eigen::Matrix3d linear = place.topLeftCorner<3, 3>();
         std::vector<long> position_of(n), uv_of(n, -1);
         const auto tf = uv_transform(model, prim.material);
         for (size_t i = 0; i < n; ++i) {
           Eigen::Vector3d x(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
-          std::vector<std::pair<size_t, Eigen::Vector3d>> motion;
+          // This vertex's offset in every target of the scene (0 where its mesh lacks one).
+          std::vector<TriMesh::Point> motion(s.morph_deltas.size(), TriMesh::Point(0, 0, 0));
           for (size_t k = 0; k < deltas.size(); ++k) {
             if (deltas[k].empty()) continue;
             Eigen::Vector3d d(deltas[k][3 * i], deltas[k][3 * i + 1], deltas[k][3 * i + 2]);
             x += rest_weights[k] * d;
-            if (d.squaredNorm() > 0) motion.emplace_back(target_of[names[k]], linear * d);
+            const Eigen::Vector3d placed = linear * d;
+            motion[target_of[names[k]]] = TriMesh::Point(placed.x(), placed.y(), placed.z());
           }
           const Eigen::Vector3d w = (place * x.homogeneous()).head<3>();
           const std::array<double, 3> key{w.x(), w.y(), w.z()};
           long found = -1;
           for (size_t candidate : at_position[key]) {
             bool same = true;
-            for (size_t k = 0; k < s.morph_deltas.size() && same; ++k) {
-              Eigen::Vector3d mine = Eigen::Vector3d::Zero();
-              for (auto& [t, d] : motion)
-                if (t == k) mine = d;
-              const auto& theirs = s.morph_deltas[k][candidate];
-              same = mine.x() == theirs[0] && mine.y() == theirs[1] && mine.z() == theirs[2];
-            }
+            for (size_t k = 0; k < motion.size() && same; ++k) same = motion[k] == s.morph_deltas[k][candidate];
             if (same) { found = long(candidate); break; }
           }
           if (found >= 0) {
@@ -352,8 +346,7 @@ GltfScene read_gltf(const std::filesystem::path& file) {
             position_of[i] = long(s.soup.positions.size());
             at_position[key].push_back(s.soup.positions.size());
             s.soup.positions.emplace_back(w.x(), w.y(), w.z());
-            for (auto& d : s.morph_deltas) d.emplace_back(0, 0, 0);
-            for (auto& [t, d] : motion) s.morph_deltas[t].back() = TriMesh::Point(d.x(), d.y(), d.z());
+            for (size_t k = 0; k < motion.size(); ++k) s.morph_deltas[k].push_back(motion[k]);
           }
           if (!uv.empty()) {
             const double u = uv[2 * i], v = uv[2 * i + 1];

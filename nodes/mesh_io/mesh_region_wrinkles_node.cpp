@@ -87,10 +87,9 @@ class MeshRegionWrinklesNode final : public Node {
         table->rows.push_back({double(f), c.regions[k], c.kept[Eigen::Index(k)], c.rms[Eigen::Index(k)], c.truth_rms[Eigen::Index(k)],
                                c.result_rms[Eigen::Index(k)], c.wrinkled[k] ? 1.0 : 0.0});
         if (!c.wrinkled[k]) continue;
-        const Eigen::VectorXd w = regions.weights.col(Eigen::Index(k));
-        const double se = (w.array() * e.array() * t.array()).sum(), st = (w.array() * t.array().square()).sum();
-        et[k] += se, tt[k] += st, all_et += se, all_tt += st;
-        err[k] += (w.array() * (e - t).array().square()).sum(), weight[k] += w.sum();
+        const Eigen::Index i = Eigen::Index(k);
+        et[k] += c.sum_et[i], tt[k] += c.sum_tt[i], all_et += c.sum_et[i], all_tt += c.sum_tt[i];
+        err[k] += c.sum_error_sq[i], weight[k] += c.sum_weight[i];
       }
       m->set(fmt::format("outside_ratio_{:03d}", f), c.outside_ratio);
       m->set(fmt::format("truth_outside_ratio_{:03d}", f), c.truth_outside_ratio);

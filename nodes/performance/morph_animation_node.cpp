@@ -15,7 +15,8 @@
 #include "graph/types/sequence.h"
 #include "nodes/mesh_io/mesh_file.h"
 #include "nodes/performance/keyframe_track.h"
-#include "nodes/performance/performance_file.h"
+#include "nodes/performance/animation_params.h"
+#include "nodes/performance/arkit_csv.h"
 #include "nodes/performance/track_to_expressions.h"
 #include "nodes/values/mesh.h"
 
@@ -24,30 +25,23 @@ namespace furrow {
 class MorphAnimationNode final : public Node {
  public:
   static NodeSpec describe() {
-    return NodeSpec("mesh.morph_animation", "1",
+    NodeSpec spec("mesh.morph_animation", "1",
                     "A face with morph targets of its own (vector properties morph_NAME, from a glTF file) performing "
                     "the animation with them: each frame the neutral plus the targets' offsets by the frame's weights. "
                     "The animation is a performance (an ARKit CSV or a glTF clip, resampled to `fps`) or keyframes, "
                     "names matched as face.expression_animation matches them (ARKit's BrowInnerUp drives browInnerUp_L "
                     "and _R; keyframes' browInnerUp_L and _R drive one browInnerUp). `use: auto` performs with the "
                     "face's targets where it has any that the animation moves, else passes the donor's animation "
-                    "(`expressions`) on to be borrowed.")
-        .input("mesh", "mesh", "the face's neutral, with its morph targets as vector properties morph_NAME")
+                    "(`expressions`) on to be borrowed.");
+    spec.input("mesh", "mesh", "the face's neutral, with its morph targets as vector properties morph_NAME")
         .input("expressions", "seq<vector>", "the donor's animation (face.expression_animation), passed on where borrowed")
         .output("neutral", "mesh", "the neutral without the morph properties (what the stages downstream take)")
         .output("faces", "seq<mesh>", "the frames the face performs itself (none where it borrows)")
         .output("borrowed", "seq<vector>", "the donor's animation where the face borrows it (none where it performs)")
         .output("metrics", "metrics", "morph_targets, morph_own (1: performed with its targets), morph_frames, morph_matched, morph_unmatched")
         .param_choice("use", "auto", {"auto", "own", "borrowed"},
-                      "own: the face's targets (an error without any the animation moves); borrowed: the donor's by Eq. 11")
-        .param_strings("keyframes", {"neutral"}, "the expressions to pass through, in order")
-        .param_int("transition", 8, "frames strictly between two keyframes", 0, 100000)
-        .param_int("hold", 2, "frames each keyframe is held", 0, 100000)
-        .param_float("fps", 30, "frames per second", 1e-3, 1e6)
-        .param_path("performance", std::string(""), "an ARKit CSV or a .glb/.gltf clip to play instead of the keyframes ('' for none)")
-        .param_float("timecode_fps", 60, "a CSV performance's timecode rate", 1e-3, 1e6)
-        .param_string("clip", std::string(""), "a glTF performance's clip, by name ('': the first)")
-        .param_float("seconds", 0, "play the performance's first this many seconds (0: all)", 0, 1e9);
+                      "own: the face's targets (an error without any the animation moves); borrowed: the donor's by Eq. 11");
+    return animation_params(spec);
   }
 
   void compute(ComputeContext& ctx) const override {
@@ -124,16 +118,9 @@ class MorphAnimationNode final : public Node {
 
  private:
   static WeightTrack animation(ComputeContext& ctx) {
-    const double fps = ctx.params().get_float("fps");
-    const std::string file = ctx.params().get_string("performance");
-    if (file.empty())
-      return keyframe_track(ctx.params().get_strings("keyframes"), int(ctx.params().get_int("transition")),
-                            int(ctx.params().get_int("hold")), fps);
-    std::vector<std::string> warnings;
-    WeightTrack t = resample(read_performance(file, {ctx.params().get_float("timecode_fps"), ctx.params().get_string("clip")}, warnings), fps);
-    for (const std::string& w : warnings) ctx.log().warn(w);
-    keep_first_seconds(t, ctx.params().get_float("seconds"), fps);
-    return t;
+    if (auto track = performance_param(ctx)) return *track;
+    return keyframe_track(ctx.params().get_strings("keyframes"), int(ctx.params().get_int("transition")), int(ctx.params().get_int("hold")),
+                          ctx.params().get_float("fps"));
   }
 };
 FURROW_NODE(MorphAnimationNode);

@@ -66,11 +66,17 @@ WrinkleTransfer::~WrinkleTransfer() = default;
 
 const RegistrationReport& WrinkleTransfer::registration() const { return impl_->report; }
 
-Eigen::MatrixX3d WrinkleTransfer::on_reference(const Eigen::MatrixX3d& shape) const {
-  const Impl& m = *impl_;
-  Eigen::MatrixX3d out(Eigen::Index(m.anchors.size()), 3);
-  for (size_t i = 0; i < m.anchors.size(); ++i) out.row(Eigen::Index(i)) = point_on(m.reference_F, shape, m.anchors[i]).transpose();
+namespace {
+// The surface points on another shape of the reference mesh.
+Eigen::MatrixX3d placed(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& shape, const std::vector<SurfacePoint>& points) {
+  Eigen::MatrixX3d out(Eigen::Index(points.size()), 3);
+  for (size_t i = 0; i < points.size(); ++i) out.row(Eigen::Index(i)) = point_on(F, shape, points[i]).transpose();
   return out;
+}
+}  // namespace
+
+Eigen::MatrixX3d WrinkleTransfer::on_reference(const Eigen::MatrixX3d& shape) const {
+  return placed(impl_->reference_F, shape, impl_->anchors);
 }
 
 WrinkleComparison& WrinkleComparison::operator+=(const WrinkleComparison& o) {
@@ -147,16 +153,9 @@ Eigen::MatrixX3d WrinkleTransfer::frame(const Eigen::MatrixX3d& target_e, const 
   if (ref_e.rows() != ref_ew.rows())
     throw std::invalid_argument(fmt::format("wrinkle transfer: the reference's coarse shape has {} vertices, its wrinkled one {}",
                                             ref_e.rows(), ref_ew.rows()));
-  Eigen::MatrixX3d hat_e, hat_ew;
-  if (anchors) {
-    if (anchors->size() != m.anchors.size()) throw std::invalid_argument("wrinkle transfer: anchors for another target");
-    hat_e.resize(Eigen::Index(anchors->size()), 3), hat_ew.resize(Eigen::Index(anchors->size()), 3);
-    for (size_t i = 0; i < anchors->size(); ++i)
-      hat_e.row(Eigen::Index(i)) = point_on(m.reference_F, ref_e, (*anchors)[i]).transpose(),
-      hat_ew.row(Eigen::Index(i)) = point_on(m.reference_F, ref_ew, (*anchors)[i]).transpose();
-  } else {
-    hat_e = on_reference(ref_e), hat_ew = on_reference(ref_ew);
-  }
+  if (anchors && anchors->size() != m.anchors.size()) throw std::invalid_argument("wrinkle transfer: anchors for another target");
+  const std::vector<SurfacePoint>& here = anchors ? *anchors : m.anchors;
+  const Eigen::MatrixX3d hat_e = placed(m.reference_F, ref_e, here), hat_ew = placed(m.reference_F, ref_ew, here);
   // M'_s. Target triangles whose corners land on one reference point (along
   // the border, where the target reaches past the reference) get no wrinkle.
   int collapsed = 0;

@@ -41,7 +41,7 @@ std::map<std::string, std::vector<std::string>> pictures_of(const json& run) {
   std::map<std::string, std::vector<std::string>> out;
   if (!run.contains("outputs") || !run["outputs"].is_array()) return out;
   for (const json& o : run["outputs"]) {
-    const std::string name = o.value("name", "") + (o.contains("variant") ? "@" + o["variant"].get<std::string>() : "");
+    const std::string name = output_name(o);
     if (!o.contains("files") || !o["files"].is_array()) continue;
     for (const json& f : o["files"])
       if (f.is_string() && is_picture(f.get<std::string>())) out[name].push_back(f.get<std::string>());
@@ -57,7 +57,8 @@ std::string rows(const std::vector<ValueChange>& changes) {
 
 }  // namespace
 
-fs::path write_diff_page(const fs::path& dir, const fs::path& run_a, const fs::path& run_b, const RunDiff& d) {
+fs::path write_diff_page(const fs::path& dir, const fs::path& run_a, const fs::path& run_b, const RunRecord& record_a,
+                         const RunRecord& record_b, const RunDiff& d) {
   fs::create_directories(dir);
   const fs::path to_a = fs::relative(fs::absolute(run_a), fs::absolute(dir)), to_b = fs::relative(fs::absolute(run_b), fs::absolute(dir));
   const std::string na = run_a.filename().string(), nb = run_b.filename().string();
@@ -102,7 +103,7 @@ figcaption{{font-size:12px;color:#555}} .same{{color:#777}}</style></head><body>
                      escape(na), escape(nb), metrics);
 
   // Pictures of the outputs that differ, side by side.
-  const auto pa = pictures_of(read_run(run_a).run), pb = pictures_of(read_run(run_b).run);
+  const auto pa = pictures_of(record_a.run), pb = pictures_of(record_b.run);
   std::string pictures;
   for (const std::string& name : d.outputs) {
     const auto ia = pa.find(name), ib = pb.find(name);

@@ -5,7 +5,8 @@
 // middle and last frames). The pictures are linked from the run folders
 // (relative paths), not copied; the page needs no script.
 //
-//   write_diff_page("A_vs_B", "A", "B", diff_runs(read_run("A"), read_run("B")));
+//   const RunRecord a = read_run("A"), b = read_run("B");
+//   write_diff_page("A_vs_B", "A", "B", a, b, diff_runs(a, b));
 #include <filesystem>
 
 #include "runner/diff/run_diff.h"
@@ -14,6 +15,7 @@ namespace furrow {
 
 // Returns the page's path. Throws std::runtime_error when it cannot be written.
 std::filesystem::path write_diff_page(const std::filesystem::path& dir, const std::filesystem::path& run_a,
-                                      const std::filesystem::path& run_b, const RunDiff& diff);
+                                      const std::filesystem::path& run_b, const RunRecord& record_a, const RunRecord& record_b,
+                                      const RunDiff& diff);
 
 }  // namespace furrow

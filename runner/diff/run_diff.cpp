@@ -76,6 +76,8 @@ RunRecord read_run(const std::filesystem::path& dir) {
   return r;
 }
 
+std::string output_name(const json& o) { return o.value("name", "") + (o.contains("variant") ? "@" + text_of(o["variant"]) : ""); }
+
 std::optional<double> MetricChange::relative() const {
   if (!a || !b || *a == 0) return std::nullopt;
   return (*b - *a) / std::abs(*a);
@@ -169,10 +171,9 @@ RunDiff diff_runs(const RunRecord& A, const RunRecord& B) {
 
   // Outputs whose values differ.
   std::map<std::string, std::string> out_b;
-  for (const json& o : array_at(b, "outputs"))
-    out_b[o.value("name", "") + (o.contains("variant") ? "@" + text_of(o["variant"]) : "")] = o.value("key", "");
+  for (const json& o : array_at(b, "outputs")) out_b[output_name(o)] = o.value("key", "");
   for (const json& o : array_at(a, "outputs")) {
-    const std::string name = o.value("name", "") + (o.contains("variant") ? "@" + text_of(o["variant"]) : "");
+    const std::string name = output_name(o);
     const auto it = out_b.find(name);
     if (it == out_b.end() || it->second != o.value("key", "")) d.outputs.push_back(name);
   }

@@ -59,6 +59,9 @@ struct RunDiff {
 
 RunDiff diff_runs(const RunRecord& a, const RunRecord& b);
 
+// An output's name as run.json's outputs say it, "name@variant" in a sweep.
+std::string output_name(const nlohmann::json& output);
+
 // A text report: the causes first (graph, vars, sets, params), then the
 // nodes below them, the outputs, and the metrics that changed (with
 // `all_metrics`, every metric).
