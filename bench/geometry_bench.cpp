@@ -71,7 +71,8 @@ int main() {
     const double register_s = seconds_since(t0);
     (void)registered;
     t0 = std::chrono::steady_clock::now();
-    const WrinkleTransfer wt(tF, tn, rF, ref_n, markers);  // registration, surface locators, factorization
+    WrinkleTransfer wt(tF, tn, rF, ref_n, markers);  // registration, surface locators, factorization
+    wt.keep_reference_low_frequencies(kReferenceLowFrequencyLength);  // and the low-pass's, as transfer.wrinkles does
     const double setup = seconds_since(t0);
 
     Eigen::MatrixXd d(tn.rows(), 1);

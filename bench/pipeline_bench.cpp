@@ -86,7 +86,8 @@ RealTime real_time_path(const FaceModel& ref, const Eigen::MatrixX3i& rF, const 
   for (auto [t, r] : target.to_reference) ref_to_tgt.push_back({r, t});
   const Registration registered = register_nonrigid(rF, ref_n, tF, target.neutral, ref_to_tgt);
   const DeformationTransfer reference_dt(rF, ref_n);
-  const WrinkleTransfer wt(tF, target.neutral, rF, ref_n, target.to_reference);
+  WrinkleTransfer wt(tF, target.neutral, rF, ref_n, target.to_reference);
+  wt.keep_reference_low_frequencies(kReferenceLowFrequencyLength);  // as transfer.wrinkles does
   const int frames = 30;
   std::vector<Eigen::MatrixX3d> shapes;
   std::vector<double> weight;
@@ -206,7 +207,8 @@ int main() {
     auto t0 = Clock::now();
     const Registration registered = register_nonrigid(rF, ref_n, tF, tn, ref_to_tgt);
     const DeformationTransfer reference_dt(rF, ref_n);
-    const WrinkleTransfer wt(tF, tn, rF, ref_n, tgt_to_ref);
+    WrinkleTransfer wt(tF, tn, rF, ref_n, tgt_to_ref);
+    wt.keep_reference_low_frequencies(kReferenceLowFrequencyLength);  // as transfer.wrinkles does
     const double setup = seconds_since(t0);
 
     double eq11 = 0, fit = 0, synth = 0, build = 0, transfer = 0;

@@ -6,7 +6,7 @@
 # comparison (the include's eq14); per-frame renders and a video (coarse | Eq. 14 | Eq. 15, the wrinkles colour-mapped).
 #
 #   furrow run graphs/animate.yaml --out A
-#   furrow run graphs/animate.yaml --out A --set wrinkles/transfer.lambda=0.5 transition=12
+#   furrow run graphs/animate.yaml --out A --set lambda=0.5 transition=12
 #   furrow run graphs/animate.yaml --out A --set performance=take.csv --set performance_seconds=2
 #   furrow run graphs/animate.yaml --out A --set target=mesh --set target_mesh=face.glb --set performance=face.glb
 #
@@ -61,6 +61,7 @@ vars:
   # (own), borrow the donor's by Eq. 11 (borrowed), or own where the
   # animation moves any of them (auto).
   target_expressions: auto
+  lambda: 0.2               # Eq. 15's temporal weight (the paper's); 0: Eq. 14 in both columns
   registration_jitter: 0    # a registration per frame (cm RMS; graphs/paper/fig09.yaml): what makes Eq. 14 flicker
   transition: 6             # eased frames between keyframes
   hold: 3                   # frames each keyframe is held

@@ -1,24 +1,28 @@
 # The learning pipeline of the paper (section 5) on the embedded default data:
 # dataset (graphs/dataset.yaml) -> VAE -> WEN -> Table 1 on the test split,
-# with pictures. Defaults finish in about 18 minutes on 2 cores (cold).
+# with pictures. Its learning vars are graphs/demo.yaml's, so it learns the
+# models the demo, transfer, animate and the figure graphs use: after `make
+# demo` only the evaluation and pictures run (seconds); cold, about 6 minutes
+# on 2 cores. Larger learning is a --set away (a separate cache entry):
 #
 #   furrow run graphs/train.yaml --out T
 #   furrow run graphs/train.yaml --out T --set loss=l1 map_size=256
+#   furrow run graphs/train.yaml --out T --set subjects=48 held_out_subjects=8 vae_epochs=20 wen_epochs=2000
 #
 # graphs/paper.yaml has the paper's full settings; graphs/ablation-loss.yaml
 # sweeps the loss (Table 1).
 vars:
   face: procedural          # procedural | ict
   ict_folder: !path ../../shared/data/ict-facekit-face   # beside the project
-  subjects: 48              # captured subjects, 6 s each at 10 fps; the last 8 never reach the learning
+  # The demo's learning (graphs/demo.yaml): tests/test_cli.cpp checks that the keys agree.
+  subjects: 24              # captured subjects, 6 s each at 10 fps; the last 4 never reach the learning
   seconds: 6
-  held_out_subjects: 8
+  held_out_subjects: 4
   model_subjects: 40        # identities in the bilinear model's data tensor
-  expression_modes: 100     # all of the model's expression components (procedural: 31)
   map_size: 128             # wrinkle maps are map_size x map_size
   loss: edge                # edge (Eq. 8) | l1 (Eq. 7)
-  vae_epochs: 20
-  wen_epochs: 2000
+  vae_epochs: 10
+  wen_epochs: 1000
   seed: 1
 
 include:

@@ -102,14 +102,25 @@ TEST(Cli, TheTransferGraphsLearnWhatTheDemoLearnsAtTheirDefaults) {
       std::istringstream words(line);
       std::string key, id;
       words >> key >> id;
-      for (const char* net : {"vae", "wen"})
-        if (id.size() > 10 && id.compare(id.size() - 10, 10, std::string("/learn/") + net) == 0) keys[net] = key;
+      for (const char* net : {"vae", "wen"}) {
+        const std::string tail = std::string("learn/") + net;  // "learn/vae" at the top, "stills/learn/vae" in an include
+        if (id == tail || (id.size() > tail.size() && id.compare(id.size() - tail.size() - 1, tail.size() + 1, "/" + tail) == 0))
+          keys[net] = key;
+      }
     }
     EXPECT_EQ(keys.size(), 2u) << graph << "\n" << r.out.substr(0, 2000);
     return keys;
   };
+  // graphs/paper/sec6.yaml: Table 1's learning and section 6's, at the
+  // paper's settings, are one computation (the plan keeps one node per key:
+  // no learning node of section6/ is left).
+  const auto sec6 = sh("explain --keys --cache c " + (graphs / "paper" / "sec6.yaml").string(), d.path);
+  ASSERT_EQ(sec6.code, 0) << sec6.out;
+  EXPECT_NE(sec6.out.find(" table1/learn/vae "), std::string::npos) << sec6.out.substr(0, 2000);
+  EXPECT_NE(sec6.out.find(" section6/stills/maps "), std::string::npos) << sec6.out.substr(0, 2000);
+  EXPECT_EQ(sec6.out.find("section6/stills/learn/"), std::string::npos) << sec6.out.substr(0, 2000);
   const auto demo = learning_keys("demo.yaml");
-  for (const char* g : {"transfer.yaml", "animate.yaml", "examples/mesh_target.yaml", "paper/fig09.yaml", "paper/fig10.yaml",
+  for (const char* g : {"train.yaml", "transfer.yaml", "animate.yaml", "examples/mesh_target.yaml", "paper/fig09.yaml", "paper/fig10.yaml",
                         "paper/fig13.yaml", "paper/fig14.yaml", "paper/fig17.yaml"})
     EXPECT_EQ(learning_keys(g), demo) << g;
 }
@@ -143,9 +154,9 @@ TEST(Cli, PaperFig05ExtendedAgainstTheOriginalOnASparseAndADenseTarget) {
 
 // graphs/paper/fig09.yaml on a tiny budget: with a registration per frame
 // Eq. 14 flickers and Eq. 15 damps it by its closed form's factor,
-// (1 - a) / sqrt(1 + a) with a = lambda / (1 + lambda): 0.77 at the paper's
-// lambda 0.2, 0.41 at lambda 1; with one registration for all frames the
-// jitter is far smaller.
+// (1 - a) / sqrt(1 + a) with a = lambda / (1 + lambda): 0.41 at the graph's
+// lambda 1, 0.77 at the paper's 0.2; with one registration for all frames
+// the jitter is far smaller.
 TEST(Cli, PaperFig09Eq15DampsTheFlickerOfAPerFrameRegistration) {
   FURROW_SKIP_WITHOUT_LEARNING();
   TempDir d;
@@ -158,16 +169,45 @@ TEST(Cli, PaperFig09Eq15DampsTheFlickerOfAPerFrameRegistration) {
     EXPECT_EQ(r.code, 0) << r.out;
     return read_json(d.path / out / "metrics.json");
   };
-  const auto paper = ratio("A", "");
+  const auto strong = ratio("A", "");  // the graph's lambda 1
+  EXPECT_LE(strong["jitter_ratio"].get<double>(), 0.5) << strong;
+  const auto paper = ratio("B", " --set lambda=0.2");
   EXPECT_GT(paper["jitter_ratio"].get<double>(), 0.6) << paper;
   EXPECT_LT(paper["jitter_ratio"].get<double>(), 0.9) << paper;
-  const auto strong = ratio("B", " --set animation/wrinkles/transfer.lambda=1");
-  EXPECT_LE(strong["jitter_ratio"].get<double>(), 0.5) << strong;
   EXPECT_EQ(strong["temporal_jitter_eq14"], paper["temporal_jitter_eq14"]);  // Eq. 14 is the same run
   const auto still = ratio("C", " --set registration_jitter=0");
   EXPECT_LT(still["temporal_jitter_eq14"].get<double>(), 0.5 * paper["temporal_jitter_eq14"].get<double>()) << still << paper;
   EXPECT_TRUE(fs::exists(d.path / "A" / "two_frames.png"));
   EXPECT_TRUE(fs::exists(d.path / "A" / "video.avi"));
+}
+
+// graphs/paper/fig17.yaml on a tiny budget: per region and expression, and
+// what the transfer puts where the reference has no wrinkles, beside the
+// reference's own there. The transfer's broad part outside is the
+// reference's (its low frequencies are kept); Eq. 14 alone adds its offset.
+TEST(Cli, PaperFig17PutsNoOffsetOutsideTheReferencesWrinkles) {
+  FURROW_SKIP_WITHOUT_LEARNING();
+  TempDir d;
+  const std::string run = "run " + (fs::path(FURROW_SOURCE_DIR) / "graphs" / "paper" / "fig17.yaml").string() +
+                          " --cache c -j 2 --quiet --set subjects=3 --set seconds=1.5 --set model_subjects=5 --set map_size=32"
+                          " --set held_out_subjects=1 --set vae_epochs=2 --set wen_epochs=2";  // the graph's 64-row target: on
+  // a coarser one (30 rows) the truth's vertices are too far apart to tell an offset from fine wrinkles they alias
+  const auto r = sh(run + " --out F", d.path);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto plain = sh(run + " --out P --set wrinkles/transfer.reference_low_frequencies=0", d.path);
+  ASSERT_EQ(plain.code, 0) << plain.out;
+  const auto m = read_json(d.path / "F" / "metrics.json"), p = read_json(d.path / "P" / "metrics.json");
+  double kept_sum = 0, plain_sum = 0;
+  for (int f = 1; f <= 4; ++f) {
+    const std::string n = fmt::format("{:03d}", f);
+    const double offset = m["outside_offset_ratio_" + n].get<double>(), own = m["inside_from_outside_offset_ratio_" + n].get<double>();
+    EXPECT_LT(offset, 1.5 * own + 0.01) << n << "\n" << m;
+    EXPECT_GT(m["outside_ratio_" + n].get<double>(), 0) << n;
+    kept_sum += offset, plain_sum += p["outside_offset_ratio_" + n].get<double>();
+  }
+  EXPECT_LT(kept_sum, plain_sum) << m << "\n" << p;
+  EXPECT_TRUE(m.contains("kept_forehead")) << m;
+  EXPECT_TRUE(fs::exists(d.path / "F" / "regions.csv"));
 }
 
 // graphs/paper/fig13.yaml on a tiny budget: variants of one expression's
@@ -789,7 +829,7 @@ TEST(Cli, LearningGraphsValidate) {
   FURROW_SKIP_WITHOUT_LEARNING();
   furrow::test::TempDir d;
   for (const char* g : {"train.yaml", "ablation-loss.yaml", "paper.yaml", "transfer.yaml", "animate.yaml", "demo.yaml",
-                        "identities.yaml", "outliers.yaml", "realism.yaml", "dataset.yaml", "paper/fig17.yaml", "paper/fig05.yaml", "paper/fig09.yaml",
+                        "identities.yaml", "outliers.yaml", "realism.yaml", "dataset.yaml", "paper/fig17.yaml", "paper/fig05.yaml", "paper/fig09.yaml", "paper/sec6.yaml",
                         "paper/fig10.yaml", "paper/fig13.yaml", "paper/fig14.yaml"}) {
     auto r = sh("validate " + (fs::path(FURROW_SOURCE_DIR) / "graphs" / g).string(), d.path);
     EXPECT_EQ(r.code, 0) << g << "\n" << r.out;
@@ -1121,6 +1161,15 @@ TEST(Cli, DemoGraphWritesItsMetricsPicturesAndVideoAndRerunsCached) {
         EXPECT_NE(line.find(" cached "), std::string::npos) << g << ": " << line;
       }
     EXPECT_GT(learning_nodes, 10u) << g;
+  }
+  // train.yaml computes its own evaluation and pictures, but its VAE and WEN are the demo's.
+  const auto train = sh("explain --cache c " + (fs::path(FURROW_SOURCE_DIR) / "graphs" / "train.yaml").string() + learning, d.path);
+  ASSERT_EQ(train.code, 0) << train.out;
+  for (const char* net : {"learn/vae ", "learn/wen "}) {
+    const auto at = train.out.find(std::string("\n") + net);
+    ASSERT_NE(at, std::string::npos) << net << "\n" << train.out;
+    const std::string line = train.out.substr(at + 1, train.out.find('\n', at + 1) - at - 1);
+    EXPECT_NE(line.find(" cached "), std::string::npos) << line;
   }
   // The whole head (lib/target_head.yaml), its landmarks found: nothing
   // flips, Eq. 11 moves it about as much as the donor moves, the pictures are there.

@@ -4,6 +4,8 @@
 // figures of issue 31, docs/wrinkle-model.md), with age and identity.
 #include <gtest/gtest.h>
 
+#include "grid_mesh.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +13,7 @@
 #include <random>
 
 #include "base/mesh_arrays.h"
+#include "base/surface_low_pass.h"
 #include "nodes/face_model/face_regions.h"
 #include "nodes/face_model/region_comparison.h"
 #include "nodes/face_model/procedural_face.h"
@@ -417,3 +420,31 @@ TEST(RegionComparison, KeptDepthPerRegionAndWhatLandsOutsideTheWrinkledRegions) 
   EXPECT_LT(offset.outside_ratio, 0.4);
   EXPECT_THROW(compare_by_region(truth.head(10), truth, r), std::invalid_argument);
 }
+
+// Inside and outside by vertex (region_comparison.h): ripples in a disc of
+// a flat square, nothing elsewhere; every vertex of the disc is inside
+// (between two furrows too), the far corners are not, and a constant c
+// added everywhere reads outside as c over the ripples' RMS inside.
+TEST(RegionComparison, WrinkledVerticesAndTheRmsOutsideThem) {
+  const auto g = furrow::testing::grid_mesh(81);
+  Eigen::VectorXd ripples = Eigen::VectorXd::Zero(g.V.rows());
+  std::vector<bool> in_disc(size_t(g.V.rows()));
+  for (Eigen::Index v = 0; v < g.V.rows(); ++v) {
+    const double x = g.V(v, 0) - 0.5, y = g.V(v, 1) - 0.5;
+    in_disc[size_t(v)] = x * x + y * y < 0.2 * 0.2;
+    if (in_disc[size_t(v)]) ripples[v] = 0.01 * std::cos(2 * M_PI * g.V(v, 1) / 0.05);
+  }
+  const SurfaceLowPass local(g.F, g.V, 0.02);
+  const std::vector<bool> inside = wrinkled_vertices(local, ripples, 0.1);
+  int disc_inside = 0, disc = 0;
+  for (size_t v = 0; v < inside.size(); ++v) disc += in_disc[v], disc_inside += in_disc[v] && inside[v];
+  EXPECT_GT(double(disc_inside), 0.97 * disc);
+  EXPECT_FALSE(inside[0]);
+  EXPECT_FALSE(inside.back());
+  EXPECT_EQ(outside_over_inside(ripples, in_disc), 0.0);
+  const Eigen::VectorXd offset = ripples.array() + 0.001;
+  // Inside: RMS of 0.01·cos + 0.001 = sqrt(0.01²/2 + 0.001²).
+  EXPECT_NEAR(outside_over_inside(offset, in_disc), 0.001 / std::sqrt(0.5e-4 + 1e-6), 2e-3);
+  EXPECT_THROW(outside_over_inside(ripples.head(5), in_disc), std::invalid_argument);
+}
+

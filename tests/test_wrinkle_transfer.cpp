@@ -13,6 +13,7 @@
 #include "face_arrays.h"
 #include "nodes/face_model/face_model.h"
 #include "nodes/face_model/procedural_face.h"
+#include "base/surface_low_pass.h"
 #include "base/vertex_normals.h"
 #include "nodes/transfer/wrinkle_sequence.h"
 #include "nodes/transfer/realtime_wrinkles.h"
@@ -231,6 +232,68 @@ TEST(WrinkleTransfer, WhatTheReferenceCarriesOnItsBorderDoesNotReachTheTarget) {
   const double moved = std::sqrt((out - tgt_n).rowwise().squaredNorm().mean());
   std::printf("border noise 0.1 cm on %d reference vertices: target moved %.2e cm RMS\n", border, moved);
   EXPECT_LT(moved, 1e-6);
+}
+
+// The low-pass on a flat square: cos(2πkx) (zero slope at both edges, as
+// the filter's natural boundary wants) is an eigenfunction of the Laplacian
+// with eigenvalue (2πk)², so it keeps 1 / (1 + ℓ²(2πk)²) of itself, on a
+// coarse grid and a fine one alike; a constant is kept exactly.
+TEST(SurfaceLowPass, ACosineKeepsItsAnalyticShareAtAnyDensity) {
+  for (int n : {61, 121}) {  // 15 and 30 vertices per wavelength of the finer cosine
+    const auto g = furrow::testing::grid_mesh(n);
+    const SurfaceLowPass low(g.F, g.V, 0.1);
+    for (int k : {1, 4}) {
+      Eigen::VectorXd d(g.V.rows());
+      for (Eigen::Index v = 0; v < d.size(); ++v) d[v] = std::cos(2 * M_PI * k * g.V(v, 0));
+      const double expected = 1 / (1 + std::pow(0.1 * 2 * M_PI * k, 2));
+      const double got = low.apply(d).dot(d) / d.squaredNorm();
+      EXPECT_NEAR(got, expected, 0.03 * expected) << "n " << n << ", k " << k;
+    }
+    EXPECT_LT((low.apply(Eigen::VectorXd::Constant(g.V.rows(), 2.5)).array() - 2.5).abs().maxCoeff(), 1e-9);
+  }
+  const auto g = furrow::testing::grid_mesh(5);
+  EXPECT_THROW(SurfaceLowPass(g.F, g.V, 0), std::invalid_argument);
+  EXPECT_THROW(SurfaceLowPass(g.F, g.V, 0.1).apply(Eigen::VectorXd::Zero(3)), std::invalid_argument);
+}
+
+// Sumner's least squares cannot give a target of another shape the
+// reference's wrinkle transforms exactly; its residual spreads as a broad
+// offset. Keeping the reference's own low frequencies (what it has at each
+// target vertex's point, reference_wrinkle) removes that offset and leaves
+// the ripples: the error's broad part falls, the whole error does not rise.
+TEST(WrinkleTransfer, TheReferencesLowFrequenciesReplaceTheSolvesBroadOffset) {
+  const Scene s;
+  const Eigen::MatrixX3d ref_n = identity_face(s.ref, s.w_ref), tgt_n = identity_face(s.tgt, s.w_tgt);
+  WrinkleTransfer wt(s.tF, tgt_n, s.rF, ref_n, s.markers);
+  const Eigen::VectorXd w_exp = expression_weights(s.ref, {"mouthSmile_L=1", "mouthSmile_R=1", "eyeSquint_L=1", "eyeSquint_R=1"});
+  const Eigen::MatrixX3d ref_e = expression_face(s.ref, s.w_ref, w_exp), tgt_e = expression_face(s.tgt, s.w_tgt, w_exp);
+  const Eigen::VectorXd d = s.ripples(ref_n, 1);
+  const Eigen::MatrixX3d ref_ew = ref_e + (vertex_normals(s.rF, ref_e).array().colwise() * d.array()).matrix();
+  const Eigen::VectorXd expected = wt.reference_wrinkle(ref_e, ref_ew);
+  // reference_wrinkle is the displacement along the normal, where each target vertex sits.
+  const Eigen::MatrixX3d at_coarse = wt.on_reference(ref_e), at_wrinkled = wt.on_reference(ref_ew);
+  for (Eigen::Index i = 0; i < expected.size(); i += 97)
+    if (expected[i] != 0) EXPECT_NEAR(std::abs(expected[i]), (at_wrinkled.row(i) - at_coarse.row(i)).norm(), 2e-3) << i;
+  const Eigen::MatrixX3d n_t = vertex_normals(s.tF, tgt_e);
+  const SurfaceLowPass broad(s.tF, tgt_n, kReferenceLowFrequencyLength);
+  auto errors = [&] {
+    const Eigen::MatrixX3d out = wt.frame(tgt_e, ref_e, ref_ew, {}, 0);
+    Eigen::VectorXd error = ((out - tgt_e).array() * n_t.array()).rowwise().sum().matrix() - expected;
+    for (Eigen::Index i = 0; i < error.size(); ++i)
+      if (expected[i] == 0) error[i] = 0;  // along the border the reference says nothing: no value to be near
+    return std::pair<double, double>{std::sqrt(broad.apply(error).squaredNorm() / double(error.size())),
+                                     std::sqrt(error.squaredNorm() / double(error.size()))};
+  };
+  const auto [plain_broad, plain_all] = errors();
+  wt.keep_reference_low_frequencies(kReferenceLowFrequencyLength);
+  EXPECT_DOUBLE_EQ(wt.reference_low_frequency_length(), kReferenceLowFrequencyLength);
+  const auto [kept_broad, kept_all] = errors();
+  std::printf("error's broad part: %.2e -> %.2e cm RMS; all of it %.2e -> %.2e\n", plain_broad, kept_broad, plain_all, kept_all);
+  EXPECT_LT(kept_broad, 0.5 * plain_broad);
+  EXPECT_LT(kept_all, plain_all);
+  // Without wrinkles the target still keeps its own shape.
+  EXPECT_LT(std::sqrt((wt.frame(tgt_e, ref_e, ref_e) - tgt_e).rowwise().squaredNorm().mean()), 1e-6);
+  EXPECT_THROW(wt.keep_reference_low_frequencies(-1), std::invalid_argument);
 }
 
 // The real-time transfer (realtime_wrinkles.h) on a flat reference whose

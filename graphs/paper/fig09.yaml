@@ -3,15 +3,21 @@
 # err): the target's points on the reference slide by a smooth random field
 # of `registration_jitter` RMS (cm), another each frame, the same for both
 # equations. Eq. 14 solves each frame alone and flickers; Eq. 15's temporal
-# term (the paper's lambda 0.2) holds each frame's wrinkles toward the last.
-# graphs/animate.yaml with the jitter on; with it off (one registration for
-# all frames, Furrow's default) the two are almost the same.
+# term holds each frame's wrinkles toward the last. graphs/animate.yaml with
+# the jitter on; with it off (one registration for all frames, Furrow's
+# default) the two are almost the same.
+#
+# lambda is 1 here, not the paper's 0.2: Eq. 15 solved frame after frame is a
+# first-order filter, a = lambda / (1 + lambda), and it divides white
+# frame-to-frame noise by (1 - a) / sqrt(1 + a): 0.77 at 0.2 (a flicker
+# damped, still visible), 0.41 at 1. Measured at these vars: jitter_ratio
+# 0.43 at lambda 1, 0.78 at 0.2 (the paper's, second command).
 #
 #   furrow run graphs/paper/fig09.yaml --out F9
-#   furrow run graphs/paper/fig09.yaml --out F9 --set animation/wrinkles/transfer.lambda=1
+#   furrow run graphs/paper/fig09.yaml --out F9_paper --set lambda=0.2
 #
-# The learning vars are graphs/demo.yaml's (after `make demo` its models are
-# reused). F9/metrics.json: temporal_jitter_eq14, temporal_jitter_eq15 (mean
+# The learning vars are graphs/demo.yaml's: after `make demo` its models are
+# reused and this takes about 48 s on 2 cores. F9/metrics.json: temporal_jitter_eq14, temporal_jitter_eq15 (mean
 # RMS frame-to-frame change of the wrinkle displacement, cm) and
 # jitter_ratio (Eq. 15 over Eq. 14); F9/video.avi: coarse | Eq. 14 | Eq. 15;
 # F9/two_frames.png: two consecutive frames of it side by side.
@@ -24,6 +30,7 @@ vars:
   vae_epochs: 10
   wen_epochs: 1000
   seed: 1
+  lambda: 1                   # Eq. 15's temporal weight (see above; the paper's 0.2)
   registration_jitter: 0.05   # cm RMS: half a millimetre, a good tracker's frame-to-frame error
   transition: 6
   hold: 3
@@ -35,7 +42,7 @@ vars:
 include:
   animation:
     file: ../animate.yaml
-    vars: {registration_jitter: "${registration_jitter}"}
+    vars: {registration_jitter: "${registration_jitter}", lambda: "${lambda}"}
 
 nodes:
   consecutive: {type: seq.slice, in: {frames: animation.frames}, params: {start: 4, stop: 6}}

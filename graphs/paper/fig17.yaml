@@ -2,22 +2,31 @@
 # procedural target of another topology and identity, against that target's
 # own true wrinkles (it is a procedural face, so its truth is known), per
 # face region and per expression (mesh.region_wrinkles): the kept depth and
-# the RMS error in each region, and outside_ratio_NNN, the transferred
-# displacement's RMS outside the regions that hold the truth's wrinkles over
-# its RMS inside them (an offset over the whole face raises it), beside the
-# truth's own (truth_outside_ratio_NNN). Each expression's own wrinkles are
-# compared (its change from the neutral, the first frame): the procedural
-# skin's static wrinkles reach every region and would hide what the
-# expression puts where.
+# the RMS error in each region. Each expression's own wrinkles are compared
+# (its change from the neutral, the first frame): the procedural skin's
+# static wrinkles reach every region and would hide what the expression
+# puts where.
+#
+# And whether the transfer puts anything where the reference has no
+# wrinkles: inside and outside are decided vertex by vertex by the
+# reference's own wrinkles at each target vertex (transfer.wrinkles'
+# reference_wrinkle); outside_ratio_NNN is the transferred displacement's
+# RMS outside over its RMS inside, outside_offset_ratio_NNN the same of its
+# part broader than 1 cm (an offset over the face), each beside the
+# reference's own (inside_from_...) and the truth's (truth_outside_ratio_NNN).
 #
 #   furrow run graphs/paper/fig17.yaml --out F17
+#   furrow run graphs/paper/fig17.yaml --out F17_paper --set wrinkles/transfer.reference_low_frequencies=0
 #
-# The learning vars are graphs/demo.yaml's: after `make demo` its models are
-# reused and this takes about a minute on 2 cores (the transfers of four
-# expressions onto a 64-row target); cold, the demo's learning first (about
-# 6 minutes). F17/regions.csv: frame, region, kept, rms, truth_rms,
+# The second is the paper's Eq. 14 alone: its least squares leave a broad
+# offset (the smile's outside_offset_ratio 0.18 against the reference's
+# 0.035; the squint's 0.048 against 0.023); the first keeps the reference's
+# own low frequencies (0.033, 0.024). About 20 s on 2 cores after `make demo`
+# (its learning vars: the models are reused); cold, the demo's learning first
+# (about 6 minutes). F17/regions.csv: frame, region, kept, rms, truth_rms,
 # result_rms, wrinkled; F17/metrics.json: kept_REGION, rms_REGION,
-# outside_ratio_001..004, truth_outside_ratio_001..004, outside_ratio_max;
+# outside_ratio_001..004, outside_offset_ratio_001..004, their
+# inside_from_ (the reference's) and truth_ counterparts, outside_ratio_max;
 # F17/renders_target_wrinkled: the transferred wrinkles colour-mapped.
 vars:
   subjects: 24
@@ -49,7 +58,7 @@ nodes:
     type: mesh.region_wrinkles
     in: {meshes: wrinkles.transfer.frames, truths: wrinkles.target.true_wrinkles.coarse,
          model: wrinkles.target.model, neutral: wrinkles.target.neutral}
-    params: {subtract_first: true}
+    params: {subtract_first: true, inside_from: reference_wrinkle}
 
 outputs:
   regions: {from: regions.table, file: regions.csv}

@@ -51,4 +51,25 @@ RegionComparison compare_by_region(const Eigen::VectorXd& e, const Eigen::Vector
   return c;
 }
 
+std::vector<bool> wrinkled_vertices(const SurfaceLowPass& local, const Eigen::VectorXd& field, double fraction) {
+  const Eigen::VectorXd energy = local.apply(field.array().square().matrix());
+  const double largest = energy.size() ? energy.maxCoeff() : 0.0;
+  std::vector<bool> inside(size_t(field.size()), false);
+  for (Eigen::Index v = 0; v < field.size(); ++v) inside[size_t(v)] = largest > 0 && energy[v] >= fraction * fraction * largest;
+  return inside;
+}
+
+double outside_over_inside(const Eigen::VectorXd& values, const std::vector<bool>& inside) {
+  if (size_t(values.size()) != inside.size())
+    throw std::invalid_argument("outside_over_inside: " + std::to_string(values.size()) + " values, " + std::to_string(inside.size()) +
+                                " inside flags");
+  double in_sq = 0, out_sq = 0;
+  long in_n = 0, out_n = 0;
+  for (Eigen::Index v = 0; v < values.size(); ++v)
+    if (inside[size_t(v)]) in_sq += values[v] * values[v], ++in_n;
+    else out_sq += values[v] * values[v], ++out_n;
+  if (!(in_sq > 0) || !out_n) return 0.0;
+  return std::sqrt((out_sq / double(out_n)) / (in_sq / double(in_n)));
+}
+
 }  // namespace furrow

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "base/surface_low_pass.h"
 #include "nodes/face_model/face_regions.h"
 
 namespace furrow {
@@ -36,5 +37,17 @@ struct RegionComparison {
 // std::invalid_argument for sizes that disagree.
 RegionComparison compare_by_region(const Eigen::VectorXd& result, const Eigen::VectorXd& truth, const FaceRegions& regions,
                                    double wrinkled_fraction = 0.25);
+
+// Where a field holds wrinkles, vertex by vertex rather than by named
+// region (a squint's lines run past the crow's-feet region into the temples
+// and down the nose): the field's local mean square (its square through
+// `local`, a low-pass of a few millimetres) at least fraction² of the
+// largest, so a vertex between two furrows counts as inside.
+std::vector<bool> wrinkled_vertices(const SurfaceLowPass& local, const Eigen::VectorXd& field, double fraction);
+
+// RMS of `values` where `inside` is false over its RMS where it is true (0
+// when nothing inside is nonzero). Throws std::invalid_argument for sizes
+// that disagree.
+double outside_over_inside(const Eigen::VectorXd& values, const std::vector<bool>& inside);
 
 }  // namespace furrow

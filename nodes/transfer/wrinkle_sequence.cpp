@@ -26,8 +26,10 @@ WrinkledFrame WrinkleSequence::next(const Eigen::MatrixX3d& Te, const Eigen::Mat
   if (jitter_sigma_ > 0) {
     const std::vector<SurfacePoint> anchors = transfer_.jittered_anchors(jitter_sigma_, jitter_seed_ + frames_);
     out.positions = transfer_.frame(Te, coarse, wrinkled, previous_, lambda_, &previous_, &anchors);
+    out.reference = transfer_.reference_wrinkle(coarse, wrinkled, &anchors);
   } else {
     out.positions = transfer_.frame(Te, coarse, wrinkled, previous_, lambda_, &previous_);
+    out.reference = transfer_.reference_wrinkle(coarse, wrinkled);
   }
   // Along the target frame's normals: what the renders show and the jitter measures.
   const Eigen::MatrixX3d n = vertex_normals(target_F_, Te);

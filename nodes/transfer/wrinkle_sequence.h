@@ -19,6 +19,7 @@ namespace furrow {
 struct WrinkledFrame {
   Eigen::MatrixX3d positions;    // T'_{e+w}
   Eigen::VectorXd displacement;  // (T'_{e+w} − T'_e) along T'_e's vertex normals
+  Eigen::VectorXd reference;     // the reference's own wrinkle at each vertex (WrinkleTransfer::reference_wrinkle)
 };
 
 class WrinkleSequence {

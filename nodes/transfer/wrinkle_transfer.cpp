@@ -8,6 +8,7 @@
 #include "nodes/registration/surface_locator.h"
 #include "nodes/registration/unit_ratio.h"
 #include "base/vertex_normals.h"
+#include "base/surface_low_pass.h"
 
 namespace furrow {
 
@@ -25,6 +26,10 @@ struct WrinkleTransfer::Impl {
   std::unique_ptr<DeformationTransfer> solver;
   Eigen::MatrixX3d reference_neutral;
   std::unique_ptr<SurfaceLocator> reference_surface;  // for putting jittered points back on it
+  double orientation = 1;  // +1 when the target's normals face as the reference's, -1 when its winding is the other way
+  std::unique_ptr<SurfaceLowPass> low_pass;  // keep_reference_low_frequencies
+  Eigen::VectorXd said;                      // 1 where the reference says something (not outside), 0 elsewhere
+  Eigen::VectorXd said_gain;                 // 1 / low-pass of `said` (normalised filtering), fading where that is under 0.5
 };
 
 WrinkleTransfer::WrinkleTransfer(const Eigen::MatrixX3i& tF, const Eigen::MatrixX3d& tN, const Eigen::MatrixX3i& rF,
@@ -60,6 +65,56 @@ WrinkleTransfer::WrinkleTransfer(const Eigen::MatrixX3i& tF, const Eigen::Matrix
     if (!s.beyond_border && (s.point - rN.row(v).transpose()).norm() < off_surface) m.reference_on_target.emplace_back(int(v), s);
   }
   m.solver = std::make_unique<DeformationTransfer>(tF, tN);
+  // Which way the target's triangles wind against the reference's: its
+  // registered shape's normals against the reference's at the same points.
+  const Eigen::MatrixX3d registered_normals = vertex_normals(tF, r.positions), reference_normals = vertex_normals(rF, rN);
+  double agree = 0;
+  for (size_t i = 0; i < m.anchors.size(); ++i) {
+    if (m.outside[i] || !m.anchors[i].found()) continue;
+    const Eigen::Vector3i tri = rF.row(m.anchors[i].triangle).transpose();
+    Eigen::Vector3d n = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) n += m.anchors[i].barycentric[k] * reference_normals.row(tri[k]).transpose();
+    agree += n.dot(registered_normals.row(Eigen::Index(i)).transpose());
+  }
+  m.orientation = agree < 0 ? -1.0 : 1.0;
+}
+
+void WrinkleTransfer::keep_reference_low_frequencies(double length) {
+  if (!(length >= 0)) throw std::invalid_argument(fmt::format("wrinkle transfer: low-frequency length {} is negative", length));
+  Impl& m = *impl_;
+  m.low_pass = length > 0 ? std::make_unique<SurfaceLowPass>(m.target_F, m.target_neutral, length / m.units) : nullptr;
+  if (!m.low_pass) return;
+  m.said.resize(Eigen::Index(m.outside.size()));
+  for (size_t i = 0; i < m.outside.size(); ++i) m.said[Eigen::Index(i)] = m.outside[i] ? 0.0 : 1.0;
+  const Eigen::VectorXd share = m.low_pass->apply(m.said);
+  m.said_gain = share.cwiseQuotient(share.cwiseMax(0.5).cwiseAbs2());  // 1/s from s = 0.5 up, s/0.25 below: continuous
+}
+
+double WrinkleTransfer::reference_low_frequency_length() const {
+  return impl_->low_pass ? impl_->low_pass->length() * impl_->units : 0.0;
+}
+
+Eigen::VectorXd WrinkleTransfer::reference_wrinkle(const Eigen::MatrixX3d& ref_e, const Eigen::MatrixX3d& ref_ew,
+                                                   const std::vector<SurfacePoint>* anchors) const {
+  const Impl& m = *impl_;
+  if (ref_e.rows() != ref_ew.rows() || ref_e.rows() != m.reference_neutral.rows())
+    throw std::invalid_argument(fmt::format("reference wrinkle: the reference's shapes have {} and {} vertices, its neutral {}", ref_e.rows(),
+                                            ref_ew.rows(), m.reference_neutral.rows()));
+  if (anchors && anchors->size() != m.anchors.size()) throw std::invalid_argument("reference wrinkle: anchors for another target");
+  const std::vector<SurfacePoint>& here = anchors ? *anchors : m.anchors;
+  const Eigen::MatrixX3d normals = vertex_normals(m.reference_F, ref_e);
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(Eigen::Index(here.size()));
+  for (size_t i = 0; i < here.size(); ++i) {
+    if (m.outside[i] || !here[i].found()) continue;
+    const Eigen::Vector3i tri = m.reference_F.row(here[i].triangle).transpose();
+    Eigen::Vector3d n = Eigen::Vector3d::Zero(), offset = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) {
+      n += here[i].barycentric[k] * normals.row(tri[k]).transpose();
+      offset += here[i].barycentric[k] * (ref_ew.row(tri[k]) - ref_e.row(tri[k])).transpose();
+    }
+    if (n.norm() > 0) d[Eigen::Index(i)] = m.orientation * offset.dot(n.normalized()) / m.units;
+  }
+  return d;
 }
 
 WrinkleTransfer::~WrinkleTransfer() = default;
@@ -186,6 +241,20 @@ Eigen::MatrixX3d WrinkleTransfer::frame(const Eigen::MatrixX3d& target_e, const 
   for (Eigen::Index i = 0; i < x.rows(); ++i)
     if (!m.outside[size_t(i)]) want_mean += hat_ew.row(i) - hat_e.row(i), have_mean += x.row(i) - target_e.row(i), inside += 1;
   if (inside > 0) x.rowwise() += (want_mean / m.units - have_mean) / inside;
+  if (m.low_pass) {
+    // Below the low-pass's scale the displacement is the reference's own,
+    // above it Eq. 14's (keep_reference_low_frequencies says why).
+    const Eigen::MatrixX3d n = vertex_normals(m.target_F, target_e);
+    const Eigen::VectorXd solved = ((x - target_e).array() * n.array()).rowwise().sum();
+    // Where the reference says nothing (outside: its 0 there is no value),
+    // the difference is left out of the filter and the filter normalised by
+    // the share of vertices it did take (normalised convolution): a zero
+    // band along the border would otherwise pull its surroundings towards
+    // zero. Far past the border the correction fades with that share.
+    const Eigen::VectorXd difference = m.said.cwiseProduct(reference_wrinkle(ref_e, ref_ew, &here) - solved);
+    const Eigen::VectorXd correction = m.low_pass->apply(difference).cwiseProduct(m.said_gain);
+    x += correction.asDiagonal() * n;
+  }
   if (realised) {
     *realised = deformation_gradients(m.target_F, m.target_neutral, x);
     for (size_t i = 0; i < realised->size(); ++i) (*realised)[i] = (*realised)[i] * pose[i].inverse();

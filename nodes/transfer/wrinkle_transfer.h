@@ -44,6 +44,12 @@ struct WrinkleComparison {
 // weight λ = 0.2").
 constexpr double kPaperTemporalLambda = 0.2;
 
+// keep_reference_low_frequencies' length as transfer.wrinkles sets it (cm for
+// the bundled models): ICT's eyelids land where the reference's maps hold
+// millimetres of fitting residual, and at 5 mm that flipped 0.42% of its
+// triangles (1 cm: 0.32%; without: 0.27%), the offset removed alike.
+constexpr double kReferenceLowFrequencyLength = 1.0;
+
 class WrinkleTransfer {
  public:
   // `markers`: (target vertex, reference vertex) pairs for registering the
@@ -63,6 +69,25 @@ class WrinkleTransfer {
   Eigen::MatrixX3d frame(const Eigen::MatrixX3d& target_expression, const Eigen::MatrixX3d& reference_coarse,
                          const Eigen::MatrixX3d& reference_wrinkled, const TriangleTransforms& previous = {}, double lambda = kPaperTemporalLambda,
                          TriangleTransforms* realised = nullptr, const std::vector<SurfacePoint>* anchors = nullptr) const;
+
+  // Solved as Sumner's least squares, a transform field that no mesh can
+  // take on exactly leaves its residual where it is cheapest: spread thin
+  // over the whole face, a broad offset of the displacement (the squint's
+  // upper face raised, the smile's chin sunk) that the reference does not
+  // have. With a length ℓ > 0 (reference units), frame() replaces the
+  // result's displacement below that scale (SurfaceLowPass, along the target
+  // frame's normals) with the reference's own there (reference_wrinkle()):
+  // the wrinkles stay Eq. 14's, the broad shape is the reference's. 0 (the
+  // default): Eq. 14 and 15 alone. Throws std::invalid_argument for ℓ < 0.
+  void keep_reference_low_frequencies(double length);
+  double reference_low_frequency_length() const;
+
+  // The reference's wrinkle at each target vertex: Ŝ_{e+w} − Ŝ_e at the
+  // vertex's point on the reference, along the reference's normal there, in
+  // target units and oriented as the target's normals; 0 where the
+  // reference says nothing (past its border or along it). `anchors` as in frame().
+  Eigen::VectorXd reference_wrinkle(const Eigen::MatrixX3d& reference_coarse, const Eigen::MatrixX3d& reference_wrinkled,
+                                    const std::vector<SurfacePoint>* anchors = nullptr) const;
 
   // The target's points on the reference as a per-frame registration would
   // leave them (the paper registers every frame, and trackers err smoothly

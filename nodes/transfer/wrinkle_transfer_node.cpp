@@ -23,14 +23,15 @@ namespace furrow {
 class WrinkleTransferNode final : public Node {
  public:
   static NodeSpec describe() {
-    NodeSpec spec("transfer.wrinkles", "12",
+    NodeSpec spec("transfer.wrinkles", "14",
                     "Transfers wrinkles from the reference to a target of another topology, for every frame: the "
                     "target's neutral T'_n is registered onto the reference neutral once; per frame its points are "
                     "placed on the reference's coarse and wrinkled shapes and the per-triangle wrinkle transforms, "
                     "composed with the target's own pose, are solved for on T'_n (one factorization for all frames). "
                     "lambda 0 is the paper's Eq. 14, lambda > 0 its Eq. 15 (temporal consistency, frames in order). "
                     "Region gains scale what reaches the target in the target's own face regions (placed from its "
-                    "model's 68 landmarks).");
+                    "model's 68 landmarks). Below `reference_low_frequencies` the displacement is the reference's own "
+                    "(the least squares' residual spreads as a broad offset otherwise).");
     spec.input("target_neutral", "mesh", "T'_n, the (subdivided) target neutral")
         .input("target_frames", "seq<mesh>", "T'_e per frame (T'_n's topology)")
         .input("reference_neutral", "mesh", "the reference neutral the markers refer to")
@@ -39,8 +40,9 @@ class WrinkleTransferNode final : public Node {
         .input("target_model", "face_model", "landmarks of the target (markers)", true)
         .input("reference_model", "face_model", "landmarks of the reference (markers)", true)
         .output("frames", "seq<mesh>",
-                "T'_{e+w} per frame, with the per-vertex 'wrinkle' displacement along T'_e's normals and T'_e itself as the "
-                "vector property 'coarse'")
+                "T'_{e+w} per frame, with the per-vertex 'wrinkle' displacement along T'_e's normals, T'_e itself as the "
+                "vector property 'coarse', and 'reference_wrinkle', the reference's displacement at each vertex's "
+                "point on it (0 where it says nothing): where the reference has wrinkles")
         .output("metrics", "metrics",
                 "registration_marker_rms, registration_surface_rms, registration_surface_max, "
                 "registration_rejected_fraction (the target's neutral onto the reference's), temporal_jitter (mean RMS frame-to-frame change "
@@ -57,7 +59,12 @@ class WrinkleTransferNode final : public Node {
                      "a registration per frame, as the paper's and as trackers err: the target's points on the reference "
                      "slide by a smooth random field of this RMS (reference units, cm for the bundled models), another each "
                      "frame (0: one registration for every frame). What makes Eq. 14 flicker (Fig. 9)", 0, 1e6)
-        .param_int("jitter_seed", 1, "the per-frame fields' seed (frame f: seed + f)", 0, 1e9);
+        .param_int("jitter_seed", 1, "the per-frame fields' seed (frame f: seed + f)", 0, 1e9)
+        .param_float("reference_low_frequencies", kReferenceLowFrequencyLength,
+                     "a length (reference units, cm for the bundled models): the result's displacement broader than it "
+                     "is replaced by the reference's own there, so that the least squares' residual does not spread over "
+                     "the face as an offset (WrinkleTransfer::keep_reference_low_frequencies). 0: the paper's Eq. 14/15 alone",
+                     0, 1e6);
     add_gains_param(spec, "per-region gains on the transferred wrinkles, in the target's regions (the graphs' wrinkle_gain)");
     return add_check_param(spec);
   }
@@ -91,7 +98,8 @@ class WrinkleTransferNode final : public Node {
     const Eigen::MatrixX3d tV = positions_of(tn->mesh), rV = positions_of(rn->mesh);
     const Eigen::MatrixXd uv = corner_uvs_of(tn->mesh);
     ctx.progress().update(0, double(frames->size()) + 1, "registering the target onto the reference");
-    const WrinkleTransfer wt(tF, tV, rF, rV, markers);
+    WrinkleTransfer wt(tF, tV, rF, rV, markers);
+    wt.keep_reference_low_frequencies(ctx.params().get_float("reference_low_frequencies"));
     WrinkleSequence sequence(wt, tF, Eigen::Index(tn->mesh.n_vertices()), ctx.params().get_float("lambda"));
     sequence.set_gain(target_gain(ctx, tV));
     sequence.set_registration_jitter(ctx.params().get_float("registration_jitter"), uint64_t(ctx.params().get_int("jitter_seed")));
@@ -116,8 +124,10 @@ class WrinkleTransferNode final : public Node {
       // T'_e rides along, so a viewer can show the frame without wrinkles
       // (the run page's toggle) and a PLY export carries both.
       auto hc = mesh->add_vector_property("coarse");
+      auto hr = mesh->add_scalar_property("reference_wrinkle");
       for (auto v : mesh->mesh.vertices()) {
         mesh->mesh.property(h, v) = w.displacement[v.idx()];
+        mesh->mesh.property(hr, v) = w.reference[v.idx()];
         mesh->mesh.property(hc, v) = OpenMesh::Vec3d(te(v.idx(), 0), te(v.idx(), 1), te(v.idx(), 2));
       }
       // To the cache now: the frames are never all in memory.
