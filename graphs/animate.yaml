@@ -119,6 +119,7 @@ outputs:
   wrinkle_map_displacement: {from: wrinkle_maps.displacement, file: wrinkle_maps/displacement.exr}   # one per key
   wrinkle_map_normals: {from: wrinkle_maps.normals, file: wrinkle_maps/normal.png16}                 # 16-bit PNG
   wrinkle_map_weights: {from: wrinkle_maps.weights, file: wrinkle_maps/weights.csv}                  # per frame
+  wrinkles: {from: wrinkles, export: false}   # lib/wrinkle_target.yaml's interface, for graphs over this one (paper/fig09.yaml)
   wrinkle_maps: {from: wrinkle_maps.metrics}
   training_vae: {from: wrinkles.learn.vae.history, file: training/vae}   # loss per epoch: the run page's curves
   training_wen: {from: wrinkles.learn.wen.history, file: training/wen}

@@ -42,6 +42,7 @@ add_library(furrow_nodes SHARED
   mesh_io/mesh_pieces_nodes.cpp
   mesh_io/mesh_region_gain_node.cpp
   mesh_io/mesh_region_wrinkles_node.cpp
+  mesh_io/mesh_frame_change_node.cpp
   mesh_io/mesh_properties.cpp
   face_model/face_model_value.cpp
   face_model/face_model_nodes.cpp

@@ -120,6 +120,12 @@ TEST(Cli, TheTransferGraphsLearnWhatTheDemoLearnsAtTheirDefaults) {
   EXPECT_NE(sec6.out.find(" section6/stills/maps "), std::string::npos) << sec6.out.substr(0, 2000);
   EXPECT_EQ(sec6.out.find("section6/stills/learn/"), std::string::npos) << sec6.out.substr(0, 2000);
   const auto demo = learning_keys("demo.yaml");
+  // graphs/paper/table1.yaml's edge variant is the demo's learning; only its L1 variant trains.
+  const auto table1 = sh("explain --keys --cache c " + (graphs / "paper" / "table1.yaml").string(), d.path);
+  ASSERT_EQ(table1.code, 0) << table1.out;
+  EXPECT_NE(table1.out.find(demo.at("vae") + "  table/learn/vae@loss=edge "), std::string::npos) << table1.out.substr(0, 3000);
+  EXPECT_NE(table1.out.find(demo.at("wen") + "  table/learn/wen@loss=edge "), std::string::npos) << table1.out.substr(0, 3000);
+  EXPECT_EQ(table1.out.find(demo.at("vae") + "  table/learn/vae@loss=l1 "), std::string::npos);
   for (const char* g : {"train.yaml", "transfer.yaml", "animate.yaml", "examples/mesh_target.yaml", "paper/fig09.yaml", "paper/fig10.yaml",
                         "paper/fig13.yaml", "paper/fig14.yaml", "paper/fig17.yaml"})
     EXPECT_EQ(learning_keys(g), demo) << g;
@@ -179,6 +185,13 @@ TEST(Cli, PaperFig09Eq15DampsTheFlickerOfAPerFrameRegistration) {
   EXPECT_LT(still["temporal_jitter_eq14"].get<double>(), 0.5 * paper["temporal_jitter_eq14"].get<double>()) << still << paper;
   EXPECT_TRUE(fs::exists(d.path / "A" / "two_frames.png"));
   EXPECT_TRUE(fs::exists(d.path / "A" / "video.avi"));
+  EXPECT_TRUE(fs::exists(d.path / "A" / "flicker.png"));  // each frame's change: Eq. 14 | Eq. 15
+  EXPECT_TRUE(fs::exists(d.path / "A" / "flicker.avi"));
+  // mesh.frame_change measures from the frames what the transfer measured while making them.
+  EXPECT_NEAR(strong["eq14_change_rms"].get<double>(), strong["temporal_jitter_eq14"].get<double>(),
+              1e-9 * strong["temporal_jitter_eq14"].get<double>()) << strong;
+  EXPECT_NEAR(strong["eq15_change_rms"].get<double>(), strong["temporal_jitter_eq15"].get<double>(),
+              1e-9 * strong["temporal_jitter_eq15"].get<double>()) << strong;
 }
 
 // graphs/paper/fig17.yaml on a tiny budget: per region and expression, and
@@ -829,7 +842,7 @@ TEST(Cli, LearningGraphsValidate) {
   FURROW_SKIP_WITHOUT_LEARNING();
   furrow::test::TempDir d;
   for (const char* g : {"train.yaml", "ablation-loss.yaml", "paper.yaml", "transfer.yaml", "animate.yaml", "demo.yaml",
-                        "identities.yaml", "outliers.yaml", "realism.yaml", "dataset.yaml", "paper/fig17.yaml", "paper/fig05.yaml", "paper/fig09.yaml", "paper/sec6.yaml",
+                        "identities.yaml", "outliers.yaml", "realism.yaml", "dataset.yaml", "paper/fig17.yaml", "paper/fig05.yaml", "paper/fig09.yaml", "paper/sec6.yaml", "paper/table1.yaml",
                         "paper/fig10.yaml", "paper/fig13.yaml", "paper/fig14.yaml"}) {
     auto r = sh("validate " + (fs::path(FURROW_SOURCE_DIR) / "graphs" / g).string(), d.path);
     EXPECT_EQ(r.code, 0) << g << "\n" << r.out;

@@ -11,7 +11,7 @@
 #
 #   furrow run graphs/paper/fig05.yaml --out F5
 #
-# About 10 s on 2 cores (7 s of it the dense target's registration and
+# About 7 s on 2 cores (most of it the dense target's registration and
 # transfers); --set target_rows=40
 # gives both variants the sparse target (one computation, seconds). F5/metrics.json:
 # extended_dt_expression_relative_NNN@target_rows=R (per expression) and

@@ -11,16 +11,18 @@
 # first-order filter, a = lambda / (1 + lambda), and it divides white
 # frame-to-frame noise by (1 - a) / sqrt(1 + a): 0.77 at 0.2 (a flicker
 # damped, still visible), 0.41 at 1. Measured at these vars: jitter_ratio
-# 0.43 at lambda 1, 0.78 at 0.2 (the paper's, second command).
+# 0.44 at lambda 1, 0.78 at 0.2 (the paper's, second command).
 #
 #   furrow run graphs/paper/fig09.yaml --out F9
 #   furrow run graphs/paper/fig09.yaml --out F9_paper --set lambda=0.2
 #
 # The learning vars are graphs/demo.yaml's: after `make demo` its models are
-# reused and this takes about 48 s on 2 cores. F9/metrics.json: temporal_jitter_eq14, temporal_jitter_eq15 (mean
+# reused and this takes about 56 s on 2 cores. F9/metrics.json: temporal_jitter_eq14, temporal_jitter_eq15 (mean
 # RMS frame-to-frame change of the wrinkle displacement, cm) and
 # jitter_ratio (Eq. 15 over Eq. 14); F9/video.avi: coarse | Eq. 14 | Eq. 15;
-# F9/two_frames.png: two consecutive frames of it side by side.
+# F9/two_frames.png: two consecutive frames of it side by side;
+# F9/flicker.png and F9/flicker.avi: each frame's change from the one
+# before, Eq. 14 | Eq. 15, colour-mapped at ±0.05 mm (the flicker seen).
 vars:
   subjects: 24
   seconds: 6
@@ -47,6 +49,24 @@ include:
 nodes:
   consecutive: {type: seq.slice, in: {frames: animation.frames}, params: {start: 4, stop: 6}}
   two_frames: {type: image.row, in: {images: consecutive.frames}}
+  # The flicker made visible: each frame's change of the wrinkle
+  # displacement from the frame before, Eq. 14 | Eq. 15, at ±0.05 mm (at the
+  # maps' ±0.3 mm the skin's texture hides a 0.02 mm flicker).
+  eq14_change: {type: mesh.frame_change, in: {frames: animation.wrinkles.eq14.frames}}
+  eq15_change: {type: mesh.frame_change, in: {frames: animation.wrinkles.transfer.frames}}
+  eq14_change_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: eq14_change.frames, frame_on: animation.wrinkles.target.neutral}
+    params: {property: change, range: 0.005, width: "${render_width}", height: "${render_height}"}
+  eq15_change_renders:
+    type: render.mesh
+    foreach: mesh
+    in: {mesh: eq15_change.frames, frame_on: animation.wrinkles.target.neutral}
+    params: {property: change, range: 0.005, width: "${render_width}", height: "${render_height}"}
+  change_frames: {type: image.pair, foreach: [left, right], in: {left: eq14_change_renders.image, right: eq15_change_renders.image}}
+  flicker_video: {type: video.encode, in: {images: change_frames.image}, params: {fps: "${fps}"}}
+  flicker_frame: {type: seq.item, in: {frames: change_frames.image}, params: {index: 5}}
   ratio:
     type: metrics.ratio
     in: {metrics: animation.jitter}
@@ -57,3 +77,7 @@ outputs:
   ratio: {from: ratio.metrics}
   video: animation.video
   two_frames: two_frames.image
+  flicker: {from: flicker_frame.item, file: flicker.png}   # frame 5's change from frame 4: Eq. 14 | Eq. 15
+  flicker_video: {from: flicker_video.video, file: flicker.avi}
+  eq14_change: {from: eq14_change.metrics, metrics_prefix: eq14_}   # eq14_change_rms: temporal_jitter_eq14 again, from the frames
+  eq15_change: {from: eq15_change.metrics, metrics_prefix: eq15_}

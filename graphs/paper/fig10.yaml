@@ -7,7 +7,7 @@
 #   furrow run graphs/paper/fig10.yaml --out F10
 #
 # The learning vars are graphs/demo.yaml's: after `make demo` its models are
-# reused and this takes about 2 min 33 s on 2 cores. F10/metrics.json: identity_unseen_kept, identity_captured_kept,
+# reused and this takes about 4 minutes on 2 cores (4 min 6 s measured). F10/metrics.json: identity_unseen_kept, identity_captured_kept,
 # identity_pattern_correlation, identity_own_truth_closer,
 # identity_unseen_pairs_apart, age_monotone, ... (graphs/identities.yaml's
 # header says each); F10/renders_unseen_*: the faces, predicted and true.

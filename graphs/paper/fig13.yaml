@@ -8,7 +8,7 @@
 #   furrow run graphs/paper/fig13.yaml --out F13
 #
 # The learning vars are graphs/demo.yaml's: after `make demo` its models are
-# reused and this takes about 21 s on 2 cores. F13/renders_target_variants.png: the variants on the target,
+# reused and this takes about 23 s on 2 cores. F13/renders_target_variants.png: the variants on the target,
 # colour-mapped (±0.3 mm); F13/renders_reference_variants.png: the same
 # maps on the reference; F13/metrics.json: the variants' spread
 # (variant_rms_NNN: each one's RMS difference from the first, cm, at the

@@ -7,7 +7,7 @@
 #   furrow run graphs/paper/fig14.yaml --out F14
 #
 # The learning vars are graphs/demo.yaml's: after `make demo` its models are
-# reused and this takes about 14 s on 2 cores. F14/metrics.json: the novelty scores and errors (graphs/outliers.yaml's
+# reused and this takes about 12 s on 2 cores. F14/metrics.json: the novelty scores and errors (graphs/outliers.yaml's
 # header says each); F14/renders_outliers_*: true and predicted rows.
 vars:
   subjects: 24

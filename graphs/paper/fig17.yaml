@@ -21,7 +21,7 @@
 # The second is the paper's Eq. 14 alone: its least squares leave a broad
 # offset (the smile's outside_offset_ratio 0.18 against the reference's
 # 0.035; the squint's 0.048 against 0.023); the first keeps the reference's
-# own low frequencies (0.033, 0.024). About 20 s on 2 cores after `make demo`
+# own low frequencies (0.033, 0.024). About 24 s on 2 cores after `make demo`
 # (its learning vars: the models are reused); cold, the demo's learning first
 # (about 6 minutes). F17/regions.csv: frame, region, kept, rms, truth_rms,
 # result_rms, wrinkled; F17/metrics.json: kept_REGION, rms_REGION,

@@ -11,13 +11,16 @@
 #
 #   furrow run graphs/paper/sec6.yaml --out S6 --jobs 16
 #
-# Time: not run here. The data alone is 50 x 60 s x 10 fps = 30,000 frames,
-# each a 1024^2 float map (4 MiB): 117 GiB of maps, more than this machine's
-# disk holds; at the measured VAE rate of the paper's network at 1024^2 on 2
-# cores (header of docs/paper-figures.md, "Section 6"), the VAE's 50 epochs
-# alone take weeks. On a GPU machine with the disk, days. What makes it fast
-# is what the demo does: --set map_size=128 subjects=24 seconds=6 (and the
-# demo's vars for the rest: graphs/demo.yaml).
+# Time: not run here; weeks on 2 cores. The data alone is 50 x 60 s x 10 fps
+# = 30,000 frames, each a 1024^2 float map (4 MiB): 117 GiB of maps, more
+# than this machine's disk holds. The paper's VAE at 1024^2 trains 0.5 maps/s
+# on 2 cores (measured 2026-12-24, nothing else running: graphs/paper.yaml
+# with --set subjects=3 seconds=1.2 held_out_subjects=1 model_subjects=5
+# learn/vae.epochs=2; 72 s for 2 epochs of 18 maps), so about 20,000 training
+# maps are 11 hours an epoch and its 50 epochs about 23 days; the WEN and
+# section 6 are minutes beside that. What makes it fast is what the demo
+# does: --set map_size=128 subjects=24 seconds=6 held_out_subjects=4
+# model_subjects=40 (and the demo's learning vars: graphs/demo.yaml).
 vars:
   face: procedural
   ict_folder: !path ../../../shared/data/ict-facekit-face   # beside the project

@@ -1,0 +1,59 @@
+// mesh.frame_change: each frame's per-vertex change of a property from the
+// frame before, as a property of its own, so that flicker can be seen
+// (rendered with a small range) rather than only measured: the paper's
+// Fig. 9 shows Eq. 14 flickering where Eq. 15 does not, and at the wrinkle
+// maps' ±0.3 mm a 0.02 mm flicker is lost in the skin's texture.
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "graph/registry.h"
+#include "graph/types/metrics.h"
+#include "graph/types/sequence.h"
+#include "nodes/mesh_io/mesh_properties.h"
+#include "nodes/values/mesh.h"
+
+namespace furrow {
+
+class MeshFrameChangeNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("mesh.frame_change", "1",
+                    "Each frame with a per-vertex property `change`: its `property` minus the previous frame's (0 on the "
+                    "first frame), to render flicker (render.mesh property: change, a small range) and measure it.")
+        .input("frames", "seq<mesh>", "frames of one topology, each with the property (e.g. transfer.wrinkles' frames)")
+        .output("frames", "seq<mesh>", "the same frames with the scalar property 'change'")
+        .output("metrics", "metrics", "change_rms (the mean over frames after the first of each one's RMS change), change_rms_max")
+        .param_string("property", "wrinkle", "the frames' per-vertex scalar");
+  }
+  void compute(ComputeContext& ctx) const override {
+    const auto frames = ctx.in<Sequence>("frames");
+    const std::string prop = ctx.params().get_string("property");
+    Eigen::VectorXd last;
+    double sum = 0, worst = 0;
+    for (size_t f = 0; f < frames->size(); ++f) {
+      ctx.check_cancelled();
+      const auto frame = frames->item<Mesh>(f);
+      const Eigen::VectorXd now = frame_scalar_property(*frames, f, prop, "frames");
+      if (f && now.size() != last.size())
+        throw std::runtime_error(fmt::format("input 'frames' frame {}: {} vertices, the frame before {}", f, now.size(), last.size()));
+      const Eigen::VectorXd change = f ? Eigen::VectorXd(now - last) : Eigen::VectorXd::Zero(now.size());
+      if (f) {
+        const double rms = std::sqrt(change.squaredNorm() / double(std::max<Eigen::Index>(1, change.size())));
+        sum += rms, worst = std::max(worst, rms);
+      }
+      auto out = std::make_shared<Mesh>(*frame);
+      const auto h = out->add_scalar_property("change");
+      for (auto v : out->mesh.vertices()) out->mesh.property(h, v) = change[v.idx()];
+      ctx.append_frame("frames", std::move(out), frames->time_of(f));
+      last = now;
+    }
+    auto m = std::make_shared<Metrics>();
+    m->set("change_rms", frames->size() > 1 ? sum / double(frames->size() - 1) : 0.0);
+    m->set("change_rms_max", worst);
+    ctx.out("metrics", std::move(m));
+  }
+};
+FURROW_NODE(MeshFrameChangeNode);
+
+}  // namespace furrow
