@@ -131,11 +131,11 @@ TEST(Cli, TheTransferGraphsLearnWhatTheDemoLearnsAtTheirDefaults) {
     EXPECT_EQ(learning_keys(g), demo) << g;
 }
 
-// graphs/paper/fig05.yaml (10 s): on the sparse target the extended scheme
-// (Eq. 11) is closer to the truth than the original for each of the six
-// expressions; on the dense one (30,587 vertices) on the mean, not on every
-// expression (the smile and jawOpen go to the original, by 3% and 13%:
-// docs/method-and-results.md); the figure stays at its measured values.
+// graphs/paper/fig05.yaml (7 s): on the sparse target and on the dense one
+// (30,587 vertices) the extended scheme (Eq. 11) is closer to the truth
+// than the original for each of the six expressions, both on the graph's
+// registration (landmarks at 0.3, 6 updates a stiffness: the header says
+// why); the figure stays at its measured values.
 TEST(Cli, PaperFig05ExtendedAgainstTheOriginalOnASparseAndADenseTarget) {
   TempDir d;
   const auto r = sh("run " + (fs::path(FURROW_SOURCE_DIR) / "graphs" / "paper" / "fig05.yaml").string() + " --out F --cache c --quiet", d.path);
@@ -146,16 +146,16 @@ TEST(Cli, PaperFig05ExtendedAgainstTheOriginalOnASparseAndADenseTarget) {
     EXPECT_TRUE(m.contains(k)) << k;
     return m.contains(k) ? m[k].get<double>() : 0.0;
   };
-  for (int e = 0; e < 6; ++e) {
-    const std::string frame = fmt::format("{:03d}", e);
-    EXPECT_LT(value("extended", frame, 40), value("original", frame, 40)) << "expression " << e;
-  }
-  EXPECT_LT(value("extended", "mean", 240), value("original", "mean", 240));
+  for (int rows : {40, 240})
+    for (int e = 0; e < 6; ++e) {
+      const std::string frame = fmt::format("{:03d}", e);
+      EXPECT_LT(value("extended", frame, rows), value("original", frame, rows)) << "expression " << e << ", " << rows << " rows";
+    }
   // Measured when the graph was made (2026-12-24).
-  EXPECT_NEAR(value("extended", "mean", 40), 0.0733, 0.002);
-  EXPECT_NEAR(value("original", "mean", 40), 0.1287, 0.002);
-  EXPECT_NEAR(value("extended", "mean", 240), 0.0383, 0.002);
-  EXPECT_NEAR(value("original", "mean", 240), 0.0435, 0.002);
+  EXPECT_NEAR(value("extended", "mean", 40), 0.0480, 0.002);
+  EXPECT_NEAR(value("original", "mean", 40), 0.1285, 0.002);
+  EXPECT_NEAR(value("extended", "mean", 240), 0.0322, 0.002);
+  EXPECT_NEAR(value("original", "mean", 240), 0.0431, 0.002);
 }
 
 // graphs/paper/fig09.yaml on a tiny budget: with a registration per frame

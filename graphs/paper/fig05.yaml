@@ -9,7 +9,18 @@
 # (dt_expression_relative: the RMS distance to the truth over the truth's
 # RMS displacement). No learning: the procedural face model alone.
 #
+# Both schemes stand on one registration of the reference onto the target
+# (S~_n): here its 68 landmarks weigh 0.3 of a closest point (mesh.register's
+# default 10) and each stiffness takes 6 closest-point updates (default 3).
+# Eq. 11 is only as good as that registration: with the defaults the
+# landmarks, the same grid vertices on faces of different proportions, pull
+# the surface fit off along the jaw, and the extended scheme loses the dense
+# target's smile and jawOpen (0.046 vs 0.045, 0.021 vs 0.019; mean 0.038 vs
+# 0.044); with these it wins all six there (mean 0.032 vs 0.043) and on the
+# sparse one (0.048 vs 0.129). The second command is the defaults.
+#
 #   furrow run graphs/paper/fig05.yaml --out F5
+#   furrow run graphs/paper/fig05.yaml --out F5_defaults --set registered.marker_weight=10 --set registered.iterations=3
 #
 # About 7 s on 2 cores (most of it the dense target's registration and
 # transfers); --set target_rows=40
@@ -46,6 +57,7 @@ nodes:
   registered:
     type: mesh.register
     in: {source: reference_neutral.mesh, target: target_neutral.mesh, source_model: reference_model.model, target_model: target_model.model}
+    params: {marker_weight: 0.3, iterations: 6}   # see above
   extended:
     type: transfer.expression
     foreach: [target_expression, truth]
