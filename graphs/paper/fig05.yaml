@@ -12,12 +12,13 @@
 # Both schemes stand on one registration of the reference onto the target
 # (S~_n): here its 68 landmarks weigh 0.3 of a closest point (mesh.register's
 # default 10) and each stiffness takes 6 closest-point updates (default 3).
-# Eq. 11 is only as good as that registration: with the defaults the
-# landmarks, the same grid vertices on faces of different proportions, pull
-# the surface fit off along the jaw, and the extended scheme loses the dense
+# Eq. 11 is only as good as that registration: with the defaults its error
+# sits along the jaw and chin, and the extended scheme loses the dense
 # target's smile and jawOpen (0.046 vs 0.045, 0.021 vs 0.019; mean 0.038 vs
 # 0.044); with these it wins all six there (mean 0.032 vs 0.043) and on the
-# sparse one (0.048 vs 0.129). The second command is the defaults.
+# sparse one (0.048 vs 0.129). Not the default: on ICT-FaceKit the same
+# settings let its landmarks drift 1 cm (docs/method-and-results.md, Fig. 5).
+# The second command is the defaults.
 #
 #   furrow run graphs/paper/fig05.yaml --out F5
 #   furrow run graphs/paper/fig05.yaml --out F5_defaults --set registered.marker_weight=10 --set registered.iterations=3
