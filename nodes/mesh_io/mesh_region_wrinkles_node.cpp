@@ -96,15 +96,13 @@ class MeshRegionWrinklesNode final : public Node {
       local = std::make_unique<SurfaceLowPass>(F, V, ctx.params().get_float("mask_length"));
       broad = std::make_unique<SurfaceLowPass>(F, V, ctx.params().get_float("offset_length"));
     }
-    // The RMS outside of a field's broad part over the field's RMS inside.
+    // The RMS outside of a field's broad part over the field's RMS inside:
+    // the field inside, its broad part outside, through outside_over_inside.
     auto offset_ratio = [&](const Eigen::VectorXd& field, const std::vector<bool>& inside) {
-      const Eigen::VectorXd low = broad->apply(field);
-      double out_sq = 0, in_sq = 0;
-      long out_n = 0, in_n = 0;
+      Eigen::VectorXd mixed = broad->apply(field);
       for (Eigen::Index v = 0; v < field.size(); ++v)
-        if (inside[size_t(v)]) in_sq += field[v] * field[v], ++in_n;
-        else out_sq += low[v] * low[v], ++out_n;
-      return in_sq > 0 && out_n ? std::sqrt((out_sq / double(out_n)) / (in_sq / double(in_n))) : 0.0;
+        if (inside[size_t(v)]) mixed[v] = field[v];
+      return outside_over_inside(mixed, inside);
     };
     Eigen::VectorXd e0, t0, mask0;
     if (relative) frame(0, e0, t0, mask0);

@@ -32,6 +32,16 @@ struct WrinkleTransfer::Impl {
   Eigen::VectorXd said_gain;                 // 1 / low-pass of `said` (normalised filtering), fading where that is under 0.5
 };
 
+namespace {
+// The surface points on another shape of the reference mesh (or any
+// per-vertex rows of it, e.g. its normals, interpolated there).
+Eigen::MatrixX3d placed(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& shape, const std::vector<SurfacePoint>& points) {
+  Eigen::MatrixX3d out(Eigen::Index(points.size()), 3);
+  for (size_t i = 0; i < points.size(); ++i) out.row(Eigen::Index(i)) = point_on(F, shape, points[i]).transpose();
+  return out;
+}
+}  // namespace
+
 WrinkleTransfer::WrinkleTransfer(const Eigen::MatrixX3i& tF, const Eigen::MatrixX3d& tN, const Eigen::MatrixX3i& rF,
                                  const Eigen::MatrixX3d& rN, const std::vector<std::pair<int, int>>& markers,
                                  const NonRigidIcpOptions& registration)
@@ -67,15 +77,11 @@ WrinkleTransfer::WrinkleTransfer(const Eigen::MatrixX3i& tF, const Eigen::Matrix
   m.solver = std::make_unique<DeformationTransfer>(tF, tN);
   // Which way the target's triangles wind against the reference's: its
   // registered shape's normals against the reference's at the same points.
-  const Eigen::MatrixX3d registered_normals = vertex_normals(tF, r.positions), reference_normals = vertex_normals(rF, rN);
+  const Eigen::MatrixX3d registered_normals = vertex_normals(tF, r.positions);
+  const Eigen::MatrixX3d reference_normals = placed(rF, vertex_normals(rF, rN), m.anchors);
   double agree = 0;
-  for (size_t i = 0; i < m.anchors.size(); ++i) {
-    if (m.outside[i] || !m.anchors[i].found()) continue;
-    const Eigen::Vector3i tri = rF.row(m.anchors[i].triangle).transpose();
-    Eigen::Vector3d n = Eigen::Vector3d::Zero();
-    for (int k = 0; k < 3; ++k) n += m.anchors[i].barycentric[k] * reference_normals.row(tri[k]).transpose();
-    agree += n.dot(registered_normals.row(Eigen::Index(i)).transpose());
-  }
+  for (size_t i = 0; i < m.anchors.size(); ++i)
+    if (!m.outside[i]) agree += reference_normals.row(Eigen::Index(i)).dot(registered_normals.row(Eigen::Index(i)));
   m.orientation = agree < 0 ? -1.0 : 1.0;
 }
 
@@ -102,17 +108,12 @@ Eigen::VectorXd WrinkleTransfer::reference_wrinkle(const Eigen::MatrixX3d& ref_e
                                             ref_ew.rows(), m.reference_neutral.rows()));
   if (anchors && anchors->size() != m.anchors.size()) throw std::invalid_argument("reference wrinkle: anchors for another target");
   const std::vector<SurfacePoint>& here = anchors ? *anchors : m.anchors;
-  const Eigen::MatrixX3d normals = vertex_normals(m.reference_F, ref_e);
+  const Eigen::MatrixX3d offsets = placed(m.reference_F, ref_ew - ref_e, here);
+  const Eigen::MatrixX3d normals = placed(m.reference_F, vertex_normals(m.reference_F, ref_e), here);
   Eigen::VectorXd d = Eigen::VectorXd::Zero(Eigen::Index(here.size()));
-  for (size_t i = 0; i < here.size(); ++i) {
-    if (m.outside[i] || !here[i].found()) continue;
-    const Eigen::Vector3i tri = m.reference_F.row(here[i].triangle).transpose();
-    Eigen::Vector3d n = Eigen::Vector3d::Zero(), offset = Eigen::Vector3d::Zero();
-    for (int k = 0; k < 3; ++k) {
-      n += here[i].barycentric[k] * normals.row(tri[k]).transpose();
-      offset += here[i].barycentric[k] * (ref_ew.row(tri[k]) - ref_e.row(tri[k])).transpose();
-    }
-    if (n.norm() > 0) d[Eigen::Index(i)] = m.orientation * offset.dot(n.normalized()) / m.units;
+  for (Eigen::Index i = 0; i < d.size(); ++i) {
+    const double n = normals.row(i).norm();
+    if (!m.outside[size_t(i)] && n > 0) d[i] = m.orientation * offsets.row(i).dot(normals.row(i)) / (n * m.units);
   }
   return d;
 }
@@ -120,15 +121,6 @@ Eigen::VectorXd WrinkleTransfer::reference_wrinkle(const Eigen::MatrixX3d& ref_e
 WrinkleTransfer::~WrinkleTransfer() = default;
 
 const RegistrationReport& WrinkleTransfer::registration() const { return impl_->report; }
-
-namespace {
-// The surface points on another shape of the reference mesh.
-Eigen::MatrixX3d placed(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& shape, const std::vector<SurfacePoint>& points) {
-  Eigen::MatrixX3d out(Eigen::Index(points.size()), 3);
-  for (size_t i = 0; i < points.size(); ++i) out.row(Eigen::Index(i)) = point_on(F, shape, points[i]).transpose();
-  return out;
-}
-}  // namespace
 
 Eigen::MatrixX3d WrinkleTransfer::on_reference(const Eigen::MatrixX3d& shape) const {
   return placed(impl_->reference_F, shape, impl_->anchors);

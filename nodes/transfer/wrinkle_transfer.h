@@ -46,8 +46,9 @@ constexpr double kPaperTemporalLambda = 0.2;
 
 // keep_reference_low_frequencies' length as transfer.wrinkles sets it (cm for
 // the bundled models): ICT's eyelids land where the reference's maps hold
-// millimetres of fitting residual, and at 5 mm that flipped 0.42% of its
-// triangles (1 cm: 0.32%; without: 0.27%), the offset removed alike.
+// millimetres of fitting residual; at 1 cm 0.32% of its triangles flip, at
+// 5 mm 0.35% (without: 0.27%), though 5 mm keeps more of ICT's depth (0.56
+// against 0.52): the offset is removed alike.
 constexpr double kReferenceLowFrequencyLength = 1.0;
 
 class WrinkleTransfer {
