@@ -1,10 +1,10 @@
 # The bottom room, under the engine and every stage: the triangle-mesh kernel
 # (OpenMesh, per-corner UVs), the same mesh as plain arrays, its boundary loops and connected pieces
 # (and the rigid motion that carries pieces with the face), vertex normals,
-# a low-pass filter for fields on a surface, a face's size and facing from its landmarks, the 24 axis-aligned rotations, similarity transforms, and the two file primitives everything writes with
+# a low-pass filter for fields on a surface and its per-vertex strain between two poses, a face's size and facing from its landmarks, the 24 axis-aligned rotations, similarity transforms, and the two file primitives everything writes with
 # (atomic whole-file writes, .npy arrays). No engine dependency and no stage:
 # a library here includes nothing outside base/.
-add_library(furrow_base STATIC mesh_arrays.cpp box_rotations.cpp face_facing.cpp boundary_loops.cpp mesh_pieces.cpp piece_motion.cpp vertex_normals.cpp face_size.cpp similarity.cpp atomic_file.cpp file_extension.cpp npy.cpp surface_low_pass.cpp)
+add_library(furrow_base STATIC mesh_arrays.cpp box_rotations.cpp face_facing.cpp boundary_loops.cpp mesh_pieces.cpp piece_motion.cpp vertex_normals.cpp face_size.cpp similarity.cpp atomic_file.cpp file_extension.cpp npy.cpp surface_low_pass.cpp surface_strain.cpp)
 target_include_directories(furrow_base PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(furrow_base PUBLIC OpenMeshCore Eigen3::Eigen PRIVATE fmt::fmt)
 

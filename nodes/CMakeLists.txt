@@ -60,6 +60,7 @@ add_library(furrow_nodes SHARED
   tensorize/shared_fit.cpp
   tensorize/animated_wrinkles_node.cpp
   tensorize/region_gain_node.cpp
+  tensorize/static_skin_node.cpp
   bilinear/bilinear_value.cpp
   bilinear/bilinear_nodes.cpp
   bilinear/fit_nodes.cpp
@@ -72,7 +73,8 @@ add_library(furrow_nodes SHARED
   registration/landmarks_node.cpp
   transfer/transfer_nodes.cpp
   transfer/wrinkle_transfer_node.cpp
-  bilinear/reconstruct_node.cpp)
+  bilinear/reconstruct_node.cpp
+  bilinear/neutral_frame_node.cpp)
 target_link_libraries(furrow_nodes PUBLIC furrow_graph furrow_base
   PRIVATE furrow_noise furrow_mesh_io furrow_face_model furrow_wrinkles furrow_render furrow_tensorize furrow_bilinear furrow_subdivision furrow_registration furrow_transfer furrow_performance
           furrow_image_codec opencv_core opencv_imgproc OpenEXR::OpenEXR)

@@ -197,14 +197,16 @@ TEST(Cli, PaperFig09Eq15DampsTheFlickerOfAPerFrameRegistration) {
 // graphs/paper/fig17.yaml on a tiny budget: per region and expression, and
 // what the transfer puts where the reference has no wrinkles, beside the
 // reference's own there. The transfer's broad part outside is the
-// reference's (its low frequencies are kept); Eq. 14 alone adds its offset.
-TEST(Cli, PaperFig17PutsNoOffsetOutsideTheReferencesWrinkles) {
+// reference's (its low frequencies are kept); Eq. 14 alone adds its offset; and
+// map.static_skin keeps the neutral's map where the coarse face does not deform.
+TEST(Cli, PaperFig17PutsNoOffsetOutsideTheReferencesWrinklesAndKeepsStaticSkinStatic) {
   FURROW_SKIP_WITHOUT_LEARNING();
   TempDir d;
   const std::string run = "run " + (fs::path(FURROW_SOURCE_DIR) / "graphs" / "paper" / "fig17.yaml").string() +
-                          " --cache c -j 2 --quiet --set subjects=3 --set seconds=1.5 --set model_subjects=5 --set map_size=32"
+                          " --cache c -j 2 --quiet --set subjects=3 --set seconds=1.5 --set map_size=32"
                           " --set held_out_subjects=1 --set vae_epochs=2 --set wen_epochs=2";  // the graph's 64-row target: on
-  // a coarser one (30 rows) the truth's vertices are too far apart to tell an offset from fine wrinkles they alias
+  // a coarser one (30 rows) the truth's vertices are too far apart to tell an offset from fine wrinkles they alias; its
+  // 40 model subjects: a bilinear model of 5 fits every face with strain everywhere (static skin then keeps 3% of a neutral)
   const auto r = sh(run + " --out F", d.path);
   ASSERT_EQ(r.code, 0) << r.out;
   const auto plain = sh(run + " --out P --set wrinkles/transfer.reference_low_frequencies=0", d.path);
@@ -221,6 +223,16 @@ TEST(Cli, PaperFig17PutsNoOffsetOutsideTheReferencesWrinkles) {
   EXPECT_LT(kept_sum, plain_sum) << m << "\n" << p;
   EXPECT_TRUE(m.contains("kept_forehead")) << m;
   EXPECT_TRUE(fs::exists(d.path / "F" / "regions.csv"));
+  // Static skin (the coarse faces' strain decides it, whatever the learning's
+  // budget): each expression keeps the neutral's map over part of the face,
+  // its own over the rest, and less of the neutral's than the neutral first
+  // frame (whose fit deforms the face a little) does.
+  for (int f = 1; f <= 4; ++f) {
+    const double share = m[fmt::format("static_share_{:03d}", f)].get<double>();
+    EXPECT_GT(share, 0.05) << f << "\n" << m;
+    EXPECT_LT(share, m["static_share_000"].get<double>()) << f << "\n" << m;
+  }
+  EXPECT_TRUE(fs::exists(d.path / "F" / "change.png"));
 }
 
 // graphs/paper/fig13.yaml on a tiny budget: variants of one expression's

@@ -12,9 +12,12 @@
 #include "nodes/tensorize/kept_depth.h"
 #include "nodes/tensorize/key_wrinkles.h"
 #include "nodes/tensorize/normal_map.h"
+#include "nodes/tensorize/static_skin.h"
 #include "nodes/tensorize/uv_fit.h"
 #include "nodes/tensorize/uv_map.h"
 #include "nodes/wrinkles/strain_wrinkles.h"
+#include "base/mesh_arrays.h"
+#include "grid_mesh.h"
 #include "test_support.h"
 
 using namespace furrow;
@@ -196,4 +199,50 @@ TEST(AnimatedWrinkleMaps, TheNormalMapOfARampIsTheRampsTiltInTangentSpace) {
       ASSERT_GE(r.triangle[i], 0);
       for (int c = 0; c < 3; ++c) ASSERT_NEAR(n[3 * i + size_t(c)], 0.5 * (expected[c] + 1), 1e-5) << x << "," << y;
     }
+}
+
+// Static skin on a flat sheet whose UVs are its x, y: the frame's map is 1
+// and the neutral's 0. Compressing the left half by 10% keeps the frame's
+// map there and the neutral's on the right (where nothing deforms); a rigid
+// motion of the whole sheet keeps the neutral's everywhere; strain_to 0 the
+// frame's everywhere.
+TEST(StaticSkin, TheNeutralsMapWhereTheFaceDoesNotDeformTheFramesWhereItDoes) {
+  const auto g = furrow::testing::grid_mesh(21);
+  Eigen::MatrixXd uv(g.F.rows(), 6);
+  for (Eigen::Index f = 0; f < g.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) uv(f, 2 * k) = g.V(g.F(f, k), 0), uv(f, 2 * k + 1) = g.V(g.F(f, k), 1);
+  const TriMesh sheet = mesh_from_arrays(g.F, g.V, uv);
+  const int n = 64;
+  const std::vector<float> frame_map(size_t(n * n), 1.f), neutral_map(size_t(n * n), 0.f);
+  const auto u_of = [&](size_t t) { return (double(t % size_t(n)) + 0.5) / n; };
+
+  Eigen::MatrixX3d half = g.V;
+  for (Eigen::Index v = 0; v < half.rows(); ++v)
+    if (g.V(v, 0) < 0.5) half(v, 0) = 0.5 - 0.9 * (0.5 - g.V(v, 0));
+  const StaticSkin s = keep_static_skin(sheet, half, frame_map, neutral_map, n, n, {});
+  int left = 0, right = 0;
+  for (size_t t = 0; t < s.map.size(); ++t) {
+    if (u_of(t) < 0.4) {
+      EXPECT_FLOAT_EQ(s.map[t], 1.f) << t;
+      ++left;
+    }
+    if (u_of(t) > 0.6) {
+      EXPECT_FLOAT_EQ(s.map[t], 0.f) << t;
+      ++right;
+    }
+  }
+  EXPECT_GT(left, 1000);
+  EXPECT_GT(right, 1000);
+
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::MatrixX3d rigid = (g.V * R.transpose()).rowwise() + Eigen::RowVector3d(1, 2, 3);
+  for (float value : keep_static_skin(sheet, rigid, frame_map, neutral_map, n, n, {}).map) EXPECT_NEAR(value, 0.f, 1e-6);
+  StaticSkinOptions paper;
+  paper.strain_to = 0;
+  for (float value : keep_static_skin(sheet, half, frame_map, neutral_map, n, n, paper).map) EXPECT_FLOAT_EQ(value, 1.f);
+
+  StaticSkinOptions backwards;
+  backwards.strain_from = 0.05, backwards.strain_to = 0.01;
+  EXPECT_THROW(static_skin_gate(Eigen::VectorXd::Zero(3), backwards), std::invalid_argument);
+  EXPECT_THROW(keep_static_skin(sheet, half.topRows(4), frame_map, neutral_map, n, n, {}), std::invalid_argument);
 }

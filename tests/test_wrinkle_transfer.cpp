@@ -14,6 +14,7 @@
 #include "nodes/face_model/face_model.h"
 #include "nodes/face_model/procedural_face.h"
 #include "base/surface_low_pass.h"
+#include "base/surface_strain.h"
 #include "base/vertex_normals.h"
 #include "nodes/transfer/wrinkle_sequence.h"
 #include "nodes/transfer/realtime_wrinkles.h"
@@ -254,6 +255,46 @@ TEST(SurfaceLowPass, ACosineKeepsItsAnalyticShareAtAnyDensity) {
   const auto g = furrow::testing::grid_mesh(5);
   EXPECT_THROW(SurfaceLowPass(g.F, g.V, 0), std::invalid_argument);
   EXPECT_THROW(SurfaceLowPass(g.F, g.V, 0.1).apply(Eigen::VectorXd::Zero(3)), std::invalid_argument);
+}
+
+// The strain of analytic deformations of a square: a rigid motion of a bumpy
+// sheet gives none; stretching by 5% along x and compressing by 2% along y
+// gives 0.05 at every vertex (the larger of the two); rolling the flat
+// sheet into a cylinder (bending without stretching) gives only the
+// chords' shortening, (h/R)²/24 for edges h long; compressing the left
+// half alone leaves the right half's vertices at 0.
+TEST(SurfaceStrain, RigidMotionBendingStretchAndALocalCompression) {
+  const auto bumpy = furrow::testing::grid_mesh(21, [](double x, double y) { return 0.2 * std::sin(3 * x) * std::cos(2 * y); });
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::MatrixX3d moved = (bumpy.V * R.transpose()).rowwise() + Eigen::RowVector3d(4, -1, 2);
+  EXPECT_LT(vertex_strain(bumpy.F, bumpy.V, moved).cwiseAbs().maxCoeff(), 1e-12);
+
+  const auto flat = furrow::testing::grid_mesh(21);
+  Eigen::MatrixX3d stretched = flat.V;
+  stretched.col(0) *= 1.05;
+  stretched.col(1) *= 0.98;
+  const Eigen::VectorXd s = vertex_strain(flat.F, flat.V, stretched);
+  EXPECT_NEAR(s.minCoeff(), 0.05, 1e-12);
+  EXPECT_NEAR(s.maxCoeff(), 0.05, 1e-12);
+
+  Eigen::MatrixX3d rolled = flat.V;
+  const double radius = 1;
+  for (Eigen::Index v = 0; v < rolled.rows(); ++v) {
+    const double a = flat.V(v, 0) / radius;
+    rolled(v, 0) = radius * std::sin(a), rolled(v, 2) = radius * (1 - std::cos(a));
+  }
+  const double chord = std::pow(0.05 / radius, 2) / 24;  // the edges along x are 1/20 long
+  EXPECT_LT(vertex_strain(flat.F, flat.V, rolled).maxCoeff(), 1.5 * chord);
+
+  Eigen::MatrixX3d half = flat.V;
+  for (Eigen::Index v = 0; v < half.rows(); ++v)
+    if (flat.V(v, 0) < 0.5) half(v, 0) = 0.5 - 0.9 * (0.5 - flat.V(v, 0));
+  const Eigen::VectorXd h = vertex_strain(flat.F, flat.V, half);
+  for (Eigen::Index v = 0; v < h.size(); ++v) {
+    if (flat.V(v, 0) < 0.45) EXPECT_NEAR(h[v], 0.1, 1e-12) << v;
+    if (flat.V(v, 0) > 0.55) EXPECT_NEAR(h[v], 0, 1e-12) << v;
+  }
+  EXPECT_THROW(vertex_strain(flat.F, flat.V, flat.V.topRows(5)), std::invalid_argument);
 }
 
 // Sumner's least squares cannot give a target of another shape the

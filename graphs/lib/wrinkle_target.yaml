@@ -82,13 +82,27 @@ nodes:
     params: {age: "${age}", identity_from_input: "${own_identity}", strict: "${strict}"}
   reference_coarse:
     {type: bilinear.reconstruct, foreach: frame, in: {bilinear: learn.data.bilinear, frame: fitted.frame, topology: learn.data.topology}}
-  reference_maps: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: reference_coarse.mesh, map: maps.map}}
+  # Static skin stays static: where the coarse face does not deform (strain
+  # between Ŝ_n and Ŝ_e below 0.5%, blending in by 2%) the map is the
+  # subject's neutral one; the WEN's maps otherwise change the fine texture
+  # everywhere with the expression. The paper's prediction alone:
+  # --set <include>/static_skin.strain_to=0.
+  neutral_frame: {type: bilinear.neutral_frame, in: {bilinear: learn.data.bilinear, frame: first_fit.item}}
+  neutral_map:
+    type: wen.predict
+    in: {vae: learn.vae.model, wen: learn.wen.model, frame: neutral_frame.frame, identity: target_own_identity.frame}
+    params: {age: "${age}", identity_from_input: "${own_identity}", strict: "${strict}"}
+  static_skin:
+    type: map.static_skin
+    foreach: [map, mesh]
+    in: {map: maps.map, neutral_map: neutral_map.map, mesh: reference_coarse.mesh, neutral: reference_fitted_neutral.mesh}
+  reference_maps: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: reference_coarse.mesh, map: static_skin.map}}
   reference_wrinkled: {type: mesh.displace, foreach: mesh, in: {mesh: reference_maps.mesh}}
   # Region gains: on the reference's map for its pictures and the maps
   # written out; on the target by the transfer itself, in the target's own
   # regions (a gain on the reference alone reaches the target smeared by the
   # transfer's least squares: a region off kept 4-11% of its wrinkles).
-  gained: {type: map.region_gain, foreach: map, in: {map: maps.map, model: learn.data.model}, params: {gains: "${wrinkle_gain}"}}
+  gained: {type: map.region_gain, foreach: map, in: {map: static_skin.map, model: learn.data.model}, params: {gains: "${wrinkle_gain}"}}
   gained_reference_maps: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: reference_coarse.mesh, map: gained.map}}
   gained_reference_wrinkled: {type: mesh.displace, foreach: mesh, in: {mesh: gained_reference_maps.mesh}}
   first_fit: {type: seq.item, in: {frames: fitted.frame}}
@@ -147,6 +161,7 @@ outputs:   # the interface (a node: its ports; an include: its outputs)
   target_identity: target_identity                  # .metrics
   fitted: fitted.frame                              # each frame fitted (Eq. 12-13): what the WEN takes
   maps: gained.map                                  # the predicted maps, region gains applied
+  static_skin: static_skin                          # .map (before region gains), .gate, .metrics (static_share)
   gain_maps: gained.gain_map                        # where the gains apply (1: none)
   target_own_identity: target_own_identity.frame     # the target fitted in the bilinear model (own_identity)
   reference_coarse: reference_coarse.mesh

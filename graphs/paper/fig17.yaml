@@ -27,7 +27,9 @@
 # result_rms, wrinkled; F17/metrics.json: kept_REGION, rms_REGION,
 # outside_ratio_001..004, outside_offset_ratio_001..004, their
 # inside_from_ (the reference's) and truth_ counterparts, outside_ratio_max;
-# F17/renders_target_wrinkled: the transferred wrinkles colour-mapped.
+# F17/renders_target_wrinkled: the transferred wrinkles colour-mapped;
+# F17/change.png: each expression's change from the neutral (brow raise,
+# frown; squint, smile), the reference's | the target's, at ±0.15 mm.
 vars:
   subjects: 24
   seconds: 6
@@ -60,7 +62,29 @@ nodes:
          model: wrinkles.target.model, neutral: wrinkles.target.neutral}
     params: {subtract_first: true, inside_from: reference_wrinkle}
 
+  # How much of each map is the neutral's (map.static_skin): all of the
+  # neutral first frame's, the skin around each expression's wrinkles.
+  static_skin: {type: metrics.gather, in: {frames: wrinkles.static_skin.metrics}, params: {stats: [mean], per_frame: true}}
+  # Each expression's change from the neutral, on the reference (its
+  # predicted map) and on the target (what the transfer brings), at ±0.15 mm:
+  # does anything change where the face does not move?
+  reference_change:
+    {type: mesh.frame_change, in: {frames: wrinkles.gained_reference_maps}, params: {property: displacement, from: first}}
+  facing: {type: face.facing, in: {model: wrinkles.target.model}}
+  target_change: {type: mesh.frame_change, in: {frames: wrinkles.transfer.frames}, params: {from: first}}
+  reference_change_renders:
+    {type: render.mesh, foreach: mesh, in: {mesh: reference_change.frames, frame_on: wrinkles.reference_neutral},
+     params: {property: change, range: 0.015, width: 410, height: 512}}
+  target_change_renders:
+    {type: render.mesh, foreach: mesh, in: {mesh: target_change.frames, frame_on: wrinkles.target.neutral, facing: facing.facing},
+     params: {property: change, range: 0.015, width: 410, height: 512}}
+  change_pairs: {type: image.pair, foreach: [left, right], in: {left: reference_change_renders.image, right: target_change_renders.image}}
+  expression_pairs: {type: seq.slice, in: {frames: change_pairs.image}, params: {start: 1}}
+  change_strip: {type: image.row, in: {images: expression_pairs.frames}, params: {columns: 2, gap: 12}}
+
 outputs:
+  change: {from: change_strip.image, file: change.png}
   regions: {from: regions.table, file: regions.csv}
   region_metrics: {from: regions.metrics}
+  static_skin: {from: static_skin.metrics}
   renders_target_wrinkled: wrinkles.wrinkle_map_renders

@@ -1,0 +1,38 @@
+// bilinear.neutral_frame: a fitted frame with the model's neutral expression
+// (Ŝ_n's vectors), for what a subject's neutral face predicts (e.g. the
+// neutral wrinkle map map.static_skin keeps where the face does not deform).
+#include <fmt/format.h>
+
+#include "graph/registry.h"
+#include "nodes/bilinear/bilinear_value.h"
+#include "nodes/capture/face_frame_value.h"
+
+namespace furrow {
+
+class NeutralFrameNode final : public Node {
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("bilinear.neutral_frame", "1",
+                    "A fitted frame with its expression vector replaced by the bilinear model's neutral (the w_exp of Ŝ_n), "
+                    "its identity and everything else kept: wen.predict on it gives the subject's neutral wrinkle map.")
+        .input("bilinear", "bilinear_model", "the bilinear model the frame was fitted in")
+        .input("frame", "face_frame", "a frame fitted by bilinear.fit")
+        .output("frame", "face_frame", "the frame with the neutral expression");
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto bm = ctx.in<BilinearModelValue>("bilinear");
+    auto f = ctx.in<FaceFrameValue>("frame");
+    if (f->fit_identity.size() == 0 || f->fit_expression.size() == 0)
+      throw std::runtime_error(fmt::format("frame {} of {} is not fitted (run bilinear.fit first)", f->frame.source_frame, f->frame.subject));
+    const Eigen::VectorXd neutral = bm->model.u_exp.row(bm->model.neutral_expression).transpose();
+    if (neutral.size() != f->fit_expression.size())
+      throw std::runtime_error(fmt::format("frame {} of {} has {} expression weights, the bilinear model {}: fit it in this model",
+                                           f->frame.source_frame, f->frame.subject, f->fit_expression.size(), neutral.size()));
+    auto out = std::make_shared<FaceFrameValue>(*f);
+    out->fit_expression = neutral;
+    ctx.out("frame", std::move(out));
+  }
+};
+FURROW_NODE(NeutralFrameNode);
+
+}  // namespace furrow
