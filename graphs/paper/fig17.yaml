@@ -17,11 +17,15 @@
 #
 #   furrow run graphs/paper/fig17.yaml --out F17
 #   furrow run graphs/paper/fig17.yaml --out F17_paper --set wrinkles/transfer.reference_low_frequencies=0
+#   furrow run graphs/paper/fig17.yaml --out F17_wen --set wrinkles/static_skin.strain_to=0
 #
 # The second is the paper's Eq. 14 alone: its least squares leave a broad
-# offset (the smile's outside_offset_ratio 0.18 against the reference's
-# 0.035; the squint's 0.048 against 0.023); the first keeps the reference's
-# own low frequencies (0.033, 0.024). About 24 s on 2 cores after `make demo`
+# offset (the smile's outside_offset_ratio 0.16 against the reference's
+# 0.029; the squint's 0.053 against 0.013); the first keeps the reference's
+# own low frequencies (0.025, 0.014). The third is the WEN's maps as they
+# are: they change the fine texture everywhere with the expression
+# (outside_ratio 0.081, 0.078, 0.116, 0.123; with the default static skin,
+# map.static_skin, 0.062, 0.043, 0.066, 0.055). About 24 s on 2 cores after `make demo`
 # (its learning vars: the models are reused); cold, the demo's learning first
 # (about 6 minutes). F17/regions.csv: frame, region, kept, rms, truth_rms,
 # result_rms, wrinkled; F17/metrics.json: kept_REGION, rms_REGION,
