@@ -3,6 +3,7 @@
 // substituted, includes flattened under their prefixes, params typed and
 // defaulted against each node type's spec.
 #include <map>
+#include <set>
 #include <optional>
 #include <string>
 #include <vector>
@@ -57,6 +58,10 @@ struct Variant {
   std::vector<std::string> order;                     // node ids in file order
   std::vector<OutputDef> outputs;
   std::map<std::string, std::string> vars;            // resolved top-level vars (text)
+  // References nothing consumes but that must resolve: included files'
+  // interface entries and `export: false` outputs, with who wrote them.
+  std::vector<std::pair<std::string, PortRef>> unconsumed_refs;
+  std::set<std::string> includes;                     // include ids (an interface entry may name one)
 };
 
 struct GraphDef {

@@ -71,7 +71,23 @@ std::vector<std::string> upstream_first(const Variant& v) {
 }
 
 
+// An interface entry may name a node with several outputs (reached as
+// include.entry.port) or an include (its interface); a port must exist.
+static void check_unconsumed(Variant& v, Diagnostics& d) {
+  for (auto& [who, r] : v.unconsumed_refs) {
+    PortRef ref = r;
+    if (ref.reported) continue;
+    if (ref.port.empty()) {
+      if (!v.nodes.count(ref.node) && !v.includes.count(ref.node))
+        d.error(ref.loc, fmt::format("{}: no node or include '{}'{}", who, ref.node, did_you_mean(ref.node, v.order)));
+      continue;
+    }
+    check_ref(v, ref, who, d);
+  }
+}
+
 void validate_variant(Variant& v, Diagnostics& d) {
+  check_unconsumed(v, d);
   for (auto& id : v.order) {
     NodeDef& n = v.nodes.at(id);
     if (!n.type) continue;

@@ -58,20 +58,28 @@ void put(Map& m, const std::string& k, V v) {
 struct AmbientVar {
   YAML::Node value;
   fs::path dir;
+  SourceLoc written;  // where its value was written (an error in it points there)
 };
+// Where each var's value in a scope was written: its declaration, an
+// including file's vars: entry, a file further up or --set.
+using Origins = std::map<std::string, SourceLoc>;
 using Ambient = std::map<std::string, AmbientVar>;
 using TypeDefaults = std::map<std::string, std::map<std::string, std::pair<YAML::Node, SourceLoc>>>;  // type -> param -> value
 using ParamOverrides = std::map<std::string, std::map<std::string, std::pair<YAML::Node, SourceLoc>>>;  // node id -> param -> value, where set
 
 // One outputs: entry, `name: node.port` or `name: {from:, file:, ...}`:
-// unknown keys and a missing from: reported; returns from: (null when
-// missing). Shared by a top file's outputs and an included file's interface.
-YAML::Node output_from(const ParsedFile& f, const std::string& name, const YAML::Node& value, Diagnostics& d) {
+// unknown keys, an export: that is not true or false and a missing from:
+// reported; returns from: (null when missing) and sets `exported`. Shared by
+// a top file's outputs and an included file's interface.
+YAML::Node output_from(const ParsedFile& f, const std::string& name, const YAML::Node& value, Diagnostics& d, bool& exported) {
   YAML::Node from;
+  exported = true;
   if (value.IsScalar()) from.reset(value);
   else if (value.IsMap()) {
     check_keys(f.path, value, kOutputKeys, fmt::format("output '{}'", name), d);
     from.reset(child(value, "from"));
+    if (auto ex = child(value, "export"); ex && !YAML::convert<bool>::decode(ex, exported))
+      d.error(loc_of(f.path, ex), fmt::format("output '{}': export: is true or false", name));
   }
   if (!from || !from.IsScalar()) {
     d.error(loc_of(f.path, value), fmt::format("output '{}': needs from: node.port", name));
@@ -179,6 +187,7 @@ class Loader {
       return nullptr;
     }
     check_keys(path, f.root, kTopKeys, "top level", d_);
+    check_duplicate_keys(path, f.root, d_);
     return &files_.emplace(path, std::move(f)).first->second;
   }
 
@@ -214,7 +223,6 @@ class Loader {
           // value's node in the parsed file (a second 'a:' turned an
           // anchored list into a cycle of aliases, found by fuzz_graph).
           const std::string name = kv.first.as<std::string>("");
-          if (raw.count(name)) d_.error(loc_of(f.path, kv.first), fmt::format("var '{}' is declared twice", name));
           put(raw, name, kv.second);
         }
     }
@@ -310,6 +318,7 @@ class Loader {
   // its includes: its stack and ambient; expand_include() adds their vars).
   struct Inherited {
     Scope vars;                      // its declared vars, as the include set or passed them
+    Origins origins;                 // where those values were written
     Ambient ambient;                 // every var of the files above, for its own includes
     std::vector<std::string> stack;  // the files above (include cycles)
   };
@@ -321,6 +330,9 @@ class Loader {
     here.stack = from_above.stack;
     here.stack.push_back(fs::weakly_canonical(f.path).string());
     Scope scope = resolve_vars(f, from_above.vars);
+    Origins origins = from_above.origins;
+    if (auto dv = f.root["vars"]; dv && dv.IsMap())
+      for (auto kv : dv) origins.emplace(kv.first.as<std::string>(""), loc_of(f.path, kv.second));
     Lookup lookup = [&](const std::string& name, const SourceLoc&) -> std::optional<YAML::Node> {
       auto it = scope.find(name);
       if (it == scope.end()) return std::nullopt;
@@ -329,8 +341,15 @@ class Loader {
     if (prefix.empty())
       for (auto& [k, v] : scope) out.vars[k] = scalar_text(v);
     here.ambient = from_above.ambient;
-    for (auto& [k, v] : scope) put(here.ambient, k, AmbientVar{v, f.dir});
+    for (auto& [k, v] : scope) {
+      const auto o = origins.find(k);
+      put(here.ambient, k, AmbientVar{v, f.dir, o != origins.end() ? o->second : SourceLoc{}});
+    }
     const TypeDefaults defaults = read_defaults(f, lookup);
+    // This file's origins while its includes and nodes are read (an
+    // include's expand sets its own and puts these back).
+    const Origins* const outer_origins = origins_;
+    origins_ = &origins;
 
     // Includes first, so that this file's nodes can connect to them.
     if (auto inc = f.root["include"]) {
@@ -344,7 +363,8 @@ class Loader {
       else
         for (auto kv : nodes) read_node(f, prefix, kv.first, kv.second, lookup, defaults, out, overrides, used_overrides);
     }
-    if (!prefix.empty()) read_interface(f, prefix, lookup);
+    if (!prefix.empty()) read_interface(f, prefix, lookup, out);
+    origins_ = outer_origins;
   }
 
   // One entry of nodes:, typed against its node type's spec.
@@ -379,7 +399,7 @@ class Loader {
     if (auto ps = body["params"]) {
       if (!ps.IsMap()) d_.error(loc_of(f.path, ps), fmt::format("node '{}': params: must be a mapping", id));
       else
-        for (auto p : ps) put(given, p.first.as<std::string>(""), std::pair{subst(p.second, f.path, lookup), loc_of(f.path, p.first)});
+        for (auto p : ps) put(given, p.first.as<std::string>(""), std::pair{subst(p.second, f.path, lookup), value_loc(f, p.first, p.second)});
     }
     if (auto ov = overrides.find(id); ov != overrides.end()) {
       used_overrides.insert(id);
@@ -415,6 +435,25 @@ class Loader {
     out.nodes.emplace(id, std::move(nd));
   }
 
+  // Where a param's value was written: its line, or, for a value that is
+  // one var ("${size}") given by another file (an include's vars:, a file
+  // further up, --set), the line that gave the var its value, so an error in
+  // it points where it can be fixed.
+  SourceLoc value_loc(const ParsedFile& f, const YAML::Node& key, const YAML::Node& value) const {
+    const SourceLoc written = origin_of(f, value);
+    return written.file == f.path ? loc_of(f.path, key) : written;
+  }
+  // Where `value`, written in f, got its text: a whole "${var}" where the
+  // var's value was written, anything else where it stands.
+  SourceLoc origin_of(const ParsedFile& f, const YAML::Node& value) const {
+    if (origins_ && value.IsScalar()) {
+      const std::string& s = value.Scalar();
+      if (s.size() >= 4 && s.rfind("${", 0) == 0 && s.find('}') == s.size() - 1)
+        if (const auto o = origins_->find(s.substr(2, s.size() - 3)); o != origins_->end() && !o->second.file.empty()) return o->second;
+    }
+    return loc_of(f.path, value);
+  }
+
   // defaults: type -> {param: value}, for every node of that type in this
   // file where the node does not set the param. Not for the files it
   // includes: a learning graph's pictures keep their size when a video
@@ -441,7 +480,11 @@ class Loader {
           d_.error(loc_of(f.path, p.first), fmt::format("defaults: {} has no param '{}'{}", type, name, did_you_mean(name, names)));
           continue;
         }
-        put(out[type], name, std::pair{subst(p.second, f.path, lookup), loc_of(f.path, p.first)});
+        // Typed here, where it is written, whether or not a node takes it (a
+        // bad value is one error at this line; the nodes see only good ones).
+        YAML::Node value = subst(p.second, f.path, lookup);
+        if (!param_from_yaml(*t->spec.find_param(name), value, loc_of(f.path, p.first), fmt::format("defaults: {}", type), d_)) continue;
+        put(out[type], name, std::pair{value, loc_of(f.path, p.first)});
       }
     }
     return out;
@@ -451,19 +494,25 @@ class Loader {
   // connects to `include.name` and never reaches into the file's nodes. An
   // entry names a port (node.port), a node (its ports: include.name.port) or
   // one of the file's own includes (its interface: include.name.entry...).
-  void read_interface(const ParsedFile& f, const std::string& prefix, const Lookup& lookup) {
+  // Every entry must resolve whether or not anything connects to it
+  // (out.unconsumed_refs, checked with the edges).
+  void read_interface(const ParsedFile& f, const std::string& prefix, const Lookup& lookup, Variant& out) {
     auto outs = f.root["outputs"];
     if (!outs) return;
     // A file included several times reports a malformed entry once.
+    const bool first_time = interface_checked_.insert(f.path).second;
     Diagnostics quiet;
-    Diagnostics& d = interface_checked_.insert(f.path).second ? d_ : quiet;
+    Diagnostics& d = first_time ? d_ : quiet;
     if (!outs.IsMap()) return d.error(loc_of(f.path, outs), kOutputsShape);
-    auto& interface = interfaces_[prefix.substr(0, prefix.size() - 1)];
+    const std::string include_id = prefix.substr(0, prefix.size() - 1);
+    auto& interface = interfaces_[include_id];
     for (auto kv : outs) {
       const std::string name = kv.first.as<std::string>("");
-      const YAML::Node from = output_from(f, name, kv.second, d);
+      bool exported = true;  // an include's entries are its interface whatever export: says
+      const YAML::Node from = output_from(f, name, kv.second, d, exported);
       if (!from) continue;
       interface[name] = parse_ref(subst(from, f.path, lookup).Scalar(), prefix, loc_of(f.path, from));
+      if (first_time) out.unconsumed_refs.emplace_back(fmt::format("include '{}': output '{}'", include_id, name), interface[name]);
     }
   }
 
@@ -495,6 +544,10 @@ class Loader {
       in_node.reset(child(spec, "in"));
     }
     if (!file_node || !file_node.IsScalar()) { d_.error(at, fmt::format("include '{}': missing file:", name)); return; }
+    if (vars_node && !vars_node.IsNull() && !vars_node.IsMap())
+      d_.error(loc_of(f.path, vars_node), fmt::format("include '{}': vars: must map a var of the included file to its value", name));
+    if (in_node && !in_node.IsNull() && !in_node.IsMap())
+      d_.error(loc_of(f.path, in_node), fmt::format("include '{}': in: must map an included node's input (node.port) to node.port", name));
     std::string rel = subst(file_node, f.path, lookup).Scalar();
     fs::path path = fs::path(rel).is_absolute() ? fs::path(rel) : f.dir / rel;
     std::string canon = fs::weakly_canonical(path).string();
@@ -520,6 +573,7 @@ class Loader {
                                                           did_you_mean(vn, {declared.begin(), declared.end()})));
         YAML::Node value = subst(kv.second, f.path, lookup);
         put(inner.vars, vn, paths.count(vn) ? anchored(value, f.dir) : value);  // written in the including file
+        put(inner.origins, vn, origin_of(f, kv.second));
       }
     }
     // A var the included file declares and the include does not set takes
@@ -529,8 +583,10 @@ class Loader {
     // declare it.
     for (const auto& vn : declared)
       if (!inner.vars.count(vn))
-        if (auto a = here.ambient.find(vn); a != here.ambient.end())
+        if (auto a = here.ambient.find(vn); a != here.ambient.end()) {
           put(inner.vars, vn, paths.count(vn) ? anchored(a->second.value, a->second.dir) : a->second.value);
+          put(inner.origins, vn, a->second.written);
+        }
     std::string inner_prefix = prefix + name + "/";
     size_t before = out.order.size();
     expand(*inc, inner_prefix, inner, out, overrides, used_overrides);
@@ -617,12 +673,13 @@ class Loader {
         continue;
       }
       nd.param_locs[p.name] = it->second.second;
-      auto value = param_from_yaml(p, it->second.first, it->second.second, nd.id, d_);
+      auto value = param_from_yaml(p, it->second.first, it->second.second, fmt::format("node '{}'", nd.id), d_);
       if (value) nd.params.set(p.name, *value);
     }
   }
 
   Key file_hash() const { return file_hash_.digest(); }
+  const std::set<std::string>& includes() const { return includes_; }
 
  private:
   size_t budget() const { return kSubstitutedNodesFloor + bytes_read_; }
@@ -645,6 +702,7 @@ class Loader {
   std::map<std::string, std::map<std::string, PortRef>> interfaces_;  // include id -> its outputs: entries
   std::set<std::string> includes_;                                    // include ids (no node takes one)
   std::set<fs::path> interface_checked_;                              // files whose outputs: were checked
+  const Origins* origins_ = nullptr;                                  // the vars' origins of the file whose nodes are read
   Hasher file_hash_;
 };
 
@@ -662,16 +720,17 @@ void read_outputs(const ParsedFile& f, Loader& loader, Variant& out, Diagnostics
     o.name = kv.first.as<std::string>("");
     o.loc = loc_of(f.path, kv.first);
     bool exported = true;  // export: false: an entry of the file's interface only (see read_interface)
-    const YAML::Node from = output_from(f, o.name, kv.second, d);
+    const YAML::Node from = output_from(f, o.name, kv.second, d, exported);
     if (kv.second.IsMap()) {
       if (auto fl = kv.second["file"]) o.file = loader.subst(fl, f.path, lookup).Scalar();
       if (auto mp = kv.second["metrics_prefix"]) o.metrics_prefix = loader.subst(mp, f.path, lookup).Scalar();
-      if (auto ex = kv.second["export"]; ex && !YAML::convert<bool>::decode(ex, exported))
-        d.error(loc_of(f.path, ex), fmt::format("output '{}': export: is true or false", o.name));
     }
     if (!from) continue;
     o.from = loader.parse_ref(loader.subst(from, f.path, lookup).Scalar(), "", loc_of(f.path, from));
-    if (!exported) continue;
+    if (!exported) {
+      out.unconsumed_refs.emplace_back(fmt::format("output '{}'", o.name), o.from);
+      continue;
+    }
     if (o.file.empty()) o.file = o.name;
     if (o.file.find("..") != std::string::npos || fs::path(o.file).is_absolute())
       d.error(o.loc, fmt::format("output '{}': file '{}' must stay inside the run folder", o.name, o.file));
@@ -727,6 +786,7 @@ GraphDef load_graph(const std::string& file, const LoadOptions& opts) {
   for (auto& sweep : sweep_variants) {
     Variant v;
     Scope var_over;
+    Origins var_origins;
     ParamOverrides param_over;
     std::vector<std::string> labels;
     auto apply = [&](const Assignment& a) {
@@ -736,6 +796,7 @@ GraphDef load_graph(const std::string& file, const LoadOptions& opts) {
           d.error(a.loc, fmt::format("no var '{}' in {}{}", a.name, file,
                                      did_you_mean(a.name, {declared_vars.begin(), declared_vars.end()})));
         put(var_over, a.name, a.value);
+        put(var_origins, a.name, a.loc);
       } else {
         put(param_over[a.name.substr(0, dot)], a.name.substr(dot + 1), std::pair{a.value, a.loc});
       }
@@ -751,6 +812,7 @@ GraphDef load_graph(const std::string& file, const LoadOptions& opts) {
     loader.begin_variant();
     Loader::Inherited top_level;
     top_level.vars = var_over;
+    top_level.origins = var_origins;
     loader.expand(*top, "", top_level, v, param_over, used);
     for (auto& [node, by_param] : param_over)
       if (!used.count(node)) {
@@ -758,6 +820,7 @@ GraphDef load_graph(const std::string& file, const LoadOptions& opts) {
         d.error(by_param.begin()->second.second, fmt::format("no node '{}' to set a param on{}", node, did_you_mean(node, ids)));
       }
     read_outputs(*top, loader, v, d);
+    v.includes = loader.includes();
     validate_variant(v, d);
     g.variants.push_back(std::move(v));
   }

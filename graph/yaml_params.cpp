@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <map>
 #include <filesystem>
 
 namespace fs = std::filesystem;
@@ -31,10 +32,10 @@ std::string scalar_text(const YAML::Node& n) {
   return e.c_str();
 }
 
-std::optional<ParamValue> param_from_yaml(const ParamSpec& p, const YAML::Node& n, const SourceLoc& at, const std::string& node_id,
+std::optional<ParamValue> param_from_yaml(const ParamSpec& p, const YAML::Node& n, const SourceLoc& at, const std::string& who,
                                         Diagnostics& d) {
   auto fail = [&](const std::string& what) -> std::optional<ParamValue> {
-    d.error(at, fmt::format("node '{}': param '{}' {}", node_id, p.name, what));
+    d.error(at, fmt::format("{}: param '{}' {}", who, p.name, what));
     return std::nullopt;
   };
   auto want = [&](const char* kind) {
@@ -115,6 +116,32 @@ std::optional<ParamValue> param_from_yaml(const ParamSpec& p, const YAML::Node& 
   }
   if (auto err = p.check(*v); !err.empty()) return fail(err);
   return v;
+}
+
+}  // namespace furrow
+
+namespace furrow {
+
+void check_duplicate_keys(const std::string& file, const YAML::Node& root, Diagnostics& d) {
+  // The loader bounds a file's nodes with its aliases expanded before this
+  // walk (expands_past), so walking every alias's copy costs no more.
+  std::vector<YAML::Node> todo{root};
+  while (!todo.empty()) {
+    const YAML::Node n = todo.back();
+    todo.pop_back();
+    if (n.IsSequence())
+      for (const auto& e : n) todo.push_back(e);
+    if (!n.IsMap()) continue;
+    std::map<std::string, int> first_line;
+    for (const auto& kv : n) {
+      todo.push_back(kv.second);
+      if (!kv.first.IsScalar()) continue;
+      const auto [it, fresh] = first_line.emplace(kv.first.Scalar(), kv.first.Mark().line + 1);
+      if (!fresh)
+        d.error(loc_of(file, kv.first), fmt::format("'{}' is given twice in one mapping (first at line {}): YAML keys are unique",
+                                                    kv.first.Scalar(), it->second));
+    }
+  }
 }
 
 }  // namespace furrow

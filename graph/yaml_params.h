@@ -24,10 +24,16 @@ void check_keys(const std::string& file, const YAML::Node& map, const std::vecto
 // A scalar's text, or a sequence or map in YAML flow style, for messages and vars.
 std::string scalar_text(const YAML::Node& n);
 
-// `n` as param `p` of node `node_id`; on a mismatch, an error at `at` and
-// nothing. A relative path is made absolute against the folder of the file
-// that wrote it (at.file).
-std::optional<ParamValue> param_from_yaml(const ParamSpec& p, const YAML::Node& n, const SourceLoc& at, const std::string& node_id,
+// `n` as param `p` of `who` (e.g. "node 'a'", "defaults: map.noise"); on a
+// mismatch, an error at `at` and nothing. A relative path is made absolute
+// against the folder of the file that wrote it (at.file).
+std::optional<ParamValue> param_from_yaml(const ParamSpec& p, const YAML::Node& n, const SourceLoc& at, const std::string& who,
                                           Diagnostics& d);
+
+// Every mapping in `root` that gives a key twice: an error at the second,
+// naming the first's line (YAML keys are unique; yaml-cpp keeps both and
+// finds the first, so the second would be silently ignored or, where a
+// mapping is iterated, taken as well).
+void check_duplicate_keys(const std::string& file, const YAML::Node& root, Diagnostics& d);
 
 }  // namespace furrow
