@@ -318,118 +318,152 @@ void Executor::compute_once(size_t i, const std::map<std::string, ValuePtr>& inp
   }
 }
 
-void Executor::compute_frames(size_t i, const std::map<std::string, ValuePtr>& inputs) {
-  const PlanNode& pn = plan_.nodes[i];
-  const NodeSpec& spec = pn.def->type->spec;
-  size_t n = 0;
-  std::map<std::string, std::shared_ptr<const Sequence>> seqs;
-  for (auto& port : pn.def->foreach_ports) {
-    auto s = value_cast<Sequence>(inputs.at(port));
-    if (!s) throw std::runtime_error(fmt::format("foreach input '{}' is not a sequence", port));
-    if (!seqs.empty() && s->size() != n)
-      throw std::runtime_error(fmt::format("foreach inputs disagree in length: '{}' has {} frames, others {}", port, s->size(), n));
-    n = s->size();
-    seqs[port] = s;
+// A foreach node's frames: the sequences it iterates, the frames this
+// process owns (all, or its chunks: WorkSelection), their keys; each frame
+// computed (or found in the node's packs), stored in a pack; then the
+// sequence entries that list them.
+class Executor::FrameRun {
+ public:
+  FrameRun(Executor& ex, size_t i, const std::map<std::string, ValuePtr>& inputs)
+      : ex_(ex), i_(i), pn_(ex.plan_.nodes[i]), spec_(pn_.def->type->spec), inputs_(inputs) {
+    for (auto& port : pn_.def->foreach_ports) {
+      auto s = value_cast<Sequence>(inputs.at(port));
+      if (!s) throw std::runtime_error(fmt::format("foreach input '{}' is not a sequence", port));
+      if (!seqs_.empty() && s->size() != n_)
+        throw std::runtime_error(fmt::format("foreach inputs disagree in length: '{}' has {} frames, others {}", port, s->size(), n_));
+      n_ = s->size();
+      seqs_[port] = s;
+    }
+    part_ = ex.opts_.only ? ex.opts_.only->chunks(i) : nullptr;
+    for (size_t f = 0; f < n_; ++f)
+      if (!part_ || part_->owns(f)) mine_.push_back(f);
+    NodeResult& r = ex.results_[i];
+    r.frames = mine_.size();
+    r.sequence_frames = n_;
+    r.partial = part_ != nullptr;
+    fkeys_.resize(n_);
+    for (size_t f = 0; f < n_; ++f) fkeys_[f] = frame_key(pn_.key, f);
+    node_ = pn_.def->type->make();
   }
-  // This process's frames: all of them, or its chunks (WorkSelection).
-  const FrameChunks* part = opts_.only ? opts_.only->chunks(i) : nullptr;
-  std::vector<size_t> mine;
-  for (size_t f = 0; f < n; ++f)
-    if (!part || part->owns(f)) mine.push_back(f);
-  const size_t taken = mine.size();
-  results_[i].frames = taken;
-  results_[i].sequence_frames = n;
-  results_[i].partial = part != nullptr;
-  std::vector<Key> fkeys(n);
-  for (size_t f = 0; f < n; ++f) fkeys[f] = frame_key(pn.key, f);
-  auto frame_out = [&](size_t f, const std::string& port) { return output_key(fkeys[f], port); };
 
-  std::unique_ptr<Node> node = pn.def->type->make();
-  // The node's per-run setup, built by the first frame that has to compute
-  // (none when all are cached), with the iterated ports unset.
-  std::once_flag setup_once;
-  std::unique_ptr<const FrameSetup> setup;
-  auto build_setup = [&] {
-    std::map<std::string, ValuePtr> shared = inputs;
-    for (auto& [port, s] : seqs) shared.erase(port);
-    Context sctx(*this, i, std::move(shared), std::nullopt, pn.key);
-    setup = node->setup(sctx);
-  };
-  // The frames go to a pack of this node's (graph/frame_pack.h), opened by
-  // the first frame that computes; the ones already in its packs (an
-  // interrupted run's, or another task's share) are found without a probe
-  // of the disk per frame.
-  cache_.scan_packs(pn.key);
-  std::once_flag pack_once;
-  std::unique_ptr<FramePackWriter> pack;
-  std::atomic<bool> any_loose{false};
-  std::atomic<size_t> cached{0};
-  size_t next = 0, done = 0;
-  reporter_.progress(i, 0, double(taken), "frames");
-  tbb::parallel_pipeline(
-      opts_.frames_in_flight,
-      tbb::make_filter<void, size_t>(tbb::filter_mode::serial_in_order,
-                                     [&](tbb::flow_control& fc) -> size_t {
-                                       if (next >= taken || stopped()) { fc.stop(); return 0; }
-                                       return mine[next++];
-                                     }) &
-          tbb::make_filter<size_t, size_t>(tbb::filter_mode::parallel,
-                                           [&](size_t f) -> size_t {
-                                             if (stopped()) return f;
-                                             bool all = true;
-                                             for (auto& o : spec.outputs()) all = all && cache_.has_frame(frame_out(f, o.name));
-                                             if (all) { ++cached; return f; }  // finished before an interruption
-                                             // The first computed frame's bar includes the node's setup.
-                                             const auto started = std::chrono::steady_clock::now();
-                                             std::call_once(setup_once, build_setup);
-                                             std::map<std::string, ValuePtr> in = inputs;
-                                             for (auto& [port, s] : seqs) in[port] = s->at(f);
-                                             Context ctx(*this, i, std::move(in), f, fkeys[f], setup.get());
-                                             try {
-                                               node->compute(ctx);
-                                               for (auto& o : spec.outputs()) {
-                                                 auto it = ctx.outputs().find(o.name);
-                                                 if (it == ctx.outputs().end())
-                                                   throw std::runtime_error(fmt::format("the node did not set its output '{}'", o.name));
-                                                 // Synced with all the others below.
-                                                 std::call_once(pack_once, [&] { pack = cache_.open_pack(pn.key); });
-                                                 if (cache_.store_packed(*pack, pn.key, frame_out(f, o.name), *it->second,
-                                                                         pn.def->type_name, pn.id))
-                                                   any_loose = true;
-                                               }
-                                             } catch (const Cancelled&) {
-                                               throw;
-                                             } catch (const std::exception& e) {
-                                               throw std::runtime_error(fmt::format("frame {}: {}", f, e.what()));
-                                             }
-                                             timeline_.record(i, started, std::chrono::steady_clock::now(), f);
-                                             return f;
-                                           }) &
-          tbb::make_filter<size_t, void>(tbb::filter_mode::serial_in_order, [&](size_t) {
-            ++done;
-            reporter_.progress(i, double(done), double(taken), "frames");
-          }));
-  if (stopped() && done < taken) throw Cancelled();
-  results_[i].frames_cached = cached;
+  // Every frame this process owns, frames_in_flight at a time, in order for
+  // the progress bar.
+  void compute_mine() {
+    // The frames go to a pack of this node's (graph/frame_pack.h), opened by
+    // the first frame that computes; the ones already in its packs (an
+    // interrupted run's, or another task's share) are found without a probe
+    // of the disk per frame.
+    ex_.cache_.scan_packs(pn_.key);
+    const size_t taken = mine_.size();
+    size_t next = 0, done = 0;
+    ex_.reporter_.progress(i_, 0, double(taken), "frames");
+    tbb::parallel_pipeline(
+        ex_.opts_.frames_in_flight,
+        tbb::make_filter<void, size_t>(tbb::filter_mode::serial_in_order,
+                                       [&](tbb::flow_control& fc) -> size_t {
+                                         if (next >= taken || ex_.stopped()) {
+                                           fc.stop();
+                                           return 0;
+                                         }
+                                         return mine_[next++];
+                                       }) &
+            tbb::make_filter<size_t, size_t>(tbb::filter_mode::parallel, [&](size_t f) -> size_t { return compute_frame(f); }) &
+            tbb::make_filter<size_t, void>(tbb::filter_mode::serial_in_order, [&](size_t) {
+              ++done;
+              ex_.reporter_.progress(i_, double(done), double(taken), "frames");
+            }));
+    if (ex_.stopped() && done < taken) throw Cancelled();
+    ex_.results_[i_].frames_cached = cached_;
+  }
+
   // One sync for every frame computed, before the entries that list them
-  // (and before another process, a Slurm task's gatherer, reads them).
-  if (pack) pack->sync();
-  if (any_loose) cache_.sync();
-  // A share of the frames: the sequence entries are written by the process
+  // (and before another process, a Slurm task's gatherer, reads them). A
+  // share of the frames: the sequence entries are written by the process
   // that finds every frame present (the last task to finish, or the run that
   // gathers, which verifies each frame as it reuses it).
-  if (part) {
-    cache_.scan_packs(pn.key);  // the other tasks' packs, as they are now
-    for (size_t f = 0; f < n; ++f)
-      for (auto& o : spec.outputs())
-        if (!cache_.has_frame(frame_out(f, o.name))) return;
-    results_[i].partial = false;
+  void store_sequences() {
+    if (pack_) pack_->sync();
+    if (any_loose_) ex_.cache_.sync();
+    if (part_) {
+      ex_.cache_.scan_packs(pn_.key);  // the other tasks' packs, as they are now
+      for (size_t f = 0; f < n_; ++f)
+        for (auto& o : spec_.outputs())
+          if (!ex_.cache_.has_frame(frame_out(f, o.name))) return;
+      ex_.results_[i_].partial = false;
+    }
+    for (auto& o : spec_.outputs()) {
+      std::vector<Key> keys(n_);
+      for (size_t f = 0; f < n_; ++f) keys[f] = frame_out(f, o.name);
+      ex_.cache_.store_frames(pn_.out_keys.at(o.name), o.type, keys, pn_.def->type_name, pn_.id);
+    }
   }
-  for (auto& o : spec.outputs()) {
-    std::vector<Key> keys(n);
-    for (size_t f = 0; f < n; ++f) keys[f] = frame_out(f, o.name);
-    cache_.store_frames(pn.out_keys.at(o.name), o.type, keys, pn.def->type_name, pn.id);
+
+ private:
+  Key frame_out(size_t f, const std::string& port) const { return output_key(fkeys_[f], port); }
+
+  size_t compute_frame(size_t f) {
+    if (ex_.stopped()) return f;
+    bool all = true;
+    for (auto& o : spec_.outputs()) all = all && ex_.cache_.has_frame(frame_out(f, o.name));
+    if (all) {  // finished before an interruption
+      ++cached_;
+      return f;
+    }
+    // The first computed frame's bar includes the node's setup.
+    const auto started = std::chrono::steady_clock::now();
+    std::call_once(setup_once_, [&] { build_setup(); });
+    std::map<std::string, ValuePtr> in = inputs_;
+    for (auto& [port, s] : seqs_) in[port] = s->at(f);
+    Context ctx(ex_, i_, std::move(in), f, fkeys_[f], setup_.get());
+    try {
+      node_->compute(ctx);
+      for (auto& o : spec_.outputs()) {
+        auto it = ctx.outputs().find(o.name);
+        if (it == ctx.outputs().end()) throw std::runtime_error(fmt::format("the node did not set its output '{}'", o.name));
+        // Synced with all the others in store_sequences().
+        std::call_once(pack_once_, [&] { pack_ = ex_.cache_.open_pack(pn_.key); });
+        if (ex_.cache_.store_packed(*pack_, pn_.key, frame_out(f, o.name), *it->second, pn_.def->type_name, pn_.id)) any_loose_ = true;
+      }
+    } catch (const Cancelled&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw std::runtime_error(fmt::format("frame {}: {}", f, e.what()));
+    }
+    ex_.timeline_.record(i_, started, std::chrono::steady_clock::now(), f);
+    return f;
   }
+
+  // The node's per-run setup, built by the first frame that has to compute
+  // (none when all are cached), with the iterated ports unset.
+  void build_setup() {
+    std::map<std::string, ValuePtr> shared = inputs_;
+    for (auto& [port, s] : seqs_) shared.erase(port);
+    Context sctx(ex_, i_, std::move(shared), std::nullopt, pn_.key);
+    setup_ = node_->setup(sctx);
+  }
+
+  Executor& ex_;
+  const size_t i_;
+  const PlanNode& pn_;
+  const NodeSpec& spec_;
+  const std::map<std::string, ValuePtr>& inputs_;
+  std::map<std::string, std::shared_ptr<const Sequence>> seqs_;
+  size_t n_ = 0;
+  const FrameChunks* part_ = nullptr;
+  std::vector<size_t> mine_;
+  std::vector<Key> fkeys_;
+  std::unique_ptr<Node> node_;
+  std::once_flag setup_once_, pack_once_;
+  std::unique_ptr<const FrameSetup> setup_;
+  std::unique_ptr<FramePackWriter> pack_;
+  std::atomic<bool> any_loose_{false};
+  std::atomic<size_t> cached_{0};
+};
+
+void Executor::compute_frames(size_t i, const std::map<std::string, ValuePtr>& inputs) {
+  FrameRun frames(*this, i, inputs);
+  frames.compute_mine();
+  frames.store_sequences();
 }
 
 void Executor::save_recipe(size_t i) const {

@@ -77,6 +77,7 @@ class Executor {
 
  private:
   class Context;
+  class FrameRun;  // one foreach node's frames (compute_frames)
   void run_node(size_t i);
   void compute_node(size_t i);  // caller holds the node's mutex
   void compute_once(size_t i, const std::map<std::string, ValuePtr>& inputs);

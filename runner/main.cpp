@@ -43,108 +43,110 @@ bool load_nodes(const Common& c) {
 
 }  // namespace furrow::cli
 
-int main(int argc, char** argv) {
-  using namespace furrow::cli;
-  CLI::App app{"furrow: dataflow graphs that synthesize and transfer face wrinkles.\n"
-               "Exit status: 0 success, 1 a node failed, 2 invalid graph or usage, 130 interrupted."};
-  app.set_version_flag("--version", furrow::furrow_version() + " (" + furrow::furrow_git_revision() + ")");
-  app.require_subcommand(1);
+namespace {
+
+using namespace furrow::cli;
+
+// Every subcommand and what CLI11 fills in for it.
+struct Commands {
   Common common;
   RunArgs run;
-  auto add_common = [&](CLI::App* sub, bool with_sets) {
+  JobArgs job;
+  PickArgs pick;
+  DiffArgs diff;
+  std::string graph, type, status_dir, report_dir, action, max_size;
+  bool keys = false;
+  CLI::App *r = nullptr, *v = nullptr, *e = nullptr, *d = nullptr, *n = nullptr, *ds = nullptr, *jb = nullptr, *st = nullptr,
+           *rp = nullptr, *pk = nullptr, *df = nullptr, *c = nullptr;
+
+  void add_common(CLI::App* sub, bool with_sets) {
     sub->add_option("--plugin", common.plugins, "load a plugin library (repeatable; also $FURROW_PLUGIN_PATH)");
     sub->add_option("--cache", common.cache, "cache folder (default $FURROW_CACHE or .furrow/cache)");
     if (with_sets) sub->add_option("--set", common.sets, "override a var (name=value) or a node param (node.param=value)");
-  };
-
-  auto* r = app.add_subcommand("run", "run a graph, export its outputs and write run.json");
-  r->add_option("graph", run.graph, "graph file (YAML)")->required();
-  r->add_option("--out,-o", run.out, "run folder (default out/<graph name>)");
-  r->add_option("--jobs,-j", run.jobs, "parallel jobs (threads)")->check(CLI::Range(1, 1024));
-  r->add_flag("--keep-going,-k", run.keep_going, "after a failure, finish the independent branches");
-  r->add_option("--mem-limit", run.mem_limit, "in-memory value cache budget (e.g. 512M, 4G)");
-  r->add_option("--frames-in-flight", run.frames_in_flight, "max foreach frames in flight (default 2 x jobs)");
-  r->add_flag("--quiet,-q", run.quiet, "only warnings, errors and the summary");
-  r->add_option("--executor", run.executor, "where the work runs: local (threads here) or slurm (jobs; README: On a cluster)")
-      ->check(CLI::IsMember({"local", "slurm"}));
-  r->add_option("--slurm-arg", run.slurm_args, "an sbatch option for every job, e.g. --slurm-arg=--partition=short (repeatable)")
-      ->allow_extra_args(false);
-  r->add_option("--frames-per-task", run.frames_per_task, "frames per foreach array task (slurm) or chunk (--shard)")
-      ->check(CLI::Range(1, 1000000));
-  r->add_flag("--detach", run.detach, "slurm: return once the jobs are submitted (then: furrow status DIR)");
-  r->add_option("--shard", run.shard, "compute only part I of N (I/N) into the shared cache; export nothing");
-  r->add_option("--poll", run.poll_seconds, "slurm: seconds between squeue calls")->check(CLI::Range(0.1, 600.0));
-  add_common(r, true);
-
-  std::string graph;
-  auto* v = app.add_subcommand("validate", "check a graph without computing anything");
-  v->add_option("graph", graph, "graph file")->required();
-  add_common(v, true);
-  auto* e = app.add_subcommand("explain", "say per node whether a run would use the cache or recompute, and why");
-  e->add_option("graph", graph, "graph file")->required();
-  bool keys = false;
-  e->add_flag("--keys", keys, "also print each node's cache key (two graphs with the same keys compute the same)");
-  add_common(e, true);
-  auto* d = app.add_subcommand("dot", "print the graph as Graphviz text, nodes coloured by cache state");
-  d->add_option("graph", graph, "graph file")->required();
-  add_common(d, true);
-  auto* n = app.add_subcommand("nodes", "list every node type, plugins included");
-  add_common(n, false);
-  std::string type;
-  auto* ds = app.add_subcommand("describe", "show a node type's ports, params and docs");
-  ds->add_option("type", type, "node type")->required();
-  add_common(ds, false);
-  JobArgs job;
-  auto* jb = app.add_subcommand("job", "internal: what one Slurm job or array task of `run --executor slurm` runs");
-  jb->group("");  // not listed in --help: users never type it
-  jb->add_option("graph", job.graph, "graph file")->required();
-  jb->add_option("--node", job.nodes, "plan node id (repeatable, in order)")->required();
-  jb->add_option("--key", job.keys, "the key each --node was submitted with");
-  jb->add_option("--frames-per-task", job.frames_per_task, "an array task's chunk of frames");
-  jb->add_option("--tasks", job.tasks, "the array's task count");
-  jb->add_option("--task", job.task, "this task (default $SLURM_ARRAY_TASK_ID)");
-  jb->add_option("--record", job.record_dir, "folder for the result record")->required();
-  jb->add_option("--jobs,-j", job.jobs, "threads")->check(CLI::Range(1, 1024));
-  add_common(jb, true);
-  std::string status_dir;
-  auto* st = app.add_subcommand("status", "where a Slurm submission into a run folder stands (after run --detach)");
-  st->add_option("dir", status_dir, "run folder")->required();
-  add_common(st, false);
-  std::string report_dir;
-  auto* rp = app.add_subcommand("report", "write (again) a run folder's page, DIR/index.html: graph, timeline, metrics, "
-                                          "pictures, training curves, 3D viewer");
-  rp->add_option("dir", report_dir, "run folder (with run.json)")->required();
-  add_common(rp, false);
-  PickArgs pick;
-  auto* pk = app.add_subcommand("pick", "write a page that places a mesh's 68 landmarks by clicking (offline, in a browser) "
-                                        "and saves target_landmarks.csv");
-  pk->add_option("mesh", pick.mesh, "the mesh (OBJ or PLY)")->required();
-  pk->add_option("--out", pick.out, "the page's folder (default: MESH's stem + _pick, here)");
-  pk->add_option("--landmarks", pick.landmarks, "a landmark list to start from, e.g. a run's target_landmarks.csv");
-  DiffArgs diff;
-  auto* df = app.add_subcommand("diff", "compare two run folders: the vars, params and graph that differ, the nodes below "
-                                        "them, the outputs and metrics side by side, and a page of both runs' pictures");
-  df->add_option("a", diff.a, "the first run folder")->required();
-  df->add_option("b", diff.b, "the second run folder")->required();
-  df->add_option("--out", diff.out, "the page's folder (default: A_vs_B beside B)");
-  df->add_flag("--all", diff.all_metrics, "list every metric, not only those that changed");
-  auto* c = app.add_subcommand("cache", "inspect or trim the cache: ls | du | gc --max-size S | clear");
-  std::string action, max_size;
-  c->add_option("action", action, "ls, du, gc or clear")->required()->check(CLI::IsMember({"ls", "du", "gc", "clear"}));
-  c->add_option("--max-size", max_size, "gc: keep at most this much (e.g. 10G)");
-  add_common(c, false);
-
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& err) {
-    int code = app.exit(err);
-    return code == 0 ? 0 : kUsage;
   }
-  // One handler for whatever a command lets escape, so nothing ends in
-  // std::terminate (exit 134, no file named): a folder that cannot be made
-  // or read (a --cache that is a regular file, a read-only place) is a usage
-  // error naming the path; anything else, a failure with its message.
-  try {
+
+  void declare_run(CLI::App& app) {
+    r = app.add_subcommand("run", "run a graph, export its outputs and write run.json");
+    r->add_option("graph", run.graph, "graph file (YAML)")->required();
+    r->add_option("--out,-o", run.out, "run folder (default out/<graph name>)");
+    r->add_option("--jobs,-j", run.jobs, "parallel jobs (threads)")->check(CLI::Range(1, 1024));
+    r->add_flag("--keep-going,-k", run.keep_going, "after a failure, finish the independent branches");
+    r->add_option("--mem-limit", run.mem_limit, "in-memory value cache budget (e.g. 512M, 4G)");
+    r->add_option("--frames-in-flight", run.frames_in_flight, "max foreach frames in flight (default 2 x jobs)");
+    r->add_flag("--quiet,-q", run.quiet, "only warnings, errors and the summary");
+    r->add_option("--executor", run.executor, "where the work runs: local (threads here) or slurm (jobs; README: On a cluster)")
+        ->check(CLI::IsMember({"local", "slurm"}));
+    r->add_option("--slurm-arg", run.slurm_args, "an sbatch option for every job, e.g. --slurm-arg=--partition=short (repeatable)")
+        ->allow_extra_args(false);
+    r->add_option("--frames-per-task", run.frames_per_task, "frames per foreach array task (slurm) or chunk (--shard)")
+        ->check(CLI::Range(1, 1000000));
+    r->add_flag("--detach", run.detach, "slurm: return once the jobs are submitted (then: furrow status DIR)");
+    r->add_option("--shard", run.shard, "compute only part I of N (I/N) into the shared cache; export nothing");
+    r->add_option("--poll", run.poll_seconds, "slurm: seconds between squeue calls")->check(CLI::Range(0.1, 600.0));
+    add_common(r, true);
+  }
+
+  // The commands that read a graph or the node types without computing.
+  void declare_inspection(CLI::App& app) {
+    v = app.add_subcommand("validate", "check a graph without computing anything");
+    v->add_option("graph", graph, "graph file")->required();
+    add_common(v, true);
+    e = app.add_subcommand("explain", "say per node whether a run would use the cache or recompute, and why");
+    e->add_option("graph", graph, "graph file")->required();
+    e->add_flag("--keys", keys, "also print each node's cache key (two graphs with the same keys compute the same)");
+    add_common(e, true);
+    d = app.add_subcommand("dot", "print the graph as Graphviz text, nodes coloured by cache state");
+    d->add_option("graph", graph, "graph file")->required();
+    add_common(d, true);
+    n = app.add_subcommand("nodes", "list every node type, plugins included");
+    add_common(n, false);
+    ds = app.add_subcommand("describe", "show a node type's ports, params and docs");
+    ds->add_option("type", type, "node type")->required();
+    add_common(ds, false);
+  }
+
+  // What a Slurm submission runs and how it stands.
+  void declare_cluster(CLI::App& app) {
+    jb = app.add_subcommand("job", "internal: what one Slurm job or array task of `run --executor slurm` runs");
+    jb->group("");  // not listed in --help: users never type it
+    jb->add_option("graph", job.graph, "graph file")->required();
+    jb->add_option("--node", job.nodes, "plan node id (repeatable, in order)")->required();
+    jb->add_option("--key", job.keys, "the key each --node was submitted with");
+    jb->add_option("--frames-per-task", job.frames_per_task, "an array task's chunk of frames");
+    jb->add_option("--tasks", job.tasks, "the array's task count");
+    jb->add_option("--task", job.task, "this task (default $SLURM_ARRAY_TASK_ID)");
+    jb->add_option("--record", job.record_dir, "folder for the result record")->required();
+    jb->add_option("--jobs,-j", job.jobs, "threads")->check(CLI::Range(1, 1024));
+    add_common(jb, true);
+    st = app.add_subcommand("status", "where a Slurm submission into a run folder stands (after run --detach)");
+    st->add_option("dir", status_dir, "run folder")->required();
+    add_common(st, false);
+  }
+
+  // Run folders, landmark picking and the cache.
+  void declare_tools(CLI::App& app) {
+    rp = app.add_subcommand("report", "write (again) a run folder's page, DIR/index.html: graph, timeline, metrics, "
+                                      "pictures, training curves, 3D viewer");
+    rp->add_option("dir", report_dir, "run folder (with run.json)")->required();
+    add_common(rp, false);
+    pk = app.add_subcommand("pick", "write a page that places a mesh's 68 landmarks by clicking (offline, in a browser) "
+                                    "and saves target_landmarks.csv");
+    pk->add_option("mesh", pick.mesh, "the mesh (OBJ or PLY)")->required();
+    pk->add_option("--out", pick.out, "the page's folder (default: MESH's stem + _pick, here)");
+    pk->add_option("--landmarks", pick.landmarks, "a landmark list to start from, e.g. a run's target_landmarks.csv");
+    df = app.add_subcommand("diff", "compare two run folders: the vars, params and graph that differ, the nodes below "
+                                    "them, the outputs and metrics side by side, and a page of both runs' pictures");
+    df->add_option("a", diff.a, "the first run folder")->required();
+    df->add_option("b", diff.b, "the second run folder")->required();
+    df->add_option("--out", diff.out, "the page's folder (default: A_vs_B beside B)");
+    df->add_flag("--all", diff.all_metrics, "list every metric, not only those that changed");
+    c = app.add_subcommand("cache", "inspect or trim the cache: ls | du | gc --max-size S | clear");
+    c->add_option("action", action, "ls, du, gc or clear")->required()->check(CLI::IsMember({"ls", "du", "gc", "clear"}));
+    c->add_option("--max-size", max_size, "gc: keep at most this much (e.g. 10G)");
+    add_common(c, false);
+  }
+
+  int dispatch() {
     if (r->parsed()) return cmd_run(common, run);
     if (v->parsed()) return cmd_validate(common, graph);
     if (e->parsed()) return cmd_explain(common, graph, keys);
@@ -157,6 +159,34 @@ int main(int argc, char** argv) {
     if (rp->parsed()) return cmd_report(common, report_dir);
     if (pk->parsed()) return cmd_pick(pick);
     if (df->parsed()) return cmd_diff(diff);
+    return kUsage;
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"furrow: dataflow graphs that synthesize and transfer face wrinkles.\n"
+               "Exit status: 0 success, 1 a node failed, 2 invalid graph or usage, 130 interrupted."};
+  app.set_version_flag("--version", furrow::furrow_version() + " (" + furrow::furrow_git_revision() + ")");
+  app.require_subcommand(1);
+  Commands commands;
+  commands.declare_run(app);
+  commands.declare_inspection(app);
+  commands.declare_cluster(app);
+  commands.declare_tools(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& err) {
+    int code = app.exit(err);
+    return code == 0 ? 0 : kUsage;
+  }
+  // One handler for whatever a command lets escape, so nothing ends in
+  // std::terminate (exit 134, no file named): a folder that cannot be made
+  // or read (a --cache that is a regular file, a read-only place) is a usage
+  // error naming the path; anything else, a failure with its message.
+  try {
+    return commands.dispatch();
   } catch (const std::filesystem::filesystem_error& err) {
     std::fprintf(stderr, "furrow: %s\n", err.what());
     return kUsage;
@@ -164,5 +194,4 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "furrow: error: %s\n", err.what());
     return 1;
   }
-  return kUsage;
 }

@@ -261,151 +261,216 @@ std::vector<GltfClip> read_gltf_clips(const std::filesystem::path& file, std::ve
   return clips_of(model, Reader{model, file.string()}, warnings);
 }
 
+namespace {
+
+// One primitive's attributes as read: positions, UVs (empty without
+// TEXCOORD_0), each morph target's position deltas (empty where it has none)
+// and the weights the rest pose carries them at.
+struct PrimitiveData {
+  std::vector<double> pos, uv;
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> deltas;
+  std::vector<double> rest_weights;
+  size_t n = 0;  // vertices
+};
+
+// The scene's triangles as one soup, built node by node: every primitive's
+// vertices placed in the world, welded to an equal earlier vertex (the same
+// place and the same motion in every morph target), its morph targets
+// merged by name into the scene's.
+class SceneBuilder {
+ public:
+  SceneBuilder(const tinygltf::Model& model, const Reader& rd, const std::filesystem::path& file, GltfScene& s)
+      : model_(model), rd_(rd), file_(file), s_(s) {}
+
+  void visit(int node_index, const Mat4& parent) {
+    const auto& node = model_.nodes.at(size_t(node_index));
+    const Mat4 world = parent * local_matrix(node);
+    if (node.mesh >= 0 && size_t(node.mesh) < model_.meshes.size()) {
+      // A skinned mesh ignores its node's transform (glTF 2.0, 5.25): its bind pose is its positions.
+      const Mat4 place = node.skin >= 0 ? Mat4::Identity() : world;
+      if (node.skin >= 0) ++skinned_;
+      meshes_seen_.insert(node.mesh);
+      const auto& mesh = model_.meshes[size_t(node.mesh)];
+      for (size_t p = 0; p < mesh.primitives.size(); ++p) add_primitive(node, mesh, p, place);
+    }
+    for (int child : node.children)
+      if (child >= 0 && size_t(child) < model_.nodes.size()) visit(child, world);
+  }
+
+  // The counts and warnings, and the check that anything was read.
+  void finish() {
+    s_.meshes = meshes_seen_.size();
+    if (skinned_)
+      s_.warnings.push_back(fmt::format("{}: {} skinned mesh node(s): skinning ignored, the bind pose read", file_.string(), skinned_));
+    if (skipped_primitives_)
+      s_.warnings.push_back(
+          fmt::format("{}: {} primitive(s) of points or lines (or without positions) skipped", file_.string(), skipped_primitives_));
+    if (s_.soup.polygons.empty())
+      throw MeshReadError(fmt::format("{}: the scene has no triangles ({} nodes, {} meshes)", file_.string(), model_.nodes.size(),
+                                      model_.meshes.size()));
+    s_.where = [where = where_](size_t i) { return i < where.size() ? where[i] : std::string("?"); };
+  }
+
+ private:
+  void add_primitive(const tinygltf::Node& node, const tinygltf::Mesh& mesh, size_t p, const Mat4& place) {
+    const auto& prim = mesh.primitives[p];
+    const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+    if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+      ++skipped_primitives_;
+      return;
+    }
+    auto pos_it = prim.attributes.find("POSITION");
+    if (pos_it == prim.attributes.end()) {
+      ++skipped_primitives_;
+      return;
+    }
+    const std::string here = fmt::format("{}: meshes[{}].primitives[{}]", file_.string(), node.mesh, p);
+    const PrimitiveData d = read_primitive(node, mesh, prim, pos_it->second, here);
+    for (size_t k = 0; k < prim.targets.size(); ++k) {
+      if (target_of_.count(d.names[k])) continue;
+      target_of_[d.names[k]] = s_.morph_names.size();
+      s_.morph_names.push_back(d.names[k]);
+      s_.morph_deltas.emplace_back(s_.soup.positions.size(), TriMesh::Point(0, 0, 0));
+    }
+    std::vector<long> position_of(d.n), uv_of(d.n, -1);
+    const auto tf = uv_transform(model_, prim.material);
+    for (size_t i = 0; i < d.n; ++i) {
+      position_of[i] = placed_vertex(d, i, place);
+      if (!d.uv.empty()) {
+        const double u = d.uv[2 * i], v = d.uv[2 * i + 1];
+        uv_of[i] = long(s_.soup.uvs.size());
+        // glTF's v runs down the image; Furrow's (OBJ's) up.
+        s_.soup.uvs.emplace_back(tf[4] + tf[0] * u + tf[2] * v, 1.0 - (tf[5] + tf[1] * u + tf[3] * v));
+      }
+    }
+    add_triangles(prim, mode, d.n, here, position_of, uv_of);
+    ++s_.primitives;
+  }
+
+  PrimitiveData read_primitive(const tinygltf::Node& node, const tinygltf::Mesh& mesh, const tinygltf::Primitive& prim, int position_accessor,
+                               const std::string& here) const {
+    PrimitiveData d;
+    d.pos = rd_.values_of(position_accessor, 3, "POSITION");
+    d.n = d.pos.size() / 3;
+    if (auto t = prim.attributes.find("TEXCOORD_0"); t != prim.attributes.end()) {
+      d.uv = rd_.values_of(t->second, 2, "TEXCOORD_0");
+      if (d.uv.size() / 2 != d.n)
+        throw MeshReadError(fmt::format("{}: TEXCOORD_0 has {} vertices, POSITION {}", here, d.uv.size() / 2, d.n));
+    }
+    d.names = target_names(mesh, prim.targets.size(), size_t(node.mesh));
+    d.deltas.resize(prim.targets.size());
+    for (size_t k = 0; k < prim.targets.size(); ++k)
+      if (auto t = prim.targets[k].find("POSITION"); t != prim.targets[k].end()) {
+        d.deltas[k] = rd_.values_of(t->second, 3, "morph target POSITION");
+        if (d.deltas[k].size() != d.pos.size())
+          throw MeshReadError(fmt::format("{}: morph target {} '{}' has {} vertices, POSITION {}", here, k, d.names[k],
+                                          d.deltas[k].size() / 3, d.n));
+      }
+    d.rest_weights.assign(prim.targets.size(), 0.0);
+    for (size_t k = 0; k < std::min(mesh.weights.size(), d.rest_weights.size()); ++k) d.rest_weights[k] = mesh.weights[k];
+    for (size_t k = 0; k < std::min(node.weights.size(), d.rest_weights.size()); ++k) d.rest_weights[k] = node.weights[k];
+    return d;
+  }
+
+  // Vertex i of the primitive placed in the world: the soup position of an
+  // equal earlier vertex (welded), or a new one.
+  long placed_vertex(const PrimitiveData& d, size_t i, const Mat4& place) {
+    const Eigen::Matrix3d linear = place.topLeftCorner<3, 3>();
+    Eigen::Vector3d x(d.pos[3 * i], d.pos[3 * i + 1], d.pos[3 * i + 2]);
+    // This vertex's offset in every target of the scene (0 where its mesh lacks one).
+    std::vector<TriMesh::Point> motion(s_.morph_deltas.size(), TriMesh::Point(0, 0, 0));
+    for (size_t k = 0; k < d.deltas.size(); ++k) {
+      if (d.deltas[k].empty()) continue;
+      Eigen::Vector3d delta(d.deltas[k][3 * i], d.deltas[k][3 * i + 1], d.deltas[k][3 * i + 2]);
+      x += d.rest_weights[k] * delta;
+      const Eigen::Vector3d placed = linear * delta;
+      motion[target_of_[d.names[k]]] = TriMesh::Point(placed.x(), placed.y(), placed.z());
+    }
+    const Eigen::Vector3d w = (place * x.homogeneous()).head<3>();
+    const std::array<double, 3> key{w.x(), w.y(), w.z()};
+    for (size_t candidate : at_position_[key]) {
+      bool same = true;
+      for (size_t k = 0; k < motion.size() && same; ++k) same = motion[k] == s_.morph_deltas[k][candidate];
+      if (same) {
+        ++s_.welded;
+        return long(candidate);
+      }
+    }
+    const long index = long(s_.soup.positions.size());
+    at_position_[key].push_back(s_.soup.positions.size());
+    s_.soup.positions.emplace_back(w.x(), w.y(), w.z());
+    for (size_t k = 0; k < motion.size(); ++k) s_.morph_deltas[k].push_back(motion[k]);
+    return index;
+  }
+
+  // The primitive's triangles (a list, strip or fan) into the soup.
+  void add_triangles(const tinygltf::Primitive& prim, int mode, size_t n, const std::string& here, const std::vector<long>& position_of,
+                     const std::vector<long>& uv_of) {
+    std::vector<size_t> idx;
+    if (prim.indices >= 0) {
+      for (double v : rd_.values_of(prim.indices, 1, "indices")) {
+        if (v < 0 || size_t(v) >= n) throw MeshReadError(fmt::format("{}: index {} past its {} vertices", here, v, n));
+        idx.push_back(size_t(v));
+      }
+    } else {
+      for (size_t i = 0; i < n; ++i) idx.push_back(i);
+    }
+    auto add = [&](size_t a, size_t b, size_t c) {
+      std::vector<PolygonCorner> poly;
+      for (size_t i : {a, b, c}) poly.push_back({position_of[i], uv_of[i]});
+      s_.soup.polygon_lines.push_back(where_.size());
+      where_.push_back(here);
+      s_.soup.polygons.push_back(std::move(poly));
+    };
+    if (mode == TINYGLTF_MODE_TRIANGLES)
+      for (size_t t = 0; t + 2 < idx.size(); t += 3) add(idx[t], idx[t + 1], idx[t + 2]);
+    else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP)
+      for (size_t t = 0; t + 2 < idx.size(); ++t) t % 2 ? add(idx[t + 1], idx[t], idx[t + 2]) : add(idx[t], idx[t + 1], idx[t + 2]);
+    else
+      for (size_t t = 1; t + 1 < idx.size(); ++t) add(idx[0], idx[t], idx[t + 1]);
+  }
+
+  const tinygltf::Model& model_;
+  const Reader& rd_;
+  const std::filesystem::path& file_;
+  GltfScene& s_;
+  std::vector<std::string> where_;  // per polygon
+  std::map<std::string, size_t> target_of_;
+  size_t skinned_ = 0, skipped_primitives_ = 0;
+  std::set<int> meshes_seen_;
+  // Welding: a position key (the doubles' bits) to the soup positions there.
+  std::map<std::array<double, 3>, std::vector<size_t>> at_position_;
+};
+
+// The scene's root nodes: the default scene's (or the first's), or, in a
+// file without scenes, every node that is no node's child.
+std::vector<int> scene_roots(const tinygltf::Model& model) {
+  if (!model.scenes.empty()) {
+    const size_t scene = model.defaultScene >= 0 && size_t(model.defaultScene) < model.scenes.size() ? size_t(model.defaultScene) : 0;
+    return model.scenes[scene].nodes;
+  }
+  std::vector<bool> child(model.nodes.size(), false);
+  for (const auto& n : model.nodes)
+    for (int c : n.children)
+      if (c >= 0 && size_t(c) < child.size()) child[size_t(c)] = true;
+  std::vector<int> roots;
+  for (size_t i = 0; i < model.nodes.size(); ++i)
+    if (!child[i]) roots.push_back(int(i));
+  return roots;
+}
+
+}  // namespace
+
 GltfScene read_gltf(const std::filesystem::path& file) {
   const tinygltf::Model model = load_model(file);
   const Reader rd{model, file.string()};
   GltfScene s;
   s.clips = clips_of(model, rd, s.warnings);
-  std::vector<std::string> where;  // per polygon
-  std::map<std::string, size_t> target_of;
-  size_t skinned = 0, skipped_primitives = 0;
-  std::set<int> meshes_seen;
-  // Welding: a position key (the doubles' bits) to the soup positions there.
-  std::map<std::array<double, 3>, std::vector<size_t>> at_position;
-
-  auto visit = [&](auto&& self, int node_index, const Mat4& parent) -> void {
-    const auto& node = model.nodes.at(size_t(node_index));
-    const Mat4 world = parent * local_matrix(node);
-    if (node.mesh >= 0 && size_t(node.mesh) < model.meshes.size()) {
-      // A skinned mesh ignores its node's transform (glTF 2.0, 5.25): its bind pose is its positions.
-      const Mat4 place = node.skin >= 0 ? Mat4::Identity() : world;
-      if (node.skin >= 0) ++skinned;
-      meshes_seen.insert(node.mesh);
-      const auto& mesh = model.meshes[size_t(node.mesh)];
-      for (size_t p = 0; p < mesh.primitives.size(); ++p) {
-        const auto& prim = mesh.primitives[p];
-        const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
-        if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
-          ++skipped_primitives;
-          continue;
-        }
-        auto pos_it = prim.attributes.find("POSITION");
-        if (pos_it == prim.attributes.end()) { ++skipped_primitives; continue; }
-        const std::string here = fmt::format("{}: meshes[{}].primitives[{}]", file.string(), node.mesh, p);
-        const auto pos = rd.values_of(pos_it->second, 3, "POSITION");
-        const size_t n = pos.size() / 3;
-        std::vector<double> uv;
-        if (auto t = prim.attributes.find("TEXCOORD_0"); t != prim.attributes.end()) {
-          uv = rd.values_of(t->second, 2, "TEXCOORD_0");
-          if (uv.size() / 2 != n) throw MeshReadError(fmt::format("{}: TEXCOORD_0 has {} vertices, POSITION {}", here, uv.size() / 2, n));
-        }
-        const auto names = target_names(mesh, prim.targets.size(), size_t(node.mesh));
-        std::vector<std::vector<double>> deltas(prim.targets.size());
-        for (size_t k = 0; k < prim.targets.size(); ++k)
-          if (auto d = prim.targets[k].find("POSITION"); d != prim.targets[k].end()) {
-            deltas[k] = rd.values_of(d->second, 3, "morph target POSITION");
-            if (deltas[k].size() != pos.size())
-              throw MeshReadError(fmt::format("{}: morph target {} '{}' has {} vertices, POSITION {}", here, k, names[k], deltas[k].size() / 3, n));
-          }
-        std::vector<double> rest_weights(prim.targets.size(), 0.0);
-        for (size_t k = 0; k < std::min(mesh.weights.size(), rest_weights.size()); ++k) rest_weights[k] = mesh.weights[k];
-        for (size_t k = 0; k < std::min(node.weights.size(), rest_weights.size()); ++k) rest_weights[k] = node.weights[k];
-        for (size_t k = 0; k < prim.targets.size(); ++k) {
-          if (target_of.count(names[k])) continue;
-          target_of[names[k]] = s.morph_names.size();
-          s.morph_names.push_back(names[k]);
-          s.morph_deltas.emplace_back(s.soup.positions.size(), TriMesh::Point(0, 0, 0));
-        }
-        // This primitive's vertices: placed, welded to an equal earlier one (same place, same motion).
-        const Eigen::Matrix3d linear = place.topLeftCorner<3, 3>();
-        std::vector<long> position_of(n), uv_of(n, -1);
-        const auto tf = uv_transform(model, prim.material);
-        for (size_t i = 0; i < n; ++i) {
-          Eigen::Vector3d x(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
-          // This vertex's offset in every target of the scene (0 where its mesh lacks one).
-          std::vector<TriMesh::Point> motion(s.morph_deltas.size(), TriMesh::Point(0, 0, 0));
-          for (size_t k = 0; k < deltas.size(); ++k) {
-            if (deltas[k].empty()) continue;
-            Eigen::Vector3d d(deltas[k][3 * i], deltas[k][3 * i + 1], deltas[k][3 * i + 2]);
-            x += rest_weights[k] * d;
-            const Eigen::Vector3d placed = linear * d;
-            motion[target_of[names[k]]] = TriMesh::Point(placed.x(), placed.y(), placed.z());
-          }
-          const Eigen::Vector3d w = (place * x.homogeneous()).head<3>();
-          const std::array<double, 3> key{w.x(), w.y(), w.z()};
-          long found = -1;
-          for (size_t candidate : at_position[key]) {
-            bool same = true;
-            for (size_t k = 0; k < motion.size() && same; ++k) same = motion[k] == s.morph_deltas[k][candidate];
-            if (same) { found = long(candidate); break; }
-          }
-          if (found >= 0) {
-            position_of[i] = found;
-            ++s.welded;
-          } else {
-            position_of[i] = long(s.soup.positions.size());
-            at_position[key].push_back(s.soup.positions.size());
-            s.soup.positions.emplace_back(w.x(), w.y(), w.z());
-            for (size_t k = 0; k < motion.size(); ++k) s.morph_deltas[k].push_back(motion[k]);
-          }
-          if (!uv.empty()) {
-            const double u = uv[2 * i], v = uv[2 * i + 1];
-            uv_of[i] = long(s.soup.uvs.size());
-            // glTF's v runs down the image; Furrow's (OBJ's) up.
-            s.soup.uvs.emplace_back(tf[4] + tf[0] * u + tf[2] * v, 1.0 - (tf[5] + tf[1] * u + tf[3] * v));
-          }
-        }
-        std::vector<size_t> idx;
-        if (prim.indices >= 0) {
-          for (double v : rd.values_of(prim.indices, 1, "indices")) {
-            if (v < 0 || size_t(v) >= n) throw MeshReadError(fmt::format("{}: index {} past its {} vertices", here, v, n));
-            idx.push_back(size_t(v));
-          }
-        } else {
-          for (size_t i = 0; i < n; ++i) idx.push_back(i);
-        }
-        auto add = [&](size_t a, size_t b, size_t c) {
-          std::vector<PolygonCorner> poly;
-          for (size_t i : {a, b, c}) poly.push_back({position_of[i], uv_of[i]});
-          s.soup.polygon_lines.push_back(where.size());
-          where.push_back(here);
-          s.soup.polygons.push_back(std::move(poly));
-        };
-        if (mode == TINYGLTF_MODE_TRIANGLES)
-          for (size_t t = 0; t + 2 < idx.size(); t += 3) add(idx[t], idx[t + 1], idx[t + 2]);
-        else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP)
-          for (size_t t = 0; t + 2 < idx.size(); ++t) t % 2 ? add(idx[t + 1], idx[t], idx[t + 2]) : add(idx[t], idx[t + 1], idx[t + 2]);
-        else
-          for (size_t t = 1; t + 1 < idx.size(); ++t) add(idx[0], idx[t], idx[t + 1]);
-        ++s.primitives;
-      }
-    }
-    for (int child : node.children)
-      if (child >= 0 && size_t(child) < model.nodes.size()) self(self, child, world);
-  };
-
-  std::vector<int> roots;
-  if (!model.scenes.empty()) {
-    const size_t scene = model.defaultScene >= 0 && size_t(model.defaultScene) < model.scenes.size() ? size_t(model.defaultScene) : 0;
-    roots = model.scenes[scene].nodes;
-  } else {
-    std::vector<bool> child(model.nodes.size(), false);
-    for (const auto& n : model.nodes)
-      for (int c : n.children)
-        if (c >= 0 && size_t(c) < child.size()) child[size_t(c)] = true;
-    for (size_t i = 0; i < model.nodes.size(); ++i)
-      if (!child[i]) roots.push_back(int(i));
-  }
-  for (int r : roots)
-    if (r >= 0 && size_t(r) < model.nodes.size()) visit(visit, r, Mat4::Identity());
-  s.meshes = meshes_seen.size();
-  if (skinned)
-    s.warnings.push_back(fmt::format("{}: {} skinned mesh node(s): skinning ignored, the bind pose read", file.string(), skinned));
-  if (skipped_primitives)
-    s.warnings.push_back(fmt::format("{}: {} primitive(s) of points or lines (or without positions) skipped", file.string(), skipped_primitives));
-  if (s.soup.polygons.empty())
-    throw MeshReadError(fmt::format("{}: the scene has no triangles ({} nodes, {} meshes)", file.string(), model.nodes.size(), model.meshes.size()));
-  s.where = [where](size_t i) { return i < where.size() ? where[i] : std::string("?"); };
+  SceneBuilder builder(model, rd, file, s);
+  for (int r : scene_roots(model))
+    if (r >= 0 && size_t(r) < model.nodes.size()) builder.visit(r, Mat4::Identity());
+  builder.finish();
   return s;
 }
 
