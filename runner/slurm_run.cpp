@@ -74,6 +74,78 @@ bool has_running_submission(const fs::path& run_dir) {
   return false;
 }
 
+namespace {
+
+constexpr int kGoOn = -1;  // not an exit status: the run goes on
+
+// The submission the run follows: one still running into this folder for
+// this plan (attached to), or the pending nodes submitted now (none when
+// every node is cached). Returns kGoOn, or the exit status of a failure.
+int submit_or_attach(const Common& c, const RunArgs& a, const Plan& plan, const DiskCache& cache, const fs::path& out_dir,
+                     const SlurmClient& slurm, std::unique_ptr<Reporter>& reporter, std::optional<Submission>& sub) {
+  try {
+    sub = running_submission(out_dir, plan, slurm);
+  } catch (const std::exception& e) {
+    reporter.reset();
+    std::fprintf(stderr, "furrow: %s\n", e.what());
+    return kUsage;
+  }
+  if (sub) {
+    reporter->message(false, fmt::format("{}: attaching to the submission of {} ({} jobs still to finish)", out_dir.string(),
+                                         sub->submitted, sub->jobs.size()));
+    return kGoOn;
+  }
+  std::vector<bool> pending(plan.nodes.size());
+  for (size_t i = 0; i < plan.nodes.size(); ++i)
+    for (auto& [_, k] : plan.nodes[i].out_keys) pending[i] = pending[i] || !cache.contains(k);
+  SplitOptions so;
+  so.frames_per_task = a.frames_per_task;
+  const auto jobs = split_into_jobs(plan, pending, static_frame_counts(plan), so);
+  if (jobs.empty()) {
+    reporter->message(false, "every node is cached: nothing to submit");
+    return kGoOn;
+  }
+  SubmitContext ctx{plan, c, a, this_executable(), fs::absolute(a.graph), cache.root(), out_dir, fs::current_path()};
+  try {
+    sub = submit_jobs(ctx, jobs, slurm, g_interrupted);
+  } catch (const std::exception& e) {
+    reporter.reset();
+    std::fprintf(stderr, "furrow: %s\n", e.what());
+    return g_interrupted.load() ? kInterrupted : kNodeFailed;
+  }
+  size_t tasks = 0;
+  std::vector<std::string> ids;
+  for (auto& j : sub->jobs) tasks += std::max<size_t>(1, j.tasks), ids.push_back(j.id);
+  reporter->message(false, fmt::format("submitted {} Slurm job{} ({} task{}): {}", sub->jobs.size(), sub->jobs.size() == 1 ? "" : "s",
+                                       tasks, tasks == 1 ? "" : "s", fmt::join(ids, " ")));
+  return kGoOn;
+}
+
+// --detach: the jobs on stdout, what to do next on stderr.
+int say_detached(const Submission& sub, const RunArgs& a, const fs::path& out_dir) {
+  for (auto& j : sub.jobs)
+    std::printf("%s\t%s%s\n", j.id.c_str(), j.name.c_str(), j.tasks ? fmt::format(" (array of {})", j.tasks).c_str() : "");
+  std::fprintf(stderr, "follow them: furrow status %s\nexport when done: furrow run %s --out %s (same --set and --cache)\n",
+               out_dir.c_str(), a.graph.c_str(), out_dir.c_str());
+  return kOk;
+}
+
+// Gathers what the jobs left in the cache: nodes they computed are found
+// cached (a foreach node's sequence is assembled from its frames); what
+// failed or was cancelled stays so, and its dependents are skipped.
+void gather(Executor& ex, const ClusterOutcome& outcome, bool finished) {
+  for (auto& [i, r] : outcome.results)
+    if (r.status != NodeStatus::Computed) ex.set_result(i, r);
+  if (finished) ex.run();
+  for (auto& [i, r] : outcome.results)
+    if (r.status == NodeStatus::Computed) {
+      const NodeStatus here = ex.results()[i].status;
+      if (!finished || here == NodeStatus::Computed || here == NodeStatus::Cached) ex.set_result(i, r);
+    }
+}
+
+}  // namespace
+
 int cmd_run_slurm(const Common& c, const RunArgs& a) {
   install_interrupt_handler();
   const auto t0 = std::chrono::steady_clock::now();
@@ -94,71 +166,22 @@ int cmd_run_slurm(const Common& c, const RunArgs& a) {
   DiskCache cache(default_cache_root(c.cache), [&](const std::string& m) { reporter->message(true, m); });
 
   std::optional<Submission> sub;
-  try {
-    sub = running_submission(out_dir, plan, slurm);
-  } catch (const std::exception& e) {
-    reporter.reset();
-    std::fprintf(stderr, "furrow: %s\n", e.what());
-    return kUsage;
-  }
-  if (sub) {
-    reporter->message(false, fmt::format("{}: attaching to the submission of {} ({} jobs still to finish)", out_dir.string(),
-                                         sub->submitted, sub->jobs.size()));
-  } else {
-    std::vector<bool> pending(plan.nodes.size());
-    for (size_t i = 0; i < plan.nodes.size(); ++i)
-      for (auto& [_, k] : plan.nodes[i].out_keys) pending[i] = pending[i] || !cache.contains(k);
-    SplitOptions so;
-    so.frames_per_task = a.frames_per_task;
-    const auto jobs = split_into_jobs(plan, pending, static_frame_counts(plan), so);
-    if (!jobs.empty()) {
-      SubmitContext ctx{plan, c, a, this_executable(), fs::absolute(a.graph), cache.root(), out_dir, fs::current_path()};
-      try {
-        sub = submit_jobs(ctx, jobs, slurm, g_interrupted);
-      } catch (const std::exception& e) {
-        reporter.reset();
-        std::fprintf(stderr, "furrow: %s\n", e.what());
-        return g_interrupted.load() ? kInterrupted : kNodeFailed;
-      }
-      size_t tasks = 0;
-      std::vector<std::string> ids;
-      for (auto& j : sub->jobs) tasks += std::max<size_t>(1, j.tasks), ids.push_back(j.id);
-      reporter->message(false, fmt::format("submitted {} Slurm job{} ({} task{}): {}", sub->jobs.size(), sub->jobs.size() == 1 ? "" : "s",
-                                           tasks, tasks == 1 ? "" : "s", fmt::join(ids, " ")));
-    } else {
-      reporter->message(false, "every node is cached: nothing to submit");
-    }
-  }
+  if (const int failed = submit_or_attach(c, a, plan, cache, out_dir, slurm, reporter, sub); failed != kGoOn) return failed;
   if (sub && a.detach) {
     reporter.reset();
-    for (auto& j : sub->jobs)
-      std::printf("%s\t%s%s\n", j.id.c_str(), j.name.c_str(), j.tasks ? fmt::format(" (array of {})", j.tasks).c_str() : "");
-    std::fprintf(stderr, "follow them: furrow status %s\nexport when done: furrow run %s --out %s (same --set and --cache)\n",
-                 out_dir.c_str(), a.graph.c_str(), out_dir.c_str());
-    return kOk;
+    return say_detached(*sub, a, out_dir);
   }
 
   std::vector<JobView> views = sub ? views_of(*sub) : std::vector<JobView>{};
   const bool finished = watch_jobs(views, plan, cache, slurm, out_dir, *reporter, WatchOptions{a.keep_going, a.poll_seconds},
                                    g_interrupted);
-  ClusterOutcome outcome = outcome_of(views, plan, out_dir);
-
-  // Gather and export here, from the cache: nodes the jobs computed are
-  // found cached (a foreach node's sequence is assembled from its frames);
-  // what failed or was cancelled stays so, and its dependents are skipped.
+  const ClusterOutcome outcome = outcome_of(views, plan, out_dir);
   RunOptions opts;
   opts.jobs = a.jobs;
   opts.keep_going = a.keep_going;
   opts.interrupt = &g_interrupted;
   Executor ex(plan, cache, opts, *reporter);
-  for (auto& [i, r] : outcome.results)
-    if (r.status != NodeStatus::Computed) ex.set_result(i, r);
-  if (finished) ex.run();
-  for (auto& [i, r] : outcome.results)
-    if (r.status == NodeStatus::Computed) {
-      const NodeStatus here = ex.results()[i].status;
-      if (!finished || here == NodeStatus::Computed || here == NodeStatus::Cached) ex.set_result(i, r);
-    }
+  gather(ex, outcome, finished);
 
   RunInfo info;
   info.out_dir = out_dir;

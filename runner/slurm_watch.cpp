@@ -121,106 +121,151 @@ void refresh(std::vector<JobView>& jobs, const SlurmClient& slurm, const fs::pat
   }
 }
 
-bool watch_jobs(std::vector<JobView>& jobs, const Plan& plan, const DiskCache& cache, const SlurmClient& slurm,
-                const fs::path& run_dir, Reporter& reporter, const WatchOptions& opts, const std::atomic<bool>& interrupted) {
-  std::map<std::string, size_t> index;
-  for (size_t i = 0; i < plan.nodes.size(); ++i) index[plan.nodes[i].id] = i;
-  std::map<std::string, size_t> job_of_id;
-  for (size_t k = 0; k < jobs.size(); ++k) job_of_id[jobs[k].job.id] = k;
-  std::set<size_t> started, reported, queued_said;
-  std::map<size_t, size_t> shown_frames, shown_tasks;
-  auto cancel = [&](size_t k, const std::string& why) {
-    JobView& j = jobs[k];
+namespace {
+
+// What watch_jobs keeps between polls: which jobs were said to be queued,
+// started, reported failed, and the progress last shown per job.
+class JobWatcher {
+ public:
+  JobWatcher(std::vector<JobView>& jobs, const Plan& plan, const DiskCache& cache, const SlurmClient& slurm, const fs::path& run_dir,
+             Reporter& reporter, const WatchOptions& opts, const std::atomic<bool>& interrupted)
+      : jobs_(jobs), plan_(plan), cache_(cache), slurm_(slurm), run_dir_(run_dir), reporter_(reporter), opts_(opts),
+        interrupted_(interrupted) {
+    for (size_t i = 0; i < plan.nodes.size(); ++i) index_[plan.nodes[i].id] = i;
+    for (size_t k = 0; k < jobs.size(); ++k) job_of_id_[jobs[k].job.id] = k;
+  }
+
+  bool run() {
+    for (;;) {
+      if (interrupted_.load()) {
+        for (size_t k = 0; k < jobs_.size(); ++k) cancel(k, "interrupted");
+        std::vector<std::string> ids;
+        for (auto& j : jobs_) ids.push_back(j.job.id);
+        reporter_.message(true, fmt::format("interrupted: cancelled the jobs of this run (scancel {})", fmt::join(ids, " ")));
+        return false;
+      }
+      try {
+        refresh(jobs_, slurm_, run_dir_);
+      } catch (const std::exception& e) {
+        reporter_.message(true, fmt::format("{} (asking again)", e.what()));  // a busy controller times out now and then
+      }
+      bool all_final = true;
+      for (size_t k = 0; k < jobs_.size(); ++k) all_final = update(k) && all_final;
+      if (all_final) return true;
+      sleep_a_poll();
+    }
+  }
+
+ private:
+  // Job k's news since the last poll, said; whether it has ended.
+  bool update(size_t k) {
+    JobView& j = jobs_[k];
+    bool running = false, failed = false;
+    size_t tasks_done = 0;
+    for (auto& t : j.tasks) {
+      running = running || t.state == TaskState::Running || t.state == TaskState::Done;
+      failed = failed || (t.final() && t.state != TaskState::Done && j.cancelled_why.empty());
+      tasks_done += t.state == TaskState::Done;
+    }
+    if (!running && !j.final() && queued_said_.insert(k).second) say_queued(j);
+    if (running && started_.insert(k).second)
+      for (auto& id : j.job.nodes)
+        if (index_.count(id)) reporter_.started(index_[id]);
+    if (j.job.tasks > 0 && started_.count(k)) show_frames(k, tasks_done);
+    if (failed && reported_.insert(k).second) report_failure(k);
+    return j.final();
+  }
+
+  void say_queued(const JobView& j) {
+    std::string why;
+    for (auto& t : j.tasks)
+      if (t.state == TaskState::Queued && !t.why.empty()) why = t.why;
+    reporter_.message(false, fmt::format("{}: queued as Slurm job {}{}{}", j.job.name, j.job.id,
+                                         j.job.tasks ? fmt::format(" ({} array tasks)", j.job.tasks) : "",
+                                         why.empty() ? "" : fmt::format(", waiting: {}", why)));
+  }
+
+  // An array job's frames in the cache, a line when something moved.
+  void show_frames(size_t k, size_t tasks_done) {
+    const JobView& j = jobs_[k];
+    const size_t first = index_.count(j.job.nodes.front()) ? index_[j.job.nodes.front()] : 0;
+    const PlanNode& pn = plan_.nodes[first];
+    size_t n = j.job.frames.value_or(0);
+    for (auto& t : j.tasks)
+      if (t.record && !t.record->nodes.empty()) n = std::max(n, t.record->nodes.front().sequence_frames);
+    const size_t have = n > 0 ? frames_in_cache(pn, cache_, n) : 0;
+    if (n > 0 && (have != shown_frames_[k] || tasks_done != shown_tasks_[k])) {
+      shown_frames_[k] = have, shown_tasks_[k] = tasks_done;
+      reporter_.progress(first, double(have), double(n), fmt::format("frames ({}/{} tasks done)", tasks_done, j.tasks.size()));
+    }
+  }
+
+  // The first failed task's error, then the jobs to cancel: all others, or
+  // (keep going) those waiting on this one.
+  void report_failure(size_t k) {
+    const JobView& j = jobs_[k];
+    for (auto& t : j.tasks)
+      if (t.final() && t.state != TaskState::Done) {
+        std::string err = t.why;
+        if (t.record)
+          for (auto& n : t.record->nodes)
+            if (!n.error.empty()) err = n.error;
+        reporter_.message(true, fmt::format("{}: job {} {}: {}", j.job.name, t.id, state_name(t.state), err));
+        break;
+      }
+    if (!opts_.keep_going) {
+      for (size_t m = 0; m < jobs_.size(); ++m)
+        if (m != k) cancel(m, "run stopped after a failure");
+    } else {
+      for (size_t m : dependents(k)) cancel(m, fmt::format("upstream job {} ({}) failed", j.job.id, j.job.name));
+    }
+  }
+
+  void cancel(size_t k, const std::string& why) {
+    JobView& j = jobs_[k];
     if (j.final() || !j.cancelled_why.empty()) return;
     j.cancelled_why = why;
-    slurm.cancel({j.job.id});
+    slurm_.cancel({j.job.id});
     for (auto& t : j.tasks)
       if (!t.final()) t.state = TaskState::Cancelled, t.why = why;
-  };
+  }
+
   // Jobs waiting, directly or not, on job k.
-  auto dependents = [&](size_t k) {
+  std::set<size_t> dependents(size_t k) {
     std::set<size_t> out{k};
     for (bool grew = true; grew;) {
       grew = false;
-      for (size_t m = 0; m < jobs.size(); ++m)
-        for (auto& a : jobs[m].job.after)
-          if (out.count(job_of_id[a]) && out.insert(m).second) grew = true;
+      for (size_t m = 0; m < jobs_.size(); ++m)
+        for (auto& a : jobs_[m].job.after)
+          if (out.count(job_of_id_[a]) && out.insert(m).second) grew = true;
     }
     out.erase(k);
     return out;
-  };
-  auto sleep_a_poll = [&] {
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(opts.poll_seconds);
-    while (std::chrono::steady_clock::now() < until && !interrupted.load()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  };
-  for (;;) {
-    if (interrupted.load()) {
-      for (size_t k = 0; k < jobs.size(); ++k) cancel(k, "interrupted");
-      std::vector<std::string> ids;
-      for (auto& j : jobs) ids.push_back(j.job.id);
-      reporter.message(true, fmt::format("interrupted: cancelled the jobs of this run (scancel {})", fmt::join(ids, " ")));
-      return false;
-    }
-    try {
-      refresh(jobs, slurm, run_dir);
-    } catch (const std::exception& e) {
-      reporter.message(true, fmt::format("{} (asking again)", e.what()));  // a busy controller times out now and then
-    }
-    bool all_final = true;
-    for (size_t k = 0; k < jobs.size(); ++k) {
-      JobView& j = jobs[k];
-      const size_t first = index.count(j.job.nodes.front()) ? index[j.job.nodes.front()] : 0;
-      bool running = false, failed = false;
-      size_t tasks_done = 0;
-      for (auto& t : j.tasks) {
-        running = running || t.state == TaskState::Running || t.state == TaskState::Done;
-        failed = failed || (t.final() && t.state != TaskState::Done && j.cancelled_why.empty());
-        tasks_done += t.state == TaskState::Done;
-      }
-      if (!running && !j.final() && queued_said.insert(k).second) {
-        std::string why;
-        for (auto& t : j.tasks)
-          if (t.state == TaskState::Queued && !t.why.empty()) why = t.why;
-        reporter.message(false, fmt::format("{}: queued as Slurm job {}{}{}", j.job.name, j.job.id,
-                                            j.job.tasks ? fmt::format(" ({} array tasks)", j.job.tasks) : "",
-                                            why.empty() ? "" : fmt::format(", waiting: {}", why)));
-      }
-      if (running && started.insert(k).second)
-        for (auto& id : j.job.nodes)
-          if (index.count(id)) reporter.started(index[id]);
-      if (j.job.tasks > 0 && started.count(k)) {
-        const PlanNode& pn = plan.nodes[first];
-        size_t n = j.job.frames.value_or(0);
-        for (auto& t : j.tasks)
-          if (t.record && !t.record->nodes.empty()) n = std::max(n, t.record->nodes.front().sequence_frames);
-        const size_t have = n > 0 ? frames_in_cache(pn, cache, n) : 0;
-        if (n > 0 && (have != shown_frames[k] || tasks_done != shown_tasks[k])) {  // a line when something moved
-          shown_frames[k] = have, shown_tasks[k] = tasks_done;
-          reporter.progress(first, double(have), double(n), fmt::format("frames ({}/{} tasks done)", tasks_done, j.tasks.size()));
-        }
-      }
-      if (failed && reported.insert(k).second) {
-        for (auto& t : j.tasks)
-          if (t.final() && t.state != TaskState::Done) {
-            std::string err = t.why;
-            if (t.record)
-              for (auto& n : t.record->nodes)
-                if (!n.error.empty()) err = n.error;
-            reporter.message(true, fmt::format("{}: job {} {}: {}", j.job.name, t.id, state_name(t.state), err));
-            break;
-          }
-        if (!opts.keep_going) {
-          for (size_t m = 0; m < jobs.size(); ++m)
-            if (m != k) cancel(m, "run stopped after a failure");
-        } else {
-          for (size_t m : dependents(k)) cancel(m, fmt::format("upstream job {} ({}) failed", j.job.id, j.job.name));
-        }
-      }
-      all_final = all_final && j.final();
-    }
-    if (all_final) return true;
-    sleep_a_poll();
   }
+
+  void sleep_a_poll() const {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(opts_.poll_seconds);
+    while (std::chrono::steady_clock::now() < until && !interrupted_.load()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+
+  std::vector<JobView>& jobs_;
+  const Plan& plan_;
+  const DiskCache& cache_;
+  const SlurmClient& slurm_;
+  const fs::path& run_dir_;
+  Reporter& reporter_;
+  const WatchOptions& opts_;
+  const std::atomic<bool>& interrupted_;
+  std::map<std::string, size_t> index_, job_of_id_;
+  std::set<size_t> started_, reported_, queued_said_;
+  std::map<size_t, size_t> shown_frames_, shown_tasks_;
+};
+
+}  // namespace
+
+bool watch_jobs(std::vector<JobView>& jobs, const Plan& plan, const DiskCache& cache, const SlurmClient& slurm,
+                const fs::path& run_dir, Reporter& reporter, const WatchOptions& opts, const std::atomic<bool>& interrupted) {
+  return JobWatcher(jobs, plan, cache, slurm, run_dir, reporter, opts, interrupted).run();
 }
 
 ClusterOutcome outcome_of(const std::vector<JobView>& jobs, const Plan& plan, const fs::path& run_dir) {

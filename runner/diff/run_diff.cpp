@@ -91,9 +91,10 @@ bool RunDiff::identical() const {
   return true;
 }
 
-RunDiff diff_runs(const RunRecord& A, const RunRecord& B) {
-  const json &a = A.run, &b = B.run;
-  RunDiff d;
+namespace {
+
+// The graph file or its contents, and the furrow that ran it.
+void diff_graph_and_version(const json& a, const json& b, RunDiff& d) {
   const std::string ga = a["graph"].value("file", ""), gb = b["graph"].value("file", "");
   const std::string ha = a["graph"].value("hash", ""), hb = b["graph"].value("hash", "");
   if (ga != gb) d.graph = ValueChange{"graph", ga, gb};
@@ -101,9 +102,11 @@ RunDiff diff_runs(const RunRecord& A, const RunRecord& B) {
   const std::string va = a["furrow"].value("version", "") + " " + a["furrow"].value("git", ""),
                     vb = b["furrow"].value("version", "") + " " + b["furrow"].value("git", "");
   if (va != vb) d.version = ValueChange{"furrow", va, vb};
+}
 
-  // Vars, per variant label (a sweep's variants are matched by their
-  // labels); a change every variant shares is said once, without a label.
+// Vars, per variant label (a sweep's variants are matched by their
+// labels); a change every variant shares is said once, without a label.
+void diff_vars(const json& a, const json& b, RunDiff& d) {
   std::map<std::string, json> variants_b;
   for (const json& v : array_at(b, "variants")) variants_b[v.value("label", "")] = v;
   std::set<std::string> labels_a;
@@ -138,14 +141,10 @@ RunDiff diff_runs(const RunRecord& A, const RunRecord& B) {
   }
   for (auto& [label, v] : variants_b)
     if (!labels_a.count(label)) d.vars.push_back({label + ": (variant)", std::nullopt, label});
+}
 
-  // --set: the ones one run was given and the other was not.
-  std::vector<std::pair<std::string, std::string>> sa, sb;
-  for (const json& s : array_at(a["run"], "sets")) sa.emplace_back(text_of(s), "given");
-  for (const json& s : array_at(b["run"], "sets")) sb.emplace_back(text_of(s), "given");
-  d.sets = changes(sa, sb);
-
-  // Nodes by id.
+// Nodes by id: the same key, other params (or type), or in one run only.
+void diff_nodes(const json& a, const json& b, RunDiff& d) {
   std::map<std::string, const json*> nodes_b;
   for (const json& n : array_at(b, "nodes")) nodes_b[n.value("id", "")] = &n;
   std::set<std::string> ids_a;
@@ -168,17 +167,17 @@ RunDiff diff_runs(const RunRecord& A, const RunRecord& B) {
   }
   for (const json& n : array_at(b, "nodes"))
     if (!ids_a.count(n.value("id", ""))) d.only_b.push_back(n.value("id", ""));
+}
 
-  // Outputs whose values differ.
+// Outputs whose values differ, and every metric side by side.
+void diff_outputs_and_metrics(const RunRecord& A, const RunRecord& B, RunDiff& d) {
   std::map<std::string, std::string> out_b;
-  for (const json& o : array_at(b, "outputs")) out_b[output_name(o)] = o.value("key", "");
-  for (const json& o : array_at(a, "outputs")) {
+  for (const json& o : array_at(B.run, "outputs")) out_b[output_name(o)] = o.value("key", "");
+  for (const json& o : array_at(A.run, "outputs")) {
     const std::string name = output_name(o);
     const auto it = out_b.find(name);
     if (it == out_b.end() || it->second != o.value("key", "")) d.outputs.push_back(name);
   }
-
-  // Metrics side by side.
   std::set<std::string> seen;
   auto value = [](const json& m, const std::string& k) -> std::optional<double> {
     if (!m.contains(k) || !m[k].is_number()) return std::nullopt;
@@ -187,6 +186,22 @@ RunDiff diff_runs(const RunRecord& A, const RunRecord& B) {
   for (const json* m : {&A.metrics, &B.metrics})
     for (auto& [k, v] : m->items())
       if (seen.insert(k).second) d.metrics.push_back({k, value(A.metrics, k), value(B.metrics, k)});
+}
+
+}  // namespace
+
+RunDiff diff_runs(const RunRecord& A, const RunRecord& B) {
+  const json &a = A.run, &b = B.run;
+  RunDiff d;
+  diff_graph_and_version(a, b, d);
+  diff_vars(a, b, d);
+  // --set: the ones one run was given and the other was not.
+  std::vector<std::pair<std::string, std::string>> sa, sb;
+  for (const json& s : array_at(a["run"], "sets")) sa.emplace_back(text_of(s), "given");
+  for (const json& s : array_at(b["run"], "sets")) sb.emplace_back(text_of(s), "given");
+  d.sets = changes(sa, sb);
+  diff_nodes(a, b, d);
+  diff_outputs_and_metrics(A, B, d);
   return d;
 }
 
