@@ -558,13 +558,24 @@ class Loader {
     const ParsedFile* inc = parse(path.string(), loc_of(f.path, file_node));
     if (!inc) return;
     includes_.insert(prefix + name);
+    const Inherited inner = inherited_by(f, *inc, name, rel, vars_node, lookup, here);
+    std::string inner_prefix = prefix + name + "/";
+    size_t before = out.order.size();
+    expand(*inc, inner_prefix, inner, out, overrides, used_overrides);
+    if (in_node && in_node.IsMap()) wire_inputs(f, prefix, name, in_node, before, lookup, out);
+  }
+
+  // What an included file receives: the vars its include sets (each must be
+  // one it declares), and those it declares that the files above have.
+  Inherited inherited_by(const ParsedFile& f, const ParsedFile& inc, const std::string& name, const std::string& rel,
+                         const YAML::Node& vars_node, const Lookup& lookup, const Inherited& here) {
     Inherited inner;
     inner.stack = here.stack;
     inner.ambient = here.ambient;
     std::set<std::string> declared;
-    if (auto dv = inc->root["vars"]; dv && dv.IsMap())
+    if (auto dv = inc.root["vars"]; dv && dv.IsMap())
       for (auto kv : dv) declared.insert(kv.first.as<std::string>(""));
-    const std::set<std::string> paths = path_vars(*inc);
+    const std::set<std::string> paths = path_vars(inc);
     if (vars_node && vars_node.IsMap()) {
       for (auto kv : vars_node) {
         auto vn = kv.first.as<std::string>("");
@@ -587,27 +598,30 @@ class Loader {
           put(inner.vars, vn, paths.count(vn) ? anchored(a->second.value, a->second.dir) : a->second.value);
           put(inner.origins, vn, a->second.written);
         }
-    std::string inner_prefix = prefix + name + "/";
-    size_t before = out.order.size();
-    expand(*inc, inner_prefix, inner, out, overrides, used_overrides);
-    // Wire the includer's connections into the included nodes' open inputs.
-    if (in_node && in_node.IsMap())
-      for (auto kv : in_node) {
-        std::string target = kv.first.as<std::string>("");
-        auto dot = target.rfind('.');
-        SourceLoc tl = loc_of(f.path, kv.first);
-        std::string inner_id = inner_prefix + target.substr(0, dot == std::string::npos ? 0 : dot);
-        auto it = out.nodes.find(inner_id);
-        if (dot == std::string::npos || it == out.nodes.end()) {
-          std::vector<std::string> cands;
-          for (size_t i = before; i < out.order.size(); ++i) cands.push_back(out.order[i].substr(inner_prefix.size()));
-          d_.error(tl, fmt::format("include '{}': in: '{}' must name an included node's input as node.port{}", name,
-                                   target, did_you_mean(target.substr(0, dot), cands)));
-          continue;
-        }
-        auto ref = subst(kv.second, f.path, lookup);
-        it->second.inputs[target.substr(dot + 1)] = parse_ref(ref.Scalar(), prefix, loc_of(f.path, kv.second));
+    return inner;
+  }
+
+  // The includer's connections into the included nodes' open inputs (the
+  // include's in:), the nodes added since `before`.
+  void wire_inputs(const ParsedFile& f, const std::string& prefix, const std::string& name, const YAML::Node& in_node, size_t before,
+                   const Lookup& lookup, Variant& out) {
+    const std::string inner_prefix = prefix + name + "/";
+    for (auto kv : in_node) {
+      std::string target = kv.first.as<std::string>("");
+      auto dot = target.rfind('.');
+      SourceLoc tl = loc_of(f.path, kv.first);
+      std::string inner_id = inner_prefix + target.substr(0, dot == std::string::npos ? 0 : dot);
+      auto it = out.nodes.find(inner_id);
+      if (dot == std::string::npos || it == out.nodes.end()) {
+        std::vector<std::string> cands;
+        for (size_t i = before; i < out.order.size(); ++i) cands.push_back(out.order[i].substr(inner_prefix.size()));
+        d_.error(tl, fmt::format("include '{}': in: '{}' must name an included node's input as node.port{}", name,
+                                 target, did_you_mean(target.substr(0, dot), cands)));
+        continue;
       }
+      auto ref = subst(kv.second, f.path, lookup);
+      it->second.inputs[target.substr(dot + 1)] = parse_ref(ref.Scalar(), prefix, loc_of(f.path, kv.second));
+    }
   }
 
  public:
@@ -747,22 +761,21 @@ std::string output_type(const NodeDef& n, const std::string& port) {
   return n.foreach_ports.empty() ? p->type : seq_type(p->type);
 }
 
-GraphDef load_graph(const std::string& file, const LoadOptions& opts) {
-  Diagnostics d;
-  Loader loader(d);
-  GraphDef g;
-  g.file = file;
-  g.abs_file = fs::absolute(file).lexically_normal().string();
-  const ParsedFile* top = loader.parse(file, {});
-  if (!top) throw GraphError(d);
+namespace {
 
-  // --set name=value: a var if there is no dot, else node.param.
+// --set name=value: a var if there is no dot, else node.param.
+std::vector<Assignment> parse_sets(const std::vector<std::string>& given, Diagnostics& d) {
   std::vector<Assignment> sets;
-  for (auto& s : opts.sets) {
+  for (auto& s : given) {
     auto eq = s.find('=');
-    if (eq == std::string::npos || eq == 0) { d.error({"--set " + s, 0, 0}, "--set expects name=value or node.param=value"); continue; }
+    if (eq == std::string::npos || eq == 0) {
+      d.error({"--set " + s, 0, 0}, "--set expects name=value or node.param=value");
+      continue;
+    }
     YAML::Node v;
-    try { v = YAML::Load(s.substr(eq + 1)); } catch (const YAML::Exception& e) {
+    try {
+      v = YAML::Load(s.substr(eq + 1));
+    } catch (const YAML::Exception& e) {
       d.error({"--set " + s, 0, 0}, "value is not valid YAML: " + e.msg);
       continue;
     }
@@ -773,7 +786,64 @@ GraphDef load_graph(const std::string& file, const LoadOptions& opts) {
     if (v.IsNull()) v = YAML::Node(std::string());
     sets.push_back({s.substr(0, eq), v, SourceLoc{"--set " + s, 0, 0}});
   }
+  return sets;
+}
 
+// One sweep variant: its assignments and the --sets (vars, or node params
+// by the node's id) applied, the files expanded, outputs read, validated.
+Variant load_variant(Loader& loader, const ParsedFile& top, const std::string& file, const std::vector<Assignment>& sweep,
+                     const std::vector<Assignment>& sets, const std::set<std::string>& declared_vars, Diagnostics& d) {
+  Variant v;
+  Scope var_over;
+  Origins var_origins;
+  ParamOverrides param_over;
+  std::vector<std::string> labels;
+  auto apply = [&](const Assignment& a) {
+    auto dot = a.name.rfind('.');
+    if (dot == std::string::npos) {
+      if (!declared_vars.count(a.name))
+        d.error(a.loc, fmt::format("no var '{}' in {}{}", a.name, file, did_you_mean(a.name, {declared_vars.begin(), declared_vars.end()})));
+      put(var_over, a.name, a.value);
+      put(var_origins, a.name, a.loc);
+    } else {
+      put(param_over[a.name.substr(0, dot)], a.name.substr(dot + 1), std::pair{a.value, a.loc});
+    }
+  };
+  for (auto& a : sweep) {
+    apply(a);
+    v.assignments.emplace_back(a.name, scalar_text(a.value));
+    labels.push_back(a.name + "=" + scalar_text(a.value));
+  }
+  for (auto& a : sets) apply(a);
+  for (size_t i = 0; i < labels.size(); ++i) v.label += (i ? "," : "") + labels[i];
+  std::set<std::string> used;
+  loader.begin_variant();
+  Loader::Inherited top_level;
+  top_level.vars = var_over;
+  top_level.origins = var_origins;
+  loader.expand(top, "", top_level, v, param_over, used);
+  for (auto& [node, by_param] : param_over)
+    if (!used.count(node)) {
+      std::vector<std::string> ids(v.order.begin(), v.order.end());
+      d.error(by_param.begin()->second.second, fmt::format("no node '{}' to set a param on{}", node, did_you_mean(node, ids)));
+    }
+  read_outputs(top, loader, v, d);
+  v.includes = loader.includes();
+  validate_variant(v, d);
+  return v;
+}
+
+}  // namespace
+
+GraphDef load_graph(const std::string& file, const LoadOptions& opts) {
+  Diagnostics d;
+  Loader loader(d);
+  GraphDef g;
+  g.file = file;
+  g.abs_file = fs::absolute(file).lexically_normal().string();
+  const ParsedFile* top = loader.parse(file, {});
+  if (!top) throw GraphError(d);
+  std::vector<Assignment> sets = parse_sets(opts.sets, d);
   std::set<std::string> declared_vars;
   if (auto dv = top->root["vars"]; dv && dv.IsMap())
     for (auto kv : dv) declared_vars.insert(kv.first.as<std::string>(""));
@@ -781,49 +851,7 @@ GraphDef load_graph(const std::string& file, const LoadOptions& opts) {
   const std::set<std::string> top_paths = Loader::path_vars(*top);
   for (auto& a : sets)
     if (top_paths.count(a.name)) a.value = Loader::anchored(a.value, fs::current_path());
-
-  auto sweep_variants = expand_sweep(top->root, top->path, d);
-  for (auto& sweep : sweep_variants) {
-    Variant v;
-    Scope var_over;
-    Origins var_origins;
-    ParamOverrides param_over;
-    std::vector<std::string> labels;
-    auto apply = [&](const Assignment& a) {
-      auto dot = a.name.rfind('.');
-      if (dot == std::string::npos) {
-        if (!declared_vars.count(a.name))
-          d.error(a.loc, fmt::format("no var '{}' in {}{}", a.name, file,
-                                     did_you_mean(a.name, {declared_vars.begin(), declared_vars.end()})));
-        put(var_over, a.name, a.value);
-        put(var_origins, a.name, a.loc);
-      } else {
-        put(param_over[a.name.substr(0, dot)], a.name.substr(dot + 1), std::pair{a.value, a.loc});
-      }
-    };
-    for (auto& a : sweep) {
-      apply(a);
-      v.assignments.emplace_back(a.name, scalar_text(a.value));
-      labels.push_back(a.name + "=" + scalar_text(a.value));
-    }
-    for (auto& a : sets) apply(a);
-    for (size_t i = 0; i < labels.size(); ++i) v.label += (i ? "," : "") + labels[i];
-    std::set<std::string> used;
-    loader.begin_variant();
-    Loader::Inherited top_level;
-    top_level.vars = var_over;
-    top_level.origins = var_origins;
-    loader.expand(*top, "", top_level, v, param_over, used);
-    for (auto& [node, by_param] : param_over)
-      if (!used.count(node)) {
-        std::vector<std::string> ids(v.order.begin(), v.order.end());
-        d.error(by_param.begin()->second.second, fmt::format("no node '{}' to set a param on{}", node, did_you_mean(node, ids)));
-      }
-    read_outputs(*top, loader, v, d);
-    v.includes = loader.includes();
-    validate_variant(v, d);
-    g.variants.push_back(std::move(v));
-  }
+  for (auto& sweep : expand_sweep(top->root, top->path, d)) g.variants.push_back(load_variant(loader, *top, file, sweep, sets, declared_vars, d));
   g.file_hash = loader.file_hash().hex();
 
   // The same mistake shows once, not once per sweep variant.

@@ -32,90 +32,111 @@ std::string scalar_text(const YAML::Node& n) {
   return e.c_str();
 }
 
-std::optional<ParamValue> param_from_yaml(const ParamSpec& p, const YAML::Node& n, const SourceLoc& at, const std::string& who,
-                                        Diagnostics& d) {
-  auto fail = [&](const std::string& what) -> std::optional<ParamValue> {
-    d.error(at, fmt::format("{}: param '{}' {}", who, p.name, what));
-    return std::nullopt;
-  };
-  auto want = [&](const char* kind) {
-    return fmt::format("expects {}, got '{}'", kind, scalar_text(n));
-  };
-  std::optional<ParamValue> v;
-  try {
-    switch (p.kind) {
-      case ParamKind::Bool: {
-        if (!n.IsScalar()) return fail(want("true or false"));
-        bool b;
-        if (!YAML::convert<bool>::decode(n, b)) return fail(want("true or false"));
-        v = b;
-        break;
-      }
-      case ParamKind::Int: {
-        if (!n.IsScalar()) return fail(want("an integer"));
-        int64_t i;
-        if (!YAML::convert<int64_t>::decode(n, i)) {
-          double d;  // accept 3.0 but not 3.5
-          if (YAML::convert<double>::decode(n, d) && d == double(int64_t(d))) i = int64_t(d);
-          else return fail(want("an integer"));
-        }
-        v = i;
-        break;
-      }
-      case ParamKind::Float: {
-        double d;
-        if (!n.IsScalar() || !YAML::convert<double>::decode(n, d)) return fail(want("a number"));
-        v = d;
-        break;
-      }
-      case ParamKind::String:
-      case ParamKind::Choice:
-        if (!n.IsScalar()) return fail(want("a string"));
-        v = n.Scalar();
-        break;
-      case ParamKind::Path: {
-        if (!n.IsScalar()) return fail(want("a path"));
-        fs::path path = n.Scalar();
-        // A required path left empty (often a var nobody set) names no file;
-        // said here, not later as "unknown mesh format ''".
-        if (path.empty() && !p.default_value) return fail("is required and empty (set it, or the var that fills it)");
-        // Relative paths are relative to the file that wrote them.
-        if (!path.empty() && path.is_relative() && at.line > 0)
-          path = fs::absolute(at.file).parent_path() / path;
-        v = path.empty() ? std::string() : path.lexically_normal().string();
-        break;
-      }
-      case ParamKind::FloatList: {
-        std::vector<double> l;
-        auto one = [&](const YAML::Node& e) {
-          double d;
-          if (!e.IsScalar() || !YAML::convert<double>::decode(e, d)) return false;
-          l.push_back(d);
-          return true;
-        };
-        if (n.IsSequence()) { for (auto e : n) if (!one(e)) return fail(want("a list of numbers")); }
-        else if (!one(n)) return fail(want("a list of numbers"));
-        v = l;
-        break;
-      }
-      case ParamKind::StringList: {
-        std::vector<std::string> l;
-        if (n.IsSequence()) { for (auto e : n) l.push_back(scalar_text(e)); }
-        else if (n.IsScalar()) l.push_back(n.Scalar());
-        // A map is its entries as key=value, in order: `{forehead: 1.5}`
-        // means what `[forehead=1.5]` does, for params of named values (not
-        // for a list of choices, whose entries are names alone).
-        else if (n.IsMap() && p.choices.empty()) { for (auto kv : n) l.push_back(scalar_text(kv.first) + "=" + scalar_text(kv.second)); }
-        else return fail(want("a list of strings"));
-        v = l;
-        break;
-      }
+namespace {
+
+// A conversion's outcome: the value, or what is wrong with the YAML.
+struct Converted {
+  std::optional<ParamValue> value;
+  std::string error;
+};
+Converted wrong(const char* kind, const YAML::Node& n) { return {std::nullopt, fmt::format("expects {}, got '{}'", kind, scalar_text(n))}; }
+
+Converted scalar_value(const ParamSpec& p, const YAML::Node& n) {
+  switch (p.kind) {
+    case ParamKind::Bool: {
+      bool b;
+      if (!n.IsScalar() || !YAML::convert<bool>::decode(n, b)) return wrong("true or false", n);
+      return {b, ""};
     }
-  } catch (const YAML::Exception& e) {
-    return fail(want(param_kind_name(p.kind)));
+    case ParamKind::Int: {
+      if (!n.IsScalar()) return wrong("an integer", n);
+      int64_t i;
+      if (!YAML::convert<int64_t>::decode(n, i)) {
+        double d;  // accept 3.0 but not 3.5
+        if (YAML::convert<double>::decode(n, d) && d == double(int64_t(d))) i = int64_t(d);
+        else return wrong("an integer", n);
+      }
+      return {i, ""};
+    }
+    case ParamKind::Float: {
+      double d;
+      if (!n.IsScalar() || !YAML::convert<double>::decode(n, d)) return wrong("a number", n);
+      return {d, ""};
+    }
+    default:  // String, Choice
+      if (!n.IsScalar()) return wrong("a string", n);
+      return {n.Scalar(), ""};
   }
-  if (auto err = p.check(*v); !err.empty()) return fail(err);
-  return v;
+}
+
+// Relative paths are relative to the file that wrote them.
+Converted path_value(const ParamSpec& p, const YAML::Node& n, const SourceLoc& at) {
+  if (!n.IsScalar()) return wrong("a path", n);
+  fs::path path = n.Scalar();
+  // A required path left empty (often a var nobody set) names no file;
+  // said here, not later as "unknown mesh format ''".
+  if (path.empty() && !p.default_value) return {std::nullopt, "is required and empty (set it, or the var that fills it)"};
+  if (!path.empty() && path.is_relative() && at.line > 0) path = fs::absolute(at.file).parent_path() / path;
+  return {path.empty() ? std::string() : path.lexically_normal().string(), ""};
+}
+
+Converted float_list(const YAML::Node& n) {
+  std::vector<double> l;
+  auto one = [&](const YAML::Node& e) {
+    double d;
+    if (!e.IsScalar() || !YAML::convert<double>::decode(e, d)) return false;
+    l.push_back(d);
+    return true;
+  };
+  if (n.IsSequence()) {
+    for (auto e : n)
+      if (!one(e)) return wrong("a list of numbers", n);
+  } else if (!one(n)) {
+    return wrong("a list of numbers", n);
+  }
+  return {l, ""};
+}
+
+Converted string_list(const ParamSpec& p, const YAML::Node& n) {
+  std::vector<std::string> l;
+  if (n.IsSequence()) {
+    for (auto e : n) l.push_back(scalar_text(e));
+  } else if (n.IsScalar()) {
+    l.push_back(n.Scalar());
+  } else if (n.IsMap() && p.choices.empty()) {
+    // A map is its entries as key=value, in order: `{forehead: 1.5}` means
+    // what `[forehead=1.5]` does, for params of named values (not for a
+    // list of choices, whose entries are names alone).
+    for (auto kv : n) l.push_back(scalar_text(kv.first) + "=" + scalar_text(kv.second));
+  } else {
+    return wrong("a list of strings", n);
+  }
+  return {l, ""};
+}
+
+Converted converted(const ParamSpec& p, const YAML::Node& n, const SourceLoc& at) {
+  switch (p.kind) {
+    case ParamKind::Path: return path_value(p, n, at);
+    case ParamKind::FloatList: return float_list(n);
+    case ParamKind::StringList: return string_list(p, n);
+    default: return scalar_value(p, n);
+  }
+}
+
+}  // namespace
+
+std::optional<ParamValue> param_from_yaml(const ParamSpec& p, const YAML::Node& n, const SourceLoc& at, const std::string& who,
+                                          Diagnostics& d) {
+  Converted c;
+  try {
+    c = converted(p, n, at);
+  } catch (const YAML::Exception&) {
+    c = wrong(param_kind_name(p.kind), n);
+  }
+  if (c.value)
+    if (auto err = p.check(*c.value); !err.empty()) c = {std::nullopt, err};
+  if (!c.value) d.error(at, fmt::format("{}: param '{}' {}", who, p.name, c.error));
+  return c.value;
 }
 
 }  // namespace furrow

@@ -39,6 +39,51 @@ std::string host_name() {
 }
 }  // namespace
 
+namespace {
+
+// The job's nodes, checked against the plan as it is now (the same ids and
+// keys it was submitted with), into `only` (an array task: its chunk of a
+// foreach node's frames). Returns why the job cannot run, or "".
+std::string select_work(const Plan& plan, const JobArgs& a, WorkSelection& only, std::vector<size_t>& mine) {
+  std::map<std::string, size_t> index;
+  for (size_t i = 0; i < plan.nodes.size(); ++i) index[plan.nodes[i].id] = i;
+  long task = a.task;
+  if (task < 0 && a.tasks > 0) {
+    const std::string t = env_or("SLURM_ARRAY_TASK_ID", "");
+    if (t.empty()) return "an array task needs --task or $SLURM_ARRAY_TASK_ID";
+    task = std::strtol(t.c_str(), nullptr, 10);
+  }
+  if (a.tasks > 0 && (task < 0 || size_t(task) >= a.tasks)) return fmt::format("task {} is outside the array's 0..{}", task, a.tasks - 1);
+  for (size_t k = 0; k < a.nodes.size(); ++k) {
+    auto it = index.find(a.nodes[k]);
+    if (it == index.end()) return fmt::format("the graph has no node '{}' now: it changed since the run was submitted", a.nodes[k]);
+    const PlanNode& pn = plan.nodes[it->second];
+    if (k < a.keys.size() && pn.key.hex() != a.keys[k])
+      return fmt::format("node '{}' has another key now ({}; submitted as {}): the graph, a --set or an input file changed "
+                         "since the run was submitted", pn.id, pn.key.short_hex(), a.keys[k].substr(0, 12));
+    if (a.tasks > 0 && pn.foreach()) only.select(it->second, FrameChunks{a.frames_per_task, size_t(task), a.tasks});
+    else only.select(it->second);
+    mine.push_back(it->second);
+  }
+  return "";
+}
+
+// What the job's record says of one of its nodes.
+NodeOutcome outcome_of(const std::string& id, const NodeResult& r, bool interrupted) {
+  NodeOutcome n;
+  n.id = id;
+  n.status = interrupted && r.status == NodeStatus::Skipped ? "interrupted" : status_name(r.status);
+  n.seconds = r.seconds;
+  n.frames = r.frames;
+  n.frames_reused = r.frames_cached;
+  n.sequence_frames = r.sequence_frames;
+  n.partial = r.partial;
+  n.error = r.error;
+  return n;
+}
+
+}  // namespace
+
 int cmd_job(const Common& c, const JobArgs& a) {
   install_interrupt_handler();
   const auto t0 = std::chrono::steady_clock::now();
@@ -68,30 +113,9 @@ int cmd_job(const Common& c, const JobArgs& a) {
   if (!planned) return refuse("the graph does not plan (see this job's log)");
   const Plan& plan = *planned;
 
-  std::map<std::string, size_t> index;
-  for (size_t i = 0; i < plan.nodes.size(); ++i) index[plan.nodes[i].id] = i;
-  long task = a.task;
-  if (task < 0 && a.tasks > 0) {
-    const std::string t = env_or("SLURM_ARRAY_TASK_ID", "");
-    if (t.empty()) return refuse("an array task needs --task or $SLURM_ARRAY_TASK_ID");
-    task = std::strtol(t.c_str(), nullptr, 10);
-  }
-  if (a.tasks > 0 && (task < 0 || size_t(task) >= a.tasks))
-    return refuse(fmt::format("task {} is outside the array's 0..{}", task, a.tasks - 1));
-
   WorkSelection only(plan.nodes.size());
   std::vector<size_t> mine;
-  for (size_t k = 0; k < a.nodes.size(); ++k) {
-    auto it = index.find(a.nodes[k]);
-    if (it == index.end()) return refuse(fmt::format("the graph has no node '{}' now: it changed since the run was submitted", a.nodes[k]));
-    const PlanNode& pn = plan.nodes[it->second];
-    if (k < a.keys.size() && pn.key.hex() != a.keys[k])
-      return refuse(fmt::format("node '{}' has another key now ({}; submitted as {}): the graph, a --set or an input file changed "
-                                "since the run was submitted", pn.id, pn.key.short_hex(), a.keys[k].substr(0, 12)));
-    if (a.tasks > 0 && pn.foreach()) only.select(it->second, FrameChunks{a.frames_per_task, size_t(task), a.tasks});
-    else only.select(it->second);
-    mine.push_back(it->second);
-  }
+  if (const std::string why = select_work(plan, a, only, mine); !why.empty()) return refuse(why);
 
   RunOptions opts;
   opts.jobs = a.jobs;
@@ -102,19 +126,7 @@ int cmd_job(const Common& c, const JobArgs& a) {
   Executor ex(plan, cache, opts, *reporter);
   ex.run();
   reporter.reset();
-  for (size_t i : mine) {
-    const NodeResult& r = ex.results()[i];
-    NodeOutcome n;
-    n.id = plan.nodes[i].id;
-    n.status = ex.interrupted() && r.status == NodeStatus::Skipped ? "interrupted" : status_name(r.status);
-    n.seconds = r.seconds;
-    n.frames = r.frames;
-    n.frames_reused = r.frames_cached;
-    n.sequence_frames = r.sequence_frames;
-    n.partial = r.partial;
-    n.error = r.error;
-    rec.nodes.push_back(n);
-  }
+  for (size_t i : mine) rec.nodes.push_back(outcome_of(plan.nodes[i].id, ex.results()[i], ex.interrupted()));
   std::fputs(("\n" + summary_table(plan, ex.results())).c_str(), stderr);
   if (ex.interrupted()) return finish("interrupted", kInterrupted);
   bool failed = false;

@@ -83,3 +83,10 @@ target_link_libraries(test_exr PRIVATE opencv_imgcodecs)
 # The run page: its data and, in headless Chromium, how it loads and draws.
 furrow_test(test_report test_report.cpp)
 target_link_libraries(test_report PRIVATE furrow_mesh_io opencv_imgcodecs opencv_imgproc opencv_videoio)
+
+# Code to live in: no function over 80 lines outside the tests
+# (scripts/check-function-length.sh, universal-ctags), and the check itself
+# finds an 81-line function. Skipped (77) without ctags.
+add_test(NAME Code.NoFunctionOver80LinesOutsideTests COMMAND sh ${PROJECT_SOURCE_DIR}/scripts/check-function-length.sh ${PROJECT_SOURCE_DIR} 80)
+add_test(NAME Code.TheFunctionLengthCheckFindsAnOverlongFunction COMMAND sh ${PROJECT_SOURCE_DIR}/scripts/check-function-length.sh --self-test)
+set_tests_properties(Code.NoFunctionOver80LinesOutsideTests Code.TheFunctionLengthCheckFindsAnOverlongFunction PROPERTIES SKIP_RETURN_CODE 77)

@@ -309,101 +309,124 @@ std::string VideoCheck::describe() const {
   return s;
 }
 
-IngestResult ingest_capture(const fs::path& path, const IngestOptions& o, const std::function<void(int, int)>& progress,
-                            const FrameSink& sink) {
-  IngestResult r;
-  int emitted = 0;
-  const auto full = [&] { return o.max_frames > 0 && emitted >= o.max_frames; };
-  auto emit = [&](CaptureFrame&& f) {
+namespace {
+
+// Where ingested frames go: the sink, or the result's frames; at most
+// max_frames of them (0: all).
+struct FrameEmitter {
+  IngestResult& r;
+  const FrameSink& sink;
+  int max_frames = 0, emitted = 0;
+  bool full() const { return max_frames > 0 && emitted >= max_frames; }
+  void emit(CaptureFrame&& f) {
     if (full()) return;
     ++emitted;
     if (sink) sink(std::move(f));
     else r.frames.push_back(std::move(f));
+  }
+};
+
+// A plain video: frames only. The kept frames follow from the rate and the
+// count the container states; one that states none is decoded whole first
+// (its thumbnails held), as the count is known only at its end.
+void ingest_video(const fs::path& path, const IngestOptions& o, const std::function<void(int, int)>& progress, FrameEmitter& out) {
+  double fps = 0;
+  std::map<int, cv::Mat> held;
+  bool stated = false;
+  const auto keep_of = [&](double f, int count) -> std::vector<int> {
+    if (!(f > 0)) throw CaptureError(path.string() + ": the video does not state its frame rate");
+    stated = count > 0;
+    if (!stated) return {};
+    return resample_frames(count, f, o.fps);
   };
-  if (fs::is_regular_file(path)) {  // a plain video: frames only
-    double fps = 0;
-    // The kept frames follow from the rate and the count the container
-    // states; one that states none is decoded whole first (its thumbnails
-    // held), as the count is known only at its end.
-    std::map<int, cv::Mat> held;
-    bool stated = false;
-    const auto keep_of = [&](double f, int count) -> std::vector<int> {
-      if (!(f > 0)) throw CaptureError(path.string() + ": the video does not state its frame rate");
-      stated = count > 0;
-      if (!stated) return {};
-      return resample_frames(count, f, o.fps);
-    };
-    const auto frame_of = [&](int i, cv::Mat&& thumb) {
-      CaptureFrame f;
-      f.subject = path.stem().string();
-      f.source_frame = i, f.time = i / fps, f.thumbnail = std::move(thumb);
-      return f;
-    };
-    const VideoCheck check = decode_video(path, keep_of, &fps, o.thumbnail_width, [&](int i, cv::Mat&& thumb) {
-      if (stated) emit(frame_of(i, std::move(thumb)));
-      else held[i] = std::move(thumb);
-    }, progress);
-    r.source_frames = check.decoded;
-    if (!check.intact()) {
-      if (o.strict) throw CaptureError(check.describe());
-      r.damaged.push_back(check);
+  const auto frame_of = [&](int i, cv::Mat&& thumb) {
+    CaptureFrame f;
+    f.subject = path.stem().string();
+    f.source_frame = i, f.time = i / fps, f.thumbnail = std::move(thumb);
+    return f;
+  };
+  const VideoCheck check = decode_video(path, keep_of, &fps, o.thumbnail_width, [&](int i, cv::Mat&& thumb) {
+    if (stated) out.emit(frame_of(i, std::move(thumb)));
+    else held[i] = std::move(thumb);
+  }, progress);
+  out.r.source_frames = check.decoded;
+  if (!check.intact()) {
+    if (o.strict) throw CaptureError(check.describe());
+    out.r.damaged.push_back(check);
+  }
+  if (!stated)
+    for (int i : resample_frames(out.r.source_frames, fps, o.fps)) out.emit(frame_of(i, std::move(held[i])));
+}
+
+// Frame i's coarse positions and displacement (from the detailed positions
+// or the capture's own per-frame displacement) on the capture's topology.
+void read_frame_geometry(const CaptureInfo& c, const fs::path& folder, int i, const TriMesh& topology, CaptureFrame& f) {
+  const size_t nv = topology.n_vertices();
+  f.coarse = read_positions(c, c.coarse, i, nv);
+  if (!c.detailed.empty()) {
+    f.displacement = normal_displacement(topology, f.coarse, read_positions(c, c.detailed, i, nv));
+  } else if (!c.displacement.empty()) {
+    const fs::path file = folder / frame_file(c.displacement, i);
+    if (!fs::exists(file)) throw CaptureError(fmt::format("{}: frame {}: {} is missing", (folder / "capture.yaml").string(), i, file.string()));
+    const auto d = read_npy_f32(file);
+    if (d.size() != nv) throw CaptureError(fmt::format("{}: frame {}: {} values for {} vertices", file.string(), i, d.size(), nv));
+    f.displacement = Eigen::Map<const Eigen::VectorXf>(d.data(), Eigen::Index(d.size())).cast<double>();
+  }
+}
+
+// One capture folder: its topology (the same in every folder), each kept
+// frame paired with its meshes and handed on as it is decoded. The checks
+// come at the video's end: a video that decodes short fails the ingest,
+// frames handed on before included.
+void ingest_folder(const fs::path& folder, const IngestOptions& o, const std::function<void(int, int)>& progress, FrameEmitter& out) {
+  IngestResult& r = out.r;
+  const CaptureInfo c = read_capture_info(folder);
+  const bool has_geometry = !c.coarse.empty();
+  if (has_geometry) {
+    MeshReadOptions ro;
+    TriMesh topo = read_mesh(folder / c.topology, ro);
+    if (r.topology.n_vertices() == 0) {
+      r.topology = topo;
+      r.expression_names = c.expression_names;
+    } else if (topo.n_vertices() != r.topology.n_vertices() || topo.n_faces() != r.topology.n_faces()) {
+      throw CaptureError((folder / c.topology).string() + ": topology differs from the first capture's");
     }
-    if (!stated)
-      for (int i : resample_frames(r.source_frames, fps, o.fps)) emit(frame_of(i, std::move(held[i])));
+  }
+  const std::optional<WeightsTable> weights = c.weights.empty() ? std::nullopt : std::optional<WeightsTable>(read_weights(c));
+  const std::vector<int> keep = resample_frames(c.frames, c.fps, o.fps);
+  const VideoCheck check = decode_video(folder / c.video, [&](double, int) { return keep; }, nullptr, o.thumbnail_width,
+                                        [&](int i, cv::Mat&& thumb) {
+    if (out.full()) return;
+    CaptureFrame f;
+    f.subject = c.subject, f.source_frame = i, f.time = i / c.fps, f.thumbnail = std::move(thumb), f.age = c.age;
+    if (has_geometry) read_frame_geometry(c, folder, i, r.topology, f);
+    if (weights) weights->apply(f);
+    out.emit(std::move(f));
+  }, progress);
+  // A capture's frames pair with its meshes by index: a skipped frame
+  // would shift every later one.
+  if (!check.complete()) throw CaptureError(check.describe() + " (a capture folder's frames pair with its meshes by index)");
+  if (!check.intact()) {  // every frame there, some patched over by the decoder: the pairing holds
+    if (o.strict) throw CaptureError(check.describe());
+    r.damaged.push_back(check);
+  }
+  if (check.decoded != c.frames)
+    throw CaptureError(fmt::format("{}: the video has {} frames, capture.yaml says {}", (folder / c.video).string(), check.decoded,
+                                   c.frames));
+  r.source_frames += check.decoded;
+}
+
+}  // namespace
+
+IngestResult ingest_capture(const fs::path& path, const IngestOptions& o, const std::function<void(int, int)>& progress,
+                            const FrameSink& sink) {
+  IngestResult r;
+  FrameEmitter out{r, sink, o.max_frames};
+  if (fs::is_regular_file(path)) {
+    ingest_video(path, o, progress, out);
     return r;
   }
-  for (const fs::path& folder : capture_folders(path)) {
-    const CaptureInfo c = read_capture_info(folder);
-    const bool has_geometry = !c.coarse.empty();
-    if (has_geometry) {
-      MeshReadOptions ro;
-      TriMesh topo = read_mesh(folder / c.topology, ro);
-      if (r.topology.n_vertices() == 0) {
-        r.topology = topo;
-        r.expression_names = c.expression_names;
-      } else if (topo.n_vertices() != r.topology.n_vertices() || topo.n_faces() != r.topology.n_faces()) {
-        throw CaptureError((folder / c.topology).string() + ": topology differs from the first capture's");
-      }
-    }
-    const std::optional<WeightsTable> weights = c.weights.empty() ? std::nullopt : std::optional<WeightsTable>(read_weights(c));
-    const std::vector<int> keep = resample_frames(c.frames, c.fps, o.fps);
-    // Each kept frame is paired with its meshes and handed on as it is
-    // decoded. The checks below come at the video's end: a video that
-    // decodes short fails the ingest, frames handed on before included.
-    const VideoCheck check = decode_video(folder / c.video, [&](double, int) { return keep; }, nullptr, o.thumbnail_width,
-                                          [&](int i, cv::Mat&& thumb) {
-      if (full()) return;
-      CaptureFrame f;
-      f.subject = c.subject, f.source_frame = i, f.time = i / c.fps, f.thumbnail = std::move(thumb), f.age = c.age;
-      if (has_geometry) {
-        const size_t nv = r.topology.n_vertices();
-        f.coarse = read_positions(c, c.coarse, i, nv);
-        if (!c.detailed.empty()) {
-          f.displacement = normal_displacement(r.topology, f.coarse, read_positions(c, c.detailed, i, nv));
-        } else if (!c.displacement.empty()) {
-          const fs::path file = folder / frame_file(c.displacement, i);
-          if (!fs::exists(file)) throw CaptureError(fmt::format("{}: frame {}: {} is missing", (folder / "capture.yaml").string(), i, file.string()));
-          const auto d = read_npy_f32(file);
-          if (d.size() != nv) throw CaptureError(fmt::format("{}: frame {}: {} values for {} vertices", file.string(), i, d.size(), nv));
-          f.displacement = Eigen::Map<const Eigen::VectorXf>(d.data(), Eigen::Index(d.size())).cast<double>();
-        }
-      }
-      if (weights) weights->apply(f);
-      emit(std::move(f));
-    }, progress);
-    const int decoded = check.decoded;
-    // A capture's frames pair with its meshes by index: a skipped frame
-    // would shift every later one.
-    if (!check.complete()) throw CaptureError(check.describe() + " (a capture folder's frames pair with its meshes by index)");
-    if (!check.intact()) {  // every frame there, some patched over by the decoder: the pairing holds
-      if (o.strict) throw CaptureError(check.describe());
-      r.damaged.push_back(check);
-    }
-    if (decoded != c.frames)
-      throw CaptureError(fmt::format("{}: the video has {} frames, capture.yaml says {}", (folder / c.video).string(), decoded,
-                                     c.frames));
-    r.source_frames += decoded;
-  }
+  for (const fs::path& folder : capture_folders(path)) ingest_folder(folder, o, progress, out);
   return r;
 }
 

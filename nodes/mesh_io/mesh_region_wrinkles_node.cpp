@@ -18,6 +18,76 @@
 
 namespace furrow {
 
+namespace {
+
+// Each region's sums over the frames where it holds wrinkles: the kept
+// depth's and the RMS error's, and all regions' kept together.
+struct RegionTotals {
+  explicit RegionTotals(size_t regions) : et(regions, 0), tt(regions, 0), err(regions, 0), weight(regions, 0) {}
+  // Frame f's regions: a table row each, and the wrinkled ones' sums.
+  void add(size_t f, const RegionComparison& c, Table& table) {
+    for (size_t k = 0; k < et.size(); ++k) {
+      const Eigen::Index i = Eigen::Index(k);
+      table.rows.push_back({double(f), c.regions[k], c.kept[i], c.rms[i], c.truth_rms[i], c.result_rms[i], c.wrinkled[k] ? 1.0 : 0.0});
+      if (!c.wrinkled[k]) continue;
+      et[k] += c.sum_et[i], tt[k] += c.sum_tt[i], all_et += c.sum_et[i], all_tt += c.sum_tt[i];
+      err[k] += c.sum_error_sq[i], weight[k] += c.sum_weight[i];
+    }
+  }
+  void report(const std::vector<std::string>& names, Metrics& m) const {
+    for (size_t k = 0; k < et.size(); ++k)
+      if (tt[k] > 0) {
+        m.set("kept_" + names[k], et[k] / tt[k]);
+        m.set("rms_" + names[k], std::sqrt(err[k] / weight[k]));
+      }
+    m.set("kept_wrinkled", all_tt > 0 ? all_et / all_tt : 0.0);
+  }
+  std::vector<double> et, tt, err, weight;
+  double all_et = 0, all_tt = 0;
+};
+
+// One frame's result, truth and (inside_from a property) the field that
+// decides inside and outside, at the truth's vertices.
+struct FrameFields {
+  Eigen::VectorXd result, truth, mask;
+};
+
+// Inside and outside vertex by vertex: where the field's local RMS (over
+// mask_length, on the truths' surface) is at least mask_fraction of its
+// largest; and the parts broader than offset_length.
+class VertexMask {
+ public:
+  VertexMask(const Mesh& truth, double mask_length, double offset_length, double fraction)
+      : local_(triangles_of(truth.mesh), positions_of(truth.mesh), mask_length),
+        broad_(triangles_of(truth.mesh), positions_of(truth.mesh), offset_length), fraction_(fraction) {}
+
+  // Frame f's outside ratios (the result's and the truth's), with the
+  // field's own and the broad parts' as metrics.
+  std::pair<double, double> measure(size_t f, const FrameFields& x, Metrics& m) const {
+    if (size_t(x.truth.size()) != size_t(local_.size()))
+      throw std::runtime_error(fmt::format("frame {}: the truth has {} vertices, its first frame {}", f, x.truth.size(), local_.size()));
+    const std::vector<bool> inside = wrinkled_vertices(local_, x.mask, fraction_);
+    m.set(fmt::format("inside_from_outside_ratio_{:03d}", f), outside_over_inside(x.mask, inside));
+    m.set(fmt::format("outside_offset_ratio_{:03d}", f), offset_ratio(x.result, inside));
+    m.set(fmt::format("inside_from_outside_offset_ratio_{:03d}", f), offset_ratio(x.mask, inside));
+    return {outside_over_inside(x.result, inside), outside_over_inside(x.truth, inside)};
+  }
+
+ private:
+  // The RMS outside of a field's broad part over the field's RMS inside:
+  // the field inside, its broad part outside, through outside_over_inside.
+  double offset_ratio(const Eigen::VectorXd& field, const std::vector<bool>& inside) const {
+    Eigen::VectorXd mixed = broad_.apply(field);
+    for (Eigen::Index v = 0; v < field.size(); ++v)
+      if (inside[size_t(v)]) mixed[v] = field[v];
+    return outside_over_inside(mixed, inside);
+  }
+  SurfaceLowPass local_, broad_;
+  double fraction_;
+};
+
+}  // namespace
+
 class MeshRegionWrinklesNode final : public Node {
  public:
   static NodeSpec describe() {
@@ -60,94 +130,70 @@ class MeshRegionWrinklesNode final : public Node {
     if (results->size() == 0) throw std::runtime_error("input 'meshes' is empty");
     if (results->size() != truths->size())
       throw std::runtime_error(fmt::format("input 'meshes' has {} frames, 'truths' {}", results->size(), truths->size()));
-    const FaceModel& fm = ctx.in<FaceModelValue>("model")->model;
-    FaceRegions regions;
-    try {
-      regions = face_regions(positions_of(ctx.has_input("neutral") ? ctx.in<Mesh>("neutral")->mesh : fm.neutral), fm.landmarks);
-    } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(fmt::format("input 'model': {}", e.what()));
-    }
-    const std::string prop = ctx.params().get_string("property"), truth_prop = ctx.params().get_string("truth_property");
-    const double fraction = ctx.params().get_float("wrinkled_fraction");
+    const FaceRegions regions = regions_of(ctx);
+    const Params& p = ctx.params();
     auto table = std::make_shared<Table>();
     table->columns = {"frame", "region", "kept", "rms", "truth_rms", "result_rms", "wrinkled"};
     auto m = std::make_shared<Metrics>();
-    const size_t R = regions.names.size();
-    std::vector<double> et(R, 0), tt(R, 0), err(R, 0), weight(R, 0);
-    double all_et = 0, all_tt = 0, worst_ratio = 0;
-    const bool relative = ctx.params().get_bool("subtract_first");
+    RegionTotals totals(regions.names.size());
+    double worst_ratio = 0;
+    const bool relative = p.get_bool("subtract_first");
     if (relative && results->size() < 2) throw std::runtime_error("subtract_first: one frame only, nothing after the first to compare");
-    const std::string inside_from = ctx.params().get_string("inside_from");
+    const std::string inside_from = p.get_string("inside_from");
     const bool by_vertex = inside_from != "truth";
-    auto frame = [&](size_t f, Eigen::VectorXd& e, Eigen::VectorXd& t, Eigen::VectorXd& mask) {
-      t = frame_scalar_property(*truths, f, truth_prop, "truths");
-      e = frame_scalar_property(*results, f, prop, "meshes");
-      if (e.size() < t.size())
-        throw std::runtime_error(fmt::format("frame {}: 'meshes' has {} vertices, fewer than the truth's {}", f, e.size(), t.size()));
-      e.conservativeResize(t.size());  // a subdivided result's input vertices come first
-      if (by_vertex) (mask = frame_scalar_property(*results, f, inside_from, "meshes")).conservativeResize(t.size());
+    const auto read = [&](size_t f) {
+      return read_frame(*results, *truths, f, p.get_string("property"), p.get_string("truth_property"), by_vertex ? inside_from : "");
     };
-    // The local RMS of the inside_from field, on the truths' surface.
-    std::unique_ptr<SurfaceLowPass> local, broad;
-    if (by_vertex) {
-      const auto first = truths->item<Mesh>(0);  // held: a frame may be read from the cache for this call alone
-      const Eigen::MatrixX3i F = triangles_of(first->mesh);
-      const Eigen::MatrixX3d V = positions_of(first->mesh);
-      local = std::make_unique<SurfaceLowPass>(F, V, ctx.params().get_float("mask_length"));
-      broad = std::make_unique<SurfaceLowPass>(F, V, ctx.params().get_float("offset_length"));
-    }
-    // The RMS outside of a field's broad part over the field's RMS inside:
-    // the field inside, its broad part outside, through outside_over_inside.
-    auto offset_ratio = [&](const Eigen::VectorXd& field, const std::vector<bool>& inside) {
-      Eigen::VectorXd mixed = broad->apply(field);
-      for (Eigen::Index v = 0; v < field.size(); ++v)
-        if (inside[size_t(v)]) mixed[v] = field[v];
-      return outside_over_inside(mixed, inside);
-    };
-    Eigen::VectorXd e0, t0, mask0;
-    if (relative) frame(0, e0, t0, mask0);
+    std::unique_ptr<VertexMask> mask;
+    if (by_vertex)  // the truths' first frame, held: a frame may be read from the cache for this call alone
+      mask = std::make_unique<VertexMask>(*truths->item<Mesh>(0), p.get_float("mask_length"), p.get_float("offset_length"),
+                                          p.get_float("mask_fraction"));
+    const FrameFields first = relative ? read(0) : FrameFields{};
     for (size_t f = relative ? 1 : 0; f < results->size(); ++f) {
-      Eigen::VectorXd e, t, mask;
-      frame(f, e, t, mask);
+      FrameFields x = read(f);
       if (relative) {
-        if (t0.size() != t.size()) throw std::runtime_error(fmt::format("frame {}: another vertex count than the first's", f));
-        e -= e0, t -= t0;
-        if (by_vertex) mask -= mask0;
+        if (first.truth.size() != x.truth.size()) throw std::runtime_error(fmt::format("frame {}: another vertex count than the first's", f));
+        x.result -= first.result, x.truth -= first.truth;
+        if (by_vertex) x.mask -= first.mask;
       }
-      if (t.size() != regions.weights.rows())
-        throw std::runtime_error(fmt::format("frame {}: the truth has {} vertices, the regions' face {}", f, t.size(), regions.weights.rows()));
-      const RegionComparison c = compare_by_region(e, t, regions, fraction);
-      for (size_t k = 0; k < R; ++k) {
-        table->rows.push_back({double(f), c.regions[k], c.kept[Eigen::Index(k)], c.rms[Eigen::Index(k)], c.truth_rms[Eigen::Index(k)],
-                               c.result_rms[Eigen::Index(k)], c.wrinkled[k] ? 1.0 : 0.0});
-        if (!c.wrinkled[k]) continue;
-        const Eigen::Index i = Eigen::Index(k);
-        et[k] += c.sum_et[i], tt[k] += c.sum_tt[i], all_et += c.sum_et[i], all_tt += c.sum_tt[i];
-        err[k] += c.sum_error_sq[i], weight[k] += c.sum_weight[i];
-      }
-      double ratio = c.outside_ratio, truth_ratio = c.truth_outside_ratio;
-      if (by_vertex) {
-        if (size_t(t.size()) != size_t(local->size()))
-          throw std::runtime_error(fmt::format("frame {}: the truth has {} vertices, its first frame {}", f, t.size(), local->size()));
-        const std::vector<bool> inside = wrinkled_vertices(*local, mask, ctx.params().get_float("mask_fraction"));
-        ratio = outside_over_inside(e, inside), truth_ratio = outside_over_inside(t, inside);
-        m->set(fmt::format("inside_from_outside_ratio_{:03d}", f), outside_over_inside(mask, inside));
-        m->set(fmt::format("outside_offset_ratio_{:03d}", f), offset_ratio(e, inside));
-        m->set(fmt::format("inside_from_outside_offset_ratio_{:03d}", f), offset_ratio(mask, inside));
-      }
+      if (x.truth.size() != regions.weights.rows())
+        throw std::runtime_error(
+            fmt::format("frame {}: the truth has {} vertices, the regions' face {}", f, x.truth.size(), regions.weights.rows()));
+      const RegionComparison c = compare_by_region(x.result, x.truth, regions, p.get_float("wrinkled_fraction"));
+      totals.add(f, c, *table);
+      const auto [ratio, truth_ratio] = by_vertex ? mask->measure(f, x, *m) : std::pair{c.outside_ratio, c.truth_outside_ratio};
       m->set(fmt::format("outside_ratio_{:03d}", f), ratio);
       m->set(fmt::format("truth_outside_ratio_{:03d}", f), truth_ratio);
       worst_ratio = std::max(worst_ratio, ratio);
     }
-    for (size_t k = 0; k < R; ++k)
-      if (tt[k] > 0) {
-        m->set("kept_" + regions.names[k], et[k] / tt[k]);
-        m->set("rms_" + regions.names[k], std::sqrt(err[k] / weight[k]));
-      }
-    m->set("kept_wrinkled", all_tt > 0 ? all_et / all_tt : 0.0);
+    totals.report(regions.names, *m);
     m->set("outside_ratio_max", worst_ratio);
     ctx.out("table", std::move(table));
     ctx.out("metrics", std::move(m));
+  }
+
+ private:
+  static FaceRegions regions_of(ComputeContext& ctx) {
+    const FaceModel& fm = ctx.in<FaceModelValue>("model")->model;
+    try {
+      return face_regions(positions_of(ctx.has_input("neutral") ? ctx.in<Mesh>("neutral")->mesh : fm.neutral), fm.landmarks);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(fmt::format("input 'model': {}", e.what()));
+    }
+  }
+
+  // A subdivided result's input vertices come first: it is cut to the truth's.
+  static FrameFields read_frame(const Sequence& results, const Sequence& truths, size_t f, const std::string& prop,
+                                const std::string& truth_prop, const std::string& inside_from) {
+    FrameFields x;
+    x.truth = frame_scalar_property(truths, f, truth_prop, "truths");
+    x.result = frame_scalar_property(results, f, prop, "meshes");
+    if (x.result.size() < x.truth.size())
+      throw std::runtime_error(
+          fmt::format("frame {}: 'meshes' has {} vertices, fewer than the truth's {}", f, x.result.size(), x.truth.size()));
+    x.result.conservativeResize(x.truth.size());
+    if (!inside_from.empty()) (x.mask = frame_scalar_property(results, f, inside_from, "meshes")).conservativeResize(x.truth.size());
+    return x;
   }
 };
 FURROW_NODE(MeshRegionWrinklesNode);

@@ -33,6 +33,49 @@ void mark_landmarks(Mesh& marked, const Eigen::MatrixX3d& V, const LandmarkCompl
   }
 }
 
+// The found landmarks that landed farther than `limit` × the landmarks'
+// spread from the reference's (it floats past the face) taken out, with a
+// warning; the metrics of what is left.
+void drop_far_landmarks(LandmarkCompletion& c, double limit, double spread, int n_given, Logger& log, Metrics& m) {
+  double sum = 0, worst = 0;
+  int found = 0;
+  std::vector<std::string> far;
+  for (size_t k = 0; k < c.landmarks.size(); ++k) {
+    if (!c.found[k]) continue;
+    if (c.residual[k] > limit * spread) {
+      far.push_back(std::to_string(k));
+      c.landmarks[k] = -1, c.found[k] = false;
+      continue;
+    }
+    ++found, sum += c.residual[k], worst = std::max(worst, c.residual[k]);
+  }
+  if (!far.empty())
+    log.warn(fmt::format("landmarks {} landed off the face (residual above {:.0f}% of the landmarks' spread) and "
+                         "are left out: the mesh may not reach there (give them if it does)",
+                         fmt::join(far, ", "), 100 * limit));
+  m.set("landmarks_given", double(n_given));
+  m.set("landmarks_found", double(found));
+  m.set("landmarks_left_out", double(far.size()));
+  m.set("landmark_residual_mean", found ? sum / found : 0.0);
+  m.set("landmark_residual_max", worst);
+}
+
+// How the landmarks were found without markers: the search's fits and how
+// far the reference bent.
+void search_metrics(const LandmarkCompletion& c, const std::vector<ReferenceArticulation>& articulations, Logger& log, Metrics& m) {
+  m.set("landmarks_automatic", c.automatic ? 1.0 : 0.0);
+  if (c.automatic) {
+    m.set("landmark_search_fit", c.alignment.fit);
+    m.set("landmark_search_inner_fit", c.alignment.inner_fit);
+    m.set("landmark_search_runner_up", c.alignment.runner_up_fit);
+  }
+  for (size_t i = 0; i < c.articulation_weights.size(); ++i) {
+    m.set("landmark_search_bent_" + articulations[i].name, c.articulation_weights[i]);
+    if (c.articulation_weights[i] > 0)
+      log.info(fmt::format("the reference bent by {} at {:.3g} to fit the face", articulations[i].name, c.articulation_weights[i]));
+  }
+}
+
 }  // namespace
 
 class CompleteLandmarksNode final : public Node {
@@ -85,10 +128,8 @@ class CompleteLandmarksNode final : public Node {
   }
   void compute(ComputeContext& ctx) const override {
     auto face = ctx.in<FaceModelValue>("model");
-    const double limit = ctx.params().get_float("residual_limit");
-    auto reference = ctx.in<FaceModelValue>("reference");
     const FaceModel& fm = face->model;
-    const FaceModel& rm = reference->model;
+    const FaceModel& rm = ctx.in<FaceModelValue>("reference")->model;
     if (rm.landmarks.empty()) throw std::invalid_argument("the reference model has no landmarks");
     std::vector<int> given = fm.landmarks;
     given.resize(rm.landmarks.size(), -1);
@@ -104,84 +145,65 @@ class CompleteLandmarksNode final : public Node {
       // No place fits this reference: the other one may (ICT-FaceKit's real
       // face and the procedural one differ in extent and shape).
       throw NoFaceFits(fmt::format("{}; or find them with the other reference face (the transfer graphs: --set "
-                                           "landmark_reference=donor, or =ict)",
-                                           e.what()));
+                                   "landmark_reference=donor, or =ict)",
+                                   e.what()));
     }
     auto m = std::make_shared<Metrics>();
     if (c.registered) report_registration(*m, ctx.log(), c.registration);
-    if (c.automatic && c.alignment.inner_fit < kCloseFaceFit) {
-      const std::string why = fmt::format(
-          "the reference fits this face's inner face loosely (fit {:.2f}, under {}): landmarks found without markers would be "
-          "rough (the procedural reference on a real face: about 1 cm off, and the wrinkles with them); give at least 5 (e.g. "
-          "the outer eye corners 36 and 45, the nose tip 30, the mouth corners 48 and 54: the rest are found from them; "
-          "`furrow pick MESH` writes a page to click them on, and the run page links one; the transfer graphs: --set "
-          "target_landmarks_file=FILE, the CSV it saves: 68 vertex indices in iBUG order, -1 where unknown), "
-          "use a real face as the reference (the transfer graphs: --set landmark_reference=ict), or take rough ones "
-          "({}; the transfer graphs: --set target_landmarks_loose=warn)",
-          c.alignment.inner_fit, kCloseFaceFit, ctx.set_advice("loose_fit", "warn"));
-      if (ctx.params().get_string("loose_fit") == "fail") throw std::invalid_argument(why);
-      ctx.log().warn(why);
-    }
+    check_fit(ctx, c);
     // The landmarks' spread: the face's size, whatever its units.
     std::vector<int> all;
     for (int v : c.landmarks)
       if (v >= 0) all.push_back(v);
     const double spread = face_size(V, all);
     const int n_given = int(std::count_if(given.begin(), given.end(), [](int v) { return v >= 0; }));
-    double sum = 0, worst = 0;
-    int found = 0;
-    std::vector<std::string> far;
-    for (size_t k = 0; k < c.landmarks.size(); ++k) {
-      if (!c.found[k]) continue;
-      if (c.residual[k] > limit * spread) {
-        far.push_back(std::to_string(k));
-        c.landmarks[k] = -1, c.found[k] = false;
-        continue;
-      }
-      ++found, sum += c.residual[k], worst = std::max(worst, c.residual[k]);
-    }
-    if (!far.empty())
-      ctx.log().warn(fmt::format("landmarks {} landed off the face (residual above {:.0f}% of the landmarks' spread) and "
-                                 "are left out: the mesh may not reach there (give them if it does)",
-                                 fmt::join(far, ", "), 100 * limit));
-    m->set("landmarks_given", double(n_given));
-    m->set("landmarks_found", double(found));
-    m->set("landmarks_left_out", double(far.size()));
-    m->set("landmark_residual_mean", found ? sum / found : 0.0);
-    m->set("landmark_residual_max", worst);
-    m->set("landmarks_automatic", c.automatic ? 1.0 : 0.0);
-    if (c.automatic) {
-      m->set("landmark_search_fit", c.alignment.fit);
-      m->set("landmark_search_inner_fit", c.alignment.inner_fit);
-      m->set("landmark_search_runner_up", c.alignment.runner_up_fit);
-    }
-    for (size_t i = 0; i < c.articulation_weights.size(); ++i) {
-      m->set("landmark_search_bent_" + articulations[i].name, c.articulation_weights[i]);
-      if (c.articulation_weights[i] > 0)
-        ctx.log().info(fmt::format("the reference bent by {} at {:.3g} to fit the face", articulations[i].name, c.articulation_weights[i]));
-    }
+    drop_far_landmarks(c, ctx.params().get_float("residual_limit"), spread, n_given, ctx.log(), *m);
+    search_metrics(c, articulations, ctx.log(), *m);
     auto model = std::make_shared<FaceModelValue>(*face);
     model->model.landmarks = c.landmarks;
-    Eigen::VectorXd list(Eigen::Index(c.landmarks.size())), residual(Eigen::Index(c.landmarks.size()));
-    auto source = ctx.has_input("source_vertex") ? ctx.in<Vector>("source_vertex") : nullptr;
-    if (source && source->value.size() != V.rows())
-      throw std::invalid_argument(fmt::format("input 'source_vertex' has {} entries for a face of {} vertices", source->value.size(), V.rows()));
-    for (size_t k = 0; k < c.landmarks.size(); ++k) {
-      const int v = c.landmarks[k];
-      list[Eigen::Index(k)] = v < 0 ? -1.0 : source ? source->value[v] : double(v);
-      residual[Eigen::Index(k)] = v < 0 ? -1 : c.residual[k];
-    }
+    ctx.out("model", std::move(model));
+    write_lists(ctx, c, V.rows());
     auto marked = std::make_shared<Mesh>();
     marked->mesh = fm.neutral;
     mark_landmarks(*marked, V, c, kMarkRadius * spread);
-    ctx.out("model", std::move(model));
-    ctx.out("landmarks", std::make_shared<Vector>(std::move(list)));
-    ctx.out("residual", std::make_shared<Vector>(std::move(residual)));
     ctx.out("marked", std::move(marked));
     ctx.out("metrics", std::move(m));
   }
 
  private:
+  // Landmarks found without markers on a face the reference fits loosely
+  // are rough: an error or a warning (loose_fit) saying what to give.
+  static void check_fit(ComputeContext& ctx, const LandmarkCompletion& c) {
+    if (!c.automatic || c.alignment.inner_fit >= kCloseFaceFit) return;
+    const std::string why = fmt::format(
+        "the reference fits this face's inner face loosely (fit {:.2f}, under {}): landmarks found without markers would be "
+        "rough (the procedural reference on a real face: about 1 cm off, and the wrinkles with them); give at least 5 (e.g. "
+        "the outer eye corners 36 and 45, the nose tip 30, the mouth corners 48 and 54: the rest are found from them; "
+        "`furrow pick MESH` writes a page to click them on, and the run page links one; the transfer graphs: --set "
+        "target_landmarks_file=FILE, the CSV it saves: 68 vertex indices in iBUG order, -1 where unknown), "
+        "use a real face as the reference (the transfer graphs: --set landmark_reference=ict), or take rough ones "
+        "({}; the transfer graphs: --set target_landmarks_loose=warn)",
+        c.alignment.inner_fit, kCloseFaceFit, ctx.set_advice("loose_fit", "warn"));
+    if (ctx.params().get_string("loose_fit") == "fail") throw std::invalid_argument(why);
+    ctx.log().warn(why);
+  }
+
+  // The landmark list (in the file's vertex indices where source_vertex
+  // says them) and each one's residual, -1 where there is none.
+  static void write_lists(ComputeContext& ctx, const LandmarkCompletion& c, Eigen::Index vertices) {
+    Eigen::VectorXd list(Eigen::Index(c.landmarks.size())), residual(Eigen::Index(c.landmarks.size()));
+    auto source = ctx.has_input("source_vertex") ? ctx.in<Vector>("source_vertex") : nullptr;
+    if (source && source->value.size() != vertices)
+      throw std::invalid_argument(fmt::format("input 'source_vertex' has {} entries for a face of {} vertices", source->value.size(), vertices));
+    for (size_t k = 0; k < c.landmarks.size(); ++k) {
+      const int v = c.landmarks[k];
+      list[Eigen::Index(k)] = v < 0 ? -1.0 : source ? source->value[v] : double(v);
+      residual[Eigen::Index(k)] = v < 0 ? -1 : c.residual[k];
+    }
+    ctx.out("landmarks", std::make_shared<Vector>(std::move(list)));
+    ctx.out("residual", std::make_shared<Vector>(std::move(residual)));
+  }
+
   // The marks' radius, a fraction of the landmarks' spread (about 3 mm on a face).
   static constexpr double kMarkRadius = 0.06;
 };
