@@ -4,9 +4,14 @@
 # a low-pass filter for fields on a surface and its per-vertex strain between two poses, a face's size and facing from its landmarks, the 24 axis-aligned rotations, similarity transforms, and the two file primitives everything writes with
 # (atomic whole-file writes, .npy arrays). No engine dependency and no stage:
 # a library here includes nothing outside base/.
-add_library(furrow_base STATIC mesh_arrays.cpp box_rotations.cpp face_facing.cpp boundary_loops.cpp mesh_pieces.cpp piece_motion.cpp vertex_normals.cpp face_size.cpp similarity.cpp atomic_file.cpp file_extension.cpp npy.cpp surface_low_pass.cpp surface_strain.cpp)
+# The file primitives alone (no mesh, no OpenMesh): what the engine links.
+add_library(furrow_io STATIC atomic_file.cpp file_extension.cpp npy.cpp)
+target_include_directories(furrow_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(furrow_io PRIVATE fmt::fmt)
+
+add_library(furrow_base STATIC mesh_arrays.cpp box_rotations.cpp face_facing.cpp boundary_loops.cpp mesh_pieces.cpp piece_motion.cpp vertex_normals.cpp face_size.cpp similarity.cpp surface_low_pass.cpp surface_strain.cpp)
 target_include_directories(furrow_base PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(furrow_base PUBLIC OpenMeshCore Eigen3::Eigen PRIVATE fmt::fmt)
+target_link_libraries(furrow_base PUBLIC furrow_io OpenMeshCore Eigen3::Eigen PRIVATE fmt::fmt)
 
 # PNG and JPEG on libpng and libjpeg-turbo (image_codec.h says why not OpenCV's imgcodecs).
 find_package(PNG REQUIRED)

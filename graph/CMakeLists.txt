@@ -17,5 +17,5 @@ add_library(furrow_graph SHARED
 add_dependencies(furrow_graph furrow_build_info)
 target_include_directories(furrow_graph PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(furrow_graph
-  PUBLIC furrow_base TBB::tbb Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
+  PUBLIC furrow_io TBB::tbb Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp PkgConfig::XXHASH ${CMAKE_DL_LIBS})

@@ -90,3 +90,18 @@ target_link_libraries(test_report PRIVATE furrow_mesh_io opencv_imgcodecs opencv
 add_test(NAME Code.NoFunctionOver80LinesOutsideTests COMMAND sh ${PROJECT_SOURCE_DIR}/scripts/check-function-length.sh ${PROJECT_SOURCE_DIR} 80)
 add_test(NAME Code.TheFunctionLengthCheckFindsAnOverlongFunction COMMAND sh ${PROJECT_SOURCE_DIR}/scripts/check-function-length.sh --self-test)
 set_tests_properties(Code.NoFunctionOver80LinesOutsideTests Code.TheFunctionLengthCheckFindsAnOverlongFunction PROPERTIES SKIP_RETURN_CODE 77)
+# Docs a newcomer walks: every relative link in the README, CHANGELOG and docs/ leads somewhere.
+add_test(NAME Docs.EveryRelativeLinkResolves COMMAND sh ${PROJECT_SOURCE_DIR}/scripts/check-doc-links.sh ${PROJECT_SOURCE_DIR})
+# The layer rule over include paths (scripts/check-layers.sh, docs/architecture.md), and the
+# check itself names a crossing of each kind.
+add_test(NAME Layers.IncludesFollowTheLayerRule COMMAND sh ${PROJECT_SOURCE_DIR}/scripts/check-layers.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME Layers.TheCheckNamesEveryKindOfCrossing COMMAND sh ${PROJECT_SOURCE_DIR}/scripts/check-layers.sh --self-test)
+# The engine links neither OpenMesh nor OpenCV (the video module, which links OpenCV, is flagged: the check can fail).
+add_test(NAME Layers.TheEngineLinksNeitherOpenMeshNorOpenCV
+         COMMAND sh ${PROJECT_SOURCE_DIR}/scripts/check-engine-links.sh $<TARGET_FILE:furrow_graph> $<TARGET_FILE:furrow_video_nodes>)
+# The node reference (docs/nodes.md) is what furrow describe says, every type with its source
+# file; with the learning module built (its types are in the reference).
+if(FURROW_WITH_TORCH)
+  add_test(NAME Docs.TheNodeReferenceMatchesFurrowDescribe
+           COMMAND sh ${PROJECT_SOURCE_DIR}/scripts/check-node-reference.sh $<TARGET_FILE:furrow>)
+endif()

@@ -17,7 +17,7 @@
 # target's smile and jawOpen (0.046 vs 0.045, 0.021 vs 0.019; mean 0.038 vs
 # 0.044); with these it wins all six there (mean 0.032 vs 0.043) and on the
 # sparse one (0.048 vs 0.129). Not the default: on ICT-FaceKit the same
-# settings let its landmarks drift 1 cm (docs/method-and-results.md, Fig. 5).
+# settings let its landmarks drift 1 cm (docs/results/method-and-results.md, Fig. 5).
 # The second command is the defaults.
 #
 #   furrow run graphs/paper/fig05.yaml --out F5
