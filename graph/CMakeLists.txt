@@ -11,7 +11,7 @@ add_custom_target(furrow_build_info
 add_library(furrow_graph SHARED
   hash.cpp value.cpp params.cpp node.cpp registry.cpp diagnostics.cpp
   yaml_loader.cpp yaml_params.cpp yaml_sweep.cpp yaml_resources.cpp validate.cpp static_facts.cpp plan.cpp job_split.cpp shard.cpp cache.cpp cache_entry.cpp frame_pack.cpp pack_index.cpp key_lock.cpp scheduler.cpp timeline.cpp progress.cpp
-  run_record.cpp explain.cpp plugin.cpp plugin_marker.cpp engine_module.cpp
+  run_record.cpp explain.cpp dot_views.cpp plugin.cpp plugin_marker.cpp engine_module.cpp
   types/basic.cpp types/matrix.cpp
   types/sequence.cpp types/metrics.cpp)
 add_dependencies(furrow_graph furrow_build_info)

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "graph/build_info.h"
+#include "graph/dot_views.h"
 #include "graph/explain.h"
 #include "graph/registry.h"
 #include "graph/types/metrics.h"
@@ -196,9 +197,9 @@ json timeline_records(const Plan& plan, const Executor& ex) {
   return bars;
 }
 
-// graph.dot: the plan coloured by what this run did, each node linked to its
-// row on the run page (index.html#node-ID); `furrow report` lays it out.
-std::string status_dot(const Plan& plan, const Executor& ex) {
+// Each node coloured by what this run did and linked to its row on the run
+// page (index.html#node-ID).
+std::vector<DotStyle> status_styles(const Plan& plan, const Executor& ex) {
   std::vector<DotStyle> styles;
   for (size_t i = 0; i < plan.nodes.size(); ++i) {
     const NodeResult& r = ex.results()[i];
@@ -211,7 +212,7 @@ std::string status_dot(const Plan& plan, const Executor& ex) {
     if (!r.error.empty()) tip += " " + r.error;
     styles.push_back({fill, tip, "#node-" + plan.nodes[i].id});
   }
-  return to_dot(plan, styles);
+  return styles;
 }
 
 json variant_records(const GraphDef& g) {
@@ -266,7 +267,12 @@ bool export_and_record(const Plan& plan, Executor& ex, const RunInfo& info, Repo
   run["nodes"] = node_records(plan, ex, info);
   run["outputs"] = outputs;
   run["timeline"] = timeline_records(plan, ex);
-  write_file_atomic(info.out_dir / "graph.dot", status_dot(plan, ex));
+  // graph.dot: the whole plan, what `furrow report` lays out for a small
+  // graph; graph_views.json: the same drawn include by include (dot_views.h),
+  // what the run page shows for a big one.
+  const std::vector<DotStyle> styles = status_styles(plan, ex);
+  write_file_atomic(info.out_dir / "graph.dot", to_dot(plan, styles));
+  write_file_atomic(info.out_dir / "graph_views.json", json(include_views(plan, styles)).dump(1) + "\n");
   write_file_atomic(info.out_dir / "run.json", run.dump(2) + "\n");
   return ok;
 }

@@ -4,6 +4,9 @@
 
 #include <fmt/format.h>
 
+#include <sstream>
+
+#include "graph/dot_views.h"
 #include "graph/param_binding.h"
 #include "graph/plan.h"
 #include "test_support.h"
@@ -520,4 +523,48 @@ TEST(ParamBinding, DeclaresTheStructsDefaultsAndReadsTheParamsBack) {
   EXPECT_EQ(o.seed, 9u);
   EXPECT_EQ(o.markers, (std::vector<double>{4}));
   EXPECT_EQ(o.untouched, 5);
+}
+
+// The run page's drawings by include (graph/dot_views.h): every plan node is
+// drawn as itself in exactly one drawing; the overview has each include as
+// one box linked to its drawing and none of the include's own nodes; the
+// include's drawing has them, and a dashed stand-in for what feeds it from
+// outside; three or more picture nodes are one box with a drawing of their own.
+TEST_F(Loader, TheGraphDrawnByIncludeShowsEveryNodeOnceAndEachIncludeAsOneBox) {
+  dir.write("lib/sub.yaml",
+            "vars: {size: 8}\nnodes:\n  n: {type: map.noise, params: {size: \"${size}\"}}\n  b: {type: map.blur, in: {map: n.map}}\n"
+            "  c: {type: map.blur, in: {map: b.map}}\noutputs:\n  map: c.map\n");
+  const GraphDef g = load_graph(dir.write("top.yaml",
+                                          "include:\n  sub: lib/sub.yaml\nnodes:\n"
+                                          "  top_blur: {type: map.blur, in: {map: sub.map}}\n"
+                                          "  model: {type: face.procedural}\n"
+                                          "  face: {type: face.instance, in: {model: model.model}}\n"
+                                          "  r1: {type: render.mesh, in: {mesh: face.mesh}}\n"
+                                          "  r2: {type: render.mesh, in: {mesh: face.mesh}, params: {width: 300}}\n"
+                                          "  r3: {type: render.mesh, in: {mesh: face.mesh}, params: {width: 200}}\n")
+                                    .string());
+  const Plan plan = make_plan(g);
+  const std::vector<DotStyle> styles(plan.nodes.size(), DotStyle{"#b7e4a7", "tip", ""});
+  const auto views = include_views(plan, styles);
+  ASSERT_EQ(views.size(), 3u);  // the overview, sub/, the overview's pictures
+  ASSERT_TRUE(views.count("") && views.count("sub/") && views.count("~pictures"));
+  for (const auto& n : plan.nodes) {  // as itself: not a dashed stand-in of what feeds a drawing from outside
+    int drawn = 0;
+    for (const auto& [prefix, dot] : views) {
+      std::istringstream lines(dot);
+      for (std::string line; std::getline(lines, line);)
+        drawn += line.rfind("  \"" + n.id + "\" [label=", 0) == 0 && line.find("dashed") == std::string::npos;
+    }
+    EXPECT_EQ(drawn, 1) << n.id;
+  }
+  const std::string& top = views.at("");
+  EXPECT_NE(top.find("\"sub/\" [label=\"sub/\\n3 nodes\", shape=box3d"), std::string::npos) << top;
+  EXPECT_NE(top.find("URL=\"#graph-sub/\""), std::string::npos) << top;
+  EXPECT_NE(top.find("\"sub/\" -> \"top_blur\""), std::string::npos) << top;
+  EXPECT_NE(top.find("3 pictures"), std::string::npos) << top;
+  EXPECT_EQ(top.find("\"sub/n\""), std::string::npos) << top;
+  const std::string& sub = views.at("sub/");
+  EXPECT_NE(sub.find("\"sub/n\" -> \"sub/b\" [label=\"map -> map\"]"), std::string::npos) << sub;
+  const std::string& pictures = views.at("~pictures");
+  EXPECT_NE(pictures.find("\"face\" [label=\"face\", style=\"rounded,dashed\""), std::string::npos) << pictures;  // what feeds them
 }

@@ -39,7 +39,7 @@ std::map<std::string, std::string> exported(const fs::path& dir) {
     if (!e.is_regular_file()) continue;
     const std::string rel = fs::relative(e.path(), dir).string();
     // The record and the run page hold times and hosts; the exports must not.
-    if (rel == "run.json" || rel == "graph.dot" || rel == "index.html" || rel.rfind("report/", 0) == 0 || rel.rfind("slurm/", 0) == 0 ||
+    if (rel == "run.json" || rel == "graph.dot" || rel == "graph_views.json" || rel == "index.html" || rel.rfind("report/", 0) == 0 || rel.rfind("slurm/", 0) == 0 ||
         rel.find(".provenance.json") != std::string::npos)
       continue;
     out[rel] = read_text(e.path());

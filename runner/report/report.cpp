@@ -17,6 +17,7 @@
 #include "nodes/values/mesh.h"
 #include "runner/process.h"
 #include "runner/report/base64.h"
+#include "runner/report/graph_drawing.h"
 #include "runner/report/media.h"
 #include "runner/report/mesh_preview.h"
 #include "runner/report/pick_page.h"
@@ -144,7 +145,7 @@ class PageBuilder {
     std::string page = report_asset("index.html");
     replace(page, "{{TITLE}}", html_escape(fs::path(data["graph"].value("file", std::string("run"))).filename().string() + " — " +
                                            data["run"].value("status", std::string("?"))));
-    replace(page, "{{GRAPH_SVG}}", graph_svg());
+    replace(page, "{{GRAPH_SVG}}", graph_html(dir_, assets_, [&](const std::string& m) { warn(m); }));
     const fs::path index = dir_ / "index.html";
     write_file_atomic(index, page);
     return index;
@@ -369,35 +370,6 @@ class PageBuilder {
       return json{{"page", "pick.html"}, {"mesh", mesh}, {"from_run", !po.landmarks_file.empty()}};
     }
     return nullptr;
-  }
-
-  // Graphviz lays graph.dot out as SVG, inlined so its node links work.
-  // graph.svg keeps the checksum of the graph.dot it was laid out from: a
-  // rerun with the same graph and statuses reuses it (dot takes 0.1 s).
-  std::string graph_svg() {
-    const fs::path dot = dir_ / "graph.dot";
-    if (!fs::exists(dot)) return "<p class=\"note\">No graph.dot in this run folder (written by furrow run).</p>";
-    const std::string dot_text = read_text(dot);
-    const std::string mark = fmt::format("<!-- laid out from graph.dot {:016x} -->\n", checksum64(dot_text.data(), dot_text.size()));
-    std::error_code ec;
-    if (fs::exists(assets_ / "graph.svg", ec)) {
-      const std::string kept = read_text(assets_ / "graph.svg");
-      if (auto at = kept.find(mark); at != std::string::npos) return kept.substr(at + mark.size());
-    }
-    if (!cli::on_path("dot")) {
-      warn("Graphviz's dot is not on PATH (Debian package graphviz): the page shows no graph");
-      return "<p class=\"note\">Graphviz (dot) is not installed: no graph drawn. graph.dot is in the run folder.</p>";
-    }
-    const auto r = cli::run_process({"dot", "-Tsvg", dot.string()});
-    if (r.code != 0) {
-      warn(fmt::format("{}: dot failed: {}", dot.string(), r.err));
-      return "<p class=\"note\">Graphviz could not lay out graph.dot.</p>";
-    }
-    std::string svg = r.out;
-    const auto at = svg.find("<svg");
-    if (at == std::string::npos) return svg;
-    write_file_atomic(assets_ / "graph.svg", svg.substr(0, at) + mark + svg.substr(at));
-    return svg.substr(at);  // without the XML prolog and doctype
   }
 
   fs::path dir_;

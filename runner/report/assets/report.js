@@ -356,10 +356,26 @@
     section('graph').querySelector('h2').appendChild(b);
   }
 
+  // An include's box in the overview links to #graph-PREFIX: its drawing,
+  // a <details> below, opens and comes into view (from a box, a link or a
+  // page loaded with that address).
+  function includeGraphs() {
+    function openFromHash() {
+      var id = decodeURIComponent(location.hash.slice(1));
+      var d = id && document.getElementById(id);
+      if (d && d.tagName === 'DETAILS') {
+        d.open = true;
+        d.scrollIntoView();
+      }
+    }
+    window.addEventListener('hashchange', openFromHash);
+    openFromHash();
+  }
+
   function render() {
     if (!R) { document.body.appendChild(el('p', { cls: 'error', text: 'report/data.js did not load.' })); return; }
     header();
-    [graphFit, timeline, nodes, metrics, tables, sweep, training, pictures, videos, meshes].forEach(function (f) {
+    [graphFit, includeGraphs, timeline, nodes, metrics, tables, sweep, training, pictures, videos, meshes].forEach(function (f) {
       try { f(); } catch (e) { console.error('furrow report: ' + f.name + ': ' + (e && e.stack || e)); }
     });
     document.body.setAttribute('data-ready', '1');
