@@ -105,3 +105,4 @@ if(FURROW_WITH_TORCH)
   add_test(NAME Docs.TheNodeReferenceMatchesFurrowDescribe
            COMMAND sh ${PROJECT_SOURCE_DIR}/scripts/check-node-reference.sh $<TARGET_FILE:furrow>)
 endif()
+furrow_test(test_node_types test_node_types.cpp)

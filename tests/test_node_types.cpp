@@ -1,0 +1,206 @@
+// Node types the other suites reach only through the shipped graphs, each
+// run here on a small graph against an answer worked out independently.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "base/mesh_arrays.h"
+#include "graph/types/matrix.h"
+#include "graph/types/metrics.h"
+#include "graph/types/sequence.h"
+#include "nodes/face_model/face_model_value.h"
+#include "nodes/values/image.h"
+#include "nodes/values/mesh.h"
+#include "test_support.h"
+
+using namespace furrow;
+using furrow::test::GraphRun;
+using furrow::test::TempDir;
+namespace fs = std::filesystem;
+
+namespace {
+
+class NodeTypes : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { test::load_all_nodes(); }
+  TempDir dir;
+  fs::path cache() const { return dir.path / "cache"; }
+  static double metric(const ValuePtr& v, const std::string& name) {
+    const auto* m = dynamic_cast<const Metrics*>(v.get());
+    if (!m || !m->find(name)) throw std::runtime_error("no metric " + name);
+    return *m->find(name);
+  }
+};
+
+// A neutral procedural face and the same face smiling: two meshes of one topology.
+const char* kFaces = R"(nodes:
+  model: {type: face.procedural}
+  neutral: {type: face.instance, in: {model: model.model}}
+  smile: {type: face.instance, in: {model: model.model}, params: {expressions: [mouthSmile_L=1, mouthSmile_R=1]}}
+)";
+
+}  // namespace
+
+// mesh.distance: the RMS and largest distance between two poses, computed
+// here from their positions; relative to the truth's own motion from a rest
+// shape, a result equal to the rest is 1 (all of the motion missed).
+TEST_F(NodeTypes, MeshDistanceIsTheRmsAndMaxOfThePositionsDifference) {
+  GraphRun run(dir.write("g.yaml", std::string(kFaces) + R"(  d: {type: mesh.distance, in: {mesh: neutral.mesh, truth: smile.mesh}}
+  missed: {type: mesh.distance, in: {mesh: neutral.mesh, truth: smile.mesh, rest: neutral.mesh}}
+)"), cache());
+  const Eigen::MatrixX3d a = positions_of(value_cast<Mesh>(run.value("neutral", "mesh"))->mesh);
+  const Eigen::MatrixX3d b = positions_of(value_cast<Mesh>(run.value("smile", "mesh"))->mesh);
+  const Eigen::VectorXd dist = (a - b).rowwise().norm();
+  ASSERT_GT(dist.maxCoeff(), 0.1);
+  EXPECT_NEAR(metric(run.value("d", "metrics"), "rms"), std::sqrt(dist.squaredNorm() / double(dist.size())), 1e-9);
+  EXPECT_NEAR(metric(run.value("d", "metrics"), "max"), dist.maxCoeff(), 1e-9);
+  EXPECT_NEAR(metric(run.value("missed", "metrics"), "relative"), 1.0, 1e-9);
+}
+
+// metrics.ratio and metrics.select on mesh.distance's metrics: the ratio is
+// the two values divided; select keeps the names asked for, in that order,
+// renamed; a name that is not there fails the node, naming those that are.
+TEST_F(NodeTypes, MetricsRatioDividesAndMetricsSelectPicksAndRenamesInOrder) {
+  GraphRun run(dir.write("g.yaml", std::string(kFaces) + R"(  d: {type: mesh.distance, in: {mesh: neutral.mesh, truth: smile.mesh}}
+  ratio: {type: metrics.ratio, in: {metrics: d.metrics}, params: {name: peak_over_rms, numerator: max, denominator: rms}}
+  picked: {type: metrics.select, in: {metrics: d.metrics}, params: {names: [max=largest, rms]}}
+  missing: {type: metrics.select, in: {metrics: d.metrics}, params: {names: [median]}}
+)"), cache(), RunOptions{.keep_going = true});
+  const double rms = metric(run.value("d", "metrics"), "rms"), max = metric(run.value("d", "metrics"), "max");
+  EXPECT_NEAR(metric(run.value("ratio", "metrics"), "peak_over_rms"), max / rms, 1e-12);
+  const auto* picked = dynamic_cast<const Metrics*>(run.value("picked", "metrics").get());
+  ASSERT_EQ(picked->values.size(), 2u);
+  EXPECT_EQ(picked->values[0].first, "largest");
+  EXPECT_EQ(picked->values[0].second, max);
+  EXPECT_EQ(picked->values[1].first, "rms");
+  EXPECT_EQ(run.status("missing"), NodeStatus::Failed);
+  const std::string error = run.exec->results()[run.index("missing")].error;
+  EXPECT_NE(error.find("median"), std::string::npos) << error;
+  EXPECT_NE(error.find("rms"), std::string::npos) << error;  // the names there are
+}
+
+// seq.repeat: one value as many times as `like` has frames, at its times.
+TEST_F(NodeTypes, SeqRepeatGivesTheValueOncePerFrameAtTheFramesTimes) {
+  GraphRun run(dir.write("g.yaml", std::string(kFaces) + R"(  times: {type: seq.range, params: {count: 4, start: 0, step: 1}}
+  repeated: {type: seq.repeat, in: {value: neutral.mesh, like: times.values}}
+)"), cache());
+  const auto like = value_cast<Sequence>(run.value("times", "values"));
+  const auto frames = value_cast<Sequence>(run.value("repeated", "frames"));
+  ASSERT_EQ(frames->size(), 4u);
+  const Eigen::MatrixX3d one = positions_of(value_cast<Mesh>(run.value("neutral", "mesh"))->mesh);
+  for (size_t f = 0; f < frames->size(); ++f) {
+    EXPECT_EQ(frames->time_of(f), like->time_of(f));
+    EXPECT_EQ(positions_of(frames->item<Mesh>(f)->mesh), one) << f;
+  }
+}
+
+// image.pair: two pictures side by side, the gap white, as tall as the taller.
+TEST_F(NodeTypes, ImagePairPutsTwoPicturesSideBySideWithAWhiteGap) {
+  GraphRun run(dir.write("g.yaml", std::string(kFaces) + R"(  a: {type: render.mesh, in: {mesh: neutral.mesh}, params: {width: 60, height: 80}}
+  b: {type: render.mesh, in: {mesh: smile.mesh}, params: {width: 50, height: 40}}
+  pair: {type: image.pair, in: {left: a.image, right: b.image}, params: {gap: 6}}
+)"), cache());
+  const auto* a = dynamic_cast<const Image*>(run.value("a", "image").get());
+  const auto* p = dynamic_cast<const Image*>(run.value("pair", "image").get());
+  ASSERT_TRUE(a && p);
+  EXPECT_EQ(p->width, 60 + 6 + 50);
+  EXPECT_EQ(p->height, 80);
+  for (int y = 0; y < p->height; y += 7)
+    for (int x = 60; x < 66; ++x)
+      for (int c = 0; c < p->channels; ++c) EXPECT_EQ(p->pixels[(size_t(y) * size_t(p->width) + size_t(x)) * size_t(p->channels) + size_t(c)], 255);
+  for (int y = 0; y < a->height; y += 9)  // the left picture unchanged
+    for (int x = 0; x < a->width; x += 5)
+      EXPECT_EQ(p->pixels[(size_t(y) * size_t(p->width) + size_t(x)) * 3], a->pixels[(size_t(y) * size_t(a->width) + size_t(x)) * 3]);
+}
+
+// face.landmark_reference without ICT-FaceKit: the procedural face at the
+// rows asked for, with all 68 landmarks.
+TEST_F(NodeTypes, LandmarkReferenceWithoutIctIsTheProceduralFaceWithAll68Landmarks) {
+  GraphRun run(dir.write("g.yaml", R"(nodes:
+  ref: {type: face.landmark_reference, params: {rows: 40}}
+)"), cache());
+  const FaceModel& m = value_cast<FaceModelValue>(run.value("ref", "model"))->model;
+  ASSERT_EQ(m.landmarks.size(), 68u);
+  for (int v : m.landmarks) EXPECT_GE(v, 0);
+  GraphRun bigger(dir.write("h.yaml", R"(nodes:
+  ref: {type: face.landmark_reference, params: {rows: 60}}
+)"), cache());
+  EXPECT_GT(value_cast<FaceModelValue>(bigger.value("ref", "model"))->model.neutral.n_vertices(), m.neutral.n_vertices());
+}
+
+// mesh.region_wrinkles: a result that is its truth keeps all of the depth
+// (kept 1) with no error in the regions that hold wrinkles.
+TEST_F(NodeTypes, RegionWrinklesKeepsAllOfATruthItIs) {
+  GraphRun run(dir.write("g.yaml", R"(nodes:
+  model: {type: face.procedural}
+  raise: {type: face.wrinkles, in: {model: model.model}, params: {expressions: [browInnerUp_L=1, browInnerUp_R=1, browOuterUp_L=1, browOuterUp_R=1]}}
+  truths: {type: seq.repeat, in: {value: raise.coarse, like: raise_times.values}}
+  raise_times: {type: seq.range, params: {count: 1}}
+  same: {type: mesh.region_wrinkles, in: {meshes: truths.frames, truths: truths.frames, model: model.model}, params: {property: displacement}}
+)"), cache());
+  const auto* m = dynamic_cast<const Metrics*>(run.value("same", "metrics").get());
+  ASSERT_TRUE(m);
+  EXPECT_NEAR(*m->find("kept_forehead"), 1.0, 1e-12);
+  EXPECT_NEAR(*m->find("rms_forehead"), 0.0, 1e-12);
+  EXPECT_NEAR(*m->find("kept_wrinkled"), 1.0, 1e-12);
+}
+
+// mesh.split_pieces: a 4 × 4 sheet and a lone triangle far off: the face is
+// the sheet (16 vertices, its file indices kept), the rest the triangle.
+TEST_F(NodeTypes, SplitPiecesGivesTheLargerPieceAsTheFaceAndTheRestApart) {
+  std::string obj;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) obj += "v " + std::to_string(j) + " " + std::to_string(i) + " 0\n";
+  obj += "v 10 10 0\nv 11 10 0\nv 10 11 0\n";
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const int a = i * 4 + j + 1, b = a + 1, c = a + 4, d = c + 1;
+      obj += "f " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(d) + "\nf " + std::to_string(a) + " " +
+             std::to_string(d) + " " + std::to_string(c) + "\n";
+    }
+  obj += "f 17 18 19\n";
+  dir.write("two.obj", obj);
+  GraphRun run(dir.write("g.yaml", R"(nodes:
+  load: {type: mesh.load, params: {file: two.obj}}
+  split: {type: mesh.split_pieces, in: {mesh: load.mesh, source_vertex: load.source_vertex}}
+)"), cache());
+  EXPECT_EQ(value_cast<Mesh>(run.value("split", "face"))->mesh.n_vertices(), 16u);
+  EXPECT_EQ(value_cast<Mesh>(run.value("split", "pieces"))->mesh.n_vertices(), 3u);
+  EXPECT_EQ(metric(run.value("split", "metrics"), "pieces"), 1.0);
+  const auto source = value_cast<Vector>(run.value("split", "source_vertex"));
+  ASSERT_EQ(source->value.size(), 16);
+  for (Eigen::Index v = 0; v < 16; ++v) EXPECT_EQ(source->value[v], double(v));  // the sheet came first in the file
+}
+
+// mesh.export_gltf: three frames as one GLB, read back by mesh.load: the
+// first frame's vertices, and a morph target per later frame whose offsets
+// are that frame's motion.
+TEST_F(NodeTypes, ExportGltfRoundTripsTheFramesAsMorphTargets) {
+  GraphRun run(dir.write("g.yaml", std::string(kFaces) + R"(  anim:
+    type: face.expression_animation
+    in: {model: model.model}
+    params: {keyframes: [neutral, mouthSmile_L=0.5+mouthSmile_R=0.5, mouthSmile_L=1+mouthSmile_R=1], hold: 1, transition: 0}
+  frames: {type: face.instance, foreach: expression, in: {model: model.model, expression: anim.expressions}}
+  glb: {type: mesh.export_gltf, in: {frames: frames.mesh}}
+)"), cache());
+  ASSERT_EQ(run.status("glb"), NodeStatus::Computed) << run.exec->results()[run.index("glb")].error;
+  EXPECT_EQ(metric(run.value("glb", "metrics"), "gltf_frames"), 3.0);
+  // Exported here by hand, as a run does, then loaded as a user would.
+  const auto files = run.value("glb", "glb")->export_to(dir.path / "anim.glb");
+  ASSERT_FALSE(files.empty());
+  GraphRun back(dir.write("h.yaml", "nodes:\n  load: {type: mesh.load, params: {file: " + files.front().string() + "}}\n"), cache());
+  const auto loaded = value_cast<Mesh>(back.value("load", "mesh"));
+  const Eigen::MatrixX3d neutral = positions_of(value_cast<Mesh>(run.value("neutral", "mesh"))->mesh);
+  const Eigen::MatrixX3d smile = positions_of(value_cast<Mesh>(run.value("smile", "mesh"))->mesh);
+  ASSERT_EQ(loaded->mesh.n_vertices(), size_t(neutral.rows()));
+  EXPECT_LT((positions_of(loaded->mesh) - neutral).cwiseAbs().maxCoeff(), 1e-5);  // float32 in the file
+  ASSERT_EQ(loaded->vector_props.size(), 2u) << "a morph target per frame after the first";
+  const auto last = loaded->vector_props.rbegin()->second;
+  double worst = 0;
+  for (auto v : loaded->mesh.vertices()) {
+    const auto d = loaded->mesh.property(last, v);
+    const Eigen::RowVector3d motion = smile.row(v.idx()) - neutral.row(v.idx());
+    worst = std::max(worst, (Eigen::RowVector3d(d[0], d[1], d[2]) - motion).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-5);
+}
