@@ -643,6 +643,17 @@ class Loader {
       r.reported = true;
       return r;
     };
+    // An included node is reached through its include's interface
+    // (include.output), never by its id: the interface is what the included
+    // file promises to keep.
+    if (const auto slash = parts[0].find('/'); slash != std::string::npos) {
+      const std::string include = parts[0].substr(0, slash);
+      std::vector<std::string> names;
+      if (auto it = interfaces_.find(prefix + include); it != interfaces_.end())
+        for (auto& [n, _] : it->second) names.push_back(n);
+      return broken(fmt::format("'{}' reaches into include '{}' past its interface: connect to {}.<output> (its outputs: {})", s,
+                                include, include, names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", "))));
+    }
     for (size_t i = 1; i < parts.size(); ++i) {
       auto it = interfaces_.find(r.node);
       if (it == interfaces_.end()) {

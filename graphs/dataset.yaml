@@ -55,11 +55,11 @@ nodes:
   # --- captures ---------------------------------------------------------
   captured_subjects:
     type: face.subjects
-    in: {model: source/model.model}
+    in: {model: source.model}
     params: {count: "${subjects}", seed: "${seed}", age_min: "${age_min}", age_max: "${age_max}"}
   capture:
     type: capture.synthesize
-    in: {model: source/model.model, identities: captured_subjects.identities, ages: captured_subjects.ages}
+    in: {model: source.model, identities: captured_subjects.identities, ages: captured_subjects.ages}
     params: {seconds: "${seconds}", fps: "${capture_fps}", keyframe_interval: "${keyframe_interval}", gestures: "${gestures}",
              opening: "${opening}",
              seed: "${seed}", sessions: "${age_sessions}", session_years: "${session_years}"}
@@ -71,11 +71,11 @@ nodes:
   # --- bilinear model; one identity per subject, the expression per frame --
   model_subjects:
     type: face.subjects
-    in: {model: source/model.model}
+    in: {model: source.model}
     params: {count: "${model_subjects}", seed: 1000}
   bilinear:
     type: bilinear.build
-    in: {model: source/model.model, identities: model_subjects.identities}
+    in: {model: source.model, identities: model_subjects.identities}
     params: {k_id: 50, k_exp: "${expression_modes}", held_out: 6}
   fit_identity:
     type: bilinear.fit_identity
@@ -155,7 +155,7 @@ nodes:
   # The familiar expression wrinkles on one subject, one picture each.
   showcase_expressions:
     type: face.expression_set
-    in: {model: source/model.model}
+    in: {model: source.model}
     params:
       expressions:
         - browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1
@@ -166,7 +166,7 @@ nodes:
   showcase:
     type: face.wrinkles
     foreach: expression
-    in: {model: source/model.model, expression: showcase_expressions.expressions}
+    in: {model: source.model, expression: showcase_expressions.expressions}
   showcase_renders:
     type: render.mesh
     foreach: mesh

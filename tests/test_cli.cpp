@@ -1085,7 +1085,7 @@ include:
 nodes:
   sub:
     type: mesh.subdivide
-    in: {mesh: base/tgt_n.mesh, decide_by: base/ref_wr.coarse}
+    in: {mesh: base.tgt_n.mesh, decide_by: base.ref_wr.coarse}
     params: {property: displacement, epsilon: 0.01, rule: all, levels: 1}
 outputs:
   m: {from: sub.metrics}
@@ -1415,7 +1415,7 @@ include:
       mediapipe_file: {}
       keyframes: [neutral, browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1]
 outputs:
-  registration: {{from: target/mesh/borrowed/donor_registered.metrics}}
+  registration: {{from: target.donor_registration}}
   faces: target.faces
 )",
                                  (fs::path(FURROW_SOURCE_DIR) / "graphs" / "lib" / "target_mediapipe.yaml").string(), obj.string()));

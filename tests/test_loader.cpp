@@ -245,21 +245,27 @@ TEST_F(Loader, IncludePrefixesNodesAndTakesVarsAndConnections) {
 nodes:
   r: {type: seq.range, params: {count: "${count}"}}
   cut: {type: seq.slice, params: {stop: 1}}
+outputs: {values: r.values, cut: cut.frames}
 )");
   auto f = dir.write("g.yaml", R"(vars: {k: 7}
 include:
   sub:
     file: lib/sub.yaml
     vars: {count: "${k}"}
-    in: {cut.frames: sub/r.values}
+    in: {cut.frames: sub.values}
 nodes:
-  len: {type: seq.length, in: {frames: sub/cut.frames}}
+  len: {type: seq.length, in: {frames: sub.cut}}
 )");
   GraphDef g = load_graph(f.string());
   const auto& v = g.variants[0];
   EXPECT_EQ(v.nodes.at("sub/r").params.get_int("count"), 7);
   EXPECT_EQ(v.nodes.at("sub/cut").inputs.at("frames").node, "sub/r");
   EXPECT_EQ(v.nodes.at("len").inputs.at("frames").node, "sub/cut");
+  // By the included node's id instead of its interface: an error that names the way in.
+  const auto e = errors("include:\n  sub: {file: lib/sub.yaml, in: {cut.frames: sub.values}}\nnodes:\n"
+                        "  len: {type: seq.length, in: {frames: sub/cut.frames}}\n");
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_NE(e[0].message.find("past its interface: connect to sub.<output> (its outputs: cut, values)"), std::string::npos) << e[0].message;
 }
 
 // An included file's var takes the include's setting, else the var of that

@@ -80,3 +80,4 @@ outputs:
   landmarks: model                    # .landmarks, .residual, .marked, .metrics
   landmark_reference: landmark_reference.model   # the face they are found with
   landmark_render: landmark_render.image
+  donor_registration: donor_registered.metrics   # the donor registered onto the face (marker and surface RMS)

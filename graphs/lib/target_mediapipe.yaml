@@ -39,3 +39,4 @@ outputs:   # what every target file gives lib/wrinkle_target.yaml
   expressions: mesh.expressions
   landmarks: mesh.landmarks           # the other 50 found (.landmarks, .residual, .marked)
   landmark_render: mesh.landmark_render
+  donor_registration: mesh.donor_registration   # the procedural donor registered onto the face (its markers' RMS)

@@ -67,3 +67,4 @@ outputs:   # what every target file gives lib/wrinkle_target.yaml
   expressions: borrowed.expressions
   landmarks: borrowed.landmarks
   landmark_render: borrowed.landmark_render
+  donor_registration: borrowed.donor_registration   # where expressions are borrowed: the donor's fit onto the face

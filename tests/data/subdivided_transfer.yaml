@@ -8,16 +8,16 @@ include:
 nodes:
   sub:
     type: mesh.subdivide
-    in: {mesh: base/tgt_n.mesh, frames: base/tgt_e.mesh, decide_by: base/wt.frames}
+    in: {mesh: base.tgt_n.mesh, frames: base.tgt_e.mesh, decide_by: base.wt.frames}
     params: {property: wrinkle, epsilon: 0.003, rule: max, levels: 2}
   fine:
     type: transfer.wrinkles
-    in: {target_neutral: sub.mesh, target_frames: sub.frames, reference_neutral: base/ref_n.mesh,
-         reference_coarse: base/ref_wr.coarse, reference_wrinkled: base/ref_wr.detailed,
-         target_model: base/tgt.model, reference_model: base/ref.model}
+    in: {target_neutral: sub.mesh, target_frames: sub.frames, reference_neutral: base.ref_n.mesh,
+         reference_coarse: base.ref_wr.coarse, reference_wrinkled: base.ref_wr.detailed,
+         target_model: base.tgt.model, reference_model: base.ref.model}
     params: {lambda: 0}
 outputs:
-  coarse: {from: base/wt.metrics, metrics_prefix: coarse_}
+  coarse: {from: base.wt.metrics, metrics_prefix: coarse_}
   subdivision: {from: sub.metrics}
   fine: {from: fine.metrics, metrics_prefix: fine_}
   fine_frames: fine.frames

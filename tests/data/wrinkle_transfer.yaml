@@ -39,3 +39,11 @@ nodes:
 outputs:
   metrics: {from: wt.metrics}
   wrinkled: wt.frames
+  # The nodes, for graphs over this one (subdivided_transfer.yaml, tests/test_cli.cpp): base.tgt_n.mesh
+  ref: {from: ref, export: false}
+  tgt: {from: tgt, export: false}
+  ref_n: {from: ref_n, export: false}
+  tgt_n: {from: tgt_n, export: false}
+  tgt_e: {from: tgt_e, export: false}
+  ref_wr: {from: ref_wr, export: false}
+  wt: {from: wt, export: false}
