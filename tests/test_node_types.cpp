@@ -204,3 +204,34 @@ TEST_F(NodeTypes, ExportGltfRoundTripsTheFramesAsMorphTargets) {
   }
   EXPECT_LT(worst, 1e-5);
 }
+
+// The bilinear chain on a subject of the model's own: bilinear.build over
+// 12 people, bilinear.fit of one smiling (dense markers), then
+// bilinear.reconstruct of the fit comes back close to the smile (far closer
+// than the smile is to the same face at rest); bilinear.neutral_frame's frame
+// reconstructs exactly as reconstruct's `expression: neutral` does; and
+// capture.frame_mesh gives back the mesh the frame was made from.
+TEST_F(NodeTypes, TheBilinearFitReconstructsTheFaceAndItsNeutralFrameIsTheNeutralExpression) {
+  GraphRun run(dir.write("g.yaml", R"(nodes:
+  model: {type: face.procedural, params: {rows: 40}}
+  topology: {type: face.instance, in: {model: model.model}}
+  people: {type: face.subjects, in: {model: model.model}, params: {count: 12, seed: 5}}
+  bilinear: {type: bilinear.build, in: {model: model.model, identities: people.identities}, params: {k_id: 11, k_exp: 20, held_out: 0}}
+  subject: {type: matrix.row, in: {matrix: people.identities}, params: {row: 3}}
+  rest: {type: face.instance, in: {model: model.model, identity: subject.vector}}
+  smile: {type: face.instance, in: {model: model.model, identity: subject.vector}, params: {expressions: [mouthSmile_L=1, mouthSmile_R=1]}}
+  frame: {type: capture.frame_from_mesh, in: {mesh: smile.mesh}}
+  back: {type: capture.frame_mesh, in: {frame: frame.frame, topology: topology.mesh}}
+  fitted: {type: bilinear.fit, in: {bilinear: bilinear.bilinear, frame: frame.frame}, params: {identity: frame, markers: dense}}
+  face: {type: bilinear.reconstruct, in: {bilinear: bilinear.bilinear, frame: fitted.frame, topology: topology.mesh}}
+  its_neutral: {type: bilinear.reconstruct, in: {bilinear: bilinear.bilinear, frame: fitted.frame, topology: topology.mesh}, params: {expression: neutral}}
+  neutral_frame: {type: bilinear.neutral_frame, in: {bilinear: bilinear.bilinear, frame: fitted.frame}}
+  from_neutral_frame: {type: bilinear.reconstruct, in: {bilinear: bilinear.bilinear, frame: neutral_frame.frame, topology: topology.mesh}}
+  fit_error: {type: mesh.distance, in: {mesh: face.mesh, truth: smile.mesh, rest: rest.mesh}}
+)"), cache());
+  const auto positions = [&](const char* id) { return positions_of(value_cast<Mesh>(run.value(id, "mesh"))->mesh); };
+  EXPECT_EQ(positions("back"), positions("smile"));
+  EXPECT_LT(metric(run.value("fit_error", "metrics"), "relative"), 0.2);  // of the smile's own motion
+  EXPECT_LT((positions("from_neutral_frame") - positions("its_neutral")).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_GT((positions("its_neutral") - positions("face")).rowwise().norm().maxCoeff(), 0.1);  // it is the neutral, not the smile
+}
