@@ -43,8 +43,8 @@ add_library(furrow_nodes SHARED
   mesh_io/mesh_region_gain_node.cpp
   mesh_io/mesh_region_wrinkles_node.cpp
   mesh_io/mesh_frame_change_node.cpp
-  mesh_io/mesh_properties.cpp
-  face_model/face_model_value.cpp
+  values/mesh_properties.cpp
+  values/face_model_value.cpp
   face_model/face_model_nodes.cpp
   face_model/head_node.cpp
   face_model/face_grid_node.cpp
@@ -61,10 +61,10 @@ add_library(furrow_nodes SHARED
   tensorize/animated_wrinkles_node.cpp
   tensorize/region_gain_node.cpp
   tensorize/static_skin_node.cpp
-  bilinear/bilinear_value.cpp
+  values/bilinear_value.cpp
   bilinear/bilinear_nodes.cpp
   bilinear/fit_nodes.cpp
-  capture/face_frame_value.cpp
+  values/face_frame_value.cpp
   capture/capture_nodes.cpp
   capture/frame_from_mesh_node.cpp
   capture/split_subjects_node.cpp

@@ -13,7 +13,7 @@
 
 #include "graph/cache.h"
 #include "graph/registry.h"
-#include "nodes/capture/face_frame_value.h"
+#include "nodes/values/face_frame_value.h"
 #include "nodes/learning/adjoint_transposed_conv.h"
 #include "nodes/learning/evaluation.h"
 #include "nodes/learning/fused_adam.h"

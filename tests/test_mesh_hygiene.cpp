@@ -14,7 +14,7 @@
 #include "nodes/face_model/procedural_face.h"
 #include "nodes/face_model/procedural_head.h"
 #include "nodes/mesh_io/mesh_file.h"
-#include "nodes/face_model/face_model_value.h"
+#include "nodes/values/face_model_value.h"
 #include "nodes/mesh_io/orient_triangles.h"
 #include "graph/types/metrics.h"
 #include "nodes/values/mesh.h"

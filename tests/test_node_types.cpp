@@ -8,7 +8,7 @@
 #include "graph/types/matrix.h"
 #include "graph/types/metrics.h"
 #include "graph/types/sequence.h"
-#include "nodes/face_model/face_model_value.h"
+#include "nodes/values/face_model_value.h"
 #include "nodes/values/image.h"
 #include "nodes/values/mesh.h"
 #include "test_support.h"

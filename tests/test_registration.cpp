@@ -13,7 +13,7 @@
 #include "graph/types/metrics.h"
 #include "nodes/mesh_io/mesh_file.h"
 #include "graph/types/matrix.h"
-#include "nodes/face_model/face_model_value.h"
+#include "nodes/values/face_model_value.h"
 #include "nodes/values/mesh.h"
 #include "nodes/registration/nonrigid_icp.h"
 #include "nodes/registration/unit_ratio.h"

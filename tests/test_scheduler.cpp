@@ -17,7 +17,7 @@
 #include "nodes/values/float_map.h"
 #include "graph/types/sequence.h"
 #include "nodes/transfer/deformation_transfer.h"
-#include "nodes/mesh_io/mesh_properties.h"
+#include "nodes/values/mesh_properties.h"
 #include "nodes/values/image.h"
 #include "nodes/values/mesh.h"
 #include "test_support.h"

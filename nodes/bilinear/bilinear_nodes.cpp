@@ -2,9 +2,9 @@
 #include "graph/registry.h"
 #include "graph/types/matrix.h"
 #include "graph/types/metrics.h"
-#include "nodes/bilinear/bilinear_value.h"
+#include "nodes/values/bilinear_value.h"
 #include "nodes/bilinear/face_tensor.h"
-#include "nodes/face_model/face_model_value.h"
+#include "nodes/values/face_model_value.h"
 
 namespace furrow {
 

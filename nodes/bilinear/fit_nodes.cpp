@@ -12,9 +12,9 @@
 #include "graph/registry.h"
 #include "graph/types/metrics.h"
 #include "graph/types/sequence.h"
-#include "nodes/bilinear/bilinear_value.h"
+#include "nodes/values/bilinear_value.h"
 #include "nodes/bilinear/fit.h"
-#include "nodes/capture/face_frame_value.h"
+#include "nodes/values/face_frame_value.h"
 
 namespace furrow {
 

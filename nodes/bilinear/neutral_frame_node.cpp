@@ -4,8 +4,8 @@
 #include <fmt/format.h>
 
 #include "graph/registry.h"
-#include "nodes/bilinear/bilinear_value.h"
-#include "nodes/capture/face_frame_value.h"
+#include "nodes/values/bilinear_value.h"
+#include "nodes/values/face_frame_value.h"
 
 namespace furrow {
 

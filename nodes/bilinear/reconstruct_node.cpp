@@ -5,8 +5,8 @@
 
 #include "graph/registry.h"
 #include "nodes/values/mesh.h"
-#include "nodes/bilinear/bilinear_value.h"
-#include "nodes/capture/face_frame_value.h"
+#include "nodes/values/bilinear_value.h"
+#include "nodes/values/face_frame_value.h"
 #include "nodes/face_model/face_model.h"
 
 namespace furrow {

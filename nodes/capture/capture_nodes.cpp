@@ -5,7 +5,7 @@
 #include "nodes/face_model/face_model.h"
 #include "nodes/wrinkles/strain_wrinkles.h"
 #include "graph/registry.h"
-#include "nodes/capture/face_frame_value.h"
+#include "nodes/values/face_frame_value.h"
 #include "nodes/render/image_value_conversion.h"
 #include "nodes/values/image.h"
 #include "nodes/values/mesh.h"

@@ -3,7 +3,7 @@
 // reference with a target's expression, paper 6.2).
 #include "base/mesh_arrays.h"
 #include "graph/registry.h"
-#include "nodes/capture/face_frame_value.h"
+#include "nodes/values/face_frame_value.h"
 #include "nodes/face_model/face_model.h"
 #include "nodes/values/mesh.h"
 

@@ -10,7 +10,7 @@
 #include "graph/registry.h"
 #include "graph/types/metrics.h"
 #include "graph/types/sequence.h"
-#include "nodes/capture/face_frame_value.h"
+#include "nodes/values/face_frame_value.h"
 
 namespace furrow {
 

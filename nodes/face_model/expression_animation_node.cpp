@@ -10,7 +10,7 @@
 #include "graph/types/matrix.h"
 #include "graph/types/sequence.h"
 #include "nodes/face_model/expression_animation.h"
-#include "nodes/face_model/face_model_value.h"
+#include "nodes/values/face_model_value.h"
 #include "nodes/performance/animation_params.h"
 #include "nodes/performance/track_to_expressions.h"
 

@@ -13,7 +13,7 @@
 #include "graph/types/matrix.h"
 #include "nodes/values/mesh.h"
 #include "graph/types/sequence.h"
-#include "nodes/face_model/face_model_value.h"
+#include "nodes/values/face_model_value.h"
 #include "nodes/face_model/landmark_file.h"
 #include "nodes/face_model/facewarehouse.h"
 #include "nodes/face_model/ict_facekit.h"

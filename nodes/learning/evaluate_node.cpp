@@ -6,7 +6,7 @@
 #include "graph/registry.h"
 #include "nodes/values/mesh.h"
 #include "graph/types/metrics.h"
-#include "nodes/capture/face_frame_value.h"
+#include "nodes/values/face_frame_value.h"
 #include "nodes/tensorize/kept_depth.h"
 #include "nodes/tensorize/uv_map.h"
 #include "nodes/learning/evaluation.h"

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "graph/registry.h"
-#include "nodes/capture/face_frame_value.h"
+#include "nodes/values/face_frame_value.h"
 
 namespace furrow {
 

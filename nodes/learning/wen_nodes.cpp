@@ -10,7 +10,7 @@
 #include "graph/registry.h"
 #include "graph/types/basic.h"
 #include "graph/types/metrics.h"
-#include "nodes/capture/face_frame_value.h"
+#include "nodes/values/face_frame_value.h"
 #include "nodes/learning/learning_values.h"
 #include "nodes/learning/training_progress.h"
 

@@ -12,7 +12,7 @@
 #include "graph/registry.h"
 #include "graph/types/metrics.h"
 #include "graph/types/sequence.h"
-#include "nodes/mesh_io/mesh_properties.h"
+#include "nodes/values/mesh_properties.h"
 #include "nodes/values/mesh.h"
 
 namespace furrow {

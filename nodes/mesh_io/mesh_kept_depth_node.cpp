@@ -10,7 +10,7 @@
 #include "nodes/values/mesh.h"
 #include "graph/types/metrics.h"
 #include "graph/types/sequence.h"
-#include "nodes/mesh_io/mesh_properties.h"
+#include "nodes/values/mesh_properties.h"
 #include "nodes/tensorize/kept_depth.h"
 
 namespace furrow {

@@ -15,7 +15,7 @@
 #include "graph/registry.h"
 #include "graph/types/matrix.h"
 #include "graph/types/metrics.h"
-#include "nodes/face_model/face_model_value.h"
+#include "nodes/values/face_model_value.h"
 #include "nodes/face_model/landmark_file.h"
 #include "nodes/registration/complete_landmarks.h"
 #include "nodes/values/mesh.h"

@@ -9,10 +9,10 @@
 #include "graph/registry.h"
 #include "graph/types/metrics.h"
 #include "graph/types/sequence.h"
-#include "nodes/face_model/face_model_value.h"
+#include "nodes/values/face_model_value.h"
 #include "nodes/face_model/region_gain_check.h"
 #include "nodes/face_model/region_gains_param.h"
-#include "nodes/mesh_io/mesh_properties.h"
+#include "nodes/values/mesh_properties.h"
 #include "nodes/values/mesh.h"
 
 namespace furrow {

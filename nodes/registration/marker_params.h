@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "graph/node.h"
-#include "nodes/face_model/face_model_value.h"
+#include "nodes/values/face_model_value.h"
 
 namespace furrow {
 

@@ -8,7 +8,7 @@
 
 #include "base/mesh_arrays.h"
 #include "graph/registry.h"
-#include "nodes/face_model/face_model_value.h"
+#include "nodes/values/face_model_value.h"
 #include "nodes/face_model/face_regions.h"
 #include "nodes/render/image_value_conversion.h"
 #include "nodes/render/picture_settings.h"

@@ -11,7 +11,7 @@
 #include "nodes/render/image_value_conversion.h"
 #include "nodes/render/picture_settings.h"
 #include "nodes/render/render.h"
-#include "nodes/mesh_io/mesh_properties.h"
+#include "nodes/values/mesh_properties.h"
 
 namespace furrow {
 namespace {

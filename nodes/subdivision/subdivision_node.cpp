@@ -12,7 +12,7 @@
 #include "graph/types/sequence.h"
 #include "base/mesh_arrays.h"
 #include "nodes/subdivision/adaptive_loop.h"
-#include "nodes/mesh_io/mesh_properties.h"
+#include "nodes/values/mesh_properties.h"
 
 namespace furrow {
 

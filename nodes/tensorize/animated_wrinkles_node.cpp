@@ -11,7 +11,7 @@
 #include "graph/registry.h"
 #include "graph/types/metrics.h"
 #include "graph/types/sequence.h"
-#include "nodes/mesh_io/mesh_properties.h"
+#include "nodes/values/mesh_properties.h"
 #include "nodes/tensorize/key_wrinkles.h"
 #include "nodes/tensorize/normal_map.h"
 #include "nodes/tensorize/shared_fit.h"

@@ -5,7 +5,7 @@
 #include <fmt/format.h>
 
 #include "graph/registry.h"
-#include "nodes/face_model/face_model_value.h"
+#include "nodes/values/face_model_value.h"
 #include "nodes/face_model/face_regions.h"
 #include "nodes/face_model/region_gains_param.h"
 #include "nodes/tensorize/uv_map.h"

@@ -7,12 +7,12 @@
 #include "nodes/values/float_map.h"
 #include "nodes/values/mesh.h"
 #include "graph/types/metrics.h"
-#include "nodes/capture/face_frame_value.h"
+#include "nodes/values/face_frame_value.h"
 #include "nodes/tensorize/kept_depth.h"
 #include "nodes/tensorize/shared_fit.h"
 #include "nodes/tensorize/uv_fit.h"
 #include "nodes/tensorize/uv_map.h"
-#include "nodes/mesh_io/mesh_properties.h"
+#include "nodes/values/mesh_properties.h"
 
 namespace furrow {
 namespace {

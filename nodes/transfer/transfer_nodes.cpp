@@ -7,7 +7,7 @@
 #include "graph/registry.h"
 #include "nodes/values/mesh.h"
 #include "graph/types/metrics.h"
-#include "nodes/face_model/face_model_value.h"
+#include "nodes/values/face_model_value.h"
 #include "base/mesh_arrays.h"
 #include "nodes/registration/marker_params.h"
 #include "nodes/registration/registration_metrics.h"

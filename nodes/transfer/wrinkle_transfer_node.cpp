@@ -9,7 +9,7 @@
 #include "nodes/values/mesh.h"
 #include "graph/types/metrics.h"
 #include "graph/types/sequence.h"
-#include "nodes/face_model/face_model_value.h"
+#include "nodes/values/face_model_value.h"
 #include "nodes/face_model/region_gains_param.h"
 #include "base/mesh_arrays.h"
 #include "nodes/registration/marker_params.h"

@@ -9,9 +9,9 @@
 #include "graph/types/matrix.h"
 #include "graph/types/sequence.h"
 #include "nodes/capture/capture.h"
-#include "nodes/capture/face_frame_value.h"
+#include "nodes/values/face_frame_value.h"
 #include "nodes/capture/synthetic_capture.h"
-#include "nodes/face_model/face_model_value.h"
+#include "nodes/values/face_model_value.h"
 #include "nodes/values/mesh.h"
 #include "nodes/wrinkles/wrinkle_node_params.h"
 

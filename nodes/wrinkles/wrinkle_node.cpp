@@ -6,10 +6,10 @@
 #include "graph/types/basic.h"
 #include "graph/types/matrix.h"
 #include "nodes/values/mesh.h"
-#include "nodes/face_model/face_model_value.h"
+#include "nodes/values/face_model_value.h"
 #include "nodes/wrinkles/skin_layout.h"
 #include "nodes/wrinkles/wrinkle_node_params.h"
-#include "nodes/mesh_io/mesh_properties.h"
+#include "nodes/values/mesh_properties.h"
 #include "base/mesh_arrays.h"
 
 namespace furrow {

@@ -1,4 +1,4 @@
-#include "nodes/mesh_io/mesh_properties.h"
+#include "nodes/values/mesh_properties.h"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "nodes/face_model/face_model_value.h"
+#include "nodes/values/face_model_value.h"
 
 #include <fmt/format.h>
 

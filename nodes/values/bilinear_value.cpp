@@ -1,4 +1,4 @@
-#include "nodes/bilinear/bilinear_value.h"
+#include "nodes/values/bilinear_value.h"
 
 #include <fmt/format.h>
 

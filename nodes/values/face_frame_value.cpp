@@ -1,4 +1,4 @@
-#include "nodes/capture/face_frame_value.h"
+#include "nodes/values/face_frame_value.h"
 
 #include <fmt/format.h>
 
