@@ -1,7 +1,7 @@
 # The bottom room, under the engine and every stage: the triangle-mesh kernel
 # (OpenMesh, per-corner UVs), the same mesh as plain arrays, its boundary loops and connected pieces
 # (and the rigid motion that carries pieces with the face), vertex normals,
-# a low-pass filter for fields on a surface and its per-vertex strain between two poses, a face's size and facing from its landmarks, the 24 axis-aligned rotations, similarity transforms, and the two file primitives everything writes with
+# a low-pass filter for fields on a surface and its per-vertex strain between two poses, the kept-depth measure (header only), a face's size and facing from its landmarks, the 24 axis-aligned rotations, similarity transforms, and the two file primitives everything writes with
 # (atomic whole-file writes, .npy arrays). No engine dependency and no stage:
 # a library here includes nothing outside base/.
 # The file primitives alone (no mesh, no OpenMesh): what the engine links.

@@ -9,7 +9,7 @@
 #include <map>
 
 #include "nodes/face_model/procedural_face.h"
-#include "nodes/tensorize/kept_depth.h"
+#include "base/kept_depth.h"
 #include "nodes/tensorize/key_wrinkles.h"
 #include "nodes/tensorize/normal_map.h"
 #include "nodes/tensorize/static_skin.h"

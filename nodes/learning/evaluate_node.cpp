@@ -7,7 +7,7 @@
 #include "nodes/values/mesh.h"
 #include "graph/types/metrics.h"
 #include "nodes/values/face_frame_value.h"
-#include "nodes/tensorize/kept_depth.h"
+#include "base/kept_depth.h"
 #include "nodes/tensorize/uv_map.h"
 #include "nodes/learning/evaluation.h"
 #include "nodes/learning/learning_values.h"

@@ -11,7 +11,7 @@
 #include "graph/types/metrics.h"
 #include "graph/types/sequence.h"
 #include "nodes/values/mesh_properties.h"
-#include "nodes/tensorize/kept_depth.h"
+#include "base/kept_depth.h"
 
 namespace furrow {
 

@@ -8,7 +8,7 @@
 #include "nodes/values/mesh.h"
 #include "graph/types/metrics.h"
 #include "nodes/values/face_frame_value.h"
-#include "nodes/tensorize/kept_depth.h"
+#include "base/kept_depth.h"
 #include "nodes/tensorize/shared_fit.h"
 #include "nodes/tensorize/uv_fit.h"
 #include "nodes/tensorize/uv_map.h"
