@@ -106,3 +106,13 @@ if(FURROW_WITH_TORCH)
            COMMAND sh ${PROJECT_SOURCE_DIR}/scripts/check-node-reference.sh $<TARGET_FILE:furrow>)
 endif()
 furrow_test(test_node_types test_node_types.cpp)
+
+# The engine's own suite, on the engine and the test nodes alone (no domain stage linked or loaded).
+add_executable(test_engine test_engine.cpp)
+target_link_libraries(test_engine PRIVATE furrow_graph GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_engine PRIVATE FURROW_ENGINE_ONLY FURROW_TEST_PLUGINS="${CMAKE_BINARY_DIR}/test-plugins"
+                                               FURROW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_engine furrow_test_nodes)
+gtest_discover_tests(test_engine DISCOVERY_TIMEOUT 60)
+add_test(NAME Layers.TheEngineSuiteLinksNoStage
+         COMMAND sh -c "ldd \"$<TARGET_FILE:test_engine>\" | grep -q libfurrow_graph && ! ldd \"$<TARGET_FILE:test_engine>\" | grep -q libfurrow_nodes")

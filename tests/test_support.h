@@ -18,12 +18,15 @@
 #include "graph/plan.h"
 #include "graph/plugin.h"
 #include "graph/scheduler.h"
+#ifndef FURROW_ENGINE_ONLY  // the engine suite (test_engine) builds on the engine and the test nodes alone
 #include "nodes/builtin_module.h"
+#endif
 
 namespace furrow::test {
 
 namespace fs = std::filesystem;
 
+#ifndef FURROW_ENGINE_ONLY
 inline void load_all_nodes() {
   builtin_registry();
   load_plugins({std::string(FURROW_TEST_PLUGINS) + "/furrow_test_nodes.so"});
@@ -32,6 +35,9 @@ inline void load_all_nodes() {
 // Whether this build has the learning stages (cmake -DFURROW_WITH_TORCH=OFF
 // leaves them out); tests that run them skip, saying so, where it does not.
 inline bool built_with_learning() { return builtin_registry().find_node("vae.train") != nullptr; }
+#endif
+// The test node types (test.*, a plugin on the engine alone).
+inline void load_test_nodes() { load_plugins({std::string(FURROW_TEST_PLUGINS) + "/furrow_test_nodes.so"}, false); }
 
 struct TempDir {
   fs::path path;

@@ -1,0 +1,74 @@
+// The engine on its own: the loader, planner, cache and scheduler with the
+// test node types (tests/plugins/test_nodes.cpp, a plugin that links the
+// engine alone) and none of the domain stages, so that the engine's suite
+// builds and runs without them (this binary links libfurrow_graph only;
+// tests/CMakeLists.txt checks its dynamic dependencies).
+#include <gtest/gtest.h>
+
+#include "graph/registry.h"
+#include "graph/types/basic.h"
+#include "test_support.h"
+
+using namespace furrow;
+using furrow::test::GraphRun;
+using furrow::test::TempDir;
+namespace fs = std::filesystem;
+
+namespace {
+
+class Engine : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { test::load_test_nodes(); }
+  TempDir dir;
+  fs::path cache() const { return dir.path / "cache"; }
+};
+
+// count_up gives 0..5, square adds 0.5 to each square, sum_all adds them: 55 + 3.
+const char* kSquares = R"(nodes:
+  numbers: {type: test.count_up, params: {count: 6}}
+  squares: {type: test.square, foreach: x, in: {x: numbers.values}, params: {offset: 0.5}}
+  total: {type: test.sum_all, in: {values: squares.y}}
+)";
+
+}  // namespace
+
+TEST_F(Engine, NoDomainStageIsRegisteredOnlyTheEnginesTypesAndTheTestNodes) {
+  for (const NodeType* t : Registry::global().nodes()) EXPECT_EQ(t->spec.type().rfind("test.", 0), 0u) << t->spec.type();
+  EXPECT_NE(Registry::global().find_node("test.square"), nullptr);
+  EXPECT_TRUE(Registry::global().has_value_type("scalar"));
+}
+
+TEST_F(Engine, AForeachChainComputesOnceAndASecondRunFindsEverythingCached) {
+  const auto g = dir.write("g.yaml", kSquares);
+  GraphRun first(g, cache());
+  EXPECT_EQ(value_cast<Scalar>(first.value("total", "sum"))->value, 55 + 6 * 0.5);
+  EXPECT_EQ(first.count(NodeStatus::Computed), 3u);
+  GraphRun second(g, cache());
+  EXPECT_EQ(second.count(NodeStatus::Cached), 3u);
+  EXPECT_EQ(value_cast<Scalar>(second.value("total", "sum"))->value, 55 + 6 * 0.5);
+}
+
+TEST_F(Engine, AParamChangedRecomputesItsNodeAndWhatIsBelowItAlone) {
+  GraphRun(dir.write("g.yaml", kSquares), cache());
+  GraphRun changed(dir.write("g.yaml", kSquares), cache(), {}, {"squares.offset=1"});
+  EXPECT_EQ(changed.status("numbers"), NodeStatus::Cached);
+  EXPECT_EQ(changed.status("squares"), NodeStatus::Computed);
+  EXPECT_EQ(changed.status("total"), NodeStatus::Computed);
+  EXPECT_EQ(value_cast<Scalar>(changed.value("total", "sum"))->value, 55 + 6 * 1.0);
+}
+
+TEST_F(Engine, AFailingFrameFailsItsNodeNamingTheFrameAndSkipsWhatIsBelow) {
+  RunOptions o;
+  o.keep_going = true;
+  GraphRun run(dir.write("g.yaml", R"(nodes:
+  numbers: {type: test.count_up, params: {count: 4}}
+  broken: {type: test.fail, foreach: x, in: {x: numbers.values}, params: {frame: 2}}
+  total: {type: test.sum_all, in: {values: broken.y}}
+  other: {type: test.square, foreach: x, in: {x: numbers.values}}
+)"), cache(), o);
+  EXPECT_EQ(run.status("broken"), NodeStatus::Failed);
+  EXPECT_NE(run.exec->results()[run.index("broken")].error.find("frame 2"), std::string::npos)
+      << run.exec->results()[run.index("broken")].error;
+  EXPECT_EQ(run.status("total"), NodeStatus::Skipped);
+  EXPECT_EQ(run.status("other"), NodeStatus::Computed);  // keep going: the independent branch finishes
+}
