@@ -35,7 +35,7 @@ YAML::Node child(const YAML::Node& m, const char* k) {
 
 const std::vector<std::string> kTopKeys{"vars", "include", "defaults", "nodes", "outputs", "sweep", "doc"};
 const std::vector<std::string> kNodeKeys{"type", "params", "in", "foreach", "resources", "doc"};
-const std::vector<std::string> kIncludeKeys{"file", "vars", "in"};
+const std::vector<std::string> kIncludeKeys{"file", "vars", "in", "defaults"};
 const std::vector<std::string> kOutputKeys{"from", "file", "metrics_prefix", "export"};
 
 struct ParsedFile {
@@ -319,6 +319,9 @@ class Loader {
   struct Inherited {
     Scope vars;                      // its declared vars, as the include set or passed them
     Origins origins;                 // where those values were written
+    // Defaults the includes above give this file and everything it
+    // includes (an include's defaults:), over the file's own defaults:.
+    TypeDefaults defaults;
     Ambient ambient;                 // every var of the files above, for its own includes
     std::vector<std::string> stack;  // the files above (include cycles)
   };
@@ -345,7 +348,10 @@ class Loader {
       const auto o = origins.find(k);
       put(here.ambient, k, AmbientVar{v, f.dir, o != origins.end() ? o->second : SourceLoc{}});
     }
-    const TypeDefaults defaults = read_defaults(f, lookup);
+    TypeDefaults defaults = read_defaults(f, lookup);
+    for (auto& [type, params] : from_above.defaults)
+      for (auto& [name, value] : params) put(defaults[type], name, value);
+    here.defaults = from_above.defaults;
     // This file's origins while its includes and nodes are read (an
     // include's expand sets its own and puts these back).
     const Origins* const outer_origins = origins_;
@@ -458,10 +464,11 @@ class Loader {
   // file where the node does not set the param. Not for the files it
   // includes: a learning graph's pictures keep their size when a video
   // graph that includes it renders small (its vars say what it takes).
-  TypeDefaults read_defaults(const ParsedFile& f, const Lookup& lookup) {
+  TypeDefaults read_defaults(const ParsedFile& f, const Lookup& lookup) { return read_defaults(f, f.root["defaults"], lookup); }
+  // A defaults: block written in f (the file's own, or one of its includes').
+  TypeDefaults read_defaults(const ParsedFile& f, const YAML::Node& defaults, const Lookup& lookup) {
     TypeDefaults out;
-    auto defaults = f.root["defaults"];
-    if (!defaults) return out;
+    if (!defaults || defaults.IsNull()) return out;
     if (!defaults.IsMap()) { d_.error(loc_of(f.path, defaults), "defaults: must map a node type to {param: value}"); return out; }
     for (auto kv : defaults) {
       const std::string type = kv.first.as<std::string>("");
@@ -535,13 +542,14 @@ class Loader {
       d_.error(at, fmt::format("include id '{}' must be non-empty without '.', '@', '/' or spaces", name));
       return;
     }
-    YAML::Node file_node, vars_node, in_node;
+    YAML::Node file_node, vars_node, in_node, defaults_node;
     if (spec.IsScalar()) file_node.reset(spec);
     else if (spec.IsMap()) {
       check_keys(f.path, spec, kIncludeKeys, fmt::format("include '{}'", name), d_);
       file_node.reset(child(spec, "file"));
       vars_node.reset(child(spec, "vars"));
       in_node.reset(child(spec, "in"));
+      defaults_node.reset(child(spec, "defaults"));
     }
     if (!file_node || !file_node.IsScalar()) { d_.error(at, fmt::format("include '{}': missing file:", name)); return; }
     if (vars_node && !vars_node.IsNull() && !vars_node.IsMap())
@@ -558,7 +566,12 @@ class Loader {
     const ParsedFile* inc = parse(path.string(), loc_of(f.path, file_node));
     if (!inc) return;
     includes_.insert(prefix + name);
-    const Inherited inner = inherited_by(f, *inc, name, rel, vars_node, lookup, here);
+    Inherited inner = inherited_by(f, *inc, name, rel, vars_node, lookup, here);
+    // The include's defaults: for every node of the file and of what it
+    // includes, over what the files above gave (the nearest include wins, as
+    // for vars).
+    for (auto& [type, params] : read_defaults(f, defaults_node, lookup))
+      for (auto& [pname, value] : params) put(inner.defaults[type], pname, value);
     std::string inner_prefix = prefix + name + "/";
     size_t before = out.order.size();
     expand(*inc, inner_prefix, inner, out, overrides, used_overrides);
@@ -572,6 +585,7 @@ class Loader {
     Inherited inner;
     inner.stack = here.stack;
     inner.ambient = here.ambient;
+    inner.defaults = here.defaults;
     std::set<std::string> declared;
     if (auto dv = inc.root["vars"]; dv && dv.IsMap())
       for (auto kv : dv) declared.insert(kv.first.as<std::string>(""));

@@ -574,3 +574,37 @@ TEST_F(Loader, TheGraphDrawnByIncludeShowsEveryNodeOnceAndEachIncludeAsOneBox) {
   const std::string& pictures = views.at("~pictures");
   EXPECT_NE(pictures.find("\"face\" [label=\"face\", style=\"rounded,dashed\""), std::string::npos) << pictures;  // what feeds them
 }
+
+// An include's defaults: reach every node of the included file and of what
+// it includes in turn, over that file's own defaults:, under a node's own
+// params; a bad one is an error at the line of the include that wrote it.
+TEST_F(Loader, AnIncludesDefaultsReachItsNodesAndTheirIncludesButNotTheirOwnParams) {
+  dir.write("lib/leaf.yaml", "nodes:\n  deep: {type: map.noise}\noutputs:\n  map: deep.map\n");
+  dir.write("lib/mid.yaml", R"(defaults:
+  map.noise: {octaves: 3, seed: 9}
+include:
+  leaf: leaf.yaml
+nodes:
+  plain: {type: map.noise}
+  own: {type: map.noise, params: {octaves: 5}}
+outputs:
+  map: plain.map
+)");
+  const GraphDef g = load_graph(dir.write("top.yaml", R"(include:
+  mid: {file: lib/mid.yaml, defaults: {map.noise: {octaves: 2, size: 16}}}
+nodes:
+  here: {type: map.noise}
+)").string());
+  const auto& n = g.variants[0].nodes;
+  EXPECT_EQ(n.at("mid/plain").params.get_int("octaves"), 2);  // the include's, over the file's own 3
+  EXPECT_EQ(n.at("mid/plain").params.get_int("seed"), 9);     // the file's own, where the include says nothing
+  EXPECT_EQ(n.at("mid/own").params.get_int("octaves"), 5);    // a node's own param stays
+  EXPECT_EQ(n.at("mid/leaf/deep").params.get_int("octaves"), 2);  // and it reaches the include's includes
+  EXPECT_EQ(n.at("mid/leaf/deep").params.get_int("size"), 16);
+  EXPECT_EQ(n.at("mid/leaf/deep").params.get_int("seed"), 1);  // mid's own defaults: stay mid's
+  EXPECT_EQ(n.at("here").params.get_int("octaves"), 4);        // the including file's nodes: untouched
+  const auto e = errors("include:\n  mid: {file: lib/mid.yaml, defaults: {map.noise: {octaves: 99}}}\n");
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].loc.line, 2);
+  EXPECT_NE(e[0].message.find("defaults: map.noise: param 'octaves' 99 is above the maximum 16"), std::string::npos) << e[0].message;
+}
