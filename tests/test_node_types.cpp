@@ -235,3 +235,36 @@ TEST_F(NodeTypes, TheBilinearFitReconstructsTheFaceAndItsNeutralFrameIsTheNeutra
   EXPECT_LT((positions("from_neutral_frame") - positions("its_neutral")).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_GT((positions("its_neutral") - positions("face")).rowwise().norm().maxCoeff(), 0.1);  // it is the neutral, not the smile
 }
+
+// wrinkles.realism is linear in the displacement: the same skin with its
+// furrows and fine detail twice as deep (face.wrinkles' depth and
+// fine_detail doubled) measures twice the RMS in every region; no
+// displacement measures 0.
+TEST_F(NodeTypes, RealismMeasuresTwiceTheDepthAsTwiceTheRmsAndNoneAsZero) {
+  GraphRun run(dir.write("g.yaml", R"(nodes:
+  model: {type: face.procedural, params: {rows: 60}}
+  one: {type: seq.range, params: {count: 1}}
+  raise: {type: face.wrinkles, in: {model: model.model}, params: {expressions: [browInnerUp_L=1, browInnerUp_R=1], depth: 0.12, fine_detail: 0.02}}
+  deeper: {type: face.wrinkles, in: {model: model.model}, params: {expressions: [browInnerUp_L=1, browInnerUp_R=1], depth: 0.24, fine_detail: 0.04}}
+  flat: {type: face.wrinkles, in: {model: model.model}, params: {expressions: [browInnerUp_L=1, browInnerUp_R=1], depth: 0, fine_detail: 0}}
+  a: {type: seq.repeat, in: {value: raise.coarse, like: one.values}}
+  b: {type: seq.repeat, in: {value: deeper.coarse, like: one.values}}
+  c: {type: seq.repeat, in: {value: flat.coarse, like: one.values}}
+  ab: {type: seq.concat, in: {first: a.frames, second: b.frames}}
+  abc: {type: seq.concat, in: {first: ab.frames, second: c.frames}}
+  realism: {type: wrinkles.realism, in: {model: model.model, meshes: abc.frames}, params: {labels: [raise, deeper, flat]}}
+)"), cache());
+  const auto* m = dynamic_cast<const Metrics*>(run.value("realism", "metrics").get());
+  ASSERT_TRUE(m);
+  int regions = 0;
+  for (const auto& [name, value] : m->values) {
+    if (name.rfind("raise_", 0) != 0 || name.find("_rms_mm") == std::string::npos) continue;
+    const std::string region = name.substr(6);
+    ASSERT_TRUE(m->find("deeper_" + region) && m->find("flat_" + region)) << region;
+    EXPECT_GT(value, 0) << region;
+    EXPECT_NEAR(*m->find("deeper_" + region), 2 * value, 1e-9 * value + 1e-12) << region;
+    EXPECT_EQ(*m->find("flat_" + region), 0.0) << region;
+    ++regions;
+  }
+  EXPECT_GE(regions, 10);  // forehead, glabella, crow's feet, ..., the whole face
+}
