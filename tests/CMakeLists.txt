@@ -106,6 +106,7 @@ if(FURROW_WITH_TORCH)
            COMMAND sh ${PROJECT_SOURCE_DIR}/scripts/check-node-reference.sh $<TARGET_FILE:furrow>)
 endif()
 furrow_test(test_node_types test_node_types.cpp)
+target_link_libraries(test_node_types PRIVATE opencv_core)  # face frames carry their thumbnails as cv::Mat
 
 # The engine's own suite, on the engine and the test nodes alone (no domain stage linked or loaded).
 add_executable(test_engine test_engine.cpp)

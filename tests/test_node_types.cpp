@@ -3,11 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <set>
 
 #include "base/mesh_arrays.h"
 #include "graph/types/matrix.h"
 #include "graph/types/metrics.h"
 #include "graph/types/sequence.h"
+#include "nodes/values/face_frame_value.h"
 #include "nodes/values/face_model_value.h"
 #include "nodes/values/image.h"
 #include "nodes/values/mesh.h"
@@ -267,4 +270,55 @@ TEST_F(NodeTypes, RealismMeasuresTwiceTheDepthAsTwiceTheRmsAndNoneAsZero) {
     ++regions;
   }
   EXPECT_GE(regions, 10);  // forehead, glabella, crow's feet, ..., the whole face
+}
+
+// A small synthetic capture of three people, ingested: capture.split_subjects
+// holds the last one out whole (no subject on both sides, every frame on one);
+// bilinear.fit_identity gives every frame of a subject one identity and
+// different people different ones; tensor.from_frame's map, sampled back at
+// the vertices, keeps the frame's displacement (its round trip).
+TEST_F(NodeTypes, ACaptureSplitsBySubjectFitsOneIdentityEachAndTensorizesItsFrames) {
+  GraphRun run(dir.write("g.yaml", R"(nodes:
+  model: {type: face.procedural, params: {rows: 40}}
+  people: {type: face.subjects, in: {model: model.model}, params: {count: 3, seed: 2}}
+  capture: {type: capture.synthesize, in: {model: model.model, identities: people.identities, ages: people.ages},
+            params: {seconds: 1, fps: 10, video_width: 32, video_height: 40}}
+  ingest: {type: capture.ingest, in: {captures: capture.captures}, params: {fps: 5, thumbnail_width: 0}}
+  split: {type: capture.split_subjects, in: {frames: ingest.frames}, params: {held_out: 1}}
+  model_people: {type: face.subjects, in: {model: model.model}, params: {count: 10, seed: 3}}
+  bilinear: {type: bilinear.build, in: {model: model.model, identities: model_people.identities}, params: {k_id: 9, k_exp: 20, held_out: 0}}
+  identities: {type: bilinear.fit_identity, in: {bilinear: bilinear.bilinear, frames: ingest.frames}}
+  maps: {type: tensor.from_frame, foreach: frame, in: {frame: ingest.frames, topology: ingest.topology}, params: {size: 64}}
+)"), cache());
+  const auto frames = value_cast<Sequence>(run.value("ingest", "frames"));
+  const auto captured = value_cast<Sequence>(run.value("split", "captured_frames"));
+  const auto held = value_cast<Sequence>(run.value("split", "held_out_frames"));
+  ASSERT_GT(frames->size(), 6u);
+  EXPECT_EQ(captured->size() + held->size(), frames->size());
+  std::set<std::string> in_captured, in_held;
+  for (size_t i = 0; i < captured->size(); ++i) in_captured.insert(captured->item<FaceFrameValue>(i)->frame.subject);
+  for (size_t i = 0; i < held->size(); ++i) in_held.insert(held->item<FaceFrameValue>(i)->frame.subject);
+  EXPECT_EQ(in_captured.size(), 2u);
+  ASSERT_EQ(in_held.size(), 1u);
+  EXPECT_FALSE(in_captured.count(*in_held.begin()));
+
+  const auto fitted = value_cast<Sequence>(run.value("identities", "frames"));
+  ASSERT_EQ(fitted->size(), frames->size());
+  std::map<std::string, Eigen::VectorXd> identity_of;
+  for (size_t i = 0; i < fitted->size(); ++i) {
+    const auto f = fitted->item<FaceFrameValue>(i);
+    auto [it, first] = identity_of.emplace(f->frame.subject, f->fit_identity);
+    if (!first) EXPECT_EQ(f->fit_identity, it->second) << "frame " << i << " of " << f->frame.subject;
+  }
+  ASSERT_EQ(identity_of.size(), 3u);
+  for (auto a = identity_of.begin(); a != identity_of.end(); ++a)
+    for (auto b = std::next(a); b != identity_of.end(); ++b) EXPECT_GT((a->second - b->second).norm(), 1e-3) << a->first << " " << b->first;
+
+  const auto map_metrics = value_cast<Sequence>(run.value("maps", "metrics"));
+  for (size_t i = 0; i < map_metrics->size(); ++i) {
+    const auto m = map_metrics->item<Metrics>(i);
+    ASSERT_TRUE(m && m->find("tensor_roundtrip_kept") && m->find("displacement_rms")) << i;
+    EXPECT_GT(*m->find("displacement_rms"), 0) << i;
+    EXPECT_NEAR(*m->find("tensor_roundtrip_kept"), 1.0, 0.05) << i;
+  }
 }
