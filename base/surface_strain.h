@@ -12,8 +12,22 @@
 //
 // Plain Eigen; no engine dependency.
 #include <Eigen/Dense>
+#include <optional>
 
 namespace furrow {
+
+// A triangle's in-plane deformation gradient from rest (a, b, c) to
+// deformed (a1, b1, c1): F (3 × 2) maps the rest triangle's own frame
+// (t1 along its first edge, t2 in its plane) to the deformed edges; FᵀF's
+// eigenvalues are the squared principal stretches. Empty for a rest
+// triangle of (almost) no area.
+struct InPlaneDeformation {
+  Eigen::Matrix<double, 3, 2> F;
+  Eigen::Vector3d t1, t2;
+  double area = 0;  // the rest triangle's
+};
+std::optional<InPlaneDeformation> in_plane_deformation(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                                                       const Eigen::Vector3d& a1, const Eigen::Vector3d& b1, const Eigen::Vector3d& c1);
 
 // Throws std::invalid_argument when the two poses differ in size or a
 // triangle names a vertex they lack. Vertices in no triangle (or only in

@@ -9,12 +9,6 @@ namespace furrow {
 
 namespace {
 
-std::string quoted(const std::string& s) {
-  std::string o;
-  for (char c : s) o += (c == '"' || c == '\\') ? std::string("\\") + c : c == '\n' ? std::string("\\n") : std::string(1, c);
-  return "\"" + o + "\"";
-}
-
 // The include prefixes a node id lies in: "a/b/c" -> "a/", "a/b/".
 std::vector<std::string> prefixes_of(const std::string& id) {
   std::vector<std::string> out;
@@ -84,8 +78,8 @@ std::string view_dot(const Plan& plan, const std::vector<DotStyle>& styles, cons
       boxes[me].push_back(i);
     } else {
       const std::string label = n.id.substr(view.size()) + "\n" + n.def->type_name + (n.foreach() ? " (foreach)" : "");
-      nodes += fmt::format("  {} [label={}, fillcolor={}, tooltip={}{}];\n", quoted(n.id), quoted(label), quoted(styles[i].fill),
-                           quoted(styles[i].tooltip), styles[i].url.empty() ? "" : ", URL=" + quoted(styles[i].url));
+      nodes += fmt::format("  {} [label={}, fillcolor={}, tooltip={}{}];\n", dot_quoted(n.id), dot_quoted(label), dot_quoted(styles[i].fill),
+                           dot_quoted(styles[i].tooltip), styles[i].url.empty() ? "" : ", URL=" + dot_quoted(styles[i].url));
     }
     for (auto& [port, in] : n.inputs) {
       const PlanNode& source = plan.nodes[in.node];
@@ -93,7 +87,7 @@ std::string view_dot(const Plan& plan, const std::vector<DotStyle>& styles, cons
       const bool source_inside = inside(source);
       const std::string from = source_inside ? drawn_as(source) : stand_in(from_id, view);
       if (!source_inside) outside.insert(from);
-      if (from == from_id && me == n.id) edges += fmt::format("  {} -> {} [label={}];\n", quoted(from), quoted(me), quoted(in.port + " -> " + port));
+      if (from == from_id && me == n.id) edges += fmt::format("  {} -> {} [label={}];\n", dot_quoted(from), dot_quoted(me), dot_quoted(in.port + " -> " + port));
       else if (from != me) group_edges.insert({from, me});
     }
   }
@@ -105,14 +99,14 @@ std::string view_dot(const Plan& plan, const std::vector<DotStyle>& styles, cons
                                           : fmt::format("{}\n{} nodes", box.substr(view.size()), members.size());
     const std::string tip = is_pictures ? fmt::format("{} nodes that make pictures", members.size())
                                         : fmt::format("include {}: {} nodes", box, members.size());
-    nodes += fmt::format("  {} [label={}, shape={}, fillcolor={}, tooltip={}, URL={}];\n", quoted(box), quoted(label),
-                         is_pictures ? "folder" : "box3d", quoted(worst_fill(fills)), quoted(tip), quoted("#graph-" + box));
+    nodes += fmt::format("  {} [label={}, shape={}, fillcolor={}, tooltip={}, URL={}];\n", dot_quoted(box), dot_quoted(label),
+                         is_pictures ? "folder" : "box3d", dot_quoted(worst_fill(fills)), dot_quoted(tip), dot_quoted("#graph-" + box));
   }
   for (const std::string& o : outside)
-    nodes += fmt::format("  {} [label={}, style=\"rounded,dashed\", fillcolor=\"#ffffff\"{}];\n", quoted(o), quoted(o),
-                         o.back() == '/' ? ", URL=" + quoted("#graph-" + o) : std::string());
-  for (auto& [a, b] : group_edges) edges += fmt::format("  {} -> {};\n", quoted(a), quoted(b));
-  return "digraph furrow {\n  rankdir=LR;\n  node [shape=box, style=\"rounded,filled\", fontname=\"Helvetica\"];\n" + nodes + edges + "}\n";
+    nodes += fmt::format("  {} [label={}, style=\"rounded,dashed\", fillcolor=\"#ffffff\"{}];\n", dot_quoted(o), dot_quoted(o),
+                         o.back() == '/' ? ", URL=" + dot_quoted("#graph-" + o) : std::string());
+  for (auto& [a, b] : group_edges) edges += fmt::format("  {} -> {};\n", dot_quoted(a), dot_quoted(b));
+  return kDotPreamble + nodes + edges + "}\n";
 }
 
 }  // namespace

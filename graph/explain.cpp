@@ -59,24 +59,27 @@ std::vector<Explanation> explain(const Plan& plan, const DiskCache& cache) {
   return out;
 }
 
+const char* const kDotPreamble = "digraph furrow {\n  rankdir=LR;\n  node [shape=box, style=\"rounded,filled\", fontname=\"Helvetica\"];\n";
+
+std::string dot_quoted(const std::string& s) {
+  std::string o;
+  for (char c : s) o += (c == '"' || c == '\\') ? std::string("\\") + c : c == '\n' ? std::string("\\n") : std::string(1, c);
+  return "\"" + o + "\"";
+}
+
 std::string to_dot(const Plan& plan, const std::vector<DotStyle>& styles) {
-  auto q = [](const std::string& s) {
-    std::string o;
-    for (char c : s) o += (c == '"' || c == '\\') ? std::string("\\") + c : c == '\n' ? std::string("\\n") : std::string(1, c);
-    return "\"" + o + "\"";
-  };
-  std::string out = "digraph furrow {\n  rankdir=LR;\n  node [shape=box, style=\"rounded,filled\", fontname=\"Helvetica\"];\n";
+  std::string out = kDotPreamble;
   for (size_t i = 0; i < plan.nodes.size(); ++i) {
     const auto& n = plan.nodes[i];
-    // A real line break, which q() writes as dot's \n (escaping a literal
+    // A real line break, which dot_quoted() writes as dot's \n (escaping a literal
     // backslash-n instead showed "\n" in the box).
     std::string label = n.id + "\n" + n.def->type_name + (n.foreach() ? " (foreach)" : "");
-    out += fmt::format("  {} [label={}, fillcolor={}, tooltip={}{}];\n", q(n.id), q(label), q(styles[i].fill),
-                       q(styles[i].tooltip), styles[i].url.empty() ? "" : ", URL=" + q(styles[i].url));
+    out += fmt::format("  {} [label={}, fillcolor={}, tooltip={}{}];\n", dot_quoted(n.id), dot_quoted(label), dot_quoted(styles[i].fill),
+                       dot_quoted(styles[i].tooltip), styles[i].url.empty() ? "" : ", URL=" + dot_quoted(styles[i].url));
   }
   for (auto& n : plan.nodes)
     for (auto& [port, in] : n.inputs)
-      out += fmt::format("  {} -> {} [label={}];\n", q(plan.nodes[in.node].id), q(n.id), q(in.port + " -> " + port));
+      out += fmt::format("  {} -> {} [label={}];\n", dot_quoted(plan.nodes[in.node].id), dot_quoted(n.id), dot_quoted(in.port + " -> " + port));
   out += "}\n";
   return out;
 }

@@ -23,6 +23,12 @@ struct DotStyle {
   std::string fill, tooltip, url;
 };
 
+// `s` as a Graphviz string: quoted, its quotes and backslashes escaped, a
+// line break as dot's \n.
+std::string dot_quoted(const std::string& s);
+// How every drawing of a plan opens: left to right, rounded filled boxes.
+extern const char* const kDotPreamble;
+
 // Graphviz text, left to right, one box per plan node, edges labelled by port.
 std::string to_dot(const Plan& plan, const std::vector<DotStyle>& styles);
 // Nodes coloured green (cached) or orange (would compute).

@@ -15,7 +15,7 @@ add_custom_command(
   COMMENT "Embedding the run page's assets"
   VERBATIM)
 add_library(furrow_report STATIC
-  report/report.cpp report/graph_drawing.cpp report/mesh_preview.cpp report/media.cpp report/base64.cpp report/three_vendor.cpp report/pick_page.cpp process.cpp
+  report/report.cpp report/graph_drawing.cpp report/page_text.cpp report/mesh_preview.cpp report/media.cpp report/base64.cpp report/three_vendor.cpp report/pick_page.cpp process.cpp
   diff/run_diff.cpp diff/diff_page.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp)
 target_include_directories(furrow_report PUBLIC ${PROJECT_SOURCE_DIR})

@@ -335,8 +335,9 @@ class SceneBuilder {
     }
     std::vector<long> position_of(d.n), uv_of(d.n, -1);
     const auto tf = uv_transform(model_, prim.material);
+    const Eigen::Matrix3d linear = place.topLeftCorner<3, 3>();  // what the morph offsets go through
     for (size_t i = 0; i < d.n; ++i) {
-      position_of[i] = placed_vertex(d, i, place);
+      position_of[i] = placed_vertex(d, i, place, linear);
       if (!d.uv.empty()) {
         const double u = d.uv[2 * i], v = d.uv[2 * i + 1];
         uv_of[i] = long(s_.soup.uvs.size());
@@ -375,8 +376,7 @@ class SceneBuilder {
 
   // Vertex i of the primitive placed in the world: the soup position of an
   // equal earlier vertex (welded), or a new one.
-  long placed_vertex(const PrimitiveData& d, size_t i, const Mat4& place) {
-    const Eigen::Matrix3d linear = place.topLeftCorner<3, 3>();
+  long placed_vertex(const PrimitiveData& d, size_t i, const Mat4& place, const Eigen::Matrix3d& linear) {
     Eigen::Vector3d x(d.pos[3 * i], d.pos[3 * i + 1], d.pos[3 * i + 2]);
     // This vertex's offset in every target of the scene (0 where its mesh lacks one).
     std::vector<TriMesh::Point> motion(s_.morph_deltas.size(), TriMesh::Point(0, 0, 0));

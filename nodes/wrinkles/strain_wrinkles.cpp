@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "base/mesh_arrays.h"
+#include "base/surface_strain.h"
 #include "base/vertex_normals.h"
 #include "nodes/noise/fractal_noise.h"
 
@@ -103,17 +104,11 @@ WrinkleFields compression_field(const TriMesh& topology, const Eigen::MatrixX3d&
   std::vector<Eigen::Matrix3d> tensor(size_t(nv), Eigen::Matrix3d::Zero());
   for (Eigen::Index f = 0; f < tris.rows(); ++f) {
     const int t[3] = {tris(f, 0), tris(f, 1), tris(f, 2)};
-    const Eigen::Vector3d e1 = at(p0, t[1]) - at(p0, t[0]), e2 = at(p0, t[2]) - at(p0, t[0]);
-    const Eigen::Vector3d n = e1.cross(e2);
-    const double a = 0.5 * n.norm();
-    if (a <= 1e-300) continue;
-    const Eigen::Vector3d t1 = e1.normalized(), t2 = n.normalized().cross(t1);
-    Eigen::Matrix2d rest;
-    rest << e1.norm(), e2.dot(t1), 0, e2.dot(t2);
-    Eigen::Matrix<double, 3, 2> deformed;
-    deformed.col(0) = at(p1, t[1]) - at(p1, t[0]);
-    deformed.col(1) = at(p1, t[2]) - at(p1, t[0]);
-    const Eigen::Matrix<double, 3, 2> F = deformed * rest.inverse();
+    const auto def = in_plane_deformation(at(p0, t[0]), at(p0, t[1]), at(p0, t[2]), at(p1, t[0]), at(p1, t[1]), at(p1, t[2]));
+    if (!def) continue;
+    const double a = def->area;
+    const Eigen::Vector3d &t1 = def->t1, &t2 = def->t2;
+    const Eigen::Matrix<double, 3, 2>& F = def->F;
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(F.transpose() * F);  // right Cauchy-Green tensor
     const double stretch = std::sqrt(std::max(es.eigenvalues()[0], 0.0));    // smallest principal stretch
     const double c = std::max(0.0, 1.0 - stretch);

@@ -9,6 +9,7 @@
 
 #include "base/atomic_file.h"
 #include "base/file_extension.h"
+#include "runner/report/page_text.h"
 
 namespace furrow {
 
@@ -17,19 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
-  }
-  return out;
-}
-
-std::string shown(const std::optional<std::string>& v) { return v ? escape(*v) : "<i>none</i>"; }
+std::string shown(const std::optional<std::string>& v) { return v ? report::html_escape(*v) : "<i>none</i>"; }
 
 bool is_picture(const std::string& f) {
   const std::string e = lower_extension(f);
@@ -51,7 +40,7 @@ std::map<std::string, std::vector<std::string>> pictures_of(const json& run) {
 
 std::string rows(const std::vector<ValueChange>& changes) {
   std::string s;
-  for (const ValueChange& c : changes) s += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n", escape(c.name), shown(c.a), shown(c.b));
+  for (const ValueChange& c : changes) s += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n", report::html_escape(c.name), shown(c.a), shown(c.b));
   return s;
 }
 
@@ -69,7 +58,7 @@ td,th{{border:1px solid #ccc;padding:3px 8px;text-align:left}} td.n{{text-align:
 .pair{{display:flex;gap:8px;flex-wrap:wrap}} .pair figure{{margin:0}} .pair img{{max-width:440px;border:1px solid #ccc}}
 figcaption{{font-size:12px;color:#555}} .same{{color:#777}}</style></head><body>
 <h1>furrow diff <a href="{2}/index.html">{0}</a> <a href="{3}/index.html">{1}</a></h1>
-)", escape(na), escape(nb), escape(to_a.generic_string()), escape(to_b.generic_string()));
+)", report::html_escape(na), report::html_escape(nb), report::html_escape(to_a.generic_string()), report::html_escape(to_b.generic_string()));
   if (d.identical()) h += "<p>The runs are the same: same graph, vars, params and values.</p>\n";
   std::vector<ValueChange> causes;
   if (d.graph) causes.push_back(*d.graph);
@@ -77,16 +66,16 @@ figcaption{{font-size:12px;color:#555}} .same{{color:#777}}</style></head><body>
   for (const auto& v : d.vars) causes.push_back(v);
   for (const auto& s : d.sets) causes.push_back({"--set " + s.name, s.a ? "given" : "", s.b ? "given" : ""});
   if (!causes.empty())
-    h += fmt::format("<h2>What was run differently</h2>\n<table><tr><th></th><th>{}</th><th>{}</th></tr>\n{}</table>\n", escape(na), escape(nb),
+    h += fmt::format("<h2>What was run differently</h2>\n<table><tr><th></th><th>{}</th><th>{}</th></tr>\n{}</table>\n", report::html_escape(na), report::html_escape(nb),
                      rows(causes));
   std::string params, below;
   for (const NodeChange& n : d.nodes) {
-    if (n.below()) below += fmt::format("<li>{} <span class=same>({})</span></li>\n", escape(n.id), escape(n.type));
+    if (n.below()) below += fmt::format("<li>{} <span class=same>({})</span></li>\n", report::html_escape(n.id), report::html_escape(n.type));
     for (const ValueChange& p : n.params)
-      params += fmt::format("<tr><td>{}.{}</td><td>{}</td><td>{}</td></tr>\n", escape(n.id), escape(p.name), shown(p.a), shown(p.b));
+      params += fmt::format("<tr><td>{}.{}</td><td>{}</td><td>{}</td></tr>\n", report::html_escape(n.id), report::html_escape(p.name), shown(p.a), shown(p.b));
   }
   if (!params.empty())
-    h += fmt::format("<h2>Nodes given other params</h2>\n<table><tr><th></th><th>{}</th><th>{}</th></tr>\n{}</table>\n", escape(na), escape(nb), params);
+    h += fmt::format("<h2>Nodes given other params</h2>\n<table><tr><th></th><th>{}</th><th>{}</th></tr>\n{}</table>\n", report::html_escape(na), report::html_escape(nb), params);
   if (!below.empty()) h += "<h2>Nodes below a change</h2>\n<p>An input differs; their own params do not.</p>\n<ul>\n" + below + "</ul>\n";
   h += fmt::format("<p class=same>{} node(s) the same in both.</p>\n", d.same_nodes);
 
@@ -94,13 +83,13 @@ figcaption{{font-size:12px;color:#555}} .same{{color:#777}}</style></head><body>
   for (const MetricChange& m : d.metrics) {
     if (m.a == m.b) continue;
     const auto rel = m.relative();
-    metrics += fmt::format("<tr><td>{}</td><td class=n>{}</td><td class=n>{}</td><td class=n>{}</td><td class=n>{}</td></tr>\n", escape(m.name),
+    metrics += fmt::format("<tr><td>{}</td><td class=n>{}</td><td class=n>{}</td><td class=n>{}</td><td class=n>{}</td></tr>\n", report::html_escape(m.name),
                            m.a ? fmt::format("{:.6g}", *m.a) : "-", m.b ? fmt::format("{:.6g}", *m.b) : "-",
                            m.a && m.b ? fmt::format("{:+.4g}", m.change()) : "", rel ? fmt::format("{:+.1f}%", 100 * *rel) : "");
   }
   if (!metrics.empty())
     h += fmt::format("<h2>Metrics that changed</h2>\n<table><tr><th>metric</th><th>{}</th><th>{}</th><th>change</th><th>relative</th></tr>\n{}</table>\n",
-                     escape(na), escape(nb), metrics);
+                     report::html_escape(na), report::html_escape(nb), metrics);
 
   // Pictures of the outputs that differ, side by side.
   const auto pa = pictures_of(record_a.run), pb = pictures_of(record_b.run);
@@ -114,12 +103,12 @@ figcaption{{font-size:12px;color:#555}} .same{{color:#777}}</style></head><body>
     for (size_t k : {size_t(0), files.size() / 2, files.size() - 1})
       if (std::find(picked.begin(), picked.end(), files[k]) == picked.end()) picked.push_back(files[k]);
     std::set<std::string> in_b(ib->second.begin(), ib->second.end());
-    pictures += fmt::format("<h3>{}</h3>\n", escape(name));
+    pictures += fmt::format("<h3>{}</h3>\n", report::html_escape(name));
     for (const std::string& f : picked) {
       pictures += "<div class=pair>";
-      pictures += fmt::format("<figure><img src=\"{}\"><figcaption>{}: {}</figcaption></figure>", escape((to_a / f).generic_string()), escape(na), escape(f));
+      pictures += fmt::format("<figure><img src=\"{}\"><figcaption>{}: {}</figcaption></figure>", report::html_escape((to_a / f).generic_string()), report::html_escape(na), report::html_escape(f));
       if (in_b.count(f))
-        pictures += fmt::format("<figure><img src=\"{}\"><figcaption>{}: {}</figcaption></figure>", escape((to_b / f).generic_string()), escape(nb), escape(f));
+        pictures += fmt::format("<figure><img src=\"{}\"><figcaption>{}: {}</figcaption></figure>", report::html_escape((to_b / f).generic_string()), report::html_escape(nb), report::html_escape(f));
       pictures += "</div>\n";
     }
   }

@@ -2,34 +2,20 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 
 #include "base/atomic_file.h"
 #include "graph/hash.h"
 #include "runner/process.h"
+#include "runner/report/page_text.h"
 
 namespace fs = std::filesystem;
 
 namespace furrow::report {
 
 namespace {
-
-std::string file_text(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string html_escaped(const std::string& s) {
-  std::string o;
-  for (char c : s) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : c == '"' ? "&quot;" : std::string(1, c);
-  return o;
-}
 
 // Lays out dot text as SVG (without the XML prolog), cached as
 // graph-CHECKSUM.svg in `assets`; `used` collects the cache files kept.
@@ -41,7 +27,7 @@ class Layouts {
     const fs::path cached = assets_ / fmt::format("graph-{:016x}.svg", checksum64(dot_text.data(), dot_text.size()));
     used_.insert(cached.filename().string());
     std::error_code ec;
-    if (fs::exists(cached, ec)) return file_text(cached);
+    if (fs::exists(cached, ec)) return read_text(cached);
     if (!cli::on_path("dot")) {
       if (!said_missing_) warn_("Graphviz's dot is not on PATH (Debian package graphviz): the page shows no graph");
       said_missing_ = true;
@@ -53,7 +39,7 @@ class Layouts {
     fs::remove(input, ec);
     if (r.code != 0) {
       warn_(fmt::format("{}: dot failed: {}", what, r.err));
-      return "<p class=\"note\">Graphviz could not lay out " + html_escaped(what) + ".</p>";
+      return "<p class=\"note\">Graphviz could not lay out " + html_escape(what) + ".</p>";
     }
     const auto at = r.out.find("<svg");
     const std::string svg = at == std::string::npos ? r.out : r.out.substr(at);
@@ -88,7 +74,7 @@ std::string graph_html(const fs::path& run_dir, const fs::path& assets, const st
   nlohmann::json views;
   if (fs::exists(views_file)) {
     try {
-      views = nlohmann::json::parse(file_text(views_file));
+      views = nlohmann::json::parse(read_text(views_file));
     } catch (const nlohmann::json::exception& e) {
       warn(fmt::format("{}: not readable JSON ({}): the whole graph drawn instead", views_file.string(), e.what()));
     }
@@ -98,11 +84,11 @@ std::string graph_html(const fs::path& run_dir, const fs::path& assets, const st
            layouts.svg(views[""].get<std::string>(), "the graph's overview");
     for (auto& [prefix, text] : views.items()) {
       if (prefix.empty()) continue;
-      html += fmt::format("\n<details class=\"include-graph\" id=\"graph-{0}\"><summary>{0}</summary>\n{1}</details>", html_escaped(prefix),
+      html += fmt::format("\n<details class=\"include-graph\" id=\"graph-{0}\"><summary>{0}</summary>\n{1}</details>", html_escape(prefix),
                           layouts.svg(text.get<std::string>(), "include " + prefix));
     }
   } else if (fs::exists(dot)) {
-    html = layouts.svg(file_text(dot), dot.string());
+    html = layouts.svg(read_text(dot), dot.string());
   } else {
     html = "<p class=\"note\">No graph.dot in this run folder (written by furrow run).</p>";
   }

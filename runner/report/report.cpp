@@ -18,6 +18,7 @@
 #include "runner/process.h"
 #include "runner/report/base64.h"
 #include "runner/report/graph_drawing.h"
+#include "runner/report/page_text.h"
 #include "runner/report/media.h"
 #include "runner/report/mesh_preview.h"
 #include "runner/report/pick_page.h"
@@ -29,14 +30,6 @@ using json = nlohmann::ordered_json;
 namespace furrow::report {
 
 namespace {
-
-std::string read_text(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  if (!in) throw std::runtime_error(fmt::format("{}: cannot be read", f.string()));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 json read_json(const fs::path& f) {
   try {
@@ -159,11 +152,6 @@ class PageBuilder {
 
   static void replace(std::string& s, const std::string& what, const std::string& with) {
     if (auto at = s.find(what); at != std::string::npos) s.replace(at, what.size(), with);
-  }
-  static std::string html_escape(const std::string& s) {
-    std::string o;
-    for (char c : s) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : c == '"' ? "&quot;" : std::string(1, c);
-    return o;
   }
 
   void open_cache() {
