@@ -1,21 +1,34 @@
-# The bottom room, under the engine and every stage: the triangle-mesh kernel
-# (OpenMesh, per-corner UVs), the same mesh as plain arrays, its boundary loops and connected pieces
-# (and the rigid motion that carries pieces with the face), vertex normals,
-# a low-pass filter for fields on a surface and its per-vertex strain between two poses, the kept-depth measure (header only), a face's size and facing from its landmarks, the 24 axis-aligned rotations, similarity transforms, and the two file primitives everything writes with
-# (atomic whole-file writes, .npy arrays). No engine dependency and no stage:
-# a library here includes nothing outside base/.
+# The bottom room, under the engine and every stage, in two folders:
+# io/ the file primitives everything writes with (atomic whole-file writes,
+# .npy arrays, file extensions, PNG/JPEG codecs), no mesh and no OpenMesh;
+# geometry/ the triangle-mesh kernel (OpenMesh, per-corner UVs), the same mesh
+# as plain arrays, boundary loops, connected pieces and the rigid motion that
+# carries them, vertex normals, consistent orientation, point location on a
+# surface, triangle measures, unit ratios, a sparse Cholesky, a low-pass
+# filter and per-vertex strain on a surface, the kept-depth measure, a face's
+# size and facing, the 24 axis-aligned rotations and similarity transforms.
+# No engine dependency and no stage: a file here includes only base/.
 # The file primitives alone (no mesh, no OpenMesh): what the engine links.
-add_library(furrow_io STATIC atomic_file.cpp file_extension.cpp npy.cpp)
+add_library(furrow_io STATIC io/atomic_file.cpp io/file_extension.cpp io/npy.cpp)
 target_include_directories(furrow_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(furrow_io PRIVATE fmt::fmt)
 
-add_library(furrow_base STATIC mesh_arrays.cpp box_rotations.cpp face_facing.cpp boundary_loops.cpp mesh_pieces.cpp piece_motion.cpp vertex_normals.cpp face_size.cpp similarity.cpp surface_low_pass.cpp surface_strain.cpp)
-target_include_directories(furrow_base PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(furrow_base PUBLIC furrow_io OpenMeshCore Eigen3::Eigen PRIVATE fmt::fmt)
+add_library(furrow_geometry STATIC
+  geometry/mesh_arrays.cpp geometry/box_rotations.cpp geometry/face_facing.cpp geometry/boundary_loops.cpp geometry/mesh_pieces.cpp
+  geometry/piece_motion.cpp geometry/vertex_normals.cpp geometry/face_size.cpp geometry/similarity.cpp geometry/surface_low_pass.cpp
+  geometry/surface_strain.cpp geometry/orient_triangles.cpp geometry/surface_locator.cpp geometry/triangle_measures.cpp
+  geometry/unit_ratio.cpp geometry/sparse_cholesky.cpp)
+target_include_directories(furrow_geometry PUBLIC ${PROJECT_SOURCE_DIR})
+# The sparse Cholesky on CHOLMOD's supernodal factorization (libsuitesparse-dev;
+# dl for the BLAS thread-count symbols it looks up).
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+target_include_directories(furrow_geometry PRIVATE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(furrow_geometry PUBLIC furrow_io OpenMeshCore Eigen3::Eigen PRIVATE fmt::fmt ${CHOLMOD_LIBRARY} ${CMAKE_DL_LIBS})
 
 # PNG and JPEG on libpng and libjpeg-turbo (image_codec.h says why not OpenCV's imgcodecs).
 find_package(PNG REQUIRED)
 find_package(JPEG REQUIRED)
-add_library(furrow_image_codec STATIC image_codec.cpp)
+add_library(furrow_image_codec STATIC io/image_codec.cpp)
 target_include_directories(furrow_image_codec PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(furrow_image_codec PRIVATE PNG::PNG JPEG::JPEG fmt::fmt)

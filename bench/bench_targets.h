@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
-#include "nodes/face_model/face_model.h"
-#include "nodes/face_model/procedural_face.h"
-#include "base/mesh_arrays.h"
+#include "nodes/stages/face_model/face_model.h"
+#include "nodes/stages/face_model/procedural_face.h"
+#include "base/geometry/mesh_arrays.h"
 
 namespace furrow::bench {
 

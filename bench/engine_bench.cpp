@@ -12,13 +12,13 @@
 #include <tbb/flow_graph.h>
 #include <tbb/task_arena.h>
 
-#include "base/atomic_file.h"
-#include "graph/cache.h"
-#include "graph/graph_def.h"
-#include "graph/plan.h"
-#include "graph/plugin.h"
-#include "graph/scheduler.h"
-#include "nodes/builtin_module.h"
+#include "base/io/atomic_file.h"
+#include "graph/store/cache.h"
+#include "graph/load/graph_def.h"
+#include "graph/run/plan.h"
+#include "graph/api/plugin.h"
+#include "graph/run/scheduler.h"
+#include "nodes/adapters/builtin_module.h"
 
 namespace fs = std::filesystem;
 using namespace furrow;

@@ -12,12 +12,12 @@
 #include <vector>
 #include <cmath>
 
-#include "nodes/face_model/face_model.h"
-#include "nodes/face_model/procedural_face.h"
-#include "base/mesh_arrays.h"
-#include "nodes/registration/nonrigid_icp.h"
-#include "nodes/subdivision/adaptive_loop.h"
-#include "nodes/transfer/wrinkle_transfer.h"
+#include "nodes/stages/face_model/face_model.h"
+#include "nodes/stages/face_model/procedural_face.h"
+#include "base/geometry/mesh_arrays.h"
+#include "nodes/stages/registration/nonrigid_icp.h"
+#include "nodes/stages/subdivision/adaptive_loop.h"
+#include "nodes/stages/transfer/wrinkle_transfer.h"
 #include "bench_targets.h"
 
 using namespace furrow;

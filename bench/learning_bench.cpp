@@ -19,8 +19,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "nodes/learning/vae_training.h"
-#include "nodes/learning/wen.h"
+#include "nodes/stages/learning/vae_training.h"
+#include "nodes/stages/learning/wen.h"
 
 using namespace furrow;
 

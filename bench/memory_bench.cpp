@@ -25,12 +25,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "graph/cache.h"
+#include "graph/store/cache.h"
 #include "nodes/values/float_map.h"
-#include "graph/types/sequence.h"
-#include "nodes/builtin_module.h"
-#include "nodes/learning/learning_values.h"
-#include "nodes/learning/vae_training.h"
+#include "graph/api/types/sequence.h"
+#include "nodes/adapters/builtin_module.h"
+#include "nodes/modules/learning/learning_values.h"
+#include "nodes/stages/learning/vae_training.h"
 
 namespace fs = std::filesystem;
 using namespace furrow;

@@ -6,7 +6,7 @@
 // the real architectures with one epoch of training on random data: their
 // cost does not depend on what they learnt.
 //
-// Then the real-time path (nodes/transfer/realtime_wrinkles.h) on the 10k
+// Then the real-time path (nodes/stages/transfer/realtime_wrinkles.h) on the 10k
 // target, side by side with the full path on the same 30 frames of one
 // expression rising and falling: the WEN input from the frame's expression
 // weight (the fits of the neutral and the full expression, made once,
@@ -21,20 +21,20 @@
 #include <cmath>
 #include <random>
 
-#include "nodes/bilinear/bilinear_model.h"
-#include "nodes/bilinear/fit.h"
-#include "nodes/face_model/face_model.h"
-#include "nodes/face_model/procedural_face.h"
-#include "nodes/learning/vae_training.h"
-#include "nodes/learning/wen.h"
-#include "base/mesh_arrays.h"
-#include "nodes/registration/surface_locator.h"
-#include "nodes/tensorize/uv_map.h"
-#include "base/vertex_normals.h"
-#include "nodes/transfer/expression_transfer.h"
-#include "nodes/transfer/realtime_wrinkles.h"
-#include "nodes/transfer/wrinkle_transfer.h"
-#include "nodes/wrinkles/strain_wrinkles.h"
+#include "nodes/stages/bilinear/bilinear_model.h"
+#include "nodes/stages/bilinear/fit.h"
+#include "nodes/stages/face_model/face_model.h"
+#include "nodes/stages/face_model/procedural_face.h"
+#include "nodes/stages/learning/vae_training.h"
+#include "nodes/stages/learning/wen.h"
+#include "base/geometry/mesh_arrays.h"
+#include "base/geometry/surface_locator.h"
+#include "nodes/stages/tensorize/uv_map.h"
+#include "base/geometry/vertex_normals.h"
+#include "nodes/stages/transfer/expression_transfer.h"
+#include "nodes/stages/transfer/realtime_wrinkles.h"
+#include "nodes/stages/transfer/wrinkle_transfer.h"
+#include "nodes/stages/wrinkles/strain_wrinkles.h"
 #include "bench_targets.h"
 
 using namespace furrow;

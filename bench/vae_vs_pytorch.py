@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Furrow's VAE training against the same network in PyTorch for Python.
 
-Both sides train the paper's VAE (Fig. 3; nodes/learning/vae_network.cpp) on
+Both sides train the paper's VAE (Fig. 3; nodes/stages/learning/vae_network.cpp) on
 the same synthetic maps with the same work per step: batch 6, the edge-aware
 L1 of Eq. 8 plus the KL of Eq. 9 (weights 100 and 1), Adam at 1e-4, no
 dropout, maps in asinh encoding, the edge weights from the linear encoding,

@@ -9,11 +9,11 @@ add_custom_target(furrow_build_info
   BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/graph/build_info.h)
 
 add_library(furrow_graph SHARED
-  hash.cpp value.cpp params.cpp node.cpp registry.cpp diagnostics.cpp
-  yaml_loader.cpp yaml_params.cpp yaml_sweep.cpp yaml_resources.cpp validate.cpp static_facts.cpp plan.cpp job_split.cpp shard.cpp cache.cpp cache_entry.cpp frame_pack.cpp pack_index.cpp key_lock.cpp scheduler.cpp timeline.cpp progress.cpp
-  run_record.cpp explain.cpp dot_views.cpp plugin.cpp plugin_marker.cpp engine_module.cpp
-  types/basic.cpp types/matrix.cpp
-  types/sequence.cpp types/metrics.cpp)
+  api/hash.cpp api/value.cpp api/params.cpp api/node.cpp api/registry.cpp load/diagnostics.cpp
+  load/yaml_loader.cpp load/yaml_params.cpp load/yaml_sweep.cpp load/yaml_resources.cpp load/validate.cpp load/static_facts.cpp run/plan.cpp run/job_split.cpp run/shard.cpp store/cache.cpp store/cache_entry.cpp store/frame_pack.cpp store/pack_index.cpp store/key_lock.cpp run/scheduler.cpp run/timeline.cpp run/progress.cpp
+  run/run_record.cpp run/explain.cpp run/dot_views.cpp api/plugin.cpp api/plugin_marker.cpp api/engine_module.cpp
+  api/types/basic.cpp api/types/matrix.cpp
+  api/types/sequence.cpp api/types/metrics.cpp)
 add_dependencies(furrow_graph furrow_build_info)
 target_include_directories(furrow_graph PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(furrow_graph

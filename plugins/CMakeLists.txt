@@ -1,2 +1,2 @@
-# Node libraries loaded at run time (see graph/plugin.h).
+# Node libraries loaded at run time (see graph/api/plugin.h).
 add_subdirectory(mapops)

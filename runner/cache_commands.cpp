@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <map>
 
-#include "graph/cache.h"
+#include "graph/store/cache.h"
 #include "runner/cli.h"
 
 namespace furrow::cli {

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "base/atomic_file.h"
+#include "base/io/atomic_file.h"
 
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;

@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <unistd.h>
 
-#include "graph/hash.h"
-#include "graph/progress.h"
+#include "graph/api/hash.h"
+#include "graph/run/progress.h"
 
 namespace furrow::cli {
 

@@ -6,10 +6,10 @@
 #include <optional>
 #include <string>
 
-#include "graph/graph_def.h"
-#include "graph/plan.h"
-#include "graph/run_record.h"
-#include "graph/scheduler.h"
+#include "graph/load/graph_def.h"
+#include "graph/run/plan.h"
+#include "graph/run/run_record.h"
+#include "graph/run/scheduler.h"
 #include "runner/cli.h"
 
 namespace furrow::cli {

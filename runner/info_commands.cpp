@@ -3,9 +3,9 @@
 
 #include <cstdio>
 
-#include "graph/diagnostics.h"
-#include "graph/plugin.h"
-#include "graph/registry.h"
+#include "graph/load/diagnostics.h"
+#include "graph/api/plugin.h"
+#include "graph/api/registry.h"
 #include "runner/cli.h"
 
 namespace furrow::cli {

@@ -12,9 +12,9 @@
 #include <cstdlib>
 #include <map>
 
-#include "graph/cache.h"
-#include "graph/progress.h"
-#include "graph/scheduler.h"
+#include "graph/store/cache.h"
+#include "graph/run/progress.h"
+#include "graph/run/scheduler.h"
 #include "runner/cli.h"
 #include "runner/cluster_records.h"
 #include "runner/graph_setup.h"

@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <unistd.h>
 
-#include "graph/plugin.h"
-#include "graph/run_record.h"
-#include "nodes/builtin_module.h"
+#include "graph/api/plugin.h"
+#include "graph/run/run_record.h"
+#include "nodes/adapters/builtin_module.h"
 #include "runner/cli.h"
 
 namespace furrow::cli {

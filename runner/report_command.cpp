@@ -2,7 +2,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "graph/cache.h"
+#include "graph/store/cache.h"
 #include "runner/cli.h"
 #include "runner/graph_setup.h"
 #include "runner/report/report.h"

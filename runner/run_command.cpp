@@ -7,14 +7,14 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "graph/cache.h"
-#include "graph/explain.h"
-#include "graph/graph_def.h"
-#include "graph/plan.h"
-#include "graph/progress.h"
-#include "graph/run_record.h"
-#include "graph/scheduler.h"
-#include "graph/shard.h"
+#include "graph/store/cache.h"
+#include "graph/run/explain.h"
+#include "graph/load/graph_def.h"
+#include "graph/run/plan.h"
+#include "graph/run/progress.h"
+#include "graph/run/run_record.h"
+#include "graph/run/scheduler.h"
+#include "graph/run/shard.h"
 #include "runner/cli.h"
 #include "runner/graph_setup.h"
 

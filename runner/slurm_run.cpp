@@ -12,11 +12,11 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "graph/cache.h"
-#include "graph/job_split.h"
-#include "graph/progress.h"
-#include "graph/run_record.h"
-#include "graph/scheduler.h"
+#include "graph/store/cache.h"
+#include "graph/run/job_split.h"
+#include "graph/run/progress.h"
+#include "graph/run/run_record.h"
+#include "graph/run/scheduler.h"
 #include "runner/cli.h"
 #include "runner/graph_setup.h"
 #include "runner/slurm_submit.h"

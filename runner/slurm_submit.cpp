@@ -5,7 +5,7 @@
 
 #include <stdexcept>
 
-#include "base/atomic_file.h"
+#include "base/io/atomic_file.h"
 #include "runner/graph_setup.h"
 
 namespace fs = std::filesystem;

@@ -1,5 +1,5 @@
 #pragma once
-// Turns a plan's jobs (graph/job_split.h) into Slurm jobs: one script per
+// Turns a plan's jobs (graph/run/job_split.h) into Slurm jobs: one script per
 // job under DIR/slurm/jobs/ that runs `furrow job` on the same graph, --set
 // and plugins, and one sbatch each, upstream first, each waiting for its
 // inputs' jobs (--dependency=afterok, --kill-on-invalid-dep=yes).
@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "graph/job_split.h"
-#include "graph/plan.h"
+#include "graph/run/job_split.h"
+#include "graph/run/plan.h"
 #include "runner/cli.h"
 #include "runner/cluster_records.h"
 #include "runner/slurm_client.h"

@@ -6,7 +6,7 @@
 #include <set>
 #include <thread>
 
-#include "graph/registry.h"
+#include "graph/api/registry.h"
 
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;

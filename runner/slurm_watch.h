@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "graph/cache.h"
-#include "graph/plan.h"
-#include "graph/scheduler.h"
+#include "graph/store/cache.h"
+#include "graph/run/plan.h"
+#include "graph/run/scheduler.h"
 #include "runner/cluster_records.h"
 #include "runner/slurm_client.h"
 

@@ -1,71 +1,101 @@
 #!/bin/sh
-# The layer rule over include paths (docs/architecture.md, "The layers"):
-#   base/ includes nothing of the project outside base/;
-#   graph/ (the engine) includes base/ and graph/ only: no stage, no runner;
-#   a stage's library (the files of nodes/<stage>/'s add_library, and the
-#   headers of the same names) includes base/ and other stage libraries,
-#   never the engine (graph/), a value type (nodes/values/) nor an adapter
-#   (a *_node(s).cpp, a module), and the stage libraries form no cycle.
-# Exit 1 listing each include that breaks it.
+# The layer rule over include paths (docs/architecture.md, "The layers"). A
+# file's folder is its layer, and it includes only its own layer and those
+# below it:
+#   base/io          < base/geometry                 (the bottom room)
+#   graph/api        < graph/load, graph/store < graph/run   (the engine; on base/io only)
+#   base             < nodes/stages < nodes/values < nodes/adapters < nodes/modules/<m> < runner
+#   plugins/<p>: base, the engine, the stages and the values, never an adapter or a module;
+# and the stage libraries (nodes/stages/<stage>/) form no cycle, a module
+# includes no other module, libtorch (<torch/...>) is included only by the
+# learning stage and module, and every source under nodes/ sits in one of its
+# four layers. tests/ and bench/ may include anything. Exit 1 listing each
+# include that breaks the rule.
 #
 #   scripts/check-layers.sh [ROOT]
 #   scripts/check-layers.sh --self-test   # a tree with a crossing of each kind and a cycle fails, naming them
 set -eu
-if [ "${1:-}" = "--self-test" ]; then  # a tree with one crossing of each kind: all four named
+if [ "${1:-}" = "--self-test" ]; then
   dir=$(mktemp -d)
   trap 'rm -rf "$dir"' EXIT
-  mkdir -p "$dir/base" "$dir/graph" "$dir/nodes/st"
-  printf '#include "graph/value.h"\n' > "$dir/base/a.cpp"
-  printf '#include "nodes/x.h"\n' > "$dir/graph/b.cpp"
-  printf 'add_library(furrow_st STATIC lib.cpp)\n' > "$dir/nodes/st/CMakeLists.txt"
-  printf '#include "graph/registry.h"\n#include "nodes/st/st_node.h"\n' > "$dir/nodes/st/lib.cpp"
-  mkdir -p "$dir/nodes/a" "$dir/nodes/b"  # and two stage libraries that include each other
-  printf 'add_library(furrow_a STATIC a.cpp)\n' > "$dir/nodes/a/CMakeLists.txt"
-  printf 'add_library(furrow_b STATIC b.cpp)\n' > "$dir/nodes/b/CMakeLists.txt"
-  printf '#include "nodes/b/b.h"\n' > "$dir/nodes/a/a.cpp"
-  printf '#include "nodes/a/a.h"\n' > "$dir/nodes/b/b.cpp"
+  mkdir -p "$dir/base/io" "$dir/base/geometry" "$dir/graph/api" "$dir/graph/load" "$dir/nodes/stages/a" "$dir/nodes/stages/b" \
+    "$dir/nodes/values" "$dir/nodes/adapters/mesh" "$dir/nodes/modules/video" "$dir/nodes/modules/learning" "$dir/nodes/stray" \
+    "$dir/plugins/p"
+  printf '#include "base/geometry/tri_mesh.h"\n' > "$dir/base/io/a.cpp"           # io under geometry
+  printf '#include "graph/api/value.h"\n' > "$dir/base/geometry/b.cpp"            # base under the engine
+  printf '#include "base/geometry/tri_mesh.h"\n' > "$dir/graph/api/c.cpp"          # the engine on the mesh kernel
+  printf '#include "graph/load/graph_def.h"\n' > "$dir/graph/api/d.cpp"            # api under load
+  printf '#include "nodes/values/mesh.h"\n' > "$dir/nodes/stages/a/a.cpp"          # a stage on a value type
+  printf '#include "nodes/stages/b/b.h"\n#include "graph/api/node.h"\n' > "$dir/nodes/stages/a/a2.cpp"  # ...and the engine
+  printf '#include "nodes/stages/a/a.h"\n' > "$dir/nodes/stages/b/b.cpp"           # and a cycle a <-> b
+  printf '#include "nodes/adapters/mesh/x.h"\n' > "$dir/nodes/values/v.cpp"        # a value on an adapter
+  printf '#include "nodes/modules/video/y.h"\n' > "$dir/nodes/adapters/mesh/m.cpp" # an adapter on a module
+  printf '#include "nodes/modules/video/y.h"\n' > "$dir/nodes/modules/learning/l.cpp"  # one module on another
+  printf '#include <torch/torch.h>\n' > "$dir/nodes/adapters/mesh/t.cpp"          # libtorch outside learning
+  printf '#include "nodes/adapters/mesh/x.h"\n' > "$dir/plugins/p/n.cpp"           # a plugin on an adapter
+  printf 'int x;\n' > "$dir/nodes/stray/s.cpp"                                   # a file in no layer
   out=$("$0" "$dir") && { echo "self-test: crossings passed"; exit 1; }
-  n=$(echo "$out" | grep -c ' includes ')
-  [ "$n" -eq 4 ] || { echo "self-test: $n of 4 crossings named: $out"; exit 1; }
+  n=$(echo "$out" | grep -c ' includes \|in no layer')
+  [ "$n" -eq 12 ] || { echo "self-test: $n of 12 crossings named: $out"; exit 1; }
   echo "$out" | grep -q 'in a cycle' || { echo "self-test: the cycle not named: $out"; exit 1; }
-  echo "self-test: the four crossings and the cycle named"
+  echo "self-test: the 12 crossings and the cycle named"
   exit 0
 fi
 root=${1:-$(dirname "$0")/..}
 cd "$root"
 bad=""
-includes() { grep -Hn '^#include "' "$@" 2>/dev/null | sed 's/^\([^:]*\):\([0-9]*\):#include "\([^"]*\)".*/\1:\2 \3/'; }
 report() { bad="$bad
 $1"; }
-
-for line in $(includes $(find base -name '*.h' -o -name '*.cpp') | tr ' ' '|'); do
-  case "${line#*|}" in base/*) ;; *) report "base must include only base/: ${line%|*} includes ${line#*|}" ;; esac
-done
-for line in $(includes $(find graph -name '*.h' -o -name '*.cpp') | tr ' ' '|'); do
-  case "${line#*|}" in base/*|graph/*) ;; *) report "graph/ must include only base/ and graph/: ${line%|*} includes ${line#*|}" ;; esac
-done
-# The stage libraries' sources, from their add_library lists; and which
-# stage each library includes, for the cycle check below.
+# The layers a file's folder may include, as path prefixes ("" when it is in no layer).
+allowed() {
+  case "$1" in
+    base/io/*) echo "base/io/" ;;
+    base/geometry/*) echo "base/" ;;
+    base/*) echo "" ;;
+    graph/api/*) echo "base/io/ graph/api/" ;;
+    graph/load/*) echo "base/io/ graph/api/ graph/load/" ;;
+    graph/store/*) echo "base/io/ graph/api/ graph/store/" ;;
+    graph/run/*) echo "base/io/ graph/" ;;
+    graph/*) echo "" ;;
+    nodes/stages/*) echo "base/ nodes/stages/" ;;
+    nodes/values/*) echo "base/ graph/ nodes/stages/ nodes/values/" ;;
+    nodes/adapters/*) echo "base/ graph/ nodes/stages/ nodes/values/ nodes/adapters/" ;;
+    nodes/modules/*)
+      m=${1#nodes/modules/}
+      echo "base/ graph/ nodes/stages/ nodes/values/ nodes/adapters/ nodes/modules/${m%%/*}/" ;;
+    nodes/*) echo "" ;;
+    plugins/*)
+      p=${1#plugins/}
+      echo "base/ graph/ nodes/stages/ nodes/values/ plugins/${p%%/*}/" ;;
+    runner/*) echo "base/ graph/ nodes/ runner/" ;;
+    *) echo "*" ;;
+  esac
+}
 edges=""
-for cm in nodes/*/CMakeLists.txt; do
-  dir=$(dirname "$cm")
-  stage=$(basename "$dir")
-  for src in $(awk '/add_library\(/{on=1} on{print} on&&/\)/{on=0}' "$cm" | tr ' ()' '\n\n\n' | grep '\.cpp$'); do
-    files="$dir/$src"
-    [ -f "$dir/${src%.cpp}.h" ] && files="$files $dir/${src%.cpp}.h"
-    for line in $(includes $files | tr ' ' '|'); do
-      inc=${line#*|}
-      case "$inc" in
-        graph/*|runner/*|plugins/*) report "a stage library must not include the engine or the runner: ${line%|*} includes $inc" ;;
-        *_node.h|*_nodes.h|*_module.h) report "a stage library must not include an adapter: ${line%|*} includes $inc" ;;
-        nodes/values/*) report "a stage library must not include a value type (values sit above the stages): ${line%|*} includes $inc" ;;
-        nodes/*/*)
-          other=${inc#nodes/}
-          other=${other%%/*}
-          [ "$other" != "$stage" ] && edges="$edges
-$other $stage" ;;
-      esac
-    done
+for f in $(find base graph nodes plugins runner \( -name '*.h' -o -name '*.cpp' \) 2>/dev/null | sort); do
+  ok=$(allowed "$f")
+  if [ -z "$ok" ]; then
+    report "$f is in no layer (base/io, base/geometry, graph/{api,load,store,run}, nodes/{stages,values,adapters,modules})"
+    continue
+  fi
+  case "$f" in nodes/stages/learning/*|nodes/modules/learning/*) ;; *)
+    for n in $(grep -n '^#include <torch/' "$f" | cut -d: -f1); do
+      report "only the learning stage and module include libtorch: $f:$n includes torch"
+    done ;;
+  esac
+  [ "$ok" = "*" ] && continue
+  for inc in $(sed -n 's/^#include "\([^"]*\)".*/\1/p' "$f"); do
+    case "$inc" in */*) ;; *) continue ;; esac  # generated headers (build_info.h) and same-folder names
+    hit=""
+    for p in $ok; do case "$inc" in "$p"*) hit=1 ;; esac; done
+    [ -n "$hit" ] || report "$f's layer must not include another above it or beside it: $f includes $inc"
+    case "$f" in nodes/stages/*)
+      case "$inc" in nodes/stages/*)
+        from=${f#nodes/stages/}; to=${inc#nodes/stages/}
+        [ "${from%%/*}" != "${to%%/*}" ] && edges="$edges
+${to%%/*} ${from%%/*}" ;;
+      esac ;;
+    esac
   done
 done
 # The stage libraries build on one another without a cycle (tsort names one).
@@ -75,4 +105,4 @@ if [ -n "$bad" ]; then
   echo "includes across the layers:$bad"
   exit 1
 fi
-echo "base, graph and every stage library include only the layers below them"
+echo "every file under base, graph, nodes, plugins and runner includes only its own layer and those below it"

@@ -99,6 +99,9 @@ add_test(NAME Layers.TheCheckNamesEveryKindOfCrossing COMMAND sh ${PROJECT_SOURC
 # The engine links neither OpenMesh nor OpenCV (the video module, which links OpenCV, is flagged: the check can fail).
 add_test(NAME Layers.TheEngineLinksNeitherOpenMeshNorOpenCV
          COMMAND sh ${PROJECT_SOURCE_DIR}/scripts/check-engine-links.sh $<TARGET_FILE:furrow_graph> $<TARGET_FILE:furrow_video_nodes>)
+# A plugin links the domain value types (libfurrow_values), not the built-in adapters.
+add_test(NAME Layers.APluginLinksTheValuesNotTheAdapters
+         COMMAND sh -c "ldd \"$<TARGET_FILE:mapops>\" | grep -q libfurrow_values && ! ldd \"$<TARGET_FILE:mapops>\" | grep -q libfurrow_nodes")
 # The node reference (docs/nodes.md) is what furrow describe says, every type with its source
 # file; with the learning module built (its types are in the reference).
 if(FURROW_WITH_TORCH)

@@ -3,12 +3,12 @@
 // of an OpenMesh TriMesh.
 #include <Eigen/Dense>
 
-#include "base/tri_mesh.h"
-#include "base/mesh_arrays.h"
+#include "base/geometry/tri_mesh.h"
+#include "base/geometry/mesh_arrays.h"
 
 namespace furrow::testing {
 
-// The project's own conversion (base/mesh_arrays.h).
+// The project's own conversion (base/geometry/mesh_arrays.h).
 inline Eigen::MatrixX3i faces_of(const TriMesh& m) { return triangles_of(m); }
 
 }  // namespace furrow::testing

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "nodes/noise/fractal_noise.h"
+#include "nodes/stages/noise/fractal_noise.h"
 #include "plugins/mapops/map_ops.h"
 
 using namespace furrow;

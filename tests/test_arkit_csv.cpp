@@ -1,4 +1,4 @@
-// ARKit weight tracks in the Live Link Face layout (nodes/performance/arkit_csv.h):
+// ARKit weight tracks in the Live Link Face layout (nodes/stages/performance/arkit_csv.h):
 // columns read by name, timecodes with a fraction of a frame, resampling,
 // and every malformed file a clear error naming the file and line.
 #include <gtest/gtest.h>
@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <sstream>
 
-#include "base/npy.h"
-#include "nodes/performance/arkit_csv.h"
+#include "base/io/npy.h"
+#include "nodes/stages/performance/arkit_csv.h"
 #include "run_furrow.h"
 #include "test_support.h"
 

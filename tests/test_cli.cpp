@@ -20,7 +20,7 @@
 #include <sstream>
 #include <thread>
 
-#include "base/image_codec.h"
+#include "base/io/image_codec.h"
 #include "run_furrow.h"
 #include "test_support.h"
 
@@ -652,7 +652,7 @@ TEST(Cli, DatasetGraphHoldsOutWholeSubjectsWithTheirAges) {
 // Four `furrow run`s of the (shrunk) dataset graph at once on one cold
 // cache, five times: every run exits 0 with the same outputs, and the cache
 // stays usable (a later run is all cached). Before the per-key lock
-// (graph/key_lock.h) 18 of 24 such runs failed: they wrote the same
+// (graph/store/key_lock.h) 18 of 24 such runs failed: they wrote the same
 // capture.synthesize work folder at once, and a half-renamed folder broke
 // every later run on that cache.
 TEST(Cli, ConcurrentColdRunsOnOneCacheAgree) {

@@ -5,8 +5,10 @@
 // tests/CMakeLists.txt checks its dynamic dependencies).
 #include <gtest/gtest.h>
 
-#include "graph/registry.h"
-#include "graph/types/basic.h"
+#include "graph/api/registry.h"
+#include "graph/api/types/basic.h"
+#include "graph/api/types/matrix.h"
+#include "graph/api/types/metrics.h"
 #include "test_support.h"
 
 using namespace furrow;
@@ -71,4 +73,31 @@ TEST_F(Engine, AFailingFrameFailsItsNodeNamingTheFrameAndSkipsWhatIsBelow) {
       << run.exec->results()[run.index("broken")].error;
   EXPECT_EQ(run.status("total"), NodeStatus::Skipped);
   EXPECT_EQ(run.status("other"), NodeStatus::Computed);  // keep going: the independent branch finishes
+}
+
+// Typed port handles (graph/api/ports.h): a handle declares the type name its
+// value class registers (Scalar::kType is what the registry knows), a
+// sequence handle seq<T>, an OptionalIn an optional input; declared through
+// handles, a spec is the one the string form declares.
+TEST_F(Engine, APortHandleDeclaresTheTypeItsValueClassRegisters) {
+  static constexpr In<Scalar> kX{"x"};
+  static constexpr OptionalIn<Seq<Matrix>> kFrames{"frames"};
+  static constexpr In<Seq<AnyValue>> kLike{"like"};
+  static constexpr Out<Table> kTable{"table"};
+  NodeSpec typed("test.typed", "1", "");
+  typed.input(kX, "a number").input(kFrames, "matrices").input(kLike, "anything").output(kTable, "rows");
+  NodeSpec named("test.typed", "1", "");
+  named.input("x", "scalar", "a number")
+      .input("frames", "seq<matrix>", "matrices", true)
+      .input("like", "seq<any>", "anything")
+      .output("table", "table", "rows");
+  ASSERT_EQ(typed.inputs().size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(typed.inputs()[i].name, named.inputs()[i].name);
+    EXPECT_EQ(typed.inputs()[i].type, named.inputs()[i].type);
+    EXPECT_EQ(typed.inputs()[i].optional, named.inputs()[i].optional);
+  }
+  EXPECT_EQ(typed.outputs()[0].type, "table");
+  for (const char* t : {Scalar::kType, Matrix::kType, Table::kType}) EXPECT_TRUE(Registry::global().has_value_type(t)) << t;
+  EXPECT_EQ(Scalar().type_name(), Scalar::kType);
 }

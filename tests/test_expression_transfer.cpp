@@ -8,14 +8,14 @@
 #include <random>
 
 #include "face_arrays.h"
-#include "nodes/face_model/face_model.h"
-#include "nodes/face_model/procedural_face.h"
-#include "nodes/registration/surface_locator.h"
-#include "nodes/transfer/deformation_check.h"
-#include "nodes/transfer/expression_transfer.h"
-#include "nodes/transfer/sumner_correspondence.h"
-#include "base/mesh_arrays.h"
-#include "graph/types/metrics.h"
+#include "nodes/stages/face_model/face_model.h"
+#include "nodes/stages/face_model/procedural_face.h"
+#include "base/geometry/surface_locator.h"
+#include "nodes/stages/transfer/deformation_check.h"
+#include "nodes/stages/transfer/expression_transfer.h"
+#include "nodes/stages/transfer/sumner_correspondence.h"
+#include "base/geometry/mesh_arrays.h"
+#include "graph/api/types/metrics.h"
 #include "nodes/values/mesh.h"
 #include "test_support.h"
 

@@ -1,4 +1,4 @@
-// glTF 2.0 in and out (nodes/mesh_io/gltf_reader.h, gltf_writer.h,
+// glTF 2.0 in and out (nodes/stages/mesh_io/gltf_reader.h, gltf_writer.h,
 // meshopt_gltf.h): a face with named morph targets and a clip written and
 // read back, plain and meshopt-compressed; quantized positions under a node
 // transform and a sparse target, as gltfpack and exporters write them;
@@ -13,15 +13,15 @@
 #include <set>
 #include <tuple>
 
-#include "base/image_codec.h"
-#include "base/mesh_arrays.h"
+#include "base/io/image_codec.h"
+#include "base/geometry/mesh_arrays.h"
 #include "grid_mesh.h"
-#include "nodes/face_model/face_model.h"
-#include "nodes/face_model/procedural_face.h"
-#include "nodes/mesh_io/glb_container.h"
-#include "nodes/mesh_io/gltf_reader.h"
-#include "nodes/mesh_io/gltf_writer.h"
-#include "nodes/mesh_io/mesh_file.h"
+#include "nodes/stages/face_model/face_model.h"
+#include "nodes/stages/face_model/procedural_face.h"
+#include "nodes/stages/mesh_io/glb_container.h"
+#include "nodes/stages/mesh_io/gltf_reader.h"
+#include "nodes/stages/mesh_io/gltf_writer.h"
+#include "nodes/stages/mesh_io/mesh_file.h"
 #include "run_furrow.h"
 #include "test_support.h"
 

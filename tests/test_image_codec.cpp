@@ -1,4 +1,4 @@
-// PNG and JPEG on libpng and libjpeg-turbo (base/image_codec.h), checked
+// PNG and JPEG on libpng and libjpeg-turbo (base/io/image_codec.h), checked
 // against OpenCV's imgcodecs as the independent reader and writer: channel
 // order, 16-bit byte order, alpha, lossy error bounds, and damaged files.
 #include <gtest/gtest.h>
@@ -6,7 +6,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "base/image_codec.h"
+#include "base/io/image_codec.h"
 
 using namespace furrow;
 

@@ -1,15 +1,15 @@
 // The pieces of distributed runs that need no cluster: how a plan is cut
-// into jobs and arrays (graph/job_split.h), which frames a process given a
-// WorkSelection computes, a shard's part (graph/shard.h), and a node's
+// into jobs and arrays (graph/run/job_split.h), which frames a process given a
+// WorkSelection computes, a shard's part (graph/run/shard.h), and a node's
 // resources as the loader reads them.
 #include <gtest/gtest.h>
 
 #include <set>
 
-#include "graph/job_split.h"
-#include "graph/shard.h"
-#include "graph/types/basic.h"
-#include "graph/types/sequence.h"
+#include "graph/run/job_split.h"
+#include "graph/run/shard.h"
+#include "graph/api/types/basic.h"
+#include "graph/api/types/sequence.h"
 #include "test_support.h"
 
 using namespace furrow;

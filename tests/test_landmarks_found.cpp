@@ -1,4 +1,4 @@
-// Landmarks with none given (nodes/registration/complete_landmarks.h,
+// Landmarks with none given (nodes/stages/registration/complete_landmarks.h,
 // align_unmarked.h): a face in any pose and unit, a whole head, and the
 // real MediaPipe and ICT meshes get their 68 iBUG points found by laying
 // the procedural reference on them without markers, then registering it.
@@ -15,14 +15,14 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
-#include "base/boundary_loops.h"
-#include "base/mesh_arrays.h"
-#include "nodes/face_model/face_model.h"
-#include "nodes/face_model/ict_facekit.h"
-#include "nodes/face_model/procedural_face.h"
-#include "nodes/face_model/procedural_head.h"
-#include "nodes/mesh_io/mesh_file.h"
-#include "nodes/registration/complete_landmarks.h"
+#include "base/geometry/boundary_loops.h"
+#include "base/geometry/mesh_arrays.h"
+#include "nodes/stages/face_model/face_model.h"
+#include "nodes/stages/face_model/ict_facekit.h"
+#include "nodes/stages/face_model/procedural_face.h"
+#include "nodes/stages/face_model/procedural_head.h"
+#include "nodes/stages/mesh_io/mesh_file.h"
+#include "nodes/stages/registration/complete_landmarks.h"
 #include "test_support.h"
 
 using namespace furrow;

@@ -11,21 +11,21 @@
 #include <random>
 #include <thread>
 
-#include "graph/cache.h"
-#include "graph/registry.h"
+#include "graph/store/cache.h"
+#include "graph/api/registry.h"
 #include "nodes/values/face_frame_value.h"
-#include "nodes/learning/adjoint_transposed_conv.h"
-#include "nodes/learning/evaluation.h"
-#include "nodes/learning/fused_adam.h"
-#include "nodes/learning/input_novelty.h"
-#include "nodes/learning/learning_values.h"
-#include "nodes/learning/map_encoding.h"
-#include "nodes/learning/map_losses.h"
-#include "nodes/learning/principal_components.h"
-#include "nodes/learning/torch_state.h"
-#include "nodes/learning/vae_network.h"
-#include "nodes/learning/vae_training.h"
-#include "nodes/learning/wen.h"
+#include "nodes/stages/learning/adjoint_transposed_conv.h"
+#include "nodes/stages/learning/evaluation.h"
+#include "nodes/stages/learning/fused_adam.h"
+#include "nodes/stages/learning/input_novelty.h"
+#include "nodes/modules/learning/learning_values.h"
+#include "nodes/stages/learning/map_encoding.h"
+#include "nodes/stages/learning/map_losses.h"
+#include "nodes/stages/learning/principal_components.h"
+#include "nodes/stages/learning/torch_state.h"
+#include "nodes/stages/learning/vae_network.h"
+#include "nodes/stages/learning/vae_training.h"
+#include "nodes/stages/learning/wen.h"
 #include "test_support.h"
 
 using namespace furrow;
@@ -710,7 +710,7 @@ TEST(Evaluation, ErrorStatisticsInsideTheMask) {
 }
 
 // The learning stages are a module loaded on first use
-// (nodes/builtin_module.cpp declares its types): what it declares must be
+// (nodes/adapters/builtin_module.cpp declares its types): what it declares must be
 // exactly what it registers, or a graph would find a type only after
 // something else loaded the module.
 TEST(LearningModule, DeclaresExactlyTheTypesItRegisters) {

@@ -6,9 +6,9 @@
 
 #include <sstream>
 
-#include "graph/dot_views.h"
-#include "graph/param_binding.h"
-#include "graph/plan.h"
+#include "graph/run/dot_views.h"
+#include "graph/api/param_binding.h"
+#include "graph/run/plan.h"
 #include "test_support.h"
 
 using namespace furrow;
@@ -531,7 +531,7 @@ TEST(ParamBinding, DeclaresTheStructsDefaultsAndReadsTheParamsBack) {
   EXPECT_EQ(o.untouched, 5);
 }
 
-// The run page's drawings by include (graph/dot_views.h): every plan node is
+// The run page's drawings by include (graph/run/dot_views.h): every plan node is
 // drawn as itself in exactly one drawing; the overview has each include as
 // one box linked to its drawing and none of the include's own nodes; the
 // include's drawing has them, and a dashed stand-in for what feeds it from

@@ -8,15 +8,15 @@
 #include <fstream>
 #include <set>
 
-#include "base/mesh_arrays.h"
-#include "base/mesh_pieces.h"
-#include "base/piece_motion.h"
-#include "nodes/face_model/procedural_face.h"
-#include "nodes/face_model/procedural_head.h"
-#include "nodes/mesh_io/mesh_file.h"
+#include "base/geometry/mesh_arrays.h"
+#include "base/geometry/mesh_pieces.h"
+#include "base/geometry/piece_motion.h"
+#include "nodes/stages/face_model/procedural_face.h"
+#include "nodes/stages/face_model/procedural_head.h"
+#include "nodes/stages/mesh_io/mesh_file.h"
 #include "nodes/values/face_model_value.h"
-#include "nodes/mesh_io/orient_triangles.h"
-#include "graph/types/metrics.h"
+#include "base/geometry/orient_triangles.h"
+#include "graph/api/types/metrics.h"
 #include "nodes/values/mesh.h"
 #include "obj_writer.h"
 #include "test_support.h"

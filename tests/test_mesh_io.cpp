@@ -9,14 +9,14 @@
 #include <cstring>
 #include <set>
 
-#include "base/mesh_arrays.h"
-#include "graph/types/matrix.h"
+#include "base/geometry/mesh_arrays.h"
+#include "graph/api/types/matrix.h"
 #include "nodes/values/mesh.h"
-#include "graph/types/metrics.h"
-#include "nodes/mesh_io/mesh_file.h"
-#include "nodes/mesh_io/obj_reader.h"
-#include "nodes/mesh_io/ply_reader.h"
-#include "nodes/mesh_io/ply_writer.h"
+#include "graph/api/types/metrics.h"
+#include "nodes/stages/mesh_io/mesh_file.h"
+#include "nodes/stages/mesh_io/obj_reader.h"
+#include "nodes/stages/mesh_io/ply_reader.h"
+#include "nodes/stages/mesh_io/ply_writer.h"
 #include "test_meshes.h"
 #include "test_support.h"
 

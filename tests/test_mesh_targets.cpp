@@ -16,13 +16,13 @@
 #include <cstdio>
 #include <sstream>
 
-#include "base/mesh_arrays.h"
-#include "base/similarity.h"
-#include "nodes/face_model/face_model.h"
-#include "nodes/face_model/ict_facekit.h"
-#include "nodes/face_model/procedural_face.h"
-#include "nodes/face_model/procedural_head.h"
-#include "nodes/mesh_io/mesh_file.h"
+#include "base/geometry/mesh_arrays.h"
+#include "base/geometry/similarity.h"
+#include "nodes/stages/face_model/face_model.h"
+#include "nodes/stages/face_model/ict_facekit.h"
+#include "nodes/stages/face_model/procedural_face.h"
+#include "nodes/stages/face_model/procedural_head.h"
+#include "nodes/stages/mesh_io/mesh_file.h"
 #include "obj_writer.h"
 #include "run_furrow.h"
 #include "test_support.h"

@@ -2,18 +2,23 @@
 // run here on a small graph against an answer worked out independently.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
+#include <string>
+#include <variant>
 
-#include "base/mesh_arrays.h"
-#include "graph/types/matrix.h"
-#include "graph/types/metrics.h"
-#include "graph/types/sequence.h"
+#include "base/geometry/mesh_arrays.h"
+#include "graph/api/types/matrix.h"
+#include "graph/api/types/metrics.h"
+#include "graph/api/types/sequence.h"
 #include "nodes/values/face_frame_value.h"
 #include "nodes/values/face_model_value.h"
+#include "nodes/values/float_map.h"
 #include "nodes/values/image.h"
 #include "nodes/values/mesh.h"
+#include "nodes/values/mesh_properties.h"
 #include "test_support.h"
 
 using namespace furrow;
@@ -321,4 +326,153 @@ TEST_F(NodeTypes, ACaptureSplitsBySubjectFitsOneIdentityEachAndTensorizesItsFram
     EXPECT_GT(*m->find("displacement_rms"), 0) << i;
     EXPECT_NEAR(*m->find("tensor_roundtrip_kept"), 1.0, 0.05) << i;
   }
+}
+
+// map.animated_wrinkles on an animation that is two wrinkled expressions held
+// for two frames each (brow raise, brow raise, smile, smile): two keys explain
+// every frame exactly, so it stops at two whatever `keys` allows, each frame's
+// weight is 1 on its own expression's key and 0 on the other, and the keys'
+// own blend reproduces the frames (the maps only resample them).
+TEST_F(NodeTypes, AnimatedWrinklesNeedsTwoKeysForTwoHeldExpressionsAndWeighsEachFrameOneOnItsOwn) {
+  GraphRun run(dir.write("g.yaml", R"(nodes:
+  model: {type: face.procedural, params: {rows: 40}}
+  brow: {type: face.wrinkles, in: {model: model.model}, params: {expressions: [browInnerUp_L=1, browInnerUp_R=1, browOuterUp_L=1, browOuterUp_R=1]}}
+  smile: {type: face.wrinkles, in: {model: model.model}, params: {expressions: [mouthSmile_L=1, mouthSmile_R=1]}}
+  two: {type: seq.range, params: {count: 2}}
+  brows: {type: seq.repeat, in: {value: brow.coarse, like: two.values}}
+  smiles: {type: seq.repeat, in: {value: smile.coarse, like: two.values}}
+  frames: {type: seq.concat, in: {first: brows.frames, second: smiles.frames}}
+  keys: {type: map.animated_wrinkles, in: {frames: frames.frames}, params: {property: displacement, size: 64, keys: 6, tolerance: 0}}
+)"), cache());
+  EXPECT_EQ(metric(run.value("keys", "metrics"), "wrinkle_maps_keys"), 2);
+  EXPECT_LT(metric(run.value("keys", "metrics"), "wrinkle_maps_keys_relative"), 1e-9);
+  EXPECT_LT(metric(run.value("keys", "metrics"), "wrinkle_maps_relative"), 0.2);
+  EXPECT_EQ(value_cast<Sequence>(run.value("keys", "displacement"))->size(), 2u);
+  EXPECT_EQ(value_cast<Sequence>(run.value("keys", "normals"))->size(), 2u);
+  const auto weights = value_cast<Table>(run.value("keys", "weights"));
+  ASSERT_EQ(weights->columns.size(), 4u);  // frame, time, two keys
+  ASSERT_EQ(weights->rows.size(), 4u);
+  // Each key is one of the frames: frames 0-1 are one expression, 2-3 the other.
+  const int key0 = std::stoi(weights->columns[2].substr(4)), key1 = std::stoi(weights->columns[3].substr(4));
+  EXPECT_NE(key0 < 2, key1 < 2) << "the keys are frames " << key0 << " and " << key1;
+  for (size_t f = 0; f < 4; ++f) {
+    const bool brow_frame = f < 2;
+    for (size_t k = 0; k < 2; ++k) {
+      const int key = k == 0 ? key0 : key1;
+      EXPECT_NEAR(std::get<double>(weights->rows[f][2 + k]), (key < 2) == brow_frame ? 1.0 : 0.0, 1e-9) << "frame " << f << " key " << key;
+    }
+  }
+}
+
+namespace {
+
+// A small learned pipeline: a synthetic capture of three people, fitted, its
+// frames' wrinkle maps (32 x 32); a VAE and a WEN trained on them briefly,
+// the WEN's prediction for every frame, samples, a latent grid and Table 1.
+const char* kLearned = R"(nodes:
+  model: {type: face.procedural, params: {rows: 40}}
+  people: {type: face.subjects, in: {model: model.model}, params: {count: 3, seed: 2}}
+  capture: {type: capture.synthesize, in: {model: model.model, identities: people.identities, ages: people.ages},
+            params: {seconds: 1, fps: 10, video_width: 32, video_height: 40}}
+  ingest: {type: capture.ingest, in: {captures: capture.captures}, params: {fps: 5, thumbnail_width: 0}}
+  model_people: {type: face.subjects, in: {model: model.model}, params: {count: 10, seed: 3}}
+  bilinear: {type: bilinear.build, in: {model: model.model, identities: model_people.identities}, params: {k_id: 9, k_exp: 20, held_out: 0}}
+  identities: {type: bilinear.fit_identity, in: {bilinear: bilinear.bilinear, frames: ingest.frames}}
+  fitted: {type: bilinear.fit, foreach: frame, in: {bilinear: bilinear.bilinear, frame: identities.frames}}
+  maps: {type: tensor.from_frame, foreach: frame, in: {frame: fitted.frame, topology: ingest.topology}, params: {size: 32}}
+  vae: {type: vae.train, in: {maps: maps.map}, params: {epochs: 3, batch: 4, latent: 8, base_channels: 4, max_channels: 16}}
+  wen: {type: wen.train, in: {vae: vae.model, frames: fitted.frame, maps: maps.map},
+        params: {epochs: 40, batch: 4, hidden: 32, layers: 2, dropout: 0, age_input: off}}
+  predict: {type: wen.predict, foreach: frame, in: {vae: vae.model, wen: wen.model, frame: fitted.frame}}
+  first: {type: seq.item, in: {frames: fitted.frame}, params: {index: 0}}
+  samples: {type: wen.sample, in: {vae: vae.model, wen: wen.model, frame: first.item}, params: {count: 4, sigma: 0.5, seed: 7}}
+  still: {type: wen.sample, in: {vae: vae.model, wen: wen.model, frame: first.item}, params: {count: 3, sigma: 0}}
+  grid: {type: wen.interpolate, in: {vae: vae.model, wen: wen.model, frames: fitted.frame},
+         params: {grid: 3, identity_frames: [0, -1], expression_frames: [0, -1]}}
+  eval: {type: eval.wrinkles, in: {vae: vae.model, wen: wen.model, maps: maps.map, frames: fitted.frame, topology: ingest.topology}}
+)";
+
+double largest_difference(const FloatMap& a, const FloatMap& b) {
+  if (a.data.size() != b.data.size()) return 1e30;
+  double d = 0;
+  for (size_t i = 0; i < a.data.size(); ++i) d = std::max(d, double(std::abs(a.data[i] - b.data[i])));
+  return d;
+}
+
+}  // namespace
+
+// wen.train, wen.sample, wen.interpolate and eval.wrinkles on the small
+// learned pipeline, each against what another node or the maps themselves say:
+// - wen.train runs its epochs and its loss falls;
+// - wen.sample's first map is wen.predict's for that frame, its others differ
+//   from it, and with sigma 0 every map is the first;
+// - wen.interpolate's corners (first identity and expression, last identity
+//   and expression) are wen.predict's maps for the first and last frames;
+// - eval.wrinkles' WEN maps are wen.predict's, its error maps |prediction -
+//   truth| texel by texel, and the zero map's mean error the truth's mean |value|.
+TEST_F(NodeTypes, TheWenTrainsAndItsSamplesGridAndEvaluationAgreeWithItsPredictions) {
+  FURROW_SKIP_WITHOUT_LEARNING();
+  GraphRun run(dir.write("g.yaml", kLearned), cache());
+  for (auto& r : run.exec->results()) ASSERT_EQ(r.status, NodeStatus::Computed) << r.error;
+  EXPECT_EQ(metric(run.value("wen", "metrics"), "wen_epochs"), 40);
+  const auto history = value_cast<Table>(run.value("wen", "history"));
+  ASSERT_EQ(history->rows.size(), 40u);
+  EXPECT_LT(std::get<double>(history->rows.back()[1]), 0.5 * std::get<double>(history->rows.front()[1]));
+
+  const auto predicted = value_cast<Sequence>(run.value("predict", "map"));
+  const auto truth = value_cast<Sequence>(run.value("maps", "map"));
+  ASSERT_GT(predicted->size(), 6u);
+  const size_t last = predicted->size() - 1;
+  const auto samples = value_cast<Sequence>(run.value("samples", "maps"));
+  ASSERT_EQ(samples->size(), 4u);
+  EXPECT_LT(largest_difference(*samples->item<FloatMap>(0), *predicted->item<FloatMap>(0)), 1e-6);
+  for (size_t i = 1; i < 4; ++i) EXPECT_GT(largest_difference(*samples->item<FloatMap>(i), *samples->item<FloatMap>(0)), 1e-4) << i;
+  const auto still = value_cast<Sequence>(run.value("still", "maps"));
+  ASSERT_EQ(still->size(), 3u);
+  for (size_t i = 0; i < 3; ++i) EXPECT_LT(largest_difference(*still->item<FloatMap>(i), *predicted->item<FloatMap>(0)), 1e-6) << i;
+
+  const auto grid = value_cast<Sequence>(run.value("grid", "maps"));
+  ASSERT_EQ(grid->size(), 9u);
+  EXPECT_LT(largest_difference(*grid->item<FloatMap>(0), *predicted->item<FloatMap>(0)), 1e-5);
+  EXPECT_LT(largest_difference(*grid->item<FloatMap>(8), *predicted->item<FloatMap>(last)), 1e-5);
+  EXPECT_GT(largest_difference(*grid->item<FloatMap>(0), *grid->item<FloatMap>(8)), 1e-4);
+
+  const auto wen_maps = value_cast<Sequence>(run.value("eval", "wen_maps"));
+  const auto wen_errors = value_cast<Sequence>(run.value("eval", "wen_errors"));
+  ASSERT_EQ(wen_maps->size(), truth->size());
+  double truth_sum = 0, texels = 0;
+  for (size_t i = 0; i < truth->size(); ++i) {
+    // Held: a sequence's frames may be read from the cache one at a time.
+    const auto truth_i = truth->item<FloatMap>(i), wen_i = wen_maps->item<FloatMap>(i), error_i = wen_errors->item<FloatMap>(i);
+    const FloatMap &t = *truth_i, &w = *wen_i, &e = *error_i;
+    EXPECT_LT(largest_difference(w, *predicted->item<FloatMap>(i)), 1e-5) << "frame " << i;
+    for (int y = 0; y < t.height; ++y)
+      for (int x = 0; x < t.width; ++x) {
+        if (!t.valid(y, x)) continue;
+        EXPECT_NEAR(e.at(y, x), std::abs(w.at(y, x) - t.at(y, x)), 1e-5) << "frame " << i << " texel " << y << "," << x;
+        truth_sum += std::abs(t.at(y, x)), texels += 1;
+      }
+  }
+  ASSERT_GT(texels, 0);
+  EXPECT_NEAR(metric(run.value("eval", "baseline_metrics"), "mean"), truth_sum / texels, 1e-6 * truth_sum / texels);
+}
+
+// mesh.displace (docs/writing-nodes.md's worked example): every vertex moves
+// by |scale x property| (the normals are unit length), and displacing by the
+// property with scale 1 and with scale -1 leaves the mesh in the middle.
+TEST_F(NodeTypes, MeshDisplaceMovesEachVertexByItsPropertyTimesTheScale) {
+  GraphRun run(dir.write("g.yaml", R"(nodes:
+  model: {type: face.procedural, params: {rows: 40}}
+  smile: {type: face.wrinkles, in: {model: model.model}, params: {expressions: [mouthSmile_L=1, mouthSmile_R=1]}}
+  out: {type: mesh.displace, in: {mesh: smile.coarse}, params: {scale: 3}}
+  back: {type: mesh.displace, in: {mesh: smile.coarse}, params: {scale: -3}}
+)"), cache());
+  const auto coarse = value_cast<Mesh>(run.value("smile", "coarse"));
+  const Eigen::MatrixX3d a = positions_of(coarse->mesh);
+  const Eigen::MatrixX3d up = positions_of(value_cast<Mesh>(run.value("out", "mesh"))->mesh);
+  const Eigen::MatrixX3d down = positions_of(value_cast<Mesh>(run.value("back", "mesh"))->mesh);
+  const Eigen::VectorXd d = scalar_property(*coarse, "displacement");
+  ASSERT_GT(d.cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_LT(((up - a).rowwise().norm() - 3 * d.cwiseAbs()).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((up + down - 2 * a).cwiseAbs().maxCoeff(), 1e-9);
 }

@@ -1,4 +1,4 @@
-// Non-rigid registration (nodes/registration) between procedural faces of
+// Non-rigid registration (nodes/stages/registration) between procedural faces of
 // different resolution, identity, units and pose: the procedural face is a
 // height field over its UV square, so the same identity built at the
 // source's resolution is the true correspondence.
@@ -7,17 +7,17 @@
 #include <cmath>
 
 #include "face_arrays.h"
-#include "nodes/face_model/face_model.h"
-#include "nodes/face_model/procedural_face.h"
-#include "graph/types/basic.h"
-#include "graph/types/metrics.h"
-#include "nodes/mesh_io/mesh_file.h"
-#include "graph/types/matrix.h"
+#include "nodes/stages/face_model/face_model.h"
+#include "nodes/stages/face_model/procedural_face.h"
+#include "graph/api/types/basic.h"
+#include "graph/api/types/metrics.h"
+#include "nodes/stages/mesh_io/mesh_file.h"
+#include "graph/api/types/matrix.h"
 #include "nodes/values/face_model_value.h"
 #include "nodes/values/mesh.h"
-#include "nodes/registration/nonrigid_icp.h"
-#include "nodes/registration/unit_ratio.h"
-#include "nodes/wrinkles/strain_wrinkles.h"
+#include "nodes/stages/registration/nonrigid_icp.h"
+#include "base/geometry/unit_ratio.h"
+#include "nodes/stages/wrinkles/strain_wrinkles.h"
 #include "test_support.h"
 
 using namespace furrow;

@@ -6,13 +6,13 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "nodes/render/caption.h"
-#include "base/face_facing.h"
-#include "base/mesh_arrays.h"
-#include "nodes/face_model/face_model.h"
-#include "nodes/face_model/procedural_face.h"
-#include "nodes/render/picture_settings.h"
-#include "nodes/render/render.h"
+#include "nodes/stages/render/caption.h"
+#include "base/geometry/face_facing.h"
+#include "base/geometry/mesh_arrays.h"
+#include "nodes/stages/face_model/face_model.h"
+#include "nodes/stages/face_model/procedural_face.h"
+#include "nodes/stages/render/picture_settings.h"
+#include "nodes/stages/render/render.h"
 
 using namespace furrow;
 
@@ -175,7 +175,7 @@ TEST(Render, CaptionsFillTheirValuesAndGoBelowThePicture) {
 
 // A face written in another axis convention (z-up, looking along -y, as
 // scans often are) is pictured as the same face written y-up: its facing
-// (base/face_facing.h) is exactly the turn, and the renders agree pixel for
+// (base/geometry/face_facing.h) is exactly the turn, and the renders agree pixel for
 // pixel; a face tilted a little keeps the upright frame.
 TEST(Render, AFaceWrittenZUpIsPicturedFromItsFront) {
   const FaceModel m = make_procedural_face({40});

@@ -17,8 +17,8 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "nodes/mesh_io/gltf_reader.h"
-#include "nodes/mesh_io/mesh_file.h"
+#include "nodes/stages/mesh_io/gltf_reader.h"
+#include "nodes/stages/mesh_io/mesh_file.h"
 #include "run_furrow.h"
 #include "test_support.h"
 

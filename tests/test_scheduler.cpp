@@ -8,15 +8,15 @@
 #include <thread>
 #include <unordered_set>
 
-#include "base/mesh_arrays.h"
-#include "graph/cache_entry.h"
-#include "graph/frame_pack.h"
-#include "graph/pack_index.h"
-#include "graph/types/basic.h"
-#include "graph/types/metrics.h"
+#include "base/geometry/mesh_arrays.h"
+#include "graph/store/cache_entry.h"
+#include "graph/store/frame_pack.h"
+#include "graph/store/pack_index.h"
+#include "graph/api/types/basic.h"
+#include "graph/api/types/metrics.h"
 #include "nodes/values/float_map.h"
-#include "graph/types/sequence.h"
-#include "nodes/transfer/deformation_transfer.h"
+#include "graph/api/types/sequence.h"
+#include "nodes/stages/transfer/deformation_transfer.h"
 #include "nodes/values/mesh_properties.h"
 #include "nodes/values/image.h"
 #include "nodes/values/mesh.h"

@@ -12,16 +12,16 @@
 #include <functional>
 #include <random>
 
-#include "base/mesh_arrays.h"
-#include "base/surface_low_pass.h"
-#include "nodes/face_model/face_regions.h"
-#include "nodes/face_model/region_comparison.h"
-#include "nodes/face_model/procedural_face.h"
-#include "nodes/face_model/region_gain_check.h"
-#include "nodes/mesh_io/mesh_file.h"
-#include "nodes/wrinkles/skin_layout.h"
-#include "nodes/wrinkles/strain_wrinkles.h"
-#include "nodes/wrinkles/wrinkle_realism.h"
+#include "base/geometry/mesh_arrays.h"
+#include "base/geometry/surface_low_pass.h"
+#include "nodes/stages/face_model/face_regions.h"
+#include "nodes/stages/face_model/region_comparison.h"
+#include "nodes/stages/face_model/procedural_face.h"
+#include "nodes/stages/face_model/region_gain_check.h"
+#include "nodes/stages/mesh_io/mesh_file.h"
+#include "nodes/stages/wrinkles/skin_layout.h"
+#include "nodes/stages/wrinkles/strain_wrinkles.h"
+#include "nodes/stages/wrinkles/wrinkle_realism.h"
 #include "run_furrow.h"
 
 using namespace furrow;

@@ -1,4 +1,4 @@
-// Adaptive Loop subdivision (nodes/subdivision): conforming and manifold
+// Adaptive Loop subdivision (nodes/stages/subdivision): conforming and manifold
 // results, growth only where flagged, interpolated UVs, Loop's rules where
 // refined, one topology for a whole animation, and bad input.
 #include <gtest/gtest.h>
@@ -7,7 +7,7 @@
 #include <map>
 
 #include "grid_mesh.h"
-#include "nodes/subdivision/adaptive_loop.h"
+#include "nodes/stages/subdivision/adaptive_loop.h"
 
 using namespace furrow;
 

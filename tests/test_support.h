@@ -13,13 +13,13 @@
 #include <random>
 #include <string>
 
-#include "graph/cache.h"
-#include "graph/graph_def.h"
-#include "graph/plan.h"
-#include "graph/plugin.h"
-#include "graph/scheduler.h"
+#include "graph/store/cache.h"
+#include "graph/load/graph_def.h"
+#include "graph/run/plan.h"
+#include "graph/api/plugin.h"
+#include "graph/run/scheduler.h"
 #ifndef FURROW_ENGINE_ONLY  // the engine suite (test_engine) builds on the engine and the test nodes alone
-#include "nodes/builtin_module.h"
+#include "nodes/adapters/builtin_module.h"
 #endif
 
 namespace furrow::test {
@@ -81,7 +81,7 @@ inline std::pair<int, int> png_size(const fs::path& p) {
   return {be32(16), be32(20)};
 }
 
-// The records of the cache's frame packs (graph/frame_pack.h) whose header
+// The records of the cache's frame packs (graph/store/frame_pack.h) whose header
 // names `node_id` (or `node_id@variant`), with their keys, in file order.
 struct PackedFrame {
   Key key;

@@ -8,15 +8,15 @@
 #include <iostream>
 #include <map>
 
-#include "nodes/face_model/procedural_face.h"
-#include "base/kept_depth.h"
-#include "nodes/tensorize/key_wrinkles.h"
-#include "nodes/tensorize/normal_map.h"
-#include "nodes/tensorize/static_skin.h"
-#include "nodes/tensorize/uv_fit.h"
-#include "nodes/tensorize/uv_map.h"
-#include "nodes/wrinkles/strain_wrinkles.h"
-#include "base/mesh_arrays.h"
+#include "nodes/stages/face_model/procedural_face.h"
+#include "base/geometry/kept_depth.h"
+#include "nodes/stages/tensorize/key_wrinkles.h"
+#include "nodes/stages/tensorize/normal_map.h"
+#include "nodes/stages/tensorize/static_skin.h"
+#include "nodes/stages/tensorize/uv_fit.h"
+#include "nodes/stages/tensorize/uv_map.h"
+#include "nodes/stages/wrinkles/strain_wrinkles.h"
+#include "base/geometry/mesh_arrays.h"
 #include "grid_mesh.h"
 #include "test_support.h"
 

@@ -1,4 +1,4 @@
-// Deformation transfer (nodes/transfer): analytic cases that must come out
+// Deformation transfer (nodes/stages/transfer): analytic cases that must come out
 // exact, reuse of one factorization, and the errors bad input must give.
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <random>
 
 #include "grid_mesh.h"
-#include "nodes/transfer/deformation_transfer.h"
+#include "nodes/stages/transfer/deformation_transfer.h"
 
 using namespace furrow;
 

@@ -1,15 +1,15 @@
 // Value types: content hashing, versioned serialization round trips, exports.
 #include <gtest/gtest.h>
 
-#include "base/npy.h"
-#include "graph/registry.h"
-#include "nodes/builtin_module.h"
-#include "graph/types/basic.h"
+#include "base/io/npy.h"
+#include "graph/api/registry.h"
+#include "nodes/adapters/builtin_module.h"
+#include "graph/api/types/basic.h"
 #include "nodes/values/float_map.h"
-#include "graph/types/matrix.h"
+#include "graph/api/types/matrix.h"
 #include "nodes/values/mesh.h"
-#include "graph/types/metrics.h"
-#include "graph/types/sequence.h"
+#include "graph/api/types/metrics.h"
+#include "graph/api/types/sequence.h"
 #include "test_meshes.h"
 #include "test_support.h"
 

@@ -12,10 +12,10 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "graph/registry.h"
-#include "nodes/builtin_module.h"
+#include "graph/api/registry.h"
+#include "nodes/adapters/builtin_module.h"
 #include "nodes/values/video.h"
-#include "nodes/video/video_encoding.h"
+#include "nodes/stages/video/video_encoding.h"
 #include "test_support.h"
 
 using namespace furrow;
@@ -136,7 +136,7 @@ TEST(Video, ValueRoundTripsThroughTheCacheFormatAndExportsTheFile) {
 }
 
 // The stages that write or decode video are a module loaded on first use
-// (nodes/builtin_module.cpp declares its types): loading it must add exactly
+// (nodes/adapters/builtin_module.cpp declares its types): loading it must add exactly
 // the types it declared, or a graph would find one only after something
 // else loaded the module.
 TEST(VideoModule, DeclaresExactlyTheTypesItRegisters) {

@@ -11,16 +11,16 @@
 #include <random>
 
 #include "face_arrays.h"
-#include "nodes/face_model/face_model.h"
-#include "nodes/face_model/procedural_face.h"
-#include "base/surface_low_pass.h"
-#include "base/surface_strain.h"
-#include "base/vertex_normals.h"
-#include "nodes/transfer/wrinkle_sequence.h"
-#include "nodes/transfer/realtime_wrinkles.h"
-#include "base/mesh_arrays.h"
+#include "nodes/stages/face_model/face_model.h"
+#include "nodes/stages/face_model/procedural_face.h"
+#include "base/geometry/surface_low_pass.h"
+#include "base/geometry/surface_strain.h"
+#include "base/geometry/vertex_normals.h"
+#include "nodes/stages/transfer/wrinkle_sequence.h"
+#include "nodes/stages/transfer/realtime_wrinkles.h"
+#include "base/geometry/mesh_arrays.h"
 #include "grid_mesh.h"
-#include "nodes/transfer/wrinkle_transfer.h"
+#include "nodes/stages/transfer/wrinkle_transfer.h"
 
 using namespace furrow;
 using furrow::testing::faces_of;

@@ -4,8 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "graph/registry.h"
-#include "graph/types/matrix.h"
+#include "graph/api/registry.h"
+#include "graph/api/types/matrix.h"
 
 namespace furrow {
 
@@ -61,7 +61,7 @@ std::string BilinearModelValue::summary() const {
 }
 
 static ValueTypeInfo bilinear_info() {
-  return {"bilinear_model", 1, "a bilinear face model (reduced core and factor matrices, Eq. 1-3)",
+  return {BilinearModelValue::kType, 1, "a bilinear face model (reduced core and factor matrices, Eq. 1-3)",
           [](BinaryReader& r, uint32_t) -> ValuePtr {
             auto v = std::make_shared<BilinearModelValue>();
             BilinearModel& m = v->model;

@@ -1,7 +1,7 @@
 #pragma once
 // The "bilinear_model" value: a BilinearModel flowing between nodes.
-#include "graph/value.h"
-#include "nodes/bilinear/bilinear_model.h"
+#include "graph/api/value.h"
+#include "nodes/stages/bilinear/bilinear_model.h"
 
 namespace furrow {
 
@@ -9,7 +9,8 @@ struct BilinearModelValue final : Value {
   BilinearModel model;
   std::vector<int> landmarks;  // marker vertices carried from the face model
   std::string units;
-  std::string type_name() const override { return "bilinear_model"; }
+  static constexpr const char* kType = "bilinear_model";  // the name registered, declared and shown
+  std::string type_name() const override { return kType; }
   void hash(Hasher& h) const override;
   void serialize(BinaryWriter& w) const override;
   size_t byte_size() const override;

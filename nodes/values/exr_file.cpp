@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "base/atomic_file.h"
+#include "base/io/atomic_file.h"
 
 namespace furrow {
 

@@ -7,10 +7,10 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
-#include "base/image_codec.h"
-#include "graph/registry.h"
-#include "base/mesh_arrays.h"
-#include "graph/types/matrix.h"
+#include "base/io/image_codec.h"
+#include "graph/api/registry.h"
+#include "base/geometry/mesh_arrays.h"
+#include "graph/api/types/matrix.h"
 
 namespace furrow {
 
@@ -77,7 +77,7 @@ std::string FaceFrameValue::summary() const {
 }
 
 static ValueTypeInfo face_frame_info() {
-  return {"face_frame", 2, "one capture frame: time, thumbnail, coarse positions, displacement, weights, fit, age",
+  return {FaceFrameValue::kType, 2, "one capture frame: time, thumbnail, coarse positions, displacement, weights, fit, age",
           [](BinaryReader& r, uint32_t version) -> ValuePtr {
             auto v = std::make_shared<FaceFrameValue>();
             CaptureFrame& f = v->frame;

@@ -4,8 +4,8 @@
 // model's identity/expression vectors and the fit residual.
 #include <cmath>
 
-#include "graph/value.h"
-#include "nodes/capture/capture.h"
+#include "graph/api/value.h"
+#include "nodes/stages/capture/capture.h"
 
 namespace furrow {
 
@@ -14,7 +14,9 @@ struct FaceFrameValue final : Value {
   Eigen::VectorXd fit_identity, fit_expression;  // empty until fitted
   double fit_rms = NAN;
 
-  std::string type_name() const override { return "face_frame"; }
+  static constexpr const char* kType = "face_frame";  // the name registered, declared and shown
+
+  std::string type_name() const override { return kType; }
   void hash(Hasher& h) const override;
   void serialize(BinaryWriter& w) const override;
   size_t byte_size() const override;

@@ -4,8 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "graph/registry.h"
-#include "graph/types/matrix.h"
+#include "graph/api/registry.h"
+#include "graph/api/types/matrix.h"
 #include "nodes/values/mesh.h"
 
 namespace furrow {
@@ -63,20 +63,8 @@ std::string FaceModelValue::summary() const {
                      model.n_vertices(), model.n_identity_modes(), model.n_expressions(), model.landmarks.size());
 }
 
-void subject_and_expression(const ComputeContext& ctx, const FaceModel& model, Eigen::VectorXd& w_id,
-                            Eigen::VectorXd& w_exp) {
-  if (auto v = ctx.in<Vector>("identity")) {
-    w_id = v->value;
-  } else {
-    auto& p = ctx.params().get_floats("identity");
-    w_id = Eigen::Map<const Eigen::VectorXd>(p.data(), Eigen::Index(p.size()));
-  }
-  if (auto v = ctx.in<Vector>("expression")) w_exp = v->value;
-  else w_exp = expression_weights(model, ctx.params().get_strings("expressions"));
-}
-
 static ValueTypeInfo face_model_info() {
-  return {"face_model", 1,
+  return {FaceModelValue::kType, 1,
           "a linear face model: neutral mesh with UVs, identity modes, named expression deltas, landmarks, units",
           [](BinaryReader& r, uint32_t) -> ValuePtr {
             auto v = std::make_shared<FaceModelValue>();

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <opencv2/core.hpp>
 
-#include "base/image_codec.h"
-#include "base/npy.h"
+#include "base/io/image_codec.h"
+#include "base/io/npy.h"
 #include "nodes/values/exr_file.h"
-#include "graph/registry.h"
+#include "graph/api/registry.h"
 
 namespace furrow {
 
@@ -134,7 +134,7 @@ std::vector<std::filesystem::path> FloatMap::export_to(const std::filesystem::pa
 }
 
 static ValueTypeInfo float_map_info() {
-  return {"float_map", 1, "an H×W×C float map with an optional validity mask",
+  return {FloatMap::kType, 1, "an H×W×C float map with an optional validity mask",
           [](BinaryReader& r, uint32_t) -> ValuePtr {
             auto m = std::make_shared<FloatMap>();
             m->height = int(r.i64());

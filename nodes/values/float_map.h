@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "graph/value.h"
+#include "graph/api/value.h"
 
 namespace furrow {
 
@@ -21,7 +21,9 @@ struct FloatMap final : Value {
   float at(int y, int x, int c = 0) const { return data[(size_t(y) * size_t(width) + size_t(x)) * size_t(channels) + size_t(c)]; }
   bool valid(int y, int x) const { return mask.empty() || mask[size_t(y) * size_t(width) + size_t(x)] != 0; }
 
-  std::string type_name() const override { return "float_map"; }
+  static constexpr const char* kType = "float_map";  // the name registered, declared and shown
+
+  std::string type_name() const override { return kType; }
   void hash(Hasher& h) const override;
   void serialize(BinaryWriter& w) const override;
   size_t byte_size() const override { return sizeof(*this) + data.size() * sizeof(float) + mask.size(); }

@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "graph/registry.h"
+#include "graph/api/registry.h"
 
 namespace furrow {
 
@@ -26,7 +26,7 @@ std::string GltfFile::summary() const {
 }
 
 static ValueTypeInfo gltf_info() {
-  return {"gltf", 1, "a glTF 2.0 binary file (GLB: a mesh with morph targets and a clip), exported as .glb",
+  return {GltfFile::kType, 1, "a glTF 2.0 binary file (GLB: a mesh with morph targets and a clip), exported as .glb",
           [](BinaryReader& r, uint32_t) -> ValuePtr {
             auto v = std::make_shared<GltfFile>();
             v->frames = int(r.i64());

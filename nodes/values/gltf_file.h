@@ -1,12 +1,12 @@
 #pragma once
 // A glTF 2.0 binary file (GLB) a node made: the wrinkled animation for
-// engines and DCC tools (nodes/mesh_io/gltf_writer.h). The value keeps the
+// engines and DCC tools (nodes/stages/mesh_io/gltf_writer.h). The value keeps the
 // file's bytes, so the cache and the export copy them unchanged. Exports as
 // NAME.glb.
 #include <filesystem>
 #include <string>
 
-#include "graph/value.h"
+#include "graph/api/value.h"
 
 namespace furrow {
 
@@ -15,7 +15,9 @@ struct GltfFile final : Value {
   long vertices = 0;       // the mesh's vertices (before glTF's splits at UV seams)
   std::string glb;         // the whole file
 
-  std::string type_name() const override { return "gltf"; }
+  static constexpr const char* kType = "gltf";  // the name registered, declared and shown
+
+  std::string type_name() const override { return kType; }
   void hash(Hasher& h) const override;
   void serialize(BinaryWriter& w) const override;
   size_t byte_size() const override { return sizeof(*this) + glb.size(); }

@@ -2,8 +2,8 @@
 
 #include <fmt/format.h>
 
-#include "base/image_codec.h"
-#include "graph/registry.h"
+#include "base/io/image_codec.h"
+#include "graph/api/registry.h"
 
 namespace furrow {
 
@@ -31,7 +31,7 @@ std::vector<std::filesystem::path> Image::export_to(const std::filesystem::path&
 std::string Image::summary() const { return fmt::format("image {}x{}x{}", width, height, channels); }
 
 static ValueTypeInfo image_info() {
-  return {"image", 1, "an 8-bit image (grey or BGR), exported as PNG", [](BinaryReader& r, uint32_t) -> ValuePtr {
+  return {Image::kType, 1, "an 8-bit image (grey or BGR), exported as PNG", [](BinaryReader& r, uint32_t) -> ValuePtr {
             auto im = std::make_shared<Image>();
             im->height = int(r.i64()), im->width = int(r.i64()), im->channels = int(r.i64());
             im->pixels = r.pod_vector<uint8_t>();

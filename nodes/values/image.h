@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "graph/value.h"
+#include "graph/api/value.h"
 
 namespace furrow {
 
@@ -15,7 +15,9 @@ struct Image final : Value {
   Image() = default;
   Image(int h, int w, int c) : height(h), width(w), channels(c), pixels(size_t(h) * size_t(w) * size_t(c), 0) {}
 
-  std::string type_name() const override { return "image"; }
+  static constexpr const char* kType = "image";  // the name registered, declared and shown
+
+  std::string type_name() const override { return kType; }
   void hash(Hasher& h) const override;
   void serialize(BinaryWriter& w) const override;
   size_t byte_size() const override { return sizeof(*this) + pixels.size(); }

@@ -2,8 +2,8 @@
 
 #include <fmt/format.h>
 
-#include "graph/registry.h"
-#include "nodes/mesh_io/mesh_file.h"
+#include "graph/api/registry.h"
+#include "nodes/stages/mesh_io/mesh_file.h"
 
 namespace furrow {
 
@@ -151,7 +151,7 @@ static ValuePtr deserialize_mesh(BinaryReader& r, uint32_t) {
 }
 
 static ValueTypeInfo mesh_info() {
-  return {"mesh", 1, "a triangle mesh (OpenMesh) with per-corner UVs and named per-vertex properties", deserialize_mesh};
+  return {Mesh::kType, 1, "a triangle mesh (OpenMesh) with per-corner UVs and named per-vertex properties", deserialize_mesh};
 }
 FURROW_VALUE_TYPE(mesh_info);
 

@@ -5,8 +5,8 @@
 #include <map>
 #include <string>
 
-#include "base/tri_mesh.h"
-#include "graph/value.h"
+#include "base/geometry/tri_mesh.h"
+#include "graph/api/value.h"
 
 namespace furrow {
 
@@ -25,7 +25,9 @@ struct Mesh final : Value {
   OpenMesh::VPropHandleT<OpenMesh::Vec3d> add_vector_property(const std::string& name);
   void remove_vector_property(const std::string& name);  // none of that name: nothing to do
 
-  std::string type_name() const override { return "mesh"; }
+  static constexpr const char* kType = "mesh";  // the name registered, declared and shown
+
+  std::string type_name() const override { return kType; }
   void hash(Hasher& h) const override;
   void serialize(BinaryWriter& w) const override;
   size_t byte_size() const override;

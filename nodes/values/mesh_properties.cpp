@@ -4,7 +4,7 @@
 
 #include <stdexcept>
 
-#include "base/mesh_arrays.h"
+#include "base/geometry/mesh_arrays.h"
 
 namespace furrow {
 

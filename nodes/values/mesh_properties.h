@@ -6,7 +6,7 @@
 #include <Eigen/SparseCore>
 #include <string>
 
-#include "graph/types/sequence.h"
+#include "graph/api/types/sequence.h"
 #include "nodes/values/mesh.h"
 
 namespace furrow {

@@ -4,8 +4,8 @@
 
 #include <atomic>
 
-#include "graph/registry.h"
-#include "nodes/builtin_module.h"
+#include "graph/api/registry.h"
+
 
 namespace furrow {
 
@@ -39,14 +39,10 @@ std::atomic<WebmTranscoder> g_transcoder{nullptr};
 
 void install_webm_transcoder(WebmTranscoder transcoder) { g_transcoder = transcoder; }
 
-bool transcode_video_to_webm(const std::filesystem::path& video, const std::filesystem::path& webm, std::string& why) {
-  if (!g_transcoder) builtin_registry().load_module("video");
-  if (!g_transcoder) throw std::runtime_error("the video module loaded but installed no WebM transcoder");
-  return g_transcoder.load()(video, webm, why);
-}
+WebmTranscoder installed_webm_transcoder() { return g_transcoder.load(); }
 
 static ValueTypeInfo video_info() {
-  return {"video", 1, "an encoded video (Motion-JPEG AVI), exported as .avi", [](BinaryReader& r, uint32_t) -> ValuePtr {
+  return {Video::kType, 1, "an encoded video (Motion-JPEG AVI), exported as .avi", [](BinaryReader& r, uint32_t) -> ValuePtr {
             auto v = std::make_shared<Video>();
             v->width = int(r.i64()), v->height = int(r.i64()), v->frames = int(r.i64());
             v->fps = r.f64();

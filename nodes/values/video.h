@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-#include "graph/value.h"
+#include "graph/api/value.h"
 
 namespace furrow {
 
@@ -15,7 +15,9 @@ struct Video final : Value {
   double fps = 30;
   std::string avi;  // the whole file
 
-  std::string type_name() const override { return "video"; }
+  static constexpr const char* kType = "video";  // the name registered, declared and shown
+
+  std::string type_name() const override { return kType; }
   void hash(Hasher& h) const override;
   void serialize(BinaryWriter& w) const override;
   size_t byte_size() const override { return sizeof(*this) + avi.size(); }
@@ -23,14 +25,11 @@ struct Video final : Value {
   std::string summary() const override;
 };
 
-// A video file re-encoded as VP8 WebM, for browsers (the run page): the
-// video module's work (nodes/video/webm_transcode.h), loaded by the first
-// call, so that only a run with videos loads OpenCV's video I/O. false, with
-// `why`, when the video cannot be read or VP8 cannot be written.
-bool transcode_video_to_webm(const std::filesystem::path& video, const std::filesystem::path& webm, std::string& why);
-
-// The video module installs its transcoder when it loads.
+// The video module installs its WebM transcoder when it loads (the run page's
+// re-encoding, nodes/stages/video/webm_transcode.h); transcode_video_to_webm
+// (nodes/adapters/builtin_module.h) loads the module and calls it.
 using WebmTranscoder = bool (*)(const std::filesystem::path&, const std::filesystem::path&, std::string&);
 void install_webm_transcoder(WebmTranscoder transcoder);
+WebmTranscoder installed_webm_transcoder();  // null until the video module loads
 
 }  // namespace furrow

@@ -4,10 +4,10 @@
 #include <optional>
 #include <stdexcept>
 
-#include "graph/plugin.h"
-#include "graph/registry.h"
+#include "graph/api/plugin.h"
+#include "graph/api/registry.h"
 #include "nodes/values/float_map.h"
-#include "graph/types/metrics.h"
+#include "graph/api/types/metrics.h"
 #include "plugins/mapops/map_ops.h"
 
 namespace furrow {
@@ -29,45 +29,55 @@ std::shared_ptr<FloatMap> from_map(mapops::Map m) {
 }  // namespace
 
 class BlurNode final : public Node {
+  static constexpr In<FloatMap> kMap{"map"};
+  static constexpr Out<FloatMap> kMapOut{"map"};
+
  public:
   static NodeSpec describe() {
     return NodeSpec("map.blur", "1", "Masked Gaussian blur: invalid texels neither contribute nor change.")
-        .input("map", "float_map", "single-channel map")
-        .output("map", "float_map", "blurred map, same mask")
+        .input(kMap, "single-channel map")
+        .output(kMapOut, "blurred map, same mask")
         .param_float("sigma", 1.0, "standard deviation in texels", 0, 1000);
   }
   void infer(const Params&, const FactsByPort& in, FactsByPort& out) const override {
     if (auto it = in.find("map"); it != in.end()) out["map"].map_size = it->second.map_size;
   }
   void compute(ComputeContext& ctx) const override {
-    ctx.out("map", from_map(mapops::gaussian_blur(to_map(*ctx.in<FloatMap>("map"), "map.blur"), ctx.params().get_float("sigma"))));
+    ctx.out(kMapOut, from_map(mapops::gaussian_blur(to_map(*ctx.in(kMap), "map.blur"), ctx.params().get_float("sigma"))));
   }
 };
 FURROW_NODE(BlurNode);
 
 class ResizeNode final : public Node {
+  static constexpr In<FloatMap> kMap{"map"};
+  static constexpr Out<FloatMap> kMapOut{"map"};
+
  public:
   static NodeSpec describe() {
     return NodeSpec("map.resize", "1", "Resamples a map to size×size (area averaging down, bilinear up).")
-        .input("map", "float_map", "single-channel map")
-        .output("map", "float_map", "resampled map")
+        .input(kMap, "single-channel map")
+        .output(kMapOut, "resampled map")
         .param_int("size", 256, "output height and width", 1, 16384);
   }
   void infer(const Params& p, const FactsByPort&, FactsByPort& out) const override { out["map"].map_size = int(p.get_int("size")); }
   void compute(ComputeContext& ctx) const override {
     int s = int(ctx.params().get_int("size"));
-    ctx.out("map", from_map(mapops::resize(to_map(*ctx.in<FloatMap>("map"), "map.resize"), s, s)));
+    ctx.out(kMapOut, from_map(mapops::resize(to_map(*ctx.in(kMap), "map.resize"), s, s)));
   }
 };
 FURROW_NODE(ResizeNode);
 
 class DiffNode final : public Node {
+  static constexpr In<FloatMap> kA{"a"};
+  static constexpr In<FloatMap> kB{"b"};
+  static constexpr Out<FloatMap> kMap{"map"};
+
  public:
   static NodeSpec describe() {
     return NodeSpec("map.diff", "1", "Texel-wise a - b (or |a - b|), valid where both are: error heat maps.")
-        .input("a", "float_map", "first map")
-        .input("b", "float_map", "second map, same size")
-        .output("map", "float_map", "difference")
+        .input(kA, "first map")
+        .input(kB, "second map, same size")
+        .output(kMap, "difference")
         .param_bool("absolute", false, "take the absolute difference");
   }
   void infer(const Params&, const FactsByPort& in, FactsByPort& out) const override {
@@ -77,24 +87,27 @@ class DiffNode final : public Node {
     out["map"].map_size = sa ? sa : sb;
   }
   void compute(ComputeContext& ctx) const override {
-    ctx.out("map", from_map(mapops::difference(to_map(*ctx.in<FloatMap>("a"), "map.diff a"),
-                                               to_map(*ctx.in<FloatMap>("b"), "map.diff b"),
+    ctx.out(kMap, from_map(mapops::difference(to_map(*ctx.in(kA), "map.diff a"),
+                                               to_map(*ctx.in(kB), "map.diff b"),
                                                ctx.params().get_bool("absolute"))));
   }
 };
 FURROW_NODE(DiffNode);
 
 class StatsNode final : public Node {
+  static constexpr In<FloatMap> kMap{"map"};
+  static constexpr Out<Metrics> kMetrics{"metrics"};
+
  public:
   static NodeSpec describe() {
     return NodeSpec("map.stats", "1",
                     "Statistics of the valid texels: count, mean, sd, min, max, median, rms (of |x| with absolute).")
-        .input("map", "float_map", "single-channel map")
-        .output("metrics", "metrics", "the statistics")
+        .input(kMap, "single-channel map")
+        .output(kMetrics, "the statistics")
         .param_bool("absolute", false, "use |x|, e.g. for per-element errors");
   }
   void compute(ComputeContext& ctx) const override {
-    auto s = mapops::statistics(to_map(*ctx.in<FloatMap>("map"), "map.stats"), ctx.params().get_bool("absolute"));
+    auto s = mapops::statistics(to_map(*ctx.in(kMap), "map.stats"), ctx.params().get_bool("absolute"));
     auto m = std::make_shared<Metrics>();
     m->set("count", s.count);
     m->set("mean", s.mean);
@@ -103,7 +116,7 @@ class StatsNode final : public Node {
     m->set("max", s.max);
     m->set("median", s.median);
     m->set("rms", s.rms);
-    ctx.out("metrics", std::move(m));
+    ctx.out(kMetrics, std::move(m));
   }
 };
 FURROW_NODE(StatsNode);

@@ -7,8 +7,8 @@
 #include <map>
 #include <set>
 
-#include "base/atomic_file.h"
-#include "base/file_extension.h"
+#include "base/io/atomic_file.h"
+#include "base/io/file_extension.h"
 #include "runner/report/page_text.h"
 
 namespace furrow {

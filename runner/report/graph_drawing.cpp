@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "base/atomic_file.h"
-#include "graph/hash.h"
+#include "base/io/atomic_file.h"
+#include "graph/api/hash.h"
 #include "runner/process.h"
 #include "runner/report/page_text.h"
 

@@ -1,7 +1,7 @@
 #pragma once
 // The run page's graph, laid out by Graphviz's dot as inline SVG (so its
 // links work): graph.dot whole for a plan without includes; for one with
-// includes (graph_views.json, graph/dot_views.h) the overview, each include
+// includes (graph_views.json, graph/run/dot_views.h) the overview, each include
 // a box, and below it a collapsible drawing per include, opened by
 // clicking its box. Each drawing is cached in the page's folder under the
 // checksum of its text: a rerun with the same plan and statuses lays

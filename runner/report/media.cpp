@@ -6,9 +6,9 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-#include "base/atomic_file.h"
-#include "base/image_codec.h"
-#include "nodes/values/video.h"
+#include "base/io/atomic_file.h"
+#include "base/io/image_codec.h"
+#include "nodes/adapters/builtin_module.h"
 
 namespace fs = std::filesystem;
 

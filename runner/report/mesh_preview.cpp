@@ -6,8 +6,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "base/atomic_file.h"
-#include "nodes/mesh_io/mesh_file.h"
+#include "base/io/atomic_file.h"
+#include "nodes/stages/mesh_io/mesh_file.h"
 #include "nodes/values/mesh.h"
 #include "runner/report/base64.h"
 

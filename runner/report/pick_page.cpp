@@ -5,10 +5,10 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "base/atomic_file.h"
-#include "base/mesh_arrays.h"
-#include "nodes/face_model/landmark_file.h"
-#include "nodes/mesh_io/mesh_file.h"
+#include "base/io/atomic_file.h"
+#include "base/geometry/mesh_arrays.h"
+#include "nodes/stages/face_model/landmark_file.h"
+#include "nodes/stages/mesh_io/mesh_file.h"
 #include "runner/report/report.h"
 #include "runner/report/three_vendor.h"
 

@@ -9,11 +9,11 @@
 #include <regex>
 #include <sstream>
 
-#include "base/atomic_file.h"
-#include "base/file_extension.h"
-#include "graph/cache.h"
-#include "graph/hash.h"
-#include "graph/types/sequence.h"
+#include "base/io/atomic_file.h"
+#include "base/io/file_extension.h"
+#include "graph/store/cache.h"
+#include "graph/api/hash.h"
+#include "graph/api/types/sequence.h"
 #include "nodes/values/mesh.h"
 #include "runner/process.h"
 #include "runner/report/base64.h"

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "base/atomic_file.h"
+#include "base/io/atomic_file.h"
 
 namespace fs = std::filesystem;
 

@@ -1,9 +1,9 @@
-// libFuzzer target: a capture folder's capture.yaml (nodes/capture/capture.h)
+// libFuzzer target: a capture folder's capture.yaml (nodes/stages/capture/capture.h)
 // on any bytes, read as the ingest reads it.
 #include <stdexcept>
 
 #include "fuzz_input_file.h"
-#include "nodes/capture/capture.h"
+#include "nodes/stages/capture/capture.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   furrow::fuzz::as_file(data, size, "capture.yaml");

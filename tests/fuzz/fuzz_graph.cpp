@@ -1,4 +1,4 @@
-// libFuzzer target: the YAML graph loader (graph/graph_def.h) and the plan,
+// libFuzzer target: the YAML graph loader (graph/load/graph_def.h) and the plan,
 // on any bytes as the top graph file. Two node types of its own stand in for
 // the stages: between them every param kind, optional and sequence inputs,
 // and several outputs, so vars, includes, sweeps, foreach and the checks of
@@ -7,11 +7,11 @@
 #include <stdexcept>
 
 #include "fuzz_input_file.h"
-#include "graph/graph_def.h"
-#include "graph/plan.h"
-#include "graph/registry.h"
-#include "graph/types/basic.h"
-#include "graph/types/sequence.h"
+#include "graph/load/graph_def.h"
+#include "graph/run/plan.h"
+#include "graph/api/registry.h"
+#include "graph/api/types/basic.h"
+#include "graph/api/types/sequence.h"
 
 namespace furrow::fuzz {
 

@@ -1,7 +1,7 @@
-// libFuzzer target: the .npy reader (base/npy.h) on any bytes.
+// libFuzzer target: the .npy reader (base/io/npy.h) on any bytes.
 #include <stdexcept>
 
-#include "base/npy.h"
+#include "base/io/npy.h"
 #include "fuzz_input_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

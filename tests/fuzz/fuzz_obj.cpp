@@ -1,8 +1,8 @@
-// libFuzzer target: the OBJ reader (nodes/mesh_io/obj_reader.h) on any bytes.
+// libFuzzer target: the OBJ reader (nodes/stages/mesh_io/obj_reader.h) on any bytes.
 #include <stdexcept>
 
 #include "fuzz_input_file.h"
-#include "nodes/mesh_io/obj_reader.h"
+#include "nodes/stages/mesh_io/obj_reader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const auto file = furrow::fuzz::as_file(data, size, "input.obj");

@@ -3,7 +3,7 @@
 #include <stdexcept>
 
 #include "fuzz_input_file.h"
-#include "nodes/mesh_io/ply_reader.h"
+#include "nodes/stages/mesh_io/ply_reader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const auto file = furrow::fuzz::as_file(data, size, "input.ply");

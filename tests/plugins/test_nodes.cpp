@@ -9,10 +9,10 @@
 #include <chrono>
 #include <thread>
 
-#include "graph/plugin.h"
-#include "graph/registry.h"
-#include "graph/types/basic.h"
-#include "graph/types/sequence.h"
+#include "graph/api/plugin.h"
+#include "graph/api/registry.h"
+#include "graph/api/types/basic.h"
+#include "graph/api/types/sequence.h"
 
 namespace furrow {
 

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "graph/registry.h"
+#include "graph/api/registry.h"
 extern "C" __attribute__((section(".furrow_plugin"), used, visibility("default"))) const char furrow_plugin_marker[] =
     "furrow-plugin abi=999";
 extern "C" __attribute__((visibility("default"))) int furrow_plugin_abi() { return 999; }

@@ -1,0 +1,616 @@
+#include "graph/store/cache.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <optional>
+
+#include "graph/api/binary_io.h"
+#include "graph/store/cache_entry.h"
+#include "graph/api/registry.h"
+#include "graph/api/types/sequence.h"
+
+namespace fs = std::filesystem;
+
+namespace furrow {
+
+namespace {
+constexpr const char* kFramesType = "furrow.frames";
+constexpr uint32_t kFramesVersion = 3;  // 1: no frame times; 2: no pack folders
+
+std::string read_all(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return {};
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+}  // namespace
+
+namespace {
+// Marks a file as just used, for gc's least-recently-used order. A file that
+// cannot be touched (a read-only cache) is still read: gc may take it sooner,
+// which costs a recompute, never a wrong result.
+void touch(const fs::path& p) {
+  std::error_code ec;
+  fs::last_write_time(p, fs::file_time_type::clock::now(), ec);
+}
+}  // namespace
+
+// The root is made absolute: paths into it (a work folder a Path value names,
+// a data manifest's files) then mean the same from any working folder.
+DiskCache::DiskCache(fs::path root, WarnFn warn) : root_(fs::absolute(root).lexically_normal()), warn_(std::move(warn)) {
+  fs::create_directories(root_ / "objects");
+  fs::create_directories(root_ / "tmp");
+  fs::create_directories(root_ / "recipes");
+  fs::create_directories(root_ / "work");
+}
+
+fs::path DiskCache::entry_path(const Key& k) const {
+  auto hex = k.hex();
+  return root_ / "objects" / hex.substr(0, 2) / (hex + ".frc");
+}
+
+fs::path DiskCache::work_dir(const Key& node_key) const { return root_ / "work" / node_key.hex(); }
+
+fs::path DiskCache::recipe_path(const std::string& recipe_id) const { return root_ / "recipes" / (recipe_id + ".json"); }
+
+namespace {
+// An entry's file, synced now or left to the next DiskCache::sync().
+void write_cache_file(const fs::path& path, const std::string& bytes, const fs::path& tmp_dir, Durability durability) {
+  if (durability == Durability::Now) write_file_atomic(path, bytes, tmp_dir);
+  else write_file_atomic_unsynced(path, bytes, tmp_dir);
+}
+}  // namespace
+
+namespace {
+// An entry's header, written now.
+EntryHeader header_for(const Key& k, const std::string& type, uint32_t type_version, const std::string& node_type,
+                       const std::string& node_id) {
+  EntryHeader h;
+  h.key = k, h.type = type, h.type_version = type_version, h.node_type = node_type, h.node_id = node_id;
+  h.written = std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  return h;
+}
+}  // namespace
+
+void DiskCache::write_entry(const Key& k, const std::string& type, uint32_t type_version, const std::string& payload,
+                            const std::string& node_type, const std::string& node_id, Durability durability) const {
+  write_cache_file(entry_path(k), encode_entry(header_for(k, type, type_version, node_type, node_id), payload), root_ / "tmp",
+                   durability);
+}
+
+void DiskCache::sync() const { sync_filesystem(root_ / "objects"); }
+
+namespace {
+// The files a value's data is (a file, or every file under a folder), each
+// with its size and content hash: an entry's data manifest.
+struct DataFile {
+  std::string path;
+  uint64_t size = 0;
+  Key content;
+};
+
+std::vector<DataFile> data_files(const std::vector<fs::path>& data) {
+  std::vector<DataFile> out;
+  auto add = [&](const fs::path& f) {
+    std::error_code ec;
+    DataFile d;
+    d.path = f.string();
+    d.size = fs::file_size(f, ec);
+    Hasher h;
+    h.add_file_content(f);
+    d.content = h.digest();
+    out.push_back(std::move(d));
+  };
+  for (const fs::path& p : data) {
+    std::error_code ec;
+    if (fs::is_regular_file(p, ec)) add(p);
+    else if (fs::is_directory(p, ec)) {
+      std::vector<fs::path> files;
+      for (auto& e : fs::recursive_directory_iterator(p, ec))
+        if (e.is_regular_file(ec)) files.push_back(e.path());
+      std::sort(files.begin(), files.end());
+      for (auto& f : files) add(f);
+    }
+  }
+  return out;
+}
+
+std::string encode_manifest(const std::vector<DataFile>& files) {
+  BinaryWriter w;
+  w.u64(files.size());
+  for (auto& f : files) {
+    w.str(f.path);
+    w.u64(f.size);
+    w.u64(f.content.hi);
+    w.u64(f.content.lo);
+  }
+  std::string body = w.take();
+  const uint64_t sum = checksum64(body.data(), body.size());
+  body.append(reinterpret_cast<const char*>(&sum), 8);
+  return body;
+}
+
+// nullopt when the manifest itself is damaged.
+std::optional<std::vector<DataFile>> decode_manifest(const std::string& all) {
+  if (all.size() < 16) return std::nullopt;
+  uint64_t sum;
+  std::memcpy(&sum, all.data() + all.size() - 8, 8);
+  if (checksum64(all.data(), all.size() - 8) != sum) return std::nullopt;
+  try {
+    BinaryReader r(std::string_view(all).substr(0, all.size() - 8));
+    const uint64_t n = r.u64();
+    if (n > r.remaining() / 32) return std::nullopt;
+    std::vector<DataFile> files(n);
+    for (auto& f : files) {
+      f.path = r.str();
+      f.size = r.u64();
+      f.content.hi = r.u64();
+      f.content.lo = r.u64();
+    }
+    return files;
+  } catch (const CorruptData&) {
+    return std::nullopt;
+  }
+}
+}  // namespace
+
+fs::path DiskCache::manifest_path(const Key& k) const { return entry_path(k).string() + ".data"; }
+
+void DiskCache::store(const Key& k, const Value& v, const std::string& node_type, const std::string& node_id,
+                      Durability durability) const {
+  // Data a value stands for (files a node wrote in its work folder) is
+  // verified like the entry itself: its manifest goes first, so an entry is
+  // never without one.
+  if (const auto data = v.referenced_data(); !data.empty())
+    write_cache_file(manifest_path(k), encode_manifest(data_files(data)), root_ / "tmp", durability);
+  BinaryWriter w;
+  v.serialize(w);
+  write_entry(k, v.type_name(), Registry::global().value_type_version(v.type_name()), w.data(), node_type, node_id, durability);
+}
+
+void DiskCache::store_frames(const Key& k, const std::string& elem_type, const std::vector<Key>& frames,
+                             const std::string& node_type, const std::string& node_id, const std::vector<double>& times) const {
+  BinaryWriter w;
+  w.str(elem_type);
+  w.u64(frames.size());
+  for (auto& f : frames) { w.u64(f.hi); w.u64(f.lo); }
+  w.pod_vector(times);
+  // The pack folders holding any of them: what a reader scans first.
+  const std::vector<Key> groups = packs_->groups_of(frames);
+  w.u64(groups.size());
+  for (auto& g : groups) { w.u64(g.hi); w.u64(g.lo); }
+  write_entry(k, kFramesType, kFramesVersion, w.data(), node_type, node_id);
+}
+
+fs::path DiskCache::pack_folder(const Key& group) const { return root_ / "objects" / "packs" / group.hex(); }
+
+std::unique_ptr<FramePackWriter> DiskCache::open_pack(const Key& group) const {
+  return std::make_unique<FramePackWriter>(pack_folder(group));
+}
+
+bool DiskCache::store_packed(FramePackWriter& pack, const Key& group, const Key& k, const Value& v, const std::string& node_type,
+                             const std::string& node_id) const {
+  const bool loose = !v.referenced_data().empty();
+  std::string record;
+  if (loose) {
+    store(k, v, node_type, node_id, Durability::AtNextSync);
+    record = encode_entry(header_for(k, kLooseFrameMarker, 0, node_type, node_id), {});
+  } else {
+    BinaryWriter w;
+    v.serialize(w);
+    record = encode_entry(header_for(k, v.type_name(), Registry::global().value_type_version(v.type_name()), node_type, node_id), w.data());
+  }
+  packs_->insert(k, PackSlot{group, loose, pack.append(record)});
+  return loose;
+}
+
+void DiskCache::scan_packs(const Key& group) const {
+  const std::vector<fs::path> packs = packs_->scan(pack_folder(group), group, [&](const Key& k, const std::string& node_id, const std::string& why) {
+    warn(fmt::format("cache entry {}{} is corrupt ({}); it will be recomputed", k.empty() ? "?" : k.short_hex(),
+                     node_id.empty() ? "" : " of " + node_id, why));
+    std::lock_guard<std::mutex> lk(repairs_->mu);
+    repairs_->found.push_back(CacheRepair{k, node_id, why});
+  });
+  for (const fs::path& p : packs) touch(p);  // read: gc keeps them (its order is last use)
+}
+
+bool DiskCache::has_frame(const Key& k) const {
+  const auto slot = packs_->find(k);
+  if (!slot) return false;
+  return !slot->loose || verify(k);
+}
+
+namespace {
+// The cache as the store of a sequence's referenced frames. It outlives the
+// run that read the sequence (a value may), so it keeps its own DiskCache on
+// the same root; a frame that is gone by the time it is asked for cannot be
+// recomputed from here, so it is an error that says which and where.
+class CacheFrameStore final : public FrameStore {
+ public:
+  explicit CacheFrameStore(DiskCache cache) : cache_(std::move(cache)) {}
+  ValuePtr load_frame(const Key& k) const override {
+    if (auto v = cache_.load(k)) return v;
+    throw std::runtime_error(fmt::format("frame entry {} is gone from the cache {} (removed or corrupt since the sequence was "
+                                         "read); run the graph again to recompute it",
+                                         k.short_hex(), cache_.root().string()));
+  }
+  const fs::path& root() const override { return cache_.root(); }
+
+ private:
+  DiskCache cache_;
+};
+}  // namespace
+
+std::shared_ptr<const FrameStore> DiskCache::frame_store() const {
+  // Its repairs go to this cache's log; it does not warn, as it may outlive
+  // the run (and the reporter) whose warnings this cache prints.
+  DiskCache quiet = *this;
+  quiet.warn_ = {};
+  return std::make_shared<CacheFrameStore>(std::move(quiet));
+}
+
+void DiskCache::discard(const Key& k, const std::string& node_id, const std::string& why) const {
+  warn(fmt::format("cache entry {}{} is corrupt ({}); it will be recomputed", k.short_hex(),
+                   node_id.empty() ? "" : " of " + node_id, why));
+  {
+    std::lock_guard<std::mutex> lk(repairs_->mu);
+    repairs_->found.push_back(CacheRepair{k, node_id, why});
+  }
+  remove(k);
+}
+
+std::vector<CacheRepair> DiskCache::repairs() const {
+  std::lock_guard<std::mutex> lk(repairs_->mu);
+  return repairs_->found;
+}
+
+std::optional<CacheEntryInfo> DiskCache::read_header(const fs::path& p, EntryFault* fault) const {
+  const EntryPeek peek = peek_entry(p);
+  if (fault) *fault = peek.fault;
+  if (peek.fault != EntryFault::None) return std::nullopt;
+  CacheEntryInfo info;
+  info.key = peek.header.key;
+  info.type = peek.header.type;
+  info.node_type = peek.header.node_type;
+  info.node_id = peek.header.node_id;
+  info.bytes = peek.file_size;
+  info.path = p;
+  std::error_code ec;
+  info.last_used = fs::last_write_time(p, ec);
+  return info;
+}
+
+bool DiskCache::contains(const Key& k) const {
+  if (auto slot = packs_->find(k); slot && !slot->loose) return true;  // checked when scanned or written
+  EntryFault fault;
+  auto info = read_header(entry_path(k), &fault);
+  if (!info) {
+    if (fault != EntryFault::Missing) discard(k, "", describe(fault));
+    return false;
+  }
+  // A file under another key's name (copied, swapped, a header byte flipped)
+  // is as wrong as a bad checksum, and says so.
+  if (info->key != k) {
+    discard(k, info->node_id, "stored under another key, " + info->key.short_hex());
+    return false;
+  }
+  return true;
+}
+
+bool DiskCache::verify(const Key& k) const {
+  if (auto slot = packs_->find(k); slot && !slot->loose) return true;  // checked when scanned or written
+  const std::string all = read_all(entry_path(k));
+  if (all.empty()) {
+    std::error_code ec;
+    if (fs::exists(entry_path(k), ec)) discard(k, "", "empty");
+    return false;
+  }
+  const DecodedEntry entry = decode_entry(all);
+  if (entry.fault != EntryFault::None) {
+    discard(k, "", describe(entry.fault));
+    return false;
+  }
+  if (entry.header.key != k) {
+    discard(k, entry.header.node_id, "stored under another key, " + entry.header.key.short_hex());
+    return false;
+  }
+  return true;
+}
+
+bool DiskCache::frames_intact(const std::vector<Key>& frames) const {
+  // Packed frames are checked when their pack is scanned; the others here.
+  bool all = true;
+  for (const Key& f : frames) all = verify(f) && all;  // no short cut: every bad frame goes now
+  return all;
+}
+
+void DiskCache::remove(const Key& k) const {
+  packs_->erase(k);
+  for (const fs::path& p : {entry_path(k), manifest_path(k)}) {
+    std::error_code ec;
+    fs::remove(p, ec);
+    if (ec && ec != std::errc::no_such_file_or_directory)
+      throw std::runtime_error(fmt::format("cannot remove the damaged cache entry {}: {}", p.string(), ec.message()));
+  }
+}
+
+std::string DiskCache::data_damage(const Key& k) const {
+  const std::string all = read_all(manifest_path(k));
+  if (all.empty()) return {};  // written before manifests: only its presence is checked
+  const auto files = decode_manifest(all);
+  if (!files) return "its data manifest is damaged";
+  for (const DataFile& f : *files) {
+    std::error_code ec;
+    const uint64_t size = fs::file_size(f.path, ec);
+    if (ec) return f.path + " is gone";
+    Hasher h;
+    bool same = size == f.size;
+    try {
+      same = same && h.add_file_content(f.path).digest() == f.content;
+    } catch (const std::exception&) {
+      return f.path + " cannot be read";
+    }
+    if (!same) {
+      // The node rewrites its folder when it runs again; a damaged file
+      // left there could be taken for finished work by one that resumes.
+      fs::remove(f.path, ec);
+      return f.path + " changed since it was written";
+    }
+  }
+  return {};
+}
+
+namespace {
+// Whether `p` lies under `folder` (both made absolute and normal first).
+bool is_inside(const fs::path& p, const fs::path& folder) {
+  const fs::path a = fs::absolute(p).lexically_normal(), f = fs::absolute(folder).lexically_normal();
+  return std::mismatch(f.begin(), f.end(), a.begin(), a.end()).first == f.end();
+}
+}  // namespace
+
+ValuePtr DiskCache::load(const Key& k) const {
+  fs::path p = entry_path(k);
+  std::string all;
+  const auto slot = packs_->find(k);
+  if (slot && !slot->loose) {
+    // Checked below as a file's bytes are: checksum, key, payload.
+    all = read_packed(slot->at);
+    if (all.empty()) {
+      discard(k, "", slot->at.file.filename().string() + " is gone or shorter");
+      return nullptr;
+    }
+    p = slot->at.file;
+  } else {
+    all = read_all(p);
+  }
+  if (all.empty()) return nullptr;
+  const DecodedEntry entry = decode_entry(all);
+  auto corrupt = [&](const std::string& why) -> ValuePtr {
+    discard(k, entry.fault == EntryFault::None ? entry.header.node_id : "", why);
+    return nullptr;
+  };
+  if (entry.fault != EntryFault::None) return corrupt(describe(entry.fault));
+  // A file moved or copied to another key's name.
+  if (entry.header.key != k) return corrupt("stored under another key, " + entry.header.key.short_hex());
+  const std::string& type = entry.header.type;
+  const uint32_t version = entry.header.type_version;
+  try {
+    BinaryReader pr(entry.payload);
+    ValuePtr v;
+    if (type == kFramesType) {
+      // Frames stay on disk until a consumer asks for one; their entries are
+      // verified here (checksums too) so that a missing or damaged frame
+      // makes the sequence a miss, recomputed now with every other bad
+      // frame, rather than an error halfway through a consumer.
+      std::string elem = pr.str();
+      const uint64_t n = pr.u64();
+      if (n > pr.remaining() / 16) throw CorruptData("frame count");
+      std::vector<Key> keys(n);
+      for (auto& fk : keys) fk.hi = pr.u64(), fk.lo = pr.u64();
+      std::vector<double> times = version >= 2 ? pr.pod_vector<double>() : std::vector<double>{};
+      if (!times.empty() && times.size() != n) throw CorruptData("frame times disagree");
+      if (version >= 3) {
+        const uint64_t groups = pr.u64();
+        if (groups > pr.remaining() / 16) throw CorruptData("pack count");
+        for (uint64_t g = 0; g < groups; ++g) {
+          Key group;
+          group.hi = pr.u64(), group.lo = pr.u64();
+          scan_packs(group);
+        }
+      }
+      if (!pr.at_end()) return corrupt("trailing bytes");
+      if (!frames_intact(keys)) {  // the list itself is sound: it goes quietly, to be rewritten
+        remove(k);
+        return nullptr;
+      }
+      v = Sequence::referencing(elem, keys, frame_store(), std::move(times));
+    } else {
+      v = Registry::global().deserialize(type, version, pr);
+      if (!pr.at_end()) return corrupt("trailing bytes");
+      if (const std::string damage = data_damage(k); !damage.empty()) return corrupt(damage);
+      for (const auto& data : v->referenced_data()) {
+        std::error_code ec;
+        if (!fs::exists(data, ec)) {
+          warn(fmt::format("cache entry {} names {}, which is gone; it will be recomputed", k.short_hex(), data.string()));
+          remove(k);
+          return nullptr;
+        }
+        if (is_inside(data, root_ / "work")) touch(data);  // in use: gc keeps it
+      }
+    }
+    if (!slot || slot->loose) touch(p);  // last use, for gc (a pack: when scanned)
+    return v;
+  } catch (const CorruptData& e) {
+    return corrupt(e.what());
+  }
+}
+
+namespace {
+// A pack as one entry of `furrow cache ls` and gc: its folder's key, the
+// node its first record names.
+CacheEntryInfo pack_info(const fs::path& pack) {
+  CacheEntryInfo info;
+  info.type = "furrow.frame-pack";
+  info.path = pack;
+  std::error_code ec;
+  info.bytes = fs::file_size(pack, ec);
+  info.last_used = fs::last_write_time(pack, ec);
+  try {
+    info.key = Key::from_hex(pack.parent_path().filename().string());
+  } catch (const std::invalid_argument&) {
+  }
+  scan_pack(pack, 0, [&](const PackedRecord& r) {
+    if (r.fault == EntryFault::None) info.node_type = r.header.node_type, info.node_id = r.header.node_id;
+    return false;
+  });
+  return info;
+}
+}  // namespace
+
+std::vector<CacheEntryInfo> DiskCache::list() const {
+  std::vector<CacheEntryInfo> out;
+  std::error_code ec;
+  for (auto& e : fs::recursive_directory_iterator(root_ / "objects", ec)) {
+    if (e.is_regular_file() && e.path().extension() == ".frp") {
+      out.push_back(pack_info(e.path()));
+      continue;
+    }
+    if (!e.is_regular_file() || e.path().extension() != ".frc") continue;
+    EntryFault fault;
+    if (auto info = read_header(e.path(), &fault)) out.push_back(*info);
+    else {
+      CacheEntryInfo bad;
+      bad.type = std::string("(corrupt: ") + describe(fault) + ")";
+      bad.path = e.path();
+      bad.bytes = fs::file_size(e.path(), ec);
+      bad.last_used = fs::last_write_time(e.path(), ec);
+      out.push_back(bad);
+    }
+  }
+  return out;
+}
+
+std::vector<CacheEntryInfo> DiskCache::work_folders() const {
+  std::vector<CacheEntryInfo> out;
+  std::error_code ec;
+  for (auto& e : fs::directory_iterator(root_ / "work", ec)) {
+    if (!e.is_directory()) continue;
+    CacheEntryInfo w;
+    w.type = "(work folder)";
+    w.path = e.path();
+    w.last_used = fs::last_write_time(e.path(), ec);
+    for (auto& f : fs::recursive_directory_iterator(e.path(), ec))
+      if (f.is_regular_file(ec)) w.bytes += f.file_size(ec);
+    out.push_back(w);
+  }
+  return out;
+}
+
+uint64_t DiskCache::total_bytes() const {
+  uint64_t n = 0;
+  for (auto& e : list()) n += e.bytes;
+  for (auto& e : work_folders()) n += e.bytes;
+  return n;
+}
+
+size_t DiskCache::gc(uint64_t max_bytes) const {
+  // Entries and the folders nodes wrote compete on last use alike; an entry
+  // whose folder goes is recomputed when next needed (see referenced_data).
+  auto entries = list();
+  for (auto& w : work_folders()) entries.push_back(std::move(w));
+  std::sort(entries.begin(), entries.end(), [](auto& a, auto& b) { return a.last_used < b.last_used; });
+  uint64_t total = 0;
+  for (auto& e : entries) total += e.bytes;
+  size_t removed = 0;
+  std::error_code ec;
+  for (auto& e : entries) {
+    if (total <= max_bytes) break;
+    if (e.path.extension() == ".frc") fs::remove(e.path.string() + ".data", ec);  // its data manifest, if any
+    if (fs::remove_all(e.path, ec) > 0) {
+      total -= e.bytes;
+      ++removed;
+    }
+  }
+  return removed;
+}
+
+void DiskCache::clear() const {
+  packs_->clear();
+  for (auto sub : {"objects", "tmp", "recipes", "work"}) {
+    std::error_code ec;
+    fs::remove_all(root_ / sub, ec);
+    fs::create_directories(root_ / sub);
+  }
+}
+
+ValuePtr MemoryCache::get(const Key& k) {
+  std::lock_guard<std::mutex> lk(mu_);
+  auto it = map_.find(k);
+  if (it == map_.end()) return nullptr;
+  lru_.splice(lru_.begin(), lru_, it->second.pos);
+  ++hits_;
+  return it->second.value;
+}
+
+void MemoryCache::put(const Key& k, const ValuePtr& v) {
+  uint64_t b = v->byte_size();
+  std::lock_guard<std::mutex> lk(mu_);
+  if (b > max_) return;
+  if (auto it = map_.find(k); it != map_.end()) {
+    lru_.splice(lru_.begin(), lru_, it->second.pos);
+    return;
+  }
+  lru_.push_front(k);
+  map_[k] = Slot{v, b, lru_.begin()};
+  used_ += b;
+  while (used_ > max_ && !lru_.empty()) {
+    auto last = lru_.back();
+    used_ -= map_[last].bytes;
+    map_.erase(last);
+    lru_.pop_back();
+  }
+  peak_ = std::max(peak_, used_);  // after eviction: what it went on holding
+}
+
+uint64_t MemoryCache::peak_bytes() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return peak_;
+}
+
+uint64_t MemoryCache::bytes() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return used_;
+}
+
+uint64_t parse_size(const std::string& s) {
+  if (s.empty()) throw std::invalid_argument("empty size");
+  size_t pos = 0;
+  double v = std::stod(s, &pos);
+  std::string unit = s.substr(pos);
+  std::transform(unit.begin(), unit.end(), unit.begin(), ::tolower);
+  if (!unit.empty() && unit.back() == 'b') unit.pop_back();
+  if (!unit.empty() && unit.back() == 'i') unit.pop_back();
+  double mult = unit.empty() ? 1 : unit == "k" ? 1024.0 : unit == "m" ? 1024.0 * 1024 : unit == "g" ? 1024.0 * 1024 * 1024
+              : unit == "t" ? 1024.0 * 1024 * 1024 * 1024 : -1;
+  if (mult < 0 || v < 0) throw std::invalid_argument("bad size '" + s + "' (use e.g. 500M, 2G)");
+  return uint64_t(v * mult);
+}
+
+std::string format_size(uint64_t b) {
+  const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB"};
+  double v = double(b);
+  int u = 0;
+  while (v >= 1024 && u < 4) { v /= 1024; ++u; }
+  return u == 0 ? fmt::format("{} B", b) : fmt::format("{:.1f} {}", v, units[u]);
+}
+
+fs::path default_cache_root(const std::string& flag) {
+  if (!flag.empty()) return flag;
+  if (const char* e = std::getenv("FURROW_CACHE"); e && *e) return e;
+  return ".furrow/cache";
+}
+
+}  // namespace furrow

@@ -1,0 +1,19 @@
+#pragma once
+// The subject and expression a face node shows: the `identity` and
+// `expression` vector inputs, else the `identity` (floats) and `expressions`
+// (name=weight) params. Shared by face.instance and face.wrinkles, which
+// declare these two inputs with these handles.
+#include <Eigen/Core>
+
+#include "graph/api/node.h"
+#include "graph/api/types/matrix.h"
+#include "nodes/stages/face_model/face_model.h"
+
+namespace furrow {
+
+inline constexpr OptionalIn<Vector> kIdentityWeights{"identity"};
+inline constexpr OptionalIn<Vector> kExpressionWeights{"expression"};
+
+void subject_and_expression(const ComputeContext& ctx, const FaceModel& model, Eigen::VectorXd& w_id, Eigen::VectorXd& w_exp);
+
+}  // namespace furrow

@@ -1,0 +1,56 @@
+// video.encode: a sequence of images (per-frame renders) as a video.
+#include <fmt/format.h>
+
+#include "graph/api/registry.h"
+#include "nodes/values/image.h"
+#include "graph/api/types/sequence.h"
+#include "nodes/values/video.h"
+#include "nodes/adapters/shared/image_value_conversion.h"
+#include "nodes/stages/video/video_encoding.h"
+
+namespace furrow {
+
+class VideoEncodeNode final : public Node {
+  static constexpr In<Seq<Image>> kImages{"images"};
+  static constexpr Out<Video> kVideo{"video"};
+
+ public:
+  static NodeSpec describe() {
+    return NodeSpec("video.encode", "1",
+                    "Encodes a sequence of images of one size as a Motion-JPEG AVI (through OpenCV's FFmpeg backend, "
+                    "else its own writer; plays back with OpenCV, ffmpeg or VLC; the same bytes for the same frames).")
+        .input(kImages, "the frames, in order")
+        .output(kVideo, "the video (exports as .avi)")
+        .param_float("fps", 0, "frames per second (0: from the sequence's frame times, else 30)", 0, 1000)
+        .param_int("quality", 90, "JPEG quality of OpenCV's own writer (used where OpenCV has no FFmpeg backend)", 1, 100);
+  }
+  void compute(ComputeContext& ctx) const override {
+    auto seq = ctx.in(kImages);
+    double fps = ctx.params().get_float("fps");
+    if (fps == 0) {
+      fps = 30;
+      if (seq->times.size() >= 2 && seq->times.back() > seq->times.front())
+        fps = double(seq->times.size() - 1) / (seq->times.back() - seq->times.front());
+    }
+    // Frames are read one at a time: a long sequence is never held.
+    auto v = std::make_shared<Video>();
+    auto frame_at = [&](size_t i) {
+      ctx.check_cancelled();
+      ctx.progress().update(double(i), double(seq->size()), "frames");
+      cv::Mat m = mat_from_image(*seq->item<Image>(i));
+      if (i == 0) v->width = m.cols, v->height = m.rows;
+      return m;
+    };
+    try {
+      v->avi = encode_mjpeg_avi(seq->size(), frame_at, fps, ctx.work_dir() / "encoding.avi", int(ctx.params().get_int("quality")));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(fmt::format("input 'images': {}", e.what()));
+    }
+    v->frames = int(seq->size()), v->fps = fps;
+    ctx.log().info(v->summary());
+    ctx.out(kVideo, std::move(v));
+  }
+};
+FURROW_NODE(VideoEncodeNode);
+
+}  // namespace furrow

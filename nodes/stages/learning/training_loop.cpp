@@ -1,0 +1,55 @@
+#include "nodes/stages/learning/training_loop.h"
+
+#include <algorithm>
+#include <chrono>
+#include <numeric>
+
+namespace furrow {
+
+void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim::Optimizer& optimizer, at::Generator& rng, Checkpoint& c,
+                const TrainingHooks& hooks, const std::function<BatchLoss(const torch::Tensor& indices, double progress)>& loss_of) {
+  const int64_t n = o.samples;
+  const int batches = int((n + o.batch - 1) / o.batch);
+  for (int epoch = c.epoch + 1; epoch <= o.epochs; ++epoch) {
+    const auto t0 = std::chrono::steady_clock::now();
+    net.train();
+    std::vector<int64_t> order(static_cast<size_t>(n));
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), c.shuffle);
+    double sum_loss = 0, sum_recon = 0, sum_kl = 0;
+    int used = 0, samples = 0;
+    // Batch b's samples; empty for a last batch of one.
+    auto samples_of = [&](int b) {
+      const int64_t lo = int64_t(b) * o.batch, hi = std::min<int64_t>(n, lo + o.batch);
+      return hi - lo < 2 ? std::vector<int64_t>{} : std::vector<int64_t>(order.begin() + lo, order.begin() + hi);
+    };
+    for (int b = 0; b < batches; ++b) {
+      const std::vector<int64_t> batch = samples_of(b);
+      if (batch.empty()) continue;
+      if (hooks.check_cancelled) hooks.check_cancelled();
+      if (o.next_batch && b + 1 < batches)
+        if (std::vector<int64_t> next = samples_of(b + 1); !next.empty()) o.next_batch(next);
+      const BatchLoss l = loss_of(torch::tensor(batch), double(epoch - 1) + double(b) / double(batches));
+      const double loss = l.total.item<double>();
+      check_loss(loss, o.max_loss, epoch, b + 1, hooks.checkpoint_dir, c.epoch);
+      optimizer.zero_grad();
+      l.total.backward();
+      optimizer.step();
+      sum_loss += loss, sum_recon += l.recon, sum_kl += l.kl;
+      ++used, samples += int(batch.size());
+      if (hooks.on_batch) hooks.on_batch(epoch, b + 1, batches, loss);
+    }
+    EpochStats e;
+    e.epoch = epoch;
+    const double k = std::max(1, used);
+    e.loss = sum_loss / k, e.recon = sum_recon / k, e.kl = sum_kl / k;
+    e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    e.samples_per_second = e.seconds > 0 ? samples / e.seconds : 0;
+    c.history.push_back(e);
+    c.epoch = epoch;
+    if (!hooks.checkpoint_dir.empty()) save_checkpoint(hooks.checkpoint_dir, o.checkpoint_name, net, optimizer, rng, c);
+    if (hooks.on_epoch) hooks.on_epoch(e);
+  }
+}
+
+}  // namespace furrow
