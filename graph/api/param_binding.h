@@ -16,8 +16,9 @@
 // The order of add() calls is the order of the node's params: the cache key
 // hashes them in that order, so keep it when moving a node onto a binding.
 // Member types: double and float (float param), int, int64_t, uint64_t
-// (int param), bool, std::string (string, or choice with choice()),
-// std::vector<double>, std::vector<std::string>.
+// (int param), bool, std::string (string; choice with choice(); a path with
+// path() or required_path()), std::vector<double>, std::vector<std::string>
+// (choices() for a list of choices).
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -59,6 +60,26 @@ class ParamBinding {
   ParamBinding& choice(std::string name, S T::*outer, std::string S::*member, std::vector<std::string> choices, std::string doc) {
     declarations_.push_back([=](NodeSpec& s, const T& d) { s.param_choice(name, (d.*outer).*member, choices, doc); });
     readers_.push_back([=](const Params& p, T& o) { (o.*outer).*member = p.get_string(name); });
+    return *this;
+  }
+
+  // A list whose every entry is one of `choices`.
+  ParamBinding& choices(std::string name, std::vector<std::string> T::*member, std::vector<std::string> choices, std::string doc) {
+    declarations_.push_back([=](NodeSpec& s, const T& d) { s.param_choices(name, d.*member, choices, doc); });
+    readers_.push_back([=](const Params& p, T& o) { o.*member = p.get_strings(name); });
+    return *this;
+  }
+  // A path (relative paths anchored at the graph file); `input_file` puts
+  // the file's content into the cache key. path() defaults to the member's
+  // value; required_path() has no default: the graph must give it.
+  ParamBinding& path(std::string name, std::string T::*member, std::string doc, bool input_file = true) {
+    declarations_.push_back([=](NodeSpec& s, const T& d) { s.param_path(name, d.*member, doc, input_file); });
+    readers_.push_back([=](const Params& p, T& o) { o.*member = p.get_string(name); });
+    return *this;
+  }
+  ParamBinding& required_path(std::string name, std::string T::*member, std::string doc, bool input_file = true) {
+    declarations_.push_back([=](NodeSpec& s, const T&) { s.param_path(name, std::nullopt, doc, input_file); });
+    readers_.push_back([=](const Params& p, T& o) { o.*member = p.get_string(name); });
     return *this;
   }
 

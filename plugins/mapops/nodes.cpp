@@ -1,13 +1,13 @@
 // The mapops plugin: masked float-map operations as nodes.
 #include <fmt/format.h>
-
 #include <optional>
 #include <stdexcept>
 
+#include "graph/api/param_binding.h"
 #include "graph/api/plugin.h"
 #include "graph/api/registry.h"
-#include "nodes/values/float_map.h"
 #include "graph/api/types/metrics.h"
+#include "nodes/values/float_map.h"
 #include "plugins/mapops/map_ops.h"
 
 namespace furrow {
@@ -28,25 +28,51 @@ std::shared_ptr<FloatMap> from_map(mapops::Map m) {
 }
 }  // namespace
 
+namespace {
+
+struct BlurOptions {
+  double sigma = 1.0;
+};
+
+const ParamBinding<BlurOptions>& blur_params() {
+  static const auto b = ParamBinding<BlurOptions>().add("sigma", &BlurOptions::sigma, "standard deviation in texels", 0, 1000);
+  return b;
+}
+
+}  // namespace
+
 class BlurNode final : public Node {
   static constexpr In<FloatMap> kMap{"map"};
   static constexpr Out<FloatMap> kMapOut{"map"};
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("map.blur", "1", "Masked Gaussian blur: invalid texels neither contribute nor change.")
-        .input(kMap, "single-channel map")
-        .output(kMapOut, "blurred map, same mask")
-        .param_float("sigma", 1.0, "standard deviation in texels", 0, 1000);
+    return blur_params().declare(NodeSpec("map.blur", "1", "Masked Gaussian blur: invalid texels neither contribute nor change.")
+                                     .input(kMap, "single-channel map")
+                                     .output(kMapOut, "blurred map, same mask"));
   }
   void infer(const Params&, const FactsByPort& in, FactsByPort& out) const override {
     if (auto it = in.find("map"); it != in.end()) out["map"].map_size = it->second.map_size;
   }
   void compute(ComputeContext& ctx) const override {
-    ctx.out(kMapOut, from_map(mapops::gaussian_blur(to_map(*ctx.in(kMap), "map.blur"), ctx.params().get_float("sigma"))));
+    const BlurOptions o = blur_params().read(ctx.params());
+    ctx.out(kMapOut, from_map(mapops::gaussian_blur(to_map(*ctx.in(kMap), "map.blur"), o.sigma)));
   }
 };
 FURROW_NODE(BlurNode);
+
+namespace {
+
+struct ResizeOptions {
+  int64_t size = 256;
+};
+
+const ParamBinding<ResizeOptions>& resize_params() {
+  static const auto b = ParamBinding<ResizeOptions>().add("size", &ResizeOptions::size, "output height and width", 1, 16384);
+  return b;
+}
+
+}  // namespace
 
 class ResizeNode final : public Node {
   static constexpr In<FloatMap> kMap{"map"};
@@ -54,18 +80,34 @@ class ResizeNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("map.resize", "1", "Resamples a map to size×size (area averaging down, bilinear up).")
-        .input(kMap, "single-channel map")
-        .output(kMapOut, "resampled map")
-        .param_int("size", 256, "output height and width", 1, 16384);
+    return resize_params().declare(NodeSpec("map.resize", "1", "Resamples a map to size×size (area averaging down, bilinear up).")
+                                       .input(kMap, "single-channel map")
+                                       .output(kMapOut, "resampled map"));
   }
-  void infer(const Params& p, const FactsByPort&, FactsByPort& out) const override { out["map"].map_size = int(p.get_int("size")); }
+  void infer(const Params& p, const FactsByPort&, FactsByPort& out) const override {
+    const ResizeOptions o = resize_params().read(p);
+    out["map"].map_size = int(o.size);
+  }
   void compute(ComputeContext& ctx) const override {
-    int s = int(ctx.params().get_int("size"));
+    const ResizeOptions o = resize_params().read(ctx.params());
+    int s = int(o.size);
     ctx.out(kMapOut, from_map(mapops::resize(to_map(*ctx.in(kMap), "map.resize"), s, s)));
   }
 };
 FURROW_NODE(ResizeNode);
+
+namespace {
+
+struct DiffOptions {
+  bool absolute = false;
+};
+
+const ParamBinding<DiffOptions>& diff_params() {
+  static const auto b = ParamBinding<DiffOptions>().add("absolute", &DiffOptions::absolute, "take the absolute difference");
+  return b;
+}
+
+}  // namespace
 
 class DiffNode final : public Node {
   static constexpr In<FloatMap> kA{"a"};
@@ -74,11 +116,10 @@ class DiffNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("map.diff", "1", "Texel-wise a - b (or |a - b|), valid where both are: error heat maps.")
-        .input(kA, "first map")
-        .input(kB, "second map, same size")
-        .output(kMap, "difference")
-        .param_bool("absolute", false, "take the absolute difference");
+    return diff_params().declare(NodeSpec("map.diff", "1", "Texel-wise a - b (or |a - b|), valid where both are: error heat maps.")
+                                     .input(kA, "first map")
+                                     .input(kB, "second map, same size")
+                                     .output(kMap, "difference"));
   }
   void infer(const Params&, const FactsByPort& in, FactsByPort& out) const override {
     auto a = in.find("a"), b = in.find("b");
@@ -87,12 +128,24 @@ class DiffNode final : public Node {
     out["map"].map_size = sa ? sa : sb;
   }
   void compute(ComputeContext& ctx) const override {
-    ctx.out(kMap, from_map(mapops::difference(to_map(*ctx.in(kA), "map.diff a"),
-                                               to_map(*ctx.in(kB), "map.diff b"),
-                                               ctx.params().get_bool("absolute"))));
+    const DiffOptions o = diff_params().read(ctx.params());
+    ctx.out(kMap, from_map(mapops::difference(to_map(*ctx.in(kA), "map.diff a"), to_map(*ctx.in(kB), "map.diff b"), o.absolute)));
   }
 };
 FURROW_NODE(DiffNode);
+
+namespace {
+
+struct StatsOptions {
+  bool absolute = false;
+};
+
+const ParamBinding<StatsOptions>& stats_params() {
+  static const auto b = ParamBinding<StatsOptions>().add("absolute", &StatsOptions::absolute, "use |x|, e.g. for per-element errors");
+  return b;
+}
+
+}  // namespace
 
 class StatsNode final : public Node {
   static constexpr In<FloatMap> kMap{"map"};
@@ -100,14 +153,14 @@ class StatsNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("map.stats", "1",
-                    "Statistics of the valid texels: count, mean, sd, min, max, median, rms (of |x| with absolute).")
-        .input(kMap, "single-channel map")
-        .output(kMetrics, "the statistics")
-        .param_bool("absolute", false, "use |x|, e.g. for per-element errors");
+    return stats_params().declare(
+        NodeSpec("map.stats", "1", "Statistics of the valid texels: count, mean, sd, min, max, median, rms (of |x| with absolute).")
+            .input(kMap, "single-channel map")
+            .output(kMetrics, "the statistics"));
   }
   void compute(ComputeContext& ctx) const override {
-    auto s = mapops::statistics(to_map(*ctx.in(kMap), "map.stats"), ctx.params().get_bool("absolute"));
+    const StatsOptions o = stats_params().read(ctx.params());
+    auto s = mapops::statistics(to_map(*ctx.in(kMap), "map.stats"), o.absolute);
     auto m = std::make_shared<Metrics>();
     m->set("count", s.count);
     m->set("mean", s.mean);

@@ -2,15 +2,30 @@
 // capture.ingest, which need video I/O, are in capture_video_nodes.cpp).
 #include <fmt/format.h>
 
+#include "graph/api/param_binding.h"
+#include "graph/api/registry.h"
+#include "nodes/adapters/shared/image_value_conversion.h"
 #include "nodes/stages/face_model/face_model.h"
 #include "nodes/stages/wrinkles/strain_wrinkles.h"
-#include "graph/api/registry.h"
 #include "nodes/values/face_frame_value.h"
-#include "nodes/adapters/shared/image_value_conversion.h"
 #include "nodes/values/image.h"
 #include "nodes/values/mesh.h"
 
 namespace furrow {
+
+namespace {
+
+struct FrameMeshOptions {
+  std::string which = "coarse";
+};
+
+const ParamBinding<FrameMeshOptions>& frame_mesh_params() {
+  static const auto b = ParamBinding<FrameMeshOptions>().choice("which", &FrameMeshOptions::which, {"coarse", "detailed"},
+                                                                "the coarse face, or coarse + wrinkles");
+  return b;
+}
+
+}  // namespace
 
 class FrameMeshNode final : public Node {
   static constexpr In<FaceFrameValue> kFrame{"frame"};
@@ -19,22 +34,23 @@ class FrameMeshNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("capture.frame_mesh", "1",
-                    "A frame's coarse face as a mesh on the capture topology, with its per-vertex 'displacement'; "
-                    "or the detailed face (coarse moved along its normals).")
-        .input(kFrame, "the frame")
-        .input(kTopology, "the capture's topology")
-        .output(kMesh, "the face")
-        .param_choice("which", "coarse", {"coarse", "detailed"}, "the coarse face, or coarse + wrinkles");
+    return frame_mesh_params().declare(
+        NodeSpec("capture.frame_mesh", "1",
+                 "A frame's coarse face as a mesh on the capture topology, with its per-vertex 'displacement'; "
+                 "or the detailed face (coarse moved along its normals).")
+            .input(kFrame, "the frame")
+            .input(kTopology, "the capture's topology")
+            .output(kMesh, "the face"));
   }
   void compute(ComputeContext& ctx) const override {
+    const FrameMeshOptions o = frame_mesh_params().read(ctx.params());
     auto f = ctx.in(kFrame);
     auto topo = ctx.in(kTopology);
     if (f->frame.coarse.size() == 0) throw std::runtime_error("frame " + std::to_string(f->frame.source_frame) + " has no geometry");
     if (size_t(f->frame.coarse.rows()) != topo->mesh.n_vertices())
       throw std::runtime_error(fmt::format("frame {}: {} vertices, the topology has {}", f->frame.source_frame,
                                            f->frame.coarse.rows(), topo->mesh.n_vertices()));
-    const std::string which = ctx.params().get_string("which");
+    const std::string which = o.which;
     auto out = std::make_shared<Mesh>();
     Eigen::MatrixX3d p = f->frame.coarse;
     if (which == "detailed" && f->frame.displacement.size()) p = displace_along_normals(topo->mesh, p, f->frame.displacement);

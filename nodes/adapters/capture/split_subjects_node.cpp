@@ -1,18 +1,35 @@
 // capture.split_subjects: whole subjects held out of the learning, so that
 // what it keeps on faces it never saw can be measured (the paper's Fig. 14;
 // a split by frames tests other performances of the training subjects).
+#include <algorithm>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-
-#include <algorithm>
 #include <set>
 
+#include "graph/api/param_binding.h"
 #include "graph/api/registry.h"
 #include "graph/api/types/metrics.h"
 #include "graph/api/types/sequence.h"
 #include "nodes/values/face_frame_value.h"
 
 namespace furrow {
+
+namespace {
+
+struct SplitSubjectsOptions {
+  int64_t held_out = 0;
+  std::vector<std::string> subjects = {};
+};
+
+const ParamBinding<SplitSubjectsOptions>& split_subjects_params() {
+  static const auto b =
+      ParamBinding<SplitSubjectsOptions>()
+          .add("held_out", &SplitSubjectsOptions::held_out, "how many subjects to hold out: the last ones", 0, 1e6)
+          .add("subjects", &SplitSubjectsOptions::subjects, "the subjects to hold out, by name (instead of the last ones)");
+  return b;
+}
+
+}  // namespace
 
 class SplitSubjectsNode final : public Node {
   static constexpr In<Seq<FaceFrameValue>> kFrames{"frames"};
@@ -25,23 +42,23 @@ class SplitSubjectsNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("capture.split_subjects", "1",
-                    "Holds whole subjects out: the frames (and the maps paired with them, frame by frame) of the last "
-                    "`held_out` subjects (in the order the frames first name them), or of the subjects named, go to the "
-                    "held-out outputs, the rest to the captured ones. Order is kept. With held_out 0 and no names, "
-                    "everything is captured. The first subjects stay captured, so a graph's reference (subject 0) is one "
-                    "the learning saw.")
-        .input(kFrames, "the frames, each naming its subject")
-        .input(kMaps, "values paired with the frames (e.g. their wrinkle maps)")
-        .output(kCapturedFrames, "frames of the subjects the learning sees")
-        .output(kCapturedMaps, "their maps (empty without the maps input)")
-        .output(kHeldOutFrames, "frames of the held-out subjects")
-        .output(kHeldOutMaps, "their maps")
-        .output(kMetrics, "subjects_captured, subjects_held_out, frames_captured, frames_held_out")
-        .param_int("held_out", 0, "how many subjects to hold out: the last ones", 0, 1e6)
-        .param_strings("subjects", {}, "the subjects to hold out, by name (instead of the last ones)");
+    return split_subjects_params().declare(
+        NodeSpec("capture.split_subjects", "1",
+                 "Holds whole subjects out: the frames (and the maps paired with them, frame by frame) of the last "
+                 "`held_out` subjects (in the order the frames first name them), or of the subjects named, go to the "
+                 "held-out outputs, the rest to the captured ones. Order is kept. With held_out 0 and no names, "
+                 "everything is captured. The first subjects stay captured, so a graph's reference (subject 0) is one "
+                 "the learning saw.")
+            .input(kFrames, "the frames, each naming its subject")
+            .input(kMaps, "values paired with the frames (e.g. their wrinkle maps)")
+            .output(kCapturedFrames, "frames of the subjects the learning sees")
+            .output(kCapturedMaps, "their maps (empty without the maps input)")
+            .output(kHeldOutFrames, "frames of the held-out subjects")
+            .output(kHeldOutMaps, "their maps")
+            .output(kMetrics, "subjects_captured, subjects_held_out, frames_captured, frames_held_out"));
   }
   void compute(ComputeContext& ctx) const override {
+    const SplitSubjectsOptions o = split_subjects_params().read(ctx.params());
     auto frames = ctx.in(kFrames);
     std::shared_ptr<const Sequence> maps = ctx.has(kMaps) ? ctx.in(kMaps) : nullptr;
     if (maps && maps->size() != frames->size())
@@ -53,7 +70,7 @@ class SplitSubjectsNode final : public Node {
       if (std::find(subjects.begin(), subjects.end(), subject_of[i]) == subjects.end()) subjects.push_back(subject_of[i]);
     }
     std::set<std::string> held;
-    const auto named = ctx.params().get_strings("subjects");
+    const auto named = o.subjects;
     if (!named.empty()) {
       for (const std::string& s : named) {
         if (std::find(subjects.begin(), subjects.end(), s) == subjects.end())
@@ -62,7 +79,7 @@ class SplitSubjectsNode final : public Node {
         held.insert(s);
       }
     } else {
-      const size_t count = size_t(ctx.params().get_int("held_out"));
+      const size_t count = size_t(o.held_out);
       if (count > 0 && count >= subjects.size())
         throw std::runtime_error(fmt::format("param 'held_out' is {}, but the frames have {} subjects: none would be left to learn from",
                                              count, subjects.size()));

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "graph/api/param_binding.h"
 #include "graph/api/registry.h"
 #include "graph/api/types/sequence.h"
 #include "nodes/adapters/shared/image_value_conversion.h"
@@ -10,24 +11,39 @@
 
 namespace furrow {
 
+namespace {
+
+struct ImageRowOptions {
+  int64_t gap = 4;
+  int64_t columns = 0;
+};
+
+const ParamBinding<ImageRowOptions>& image_row_params() {
+  static const auto b = ParamBinding<ImageRowOptions>()
+                            .add("gap", &ImageRowOptions::gap, "white pixels between images", 0, 1000)
+                            .add("columns", &ImageRowOptions::columns, "wrap into rows of this many images (0: one row)", 0, 1000);
+  return b;
+}
+
+}  // namespace
+
 class ImageRowNode final : public Node {
   static constexpr In<Seq<Image>> kImages{"images"};
   static constexpr Out<Image> kImage{"image"};
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("image.row", "1", "Puts a sequence of images side by side (a figure strip).")
-        .input(kImages, "the images, left to right")
-        .holds_whole_sequence(kImages, "the strip is all of them side by side")
-        .output(kImage, "the strip")
-        .param_int("gap", 4, "white pixels between images", 0, 1000)
-        .param_int("columns", 0, "wrap into rows of this many images (0: one row)", 0, 1000);
+    return image_row_params().declare(NodeSpec("image.row", "1", "Puts a sequence of images side by side (a figure strip).")
+                                          .input(kImages, "the images, left to right")
+                                          .holds_whole_sequence(kImages, "the strip is all of them side by side")
+                                          .output(kImage, "the strip"));
   }
   void compute(ComputeContext& ctx) const override {
+    const ImageRowOptions o = image_row_params().read(ctx.params());
     auto seq = ctx.in(kImages);
     if (seq->size() == 0) throw std::runtime_error("the sequence is empty");
-    const int gap = int(ctx.params().get_int("gap"));
-    int cols = int(ctx.params().get_int("columns"));
+    const int gap = int(o.gap);
+    int cols = int(o.columns);
     if (cols <= 0) cols = int(seq->size());
     std::vector<cv::Mat> rows;
     for (size_t start = 0; start < seq->size(); start += size_t(cols)) {
@@ -48,6 +64,19 @@ class ImageRowNode final : public Node {
 };
 FURROW_NODE(ImageRowNode);
 
+namespace {
+
+struct ImagePairOptions {
+  int64_t gap = 4;
+};
+
+const ParamBinding<ImagePairOptions>& image_pair_params() {
+  static const auto b = ParamBinding<ImagePairOptions>().add("gap", &ImagePairOptions::gap, "white pixels between images", 0, 1000);
+  return b;
+}
+
+}  // namespace
+
 // Per-frame comparisons (coarse | wrinkled) for a video: run with
 // foreach over both inputs.
 class ImagePairNode final : public Node {
@@ -58,19 +87,20 @@ class ImagePairNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("image.pair", "1",
-                    "Two or three images side by side (e.g. a coarse and a wrinkled render of one frame; with foreach "
-                    "over both inputs, per frame).")
-        .input(kLeft, "the left image")
-        .input(kRight, "the right image")
-        .input(kThird, "a third image, rightmost")
-        .output(kImage, "the images side by side")
-        .param_int("gap", 4, "white pixels between images", 0, 1000);
+    return image_pair_params().declare(
+        NodeSpec("image.pair", "1",
+                 "Two or three images side by side (e.g. a coarse and a wrinkled render of one frame; with foreach "
+                 "over both inputs, per frame).")
+            .input(kLeft, "the left image")
+            .input(kRight, "the right image")
+            .input(kThird, "a third image, rightmost")
+            .output(kImage, "the images side by side"));
   }
   void compute(ComputeContext& ctx) const override {
+    const ImagePairOptions o = image_pair_params().read(ctx.params());
     std::vector<cv::Mat> ims = {mat_from_image(*ctx.in(kLeft)), mat_from_image(*ctx.in(kRight))};
     if (ctx.has(kThird)) ims.push_back(mat_from_image(*ctx.in(kThird)));
-    ctx.out(kImage, image_from_mat(hconcat_images(ims, int(ctx.params().get_int("gap")))));
+    ctx.out(kImage, image_from_mat(hconcat_images(ims, int(o.gap))));
   }
 };
 FURROW_NODE(ImagePairNode);

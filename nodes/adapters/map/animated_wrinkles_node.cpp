@@ -3,23 +3,46 @@
 // maps (EXR) and tangent-space normal maps (16-bit PNG) in the target's own
 // UV layout, and per-frame blend weights that reproduce every frame's
 // wrinkles; how well they do, measured back at the vertices.
+#include <cmath>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
-#include <cmath>
-
+#include "graph/api/param_binding.h"
 #include "graph/api/registry.h"
 #include "graph/api/types/metrics.h"
 #include "graph/api/types/sequence.h"
-#include "nodes/values/mesh_properties.h"
+#include "nodes/adapters/shared/shared_fit.h"
 #include "nodes/stages/tensorize/key_wrinkles.h"
 #include "nodes/stages/tensorize/normal_map.h"
-#include "nodes/adapters/shared/shared_fit.h"
 #include "nodes/stages/tensorize/uv_map.h"
 #include "nodes/values/float_map.h"
 #include "nodes/values/mesh.h"
+#include "nodes/values/mesh_properties.h"
 
 namespace furrow {
+
+namespace {
+
+struct AnimatedWrinklesOptions {
+  std::string property = "wrinkle";
+  int64_t size = 512;
+  int64_t keys = 6;
+  double tolerance = 0.02;
+  double fps = 30;
+};
+
+const ParamBinding<AnimatedWrinklesOptions>& animated_wrinkles_params() {
+  static const auto b = ParamBinding<AnimatedWrinklesOptions>()
+                            .add("property", &AnimatedWrinklesOptions::property, "the per-vertex wrinkle displacement")
+                            .add("size", &AnimatedWrinklesOptions::size, "map height and width", 8, 8192)
+                            .add("keys", &AnimatedWrinklesOptions::keys, "the most key expressions", 1, 64)
+                            .add("tolerance", &AnimatedWrinklesOptions::tolerance,
+                                 "stop adding keys once the frames are reproduced this closely (relative RMS)", 0, 1)
+                            .add("fps", &AnimatedWrinklesOptions::fps, "frame times where the frames have none", 1e-3, 1e6);
+  return b;
+}
+
+}  // namespace
 
 class AnimatedWrinklesNode final : public Node {
   static constexpr In<Seq<Mesh>> kFrames{"frames"};
@@ -30,31 +53,28 @@ class AnimatedWrinklesNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("map.animated_wrinkles", "1",
-                    "Animated wrinkle maps: key expressions chosen among the frames (the one the keys so far explain "
-                    "worst, until `keys` or `tolerance`), each key's wrinkle displacement as a map in the mesh's own UV "
-                    "layout (fitted tensorization) and as a tangent-space normal map (glTF's convention, (n+1)/2), and "
-                    "per frame the keys' least-squares blend weights. Frame f's wrinkles are sum_k w_fk map_k; how "
-                    "closely, sampled back at the vertices, is in the metrics.")
-        .input(kFrames, "the wrinkled frames, one topology with UVs, each with the scalar `property`")
-        .output(kDisplacement, "one map per key (mesh units along the normal; export .exr)")
-        .output(kNormals, "one tangent-space normal map per key, RGB in 0..1 (export .png16: 16-bit PNG)")
-        .output(kWeights, "frame, time and one weight per key (the keys' frame numbers name the columns)")
-        .output(kMetrics,
-                "wrinkle_maps_keys, wrinkle_maps_rms (reproduced against true, at the vertices, mesh units), "
-                "wrinkle_maps_relative (the same over the wrinkles' RMS), wrinkle_maps_keys_relative (the blend of "
-                "the keys' own vertex values: what the maps add is the rest), wrinkle_maps_worst_frame_relative")
-        .param_string("property", "wrinkle", "the per-vertex wrinkle displacement")
-        .param_int("size", 512, "map height and width", 8, 8192)
-        .param_int("keys", 6, "the most key expressions", 1, 64)
-        .param_float("tolerance", 0.02, "stop adding keys once the frames are reproduced this closely (relative RMS)", 0, 1)
-        .param_float("fps", 30, "frame times where the frames have none", 1e-3, 1e6);
+    return animated_wrinkles_params().declare(
+        NodeSpec("map.animated_wrinkles", "1",
+                 "Animated wrinkle maps: key expressions chosen among the frames (the one the keys so far explain "
+                 "worst, until `keys` or `tolerance`), each key's wrinkle displacement as a map in the mesh's own UV "
+                 "layout (fitted tensorization) and as a tangent-space normal map (glTF's convention, (n+1)/2), and "
+                 "per frame the keys' least-squares blend weights. Frame f's wrinkles are sum_k w_fk map_k; how "
+                 "closely, sampled back at the vertices, is in the metrics.")
+            .input(kFrames, "the wrinkled frames, one topology with UVs, each with the scalar `property`")
+            .output(kDisplacement, "one map per key (mesh units along the normal; export .exr)")
+            .output(kNormals, "one tangent-space normal map per key, RGB in 0..1 (export .png16: 16-bit PNG)")
+            .output(kWeights, "frame, time and one weight per key (the keys' frame numbers name the columns)")
+            .output(kMetrics,
+                    "wrinkle_maps_keys, wrinkle_maps_rms (reproduced against true, at the vertices, mesh units), "
+                    "wrinkle_maps_relative (the same over the wrinkles' RMS), wrinkle_maps_keys_relative (the blend of "
+                    "the keys' own vertex values: what the maps add is the rest), wrinkle_maps_worst_frame_relative"));
   }
 
   void compute(ComputeContext& ctx) const override {
+    const AnimatedWrinklesOptions o = animated_wrinkles_params().read(ctx.params());
     const auto frames = ctx.in(kFrames);
     if (frames->size() == 0) throw std::runtime_error("input 'frames' is empty");
-    const std::string property = ctx.params().get_string("property");
+    const std::string property = o.property;
     const auto first = frames->item<Mesh>(0);
     if (!first->has_uvs()) {
       // A mesh without a UV layout has no maps to bake into; the run's other
@@ -78,8 +98,8 @@ class AnimatedWrinklesNode final : public Node {
       if (d.size() != V) throw std::runtime_error(fmt::format("input 'frames' frame {}: {} vertices, frame 0 has {}", f, d.size(), V));
       D.col(Eigen::Index(f)) = d;
     }
-    const KeyWrinkles k = choose_key_wrinkles(D, int(ctx.params().get_int("keys")), ctx.params().get_float("tolerance"));
-    const int size = int(ctx.params().get_int("size"));
+    const KeyWrinkles k = choose_key_wrinkles(D, int(o.keys), o.tolerance);
+    const int size = int(o.size);
     const auto fit = shared_fit(first->mesh, size);
     auto displacement = std::make_shared<Sequence>(), normals = std::make_shared<Sequence>();
     displacement->elem_type = normals->elem_type = "float_map";
@@ -117,7 +137,7 @@ class AnimatedWrinklesNode final : public Node {
     weights->columns = {"frame", "time"};
     for (int key : k.keys) weights->columns.push_back(fmt::format("key_{:06d}", key));
     for (Eigen::Index f = 0; f < D.cols(); ++f) {
-      std::vector<Cell> row = {double(f), frames->time_of(size_t(f)).value_or(double(f) / ctx.params().get_float("fps"))};
+      std::vector<Cell> row = {double(f), frames->time_of(size_t(f)).value_or(double(f) / o.fps)};
       for (Eigen::Index j = 0; j < k.weights.cols(); ++j) row.push_back(k.weights(f, j));
       weights->rows.push_back(std::move(row));
     }

@@ -5,17 +5,33 @@
 // maps' ±0.3 mm a 0.02 mm flicker is lost in the skin's texture. From the
 // first frame instead, it shows what each expression adds to the neutral
 // (Fig. 17: whether anything changes where the face does not move).
+#include <cmath>
 #include <fmt/format.h>
 
-#include <cmath>
-
+#include "graph/api/param_binding.h"
 #include "graph/api/registry.h"
 #include "graph/api/types/metrics.h"
 #include "graph/api/types/sequence.h"
-#include "nodes/values/mesh_properties.h"
 #include "nodes/values/mesh.h"
+#include "nodes/values/mesh_properties.h"
 
 namespace furrow {
+
+namespace {
+
+struct MeshFrameChangeOptions {
+  std::string property = "wrinkle";
+  std::string from = "previous";
+};
+
+const ParamBinding<MeshFrameChangeOptions>& mesh_frame_change_params() {
+  static const auto b = ParamBinding<MeshFrameChangeOptions>()
+                            .add("property", &MeshFrameChangeOptions::property, "the frames' per-vertex scalar")
+                            .choice("from", &MeshFrameChangeOptions::from, {"previous", "first"}, "the frame each frame's change is from");
+  return b;
+}
+
+}  // namespace
 
 class MeshFrameChangeNode final : public Node {
   static constexpr In<Seq<Mesh>> kFrames{"frames"};
@@ -24,20 +40,20 @@ class MeshFrameChangeNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("mesh.frame_change", "1",
-                    "Each frame with a per-vertex property `change`: its `property` minus the previous frame's (0 on the "
-                    "first frame), to render flicker (render.mesh property: change, a small range) and measure it; or "
-                    "minus the first frame's (from: first), what each expression adds to a neutral first frame.")
-        .input(kFrames, "frames of one topology, each with the property (e.g. transfer.wrinkles' frames)")
-        .output(kFramesOut, "the same frames with the scalar property 'change'")
-        .output(kMetrics, "change_rms (the mean over frames after the first of each one's RMS change), change_rms_max")
-        .param_string("property", "wrinkle", "the frames' per-vertex scalar")
-        .param_choice("from", "previous", {"previous", "first"}, "the frame each frame's change is from");
+    return mesh_frame_change_params().declare(
+        NodeSpec("mesh.frame_change", "1",
+                 "Each frame with a per-vertex property `change`: its `property` minus the previous frame's (0 on the "
+                 "first frame), to render flicker (render.mesh property: change, a small range) and measure it; or "
+                 "minus the first frame's (from: first), what each expression adds to a neutral first frame.")
+            .input(kFrames, "frames of one topology, each with the property (e.g. transfer.wrinkles' frames)")
+            .output(kFramesOut, "the same frames with the scalar property 'change'")
+            .output(kMetrics, "change_rms (the mean over frames after the first of each one's RMS change), change_rms_max"));
   }
   void compute(ComputeContext& ctx) const override {
+    const MeshFrameChangeOptions o = mesh_frame_change_params().read(ctx.params());
     const auto frames = ctx.in(kFrames);
-    const std::string prop = ctx.params().get_string("property");
-    const bool from_first = ctx.params().get_string("from") == "first";
+    const std::string prop = o.property;
+    const bool from_first = o.from == "first";
     Eigen::VectorXd last;
     double sum = 0, worst = 0;
     for (size_t f = 0; f < frames->size(); ++f) {

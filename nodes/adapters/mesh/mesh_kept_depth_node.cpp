@@ -2,18 +2,34 @@
 // over a sequence of frames (one least-squares slope over all of them, as
 // kept_depth.h explains), e.g. wrinkles predicted for a face whose true
 // wrinkles are known against those.
+#include <algorithm>
 #include <fmt/format.h>
 
-#include <algorithm>
-
+#include "base/geometry/kept_depth.h"
+#include "graph/api/param_binding.h"
 #include "graph/api/registry.h"
-#include "nodes/values/mesh.h"
 #include "graph/api/types/metrics.h"
 #include "graph/api/types/sequence.h"
+#include "nodes/values/mesh.h"
 #include "nodes/values/mesh_properties.h"
-#include "base/geometry/kept_depth.h"
 
 namespace furrow {
+
+namespace {
+
+struct MeshKeptDepthOptions {
+  std::string property = "displacement";
+  std::string truth_property = "displacement";
+};
+
+const ParamBinding<MeshKeptDepthOptions>& mesh_kept_depth_params() {
+  static const auto b = ParamBinding<MeshKeptDepthOptions>()
+                            .add("property", &MeshKeptDepthOptions::property, "the results' per-vertex scalar")
+                            .add("truth_property", &MeshKeptDepthOptions::truth_property, "the truths' per-vertex scalar");
+  return b;
+}
+
+}  // namespace
 
 class MeshKeptDepthNode final : public Node {
   static constexpr In<Seq<Mesh>> kMeshes{"meshes"};
@@ -22,28 +38,28 @@ class MeshKeptDepthNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("mesh.kept_depth", "2",
-                    "How much of a true per-vertex displacement the results keep, over all frames: the "
-                    "least-squares slope of result against truth through the origin (kept: 1 all of the depth, "
-                    "0.5 furrows half as deep, 0 nothing in the right places) and the RMS error, as the learning's "
-                    "vertex-domain measures; per frame too (kept_000, result_rms_000, truth_rms_000, ...), with the "
-                    "range of result RMS over truth RMS across frames and whether each RMS rises frame to frame "
-                    "(e.g. over ages in order).")
-        .input(kMeshes, "the results, each with the property")
-        .input(kTruths, "the truths, frame by frame, of the results' vertex count")
-        .output(kMetrics,
-                "kept, rms, truth_rms, result_rms, min_frame_kept, rms_ratio_min, rms_ratio_max, result_rms_rising, "
-                "truth_rms_rising (1 or 0), and kept_NNN, result_rms_NNN, truth_rms_NNN per frame")
-        .param_string("property", "displacement", "the results' per-vertex scalar")
-        .param_string("truth_property", "displacement", "the truths' per-vertex scalar");
+    return mesh_kept_depth_params().declare(
+        NodeSpec("mesh.kept_depth", "2",
+                 "How much of a true per-vertex displacement the results keep, over all frames: the "
+                 "least-squares slope of result against truth through the origin (kept: 1 all of the depth, "
+                 "0.5 furrows half as deep, 0 nothing in the right places) and the RMS error, as the learning's "
+                 "vertex-domain measures; per frame too (kept_000, result_rms_000, truth_rms_000, ...), with the "
+                 "range of result RMS over truth RMS across frames and whether each RMS rises frame to frame "
+                 "(e.g. over ages in order).")
+            .input(kMeshes, "the results, each with the property")
+            .input(kTruths, "the truths, frame by frame, of the results' vertex count")
+            .output(kMetrics,
+                    "kept, rms, truth_rms, result_rms, min_frame_kept, rms_ratio_min, rms_ratio_max, result_rms_rising, "
+                    "truth_rms_rising (1 or 0), and kept_NNN, result_rms_NNN, truth_rms_NNN per frame"));
   }
   void compute(ComputeContext& ctx) const override {
+    const MeshKeptDepthOptions o = mesh_kept_depth_params().read(ctx.params());
     auto results = ctx.in(kMeshes);
     auto truths = ctx.in(kTruths);
     if (results->size() == 0) throw std::runtime_error("input 'meshes' is empty");
     if (results->size() != truths->size())
       throw std::runtime_error(fmt::format("input 'meshes' has {} frames, 'truths' {}", results->size(), truths->size()));
-    const std::string prop = ctx.params().get_string("property"), truth_prop = ctx.params().get_string("truth_property");
+    const std::string prop = o.property, truth_prop = o.truth_property;
     auto m = std::make_shared<Metrics>();
     KeptDepthSum all;
     double min_kept = 1e300, ratio_min = 1e300, ratio_max = -1e300, last_result = -1, last_truth = -1;

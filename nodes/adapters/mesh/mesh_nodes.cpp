@@ -2,11 +2,12 @@
 // output's `file: name.ply` or `.obj`).
 #include <fmt/format.h>
 
+#include "graph/api/param_binding.h"
 #include "graph/api/registry.h"
-#include "nodes/values/mesh.h"
 #include "graph/api/types/matrix.h"
 #include "graph/api/types/metrics.h"
 #include "nodes/stages/mesh_io/mesh_file.h"
+#include "nodes/values/mesh.h"
 
 namespace furrow {
 
@@ -69,6 +70,30 @@ void report_hygiene(const MeshReadReport& rep, const std::string& file, Logger& 
   m.set("mesh_boundary_loops", double(rep.boundary_loops));
 }
 
+namespace {
+
+struct MeshLoadOptions {
+  std::string file = std::string();
+  int64_t keep_vertices = 0;
+  bool strict = false;
+  bool orient = true;
+  bool drop_unreferenced = true;
+};
+
+const ParamBinding<MeshLoadOptions>& mesh_load_params() {
+  static const auto b = ParamBinding<MeshLoadOptions>()
+                            .required_path("file", &MeshLoadOptions::file, "the .obj, .ply, .glb or .gltf file")
+                            .add("keep_vertices", &MeshLoadOptions::keep_vertices,
+                                 "keep only the first N vertices (0: all); faces using others are dropped", 0, 1e9)
+                            .add("strict", &MeshLoadOptions::strict, "a non-manifold face is an error rather than dropped")
+                            .add("orient", &MeshLoadOptions::orient, "wind every triangle consistently with its neighbours, and outward")
+                            .add("drop_unreferenced", &MeshLoadOptions::drop_unreferenced,
+                                 "drop vertices no triangle uses (a stray vertex has nothing to deform with)");
+  return b;
+}
+
+}  // namespace
+
 class MeshLoadNode final : public Node {
   static constexpr Out<Mesh> kMesh{"mesh"};
   static constexpr Out<Metrics> kMetrics{"metrics"};
@@ -76,34 +101,31 @@ class MeshLoadNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("mesh.load", "2",
-                    "An OBJ, PLY (ascii or binary) or glTF 2.0 (.glb, .gltf) mesh file as a triangle mesh: per-corner UVs "
-                    "and seams kept, polygons triangulated, degenerate and non-manifold faces dropped and counted, PLY "
-                    "vertex properties kept by name. A glTF scene: every triangle primitive placed by its node, welded "
-                    "at UV seams, its morph targets as vector properties morph_NAME (meshopt-compressed, quantized "
-                    "and sparse data read; skins ignored). For meshes from elsewhere (on by default): windings made consistent and outward, "
-                    "vertices no triangle uses dropped (source_vertex maps the rest to the file's indices), holes counted.")
-        .output(kMesh, "the mesh")
-        .output(kMetrics,
-                "mesh_vertices, mesh_triangles, mesh_dropped_degenerate, mesh_dropped_non_manifold, "
-                "mesh_dropped_unreferenced, mesh_reoriented, mesh_components, mesh_non_orientable, mesh_boundary_loops")
-        .output(kSourceVertex, "each vertex's index in the file (for landmark lists written against the file)")
-        .param_path("file", std::nullopt, "the .obj, .ply, .glb or .gltf file")
-        .param_int("keep_vertices", 0, "keep only the first N vertices (0: all); faces using others are dropped", 0, 1e9)
-        .param_bool("strict", false, "a non-manifold face is an error rather than dropped")
-        .param_bool("orient", true, "wind every triangle consistently with its neighbours, and outward")
-        .param_bool("drop_unreferenced", true, "drop vertices no triangle uses (a stray vertex has nothing to deform with)");
+    return mesh_load_params().declare(
+        NodeSpec("mesh.load", "2",
+                 "An OBJ, PLY (ascii or binary) or glTF 2.0 (.glb, .gltf) mesh file as a triangle mesh: per-corner UVs "
+                 "and seams kept, polygons triangulated, degenerate and non-manifold faces dropped and counted, PLY "
+                 "vertex properties kept by name. A glTF scene: every triangle primitive placed by its node, welded "
+                 "at UV seams, its morph targets as vector properties morph_NAME (meshopt-compressed, quantized "
+                 "and sparse data read; skins ignored). For meshes from elsewhere (on by default): windings made consistent and outward, "
+                 "vertices no triangle uses dropped (source_vertex maps the rest to the file's indices), holes counted.")
+            .output(kMesh, "the mesh")
+            .output(kMetrics,
+                    "mesh_vertices, mesh_triangles, mesh_dropped_degenerate, mesh_dropped_non_manifold, "
+                    "mesh_dropped_unreferenced, mesh_reoriented, mesh_components, mesh_non_orientable, mesh_boundary_loops")
+            .output(kSourceVertex, "each vertex's index in the file (for landmark lists written against the file)"));
   }
   void compute(ComputeContext& ctx) const override {
+    const MeshLoadOptions opts = mesh_load_params().read(ctx.params());
     MeshReadOptions o;
-    o.keep_vertices = size_t(ctx.params().get_int("keep_vertices"));
-    o.strict_manifold = ctx.params().get_bool("strict");
-    o.orient = ctx.params().get_bool("orient");
-    o.drop_unreferenced = ctx.params().get_bool("drop_unreferenced");
+    o.keep_vertices = size_t(opts.keep_vertices);
+    o.strict_manifold = opts.strict;
+    o.orient = opts.orient;
+    o.drop_unreferenced = opts.drop_unreferenced;
     MeshReadReport rep;
     VertexScalars scalars;
     auto m = std::make_shared<Mesh>();
-    const std::string file = ctx.params().get_string("file");
+    const std::string file = opts.file;
     m->mesh = read_mesh(file, o, &rep, &scalars);
     attach_properties(*m, std::move(scalars));
     auto metrics = std::make_shared<Metrics>();

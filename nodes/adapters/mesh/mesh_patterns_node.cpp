@@ -2,15 +2,15 @@
 // (different faces with the same expression get distinct wrinkles, the
 // paper's Fig. 10), and whether each result is closer to its own truth than
 // to the others'.
+#include <cmath>
 #include <fmt/format.h>
 
-#include <cmath>
-
+#include "graph/api/param_binding.h"
 #include "graph/api/registry.h"
 #include "graph/api/types/metrics.h"
 #include "graph/api/types/sequence.h"
-#include "nodes/values/mesh_properties.h"
 #include "nodes/values/mesh.h"
+#include "nodes/values/mesh_properties.h"
 
 namespace furrow {
 
@@ -32,6 +32,25 @@ std::vector<Eigen::VectorXd> properties(const Sequence& s, const std::string& na
 
 }  // namespace
 
+namespace {
+
+struct MeshPatternsOptions {
+  std::string property = "displacement";
+  std::string truth_property = "displacement";
+  int64_t group_stride = 1;
+};
+
+const ParamBinding<MeshPatternsOptions>& mesh_patterns_params() {
+  static const auto b = ParamBinding<MeshPatternsOptions>()
+                            .add("property", &MeshPatternsOptions::property, "the results' per-vertex scalar")
+                            .add("truth_property", &MeshPatternsOptions::truth_property, "the truths' per-vertex scalar")
+                            .add("group_stride", &MeshPatternsOptions::group_stride,
+                                 "items i, j are compared for own_truth_closer when i ≡ j mod this (1: all)", 1, 1e9);
+  return b;
+}
+
+}  // namespace
+
 class MeshPatternsNode final : public Node {
   static constexpr In<Seq<Mesh>> kResults{"results"};
   static constexpr In<Seq<Mesh>> kTruths{"truths"};
@@ -39,34 +58,33 @@ class MeshPatternsNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("mesh.patterns", "3",
-                    "Whether results differ as their truths do: the Pearson correlation between the pairwise RMS "
-                    "distances of the results and those of the truths (every pair i < j), and the fraction of results "
-                    "closer (RMS) to their own truth than to every other truth of the same group (items i and j are of "
-                    "a group when i and j leave the same remainder by `group_stride`: in a subject-major grid of M "
-                    "expressions, stride M compares different subjects with the same expression).")
-        .input(kResults, "the results, each with the property")
-        .input(kTruths, "their truths, item by item")
-        .output(kMetrics,
-                "pattern_correlation, own_truth_closer, pairs; pairs_apart (of the pairs i < j of a group, the "
-                "share where each result is closer to its own truth than to the other's) and group_pairs (how many); "
-                "per item own_distance_NNN (RMS to its own truth) and other_distance_NNN (to the nearest other truth "
-                "of its group)")
-        .param_string("property", "displacement", "the results' per-vertex scalar")
-        .param_string("truth_property", "displacement", "the truths' per-vertex scalar")
-        .param_int("group_stride", 1, "items i, j are compared for own_truth_closer when i ≡ j mod this (1: all)", 1, 1e9);
+    return mesh_patterns_params().declare(
+        NodeSpec("mesh.patterns", "3",
+                 "Whether results differ as their truths do: the Pearson correlation between the pairwise RMS "
+                 "distances of the results and those of the truths (every pair i < j), and the fraction of results "
+                 "closer (RMS) to their own truth than to every other truth of the same group (items i and j are of "
+                 "a group when i and j leave the same remainder by `group_stride`: in a subject-major grid of M "
+                 "expressions, stride M compares different subjects with the same expression).")
+            .input(kResults, "the results, each with the property")
+            .input(kTruths, "their truths, item by item")
+            .output(kMetrics,
+                    "pattern_correlation, own_truth_closer, pairs; pairs_apart (of the pairs i < j of a group, the "
+                    "share where each result is closer to its own truth than to the other's) and group_pairs (how many); "
+                    "per item own_distance_NNN (RMS to its own truth) and other_distance_NNN (to the nearest other truth "
+                    "of its group)"));
   }
   void compute(ComputeContext& ctx) const override {
+    const MeshPatternsOptions o = mesh_patterns_params().read(ctx.params());
     auto rs = ctx.in(kResults);
     auto ts = ctx.in(kTruths);
     if (rs->size() != ts->size())
       throw std::runtime_error(fmt::format("input 'results' has {} items, 'truths' {}", rs->size(), ts->size()));
     if (rs->size() < 2) throw std::runtime_error("input 'results' needs two items or more to compare");
-    const auto r = properties(*rs, ctx.params().get_string("property"), "results");
-    const auto t = properties(*ts, ctx.params().get_string("truth_property"), "truths");
+    const auto r = properties(*rs, o.property, "results");
+    const auto t = properties(*ts, o.truth_property, "truths");
     if (r.front().size() != t.front().size())
       throw std::runtime_error(fmt::format("results have {} vertices, truths {}", r.front().size(), t.front().size()));
-    const size_t n = r.size(), stride = size_t(ctx.params().get_int("group_stride"));
+    const size_t n = r.size(), stride = size_t(o.group_stride);
     double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0, pairs = 0;
     for (size_t i = 0; i < n; ++i)
       for (size_t j = i + 1; j < n; ++j) {

@@ -3,21 +3,21 @@
 // which every stage works on, and the rest, carried rigidly with the face
 // part nearest to each piece in every frame (base/geometry/mesh_pieces.h,
 // base/geometry/piece_motion.h).
-#include <fmt/format.h>
-
 #include <algorithm>
+#include <fmt/format.h>
 #include <map>
 #include <numeric>
 
 #include "base/geometry/mesh_arrays.h"
 #include "base/geometry/mesh_pieces.h"
 #include "base/geometry/piece_motion.h"
+#include "graph/api/param_binding.h"
 #include "graph/api/registry.h"
 #include "graph/api/types/matrix.h"
 #include "graph/api/types/metrics.h"
-#include "nodes/values/face_model_value.h"
 #include "nodes/stages/face_model/landmark_file.h"
 #include "nodes/stages/registration/complete_landmarks.h"
+#include "nodes/values/face_model_value.h"
 #include "nodes/values/mesh.h"
 
 namespace furrow {
@@ -66,6 +66,24 @@ std::vector<int> landmark_vertices(const Params& p, const Eigen::VectorXd* sourc
 
 }  // namespace
 
+namespace {
+
+struct SplitPiecesOptions {
+  std::vector<double> landmarks = {};
+  std::string landmarks_file = std::string();
+};
+
+const ParamBinding<SplitPiecesOptions>& split_pieces_params() {
+  static const auto b =
+      ParamBinding<SplitPiecesOptions>()
+          .add("landmarks", &SplitPiecesOptions::landmarks,
+               "the landmarks given (68 vertex indices of the file, -1 for none), to choose the face by")
+          .path("landmarks_file", &SplitPiecesOptions::landmarks_file, "the same from a file (face.from_mesh's landmarks_file)");
+  return b;
+}
+
+}  // namespace
+
 class SplitPiecesNode final : public Node {
   static constexpr In<Mesh> kMesh{"mesh"};
   static constexpr OptionalIn<FaceModelValue> kReference{"reference"};
@@ -77,24 +95,23 @@ class SplitPiecesNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("mesh.split_pieces", "2",
-                    "A mesh's connected pieces: the face piece, which the stages work on, and the rest (eyeballs, "
-                    "teeth, a mouth interior, lashes: a registration has nothing to hold them by), reported with their "
-                    "sizes. The face piece is the one with the most given landmarks; with none given, of the pieces at "
-                    "least a tenth of the largest's area, the one the reference face fits best (the markerless search's "
-                    "inner fit: a head beside a larger body), else the largest. mesh.carry_pieces puts the rest back on "
-                    "each frame.")
-        .input(kMesh, "the mesh, any number of pieces")
-        .input(kReference, "the face the landmarks are found with, to tell the face piece by its fit")
-        .input(kSourceVertex, "each vertex's index in the file (mesh.load's), for the landmarks")
-        .output(kFace, "the face piece")
-        .output(kSourceVertexOut, "each face vertex's index in the file (or in the input mesh)")
-        .output(kPieces, "every other piece, as one mesh (empty where there are none)")
-        .output(kMetrics,
-                "pieces (besides the face), pieces_vertices, pieces_area_share (their area over the face's), "
-                "face_vertices, face_landmarks (given landmarks on the face piece), landmarks_elsewhere")
-        .param_floats("landmarks", {}, "the landmarks given (68 vertex indices of the file, -1 for none), to choose the face by")
-        .param_path("landmarks_file", std::string(), "the same from a file (face.from_mesh's landmarks_file)");
+    return split_pieces_params().declare(
+        NodeSpec("mesh.split_pieces", "2",
+                 "A mesh's connected pieces: the face piece, which the stages work on, and the rest (eyeballs, "
+                 "teeth, a mouth interior, lashes: a registration has nothing to hold them by), reported with their "
+                 "sizes. The face piece is the one with the most given landmarks; with none given, of the pieces at "
+                 "least a tenth of the largest's area, the one the reference face fits best (the markerless search's "
+                 "inner fit: a head beside a larger body), else the largest. mesh.carry_pieces puts the rest back on "
+                 "each frame.")
+            .input(kMesh, "the mesh, any number of pieces")
+            .input(kReference, "the face the landmarks are found with, to tell the face piece by its fit")
+            .input(kSourceVertex, "each vertex's index in the file (mesh.load's), for the landmarks")
+            .output(kFace, "the face piece")
+            .output(kSourceVertexOut, "each face vertex's index in the file (or in the input mesh)")
+            .output(kPieces, "every other piece, as one mesh (empty where there are none)")
+            .output(kMetrics,
+                    "pieces (besides the face), pieces_vertices, pieces_area_share (their area over the face's), "
+                    "face_vertices, face_landmarks (given landmarks on the face piece), landmarks_elsewhere"));
   }
   void compute(ComputeContext& ctx) const override {
     auto in = ctx.in(kMesh);

@@ -2,19 +2,19 @@
 // ones, per face region and per frame (the paper's Fig. 17 as numbers), and
 // how much the result puts where the truth has no wrinkles
 // (nodes/stages/face_model/region_comparison.h).
-#include <fmt/format.h>
-
 #include <algorithm>
+#include <fmt/format.h>
 #include <memory>
 
 #include "base/geometry/mesh_arrays.h"
+#include "graph/api/param_binding.h"
 #include "graph/api/registry.h"
 #include "graph/api/types/metrics.h"
 #include "graph/api/types/sequence.h"
-#include "nodes/values/face_model_value.h"
 #include "nodes/stages/face_model/region_comparison.h"
-#include "nodes/values/mesh_properties.h"
+#include "nodes/values/face_model_value.h"
 #include "nodes/values/mesh.h"
+#include "nodes/values/mesh_properties.h"
 
 namespace furrow {
 
@@ -88,6 +88,41 @@ class VertexMask {
 
 }  // namespace
 
+namespace {
+
+struct MeshRegionWrinklesOptions {
+  std::string property = "wrinkle";
+  std::string truth_property = "displacement";
+  bool subtract_first = false;
+  double wrinkled_fraction = 0.25;
+  std::string inside_from = "truth";
+  double mask_length = 0.5;
+  double mask_fraction = 0.1;
+  double offset_length = 1.0;
+};
+
+const ParamBinding<MeshRegionWrinklesOptions>& mesh_region_wrinkles_params() {
+  static const auto b = ParamBinding<MeshRegionWrinklesOptions>()
+                            .add("property", &MeshRegionWrinklesOptions::property, "the results' per-vertex scalar")
+                            .add("truth_property", &MeshRegionWrinklesOptions::truth_property, "the truths' per-vertex scalar")
+                            .add("subtract_first", &MeshRegionWrinklesOptions::subtract_first,
+                                 "compare each later frame's change from the first (give a neutral first)")
+                            .add("wrinkled_fraction", &MeshRegionWrinklesOptions::wrinkled_fraction,
+                                 "a region holds wrinkles where the truth's RMS there is this part of the largest region's", 0, 1)
+                            .add("inside_from", &MeshRegionWrinklesOptions::inside_from,
+                                 "what decides inside and outside for outside_ratio: truth (the regions that hold the truth's "
+                                 "wrinkles) or a per-vertex scalar of the results (its wrinkled vertices)")
+                            .add("mask_length", &MeshRegionWrinklesOptions::mask_length,
+                                 "inside_from a property: the length its local RMS is taken over (the truths' units)", 1e-9, 1e9)
+                            .add("mask_fraction", &MeshRegionWrinklesOptions::mask_fraction,
+                                 "inside_from a property: a vertex is inside where that local RMS is this part of the largest", 0, 1)
+                            .add("offset_length", &MeshRegionWrinklesOptions::offset_length,
+                                 "inside_from a property: what counts as broad for outside_offset_ratio (the truths' units)", 1e-9, 1e9);
+  return b;
+}
+
+}  // namespace
+
 class MeshRegionWrinklesNode final : public Node {
   static constexpr In<Seq<Mesh>> kMeshes{"meshes"};
   static constexpr In<Seq<Mesh>> kTruths{"truths"};
@@ -98,63 +133,53 @@ class MeshRegionWrinklesNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("mesh.region_wrinkles", "4",
-                    "Results against truths per face region (forehead, glabella, crow's feet, ...): the kept depth (the "
-                    "least-squares slope through the origin) and the RMS error, each vertex weighted by its region "
-                    "weight; and the results' RMS outside the regions that hold the truth's wrinkles over their RMS "
-                    "inside them (outside_ratio: an offset over the whole face, or wrinkles in the wrong place, raise "
-                    "it). A result with more vertices than the truth (a subdivided target, whose input vertices keep "
-                    "their indices) is compared at the truth's vertices. With `subtract_first`, each later frame's change from "
-                    "the first (a neutral) is compared: the expression's own wrinkles, without the static ones both carry. "
-                    "With `inside_from` a property of the results (transfer.wrinkles' reference_wrinkle: where the "
-                    "reference has wrinkles), inside and outside are decided vertex by vertex where that field holds "
-                    "wrinkles (its local RMS over `mask_length` at least `mask_fraction` of its largest), not by region.")
-        .input(kMeshes, "the results, each with the property (e.g. transfer.wrinkles' frames)")
-        .input(kTruths, "the true wrinkles, frame by frame (e.g. face.wrinkles' coarse)")
-        .input(kModel, "the truths' face model (its 68 landmarks place the regions)")
-        .input(kNeutral, "the truths' neutral shape, where the regions are placed (default: the model's neutral)")
-        .output(kTable, "frame, region, kept, rms, truth_rms, result_rms, wrinkled (1: the truth's wrinkles are there)")
-        .output(kMetrics,
-                "kept_REGION and rms_REGION over every frame (wrinkled regions only), outside_ratio_NNN and "
-                "truth_outside_ratio_NNN (the truth's own, to read it against) per frame, outside_ratio_max, "
-                "kept_wrinkled (over the wrinkled regions of every frame); with inside_from a property, "
-                "inside_from_outside_ratio_NNN (that field's own: the reference's, what the transfer is to be read against), "
-                "outside_offset_ratio_NNN and inside_from_outside_offset_ratio_NNN (the same of their parts broader than "
-                "offset_length: an offset, not the fine texture)")
-        .param_string("property", "wrinkle", "the results' per-vertex scalar")
-        .param_string("truth_property", "displacement", "the truths' per-vertex scalar")
-        .param_bool("subtract_first", false, "compare each later frame's change from the first (give a neutral first)")
-        .param_float("wrinkled_fraction", 0.25, "a region holds wrinkles where the truth's RMS there is this part of the largest region's", 0, 1)
-        .param_string("inside_from", "truth",
-                      "what decides inside and outside for outside_ratio: truth (the regions that hold the truth's "
-                      "wrinkles) or a per-vertex scalar of the results (its wrinkled vertices)")
-        .param_float("mask_length", 0.5, "inside_from a property: the length its local RMS is taken over (the truths' units)", 1e-9, 1e9)
-        .param_float("mask_fraction", 0.1, "inside_from a property: a vertex is inside where that local RMS is this part of the largest", 0, 1)
-        .param_float("offset_length", 1.0, "inside_from a property: what counts as broad for outside_offset_ratio (the truths' units)", 1e-9, 1e9);
+    return mesh_region_wrinkles_params().declare(
+        NodeSpec("mesh.region_wrinkles", "4",
+                 "Results against truths per face region (forehead, glabella, crow's feet, ...): the kept depth (the "
+                 "least-squares slope through the origin) and the RMS error, each vertex weighted by its region "
+                 "weight; and the results' RMS outside the regions that hold the truth's wrinkles over their RMS "
+                 "inside them (outside_ratio: an offset over the whole face, or wrinkles in the wrong place, raise "
+                 "it). A result with more vertices than the truth (a subdivided target, whose input vertices keep "
+                 "their indices) is compared at the truth's vertices. With `subtract_first`, each later frame's change from "
+                 "the first (a neutral) is compared: the expression's own wrinkles, without the static ones both carry. "
+                 "With `inside_from` a property of the results (transfer.wrinkles' reference_wrinkle: where the "
+                 "reference has wrinkles), inside and outside are decided vertex by vertex where that field holds "
+                 "wrinkles (its local RMS over `mask_length` at least `mask_fraction` of its largest), not by region.")
+            .input(kMeshes, "the results, each with the property (e.g. transfer.wrinkles' frames)")
+            .input(kTruths, "the true wrinkles, frame by frame (e.g. face.wrinkles' coarse)")
+            .input(kModel, "the truths' face model (its 68 landmarks place the regions)")
+            .input(kNeutral, "the truths' neutral shape, where the regions are placed (default: the model's neutral)")
+            .output(kTable, "frame, region, kept, rms, truth_rms, result_rms, wrinkled (1: the truth's wrinkles are there)")
+            .output(kMetrics,
+                    "kept_REGION and rms_REGION over every frame (wrinkled regions only), outside_ratio_NNN and "
+                    "truth_outside_ratio_NNN (the truth's own, to read it against) per frame, outside_ratio_max, "
+                    "kept_wrinkled (over the wrinkled regions of every frame); with inside_from a property, "
+                    "inside_from_outside_ratio_NNN (that field's own: the reference's, what the transfer is to be read against), "
+                    "outside_offset_ratio_NNN and inside_from_outside_offset_ratio_NNN (the same of their parts broader than "
+                    "offset_length: an offset, not the fine texture)"));
   }
   void compute(ComputeContext& ctx) const override {
+    const MeshRegionWrinklesOptions o = mesh_region_wrinkles_params().read(ctx.params());
     const auto results = ctx.in(kMeshes), truths = ctx.in(kTruths);
     if (results->size() == 0) throw std::runtime_error("input 'meshes' is empty");
     if (results->size() != truths->size())
       throw std::runtime_error(fmt::format("input 'meshes' has {} frames, 'truths' {}", results->size(), truths->size()));
     const FaceRegions regions = regions_of(ctx);
-    const Params& p = ctx.params();
     auto table = std::make_shared<Table>();
     table->columns = {"frame", "region", "kept", "rms", "truth_rms", "result_rms", "wrinkled"};
     auto m = std::make_shared<Metrics>();
     RegionTotals totals(regions.names.size());
     double worst_ratio = 0;
-    const bool relative = p.get_bool("subtract_first");
+    const bool relative = o.subtract_first;
     if (relative && results->size() < 2) throw std::runtime_error("subtract_first: one frame only, nothing after the first to compare");
-    const std::string inside_from = p.get_string("inside_from");
+    const std::string inside_from = o.inside_from;
     const bool by_vertex = inside_from != "truth";
     const auto read = [&](size_t f) {
-      return read_frame(*results, *truths, f, p.get_string("property"), p.get_string("truth_property"), by_vertex ? inside_from : "");
+      return read_frame(*results, *truths, f, o.property, o.truth_property, by_vertex ? inside_from : "");
     };
     std::unique_ptr<VertexMask> mask;
     if (by_vertex)  // the truths' first frame, held: a frame may be read from the cache for this call alone
-      mask = std::make_unique<VertexMask>(*truths->item<Mesh>(0), p.get_float("mask_length"), p.get_float("offset_length"),
-                                          p.get_float("mask_fraction"));
+      mask = std::make_unique<VertexMask>(*truths->item<Mesh>(0), o.mask_length, o.offset_length, o.mask_fraction);
     const FrameFields first = relative ? read(0) : FrameFields{};
     for (size_t f = relative ? 1 : 0; f < results->size(); ++f) {
       FrameFields x = read(f);
@@ -166,7 +191,7 @@ class MeshRegionWrinklesNode final : public Node {
       if (x.truth.size() != regions.weights.rows())
         throw std::runtime_error(
             fmt::format("frame {}: the truth has {} vertices, the regions' face {}", f, x.truth.size(), regions.weights.rows()));
-      const RegionComparison c = compare_by_region(x.result, x.truth, regions, p.get_float("wrinkled_fraction"));
+      const RegionComparison c = compare_by_region(x.result, x.truth, regions, o.wrinkled_fraction);
       totals.add(f, c, *table);
       const auto [ratio, truth_ratio] = by_vertex ? mask->measure(f, x, *m) : std::pair{c.outside_ratio, c.truth_outside_ratio};
       m->set(fmt::format("outside_ratio_{:03d}", f), ratio);

@@ -1,17 +1,37 @@
 // Metrics utilities: summarise per-frame metrics over a sequence, and merge
 // several metrics values into one under prefixes.
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <cmath>
+#include <fmt/format.h>
 #include <limits>
 #include <map>
 
+#include "graph/api/param_binding.h"
 #include "graph/api/registry.h"
 #include "graph/api/types/metrics.h"
 #include "graph/api/types/sequence.h"
 
 namespace furrow {
+
+namespace {
+
+struct GatherMetricsOptions {
+  std::vector<std::string> stats = {"mean", "sd", "min", "max", "median"};
+  std::string bare = "";
+  bool per_frame = false;
+};
+
+const ParamBinding<GatherMetricsOptions>& gather_metrics_params() {
+  static const auto b =
+      ParamBinding<GatherMetricsOptions>()
+          .choices("stats", &GatherMetricsOptions::stats, {"mean", "sd", "min", "max", "median", "rms"}, "which statistics to report")
+          .choice("bare", &GatherMetricsOptions::bare, {"", "mean", "sd", "min", "max", "median", "rms"},
+                  "statistic also reported under the plain name ('' for none)")
+          .add("per_frame", &GatherMetricsOptions::per_frame, "also every frame's value as NAME_NNN (frame number, from 000)");
+  return b;
+}
+
+}  // namespace
 
 class GatherMetricsNode final : public Node {
   static constexpr In<Seq<Metrics>> kFrames{"frames"};
@@ -19,20 +39,17 @@ class GatherMetricsNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("metrics.gather", "3",
-                    "Summarises a sequence of per-frame metrics: for every name, its mean, sd, min, max, "
-                    "median or rms (root mean square) over the frames (as NAME_mean, NAME_sd, ...), plus `frames`; "
-                    "`bare` also reports one statistic under the plain NAME, and `per_frame` every frame's value "
-                    "(NAME_000, NAME_001, ...).")
-        .input(kFrames, "per-frame metrics")
-        .output(kMetrics, "the summary")
-        .param_choices("stats", {"mean", "sd", "min", "max", "median"}, {"mean", "sd", "min", "max", "median", "rms"},
-                       "which statistics to report")
-        .param_choice("bare", "", {"", "mean", "sd", "min", "max", "median", "rms"},
-                      "statistic also reported under the plain name ('' for none)")
-        .param_bool("per_frame", false, "also every frame's value as NAME_NNN (frame number, from 000)");
+    return gather_metrics_params().declare(
+        NodeSpec("metrics.gather", "3",
+                 "Summarises a sequence of per-frame metrics: for every name, its mean, sd, min, max, "
+                 "median or rms (root mean square) over the frames (as NAME_mean, NAME_sd, ...), plus `frames`; "
+                 "`bare` also reports one statistic under the plain NAME, and `per_frame` every frame's value "
+                 "(NAME_000, NAME_001, ...).")
+            .input(kFrames, "per-frame metrics")
+            .output(kMetrics, "the summary"));
   }
   void compute(ComputeContext& ctx) const override {
+    const GatherMetricsOptions o = gather_metrics_params().read(ctx.params());
     auto seq = ctx.in(kFrames);
     std::vector<std::string> order;
     std::map<std::string, std::vector<double>> by_name;
@@ -69,11 +86,11 @@ class GatherMetricsNode final : public Node {
         if (s == "rms") return rms;
         throw std::runtime_error(fmt::format("unknown statistic '{}' (mean, sd, min, max, median, rms)", s));
       };
-      const std::string& bare = ctx.params().get_string("bare");
+      const std::string& bare = o.bare;
       if (!bare.empty()) out->set(name, stat(bare));
-      for (auto& s : ctx.params().get_strings("stats")) out->set(name + "_" + s, stat(s));
+      for (auto& s : o.stats) out->set(name + "_" + s, stat(s));
     }
-    if (ctx.params().get_bool("per_frame"))
+    if (o.per_frame)
       for (size_t i = 0; i < seq->size(); ++i) {
         const auto frame = seq->item<Metrics>(i);  // held: its values are iterated
         for (auto& [name, v] : frame->values) out->set(fmt::format("{}_{:03d}", name, i), v);
@@ -122,6 +139,20 @@ static double named_metric(const Metrics& m, const std::string& name, const char
   throw std::runtime_error(fmt::format("param '{}': no metric '{}' (there are: {})", param, name, known));
 }
 
+namespace {
+
+struct SelectMetricsOptions {
+  std::vector<std::string> names = {};
+};
+
+const ParamBinding<SelectMetricsOptions>& select_metrics_params() {
+  static const auto b =
+      ParamBinding<SelectMetricsOptions>().add("names", &SelectMetricsOptions::names, "'name' or 'name=new_name' entries");
+  return b;
+}
+
+}  // namespace
+
 // The names a report promises (demo.yaml's metrics.json), out of the
 // prefixed names a pipeline produces.
 class SelectMetricsNode final : public Node {
@@ -130,17 +161,18 @@ class SelectMetricsNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("metrics.select", "1",
-                    "Picks metrics by name, optionally renaming them ('name' or 'name=new_name'), in the order given; "
-                    "a name that is not there is an error listing those that are.")
-        .input(kMetrics, "the metrics")
-        .output(kMetricsOut, "the picked metrics")
-        .param_strings("names", {}, "'name' or 'name=new_name' entries");
+    return select_metrics_params().declare(
+        NodeSpec("metrics.select", "1",
+                 "Picks metrics by name, optionally renaming them ('name' or 'name=new_name'), in the order given; "
+                 "a name that is not there is an error listing those that are.")
+            .input(kMetrics, "the metrics")
+            .output(kMetricsOut, "the picked metrics"));
   }
   void compute(ComputeContext& ctx) const override {
+    const SelectMetricsOptions o = select_metrics_params().read(ctx.params());
     auto in = ctx.in(kMetrics);
     auto out = std::make_shared<Metrics>();
-    for (const std::string& entry : ctx.params().get_strings("names")) {
+    for (const std::string& entry : o.names) {
       const auto eq = entry.find('=');
       const std::string name = entry.substr(0, eq), as = eq == std::string::npos ? name : entry.substr(eq + 1);
       out->set(as, named_metric(*in, name, "names"));
@@ -150,6 +182,24 @@ class SelectMetricsNode final : public Node {
 };
 FURROW_NODE(SelectMetricsNode);
 
+namespace {
+
+struct RatioMetricsOptions {
+  std::string name = "ratio";
+  std::string numerator = "";
+  std::string denominator = "";
+};
+
+const ParamBinding<RatioMetricsOptions>& ratio_metrics_params() {
+  static const auto b = ParamBinding<RatioMetricsOptions>()
+                            .add("name", &RatioMetricsOptions::name, "the ratio's name")
+                            .add("numerator", &RatioMetricsOptions::numerator, "the metric on top")
+                            .add("denominator", &RatioMetricsOptions::denominator, "the metric below");
+  return b;
+}
+
+}  // namespace
+
 // One measurement relative to another (Eq. 15's jitter over Eq. 14's): what
 // a figure's claim is stated in.
 class RatioMetricsNode final : public Node {
@@ -158,26 +208,38 @@ class RatioMetricsNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("metrics.ratio", "1",
-                    "One metric over another, as a metric of its own; a name that is not there is an error listing those "
-                    "that are, a zero denominator an error naming it.")
-        .input(kMetrics, "the metrics")
-        .output(kMetricsOut, "the ratio, named `name`")
-        .param_string("name", "ratio", "the ratio's name")
-        .param_string("numerator", "", "the metric on top")
-        .param_string("denominator", "", "the metric below");
+    return ratio_metrics_params().declare(
+        NodeSpec("metrics.ratio", "1",
+                 "One metric over another, as a metric of its own; a name that is not there is an error listing those "
+                 "that are, a zero denominator an error naming it.")
+            .input(kMetrics, "the metrics")
+            .output(kMetricsOut, "the ratio, named `name`"));
   }
   void compute(ComputeContext& ctx) const override {
+    const RatioMetricsOptions o = ratio_metrics_params().read(ctx.params());
     auto in = ctx.in(kMetrics);
-    const double top = named_metric(*in, ctx.params().get_string("numerator"), "numerator");
-    const double below = named_metric(*in, ctx.params().get_string("denominator"), "denominator");
-    if (below == 0) throw std::runtime_error("denominator '" + ctx.params().get_string("denominator") + "' is 0");
+    const double top = named_metric(*in, o.numerator, "numerator");
+    const double below = named_metric(*in, o.denominator, "denominator");
+    if (below == 0) throw std::runtime_error("denominator '" + o.denominator + "' is 0");
     auto out = std::make_shared<Metrics>();
-    out->set(ctx.params().get_string("name"), top / below);
+    out->set(o.name, top / below);
     ctx.out(kMetricsOut, std::move(out));
   }
 };
 FURROW_NODE(RatioMetricsNode);
+
+namespace {
+
+struct LargestMetricsOptions {
+  std::vector<std::string> largest = {};
+};
+
+const ParamBinding<LargestMetricsOptions>& largest_metrics_params() {
+  static const auto b = ParamBinding<LargestMetricsOptions>().add("largest", &LargestMetricsOptions::largest, "'new_name=a,b,...' entries");
+  return b;
+}
+
+}  // namespace
 
 // A worst case over several measurements of one thing (a gain's error on
 // the reference and after transfer): what a requirement is checked against.
@@ -187,23 +249,25 @@ class LargestMetricsNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("metrics.largest", "1",
-                    "New metrics, each the largest of several named ones: 'new_name=a,b,c' entries (e.g. "
-                    "region_gain_error=reference_gain_error,transferred_gain_error); a name that is not there is an "
-                    "error listing those that are.")
-        .input(kMetrics, "the metrics")
-        .output(kMetricsOut, "one metric per entry")
-        .param_strings("largest", {}, "'new_name=a,b,...' entries");
+    return largest_metrics_params().declare(
+        NodeSpec("metrics.largest", "1",
+                 "New metrics, each the largest of several named ones: 'new_name=a,b,c' entries (e.g. "
+                 "region_gain_error=reference_gain_error,transferred_gain_error); a name that is not there is an "
+                 "error listing those that are.")
+            .input(kMetrics, "the metrics")
+            .output(kMetricsOut, "one metric per entry"));
   }
   void infer(const Params& p, const FactsByPort&, FactsByPort&) const override {
-    for (const std::string& entry : p.get_strings("largest"))
+    const LargestMetricsOptions o = largest_metrics_params().read(p);
+    for (const std::string& entry : o.largest)
       if (entry.find('=') == std::string::npos || entry.find('=') == 0 || entry.back() == '=')
         throw std::invalid_argument(fmt::format("param 'largest': '{}' is not new_name=a,b,...", entry));
   }
   void compute(ComputeContext& ctx) const override {
+    const LargestMetricsOptions o = largest_metrics_params().read(ctx.params());
     auto in = ctx.in(kMetrics);
     auto out = std::make_shared<Metrics>();
-    for (const std::string& entry : ctx.params().get_strings("largest")) {
+    for (const std::string& entry : o.largest) {
       const auto eq = entry.find('=');
       double best = -std::numeric_limits<double>::infinity();
       size_t from = eq + 1;
@@ -220,6 +284,22 @@ class LargestMetricsNode final : public Node {
 };
 FURROW_NODE(LargestMetricsNode);
 
+namespace {
+
+struct AurocOptions {
+  std::string score = "novelty_score";
+  double threshold = 1;
+};
+
+const ParamBinding<AurocOptions>& auroc_params() {
+  static const auto b = ParamBinding<AurocOptions>()
+                            .add("score", &AurocOptions::score, "the metric compared")
+                            .add("threshold", &AurocOptions::threshold, "the decision threshold for the shares above it");
+  return b;
+}
+
+}  // namespace
+
 // metrics.auroc: how well one metric of each frame tells two sets apart.
 class AurocNode final : public Node {
   static constexpr In<Seq<Metrics>> kNegatives{"negatives"};
@@ -228,19 +308,20 @@ class AurocNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("metrics.auroc", "1",
-                    "How well a per-frame score tells positives (e.g. inputs outside what a model learned) from "
-                    "negatives (a test split): the area under the ROC curve (1: every positive above every negative; "
-                    "0.5: chance; ties count a half), and the share of each set above a threshold.")
-        .input(kNegatives, "frames that should score low")
-        .input(kPositives, "frames that should score high")
-        .output(kMetrics, "auroc, negatives_above (share of negatives above the threshold), positives_above, "
-                                      "negatives, positives")
-        .param_string("score", "novelty_score", "the metric compared")
-        .param_float("threshold", 1, "the decision threshold for the shares above it");
+    return auroc_params().declare(
+        NodeSpec("metrics.auroc", "1",
+                 "How well a per-frame score tells positives (e.g. inputs outside what a model learned) from "
+                 "negatives (a test split): the area under the ROC curve (1: every positive above every negative; "
+                 "0.5: chance; ties count a half), and the share of each set above a threshold.")
+            .input(kNegatives, "frames that should score low")
+            .input(kPositives, "frames that should score high")
+            .output(kMetrics,
+                    "auroc, negatives_above (share of negatives above the threshold), positives_above, "
+                    "negatives, positives"));
   }
   void compute(ComputeContext& ctx) const override {
-    const std::string name = ctx.params().get_string("score");
+    const AurocOptions o = auroc_params().read(ctx.params());
+    const std::string name = o.score;
     auto read = [&](const char* port) {
       auto seq = ctx.in<Sequence>(port);
       std::vector<double> v;
@@ -257,7 +338,7 @@ class AurocNode final : public Node {
     double wins = 0;
     for (double p : pos)
       for (double q : neg) wins += p > q ? 1 : p == q ? 0.5 : 0;
-    const double t = ctx.params().get_float("threshold");
+    const double t = o.threshold;
     auto above = [&](const std::vector<double>& v) {
       return double(std::count_if(v.begin(), v.end(), [&](double x) { return x > t; })) / double(v.size());
     };

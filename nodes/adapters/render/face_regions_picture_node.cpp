@@ -3,16 +3,16 @@
 // with its soft border blending into grey, and a legend beside the face; the
 // run page shows it with the other pictures.
 #include <fmt/format.h>
-
 #include <opencv2/imgproc.hpp>
 
 #include "base/geometry/mesh_arrays.h"
+#include "graph/api/param_binding.h"
 #include "graph/api/registry.h"
-#include "nodes/values/face_model_value.h"
-#include "nodes/stages/face_model/face_regions.h"
 #include "nodes/adapters/shared/image_value_conversion.h"
+#include "nodes/stages/face_model/face_regions.h"
 #include "nodes/stages/render/picture_settings.h"
 #include "nodes/stages/render/render.h"
+#include "nodes/values/face_model_value.h"
 #include "nodes/values/mesh.h"
 
 namespace furrow {
@@ -66,6 +66,22 @@ cv::Mat legend(const std::vector<std::string>& names, int height, double border_
 
 }  // namespace
 
+namespace {
+
+struct FaceRegionsPictureOptions {
+  int64_t width = 820;
+  int64_t height = 1024;
+};
+
+const ParamBinding<FaceRegionsPictureOptions>& face_regions_picture_params() {
+  static const auto b = ParamBinding<FaceRegionsPictureOptions>()
+                            .add("width", &FaceRegionsPictureOptions::width, "the face's picture width", 16, 8192)
+                            .add("height", &FaceRegionsPictureOptions::height, "the picture height", 16, 8192);
+  return b;
+}
+
+}  // namespace
+
 class FaceRegionsPictureNode final : public Node {
   static constexpr In<Mesh> kMesh{"mesh"};
   static constexpr In<FaceModelValue> kModel{"model"};
@@ -73,17 +89,17 @@ class FaceRegionsPictureNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("render.face_regions", "1",
-                    "Draws the named face regions that region gains scale (forehead, glabella, crows_feet_L/R, "
-                    "under_eye_L/R, nasolabial_L/R, cheek_L/R, chin) on a mesh, placed from its model's 68 landmarks: "
-                    "each core in its colour, the soft border blending to grey, with a legend beside the face.")
-        .input(kMesh, "the face (the model's topology, or a subdivision of it: the landmarks index its first vertices)")
-        .input(kModel, "its model: the 68 landmarks")
-        .output(kImage, "the face and the legend")
-        .param_int("width", 820, "the face's picture width", 16, 8192)
-        .param_int("height", 1024, "the picture height", 16, 8192);
+    return face_regions_picture_params().declare(
+        NodeSpec("render.face_regions", "1",
+                 "Draws the named face regions that region gains scale (forehead, glabella, crows_feet_L/R, "
+                 "under_eye_L/R, nasolabial_L/R, cheek_L/R, chin) on a mesh, placed from its model's 68 landmarks: "
+                 "each core in its colour, the soft border blending to grey, with a legend beside the face.")
+            .input(kMesh, "the face (the model's topology, or a subdivision of it: the landmarks index its first vertices)")
+            .input(kModel, "its model: the 68 landmarks")
+            .output(kImage, "the face and the legend"));
   }
   void compute(ComputeContext& ctx) const override {
+    const FaceRegionsPictureOptions opts = face_regions_picture_params().read(ctx.params());
     auto mesh = ctx.in(kMesh);
     const FaceModel& fm = ctx.in(kModel)->model;
     FaceRegions regions;
@@ -94,8 +110,8 @@ class FaceRegionsPictureNode final : public Node {
     }
     const Eigen::MatrixX3d colors = region_colors(regions);
     PictureSettings s;  // framed as render.mesh frames it: front, clay
-    s.width = int(ctx.params().get_int("width"));
-    s.height = int(ctx.params().get_int("height"));
+    s.width = int(opts.width);
+    s.height = int(opts.height);
     RenderOptions o = picture_options(s, mesh->mesh);
     o.vertex_rgb = &colors;
     const cv::Mat face = render_mesh(mesh->mesh, o);

@@ -2,40 +2,77 @@
 // sequence (e.g. a train/test split by frames), pick one frame, count frames.
 #include <fmt/format.h>
 
+#include "graph/api/param_binding.h"
 #include "graph/api/registry.h"
 #include "graph/api/types/basic.h"
 #include "graph/api/types/sequence.h"
 
 namespace furrow {
 
+namespace {
+
+struct RangeOptions {
+  int64_t count = 10;
+  double start = 0;
+  double step = 1;
+  double fps = 30;
+};
+
+const ParamBinding<RangeOptions>& range_params() {
+  static const auto b = ParamBinding<RangeOptions>()
+                            .add("count", &RangeOptions::count, "number of frames", 0, 1e9)
+                            .add("start", &RangeOptions::start, "first value")
+                            .add("step", &RangeOptions::step, "increment between frames")
+                            .add("fps", &RangeOptions::fps, "frame rate used for the frame times", 1e-6, 1e6);
+  return b;
+}
+
+}  // namespace
+
 class RangeNode final : public Node {
   static constexpr Out<Seq<Scalar>> kValues{"values"};
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("seq.range", "1", "A sequence of `count` numbers start, start+step, ...; frame times are index/fps.")
-        .output(kValues, "the numbers, one per frame")
-        .param_int("count", 10, "number of frames", 0, 1e9)
-        .param_float("start", 0, "first value")
-        .param_float("step", 1, "increment between frames")
-        .param_float("fps", 30, "frame rate used for the frame times", 1e-6, 1e6);
+    return range_params().declare(
+        NodeSpec("seq.range", "1", "A sequence of `count` numbers start, start+step, ...; frame times are index/fps.")
+            .output(kValues, "the numbers, one per frame"));
   }
   void infer(const Params& p, const FactsByPort&, FactsByPort& out) const override {
-    out["values"].frames = size_t(p.get_int("count"));
+    const RangeOptions o = range_params().read(p);
+    out["values"].frames = size_t(o.count);
   }
   void compute(ComputeContext& ctx) const override {
-    const Params& p = ctx.params();
-    auto n = size_t(p.get_int("count"));
+    const RangeOptions o = range_params().read(ctx.params());
+    auto n = size_t(o.count);
     std::vector<ValuePtr> items;
     std::vector<double> times;
     for (size_t i = 0; i < n; ++i) {
-      items.push_back(std::make_shared<Scalar>(p.get_float("start") + double(i) * p.get_float("step")));
-      times.push_back(double(i) / p.get_float("fps"));
+      items.push_back(std::make_shared<Scalar>(o.start + double(i) * o.step));
+      times.push_back(double(i) / o.fps);
     }
     ctx.out(kValues, std::make_shared<Sequence>("scalar", std::move(items), std::move(times)));
   }
 };
 FURROW_NODE(RangeNode);
+
+namespace {
+
+struct SliceOptions {
+  int64_t start = 0;
+  int64_t stop = -1;
+  int64_t step = 1;
+};
+
+const ParamBinding<SliceOptions>& slice_params() {
+  static const auto b = ParamBinding<SliceOptions>()
+                            .add("start", &SliceOptions::start, "first frame", 0, 1e12)
+                            .add("stop", &SliceOptions::stop, "one past the last frame; -1 for the end", -1, 1e12)
+                            .add("step", &SliceOptions::step, "take every step-th frame", 1, 1e12);
+  return b;
+}
+
+}  // namespace
 
 class SliceNode final : public Node {
   static constexpr In<Seq<AnyValue>> kFrames{"frames"};
@@ -43,31 +80,29 @@ class SliceNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("seq.slice", "1",
-                    "Frames start, start+step, ... before stop (Python slice rules; stop -1 = to the end). "
-                    "Two slices make a train/test split by frames.")
-        .input(kFrames, "the sequence to slice")
-        .output(kFramesOut, "the selected frames, in order, with their times")
-        .param_int("start", 0, "first frame", 0, 1e12)
-        .param_int("stop", -1, "one past the last frame; -1 for the end", -1, 1e12)
-        .param_int("step", 1, "take every step-th frame", 1, 1e12);
+    return slice_params().declare(NodeSpec("seq.slice", "1",
+                                           "Frames start, start+step, ... before stop (Python slice rules; stop -1 = to the end). "
+                                           "Two slices make a train/test split by frames.")
+                                      .input(kFrames, "the sequence to slice")
+                                      .output(kFramesOut, "the selected frames, in order, with their times"));
   }
   void infer(const Params& p, const FactsByPort& in, FactsByPort& out) const override {
+    const SliceOptions o = slice_params().read(p);
     auto it = in.find("frames");
     if (it == in.end()) return;
     StaticFacts f = it->second;
     if (f.frames) {
-      const size_t start = size_t(p.get_int("start")), step = size_t(p.get_int("step"));
-      const size_t stop = p.get_int("stop") < 0 ? *f.frames : std::min(*f.frames, size_t(p.get_int("stop")));
+      const size_t start = size_t(o.start), step = size_t(o.step);
+      const size_t stop = o.stop < 0 ? *f.frames : std::min(*f.frames, size_t(o.stop));
       f.frames = stop > start ? (stop - start + step - 1) / step : 0;
     }
     out["frames"] = f;
   }
   void compute(ComputeContext& ctx) const override {
+    const SliceOptions o = slice_params().read(ctx.params());
     auto in = ctx.in(kFrames);
-    const Params& p = ctx.params();
-    size_t start = size_t(p.get_int("start")), step = size_t(p.get_int("step"));
-    size_t stop = p.get_int("stop") < 0 ? in->size() : std::min(in->size(), size_t(p.get_int("stop")));
+    size_t start = size_t(o.start), step = size_t(o.step);
+    size_t stop = o.stop < 0 ? in->size() : std::min(in->size(), size_t(o.stop));
     auto out = std::make_shared<Sequence>();
     out->elem_type = in->elem_type;
     for (size_t i = start; i < stop; i += step) {
@@ -79,20 +114,33 @@ class SliceNode final : public Node {
 };
 FURROW_NODE(SliceNode);
 
+namespace {
+
+struct ItemOptions {
+  int64_t index = 0;
+};
+
+const ParamBinding<ItemOptions>& item_params() {
+  static const auto b = ParamBinding<ItemOptions>().add("index", &ItemOptions::index, "which frame", -1e12, 1e12);
+  return b;
+}
+
+}  // namespace
+
 class ItemNode final : public Node {
   static constexpr In<Seq<AnyValue>> kFrames{"frames"};
   static constexpr Out<AnyValue> kItem{"item"};
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("seq.item", "1", "One frame of a sequence, by index (negative counts from the end).")
-        .input(kFrames, "the sequence")
-        .output(kItem, "the frame")
-        .param_int("index", 0, "which frame", -1e12, 1e12);
+    return item_params().declare(NodeSpec("seq.item", "1", "One frame of a sequence, by index (negative counts from the end).")
+                                     .input(kFrames, "the sequence")
+                                     .output(kItem, "the frame"));
   }
   void compute(ComputeContext& ctx) const override {
+    const ItemOptions o = item_params().read(ctx.params());
     auto in = ctx.in(kFrames);
-    const int64_t n = int64_t(in->size()), i = ctx.params().get_int("index");
+    const int64_t n = int64_t(in->size()), i = o.index;
     const int64_t k = i < 0 ? n + i : i;
     if (k < 0 || k >= n) throw std::runtime_error("index " + std::to_string(i) + " is outside the " + std::to_string(n) + " frames");
     ctx.out(kItem, in->at(size_t(k)));

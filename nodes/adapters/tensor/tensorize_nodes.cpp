@@ -1,17 +1,17 @@
 // tensor.from_frame, tensor.from_mesh, tensor.to_mesh: wrinkle maps.
 #include <fmt/format.h>
 
-
-#include "graph/api/hash.h"
-#include "graph/api/registry.h"
-#include "nodes/values/float_map.h"
-#include "nodes/values/mesh.h"
-#include "graph/api/types/metrics.h"
-#include "nodes/values/face_frame_value.h"
 #include "base/geometry/kept_depth.h"
+#include "graph/api/hash.h"
+#include "graph/api/param_binding.h"
+#include "graph/api/registry.h"
+#include "graph/api/types/metrics.h"
 #include "nodes/adapters/shared/shared_fit.h"
 #include "nodes/stages/tensorize/uv_fit.h"
 #include "nodes/stages/tensorize/uv_map.h"
+#include "nodes/values/face_frame_value.h"
+#include "nodes/values/float_map.h"
+#include "nodes/values/mesh.h"
 #include "nodes/values/mesh_properties.h"
 
 namespace furrow {
@@ -116,6 +116,19 @@ class MeshToMapNode final : public Node {
 };
 FURROW_NODE(MeshToMapNode);
 
+namespace {
+
+struct MapToMeshOptions {
+  std::string property = "displacement";
+};
+
+const ParamBinding<MapToMeshOptions>& map_to_mesh_params() {
+  static const auto b = ParamBinding<MapToMeshOptions>().add("property", &MapToMeshOptions::property, "name of the property written");
+  return b;
+}
+
+}  // namespace
+
 class MapToMeshNode final : public Node {
   static constexpr In<Mesh> kMesh{"mesh"};
   static constexpr In<FloatMap> kMap{"map"};
@@ -123,15 +136,16 @@ class MapToMeshNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("tensor.to_mesh", "1",
-                    "Samples a UV map at the mesh's corner UVs (bilinear, averaged over a vertex's corners) into a "
-                    "per-vertex scalar property.")
-        .input(kMesh, "the mesh, with UVs")
-        .input(kMap, "the map (channel 0)")
-        .output(kMeshOut, "the mesh with the property")
-        .param_string("property", "displacement", "name of the property written");
+    return map_to_mesh_params().declare(
+        NodeSpec("tensor.to_mesh", "1",
+                 "Samples a UV map at the mesh's corner UVs (bilinear, averaged over a vertex's corners) into a "
+                 "per-vertex scalar property.")
+            .input(kMesh, "the mesh, with UVs")
+            .input(kMap, "the map (channel 0)")
+            .output(kMeshOut, "the mesh with the property"));
   }
   void compute(ComputeContext& ctx) const override {
+    const MapToMeshOptions o = map_to_mesh_params().read(ctx.params());
     auto mesh = ctx.in(kMesh);
     auto map = ctx.in(kMap);
     std::vector<float> ch0(size_t(map->height) * size_t(map->width));
@@ -139,7 +153,7 @@ class MapToMeshNode final : public Node {
       for (int x = 0; x < map->width; ++x) ch0[size_t(y) * size_t(map->width) + size_t(x)] = map->at(y, x);
     const Eigen::VectorXd v = sample_map(mesh->mesh, ch0, map->height, map->width);
     auto out = std::make_shared<Mesh>(*mesh);
-    auto h = out->add_scalar_property(ctx.params().get_string("property"));
+    auto h = out->add_scalar_property(o.property);
     for (auto vh : out->mesh.vertices()) out->mesh.property(h, vh) = v[vh.idx()];
     ctx.out(kMeshOut, std::move(out));
   }

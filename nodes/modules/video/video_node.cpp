@@ -1,14 +1,33 @@
 // video.encode: a sequence of images (per-frame renders) as a video.
 #include <fmt/format.h>
 
+#include "graph/api/param_binding.h"
 #include "graph/api/registry.h"
-#include "nodes/values/image.h"
 #include "graph/api/types/sequence.h"
-#include "nodes/values/video.h"
 #include "nodes/adapters/shared/image_value_conversion.h"
 #include "nodes/stages/video/video_encoding.h"
+#include "nodes/values/image.h"
+#include "nodes/values/video.h"
 
 namespace furrow {
+
+namespace {
+
+struct VideoEncodeOptions {
+  double fps = 0;
+  int64_t quality = 90;
+};
+
+const ParamBinding<VideoEncodeOptions>& video_encode_params() {
+  static const auto b =
+      ParamBinding<VideoEncodeOptions>()
+          .add("fps", &VideoEncodeOptions::fps, "frames per second (0: from the sequence's frame times, else 30)", 0, 1000)
+          .add("quality", &VideoEncodeOptions::quality, "JPEG quality of OpenCV's own writer (used where OpenCV has no FFmpeg backend)", 1,
+               100);
+  return b;
+}
+
+}  // namespace
 
 class VideoEncodeNode final : public Node {
   static constexpr In<Seq<Image>> kImages{"images"};
@@ -16,17 +35,17 @@ class VideoEncodeNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("video.encode", "1",
-                    "Encodes a sequence of images of one size as a Motion-JPEG AVI (through OpenCV's FFmpeg backend, "
-                    "else its own writer; plays back with OpenCV, ffmpeg or VLC; the same bytes for the same frames).")
-        .input(kImages, "the frames, in order")
-        .output(kVideo, "the video (exports as .avi)")
-        .param_float("fps", 0, "frames per second (0: from the sequence's frame times, else 30)", 0, 1000)
-        .param_int("quality", 90, "JPEG quality of OpenCV's own writer (used where OpenCV has no FFmpeg backend)", 1, 100);
+    return video_encode_params().declare(
+        NodeSpec("video.encode", "1",
+                 "Encodes a sequence of images of one size as a Motion-JPEG AVI (through OpenCV's FFmpeg backend, "
+                 "else its own writer; plays back with OpenCV, ffmpeg or VLC; the same bytes for the same frames).")
+            .input(kImages, "the frames, in order")
+            .output(kVideo, "the video (exports as .avi)"));
   }
   void compute(ComputeContext& ctx) const override {
+    const VideoEncodeOptions o = video_encode_params().read(ctx.params());
     auto seq = ctx.in(kImages);
-    double fps = ctx.params().get_float("fps");
+    double fps = o.fps;
     if (fps == 0) {
       fps = 30;
       if (seq->times.size() >= 2 && seq->times.back() > seq->times.front())
@@ -42,7 +61,7 @@ class VideoEncodeNode final : public Node {
       return m;
     };
     try {
-      v->avi = encode_mjpeg_avi(seq->size(), frame_at, fps, ctx.work_dir() / "encoding.avi", int(ctx.params().get_int("quality")));
+      v->avi = encode_mjpeg_avi(seq->size(), frame_at, fps, ctx.work_dir() / "encoding.avi", int(o.quality));
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(fmt::format("input 'images': {}", e.what()));
     }
