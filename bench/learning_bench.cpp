@@ -73,10 +73,11 @@ class BusyCore {
 };
 
 double vae_rate(int size, const char* loss, int threads) {
-  VaeTrainOptions o;
+  VaeTrainOptions o;  // the paper's network (no linear path), as measured before the defaults moved
   o.loss = loss;
   o.arch.size = size;
   o.arch.dropout = 0;
+  o.arch.linear_path = false;
   o.epochs = 6;  // the median of epochs 2-6
   o.batch = 6;
   o.threads = threads;
@@ -88,8 +89,9 @@ double vae_rate(int size, const char* loss, int threads) {
 
 int main(int argc, char** argv) {
   if (argc == 3 && std::string(argv[1]) == "--vae-parameters") {
-    VaeArchitecture a;
+    VaeArchitecture a;  // the paper's network, which bench/vae_vs_pytorch.py builds
     a.size = std::atoi(argv[2]);
+    a.linear_path = false;
     std::printf("%lld\n", static_cast<long long>(vae_parameter_count(a)));
     return 0;
   }
@@ -98,7 +100,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   const int jobs = argc > 1 ? std::atoi(argv[1]) : int(std::max(1u, std::thread::hardware_concurrency()));
-  std::printf("learning benchmarks: VAE batch 6, edge loss (Eq. 8), default architecture; threads = libtorch intra-op threads\n");
+  std::printf("learning benchmarks: VAE batch 6, edge loss (Eq. 8), the paper's architecture; threads = libtorch intra-op threads\n");
   std::printf("'one core busy': another process spins on one core for the whole measurement\n\n");
   std::printf("%6s %8s %12s %16s %8s\n", "size", "threads", "idle maps/s", "one busy maps/s", "ratio");
   std::vector<int> thread_counts = {1};
@@ -122,6 +124,7 @@ int main(int argc, char** argv) {
     for (int i = 0; i < x.size(); ++i) x.data()[i] = n01(rng);
     for (int i = 0; i < z.size(); ++i) z.data()[i] = n01(rng);
     WenTrainOptions o;
+    o.arch.hidden = 1024, o.arch.layers = 4, o.arch.dropout = 0.2, o.batch = 12;  // the paper's, as printed
     o.epochs = 4;  // the median of epochs 2-4
     o.threads = jobs;
     const TrainedWen w = train_wen(x, z, o);

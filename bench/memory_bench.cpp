@@ -65,7 +65,8 @@ VaeTrainOptions options(int size, bool paper) {
   o.batch = 6;
   o.threads = 1;
   if (paper) {  // graphs/paper.yaml's VAE
-    o.arch.dropout = 0.2, o.map_encoding = "linear", o.learning_rate = 1e-4;
+    o.arch.dropout = 0.2, o.arch.linear_path = false, o.map_encoding = "linear", o.learning_rate = 1e-4;
+    o.kl_weight = 1, o.kl_warmup = 0;
   } else {
     // The learning graphs' VAE with its linear path, narrower and at batch
     // 32 so an epoch over 4,000 maps takes a minute or two (at 256² the

@@ -9,8 +9,11 @@
 # and the stage libraries (nodes/stages/<stage>/) form no cycle, a module
 # includes no other module, libtorch (<torch/...>) is included only by the
 # learning stage and module, and every source under nodes/ sits in one of its
-# four layers. tests/ and bench/ may include anything. Exit 1 listing each
-# include that breaks the rule.
+# four layers. tests/ and bench/ may include anything. And params are the
+# engine's business: a node under nodes/ or plugins/ binds its params to an
+# options struct (graph/api/param_binding.h) and never declares or reads one
+# by name (NodeSpec::param_*, Params::get_*). Exit 1 listing each include or
+# param access that breaks the rule.
 #
 #   scripts/check-layers.sh [ROOT]
 #   scripts/check-layers.sh --self-test   # a tree with a crossing of each kind and a cycle fails, naming them
@@ -34,11 +37,12 @@ if [ "${1:-}" = "--self-test" ]; then
   printf '#include <torch/torch.h>\n' > "$dir/nodes/adapters/mesh/t.cpp"          # libtorch outside learning
   printf '#include "nodes/adapters/mesh/x.h"\n' > "$dir/plugins/p/n.cpp"           # a plugin on an adapter
   printf 'int x;\n' > "$dir/nodes/stray/s.cpp"                                   # a file in no layer
+  printf 's.param_int("n", 1, "doc");\nint n = ctx.params().get_int("n");\n' > "$dir/nodes/adapters/mesh/p.cpp"  # params by name
   out=$("$0" "$dir") && { echo "self-test: crossings passed"; exit 1; }
-  n=$(echo "$out" | grep -c ' includes \|in no layer')
-  [ "$n" -eq 12 ] || { echo "self-test: $n of 12 crossings named: $out"; exit 1; }
+  n=$(echo "$out" | grep -c ' includes \|in no layer\|by name')
+  [ "$n" -eq 14 ] || { echo "self-test: $n of 14 crossings named: $out"; exit 1; }
   echo "$out" | grep -q 'in a cycle' || { echo "self-test: the cycle not named: $out"; exit 1; }
-  echo "self-test: the 12 crossings and the cycle named"
+  echo "self-test: the 14 crossings and the cycle named"
   exit 0
 fi
 root=${1:-$(dirname "$0")/..}
@@ -83,6 +87,11 @@ for f in $(find base graph nodes plugins runner \( -name '*.h' -o -name '*.cpp' 
       report "only the learning stage and module include libtorch: $f:$n includes torch"
     done ;;
   esac
+  case "$f" in nodes/*|plugins/*)
+    for n in $(grep -nE '\.param_(bool|int|float|string|choice|choices|path|floats|strings)\(|\.get_(bool|int|float|string|strings|floats)\("' "$f" | cut -d: -f1); do
+      report "a node declares or reads a param by name (bind it: graph/api/param_binding.h): $f:$n"
+    done ;;
+  esac
   [ "$ok" = "*" ] && continue
   for inc in $(sed -n 's/^#include "\([^"]*\)".*/\1/p' "$f"); do
     case "$inc" in */*) ;; *) continue ;; esac  # generated headers (build_info.h) and same-folder names
@@ -105,4 +114,4 @@ if [ -n "$bad" ]; then
   echo "includes across the layers:$bad"
   exit 1
 fi
-echo "every file under base, graph, nodes, plugins and runner includes only its own layer and those below it"
+echo "every file under base, graph, nodes, plugins and runner includes only its own layer and those below it; no node reads a param by name"

@@ -101,3 +101,22 @@ TEST_F(Engine, APortHandleDeclaresTheTypeItsValueClassRegisters) {
   for (const char* t : {Scalar::kType, Matrix::kType, Table::kType}) EXPECT_TRUE(Registry::global().has_value_type(t)) << t;
   EXPECT_EQ(Scalar().type_name(), Scalar::kType);
 }
+
+// A param filled by a var left null takes the node's own default, so a
+// graph's knob can pass a default through without writing it a second time;
+// setting the var gives the param its value. A null written in the node
+// itself is an error (a value left out), as the invalid-graph corpus checks.
+TEST_F(Engine, AVarLeftNullPassesTheNodesDefaultThrough) {
+  const fs::path file = dir.write("g.yaml", R"(vars:
+  offset: ~
+nodes:
+  numbers: {type: test.count_up, params: {count: 6}}
+  squares: {type: test.square, foreach: x, in: {x: numbers.values}, params: {offset: "${offset}"}}
+  total: {type: test.sum_all, in: {values: squares.y}}
+)");
+  GraphRun defaulted(file, cache());
+  EXPECT_EQ(value_cast<Scalar>(defaulted.value("total", "sum"))->value, 55);  // test.square's offset defaults to 0
+  EXPECT_EQ(defaulted.plan.nodes[defaulted.index("squares")].def->params.get_float("offset"), 0);
+  GraphRun set(file, dir.path / "cache2", {}, {"offset=0.5"});
+  EXPECT_EQ(value_cast<Scalar>(set.value("total", "sum"))->value, 55 + 6 * 0.5);
+}

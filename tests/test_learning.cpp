@@ -52,8 +52,13 @@ MapSet stripe_maps(int n, int size, uint64_t seed) {
   return s;
 }
 
+// The paper's small network (no linear path, dropout 0.2, KL weight 1 from
+// the start), set here whatever the library's defaults are.
 VaeTrainOptions tiny_vae(int size) {
   VaeTrainOptions o;
+  o.arch.linear_path = false;
+  o.arch.dropout = 0.2;
+  o.kl_weight = 1, o.kl_warmup = 0;
   o.arch.size = size;
   o.arch.latent = 8;
   o.arch.base_channels = 4;
@@ -68,7 +73,8 @@ VaeTrainOptions tiny_vae(int size) {
 
 TEST(Vae, ShapesThroughTheNetworkAtSeveralSizes) {
   for (int size : {8, 64, 128, 256}) {
-    VaeArchitecture a;
+    VaeArchitecture a;  // the paper's network: its output goes through tanh
+    a.linear_path = false;
     a.size = size;
     a.latent = 16;
     a.base_channels = 2;
@@ -137,7 +143,7 @@ TEST(Vae, ParameterCountOfASmallArchitectureByHand) {
   // transposed conv 2->1 k5 (50 + 1). bench/vae_vs_pytorch.py checks the
   // Python network against this count.
   VaeArchitecture a;
-  a.size = 8, a.latent = 4, a.base_channels = 2, a.max_channels = 8;
+  a.size = 8, a.latent = 4, a.base_channels = 2, a.max_channels = 8, a.linear_path = false;
   EXPECT_EQ(vae_parameter_count(a), 52 + 4 + 132 + 132 + 160 + 4 + 51);
 }
 
@@ -405,6 +411,8 @@ TEST(Vae, LatentsDoNotDependOnTheThreadSettingsTheCallerLeft) {
   o.arch.size = 64;
   o.epochs = 1;
   o.arch.dropout = 0;
+  o.arch.linear_path = false;
+  o.kl_weight = 1, o.kl_warmup = 0, o.learning_rate = 1e-4;
   const TrainedVae v = train_vae(maps, o);
   using BlasSetter = void (*)(int);
   const auto set_blas = reinterpret_cast<BlasSetter>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
@@ -527,6 +535,8 @@ TEST(Wen, LearnsALinearMapAndIsDeterministic) {
   WenTrainOptions o;
   o.arch.hidden = 64;
   o.arch.layers = 2;
+  o.arch.dropout = 0.2;
+  o.batch = 12;
   o.epochs = 30;
   o.seed = 3;
   const TrainedWen w = train_wen(x, z, o);

@@ -382,7 +382,7 @@ const char* kLearned = R"(nodes:
   maps: {type: tensor.from_frame, foreach: frame, in: {frame: fitted.frame, topology: ingest.topology}, params: {size: 32}}
   vae: {type: vae.train, in: {maps: maps.map}, params: {epochs: 3, batch: 4, latent: 8, base_channels: 4, max_channels: 16}}
   wen: {type: wen.train, in: {vae: vae.model, frames: fitted.frame, maps: maps.map},
-        params: {epochs: 40, batch: 4, hidden: 32, layers: 2, dropout: 0, age_input: off}}
+        params: {epochs: 40, batch: 4, hidden: 32, layers: 2, dropout: 0, identity_noise: 0, age_input: off}}
   predict: {type: wen.predict, foreach: frame, in: {vae: vae.model, wen: wen.model, frame: fitted.frame}}
   first: {type: seq.item, in: {frames: fitted.frame}, params: {index: 0}}
   samples: {type: wen.sample, in: {vae: vae.model, wen: wen.model, frame: first.item}, params: {count: 4, sigma: 0.5, seed: 7}}

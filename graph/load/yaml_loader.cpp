@@ -24,6 +24,11 @@ namespace fs = std::filesystem;
 namespace furrow {
 
 namespace {
+// The tag a var's null value carries where it fills a param (see type_params).
+constexpr const char* kVarLeftNull = "!furrow-var-left-null";
+}  // namespace
+
+namespace {
 
 // m[k], or an undefined (but valid) node: yaml-cpp throws when a missing
 // child is assigned to another node.
@@ -294,6 +299,7 @@ class Loader {
       // tenfold a line ("b: [${a}, ${a}, ...]"), as aliases do.
       if (!spend(expanded_size(*v, budget() + 1), file)) return YAML::Node("");
       YAML::Node out = YAML::Clone(*v);
+      if (out.IsNull()) out.SetTag(kVarLeftNull);  // the param it fills takes the node's default
       return out;
     }
     std::string result;
@@ -705,6 +711,11 @@ class Loader {
     }
     for (auto& p : spec.params()) {
       auto it = given.find(p.name);
+      // A var left null (`vae_epochs: ~`, used as "${vae_epochs}") gives the
+      // param its default: a graph's knob can pass a node's default through
+      // without writing it a second time. A null written in the node itself
+      // (`size:`) is still an error: a value left out by mistake.
+      if (it != given.end() && it->second.first.IsNull() && it->second.first.Tag() == kVarLeftNull && p.default_value) it = given.end();
       if (it == given.end()) {
         if (!complete) continue;
         if (p.default_value) nd.params.set(p.name, *p.default_value);

@@ -26,16 +26,19 @@ vars:
   age_min: 35
   age_max: 65
   loss: edge             # edge (Eq. 8) | l1 (Eq. 7)
-  map_encoding: asinh    # asinh (companded, see vae.train) | linear (the paper: the displacement values)
+  # The knobs below left ~ (null) give vae.train's and wen.train's own
+  # defaults (furrow describe vae.train), which are what these graphs train
+  # with; set one (an include's vars:, --set vae_epochs=20) to change it.
+  map_encoding: ~    # asinh (companded, see vae.train) | linear (the paper: the displacement values)
   # The paper's network plus a linear path started at the training maps'
   # principal components (vae.train's linear_path; paper.yaml: off).
   # Measured at 128² on 4 subjects x 12 s: the vertex-domain kept depth of
   # the VAE 0.13 -> 0.47 at 40 epochs, and 0.47 already at 10; on the
   # demo's 3 x 24 s, 0.81 at 15; on 3 x 36 s 0.87 at 10, 0.86 at 15.
-  vae_linear_path: true
-  vae_epochs: 12
-  vae_batch: 6
-  vae_channels: 16
+  vae_linear_path: ~
+  vae_epochs: ~
+  vae_batch: ~
+  vae_channels: ~
   # A CPU budget is a few thousand VAE steps where the paper had ~200,000.
   # Measured on the default data (128², 12 epochs): with the paper's lr
   # 1e-4, dropout 0.2 and KL weight 1 the posterior collapses onto the
@@ -45,10 +48,10 @@ vars:
   # path the VAE starts at the principal components' reconstruction, and
   # 10 epochs keep as much depth as 40. graphs/paper.yaml sets the
   # paper's values.
-  vae_learning_rate: 1e-3
-  vae_dropout: 0
-  kl_weight: 1e-4
-  kl_warmup: 4
+  vae_learning_rate: ~
+  vae_dropout: ~
+  kl_weight: ~
+  kl_warmup: ~
   # The WEN: the paper's 4 × 1024 layers with dropout 0.2 and batch 12
   # overshoot (measured on the demo's data: predicted wrinkles deeper than
   # the truth in the wrong places, RMS error above the zero map's, even on
@@ -58,20 +61,20 @@ vars:
   # 2 × 512: 0.69 with a larger error; on 3 × 36 s 0.76). A cosine schedule
   # or an ensemble (wen_schedule, wen_ensemble) lowers the error a little
   # and keeps less depth. graphs/paper.yaml sets the paper's.
-  wen_epochs: 1000
-  wen_batch: 32
-  wen_layers: 3
-  wen_hidden: 256
-  wen_dropout: 0
+  wen_epochs: ~
+  wen_batch: ~
+  wen_layers: ~
+  wen_hidden: ~
+  wen_dropout: ~
   # Noise on the identity inputs (wen.train's identity_noise, standardised
   # units): with 20 training people the network otherwise tells them apart by
   # directions of identity no new face shares. Measured on identities.yaml
   # (identities fitted on the whole face): 0.5 keeps captured faces' depth
   # 0.86 (0: 0.82), pattern correlation 0.82 (0.79), age ratio 0.81-0.94
   # (0.71-0.91); faces never captured 0.80 either way.
-  wen_identity_noise: 0.5
-  wen_schedule: constant
-  wen_ensemble: 1
+  wen_identity_noise: ~
+  wen_schedule: ~
+  wen_ensemble: ~
 
 include:
   data:

@@ -1,35 +1,73 @@
 // bilinear.fit_identity (one identity per subject over all its frames) and
 // bilinear.fit (per frame: the expression for that identity, or both vectors
 // when each frame is fitted on its own).
-#include <fmt/format.h>
-
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <atomic>
+#include <fmt/format.h>
 #include <map>
+#include <tbb/parallel_for.h>
 
+#include "graph/api/param_binding.h"
 #include "graph/api/registry.h"
 #include "graph/api/types/metrics.h"
 #include "graph/api/types/sequence.h"
-#include "nodes/values/bilinear_value.h"
 #include "nodes/stages/bilinear/fit.h"
+#include "nodes/values/bilinear_value.h"
 #include "nodes/values/face_frame_value.h"
 
 namespace furrow {
 
 namespace {
 
-// The fitting params both nodes take.
-NodeSpec& fit_params(NodeSpec& spec) {
-  return spec.param_choice("markers", "landmarks", {"landmarks", "dense", "all"},
-                           "fit on the model's landmark vertices, on about 1,000 vertices spread over the face (dense: "
-                           "the shape the landmarks miss, with a sixth of all's vertices on the procedural face), or on all")
-      .param_float("marker_noise", 0.03, "expected RMS error of a marker coordinate, model units (sets the prior's weight; 0: no prior)",
-                   0, 1e6)
-      .param_float("identity_prior", 1, "multiplies the identity prior's weight", 0, 1e6)
-      .param_float("expression_prior", 1, "multiplies the expression prior's weight", 0, 1e6)
-      .param_int("iterations", 200, "most iterations", 1, 10000);
+// The fitting params both nodes take (fit_options() turns them into the
+// fit's FitOptions, whose markers are vertex indices).
+struct FitParams {
+  std::string markers = "landmarks";
+  double marker_noise = 0.03;
+  double identity_prior = 1;
+  double expression_prior = 1;
+  int iterations = 200;
+};
+
+const ParamBinding<FitParams>& fit_params() {
+  using P = FitParams;
+  static const auto b = ParamBinding<P>()
+                            .choice("markers", &P::markers, {"landmarks", "dense", "all"},
+                                    "fit on the model's landmark vertices, on about 1,000 vertices spread over the face (dense: "
+                                    "the shape the landmarks miss, with a sixth of all's vertices on the procedural face), or on all")
+                            .add("marker_noise", &P::marker_noise,
+                                 "expected RMS error of a marker coordinate, model units (sets the prior's weight; 0: no prior)", 0, 1e6)
+                            .add("identity_prior", &P::identity_prior, "multiplies the identity prior's weight", 0, 1e6)
+                            .add("expression_prior", &P::expression_prior, "multiplies the expression prior's weight", 0, 1e6)
+                            .add("iterations", &P::iterations, "most iterations", 1, 10000);
+  return b;
+}
+
+// bilinear.fit_identity's own param, after the fitting ones.
+struct IdentityFramesOption {
+  int identity_frames = 0;
+};
+
+const ParamBinding<IdentityFramesOption>& identity_frames_params() {
+  static const auto b = ParamBinding<IdentityFramesOption>().add(
+      "identity_frames", &IdentityFramesOption::identity_frames,
+      "after the markers' fit, each subject's identity solved again on about 1,000 vertices spread over the "
+      "face (markers dense) over its this many most neutral frames (0: markers only); for captures in the "
+      "model's topology, whose landmarks leave most of the face's shape unseen",
+      0, 1000);
+  return b;
+}
+
+// bilinear.fit's own param, before the fitting ones.
+struct IdentitySourceOption {
+  std::string identity = "subject";
+};
+
+const ParamBinding<IdentitySourceOption>& identity_source_params() {
+  static const auto b = ParamBinding<IdentitySourceOption>().choice(
+      "identity", &IdentitySourceOption::identity, {"subject", "frame"},
+      "subject: the frame's subject identity (bilinear.fit_identity) | frame: fit one for this frame");
+  return b;
 }
 
 // About 1,000 vertices spread over the face: every k-th (the models'
@@ -42,20 +80,21 @@ std::vector<int> dense_markers(int vertices) {
 }
 
 FitOptions fit_options(const ComputeContext& ctx, const BilinearModelValue& bm) {
+  const FitParams p = fit_params().read(ctx.params());
   FitOptions o;
   o.identity_markers = dense_markers(bm.model.vertices);
-  if (ctx.params().get_string("markers") == "dense") {
+  if (p.markers == "dense") {
     o.markers = o.identity_markers;
-  } else if (ctx.params().get_string("markers") == "landmarks") {
+  } else if (p.markers == "landmarks") {
     if (bm.landmarks.empty())
       throw std::runtime_error("the bilinear model has no landmarks: fit on its vertices (" + ctx.set_advice("markers", "dense") + ")");
     for (int l : bm.landmarks)
       if (l >= 0) o.markers.push_back(l);  // -1: a landmark the source lacks
   }
-  o.marker_noise = ctx.params().get_float("marker_noise");
-  o.identity_prior = ctx.params().get_float("identity_prior");
-  o.expression_prior = ctx.params().get_float("expression_prior");
-  o.max_iterations = int(ctx.params().get_int("iterations"));
+  o.marker_noise = p.marker_noise;
+  o.identity_prior = p.identity_prior;
+  o.expression_prior = p.expression_prior;
+  o.max_iterations = p.iterations;
   return o;
 }
 
@@ -88,19 +127,13 @@ class FitIdentityNode final : public Node {
                 "against fit_frame_identity_marker_rms (each frame its own identity: the error one identity adds); "
                 "fit_identity_spread (RMS distance, model units, between each frame's own-identity neutral face and "
                 "its subject's: the identity jitter per-frame fitting had); fit_identity_iterations (mean)");
-    fit_params(spec);
-    spec.param_int("identity_frames", 0,
-                   "after the markers' fit, each subject's identity solved again on about 1,000 vertices spread over the "
-                   "face (markers dense) over its this many most neutral frames (0: markers only); for captures in the "
-                   "model's topology, whose landmarks leave most of the face's shape unseen",
-                   0, 1000);
-    return spec;
+    return identity_frames_params().declare(fit_params().declare(spec));
   }
   void compute(ComputeContext& ctx) const override {
     auto bm = ctx.in(kBilinear);
     auto frames = ctx.in(kFrames);
     FitOptions o = fit_options(ctx, *bm);
-    o.identity_frames = int(ctx.params().get_int("identity_frames"));
+    o.identity_frames = identity_frames_params().read(ctx.params()).identity_frames;
     std::vector<std::string> order;
     std::map<std::string, std::vector<size_t>> by_subject;
     for (size_t i = 0; i < frames->size(); ++i) {
@@ -179,11 +212,8 @@ class FitBilinearNode final : public Node {
         .input(kFrame, "the frame (with coarse positions; with identity subject, from bilinear.fit_identity)")
         .input(kIdentity, "a fitted frame whose identity this frame takes (identity subject; optional)")
         .output(kFrameOut, "the frame with fitted identity and expression vectors")
-        .output(kMetrics, "fit_marker_rms, fit_vertex_rms (after alignment, model units), fit_iterations")
-        .param_choice("identity", "subject", {"subject", "frame"},
-                      "subject: the frame's subject identity (bilinear.fit_identity) | frame: fit one for this frame");
-    fit_params(spec);
-    return spec;
+        .output(kMetrics, "fit_marker_rms, fit_vertex_rms (after alignment, model units), fit_iterations");
+    return fit_params().declare(identity_source_params().declare(spec));
   }
   void compute(ComputeContext& ctx) const override {
     auto bm = ctx.in(kBilinear);
@@ -191,7 +221,7 @@ class FitBilinearNode final : public Node {
     const Eigen::MatrixX3d& target = coarse_of(*in);
     const FitOptions o = fit_options(ctx, *bm);
     FitResult r;
-    if (ctx.params().get_string("identity") == "subject") {
+    if (identity_source_params().read(ctx.params()).identity == "subject") {
       // The identity of input 'identity' where connected, else the frame's own subject's.
       const auto given = ctx.has(kIdentity) ? ctx.in(kIdentity) : in;
       if (given->fit_identity.size() == 0)

@@ -31,17 +31,18 @@ class ExpressionAnimationNode final : public Node {
                   "are index/fps.");
     spec.input(kModel, "the face model (names are checked against it)")
         .output(kExpressions, "one weight vector per frame");
-    return animation_params(spec);
+    return animation_params().declare(spec);
   }
   void compute(ComputeContext& ctx) const override {
     const FaceModel& fm = ctx.in(kModel)->model;
-    const double fps = ctx.params().get_float("fps");
-    if (const auto track = performance_param(ctx)) {
-      ctx.out(kExpressions, performance(ctx, fm, *track, fps));
+    const AnimationParams a = animation_params().read(ctx.params());
+    const double fps = a.fps;
+    if (const auto track = performance_param(ctx, a)) {
+      ctx.out(kExpressions, performance(ctx, fm, *track, a.performance, fps));
       return;
     }
     std::vector<Eigen::VectorXd> keys;
-    const auto entries = ctx.params().get_strings("keyframes");
+    const auto& entries = a.keyframes;
     for (size_t k = 0; k < entries.size(); ++k) {
       try {
         keys.push_back(expression_from_entry(fm, entries[k]));
@@ -49,7 +50,7 @@ class ExpressionAnimationNode final : public Node {
         throw std::invalid_argument(fmt::format("keyframes[{}]: {}", k, e.what()));
       }
     }
-    const auto weights = keyframe_expressions(keys, int(ctx.params().get_int("transition")), int(ctx.params().get_int("hold")));
+    const auto weights = keyframe_expressions(keys, a.transition, a.hold);
     std::vector<ValuePtr> items;
     std::vector<double> times;
     for (size_t t = 0; t < weights.size(); ++t) {
@@ -61,8 +62,8 @@ class ExpressionAnimationNode final : public Node {
 
  private:
   // The captured weights at `fps`, in the model's expression order.
-  static std::shared_ptr<Sequence> performance(ComputeContext& ctx, const FaceModel& fm, const WeightTrack& track, double fps) {
-    const std::string file = ctx.params().get_string("performance");
+  static std::shared_ptr<Sequence> performance(ComputeContext& ctx, const FaceModel& fm, const WeightTrack& track, const std::string& file,
+                                               double fps) {
     std::vector<std::string> unused;
     const Eigen::MatrixXd w = track_to_expressions(track, fm.expression_names, unused);
     if (!unused.empty())

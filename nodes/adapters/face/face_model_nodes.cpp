@@ -450,7 +450,7 @@ class FaceInstanceNode final : public Node {
     const FaceInstanceOptions o = face_instance_params().read(ctx.params());
     auto m = ctx.in(kModel);
     Eigen::VectorXd w_id, w_exp;
-    subject_and_expression(ctx, m->model, w_id, w_exp);
+    subject_and_expression(ctx, m->model, o.identity, o.expressions, w_id, w_exp);
     auto out = std::make_shared<Mesh>();
     out->mesh = mesh_with_positions(m->model.neutral, expression_face(m->model, w_id, w_exp, o.retarget));
     ctx.out(kMesh, std::move(out));

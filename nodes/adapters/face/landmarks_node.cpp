@@ -1,17 +1,17 @@
 // face.complete_landmarks: a face's 68 landmarks from a few given ones, by
 // registering a reference that has all of them (complete_landmarks.h).
-#include <fmt/format.h>
-
 #include <algorithm>
+#include <fmt/format.h>
 
 #include "base/geometry/face_size.h"
 #include "base/geometry/mesh_arrays.h"
+#include "graph/api/param_binding.h"
 #include "graph/api/registry.h"
 #include "graph/api/types/matrix.h"
 #include "graph/api/types/metrics.h"
-#include "nodes/values/face_model_value.h"
-#include "nodes/stages/registration/complete_landmarks.h"
 #include "nodes/adapters/shared/registration_metrics.h"
+#include "nodes/stages/registration/complete_landmarks.h"
+#include "nodes/values/face_model_value.h"
 #include "nodes/values/mesh.h"
 
 namespace furrow {
@@ -76,6 +76,33 @@ void search_metrics(const LandmarkCompletion& c, const std::vector<ReferenceArti
   }
 }
 
+struct CompletionParams {
+  std::string loose_fit = "fail";
+  std::vector<std::string> articulations = kReferenceArticulations;
+  double residual_limit = 0.1;
+};
+
+const ParamBinding<CompletionParams>& completion_params() {
+  using P = CompletionParams;
+  static const auto b = ParamBinding<P>()
+                            .choice("loose_fit", &P::loose_fit, {"fail", "warn"},
+                                    "with fewer than 5 given, a markerless search that fits the reference's inner face loosely "
+                                    "(under 0.8: a real face against the procedural reference, whose landmarks come out about 1 cm "
+                                    "off and move wrinkles with them) stops with the reason (fail), or goes on with a warning (warn)")
+                            .add("articulations", &P::articulations,
+                                 "the reference's expressions it may be bent by before it is registered (from where the search "
+                                 "or the given landmarks placed it), each at a weight 0-1 (those it has; [] for none): a closed "
+                                 "reference on an open mouth puts the chin and lower lip on the lips (ICT people with the jaw open "
+                                 "and eyes closed: 4.4 cm off at worst unbent, 0.75 bent)")
+                            .add("residual_limit", &P::residual_limit,
+                                 "a found landmark farther than this from where the reference's landed, as a "
+                                 "fraction of the landmarks' spread, is left out (-1) with a warning: the "
+                                 "reference's point floats past the face (a jaw line past a mask's border), "
+                                 "and as a marker it would pull the face there",
+                                 0, 1e9);
+  return b;
+}
+
 }  // namespace
 
 class CompleteLandmarksNode final : public Node {
@@ -90,52 +117,42 @@ class CompleteLandmarksNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("face.complete_landmarks", "6",
-                    "A face's 68 iBUG landmarks from a few given ones (face.from_mesh's), or from none: the reference "
-                    "model's neutral, which has all 68, is registered onto the face with the given pairs as markers, "
-                    "and each missing landmark is the face's vertex nearest to where the reference's landed. With fewer "
-                    "than 5 given, the face is first found without markers (every way of laying the reference's "
-                    "principal axes on the mesh's, ICP from each, the best fit kept) and every landmark guessed from "
-                    "there, and the reference bent by its own jaw opening and blinks as far as the face's (a face scanned with "
-                    "its mouth open or its eyes closed). Export `landmarks` (a CSV or .npy of vertex indices) to check and correct them, and render "
-                    "`marked` with property landmark to see where they are.")
-        .input(kModel, "the face with the landmarks it has (-1 for the rest; none at all is allowed)")
-        .input(kReference, "a model with all 68 landmarks (e.g. face.procedural)")
-        .input(kSourceVertex,
-               "each vertex's index in the file the face came from (mesh.load's, mesh.split_pieces'): `landmarks` is "
-               "then written in the file's indices, as a user gives them back")
-        .output(kModelOut, "the face with every landmark the reference has")
-        .output(kLandmarks,
-                "the 68 vertex indices (in the file's, with source_vertex; -1 where the reference has none either, or "
-                "it landed off the face)")
-        .output(kResidual,
-                "per landmark, the face's units: the registered reference landmark to the vertex chosen (0 where given, "
-                "-1 where there is none)")
-        .output(kMarked,
-                "the face with a per-vertex 'landmark' property: -1 around given landmarks, 1 around found ones "
-                "(render.mesh with property landmark, range 1: blue and red)")
-        .output(kMetrics,
-                "landmarks_given, landmarks_found, landmarks_left_out, landmark_residual_mean and _max (the face's units, "
-                "over those found), "
-                "landmarks_automatic (1: fewer than 5 given), landmark_search_fit, _inner_fit and _runner_up (the "
-                "markerless search's fit, 0-1, over the whole reference and its inner face, and the best one "
-                "elsewhere), landmark_search_bent_NAME (the weight the reference was bent by, per articulation it "
-                "has), registration_*")
-        .param_choice("loose_fit", "fail", {"fail", "warn"},
-                      "with fewer than 5 given, a markerless search that fits the reference's inner face loosely "
-                      "(under 0.8: a real face against the procedural reference, whose landmarks come out about 1 cm "
-                      "off and move wrinkles with them) stops with the reason (fail), or goes on with a warning (warn)")
-        .param_strings("articulations", kReferenceArticulations,
-                       "the reference's expressions it may be bent by before it is registered (from where the search "
-                       "or the given landmarks placed it), each at a weight 0-1 (those it has; [] for none): a closed "
-                       "reference on an open mouth puts the chin and lower lip on the lips (ICT people with the jaw open "
-                       "and eyes closed: 4.4 cm off at worst unbent, 0.75 bent)")
-        .param_float("residual_limit", 0.1, "a found landmark farther than this from where the reference's landed, as a "
-                                            "fraction of the landmarks' spread, is left out (-1) with a warning: the "
-                                            "reference's point floats past the face (a jaw line past a mask's border), "
-                                            "and as a marker it would pull the face there", 0, 1e9);
+    return completion_params().declare(
+        NodeSpec("face.complete_landmarks", "6",
+                 "A face's 68 iBUG landmarks from a few given ones (face.from_mesh's), or from none: the reference "
+                 "model's neutral, which has all 68, is registered onto the face with the given pairs as markers, "
+                 "and each missing landmark is the face's vertex nearest to where the reference's landed. With fewer "
+                 "than 5 given, the face is first found without markers (every way of laying the reference's "
+                 "principal axes on the mesh's, ICP from each, the best fit kept) and every landmark guessed from "
+                 "there, and the reference bent by its own jaw opening and blinks as far as the face's (a face scanned with "
+                 "its mouth open or its eyes closed). Export `landmarks` (a CSV or .npy of vertex indices) to check and correct them, and "
+                 "render "
+                 "`marked` with property landmark to see where they are.")
+            .input(kModel, "the face with the landmarks it has (-1 for the rest; none at all is allowed)")
+            .input(kReference, "a model with all 68 landmarks (e.g. face.procedural)")
+            .input(kSourceVertex,
+                   "each vertex's index in the file the face came from (mesh.load's, mesh.split_pieces'): `landmarks` is "
+                   "then written in the file's indices, as a user gives them back")
+            .output(kModelOut, "the face with every landmark the reference has")
+            .output(kLandmarks,
+                    "the 68 vertex indices (in the file's, with source_vertex; -1 where the reference has none either, or "
+                    "it landed off the face)")
+            .output(kResidual,
+                    "per landmark, the face's units: the registered reference landmark to the vertex chosen (0 where given, "
+                    "-1 where there is none)")
+            .output(kMarked,
+                    "the face with a per-vertex 'landmark' property: -1 around given landmarks, 1 around found ones "
+                    "(render.mesh with property landmark, range 1: blue and red)")
+            .output(kMetrics,
+                    "landmarks_given, landmarks_found, landmarks_left_out, landmark_residual_mean and _max (the face's units, "
+                    "over those found), "
+                    "landmarks_automatic (1: fewer than 5 given), landmark_search_fit, _inner_fit and _runner_up (the "
+                    "markerless search's fit, 0-1, over the whole reference and its inner face, and the best one "
+                    "elsewhere), landmark_search_bent_NAME (the weight the reference was bent by, per articulation it "
+                    "has), registration_*"));
   }
   void compute(ComputeContext& ctx) const override {
+    const CompletionParams o = completion_params().read(ctx.params());
     auto face = ctx.in(kModel);
     const FaceModel& fm = face->model;
     const FaceModel& rm = ctx.in(kReference)->model;
@@ -144,7 +161,7 @@ class CompleteLandmarksNode final : public Node {
     given.resize(rm.landmarks.size(), -1);
     const Eigen::MatrixX3d V = positions_of(fm.neutral);
     std::vector<ReferenceArticulation> articulations;
-    for (const std::string& name : ctx.params().get_strings("articulations"))
+    for (const std::string& name : o.articulations)
       if (const int e = rm.expression_index(name); e >= 0) articulations.push_back({name, rows_of(rm.expression_deltas.col(e))});
     LandmarkCompletion c;
     try {
@@ -159,14 +176,14 @@ class CompleteLandmarksNode final : public Node {
     }
     auto m = std::make_shared<Metrics>();
     if (c.registered) report_registration(*m, ctx.log(), c.registration);
-    check_fit(ctx, c);
+    check_fit(ctx, c, o.loose_fit == "fail");
     // The landmarks' spread: the face's size, whatever its units.
     std::vector<int> all;
     for (int v : c.landmarks)
       if (v >= 0) all.push_back(v);
     const double spread = face_size(V, all);
     const int n_given = int(std::count_if(given.begin(), given.end(), [](int v) { return v >= 0; }));
-    drop_far_landmarks(c, ctx.params().get_float("residual_limit"), spread, n_given, ctx.log(), *m);
+    drop_far_landmarks(c, o.residual_limit, spread, n_given, ctx.log(), *m);
     search_metrics(c, articulations, ctx.log(), *m);
     auto model = std::make_shared<FaceModelValue>(*face);
     model->model.landmarks = c.landmarks;
@@ -182,7 +199,7 @@ class CompleteLandmarksNode final : public Node {
  private:
   // Landmarks found without markers on a face the reference fits loosely
   // are rough: an error or a warning (loose_fit) saying what to give.
-  static void check_fit(ComputeContext& ctx, const LandmarkCompletion& c) {
+  static void check_fit(ComputeContext& ctx, const LandmarkCompletion& c, bool fail) {
     if (!c.automatic || c.alignment.inner_fit >= kCloseFaceFit) return;
     const std::string why = fmt::format(
         "the reference fits this face's inner face loosely (fit {:.2f}, under {}): landmarks found without markers would be "
@@ -193,7 +210,7 @@ class CompleteLandmarksNode final : public Node {
         "use a real face as the reference (the transfer graphs: --set landmark_reference=ict), or take rough ones "
         "({}; the transfer graphs: --set target_landmarks_loose=warn)",
         c.alignment.inner_fit, kCloseFaceFit, ctx.set_advice("loose_fit", "warn"));
-    if (ctx.params().get_string("loose_fit") == "fail") throw std::invalid_argument(why);
+    if (fail) throw std::invalid_argument(why);
     ctx.log().warn(why);
   }
 

@@ -13,6 +13,26 @@
 #include "base/geometry/mesh_arrays.h"
 
 namespace furrow {
+namespace {
+
+// face.wrinkles' own params, before the generator's (wrinkle_params()).
+struct WrinkleSubjectOptions {
+  std::vector<double> identity;
+  std::vector<std::string> expressions;
+  double age = kReferenceAge;
+};
+
+const ParamBinding<WrinkleSubjectOptions>& wrinkle_subject_params() {
+  using O = WrinkleSubjectOptions;
+  static const auto b =
+      ParamBinding<O>()
+          .add("identity", &O::identity, "identity weights when the identity input is unconnected")
+          .add("expressions", &O::expressions, "expression weights as name=weight when the expression input is unconnected")
+          .add("age", &O::age, "the subject's age in years (deeper, more and finer-lined skin with age)", 10, 95);
+  return b;
+}
+
+}  // namespace
 
 class WrinkleNode final : public Node {
   static constexpr In<FaceModelValue> kModel{"model"};
@@ -32,19 +52,17 @@ class WrinkleNode final : public Node {
         .input(kExpressionWeights, "expression weights (default: the expressions param)")
         .input(kAge, "the subject's age in years (default: the age param)")
         .output(kCoarse, "the expression face, with per-vertex 'displacement' and 'compression'")
-        .output(kDetailed, "the expression face moved along its normals by the displacement")
-        .param_floats("identity", {}, "identity weights when the identity input is unconnected")
-        .param_strings("expressions", {}, "expression weights as name=weight when the expression input is unconnected")
-        .param_float("age", kReferenceAge, "the subject's age in years (deeper, more and finer-lined skin with age)", 10, 95);
-    return add_wrinkle_params(s);
+        .output(kDetailed, "the expression face moved along its normals by the displacement");
+    return wrinkle_params().declare(wrinkle_subject_params().declare(s));
   }
   void compute(ComputeContext& ctx) const override {
     auto m = ctx.in(kModel);
     const FaceModel& fm = m->model;
     Eigen::VectorXd w_id, w_exp;
-    subject_and_expression(ctx, fm, w_id, w_exp);
-    const WrinkleParams wp = wrinkle_params_from(ctx.params());
-    const double age = ctx.has(kAge) ? ctx.in(kAge)->value : ctx.params().get_float("age");
+    const WrinkleSubjectOptions subject = wrinkle_subject_params().read(ctx.params());
+    subject_and_expression(ctx, fm, subject.identity, subject.expressions, w_id, w_exp);
+    const WrinkleParams wp = wrinkle_params().read(ctx.params());
+    const double age = ctx.has(kAge) ? ctx.in(kAge)->value : subject.age;
     if (!(age >= 0 && age <= 150)) throw std::runtime_error(fmt::format("input 'age' is {}, not a person's age in years", age));
     const Eigen::MatrixX3d neutral = identity_face(fm, w_id), expr = expression_face(fm, w_id, w_exp);
     WrinkleFields fields;

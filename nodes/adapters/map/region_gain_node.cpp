@@ -32,7 +32,7 @@ class RegionGainNode final : public Node {
         .input(kModel, "the face model the map belongs to (its landmarks and UVs place the regions)")
         .output(kMapOut, "the map with the gains applied")
         .output(kGainMap, "the gain at each texel (1 where none applies)");
-    return add_gains_param(spec, "the gains");
+    return gains_params("the gains").declare(spec);
   }
   // At validate: a gain for a region that does not exist, or no region=gain
   // entry, is reported at the node's line before anything runs.

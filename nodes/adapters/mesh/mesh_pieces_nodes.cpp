@@ -46,9 +46,9 @@ std::shared_ptr<Mesh> part_of(const Mesh& whole, const std::vector<int>& vertice
 }
 
 // The given landmarks (file indices, -1 for none) as vertices of the mesh.
-std::vector<int> landmark_vertices(const Params& p, const Eigen::VectorXd* source_vertex, size_t nv) {
-  const std::string file = p.get_string("landmarks_file");
-  const std::vector<double> marks = file.empty() ? p.get_floats("landmarks") : read_landmark_file(file);
+std::vector<int> landmark_vertices(const std::vector<double>& given, const std::string& file, const Eigen::VectorXd* source_vertex,
+                                   size_t nv) {
+  const std::vector<double> marks = file.empty() ? given : read_landmark_file(file);
   std::map<long, int> of_file;
   if (source_vertex)
     for (Eigen::Index v = 0; v < source_vertex->size(); ++v) of_file[long((*source_vertex)[v])] = int(v);
@@ -121,7 +121,8 @@ class SplitPiecesNode final : public Node {
     auto src = ctx.has(kSourceVertex) ? ctx.in(kSourceVertex) : nullptr;
     if (src && src->value.size() != V.rows())
       throw std::invalid_argument(fmt::format("input 'source_vertex' has {} entries for a mesh of {} vertices", src->value.size(), V.rows()));
-    const std::vector<int> marks = landmark_vertices(ctx.params(), src ? &src->value : nullptr, size_t(V.rows()));
+    const SplitPiecesOptions o = split_pieces_params().read(ctx.params());
+    const std::vector<int> marks = landmark_vertices(o.landmarks, o.landmarks_file, src ? &src->value : nullptr, size_t(V.rows()));
     std::vector<int> marks_on(pieces.vertices.size(), 0);
     for (int v : marks) ++marks_on[size_t(pieces.piece_of[size_t(v)])];
     // Most landmarks, then the largest area.
@@ -195,6 +196,21 @@ class SplitPiecesNode final : public Node {
 };
 FURROW_NODE(SplitPiecesNode);
 
+namespace {
+
+struct CarryOption {
+  std::string carry = "follow";
+};
+
+const ParamBinding<CarryOption>& carry_params() {
+  static const auto b =
+      ParamBinding<CarryOption>().choice("carry", &CarryOption::carry, {"follow", "stay"},
+                                         "follow: each piece moves rigidly with the face part nearest to it; stay: left in place");
+  return b;
+}
+
+}  // namespace
+
 class CarryPiecesNode final : public Node {
   static constexpr In<Mesh> kRest{"rest"};
   static constexpr In<Mesh> kFrame{"frame"};
@@ -203,18 +219,17 @@ class CarryPiecesNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return NodeSpec("mesh.carry_pieces", "2",
-                    "A face frame with the pieces mesh.split_pieces took off put back: each piece moved rigidly with "
-                    "the face vertices nearest to its own at rest (at least 12: base/geometry/piece_motion.h), "
-                    "or left where it was (carry: stay). The pieces' vertices follow the frame's; their scalar "
-                    "properties are 0, their vector ones (positions, such as coarse) their own positions. Run it with "
-                    "foreach over frames.")
-        .input(kRest, "the face at rest, vertex for vertex as the frames (e.g. the subdivided neutral)")
-        .input(kFrame, "a face frame")
-        .input(kPieces, "the pieces, at rest, in the face's frame (empty: the frame as it is)")
-        .output(kMesh, "the frame with the pieces")
-        .param_choice("carry", "follow", {"follow", "stay"},
-                      "follow: each piece moves rigidly with the face part nearest to it; stay: left in place");
+    return carry_params().declare(
+        NodeSpec("mesh.carry_pieces", "2",
+                 "A face frame with the pieces mesh.split_pieces took off put back: each piece moved rigidly with "
+                 "the face vertices nearest to its own at rest (at least 12: base/geometry/piece_motion.h), "
+                 "or left where it was (carry: stay). The pieces' vertices follow the frame's; their scalar "
+                 "properties are 0, their vector ones (positions, such as coarse) their own positions. Run it with "
+                 "foreach over frames.")
+            .input(kRest, "the face at rest, vertex for vertex as the frames (e.g. the subdivided neutral)")
+            .input(kFrame, "a face frame")
+            .input(kPieces, "the pieces, at rest, in the face's frame (empty: the frame as it is)")
+            .output(kMesh, "the frame with the pieces"));
   }
   // Run per frame (foreach over frame): the pieces and their anchors on the
   // rest face are found once for all frames.
@@ -280,7 +295,7 @@ class CarryPiecesNode final : public Node {
     p->pf = triangles_of(pieces->mesh);
     p->pv = positions_of(pieces->mesh);
     if (pieces->has_uvs()) p->pieces_uv = corner_uvs_of(pieces->mesh);
-    p->follow = ctx.params().get_string("carry") == "follow";
+    p->follow = carry_params().read(ctx.params()).carry == "follow";
     if (p->follow) p->anchors = anchor_pieces(p->rest, p->pf, p->pv);
     return p;
   }

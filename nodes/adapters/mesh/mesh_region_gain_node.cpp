@@ -17,6 +17,20 @@
 
 namespace furrow {
 
+namespace {
+
+struct PropertyOption {
+  std::string property = "displacement";
+};
+
+const ParamBinding<PropertyOption>& property_params() {
+  static const auto b = ParamBinding<PropertyOption>().add("property", &PropertyOption::property,
+                                                           "the per-vertex wrinkle displacement (transfer.wrinkles': wrinkle)");
+  return b;
+}
+
+}  // namespace
+
 class MeshRegionGainCheckNode final : public Node {
   static constexpr In<Seq<Mesh>> kBefore{"before"};
   static constexpr In<Seq<Mesh>> kAfter{"after"};
@@ -41,9 +55,8 @@ class MeshRegionGainCheckNode final : public Node {
                "indices, so the model's landmarks still index it)")
         .output(kMetrics,
                 "gain_error, leakage (the largest over frames), and per frame gain_error_NNN, leakage_NNN, "
-                "ratio_<region>_NNN")
-        .param_string("property", "displacement", "the per-vertex wrinkle displacement (transfer.wrinkles': wrinkle)");
-    return add_gains_param(spec, "the gains applied");
+                "ratio_<region>_NNN");
+    return gains_params("the gains applied").declare(property_params().declare(spec));
   }
   void infer(const Params& p, const FactsByPort&, FactsByPort&) const override {
     if (!any_region_gain(region_gains_param(p))) throw std::invalid_argument("param 'gains': no gain other than 1, so nothing to check");
@@ -56,7 +69,7 @@ class MeshRegionGainCheckNode final : public Node {
     if (before->size() != after->size())
       throw std::runtime_error(fmt::format("input 'before' has {} frames, 'after' {}", before->size(), after->size()));
     const auto gains = region_gains_param(ctx.params());
-    const std::string prop = ctx.params().get_string("property");
+    const std::string prop = property_params().read(ctx.params()).property;
     FaceRegions regions;
     try {
       regions = face_regions(positions_of(ctx.has(kNeutral) ? ctx.in(kNeutral)->mesh : fm.neutral), fm.landmarks);

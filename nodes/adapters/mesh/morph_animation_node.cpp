@@ -23,6 +23,22 @@
 
 namespace furrow {
 
+namespace {
+
+// Whose targets perform, before the animation's params.
+struct UseOption {
+  std::string use = "auto";
+};
+
+const ParamBinding<UseOption>& use_params() {
+  static const auto b = ParamBinding<UseOption>().choice(
+      "use", &UseOption::use, {"auto", "own", "borrowed"},
+      "own: the face's targets (an error without any the animation moves); borrowed: the donor's by Eq. 11");
+  return b;
+}
+
+}  // namespace
+
 class MorphAnimationNode final : public Node {
   static constexpr In<Mesh> kMesh{"mesh"};
   static constexpr In<Seq<Vector>> kExpressions{"expressions"};
@@ -46,10 +62,8 @@ class MorphAnimationNode final : public Node {
         .output(kNeutral, "the neutral without the morph properties (what the stages downstream take)")
         .output(kFaces, "the frames the face performs itself (none where it borrows)")
         .output(kBorrowed, "the donor's animation where the face borrows it (none where it performs)")
-        .output(kMetrics, "morph_targets, morph_own (1: performed with its targets), morph_frames, morph_matched, morph_unmatched")
-        .param_choice("use", "auto", {"auto", "own", "borrowed"},
-                      "own: the face's targets (an error without any the animation moves); borrowed: the donor's by Eq. 11");
-    return animation_params(spec);
+        .output(kMetrics, "morph_targets, morph_own (1: performed with its targets), morph_frames, morph_matched, morph_unmatched");
+    return animation_params().declare(use_params().declare(spec));
   }
 
   void compute(ComputeContext& ctx) const override {
@@ -73,7 +87,7 @@ class MorphAnimationNode final : public Node {
     for (const std::string& n : moving)
       if (std::find(unused.begin(), unused.end(), n) == unused.end()) matched.push_back(n);
 
-    const std::string use = ctx.params().get_string("use");
+    const std::string use = use_params().read(ctx.params()).use;
     const bool own = use == "own" || (use == "auto" && !names.empty() && !matched.empty());
     auto metrics = std::make_shared<Metrics>();
     metrics->set("morph_targets", double(names.size()));
@@ -126,9 +140,9 @@ class MorphAnimationNode final : public Node {
 
  private:
   static WeightTrack animation(ComputeContext& ctx) {
-    if (auto track = performance_param(ctx)) return *track;
-    return keyframe_track(ctx.params().get_strings("keyframes"), int(ctx.params().get_int("transition")), int(ctx.params().get_int("hold")),
-                          ctx.params().get_float("fps"));
+    const AnimationParams a = animation_params().read(ctx.params());
+    if (auto track = performance_param(ctx, a)) return *track;
+    return keyframe_track(a.keyframes, a.transition, a.hold, a.fps);
   }
 };
 FURROW_NODE(MorphAnimationNode);

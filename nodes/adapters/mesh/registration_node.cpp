@@ -36,9 +36,31 @@ std::vector<std::string> units_choices() {
   return out;
 }
 
+// mesh.register's markers and units, before the registration's own options.
+struct MarkerUnitParams {
+  std::vector<double> source_markers;
+  std::vector<double> target_markers;
+  std::string source_units = "auto";
+  std::string target_units = "auto";
+};
+
+const ParamBinding<MarkerUnitParams>& marker_unit_params() {
+  using P = MarkerUnitParams;
+  static const auto b = ParamBinding<P>()
+                            .add("source_markers", &P::source_markers, "source vertex indices of the markers")
+                            .add("target_markers", &P::target_markers, "target vertex indices, one per source marker")
+                            .choice("source_units", &P::source_units, units_choices(), "the source's unit, if known (auto: not stated)")
+                            .choice("target_units", &P::target_units, units_choices(),
+                                    "the target's unit, if known: with both stated, units_scale is their ratio, and a registration "
+                                    "whose sizes say otherwise (a face in mm said to be in cm) is an error naming what they show; "
+                                    "auto: units_scale from the sizes alone");
+  return b;
+}
+
 // Stated units win where both are given and the sizes agree; else the sizes'.
-double units_scale(const Params& p, double measured, Metrics& m) {
-  const std::string source = p.get_string("source_units"), target = p.get_string("target_units");
+double units_scale(const MarkerUnitParams& p, double measured, Metrics& m) {
+  const std::string& source = p.source_units;
+  const std::string& target = p.target_units;
   if (source == "auto" || target == "auto") return unit_ratio(measured).ratio;
   if (const std::string why = stated_units_disagree(source, target, measured); !why.empty())
     throw std::invalid_argument(why + " (state the units it is in, or leave them auto)");
@@ -60,38 +82,34 @@ class RegisterNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return registration_params().declare(NodeSpec("mesh.register", "3",
-                    "Non-rigid registration (optimal-step NICP, Amberg et al.) of the source onto the target surface: "
-                    "the source's topology and UVs on the target's shape. Markers: source_markers/target_markers, or "
-                    "the landmarks of source_model/target_model (same convention, e.g. iBUG 68). Units are normalised "
-                    "by a marker similarity first; source_units and target_units, when stated, are checked against it.")
-        .input(kSource, "the mesh to deform (e.g. the reference neutral S_n)")
-        .input(kTarget, "the surface to reach (e.g. T_n or T_e)")
-        .input(kSourceModel, "landmarks of the source (when source_markers is empty)")
-        .input(kTargetModel, "landmarks of the target (when target_markers is empty)")
-        .output(kRegistered, "the source's topology on the target's surface")
-        .output(kUnitsScale,
-                "target units per source unit when the faces' sizes show a change of units (10: the target in mm where "
-                "the source is in cm), else 1: for thresholds given in the source's units (mesh.subdivide)")
-        .output(kMetrics,
-                "registration_marker_rms; registration_surface_rms and registration_surface_max (every source "
-                "vertex to its closest target point, floating ones included); registration_rejected_fraction "
-                "(vertices with no accepted match: beyond the target's border, too far, or normals disagreeing; a "
-                "warning above 10%); registration_accepted_rms (the surface RMS over accepted vertices only: what NICP "
-                "fits); registration_scale (the marker similarity's), registration_unit_ratio (units_scale)")
-        .param_floats("source_markers", {}, "source vertex indices of the markers")
-        .param_floats("target_markers", {}, "target vertex indices, one per source marker")
-        .param_choice("source_units", "auto", units_choices(), "the source's unit, if known (auto: not stated)")
-        .param_choice("target_units", "auto", units_choices(),
-                      "the target's unit, if known: with both stated, units_scale is their ratio, and a registration "
-                      "whose sizes say otherwise (a face in mm said to be in cm) is an error naming what they show; "
-                      "auto: units_scale from the sizes alone"));
+    return registration_params().declare(marker_unit_params().declare(
+        NodeSpec("mesh.register", "3",
+                 "Non-rigid registration (optimal-step NICP, Amberg et al.) of the source onto the target surface: "
+                 "the source's topology and UVs on the target's shape. Markers: source_markers/target_markers, or "
+                 "the landmarks of source_model/target_model (same convention, e.g. iBUG 68). Units are normalised "
+                 "by a marker similarity first; source_units and target_units, when stated, are checked against it.")
+            .input(kSource, "the mesh to deform (e.g. the reference neutral S_n)")
+            .input(kTarget, "the surface to reach (e.g. T_n or T_e)")
+            .input(kSourceModel, "landmarks of the source (when source_markers is empty)")
+            .input(kTargetModel, "landmarks of the target (when target_markers is empty)")
+            .output(kRegistered, "the source's topology on the target's surface")
+            .output(kUnitsScale,
+                    "target units per source unit when the faces' sizes show a change of units (10: the target in mm where "
+                    "the source is in cm), else 1: for thresholds given in the source's units (mesh.subdivide)")
+            .output(kMetrics,
+                    "registration_marker_rms; registration_surface_rms and registration_surface_max (every source "
+                    "vertex to its closest target point, floating ones included); registration_rejected_fraction "
+                    "(vertices with no accepted match: beyond the target's border, too far, or normals disagreeing; a "
+                    "warning above 10%); registration_accepted_rms (the surface RMS over accepted vertices only: what NICP "
+                    "fits); registration_scale (the marker similarity's), registration_unit_ratio (units_scale)")));
   }
   void compute(ComputeContext& ctx) const override {
     auto source = ctx.in(kSource);
     auto target = ctx.in(kTarget);
     const Params& p = ctx.params();
-    const auto markers = marker_pairs(ctx, "source_markers", "source_model", "target_markers", "target_model");
+    const MarkerUnitParams mu = marker_unit_params().read(p);
+    const auto markers =
+        marker_pairs(ctx, {"source_markers", mu.source_markers, kSourceModel}, {"target_markers", mu.target_markers, kTargetModel});
     NonRigidIcpOptions o = registration_params().read(p);
     const int total = int(o.stiffness.size()) * o.iterations_per_stage;
     o.progress = [&](int stage, int it, double rms) {
@@ -105,7 +123,7 @@ class RegisterNode final : public Node {
     auto m = std::make_shared<Metrics>();
     report_registration(*m, ctx.log(), r.report);
     ctx.out(kRegistered, std::move(out));
-    ctx.out(kUnitsScale, std::make_shared<Scalar>(units_scale(p, r.report.scale, *m)));
+    ctx.out(kUnitsScale, std::make_shared<Scalar>(units_scale(mu, r.report.scale, *m)));
     ctx.out(kMetrics, std::move(m));
   }
 };

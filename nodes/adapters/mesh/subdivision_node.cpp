@@ -26,6 +26,17 @@ std::shared_ptr<Mesh> refined(const Mesh& in, const SubdivisionPlan& plan, const
   }
 }
 
+// The property that decides, before the subdivision's own options.
+struct DecidingProperty {
+  std::string property = "displacement";
+};
+
+const ParamBinding<DecidingProperty>& deciding_property_params() {
+  static const auto b =
+      ParamBinding<DecidingProperty>().add("property", &DecidingProperty::property, "the per-vertex scalar deciding the refinement");
+  return b;
+}
+
 const ParamBinding<AdaptiveLoopOptions>& subdivision_params() {
   static const auto binding = ParamBinding<AdaptiveLoopOptions>()
       .add("epsilon", &AdaptiveLoopOptions::epsilon, "threshold on |property| (model units; cm for Furrow's faces)", 0, 1e9)
@@ -48,24 +59,23 @@ class SubdivideNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return subdivision_params().declare(NodeSpec("mesh.subdivide", "3",
-                    "Adaptive Loop subdivision (paper 6.3, Fig. 7): triangles whose wrinkle displacement (a scalar "
-                    "property) exceeds epsilon at any vertex (rule max, the paper's formula) or at all three (rule all, its wording) are "
-                    "split, level by level, with red-green closure so the mesh stays conforming. The decision is the "
-                    "union over all frames (of decide_by, else of the inputs), so the mesh and every frame get the "
-                    "same topology. Positions follow Loop's rules where refined (nothing moves elsewhere); "
-                    "properties and per-corner UVs interpolate.")
-        .input(kMesh, "a mesh to refine (e.g. a target's neutral)")
-        .input(kFrames, "an animation to refine: meshes of the mesh's topology")
-        .input(kUnitsScale,
-               "the mesh's units per unit of epsilon (mesh.register's units_scale: epsilon stays in the reference's "
-               "units for a target in mm or m); default 1")
-        .input(kDecideBy,
-               "meshes of that topology carrying the property (e.g. a first transfer's frames); default: the inputs")
-        .output(kMeshOut, "the refined mesh (the first refined frame when no mesh is given)")
-        .output(kFramesOut, "every frame refined with the same topology (the mesh alone when no frames are given)")
-        .output(kMetrics, "input_faces, subdivided_faces, refined_faces, flagged_faces, vertices")
-        .param_string("property", "displacement", "the per-vertex scalar deciding the refinement"));
+    return subdivision_params().declare(deciding_property_params().declare(
+        NodeSpec("mesh.subdivide", "3",
+                 "Adaptive Loop subdivision (paper 6.3, Fig. 7): triangles whose wrinkle displacement (a scalar "
+                 "property) exceeds epsilon at any vertex (rule max, the paper's formula) or at all three (rule all, its wording) are "
+                 "split, level by level, with red-green closure so the mesh stays conforming. The decision is the "
+                 "union over all frames (of decide_by, else of the inputs), so the mesh and every frame get the "
+                 "same topology. Positions follow Loop's rules where refined (nothing moves elsewhere); "
+                 "properties and per-corner UVs interpolate.")
+            .input(kMesh, "a mesh to refine (e.g. a target's neutral)")
+            .input(kFrames, "an animation to refine: meshes of the mesh's topology")
+            .input(kUnitsScale,
+                   "the mesh's units per unit of epsilon (mesh.register's units_scale: epsilon stays in the reference's "
+                   "units for a target in mm or m); default 1")
+            .input(kDecideBy, "meshes of that topology carrying the property (e.g. a first transfer's frames); default: the inputs")
+            .output(kMeshOut, "the refined mesh (the first refined frame when no mesh is given)")
+            .output(kFramesOut, "every frame refined with the same topology (the mesh alone when no frames are given)")
+            .output(kMetrics, "input_faces, subdivided_faces, refined_faces, flagged_faces, vertices")));
   }
   // Frames are read one at a time, twice (the decision over all of them, then
   // each refined and appended): a long animation is never held.
@@ -91,7 +101,7 @@ class SubdivideNode final : public Node {
                                              what, m.mesh.n_vertices(), m.mesh.n_faces(), single ? "'mesh'" : "frame 0",
                                              first.n_vertices(), first.n_faces()));
     };
-    const std::string prop = ctx.params().get_string("property");
+    const std::string prop = deciding_property_params().read(ctx.params()).property;
     // The deciding meshes: decide_by's, else the mesh and the frames.
     const size_t n_frames = frames ? frames->size() : 0;
     const size_t n_deciders = deciders ? deciders->size() : size_t(single ? 1 : 0) + n_frames;

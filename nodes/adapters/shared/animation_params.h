@@ -5,17 +5,31 @@
 // the reading of that performance at the graph's fps. A node adapter's
 // helper (it takes the node's context).
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "graph/api/node.h"
+#include "graph/api/param_binding.h"
 #include "nodes/stages/performance/arkit_csv.h"
 
 namespace furrow {
 
-// keyframes, transition, hold, fps, performance, timecode_fps, clip, seconds.
-NodeSpec& animation_params(NodeSpec& spec);
+struct AnimationParams {
+  std::vector<std::string> keyframes{"neutral"};
+  int transition = 8;
+  int hold = 2;
+  double fps = 30;
+  std::string performance;
+  double timecode_fps = 60;
+  std::string clip;
+  double seconds = 0;
+};
 
-// The `performance` param's file resampled to `fps`, its first `seconds`,
-// its readers' warnings logged; none when the param is ''.
-std::optional<WeightTrack> performance_param(ComputeContext& ctx);
+// keyframes, transition, hold, fps, performance, timecode_fps, clip, seconds.
+const ParamBinding<AnimationParams>& animation_params();
+
+// The `performance` file resampled to `fps`, its first `seconds`, its
+// readers' warnings logged; none when `performance` is ''.
+std::optional<WeightTrack> performance_param(ComputeContext& ctx, const AnimationParams& p);
 
 }  // namespace furrow

@@ -7,15 +7,22 @@
 #include <vector>
 
 #include "graph/api/node.h"
+#include "graph/api/param_binding.h"
 #include "nodes/stages/face_model/face_regions.h"
 
 namespace furrow {
 
-inline NodeSpec& add_gains_param(NodeSpec& spec, const std::string& what) {
-  return spec.param_strings("gains", {},
-                            what + ": region=gain entries or a map {forehead: 1.5, nasolabial_L: 0}; regions forehead, "
-                                   "glabella, crows_feet_L/R, under_eye_L/R, nasolabial_L/R, cheek_L/R, chin (L: the "
-                                   "subject's left)");
+struct GainsOption {
+  std::vector<std::string> gains;
+};
+
+// The binding, its doc opening with `what` the node calls the gains.
+inline ParamBinding<GainsOption> gains_params(const std::string& what) {
+  return ParamBinding<GainsOption>().add("gains", &GainsOption::gains,
+                                         what +
+                                             ": region=gain entries or a map {forehead: 1.5, nasolabial_L: 0}; regions forehead, "
+                                             "glabella, crows_feet_L/R, under_eye_L/R, nasolabial_L/R, cheek_L/R, chin (L: the "
+                                             "subject's left)");
 }
 
 // Parsed and checked: std::invalid_argument "param 'gains': ..." (at
@@ -23,7 +30,7 @@ inline NodeSpec& add_gains_param(NodeSpec& spec, const std::string& what) {
 // unknown region or a negative gain.
 inline std::vector<std::pair<std::string, double>> region_gains_param(const Params& p) {
   try {
-    auto gains = parse_region_gains(p.get_strings("gains"));
+    auto gains = parse_region_gains(gains_params("").read(p).gains);
     check_region_gains(gains);
     return gains;
   } catch (const std::invalid_argument& e) {

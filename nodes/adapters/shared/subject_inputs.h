@@ -1,9 +1,11 @@
 #pragma once
 // The subject and expression a face node shows: the `identity` and
-// `expression` vector inputs, else the `identity` (floats) and `expressions`
-// (name=weight) params. Shared by face.instance and face.wrinkles, which
-// declare these two inputs with these handles.
+// `expression` vector inputs, else its `identity` (floats) and `expressions`
+// (name=weight) params, given here from its options. Shared by face.instance
+// and face.wrinkles, which declare these two inputs with these handles.
 #include <Eigen/Core>
+#include <string>
+#include <vector>
 
 #include "graph/api/node.h"
 #include "graph/api/types/matrix.h"
@@ -14,6 +16,7 @@ namespace furrow {
 inline constexpr OptionalIn<Vector> kIdentityWeights{"identity"};
 inline constexpr OptionalIn<Vector> kExpressionWeights{"expression"};
 
-void subject_and_expression(const ComputeContext& ctx, const FaceModel& model, Eigen::VectorXd& w_id, Eigen::VectorXd& w_exp);
+void subject_and_expression(const ComputeContext& ctx, const FaceModel& model, const std::vector<double>& identity,
+                            const std::vector<std::string>& expressions, Eigen::VectorXd& w_id, Eigen::VectorXd& w_exp);
 
 }  // namespace furrow

@@ -23,7 +23,4 @@ inline const ParamBinding<WrinkleParams>& wrinkle_params() {
   return binding;
 }
 
-inline NodeSpec& add_wrinkle_params(NodeSpec& s) { return wrinkle_params().declare(s); }
-inline WrinkleParams wrinkle_params_from(const Params& p) { return wrinkle_params().read(p); }
-
 }  // namespace furrow

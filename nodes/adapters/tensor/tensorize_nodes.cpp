@@ -42,10 +42,28 @@ std::shared_ptr<Metrics> encode_metrics(const TriMesh& mesh, const std::vector<f
 constexpr Out<FloatMap> kMap{"map"};
 constexpr Out<Metrics> kMetrics{"metrics"};
 
+// How tensor.from_frame and tensor.from_mesh encode: the map's size and
+// fitted or rasterized texels.
+struct EncodingOptions {
+  int size = 128;
+  std::string encoding = "fitted";
+};
+
+const ParamBinding<EncodingOptions>& encoding_params() {
+  static const auto b = ParamBinding<EncodingOptions>()
+                            .add("size", &EncodingOptions::size, "map height and width (64..1024 typical)", 8, 8192)
+                            .choice("encoding", &EncodingOptions::encoding, {"fitted", "rasterized"},
+                                    "fitted: the texels whose bilinear samples at the vertices best reproduce the values (least "
+                                    "squares; keeps 0.999 of the procedural furrows' depth at 128² where rasterizing keeps 0.68); "
+                                    "rasterized: the piecewise-linear field point-sampled at texel centres");
+  return b;
+}
+
 // Encodes `values` over the mesh's UVs and sets both outputs.
 void encode(ComputeContext& ctx, const TriMesh& mesh, const Eigen::VectorXd& values) {
-  const int size = int(ctx.params().get_int("size"));
-  if (ctx.params().get_string("encoding") == "fitted") {
+  const EncodingOptions o = encoding_params().read(ctx.params());
+  const int size = o.size;
+  if (o.encoding == "fitted") {
     const auto fit = shared_fit(mesh, size);
     const std::vector<float> map = fit->encode(values);
     ctx.out(kMetrics, encode_metrics(mesh, map, size, values));
@@ -58,12 +76,14 @@ void encode(ComputeContext& ctx, const TriMesh& mesh, const Eigen::VectorXd& val
   ctx.out(kMap, to_float_map(r, map));
 }
 
-NodeSpec& encoding_params(NodeSpec& s) {
-  return s.param_int("size", 128, "map height and width (64..1024 typical)", 8, 8192)
-      .param_choice("encoding", "fitted", {"fitted", "rasterized"},
-                    "fitted: the texels whose bilinear samples at the vertices best reproduce the values (least "
-                    "squares; keeps 0.999 of the procedural furrows' depth at 128² where rasterizing keeps 0.68); "
-                    "rasterized: the piecewise-linear field point-sampled at texel centres");
+// tensor.from_mesh's own param, before the encoding's.
+struct MeshPropertyOptions {
+  std::string property = "displacement";
+};
+
+const ParamBinding<MeshPropertyOptions>& mesh_property_params() {
+  static const auto b = ParamBinding<MeshPropertyOptions>().add("property", &MeshPropertyOptions::property, "the scalar property");
+  return b;
 }
 
 }  // namespace
@@ -81,9 +101,11 @@ class FrameToMapNode final : public Node {
         .input(kTopology, "the capture's topology with UVs")
         .output(kMap, "the wrinkle map")
         .output(kMetrics, "tensor_roundtrip_rms, tensor_roundtrip_kept (slope of the sampled-back values against the given ones), displacement_rms, displacement_max_abs");
-    return encoding_params(s);
+    return encoding_params().declare(s);
   }
-  void infer(const Params& p, const FactsByPort&, FactsByPort& out) const override { out["map"].map_size = int(p.get_int("size")); }
+  void infer(const Params& p, const FactsByPort&, FactsByPort& out) const override {
+    out[kMap.name].map_size = encoding_params().read(p).size;
+  }
   void compute(ComputeContext& ctx) const override {
     auto f = ctx.in(kFrame);
     auto topo = ctx.in(kTopology);
@@ -104,14 +126,17 @@ class MeshToMapNode final : public Node {
     NodeSpec s("tensor.from_mesh", "2", "A per-vertex scalar property of a mesh as an H×W UV map with a validity mask.");
     s.input(kMesh, "the mesh, with UVs")
         .output(kMap, "the map")
-        .output(kMetrics, "tensor_roundtrip_rms, tensor_roundtrip_kept (slope of the sampled-back values against the given ones), displacement_rms, displacement_max_abs")
-        .param_string("property", "displacement", "the scalar property");
-    return encoding_params(s);
+        .output(kMetrics,
+                "tensor_roundtrip_rms, tensor_roundtrip_kept (slope of the sampled-back values against the given ones), displacement_rms, "
+                "displacement_max_abs");
+    return encoding_params().declare(mesh_property_params().declare(s));
   }
-  void infer(const Params& p, const FactsByPort&, FactsByPort& out) const override { out["map"].map_size = int(p.get_int("size")); }
+  void infer(const Params& p, const FactsByPort&, FactsByPort& out) const override {
+    out[kMap.name].map_size = encoding_params().read(p).size;
+  }
   void compute(ComputeContext& ctx) const override {
     auto mesh = ctx.in(kMesh);
-    encode(ctx, mesh->mesh, scalar_property(*mesh, ctx.params().get_string("property")));
+    encode(ctx, mesh->mesh, scalar_property(*mesh, mesh_property_params().read(ctx.params()).property));
   }
 };
 FURROW_NODE(MeshToMapNode);

@@ -17,6 +17,27 @@
 
 namespace furrow {
 
+namespace {
+
+struct ExpressionTransferOptions {
+  std::string scheme = "extended";
+  std::vector<double> reference_markers;
+  std::vector<double> target_markers;
+};
+
+const ParamBinding<ExpressionTransferOptions>& expression_transfer_params() {
+  using O = ExpressionTransferOptions;
+  static const auto b =
+      ParamBinding<O>()
+          .choice("scheme", &O::scheme, {"extended", "original", "nearest_centroid"},
+                  "extended (Eq. 11) | original (Sumner & Popovic's correspondence) | nearest_centroid (baseline)")
+          .add("reference_markers", &O::reference_markers, "reference vertex indices (empty: the reference model's landmarks)")
+          .add("target_markers", &O::target_markers, "target vertex indices (empty: the target model's landmarks)");
+  return b;
+}
+
+}  // namespace
+
 class ExpressionTransferNode final : public Node {
   static constexpr In<Mesh> kReference{"reference"};
   static constexpr In<Mesh> kTargetNeutral{"target_neutral"};
@@ -55,12 +76,8 @@ class ExpressionTransferNode final : public Node {
                 "registration_surface_rms, registration_surface_max, registration_rejected_fraction; with truth: "
                 "dt_expression_rms (RMS distance to the truth) and dt_expression_relative (over the truth's RMS "
                 "displacement); dt_flipped, dt_max_motion (over the reference's size) and dt_driving_motion (the "
-                "target's T_n -> T_e, over its size): the plausibility check")
-        .param_choice("scheme", "extended", {"extended", "original", "nearest_centroid"},
-                      "extended (Eq. 11) | original (Sumner & Popovic's correspondence) | nearest_centroid (baseline)")
-        .param_floats("reference_markers", {}, "reference vertex indices (empty: the reference model's landmarks)")
-        .param_floats("target_markers", {}, "target vertex indices (empty: the target model's landmarks)");
-    return add_check_param(spec);
+                "target's T_n -> T_e, over its size): the plausibility check");
+    return check_params().declare(expression_transfer_params().declare(spec));
   }
   // Run per frame (foreach over target_expression), the registration,
   // correspondence and factorization are built once for all frames.
@@ -125,9 +142,10 @@ class ExpressionTransferNode final : public Node {
     Eigen::MatrixX3d registered;
     if (ctx.has(kRegisteredNeutral)) registered = positions_of(ctx.in(kRegisteredNeutral)->mesh);
     else ctx.progress().update(0, 2, "register S_n onto T_n");
+    const ExpressionTransferOptions o = expression_transfer_params().read(ctx.params());
     const auto markers =
-        marker_pairs(ctx, "reference_markers", "reference_model", "target_markers", "target_model");
-    const ExpressionScheme scheme = expression_scheme(ctx.params().get_string("scheme"));
+        marker_pairs(ctx, {"reference_markers", o.reference_markers, kReferenceModel}, {"target_markers", o.target_markers, kTargetModel});
+    const ExpressionScheme scheme = expression_scheme(o.scheme);
     const Eigen::MatrixX3i tF = triangles_of(tn->mesh);
     const Eigen::MatrixX3d tV = positions_of(tn->mesh);
     auto p = std::make_unique<Prepared>(ExpressionTransfer({triangles_of(ref->mesh), positions_of(ref->mesh)}, {tF, tV}, scheme,

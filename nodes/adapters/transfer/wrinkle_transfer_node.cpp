@@ -20,6 +20,40 @@
 
 namespace furrow {
 
+namespace {
+
+struct WrinkleTransferParams {
+  double lambda = kPaperTemporalLambda;
+  std::vector<double> target_markers;
+  std::vector<double> reference_markers;
+  double registration_jitter = 0;
+  uint64_t jitter_seed = 1;
+  double reference_low_frequencies = kReferenceLowFrequencyLength;
+};
+
+const ParamBinding<WrinkleTransferParams>& wrinkle_transfer_params() {
+  using P = WrinkleTransferParams;
+  static const auto b =
+      ParamBinding<P>()
+          .add("lambda", &P::lambda, "Eq. 15's temporal weight (the paper's 0.2; 0: Eq. 14, for frames that are not an animation)", 0, 1e6)
+          .add("target_markers", &P::target_markers, "target vertex indices (empty: the target model's landmarks)")
+          .add("reference_markers", &P::reference_markers, "reference vertex indices (empty: the reference model's landmarks)")
+          .add("registration_jitter", &P::registration_jitter,
+               "a registration per frame, as the paper's and as trackers err: the target's points on the reference "
+               "slide by a smooth random field of this RMS (reference units, cm for the bundled models), another each "
+               "frame (0: one registration for every frame). What makes Eq. 14 flicker (Fig. 9)",
+               0, 1e6)
+          .add("jitter_seed", &P::jitter_seed, "the per-frame fields' seed (frame f: seed + f)", 0, 1e9)
+          .add("reference_low_frequencies", &P::reference_low_frequencies,
+               "a length (reference units, cm for the bundled models): the result's displacement broader than it "
+               "is replaced by the reference's own there, so that the least squares' residual does not spread over "
+               "the face as an offset (WrinkleTransfer::keep_reference_low_frequencies). 0: the paper's Eq. 14/15 alone",
+               0, 1e6);
+  return b;
+}
+
+}  // namespace
+
 class WrinkleTransferNode final : public Node {
   static constexpr In<Mesh> kTargetNeutral{"target_neutral"};
   static constexpr In<Seq<Mesh>> kTargetFrames{"target_frames"};
@@ -53,30 +87,18 @@ class WrinkleTransferNode final : public Node {
                 "T'_{e+w} per frame, with the per-vertex 'wrinkle' displacement along T'_e's normals, T'_e itself as the "
                 "vector property 'coarse', and 'reference_wrinkle', the reference's displacement at each vertex's "
                 "point on it (0 where it says nothing): where the reference has wrinkles")
-        .output(kMetrics,
-                "registration_marker_rms, registration_surface_rms, registration_surface_max, "
-                "registration_rejected_fraction (the target's neutral onto the reference's), temporal_jitter (mean RMS frame-to-frame change "
-                "of the wrinkle displacement); at the reference's vertices that the target covers, the target's "
-                "wrinkle interpolated over its triangles against the reference's: wrinkle_rms (RMS difference), "
-                "reference_wrinkle_rms, wrinkle_kept (least-squares slope: 1 keeps the depth), "
-                "reference_vertices_compared; frames; wrinkle_flipped and wrinkle_max_motion (T'_e -> T'_{e+w}, the "
-                "worst frame, over the target's size): the plausibility check")
-        .param_float("lambda", kPaperTemporalLambda,
-                     "Eq. 15's temporal weight (the paper's 0.2; 0: Eq. 14, for frames that are not an animation)", 0, 1e6)
-        .param_floats("target_markers", {}, "target vertex indices (empty: the target model's landmarks)")
-        .param_floats("reference_markers", {}, "reference vertex indices (empty: the reference model's landmarks)")
-        .param_float("registration_jitter", 0,
-                     "a registration per frame, as the paper's and as trackers err: the target's points on the reference "
-                     "slide by a smooth random field of this RMS (reference units, cm for the bundled models), another each "
-                     "frame (0: one registration for every frame). What makes Eq. 14 flicker (Fig. 9)", 0, 1e6)
-        .param_int("jitter_seed", 1, "the per-frame fields' seed (frame f: seed + f)", 0, 1e9)
-        .param_float("reference_low_frequencies", kReferenceLowFrequencyLength,
-                     "a length (reference units, cm for the bundled models): the result's displacement broader than it "
-                     "is replaced by the reference's own there, so that the least squares' residual does not spread over "
-                     "the face as an offset (WrinkleTransfer::keep_reference_low_frequencies). 0: the paper's Eq. 14/15 alone",
-                     0, 1e6);
-    add_gains_param(spec, "per-region gains on the transferred wrinkles, in the target's regions (the graphs' wrinkle_gain)");
-    return add_check_param(spec);
+        .output(
+            kMetrics,
+            "registration_marker_rms, registration_surface_rms, registration_surface_max, "
+            "registration_rejected_fraction (the target's neutral onto the reference's), temporal_jitter (mean RMS frame-to-frame change "
+            "of the wrinkle displacement); at the reference's vertices that the target covers, the target's "
+            "wrinkle interpolated over its triangles against the reference's: wrinkle_rms (RMS difference), "
+            "reference_wrinkle_rms, wrinkle_kept (least-squares slope: 1 keeps the depth), "
+            "reference_vertices_compared; frames; wrinkle_flipped and wrinkle_max_motion (T'_e -> T'_{e+w}, the "
+            "worst frame, over the target's size): the plausibility check");
+    wrinkle_transfer_params().declare(spec);
+    gains_params("per-region gains on the transferred wrinkles, in the target's regions (the graphs' wrinkle_gain)").declare(spec);
+    return check_params().declare(spec);
   }
   void infer(const Params& p, const FactsByPort&, FactsByPort&) const override { region_gains_param(p); }
   // The gain at each vertex of the (subdivided) target neutral: its regions
@@ -102,17 +124,18 @@ class WrinkleTransferNode final : public Node {
     if (coarse->size() != frames->size() || wrinkled->size() != frames->size())
       throw std::invalid_argument(fmt::format("{} target frames, {} coarse and {} wrinkled reference frames",
                                            frames->size(), coarse->size(), wrinkled->size()));
+    const WrinkleTransferParams o = wrinkle_transfer_params().read(ctx.params());
     const auto markers =
-        marker_pairs(ctx, "target_markers", "target_model", "reference_markers", "reference_model");
+        marker_pairs(ctx, {"target_markers", o.target_markers, kTargetModel}, {"reference_markers", o.reference_markers, kReferenceModel});
     const Eigen::MatrixX3i tF = triangles_of(tn->mesh), rF = triangles_of(rn->mesh);
     const Eigen::MatrixX3d tV = positions_of(tn->mesh), rV = positions_of(rn->mesh);
     const Eigen::MatrixXd uv = corner_uvs_of(tn->mesh);
     ctx.progress().update(0, double(frames->size()) + 1, "registering the target onto the reference");
     WrinkleTransfer wt(tF, tV, rF, rV, markers);
-    wt.keep_reference_low_frequencies(ctx.params().get_float("reference_low_frequencies"));
-    WrinkleSequence sequence(wt, tF, Eigen::Index(tn->mesh.n_vertices()), ctx.params().get_float("lambda"));
+    wt.keep_reference_low_frequencies(o.reference_low_frequencies);
+    WrinkleSequence sequence(wt, tF, Eigen::Index(tn->mesh.n_vertices()), o.lambda);
     sequence.set_gain(target_gain(ctx, tV));
-    sequence.set_registration_jitter(ctx.params().get_float("registration_jitter"), uint64_t(ctx.params().get_int("jitter_seed")));
+    sequence.set_registration_jitter(o.registration_jitter, o.jitter_seed);
     std::vector<int> on_target, on_reference;
     for (auto [t, r] : markers) on_target.push_back(t), on_reference.push_back(r);
     const double target_size = face_size(tV, on_target), reference_size = face_size(rV, on_reference);

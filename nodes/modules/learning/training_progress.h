@@ -22,10 +22,8 @@ namespace furrow {
 inline constexpr const char* kTrainingThreadsDoc =
     "libtorch intra-op threads (0: --jobs); more than 1 helps only on an otherwise idle machine";
 
-inline int training_threads(const ComputeContext& ctx) {
-  const int t = int(ctx.params().get_int("threads"));
-  return t > 0 ? t : ctx.jobs();
-}
+// The `threads` param's value, 0 meaning the run's --jobs.
+inline int training_threads(const ComputeContext& ctx, int requested) { return requested > 0 ? requested : ctx.jobs(); }
 
 class TrainingProgress {
  public:

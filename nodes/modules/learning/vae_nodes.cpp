@@ -16,33 +16,35 @@ namespace {
 const ParamBinding<VaeTrainOptions>& vae_training_params() {
   using O = VaeTrainOptions;
   using A = VaeArchitecture;
-  static const auto binding = ParamBinding<O>()
-      .choice("loss", &O::loss, {"edge", "l1"}, "edge-aware L1 (Eq. 8) or plain L1 (Eq. 7)")
-      .add("epochs", &O::epochs, "training epochs (the paper: 50)", 1, 100000)
-      .add("batch", &O::batch, "batch size (the paper: 6)", 2, 4096)
-      .add("learning_rate", &O::learning_rate, "Adam learning rate (the paper: 1e-4)", 1e-9, 1)
-      .add("alpha", &O::alpha, "edge weight's alpha (Eq. 8)", 0, 1e9)
-      .add("w_recon", &O::w_recon, "weight of the reconstruction term (Eq. 9)", 0, 1e9)
-      .add("kl_weight", &O::kl_weight, "weight of the KL term (the paper: 1)", 0, 1e9)
-      .add("kl_warmup", &O::kl_warmup, "epochs over which the KL weight ramps up from 0 (0: from the start)", 0, 1e6)
-      .add("latent", &O::arch, &A::latent, "latent dimension (the paper: 128)", 1, 4096)
-      .add("base_channels", &O::arch, &A::base_channels, "channels of the first convolution", 1, 1024)
-      .add("max_channels", &O::arch, &A::max_channels, "most channels of any convolution", 1, 4096)
-      .add("dropout", &O::arch, &A::dropout, "dropout probability (the paper keeps 0.8)", 0, 0.95)
-      .choice("decoder", &O::arch, &A::decoder, {"transpose", "resize"}, "decoder upsampling")
-      .add("linear_path", &O::arch, &A::linear_path,
-           "a linear path beside the convolutions, started at the training maps' principal components "
-           "(the latent mean is the map's projection on them, one scale for every direction; the encoder's "
-           "convolutions give the log-variance; output = the decoder's convolutions + a linear map of the "
-           "latent, no tanh); the decoder's convolutions start silent and learn what the linear code misses. Not in "
-           "the paper: on a CPU budget the paper's network alone learns the furrows too slowly")
-      .add("linear_path_learning_rate", &O::linear_path_learning_rate_scale, "the linear path's learning rate, relative to learning_rate",
-           0, 1e6)
-      .choice("map_encoding", &O::map_encoding, {"asinh", "linear"},
-              "how maps enter tanh's range: asinh companding (linear below the knee, logarithmic above) or linear")
-      .add("map_range", &O::map_range, "displacement that maps to ±1 (0: the training maps' largest |value|)", 0, 1e9)
-      .add("map_knee", &O::map_knee, "asinh's knee, in displacement units (0: the training maps' RMS)", 0, 1e9)
-      .add("seed", &O::seed, "initialisation, shuffling and dropout seed", 0, 1e15);
+  static const auto binding =
+      ParamBinding<O>()
+          .choice("loss", &O::loss, {"edge", "l1"}, "edge-aware L1 (Eq. 8) or plain L1 (Eq. 7)")
+          .add("epochs", &O::epochs, "training epochs (the paper: 50)", 1, 100000)
+          .add("batch", &O::batch, "batch size (the paper: 6)", 2, 4096)
+          .add("learning_rate", &O::learning_rate, "Adam learning rate (the paper: 1e-4)", 1e-9, 1)
+          .add("alpha", &O::alpha, "edge weight's alpha (Eq. 8)", 0, 1e9)
+          .add("w_recon", &O::w_recon, "weight of the reconstruction term (Eq. 9)", 0, 1e9)
+          .add("kl_weight", &O::kl_weight, "weight of the KL term (the paper: 1)", 0, 1e9)
+          .add("kl_warmup", &O::kl_warmup, "epochs over which the KL weight ramps up from 0 (0: from the start)", 0, 1e6)
+          .add("latent", &O::arch, &A::latent, "latent dimension (the paper: 128)", 1, 4096)
+          .add("base_channels", &O::arch, &A::base_channels, "channels of the first convolution", 1, 1024)
+          .add("max_channels", &O::arch, &A::max_channels, "most channels of any convolution", 1, 4096)
+          .add("dropout", &O::arch, &A::dropout, "dropout probability (the paper keeps 0.8)", 0, 0.95)
+          .choice("decoder", &O::arch, &A::decoder, {"transpose", "resize"}, "decoder upsampling")
+          .add("linear_path", &O::arch, &A::linear_path,
+               "a linear path beside the convolutions, started at the training maps' principal components "
+               "(the latent mean is the map's projection on them, one scale for every direction; the encoder's "
+               "convolutions give the log-variance; output = the decoder's convolutions + a linear map of the "
+               "latent, no tanh); the decoder's convolutions start silent and learn what the linear code misses. Not in "
+               "the paper: on a CPU budget the paper's network alone learns the furrows too slowly")
+          .add("linear_path_learning_rate", &O::linear_path_learning_rate_scale,
+               "the linear path's learning rate, relative to learning_rate", 0, 1e6)
+          .choice("map_encoding", &O::map_encoding, {"asinh", "linear"},
+                  "how maps enter tanh's range: asinh companding (linear below the knee, logarithmic above) or linear")
+          .add("map_range", &O::map_range, "displacement that maps to ±1 (0: the training maps' largest |value|)", 0, 1e9)
+          .add("map_knee", &O::map_knee, "asinh's knee, in displacement units (0: the training maps' RMS)", 0, 1e9)
+          .add("seed", &O::seed, "initialisation, shuffling and dropout seed", 0, 1e15)
+          .add("threads", &O::threads, kTrainingThreadsDoc, 0, 1024);
   return binding;
 }
 }  // namespace
@@ -73,7 +75,7 @@ class TrainVaeNode final : public Node {
         .output(kModel, "the trained VAE")
         .output(kMetrics, "vae_train_loss, vae_train_recon, vae_train_kl, vae_maps_per_second, vae_epochs")
         .output(kHistory, "per epoch: epoch, loss, recon, kl (training curves)");
-    return vae_training_params().declare(spec).param_int("threads", 1, kTrainingThreadsDoc, 0, 1024);
+    return vae_training_params().declare(spec);
   }
   // The map size the maps' producer will give, checked now: found when
   // training starts, it failed after every map had been computed.
@@ -90,7 +92,7 @@ class TrainVaeNode final : public Node {
     const SequenceMapSource train(ctx.in(kMaps));
     VaeTrainOptions o = vae_training_params().read(p);
     o.arch.size = train.size();
-    o.threads = training_threads(ctx);
+    o.threads = training_threads(ctx, o.threads);
     ctx.log().info(fmt::format("{} maps of {}×{}, {} loss, {} epochs, batch {}", train.count(), train.size(), train.size(), o.loss,
                                o.epochs, o.batch));
     TrainingProgress progress(ctx, "VAE", o.epochs);

@@ -46,10 +46,62 @@ FeatureRecipe recipe_of(const WenModelValue& wen, double age_param) {
   return r;
 }
 
-NodeSpec& age_param(NodeSpec& s) {
-  return s.param_float("age", -1,
-                       "the subject's age in years for the prediction (a WEN trained with ages); -1: each frame's own "
-                       "(its capture's age:), or 35 where it has none", -1, 120);
+// The `age` param of wen.predict and wen.sample, after their own.
+struct AgeOption {
+  double age = -1;
+};
+
+const ParamBinding<AgeOption>& age_params() {
+  static const auto b =
+      ParamBinding<AgeOption>().add("age", &AgeOption::age,
+                                    "the subject's age in years for the prediction (a WEN trained with ages); -1: each frame's own "
+                                    "(its capture's age:), or 35 where it has none",
+                                    -1, 120);
+  return b;
+}
+
+struct PredictOptions {
+  bool strict = false;
+  bool identity_from_input = false;
+};
+
+const ParamBinding<PredictOptions>& predict_params() {
+  static const auto b =
+      ParamBinding<PredictOptions>()
+          .add("strict", &PredictOptions::strict, "an input outside what the WEN was trained on is an error, not a warning")
+          .add("identity_from_input", &PredictOptions::identity_from_input,
+               "take the identity from the identity input rather than from the frame (the paper: the frame's)");
+  return b;
+}
+
+struct SampleOptions {
+  int count = 6;
+  double sigma = 0.1;
+  uint64_t seed = 1;
+};
+
+const ParamBinding<SampleOptions>& sample_params() {
+  static const auto b = ParamBinding<SampleOptions>()
+                            .add("count", &SampleOptions::count, "maps to draw (the first without noise)", 1, 10000)
+                            .add("sigma", &SampleOptions::sigma, "noise SD on the standardised feature vector", 0, 100)
+                            .add("seed", &SampleOptions::seed, "noise seed", 0, 1e15);
+  return b;
+}
+
+struct InterpolateOptions {
+  std::vector<double> identity_frames{0, 1};
+  std::vector<double> expression_frames{0, 1};
+  int grid = 5;
+};
+
+const ParamBinding<InterpolateOptions>& interpolate_params() {
+  using O = InterpolateOptions;
+  static const auto b =
+      ParamBinding<O>()
+          .add("identity_frames", &O::identity_frames, "the two frames whose identity vectors are the rows' ends (negative: from the end)")
+          .add("expression_frames", &O::expression_frames, "the two frames whose expression vectors are the columns' ends")
+          .add("grid", &O::grid, "N: maps per side", 2, 64);
+  return b;
 }
 
 // The inputs every predicting node (wen.predict, wen.sample, wen.interpolate) takes.
@@ -72,18 +124,39 @@ const ParamBinding<WenTrainOptions>& wen_training_params() {
   using O = WenTrainOptions;
   using A = WenArchitecture;
   static const auto binding = ParamBinding<O>()
-      .add("epochs", &O::epochs, "training epochs (the paper: 75)", 1, 100000)
-      .add("batch", &O::batch, "batch size (the paper: 12)", 2, 4096)
-      .add("learning_rate", &O::learning_rate, "Adam learning rate (the paper: 1e-3)", 1e-9, 1)
-      .choice("schedule", &O::schedule, {"constant", "cosine"},
-              "the learning rate over the epochs: constant (the paper) or falling to 0 by half a cosine wave")
-      .add("ensemble", &O::ensemble, "networks trained alike from seeds seed, seed + 1, ...; the prediction is their mean "
-           "(1: the paper's single network)", 1, 1000)
-      .add("hidden", &O::arch, &A::hidden, "units per hidden layer (the paper: 1024)", 1, 65536)
-      .add("layers", &O::arch, &A::layers, "hidden layers (the paper: 4)", 1, 64)
-      .add("dropout", &O::arch, &A::dropout, "dropout probability (the paper keeps 0.8)", 0, 0.95)
-      .add("seed", &O::seed, "initialisation, shuffling and dropout seed", 0, 1e15);
+                                  .add("epochs", &O::epochs, "training epochs (the paper: 75)", 1, 100000)
+                                  .add("batch", &O::batch, "batch size (the paper: 12)", 2, 4096)
+                                  .add("learning_rate", &O::learning_rate, "Adam learning rate (the paper: 1e-3)", 1e-9, 1)
+                                  .choice("schedule", &O::schedule, {"constant", "cosine"},
+                                          "the learning rate over the epochs: constant (the paper) or falling to 0 by half a cosine wave")
+                                  .add("ensemble", &O::ensemble,
+                                       "networks trained alike from seeds seed, seed + 1, ...; the prediction is their mean "
+                                       "(1: the paper's single network)",
+                                       1, 1000)
+                                  .add("hidden", &O::arch, &A::hidden, "units per hidden layer (the paper: 1024)", 1, 65536)
+                                  .add("layers", &O::arch, &A::layers, "hidden layers (the paper: 4)", 1, 64)
+                                  .add("dropout", &O::arch, &A::dropout, "dropout probability (the paper keeps 0.8)", 0, 0.95)
+                                  .add("seed", &O::seed, "initialisation, shuffling and dropout seed", 0, 1e15)
+                                  .add("threads", &O::threads, kTrainingThreadsDoc, 0, 1024)
+                                  .add("identity_noise", &O::input_noise,
+                                       "SD of Gaussian noise (standardised units) on the identity inputs of every training batch: the "
+                                       "network then learns what varies smoothly with identity rather than telling the training people "
+                                       "apart (0: the paper's plain regression)",
+                                       0, 100);
   return binding;
+}
+
+// Whether the WEN takes the subject's age, after the training's options.
+struct AgeInputOption {
+  std::string age_input = "auto";
+};
+
+const ParamBinding<AgeInputOption>& age_input_params() {
+  static const auto b =
+      ParamBinding<AgeInputOption>().choice("age_input", &AgeInputOption::age_input, {"auto", "on", "off"},
+                                            "the subject's age as an input between identity and expression: auto when every training frame "
+                                            "has one (its capture's age:), on (then every frame must), off");
+  return b;
 }
 }  // namespace
 
@@ -116,16 +189,7 @@ class TrainWenNode final : public Node {
                 "the training's own limits)")
         .output(kHistory, "per epoch (the ensemble's members one after another): epoch, loss "
                                     "(training curves)");
-    return wen_training_params()
-        .declare(spec)
-        .param_int("threads", 1, kTrainingThreadsDoc, 0, 1024)
-        .param_float("identity_noise", 0,
-                     "SD of Gaussian noise (standardised units) on the identity inputs of every training batch: the "
-                     "network then learns what varies smoothly with identity rather than telling the training people "
-                     "apart (0: the paper's plain regression)", 0, 100)
-        .param_choice("age_input", "auto", {"auto", "on", "off"},
-                      "the subject's age as an input between identity and expression: auto when every training frame "
-                      "has one (its capture's age:), on (then every frame must), off");
+    return age_input_params().declare(wen_training_params().declare(spec));
   }
   void compute(ComputeContext& ctx) const override {
     const auto& p = ctx.params();
@@ -134,15 +198,14 @@ class TrainWenNode final : public Node {
     auto maps = ctx.in(kMaps);
     if (frames->size() != maps->size())
       throw std::runtime_error(fmt::format("{} frames but {} maps: they must pair up", frames->size(), maps->size()));
-    const std::string age_input = p.get_string("age_input");
+    const std::string age_input = age_input_params().read(p).age_input;
     FeatureRecipe recipe;
     recipe.age = age_input == "on" || (age_input == "auto" && every_frame_has_an_age(*frames));
     recipe.require_age = true;
     const Eigen::MatrixXf x = frame_feature_rows(*frames, recipe);
     const Eigen::MatrixXf z = vae_encode(vae->vae, SequenceMapSource(maps));
     WenTrainOptions o = wen_training_params().read(p);
-    o.threads = training_threads(ctx);
-    o.input_noise = p.get_float("identity_noise");
+    o.threads = training_threads(ctx, o.threads);
     o.noisy_inputs = frames->size() ? int(frames->item<FaceFrameValue>(0)->fit_identity.size()) : 0;
     ctx.log().info(fmt::format("{} samples, {} features{} -> {} latent, {} epochs, batch {}", x.rows(), x.cols(),
                                recipe.age ? " (age among them)" : "", z.cols(), o.epochs, o.batch));
@@ -197,18 +260,16 @@ class PredictMapNode final : public Node {
         .output(kNovelty,
                 "novelty_identity (RMS SD), novelty_expression (distance to the nearest trained expression over the "
                 "limit), novelty_age (years outside the trained range), novelty_score (the largest part over its "
-                "limit: above 1 is unusual), novelty_unusual (1 or 0)")
-        .param_bool("strict", false, "an input outside what the WEN was trained on is an error, not a warning")
-        .param_bool("identity_from_input", false,
-                    "take the identity from the identity input rather than from the frame (the paper: the frame's)");
-    return age_param(s);
+                "limit: above 1 is unusual), novelty_unusual (1 or 0)");
+    return age_params().declare(predict_params().declare(s));
   }
   void compute(ComputeContext& ctx) const override {
     auto vae = ctx.in(kVae);
     auto wen = ctx.in(kWen);
     check_pair(*vae, *wen);
+    const PredictOptions o = predict_params().read(ctx.params());
     auto frame = ctx.in(kFrame);
-    if (ctx.params().get_bool("identity_from_input")) {
+    if (o.identity_from_input) {
       if (!ctx.has(kIdentity)) throw std::runtime_error("identity_from_input is set, but input 'identity' is not connected");
       auto id = ctx.in(kIdentity);
       if (id->fit_identity.size() != frame->fit_identity.size())
@@ -218,13 +279,13 @@ class PredictMapNode final : public Node {
       swapped->fit_identity = id->fit_identity;
       frame = swapped;
     }
-    const double age = ctx.has(kAge) ? ctx.in(kAge)->value : ctx.params().get_float("age");
+    const double age = ctx.has(kAge) ? ctx.in(kAge)->value : age_params().read(ctx.params()).age;
     const Eigen::MatrixXf x = frame_features(*frame, ctx.frame().value_or(0), recipe_of(*wen, age)).transpose();
     const Novelty n = score_novelty(wen->novelty, x.row(0).transpose());
     if (n.unusual) {
       // The log already names the node and the frame.
       const std::string what = fmt::format("{}: outside what the WEN was trained on: {}", frame->frame.subject, n.why);
-      if (ctx.params().get_bool("strict")) throw std::runtime_error(what + " (strict)");
+      if (o.strict) throw std::runtime_error(what + " (strict)");
       ctx.log().warn(what + "; its wrinkles may be poor (" + ctx.set_advice("strict", "true") +
                      " makes this an error; the transfer graphs: --set strict=true)");
     }
@@ -250,23 +311,19 @@ class SampleMapsNode final : public Node {
     NodeSpec s("wen.sample", "3",
                "Several plausible wrinkle maps for one face (paper Fig. 13): the WEN's input, standardised, plus "
                "Gaussian noise of SD `sigma`, decoded; the first map is the noise-free prediction.");
-    predictor_inputs(s)
-        .input(kFrame, "a fitted frame")
-        .output(kMaps, "count maps")
-        .param_int("count", 6, "maps to draw (the first without noise)", 1, 10000)
-        .param_float("sigma", 0.1, "noise SD on the standardised feature vector", 0, 100)
-        .param_int("seed", 1, "noise seed", 0, 1e15);
-    return age_param(s);
+    predictor_inputs(s).input(kFrame, "a fitted frame").output(kMaps, "count maps");
+    return age_params().declare(sample_params().declare(s));
   }
   void compute(ComputeContext& ctx) const override {
     auto vae = ctx.in(kVae);
     auto wen = ctx.in(kWen);
     check_pair(*vae, *wen);
+    const SampleOptions o = sample_params().read(ctx.params());
     const Eigen::VectorXf f =
-        frame_features(*ctx.in(kFrame), ctx.frame().value_or(0), recipe_of(*wen, ctx.params().get_float("age")));
-    const int count = int(ctx.params().get_int("count"));
-    const double sigma = ctx.params().get_float("sigma");
-    std::mt19937_64 rng(uint64_t(ctx.params().get_int("seed")));
+        frame_features(*ctx.in(kFrame), ctx.frame().value_or(0), recipe_of(*wen, age_params().read(ctx.params()).age));
+    const int count = o.count;
+    const double sigma = o.sigma;
+    std::mt19937_64 rng(o.seed);
     std::normal_distribution<float> n01(0, 1);
     Eigen::MatrixXf x(count, f.size());
     for (int i = 0; i < count; ++i) {
@@ -292,19 +349,16 @@ class InterpolateMapsNode final : public Node {
                "going from the first identity to the second, columns from the first expression to the second.");
     predictor_inputs(s)
         .input(kFrames, "fitted frames to take identities and expressions from")
-        .output(kMaps, "grid × grid maps, row-major")
-        .param_floats("identity_frames", {0, 1}, "the two frames whose identity vectors are the rows' ends (negative: from the end)")
-        .param_floats("expression_frames", {0, 1}, "the two frames whose expression vectors are the columns' ends")
-        .param_int("grid", 5, "N: maps per side", 2, 64);
-    return s;
+        .output(kMaps, "grid × grid maps, row-major");
+    return interpolate_params().declare(s);
   }
   void compute(ComputeContext& ctx) const override {
     auto vae = ctx.in(kVae);
     auto wen = ctx.in(kWen);
     check_pair(*vae, *wen);
+    const InterpolateOptions o = interpolate_params().read(ctx.params());
     auto frames = ctx.in(kFrames);
-    auto pick = [&](const char* param) {
-      const auto& v = ctx.params().get_floats(param);
+    auto pick = [&](const char* param, const std::vector<double>& v) {
       if (v.size() != 2) throw std::runtime_error(fmt::format("{} needs two frame indices", param));
       std::array<size_t, 2> out{};
       const double n = double(frames->size());
@@ -315,7 +369,7 @@ class InterpolateMapsNode final : public Node {
       }
       return out;
     };
-    const auto ids = pick("identity_frames"), exps = pick("expression_frames");
+    const auto ids = pick("identity_frames", o.identity_frames), exps = pick("expression_frames", o.expression_frames);
     auto face = [&](size_t id_frame, size_t exp_frame) {
       // [identity of one frame, expression of the other]
       const FeatureRecipe recipe = recipe_of(*wen, -1);
@@ -331,7 +385,7 @@ class InterpolateMapsNode final : public Node {
     corners.row(2) = face(ids[1], exps[0]).transpose();
     corners.row(3) = face(ids[1], exps[1]).transpose();
     const Eigen::MatrixXf zc = wen_predict(wen->wen, corners);
-    const int n = int(ctx.params().get_int("grid"));
+    const int n = o.grid;
     Eigen::MatrixXf z(n * n, zc.cols());
     for (int r = 0; r < n; ++r)
       for (int c = 0; c < n; ++c) {

@@ -49,13 +49,24 @@ const ParamBinding<SyntheticCaptureOptions>& capture_params() {
   return binding;
 }
 
-const ParamBinding<IngestOptions>& ingest_params() {
-  static const auto binding = ParamBinding<IngestOptions>()
-      .add("fps", &IngestOptions::fps, "target frame rate (the paper: 10 fps)", 0.01, 1000)
-      .add("thumbnail_width", &IngestOptions::thumbnail_width, "thumbnail width in pixels (0: none)", 0, 4096)
-      .add("max_frames", &IngestOptions::max_frames, "keep at most this many frames (0: all)", 0, 1e9)
-      .add("strict", &IngestOptions::strict,
-           "a plain video that decodes short (cut, or frames the decoder skipped) is an error rather than a warning");
+// capture.ingest's params: where to read from (when the captures input is
+// unconnected), then the ingest's own options.
+struct IngestParams {
+  std::string source;
+  IngestOptions ingest;
+};
+
+const ParamBinding<IngestParams>& ingest_params() {
+  using P = IngestParams;
+  using O = IngestOptions;
+  static const auto binding =
+      ParamBinding<P>()
+          .path("source", &P::source, "a capture folder or a video file, when the captures input is unconnected")
+          .add("fps", &P::ingest, &O::fps, "target frame rate (the paper: 10 fps)", 0.01, 1000)
+          .add("thumbnail_width", &P::ingest, &O::thumbnail_width, "thumbnail width in pixels (0: none)", 0, 4096)
+          .add("max_frames", &P::ingest, &O::max_frames, "keep at most this many frames (0: all)", 0, 1e9)
+          .add("strict", &P::ingest, &O::strict,
+               "a plain video that decodes short (cut, or frames the decoder skipped) is an error rather than a warning");
   return binding;
 }
 }  // namespace
@@ -76,13 +87,13 @@ class SynthesizeCaptureNode final : public Node {
         .input(kIdentities, "one row of identity weights per subject")
         .input(kAges, "each subject's age in years (default: the age param for all)")
         .output(kCaptures, "the folder holding captures.yaml and one capture folder per subject");
-    return add_wrinkle_params(capture_params().declare(s));
+    return wrinkle_params().declare(capture_params().declare(s));
   }
   void compute(ComputeContext& ctx) const override {
     auto model = ctx.in(kModel);
     auto ids = ctx.in(kIdentities);
     SyntheticCaptureOptions o = capture_params().read(ctx.params());
-    o.wrinkles = wrinkle_params_from(ctx.params());
+    o.wrinkles = wrinkle_params().read(ctx.params());
     o.face_model_reference = model->model.name;
     if (ctx.has(kAges)) {
       const Eigen::VectorXd a = ctx.in(kAges)->value;
@@ -109,22 +120,24 @@ class IngestCaptureNode final : public Node {
 
  public:
   static NodeSpec describe() {
-    return ingest_params().declare(NodeSpec("capture.ingest", "1",
-                    "Reads a capture folder, a folder of captures, or a plain video (frames only): decodes the video "
-                    "with OpenCV, resamples to a target rate, pairs each kept frame with its meshes and computes "
-                    "displacement = (detailed − coarse) · coarse normal.")
-        .input(kCaptures, "the capture (default: the source param)")
-        .output(kFrames, "the kept frames, with their times")
-        .output(kTopology, "the shared topology with UVs (empty for a plain video)")
-        .param_path("source", std::string(), "a capture folder or a video file, when the captures input is unconnected"));
+    return ingest_params().declare(
+        NodeSpec("capture.ingest", "1",
+                 "Reads a capture folder, a folder of captures, or a plain video (frames only): decodes the video "
+                 "with OpenCV, resamples to a target rate, pairs each kept frame with its meshes and computes "
+                 "displacement = (detailed − coarse) · coarse normal.")
+            .input(kCaptures, "the capture (default: the source param)")
+            .output(kFrames, "the kept frames, with their times")
+            .output(kTopology, "the shared topology with UVs (empty for a plain video)"));
   }
   void compute(ComputeContext& ctx) const override {
+    const IngestParams p = ingest_params().read(ctx.params());
+    const IngestOptions& o = p.ingest;
     fs::path src;
     if (auto c = ctx.in(kCaptures)) src = c->value;
-    else src = ctx.params().get_string("source");
+    else
+      src = p.source;
     if (src.empty()) throw std::runtime_error("connect 'captures' or set the 'source' param");
     if (!fs::exists(src)) throw std::runtime_error(src.string() + ": does not exist");
-    const IngestOptions o = ingest_params().read(ctx.params());
     // Each frame goes to the cache as it is decoded: a long capture is never held.
     size_t kept = 0;
     IngestResult r = ingest_capture(

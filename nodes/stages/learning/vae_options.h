@@ -10,7 +10,7 @@ struct VaeArchitecture {
   int latent = 128;         // latent dimension (the paper: 128)
   int base_channels = 16;   // channels after the first convolution; doubling per layer...
   int max_channels = 256;   // ...up to this
-  double dropout = 0.2;     // the paper's keep probability 0.8
+  double dropout = 0;       // the paper keeps 0.8 (dropout 0.2: graphs/paper.yaml); see lib/learn.yaml for why 0
   // "transpose": ConvTranspose2d(k5, s2) upsampling, as the paper's
   // deconvolutions; "resize": nearest-neighbour ×2 then Conv2d(k5, s1), the
   // same receptive field without the transposed convolution.
@@ -21,8 +21,8 @@ struct VaeArchitecture {
   // linear map of the latent (no tanh). Training starts
   // it at the maps' principal components, the convolutions silent; they
   // learn what the linear code leaves over. Not in the paper; see
-  // vae.train's `linear_path` for why.
-  bool linear_path = false;
+  // vae.train's `linear_path` for why (the paper's network alone: false).
+  bool linear_path = true;
 
   // Strided layers from size down to the 4 × 4 bottleneck.
   int depth() const;

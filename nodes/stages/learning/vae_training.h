@@ -27,12 +27,14 @@ struct VaeTrainOptions {
   std::string loss = "edge";   // "edge": edge-aware L1 (Eq. 8); "l1": plain L1 (Eq. 7)
   double alpha = 1000;         // Eq. 8's α, on maps divided by the map range (largest |value| → 1)
   double w_recon = 100;        // Eq. 9
-  double kl_weight = 1;        // multiplies the KL term (the paper: 1)
-  double kl_warmup = 0;        // epochs over which the KL weight ramps up from 0 (0: none)
-  double learning_rate = 1e-4; // Adam
+  // The defaults are what Furrow's graphs train with on a CPU budget
+  // (graphs/lib/learn.yaml says why); graphs/paper.yaml sets the paper's.
+  double kl_weight = 1e-4;                        // multiplies the KL term (the paper: 1)
+  double kl_warmup = 4;                           // epochs over which the KL weight ramps up from 0 (0: none, the paper)
+  double learning_rate = 1e-3;                    // Adam (the paper: 1e-4)
   double linear_path_learning_rate_scale = 0.01;  // the linear path's rate, relative
   int batch = 6;
-  int epochs = 50;
+  int epochs = 12;  // the paper: 50
   uint64_t seed = 1;
   int threads = 1;             // libtorch intra-op threads
   // How maps enter the network (see map_encoding.h): "asinh" or "linear";

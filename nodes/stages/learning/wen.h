@@ -20,9 +20,11 @@ namespace furrow {
 struct WenArchitecture {
   int inputs = 0;       // identity + expression components
   int latent = 128;     // the VAE's latent size
-  int hidden = 1024;    // width of each hidden layer (the paper: 1024)
-  int layers = 4;       // hidden layers, each Linear, BN, LeakyReLU(0.2), dropout
-  double dropout = 0.2; // the paper's keep probability 0.8
+  // The defaults are what Furrow's graphs train (graphs/lib/learn.yaml says
+  // why); graphs/paper.yaml sets the paper's.
+  int hidden = 256;    // width of each hidden layer (the paper: 1024)
+  int layers = 3;      // hidden layers, each Linear, BN, LeakyReLU(0.2), dropout (the paper: 4)
+  double dropout = 0;  // the paper keeps 0.8 (dropout 0.2)
 };
 
 struct WenTrainOptions {
@@ -31,8 +33,8 @@ struct WenTrainOptions {
   // "constant" (the paper) or "cosine": the rate falls from learning_rate to
   // 0 over the epochs, by half a cosine wave.
   std::string schedule = "constant";
-  int batch = 12;
-  int epochs = 75;
+  int batch = 32;     // the paper: 12
+  int epochs = 1000;  // the paper: 75
   // Networks trained alike from seeds seed, seed + 1, ...; the prediction is
   // their mean (1: the paper's single network).
   int ensemble = 1;
@@ -41,7 +43,7 @@ struct WenTrainOptions {
   // that the network cannot tell a few dozen training people apart by
   // directions of identity no new face shares, and learns what varies
   // smoothly with identity instead (0: the paper's plain regression).
-  double input_noise = 0;
+  double input_noise = 0.5;
   int noisy_inputs = 0;
   uint64_t seed = 1;
   int threads = 1;
