@@ -258,6 +258,22 @@ struct StaticFacts {
   std::optional<int> map_size;   // a float_map's height and width
 };
 using FactsByPort = std::map<std::string, StaticFacts>;
+// The same through a port's handle: what is known of an input (null:
+// nothing, or unconnected), and an output's facts to fill in.
+template <class T>
+const StaticFacts* facts_of(const FactsByPort& in, In<T> port) {
+  auto it = in.find(port.name);
+  return it == in.end() ? nullptr : &it->second;
+}
+template <class T>
+const StaticFacts* facts_of(const FactsByPort& in, OptionalIn<T> port) {
+  auto it = in.find(port.name);
+  return it == in.end() ? nullptr : &it->second;
+}
+template <class T>
+StaticFacts& facts_of(FactsByPort& out, Out<T> port) {
+  return out[port.name];
+}
 
 class Node {
  public:
@@ -270,7 +286,7 @@ class Node {
   // take): furrow validate reports it at the node's line before anything
   // computes. Default: nothing known, nothing checked.
   //   void infer(const Params& p, const FactsByPort&, FactsByPort& out) const override {
-  //     out["map"].map_size = int(p.get_int("size"));
+  //     facts_of(out, kMap).map_size = map_params().read(p).size;
   //   }
   virtual void infer(const Params& params, const FactsByPort& in, FactsByPort& out) const {}
   // What the result depends on beyond type, version, params and input keys

@@ -52,7 +52,7 @@ class BlurNode final : public Node {
                                      .output(kMapOut, "blurred map, same mask"));
   }
   void infer(const Params&, const FactsByPort& in, FactsByPort& out) const override {
-    if (auto it = in.find("map"); it != in.end()) out["map"].map_size = it->second.map_size;
+    if (const StaticFacts* map = facts_of(in, kMap)) facts_of(out, kMapOut).map_size = map->map_size;
   }
   void compute(ComputeContext& ctx) const override {
     const BlurOptions o = blur_params().read(ctx.params());
@@ -86,7 +86,7 @@ class ResizeNode final : public Node {
   }
   void infer(const Params& p, const FactsByPort&, FactsByPort& out) const override {
     const ResizeOptions o = resize_params().read(p);
-    out["map"].map_size = int(o.size);
+    facts_of(out, kMapOut).map_size = int(o.size);
   }
   void compute(ComputeContext& ctx) const override {
     const ResizeOptions o = resize_params().read(ctx.params());
@@ -122,10 +122,10 @@ class DiffNode final : public Node {
                                      .output(kMap, "difference"));
   }
   void infer(const Params&, const FactsByPort& in, FactsByPort& out) const override {
-    auto a = in.find("a"), b = in.find("b");
-    const std::optional<int> sa = a == in.end() ? std::nullopt : a->second.map_size, sb = b == in.end() ? std::nullopt : b->second.map_size;
+    const StaticFacts *a = facts_of(in, kA), *b = facts_of(in, kB);
+    const std::optional<int> sa = a ? a->map_size : std::nullopt, sb = b ? b->map_size : std::nullopt;
     if (sa && sb && *sa != *sb) throw std::invalid_argument(fmt::format("a is {0}×{0} and b {1}×{1}: the maps must be one size", *sa, *sb));
-    out["map"].map_size = sa ? sa : sb;
+    facts_of(out, kMap).map_size = sa ? sa : sb;
   }
   void compute(ComputeContext& ctx) const override {
     const DiffOptions o = diff_params().read(ctx.params());

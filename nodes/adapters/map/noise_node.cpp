@@ -46,7 +46,7 @@ class NoiseMapNode final : public Node {
   }
   void infer(const Params& p, const FactsByPort&, FactsByPort& out) const override {
     const NoiseMapOptions o = noise_map_params().read(p);
-    out[kMap.name].map_size = o.size;
+    facts_of(out, kMap).map_size = o.size;
   }
   void compute(ComputeContext& ctx) const override {
     const NoiseMapOptions o = noise_map_params().read(ctx.params());

@@ -38,7 +38,7 @@ class RegionGainNode final : public Node {
   // entry, is reported at the node's line before anything runs.
   void infer(const Params& p, const FactsByPort& in, FactsByPort& out) const override {
     region_gains_param(p);  // std::invalid_argument: at the node's line
-    if (auto it = in.find("map"); it != in.end()) out["map"] = out["gain_map"] = it->second;
+    if (const StaticFacts* map = facts_of(in, kMap)) facts_of(out, kMapOut) = facts_of(out, kGainMap) = *map;
   }
   void compute(ComputeContext& ctx) const override {
     auto in = ctx.in(kMap);

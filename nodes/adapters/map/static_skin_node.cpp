@@ -52,7 +52,7 @@ class StaticSkinNode final : public Node {
   }
   void infer(const Params& p, const FactsByPort& in, FactsByPort& out) const override {
     (void)static_skin_gate(Eigen::VectorXd(), static_skin_params().read(p));  // std::invalid_argument: at the node's line
-    if (auto it = in.find("map"); it != in.end()) out["map"] = out["gate"] = it->second;
+    if (const StaticFacts* map = facts_of(in, kMap)) facts_of(out, kMapOut) = facts_of(out, kGate) = *map;
   }
   void compute(ComputeContext& ctx) const override {
     auto map = ctx.in(kMap);

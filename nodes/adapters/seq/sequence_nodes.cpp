@@ -40,7 +40,7 @@ class RangeNode final : public Node {
   }
   void infer(const Params& p, const FactsByPort&, FactsByPort& out) const override {
     const RangeOptions o = range_params().read(p);
-    out["values"].frames = size_t(o.count);
+    facts_of(out, kValues).frames = size_t(o.count);
   }
   void compute(ComputeContext& ctx) const override {
     const RangeOptions o = range_params().read(ctx.params());
@@ -88,15 +88,15 @@ class SliceNode final : public Node {
   }
   void infer(const Params& p, const FactsByPort& in, FactsByPort& out) const override {
     const SliceOptions o = slice_params().read(p);
-    auto it = in.find("frames");
-    if (it == in.end()) return;
-    StaticFacts f = it->second;
+    const StaticFacts* given = facts_of(in, kFrames);
+    if (!given) return;
+    StaticFacts f = *given;
     if (f.frames) {
       const size_t start = size_t(o.start), step = size_t(o.step);
       const size_t stop = o.stop < 0 ? *f.frames : std::min(*f.frames, size_t(o.stop));
       f.frames = stop > start ? (stop - start + step - 1) / step : 0;
     }
-    out["frames"] = f;
+    facts_of(out, kFramesOut) = f;
   }
   void compute(ComputeContext& ctx) const override {
     const SliceOptions o = slice_params().read(ctx.params());

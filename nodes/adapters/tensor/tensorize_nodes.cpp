@@ -104,7 +104,7 @@ class FrameToMapNode final : public Node {
     return encoding_params().declare(s);
   }
   void infer(const Params& p, const FactsByPort&, FactsByPort& out) const override {
-    out[kMap.name].map_size = encoding_params().read(p).size;
+    facts_of(out, kMap).map_size = encoding_params().read(p).size;
   }
   void compute(ComputeContext& ctx) const override {
     auto f = ctx.in(kFrame);
@@ -132,7 +132,7 @@ class MeshToMapNode final : public Node {
     return encoding_params().declare(mesh_property_params().declare(s));
   }
   void infer(const Params& p, const FactsByPort&, FactsByPort& out) const override {
-    out[kMap.name].map_size = encoding_params().read(p).size;
+    facts_of(out, kMap).map_size = encoding_params().read(p).size;
   }
   void compute(ComputeContext& ctx) const override {
     auto mesh = ctx.in(kMesh);

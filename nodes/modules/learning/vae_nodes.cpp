@@ -80,10 +80,10 @@ class TrainVaeNode final : public Node {
   // The map size the maps' producer will give, checked now: found when
   // training starts, it failed after every map had been computed.
   void infer(const Params&, const FactsByPort& in, FactsByPort&) const override {
-    auto it = in.find("maps");
-    if (it == in.end() || !it->second.map_size) return;
+    const StaticFacts* maps = facts_of(in, kMaps);
+    if (!maps || !maps->map_size) return;
     VaeArchitecture a;
-    a.size = *it->second.map_size;
+    a.size = *maps->map_size;
     check_architecture(a);
   }
   void compute(ComputeContext& ctx) const override {
