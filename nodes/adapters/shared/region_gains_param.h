@@ -30,7 +30,8 @@ inline ParamBinding<GainsOption> gains_params(const std::string& what) {
 // unknown region or a negative gain.
 inline std::vector<std::pair<std::string, double>> region_gains_param(const Params& p) {
   try {
-    auto gains = parse_region_gains(gains_params("").read(p).gains);
+    static const ParamBinding<GainsOption> reader = gains_params("");  // the doc does not matter for reading
+    auto gains = parse_region_gains(reader.read(p).gains);
     check_region_gains(gains);
     return gains;
   } catch (const std::invalid_argument& e) {
