@@ -119,10 +119,13 @@ outputs:
   wrinkle_map_displacement: {from: wrinkle_maps.displacement, file: wrinkle_maps/displacement.exr}   # one per key
   wrinkle_map_normals: {from: wrinkle_maps.normals, file: wrinkle_maps/normal.png16}                 # 16-bit PNG
   wrinkle_map_weights: {from: wrinkle_maps.weights, file: wrinkle_maps/weights.csv}                  # per frame
-  wrinkles: {from: wrinkles, export: false}   # lib/wrinkle_target.yaml's interface, for graphs over this one (paper/fig09.yaml)
+  # For graphs over this one (paper/fig09.yaml): Eq. 14's and Eq. 15's frames, and the target at rest.
+  eq14: {from: wrinkles.eq14, export: false}
+  transfer: {from: wrinkles.transfer, export: false}
+  target_neutral: {from: wrinkles.target_neutral, export: false}
   wrinkle_maps: {from: wrinkle_maps.metrics}
-  training_vae: {from: wrinkles.learn.vae.history, file: training/vae}   # loss per epoch: the run page's curves
-  training_wen: {from: wrinkles.learn.wen.history, file: training/wen}
-  target_landmarks: {from: wrinkles.target.landmarks.landmarks, file: target_landmarks.csv}   # 68 vertex indices (-1: none)
-  target_landmark_residuals: {from: wrinkles.target.landmarks.residual, file: target_landmark_residuals.csv}
-  renders_target_landmarks: wrinkles.target.landmark_render   # blue given, red found
+  training_vae: {from: wrinkles.vae.history, file: training/vae}   # loss per epoch: the run page's curves
+  training_wen: {from: wrinkles.wen.history, file: training/wen}
+  target_landmarks: {from: wrinkles.target_landmarks.landmarks, file: target_landmarks.csv}   # 68 vertex indices (-1: none)
+  target_landmark_residuals: {from: wrinkles.target_landmarks.residual, file: target_landmark_residuals.csv}
+  renders_target_landmarks: wrinkles.target_landmark_render   # blue given, red found

@@ -131,22 +131,6 @@ nodes:
     foreach: frame
     in: {frame: examples.frames, topology: ingest.topology}
     params: {which: detailed}
-  coarse_renders:
-    type: render.mesh
-    foreach: mesh
-    in: {mesh: example_coarse.mesh}
-  detailed_renders:
-    type: render.mesh
-    foreach: mesh
-    in: {mesh: example_detailed.mesh}
-  displacement_renders:
-    type: render.mesh
-    foreach: mesh
-    in: {mesh: example_coarse.mesh}
-    params: {property: displacement}
-  coarse_row: {type: image.row, in: {images: coarse_renders.image}}
-  detailed_row: {type: image.row, in: {images: detailed_renders.image}}
-  displacement_row: {type: image.row, in: {images: displacement_renders.image}}
   example_maps:
     type: seq.slice
     in: {frames: maps.map}
@@ -167,11 +151,6 @@ nodes:
     type: face.wrinkles
     foreach: expression
     in: {model: source.model, expression: showcase_expressions.expressions}
-  showcase_renders:
-    type: render.mesh
-    foreach: mesh
-    in: {mesh: showcase.detailed}
-  showcase_row: {type: image.row, in: {images: showcase_renders.image}}
 
 outputs:
   fit_metrics: {from: fit_summary.metrics}
@@ -180,10 +159,10 @@ outputs:
   split_metrics: {from: split.metrics}
   subject_split_metrics: {from: subject_split.metrics}
   bilinear_metrics: {from: bilinear.metrics}
-  renders_coarse: coarse_row.image
-  renders_detailed: detailed_row.image
-  renders_displacement: displacement_row.image
-  renders_expression_wrinkles: showcase_row.image
+  renders_coarse: {from: example_coarse.mesh, picture: true}
+  renders_detailed: {from: example_detailed.mesh, picture: true}
+  renders_displacement: {from: example_coarse.mesh, picture: {property: displacement}}
+  renders_expression_wrinkles: {from: showcase.detailed, picture: true}
   wrinkle_maps: example_maps.frames
   train_maps: split_maps.train
   test_maps: split_maps.test

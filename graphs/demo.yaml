@@ -87,13 +87,13 @@ nodes:
   truth:
     type: face.instance
     foreach: expression
-    in: {model: stills.learn.data.model, identity: stills.reference_identity, expression: stills.target.expressions}
+    in: {model: stills.reference_model, identity: stills.reference_identity, expression: stills.target_expressions}
   dt_extended:
     type: transfer.expression
     foreach: [target_expression, truth]
     in: &dt_in
-      {reference: stills.reference_neutral, target_neutral: stills.target.neutral, target_expression: stills.target.faces,
-       reference_model: stills.learn.data.model, target_model: stills.target.model,
+      {reference: stills.reference_neutral, target_neutral: stills.target_neutral, target_expression: stills.target_faces,
+       reference_model: stills.reference_model, target_model: stills.target_model,
        registered_neutral: stills.registered_neutral.registered, truth: truth.mesh}
     params: {scheme: extended}
   dt_original: {type: transfer.expression, foreach: [target_expression, truth], in: *dt_in, params: {scheme: original}}
@@ -101,8 +101,8 @@ nodes:
   registered_expressions:
     type: mesh.register
     foreach: target
-    in: {source: stills.reference_neutral, target: stills.target.faces,
-         source_model: stills.learn.data.model, target_model: stills.target.model}
+    in: {source: stills.reference_neutral, target: stills.target_faces,
+         source_model: stills.reference_model, target_model: stills.target_model}
   registration_only:
     type: mesh.distance
     foreach: [mesh, truth]
@@ -123,80 +123,32 @@ nodes:
   reference_true_wrinkles:
     type: face.wrinkles
     foreach: expression
-    in: {model: stills.learn.data.model, identity: stills.reference_identity, expression: stills.target.expressions}
+    in: {model: stills.reference_model, identity: stills.reference_identity, expression: stills.target_expressions}
     params: {age: "${age}"}
   reference_learned: {type: mesh.kept_depth, in: {meshes: stills.reference_maps, truths: reference_true_wrinkles.coarse}}
 
-  # --- renders (each a row of the four expressions): the target's own ground
-  # truth, the reference's truth, the learned maps bump-mapped per pixel onto
-  # the coarse reference (no geometry added), and Fig. 5 and 6 -------------
-  true_renders: {type: render.mesh, foreach: mesh, in: {mesh: stills.target.true_wrinkles.detailed, frame_on: stills.target.neutral}}
-  true_dense_renders:
-    {type: render.mesh, foreach: mesh, in: {mesh: stills.target.dense_true_wrinkles.detailed, frame_on: stills.target.dense_neutral}}
-  true_map_renders: {type: render.mesh, foreach: mesh, in: {mesh: stills.target.true_wrinkles.coarse, frame_on: stills.target.neutral},
-                     params: {property: displacement, range: 0.03}}
-  reference_true_renders:
-    {type: render.mesh, foreach: mesh, in: {mesh: reference_true_wrinkles.detailed, frame_on: stills.reference_neutral}}
-  reference_true_map_renders:
-    {type: render.mesh, foreach: mesh, in: {mesh: reference_true_wrinkles.coarse, frame_on: stills.reference_neutral},
-     params: {property: displacement, range: 0.03}}
-  reference_bumped_renders:
-    {type: render.mesh, foreach: [mesh, map], in: {mesh: stills.reference_coarse, map: stills.maps, frame_on: stills.reference_neutral}}
-  truth_renders: {type: render.mesh, foreach: mesh, in: {mesh: truth.mesh, frame_on: stills.reference_neutral}}
-  extended_renders: {type: render.mesh, foreach: mesh, in: {mesh: dt_extended.expression, frame_on: stills.reference_neutral}}
-  original_renders: {type: render.mesh, foreach: mesh, in: {mesh: dt_original.expression, frame_on: stills.reference_neutral}}
-  registration_only_renders:
-    {type: render.mesh, foreach: mesh, in: {mesh: registered_expressions.registered, frame_on: stills.reference_neutral}}
-  unsubdivided_renders: {type: render.mesh, foreach: mesh, in: {mesh: stills.coarse_transfer.frames, frame_on: stills.target.neutral},
-                         params: {property: wrinkle, range: 0.03}}
-  truth_row: {type: image.row, in: {images: truth_renders.image}}
-  extended_row: {type: image.row, in: {images: extended_renders.image}}
-  original_row: {type: image.row, in: {images: original_renders.image}}
-  registration_only_row: {type: image.row, in: {images: registration_only_renders.image}}
-  coarse_row: {type: image.row, in: {images: stills.coarse_renders}}
-  wrinkled_row: {type: image.row, in: {images: stills.wrinkled_renders}}
-  unsubdivided_row: {type: image.row, in: {images: unsubdivided_renders.image}}
-  reference_row: {type: image.row, in: {images: stills.reference_renders}}
-  reference_true_row: {type: image.row, in: {images: reference_true_renders.image}}
-  reference_true_map_row: {type: image.row, in: {images: reference_true_map_renders.image}}
-  true_row: {type: image.row, in: {images: true_renders.image}}
-  true_dense_row: {type: image.row, in: {images: true_dense_renders.image}}
-  wrinkle_map_row: {type: image.row, in: {images: stills.wrinkle_map_renders}}
-  reference_map_row: {type: image.row, in: {images: stills.reference_map_renders}}
-  reference_bumped_row: {type: image.row, in: {images: reference_bumped_renders.image}}
-  true_map_row: {type: image.row, in: {images: true_map_renders.image}}
-  head_dt_worst: {type: metrics.gather, in: {frames: head.target.expression_metrics}, params: {stats: [max]}}
-  # From three quarters, where a whole head shows as one: scalp, ear side, under the jaw.
-  head_side_renders:
-    {type: render.mesh, foreach: mesh, in: {mesh: head.transfer.frames, frame_on: head.target.neutral}, params: {view: three_quarter}}
-  head_side_map_renders:
-    {type: render.mesh, foreach: mesh, in: {mesh: head.transfer.frames, frame_on: head.target.neutral},
-     params: {view: three_quarter, property: wrinkle, range: 0.03}}
-  head_side_row: {type: image.row, in: {images: head_side_renders.image}}
-  head_side_map_row: {type: image.row, in: {images: head_side_map_renders.image}}
-  head_coarse_row: {type: image.row, in: {images: head.coarse_renders}}
-  head_wrinkled_row: {type: image.row, in: {images: head.wrinkled_renders}}
-  head_map_row: {type: image.row, in: {images: head.wrinkle_map_renders}}
+
+  # --- the head: the worst of Eq. 11's checks over its expressions --------
+  head_dt_worst: {type: metrics.gather, in: {frames: head.target_expression_metrics}, params: {stats: [max]}}
   animation_strip: {type: seq.slice, in: {frames: video_frames.image}, params: {step: 8}}
-  animation_row: {type: image.row, in: {images: animation_strip.frames}, params: {columns: 2}}
 
   # --- how real the wrinkles look, the learned and the true (wrinkles.realism;
   # docs/wrinkle-model.md has the real figures) --------------------------
   learned_realism:
     type: wrinkles.realism
-    in: {model: stills.learn.data.model, meshes: stills.reference_maps}
+    in: {model: stills.reference_model, meshes: stills.reference_maps}
     params: {labels: [raise, frown, squint, smile]}
   true_realism:
     type: wrinkles.realism
-    in: {model: stills.learn.data.model, meshes: reference_true_wrinkles.coarse}
+    in: {model: stills.reference_model, meshes: reference_true_wrinkles.coarse}
     params: {labels: [raise, frown, squint, smile]}
 
   # --- controls (issue 31): four faces the learning never saw with the same
   # brow raise, one of them at five ages, and the reference's predicted brow
   # raise under region gains; each predicted by the WEN from the face itself
   # (fitted on its own), colour-mapped ------------------------------------
-  raise: {type: face.expression_set, in: {model: stills.learn.data.model}, params: {expressions: ["${control_expression}"]}}
-  new_faces: {type: face.subjects, in: {model: stills.learn.data.model}, params: {count: 4, seed: 777}}
+  raise: {type: face.expression_set, in: {model: stills.reference_model}, params: {expressions: ["${control_expression}"]}}
+  new_faces: {type: face.subjects, in: {model: stills.reference_model}, params: {count: 4, seed: 777}}
   faces_grid: {type: face.grid, in: {identities: new_faces.identities, expressions: raise.expressions}, params: {ages: ["${age}"]}}
   ages_grid:
     {type: face.grid, in: {identities: new_faces.identities, expressions: raise.expressions}, params: {ages: [20, 35, 50, 65, 80], subjects: 1}}
@@ -206,40 +158,38 @@ nodes:
   control_truth:
     type: face.wrinkles
     foreach: [identity, expression, age]
-    in: {model: stills.learn.data.model, identity: control_faces.frames, expression: control_expressions.frames, age: control_ages.frames}
+    in: {model: stills.reference_model, identity: control_faces.frames, expression: control_expressions.frames, age: control_ages.frames}
   control_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: control_truth.coarse}}
   # Fitted as a target is: the identity at rest on about 1,000 vertices
   # (Eq. 12), the expression for it (Eq. 13).
-  control_neutral: {type: face.instance, foreach: identity, in: {model: stills.learn.data.model, identity: control_faces.frames}}
+  control_neutral: {type: face.instance, foreach: identity, in: {model: stills.reference_model, identity: control_faces.frames}}
   control_neutral_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: control_neutral.mesh}}
   control_neutral_fitted:
     type: bilinear.fit
     foreach: frame
-    in: {bilinear: stills.learn.data.bilinear, frame: control_neutral_frames.frame}
+    in: {bilinear: stills.bilinear, frame: control_neutral_frames.frame}
     params: {identity: frame, markers: dense}
   control_fitted:
     type: bilinear.fit
     foreach: [frame, identity]
-    in: {bilinear: stills.learn.data.bilinear, frame: control_frames.frame, identity: control_neutral_fitted.frame}
+    in: {bilinear: stills.bilinear, frame: control_frames.frame, identity: control_neutral_fitted.frame}
   control_maps:
     type: wen.predict
     foreach: [frame, age]
-    in: {vae: stills.learn.vae.model, wen: stills.learn.wen.model, frame: control_fitted.frame, age: control_ages.frames}
+    in: {vae: stills.vae.model, wen: stills.wen.model, frame: control_fitted.frame, age: control_ages.frames}
   control_predicted: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: control_truth.coarse, map: control_maps.map}}
   control_renders:
     {type: render.mesh, foreach: mesh, in: {mesh: control_predicted.mesh}, params: {property: displacement, range: 0.03, width: 410, height: 512}}
   identity_strip: {type: seq.slice, in: {frames: control_renders.image}, params: {stop: 4}}
   age_strip: {type: seq.slice, in: {frames: control_renders.image}, params: {start: 4}}
-  identity_row: {type: image.row, in: {images: identity_strip.frames}}
-  age_row: {type: image.row, in: {images: age_strip.frames}}
   # The reference's predicted brow raise (the stills' first map) under gains.
   reference_raise_map: {type: seq.item, in: {frames: stills.maps}}
   reference_raise_mesh: {type: seq.item, in: {frames: stills.reference_coarse}}
-  gain_none: {type: map.region_gain, in: {map: reference_raise_map.item, model: stills.learn.data.model}}
-  gain_forehead_up: {type: map.region_gain, in: {map: reference_raise_map.item, model: stills.learn.data.model}, params: {gains: {forehead: 2}}}
-  gain_forehead_off: {type: map.region_gain, in: {map: reference_raise_map.item, model: stills.learn.data.model}, params: {gains: {forehead: 0}}}
+  gain_none: {type: map.region_gain, in: {map: reference_raise_map.item, model: stills.reference_model}}
+  gain_forehead_up: {type: map.region_gain, in: {map: reference_raise_map.item, model: stills.reference_model}, params: {gains: {forehead: 2}}}
+  gain_forehead_off: {type: map.region_gain, in: {map: reference_raise_map.item, model: stills.reference_model}, params: {gains: {forehead: 0}}}
   gain_glabella_off:
-    {type: map.region_gain, in: {map: reference_raise_map.item, model: stills.learn.data.model}, params: {gains: {glabella: 0, forehead: 0.5}}}
+    {type: map.region_gain, in: {map: reference_raise_map.item, model: stills.reference_model}, params: {gains: {glabella: 0, forehead: 0.5}}}
   gain_mesh_none: {type: tensor.to_mesh, in: {mesh: reference_raise_mesh.item, map: gain_none.map}}
   gain_mesh_up: {type: tensor.to_mesh, in: {mesh: reference_raise_mesh.item, map: gain_forehead_up.map}}
   gain_mesh_off: {type: tensor.to_mesh, in: {mesh: reference_raise_mesh.item, map: gain_forehead_off.map}}
@@ -254,8 +204,8 @@ nodes:
   gain_row: {type: image.pair, in: {left: gain_pair_a.image, right: gain_pair_b.image}}
   # Where the regions lie: on the reference (where the map's gains apply)
   # and on the target (where the transfer's apply), each from its own landmarks.
-  regions_reference: {type: render.face_regions, in: {mesh: stills.reference_neutral, model: stills.learn.data.model}, params: {width: 410, height: 512}}
-  regions_target: {type: render.face_regions, in: {mesh: stills.target.neutral, model: stills.target.model}, params: {width: 410, height: 512}}
+  regions_reference: {type: render.face_regions, in: {mesh: stills.reference_neutral, model: stills.reference_model}, params: {width: 410, height: 512}}
+  regions_target: {type: render.face_regions, in: {mesh: stills.target_neutral, model: stills.target_model}, params: {width: 410, height: 512}}
   regions_row: {type: image.pair, in: {left: regions_reference.image, right: regions_target.image}}
 
   # --- the numbers, under the names the README promises ---------------------
@@ -265,9 +215,9 @@ nodes:
          registration: stills.registered_neutral.metrics, subdivided_: stills.transfer.metrics,
          unsubdivided_: stills.coarse_transfer.metrics, subdivision: stills.subdivided.metrics, fit: stills.target_identity.metrics,
          eq15_: animation.transfer.metrics, eq14_: animation.eq14.metrics, animation_: animation.subdivided.metrics,
-         learned: stills.learn.eval.vertex_metrics, reference_learned_: reference_learned.metrics,
-         unseen_: stills.learn.eval_unseen.vertex_metrics,
-         head_: head.transfer.metrics, head_expression_: head_dt_worst.metrics, head_landmarks_: head.target.landmarks.metrics}
+         learned: stills.eval.vertex_metrics, reference_learned_: reference_learned.metrics,
+         unseen_: stills.eval_unseen.vertex_metrics,
+         head_: head.transfer.metrics, head_expression_: head_dt_worst.metrics, head_landmarks_: head.target_landmarks.metrics}
   summary:
     type: metrics.select
     in: {metrics: all_metrics.metrics}
@@ -296,37 +246,46 @@ outputs:
   summary: {from: summary.metrics}
   realism_learned: {from: learned_realism.metrics, metrics_prefix: learned_}   # learned_raise_forehead_spacing_mm, ...
   realism_true: {from: true_realism.metrics, metrics_prefix: true_}
-  maps_new_faces_brow_raise: identity_row.image      # four faces never seen, one brow raise
-  maps_age_brow_raise: age_row.image                 # one of them at 20, 35, 50, 65, 80
+  # Pictures (picture: draws a sequence of meshes, each rendered, as one row;
+  # a sequence of images as one row; the options go to render.mesh and image.row).
+  maps_new_faces_brow_raise: {from: identity_strip.frames, picture: true}   # four faces never seen, one brow raise
+  maps_age_brow_raise: {from: age_strip.frames, picture: true}              # one of them at 20, 35, 50, 65, 80
   maps_region_gains: gain_row.image                  # the reference's raise: no gain, forehead x2, forehead off, glabella off + forehead x0.5
   renders_face_regions: regions_row.image            # the regions wrinkle_gain names, on the reference and on the target
-  renders_target_coarse: coarse_row.image
-  renders_target_wrinkled: wrinkled_row.image
-  maps_target_wrinkled_without_subdivision: unsubdivided_row.image
-  renders_reference_wrinkled: reference_row.image
-  renders_reference_wrinkle_maps: reference_bumped_row.image
-  renders_reference_true_wrinkles: reference_true_row.image
-  maps_reference_true_wrinkles: reference_true_map_row.image
-  renders_target_true_wrinkles: true_row.image
-  renders_target_true_wrinkles_dense: true_dense_row.image
-  renders_reference_expressions_true: truth_row.image
-  renders_reference_expressions_extended: extended_row.image
-  renders_reference_expressions_original: original_row.image
-  renders_reference_expressions_registration_only: registration_only_row.image
-  maps_target_wrinkled: wrinkle_map_row.image
-  maps_reference_wrinkled: reference_map_row.image
-  maps_target_true_wrinkles: true_map_row.image
-  renders_animation: animation_row.image
-  renders_head_coarse: head_coarse_row.image
-  renders_head_wrinkled: head_wrinkled_row.image
-  maps_head_wrinkled: head_map_row.image
-  renders_head_wrinkled_three_quarter: head_side_row.image
-  maps_head_wrinkled_three_quarter: head_side_map_row.image
-  head_landmarks: head.target.landmark_render
+  renders_target_coarse: {from: stills.coarse_renders, picture: true}
+  renders_target_wrinkled: {from: stills.wrinkled_renders, picture: true}
+  maps_target_wrinkled_without_subdivision:
+    {from: stills.coarse_transfer.frames, picture: {frame_on: stills.target_neutral, property: wrinkle, range: 0.03}}
+  renders_reference_wrinkled: {from: stills.reference_renders, picture: true}
+  # The learned maps bump-mapped per pixel onto the coarse reference (no geometry added).
+  renders_reference_wrinkle_maps: {from: stills.reference_coarse, picture: {map: stills.maps, frame_on: stills.reference_neutral}}
+  renders_reference_true_wrinkles: {from: reference_true_wrinkles.detailed, picture: {frame_on: stills.reference_neutral}}
+  maps_reference_true_wrinkles:
+    {from: reference_true_wrinkles.coarse, picture: {frame_on: stills.reference_neutral, property: displacement, range: 0.03}}
+  renders_target_true_wrinkles: {from: stills.target_true_wrinkles.detailed, picture: {frame_on: stills.target_neutral}}
+  renders_target_true_wrinkles_dense: {from: stills.target_dense_true_wrinkles.detailed, picture: {frame_on: stills.target_dense_neutral}}
+  # Fig. 5 and 6: the reference given the target's expressions.
+  renders_reference_expressions_true: {from: truth.mesh, picture: {frame_on: stills.reference_neutral}}
+  renders_reference_expressions_extended: {from: dt_extended.expression, picture: {frame_on: stills.reference_neutral}}
+  renders_reference_expressions_original: {from: dt_original.expression, picture: {frame_on: stills.reference_neutral}}
+  renders_reference_expressions_registration_only: {from: registered_expressions.registered, picture: {frame_on: stills.reference_neutral}}
+  maps_target_wrinkled: {from: stills.wrinkle_map_renders, picture: true}
+  maps_reference_wrinkled: {from: stills.reference_map_renders, picture: true}
+  maps_target_true_wrinkles:
+    {from: stills.target_true_wrinkles.coarse, picture: {frame_on: stills.target_neutral, property: displacement, range: 0.03}}
+  renders_animation: {from: animation_strip.frames, picture: {columns: 2}}
+  renders_head_coarse: {from: head.coarse_renders, picture: true}
+  renders_head_wrinkled: {from: head.wrinkled_renders, picture: true}
+  maps_head_wrinkled: {from: head.wrinkle_map_renders, picture: true}
+  # From three quarters, where a whole head shows as one: scalp, ear side, under the jaw.
+  renders_head_wrinkled_three_quarter: {from: head.transfer.frames, picture: {frame_on: head.target_neutral, view: three_quarter}}
+  maps_head_wrinkled_three_quarter:
+    {from: head.transfer.frames, picture: {frame_on: head.target_neutral, view: three_quarter, property: wrinkle, range: 0.03}}
+  head_landmarks: head.target_landmark_render
   head_expressions: head.transfer.frames
   video: video.video
   expressions: stills.transfer.frames
   animation: animation.transfer.frames
   predicted_maps: stills.maps
-  training_vae: {from: stills.learn.vae.history, file: training/vae}   # loss per epoch: the run page's curves
-  training_wen: {from: stills.learn.wen.history, file: training/wen}
+  training_vae: {from: stills.vae.history, file: training/vae}   # loss per epoch: the run page's curves
+  training_wen: {from: stills.wen.history, file: training/wen}

@@ -67,7 +67,7 @@ include:
 nodes:
   expressions:
     type: face.expression_set
-    in: {model: learn.data.model}
+    in: {model: learn.model}
     params:
       expressions:
         - browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1
@@ -76,21 +76,21 @@ nodes:
         - mouthSmile_L=1+mouthSmile_R=1
 
   # --- faces never captured, and captured ones, × the four expressions -----
-  novel: {type: face.subjects, in: {model: learn.data.model}, params: {count: "${novel_subjects}", seed: 777}}
+  novel: {type: face.subjects, in: {model: learn.model}, params: {count: "${novel_subjects}", seed: 777}}
   unseen_grid: {type: face.grid, in: {identities: novel.identities, expressions: expressions.expressions}, params: {ages: ["${age}"]}}
   captured_grid:
     type: face.grid
-    in: {identities: learn.data.captured_subjects, expressions: expressions.expressions}
+    in: {identities: learn.captured_subjects, expressions: expressions.expressions}
     params: {ages: ["${age}"], subjects: "${novel_subjects}"}
 
   unseen_truth:
     type: face.wrinkles
     foreach: [identity, expression, age]
-    in: {model: learn.data.model, identity: unseen_grid.identities, expression: unseen_grid.expressions, age: unseen_grid.ages}
+    in: {model: learn.model, identity: unseen_grid.identities, expression: unseen_grid.expressions, age: unseen_grid.ages}
   captured_truth:
     type: face.wrinkles
     foreach: [identity, expression, age]
-    in: {model: learn.data.model, identity: captured_grid.identities, expression: captured_grid.expressions,
+    in: {model: learn.model, identity: captured_grid.identities, expression: captured_grid.expressions,
          age: captured_grid.ages}
   # Each face fitted as the paper fits a target: its identity at rest (Eq.
   # 12, on about 1,000 of its vertices: the 68 landmarks leave most of its
@@ -99,24 +99,24 @@ nodes:
   # once per expression: a foreach's frames are cached by position, not by
   # content, so the repeats are computed again.)
   unseen_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: unseen_truth.coarse}}
-  unseen_neutral: {type: face.instance, foreach: identity, in: {model: learn.data.model, identity: unseen_grid.identities}}
+  unseen_neutral: {type: face.instance, foreach: identity, in: {model: learn.model, identity: unseen_grid.identities}}
   unseen_neutral_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: unseen_neutral.mesh}}
   unseen_neutral_fitted:
-    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: unseen_neutral_frames.frame}, params: {identity: frame, markers: dense}}
+    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.bilinear, frame: unseen_neutral_frames.frame}, params: {identity: frame, markers: dense}}
   unseen_fitted:
-    {type: bilinear.fit, foreach: [frame, identity], in: {bilinear: learn.data.bilinear, frame: unseen_frames.frame, identity: unseen_neutral_fitted.frame}}
+    {type: bilinear.fit, foreach: [frame, identity], in: {bilinear: learn.bilinear, frame: unseen_frames.frame, identity: unseen_neutral_fitted.frame}}
   unseen_maps:
     type: wen.predict
     foreach: [frame, age]
     in: {vae: learn.vae.model, wen: learn.wen.model, frame: unseen_fitted.frame, age: unseen_grid.ages}
   unseen_predicted: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: unseen_truth.coarse, map: unseen_maps.map}}
   captured_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: captured_truth.coarse}}
-  captured_neutral: {type: face.instance, foreach: identity, in: {model: learn.data.model, identity: captured_grid.identities}}
+  captured_neutral: {type: face.instance, foreach: identity, in: {model: learn.model, identity: captured_grid.identities}}
   captured_neutral_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: captured_neutral.mesh}}
   captured_neutral_fitted:
-    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: captured_neutral_frames.frame}, params: {identity: frame, markers: dense}}
+    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.bilinear, frame: captured_neutral_frames.frame}, params: {identity: frame, markers: dense}}
   captured_fitted:
-    {type: bilinear.fit, foreach: [frame, identity], in: {bilinear: learn.data.bilinear, frame: captured_frames.frame, identity: captured_neutral_fitted.frame}}
+    {type: bilinear.fit, foreach: [frame, identity], in: {bilinear: learn.bilinear, frame: captured_frames.frame, identity: captured_neutral_fitted.frame}}
   captured_maps:
     type: wen.predict
     foreach: [frame, age]
@@ -133,26 +133,26 @@ nodes:
   # other's? The expression comes, as in the transfer, on the reference (the
   # first captured subject); the identity from each face fitted at rest.
   own_expressions: {type: seq.slice, in: {frames: expressions.expressions}, params: {stop: 2}}
-  reference_identity: {type: matrix.row, in: {matrix: learn.data.captured_subjects}, params: {row: 0}}
+  reference_identity: {type: matrix.row, in: {matrix: learn.captured_subjects}, params: {row: 0}}
   reference_faces:
-    {type: face.instance, foreach: expression, in: {model: learn.data.model, identity: reference_identity.vector, expression: own_expressions.frames}}
+    {type: face.instance, foreach: expression, in: {model: learn.model, identity: reference_identity.vector, expression: own_expressions.frames}}
   reference_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: reference_faces.mesh}}
   # The reference fitted as the transfer graphs fit it: its identity on its
   # whole face at rest, then each expression for that identity (on the
   # landmarks alone the brow raise's expression kept 0.62 of the reference's
   # own depth, on the whole face 0.98).
-  reference_rest: {type: face.instance, in: {model: learn.data.model, identity: reference_identity.vector}}
+  reference_rest: {type: face.instance, in: {model: learn.model, identity: reference_identity.vector}}
   reference_rest_frame: {type: capture.frame_from_mesh, in: {mesh: reference_rest.mesh}}
   reference_rest_fitted:
-    {type: bilinear.fit, in: {bilinear: learn.data.bilinear, frame: reference_rest_frame.frame}, params: {identity: frame, markers: dense}}
+    {type: bilinear.fit, in: {bilinear: learn.bilinear, frame: reference_rest_frame.frame}, params: {identity: frame, markers: dense}}
   reference_fitted:
-    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: reference_frames.frame, identity: reference_rest_fitted.frame}}
-  face_a: {type: face.instance, in: {model: learn.data.model}, params: {identity: [0.9, -0.6, 0.4, 0.7, -0.3, 0.5]}}
-  face_b: {type: face.instance, in: {model: learn.data.model}, params: {identity: [-1.2, 0.8, -0.9, -0.4, 1.1, -0.7]}}
+    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.bilinear, frame: reference_frames.frame, identity: reference_rest_fitted.frame}}
+  face_a: {type: face.instance, in: {model: learn.model}, params: {identity: [0.9, -0.6, 0.4, 0.7, -0.3, 0.5]}}
+  face_b: {type: face.instance, in: {model: learn.model}, params: {identity: [-1.2, 0.8, -0.9, -0.4, 1.1, -0.7]}}
   face_a_frame: {type: capture.frame_from_mesh, in: {mesh: face_a.mesh}}
   face_b_frame: {type: capture.frame_from_mesh, in: {mesh: face_b.mesh}}
-  face_a_identity: {type: bilinear.fit, in: {bilinear: learn.data.bilinear, frame: face_a_frame.frame}, params: {identity: frame, markers: dense}}
-  face_b_identity: {type: bilinear.fit, in: {bilinear: learn.data.bilinear, frame: face_b_frame.frame}, params: {identity: frame, markers: dense}}
+  face_a_identity: {type: bilinear.fit, in: {bilinear: learn.bilinear, frame: face_a_frame.frame}, params: {identity: frame, markers: dense}}
+  face_b_identity: {type: bilinear.fit, in: {bilinear: learn.bilinear, frame: face_b_frame.frame}, params: {identity: frame, markers: dense}}
   own_maps_a:
     type: wen.predict
     foreach: frame
@@ -166,12 +166,12 @@ nodes:
   own_truth_a:
     type: face.wrinkles
     foreach: expression
-    in: {model: learn.data.model, expression: own_expressions.frames}
+    in: {model: learn.model, expression: own_expressions.frames}
     params: {identity: [0.9, -0.6, 0.4, 0.7, -0.3, 0.5], age: "${age}"}
   own_truth_b:
     type: face.wrinkles
     foreach: expression
-    in: {model: learn.data.model, expression: own_expressions.frames}
+    in: {model: learn.model, expression: own_expressions.frames}
     params: {identity: [-1.2, 0.8, -0.9, -0.4, 1.1, -0.7], age: "${age}"}
   own_predicted_a: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: own_truth_a.coarse, map: own_maps_a.map}}
   own_predicted_b: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: own_truth_b.coarse, map: own_maps_b.map}}
@@ -191,14 +191,14 @@ nodes:
   age_truth:
     type: face.wrinkles
     foreach: [identity, expression, age]
-    in: {model: learn.data.model, identity: age_raise.frames, expression: age_raise_expressions.frames, age: age_raise_ages.frames}
+    in: {model: learn.model, identity: age_raise.frames, expression: age_raise_expressions.frames, age: age_raise_ages.frames}
   age_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: age_truth.coarse}}
-  age_neutral: {type: face.instance, foreach: identity, in: {model: learn.data.model, identity: age_raise.frames}}
+  age_neutral: {type: face.instance, foreach: identity, in: {model: learn.model, identity: age_raise.frames}}
   age_neutral_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: age_neutral.mesh}}
   age_neutral_fitted:
-    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: age_neutral_frames.frame}, params: {identity: frame, markers: dense}}
+    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.bilinear, frame: age_neutral_frames.frame}, params: {identity: frame, markers: dense}}
   age_fitted:
-    {type: bilinear.fit, foreach: [frame, identity], in: {bilinear: learn.data.bilinear, frame: age_frames.frame, identity: age_neutral_fitted.frame}}
+    {type: bilinear.fit, foreach: [frame, identity], in: {bilinear: learn.bilinear, frame: age_frames.frame, identity: age_neutral_fitted.frame}}
   age_maps:
     type: wen.predict
     foreach: [frame, age]
@@ -212,17 +212,17 @@ nodes:
   # measured in its own face regions ---------------------------------------
   gain_maps: {type: seq.slice, in: {frames: unseen_maps.map}, params: {stop: 4}}
   gain_meshes: {type: seq.slice, in: {frames: unseen_truth.coarse}, params: {stop: 4}}
-  gain_applied: {type: map.region_gain, foreach: map, in: {map: gain_maps.frames, model: learn.data.model}, params: {gains: "${check_gains}"}}
+  gain_applied: {type: map.region_gain, foreach: map, in: {map: gain_maps.frames, model: learn.model}, params: {gains: "${check_gains}"}}
   gain_before: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: gain_meshes.frames, map: gain_maps.frames}}
   gain_after: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: gain_meshes.frames, map: gain_applied.map}}
   gain_reference:
     type: mesh.region_gain_check
-    in: {before: gain_before.mesh, after: gain_after.mesh, model: learn.data.model}
+    in: {before: gain_before.mesh, after: gain_after.mesh, model: learn.model}
     params: {gains: "${check_gains}"}
   gain_transferred:
     type: mesh.region_gain_check
-    in: {before: plain_target.coarse_transfer.frames, after: gained_target.coarse_transfer.frames, model: plain_target.target.model,
-         neutral: plain_target.target.neutral}
+    in: {before: plain_target.coarse_transfer.frames, after: gained_target.coarse_transfer.frames, model: plain_target.target_model,
+         neutral: plain_target.target_neutral}
     params: {gains: "${check_gains}", property: wrinkle}
   # And on the subdivided target the user gets: the gained transfer onto the
   # plain run's subdivision (one topology for both).
@@ -230,12 +230,12 @@ nodes:
     type: transfer.wrinkles
     in: {target_neutral: plain_target.subdivided.mesh, target_frames: plain_target.subdivided.frames,
          reference_neutral: plain_target.reference_fitted_neutral, reference_coarse: plain_target.reference_coarse,
-         reference_wrinkled: plain_target.reference_wrinkled, target_model: plain_target.target.model,
-         reference_model: learn.data.model}
+         reference_wrinkled: plain_target.reference_wrinkled, target_model: plain_target.target_model,
+         reference_model: learn.model}
     params: {lambda: 0, gains: "${check_gains}"}
   gain_subdivided:
     type: mesh.region_gain_check
-    in: {before: plain_target.transfer.frames, after: gained_on_plain_subdivision.frames, model: plain_target.target.model,
+    in: {before: plain_target.transfer.frames, after: gained_on_plain_subdivision.frames, model: plain_target.target_model,
          neutral: plain_target.subdivided.mesh}
     params: {gains: "${check_gains}", property: wrinkle}
   gain_both:
@@ -251,12 +251,6 @@ nodes:
   # --- pictures: the first grid_rows faces never seen, predicted and true ---
   unseen_shown: {type: seq.slice, in: {frames: unseen_predicted.mesh}, params: {stop: "${grid_cells}"}}
   unseen_true_shown: {type: seq.slice, in: {frames: unseen_truth.coarse}, params: {stop: "${grid_cells}"}}
-  unseen_renders:
-    {type: render.mesh, foreach: mesh, in: {mesh: unseen_shown.frames}, params: {property: displacement, range: 0.03, width: 410, height: 512}}
-  unseen_true_renders:
-    {type: render.mesh, foreach: mesh, in: {mesh: unseen_true_shown.frames}, params: {property: displacement, range: 0.03, width: 410, height: 512}}
-  unseen_grid_picture: {type: image.row, in: {images: unseen_renders.image}, params: {columns: 4}}
-  unseen_true_grid_picture: {type: image.row, in: {images: unseen_true_renders.image}, params: {columns: 4}}
 
   # --- inputs outside what the WEN learned, against its test split --------
   # (wen.predict's novelty: identities beyond 3 SD, expression combinations
@@ -264,11 +258,11 @@ nodes:
   test_novelty:
     type: wen.predict
     foreach: frame
-    in: {vae: learn.vae.model, wen: learn.wen.model, frame: learn.data.split.test}
-  far_people: {type: face.subjects, in: {model: learn.data.model}, params: {count: 10, seed: 888, spread: 4}}
+    in: {vae: learn.vae.model, wen: learn.wen.model, frame: learn.split.test}
+  far_people: {type: face.subjects, in: {model: learn.model}, params: {count: 10, seed: 888, spread: 4}}
   combos:
     type: face.expression_set
-    in: {model: learn.data.model}
+    in: {model: learn.model}
     params:
       expressions:
         - browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1+mouthSmile_L=1+mouthSmile_R=1+jawOpen=1
@@ -288,14 +282,14 @@ nodes:
   outlier_faces:
     type: face.instance
     foreach: [identity, expression]
-    in: {model: learn.data.model, identity: all_outlier_identities.frames, expression: all_outlier_expressions.frames}
+    in: {model: learn.model, identity: all_outlier_identities.frames, expression: all_outlier_expressions.frames}
   outlier_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: outlier_faces.mesh}}
-  outlier_neutral: {type: face.instance, foreach: identity, in: {model: learn.data.model, identity: all_outlier_identities.frames}}
+  outlier_neutral: {type: face.instance, foreach: identity, in: {model: learn.model, identity: all_outlier_identities.frames}}
   outlier_neutral_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: outlier_neutral.mesh}}
   outlier_neutral_fitted:
-    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: outlier_neutral_frames.frame}, params: {identity: frame, markers: dense}}
+    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.bilinear, frame: outlier_neutral_frames.frame}, params: {identity: frame, markers: dense}}
   outlier_fitted:
-    {type: bilinear.fit, foreach: [frame, identity], in: {bilinear: learn.data.bilinear, frame: outlier_frames.frame, identity: outlier_neutral_fitted.frame}}
+    {type: bilinear.fit, foreach: [frame, identity], in: {bilinear: learn.bilinear, frame: outlier_frames.frame, identity: outlier_neutral_fitted.frame}}
   outlier_novelty:
     type: wen.predict
     foreach: [frame, age]
@@ -328,5 +322,7 @@ outputs:
   age_per_frame: {from: age_kept.metrics, metrics_prefix: age_}
   region_gains: {from: gain_both.metrics, metrics_prefix: gain_}   # gain_transferred_ratio_forehead_000 ...: per frame and region   # age_result_rms_000 ... at 20, 35, 50, 65, 80
   own_per_item: {from: own_patterns.metrics, metrics_prefix: own_}   # own_own_distance_000, own_other_distance_000, ...: each prediction to its own truth and the other face's
-  renders_unseen_predicted: unseen_grid_picture.image
-  renders_unseen_true: unseen_true_grid_picture.image
+  renders_unseen_predicted:
+    {from: unseen_shown.frames, picture: {property: displacement, range: 0.03, width: 410, height: 512, columns: 4}}
+  renders_unseen_true:
+    {from: unseen_true_shown.frames, picture: {property: displacement, range: 0.03, width: 410, height: 512, columns: 4}}

@@ -39,11 +39,11 @@ defaults:
   render.mesh: {width: 328, height: 410}
 
 nodes:
-  raise: {type: face.expression_set, in: {model: learn.data.model}, params: {expressions: ["${expression}"]}}
-  combination: {type: face.expression_set, in: {model: learn.data.model}, params: {expressions: ["${never_captured}"]}}
-  normal_people: {type: face.subjects, in: {model: learn.data.model}, params: {count: 2, seed: 901, spread: 1}}
-  far_people: {type: face.subjects, in: {model: learn.data.model}, params: {count: 2, seed: 902, spread: 3}}
-  farther_people: {type: face.subjects, in: {model: learn.data.model}, params: {count: 2, seed: 903, spread: 4.5}}
+  raise: {type: face.expression_set, in: {model: learn.model}, params: {expressions: ["${expression}"]}}
+  combination: {type: face.expression_set, in: {model: learn.model}, params: {expressions: ["${never_captured}"]}}
+  normal_people: {type: face.subjects, in: {model: learn.model}, params: {count: 2, seed: 901, spread: 1}}
+  far_people: {type: face.subjects, in: {model: learn.model}, params: {count: 2, seed: 902, spread: 3}}
+  farther_people: {type: face.subjects, in: {model: learn.model}, params: {count: 2, seed: 903, spread: 4.5}}
   normal_grid: {type: face.grid, in: {identities: normal_people.identities, expressions: raise.expressions}, params: {ages: ["${age}"]}}
   far_grid: {type: face.grid, in: {identities: far_people.identities, expressions: raise.expressions}, params: {ages: ["${age}"]}}
   farther_grid: {type: face.grid, in: {identities: farther_people.identities, expressions: raise.expressions}, params: {ages: ["${age}"]}}
@@ -70,14 +70,14 @@ nodes:
   truth:
     type: face.wrinkles
     foreach: [identity, expression, age]
-    in: {model: learn.data.model, identity: ids.frames, expression: exps.frames, age: ages.frames}
+    in: {model: learn.model, identity: ids.frames, expression: exps.frames, age: ages.frames}
   frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: truth.coarse}}
-  neutral: {type: face.instance, foreach: identity, in: {model: learn.data.model, identity: ids.frames}}
+  neutral: {type: face.instance, foreach: identity, in: {model: learn.model, identity: ids.frames}}
   neutral_frames: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: neutral.mesh}}
   neutral_fitted:
-    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: neutral_frames.frame}, params: {identity: frame, markers: dense}}
+    {type: bilinear.fit, foreach: frame, in: {bilinear: learn.bilinear, frame: neutral_frames.frame}, params: {identity: frame, markers: dense}}
   fitted:
-    {type: bilinear.fit, foreach: [frame, identity], in: {bilinear: learn.data.bilinear, frame: frames.frame, identity: neutral_fitted.frame}}
+    {type: bilinear.fit, foreach: [frame, identity], in: {bilinear: learn.bilinear, frame: frames.frame, identity: neutral_fitted.frame}}
   predicted_maps:
     type: wen.predict
     foreach: [frame, age]
@@ -126,22 +126,16 @@ nodes:
               per_face_kept_004=kept_004, per_face_kept_005=kept_005, per_face_kept_006=kept_006, per_face_kept_007=kept_007]
 
   # --- the pictures ---------------------------------------------------------
-  true_renders: {type: render.mesh, foreach: mesh, in: {mesh: truth.coarse}, params: {property: displacement, range: 0.03}}
   predicted_renders: {type: render.mesh, foreach: mesh, in: {mesh: predicted.mesh}, params: {property: displacement, range: 0.03}}
-  error_renders:
-    {type: render.mesh, foreach: mesh, in: {mesh: errors.mesh}, params: {property: error, color_map: sequential, range: 0.03}}
   captioned:
     type: image.caption
     foreach: [image, metrics]
     in: {image: predicted_renders.image, metrics: predicted_maps.novelty}
     params: {text: "score {novelty_score:.1f}\nid {novelty_identity:.1f} SD, exp {novelty_expression:.1f}\nage +{novelty_age:.0f} y"}
-  true_row: {type: image.row, in: {images: true_renders.image}}
-  predicted_row: {type: image.row, in: {images: captioned.image}}
-  error_row: {type: image.row, in: {images: error_renders.image}}
 
 outputs:
   metrics: summary.metrics
   per_face: per_face.metrics
-  renders_outliers_true: true_row.image
-  renders_outliers_predicted: predicted_row.image
-  maps_outliers_error: error_row.image
+  renders_outliers_true: {from: truth.coarse, picture: {property: displacement, range: 0.03}}
+  renders_outliers_predicted: {from: captioned.image, picture: true}
+  maps_outliers_error: {from: errors.mesh, picture: {property: error, color_map: sequential, range: 0.03}}

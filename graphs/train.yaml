@@ -30,7 +30,7 @@ include:
     file: lib/learn.yaml
 
 outputs:
-  data_metrics: {from: learn.data.split_metrics}
+  data_metrics: {from: learn.split_metrics}
   vae_training: {from: learn.vae.metrics}
   wen_training: {from: learn.wen.metrics}
   vae_error: {from: learn.eval.vae_metrics, metrics_prefix: vae_}
@@ -39,7 +39,7 @@ outputs:
   vertex_error: {from: learn.eval.vertex_metrics}
   # The same on the subjects the learning never saw (identity generalization).
   unseen_vertex_error: {from: learn.eval_unseen.vertex_metrics, metrics_prefix: unseen_}
-  subject_split: {from: learn.data.subject_split_metrics}
+  subject_split: {from: learn.subject_split_metrics}
   table1: learn.eval.table
   vae_model: learn.vae.model
   wen_model: learn.wen.model

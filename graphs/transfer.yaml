@@ -60,13 +60,6 @@ include:
         - mouthSmile_L=1+mouthSmile_R=1
       lambda: 0             # separate expressions, not an animation: Eq. 14
 
-nodes:
-  coarse_row: {type: image.row, in: {images: wrinkles.coarse_renders}}
-  wrinkled_row: {type: image.row, in: {images: wrinkles.wrinkled_renders}}
-  reference_row: {type: image.row, in: {images: wrinkles.reference_renders}}
-  wrinkle_map_row: {type: image.row, in: {images: wrinkles.wrinkle_map_renders}}
-  reference_map_row: {type: image.row, in: {images: wrinkles.reference_map_renders}}
-
 outputs:
   registration: {from: wrinkles.registered_neutral.metrics}
   subdivision: {from: wrinkles.subdivided.metrics}
@@ -75,11 +68,11 @@ outputs:
   target_wrinkled: wrinkles.whole             # with the mesh's other pieces (eyeballs, teeth), if any
   target_coarse: wrinkles.subdivided.frames
   predicted_maps: wrinkles.maps
-  renders_target_coarse: coarse_row.image
-  renders_target_wrinkled: wrinkled_row.image
-  renders_reference_wrinkled: reference_row.image
-  maps_target_wrinkled: wrinkle_map_row.image        # the wrinkle displacement colour-mapped, ±0.3 mm
-  maps_reference_wrinkled: reference_map_row.image
-  target_landmarks: {from: wrinkles.target.landmarks.landmarks, file: target_landmarks.csv}   # 68 vertex indices (-1: none)
-  target_landmark_residuals: {from: wrinkles.target.landmarks.residual, file: target_landmark_residuals.csv}
-  renders_target_landmarks: wrinkles.target.landmark_render   # blue given, red found
+  renders_target_coarse: {from: wrinkles.coarse_renders, picture: true}
+  renders_target_wrinkled: {from: wrinkles.wrinkled_renders, picture: true}
+  renders_reference_wrinkled: {from: wrinkles.reference_renders, picture: true}
+  maps_target_wrinkled: {from: wrinkles.wrinkle_map_renders, picture: true}        # the wrinkle displacement colour-mapped, ±0.3 mm
+  maps_reference_wrinkled: {from: wrinkles.reference_map_renders, picture: true}
+  target_landmarks: {from: wrinkles.target_landmarks.landmarks, file: target_landmarks.csv}   # 68 vertex indices (-1: none)
+  target_landmark_residuals: {from: wrinkles.target_landmarks.residual, file: target_landmark_residuals.csv}
+  renders_target_landmarks: wrinkles.target_landmark_render   # blue given, red found

@@ -873,15 +873,17 @@ TEST(Cli, AnExpressionNeverCapturedWarnsAndStrictStops) {
   FURROW_SKIP_WITHOUT_LEARNING();
   furrow::test::TempDir d;
   const std::string learn = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "lib" / "learn.yaml").string();
-  d.write("g.yaml", "vars:\n  subjects: 4\n  held_out_subjects: 1\n  seconds: 1.5\n  model_subjects: 5\n  map_size: 32\n"
-                    "  vae_epochs: 2\n  wen_epochs: 2\n  gestures: []\n  opening: []\n  strict: false\n"
-                    "include:\n  learn: {file: " + learn + "}\n" + R"(nodes:
-  raise: {type: face.expression_set, in: {model: learn.data.model}, params: {expressions: [browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1]}}
-  raise_face: {type: face.instance, foreach: expression, in: {model: learn.data.model, expression: raise.expressions}}
+  d.write("g.yaml",
+          "vars:\n  subjects: 4\n  held_out_subjects: 1\n  seconds: 1.5\n  model_subjects: 5\n  map_size: 32\n"
+          "  vae_epochs: 2\n  wen_epochs: 2\n  gestures: []\n  opening: []\n  strict: false\n"
+          "include:\n  learn: {file: " +
+              learn + "}\n" + R"(nodes:
+  raise: {type: face.expression_set, in: {model: learn.model}, params: {expressions: [browInnerUp_L=1+browInnerUp_R=1+browOuterUp_L=1+browOuterUp_R=1]}}
+  raise_face: {type: face.instance, foreach: expression, in: {model: learn.model, expression: raise.expressions}}
   raise_frame: {type: capture.frame_from_mesh, foreach: mesh, in: {mesh: raise_face.mesh}}
-  trained: {type: seq.slice, in: {frames: learn.data.split.train}, params: {stop: 1}}
-  trained_fitted: {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: trained.frames}}
-  raise_fitted: {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: raise_frame.frame}, params: {identity: frame, markers: dense}}
+  trained: {type: seq.slice, in: {frames: learn.split.train}, params: {stop: 1}}
+  trained_fitted: {type: bilinear.fit, foreach: frame, in: {bilinear: learn.bilinear, frame: trained.frames}}
+  raise_fitted: {type: bilinear.fit, foreach: frame, in: {bilinear: learn.bilinear, frame: raise_frame.frame}, params: {identity: frame, markers: dense}}
   fitted: {type: seq.concat, in: {first: trained_fitted.frame, second: raise_fitted.frame}}
   maps: {type: wen.predict, foreach: frame, in: {vae: learn.vae.model, wen: learn.wen.model, frame: fitted.frames}, params: {strict: "${strict}"}}
   scores: {type: metrics.gather, in: {frames: maps.novelty}, params: {stats: [max], per_frame: true}}

@@ -336,7 +336,7 @@ outputs:
 nodes:
   split: {type: seq.split, in: {frames: source.values}}
 outputs:
-  source: source
+  values: source.values
   split: split
   train: split.train
 )");
@@ -345,7 +345,7 @@ outputs:
 nodes:
   a: {type: seq.slice, in: {frames: m.train}}
   b: {type: seq.slice, in: {frames: m.split.test}}
-  c: {type: seq.slice, in: {frames: m.source.values}}
+  c: {type: seq.slice, in: {frames: m.values}}
 outputs:
   test: m.split.test
 )");
@@ -365,9 +365,58 @@ nodes:
   b: {type: seq.slice, in: {frames: m.train.more}}
   bare: {type: seq.range}
 )");
-  EXPECT_TRUE(has(ds, 5, "include 'm' has no output 'trian' (did you mean 'train'?) (its outputs: source, split, train)"));
+  EXPECT_TRUE(has(ds, 5, "include 'm' has no output 'trian' (did you mean 'train'?) (its outputs: split, train, values)"));
   EXPECT_TRUE(has(ds, 6, "is a port, and a port ends a reference"));
   EXPECT_TRUE(has(ds, 7, "node 'bare' has the name of an include"));
+
+  // An entry that passes an include through whole would let references
+  // reach past that include's interface (m.source.values): refused where it
+  // is written, with the entries to name instead, used or not.
+  dir.write("whole.yaml", "include:\n  source: inner.yaml\noutputs:\n  source: source\n");
+  ds = errors("include:\n  w: whole.yaml\n");
+  ASSERT_EQ(ds.size(), 1u);
+  EXPECT_NE(ds[0].loc.file.find("whole.yaml"), std::string::npos);
+  EXPECT_EQ(ds[0].loc.line, 4);
+  EXPECT_EQ(ds[0].message,
+            "output 'source' passes include 'source' through whole: name each entry its users need, as "
+            "'source_<entry>: source.<entry>' (its outputs: values)");
+  ds = errors("include:\n  source: inner.yaml\noutputs:\n  all: {from: source, export: false}\n");
+  EXPECT_TRUE(has(ds, 4, "output 'all' passes include 'source' through whole"));
+}
+
+// An optional entry relays what only some of the files a var chooses
+// provide: present where the chosen file has it, absent (and an error that
+// names the file where something connects to it) where not; anything else
+// about it is checked as any entry is.
+TEST_F(Loader, AnOptionalEntryIsThereWhereTheChosenFileHasIt) {
+  dir.write("rich.yaml", "nodes:\n  r: {type: seq.range}\n  t: {type: seq.range}\noutputs: {values: r.values, truth: t.values}\n");
+  dir.write("plain.yaml", "nodes:\n  r: {type: seq.range}\noutputs: {values: r.values}\n");
+  dir.write("wrap.yaml", R"(vars: {kind: rich}
+include:
+  inner: "${kind}.yaml"
+outputs:
+  values: inner.values
+  truth: {from: inner.truth, optional: true}
+)");
+  const std::string top = "include:\n  w: wrap.yaml\nnodes:\n  a: {type: seq.slice, in: {frames: w.truth}}\n";
+  auto f = dir.write("top.yaml", top);
+  const GraphDef g = load_graph(f.string());
+  EXPECT_EQ(g.variants[0].nodes.at("a").inputs.at("frames").str(), "w/inner/t.values");
+  auto ds = errors("vars: {kind: plain}\n" + top);
+  ASSERT_EQ(ds.size(), 1u);
+  EXPECT_EQ(ds[0].loc.line, 5);
+  EXPECT_NE(ds[0].message.find("'w.truth': output 'truth' of include 'w' is optional, and absent here: plain.yaml (include "
+                               "'inner') has no output 'truth'"),
+            std::string::npos)
+      << ds[0].message;
+  EXPECT_TRUE(errors("vars: {kind: plain}\ninclude:\n  w: wrap.yaml\n").empty());  // nothing connects to it: fine
+  // optional: names an include's entry, and is true or false.
+  dir.write("wrap.yaml",
+            "include:\n  inner: rich.yaml\nnodes:\n  n: {type: seq.range}\noutputs:\n"
+            "  own: {from: n.values, optional: true}\n  odd: {from: inner.truth, optional: perhaps}\n");
+  ds = errors("include:\n  w: wrap.yaml\n");
+  EXPECT_TRUE(has(ds, 6, "output 'own': optional: is for an entry of one of this file's includes"));
+  EXPECT_TRUE(has(ds, 7, "output 'odd': optional: is true or false"));
 }
 
 // An included file's outputs: are checked like a top file's, and a file
@@ -575,6 +624,20 @@ TEST_F(Loader, TheGraphDrawnByIncludeShowsEveryNodeOnceAndEachIncludeAsOneBox) {
   EXPECT_NE(pictures.find("\"face\" [label=\"face\", style=\"rounded,dashed\""), std::string::npos) << pictures;  // what feeds them
 }
 
+// A drawing of many boxes names an edge's ports in its tooltip (a label per
+// edge widens every rank) and packs its ranks; a small one labels them.
+TEST_F(Loader, ADrawingOfManyBoxesMovesThePortNamesIntoTooltips) {
+  std::string chain = "nodes:\n  n0: {type: map.noise, params: {size: 8}}\n";
+  for (int i = 1; i <= 24; ++i) chain += fmt::format("  n{}: {{type: map.blur, in: {{map: n{}.map}}}}\n", i, i - 1);
+  const GraphDef g = load_graph(dir.write("chain.yaml", chain).string());
+  const Plan plan = make_plan(g);
+  const auto views = include_views(plan, std::vector<DotStyle>(plan.nodes.size(), DotStyle{"#b7e4a7", "tip", ""}));
+  const std::string& dot = views.at("");
+  EXPECT_NE(dot.find("\"n0\" -> \"n1\" [tooltip=\"map -> map\"]"), std::string::npos) << dot;
+  EXPECT_EQ(dot.find("[label=\"map -> map\"]"), std::string::npos) << dot;
+  EXPECT_NE(dot.find("ranksep=0.3;"), std::string::npos) << dot;
+}
+
 // An include's defaults: reach every node of the included file and of what
 // it includes in turn, over that file's own defaults:, under a node's own
 // params; a bad one is an error at the line of the include that wrote it.
@@ -607,4 +670,72 @@ nodes:
   ASSERT_EQ(e.size(), 1u);
   EXPECT_EQ(e[0].loc.line, 2);
   EXPECT_NE(e[0].message.find("defaults: map.noise: param 'octaves' 99 is above the maximum 16"), std::string::npos) << e[0].message;
+}
+
+// An output's picture: is the render.mesh-per-frame and image.row nodes a
+// graph would write by hand, with their cache keys: options go to the step
+// that takes them, a sequence given as an option runs per frame with the
+// meshes, the file's defaults: and --set reach the made nodes, and what no
+// step takes is an error at its line.
+TEST_F(Loader, APictureOutputIsTheNodesWrittenByHandWithTheirKeys) {
+  const std::string common = R"(defaults:
+  render.mesh: {width: 96, height: 120}
+nodes:
+  model: {type: face.procedural, params: {rows: 24}}
+  set: {type: face.expression_set, in: {model: model.model}, params: {expressions: [browDown_L=1, mouthSmile_L=1]}}
+  faces: {type: face.instance, foreach: expression, in: {model: model.model, expression: set.expressions}}
+  rest: {type: face.instance, in: {model: model.model}}
+  maps: {type: tensor.from_mesh, foreach: mesh, in: {mesh: faces.mesh}, params: {size: 16}}
+)";
+  const GraphDef by_hand = load_graph(
+      dir.write("hand.yaml",
+                common + R"(  drawn: {type: render.mesh, foreach: [mesh, map], in: {mesh: faces.mesh, map: maps.map, frame_on: rest.mesh},
+          params: {property: displacement, range: 0.03}}
+  row: {type: image.row, in: {images: drawn.image}, params: {columns: 1}}
+  rest_drawn: {type: render.mesh, in: {mesh: rest.mesh}}
+outputs:
+  faces: row.image
+  rest: rest_drawn.image
+)")
+          .string());
+  const GraphDef asked =
+      load_graph(dir.write("asked.yaml", common + R"(  first: {type: seq.slice, in: {frames: faces.mesh}, params: {stop: 1}}
+outputs:
+  faces: {from: faces.mesh, picture: {map: maps.map, frame_on: rest.mesh, property: displacement, range: 0.03, columns: 1}}
+  rest: {from: rest.mesh, picture: true}
+  first: {from: first.frames, picture: true}   # seq<any> out of seq.slice: meshes, as its input is given
+)")
+                     .string());
+  const Plan hand_plan = make_plan(by_hand), asked_plan = make_plan(asked);
+  auto key_of = [](const Plan& p, const std::string& id) {
+    for (const auto& n : p.nodes)
+      if (n.id == id) return n.key.hex();
+    ADD_FAILURE() << "no node " << id;
+    return std::string();
+  };
+  EXPECT_EQ(key_of(asked_plan, "faces_mesh"), key_of(hand_plan, "drawn"));
+  EXPECT_EQ(key_of(asked_plan, "faces_row"), key_of(hand_plan, "row"));
+  EXPECT_EQ(key_of(asked_plan, "rest_mesh"), key_of(hand_plan, "rest_drawn"));
+  const Variant& v = asked.variants[0];
+  EXPECT_EQ(v.nodes.at("faces_mesh").foreach_ports, (std::vector<std::string>{"mesh", "map"}));
+  EXPECT_EQ(v.nodes.at("faces_mesh").params.get_int("width"), 96);  // the file's defaults:
+  EXPECT_TRUE(v.nodes.at("rest_mesh").foreach_ports.empty());
+  EXPECT_FALSE(v.nodes.count("rest_row"));  // one mesh: one picture, no row
+  ASSERT_EQ(v.outputs.size(), 3u);
+  EXPECT_EQ(v.outputs[0].from.str(), "faces_row.image");
+  EXPECT_EQ(v.outputs[1].from.str(), "rest_mesh.image");
+  EXPECT_EQ(v.nodes.at("first_mesh").type_name, "render.mesh");
+  EXPECT_EQ(v.outputs[2].from.str(), "first_row.image");
+  LoadOptions o;
+  o.sets = {"faces_mesh.range=0.05"};
+  EXPECT_FLOAT_EQ(float(load_graph((dir.path / "asked.yaml").string(), o).variants[0].nodes.at("faces_mesh").params.get_float("range")),
+                  0.05f);
+
+  auto ds = errors(common +
+                   "  faces_row: {type: seq.range}\noutputs:\n  faces: {from: faces.mesh, picture: {colums: 2}}\n"
+                   "  set: {from: set.expressions, picture: true}\n  odd: {from: rest.mesh, picture: maybe}\n");
+  EXPECT_TRUE(has(ds, 11, "output 'faces': picture: render.mesh and image.row takes no 'colums' (did you mean 'columns'?)"));
+  EXPECT_TRUE(has(ds, 11, "output 'faces': picture: makes node 'faces_row', which the file has already"));
+  EXPECT_TRUE(has(ds, 12, "output 'set': picture: no node type draws a "));
+  EXPECT_TRUE(has(ds, 13, "output 'odd': picture: is true, false or a mapping of options"));
 }

@@ -70,9 +70,9 @@ std::vector<std::string> upstream_first(const Variant& v) {
   return order;
 }
 
-
 // An interface entry may name a node with several outputs (reached as
-// include.entry.port) or an include (its interface); a port must exist.
+// include.entry.port); a port must exist. (One that names an include whole
+// is refused as it is read.)
 static void check_unconsumed(Variant& v, Diagnostics& d) {
   for (auto& [who, r] : v.unconsumed_refs) {
     PortRef ref = r;

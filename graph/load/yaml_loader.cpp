@@ -1,20 +1,20 @@
 // Loads a graph file: vars with ${name} substitution, include under a prefix,
 // nodes, outputs and sweep; applies --set overrides; types params against the
 // registry. Collects every problem before throwing.
-#include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fmt/format.h>
 #include <fstream>
 #include <functional>
 #include <set>
+#include <yaml-cpp/yaml.h>
 
-#include "graph/load/graph_def.h"
 #include "graph/api/registry.h"
+#include "graph/load/graph_def.h"
+#include "graph/load/picture_chain.h"
 #include "graph/load/yaml_params.h"
 #include "graph/load/yaml_resources.h"
 #include "graph/load/yaml_sweep.h"
@@ -41,7 +41,7 @@ YAML::Node child(const YAML::Node& m, const char* k) {
 const std::vector<std::string> kTopKeys{"vars", "include", "defaults", "nodes", "outputs", "sweep", "doc"};
 const std::vector<std::string> kNodeKeys{"type", "params", "in", "foreach", "resources", "doc"};
 const std::vector<std::string> kIncludeKeys{"file", "vars", "in", "defaults"};
-const std::vector<std::string> kOutputKeys{"from", "file", "metrics_prefix", "export"};
+const std::vector<std::string> kOutputKeys{"from", "file", "metrics_prefix", "export", "optional", "picture"};
 
 struct ParsedFile {
   std::string path;  // as opened
@@ -144,7 +144,7 @@ size_t expanded_size(const YAML::Node& root, size_t limit) {
 // makes about one per param it sets through a var, a few bytes each.
 constexpr size_t kSubstitutedNodesFloor = 20000;
 
-const char* const kOutputsShape = "outputs: must map a name to node.port or {from, file, metrics_prefix, export}";
+const char* const kOutputsShape = "outputs: must map a name to node.port or {from, file, metrics_prefix, export, optional, picture}";
 
 class Loader {
  public:
@@ -375,16 +375,137 @@ class Loader {
       else
         for (auto kv : nodes) read_node(f, prefix, kv.first, kv.second, lookup, defaults, out, overrides, used_overrides);
     }
+    if (auto outs = f.root["outputs"]; outs && outs.IsMap())
+      for (auto kv : outs)
+        if (wants_picture(f, kv.first.as<std::string>(""), kv.second))
+          read_picture(f, prefix, kv.first.as<std::string>(""), kv.second, lookup, defaults, out, overrides, used_overrides);
     if (!prefix.empty()) read_interface(f, prefix, lookup, out);
     origins_ = outer_origins;
+  }
+
+  // An outputs: entry's picture: (true, false or a mapping of options).
+  static bool picture_asked(const YAML::Node& entry) {
+    const YAML::Node pic = child(entry, "picture");
+    bool on = pic.IsMap();
+    if (pic && pic.IsScalar()) YAML::convert<bool>::decode(pic, on);
+    return on;
+  }
+  bool wants_picture(const ParsedFile& f, const std::string& name, const YAML::Node& entry) {
+    const YAML::Node pic = child(entry, "picture");
+    bool on = false;
+    if (pic && !pic.IsMap() && !(pic.IsScalar() && YAML::convert<bool>::decode(pic, on)))
+      d_.error(loc_of(f.path, pic), fmt::format("output '{}': picture: is true, false or a mapping of options", name));
+    return picture_asked(entry);
+  }
+
+  // The nodes an output's picture: makes (picture_chain: for a sequence of
+  // meshes, `<name>_mesh` renders each, `<name>_row` lays them out), read as
+  // nodes written in the file are (its defaults:, --set <name>_mesh.range=),
+  // so that a picture drawn by hand and one asked for have one cache key.
+  // Each option goes to the first step that has an input or param of its
+  // name; an input given a sequence runs per frame with the value.
+  void read_picture(const ParsedFile& f, const std::string& prefix, const std::string& name, const YAML::Node& entry, const Lookup& lookup,
+                    const TypeDefaults& defaults, Variant& out, const ParamOverrides& overrides, std::set<std::string>& used_overrides) {
+    const YAML::Node from = child(entry, "from"), pic = child(entry, "picture");
+    if (!from || !from.IsScalar()) return;  // read_interface or read_outputs says so
+    const SourceLoc at = loc_of(f.path, pic);
+    const std::string type = type_of(out, parse_ref(subst(from, f.path, lookup).Scalar(), prefix, loc_of(f.path, from)));
+    if (type.empty()) return;  // not a port: validation names it
+    std::string why;
+    const std::vector<PictureStep> chain = picture_chain(type, why);
+    if (chain.empty()) return d_.error(at, fmt::format("output '{}': picture: {}", name, why));
+    std::vector<YAML::Node> bodies;
+    for (const auto& step : chain) {
+      YAML::Node body(YAML::NodeType::Map);
+      body["type"] = step.type->spec.type();
+      body["in"] = YAML::Node(YAML::NodeType::Map);
+      body["params"] = YAML::Node(YAML::NodeType::Map);
+      body["foreach"] = YAML::Node(YAML::NodeType::Sequence);
+      if (step.per_frame) body["foreach"].push_back(step.value_port);
+      bodies.push_back(body);
+    }
+    if (pic.IsMap())
+      for (auto option : pic) route_picture_option(f, prefix, name, option, chain, bodies, lookup, out);
+    std::string previous;
+    for (size_t i = 0; i < chain.size(); ++i) {
+      const std::string local = name + "_" + chain[i].type->spec.type().substr(chain[i].type->spec.type().rfind('.') + 1);
+      if (i == 0)
+        bodies[i]["in"].force_insert(chain[i].value_port, from);
+      else
+        bodies[i]["in"][chain[i].value_port] = previous + "." + chain[i - 1].out_port;
+      if (out.nodes.count(prefix + local))
+        return d_.error(at, fmt::format("output '{}': picture: makes node '{}', which the file has already", name, local));
+      read_node_named(f, prefix, local, at, bodies[i], lookup, defaults, out, overrides, used_overrides);
+      previous = local;
+    }
+    pictures_[prefix + name] = PortRef{prefix + previous, chain.back().out_port, at};
+  }
+
+  // One picture: option, into the first step's body that takes it.
+  void route_picture_option(const ParsedFile& f, const std::string& prefix, const std::string& name,
+                            const YAML::detail::iterator_value& option, const std::vector<PictureStep>& chain,
+                            std::vector<YAML::Node>& bodies, const Lookup& lookup, const Variant& out) {
+    const std::string key = option.first.as<std::string>("");
+    std::vector<std::string> known;
+    for (size_t i = 0; i < chain.size(); ++i) {
+      const NodeSpec& spec = chain[i].type->spec;
+      if (const PortSpec* in = spec.find_input(key); in && key != chain[i].value_port) {
+        bodies[i]["in"].force_insert(option.first, option.second);
+        // A sequence into a step that takes one value a frame: with the frames.
+        if (chain[i].per_frame && !is_seq_type(in->type) && option.second.IsScalar() &&
+            is_seq_type(type_of(out, parse_ref(subst(option.second, f.path, lookup).Scalar(), prefix, loc_of(f.path, option.second)))))
+          bodies[i]["foreach"].push_back(key);
+        return;
+      }
+      if (spec.find_param(key)) return bodies[i]["params"].force_insert(option.first, option.second);
+      for (const auto& in : spec.inputs())
+        if (in.name != chain[i].value_port) known.push_back(in.name);
+      for (const auto& p : spec.params()) known.push_back(p.name);
+    }
+    std::vector<std::string> types;
+    for (const auto& step : chain) types.push_back(step.type->spec.type());
+    d_.error(loc_of(f.path, option.first),
+             fmt::format("output '{}': picture: {} takes no '{}'{}", name, fmt::join(types, " and "), key, did_you_mean(key, known)));
+  }
+
+  // The type of what `ref` names ("" where it names no port of a node read
+  // so far). An output declared `any` or `seq<any>` (seq.slice, seq.item)
+  // has the type of what its one `any` input is given, one level of
+  // sequence taken off or put on as the declarations say.
+  static std::string type_of(const Variant& out, const PortRef& ref, int depth = 0) {
+    if (ref.reported || depth > 64) return "";
+    const auto it = out.nodes.find(ref.node);
+    if (it == out.nodes.end() || !it->second.type) return "";
+    const NodeDef& n = it->second;
+    const auto& outs = n.type->spec.outputs();
+    const std::string port = ref.port.empty() && outs.size() == 1 ? outs[0].name : ref.port;
+    const std::string type = output_type(n, port);
+    const PortSpec* declared = n.type->spec.find_output(port);
+    if (!declared || declared->type.find("any") == std::string::npos || !n.foreach_ports.empty()) return type;
+    const PortSpec* from = nullptr;
+    for (const auto& in : n.type->spec.inputs())
+      if (in.type.find("any") != std::string::npos && n.inputs.count(in.name)) {
+        if (from) return type;  // two: which one it passes on is the node's to say
+        from = &in;
+      }
+    if (!from) return type;
+    const std::string given = type_of(out, n.inputs.at(from->name), depth + 1);
+    if (given.empty() || given.find("any") != std::string::npos) return type;
+    const int levels = int(is_seq_type(declared->type)) - int(is_seq_type(from->type));
+    if (levels > 0) return seq_type(given);
+    if (levels < 0) return is_seq_type(given) ? seq_elem_type(given) : type;
+    return given;
   }
 
   // One entry of nodes:, typed against its node type's spec.
   void read_node(const ParsedFile& f, const std::string& prefix, const YAML::Node& key, const YAML::Node& body,
                  const Lookup& lookup, const TypeDefaults& defaults, Variant& out, const ParamOverrides& overrides,
                  std::set<std::string>& used_overrides) {
-    std::string local = key.as<std::string>("");
-    SourceLoc at = loc_of(f.path, key);
+    read_node_named(f, prefix, key.as<std::string>(""), loc_of(f.path, key), body, lookup, defaults, out, overrides, used_overrides);
+  }
+  void read_node_named(const ParsedFile& f, const std::string& prefix, const std::string& local, const SourceLoc& at,
+                       const YAML::Node& body, const Lookup& lookup, const TypeDefaults& defaults, Variant& out,
+                       const ParamOverrides& overrides, std::set<std::string>& used_overrides) {
     if (local.empty() || local.find_first_of(". @") != std::string::npos) {
       d_.error(at, fmt::format("node id '{}' must be non-empty without '.', '@' or spaces", local));
       return;
@@ -506,9 +627,11 @@ class Loader {
   // An included file's outputs: are its interface: the including file
   // connects to `include.name` and never reaches into the file's nodes. An
   // entry names a port (node.port), a node (its ports: include.name.port) or
-  // one of the file's own includes (its interface: include.name.entry...).
-  // Every entry must resolve whether or not anything connects to it
-  // (out.unconsumed_refs, checked with the edges).
+  // an entry of one of the file's own includes (inner.entry), never a whole
+  // include: a reference is at most include.entry.port deep. Every entry
+  // must resolve whether or not anything connects to it (out.unconsumed_refs,
+  // checked with the edges), but an `optional: true` one, which is absent
+  // where its include's file (a var chooses it) lacks the entry.
   void read_interface(const ParsedFile& f, const std::string& prefix, const Lookup& lookup, Variant& out) {
     auto outs = f.root["outputs"];
     if (!outs) return;
@@ -524,9 +647,63 @@ class Loader {
       bool exported = true;  // an include's entries are its interface whatever export: says
       const YAML::Node from = output_from(f, name, kv.second, d, exported);
       if (!from) continue;
-      interface[name] = parse_ref(subst(from, f.path, lookup).Scalar(), prefix, loc_of(f.path, from));
+      auto ref = entry_ref(f, include_id, name, kv.second, subst(from, f.path, lookup).Scalar(), prefix, loc_of(f.path, from), d);
+      if (!ref) continue;
+      interface[name] = *ref;
       if (first_time) out.unconsumed_refs.emplace_back(fmt::format("include '{}': output '{}'", include_id, name), interface[name]);
     }
+  }
+
+ public:
+  // What one outputs: entry of a file included as `include_id` ("" for the
+  // top file) names, or nothing where it names no port: an `optional: true`
+  // entry whose include lacks it (remembered for the error of whoever
+  // connects to it), or one that passes an include through whole, which is
+  // an error: a reference through it would reach past that include's
+  // interface (`x.learn.data.model`), so each entry its users need is named
+  // (`model: learn.model`).
+  std::optional<PortRef> entry_ref(const ParsedFile& f, const std::string& include_id, const std::string& name, const YAML::Node& value,
+                                   const std::string& text, const std::string& prefix, const SourceLoc& at, Diagnostics& d) {
+    if (picture_asked(value)) {  // what read_picture made; nothing where it could not (it said why)
+      if (const auto made = pictures_.find(prefix + name); made != pictures_.end()) return made->second;
+      return std::nullopt;
+    }
+    if (is_optional(f, name, value, d)) {
+      const std::string first = text.substr(0, text.find('.'));
+      const auto inner = interfaces_.find(prefix + first);
+      if (!includes_.count(prefix + first)) {
+        d.error(at, fmt::format("output '{}': optional: is for an entry of one of this file's includes (one whose file a var "
+                                "chooses); '{}' is not an include",
+                                name, first));
+        return std::nullopt;
+      }
+      const std::string entry = text.substr(std::min(text.size(), first.size() + 1));
+      const std::string entry_name = entry.substr(0, entry.find('.'));
+      if (inner == interfaces_.end() || !inner->second.count(entry_name)) {
+        absent_[include_id][name] = fmt::format("{} (include '{}') has no output '{}'", include_files_[prefix + first], first, entry_name);
+        return std::nullopt;
+      }
+    }
+    PortRef ref = parse_ref(text, prefix, at);
+    if (ref.port.empty() && includes_.count(ref.node)) {
+      const std::string inner = ref.node.substr(prefix.size());
+      std::vector<std::string> names;
+      for (auto& [n, _] : interfaces_[ref.node]) names.push_back(n);
+      d.error(at, fmt::format("output '{}' passes include '{}' through whole: name each entry its users need, as "
+                              "'{}_<entry>: {}.<entry>' (its outputs: {})",
+                              name, inner, name, inner, names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", "))));
+      return std::nullopt;
+    }
+    return ref;
+  }
+
+ private:
+  // An entry's optional: (true or false; false unless written).
+  static bool is_optional(const ParsedFile& f, const std::string& name, const YAML::Node& value, Diagnostics& d) {
+    bool optional = false;
+    if (auto o = child(value, "optional"); o && !YAML::convert<bool>::decode(o, optional))
+      d.error(loc_of(f.path, o), fmt::format("output '{}': optional: is true or false", name));
+    return optional;
   }
 
  public:
@@ -534,6 +711,9 @@ class Loader {
   void begin_variant() {
     interfaces_.clear();
     includes_.clear();
+    include_files_.clear();
+    absent_.clear();
+    pictures_.clear();
   }
 
  private:
@@ -572,6 +752,7 @@ class Loader {
     const ParsedFile* inc = parse(path.string(), loc_of(f.path, file_node));
     if (!inc) return;
     includes_.insert(prefix + name);
+    include_files_[prefix + name] = rel;
     Inherited inner = inherited_by(f, *inc, name, rel, vars_node, lookup, here);
     // The include's defaults: for every node of the file and of what it
     // includes, over what the files above gave (the nearest include wins, as
@@ -688,6 +869,10 @@ class Loader {
       if (entry == it->second.end()) {
         std::vector<std::string> names;
         for (auto& [n, _] : it->second) names.push_back(n);
+        const auto absent = absent_.find(r.node);
+        if (absent != absent_.end() && absent->second.count(parts[i]))
+          return broken(fmt::format("'{}': output '{}' of include '{}' is optional, and absent here: {}", s, parts[i], r.node,
+                                    absent->second.at(parts[i])));
         return broken(fmt::format("include '{}' has no output '{}'{} (its outputs: {})", r.node, parts[i],
                                   did_you_mean(parts[i], names), fmt::join(names, ", ")));
       }
@@ -751,6 +936,9 @@ class Loader {
   std::map<std::string, ParsedFile> files_;
   std::map<std::string, std::map<std::string, PortRef>> interfaces_;  // include id -> its outputs: entries
   std::set<std::string> includes_;                                    // include ids (no node takes one)
+  std::map<std::string, std::string> include_files_;                  // include id -> its file, as written
+  std::map<std::string, std::map<std::string, std::string>> absent_;  // include id -> optional entry it lacks -> why
+  std::map<std::string, PortRef> pictures_;                           // prefix + output name -> what its picture: made
   std::set<fs::path> interface_checked_;                              // files whose outputs: were checked
   const Origins* origins_ = nullptr;                                  // the vars' origins of the file whose nodes are read
   Hasher file_hash_;
@@ -776,7 +964,9 @@ void read_outputs(const ParsedFile& f, Loader& loader, Variant& out, Diagnostics
       if (auto mp = kv.second["metrics_prefix"]) o.metrics_prefix = loader.subst(mp, f.path, lookup).Scalar();
     }
     if (!from) continue;
-    o.from = loader.parse_ref(loader.subst(from, f.path, lookup).Scalar(), "", loc_of(f.path, from));
+    auto ref = loader.entry_ref(f, "", o.name, kv.second, loader.subst(from, f.path, lookup).Scalar(), "", loc_of(f.path, from), d);
+    if (!ref) continue;
+    o.from = *ref;
     if (!exported) {
       out.unconsumed_refs.emplace_back(fmt::format("output '{}'", o.name), o.from);
       continue;

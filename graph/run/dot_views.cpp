@@ -43,6 +43,14 @@ bool is_picture(const PlanNode& n) {
   return t.rfind("render.", 0) == 0 || t.rfind("image.", 0) == 0 || t == "video.encode";
 }
 
+// A drawing of more than this many boxes names the ports of an edge in its
+// tooltip instead of a label: the labels widen every rank of a left-to-right
+// layout (the demo's overview, 47 boxes: 3,719 pt wide with them, 2,340
+// without and with the tighter spacing below), and the drawing is read at
+// a scale where they could not be.
+constexpr size_t kLabelledEdgesUpTo = 20;
+const char* const kDenseLayout = "  ranksep=0.3;\n  nodesep=0.15;\n";
+
 // The pictures of a view, drawn apart when there are this many or more.
 constexpr size_t kPicturesApart = 3;
 const char* const kPictures = "~pictures";
@@ -61,6 +69,7 @@ std::string view_dot(const Plan& plan, const std::vector<DotStyle>& styles, cons
   std::set<std::string> outside;                      // stand-ins of nodes outside the view that feed it
   std::set<std::pair<std::string, std::string>> group_edges;
   std::string nodes, edges;
+  std::vector<std::pair<std::string, std::string>> port_edges;  // (from -> to, "port -> port")
   const bool pictures_apart = !pictures && pictures_in(plan, view) >= kPicturesApart;
   const auto inside = [&](const PlanNode& n) {
     return n.id.rfind(view, 0) == 0 && (!pictures || (stand_in(n.id, view) == n.id && is_picture(n)));
@@ -87,7 +96,8 @@ std::string view_dot(const Plan& plan, const std::vector<DotStyle>& styles, cons
       const bool source_inside = inside(source);
       const std::string from = source_inside ? drawn_as(source) : stand_in(from_id, view);
       if (!source_inside) outside.insert(from);
-      if (from == from_id && me == n.id) edges += fmt::format("  {} -> {} [label={}];\n", dot_quoted(from), dot_quoted(me), dot_quoted(in.port + " -> " + port));
+      if (from == from_id && me == n.id)
+        port_edges.emplace_back(dot_quoted(from) + " -> " + dot_quoted(me), dot_quoted(in.port + " -> " + port));
       else if (from != me) group_edges.insert({from, me});
     }
   }
@@ -105,8 +115,11 @@ std::string view_dot(const Plan& plan, const std::vector<DotStyle>& styles, cons
   for (const std::string& o : outside)
     nodes += fmt::format("  {} [label={}, style=\"rounded,dashed\", fillcolor=\"#ffffff\"{}];\n", dot_quoted(o), dot_quoted(o),
                          o.back() == '/' ? ", URL=" + dot_quoted("#graph-" + o) : std::string());
+  const size_t drawn = std::count(nodes.begin(), nodes.end(), '\n');
+  const bool dense = drawn > kLabelledEdgesUpTo;
+  for (auto& [edge, ports] : port_edges) edges += fmt::format("  {} [{}={}];\n", edge, dense ? "tooltip" : "label", ports);
   for (auto& [a, b] : group_edges) edges += fmt::format("  {} -> {};\n", dot_quoted(a), dot_quoted(b));
-  return kDotPreamble + nodes + edges + "}\n";
+  return kDotPreamble + std::string(dense ? kDenseLayout : "") + nodes + edges + "}\n";
 }
 
 }  // namespace

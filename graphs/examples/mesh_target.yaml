@@ -40,14 +40,11 @@ include:
   wrinkles:
     file: ../lib/wrinkle_target.yaml
     vars: {target: mesh, keyframes: "${keyframes}", lambda: 0, target_rows: 64}
-nodes:
-  wrinkled_row: {type: image.row, in: {images: wrinkles.wrinkled_renders}}
-  wrinkle_map_row: {type: image.row, in: {images: wrinkles.wrinkle_map_renders}}
 outputs:
-  renders_target_wrinkled: wrinkled_row.image
-  maps_target_wrinkled: wrinkle_map_row.image
-  renders_target_landmarks: wrinkles.target.landmark_render
-  target_landmarks: {from: wrinkles.target.landmarks.landmarks, file: target_landmarks.csv}
-  target_landmark_residuals: {from: wrinkles.target.landmarks.residual, file: target_landmark_residuals.csv}
+  renders_target_wrinkled: {from: wrinkles.wrinkled_renders, picture: true}
+  maps_target_wrinkled: {from: wrinkles.wrinkle_map_renders, picture: true}
+  renders_target_landmarks: wrinkles.target_landmark_render
+  target_landmarks: {from: wrinkles.target_landmarks.landmarks, file: target_landmarks.csv}
+  target_landmark_residuals: {from: wrinkles.target_landmarks.residual, file: target_landmark_residuals.csv}
   target_wrinkled: wrinkles.whole             # with the mesh's other pieces (eyeballs, teeth), if any
   transfer: {from: wrinkles.transfer.metrics}

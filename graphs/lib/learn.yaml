@@ -151,16 +151,6 @@ nodes:
     type: mesh.displace
     foreach: mesh
     in: {mesh: example_predicted_coarse.mesh}
-  true_renders:
-    type: render.mesh
-    foreach: mesh
-    in: {mesh: example_true.mesh}
-  predicted_renders:
-    type: render.mesh
-    foreach: mesh
-    in: {mesh: example_predicted.mesh}
-  true_row: {type: image.row, in: {images: true_renders.image}}
-  predicted_row: {type: image.row, in: {images: predicted_renders.image}}
 
   # --- Fig. 13: plausible variations of one test face ------------------------
   sample_frame:
@@ -183,11 +173,6 @@ nodes:
     type: mesh.displace
     foreach: mesh
     in: {mesh: sample_meshes.mesh}
-  sample_renders:
-    type: render.mesh
-    foreach: mesh
-    in: {mesh: sample_detailed.mesh}
-  sample_row: {type: image.row, in: {images: sample_renders.image}}
 
   # --- Fig. 18: two identities x two expressions, interpolated in latent space
   interpolation:
@@ -203,15 +188,16 @@ nodes:
     type: mesh.displace
     foreach: mesh
     in: {mesh: interpolation_meshes.mesh}
-  interpolation_renders:
-    type: render.mesh
-    foreach: mesh
-    in: {mesh: interpolation_detailed.mesh}
-    params: {width: 410, height: 512}
-  interpolation_grid: {type: image.row, in: {images: interpolation_renders.image}, params: {columns: 4}}
 
 outputs:   # the interface of the learning, for the graphs that include this file
-  data: data                          # the dataset's outputs: data.bilinear, data.model, ...
+  # The dataset's, for the graphs that connect the learning to a face:
+  model: data.model                   # the face model the data was captured on
+  bilinear: data.bilinear             # the bilinear model fitted to it (Eq. 1-3)
+  captured_subjects: data.captured_subjects
+  topology: data.topology
+  split: data.split                   # .train, .test: the fitted frames
+  split_metrics: data.split_metrics
+  subject_split_metrics: data.subject_split_metrics
   vae: vae                            # .model, .metrics
   wen: wen
   eval: eval                          # .vae_metrics, .wen_metrics, .baseline_metrics, .vertex_metrics, .table
@@ -219,8 +205,8 @@ outputs:   # the interface of the learning, for the graphs that include this fil
   example_errors: example_errors.frames
   example_predictions: example_predictions.frames
   example_truth: example_truth.frames
-  renders_true: true_row.image
-  renders_predicted: predicted_row.image
-  renders_samples: sample_row.image
-  renders_interpolation: interpolation_grid.image
+  renders_true: {from: example_true.mesh, picture: true}
+  renders_predicted: {from: example_predicted.mesh, picture: true}
+  renders_samples: {from: sample_detailed.mesh, picture: true}
+  renders_interpolation: {from: interpolation_detailed.mesh, picture: {width: 410, height: 512, columns: 4}}
   interpolation_maps: interpolation.maps

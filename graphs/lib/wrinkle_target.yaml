@@ -5,6 +5,10 @@
 # and S^_{e+w} built; 6.3 a first transfer says where the target needs
 # subdivision, one decision for all frames, and the wrinkles go onto the
 # subdivided target (Eq. 15; Eq. 14 with lambda 0, and eq14 beside it).
+# A target file (target_file) has the vars rows, keyframes, transition,
+# hold, fps and the outputs model, neutral, pieces, faces, expressions,
+# landmarks and landmark_render; this file's interface relays them as
+# target_<name>, and what only some targets have as optional entries.
 vars:
   target: procedural            # procedural | ict | mediapipe | mesh | head (lib/target_*.yaml)
   target_file: !path "target_${target}.yaml"   # or a target graph of your own (see lib/target_mesh.yaml)
@@ -21,7 +25,7 @@ vars:
   registration_jitter: 0
   target_units: auto            # the target's unit if known (mm, cm, m, in, ft): checked against its size
   reference_units: cm           # the learned reference's (every bundled model is in cm)
-  reference_subject: 0          # the captured subject (row of learn.data.captured_subjects) that is the reference
+  reference_subject: 0          # the captured subject (row of learn.captured_subjects) that is the reference
   age: 35                       # the age the wrinkles are predicted for (years; the WEN learned from 20-80)
   # Whose identity the WEN takes: false, the reference's (the paper); true,
   # the target's own shape fitted in the bilinear model (Eq. 12 on the
@@ -50,17 +54,17 @@ nodes:
   # --- 6.1: the reference with each target expression (Eq. 11) -----------
   # The reference is a captured subject, whose wrinkles the WEN knows (the
   # demo's brow raise kept 0.55 of the true depth; the model's mean face 0.05).
-  reference_identity: {type: matrix.row, in: {matrix: learn.data.captured_subjects}, params: {row: "${reference_subject}"}}
-  reference_neutral: {type: face.instance, in: {model: learn.data.model, identity: reference_identity.vector}}
+  reference_identity: {type: matrix.row, in: {matrix: learn.captured_subjects}, params: {row: "${reference_subject}"}}
+  reference_neutral: {type: face.instance, in: {model: learn.model, identity: reference_identity.vector}}
   registered_neutral:
     type: mesh.register
-    in: {source: reference_neutral.mesh, target: target.neutral, source_model: learn.data.model, target_model: target.model}
+    in: {source: reference_neutral.mesh, target: target.neutral, source_model: learn.model, target_model: target.model}
     params: {source_units: "${reference_units}", target_units: "${target_units}"}
   deformed:
     type: transfer.expression
     foreach: target_expression
     in: {reference: reference_neutral.mesh, target_neutral: target.neutral, target_expression: target.faces,
-         reference_model: learn.data.model, target_model: target.model, registered_neutral: registered_neutral.registered}
+         reference_model: learn.model, target_model: target.model, registered_neutral: registered_neutral.registered}
 
   # --- 6.2: fit (Eq. 12-13), predict the wrinkle map, build S^_e, S^_{e+w} --
   # One identity for the target (its frames are one individual), then each frame's expression.
@@ -68,26 +72,26 @@ nodes:
   # The identity refined on the whole face of its most neutral frames, as the
   # learning's captures are (dataset.yaml's fit_identity_frames).
   target_identity:
-    {type: bilinear.fit_identity, in: {bilinear: learn.data.bilinear, frames: frames.frame}, params: {identity_frames: 3}}
-  fitted: {type: bilinear.fit, foreach: frame, in: {bilinear: learn.data.bilinear, frame: target_identity.frames}}
+    {type: bilinear.fit_identity, in: {bilinear: learn.bilinear, frames: frames.frame}, params: {identity_frames: 3}}
+  fitted: {type: bilinear.fit, foreach: frame, in: {bilinear: learn.bilinear, frame: target_identity.frames}}
   # The target's own identity: the reference registered onto the target's
   # neutral has the reference's topology and the target's shape.
   target_shape: {type: capture.frame_from_mesh, in: {mesh: registered_neutral.registered}, params: {subject: target}}
   target_own_identity:
-    {type: bilinear.fit, in: {bilinear: learn.data.bilinear, frame: target_shape.frame}, params: {identity: frame, markers: dense}}
+    {type: bilinear.fit, in: {bilinear: learn.bilinear, frame: target_shape.frame}, params: {identity: frame, markers: dense}}
   maps:
     type: wen.predict
     foreach: frame
     in: {vae: learn.vae.model, wen: learn.wen.model, frame: fitted.frame, identity: target_own_identity.frame}
     params: {age: "${age}", identity_from_input: "${own_identity}", strict: "${strict}"}
   reference_coarse:
-    {type: bilinear.reconstruct, foreach: frame, in: {bilinear: learn.data.bilinear, frame: fitted.frame, topology: learn.data.topology}}
+    {type: bilinear.reconstruct, foreach: frame, in: {bilinear: learn.bilinear, frame: fitted.frame, topology: learn.topology}}
   # Static skin stays static: where the coarse face does not deform (strain
   # between Ŝ_n and Ŝ_e below 0.5%, blending in by 2%) the map is the
   # subject's neutral one; the WEN's maps otherwise change the fine texture
   # everywhere with the expression. The paper's prediction alone:
   # --set <include>/static_skin.strain_to=0.
-  neutral_frame: {type: bilinear.neutral_frame, in: {bilinear: learn.data.bilinear, frame: first_fit.item}}
+  neutral_frame: {type: bilinear.neutral_frame, in: {bilinear: learn.bilinear, frame: first_fit.item}}
   neutral_map:
     type: wen.predict
     in: {vae: learn.vae.model, wen: learn.wen.model, frame: neutral_frame.frame, identity: target_own_identity.frame}
@@ -102,13 +106,13 @@ nodes:
   # written out; on the target by the transfer itself, in the target's own
   # regions (a gain on the reference alone reaches the target smeared by the
   # transfer's least squares: a region off kept 4-11% of its wrinkles).
-  gained: {type: map.region_gain, foreach: map, in: {map: static_skin.map, model: learn.data.model}, params: {gains: "${wrinkle_gain}"}}
+  gained: {type: map.region_gain, foreach: map, in: {map: static_skin.map, model: learn.model}, params: {gains: "${wrinkle_gain}"}}
   gained_reference_maps: {type: tensor.to_mesh, foreach: [mesh, map], in: {mesh: reference_coarse.mesh, map: gained.map}}
   gained_reference_wrinkled: {type: mesh.displace, foreach: mesh, in: {mesh: gained_reference_maps.mesh}}
   first_fit: {type: seq.item, in: {frames: fitted.frame}}
   reference_fitted_neutral:
     type: bilinear.reconstruct
-    in: {bilinear: learn.data.bilinear, frame: first_fit.item, topology: learn.data.topology}
+    in: {bilinear: learn.bilinear, frame: first_fit.item, topology: learn.topology}
     params: {expression: neutral}
 
   # --- 6.3: where the wrinkles are, subdivision there, the transfer -------
@@ -116,7 +120,7 @@ nodes:
     type: transfer.wrinkles
     in: {target_neutral: target.neutral, target_frames: target.faces, reference_neutral: reference_fitted_neutral.mesh,
          reference_coarse: reference_coarse.mesh, reference_wrinkled: reference_wrinkled.mesh,
-         target_model: target.model, reference_model: learn.data.model}
+         target_model: target.model, reference_model: learn.model}
     params: {lambda: 0, gains: "${wrinkle_gain}"}
   subdivided:
     type: mesh.subdivide
@@ -127,7 +131,7 @@ nodes:
     in: &subdivided_in
       {target_neutral: subdivided.mesh, target_frames: subdivided.frames, reference_neutral: reference_fitted_neutral.mesh,
        reference_coarse: reference_coarse.mesh, reference_wrinkled: reference_wrinkled.mesh,
-       target_model: target.model, reference_model: learn.data.model}
+       target_model: target.model, reference_model: learn.model}
     params: {lambda: "${lambda}", gains: "${wrinkle_gain}", registration_jitter: "${registration_jitter}"}
   eq14: {type: transfer.wrinkles, in: *subdivided_in, params: {lambda: 0, gains: "${wrinkle_gain}", registration_jitter: "${registration_jitter}"}}   # with lambda 0 it is `transfer` (one node)
   # The target's other pieces (eyeballs, teeth: lib/target_mesh.yaml), none
@@ -152,9 +156,28 @@ nodes:
   reference_map_renders: {type: render.mesh, foreach: mesh, in: {mesh: gained_reference_maps.mesh, frame_on: reference_neutral.mesh},
                           params: {property: displacement, range: 0.03}}
 
-outputs:   # the interface (a node: its ports; an include: its outputs)
-  learn: learn
-  target: target
+outputs:   # the interface (an entry naming a node: its ports)
+  # The learning's (lib/learn.yaml):
+  reference_model: learn.model                      # the reference's face model, the learning's data
+  bilinear: learn.bilinear
+  vae: learn.vae                                    # .model, .history, .metrics
+  wen: learn.wen
+  eval: learn.eval                                  # .vertex_metrics, ...
+  eval_unseen: learn.eval_unseen
+  # The target's (every target file has these; see lib/target_mesh.yaml):
+  target_model: target.model
+  target_neutral: target.neutral
+  target_pieces: target.pieces
+  target_faces: target.faces
+  target_expressions: target.expressions
+  target_landmarks: target.landmarks                # .landmarks, .residual, .marked, .metrics
+  target_landmark_render: target.landmark_render
+  # ... and what only some have: absent where target_file's lacks it.
+  target_expression_metrics: {from: target.expression_metrics, optional: true}   # expressions borrowed: Eq. 11's check
+  target_donor_registration: {from: target.donor_registration, optional: true}
+  target_true_wrinkles: {from: target.true_wrinkles, optional: true}             # a procedural target's truth: .detailed, .coarse
+  target_dense_neutral: {from: target.dense_neutral, optional: true}
+  target_dense_true_wrinkles: {from: target.dense_true_wrinkles, optional: true}
   reference_identity: reference_identity.vector
   reference_neutral: reference_neutral.mesh
   registered_neutral: registered_neutral            # .registered, .metrics

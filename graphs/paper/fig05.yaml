@@ -76,19 +76,15 @@ nodes:
     in: {metrics: summaries.metrics}
     params: {names: [extended_dt_expression_relative_mean, original_dt_expression_relative_mean,
                      extended_dt_expression_relative_max, original_dt_expression_relative_max]}
-  extended_renders: {type: render.mesh, foreach: mesh, in: {mesh: extended.expression, frame_on: reference_neutral.mesh}, params: {width: 320, height: 400}}
-  original_renders: {type: render.mesh, foreach: mesh, in: {mesh: original.expression, frame_on: reference_neutral.mesh}, params: {width: 320, height: 400}}
-  truth_renders: {type: render.mesh, foreach: mesh, in: {mesh: truth.mesh, frame_on: reference_neutral.mesh}, params: {width: 320, height: 400}}
-  extended_row: {type: image.row, in: {images: extended_renders.image}}
-  original_row: {type: image.row, in: {images: original_renders.image}}
-  truth_row: {type: image.row, in: {images: truth_renders.image}}
 
 outputs:
   transfers: {from: summaries.metrics}
   figure: {from: figure.metrics}
-  renders_reference_expressions_extended: extended_row.image
-  renders_reference_expressions_original: original_row.image
-  renders_reference_expressions_true: truth_row.image
+  renders_reference_expressions_extended:
+    {from: extended.expression, picture: {frame_on: reference_neutral.mesh, width: 320, height: 400}}
+  renders_reference_expressions_original:
+    {from: original.expression, picture: {frame_on: reference_neutral.mesh, width: 320, height: 400}}
+  renders_reference_expressions_true: {from: truth.mesh, picture: {frame_on: reference_neutral.mesh, width: 320, height: 400}}
 
 sweep:
   grid: {target_rows: [40, 240]}

@@ -52,17 +52,17 @@ nodes:
   # The flicker made visible: each frame's change of the wrinkle
   # displacement from the frame before, Eq. 14 | Eq. 15, at ±0.05 mm (at the
   # maps' ±0.3 mm the skin's texture hides a 0.02 mm flicker).
-  eq14_change: {type: mesh.frame_change, in: {frames: animation.wrinkles.eq14.frames}}
-  eq15_change: {type: mesh.frame_change, in: {frames: animation.wrinkles.transfer.frames}}
+  eq14_change: {type: mesh.frame_change, in: {frames: animation.eq14.frames}}
+  eq15_change: {type: mesh.frame_change, in: {frames: animation.transfer.frames}}
   eq14_change_renders:
     type: render.mesh
     foreach: mesh
-    in: {mesh: eq14_change.frames, frame_on: animation.wrinkles.target.neutral}
+    in: {mesh: eq14_change.frames, frame_on: animation.target_neutral}
     params: {property: change, range: 0.005, width: "${render_width}", height: "${render_height}"}
   eq15_change_renders:
     type: render.mesh
     foreach: mesh
-    in: {mesh: eq15_change.frames, frame_on: animation.wrinkles.target.neutral}
+    in: {mesh: eq15_change.frames, frame_on: animation.target_neutral}
     params: {property: change, range: 0.005, width: "${render_width}", height: "${render_height}"}
   change_frames: {type: image.pair, foreach: [left, right], in: {left: eq14_change_renders.image, right: eq15_change_renders.image}}
   flicker_video: {type: video.encode, in: {images: change_frames.image}, params: {fps: "${fps}"}}

@@ -38,7 +38,7 @@ nodes:
   frame: {type: seq.item, in: {frames: wrinkles.fitted}, params: {index: 0}}
   samples:
     type: wen.sample
-    in: {vae: wrinkles.learn.vae.model, wen: wrinkles.learn.wen.model, frame: frame.item}
+    in: {vae: wrinkles.vae.model, wen: wrinkles.wen.model, frame: frame.item}
     params: {count: "${variants}", sigma: "${sigma}", seed: "${seed}", age: "${age}"}
   coarse: {type: seq.item, in: {frames: wrinkles.reference_coarse}, params: {index: 0}}
   on_reference: {type: tensor.to_mesh, foreach: map, in: {mesh: coarse.item, map: samples.maps}}
@@ -50,20 +50,16 @@ nodes:
     type: transfer.wrinkles
     in: {target_neutral: wrinkles.subdivided.mesh, target_frames: target_frames.frames, reference_neutral: wrinkles.reference_fitted_neutral,
          reference_coarse: reference_coarse.frames, reference_wrinkled: reference_variants.mesh,
-         target_model: wrinkles.target.model, reference_model: wrinkles.learn.data.model}
+         target_model: wrinkles.target_model, reference_model: wrinkles.reference_model}
     params: {lambda: 0}
   spread: {type: mesh.distance, foreach: mesh, in: {mesh: transfer.frames, truth: first_variant.item, rest: target_face.item}}
   first_variant: {type: seq.item, in: {frames: transfer.frames}, params: {index: 0}}
-  target_renders:
-    {type: render.mesh, foreach: mesh, in: {mesh: transfer.frames, frame_on: wrinkles.target.neutral}, params: {property: wrinkle, range: 0.03, width: 328, height: 410}}
-  reference_renders:
-    {type: render.mesh, foreach: mesh, in: {mesh: on_reference.mesh, frame_on: wrinkles.reference_neutral}, params: {property: displacement, range: 0.03, width: 328, height: 410}}
-  target_row: {type: image.row, in: {images: target_renders.image}}
-  reference_row: {type: image.row, in: {images: reference_renders.image}}
   spread_summary: {type: metrics.gather, in: {frames: spread.metrics}, params: {stats: [max], per_frame: true}}
 
 outputs:
-  renders_target_variants: target_row.image
-  renders_reference_variants: reference_row.image
+  renders_target_variants:
+    {from: transfer.frames, picture: {frame_on: wrinkles.target_neutral, property: wrinkle, range: 0.03, width: 328, height: 410}}
+  renders_reference_variants:
+    {from: on_reference.mesh, picture: {frame_on: wrinkles.reference_neutral, property: displacement, range: 0.03, width: 328, height: 410}}
   spread: {from: spread_summary.metrics, metrics_prefix: variant_}
   transfer: {from: transfer.metrics, metrics_prefix: transfer_}

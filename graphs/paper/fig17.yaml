@@ -62,8 +62,8 @@ include:
 nodes:
   regions:
     type: mesh.region_wrinkles
-    in: {meshes: wrinkles.transfer.frames, truths: wrinkles.target.true_wrinkles.coarse,
-         model: wrinkles.target.model, neutral: wrinkles.target.neutral}
+    in: {meshes: wrinkles.transfer.frames, truths: wrinkles.target_true_wrinkles.coarse,
+         model: wrinkles.target_model, neutral: wrinkles.target_neutral}
     params: {subtract_first: true, inside_from: reference_wrinkle}
 
   # How much of each map is the neutral's (map.static_skin): all of the
@@ -74,13 +74,13 @@ nodes:
   # does anything change where the face does not move?
   reference_change:
     {type: mesh.frame_change, in: {frames: wrinkles.gained_reference_maps}, params: {property: displacement, from: first}}
-  facing: {type: face.facing, in: {model: wrinkles.target.model}}
+  facing: {type: face.facing, in: {model: wrinkles.target_model}}
   target_change: {type: mesh.frame_change, in: {frames: wrinkles.transfer.frames}, params: {from: first}}
   reference_change_renders:
     {type: render.mesh, foreach: mesh, in: {mesh: reference_change.frames, frame_on: wrinkles.reference_neutral},
      params: {property: change, range: 0.015, width: 410, height: 512}}
   target_change_renders:
-    {type: render.mesh, foreach: mesh, in: {mesh: target_change.frames, frame_on: wrinkles.target.neutral, facing: facing.facing},
+    {type: render.mesh, foreach: mesh, in: {mesh: target_change.frames, frame_on: wrinkles.target_neutral, facing: facing.facing},
      params: {property: change, range: 0.015, width: 410, height: 512}}
   change_pairs: {type: image.pair, foreach: [left, right], in: {left: reference_change_renders.image, right: target_change_renders.image}}
   expression_pairs: {type: seq.slice, in: {frames: change_pairs.image}, params: {start: 1}}

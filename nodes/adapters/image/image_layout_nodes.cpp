@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "graph/api/param_binding.h"
+#include "graph/api/picture_makers.h"
 #include "graph/api/registry.h"
 #include "graph/api/types/sequence.h"
 #include "nodes/adapters/shared/image_value_conversion.h"
@@ -63,6 +64,8 @@ class ImageRowNode final : public Node {
   }
 };
 FURROW_NODE(ImageRowNode);
+// An output's `picture:` of a sequence of images: one row (or grid) of them.
+FURROW_PICTURE_MAKER(Image::kType, "image.row", true);
 
 namespace {
 

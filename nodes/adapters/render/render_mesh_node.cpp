@@ -2,14 +2,15 @@
 #include <fmt/format.h>
 
 #include "graph/api/param_binding.h"
+#include "graph/api/picture_makers.h"
 #include "graph/api/registry.h"
 #include "graph/api/types/matrix.h"
-#include "nodes/values/float_map.h"
-#include "nodes/values/image.h"
-#include "nodes/values/mesh.h"
 #include "nodes/adapters/shared/image_value_conversion.h"
 #include "nodes/stages/render/picture_settings.h"
 #include "nodes/stages/render/render.h"
+#include "nodes/values/float_map.h"
+#include "nodes/values/image.h"
+#include "nodes/values/mesh.h"
 #include "nodes/values/mesh_properties.h"
 
 namespace furrow {
@@ -95,5 +96,7 @@ class RenderMeshNode final : public Node {
   }
 };
 FURROW_NODE(RenderMeshNode);
+// An output's `picture:` of a mesh (or, per frame, of a sequence of them).
+FURROW_PICTURE_MAKER(Mesh::kType, "render.mesh", false);
 
 }  // namespace furrow

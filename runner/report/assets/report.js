@@ -343,15 +343,31 @@
     window.FurrowViewer.open(chosen || outs[0], Number(params.get('frame') || 0));
   }
 
-  // The graph fits the width at first; a click shows it at full size (large graphs).
+  // The graph fits the width at first, but never below kMinGraphScale of
+  // its own size: smaller, its labels cannot be read (the demo's overview
+  // fitted into 1,200 px was a quarter of its size), so a large drawing
+  // scrolls instead. A click shows it at full size.
+  var kMinGraphScale = 0.6;
+  function fitGraph(g) {
+    var s = g.querySelector(':scope > svg');
+    if (!s) return;
+    var w = s.getAttribute('width') || '';
+    var natural = parseFloat(w) * (/pt$/.test(w) ? 4 / 3 : 1);
+    var fit = g.classList.contains('fit') && natural > 0;
+    s.style.width = fit ? Math.max(Math.min(natural, g.clientWidth), kMinGraphScale * natural) + 'px' : '';
+    s.style.height = fit ? 'auto' : '';
+  }
   function graphFit() {
     var g = document.querySelector('#graph .graph');
     if (!g || !g.querySelector('svg')) return;
     g.classList.add('fit');
+    fitGraph(g);
+    window.addEventListener('resize', function() { fitGraph(g); });
     var b = el('button', { cls: 'graph-toggle', type: 'button', text: 'actual size' });
     b.addEventListener('click', function () {
       var fit = g.classList.toggle('fit');
       b.textContent = fit ? 'actual size' : 'fit to width';
+      fitGraph(g);
     });
     section('graph').querySelector('h2').appendChild(b);
   }
