@@ -48,13 +48,7 @@ nodes:
     type: wrinkles.realism
     in: {model: face.model, meshes: wrinkles.coarse}
     params: {labels: [rest, raise, frown, squint, smile]}
-  renders:
-    type: render.mesh
-    foreach: mesh
-    in: {mesh: wrinkles.coarse}
-    params: {property: displacement, range: 0.03}
-  row: {type: image.row, in: {images: renders.image}}
 
 outputs:
   realism: realism.metrics
-  maps_wrinkles: row.image
+  maps_wrinkles: {from: wrinkles.coarse, picture: {property: displacement, range: 0.03}}

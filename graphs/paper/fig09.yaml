@@ -48,7 +48,6 @@ include:
 
 nodes:
   consecutive: {type: seq.slice, in: {frames: animation.frames}, params: {start: 4, stop: 6}}
-  two_frames: {type: image.row, in: {images: consecutive.frames}}
   # The flicker made visible: each frame's change of the wrinkle
   # displacement from the frame before, Eq. 14 | Eq. 15, at ±0.05 mm (at the
   # maps' ±0.3 mm the skin's texture hides a 0.02 mm flicker).
@@ -76,7 +75,7 @@ outputs:
   jitter: {from: animation.jitter}
   ratio: {from: ratio.metrics}
   video: animation.video
-  two_frames: two_frames.image
+  two_frames: {from: consecutive.frames, picture: true}
   flicker: {from: flicker_frame.item, file: flicker.png}   # frame 5's change from frame 4: Eq. 14 | Eq. 15
   flicker_video: {from: flicker_video.video, file: flicker.avi}
   eq14_change: {from: eq14_change.metrics, metrics_prefix: eq14_}   # eq14_change_rms: temporal_jitter_eq14 again, from the frames

@@ -84,10 +84,9 @@ nodes:
      params: {property: change, range: 0.015, width: 410, height: 512}}
   change_pairs: {type: image.pair, foreach: [left, right], in: {left: reference_change_renders.image, right: target_change_renders.image}}
   expression_pairs: {type: seq.slice, in: {frames: change_pairs.image}, params: {start: 1}}
-  change_strip: {type: image.row, in: {images: expression_pairs.frames}, params: {columns: 2, gap: 12}}
 
 outputs:
-  change: {from: change_strip.image, file: change.png}
+  change: {from: expression_pairs.frames, picture: {columns: 2, gap: 12}, file: change.png}
   regions: {from: regions.table, file: regions.csv}
   region_metrics: {from: regions.metrics}
   static_skin: {from: static_skin.metrics}
