@@ -46,6 +46,12 @@ if(FURROW_WITH_TORCH)
   # training lock, whether the registry or the linker loaded it);
   # libtorch for the tests of the internal network and loss functions.
   target_link_libraries(test_learning PRIVATE furrow_learning_nodes opencv_core ${TORCH_LIBRARIES})
+  # One rank of a data-parallel training, started twice by test_learning.
+  add_executable(furrow-test-vae-rank vae_rank_main.cpp)
+  target_include_directories(furrow-test-vae-rank PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(furrow-test-vae-rank PRIVATE furrow_learning)
+  add_dependencies(test_learning furrow-test-vae-rank)
+  target_compile_definitions(test_learning PRIVATE FURROW_VAE_RANK_BIN="$<TARGET_FILE:furrow-test-vae-rank>")
 endif()
 furrow_test(test_transfer test_transfer.cpp)
 target_link_libraries(test_transfer PRIVATE furrow_transfer)

@@ -2,23 +2,23 @@
 // and closed-form values, training that lowers the loss, checkpoint resume
 // that ends where an uninterrupted run ends, determinism, save/load, the
 // WEN, and Table 1's statistics.
-#include <gtest/gtest.h>
-
-#include <dlfcn.h>
-
 #include <atomic>
 #include <cmath>
+#include <cstdio>
+#include <dlfcn.h>
+#include <gtest/gtest.h>
 #include <random>
+#include <sstream>
 #include <thread>
 
-#include "graph/store/cache.h"
 #include "graph/api/registry.h"
-#include "nodes/values/face_frame_value.h"
+#include "graph/store/cache.h"
+#include "learning_fixtures.h"
+#include "nodes/modules/learning/learning_values.h"
 #include "nodes/stages/learning/adjoint_transposed_conv.h"
 #include "nodes/stages/learning/evaluation.h"
 #include "nodes/stages/learning/fused_adam.h"
 #include "nodes/stages/learning/input_novelty.h"
-#include "nodes/modules/learning/learning_values.h"
 #include "nodes/stages/learning/map_encoding.h"
 #include "nodes/stages/learning/map_losses.h"
 #include "nodes/stages/learning/principal_components.h"
@@ -26,50 +26,14 @@
 #include "nodes/stages/learning/vae_network.h"
 #include "nodes/stages/learning/vae_training.h"
 #include "nodes/stages/learning/wen.h"
+#include "nodes/values/face_frame_value.h"
 #include "test_support.h"
 
 using namespace furrow;
+using furrow::test::stripe_maps;
 using furrow::test::TempDir;
+using furrow::test::tiny_vae;
 namespace fs = std::filesystem;
-
-namespace {
-
-// Smooth stripe maps with a phase and an amplitude per map, a masked border.
-MapSet stripe_maps(int n, int size, uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<float> u(0, 1);
-  MapSet s;
-  s.size = size;
-  for (int i = 0; i < n; ++i) {
-    const float phase = 6.28f * u(rng), amp = 0.02f + 0.03f * u(rng);
-    for (int y = 0; y < size; ++y)
-      for (int x = 0; x < size; ++x) {
-        const bool valid = x > 0 && y > 0 && x < size - 1 && y < size - 1;
-        s.values.push_back(valid ? amp * std::sin(0.8f * float(y) + phase) : 0.f);
-        s.masks.push_back(valid ? 1 : 0);
-      }
-  }
-  return s;
-}
-
-// The paper's small network (no linear path, dropout 0.2, KL weight 1 from
-// the start), set here whatever the library's defaults are.
-VaeTrainOptions tiny_vae(int size) {
-  VaeTrainOptions o;
-  o.arch.linear_path = false;
-  o.arch.dropout = 0.2;
-  o.kl_weight = 1, o.kl_warmup = 0;
-  o.arch.size = size;
-  o.arch.latent = 8;
-  o.arch.base_channels = 4;
-  o.arch.max_channels = 8;
-  o.epochs = 3;
-  o.learning_rate = 1e-3;
-  o.seed = 7;
-  return o;
-}
-
-}  // namespace
 
 TEST(Vae, ShapesThroughTheNetworkAtSeveralSizes) {
   for (int size : {8, 64, 128, 256}) {
@@ -741,4 +705,35 @@ TEST(LearningModule, LoadsWhenACacheEntryOfItsTypeIsRead) {
   ASSERT_TRUE(r.loaded_modules().empty());
   EXPECT_EQ(r.value_type_version("vae_model"), 3u);
   EXPECT_EQ(r.loaded_modules(), std::vector<std::string>{"learning"});
+}
+
+// Two processes training one VAE data-parallel (c10d over Gloo, through a
+// FileStore), each on half of every batch: both end with the same weights,
+// bit for bit, and their loss curve is the one process's on the same
+// batches but for the order of floating-point sums and batch norm's
+// statistics, which each rank takes over its half (measured: the epochs'
+// losses within 5% of the one process's; bounded here at 10%). Batch
+// norm's running statistics are the ranks' mean after every epoch.
+TEST(Vae, TwoRanksTrainTheModelOneProcessTrainsOnTheSameBatches) {
+  TempDir d;
+  const fs::path out = d.path / "rank";
+  const std::string store = (d.path / "vae.store").string();
+  const std::string rank = std::string(FURROW_VAE_RANK_BIN) + " '" + store + "' ";
+  const std::string both = "(" + rank + "0 2 '" + out.string() + "0' & " + rank + "1 2 '" + out.string() + "1' & wait) > '" +
+                           (d.path / "ranks.log").string() + "' 2>&1";
+  ASSERT_EQ(std::system(both.c_str()), 0) << test::read_text(d.path / "ranks.log");
+  const std::string state0 = test::read_text(out.string() + "0"), state1 = test::read_text(out.string() + "1");
+  ASSERT_FALSE(state0.empty()) << test::read_text(d.path / "ranks.log");
+  EXPECT_EQ(state0, state1);  // one gradient sum, one optimizer step: the same weights on every rank
+  const TrainedVae alone = train_vae(stripe_maps(12, 16, 3), test::two_rank_vae());
+  std::istringstream losses(test::read_text(out.string() + "0.loss"));
+  std::vector<double> ranked;
+  for (double x; losses >> x;) ranked.push_back(x);
+  ASSERT_EQ(ranked.size(), alone.history.size());
+  for (size_t e = 0; e < ranked.size(); ++e) {
+    EXPECT_NEAR(ranked[e], alone.history[e].loss, 0.1 * alone.history[e].loss) << "epoch " << e + 1;
+    std::printf("epoch %zu: 2 ranks %.6g, alone %.6g (ratio %.5f)\n", e + 1, ranked[e], alone.history[e].loss,
+                ranked[e] / alone.history[e].loss);
+  }
+  EXPECT_LT(ranked.back(), ranked.front());  // and it learns
 }

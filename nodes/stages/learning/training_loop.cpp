@@ -18,27 +18,44 @@ void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim:
     std::shuffle(order.begin(), order.end(), c.shuffle);
     double sum_loss = 0, sum_recon = 0, sum_kl = 0;
     int used = 0, samples = 0;
-    // Batch b's samples; empty for a last batch of one.
+    // Batch b's samples; empty for a last batch of one (of one per rank).
+    const int64_t least = 2 * int64_t(o.group ? o.group->ranks() : 1);
     auto samples_of = [&](int b) {
       const int64_t lo = int64_t(b) * o.batch, hi = std::min<int64_t>(n, lo + o.batch);
-      return hi - lo < 2 ? std::vector<int64_t>{} : std::vector<int64_t>(order.begin() + lo, order.begin() + hi);
+      return hi - lo < least ? std::vector<int64_t>{} : std::vector<int64_t>(order.begin() + lo, order.begin() + hi);
+    };
+    // This rank's share of a batch (all of it alone).
+    auto share_of = [&](const std::vector<int64_t>& batch) {
+      if (!o.group) return batch;
+      const auto [lo, hi] = rank_share(long(batch.size()), o.group->rank(), o.group->ranks());
+      return std::vector<int64_t>(batch.begin() + lo, batch.begin() + hi);
     };
     for (int b = 0; b < batches; ++b) {
       const std::vector<int64_t> batch = samples_of(b);
       if (batch.empty()) continue;
       if (hooks.check_cancelled) hooks.check_cancelled();
       if (o.next_batch && b + 1 < batches)
-        if (std::vector<int64_t> next = samples_of(b + 1); !next.empty()) o.next_batch(next);
-      const BatchLoss l = loss_of(torch::tensor(batch), double(epoch - 1) + double(b) / double(batches));
-      const double loss = l.total.item<double>();
-      check_loss(loss, o.max_loss, epoch, b + 1, hooks.checkpoint_dir, c.epoch);
-      optimizer.zero_grad();
-      l.total.backward();
+        if (std::vector<int64_t> next = samples_of(b + 1); !next.empty()) o.next_batch(share_of(next));
+      const std::vector<int64_t> mine = share_of(batch);
+      const BatchLoss l = loss_of(torch::tensor(mine), double(epoch - 1) + double(b) / double(batches));
+      std::vector<double> terms{l.total.item<double>(), l.recon, l.kl};
+      if (o.group) {  // the whole batch's loss, checked on every rank alike
+        optimizer.zero_grad();
+        l.total.backward();
+        o.group->sum_gradients(net, double(mine.size()) / double(batch.size()), terms);
+        check_loss(terms[0], o.max_loss, epoch, b + 1, hooks.checkpoint_dir, c.epoch);
+      } else {
+        check_loss(terms[0], o.max_loss, epoch, b + 1, hooks.checkpoint_dir, c.epoch);
+        optimizer.zero_grad();
+        l.total.backward();
+      }
       optimizer.step();
-      sum_loss += loss, sum_recon += l.recon, sum_kl += l.kl;
+      const double loss = terms[0];
+      sum_loss += loss, sum_recon += terms[1], sum_kl += terms[2];
       ++used, samples += int(batch.size());
       if (hooks.on_batch) hooks.on_batch(epoch, b + 1, batches, loss);
     }
+    if (o.group) o.group->average_buffers(net);  // one model on every rank, before it is saved
     EpochStats e;
     e.epoch = epoch;
     const double k = std::max(1, used);
@@ -47,7 +64,8 @@ void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim:
     e.samples_per_second = e.seconds > 0 ? samples / e.seconds : 0;
     c.history.push_back(e);
     c.epoch = epoch;
-    if (!hooks.checkpoint_dir.empty()) save_checkpoint(hooks.checkpoint_dir, o.checkpoint_name, net, optimizer, rng, c);
+    if (!hooks.checkpoint_dir.empty() && (!o.group || o.group->rank() == 0))
+      save_checkpoint(hooks.checkpoint_dir, o.checkpoint_name, net, optimizer, rng, c);
     if (hooks.on_epoch) hooks.on_epoch(e);
   }
 }

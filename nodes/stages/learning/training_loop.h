@@ -1,12 +1,12 @@
 #pragma once
 // The epoch loop the VAE and the WEN share (internal: libtorch): shuffling,
 // batches, the loss check, Adam steps, per-epoch statistics and checkpoints.
-#include <torch/torch.h>
-
 #include <functional>
 #include <string>
+#include <torch/torch.h>
 #include <vector>
 
+#include "nodes/stages/learning/rank_group.h"
 #include "nodes/stages/learning/torch_state.h"
 
 namespace furrow {
@@ -25,6 +25,12 @@ struct EpochLoopOptions {
   // Called with the next batch's samples before the current batch's loss
   // (none after an epoch's last batch), for a reader to fetch ahead.
   std::function<void(const std::vector<int64_t>& next)> next_batch;
+  // Data-parallel: each batch (the same on every rank: one seed) is cut
+  // into the ranks' shares (rank_share), `loss_of` gets this rank's, the
+  // gradients and reported terms are summed over the ranks weighted by the
+  // shares, and only rank 0 writes the checkpoint. A batch where a share
+  // would be a single sample is skipped on every rank (batch norm). Null: alone.
+  RankGroup* group = nullptr;
 };
 
 // Trains epochs c.epoch + 1 .. epochs: each shuffles the samples with

@@ -118,8 +118,16 @@ TrainedVae train_vae(const MapSource& train, const VaeTrainOptions& o, const Tra
   MapEncoding linear;
   linear.kind = "linear", linear.range = encoding.range;
 
+  // Ranks start alike (one seed, the same data) and stay so (one gradient
+  // sum); the broadcast makes sure of the start.
+  std::unique_ptr<RankGroup> group;
+  if (o.parallel.ranks > 1) {
+    group = std::make_unique<RankGroup>(o.parallel);
+    group->broadcast(*net);
+  }
   BatchReader reader(train);
   EpochLoopOptions loop;
+  loop.group = group.get();
   loop.samples = int64_t(train.count());
   loop.batch = o.batch, loop.epochs = o.epochs, loop.max_loss = o.max_loss, loop.checkpoint_name = "vae";
   loop.next_batch = [&](const std::vector<int64_t>& next) { reader.fetch_ahead(std::vector<size_t>(next.begin(), next.end())); };

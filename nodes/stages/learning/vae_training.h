@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "nodes/stages/learning/data_parallel.h"
 #include "nodes/stages/learning/map_encoding.h"
 #include "nodes/stages/learning/map_set.h"
 #include "nodes/stages/learning/map_source.h"
@@ -42,6 +43,7 @@ struct VaeTrainOptions {
   std::string map_encoding = "asinh";
   double map_range = 0, map_knee = 0;
   double max_loss = 1e8;       // a larger batch loss counts as exploding
+  DataParallel parallel;       // several processes training together (data_parallel.h); alone by default
 };
 
 struct TrainedVae {

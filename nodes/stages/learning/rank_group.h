@@ -1,0 +1,40 @@
+#pragma once
+// The ranks of a data-parallel training (internal: libtorch's c10d over
+// Gloo): joined once through a FileStore, then one all-reduce per batch of
+// every gradient and the batch's loss terms in a single flat buffer.
+#include <torch/torch.h>
+
+#include <memory>
+
+#include "nodes/stages/learning/data_parallel.h"
+
+namespace furrow {
+
+class RankGroup {
+ public:
+  // Blocks until every rank has joined (or the timeout passes: throws).
+  explicit RankGroup(const DataParallel& p);
+  ~RankGroup();
+  RankGroup(const RankGroup&) = delete;
+  RankGroup& operator=(const RankGroup&) = delete;
+
+  int rank() const { return rank_; }
+  int ranks() const { return ranks_; }
+  // Every gradient of `net` and each of `terms` replaced by the ranks' sum
+  // of it times `weight` (this rank's share of the batch): the gradient of
+  // the whole batch's mean loss when each rank's is of its share's mean.
+  void sum_gradients(torch::nn::Module& net, double weight, std::vector<double>& terms);
+  // `net`'s parameters and buffers made rank 0's.
+  void broadcast(torch::nn::Module& net);
+  // `net`'s floating-point buffers (batch norm's running statistics, which
+  // each rank gathers over its own shares) made the ranks' mean, so that
+  // every rank holds one model.
+  void average_buffers(torch::nn::Module& net);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  int rank_ = 0, ranks_ = 1;
+};
+
+}  // namespace furrow
