@@ -7,6 +7,7 @@
 
 #include "nodes/stages/learning/map_set.h"
 #include "nodes/stages/learning/vae_training.h"
+#include "nodes/stages/learning/wen.h"
 
 namespace furrow::test {
 
@@ -53,6 +54,41 @@ inline VaeTrainOptions two_rank_vae() {
   o.arch.dropout = 0;
   o.batch = 6;
   o.epochs = 4;
+  return o;
+}
+
+// A WEN's data: latents linear in standardised features whose column
+// scales differ wildly, as fitted weights do.
+inline void linear_wen_data(Eigen::MatrixXf& x, Eigen::MatrixXf& z, int n = 120) {
+  std::mt19937_64 rng(1);
+  std::normal_distribution<float> n01(0, 1);
+  Eigen::MatrixXf xs(n, 6), a(6, 4);
+  for (int i = 0; i < xs.size(); ++i) xs.data()[i] = n01(rng);
+  for (int i = 0; i < a.size(); ++i) a.data()[i] = n01(rng);
+  x = xs;
+  x.col(0) *= 100.f;
+  for (int k = 1; k < 6; ++k) x.col(k) *= 0.01f;
+  z = xs * a;
+}
+
+// A small WEN for linear_wen_data: two hidden layers of 64, batches of 12.
+inline WenTrainOptions small_wen() {
+  WenTrainOptions o;
+  o.arch.hidden = 64;
+  o.arch.layers = 2;
+  o.batch = 12;
+  o.seed = 3;
+  return o;
+}
+
+// What the data-parallel test trains as a WEN, alone and on two ranks:
+// identity noise on two inputs (drawn per whole batch), no dropout.
+inline WenTrainOptions two_rank_wen() {
+  WenTrainOptions o = small_wen();
+  o.arch.dropout = 0;
+  o.epochs = 10;
+  o.input_noise = 0.5;
+  o.noisy_inputs = 2;
   return o;
 }
 

@@ -22,6 +22,7 @@
 #include "nodes/stages/learning/map_encoding.h"
 #include "nodes/stages/learning/map_losses.h"
 #include "nodes/stages/learning/principal_components.h"
+#include "nodes/stages/learning/rank_group.h"
 #include "nodes/stages/learning/torch_state.h"
 #include "nodes/stages/learning/vae_network.h"
 #include "nodes/stages/learning/vae_training.h"
@@ -484,25 +485,12 @@ TEST(Vae, ModelValueRoundTripsThroughItsSerialization) {
 }
 
 TEST(Wen, LearnsALinearMapAndIsDeterministic) {
-  std::mt19937_64 rng(1);
-  std::normal_distribution<float> n01(0, 1);
   const int n = 120;
-  // Feature columns whose scales differ wildly, as fitted weights do; the
-  // target is linear in the standardised features.
-  Eigen::MatrixXf xs(n, 6), a(6, 4);
-  for (int i = 0; i < xs.size(); ++i) xs.data()[i] = n01(rng);
-  for (int i = 0; i < a.size(); ++i) a.data()[i] = n01(rng);
-  Eigen::MatrixXf x = xs;
-  x.col(0) *= 100.f;
-  for (int k = 1; k < 6; ++k) x.col(k) *= 0.01f;
-  const Eigen::MatrixXf z = xs * a;
-  WenTrainOptions o;
-  o.arch.hidden = 64;
-  o.arch.layers = 2;
+  Eigen::MatrixXf x, z;
+  test::linear_wen_data(x, z, n);
+  WenTrainOptions o = test::small_wen();
   o.arch.dropout = 0.2;
-  o.batch = 12;
   o.epochs = 30;
-  o.seed = 3;
   const TrainedWen w = train_wen(x, z, o);
   EXPECT_LT(w.history.back().loss, 0.45 * w.history.front().loss);
   const Eigen::MatrixXf p = wen_predict(w, x);
@@ -707,33 +695,94 @@ TEST(LearningModule, LoadsWhenACacheEntryOfItsTypeIsRead) {
   EXPECT_EQ(r.loaded_modules(), std::vector<std::string>{"learning"});
 }
 
-// Two processes training one VAE data-parallel (c10d over Gloo, through a
+// Two processes training data-parallel (c10d over Gloo, through a
 // FileStore), each on half of every batch: both end with the same weights,
 // bit for bit, and their loss curve is the one process's on the same
 // batches but for the order of floating-point sums and batch norm's
-// statistics, which each rank takes over its half (measured: the epochs'
-// losses within 5% of the one process's; bounded here at 10%). Batch
-// norm's running statistics are the ranks' mean after every epoch.
-TEST(Vae, TwoRanksTrainTheModelOneProcessTrainsOnTheSameBatches) {
-  TempDir d;
-  const fs::path out = d.path / "rank";
-  const std::string store = (d.path / "vae.store").string();
-  const std::string rank = std::string(FURROW_VAE_RANK_BIN) + " '" + store + "' ";
-  const std::string both = "(" + rank + "0 2 '" + out.string() + "0' & " + rank + "1 2 '" + out.string() + "1' & wait) > '" +
-                           (d.path / "ranks.log").string() + "' 2>&1";
-  ASSERT_EQ(std::system(both.c_str()), 0) << test::read_text(d.path / "ranks.log");
+// statistics, which each rank takes over its half: measured, the VAE's
+// epochs within 5% of the one process's; bounded here at 10%. Batch norm's
+// running statistics are the ranks' mean after every epoch.
+std::vector<double> two_ranks(const std::string& what, const TempDir& d) {
+  const fs::path out = d.path / what;
+  const std::string store = (d.path / (what + ".store")).string();
+  const std::string rank = std::string(FURROW_RANK_BIN) + " " + what + " '" + store + "' ";
+  const std::string log = (d.path / (what + ".log")).string();
+  const std::string both =
+      "(" + rank + "0 2 '" + out.string() + "0' & " + rank + "1 2 '" + out.string() + "1' & wait) > '" + log + "' 2>&1";
+  EXPECT_EQ(std::system(both.c_str()), 0) << test::read_text(log);
   const std::string state0 = test::read_text(out.string() + "0"), state1 = test::read_text(out.string() + "1");
-  ASSERT_FALSE(state0.empty()) << test::read_text(d.path / "ranks.log");
-  EXPECT_EQ(state0, state1);  // one gradient sum, one optimizer step: the same weights on every rank
-  const TrainedVae alone = train_vae(stripe_maps(12, 16, 3), test::two_rank_vae());
+  EXPECT_FALSE(state0.empty()) << test::read_text(log);
+  EXPECT_EQ(state0, state1) << what;  // one gradient sum, one optimizer step: the same weights on every rank
   std::istringstream losses(test::read_text(out.string() + "0.loss"));
   std::vector<double> ranked;
   for (double x; losses >> x;) ranked.push_back(x);
-  ASSERT_EQ(ranked.size(), alone.history.size());
+  return ranked;
+}
+
+void expect_close(const std::vector<double>& ranked, const std::vector<EpochStats>& alone, double tolerance,
+                  const char* what) {  // per epoch
+  ASSERT_EQ(ranked.size(), alone.size());
   for (size_t e = 0; e < ranked.size(); ++e) {
-    EXPECT_NEAR(ranked[e], alone.history[e].loss, 0.1 * alone.history[e].loss) << "epoch " << e + 1;
-    std::printf("epoch %zu: 2 ranks %.6g, alone %.6g (ratio %.5f)\n", e + 1, ranked[e], alone.history[e].loss,
-                ranked[e] / alone.history[e].loss);
+    EXPECT_NEAR(ranked[e], alone[e].loss, tolerance * alone[e].loss) << what << " epoch " << e + 1;
+    std::printf("%s epoch %zu: 2 ranks %.6g, alone %.6g (ratio %.5f)\n", what, e + 1, ranked[e], alone[e].loss, ranked[e] / alone[e].loss);
   }
-  EXPECT_LT(ranked.back(), ranked.front());  // and it learns
+  EXPECT_LT(ranked.back(), ranked.front()) << what;  // and it learns
+}
+
+TEST(DataParallel, TwoRanksTrainTheVaeOneProcessTrainsOnTheSameBatches) {
+  TempDir d;
+  const std::vector<double> ranked = two_ranks("vae", d);
+  expect_close(ranked, train_vae(stripe_maps(12, 16, 3), test::two_rank_vae()).history, 0.1, "vae");
+}
+
+// The WEN on two ranks: the same weights on both, and it learns; its loss
+// runs above one process's (measured: 1.01 of it after the first epoch,
+// 1.33 after the tenth), which we put down to batch norm over each rank's 6
+// samples instead of 12 (the gradient sum itself is exact: the test below),
+// so the test bounds nothing there yet: synchronised batch statistics are
+// what would close it.
+TEST(DataParallel, TwoRanksTrainTheWenToOneModel) {
+  TempDir d;
+  const std::vector<double> ranked = two_ranks("wen", d);
+  Eigen::MatrixXf x, z;
+  test::linear_wen_data(x, z);
+  const TrainedWen alone = train_wen(x, z, test::two_rank_wen());
+  ASSERT_EQ(ranked.size(), alone.history.size());
+  for (size_t e = 0; e < ranked.size(); ++e)
+    std::printf("wen epoch %zu: 2 ranks %.6g, alone %.6g (ratio %.5f)\n", e + 1, ranked[e], alone.history[e].loss,
+                ranked[e] / alone.history[e].loss);
+  EXPECT_LT(ranked.back(), 0.7 * ranked.front());
+}
+
+// The sum itself, on a network without batch norm: two ranks (threads here,
+// each its own Gloo group member through one FileStore), each with the
+// gradient of its share's mean loss, weighted by its share and summed, give
+// the gradient of the whole batch's mean loss, to float rounding.
+TEST(DataParallel, TheRanksGradientSumIsTheWholeBatchsGradient) {
+  TempDir d;
+  torch::manual_seed(5);
+  const torch::Tensor x = torch::randn({7, 5}), y = torch::randn({7, 3});
+  torch::nn::Linear whole(5, 3);
+  torch::nn::functional::mse_loss(whole->forward(x), y).backward();
+  std::vector<torch::Tensor> got(2);
+  auto rank = [&](int r) {
+    torch::nn::Linear net(5, 3);
+    {
+      torch::NoGradGuard no_grad;
+      net->weight.copy_(whole->weight), net->bias.copy_(whole->bias);
+    }
+    DataParallel p;
+    p.ranks = 2, p.rank = r, p.rendezvous = (d.path / "grad.store").string();
+    RankGroup group(p);
+    const auto [lo, hi] = rank_share(7, r, 2);
+    torch::nn::functional::mse_loss(net->forward(x.slice(0, lo, hi)), y.slice(0, lo, hi)).backward();
+    std::vector<double> terms{double(hi - lo)};
+    group.sum_gradients(*net, double(hi - lo) / 7.0, terms);
+    EXPECT_NEAR(terms[0], (9.0 + 16.0) / 7.0, 1e-12);  // the shares' sizes 3 and 4, weighted
+    got[size_t(r)] = net->weight.grad().clone();
+  };
+  std::thread a(rank, 0), b(rank, 1);
+  a.join(), b.join();
+  EXPECT_TRUE(torch::allclose(got[0], whole->weight.grad(), 1e-5, 1e-6)) << got[0] << whole->weight.grad();
+  EXPECT_TRUE(torch::equal(got[0], got[1]));
 }

@@ -7,7 +7,8 @@
 namespace furrow {
 
 void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim::Optimizer& optimizer, at::Generator& rng, Checkpoint& c,
-                const TrainingHooks& hooks, const std::function<BatchLoss(const torch::Tensor& indices, double progress)>& loss_of) {
+                const TrainingHooks& hooks,
+                const std::function<BatchLoss(const torch::Tensor& indices, double progress, const BatchShare& share)>& loss_of) {
   const int64_t n = o.samples;
   const int batches = int((n + o.batch - 1) / o.batch);
   for (int epoch = c.epoch + 1; epoch <= o.epochs; ++epoch) {
@@ -37,7 +38,8 @@ void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim:
       if (o.next_batch && b + 1 < batches)
         if (std::vector<int64_t> next = samples_of(b + 1); !next.empty()) o.next_batch(share_of(next));
       const std::vector<int64_t> mine = share_of(batch);
-      const BatchLoss l = loss_of(torch::tensor(mine), double(epoch - 1) + double(b) / double(batches));
+      const BatchShare share{int64_t(batch.size()), o.group ? rank_share(long(batch.size()), o.group->rank(), o.group->ranks()).first : 0};
+      const BatchLoss l = loss_of(torch::tensor(mine), double(epoch - 1) + double(b) / double(batches), share);
       std::vector<double> terms{l.total.item<double>(), l.recon, l.kl};
       if (o.group) {  // the whole batch's loss, checked on every rank alike
         optimizer.zero_grad();

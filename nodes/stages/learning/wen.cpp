@@ -83,6 +83,8 @@ TrainedWen train_wen(const Eigen::MatrixXf& features, const Eigen::MatrixXf& lat
   auto lock = lock_training();
   TorchThreads threads(o.threads);
   const torch::Tensor x = standardised(r, features), y = rows_tensor(latents);
+  std::unique_ptr<RankGroup> group;  // one for every member: a FileStore joins its ranks once
+  if (o.parallel.ranks > 1) group = std::make_unique<RankGroup>(o.parallel);
   for (int member = 0; member < o.ensemble; ++member) {
     const uint64_t seed = o.seed + uint64_t(member);
     at::Generator rng = training_generator(seed);
@@ -99,7 +101,9 @@ TrainedWen train_wen(const Eigen::MatrixXf& features, const Eigen::MatrixXf& lat
     // member and epoch it had reached.
     const std::string name = member == 0 ? "wen" : fmt::format("wen_{}", member);
     load_checkpoint(hooks.checkpoint_dir, name, *net, opt, rng, c);
+    if (group) group->broadcast(*net);
     EpochLoopOptions loop;
+    loop.group = group.get();
     loop.samples = x.size(0);
     loop.batch = o.batch, loop.epochs = o.epochs, loop.max_loss = o.max_loss, loop.checkpoint_name = name;
     // The hooks see one run of ensemble × epochs epochs.
@@ -107,7 +111,7 @@ TrainedWen train_wen(const Eigen::MatrixXf& features, const Eigen::MatrixXf& lat
     TrainingHooks h = hooks;
     if (hooks.on_batch) h.on_batch = [&](int e, int b, int bs, double l) { hooks.on_batch(offset + e, b, bs, l); };
     if (hooks.on_epoch) h.on_epoch = [&](EpochStats e) { e.epoch += offset, hooks.on_epoch(e); };
-    run_epochs(loop, *net, opt, rng, c, h, [&](const torch::Tensor& idx, double progress) {
+    run_epochs(loop, *net, opt, rng, c, h, [&](const torch::Tensor& idx, double progress, const BatchShare& share) {
       if (o.schedule == "cosine") {
         // Set from the progress alone, so a resumed run steps as an unbroken one.
         const double rate = 0.5 * o.learning_rate * (1 + std::cos(M_PI * progress / double(o.epochs)));
@@ -115,7 +119,9 @@ TrainedWen train_wen(const Eigen::MatrixXf& features, const Eigen::MatrixXf& lat
       }
       torch::Tensor batch = x.index_select(0, idx);
       if (o.input_noise > 0 && noisy) {
-        const torch::Tensor noise = torch::randn({batch.size(0), noisy}, rng, torch::kFloat) * o.input_noise;
+        // Drawn for the whole batch, this rank's rows taken: a rank's noise is one process's.
+        const torch::Tensor noise =
+            torch::randn({share.batch, noisy}, rng, torch::kFloat).narrow(0, share.first, batch.size(0)) * o.input_noise;
         batch = torch::cat({batch.narrow(1, 0, noisy) + noise, batch.narrow(1, noisy, batch.size(1) - noisy)}, 1);
       }
       // Eq. 10: the L2 distance between the latent and its prediction, batch mean.

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "nodes/stages/learning/data_parallel.h"
 #include "nodes/stages/learning/training_hooks.h"
 
 namespace furrow {
@@ -48,6 +49,7 @@ struct WenTrainOptions {
   uint64_t seed = 1;
   int threads = 1;
   double max_loss = 1e8;
+  DataParallel parallel;  // several processes training together (data_parallel.h); alone by default
 };
 
 struct TrainedWen {
