@@ -3,13 +3,12 @@
 // substituted, includes flattened under their prefixes, params typed and
 // defaulted against each node type's spec.
 #include <map>
-#include <set>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "graph/load/diagnostics.h"
 #include "graph/api/params.h"
+#include "graph/load/diagnostics.h"
 
 namespace furrow {
 
@@ -61,7 +60,6 @@ struct Variant {
   // References nothing consumes but that must resolve: included files'
   // interface entries and `export: false` outputs, with who wrote them.
   std::vector<std::pair<std::string, PortRef>> unconsumed_refs;
-  std::set<std::string> includes;                     // include ids (an interface entry may name one)
 };
 
 struct GraphDef {

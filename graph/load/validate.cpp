@@ -78,7 +78,7 @@ static void check_unconsumed(Variant& v, Diagnostics& d) {
     PortRef ref = r;
     if (ref.reported) continue;
     if (ref.port.empty()) {
-      if (!v.nodes.count(ref.node) && !v.includes.count(ref.node))
+      if (!v.nodes.count(ref.node))
         d.error(ref.loc, fmt::format("{}: no node or include '{}'{}", who, ref.node, did_you_mean(ref.node, v.order)));
       continue;
     }

@@ -914,7 +914,6 @@ class Loader {
   }
 
   Key file_hash() const { return file_hash_.digest(); }
-  const std::set<std::string>& includes() const { return includes_; }
 
  private:
   size_t budget() const { return kSubstitutedNodesFloor + bytes_read_; }
@@ -1054,7 +1053,6 @@ Variant load_variant(Loader& loader, const ParsedFile& top, const std::string& f
       d.error(by_param.begin()->second.second, fmt::format("no node '{}' to set a param on{}", node, did_you_mean(node, ids)));
     }
   read_outputs(top, loader, v, d);
-  v.includes = loader.includes();
   validate_variant(v, d);
   return v;
 }

@@ -25,10 +25,12 @@ void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim:
       const int64_t lo = int64_t(b) * o.batch, hi = std::min<int64_t>(n, lo + o.batch);
       return hi - lo < least ? std::vector<int64_t>{} : std::vector<int64_t>(order.begin() + lo, order.begin() + hi);
     };
-    // This rank's share of a batch (all of it alone).
+    // Where this rank's share of a batch lies in it (all of it alone).
+    auto range_of = [&](const std::vector<int64_t>& batch) {
+      return o.group ? rank_share(long(batch.size()), o.group->rank(), o.group->ranks()) : std::pair<long, long>{0, long(batch.size())};
+    };
     auto share_of = [&](const std::vector<int64_t>& batch) {
-      if (!o.group) return batch;
-      const auto [lo, hi] = rank_share(long(batch.size()), o.group->rank(), o.group->ranks());
+      const auto [lo, hi] = range_of(batch);
       return std::vector<int64_t>(batch.begin() + lo, batch.begin() + hi);
     };
     for (int b = 0; b < batches; ++b) {
@@ -38,7 +40,7 @@ void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim:
       if (o.next_batch && b + 1 < batches)
         if (std::vector<int64_t> next = samples_of(b + 1); !next.empty()) o.next_batch(share_of(next));
       const std::vector<int64_t> mine = share_of(batch);
-      const BatchShare share{int64_t(batch.size()), o.group ? rank_share(long(batch.size()), o.group->rank(), o.group->ranks()).first : 0};
+      const BatchShare share{int64_t(batch.size()), range_of(batch).first};
       const BatchLoss l = loss_of(torch::tensor(mine), double(epoch - 1) + double(b) / double(batches), share);
       std::vector<double> terms{l.total.item<double>(), l.recon, l.kl};
       if (o.group) {  // the whole batch's loss, checked on every rank alike
