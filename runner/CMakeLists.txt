@@ -23,7 +23,7 @@ target_link_libraries(furrow_report PUBLIC furrow_nodes furrow_graph PRIVATE fur
   opencv_core opencv_imgproc)
 
 add_executable(furrow main.cpp run_command.cpp graph_setup.cpp info_commands.cpp cache_commands.cpp
-  job_command.cpp status_command.cpp slurm_client.cpp slurm_submit.cpp slurm_watch.cpp slurm_run.cpp
+  job_command.cpp rank_command.cpp status_command.cpp slurm_client.cpp slurm_submit.cpp slurm_watch.cpp slurm_run.cpp
   cluster_records.cpp report_command.cpp pick_command.cpp diff_command.cpp)
 target_link_libraries(furrow PRIVATE furrow_report furrow_nodes furrow_graph CLI11::CLI11)
 add_dependencies(furrow furrow_video_nodes)  # loaded when a graph names a video node type or the run page has a video

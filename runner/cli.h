@@ -50,6 +50,15 @@ int cmd_job(const Common& c, const JobArgs& a);
 // Whether run folder `run_dir` has a Slurm submission with jobs still queued or running.
 bool has_running_submission(const std::filesystem::path& run_dir);
 int cmd_status(const Common& c, const std::string& run_dir);
+// `furrow rank TASK --rank R`: one of a node's other ranks (runner/rank_command.cpp).
+struct RankArgs {
+  std::string task;
+  int rank = -1;  // -1: $SLURM_PROCID + rank_offset
+  int rank_offset = 0;
+};
+int cmd_rank(const Common& c, const RankArgs& a);
+// The command that starts one rank (this executable's `rank`, the run's plugins): RunOptions::rank_command.
+std::vector<std::string> rank_command(const Common& c);
 // `furrow report DIR`: rewrites DIR/index.html (runner/report/report.h).
 int cmd_report(const Common& c, const std::string& run_dir);
 // `furrow pick MESH`: writes the landmark picking page (runner/report/pick_page.h).

@@ -33,6 +33,7 @@ void write_task_record(const fs::path& dir, const TaskRecord& r) {
     nj["sequence_frames"] = n.sequence_frames;
     nj["partial"] = n.partial;
     if (!n.error.empty()) nj["error"] = n.error;
+    if (!n.ranks.empty()) nj["ranks"] = n.ranks;
     nodes.push_back(nj);
   }
   j["nodes"] = nodes;
@@ -60,6 +61,7 @@ std::optional<TaskRecord> read_task_record(const fs::path& file) {
       n.sequence_frames = nj.value("sequence_frames", size_t(0));
       n.partial = nj.value("partial", false);
       n.error = nj.value("error", "");
+      n.ranks = nj.value("ranks", std::vector<std::string>{});
       r.nodes.push_back(n);
     }
     return r;

@@ -24,6 +24,8 @@ struct NodeOutcome {
   size_t frames = 0, frames_reused = 0, sequence_frames = 0;
   bool partial = false;
   std::string error;
+  // A node with ranks: where each ran, "rank 1 on node7 (pid 4242)".
+  std::vector<std::string> ranks;
 };
 
 // One job's or array task's result record.

@@ -5,16 +5,16 @@
 // only its chunks of frames) into the shared cache, and writes its result
 // record into the run folder as its last act: what the submitting process
 // reads to know what happened, independent of Slurm's accounting.
-#include <fmt/format.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdlib>
+#include <fmt/format.h>
 #include <map>
+#include <unistd.h>
 
-#include "graph/store/cache.h"
 #include "graph/run/progress.h"
+#include "graph/run/rank_processes.h"
 #include "graph/run/scheduler.h"
+#include "graph/store/cache.h"
 #include "runner/cli.h"
 #include "runner/cluster_records.h"
 #include "runner/graph_setup.h"
@@ -121,12 +121,20 @@ int cmd_job(const Common& c, const JobArgs& a) {
   opts.jobs = a.jobs;
   opts.interrupt = &g_interrupted;
   opts.only = &only;
+  opts.rank_command = rank_command(c);
+  // A job of several Slurm tasks is a node with ranks: srun starts ranks
+  // 1.. on the tasks Slurm placed, this process is rank 0.
+  if (std::atoi(env_or("SLURM_NTASKS", "1").c_str()) > 1 && !env_or("SLURM_JOB_ID", "").empty()) opts.rank_launch = RankLaunch::Srun;
   auto reporter = make_console_reporter(plan, false, false);
   DiskCache cache(default_cache_root(c.cache), [&](const std::string& m) { reporter->message(true, m); });
   Executor ex(plan, cache, opts, *reporter);
   ex.run();
   reporter.reset();
-  for (size_t i : mine) rec.nodes.push_back(outcome_of(plan.nodes[i].id, ex.results()[i], ex.interrupted()));
+  for (size_t i : mine) {
+    rec.nodes.push_back(outcome_of(plan.nodes[i].id, ex.results()[i], ex.interrupted()));
+    if (ex.results()[i].status == NodeStatus::Computed || ex.results()[i].status == NodeStatus::Failed)
+      rec.nodes.back().ranks = rank_placements(cache.work_dir(plan.nodes[i].key) / "ranks");
+  }
   std::fputs(("\n" + summary_table(plan, ex.results())).c_str(), stderr);
   if (ex.interrupted()) return finish("interrupted", kInterrupted);
   bool failed = false;

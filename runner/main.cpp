@@ -54,10 +54,11 @@ struct Commands {
   JobArgs job;
   PickArgs pick;
   DiffArgs diff;
+  RankArgs rank;
   std::string graph, type, status_dir, report_dir, action, max_size;
   bool keys = false;
-  CLI::App *r = nullptr, *v = nullptr, *e = nullptr, *d = nullptr, *n = nullptr, *ds = nullptr, *jb = nullptr, *st = nullptr,
-           *rp = nullptr, *pk = nullptr, *df = nullptr, *c = nullptr;
+  CLI::App *r = nullptr, *v = nullptr, *e = nullptr, *d = nullptr, *n = nullptr, *ds = nullptr, *jb = nullptr, *st = nullptr, *rp = nullptr,
+           *pk = nullptr, *df = nullptr, *c = nullptr, *rk = nullptr;
 
   void add_common(CLI::App* sub, bool with_sets) {
     sub->add_option("--plugin", common.plugins, "load a plugin library (repeatable; also $FURROW_PLUGIN_PATH)");
@@ -118,6 +119,12 @@ struct Commands {
     jb->add_option("--record", job.record_dir, "folder for the result record")->required();
     jb->add_option("--jobs,-j", job.jobs, "threads")->check(CLI::Range(1, 1024));
     add_common(jb, true);
+    rk = app.add_subcommand("rank", "internal: one of the other ranks of a node that computes in several processes");
+    rk->group("");  // started by the engine (or srun), never typed
+    rk->add_option("task", rank.task, "the attempt's task.json")->required();
+    rk->add_option("--rank", rank.rank, "this rank (1 .. ranks - 1)")->check(CLI::Range(1, 4096));
+    rk->add_option("--rank-offset", rank.rank_offset, "under srun: rank = $SLURM_PROCID + this");
+    add_common(rk, false);
     st = app.add_subcommand("status", "where a Slurm submission into a run folder stands (after run --detach)");
     st->add_option("dir", status_dir, "run folder")->required();
     add_common(st, false);
@@ -155,6 +162,7 @@ struct Commands {
     if (ds->parsed()) return cmd_describe(common, type);
     if (c->parsed()) return cmd_cache(common, action, max_size);
     if (jb->parsed()) return cmd_job(common, job);
+    if (rk->parsed()) return cmd_rank(common, rank);
     if (st->parsed()) return cmd_status(common, status_dir);
     if (rp->parsed()) return cmd_report(common, report_dir);
     if (pk->parsed()) return cmd_pick(pick);

@@ -93,6 +93,7 @@ int cmd_run(const Common& c, const RunArgs& a) {
   opts.keep_going = a.keep_going;
   opts.frames_in_flight = a.frames_in_flight;
   opts.interrupt = &g_interrupted;
+  opts.rank_command = rank_command(c);
   try {
     opts.mem_limit = parse_size(a.mem_limit);
   } catch (const std::exception& e) {

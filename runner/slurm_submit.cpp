@@ -90,6 +90,8 @@ Submission submit_jobs(const SubmitContext& ctx, const std::vector<JobSpec>& job
     args.push_back("--output=" + sj.log);
     args.push_back("--chdir=" + ctx.cwd.string());
     args.push_back("--cpus-per-task=" + std::to_string(cpus_of(j)));
+    // A node with ranks: one task per rank, the batch script's process rank 0.
+    if (j.ranks > 1) args.push_back("--ntasks=" + std::to_string(j.ranks));
     if (!j.resources.mem.empty()) args.push_back("--mem=" + j.resources.mem);
     if (!j.resources.time.empty()) args.push_back("--time=" + j.resources.time);
     if (j.array()) args.push_back(fmt::format("--array=0-{}", j.tasks - 1));

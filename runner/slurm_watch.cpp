@@ -293,6 +293,7 @@ ClusterOutcome outcome_of(const std::vector<JobView>& jobs, const Plan& plan, co
             if (n.id == id) mine = &n;
         if (mine) {
           tj["seconds"] = mine->seconds;
+          if (!mine->ranks.empty()) tj["ranks"] = mine->ranks;
           r.seconds += mine->seconds;
           r.frames += mine->frames;
           r.frames_cached += mine->frames_reused;

@@ -4,17 +4,17 @@
 // be those of a local run, byte for byte; a cancelled task and a failing
 // frame must leave a cache the next run resumes from, and run.json must say
 // what happened where.
-#include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <signal.h>
+#include <sys/wait.h>
 #include <thread>
+#include <unistd.h>
 
+#include "ranks_graph.h"
 #include "run_furrow.h"
 #include "test_support.h"
 
@@ -328,6 +328,32 @@ outputs:
   }
   EXPECT_NE(read_text(submit.log).find("scancel " + ids[0]), std::string::npos) << read_text(submit.log);
   EXPECT_EQ(read_json(d.path / "S" / "run.json")["run"]["status"], "interrupted");
+}
+
+// vae.train with 2 ranks as one job of 2 Slurm tasks (the batch script's
+// process rank 0, srun's task rank 1): the model of 2 local ranks, to the
+// byte, and the job's record in run.json says where each rank ran.
+TEST_F(LocalSlurm, VaeTrainWithTwoTasksGivesTheModelOfTwoLocalRanks) {
+  if (!furrow::test::built_with_learning()) GTEST_SKIP() << "built without libtorch: no VAE/WEN nodes";
+  TempDir d;
+  d.write("g.yaml", furrow::test::ranks_graph(4));
+  const auto local = sh("run g.yaml --out L --cache cl --jobs 2 --set ranks=2", d.path);
+  ASSERT_EQ(local.code, 0) << local.out;
+  const auto slurm = sh("run g.yaml --out S --cache cs --set ranks=2 --executor slurm --poll 0.2", d.path);
+  ASSERT_EQ(slurm.code, 0) << slurm.out;
+  EXPECT_EQ(read_text(d.path / "S" / "model.weights"), read_text(d.path / "L" / "model.weights"));
+  const auto run = read_json(d.path / "S" / "run.json");
+  const auto* vae = node_record(run, "vae");
+  ASSERT_NE(vae, nullptr);
+  ASSERT_EQ((*vae)["slurm"]["tasks"].size(), 1u) << vae->dump(2);
+  const auto& ranks = (*vae)["slurm"]["tasks"][0]["ranks"];
+  ASSERT_EQ(ranks.size(), 2u) << vae->dump(2);
+  EXPECT_EQ(ranks[1].get<std::string>().rfind("rank 1 on ", 0), 0u) << vae->dump(2);
+  // The job asked Slurm for a task per rank.
+  bool two_tasks = false;
+  for (auto& e : fs::recursive_directory_iterator(d.path / "S" / "slurm" / "logs"))
+    two_tasks = two_tasks || read_text(e.path()).find("2 ranks, 1 thread(s) each: rank 0 here, the others by srun") != std::string::npos;
+  EXPECT_TRUE(two_tasks);
 }
 
 TEST(Shard, ShardsOnOneCacheThenAGatheringRunGiveTheLocalRunsFiles) {

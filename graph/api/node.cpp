@@ -80,6 +80,20 @@ const PortSpec* NodeSpec::find_output(const std::string& n) const {
   for (auto& p : outputs_) if (p.name == n) return &p;
   return nullptr;
 }
+NodeSpec& NodeSpec::ranks_param(std::string name, std::string doc, int64_t max) {
+  if (!ranks_param_.empty()) throw std::logic_error("two ranks params declared on " + type_);
+  ParamSpec p;
+  p.name = name;
+  p.kind = ParamKind::Int;
+  p.default_value = int64_t(1);
+  p.min = 1;
+  p.max = double(max);
+  p.doc = std::move(doc);
+  p.keyed_at_default = false;
+  ranks_param_ = std::move(name);
+  return param(std::move(p));
+}
+
 const ParamSpec* NodeSpec::find_param(const std::string& n) const {
   for (auto& p : params_) if (p.name == n) return &p;
   return nullptr;

@@ -115,6 +115,10 @@ class NodeSpec {
   NodeSpec& param_strings(std::string name, std::vector<std::string> def, std::string doc);
   // A list whose every entry is one of `choices` (furrow validate names a stray one).
   NodeSpec& param_choices(std::string name, std::vector<std::string> def, std::vector<std::string> choices, std::string doc);
+  // An int param (default 1) that is the number of processes the node
+  // computes in (data-parallel ranks): a cluster executor asks for that many
+  // tasks for the node's job. At 1 it stays out of the cache key.
+  NodeSpec& ranks_param(std::string name, std::string doc, int64_t max);
 
   const std::string& type() const { return type_; }
   const std::string& version() const { return version_; }
@@ -126,12 +130,15 @@ class NodeSpec {
   const PortSpec* find_input(const std::string& n) const;
   const PortSpec* find_output(const std::string& n) const;
   const ParamSpec* find_param(const std::string& n) const;
+  // The ranks param's name; empty for a node that computes in one process.
+  const std::string& ranks_param() const { return ranks_param_; }
 
  private:
   std::string type_, version_, doc_;
   std::vector<PortSpec> inputs_, outputs_;
   std::optional<PortSpec> named_inputs_;
   std::vector<ParamSpec> params_;
+  std::string ranks_param_;
 };
 
 // Thrown by ComputeContext::check_cancelled; the scheduler reports the node
@@ -158,6 +165,18 @@ class Logger {
 // State a foreach node shares across the frames of one run (see Node::setup).
 struct FrameSetup {
   virtual ~FrameSetup() = default;
+};
+
+// Where one compute call stands among the processes a node computes in (a
+// node with a ranks param, NodeSpec::ranks_param): rank 0 is the engine's
+// own call and alone sets outputs; ranks 1 .. ranks - 1 are `furrow rank`
+// processes the engine starts (or a Slurm job's tasks), given the same
+// params and inputs. They meet through `rendezvous`, a file in the node's
+// work folder that none of them has used before.
+struct RankInfo {
+  int rank = 0, ranks = 1;
+  std::filesystem::path rendezvous;
+  bool across_machines = false;  // Slurm placed them: meet at the host's address, not loopback
 };
 
 class ComputeContext {
@@ -233,6 +252,8 @@ class ComputeContext {
   // In a foreach node's per-frame compute: what its setup() built for this
   // run (null when it built nothing, and outside per-frame calls).
   virtual const FrameSetup* frame_setup() const { return nullptr; }
+  // This call's rank (RankInfo); rank 0 of 1 for a node without ranks.
+  virtual RankInfo rank_info() const { return {}; }
   // The same, as the node's own type; throws when there is none.
   template <class T>
   const T& setup() const;

@@ -29,6 +29,10 @@ struct ParamSpec {
   std::string doc;
   // Path params naming an input file: its content goes into the cache key.
   bool input_file = false;
+  // False: at its default the param stays out of the cache key, so that a
+  // param added to a node whose result it leaves alone at that value keeps
+  // every key made before it (NodeSpec::ranks_param).
+  bool keyed_at_default = true;
 
   // Checks a value of the right variant against range/choices; returns an
   // error message or empty.

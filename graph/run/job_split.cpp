@@ -11,6 +11,11 @@ namespace {
 bool same_resources(const NodeResources& a, const NodeResources& b) {
   return a.cpus == b.cpus && a.mem == b.mem && a.time == b.time;
 }
+// The processes a node computes in: its ranks param's value (1 without one).
+int ranks_of(const PlanNode& pn) {
+  const std::string& param = pn.def->type->spec.ranks_param();
+  return param.empty() ? 1 : int(pn.def->params.get_int(param));
+}
 }  // namespace
 
 std::vector<JobSpec> split_into_jobs(const Plan& plan, const std::vector<bool>& pending,
@@ -31,10 +36,12 @@ std::vector<JobSpec> split_into_jobs(const Plan& plan, const std::vector<bool>& 
     for (size_t d : pn.deps)
       if (pending[d]) pending_deps.push_back(d);
 
-    if (!pn.foreach() && opts.group_chains && pending_deps.size() == 1) {
+    const int ranks = ranks_of(pn);
+    if (!pn.foreach () && opts.group_chains && pending_deps.size() == 1 && ranks == 1) {
       const size_t d = pending_deps[0];
       JobSpec& up = jobs[*job_of[d]];
-      if (!up.array() && consumers[d].size() == 1 && up.nodes.back() == d && same_resources(up.resources, pn.def->resources)) {
+      if (!up.array() && up.ranks == 1 && consumers[d].size() == 1 && up.nodes.back() == d &&
+          same_resources(up.resources, pn.def->resources)) {
         up.nodes.push_back(i);
         job_of[i] = *job_of[d];
         continue;
@@ -44,6 +51,7 @@ std::vector<JobSpec> split_into_jobs(const Plan& plan, const std::vector<bool>& 
     j.name = pn.id;
     j.nodes = {i};
     j.resources = pn.def->resources;
+    j.ranks = ranks;
     if (pn.foreach()) {
       j.frames_per_task = std::max<size_t>(1, opts.frames_per_task);
       j.frames = i < frames.size() ? frames[i] : std::nullopt;

@@ -8,7 +8,8 @@
 // t+T, ... of `frames_per_task` frames: see FrameChunks), any other node one
 // job. A chain of plain nodes where each is the only pending consumer of the
 // one before shares one job (their job overhead, seconds each on a busy
-// cluster, dwarfs cheap nodes), unless their resources differ. A job waits
+// cluster, dwarfs cheap nodes), unless their resources differ or a node
+// computes in several processes (ranks). A job waits
 // for the jobs of the pending nodes it reads (Slurm: --dependency=afterok).
 //
 //   auto jobs = split_into_jobs(plan, pending, facts_frames, SplitOptions{});
@@ -31,6 +32,10 @@ struct JobSpec {
   std::optional<size_t> frames;   // an array's frame count, where known before it runs
   std::vector<size_t> after;      // the jobs (indices into the list) this one waits for
   NodeResources resources;
+  // Processes of the job's one node (its ranks param, NodeSpec::ranks_param):
+  // Slurm runs that many tasks of it, each a rank. A node of several ranks
+  // has a job to itself.
+  int ranks = 1;
   bool array() const { return tasks > 0; }
 };
 

@@ -81,8 +81,9 @@ Key node_key(const std::string& id, const NodeDef& n, const std::map<std::string
   h.add(uint64_t(n.foreach_ports.size()));
   for (auto& p : n.foreach_ports) h.add(p);
   for (auto& p : spec.params()) {
-    h.add(p.name);
     const ParamValue& v = n.params.get(p.name);
+    if (!p.keyed_at_default && p.default_value && v == *p.default_value) continue;
+    h.add(p.name);
     if (p.kind == ParamKind::Path && p.input_file && !std::get<std::string>(v).empty()) {
       try {
         hash_input_path(h, std::get<std::string>(v));

@@ -1,18 +1,19 @@
 #include "graph/run/scheduler.h"
-#include "graph/store/key_lock.h"
 
+#include <algorithm>
+#include <chrono>
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <tbb/flow_graph.h>
 #include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
 
-#include <algorithm>
-#include <chrono>
-#include <optional>
-#include <nlohmann/json.hpp>
-
 #include "graph/api/registry.h"
 #include "graph/api/types/sequence.h"
+#include "graph/run/rank_task.h"
+#include "graph/run/rank_worker.h"
+#include "graph/store/key_lock.h"
 
 namespace furrow {
 
@@ -102,7 +103,10 @@ class Executor::Context final : public ComputeContext, public Progress, public L
     std::filesystem::create_directories(d);
     return d;
   }
-  int jobs() const override { return ex_.opts_.jobs; }
+  int jobs() const override { return jobs_ > 0 ? jobs_ : ex_.opts_.jobs; }
+  RankInfo rank_info() const override { return rank_; }
+  // Rank 0 of a node with ranks: where the ranks meet, each one's threads.
+  void set_rank(RankInfo r, int jobs) { rank_ = std::move(r), jobs_ = jobs; }
   std::string node_id() const override {
     return frame_ ? fmt::format("{} frame {}", ex_.plan_.nodes[node_].id, *frame_) : ex_.plan_.nodes[node_].id;
   }
@@ -126,6 +130,8 @@ class Executor::Context final : public ComputeContext, public Progress, public L
   std::optional<size_t> frame_;
   Key key_;
   const FrameSetup* setup_ = nullptr;
+  RankInfo rank_;
+  int jobs_ = 0;  // 0: the run's
   std::map<std::string, ValuePtr> outputs_;
   struct Appended {
     std::string elem;
@@ -309,13 +315,62 @@ void Executor::check_whole_sequences(size_t i, const std::map<std::string, Value
 void Executor::compute_once(size_t i, const std::map<std::string, ValuePtr>& inputs) {
   const PlanNode& pn = plan_.nodes[i];
   Context ctx(*this, i, inputs, std::nullopt, pn.key);
-  pn.def->type->make()->compute(ctx);
+  const std::string& ranks_param = pn.def->type->spec.ranks_param();
+  const int ranks = ranks_param.empty() ? 1 : int(pn.def->params.get_int(ranks_param));
+  if (ranks > 1)
+    compute_ranked(i, ctx, ranks);
+  else
+    pn.def->type->make()->compute(ctx);
   ctx.finish_appended();
   for (auto& o : pn.def->type->spec.outputs()) {
     auto it = ctx.outputs().find(o.name);
     if (it == ctx.outputs().end()) throw std::runtime_error(fmt::format("the node did not set its output '{}'", o.name));
     store_output(i, pn.out_keys.at(o.name), it->second);
   }
+}
+
+// How long the other ranks may take to start (load the modules, read the
+// inputs; under srun, wait for their allocation's step).
+constexpr double kRankStartSeconds = 600;
+
+void Executor::compute_ranked(size_t i, Context& ctx, int ranks) {
+  const PlanNode& pn = plan_.nodes[i];
+  // A folder new to every attempt: c10d's file store must be new to the
+  // ranks that meet in it. The last attempt's logs stay until the next.
+  const std::filesystem::path folder = ctx.work_dir() / "ranks";
+  std::filesystem::remove_all(folder);
+  std::filesystem::create_directories(folder);
+  RankTask t;
+  t.node_type = pn.def->type_name, t.node_id = ctx.node_id(), t.plan_id = pn.id;
+  t.key = pn.key, t.seed = ctx.seed(), t.ranks = ranks;
+  // Here the ranks share this run's threads; a Slurm task has its own CPUs.
+  t.jobs = opts_.rank_launch == RankLaunch::Srun ? opts_.jobs : std::max(1, opts_.jobs / ranks);
+  t.across_machines = opts_.rank_launch == RankLaunch::Srun;
+  t.cache_root = cache_.root(), t.work_dir = ctx.work_dir(), t.rendezvous = folder / "rendezvous";
+  t.params = pn.def->params;
+  for (auto& [port, in] : pn.inputs) {
+    const Key k = plan_.nodes[in.node].out_keys.at(in.port);
+    if (!cache_.contains(k)) store_output(in.node, k, ctx.input(port));  // the other ranks read it there
+    t.inputs[port] = k;
+  }
+  write_rank_task(folder / "task.json", t);
+  write_rank_placement(folder, 0);
+  ctx.set_rank(RankInfo{0, ranks, t.rendezvous, t.across_machines}, t.jobs);
+  RankProcesses others(opts_.rank_command, opts_.rank_launch, folder, folder / "task.json", ranks, t.jobs);
+  if (!others.wait_started(folder, ranks, kRankStartSeconds, [this] { return stopped(); })) throw Cancelled();
+  ctx.info(fmt::format("{} ranks, {} thread(s) each: rank 0 here, the others {} (their logs: {})", ranks, t.jobs,
+                       opts_.rank_launch == RankLaunch::Srun ? "by srun" : "as child processes", folder.string()));
+  try {
+    pn.def->type->make()->compute(ctx);
+  } catch (const Cancelled&) {
+    throw;  // the others are stopped as `others` goes
+  } catch (const std::exception& e) {
+    throw std::runtime_error(others.failure(e.what()));
+  }
+  others.wait();
+  std::string where;
+  for (auto& p : rank_placements(folder)) where += (where.empty() ? "" : ", ") + p;
+  ctx.info("ranks: " + where);
 }
 
 // A foreach node's frames: the sequences it iterates, the frames this

@@ -9,10 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "graph/store/cache.h"
 #include "graph/run/plan.h"
+#include "graph/run/rank_processes.h"
 #include "graph/run/timeline.h"
 #include "graph/run/work_selection.h"
+#include "graph/store/cache.h"
 
 namespace furrow {
 
@@ -48,6 +49,11 @@ struct RunOptions {
   // Compute only this part of the plan (nullptr: all of it); the rest stays
   // pending unless a selected node needs an output the cache lacks.
   const WorkSelection* only = nullptr;
+  // How a node with ranks (NodeSpec::ranks_param above 1) starts its other
+  // ranks: the command of one (`furrow rank` with the run's plugins; the task
+  // file and --rank R are appended) and where it runs. Empty: such a node fails, saying so.
+  std::vector<std::string> rank_command;
+  RankLaunch rank_launch = RankLaunch::Local;
 };
 
 class Executor {
@@ -81,6 +87,8 @@ class Executor {
   void run_node(size_t i);
   void compute_node(size_t i);  // caller holds the node's mutex
   void compute_once(size_t i, const std::map<std::string, ValuePtr>& inputs);
+  // compute_once's call of a node with `ranks` processes (rank 0 here).
+  void compute_ranked(size_t i, Context& ctx, int ranks);
   // Warns where a sequence that node i holds whole (PortSpec::holds_whole)
   // would not fit in --mem-limit.
   void check_whole_sequences(size_t i, const std::map<std::string, ValuePtr>& inputs);

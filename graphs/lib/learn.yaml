@@ -36,6 +36,12 @@ vars:
   # the VAE 0.13 -> 0.47 at 40 epochs, and 0.47 already at 10; on the
   # demo's 3 x 24 s, 0.81 at 15; on 3 x 36 s 0.87 at 10, 0.86 at 15.
   vae_linear_path: ~
+  # Processes that train together, data-parallel (--set vae_ranks=2): here
+  # child processes sharing --jobs, under --executor slurm the job's tasks.
+  # The model changes with the count (batch norm over each rank's share):
+  # another cache entry; docs/guide.md, Training on several processes.
+  vae_ranks: ~
+  wen_ranks: ~
   vae_epochs: ~
   vae_batch: ~
   vae_channels: ~
@@ -102,13 +108,14 @@ nodes:
       kl_weight: "${kl_weight}"
       kl_warmup: "${kl_warmup}"
       seed: "${seed}"
+      ranks: "${vae_ranks}"
   wen:
     type: wen.train
     in: {vae: vae.model, frames: data.split.train, maps: data.train_maps, calibration: data.split.test}   # novelty limits: <= 1% of the test split warns
     params: {epochs: "${wen_epochs}", batch: "${wen_batch}", layers: "${wen_layers}", hidden: "${wen_hidden}",
              dropout: "${wen_dropout}", schedule: "${wen_schedule}", ensemble: "${wen_ensemble}",
              identity_noise: "${wen_identity_noise}",
-             seed: "${seed}"}
+             seed: "${seed}", ranks: "${wen_ranks}"}
   eval:
     type: eval.wrinkles
     in: {vae: vae.model, wen: wen.model, maps: data.test_maps, frames: data.split.test, topology: data.topology}

@@ -3,11 +3,12 @@
 // epoch, loss terms and throughput, a log line per epoch, cancellation, and
 // the checkpoint folder in the node's work area.
 #include <fmt/format.h>
-
 #include <string>
+#include <unistd.h>
 
 #include "graph/api/node.h"
 #include "graph/api/types/metrics.h"
+#include "nodes/stages/learning/data_parallel.h"
 #include "nodes/stages/learning/training_hooks.h"
 
 namespace furrow {
@@ -25,6 +26,26 @@ inline constexpr const char* kTrainingThreadsDoc =
 // The `threads` param's value, 0 meaning the run's --jobs.
 inline int training_threads(const ComputeContext& ctx, int requested) { return requested > 0 ? requested : ctx.jobs(); }
 
+// What the ranks param's doc says, for vae.train and wen.train alike.
+inline constexpr const char* kTrainingRanksDoc =
+    "processes that train together, data-parallel: each takes its share of every batch and the gradients are summed "
+    "by an all-reduce (c10d over Gloo), so every rank keeps one model. Here: child processes sharing --jobs; under "
+    "--executor slurm: the job's tasks, placed by Slurm. The model differs from one process's only by floating-point "
+    "order and batch norm over the shares (docs/guide.md: Training on several processes)";
+
+// The data-parallel part of a training's options for this call: alone, or
+// rank r of the node's ranks (ComputeContext::rank_info).
+inline DataParallel data_parallel_of(const ComputeContext& ctx) {
+  const RankInfo r = ctx.rank_info();
+  DataParallel p;
+  p.ranks = r.ranks, p.rank = r.rank, p.rendezvous = r.rendezvous.string();
+  if (r.across_machines) {
+    char host[256] = {};
+    if (gethostname(host, sizeof host - 1) == 0) p.host = host;
+  }
+  return p;
+}
+
 class TrainingProgress {
  public:
   TrainingProgress(ComputeContext& ctx, std::string what, int epochs) : ctx_(ctx), what_(std::move(what)), epochs_(epochs) {}
@@ -37,10 +58,15 @@ class TrainingProgress {
       ctx_.progress().update(double(epoch - 1) + double(batch) / batches, epochs_,
                              fmt::format("{} epoch {}/{} batch {}/{} loss {:.4g}", what_, epoch, epochs_, batch, batches, loss));
     };
+    h.on_resume = [this](int epoch) {
+      last_epoch_ = epoch;
+      ctx_.log().info(fmt::format("{}: resumed from the checkpoint after epoch {}", what_, epoch));
+    };
     h.on_epoch = [this](const EpochStats& e) {
+      last_epoch_ = e.epoch;
       const std::string terms = e.kl != 0 ? fmt::format(" (recon {:.4g}, KL {:.4g})", e.recon, e.kl) : "";
-      ctx_.log().info(fmt::format("{} epoch {}/{}: loss {:.5g}{}, {:.1f} samples/s", what_, e.epoch, epochs_, e.loss, terms,
-                                  e.samples_per_second));
+      ctx_.log().info(fmt::format("{} epoch {}/{}: loss {:.5g}{}, {:.1f} samples/s{}", what_, e.epoch, epochs_, e.loss, terms,
+                                  e.samples_per_second, rank_times(e)));
       ctx_.progress().update(e.epoch, epochs_, fmt::format("{} epoch {}/{} loss {:.4g}", what_, e.epoch, epochs_, e.loss));
     };
     return h;
@@ -62,6 +88,40 @@ class TrainingProgress {
     return t;
   }
 
+  // Runs `train`; with ranks, a failure (most often another rank's: a lost
+  // connection) says that the checkpoint stays and how to go on from it.
+  template <class F>
+  auto with_resume_advice(const DataParallel& p, F&& train) {
+    if (p.ranks < 2) return train();
+    try {
+      return train();
+    } catch (const Cancelled&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw std::runtime_error(fmt::format("{} ({}: the same command resumes from the node's last checkpoint{})", e.what(), what_,
+                                           last_epoch_ > 0 ? fmt::format(", after epoch {}", last_epoch_) : ""));
+    }
+  }
+
+  // "; ranks: 0 1.21 s (all-reduce 4%), 1 1.20 s (5%)", or "" alone.
+  static std::string rank_times(const EpochStats& e) {
+    std::string out;
+    for (size_t r = 0; r < e.ranks.size(); ++r) {
+      const auto& t = e.ranks[r];
+      const double share = t.seconds > 0 ? 100 * t.communication_seconds / t.seconds : 0;
+      out += fmt::format("{}{} {:.2f} s ({}{:.0f}%)", r == 0 ? "; ranks: " : ", ", r, t.seconds, r == 0 ? "all-reduce " : "", share);
+    }
+    return out;
+  }
+  // The all-reduce's share of the ranks' epoch time over the epochs this
+  // run trained (0 alone).
+  static double communication_share(const std::vector<EpochStats>& h) {
+    double seconds = 0, communication = 0;
+    for (const auto& e : h)
+      for (const auto& t : e.ranks) seconds += t.seconds, communication += t.communication_seconds;
+    return seconds > 0 ? communication / seconds : 0;
+  }
+
   // Samples per second over the epochs this run trained (resumed epochs included).
   static double mean_throughput(const std::vector<EpochStats>& h) {
     double seconds = 0, samples = 0;
@@ -73,6 +133,7 @@ class TrainingProgress {
   ComputeContext& ctx_;
   std::string what_;
   int epochs_;
+  int last_epoch_ = 0;  // the last checkpointed (what a rerun resumes after)
 };
 
 }  // namespace furrow

@@ -75,7 +75,8 @@ class TrainVaeNode final : public Node {
         .output(kModel, "the trained VAE")
         .output(kMetrics, "vae_train_loss, vae_train_recon, vae_train_kl, vae_maps_per_second, vae_epochs")
         .output(kHistory, "per epoch: epoch, loss, recon, kl (training curves)");
-    return vae_training_params().declare(spec);
+    vae_training_params().declare(spec);
+    return spec.ranks_param("ranks", kTrainingRanksDoc, 256);
   }
   // The map size the maps' producer will give, checked now: found when
   // training starts, it failed after every map had been computed.
@@ -93,11 +94,12 @@ class TrainVaeNode final : public Node {
     VaeTrainOptions o = vae_training_params().read(p);
     o.arch.size = train.size();
     o.threads = training_threads(ctx, o.threads);
+    o.parallel = data_parallel_of(ctx);
     ctx.log().info(fmt::format("{} maps of {}×{}, {} loss, {} epochs, batch {}", train.count(), train.size(), train.size(), o.loss,
                                o.epochs, o.batch));
     TrainingProgress progress(ctx, "VAE", o.epochs);
     auto v = std::make_shared<VaeModelValue>();
-    v->vae = train_vae(train, o, progress.hooks());
+    v->vae = progress.with_resume_advice(o.parallel, [&] { return train_vae(train, o, progress.hooks()); });
     v->loss = o.loss;
     const EpochStats& last = v->vae.history.back();
     auto m = std::make_shared<Metrics>();
@@ -106,6 +108,7 @@ class TrainVaeNode final : public Node {
     m->set("vae_train_kl", last.kl);
     m->set("vae_maps_per_second", progress.mean_throughput(v->vae.history));
     m->set("vae_epochs", double(v->vae.history.size()));
+    if (o.parallel.ranks > 1) m->set("vae_allreduce_share", progress.communication_share(v->vae.history));
     ctx.log().info(v->summary());
     ctx.out(kHistory, TrainingProgress::history_table(v->vae.history, true));
     ctx.out(kModel, std::move(v));

@@ -189,7 +189,8 @@ class TrainWenNode final : public Node {
                 "the training's own limits)")
         .output(kHistory, "per epoch (the ensemble's members one after another): epoch, loss "
                                     "(training curves)");
-    return age_input_params().declare(wen_training_params().declare(spec));
+    age_input_params().declare(wen_training_params().declare(spec));
+    return spec.ranks_param("ranks", kTrainingRanksDoc, 256);
   }
   void compute(ComputeContext& ctx) const override {
     const auto& p = ctx.params();
@@ -206,12 +207,13 @@ class TrainWenNode final : public Node {
     const Eigen::MatrixXf z = vae_encode(vae->vae, SequenceMapSource(maps));
     WenTrainOptions o = wen_training_params().read(p);
     o.threads = training_threads(ctx, o.threads);
+    o.parallel = data_parallel_of(ctx);
     o.noisy_inputs = frames->size() ? int(frames->item<FaceFrameValue>(0)->fit_identity.size()) : 0;
     ctx.log().info(fmt::format("{} samples, {} features{} -> {} latent, {} epochs, batch {}", x.rows(), x.cols(),
                                recipe.age ? " (age among them)" : "", z.cols(), o.epochs, o.batch));
     TrainingProgress progress(ctx, "WEN", o.epochs * o.ensemble);
     auto v = std::make_shared<WenModelValue>();
-    v->wen = train_wen(x, z, o, progress.hooks());
+    v->wen = progress.with_resume_advice(o.parallel, [&] { return train_wen(x, z, o, progress.hooks()); });
     v->takes_age = recipe.age;
     v->novelty = fit_novelty(x, o.noisy_inputs, recipe.age, v->wen.feature_mean, v->wen.feature_sd);
     auto m = std::make_shared<Metrics>();
@@ -228,6 +230,7 @@ class TrainWenNode final : public Node {
     m->set("wen_train_loss", v->wen.history.back().loss);
     m->set("wen_samples_per_second", TrainingProgress::mean_throughput(v->wen.history));
     m->set("wen_epochs", double(v->wen.history.size()));
+    if (o.parallel.ranks > 1) m->set("wen_allreduce_share", TrainingProgress::communication_share(v->wen.history));
     ctx.log().info(v->summary());
     ctx.out(kHistory, TrainingProgress::history_table(v->wen.history, false));
     ctx.out(kModel, std::move(v));

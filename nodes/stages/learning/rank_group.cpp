@@ -32,6 +32,7 @@ RankGroup::~RankGroup() = default;
 
 void RankGroup::sum_gradients(torch::nn::Module& net, double weight, std::vector<double>& terms) {
   torch::NoGradGuard no_grad;
+  const auto t0 = std::chrono::steady_clock::now();
   std::vector<torch::Tensor> grads;
   int64_t n = int64_t(terms.size());
   for (auto& p : net.parameters())
@@ -56,6 +57,28 @@ void RankGroup::sum_gradients(torch::nn::Module& net, double weight, std::vector
     at += g.numel();
   }
   for (double& t : terms) t = flat[at++].item<double>();
+  communication_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double RankGroup::take_communication_seconds() {
+  const double s = communication_seconds_;
+  communication_seconds_ = 0;
+  return s;
+}
+
+void RankGroup::broadcast(at::Generator& rng) {
+  std::vector<torch::Tensor> io{rng.get_state().contiguous()};
+  impl_->group->broadcast(io)->wait();
+  rng.set_state(io[0]);
+}
+
+std::vector<double> RankGroup::gather(const std::vector<double>& mine) {
+  const int64_t k = int64_t(mine.size());
+  torch::Tensor all = torch::zeros({k * ranks_}, torch::kFloat64);
+  for (int64_t i = 0; i < k; ++i) all[rank_ * k + i] = mine[size_t(i)];
+  std::vector<torch::Tensor> io{all};
+  impl_->group->allreduce(io)->wait();  // zeros elsewhere: the sum is everyone's
+  return std::vector<double>(all.data_ptr<double>(), all.data_ptr<double>() + k * ranks_);
 }
 
 void RankGroup::broadcast(torch::nn::Module& net) {

@@ -30,11 +30,20 @@ class RankGroup {
   // each rank gathers over its own shares) made the ranks' mean, so that
   // every rank holds one model.
   void average_buffers(torch::nn::Module& net);
+  // `rng` made rank 0's: each rank draws per-sample numbers (dropout) for
+  // its own share, so the generators part; rank 0's alone is checkpointed,
+  // and a run resumed from it must go on as the uninterrupted one did.
+  void broadcast(at::Generator& rng);
+  // Every rank's `mine` (the same length on each), rank after rank.
+  std::vector<double> gather(const std::vector<double>& mine);
+  // Seconds spent in the gradient all-reduce since the last call.
+  double take_communication_seconds();
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   int rank_ = 0, ranks_ = 1;
+  double communication_seconds_ = 0;
 };
 
 }  // namespace furrow

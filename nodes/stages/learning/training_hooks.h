@@ -15,6 +15,13 @@ struct EpochStats {
   double recon = 0, kl = 0;  // VAE terms (recon unweighted); WEN: recon is the L2 term, kl 0
   double seconds = 0;        // wall time of the epoch
   double samples_per_second = 0;
+  // Data-parallel: each rank's epoch seconds and the part of them spent in
+  // the gradient all-reduce, rank 0 first (empty alone). For reports only:
+  // neither checkpointed nor in the model.
+  struct RankTime {
+    double seconds = 0, communication_seconds = 0;
+  };
+  std::vector<RankTime> ranks;
 };
 
 struct TrainingHooks {
@@ -23,6 +30,8 @@ struct TrainingHooks {
   std::filesystem::path checkpoint_dir;
   std::function<void(const EpochStats&)> on_epoch;
   std::function<void(int epoch, int batch, int batches, double loss)> on_batch;
+  // A checkpoint was found: training goes on after `epoch`.
+  std::function<void(int epoch)> on_resume;
   // Called before every batch; throws to stop (the checkpoint stays).
   std::function<void()> check_cancelled;
 };

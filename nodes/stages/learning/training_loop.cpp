@@ -11,6 +11,7 @@ void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim:
                 const std::function<BatchLoss(const torch::Tensor& indices, double progress, const BatchShare& share)>& loss_of) {
   const int64_t n = o.samples;
   const int batches = int((n + o.batch - 1) / o.batch);
+  if (c.epoch > 0 && c.epoch < o.epochs && hooks.on_resume) hooks.on_resume(c.epoch);
   for (int epoch = c.epoch + 1; epoch <= o.epochs; ++epoch) {
     const auto t0 = std::chrono::steady_clock::now();
     net.train();
@@ -59,9 +60,15 @@ void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim:
       ++used, samples += int(batch.size());
       if (hooks.on_batch) hooks.on_batch(epoch, b + 1, batches, loss);
     }
-    if (o.group) o.group->average_buffers(net);  // one model on every rank, before it is saved
     EpochStats e;
     e.epoch = epoch;
+    if (o.group) {  // one model and one generator on every rank, before rank 0 saves them
+      o.group->average_buffers(net);
+      o.group->broadcast(rng);
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const std::vector<double> all = o.group->gather({seconds, o.group->take_communication_seconds()});
+      for (size_t r = 0; r + 1 < all.size(); r += 2) e.ranks.push_back({all[r], all[r + 1]});
+    }
     const double k = std::max(1, used);
     e.loss = sum_loss / k, e.recon = sum_recon / k, e.kl = sum_kl / k;
     e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
