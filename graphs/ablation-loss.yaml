@@ -19,6 +19,8 @@ vars:
   map_size: 128
   loss: edge
   vae_epochs: 20
+  vae_ranks: 1              # processes that train the VAE together (docs/cluster.md, Training on several processes)
+  wen_ranks: 1
   wen_epochs: 2000
   seed: 1
 

@@ -29,6 +29,8 @@ vars:
   map_size: 128
   loss: edge
   vae_epochs: 10
+  vae_ranks: 1              # processes that train the VAE together (docs/cluster.md, Training on several processes)
+  wen_ranks: 1
   wen_epochs: 1000
   seed: 1
   target: procedural        # procedural | ict | mediapipe | head | mesh (target_mesh, target_landmarks, target_units)

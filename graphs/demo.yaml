@@ -30,6 +30,8 @@ vars:
   model_subjects: 40
   map_size: 128
   vae_epochs: 10
+  vae_ranks: 1              # processes that train the VAE together (docs/cluster.md, Training on several processes)
+  wen_ranks: 1
   wen_epochs: 1000
   seed: 1
   age: 35                   # the age every face's wrinkles are predicted (and their truths made) for

@@ -14,6 +14,11 @@ vars:
   map_size: 1024
   loss: edge
   seed: 1
+  # Processes that train together (--set vae_ranks=3, or more with a larger
+  # vae_batch; with --executor slurm, that many tasks): docs/cluster.md has a
+  # plan for these settings on N nodes.
+  vae_ranks: 1
+  wen_ranks: 1
 
 include:
   learn:

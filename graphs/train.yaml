@@ -22,6 +22,8 @@ vars:
   map_size: 128             # wrinkle maps are map_size x map_size
   loss: edge                # edge (Eq. 8) | l1 (Eq. 7)
   vae_epochs: 10
+  vae_ranks: 1              # processes that train the VAE together (docs/cluster.md, Training on several processes)
+  wen_ranks: 1
   wen_epochs: 1000
   seed: 1
 

@@ -1,11 +1,11 @@
 // furrow: run, validate and inspect Furrow graphs.
 #include <CLI/CLI.hpp>
-
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <unistd.h>
 
+#include "base/io/one_blas_thread.h"
 #include "graph/api/plugin.h"
 #include "graph/run/run_record.h"
 #include "nodes/adapters/builtin_module.h"
@@ -174,6 +174,7 @@ struct Commands {
 }  // namespace
 
 int main(int argc, char** argv) {
+  furrow::run_with_one_blas_thread(argv);  // may run this program again, once
   CLI::App app{"furrow: dataflow graphs that synthesize and transfer face wrinkles.\n"
                "Exit status: 0 success, 1 a node failed, 2 invalid graph or usage, 130 interrupted."};
   app.set_version_flag("--version", furrow::furrow_version() + " (" + furrow::furrow_git_revision() + ")");

@@ -9,7 +9,9 @@
 #include <gtest/gtest.h>
 #include <random>
 #include <sstream>
+#include <sys/wait.h>
 #include <thread>
+#include <unistd.h>
 
 #include "graph/api/registry.h"
 #include "graph/store/cache.h"
@@ -23,6 +25,7 @@
 #include "nodes/stages/learning/map_losses.h"
 #include "nodes/stages/learning/principal_components.h"
 #include "nodes/stages/learning/rank_group.h"
+#include "nodes/stages/learning/shared_memory_sum.h"
 #include "nodes/stages/learning/torch_state.h"
 #include "nodes/stages/learning/vae_network.h"
 #include "nodes/stages/learning/vae_training.h"
@@ -785,4 +788,61 @@ TEST(DataParallel, TheRanksGradientSumIsTheWholeBatchsGradient) {
   a.join(), b.join();
   EXPECT_TRUE(torch::allclose(got[0], whole->weight.grad(), 1e-5, 1e-6)) << got[0] << whole->weight.grad();
   EXPECT_TRUE(torch::equal(got[0], got[1]));
+}
+
+// Three ranks (threads here) sum through shared memory for several steps:
+// every rank gets the same bits, each element the sum in rank order, and
+// the loss terms summed in double.
+TEST(SharedMemorySum, EveryRankGetsTheSumInRankOrderStepAfterStep) {
+  TempDir d;
+  const int ranks = 3;
+  const size_t n = 1001;  // not a multiple of the ranks: the parts differ in size
+  auto value = [](int rank, int step, size_t i) { return float(std::sin(0.1 * double(i) + rank) * std::pow(10.0, rank - step % 3)); };
+  SharedMemorySum first(d.path / "sum", 0, ranks, n, 2, true, 60);
+  std::vector<std::vector<std::vector<float>>> got(ranks);
+  std::vector<std::vector<double>> terms(ranks);
+  auto run = [&](int rank, SharedMemorySum& sum) {
+    for (int step = 0; step < 5; ++step) {
+      float* slot = sum.slot();
+      for (size_t i = 0; i < n; ++i) slot[i] = value(rank, step, i);
+      std::vector<double> t{double(rank), 0.5 * rank + step};
+      const float* all = sum.sum(t);
+      got[rank].emplace_back(all, all + n);
+      if (step == 4) terms[rank] = t;
+    }
+  };
+  std::vector<std::unique_ptr<SharedMemorySum>> others;
+  for (int r = 1; r < ranks; ++r) others.push_back(std::make_unique<SharedMemorySum>(d.path / "sum", r, ranks, n, 2, false, 60));
+  std::vector<std::thread> threads;
+  threads.emplace_back(run, 0, std::ref(first));
+  for (int r = 1; r < ranks; ++r) threads.emplace_back(run, r, std::ref(*others[size_t(r - 1)]));
+  for (auto& t : threads) t.join();
+  for (int step = 0; step < 5; ++step)
+    for (size_t i = 0; i < n; ++i) {
+      const float expected = (value(0, step, i) + value(1, step, i)) + value(2, step, i);
+      for (int r = 0; r < ranks; ++r) ASSERT_EQ(got[r][size_t(step)][i], expected) << "rank " << r << " step " << step << " element " << i;
+    }
+  for (int r = 0; r < ranks; ++r) EXPECT_EQ(terms[r], (std::vector<double>{3.0, 1.5 + 3 * 4}));
+}
+
+// A rank whose process is gone (a killed rank) fails the others' sum at
+// once, naming it, not at the timeout.
+TEST(SharedMemorySum, ARankWhoseProcessIsGoneFailsTheOthersAtOnce) {
+  TempDir d;
+  SharedMemorySum mine(d.path / "sum", 0, 2, 16, 1, true, 600);
+  const pid_t child = fork();
+  if (child == 0) {  // joins, then dies before its first sum
+    SharedMemorySum joined(d.path / "sum", 1, 2, 16, 1, false, 600);
+    _exit(0);
+  }
+  waitpid(child, nullptr, 0);
+  std::vector<double> terms{1};
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    mine.sum(terms);
+    FAIL() << "the sum returned without rank 1";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("rank 1 (pid " + std::to_string(child) + ") is gone"), std::string::npos) << e.what();
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
 }

@@ -28,10 +28,11 @@ inline int training_threads(const ComputeContext& ctx, int requested) { return r
 
 // What the ranks param's doc says, for vae.train and wen.train alike.
 inline constexpr const char* kTrainingRanksDoc =
-    "processes that train together, data-parallel: each takes its share of every batch and the gradients are summed "
-    "by an all-reduce (c10d over Gloo), so every rank keeps one model. Here: child processes sharing --jobs; under "
-    "--executor slurm: the job's tasks, placed by Slurm. The model differs from one process's only by floating-point "
-    "order and batch norm over the shares (docs/guide.md: Training on several processes)";
+    "processes that train together, data-parallel: each takes its share of every batch, the gradients are summed "
+    "(through shared memory on one machine, c10d's Gloo all-reduce across machines) and every rank keeps one model. "
+    "Here: child processes sharing --jobs; under --executor slurm: the job's tasks, placed by Slurm. The model differs "
+    "from one process's by batch norm and dropout over each share and floating-point order; the same rank count gives "
+    "the same model (docs/cluster.md: Training on several processes)";
 
 // The data-parallel part of a training's options for this call: alone, or
 // rank r of the node's ranks (ComputeContext::rank_info).
@@ -113,13 +114,26 @@ class TrainingProgress {
     }
     return out;
   }
-  // The all-reduce's share of the ranks' epoch time over the epochs this
-  // run trained (0 alone).
-  static double communication_share(const std::vector<EpochStats>& h) {
-    double seconds = 0, communication = 0;
+  // With ranks, what the run page's metrics show of them over the epochs
+  // this run trained: PREFIX_allreduce_share (the gradient sum's share of
+  // every rank's epoch time), and per rank PREFIX_rankR_epoch_seconds and
+  // PREFIX_rankR_allreduce_share. Nothing alone.
+  static void set_rank_metrics(Metrics& m, const std::string& prefix, const std::vector<EpochStats>& h) {
+    std::vector<EpochStats::RankTime> sums;
     for (const auto& e : h)
-      for (const auto& t : e.ranks) seconds += t.seconds, communication += t.communication_seconds;
-    return seconds > 0 ? communication / seconds : 0;
+      for (size_t r = 0; r < e.ranks.size(); ++r) {
+        if (sums.size() <= r) sums.resize(r + 1);
+        sums[r].seconds += e.ranks[r].seconds, sums[r].communication_seconds += e.ranks[r].communication_seconds;
+      }
+    if (sums.empty()) return;
+    double seconds = 0, communication = 0, epochs = 0;
+    for (const auto& e : h) epochs += e.ranks.empty() ? 0 : 1;
+    for (size_t r = 0; r < sums.size(); ++r) {
+      seconds += sums[r].seconds, communication += sums[r].communication_seconds;
+      m.set(fmt::format("{}_rank{}_epoch_seconds", prefix, r), sums[r].seconds / epochs);
+      m.set(fmt::format("{}_rank{}_allreduce_share", prefix, r), sums[r].seconds > 0 ? sums[r].communication_seconds / sums[r].seconds : 0);
+    }
+    m.set(prefix + "_allreduce_share", seconds > 0 ? communication / seconds : 0);
   }
 
   // Samples per second over the epochs this run trained (resumed epochs included).

@@ -58,23 +58,26 @@ class TrainVaeNode final : public Node {
  public:
   static NodeSpec describe() {
     NodeSpec spec = NodeSpec("vae.train", "6",
-                    "Trains the wrinkle VAE (paper section 5.1, Fig. 3; Eq. 4-9) on wrinkle maps. Encoder: strided "
-                    "Conv2d(k5, s2, padding 2) layers from the map size down to 4×4, channels doubling from "
-                    "base_channels to max_channels, each with batch norm, LeakyReLU(0.2) and dropout; linear layers to "
-                    "the latent mean and log-variance; z = mu + sigma·eps (Eq. 6). Decoder: linear to 4×4, then "
-                    "ConvTranspose2d(k5, s2, padding 2, output padding 1) layers (or nearest ×2 + Conv2d with "
-                    "decoder: resize; transpose measured faster on CPU with OpenBLAS), tanh last. Maps enter encoded "
-                    "into tanh's range (map_encoding; default asinh companding, linear below the knee = the training "
-                    "maps' RMS, logarithmic above, their largest |value| at ±1: wrinkle maps are sparse, and a linear "
-                    "scale either hides the fine detail or saturates the furrows); texels outside the UV mask are zero in and never count in the loss. Loss: w_recon · "
-                    "(edge-aware or plain L1, a mean over valid texels) + KL (summed over latent dimensions); the "
-                    "edge weight log(alpha·G + 1) takes G on the truth divided by the map range (largest |value| at 1, "
-                    "linear whatever the encoding: companding would flatten the furrows' edges). Adam; a checkpoint each "
-                    "epoch in the node's work folder, from which an interrupted run resumes.")
-        .input(kMaps, "training wrinkle maps (square, one channel)")
-        .output(kModel, "the trained VAE")
-        .output(kMetrics, "vae_train_loss, vae_train_recon, vae_train_kl, vae_maps_per_second, vae_epochs")
-        .output(kHistory, "per epoch: epoch, loss, recon, kl (training curves)");
+                             "Trains the wrinkle VAE (paper section 5.1, Fig. 3; Eq. 4-9) on wrinkle maps. Encoder: strided "
+                             "Conv2d(k5, s2, padding 2) layers from the map size down to 4×4, channels doubling from "
+                             "base_channels to max_channels, each with batch norm, LeakyReLU(0.2) and dropout; linear layers to "
+                             "the latent mean and log-variance; z = mu + sigma·eps (Eq. 6). Decoder: linear to 4×4, then "
+                             "ConvTranspose2d(k5, s2, padding 2, output padding 1) layers (or nearest ×2 + Conv2d with "
+                             "decoder: resize; transpose measured faster on CPU with OpenBLAS), tanh last. Maps enter encoded "
+                             "into tanh's range (map_encoding; default asinh companding, linear below the knee = the training "
+                             "maps' RMS, logarithmic above, their largest |value| at ±1: wrinkle maps are sparse, and a linear "
+                             "scale either hides the fine detail or saturates the furrows); texels outside the UV mask are zero in and "
+                             "never count in the loss. Loss: w_recon · "
+                             "(edge-aware or plain L1, a mean over valid texels) + KL (summed over latent dimensions); the "
+                             "edge weight log(alpha·G + 1) takes G on the truth divided by the map range (largest |value| at 1, "
+                             "linear whatever the encoding: companding would flatten the furrows' edges). Adam; a checkpoint each "
+                             "epoch in the node's work folder, from which an interrupted run resumes.")
+                        .input(kMaps, "training wrinkle maps (square, one channel)")
+                        .output(kModel, "the trained VAE")
+                        .output(kMetrics,
+                                "vae_train_loss, vae_train_recon, vae_train_kl, vae_maps_per_second, vae_epochs; with ranks also "
+                                "vae_allreduce_share and per rank R vae_rankR_epoch_seconds, vae_rankR_allreduce_share")
+                        .output(kHistory, "per epoch: epoch, loss, recon, kl (training curves)");
     vae_training_params().declare(spec);
     return spec.ranks_param("ranks", kTrainingRanksDoc, 256);
   }
@@ -108,7 +111,7 @@ class TrainVaeNode final : public Node {
     m->set("vae_train_kl", last.kl);
     m->set("vae_maps_per_second", progress.mean_throughput(v->vae.history));
     m->set("vae_epochs", double(v->vae.history.size()));
-    if (o.parallel.ranks > 1) m->set("vae_allreduce_share", progress.communication_share(v->vae.history));
+    TrainingProgress::set_rank_metrics(*m, "vae", v->vae.history);
     ctx.log().info(v->summary());
     ctx.out(kHistory, TrainingProgress::history_table(v->vae.history, true));
     ctx.out(kModel, std::move(v));

@@ -172,23 +172,25 @@ class TrainWenNode final : public Node {
  public:
   static NodeSpec describe() {
     NodeSpec spec = NodeSpec("wen.train", "9",
-                    "Trains the Wrinkle Embedding Network (paper section 5.1, Eq. 10): `layers` fully connected layers "
-                    "of `hidden` units, each with batch norm, LeakyReLU(0.2) and dropout, then a linear layer to the "
-                    "latent space, from a frame's standardised [identity, expression] vector to the VAE encoder's "
-                    "latent mean of its map; loss: the L2 distance. Adam; a checkpoint each epoch.")
-        .input(kVae, "the trained VAE (its encoder gives the targets)")
-        .input(kFrames, "fitted training frames (identity and expression vectors)")
-        .input(kMaps, "their wrinkle maps, in the same order")
-        .input(kCalibration,
-               "held-out fitted frames of the same people (the test split): the novelty limits widen where needed so "
-               "that at most 1% of them warns")
-        .output(kModel, "the trained WEN")
-        .output(kMetrics,
-                "wen_train_loss, wen_samples_per_second, wen_epochs; novelty_identity_limit, novelty_expression_limit "
-                "and, with calibration frames, calibration_frames and calibration_warned_before (their share above "
-                "the training's own limits)")
-        .output(kHistory, "per epoch (the ensemble's members one after another): epoch, loss "
-                                    "(training curves)");
+                             "Trains the Wrinkle Embedding Network (paper section 5.1, Eq. 10): `layers` fully connected layers "
+                             "of `hidden` units, each with batch norm, LeakyReLU(0.2) and dropout, then a linear layer to the "
+                             "latent space, from a frame's standardised [identity, expression] vector to the VAE encoder's "
+                             "latent mean of its map; loss: the L2 distance. Adam; a checkpoint each epoch.")
+                        .input(kVae, "the trained VAE (its encoder gives the targets)")
+                        .input(kFrames, "fitted training frames (identity and expression vectors)")
+                        .input(kMaps, "their wrinkle maps, in the same order")
+                        .input(kCalibration,
+                               "held-out fitted frames of the same people (the test split): the novelty limits widen where needed so "
+                               "that at most 1% of them warns")
+                        .output(kModel, "the trained WEN")
+                        .output(kMetrics,
+                                "wen_train_loss, wen_samples_per_second, wen_epochs; novelty_identity_limit, novelty_expression_limit "
+                                "and, with calibration frames, calibration_frames and calibration_warned_before (their share above "
+                                "the training's own limits); with ranks also wen_allreduce_share and per rank R wen_rankR_epoch_seconds, "
+                                "wen_rankR_allreduce_share")
+                        .output(kHistory,
+                                "per epoch (the ensemble's members one after another): epoch, loss "
+                                "(training curves)");
     age_input_params().declare(wen_training_params().declare(spec));
     return spec.ranks_param("ranks", kTrainingRanksDoc, 256);
   }
@@ -230,7 +232,7 @@ class TrainWenNode final : public Node {
     m->set("wen_train_loss", v->wen.history.back().loss);
     m->set("wen_samples_per_second", TrainingProgress::mean_throughput(v->wen.history));
     m->set("wen_epochs", double(v->wen.history.size()));
-    if (o.parallel.ranks > 1) m->set("wen_allreduce_share", TrainingProgress::communication_share(v->wen.history));
+    TrainingProgress::set_rank_metrics(*m, "wen", v->wen.history);
     ctx.log().info(v->summary());
     ctx.out(kHistory, TrainingProgress::history_table(v->wen.history, false));
     ctx.out(kModel, std::move(v));

@@ -1,23 +1,47 @@
 #include "nodes/stages/learning/rank_group.h"
 
+#include <chrono>
+#include <filesystem>
 #include <fmt/format.h>
+#include <functional>
+#include <stdexcept>
 #include <torch/csrc/distributed/c10d/FileStore.hpp>
 #include <torch/csrc/distributed/c10d/ProcessGroupGloo.hpp>
-
-#include <chrono>
-#include <stdexcept>
+#include <unistd.h>
 
 namespace furrow {
 
 struct RankGroup::Impl {
+  c10::intrusive_ptr<c10d::FileStore> store;
   c10::intrusive_ptr<c10d::ProcessGroupGloo> group;
+  // Ranks that all run on one machine sum through shared memory (made at
+  // the first sum, when the gradients' size is known); null otherwise.
+  bool one_machine = false;
+  std::filesystem::path shared_file;
+  std::unique_ptr<SharedMemorySum> shared;
 };
+
+namespace {
+std::string host_name() {
+  char buf[256] = {};
+  return gethostname(buf, sizeof buf - 1) == 0 ? buf : "?";
+}
+// Where the ranks of one machine share their gradients: memory (/dev/shm)
+// where there is such a folder, else beside the rendezvous.
+std::filesystem::path shared_file_for(const std::string& rendezvous) {
+  std::error_code ec;
+  if (std::filesystem::is_directory("/dev/shm", ec))
+    return fmt::format("/dev/shm/furrow-ranks-{:016x}", std::hash<std::string>()(std::filesystem::absolute(rendezvous).string()));
+  return rendezvous + ".sum";
+}
+}  // namespace
 
 RankGroup::RankGroup(const DataParallel& p) : impl_(std::make_unique<Impl>()), rank_(p.rank), ranks_(p.ranks) {
   if (p.ranks < 1 || p.rank < 0 || p.rank >= p.ranks)
     throw std::invalid_argument(fmt::format("rank {} of {}: a rank is 0 .. ranks - 1", p.rank, p.ranks));
   if (p.rendezvous.empty()) throw std::invalid_argument("a data-parallel training needs a rendezvous file every rank can reach");
   auto store = c10::make_intrusive<c10d::FileStore>(p.rendezvous, p.ranks);
+  impl_->store = store;
   auto options = c10d::ProcessGroupGloo::Options::create(std::chrono::milliseconds(int64_t(p.timeout_seconds) * 1000));
   options->devices.push_back(c10d::ProcessGroupGloo::createDeviceForHostname(p.host));
   options->threads = 1;  // one all-reduce at a time: the batch's
@@ -26,6 +50,30 @@ RankGroup::RankGroup(const DataParallel& p) : impl_(std::make_unique<Impl>()), r
   } catch (const std::exception& e) {
     throw std::runtime_error(fmt::format("rank {} of {} could not join the others through {}: {}", p.rank, p.ranks, p.rendezvous, e.what()));
   }
+  // Every rank's host through the store: one machine's ranks share memory.
+  const std::string mine = host_name();
+  store->set(fmt::format("host/{}", p.rank), std::vector<uint8_t>(mine.begin(), mine.end()));
+  impl_->one_machine = true;
+  for (int r = 0; r < p.ranks; ++r) {
+    const std::vector<uint8_t> h = store->get(fmt::format("host/{}", r));
+    impl_->one_machine = impl_->one_machine && std::string(h.begin(), h.end()) == mine;
+  }
+  impl_->shared_file = shared_file_for(p.rendezvous);
+  timeout_seconds_ = p.timeout_seconds;
+}
+
+bool RankGroup::shares_memory() const { return impl_->one_machine; }
+
+void RankGroup::open_shared(size_t n, size_t terms) {
+  std::error_code ec;
+  if (rank_ == 0) {
+    std::filesystem::remove(impl_->shared_file, ec);  // a crashed training's
+    impl_->shared = std::make_unique<SharedMemorySum>(impl_->shared_file, 0, ranks_, n, terms, true, timeout_seconds_);
+  }
+  impl_->group->barrier()->wait();
+  if (rank_ != 0) impl_->shared = std::make_unique<SharedMemorySum>(impl_->shared_file, rank_, ranks_, n, terms, false, timeout_seconds_);
+  impl_->group->barrier()->wait();
+  if (rank_ == 0) std::filesystem::remove(impl_->shared_file, ec);  // mapped by all: the name is no longer needed
 }
 
 RankGroup::~RankGroup() = default;
@@ -40,6 +88,26 @@ void RankGroup::sum_gradients(torch::nn::Module& net, double weight, std::vector
       grads.push_back(p.grad());
       n += p.grad().numel();
     }
+  if (impl_->one_machine) {
+    if (!impl_->shared) open_shared(size_t(n) - terms.size(), terms.size());
+    float* slot = impl_->shared->slot();
+    int64_t at = 0;
+    for (auto& g : grads) {
+      if (g.scalar_type() != torch::kFloat) throw std::logic_error("a data-parallel gradient that is not float32");
+      torch::Tensor dst = torch::from_blob(slot + at, {g.numel()}, torch::kFloat);
+      torch::mul_out(dst, g.reshape({-1}), weight);
+      at += g.numel();
+    }
+    for (double& t : terms) t *= weight;
+    const float* sum = impl_->shared->sum(terms);
+    at = 0;
+    for (auto& g : grads) {
+      g.copy_(torch::from_blob(const_cast<float*>(sum) + at, g.sizes(), torch::kFloat));
+      at += g.numel();
+    }
+    communication_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return;
+  }
   // One buffer: one all-reduce a batch, not one per tensor.
   torch::Tensor flat = torch::empty({n}, torch::kFloat64);
   int64_t at = 0;

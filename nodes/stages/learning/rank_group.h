@@ -1,12 +1,13 @@
 #pragma once
 // The ranks of a data-parallel training (internal: libtorch's c10d over
-// Gloo): joined once through a FileStore, then one all-reduce per batch of
-// every gradient and the batch's loss terms in a single flat buffer.
+// Gloo): joined once through a FileStore, then one sum per batch of every
+// gradient and the batch's loss terms: through shared memory when every
+// rank runs on one machine, else one Gloo all-reduce of a flat buffer.
+#include <memory>
 #include <torch/torch.h>
 
-#include <memory>
-
 #include "nodes/stages/learning/data_parallel.h"
+#include "nodes/stages/learning/shared_memory_sum.h"
 
 namespace furrow {
 
@@ -38,11 +39,16 @@ class RankGroup {
   std::vector<double> gather(const std::vector<double>& mine);
   // Seconds spent in the gradient all-reduce since the last call.
   double take_communication_seconds();
+  // Whether every rank runs on this machine: the gradients are then summed
+  // through shared memory (SharedMemorySum), not Gloo's TCP.
+  bool shares_memory() const;
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  int rank_ = 0, ranks_ = 1;
+  // Rank 0 makes the shared memory, the others open it, then its name goes.
+  void open_shared(size_t n, size_t terms);
+  int rank_ = 0, ranks_ = 1, timeout_seconds_ = 600;
   double communication_seconds_ = 0;
 };
 
