@@ -51,7 +51,7 @@ inline VaeTrainOptions tiny_vae(int size) {
 // ranks share evenly, a few epochs.
 inline VaeTrainOptions two_rank_vae() {
   VaeTrainOptions o = tiny_vae(16);
-  o.arch.dropout = 0;
+  o.arch.dropout = 0.2;  // drawn for the whole batch on every rank
   o.batch = 6;
   o.epochs = 4;
   return o;
@@ -85,7 +85,7 @@ inline WenTrainOptions small_wen() {
 // identity noise on two inputs (drawn per whole batch), no dropout.
 inline WenTrainOptions two_rank_wen() {
   WenTrainOptions o = small_wen();
-  o.arch.dropout = 0;
+  o.arch.dropout = 0.2;
   o.epochs = 10;
   o.input_noise = 0.5;
   o.noisy_inputs = 2;

@@ -698,13 +698,13 @@ TEST(LearningModule, LoadsWhenACacheEntryOfItsTypeIsRead) {
   EXPECT_EQ(r.loaded_modules(), std::vector<std::string>{"learning"});
 }
 
-// Two processes training data-parallel (c10d over Gloo, through a
-// FileStore), each on half of every batch: both end with the same weights,
-// bit for bit, and their loss curve is the one process's on the same
-// batches but for the order of floating-point sums and batch norm's
-// statistics, which each rank takes over its half: measured, the VAE's
-// epochs within 5% of the one process's; bounded here at 10%. Batch norm's
-// running statistics are the ranks' mean after every epoch.
+// Two processes training data-parallel, each on half of every batch: both
+// end with the same weights, bit for bit, and their loss curve is the one
+// process's on the same batches but for the order of floating-point sums.
+// Batch norm takes the whole batch's statistics (SharedBatchNorm), dropout
+// and the VAE's noise are drawn for the whole batch and each rank takes its
+// rows, so nothing else differs: measured, every epoch's loss within 1e-7
+// of one process's (relative), with dropout on; bounded here at 1e-4.
 std::vector<double> two_ranks(const std::string& what, const TempDir& d) {
   const fs::path out = d.path / what;
   const std::string store = (d.path / (what + ".store")).string();
@@ -727,34 +727,24 @@ void expect_close(const std::vector<double>& ranked, const std::vector<EpochStat
   ASSERT_EQ(ranked.size(), alone.size());
   for (size_t e = 0; e < ranked.size(); ++e) {
     EXPECT_NEAR(ranked[e], alone[e].loss, tolerance * alone[e].loss) << what << " epoch " << e + 1;
-    std::printf("%s epoch %zu: 2 ranks %.6g, alone %.6g (ratio %.5f)\n", what, e + 1, ranked[e], alone[e].loss, ranked[e] / alone[e].loss);
+    std::printf("%s epoch %zu: 2 ranks %.9g, alone %.9g (relative difference %.2g)\n", what, e + 1, ranked[e], alone[e].loss,
+                std::abs(ranked[e] / alone[e].loss - 1));
   }
-  EXPECT_LT(ranked.back(), ranked.front()) << what;  // and it learns
+  EXPECT_LT(ranked.back(), 0.99 * ranked.front()) << what;  // and it learns
 }
 
-TEST(DataParallel, TwoRanksTrainTheVaeOneProcessTrainsOnTheSameBatches) {
+TEST(DataParallel, TwoRanksTrainTheVaeAsOneProcessOnTheWholeBatchButForFloatingPointOrder) {
   TempDir d;
   const std::vector<double> ranked = two_ranks("vae", d);
-  expect_close(ranked, train_vae(stripe_maps(12, 16, 3), test::two_rank_vae()).history, 0.1, "vae");
+  expect_close(ranked, train_vae(stripe_maps(12, 16, 3), test::two_rank_vae()).history, 1e-4, "vae");
 }
 
-// The WEN on two ranks: the same weights on both, and it learns; its loss
-// runs above one process's (measured: 1.01 of it after the first epoch,
-// 1.33 after the tenth), which we put down to batch norm over each rank's 6
-// samples instead of 12 (the gradient sum itself is exact: the test below),
-// so the test bounds nothing there yet: synchronised batch statistics are
-// what would close it.
-TEST(DataParallel, TwoRanksTrainTheWenToOneModel) {
+TEST(DataParallel, TwoRanksTrainTheWenAsOneProcessOnTheWholeBatchButForFloatingPointOrder) {
   TempDir d;
   const std::vector<double> ranked = two_ranks("wen", d);
   Eigen::MatrixXf x, z;
   test::linear_wen_data(x, z);
-  const TrainedWen alone = train_wen(x, z, test::two_rank_wen());
-  ASSERT_EQ(ranked.size(), alone.history.size());
-  for (size_t e = 0; e < ranked.size(); ++e)
-    std::printf("wen epoch %zu: 2 ranks %.6g, alone %.6g (ratio %.5f)\n", e + 1, ranked[e], alone.history[e].loss,
-                ranked[e] / alone.history[e].loss);
-  EXPECT_LT(ranked.back(), 0.7 * ranked.front());
+  expect_close(ranked, train_wen(x, z, test::two_rank_wen()).history, 1e-4, "wen");
 }
 
 // The sum itself, on a network without batch norm: two ranks (threads here,

@@ -7,6 +7,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sstream>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
@@ -32,6 +33,14 @@ fs::path find_file(const fs::path& root, const std::string& name) {
   return {};
 }
 
+// The vae node's key in `furrow explain --keys` ("KEY  vae  status").
+std::string vae_key(const std::string& explain) {
+  std::istringstream lines(explain);
+  for (std::string line; std::getline(lines, line);)
+    if (line.size() > 36 && line.compare(32, 6, "  vae ") == 0) return line.substr(0, 32);
+  return "";
+}
+
 }  // namespace
 
 TEST(Ranks, TwoRanksOfVaeTrainGiveOneModelOnEveryRunAndSayWhereTheyRan) {
@@ -49,11 +58,17 @@ TEST(Ranks, TwoRanksOfVaeTrainGiveOneModelOnEveryRunAndSayWhereTheyRan) {
   const double share = read_json(d.path / "A" / "metrics.json")["vae_allreduce_share"];
   EXPECT_GT(share, 0);
   EXPECT_LT(share, 1);
-  // One process: another model (batch norm over each rank's share), a key of its own.
+  // One process: the same training but for floating-point order (the
+  // whole batch's statistics and draws on every rank), under a key of its own.
   const auto one = sh("run g.yaml --cache c1 --out O --jobs 2", d.path);
   ASSERT_EQ(one.code, 0) << one.out;
-  EXPECT_NE(read_text(d.path / "A" / "model.weights"), read_text(d.path / "O" / "model.weights"));
-  EXPECT_FALSE(read_json(d.path / "O" / "metrics.json").contains("vae_allreduce_share"));
+  const auto ranked = read_json(d.path / "A" / "metrics.json"), alone = read_json(d.path / "O" / "metrics.json");
+  EXPECT_NEAR(ranked["vae_train_loss"].get<double>(), alone["vae_train_loss"].get<double>(), 1e-4 * alone["vae_train_loss"].get<double>());
+  EXPECT_FALSE(alone.contains("vae_allreduce_share"));
+  const std::string key = vae_key(sh("explain g.yaml --keys", d.path).out),
+                    ranked_key = vae_key(sh("explain g.yaml --keys --set ranks=2", d.path).out);
+  EXPECT_EQ(key.size(), 32u);
+  EXPECT_NE(key, ranked_key);
 }
 
 TEST(Ranks, AKilledRankFailsTheNodeNamingItAndTheRerunResumesToTheUninterruptedModel) {

@@ -30,9 +30,9 @@ inline int training_threads(const ComputeContext& ctx, int requested) { return r
 inline constexpr const char* kTrainingRanksDoc =
     "processes that train together, data-parallel: each takes its share of every batch, the gradients are summed "
     "(through shared memory on one machine, c10d's Gloo all-reduce across machines) and every rank keeps one model. "
-    "Here: child processes sharing --jobs; under --executor slurm: the job's tasks, placed by Slurm. The model differs "
-    "from one process's by batch norm and dropout over each share and floating-point order; the same rank count gives "
-    "the same model (docs/cluster.md: Training on several processes)";
+    "Here: child processes sharing --jobs; under --executor slurm: the job's tasks, placed by Slurm. Batch norm takes "
+    "the whole batch's statistics and dropout the whole batch's masks, so the model is one process's but for "
+    "floating-point order (docs/cluster.md: Training on several processes)";
 
 // The data-parallel part of a training's options for this call: alone, or
 // rank r of the node's ranks (ComputeContext::rank_info).

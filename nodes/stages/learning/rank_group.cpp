@@ -19,6 +19,9 @@ struct RankGroup::Impl {
   bool one_machine = false;
   std::filesystem::path shared_file;
   std::unique_ptr<SharedMemorySum> shared;
+  // The same for sum()'s few numbers (batch norm's per-channel sums): no
+  // vector, room for the most channels a layer may have.
+  std::unique_ptr<SharedMemorySum> small;
 };
 
 namespace {
@@ -64,16 +67,18 @@ RankGroup::RankGroup(const DataParallel& p) : impl_(std::make_unique<Impl>()), r
 
 bool RankGroup::shares_memory() const { return impl_->one_machine; }
 
-void RankGroup::open_shared(size_t n, size_t terms) {
+std::unique_ptr<SharedMemorySum> RankGroup::open_shared(const std::filesystem::path& file, size_t n, size_t terms) {
   std::error_code ec;
+  std::unique_ptr<SharedMemorySum> sum;
   if (rank_ == 0) {
-    std::filesystem::remove(impl_->shared_file, ec);  // a crashed training's
-    impl_->shared = std::make_unique<SharedMemorySum>(impl_->shared_file, 0, ranks_, n, terms, true, timeout_seconds_);
+    std::filesystem::remove(file, ec);  // a crashed training's
+    sum = std::make_unique<SharedMemorySum>(file, 0, ranks_, n, terms, true, timeout_seconds_);
   }
   impl_->group->barrier()->wait();
-  if (rank_ != 0) impl_->shared = std::make_unique<SharedMemorySum>(impl_->shared_file, rank_, ranks_, n, terms, false, timeout_seconds_);
+  if (rank_ != 0) sum = std::make_unique<SharedMemorySum>(file, rank_, ranks_, n, terms, false, timeout_seconds_);
   impl_->group->barrier()->wait();
-  if (rank_ == 0) std::filesystem::remove(impl_->shared_file, ec);  // mapped by all: the name is no longer needed
+  if (rank_ == 0) std::filesystem::remove(file, ec);  // mapped by all: the name is no longer needed
+  return sum;
 }
 
 RankGroup::~RankGroup() = default;
@@ -89,7 +94,7 @@ void RankGroup::sum_gradients(torch::nn::Module& net, double weight, std::vector
       n += p.grad().numel();
     }
   if (impl_->one_machine) {
-    if (!impl_->shared) open_shared(size_t(n) - terms.size(), terms.size());
+    if (!impl_->shared) impl_->shared = open_shared(impl_->shared_file, size_t(n) - terms.size(), terms.size());
     float* slot = impl_->shared->slot();
     int64_t at = 0;
     for (auto& g : grads) {
@@ -138,6 +143,19 @@ void RankGroup::broadcast(at::Generator& rng) {
   std::vector<torch::Tensor> io{rng.get_state().contiguous()};
   impl_->group->broadcast(io)->wait();
   rng.set_state(io[0]);
+}
+
+void RankGroup::sum(std::vector<double>& values) {
+  constexpr size_t kMost = 2 * 4096 + 1;  // vae.train's max_channels at most, twice, and a count; more: Gloo
+  if (impl_->one_machine && values.size() <= kMost) {
+    if (!impl_->small) impl_->small = open_shared(impl_->shared_file.string() + ".small", 0, kMost);
+    impl_->small->sum(values);
+    return;
+  }
+  torch::Tensor t = torch::tensor(values, torch::kFloat64);
+  std::vector<torch::Tensor> io{t};
+  impl_->group->allreduce(io)->wait();
+  std::copy(t.data_ptr<double>(), t.data_ptr<double>() + t.numel(), values.begin());
 }
 
 std::vector<double> RankGroup::gather(const std::vector<double>& mine) {

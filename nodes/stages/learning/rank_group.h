@@ -3,6 +3,7 @@
 // Gloo): joined once through a FileStore, then one sum per batch of every
 // gradient and the batch's loss terms: through shared memory when every
 // rank runs on one machine, else one Gloo all-reduce of a flat buffer.
+#include <filesystem>
 #include <memory>
 #include <torch/torch.h>
 
@@ -35,6 +36,9 @@ class RankGroup {
   // its own share, so the generators part; rank 0's alone is checkpointed,
   // and a run resumed from it must go on as the uninterrupted one did.
   void broadcast(at::Generator& rng);
+  // `values` replaced by their sums over the ranks (a few numbers: batch
+  // norm's per-channel sums, SharedBatchNorm).
+  void sum(std::vector<double>& values);
   // Every rank's `mine` (the same length on each), rank after rank.
   std::vector<double> gather(const std::vector<double>& mine);
   // Seconds spent in the gradient all-reduce since the last call.
@@ -47,7 +51,7 @@ class RankGroup {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   // Rank 0 makes the shared memory, the others open it, then its name goes.
-  void open_shared(size_t n, size_t terms);
+  std::unique_ptr<SharedMemorySum> open_shared(const std::filesystem::path& file, size_t n, size_t terms);
   int rank_ = 0, ranks_ = 1, timeout_seconds_ = 600;
   double communication_seconds_ = 0;
 };

@@ -104,12 +104,13 @@ void SharedMemorySum::wait_all(uint32_t* counter, uint32_t target) const {
 }
 
 const float* SharedMemorySum::sum(std::vector<double>& terms) {
-  if (terms.size() != terms_) throw std::invalid_argument("a shared-memory sum of another number of terms than it was made for");
+  if (terms.size() > terms_) throw std::invalid_argument("a shared-memory sum of more terms than it was made for");
+  const size_t k = terms.size();  // the same on every rank, at most terms_
   char* b = buffer(step_);
   float* slots = reinterpret_cast<float*>(b);
   float* result = slots + size_t(ranks_) * n_;
   double* slot_terms = reinterpret_cast<double*>(result + n_);
-  std::memcpy(slot_terms + size_t(rank_) * terms_, terms.data(), terms_ * sizeof(double));
+  std::memcpy(slot_terms + size_t(rank_) * terms_, terms.data(), k * sizeof(double));
   const uint32_t target = uint32_t((step_ + 1) * uint64_t(ranks_));
   arrive(&header_->written);
   wait_all(&header_->written, target);
@@ -120,7 +121,7 @@ const float* SharedMemorySum::sum(std::vector<double>& terms) {
     for (int r = 1; r < ranks_; ++r) s += slots[size_t(r) * n_ + i];
     result[i] = s;
   }
-  for (size_t j = 0; j < terms_; ++j) {
+  for (size_t j = 0; j < k; ++j) {
     double s = slot_terms[j];
     for (int r = 1; r < ranks_; ++r) s += slot_terms[size_t(r) * terms_ + j];
     terms[j] = s;

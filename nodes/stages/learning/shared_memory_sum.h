@@ -36,7 +36,8 @@ class SharedMemorySum {
 
   // This rank's slot for the next sum: n floats to write its vector into.
   float* slot();
-  // Waits for every rank's slot, sums them (and `terms`, in place) and
+  // Waits for every rank's slot, sums them (and `terms`, in place: at most
+  // the count it was made for, the same on every rank) and
   // gives the n sums, valid until the call after next. The ranks call it
   // equally often. Throws when a rank's process is gone or the timeout passes.
   const float* sum(std::vector<double>& terms);

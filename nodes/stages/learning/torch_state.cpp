@@ -1,14 +1,13 @@
 #include "nodes/stages/learning/torch_state.h"
 
-#include <mutex>
-
-#include <fmt/format.h>
-
-#include <dlfcn.h>
-
 #include <cmath>
 #include <cstring>
+#include <dlfcn.h>
+#include <fmt/format.h>
+#include <mutex>
 #include <sstream>
+
+#include "nodes/stages/learning/whole_batch.h"
 
 namespace furrow {
 
@@ -99,6 +98,10 @@ at::Generator training_generator(uint64_t seed) { return at::detail::createCPUGe
 
 torch::Tensor SeededDropoutImpl::forward(const torch::Tensor& x) {
   if (!is_training() || p_ <= 0) return x;
+  if (current_whole_batch()) {  // with ranks: the whole batch's masks, this rank's rows
+    const auto keep = this_ranks_rows(torch::empty(whole_batch_shape(x.sizes()), x.options()).bernoulli_(1 - p_, generator_), x.size(0));
+    return x * keep / (1 - p_);
+  }
   const auto keep = torch::empty_like(x).bernoulli_(1 - p_, generator_);
   return x * keep / (1 - p_);
 }

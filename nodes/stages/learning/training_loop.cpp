@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <numeric>
+#include <optional>
+
+#include "nodes/stages/learning/whole_batch.h"
 
 namespace furrow {
 
@@ -42,6 +45,10 @@ void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim:
         if (std::vector<int64_t> next = samples_of(b + 1); !next.empty()) o.next_batch(share_of(next));
       const std::vector<int64_t> mine = share_of(batch);
       const BatchShare share{int64_t(batch.size()), range_of(batch).first};
+      // With ranks the layers see the whole batch (batch norm's statistics,
+      // per-sample draws) through the forward and the backward pass.
+      std::optional<WholeBatchScope> whole;
+      if (o.group) whole.emplace(WholeBatch{share.batch, share.first, double(mine.size()) / double(batch.size()), o.group});
       const BatchLoss l = loss_of(torch::tensor(mine), double(epoch - 1) + double(b) / double(batches), share);
       std::vector<double> terms{l.total.item<double>(), l.recon, l.kl};
       if (o.group) {  // the whole batch's loss, checked on every rank alike

@@ -1,7 +1,9 @@
 #include "nodes/stages/learning/vae_network.h"
 
 #include "nodes/stages/learning/adjoint_transposed_conv.h"
+#include "nodes/stages/learning/shared_batch_norm.h"
 #include "nodes/stages/learning/vae_training.h"
+#include "nodes/stages/learning/whole_batch.h"
 
 namespace furrow {
 
@@ -10,7 +12,7 @@ namespace nn = torch::nn;
 namespace {
 // BN, LeakyReLU(0.2), dropout: what follows every layer but the last (Fig. 3).
 void add_post(nn::Sequential& s, int channels, double dropout, const at::Generator& rng) {
-  s->push_back(nn::BatchNorm2d(channels));
+  s->push_back(SharedBatchNorm(channels));  // nn::BatchNorm2d alone; the whole batch's with ranks
   s->push_back(nn::LeakyReLU(nn::LeakyReLUOptions().negative_slope(0.2).inplace(true)));  // on batch norm's fresh output
   if (dropout > 0) s->push_back(SeededDropout(dropout, rng));
 }
@@ -145,7 +147,12 @@ torch::Tensor VaeNetImpl::decode(const torch::Tensor& z) {
 VaeOutput VaeNetImpl::forward(const torch::Tensor& x) {
   auto [mu, logvar] = encode(x);
   torch::Tensor z = mu;
-  if (is_training()) z = mu + torch::exp(0.5 * logvar) * torch::randn(mu.sizes(), rng_, mu.options());
+  // With ranks the noise is drawn for the whole batch and this rank's rows
+  // taken (WholeBatchScope): one process's draws.
+  if (is_training() && current_whole_batch())
+    z = mu + torch::exp(0.5 * logvar) * this_ranks_rows(torch::randn(whole_batch_shape(mu.sizes()), rng_, mu.options()), mu.size(0));
+  else if (is_training())
+    z = mu + torch::exp(0.5 * logvar) * torch::randn(mu.sizes(), rng_, mu.options());
   return {decode(z), mu, logvar};
 }
 

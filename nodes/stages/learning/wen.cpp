@@ -1,12 +1,12 @@
 // train_wen / wen_predict: the WEN (Eq. 10) as a libtorch MLP.
 #include "nodes/stages/learning/wen.h"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <cmath>
+#include <fmt/format.h>
 
 #include "nodes/stages/learning/fused_adam.h"
+#include "nodes/stages/learning/shared_batch_norm.h"
 #include "nodes/stages/learning/torch_state.h"
 #include "nodes/stages/learning/training_loop.h"
 
@@ -25,7 +25,7 @@ class WenNetImpl : public nn::Module {
     int in = a.inputs;
     for (int l = 0; l < a.layers; ++l) {
       body_->push_back(nn::Linear(in, a.hidden));
-      body_->push_back(nn::BatchNorm1d(a.hidden));
+      body_->push_back(SharedBatchNorm(a.hidden));  // nn::BatchNorm1d alone; the whole batch's with ranks
       body_->push_back(nn::LeakyReLU(nn::LeakyReLUOptions().negative_slope(0.2)));
       if (a.dropout > 0) body_->push_back(SeededDropout(a.dropout, rng));
       in = a.hidden;
