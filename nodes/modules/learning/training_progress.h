@@ -6,6 +6,7 @@
 #include <string>
 #include <unistd.h>
 
+#include "base/io/free_cores.h"
 #include "graph/api/node.h"
 #include "graph/api/types/metrics.h"
 #include "nodes/stages/learning/data_parallel.h"
@@ -45,6 +46,24 @@ inline DataParallel data_parallel_of(const ComputeContext& ctx) {
     if (gethostname(host, sizeof host - 1) == 0) p.host = host;
   }
   return p;
+}
+
+// Warns, before a training starts, when its intra-op threads (on each of
+// its ranks on this machine) are more than the cores nobody uses: every
+// operation then waits at its end for the thread that shares a core
+// (measured: 2 threads with one of 2 cores busy, 0.35× their idle rate;
+// ranks of 1 thread do not: 2 ranks with one core busy train at about one
+// thread's idle rate). Only rank 0 looks, once, and nothing changes: the
+// thread count decides the bits of the model, so it stays what the graph says.
+inline void warn_if_cores_are_busy(ComputeContext& ctx, int threads, const DataParallel& p) {
+  if (p.rank != 0 || threads < 2) return;
+  const int wanted = threads * (p.host == "127.0.0.1" ? p.ranks : 1);
+  const double free = free_cores(0.2);
+  if (free + 0.5 < wanted)
+    ctx.log().warn(
+        fmt::format("{} training threads but about {:.1f} cores free: each operation waits for the slowest "
+                    "thread; on this machine now one thread trains faster ({})",
+                    wanted, free, ctx.set_advice("threads", "1")));
 }
 
 class TrainingProgress {

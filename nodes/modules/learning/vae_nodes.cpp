@@ -98,6 +98,7 @@ class TrainVaeNode final : public Node {
     o.arch.size = train.size();
     o.threads = training_threads(ctx, o.threads);
     o.parallel = data_parallel_of(ctx);
+    warn_if_cores_are_busy(ctx, o.threads, o.parallel);
     ctx.log().info(fmt::format("{} maps of {}×{}, {} loss, {} epochs, batch {}", train.count(), train.size(), train.size(), o.loss,
                                o.epochs, o.batch));
     TrainingProgress progress(ctx, "VAE", o.epochs);

@@ -210,6 +210,7 @@ class TrainWenNode final : public Node {
     WenTrainOptions o = wen_training_params().read(p);
     o.threads = training_threads(ctx, o.threads);
     o.parallel = data_parallel_of(ctx);
+    warn_if_cores_are_busy(ctx, o.threads, o.parallel);
     o.noisy_inputs = frames->size() ? int(frames->item<FaceFrameValue>(0)->fit_identity.size()) : 0;
     ctx.log().info(fmt::format("{} samples, {} features{} -> {} latent, {} epochs, batch {}", x.rows(), x.cols(),
                                recipe.age ? " (age among them)" : "", z.cols(), o.epochs, o.batch));
