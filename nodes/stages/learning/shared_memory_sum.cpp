@@ -114,17 +114,24 @@ const float* SharedMemorySum::sum(std::vector<double>& terms) {
   const uint32_t target = uint32_t((step_ + 1) * uint64_t(ranks_));
   arrive(&header_->written);
   wait_all(&header_->written, target);
+  for (size_t j = 0; j < k; ++j) {
+    double s = slot_terms[j];
+    for (int r = 1; r < ranks_; ++r) s += slot_terms[size_t(r) * terms_ + j];
+    terms[j] = s;
+  }
+  // No vector (a few numbers only): every rank summed them itself, and one
+  // wait is enough: a rank writes this buffer again two sums later, after
+  // every rank has arrived at the next one, so after each has read this.
+  if (n_ == 0) {
+    ++step_;
+    return result;
+  }
   // This rank's part of every element, in rank order: the same bits whoever sums.
   const size_t lo = n_ * size_t(rank_) / size_t(ranks_), hi = n_ * size_t(rank_ + 1) / size_t(ranks_);
   for (size_t i = lo; i < hi; ++i) {
     float s = slots[i];
     for (int r = 1; r < ranks_; ++r) s += slots[size_t(r) * n_ + i];
     result[i] = s;
-  }
-  for (size_t j = 0; j < k; ++j) {
-    double s = slot_terms[j];
-    for (int r = 1; r < ranks_; ++r) s += slot_terms[size_t(r) * terms_ + j];
-    terms[j] = s;
   }
   arrive(&header_->summed);
   wait_all(&header_->summed, target);
