@@ -8,6 +8,7 @@
 //   furrow-bench-learning [threads]
 //   furrow-bench-learning --ranks                   the `ranks:` and `busy:` lines alone
 //   furrow-bench-learning --ranks-line vae SIZE BATCH | wen BATCH   one `ranks:` line
+//   furrow-bench-learning --busy-line SIZE          one `busy:` line
 //   furrow-bench-learning --vae-rate SIZE THREADS [BATCH]   one VAE figure, maps/s (bench/vae_vs_pytorch.py)
 //   furrow-bench-learning --vae-parameters SIZE     the default VAE's parameter count at that size
 #include <algorithm>
@@ -184,8 +185,8 @@ void print_ranks_lines() {
 // With one core busy (a spinning process of the bench's own): one process
 // × 1 thread and 2 ranks × 1 thread, each against the 1-thread idle rate.
 // The default trains on one thread (kTrainingThreadsDoc) for this case.
-void print_busy_lines() {
-  for (const char* size : {"128", "256"}) {
+void print_busy_line(const char* size) {
+  {
     const std::vector<std::string> what{"vae", size, "48"};
     const double idle = last_epoch_rate(train_as_rank(what, DataParallel{}));
     double alone = 0, ranked = 0;
@@ -200,6 +201,9 @@ void print_busy_lines() {
         size, idle, alone / idle, alone, ranked / idle, ranked);
     std::fflush(stdout);
   }
+}
+void print_busy_lines() {
+  for (const char* size : {"128", "256"}) print_busy_line(size);
 }
 
 }  // namespace
@@ -220,6 +224,10 @@ int main(int argc, char** argv) {
     std::string name;
     for (auto& w : what) name += (name.empty() ? "" : " ") + w;
     print_ranks_line(what, name);
+    return 0;
+  }
+  if (argc == 3 && std::string(argv[1]) == "--busy-line") {  // one: SIZE
+    print_busy_line(argv[2]);
     return 0;
   }
   if (argc == 2 && std::string(argv[1]) == "--ranks") {  // the data-parallel lines alone
