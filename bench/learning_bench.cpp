@@ -186,21 +186,19 @@ void print_ranks_lines() {
 // × 1 thread and 2 ranks × 1 thread, each against the 1-thread idle rate.
 // The default trains on one thread (kTrainingThreadsDoc) for this case.
 void print_busy_line(const char* size) {
+  const std::vector<std::string> what{"vae", size, "48"};
+  const double idle = last_epoch_rate(train_as_rank(what, DataParallel{}));
+  double alone = 0, ranked = 0;
   {
-    const std::vector<std::string> what{"vae", size, "48"};
-    const double idle = last_epoch_rate(train_as_rank(what, DataParallel{}));
-    double alone = 0, ranked = 0;
-    {
-      BusyCore other;
-      alone = last_epoch_rate(train_as_rank(what, DataParallel{}));
-      ranked = ranked_rate(what, 2, nullptr);
-    }
-    std::printf(
-        "busy: vae %s² batch 48 with one core busy, against 1 thread idle (%.1f maps/s): 1 process x 1 thread %.2f (%.1f), "
-        "2 ranks x 1 thread %.2f (%.1f)\n",
-        size, idle, alone / idle, alone, ranked / idle, ranked);
-    std::fflush(stdout);
+    BusyCore other;
+    alone = last_epoch_rate(train_as_rank(what, DataParallel{}));
+    ranked = ranked_rate(what, 2, nullptr);
   }
+  std::printf(
+      "busy: vae %s² batch 48 with one core busy, against 1 thread idle (%.1f maps/s): 1 process x 1 thread %.2f (%.1f), "
+      "2 ranks x 1 thread %.2f (%.1f)\n",
+      size, idle, alone / idle, alone, ranked / idle, ranked);
+  std::fflush(stdout);
 }
 void print_busy_lines() {
   for (const char* size : {"128", "256"}) print_busy_line(size);

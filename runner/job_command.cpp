@@ -11,6 +11,7 @@
 #include <map>
 #include <unistd.h>
 
+#include "base/io/this_process.h"
 #include "graph/run/progress.h"
 #include "graph/run/rank_processes.h"
 #include "graph/run/scheduler.h"
@@ -31,11 +32,6 @@ std::string this_job_name() {
   const std::string array = env_or("SLURM_ARRAY_JOB_ID", ""), task = env_or("SLURM_ARRAY_TASK_ID", "");
   if (!array.empty() && !task.empty()) return array + "_" + task;
   return env_or("SLURM_JOB_ID", fmt::format("local_{}", ::getpid()));
-}
-std::string host_name() {
-  char buf[256] = {};
-  if (gethostname(buf, sizeof buf - 1) != 0) return "?";
-  return buf;
 }
 }  // namespace
 

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include "base/io/this_process.h"
 #include "graph/run/rank_task.h"
 #include "graph/run/rank_worker.h"
 #include "runner/cli.h"
@@ -13,9 +14,8 @@
 namespace furrow::cli {
 
 std::vector<std::string> rank_command(const Common& c) {
-  char exe[4096] = {};
-  const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
-  std::vector<std::string> argv{n > 0 ? std::string(exe, size_t(n)) : std::string("furrow"), "rank"};
+  const std::filesystem::path exe = this_executable();
+  std::vector<std::string> argv{exe.empty() ? std::string("furrow") : exe.string(), "rank"};
   for (auto& p : c.plugins) argv.insert(argv.end(), {"--plugin", std::filesystem::absolute(p).string()});
   return argv;
 }

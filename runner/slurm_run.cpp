@@ -4,19 +4,19 @@
 // the exported files), run.json adding each node's job ids, hosts and
 // seconds. A run folder whose submission still runs is attached to, not
 // submitted again.
-#include <fmt/format.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <climits>
 #include <cstdio>
 #include <filesystem>
+#include <fmt/format.h>
+#include <unistd.h>
 
-#include "graph/store/cache.h"
+#include "base/io/this_process.h"
 #include "graph/run/job_split.h"
 #include "graph/run/progress.h"
 #include "graph/run/run_record.h"
 #include "graph/run/scheduler.h"
+#include "graph/store/cache.h"
 #include "runner/cli.h"
 #include "runner/graph_setup.h"
 #include "runner/slurm_submit.h"
@@ -27,11 +27,10 @@ namespace fs = std::filesystem;
 namespace furrow::cli {
 
 namespace {
-fs::path this_executable() {
-  char buf[PATH_MAX] = {};
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) throw std::runtime_error("cannot find the furrow executable (/proc/self/exe)");
-  return fs::path(std::string(buf, size_t(n)));
+fs::path furrow_executable() {
+  const fs::path exe = this_executable();
+  if (exe.empty()) throw std::runtime_error("cannot find the furrow executable (/proc/self/exe)");
+  return exe;
 }
 
 // A submission into this folder whose jobs are still queued or running, and
@@ -105,7 +104,7 @@ int submit_or_attach(const Common& c, const RunArgs& a, const Plan& plan, const 
     reporter->message(false, "every node is cached: nothing to submit");
     return kGoOn;
   }
-  SubmitContext ctx{plan, c, a, this_executable(), fs::absolute(a.graph), cache.root(), out_dir, fs::current_path()};
+  SubmitContext ctx{plan, c, a, furrow_executable(), fs::absolute(a.graph), cache.root(), out_dir, fs::current_path()};
   try {
     sub = submit_jobs(ctx, jobs, slurm, g_interrupted);
   } catch (const std::exception& e) {

@@ -3,15 +3,16 @@
 #include <cstdlib>
 #include <unistd.h>
 
+#include "base/io/this_process.h"
+
 namespace furrow {
 
 void run_with_one_blas_thread(char** argv) {
   if (std::getenv("OPENBLAS_NUM_THREADS")) return;
   ::setenv("OPENBLAS_NUM_THREADS", "1", 1);
-  char exe[4096] = {};
-  const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
-  if (n <= 0) return;  // no /proc: go on with the pool
-  ::execv(exe, argv);  // returns only when it failed: go on as we are
+  const std::string exe = this_executable().string();
+  if (exe.empty()) return;     // no /proc: go on with the pool
+  ::execv(exe.c_str(), argv);  // returns only when it failed: go on as we are
 }
 
 }  // namespace furrow

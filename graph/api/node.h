@@ -132,6 +132,9 @@ class NodeSpec {
   const ParamSpec* find_param(const std::string& n) const;
   // The ranks param's name; empty for a node that computes in one process.
   const std::string& ranks_param() const { return ranks_param_; }
+  // The processes a node of this type with `params` computes in: its ranks
+  // param's value, 1 without one.
+  int ranks(const Params& params) const { return ranks_param_.empty() ? 1 : int(params.get_int(ranks_param_)); }
 
  private:
   std::string type_, version_, doc_;

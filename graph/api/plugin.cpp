@@ -1,15 +1,15 @@
 #include "graph/api/plugin.h"
-#include "graph/api/plugin_marker.h"
-
-#include <dlfcn.h>
-#include <unistd.h>
-
-#include <fmt/format.h>
 
 #include <cstdlib>
+#include <dlfcn.h>
+#include <fmt/format.h>
 #include <mutex>
 #include <set>
 #include <sstream>
+#include <unistd.h>
+
+#include "base/io/this_process.h"
+#include "graph/api/plugin_marker.h"
 
 namespace fs = std::filesystem;
 
@@ -20,11 +20,7 @@ std::mutex g_mu;
 std::vector<PluginInfo> g_loaded;
 std::set<std::string> g_files;
 
-fs::path self_exe_dir() {
-  std::error_code ec;
-  auto p = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? fs::path() : p.parent_path();
-}
+fs::path self_exe_dir() { return this_executable().parent_path(); }
 }  // namespace
 
 

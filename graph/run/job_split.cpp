@@ -8,14 +8,7 @@
 namespace furrow {
 
 namespace {
-bool same_resources(const NodeResources& a, const NodeResources& b) {
-  return a.cpus == b.cpus && a.mem == b.mem && a.time == b.time;
-}
-// The processes a node computes in: its ranks param's value (1 without one).
-int ranks_of(const PlanNode& pn) {
-  const std::string& param = pn.def->type->spec.ranks_param();
-  return param.empty() ? 1 : int(pn.def->params.get_int(param));
-}
+bool same_resources(const NodeResources& a, const NodeResources& b) { return a.cpus == b.cpus && a.mem == b.mem && a.time == b.time; }
 }  // namespace
 
 std::vector<JobSpec> split_into_jobs(const Plan& plan, const std::vector<bool>& pending,
@@ -36,7 +29,7 @@ std::vector<JobSpec> split_into_jobs(const Plan& plan, const std::vector<bool>& 
     for (size_t d : pn.deps)
       if (pending[d]) pending_deps.push_back(d);
 
-    const int ranks = ranks_of(pn);
+    const int ranks = pn.def->type->spec.ranks(pn.def->params);
     if (!pn.foreach () && opts.group_chains && pending_deps.size() == 1 && ranks == 1) {
       const size_t d = pending_deps[0];
       JobSpec& up = jobs[*job_of[d]];

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include "base/io/atomic_file.h"
+#include "base/io/this_process.h"
 #include "graph/api/registry.h"
 #include "graph/store/cache.h"
 
@@ -52,11 +53,6 @@ class RankContext final : public ComputeContext, public Progress, public Logger 
   std::map<std::string, ValuePtr> inputs_;
   const std::function<void(const std::string&)>& log_;
 };
-
-std::string host_name() {
-  char buf[256] = {};
-  return gethostname(buf, sizeof buf - 1) == 0 ? buf : "?";
-}
 }  // namespace
 
 void write_rank_placement(const std::filesystem::path& folder, int rank) {

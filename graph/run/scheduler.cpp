@@ -315,9 +315,7 @@ void Executor::check_whole_sequences(size_t i, const std::map<std::string, Value
 void Executor::compute_once(size_t i, const std::map<std::string, ValuePtr>& inputs) {
   const PlanNode& pn = plan_.nodes[i];
   Context ctx(*this, i, inputs, std::nullopt, pn.key);
-  const std::string& ranks_param = pn.def->type->spec.ranks_param();
-  const int ranks = ranks_param.empty() ? 1 : int(pn.def->params.get_int(ranks_param));
-  if (ranks > 1)
+  if (const int ranks = pn.def->type->spec.ranks(pn.def->params); ranks > 1)
     compute_ranked(i, ctx, ranks);
   else
     pn.def->type->make()->compute(ctx);

@@ -4,9 +4,9 @@
 // the checkpoint folder in the node's work area.
 #include <fmt/format.h>
 #include <string>
-#include <unistd.h>
 
 #include "base/io/free_cores.h"
+#include "base/io/this_process.h"
 #include "graph/api/node.h"
 #include "graph/api/types/metrics.h"
 #include "nodes/stages/learning/data_parallel.h"
@@ -41,10 +41,7 @@ inline DataParallel data_parallel_of(const ComputeContext& ctx) {
   const RankInfo r = ctx.rank_info();
   DataParallel p;
   p.ranks = r.ranks, p.rank = r.rank, p.rendezvous = r.rendezvous.string();
-  if (r.across_machines) {
-    char host[256] = {};
-    if (gethostname(host, sizeof host - 1) == 0) p.host = host;
-  }
+  if (r.across_machines) p.host = host_name();
   return p;
 }
 
@@ -57,7 +54,7 @@ inline DataParallel data_parallel_of(const ComputeContext& ctx) {
 // thread count decides the bits of the model, so it stays what the graph says.
 inline void warn_if_cores_are_busy(ComputeContext& ctx, int threads, const DataParallel& p) {
   if (p.rank != 0 || threads < 2) return;
-  const int wanted = threads * (p.host == "127.0.0.1" ? p.ranks : 1);
+  const int wanted = threads * (ctx.rank_info().across_machines ? 1 : p.ranks);  // the threads on this machine
   const double free = free_cores(0.2);
   if (free + 0.5 < wanted)
     ctx.log().warn(

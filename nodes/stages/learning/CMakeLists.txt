@@ -6,7 +6,7 @@ add_library(furrow_learning STATIC
   vae_options.cpp vae_network.cpp adjoint_transposed_conv.cpp fused_adam.cpp map_source.cpp map_encoding.cpp map_losses.cpp map_tensors.cpp torch_state.cpp training_loop.cpp rank_group.cpp shared_memory_sum.cpp shared_batch_norm.cpp whole_batch.cpp
   vae_training.cpp vae_inference.cpp wen.cpp evaluation.cpp principal_components.cpp input_novelty.cpp)
 target_include_directories(furrow_learning PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(furrow_learning PUBLIC Eigen3::Eigen PRIVATE ${TORCH_LIBRARIES} fmt::fmt ${CMAKE_DL_LIBS})
+target_link_libraries(furrow_learning PUBLIC Eigen3::Eigen PRIVATE furrow_io ${TORCH_LIBRARIES} fmt::fmt ${CMAKE_DL_LIBS})
 # Data-parallel training (rank_group.cpp): c10d's ProcessGroupGloo, declared
 # only with USE_C10D_GLOO, on Gloo's library (libgloo-dev's headers).
 find_library(GLOO_LIBRARY gloo REQUIRED)

@@ -9,10 +9,11 @@
 #include <torch/csrc/distributed/c10d/ProcessGroupGloo.hpp>
 #include <unistd.h>
 
+#include "base/io/this_process.h"
+
 namespace furrow {
 
 struct RankGroup::Impl {
-  c10::intrusive_ptr<c10d::FileStore> store;
   c10::intrusive_ptr<c10d::ProcessGroupGloo> group;
   // Ranks that all run on one machine sum through shared memory (made at
   // the first sum, when the gradients' size is known); null otherwise.
@@ -25,10 +26,6 @@ struct RankGroup::Impl {
 };
 
 namespace {
-std::string host_name() {
-  char buf[256] = {};
-  return gethostname(buf, sizeof buf - 1) == 0 ? buf : "?";
-}
 // Where the ranks of one machine share their gradients: memory (/dev/shm)
 // where there is such a folder, else beside the rendezvous.
 std::filesystem::path shared_file_for(const std::string& rendezvous) {
@@ -44,7 +41,6 @@ RankGroup::RankGroup(const DataParallel& p) : impl_(std::make_unique<Impl>()), r
     throw std::invalid_argument(fmt::format("rank {} of {}: a rank is 0 .. ranks - 1", p.rank, p.ranks));
   if (p.rendezvous.empty()) throw std::invalid_argument("a data-parallel training needs a rendezvous file every rank can reach");
   auto store = c10::make_intrusive<c10d::FileStore>(p.rendezvous, p.ranks);
-  impl_->store = store;
   auto options = c10d::ProcessGroupGloo::Options::create(std::chrono::milliseconds(int64_t(p.timeout_seconds) * 1000));
   options->devices.push_back(c10d::ProcessGroupGloo::createDeviceForHostname(p.host));
   options->threads = 1;  // one all-reduce at a time: the batch's
@@ -64,8 +60,6 @@ RankGroup::RankGroup(const DataParallel& p) : impl_(std::make_unique<Impl>()), r
   impl_->shared_file = shared_file_for(p.rendezvous);
   timeout_seconds_ = p.timeout_seconds;
 }
-
-bool RankGroup::shares_memory() const { return impl_->one_machine; }
 
 std::unique_ptr<SharedMemorySum> RankGroup::open_shared(const std::filesystem::path& file, size_t n, size_t terms) {
   std::error_code ec;
@@ -139,12 +133,6 @@ double RankGroup::take_communication_seconds() {
   return s;
 }
 
-void RankGroup::broadcast(at::Generator& rng) {
-  std::vector<torch::Tensor> io{rng.get_state().contiguous()};
-  impl_->group->broadcast(io)->wait();
-  rng.set_state(io[0]);
-}
-
 void RankGroup::sum(std::vector<double>& values) {
   constexpr size_t kMost = 2 * 4096 + 1;  // vae.train's max_channels at most, twice, and a count; more: Gloo
   if (impl_->one_machine && values.size() <= kMost) {
@@ -176,16 +164,6 @@ void RankGroup::broadcast(torch::nn::Module& net) {
     std::vector<torch::Tensor> io{t.contiguous()};
     impl_->group->broadcast(io)->wait();
     t.copy_(io[0]);
-  }
-}
-
-void RankGroup::average_buffers(torch::nn::Module& net) {
-  torch::NoGradGuard no_grad;
-  for (auto& b : net.buffers()) {
-    if (!b.is_floating_point()) continue;  // counters: the same on every rank
-    std::vector<torch::Tensor> io{b.contiguous()};
-    impl_->group->allreduce(io)->wait();
-    b.copy_(io[0].div_(double(ranks_)));
   }
 }
 

@@ -28,14 +28,6 @@ class RankGroup {
   void sum_gradients(torch::nn::Module& net, double weight, std::vector<double>& terms);
   // `net`'s parameters and buffers made rank 0's.
   void broadcast(torch::nn::Module& net);
-  // `net`'s floating-point buffers (batch norm's running statistics, which
-  // each rank gathers over its own shares) made the ranks' mean, so that
-  // every rank holds one model.
-  void average_buffers(torch::nn::Module& net);
-  // `rng` made rank 0's: each rank draws per-sample numbers (dropout) for
-  // its own share, so the generators part; rank 0's alone is checkpointed,
-  // and a run resumed from it must go on as the uninterrupted one did.
-  void broadcast(at::Generator& rng);
   // `values` replaced by their sums over the ranks (a few numbers: batch
   // norm's per-channel sums, SharedBatchNorm).
   void sum(std::vector<double>& values);
@@ -43,9 +35,6 @@ class RankGroup {
   std::vector<double> gather(const std::vector<double>& mine);
   // Seconds spent in the gradient all-reduce since the last call.
   double take_communication_seconds();
-  // Whether every rank runs on this machine: the gradients are then summed
-  // through shared memory (SharedMemorySum), not Gloo's TCP.
-  bool shares_memory() const;
 
  private:
   struct Impl;

@@ -2,8 +2,8 @@
 // A sum over the ranks of one machine through shared memory (internal to
 // the data-parallel training, no libtorch): what Gloo's TCP all-reduce does
 // across machines, at memory speed. Measured here, 3.8 M gradients (the
-// VAE at 128²) took 32 ms a step through Gloo over loopback, a third of
-// the step; docs/guide.md has the figures.
+// VAE at 128², batch 6, 2 ranks) took 32 ms a step through Gloo over
+// loopback, 46% of the step; docs/cluster.md has the figures.
 //
 // Each rank writes its vector into its slot; rank r then sums part r of
 // every slot, in rank order, into the result; each rank copies the whole

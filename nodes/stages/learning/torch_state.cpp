@@ -98,11 +98,9 @@ at::Generator training_generator(uint64_t seed) { return at::detail::createCPUGe
 
 torch::Tensor SeededDropoutImpl::forward(const torch::Tensor& x) {
   if (!is_training() || p_ <= 0) return x;
-  if (current_whole_batch()) {  // with ranks: the whole batch's masks, this rank's rows
-    const auto keep = this_ranks_rows(torch::empty(whole_batch_shape(x.sizes()), x.options()).bernoulli_(1 - p_, generator_), x.size(0));
-    return x * keep / (1 - p_);
-  }
-  const auto keep = torch::empty_like(x).bernoulli_(1 - p_, generator_);
+  // With ranks the whole batch's masks, this rank's rows (whole_batch.h);
+  // alone, the batch's own.
+  const auto keep = this_ranks_rows(torch::empty(whole_batch_shape(x.sizes()), x.options()).bernoulli_(1 - p_, generator_), x.size(0));
   return x * keep / (1 - p_);
 }
 

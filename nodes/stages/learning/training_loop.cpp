@@ -10,8 +10,7 @@
 namespace furrow {
 
 void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim::Optimizer& optimizer, at::Generator& rng, Checkpoint& c,
-                const TrainingHooks& hooks,
-                const std::function<BatchLoss(const torch::Tensor& indices, double progress, const BatchShare& share)>& loss_of) {
+                const TrainingHooks& hooks, const std::function<BatchLoss(const torch::Tensor& indices, double progress)>& loss_of) {
   const int64_t n = o.samples;
   const int batches = int((n + o.batch - 1) / o.batch);
   if (c.epoch > 0 && c.epoch < o.epochs && hooks.on_resume) hooks.on_resume(c.epoch);
@@ -44,12 +43,12 @@ void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim:
       if (o.next_batch && b + 1 < batches)
         if (std::vector<int64_t> next = samples_of(b + 1); !next.empty()) o.next_batch(share_of(next));
       const std::vector<int64_t> mine = share_of(batch);
-      const BatchShare share{int64_t(batch.size()), range_of(batch).first};
       // With ranks the layers see the whole batch (batch norm's statistics,
-      // per-sample draws) through the forward and the backward pass.
+      // per-sample draws: whole_batch.h) through the forward and the backward pass.
       std::optional<WholeBatchScope> whole;
-      if (o.group) whole.emplace(WholeBatch{share.batch, share.first, double(mine.size()) / double(batch.size()), o.group});
-      const BatchLoss l = loss_of(torch::tensor(mine), double(epoch - 1) + double(b) / double(batches), share);
+      if (o.group)
+        whole.emplace(WholeBatch{int64_t(batch.size()), range_of(batch).first, double(mine.size()) / double(batch.size()), o.group});
+      const BatchLoss l = loss_of(torch::tensor(mine), double(epoch - 1) + double(b) / double(batches));
       std::vector<double> terms{l.total.item<double>(), l.recon, l.kl};
       if (o.group) {  // the whole batch's loss, checked on every rank alike
         optimizer.zero_grad();
@@ -69,9 +68,9 @@ void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim:
     }
     EpochStats e;
     e.epoch = epoch;
-    if (o.group) {  // one model and one generator on every rank, before rank 0 saves them
-      o.group->average_buffers(net);
-      o.group->broadcast(rng);
+    // With ranks, batch norm's running statistics and the generators need
+    // no evening out: every rank computed them from the whole batch.
+    if (o.group) {  // every rank's time, for the reports
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const std::vector<double> all = o.group->gather({seconds, o.group->take_communication_seconds()});
       for (size_t r = 0; r + 1 < all.size(); r += 2) e.ranks.push_back({all[r], all[r + 1]});

@@ -16,14 +16,6 @@ struct BatchLoss {
   double recon = 0, kl = 0;  // reported terms
 };
 
-// Where this rank's samples sit in the whole batch (alone: all of it), for
-// a loss that draws random numbers per sample: drawn for the whole batch
-// and sliced, every rank's draws are one process's.
-struct BatchShare {
-  int64_t batch = 0;  // samples in the whole batch
-  int64_t first = 0;  // this rank's first sample in it
-};
-
 struct EpochLoopOptions {
   int64_t samples = 0;
   int batch = 2;
@@ -47,7 +39,6 @@ struct EpochLoopOptions {
 // done so far, fractional, e.g. 2.5 halfway through the third) and steps the optimizer;
 // after each epoch appends to c.history, writes the checkpoint and reports.
 void run_epochs(const EpochLoopOptions& o, torch::nn::Module& net, torch::optim::Optimizer& optimizer, at::Generator& rng, Checkpoint& c,
-                const TrainingHooks& hooks,
-                const std::function<BatchLoss(const torch::Tensor& indices, double progress, const BatchShare& share)>& loss_of);
+                const TrainingHooks& hooks, const std::function<BatchLoss(const torch::Tensor& indices, double progress)>& loss_of);
 
 }  // namespace furrow

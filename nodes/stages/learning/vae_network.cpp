@@ -148,11 +148,9 @@ VaeOutput VaeNetImpl::forward(const torch::Tensor& x) {
   auto [mu, logvar] = encode(x);
   torch::Tensor z = mu;
   // With ranks the noise is drawn for the whole batch and this rank's rows
-  // taken (WholeBatchScope): one process's draws.
-  if (is_training() && current_whole_batch())
+  // taken (WholeBatchScope): one process's draws. Alone: the batch's own.
+  if (is_training())
     z = mu + torch::exp(0.5 * logvar) * this_ranks_rows(torch::randn(whole_batch_shape(mu.sizes()), rng_, mu.options()), mu.size(0));
-  else if (is_training())
-    z = mu + torch::exp(0.5 * logvar) * torch::randn(mu.sizes(), rng_, mu.options());
   return {decode(z), mu, logvar};
 }
 

@@ -131,7 +131,7 @@ TrainedVae train_vae(const MapSource& train, const VaeTrainOptions& o, const Tra
   loop.samples = int64_t(train.count());
   loop.batch = o.batch, loop.epochs = o.epochs, loop.max_loss = o.max_loss, loop.checkpoint_name = "vae";
   loop.next_batch = [&](const std::vector<int64_t>& next) { reader.fetch_ahead(std::vector<size_t>(next.begin(), next.end())); };
-  run_epochs(loop, *net, opt, rng, c, hooks, [&](const torch::Tensor& idx, double progress, const BatchShare&) {
+  run_epochs(loop, *net, opt, rng, c, hooks, [&](const torch::Tensor& idx, double progress) {
     const MapSet batch = reader.read(as_indices(idx));
     const torch::Tensor mb = masks_tensor(batch), xb = maps_tensor(batch, encoding) * mb;
     const VaeOutput out = net->forward(xb);

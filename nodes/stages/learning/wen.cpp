@@ -9,6 +9,7 @@
 #include "nodes/stages/learning/shared_batch_norm.h"
 #include "nodes/stages/learning/torch_state.h"
 #include "nodes/stages/learning/training_loop.h"
+#include "nodes/stages/learning/whole_batch.h"
 
 namespace furrow {
 
@@ -111,7 +112,7 @@ TrainedWen train_wen(const Eigen::MatrixXf& features, const Eigen::MatrixXf& lat
     TrainingHooks h = hooks;
     if (hooks.on_batch) h.on_batch = [&](int e, int b, int bs, double l) { hooks.on_batch(offset + e, b, bs, l); };
     if (hooks.on_epoch) h.on_epoch = [&](EpochStats e) { e.epoch += offset, hooks.on_epoch(e); };
-    run_epochs(loop, *net, opt, rng, c, h, [&](const torch::Tensor& idx, double progress, const BatchShare& share) {
+    run_epochs(loop, *net, opt, rng, c, h, [&](const torch::Tensor& idx, double progress) {
       if (o.schedule == "cosine") {
         // Set from the progress alone, so a resumed run steps as an unbroken one.
         const double rate = 0.5 * o.learning_rate * (1 + std::cos(M_PI * progress / double(o.epochs)));
@@ -119,9 +120,9 @@ TrainedWen train_wen(const Eigen::MatrixXf& features, const Eigen::MatrixXf& lat
       }
       torch::Tensor batch = x.index_select(0, idx);
       if (o.input_noise > 0 && noisy) {
-        // Drawn for the whole batch, this rank's rows taken: a rank's noise is one process's.
-        const torch::Tensor noise =
-            torch::randn({share.batch, noisy}, rng, torch::kFloat).narrow(0, share.first, batch.size(0)) * o.input_noise;
+        // Drawn for the whole batch, this rank's rows taken (WholeBatchScope): a rank's noise is one process's.
+        const int64_t n = batch.size(0);
+        const torch::Tensor noise = this_ranks_rows(torch::randn(whole_batch_shape({n, noisy}), rng, torch::kFloat), n) * o.input_noise;
         batch = torch::cat({batch.narrow(1, 0, noisy) + noise, batch.narrow(1, noisy, batch.size(1) - noisy)}, 1);
       }
       // Eq. 10: the L2 distance between the latent and its prediction, batch mean.

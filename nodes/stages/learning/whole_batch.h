@@ -6,10 +6,11 @@
 // and random draws per sample (dropout, the VAE's noise) are drawn for the
 // whole batch and this rank's rows taken. So N ranks compute what one
 // process computes on the whole batch, but for floating-point order.
-// Outside a scope (one process) the layers are what they always were.
+// Outside a scope (one process) the helpers below give the share's own
+// shape and the tensor itself, so the layers draw what they always drew.
 //
 //   WholeBatchScope scope({batch, first, double(mine) / batch, &group});
-//   auto keep = this_ranks_rows(torch::empty(whole_batch_shape(x.sizes())).bernoulli_(q, rng));
+//   auto keep = this_ranks_rows(torch::empty(whole_batch_shape(x.sizes())).bernoulli_(q, rng), x.size(0));
 #include <torch/torch.h>
 #include <vector>
 
