@@ -10,6 +10,7 @@
 //   furrow-bench-learning --ranks-line vae SIZE BATCH | wen BATCH   one `ranks:` line
 //   furrow-bench-learning --busy-line SIZE          one `busy:` line
 //   furrow-bench-learning --vae-rate SIZE THREADS [BATCH]   one VAE figure, maps/s (bench/vae_vs_pytorch.py)
+//   furrow-bench-learning --wen-rate BATCH          one WEN figure, samples/s (1 thread, as the `ranks:` lines)
 //   furrow-bench-learning --vae-parameters SIZE     the default VAE's parameter count at that size
 #include <algorithm>
 #include <cmath>
@@ -238,6 +239,10 @@ int main(int argc, char** argv) {
     a.size = std::atoi(argv[2]);
     a.linear_path = false;
     std::printf("%lld\n", static_cast<long long>(vae_parameter_count(a)));
+    return 0;
+  }
+  if (argc == 3 && std::string(argv[1]) == "--wen-rate") {  // one process, 1 thread, the `ranks:` lines' WEN
+    std::printf("%.2f\n", last_epoch_rate(train_as_rank({"wen", argv[2]}, DataParallel{})));
     return 0;
   }
   if ((argc == 4 || argc == 5) && std::string(argv[1]) == "--vae-rate") {

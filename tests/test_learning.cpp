@@ -18,6 +18,8 @@
 #include "learning_fixtures.h"
 #include "nodes/modules/learning/learning_values.h"
 #include "nodes/stages/learning/adjoint_transposed_conv.h"
+#include "nodes/stages/learning/bernoulli_rows.h"
+#include "nodes/stages/learning/channel_sums.h"
 #include "nodes/stages/learning/evaluation.h"
 #include "nodes/stages/learning/fused_adam.h"
 #include "nodes/stages/learning/input_novelty.h"
@@ -783,6 +785,61 @@ TEST(DataParallel, TheRanksGradientSumIsTheWholeBatchsGradient) {
 // Three ranks (threads here) sum through shared memory for several steps:
 // every rank gets the same bits, each element the sum in rank order, and
 // the loss terms summed in double.
+// Every row range of the fast draw is bernoulli_'s own bits for those rows,
+// and the generator goes on exactly where bernoulli_ leaves it.
+TEST(BernoulliRows, AreBernoullisBitsForThoseRowsAndLeaveTheGeneratorWhereItLeavesIt) {
+  const std::vector<std::vector<int64_t>> shapes{{7, 1000}, {6, 3, 5, 4}, {5}};
+  for (const auto& shape : shapes)
+    for (const double p : {0.8, 0.5, 0.0, 1.0})
+      for (const auto& [first, rows] : std::vector<std::pair<int64_t, int64_t>>{{0, shape[0]}, {0, 2}, {2, 3}, {shape[0] - 1, 1}, {1, 0}}) {
+        at::Generator library = training_generator(11), fast = training_generator(11);
+        (void)torch::randn({3}, library), (void)torch::randn({3}, fast);  // a generator part-way through its stream
+        const torch::Tensor whole = torch::empty(shape).bernoulli_(p, library);
+        const torch::Tensor mine = bernoulli_rows(fast, p, shape, first, rows);
+        ASSERT_TRUE(torch::equal(mine, whole.narrow(0, first, rows)))
+            << "shape " << shape.size() << "-d, p " << p << ", rows " << first << "+" << rows;
+        EXPECT_TRUE(torch::equal(torch::rand({64}, library), torch::rand({64}, fast))) << "the generators parted after the draw";
+      }
+}
+
+// The per-channel sums against a plain double loop over the elements; a
+// channel range writes only its channels.
+TEST(ChannelSums, MatchAPlainLoopForRowsAndForChannelsAlongARow) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-2, 3);
+  for (const auto& [n, c, s] : std::vector<std::tuple<int64_t, int64_t, int64_t>>{{3, 5, 37}, {4, 6, 1}, {2, 3, 8}}) {
+    std::vector<float> x(size_t(n * c * s)), g(x.size());
+    for (auto& v : x) v = u(rng);
+    for (auto& v : g) v = u(rng);
+    std::vector<double> sx(size_t(c), -1), sxx(size_t(c), -1), sg(size_t(c), -1), sgx(size_t(c), -1);
+    const int64_t c0 = 1, c1 = c - 1;
+    channel_sums(x.data(), n, c, s, c0, c1, sx.data(), sxx.data());
+    channel_sums_of_product(g.data(), x.data(), n, c, s, c0, c1, sg.data(), sgx.data());
+    EXPECT_EQ(sx[0], -1) << "a channel outside the range was written";
+    EXPECT_EQ(sgx[size_t(c - 1)], -1) << "a channel outside the range was written";
+    for (int64_t k = c0; k < c1; ++k) {
+      double a = 0, b = 0, d = 0, e = 0;
+      for (int64_t i = 0; i < n; ++i)
+        for (int64_t j = 0; j < s; ++j) {
+          const double xv = x[size_t((i * c + k) * s + j)], gv = g[size_t((i * c + k) * s + j)];
+          a += xv, b += xv * xv, d += gv, e += gv * xv;
+        }
+      EXPECT_NEAR(sx[size_t(k)], a, 1e-12 * n * s) << "channel " << k;
+      EXPECT_NEAR(sxx[size_t(k)], b, 1e-12 * n * s) << "channel " << k;
+      EXPECT_NEAR(sg[size_t(k)], d, 1e-12 * n * s) << "channel " << k;
+      EXPECT_NEAR(sgx[size_t(k)], e, 1e-12 * n * s) << "channel " << k;
+    }
+    std::vector<float> scale(static_cast<size_t>(c)), slope(scale), offset(scale), dx(x.size(), 99);
+    for (int64_t k = 0; k < c; ++k) scale[size_t(k)] = float(k + 1), slope[size_t(k)] = 0.5f * float(k), offset[size_t(k)] = -float(k);
+    scaled_minus_line(g.data(), x.data(), n, c, s, 0, c, scale.data(), slope.data(), offset.data(), dx.data());
+    for (int64_t i = 0; i < n * c * s; ++i) {
+      const int64_t k = (i / s) % c;
+      EXPECT_FLOAT_EQ(dx[size_t(i)], g[size_t(i)] * scale[size_t(k)] - x[size_t(i)] * slope[size_t(k)] - offset[size_t(k)])
+          << "element " << i;
+    }
+  }
+}
+
 TEST(SharedMemorySum, EveryRankGetsTheSumInRankOrderStepAfterStep) {
   TempDir d;
   const int ranks = 3;

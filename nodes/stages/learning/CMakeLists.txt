@@ -3,7 +3,7 @@
 # files; the headers the rest of Furrow includes (vae_training.h, wen.h,
 # map_set.h, training_hooks.h, vae_options.h) are plain.
 add_library(furrow_learning STATIC
-  vae_options.cpp vae_network.cpp adjoint_transposed_conv.cpp fused_adam.cpp map_source.cpp map_encoding.cpp map_losses.cpp map_tensors.cpp torch_state.cpp training_loop.cpp rank_group.cpp shared_memory_sum.cpp shared_batch_norm.cpp whole_batch.cpp
+  vae_options.cpp vae_network.cpp adjoint_transposed_conv.cpp fused_adam.cpp map_source.cpp map_encoding.cpp map_losses.cpp map_tensors.cpp torch_state.cpp training_loop.cpp rank_group.cpp shared_memory_sum.cpp shared_batch_norm.cpp channel_sums.cpp bernoulli_rows.cpp whole_batch.cpp
   vae_training.cpp vae_inference.cpp wen.cpp evaluation.cpp principal_components.cpp input_novelty.cpp)
 target_include_directories(furrow_learning PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(furrow_learning PUBLIC Eigen3::Eigen PRIVATE furrow_io ${TORCH_LIBRARIES} fmt::fmt ${CMAKE_DL_LIBS})

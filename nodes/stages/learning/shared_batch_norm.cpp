@@ -1,5 +1,6 @@
 #include "nodes/stages/learning/shared_batch_norm.h"
 
+#include "nodes/stages/learning/channel_sums.h"
 #include "nodes/stages/learning/rank_group.h"
 #include "nodes/stages/learning/whole_batch.h"
 
@@ -9,61 +10,57 @@ namespace {
 using torch::autograd::AutogradContext;
 using torch::autograd::variable_list;
 
-// Every dimension but the channels' (1).
-std::vector<int64_t> reduced_dims(const torch::Tensor& x) {
-  std::vector<int64_t> dims{0};
-  for (int64_t d = 2; d < x.dim(); ++d) dims.push_back(d);
-  return dims;
+// [N, C, S] of a contiguous float tensor [N, C, ...].
+struct Shape {
+  int64_t n, c, s;
+};
+Shape shape_of(const torch::Tensor& x) {
+  TORCH_CHECK(x.scalar_type() == torch::kFloat && x.is_contiguous(), "whole-batch batch norm takes contiguous float tensors");
+  return {x.size(0), x.size(1), x.numel() / std::max<int64_t>(1, x.size(0) * x.size(1))};
 }
-// A per-channel [C] tensor shaped to broadcast against x.
-torch::Tensor per_channel(const torch::Tensor& v, const torch::Tensor& x) {
-  std::vector<int64_t> shape(size_t(x.dim()), 1);
-  shape[1] = v.size(0);
-  return v.view(shape);
+// f(c0, c1) over the channels, on libtorch's intra-op threads (a channel's
+// sums are one thread's, in one order: the same bits for any thread count).
+template <class F>
+void over_channels(int64_t channels, const F& f) {
+  at::parallel_for(0, channels, 1, f);
 }
-// [a..., b...] summed over the ranks, as two float64 tensors of the channels.
-std::pair<torch::Tensor, torch::Tensor> summed(RankGroup& group, const torch::Tensor& a, const torch::Tensor& b, double extra,
-                                               double* extra_sum) {
-  torch::Tensor both = torch::cat({a.to(torch::kDouble), b.to(torch::kDouble), torch::full({1}, extra, torch::kDouble)}).contiguous();
-  std::vector<double> v(both.data_ptr<double>(), both.data_ptr<double>() + both.numel());
-  group.sum(v);
-  const int64_t c = a.size(0);
-  const torch::Tensor s = torch::tensor(v, torch::kDouble);
-  if (extra_sum) *extra_sum = v.back();
-  return {s.narrow(0, 0, c), s.narrow(0, c, c)};
+torch::Tensor doubles(const std::vector<double>& v, size_t from, size_t count) {
+  return torch::from_blob(const_cast<double*>(v.data() + from), {int64_t(count)}, torch::kDouble).clone();
 }
 
 // Batch norm over the whole batch of a data-parallel training. Rank r's
 // loss is the mean over its share, the batch's is the shares' weighted sum
 // (weight λ_r), and the engine later sums the ranks' gradients times λ_r:
 // so the backward pass returns the whole batch's gradient divided by λ_r.
-// Each pass uses libtorch's own kernels where it can (one pass for the
-// share's mean and variance, the fused eval-mode batch norm for the output)
-// and keeps no normalised copy: batch norm's cost is memory traffic.
+// Batch norm's cost is memory traffic: each pass reads the activations
+// once (channel_sums.h; libtorch's fused eval-mode batch norm for the
+// output) and no normalised copy is kept.
 class WholeBatchNorm : public torch::autograd::Function<WholeBatchNorm> {
  public:
-  static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& x, const torch::Tensor& weight, const torch::Tensor& bias,
+  static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& input, const torch::Tensor& weight, const torch::Tensor& bias,
                                const torch::Tensor& running_mean, const torch::Tensor& running_var, RankGroup* group, double share,
                                double momentum, double eps) {
-    const auto dims = reduced_dims(x);
-    const double n = double(x.numel() / x.size(1));
-    const auto [var_r, mean_r] = torch::var_mean(x, dims, /*unbiased=*/false);
-    // The shares' sums of x and x² (from their means and variances), summed over the ranks.
-    const torch::Tensor m = mean_r.to(torch::kDouble), v = var_r.to(torch::kDouble);
-    double count = 0;
-    const auto [s1, s2] = summed(*group, m * n, (v + m * m) * n, n, &count);
-    const torch::Tensor mean = s1 / count, var = (s2 / count - mean * mean).clamp_min(0);
+    const torch::Tensor x = input.contiguous();
+    const Shape d = shape_of(x);
+    // The share's Σx and Σx² per channel and its count, summed over the ranks.
+    std::vector<double> sums(size_t(2 * d.c + 1));
+    over_channels(
+        d.c, [&](int64_t c0, int64_t c1) { channel_sums(x.data_ptr<float>(), d.n, d.c, d.s, c0, c1, sums.data(), sums.data() + d.c); });
+    sums.back() = double(d.n * d.s);
+    group->sum(sums);
+    const double count = sums.back();
+    const torch::Tensor mean = doubles(sums, 0, size_t(d.c)) / count;
+    const torch::Tensor var = (doubles(sums, size_t(d.c), size_t(d.c)) / count - mean * mean).clamp_min(0);
     const torch::Tensor invstd = (var + eps).rsqrt();
-    const auto f = x.scalar_type();
     torch::Tensor y;
     {
       torch::NoGradGuard no_grad;
-      y = torch::batch_norm(x, weight, bias, mean.to(f), var.to(f), /*training=*/false, 0, eps, false);
+      y = torch::batch_norm(x, weight, bias, mean.to(torch::kFloat), var.to(torch::kFloat), /*training=*/false, 0, eps, false);
       // As nn::BatchNorm: the unbiased variance into the running one.
       running_mean.mul_(1 - momentum).add_(mean.to(running_mean.scalar_type()) * momentum);
       running_var.mul_(1 - momentum).add_((var * (count / std::max(1.0, count - 1))).to(running_var.scalar_type()) * momentum);
     }
-    ctx->save_for_backward({x, weight, mean.to(f), invstd.to(f)});
+    ctx->save_for_backward({x, weight, mean, invstd});
     ctx->saved_data["group"] = reinterpret_cast<int64_t>(group);
     ctx->saved_data["share"] = share;
     ctx->saved_data["count"] = count;
@@ -75,22 +72,43 @@ class WholeBatchNorm : public torch::autograd::Function<WholeBatchNorm> {
   // the ranks' λ-weighted sums of Σg and Σg·x̂; written in x so that no x̂ is made.
   static variable_list backward(AutogradContext* ctx, variable_list grads) {
     const auto saved = ctx->get_saved_variables();
-    const torch::Tensor &x = saved[0], &weight = saved[1], &mean = saved[2], &invstd = saved[3];
+    const torch::Tensor& x = saved[0];
+    const torch::Tensor weight = saved[1].to(torch::kDouble), &mean = saved[2], &invstd = saved[3];
     auto* group = reinterpret_cast<RankGroup*>(ctx->saved_data["group"].toInt());
     const double share = ctx->saved_data["share"].toDouble(), count = ctx->saved_data["count"].toDouble();
-    const torch::Tensor& g = grads[0];
-    const auto dims = reduced_dims(x);
-    const torch::Tensor local_bias = g.sum(dims);
-    const torch::Tensor local_weight = ((g * x).sum(dims) - mean * local_bias) * invstd;  // Σ g·x̂
-    const auto [a, c] = summed(*group, local_bias * share, local_weight * share, 0, nullptr);
-    const auto f = x.scalar_type();
+    const torch::Tensor g = grads[0].contiguous();
+    const Shape d = shape_of(x);
+    std::vector<double> sums(size_t(2 * d.c));
+    over_channels(d.c, [&](int64_t c0, int64_t c1) {
+      channel_sums_of_product(g.data_ptr<float>(), x.data_ptr<float>(), d.n, d.c, d.s, c0, c1, sums.data(), sums.data() + d.c);
+    });
+    const torch::Tensor local_bias = doubles(sums, 0, size_t(d.c));                                             // Σg
+    const torch::Tensor local_weight = (doubles(sums, size_t(d.c), size_t(d.c)) - mean * local_bias) * invstd;  // Σ g·x̂
+    std::vector<double> weighted(size_t(2 * d.c));
+    const torch::Tensor lw = local_weight * share, lb = local_bias * share;
+    std::copy(lb.data_ptr<double>(), lb.data_ptr<double>() + d.c, weighted.begin());
+    std::copy(lw.data_ptr<double>(), lw.data_ptr<double>() + d.c, weighted.begin() + d.c);
+    group->sum(weighted);
+    const torch::Tensor a = doubles(weighted, 0, size_t(d.c)), c = doubles(weighted, size_t(d.c), size_t(d.c));
     const torch::Tensor scale = weight * invstd;
-    const torch::Tensor k2 = (scale * invstd * (c / (share * count)).to(f));
-    const torch::Tensor k1 = scale * (a / (share * count)).to(f) - mean * k2;
-    torch::Tensor dx = g * per_channel(scale, x);
-    dx.sub_(per_channel(k1, x)).sub_(x * per_channel(k2, x));
-    return {
-        dx, local_weight, local_bias, torch::Tensor(), torch::Tensor(), torch::Tensor(), torch::Tensor(), torch::Tensor(), torch::Tensor()};
+    const torch::Tensor slope = scale * invstd * c / (share * count);
+    const torch::Tensor offset = scale * a / (share * count) - mean * slope;
+    const torch::Tensor scale_f = scale.to(torch::kFloat), slope_f = slope.to(torch::kFloat), offset_f = offset.to(torch::kFloat);
+    torch::Tensor dx = torch::empty_like(x);
+    over_channels(d.c, [&](int64_t c0, int64_t c1) {
+      scaled_minus_line(g.data_ptr<float>(), x.data_ptr<float>(), d.n, d.c, d.s, c0, c1, scale_f.data_ptr<float>(),
+                        slope_f.data_ptr<float>(), offset_f.data_ptr<float>(), dx.data_ptr<float>());
+    });
+    const auto f = saved[1].scalar_type();
+    return {dx,
+            local_weight.to(f),
+            local_bias.to(f),
+            torch::Tensor(),
+            torch::Tensor(),
+            torch::Tensor(),
+            torch::Tensor(),
+            torch::Tensor(),
+            torch::Tensor()};
   }
 };
 }  // namespace

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "nodes/stages/learning/bernoulli_rows.h"
 #include "nodes/stages/learning/whole_batch.h"
 
 namespace furrow {
@@ -99,8 +100,12 @@ at::Generator training_generator(uint64_t seed) { return at::detail::createCPUGe
 torch::Tensor SeededDropoutImpl::forward(const torch::Tensor& x) {
   if (!is_training() || p_ <= 0) return x;
   // With ranks the whole batch's masks, this rank's rows (whole_batch.h);
-  // alone, the batch's own.
-  const auto keep = this_ranks_rows(torch::empty(whole_batch_shape(x.sizes()), x.options()).bernoulli_(1 - p_, generator_), x.size(0));
+  // alone, the batch's own: bernoulli_'s bits either way (bernoulli_rows.h).
+  const WholeBatch* whole = current_whole_batch();
+  const auto keep =
+      x.scalar_type() == torch::kFloat
+          ? bernoulli_rows(generator_, 1 - p_, whole_batch_shape(x.sizes()), whole ? whole->first : 0, x.size(0))
+          : this_ranks_rows(torch::empty(whole_batch_shape(x.sizes()), x.options()).bernoulli_(1 - p_, generator_), x.size(0));
   return x * keep / (1 - p_);
 }
 
