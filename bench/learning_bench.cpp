@@ -180,7 +180,7 @@ void print_ranks_lines() {
   std::printf("ranks: 2 ranks x 1 thread against 1 process x 1 thread, one global batch; the paper's networks\n");
   for (const char* batch : {"6", "48"})
     for (const char* size : {"128", "256"}) print_ranks_line({"vae", size, batch}, fmt::format("vae {}² batch {}", size, batch));
-  for (const char* batch : {"12", "768"}) print_ranks_line({"wen", batch}, fmt::format("wen 4 x 1024 batch {}", batch));
+  for (const char* batch : {"12", "768", "3072"}) print_ranks_line({"wen", batch}, fmt::format("wen 4 x 1024 batch {}", batch));
 }
 
 // With one core busy (a spinning process of the bench's own): one process

@@ -1,7 +1,8 @@
 // One rank of a data-parallel training on the learning tests' fixtures, for
 // the DataParallel tests in test_learning.cpp:
-//   furrow-test-rank vae|wen RENDEZVOUS RANK RANKS OUT
-// writes the trained state to OUT and each epoch's loss to OUT.loss.
+//   furrow-test-rank vae|wen RENDEZVOUS RANK RANKS OUT [gloo]
+// writes the trained state to OUT and each epoch's loss to OUT.loss; with
+// `gloo` the ranks sum through Gloo as on several machines.
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -21,14 +22,15 @@ furrow::DataParallel parallel(char** argv) {
   p.rendezvous = argv[2];
   p.rank = std::stoi(argv[3]);
   p.ranks = std::stoi(argv[4]);
+  p.shared_memory = !(argv[6] && std::string(argv[6]) == "gloo");
   return p;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 6 || (std::string(argv[1]) != "vae" && std::string(argv[1]) != "wen")) {
-    std::cerr << "usage: furrow-test-rank vae|wen RENDEZVOUS RANK RANKS OUT\n";
+  if ((argc != 6 && argc != 7) || (std::string(argv[1]) != "vae" && std::string(argv[1]) != "wen")) {
+    std::cerr << "usage: furrow-test-rank vae|wen RENDEZVOUS RANK RANKS OUT [gloo]\n";
     return 2;
   }
   const std::string out = argv[5];

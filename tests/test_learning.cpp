@@ -707,13 +707,14 @@ TEST(LearningModule, LoadsWhenACacheEntryOfItsTypeIsRead) {
 // and the VAE's noise are drawn for the whole batch and each rank takes its
 // rows, so nothing else differs: measured, every epoch's loss within 1e-7
 // of one process's (relative), with dropout on; bounded here at 1e-4.
-std::vector<double> two_ranks(const std::string& what, const TempDir& d) {
+// With `through` "gloo" the ranks sum as ranks on several machines do.
+std::vector<double> two_ranks(const std::string& what, const TempDir& d, const std::string& through = "") {
   const fs::path out = d.path / what;
   const std::string store = (d.path / (what + ".store")).string();
   const std::string rank = std::string(FURROW_RANK_BIN) + " " + what + " '" + store + "' ";
   const std::string log = (d.path / (what + ".log")).string();
-  const std::string both =
-      "(" + rank + "0 2 '" + out.string() + "0' & " + rank + "1 2 '" + out.string() + "1' & wait) > '" + log + "' 2>&1";
+  const std::string both = "(" + rank + "0 2 '" + out.string() + "0' " + through + " & " + rank + "1 2 '" + out.string() + "1' " + through +
+                           " & wait) > '" + log + "' 2>&1";
   EXPECT_EQ(std::system(both.c_str()), 0) << test::read_text(log);
   const std::string state0 = test::read_text(out.string() + "0"), state1 = test::read_text(out.string() + "1");
   EXPECT_FALSE(state0.empty()) << test::read_text(log);
@@ -749,6 +750,15 @@ TEST(DataParallel, TwoRanksTrainTheWenAsOneProcessOnTheWholeBatchButForFloatingP
   expect_close(ranked, train_wen(x, z, test::two_rank_wen()).history, 1e-4, "wen");
 }
 
+// Ranks on several machines sum through Gloo (TCP) instead of shared
+// memory: the same path run here on one machine gives the same training,
+// the sums in another order.
+TEST(DataParallel, TwoRanksThroughGlooTrainAsThroughSharedMemory) {
+  TempDir d;
+  const std::vector<double> ranked = two_ranks("vae", d, "gloo");
+  expect_close(ranked, train_vae(stripe_maps(12, 16, 3), test::two_rank_vae()).history, 1e-4, "vae through gloo");
+}
+
 // The sum itself, on a network without batch norm: two ranks (threads here,
 // each its own Gloo group member through one FileStore), each with the
 // gradient of its share's mean loss, weighted by its share and summed, give
@@ -782,9 +792,6 @@ TEST(DataParallel, TheRanksGradientSumIsTheWholeBatchsGradient) {
   EXPECT_TRUE(torch::equal(got[0], got[1]));
 }
 
-// Three ranks (threads here) sum through shared memory for several steps:
-// every rank gets the same bits, each element the sum in rank order, and
-// the loss terms summed in double.
 // Every row range of the fast draw is bernoulli_'s own bits for those rows,
 // and the generator goes on exactly where bernoulli_ leaves it.
 TEST(BernoulliRows, AreBernoullisBitsForThoseRowsAndLeaveTheGeneratorWhereItLeavesIt) {
@@ -840,6 +847,9 @@ TEST(ChannelSums, MatchAPlainLoopForRowsAndForChannelsAlongARow) {
   }
 }
 
+// Three ranks (threads here) sum through shared memory for several steps:
+// every rank gets the same bits, each element the sum in rank order, and
+// the loss terms summed in double.
 TEST(SharedMemorySum, EveryRankGetsTheSumInRankOrderStepAfterStep) {
   TempDir d;
   const int ranks = 3;

@@ -21,6 +21,10 @@ struct DataParallel {
   std::string rendezvous;
   std::string host = "127.0.0.1";  // the address this rank's Gloo device listens on
   int timeout_seconds = 600;       // a rank that does not answer this long fails the others
+  // Ranks that find themselves on one machine sum through shared memory;
+  // false makes them sum through Gloo as ranks on several machines do (the
+  // tests' way to run that path on one machine).
+  bool shared_memory = true;
 };
 
 // The first and one-past-last sample of `rank`'s share of a batch of

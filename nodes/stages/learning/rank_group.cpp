@@ -52,7 +52,7 @@ RankGroup::RankGroup(const DataParallel& p) : impl_(std::make_unique<Impl>()), r
   // Every rank's host through the store: one machine's ranks share memory.
   const std::string mine = host_name();
   store->set(fmt::format("host/{}", p.rank), std::vector<uint8_t>(mine.begin(), mine.end()));
-  impl_->one_machine = true;
+  impl_->one_machine = p.shared_memory;
   for (int r = 0; r < p.ranks; ++r) {
     const std::vector<uint8_t> h = store->get(fmt::format("host/{}", r));
     impl_->one_machine = impl_->one_machine && std::string(h.begin(), h.end()) == mine;
