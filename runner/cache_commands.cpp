@@ -10,6 +10,18 @@
 
 namespace furrow::cli {
 
+namespace {
+// What gc or clear did, and what it left for the live runs.
+void print_sweep(const char* verb, const CacheSweep& s, const DiskCache& cache) {
+  std::printf("%s %zu entries (%s) and %zu unused lock files in %s; %s left\n", verb, s.removed, format_size(s.removed_bytes).c_str(),
+              s.locks_removed, cache.root().c_str(), format_size(cache.total_bytes()).c_str());
+  if (s.kept == 0) return;
+  std::printf("kept %zu entries (%s) that %zu live run(s) use:\n", s.kept, format_size(s.kept_bytes).c_str(), s.holders.size());
+  for (const auto& h : s.holders) std::printf("  %s\n", h.c_str());
+  std::printf("run the same command again once they have ended to take those too\n");
+}
+}  // namespace
+
 int cmd_cache(const Common& c, const std::string& action, const std::string& max_size) {
   if (!load_nodes(c)) return kUsage;  // plugin types may be needed to describe entries
   DiskCache cache(default_cache_root(c.cache));
@@ -44,11 +56,9 @@ int cmd_cache(const Common& c, const std::string& action, const std::string& max
       std::fprintf(stderr, "furrow: --max-size: %s\n", e.what());
       return kUsage;
     }
-    size_t removed = cache.gc(max);
-    std::printf("removed %zu least recently used entries; %s left\n", removed, format_size(cache.total_bytes()).c_str());
+    print_sweep("removed", cache.gc(max), cache);
   } else if (action == "clear") {
-    cache.clear();
-    std::printf("cleared %s\n", cache.root().c_str());
+    print_sweep("cleared", cache.clear(), cache);
   }
   return kOk;
 }

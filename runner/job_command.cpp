@@ -123,6 +123,7 @@ int cmd_job(const Common& c, const JobArgs& a) {
   if (std::atoi(env_or("SLURM_NTASKS", "1").c_str()) > 1 && !env_or("SLURM_JOB_ID", "").empty()) opts.rank_launch = RankLaunch::Srun;
   auto reporter = make_console_reporter(plan, false, false);
   DiskCache cache(default_cache_root(c.cache), [&](const std::string& m) { reporter->message(true, m); });
+  cache.take_lease();
   Executor ex(plan, cache, opts, *reporter);
   ex.run();
   reporter.reset();

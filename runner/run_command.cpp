@@ -107,6 +107,7 @@ int cmd_run(const Common& c, const RunArgs& a) {
 
   auto reporter = make_console_reporter(plan, isatty(STDERR_FILENO), a.quiet);
   DiskCache cache(default_cache_root(c.cache), [&](const std::string& m) { reporter->message(true, m); });
+  cache.take_lease();  // what this run uses stays through a gc or clear in another shell
   std::optional<WorkSelection> shard;
   if (!a.shard.empty()) {
     auto part = parse_shard(a.shard);

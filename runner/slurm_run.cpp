@@ -163,6 +163,7 @@ int cmd_run_slurm(const Common& c, const RunArgs& a) {
   const fs::path out_dir = fs::absolute(a.out.empty() ? fs::path("out") / fs::path(a.graph).stem() : fs::path(a.out));
   auto reporter = make_console_reporter(plan, isatty(STDERR_FILENO), a.quiet);
   DiskCache cache(default_cache_root(c.cache), [&](const std::string& m) { reporter->message(true, m); });
+  cache.take_lease();  // the jobs hold their own; this process reads their outputs at the end
 
   std::optional<Submission> sub;
   if (const int failed = submit_or_attach(c, a, plan, cache, out_dir, slurm, reporter, sub); failed != kGoOn) return failed;

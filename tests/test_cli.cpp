@@ -688,6 +688,39 @@ TEST(Cli, ConcurrentColdRunsOnOneCacheAgree) {
   }
 }
 
+// `furrow cache gc --max-size 0` and `cache clear`, one after the other in
+// a loop, while a run of the (shrunk) dataset graph computes on that cache:
+// the run exits 0 with a run alone's outputs, the sweeps say what they kept
+// for it, and once it has ended a gc takes everything, lock files too.
+// Before run leases (graph/store/run_lease.h) 6 of 6 such runs failed.
+TEST(Cli, GcAndClearDuringARunTakeNothingItUses) {
+  furrow::test::TempDir d;
+  const std::string graph = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "dataset.yaml").string();
+  const std::string sets = " --set subjects=1 --set seconds=1.5 --set model_subjects=5 --set map_size=64";
+  auto alone = sh("run " + graph + " --out alone --cache solo -j 1 -q" + sets, d.path);
+  ASSERT_EQ(alone.code, 0) << alone.out;
+  const std::string bin = FURROW_BIN;
+  for (int round = 0; round < 3; ++round) {
+    const std::string r = std::to_string(round), cache = "c" + r;
+    const std::string cmd = "cd '" + d.path.string() + "' || exit 1; (" + bin + " run " + graph + " --out O" + r + " --cache " + cache +
+                            " -j 1 -q" + sets + " > log" + r + " 2>&1; echo $? > rc" + r +
+                            ") & p=$!; n=0; while kill -0 $p 2>/dev/null; do " + "if [ $((n % 2)) = 0 ]; then " + bin +
+                            " cache gc --max-size 0 --cache " + cache + "; else " + bin + " cache clear --cache " + cache +
+                            "; fi >> sweeps" + r + " 2>&1; n=$((n+1)); sleep 0.2; done; wait $p";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    EXPECT_EQ(furrow::test::read_text(d.path / ("rc" + r)), "0\n") << furrow::test::read_text(d.path / ("log" + r));
+    for (const char* f : {"metrics.json", "renders_coarse.png", "renders_displacement.png", "renders_expression_wrinkles.png"})
+      EXPECT_EQ(furrow::test::read_text(d.path / ("O" + r) / f), furrow::test::read_text(d.path / "alone" / f))
+          << "round " << r << ": " << f;
+    const std::string sweeps = furrow::test::read_text(d.path / ("sweeps" + r));
+    EXPECT_NE(sweeps.find("that 1 live run(s) use"), std::string::npos) << sweeps;
+    auto after = sh("cache gc --max-size 0 --cache " + cache, d.path);
+    ASSERT_EQ(after.code, 0) << after.out;
+    EXPECT_EQ(after.out.find("kept"), std::string::npos) << after.out;
+    EXPECT_TRUE(fs::is_empty(d.path / cache / "locks")) << "every lock file goes once no run holds it";
+  }
+}
+
 // A swept value that reads as a path ("../../../escape", which used to
 // write into the folder above the run folder) names its variant's
 // folder inside the run folder, never outside it: the folder name keeps the

@@ -1,25 +1,29 @@
 // The scheduler and cache, in-process: reuse, selective recompute, corrupt
 // entries, failures, cancellation, sweeps, foreach order and determinism.
-#include <gtest/gtest.h>
-
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <fmt/format.h>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <thread>
+#include <unistd.h>
 #include <unordered_set>
 
 #include "base/geometry/mesh_arrays.h"
-#include "graph/store/cache_entry.h"
-#include "graph/store/frame_pack.h"
-#include "graph/store/pack_index.h"
 #include "graph/api/types/basic.h"
 #include "graph/api/types/metrics.h"
-#include "nodes/values/float_map.h"
 #include "graph/api/types/sequence.h"
+#include "graph/store/cache_entry.h"
+#include "graph/store/frame_pack.h"
+#include "graph/store/key_lock.h"
+#include "graph/store/pack_index.h"
+#include "graph/store/run_lease.h"
 #include "nodes/stages/transfer/deformation_transfer.h"
-#include "nodes/values/mesh_properties.h"
+#include "nodes/values/float_map.h"
 #include "nodes/values/image.h"
 #include "nodes/values/mesh.h"
+#include "nodes/values/mesh_properties.h"
 #include "test_support.h"
 
 using namespace furrow;
@@ -630,11 +634,102 @@ TEST_F(Scheduler, AValueWhoseFolderIsGoneIsRecomputed) {
   EXPECT_NE(second.reporter.warnings[0].find((folder / "captures.yaml").string() + " is gone"), std::string::npos) << second.reporter.warnings[0];
   // gc counts and removes work folders as well as entries.
   DiskCache c(cache());
-  EXPECT_GT(c.gc(0), 0u);
+  EXPECT_GT(c.gc(0).removed, 0u);
   EXPECT_TRUE(c.work_folders().empty());
   EXPECT_EQ(c.total_bytes(), 0u);
   GraphRun third(g, cache(), {}, {"ingest.fps=2"});
   EXPECT_EQ(third.count(NodeStatus::Failed), 0u);
+}
+
+// A run's lease keeps what it used through a gc or clear from another
+// process's cache object; what no live run holds goes, stale tmp files and
+// unheld lock files with it; and once the run's cache is gone, its entries go too.
+TEST(CacheLeases, GcAndClearTakeNothingALiveRunHoldsAndEverythingElse) {
+  TempDir d;
+  const fs::path root = d.path / "c";
+  const Key used{7, 1}, unused{7, 2}, frames{7, 3};
+  auto run = std::make_unique<DiskCache>(root);
+  run->take_lease();
+  run->store(used, Scalar(1), "t", "a");
+  run->store_frames(frames, Scalar::kType, {Key{7, 4}}, "t", "f");
+  DiskCache admin(root);  // `furrow cache` in another shell: no lease
+  admin.store(unused, Scalar(2), "t", "b");
+  admin.store(Key{7, 4}, Scalar(4), "t", "f");  // the held frame list's frame
+  const fs::path live_tmp = root / "tmp" / fmt::format("x.frc.tmp.{}.0", ::getpid()), dead_tmp = root / "tmp" / "y.frc.tmp.999999999.0";
+  std::ofstream(live_tmp) << "half";
+  std::ofstream(dead_tmp) << "half";
+  {
+    KeyLock busy(root / "locks", "busy", {});
+    { KeyLock done(root / "locks", "done", {}); }
+    const CacheSweep gc = admin.gc(0);
+    EXPECT_EQ(gc.removed, 1u);  // unused
+    EXPECT_EQ(gc.kept, 3u);     // used, the frame list and its frame
+    ASSERT_EQ(gc.holders.size(), 1u);
+    EXPECT_NE(gc.holders[0].find("pid " + std::to_string(::getpid())), std::string::npos) << gc.holders[0];
+    EXPECT_EQ(gc.locks_removed, 1u);
+    EXPECT_TRUE(fs::exists(root / "locks" / "busy"));
+    EXPECT_FALSE(fs::exists(root / "locks" / "done"));
+  }
+  EXPECT_TRUE(admin.contains(used));
+  EXPECT_TRUE(admin.contains(Key{7, 4}));
+  EXPECT_FALSE(admin.contains(unused));
+  const CacheSweep clear = admin.clear();
+  EXPECT_EQ(clear.kept, 3u);
+  EXPECT_TRUE(fs::exists(live_tmp)) << "a live run's write in flight";
+  EXPECT_FALSE(fs::exists(dead_tmp)) << "a dead writer's";
+  EXPECT_NE(run->load(used), nullptr);
+  run.reset();  // the run ends: its lease goes
+  const CacheSweep after = admin.clear();
+  EXPECT_EQ(after.kept, 0u);
+  EXPECT_TRUE(after.holders.empty());
+  EXPECT_FALSE(admin.contains(used));
+  EXPECT_TRUE(fs::is_empty(root / "leases") || (fs::directory_iterator(root / "leases")->path().filename() == "gate"));
+}
+
+// A run that asks for a key while another process's gc sweeps waits for the
+// sweep, so what it finds stays: 2 threads (each its own lease and gate
+// descriptors) against a gc that runs over and over.
+TEST(CacheLeases, AnEntryFoundDuringAGcStaysFound) {
+  TempDir d;
+  const fs::path root = d.path / "c";
+  std::atomic<bool> stop{false};
+  std::thread sweeper([&] {
+    DiskCache admin(root);
+    while (!stop) admin.gc(0);
+  });
+  DiskCache run(root);
+  run.take_lease();
+  int found_then_lost = 0;
+  for (uint64_t i = 0; i < 150; ++i) {
+    const Key k{9, i};
+    run.store(k, Scalar(double(i)), "t", "n");
+    if (run.contains(k) && !run.load(k)) ++found_then_lost;
+  }
+  stop = true;
+  sweeper.join();
+  EXPECT_EQ(found_then_lost, 0);
+}
+
+// Where an entry belongs, a folder (a copy gone wrong) is set aside into
+// damaged/ and the entry is computed again, never a failed run.
+TEST(CacheLeases, AFolderWhereAnEntryBelongsIsSetAsideAndTheEntryWritten) {
+  TempDir d;
+  std::vector<std::string> warnings;
+  DiskCache c(d.path / "c", [&](const std::string& m) { warnings.push_back(m); });
+  const Key k{5, 5};
+  fs::create_directories(c.entry_path(k) / "inside");
+  EXPECT_FALSE(c.contains(k));
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("set aside"), std::string::npos) << warnings[0];
+  c.store(k, Scalar(3), "t", "n");
+  ASSERT_NE(c.load(k), nullptr);
+  EXPECT_DOUBLE_EQ(value_cast<Scalar>(c.load(k))->value, 3.0);
+  EXPECT_FALSE(fs::is_empty(d.path / "c" / "damaged"));
+  // the same for a folder that appears between the look and the write
+  const Key k2{5, 6};
+  fs::create_directories(c.entry_path(k2));
+  c.store(k2, Scalar(4), "t", "n");
+  EXPECT_NE(c.load(k2), nullptr);
 }
 
 TEST_F(Scheduler, AForeachOutputStaysOnDiskAndASplitOfItRefersToItsFrames) {

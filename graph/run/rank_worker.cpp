@@ -67,6 +67,7 @@ void compute_rank(const RankTask& t, int rank, const std::function<void(const st
   const NodeType* type = Registry::global().find_node(t.node_type);
   if (!type) throw std::runtime_error(fmt::format("node type '{}' is not known here (a plugin not given with --plugin?)", t.node_type));
   DiskCache cache(t.cache_root, [&](const std::string& m) { log("warning: " + m + "\n"); });
+  cache.take_lease();
   std::map<std::string, ValuePtr> inputs;
   for (auto& [port, k] : t.inputs) {
     inputs[port] = cache.load(k);

@@ -1,17 +1,20 @@
 #include "graph/store/cache.h"
 
-#include <fmt/format.h>
-
 #include <algorithm>
+#include <atomic>
 #include <cstdlib>
 #include <cstring>
+#include <fmt/format.h>
 #include <fstream>
 #include <optional>
+#include <unistd.h>
 
 #include "graph/api/binary_io.h"
-#include "graph/store/cache_entry.h"
 #include "graph/api/registry.h"
 #include "graph/api/types/sequence.h"
+#include "graph/store/cache_entry.h"
+#include "graph/store/key_lock.h"
+#include "graph/store/run_lease.h"
 
 namespace fs = std::filesystem;
 
@@ -20,6 +23,31 @@ namespace furrow {
 namespace {
 constexpr const char* kFramesType = "furrow.frames";
 constexpr uint32_t kFramesVersion = 3;  // 1: no frame times; 2: no pack folders
+
+// A frame list's payload (store_frames): its frames, their times and the packs holding any.
+struct FrameListing {
+  std::string elem;
+  std::vector<Key> frames;
+  std::vector<double> times;
+  std::vector<Key> groups;
+};
+FrameListing read_frame_listing(BinaryReader& pr, uint32_t version) {
+  FrameListing l;
+  l.elem = pr.str();
+  const uint64_t n = pr.u64();
+  if (n > pr.remaining() / 16) throw CorruptData("frame count");
+  l.frames.resize(n);
+  for (auto& fk : l.frames) fk.hi = pr.u64(), fk.lo = pr.u64();
+  if (version >= 2) l.times = pr.pod_vector<double>();
+  if (!l.times.empty() && l.times.size() != n) throw CorruptData("frame times disagree");
+  if (version >= 3) {
+    const uint64_t groups = pr.u64();
+    if (groups > pr.remaining() / 16) throw CorruptData("pack count");
+    l.groups.resize(groups);
+    for (auto& g : l.groups) g.hi = pr.u64(), g.lo = pr.u64();
+  }
+  return l;
+}
 
 std::string read_all(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -52,7 +80,39 @@ fs::path DiskCache::entry_path(const Key& k) const {
   return root_ / "objects" / hex.substr(0, 2) / (hex + ".frc");
 }
 
-fs::path DiskCache::work_dir(const Key& node_key) const { return root_ / "work" / node_key.hex(); }
+fs::path DiskCache::work_dir(const Key& node_key) const {
+  hold(node_key);  // a node's folder: gc leaves it while the node's run lives
+  return root_ / "work" / node_key.hex();
+}
+
+void DiskCache::take_lease() {
+  if (!lease_) lease_ = std::make_shared<RunLease>(root_);
+}
+
+void DiskCache::hold(const Key& k) const {
+  if (lease_) lease_->hold(k);
+}
+
+bool DiskCache::set_aside(const fs::path& p) const {
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(p, ec);
+  if (ec || st.type() == fs::file_type::not_found || st.type() == fs::file_type::regular) return false;
+  static std::atomic<uint64_t> count{0};
+  const fs::path aside = root_ / "damaged" / fmt::format("{}.{}.{}", p.filename().string(), ::getpid(), count++);
+  fs::create_directories(aside.parent_path(), ec);
+  fs::rename(p, aside, ec);
+  if (ec) {
+    throw std::runtime_error(
+        fmt::format("{} is not a cache entry (a folder, link or other non-file) and cannot be moved aside "
+                    "to {}: {}; remove it and run again",
+                    p.string(), aside.string(), ec.message()));
+  }
+  warn(
+      fmt::format("{} was not a cache entry (a folder, link or other non-file where one belongs); set aside as {}, the entry "
+                  "will be recomputed",
+                  p.string(), aside.string()));
+  return true;
+}
 
 fs::path DiskCache::recipe_path(const std::string& recipe_id) const { return root_ / "recipes" / (recipe_id + ".json"); }
 
@@ -161,6 +221,8 @@ fs::path DiskCache::manifest_path(const Key& k) const { return entry_path(k).str
 
 void DiskCache::store(const Key& k, const Value& v, const std::string& node_type, const std::string& node_id,
                       Durability durability) const {
+  hold(k);
+  set_aside(entry_path(k));  // a folder where the entry goes would fail the rename
   // Data a value stands for (files a node wrote in its work folder) is
   // verified like the entry itself: its manifest goes first, so an entry is
   // never without one.
@@ -173,6 +235,8 @@ void DiskCache::store(const Key& k, const Value& v, const std::string& node_type
 
 void DiskCache::store_frames(const Key& k, const std::string& elem_type, const std::vector<Key>& frames,
                              const std::string& node_type, const std::string& node_id, const std::vector<double>& times) const {
+  hold(k);
+  set_aside(entry_path(k));
   BinaryWriter w;
   w.str(elem_type);
   w.u64(frames.size());
@@ -188,6 +252,7 @@ void DiskCache::store_frames(const Key& k, const std::string& elem_type, const s
 fs::path DiskCache::pack_folder(const Key& group) const { return root_ / "objects" / "packs" / group.hex(); }
 
 std::unique_ptr<FramePackWriter> DiskCache::open_pack(const Key& group) const {
+  hold(group);
   return std::make_unique<FramePackWriter>(pack_folder(group));
 }
 
@@ -208,6 +273,7 @@ bool DiskCache::store_packed(FramePackWriter& pack, const Key& group, const Key&
 }
 
 void DiskCache::scan_packs(const Key& group) const {
+  hold(group);
   const std::vector<fs::path> packs = packs_->scan(pack_folder(group), group, [&](const Key& k, const std::string& node_id, const std::string& why) {
     warn(fmt::format("cache entry {}{} is corrupt ({}); it will be recomputed", k.empty() ? "?" : k.short_hex(),
                      node_id.empty() ? "" : " of " + node_id, why));
@@ -285,9 +351,11 @@ std::optional<CacheEntryInfo> DiskCache::read_header(const fs::path& p, EntryFau
 
 bool DiskCache::contains(const Key& k) const {
   if (auto slot = packs_->find(k); slot && !slot->loose) return true;  // checked when scanned or written
+  hold(k);
   EntryFault fault;
   auto info = read_header(entry_path(k), &fault);
   if (!info) {
+    if (set_aside(entry_path(k))) return false;
     if (fault != EntryFault::Missing) discard(k, "", describe(fault));
     return false;
   }
@@ -302,8 +370,10 @@ bool DiskCache::contains(const Key& k) const {
 
 bool DiskCache::verify(const Key& k) const {
   if (auto slot = packs_->find(k); slot && !slot->loose) return true;  // checked when scanned or written
+  hold(k);
   const std::string all = read_all(entry_path(k));
   if (all.empty()) {
+    if (set_aside(entry_path(k))) return false;
     std::error_code ec;
     if (fs::exists(entry_path(k), ec)) discard(k, "", "empty");
     return false;
@@ -330,6 +400,7 @@ bool DiskCache::frames_intact(const std::vector<Key>& frames) const {
 void DiskCache::remove(const Key& k) const {
   packs_->erase(k);
   for (const fs::path& p : {entry_path(k), manifest_path(k)}) {
+    if (set_aside(p)) continue;
     std::error_code ec;
     fs::remove(p, ec);
     if (ec && ec != std::errc::no_such_file_or_directory)
@@ -364,6 +435,17 @@ std::string DiskCache::data_damage(const Key& k) const {
 }
 
 namespace {
+// The node key a path inside the cache's work/ lies under (work/<key>/...).
+std::optional<Key> work_folder_key(const fs::path& data, const fs::path& work) {
+  const fs::path rel = fs::absolute(data).lexically_normal().lexically_relative(fs::absolute(work).lexically_normal());
+  if (rel.empty() || *rel.begin() == "..") return std::nullopt;
+  try {
+    return Key::from_hex(rel.begin()->string());
+  } catch (const std::invalid_argument&) {
+    return std::nullopt;
+  }
+}
+
 // Whether `p` lies under `folder` (both made absolute and normal first).
 bool is_inside(const fs::path& p, const fs::path& folder) {
   const fs::path a = fs::absolute(p).lexically_normal(), f = fs::absolute(folder).lexically_normal();
@@ -372,6 +454,7 @@ bool is_inside(const fs::path& p, const fs::path& folder) {
 }  // namespace
 
 ValuePtr DiskCache::load(const Key& k) const {
+  hold(k);
   fs::path p = entry_path(k);
   std::string all;
   const auto slot = packs_->find(k);
@@ -386,7 +469,10 @@ ValuePtr DiskCache::load(const Key& k) const {
   } else {
     all = read_all(p);
   }
-  if (all.empty()) return nullptr;
+  if (all.empty()) {
+    set_aside(p);
+    return nullptr;
+  }
   const DecodedEntry entry = decode_entry(all);
   auto corrupt = [&](const std::string& why) -> ValuePtr {
     discard(k, entry.fault == EntryFault::None ? entry.header.node_id : "", why);
@@ -405,28 +491,14 @@ ValuePtr DiskCache::load(const Key& k) const {
       // verified here (checksums too) so that a missing or damaged frame
       // makes the sequence a miss, recomputed now with every other bad
       // frame, rather than an error halfway through a consumer.
-      std::string elem = pr.str();
-      const uint64_t n = pr.u64();
-      if (n > pr.remaining() / 16) throw CorruptData("frame count");
-      std::vector<Key> keys(n);
-      for (auto& fk : keys) fk.hi = pr.u64(), fk.lo = pr.u64();
-      std::vector<double> times = version >= 2 ? pr.pod_vector<double>() : std::vector<double>{};
-      if (!times.empty() && times.size() != n) throw CorruptData("frame times disagree");
-      if (version >= 3) {
-        const uint64_t groups = pr.u64();
-        if (groups > pr.remaining() / 16) throw CorruptData("pack count");
-        for (uint64_t g = 0; g < groups; ++g) {
-          Key group;
-          group.hi = pr.u64(), group.lo = pr.u64();
-          scan_packs(group);
-        }
-      }
+      FrameListing listing = read_frame_listing(pr, version);
+      for (const Key& group : listing.groups) scan_packs(group);
       if (!pr.at_end()) return corrupt("trailing bytes");
-      if (!frames_intact(keys)) {  // the list itself is sound: it goes quietly, to be rewritten
+      if (!frames_intact(listing.frames)) {  // the list itself is sound: it goes quietly, to be rewritten
         remove(k);
         return nullptr;
       }
-      v = Sequence::referencing(elem, keys, frame_store(), std::move(times));
+      v = Sequence::referencing(listing.elem, listing.frames, frame_store(), std::move(listing.times));
     } else {
       v = Registry::global().deserialize(type, version, pr);
       if (!pr.at_end()) return corrupt("trailing bytes");
@@ -438,7 +510,10 @@ ValuePtr DiskCache::load(const Key& k) const {
           remove(k);
           return nullptr;
         }
-        if (is_inside(data, root_ / "work")) touch(data);  // in use: gc keeps it
+        if (is_inside(data, root_ / "work")) {  // in use: gc keeps it
+          touch(data);
+          if (const auto folder = work_folder_key(data, root_ / "work")) hold(*folder);
+        }
       }
     }
     if (!slot || slot->loose) touch(p);  // last use, for gc (a pack: when scanned)
@@ -501,6 +576,10 @@ std::vector<CacheEntryInfo> DiskCache::work_folders() const {
     CacheEntryInfo w;
     w.type = "(work folder)";
     w.path = e.path();
+    try {
+      w.key = Key::from_hex(e.path().filename().string());  // its node's: what a lease holds
+    } catch (const std::invalid_argument&) {
+    }
     w.last_used = fs::last_write_time(e.path(), ec);
     for (auto& f : fs::recursive_directory_iterator(e.path(), ec))
       if (f.is_regular_file(ec)) w.bytes += f.file_size(ec);
@@ -516,7 +595,39 @@ uint64_t DiskCache::total_bytes() const {
   return n;
 }
 
-size_t DiskCache::gc(uint64_t max_bytes) const {
+std::unordered_set<Key, KeyHash> DiskCache::held_keys(const std::unordered_set<Key, KeyHash>& leased) const {
+  std::unordered_set<Key, KeyHash> held = leased;
+  for (const Key& k : leased) {  // a frame list holds its frames and their packs
+    const std::string all = read_all(entry_path(k));
+    if (all.empty()) continue;
+    const DecodedEntry entry = decode_entry(all);
+    if (entry.fault != EntryFault::None || entry.header.type != kFramesType) continue;
+    try {
+      BinaryReader r(entry.payload);
+      const FrameListing listing = read_frame_listing(r, entry.header.type_version);
+      held.insert(listing.frames.begin(), listing.frames.end());
+      held.insert(listing.groups.begin(), listing.groups.end());
+    } catch (const CorruptData&) {  // a damaged list: its frames are found again when it is recomputed
+    }
+  }
+  return held;
+}
+
+namespace {
+// The writer's pid in a tmp/ file's name (NAME.tmp.PID.N), or -1.
+long tmp_writer(const fs::path& p) {
+  const std::string name = p.filename().string();
+  const auto at = name.rfind(".tmp.");
+  return at == std::string::npos ? -1 : std::atol(name.c_str() + at + 5);
+}
+}  // namespace
+
+CacheSweep DiskCache::sweep(uint64_t max_bytes, bool everything) const {
+  GcGate gate(root_);  // runs wait to hold a new key meanwhile
+  const LiveLeases live = read_live_leases(root_);
+  const auto held = held_keys(live.keys);
+  CacheSweep out;
+  out.holders = live.holders;
   // Entries and the folders nodes wrote compete on last use alike; an entry
   // whose folder goes is recomputed when next needed (see referenced_data).
   auto entries = list();
@@ -524,26 +635,31 @@ size_t DiskCache::gc(uint64_t max_bytes) const {
   std::sort(entries.begin(), entries.end(), [](auto& a, auto& b) { return a.last_used < b.last_used; });
   uint64_t total = 0;
   for (auto& e : entries) total += e.bytes;
-  size_t removed = 0;
   std::error_code ec;
   for (auto& e : entries) {
     if (total <= max_bytes) break;
-    if (e.path.extension() == ".frc") fs::remove(e.path.string() + ".data", ec);  // its data manifest, if any
-    if (fs::remove_all(e.path, ec) > 0) {
-      total -= e.bytes;
-      ++removed;
+    if (!e.key.empty() && held.count(e.key)) {
+      ++out.kept, out.kept_bytes += e.bytes;
+      continue;
     }
+    if (e.path.extension() == ".frc") fs::remove(e.path.string() + ".data", ec);  // its data manifest, if any
+    if (fs::remove_all(e.path, ec) > 0) total -= e.bytes, ++out.removed, out.removed_bytes += e.bytes;
   }
-  return removed;
+  if (everything) {
+    for (auto sub : {"recipes", "damaged"})
+      for (auto& f : fs::directory_iterator(root_ / sub, ec)) fs::remove_all(f.path(), ec);
+    for (auto& f : fs::directory_iterator(root_ / "tmp", ec))
+      if (!live.pids.count(tmp_writer(f.path()))) fs::remove_all(f.path(), ec);  // a live run's write in flight stays
+  }
+  out.locks_removed = remove_unheld_locks(root_ / "locks");
+  return out;
 }
 
-void DiskCache::clear() const {
+CacheSweep DiskCache::gc(uint64_t max_bytes) const { return sweep(max_bytes, false); }
+
+CacheSweep DiskCache::clear() const {
   packs_->clear();
-  for (auto sub : {"objects", "tmp", "recipes", "work"}) {
-    std::error_code ec;
-    fs::remove_all(root_ / sub, ec);
-    fs::create_directories(root_ / sub);
-  }
+  return sweep(0, true);
 }
 
 ValuePtr MemoryCache::get(const Key& k) {

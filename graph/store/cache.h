@@ -10,6 +10,10 @@
 //   tmp/                   entries being written (renamed into objects/)
 //   recipes/<id>.json      what each graph node was last computed from (for explain)
 //   work/<node key>/       node working areas (checkpoints) that survive crashes
+//   leases/                the live runs' claims on entries (graph/store/run_lease.h)
+//   locks/<key>            one run at a time computes a key (graph/store/key_lock.h)
+//   damaged/               what stood where an entry belongs and was not one (a
+//                          folder, a link, a fifo): set aside for a look, recomputed
 //
 // Writes go to tmp/ then rename(2) into place, so a reader never sees half an
 // entry and two processes writing the same key both succeed. A truncated or
@@ -23,14 +27,15 @@
 #include <optional>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
-#include "graph/store/cache_entry.h"
-#include "graph/store/frame_pack.h"
 #include "graph/api/hash.h"
-#include "graph/store/pack_index.h"
 #include "graph/api/types/sequence.h"
 #include "graph/api/value.h"
+#include "graph/store/cache_entry.h"
+#include "graph/store/frame_pack.h"
+#include "graph/store/pack_index.h"
 
 namespace furrow {
 
@@ -41,6 +46,15 @@ struct CacheRepair {
   std::string node_id;  // from the entry's header where it could be read
   std::string why;      // "checksum mismatch", "key mismatch", ...
 };
+
+// What gc or clear removed, and what it left because live runs hold it.
+struct CacheSweep {
+  size_t removed = 0, kept = 0, locks_removed = 0;
+  uint64_t removed_bytes = 0, kept_bytes = 0;
+  std::vector<std::string> holders;  // the live runs: "pid 4242 on node7 since ..."
+};
+
+class RunLease;
 
 struct CacheEntryInfo {
   Key key;
@@ -111,9 +125,16 @@ class DiskCache {
   // Entries plus work folders, in bytes.
   uint64_t total_bytes() const;
   // Removes least-recently-used entries and work folders until they total at
-  // most max_bytes; returns the number removed.
-  size_t gc(uint64_t max_bytes) const;
-  void clear() const;
+  // most max_bytes, and the lock files no run holds. Entries a live run holds
+  // (its lease) stay, whatever the size: the sweep says how many and whose.
+  CacheSweep gc(uint64_t max_bytes) const;
+  // Everything but what live runs hold (entries, their work folders and the
+  // tmp/ files they are writing): the sweep says what stayed.
+  CacheSweep clear() const;
+
+  // From now on this cache's user is a run: every key it looks up, reads or
+  // writes is held in a lease until the last copy of this DiskCache goes.
+  void take_lease();
 
   // Every entry this cache (and the frame stores it handed out) found
   // damaged and removed so far, in the order found.
@@ -145,7 +166,15 @@ class DiskCache {
     std::vector<CacheRepair> found;
   };
   std::filesystem::path pack_folder(const Key& group) const;
+  // The run's lease on k (no-op without take_lease).
+  void hold(const Key& k) const;
+  // Entries the live runs hold: their keys, and a held frame list's frames and packs.
+  std::unordered_set<Key, KeyHash> held_keys(const std::unordered_set<Key, KeyHash>& leased) const;
+  // Moves what is not a regular file out of an entry's place into damaged/.
+  bool set_aside(const std::filesystem::path& p) const;
+  CacheSweep sweep(uint64_t max_bytes, bool everything) const;
   std::filesystem::path root_;
+  std::shared_ptr<RunLease> lease_;
   WarnFn warn_;
   std::shared_ptr<RepairLog> repairs_ = std::make_shared<RepairLog>();
   std::shared_ptr<PackIndex> packs_ = std::make_shared<PackIndex>();

@@ -1,29 +1,49 @@
 #include "graph/store/key_lock.h"
 
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <fcntl.h>
 #include <stdexcept>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <thread>
+#include <unistd.h>
 
 #include "graph/api/node.h"
 
 namespace furrow {
 
+namespace {
+int open_lock_file(const std::filesystem::path& file) {
+  int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0 && errno == ENOENT) {  // a new cache: the folder first (not a stat per node)
+    std::error_code ec;
+    std::filesystem::create_directories(file.parent_path(), ec);
+    fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  }
+  if (fd < 0) throw std::runtime_error(file.string() + ": cannot create the lock file: " + std::strerror(errno));
+  return fd;
+}
+
+// Whether the open lock `fd` is still the file at `file` (gc may have removed it).
+bool still_there(int fd, const std::filesystem::path& file) {
+  struct stat held {
+  }, now{};
+  return ::fstat(fd, &held) == 0 && ::stat(file.c_str(), &now) == 0 && held.st_ino == now.st_ino && held.st_dev == now.st_dev;
+}
+}  // namespace
+
 KeyLock::KeyLock(const std::filesystem::path& folder, const std::string& name, const std::function<bool()>& cancelled) {
   const std::filesystem::path file = folder / name;
-  fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0 && errno == ENOENT) {  // a new cache: the folder first (not a stat per node)
-    std::error_code ec;
-    std::filesystem::create_directories(folder, ec);
-    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  }
-  if (fd_ < 0) throw std::runtime_error(file.string() + ": cannot create the lock file: " + std::strerror(errno));
-  while (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+  fd_ = open_lock_file(file);
+  for (;;) {
+    if (::flock(fd_, LOCK_EX | LOCK_NB) == 0) {
+      if (still_there(fd_, file)) return;
+      ::close(fd_);  // taken on a file gc removed meanwhile: the new one's turn
+      fd_ = open_lock_file(file);
+      continue;
+    }
     if (errno != EWOULDBLOCK && errno != EINTR) {
       const int e = errno;
       ::close(fd_);
@@ -40,6 +60,21 @@ KeyLock::KeyLock(const std::filesystem::path& folder, const std::string& name, c
 
 KeyLock::~KeyLock() {
   if (fd_ >= 0) ::close(fd_);  // closing releases the lock
+}
+
+size_t remove_unheld_locks(const std::filesystem::path& folder) {
+  size_t removed = 0;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(folder, ec)) {
+    const int fd = ::open(e.path().c_str(), O_RDWR | O_CLOEXEC);
+    if (fd < 0) continue;
+    if (::flock(fd, LOCK_EX | LOCK_NB) == 0 && still_there(fd, e.path())) {  // nobody computes this key now
+      std::filesystem::remove(e.path(), ec);
+      removed += !ec;
+    }
+    ::close(fd);
+  }
+  return removed;
 }
 
 }  // namespace furrow

@@ -11,6 +11,10 @@
 //   KeyLock held(cache.root() / "locks", key.hex(), [&] { return stopped(); });
 //   if (outputs_cached(i)) ...   // another run finished it while we waited
 //
+// gc removes the lock files no process holds (remove_unheld_locks): a lock
+// taken on a file that went meanwhile is dropped and taken again on the new
+// one, so two runs never hold one key's lock on two files.
+//
 // POSIX only; no engine dependency beyond the Cancelled it throws.
 #include <filesystem>
 #include <functional>
@@ -34,5 +38,9 @@ class KeyLock {
   int fd_ = -1;
   bool waited_ = false;
 };
+
+// Removes the lock files in `folder` that no process holds now (each taken
+// before it goes); gives how many went.
+size_t remove_unheld_locks(const std::filesystem::path& folder);
 
 }  // namespace furrow
