@@ -721,6 +721,41 @@ TEST(Cli, GcAndClearDuringARunTakeNothingItUses) {
   }
 }
 
+// A cache on a filesystem that fills up during a run (a 200 MiB tmpfs, 150
+// MiB of it taken by a file): the run fails naming the cache and what to do,
+// leaves no half-written file, and once the space is free again the same
+// command finishes with a run alone's outputs, reusing what had finished.
+// Mounting needs root: the test skips, saying so, without it.
+TEST(Cli, AFullCacheDiskFailsNamingTheCacheAndTheRerunAfterFreeingItIsIdentical) {
+  furrow::test::TempDir d;
+  const fs::path mnt = d.path / "small";
+  fs::create_directories(mnt);
+  if (::geteuid() != 0 || std::system(("mount -t tmpfs -o size=200m tmpfs '" + mnt.string() + "' 2>/dev/null").c_str()) != 0)
+    GTEST_SKIP() << "mounting a small tmpfs needs root (and a kernel that allows it): the full-disk case is not tried here";
+  struct Unmount {
+    fs::path at;
+    ~Unmount() { (void)std::system(("umount '" + at.string() + "'").c_str()); }
+  } unmount{mnt};
+  const std::string graph = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "dataset.yaml").string();
+  const std::string sets = " --set subjects=1 --set seconds=1.5 --set model_subjects=5 --set map_size=64";
+  auto alone = sh("run " + graph + " --out alone --cache solo -j 1 -q" + sets, d.path);
+  ASSERT_EQ(alone.code, 0) << alone.out;
+  ASSERT_EQ(std::system(("head -c 150M /dev/zero > '" + (mnt / "filler").string() + "'").c_str()), 0);
+  const std::string cache = (mnt / "c").string();
+  auto full = sh("run " + graph + " --out O --cache " + cache + " -j 1 -q" + sets, d.path);
+  EXPECT_EQ(full.code, 1) << full.out;
+  EXPECT_NE(full.out.find("the cache " + cache + " is full"), std::string::npos) << full.out;
+  EXPECT_NE(full.out.find("furrow cache gc --max-size SIZE --cache " + cache), std::string::npos) << full.out;
+  for (auto& e : fs::recursive_directory_iterator(mnt / "c"))
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "a half-written file left: " << e.path();
+  fs::remove(mnt / "filler");
+  auto again = sh("run " + graph + " --out O --cache " + cache + " -j 1" + sets, d.path);
+  ASSERT_EQ(again.code, 0) << again.out;
+  EXPECT_NE(again.out.find(" cached "), std::string::npos) << "what finished before the disk filled is reused:\n" << again.out;
+  for (const char* f : {"metrics.json", "renders_coarse.png", "renders_displacement.png", "renders_expression_wrinkles.png"})
+    EXPECT_EQ(furrow::test::read_text(d.path / "O" / f), furrow::test::read_text(d.path / "alone" / f)) << f;
+}
+
 // A swept value that reads as a path ("../../../escape", which used to
 // write into the folder above the run folder) names its variant's
 // folder inside the run folder, never outside it: the folder name keeps the

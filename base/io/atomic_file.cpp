@@ -1,14 +1,14 @@
 #include "base/io/atomic_file.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <atomic>
+#include <cerrno>
 #include <cstdint>
 #include <cstring>
+#include <fcntl.h>
 #include <stdexcept>
 #include <string>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace furrow {
 
@@ -39,29 +39,39 @@ void write_atomic(const std::filesystem::path& path, std::string_view bytes, con
   static std::atomic<uint64_t> counter{0};
   auto tmp = tmp_dir.empty() ? path : tmp_dir / path.filename();
   tmp += ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+  auto fail = [&](int error) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw WriteError("cannot write " + path.string() + ": " + std::strerror(error), error);
+  };
   {
-    int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd < 0) throw std::runtime_error("cannot write " + tmp.string());
+    int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0 && errno == ENOENT) {  // its folder went (a clear): made again
+      std::error_code ec;
+      fs::create_directories(tmp.parent_path(), ec);
+      fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    }
+    if (fd < 0) fail(errno);
     size_t off = 0;
     while (off < bytes.size()) {
       ssize_t n = ::write(fd, bytes.data() + off, bytes.size() - off);
-      if (n < 0) {
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        const int error = n < 0 ? errno : ENOSPC;
         ::close(fd);
-        fs::remove(tmp);
-        throw std::runtime_error("write failed for " + path.string() + " (disk full?)");
+        fail(error);
       }
       off += static_cast<size_t>(n);
     }
     // On disk before the rename publishes it: after a power cut a renamed
     // entry is whole, never empty. close() can report a failed write too.
-    const bool synced = !sync || ::fdatasync(fd) == 0;
-    const bool closed = ::close(fd) == 0;
-    if (!synced || !closed) {
-      fs::remove(tmp);
-      throw std::runtime_error("write failed for " + path.string() + " (disk full or I/O error)");
-    }
+    const int synced = !sync || ::fdatasync(fd) == 0 ? 0 : errno;
+    const int closed = ::close(fd) == 0 ? 0 : errno;
+    if (synced || closed) fail(synced ? synced : closed);
   }
-  fs::rename(tmp, path);
+  std::error_code renamed;
+  fs::rename(tmp, path, renamed);
+  if (renamed) fail(renamed.value());
   if (!sync) return;
   // The rename itself reaches the disk with its folder's.
   const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");

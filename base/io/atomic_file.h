@@ -11,14 +11,25 @@
 //   write_file_atomic("out/metrics.json", text);
 //   write_file_atomic(cache / "ab12", bytes, cache / "tmp");  // temporary elsewhere
 #include <filesystem>
+#include <stdexcept>
+#include <string>
 #include <string_view>
 
 namespace furrow {
 
+// A failed write: the message names the path and the system's reason;
+// `error` is errno's value (ENOSPC: the filesystem is full), for callers
+// that know what the file is and what the user can do about it.
+struct WriteError : std::runtime_error {
+  WriteError(const std::string& what, int error) : std::runtime_error(what), error(error) {}
+  int error;
+};
+
 // Creates the parent folder when missing. The temporary goes into `tmp_dir`
 // (default: beside `path`; it must be on the same filesystem) and is unique per
 // process and call, so concurrent writers never share one. Throws
-// std::runtime_error naming the path when the write fails (disk full).
+// WriteError naming the path when the write fails (disk full); the
+// temporary is gone by then.
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes,
                        const std::filesystem::path& tmp_dir = {});
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <fmt/format.h>
@@ -9,6 +10,7 @@
 #include <optional>
 #include <unistd.h>
 
+#include "base/io/atomic_file.h"
 #include "graph/api/binary_io.h"
 #include "graph/api/registry.h"
 #include "graph/api/types/sequence.h"
@@ -118,9 +120,29 @@ fs::path DiskCache::recipe_path(const std::string& recipe_id) const { return roo
 
 namespace {
 // An entry's file, synced now or left to the next DiskCache::sync().
+// A failed write says what it means for the cache (tmp_dir's parent) and
+// what to do; nothing of it is left behind (write_file_atomic).
 void write_cache_file(const fs::path& path, const std::string& bytes, const fs::path& tmp_dir, Durability durability) {
-  if (durability == Durability::Now) write_file_atomic(path, bytes, tmp_dir);
-  else write_file_atomic_unsynced(path, bytes, tmp_dir);
+  try {
+    if (durability == Durability::Now)
+      write_file_atomic(path, bytes, tmp_dir);
+    else
+      write_file_atomic_unsynced(path, bytes, tmp_dir);
+  } catch (const WriteError& e) {
+    const std::string root = tmp_dir.parent_path().string();
+    if (e.error == ENOSPC || e.error == EDQUOT)
+      throw std::runtime_error(
+          fmt::format("the cache {} is full ({}): free space on its filesystem (`furrow cache gc --max-size SIZE "
+                      "--cache {}` removes the least recently used entries) or give --cache a folder on a "
+                      "larger disk, then run the same command again: what finished stays cached",
+                      root, e.what(), root));
+    if (e.error == EACCES || e.error == EPERM || e.error == EROFS)
+      throw std::runtime_error(
+          fmt::format("the cache {} is not writable here ({}): give --cache a folder you can write, or ask "
+                      "its owner for write access",
+                      root, e.what()));
+    throw std::runtime_error(fmt::format("the cache {}: {}", root, e.what()));
+  }
 }
 }  // namespace
 

@@ -35,6 +35,12 @@ void write_all_at(int fd, const char* data, size_t n, uint64_t offset, const fs:
   while (n > 0) {
     const ssize_t w = ::pwrite(fd, data, n, off_t(offset));
     if (w < 0 && errno == EINTR) continue;
+    if (w < 0 && (errno == ENOSPC || errno == EDQUOT))
+      throw std::runtime_error(
+          fmt::format("{}: write failed: {}: the cache's filesystem is full; free space there (`furrow cache gc "
+                      "--max-size SIZE`) or give --cache a folder on a larger disk, then run the same command "
+                      "again: the frames written so far stay cached",
+                      file.string(), errno_text()));
     if (w <= 0) throw std::runtime_error(fmt::format("{}: write failed: {}", file.string(), w < 0 ? errno_text() : "no progress"));
     data += w, n -= size_t(w), offset += uint64_t(w);
   }
