@@ -10,7 +10,7 @@ add_custom_target(furrow_build_info
 
 add_library(furrow_graph SHARED
   api/hash.cpp api/value.cpp api/params.cpp api/node.cpp api/registry.cpp api/picture_makers.cpp load/diagnostics.cpp
-  load/yaml_loader.cpp load/picture_chain.cpp load/yaml_params.cpp load/yaml_sweep.cpp load/yaml_resources.cpp load/validate.cpp load/static_facts.cpp run/plan.cpp run/job_split.cpp run/rank_task.cpp run/rank_processes.cpp run/rank_worker.cpp run/shard.cpp store/cache.cpp store/cache_entry.cpp store/frame_pack.cpp store/pack_index.cpp store/key_lock.cpp store/run_lease.cpp run/scheduler.cpp run/timeline.cpp run/progress.cpp
+  load/yaml_loader.cpp load/picture_chain.cpp load/yaml_params.cpp load/yaml_sweep.cpp load/yaml_resources.cpp load/validate.cpp load/static_facts.cpp run/plan.cpp run/job_split.cpp run/rank_task.cpp run/rank_processes.cpp run/rank_worker.cpp run/shard.cpp store/cache.cpp store/cache_entry.cpp store/frame_pack.cpp store/pack_index.cpp store/key_lock.cpp store/run_lease.cpp store/group_cache.cpp run/scheduler.cpp run/timeline.cpp run/progress.cpp
   run/run_record.cpp run/explain.cpp run/dot_views.cpp api/plugin.cpp api/plugin_marker.cpp api/engine_module.cpp
   api/types/basic.cpp api/types/matrix.cpp
   api/types/sequence.cpp api/types/metrics.cpp)

@@ -1,14 +1,16 @@
-// furrow cache ls | du | gc --max-size S | clear
+// furrow cache ls | du | gc --max-size S | clear | init --group G
+#include <cstdio>
 #include <fmt/chrono.h>
 #include <fmt/format.h>
-
-#include <cstdio>
 #include <map>
 
 #include "graph/store/cache.h"
+#include "graph/store/group_cache.h"
 #include "runner/cli.h"
 
 namespace furrow::cli {
+
+namespace fs = std::filesystem;
 
 namespace {
 // What gc or clear did, and what it left for the live runs.
@@ -22,7 +24,23 @@ void print_sweep(const char* verb, const CacheSweep& s, const DiskCache& cache) 
 }
 }  // namespace
 
-int cmd_cache(const Common& c, const std::string& action, const std::string& max_size) {
+int cmd_cache(const Common& c, const std::string& action, const std::string& max_size, const std::string& group) {
+  if (action == "init") {
+    if (group.empty()) {
+      std::fprintf(stderr, "furrow: cache init needs --group (the Unix group whose members share the cache)\n");
+      return kUsage;
+    }
+    const fs::path root = default_cache_root(c.cache);
+    try {
+      make_group_cache(root, group);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "furrow: cache init: %s\n", e.what());
+      return kNodeFailed;
+    }
+    std::printf("%s is a cache of the group %s: its members run with --cache %s (or FURROW_CACHE=%s)\n", root.c_str(), group.c_str(),
+                root.c_str(), root.c_str());
+    return kOk;
+  }
   if (!load_nodes(c)) return kUsage;  // plugin types may be needed to describe entries
   DiskCache cache(default_cache_root(c.cache));
   if (action == "ls") {

@@ -79,7 +79,7 @@ int cmd_explain(const Common& c, const std::string& graph, bool keys = false);
 int cmd_dot(const Common& c, const std::string& graph);
 int cmd_nodes(const Common& c);
 int cmd_describe(const Common& c, const std::string& type);
-int cmd_cache(const Common& c, const std::string& action, const std::string& max_size);
+int cmd_cache(const Common& c, const std::string& action, const std::string& max_size, const std::string& group);
 
 extern std::atomic<bool> g_interrupted;
 void install_interrupt_handler();

@@ -55,7 +55,7 @@ struct Commands {
   PickArgs pick;
   DiffArgs diff;
   RankArgs rank;
-  std::string graph, type, status_dir, report_dir, action, max_size;
+  std::string graph, type, status_dir, report_dir, action, max_size, cache_group;
   bool keys = false;
   CLI::App *r = nullptr, *v = nullptr, *e = nullptr, *d = nullptr, *n = nullptr, *ds = nullptr, *jb = nullptr, *st = nullptr, *rp = nullptr,
            *pk = nullptr, *df = nullptr, *c = nullptr, *rk = nullptr;
@@ -147,9 +147,10 @@ struct Commands {
     df->add_option("b", diff.b, "the second run folder")->required();
     df->add_option("--out", diff.out, "the page's folder (default: A_vs_B beside B)");
     df->add_flag("--all", diff.all_metrics, "list every metric, not only those that changed");
-    c = app.add_subcommand("cache", "inspect or trim the cache: ls | du | gc --max-size S | clear");
-    c->add_option("action", action, "ls, du, gc or clear")->required()->check(CLI::IsMember({"ls", "du", "gc", "clear"}));
+    c = app.add_subcommand("cache", "inspect or trim the cache: ls | du | gc --max-size S | clear | init --group G");
+    c->add_option("action", action, "ls, du, gc, clear or init")->required()->check(CLI::IsMember({"ls", "du", "gc", "clear", "init"}));
     c->add_option("--max-size", max_size, "gc: keep at most this much (e.g. 10G)");
+    c->add_option("--group", cache_group, "init: a cache the members of this Unix group share (folders setgid, files group-writable)");
     add_common(c, false);
   }
 
@@ -160,7 +161,7 @@ struct Commands {
     if (d->parsed()) return cmd_dot(common, graph);
     if (n->parsed()) return cmd_nodes(common);
     if (ds->parsed()) return cmd_describe(common, type);
-    if (c->parsed()) return cmd_cache(common, action, max_size);
+    if (c->parsed()) return cmd_cache(common, action, max_size, cache_group);
     if (jb->parsed()) return cmd_job(common, job);
     if (rk->parsed()) return cmd_rank(common, rank);
     if (st->parsed()) return cmd_status(common, status_dir);

@@ -756,6 +756,55 @@ TEST(Cli, AFullCacheDiskFailsNamingTheCacheAndTheRerunAfterFreeingItIsIdentical)
     EXPECT_EQ(furrow::test::read_text(d.path / "O" / f), furrow::test::read_text(d.path / "alone" / f)) << f;
 }
 
+// Two Unix users of one group on a cache `furrow cache init --group` made:
+// the second runs what the first computed from the cache, both compute a
+// cold variant at once with the same outputs, and the second's gc takes the
+// first's entries and lock files. Without the init the second user's run
+// failed at once (the first's folders were not group-writable). Making
+// users needs root: the test skips, saying so, without it.
+TEST(Cli, TwoUsersOfOneGroupShareACache) {
+  furrow::test::TempDir d;
+  const std::string tag = std::to_string(::getpid()), group = "furrowt" + tag, u1 = "furrowa" + tag, u2 = "furrowb" + tag;
+  if (::geteuid() != 0 || std::system(("groupadd " + group + " 2>/dev/null").c_str()) != 0)
+    GTEST_SKIP() << "making a Unix group and two users needs root: the group cache is not tried here";
+  struct Remove {
+    std::string group, u1, u2;
+    ~Remove() { (void)std::system(("userdel " + u1 + " 2>/dev/null; userdel " + u2 + " 2>/dev/null; groupdel " + group).c_str()); }
+  } remove{group, u1, u2};
+  for (const std::string& u : {u1, u2}) ASSERT_EQ(std::system(("useradd -M -N -g " + group + " -s /bin/sh " + u).c_str()), 0);
+  fs::permissions(d.path, fs::perms::all);
+  const std::string cache = (d.path / "shared").string();
+  auto init = sh("cache init --group " + group + " --cache " + cache, d.path);
+  ASSERT_EQ(init.code, 0) << init.out;
+  const std::string graph = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "dataset.yaml").string();
+  const std::string sets = " --set subjects=1 --set seconds=1.5 --set model_subjects=5";
+  auto as = [&](const std::string& user, const std::string& args, const std::string& log) {
+    return "runuser -u " + user + " -- sh -c \"cd '" + d.path.string() + "' && " + FURROW_BIN + " " + args + "\" > '" +
+           (d.path / log).string() + "' 2>&1";
+  };
+  ASSERT_EQ(std::system(as(u1, "run " + graph + " --out A --cache " + cache + " -j 1 -q" + sets, "a.log").c_str()), 0)
+      << furrow::test::read_text(d.path / "a.log");
+  ASSERT_EQ(std::system(as(u2, "run " + graph + " --out B --cache " + cache + " -j 1" + sets, "b.log").c_str()), 0)
+      << furrow::test::read_text(d.path / "b.log");
+  EXPECT_NE(furrow::test::read_text(d.path / "b.log").find("28 nodes: 28 cached"), std::string::npos)
+      << furrow::test::read_text(d.path / "b.log");
+  const std::string variant = " --set map_size=32";
+  const std::string both =
+      "(" + as(u1, "run " + graph + " --out C --cache " + cache + " -j 1 -q" + sets + variant, "c.log") + "; echo $? > c.rc) & (" +
+      as(u2, "run " + graph + " --out D --cache " + cache + " -j 1 -q" + sets + variant, "d.log") + "; echo $? > d.rc); wait";
+  ASSERT_EQ(std::system(("cd '" + d.path.string() + "' || exit 1; " + both).c_str()), 0);
+  EXPECT_EQ(furrow::test::read_text(d.path / "c.rc"), "0\n") << furrow::test::read_text(d.path / "c.log");
+  EXPECT_EQ(furrow::test::read_text(d.path / "d.rc"), "0\n") << furrow::test::read_text(d.path / "d.log");
+  for (const char* f : {"metrics.json", "renders_coarse.png", "renders_displacement.png"})
+    EXPECT_EQ(furrow::test::read_text(d.path / "C" / f), furrow::test::read_text(d.path / "D" / f)) << f;
+  ASSERT_EQ(std::system(as(u2, "cache gc --max-size 0 --cache " + cache, "gc.log").c_str()), 0)
+      << furrow::test::read_text(d.path / "gc.log");
+  EXPECT_TRUE(fs::is_empty(fs::path(cache) / "locks")) << furrow::test::read_text(d.path / "gc.log");
+  size_t files = 0;
+  for (auto& e : fs::recursive_directory_iterator(fs::path(cache) / "objects")) files += e.is_regular_file();
+  EXPECT_EQ(files, 0u) << "the other user's entries went too: " << furrow::test::read_text(d.path / "gc.log");
+}
+
 // A swept value that reads as a path ("../../../escape", which used to
 // write into the folder above the run folder) names its variant's
 // folder inside the run folder, never outside it: the folder name keeps the

@@ -45,11 +45,11 @@ void write_atomic(const std::filesystem::path& path, std::string_view bytes, con
     throw WriteError("cannot write " + path.string() + ": " + std::strerror(error), error);
   };
   {
-    int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
     if (fd < 0 && errno == ENOENT) {  // its folder went (a clear): made again
       std::error_code ec;
       fs::create_directories(tmp.parent_path(), ec);
-      fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+      fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
     }
     if (fd < 0) fail(errno);
     size_t off = 0;

@@ -15,6 +15,7 @@
 #include "graph/api/registry.h"
 #include "graph/api/types/sequence.h"
 #include "graph/store/cache_entry.h"
+#include "graph/store/group_cache.h"
 #include "graph/store/key_lock.h"
 #include "graph/store/run_lease.h"
 
@@ -71,6 +72,7 @@ void touch(const fs::path& p) {
 // The root is made absolute: paths into it (a work folder a Path value names,
 // a data manifest's files) then mean the same from any working folder.
 DiskCache::DiskCache(fs::path root, WarnFn warn) : root_(fs::absolute(root).lexically_normal()), warn_(std::move(warn)) {
+  share_files_with_group(root_);  // a group's cache: what this process writes, the group may write too
   fs::create_directories(root_ / "objects");
   fs::create_directories(root_ / "tmp");
   fs::create_directories(root_ / "recipes");

@@ -51,7 +51,7 @@ FramePackWriter::FramePackWriter(const fs::path& folder) {
   std::error_code ec;
   fs::create_directories(folder, ec);
   path_ = folder / unique_pack_name();
-  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
   if (fd_ < 0) throw std::runtime_error(fmt::format("{}: cannot create the frame pack: {}", path_.string(), errno_text()));
   char header[kPackHeader];
   std::memcpy(header, kPackMagic, 8);

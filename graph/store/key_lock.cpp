@@ -16,11 +16,13 @@ namespace furrow {
 
 namespace {
 int open_lock_file(const std::filesystem::path& file) {
-  int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  // Read-only: flock needs no more, and another user's lock file in a
+  // group's cache may not be writable.
+  int fd = ::open(file.c_str(), O_RDONLY | O_CREAT | O_CLOEXEC, 0666);
   if (fd < 0 && errno == ENOENT) {  // a new cache: the folder first (not a stat per node)
     std::error_code ec;
     std::filesystem::create_directories(file.parent_path(), ec);
-    fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    fd = ::open(file.c_str(), O_RDONLY | O_CREAT | O_CLOEXEC, 0666);
   }
   if (fd < 0) throw std::runtime_error(file.string() + ": cannot create the lock file: " + std::strerror(errno));
   return fd;
@@ -66,7 +68,7 @@ size_t remove_unheld_locks(const std::filesystem::path& folder) {
   size_t removed = 0;
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator(folder, ec)) {
-    const int fd = ::open(e.path().c_str(), O_RDWR | O_CLOEXEC);
+    const int fd = ::open(e.path().c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) continue;
     if (::flock(fd, LOCK_EX | LOCK_NB) == 0 && still_there(fd, e.path())) {  // nobody computes this key now
       std::filesystem::remove(e.path(), ec);

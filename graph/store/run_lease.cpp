@@ -26,11 +26,19 @@ fs::path gate_file(const fs::path& root) { return lease_folder(root) / "gate"; }
 
 // An open descriptor on `file` (made, with its folder, when missing).
 int open_made(const fs::path& file, int flags) {
-  int fd = ::open(file.c_str(), flags | O_CREAT | O_CLOEXEC, 0644);
+  int fd = ::open(file.c_str(), flags | O_CREAT | O_CLOEXEC, 0666);
   if (fd < 0 && errno == ENOENT) {
     std::error_code ec;
     fs::create_directories(file.parent_path(), ec);
-    fd = ::open(file.c_str(), flags | O_CREAT | O_CLOEXEC, 0644);
+    fd = ::open(file.c_str(), flags | O_CREAT | O_CLOEXEC, 0666);
+  }
+  if (fd < 0 && (errno == EACCES || errno == EPERM)) {
+    const fs::path root = file.parent_path().parent_path();
+    throw std::runtime_error(
+        fmt::format("{}: cannot open: {}: the cache {} is another user's; to share it, its owner runs `furrow "
+                    "cache init --group GROUP --cache {}` (GROUP: a Unix group of you both), or give --cache "
+                    "a folder of your own",
+                    file.string(), std::strerror(errno), root.string(), root.string()));
   }
   if (fd < 0) throw std::runtime_error(fmt::format("{}: cannot open: {}", file.string(), std::strerror(errno)));
   return fd;
