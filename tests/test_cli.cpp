@@ -773,6 +773,12 @@ TEST(Cli, TwoUsersOfOneGroupShareACache) {
   } remove{group, u1, u2};
   for (const std::string& u : {u1, u2}) ASSERT_EQ(std::system(("useradd -M -N -g " + group + " -s /bin/sh " + u).c_str()), 0);
   fs::permissions(d.path, fs::perms::all);
+  const std::string graph_file = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "dataset.yaml").string();
+  if (std::system(
+          ("runuser -u " + u1 + " -- sh -c \"" + FURROW_BIN + " --version && test -r '" + graph_file + "'\" > /dev/null 2>&1").c_str()) !=
+      0)
+    GTEST_SKIP() << "another user cannot run " << FURROW_BIN << " or read " << graph_file
+                 << " here (a folder above them closed to others, or no runuser): the group cache is not tried";
   const std::string cache = (d.path / "shared").string();
   auto init = sh("cache init --group " + group + " --cache " + cache, d.path);
   ASSERT_EQ(init.code, 0) << init.out;
