@@ -683,7 +683,7 @@ TEST(CacheLeases, GcAndClearTakeNothingALiveRunHoldsAndEverythingElse) {
   EXPECT_EQ(after.kept, 0u);
   EXPECT_TRUE(after.holders.empty());
   EXPECT_FALSE(admin.contains(used));
-  EXPECT_TRUE(fs::is_empty(root / "leases") || (fs::directory_iterator(root / "leases")->path().filename() == "gate"));
+  for (const auto& e : fs::directory_iterator(root / "leases")) EXPECT_NE(e.path().extension(), ".lease") << "a lease outlived its run";
 }
 
 // A run that asks for a key while another process's gc sweeps waits for the

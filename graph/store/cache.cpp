@@ -121,9 +121,26 @@ bool DiskCache::set_aside(const fs::path& p) const {
 fs::path DiskCache::recipe_path(const std::string& recipe_id) const { return root_ / "recipes" / (recipe_id + ".json"); }
 
 namespace {
-// An entry's file, synced now or left to the next DiskCache::sync().
-// A failed write says what it means for the cache (tmp_dir's parent) and
-// what to do; nothing of it is left behind (write_file_atomic).
+// A failed write to the cache at `root` as the user meets it: what it means
+// and what to do, the failure's own message inside.
+[[noreturn]] void throw_for_cache(const WriteError& e, const fs::path& root) {
+  const std::string r = root.string();
+  if (e.error == ENOSPC || e.error == EDQUOT)
+    throw std::runtime_error(
+        fmt::format("the cache {} is full ({}): free space on its filesystem (`furrow cache gc --max-size SIZE "
+                    "--cache {}` removes the least recently used entries) or give --cache a folder on a "
+                    "larger disk, then run the same command again: what finished stays cached",
+                    r, e.what(), r));
+  if (e.error == EACCES || e.error == EPERM || e.error == EROFS)
+    throw std::runtime_error(
+        fmt::format("the cache {} is not writable here ({}): give --cache a folder you can write, or ask "
+                    "its owner for write access",
+                    r, e.what()));
+  throw std::runtime_error(fmt::format("the cache {}: {}", r, e.what()));
+}
+
+// An entry's file, synced now or left to the next DiskCache::sync();
+// nothing of a failed one is left behind (write_file_atomic).
 void write_cache_file(const fs::path& path, const std::string& bytes, const fs::path& tmp_dir, Durability durability) {
   try {
     if (durability == Durability::Now)
@@ -131,19 +148,7 @@ void write_cache_file(const fs::path& path, const std::string& bytes, const fs::
     else
       write_file_atomic_unsynced(path, bytes, tmp_dir);
   } catch (const WriteError& e) {
-    const std::string root = tmp_dir.parent_path().string();
-    if (e.error == ENOSPC || e.error == EDQUOT)
-      throw std::runtime_error(
-          fmt::format("the cache {} is full ({}): free space on its filesystem (`furrow cache gc --max-size SIZE "
-                      "--cache {}` removes the least recently used entries) or give --cache a folder on a "
-                      "larger disk, then run the same command again: what finished stays cached",
-                      root, e.what(), root));
-    if (e.error == EACCES || e.error == EPERM || e.error == EROFS)
-      throw std::runtime_error(
-          fmt::format("the cache {} is not writable here ({}): give --cache a folder you can write, or ask "
-                      "its owner for write access",
-                      root, e.what()));
-    throw std::runtime_error(fmt::format("the cache {}: {}", root, e.what()));
+    throw_for_cache(e, tmp_dir.parent_path());
   }
 }
 }  // namespace
@@ -277,7 +282,11 @@ fs::path DiskCache::pack_folder(const Key& group) const { return root_ / "object
 
 std::unique_ptr<FramePackWriter> DiskCache::open_pack(const Key& group) const {
   hold(group);
-  return std::make_unique<FramePackWriter>(pack_folder(group));
+  try {
+    return std::make_unique<FramePackWriter>(pack_folder(group));
+  } catch (const WriteError& e) {
+    throw_for_cache(e, root_);
+  }
 }
 
 bool DiskCache::store_packed(FramePackWriter& pack, const Key& group, const Key& k, const Value& v, const std::string& node_type,
@@ -292,7 +301,11 @@ bool DiskCache::store_packed(FramePackWriter& pack, const Key& group, const Key&
     v.serialize(w);
     record = encode_entry(header_for(k, v.type_name(), Registry::global().value_type_version(v.type_name()), node_type, node_id), w.data());
   }
-  packs_->insert(k, PackSlot{group, loose, pack.append(record)});
+  try {
+    packs_->insert(k, PackSlot{group, loose, pack.append(record)});
+  } catch (const WriteError& e) {
+    throw_for_cache(e, root_);
+  }
   return loose;
 }
 
@@ -470,11 +483,6 @@ std::optional<Key> work_folder_key(const fs::path& data, const fs::path& work) {
   }
 }
 
-// Whether `p` lies under `folder` (both made absolute and normal first).
-bool is_inside(const fs::path& p, const fs::path& folder) {
-  const fs::path a = fs::absolute(p).lexically_normal(), f = fs::absolute(folder).lexically_normal();
-  return std::mismatch(f.begin(), f.end(), a.begin(), a.end()).first == f.end();
-}
 }  // namespace
 
 ValuePtr DiskCache::load(const Key& k) const {
@@ -534,9 +542,9 @@ ValuePtr DiskCache::load(const Key& k) const {
           remove(k);
           return nullptr;
         }
-        if (is_inside(data, root_ / "work")) {  // in use: gc keeps it
+        if (const auto folder = work_folder_key(data, root_ / "work")) {  // in use: gc keeps it
           touch(data);
-          if (const auto folder = work_folder_key(data, root_ / "work")) hold(*folder);
+          hold(*folder);
         }
       }
     }
@@ -622,7 +630,8 @@ uint64_t DiskCache::total_bytes() const {
 std::unordered_set<Key, KeyHash> DiskCache::held_keys(const std::unordered_set<Key, KeyHash>& leased) const {
   std::unordered_set<Key, KeyHash> held = leased;
   for (const Key& k : leased) {  // a frame list holds its frames and their packs
-    const std::string all = read_all(entry_path(k));
+    if (const EntryPeek peek = peek_entry(entry_path(k)); peek.fault != EntryFault::None || peek.header.type != kFramesType) continue;
+    const std::string all = read_all(entry_path(k));  // a few keys; a model's megabytes are never read
     if (all.empty()) continue;
     const DecodedEntry entry = decode_entry(all);
     if (entry.fault != EntryFault::None || entry.header.type != kFramesType) continue;

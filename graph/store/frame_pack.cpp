@@ -1,16 +1,16 @@
 #include "graph/store/frame_pack.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <fmt/format.h>
-
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <fcntl.h>
+#include <fmt/format.h>
 #include <random>
 #include <stdexcept>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "base/io/atomic_file.h"
 
 namespace fs = std::filesystem;
 
@@ -35,13 +35,11 @@ void write_all_at(int fd, const char* data, size_t n, uint64_t offset, const fs:
   while (n > 0) {
     const ssize_t w = ::pwrite(fd, data, n, off_t(offset));
     if (w < 0 && errno == EINTR) continue;
-    if (w < 0 && (errno == ENOSPC || errno == EDQUOT))
-      throw std::runtime_error(
-          fmt::format("{}: write failed: {}: the cache's filesystem is full; free space there (`furrow cache gc "
-                      "--max-size SIZE`) or give --cache a folder on a larger disk, then run the same command "
-                      "again: the frames written so far stay cached",
-                      file.string(), errno_text()));
-    if (w <= 0) throw std::runtime_error(fmt::format("{}: write failed: {}", file.string(), w < 0 ? errno_text() : "no progress"));
+    // errno kept: the cache says what a full disk means for it (DiskCache).
+    if (w <= 0) {
+      const int error = w < 0 ? errno : ENOSPC;
+      throw WriteError(fmt::format("{}: write failed: {}", file.string(), w < 0 ? errno_text() : "no progress"), error);
+    }
     data += w, n -= size_t(w), offset += uint64_t(w);
   }
 }
@@ -52,7 +50,10 @@ FramePackWriter::FramePackWriter(const fs::path& folder) {
   fs::create_directories(folder, ec);
   path_ = folder / unique_pack_name();
   fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd_ < 0) throw std::runtime_error(fmt::format("{}: cannot create the frame pack: {}", path_.string(), errno_text()));
+  if (fd_ < 0) {
+    const int error = errno;
+    throw WriteError(fmt::format("{}: cannot create the frame pack: {}", path_.string(), errno_text()), error);
+  }
   char header[kPackHeader];
   std::memcpy(header, kPackMagic, 8);
   std::memcpy(header + 8, &kPackFormat, 4);

@@ -2,14 +2,12 @@
 
 #include <atomic>
 #include <cerrno>
-#include <chrono>
 #include <cstring>
 #include <ctime>
 #include <fcntl.h>
 #include <fmt/chrono.h>
 #include <fmt/format.h>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <sys/file.h>
 #include <unistd.h>
@@ -59,29 +57,42 @@ void write_all(int fd, const std::string& s, const fs::path& file) {
     off += size_t(n);
   }
 }
+// f() with the gate held shared: beside other runs, never during a gc or
+// clear. An own descriptor each time, as flock belongs to the open file and
+// a run's threads would share one.
+template <class F>
+void with_gate_shared(const fs::path& root, const F& f) {
+  const fs::path gate = gate_file(root);
+  const int g = open_made(gate, O_RDONLY);
+  try {
+    lock(g, LOCK_SH, gate);
+    f();
+  } catch (...) {
+    ::close(g);
+    throw;
+  }
+  ::close(g);
+}
 }  // namespace
 
 RunLease::RunLease(const fs::path& cache_root) : root_(cache_root) {
   static std::atomic<int> count{0};
   file_ = lease_folder(root_) / fmt::format("{}-{}-{}.lease", host_name(), ::getpid(), count++);
-  // Made under the gate, shared: a gc never sees it made and not yet locked
-  // (and takes it for a dead run's).
-  const fs::path gate = gate_file(root_);
-  const int g = open_made(gate, O_RDONLY);
-  try {
-    lock(g, LOCK_SH, gate);
+  // Made under the gate: a gc never sees it made and not yet locked (and
+  // takes it for a dead run's).
+  with_gate_shared(root_, [&] {
     fd_ = open_made(file_, O_WRONLY | O_APPEND | O_TRUNC);
-    lock(fd_, LOCK_EX, file_);
-    write_all(
-        fd_,
-        fmt::format("furrow lease: pid {} on {} since {:%Y-%m-%d %H:%M:%S}\n", ::getpid(), host_name(), fmt::localtime(std::time(nullptr))),
-        file_);
-  } catch (...) {
-    ::close(g);
-    if (fd_ >= 0) ::close(fd_);
-    throw;
-  }
-  ::close(g);
+    try {
+      lock(fd_, LOCK_EX, file_);
+      write_all(fd_,
+                fmt::format("furrow lease: pid {} on {} since {:%Y-%m-%d %H:%M:%S}\n", ::getpid(), host_name(),
+                            fmt::localtime(std::time(nullptr))),
+                file_);
+    } catch (...) {
+      ::close(fd_);
+      throw;
+    }
+  });
 }
 
 RunLease::~RunLease() {
@@ -93,18 +104,7 @@ RunLease::~RunLease() {
 void RunLease::hold(const Key& k) {
   std::lock_guard<std::mutex> lk(mu_);
   if (held_.count(k)) return;
-  // Shared with other runs, exclusive to gc and clear: an own descriptor,
-  // as flock belongs to the open file and a run's threads share one.
-  const fs::path gate = gate_file(root_);
-  const int g = open_made(gate, O_RDONLY);
-  try {
-    lock(g, LOCK_SH, gate);
-    write_all(fd_, k.hex() + "\n", file_);
-  } catch (...) {
-    ::close(g);
-    throw;
-  }
-  ::close(g);
+  with_gate_shared(root_, [&] { write_all(fd_, k.hex() + "\n", file_); });
   held_.insert(k);
 }
 

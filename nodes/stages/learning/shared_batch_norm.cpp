@@ -84,10 +84,8 @@ class WholeBatchNorm : public torch::autograd::Function<WholeBatchNorm> {
     });
     const torch::Tensor local_bias = doubles(sums, 0, size_t(d.c));                                             // Σg
     const torch::Tensor local_weight = (doubles(sums, size_t(d.c), size_t(d.c)) - mean * local_bias) * invstd;  // Σ g·x̂
-    std::vector<double> weighted(size_t(2 * d.c));
-    const torch::Tensor lw = local_weight * share, lb = local_bias * share;
-    std::copy(lb.data_ptr<double>(), lb.data_ptr<double>() + d.c, weighted.begin());
-    std::copy(lw.data_ptr<double>(), lw.data_ptr<double>() + d.c, weighted.begin() + d.c);
+    const torch::Tensor mine = torch::cat({local_bias, local_weight}) * share;  // this rank's share of the batch's two sums
+    std::vector<double> weighted(mine.data_ptr<double>(), mine.data_ptr<double>() + mine.numel());
     group->sum(weighted);
     const torch::Tensor a = doubles(weighted, 0, size_t(d.c)), c = doubles(weighted, size_t(d.c), size_t(d.c));
     const torch::Tensor scale = weight * invstd;
