@@ -129,8 +129,7 @@ int cmd_job(const Common& c, const JobArgs& a) {
   reporter.reset();
   for (size_t i : mine) {
     rec.nodes.push_back(outcome_of(plan.nodes[i].id, ex.results()[i], ex.interrupted()));
-    if (ex.results()[i].status == NodeStatus::Computed || ex.results()[i].status == NodeStatus::Failed)
-      rec.nodes.back().ranks = rank_placements(cache.work_dir(plan.nodes[i].key) / "ranks");
+    rec.nodes.back().ranks = ex.results()[i].ranks;
   }
   std::fputs(("\n" + summary_table(plan, ex.results())).c_str(), stderr);
   if (ex.interrupted()) return finish("interrupted", kInterrupted);

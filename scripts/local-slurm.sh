@@ -20,7 +20,8 @@ slurmd_port=$((ctld_port + 1))
 conf="$dir/slurm.conf"
 
 say() { echo "local-slurm: $*" >&2; }
-alive() { [ -f "$1" ] && kill -0 "$(cat "$1")" 2>/dev/null; }
+# shellcheck source=lib/pid-files.sh
+. "$(dirname "${BASH_SOURCE[0]}")/lib/pid-files.sh"
 
 need_packages() {
   local missing=()
@@ -122,19 +123,6 @@ start() {
   tail -5 "$dir/slurmctld.log" "$dir/slurmd.log" >&2 || true
   stop
   exit 1
-}
-
-stop_pid() {  # pidfile name
-  local f=$1 name=$2
-  if alive "$f"; then
-    local pid
-    pid=$(cat "$f")
-    kill "$pid" 2>/dev/null || true
-    for _ in $(seq 1 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
-    kill -0 "$pid" 2>/dev/null && kill -9 "$pid" 2>/dev/null || true
-    say "stopped $name (pid $pid)"
-  fi
-  rm -f "$f"
 }
 
 stop() {

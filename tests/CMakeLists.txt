@@ -55,6 +55,9 @@ if(FURROW_WITH_TORCH)
   furrow_test(test_ranks test_ranks.cpp)
   target_link_libraries(test_ranks PRIVATE fmt::fmt)
 endif()
+# The cache on sshfs (FUSE over SFTP) mounted twice: network-filesystem runs
+# with and without locks across clients (scripts/local-sshfs.sh).
+furrow_test(test_network_cache test_network_cache.cpp)
 furrow_test(test_transfer test_transfer.cpp)
 target_link_libraries(test_transfer PRIVATE furrow_transfer)
 furrow_test(test_subdivision test_subdivision.cpp)

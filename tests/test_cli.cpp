@@ -758,8 +758,9 @@ TEST(Cli, AFullCacheDiskFailsNamingTheCacheAndTheRerunAfterFreeingItIsIdentical)
 
 // Two Unix users of one group on a cache `furrow cache init --group` made:
 // the second runs what the first computed from the cache, both compute a
-// cold variant at once with the same outputs, and the second's gc takes the
-// first's entries and lock files. Without the init the second user's run
+// cold variant at once with the same outputs, entries closed to the second
+// are recomputed with a warning that says so, and the second's gc takes
+// the first's entries and lock files. Without the init the second user's run
 // failed at once (the first's folders were not group-writable). Making
 // users needs root: the test skips, saying so, without it.
 TEST(Cli, TwoUsersOfOneGroupShareACache) {
@@ -803,6 +804,29 @@ TEST(Cli, TwoUsersOfOneGroupShareACache) {
   EXPECT_EQ(furrow::test::read_text(d.path / "d.rc"), "0\n") << furrow::test::read_text(d.path / "d.log");
   for (const char* f : {"metrics.json", "renders_coarse.png", "renders_displacement.png"})
     EXPECT_EQ(furrow::test::read_text(d.path / "C" / f), furrow::test::read_text(d.path / "D" / f)) << f;
+  // Entries the other user may not read (mode 000): said so, with what to
+  // do, and recomputed, not called corrupt.
+  std::vector<fs::path> closed;
+  for (auto& e : fs::recursive_directory_iterator(fs::path(cache) / "objects"))
+    if (e.path().extension() == ".frc") closed.push_back(e.path());
+  ASSERT_FALSE(closed.empty());
+  for (const fs::path& p : closed) fs::permissions(p, fs::perms::none);
+  ASSERT_EQ(std::system(as(u2, "run " + graph + " --out E --cache " + cache + " -j 1" + sets + variant, "e.log").c_str()), 0)
+      << furrow::test::read_text(d.path / "e.log");
+  const std::string e_log = furrow::test::read_text(d.path / "e.log");
+  EXPECT_NE(e_log.find(".frc: Permission denied); it will be recomputed"), std::string::npos) << e_log;
+  EXPECT_NE(e_log.find("furrow cache init --group G --cache " + cache), std::string::npos) << e_log;
+  EXPECT_EQ(e_log.find("corrupt"), std::string::npos) << e_log;
+  for (const char* f : {"metrics.json", "renders_coarse.png", "renders_displacement.png"})
+    EXPECT_EQ(furrow::test::read_text(d.path / "E" / f), furrow::test::read_text(d.path / "C" / f)) << f;
+  // A cache in a folder the user may not write: the run says so, naming it.
+  fs::create_directories(d.path / "closed");
+  fs::permissions(d.path / "closed",
+                  fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec);
+  EXPECT_NE(std::system(as(u2, "run " + graph + " --out F --cache closed/c -j 1 -q" + sets, "f.log").c_str()), 0);
+  EXPECT_NE(furrow::test::read_text(d.path / "f.log").find("the cache " + (d.path / "closed" / "c").string() + " is not writable here"),
+            std::string::npos)
+      << furrow::test::read_text(d.path / "f.log");
   ASSERT_EQ(std::system(as(u2, "cache gc --max-size 0 --cache " + cache, "gc.log").c_str()), 0)
       << furrow::test::read_text(d.path / "gc.log");
   EXPECT_TRUE(fs::is_empty(fs::path(cache) / "locks")) << furrow::test::read_text(d.path / "gc.log");

@@ -90,7 +90,8 @@ TEST(Ranks, AKilledRankFailsTheNodeNamingItAndTheRerunResumesToTheUninterruptedM
     checkpoint = find_file(d.path / "c", "vae.ckpt");
   }
   ASSERT_FALSE(checkpoint.empty()) << read_text(d.path / "first.log");
-  placement = checkpoint.parent_path() / "ranks" / "rank_1.json";
+  placement = find_file(checkpoint.parent_path() / "ranks", "rank_1.json");  // in this attempt's folder, ranks/HOST-PID-N
+  ASSERT_EQ(placement.parent_path().parent_path(), checkpoint.parent_path() / "ranks") << placement;
   ASSERT_TRUE(fs::exists(placement)) << read_text(d.path / "first.log");
   const pid_t rank1 = read_json(placement)["pid"].get<int>();
   ASSERT_EQ(kill(rank1, SIGKILL), 0);

@@ -6,11 +6,16 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
 #include <unordered_set>
 
 #include "base/geometry/mesh_arrays.h"
+#include "base/io/attempt_folder.h"
+#include "base/io/publish_folder.h"
+#include "base/io/this_process.h"
 #include "graph/api/types/basic.h"
 #include "graph/api/types/metrics.h"
 #include "graph/api/types/sequence.h"
@@ -730,6 +735,73 @@ TEST(CacheLeases, AFolderWhereAnEntryBelongsIsSetAsideAndTheEntryWritten) {
   fs::create_directories(c.entry_path(k2));
   c.store(k2, Scalar(4), "t", "n");
   EXPECT_NE(c.load(k2), nullptr);
+}
+
+// Two processes computing one key at once (a cache on a filesystem without
+// locks across clients) each write in their own folder; a dead one's is
+// removed by the next attempt on its host, a live one's is not.
+TEST(AttemptFolder, NamesDifferAndADeadProcesssFolderGoesWithTheNextAttempt) {
+  TempDir d;
+  const fs::path parent = d.path / "attempts";
+  fs::path kept;
+  {
+    AttemptFolder a(parent, AttemptFolder::OnExit::Remove), b(parent, AttemptFolder::OnExit::Keep);
+    EXPECT_NE(a.path(), b.path());
+    EXPECT_EQ(a.path().parent_path(), parent);
+    EXPECT_TRUE(fs::is_directory(a.path()) && fs::is_directory(b.path()));
+    kept = b.path();
+    std::ofstream(a.path() / "f") << "x";
+  }
+  EXPECT_TRUE(fs::exists(kept));  // Keep: this process lives, so it stays
+  // a folder a dead process of this host left: its pid from a child that exited
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ASSERT_GT(child, 0);
+  ::waitpid(child, nullptr, 0);
+  const fs::path dead = parent / fmt::format("{}-{}-0", host_name(), child), other_host = parent / fmt::format("elsewhere-{}-0", child);
+  fs::create_directories(dead / "half"), fs::create_directories(other_host);
+  AttemptFolder next(parent, AttemptFolder::OnExit::Remove);
+  EXPECT_FALSE(fs::exists(dead));
+  EXPECT_TRUE(fs::exists(other_host));  // its process may live, on its machine
+  EXPECT_TRUE(fs::exists(kept));
+}
+
+TEST(PublishFolder, MovesKeepsTheSameAndReplacesADamagedOne) {
+  TempDir d;
+  auto make = [&](const std::string& name, const std::string& text) {
+    const fs::path f = d.path / name;
+    fs::create_directories(f / "sub");
+    std::ofstream(f / "a.txt") << text;
+    std::ofstream(f / "sub" / "b.bin") << "bytes";
+    return f;
+  };
+  const fs::path final_name = d.path / "captures";
+  EXPECT_EQ(publish_folder(make("one", "same"), final_name), Published::Moved);
+  EXPECT_FALSE(fs::exists(d.path / "one"));
+  // Another writer's equal folder: theirs stays (same inode: a reader in it is undisturbed).
+  auto inode = [](const fs::path& p) {
+    struct stat st {};
+    return ::stat(p.c_str(), &st) == 0 ? st.st_ino : ino_t(0);
+  };
+  const ino_t inode_before = inode(final_name / "a.txt");
+  std::ifstream reader(final_name / "a.txt");
+  EXPECT_EQ(publish_folder(make("two", "same"), final_name), Published::KeptTheSame);
+  EXPECT_FALSE(fs::exists(d.path / "two"));
+  EXPECT_EQ(inode(final_name / "a.txt"), inode_before);
+  std::string text;
+  reader >> text;
+  EXPECT_EQ(text, "same");
+  // A damaged one (a file changed or gone) is replaced.
+  std::ofstream(final_name / "a.txt") << "edited";
+  EXPECT_EQ(publish_folder(make("three", "same"), final_name), Published::Replaced);
+  EXPECT_TRUE(same_folder_content(final_name, make("four", "same")));
+  fs::remove(final_name / "sub" / "b.bin");
+  EXPECT_FALSE(same_folder_content(final_name, d.path / "four"));
+  EXPECT_EQ(publish_folder(d.path / "four", final_name), Published::Replaced);
+  EXPECT_TRUE(fs::exists(final_name / "sub" / "b.bin"));
+  size_t left = 0;
+  for (auto& e : fs::directory_iterator(d.path)) left += e.path() != final_name;
+  EXPECT_EQ(left, 0u) << "nothing but the published folder remains";
 }
 
 TEST_F(Scheduler, AForeachOutputStaysOnDiskAndASplitOfItRefersToItsFrames) {

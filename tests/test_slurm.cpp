@@ -7,6 +7,7 @@
 #include <chrono>
 #include <fstream>
 #include <gtest/gtest.h>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <signal.h>
@@ -16,6 +17,7 @@
 
 #include "ranks_graph.h"
 #include "run_furrow.h"
+#include "sshfs_mounts.h"
 #include "test_support.h"
 
 using furrow::test::read_json;
@@ -45,6 +47,17 @@ std::map<std::string, std::string> exported(const fs::path& dir) {
     out[rel] = read_text(e.path());
   }
   return out;
+}
+
+// The Slurm run's exports are the local run's (more than `at_least` files), each named where not.
+void expect_same_exports(const fs::path& local, const fs::path& slurm, size_t at_least) {
+  const auto a = exported(local), b = exported(slurm);
+  EXPECT_GT(a.size(), at_least);
+  EXPECT_EQ(a.size(), b.size());
+  for (auto& [rel, bytes] : a) {
+    ASSERT_TRUE(b.count(rel)) << rel << " missing from the Slurm run";
+    EXPECT_TRUE(b.at(rel) == bytes) << rel << " differs";
+  }
 }
 
 const nlohmann::json* node_record(const nlohmann::json& run, const std::string& id_prefix) {
@@ -125,13 +138,7 @@ TEST_F(LocalSlurm, AFrameGraphRunsAsJobArraysAndGivesTheLocalRunsFiles) {
 
   // Byte-identical metrics.json and exported files.
   EXPECT_EQ(read_text(d.path / "S" / "metrics.json"), read_text(d.path / "L" / "metrics.json"));
-  const auto a = exported(d.path / "L"), b = exported(d.path / "S");
-  EXPECT_GT(a.size(), 5u);
-  EXPECT_EQ(a.size(), b.size());
-  for (auto& [rel, bytes] : a) {
-    ASSERT_TRUE(b.count(rel)) << rel << " missing from the Slurm run";
-    EXPECT_TRUE(b.at(rel) == bytes) << rel << " differs";
-  }
+  expect_same_exports(d.path / "L", d.path / "S", 5);
 
   // run.json: the executor, and per node its job, tasks, hosts and seconds;
   // the 48 frames of each foreach node went to 3 array tasks.
@@ -157,6 +164,32 @@ TEST_F(LocalSlurm, AFrameGraphRunsAsJobArraysAndGivesTheLocalRunsFiles) {
 
   // Again: everything is cached, nothing is submitted.
   auto again = sh("run tour.yaml --out S --cache cs --set size=32 --executor slurm --poll 0.2", d.path);
+  ASSERT_EQ(again.code, 0) << again.out;
+  EXPECT_NE(again.out.find("nothing to submit"), std::string::npos) << again.out;
+}
+
+// The same with the cache on sshfs (FUSE over SFTP, scripts/local-sshfs.sh),
+// a filesystem like the network ones clusters share: the array tasks write
+// their frames there, and the result is a local run's, byte for byte.
+TEST_F(LocalSlurm, JobsWithTheCacheOnSshfsGiveTheLocalRunsFiles) {
+  furrow::test::SshfsMounts mounts({"mnt1"});
+  if (mounts.not_here) GTEST_SKIP() << "no FUSE filesystem to try here (make deps installs sshfs, openssh-sftp-server): " << mounts.why;
+  ASSERT_TRUE(mounts.up) << "scripts/local-sshfs.sh start failed: " << mounts.why;
+  const fs::path cache = mounts.mount("mnt1") / "cache";
+  std::cout << "the cache's filesystem: " << furrow::test::SshfsMounts::filesystem_of(mounts.mount("mnt1")) << "\n";
+  TempDir d;
+  copy_tour(d.path);
+  auto local = sh("run tour.yaml --out L --cache cl --set size=32 -j 2", d.path);
+  ASSERT_EQ(local.code, 0) << local.out;
+  auto slurm =
+      sh("run tour.yaml --out S --cache '" + cache.string() + "' --set size=32 --executor slurm --frames-per-task 16 --poll 0.2", d.path);
+  ASSERT_EQ(slurm.code, 0) << slurm.out;
+  EXPECT_NE(slurm.out.find("submitted"), std::string::npos) << slurm.out;
+  expect_same_exports(d.path / "L", d.path / "S", 5);
+  auto run = read_json(d.path / "S" / "run.json");
+  EXPECT_EQ(run["run"]["status"], "ok");
+  EXPECT_EQ((*node_record(run, "gen/noise"))["slurm"]["tasks"].size(), 3u);
+  auto again = sh("run tour.yaml --out S --cache '" + cache.string() + "' --set size=32 --executor slurm --poll 0.2", d.path);
   ASSERT_EQ(again.code, 0) << again.out;
   EXPECT_NE(again.out.find("nothing to submit"), std::string::npos) << again.out;
 }

@@ -10,6 +10,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "base/io/attempt_folder.h"
+
 namespace furrow {
 
 namespace {
@@ -36,9 +38,11 @@ void write_atomic(const std::filesystem::path& path, std::string_view bytes, con
   namespace fs = std::filesystem;
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
   if (holds_exactly(path, bytes)) return;
-  static std::atomic<uint64_t> counter{0};
+  // NAME.tmp.PID.HOST-PID-N: the pid first (gc keeps a live writer's), the
+  // host after it (machines sharing a cache may share a pid, and one file
+  // written by two at once would be neither's).
   auto tmp = tmp_dir.empty() ? path : tmp_dir / path.filename();
-  tmp += ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+  tmp += ".tmp." + std::to_string(::getpid()) + "." + unique_attempt_name();
   auto fail = [&](int error) {
     std::error_code ec;
     fs::remove(tmp, ec);

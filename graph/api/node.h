@@ -238,7 +238,11 @@ class ComputeContext {
   virtual uint64_t seed() const = 0;
   // The frame index when the node runs per frame (`foreach`).
   virtual std::optional<size_t> frame() const = 0;
-  // A private folder that survives crashes, for checkpoints; keyed by the node's key.
+  // A folder that survives crashes, for checkpoints and files a value
+  // names; keyed by the node's key, so every process computing that key
+  // shares it (on a cache whose locks do not reach across machines, two may
+  // at once). Write a file whole (write_file_atomic), a folder in an
+  // AttemptFolder then publish_folder (base/io/attempt_folder.h).
   virtual std::filesystem::path work_dir() const = 0;
   // The thread budget of this run (--jobs); nodes that parallelise internally honour it.
   virtual int jobs() const = 0;

@@ -9,6 +9,7 @@
 #include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
 
+#include "base/io/attempt_folder.h"
 #include "graph/api/registry.h"
 #include "graph/api/types/sequence.h"
 #include "graph/run/rank_task.h"
@@ -333,11 +334,12 @@ constexpr double kRankStartSeconds = 600;
 
 void Executor::compute_ranked(size_t i, Context& ctx, int ranks) {
   const PlanNode& pn = plan_.nodes[i];
-  // A folder new to every attempt: c10d's file store must be new to the
-  // ranks that meet in it. The last attempt's logs stay until the next.
-  const std::filesystem::path folder = ctx.work_dir() / "ranks";
-  std::filesystem::remove_all(folder);
-  std::filesystem::create_directories(folder);
+  // A folder new to every attempt, c10d's file store must be new to the
+  // ranks that meet in it, and this attempt's alone: another machine may run
+  // the same node at once (a cache on a filesystem without locks across
+  // clients). Its logs stay; a dead attempt's go with the next on its host.
+  const AttemptFolder attempt(ctx.work_dir() / "ranks", AttemptFolder::OnExit::Keep);
+  const std::filesystem::path& folder = attempt.path();
   RankTask t;
   t.node_type = pn.def->type_name, t.node_id = ctx.node_id(), t.plan_id = pn.id;
   t.key = pn.key, t.seed = ctx.seed(), t.ranks = ranks;
@@ -363,11 +365,13 @@ void Executor::compute_ranked(size_t i, Context& ctx, int ranks) {
   } catch (const Cancelled&) {
     throw;  // the others are stopped as `others` goes
   } catch (const std::exception& e) {
+    results_[i].ranks = rank_placements(folder);
     throw std::runtime_error(others.failure(e.what()));
   }
   others.wait();
+  results_[i].ranks = rank_placements(folder);
   std::string where;
-  for (auto& p : rank_placements(folder)) where += (where.empty() ? "" : ", ") + p;
+  for (auto& p : results_[i].ranks) where += (where.empty() ? "" : ", ") + p;
   ctx.info("ranks: " + where);
 }
 

@@ -27,6 +27,7 @@ struct NodeResult {
   size_t sequence_frames = 0;            // foreach nodes: the whole sequence's length
   bool partial = false;                  // only some chunks of frames were this run's (WorkSelection)
   std::string error;                     // failure or skip reason
+  std::vector<std::string> ranks;        // a node with ranks: where each ran ("rank 1 on node7 (pid 4242)")
 };
 
 // Receives the run's events; the console implementation draws progress.

@@ -5,12 +5,14 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <fstream>
 #include <optional>
 #include <unistd.h>
 
 #include "base/io/atomic_file.h"
+#include "base/io/attempt_folder.h"
 #include "graph/api/binary_io.h"
 #include "graph/api/registry.h"
 #include "graph/api/types/sequence.h"
@@ -71,12 +73,17 @@ void touch(const fs::path& p) {
 
 // The root is made absolute: paths into it (a work folder a Path value names,
 // a data manifest's files) then mean the same from any working folder.
+namespace {
+[[noreturn]] void throw_for_cache(const WriteError& e, const fs::path& root);
+}  // namespace
+
 DiskCache::DiskCache(fs::path root, WarnFn warn) : root_(fs::absolute(root).lexically_normal()), warn_(std::move(warn)) {
   share_files_with_group(root_);  // a group's cache: what this process writes, the group may write too
-  fs::create_directories(root_ / "objects");
-  fs::create_directories(root_ / "tmp");
-  fs::create_directories(root_ / "recipes");
-  fs::create_directories(root_ / "work");
+  try {
+    for (const char* sub : {"objects", "tmp", "recipes", "work"}) fs::create_directories(root_ / sub);
+  } catch (const fs::filesystem_error& e) {  // a folder not ours, a full or read-only disk: the cache's advice
+    throw_for_cache(WriteError(fmt::format("cannot make {}: {}", e.path1().string(), e.code().message()), e.code().value()), root_);
+  }
 }
 
 fs::path DiskCache::entry_path(const Key& k) const {
@@ -101,8 +108,7 @@ bool DiskCache::set_aside(const fs::path& p) const {
   std::error_code ec;
   const fs::file_status st = fs::symlink_status(p, ec);
   if (ec || st.type() == fs::file_type::not_found || st.type() == fs::file_type::regular) return false;
-  static std::atomic<uint64_t> count{0};
-  const fs::path aside = root_ / "damaged" / fmt::format("{}.{}.{}", p.filename().string(), ::getpid(), count++);
+  const fs::path aside = root_ / "damaged" / fmt::format("{}.{}", p.filename().string(), unique_attempt_name());
   fs::create_directories(aside.parent_path(), ec);
   fs::rename(p, aside, ec);
   if (ec) {
@@ -365,6 +371,19 @@ void DiskCache::discard(const Key& k, const std::string& node_id, const std::str
   remove(k);
 }
 
+bool DiskCache::unreadable(const Key& k, const fs::path& p) const {
+  errno = 0;
+  const int fd = ::open(p.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd >= 0) return ::close(fd), false;
+  if (errno == ENOENT) return false;
+  warn(
+      fmt::format("cache entry {} cannot be read here ({}: {}); it will be recomputed. A cache several users share wants "
+                  "`furrow cache init --group G --cache {}` (by its owner); else ask its owner for read access",
+                  k.short_hex(), p.string(), std::strerror(errno), root_.string()));
+  remove(k);
+  return true;
+}
+
 std::vector<CacheRepair> DiskCache::repairs() const {
   std::lock_guard<std::mutex> lk(repairs_->mu);
   return repairs_->found;
@@ -392,7 +411,7 @@ bool DiskCache::contains(const Key& k) const {
   EntryFault fault;
   auto info = read_header(entry_path(k), &fault);
   if (!info) {
-    if (set_aside(entry_path(k))) return false;
+    if (set_aside(entry_path(k)) || (fault == EntryFault::Unreadable && unreadable(k, entry_path(k)))) return false;
     if (fault != EntryFault::Missing) discard(k, "", describe(fault));
     return false;
   }
@@ -410,7 +429,7 @@ bool DiskCache::verify(const Key& k) const {
   hold(k);
   const std::string all = read_all(entry_path(k));
   if (all.empty()) {
-    if (set_aside(entry_path(k))) return false;
+    if (set_aside(entry_path(k)) || unreadable(k, entry_path(k))) return false;
     std::error_code ec;
     if (fs::exists(entry_path(k), ec)) discard(k, "", "empty");
     return false;
@@ -502,7 +521,7 @@ ValuePtr DiskCache::load(const Key& k) const {
     all = read_all(p);
   }
   if (all.empty()) {
-    set_aside(p);
+    if (!set_aside(p)) unreadable(k, p);
     return nullptr;
   }
   const DecodedEntry entry = decode_entry(all);

@@ -153,6 +153,10 @@ class DiskCache {
   }
   // Warns, records the repair and removes the entry.
   void discard(const Key& k, const std::string& node_id, const std::string& why) const;
+  // An entry file this process cannot open: warns with what to do (read
+  // access, a group cache), removes it where it may, and the caller
+  // recomputes. False when `p` opens (or is not there).
+  bool unreadable(const Key& k, const std::filesystem::path& p) const;
   // True when every frame a frame-list payload names verifies; every bad
   // one is discarded (not only the first), so one recompute repairs them all.
   bool frames_intact(const std::vector<Key>& frames) const;

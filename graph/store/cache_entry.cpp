@@ -45,6 +45,8 @@ const char* describe(EntryFault f) {
   switch (f) {
     case EntryFault::None: return "intact";
     case EntryFault::Missing: return "missing";
+    case EntryFault::Unreadable:
+      return "unreadable";
     case EntryFault::BadMagic: return "bad magic";
     case EntryFault::UnknownFormat: return "unknown format";
     case EntryFault::BadHeader: return "bad header";
@@ -83,6 +85,7 @@ EntryPeek peek_entry(const fs::path& p) {
   out.file_size = fs::file_size(p, ec);
   if (ec) return out.fault = EntryFault::Missing, out;
   std::ifstream in(p, std::ios::binary);
+  if (!in.is_open()) return out.fault = EntryFault::Unreadable, out;
   char prefix[kPrefix];
   if (!in.read(prefix, kPrefix)) return out.fault = EntryFault::BadMagic, out;
   uint32_t hlen = 0;

@@ -29,7 +29,9 @@ struct EntryHeader {
 };
 
 // What is wrong with an entry file, if anything.
-enum class EntryFault { None, Missing, BadMagic, UnknownFormat, BadHeader, TruncatedHeader, Truncated, ChecksumMismatch };
+// Unreadable: there, and this process may not open it (another user's
+// entry without read access) or the read failed: not damage, and said so.
+enum class EntryFault { None, Missing, Unreadable, BadMagic, UnknownFormat, BadHeader, TruncatedHeader, Truncated, ChecksumMismatch };
 // A few words for warnings and `furrow cache list` ("checksum mismatch").
 const char* describe(EntryFault fault);
 

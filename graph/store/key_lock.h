@@ -6,7 +6,11 @@
 // captures.partial), breaking both and, through a renamed half folder, every
 // later run. The second now waits, then finds the first's entries and loads
 // them. The kernel drops the lock when its holder exits however it exits
-// (kill -9 included), so a crash never leaves a stale lock.
+// (kill -9 included), so a crash never leaves a stale lock. Where flock
+// does not reach across machines (sshfs; NFS without its lock manager) two
+// may compute one key at once: each writes in its own AttemptFolder and
+// publishes whole files and folders by rename, so that costs duplicate
+// work, never a wrong entry (docs/cluster.md).
 //
 //   KeyLock held(cache.root() / "locks", key.hex(), [&] { return stopped(); });
 //   if (outputs_cached(i)) ...   // another run finished it while we waited

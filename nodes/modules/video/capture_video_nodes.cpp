@@ -3,17 +3,19 @@
 // OpenCV's video I/O, which the rest of Furrow does not load.
 #include <fmt/format.h>
 
+#include "base/io/attempt_folder.h"
+#include "base/io/publish_folder.h"
 #include "graph/api/param_binding.h"
 #include "graph/api/registry.h"
 #include "graph/api/types/basic.h"
 #include "graph/api/types/matrix.h"
 #include "graph/api/types/sequence.h"
+#include "nodes/adapters/shared/wrinkle_node_params.h"
 #include "nodes/stages/capture/capture.h"
-#include "nodes/values/face_frame_value.h"
 #include "nodes/stages/capture/synthetic_capture.h"
+#include "nodes/values/face_frame_value.h"
 #include "nodes/values/face_model_value.h"
 #include "nodes/values/mesh.h"
-#include "nodes/adapters/shared/wrinkle_node_params.h"
 
 namespace furrow {
 namespace fs = std::filesystem;
@@ -99,15 +101,18 @@ class SynthesizeCaptureNode final : public Node {
       const Eigen::VectorXd a = ctx.in(kAges)->value;
       o.ages.assign(a.data(), a.data() + a.size());
     }
-    // Written beside, then renamed: a crash leaves no half folder under the final name.
-    const fs::path final_dir = ctx.work_dir() / "captures", tmp = ctx.work_dir() / "captures.partial";
-    fs::remove_all(tmp);
-    write_synthetic_captures(tmp, model->model, ids->value, o, [&](int done, int total) {
+    // Written in this attempt's own folder, then renamed into place: a crash
+    // leaves no half folder under the final name, and two processes making
+    // it at once (a cache on a filesystem without locks across clients)
+    // never write one file, nor move a folder the other's reader is in.
+    const fs::path final_dir = ctx.work_dir() / "captures";
+    const AttemptFolder attempt(ctx.work_dir() / "attempts", AttemptFolder::OnExit::Remove);
+    write_synthetic_captures(attempt.path() / "captures", model->model, ids->value, o, [&](int done, int total) {
       ctx.check_cancelled();
       ctx.progress().update(done, total, "frames");
     });
-    fs::remove_all(final_dir);
-    fs::rename(tmp, final_dir);
+    if (publish_folder(attempt.path() / "captures", final_dir) == Published::KeptTheSame)
+      ctx.log().info(final_dir.string() + " was there already, the same files (made at once elsewhere, or before a crash)");
     ctx.out(kCaptures, std::make_shared<Path>(final_dir));
   }
 };

@@ -1,6 +1,7 @@
 // video.encode: a sequence of images (per-frame renders) as a video.
 #include <fmt/format.h>
 
+#include "base/io/attempt_folder.h"
 #include "graph/api/param_binding.h"
 #include "graph/api/registry.h"
 #include "graph/api/types/sequence.h"
@@ -61,7 +62,10 @@ class VideoEncodeNode final : public Node {
       return m;
     };
     try {
-      v->avi = encode_mjpeg_avi(seq->size(), frame_at, fps, ctx.work_dir() / "encoding.avi", int(o.quality));
+      // OpenCV writes a file: this attempt's own (two processes encoding one key
+      // at once, on a cache without locks across clients, never share it).
+      const AttemptFolder attempt(ctx.work_dir() / "attempts", AttemptFolder::OnExit::Remove);
+      v->avi = encode_mjpeg_avi(seq->size(), frame_at, fps, attempt.path() / "encoding.avi", int(o.quality));
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(fmt::format("input 'images': {}", e.what()));
     }

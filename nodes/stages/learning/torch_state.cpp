@@ -7,6 +7,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "base/io/attempt_folder.h"
 #include "nodes/stages/learning/bernoulli_rows.h"
 #include "nodes/stages/learning/whole_batch.h"
 
@@ -181,7 +182,9 @@ void save_checkpoint(const std::filesystem::path& dir, const std::string& name, 
   }
   ar.write("history", h);
   std::filesystem::create_directories(dir);
-  const auto file = checkpoint_file(dir, name), tmp = dir / (name + ".ckpt.partial");
+  // This attempt's own partial file: two processes training one key at once
+  // (a cache without locks across clients) each write whole checkpoints.
+  const auto file = checkpoint_file(dir, name), tmp = dir / (name + ".ckpt.partial." + unique_attempt_name());
   ar.save_to(tmp.string());
   std::filesystem::rename(tmp, file);
 }
