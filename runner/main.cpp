@@ -8,6 +8,7 @@
 #include "base/io/one_blas_thread.h"
 #include "graph/api/plugin.h"
 #include "graph/run/run_record.h"
+#include "graph/store/cache.h"
 #include "nodes/adapters/builtin_module.h"
 #include "runner/cli.h"
 
@@ -199,6 +200,9 @@ int main(int argc, char** argv) {
     return commands.dispatch();
   } catch (const std::filesystem::filesystem_error& err) {
     std::fprintf(stderr, "furrow: %s\n", err.what());
+    return kUsage;
+  } catch (const furrow::CacheUnusable& err) {
+    std::fprintf(stderr, "furrow: error: %s\n", err.what());
     return kUsage;
   } catch (const std::exception& err) {
     std::fprintf(stderr, "furrow: error: %s\n", err.what());

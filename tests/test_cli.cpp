@@ -692,7 +692,8 @@ TEST(Cli, ConcurrentColdRunsOnOneCacheAgree) {
 // a loop, while a run of the (shrunk) dataset graph computes on that cache:
 // the run exits 0 with a run alone's outputs, the sweeps say what they kept
 // for it, and once it has ended a gc takes everything, lock files too.
-// Before run leases (graph/store/run_lease.h) 6 of 6 such runs failed.
+// Six times, as the six tries that all failed before run leases
+// (graph/store/run_lease.h).
 TEST(Cli, GcAndClearDuringARunTakeNothingItUses) {
   furrow::test::TempDir d;
   const std::string graph = (fs::path(FURROW_SOURCE_DIR) / "graphs" / "dataset.yaml").string();
@@ -700,7 +701,7 @@ TEST(Cli, GcAndClearDuringARunTakeNothingItUses) {
   auto alone = sh("run " + graph + " --out alone --cache solo -j 1 -q" + sets, d.path);
   ASSERT_EQ(alone.code, 0) << alone.out;
   const std::string bin = FURROW_BIN;
-  for (int round = 0; round < 3; ++round) {
+  for (int round = 0; round < 6; ++round) {
     const std::string r = std::to_string(round), cache = "c" + r;
     const std::string cmd = "cd '" + d.path.string() + "' || exit 1; (" + bin + " run " + graph + " --out O" + r + " --cache " + cache +
                             " -j 1 -q" + sets + " > log" + r + " 2>&1; echo $? > rc" + r +
@@ -993,6 +994,7 @@ TEST(Cli, ACacheThatCannotBeMadeIsAUsageErrorNamingIt) {
     auto r = sh(cmd, d.path);
     EXPECT_EQ(r.code, 2) << cmd << "\n" << r.out;
     EXPECT_NE(r.out.find("afile"), std::string::npos) << cmd << "\n" << r.out;
+    EXPECT_NE(r.out.find("give --cache a folder"), std::string::npos) << "what to do: " << cmd << "\n" << r.out;
     EXPECT_EQ(r.out.find("terminate called"), std::string::npos) << cmd << "\n" << r.out;
   }
 }

@@ -717,7 +717,7 @@ TEST(CacheLeases, AnEntryFoundDuringAGcStaysFound) {
 
 // Where an entry belongs, a folder (a copy gone wrong) is set aside into
 // damaged/ and the entry is computed again, never a failed run.
-TEST(CacheLeases, AFolderWhereAnEntryBelongsIsSetAsideAndTheEntryWritten) {
+TEST(CacheLeases, AFolderFifoOrLinkWhereAnEntryBelongsIsSetAsideAndTheEntryWritten) {
   TempDir d;
   std::vector<std::string> warnings;
   DiskCache c(d.path / "c", [&](const std::string& m) { warnings.push_back(m); });
@@ -735,6 +735,22 @@ TEST(CacheLeases, AFolderWhereAnEntryBelongsIsSetAsideAndTheEntryWritten) {
   fs::create_directories(c.entry_path(k2));
   c.store(k2, Scalar(4), "t", "n");
   EXPECT_NE(c.load(k2), nullptr);
+  // A fifo (whose open would block) and a link, even to a sound entry: set
+  // aside by a load as by a look, and written again.
+  const Key k3{5, 7}, k4{5, 8};
+  fs::create_directories(c.entry_path(k3).parent_path());
+  ASSERT_EQ(::mkfifo(c.entry_path(k3).c_str(), 0644), 0);
+  fs::create_symlink(c.entry_path(k), c.entry_path(k4));
+  warnings.clear();
+  EXPECT_EQ(c.load(k3), nullptr);
+  EXPECT_EQ(c.load(k4), nullptr);
+  EXPECT_FALSE(c.contains(k3) || c.contains(k4));
+  ASSERT_EQ(warnings.size(), 2u);
+  for (const std::string& w : warnings) EXPECT_NE(w.find("set aside"), std::string::npos) << w;
+  c.store(k3, Scalar(5), "t", "n"), c.store(k4, Scalar(6), "t", "n");
+  EXPECT_DOUBLE_EQ(value_cast<Scalar>(c.load(k3))->value, 5.0);
+  EXPECT_DOUBLE_EQ(value_cast<Scalar>(c.load(k4))->value, 6.0);
+  EXPECT_DOUBLE_EQ(value_cast<Scalar>(c.load(k))->value, 3.0) << "the link's target is untouched";
 }
 
 // Two processes computing one key at once (a cache on a filesystem without

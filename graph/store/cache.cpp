@@ -54,7 +54,11 @@ FrameListing read_frame_listing(BinaryReader& pr, uint32_t version) {
   return l;
 }
 
+// Empty for anything but a plain file: a fifo where an entry belongs would
+// block the open, a link could point anywhere (both are set aside).
 std::string read_all(const fs::path& p) {
+  std::error_code ec;
+  if (fs::symlink_status(p, ec).type() != fs::file_type::regular) return {};
   std::ifstream in(p, std::ios::binary);
   if (!in) return {};
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -74,7 +78,7 @@ void touch(const fs::path& p) {
 // The root is made absolute: paths into it (a work folder a Path value names,
 // a data manifest's files) then mean the same from any working folder.
 namespace {
-[[noreturn]] void throw_for_cache(const WriteError& e, const fs::path& root);
+std::string cache_advice(const WriteError& e, const fs::path& root);
 }  // namespace
 
 DiskCache::DiskCache(fs::path root, WarnFn warn) : root_(fs::absolute(root).lexically_normal()), warn_(std::move(warn)) {
@@ -82,7 +86,8 @@ DiskCache::DiskCache(fs::path root, WarnFn warn) : root_(fs::absolute(root).lexi
   try {
     for (const char* sub : {"objects", "tmp", "recipes", "work"}) fs::create_directories(root_ / sub);
   } catch (const fs::filesystem_error& e) {  // a folder not ours, a full or read-only disk: the cache's advice
-    throw_for_cache(WriteError(fmt::format("cannot make {}: {}", e.path1().string(), e.code().message()), e.code().value()), root_);
+    throw CacheUnusable(
+        cache_advice(WriteError(fmt::format("cannot make {}: {}", e.path1().string(), e.code().message()), e.code().value()), root_));
   }
 }
 
@@ -129,21 +134,25 @@ fs::path DiskCache::recipe_path(const std::string& recipe_id) const { return roo
 namespace {
 // A failed write to the cache at `root` as the user meets it: what it means
 // and what to do, the failure's own message inside.
-[[noreturn]] void throw_for_cache(const WriteError& e, const fs::path& root) {
+std::string cache_advice(const WriteError& e, const fs::path& root) {
   const std::string r = root.string();
   if (e.error == ENOSPC || e.error == EDQUOT)
-    throw std::runtime_error(
-        fmt::format("the cache {} is full ({}): free space on its filesystem (`furrow cache gc --max-size SIZE "
-                    "--cache {}` removes the least recently used entries) or give --cache a folder on a "
-                    "larger disk, then run the same command again: what finished stays cached",
-                    r, e.what(), r));
+    return fmt::format(
+        "the cache {} is full ({}): free space on its filesystem (`furrow cache gc --max-size SIZE "
+        "--cache {}` removes the least recently used entries) or give --cache a folder on a "
+        "larger disk, then run the same command again: what finished stays cached",
+        r, e.what(), r);
   if (e.error == EACCES || e.error == EPERM || e.error == EROFS)
-    throw std::runtime_error(
-        fmt::format("the cache {} is not writable here ({}): give --cache a folder you can write, or ask "
-                    "its owner for write access",
-                    r, e.what()));
-  throw std::runtime_error(fmt::format("the cache {}: {}", r, e.what()));
+    return fmt::format(
+        "the cache {} is not writable here ({}): give --cache a folder you can write, or ask "
+        "its owner for write access",
+        r, e.what());
+  if (e.error == ENOTDIR || e.error == EEXIST)
+    return fmt::format("the cache {} cannot be a folder there ({}): give --cache a folder, or a path that does not exist yet", r, e.what());
+  return fmt::format("the cache {}: {}", r, e.what());
 }
+
+[[noreturn]] void throw_for_cache(const WriteError& e, const fs::path& root) { throw std::runtime_error(cache_advice(e, root)); }
 
 // An entry's file, synced now or left to the next DiskCache::sync();
 // nothing of a failed one is left behind (write_file_atomic).

@@ -25,6 +25,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
@@ -70,6 +71,13 @@ struct CacheEntryInfo {
 // instead of one each; a frame lost to a power cut before it fails its
 // checksum and is recomputed, like any damaged entry).
 enum class Durability { Now, AtNextSync };
+
+// A cache folder that cannot be made or opened (a --cache that is a file,
+// a folder not the user's): what the CLI calls a usage error, with the
+// cache's advice.
+struct CacheUnusable : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 class DiskCache {
  public:
