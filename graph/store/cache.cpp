@@ -75,12 +75,12 @@ void touch(const fs::path& p) {
 }
 }  // namespace
 
-// The root is made absolute: paths into it (a work folder a Path value names,
-// a data manifest's files) then mean the same from any working folder.
 namespace {
 std::string cache_advice(const WriteError& e, const fs::path& root);
 }  // namespace
 
+// The root is made absolute: paths into it (a work folder a Path value names,
+// a data manifest's files) then mean the same from any working folder.
 DiskCache::DiskCache(fs::path root, WarnFn warn) : root_(fs::absolute(root).lexically_normal()), warn_(std::move(warn)) {
   share_files_with_group(root_);  // a group's cache: what this process writes, the group may write too
   try {
