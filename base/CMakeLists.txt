@@ -10,7 +10,7 @@
 # size and facing, the 24 axis-aligned rotations and similarity transforms.
 # No engine dependency and no stage: a file here includes only base/.
 # The file primitives alone (no mesh, no OpenMesh): what the engine links.
-add_library(furrow_io STATIC io/atomic_file.cpp io/file_extension.cpp io/npy.cpp io/one_blas_thread.cpp io/free_cores.cpp io/this_process.cpp io/attempt_folder.cpp io/publish_folder.cpp)
+add_library(furrow_io STATIC io/atomic_file.cpp io/file_extension.cpp io/npy.cpp io/one_blas_thread.cpp io/free_cores.cpp io/this_process.cpp io/attempt_folder.cpp io/publish_folder.cpp io/stale_view.cpp)
 target_include_directories(furrow_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(furrow_io PRIVATE fmt::fmt)
 

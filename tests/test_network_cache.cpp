@@ -177,3 +177,23 @@ TEST_F(NetworkCache, ARunKilledMidNodeResumesWithTheOutputsOfARunAlone) {
   EXPECT_EQ(attempts_left(served), 0u) << "the killed attempt's folder stayed";
   std::cout << "killed mid-capture on " << SshfsMounts::filesystem_of(cache) << "; the rerun's outputs were a run alone's\n";
 }
+
+// `cache clear` on the other client, then the same run on this one at once:
+// this client still lists the files the other removed (sshfs keeps names
+// 20 s), and opening them fails "No such file or directory". The run waits
+// for its view to refresh where it takes a lock file, counts an entry that
+// is gone as a miss, and exits 0 with a run alone's outputs, calling nothing
+// corrupt. Before, it failed at its first node ("cannot create the lock file").
+TEST_F(NetworkCache, AClearOnTheOtherClientCostsARecomputeNotAFailure) {
+  const fs::path here = mounts_->mount("mnt1") / "cleared", there = mounts_->mount("mnt2") / "cleared";
+  auto first = sh("run " + kGraph + " --out F --cache '" + here.string() + "' -j 1 -q" + kSets, d_.path);
+  ASSERT_EQ(first.code, 0) << first.out;
+  auto clear = sh("cache clear --cache '" + there.string() + "'", d_.path);
+  ASSERT_EQ(clear.code, 0) << clear.out;
+  EXPECT_NE(clear.out.find("cleared 84 entries"), std::string::npos) << clear.out;
+  auto again = sh("run " + kGraph + " --out G --cache '" + here.string() + "' -j 1" + kSets, d_.path);
+  ASSERT_EQ(again.code, 0) << again.out;
+  EXPECT_NE(again.out.find("28 nodes: 28 computed"), std::string::npos) << again.out;
+  EXPECT_EQ(again.out.find("corrupt"), std::string::npos) << again.out;
+  expect_outputs_of_alone("G");
+}

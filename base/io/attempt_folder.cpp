@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include "base/io/stale_view.h"
 #include "base/io/this_process.h"
 
 namespace furrow {
@@ -40,10 +41,10 @@ size_t remove_dead_attempts(const fs::path& parent) {
 }
 
 AttemptFolder::AttemptFolder(const fs::path& parent, OnExit on_exit) : on_exit_(on_exit) {
-  fs::create_directories(parent);
+  make_folders(parent);  // under a work folder another client may have removed
   remove_dead_attempts(parent);
   path_ = parent / unique_attempt_name();
-  fs::create_directories(path_);
+  make_folders(path_);
 }
 
 AttemptFolder::~AttemptFolder() {

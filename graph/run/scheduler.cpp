@@ -10,6 +10,7 @@
 #include <tbb/task_arena.h>
 
 #include "base/io/attempt_folder.h"
+#include "base/io/stale_view.h"
 #include "graph/api/registry.h"
 #include "graph/api/types/sequence.h"
 #include "graph/run/rank_task.h"
@@ -101,7 +102,7 @@ class Executor::Context final : public ComputeContext, public Progress, public L
   std::optional<size_t> frame() const override { return frame_; }
   std::filesystem::path work_dir() const override {
     auto d = ex_.cache_.work_dir(ex_.plan_.nodes[node_].key);
-    std::filesystem::create_directories(d);
+    make_folders(d);  // through a network client's stale view of a folder another client's gc removed
     return d;
   }
   int jobs() const override { return jobs_ > 0 ? jobs_ : ex_.opts_.jobs; }

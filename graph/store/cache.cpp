@@ -384,7 +384,7 @@ bool DiskCache::unreadable(const Key& k, const fs::path& p) const {
   errno = 0;
   const int fd = ::open(p.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd >= 0) return ::close(fd), false;
-  if (errno == ENOENT) return false;
+  if (errno == ENOENT) return false;  // gone: a miss, recomputed without a word
   warn(
       fmt::format("cache entry {} cannot be read here ({}: {}); it will be recomputed. A cache several users share wants "
                   "`furrow cache init --group G --cache {}` (by its owner); else ask its owner for read access",
@@ -420,7 +420,11 @@ bool DiskCache::contains(const Key& k) const {
   EntryFault fault;
   auto info = read_header(entry_path(k), &fault);
   if (!info) {
-    if (set_aside(entry_path(k)) || (fault == EntryFault::Unreadable && unreadable(k, entry_path(k)))) return false;
+    if (set_aside(entry_path(k))) return false;
+    if (fault == EntryFault::Unreadable) {  // closed to this user (said so), or gone since this client listed it
+      unreadable(k, entry_path(k));
+      return false;
+    }
     if (fault != EntryFault::Missing) discard(k, "", describe(fault));
     return false;
   }
@@ -440,7 +444,9 @@ bool DiskCache::verify(const Key& k) const {
   if (all.empty()) {
     if (set_aside(entry_path(k)) || unreadable(k, entry_path(k))) return false;
     std::error_code ec;
-    if (fs::exists(entry_path(k), ec)) discard(k, "", "empty");
+    // A file of no bytes is damage; one this client still lists but that is
+    // gone (removed on another client of a network filesystem) is not.
+    if (fs::file_size(entry_path(k), ec) == 0 && !ec) discard(k, "", "empty");
     return false;
   }
   const DecodedEntry entry = decode_entry(all);

@@ -163,7 +163,8 @@ class DiskCache {
   void discard(const Key& k, const std::string& node_id, const std::string& why) const;
   // An entry file this process cannot open: warns with what to do (read
   // access, a group cache), removes it where it may, and the caller
-  // recomputes. False when `p` opens (or is not there).
+  // recomputes. False when `p` opens, or is gone (a network filesystem's
+  // client may list a file another client removed).
   bool unreadable(const Key& k, const std::filesystem::path& p) const;
   // True when every frame a frame-list payload names verifies; every bad
   // one is discarded (not only the first), so one recompute repairs them all.

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "base/io/atomic_file.h"
+#include "base/io/stale_view.h"
 
 namespace fs = std::filesystem;
 
@@ -50,6 +51,11 @@ FramePackWriter::FramePackWriter(const fs::path& folder) {
   fs::create_directories(folder, ec);
   path_ = folder / unique_pack_name();
   fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  // A pack folder another client's gc removed, that this client still lists.
+  for (StaleView view; fd_ < 0 && errno == ENOENT && view.wait();) {
+    fs::create_directories(folder, ec);
+    fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  }
   if (fd_ < 0) {
     const int error = errno;
     throw WriteError(fmt::format("{}: cannot create the frame pack: {}", path_.string(), errno_text()), error);
