@@ -13,7 +13,6 @@
 
 #include "base/io/this_process.h"
 #include "graph/run/progress.h"
-#include "graph/run/rank_processes.h"
 #include "graph/run/scheduler.h"
 #include "graph/store/cache.h"
 #include "runner/cli.h"

@@ -15,7 +15,7 @@ namespace {
 std::map<fs::path, std::intmax_t> listing(const fs::path& root) {
   std::map<fs::path, std::intmax_t> out;
   for (auto& e : fs::recursive_directory_iterator(root)) {
-    const fs::path rel = fs::relative(e.path(), root);
+    const fs::path rel = e.path().lexically_relative(root);  // no stat per name, as fs::relative makes
     if (e.is_directory()) out[rel] = -1;
     else
       out[rel] = e.is_regular_file() ? std::intmax_t(e.file_size()) : -2;  // anything else never matches a file

@@ -73,10 +73,28 @@ void touch(const fs::path& p) {
   std::error_code ec;
   fs::last_write_time(p, fs::file_time_type::clock::now(), ec);
 }
-}  // namespace
 
-namespace {
-std::string cache_advice(const WriteError& e, const fs::path& root);
+// A failed write to the cache at `root` as the user meets it: what it means
+// and what to do, the failure's own message inside.
+std::string cache_advice(const WriteError& e, const fs::path& root) {
+  const std::string r = root.string();
+  if (e.error == ENOSPC || e.error == EDQUOT)
+    return fmt::format(
+        "the cache {} is full ({}): free space on its filesystem (`furrow cache gc --max-size SIZE "
+        "--cache {}` removes the least recently used entries) or give --cache a folder on a "
+        "larger disk, then run the same command again: what finished stays cached",
+        r, e.what(), r);
+  if (e.error == EACCES || e.error == EPERM || e.error == EROFS)
+    return fmt::format(
+        "the cache {} is not writable here ({}): give --cache a folder you can write, or ask "
+        "its owner for write access",
+        r, e.what());
+  if (e.error == ENOTDIR || e.error == EEXIST)
+    return fmt::format("the cache {} cannot be a folder there ({}): give --cache a folder, or a path that does not exist yet", r, e.what());
+  return fmt::format("the cache {}: {}", r, e.what());
+}
+
+[[noreturn]] void throw_for_cache(const WriteError& e, const fs::path& root) { throw std::runtime_error(cache_advice(e, root)); }
 }  // namespace
 
 // The root is made absolute: paths into it (a work folder a Path value names,
@@ -132,28 +150,6 @@ bool DiskCache::set_aside(const fs::path& p) const {
 fs::path DiskCache::recipe_path(const std::string& recipe_id) const { return root_ / "recipes" / (recipe_id + ".json"); }
 
 namespace {
-// A failed write to the cache at `root` as the user meets it: what it means
-// and what to do, the failure's own message inside.
-std::string cache_advice(const WriteError& e, const fs::path& root) {
-  const std::string r = root.string();
-  if (e.error == ENOSPC || e.error == EDQUOT)
-    return fmt::format(
-        "the cache {} is full ({}): free space on its filesystem (`furrow cache gc --max-size SIZE "
-        "--cache {}` removes the least recently used entries) or give --cache a folder on a "
-        "larger disk, then run the same command again: what finished stays cached",
-        r, e.what(), r);
-  if (e.error == EACCES || e.error == EPERM || e.error == EROFS)
-    return fmt::format(
-        "the cache {} is not writable here ({}): give --cache a folder you can write, or ask "
-        "its owner for write access",
-        r, e.what());
-  if (e.error == ENOTDIR || e.error == EEXIST)
-    return fmt::format("the cache {} cannot be a folder there ({}): give --cache a folder, or a path that does not exist yet", r, e.what());
-  return fmt::format("the cache {}: {}", r, e.what());
-}
-
-[[noreturn]] void throw_for_cache(const WriteError& e, const fs::path& root) { throw std::runtime_error(cache_advice(e, root)); }
-
 // An entry's file, synced now or left to the next DiskCache::sync();
 // nothing of a failed one is left behind (write_file_atomic).
 void write_cache_file(const fs::path& path, const std::string& bytes, const fs::path& tmp_dir, Durability durability) {
